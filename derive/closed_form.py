@@ -1,0 +1,139 @@
+"""Static properties by differentiation, for the derived and the published model.
+
+Derived model (from :mod:`derive.struts`)
+    * load carried by one strut: force balance on the rod at rest,
+      ``W = P_40 A_1 - P_40 A_3 - P_a A_e``;
+    * vertical rate ``K_x(x) = dF_s/dx`` with ``x_l = x_r = x`` (eq 2.67);
+    * roll stiffness ``K_theta = d[L_s (F_sr - F_sl)]/dtheta`` (eqs 2.85, 2.87) per
+      strut pair, with the body free to heave (see :func:`roll_properties`);
+    * charge state: the gas volume shrinks by the oil the rod displaces
+      (continuity), so ``V_C = V_40 + A_e x_0`` and ``P_C = P_40 (V_40/V_C)^n``;
+    * natural frequency ``omega_n = sqrt(K_x(0) g / W)`` of the strut carrying
+      the sprung mass ``W/g``;
+    * static deflection: compression from the charge state, ``(V_C - V_40)/A_e``;
+    * compressible vertical rate: the oil volume ``V_2`` compressed in series
+      with the gas, ``P (V_40 - A_e x + V_2 (P - P_40)/E)^n = P_40 V_40^n``,
+      differentiated implicitly.
+
+Published model
+    the printed closed forms: eqs 2.6, 2.80 (2.74 is its type-I case), 3.2, 3.4,
+    3.5, and roll stiffness from the printed gas-spring forces by eq 2.87, as
+    the thesis states Figs 3.4-3.5 were obtained.
+
+Both models share the design rule of the thesis for the static gas volume,
+``V_40 = n A_FP x_0`` (eq 3.4 solved for V_40), so that they describe the same
+hardware and differ only in their equations.
+"""
+from __future__ import annotations
+
+import sympy as sp
+
+from derive import laws, published, struts
+from derive.symbols import (
+    A_1, A_3, A_FP, A_e, E, L_s, P_4, P_40, P_a, V_2, V_40, V_C, dx_dtheta, g, n, theta, x, x_0, x_l, x_r,
+)
+
+#: the thesis' design rule for the static gas volume (eq 3.4 solved for V_40)
+DESIGN_GAS_VOLUME = n * A_FP * x_0
+
+A_E = A_1 - A_3
+
+
+def _with_ae(expr):
+    return expr.subs(A_e, A_E)
+
+
+def derived(layout: str) -> dict[str, sp.Expr]:
+    """Derived static properties of ``layout`` as functions of ``x`` and ``theta``."""
+    m = struts.derive(layout)
+    rest = {s: 0 for s in (struts.v_l, struts.v_r, struts.x_l, struts.x_r)}
+    absolute_force_at_rest = m.pressures[("1", "l")].subs(rest) * A_1 - m.pressures[("3", "l")].subs(rest) * A_3 - P_a * A_E
+    load = sp.factor(absolute_force_at_rest)
+    vertical_rate = sp.simplify(sp.diff(struts.vertical(m.spring["l"]), x))
+    charge_volume = V_40 + struts.vertical(m.gas_volume_change["l"]).subs(x, x_0)
+    return {
+        "load": load,
+        "charge_volume": sp.expand(charge_volume),
+        "charge_pressure": laws.polytropic_pressure(P_40, V_40, charge_volume, n),
+        "static_deflection": sp.simplify((V_C - V_40) / sp.diff(struts.vertical(m.gas_volume_change["l"]), x)),
+        "vertical_rate": vertical_rate,
+        **roll_properties(m.spring),
+        "natural_frequency": sp.sqrt(vertical_rate.subs(x, 0) * g / load),
+        **_gas_volumes({s: V_40 - m.gas_volume_change[s] for s in struts.SIDES}),
+    }
+
+
+def _gas_volumes(v4: dict) -> dict:
+    """Gas volumes under vertical stroke ``x``, and under roll ``theta`` about heave ``x``."""
+    return {
+        "gas_volume_vertical": sp.expand(struts.vertical(v4["l"])),
+        "gas_volume_roll_l": sp.expand(struts.roll(v4["l"], heave=x)),
+        "gas_volume_roll_r": sp.expand(struts.roll(v4["r"], heave=x)),
+    }
+
+
+def roll_properties(spring: dict) -> dict:
+    """Roll stiffness of the gas-spring forces ``spring`` (eqs 2.85, 2.87), per strut pair.
+
+    Roll ``theta`` about heave ``x`` (``x_l = x - L_s theta``, ``x_r = x + L_s theta``),
+    roll moment ``M = L_s (F_sr - F_sl)``, heave force ``G = F_sl + F_sr`` counted from
+    its static value (the printed forces carry a constant ``P_a A_e``, see errata 2.14):
+
+    * ``roll_stiffness_path = dM/dtheta + dM/dx dx_dtheta`` for a given heave path;
+    * ``roll_stiffness``: the body free to heave at constant load, ``G = 0``,
+      so ``dx/dtheta = -G_theta / G_x`` (the ``dx/dtheta`` of eqs 2.95-2.96);
+    * ``heave_force`` ``G``, whose root in ``x`` gives the free-heave state.
+    """
+    moment = struts.roll(L_s * (spring["r"] - spring["l"]), heave=x)
+    total = spring["l"] + spring["r"]
+    heave = struts.roll(total - total.subs({struts.x_l: 0, struts.x_r: 0}), heave=x)
+    m_t, m_x = sp.diff(moment, theta), sp.diff(moment, x)
+    return {
+        "roll_stiffness_path": m_t + m_x * dx_dtheta,
+        "roll_stiffness": m_t - m_x * sp.diff(heave, theta) / sp.diff(heave, x),
+        "heave_force": heave,
+    }
+
+
+def published_statics(layout: str) -> dict[str, sp.Expr]:
+    """Published static properties of ``layout`` from the printed closed forms."""
+    eq = published.EQUATIONS
+    spring = published.forces(layout)["spring"]
+    return {
+        "load": _with_ae(eq["2.6"].rhs),
+        "charge_volume": V_40 + A_FP * x_0,  # V_40 = V_C - A_FP x_0 (text after eq 3.1)
+        "charge_pressure": _with_ae(eq["3.2"].rhs),
+        "static_deflection": eq["3.4"].rhs,
+        "vertical_rate": _with_ae(eq["2.80"].rhs),
+        **{k: _with_ae(e) for k, e in roll_properties(spring).items()},
+        "natural_frequency": 2 * sp.pi * eq["3.5"].rhs,
+        **_gas_volumes(_printed_gas_volumes(layout)),
+    }
+
+
+def _printed_gas_volumes(layout: str) -> dict:
+    """Gas volumes in the printed gas terms: ``V_40 - A_FP x_i`` (eq 2.14), ``V_40 - A_1 x_l + A_3 x_r`` (eq 2.24)."""
+    if layout == "unconnected":
+        return {"l": V_40 - A_FP * x_l, "r": V_40 - A_FP * x_r}
+    return {"l": V_40 - A_1 * x_l + A_3 * x_r, "r": V_40 - A_1 * x_r + A_3 * x_l}
+
+
+def statics(layout: str, model: str) -> dict[str, sp.Expr]:
+    """Static properties of ``layout`` in ``model`` ("derived" or "published")."""
+    return derived(layout) if model == "derived" else published_statics(layout)
+
+
+def compressible_vertical_rate() -> sp.Expr:
+    """Derived vertical rate with compressible oil, ``K_x(P_4, x)`` [N/m].
+
+    Implicit differentiation of ``phi = P (V_40 - A_e x + V_2 (P - P_40)/E)^n - P_40 V_40^n``
+    gives ``dP/dx = -phi_x / phi_P``, and ``K_x = A_e dP/dx``.
+    """
+    phi = compressible_gas_pressure_residual()
+    return sp.simplify(-A_E * sp.diff(phi, x) / sp.diff(phi, P_4))
+
+
+def compressible_gas_pressure_residual() -> sp.Expr:
+    """``phi(P_4, x)`` whose root is the gas pressure of the compressible strut."""
+    return P_4 * (V_40 - A_E * x + V_2 / E * (P_4 - P_40))**n - P_40 * V_40**n
+

@@ -1,0 +1,348 @@
+"""Derived against printed: the comparisons behind the errata report.
+
+Every printed equation of :mod:`derive.published` is held against its derived
+counterpart with ``simplify(printed - derived) == 0`` (after writing
+``A_e = A_1 - A_3`` and ``|u| = u sgn(u)``). Printed equations that carry
+``N_u`` are compared with ``N_u`` times the per-strut derived quantity.
+
+Each entry records the verdict, the simplified symbolic difference, its size at
+the thesis parameters, and evidence: the dimensional check of the printed
+equation (by :mod:`derive.dimensions`), for strut forces the power balance
+``sum F_i v_i - (gas power + sum dp Q)`` of the printed forces, the difference
+in limiting cases (pure vertical or roll motion, type-I struts, ``P_a -> 0``,
+``D -> oo``, ``E -> oo``), and printed-against-printed consistency checks.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import sympy as sp
+
+from derive import closed_form, dimensions, published, struts
+from derive.symbols import (
+    A_1, A_3, A_FP, A_e, E, D, L_s, N_u, P_C, P_a, V_40, V_C, dx_dtheta, omega, theta,
+    v, v_l, v_r, x, x_0, x_l, x_r,
+)
+from hpmodel import configs
+from hpmodel.params import Parameters
+
+A_FP_OF = {"I": A_1 - A_3, "II": A_1}
+
+LIMITS = {
+    "pure vertical": {x_l: x, x_r: x, v_l: v, v_r: v},
+    "pure roll": {x_l: -L_s * theta, x_r: L_s * theta, v_l: -L_s * omega, v_r: L_s * omega},
+    "type I (A_FP = A_e)": {A_FP: A_1 - A_3},
+    "P_a -> 0": {P_a: 0},
+    "D -> oo (no pipe)": {D: sp.oo},
+    "E -> oo (incompressible)": {E: sp.oo},
+    "heave x -> 0": {x: 0, dx_dtheta: 0},
+}
+
+#: eqs 2.95-2.96 measure the heave x as extension (their gas volume grows with x)
+EXTENSION_X = {x: -x, dx_dtheta: -dx_dtheta}
+
+#: state at which sizes are evaluated: mixed motion, so that sign laws differ
+STATE = {"x_l": 0.02, "x_r": -0.01, "v_l": 0.05, "v_r": 0.5, "x": 0.02, "v": 0.3,
+         "theta": 0.02, "omega": 0.3, "dx_dtheta": 0.0}
+
+
+@dataclass
+class Comparison:
+    """One printed equation held against its derived counterpart."""
+
+    equation: str
+    configs: str
+    quantity: str
+    derived: sp.Expr
+    strut_type: str = "I"
+    printed_subs: dict = field(default_factory=dict)
+    limits: tuple[str, ...] = ()
+    power_pair: tuple[str, str] | None = None
+    consistency: tuple[tuple[str, sp.Expr, str], ...] = ()
+
+
+def canonical(expr) -> sp.Expr:
+    """Canonical form in which equal laws compare equal.
+
+    ``A_1`` is written ``A_e + A_3`` (so that ``|A_e v| = A_e |v|``),
+    ``sgn(u)`` is written ``|u|/u``, and each ``|u|`` becomes a positive atom,
+    which keeps ``simplify`` from splitting the result into cases.
+    """
+    expr = sp.sympify(expr).subs(A_1, A_e + A_3)
+    expr = expr.replace(sp.sign, lambda u: sp.Abs(sp.expand(u)) / u)
+    expr = expr.replace(sp.Abs, lambda u: sp.Abs(sp.expand(u)))
+    return expr.replace(sp.Abs, lambda u: sp.Symbol(f"|{u}|", positive=True))
+
+
+def difference(a, b) -> sp.Expr:
+    """``simplify(a - b)`` after :func:`canonical`."""
+    return sp.simplify(canonical(a) - canonical(b))
+
+
+def _scaled(printed, derived):
+    return N_u * derived if printed.has(N_u) else derived
+
+
+def _damping(layout, side):
+    m = struts.derive(layout)
+    return m.force[side] - m.spring[side]
+
+
+def _roll_moment(layout):
+    """Derived roll damping moment ``L_s (F_dr - F_dl)`` in pure roll (eq 2.105) [N m]."""
+    return struts.roll(L_s * (_damping(layout, "r") - _damping(layout, "l")), omega)
+
+
+def _printed_roll_moment(layout):
+    """Roll damping moment of the printed forces of ``layout`` in pure roll, per track."""
+    f = published.forces(layout)
+    damping = {s: N_u * (f["force"][s] - f["spring"][s]) for s in struts.SIDES}
+    return struts.roll(L_s * (damping["r"] - damping["l"]), omega)
+
+
+def _roll_force(layout):
+    """Derived damping force of the left strut with ``v_l = v - L_s omega``, ``v_r = v + L_s omega``."""
+    return _damping(layout, "l").subs({v_l: v - L_s * omega, v_r: v + L_s * omega})
+
+
+def comparisons() -> list[Comparison]:
+    """Every comparison of the errata report, in equation order."""
+    m = {lay: struts.derive(lay) for lay in struts.LAYOUTS}
+    cf = {lay: closed_form.derived(lay) for lay in struts.LAYOUTS}
+    eq = published.EQUATIONS
+    uc, ic = cf["unconnected"], cf["cross_13"]
+    vc = ic["charge_volume"]
+    pc = ic["charge_pressure"]
+    force_limits = ("pure vertical", "pure roll", "D -> oo (no pipe)")
+    out = [
+        Comparison("2.6", "all", "static load of one strut", ic["load"]),
+        Comparison("2.10", "UC, type I", "gas pressure", struts.vertical(m["unconnected"].gas_pressure["l"]), "I"),
+        Comparison("2.10", "UC, type II", "gas pressure", struts.vertical(m["unconnected"].gas_pressure["l"]), "II",
+                   limits=("type I (A_FP = A_e)",)),
+    ]
+    for t in ("I", "II"):
+        out.append(Comparison("2.14", f"UC, type {t}", "strut force", m["unconnected"].force["l"], t,
+                              limits=("P_a -> 0", "type I (A_FP = A_e)"), power_pair=("2.14", "2.14")))
+    for number, side in (("2.24", "l"), ("2.25", "r")):
+        out.append(Comparison(number, "IC-I, IC-II", "strut force", m["cross_13"].force[side],
+                              limits=force_limits + ("P_a -> 0",), power_pair=("2.24", "2.25")))
+    for number, side in (("2.26", "l"), ("2.27", "r")):
+        out.append(Comparison(number, "IC-I, IC-II", "gas-spring force", m["cross_13"].spring[side],
+                              limits=("P_a -> 0",)))
+    for comp, numbers in (("FDS", ("2.28", "2.29")), ("FDC", ("2.30", "2.31"))):
+        for number, side in zip(numbers, struts.SIDES):
+            out.append(Comparison(number, "IC-I, IC-II", comp, m["cross_13"].components[(comp, side)],
+                                  limits=("pure vertical", "pure roll")))
+    out.append(Comparison("2.32", "IC-I, IC-II", "FDL", m["cross_13"].components[("FDL", "l")],
+                          limits=("D -> oo (no pipe)",)))
+    for number, side in (("2.53", "l"), ("2.54", "r")):
+        spring_plus_parts = (eq["2.26" if side == "l" else "2.27"].rhs
+                             + eq["2.55" if side == "l" else "2.56"].rhs
+                             + N_u * eq["2.57"].rhs.subs({v_l: v_l if side == "l" else v_r}))
+        out.append(Comparison(number, "IC-IIa", "strut force", m["cross_23"].force[side],
+                              limits=force_limits + ("P_a -> 0",), power_pair=("2.53", "2.54"),
+                              consistency=((f"2.26/2.27 + 2.55/2.56 + 2.57", spring_plus_parts,
+                                            "printed total against the sum of its printed components"),)))
+    for number, side in (("2.55", "l"), ("2.56", "r")):
+        out.append(Comparison(number, "IC-IIa", "FDS", m["cross_23"].components[("FDS", side)]))
+    out.append(Comparison("2.57", "IC-IIa", "FDL", m["cross_23"].components[("FDL", "l")],
+                          limits=("D -> oo (no pipe)",)))
+    out += [
+        Comparison("2.65", "all", "static load of one side", ic["load"]),
+        Comparison("2.66", "all", "charge pressure", pc, printed_subs={V_C: vc},
+                   consistency=(("3.2, type II", eq["3.2"].rhs.subs({A_FP: A_1, V_C: V_40 + A_1 * x_0}),
+                                 "both give P_C; 2.66 shrinks the gas by A_e x_0, 3.2 by A_FP x_0"),)),
+        Comparison("2.73", "type I", "compressible vertical rate", closed_form.compressible_vertical_rate(),
+                   limits=("E -> oo (incompressible)",)),
+        Comparison("2.74", "type I", "vertical rate", ic["vertical_rate"]),
+        Comparison("2.79", "type II, IIa", "compressible vertical rate", closed_form.compressible_vertical_rate(),
+                   "II", limits=("E -> oo (incompressible)",)),
+        Comparison("2.80", "type II, IIa", "vertical rate", ic["vertical_rate"], "II",
+                   limits=("type I (A_FP = A_e)",),
+                   consistency=(("d/dx of 2.26 (vertical)", sp.diff(struts.vertical(eq["2.26"].rhs), x) / N_u,
+                                 "the printed IC gas-spring force gives A_e^2, not A_FP A_e"),)),
+        Comparison("2.82", "IC-I, IC-II", "vertical damping force", struts.vertical(_damping("cross_13", "l")),
+                   limits=("D -> oo (no pipe)",)),
+        Comparison("2.83", "IC-IIa", "vertical damping force", struts.vertical(_damping("cross_23", "l")),
+                   limits=("D -> oo (no pipe)",)),
+        Comparison("2.84", "UC", "vertical damping force", struts.vertical(_damping("unconnected", "l"))),
+        Comparison("2.95", "IC", "roll stiffness along a heave path x(theta)", ic["roll_stiffness_path"],
+                   printed_subs=EXTENSION_X),
+        Comparison("2.96", "UC, type I", "roll stiffness along a heave path x(theta)",
+                   uc["roll_stiffness_path"], "I", printed_subs=EXTENSION_X),
+        Comparison("2.96", "UC, type II", "roll stiffness along a heave path x(theta)",
+                   uc["roll_stiffness_path"], "II", printed_subs=EXTENSION_X,
+                   limits=("heave x -> 0", "type I (A_FP = A_e)")),
+        Comparison("2.97", "IC", "static roll stiffness", ic["roll_stiffness"].subs({x: 0, theta: 0}),
+                   consistency=(("2.95 at theta = 0", eq["2.95"].rhs.subs({x: 0, dx_dtheta: 0, theta: 0}),
+                                 "2.97 is stated to follow from 2.95"),)),
+        Comparison("2.98", "UC", "static roll stiffness", uc["roll_stiffness"].subs({x: 0, theta: 0})),
+        Comparison("2.107", "UC", "roll damping moment", _roll_moment("unconnected"),
+                   consistency=(("moment of the printed forces 2.14", _printed_roll_moment("unconnected") / N_u,
+                                 "L_s (F_r - F_l) of the printed damping forces in pure roll"),)),
+        Comparison("2.108", "IC-I, IC-II", "roll-mode damping force", _roll_force("cross_13"),
+                   limits=("D -> oo (no pipe)",)),
+        Comparison("2.109", "IC-I, IC-II", "roll damping moment", _roll_moment("cross_13"),
+                   consistency=(("moment of the printed forces 2.24/2.25", _printed_roll_moment("cross_13"),
+                                 "L_s (F_r - F_l) of the printed damping forces in pure roll"),),
+                   limits=("D -> oo (no pipe)",)),
+        Comparison("2.110", "IC-IIa", "roll-mode damping force", _roll_force("cross_23"),
+                   limits=("D -> oo (no pipe)",)),
+        Comparison("2.111", "IC-IIa", "roll damping moment", _roll_moment("cross_23"),
+                   consistency=(("moment of the printed forces 2.53/2.54", _printed_roll_moment("cross_23"),
+                                 "L_s (F_r - F_l) of the printed damping forces in pure roll"),),
+                   limits=("D -> oo (no pipe)",)),
+        Comparison("3.1", "all", "static gas volume", V_40, printed_subs={V_C: vc, P_C: pc}),
+    ]
+    for t in ("I", "II"):
+        lim = ("type I (A_FP = A_e)",) if t == "II" else ()
+        out += [
+            Comparison("3.2", f"type {t}", "charge pressure", pc, t,
+                       printed_subs={V_C: V_40 + A_FP_OF[t] * x_0}, limits=lim),
+            Comparison("3.3", f"type {t}", "static vertical rate", ic["vertical_rate"].subs(x, 0), t, limits=lim),
+            Comparison("3.4", f"type {t}", "static deflection (load / static rate)",
+                       ic["load"] / ic["vertical_rate"].subs(x, 0), t, limits=lim + ("P_a -> 0",)),
+            Comparison("3.5", f"type {t}", "natural frequency [Hz]",
+                       ic["natural_frequency"] / (2 * sp.pi), t, limits=lim + ("P_a -> 0",)),
+        ]
+    return out
+
+
+def _printed(c: Comparison) -> sp.Expr:
+    e = published.EQUATIONS[c.equation].rhs.subs(c.printed_subs)
+    return e.subs(A_FP, A_FP_OF[c.strut_type])
+
+
+def _numeric(expr, values) -> float | None:
+    val = sp.sympify(expr).subs(values)
+    try:
+        return float(sp.N(val))
+    except (TypeError, ValueError):
+        return None
+
+
+def thesis_values(strut_type: str) -> dict[sp.Symbol, float]:
+    """Thesis parameters and state ``STATE`` as a symbol -> value map."""
+    name = {"I": "IC-I", "II": "IC-II"}[strut_type]
+    p = Parameters()
+    vals = configs.parameter_values(configs.get(name), p)
+    a_fp = vals["A_FP"]
+    p40 = vals["W"] / vals["A_e"] + vals["P_a"]
+    v40 = vals["n"] * a_fp * vals["x_0"]
+    vals.update({"P_40": p40, "V_40": v40, "P_4": 1.2 * p40, "V_C": v40 + a_fp * vals["x_0"]})
+    vals.update(STATE)
+    return {sp.Symbol(k, **_assumptions(k)): v for k, v in vals.items()}
+
+
+def _assumptions(name):
+    return {"real": True} if name in STATE else {"positive": True}
+
+
+def _power_residual(c: Comparison):
+    layout = {"2.14": "unconnected", "2.24": "cross_13", "2.53": "cross_23"}[c.power_pair[0]]
+    model = struts.derive(layout)
+    printed = published.forces(layout)["force"]
+    printed = {s: printed[s].subs(A_FP, A_FP_OF[c.strut_type]) for s in printed}
+    supplied = sum(printed[s] * struts.VELOCITY[s] for s in struts.SIDES)
+    residual = sp.simplify(canonical(supplied - model.gas_power - model.dissipation).subs(A_FP, A_FP_OF[c.strut_type]))
+    return residual
+
+
+def entry(c: Comparison) -> dict:
+    """Evaluate comparison ``c`` into one errata entry (JSON-ready)."""
+    printed = _printed(c)
+    derived = _scaled(published.EQUATIONS[c.equation].rhs, c.derived)
+    diff = difference(printed, derived)
+    values = thesis_values(c.strut_type)
+    p_val, d_val = _numeric(printed, values), _numeric(derived, values)
+    ok, dim_msg = dimensions.check(published.EQUATIONS[c.equation].rhs, published.EQUATIONS[c.equation].dim)
+    evidence = {"dimensions": {"consistent": ok, "detail": dim_msg}}
+    if c.power_pair:
+        res = _power_residual(c)
+        evidence["power_balance"] = {
+            "residual": str(res),
+            "residual_at_thesis_state_w": _numeric(res, values),
+            "holds": res == 0,
+        }
+    if c.limits:
+        evidence["limits"] = {}
+        for name in c.limits:
+            lim = sp.simplify(diff.subs(LIMITS[name]))
+            evidence["limits"][name] = {"difference": str(lim), "vanishes": lim == 0}
+    if c.consistency:
+        evidence["consistency"] = [
+            {"against": other, "note": note, "difference": str(d), "agrees": d == 0}
+            for other, expr, note in c.consistency
+            for d in [difference(printed, expr.subs(A_FP, A_FP_OF[c.strut_type]))]
+        ]
+    return {
+        "equation": c.equation,
+        "lhs": published.EQUATIONS[c.equation].lhs,
+        "configs": c.configs,
+        "quantity": c.quantity,
+        "verdict": "agrees" if diff == 0 else "differs",
+        "difference": str(diff),
+        "printed_at_thesis": p_val,
+        "derived_at_thesis": d_val,
+        "difference_at_thesis": None if p_val is None or d_val is None else p_val - d_val,
+        "relative_difference": (None if p_val is None or d_val is None or d_val == 0
+                                else (p_val - d_val) / abs(d_val)),
+        "fixes": list(published.EQUATIONS[c.equation].fixes),
+        "evidence": evidence,
+    }
+
+
+def report() -> dict:
+    """The whole errata report: entries, transcription fixes, evaluation state."""
+    entries = [entry(c) for c in comparisons()]
+    return {
+        "state": STATE,
+        "transcription_fixes": [{"equation": e, "fix": f} for e, f in published.FIXES],
+        "entries": entries,
+        "summary": {
+            "compared": len(entries),
+            "agree": sum(e["verdict"] == "agrees" for e in entries),
+            "differ": sum(e["verdict"] == "differs" for e in entries),
+        },
+    }
+
+
+def _num(value) -> str:
+    return "n/a" if value is None else f"{value:.6g}"
+
+
+def markdown(report: dict) -> str:
+    """Render ``report`` as the Markdown errata document."""
+    out = ["# Errata: the thesis' printed equations against the derived model", "",
+           "Generated by `python -m derive` from `derive/errata.py`; do not edit. Each printed",
+           "equation is held against the model derived from the stated assumptions (continuity,",
+           "polytropic gas, orifice and pipe laws, force balance). Values are at the thesis",
+           f"parameters and the state {report['state']}.", "",
+           f"Compared: {report['summary']['compared']}; agree: {report['summary']['agree']}; "
+           f"differ: {report['summary']['differ']}.", "",
+           "## Transcription fixes", ""]
+    out += [f"- eq {f['equation']}: {f['fix']}" for f in report["transcription_fixes"]]
+    out += ["", "## Summary", "", "| eq | quantity | configurations | verdict | relative difference | dimensions |",
+            "|---|---|---|---|---|---|"]
+    for e in report["entries"]:
+        dims = "ok" if e["evidence"]["dimensions"]["consistent"] else "**" + e["evidence"]["dimensions"]["detail"] + "**"
+        out.append(f"| {e['equation']} | {e['quantity']} | {e['configs']} | {e['verdict']} | "
+                   f"{_num(e['relative_difference'])} | {dims} |")
+    for e in report["entries"]:
+        ev = e["evidence"]
+        out += ["", f"## eq {e['equation']}: {e['lhs']}, {e['configs']} ({e['verdict']})", "",
+                f"- printed {_num(e['printed_at_thesis'])}, derived {_num(e['derived_at_thesis'])}, "
+                f"difference {_num(e['difference_at_thesis'])}",
+                f"- printed minus derived: `{e['difference']}`",
+                f"- dimensions of the printed equation: {ev['dimensions']['detail']}"]
+        if "power_balance" in ev:
+            pb = ev["power_balance"]
+            out.append(f"- power balance of the printed forces, sum F_i v_i - gas power - sum dp Q: "
+                       f"`{pb['residual']}` ({_num(pb['residual_at_thesis_state_w'])} W at the state)")
+        for name, lim in ev.get("limits", {}).items():
+            out.append(f"- limit {name}: difference {'vanishes' if lim['vanishes'] else '`' + lim['difference'] + '`'}")
+        for c in ev.get("consistency", []):
+            verdict = "agrees" if c["agrees"] else f"differs by `{c['difference']}`"
+            out.append(f"- against {c['against']} ({c['note']}): {verdict}")
+        out += [f"- transcription fix: {f}" for f in e["fixes"]]
+    return "\n".join(out) + "\n"

@@ -1,0 +1,191 @@
+"""What is generated, and where: the catalogue behind ``python -m derive``.
+
+``generated/derived.py`` and ``generated/published.py`` hold, for their model,
+
+* ``forces_<layout>(x, v, p)``: strut forces and their parts, per strut;
+* ``design(p)``: static operating point and charge state of the nominal design;
+* ``operating_point(p)``: static state under another load with the gas mass of
+  the nominal charge (no ride-height valve);
+* ``statics_<layout>(p, x, theta)``: static properties and rate curves;
+* ``compressible_rate_type_<t>(p, x, P_4)``: compressible vertical rate and the
+  residual whose root is the gas pressure (eqs 2.70, 2.73, 2.79).
+
+``generated/errata.py`` holds the errata report as data; ``docs/errata.md``
+renders it.
+"""
+from __future__ import annotations
+
+import pprint
+from pathlib import Path
+
+import sympy as sp
+
+from derive import closed_form, errata, laws, published, struts
+from derive.emit import SymbolicFunction, emit_module, input_port, output_port, stamp
+from derive.symbols import (
+    A_1, A_3, A_12, A_13, A_FP, A_e, C_d, D, E, L_p, L_s, P_4, P_40, P_C, P_a, V_2, V_40, V_C, W, g,
+    mu, n, rho, theta, v_l, v_r, x, x_0, x_l, x_r,
+)
+
+FORCE_PARAMETERS = (A_1, A_3, A_FP, A_12, A_13, P_40, V_40, P_a, n, rho, C_d, mu, L_p, D)
+STATIC_PARAMETERS = (A_1, A_3, A_FP, L_s, n, P_a, g, P_40, V_40, V_C)
+DESIGN_PARAMETERS = (W, x_0, A_1, A_3, A_FP, n, P_a)
+LOAD_PARAMETERS = (W, P_C, V_C, A_1, A_3, A_FP, n, P_a)
+COMPRESSIBLE_PARAMETERS = (A_1, A_3, A_FP, n, P_40, V_40, V_2, E)
+MODELS = ("derived", "published")
+STRUT_TYPES = {"i": A_1 - A_3, "ii": A_1}
+
+
+def _lr(d: dict, prefix: str) -> dict:
+    return {f"{prefix}_{s}": d[s] for s in struts.SIDES}
+
+
+def _ports_xv():
+    return (input_port("x", (x_l, x_r), "strut compressions"),
+            input_port("v", (v_l, v_r), "strut compression velocities"),
+            input_port("p", FORCE_PARAMETERS, "parameters"))
+
+
+def _clean(expr):
+    return sp.sympify(expr).subs(A_e, A_1 - A_3)
+
+
+def forces(layout: str, model: str) -> SymbolicFunction:
+    """Strut forces of ``layout`` in ``model`` as a function of (x, v, p)."""
+    if model == "derived":
+        m = struts.derive(layout)
+        parts = {c: {s: m.components[(c, s)] for s in struts.SIDES} for c in ("FDS", "FDC", "FDL")}
+        force, spring = m.force, m.spring
+    else:
+        f = published.forces(layout)
+        parts = {c: f[c] for c in ("FDS", "FDC", "FDL")}
+        force, spring = f["force"], f["spring"]
+    outputs = [
+        output_port("F", {k: _clean(e) for k, e in _lr(force, "F").items()}, "N", "strut force minus static load"),
+        output_port("F_spring", {k: _clean(e) for k, e in _lr(spring, "F_s").items()}, "N", "gas-spring part"),
+    ] + [output_port(c, {k: _clean(e) for k, e in _lr(parts[c], c).items()}, "N", f"{c} damping component")
+         for c in ("FDS", "FDC", "FDL")]
+    if model == "derived":
+        outputs += [
+            output_port("P", {f"P_{c}{s}": m.pressures[(c, s)] if c != "4" else m.gas_pressure[s]
+                              for s in struts.SIDES for c in "1234"}, "Pa", "chamber pressures"),
+            output_port("Q", {f"Q_{r.name}": m.flows[r.name] for r in m.restrictions}, "m^3/s",
+                        "restriction flows, upstream to downstream"),
+            output_port("dp", {f"dp_{r.name}": m.pressure_drops[r.name] for r in m.restrictions}, "Pa",
+                        "restriction pressure drops, upstream minus downstream"),
+            output_port("power", {"gas_power": m.gas_power, "dissipation": m.dissipation}, "W",
+                        "power stored in the gas springs and dissipated in the restrictions"),
+        ]
+    doc = f"{model.capitalize()} strut forces of the {layout} layout, per strut (incompressible)."
+    return SymbolicFunction(f"forces_{layout}", doc, _ports_xv(), tuple(outputs))
+
+
+def design(model: str) -> SymbolicFunction:
+    """Static operating point and charge state of the nominal design."""
+    s = closed_form.statics("cross_13", model)
+    p40 = sp.solve(sp.Eq(s["load"], W), P_40)[0]
+    v40 = closed_form.DESIGN_GAS_VOLUME
+    vc = s["charge_volume"].subs(V_40, v40)
+    pc = s["charge_pressure"].subs(V_C, s["charge_volume"]).subs({P_40: p40, V_40: v40})
+    out = {"P_40": p40, "V_40": v40, "V_C": vc, "P_C": pc}
+    return SymbolicFunction("design", f"Nominal static design ({model} model).",
+                            (input_port("p", DESIGN_PARAMETERS, "design parameters"),),
+                            (output_port("state", {k: _clean(e) for k, e in out.items()}, "SI",
+                                         "P_40 [Pa], V_40 [m^3], V_C [m^3], P_C [Pa]"),))
+
+
+def operating_point(model: str) -> SymbolicFunction:
+    """Static state under load ``W`` with the gas of charge (P_C, V_C) and no ride-height valve."""
+    s = closed_form.statics("cross_13", model)
+    p40 = sp.solve(sp.Eq(s["load"], W), P_40)[0]
+    if model == "derived":
+        v = sp.Symbol("V", positive=True)
+        v40 = sp.solve(sp.Eq(laws.polytropic_pressure(P_C, V_C, v, n), P_40), v)[0]
+    else:
+        v40 = published.EQUATIONS["3.1"].rhs
+    out = {"P_40": p40, "V_40": v40.subs(P_40, p40)}
+    return SymbolicFunction("operating_point", f"Static state without ride-height valve ({model} model).",
+                            (input_port("p", LOAD_PARAMETERS, "load and charge"),),
+                            (output_port("state", {k: _clean(e) for k, e in out.items()}, "SI",
+                                         "P_40 [Pa], V_40 [m^3]"),))
+
+
+def statics(layout: str, model: str) -> SymbolicFunction:
+    """Static properties; vertical rate at stroke ``x``; roll stiffness and heave force at
+    roll ``theta`` about heave ``x`` (the free-heave state is the root of the heave force)."""
+    s = closed_form.statics(layout, model)
+    units = {"load": "N", "static_deflection": "m", "vertical_rate": "N/m",
+             "roll_stiffness": "N m/rad", "heave_force": "N", "natural_frequency": "rad/s"}
+    outputs = tuple(output_port(k, {k: _clean(s[k])}, u, k.replace("_", " ")) for k, u in units.items())
+    outputs += (output_port("gas_volume", {k: s[k] for k in ("gas_volume_vertical", "gas_volume_roll_l",
+                                                               "gas_volume_roll_r")},
+                            "m^3", "gas volume at stroke x, and of each strut at roll angle theta"),)
+    return SymbolicFunction(
+        f"statics_{layout}", f"Static properties of the {layout} layout ({model} model), per strut pair.",
+        (input_port("p", STATIC_PARAMETERS, "geometry and static state"),
+         input_port("x", (x,), "common strut compression"),
+         input_port("theta", (theta,), "suspension roll angle")),
+        outputs)
+
+
+def compressible_rate(model: str, strut_type: str) -> SymbolicFunction:
+    """Residual of the compressible gas pressure (eq 2.70) and the vertical rate there."""
+    if model == "derived":
+        rate = closed_form.compressible_vertical_rate()
+    else:
+        rate = published.EQUATIONS["2.73" if strut_type == "i" else "2.79"].rhs
+    rate = _clean(rate).subs(A_FP, STRUT_TYPES[strut_type])
+    return SymbolicFunction(
+        f"compressible_rate_type_{strut_type}",
+        f"Compressible vertical rate of a type-{strut_type.upper()} strut ({model} model).",
+        (input_port("p", COMPRESSIBLE_PARAMETERS, "geometry, static state, oil"),
+         input_port("x", (x,), "strut compression"),
+         input_port("P_4", (P_4,), "gas pressure")),
+        (output_port("residual", {"phi": closed_form.compressible_gas_pressure_residual()}, "Pa m^3n",
+                     "zero at the gas pressure of stroke x"),
+         output_port("vertical_rate", {"K_x": rate}, "N/m", "vertical rate")))
+
+
+def model_module(model: str) -> str:
+    """Source of ``generated/<model>.py``."""
+    functions = [forces(lay, model) for lay in struts.LAYOUTS]
+    functions += [design(model), operating_point(model)]
+    functions += [statics(lay, model) for lay in struts.LAYOUTS]
+    functions += [compressible_rate(model, t) for t in STRUT_TYPES]
+    doc = (f"CasADi builders of the {model} model of hpmodel.\n\n"
+           "Each function returns a ``casadi.Function``; ``SIGNATURES`` lists the order and\n"
+           "units of every input and output.\n")
+    return emit_module(doc, functions)
+
+
+def errata_module(report: dict) -> str:
+    """Source of ``generated/errata.py``: the report as a Python literal."""
+    body = ('"""Errata report: derived model against printed equations (data)."""\n\n'
+            "REPORT = " + pprint.pformat(report, width=110, sort_dicts=False) + "\n")
+    return stamp(body) + body
+
+
+def files() -> dict[str, str]:
+    """Every generated file, by path relative to the repository root."""
+    report = errata.report()
+    md = errata.markdown(report)
+    return {
+        "generated/__init__.py": stamp(_INIT) + _INIT,
+        **{f"generated/{m}.py": model_module(m) for m in MODELS},
+        "generated/errata.py": errata_module(report),
+        "docs/errata.md": stamp(md, "<!--", " -->") + md,
+    }
+
+
+_INIT = '"""Generated CasADi builders; written only by `python -m derive`."""\n'
+
+
+def write(root: Path) -> list[Path]:
+    """Write every generated file below ``root``; return the paths written."""
+    written = []
+    for rel, text in files().items():
+        path = root / rel
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text)
+        written.append(path)
+    return written

@@ -1,0 +1,206 @@
+"""The thesis' equations as printed, with their numbers.
+
+Transcription rules
+-------------------
+* ``u_2 a_12`` and ``u_3 a_13`` (number of orifices times orifice area) are
+  written as the effective areas ``A_12`` and ``A_13``.
+* ``A_2`` where it multiplies the static load or a type-I flow is written
+  ``A_e``: the thesis defines ``A_2 = A_1 - A_3 = A_e`` for type I (text after
+  eq 2.11) and uses the same symbol for every strut type.
+* Relative velocity ``x_s' - x_u'`` (eqs 2.106-2.111) is written ``v`` and roll
+  velocity ``theta'`` is written ``omega``; ``sgn(x_i')`` of a pure roll moment
+  is written ``sgn(omega)``.
+* Eqs 2.95-2.96 measure the heave ``x`` as extension (their gas volumes
+  ``V_40 + x A_e ...`` grow with ``x``); they are compared with ``x -> -x``.
+* ``P_2i - P_2o`` in the compressible rates (eqs 2.73, 2.79) is written
+  ``P_4 - P_40``: the floating piston is massless and frictionless there.
+* Printed forces that carry ``N_u`` are per track (``N_u`` struts); the
+  published per-strut force is the printed one divided by ``N_u``.
+
+Everything else is kept as printed, including what the derivation disputes;
+only evident OCR slips are fixed, each listed in :data:`FIXES`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import sympy as sp
+
+from derive.symbols import (
+    A_1, A_3, A_12, A_13, A_FP, A_e, C_d, FORCE, LENGTH, MOMENT, NONE, PRESSURE,
+    VOLUME, D, E, L_p, L_s, N_u, P_4, P_40, P_C, P_a, V_2, V_40, V_C, dx_dtheta, g, mu, n, omega,
+    rho, theta, v, v_l, v_r, x, x_0, x_l, x_r,
+)
+
+STIFFNESS = (1, 0, -2)
+ROLL_STIFFNESS = MOMENT
+FREQUENCY = (0, 0, -1)
+
+R_pipe = 128 * mu * L_p / (sp.pi * D**4)
+
+
+@dataclass(frozen=True)
+class Printed:
+    """One printed equation: right-hand side, the dimension its left side must have."""
+
+    number: str
+    lhs: str
+    rhs: sp.Expr
+    dim: tuple
+    fixes: tuple[str, ...] = field(default_factory=tuple)
+
+
+def _gas_pair(a, b):
+    """``P_40 V_40^n {A_1/(V_40 - A_1 a + A_3 b)^n - A_3/(V_40 - A_1 b + A_3 a)^n}`` (eqs 2.24, 2.53)."""
+    return P_40 * V_40**n * (A_1 / (V_40 - A_1 * a + A_3 * b)**n - A_3 / (V_40 - A_1 * b + A_3 * a)**n)
+
+
+def _ic13_orifice(a, b, va, vb):
+    """Orifice terms of eq 2.24 for the strut moving at ``va`` beside one at ``vb``."""
+    return rho / (2 * C_d**2) * (
+        ((A_1 * va - A_3 * vb) / A_12)**2 * A_1 * sp.sign(va)
+        - ((A_1 * vb - A_3 * va) / A_12)**2 * A_3 * sp.sign(vb)
+    )
+
+
+_SLIP_DOT = "velocity dots on x_l, x_r in the gas-spring terms read as displacements"
+
+EQUATIONS: dict[str, Printed] = {}
+
+
+def _add(number, lhs, rhs, dim, *fixes):
+    EQUATIONS[number] = Printed(number, lhs, rhs, dim, tuple(fixes))
+
+
+_add("2.6", "W_i", (P_40 - P_a) * A_e, FORCE)
+_add("2.10", "P_4i", P_40 * V_40**n / (V_40 - A_FP * x)**n, PRESSURE)
+_add("2.14", "F_l (UC)", N_u * (
+    P_40 * V_40**n / (V_40 - A_FP * x_l)**n * A_e
+    + rho / 2 * (-A_e * v_l / (C_d * A_12))**2 * A_e * sp.sign(v_l)
+    + rho / 2 * (-A_3 * v_l / (C_d * A_13))**2 * A_3 * sp.sign(v_l)
+    - (P_40 - P_a) * A_e), FORCE)
+for _num, _side, _a, _b, _va, _vb in (("2.24", "l", x_l, x_r, v_l, v_r), ("2.25", "r", x_r, x_l, v_r, v_l)):
+    _add(_num, f"F_{_side} (IC-I, IC-II)", N_u * (
+        _gas_pair(_a, _b) - (P_40 - P_a) * A_e + _ic13_orifice(_a, _b, _va, _vb)
+        - A_3**2 * _va * R_pipe), FORCE, _SLIP_DOT)
+for _num, _side, _a, _b in (("2.26", "l", x_l, x_r), ("2.27", "r", x_r, x_l)):
+    _add(_num, f"F_s{_side} (IC-I, IC-II)", N_u * (_gas_pair(_a, _b) - (P_40 - P_a) * A_e),
+         FORCE, _SLIP_DOT)
+for _num, _side, _va, _vb in (("2.28", "l", v_l, v_r), ("2.29", "r", v_r, v_l)):
+    _add(_num, f"FDS_{_side} (IC-I, IC-II)",
+         rho * N_u / (2 * C_d**2) * ((A_1 * _va - A_3 * _vb) / A_12)**2 * A_1 * sp.sign(_va), FORCE)
+for _num, _side, _va, _vb in (("2.30", "l", v_l, v_r), ("2.31", "r", v_r, v_l)):
+    _add(_num, f"FDC_{_side} (IC-I, IC-II)",
+         -rho * N_u / (2 * C_d**2) * ((A_1 * _vb - A_3 * _va) / A_12)**2 * A_3 * sp.sign(_vb), FORCE)
+_add("2.32", "FDL_l (IC-I, IC-II)", -A_3**2 * v_l * R_pipe, FORCE)
+for _num, _side, _a, _b, _va in (("2.53", "l", x_l, x_r, v_l), ("2.54", "r", x_r, x_l, v_r)):
+    _add(_num, f"F_{_side} (IC-IIa)", N_u * (
+        _gas_pair(_a, _b) - (P_40 - P_a) * A_e
+        - rho / (2 * C_d**2) * (A_1 * _va / A_12)**2 * A_1 * sp.sign(_va)
+        - A_3**2 * _va * R_pipe), FORCE)
+for _num, _side, _va in (("2.55", "l", v_l), ("2.56", "r", v_r)):
+    _add(_num, f"FDS_{_side} (IC-IIa)",
+         rho * N_u / (2 * C_d**2) * (A_1 * _va / A_12)**2 * A_1 * sp.sign(_va), FORCE)
+_add("2.57", "FDL_l (IC-IIa)", -A_3**2 * v_l * R_pipe, FORCE)
+_add("2.65", "W (per side)", N_u * (P_40 - P_a) * A_e, FORCE)
+_add("2.66", "P_C", P_40 * ((V_C - A_e * x_0) / V_C)**n, PRESSURE)
+_add("2.73", "K_x (type I, compressible)",
+     n * P_4 * A_e**2 / (V_40 - A_e * x + V_2 / E * (P_4 - P_40)), STIFFNESS)
+_add("2.79", "K_x (type II, IIa, compressible)",
+     n * P_4 * A_e * A_FP / (V_40 - A_e * x + V_2 / (E * A_e) * (P_4 - P_40)), STIFFNESS)
+_add("2.74", "K_x (type I)", n * P_40 * V_40**n * A_e**2 / (V_40 - A_e * x)**(n + 1), STIFFNESS)
+_add("2.80", "K_x (type II, IIa)", n * P_40 * V_40**n * A_FP * A_e / (V_40 - A_FP * x)**(n + 1), STIFFNESS)
+_add("2.82", "F_Dx (IC-I, IC-II, vertical)", N_u * (
+    rho / 2 * (A_e * v / (C_d * A_12))**2 * A_1 * sp.sign(v)
+    - rho / 2 * (A_e * v / (C_d * A_12))**2 * A_3 * sp.sign(v)
+    - A_3**2 * v * R_pipe), FORCE)
+_add("2.83", "F_Dx (IC-IIa, vertical)", N_u * (
+    rho / 2 * (A_1 * v / (C_d * A_12))**2 * A_1 * sp.sign(v) - A_3 * v * R_pipe * A_3), FORCE)
+_add("2.84", "F_Dx (UC, vertical)", N_u * (
+    rho / 2 * (-A_e * v / (C_d * A_12))**2 * A_e * sp.sign(v)
+    + rho / 2 * (-A_3 * v / (C_d * A_13))**2 * A_3 * sp.sign(v)), FORCE)
+_add("2.95", "K_theta (IC)", n * N_u * P_40 * V_40**n * (A_1 + A_3) * L_s * (
+    ((A_1 + A_3) * L_s - (A_1 - A_3) * dx_dtheta)
+    / (V_40 + (x - L_s * theta) * A_1 - (x + L_s * theta) * A_3)**(n + 1)
+    + ((A_1 + A_3) * L_s + (A_1 - A_3) * dx_dtheta)
+    / (V_40 + (x + L_s * theta) * A_1 - (x - L_s * theta) * A_3)**(n + 1)), ROLL_STIFFNESS)
+_add("2.96", "K_theta (UC)", n * N_u * P_40 * V_40**n * A_FP**2 * L_s**2 * (
+    (1 - dx_dtheta / L_s) / (V_40 + (x - L_s * theta) * A_FP)**(n + 1)
+    + (1 + dx_dtheta / L_s) / (V_40 + (x + L_s * theta) * A_FP)**(n + 1)), ROLL_STIFFNESS)
+_add("2.97", "K_theta^o (IC)", 2 * n * P_40 * (A_1 + A_3)**2 * L_s**2 / V_40, ROLL_STIFFNESS)
+_add("2.98", "K_theta^o (UC)", 2 * n * P_40 * A_e**2 * L_s**2 / V_40, ROLL_STIFFNESS)
+_add("2.107", "M_d (UC)",
+     rho / 2 * (L_s * omega / (C_d * A_12))**2 * (A_e + A_3)**3 * sp.sign(omega), MOMENT)
+_v_left, _v_right = v - L_s * omega, v + L_s * omega
+_add("2.108", "F_dphi (IC-I, IC-II)", N_u * (
+    rho / 2 * ((A_1 * _v_left - A_3 * _v_right) / (C_d * A_12))**2 * A_1 * sp.sign(_v_left)
+    - rho / 2 * ((A_1 * _v_right - A_3 * _v_left) / (C_d * A_12))**2 * A_3 * sp.sign(_v_left)
+    - A_3**2 * _v_left * R_pipe), FORCE)
+_add("2.109", "M_d (IC-I, IC-II)", N_u * (
+    rho / 2 * (L_s * omega / (C_d * A_12))**2 * (A_1 + A_3)**3 * sp.sign(omega)
+    + A_3**2 * L_s * omega * R_pipe), MOMENT)
+_add("2.110", "F_dphi (IC-IIa)", N_u * (
+    rho / 2 * (A_1 * _v_left / (C_d * A_12))**2 * A_1 * sp.sign(_v_left)
+    - A_3 * _v_left * R_pipe * A_3), FORCE)
+_add("2.111", "M_d (IC-IIa)", N_u * (
+    rho / 2 * (L_s * omega / (C_d * A_12))**2 * A_1**3 * sp.sign(omega)
+    + A_3**2 * L_s * omega * R_pipe), MOMENT)
+_add("3.1", "V_40", V_C * (P_C / P_40)**(1 / n), VOLUME)
+_add("3.2", "P_C", P_40 * ((V_C - A_FP * x_0) / V_C)**n, PRESSURE)
+_add("3.3", "K_x0", n * P_40 * A_FP * A_e / V_40, STIFFNESS)
+_add("3.4", "x_0", V_40 / (n * A_FP), LENGTH)
+_add("3.5", "f_n", sp.sqrt(n * A_FP * g / V_40) / (2 * sp.pi), FREQUENCY)
+
+#: the transcription fixes, one line each: (equation, what was changed)
+FIXES: tuple[tuple[str, str], ...] = tuple(
+    (p.number, f) for p in EQUATIONS.values() for f in p.fixes
+)
+
+
+def per_strut(rhs: sp.Expr) -> sp.Expr:
+    """A printed per-track expression (carrying ``N_u``) divided by ``N_u``."""
+    return rhs / N_u if rhs.has(N_u) else rhs
+
+
+# published model of each layout: per-strut forces built from the printed equations
+def _left_right(number_l, number_r):
+    return {"l": per_strut(EQUATIONS[number_l].rhs), "r": per_strut(EQUATIONS[number_r].rhs)}
+
+
+def _mirror(expr):
+    return expr.subs({x_l: x_r, x_r: x_l, v_l: v_r, v_r: v_l}, simultaneous=True)
+
+
+def forces(layout: str) -> dict[str, dict[str, sp.Expr]]:
+    """Per-strut force and its printed decomposition for ``layout``.
+
+    Returns ``{"force": {side: F}, "spring": ..., "FDS": ..., "FDC": ..., "FDL": ...}``.
+    UC (eq 2.14) has no printed right-strut equation; it is the mirror image.
+    The printed FDS of UC (eq 2.84) is the sum of both orifice terms.
+    """
+    zero = {"l": sp.S.Zero, "r": sp.S.Zero}
+    if layout == "unconnected":
+        f = per_strut(EQUATIONS["2.14"].rhs)
+        spring = f.subs({v_l: 0})
+        force = {"l": f, "r": _mirror(f)}
+        springs = {"l": spring, "r": _mirror(spring)}
+        fds = {s: force[s] - springs[s] for s in force}
+        return {"force": force, "spring": springs, "FDS": fds, "FDC": zero, "FDL": zero}
+    if layout == "cross_13":
+        return {
+            "force": _left_right("2.24", "2.25"),
+            "spring": _left_right("2.26", "2.27"),
+            "FDS": _left_right("2.28", "2.29"),
+            "FDC": _left_right("2.30", "2.31"),
+            "FDL": {"l": EQUATIONS["2.32"].rhs, "r": _mirror(EQUATIONS["2.32"].rhs)},
+        }
+    if layout == "cross_23":
+        force = _left_right("2.53", "2.54")
+        return {
+            "force": force,
+            "spring": {s: force[s].subs({v_l: 0, v_r: 0}) for s in force},
+            "FDS": _left_right("2.55", "2.56"),
+            "FDC": zero,
+            "FDL": {"l": EQUATIONS["2.57"].rhs, "r": _mirror(EQUATIONS["2.57"].rhs)},
+        }
+    raise KeyError(f"unknown layout {layout!r}")

@@ -1,0 +1,104 @@
+"""Every symbol of the derivation, with its SI dimension and meaning.
+
+This is the single place where symbols are created, so that the derived model
+(:mod:`derive.struts`), the transcribed equations (:mod:`derive.published`) and
+the dimensional check (:mod:`derive.dimensions`) speak about the same objects.
+
+Sign conventions (derived model)
+--------------------------------
+* ``x_l, x_r``: strut compression [m] measured from static equilibrium,
+  positive when the main piston moves into chamber 1 (bump).
+* ``v_l, v_r``: compression velocities [m/s].
+* ``theta``: suspension roll angle [rad]; pure roll is ``x_l = -L_s theta``,
+  ``x_r = +L_s theta`` (eq 2.105).
+* Strut force ``F_i`` [N]: force pushing the sprung mass up, minus the static
+  load it carries, so ``F_i = 0`` at static equilibrium.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+#: dimension exponents (mass, length, time)
+Dim = tuple
+
+
+@dataclass(frozen=True)
+class Quantity:
+    """A symbol with its dimension and description."""
+
+    symbol: sp.Symbol
+    dim: Dim
+    unit: str
+    description: str
+
+
+_REGISTRY: dict[sp.Symbol, Quantity] = {}
+
+
+def _q(name: str, dim: Dim, unit: str, description: str, **assumptions) -> sp.Symbol:
+    s = sp.Symbol(name, **(assumptions or {"positive": True}))
+    _REGISTRY[s] = Quantity(s, dim, unit, description)
+    return s
+
+
+LENGTH = (0, 1, 0)
+AREA = (0, 2, 0)
+VOLUME = (0, 3, 0)
+PRESSURE = (1, -1, -2)
+FORCE = (1, 1, -2)
+MOMENT = (1, 2, -2)
+VELOCITY = (0, 1, -1)
+NONE = (0, 0, 0)
+
+# geometry (Table 3.2) ------------------------------------------------------
+A_1 = _q("A_1", AREA, "m^2", "main piston area")
+A_3 = _q("A_3", AREA, "m^2", "annular area (chamber 3)")
+A_FP = _q("A_FP", AREA, "m^2", "floating piston area (A_e for type I, A_1 for type II/IIa)")
+A_e = _q("A_e", AREA, "m^2", "effective (rod) area A_1 - A_3")
+A_12 = _q("A_12", AREA, "m^2", "effective orifice area u_2 a_12 between chambers 1 and 2")
+A_13 = _q("A_13", AREA, "m^2", "effective orifice area u_3 a_13 between chambers 1 and 3")
+L_s = _q("L_s", LENGTH, "m", "lateral distance strut to sprung-mass cg (half strut track)")
+D = _q("D", LENGTH, "m", "interconnecting pipe diameter")
+L_p = _q("L_p", LENGTH, "m", "interconnecting pipe length (not stated in the thesis)")
+
+# fluid and gas (Table 3.1) ---------------------------------------------------
+rho = _q("rho", (1, -3, 0), "kg/m^3", "oil mass density")
+mu = _q("mu", (1, -1, -1), "Pa s", "oil dynamic viscosity")
+C_d = _q("C_d", NONE, "1", "orifice discharge coefficient")
+n = _q("n", NONE, "1", "polytropic index")
+P_a = _q("P_a", PRESSURE, "Pa", "atmospheric pressure")
+E = _q("E", PRESSURE, "Pa", "oil bulk modulus")
+V_2 = _q("V_2", VOLUME, "m^3", "oil volume of chamber 2 (compressible rates)")
+g = _q("g", (0, 1, -2), "m/s^2", "gravitational acceleration")
+N_u = _q("N_u", NONE, "1", "number of struts on each side")
+
+# static operating point ----------------------------------------------------
+P_40 = _q("P_40", PRESSURE, "Pa", "absolute gas pressure at static equilibrium")
+V_40 = _q("V_40", VOLUME, "m^3", "gas volume at static equilibrium")
+P_C = _q("P_C", PRESSURE, "Pa", "gas charge pressure")
+V_C = _q("V_C", VOLUME, "m^3", "gas charge volume")
+x_0 = _q("x_0", LENGTH, "m", "static deflection")
+W = _q("W", FORCE, "N", "static load carried by one strut")
+
+# motion ----------------------------------------------------------------------
+x_l = _q("x_l", LENGTH, "m", "left strut compression", real=True)
+x_r = _q("x_r", LENGTH, "m", "right strut compression", real=True)
+v_l = _q("v_l", VELOCITY, "m/s", "left strut compression velocity", real=True)
+v_r = _q("v_r", VELOCITY, "m/s", "right strut compression velocity", real=True)
+x = _q("x", LENGTH, "m", "common (vertical) strut compression", real=True)
+v = _q("v", VELOCITY, "m/s", "common (vertical) strut velocity", real=True)
+theta = _q("theta", NONE, "rad", "suspension roll angle", real=True)
+omega = _q("omega", (0, 0, -1), "rad/s", "suspension roll velocity", real=True)
+P_4 = _q("P_4", PRESSURE, "Pa", "instantaneous gas pressure")
+dx_dtheta = _q("dx_dtheta", LENGTH, "m/rad", "heave per roll angle in eqs 2.95-2.96", real=True)
+
+
+def quantity(s: sp.Symbol) -> Quantity:
+    """Return the registered :class:`Quantity` of symbol ``s``."""
+    try:
+        return _REGISTRY[s]
+    except KeyError:
+        raise KeyError(f"symbol {s} has no registered dimension") from None
+

@@ -1,0 +1,3 @@
+from hpmodel.cli import main
+import sys
+sys.exit(main())

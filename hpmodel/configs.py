@@ -1,0 +1,117 @@
+"""Suspension configurations as presets: strut type x interconnection layout.
+
+A configuration is not code: it names a strut type (which sets the floating
+piston area ``A_FP`` and so the static gas volume), a layout of restrictions
+(see ``derive.struts.LAYOUTS``), the effective orifice area of section 3.3,
+and whether an anti-roll bar is fitted.
+
+========  ==========  ============  ===============  =========
+name      strut type  layout        orifice area     roll bar
+========  ==========  ============  ===============  =========
+UC        I           unconnected   0.75e-4 m^2      no
+UC-RB     I           unconnected   0.75e-4 m^2      yes
+IC-I      I           cross_13      58e-6 m^2        no
+IC-II     II          cross_13      58e-6 m^2        no
+IC-IIa    IIa         cross_23      70e-6 m^2        no
+========  ==========  ============  ===============  =========
+
+Table 3.3 evaluates the unconnected configurations with type-I struts (their
+roll stiffness 520.6 kNm/rad follows from the type-I gas volume).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from hpmodel.params import Parameters
+
+
+class ConfigurationError(ValueError):
+    """Unknown configuration or strut type."""
+
+
+#: strut type -> which area the floating piston has (section 2.2, eq 2.10)
+FLOATING_PISTON = {"I": "effective", "II": "main", "IIa": "main"}
+
+
+@dataclass(frozen=True)
+class Configuration:
+    """One suspension configuration of the thesis."""
+
+    name: str
+    strut_type: str
+    layout: str
+    orifice_area: float
+    anti_roll_bar: bool = False
+
+    def floating_piston_area(self, p: Parameters) -> float:
+        """``A_FP`` [m^2]: ``A_e`` for type I, ``A_1`` for types II and IIa (section 2.2)."""
+        if FLOATING_PISTON[self.strut_type] == "effective":
+            return p.strut.effective_area
+        return p.strut.main_piston_area
+
+    def effective_orifice_area(self, p: Parameters) -> float:
+        """``u_2 a_12`` [m^2]: the parameter if set, else this configuration's (section 3.3)."""
+        return p.strut.orifice_area or self.orifice_area
+
+    def chamber2_oil_volume(self, p: Parameters) -> float:
+        """Oil volume ``V_2`` [m^3] compressed in series with the gas (eqs 2.69-2.79)."""
+        if self.strut_type == "I":
+            return p.strut.chamber2_oil_volume_type_i
+        return p.strut.chamber2_oil_volume_type_ii
+
+    @property
+    def interconnected(self) -> bool:
+        return self.layout != "unconnected"
+
+
+PRESETS: dict[str, Configuration] = {
+    c.name: c for c in (
+        Configuration("UC", "I", "unconnected", 0.75e-4),
+        Configuration("UC-RB", "I", "unconnected", 0.75e-4, anti_roll_bar=True),
+        Configuration("IC-I", "I", "cross_13", 58e-6),
+        Configuration("IC-II", "II", "cross_13", 58e-6),
+        Configuration("IC-IIa", "IIa", "cross_23", 70e-6),
+    )
+}
+
+def parameter_values(config: Configuration, p: Parameters) -> dict[str, float]:
+    """Values of the model symbols (``derive.symbols`` names) for ``config``.
+
+    The static operating point (``P_40``, ``V_40``, ``V_C``) is not included:
+    it follows from the design functions of each model.
+    """
+    area = config.effective_orifice_area(p)
+    return {
+        "A_1": p.strut.main_piston_area,
+        "A_3": p.strut.annular_area,
+        "A_e": p.strut.effective_area,
+        "A_FP": config.floating_piston_area(p),
+        "A_12": area,
+        "A_13": area,  # u_2 a_12 = u_3 a_13, as eq 2.107 assumes
+        "L_s": p.vehicle.strut_half_track,
+        "D": p.pipe.diameter,
+        "L_p": p.pipe.length,
+        "rho": p.fluid.density,
+        "mu": p.fluid.viscosity,
+        "C_d": p.fluid.discharge_coefficient,
+        "n": p.fluid.polytropic_index,
+        "P_a": p.fluid.atmospheric_pressure,
+        "g": p.vehicle.gravity,
+        "N_u": float(p.vehicle.struts_per_side),
+        "W": p.vehicle.sprung_mass * p.vehicle.gravity / (2 * p.vehicle.struts_per_side),
+        "x_0": p.strut.static_deflection,
+        "E": p.fluid.bulk_modulus,
+        "V_2": config.chamber2_oil_volume(p),
+    }
+
+
+#: UC-RB's bar makes its static roll stiffness equal to this configuration's (Table 3.3)
+ROLL_BAR_REFERENCE = "IC-II"
+
+
+def get(name: str) -> Configuration:
+    """The preset called ``name`` (case-insensitive)."""
+    for key, config in PRESETS.items():
+        if key.lower() == str(name).lower():
+            return config
+    raise ConfigurationError(f"unknown configuration {name!r}; valid: {', '.join(PRESETS)}")

@@ -1,0 +1,96 @@
+"""Access to the generated CasADi functions of both models.
+
+The runtime never imports sympy: it imports ``hpmodel.generated.<model>``,
+checks the file's stamp (no hand edits, same casadi minor version), builds
+each ``casadi.Function`` once, and assembles input vectors by name from the
+generated ``SIGNATURES``.
+"""
+from __future__ import annotations
+
+import importlib
+from functools import cache
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from hpmodel import configs, stamp
+from hpmodel.configs import Configuration
+from hpmodel.params import Parameters
+
+MODELS = ("derived", "published")
+
+
+class ModelError(RuntimeError):
+    """A generated module is missing, stale or edited, or an evaluation failed."""
+
+
+def check_model(model: str) -> None:
+    """Raise ``ValueError`` unless ``model`` is one of :data:`MODELS`."""
+    if model not in MODELS:
+        raise ValueError(f"unknown model {model!r}; valid: {', '.join(MODELS)}")
+
+
+@cache
+def module(model: str):
+    """The generated module of ``model``, after checking its stamp."""
+    check_model(model)
+    mod = importlib.import_module(f"hpmodel.generated.{model}")
+    text = Path(mod.__file__).read_text()
+    problems = stamp.content_problems(text)
+    fields, _ = stamp.parse(text) or ({"versions": ""}, "")
+    minor = ".".join(ca.__version__.split(".")[:2])
+    if f"casadi {minor}" not in fields["versions"]:
+        problems.append(f"generated for {fields['versions']}, but casadi {ca.__version__} is installed")
+    if problems:
+        raise ModelError(f"{mod.__file__}: " + "; ".join(problems) + " (run `python -m derive`)")
+    return mod
+
+
+@cache
+def function(model: str, name: str) -> ca.Function:
+    """The generated ``casadi.Function`` ``name`` of ``model``."""
+    mod = module(model)
+    if name not in mod.SIGNATURES:
+        raise ModelError(f"{model} model has no function {name!r}")
+    return getattr(mod, name)()
+
+
+def labels(model: str, name: str, port: str, kind: str = "inputs") -> list[str]:
+    """Entry labels of input (or output) ``port`` of function ``name``."""
+    return [label for label, _ in module(model).SIGNATURES[name][kind][port]]
+
+
+def vector(model: str, name: str, port: str, values: dict[str, float]) -> np.ndarray:
+    """Input vector of ``port`` assembled from ``values`` by label."""
+    names = labels(model, name, port)
+    missing = [k for k in names if k not in values]
+    if missing:
+        raise ModelError(f"{model}.{name}: no value for {', '.join(missing)}")
+    return np.array([float(values[k]) for k in names])
+
+
+def evaluate(model: str, name: str, **inputs) -> dict[str, np.ndarray]:
+    """Call function ``name`` with named inputs; return named outputs as flat arrays.
+
+    Raises
+    ------
+    ModelError
+        If any output is not finite, naming the outputs and the inputs.
+    """
+    f = function(model, name)
+    out = f.call({k: ca.DM(np.atleast_1d(v)) for k, v in inputs.items()})
+    result = {k: np.array(v.full()).ravel() for k, v in out.items()}
+    bad = [k for k, v in result.items() if not np.all(np.isfinite(v))]
+    if bad:
+        raise ModelError(f"{model}.{name} returned non-finite {', '.join(bad)} for inputs "
+                         + ", ".join(f"{k}={np.atleast_1d(v).tolist()}" for k, v in inputs.items()))
+    return result
+
+
+def values(config: Configuration, params: Parameters, model: str) -> dict[str, float]:
+    """Symbol values of ``config`` with the nominal static design of ``model``."""
+    vals = configs.parameter_values(config, params)
+    state = evaluate(model, "design", p=vector(model, "design", "p", vals))["state"]
+    vals.update(zip(labels(model, "design", "state", "outputs"), state))
+    return vals

@@ -1,0 +1,201 @@
+"""Parameters of the thesis (Tables 3.1, 3.2 and the text of 3.2-3.3), in SI units.
+
+Every field names its source. Values the thesis leaves unstated carry a
+documented default and say so. Parameters are frozen and validated on
+construction; they are overridden from a TOML file (``[vehicle]``, ``[fluid]``,
+``[strut]``, ``[pipe]`` tables) or from ``"group.field=value"`` strings.
+
+Examples
+--------
+>>> p = Parameters().replace({"strut.static_deflection": 0.12})
+>>> p.strut.static_deflection
+0.12
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+
+class ParameterError(ValueError):
+    """A parameter is unknown or outside its valid range."""
+
+
+def _field(default, unit: str, source: str, low=0.0, high=math.inf, low_inclusive=False):
+    return field(default=default, metadata={
+        "unit": unit, "source": source, "low": low, "high": high, "low_inclusive": low_inclusive,
+    })
+
+
+class _Group:
+    """Validation shared by the parameter groups."""
+
+    def __post_init__(self):
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            name = f"{self._group}.{f.name}"
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ParameterError(f"{name} must be a number, got {value!r}")
+            low, high = f.metadata["low"], f.metadata["high"]
+            ok_low = value >= low if f.metadata["low_inclusive"] else value > low
+            if not math.isfinite(value) or not ok_low or value > high:
+                bracket = "[" if f.metadata["low_inclusive"] else "("
+                close = "]" if math.isfinite(high) else ")"
+                unit = "" if f.metadata["unit"] == "1" else f" {f.metadata['unit']}"
+                raise ParameterError(
+                    f"{name} = {value!r}{unit} is out of range: "
+                    f"valid range is {bracket}{low}, {high}{close}"
+                )
+
+    @classmethod
+    def describe(cls) -> list[dict]:
+        """One row per field: name, default, unit, source."""
+        return [
+            {"name": f"{cls._group}.{f.name}", "default": f.default,
+             "unit": f.metadata["unit"], "source": f.metadata["source"]}
+            for f in dataclasses.fields(cls)
+        ]
+
+
+@dataclass(frozen=True)
+class Vehicle(_Group):
+    """Roll-plane vehicle, Table 3.1 (highway bus of ref. [65])."""
+
+    _group = "vehicle"
+    sprung_mass: float = _field(17748.0, "kg", "Table 3.1 m_s")
+    unsprung_mass: float = _field(2500.0, "kg", "Table 3.1 m_u")
+    sprung_roll_inertia: float = _field(32000.0, "kg m^2", "Table 3.1 I_s")
+    unsprung_roll_inertia: float = _field(3050.0, "kg m^2", "Table 3.1 I_u")
+    tyre_stiffness: float = _field(3574800.0, "N/m", "Table 3.1 K_tl, K_tr")
+    tyre_damping: float = _field(12000.0, "N s/m", "Table 3.1 C_tl, C_tr")
+    strut_half_track: float = _field(0.8, "m", "Table 3.1 L_sl, L_sr")
+    tyre_half_track: float = _field(1.03, "m", "Table 3.1 L_tl, L_tr")
+    roll_centre_height: float = _field(1.179, "m", "Table 3.1 h_2")
+    struts_per_side: int = _field(2, "1", "Table 3.1 N_u", high=64)
+    gravity: float = _field(9.81, "m/s^2", "not stated; standard value that reproduces Table 3.3")
+
+    def __post_init__(self):
+        super().__post_init__()
+        if self.struts_per_side != int(self.struts_per_side):
+            raise ParameterError(
+                f"vehicle.struts_per_side = {self.struts_per_side!r} must be a whole number in [1, 64]")
+
+
+@dataclass(frozen=True)
+class Fluid(_Group):
+    """Oil and gas, Table 3.1 (fluid properties of ref. [7])."""
+
+    _group = "fluid"
+    discharge_coefficient: float = _field(0.7, "1", "Table 3.1 C_d", high=1.0)
+    polytropic_index: float = _field(1.38, "1", "Table 3.1 n", low=1.0, high=1.67, low_inclusive=True)
+    atmospheric_pressure: float = _field(101325.0, "Pa", "Table 3.1 p_a", low_inclusive=True, high=1e6)
+    viscosity: float = _field(0.082, "Pa s", "Table 3.1 mu")
+    density: float = _field(912.0, "kg/m^3", "Table 3.1 rho")
+    bulk_modulus: float = _field(7e8, "Pa", "section 3.2.1, nominal E (7e7 is the soft case)")
+
+
+@dataclass(frozen=True)
+class Strut(_Group):
+    """Strut geometry, Table 3.2 and section 3.2.
+
+    ``orifice_area`` is the effective area ``u_2 a_12`` (and ``u_3 a_13`` for UC
+    struts, taken equal as eq 2.107 assumes); 0 selects the configuration's
+    value from section 3.3 (UC 0.75e-4, IC-I/IC-II 58e-6, IC-IIa 70e-6 m^2).
+    """
+
+    _group = "strut"
+    main_piston_area: float = _field(0.01434, "m^2", "Table 3.2 A_1")
+    annular_area: float = _field(0.0024, "m^2", "Table 3.2 A_3")
+    static_deflection: float = _field(0.11, "m", "section 3.2 text after Table 3.4 (x_o)")
+    chamber2_oil_volume_type_i: float = _field(
+        1.0e-3, "m^3", "not stated; 1 L, more than type II as section 3.2.1 says", high=1.0)
+    chamber2_oil_volume_type_ii: float = _field(
+        0.5e-3, "m^3", "not stated; 0.5 L, less than type I as section 3.2.1 says", high=1.0)
+    orifice_area: float = _field(0.0, "m^2", "section 3.3; 0 = configuration default",
+                                 low_inclusive=True, high=1.0)
+
+    def __post_init__(self):
+        super().__post_init__()
+        if self.annular_area >= self.main_piston_area:
+            raise ParameterError(
+                f"strut.annular_area = {self.annular_area} m^2 is out of range: valid range is "
+                f"(0, strut.main_piston_area = {self.main_piston_area}) m^2"
+            )
+
+    @property
+    def effective_area(self) -> float:
+        """Rod area ``A_e = A_1 - A_3`` [m^2] (Table 3.2: 0.01194)."""
+        return self.main_piston_area - self.annular_area
+
+
+@dataclass(frozen=True)
+class Pipe(_Group):
+    """Interconnecting pipes, Table 3.1 and section 3.4."""
+
+    _group = "pipe"
+    diameter: float = _field(0.03, "m", "Table 3.1 D")
+    length: float = _field(
+        1.5, "m",
+        "not stated; provisional estimate from Table 3.5 (IC-I, D = 12 mm, 0.01 m/s, "
+        "FDL/FDT = -0.42 in the published model); to be identified by least squares",
+        high=100.0)
+
+
+_GROUPS = {"vehicle": Vehicle, "fluid": Fluid, "strut": Strut, "pipe": Pipe}
+
+
+@dataclass(frozen=True)
+class Parameters:
+    """All model parameters. Defaults reproduce the thesis."""
+
+    vehicle: Vehicle = field(default_factory=Vehicle)
+    fluid: Fluid = field(default_factory=Fluid)
+    strut: Strut = field(default_factory=Strut)
+    pipe: Pipe = field(default_factory=Pipe)
+
+    def replace(self, overrides: dict[str, float]) -> "Parameters":
+        """Return a copy with ``{"group.field": value}`` overrides applied and validated."""
+        grouped: dict[str, dict[str, float]] = {}
+        for key, value in overrides.items():
+            group, _, name = key.partition(".")
+            if group not in _GROUPS or name not in {f.name for f in dataclasses.fields(_GROUPS[group])}:
+                raise ParameterError(f"unknown parameter {key!r}; valid names: {', '.join(names())}")
+            grouped.setdefault(group, {})[name] = value
+        return dataclasses.replace(self, **{
+            g: dataclasses.replace(getattr(self, g), **vals) for g, vals in grouped.items()
+        })
+
+    @classmethod
+    def from_toml(cls, path: str | Path) -> "Parameters":
+        """Thesis defaults overridden by the tables of the TOML file ``path``."""
+        with open(path, "rb") as fh:
+            data = tomllib.load(fh)
+        flat = {}
+        for group, table in data.items():
+            if not isinstance(table, dict):
+                raise ParameterError(f"{path}: top-level key {group!r} must be a table [{group}]")
+            flat.update({f"{group}.{k}": v for k, v in table.items()})
+        return cls().replace(flat)
+
+    def as_dict(self) -> dict[str, float]:
+        """Flat ``{"group.field": value}`` view."""
+        return {f"{g}.{k}": v for g in _GROUPS for k, v in dataclasses.asdict(getattr(self, g)).items()}
+
+
+def names() -> list[str]:
+    """All valid ``group.field`` parameter names."""
+    return [row["name"] for cls in _GROUPS.values() for row in cls.describe()]
+
+
+def parse_override(text: str) -> tuple[str, float]:
+    """Parse ``"group.field=value"`` into ``(name, float)``."""
+    key, sep, value = text.partition("=")
+    if not sep:
+        raise ParameterError(f"override {text!r} must look like group.field=value")
+    try:
+        return key.strip(), float(value)
+    except ValueError:
+        raise ParameterError(f"override {text!r}: {value!r} is not a number") from None

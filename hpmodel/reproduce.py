@@ -1,0 +1,216 @@
+"""``hpmodel reproduce``: every thesis table and figure reproduced so far.
+
+Writes, below the output folder, one CSV per table and one CSV and PNG per
+figure, and ``report.md`` / ``summary.json`` setting each thesis value beside
+the published model (which should reproduce it) and the derived model (which
+may differ; ``docs/errata.md`` says why).
+
+Reproduced: Tables 3.3, 3.4; Figs 3.2-3.7 (incompressible curves, and the
+compressible vertical rates of Fig 3.3).
+"""
+from __future__ import annotations
+
+import csv
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from hpmodel import configs, statics, thesis
+from hpmodel.model import MODELS
+from hpmodel.params import Parameters
+
+STROKES = np.linspace(-0.1, 0.1, 41)
+ANGLES = np.linspace(-0.1, 0.1, 41)
+
+
+@dataclass
+class Check:
+    """One thesis value beside ours."""
+
+    item: str
+    source: str
+    thesis: float
+    published: float
+    derived: float
+    tolerance: float  # on |published - thesis|
+    unit: str = ""
+
+    @property
+    def ok(self) -> bool:
+        return abs(self.published - self.thesis) <= self.tolerance
+
+    def as_dict(self) -> dict:
+        return {"item": self.item, "source": self.source, "unit": self.unit, "thesis": self.thesis,
+                "published": float(self.published), "derived": float(self.derived),
+                "tolerance": self.tolerance, "reproduced": bool(self.ok)}
+
+
+def _write_csv(path: Path, header: list[str], rows) -> None:
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(header)
+        w.writerows(rows)
+
+
+def table_3_3(p: Parameters) -> list[Check]:
+    """Table 3.3 checks (load in kg, rates in the table's kN units converted to SI)."""
+    checks = []
+    rows = {m: {c: statics.static_properties(configs.get(c), p, m) for c in configs.PRESETS} for m in MODELS}
+    for field, values in thesis.TABLE_3_3.items():
+        for config, value in values.items():
+            checks.append(Check(f"{field} {config}", "Table 3.3", value, rows["published"][config][field],
+                                rows["derived"][config][field], thesis.REL_TOL * value))
+    return checks
+
+
+def table_3_4(p: Parameters, strut: str = "IC-I") -> list[Check]:
+    """Table 3.4 checks; deflections to the table's precision (0.005 m)."""
+    nominal = statics.nominal_load(p)
+    loads = [f * nominal for f in thesis.LOAD_FACTORS]
+    checks = []
+    for rhv, column in ((True, 0), (False, 1)):
+        res = {m: statics.load_range(configs.get(strut), p, m, loads, rhv) for m in MODELS}
+        for i, (kn, cells) in enumerate(thesis.TABLE_3_4.items()):
+            ref = cells[column]
+            label = f"{kn} kN, {'with' if rhv else 'without'} RHV"
+            for j, (field, scale, unit, tol) in enumerate((
+                    ("natural_frequency_rad_s", 1.0, "rad/s", None),
+                    ("static_stiffness_n_per_m", 1e-3, "kN/m", None),
+                    ("static_deflection_m", 1.0, "m", 0.005))):
+                checks.append(Check(f"{field} {label}", "Table 3.4", ref[j],
+                                    res["published"][i][field] * scale, res["derived"][i][field] * scale,
+                                    tol if tol else thesis.REL_TOL * ref[j], unit))
+    return checks
+
+
+def text_checks(p: Parameters) -> list[Check]:
+    """Statements of section 3.2 with numbers."""
+    row = {m: {c: statics.static_properties(configs.get(c), p, m) for c in ("IC-I", "IC-II")} for m in MODELS}
+    out = []
+    label, source, value = thesis.TEXT["natural_frequency_hz"]
+    out.append(Check(label, source, value, row["published"]["IC-I"]["natural_frequency_rad_s"] / (2 * np.pi),
+                     row["derived"]["IC-I"]["natural_frequency_rad_s"] / (2 * np.pi), 0.05, "Hz"))
+    for key, config in (("gas_volume_type_i_m3", "IC-I"), ("gas_volume_type_ii_m3", "IC-II")):
+        label, source, value = thesis.TEXT[key]
+        out.append(Check(label, source, value, row["published"][config]["gas_volume_m3"],
+                         row["derived"][config]["gas_volume_m3"], 0.00005, "m^3"))
+    label, source, value = thesis.TEXT["roll_ic2_below_ic1"]
+    drop = {m: 1 - row[m]["IC-II"]["roll_stiffness_nm_per_rad"] / row[m]["IC-I"]["roll_stiffness_nm_per_rad"]
+            for m in MODELS}
+    out.append(Check(label, source, value, drop["published"], drop["derived"], 0.005))
+    return out
+
+
+def _figure(out: Path, name: str, title: str, xlabel: str, ylabel: str, x, series: dict[str, dict], scale=1e-3):
+    """Write ``name``.csv and ``name``.png: one panel per group of series, published solid, derived dashed."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    header, columns = [xlabel], [np.asarray(x)]
+    fig, axes = plt.subplots(1, len(series), figsize=(5.5 * len(series), 4), squeeze=False)
+    for ax, (panel, curves) in zip(axes[0], series.items()):
+        for label, by_model in curves.items():
+            for model, style in (("published", "-"), ("derived", "--")):
+                y = np.asarray(by_model[model])
+                ax.plot(x, y * scale, style, label=f"{label} ({model})")
+                header.append(f"{panel}: {label} [{model}]")
+                columns.append(y)
+        ax.set(title=panel, xlabel=xlabel, ylabel=ylabel)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(out / f"{name}.png", dpi=110)
+    plt.close(fig)
+    _write_csv(out / f"{name}.csv", header, np.column_stack(columns).tolist())
+
+
+def _both(fn) -> dict:
+    return {m: fn(m) for m in MODELS}
+
+
+def _area_variant(p: Parameters, factor: float) -> Parameters:
+    """A_1 scaled by ``factor`` with A_e held, so A_3 follows (section 3.2.1, Figs 3.6-3.7)."""
+    a1 = p.strut.main_piston_area * factor
+    return p.replace({"strut.main_piston_area": a1, "strut.annular_area": a1 - p.strut.effective_area})
+
+
+def figures(out: Path, p: Parameters) -> list[str]:
+    """Figs 3.2-3.7 as CSV and PNG; returns their names."""
+    uc, ic1, ic2 = configs.get("UC"), configs.get("IC-I"), configs.get("IC-II")
+    nominal = statics.nominal_load(p)
+    _figure(out, "fig_3_2", "Fig 3.2: vertical rate with ride-height valve, load varied", "stroke x [m]",
+            "vertical rate [kN/m]", STROKES,
+            {f"type {t}": {f"{f:.2f} W": _both(lambda m: statics.vertical_rate(c, p, m, STROKES, f * nominal, True))
+                           for f in thesis.LOAD_FACTORS}
+             for t, c in (("I", ic1), ("II", ic2))})
+    soft = p.replace({"fluid.bulk_modulus": 7e7})
+    _figure(out, "fig_3_3", "Fig 3.3: effect of oil compressibility on the vertical rate", "stroke x [m]",
+            "vertical rate [kN/m]", STROKES,
+            {f"type {t}": {
+                "incompressible": _both(lambda m: statics.vertical_rate(c, p, m, STROKES)),
+                "E = 7e8 Pa": _both(lambda m: statics.compressible_vertical_rate(c, p, m, STROKES)),
+                "E = 7e7 Pa": _both(lambda m: statics.compressible_vertical_rate(c, soft, m, STROKES)),
+            } for t, c in (("I", ic1), ("II", ic2))})
+    _figure(out, "fig_3_4", "Fig 3.4: roll stiffness of the interconnected configurations", "roll angle [rad]",
+            "roll stiffness [kN m/rad]", ANGLES,
+            {"IC-I": {"incompressible": _both(lambda m: statics.roll_stiffness(ic1, p, m, ANGLES))},
+             "IC-II, IC-IIa": {"incompressible": _both(lambda m: statics.roll_stiffness(ic2, p, m, ANGLES))}})
+    _figure(out, "fig_3_5", "Fig 3.5: roll stiffness of the unconnected configurations", "roll angle [rad]",
+            "roll stiffness [kN m/rad]", ANGLES,
+            {"UC": {c: _both(lambda m: statics.roll_stiffness(configs.get(c), p, m, ANGLES))
+                    for c in ("UC", "UC-RB")}})
+    variants = {f"A_1 x {f}": _area_variant(p, f) for f in (0.95, 1.0, 1.05)}
+    _figure(out, "fig_3_6", "Fig 3.6: effect of the main piston area on the roll stiffness", "roll angle [rad]",
+            "roll stiffness [kN m/rad]", ANGLES,
+            {name: {k: _both(lambda m: statics.roll_stiffness(c, v, m, ANGLES)) for k, v in variants.items()}
+             for name, c in (("IC-I", ic1), ("IC-II, IC-IIa", ic2))})
+    _figure(out, "fig_3_7", "Fig 3.7: effect of the main piston area on the vertical rate", "stroke x [m]",
+            "vertical rate [kN/m]", STROKES,
+            {"IC-II, IC-IIa": {k: _both(lambda m: statics.vertical_rate(ic2, v, m, STROKES))
+                               for k, v in variants.items()},
+             "UC (type I)": {k: _both(lambda m: statics.vertical_rate(uc, v, m, STROKES))
+                             for k, v in variants.items()}})
+    return [f"fig_3_{i}" for i in range(2, 8)]
+
+
+def _report(checks: dict[str, list[Check]], figure_names: list[str]) -> str:
+    lines = ["# hpmodel reproduction report", "",
+             "Each thesis value beside the published model (the printed equations, which should",
+             "reproduce it) and the derived model (from the stated assumptions; see docs/errata.md",
+             "for each difference). 'reproduced' means |published - thesis| <= tolerance.", ""]
+    for name, group in checks.items():
+        lines += [f"## {name}", "", "| item | source | thesis | published | derived | tolerance | reproduced |",
+                  "|---|---|---|---|---|---|---|"]
+        lines += [f"| {c.item} | {c.source} | {c.thesis:.6g} {c.unit} | {c.published:.6g} | {c.derived:.6g} | "
+                  f"{c.tolerance:.3g} | {'yes' if c.ok else '**no**'} |" for c in group]
+        lines.append("")
+    lines += ["## Figures", ""] + [f"- {n}.png, {n}.csv (published solid, derived dashed)" for n in figure_names]
+    lines += ["", "Not reproduced yet: the compressible roll-stiffness curves of Figs 3.4-3.5 (eqs 2.93, 2.94,",
+              "2.104).", ""]
+    return "\n".join(lines)
+
+
+def reproduce(out: Path, params: Parameters | None = None) -> dict:
+    """Write every reproduced table and figure below ``out``; return the summary."""
+    p = params or Parameters()
+    out.mkdir(parents=True, exist_ok=True)
+    checks = {"Table 3.3": table_3_3(p), "Table 3.4 (type I)": table_3_4(p, "IC-I"),
+              "Table 3.4 (type II)": table_3_4(p, "IC-II"), "Section 3.2 text": text_checks(p)}
+    for name, group in checks.items():
+        stem = name.lower().replace(" ", "_").replace(".", "_").replace("(", "").replace(")", "")
+        _write_csv(out / f"{stem}.csv", list(group[0].as_dict()), [list(c.as_dict().values()) for c in group])
+    names = figures(out, p)
+    (out / "report.md").write_text(_report(checks, names))
+    summary = {
+        "out": str(out),
+        "checks": {k: [c.as_dict() for c in v] for k, v in checks.items()},
+        "reproduced": sum(c.ok for v in checks.values() for c in v),
+        "total": sum(len(v) for v in checks.values()),
+        "figures": names,
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=1))
+    return summary

@@ -1,0 +1,195 @@
+"""Static properties of every configuration, in both models (thesis section 3.2).
+
+Load capacity, static and charge pressure, gas volume, static deflection,
+vertical rate, static roll stiffness (per strut pair, Table 3.3, and per
+vehicle with ``N_u`` struts a side), natural frequency; the same over a load
+range with and without the ride-height valve (Table 3.4); vertical rate
+against stroke and roll stiffness against roll angle (Figs 3.2-3.7), and the
+compressible vertical rate (Fig 3.3).
+
+All values come from the generated CasADi functions; see ``docs/errata.md``
+for where the derived and published models differ and why.
+"""
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from hpmodel import configs, model as hm
+from hpmodel.configs import Configuration
+from hpmodel.params import Parameters
+
+
+class GasVolumeError(ValueError):
+    """A stroke or roll angle drives a gas volume to zero or below."""
+
+
+def operating_point(config: Configuration, params: Parameters, model: str, load: float | None = None,
+                    ride_height_valve: bool = True) -> dict[str, float]:
+    """Symbol values of ``config`` at static load ``load`` [N] (default: the nominal load).
+
+    With the ride-height valve the gas volume stays at its nominal value and the
+    pressure carries the load; without it the gas mass of the nominal charge is
+    kept (eq 3.1).
+    """
+    vals = hm.values(config, params, model)
+    if load is None:
+        return vals
+    point = dict(vals, W=float(load))
+    if ride_height_valve:
+        point["P_40"] = load / (vals["A_1"] - vals["A_3"]) + vals["P_a"]
+    else:
+        state = hm.evaluate(model, "operating_point", p=hm.vector(model, "operating_point", "p", point))["state"]
+        point.update(zip(hm.labels(model, "operating_point", "state", "outputs"), state))
+    return point
+
+
+def _statics(config: Configuration, vals: dict, model: str, x=0.0, theta=0.0) -> dict:
+    name = f"statics_{config.layout}"
+    p = hm.vector(model, name, "p", vals)
+    f = hm.function(model, name)
+    gas = np.array(f.call({"p": p, "x": x, "theta": theta})["gas_volume"].full()).ravel()
+    if np.any(gas <= 0):
+        limit = _limit(f, p, x, theta)
+        raise GasVolumeError(
+            f"{config.name}: stroke x = {x} m, roll angle theta = {theta} rad drive a gas volume to "
+            f"{gas.min():.3g} m^3; valid range keeps it positive: {limit}")
+    return hm.evaluate(model, name, p=p, x=x, theta=theta)
+
+
+def _limit(f: ca.Function, p, x, theta) -> str:
+    """The stroke or angle at which the (linear) gas volumes vanish."""
+    parts = []
+    for arg, value, unit, outputs in (("x", x, "m", [0]), ("theta", theta, "rad", [1, 2])):
+        if value == 0:
+            continue
+        g0 = np.array(f.call({"p": p, "x": 0.0, "theta": 0.0})["gas_volume"].full()).ravel()
+        g1 = np.array(f.call({"p": p, "x": x if arg == "x" else 0.0,
+                              "theta": theta if arg == "theta" else 0.0})["gas_volume"].full()).ravel()
+        bounds = [g0[i] * value / (g0[i] - g1[i]) for i in outputs if g1[i] < g0[i]]
+        parts.append(f"|{arg}| < {min(abs(b) for b in bounds):.4g} {unit}")
+    return ", ".join(parts)
+
+
+def roll_bar_stiffness(params: Parameters, model: str) -> float:
+    """UC-RB anti-roll bar [N m/rad] per strut pair: IC-II's static roll stiffness minus UC's (Table 3.3)."""
+    ref, uc = configs.get(configs.ROLL_BAR_REFERENCE), configs.get("UC")
+    reference = _statics(ref, hm.values(ref, params, model), model)["roll_stiffness"][0]
+    unconnected = _statics(uc, hm.values(uc, params, model), model)["roll_stiffness"][0]
+    return reference - unconnected
+
+
+def _bar(config: Configuration, params: Parameters, model: str) -> float:
+    return roll_bar_stiffness(params, model) if config.anti_roll_bar else 0.0
+
+
+def static_properties(config: Configuration, params: Parameters, model: str = "derived") -> dict:
+    """One row of static properties of ``config`` (fields as in ``hpmodel static --json``)."""
+    vals = hm.values(config, params, model)
+    s = _statics(config, vals, model)
+    roll = float(s["roll_stiffness"][0] + _bar(config, params, model))
+    row = {
+        "config": config.name,
+        "model": model,
+        "load_capacity_kg": s["load"][0] / params.vehicle.gravity,
+        "static_pressure_pa": vals["P_40"],
+        "charge_pressure_pa": vals["P_C"],
+        "gas_volume_m3": vals["V_40"],
+        "static_deflection_m": s["static_deflection"][0],
+        "vertical_rate_n_per_m": s["vertical_rate"][0],
+        "roll_stiffness_nm_per_rad": roll,
+        "roll_stiffness_vehicle_nm_per_rad": roll * params.vehicle.struts_per_side,
+        "anti_roll_bar_nm_per_rad": _bar(config, params, model),
+        "natural_frequency_rad_s": s["natural_frequency"][0],
+    }
+    return {k: v if isinstance(v, str) else float(v) for k, v in row.items()}
+
+
+def vertical_rate(config: Configuration, params: Parameters, model: str, strokes, load: float | None = None,
+                  ride_height_valve: bool = True) -> np.ndarray:
+    """Incompressible vertical rate [N/m] at each stroke [m] (eqs 2.74, 2.80; Figs 3.2, 3.3, 3.7).
+
+    ``load`` [N] and ``ride_height_valve`` select the operating point (see :func:`operating_point`).
+    """
+    vals = operating_point(config, params, model, load, ride_height_valve)
+    return np.array([_statics(config, vals, model, x=float(x))["vertical_rate"][0] for x in strokes])
+
+
+def roll_stiffness(config: Configuration, params: Parameters, model: str, angles) -> np.ndarray:
+    """Roll stiffness [N m/rad] per strut pair at each roll angle [rad] (Figs 3.4-3.6).
+
+    The sprung mass is free to heave at constant load: at each angle the heave
+    ``x`` is the root of the heave force (CasADi Newton rootfinder), as the
+    ``dx/dtheta`` term of eqs 2.95-2.96 expresses.
+    """
+    bar = _bar(config, params, model)
+    vals = hm.values(config, params, model)
+    name = f"statics_{config.layout}"
+    f = hm.function(model, name)
+    p = hm.vector(model, name, "p", vals)
+    heave, angle = ca.SX.sym("x"), ca.SX.sym("theta")
+    g = f.call({"p": p, "x": heave, "theta": angle})["heave_force"] / vals["W"]
+    solve = ca.rootfinder("free_heave", "newton", ca.Function("G", [heave, angle], [g]),
+                          {"abstol": 1e-12, "max_iter": 50})
+    out = []
+    for t in angles:
+        _statics(config, vals, model, theta=float(t))  # gas volumes positive before the heave search
+        try:
+            x = float(solve(0.0, float(t)))
+        except RuntimeError as err:
+            raise hm.ModelError(f"{config.name}: no heave equilibrium at roll angle {t} rad: {err}") from None
+        out.append(_statics(config, vals, model, x=x, theta=float(t))["roll_stiffness"][0] + bar)
+    return np.array(out)
+
+
+def compressible_vertical_rate(config: Configuration, params: Parameters, model: str, strokes) -> np.ndarray:
+    """Vertical rate [N/m] with compressible oil (eqs 2.70-2.79; Fig 3.3).
+
+    The gas pressure at each stroke is the root of eq 2.70, found by CasADi's
+    Newton rootfinder from the incompressible pressure.
+    """
+    vals = hm.values(config, params, model)
+    name = f"compressible_rate_type_{'i' if config.strut_type == 'I' else 'ii'}"
+    f = hm.function(model, name)
+    p = hm.vector(model, name, "p", vals)
+    pressure = ca.SX.sym("P_4")
+    stroke = ca.SX.sym("x")
+    residual = ca.Function("phi", [pressure, stroke], [f(p, stroke, pressure)[0] / vals["P_40"] / vals["V_40"]**vals["n"]])
+    solve = ca.rootfinder("gas_pressure", "newton", residual, {"abstol": 1e-12, "max_iter": 50})
+    rates = []
+    for x in strokes:
+        v4 = vals["V_40"] - (vals["A_1"] - vals["A_3"]) * x
+        if v4 <= 0:
+            raise GasVolumeError(f"{config.name}: stroke x = {x} m drives the gas volume to {v4:.3g} m^3; "
+                                 f"valid range: x < {vals['V_40'] / (vals['A_1'] - vals['A_3']):.4g} m")
+        guess = vals["P_40"] * (vals["V_40"] / v4) ** vals["n"]
+        try:
+            p4 = float(solve(guess, x))
+        except RuntimeError as err:
+            raise hm.ModelError(f"{config.name}: gas pressure at stroke {x} m not found: {err}") from None
+        rates.append(hm.evaluate(model, name, p=p, x=x, P_4=p4)["vertical_rate"][0])
+    return np.array(rates)
+
+
+def load_range(config: Configuration, params: Parameters, model: str, loads,
+               ride_height_valve: bool) -> list[dict]:
+    """Static properties of one strut under each static load [N] (Table 3.4)."""
+    rows = []
+    for load in loads:
+        point = operating_point(config, params, model, float(load), ride_height_valve)
+        s = _statics(config, point, model)
+        rows.append({
+            "config": config.name, "model": model, "ride_height_valve": ride_height_valve,
+            "static_load_n": float(load),
+            "natural_frequency_rad_s": s["natural_frequency"][0],
+            "static_stiffness_n_per_m": s["vertical_rate"][0],
+            "static_deflection_m": s["static_deflection"][0],
+            "static_pressure_pa": point["P_40"], "gas_volume_m3": point["V_40"],
+        })
+        rows[-1] = {k: v if isinstance(v, (str, bool)) else float(v) for k, v in rows[-1].items()}
+    return rows
+
+
+def nominal_load(params: Parameters) -> float:
+    """Static load of one strut [N]: a quarter of the sprung weight with ``N_u = 2`` (Table 3.4: 43.5 kN)."""
+    return configs.parameter_values(configs.get("UC"), params)["W"]
