@@ -1,0 +1,109 @@
+"""The hpmodel command: every subcommand, JSON output, errors."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from hpmodel.cli import main
+
+FIELDS = {"config", "model", "load_capacity_kg", "static_pressure_pa", "charge_pressure_pa", "gas_volume_m3",
+          "static_deflection_m", "vertical_rate_n_per_m", "roll_stiffness_nm_per_rad", "natural_frequency_rad_s"}
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_static_json_rows(capsys):
+    code, out, _ = run(capsys, "static", "--config", "IC-I", "--config", "UC-RB", "--model", "both", "--json")
+    rows = json.loads(out)
+    assert code == 0 and len(rows) == 4
+    assert FIELDS <= set(rows[0])
+    ic1 = next(r for r in rows if r["config"] == "IC-I" and r["model"] == "published")
+    assert abs(ic1["roll_stiffness_nm_per_rad"] - 1023e3) < 0.005 * 1023e3   # Table 3.3
+
+
+def test_static_load_range_table_3_4(capsys):
+    code, out, _ = run(capsys, "static", "--config", "IC-I", "--model", "published", "--load-range",
+                       "--ride-height-valve", "--json")
+    rows = json.loads(out)
+    assert code == 0 and [round(r["static_stiffness_n_per_m"] / 1e3, 1) for r in rows] == \
+        [604.5, 505.6, 406.7, 307.8, 208.8]  # Table 3.4 with RHV (307.7 printed; 0.03 % apart)
+    code, out, _ = run(capsys, "static", "--config", "UC", "--load-range", "20:60:5", "--json")
+    assert code == 0 and len(json.loads(out)) == 5
+
+
+def test_static_text_table(capsys):
+    code, out, _ = run(capsys, "static", "--config", "UC")
+    assert code == 0 and "vertical_rate_n_per_m" in out and "UC" in out
+
+
+def test_parameter_overrides_from_cli_and_toml(capsys, tmp_path):
+    code, out, _ = run(capsys, "static", "--config", "IC-I", "--set", "strut.static_deflection=0.2", "--json")
+    assert code == 0 and abs(json.loads(out)[0]["gas_volume_m3"] - 1.38 * 0.01194 * 0.2) < 1e-9  # eq 3.4
+    toml = tmp_path / "p.toml"
+    toml.write_text("[vehicle]\nsprung_mass = 8874.0\n")
+    code, out, _ = run(capsys, "static", "--config", "UC", "--params", str(toml), "--json")
+    assert code == 0 and abs(json.loads(out)[0]["load_capacity_kg"] - 2218.5) < 1e-6
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["static", "--config", "IC-III"], "unknown configuration 'IC-III'"),
+    (["static", "--set", "strut.annular_area=1"], "strut.annular_area = 1.0 m^2 is out of range"),
+    (["static", "--set", "strut.nothing=1"], "unknown parameter 'strut.nothing'"),
+    (["static", "--load-range", "a:b:c"], "use kN values"),
+    (["static", "--load-range=-5,10"], "loads must be positive"),
+    (["static", "--ride-height-valve"], "--ride-height-valve goes with --load-range"),
+])
+def test_errors_are_clear(capsys, argv, message):
+    code, _, err = run(capsys, *argv)
+    assert code == 2 and message in err
+
+
+def test_errata_json(capsys):
+    code, out, _ = run(capsys, "errata", "--json")
+    report = json.loads(out)
+    assert code == 0 and report["summary"]["compared"] == len(report["entries"])
+    by_eq = {(e["equation"], e["configs"]): e for e in report["entries"]}
+    assert by_eq[("2.74", "type I")]["verdict"] == "agrees"
+    assert by_eq[("2.80", "type II, IIa")]["verdict"] == "differs"
+    assert not by_eq[("2.79", "type II, IIa")]["evidence"]["dimensions"]["consistent"]
+    code, out, _ = run(capsys, "errata")
+    assert code == 0 and "2.32" in out
+
+
+def test_reproduce_writes_tables_figures_and_report(capsys, tmp_path):
+    code, out, _ = run(capsys, "reproduce", "--out", str(tmp_path), "--json")
+    summary = json.loads(out)
+    assert code == 0
+    for name in ("table_3_3.csv", "table_3_4_type_i.csv", "report.md", "summary.json",
+                 *(f"fig_3_{i}.{ext}" for i in range(2, 8) for ext in ("csv", "png"))):
+        assert (tmp_path / name).stat().st_size > 0, name
+    assert summary["reproduced"] >= summary["total"] - 2
+
+
+def test_regenerate_check_reports_through_cli(capsys, monkeypatch):
+    import hpmodel.cli as cli
+    calls = []
+    monkeypatch.setattr(cli.subprocess, "run", lambda cmd, **kw: calls.append(cmd) or
+                        subprocess.CompletedProcess(cmd, 1, "", "stale generated files"))
+    code, _, err = run(capsys, "regenerate", "--check")
+    assert code == 2 and "stale generated files" in err and calls[0][-2:] == ["derive", "--check"]
+
+
+def test_runtime_does_not_import_sympy():
+    code = ("import sys; from hpmodel import statics, configs, params, errata; "
+            "statics.static_properties(configs.get('IC-I'), params.Parameters(), 'published'); errata.report(); "
+            "assert 'sympy' not in sys.modules, 'sympy imported'")
+    subprocess.run([sys.executable, "-c", code], check=True, cwd=Path(__file__).resolve().parent.parent)
+
+
+def test_installed_console_script(tmp_path):
+    script = Path(sys.executable).parent / "hpmodel"   # installed by `pip install .`
+    done = subprocess.run([str(script), "static", "--config", "UC", "--json"],
+                          capture_output=True, text=True, cwd=tmp_path)
+    assert done.returncode == 0 and json.loads(done.stdout)[0]["config"] == "UC"

@@ -1,0 +1,124 @@
+"""The derived model in sympy: continuity, power balance, symmetry, closed forms."""
+import pytest
+import sympy as sp
+
+from derive import closed_form, dimensions, published, struts
+from derive.symbols import (
+    A_1, A_3, A_12, A_13, A_FP, C_d, D, FORCE, L_p, L_s, P_40, V_40, mu, n, rho, theta, v, v_l, v_r,
+    x, x_l, x_r,
+)
+
+A_e = A_1 - A_3
+R = 128 * mu * L_p / (sp.pi * D**4)
+
+
+def _mirror(e):
+    return e.subs({x_l: x_r, x_r: x_l, v_l: v_r, v_r: v_l}, simultaneous=True)
+
+
+@pytest.mark.parametrize("layout, expected", [
+    # eqs 2.7, 2.9: chamber 3 of a UC strut is fed through the 1-3 orifice, the rest goes to chamber 2
+    ("unconnected", {"orifice_12_l": A_e * v_l, "orifice_13_l": A_3 * v_l}),
+    # eqs 2.15, 2.21: chamber 3 of the other strut is fed through the pipe
+    ("cross_13", {"orifice_12_l": A_1 * v_l - A_3 * v_r, "pipe_1l_3r": A_3 * v_r, "pipe_1r_3l": A_3 * v_l}),
+    # eqs 2.49-2.50: chamber 1 exchanges only with chamber 2; chamber 3 with chamber 2 of the other
+    ("cross_23", {"orifice_12_l": A_1 * v_l, "pipe_2l_3r": A_3 * v_r, "pipe_2r_3l": A_3 * v_l}),
+])
+def test_continuity_flows(layout, expected):
+    flows = struts.derive(layout).flows
+    for name, q in expected.items():
+        assert sp.expand(flows[name] - q) == 0, name
+
+
+@pytest.mark.parametrize("layout, expected", [
+    ("unconnected", A_e * x_l),            # sealed strut: gas shrinks by the rod volume (eq 2.11)
+    ("cross_13", A_1 * x_l - A_3 * x_r),   # eq 2.21
+    ("cross_23", A_1 * x_l - A_3 * x_r),   # eq 2.21 with the 2-3 layout
+])
+def test_gas_volume_change(layout, expected):
+    assert sp.expand(struts.derive(layout).gas_volume_change["l"] - expected) == 0
+
+
+@pytest.mark.parametrize("layout", list(struts.LAYOUTS))
+def test_power_balance_holds_identically(layout):
+    # sum F_i v_i = gas-spring power + sum over restrictions of dp Q
+    assert struts.power_balance_residual(struts.derive(layout)) == 0
+
+
+@pytest.mark.parametrize("layout", list(struts.LAYOUTS))
+def test_dissipation_is_a_sum_of_nonnegative_terms(layout):
+    m = struts.derive(layout)
+    for r in m.restrictions:
+        for sv in ({v_l: 1, v_r: -2}, {v_l: -1, v_r: 3}, {v_l: 0.5, v_r: 0.5}):
+            val = sp.N(m.pressure_drops[r.name].subs(sv) * m.flows[r.name].subs(sv),
+                       subs={A_1: 0.014, A_3: 0.0024, A_12: 6e-5, A_13: 6e-5, C_d: 0.7, rho: 900,
+                             mu: 0.08, L_p: 1.5, D: 0.03})
+            assert float(val) >= 0, r.name
+
+
+@pytest.mark.parametrize("layout", list(struts.LAYOUTS))
+def test_left_right_mirror_symmetry(layout):
+    m = struts.derive(layout)
+    assert sp.simplify(_mirror(m.force["l"]) - m.force["r"]) == 0
+
+
+def test_components_add_up_to_the_damping_force():
+    for layout in struts.LAYOUTS:
+        m = struts.derive(layout)
+        for s in struts.SIDES:
+            total = m.spring[s] + sum(m.components[(c, s)] for c in ("FDS", "FDC", "FDL"))
+            assert sp.simplify(total - m.force[s]) == 0
+
+
+def test_fdl_is_dissipative_laminar_pipe_force():
+    # closed form: the pipe feeding chamber 3 carries A_3 v; its drop R A_3 v acts on A_3 with the
+    # sign of the velocity, FDL = + R A_3^2 v (eq 2.32 prints the opposite sign)
+    for layout in ("cross_13", "cross_23"):
+        fdl = struts.derive(layout).components[("FDL", "l")]
+        assert sp.simplify(fdl - R * A_3**2 * v_l) == 0
+        assert sp.simplify(published.EQUATIONS["2.32"].rhs + fdl) == 0
+
+
+@pytest.mark.parametrize("layout", list(struts.LAYOUTS))
+def test_derived_forces_are_dimensionally_consistent(layout):
+    m = struts.derive(layout)
+    for s in struts.SIDES:
+        assert dimensions.check(m.force[s], FORCE)[0]
+
+
+def test_vertical_rate_by_differentiation_equals_eq_2_74():
+    # simplify(derived - printed) == 0 for eq 2.74 (type I)
+    derived = closed_form.derived("cross_13")["vertical_rate"]
+    printed = published.EQUATIONS["2.74"].rhs.subs(published.A_e, A_e)
+    assert sp.simplify(derived - printed) == 0
+
+
+def test_vertical_rate_differs_from_eq_2_80_for_type_ii():
+    # continuity: the gas shrinks by A_e x whatever A_FP is, so K_x = n P_40 A_e^2 / V_40 at x = 0
+    derived = closed_form.derived("cross_13")["vertical_rate"].subs(x, 0)
+    assert sp.simplify(derived - n * P_40 * A_e**2 / V_40) == 0
+    printed = published.EQUATIONS["2.80"].rhs.subs({published.A_e: A_e, A_FP: A_1, x: 0})
+    assert sp.simplify(derived - printed) != 0
+
+
+@pytest.mark.parametrize("layout, number", [("cross_13", "2.97"), ("cross_23", "2.97"), ("unconnected", "2.98")])
+def test_static_roll_stiffness_equals_printed(layout, number):
+    derived = closed_form.derived(layout)["roll_stiffness"].subs({x: 0, theta: 0})
+    printed = published.EQUATIONS[number].rhs.subs(published.A_e, A_e)
+    assert sp.simplify(derived - printed) == 0
+
+
+def test_load_capacity_and_natural_frequency_closed_forms():
+    d = closed_form.derived("unconnected")
+    # eq 2.6: W = (P_40 - P_a) A_e
+    assert sp.simplify(d["load"] - published.EQUATIONS["2.6"].rhs.subs(published.A_e, A_e)) == 0
+    # sqrt(K g / W) differs from eq 3.5 (which takes W = P_40 A_e) unless P_a = 0
+    printed = 2 * sp.pi * published.EQUATIONS["3.5"].rhs.subs(A_FP, A_e)
+    assert sp.simplify((d["natural_frequency"] - printed).subs(published.P_a, 0)) == 0
+    assert sp.simplify(d["natural_frequency"] - printed) != 0
+
+
+def test_compressible_rate_tends_to_incompressible_as_bulk_modulus_grows():
+    k = closed_form.compressible_vertical_rate()
+    incompressible = n * published.P_4 * A_e**2 / (V_40 - A_e * x)
+    assert sp.simplify(sp.limit(k, published.E, sp.oo) - incompressible) == 0
