@@ -30,7 +30,8 @@ import sympy as sp
 
 from derive import laws, published, struts
 from derive.symbols import (
-    A_1, A_3, A_FP, A_e, E, L_s, P_4, P_40, P_a, V_2, V_40, V_C, dx_dtheta, g, n, theta, x, x_0, x_l, x_r,
+    A_1, A_3, A_FP, A_e, E, L_s, P_4, P_40, P_a, V_2, V_40, V_C, dx_dtheta, g, n, omega, theta, x, x_0,
+    x_l, x_r,
 )
 
 #: the thesis' design rule for the static gas volume (eq 3.4 solved for V_40)
@@ -121,6 +122,23 @@ def _printed_gas_volumes(layout: str) -> dict:
 def statics(layout: str, model: str) -> dict[str, sp.Expr]:
     """Static properties of ``layout`` in ``model`` ("derived" or "published")."""
     return derived(layout) if model == "derived" else published_statics(layout)
+
+
+ROLL_MOMENT_EQUATION = {"unconnected": "2.107", "cross_13": "2.109", "cross_23": "2.111"}
+
+
+def roll_damping_moment(layout: str, model: str) -> sp.Expr:
+    """Roll damping moment [N m] per strut pair at roll velocity ``omega`` (eqs 2.105-2.111).
+
+    Derived: ``L_s (F_dr - F_dl)`` with ``v_l = -L_s omega``, ``v_r = L_s omega``, so that
+    ``M omega = F_l v_l + F_r v_r``. Published: the printed eq 2.107, 2.109 or 2.111 per
+    strut pair (divided by ``N_u`` where printed with it).
+    """
+    if model == "published":
+        return published.per_strut(published.EQUATIONS[ROLL_MOMENT_EQUATION[layout]].rhs)
+    m = struts.derive(layout)
+    damping = {s: m.force[s] - m.spring[s] for s in struts.SIDES}
+    return struts.roll(L_s * (damping["r"] - damping["l"]), omega)
 
 
 def compressible_vertical_rate() -> sp.Expr:

@@ -18,9 +18,9 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-from derive import closed_form, dimensions, published, struts
+from derive import closed_form, dimensions, laws, published, struts
 from derive.symbols import (
-    A_1, A_3, A_FP, A_e, E, D, L_s, N_u, P_C, P_a, V_40, V_C, dx_dtheta, omega, theta,
+    A_1, A_3, A_FP, A_e, E, D, J, L_p, L_s, N_u, P_C, P_a, Q, V_40, V_C, mu, dx_dtheta, omega, theta,
     v, v_l, v_r, x, x_0, x_l, x_r,
 )
 from hpmodel import configs
@@ -36,13 +36,14 @@ LIMITS = {
     "D -> oo (no pipe)": {D: sp.oo},
     "E -> oo (incompressible)": {E: sp.oo},
     "heave x -> 0": {x: 0, dx_dtheta: 0},
+    "one pipe (J = 1)": {J: 1},
 }
 
 #: eqs 2.95-2.96 measure the heave x as extension (their gas volume grows with x)
 EXTENSION_X = {x: -x, dx_dtheta: -dx_dtheta}
 
 #: state at which sizes are evaluated: mixed motion, so that sign laws differ
-STATE = {"x_l": 0.02, "x_r": -0.01, "v_l": 0.05, "v_r": 0.5, "x": 0.02, "v": 0.3,
+STATE = {"Q": 1e-4, "x_l": 0.02, "x_r": -0.01, "v_l": 0.05, "v_r": 0.5, "x": 0.02, "v": 0.3,
          "theta": 0.02, "omega": 0.3, "dx_dtheta": 0.0}
 
 
@@ -86,11 +87,6 @@ def _scaled(printed, derived):
 def _damping(layout, side):
     m = struts.derive(layout)
     return m.force[side] - m.spring[side]
-
-
-def _roll_moment(layout):
-    """Derived roll damping moment ``L_s (F_dr - F_dl)`` in pure roll (eq 2.105) [N m]."""
-    return struts.roll(L_s * (_damping(layout, "r") - _damping(layout, "l")), omega)
 
 
 def _printed_roll_moment(layout):
@@ -148,6 +144,8 @@ def comparisons() -> list[Comparison]:
     out.append(Comparison("2.57", "IC-IIa", "FDL", m["cross_23"].components[("FDL", "l")],
                           limits=("D -> oo (no pipe)",)))
     out += [
+        Comparison("2.112", "IC, J pipes", "pipe pressure drop", laws.pipe_pressure_drop(Q, D, L_p, mu, J),
+                   limits=("one pipe (J = 1)",)),
         Comparison("2.65", "all", "static load of one side", ic["load"]),
         Comparison("2.66", "all", "charge pressure", pc, printed_subs={V_C: vc},
                    consistency=(("3.2, type II", eq["3.2"].rhs.subs({A_FP: A_1, V_C: V_40 + A_1 * x_0}),
@@ -177,18 +175,18 @@ def comparisons() -> list[Comparison]:
                    consistency=(("2.95 at theta = 0", eq["2.95"].rhs.subs({x: 0, dx_dtheta: 0, theta: 0}),
                                  "2.97 is stated to follow from 2.95"),)),
         Comparison("2.98", "UC", "static roll stiffness", uc["roll_stiffness"].subs({x: 0, theta: 0})),
-        Comparison("2.107", "UC", "roll damping moment", _roll_moment("unconnected"),
+        Comparison("2.107", "UC", "roll damping moment", closed_form.roll_damping_moment("unconnected", "derived"),
                    consistency=(("moment of the printed forces 2.14", _printed_roll_moment("unconnected") / N_u,
                                  "L_s (F_r - F_l) of the printed damping forces in pure roll"),)),
         Comparison("2.108", "IC-I, IC-II", "roll-mode damping force", _roll_force("cross_13"),
                    limits=("D -> oo (no pipe)",)),
-        Comparison("2.109", "IC-I, IC-II", "roll damping moment", _roll_moment("cross_13"),
+        Comparison("2.109", "IC-I, IC-II", "roll damping moment", closed_form.roll_damping_moment("cross_13", "derived"),
                    consistency=(("moment of the printed forces 2.24/2.25", _printed_roll_moment("cross_13"),
                                  "L_s (F_r - F_l) of the printed damping forces in pure roll"),),
                    limits=("D -> oo (no pipe)",)),
         Comparison("2.110", "IC-IIa", "roll-mode damping force", _roll_force("cross_23"),
                    limits=("D -> oo (no pipe)",)),
-        Comparison("2.111", "IC-IIa", "roll damping moment", _roll_moment("cross_23"),
+        Comparison("2.111", "IC-IIa", "roll damping moment", closed_form.roll_damping_moment("cross_23", "derived"),
                    consistency=(("moment of the printed forces 2.53/2.54", _printed_roll_moment("cross_23"),
                                  "L_s (F_r - F_l) of the printed damping forces in pure roll"),),
                    limits=("D -> oo (no pipe)",)),

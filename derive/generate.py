@@ -23,11 +23,11 @@ import sympy as sp
 from derive import closed_form, errata, laws, published, struts
 from derive.emit import SymbolicFunction, emit_module, input_port, output_port, stamp
 from derive.symbols import (
-    A_1, A_3, A_12, A_13, A_FP, A_e, C_d, D, E, L_p, L_s, P_4, P_40, P_C, P_a, V_2, V_40, V_C, W, g,
-    mu, n, rho, theta, v_l, v_r, x, x_0, x_l, x_r,
+    A_1, A_3, A_12, A_13, A_FP, A_e, C_d, D, E, J, L_p, L_s, P_4, P_40, P_C, P_a, V_2, V_40, V_C, W, g,
+    N_u, mu, n, omega, rho, theta, v_l, v_r, x, x_0, x_l, x_r,
 )
 
-FORCE_PARAMETERS = (A_1, A_3, A_FP, A_12, A_13, P_40, V_40, P_a, n, rho, C_d, mu, L_p, D)
+FORCE_PARAMETERS = (A_1, A_3, A_FP, A_12, A_13, P_40, V_40, P_a, n, rho, C_d, mu, L_p, D, J)
 STATIC_PARAMETERS = (A_1, A_3, A_FP, L_s, n, P_a, g, P_40, V_40, V_C)
 DESIGN_PARAMETERS = (W, x_0, A_1, A_3, A_FP, n, P_a)
 LOAD_PARAMETERS = (W, P_C, V_C, A_1, A_3, A_FP, n, P_a)
@@ -78,6 +78,16 @@ def forces(layout: str, model: str) -> SymbolicFunction:
         ]
     doc = f"{model.capitalize()} strut forces of the {layout} layout, per strut (incompressible)."
     return SymbolicFunction(f"forces_{layout}", doc, _ports_xv(), tuple(outputs))
+
+
+def roll_damping(layout: str, model: str) -> SymbolicFunction:
+    """Roll damping moment per strut pair against roll velocity (Figs 3.14-3.15)."""
+    moment = _clean(closed_form.roll_damping_moment(layout, model))
+    return SymbolicFunction(
+        f"roll_damping_{layout}", f"Roll damping moment of the {layout} layout ({model} model), per strut pair.",
+        (input_port("omega", (omega,), "roll velocity"),
+         input_port("p", FORCE_PARAMETERS + (L_s, N_u), "parameters")),
+        (output_port("M", {"M_d": moment}, "N m", "roll damping moment"),))
 
 
 def design(model: str) -> SymbolicFunction:
@@ -149,6 +159,7 @@ def compressible_rate(model: str, strut_type: str) -> SymbolicFunction:
 def model_module(model: str) -> str:
     """Source of ``generated/<model>.py``."""
     functions = [forces(lay, model) for lay in struts.LAYOUTS]
+    functions += [roll_damping(lay, model) for lay in struts.LAYOUTS]
     functions += [design(model), operating_point(model)]
     functions += [statics(lay, model) for lay in struts.LAYOUTS]
     functions += [compressible_rate(model, t) for t in STRUT_TYPES]

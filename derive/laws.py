@@ -44,6 +44,10 @@ def pipe_resistance(diameter, length, mu):
     return 128 * mu * length / (sp.pi * diameter**4)
 
 
-def pipe_pressure_drop(flow, diameter, length, mu):
-    """Laminar pipe pressure drop ``dp = 128 mu L Q / (pi D^4)`` [Pa] (eq 2.18)."""
-    return pipe_resistance(diameter, length, mu) * flow
+def pipe_pressure_drop(flow, diameter, length, mu, count=1):
+    """Laminar pressure drop of ``count`` equal pipes in parallel carrying ``flow`` in all [Pa].
+
+    Each pipe carries ``flow / count``: ``dp = 128 mu L Q / (pi D^4 J)`` (eq 2.18; eq 2.112
+    prints ``J`` as a factor instead).
+    """
+    return pipe_resistance(diameter, length, mu) * flow / count

@@ -14,6 +14,8 @@ Transcription rules
   ``V_40 + x A_e ...`` grow with ``x``); they are compared with ``x -> -x``.
 * ``P_2i - P_2o`` in the compressible rates (eqs 2.73, 2.79) is written
   ``P_4 - P_40``: the floating piston is massless and frictionless there.
+* The pipe terms of the printed forces use eq 2.112's resistance
+  ``128 mu L J / (pi D^4)`` for ``J`` pipes (``J = 1`` gives eq 2.18).
 * Printed forces that carry ``N_u`` are per track (``N_u`` struts); the
   published per-strut force is the printed one divided by ``N_u``.
 
@@ -28,7 +30,7 @@ import sympy as sp
 
 from derive.symbols import (
     A_1, A_3, A_12, A_13, A_FP, A_e, C_d, FORCE, LENGTH, MOMENT, NONE, PRESSURE,
-    VOLUME, D, E, L_p, L_s, N_u, P_4, P_40, P_C, P_a, V_2, V_40, V_C, dx_dtheta, g, mu, n, omega,
+    VOLUME, D, E, J, L_p, Q, L_s, N_u, P_4, P_40, P_C, P_a, V_2, V_40, V_C, dx_dtheta, g, mu, n, omega,
     rho, theta, v, v_l, v_r, x, x_0, x_l, x_r,
 )
 
@@ -36,7 +38,8 @@ STIFFNESS = (1, 0, -2)
 ROLL_STIFFNESS = MOMENT
 FREQUENCY = (0, 0, -1)
 
-R_pipe = 128 * mu * L_p / (sp.pi * D**4)
+#: pipe resistance of the printed FDL terms; with J pipes eq 2.112 multiplies it by J
+R_pipe = 128 * mu * L_p * J / (sp.pi * D**4)
 
 
 @dataclass(frozen=True)
@@ -102,6 +105,7 @@ for _num, _side, _va in (("2.55", "l", v_l), ("2.56", "r", v_r)):
     _add(_num, f"FDS_{_side} (IC-IIa)",
          rho * N_u / (2 * C_d**2) * (A_1 * _va / A_12)**2 * A_1 * sp.sign(_va), FORCE)
 _add("2.57", "FDL_l (IC-IIa)", -A_3**2 * v_l * R_pipe, FORCE)
+_add("2.112", "Delta P (J pipes)", 128 * mu * L_p * Q * J / (sp.pi * D**4), PRESSURE)
 _add("2.65", "W (per side)", N_u * (P_40 - P_a) * A_e, FORCE)
 _add("2.66", "P_C", P_40 * ((V_C - A_e * x_0) / V_C)**n, PRESSURE)
 _add("2.73", "K_x (type I, compressible)",

@@ -31,7 +31,7 @@ import sympy as sp
 
 from derive import laws
 from derive.symbols import (
-    A_1, A_3, A_12, A_13, A_FP, C_d, D, L_p, L_s, P_40, V_40, mu, n, rho, theta,
+    A_1, A_3, A_12, A_13, A_FP, C_d, D, J, L_p, L_s, P_40, V_40, mu, n, rho, theta,
     v, v_l, v_r, x, x_l, x_r,
 )
 
@@ -55,7 +55,7 @@ class Restriction:
         """``P_up - P_down`` for a flow ``flow`` from upstream to downstream."""
         if self.kind == "orifice":
             return laws.orifice_pressure_drop(flow, self.area, C_d, rho)
-        return laws.pipe_pressure_drop(flow, D, L_p, mu)
+        return laws.pipe_pressure_drop(flow, D, L_p, mu, J)
 
     def component(self, side: str) -> str:
         """Damping component (FDS, FDC or FDL) this restriction adds to strut ``side``."""

@@ -62,6 +62,8 @@ A_13 = _q("A_13", AREA, "m^2", "effective orifice area u_3 a_13 between chambers
 L_s = _q("L_s", LENGTH, "m", "lateral distance strut to sprung-mass cg (half strut track)")
 D = _q("D", LENGTH, "m", "interconnecting pipe diameter")
 L_p = _q("L_p", LENGTH, "m", "interconnecting pipe length (not stated in the thesis)")
+J = _q("J", NONE, "1", "number of parallel interconnecting pipes (eq 2.112)")
+Q = _q("Q", (0, 3, -1), "m^3/s", "total flow through the interconnecting pipes", real=True)
 
 # fluid and gas (Table 3.1) ---------------------------------------------------
 rho = _q("rho", (1, -3, 0), "kg/m^3", "oil mass density")

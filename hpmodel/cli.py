@@ -1,6 +1,9 @@
 """The ``hpmodel`` command.
 
 ``hpmodel static``      static properties (Table 3.3) or a load range (Table 3.4)
+``hpmodel damping``     force-velocity characteristics and roll damping moments
+``hpmodel fit``         estimate parameters from measured force-velocity data (Ipopt)
+``hpmodel identify``    the pipe length the thesis leaves unstated, from Table 3.5
 ``hpmodel errata``      the printed equations against the derivation
 ``hpmodel regenerate``  regenerate ``generated/`` (``python -m derive``), or check it
 ``hpmodel reproduce``   every reproduced thesis table and figure, with a report
@@ -18,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hpmodel import configs, errata, params as hp, reproduce as rp, statics, thesis
+from hpmodel import configs, damping, errata, fitting, identification, params as hp, reproduce as rp, statics, thesis
 from hpmodel.model import MODELS
 
 
@@ -78,6 +81,88 @@ def cmd_static(args) -> object:
             for row in statics.load_range(c, p, m, loads, args.ride_height_valve)]
 
 
+def _plot(path: str, x, series: dict, xlabel: str, ylabel: str, points=None) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for label, y in series.items():
+        ax.plot(x, y, label=label)
+    if points is not None:
+        ax.plot(*points, "k.", label="data")
+    ax.set(xlabel=xlabel, ylabel=ylabel)
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _damping_params(args) -> hp.Parameters:
+    p = _parameters(args)
+    overrides = {}
+    if args.pipe_diameter is not None:
+        overrides["pipe.diameter"] = args.pipe_diameter
+    if args.pipes is not None:
+        overrides["pipe.count"] = args.pipes
+    return p.replace(overrides)
+
+
+def cmd_damping(args) -> object:
+    p = _damping_params(args)
+    config = configs.get(args.config)
+    v = damping.parse_velocities(args.velocity)
+    if args.mode == "roll":
+        rows = damping.roll_moment(config, p, args.model, v)
+        series = {"moment [N m]": [r["moment_nm"] for r in rows]}
+        xlabel = "roll velocity [rad/s]"
+    else:
+        rows = damping.characteristics(config, p, args.model, v, "vertical")
+        series = {c.upper(): [r[f"{c}_n"] for r in rows] for c in ("fds", "fdc", "fdl", "fdt")}
+        xlabel = "strut velocity [m/s]"
+    if args.plot:
+        _plot(args.plot, v, series, xlabel, "damping [N or N m]")
+    return rows
+
+
+def cmd_fit(args) -> object:
+    p = _parameters(args)
+    data = fitting.ForceData.from_csv(args.data)
+    names = [n.strip() for n in args.estimate.split(",") if n.strip()]
+    bounds = {}
+    for text in args.bounds or []:
+        key, _, rng = text.partition("=")
+        try:
+            lo, hi = (float(b) for b in rng.split(":"))
+        except ValueError:
+            raise UsageError(f"--bounds {text!r}: use NAME=LOWER:UPPER") from None
+        bounds[key] = (lo, hi)
+    config = configs.get(args.config)
+    result = fitting.fit(config, p, args.model, data, names, bounds)
+    if args.plot:
+        fitted = p.replace(result.estimates)
+        v = np.linspace(min(data.velocity), max(data.velocity), 60)
+        rows = damping.characteristics(config, fitted, args.model, v, data.mode[0])
+        _plot(args.plot, v, {"fitted FDT": [r["fdt_n"] for r in rows]}, "velocity [m/s]", "force [N]",
+              (data.velocity, data.force))
+    return result.as_dict() if args.json else [
+        {"parameter": n, "estimate": result.estimates[n], "standard_error": result.standard_errors[n],
+         "residual_norm": result.residual_norm, "condition_number": result.condition_number}
+        for n in result.names]
+
+
+def cmd_identify(args) -> object:
+    result = identification.identify_pipe_length(_parameters(args))
+    if args.json:
+        return result.as_dict()
+    return [{"config": c["config"], "diameter_m": c["diameter_m"], "velocity_m_per_s": c["velocity_m_per_s"],
+             "thesis": " ".join(f"{t:+.2f}" for t in c["thesis"]),
+             "published": " ".join(f"{t:+.3f}" for t in c["published"])} for c in result.extra["cells"]] + [
+        {"config": f"L = {result.estimates['pipe.length']:.4f} m +- {result.standard_errors['pipe.length']:.4f}",
+         "diameter_m": "", "velocity_m_per_s": "", "thesis": "", "published": result.message}]
+
+
 def cmd_errata(args) -> object:
     return errata.report() if args.json else errata.rows()
 
@@ -122,6 +207,29 @@ def parser() -> argparse.ArgumentParser:
                    help="loads in kN (a,b,c or START:STOP:N); alone: the loads of Table 3.4")
     s.add_argument("--ride-height-valve", action="store_true", help="with --load-range: gas volume held")
     s.set_defaults(run=cmd_static)
+
+    d = sub.add_parser("damping", parents=[common], help="force-velocity characteristics, roll damping moment")
+    d.add_argument("--config", required=True, help=f"one of {', '.join(configs.PRESETS)}")
+    d.add_argument("--mode", choices=damping.MODES, default="vertical")
+    d.add_argument("--velocity", required=True, metavar="V1,V2,...|START:STOP:N",
+                   help="strut velocities [m/s] (vertical) or roll velocities [rad/s] (roll)")
+    d.add_argument("--pipe-diameter", type=float, help="interconnecting pipe diameter [m]")
+    d.add_argument("--pipes", type=int, help="number J of parallel pipes (eq 2.112)")
+    d.add_argument("--model", choices=MODELS, default="derived")
+    d.add_argument("--plot", help="write a PNG plot to this file")
+    d.set_defaults(run=cmd_damping)
+
+    f = sub.add_parser("fit", parents=[common], help="estimate parameters from force-velocity data (Ipopt)")
+    f.add_argument("--config", required=True)
+    f.add_argument("--data", required=True, help="CSV with velocity, force [, mode, weight]")
+    f.add_argument("--estimate", required=True, help=f"comma-separated names from {', '.join(fitting.FITTABLE)}")
+    f.add_argument("--bounds", action="append", metavar="NAME=LOWER:UPPER")
+    f.add_argument("--model", choices=MODELS, default="derived")
+    f.add_argument("--plot", help="write data and fitted curve to this PNG")
+    f.set_defaults(run=cmd_fit)
+
+    i = sub.add_parser("identify", parents=[common], help="identify the pipe length from Table 3.5")
+    i.set_defaults(run=cmd_identify)
 
     e = sub.add_parser("errata", parents=[common], help="printed equations against the derivation")
     e.set_defaults(run=cmd_errata)

@@ -91,6 +91,7 @@ def parameter_values(config: Configuration, p: Parameters) -> dict[str, float]:
         "L_s": p.vehicle.strut_half_track,
         "D": p.pipe.diameter,
         "L_p": p.pipe.length,
+        "J": float(p.pipe.count),
         "rho": p.fluid.density,
         "mu": p.fluid.viscosity,
         "C_d": p.fluid.discharge_coefficient,

@@ -138,10 +138,17 @@ class Pipe(_Group):
     _group = "pipe"
     diameter: float = _field(0.03, "m", "Table 3.1 D")
     length: float = _field(
-        1.5, "m",
-        "not stated; provisional estimate from Table 3.5 (IC-I, D = 12 mm, 0.01 m/s, "
-        "FDL/FDT = -0.42 in the published model); to be identified by least squares",
+        1.539, "m",
+        "not stated; identified from Table 3.5 (published model, Ipopt least squares, "
+        "hpmodel.identification.identify_pipe_length: 1.539 m, standard error 0.0003 m)",
         high=100.0)
+    count: int = _field(1, "1", "section 2.6, eq 2.112: number J of parallel pipes (1 in the thesis' tables)",
+                        high=1000)
+
+    def __post_init__(self):
+        super().__post_init__()
+        if self.count != int(self.count):
+            raise ParameterError(f"pipe.count = {self.count!r} must be a whole number in [1, 1000]")
 
 
 _GROUPS = {"vehicle": Vehicle, "fluid": Fluid, "strut": Strut, "pipe": Pipe}

@@ -5,8 +5,8 @@ figure, and ``report.md`` / ``summary.json`` setting each thesis value beside
 the published model (which should reproduce it) and the derived model (which
 may differ; ``docs/errata.md`` says why).
 
-Reproduced: Tables 3.3, 3.4; Figs 3.2-3.7 (incompressible curves, and the
-compressible vertical rates of Fig 3.3).
+Reproduced: Tables 3.3, 3.4, 3.5; Figs 3.2-3.7 (incompressible curves, and the
+compressible vertical rates of Fig 3.3); Figs 3.9, 3.12(a), 3.13(a), 3.14 (no valves).
 """
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hpmodel import configs, statics, thesis
+from hpmodel import configs, damping, identification, statics, thesis
 from hpmodel.model import MODELS
 from hpmodel.params import Parameters
 
@@ -177,7 +177,57 @@ def figures(out: Path, p: Parameters) -> list[str]:
     return [f"fig_3_{i}" for i in range(2, 8)]
 
 
-def _report(checks: dict[str, list[Check]], figure_names: list[str]) -> str:
+VELOCITIES = np.linspace(0.0, 0.6, 31)
+
+
+def table_3_5(p: Parameters) -> tuple[list[Check], dict]:
+    """Table 3.5 checks (published model, pipe length identified by least squares), absolute 0.03."""
+    result = identification.identify_pipe_length(p)
+    checks = []
+    for cell in result.extra["cells"]:
+        derived = identification.component_ratios(cell["config"], p, "derived", cell["diameter_m"],
+                                                  cell["velocity_m_per_s"])
+        for name, t, pub, der in zip(("FDS/FDT", "FDC/FDT", "FDL/FDT"), cell["thesis"], cell["published"], derived):
+            checks.append(Check(f"{name} {cell['config']} D = {cell['diameter_m']} m, v = "
+                                f"{cell['velocity_m_per_s']} m/s", "Table 3.5", t, pub, float(der), 0.03))
+    return checks, {"pipe_length_m": result.estimates["pipe.length"],
+                    "standard_error_m": result.standard_errors["pipe.length"],
+                    "residual_norm": result.residual_norm}
+
+
+def roll_moment_check(p: Parameters) -> list[Check]:
+    """Section 3.5: IC-IIa roll damping moment is nearly 43 % of IC-I's at 0.6 rad/s."""
+    ratio = {m: damping.roll_moment(configs.get("IC-IIa"), p, m, [0.6])[0]["moment_nm"]
+             / damping.roll_moment(configs.get("IC-I"), p, m, [0.6])[0]["moment_nm"] for m in MODELS}
+    return [Check("roll damping moment IC-IIa / IC-I at 0.6 rad/s", "section 3.5", 0.43,
+                  ratio["published"], ratio["derived"], 0.005)]
+
+
+def damping_figures(out: Path, p: Parameters) -> list[str]:
+    """Figs 3.9, 3.12(a), 3.13(a), 3.14 (no valves) as CSV and PNG."""
+    def fdt(name, m):
+        return [r["fdt_n"] for r in damping.characteristics(configs.get(name), p, m, VELOCITIES)]
+
+    def parts(name):
+        return {c.upper(): _both(lambda m: [r[f"{c}_n"] for r in
+                                            damping.characteristics(configs.get(name), p, m, VELOCITIES)])
+                for c in ("fds", "fdc", "fdl", "fdt")}
+
+    _figure(out, "fig_3_9", "Fig 3.9: vertical force-velocity characteristics", "strut velocity [m/s]",
+            "damping force [kN]", VELOCITIES,
+            {"FDT": {c: _both(lambda m: fdt(c, m)) for c in ("IC-I", "IC-II", "IC-IIa")}})
+    _figure(out, "fig_3_12", "Figs 3.12(a), 3.13(a): damping force components without valve",
+            "strut velocity [m/s]", "force [kN]", VELOCITIES,
+            {"IC-I, IC-II": parts("IC-I"), "IC-IIa": parts("IC-IIa")})
+    _figure(out, "fig_3_14", "Fig 3.14: roll damping moment (no valves)", "roll velocity [rad/s]",
+            "moment [kN m]", VELOCITIES,
+            {"roll damping": {c: _both(lambda m: [r["moment_nm"] for r in
+                                                  damping.roll_moment(configs.get(c), p, m, VELOCITIES)])
+                              for c in ("UC", "IC-I", "IC-II", "IC-IIa")}})
+    return ["fig_3_9", "fig_3_12", "fig_3_14"]
+
+
+def _report(checks: dict[str, list[Check]], figure_names: list[str], pipe: dict) -> str:
     lines = ["# hpmodel reproduction report", "",
              "Each thesis value beside the published model (the printed equations, which should",
              "reproduce it) and the derived model (from the stated assumptions; see docs/errata.md",
@@ -188,9 +238,12 @@ def _report(checks: dict[str, list[Check]], figure_names: list[str]) -> str:
         lines += [f"| {c.item} | {c.source} | {c.thesis:.6g} {c.unit} | {c.published:.6g} | {c.derived:.6g} | "
                   f"{c.tolerance:.3g} | {'yes' if c.ok else '**no**'} |" for c in group]
         lines.append("")
+    lines += ["## Identified", "",
+              f"- pipe length L = {pipe['pipe_length_m']:.4f} m (standard error {pipe['standard_error_m']:.2g} m, "
+              f"residual norm {pipe['residual_norm']:.3g}) from every cell of Table 3.5, published model", ""]
     lines += ["## Figures", ""] + [f"- {n}.png, {n}.csv (published solid, derived dashed)" for n in figure_names]
     lines += ["", "Not reproduced yet: the compressible roll-stiffness curves of Figs 3.4-3.5 (eqs 2.93, 2.94,",
-              "2.104).", ""]
+              "2.104); the damping and interconnection valves (Figs 3.8, 3.10-3.13(b), 3.15, Table 3.6).", ""]
     return "\n".join(lines)
 
 
@@ -200,17 +253,20 @@ def reproduce(out: Path, params: Parameters | None = None) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     checks = {"Table 3.3": table_3_3(p), "Table 3.4 (type I)": table_3_4(p, "IC-I"),
               "Table 3.4 (type II)": table_3_4(p, "IC-II"), "Section 3.2 text": text_checks(p)}
+    checks["Table 3.5"], pipe = table_3_5(p)
+    checks["Section 3.5 text"] = roll_moment_check(p)
     for name, group in checks.items():
         stem = name.lower().replace(" ", "_").replace(".", "_").replace("(", "").replace(")", "")
         _write_csv(out / f"{stem}.csv", list(group[0].as_dict()), [list(c.as_dict().values()) for c in group])
-    names = figures(out, p)
-    (out / "report.md").write_text(_report(checks, names))
+    names = figures(out, p) + damping_figures(out, p)
+    (out / "report.md").write_text(_report(checks, names, pipe))
     summary = {
         "out": str(out),
         "checks": {k: [c.as_dict() for c in v] for k, v in checks.items()},
         "reproduced": sum(c.ok for v in checks.values() for c in v),
         "total": sum(len(v) for v in checks.values()),
         "figures": names,
+        "identified": {"pipe.length": pipe},
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
     return summary

@@ -4,12 +4,12 @@ import sympy as sp
 
 from derive import closed_form, dimensions, published, struts
 from derive.symbols import (
-    A_1, A_3, A_12, A_13, A_FP, C_d, D, FORCE, L_p, L_s, P_40, V_40, mu, n, rho, theta, v, v_l, v_r,
+    A_1, A_3, A_12, A_13, A_FP, C_d, D, FORCE, J, L_p, L_s, P_40, V_40, mu, n, rho, theta, v, v_l, v_r,
     x, x_l, x_r,
 )
 
 A_e = A_1 - A_3
-R = 128 * mu * L_p / (sp.pi * D**4)
+R = 128 * mu * L_p / (sp.pi * D**4 * J)  # J pipes in parallel
 
 
 def _mirror(e):
@@ -52,7 +52,7 @@ def test_dissipation_is_a_sum_of_nonnegative_terms(layout):
         for sv in ({v_l: 1, v_r: -2}, {v_l: -1, v_r: 3}, {v_l: 0.5, v_r: 0.5}):
             val = sp.N(m.pressure_drops[r.name].subs(sv) * m.flows[r.name].subs(sv),
                        subs={A_1: 0.014, A_3: 0.0024, A_12: 6e-5, A_13: 6e-5, C_d: 0.7, rho: 900,
-                             mu: 0.08, L_p: 1.5, D: 0.03})
+                             mu: 0.08, L_p: 1.5, D: 0.03, J: 2})
             assert float(val) >= 0, r.name
 
 
@@ -76,7 +76,7 @@ def test_fdl_is_dissipative_laminar_pipe_force():
     for layout in ("cross_13", "cross_23"):
         fdl = struts.derive(layout).components[("FDL", "l")]
         assert sp.simplify(fdl - R * A_3**2 * v_l) == 0
-        assert sp.simplify(published.EQUATIONS["2.32"].rhs + fdl) == 0
+        assert sp.simplify((published.EQUATIONS["2.32"].rhs + fdl).subs(J, 1)) == 0  # one pipe
 
 
 @pytest.mark.parametrize("layout", list(struts.LAYOUTS))

@@ -64,7 +64,7 @@ def test_printer_is_strict():
 def _numeric_point(rng, symbols):
     """Seeded random values near the thesis operating point for each symbol."""
     base = {"A_1": 0.01434, "A_3": 0.0024, "A_FP": 0.013, "A_12": 6e-5, "A_13": 7e-5, "P_40": 3.7e6,
-            "V_40": 2e-3, "P_a": 1e5, "n": 1.38, "rho": 912, "C_d": 0.7, "mu": 0.082, "L_p": 1.5, "D": 0.02,
+            "V_40": 2e-3, "P_a": 1e5, "n": 1.38, "rho": 912, "C_d": 0.7, "mu": 0.082, "L_p": 1.5, "D": 0.02, "J": 2.0,
             "x_l": 0.02, "x_r": -0.03, "v_l": 0.3, "v_r": -0.4}
     return {s: base[s.name] * rng.uniform(0.7, 1.3) for s in symbols}
 

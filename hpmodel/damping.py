@@ -1,0 +1,104 @@
+"""Force-velocity characteristics and roll damping moments (thesis sections 2.5.3-2.5.5, 3.3-3.5).
+
+Vertical mode: both struts at velocity ``v`` (``v_l = v_r = v``). Roll mode: the struts move
+out of phase, ``v_l = -v``, ``v_r = v``, and the rows describe the right strut. Each row gives
+the total damping force ``FDT = FDS + FDC + FDL`` (eq 2.81) and its components: FDS from the
+orifices of the same strut, FDC from the orifices of the connected strut, FDL from the pipes
+(eqs 2.28-2.32, 2.55-2.57). The roll damping moment per strut pair is evaluated at roll
+velocity ``omega`` (eqs 2.105-2.111).
+
+All forces are evaluated at static equilibrium (``x_l = x_r = 0``) with incompressible oil.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from hpmodel import model as hm
+from hpmodel.configs import Configuration
+from hpmodel.params import Parameters
+
+MODES = ("vertical", "roll")
+COMPONENTS = ("FDS", "FDC", "FDL")
+
+
+class DampingInputError(ValueError):
+    """A velocity list or mode that cannot be evaluated."""
+
+
+def _check_velocities(velocities, name="velocity") -> np.ndarray:
+    v = np.atleast_1d(np.asarray(velocities, dtype=float))
+    if v.size == 0:
+        raise DampingInputError(f"{name}: give at least one value")
+    if not np.all(np.isfinite(v)):
+        raise DampingInputError(f"{name}: every value must be finite, got {v.tolist()}")
+    return v
+
+
+def strut_velocities(mode: str, v: float) -> list[float]:
+    """``[v_l, v_r]`` of ``mode`` at velocity ``v``."""
+    if mode not in MODES:
+        raise DampingInputError(f"unknown mode {mode!r}; valid: {', '.join(MODES)}")
+    return [v, v] if mode == "vertical" else [-v, v]
+
+
+def force_parameters(config: Configuration, params: Parameters, model: str) -> np.ndarray:
+    """The ``p`` input of the generated ``forces_<layout>`` function for ``config``."""
+    return hm.vector(model, f"forces_{config.layout}", "p", hm.values(config, params, model))
+
+
+def characteristics(config: Configuration, params: Parameters, model: str, velocities,
+                    mode: str = "vertical") -> list[dict]:
+    """Damping force components of one strut at each velocity [m/s].
+
+    Returns rows with ``velocity_m_per_s``, ``fds_n``, ``fdc_n``, ``fdl_n``, ``fdt_n``.
+    """
+    name = f"forces_{config.layout}"
+    p = force_parameters(config, params, model)
+    side = 0 if mode == "vertical" else 1
+    rows = []
+    for v in _check_velocities(velocities):
+        out = hm.evaluate(model, name, x=[0.0, 0.0], v=strut_velocities(mode, v), p=p)
+        parts = {c: float(out[c][side]) for c in COMPONENTS}
+        rows.append({"velocity_m_per_s": float(v), "fds_n": parts["FDS"], "fdc_n": parts["FDC"],
+                     "fdl_n": parts["FDL"], "fdt_n": sum(parts.values())})
+    return rows
+
+
+def ratios(rows: list[dict]) -> list[dict]:
+    """FDS/FDT, FDC/FDT and FDL/FDT of each row (Tables 3.5, 3.6)."""
+    return [{"velocity_m_per_s": r["velocity_m_per_s"],
+             **{f"{c}_over_fdt": r[f"{c}_n"] / r["fdt_n"] if r["fdt_n"] else math.nan
+                for c in ("fds", "fdc", "fdl")}} for r in rows]
+
+
+def roll_moment(config: Configuration, params: Parameters, model: str, roll_velocities) -> list[dict]:
+    """Roll damping moment per strut pair [N m] at each roll velocity [rad/s] (Figs 3.14-3.15).
+
+    An anti-roll bar adds no damping (section 3.5), so UC-RB equals UC.
+    """
+    name = f"roll_damping_{config.layout}"
+    vals = hm.values(config, params, model)
+    p = hm.vector(model, name, "p", vals)
+    return [{"roll_velocity_rad_per_s": float(w),
+             "moment_nm": float(hm.evaluate(model, name, omega=w, p=p)["M"][0])}
+            for w in _check_velocities(roll_velocities, "roll velocity")]
+
+
+def parse_velocities(text: str) -> np.ndarray:
+    """Velocities from ``"v1,v2,..."`` or ``"START:STOP:N"`` (START < STOP, N >= 2)."""
+    try:
+        if ":" in text:
+            start, stop, count = text.split(":")
+            start, stop, count = float(start), float(stop), int(count)
+            if not start < stop:
+                raise DampingInputError(f"velocity range {text!r}: START must be below STOP")
+            if count < 2:
+                raise DampingInputError(f"velocity range {text!r}: N must be at least 2")
+            return np.linspace(start, stop, count)
+        return _check_velocities([float(v) for v in text.split(",")])
+    except ValueError as err:
+        if isinstance(err, DampingInputError):
+            raise
+        raise DampingInputError(f"velocities {text!r}: use V1,V2,... or START:STOP:N") from None

@@ -1,0 +1,198 @@
+"""Parameter estimation by least squares with CasADi and Ipopt.
+
+:func:`least_squares` is the core: residuals as a CasADi expression of the unknowns,
+gradients and the Jacobian from CasADi's AD, Ipopt on scaled unknowns with bounds,
+and an identifiability report (rank and condition of the sensitivity matrix,
+correlations, standard errors from ``s^2 (J^T J)^-1``). :func:`fit` applies it to
+measured force-velocity data of any configuration and model.
+"""
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from hpmodel import damping, model as hm
+from hpmodel.configs import Configuration
+from hpmodel.params import Parameters
+
+#: parameters a force-velocity fit can estimate -> the model symbols they set
+FITTABLE = {
+    "pipe.length": ("L_p",),
+    "pipe.diameter": ("D",),
+    "strut.orifice_area": ("A_12", "A_13"),
+    "fluid.discharge_coefficient": ("C_d",),
+    "fluid.density": ("rho",),
+    "fluid.viscosity": ("mu",),
+}
+
+
+class FitError(ValueError):
+    """An ill-posed or unidentifiable estimation request, or a solver failure."""
+
+
+@dataclass
+class FitResult:
+    """Estimates with their uncertainty and the identifiability of the problem."""
+
+    names: list[str]
+    estimates: dict[str, float]
+    standard_errors: dict[str, float]
+    residuals: list[float]
+    residual_norm: float
+    rank: int
+    condition_number: float
+    correlations: list[list[float]]
+    success: bool
+    message: str
+    extra: dict = field(default_factory=dict)
+
+    def as_dict(self) -> dict:
+        return {"estimates": self.estimates, "standard_errors": self.standard_errors,
+                "residual_norm": self.residual_norm, "residuals": self.residuals, "rank": self.rank,
+                "condition_number": self.condition_number, "correlations": self.correlations,
+                "success": self.success, "message": self.message, **self.extra}
+
+
+def _sensitivity(jac: np.ndarray, names: list[str]) -> tuple[int, float, np.ndarray]:
+    """Rank, condition number and correlation matrix of the (scaled) sensitivity matrix."""
+    for j, name in enumerate(names):
+        if not np.any(jac[:, j]):
+            raise FitError(f"parameter {name!r} has no effect on these residuals (zero sensitivity): "
+                           "it cannot be identified from these data")
+    s = np.linalg.svd(jac, compute_uv=False)
+    rank = int(np.sum(s > s[0] * 1e-10))
+    cond = float(s[0] / s[-1]) if s[-1] > 0 else float("inf")
+    norm = jac / np.linalg.norm(jac, axis=0)
+    corr = norm.T @ norm
+    if rank < len(names):
+        i, j = max(((i, j) for i in range(len(names)) for j in range(i + 1, len(names))),
+                   key=lambda ij: abs(corr[ij]))
+        raise FitError(f"parameters {names[i]!r} and {names[j]!r} are not separately identifiable "
+                       f"(sensitivity rank {rank} < {len(names)}, correlation {corr[i, j]:+.6f})")
+    return rank, cond, corr
+
+
+def least_squares(residual_fn, names: list[str], x0, lower, upper) -> FitResult:
+    """Minimise ``0.5 |r(theta)|^2`` over ``theta`` within bounds, by Ipopt.
+
+    Parameters
+    ----------
+    residual_fn : callable
+        Maps a CasADi ``SX`` vector ``theta`` (in the units of ``x0``) to the residual vector.
+    names, x0, lower, upper
+        Names, start values and bounds of the unknowns (finite, ``lower < upper``).
+    """
+    x0, lower, upper = (np.asarray(a, dtype=float) for a in (x0, lower, upper))
+    for name, a, lo, hi in zip(names, x0, lower, upper):
+        if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
+            raise FitError(f"bounds of {name!r} must be finite with lower < upper, got [{lo}, {hi}]")
+        if not lo <= a <= hi:
+            raise FitError(f"start value of {name!r} = {a} lies outside its bounds [{lo}, {hi}]")
+    scale = np.where(x0 != 0, np.abs(x0), np.maximum(np.abs(lower), np.abs(upper)))
+    z = ca.SX.sym("z", len(names))
+    r = residual_fn(z * scale)
+    jac_fn = ca.Function("residual_jacobian", [z], [r, ca.jacobian(r, z)])
+    _, jac0 = (np.array(m.full()) for m in jac_fn(np.ones(len(names))))
+    _sensitivity(jac0, names)
+    solver = ca.nlpsol("fit", "ipopt", {"x": z, "f": 0.5 * ca.sumsqr(r)},
+                       {"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False, "ipopt.tol": 1e-12})
+    sol = solver(x0=np.ones(len(names)), lbx=lower / scale, ubx=upper / scale)
+    stats = solver.stats()
+    zs = np.array(sol["x"].full()).ravel()
+    res, jac = (np.array(m.full()) for m in jac_fn(zs))
+    res = res.ravel()
+    if not np.all(np.isfinite(res)):
+        raise FitError(f"Ipopt ended at a point where the residuals are not finite ({stats['return_status']})")
+    rank, cond, corr = _sensitivity(jac, names)
+    dof = max(len(res) - len(names), 1)
+    cov = (res @ res / dof) * np.linalg.inv(jac.T @ jac)
+    se = np.sqrt(np.diag(cov)) * scale
+    return FitResult(
+        names=list(names),
+        estimates={n: float(v) for n, v in zip(names, zs * scale)},
+        standard_errors={n: float(v) for n, v in zip(names, se)},
+        residuals=res.tolist(), residual_norm=float(np.linalg.norm(res)), rank=rank,
+        condition_number=cond, correlations=corr.round(6).tolist(),
+        success=bool(stats["success"]), message=str(stats["return_status"]))
+
+
+@dataclass
+class ForceData:
+    """Measured force-velocity points of one strut."""
+
+    velocity: np.ndarray
+    force: np.ndarray
+    mode: list[str]
+    weight: np.ndarray
+
+    @classmethod
+    def from_csv(cls, path: str | Path) -> "ForceData":
+        """Read columns ``velocity`` [m/s], ``force`` [N], optional ``mode`` and ``weight``."""
+        with open(path, newline="") as fh:
+            rows = list(csv.DictReader(fh))
+        if not rows:
+            raise FitError(f"{path}: no data rows (need a header with velocity,force and one row at least)")
+        missing = {"velocity", "force"} - set(rows[0])
+        if missing:
+            raise FitError(f"{path}: missing column(s) {', '.join(sorted(missing))}; "
+                           "columns are velocity, force and optionally mode, weight")
+        try:
+            velocity = np.array([float(r["velocity"]) for r in rows])
+            force = np.array([float(r["force"]) for r in rows])
+            weight = np.array([float(r.get("weight") or 1.0) for r in rows])
+        except ValueError as err:
+            raise FitError(f"{path}: {err}") from None
+        mode = [r.get("mode") or "vertical" for r in rows]
+        for m in set(mode):
+            damping.strut_velocities(m, 0.0)
+        if not (np.all(np.isfinite(velocity)) and np.all(np.isfinite(force))):
+            raise FitError(f"{path}: velocity and force must be finite numbers")
+        if np.any(weight < 0):
+            raise FitError(f"{path}: weights must be non-negative")
+        return cls(velocity, force, mode, weight)
+
+
+def fit(config: Configuration, params: Parameters, model: str, data: ForceData,
+        names: list[str], bounds: dict[str, tuple[float, float]] | None = None) -> FitResult:
+    """Estimate the parameters ``names`` (from :data:`FITTABLE`) from force-velocity data.
+
+    The model force is the total damping force FDT of one strut (vertical rows: both struts
+    at the row's velocity; roll rows: out of phase), evaluated with the other parameters
+    from ``params``. Bounds default to a factor 10 either side of the current value.
+    """
+    unknown = [n for n in names if n not in FITTABLE]
+    if unknown or not names:
+        raise FitError(f"cannot estimate {unknown or 'nothing'}; choose from {', '.join(FITTABLE)}")
+    if len(set(names)) != len(names):
+        raise FitError(f"parameters named twice in {names}")
+    if len(data.velocity) <= len(names):
+        raise FitError(f"{len(data.velocity)} data points cannot determine {len(names)} parameter(s)")
+    hm.check_model(model)
+    base = hm.values(config, params, model)
+    x0 = np.array([base[FITTABLE[n][0]] for n in names])  # the value the model uses now
+    bounds = bounds or {}
+    lower = np.array([bounds.get(n, (v / 10, v * 10))[0] for n, v in zip(names, x0)])
+    upper = np.array([bounds.get(n, (v / 10, v * 10))[1] for n, v in zip(names, x0)])
+    name = f"forces_{config.layout}"
+    labels = hm.labels(model, name, "p")
+    f = hm.function(model, name)
+    side = [0 if m == "vertical" else 1 for m in data.mode]
+    sqrt_w = np.sqrt(data.weight)
+
+    def residual(theta):
+        symbol_values = dict(base)
+        for n, t in zip(names, ca.vertsplit(theta)):
+            symbol_values.update({s: t for s in FITTABLE[n]})
+        p = ca.vertcat(*[symbol_values[k] for k in labels])
+        out = []
+        for v, m, s, w, y in zip(data.velocity, data.mode, side, sqrt_w, data.force):
+            res = f(x=[0, 0], v=damping.strut_velocities(m, v), p=p)
+            fdt = sum(res[c][s] for c in damping.COMPONENTS)
+            out.append(w * (fdt - y))
+        return ca.vertcat(*out)
+
+    return least_squares(residual, names, x0, lower, upper)

@@ -1,0 +1,102 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Damping: force-velocity components, pipes, roll damping, identification (sections 2.5-2.6, 3.3-3.5)
+#
+# Both models side by side. The published FDL carries the printed sign (negative); the
+# derived FDL is dissipative (positive): a laminar pipe can only take energy out
+# (`docs/errata.md`, eqs 2.24, 2.32, 2.57).
+
+# %%
+import matplotlib.pyplot as plt
+import numpy as np
+
+from hpmodel import configs, damping, fitting, identification
+from hpmodel.params import Parameters
+
+p = Parameters()
+MODELS = ("published", "derived")
+v = np.linspace(0.0, 0.6, 31)
+
+# %% [markdown]
+# ## Figs 3.9, 3.12(a), 3.13(a): vertical force-velocity characteristics without valves
+
+# %%
+fig, axes = plt.subplots(1, 3, figsize=(15, 4))
+for name in ("IC-I", "IC-II", "IC-IIa"):
+    for m, style in zip(MODELS, ("-", "--")):
+        axes[0].plot(v, [r["fdt_n"] / 1e3 for r in damping.characteristics(configs.get(name), p, m, v)],
+                     style, label=f"{name} {m}")
+axes[0].set_title("Fig 3.9: FDT")
+for ax, name in zip(axes[1:], ("IC-I", "IC-IIa")):
+    for m, style in zip(MODELS, ("-", "--")):
+        rows = damping.characteristics(configs.get(name), p.replace({"pipe.diameter": 0.012}), m, v)
+        for c in ("fds", "fdc", "fdl", "fdt"):
+            ax.plot(v, [r[f"{c}_n"] / 1e3 for r in rows], style, label=f"{c.upper()} {m}")
+    ax.set_title(f"{name} components, D = 12 mm")
+for ax in axes:
+    ax.set(xlabel="strut velocity [m/s]", ylabel="force [kN]")
+    ax.legend(fontsize=6)
+
+# %% [markdown]
+# ## Table 3.5 and the pipe length the thesis does not state
+#
+# Ipopt fits `L` to every cell of Table 3.5 in the published model.
+
+# %%
+result = identification.identify_pipe_length(p)
+print(f"L = {result.estimates['pipe.length']:.4f} m, standard error {result.standard_errors['pipe.length']:.2g} m, "
+      f"residual norm {result.residual_norm:.3g}, {result.message}")
+for cell in result.extra["cells"]:
+    derived = [float(x) for x in identification.component_ratios(cell["config"], p, "derived",
+                                                                 cell["diameter_m"], cell["velocity_m_per_s"])]
+    print(f"{cell['config']:7s} D={cell['diameter_m']:5.3f} v={cell['velocity_m_per_s']:4.2f}  thesis "
+          + " ".join(f"{x:+.2f}" for x in cell["thesis"]) + "  published "
+          + " ".join(f"{x:+.3f}" for x in cell["published"]) + "  derived " + " ".join(f"{x:+.3f}" for x in derived))
+
+# %% [markdown]
+# ## Fig 3.14: roll damping moment against roll velocity
+
+# %%
+w = np.linspace(0.0, 0.6, 31)
+fig, ax = plt.subplots(figsize=(6, 4))
+for name in ("UC", "IC-I", "IC-II", "IC-IIa"):
+    for m, style in zip(MODELS, ("-", "--")):
+        ax.plot(w, [r["moment_nm"] / 1e3 for r in damping.roll_moment(configs.get(name), p, m, w)], style,
+                label=f"{name} {m}")
+ax.set(xlabel="roll velocity [rad/s]", ylabel="roll damping moment [kN m]")
+ax.legend(fontsize=7)
+ratio = (damping.roll_moment(configs.get("IC-IIa"), p, "derived", [0.6])[0]["moment_nm"]
+         / damping.roll_moment(configs.get("IC-I"), p, "derived", [0.6])[0]["moment_nm"])
+print(f"IC-IIa / IC-I at 0.6 rad/s: {ratio:.3f} (section 3.5: nearly 43 %)")
+
+# %% [markdown]
+# The printed moments (eqs 2.107, 2.109, 2.111) have the dimension of a force: the
+# derived moment `L_s (F_r - F_l)` is `2 L_s = 1.6 m` times larger.
+#
+# ## Fitting parameters to force-velocity data
+#
+# Synthetic data from the derived model (true `L = 3 m`, orifice area `5e-5 m^2`, 0.5 % noise),
+# then the fit by Ipopt with the identifiability report.
+
+# %%
+rng = np.random.default_rng(1)
+narrow = p.replace({"pipe.diameter": 0.009})
+vel = np.linspace(0.005, 0.3, 25)
+truth = narrow.replace({"pipe.length": 3.0, "strut.orifice_area": 5e-5})
+force = np.array([r["fdt_n"] for r in damping.characteristics(configs.get("IC-I"), truth, "derived", vel)])
+force *= 1 + 0.005 * rng.standard_normal(len(vel))
+data = fitting.ForceData(vel, force, ["vertical"] * len(vel), 1 / force**2)
+fit = fitting.fit(configs.get("IC-I"), narrow, "derived", data, ["pipe.length", "strut.orifice_area"])
+print(fit.estimates, fit.standard_errors, f"rank {fit.rank}, condition {fit.condition_number:.3g}")
