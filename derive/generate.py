@@ -23,8 +23,8 @@ import sympy as sp
 from derive import closed_form, errata, laws, published, struts
 from derive.emit import SymbolicFunction, emit_module, input_port, output_port, stamp
 from derive.symbols import (
-    A_1, A_3, A_12, A_13, A_FP, A_e, C_d, D, E, J, L_p, L_s, P_4, P_40, P_C, P_a, V_2, V_40, V_C, W, g,
-    N_u, mu, n, omega, rho, theta, v_l, v_r, x, x_0, x_l, x_r,
+    A_1, A_3, A_12, A_13, A_FP, A_e, C_d, D, E, G_v, J, L_p, L_s, N_u, P_4, P_40, P_C, P_a, P_ch, P_cl,
+    V_2, V_40, V_C, W, dp, eps_v, g, mu, n, omega, rho, theta, v_l, v_r, x, x_0, x_l, x_r,
 )
 
 FORCE_PARAMETERS = (A_1, A_3, A_FP, A_12, A_13, P_40, V_40, P_a, n, rho, C_d, mu, L_p, D, J)
@@ -88,6 +88,17 @@ def roll_damping(layout: str, model: str) -> SymbolicFunction:
         (input_port("omega", (omega,), "roll velocity"),
          input_port("p", FORCE_PARAMETERS + (L_s, N_u), "parameters")),
         (output_port("M", {"M_d": moment}, "N m", "roll damping moment"),))
+
+
+def damping_valve() -> SymbolicFunction:
+    """Shim-stack damping valve: total flow area against pressure drop, exact and smooth (eq 3.6)."""
+    args = (dp, A_12, G_v, P_cl, P_ch)
+    return SymbolicFunction(
+        "damping_valve", "Total flow area of orifices and damping valve (eq 3.6), exact and smooth.",
+        (input_port("dp", (dp,), "pressure drop across the main piston"),
+         input_port("p", (A_12, G_v, P_cl, P_ch, eps_v), "orifice area, area ratio, thresholds, smoothing")),
+        (output_port("area", {"exact": laws.damping_valve_area(*args),
+                              "smooth": laws.damping_valve_area(*args, eps=eps_v)}, "m^2", "total flow area"),))
 
 
 def design(model: str) -> SymbolicFunction:
@@ -160,7 +171,7 @@ def model_module(model: str) -> str:
     """Source of ``generated/<model>.py``."""
     functions = [forces(lay, model) for lay in struts.LAYOUTS]
     functions += [roll_damping(lay, model) for lay in struts.LAYOUTS]
-    functions += [design(model), operating_point(model)]
+    functions += [damping_valve(), design(model), operating_point(model)]
     functions += [statics(lay, model) for lay in struts.LAYOUTS]
     functions += [compressible_rate(model, t) for t in STRUT_TYPES]
     doc = (f"CasADi builders of the {model} model of hpmodel.\n\n"

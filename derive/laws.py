@@ -39,6 +39,35 @@ def orifice_pressure_drop(flow, area, cd, rho):
     return rho * flow * sp.Abs(flow) / (2 * cd**2 * area**2)
 
 
+def smooth_unit_clamp(u, eps):
+    """``min(max(u, 0), 1)`` smoothed over a width ``eps``: C-infinity, exact as ``eps -> 0``.
+
+    ``0.5 (u + sqrt(u^2 + eps^2)) - 0.5 ((u - 1) + sqrt((u - 1)^2 + eps^2))``; it differs from
+    the clamp by at most ``eps / 2`` at the corners and by ``O(eps^2)`` away from them.
+    """
+    return (u + sp.sqrt(u**2 + eps**2)) / 2 - ((u - 1) + sp.sqrt((u - 1)**2 + eps**2)) / 2
+
+
+def damping_valve_area(dp, area, ratio, p_low, p_high, eps=None):
+    """Total flow area of orifices and shim-stack valve against the pressure drop (eq 3.6) [m^2].
+
+    ``area`` below ``p_low``; ``ratio * area`` above ``p_high``; in between the printed cosine
+    ``-(N a) cos(pi (|dp| - p_low)/(p_high - p_low)) + (N + 1) a`` with ``N = (ratio - 1)/2``
+    (so that the full opening is ``(2N + 1) a``). Identical in compression and extension.
+    With ``eps`` the piecewise opening is replaced by its smooth form, the cosine of a
+    :func:`smooth_unit_clamp` of the normalised drop.
+    """
+    half = (ratio - 1) / 2
+    u = (sp.Abs(dp) - p_low) / (p_high - p_low)
+    if eps is not None:
+        return area + half * area * (1 - sp.cos(sp.pi * smooth_unit_clamp(u, eps)))
+    return sp.Piecewise(
+        (area, u < 0),
+        (-half * area * sp.cos(sp.pi * u) + (half + 1) * area, u < 1),
+        (ratio * area, True),
+    )
+
+
 def pipe_resistance(diameter, length, mu):
     """Hagen-Poiseuille resistance ``128 mu L / (pi D^4)`` [Pa s/m^3] (eq 2.18)."""
     return 128 * mu * length / (sp.pi * diameter**4)

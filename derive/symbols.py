@@ -76,6 +76,13 @@ V_2 = _q("V_2", VOLUME, "m^3", "oil volume of chamber 2 (compressible rates)")
 g = _q("g", (0, 1, -2), "m/s^2", "gravitational acceleration")
 N_u = _q("N_u", NONE, "1", "number of struts on each side")
 
+# valves (eq 3.6) --------------------------------------------------------------
+G_v = _q("G_v", NONE, "1", "damping-valve area ratio: full opening over orifice area (section 3.3)")
+P_cl = _q("P_cl", PRESSURE, "Pa", "pressure drop at which the valve starts to move")
+P_ch = _q("P_ch", PRESSURE, "Pa", "pressure drop at which the valve reaches its end position")
+eps_v = _q("eps_v", NONE, "1", "width of the smooth valve law, in units of P_ch - P_cl")
+dp = _q("dp", PRESSURE, "Pa", "pressure drop across a restriction", real=True)
+
 # static operating point ----------------------------------------------------
 P_40 = _q("P_40", PRESSURE, "Pa", "absolute gas pressure at static equilibrium")
 V_40 = _q("V_40", VOLUME, "m^3", "gas volume at static equilibrium")

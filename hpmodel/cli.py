@@ -21,7 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
-from hpmodel import configs, damping, errata, fitting, identification, params as hp, reproduce as rp, statics, thesis
+from hpmodel import (configs, damping, errata, fitting, identification, params as hp, reproduce as rp, statics,
+                     thesis, valves)
 from hpmodel.model import MODELS
 
 
@@ -113,12 +114,15 @@ def cmd_damping(args) -> object:
     p = _damping_params(args)
     config = configs.get(args.config)
     v = damping.parse_velocities(args.velocity)
+    valve = None
+    if args.valve == "damping":
+        valve = valves.DampingValve(area_ratio=args.area_ratio, law=args.valve_law)
     if args.mode == "roll":
-        rows = damping.roll_moment(config, p, args.model, v)
+        rows = damping.roll_moment(config, p, args.model, v, valve)
         series = {"moment [N m]": [r["moment_nm"] for r in rows]}
         xlabel = "roll velocity [rad/s]"
     else:
-        rows = damping.characteristics(config, p, args.model, v, "vertical")
+        rows = damping.characteristics(config, p, args.model, v, "vertical", valve)
         series = {c.upper(): [r[f"{c}_n"] for r in rows] for c in ("fds", "fdc", "fdl", "fdt")}
         xlabel = "strut velocity [m/s]"
     if args.plot:
@@ -215,6 +219,10 @@ def parser() -> argparse.ArgumentParser:
                    help="strut velocities [m/s] (vertical) or roll velocities [rad/s] (roll)")
     d.add_argument("--pipe-diameter", type=float, help="interconnecting pipe diameter [m]")
     d.add_argument("--pipes", type=int, help="number J of parallel pipes (eq 2.112)")
+    d.add_argument("--valve", choices=("none", "damping"), default="none",
+                   help="damping: shim-stack valve in the main piston (eq 3.6)")
+    d.add_argument("--area-ratio", type=float, default=2.5, help="damping valve area ratio G (Fig 3.8: 2-3)")
+    d.add_argument("--valve-law", choices=valves.LAWS, default="exact", help="exact (eq 3.6) or smooth")
     d.add_argument("--model", choices=MODELS, default="derived")
     d.add_argument("--plot", help="write a PNG plot to this file")
     d.set_defaults(run=cmd_damping)

@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from hpmodel import model as hm
+from hpmodel import model as hm, valves
 from hpmodel.configs import Configuration
 from hpmodel.params import Parameters
 
@@ -43,23 +43,30 @@ def strut_velocities(mode: str, v: float) -> list[float]:
     return [v, v] if mode == "vertical" else [-v, v]
 
 
-def force_parameters(config: Configuration, params: Parameters, model: str) -> np.ndarray:
-    """The ``p`` input of the generated ``forces_<layout>`` function for ``config``."""
-    return hm.vector(model, f"forces_{config.layout}", "p", hm.values(config, params, model))
+def _parameters(config: Configuration, params: Parameters, model: str, name: str, velocities,
+                valve: valves.DampingValve | None) -> np.ndarray:
+    """The ``p`` input of generated function ``name``; with a valve, ``A_12`` is its open area."""
+    vals = hm.values(config, params, model)
+    if valve is not None:
+        vals["A_12"], _ = valves.effective_area(valve, config, params,
+                                                valves.orifice_flow(config, params, velocities))
+    return hm.vector(model, name, "p", vals)
 
 
 def characteristics(config: Configuration, params: Parameters, model: str, velocities,
-                    mode: str = "vertical") -> list[dict]:
+                    mode: str = "vertical", valve: valves.DampingValve | None = None) -> list[dict]:
     """Damping force components of one strut at each velocity [m/s].
 
+    With ``valve``, the 1-2 orifices carry a shim-stack damping valve (eq 3.6).
     Returns rows with ``velocity_m_per_s``, ``fds_n``, ``fdc_n``, ``fdl_n``, ``fdt_n``.
     """
     name = f"forces_{config.layout}"
-    p = force_parameters(config, params, model)
     side = 0 if mode == "vertical" else 1
     rows = []
     for v in _check_velocities(velocities):
-        out = hm.evaluate(model, name, x=[0.0, 0.0], v=strut_velocities(mode, v), p=p)
+        state = strut_velocities(mode, v)
+        p = _parameters(config, params, model, name, state, valve)
+        out = hm.evaluate(model, name, x=[0.0, 0.0], v=state, p=p)
         parts = {c: float(out[c][side]) for c in COMPONENTS}
         rows.append({"velocity_m_per_s": float(v), "fds_n": parts["FDS"], "fdc_n": parts["FDC"],
                      "fdl_n": parts["FDL"], "fdt_n": sum(parts.values())})
@@ -73,17 +80,20 @@ def ratios(rows: list[dict]) -> list[dict]:
                 for c in ("fds", "fdc", "fdl")}} for r in rows]
 
 
-def roll_moment(config: Configuration, params: Parameters, model: str, roll_velocities) -> list[dict]:
+def roll_moment(config: Configuration, params: Parameters, model: str, roll_velocities,
+                valve: valves.DampingValve | None = None) -> list[dict]:
     """Roll damping moment per strut pair [N m] at each roll velocity [rad/s] (Figs 3.14-3.15).
 
     An anti-roll bar adds no damping (section 3.5), so UC-RB equals UC.
     """
     name = f"roll_damping_{config.layout}"
-    vals = hm.values(config, params, model)
-    p = hm.vector(model, name, "p", vals)
-    return [{"roll_velocity_rad_per_s": float(w),
-             "moment_nm": float(hm.evaluate(model, name, omega=w, p=p)["M"][0])}
-            for w in _check_velocities(roll_velocities, "roll velocity")]
+    half_track = params.vehicle.strut_half_track
+    rows = []
+    for w in _check_velocities(roll_velocities, "roll velocity"):
+        p = _parameters(config, params, model, name, strut_velocities("roll", half_track * w), valve)
+        rows.append({"roll_velocity_rad_per_s": float(w),
+                     "moment_nm": float(hm.evaluate(model, name, omega=w, p=p)["M"][0])})
+    return rows
 
 
 def parse_velocities(text: str) -> np.ndarray:

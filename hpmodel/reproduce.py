@@ -6,7 +6,7 @@ the published model (which should reproduce it) and the derived model (which
 may differ; ``docs/errata.md`` says why).
 
 Reproduced: Tables 3.3, 3.4, 3.5; Figs 3.2-3.7 (incompressible curves, and the
-compressible vertical rates of Fig 3.3); Figs 3.9, 3.12(a), 3.13(a), 3.14 (no valves).
+compressible vertical rates of Fig 3.3); Figs 3.8 (damping valve), 3.9, 3.12(a), 3.13(a), 3.14.
 """
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hpmodel import configs, damping, identification, statics, thesis
+from hpmodel import configs, damping, identification, statics, thesis, valves
 from hpmodel.model import MODELS
 from hpmodel.params import Parameters
 
@@ -110,7 +110,7 @@ def _figure(out: Path, name: str, title: str, xlabel: str, ylabel: str, x, serie
     import matplotlib.pyplot as plt
 
     header, columns = [xlabel], [np.asarray(x)]
-    fig, axes = plt.subplots(1, len(series), figsize=(5.5 * len(series), 4), squeeze=False)
+    fig, axes = plt.subplots(1, len(series), figsize=(max(7.5, 5.5 * len(series)), 4), squeeze=False)
     for ax, (panel, curves) in zip(axes[0], series.items()):
         for label, by_model in curves.items():
             for model, style in (("published", "-"), ("derived", "--")):
@@ -204,9 +204,9 @@ def roll_moment_check(p: Parameters) -> list[Check]:
 
 
 def damping_figures(out: Path, p: Parameters) -> list[str]:
-    """Figs 3.9, 3.12(a), 3.13(a), 3.14 (no valves) as CSV and PNG."""
-    def fdt(name, m):
-        return [r["fdt_n"] for r in damping.characteristics(configs.get(name), p, m, VELOCITIES)]
+    """Figs 3.8, 3.9, 3.12(a), 3.13(a), 3.14 as CSV and PNG."""
+    def fdt(name, m, valve=None):
+        return [r["fdt_n"] for r in damping.characteristics(configs.get(name), p, m, VELOCITIES, valve=valve)]
 
     def parts(name):
         return {c.upper(): _both(lambda m: [r[f"{c}_n"] for r in
@@ -219,12 +219,24 @@ def damping_figures(out: Path, p: Parameters) -> list[str]:
     _figure(out, "fig_3_12", "Figs 3.12(a), 3.13(a): damping force components without valve",
             "strut velocity [m/s]", "force [kN]", VELOCITIES,
             {"IC-I, IC-II": parts("IC-I"), "IC-IIa": parts("IC-IIa")})
-    _figure(out, "fig_3_14", "Fig 3.14: roll damping moment (no valves)", "roll velocity [rad/s]",
-            "moment [kN m]", VELOCITIES,
-            {"roll damping": {c: _both(lambda m: [r["moment_nm"] for r in
-                                                  damping.roll_moment(configs.get(c), p, m, VELOCITIES)])
-                              for c in ("UC", "IC-I", "IC-II", "IC-IIa")}})
-    return ["fig_3_9", "fig_3_12", "fig_3_14"]
+    curves = {c: _both(lambda m: [r["moment_nm"] for r in damping.roll_moment(configs.get(c), p, m, VELOCITIES)])
+              for c in ("UC", "IC-I", "IC-II", "IC-IIa")}
+    curves["UC, damping valves"] = _both(lambda m: [r["moment_nm"] for r in damping.roll_moment(
+        configs.get("UC"), p, m, VELOCITIES, valves.DampingValve())])
+    _figure(out, "fig_3_14", "Fig 3.14: roll damping moment", "roll velocity [rad/s]", "moment [kN m]",
+            VELOCITIES, {"roll damping": curves})
+    uc = configs.get("UC")
+    drops = np.linspace(0.0, 3e6, 61)
+    ratios = (2.0, 2.5, 3.0)
+    _figure(out, "fig_3_8a", "Fig 3.8(a): total flow area of the UC strut's damping valve (eq 3.6)",
+            "pressure drop [Pa]", "flow area [m^2]", drops,
+            {"flow area": {f"G = {g}": {m: valves.area(valves.DampingValve(area_ratio=g), uc, p, drops)
+                                        for m in MODELS} for g in ratios}}, scale=1.0)
+    fv = {f"G = {g}": _both(lambda m: fdt("UC", m, valves.DampingValve(area_ratio=g))) for g in ratios}
+    fv["no valve"] = _both(lambda m: fdt("UC", m))
+    _figure(out, "fig_3_8b", "Fig 3.8(b): force-velocity characteristics of the UC strut with damping valves",
+            "strut velocity [m/s]", "damping force [kN]", VELOCITIES, {"FDT": fv})
+    return ["fig_3_8a", "fig_3_8b", "fig_3_9", "fig_3_12", "fig_3_14"]
 
 
 def _report(checks: dict[str, list[Check]], figure_names: list[str], pipe: dict) -> str:
@@ -243,7 +255,7 @@ def _report(checks: dict[str, list[Check]], figure_names: list[str], pipe: dict)
               f"residual norm {pipe['residual_norm']:.3g}) from every cell of Table 3.5, published model", ""]
     lines += ["## Figures", ""] + [f"- {n}.png, {n}.csv (published solid, derived dashed)" for n in figure_names]
     lines += ["", "Not reproduced yet: the compressible roll-stiffness curves of Figs 3.4-3.5 (eqs 2.93, 2.94,",
-              "2.104); the damping and interconnection valves (Figs 3.8, 3.10-3.13(b), 3.15, Table 3.6).", ""]
+              "2.104); the normally-open interconnection valve (Figs 3.10-3.13(b), 3.15, Table 3.6).", ""]
     return "\n".join(lines)
 
 

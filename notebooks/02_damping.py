@@ -50,6 +50,30 @@ for ax in axes:
     ax.legend(fontsize=6)
 
 # %% [markdown]
+# ## Fig 3.8: shim-stack damping valve in the UC strut (eq 3.6)
+#
+# The opening depends on the pressure drop, which depends on the opening; each point is
+# the root of that implicit relation (CasADi rootfinder), for the exact law and its smooth form.
+
+# %%
+from hpmodel import valves
+
+uc = configs.get("UC")
+fig, axes = plt.subplots(1, 2, figsize=(12, 4))
+for g in (2.0, 2.5, 3.0):
+    exact, smooth = valves.DampingValve(area_ratio=g), valves.DampingValve(area_ratio=g, law="smooth")
+    drops = np.linspace(0, 3e6, 61)
+    axes[0].plot(drops / 1e6, valves.area(exact, uc, p, drops) * 1e4, label=f"G = {g}")
+    axes[0].plot(drops / 1e6, valves.area(smooth, uc, p, drops) * 1e4, ":", label=f"G = {g} smooth")
+    axes[1].plot(v, [r["fdt_n"] / 1e3 for r in damping.characteristics(uc, p, "derived", v, valve=exact)],
+                 label=f"G = {g}")
+axes[1].plot(v, [r["fdt_n"] / 1e3 for r in damping.characteristics(uc, p, "derived", v)], "k--", label="no valve")
+axes[0].set(xlabel="pressure drop [MPa]", ylabel="total flow area [cm^2]", title="Fig 3.8(a)")
+axes[1].set(xlabel="strut velocity [m/s]", ylabel="FDT [kN]", title="Fig 3.8(b)")
+for ax in axes:
+    ax.legend(fontsize=7)
+
+# %% [markdown]
 # ## Table 3.5 and the pipe length the thesis does not state
 #
 # Ipopt fits `L` to every cell of Table 3.5 in the published model.
