@@ -10,6 +10,7 @@
 * ``compressible_rate_type_<t>(p, x, P_4)``: compressible vertical rate and the
   residual whose root is the gas pressure (eqs 2.70, 2.73, 2.79).
 
+``generated/common.py`` holds the laws both models share (the damping valve, eq 3.6);
 ``generated/errata.py`` holds the errata report as data; ``docs/errata.md``
 renders it.
 """
@@ -171,7 +172,7 @@ def model_module(model: str) -> str:
     """Source of ``generated/<model>.py``."""
     functions = [forces(lay, model) for lay in struts.LAYOUTS]
     functions += [roll_damping(lay, model) for lay in struts.LAYOUTS]
-    functions += [damping_valve(), design(model), operating_point(model)]
+    functions += [design(model), operating_point(model)]
     functions += [statics(lay, model) for lay in struts.LAYOUTS]
     functions += [compressible_rate(model, t) for t in STRUT_TYPES]
     doc = (f"CasADi builders of the {model} model of hpmodel.\n\n"
@@ -194,6 +195,8 @@ def files() -> dict[str, str]:
     return {
         "generated/__init__.py": stamp(_INIT) + _INIT,
         **{f"generated/{m}.py": model_module(m) for m in MODELS},
+        "generated/common.py": emit_module(
+            "CasADi builders of the laws both models share (valve laws).\n", [damping_valve()]),
         "generated/errata.py": errata_module(report),
         "docs/errata.md": stamp(md, "<!--", " -->") + md,
     }

@@ -19,6 +19,8 @@ from hpmodel.configs import Configuration
 from hpmodel.params import Parameters
 
 MODELS = ("derived", "published")
+#: generated module of the laws both models share
+COMMON = "common"
 
 
 class ModelError(RuntimeError):
@@ -33,8 +35,9 @@ def check_model(model: str) -> None:
 
 @cache
 def module(model: str):
-    """The generated module of ``model``, after checking its stamp."""
-    check_model(model)
+    """The generated module of ``model`` (or :data:`COMMON`), after checking its stamp."""
+    if model != COMMON:
+        check_model(model)
     mod = importlib.import_module(f"hpmodel.generated.{model}")
     text = Path(mod.__file__).read_text()
     problems = stamp.content_problems(text)

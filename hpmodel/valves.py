@@ -115,7 +115,7 @@ def area(valve: DampingValve, config: Configuration, params: Parameters, drops) 
     """Total flow area [m^2] at each pressure drop [Pa] (eq 3.6, Fig 3.8(a))."""
     p = _valve_p(valve, config, params)
     index = LAWS.index(valve.law)
-    return np.array([hm.evaluate("derived", "damping_valve", dp=d, p=p)["area"][index] for d in drops])
+    return np.array([hm.evaluate(hm.COMMON, "damping_valve", dp=d, p=p)["area"][index] for d in drops])
 
 
 def effective_area(valve: DampingValve, config: Configuration, params: Parameters, flow: float) -> tuple[float, float]:
@@ -126,7 +126,7 @@ def effective_area(valve: DampingValve, config: Configuration, params: Parameter
     if target == 0:
         return p[0], 0.0
     d = ca.SX.sym("dp")
-    a = hm.function("derived", "damping_valve")(d, p)[LAWS.index(valve.law)]
+    a = hm.function(hm.COMMON, "damping_valve")(d, p)[LAWS.index(valve.law)]
     scale = target / p[0] ** 2                      # the drop through the bare orifices
     residual = ca.Function("valve_residual", [d], [(d * a**2 - target) / (scale * p[0] ** 2)])
     solve = ca.rootfinder("valve_drop", "newton", residual, {"abstol": 1e-12, "max_iter": 100})
@@ -136,4 +136,4 @@ def effective_area(valve: DampingValve, config: Configuration, params: Parameter
         raise hm.ModelError(f"damping valve: no pressure drop found for flow {flow:.4g} m^3/s: {err}") from None
     if not (math.isfinite(drop) and drop > 0):
         raise hm.ModelError(f"damping valve: the root for flow {flow:.4g} m^3/s is {drop}, not a positive drop")
-    return float(hm.evaluate("derived", "damping_valve", dp=drop, p=p)["area"][LAWS.index(valve.law)]), drop
+    return float(hm.evaluate(hm.COMMON, "damping_valve", dp=drop, p=p)["area"][LAWS.index(valve.law)]), drop

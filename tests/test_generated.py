@@ -102,3 +102,16 @@ def test_statics_match_sympy(model, rng):
     for port, value in zip(spec.outputs, out):
         expected = np.array([float(sp.N(e.subs(point))) for e in port.items])
         np.testing.assert_allclose(np.array(value.full()).ravel(), expected, rtol=CODEGEN_REL)
+
+
+def test_shared_valve_law_matches_sympy():
+    from derive import laws
+    from hpmodel.generated import common
+    f = common.damping_valve()
+    spec = generate.damping_valve()
+    p = [6e-5, 2.5, 5e5, 1.5e6, 0.05]
+    for drop in (-2e6, 1e5, 5e5, 9e5, 1.5e6, 3e6):
+        point = dict(zip(spec.inputs[1].items, p)) | {spec.inputs[0].items[0]: drop}
+        expected = [float(sp.N(e.subs(point))) for e in spec.outputs[0].items]
+        np.testing.assert_allclose(np.array(f(drop, p).full()).ravel(), expected, rtol=CODEGEN_REL)
+    assert laws.damping_valve_area(sp.Symbol("d"), 1, 3, 1, 2).has(sp.Piecewise)  # exact law is piecewise
