@@ -151,6 +151,49 @@ def compressible_vertical_rate() -> sp.Expr:
     return sp.simplify(-A_E * sp.diff(phi, x) / sp.diff(phi, P_4))
 
 
+COMPRESSIBLE_ROLL_EQUATION = {"unconnected": "2.94", "cross_13": "2.93", "cross_23": "2.104"}
+
+
+def compressible_roll(layout: str, model: str) -> dict:
+    """Roll stiffness with compressible oil, per strut pair (eqs 2.85-2.104; Figs 3.4-3.5).
+
+    Unknowns ``z = (P_4l, P_4r, x)``: the gas pressures and the heave.
+
+    Derived: in each strut the oil ``V_2`` is compressed in series with the gas,
+    ``P_4 (V_40 - dV_4 + V_2 (P_4 - P_40)/E)^n = P_40 V_40^n``, with ``dV_4`` from continuity
+    for roll ``theta`` about heave ``x``; the body heaves freely (no change of the total
+    gas-spring force). ``K = dM/dtheta`` with ``dz/dtheta`` by the implicit function theorem.
+
+    Published: ``psi = 0`` of eq 2.90 (with ``P_4r = 2 P_40 - P_4l``, eq 2.91) and the
+    printed closed form eq 2.93, 2.94 or 2.104.
+    """
+    z = [struts.GAS["l"], struts.GAS["r"], x]
+    if model == "published":
+        eq = published.EQUATIONS
+        area = A_E if layout == "unconnected" else A_1 + A_3
+        psi = eq["2.90"].rhs.subs(A_1 + A_3, area).subs(P_4, z[0])
+        residual = [psi, z[0] + z[1] - 2 * P_40, x]
+        stiffness = _with_ae(eq[COMPRESSIBLE_ROLL_EQUATION[layout]].rhs).subs(P_4, z[0])
+        return {"residual": residual, "roll_stiffness": stiffness}
+    m = struts.derive(layout)
+    residual = [
+        struts.roll(z[i] * (V_40 - m.gas_volume_change[s] + V_2 * (z[i] - P_40) / E)**n - P_40 * V_40**n, heave=x)
+        for i, s in enumerate(struts.SIDES)
+    ]
+    residual.append(struts.roll(m.spring_of_gas["l"] + m.spring_of_gas["r"], heave=x))
+    moment = struts.roll(L_s * (m.spring_of_gas["r"] - m.spring_of_gas["l"]), heave=x)
+    jac = sp.Matrix(residual).jacobian(z)
+    dz = -jac.LUsolve(sp.Matrix([sp.diff(r, theta) for r in residual]))
+    stiffness = sp.diff(moment, theta) + sum(sp.diff(moment, zi) * dzi for zi, dzi in zip(z, dz))
+    return {"residual": residual, "roll_stiffness": stiffness}
+
+
+def compressible_roll_static(layout: str) -> sp.Expr:
+    """Derived static compressible roll stiffness: :func:`compressible_roll` at rest."""
+    rest = {struts.GAS["l"]: P_40, struts.GAS["r"]: P_40, x: 0, theta: 0}
+    return sp.simplify(compressible_roll(layout, "derived")["roll_stiffness"].subs(rest))
+
+
 def compressible_gas_pressure_residual() -> sp.Expr:
     """``phi(P_4, x)`` whose root is the gas pressure of the compressible strut."""
     return P_4 * (V_40 - A_E * x + V_2 / E * (P_4 - P_40))**n - P_40 * V_40**n

@@ -20,7 +20,7 @@ import sympy as sp
 
 from derive import closed_form, dimensions, laws, published, struts
 from derive.symbols import (
-    A_1, A_3, A_FP, A_e, E, D, J, L_p, L_s, N_u, P_C, P_a, Q, V_40, V_C, mu, dx_dtheta, omega, theta,
+    A_1, A_3, A_FP, A_e, E, D, J, L_p, L_s, N_u, P_4, P_40, P_C, P_a, Q, V_40, V_C, mu, dx_dtheta, omega, theta,
     v, v_l, v_r, x, x_0, x_l, x_r,
 )
 from hpmodel import configs
@@ -171,6 +171,15 @@ def comparisons() -> list[Comparison]:
         Comparison("2.96", "UC, type II", "roll stiffness along a heave path x(theta)",
                    uc["roll_stiffness_path"], "II", printed_subs=EXTENSION_X,
                    limits=("heave x -> 0", "type I (A_FP = A_e)")),
+        Comparison("2.93", "IC-I (static, P_4l = P_40)", "compressible static roll stiffness",
+                   closed_form.compressible_roll_static("cross_13"), printed_subs={P_4: P_40},
+                   limits=("E -> oo (incompressible)",)),
+        Comparison("2.94", "UC (static, P_4l = P_40)", "compressible static roll stiffness",
+                   closed_form.compressible_roll_static("unconnected"), printed_subs={P_4: P_40},
+                   limits=("E -> oo (incompressible)",)),
+        Comparison("2.104", "IC-II, IC-IIa (static, P_4l = P_40)", "compressible static roll stiffness",
+                   closed_form.compressible_roll_static("cross_23"), printed_subs={P_4: P_40},
+                   limits=("E -> oo (incompressible)",)),
         Comparison("2.97", "IC", "static roll stiffness", ic["roll_stiffness"].subs({x: 0, theta: 0}),
                    consistency=(("2.95 at theta = 0", eq["2.95"].rhs.subs({x: 0, dx_dtheta: 0, theta: 0}),
                                  "2.97 is stated to follow from 2.95"),)),

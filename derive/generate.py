@@ -102,6 +102,20 @@ def damping_valve() -> SymbolicFunction:
                               "smooth": laws.damping_valve_area(*args, eps=eps_v)}, "m^2", "total flow area"),))
 
 
+def compressible_roll(layout: str, model: str) -> SymbolicFunction:
+    """Compressible roll stiffness: residuals in (P_4l, P_4r, x) and the stiffness there."""
+    c = closed_form.compressible_roll(layout, model)
+    return SymbolicFunction(
+        f"compressible_roll_{layout}",
+        f"Compressible roll stiffness of the {layout} layout ({model} model), per strut pair.",
+        (input_port("p", (A_1, A_3, L_s, n, P_40, V_40, V_2, E), "geometry, static state, oil"),
+         input_port("theta", (theta,), "suspension roll angle"),
+         input_port("z", (struts.GAS["l"], struts.GAS["r"], x), "gas pressures and heave")),
+        (output_port("residual", {f"r_{i}": _clean(r) for i, r in enumerate(c["residual"])}, "SI",
+                     "zero at the state of roll angle theta"),
+         output_port("roll_stiffness", {"K_theta": _clean(c["roll_stiffness"])}, "N m/rad", "roll stiffness")))
+
+
 def design(model: str) -> SymbolicFunction:
     """Static operating point and charge state of the nominal design."""
     s = closed_form.statics("cross_13", model)
@@ -175,6 +189,7 @@ def model_module(model: str) -> str:
     functions += [design(model), operating_point(model)]
     functions += [statics(lay, model) for lay in struts.LAYOUTS]
     functions += [compressible_rate(model, t) for t in STRUT_TYPES]
+    functions += [compressible_roll(lay, model) for lay in struts.LAYOUTS]
     doc = (f"CasADi builders of the {model} model of hpmodel.\n\n"
            "Each function returns a ``casadi.Function``; ``SIGNATURES`` lists the order and\n"
            "units of every input and output.\n")

@@ -131,6 +131,22 @@ _add("2.95", "K_theta (IC)", n * N_u * P_40 * V_40**n * (A_1 + A_3) * L_s * (
 _add("2.96", "K_theta (UC)", n * N_u * P_40 * V_40**n * A_FP**2 * L_s**2 * (
     (1 - dx_dtheta / L_s) / (V_40 + (x - L_s * theta) * A_FP)**(n + 1)
     + (1 + dx_dtheta / L_s) / (V_40 + (x + L_s * theta) * A_FP)**(n + 1)), ROLL_STIFFNESS)
+_P4 = P_4  # P_4l of eqs 2.90-2.104
+_psi_bracket = ((P_40 / _P4)**(1 / n) - (P_40 / (2 * P_40 - _P4))**(1 / n)) * V_40
+_add("2.90", "psi(P_4l, theta) (IC-I)", _psi_bracket + 2 * L_s * theta * (A_1 + A_3) - 2 * V_2 / E * (_P4 - P_40),
+     VOLUME, "V_4l of the compressibility term read as the chamber-2 oil volume V_2")
+_SLIP_93 = ("bracket read as the derivative of psi (eq 2.90): [(2 P_40 - P_4l)^-(1/n+1) + P_4l^-(1/n+1)] "
+            "V_40 P_40^(1/n) / n + 2 V_4l / E (printed with a minus and the terms run together)")
+_bracket = (((2 * P_40 - _P4)**(-(1 / n + 1)) + _P4**(-(1 / n + 1))) * V_40 * P_40**(1 / n) / n
+            + 2 * V_2 / E)
+_add("2.93", "K_theta (IC-I, compressible)", 4 * L_s**2 * (A_1 + A_3)**2 / _bracket, ROLL_STIFFNESS, _SLIP_93,
+     "V_4l read as the chamber-2 oil volume V_2")
+_add("2.94", "K_theta (UC, compressible)", 4 * L_s**2 * A_e**2 / _bracket, ROLL_STIFFNESS, _SLIP_93,
+     "V_4l read as the chamber-2 oil volume V_2")
+_add("2.104", "K_theta (IC-II, IC-IIa, compressible)", 4 * L_s**2 * (A_1 + A_3)**2 / _bracket, ROLL_STIFFNESS,
+     _SLIP_93 + "; (P_4l - 2 P_40) read as (2 P_40 - P_4l) as in eq 2.93",
+     "(A_1 + A_3) squared as in eq 2.93 (printed unsquared: a stiffness per m^2, dimensionally impossible)",
+     "V_4l read as the chamber-2 oil volume V_2")
 _add("2.97", "K_theta^o (IC)", 2 * n * P_40 * (A_1 + A_3)**2 * L_s**2 / V_40, ROLL_STIFFNESS)
 _add("2.98", "K_theta^o (UC)", 2 * n * P_40 * A_e**2 * L_s**2 / V_40, ROLL_STIFFNESS)
 _add("2.107", "M_d (UC)",

@@ -31,7 +31,7 @@ import sympy as sp
 
 from derive import laws
 from derive.symbols import (
-    A_1, A_3, A_12, A_13, A_FP, C_d, D, J, L_p, L_s, P_40, V_40, mu, n, rho, theta,
+    A_1, A_3, A_12, A_13, A_FP, C_d, D, J, L_p, L_s, P_4l, P_4r, P_40, V_40, mu, n, rho, theta,
     v, v_l, v_r, x, x_l, x_r,
 )
 
@@ -90,6 +90,8 @@ LAYOUTS: dict[str, tuple[Restriction, ...]] = {
 }
 
 POSITION = {"l": x_l, "r": x_r}
+#: gas pressures as unknowns (compressible oil): chamber 4 of each strut
+GAS = {"l": P_4l, "r": P_4r}
 VELOCITY = {"l": v_l, "r": v_r}
 
 
@@ -107,6 +109,7 @@ class StrutPair:
     force: dict[str, sp.Expr]           # side -> F [N]
     spring: dict[str, sp.Expr]          # side -> gas-spring part [N]
     components: dict[tuple[str, str], sp.Expr]  # (FDS|FDC|FDL, side) -> [N]
+    spring_of_gas: dict[str, sp.Expr]   # side -> gas-spring part in terms of GAS pressures [N]
     gas_power: sp.Expr                  # sum (P_4 - P_40) * (-dV_4/dt) [W]
     dissipation: sp.Expr                # sum dp * Q over restrictions [W]
 
@@ -146,19 +149,21 @@ def derive(layout: str) -> StrutPair:
     # pressures from P_2 = P_4 and one equation per restriction, each drop kept symbolic
     dp = {r.name: sp.Symbol(f"dp_{r.name}", real=True) for r in restrictions}
     P = {(c, s): sp.Symbol(f"P_{c}{s}", real=True) for c in "123" for s in SIDES}
-    equations = [sp.Eq(P[("2", s)], p4[s]) for s in SIDES]
+    equations = [sp.Eq(P[("2", s)], GAS[s]) for s in SIDES]
     equations += [sp.Eq(P[r.upstream] - P[r.downstream], dp[r.name]) for r in restrictions]
     sol = sp.solve(equations, list(P.values()), dict=True)
     if len(sol) != 1:
         raise ValueError(f"layout {layout}: chamber pressures are not determined")
-    pressures_dp = {k: sol[0][s] for k, s in P.items()}
-
     A_e = A_1 - A_3
+    at_rest = {d: 0 for d in dp.values()}
+    spring_of_gas = {s: sp.expand(sol[0][P[("1", s)]] * A_1 - sol[0][P[("3", s)]] * A_3 - P_40 * A_e).subs(at_rest)
+                     for s in SIDES}
+    gas = {GAS[s]: p4[s] for s in SIDES}
+    pressures_dp = {k: sol[0][s].subs(gas) for k, s in P.items()}
     force_dp = {
         s: sp.expand(pressures_dp[("1", s)] * A_1 - pressures_dp[("3", s)] * A_3 - P_40 * A_e)
         for s in SIDES
     }
-    at_rest = {d: 0 for d in dp.values()}
     spring = {s: force_dp[s].subs(at_rest) for s in SIDES}
     components = {}
     for s in SIDES:
@@ -181,6 +186,7 @@ def derive(layout: str) -> StrutPair:
         force=force,
         spring=spring,
         components=components,
+        spring_of_gas=spring_of_gas,
         gas_power=sum((p4[s] - P_40) * A_FP * ydot[s] for s in SIDES),
         dissipation=sum(drops[k] * flows[k] for k in flows),
     )

@@ -101,6 +101,8 @@ v = _q("v", VELOCITY, "m/s", "common (vertical) strut velocity", real=True)
 theta = _q("theta", NONE, "rad", "suspension roll angle", real=True)
 omega = _q("omega", (0, 0, -1), "rad/s", "suspension roll velocity", real=True)
 P_4 = _q("P_4", PRESSURE, "Pa", "instantaneous gas pressure")
+P_4l = _q("P_4l", PRESSURE, "Pa", "gas pressure of the left strut")
+P_4r = _q("P_4r", PRESSURE, "Pa", "gas pressure of the right strut")
 dx_dtheta = _q("dx_dtheta", LENGTH, "m/rad", "heave per roll angle in eqs 2.95-2.96", real=True)
 
 

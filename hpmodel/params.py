@@ -111,7 +111,8 @@ class Strut(_Group):
     annular_area: float = _field(0.0024, "m^2", "Table 3.2 A_3")
     static_deflection: float = _field(0.11, "m", "section 3.2 text after Table 3.4 (x_o)")
     chamber2_oil_volume_type_i: float = _field(
-        1.0e-3, "m^3", "not stated; 1 L, more than type II as section 3.2.1 says", high=1.0)
+        1.0e-3, "m^3", "not stated; 1 L, more than type II as section 3.2.1 says; with 0.5 L for type II "
+        "it reproduces section 3.2.1's 14.7-16.5 % IC-II/IC-I roll-stiffness gap", high=1.0)
     chamber2_oil_volume_type_ii: float = _field(
         0.5e-3, "m^3", "not stated; 0.5 L, less than type I as section 3.2.1 says", high=1.0)
     orifice_area: float = _field(0.0, "m^2", "section 3.3; 0 = configuration default",

@@ -5,8 +5,7 @@ figure, and ``report.md`` / ``summary.json`` setting each thesis value beside
 the published model (which should reproduce it) and the derived model (which
 may differ; ``docs/errata.md`` says why).
 
-Reproduced: Tables 3.3, 3.4, 3.5; Figs 3.2-3.7 (incompressible curves, and the
-compressible vertical rates of Fig 3.3); Figs 3.8 (damping valve), 3.9, 3.12(a), 3.13(a), 3.14.
+Reproduced: Tables 3.3, 3.4, 3.5; Figs 3.2-3.7 (incompressible and compressible); Figs 3.8 (damping valve), 3.9, 3.12(a), 3.13(a), 3.14.
 """
 from __future__ import annotations
 
@@ -39,7 +38,7 @@ class Check:
 
     @property
     def ok(self) -> bool:
-        return abs(self.published - self.thesis) <= self.tolerance
+        return bool(abs(self.published - self.thesis) <= self.tolerance)
 
     def as_dict(self) -> dict:
         return {"item": self.item, "source": self.source, "unit": self.unit, "thesis": self.thesis,
@@ -100,6 +99,12 @@ def text_checks(p: Parameters) -> list[Check]:
     drop = {m: 1 - row[m]["IC-II"]["roll_stiffness_nm_per_rad"] / row[m]["IC-I"]["roll_stiffness_nm_per_rad"]
             for m in MODELS}
     out.append(Check(label, source, value, drop["published"], drop["derived"], 0.005))
+    for key, modulus in (("roll_ic2_below_ic1_e7e8", 7e8), ("roll_ic2_below_ic1_e7e7", 7e7)):
+        label, source, value = thesis.TEXT[key]
+        q = p.replace({"fluid.bulk_modulus": modulus})
+        drop = {m: 1 - statics.compressible_roll_stiffness(configs.get("IC-II"), q, m, [0.0])[0]
+                / statics.compressible_roll_stiffness(configs.get("IC-I"), q, m, [0.0])[0] for m in MODELS}
+        out.append(Check(label, source, value, drop["published"], drop["derived"], 0.005))
     return out
 
 
@@ -155,14 +160,16 @@ def figures(out: Path, p: Parameters) -> list[str]:
                 "E = 7e8 Pa": _both(lambda m: statics.compressible_vertical_rate(c, p, m, STROKES)),
                 "E = 7e7 Pa": _both(lambda m: statics.compressible_vertical_rate(c, soft, m, STROKES)),
             } for t, c in (("I", ic1), ("II", ic2))})
+    def roll_curves(c):
+        return {"incompressible": _both(lambda m: statics.roll_stiffness(c, p, m, ANGLES)),
+                "E = 7e8 Pa": _both(lambda m: statics.compressible_roll_stiffness(c, p, m, ANGLES)),
+                "E = 7e7 Pa": _both(lambda m: statics.compressible_roll_stiffness(c, soft, m, ANGLES))}
+
     _figure(out, "fig_3_4", "Fig 3.4: roll stiffness of the interconnected configurations", "roll angle [rad]",
-            "roll stiffness [kN m/rad]", ANGLES,
-            {"IC-I": {"incompressible": _both(lambda m: statics.roll_stiffness(ic1, p, m, ANGLES))},
-             "IC-II, IC-IIa": {"incompressible": _both(lambda m: statics.roll_stiffness(ic2, p, m, ANGLES))}})
+            "roll stiffness [kN m/rad]", ANGLES, {"IC-I": roll_curves(ic1), "IC-II, IC-IIa": roll_curves(ic2)})
     _figure(out, "fig_3_5", "Fig 3.5: roll stiffness of the unconnected configurations", "roll angle [rad]",
             "roll stiffness [kN m/rad]", ANGLES,
-            {"UC": {c: _both(lambda m: statics.roll_stiffness(configs.get(c), p, m, ANGLES))
-                    for c in ("UC", "UC-RB")}})
+            {c: roll_curves(configs.get(c)) for c in ("UC", "UC-RB")})
     variants = {f"A_1 x {f}": _area_variant(p, f) for f in (0.95, 1.0, 1.05)}
     _figure(out, "fig_3_6", "Fig 3.6: effect of the main piston area on the roll stiffness", "roll angle [rad]",
             "roll stiffness [kN m/rad]", ANGLES,
@@ -254,8 +261,8 @@ def _report(checks: dict[str, list[Check]], figure_names: list[str], pipe: dict)
               f"- pipe length L = {pipe['pipe_length_m']:.4f} m (standard error {pipe['standard_error_m']:.2g} m, "
               f"residual norm {pipe['residual_norm']:.3g}) from every cell of Table 3.5, published model", ""]
     lines += ["## Figures", ""] + [f"- {n}.png, {n}.csv (published solid, derived dashed)" for n in figure_names]
-    lines += ["", "Not reproduced yet: the compressible roll-stiffness curves of Figs 3.4-3.5 (eqs 2.93, 2.94,",
-              "2.104); the normally-open interconnection valve (Figs 3.10-3.13(b), 3.15, Table 3.6).", ""]
+    lines += ["", "Not reproduced yet: the normally-open interconnection valve (Figs 3.10-3.13(b), 3.15,",
+              "Table 3.6).", ""]
     return "\n".join(lines)
 
 

@@ -171,6 +171,46 @@ def compressible_vertical_rate(config: Configuration, params: Parameters, model:
     return np.array(rates)
 
 
+def compressible_roll_stiffness(config: Configuration, params: Parameters, model: str, angles) -> np.ndarray:
+    """Roll stiffness [N m/rad] per strut pair with compressible oil (eqs 2.85-2.104; Figs 3.4-3.5).
+
+    At each angle the gas pressures and the heave solve the generated residuals (CasADi
+    Newton rootfinder), continued from the static state in steps of 0.01 rad, halved down
+    to 0.00125 rad where Newton fails; UC-RB adds its bar.
+    """
+    vals = hm.values(config, params, model)
+    name = f"compressible_roll_{config.layout}"
+    f = hm.function(model, name)
+    p = hm.vector(model, name, "p", vals)
+    z, angle = ca.SX.sym("z", 3), ca.SX.sym("theta")
+    scale = ca.DM([vals["P_40"] * vals["V_40"] ** vals["n"]] * 2 + [vals["W"]])
+    unit = ca.diag(ca.DM([vals["P_40"], vals["P_40"], 0.01]))   # unknowns of order one
+    r = f(p, angle, unit @ z)[0] / scale
+    solve = ca.rootfinder("compressible_roll", "newton", ca.Function("R", [z, angle], [r]),
+                          {"abstol": 1e-12, "max_iter": 50})
+    bar = _bar(config, params, model)
+    out = []
+    for t in angles:
+        _statics(config, vals, model, theta=float(t))   # gas volumes positive
+        state = np.array((unit @ _continue(solve, float(t), config.name)).full()).ravel()
+        out.append(hm.evaluate(model, name, p=p, theta=float(t), z=state)["roll_stiffness"][0] + bar)
+    return np.array(out)
+
+
+def _continue(solve: ca.Function, angle: float, name: str, step: float = 0.01) -> ca.DM:
+    """Root of ``solve`` at ``angle``, by continuation from the static state (0 rad)."""
+    guess = ca.DM([1.0, 1.0, 0.0])
+    try:
+        for t in np.linspace(0.0, angle, int(np.ceil(abs(angle) / step)) + 1)[1:]:
+            guess = solve(guess, t)
+        return guess
+    except RuntimeError as err:
+        if step > 0.002:
+            return _continue(solve, angle, name, step / 2)
+        raise hm.ModelError(f"{name}: compressible roll state at {angle} rad not found "
+                            f"(Newton failed with steps of {step} rad): {err}") from None
+
+
 def load_range(config: Configuration, params: Parameters, model: str, loads,
                ride_height_valve: bool) -> list[dict]:
     """Static properties of one strut under each static load [N] (Table 3.4)."""

@@ -31,6 +31,8 @@ TEXT = {
     "gas_volume_type_i_m3": ("static gas volume, type I", "section 3.2, after Table 3.4", 0.0018),
     "gas_volume_type_ii_m3": ("static gas volume, type II", "section 3.2, after Table 3.4", 0.0022),
     "roll_ic2_below_ic1": ("IC-II/IIa static roll stiffness below IC-I (fraction)", "section 3.2.1", 0.17),
+    "roll_ic2_below_ic1_e7e8": ("the same with compressible oil, E = 7e8 Pa", "section 3.2.1 (14.7-16.5 %)", 0.165),
+    "roll_ic2_below_ic1_e7e7": ("the same with compressible oil, E = 7e7 Pa", "section 3.2.1 (14.7-16.5 %)", 0.147),
 }
 
 #: relative tolerance for table cells, and absolute for values printed to 0.01

@@ -177,3 +177,26 @@ def test_non_finite_results_are_errors(params):
     with pytest.raises(hm.ModelError, match="non-finite"):
         hm.evaluate("derived", "forces_cross_13", x=[float("nan"), 0.0], v=[0.0, 0.0],
                     p=hm.vector("derived", "forces_cross_13", "p", vals))
+
+
+@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("config", CONFIGS)
+def test_compressible_roll_stiffness_limits(config, model, params):
+    c = configs.get(config)
+    angles = [-0.06, 0.0, 0.05]
+    stiff = params.replace({"fluid.bulk_modulus": 1e15})
+    np.testing.assert_allclose(statics.compressible_roll_stiffness(c, stiff, model, angles),
+                               statics.roll_stiffness(c, params, model, angles), rtol=1e-6)  # E -> oo
+
+
+@pytest.mark.parametrize("config, area", [("IC-I", 0.01434 + 0.0024), ("IC-II", 0.01434 + 0.0024), ("UC", 0.01194)])
+def test_compressible_static_roll_stiffness_is_a_series_spring(config, area, params):
+    # closed form: gas and oil compliances in series, K = 2 L_s^2 a^2 / (V_40/(n P_40) + V_2/E)
+    n, ls, e = 1.38, 0.8, 7e7
+    p40 = 43527.0 / 0.01194 + 101325.0
+    a_fp = 0.01194 if configs.get(config).strut_type == "I" else 0.01434
+    v40, v2 = n * a_fp * 0.11, (1e-3 if configs.get(config).strut_type == "I" else 0.5e-3)
+    expected = 2 * ls**2 * area**2 / (v40 / (n * p40) + v2 / e)
+    got = statics.compressible_roll_stiffness(configs.get(config), params.replace({"fluid.bulk_modulus": e}),
+                                              "derived", [0.0])[0]
+    assert got == pytest.approx(expected, rel=1e-3)   # 43527 N: the load rounded to 1 N
