@@ -137,7 +137,7 @@ def comparisons() -> list[Comparison]:
                              + N_u * eq["2.57"].rhs.subs({v_l: v_l if side == "l" else v_r}))
         out.append(Comparison(number, "IC-IIa", "strut force", m["cross_23"].force[side],
                               limits=force_limits + ("P_a -> 0",), power_pair=("2.53", "2.54"),
-                              consistency=((f"2.26/2.27 + 2.55/2.56 + 2.57", spring_plus_parts,
+                              consistency=(("2.26/2.27 + 2.55/2.56 + 2.57", spring_plus_parts,
                                             "printed total against the sum of its printed components"),)))
     for number, side in (("2.55", "l"), ("2.56", "r")):
         out.append(Comparison(number, "IC-IIa", "FDS", m["cross_23"].components[("FDS", side)]))

@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 import sympy as sp
 
 from derive.symbols import (
-    A_1, A_3, A_12, A_13, A_FP, A_e, C_d, FORCE, LENGTH, MOMENT, NONE, PRESSURE,
+    A_1, A_3, A_12, A_13, A_FP, A_e, C_d, FORCE, LENGTH, MOMENT, PRESSURE,
     VOLUME, D, E, J, L_p, Q, L_s, N_u, P_4, P_40, P_C, P_a, V_2, V_40, V_C, dx_dtheta, g, mu, n, omega,
     rho, theta, v, v_l, v_r, x, x_0, x_l, x_r,
 )

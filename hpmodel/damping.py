@@ -11,8 +11,6 @@ All forces are evaluated at static equilibrium (``x_l = x_r = 0``) with incompre
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from hpmodel import model as hm, valves
@@ -71,13 +69,6 @@ def characteristics(config: Configuration, params: Parameters, model: str, veloc
         rows.append({"velocity_m_per_s": float(v), "fds_n": parts["FDS"], "fdc_n": parts["FDC"],
                      "fdl_n": parts["FDL"], "fdt_n": sum(parts.values())})
     return rows
-
-
-def ratios(rows: list[dict]) -> list[dict]:
-    """FDS/FDT, FDC/FDT and FDL/FDT of each row (Tables 3.5, 3.6)."""
-    return [{"velocity_m_per_s": r["velocity_m_per_s"],
-             **{f"{c}_over_fdt": r[f"{c}_n"] / r["fdt_n"] if r["fdt_n"] else math.nan
-                for c in ("fds", "fdc", "fdl")}} for r in rows]
 
 
 def roll_moment(config: Configuration, params: Parameters, model: str, roll_velocities,

@@ -4,7 +4,7 @@ import sympy as sp
 
 from derive import closed_form, dimensions, published, struts
 from derive.symbols import (
-    A_1, A_3, A_12, A_13, A_FP, C_d, D, FORCE, J, L_p, L_s, P_40, V_40, mu, n, rho, theta, v, v_l, v_r,
+    A_1, A_3, A_12, A_13, A_FP, C_d, D, FORCE, J, L_p, P_40, V_40, mu, n, rho, theta, v_l, v_r,
     x, x_l, x_r,
 )
 
