@@ -95,11 +95,18 @@ class CasadiPrinter(PythonCodePrinter):
             out = f"ca.if_else({self._print(condition)}, {self._print(value)}, {out})"
         return out
 
-    def _print_And(self, expr):
+    def _fold(self, expr, function: str) -> str:
+        """``function(function(a, b), c)...`` over the arguments of ``expr``."""
         out = self._print(expr.args[0])
         for a in expr.args[1:]:
-            out = f"ca.logic_and({out}, {self._print(a)})"
+            out = f"{function}({out}, {self._print(a)})"
         return out
+
+    def _print_And(self, expr):
+        return self._fold(expr, "ca.logic_and")
+
+    def _print_Min(self, expr):
+        return self._fold(expr, "ca.fmin")
 
     def _print_Pi(self, expr):
         return "ca.pi"

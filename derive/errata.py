@@ -20,8 +20,8 @@ import sympy as sp
 
 from derive import closed_form, dimensions, laws, published, struts
 from derive.symbols import (
-    A_1, A_3, A_FP, A_e, E, D, J, L_p, L_s, N_u, P_4, P_40, P_C, P_a, Q, V_40, V_C, mu, dx_dtheta, omega, theta,
-    v, v_l, v_r, x, x_0, x_l, x_r,
+    A_1, A_3, A_FP, A_e, C_d, E, D, D_v, J, K_v, L_p, L_s, N_u, P_4, P_40, P_C, P_a, P_ch, P_cl, Q, V_40, V_C,
+    by_name, d_v, dp, dx_dtheta, mu, omega, rho, theta, v, v_l, v_r, x, x_0, x_l, x_r,
 )
 from hpmodel import configs
 from hpmodel.params import Parameters
@@ -37,14 +37,20 @@ LIMITS = {
     "E -> oo (incompressible)": {E: sp.oo},
     "heave x -> 0": {x: 0, dx_dtheta: 0},
     "one pipe (J = 1)": {J: 1},
+    "valve fully open (D_v = D)": {D_v: D},
 }
 
 #: eqs 2.95-2.96 measure the heave x as extension (their gas volume grows with x)
 EXTENSION_X = {x: -x, dx_dtheta: -dx_dtheta}
 
 #: state at which sizes are evaluated: mixed motion, so that sign laws differ
-STATE = {"Q": 1e-4, "x_l": 0.02, "x_r": -0.01, "v_l": 0.05, "v_r": 0.5, "x": 0.02, "v": 0.3,
+STATE = {"Q": 1e-4, "D_v": 0.01, "dp": 3e6, "P_cl": 1e6, "P_ch": 5e6, "d_v": 0.003, "K_v": 2.0, "x_l": 0.02, "x_r": -0.01, "v_l": 0.05, "v_r": 0.5, "x": 0.02, "v": 0.3,
          "theta": 0.02, "omega": 0.3, "dx_dtheta": 0.0}
+
+
+def _closing_range(opening):
+    """The branch of a valve law between ``P_cl`` and ``P_ch``, for a positive drop."""
+    return opening.args[1][0].subs(sp.Abs(dp), dp)
 
 
 @dataclass
@@ -147,6 +153,13 @@ def comparisons() -> list[Comparison]:
         Comparison("2.112", "IC, J pipes", "pipe pressure drop", laws.pipe_pressure_drop(Q, D, L_p, mu, J),
                    limits=("one pipe (J = 1)",)),
         Comparison("2.65", "all", "static load of one side", ic["load"]),
+        Comparison("2.113", "IC with valve", "linear valve opening, closing range",
+                   _closing_range(laws.valve_opening(dp, D, d_v, P_cl, P_ch, "linear"))),
+        Comparison("2.114", "IC with valve", "cosine valve opening, closing range",
+                   _closing_range(laws.valve_opening(dp, D, d_v, P_cl, P_ch, "cosine", K_v))),
+        Comparison("3.11", "IC with valve", "pipe and valve pressure drop (Q > 0)",
+                   (laws.orifice_meter_drop(Q, D_v, D, C_d, rho) + laws.pipe_pressure_drop(Q, D, L_p, mu))
+                   .subs(sp.Abs(Q), Q), limits=("valve fully open (D_v = D)",)),
         Comparison("2.66", "all", "charge pressure", pc, printed_subs={V_C: vc},
                    consistency=(("3.2, type II", eq["3.2"].rhs.subs({A_FP: A_1, V_C: V_40 + A_1 * x_0}),
                                  "both give P_C; 2.66 shrinks the gas by A_e x_0, 3.2 by A_FP x_0"),)),
@@ -238,11 +251,7 @@ def thesis_values(strut_type: str) -> dict[sp.Symbol, float]:
     v40 = vals["n"] * a_fp * vals["x_0"]
     vals.update({"P_40": p40, "V_40": v40, "P_4": 1.2 * p40, "V_C": v40 + a_fp * vals["x_0"]})
     vals.update(STATE)
-    return {sp.Symbol(k, **_assumptions(k)): v for k, v in vals.items()}
-
-
-def _assumptions(name):
-    return {"real": True} if name in STATE else {"positive": True}
+    return {by_name(k): v for k, v in vals.items()}
 
 
 def _power_residual(c: Comparison):

@@ -24,8 +24,9 @@ import sympy as sp
 from derive import closed_form, errata, laws, published, struts
 from derive.emit import SymbolicFunction, emit_module, input_port, output_port, stamp
 from derive.symbols import (
-    A_1, A_3, A_12, A_13, A_FP, A_e, C_d, D, E, G_v, J, L_p, L_s, N_u, P_4, P_40, P_C, P_a, P_ch, P_cl,
-    V_2, V_40, V_C, W, dp, eps_v, g, mu, n, omega, rho, theta, v_l, v_r, x, x_0, x_l, x_r,
+    A_1, A_3, A_12, A_13, A_FP, A_e, C_d, D, D_v, E, G_v, J, L_p, L_s, N_u, P_4, P_40, P_C, P_a, P_ch, P_cl,
+    Q, V_2, V_40, V_C, W, K_v, L_1, L_2, d_v, dp, eps_v, g, mu, n, omega, rho, theta, v_l, v_r, x, x_0,
+    x_l, x_r,
 )
 
 FORCE_PARAMETERS = (A_1, A_3, A_FP, A_12, A_13, P_40, V_40, P_a, n, rho, C_d, mu, L_p, D, J)
@@ -116,6 +117,40 @@ def compressible_roll(layout: str, model: str) -> SymbolicFunction:
          output_port("roll_stiffness", {"K_theta": _clean(c["roll_stiffness"])}, "N m/rad", "roll stiffness")))
 
 
+VALVE_VARIANTS = (("linear", None), ("cosine", None), ("linear", eps_v), ("cosine", eps_v))
+VALVE_LABELS = ("linear", "cosine", "linear_smooth", "cosine_smooth")
+
+
+def pipe_valve(model: str) -> SymbolicFunction:
+    """Interconnecting pipe with a normally-open valve (eqs 2.113-2.114, 3.8-3.11).
+
+    The opening follows the control drop ``dp`` (eq 2.113 linear, eq 2.114 cosine, each exact
+    and smooth); ``drop`` is the total drop across valve and pipe at flow ``Q``: derived, the
+    valve in series with a pipe of length ``L``; published, eq 3.11 as printed (two pipe
+    sections of length ``L``, ``Q^2`` read as ``Q|Q|``). ``sensed`` is the laminar drop of the
+    open pipe, one control signal the runtime offers (:mod:`hpmodel.valves`).
+    """
+    drop, opening, coefficient = {}, {}, {}
+    for label, (law, eps) in zip(VALVE_LABELS, VALVE_VARIANTS):
+        dv = laws.valve_opening(dp, D, d_v, P_cl, P_ch, law, K_v, eps)
+        cd = laws.valve_discharge_coefficient(Q, dv, D, rho, mu, L_1, L_2)
+        if model == "derived":
+            drop[label] = laws.orifice_meter_drop(Q, dv, D, cd, rho) + laws.pipe_pressure_drop(Q, D, L_p, mu)
+        else:
+            drop[label] = published.EQUATIONS["3.11"].rhs.subs(Q**2, Q * sp.Abs(Q)).subs({D_v: dv, C_d: cd})
+        opening[label], coefficient[label] = dv, cd
+    return SymbolicFunction(
+        "pipe_valve", f"Pipe with a normally-open valve ({model} model): drop, opening, discharge coefficient.",
+        (input_port("dp", (dp,), "pressure drop that drives the valve"),
+         input_port("Q", (Q,), "flow through the pipe"),
+         input_port("p", (D, d_v, P_cl, P_ch, K_v, eps_v, rho, mu, L_p, L_1, L_2), "valve and pipe")),
+        (output_port("drop", drop, "Pa", "total drop across valve and pipe, per valve law"),
+         output_port("opening", opening, "m", "valve opening diameter, per valve law"),
+         output_port("C_d", coefficient, "1", "Stolz discharge coefficient (eq 3.9), per valve law"),
+         output_port("sensed", {"sensed": laws.pipe_pressure_drop(Q, D, L_p, mu)}, "Pa",
+                     "laminar drop of the open pipe (eq 2.18)")))
+
+
 def design(model: str) -> SymbolicFunction:
     """Static operating point and charge state of the nominal design."""
     s = closed_form.statics("cross_13", model)
@@ -186,7 +221,7 @@ def model_module(model: str) -> str:
     """Source of ``generated/<model>.py``."""
     functions = [forces(lay, model) for lay in struts.LAYOUTS]
     functions += [roll_damping(lay, model) for lay in struts.LAYOUTS]
-    functions += [design(model), operating_point(model)]
+    functions += [pipe_valve(model), design(model), operating_point(model)]
     functions += [statics(lay, model) for lay in struts.LAYOUTS]
     functions += [compressible_rate(model, t) for t in STRUT_TYPES]
     functions += [compressible_roll(lay, model) for lay in struts.LAYOUTS]

@@ -68,6 +68,64 @@ def damping_valve_area(dp, area, ratio, p_low, p_high, eps=None):
     )
 
 
+def valve_opening(dp, pipe_diameter, minimum, p_low, p_high, law, severity=2, eps=None):
+    """Opening diameter of the normally-open interconnection valve (eqs 2.113, 2.114) [m].
+
+    Full pipe diameter below ``p_low``; ``minimum`` above ``p_high``; in between linear
+    (eq 2.113) or ``(D - d)/2 cos(2 pi (|dp| - p_low) / (K (p_high - p_low))) + (D + d)/2``
+    (eq 2.114, continuous at ``p_high`` for ``K = 2``). With ``eps`` the normalised drop is
+    passed through :func:`smooth_unit_clamp` (C-infinity form; for the cosine law the
+    severity is then 2).
+    """
+    u = (sp.Abs(dp) - p_low) / (p_high - p_low)
+    if eps is not None:
+        u, severity = smooth_unit_clamp(u, eps), 2
+    if law == "linear":
+        shape = pipe_diameter - (pipe_diameter - minimum) * u
+    else:
+        shape = (pipe_diameter - minimum) / 2 * sp.cos(2 * sp.pi * u / severity) + (pipe_diameter + minimum) / 2
+    if eps is not None:
+        return shape
+    return sp.Piecewise((pipe_diameter, u < 0), (shape, u < 1), (minimum, True))
+
+
+def stolz_discharge_coefficient(beta, reynolds, l1, l2):
+    """Discharge coefficient of an orifice meter, Stolz equation (eq 3.9, ISO 5167).
+
+    ``beta`` opening over pipe diameter, ``reynolds`` pipe Reynolds number, ``l1``, ``l2`` tap
+    distances over pipe diameter. ISO 5167 states it for ``Re_D`` of several thousand and up.
+    """
+    return (0.5959 + 0.0312 * beta**sp.Rational(21, 10) - 0.184 * beta**8
+            + 0.0029 * beta**sp.Rational(5, 2) * (10**6 / reynolds)**sp.Rational(3, 4)
+            + 0.09 * l1 * beta**4 / (1 - beta**4) - 0.0337 * l2 * beta**3)
+
+
+#: largest diameter ratio at which eq 3.9 is evaluated: at beta = 1 its term
+#: L_1 beta^4/(1 - beta^4) is infinite (0/0 for corner taps, L_1 = 0). The drop of eq 3.10
+#: carries the factor 1 - beta^4 of the uncapped ratio, so a valve open to the bore has none.
+BETA_MAX = sp.Rational(999, 1000)
+
+
+def valve_discharge_coefficient(flow, opening, pipe_diameter, rho, mu, l1, l2, beta_max=BETA_MAX):
+    """Stolz coefficient (eq 3.9) of the valve at ``min(D_v / D, beta_max)`` and the pipe
+    Reynolds number ``4 rho |Q| / (pi mu D)`` (plus 1e-9: no flow gives no drop, not 0/0)."""
+    reynolds = 4 * rho * sp.Abs(flow) / (sp.pi * mu * pipe_diameter) + sp.Rational(1, 10**9)
+    return stolz_discharge_coefficient(sp.Min(opening / pipe_diameter, beta_max), reynolds, l1, l2)
+
+
+def orifice_meter_drop(flow, opening, pipe_diameter, cd, rho):
+    """Signed drop ``8 rho Q|Q| (1 - beta^4) / (C_d^2 pi^2 D_v^4)`` across a restriction of
+    diameter ``D_v`` in a pipe of diameter ``D`` (eqs 3.8, 3.10 with ``A_v = pi D_v^2 / 4``) [Pa]."""
+    beta = opening / pipe_diameter
+    return 8 * rho * flow * sp.Abs(flow) * (1 - beta**4) / (cd**2 * sp.pi**2 * opening**4)
+
+
+def valve_pressure_drop(flow, opening, pipe_diameter, rho, mu, l1, l2):
+    """Signed drop across the normally-open valve at opening ``D_v`` (eqs 3.8-3.10) [Pa]."""
+    cd = valve_discharge_coefficient(flow, opening, pipe_diameter, rho, mu, l1, l2)
+    return orifice_meter_drop(flow, opening, pipe_diameter, cd, rho)
+
+
 def pipe_resistance(diameter, length, mu):
     """Hagen-Poiseuille resistance ``128 mu L / (pi D^4)`` [Pa s/m^3] (eq 2.18)."""
     return 128 * mu * length / (sp.pi * diameter**4)

@@ -30,8 +30,8 @@ import sympy as sp
 
 from derive.symbols import (
     A_1, A_3, A_12, A_13, A_FP, A_e, C_d, FORCE, LENGTH, MOMENT, PRESSURE,
-    VOLUME, D, E, J, L_p, Q, L_s, N_u, P_4, P_40, P_C, P_a, V_2, V_40, V_C, dx_dtheta, g, mu, n, omega,
-    rho, theta, v, v_l, v_r, x, x_0, x_l, x_r,
+    VOLUME, D, D_v, E, J, K_v, L_p, P_ch, P_cl, Q, L_s, N_u, P_4, P_40, P_C, P_a, V_2, V_40, V_C, dx_dtheta, g, mu, n, omega,
+    d_v, dp, rho, theta, v, v_l, v_r, x, x_0, x_l, x_r,
 )
 
 STIFFNESS = (1, 0, -2)
@@ -106,6 +106,12 @@ for _num, _side, _va in (("2.55", "l", v_l), ("2.56", "r", v_r)):
          rho * N_u / (2 * C_d**2) * (A_1 * _va / A_12)**2 * A_1 * sp.sign(_va), FORCE)
 _add("2.57", "FDL_l (IC-IIa)", -A_3**2 * v_l * R_pipe, FORCE)
 _add("2.112", "Delta P (J pipes)", 128 * mu * L_p * Q * J / (sp.pi * D**4), PRESSURE)
+_add("2.113", "D (linear valve, closing range)", D - (D - d_v) * (dp - P_cl) / (P_ch - P_cl), LENGTH)
+_add("2.114", "D (cosine valve, closing range)",
+     (D - d_v) / 2 * sp.cos(2 * sp.pi / (K_v * (P_ch - P_cl))) * (dp - P_cl) + (D + d_v) / 2, LENGTH)
+_add("3.11", "Delta P_Total (pipe with valve)",
+     8 * rho * Q**2 / (C_d**2 * sp.pi**2 * D_v**4) * (1 - D_v**4 / D**4) + 2 * (128 * mu * L_p * Q / (sp.pi * D**4)),
+     PRESSURE)
 _add("2.65", "W (per side)", N_u * (P_40 - P_a) * A_e, FORCE)
 _add("2.66", "P_C", P_40 * ((V_C - A_e * x_0) / V_C)**n, PRESSURE)
 _add("2.73", "K_x (type I, compressible)",

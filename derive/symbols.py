@@ -82,6 +82,11 @@ P_cl = _q("P_cl", PRESSURE, "Pa", "pressure drop at which the valve starts to mo
 P_ch = _q("P_ch", PRESSURE, "Pa", "pressure drop at which the valve reaches its end position")
 eps_v = _q("eps_v", NONE, "1", "width of the smooth valve law, in units of P_ch - P_cl")
 dp = _q("dp", PRESSURE, "Pa", "pressure drop across a restriction", real=True)
+d_v = _q("d_v", LENGTH, "m", "minimum opening of the normally-open valve (eqs 2.113-2.114)")
+D_v = _q("D_v", LENGTH, "m", "opening diameter of the normally-open valve")
+K_v = _q("K_v", NONE, "1", "severity of the cosine valve law (eq 2.114)")
+L_1 = _q("L_1", NONE, "1", "upstream tap distance over pipe diameter (eq 3.9)", nonnegative=True)
+L_2 = _q("L_2", NONE, "1", "downstream tap distance over pipe diameter (eq 3.9)", nonnegative=True)
 
 # static operating point ----------------------------------------------------
 P_40 = _q("P_40", PRESSURE, "Pa", "absolute gas pressure at static equilibrium")
@@ -104,6 +109,14 @@ P_4 = _q("P_4", PRESSURE, "Pa", "instantaneous gas pressure")
 P_4l = _q("P_4l", PRESSURE, "Pa", "gas pressure of the left strut")
 P_4r = _q("P_4r", PRESSURE, "Pa", "gas pressure of the right strut")
 dx_dtheta = _q("dx_dtheta", LENGTH, "m/rad", "heave per roll angle in eqs 2.95-2.96", real=True)
+
+
+def by_name(name: str) -> sp.Symbol:
+    """The registered symbol called ``name``."""
+    for s in _REGISTRY:
+        if s.name == name:
+            return s
+    raise KeyError(f"no symbol named {name!r}")
 
 
 def quantity(s: sp.Symbol) -> Quantity:

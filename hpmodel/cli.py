@@ -14,6 +14,7 @@ Every command takes ``--json``; parameters come from ``--params FILE.toml`` and
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import subprocess
 import sys
@@ -110,13 +111,23 @@ def _damping_params(args) -> hp.Parameters:
     return p.replace(overrides)
 
 
+def _valve(args) -> valves.Valve | None:
+    """The valve chosen by ``--valve`` and its options."""
+    if args.valve == "damping":
+        return valves.DampingValve(area_ratio=args.area_ratio, law=args.valve_law)
+    if args.valve == "interconnection":
+        return valves.InterconnectionValve(
+            minimum_diameter=args.minimum_diameter, closing_velocity=args.closing_velocity,
+            closed_velocity=args.closed_velocity, opening_law=args.opening_law, law=args.valve_law,
+            sensing=args.sensing)
+    return None
+
+
 def cmd_damping(args) -> object:
     p = _damping_params(args)
     config = configs.get(args.config)
     v = damping.parse_velocities(args.velocity)
-    valve = None
-    if args.valve == "damping":
-        valve = valves.DampingValve(area_ratio=args.area_ratio, law=args.valve_law)
+    valve = _valve(args)
     if args.mode == "roll":
         rows = damping.roll_moment(config, p, args.model, v, valve)
         series = {"moment [N m]": [r["moment_nm"] for r in rows]}
@@ -143,11 +154,15 @@ def cmd_fit(args) -> object:
             raise UsageError(f"--bounds {text!r}: use NAME=LOWER:UPPER") from None
         bounds[key] = (lo, hi)
     config = configs.get(args.config)
-    result = fitting.fit(config, p, args.model, data, names, bounds)
+    valve = _valve(args)
+    result = fitting.fit(config, p, args.model, data, names, bounds, valve)
     if args.plot:
-        fitted = p.replace(result.estimates)
+        fitted = p.replace({k: x for k, x in result.estimates.items() if k not in fitting.FITTABLE_VALVE})
+        settings = {k[6:]: x for k, x in result.estimates.items() if k in fitting.FITTABLE_VALVE}
+        if settings:
+            valve = dataclasses.replace(valve, **settings)
         v = np.linspace(min(data.velocity), max(data.velocity), 60)
-        rows = damping.characteristics(config, fitted, args.model, v, data.mode[0])
+        rows = damping.characteristics(config, fitted, args.model, v, data.mode[0], valve)
         _plot(args.plot, v, {"fitted FDT": [r["fdt_n"] for r in rows]}, "velocity [m/s]", "force [N]",
               (data.velocity, data.force))
     return result.as_dict() if args.json else [
@@ -157,6 +172,18 @@ def cmd_fit(args) -> object:
 
 
 def cmd_identify(args) -> object:
+    if args.table == "3.6":
+        results = {c: identification.identify_interconnection_valve(c, _parameters(args))
+                   for c in ("IC-I", "IC-IIa")}
+        if args.json:
+            return {c: r.as_dict() for c, r in results.items()}
+        return [{"config": c["config"], "velocity_m_per_s": c["velocity_m_per_s"],
+                 "thesis": " ".join(f"{t:+.2f}" for t in c["thesis"]),
+                 "published": " ".join(f"{t:+.3f}" for t in c["published"])}
+                for r in results.values() for c in r.extra["cells"]] + [
+            {"config": name, "velocity_m_per_s": "", "thesis": ", ".join(
+                f"{k} = {x:.4g} +- {r.standard_errors[k] or float('nan'):.2g}" for k, x in r.estimates.items()),
+             "published": f"residual norm {r.residual_norm:.3f}, {r.message}"} for name, r in results.items()]
     result = identification.identify_pipe_length(_parameters(args))
     if args.json:
         return result.as_dict()
@@ -212,31 +239,44 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--ride-height-valve", action="store_true", help="with --load-range: gas volume held")
     s.set_defaults(run=cmd_static)
 
-    d = sub.add_parser("damping", parents=[common], help="force-velocity characteristics, roll damping moment")
+    valve = argparse.ArgumentParser(add_help=False)
+    valve.add_argument("--valve", choices=("none", "damping", "interconnection"), default="none",
+                       help="damping: shim-stack valve in the main piston (eq 3.6); interconnection: "
+                            "normally-open valve in the pipes (eqs 2.113-2.114, 3.8-3.11)")
+    valve.add_argument("--area-ratio", type=float, default=2.5, help="damping valve area ratio G (Fig 3.8: 2-3)")
+    valve.add_argument("--valve-law", choices=valves.LAWS, default="exact", help="exact or smooth valve law")
+    valve.add_argument("--opening-law", choices=valves.OPENING_LAWS, default="cosine",
+                       help="interconnection valve: cosine (eq 2.114) or linear (eq 2.113)")
+    valve.add_argument("--minimum-diameter", type=float, help="interconnection valve d [m] (default identified)")
+    valve.add_argument("--closing-velocity", type=float, help="strut velocity [m/s] where it starts to close")
+    valve.add_argument("--closed-velocity", type=float, help="strut velocity [m/s] where it reaches d")
+    valve.add_argument("--sensing", choices=valves.SENSING, default="pipe",
+                       help="what drives the interconnection valve: pipe flow, or total drop (bistable)")
+
+    d = sub.add_parser("damping", parents=[common, valve], help="force-velocity characteristics, roll damping moment")
     d.add_argument("--config", required=True, help=f"one of {', '.join(configs.PRESETS)}")
     d.add_argument("--mode", choices=damping.MODES, default="vertical")
     d.add_argument("--velocity", required=True, metavar="V1,V2,...|START:STOP:N",
                    help="strut velocities [m/s] (vertical) or roll velocities [rad/s] (roll)")
     d.add_argument("--pipe-diameter", type=float, help="interconnecting pipe diameter [m]")
     d.add_argument("--pipes", type=int, help="number J of parallel pipes (eq 2.112)")
-    d.add_argument("--valve", choices=("none", "damping"), default="none",
-                   help="damping: shim-stack valve in the main piston (eq 3.6)")
-    d.add_argument("--area-ratio", type=float, default=2.5, help="damping valve area ratio G (Fig 3.8: 2-3)")
-    d.add_argument("--valve-law", choices=valves.LAWS, default="exact", help="exact (eq 3.6) or smooth")
     d.add_argument("--model", choices=MODELS, default="derived")
     d.add_argument("--plot", help="write a PNG plot to this file")
     d.set_defaults(run=cmd_damping)
 
-    f = sub.add_parser("fit", parents=[common], help="estimate parameters from force-velocity data (Ipopt)")
+    f = sub.add_parser("fit", parents=[common, valve], help="estimate parameters from force-velocity data (Ipopt)")
     f.add_argument("--config", required=True)
     f.add_argument("--data", required=True, help="CSV with velocity, force [, mode, weight]")
-    f.add_argument("--estimate", required=True, help=f"comma-separated names from {', '.join(fitting.FITTABLE)}")
+    f.add_argument("--estimate", required=True, help="comma-separated names from "
+                   f"{', '.join(fitting.FITTABLE)} and, with --valve interconnection, {', '.join(fitting.FITTABLE_VALVE)}")
     f.add_argument("--bounds", action="append", metavar="NAME=LOWER:UPPER")
     f.add_argument("--model", choices=MODELS, default="derived")
     f.add_argument("--plot", help="write data and fitted curve to this PNG")
     f.set_defaults(run=cmd_fit)
 
-    i = sub.add_parser("identify", parents=[common], help="identify the pipe length from Table 3.5")
+    i = sub.add_parser("identify", parents=[common], help="identify unstated values from Table 3.5 or 3.6")
+    i.add_argument("--table", choices=("3.5", "3.6"), default="3.5",
+                   help="3.5: pipe length; 3.6: normally-open valve d and closed velocity")
     i.set_defaults(run=cmd_identify)
 
     e = sub.add_parser("errata", parents=[common], help="printed equations against the derivation")

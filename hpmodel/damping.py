@@ -42,20 +42,20 @@ def strut_velocities(mode: str, v: float) -> list[float]:
 
 
 def _parameters(config: Configuration, params: Parameters, model: str, name: str, velocities,
-                valve: valves.DampingValve | None) -> np.ndarray:
-    """The ``p`` input of generated function ``name``; with a valve, ``A_12`` is its open area."""
+                valve: valves.Valve | None) -> np.ndarray:
+    """The ``p`` input of generated function ``name``, with ``valve`` at its current opening."""
     vals = hm.values(config, params, model)
     if valve is not None:
-        vals["A_12"], _ = valves.effective_area(valve, config, params,
-                                                valves.orifice_flow(config, params, velocities))
+        vals.update(valve.effective(config, params, model, velocities))
     return hm.vector(model, name, "p", vals)
 
 
 def characteristics(config: Configuration, params: Parameters, model: str, velocities,
-                    mode: str = "vertical", valve: valves.DampingValve | None = None) -> list[dict]:
+                    mode: str = "vertical", valve: valves.Valve | None = None) -> list[dict]:
     """Damping force components of one strut at each velocity [m/s].
 
-    With ``valve``, the 1-2 orifices carry a shim-stack damping valve (eq 3.6).
+    With ``valve``, a damping valve in the main piston (eq 3.6) or a normally-open valve in
+    the interconnecting pipes (eqs 2.113-2.114, 3.8-3.11).
     Returns rows with ``velocity_m_per_s``, ``fds_n``, ``fdc_n``, ``fdl_n``, ``fdt_n``.
     """
     name = f"forces_{config.layout}"
@@ -72,7 +72,7 @@ def characteristics(config: Configuration, params: Parameters, model: str, veloc
 
 
 def roll_moment(config: Configuration, params: Parameters, model: str, roll_velocities,
-                valve: valves.DampingValve | None = None) -> list[dict]:
+                valve: valves.Valve | None = None) -> list[dict]:
     """Roll damping moment per strut pair [N m] at each roll velocity [rad/s] (Figs 3.14-3.15).
 
     An anti-roll bar adds no damping (section 3.5), so UC-RB equals UC.

@@ -15,7 +15,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from hpmodel import damping, model as hm
+from hpmodel import damping, model as hm, valves
 from hpmodel.configs import Configuration
 from hpmodel.params import Parameters
 
@@ -28,6 +28,8 @@ FITTABLE = {
     "fluid.density": ("rho",),
     "fluid.viscosity": ("mu",),
 }
+#: settings of the normally-open interconnection valve a fit can estimate (needs ``valve``)
+FITTABLE_VALVE = ("valve.minimum_diameter", "valve.closing_velocity", "valve.closed_velocity")
 
 
 class FitError(ValueError):
@@ -57,18 +59,23 @@ class FitResult:
                 "success": self.success, "message": self.message, **self.extra}
 
 
-def _sensitivity(jac: np.ndarray, names: list[str]) -> tuple[int, float, np.ndarray]:
-    """Rank, condition number and correlation matrix of the (scaled) sensitivity matrix."""
+def _sensitivity(jac: np.ndarray, names: list[str], strict: bool = True) -> tuple[int, float, np.ndarray]:
+    """Rank, condition number and correlation matrix of the (scaled) sensitivity matrix.
+
+    ``strict``: raise :class:`FitError` for a zero column or a rank deficit (used at the
+    start point, to refuse ill-posed requests); otherwise report them.
+    """
     for j, name in enumerate(names):
-        if not np.any(jac[:, j]):
+        if strict and not np.any(jac[:, j]):
             raise FitError(f"parameter {name!r} has no effect on these residuals (zero sensitivity): "
                            "it cannot be identified from these data")
     s = np.linalg.svd(jac, compute_uv=False)
     rank = int(np.sum(s > s[0] * 1e-10))
     cond = float(s[0] / s[-1]) if s[-1] > 0 else float("inf")
-    norm = jac / np.linalg.norm(jac, axis=0)
-    corr = norm.T @ norm
-    if rank < len(names):
+    with np.errstate(invalid="ignore", divide="ignore"):
+        norm = jac / np.linalg.norm(jac, axis=0)
+    corr = np.nan_to_num(norm.T @ norm)
+    if strict and rank < len(names):
         i, j = max(((i, j) for i in range(len(names)) for j in range(i + 1, len(names))),
                    key=lambda ij: abs(corr[ij]))
         raise FitError(f"parameters {names[i]!r} and {names[j]!r} are not separately identifiable "
@@ -107,14 +114,15 @@ def least_squares(residual_fn, names: list[str], x0, lower, upper) -> FitResult:
     res = res.ravel()
     if not np.all(np.isfinite(res)):
         raise FitError(f"Ipopt ended at a point where the residuals are not finite ({stats['return_status']})")
-    rank, cond, corr = _sensitivity(jac, names)
+    rank, cond, corr = _sensitivity(jac, names, strict=False)
     dof = max(len(res) - len(names), 1)
-    cov = (res @ res / dof) * np.linalg.inv(jac.T @ jac)
-    se = np.sqrt(np.diag(cov)) * scale
+    se = [None] * len(names)                # None: not identifiable at the optimum
+    if rank == len(names):
+        se = (np.sqrt(np.diag((res @ res / dof) * np.linalg.inv(jac.T @ jac))) * scale).tolist()
     return FitResult(
         names=list(names),
         estimates={n: float(v) for n, v in zip(names, zs * scale)},
-        standard_errors={n: float(v) for n, v in zip(names, se)},
+        standard_errors=dict(zip(names, se)),
         residuals=res.tolist(), residual_norm=float(np.linalg.norm(res)), rank=rank,
         condition_number=cond, correlations=corr.round(6).tolist(),
         success=bool(stats["success"]), message=str(stats["return_status"]))
@@ -157,26 +165,39 @@ class ForceData:
 
 
 def fit(config: Configuration, params: Parameters, model: str, data: ForceData,
-        names: list[str], bounds: dict[str, tuple[float, float]] | None = None) -> FitResult:
-    """Estimate the parameters ``names`` (from :data:`FITTABLE`) from force-velocity data.
+        names: list[str], bounds: dict[str, tuple[float, float]] | None = None,
+        valve: valves.InterconnectionValve | None = None) -> FitResult:
+    """Estimate the parameters ``names`` (from :data:`FITTABLE`, and with ``valve`` from
+    :data:`FITTABLE_VALVE`) from force-velocity data.
 
     The model force is the total damping force FDT of one strut (vertical rows: both struts
     at the row's velocity; roll rows: out of phase), evaluated with the other parameters
-    from ``params``. Bounds default to a factor 10 either side of the current value.
+    from ``params``, with ``valve`` in the pipes if given (its settings estimable for
+    ``sensing="pipe"``). Bounds default to a factor 10 either side of the current value
+    (valve settings: within the ranges of :data:`hpmodel.valves.SETTING_RANGES`).
     """
-    unknown = [n for n in names if n not in FITTABLE]
+    valid = list(FITTABLE) + (list(FITTABLE_VALVE) if valve is not None else [])
+    unknown = [n for n in names if n not in valid]
     if unknown or not names:
-        raise FitError(f"cannot estimate {unknown or 'nothing'}; choose from {', '.join(FITTABLE)}")
+        hint = "" if valve is not None else " (valve.* settings need an interconnection valve)"
+        raise FitError(f"cannot estimate {unknown or 'nothing'}; choose from {', '.join(valid)}{hint}")
+    if valve is not None and valve.sensing != "pipe" and any(n in FITTABLE_VALVE for n in names):
+        raise FitError("valve settings can be estimated for sensing='pipe' only: with sensing='total' the "
+                       "drop is the root of a bistable relation")
     if len(set(names)) != len(names):
         raise FitError(f"parameters named twice in {names}")
     if len(data.velocity) <= len(names):
         raise FitError(f"{len(data.velocity)} data points cannot determine {len(names)} parameter(s)")
     hm.check_model(model)
     base = hm.values(config, params, model)
-    x0 = np.array([base[FITTABLE[n][0]] for n in names])  # the value the model uses now
-    bounds = bounds or {}
-    lower = np.array([bounds.get(n, (v / 10, v * 10))[0] for n, v in zip(names, x0)])
-    upper = np.array([bounds.get(n, (v / 10, v * 10))[1] for n, v in zip(names, x0)])
+    settings = valve.settings(config) if valve is not None else {}
+    x0 = np.array([settings[n[6:]] if n in FITTABLE_VALVE else base[FITTABLE[n][0]]
+                   for n in names])  # the value the model uses now
+    default = {n: valves.SETTING_RANGES[n[6:]] if n in FITTABLE_VALVE else (v / 10, v * 10)
+               for n, v in zip(names, x0)}
+    bounds = {**default, **(bounds or {})}
+    lower = np.array([bounds[n][0] for n in names])
+    upper = np.array([bounds[n][1] for n in names])
     name = f"forces_{config.layout}"
     labels = hm.labels(model, name, "p")
     f = hm.function(model, name)
@@ -185,12 +206,20 @@ def fit(config: Configuration, params: Parameters, model: str, data: ForceData,
 
     def residual(theta):
         symbol_values = dict(base)
+        valve_settings = {}
         for n, t in zip(names, ca.vertsplit(theta)):
-            symbol_values.update({s: t for s in FITTABLE[n]})
-        p = ca.vertcat(*[symbol_values[k] for k in labels])
+            if n in FITTABLE_VALVE:
+                valve_settings[n[6:]] = t
+            else:
+                symbol_values.update({s: t for s in FITTABLE[n]})
         out = []
         for v, m, s, w, y in zip(data.velocity, data.mode, side, sqrt_w, data.force):
-            res = f(x=[0, 0], v=damping.strut_velocities(m, v), p=p)
+            velocities = damping.strut_velocities(m, v)
+            row = dict(symbol_values)
+            if valve is not None:
+                row.update(valve.effective(config, params, model, velocities, **valve_settings))
+            p = ca.vertcat(*[row[k] for k in labels])
+            res = f(x=[0, 0], v=velocities, p=p)
             fdt = sum(res[c][s] for c in damping.COMPONENTS)
             out.append(w * (fdt - y))
         return ca.vertcat(*out)

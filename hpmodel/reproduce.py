@@ -5,7 +5,8 @@ figure, and ``report.md`` / ``summary.json`` setting each thesis value beside
 the published model (which should reproduce it) and the derived model (which
 may differ; ``docs/errata.md`` says why).
 
-Reproduced: Tables 3.3, 3.4, 3.5; Figs 3.2-3.7 (incompressible and compressible); Figs 3.8 (damping valve), 3.9, 3.12(a), 3.13(a), 3.14.
+Reproduced: Tables 3.3, 3.4, 3.5, 3.6; Figs 3.2-3.7 (incompressible and compressible); Figs 3.8
+(damping valve), 3.9, 3.10(b), 3.11, 3.12, 3.13, 3.14, 3.15.
 """
 from __future__ import annotations
 
@@ -192,8 +193,8 @@ def table_3_5(p: Parameters) -> tuple[list[Check], dict]:
     result = identification.identify_pipe_length(p)
     checks = []
     for cell in result.extra["cells"]:
-        derived = identification.component_ratios(cell["config"], p, "derived", cell["diameter_m"],
-                                                  cell["velocity_m_per_s"])
+        derived = identification.component_ratios(cell["config"], p, "derived", cell["velocity_m_per_s"],
+                                                  {"D": cell["diameter_m"]})
         for name, t, pub, der in zip(("FDS/FDT", "FDC/FDT", "FDL/FDT"), cell["thesis"], cell["published"], derived):
             checks.append(Check(f"{name} {cell['config']} D = {cell['diameter_m']} m, v = "
                                 f"{cell['velocity_m_per_s']} m/s", "Table 3.5", t, pub, float(der), 0.03))
@@ -246,7 +247,94 @@ def damping_figures(out: Path, p: Parameters) -> list[str]:
     return ["fig_3_8a", "fig_3_8b", "fig_3_9", "fig_3_12", "fig_3_14"]
 
 
-def _report(checks: dict[str, list[Check]], figure_names: list[str], pipe: dict) -> str:
+def _crossing(x, a, b) -> float:
+    """First ``x`` where ``a - b`` turns positive (linear interpolation); ``nan`` if never."""
+    d = np.asarray(a) - np.asarray(b)
+    i = np.flatnonzero((d[:-1] <= 0) & (d[1:] > 0))
+    if not i.size:
+        return float("nan")
+    k = i[0]
+    return float(x[k] - d[k] * (x[k + 1] - x[k]) / (d[k + 1] - d[k]))
+
+
+def table_3_6(p: Parameters) -> tuple[list[Check], dict]:
+    """Table 3.6 with the identified valve defaults (published and derived), absolute 0.03."""
+    checks, identified = [], {}
+    valve = valves.InterconnectionValve()
+    for name in ("IC-I", "IC-IIa"):
+        fit = identification.identify_interconnection_valve(name, p)
+        identified[name] = {"estimates": fit.estimates, "standard_errors": fit.standard_errors,
+                            "residual_norm": fit.residual_norm, "message": fit.message}
+        for (cfg, v), target in identification.TABLE_3_6.items():
+            if cfg != name:
+                continue
+            rows = {m: damping.characteristics(configs.get(cfg), p, m, [v], valve=valve)[0] for m in MODELS}
+            for label, key, t in zip(("FDS/FDT", "FDC/FDT", "FDL/FDT"), ("fds_n", "fdc_n", "fdl_n"), target):
+                if cfg == "IC-IIa" and key == "fdc_n":
+                    continue
+                pub, der = (rows[m][key] / rows[m]["fdt_n"] for m in ("published", "derived"))
+                checks.append(Check(f"{label} {cfg} with valve, v = {v} m/s", "Table 3.6", t, pub, der, 0.03))
+    return checks, identified
+
+
+def valve_text_checks(p: Parameters) -> list[Check]:
+    """Section 3.4.2 and 3.5 statements on the normally-open valve (IC-I/IC-II)."""
+    ic1, valve = configs.get("IC-I"), valves.InterconnectionValve()
+    fine = np.linspace(0.02, 0.6, 59)
+    with_valve = {m: damping.characteristics(ic1, p, m, fine, valve=valve) for m in MODELS}
+    without = {m: damping.characteristics(ic1, p, m, [0.6])[0]["fdt_n"] for m in MODELS}
+    share = {m: with_valve[m][-1]["fdt_n"] / without[m] for m in MODELS}
+    cross = {m: _crossing(fine, [-r["fdl_n"] for r in with_valve[m]], [-r["fdc_n"] for r in with_valve[m]])
+             for m in MODELS}
+    moment = {m: {k: np.array([r["moment_nm"] for r in damping.roll_moment(ic1, p, m, fine, v)])
+                  for k, v in (("valve", valve), ("none", None))} for m in MODELS}
+    rise = {m: _crossing(fine, moment[m]["valve"], 1.01 * moment[m]["none"]) for m in MODELS}
+    return [
+        Check("FDT with valve / FDT without at 0.6 m/s", "section 3.4.2", 0.28, share["published"],
+              share["derived"], 0.03),
+        Check("strut velocity above which |FDL| > |FDC| with valve", "section 3.4.2", 0.23, cross["published"],
+              cross["derived"], 0.03, "m/s"),
+        Check("roll velocity above which valves raise the roll moment (by 1 %)", "section 3.5", 0.28,
+              rise["published"], rise["derived"], 0.03, "rad/s"),
+    ]
+
+
+def valve_figures(out: Path, p: Parameters) -> list[str]:
+    """Figs 3.10(b), 3.11, 3.12(b), 3.13(b), 3.15 (normally-open valve) as CSV and PNG."""
+    valve = valves.InterconnectionValve()
+
+    def state(name, m, key):
+        c = configs.get(name)
+        return [valve.state(c, p, m, valves.pipe_flow(c, p, [v, v]))[key] for v in VELOCITIES]
+
+    def open_drop(name, m):                 # thresholds far above the range: the valve stays at D
+        c, held = configs.get(name), valves.InterconnectionValve(closing_velocity=1e3, closed_velocity=2e3)
+        return [held.state(c, p, m, valves.pipe_flow(c, p, [v, v]))["total_drop_pa"] for v in VELOCITIES]
+
+    _figure(out, "fig_3_10b", "Fig 3.10(b): total drop across the interconnecting pipe (eq 3.11)",
+            "strut velocity [m/s]", "drop [MPa]", VELOCITIES,
+            {n: {"with valve": _both(lambda m: state(n, m, "total_drop_pa")),
+                 "valve open (D_v = D)": _both(lambda m: open_drop(n, m))} for n in ("IC-I", "IC-IIa")}, scale=1e-6)
+    _figure(out, "fig_3_11", "Fig 3.11: opening of the normally-open valve (eq 2.114)", "strut velocity [m/s]",
+            "opening diameter [mm]", VELOCITIES,
+            {"opening": {n: _both(lambda m: state(n, m, "opening_m")) for n in ("IC-I", "IC-IIa")}}, scale=1e3)
+
+    def parts(name):
+        return {c.upper(): _both(lambda m: [r[f"{c}_n"] for r in damping.characteristics(
+            configs.get(name), p, m, VELOCITIES, valve=valve)]) for c in ("fds", "fdc", "fdl", "fdt")}
+
+    _figure(out, "fig_3_12b", "Figs 3.12(b), 3.13(b): damping force components with normally-open valves",
+            "strut velocity [m/s]", "force [kN]", VELOCITIES,
+            {"IC-I, IC-II": parts("IC-I"), "IC-IIa": parts("IC-IIa")})
+    _figure(out, "fig_3_15", "Fig 3.15: roll damping moment without and with valves in the pipes",
+            "roll velocity [rad/s]", "moment [kN m]", VELOCITIES,
+            {n: {label: _both(lambda m: [r["moment_nm"] for r in damping.roll_moment(
+                configs.get(n), p, m, VELOCITIES, v)]) for label, v in (("no valve", None), ("valves", valve))}
+             for n in ("IC-I", "IC-IIa")})
+    return ["fig_3_10b", "fig_3_11", "fig_3_12b", "fig_3_15"]
+
+
+def _report(checks: dict[str, list[Check]], figure_names: list[str], pipe: dict, valve: dict) -> str:
     lines = ["# hpmodel reproduction report", "",
              "Each thesis value beside the published model (the printed equations, which should",
              "reproduce it) and the derived model (from the stated assumptions; see docs/errata.md",
@@ -259,10 +347,15 @@ def _report(checks: dict[str, list[Check]], figure_names: list[str], pipe: dict)
         lines.append("")
     lines += ["## Identified", "",
               f"- pipe length L = {pipe['pipe_length_m']:.4f} m (standard error {pipe['standard_error_m']:.2g} m, "
-              f"residual norm {pipe['residual_norm']:.3g}) from every cell of Table 3.5, published model", ""]
+              f"residual norm {pipe['residual_norm']:.3g}) from every cell of Table 3.5, published model"]
+    for name, fit in valve.items():
+        est = ", ".join(f"{k} = {x:.4g} (SE {fit['standard_errors'][k] or float('nan'):.2g})"
+                        for k, x in fit["estimates"].items())
+        lines.append(f"- normally-open valve, {name}: {est}; residual norm {fit['residual_norm']:.3g} "
+                     f"over the {name} cells of Table 3.6 (published model, closing at 0.08 m/s)")
+    lines.append("")
     lines += ["## Figures", ""] + [f"- {n}.png, {n}.csv (published solid, derived dashed)" for n in figure_names]
-    lines += ["", "Not reproduced yet: the normally-open interconnection valve (Figs 3.10-3.13(b), 3.15,",
-              "Table 3.6).", ""]
+    lines.append("")
     return "\n".join(lines)
 
 
@@ -274,18 +367,20 @@ def reproduce(out: Path, params: Parameters | None = None) -> dict:
               "Table 3.4 (type II)": table_3_4(p, "IC-II"), "Section 3.2 text": text_checks(p)}
     checks["Table 3.5"], pipe = table_3_5(p)
     checks["Section 3.5 text"] = roll_moment_check(p)
+    checks["Table 3.6"], valve = table_3_6(p)
+    checks["Sections 3.4.2, 3.5 text (valve)"] = valve_text_checks(p)
     for name, group in checks.items():
         stem = name.lower().replace(" ", "_").replace(".", "_").replace("(", "").replace(")", "")
         _write_csv(out / f"{stem}.csv", list(group[0].as_dict()), [list(c.as_dict().values()) for c in group])
-    names = figures(out, p) + damping_figures(out, p)
-    (out / "report.md").write_text(_report(checks, names, pipe))
+    names = figures(out, p) + damping_figures(out, p) + valve_figures(out, p)
+    (out / "report.md").write_text(_report(checks, names, pipe, valve))
     summary = {
         "out": str(out),
         "checks": {k: [c.as_dict() for c in v] for k, v in checks.items()},
         "reproduced": sum(c.ok for v in checks.values() for c in v),
         "total": sum(len(v) for v in checks.values()),
         "figures": names,
-        "identified": {"pipe.length": pipe},
+        "identified": {"pipe.length": pipe, "interconnection valve": valve},
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
     return summary

@@ -1,4 +1,9 @@
-"""Shim-stack damping valve in the main piston (thesis section 3.3, eq 3.6, Fig 3.8).
+"""Valves: the shim-stack damping valve in the main piston (section 3.3, eq 3.6, Fig 3.8) and
+the normally-open valve in the interconnecting pipes (sections 2.6, 3.4.2, eqs 2.113-2.114,
+3.8-3.11, Figs 3.10-3.11; :class:`InterconnectionValve`). Both enter the force functions
+through the symbol values they set (``A_12``, or the equivalent pipe length ``L_p``).
+
+Damping valve.
 
 The valve adds flow area to the orifices between chambers 1 and 2 as the pressure drop
 across them grows: the total area rises from the orifice area ``A`` at ``P_cl`` to
@@ -80,6 +85,12 @@ class DampingValve:
         return TRANSITION_VELOCITY["interconnected" if config.interconnected else "unconnected"]
 
 
+    def effective(self, config: Configuration, params: Parameters, model: str, velocities) -> dict:
+        """Symbol values that put the valve at its opening for strut velocities ``velocities``."""
+        area, _ = effective_area(self, config, params, orifice_flow(config, params, velocities))
+        return {"A_12": area}
+
+
 def orifice_flow(config: Configuration, params: Parameters, velocities) -> float:
     """|flow| [m^3/s] through the 1-2 orifices of the right strut at strut velocities ``[v_l, v_r]``.
 
@@ -137,3 +148,202 @@ def effective_area(valve: DampingValve, config: Configuration, params: Parameter
     if not (math.isfinite(drop) and drop > 0):
         raise hm.ModelError(f"damping valve: the root for flow {flow:.4g} m^3/s is {drop}, not a positive drop")
     return float(hm.evaluate(hm.COMMON, "damping_valve", dp=drop, p=p)["area"][LAWS.index(valve.law)]), drop
+
+
+#: orders of the generated ``pipe_valve`` outputs: (opening law, form)
+PIPE_VALVE_LAWS = (("linear", "exact"), ("cosine", "exact"), ("linear", "smooth"), ("cosine", "smooth"))
+OPENING_LAWS = ("cosine", "linear")
+SENSING = ("pipe", "total")
+#: ranges of the settings that fits may estimate (bounds of :mod:`hpmodel.fitting`)
+SETTING_RANGES = {"minimum_diameter": (0.001, 0.029), "closing_velocity": (0.001, 0.5),
+                  "closed_velocity": (0.05, 1.5)}
+
+
+@dataclass(frozen=True)
+class InterconnectionValve:
+    """Normally-open valve in each interconnecting pipe (sections 2.6, 3.4.2, eqs 2.113-2.114, 3.8-3.11).
+
+    The opening falls from the pipe bore ``D`` to ``d`` as the control drop rises from
+    ``P_cl`` to ``P_ch`` (eq 2.113 linear, eq 2.114 cosine); the flow through it is an
+    orifice meter with the Stolz coefficient (eqs 3.8-3.10) in series with the laminar pipe
+    (eq 3.11). The thresholds are set, as section 3.4.2 sets them, by strut velocities in
+    vertical mode: the valve starts to close at ``closing_velocity`` and reaches ``d`` at
+    ``closed_velocity``.
+
+    Parameters
+    ----------
+    minimum_diameter : float or None
+        ``d`` [m]; None: the identified default of the layout (:data:`DEFAULTS`).
+    closing_velocity, closed_velocity : float or None
+        Strut velocities [m/s] that fix ``P_cl`` and ``P_ch``; None: :data:`DEFAULTS`.
+    severity : float
+        ``K`` of eq 2.114; 2 closes monotonically onto ``d`` (the smooth form always uses 2).
+    opening_law : {"cosine", "linear"}
+    law : {"exact", "smooth"}
+        Exact piecewise law, or the C-infinity form (smooth clamp of width ``smoothing``).
+    sensing : {"pipe", "total"}
+        What drives the valve. ``"pipe"``: the laminar drop of the open pipe, a signal
+        proportional to the pipe flow (a flow-sensing valve); the drop is explicit in the
+        flow. ``"total"``: the total drop across pipe and valve, which itself depends on the
+        opening; the drop is the root of ``T = drop(opening(T), Q)``, found by CasADi's Newton
+        rootfinder on the branch reached from rest (the lowest root). That loop is bistable: its
+        gain ``4 T (D - d) / (D_v (P_ch - P_cl))`` (linear law) exceeds 1 near closure, so the
+        valve snaps shut instead of closing progressively (see README, findings).
+    taps : (float, float)
+        Tap distances ``L_1``, ``L_2`` over the pipe diameter in eq 3.9; the thesis does not
+        state them: corner taps (0, 0).
+    """
+
+    minimum_diameter: float | None = None
+    closing_velocity: float | None = None
+    closed_velocity: float | None = None
+    severity: float = 2.0
+    opening_law: str = "cosine"
+    law: str = "exact"
+    smoothing: float = 0.05
+    sensing: str = "pipe"
+    taps: tuple[float, float] = (0.0, 0.0)
+
+    def __post_init__(self):
+        for name, value, valid in (("opening_law", self.opening_law, OPENING_LAWS), ("law", self.law, LAWS),
+                                   ("sensing", self.sensing, SENSING)):
+            if value not in valid:
+                raise ValveError(f"unknown interconnection valve {name} {value!r}; valid: {', '.join(valid)}")
+        if not (math.isfinite(self.severity) and 1.0 <= self.severity <= 4.0):
+            raise ValveError(f"valve severity = {self.severity} is out of range: valid range is [1, 4]")
+        if not (math.isfinite(self.smoothing) and 0 < self.smoothing <= 0.5):
+            raise ValveError(f"valve smoothing = {self.smoothing} is out of range: valid range is (0, 0.5]")
+        for name in ("minimum_diameter", "closing_velocity", "closed_velocity"):
+            value = getattr(self, name)
+            if value is not None and not (math.isfinite(value) and value > 0):
+                raise ValveError(f"valve {name} = {value} must be positive and finite")
+        if len(self.taps) != 2 or any(not (math.isfinite(t) and 0 <= t <= 10) for t in self.taps):
+            raise ValveError(f"valve taps = {self.taps} are out of range: two values in [0, 10]")
+
+    @property
+    def output(self) -> int:
+        """Index of this law among the outputs of the generated ``pipe_valve``."""
+        return PIPE_VALVE_LAWS.index((self.opening_law, self.law))
+
+    def settings(self, config: Configuration) -> dict[str, float]:
+        """``d`` [m], closing and closed velocities [m/s] for ``config``, defaults filled in."""
+        if not config.interconnected:
+            raise ValveError(f"{config.name} has no interconnecting pipes for an interconnection valve")
+        given = {"minimum_diameter": self.minimum_diameter, "closing_velocity": self.closing_velocity,
+                 "closed_velocity": self.closed_velocity}
+        out = {k: DEFAULTS[config.layout][k] if v is None else v for k, v in given.items()}
+        if not out["closing_velocity"] < out["closed_velocity"]:
+            raise ValveError(f"valve closing_velocity = {out['closing_velocity']} m/s must be below "
+                             f"closed_velocity = {out['closed_velocity']} m/s")
+        return out
+
+    def _p(self, params: Parameters, d, p_low, p_high):
+        return ca.vertcat(params.pipe.diameter, d, p_low, p_high, self.severity, self.smoothing,
+                          params.fluid.density, params.fluid.viscosity, params.pipe.length, *self.taps)
+
+    def _drop(self, model, params, control, flow, p):
+        return hm.function(model, "pipe_valve")(control, flow, p)[0][self.output]
+
+    def thresholds(self, config: Configuration, params: Parameters, model: str, **settings) -> tuple:
+        """``(P_cl, P_ch)`` [Pa]: the control drop at the closing velocity with the valve open,
+        and at the closed velocity with the valve at ``d``. ``settings`` (``minimum_diameter``,
+        ``closing_velocity``, ``closed_velocity``) may be CasADi symbols."""
+        s = {**self.settings(config), **settings}
+        unit = pipe_flow(config, params, [1.0, 1.0])          # pipe flow per unit strut velocity
+        low, high = unit * s["closing_velocity"], unit * s["closed_velocity"]
+        f = hm.function(model, "pipe_valve")
+        if self.sensing == "pipe":
+            p = self._p(params, s["minimum_diameter"], 0.0, 1.0)
+            return f(0.0, low, p)[3], f(0.0, high, p)[3]
+        p = self._p(params, s["minimum_diameter"], 0.0, 1.0)
+        return self._drop(model, params, 0.0, low, p), self._drop(model, params, 1e6, high, p)
+
+    def parameters(self, config: Configuration, params: Parameters, model: str, **settings):
+        """The ``p`` input of the generated ``pipe_valve`` (``settings`` as for :meth:`thresholds`)."""
+        if params.pipe.count != 1:
+            raise ValveError(f"the interconnection valve is modelled in a single pipe; pipe.count = "
+                             f"{params.pipe.count} (valid: 1)")
+        s = {**self.settings(config), **settings}
+        if isinstance(s["minimum_diameter"], float) and not s["minimum_diameter"] < params.pipe.diameter:
+            raise ValveError(f"valve minimum_diameter = {s['minimum_diameter']} m is out of range: valid range "
+                             f"is (0, pipe.diameter = {params.pipe.diameter}) m")
+        return self._p(params, s["minimum_diameter"], *self.thresholds(config, params, model, **settings))
+
+    def total_drop(self, config: Configuration, params: Parameters, model: str, flow, **settings):
+        """Total drop [Pa] across valve and pipe at pipe flow ``flow`` >= 0 [m^3/s].
+
+        Explicit for ``sensing="pipe"`` (and then CasADi-symbolic in ``flow`` and ``settings``);
+        for ``sensing="total"`` the lowest root of ``T - drop(T, Q)``, bracketed on a grid and
+        polished by Newton.
+        """
+        p = self.parameters(config, params, model, **settings)
+        f = hm.function(model, "pipe_valve")
+        if self.sensing == "pipe":
+            return f(f(0.0, flow, p)[3], flow, p)[0][self.output]
+        if flow == 0:
+            return 0.0
+        t = ca.SX.sym("T")
+        g = ca.Function("valve_residual", [t], [t - f(t, flow, p)[0][self.output]])
+        grid = float(f(0.0, flow, p)[0][self.output]) * np.geomspace(1.0, 1e5, 2000)
+        values = np.array(g.map(len(grid))(grid).full()).ravel()
+        crossing = np.flatnonzero(np.diff(np.sign(values)) != 0)
+        if values[0] >= 0:
+            return float(grid[0])
+        if not crossing.size:
+            raise hm.ModelError(f"interconnection valve: no total drop found for flow {flow:.4g} m^3/s "
+                                f"between {grid[0]:.4g} and {grid[-1]:.4g} Pa")
+        lo, hi = grid[crossing[0]], grid[crossing[0] + 1]
+        solve = ca.rootfinder("valve_total_drop", "newton", g, {"abstol": 1e-6, "max_iter": 100})
+        try:
+            root = float(solve(0.5 * (lo + hi)))
+        except RuntimeError as err:
+            raise hm.ModelError(f"interconnection valve: Newton failed for flow {flow:.4g} m^3/s: {err}") from None
+        if not lo * (1 - 1e-9) <= root <= hi * (1 + 1e-9):
+            raise hm.ModelError(f"interconnection valve: Newton left the bracket [{lo:.6g}, {hi:.6g}] Pa "
+                                f"for flow {flow:.4g} m^3/s (root {root:.6g})")
+        return root
+
+    def state(self, config: Configuration, params: Parameters, model: str, flow: float) -> dict[str, float]:
+        """Opening [m], discharge coefficient and drops [Pa] at pipe flow ``flow`` [m^3/s]."""
+        flow = abs(float(flow))
+        p = self.parameters(config, params, model)
+        drop = float(self.total_drop(config, params, model, flow))
+        f = hm.function(model, "pipe_valve")
+        control = drop if self.sensing == "total" else float(f(0.0, flow, p)[3])
+        out = f(control, flow, p)
+        return {"opening_m": float(out[1][self.output]), "discharge_coefficient": float(out[2][self.output]),
+                "control_pa": control, "total_drop_pa": drop}
+
+    def effective(self, config: Configuration, params: Parameters, model: str, velocities, **settings) -> dict:
+        """Symbol values that put the valve into the force functions at strut velocities
+        ``velocities``: the pipe length whose laminar law gives the valve's total drop."""
+        self.settings(config)
+        flow = pipe_flow(config, params, velocities)
+        if flow == 0:
+            return {}
+        drop = self.total_drop(config, params, model, flow, **settings)
+        resistance = 128 * params.fluid.viscosity / (math.pi * params.pipe.diameter**4)
+        return {"L_p": drop / (resistance * flow)}
+
+
+def pipe_flow(config: Configuration, params: Parameters, velocities) -> float:
+    """|flow| [m^3/s] in the pipe feeding the right strut's chamber 3 at ``[v_l, v_r]``."""
+    name = f"forces_{config.layout}"
+    p = hm.vector("derived", name, "p", hm.values(config, params, "derived"))
+    q = hm.evaluate("derived", name, x=[0.0, 0.0], v=velocities, p=p)["Q"]
+    labels = hm.labels("derived", name, "Q", "outputs")
+    return abs(float(q[next(i for i, k in enumerate(labels) if k.startswith("Q_pipe") and k.endswith("_3r"))]))
+
+
+#: defaults per layout. Section 3.4.2 states that the valve starts to close at 0.08 m/s and
+#: d = 3 mm for IC-IIa. ``minimum_diameter`` and ``closed_velocity`` are identified from
+#: Table 3.6 (published model, exact cosine law, pipe sensing, closing at 0.08 m/s; Ipopt least
+#: squares, :func:`hpmodel.identification.identify_interconnection_valve`): IC-I/IC-II
+#: d = 3.09 mm (SE 0.02 mm), 0.418 m/s (SE 0.005 m/s); IC-IIa d = 2.97 mm (SE 0.02 mm; the stated
+#: 3 mm kept), 0.313 m/s (SE 0.003 m/s). The fits leave most cells of the table unmet (README).
+DEFAULTS = {
+    "cross_13": {"minimum_diameter": 0.00309, "closing_velocity": 0.08, "closed_velocity": 0.418},
+    "cross_23": {"minimum_diameter": 0.003, "closing_velocity": 0.08, "closed_velocity": 0.313},
+}
+
+Valve = DampingValve | InterconnectionValve

@@ -22,7 +22,7 @@
 import matplotlib.pyplot as plt
 import numpy as np
 
-from hpmodel import configs, damping, fitting, identification
+from hpmodel import configs, damping, fitting, identification, valves
 from hpmodel.params import Parameters
 
 p = Parameters()
@@ -56,8 +56,6 @@ for ax in axes:
 # the root of that implicit relation (CasADi rootfinder), for the exact law and its smooth form.
 
 # %%
-from hpmodel import valves
-
 uc = configs.get("UC")
 fig, axes = plt.subplots(1, 2, figsize=(12, 4))
 for g in (2.0, 2.5, 3.0):
@@ -84,7 +82,7 @@ print(f"L = {result.estimates['pipe.length']:.4f} m, standard error {result.stan
       f"residual norm {result.residual_norm:.3g}, {result.message}")
 for cell in result.extra["cells"]:
     derived = [float(x) for x in identification.component_ratios(cell["config"], p, "derived",
-                                                                 cell["diameter_m"], cell["velocity_m_per_s"])]
+                                                                 cell["velocity_m_per_s"], {"D": cell["diameter_m"]})]
     print(f"{cell['config']:7s} D={cell['diameter_m']:5.3f} v={cell['velocity_m_per_s']:4.2f}  thesis "
           + " ".join(f"{x:+.2f}" for x in cell["thesis"]) + "  published "
           + " ".join(f"{x:+.3f}" for x in cell["published"]) + "  derived " + " ".join(f"{x:+.3f}" for x in derived))
@@ -124,3 +122,59 @@ force *= 1 + 0.005 * rng.standard_normal(len(vel))
 data = fitting.ForceData(vel, force, ["vertical"] * len(vel), 1 / force**2)
 fit = fitting.fit(configs.get("IC-I"), narrow, "derived", data, ["pipe.length", "strut.orifice_area"])
 print(fit.estimates, fit.standard_errors, f"rank {fit.rank}, condition {fit.condition_number:.3g}")
+
+# %% [markdown]
+# ## Normally-open valve in the interconnecting pipes (Figs 3.10(b), 3.11, 3.12(b), 3.13(b), 3.15; Table 3.6)
+#
+# The valve closes from the bore `D` onto `d` as the flow-sensed drop rises (eq 2.114, cosine);
+# its drop is an orifice meter with the Stolz coefficient (eqs 3.8-3.10) in series with the
+# pipe (eq 3.11). Defaults: starts to close at 0.08 m/s (section 3.4.2), `d` and the closed
+# velocity identified from Table 3.6 (IC-IIa `d` = 3 mm as stated).
+
+# %%
+valve = valves.InterconnectionValve()
+vel = np.linspace(0.0, 0.6, 31)
+fig, axes = plt.subplots(1, 3, figsize=(15, 4))
+for name in ("IC-I", "IC-IIa"):
+    c = configs.get(name)
+    states = [valve.state(c, p, "published", valves.pipe_flow(c, p, [v, v])) for v in vel]
+    axes[0].plot(vel, [s["total_drop_pa"] / 1e6 for s in states], label=name)
+    axes[1].plot(vel, [s["opening_m"] * 1e3 for s in states], label=name)
+    for m, style in zip(MODELS, ("-", "--")):
+        rows = damping.characteristics(c, p, m, vel, valve=valve)
+        axes[2].plot(vel, [r["fdt_n"] / 1e3 for r in rows], style, label=f"{name} FDT {m}")
+axes[0].set(xlabel="strut velocity [m/s]", ylabel="total pipe drop [MPa]", title="Fig 3.10(b), published")
+axes[1].set(xlabel="strut velocity [m/s]", ylabel="opening [mm]", title="Fig 3.11")
+axes[2].set(xlabel="strut velocity [m/s]", ylabel="FDT [kN]", title="Figs 3.12(b), 3.13(b)")
+for ax in axes:
+    ax.legend(fontsize=7)
+
+# %% [markdown]
+# With the valve the derived model's FDL is positive (dissipative): the closing valve raises
+# the vertical damping, where the published model (FDL sign of eq 2.24) lowers it.
+#
+# Table 3.6, identified: the cosine law cannot close fast enough for the 0.1-0.3 m/s rows while
+# still closing up to 0.6 m/s; the fit lands on one side.
+
+# %%
+for name in ("IC-I", "IC-IIa"):
+    fit = identification.identify_interconnection_valve(name, p)
+    print(name, {k: f"{x:.4g} +- {fit.standard_errors[k]:.2g}" for k, x in fit.estimates.items()},
+          f"residual norm {fit.residual_norm:.3f}")
+    for cell in fit.extra["cells"]:
+        print(f"  v={cell['velocity_m_per_s']:.1f} thesis " + " ".join(f"{x:+.2f}" for x in cell["thesis"])
+              + "  published " + " ".join(f"{x:+.3f}" for x in cell["published"]))
+
+# %% [markdown]
+# Fig 3.15: roll damping moment without and with valves.
+
+# %%
+w = np.linspace(0.0, 0.6, 31)
+fig, ax = plt.subplots(figsize=(6, 4))
+for name in ("IC-I", "IC-IIa"):
+    for v, label in ((None, "no valve"), (valve, "valves")):
+        for m, style in zip(MODELS, ("-", "--")):
+            ax.plot(w, [r["moment_nm"] / 1e3 for r in damping.roll_moment(configs.get(name), p, m, w, v)], style,
+                    label=f"{name} {label} {m}")
+ax.set(xlabel="roll velocity [rad/s]", ylabel="roll damping moment [kN m]")
+ax.legend(fontsize=7)

@@ -81,9 +81,15 @@ def test_reproduce_writes_tables_figures_and_report(capsys, tmp_path):
     summary = json.loads(out)
     assert code == 0
     for name in ("table_3_3.csv", "table_3_4_type_i.csv", "report.md", "summary.json",
-                 *(f"fig_3_{i}.{ext}" for i in range(2, 8) for ext in ("csv", "png"))):
+                 *(f"fig_3_{i}.{ext}" for i in (*range(2, 8), "8a", "8b", 9, "10b", 11, 12, "12b", 14, 15) for ext in ("csv", "png"))):
         assert (tmp_path / name).stat().st_size > 0, name
-    assert summary["reproduced"] >= summary["total"] - 2
+    misses = {g: [c["item"] for c in group if not c["reproduced"]] for g, group in summary["checks"].items()}
+    # known: Table 3.4's 0.17 m cell (type I and II); the normally-open valve cannot meet Table 3.6
+    # and the section 3.4.2/3.5 statements with the laws of eqs 2.113-2.114 (README, findings)
+    valve_groups = ("Table 3.6", "Sections 3.4.2, 3.5 text (valve)")
+    assert sum(len(m) for g, m in misses.items() if g not in valve_groups) == 2
+    report = (tmp_path / "report.md").read_text()
+    assert report.count("**no**") == summary["total"] - summary["reproduced"]   # every miss is shown
 
 
 def test_regenerate_check_reports_through_cli(capsys, monkeypatch):
