@@ -241,9 +241,6 @@ class InterconnectionValve:
         return ca.vertcat(params.pipe.diameter, d, p_low, p_high, self.severity, self.smoothing,
                           params.fluid.density, params.fluid.viscosity, params.pipe.length, *self.taps)
 
-    def _drop(self, model, params, control, flow, p):
-        return hm.function(model, "pipe_valve")(control, flow, p)[0][self.output]
-
     def thresholds(self, config: Configuration, params: Parameters, model: str, **settings) -> tuple:
         """``(P_cl, P_ch)`` [Pa]: the control drop at the closing velocity with the valve open,
         and at the closed velocity with the valve at ``d``. ``settings`` (``minimum_diameter``,
@@ -252,11 +249,10 @@ class InterconnectionValve:
         unit = pipe_flow(config, params, [1.0, 1.0])          # pipe flow per unit strut velocity
         low, high = unit * s["closing_velocity"], unit * s["closed_velocity"]
         f = hm.function(model, "pipe_valve")
+        p = self._p(params, s["minimum_diameter"], 0.0, 1.0)   # unit thresholds: dp = 0 open, 1e6 at d
         if self.sensing == "pipe":
-            p = self._p(params, s["minimum_diameter"], 0.0, 1.0)
             return f(0.0, low, p)[3], f(0.0, high, p)[3]
-        p = self._p(params, s["minimum_diameter"], 0.0, 1.0)
-        return self._drop(model, params, 0.0, low, p), self._drop(model, params, 1e6, high, p)
+        return f(0.0, low, p)[0][self.output], f(1e6, high, p)[0][self.output]
 
     def parameters(self, config: Configuration, params: Parameters, model: str, **settings):
         """The ``p`` input of the generated ``pipe_valve`` (``settings`` as for :meth:`thresholds`)."""
