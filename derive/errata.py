@@ -44,7 +44,8 @@ LIMITS = {
 EXTENSION_X = {x: -x, dx_dtheta: -dx_dtheta}
 
 #: state at which sizes are evaluated: mixed motion, so that sign laws differ
-STATE = {"Q": 1e-4, "D_v": 0.01, "dp": 3e6, "P_cl": 1e6, "P_ch": 5e6, "d_v": 0.003, "K_v": 2.0, "x_l": 0.02, "x_r": -0.01, "v_l": 0.05, "v_r": 0.5, "x": 0.02, "v": 0.3,
+STATE = {"Q": 1e-4, "D_v": 0.01, "dp": 3e6, "P_cl": 1e6, "P_ch": 5e6, "d_v": 0.003, "K_v": 2.0,
+         "x_l": 0.02, "x_r": -0.01, "v_l": 0.05, "v_r": 0.5, "x": 0.02, "v": 0.3,
          "theta": 0.02, "omega": 0.3, "dx_dtheta": 0.0}
 
 

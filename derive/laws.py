@@ -120,12 +120,6 @@ def orifice_meter_drop(flow, opening, pipe_diameter, cd, rho):
     return 8 * rho * flow * sp.Abs(flow) * (1 - beta**4) / (cd**2 * sp.pi**2 * opening**4)
 
 
-def valve_pressure_drop(flow, opening, pipe_diameter, rho, mu, l1, l2):
-    """Signed drop across the normally-open valve at opening ``D_v`` (eqs 3.8-3.10) [Pa]."""
-    cd = valve_discharge_coefficient(flow, opening, pipe_diameter, rho, mu, l1, l2)
-    return orifice_meter_drop(flow, opening, pipe_diameter, cd, rho)
-
-
 def pipe_resistance(diameter, length, mu):
     """Hagen-Poiseuille resistance ``128 mu L / (pi D^4)`` [Pa s/m^3] (eq 2.18)."""
     return 128 * mu * length / (sp.pi * diameter**4)

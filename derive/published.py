@@ -30,8 +30,8 @@ import sympy as sp
 
 from derive.symbols import (
     A_1, A_3, A_12, A_13, A_FP, A_e, C_d, FORCE, LENGTH, MOMENT, PRESSURE,
-    VOLUME, D, D_v, E, J, K_v, L_p, P_ch, P_cl, Q, L_s, N_u, P_4, P_40, P_C, P_a, V_2, V_40, V_C, dx_dtheta, g, mu, n, omega,
-    d_v, dp, rho, theta, v, v_l, v_r, x, x_0, x_l, x_r,
+    VOLUME, D, D_v, E, J, K_v, L_p, P_ch, P_cl, Q, L_s, N_u, P_4, P_40, P_C, P_a, V_2, V_40, V_C,
+    dx_dtheta, g, mu, n, omega, d_v, dp, rho, theta, v, v_l, v_r, x, x_0, x_l, x_r,
 )
 
 STIFFNESS = (1, 0, -2)

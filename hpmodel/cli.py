@@ -158,7 +158,7 @@ def cmd_fit(args) -> object:
     result = fitting.fit(config, p, args.model, data, names, bounds, valve)
     if args.plot:
         fitted = p.replace({k: x for k, x in result.estimates.items() if k not in fitting.FITTABLE_VALVE})
-        settings = {k[6:]: x for k, x in result.estimates.items() if k in fitting.FITTABLE_VALVE}
+        settings = {k.removeprefix("valve."): x for k, x in result.estimates.items() if k in fitting.FITTABLE_VALVE}
         if settings:
             valve = dataclasses.replace(valve, **settings)
         v = np.linspace(min(data.velocity), max(data.velocity), 60)

@@ -191,9 +191,9 @@ def fit(config: Configuration, params: Parameters, model: str, data: ForceData,
     hm.check_model(model)
     base = hm.values(config, params, model)
     settings = valve.settings(config) if valve is not None else {}
-    x0 = np.array([settings[n[6:]] if n in FITTABLE_VALVE else base[FITTABLE[n][0]]
+    x0 = np.array([settings[n.removeprefix("valve.")] if n in FITTABLE_VALVE else base[FITTABLE[n][0]]
                    for n in names])  # the value the model uses now
-    default = {n: valves.SETTING_RANGES[n[6:]] if n in FITTABLE_VALVE else (v / 10, v * 10)
+    default = {n: valves.SETTING_RANGES[n.removeprefix("valve.")] if n in FITTABLE_VALVE else (v / 10, v * 10)
                for n, v in zip(names, x0)}
     bounds = {**default, **(bounds or {})}
     lower = np.array([bounds[n][0] for n in names])
@@ -209,7 +209,7 @@ def fit(config: Configuration, params: Parameters, model: str, data: ForceData,
         valve_settings = {}
         for n, t in zip(names, ca.vertsplit(theta)):
             if n in FITTABLE_VALVE:
-                valve_settings[n[6:]] = t
+                valve_settings[n.removeprefix("valve.")] = t
             else:
                 symbol_values.update({s: t for s in FITTABLE[n]})
         out = []

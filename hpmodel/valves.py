@@ -96,10 +96,7 @@ def orifice_flow(config: Configuration, params: Parameters, velocities) -> float
 
     In vertical and roll motion both struts' orifices carry the same magnitude.
     """
-    name = f"forces_{config.layout}"
-    p = hm.vector("derived", name, "p", hm.values(config, params, "derived"))
-    q = hm.evaluate("derived", name, x=[0.0, 0.0], v=velocities, p=p)["Q"]
-    return abs(float(q[hm.labels("derived", name, "Q", "outputs").index("Q_orifice_12_r")]))
+    return _right_flow(config, params, velocities, lambda k: k == "Q_orifice_12_r")
 
 
 def thresholds(valve: DampingValve, config: Configuration, params: Parameters) -> tuple[float, float]:
@@ -265,26 +262,22 @@ class InterconnectionValve:
                              f"is (0, pipe.diameter = {params.pipe.diameter}) m")
         return self._p(params, s["minimum_diameter"], *self.thresholds(config, params, model, **settings))
 
-    def total_drop(self, config: Configuration, params: Parameters, model: str, flow, **settings):
-        """Total drop [Pa] across valve and pipe at pipe flow ``flow`` >= 0 [m^3/s].
-
-        Explicit for ``sensing="pipe"`` (and then CasADi-symbolic in ``flow`` and ``settings``);
-        for ``sensing="total"`` the lowest root of ``T - drop(T, Q)``, bracketed on a grid and
-        polished by Newton.
-        """
+    def _solve(self, config: Configuration, params: Parameters, model: str, flow, **settings):
+        """``(control, total drop, p)`` at pipe flow ``flow`` >= 0 [m^3/s] (see :meth:`total_drop`)."""
         p = self.parameters(config, params, model, **settings)
         f = hm.function(model, "pipe_valve")
         if self.sensing == "pipe":
-            return f(f(0.0, flow, p)[3], flow, p)[0][self.output]
+            control = f(0.0, flow, p)[3]
+            return control, f(control, flow, p)[0][self.output], p
         if flow == 0:
-            return 0.0
+            return 0.0, 0.0, p
         t = ca.SX.sym("T")
         g = ca.Function("valve_residual", [t], [t - f(t, flow, p)[0][self.output]])
         grid = float(f(0.0, flow, p)[0][self.output]) * np.geomspace(1.0, 1e5, 2000)
         values = np.array(g.map(len(grid))(grid).full()).ravel()
         crossing = np.flatnonzero(np.diff(np.sign(values)) != 0)
         if values[0] >= 0:
-            return float(grid[0])
+            return float(grid[0]), float(grid[0]), p
         if not crossing.size:
             raise hm.ModelError(f"interconnection valve: no total drop found for flow {flow:.4g} m^3/s "
                                 f"between {grid[0]:.4g} and {grid[-1]:.4g} Pa")
@@ -297,38 +290,52 @@ class InterconnectionValve:
         if not lo * (1 - 1e-9) <= root <= hi * (1 + 1e-9):
             raise hm.ModelError(f"interconnection valve: Newton left the bracket [{lo:.6g}, {hi:.6g}] Pa "
                                 f"for flow {flow:.4g} m^3/s (root {root:.6g})")
-        return root
+        return root, root, p
+
+    def total_drop(self, config: Configuration, params: Parameters, model: str, flow, **settings):
+        """Total drop [Pa] across valve and pipe at pipe flow ``flow`` >= 0 [m^3/s].
+
+        Explicit for ``sensing="pipe"`` (and then CasADi-symbolic in ``flow`` and ``settings``);
+        for ``sensing="total"`` the lowest root of ``T - drop(T, Q)``, bracketed on a grid and
+        polished by Newton.
+        """
+        return self._solve(config, params, model, flow, **settings)[1]
 
     def state(self, config: Configuration, params: Parameters, model: str, flow: float) -> dict[str, float]:
         """Opening [m], discharge coefficient and drops [Pa] at pipe flow ``flow`` [m^3/s]."""
         flow = abs(float(flow))
-        p = self.parameters(config, params, model)
-        drop = float(self.total_drop(config, params, model, flow))
-        f = hm.function(model, "pipe_valve")
-        control = drop if self.sensing == "total" else float(f(0.0, flow, p)[3])
-        out = f(control, flow, p)
+        control, drop, p = self._solve(config, params, model, flow)
+        control, drop = float(control), float(drop)
+        out = hm.function(model, "pipe_valve")(control, flow, p)
         return {"opening_m": float(out[1][self.output]), "discharge_coefficient": float(out[2][self.output]),
                 "control_pa": control, "total_drop_pa": drop}
 
     def effective(self, config: Configuration, params: Parameters, model: str, velocities, **settings) -> dict:
         """Symbol values that put the valve into the force functions at strut velocities
-        ``velocities``: the pipe length whose laminar law gives the valve's total drop."""
+        ``velocities``: the pipe length whose laminar drop (the generated ``sensed``) is the
+        valve's total drop."""
         self.settings(config)
         flow = pipe_flow(config, params, velocities)
         if flow == 0:
             return {}
-        drop = self.total_drop(config, params, model, flow, **settings)
-        resistance = 128 * params.fluid.viscosity / (math.pi * params.pipe.diameter**4)
-        return {"L_p": drop / (resistance * flow)}
+        _, drop, p = self._solve(config, params, model, flow, **settings)
+        laminar = hm.function(model, "pipe_valve")(0.0, flow, p)[3]
+        return {"L_p": params.pipe.length * drop / laminar}
 
 
-def pipe_flow(config: Configuration, params: Parameters, velocities) -> float:
-    """|flow| [m^3/s] in the pipe feeding the right strut's chamber 3 at ``[v_l, v_r]``."""
+def _right_flow(config: Configuration, params: Parameters, velocities, restriction) -> float:
+    """|flow| [m^3/s] of the first restriction whose label ``restriction(label)`` accepts, at
+    strut velocities ``[v_l, v_r]`` and static equilibrium (derived model)."""
     name = f"forces_{config.layout}"
     p = hm.vector("derived", name, "p", hm.values(config, params, "derived"))
     q = hm.evaluate("derived", name, x=[0.0, 0.0], v=velocities, p=p)["Q"]
     labels = hm.labels("derived", name, "Q", "outputs")
-    return abs(float(q[next(i for i, k in enumerate(labels) if k.startswith("Q_pipe") and k.endswith("_3r"))]))
+    return abs(float(q[next(i for i, k in enumerate(labels) if restriction(k))]))
+
+
+def pipe_flow(config: Configuration, params: Parameters, velocities) -> float:
+    """|flow| [m^3/s] in the pipe feeding the right strut's chamber 3 at ``[v_l, v_r]``."""
+    return _right_flow(config, params, velocities, lambda k: k.startswith("Q_pipe") and k.endswith("_3r"))
 
 
 #: defaults per layout. Section 3.4.2 states that the valve starts to close at 0.08 m/s and
