@@ -27,24 +27,32 @@ ANGLES = np.linspace(-0.1, 0.1, 41)
 
 @dataclass
 class Check:
-    """One thesis value beside ours."""
+    """One thesis value beside ours; ``None`` where our model never reaches the stated event."""
 
     item: str
     source: str
     thesis: float
-    published: float
-    derived: float
+    published: float | None
+    derived: float | None
     tolerance: float  # on |published - thesis|
     unit: str = ""
 
     @property
     def ok(self) -> bool:
-        return bool(abs(self.published - self.thesis) <= self.tolerance)
+        return self.published is not None and bool(abs(self.published - self.thesis) <= self.tolerance)
 
     def as_dict(self) -> dict:
         return {"item": self.item, "source": self.source, "unit": self.unit, "thesis": self.thesis,
-                "published": float(self.published), "derived": float(self.derived),
+                "published": _value(self.published), "derived": _value(self.derived),
                 "tolerance": self.tolerance, "reproduced": bool(self.ok)}
+
+
+def _value(x: float | None) -> float | None:
+    return None if x is None else float(x)
+
+
+def _text(x: float | None) -> str:
+    return "never" if x is None else f"{x:.6g}"
 
 
 def _write_csv(path: Path, header: list[str], rows) -> None:
@@ -211,22 +219,23 @@ def roll_moment_check(p: Parameters) -> list[Check]:
                   ratio["published"], ratio["derived"], 0.005)]
 
 
+def _components(p: Parameters, name: str, valve: valves.Valve | None = None) -> dict:
+    """FDS, FDC, FDL, FDT of ``name`` over :data:`VELOCITIES`, both models."""
+    return {c.upper(): _both(lambda m: [r[f"{c}_n"] for r in damping.characteristics(
+        configs.get(name), p, m, VELOCITIES, valve=valve)]) for c in ("fds", "fdc", "fdl", "fdt")}
+
+
 def damping_figures(out: Path, p: Parameters) -> list[str]:
     """Figs 3.8, 3.9, 3.12(a), 3.13(a), 3.14 as CSV and PNG."""
     def fdt(name, m, valve=None):
         return [r["fdt_n"] for r in damping.characteristics(configs.get(name), p, m, VELOCITIES, valve=valve)]
-
-    def parts(name):
-        return {c.upper(): _both(lambda m: [r[f"{c}_n"] for r in
-                                            damping.characteristics(configs.get(name), p, m, VELOCITIES)])
-                for c in ("fds", "fdc", "fdl", "fdt")}
 
     _figure(out, "fig_3_9", "Fig 3.9: vertical force-velocity characteristics", "strut velocity [m/s]",
             "damping force [kN]", VELOCITIES,
             {"FDT": {c: _both(lambda m: fdt(c, m)) for c in ("IC-I", "IC-II", "IC-IIa")}})
     _figure(out, "fig_3_12", "Figs 3.12(a), 3.13(a): damping force components without valve",
             "strut velocity [m/s]", "force [kN]", VELOCITIES,
-            {"IC-I, IC-II": parts("IC-I"), "IC-IIa": parts("IC-IIa")})
+            {"IC-I, IC-II": _components(p, "IC-I"), "IC-IIa": _components(p, "IC-IIa")})
     curves = {c: _both(lambda m: [r["moment_nm"] for r in damping.roll_moment(configs.get(c), p, m, VELOCITIES)])
               for c in ("UC", "IC-I", "IC-II", "IC-IIa")}
     curves["UC, damping valves"] = _both(lambda m: [r["moment_nm"] for r in damping.roll_moment(
@@ -247,12 +256,12 @@ def damping_figures(out: Path, p: Parameters) -> list[str]:
     return ["fig_3_8a", "fig_3_8b", "fig_3_9", "fig_3_12", "fig_3_14"]
 
 
-def _crossing(x, a, b) -> float:
-    """First ``x`` where ``a - b`` turns positive (linear interpolation); ``nan`` if never."""
+def _crossing(x, a, b) -> float | None:
+    """First ``x`` where ``a - b`` turns positive (linear interpolation); ``None`` if never."""
     d = np.asarray(a) - np.asarray(b)
     i = np.flatnonzero((d[:-1] <= 0) & (d[1:] > 0))
     if not i.size:
-        return float("nan")
+        return None
     k = i[0]
     return float(x[k] - d[k] * (x[k + 1] - x[k]) / (d[k + 1] - d[k]))
 
@@ -292,7 +301,7 @@ def valve_text_checks(p: Parameters) -> list[Check]:
     return [
         Check("FDT with valve / FDT without at 0.6 m/s", "section 3.4.2", 0.28, share["published"],
               share["derived"], 0.03),
-        Check("strut velocity above which |FDL| > |FDC| with valve", "section 3.4.2", 0.23, cross["published"],
+        Check("strut velocity above which FDL exceeds FDC in magnitude, with valve", "section 3.4.2", 0.23, cross["published"],
               cross["derived"], 0.03, "m/s"),
         Check("roll velocity above which valves raise the roll moment (by 1 %)", "section 3.5", 0.28,
               rise["published"], rise["derived"], 0.03, "rad/s"),
@@ -303,29 +312,23 @@ def valve_figures(out: Path, p: Parameters) -> list[str]:
     """Figs 3.10(b), 3.11, 3.12(b), 3.13(b), 3.15 (normally-open valve) as CSV and PNG."""
     valve = valves.InterconnectionValve()
 
-    def state(name, m, key):
-        c = configs.get(name)
-        return [valve.state(c, p, m, valves.pipe_flow(c, p, [v, v]))[key] for v in VELOCITIES]
+    held = valves.InterconnectionValve(closing_velocity=1e3, closed_velocity=2e3)   # stays at D
 
-    def open_drop(name, m):                 # thresholds far above the range: the valve stays at D
-        c, held = configs.get(name), valves.InterconnectionValve(closing_velocity=1e3, closed_velocity=2e3)
-        return [held.state(c, p, m, valves.pipe_flow(c, p, [v, v]))["total_drop_pa"] for v in VELOCITIES]
+    def state(name, m, key, v=valve):
+        c = configs.get(name)
+        return [v.state(c, p, m, valves.pipe_flow(c, p, [x, x]))[key] for x in VELOCITIES]
 
     _figure(out, "fig_3_10b", "Fig 3.10(b): total drop across the interconnecting pipe (eq 3.11)",
             "strut velocity [m/s]", "drop [MPa]", VELOCITIES,
             {n: {"with valve": _both(lambda m: state(n, m, "total_drop_pa")),
-                 "valve open (D_v = D)": _both(lambda m: open_drop(n, m))} for n in ("IC-I", "IC-IIa")}, scale=1e-6)
+                 "valve open (D_v = D)": _both(lambda m: state(n, m, "total_drop_pa", held))} for n in ("IC-I", "IC-IIa")}, scale=1e-6)
     _figure(out, "fig_3_11", "Fig 3.11: opening of the normally-open valve (eq 2.114)", "strut velocity [m/s]",
             "opening diameter [mm]", VELOCITIES,
             {"opening": {n: _both(lambda m: state(n, m, "opening_m")) for n in ("IC-I", "IC-IIa")}}, scale=1e3)
 
-    def parts(name):
-        return {c.upper(): _both(lambda m: [r[f"{c}_n"] for r in damping.characteristics(
-            configs.get(name), p, m, VELOCITIES, valve=valve)]) for c in ("fds", "fdc", "fdl", "fdt")}
-
     _figure(out, "fig_3_12b", "Figs 3.12(b), 3.13(b): damping force components with normally-open valves",
             "strut velocity [m/s]", "force [kN]", VELOCITIES,
-            {"IC-I, IC-II": parts("IC-I"), "IC-IIa": parts("IC-IIa")})
+            {"IC-I, IC-II": _components(p, "IC-I", valve), "IC-IIa": _components(p, "IC-IIa", valve)})
     _figure(out, "fig_3_15", "Fig 3.15: roll damping moment without and with valves in the pipes",
             "roll velocity [rad/s]", "moment [kN m]", VELOCITIES,
             {n: {label: _both(lambda m: [r["moment_nm"] for r in damping.roll_moment(
@@ -342,7 +345,7 @@ def _report(checks: dict[str, list[Check]], figure_names: list[str], pipe: dict,
     for name, group in checks.items():
         lines += [f"## {name}", "", "| item | source | thesis | published | derived | tolerance | reproduced |",
                   "|---|---|---|---|---|---|---|"]
-        lines += [f"| {c.item} | {c.source} | {c.thesis:.6g} {c.unit} | {c.published:.6g} | {c.derived:.6g} | "
+        lines += [f"| {c.item} | {c.source} | {c.thesis:.6g} {c.unit} | {_text(c.published)} | {_text(c.derived)} | "
                   f"{c.tolerance:.3g} | {'yes' if c.ok else '**no**'} |" for c in group]
         lines.append("")
     lines += ["## Identified", "",
@@ -368,7 +371,7 @@ def reproduce(out: Path, params: Parameters | None = None) -> dict:
     checks["Table 3.5"], pipe = table_3_5(p)
     checks["Section 3.5 text"] = roll_moment_check(p)
     checks["Table 3.6"], valve = table_3_6(p)
-    checks["Sections 3.4.2, 3.5 text (valve)"] = valve_text_checks(p)
+    checks["Sections 3.4.2 and 3.5 text (valve)"] = valve_text_checks(p)
     for name, group in checks.items():
         stem = name.lower().replace(" ", "_").replace(".", "_").replace("(", "").replace(")", "")
         _write_csv(out / f"{stem}.csv", list(group[0].as_dict()), [list(c.as_dict().values()) for c in group])

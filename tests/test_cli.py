@@ -86,8 +86,10 @@ def test_reproduce_writes_tables_figures_and_report(capsys, tmp_path):
     misses = {g: [c["item"] for c in group if not c["reproduced"]] for g, group in summary["checks"].items()}
     # known: Table 3.4's 0.17 m cell (type I and II); the normally-open valve cannot meet Table 3.6
     # and the section 3.4.2/3.5 statements with the laws of eqs 2.113-2.114 (README, findings)
-    valve_groups = ("Table 3.6", "Sections 3.4.2, 3.5 text (valve)")
+    valve_groups = ("Table 3.6", "Sections 3.4.2 and 3.5 text (valve)")
     assert sum(len(m) for g, m in misses.items() if g not in valve_groups) == 2
+    # strict JSON: a value our model never reaches is null, not NaN
+    json.loads((tmp_path / "summary.json").read_text(), parse_constant=lambda c: pytest.fail(f"{c} in summary"))
     report = (tmp_path / "report.md").read_text()
     assert report.count("**no**") == summary["total"] - summary["reproduced"]   # every miss is shown
 
