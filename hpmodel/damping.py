@@ -41,10 +41,11 @@ def strut_velocities(mode: str, v: float) -> list[float]:
     return [v, v] if mode == "vertical" else [-v, v]
 
 
-def _parameters(config: Configuration, params: Parameters, model: str, name: str, velocities,
+def _parameters(base: dict, config: Configuration, params: Parameters, model: str, name: str, velocities,
                 valve: valves.Valve | None) -> np.ndarray:
-    """The ``p`` input of generated function ``name``, with ``valve`` at its current opening."""
-    vals = hm.values(config, params, model)
+    """The ``p`` input of generated function ``name`` from the symbol values ``base``, with
+    ``valve`` at its opening for strut velocities ``velocities``."""
+    vals = dict(base)
     if valve is not None:
         vals.update(valve.effective(config, params, model, velocities))
     return hm.vector(model, name, "p", vals)
@@ -60,10 +61,11 @@ def characteristics(config: Configuration, params: Parameters, model: str, veloc
     """
     name = f"forces_{config.layout}"
     side = 0 if mode == "vertical" else 1
+    base = hm.values(config, params, model)
     rows = []
     for v in _check_velocities(velocities):
         state = strut_velocities(mode, v)
-        p = _parameters(config, params, model, name, state, valve)
+        p = _parameters(base, config, params, model, name, state, valve)
         out = hm.evaluate(model, name, x=[0.0, 0.0], v=state, p=p)
         parts = {c: float(out[c][side]) for c in COMPONENTS}
         rows.append({"velocity_m_per_s": float(v), "fds_n": parts["FDS"], "fdc_n": parts["FDC"],
@@ -79,9 +81,10 @@ def roll_moment(config: Configuration, params: Parameters, model: str, roll_velo
     """
     name = f"roll_damping_{config.layout}"
     half_track = params.vehicle.strut_half_track
+    base = hm.values(config, params, model)
     rows = []
     for w in _check_velocities(roll_velocities, "roll velocity"):
-        p = _parameters(config, params, model, name, strut_velocities("roll", half_track * w), valve)
+        p = _parameters(base, config, params, model, name, strut_velocities("roll", half_track * w), valve)
         rows.append({"roll_velocity_rad_per_s": float(w),
                      "moment_nm": float(hm.evaluate(model, name, omega=w, p=p)["M"][0])})
     return rows
