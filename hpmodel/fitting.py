@@ -199,7 +199,6 @@ def fit(config: Configuration, params: Parameters, model: str, data: ForceData,
     lower = np.array([bounds[n][0] for n in names])
     upper = np.array([bounds[n][1] for n in names])
     name = f"forces_{config.layout}"
-    labels = hm.labels(model, name, "p")
     f = hm.function(model, name)
     side = [0 if m == "vertical" else 1 for m in data.mode]
     sqrt_w = np.sqrt(data.weight)
@@ -218,7 +217,7 @@ def fit(config: Configuration, params: Parameters, model: str, data: ForceData,
             row = dict(symbol_values)
             if valve is not None:
                 row.update(valve.effective(config, params, model, velocities, **valve_settings))
-            p = ca.vertcat(*[row[k] for k in labels])
+            p = hm.symbolic_vector(model, name, "p", row)
             res = f(x=[0, 0], v=velocities, p=p)
             fdt = sum(res[c][s] for c in damping.COMPONENTS)
             out.append(w * (fdt - y))

@@ -32,7 +32,7 @@ def component_ratios(config_name: str, params: Parameters, model: str, velocity:
     config = configs.get(config_name)
     name = f"forces_{config.layout}"
     vals = {**hm.values(config, params, model), **(overrides or {})}
-    p = ca.vertcat(*[vals[k] for k in hm.labels(model, name, "p")])
+    p = hm.symbolic_vector(model, name, "p", vals)
     out = hm.function(model, name)(x=[0, 0], v=[velocity, velocity], p=p)
     parts = [out[c][0] for c in damping.COMPONENTS]
     total = parts[0] + parts[1] + parts[2]

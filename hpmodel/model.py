@@ -64,13 +64,22 @@ def labels(model: str, name: str, port: str, kind: str = "inputs") -> list[str]:
     return [label for label, _ in module(model).SIGNATURES[name][kind][port]]
 
 
-def vector(model: str, name: str, port: str, values: dict[str, float]) -> np.ndarray:
-    """Input vector of ``port`` assembled from ``values`` by label."""
+def _ordered(model: str, name: str, port: str, values: dict) -> list:
     names = labels(model, name, port)
     missing = [k for k in names if k not in values]
     if missing:
         raise ModelError(f"{model}.{name}: no value for {', '.join(missing)}")
-    return np.array([float(values[k]) for k in names])
+    return [values[k] for k in names]
+
+
+def vector(model: str, name: str, port: str, values: dict[str, float]) -> np.ndarray:
+    """Input vector of ``port`` assembled from ``values`` by label."""
+    return np.array([float(v) for v in _ordered(model, name, port, values)])
+
+
+def symbolic_vector(model: str, name: str, port: str, values: dict) -> ca.SX:
+    """As :func:`vector`, for values that may be CasADi symbols (fits, identification)."""
+    return ca.vertcat(*_ordered(model, name, port, values))
 
 
 def evaluate(model: str, name: str, **inputs) -> dict[str, np.ndarray]:
