@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-from derive import closed_form, dimensions, laws, published, struts
+from derive import closed_form, dimensions, laws, published, struts, vehicle
 from derive.symbols import (
     A_1, A_3, A_FP, A_e, C_d, E, D, D_v, J, K_v, L_p, L_s, N_u, P_4, P_40, P_C, P_a, P_ch, P_cl, Q, V_40, V_C,
     by_name, d_v, dp, dx_dtheta, mu, omega, rho, theta, v, v_l, v_r, x, x_0, x_l, x_r,
@@ -38,6 +38,17 @@ LIMITS = {
     "heave x -> 0": {x: 0, dx_dtheta: 0},
     "one pipe (J = 1)": {J: 1},
     "valve fully open (D_v = D)": {D_v: D},
+    # a symmetric vehicle whose unsprung mass only rolls: no bounce force may result
+    "unsprung roll only": {**{q: 0 for q in vehicle.COORDINATES[:3] + vehicle.VELOCITIES[:3]},
+                           **{r: 0 for r in vehicle.ROAD + vehicle.SIDE_FORCES}},
+    # a still vehicle lifted evenly by the road: no roll moment may result
+    "in-phase road input only": {**{q: 0 for q in vehicle.COORDINATES + vehicle.VELOCITIES},
+                                 vehicle.SIDE_FORCES[0]: 0, vehicle.SIDE_FORCES[1]: 0,
+                                 vehicle.ROAD[1]: vehicle.ROAD[0], vehicle.ROAD[3]: vehicle.ROAD[2]},
+    # opposite strut forces: their moment on the unsprung mass must oppose the one on the sprung mass
+    "opposite side forces only": {**{q: 0 for q in vehicle.COORDINATES + vehicle.VELOCITIES},
+                                  **{r: 0 for r in vehicle.ROAD},
+                                  vehicle.SIDE_FORCES[1]: -vehicle.SIDE_FORCES[0]},
 }
 
 #: eqs 2.95-2.96 measure the heave x as extension (their gas volume grows with x)
@@ -117,7 +128,17 @@ def comparisons() -> list[Comparison]:
     vc = ic["charge_volume"]
     pc = ic["charge_pressure"]
     force_limits = ("pure vertical", "pure roll", "D -> oo (no pipe)")
+    acc = vehicle.equations()
+    generalised = {q: m * acc[q] for q, m in zip(vehicle.COORDINATES, vehicle.MASSES)}
+    q_s, th_s, q_u, th_u = vehicle.COORDINATES
     out = [
+        Comparison("2.1", "vehicle", "sprung bounce: generalised force", generalised[q_s]),
+        Comparison("2.2", "vehicle", "sprung roll: generalised moment", generalised[th_s]),
+        Comparison("2.3", "vehicle", "unsprung bounce: generalised force", generalised[q_u],
+                   limits=("unsprung roll only",)),
+        Comparison("2.4", "vehicle", "unsprung roll: generalised moment", generalised[th_u],
+                   limits=("in-phase road input only", "unsprung roll only", "opposite side forces only")),
+        Comparison("2.5", "vehicle", "lateral-acceleration roll moment", vehicle.roll_moment()),
         Comparison("2.6", "all", "static load of one strut", ic["load"]),
         Comparison("2.10", "UC, type I", "gas pressure", struts.vertical(m["unconnected"].gas_pressure["l"]), "I"),
         Comparison("2.10", "UC, type II", "gas pressure", struts.vertical(m["unconnected"].gas_pressure["l"]), "II",

@@ -10,7 +10,8 @@
 * ``compressible_rate_type_<t>(p, x, P_4)``: compressible vertical rate and the
   residual whose root is the gas pressure (eqs 2.70, 2.73, 2.79).
 
-``generated/common.py`` holds the laws both models share (the damping valve, eq 3.6);
+``generated/common.py`` holds what both models share: the damping valve (eq 3.6) and the
+roll-plane vehicle (``suspension_motion``, ``vehicle_dynamics``, eqs 2.1-2.5 as derived);
 ``generated/errata.py`` holds the errata report as data; ``docs/errata.md``
 renders it.
 """
@@ -21,12 +22,12 @@ from pathlib import Path
 
 import sympy as sp
 
-from derive import closed_form, errata, laws, published, struts
+from derive import closed_form, errata, laws, published, struts, vehicle
 from derive.emit import SymbolicFunction, emit_module, input_port, output_port, stamp
 from derive.symbols import (
     A_1, A_3, A_12, A_13, A_FP, A_e, C_d, D, D_v, E, G_v, J, L_p, L_s, N_u, P_4, P_40, P_C, P_a, P_ch, P_cl,
     Q, V_2, V_40, V_C, W, K_v, L_1, L_2, d_v, dp, eps_v, g, mu, n, omega, rho, theta, v_l, v_r, x, x_0,
-    x_l, x_r,
+    x_l, x_r, C_t, I_s, I_u, K_e, K_t, L_t, a_y, h_2, m_s, m_u,
 )
 
 FORCE_PARAMETERS = (A_1, A_3, A_FP, A_12, A_13, P_40, V_40, P_a, n, rho, C_d, mu, L_p, D, J)
@@ -34,6 +35,7 @@ STATIC_PARAMETERS = (A_1, A_3, A_FP, L_s, n, P_a, g, P_40, V_40, V_C)
 DESIGN_PARAMETERS = (W, x_0, A_1, A_3, A_FP, n, P_a)
 LOAD_PARAMETERS = (W, P_C, V_C, A_1, A_3, A_FP, n, P_a)
 COMPRESSIBLE_PARAMETERS = (A_1, A_3, A_FP, n, P_40, V_40, V_2, E)
+VEHICLE_PARAMETERS = (m_s, I_s, m_u, I_u, K_t, C_t, L_s, L_t, h_2, K_e, g)
 MODELS = ("derived", "published")
 STRUT_TYPES = {"i": A_1 - A_3, "ii": A_1}
 
@@ -67,6 +69,9 @@ def forces(layout: str, model: str) -> SymbolicFunction:
         output_port("F_spring", {k: _clean(e) for k, e in _lr(spring, "F_s").items()}, "N", "gas-spring part"),
     ] + [output_port(c, {k: _clean(e) for k, e in _lr(parts[c], c).items()}, "N", f"{c} damping component")
          for c in ("FDS", "FDC", "FDL")]
+    continuity = struts.derive(layout)
+    outputs.append(output_port("V_4", {f"V_4{s}": V_40 - continuity.gas_volume_change[s] for s in struts.SIDES},
+                               "m^3", "gas volume of each strut (continuity)"))
     if model == "derived":
         outputs += [
             output_port("P", {f"P_{c}{s}": m.pressures[(c, s)] if c != "4" else m.gas_pressure[s]
@@ -77,6 +82,9 @@ def forces(layout: str, model: str) -> SymbolicFunction:
                         "restriction pressure drops, upstream minus downstream"),
             output_port("power", {"gas_power": m.gas_power, "dissipation": m.dissipation}, "W",
                         "power stored in the gas springs and dissipated in the restrictions"),
+            output_port("energy", {"gas_energy": sum(laws.polytropic_energy(P_40, V_40, m.gas_volume_change[s], n)
+                                                     for s in struts.SIDES)}, "J",
+                        "energy stored in the gas springs of the pair, zero at static equilibrium"),
         ]
     doc = f"{model.capitalize()} strut forces of the {layout} layout, per strut (incompressible)."
     return SymbolicFunction(f"forces_{layout}", doc, _ports_xv(), tuple(outputs))
@@ -90,6 +98,38 @@ def roll_damping(layout: str, model: str) -> SymbolicFunction:
         (input_port("omega", (omega,), "roll velocity"),
          input_port("p", FORCE_PARAMETERS + (L_s, N_u), "parameters")),
         (output_port("M", {"M_d": moment}, "N m", "roll damping moment"),))
+
+
+def _vehicle_ports():
+    return (input_port("q", vehicle.COORDINATES, "bounce and roll of sprung and unsprung masses"),
+            input_port("qd", vehicle.VELOCITIES, "their rates"))
+
+
+def suspension_motion() -> SymbolicFunction:
+    """Strut compressions and velocities of the roll-plane vehicle (section 2.3)."""
+    sides = struts.SIDES
+    return SymbolicFunction(
+        "suspension_motion", "Compression and compression velocity of the struts of each side.",
+        _vehicle_ports() + (input_port("p", (L_s,), "strut half track"),),
+        (output_port("x", {f"x_{s}": vehicle.strut_compression(s) for s in sides}, "m", "strut compressions"),
+         output_port("v", {f"v_{s}": vehicle._rate(vehicle.strut_compression(s)) for s in sides}, "m/s",
+                     "strut compression velocities")))
+
+
+def vehicle_dynamics() -> SymbolicFunction:
+    """Accelerations of the 4-DOF roll-plane vehicle (derived eqs 2.1-2.5, :mod:`derive.vehicle`)."""
+    acc = vehicle.equations()
+    return SymbolicFunction(
+        "vehicle_dynamics", "Accelerations of the roll-plane vehicle (eqs 2.1-2.5 as derived), energies.",
+        _vehicle_ports() + (
+            input_port("road", vehicle.ROAD, "road inputs under the tyres and their rates"),
+            input_port("F", vehicle.SIDE_FORCES, "suspension force of each side"),
+            input_port("a_y", (a_y,), "lateral acceleration"),
+            input_port("p", VEHICLE_PARAMETERS, "vehicle parameters")),
+        (output_port("qdd", {f"{q.name}_dd": acc[q] for q in vehicle.COORDINATES}, "SI", "accelerations"),
+         output_port("energy", vehicle.energies(), "J", "kinetic, tyre, bar and gravity-term energies"),
+         output_port("tyre_force", {f"F_t{s}": vehicle.tyre_force(s) for s in struts.SIDES}, "N",
+                     "dynamic tyre forces (up on the unsprung mass)")))
 
 
 def damping_valve() -> SymbolicFunction:
@@ -246,7 +286,8 @@ def files() -> dict[str, str]:
         "generated/__init__.py": stamp(_INIT) + _INIT,
         **{f"generated/{m}.py": model_module(m) for m in MODELS},
         "generated/common.py": emit_module(
-            "CasADi builders of the laws both models share (valve laws).\n", [damping_valve()]),
+            "CasADi builders of what both models share: the damping valve law and the vehicle.\n",
+            [damping_valve(), suspension_motion(), vehicle_dynamics()]),
         "generated/errata.py": errata_module(report),
         "docs/errata.md": stamp(md, "<!--", " -->") + md,
     }

@@ -29,6 +29,13 @@ def polytropic_pressure(p0, v0, volume, n):
     return p0 * v0**n / volume**n
 
 
+def polytropic_energy(p0, v0, compression, n):
+    """Energy [J] stored in a gas spring compressed by volume ``compression`` from ``(p0, v0)``,
+    relative to the static load: ``integral_0^c (p(v0 - s) - p0) ds`` with ``p`` of eq 2.10,
+    ``p0 v0^n ((v0 - c)^(1-n) - v0^(1-n)) / (n - 1) - p0 c``."""
+    return p0 * v0**n * ((v0 - compression)**(1 - n) - v0**(1 - n)) / (n - 1) - p0 * compression
+
+
 def orifice_flow(dp, area, cd, rho):
     """Turbulent orifice flow ``Q = C_d a sqrt(2 |dp| / rho) sgn(dp)`` (eq 2.8) [m^3/s]."""
     return cd * area * sp.sqrt(2 * sp.Abs(dp) / rho) * sp.sign(dp)

@@ -32,6 +32,8 @@ from derive.symbols import (
     A_1, A_3, A_12, A_13, A_FP, A_e, C_d, FORCE, LENGTH, MOMENT, PRESSURE,
     VOLUME, D, D_v, E, J, K_v, L_p, P_ch, P_cl, Q, L_s, N_u, P_4, P_40, P_C, P_a, V_2, V_40, V_C,
     dx_dtheta, g, mu, n, omega, d_v, dp, rho, theta, v, v_l, v_r, x, x_0, x_l, x_r,
+    C_t, F_l, F_r, K_e, K_t, L_t, a_y, h_2, m_s, theta_s, theta_u, thetad_u, x_ol, x_or, x_u, xd_ol, xd_or,
+    xd_u,
 )
 
 STIFFNESS = (1, 0, -2)
@@ -75,6 +77,17 @@ def _add(number, lhs, rhs, dim, *fixes):
     EQUATIONS[number] = Printed(number, lhs, rhs, dim, tuple(fixes))
 
 
+# roll-plane vehicle, eqs 2.1-2.5: a symmetric vehicle (K_tl = K_tr = K_t, C_tl = C_tr = C_t,
+# L_tl = L_tr = L_t, L_sl = L_sr = L_s, Table 3.1); T_R written K_e (theta_s - theta_u), T_theta by eq 2.5
+T_R = K_e * (theta_s - theta_u)
+_add("2.5", "T_theta", m_s * a_y * h_2 + m_s * theta_s * h_2 * g, MOMENT)
+_add("2.1", "m_s x_s''", F_l + F_r, FORCE)
+_add("2.2", "I_s theta_s''", -F_l * L_s + F_r * L_s + EQUATIONS["2.5"].rhs - T_R, MOMENT)
+_add("2.3", "m_u x_u''", -K_t * (x_u - x_ol + L_t * theta_u) - K_t * (x_u - x_or + L_t * theta_u)
+     - C_t * (xd_u - L_t * thetad_u - xd_ol) - C_t * (xd_u - L_t * thetad_u - xd_or) - F_l - F_r, FORCE)
+_add("2.4", "I_u theta_u''", K_t * L_t * (x_u - x_ol + L_t * theta_u) - K_t * L_t * (x_u - x_or + L_t * theta_u)
+     + C_t * L_t * (xd_u + L_t * thetad_u - xd_ol) - C_t * L_t * (xd_u + L_t * thetad_u - xd_or)
+     - F_l * L_s + F_r * L_s + T_R, MOMENT)
 _add("2.6", "W_i", (P_40 - P_a) * A_e, FORCE)
 _add("2.10", "P_4i", P_40 * V_40**n / (V_40 - A_FP * x)**n, PRESSURE)
 _add("2.14", "F_l (UC)", N_u * (

@@ -4,6 +4,7 @@
 ``hpmodel damping``     force-velocity characteristics and roll damping moments
 ``hpmodel fit``         estimate parameters from measured force-velocity data (Ipopt)
 ``hpmodel identify``    the pipe length the thesis leaves unstated, from Table 3.5
+``hpmodel simulate``    time response of the roll-plane vehicle (chapter 4)
 ``hpmodel errata``      the printed equations against the derivation
 ``hpmodel regenerate``  regenerate ``generated/`` (``python -m derive``), or check it
 ``hpmodel reproduce``   every reproduced thesis table and figure, with a report
@@ -22,8 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-from hpmodel import (configs, damping, errata, fitting, identification, params as hp, reproduce as rp, statics,
-                     thesis, valves)
+from hpmodel import (configs, damping, errata, excitation, fitting, identification, params as hp, reproduce as rp,
+                     simulation, statics, thesis, valves, vehicle)
 from hpmodel.model import MODELS
 
 
@@ -211,6 +212,27 @@ def cmd_regenerate(args) -> object:
     return result
 
 
+def cmd_simulate(args) -> object:
+    p = _parameters(args)
+    valve = valves.DampingValve(area_ratio=args.area_ratio, law=args.valve_law) if args.valves == "damping" else None
+    system = vehicle.VehicleSystem(configs.get(args.config), p, args.model, valve,
+                                   vehicle.Assumptions(not args.one_strut_per_side, not args.no_gravity_roll))
+    source = excitation.get(args.excitation, args.amplitude, args.frequency)
+    result = simulation.simulate(system, source, args.duration, args.output_step)
+    if args.out and len(result.time):
+        (result.to_parquet if args.out.endswith(".parquet") else result.to_csv)(args.out)
+    if args.plot and len(result.time):
+        names = ("theta_s", "theta_u") if "lateral" in source.label or args.excitation.endswith("out-of-phase") \
+            else ("x_s", "x_u")
+        _plot(args.plot, result.time, {k: result[k] for k in names}, "time [s]", "[m or rad]")
+    if not result.success:
+        raise simulation.SimulationError(result.message)
+    summary = result.summary()
+    if args.json:
+        return summary
+    return [{"response": k, **v} for k, v in summary["responses"].items()]
+
+
 def cmd_reproduce(args) -> object:
     summary = rp.reproduce(Path(args.out), _parameters(args))
     if args.json:
@@ -278,6 +300,27 @@ def parser() -> argparse.ArgumentParser:
     i.add_argument("--table", choices=("3.5", "3.6"), default="3.5",
                    help="3.5: pipe length; 3.6: normally-open valve d and closed velocity")
     i.set_defaults(run=cmd_identify)
+
+    t = sub.add_parser("simulate", parents=[common], help="time response of the roll-plane vehicle (chapter 4)")
+    t.add_argument("--config", required=True, help=f"one of {', '.join(configs.PRESETS)}")
+    t.add_argument("--excitation", required=True, metavar="|".join(excitation.NAMES),
+                   help="rounded lateral step (eqs 4.1-4.2), bump (eq 4.3), harmonic road input, or a CSV "
+                        "with columns t and any of x_ol, x_or, a_y")
+    t.add_argument("--valves", choices=("none", "damping"), default="none",
+                   help="damping: shim-stack valve in every main piston (eq 3.6; IDAS)")
+    t.add_argument("--area-ratio", type=float, default=2.5, help="damping valve area ratio G")
+    t.add_argument("--valve-law", choices=valves.LAWS, default="exact", help="exact or smooth valve law")
+    t.add_argument("--model", choices=MODELS, default="derived")
+    t.add_argument("--duration", type=float, default=5.0, help="simulated time [s]")
+    t.add_argument("--output-step", type=float, default=1e-3, help="output spacing [s]")
+    t.add_argument("--amplitude", type=float, help="step magnitude [m/s^2], bump height or harmonic amplitude [m]")
+    t.add_argument("--frequency", type=float, help="bump gamma or harmonic frequency [Hz]")
+    t.add_argument("--one-strut-per-side", action="store_true",
+                   help="apply one strut's force per side instead of N_u struts'")
+    t.add_argument("--no-gravity-roll", action="store_true", help="drop eq 2.5's m_s h_2 g theta_s term")
+    t.add_argument("--out", help="write the time series to this CSV (or .parquet, with pyarrow)")
+    t.add_argument("--plot", help="write a PNG of the main responses")
+    t.set_defaults(run=cmd_simulate)
 
     e = sub.add_parser("errata", parents=[common], help="printed equations against the derivation")
     e.set_defaults(run=cmd_errata)

@@ -70,7 +70,7 @@ class Vehicle(_Group):
     sprung_roll_inertia: float = _field(32000.0, "kg m^2", "Table 3.1 I_s")
     unsprung_roll_inertia: float = _field(3050.0, "kg m^2", "Table 3.1 I_u")
     tyre_stiffness: float = _field(3574800.0, "N/m", "Table 3.1 K_tl, K_tr")
-    tyre_damping: float = _field(12000.0, "N s/m", "Table 3.1 C_tl, C_tr")
+    tyre_damping: float = _field(12000.0, "N s/m", "Table 3.1 C_tl, C_tr", low_inclusive=True)
     strut_half_track: float = _field(0.8, "m", "Table 3.1 L_sl, L_sr")
     tyre_half_track: float = _field(1.03, "m", "Table 3.1 L_tl, L_tr")
     roll_centre_height: float = _field(1.179, "m", "Table 3.1 h_2")

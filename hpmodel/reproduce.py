@@ -6,7 +6,8 @@ the published model (which should reproduce it) and the derived model (which
 may differ; ``docs/errata.md`` says why).
 
 Reproduced: Tables 3.3, 3.4, 3.5, 3.6; Figs 3.2-3.7 (incompressible and compressible); Figs 3.8
-(damping valve), 3.9, 3.10(b), 3.11, 3.12, 3.13, 3.14, 3.15.
+(damping valve), 3.9, 3.10(b), 3.11, 3.12, 3.13, 3.14, 3.15; Figs 4.3-4.9 (a) and (b) with the
+peaks and frequencies of section 4.3, and the readings of chapter 4 (N_u, gravity term) beside them.
 """
 from __future__ import annotations
 
@@ -17,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hpmodel import configs, damping, identification, statics, thesis, valves
+from hpmodel import configs, damping, excitation, identification, simulation, statics, thesis, valves, vehicle
 from hpmodel.model import MODELS
 from hpmodel.params import Parameters
 
@@ -128,7 +129,7 @@ def _figure(out: Path, name: str, title: str, xlabel: str, ylabel: str, x, serie
     for ax, (panel, curves) in zip(axes[0], series.items()):
         for label, by_model in curves.items():
             for model, style in (("published", "-"), ("derived", "--")):
-                y = np.asarray(by_model[model])
+                y = np.full(len(x), np.nan) if by_model[model] is None else np.asarray(by_model[model])
                 ax.plot(x, y * scale, style, label=f"{label} ({model})")
                 header.append(f"{panel}: {label} [{model}]")
                 columns.append(y)
@@ -139,7 +140,8 @@ def _figure(out: Path, name: str, title: str, xlabel: str, ylabel: str, x, serie
     fig.tight_layout()
     fig.savefig(out / f"{name}.png", dpi=110)
     plt.close(fig)
-    _write_csv(out / f"{name}.csv", header, np.column_stack(columns).tolist())
+    rows = [["" if np.isnan(v) else v for v in row] for row in np.column_stack(columns).tolist()]
+    _write_csv(out / f"{name}.csv", header, rows)
 
 
 def _both(fn) -> dict:
@@ -337,6 +339,110 @@ def valve_figures(out: Path, p: Parameters) -> list[str]:
     return ["fig_3_10b", "fig_3_11", "fig_3_12b", "fig_3_15"]
 
 
+#: chapter-4 runs: duration and output step [s]
+TIME_DURATION, TIME_STEP = 5.0, 0.005
+TIME_EXCITATIONS = {"lateral": excitation.LateralStep(), "in": excitation.RoadPulse("in"),
+                    "out": excitation.RoadPulse("out")}
+#: figure -> (excitation, series, unit scale, axis label)
+TIME_FIGURES = {
+    "fig_4_3": ("lateral", "theta_s", 1.0, "sprung roll angle [rad]"),
+    "fig_4_4": ("lateral", "thetad_s", 1.0, "sprung roll rate [rad/s]"),
+    "fig_4_5": ("lateral", "theta_u", 1.0, "unsprung roll angle [rad]"),
+    "fig_4_6": ("in", "x_s", 1.0, "sprung bounce [m]"),
+    "fig_4_7": ("in", "xdd_s", 1.0, "sprung vertical acceleration [m/s^2]"),
+    "fig_4_8": ("out", "theta_s", 1.0, "sprung roll angle [rad]"),
+    "fig_4_9": ("out", "thetadd_s", 1.0, "sprung roll acceleration [rad/s^2]"),
+}
+
+
+def _run(p: Parameters, name: str, model: str, valve: bool, kind: str,
+         assumptions: vehicle.Assumptions = vehicle.Assumptions()) -> simulation.Result | None:
+    """One chapter-4 run, or None if the model cannot be integrated (the report says why)."""
+    system = vehicle.VehicleSystem(configs.get(name), p, model, valves.DampingValve() if valve else None, assumptions)
+    result = simulation.simulate(system, TIME_EXCITATIONS[kind], TIME_DURATION, TIME_STEP)
+    return result if result.success else None
+
+
+def _extrema(y: np.ndarray) -> list[int]:
+    """Indices of the local extrema of ``y`` larger than 10 % of its largest magnitude, in time order."""
+    d = np.diff(y)
+    idx = np.flatnonzero(np.sign(d[:-1]) != np.sign(d[1:])) + 1
+    return [int(i) for i in idx if abs(y[i]) > 0.1 * np.max(np.abs(y))]
+
+
+def _second_positive_peak(r: simulation.Result) -> float | None:
+    peaks = [i for i in _extrema(r["xdd_s"]) if r["xdd_s"][i] > 0]
+    return float(r["xdd_s"][peaks[1]]) if len(peaks) > 1 else None
+
+
+def _negative_peak(r: simulation.Result) -> float:
+    window = (r.time > 0.6) & (r.time < 1.1)
+    return float(-np.min(r["xdd_s"][window]))
+
+
+def _measures(r: simulation.Result | None, quantity: str) -> float | None:
+    if r is None:
+        return None
+    return {"peak_roll_rad": lambda: float(np.max(np.abs(r["theta_s"]))),
+            "second_acceleration_peak": lambda: _second_positive_peak(r),
+            "negative_acceleration_peak": lambda: _negative_peak(r),
+            "peak_roll_acceleration": lambda: float(np.max(np.abs(r["thetadd_s"])))}[quantity]()
+
+
+def _frequency(p: Parameters, name: str, model: str, assumptions=vehicle.Assumptions()) -> float:
+    return vehicle.VehicleSystem(configs.get(name), p, model, assumptions=assumptions).roll_frequency()
+
+
+def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], list[str]]:
+    """Figs 4.3-4.9 (a: no valves, b: damping valves) and the values of section 4.3."""
+    runs = {(n, m, v, k): _run(p, n, m, v, k) for n in configs.PRESETS for m in MODELS for v in (False, True)
+            for k in TIME_EXCITATIONS}
+    tol = thesis.TIME_REL_TOL
+    step = [Check(f"peak sprung roll, {n}", "section 4.3.1", value, _measures(runs[(n, "published", False, "lateral")],
+                  "peak_roll_rad"), _measures(runs[(n, "derived", False, "lateral")], "peak_roll_rad"), tol * value, "rad")
+            for n, value in thesis.SECTION_4_3_1["peak_roll_rad"].items()]
+    step += [Check(f"roll frequency (linearised), {n}", "section 4.3.1", value, _frequency(p, n, "published"),
+                   _frequency(p, n, "derived"), tol * value, "Hz")
+             for n, value in thesis.SECTION_4_3_1["roll_frequency_hz"].items()]
+    bumps = []
+    for quantity, values in thesis.SECTION_4_3_2.items():
+        kind = "out" if quantity.startswith("peak_roll") else "in"
+        for (n, valve), value in values.items():
+            label = f"{quantity.replace('_', ' ')}, {n}{' with damping valves' if valve else ''}, {kind}-phase bump"
+            bumps.append(Check(label, "section 4.3.2", value, _measures(runs[(n, "published", valve, kind)], quantity),
+                               _measures(runs[(n, "derived", valve, kind)], quantity), tol * value))
+    readings = []
+    for count in (True, False):
+        for gravity in (True, False):
+            a = vehicle.Assumptions(count, gravity)
+            tag = f"{'N_u' if count else 'one'} strut(s) per side, {'with' if gravity else 'without'} gravity term"
+            for n in ("UC", "UC-RB"):
+                peak = thesis.SECTION_4_3_1["peak_roll_rad"][n]
+                freq = thesis.SECTION_4_3_1["roll_frequency_hz"][n]
+                readings.append(Check(f"peak sprung roll, {n}, {tag}", "section 4.3.1", peak,
+                                      _measures(_run(p, n, "published", False, "lateral", a), "peak_roll_rad"),
+                                      _measures(_run(p, n, "derived", False, "lateral", a), "peak_roll_rad"),
+                                      tol * peak, "rad"))
+                readings.append(Check(f"roll frequency, {n}, {tag}", "section 4.3.1", freq,
+                                      _frequency(p, n, "published", a), _frequency(p, n, "derived", a), tol * freq, "Hz"))
+    names = []
+    for fig, (kind, key, scale, ylabel) in TIME_FIGURES.items():
+        chosen = [n for n in configs.PRESETS]
+        t = np.arange(0.0, TIME_DURATION + TIME_STEP / 2, TIME_STEP)
+        def series(n, m, v):
+            r = runs[(n, m, v, kind)]
+            return None if r is None else r[key]
+        panels = {f"({letter}) {'damping valves' if v else 'no valves'}": {n: {m: series(n, m, v) for m in MODELS}
+                                                                         for n in chosen}
+                  for letter, v in (("a", False), ("b", True))}
+        exc = TIME_EXCITATIONS[kind].label
+        _figure(out, fig, f"Fig {fig[4:].replace('_', '.')}: {ylabel.split(' [')[0]}, {exc}", "time [s]", ylabel, t,
+                panels, scale=scale)
+        names.append(fig)
+    return {"Section 4.3.1 (lateral step)": step, "Section 4.3.2 (bumps)": bumps,
+            "Chapter 4 readings (N_u, gravity term)": readings}, names
+
+
 def _report(checks: dict[str, list[Check]], figure_names: list[str], pipe: dict, valve: dict) -> str:
     lines = ["# hpmodel reproduction report", "",
              "Each thesis value beside the published model (the printed equations, which should",
@@ -375,7 +481,12 @@ def reproduce(out: Path, params: Parameters | None = None) -> dict:
     for name, group in checks.items():
         stem = name.lower().replace(" ", "_").replace(".", "_").replace("(", "").replace(")", "")
         _write_csv(out / f"{stem}.csv", list(group[0].as_dict()), [list(c.as_dict().values()) for c in group])
-    names = figures(out, p) + damping_figures(out, p) + valve_figures(out, p)
+    chapter4, time_names = time_responses(out, p)
+    checks.update(chapter4)
+    for name, group in chapter4.items():
+        stem = name.lower().replace(" ", "_").replace(".", "_").replace("(", "").replace(")", "").replace(",", "")
+        _write_csv(out / f"{stem}.csv", list(group[0].as_dict()), [list(c.as_dict().values()) for c in group])
+    names = figures(out, p) + damping_figures(out, p) + valve_figures(out, p) + time_names
     (out / "report.md").write_text(_report(checks, names, pipe, valve))
     summary = {
         "out": str(out),

@@ -37,3 +37,24 @@ TEXT = {
 
 #: relative tolerance for table cells, and absolute for values printed to 0.01
 REL_TOL = 0.005
+
+#: section 4.3 statements: (configuration, damping valves?) -> value
+SECTION_4_3_1 = {  # lateral step, 3 m/s^2: peak sprung roll [rad] and roll frequency [Hz]
+    "peak_roll_rad": {"UC": 0.06, "UC-RB": 0.05, "IC-I": 0.027, "IC-II": 0.031, "IC-IIa": 0.035},
+    "roll_frequency_hz": {"UC": 0.63, "UC-RB": 0.68, "IC-I": 0.92, "IC-II": 0.83, "IC-IIa": 0.85},
+}
+SECTION_4_3_2 = {  # bumps (eq 4.3)
+    # in phase: second peak of the sprung acceleration [m/s^2], without and with damping valves
+    "second_acceleration_peak": {("UC", False): 7.34, ("UC-RB", False): 7.34, ("UC", True): 6.54,
+                                 ("UC-RB", True): 6.54},
+    # in phase: magnitude of the negative acceleration peak near 0.87 s [m/s^2]
+    "negative_acceleration_peak": {("IC-I", False): 7.84, ("IC-II", False): 7.84, ("IC-I", True): 5.82,
+                                   ("IC-II", True): 5.82},
+    # out of phase: peak sprung roll [rad]
+    "peak_roll_rad": {("UC", False): 0.09, ("UC-RB", False): 0.075},
+    # out of phase: peak sprung roll acceleration [rad/s^2]
+    "peak_roll_acceleration": {("IC-I", False): 3.22, ("IC-I", True): 2.44, ("IC-II", False): 4.10,
+                               ("IC-II", True): 2.80, ("IC-IIa", False): 4.10, ("IC-IIa", True): 2.80},
+}
+#: relative tolerance of the chapter-4 values (read from figures and rounded in the text)
+TIME_REL_TOL = 0.1

@@ -1,0 +1,241 @@
+"""The roll-plane vehicle with its suspension as one CasADi system (section 2.3 with 2.4-2.6, 3.3).
+
+The generated ``suspension_motion`` gives the strut compressions and velocities of the vehicle
+coordinates; the generated ``forces_<layout>`` of the chosen model gives the strut forces;
+the generated ``vehicle_dynamics`` (eqs 2.1-2.5 as derived, ``derive/vehicle.py``) gives the
+accelerations. Composed symbolically they form the state equation ``X' = f(t, X)`` with
+``X = (q, q')``, ``q = (x_s, theta_s, x_u, theta_u)``; CasADi differentiates it exactly (AD)
+for the integrator's Jacobian and for :func:`linearise`. The printed eqs 2.3-2.4 are not used:
+their tyre and strut terms break the mirror symmetry of a symmetric vehicle (errata 2.3, 2.4).
+
+Assumptions the thesis leaves open (:class:`Assumptions`):
+
+* ``count_struts``: the side force is ``N_u`` times the strut force (``N_u = 2`` struts per
+  side, Table 3.1; the anti-roll bar likewise acts ``N_u`` times the per-pair bar of Table 3.3).
+  ``False`` applies one strut's force per side, as a per-pair reading of chapter 4 would.
+* ``gravity_roll_moment``: eq 2.5's ``m_s h_2 g theta_s`` term. ``False`` drops it.
+
+Both default to ``True``, the physically complete model (README, findings: which reading
+reproduces section 4.3.1).
+
+With a damping valve (eq 3.6) the drop across the 1-2 orifices of each strut is an algebraic
+variable, the root of ``dp A(dp)^2 = rho Q |Q| / (2 C_d^2)`` with the orifice flow ``Q`` of the
+strut's velocity (continuity): the system is a DAE of index 1, integrated by IDAS. Each strut's
+own component (FDS) uses its own valve area, the cross component (FDC) the other strut's.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import casadi as ca
+import numpy as np
+
+from hpmodel import model as hm, statics, valves
+from hpmodel.configs import Configuration
+from hpmodel.params import Parameters
+
+COORDINATES = ("x_s", "theta_s", "x_u", "theta_u")
+RATES = ("xd_s", "thetad_s", "xd_u", "thetad_u")
+STATES = COORDINATES + RATES
+#: typical magnitudes of the states, for the integrator's scaled tolerances [m, rad, m/s, rad/s]
+STATE_SCALE = (0.05, 0.05, 0.01, 0.01, 0.5, 0.5, 0.5, 0.5)
+#: the simulation stops when a gas volume falls below this fraction of its static value
+MIN_GAS_FRACTION = 0.05
+
+
+class VehicleError(ValueError):
+    """A vehicle system that cannot be built (valve on a configuration without it, ...)."""
+
+
+@dataclass(frozen=True)
+class Assumptions:
+    """Readings of chapter 4 the thesis does not state (module docstring)."""
+
+    count_struts: bool = True
+    gravity_roll_moment: bool = True
+
+
+def _side_count(params: Parameters, assumptions: Assumptions) -> float:
+    return float(params.vehicle.struts_per_side) if assumptions.count_struts else 1.0
+
+
+def vehicle_values(config: Configuration, params: Parameters, model: str,
+                   assumptions: Assumptions = Assumptions()) -> dict[str, float]:
+    """Symbol values of ``vehicle_dynamics`` (Table 3.1; bar of Table 3.3 for UC-RB)."""
+    v = params.vehicle
+    bar = statics.roll_bar_stiffness(params, model) if config.anti_roll_bar else 0.0
+    return {"m_s": v.sprung_mass, "I_s": v.sprung_roll_inertia, "m_u": v.unsprung_mass,
+            "I_u": v.unsprung_roll_inertia, "K_t": v.tyre_stiffness, "C_t": v.tyre_damping,
+            "L_s": v.strut_half_track, "L_t": v.tyre_half_track, "h_2": v.roll_centre_height,
+            "K_e": _side_count(params, assumptions) * bar,
+            "g": v.gravity if assumptions.gravity_roll_moment else 0.0}
+
+
+@dataclass(frozen=True)
+class VehicleSystem:
+    """The state equation of one configuration, model, valve and set of assumptions."""
+
+    config: Configuration
+    params: Parameters
+    model: str = "derived"
+    valve: valves.DampingValve | None = None
+    assumptions: Assumptions = Assumptions()
+
+    def __post_init__(self):
+        hm.check_model(self.model)
+        if self.valve is not None and not isinstance(self.valve, valves.DampingValve):
+            raise VehicleError("in the time domain only the damping valve is modelled; the interconnection "
+                               "valve enters the force functions quasi-statically (hpmodel damping --valve)")
+
+    @cached_property
+    def _values(self) -> dict[str, float]:
+        return hm.values(self.config, self.params, self.model)
+
+    @property
+    def forces_name(self) -> str:
+        return f"forces_{self.config.layout}"
+
+    def _force_p(self, area=None):
+        vals = dict(self._values)
+        if area is not None:
+            vals["A_12"] = area
+        return hm.symbolic_vector(self.model, self.forces_name, "p", vals)
+
+    @cached_property
+    def _valve_law(self):
+        """(orifice area, generated valve p, law index, drop scale P_ch) of the damping valve."""
+        p = valves._valve_p(self.valve, self.config, self.params)
+        return p[0], p, valves.LAWS.index(self.valve.law), p[3]
+
+    @property
+    def algebraic(self) -> tuple[str, ...]:
+        """Names of the algebraic variables (normalised valve drops), empty without a valve."""
+        return ("dp_12_l", "dp_12_r") if self.valve is not None else ()
+
+    @cached_property
+    def expressions(self) -> dict:
+        """Symbols ``t``, ``X``, ``Z`` and the expressions ``ode``, ``alg`` and named outputs."""
+        t = ca.SX.sym("t")
+        X = ca.SX.sym("X", 8)
+        Z = ca.SX.sym("Z", len(self.algebraic))
+        q, qd = X[:4], X[4:]
+        vals = vehicle_values(self.config, self.params, self.model, self.assumptions)
+        vp = hm.vector("common", "vehicle_dynamics", "p", vals)
+        motion = hm.function("common", "suspension_motion")(
+            q=q, qd=qd, p=hm.vector("common", "suspension_motion", "p", vals))
+        x, v = motion["x"], motion["v"]
+        forces = hm.function(self.model, self.forces_name)
+        out = forces(x=x, v=v, p=self._force_p())
+        force, alg = out["F"], ca.SX(0, 1)
+        if self.valve is not None:
+            force, alg = self._with_valve(x, v, Z, out)
+        count = _side_count(self.params, self.assumptions)
+        exc = self._excitation_symbols
+        dyn = hm.function("common", "vehicle_dynamics")(q=q, qd=qd, road=exc["road"], F=count * force,
+                                                         a_y=exc["a_y"], p=vp)
+        derived = hm.function("derived", self.forces_name)(x=x, v=v, p=hm.symbolic_vector(
+            "derived", self.forces_name, "p", hm.values(self.config, self.params, "derived")))
+        energy = ca.sum1(dyn["energy"]) + count * derived["energy"]
+        outputs = {
+            "qdd": dyn["qdd"], "x_strut": x, "v_strut": v, "F_side": count * force, "F_tyre": dyn["tyre_force"],
+            "V_4": out["V_4"], "energy": energy,
+        }
+        return {"t": t, "X": X, "Z": Z, "ode": ca.vertcat(qd, dyn["qdd"]), "alg": alg, "outputs": outputs,
+                "excitation": exc}
+
+    @cached_property
+    def _excitation_symbols(self) -> dict:
+        return {"road": ca.SX.sym("road", 4), "a_y": ca.SX.sym("a_y")}
+
+    def _with_valve(self, x, v, Z, out):
+        """Side forces with each strut's valve area, and the residuals of the valve drops."""
+        area0, p, law, scale = self._valve_law
+        valve_area = hm.function("common", "damping_valve")
+        q = hm.function("derived", self.forces_name)(x=x, v=v, p=hm.symbolic_vector(
+            "derived", self.forces_name, "p", hm.values(self.config, self.params, "derived")))["Q"]
+        labels = hm.labels("derived", self.forces_name, "Q", "outputs")
+        rho, cd = self.params.fluid.density, self.params.fluid.discharge_coefficient
+        areas, residuals = [], []
+        for i, side in enumerate("lr"):
+            flow = q[labels.index(f"Q_orifice_12_{side}")]
+            drop = scale * Z[i]
+            a = valve_area(drop, p)[law]
+            areas.append(a)
+            residuals.append((drop * a**2 - rho * flow * ca.fabs(flow) / (2 * cd**2)) / (scale * area0**2))
+        forces = hm.function(self.model, self.forces_name)
+        at = [forces(x=x, v=v, p=self._force_p(a)) for a in areas]
+        side = [at[0]["F_spring"][0] + at[0]["FDS"][0] + at[1]["FDC"][0] + at[0]["FDL"][0],
+                at[1]["F_spring"][1] + at[1]["FDS"][1] + at[0]["FDC"][1] + at[1]["FDL"][1]]
+        return ca.vertcat(*side), ca.vertcat(*residuals)
+
+    def functions(self, excitation) -> tuple[ca.Function, ca.Function, dict]:
+        """``(dae dict, outputs function, static gas volumes)`` with ``excitation`` inserted."""
+        e = self.expressions
+        t = e["t"]
+        road = ca.vertcat(*excitation.road(t))
+        a_y = excitation.lateral(t)
+        sub = lambda expr: ca.substitute([ca.substitute(expr, e["excitation"]["road"], road)],
+                                         [e["excitation"]["a_y"]], [a_y])[0]
+        ode, alg = sub(e["ode"]), sub(e["alg"])
+        names = list(e["outputs"])
+        outputs = ca.Function("outputs", [t, e["X"], e["Z"]], [sub(e["outputs"][k]) for k in names]
+                              + [road, a_y], ["t", "X", "Z"], names + ["road", "a_y"])
+        return {"t": t, "x": e["X"], "z": e["Z"], "ode": ode, "alg": alg}, outputs, self._values["V_40"]
+
+    @cached_property
+    def equilibrium(self) -> np.ndarray:
+        """Static state ``X`` with still road and no lateral acceleration: ``q' = 0`` and the
+        root ``q`` of ``q'' = 0`` (Newton). Zero in the derived model; the published forces carry
+        a static offset ``P_a A_e`` (errata 2.14, 2.24), so its equilibrium sits slightly extended."""
+        e = self.expressions
+        q = ca.SX.sym("q", 4)
+        acc = ca.substitute([e["ode"][4:]], [e["X"], e["Z"], e["excitation"]["road"], e["excitation"]["a_y"]],
+                            [ca.vertcat(q, ca.DM.zeros(4)), ca.DM.zeros(e["Z"].numel()), ca.DM.zeros(4), 0])[0]
+        scale = ca.DM([1e4, 1e4, 1e4, 1e4])
+        solve = ca.rootfinder("equilibrium", "newton", ca.Function("static_residual", [q], [acc / scale]),
+                              {"abstol": 1e-12, "max_iter": 50})
+        try:
+            root = np.array(solve(np.zeros(4)).full()).ravel()
+        except RuntimeError as err:
+            raise hm.ModelError(f"{self.config.name} ({self.model}): no static equilibrium found: {err}") from None
+        if not np.all(np.isfinite(root)):
+            raise hm.ModelError(f"{self.config.name} ({self.model}): static equilibrium is not finite: {root}")
+        return np.concatenate([root, np.zeros(4)])
+
+    def linearise(self) -> dict:
+        """State matrix ``A = df/dX`` and input matrix ``B = df/du`` at :attr:`equilibrium`,
+        ``u = (x_ol, x_or, x_ol', x_or', a_y)``, with the modes' frequencies and damping ratios.
+
+        With a damping valve the valve drops are eliminated (``dZ/dX = -g_Z^-1 g_X``).
+        """
+        e = self.expressions
+        u = ca.vertcat(e["excitation"]["road"], e["excitation"]["a_y"])
+        args = [e["X"], e["Z"], u]
+        jac = ca.Function("linearisation", args, [ca.jacobian(e["ode"], e["X"]), ca.jacobian(e["ode"], u),
+                                       ca.jacobian(e["ode"], e["Z"]), ca.jacobian(e["alg"], e["X"]),
+                                       ca.jacobian(e["alg"], e["Z"]), ca.jacobian(e["alg"], u)])
+        fx, fu, fz, gx, gz, gu = (np.array(m.full()) for m in jac(self.equilibrium, np.zeros(len(self.algebraic)),
+                                                                   np.zeros(5)))
+        if self.algebraic:
+            fx = fx - fz @ np.linalg.solve(gz, gx)
+            fu = fu - fz @ np.linalg.solve(gz, gu)
+        eig, vec = np.linalg.eig(fx)
+        modes = []
+        for lam, shape in zip(eig, vec.T):
+            if lam.imag <= 0:
+                continue
+            share = np.abs(shape[:4]) / np.array(STATE_SCALE[:4])
+            share = share / share.sum()
+            modes.append({"coordinate": COORDINATES[int(np.argmax(share))],
+                          "participation": dict(zip(COORDINATES, share.tolist())),
+                          "frequency_hz": abs(lam) / (2 * math.pi),
+                          "damped_frequency_hz": lam.imag / (2 * math.pi),
+                          "damping_ratio": -lam.real / abs(lam)})
+        return {"A": fx, "B": fu, "modes": sorted(modes, key=lambda m: m["frequency_hz"])}
+
+    def roll_frequency(self) -> float:
+        """Undamped frequency [Hz] of the mode in which the sprung mass rolls most (linearised)."""
+        modes = self.linearise()["modes"]
+        return max(modes, key=lambda m: m["participation"]["theta_s"])["frequency_hz"]

@@ -1,0 +1,286 @@
+"""Roll-plane vehicle in the time domain (issue 4): equations, invariants, limits, bad input.
+
+Reference values name their source: Table 3.1 (vehicle) and Table 3.3 (strut rates) enter
+independent closed forms (two-mass bounce and roll oscillators); everything else is an
+invariant (mirror symmetry, energy) or a limit (linearisation, valve with G = 1).
+"""
+import json
+import math
+
+import casadi as ca
+import numpy as np
+import pytest
+import sympy as sp
+
+from derive import vehicle as dv
+from derive.symbols import F_l, F_r, K_e, K_t, L_s, L_t
+from hpmodel import cli, configs, excitation, simulation, valves, vehicle
+from hpmodel.params import Parameters
+
+P = Parameters()
+CONFIGS = list(configs.PRESETS)
+#: Table 3.1
+M_S, I_S, M_U, I_U, K_TYRE, L_TYRE, H_2, G = 17748.0, 32000.0, 2500.0, 3050.0, 3574800.0, 1.03, 1.179, 9.81
+#: Table 3.3, per strut (vertical rate) and per strut pair (roll stiffness)
+K_VERTICAL, K_ROLL = {"UC": 406.7e3}, {"UC": 520.6e3, "UC-RB": 851.8e3}
+
+
+def system(name, model="derived", valve=None, params=P, **assumptions):
+    return vehicle.VehicleSystem(configs.get(name), params, model, valve, vehicle.Assumptions(**assumptions))
+
+
+def two_mass_frequencies(m1, m2, k1, k2, destabilising=0.0):
+    """Undamped frequencies [Hz] of body 1 on spring k1 on body 2 on spring k2 to ground."""
+    k = np.array([[k1 - destabilising, -k1], [-k1, k1 + k2]])
+    lam = np.linalg.eigvals(np.linalg.solve(np.diag([m1, m2]), k))
+    return np.sort(np.sqrt(lam.real)) / (2 * math.pi)
+
+
+# --- equations -------------------------------------------------------------------------------
+
+def test_derived_vehicle_equations_are_newton_euler():
+    acc = dv.equations()
+    xs, ths, xu, thu = dv.COORDINATES
+    # eq 2.1 and 2.2 agree with the printed ones; strut reactions act on the unsprung mass
+    assert sp.simplify(acc[xs] * dv.MASSES[0] - (F_l + F_r)) == 0
+    unsprung = (acc[thu] * dv.MASSES[3]).subs({s: 0 for s in dv.COORDINATES + dv.VELOCITIES + dv.ROAD})
+    assert sp.simplify(unsprung - L_s * (F_l - F_r)) == 0
+    # a symmetric vehicle: unsprung roll alone produces no bounce force, tyres resist it
+    bounce = (acc[xu] * dv.MASSES[2]).subs({s: 0 for s in (xs, ths, xu) + dv.VELOCITIES + dv.ROAD + (F_l, F_r)})
+    assert bounce == 0
+    roll = (acc[thu] * dv.MASSES[3]).subs({s: 0 for s in (xs, ths, xu) + dv.VELOCITIES + dv.ROAD + (F_l, F_r)})
+    assert sp.simplify(roll + (2 * K_t * L_t**2 + K_e) * thu) == 0
+
+
+def test_printed_eqs_2_3_and_2_4_break_the_symmetry_the_errata_records():
+    from hpmodel import errata
+    entries = {e["equation"]: e for e in errata.report()["entries"]}
+    assert [entries[k]["verdict"] for k in ("2.1", "2.2", "2.3", "2.4", "2.5")] == \
+        ["agrees", "agrees", "differs", "differs", "agrees"]
+    assert entries["2.3"]["evidence"]["limits"]["unsprung roll only"]["vanishes"] is False
+    assert entries["2.4"]["evidence"]["limits"]["opposite side forces only"]["vanishes"] is False
+    assert entries["2.4"]["evidence"]["limits"]["in-phase road input only"]["vanishes"] is True
+
+
+@pytest.mark.parametrize("name", ["UC", "UC-RB"])
+@pytest.mark.parametrize("count,gravity", [(True, True), (True, False), (False, False)])
+def test_linearised_roll_frequency_matches_the_two_mass_closed_form(name, count, gravity):
+    # sprung roll on N_u (or 1) times Table 3.3's pair stiffness, on the tyres' 2 K_t L_t^2 (Table 3.1)
+    n = 2 if count else 1
+    f = two_mass_frequencies(I_S, I_U, n * K_ROLL[name], 2 * K_TYRE * L_TYRE**2, M_S * G * H_2 if gravity else 0)
+    ours = system(name, count_struts=count, gravity_roll_moment=gravity).roll_frequency()
+    assert ours == pytest.approx(f[0], rel=5e-3)
+
+
+def test_linearised_bounce_frequency_matches_the_two_mass_closed_form():
+    # sprung bounce on 2 N_u struts of Table 3.3's vertical rate, on two tyres (Table 3.1)
+    f = two_mass_frequencies(M_S, M_U, 4 * K_VERTICAL["UC"], 2 * K_TYRE)
+    modes = system("UC").linearise()["modes"]
+    bounce = max(modes, key=lambda m: m["participation"]["x_s"])
+    assert bounce["frequency_hz"] == pytest.approx(f[0], rel=5e-3)
+
+
+# --- invariants ------------------------------------------------------------------------------
+
+def run(name, source, duration=3.0, model="derived", valve=None, params=P, **kw):
+    r = simulation.simulate(system(name, model, valve, params), source, duration, **kw)
+    assert r.success, r.message
+    return r
+
+
+@pytest.mark.parametrize("model", ["derived", "published"])
+@pytest.mark.parametrize("name", CONFIGS)
+def test_in_phase_bump_produces_no_roll(name, model):
+    if (name, model) == ("IC-IIa", "published"):
+        pytest.skip("the published IC-IIa forces cannot be integrated (test_published_ic_iia_is_reported)")
+    r = run(name, excitation.RoadPulse("in"), model=model)
+    assert np.max(np.abs(r["x_s"])) > 0.01
+    assert np.max(np.abs(r["theta_s"])) < 1e-12 and np.max(np.abs(r["theta_u"])) < 1e-12
+
+
+def _mirrored_pulses(height):
+    t = np.linspace(0, 2, 2001)
+    road = excitation.RoadPulse("out", height=height).sample(t)
+    a = excitation.TimeSeries(tuple(t), tuple(road["x_ol"]), tuple(road["x_or"]), tuple(0 * t))
+    b = excitation.TimeSeries(tuple(t), tuple(road["x_or"]), tuple(road["x_ol"]), tuple(0 * t))
+    return a, b
+
+
+@pytest.mark.parametrize("name", ["UC-RB", "IC-I", "IC-IIa"])
+def test_out_of_phase_response_is_mirrored_and_its_bounce_vanishes_with_amplitude(name):
+    a, b = _mirrored_pulses(0.05)
+    ra, rb = run(name, a, 2.0), run(name, b, 2.0)
+    scale = np.max(np.abs(ra["theta_s"]))
+    assert np.max(np.abs(ra["theta_s"] + rb["theta_s"])) < 1e-5 * scale
+    assert np.max(np.abs(ra["x_s"] - rb["x_s"])) < 1e-5 * np.max(np.abs(ra["x_s"]))
+    # bounce is even in the input (mirror symmetry) and comes from the nonlinear laws only: at small
+    # inputs it shrinks as their square, so bounce / roll falls with the amplitude
+    ra = run(name, _mirrored_pulses(0.002)[0], 2.0)
+    scale = np.max(np.abs(ra["theta_s"]))
+    small = run(name, _mirrored_pulses(0.0002)[0], 2.0)
+    ratio_big = np.max(np.abs(ra["x_s"])) / scale
+    ratio_small = np.max(np.abs(small["x_s"])) / np.max(np.abs(small["theta_s"]))
+    assert ratio_small < 0.2 * ratio_big
+
+
+@pytest.mark.parametrize("name", ["UC-RB", "IC-I", "IC-IIa"])
+def test_energy_is_conserved_without_damping(name):
+    # damping removed: orifice drops scale with the density, pipe drops with the viscosity; no tyre
+    # damping; the road is still after the bump
+    p = P.replace({"fluid.density": 1e-9, "fluid.viscosity": 1e-12, "vehicle.tyre_damping": 0.0})
+    bump = excitation.RoadPulse("out", height=0.02, start=0.1)
+    r = run(name, bump, 3.0, params=p, rtol=1e-10, atol=1e-12)
+    after = r.time > bump.start + bump.duration + 0.01
+    energy = r["energy"][after]
+    assert np.ptp(energy) < 1e-7 * np.max(np.abs(energy))
+    assert np.max(np.abs(r["theta_s"])) > 1e-3
+
+
+def test_damping_dissipates_energy():
+    bump = excitation.RoadPulse("out", height=0.02, start=0.1)
+    r = run("IC-I", bump, 3.0)
+    after = r.time > bump.start + bump.duration
+    assert np.all(np.diff(r["energy"][after]) <= 1e-9 * np.max(r["energy"]))
+
+
+def test_small_amplitude_response_matches_the_linearisation():
+    s = system("IC-I")
+    lin = s.linearise()
+    errors = []
+    for height in (1e-4, 1e-5):
+        bump = excitation.RoadPulse("in", height=height)
+        r = run("IC-I", bump, 2.0, rtol=1e-9, atol=1e-12)
+        t = ca.SX.sym("t")
+        X = ca.SX.sym("X", 8)
+        u = ca.vertcat(*bump.road(t), bump.lateral(t))
+        f = ca.integrator("linear", "cvodes", {"t": t, "x": X, "ode": ca.DM(lin["A"]) @ X + ca.DM(lin["B"]) @ u},
+                          0.0, r.time[1:], {"reltol": 1e-10, "abstol": 1e-14, "max_step_size": 0.01})
+        x_lin = np.concatenate([[0.0], np.array(f(x0=np.zeros(8))["xf"].full())[0]])
+        errors.append(np.max(np.abs(r["x_s"] - x_lin)) / np.max(np.abs(x_lin)))
+    # the quadratic orifice law makes the relative difference proportional to the amplitude
+    assert errors[1] < 0.01
+    assert errors[0] / errors[1] == pytest.approx(10, rel=0.3)
+
+
+def test_a_pulse_shorter_than_the_default_step_is_resolved():
+    short = excitation.RoadPulse("in", height=1e-3, frequency=250.0, start=0.5)   # 2 ms long
+    resolved = run("UC", short, 1.0)
+    fine = run("UC", short, 1.0, max_step=5e-5)
+    assert np.max(resolved["x_u"]) > 1e-5
+    assert np.max(np.abs(resolved["x_u"] - fine["x_u"])) < 0.01 * np.max(fine["x_u"])
+    coarse = run("UC", short, 1.0, max_step=0.1)        # a step not tied to the input skips it
+    assert np.max(np.abs(coarse["x_u"])) < 0.1 * np.max(fine["x_u"])
+
+
+# --- valves and models -----------------------------------------------------------------------
+
+@pytest.mark.parametrize("name", ["UC", "IC-I", "IC-IIa"])
+def test_a_damping_valve_that_adds_no_area_equals_no_valve(name):
+    bump = excitation.RoadPulse("out")
+    plain = run(name, bump, 2.0)
+    with_valve = run(name, bump, 2.0, valve=valves.DampingValve(area_ratio=1.0))
+    assert with_valve.info["solver"] == "idas" and plain.info["solver"] == "cvodes"
+    assert np.max(np.abs(with_valve["theta_s"] - plain["theta_s"])) < 1e-4 * np.max(np.abs(plain["theta_s"]))
+
+
+def test_damping_valves_lower_the_acceleration_peaks():
+    # section 4.3.2: damping valves reduce the acceleration response to the in-phase bump
+    plain, valved = run("IC-I", excitation.RoadPulse("in")), run("IC-I", excitation.RoadPulse("in"),
+                                                               valve=valves.DampingValve())
+    assert np.max(np.abs(valved["xdd_s"])) < np.max(np.abs(plain["xdd_s"]))
+
+
+def test_published_ic_iia_is_reported_not_returned_as_nan():
+    r = simulation.simulate(system("IC-IIa", "published"), excitation.LateralStep(), 2.0)
+    assert not r.success and "CVODES failed between t = " in r.message
+    assert all(np.all(np.isfinite(v)) for v in r.series.values())
+
+
+@pytest.mark.parametrize("gravity", [True, False])
+def test_static_roll_under_lateral_acceleration_matches_the_closed_form(gravity):
+    # theta_s = m_s h_2 a_y / (k - m_s g h_2), k: 2 x Table 3.3's pair stiffness in series with the tyres
+    lin = system("UC-RB", gravity_roll_moment=gravity).linearise()
+    x_static = -np.linalg.solve(lin["A"], lin["B"] @ np.array([0, 0, 0, 0, 1.0]))
+    k = 1 / (1 / (2 * K_ROLL["UC-RB"]) + 1 / (2 * K_TYRE * L_TYRE**2))
+    assert x_static[1] == pytest.approx(M_S * H_2 / (k - (M_S * G * H_2 if gravity else 0)), rel=5e-3)
+
+
+# --- bad input -------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("duration", [-1.0, 0.0, math.nan])
+def test_bad_duration(duration):
+    with pytest.raises(simulation.SimulationError, match="duration"):
+        simulation.simulate(system("UC"), excitation.LateralStep(), duration)
+
+
+def test_unknown_excitation_and_bad_settings():
+    with pytest.raises(excitation.ExcitationError, match="unknown excitation 'jump'"):
+        excitation.get("jump")
+    with pytest.raises(excitation.ExcitationError, match="pulse height"):
+        excitation.RoadPulse(height=-0.1)
+    with pytest.raises(excitation.ExcitationError, match="unknown phase"):
+        excitation.Harmonic(phase="sideways")
+
+
+@pytest.mark.parametrize("text,match", [
+    ("t,x_ol\n0,0\n0.1,abc\n", "line 3: column x_ol = 'abc' is not a number"),
+    ("t,x_ol\n0,0\n0,0.01\n", "time must increase strictly"),
+    ("x_ol\n0\n", "need a header with a column t"),
+    ("t,z\n0,0\n1,0\n", "unknown columns z"),
+    ("t,x_ol\n0,0\n", "at least two samples"),
+])
+def test_malformed_csv(tmp_path, text, match):
+    path = tmp_path / "road.csv"
+    path.write_text(text)
+    with pytest.raises(excitation.ExcitationError, match=match):
+        excitation.get(f"csv:{path}")
+
+
+def test_csv_input_drives_the_vehicle(tmp_path):
+    path = tmp_path / "road.csv"
+    t = np.linspace(0, 1, 101)
+    path.write_text("t,x_ol,x_or\n" + "".join(f"{a},{0.01 * math.sin(6 * a)},{0.0}\n" for a in t))
+    r = run("IC-I", excitation.get(f"csv:{path}"), 1.0)
+    assert np.max(np.abs(r["theta_s"])) > 1e-4
+    assert r["x_ol"][500] == pytest.approx(0.01 * math.sin(3.0), rel=1e-6)
+
+
+def test_a_stroke_that_collapses_the_gas_volume_is_an_error_not_nan():
+    stiff = P.replace({"vehicle.tyre_stiffness": 1e9})
+    r = simulation.simulate(system("UC", params=stiff), excitation.RoadPulse("in", height=1.0, frequency=20.0), 1.0)
+    assert not r.success
+    assert "gas volume of the left strut fell to" in r.message and "valid: gas volume above 5% of static" in r.message
+    assert all(np.all(np.isfinite(v)) for v in r.series.values())
+
+
+def test_interconnection_valve_is_refused_in_the_time_domain():
+    with pytest.raises(vehicle.VehicleError, match="only the damping valve"):
+        system("IC-I", valve=valves.InterconnectionValve())
+
+
+# --- result and CLI ----------------------------------------------------------------------------
+
+def test_result_exports_csv(tmp_path):
+    r = run("UC", excitation.RoadPulse("in"), 1.0, output_step=0.01)
+    path = r.to_csv(tmp_path / "run.csv")
+    data = np.genfromtxt(path, delimiter=",", names=True)
+    assert len(data) == 101 and data["t"][-1] == pytest.approx(1.0)
+    assert np.allclose(data["x_s"], r["x_s"])
+
+
+def test_cli_simulate_json(capsys, tmp_path):
+    code = cli.main(["simulate", "--config", "IC-I", "--excitation", "bump-out-of-phase", "--duration", "2",
+                     "--out", str(tmp_path / "r.csv"), "--plot", str(tmp_path / "r.png"), "--json"])
+    assert code == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["success"] and summary["config"] == "IC-I" and summary["solver"] == "cvodes"
+    assert summary["responses"]["theta_s"]["peak"] != 0
+    assert (tmp_path / "r.png").stat().st_size > 0 and (tmp_path / "r.csv").stat().st_size > 0
+
+
+def test_cli_simulate_errors(capsys):
+    assert cli.main(["simulate", "--config", "IC-I", "--excitation", "jump"]) == 2
+    assert "unknown excitation 'jump'" in capsys.readouterr().err
+    assert cli.main(["simulate", "--config", "IC-IIa", "--model", "published", "--excitation", "lateral-step",
+                     "--duration", "1"]) == 2
+    assert "CVODES failed between" in capsys.readouterr().err
