@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-from derive import closed_form, dimensions, laws, published, struts, vehicle
+from derive import closed_form, compressible, dimensions, laws, published, struts, vehicle
 from derive.symbols import (
     A_1, A_3, A_FP, A_e, C_d, E, D, D_v, J, K_v, L_p, L_s, N_u, P_4, P_40, P_C, P_a, P_ch, P_cl, Q, V_40, V_C,
     by_name, d_v, dp, dx_dtheta, mu, omega, rho, theta, v, v_l, v_r, x, x_0, x_l, x_r,
@@ -38,6 +38,7 @@ LIMITS = {
     "heave x -> 0": {x: 0, dx_dtheta: 0},
     "one pipe (J = 1)": {J: 1},
     "valve fully open (D_v = D)": {D_v: D},
+    "strut at rest position (x_l = 0)": {x_l: 0},
     # a symmetric vehicle whose unsprung mass only rolls: no bounce force may result
     "unsprung roll only": {**{q: 0 for q in vehicle.COORDINATES[:3] + vehicle.VELOCITIES[:3]},
                            **{r: 0 for r in vehicle.ROAD + vehicle.SIDE_FORCES}},
@@ -119,6 +120,15 @@ def _roll_force(layout):
     return _damping(layout, "l").subs({v_l: v - L_s * omega, v_r: v + L_s * omega})
 
 
+def _chamber_1_rate():
+    """Derived dP_1l/dt of IC-I with the flows written as eq 2.33's symbols, pipe volume left out."""
+    from derive.symbols import Q_12l, Q_1l3r
+    m = compressible.derive("cross_13")
+    rate = m.rates[compressible.PRESSURES[("1", "l")]]
+    flows = {m.flows["orifice_12_l"]: Q_12l, m.flows["pipe_1l_3r"]: Q_1l3r}
+    return rate.subs(flows).subs(L_p, 0)
+
+
 def comparisons() -> list[Comparison]:
     """Every comparison of the errata report, in equation order."""
     m = {lay: struts.derive(lay) for lay in struts.LAYOUTS}
@@ -139,6 +149,8 @@ def comparisons() -> list[Comparison]:
         Comparison("2.4", "vehicle", "unsprung roll: generalised moment", generalised[th_u],
                    limits=("in-phase road input only", "unsprung roll only", "opposite side forces only")),
         Comparison("2.5", "vehicle", "lateral-acceleration roll moment", vehicle.roll_moment()),
+        Comparison("2.35", "IC-I, IC-II (compressible)", "pressure rate of chamber 1 (no pipe volume)",
+                   _chamber_1_rate(), limits=("strut at rest position (x_l = 0)",)),
         Comparison("2.6", "all", "static load of one strut", ic["load"]),
         Comparison("2.10", "UC, type I", "gas pressure", struts.vertical(m["unconnected"].gas_pressure["l"]), "I"),
         Comparison("2.10", "UC, type II", "gas pressure", struts.vertical(m["unconnected"].gas_pressure["l"]), "II",

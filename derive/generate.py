@@ -8,7 +8,9 @@
   the nominal charge (no ride-height valve);
 * ``statics_<layout>(p, x, theta)``: static properties and rate curves;
 * ``compressible_rate_type_<t>(p, x, P_4)``: compressible vertical rate and the
-  residual whose root is the gas pressure (eqs 2.70, 2.73, 2.79).
+  residual whose root is the gas pressure (eqs 2.70, 2.73, 2.79);
+* derived only: ``compressible_<layout>(x, v, s, p)``: the compressible strut pair for the time
+  domain, chamber pressures and floating pistons as states (``derive/compressible.py``).
 
 ``generated/common.py`` holds what both models share: the damping valve (eq 3.6) and the
 roll-plane vehicle (``suspension_motion``, ``vehicle_dynamics``, eqs 2.1-2.5 as derived);
@@ -22,12 +24,12 @@ from pathlib import Path
 
 import sympy as sp
 
-from derive import closed_form, errata, laws, published, struts, vehicle
+from derive import closed_form, compressible as comp, errata, laws, published, struts, vehicle
 from derive.emit import SymbolicFunction, emit_module, input_port, output_port, stamp
 from derive.symbols import (
     A_1, A_3, A_12, A_13, A_FP, A_e, C_d, D, D_v, E, G_v, J, L_p, L_s, N_u, P_4, P_40, P_C, P_a, P_ch, P_cl,
     Q, V_2, V_40, V_C, W, K_v, L_1, L_2, d_v, dp, eps_v, g, mu, n, omega, rho, theta, v_l, v_r, x, x_0,
-    x_l, x_r, C_t, I_s, I_u, K_e, K_t, L_t, a_y, h_2, m_s, m_u,
+    x_l, x_r, C_t, I_s, I_u, K_e, K_t, L_t, a_y, h_2, m_s, m_u, F_c, m_f, p_eps, v_f, x_10, x_30,
 )
 
 FORCE_PARAMETERS = (A_1, A_3, A_FP, A_12, A_13, P_40, V_40, P_a, n, rho, C_d, mu, L_p, D, J)
@@ -36,6 +38,8 @@ DESIGN_PARAMETERS = (W, x_0, A_1, A_3, A_FP, n, P_a)
 LOAD_PARAMETERS = (W, P_C, V_C, A_1, A_3, A_FP, n, P_a)
 COMPRESSIBLE_PARAMETERS = (A_1, A_3, A_FP, n, P_40, V_40, V_2, E)
 VEHICLE_PARAMETERS = (m_s, I_s, m_u, I_u, K_t, C_t, L_s, L_t, h_2, K_e, g)
+CHAMBER_PARAMETERS = (A_1, A_3, A_FP, A_12, A_13, P_40, V_40, n, rho, C_d, mu, L_p, D, J, E, V_2, x_10, x_30,
+                      m_f, F_c, v_f, p_eps)
 MODELS = ("derived", "published")
 STRUT_TYPES = {"i": A_1 - A_3, "ii": A_1}
 
@@ -191,6 +195,25 @@ def pipe_valve(model: str) -> SymbolicFunction:
                      "laminar drop of the open pipe (eq 2.18)")))
 
 
+def compressible_pair(layout: str) -> SymbolicFunction:
+    """State equations of the compressible strut pair of ``layout`` (:mod:`derive.compressible`)."""
+    m = comp.derive(layout)
+    return SymbolicFunction(
+        f"compressible_{layout}",
+        f"Compressible strut pair of the {layout} layout: chamber pressures and floating pistons as states.",
+        (input_port("x", (x_l, x_r), "strut compressions"),
+         input_port("v", (v_l, v_r), "strut compression velocities"),
+         input_port("s", comp.STATES, "chamber pressures, floating-piston travel and velocity"),
+         input_port("p", CHAMBER_PARAMETERS, "parameters")),
+        (output_port("rate", {f"d{k.name}": _clean(m.rates[k]) for k in comp.STATES}, "SI", "state derivatives"),
+         output_port("F", {k: _clean(e) for k, e in _lr(m.force, "F").items()}, "N", "strut force minus static load"),
+         output_port("V_4", _lr(m.gas_volume, "V_4"), "m^3", "gas volumes"),
+         output_port("V_oil", {f"V_{c}{s}": m.oil_volume[(c, s)] for c in "123" for s in struts.SIDES}, "m^3",
+                     "oil volumes of the chambers (with half of each pipe they join)"),
+         output_port("Q", {f"Q_{k}": e for k, e in m.flows.items()}, "m^3/s", "restriction flows"),
+         output_port("power", {"dissipation": m.dissipation}, "W", "power dissipated in the restrictions")))
+
+
 def design(model: str) -> SymbolicFunction:
     """Static operating point and charge state of the nominal design."""
     s = closed_form.statics("cross_13", model)
@@ -265,6 +288,8 @@ def model_module(model: str) -> str:
     functions += [statics(lay, model) for lay in struts.LAYOUTS]
     functions += [compressible_rate(model, t) for t in STRUT_TYPES]
     functions += [compressible_roll(lay, model) for lay in struts.LAYOUTS]
+    if model == "derived":
+        functions += [compressible_pair(lay) for lay in struts.LAYOUTS]
     doc = (f"CasADi builders of the {model} model of hpmodel.\n\n"
            "Each function returns a ``casadi.Function``; ``SIGNATURES`` lists the order and\n"
            "units of every input and output.\n")

@@ -36,9 +36,28 @@ def polytropic_energy(p0, v0, compression, n):
     return p0 * v0**n * ((v0 - compression)**(1 - n) - v0**(1 - n)) / (n - 1) - p0 * compression
 
 
-def orifice_flow(dp, area, cd, rho):
-    """Turbulent orifice flow ``Q = C_d a sqrt(2 |dp| / rho) sgn(dp)`` (eq 2.8) [m^3/s]."""
+def orifice_flow(dp, area, cd, rho, p_eps=None):
+    """Turbulent orifice flow ``Q = C_d a sqrt(2 |dp| / rho) sgn(dp)`` (eq 2.8) [m^3/s].
+
+    With ``p_eps`` the signed root is replaced by :func:`regularised_root`.
+    """
+    if p_eps is not None:
+        return cd * area * sp.sqrt(2 / rho) * regularised_root(dp, p_eps)
     return cd * area * sp.sqrt(2 * sp.Abs(dp) / rho) * sp.sign(dp)
+
+
+def regularised_root(dp, p_eps):
+    """``sgn(dp) sqrt(|dp|)`` made smooth at zero drop: ``dp / (dp^2 + p_eps^2)^(1/4)``.
+
+    Odd, C-infinity, with the finite slope ``1 / sqrt(p_eps)`` at zero (a laminar-like law below
+    ``p_eps``); relative error ``p_eps^2 / (4 dp^2)`` above it.
+    """
+    return dp / (dp**2 + p_eps**2) ** sp.Rational(1, 4)
+
+
+def seal_friction(velocity, force, width):
+    """Coulomb seal friction ``F_c sgn(v)`` (eqs 2.40, 2.46) regularised as ``F_c tanh(v / width)``."""
+    return force * sp.tanh(velocity / width)
 
 
 def orifice_pressure_drop(flow, area, cd, rho):

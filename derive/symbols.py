@@ -114,6 +114,26 @@ xd_or = _q("xd_or", VELOCITY, "m/s", "road input velocity under the right tyre",
 F_l = _q("F_l", FORCE, "N", "left suspension force on the sprung mass (all struts of the side)", real=True)
 F_r = _q("F_r", FORCE, "N", "right suspension force on the sprung mass (all struts of the side)", real=True)
 
+# compressible struts (sections 2.4.3, 2.4.5, 2.4.7) ------------------------------
+x_10 = _q("x_10", LENGTH, "m", "length of chamber 1 at static equilibrium (not stated)")
+x_30 = _q("x_30", LENGTH, "m", "length of chamber 3 at static equilibrium (not stated)")
+m_f = _q("m_f", (1, 0, 0), "kg", "floating-piston mass (not stated)")
+F_c = _q("F_c", FORCE, "N", "floating-piston seal friction (eqs 2.40, 2.46)", nonnegative=True)
+v_f = _q("v_f", VELOCITY, "m/s", "velocity width of the regularised seal friction")
+p_eps = _q("p_eps", PRESSURE, "Pa", "pressure width of the regularised orifice law at zero drop")
+P_1l = _q("P_1l", PRESSURE, "Pa", "oil pressure, chamber 1, left strut", real=True)
+P_1r = _q("P_1r", PRESSURE, "Pa", "oil pressure, chamber 1, right strut", real=True)
+P_2l = _q("P_2l", PRESSURE, "Pa", "oil pressure, chamber 2, left strut", real=True)
+P_2r = _q("P_2r", PRESSURE, "Pa", "oil pressure, chamber 2, right strut", real=True)
+P_3l = _q("P_3l", PRESSURE, "Pa", "oil pressure, chamber 3, left strut", real=True)
+P_3r = _q("P_3r", PRESSURE, "Pa", "oil pressure, chamber 3, right strut", real=True)
+y_l = _q("y_l", LENGTH, "m", "floating-piston travel into the gas, left strut", real=True)
+y_r = _q("y_r", LENGTH, "m", "floating-piston travel into the gas, right strut", real=True)
+yd_l = _q("yd_l", VELOCITY, "m/s", "floating-piston velocity, left strut", real=True)
+yd_r = _q("yd_r", VELOCITY, "m/s", "floating-piston velocity, right strut", real=True)
+Q_12l = _q("Q_12l", (0, 3, -1), "m^3/s", "flow from chamber 1 to 2 of the left strut (eq 2.33)", real=True)
+Q_1l3r = _q("Q_1l3r", (0, 3, -1), "m^3/s", "flow from chamber 1l to 3r through the pipe (eq 2.33)", real=True)
+
 # static operating point ----------------------------------------------------
 P_40 = _q("P_40", PRESSURE, "Pa", "absolute gas pressure at static equilibrium")
 V_40 = _q("V_40", VOLUME, "m^3", "gas volume at static equilibrium")

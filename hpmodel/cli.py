@@ -216,7 +216,8 @@ def cmd_simulate(args) -> object:
     p = _parameters(args)
     valve = valves.DampingValve(area_ratio=args.area_ratio, law=args.valve_law) if args.valves == "damping" else None
     system = vehicle.VehicleSystem(configs.get(args.config), p, args.model, valve,
-                                   vehicle.Assumptions(not args.one_strut_per_side, not args.no_gravity_roll))
+                                   vehicle.Assumptions(not args.one_strut_per_side, not args.no_gravity_roll),
+                                   compressible=args.compressible)
     source = excitation.get(args.excitation, args.amplitude, args.frequency)
     result = simulation.simulate(system, source, args.duration, args.output_step)
     if args.out and len(result.time):
@@ -307,10 +308,12 @@ def parser() -> argparse.ArgumentParser:
                    help="rounded lateral step (eqs 4.1-4.2), bump (eq 4.3), harmonic road input, or a CSV "
                         "with columns t and any of x_ol, x_or, a_y")
     t.add_argument("--valves", choices=("none", "damping"), default="none",
-                   help="damping: shim-stack valve in every main piston (eq 3.6; IDAS)")
+                   help="damping: shim-stack valve in every main piston (eq 3.6; IDAS, or CVODES when compressible)")
     t.add_argument("--area-ratio", type=float, default=2.5, help="damping valve area ratio G")
     t.add_argument("--valve-law", choices=valves.LAWS, default="exact", help="exact or smooth valve law")
     t.add_argument("--model", choices=MODELS, default="derived")
+    t.add_argument("--compressible", action="store_true",
+                   help="chamber pressures and floating pistons as states (derived model; fluid.bulk_modulus)")
     t.add_argument("--duration", type=float, default=5.0, help="simulated time [s]")
     t.add_argument("--output-step", type=float, default=1e-3, help="output spacing [s]")
     t.add_argument("--amplitude", type=float, help="step magnitude [m/s^2], bump height or harmonic amplitude [m]")

@@ -103,6 +103,12 @@ def parameter_values(config: Configuration, p: Parameters) -> dict[str, float]:
         "x_0": p.strut.static_deflection,
         "E": p.fluid.bulk_modulus,
         "V_2": config.chamber2_oil_volume(p),
+        "x_10": p.strut.chamber1_length,
+        "x_30": p.strut.chamber3_length,
+        "m_f": p.strut.floating_piston_mass,
+        "F_c": p.strut.seal_friction,
+        "v_f": p.strut.friction_velocity,
+        "p_eps": p.fluid.flow_regularisation_pressure,
     }
 
 

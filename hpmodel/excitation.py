@@ -156,7 +156,7 @@ class RoadPulse(Excitation):
 
     @property
     def label(self) -> str:
-        return f"{self.phase}-phase bump {self.height:g} m"
+        return f"{'in' if self.phase == 'in' else 'out-of'}-phase bump {self.height:g} m"
 
 
 @dataclass(frozen=True)
@@ -184,7 +184,7 @@ class Harmonic(Excitation):
 
     @property
     def label(self) -> str:
-        return f"{self.phase}-phase harmonic {self.amplitude:g} m at {self.frequency:g} Hz"
+        return f"{'in' if self.phase == 'in' else 'out-of'}-phase harmonic {self.amplitude:g} m at {self.frequency:g} Hz"
 
 
 @dataclass(frozen=True)

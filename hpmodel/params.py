@@ -95,6 +95,9 @@ class Fluid(_Group):
     viscosity: float = _field(0.082, "Pa s", "Table 3.1 mu")
     density: float = _field(912.0, "kg/m^3", "Table 3.1 rho")
     bulk_modulus: float = _field(7e8, "Pa", "section 3.2.1, nominal E (7e7 is the soft case)")
+    flow_regularisation_pressure: float = _field(
+        1e3, "Pa", "not stated; width p_eps of the regularised orifice law at zero drop (compressible "
+        "struts): below it the flow is laminar-like, above it within p_eps^2/(4 dp^2) of eq 2.8", high=1e6)
 
 
 @dataclass(frozen=True)
@@ -117,6 +120,17 @@ class Strut(_Group):
         0.5e-3, "m^3", "not stated; 0.5 L, less than type I as section 3.2.1 says", high=1.0)
     orifice_area: float = _field(0.0, "m^2", "section 3.3; 0 = configuration default",
                                  low_inclusive=True, high=1.0)
+    chamber1_length: float = _field(
+        0.15, "m", "not stated (x_10 of eq 2.35); half of a 0.3 m stroke, more than the 0.15 m that "
+        "empties the gas of a type-I strut", high=10.0)
+    chamber3_length: float = _field(0.15, "m", "not stated; the annulus over the same half stroke", high=10.0)
+    floating_piston_mass: float = _field(
+        2.0, "kg", "not stated (m_f of eqs 2.40, 2.46); a 15 mm steel disc of the main-piston bore", high=100.0)
+    seal_friction: float = _field(
+        100.0, "N", "not stated (F_c of eqs 2.40, 2.46); a typical O-ring on a 135 mm bore at 4 MPa",
+        low_inclusive=True, high=1e4)
+    friction_velocity: float = _field(
+        0.01, "m/s", "not stated; width of the regularised seal friction F_c tanh(y'/v_f)", high=1.0)
 
     def __post_init__(self):
         super().__post_init__()

@@ -408,7 +408,8 @@ def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], li
     for quantity, values in thesis.SECTION_4_3_2.items():
         kind = "out" if quantity.startswith("peak_roll") else "in"
         for (n, valve), value in values.items():
-            label = f"{quantity.replace('_', ' ')}, {n}{' with damping valves' if valve else ''}, {kind}-phase bump"
+            phase = "in-phase" if kind == "in" else "out-of-phase"
+            label = f"{quantity.replace('_', ' ')}, {n}{' with damping valves' if valve else ''}, {phase} bump"
             bumps.append(Check(label, "section 4.3.2", value, _measures(runs[(n, "published", valve, kind)], quantity),
                                _measures(runs[(n, "derived", valve, kind)], quantity), tol * value))
     readings = []
@@ -439,8 +440,27 @@ def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], li
         _figure(out, fig, f"Fig {fig[4:].replace('_', '.')}: {ylabel.split(' [')[0]}, {exc}", "time [s]", ylabel, t,
                 panels, scale=scale)
         names.append(fig)
+    names.append(compressible_figure(out, p))
     return {"Section 4.3.1 (lateral step)": step, "Section 4.3.2 (bumps)": bumps,
             "Chapter 4 readings (N_u, gravity term)": readings}, names
+
+
+def compressible_figure(out: Path, p: Parameters) -> str:
+    """Fig 4.8 with compressible struts (derived model): incompressible, E = 7e8 and 7e7 Pa."""
+    t = np.arange(0.0, TIME_DURATION + TIME_STEP / 2, TIME_STEP)
+
+    def roll(name, modulus):
+        system = vehicle.VehicleSystem(configs.get(name), p if modulus is None else p.replace(
+            {"fluid.bulk_modulus": modulus}), "derived", compressible=modulus is not None)
+        r = simulation.simulate(system, TIME_EXCITATIONS["out"], TIME_DURATION, TIME_STEP)
+        return r["theta_s"] if r.success else None
+
+    panels = {name: {label: {"published": None, "derived": roll(name, e)}
+                     for label, e in (("incompressible", None), ("E = 7e8 Pa", 7e8), ("E = 7e7 Pa", 7e7))}
+              for name in ("IC-I", "IC-IIa")}
+    _figure(out, "fig_4_8_compressible", "Fig 4.8 with compressible struts (derived model, eqs 2.33-2.40)",
+            "time [s]", "sprung roll angle [rad]", t, panels, scale=1.0)
+    return "fig_4_8_compressible"
 
 
 def _report(checks: dict[str, list[Check]], figure_names: list[str], pipe: dict, valve: dict) -> str:

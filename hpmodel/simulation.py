@@ -141,12 +141,13 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
     if not (math.isfinite(max_step) and max_step > 0):
         raise SimulationError(f"max_step = {max_step!r} s is out of range: valid range is (0, inf)")
     dae, outputs, v40 = system.functions(excitation)
-    scale = ca.DM(hv.STATE_SCALE)
+    scale = ca.DM(system.scale)
+    n_x = len(system.states)
     t0 = ca.SX.sym("t0")
     tau = dae["t"]
     shifted = lambda e: ca.substitute(e, tau, tau + t0)
     problem = {"t": tau, "x": dae["x"], "p": t0, "ode": shifted(dae["ode"]) / scale}
-    problem["x"] = ca.SX.sym("xi", 8)
+    problem["x"] = ca.SX.sym("xi", n_x)
     sub = lambda e: ca.substitute(shifted(e), dae["x"], problem["x"] * scale)
     problem["ode"] = sub(dae["ode"]) / scale
     solver = "cvodes"
@@ -160,7 +161,7 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
     opts = {"reltol": rtol, "abstol": atol, "max_step_size": max_step, "max_num_steps": 100000,
             "disable_internal_warnings": True, "show_eval_warnings": False}
     integrator = ca.integrator("vehicle", solver, problem, 0.0, grid, opts)
-    start_state = system.equilibrium / np.array(hv.STATE_SCALE)
+    start_state = system.equilibrium / np.array(system.scale)
     states, algebraic = [start_state], [np.zeros(dae["z"].numel())]
     xi, z = start_state, np.zeros(dae["z"].numel())
     message, success, done = "completed", True, 0
@@ -197,8 +198,8 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
         if count < per:
             break
     time = time[:len(states)]
-    X = np.array(states) * np.array(hv.STATE_SCALE)
-    series = _series(outputs, time, X, np.array(algebraic))
+    X = np.array(states) * np.array(system.scale)
+    series = _series(outputs, system.states, time, X, np.array(algebraic))
     roll = np.maximum(np.abs(series["theta_s"]), np.abs(series["theta_u"])) if len(time) else np.zeros(0)
     beyond = np.flatnonzero(roll > MAX_ROLL)
     if beyond.size:
@@ -207,8 +208,24 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
         message = (f"roll reached {roll[i]:.3g} rad at t = {time[i]:.4g} s, beyond the small-angle range of "
                    f"eq 2.5 (valid: |roll| <= {MAX_ROLL} rad); the vehicle rolls over or the model is unstable")
         time, series = time[:i], {k: v[:i] for k, v in series.items()}
+    if not success and len(time):
+        message += "; " + _smallest_volume(series)
+    if "V_1l" in series and len(time):
+        names = [f"V_{c}{side}" for c in "123" for side in "lr"]
+        fraction = np.array([series[k] / series[k][0] for k in names])
+        empty = np.flatnonzero(fraction.min(axis=0) < hv.MIN_VOLUME_FRACTION)
+        if empty.size:
+            i = int(empty[0])
+            k = names[int(np.argmin(fraction[:, i]))]
+            side = "left" if k.endswith("l") else "right"
+            success = False
+            message = (f"chamber {k[2]} of the {side} strut emptied: its oil volume fell to {series[k][i]:.4g} m^3 "
+                       f"({fraction[:, i].min():.1%} of static) at t = {time[i]:.4g} s, stroke "
+                       f"{series['x_' + side[0]][i]:.4g} m: beyond the strut's range (valid: oil volumes above "
+                       f"{hv.MIN_VOLUME_FRACTION:.0%} of static; strut.chamber*_length, the chamber-2 oil volume)")
+            time, series = time[:i], {key: val[:i] for key, val in series.items()}
     volumes = np.minimum(series["V_4l"], series["V_4r"]) if len(time) else np.zeros(0)
-    low = np.flatnonzero(volumes < hv.MIN_GAS_FRACTION * v40)
+    low = np.flatnonzero(volumes < hv.MIN_VOLUME_FRACTION * v40)
     if low.size:
         i = int(low[0])
         side = "left" if series["V_4l"][i] <= series["V_4r"][i] else "right"
@@ -217,14 +234,25 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
         message = (f"the gas volume of the {side} strut fell to {volumes[i]:.4g} m^3 "
                    f"({volumes[i] / v40:.1%} of its static {v40:.4g} m^3) at t = {time[i]:.4g} s, stroke "
                    f"{stroke:.4g} m: beyond the strut's range (the model has no bump stops; valid: gas volume "
-                   f"above {hv.MIN_GAS_FRACTION:.0%} of static)")
+                   f"above {hv.MIN_VOLUME_FRACTION:.0%} of static)")
         time, series = time[:i], {k: v[:i] for k, v in series.items()}
     info = {"config": system.config.name, "model": system.model, "solver": solver,
             "valve": "damping" if system.valve is not None else "none", "excitation": excitation.label,
+            "compressible": system.compressible,
             "count_struts": system.assumptions.count_struts,
             "gravity_roll_moment": system.assumptions.gravity_roll_moment,
             "max_step_s": max_step, "rtol": rtol, "atol": atol, "duration_s": float(time[-1]) if len(time) else 0.0}
     return Result(time, series, success, message, info)
+
+
+def _smallest_volume(series: dict[str, np.ndarray]) -> str:
+    """Which gas or oil volume is smallest, relative to static, at the last recorded point."""
+    names = [k for k in ("V_4l", "V_4r", *(f"V_{c}{s}" for c in "123" for s in "lr")) if k in series]
+    fractions = {k: series[k][-1] / series[k][0] for k in names}
+    k = min(fractions, key=fractions.get)
+    what = "gas" if k[2] == "4" else f"chamber {k[2]} oil"
+    return (f"at the last good point (t shown above) the smallest volume is the {what} of the "
+            f"{'left' if k.endswith('l') else 'right'} strut, {fractions[k]:.1%} of static")
 
 
 #: what the SUNDIALS return flags mean for this model
@@ -246,17 +274,22 @@ def _reason(err: RuntimeError) -> str:
     return f"{flag.group(0)} ({meaning})"
 
 
-def _series(outputs: ca.Function, time, X, Z) -> dict[str, np.ndarray]:
+def _series(outputs: ca.Function, names, time, X, Z) -> dict[str, np.ndarray]:
     n = len(time)
     if n == 0:
         return {}
     Zt = Z.T if Z.size else np.zeros((0, n))
     out = outputs.map(n)(time, X.T, Zt)
     v = {k: np.array(m.full()) for k, m in zip(outputs.name_out(), out)}
-    series = {name: X[:, i] for i, name in enumerate(hv.STATES)}
+    series = {name: X[:, i] for i, name in enumerate(names)}
     series.update({c.replace("_", "dd_", 1): v["qdd"][i] for i, c in enumerate(hv.COORDINATES)})
     series.update({"x_l": v["x_strut"][0], "x_r": v["x_strut"][1], "v_l": v["v_strut"][0],
                    "v_r": v["v_strut"][1], "F_l": v["F_side"][0], "F_r": v["F_side"][1],
                    "F_tl": v["F_tyre"][0], "F_tr": v["F_tyre"][1], "V_4l": v["V_4"][0], "V_4r": v["V_4"][1],
-                   "energy": v["energy"][0], "x_ol": v["road"][0], "x_or": v["road"][1], "a_y": v["a_y"][0]})
+                   "x_ol": v["road"][0], "x_or": v["road"][1], "a_y": v["a_y"][0]})
+    if "energy" in v:
+        series["energy"] = v["energy"][0]
+    if "V_oil" in v:
+        series.update({f"V_{c}{side}": v["V_oil"][2 * i + j] for i, c in enumerate("123")
+                       for j, side in enumerate("lr")})
     return series

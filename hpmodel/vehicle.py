@@ -41,8 +41,11 @@ RATES = ("xd_s", "thetad_s", "xd_u", "thetad_u")
 STATES = COORDINATES + RATES
 #: typical magnitudes of the states, for the integrator's scaled tolerances [m, rad, m/s, rad/s]
 STATE_SCALE = (0.05, 0.05, 0.01, 0.01, 0.5, 0.5, 0.5, 0.5)
-#: the simulation stops when a gas volume falls below this fraction of its static value
-MIN_GAS_FRACTION = 0.05
+#: states of the compressible strut pair and their scales [Pa, m, m/s]
+STRUT_STATES = ("P_1l", "P_1r", "P_2l", "P_2r", "P_3l", "P_3r", "y_l", "y_r", "yd_l", "yd_r")
+STRUT_SCALE = (1e6,) * 6 + (0.01, 0.01, 0.5, 0.5)
+#: the simulation stops when a gas or oil volume falls below this fraction of its static value
+MIN_VOLUME_FRACTION = 0.05
 
 
 class VehicleError(ValueError):
@@ -82,9 +85,13 @@ class VehicleSystem:
     model: str = "derived"
     valve: valves.DampingValve | None = None
     assumptions: Assumptions = Assumptions()
+    compressible: bool = False
 
     def __post_init__(self):
         hm.check_model(self.model)
+        if self.compressible and self.model != "derived":
+            raise VehicleError("compressible struts exist in the derived model only: the thesis prints the "
+                               "pressure rate of chamber 1 alone (eqs 2.33-2.37, 2.58-2.59), not a whole model")
         if self.valve is not None and not isinstance(self.valve, valves.DampingValve):
             raise VehicleError("in the time domain only the damping valve is modelled; the interconnection "
                                "valve enters the force functions quasi-statically (hpmodel damping --valve)")
@@ -111,45 +118,81 @@ class VehicleSystem:
 
     @property
     def algebraic(self) -> tuple[str, ...]:
-        """Names of the algebraic variables (normalised valve drops), empty without a valve."""
-        return ("dp_12_l", "dp_12_r") if self.valve is not None else ()
+        """Names of the algebraic variables (normalised valve drops of the incompressible struts)."""
+        return ("dp_12_l", "dp_12_r") if self.valve is not None and not self.compressible else ()
+
+    @property
+    def states(self) -> tuple[str, ...]:
+        """Names of the differential states."""
+        return STATES + (STRUT_STATES if self.compressible else ())
+
+    @property
+    def scale(self) -> tuple[float, ...]:
+        """Typical magnitude of each state (the integrator's tolerances apply to state / scale)."""
+        return STATE_SCALE + (STRUT_SCALE if self.compressible else ())
 
     @cached_property
     def expressions(self) -> dict:
         """Symbols ``t``, ``X``, ``Z`` and the expressions ``ode``, ``alg`` and named outputs."""
         t = ca.SX.sym("t")
-        X = ca.SX.sym("X", 8)
+        X = ca.SX.sym("X", len(self.states))
         Z = ca.SX.sym("Z", len(self.algebraic))
-        q, qd = X[:4], X[4:]
+        q, qd, S = X[:4], X[4:8], X[8:]
         vals = vehicle_values(self.config, self.params, self.model, self.assumptions)
         vp = hm.vector("common", "vehicle_dynamics", "p", vals)
         motion = hm.function("common", "suspension_motion")(
             q=q, qd=qd, p=hm.vector("common", "suspension_motion", "p", vals))
         x, v = motion["x"], motion["v"]
-        forces = hm.function(self.model, self.forces_name)
-        out = forces(x=x, v=v, p=self._force_p())
-        force, alg = out["F"], ca.SX(0, 1)
-        if self.valve is not None:
-            force, alg = self._with_valve(x, v, Z, out)
+        alg, strut_rate = ca.SX(0, 1), ca.SX(0, 1)
+        oil = None
+        if self.compressible:
+            force, strut_rate, gas, oil = self._compressible(x, v, S)
+        else:
+            out = hm.function(self.model, self.forces_name)(x=x, v=v, p=self._force_p())
+            force, gas = out["F"], out["V_4"]
+            if self.valve is not None:
+                force, alg = self._with_valve(x, v, Z)
         count = _side_count(self.params, self.assumptions)
         exc = self._excitation_symbols
         dyn = hm.function("common", "vehicle_dynamics")(q=q, qd=qd, road=exc["road"], F=count * force,
                                                          a_y=exc["a_y"], p=vp)
-        derived = hm.function("derived", self.forces_name)(x=x, v=v, p=hm.symbolic_vector(
-            "derived", self.forces_name, "p", hm.values(self.config, self.params, "derived")))
-        energy = ca.sum1(dyn["energy"]) + count * derived["energy"]
-        outputs = {
-            "qdd": dyn["qdd"], "x_strut": x, "v_strut": v, "F_side": count * force, "F_tyre": dyn["tyre_force"],
-            "V_4": out["V_4"], "energy": energy,
-        }
-        return {"t": t, "X": X, "Z": Z, "ode": ca.vertcat(qd, dyn["qdd"]), "alg": alg, "outputs": outputs,
-                "excitation": exc}
+        outputs = {"qdd": dyn["qdd"], "x_strut": x, "v_strut": v, "F_side": count * force,
+                   "F_tyre": dyn["tyre_force"], "V_4": gas}
+        if oil is not None:
+            outputs["V_oil"] = oil
+        if not self.compressible:
+            derived = hm.function("derived", self.forces_name)(x=x, v=v, p=hm.symbolic_vector(
+                "derived", self.forces_name, "p", hm.values(self.config, self.params, "derived")))
+            outputs["energy"] = ca.sum1(dyn["energy"]) + count * derived["energy"]
+        return {"t": t, "X": X, "Z": Z, "ode": ca.vertcat(qd, dyn["qdd"], strut_rate), "alg": alg,
+                "outputs": outputs, "excitation": exc}
+
+    def _compressible(self, x, v, S):
+        """Strut forces, state rates, gas and oil volumes of the compressible pair; with a damping valve
+        each strut's 1-2 orifice takes the valve area of its own drop ``P_1 - P_2`` (explicit)."""
+        name = f"compressible_{self.config.layout}"
+        f = hm.function("derived", name)
+        vals = dict(self._values)
+        if self.valve is None:
+            out = f(x=x, v=v, s=S, p=hm.vector("derived", name, "p", vals))
+            return out["F"], out["rate"], out["V_4"], out["V_oil"]
+        _, p, law, _ = self._valve_law
+        area = hm.function("common", "damping_valve")
+        labels = hm.labels("derived", name, "s")
+        calls = {}
+        for side in "lr":
+            drop = S[labels.index(f"P_1{side}")] - S[labels.index(f"P_2{side}")]
+            calls[side] = f(x=x, v=v, s=S, p=hm.symbolic_vector("derived", name, "p",
+                                                                  {**vals, "A_12": area(drop, p)[law]}))
+        rate = ca.vertcat(*[calls[label[-1]]["rate"][i] if label[1] in "12" else calls["l"]["rate"][i]
+                            for i, label in enumerate(labels)])
+        return calls["l"]["F"], rate, calls["l"]["V_4"], calls["l"]["V_oil"]
 
     @cached_property
     def _excitation_symbols(self) -> dict:
         return {"road": ca.SX.sym("road", 4), "a_y": ca.SX.sym("a_y")}
 
-    def _with_valve(self, x, v, Z, out):
+    def _with_valve(self, x, v, Z):
         """Side forces with each strut's valve area, and the residuals of the valve drops."""
         area0, p, law, scale = self._valve_law
         valve_area = hm.function("common", "damping_valve")
@@ -188,10 +231,13 @@ class VehicleSystem:
     def equilibrium(self) -> np.ndarray:
         """Static state ``X`` with still road and no lateral acceleration: ``q' = 0`` and the
         root ``q`` of ``q'' = 0`` (Newton). Zero in the derived model; the published forces carry
-        a static offset ``P_a A_e`` (errata 2.14, 2.24), so its equilibrium sits slightly extended."""
+        a static offset ``P_a A_e`` (errata 2.14, 2.24), so its equilibrium sits slightly extended.
+        Compressible struts start from their nominal state: every oil pressure ``P_40``, pistons at 0."""
+        if self.compressible:
+            return np.array([0.0] * 8 + [self._values["P_40"]] * 6 + [0.0] * 4)
         e = self.expressions
         q = ca.SX.sym("q", 4)
-        acc = ca.substitute([e["ode"][4:]], [e["X"], e["Z"], e["excitation"]["road"], e["excitation"]["a_y"]],
+        acc = ca.substitute([e["ode"][4:8]], [e["X"], e["Z"], e["excitation"]["road"], e["excitation"]["a_y"]],
                             [ca.vertcat(q, ca.DM.zeros(4)), ca.DM.zeros(e["Z"].numel()), ca.DM.zeros(4), 0])[0]
         scale = ca.DM([1e4, 1e4, 1e4, 1e4])
         solve = ca.rootfinder("equilibrium", "newton", ca.Function("static_residual", [q], [acc / scale]),
@@ -226,7 +272,7 @@ class VehicleSystem:
         for lam, shape in zip(eig, vec.T):
             if lam.imag <= 0:
                 continue
-            share = np.abs(shape[:4]) / np.array(STATE_SCALE[:4])
+            share = np.abs(shape[:4]) / np.array(STATE_SCALE[:4]) + 1e-300
             share = share / share.sum()
             modes.append({"coordinate": COORDINATES[int(np.argmax(share))],
                           "participation": dict(zip(COORDINATES, share.tolist())),

@@ -89,3 +89,22 @@ for row in rows:
 # %%
 lin = vehicle.VehicleSystem(configs.get("IC-I"), p, "derived").linearise()
 [(m["coordinate"], round(m["frequency_hz"], 3), round(m["damping_ratio"], 4)) for m in lin["modes"]]
+
+# %% [markdown]
+# ## Compressible struts (derived model): chamber pressures and floating pistons as states
+#
+# Out-of-phase bump on IC-I with incompressible oil and with E = 7e8 and 7e7 Pa (section 3.2.1);
+# as E grows the compressible model returns to the incompressible one.
+
+# %%
+bump = EXCITATIONS["out"]
+fig, ax = plt.subplots(figsize=(7, 3.5))
+plain = simulation.simulate(vehicle.VehicleSystem(configs.get("IC-I"), p), bump, 3.0)
+ax.plot(plain.time, plain["theta_s"], "k", label="incompressible")
+for modulus in (7e10, 7e8, 7e7):
+    system = vehicle.VehicleSystem(configs.get("IC-I"), p.replace({"fluid.bulk_modulus": modulus}), compressible=True)
+    r = simulation.simulate(system, bump, 3.0)
+    ax.plot(r.time, r["theta_s"], "--", label=f"E = {modulus:.0e} Pa")
+ax.set(xlabel="time [s]", ylabel="sprung roll [rad]")
+ax.legend()
+plt.show()

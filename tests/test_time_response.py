@@ -284,3 +284,75 @@ def test_cli_simulate_errors(capsys):
     assert cli.main(["simulate", "--config", "IC-IIa", "--model", "published", "--excitation", "lateral-step",
                      "--duration", "1"]) == 2
     assert "CVODES failed between" in capsys.readouterr().err
+
+
+# --- compressible struts ---------------------------------------------------------------------
+
+def compressible(name, params=P, valve=None):
+    return vehicle.VehicleSystem(configs.get(name), params, "derived", valve, compressible=True)
+
+
+@pytest.mark.parametrize("name", ["UC", "IC-I", "IC-IIa"])
+def test_compressible_struts_recover_the_incompressible_model_as_e_grows(name):
+    bump = excitation.RoadPulse("out")
+    plain = run(name, bump, 2.0)
+    errors = []
+    for modulus in (7e8, 7e10):
+        p = P.replace({"fluid.bulk_modulus": modulus, "strut.seal_friction": 0.0})
+        r = simulation.simulate(compressible(name, p), bump, 2.0)
+        assert r.success, r.message
+        errors.append(np.max(np.abs(r["theta_s"] - plain["theta_s"])) / np.max(np.abs(plain["theta_s"])))
+    assert errors[1] < 2e-3 and errors[1] < 0.2 * errors[0]
+
+
+def test_soft_oil_changes_the_response():
+    # E = 7e7 Pa (section 3.2.1's soft case) softens the struts: a visible difference from 7e8 Pa
+    bump = excitation.RoadPulse("out")
+    stiff = simulation.simulate(compressible("IC-I"), bump, 2.0)
+    soft = simulation.simulate(compressible("IC-I", P.replace({"fluid.bulk_modulus": 7e7})), bump, 2.0)
+    assert stiff.success and soft.success
+    assert np.max(np.abs(soft["theta_s"] - stiff["theta_s"])) > 0.02 * np.max(np.abs(stiff["theta_s"]))
+
+
+@pytest.mark.parametrize("name", ["UC-RB", "IC-II", "IC-IIa"])
+def test_compressible_in_phase_bump_produces_no_roll(name):
+    r = simulation.simulate(compressible(name), excitation.RoadPulse("in"), 2.0)
+    assert r.success, r.message
+    assert np.max(np.abs(r["theta_s"])) < 1e-12
+    # equal to the solver's absolute tolerance on pressures: atol 1e-8 times their 1e6 Pa scale
+    assert np.max(np.abs(r["P_1l"] - r["P_1r"])) < 1e-8 * vehicle.STRUT_SCALE[0]
+
+
+def test_compressible_dissipation_is_never_negative():
+    from hpmodel import model as hm
+    f = hm.function("derived", "compressible_cross_13")
+    p = hm.vector("derived", "compressible_cross_13", "p", hm.values(configs.get("IC-I"), P, "derived"))
+    rng = np.random.default_rng(1)
+    for _ in range(200):
+        s = np.concatenate([3.7e6 + rng.normal(0, 5e5, 6), rng.normal(0, 0.01, 2), rng.normal(0, 0.3, 2)])
+        assert float(f(rng.normal(0, 0.02, 2), rng.normal(0, 0.3, 2), s, p)[5]) >= 0
+
+
+def test_compressible_damping_valve_is_explicit():
+    r = simulation.simulate(compressible("IC-I", valve=valves.DampingValve()), excitation.RoadPulse("in"), 2.0)
+    assert r.success and r.info["solver"] == "cvodes" and r.info["compressible"]
+    plain = simulation.simulate(compressible("IC-I"), excitation.RoadPulse("in"), 2.0)
+    assert np.max(np.abs(r["xdd_s"])) < np.max(np.abs(plain["xdd_s"]))
+
+
+def test_an_emptied_chamber_is_reported():
+    # a UC strut extends 8 cm under the 3 m/s^2 step: more than its 1 L chamber 2 can give
+    r = simulation.simulate(compressible("UC"), excitation.LateralStep(), 3.0)
+    assert not r.success and "chamber 2 of the right strut emptied" in r.message
+    assert all(np.all(np.isfinite(v)) for v in r.series.values())
+
+
+def test_compressible_published_model_is_refused():
+    with pytest.raises(vehicle.VehicleError, match="derived model only"):
+        vehicle.VehicleSystem(configs.get("IC-I"), P, "published", compressible=True)
+
+
+def test_cli_simulate_compressible(capsys):
+    assert cli.main(["simulate", "--config", "IC-IIa", "--excitation", "bump-in-phase", "--compressible",
+                     "--duration", "1", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["compressible"] is True
