@@ -214,8 +214,7 @@ def cmd_regenerate(args) -> object:
 
 def cmd_simulate(args) -> object:
     p = _parameters(args)
-    valve = valves.DampingValve(area_ratio=args.area_ratio, law=args.valve_law) if args.valves == "damping" else None
-    system = vehicle.VehicleSystem(configs.get(args.config), p, args.model, valve,
+    system = vehicle.VehicleSystem(configs.get(args.config), p, args.model, _valve(args),
                                    vehicle.Assumptions(not args.one_strut_per_side, not args.no_gravity_roll),
                                    compressible=args.compressible)
     source = excitation.get(args.excitation, args.amplitude, args.frequency)
@@ -263,7 +262,7 @@ def parser() -> argparse.ArgumentParser:
     s.set_defaults(run=cmd_static)
 
     valve = argparse.ArgumentParser(add_help=False)
-    valve.add_argument("--valve", choices=("none", "damping", "interconnection"), default="none",
+    valve.add_argument("--valve", "--valves", choices=("none", "damping", "interconnection"), default="none",
                        help="damping: shim-stack valve in the main piston (eq 3.6); interconnection: "
                             "normally-open valve in the pipes (eqs 2.113-2.114, 3.8-3.11)")
     valve.add_argument("--area-ratio", type=float, default=2.5, help="damping valve area ratio G (Fig 3.8: 2-3)")
@@ -302,15 +301,11 @@ def parser() -> argparse.ArgumentParser:
                    help="3.5: pipe length; 3.6: normally-open valve d and closed velocity")
     i.set_defaults(run=cmd_identify)
 
-    t = sub.add_parser("simulate", parents=[common], help="time response of the roll-plane vehicle (chapter 4)")
+    t = sub.add_parser("simulate", parents=[common, valve], help="time response of the roll-plane vehicle (chapter 4)")
     t.add_argument("--config", required=True, help=f"one of {', '.join(configs.PRESETS)}")
     t.add_argument("--excitation", required=True, metavar="|".join(excitation.NAMES),
                    help="rounded lateral step (eqs 4.1-4.2), bump (eq 4.3), harmonic road input, or a CSV "
                         "with columns t and any of x_ol, x_or, a_y")
-    t.add_argument("--valves", choices=("none", "damping"), default="none",
-                   help="damping: shim-stack valve in every main piston (eq 3.6; IDAS, or CVODES when compressible)")
-    t.add_argument("--area-ratio", type=float, default=2.5, help="damping valve area ratio G")
-    t.add_argument("--valve-law", choices=valves.LAWS, default="exact", help="exact or smooth valve law")
     t.add_argument("--model", choices=MODELS, default="derived")
     t.add_argument("--compressible", action="store_true",
                    help="chamber pressures and floating pistons as states (derived model; fluid.bulk_modulus)")

@@ -6,7 +6,7 @@ the published model (which should reproduce it) and the derived model (which
 may differ; ``docs/errata.md`` says why).
 
 Reproduced: Tables 3.3, 3.4, 3.5, 3.6; Figs 3.2-3.7 (incompressible and compressible); Figs 3.8
-(damping valve), 3.9, 3.10(b), 3.11, 3.12, 3.13, 3.14, 3.15; Figs 4.3-4.9 (a) and (b) with the
+(damping valve), 3.9, 3.10(b), 3.11, 3.12, 3.13, 3.14, 3.15; Figs 4.3-4.9 (a), (b) and (c) with the
 peaks and frequencies of section 4.3, and the readings of chapter 4 (N_u, gravity term) beside them.
 """
 from __future__ import annotations
@@ -355,10 +355,14 @@ TIME_FIGURES = {
 }
 
 
-def _run(p: Parameters, name: str, model: str, valve: bool, kind: str,
+#: the valves of Figs 4.3-4.9 (a), (b), (c)
+TIME_VALVES = {"none": None, "damping": valves.DampingValve(), "interconnection": valves.InterconnectionValve()}
+
+
+def _run(p: Parameters, name: str, model: str, valve: str, kind: str,
          assumptions: vehicle.Assumptions = vehicle.Assumptions()) -> simulation.Result | None:
     """One chapter-4 run, or None if the model cannot be integrated (the report says why)."""
-    system = vehicle.VehicleSystem(configs.get(name), p, model, valves.DampingValve() if valve else None, assumptions)
+    system = vehicle.VehicleSystem(configs.get(name), p, model, TIME_VALVES[valve], assumptions)
     result = simulation.simulate(system, TIME_EXCITATIONS[kind], TIME_DURATION, TIME_STEP)
     return result if result.success else None
 
@@ -394,12 +398,13 @@ def _frequency(p: Parameters, name: str, model: str, assumptions=vehicle.Assumpt
 
 
 def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], list[str]]:
-    """Figs 4.3-4.9 (a: no valves, b: damping valves) and the values of section 4.3."""
-    runs = {(n, m, v, k): _run(p, n, m, v, k) for n in configs.PRESETS for m in MODELS for v in (False, True)
-            for k in TIME_EXCITATIONS}
+    """Figs 4.3-4.9 (a: no valves, b: damping valves, c: interconnection valves) and the values of
+    section 4.3."""
+    runs = {(n, m, v, k): _run(p, n, m, v, k) for n in configs.PRESETS for m in MODELS for v in TIME_VALVES
+            for k in TIME_EXCITATIONS if v != "interconnection" or configs.get(n).interconnected}
     tol = thesis.TIME_REL_TOL
-    step = [Check(f"peak sprung roll, {n}", "section 4.3.1", value, _measures(runs[(n, "published", False, "lateral")],
-                  "peak_roll_rad"), _measures(runs[(n, "derived", False, "lateral")], "peak_roll_rad"), tol * value, "rad")
+    step = [Check(f"peak sprung roll, {n}", "section 4.3.1", value, _measures(runs[(n, "published", "none", "lateral")],
+                  "peak_roll_rad"), _measures(runs[(n, "derived", "none", "lateral")], "peak_roll_rad"), tol * value, "rad")
             for n, value in thesis.SECTION_4_3_1["peak_roll_rad"].items()]
     step += [Check(f"roll frequency (linearised), {n}", "section 4.3.1", value, _frequency(p, n, "published"),
                    _frequency(p, n, "derived"), tol * value, "Hz")
@@ -410,8 +415,9 @@ def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], li
         for (n, valve), value in values.items():
             phase = "in-phase" if kind == "in" else "out-of-phase"
             label = f"{quantity.replace('_', ' ')}, {n}{' with damping valves' if valve else ''}, {phase} bump"
-            bumps.append(Check(label, "section 4.3.2", value, _measures(runs[(n, "published", valve, kind)], quantity),
-                               _measures(runs[(n, "derived", valve, kind)], quantity), tol * value))
+            v = "damping" if valve else "none"
+            bumps.append(Check(label, "section 4.3.2", value, _measures(runs[(n, "published", v, kind)], quantity),
+                               _measures(runs[(n, "derived", v, kind)], quantity), tol * value))
     readings = []
     for count in (True, False):
         for gravity in (True, False):
@@ -421,21 +427,22 @@ def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], li
                 peak = thesis.SECTION_4_3_1["peak_roll_rad"][n]
                 freq = thesis.SECTION_4_3_1["roll_frequency_hz"][n]
                 readings.append(Check(f"peak sprung roll, {n}, {tag}", "section 4.3.1", peak,
-                                      _measures(_run(p, n, "published", False, "lateral", a), "peak_roll_rad"),
-                                      _measures(_run(p, n, "derived", False, "lateral", a), "peak_roll_rad"),
+                                      _measures(_run(p, n, "published", "none", "lateral", a), "peak_roll_rad"),
+                                      _measures(_run(p, n, "derived", "none", "lateral", a), "peak_roll_rad"),
                                       tol * peak, "rad"))
                 readings.append(Check(f"roll frequency, {n}, {tag}", "section 4.3.1", freq,
                                       _frequency(p, n, "published", a), _frequency(p, n, "derived", a), tol * freq, "Hz"))
     names = []
     for fig, (kind, key, scale, ylabel) in TIME_FIGURES.items():
-        chosen = [n for n in configs.PRESETS]
         t = np.arange(0.0, TIME_DURATION + TIME_STEP / 2, TIME_STEP)
+
         def series(n, m, v):
             r = runs[(n, m, v, kind)]
             return None if r is None else r[key]
-        panels = {f"({letter}) {'damping valves' if v else 'no valves'}": {n: {m: series(n, m, v) for m in MODELS}
-                                                                         for n in chosen}
-                  for letter, v in (("a", False), ("b", True))}
+        panels = {f"({letter}) {'no' if v == 'none' else v} valves": {n: {m: series(n, m, v) for m in MODELS}
+                                                                      for n in configs.PRESETS
+                                             if (n, "derived", v, kind) in runs}
+                  for letter, v in zip("abc", TIME_VALVES)}
         exc = TIME_EXCITATIONS[kind].label
         _figure(out, fig, f"Fig {fig[4:].replace('_', '.')}: {ylabel.split(' [')[0]}, {exc}", "time [s]", ylabel, t,
                 panels, scale=scale)

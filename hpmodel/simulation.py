@@ -21,7 +21,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from hpmodel import vehicle as hv
+from hpmodel import valves, vehicle as hv
 from hpmodel.excitation import Excitation
 
 #: output seconds per integrator call
@@ -237,7 +237,9 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
                    f"above {hv.MIN_VOLUME_FRACTION:.0%} of static)")
         time, series = time[:i], {k: v[:i] for k, v in series.items()}
     info = {"config": system.config.name, "model": system.model, "solver": solver,
-            "valve": "damping" if system.valve is not None else "none", "excitation": excitation.label,
+            "valve": {type(None): "none", valves.DampingValve: "damping",
+                      valves.InterconnectionValve: "interconnection"}[type(system.valve)],
+            "excitation": excitation.label,
             "compressible": system.compressible,
             "count_struts": system.assumptions.count_struts,
             "gravity_roll_moment": system.assumptions.gravity_roll_moment,

@@ -18,7 +18,9 @@ Assumptions the thesis leaves open (:class:`Assumptions`):
 Both default to ``True``, the physically complete model (README, findings: which reading
 reproduces section 4.3.1).
 
-With a damping valve (eq 3.6) the drop across the 1-2 orifices of each strut is an algebraic
+With a normally-open valve in the pipes (flow-sensed, :class:`hpmodel.valves.InterconnectionValve`)
+each strut's pipe component follows the valve-and-pipe drop of the generated ``pipe_valve``
+(explicit). With a damping valve (eq 3.6) the drop across the 1-2 orifices of each strut is an algebraic
 variable, the root of ``dp A(dp)^2 = rho Q |Q| / (2 C_d^2)`` with the orifice flow ``Q`` of the
 strut's velocity (continuity): the system is a DAE of index 1, integrated by IDAS. Each strut's
 own component (FDS) uses its own valve area, the cross component (FDC) the other strut's.
@@ -83,7 +85,7 @@ class VehicleSystem:
     config: Configuration
     params: Parameters
     model: str = "derived"
-    valve: valves.DampingValve | None = None
+    valve: valves.Valve | None = None
     assumptions: Assumptions = Assumptions()
     compressible: bool = False
 
@@ -92,9 +94,15 @@ class VehicleSystem:
         if self.compressible and self.model != "derived":
             raise VehicleError("compressible struts exist in the derived model only: the thesis prints the "
                                "pressure rate of chamber 1 alone (eqs 2.33-2.37, 2.58-2.59), not a whole model")
-        if self.valve is not None and not isinstance(self.valve, valves.DampingValve):
-            raise VehicleError("in the time domain only the damping valve is modelled; the interconnection "
-                               "valve enters the force functions quasi-statically (hpmodel damping --valve)")
+        if isinstance(self.valve, valves.InterconnectionValve):
+            self.valve.settings(self.config)          # refuses a configuration without pipes
+            if self.valve.sensing != "pipe":
+                raise VehicleError("in the time domain the interconnection valve is flow-sensed (sensing='pipe'): "
+                                   "driven by the total drop it is bistable (README, findings) and would need "
+                                   "valve dynamics the thesis does not give")
+            if self.compressible:
+                raise VehicleError("the interconnection valve is modelled with incompressible struts only: with "
+                                   "pressure-driven pipe flow its drop law would have to be inverted")
 
     @cached_property
     def _values(self) -> dict[str, float]:
@@ -119,7 +127,8 @@ class VehicleSystem:
     @property
     def algebraic(self) -> tuple[str, ...]:
         """Names of the algebraic variables (normalised valve drops of the incompressible struts)."""
-        return ("dp_12_l", "dp_12_r") if self.valve is not None and not self.compressible else ()
+        damping = isinstance(self.valve, valves.DampingValve)
+        return ("dp_12_l", "dp_12_r") if damping and not self.compressible else ()
 
     @property
     def states(self) -> tuple[str, ...]:
@@ -150,8 +159,10 @@ class VehicleSystem:
         else:
             out = hm.function(self.model, self.forces_name)(x=x, v=v, p=self._force_p())
             force, gas = out["F"], out["V_4"]
-            if self.valve is not None:
+            if isinstance(self.valve, valves.DampingValve):
                 force, alg = self._with_valve(x, v, Z)
+            elif self.valve is not None:
+                force = self._with_pipe_valve(x, v, out)
         count = _side_count(self.params, self.assumptions)
         exc = self._excitation_symbols
         dyn = hm.function("common", "vehicle_dynamics")(q=q, qd=qd, road=exc["road"], F=count * force,
@@ -192,17 +203,52 @@ class VehicleSystem:
     def _excitation_symbols(self) -> dict:
         return {"road": ca.SX.sym("road", 4), "a_y": ca.SX.sym("a_y")}
 
+    def _derived_flows(self, x, v) -> dict:
+        """Restriction flows by label (continuity: the same in both models)."""
+        q = hm.function("derived", self.forces_name)(x=x, v=v, p=hm.symbolic_vector(
+            "derived", self.forces_name, "p", hm.values(self.config, self.params, "derived")))["Q"]
+        return {k: q[i] for i, k in enumerate(hm.labels("derived", self.forces_name, "Q", "outputs"))}
+
+    def _with_pipe_valve(self, x, v, out):
+        """Side forces with the normally-open valve in each pipe (eqs 2.113-2.114, 3.8-3.11).
+
+        Each strut's FDL comes from the pipe that feeds its chamber 3 (continuity: its flow is
+        ``A_3`` times the strut's own velocity) and is linear in that pipe's drop, ``FDL = B dp``;
+        the valve replaces the laminar drop by the valve-and-pipe drop of the generated
+        ``pipe_valve`` at the pipe's flow, with the opening set by the flow-sensed control drop.
+        """
+        valve = self.valve
+        f = hm.function(self.model, "pipe_valve")
+        p = valve.parameters(self.config, self.params, self.model)
+        flows = self._derived_flows(x, v)
+        fdl = []
+        for i, side in enumerate("lr"):
+            label = next(k for k in flows if k.startswith("Q_pipe") and k.endswith(f"_3{side}"))
+            q = flows[label]
+            control = f(0.0, q, p)[3]
+            fdl.append(self._pipe_coefficient(side, label, p) * f(control, q, p)[0][valve.output])
+        return out["F_spring"] + out["FDS"] + out["FDC"] + ca.vertcat(*fdl)
+
+    def _pipe_coefficient(self, side: str, label: str, p) -> float:
+        """``B = FDL / (laminar drop)`` of strut ``side`` (the model's own, sign included)."""
+        unit = [1.0, 0.0] if side == "l" else [0.0, 1.0]
+        fdl = hm.evaluate(self.model, self.forces_name, x=[0.0, 0.0], v=unit,
+                          p=hm.vector(self.model, self.forces_name, "p", self._values))["FDL"]["lr".index(side)]
+        q = hm.evaluate("derived", self.forces_name, x=[0.0, 0.0], v=unit, p=hm.vector(
+            "derived", self.forces_name, "p", hm.values(self.config, self.params, "derived")))["Q"]
+        flow = q[hm.labels("derived", self.forces_name, "Q", "outputs").index(label)]
+        laminar = float(hm.function(self.model, "pipe_valve")(0.0, flow, p)[3])
+        return float(fdl) / laminar
+
     def _with_valve(self, x, v, Z):
         """Side forces with each strut's valve area, and the residuals of the valve drops."""
         area0, p, law, scale = self._valve_law
         valve_area = hm.function("common", "damping_valve")
-        q = hm.function("derived", self.forces_name)(x=x, v=v, p=hm.symbolic_vector(
-            "derived", self.forces_name, "p", hm.values(self.config, self.params, "derived")))["Q"]
-        labels = hm.labels("derived", self.forces_name, "Q", "outputs")
+        flows = self._derived_flows(x, v)
         rho, cd = self.params.fluid.density, self.params.fluid.discharge_coefficient
         areas, residuals = [], []
         for i, side in enumerate("lr"):
-            flow = q[labels.index(f"Q_orifice_12_{side}")]
+            flow = flows[f"Q_orifice_12_{side}"]
             drop = scale * Z[i]
             a = valve_area(drop, p)[law]
             areas.append(a)

@@ -37,13 +37,14 @@ def run(name, model, kind, valve=None, assumptions=vehicle.Assumptions()):
     return simulation.simulate(system, EXCITATIONS[kind], 5.0, output_step=0.005)
 
 
-runs = {(n, m, v, k): run(n, m, k, valves.DampingValve() if v else None)
-        for n in configs.PRESETS for m in MODELS for v in (False, True) for k in EXCITATIONS}
+VALVES = {"no": None, "damping": valves.DampingValve(), "interconnection": valves.InterconnectionValve()}
+runs = {(n, m, v, k): run(n, m, k, VALVES[v]) for n in configs.PRESETS for m in MODELS for v in VALVES
+        for k in EXCITATIONS if v != "interconnection" or configs.get(n).interconnected}
 failed = {key: r.message for key, r in runs.items() if not r.success}
 failed
 
 # %% [markdown]
-# ## Figs 4.3-4.9: (a) without valves, (b) with damping valves
+# ## Figs 4.3-4.9: (a) without valves, (b) with damping valves, (c) IC with interconnection valves
 
 # %%
 FIGURES = {"4.3": ("lateral", "theta_s", "sprung roll [rad]"), "4.4": ("lateral", "thetad_s", "sprung roll rate [rad/s]"),
@@ -51,15 +52,16 @@ FIGURES = {"4.3": ("lateral", "theta_s", "sprung roll [rad]"), "4.4": ("lateral"
            "4.7": ("in", "xdd_s", "sprung acceleration [m/s^2]"), "4.8": ("out", "theta_s", "sprung roll [rad]"),
            "4.9": ("out", "thetadd_s", "sprung roll acceleration [rad/s^2]")}
 for number, (kind, key, label) in FIGURES.items():
-    fig, axes = plt.subplots(1, 2, figsize=(13, 3.5), sharey=True)
-    for ax, valve in zip(axes, (False, True)):
+    fig, axes = plt.subplots(1, 3, figsize=(16, 3.5), sharey=True)
+    for ax, valve, letter in zip(axes, VALVES, "abc"):
         for i, name in enumerate(configs.PRESETS):
             for m, style in zip(MODELS, ("-", "--")):
-                r = runs[(name, m, valve, kind)]
-                ax.plot(r.time, r[key], style, color=f"C{i}", label=f"{name} {m}")
-        ax.set(title=f"Fig {number}({'b' if valve else 'a'})", xlabel="time [s]", ylabel=label)
+                if (name, m, valve, kind) in runs:
+                    r = runs[(name, m, valve, kind)]
+                    ax.plot(r.time, r[key], style, color=f"C{i}", label=f"{name} {m}")
+        ax.set(title=f"Fig {number}({letter}): {valve} valves", xlabel="time [s]", ylabel=label)
         ax.grid(alpha=0.3)
-    axes[1].legend(fontsize=6, ncol=2)
+    axes[0].legend(fontsize=6, ncol=2)
     plt.show()
 
 # %% [markdown]

@@ -253,9 +253,45 @@ def test_a_stroke_that_collapses_the_gas_volume_is_an_error_not_nan():
     assert all(np.all(np.isfinite(v)) for v in r.series.values())
 
 
-def test_interconnection_valve_is_refused_in_the_time_domain():
-    with pytest.raises(vehicle.VehicleError, match="only the damping valve"):
-        system("IC-I", valve=valves.InterconnectionValve())
+def test_interconnection_valve_uses_that_cannot_be_simulated_are_refused():
+    with pytest.raises(vehicle.VehicleError, match="flow-sensed"):
+        system("IC-I", valve=valves.InterconnectionValve(sensing="total"))
+    with pytest.raises(vehicle.VehicleError, match="incompressible struts only"):
+        vehicle.VehicleSystem(configs.get("IC-I"), P, valve=valves.InterconnectionValve(), compressible=True)
+    with pytest.raises(valves.ValveError, match="no interconnecting pipes"):
+        system("UC", valve=valves.InterconnectionValve())
+
+
+OPEN = valves.InterconnectionValve(closing_velocity=1e3, closed_velocity=2e3)      # stays at the bore D
+EARLY = valves.InterconnectionValve(closing_velocity=0.005, closed_velocity=0.05)  # shut by 0.05 m/s
+
+
+@pytest.mark.parametrize("name", ["IC-I", "IC-IIa"])
+def test_a_fully_open_interconnection_valve_equals_no_valve(name):
+    # derived model: the open valve is the pipe itself (eq 3.11 as derived; the published one doubles it)
+    bump = excitation.RoadPulse("out")
+    plain, open_ = run(name, bump, 2.0), run(name, bump, 2.0, valve=OPEN)
+    assert np.max(np.abs(open_["theta_s"] - plain["theta_s"])) < 1e-6 * np.max(np.abs(plain["theta_s"]))
+
+
+@pytest.mark.parametrize("name", ["IC-I", "IC-IIa"])
+def test_a_closing_interconnection_valve_dissipates_and_keeps_the_symmetry(name):
+    bump = excitation.RoadPulse("out", start=0.1)
+    plain, shut = run(name, bump, 3.0), run(name, bump, 3.0, valve=EARLY)
+    # the derived FDL is dissipative: a valve that closes early damps the roll
+    late = plain.time > 1.5
+    assert np.max(np.abs(shut["theta_s"][late])) < np.max(np.abs(plain["theta_s"][late]))
+    after = shut.time > bump.start + bump.duration
+    assert np.all(np.diff(shut["energy"][after]) <= 1e-9 * np.max(shut["energy"]))
+    in_phase = run(name, excitation.RoadPulse("in"), 2.0, valve=EARLY)
+    assert np.max(np.abs(in_phase["theta_s"])) < 1e-12
+
+
+def test_interconnection_valve_in_both_models_through_the_cli(capsys):
+    for model in ("derived", "published"):
+        assert cli.main(["simulate", "--config", "IC-II", "--excitation", "bump-in-phase", "--valves",
+                         "interconnection", "--model", model, "--duration", "1", "--json"]) == 0
+        assert json.loads(capsys.readouterr().out)["valve"] == "interconnection"
 
 
 # --- result and CLI ----------------------------------------------------------------------------
