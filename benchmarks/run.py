@@ -1,67 +1,87 @@
-"""``python -m benchmarks.run [--out FILE] [--repeat N]``: hpmodel's CasADi/CVODES simulation
-against a baseline of the same equations evaluated with ``sympy.lambdify`` and integrated by
-``scipy.integrate.solve_ivp`` (RK45), in one process; medians and ratios go to a JSON file.
+"""``python -m benchmarks.run [--out FILE] [--repeat N] [--designs N]``: hpmodel's CasADi
+simulations against a baseline of the same equations evaluated with ``sympy.lambdify`` and
+integrated by ``scipy.integrate.solve_ivp``, in one process; medians and ratios go to a JSON file.
 
-The case: IC-I (derived model, incompressible), out-of-phase bump of eq 4.3, 10 s with 1 ms
-output, the same tolerances (rtol 1e-7, atol 1e-8 on the scaled states) and the same maximum
-step. Needs scipy (``pip install -e ".[bench]"``). Timings are wall-clock medians; they belong
-in this file's output, never in tests.
+Cases (IC-I, derived model, out-of-phase bump of eq 4.3, 10 s):
+
+* incompressible, 1 ms output: ``simulation.simulate`` (CVODES) against RK45;
+* compressible (chamber pressures and floating pistons as states), 1 ms output: CVODES against
+  Radau (the stiff case);
+* a sweep of ``--designs`` orifice areas, 10 ms output: ``simulation.sweep`` (CasADi ``map`` over
+  two threads) against a Python loop of the RK45 baseline.
+
+Both sides use the same tolerances (rtol 1e-7, atol 1e-8 on the scaled states) and the same
+maximum step. Needs scipy (``pip install -e ".[bench]"``). Timings are wall-clock medians; they
+belong in this file's output, never in tests.
 """
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
 import statistics
 import time
 from pathlib import Path
 
+import casadi as ca
 import numpy as np
 import sympy as sp
 
-from derive import struts, vehicle as dv
+from derive import compressible as dc, struts, vehicle as dv
 from derive.symbols import by_name
 from hpmodel import configs, excitation, model as hm, simulation, vehicle
 from hpmodel.params import Parameters
 
-DURATION, OUTPUT_STEP = 10.0, 1e-3
+DURATION, OUTPUT_STEP, SWEEP_STEP = 10.0, 1e-3, 1e-2
+CONFIG = "IC-I"
 
 
-def baseline(config_name: str, params: Parameters):
-    """The derived strut forces and vehicle equations, numbers substituted, lambdified."""
-    config = configs.get(config_name)
+def baseline(params: Parameters, compressible: bool = False, free: tuple = ()):
+    """The derived strut pair and vehicle equations with numbers substituted, lambdified:
+    ``f(X, u, *free)`` for states ``X`` (vehicle, then strut states) and inputs ``u``."""
+    config = configs.get(CONFIG)
     values = {by_name(k): v for k, v in hm.values(config, params, "derived").items() if k != "A_e"}
     values.update({by_name(k): v for k, v in vehicle.vehicle_values(config, params, "derived").items()})
-    pair = struts.derive(config.layout)
+    for name in free:
+        values.pop(by_name(name), None)
     count = params.vehicle.struts_per_side
     motion = {struts.POSITION[s]: dv.strut_compression(s) for s in struts.SIDES}
     motion.update({struts.VELOCITY[s]: dv._rate(dv.strut_compression(s)) for s in struts.SIDES})
-    side = {dv.FORCE_OF[s]: count * pair.force[s].subs(motion) for s in struts.SIDES}
-    acc = [dv.equations()[q].subs(side).subs(by_name("A_e"), by_name("A_1") - by_name("A_3")).subs(values)
-           for q in dv.COORDINATES]
-    args = list(dv.COORDINATES) + list(dv.VELOCITIES) + list(dv.ROAD) + [by_name("a_y")]
-    return sp.lambdify(args, acc, "numpy")
+    A_e = {by_name("A_e"): by_name("A_1") - by_name("A_3")}
+    if compressible:
+        pair = dc.derive(config.layout)
+        force, extra = pair.force, [pair.rates[s] for s in dc.STATES]
+        states = list(dc.STATES)
+    else:
+        pair = struts.derive(config.layout)
+        force, extra, states = pair.force, [], []
+    side = {dv.FORCE_OF[s]: count * force[s].subs(motion) for s in struts.SIDES}
+    rhs = [dv.equations()[q].subs(side) for q in dv.COORDINATES] + [e.subs(motion) for e in extra]
+    # the state rates are (q'', strut state rates); the caller prepends q' = X[4:8]
+    rhs = [e.subs(A_e).subs(values) for e in rhs]
+    args = list(dv.COORDINATES) + list(dv.VELOCITIES) + states + list(dv.ROAD) + [by_name("a_y")]
+    return sp.lambdify(args + [by_name(n) for n in free], rhs, "numpy")
 
 
-def run_baseline(f, source: excitation.Excitation, max_step: float):
+def run_baseline(f, source, scale, x0, method: str, max_step: float, step: float, extra=()):
     from scipy.integrate import solve_ivp
 
-    import casadi as ca
     t = ca.SX.sym("t")
-    road = ca.Function("road", [t], [ca.vertcat(*source.road(t), source.lateral(t))])
-    scale = np.array(vehicle.STATE_SCALE)
+    inputs = ca.Function("inputs", [t], [ca.vertcat(*source.road(t), source.lateral(t))])
 
     def rhs(t, xi):
         X = xi * scale
-        u = np.array(road(t).full()).ravel()
-        return np.concatenate([X[4:], f(*X, *u)]) / scale
+        u = np.array(inputs(t).full()).ravel()
+        return np.concatenate([X[4:8], f(*X, *u, *extra)]) / scale
 
-    grid = np.arange(0.0, DURATION + OUTPUT_STEP / 2, OUTPUT_STEP)
-    return solve_ivp(rhs, (0.0, DURATION), np.zeros(8), "RK45", t_eval=grid, rtol=1e-7, atol=1e-8,
-                     max_step=max_step)
+    grid = np.arange(0.0, DURATION + step / 2, step)
+    with np.errstate(invalid="ignore"):     # trial stages of the explicit method may leave the gas range
+        return solve_ivp(rhs, (0.0, DURATION), x0 / scale, method, t_eval=grid, rtol=1e-7, atol=1e-8,
+                         max_step=max_step)
 
 
-def median_time(fn, repeat: int) -> tuple[float, object]:
+def median_time(fn, repeat: int):
     times, out = [], None
     for _ in range(repeat):
         start = time.perf_counter()
@@ -73,23 +93,42 @@ def median_time(fn, repeat: int) -> tuple[float, object]:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m benchmarks.run", description=__doc__.splitlines()[0])
     parser.add_argument("--out", default="benchmarks/results.json")
-    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--designs", type=int, default=100)
     args = parser.parse_args(argv)
     p = Parameters()
     source = excitation.RoadPulse("out")
-    system = vehicle.VehicleSystem(configs.get("IC-I"), p, "derived")
     max_step = simulation.STEP_FRACTION * source.shortest_feature
-    ours, result = median_time(lambda: simulation.simulate(system, source, DURATION, OUTPUT_STEP), args.repeat)
-    f = baseline("IC-I", p)
-    theirs, base = median_time(lambda: run_baseline(f, source, max_step), max(1, args.repeat // 3))
-    agreement = float(np.max(np.abs(base.y[1] * vehicle.STATE_SCALE[1] - result["theta_s"])))
-    report = {
-        "case": "IC-I derived, incompressible, out-of-phase bump, 10 s, 1 ms output",
-        "machine": platform.platform(), "python": platform.python_version(),
-        "hpmodel_cvodes_s": ours, "baseline_lambdify_rk45_s": theirs, "speedup": theirs / ours,
-        "max_roll_difference_rad": agreement, "target_speedup": 60,
-        "not_measured": "compressible struts (not modelled yet) and the 100-design casadi-map sweep",
-    }
+    report = {"case": f"{CONFIG} derived, out-of-phase bump, {DURATION:g} s", "machine": platform.platform(),
+              "cores": os.cpu_count(), "python": platform.python_version(), "casadi": ca.__version__}
+    for label, compressible, method, target in (("incompressible", False, "RK45", 60),
+                                                 ("compressible", True, "Radau", 700)):
+        system = vehicle.VehicleSystem(configs.get(CONFIG), p, "derived", compressible=compressible)
+        simulation.simulate(system, source, DURATION, OUTPUT_STEP)                    # build and cache
+        ours, result = median_time(lambda: simulation.simulate(system, source, DURATION, OUTPUT_STEP), args.repeat)
+        f = baseline(p, compressible)
+        scale = np.array(system.scale)
+        theirs, base = median_time(lambda: run_baseline(f, source, scale, system.equilibrium, method, max_step,
+                                                        OUTPUT_STEP), 1)
+        report[label] = {
+            "hpmodel_cvodes_s": ours, f"baseline_lambdify_{method.lower()}_s": theirs, "speedup": theirs / ours,
+            "target_speedup": target, "baseline_status": base.message,
+            "max_roll_difference_rad": float(np.max(np.abs(base.y[1] * scale[1] - result["theta_s"]))),
+        }
+    system = vehicle.VehicleSystem(configs.get(CONFIG), p, "derived")
+    areas = np.linspace(0.5, 2.0, args.designs) * configs.get(CONFIG).orifice_area
+    sweep = lambda: simulation.sweep(system, source, DURATION, {"strut.orifice_area": areas}, SWEEP_STEP)  # noqa: E731
+    sweep()
+    ours, swept = median_time(sweep, max(1, args.repeat // 2))
+    f = baseline(p, free=("A_12", "A_13"))
+    scale = np.array(system.scale)
+    start = time.perf_counter()
+    peaks = [np.max(np.abs(run_baseline(f, source, scale, system.equilibrium, "RK45", max_step, SWEEP_STEP,
+                                        (a, a)).y[1] * scale[1])) for a in areas]
+    theirs = time.perf_counter() - start
+    report["sweep"] = {"designs": args.designs, "hpmodel_map_threads_s": ours, "baseline_python_loop_s": theirs,
+                       "speedup": theirs / ours, "target_speedup": 60,
+                       "max_peak_roll_difference_rad": float(np.max(np.abs(np.array(peaks) - swept.peak("theta_s"))))}
     Path(args.out).write_text(json.dumps(report, indent=1) + "\n")
     print(json.dumps(report, indent=1))
     return 0

@@ -218,6 +218,8 @@ def cmd_simulate(args) -> object:
                                    vehicle.Assumptions(not args.one_strut_per_side, not args.no_gravity_roll),
                                    compressible=args.compressible)
     source = excitation.get(args.excitation, args.amplitude, args.frequency)
+    if args.sweep:
+        return _sweep(args, system, source)
     result = simulation.simulate(system, source, args.duration, args.output_step)
     if args.out and len(result.time):
         (result.to_parquet if args.out.endswith(".parquet") else result.to_csv)(args.out)
@@ -231,6 +233,21 @@ def cmd_simulate(args) -> object:
     if args.json:
         return summary
     return [{"response": k, **v} for k, v in summary["responses"].items()]
+
+
+def _sweep(args, system, source) -> list[dict]:
+    """``--sweep NAME=START:STOP:N``: peaks of the states for N designs (casadi map, threads)."""
+    name, sep, grid = args.sweep.partition("=")
+    try:
+        start, stop, count = grid.split(":")
+        values = np.linspace(float(start), float(stop), int(count))
+    except ValueError:
+        raise UsageError(f"--sweep {args.sweep!r}: use NAME=START:STOP:N") from None
+    if not sep or int(count) < 1:
+        raise UsageError(f"--sweep {args.sweep!r}: use NAME=START:STOP:N with N >= 1")
+    result = simulation.sweep(system, source, args.duration, {name: values}, max(args.output_step, 1e-3))
+    peaks = {k: result.peak(k) for k in ("theta_s", "thetad_s", "x_s", "xd_s", "theta_u")}
+    return [{name: float(v), **{f"peak_{k}": float(peaks[k][i]) for k in peaks}} for i, v in enumerate(values)]
 
 
 def cmd_reproduce(args) -> object:
@@ -316,6 +333,8 @@ def parser() -> argparse.ArgumentParser:
     t.add_argument("--one-strut-per-side", action="store_true",
                    help="apply one strut's force per side instead of N_u struts'")
     t.add_argument("--no-gravity-roll", action="store_true", help="drop eq 2.5's m_s h_2 g theta_s term")
+    t.add_argument("--sweep", metavar="NAME=START:STOP:N",
+                   help=f"peak responses of N designs, NAME one of {', '.join(fitting.FITTABLE)} (no valves)")
     t.add_argument("--out", help="write the time series to this CSV (or .parquet, with pyarrow)")
     t.add_argument("--plot", help="write a PNG of the main responses")
     t.set_defaults(run=cmd_simulate)

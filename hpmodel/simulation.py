@@ -1,21 +1,23 @@
 """Time responses of the roll-plane vehicle (chapter 4): CasADi CVODES, or IDAS for DAEs.
 
 The state equation of :class:`hpmodel.vehicle.VehicleSystem` is integrated on scaled states
-(``X / STATE_SCALE``) with relative tolerance ``rtol`` and absolute tolerance ``atol`` on the
+(``X / system.scale``) with relative tolerance ``rtol`` and absolute tolerance ``atol`` on the
 scaled states, exact Jacobians by AD, and a maximum step of a quarter of the excitation's
 shortest feature (a rise time, pulse length, period or sample interval), so that no input can
-be stepped over. The output grid is integrated in segments of ``SEGMENT`` seconds, each one
-buffered call of one integrator (no per-step Python), which lets a failure be located.
+be stepped over. The whole output grid is one buffered call of one integrator (no per-step
+Python; integrators are cached per system, excitation and grid); only after a failure is the run
+repeated one output interval at a time, to say where it failed.
 
 A run that fails says where and why (``Result.success``, ``Result.message``) and keeps the
-time series up to the last completed segment; it never returns NaNs.
+time series up to the last output time it reached; it never returns NaNs.
 """
 from __future__ import annotations
 
 import csv
+import dataclasses
+import functools
 import math
 import re
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import casadi as ca
@@ -24,8 +26,6 @@ import numpy as np
 from hpmodel import valves, vehicle as hv
 from hpmodel.excitation import Excitation
 
-#: output seconds per integrator call
-SEGMENT = 1.0
 #: maximum step as a fraction of the shortest input feature
 STEP_FRACTION = 0.25
 #: the simulation stops beyond this sprung or unsprung roll [rad]: eq 2.5 and the kinematics
@@ -37,24 +37,34 @@ class SimulationError(ValueError):
     """Settings that cannot be simulated (duration, output step, tolerances)."""
 
 
-@dataclass
 class Result:
     """Named time series of one simulation and how it ended.
 
-    ``series`` maps names to arrays over ``time``: the coordinates and rates of
-    :data:`hpmodel.vehicle.STATES`, accelerations ``xdd_s``, ``thetadd_s``, ``xdd_u``,
-    ``thetadd_u``, strut compressions and velocities ``x_l``, ``x_r``, ``v_l``, ``v_r``, side
-    forces ``F_l``, ``F_r``, dynamic tyre forces ``F_tl``, ``F_tr``, gas volumes ``V_4l``,
-    ``V_4r``, the energy (derived-model springs) and the inputs ``x_ol``, ``x_or``, ``a_y``.
+    ``series`` maps names to arrays over ``time``: the states of the system (coordinates and rates
+    of :data:`hpmodel.vehicle.STATES`, with compressible struts also their pressures and pistons),
+    accelerations ``xdd_s``, ``thetadd_s``, ``xdd_u``, ``thetadd_u``, strut compressions and
+    velocities ``x_l``, ``x_r``, ``v_l``, ``v_r``, side forces ``F_l``, ``F_r``, dynamic tyre forces
+    ``F_tl``, ``F_tr``, gas volumes ``V_4l``, ``V_4r`` (and oil volumes ``V_1l`` ... ``V_3r``), the
+    energy (incompressible struts: vehicle and derived gas springs) and the inputs ``x_ol``,
+    ``x_or``, ``a_y``. The states are kept as integrated; the other series are evaluated from
+    them, in one vectorised call, when first asked for.
     """
 
-    time: np.ndarray
-    series: dict[str, np.ndarray]
-    success: bool
-    message: str
-    info: dict = field(default_factory=dict)
+    def __init__(self, time, states: dict[str, np.ndarray], success: bool, message: str, info: dict,
+                 rows=None):
+        self.time, self.states, self.success, self.message, self.info = time, states, success, message, info
+        self._rows = rows
+        self._series = None
+
+    @property
+    def series(self) -> dict[str, np.ndarray]:
+        if self._series is None:
+            self._series = {**self.states, **(self._rows() if self._rows and len(self.time) else {})}
+        return self._series
 
     def __getitem__(self, name: str) -> np.ndarray:
+        if name in self.states:
+            return self.states[name]
         try:
             return self.series[name]
         except KeyError:
@@ -64,11 +74,11 @@ class Result:
         """Write ``t`` and every series, one row per output time."""
         path = Path(path)
         names = list(self.series)
+        columns = np.column_stack([self.time] + [self.series[k] for k in names])
         with path.open("w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(["t"] + names)
-            for i, t in enumerate(self.time):
-                w.writerow([repr(float(t))] + [repr(float(self.series[k][i])) for k in names])
+            w.writerows(columns.tolist())
         return path
 
     def to_parquet(self, path: str | Path) -> Path:
@@ -78,15 +88,16 @@ class Result:
             import pyarrow.parquet as pq
         except ImportError:
             raise SimulationError("Parquet export needs pyarrow (pip install pyarrow); use CSV instead") from None
-        table = pa.table({"t": self.time, **self.series})
-        pq.write_table(table, str(path))
+        pq.write_table(pa.table({"t": self.time, **self.series}), str(path))
         return Path(path)
 
     def summary(self) -> dict:
         """Peaks, RMS values and the 2 % settling time of the main responses, and the status."""
         out = {"success": self.success, "message": self.message, **self.info, "responses": {}}
+        if not len(self.time):
+            return out
         for name in ("theta_s", "thetad_s", "thetadd_s", "x_s", "xdd_s", "theta_u", "x_u"):
-            y = self.series[name]
+            y = self[name]
             peak = int(np.argmax(np.abs(y)))
             out["responses"][name] = {"peak": float(y[peak]), "peak_time_s": float(self.time[peak]),
                                       "rms": float(np.sqrt(np.mean(y**2))),
@@ -129,8 +140,7 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
     output_step : float
         Spacing of the output grid [s].
     rtol, atol : float
-        CVODES/IDAS tolerances; ``atol`` applies to the states scaled by
-        :data:`hpmodel.vehicle.STATE_SCALE`.
+        CVODES/IDAS tolerances; ``atol`` applies to the states divided by ``system.scale``.
     max_step : float or None
         Largest internal step [s]; None: ``STEP_FRACTION`` of the excitation's shortest feature
         (and at most one output step times 100).
@@ -140,116 +150,217 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
         max_step = min(STEP_FRACTION * excitation.shortest_feature, 100 * output_step, duration)
     if not (math.isfinite(max_step) and max_step > 0):
         raise SimulationError(f"max_step = {max_step!r} s is out of range: valid range is (0, inf)")
-    dae, outputs, v40 = system.functions(excitation)
-    scale = ca.DM(system.scale)
-    n_x = len(system.states)
-    t0 = ca.SX.sym("t0")
-    tau = dae["t"]
-    shifted = lambda e: ca.substitute(e, tau, tau + t0)
-    problem = {"t": tau, "x": dae["x"], "p": t0, "ode": shifted(dae["ode"]) / scale}
-    problem["x"] = ca.SX.sym("xi", n_x)
-    sub = lambda e: ca.substitute(shifted(e), dae["x"], problem["x"] * scale)
-    problem["ode"] = sub(dae["ode"]) / scale
-    solver = "cvodes"
-    if dae["z"].numel():
-        solver = "idas"
-        problem.update(z=dae["z"], alg=sub(dae["alg"]))
     n_out = int(round(duration / output_step))
     time = np.linspace(0.0, n_out * output_step, n_out + 1)
-    per = max(1, min(n_out, int(round(SEGMENT / output_step))))
-    grid = time[1:per + 1]
-    opts = {"reltol": rtol, "abstol": atol, "max_step_size": max_step, "max_num_steps": 100000,
-            "disable_internal_warnings": True, "show_eval_warnings": False}
-    integrator = ca.integrator("vehicle", solver, problem, 0.0, grid, opts)
-    start_state = system.equilibrium / np.array(system.scale)
-    states, algebraic = [start_state], [np.zeros(dae["z"].numel())]
-    xi, z = start_state, np.zeros(dae["z"].numel())
-    message, success, done = "completed", True, 0
-    while done < n_out:
-        start = time[done]
-        count = min(per, n_out - done)
-        try:
-            res = integrator(x0=xi, z0=z, p=start)
-        except RuntimeError:
-            # locate the failure: redo the segment one output step at a time, keeping what succeeds
-            step = ca.integrator("vehicle_step", solver, problem, 0.0, [output_step], opts)
-            for k in range(count):
-                try:
-                    one = step(x0=xi, z0=z, p=start + k * output_step)
-                except RuntimeError as err:
-                    success = False
-                    message = (f"{solver.upper()} failed between t = {start + k * output_step:.6g} s and "
-                               f"{start + (k + 1) * output_step:.6g} s: {_reason(err)}")
-                    break
-                xi = np.array(one["xf"].full()).ravel()
-                z = np.array(one["zf"].full()).ravel() if z.size else z
-                states.append(xi)
-                algebraic.append(z)
-            break
-        xs = np.array(res["xf"].full())[:, :count].T
-        zs = np.array(res["zf"].full())[:, :count].T if z.size else np.zeros((count, 0))
-        if not np.all(np.isfinite(xs)):
-            success, message = False, f"non-finite state between t = {start:.4g} s and {start + count * output_step:.4g} s"
-            break
-        states.extend(xs)
-        algebraic.extend(zs)
-        xi, z = xs[-1], (zs[-1] if z.size else z)
-        done += count
-        if count < per:
-            break
-    time = time[:len(states)]
-    X = np.array(states) * np.array(system.scale)
-    series = _series(outputs, system.states, time, X, np.array(algebraic))
-    roll = np.maximum(np.abs(series["theta_s"]), np.abs(series["theta_u"])) if len(time) else np.zeros(0)
-    beyond = np.flatnonzero(roll > MAX_ROLL)
-    if beyond.size:
-        i = int(beyond[0])
+    whole, solver = _integrator(system, excitation, n_out, output_step, rtol, atol, max_step)
+    scale = np.array(system.scale)
+    x0, z0 = system.equilibrium / scale, np.zeros(len(system.algebraic))
+    success, message = True, "completed"
+    try:
+        X, Z = (a[0] for a in _call(whole, x0, z0, np.array([0.0, *system.free_values]), n_out))
+    except RuntimeError:
+        X, Z, message = _locate_failure(system, excitation, time, x0, z0, rtol, atol, max_step)
         success = False
-        message = (f"roll reached {roll[i]:.3g} rad at t = {time[i]:.4g} s, beyond the small-angle range of "
-                   f"eq 2.5 (valid: |roll| <= {MAX_ROLL} rad); the vehicle rolls over or the model is unstable")
-        time, series = time[:i], {k: v[:i] for k, v in series.items()}
-    if not success and len(time):
-        message += "; " + _smallest_volume(series)
-    if "V_1l" in series and len(time):
-        names = [f"V_{c}{side}" for c in "123" for side in "lr"]
-        fraction = np.array([series[k] / series[k][0] for k in names])
-        empty = np.flatnonzero(fraction.min(axis=0) < hv.MIN_VOLUME_FRACTION)
-        if empty.size:
-            i = int(empty[0])
-            k = names[int(np.argmin(fraction[:, i]))]
-            side = "left" if k.endswith("l") else "right"
-            success = False
-            message = (f"chamber {k[2]} of the {side} strut emptied: its oil volume fell to {series[k][i]:.4g} m^3 "
-                       f"({fraction[:, i].min():.1%} of static) at t = {time[i]:.4g} s, stroke "
-                       f"{series['x_' + side[0]][i]:.4g} m: beyond the strut's range (valid: oil volumes above "
-                       f"{hv.MIN_VOLUME_FRACTION:.0%} of static; strut.chamber*_length, the chamber-2 oil volume)")
-            time, series = time[:i], {key: val[:i] for key, val in series.items()}
-    volumes = np.minimum(series["V_4l"], series["V_4r"]) if len(time) else np.zeros(0)
-    low = np.flatnonzero(volumes < hv.MIN_VOLUME_FRACTION * v40)
-    if low.size:
-        i = int(low[0])
-        side = "left" if series["V_4l"][i] <= series["V_4r"][i] else "right"
-        stroke = series["x_l" if side == "left" else "x_r"][i]
-        success = False
-        message = (f"the gas volume of the {side} strut fell to {volumes[i]:.4g} m^3 "
-                   f"({volumes[i] / v40:.1%} of its static {v40:.4g} m^3) at t = {time[i]:.4g} s, stroke "
-                   f"{stroke:.4g} m: beyond the strut's range (the model has no bump stops; valid: gas volume "
-                   f"above {hv.MIN_VOLUME_FRACTION:.0%} of static)")
-        time, series = time[:i], {k: v[:i] for k, v in series.items()}
+    if not np.all(np.isfinite(X)):
+        bad = int(np.flatnonzero(~np.all(np.isfinite(X), axis=1))[0])
+        X, Z, success = X[:bad], Z[:bad], False
+        message = f"{solver.upper()} returned a non-finite state at t = {time[bad]:.6g} s"
+    time, X = time[:len(X)], X * scale
+    f = system.functions(excitation)
+    states = {name: X[:, i] for i, name in enumerate(system.states)}
+    offset, matrix = f.volumes
+    vols = dict(zip(f.volume_names, (offset[:, None] + matrix @ X.T) if len(time) else
+                    np.zeros((len(offset), 0))))
+    cut, why = _range_check(time, states, vols)
+    if cut is not None:
+        success, message = False, why
+        time, X, Z = time[:cut], X[:cut], Z[:cut]
+        states = {k: v[:cut] for k, v in states.items()}
+    elif not success and len(time):
+        message += "; " + _smallest_volume(vols)
     info = {"config": system.config.name, "model": system.model, "solver": solver,
             "valve": {type(None): "none", valves.DampingValve: "damping",
                       valves.InterconnectionValve: "interconnection"}[type(system.valve)],
-            "excitation": excitation.label,
-            "compressible": system.compressible,
+            "excitation": excitation.label, "compressible": system.compressible,
             "count_struts": system.assumptions.count_struts,
             "gravity_roll_moment": system.assumptions.gravity_roll_moment,
             "max_step_s": max_step, "rtol": rtol, "atol": atol, "duration_s": float(time[-1]) if len(time) else 0.0}
-    return Result(time, series, success, message, info)
+    return Result(time, states, success, message, info,
+                  rows=lambda: _rows(f.outputs, f.output_names, time, X, Z, system.free_values))
+
+
+class Sweep:
+    """States of many designs over one output grid (:func:`sweep`).
+
+    ``states[name]`` has one row per design; ``designs`` the swept values, one row per design.
+    """
+
+    def __init__(self, time, names, designs, X):
+        self.time, self.names, self.designs = time, names, designs
+        self.states = {name: X[:, i, :] for i, name in enumerate(names)}
+
+    def peak(self, name: str) -> np.ndarray:
+        """Largest magnitude of state ``name`` over the run, per design."""
+        return np.max(np.abs(self.states[name]), axis=1)
+
+
+def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, values: dict[str, list[float]],
+          output_step: float = 0.01, threads: int = 2, rtol: float = 1e-7, atol: float = 1e-8) -> Sweep:
+    """Integrate ``system`` for every design of ``values`` (equal-length lists, one entry per
+    design, keyed by :data:`hpmodel.fitting.FITTABLE` names) in one call of CasADi's ``map`` over
+    ``threads`` threads, from the nominal static equilibrium.
+
+    Raises
+    ------
+    SimulationError
+        For a design outside a parameter's valid range, or when the integrator fails for any
+        design (then simulate the designs one at a time to find which).
+    """
+    _check(duration, output_step, rtol, atol)
+    names = tuple(values)
+    columns = [np.asarray(values[k], dtype=float).ravel() for k in names]
+    if not names or len({c.size for c in columns}) != 1 or columns[0].size == 0:
+        raise SimulationError("sweep values: give one or more parameters with the same number (> 0) of designs")
+    designs = np.column_stack(columns)
+    for row in designs:                                    # every design must be a valid parameter set
+        system.params.replace({k: float(v) for k, v in zip(names, row)})
+    if not (isinstance(threads, int) and 1 <= threads <= 64):
+        raise SimulationError(f"threads = {threads!r} is out of range: valid range is [1, 64]")
+    swept = _swept(system, names)
+    n_out = int(round(duration / output_step))
+    time = np.linspace(0.0, n_out * output_step, n_out + 1)
+    max_step = min(STEP_FRACTION * excitation.shortest_feature, 100 * output_step, duration)
+    one, solver = _integrator(swept, excitation, n_out, output_step, rtol, atol, max_step)
+    many = _threaded(one, len(designs), threads)
+    scale = np.array(swept.scale)
+    x0 = np.tile(swept.equilibrium / scale, (len(designs), 1))
+    p = np.column_stack([np.zeros(len(designs)), designs])
+    try:
+        X, _ = _call(many, x0, np.zeros((len(designs), len(swept.algebraic))), p, n_out)
+    except RuntimeError as err:
+        raise SimulationError(f"{solver.upper()} failed for at least one design: {_reason(err)}; "
+                              "simulate the designs one at a time to find which") from None
+    X = X.transpose(0, 2, 1) * scale[None, :, None]
+    if not np.all(np.isfinite(X)):
+        raise SimulationError("the integrator returned non-finite states for at least one design")
+    return Sweep(time, swept.states, designs, X)
+
+
+@functools.lru_cache(maxsize=16)
+def _swept(system: hv.VehicleSystem, names: tuple) -> hv.VehicleSystem:
+    """``system`` with ``names`` free (one instance per request, so its built functions are reused)."""
+    return dataclasses.replace(system, free=names)
+
+
+@functools.lru_cache(maxsize=16)
+def _threaded(integrator: ca.Function, designs: int, threads: int) -> ca.Function:
+    return integrator.map(designs, "thread", threads)
+
+
+@functools.lru_cache(maxsize=32)
+def _problem(system: hv.VehicleSystem, excitation: Excitation) -> tuple[dict, str]:
+    """The integrator's problem on scaled states; parameters: the start time ``t0``, then ``P``."""
+    dae = system.functions(excitation).dae
+    scale = ca.DM(system.scale)
+    t0, xi = ca.SX.sym("t0"), ca.SX.sym("xi", len(system.states))
+    sub = lambda e: ca.substitute([e], [dae["t"], dae["x"]], [dae["t"] + t0, xi * scale])[0]
+    problem = {"t": dae["t"], "x": xi, "p": ca.vertcat(t0, dae["p"]), "ode": sub(dae["ode"]) / scale}
+    if dae["z"].numel():
+        problem.update(z=dae["z"], alg=sub(dae["alg"]))
+        return problem, "idas"
+    return problem, "cvodes"
+
+
+@functools.lru_cache(maxsize=32)
+def _integrator(system, excitation, n_out: int, output_step: float, rtol, atol, max_step) -> tuple[ca.Function, str]:
+    """An integrator from 0 over ``n_out`` output steps (cached: repeated runs reuse it)."""
+    problem, solver = _problem(system, excitation)
+    grid = np.linspace(output_step, n_out * output_step, n_out)
+    opts = {"reltol": rtol, "abstol": atol, "max_step_size": max_step, "max_num_steps": 100000,
+            "disable_internal_warnings": True, "show_eval_warnings": False}
+    return ca.integrator("vehicle", solver, problem, 0.0, grid, opts), solver
+
+
+def _call(integrator: ca.Function, x0, z0, p, n_out: int) -> tuple[np.ndarray, np.ndarray]:
+    """One evaluation of ``integrator`` (or of its ``map`` over the rows of ``x0``, ``z0``, ``p``)
+    writing straight into numpy arrays: CasADi's buffered call, no conversion of the outputs.
+    Returns arrays ``(designs, n_out + 1, n)``: the start state, then one row per output time."""
+    x0, z0, p = (np.ascontiguousarray(np.atleast_2d(a), dtype=float) for a in (x0, z0, p))
+    designs = x0.shape[0]
+    X = np.empty((designs, n_out + 1, x0.shape[1]))
+    Z = np.empty((designs, n_out + 1, z0.shape[1]))
+    X[:, 0], Z[:, 0] = x0, z0
+    # CasADi stores an (n, m) matrix column by column: a row-major (m, n) array is the same bytes
+    out_x = np.empty((designs, n_out, x0.shape[1]))
+    out_z = np.empty((designs, n_out, z0.shape[1]))
+    buffer, evaluate = integrator.buffer()
+    for i, a in enumerate((x0, z0, p)):
+        buffer.set_arg(i, memoryview(a))
+    buffer.set_res(0, memoryview(out_x))
+    if z0.shape[1]:
+        buffer.set_res(1, memoryview(out_z))
+    evaluate()
+    X[:, 1:], Z[:, 1:] = out_x, out_z
+    return X, Z
+
+
+def _locate_failure(system, excitation, time, x0, z0, rtol, atol, max_step):
+    """After a failed run: step one output interval at a time from the start, keeping what
+    succeeds, to say where it fails. Returns scaled states, algebraic states and the message."""
+    step, solver = _integrator(system, excitation, 1, time[1] - time[0], rtol, atol, max_step)
+    X, Z = [x0], [z0]
+    for k in range(len(time) - 1):
+        try:
+            one = step(x0=X[-1], z0=Z[-1], p=[time[k], *system.free_values])
+        except RuntimeError as err:
+            return (np.array(X), np.array(Z).reshape(len(Z), -1),
+                    f"{solver.upper()} failed between t = {time[k]:.6g} s and {time[k + 1]:.6g} s: {_reason(err)}")
+        X.append(np.array(one["xf"].full()).ravel())
+        Z.append(np.array(one["zf"].full()).ravel() if z0.size else z0)
+    return np.array(X), np.array(Z).reshape(len(Z), -1), f"{solver.upper()} failed, but not when stepped alone"
+
+
+def _rows(function: ca.Function, names, time, X, Z, P) -> dict[str, np.ndarray]:
+    """Rows of ``function`` evaluated at every output time in one vectorised call."""
+    if not len(time):
+        return {k: np.zeros(0) for k in names}
+    Zt = Z.T if Z.size else np.zeros((0, len(time)))
+    Pt = np.tile(np.reshape(P, (-1, 1)), (1, len(time)))
+    return dict(zip(names, np.array(_mapped(function, len(time))(time, X.T, Zt, Pt).full())))
+
+
+@functools.lru_cache(maxsize=64)
+def _mapped(function: ca.Function, n: int) -> ca.Function:
+    return function.map(n)
+
+
+def _range_check(time, states, volumes) -> tuple[int | None, str]:
+    """First output index at which the run leaves the model's range, and why (None if it does not)."""
+    if not len(time):
+        return None, ""
+    roll = np.maximum(np.abs(states["theta_s"]), np.abs(states["theta_u"]))
+    fractions = {k: v / v[0] for k, v in volumes.items() if k.startswith("V_")}
+    low = np.min(np.array(list(fractions.values())), axis=0)
+    events = []
+    if np.any(roll > MAX_ROLL):
+        i = int(np.flatnonzero(roll > MAX_ROLL)[0])
+        events.append((i, f"roll reached {roll[i]:.3g} rad at t = {time[i]:.4g} s, beyond the small-angle range "
+                          f"of eq 2.5 (valid: |roll| <= {MAX_ROLL} rad); the vehicle rolls over or the model is unstable"))
+    if np.any(low < hv.MIN_VOLUME_FRACTION):
+        i = int(np.flatnonzero(low < hv.MIN_VOLUME_FRACTION)[0])
+        k = min(fractions, key=lambda name: fractions[name][i])
+        side = "left" if k.endswith("l") else "right"
+        what = "the gas volume" if k[2] == "4" else f"the oil volume of chamber {k[2]}"
+        events.append((i, f"{what} of the {side} strut fell to {volumes[k][i]:.4g} m^3 ({fractions[k][i]:.1%} of "
+                          f"its static {volumes[k][0]:.4g} m^3) at t = {time[i]:.4g} s, stroke "
+                          f"{volumes['x_' + side[0]][i]:.4g} m: beyond the strut's range (the model has no "
+                          f"bump stops; valid: volumes above {hv.MIN_VOLUME_FRACTION:.0%} of static)"))
+    return min(events) if events else (None, "")
 
 
 def _smallest_volume(series: dict[str, np.ndarray]) -> str:
     """Which gas or oil volume is smallest, relative to static, at the last recorded point."""
-    names = [k for k in ("V_4l", "V_4r", *(f"V_{c}{s}" for c in "123" for s in "lr")) if k in series]
+    names = [k for k in series if k.startswith("V_")]
     fractions = {k: series[k][-1] / series[k][0] for k in names}
     k = min(fractions, key=fractions.get)
     what = "gas" if k[2] == "4" else f"chamber {k[2]} oil"
@@ -274,24 +385,3 @@ def _reason(err: RuntimeError) -> str:
         return str(err).strip().splitlines()[-1] if str(err).strip() else "unknown error"
     meaning = next((v for k, v in FLAGS.items() if k in flag.group(0)), "see the SUNDIALS documentation")
     return f"{flag.group(0)} ({meaning})"
-
-
-def _series(outputs: ca.Function, names, time, X, Z) -> dict[str, np.ndarray]:
-    n = len(time)
-    if n == 0:
-        return {}
-    Zt = Z.T if Z.size else np.zeros((0, n))
-    out = outputs.map(n)(time, X.T, Zt)
-    v = {k: np.array(m.full()) for k, m in zip(outputs.name_out(), out)}
-    series = {name: X[:, i] for i, name in enumerate(names)}
-    series.update({c.replace("_", "dd_", 1): v["qdd"][i] for i, c in enumerate(hv.COORDINATES)})
-    series.update({"x_l": v["x_strut"][0], "x_r": v["x_strut"][1], "v_l": v["v_strut"][0],
-                   "v_r": v["v_strut"][1], "F_l": v["F_side"][0], "F_r": v["F_side"][1],
-                   "F_tl": v["F_tyre"][0], "F_tr": v["F_tyre"][1], "V_4l": v["V_4"][0], "V_4r": v["V_4"][1],
-                   "x_ol": v["road"][0], "x_or": v["road"][1], "a_y": v["a_y"][0]})
-    if "energy" in v:
-        series["energy"] = v["energy"][0]
-    if "V_oil" in v:
-        series.update({f"V_{c}{side}": v["V_oil"][2 * i + j] for i, c in enumerate("123")
-                       for j, side in enumerate("lr")})
-    return series

@@ -27,14 +27,17 @@ own component (FDS) uses its own valve area, the cross component (FDC) the other
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from functools import cached_property
+from typing import NamedTuple
 
 import casadi as ca
 import numpy as np
 
 from hpmodel import model as hm, statics, valves
+from hpmodel.fitting import FITTABLE as FREE
 from hpmodel.configs import Configuration
 from hpmodel.params import Parameters
 
@@ -78,6 +81,16 @@ def vehicle_values(config: Configuration, params: Parameters, model: str,
             "g": v.gravity if assumptions.gravity_roll_moment else 0.0}
 
 
+class Functions(NamedTuple):
+    """What :meth:`VehicleSystem.functions` builds for one excitation."""
+
+    dae: dict
+    outputs: ca.Function
+    output_names: list
+    volumes: tuple          # (offset, matrix): volumes and strut compressions = offset + matrix @ X
+    volume_names: list
+
+
 @dataclass(frozen=True)
 class VehicleSystem:
     """The state equation of one configuration, model, valve and set of assumptions."""
@@ -88,9 +101,17 @@ class VehicleSystem:
     valve: valves.Valve | None = None
     assumptions: Assumptions = Assumptions()
     compressible: bool = False
+    #: parameters (names of :data:`hpmodel.fitting.FITTABLE`) left as the parameter vector ``P`` of
+    #: the state equation, for sweeps; their values in ``params`` are the nominal ones
+    free: tuple[str, ...] = ()
 
     def __post_init__(self):
         hm.check_model(self.model)
+        unknown = [n for n in self.free if n not in FREE]
+        if unknown:
+            raise VehicleError(f"cannot sweep {', '.join(unknown)}; valid: {', '.join(FREE)}")
+        if self.free and self.valve is not None:
+            raise VehicleError("sweeps are without valves: the valve thresholds are set from the nominal design")
         if self.compressible and self.model != "derived":
             raise VehicleError("compressible struts exist in the derived model only: the thesis prints the "
                                "pressure rate of chamber 1 alone (eqs 2.33-2.37, 2.58-2.59), not a whole model")
@@ -112,8 +133,27 @@ class VehicleSystem:
     def forces_name(self) -> str:
         return f"forces_{self.config.layout}"
 
-    def _force_p(self, area=None):
+    @cached_property
+    def free_symbols(self) -> ca.SX:
+        """The parameter vector ``P`` of the state equation (one entry per name in ``free``)."""
+        return ca.SX.sym("P", len(self.free))
+
+    @property
+    def free_values(self) -> list[float]:
+        """Nominal values of ``free`` (from ``params``)."""
+        flat = self.params.as_dict()
+        return [float(flat[name]) for name in self.free]
+
+    @cached_property
+    def _symbol_values(self) -> dict:
+        """Symbol values of the strut functions, with the ``free`` ones symbolic."""
         vals = dict(self._values)
+        for i, name in enumerate(self.free):
+            vals.update({label: self.free_symbols[i] for label in FREE[name]})
+        return vals
+
+    def _force_p(self, area=None):
+        vals = dict(self._symbol_values)
         if area is not None:
             vals["A_12"] = area
         return hm.symbolic_vector(self.model, self.forces_name, "p", vals)
@@ -167,25 +207,29 @@ class VehicleSystem:
         exc = self._excitation_symbols
         dyn = hm.function("common", "vehicle_dynamics")(q=q, qd=qd, road=exc["road"], F=count * force,
                                                          a_y=exc["a_y"], p=vp)
-        outputs = {"qdd": dyn["qdd"], "x_strut": x, "v_strut": v, "F_side": count * force,
-                   "F_tyre": dyn["tyre_force"], "V_4": gas}
+        rows = {c.replace("_", "dd_", 1): dyn["qdd"][i] for i, c in enumerate(COORDINATES)}
+        side_force = count * force
+        for i, side in enumerate("lr"):
+            rows.update({f"x_{side}": x[i], f"v_{side}": v[i], f"F_{side}": side_force[i],
+                         f"F_t{side}": dyn["tyre_force"][i], f"V_4{side}": gas[i]})
         if oil is not None:
-            outputs["V_oil"] = oil
+            rows.update({f"V_{c}{side}": oil[2 * i + j] for i, c in enumerate("123") for j, side in enumerate("lr")})
         if not self.compressible:
             derived = hm.function("derived", self.forces_name)(x=x, v=v, p=hm.symbolic_vector(
                 "derived", self.forces_name, "p", hm.values(self.config, self.params, "derived")))
-            outputs["energy"] = ca.sum1(dyn["energy"]) + count * derived["energy"]
-        return {"t": t, "X": X, "Z": Z, "ode": ca.vertcat(qd, dyn["qdd"], strut_rate), "alg": alg,
-                "outputs": outputs, "excitation": exc}
+            rows["energy"] = ca.sum1(dyn["energy"]) + count * derived["energy"]
+        outputs = rows
+        return {"t": t, "X": X, "Z": Z, "P": self.free_symbols, "ode": ca.vertcat(qd, dyn["qdd"], strut_rate),
+                "alg": alg, "outputs": outputs, "excitation": exc}
 
     def _compressible(self, x, v, S):
         """Strut forces, state rates, gas and oil volumes of the compressible pair; with a damping valve
         each strut's 1-2 orifice takes the valve area of its own drop ``P_1 - P_2`` (explicit)."""
         name = f"compressible_{self.config.layout}"
         f = hm.function("derived", name)
-        vals = dict(self._values)
+        vals = self._symbol_values
         if self.valve is None:
-            out = f(x=x, v=v, s=S, p=hm.vector("derived", name, "p", vals))
+            out = f(x=x, v=v, s=S, p=hm.symbolic_vector("derived", name, "p", vals))
             return out["F"], out["rate"], out["V_4"], out["V_oil"]
         _, p, law, _ = self._valve_law
         area = hm.function("common", "damping_valve")
@@ -259,8 +303,12 @@ class VehicleSystem:
                 at[1]["F_spring"][1] + at[1]["FDS"][1] + at[0]["FDC"][1] + at[1]["FDL"][1]]
         return ca.vertcat(*side), ca.vertcat(*residuals)
 
-    def functions(self, excitation) -> tuple[ca.Function, ca.Function, dict]:
-        """``(dae dict, outputs function, static gas volumes)`` with ``excitation`` inserted."""
+    @functools.lru_cache(maxsize=16)
+    def functions(self, excitation) -> "Functions":
+        """The DAE with ``excitation`` inserted, and its outputs: the outputs function gives one
+        row per name (accelerations, strut motions and forces, tyre forces, volumes, energy,
+        inputs). The gas and oil volumes and the strut compressions (the range checks of a run)
+        are affine in the states by continuity: ``volumes`` holds their offset and matrix."""
         e = self.expressions
         t = e["t"]
         road = ca.vertcat(*excitation.road(t))
@@ -268,10 +316,18 @@ class VehicleSystem:
         sub = lambda expr: ca.substitute([ca.substitute(expr, e["excitation"]["road"], road)],
                                          [e["excitation"]["a_y"]], [a_y])[0]
         ode, alg = sub(e["ode"]), sub(e["alg"])
-        names = list(e["outputs"])
-        outputs = ca.Function("outputs", [t, e["X"], e["Z"]], [sub(e["outputs"][k]) for k in names]
-                              + [road, a_y], ["t", "X", "Z"], names + ["road", "a_y"])
-        return {"t": t, "x": e["X"], "z": e["Z"], "ode": ode, "alg": alg}, outputs, self._values["V_40"]
+        rows = {**e["outputs"], "x_ol": road[0], "x_or": road[1], "a_y": a_y}
+        outputs = ca.Function("outputs", [t, e["X"], e["Z"], e["P"]], [sub(ca.vertcat(*rows.values()))],
+                              ["t", "X", "Z", "P"], ["rows"])
+        volumes = [k for k in rows if k.startswith("V_")] + ["x_l", "x_r"]
+        guard = ca.vertcat(*[rows[k] for k in volumes])
+        slope = ca.jacobian(guard, e["X"])
+        if ca.depends_on(slope, ca.vertcat(t, e["X"], e["Z"], e["P"])) or ca.depends_on(guard, ca.vertcat(t, e["Z"], e["P"])):
+            raise VehicleError("the volumes of the struts are expected to be affine in the states (continuity)")
+        at_zero = ca.Function("volumes", [e["X"]], [ca.substitute(guard, e["X"], ca.DM.zeros(e["X"].numel())), slope])
+        offset, matrix = (np.array(m.full()) for m in at_zero(np.zeros(e["X"].numel())))
+        return Functions({"t": t, "x": e["X"], "z": e["Z"], "p": e["P"], "ode": ode, "alg": alg}, outputs, list(rows),
+                         (offset.ravel(), matrix), volumes)
 
     @cached_property
     def equilibrium(self) -> np.ndarray:
@@ -283,8 +339,9 @@ class VehicleSystem:
             return np.array([0.0] * 8 + [self._values["P_40"]] * 6 + [0.0] * 4)
         e = self.expressions
         q = ca.SX.sym("q", 4)
-        acc = ca.substitute([e["ode"][4:8]], [e["X"], e["Z"], e["excitation"]["road"], e["excitation"]["a_y"]],
-                            [ca.vertcat(q, ca.DM.zeros(4)), ca.DM.zeros(e["Z"].numel()), ca.DM.zeros(4), 0])[0]
+        acc = ca.substitute([e["ode"][4:8]], [e["X"], e["Z"], e["excitation"]["road"], e["excitation"]["a_y"], e["P"]],
+                            [ca.vertcat(q, ca.DM.zeros(4)), ca.DM.zeros(e["Z"].numel()), ca.DM.zeros(4), 0,
+                             ca.DM(self.free_values)])[0]
         scale = ca.DM([1e4, 1e4, 1e4, 1e4])
         solve = ca.rootfinder("equilibrium", "newton", ca.Function("static_residual", [q], [acc / scale]),
                               {"abstol": 1e-12, "max_iter": 50})
@@ -304,12 +361,12 @@ class VehicleSystem:
         """
         e = self.expressions
         u = ca.vertcat(e["excitation"]["road"], e["excitation"]["a_y"])
-        args = [e["X"], e["Z"], u]
+        args = [e["X"], e["Z"], u, e["P"]]
         jac = ca.Function("linearisation", args, [ca.jacobian(e["ode"], e["X"]), ca.jacobian(e["ode"], u),
                                        ca.jacobian(e["ode"], e["Z"]), ca.jacobian(e["alg"], e["X"]),
                                        ca.jacobian(e["alg"], e["Z"]), ca.jacobian(e["alg"], u)])
         fx, fu, fz, gx, gz, gu = (np.array(m.full()) for m in jac(self.equilibrium, np.zeros(len(self.algebraic)),
-                                                                   np.zeros(5)))
+                                                                   np.zeros(5), self.free_values))
         if self.algebraic:
             fx = fx - fz @ np.linalg.solve(gz, gx)
             fu = fu - fz @ np.linalg.solve(gz, gu)

@@ -110,3 +110,15 @@ for modulus in (7e10, 7e8, 7e7):
 ax.set(xlabel="time [s]", ylabel="sprung roll [rad]")
 ax.legend()
 plt.show()
+
+# %% [markdown]
+# ## A design sweep: peak roll against the orifice area (one CasADi `map` call, two threads)
+
+# %%
+areas = np.linspace(30e-6, 120e-6, 40)
+swept = simulation.sweep(vehicle.VehicleSystem(configs.get("IC-I"), p), EXCITATIONS["out"], 5.0,
+                         {"strut.orifice_area": areas})
+fig, ax = plt.subplots(figsize=(6, 3.5))
+ax.plot(areas * 1e6, swept.peak("theta_s"), "o-")
+ax.set(xlabel="effective orifice area [mm^2]", ylabel="peak sprung roll [rad]", title="IC-I, out-of-phase bump")
+plt.show()

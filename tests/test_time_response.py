@@ -249,7 +249,7 @@ def test_a_stroke_that_collapses_the_gas_volume_is_an_error_not_nan():
     stiff = P.replace({"vehicle.tyre_stiffness": 1e9})
     r = simulation.simulate(system("UC", params=stiff), excitation.RoadPulse("in", height=1.0, frequency=20.0), 1.0)
     assert not r.success
-    assert "gas volume of the left strut fell to" in r.message and "valid: gas volume above 5% of static" in r.message
+    assert "gas volume of the left strut fell to" in r.message and "valid: volumes above 5% of static" in r.message
     assert all(np.all(np.isfinite(v)) for v in r.series.values())
 
 
@@ -379,7 +379,7 @@ def test_compressible_damping_valve_is_explicit():
 def test_an_emptied_chamber_is_reported():
     # a UC strut extends 8 cm under the 3 m/s^2 step: more than its 1 L chamber 2 can give
     r = simulation.simulate(compressible("UC"), excitation.LateralStep(), 3.0)
-    assert not r.success and "chamber 2 of the right strut emptied" in r.message
+    assert not r.success and "oil volume of chamber 2 of the right strut fell to" in r.message
     assert all(np.all(np.isfinite(v)) for v in r.series.values())
 
 
@@ -392,3 +392,36 @@ def test_cli_simulate_compressible(capsys):
     assert cli.main(["simulate", "--config", "IC-IIa", "--excitation", "bump-in-phase", "--compressible",
                      "--duration", "1", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["compressible"] is True
+
+
+# --- sweeps ----------------------------------------------------------------------------------
+
+def test_a_sweep_gives_what_single_runs_give():
+    areas = [40e-6, 58e-6, 90e-6]
+    bump = excitation.RoadPulse("out")
+    swept = simulation.sweep(system("IC-I"), bump, 2.0, {"strut.orifice_area": areas}, output_step=0.01)
+    assert swept.states["theta_s"].shape == (3, 201)
+    for i, area in enumerate(areas):
+        single = run("IC-I", bump, 2.0, params=P.replace({"strut.orifice_area": area}), output_step=0.01)
+        assert np.max(np.abs(swept.states["theta_s"][i] - single["theta_s"])) < 1e-7
+    # smaller orifices damp more: the roll after the bump decays faster
+    assert swept.peak("thetad_s")[0] != swept.peak("thetad_s")[2]
+
+
+def test_bad_sweeps():
+    bump = excitation.RoadPulse("out")
+    with pytest.raises(vehicle.VehicleError, match="cannot sweep vehicle.sprung_mass"):
+        simulation.sweep(system("IC-I"), bump, 1.0, {"vehicle.sprung_mass": [1e4, 2e4]})
+    with pytest.raises(ValueError, match="pipe.length = -1.0 m is out of range"):
+        simulation.sweep(system("IC-I"), bump, 1.0, {"pipe.length": [1.0, -1.0]})
+    with pytest.raises(simulation.SimulationError, match="same number"):
+        simulation.sweep(system("IC-I"), bump, 1.0, {"pipe.length": [1.0], "pipe.diameter": [0.02, 0.03]})
+    with pytest.raises(vehicle.VehicleError, match="without valves"):
+        simulation.sweep(system("IC-I", valve=valves.DampingValve()), bump, 1.0, {"pipe.length": [1.0]})
+
+
+def test_cli_sweep(capsys):
+    assert cli.main(["simulate", "--config", "IC-IIa", "--excitation", "bump-out-of-phase", "--duration", "1",
+                     "--sweep", "pipe.length=1:3:3", "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert [r["pipe.length"] for r in rows] == [1.0, 2.0, 3.0] and all(r["peak_theta_s"] > 0 for r in rows)
