@@ -39,6 +39,7 @@ LIMITS = {
     "one pipe (J = 1)": {J: 1},
     "valve fully open (D_v = D)": {D_v: D},
     "strut at rest position (x_l = 0)": {x_l: 0},
+    "no friction, no piston weight": {by_name("F_c"): 0, by_name("m_f"): 0},
     # a symmetric vehicle whose unsprung mass only rolls: no bounce force may result
     "unsprung roll only": {**{q: 0 for q in vehicle.COORDINATES[:3] + vehicle.VELOCITIES[:3]},
                            **{r: 0 for r in vehicle.ROAD + vehicle.SIDE_FORCES}},
@@ -129,6 +130,12 @@ def _chamber_1_rate():
     return rate.subs(flows).subs(L_p, 0)
 
 
+def _piston_balance():
+    """Derived ``m_f y''`` of the left type-I floating piston (regularised friction, weight left out)."""
+    from derive.symbols import m_f, yd_l
+    return (m_f * compressible.derive("cross_13").rates[yd_l]).subs(A_FP, A_1 - A_3)
+
+
 def comparisons() -> list[Comparison]:
     """Every comparison of the errata report, in equation order."""
     m = {lay: struts.derive(lay) for lay in struts.LAYOUTS}
@@ -151,6 +158,10 @@ def comparisons() -> list[Comparison]:
         Comparison("2.5", "vehicle", "lateral-acceleration roll moment", vehicle.roll_moment()),
         Comparison("2.35", "IC-I, IC-II (compressible)", "pressure rate of chamber 1 (no pipe volume)",
                    _chamber_1_rate(), limits=("strut at rest position (x_l = 0)",)),
+        Comparison("2.40", "type I (compressible)", "floating-piston force balance",
+                   _piston_balance(),
+                   printed_subs={P_4: compressible.derive("cross_13").gas_pressure["l"].subs(A_FP, A_1 - A_3)},
+                   limits=("no friction, no piston weight",)),
         Comparison("2.6", "all", "static load of one strut", ic["load"]),
         Comparison("2.10", "UC, type I", "gas pressure", struts.vertical(m["unconnected"].gas_pressure["l"]), "I"),
         Comparison("2.10", "UC, type II", "gas pressure", struts.vertical(m["unconnected"].gas_pressure["l"]), "II",

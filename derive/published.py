@@ -33,7 +33,7 @@ from derive.symbols import (
     VOLUME, D, D_v, E, J, K_v, L_p, P_ch, P_cl, Q, L_s, N_u, P_4, P_40, P_C, P_a, V_2, V_40, V_C,
     dx_dtheta, g, mu, n, omega, d_v, dp, rho, theta, v, v_l, v_r, x, x_0, x_l, x_r,
     C_t, F_l, F_r, K_e, K_t, L_t, a_y, h_2, m_s, theta_s, theta_u, thetad_u, x_ol, x_or, x_u, xd_ol, xd_or,
-    xd_u, Q_12l, Q_1l3r, x_10,
+    xd_u, Q_12l, Q_1l3r, x_10, F_c, P_2l, m_f, yd_l,
 )
 
 STIFFNESS = (1, 0, -2)
@@ -90,6 +90,9 @@ _add("2.4", "I_u theta_u''", K_t * L_t * (x_u - x_ol + L_t * theta_u) - K_t * L_
      - F_l * L_s + F_r * L_s + T_R, MOMENT)
 # eq 2.35 with eq 2.33's Q_1l = -A_1 x_l'
 _add("2.35", "dP_1l/dt", -E * (-A_1 * v_l + Q_12l + Q_1l3r) / (A_1 * x_10 + A_1 * x_l), (1, -1, -3))
+# eq 2.40 solved for m_f x_2'': floating-piston area A_2 written A_FP, x_2s' (piston relative to the
+# rod) written yd_l
+_add("2.40", "m_f x_2''", P_2l * A_FP - P_4 * A_FP - m_f * g - F_c * sp.sign(yd_l), FORCE)
 _add("2.6", "W_i", (P_40 - P_a) * A_e, FORCE)
 _add("2.10", "P_4i", P_40 * V_40**n / (V_40 - A_FP * x)**n, PRESSURE)
 _add("2.14", "F_l (UC)", N_u * (

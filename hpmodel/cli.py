@@ -217,7 +217,7 @@ def cmd_simulate(args) -> object:
     system = vehicle.VehicleSystem(configs.get(args.config), p, args.model, _valve(args),
                                    vehicle.Assumptions(not args.one_strut_per_side, not args.no_gravity_roll),
                                    compressible=args.compressible)
-    source = excitation.get(args.excitation, args.amplitude, args.frequency)
+    source = excitation.get(args.excitation, args.amplitude, args.frequency, args.phase)
     if args.sweep:
         return _sweep(args, system, source)
     result = simulation.simulate(system, source, args.duration, args.output_step)
@@ -330,6 +330,7 @@ def parser() -> argparse.ArgumentParser:
     t.add_argument("--output-step", type=float, default=1e-3, help="output spacing [s]")
     t.add_argument("--amplitude", type=float, help="step magnitude [m/s^2], bump height or harmonic amplitude [m]")
     t.add_argument("--frequency", type=float, help="bump gamma or harmonic frequency [Hz]")
+    t.add_argument("--phase", choices=excitation.PHASES, default="in", help="harmonic input in or out of phase")
     t.add_argument("--one-strut-per-side", action="store_true",
                    help="apply one strut's force per side instead of N_u struts'")
     t.add_argument("--no-gravity-roll", action="store_true", help="drop eq 2.5's m_s h_2 g theta_s term")

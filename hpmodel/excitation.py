@@ -267,11 +267,13 @@ class TimeSeries(Excitation):
         return cls(columns["t"], columns["x_ol"], columns["x_or"], columns["a_y"], source=str(path))
 
 
-def get(name: str, amplitude: float | None = None, frequency: float | None = None) -> Excitation:
+def get(name: str, amplitude: float | None = None, frequency: float | None = None,
+        phase: str = "in") -> Excitation:
     """The excitation ``name`` of ``hpmodel simulate --excitation`` (see :data:`NAMES`).
 
     ``amplitude`` and ``frequency`` set the harmonic input (defaults 0.01 m, 1 Hz; section
-    4.5's amplitude), the pulse height and ``gamma``, or the lateral step's magnitude.
+    4.5's amplitude; ``phase`` in or out), the pulse height and ``gamma``, or the lateral step's
+    magnitude.
     """
     if name.startswith("csv:"):
         return TimeSeries.from_csv(name[4:])
@@ -283,5 +285,5 @@ def get(name: str, amplitude: float | None = None, frequency: float | None = Non
                          frequency=1.333 if frequency is None else frequency)
     if name == "harmonic":
         return Harmonic(amplitude=0.01 if amplitude is None else amplitude,
-                        frequency=1.0 if frequency is None else frequency)
+                        frequency=1.0 if frequency is None else frequency, phase=phase)
     raise ExcitationError(f"unknown excitation {name!r}; valid: {', '.join(NAMES)}")

@@ -59,7 +59,13 @@ class Result:
     @property
     def series(self) -> dict[str, np.ndarray]:
         if self._series is None:
-            self._series = {**self.states, **(self._rows() if self._rows and len(self.time) else {})}
+            series = {**self.states, **(self._rows() if self._rows and len(self.time) else {})}
+            bad = [k for k, v in series.items() if not np.all(np.isfinite(v))]
+            if bad:
+                first = int(np.flatnonzero(~np.isfinite(series[bad[0]]))[0])
+                raise SimulationError(f"{', '.join(bad)} not finite from t = {self.time[first]:.6g} s: the model "
+                                      "left its domain there")
+            self._series = series
         return self._series
 
     def __getitem__(self, name: str) -> np.ndarray:

@@ -24,6 +24,13 @@ each strut's pipe component follows the valve-and-pipe drop of the generated ``p
 variable, the root of ``dp A(dp)^2 = rho Q |Q| / (2 C_d^2)`` with the orifice flow ``Q`` of the
 strut's velocity (continuity): the system is a DAE of index 1, integrated by IDAS. Each strut's
 own component (FDS) uses its own valve area, the cross component (FDC) the other strut's.
+
+With ``compressible=True`` the struts are the generated ``compressible_<layout>`` of the derived
+model (``derive/compressible.py``): ten more states per pair (chamber pressures, floating-piston
+travel and velocity), and the damping valve becomes explicit in the drop ``P_1 - P_2``.
+
+``free`` leaves strut parameters symbolic (the vector ``P``) so that one integrator serves a
+sweep over designs (:func:`hpmodel.simulation.sweep`).
 """
 from __future__ import annotations
 

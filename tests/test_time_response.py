@@ -304,6 +304,18 @@ def test_result_exports_csv(tmp_path):
     assert np.allclose(data["x_s"], r["x_s"])
 
 
+def test_result_exports_parquet_or_says_what_it_needs(tmp_path):
+    r = run("UC", excitation.RoadPulse("in"), 0.5, output_step=0.01)
+    try:
+        import pyarrow.parquet as pq
+    except ImportError:
+        with pytest.raises(simulation.SimulationError, match="Parquet export needs pyarrow"):
+            r.to_parquet(tmp_path / "run.parquet")
+        return
+    table = pq.read_table(r.to_parquet(tmp_path / "run.parquet"))
+    assert np.allclose(table.column("x_s").to_numpy(), r["x_s"])
+
+
 def test_cli_simulate_json(capsys, tmp_path):
     code = cli.main(["simulate", "--config", "IC-I", "--excitation", "bump-out-of-phase", "--duration", "2",
                      "--out", str(tmp_path / "r.csv"), "--plot", str(tmp_path / "r.png"), "--json"])
@@ -312,6 +324,15 @@ def test_cli_simulate_json(capsys, tmp_path):
     assert summary["success"] and summary["config"] == "IC-I" and summary["solver"] == "cvodes"
     assert summary["responses"]["theta_s"]["peak"] != 0
     assert (tmp_path / "r.png").stat().st_size > 0 and (tmp_path / "r.csv").stat().st_size > 0
+
+
+def test_cli_out_of_phase_harmonic_rolls_without_bouncing_in_the_linear_range(capsys):
+    assert cli.main(["simulate", "--config", "UC-RB", "--excitation", "harmonic", "--phase", "out",
+                     "--amplitude", "0.001", "--frequency", "2", "--duration", "3", "--json"]) == 0
+    responses = json.loads(capsys.readouterr().out)["responses"]
+    # bounce (from the springs' nonlinearity only) below 5 % of the roll motion at the struts (L_s = 0.8 m,
+    # Table 3.1)
+    assert abs(responses["x_s"]["peak"]) < 0.05 * 0.8 * abs(responses["theta_s"]["peak"])
 
 
 def test_cli_simulate_errors(capsys):
