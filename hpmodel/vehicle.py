@@ -225,9 +225,8 @@ class VehicleSystem:
             derived = hm.function("derived", self.forces_name)(x=x, v=v, p=hm.symbolic_vector(
                 "derived", self.forces_name, "p", hm.values(self.config, self.params, "derived")))
             rows["energy"] = ca.sum1(dyn["energy"]) + count * derived["energy"]
-        outputs = rows
         return {"t": t, "X": X, "Z": Z, "P": self.free_symbols, "ode": ca.vertcat(qd, dyn["qdd"], strut_rate),
-                "alg": alg, "outputs": outputs, "excitation": exc}
+                "alg": alg, "outputs": rows, "excitation": exc}
 
     def _compressible(self, x, v, S):
         """Strut forces, state rates, gas and oil volumes of the compressible pair; with a damping valve
