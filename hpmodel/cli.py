@@ -5,6 +5,7 @@
 ``hpmodel fit``         estimate parameters from measured force-velocity data (Ipopt)
 ``hpmodel identify``    the pipe length the thesis leaves unstated, from Table 3.5
 ``hpmodel simulate``    time response of the roll-plane vehicle (chapter 4)
+``hpmodel transmissibility``  vertical or roll displacement transmissibility (section 4.5)
 ``hpmodel errata``      the printed equations against the derivation
 ``hpmodel regenerate``  regenerate ``generated/`` (``python -m derive``), or check it
 ``hpmodel reproduce``   every reproduced thesis table and figure, with a report
@@ -24,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from hpmodel import (configs, damping, errata, excitation, fitting, identification, params as hp, reproduce as rp,
-                     simulation, statics, thesis, valves, vehicle)
+                     simulation, statics, thesis, transmissibility, valves, vehicle)
 from hpmodel.model import MODELS
 
 
@@ -250,6 +251,19 @@ def _sweep(args, system, source) -> list[dict]:
     return [{name: float(v), **{f"peak_{k}": float(peaks[k][i]) for k in peaks}} for i, v in enumerate(values)]
 
 
+def cmd_transmissibility(args) -> object:
+    system = vehicle.VehicleSystem(configs.get(args.config), _parameters(args), args.model, _valve(args))
+    frequencies = damping.parse_velocities(args.frequencies) if args.frequencies else transmissibility.FREQUENCIES
+    rows = transmissibility.transmissibility(system, frequencies, args.mode, args.amplitude)
+    if args.plot:
+        _plot(args.plot, [r["frequency_hz"] for r in rows], {k: [r[k] for r in rows] for k in ("sprung", "unsprung")},
+              "frequency [Hz]", f"{args.mode} transmissibility [-]")
+    if args.json:
+        return {"config": args.config, "model": args.model, "mode": args.mode, "rows": rows,
+                "peak_frequency_hz": {b: transmissibility.peak_frequency(rows, b) for b in ("sprung", "unsprung")}}
+    return rows
+
+
 def cmd_reproduce(args) -> object:
     summary = rp.reproduce(Path(args.out), _parameters(args))
     if args.json:
@@ -339,6 +353,17 @@ def parser() -> argparse.ArgumentParser:
     t.add_argument("--out", help="write the time series to this CSV (or .parquet, with pyarrow)")
     t.add_argument("--plot", help="write a PNG of the main responses")
     t.set_defaults(run=cmd_simulate)
+
+    x = sub.add_parser("transmissibility", parents=[common, valve],
+                       help="vertical or roll displacement transmissibility (section 4.5)")
+    x.add_argument("--config", required=True, help=f"one of {', '.join(configs.PRESETS)}")
+    x.add_argument("--mode", choices=tuple(transmissibility.MODES), default="vertical",
+                   help="vertical: in-phase road input; roll: out of phase")
+    x.add_argument("--model", choices=MODELS, default="derived")
+    x.add_argument("--amplitude", type=float, default=0.01, help="road amplitude X_e [m] (section 4.5: 0.01)")
+    x.add_argument("--frequencies", metavar="F1,F2,...|START:STOP:N", help="frequencies [Hz] (default 0.5:15 by 0.25)")
+    x.add_argument("--plot", help="write a PNG plot to this file")
+    x.set_defaults(run=cmd_transmissibility)
 
     e = sub.add_parser("errata", parents=[common], help="printed equations against the derivation")
     e.set_defaults(run=cmd_errata)

@@ -51,7 +51,13 @@ def _phase(phase: str) -> float:
 
 @dataclass(frozen=True)
 class Excitation:
-    """Base: no road input and no lateral acceleration."""
+    """Base: no road input and no lateral acceleration.
+
+    ``symbols`` are parameters of the input left symbolic (appended to the parameter vector of the
+    state equation), so that one integrator serves a sweep over them (:class:`SweptHarmonic`).
+    """
+
+    symbols = ()
 
     def road(self, t):
         """``(x_ol, x_or, x_ol', x_or')`` [m, m/s] at time ``t`` (CasADi expression)."""
@@ -185,6 +191,41 @@ class Harmonic(Excitation):
     @property
     def label(self) -> str:
         return f"{'in' if self.phase == 'in' else 'out-of'}-phase harmonic {self.amplitude:g} m at {self.frequency:g} Hz"
+
+
+#: the frequency [Hz] of :class:`SweptHarmonic`, a parameter of the state equation
+SWEPT_FREQUENCY = ca.SX.sym("f_e")
+
+
+@dataclass(frozen=True)
+class SweptHarmonic(Excitation):
+    """``X sin(2 pi f t)`` with the frequency ``f`` a parameter (:data:`SWEPT_FREQUENCY`), for
+    frequency sweeps (section 4.5); ``highest`` [Hz] bounds it and so sets the maximum step."""
+
+    amplitude: float = 0.01
+    phase: str = "in"
+    highest: float = 15.0
+
+    symbols = (SWEPT_FREQUENCY,)
+
+    def __post_init__(self):
+        _phase(self.phase)
+        _positive("harmonic amplitude [m]", self.amplitude, 1.0)
+        _positive("highest frequency [Hz]", self.highest, 1e3)
+
+    def road(self, t):
+        w = 2 * math.pi * SWEPT_FREQUENCY
+        x, xd = self.amplitude * ca.sin(w * t), self.amplitude * w * ca.cos(w * t)
+        s = _phase(self.phase)
+        return (x, s * x, xd, s * xd)
+
+    @property
+    def shortest_feature(self) -> float:
+        return 1.0 / self.highest
+
+    @property
+    def label(self) -> str:
+        return f"{'in' if self.phase == 'in' else 'out-of'}-phase harmonic {self.amplitude:g} m, swept frequency"
 
 
 @dataclass(frozen=True)

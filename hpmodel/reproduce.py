@@ -7,7 +7,8 @@ may differ; ``docs/errata.md`` says why).
 
 Reproduced: Tables 3.3, 3.4, 3.5, 3.6; Figs 3.2-3.7 (incompressible and compressible); Figs 3.8
 (damping valve), 3.9, 3.10(b), 3.11, 3.12, 3.13, 3.14, 3.15; Figs 4.3-4.9 (a), (b) and (c) with the
-peaks and frequencies of section 4.3, and the readings of chapter 4 (N_u, gravity term) beside them.
+peaks and frequencies of section 4.3, and the readings of chapter 4 (N_u, gravity term) beside them;
+Figs 4.10-4.15 and Tables 4.1-4.4 (transmissibility).
 """
 from __future__ import annotations
 
@@ -18,7 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from hpmodel import configs, damping, excitation, identification, simulation, statics, thesis, valves, vehicle
+from hpmodel import (configs, damping, excitation, identification, simulation, statics, thesis, transmissibility as tr,
+                     valves, vehicle)
 from hpmodel.model import MODELS
 from hpmodel.params import Parameters
 
@@ -470,6 +472,59 @@ def compressible_figure(out: Path, p: Parameters) -> str:
     return "fig_4_8_compressible"
 
 
+#: Figs 4.10-4.15: (mode, valves) of each figure
+TRANSMISSIBILITY_FIGURES = {"fig_4_10": ("vertical", "none"), "fig_4_11": ("vertical", "damping"),
+                            "fig_4_12": ("vertical", "interconnection"), "fig_4_13": ("roll", "none"),
+                            "fig_4_14": ("roll", "damping"), "fig_4_15": ("roll", "interconnection")}
+
+
+def _transmissibility(p: Parameters, name: str, model: str, valve: str, mode: str) -> list[dict] | None:
+    """One transmissibility curve, or None where the model cannot be integrated."""
+    system = vehicle.VehicleSystem(configs.get(name), p, model, TIME_VALVES[valve])
+    try:
+        return tr.transmissibility(system, tr.FREQUENCIES, mode)
+    except simulation.SimulationError:
+        return None
+
+
+def transmissibility_checks(out: Path, p: Parameters) -> tuple[list[Check], list[str]]:
+    """Figs 4.10-4.15 and Tables 4.1-4.4 (peak frequencies), and the peaks stated in section 4.5."""
+    vertical = ("UC", "IC-I", "IC-IIa")            # Tables 4.1-4.2: UC = UC-RB, IC-I = IC-II columns
+    wanted = {(n, v, mode) for mode, names in (("vertical", vertical), ("roll", tuple(configs.PRESETS)))
+              for n in names for v in TIME_VALVES if v != "interconnection" or configs.get(n).interconnected}
+    curves = {(n, m, v, mode): _transmissibility(p, n, m, v, mode) for n, v, mode in sorted(wanted) for m in MODELS}
+
+    def peak(key, body):
+        rows = curves[key]
+        return None if rows is None else tr.peak_frequency(rows, body)
+
+    checks = []
+    table = {("vertical", "sprung"): "Table 4.1", ("vertical", "unsprung"): "Table 4.2",
+             ("roll", "sprung"): "Table 4.3", ("roll", "unsprung"): "Table 4.4"}
+    for (mode, body), values in thesis.SECTION_4_5.items():
+        for (n, v), value in values.items():
+            checks.append(Check(f"{mode} {body} peak frequency, {n}, {'no' if v == 'none' else v} valves",
+                                table[(mode, body)], value, peak((n, "published", v, mode), body),
+                                peak((n, "derived", v, mode), body), thesis.TIME_REL_TOL * value, "Hz"))
+    for n, value in thesis.SECTION_4_5_PEAKS.items():
+        magnitude = {m: None if curves[(n, m, "none", "vertical")] is None else
+                     max(r["sprung"] for r in curves[(n, m, "none", "vertical")]) for m in MODELS}
+        checks.append(Check(f"peak vertical sprung transmissibility, {n}", "section 4.5", value,
+                            magnitude["published"], magnitude["derived"], thesis.TIME_REL_TOL * value))
+    names = []
+    for fig, (mode, valve) in TRANSMISSIBILITY_FIGURES.items():
+        chosen = [n for n in (vertical if mode == "vertical" else configs.PRESETS) if (n, "derived", valve, mode) in curves]
+        panels = {f"({letter}) {body} mass": {n: {m: None if curves[(n, m, valve, mode)] is None else
+                                                  [r[body] for r in curves[(n, m, valve, mode)]] for m in MODELS}
+                                              for n in chosen}
+                  for letter, body in (("a", "sprung"), ("b", "unsprung"))}
+        label = "no" if valve == "none" else valve
+        _figure(out, fig, f"Fig {fig[4:].replace('_', '.')}: {mode} transmissibility, {label} valves",
+                "frequency [Hz]", f"{mode} transmissibility [-]", tr.FREQUENCIES, panels, scale=1.0)
+        names.append(fig)
+    return checks, names
+
+
 def _report(checks: dict[str, list[Check]], figure_names: list[str], pipe: dict, valve: dict) -> str:
     lines = ["# hpmodel reproduction report", "",
              "Each thesis value beside the published model (the printed equations, which should",
@@ -510,7 +565,9 @@ def reproduce(out: Path, params: Parameters | None = None) -> dict:
         _write_csv(out / f"{stem}.csv", list(group[0].as_dict()), [list(c.as_dict().values()) for c in group])
     chapter4, time_names = time_responses(out, p)
     checks.update(chapter4)
-    for name, group in chapter4.items():
+    checks["Section 4.5 (transmissibility)"], transmissibility_names = transmissibility_checks(out, p)
+    time_names += transmissibility_names
+    for name, group in {**chapter4, "Section 4.5 (transmissibility)": checks["Section 4.5 (transmissibility)"]}.items():
         stem = name.lower().replace(" ", "_").replace(".", "_").replace("(", "").replace(")", "").replace(",", "")
         _write_csv(out / f"{stem}.csv", list(group[0].as_dict()), [list(c.as_dict().values()) for c in group])
     names = figures(out, p) + damping_figures(out, p) + valve_figures(out, p) + time_names

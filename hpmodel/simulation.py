@@ -152,6 +152,9 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
         (and at most one output step times 100).
     """
     _check(duration, output_step, rtol, atol)
+    if excitation.symbols:
+        raise SimulationError(f"{excitation.label}: an excitation with symbolic parameters is swept (sweep), "
+                              "not simulated")
     if max_step is None:
         max_step = min(STEP_FRACTION * excitation.shortest_feature, 100 * output_step, duration)
     if not (math.isfinite(max_step) and max_step > 0):
@@ -211,10 +214,14 @@ class Sweep:
 
 
 def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, values: dict[str, list[float]],
-          output_step: float = 0.01, threads: int = 2, rtol: float = 1e-7, atol: float = 1e-8) -> Sweep:
-    """Integrate ``system`` for every design of ``values`` (equal-length lists, one entry per
-    design, keyed by :data:`hpmodel.fitting.FITTABLE` names) in one call of CasADi's ``map`` over
-    ``threads`` threads, from the nominal static equilibrium.
+          output_step: float = 0.01, threads: int = 2, rtol: float = 1e-7, atol: float = 1e-8,
+          excitation_values=None, start=None) -> Sweep:
+    """Integrate ``system`` for every design in one call of CasADi's ``map`` over ``threads``
+    threads, from the nominal static equilibrium. A design sets the strut parameters of
+    ``values`` (equal-length lists keyed by :data:`hpmodel.fitting.FITTABLE` names; may be empty)
+    and, for an excitation with symbolic parameters, their values (``excitation_values``, one
+    row per design). ``start`` gives each design's initial states (one row per design; default:
+    the static equilibrium).
 
     Raises
     ------
@@ -225,11 +232,18 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
     _check(duration, output_step, rtol, atol)
     names = tuple(values)
     columns = [np.asarray(values[k], dtype=float).ravel() for k in names]
-    if not names or len({c.size for c in columns}) != 1 or columns[0].size == 0:
+    if excitation.symbols:
+        inputs = np.asarray(excitation_values, dtype=float).reshape(-1, len(excitation.symbols))
+        columns += list(inputs.T)
+    elif excitation_values is not None:
+        raise SimulationError(f"{excitation.label} has no symbolic parameters for excitation_values")
+    if not columns or len({c.size for c in columns}) != 1 or columns[0].size == 0:
         raise SimulationError("sweep values: give one or more parameters with the same number (> 0) of designs")
     designs = np.column_stack(columns)
     for row in designs:                                    # every design must be a valid parameter set
         system.params.replace({k: float(v) for k, v in zip(names, row)})
+    if not np.all(np.isfinite(designs)):
+        raise SimulationError("sweep values must be finite")
     if not (isinstance(threads, int) and 1 <= threads <= 64):
         raise SimulationError(f"threads = {threads!r} is out of range: valid range is [1, 64]")
     swept = _swept(system, names)
@@ -239,7 +253,10 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
     one, solver = _integrator(swept, excitation, n_out, output_step, rtol, atol, max_step)
     many = _threaded(one, len(designs), threads)
     scale = np.array(swept.scale)
-    x0 = np.tile(swept.equilibrium / scale, (len(designs), 1))
+    x0 = np.tile(swept.equilibrium, (len(designs), 1)) if start is None else np.asarray(start, dtype=float)
+    if x0.shape != (len(designs), len(scale)) or not np.all(np.isfinite(x0)):
+        raise SimulationError(f"start: need finite initial states of shape {(len(designs), len(scale))}")
+    x0 = x0 / scale
     p = np.column_stack([np.zeros(len(designs)), designs])
     try:
         X, _ = _call(many, x0, np.zeros((len(designs), len(swept.algebraic))), p, n_out)
@@ -297,8 +314,8 @@ def _call(integrator: ca.Function, x0, z0, p, n_out: int) -> tuple[np.ndarray, n
     Z = np.empty((designs, n_out + 1, z0.shape[1]))
     X[:, 0], Z[:, 0] = x0, z0
     # CasADi stores an (n, m) matrix column by column: a row-major (m, n) array is the same bytes
-    out_x = np.empty((designs, n_out, x0.shape[1]))
-    out_z = np.empty((designs, n_out, z0.shape[1]))
+    out_x = np.full((designs, n_out, x0.shape[1]), np.nan)
+    out_z = np.full((designs, n_out, z0.shape[1]), np.nan)
     buffer, evaluate = integrator.buffer()
     for i, a in enumerate((x0, z0, p)):
         buffer.set_arg(i, memoryview(a))
@@ -306,6 +323,8 @@ def _call(integrator: ca.Function, x0, z0, p, n_out: int) -> tuple[np.ndarray, n
     if z0.shape[1]:
         buffer.set_res(1, memoryview(out_z))
     evaluate()
+    if buffer.ret() != 0:        # a threaded map reports a failed design here instead of raising
+        raise RuntimeError("a design failed inside the threaded map (its SUNDIALS flag is printed on stderr)")
     X[:, 1:], Z[:, 1:] = out_x, out_z
     return X, Z
 

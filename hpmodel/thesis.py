@@ -58,3 +58,25 @@ SECTION_4_3_2 = {  # bumps (eq 4.3)
 }
 #: relative tolerance of the chapter-4 values (read from figures and rounded in the text)
 TIME_REL_TOL = 0.1
+
+#: section 4.5, Tables 4.1-4.4: frequency [Hz] of the peak transmissibility, by (mode, body) and
+#: (configuration, valves); Tables 4.1-4.2 give one column for UC/UC-Rollbar and one for IC-I/IC-II
+SECTION_4_5 = {
+    ("vertical", "sprung"): {("UC", "none"): 1.2, ("IC-I", "none"): 1.0, ("IC-IIa", "none"): 1.0,
+                             ("UC", "damping"): 1.2, ("IC-I", "damping"): 1.15, ("IC-IIa", "damping"): 1.0,
+                             ("IC-I", "interconnection"): 1.15, ("IC-IIa", "interconnection"): 1.0},
+    ("vertical", "unsprung"): {("UC", "none"): 4.5, ("IC-I", "none"): 4.2, ("IC-IIa", "none"): 4.05,
+                               ("UC", "damping"): 9.8, ("IC-I", "damping"): 10.8, ("IC-IIa", "damping"): 10.4,
+                               ("IC-I", "interconnection"): 3.7, ("IC-IIa", "interconnection"): 3.6},
+    ("roll", "sprung"): {**{(c, v): f for c, f in (("UC", 0.63), ("UC-RB", 0.68), ("IC-I", 0.92), ("IC-II", 0.83),
+                                                    ("IC-IIa", 0.85)) for v in ("none", "damping")},
+                         ("IC-I", "interconnection"): 0.92, ("IC-II", "interconnection"): 0.83,
+                         ("IC-IIa", "interconnection"): 0.85},
+    ("roll", "unsprung"): {("UC", "none"): 5.55, ("UC-RB", "none"): 5.6, ("IC-I", "none"): 3.1, ("IC-II", "none"): 3.2,
+                           ("IC-IIa", "none"): 4.1, ("UC", "damping"): 12.8, ("UC-RB", "damping"): 12.8,
+                           ("IC-I", "damping"): 3.3, ("IC-II", "damping"): 3.24, ("IC-IIa", "damping"): 4.4,
+                           ("IC-I", "interconnection"): 3.2, ("IC-II", "interconnection"): 3.26,
+                           ("IC-IIa", "interconnection"): 4.8},
+}
+#: section 4.5 text: peak vertical transmissibility of the sprung mass without valves
+SECTION_4_5_PEAKS = {"UC": 2.15, "IC-I": 1.8}

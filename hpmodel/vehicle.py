@@ -322,17 +322,18 @@ class VehicleSystem:
         sub = lambda expr: ca.substitute([ca.substitute(expr, e["excitation"]["road"], road)],
                                          [e["excitation"]["a_y"]], [a_y])[0]
         ode, alg = sub(e["ode"]), sub(e["alg"])
+        P = ca.vertcat(e["P"], *excitation.symbols)
         rows = {**e["outputs"], "x_ol": road[0], "x_or": road[1], "a_y": a_y}
-        outputs = ca.Function("outputs", [t, e["X"], e["Z"], e["P"]], [sub(ca.vertcat(*rows.values()))],
+        outputs = ca.Function("outputs", [t, e["X"], e["Z"], P], [sub(ca.vertcat(*rows.values()))],
                               ["t", "X", "Z", "P"], ["rows"])
         volumes = [k for k in rows if k.startswith("V_")] + ["x_l", "x_r"]
         guard = ca.vertcat(*[rows[k] for k in volumes])
         slope = ca.jacobian(guard, e["X"])
-        if ca.depends_on(slope, ca.vertcat(t, e["X"], e["Z"], e["P"])) or ca.depends_on(guard, ca.vertcat(t, e["Z"], e["P"])):
+        if ca.depends_on(slope, ca.vertcat(t, e["X"], e["Z"], P)) or ca.depends_on(guard, ca.vertcat(t, e["Z"], P)):
             raise VehicleError("the volumes of the struts are expected to be affine in the states (continuity)")
         at_zero = ca.Function("volumes", [e["X"]], [ca.substitute(guard, e["X"], ca.DM.zeros(e["X"].numel())), slope])
         offset, matrix = (np.array(m.full()) for m in at_zero(np.zeros(e["X"].numel())))
-        return Functions({"t": t, "x": e["X"], "z": e["Z"], "p": e["P"], "ode": ode, "alg": alg}, outputs, list(rows),
+        return Functions({"t": t, "x": e["X"], "z": e["Z"], "p": P, "ode": ode, "alg": alg}, outputs, list(rows),
                          (offset.ravel(), matrix), volumes)
 
     @cached_property

@@ -82,7 +82,7 @@ def test_reproduce_writes_tables_figures_and_report(capsys, tmp_path):
     assert code == 0
     for name in ("table_3_3.csv", "table_3_4_type_i.csv", "report.md", "summary.json",
                  *(f"fig_3_{i}.{ext}" for i in (*range(2, 8), "8a", "8b", 9, "10b", 11, 12, "12b", 14, 15) for ext in ("csv", "png")),
-                 *(f"fig_4_{i}.{ext}" for i in range(3, 10) for ext in ("csv", "png"))):
+                 *(f"fig_4_{i}.{ext}" for i in range(3, 16) for ext in ("csv", "png"))):
         assert (tmp_path / name).stat().st_size > 0, name
     misses = {g: [c["item"] for c in group if not c["reproduced"]] for g, group in summary["checks"].items()}
     # known: Table 3.4's 0.17 m cell (type I and II); the normally-open valve cannot meet Table 3.6
@@ -90,10 +90,14 @@ def test_reproduce_writes_tables_figures_and_report(capsys, tmp_path):
     # chapter 4's values are not met by any reading of its vehicle (README, findings); the published
     # IC-IIa cannot be integrated, so its cells are null
     valve_groups = ("Table 3.6", "Sections 3.4.2 and 3.5 text (valve)")
-    time_groups = ("Section 4.3.1 (lateral step)", "Section 4.3.2 (bumps)", "Chapter 4 readings (N_u, gravity term)")
+    time_groups = ("Section 4.3.1 (lateral step)", "Section 4.3.2 (bumps)", "Chapter 4 readings (N_u, gravity term)",
+                   "Section 4.5 (transmissibility)")
     assert sum(len(m) for g, m in misses.items() if g not in valve_groups + time_groups) == 2
     peaks = {c["item"]: c for c in summary["checks"]["Section 4.3.1 (lateral step)"]}
     assert peaks["peak sprung roll, IC-IIa"]["published"] is None and peaks["peak sprung roll, IC-IIa"]["derived"] > 0
+    # Table 4.1 (section 4.5): UC's sprung resonance near 1.2 Hz is met in both models
+    table = {c["item"]: c for c in summary["checks"]["Section 4.5 (transmissibility)"]}
+    assert table["vertical sprung peak frequency, UC, no valves"]["reproduced"]
     # strict JSON: a value our model never reaches is null, not NaN
     json.loads((tmp_path / "summary.json").read_text(), parse_constant=lambda c: pytest.fail(f"{c} in summary"))
     report = (tmp_path / "report.md").read_text()

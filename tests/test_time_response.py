@@ -446,3 +446,47 @@ def test_cli_sweep(capsys):
                      "--sweep", "pipe.length=1:3:3", "--json"]) == 0
     rows = json.loads(capsys.readouterr().out)
     assert [r["pipe.length"] for r in rows] == [1.0, 2.0, 3.0] and all(r["peak_theta_s"] > 0 for r in rows)
+
+
+# --- transmissibility (section 4.5) ------------------------------------------------------------
+
+#: a hundredfold viscosity makes the (linear) pipe damping dominate at small amplitude, so that the
+#: start transient dies out within the run
+VISCOUS = P.replace({"fluid.viscosity": 8.2})
+
+
+def test_small_amplitude_transmissibility_is_the_linearised_frequency_response():
+    from hpmodel import transmissibility as tr
+    s = system("IC-I", params=VISCOUS)
+    lin = s.linearise()
+    frequencies = [1.0, 3.0, 8.0]
+    rows = tr.transmissibility(s, frequencies, "vertical", amplitude=1e-6)
+    for f, row in zip(frequencies, rows):
+        w = 2 * math.pi * f
+        u = np.array([1, 1, 1j * w, 1j * w, 0])                  # in-phase road, unit amplitude
+        h = np.linalg.solve(1j * w * np.eye(8) - lin["A"], lin["B"] @ u)
+        assert row["settled"]
+        assert row["sprung"] == pytest.approx(abs(h[0]), rel=0.01)
+        assert row["unsprung"] == pytest.approx(abs(h[2]), rel=0.01)
+
+
+def test_roll_transmissibility_uses_the_suspension_track():
+    from hpmodel import transmissibility as tr
+    s = system("IC-I", params=VISCOUS)
+    lin = s.linearise()
+    w = 2 * math.pi * 2.0
+    u = np.array([1, -1, 1j * w, -1j * w, 0])                    # out of phase
+    h = np.linalg.solve(1j * w * np.eye(8) - lin["A"], lin["B"] @ u)
+    row = tr.transmissibility(s, [2.0], "roll", amplitude=1e-6)[0]
+    assert row["sprung"] == pytest.approx(2 * 0.8 * abs(h[1]), rel=0.01)    # T = 2 L_s, Table 3.1
+
+
+def test_transmissibility_bad_input_and_cli(capsys):
+    from hpmodel import transmissibility as tr
+    with pytest.raises(tr.TransmissibilityError, match="unknown mode"):
+        tr.transmissibility(system("UC"), [1.0], "pitch")
+    with pytest.raises(tr.TransmissibilityError, match="out of range"):
+        tr.transmissibility(system("UC"), [0.1], "vertical")
+    assert cli.main(["transmissibility", "--config", "IC-II", "--frequencies", "1,2", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert [r["frequency_hz"] for r in out["rows"]] == [1.0, 2.0] and out["rows"][0]["sprung"] > 1

@@ -1,0 +1,111 @@
+"""Displacement transmissibility of the roll-plane vehicle (section 4.5, Figs 4.10-4.15, Tables 4.1-4.4).
+
+Harmonic road input ``X_e sin(2 pi f t)`` under both tyres, in phase (vertical mode) or out of
+phase (roll mode), with ``X_e = 0.01 m``. For each frequency the nonlinear model is integrated
+(every frequency in one CasADi ``map`` call, :func:`hpmodel.simulation.sweep`) from the
+steady state of its linearisation at ``t = 0`` (so that lightly damped modes do not leave a start
+transient in the window; scaled down to strokes of ``START_STROKE``; a DAE, with damping valves,
+starts from rest, since its valve drops would have to start consistent), and the steady-state magnitude is taken as the amplitude of the
+response's fundamental, fitted over the last ``WINDOW`` seconds; section 4.5's transmissibilities
+are then
+
+* vertical: ``Z_xs = X_s / X_e``, ``Z_xu = X_u / X_e``;
+* roll: ``Z_theta_s = T theta_s / X_e``, ``Z_theta_u = T theta_u / X_e`` with the suspension track
+  ``T = 2 L_s``.
+
+``settled`` says whether the fundamental's amplitude over the two halves of the window agrees to
+2 %, i.e. whether the run reached its steady state.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from hpmodel import excitation, simulation, vehicle as hv
+
+MODES = {"vertical": ("in", "x_s", "x_u"), "roll": ("out", "theta_s", "theta_u")}
+#: largest strut stroke [m] of the linear start: near resonance a lightly damped linearisation
+#: predicts strokes the gas spring cannot make, so the start is scaled down to this
+START_STROKE = 0.03
+#: duration and steady-state window [s], output step [s]
+DURATION, WINDOW, STEP = 10.0, 4.0, 0.004
+#: the frequencies of section 4.5's figures [Hz]: 0.1 Hz apart up to 2 Hz, where the body modes
+#: lie (the roll resonances below the figures' 1 Hz start), 0.5 Hz apart above
+FREQUENCIES = np.concatenate([np.arange(0.5, 1.95, 0.1), np.arange(2.0, 15.01, 0.5)])
+
+
+class TransmissibilityError(ValueError):
+    """Frequencies or a mode that cannot be evaluated."""
+
+
+def _fundamental(time: np.ndarray, y: np.ndarray, frequency: float) -> float:
+    """Amplitude of the component of ``y`` at ``frequency`` (least squares with an offset)."""
+    w = 2 * math.pi * frequency
+    basis = np.column_stack([np.sin(w * time), np.cos(w * time), np.ones_like(time)])
+    (a, b, _), *_ = np.linalg.lstsq(basis, y, rcond=None)
+    return float(math.hypot(a, b))
+
+
+def transmissibility(system: hv.VehicleSystem, frequencies, mode: str = "vertical", amplitude: float = 0.01,
+                     threads: int = 2) -> list[dict]:
+    """Sprung and unsprung transmissibility at each frequency [Hz] (module docstring).
+
+    Returns rows with ``frequency_hz``, ``sprung``, ``unsprung`` and ``settled``.
+    """
+    if mode not in MODES:
+        raise TransmissibilityError(f"unknown mode {mode!r}; valid: {', '.join(MODES)}")
+    f = np.atleast_1d(np.asarray(frequencies, dtype=float))
+    if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f < 2 / WINDOW) or np.any(f > 50):
+        raise TransmissibilityError(f"frequencies {f.tolist()} are out of range: valid range is "
+                                    f"[{2 / WINDOW}, 50] Hz (two periods in the {WINDOW:g} s window)")
+    phase, sprung, unsprung = MODES[mode]
+    source = excitation.SweptHarmonic(amplitude, phase, highest=float(f.max()))
+    start = None if system.algebraic else _linear_start(system, f, amplitude, phase)
+    run = simulation.sweep(system, source, DURATION, {}, STEP, threads, excitation_values=f, start=start)
+    scale = 2 * system.params.vehicle.strut_half_track if mode == "roll" else 1.0
+    window = run.time >= DURATION - WINDOW
+    half = run.time >= DURATION - WINDOW / 2
+    rows = []
+    for i, fi in enumerate(f):
+        z = {}
+        for key, name in (("sprung", sprung), ("unsprung", unsprung)):
+            y = run.states[name][i]
+            z[key] = scale * _fundamental(run.time[window], y[window], fi) / amplitude
+            late = scale * _fundamental(run.time[half], y[half], fi) / amplitude
+            z[key + "_late"] = late
+        settled = all(abs(z[k + "_late"] - z[k]) <= 0.02 * max(z[k], 1e-12) for k in ("sprung", "unsprung"))
+        rows.append({"frequency_hz": float(fi), "sprung": z["sprung"], "unsprung": z["unsprung"],
+                     "settled": bool(settled)})
+    return rows
+
+
+def _linear_start(system: hv.VehicleSystem, frequencies: np.ndarray, amplitude: float, phase: str) -> np.ndarray:
+    """States at ``t = 0`` of the linearised system's steady response to ``X_e sin(2 pi f t)``:
+    ``Im(H(j w) U) X_e`` with ``U`` the input's complex amplitude (one row per frequency)."""
+    lin = system.linearise()
+    n = lin["A"].shape[0]
+    sign = 1.0 if phase == "in" else -1.0
+    half = system.params.vehicle.strut_half_track
+    rows = []
+    for f in frequencies:
+        w = 2 * math.pi * f
+        u = np.array([1.0, sign, 1j * w, sign * 1j * w, 0.0])
+        x = np.linalg.solve(1j * w * np.eye(n) - lin["A"], lin["B"] @ u).imag * amplitude
+        # strut strokes x_u - x_s -/+ L_s (theta_u - theta_s) (derive/vehicle.py), capped (START_STROKE)
+        stroke = max(abs(x[2] - x[0] - half * (x[3] - x[1])), abs(x[2] - x[0] + half * (x[3] - x[1])))
+        rows.append(x * min(1.0, START_STROKE / stroke) if stroke > 0 else x)
+    return np.array(rows) + system.equilibrium
+
+
+def peak_frequency(rows: list[dict], body: str) -> float:
+    """Frequency [Hz] of the largest ``body`` ("sprung" or "unsprung") transmissibility, refined by
+    a parabola through the largest value and its neighbours."""
+    f = np.array([r["frequency_hz"] for r in rows])
+    z = np.array([r[body] for r in rows])
+    i = int(np.argmax(z))
+    if 0 < i < len(z) - 1:
+        a, b, _ = np.polyfit(f[i - 1:i + 2], z[i - 1:i + 2], 2)
+        if a < 0:
+            return float(-b / (2 * a))
+    return float(f[i])

@@ -1,0 +1,57 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Displacement transmissibility (section 4.5, Figs 4.10 and 4.13, Tables 4.1-4.4)
+#
+# Harmonic road input of 0.01 m, in phase (vertical) and out of phase (roll), the nonlinear model
+# integrated for every frequency in one CasADi `map` call; the magnitude is the fundamental's
+# amplitude in the steady state. Published model solid, derived dashed.
+
+# %%
+import matplotlib.pyplot as plt
+
+from hpmodel import configs, simulation, transmissibility as tr, vehicle
+from hpmodel.params import Parameters
+
+p = Parameters()
+MODELS = ("published", "derived")
+curves = {}
+for mode, names in (("vertical", ("UC", "IC-I", "IC-IIa")), ("roll", ("UC", "UC-RB", "IC-I", "IC-II"))):
+    for name in names:
+        for m in MODELS:
+            try:
+                curves[(mode, name, m)] = tr.transmissibility(vehicle.VehicleSystem(configs.get(name), p, m),
+                                                              tr.FREQUENCIES, mode)
+            except simulation.SimulationError as err:    # the published IC-IIa (README, findings)
+                print(mode, name, m, err)
+
+# %%
+for mode, number in (("vertical", "4.10"), ("roll", "4.13")):
+    fig, axes = plt.subplots(1, 2, figsize=(13, 3.5))
+    for ax, body in zip(axes, ("sprung", "unsprung")):
+        for i, (key, rows) in enumerate((k, v) for k, v in curves.items() if k[0] == mode):
+            ax.plot([r["frequency_hz"] for r in rows], [r[body] for r in rows],
+                    "-" if key[2] == "published" else "--", color=f"C{i // 2}", label=f"{key[1]} {key[2]}")
+        ax.set(title=f"Fig {number}: {body} mass", xlabel="frequency [Hz]", ylabel=f"{mode} transmissibility")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    plt.show()
+
+# %% [markdown]
+# Frequencies of the peaks (Tables 4.1-4.4 give 1.2 / 1.0 Hz sprung and 4.5 / 4.2 Hz unsprung in
+# the vertical mode, 0.63-0.92 Hz sprung and 3.1-5.6 Hz unsprung in roll):
+
+# %%
+{key: (round(tr.peak_frequency(rows, "sprung"), 2), round(tr.peak_frequency(rows, "unsprung"), 2))
+ for key, rows in curves.items()}
