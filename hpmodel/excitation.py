@@ -43,6 +43,10 @@ def _positive(name: str, value: float, high: float = math.inf) -> float:
     return value
 
 
+def _phase_word(phase: str) -> str:
+    return "in" if phase == "in" else "out-of"
+
+
 def _phase(phase: str) -> float:
     if phase not in PHASES:
         raise ExcitationError(f"unknown phase {phase!r}; valid: {', '.join(PHASES)}")
@@ -162,7 +166,7 @@ class RoadPulse(Excitation):
 
     @property
     def label(self) -> str:
-        return f"{'in' if self.phase == 'in' else 'out-of'}-phase bump {self.height:g} m"
+        return f"{_phase_word(self.phase)}-phase bump {self.height:g} m"
 
 
 @dataclass(frozen=True)
@@ -178,8 +182,11 @@ class Harmonic(Excitation):
         _positive("harmonic amplitude [m]", self.amplitude, 1.0)
         _positive("harmonic frequency [Hz]", self.frequency, 1e3)
 
+    def _omega(self):
+        return 2 * math.pi * self.frequency
+
     def road(self, t):
-        w = 2 * math.pi * self.frequency
+        w = self._omega()
         x, xd = self.amplitude * ca.sin(w * t), self.amplitude * w * ca.cos(w * t)
         s = _phase(self.phase)
         return (x, s * x, xd, s * xd)
@@ -190,7 +197,7 @@ class Harmonic(Excitation):
 
     @property
     def label(self) -> str:
-        return f"{'in' if self.phase == 'in' else 'out-of'}-phase harmonic {self.amplitude:g} m at {self.frequency:g} Hz"
+        return f"{_phase_word(self.phase)}-phase harmonic {self.amplitude:g} m at {self.frequency:g} Hz"
 
 
 #: the frequency [Hz] of :class:`SweptHarmonic`, a parameter of the state equation
@@ -198,34 +205,18 @@ SWEPT_FREQUENCY = ca.SX.sym("f_e")
 
 
 @dataclass(frozen=True)
-class SweptHarmonic(Excitation):
-    """``X sin(2 pi f t)`` with the frequency ``f`` a parameter (:data:`SWEPT_FREQUENCY`), for
-    frequency sweeps (section 4.5); ``highest`` [Hz] bounds it and so sets the maximum step."""
-
-    amplitude: float = 0.01
-    phase: str = "in"
-    highest: float = 15.0
+class SweptHarmonic(Harmonic):
+    """:class:`Harmonic` with its frequency the parameter :data:`SWEPT_FREQUENCY`, for frequency
+    sweeps (section 4.5); ``frequency`` is the highest one swept, which sets the maximum step."""
 
     symbols = (SWEPT_FREQUENCY,)
 
-    def __post_init__(self):
-        _phase(self.phase)
-        _positive("harmonic amplitude [m]", self.amplitude, 1.0)
-        _positive("highest frequency [Hz]", self.highest, 1e3)
-
-    def road(self, t):
-        w = 2 * math.pi * SWEPT_FREQUENCY
-        x, xd = self.amplitude * ca.sin(w * t), self.amplitude * w * ca.cos(w * t)
-        s = _phase(self.phase)
-        return (x, s * x, xd, s * xd)
-
-    @property
-    def shortest_feature(self) -> float:
-        return 1.0 / self.highest
+    def _omega(self):
+        return 2 * math.pi * SWEPT_FREQUENCY
 
     @property
     def label(self) -> str:
-        return f"{'in' if self.phase == 'in' else 'out-of'}-phase harmonic {self.amplitude:g} m, swept frequency"
+        return f"{_phase_word(self.phase)}-phase harmonic {self.amplitude:g} m, swept up to {self.frequency:g} Hz"
 
 
 @dataclass(frozen=True)

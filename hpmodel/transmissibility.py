@@ -60,7 +60,7 @@ def transmissibility(system: hv.VehicleSystem, frequencies, mode: str = "vertica
         raise TransmissibilityError(f"frequencies {f.tolist()} are out of range: valid range is "
                                     f"[{2 / WINDOW}, 50] Hz (two periods in the {WINDOW:g} s window)")
     phase, sprung, unsprung = MODES[mode]
-    source = excitation.SweptHarmonic(amplitude, phase, highest=float(f.max()))
+    source = excitation.SweptHarmonic(amplitude, float(f.max()), phase)
     start = None if system.algebraic else _linear_start(system, f, amplitude, phase)
     run = simulation.sweep(system, source, DURATION, {}, STEP, threads, excitation_values=f, start=start)
     scale = 2 * system.params.vehicle.strut_half_track if mode == "roll" else 1.0
