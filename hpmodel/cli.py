@@ -253,7 +253,8 @@ def _sweep(args, system, source) -> list[dict]:
 
 def cmd_transmissibility(args) -> object:
     system = vehicle.VehicleSystem(configs.get(args.config), _parameters(args), args.model, _valve(args))
-    frequencies = damping.parse_velocities(args.frequencies) if args.frequencies else transmissibility.FREQUENCIES
+    frequencies = (damping.parse_velocities(args.frequencies, "frequency") if args.frequencies
+                   else transmissibility.FREQUENCIES)
     rows = transmissibility.transmissibility(system, frequencies, args.mode, args.amplitude)
     if args.plot:
         _plot(args.plot, [r["frequency_hz"] for r in rows], {k: [r[k] for r in rows] for k in ("sprung", "unsprung")},

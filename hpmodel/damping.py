@@ -90,19 +90,20 @@ def roll_moment(config: Configuration, params: Parameters, model: str, roll_velo
     return rows
 
 
-def parse_velocities(text: str) -> np.ndarray:
-    """Velocities from ``"v1,v2,..."`` or ``"START:STOP:N"`` (START < STOP, N >= 2)."""
+def parse_velocities(text: str, name: str = "velocity") -> np.ndarray:
+    """Values (velocities, or what ``name`` says) from ``"v1,v2,..."`` or ``"START:STOP:N"``
+    (START < STOP, N >= 2)."""
     try:
         if ":" in text:
             start, stop, count = text.split(":")
             start, stop, count = float(start), float(stop), int(count)
             if not start < stop:
-                raise DampingInputError(f"velocity range {text!r}: START must be below STOP")
+                raise DampingInputError(f"{name} range {text!r}: START must be below STOP")
             if count < 2:
-                raise DampingInputError(f"velocity range {text!r}: N must be at least 2")
+                raise DampingInputError(f"{name} range {text!r}: N must be at least 2")
             return np.linspace(start, stop, count)
-        return _check_velocities([float(v) for v in text.split(",")])
+        return _check_velocities([float(v) for v in text.split(",")], name)
     except ValueError as err:
         if isinstance(err, DampingInputError):
             raise
-        raise DampingInputError(f"velocities {text!r}: use V1,V2,... or START:STOP:N") from None
+        raise DampingInputError(f"{name} values {text!r}: use V1,V2,... or START:STOP:N") from None

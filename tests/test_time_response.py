@@ -487,6 +487,8 @@ def test_transmissibility_bad_input_and_cli(capsys):
         tr.transmissibility(system("UC"), [1.0], "pitch")
     with pytest.raises(tr.TransmissibilityError, match="out of range"):
         tr.transmissibility(system("UC"), [0.1], "vertical")
+    assert cli.main(["transmissibility", "--config", "UC", "--frequencies", "fast"]) == 2
+    assert "frequency values 'fast': use V1,V2,... or START:STOP:N" in capsys.readouterr().err
     assert cli.main(["transmissibility", "--config", "IC-II", "--frequencies", "1,2", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert [r["frequency_hz"] for r in out["rows"]] == [1.0, 2.0] and out["rows"][0]["sprung"] > 1
