@@ -117,8 +117,7 @@ def settling_time(time: np.ndarray, y: np.ndarray, band: float = 0.02) -> float 
     if np.max(np.abs(y)) < 1e-12:
         return 0.0
     final = y[-1]
-    spread = band * np.max(np.abs(y - final)) if np.any(y != final) else 0.0
-    outside = np.flatnonzero(np.abs(y - final) > max(spread, band * np.max(np.abs(y))))
+    outside = np.flatnonzero(np.abs(y - final) > band * max(np.max(np.abs(y - final)), np.max(np.abs(y))))
     if not outside.size:
         return 0.0
     if outside[-1] >= len(y) - 1:
@@ -135,6 +134,17 @@ def _check(duration: float, output_step: float, rtol: float, atol: float):
     for name, tol in (("rtol", rtol), ("atol", atol)):
         if not (math.isfinite(tol) and 0 < tol < 1):
             raise SimulationError(f"{name} = {tol!r} is out of range: valid range is (0, 1)")
+
+
+def _grid(duration: float, output_step: float) -> tuple[int, np.ndarray]:
+    """Number of output steps and the output times, from 0."""
+    n_out = int(round(duration / output_step))
+    return n_out, np.linspace(0.0, n_out * output_step, n_out + 1)
+
+
+def _default_max_step(excitation: Excitation, duration: float, output_step: float) -> float:
+    """``STEP_FRACTION`` of the input's shortest feature, at most 100 output steps and the duration."""
+    return min(STEP_FRACTION * excitation.shortest_feature, 100 * output_step, duration)
 
 
 def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, output_step: float = 1e-3,
@@ -156,11 +166,10 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
         raise SimulationError(f"{excitation.label}: an excitation with symbolic parameters is swept (sweep), "
                               "not simulated")
     if max_step is None:
-        max_step = min(STEP_FRACTION * excitation.shortest_feature, 100 * output_step, duration)
+        max_step = _default_max_step(excitation, duration, output_step)
     if not (math.isfinite(max_step) and max_step > 0):
         raise SimulationError(f"max_step = {max_step!r} s is out of range: valid range is (0, inf)")
-    n_out = int(round(duration / output_step))
-    time = np.linspace(0.0, n_out * output_step, n_out + 1)
+    n_out, time = _grid(duration, output_step)
     whole, solver = _integrator(system, excitation, n_out, output_step, rtol, atol, max_step)
     scale = np.array(system.scale)
     x0, z0 = system.equilibrium / scale, np.zeros(len(system.algebraic))
@@ -247,9 +256,8 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
     if not (isinstance(threads, int) and 1 <= threads <= 64):
         raise SimulationError(f"threads = {threads!r} is out of range: valid range is [1, 64]")
     swept = _swept(system, names)
-    n_out = int(round(duration / output_step))
-    time = np.linspace(0.0, n_out * output_step, n_out + 1)
-    max_step = min(STEP_FRACTION * excitation.shortest_feature, 100 * output_step, duration)
+    n_out, time = _grid(duration, output_step)
+    max_step = _default_max_step(excitation, duration, output_step)
     one, solver = _integrator(swept, excitation, n_out, output_step, rtol, atol, max_step)
     many = _threaded(one, len(designs), threads)
     scale = np.array(swept.scale)
@@ -375,22 +383,25 @@ def _range_check(time, states, volumes) -> tuple[int | None, str]:
         i = int(np.flatnonzero(low < hv.MIN_VOLUME_FRACTION)[0])
         k = min(fractions, key=lambda name: fractions[name][i])
         side = "left" if k.endswith("l") else "right"
-        what = "the gas volume" if k[2] == "4" else f"the oil volume of chamber {k[2]}"
-        events.append((i, f"{what} of the {side} strut fell to {volumes[k][i]:.4g} m^3 ({fractions[k][i]:.1%} of "
+        events.append((i, f"{_volume_label(k)} fell to {volumes[k][i]:.4g} m^3 ({fractions[k][i]:.1%} of "
                           f"its static {volumes[k][0]:.4g} m^3) at t = {time[i]:.4g} s, stroke "
                           f"{volumes['x_' + side[0]][i]:.4g} m: beyond the strut's range (the model has no "
                           f"bump stops; valid: volumes above {hv.MIN_VOLUME_FRACTION:.0%} of static)"))
     return min(events) if events else (None, "")
 
 
+def _volume_label(name: str) -> str:
+    """``"V_4l"`` -> "the gas volume of the left strut", ``"V_2r"`` -> "the oil volume of chamber 2 of ..."."""
+    what = "the gas volume" if name[2] == "4" else f"the oil volume of chamber {name[2]}"
+    return f"{what} of the {'left' if name.endswith('l') else 'right'} strut"
+
+
 def _smallest_volume(series: dict[str, np.ndarray]) -> str:
     """Which gas or oil volume is smallest, relative to static, at the last recorded point."""
-    names = [k for k in series if k.startswith("V_")]
-    fractions = {k: series[k][-1] / series[k][0] for k in names}
+    fractions = {k: v[-1] / v[0] for k, v in series.items() if k.startswith("V_")}
     k = min(fractions, key=fractions.get)
-    what = "gas" if k[2] == "4" else f"chamber {k[2]} oil"
-    return (f"at the last good point (t shown above) the smallest volume is the {what} of the "
-            f"{'left' if k.endswith('l') else 'right'} strut, {fractions[k]:.1%} of static")
+    return (f"at the last good point (t shown above) the smallest volume is {_volume_label(k)}, "
+            f"{fractions[k]:.1%} of static")
 
 
 #: what the SUNDIALS return flags mean for this model

@@ -61,7 +61,7 @@ def transmissibility(system: hv.VehicleSystem, frequencies, mode: str = "vertica
                                     f"[{2 / WINDOW}, 50] Hz (two periods in the {WINDOW:g} s window)")
     phase, sprung, unsprung = MODES[mode]
     source = excitation.SweptHarmonic(amplitude, float(f.max()), phase)
-    start = None if system.algebraic else _linear_start(system, f, amplitude, phase)
+    start = None if system.algebraic else _linear_start(system, source, f, amplitude, phase)
     run = simulation.sweep(system, source, DURATION, {}, STEP, threads, excitation_values=f, start=start)
     scale = 2 * system.params.vehicle.strut_half_track if mode == "roll" else 1.0
     window = run.time >= DURATION - WINDOW
@@ -80,20 +80,22 @@ def transmissibility(system: hv.VehicleSystem, frequencies, mode: str = "vertica
     return rows
 
 
-def _linear_start(system: hv.VehicleSystem, frequencies: np.ndarray, amplitude: float, phase: str) -> np.ndarray:
+def _linear_start(system: hv.VehicleSystem, source: excitation.Excitation, frequencies: np.ndarray,
+                  amplitude: float, phase: str) -> np.ndarray:
     """States at ``t = 0`` of the linearised system's steady response to ``X_e sin(2 pi f t)``:
     ``Im(H(j w) U) X_e`` with ``U`` the input's complex amplitude (one row per frequency)."""
     lin = system.linearise()
     n = lin["A"].shape[0]
     sign = 1.0 if phase == "in" else -1.0
-    half = system.params.vehicle.strut_half_track
+    functions = system.functions(source)
+    # the strut compressions are affine in the states: their rows of the volumes map
+    strokes = functions.volumes[1][[functions.volume_names.index(k) for k in ("x_l", "x_r")]]
     rows = []
     for f in frequencies:
         w = 2 * math.pi * f
         u = np.array([1.0, sign, 1j * w, sign * 1j * w, 0.0])
         x = np.linalg.solve(1j * w * np.eye(n) - lin["A"], lin["B"] @ u).imag * amplitude
-        # strut strokes x_u - x_s -/+ L_s (theta_u - theta_s) (derive/vehicle.py), capped (START_STROKE)
-        stroke = max(abs(x[2] - x[0] - half * (x[3] - x[1])), abs(x[2] - x[0] + half * (x[3] - x[1])))
+        stroke = np.max(np.abs(strokes @ x))
         rows.append(x * min(1.0, START_STROKE / stroke) if stroke > 0 else x)
     return np.array(rows) + system.equilibrium
 

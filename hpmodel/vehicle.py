@@ -360,11 +360,13 @@ class VehicleSystem:
             raise hm.ModelError(f"{self.config.name} ({self.model}): static equilibrium is not finite: {root}")
         return np.concatenate([root, np.zeros(4)])
 
+    @functools.lru_cache(maxsize=32)
     def linearise(self) -> dict:
         """State matrix ``A = df/dX`` and input matrix ``B = df/du`` at :attr:`equilibrium`,
         ``u = (x_ol, x_or, x_ol', x_or', a_y)``, with the modes' frequencies and damping ratios.
 
-        With a damping valve the valve drops are eliminated (``dZ/dX = -g_Z^-1 g_X``).
+        With a damping valve the valve drops are eliminated (``dZ/dX = -g_Z^-1 g_X``). Cached per
+        system (equal systems share it): treat the result as read-only.
         """
         e = self.expressions
         u = ca.vertcat(e["excitation"]["road"], e["excitation"]["a_y"])
