@@ -237,15 +237,12 @@ def cmd_simulate(args) -> object:
 
 
 def _sweep(args, system, source) -> list[dict]:
-    """``--sweep NAME=START:STOP:N``: peaks of the states for N designs (casadi map, threads)."""
+    """``--sweep NAME=START:STOP:N`` (or ``NAME=V1,V2,...``): peaks of the states for each design
+    (casadi map, threads)."""
     name, sep, grid = args.sweep.partition("=")
-    try:
-        start, stop, count = grid.split(":")
-        values = np.linspace(float(start), float(stop), int(count))
-    except ValueError:
-        raise UsageError(f"--sweep {args.sweep!r}: use NAME=START:STOP:N") from None
-    if not sep or int(count) < 1:
-        raise UsageError(f"--sweep {args.sweep!r}: use NAME=START:STOP:N with N >= 1")
+    if not sep:
+        raise UsageError(f"--sweep {args.sweep!r}: use NAME=START:STOP:N")
+    values = damping.parse_velocities(grid, name)
     result = simulation.sweep(system, source, args.duration, {name: values}, max(args.output_step, 1e-3))
     peaks = {k: result.peak(k) for k in ("theta_s", "thetad_s", "x_s", "xd_s", "theta_u")}
     return [{name: float(v), **{f"peak_{k}": float(peaks[k][i]) for k in peaks}} for i, v in enumerate(values)]
@@ -349,7 +346,7 @@ def parser() -> argparse.ArgumentParser:
     t.add_argument("--one-strut-per-side", action="store_true",
                    help="apply one strut's force per side instead of N_u struts'")
     t.add_argument("--no-gravity-roll", action="store_true", help="drop eq 2.5's m_s h_2 g theta_s term")
-    t.add_argument("--sweep", metavar="NAME=START:STOP:N",
+    t.add_argument("--sweep", metavar="NAME=START:STOP:N|NAME=V1,V2,...",
                    help=f"peak responses of N designs, NAME one of {', '.join(fitting.FITTABLE)} (no valves)")
     t.add_argument("--out", help="write the time series to this CSV (or .parquet, with pyarrow)")
     t.add_argument("--plot", help="write a PNG of the main responses")

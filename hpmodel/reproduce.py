@@ -345,16 +345,18 @@ def valve_figures(out: Path, p: Parameters) -> list[str]:
 TIME_DURATION, TIME_STEP = 5.0, 0.005
 TIME_EXCITATIONS = {"lateral": excitation.LateralStep(), "in": excitation.RoadPulse("in"),
                     "out": excitation.RoadPulse("out")}
-#: figure -> (excitation, series, unit scale, axis label)
+#: figure -> (excitation, series, axis label)
 TIME_FIGURES = {
-    "fig_4_3": ("lateral", "theta_s", 1.0, "sprung roll angle [rad]"),
-    "fig_4_4": ("lateral", "thetad_s", 1.0, "sprung roll rate [rad/s]"),
-    "fig_4_5": ("lateral", "theta_u", 1.0, "unsprung roll angle [rad]"),
-    "fig_4_6": ("in", "x_s", 1.0, "sprung bounce [m]"),
-    "fig_4_7": ("in", "xdd_s", 1.0, "sprung vertical acceleration [m/s^2]"),
-    "fig_4_8": ("out", "theta_s", 1.0, "sprung roll angle [rad]"),
-    "fig_4_9": ("out", "thetadd_s", 1.0, "sprung roll acceleration [rad/s^2]"),
+    "fig_4_3": ("lateral", "theta_s", "sprung roll angle [rad]"),
+    "fig_4_4": ("lateral", "thetad_s", "sprung roll rate [rad/s]"),
+    "fig_4_5": ("lateral", "theta_u", "unsprung roll angle [rad]"),
+    "fig_4_6": ("in", "x_s", "sprung bounce [m]"),
+    "fig_4_7": ("in", "xdd_s", "sprung vertical acceleration [m/s^2]"),
+    "fig_4_8": ("out", "theta_s", "sprung roll angle [rad]"),
+    "fig_4_9": ("out", "thetadd_s", "sprung roll acceleration [rad/s^2]"),
 }
+#: output times of the chapter-4 runs [s]
+TIME_GRID = np.arange(0.0, TIME_DURATION + TIME_STEP / 2, TIME_STEP)
 
 
 #: the valves of Figs 4.3-4.9 (a), (b), (c)
@@ -435,9 +437,7 @@ def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], li
                 readings.append(Check(f"roll frequency, {n}, {tag}", "section 4.3.1", freq,
                                       _frequency(p, n, "published", a), _frequency(p, n, "derived", a), tol * freq, "Hz"))
     names = []
-    for fig, (kind, key, scale, ylabel) in TIME_FIGURES.items():
-        t = np.arange(0.0, TIME_DURATION + TIME_STEP / 2, TIME_STEP)
-
+    for fig, (kind, key, ylabel) in TIME_FIGURES.items():
         def series(n, m, v):
             r = runs[(n, m, v, kind)]
             return None if r is None else r[key]
@@ -446,8 +446,8 @@ def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], li
                                              if (n, "derived", v, kind) in runs}
                   for letter, v in zip("abc", TIME_VALVES)}
         exc = TIME_EXCITATIONS[kind].label
-        _figure(out, fig, f"Fig {fig[4:].replace('_', '.')}: {ylabel.split(' [')[0]}, {exc}", "time [s]", ylabel, t,
-                panels, scale=scale)
+        _figure(out, fig, f"Fig {fig[4:].replace('_', '.')}: {ylabel.split(' [')[0]}, {exc}", "time [s]", ylabel,
+                TIME_GRID, panels, scale=1.0)
         names.append(fig)
     names.append(compressible_figure(out, p))
     return {"Section 4.3.1 (lateral step)": step, "Section 4.3.2 (bumps)": bumps,
@@ -456,7 +456,6 @@ def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], li
 
 def compressible_figure(out: Path, p: Parameters) -> str:
     """Fig 4.8 with compressible struts (derived model): incompressible, E = 7e8 and 7e7 Pa."""
-    t = np.arange(0.0, TIME_DURATION + TIME_STEP / 2, TIME_STEP)
 
     def roll(name, modulus):
         system = vehicle.VehicleSystem(configs.get(name), p if modulus is None else p.replace(
@@ -468,7 +467,7 @@ def compressible_figure(out: Path, p: Parameters) -> str:
                      for label, e in (("incompressible", None), ("E = 7e8 Pa", 7e8), ("E = 7e7 Pa", 7e7))}
               for name in ("IC-I", "IC-IIa")}
     _figure(out, "fig_4_8_compressible", "Fig 4.8 with compressible struts (derived model, eqs 2.33-2.40)",
-            "time [s]", "sprung roll angle [rad]", t, panels, scale=1.0)
+            "time [s]", "sprung roll angle [rad]", TIME_GRID, panels, scale=1.0)
     return "fig_4_8_compressible"
 
 
@@ -560,17 +559,13 @@ def reproduce(out: Path, params: Parameters | None = None) -> dict:
     checks["Section 3.5 text"] = roll_moment_check(p)
     checks["Table 3.6"], valve = table_3_6(p)
     checks["Sections 3.4.2 and 3.5 text (valve)"] = valve_text_checks(p)
-    for name, group in checks.items():
-        stem = name.lower().replace(" ", "_").replace(".", "_").replace("(", "").replace(")", "")
-        _write_csv(out / f"{stem}.csv", list(group[0].as_dict()), [list(c.as_dict().values()) for c in group])
     chapter4, time_names = time_responses(out, p)
     checks.update(chapter4)
     checks["Section 4.5 (transmissibility)"], transmissibility_names = transmissibility_checks(out, p)
-    time_names += transmissibility_names
-    for name, group in {**chapter4, "Section 4.5 (transmissibility)": checks["Section 4.5 (transmissibility)"]}.items():
+    for name, group in checks.items():
         stem = name.lower().replace(" ", "_").replace(".", "_").replace("(", "").replace(")", "").replace(",", "")
         _write_csv(out / f"{stem}.csv", list(group[0].as_dict()), [list(c.as_dict().values()) for c in group])
-    names = figures(out, p) + damping_figures(out, p) + valve_figures(out, p) + time_names
+    names = figures(out, p) + damping_figures(out, p) + valve_figures(out, p) + time_names + transmissibility_names
     (out / "report.md").write_text(_report(checks, names, pipe, valve))
     summary = {
         "out": str(out),
