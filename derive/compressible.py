@@ -3,7 +3,13 @@
 The same layouts as :mod:`derive.struts`, without its incompressible shortcut. For every oil
 chamber ``c`` of each strut, continuity with bulk modulus ``E`` (eqs 2.33-2.34 generalised):
 
-``(V_c / E) dP_c/dt = sum Q_in - sum Q_out - dV_c/dt``,
+``(V_c / beta(P_c)) dP_c/dt = sum Q_in - sum Q_out - dV_c/dt``,
+
+with ``beta`` the effective bulk modulus of the aerated oil (:mod:`derive.fluid`; ``E`` exactly when
+the entrained-air fraction ``alpha_0`` is zero, the thesis' constant-``E`` oil). With air the
+modulus falls as ``n_a (P_c - p_v)`` near the vapour pressure ``p_v``, so ``P_c - p_v`` can only
+decay towards zero: no chamber reaches the floor, and an implicit (BDF) step keeps the sign of
+``P_c - p_v``, since the rate is proportional to it there.
 
 with ``V_1 = A_1 (x_10 - x)``, ``V_3 = A_3 (x_30 + x)``, ``V_2 = V_20 + A_FP y`` and each pipe's
 oil volume split equally between the chambers it joins. Each restriction's flow follows from its
@@ -11,10 +17,14 @@ pressure drop: the orifices through the regularised inverse of eq 2.8 (:func:`la
 with ``p_eps``), the pipes through eq 2.18. The floating piston (eqs 2.40, 2.46) moves ``y`` into
 the gas under ``m_f y'' = (P_2 - P_4) A_FP - F_c tanh(y' / v_f)``, with the polytropic gas of
 eq 2.10, ``P_4 = P_40 V_40^n / (V_40 - A_FP y)^n``; its weight (``m_f g / A_FP``, about 2 kPa) is
-left out so that the static state is ``P_c = P_40``, ``y = 0`` at ``x = 0``. The strut force is
+left out so that the static state is ``P_c = P_40``, ``y = 0`` at ``x = 0``. Beyond the thesis, the
+piston meets a stop (:func:`laws.end_stop_force`, stiffness ``k_f``, engagement ``l_f``, damping ``c_f``)
+when chamber 2 holds the fraction ``f_f`` of its oil: from there chamber 2 is no longer held at the
+gas pressure and can fall towards the vapour pressure, instead of emptying (``k_f = c_f = 0``: no stop,
+the thesis' piston). The strut force is
 ``F = P_1 A_1 - P_3 A_3 - P_40 A_e``, as in the incompressible derivation.
 
-As ``E -> oo`` and ``m_f, F_c -> 0`` the pressures follow the incompressible model.
+As ``E -> oo`` (with ``alpha_0 = 0``) and ``m_f, F_c -> 0`` the pressures follow the incompressible model.
 """
 from __future__ import annotations
 
@@ -23,9 +33,9 @@ from functools import cache
 
 import sympy as sp
 
-from derive import laws, struts
+from derive import fluid, laws, struts
 from derive.symbols import (
-    A_1, A_3, A_FP, C_d, D, E, F_c, J, L_p, P_1l, P_1r, P_2l, P_2r, P_3l, P_3r, P_40, V_2, V_40, m_f, mu,
+    A_1, A_3, A_FP, C_d, D, F_c, J, L_p, c_f, f_f, k_f, l_f, P_1l, P_1r, P_2l, P_2r, P_3l, P_3r, P_40, V_2, V_40, m_f, mu,
     n, p_eps, rho, v_f, x_10, x_30, y_l, y_r, yd_l, yd_r,
 )
 
@@ -48,6 +58,7 @@ class CompressiblePair:
     oil_volume: dict[tuple[str, str], sp.Expr]  # (chamber, side) -> oil volume [m^3]
     flows: dict[str, sp.Expr]           # restriction -> flow [m^3/s]
     dissipation: sp.Expr                # sum dp Q [W]
+    seat: dict[str, sp.Expr]            # side -> force of the floating piston's stop [N]
 
 
 def _pipe_volume():
@@ -66,7 +77,7 @@ def derive(layout: str) -> CompressiblePair:
             flows[r.name] = dp / laws.pipe_resistance(D, L_p, mu) * J
         drops[r.name] = dp
     rates, oil_volume = {}, {}
-    gas_volume, gas_pressure, force = {}, {}, {}
+    gas_volume, gas_pressure, force, seats = {}, {}, {}, {}
     for s in struts.SIDES:
         x, v = struts.POSITION[s], struts.VELOCITY[s]
         y, yd = TRAVEL[s], TRAVEL_RATE[s]
@@ -79,9 +90,11 @@ def derive(layout: str) -> CompressiblePair:
             inflow = sum((flows[r.name] for r in restrictions if r.downstream == (c, s)), sp.S.Zero)
             outflow = sum((flows[r.name] for r in restrictions if r.upstream == (c, s)), sp.S.Zero)
             oil_volume[(c, s)] = volume[c] + pipes * _pipe_volume() / 2
-            rates[PRESSURES[(c, s)]] = E / oil_volume[(c, s)] * (inflow - outflow - change[c])
+            modulus = fluid.bulk_modulus(PRESSURES[(c, s)])
+            rates[PRESSURES[(c, s)]] = modulus / oil_volume[(c, s)] * (inflow - outflow - change[c])
         rates[y] = yd
-        rates[yd] = ((PRESSURES[("2", s)] - gas_pressure[s]) * A_FP - laws.seal_friction(yd, F_c, v_f)) / m_f
+        seats[s] = laws.end_stop_force(-y, -yd, (1 - f_f) * V_2 / A_FP, k_f, l_f, c_f)
+        rates[yd] = ((PRESSURES[("2", s)] - gas_pressure[s]) * A_FP - laws.seal_friction(yd, F_c, v_f) + seats[s]) / m_f
         force[s] = PRESSURES[("1", s)] * A_1 - PRESSURES[("3", s)] * A_3 - P_40 * (A_1 - A_3)
     return CompressiblePair(rates, force, gas_pressure, gas_volume, oil_volume, flows,
-                            sum(drops[k] * flows[k] for k in flows))
+                            sum(drops[k] * flows[k] for k in flows), seats)

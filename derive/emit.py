@@ -108,6 +108,9 @@ class CasadiPrinter(PythonCodePrinter):
     def _print_Min(self, expr):
         return self._fold(expr, "ca.fmin")
 
+    def _print_Max(self, expr):
+        return self._fold(expr, "ca.fmax")
+
     def _print_Pi(self, expr):
         return "ca.pi"
 

@@ -10,10 +10,14 @@
 * ``compressible_rate_type_<t>(p, x, P_4)``: compressible vertical rate and the
   residual whose root is the gas pressure (eqs 2.70, 2.73, 2.79);
 * derived only: ``compressible_<layout>(x, v, s, p)``: the compressible strut pair for the time
-  domain, chamber pressures and floating pistons as states (``derive/compressible.py``).
+  domain, chamber pressures and floating pistons as states (``derive/compressible.py``), with
+  aerated oil (``derive/fluid.py``);
+* derived only: ``cavitating_<layout>(x, v, w, Q, p)``: residuals of the incompressible pair whose
+  chambers cannot fall below the vapour pressure (``derive/cavitation.py``).
 
-``generated/common.py`` holds what both models share: the damping valve (eq 3.6) and the
-roll-plane vehicle (``suspension_motion``, ``vehicle_dynamics``, eqs 2.1-2.5 as derived);
+``generated/common.py`` holds what both models share: the damping valve (eq 3.6), the
+roll-plane vehicle (``suspension_motion``, ``vehicle_dynamics``, eqs 2.1-2.5 as derived), its
+``tyres`` (linear, or with lift-off), the ``end_stops`` and the aerated oil's ``fluid_properties``;
 ``generated/errata.py`` holds the errata report as data; ``docs/errata.md``
 renders it.
 """
@@ -24,12 +28,13 @@ from pathlib import Path
 
 import sympy as sp
 
-from derive import closed_form, compressible as comp, errata, laws, published, struts, vehicle
+from derive import cavitation, closed_form, compressible as comp, errata, fluid, laws, published, struts, vehicle
 from derive.emit import SymbolicFunction, emit_module, input_port, output_port, stamp
 from derive.symbols import (
     A_1, A_3, A_12, A_13, A_FP, A_e, C_d, D, D_v, E, G_v, J, L_p, L_s, N_u, P_4, P_40, P_C, P_a, P_ch, P_cl,
     Q, V_2, V_40, V_C, W, K_v, L_1, L_2, d_v, dp, eps_v, g, mu, n, omega, rho, theta, v_l, v_r, x, x_0,
     x_l, x_r, C_t, I_s, I_u, K_e, K_t, L_t, a_y, h_2, m_s, m_u, F_c, m_f, p_eps, v_f, x_10, x_30,
+    alpha_0, n_a, p_v, eps_c, k_c, x_b, x_rb, k_b, l_b, c_b, W_t, w_t, P_oil, rho_a, k_f, l_f, c_f, f_f,
 )
 
 FORCE_PARAMETERS = (A_1, A_3, A_FP, A_12, A_13, P_40, V_40, P_a, n, rho, C_d, mu, L_p, D, J)
@@ -39,7 +44,10 @@ LOAD_PARAMETERS = (W, P_C, V_C, A_1, A_3, A_FP, n, P_a)
 COMPRESSIBLE_PARAMETERS = (A_1, A_3, A_FP, n, P_40, V_40, V_2, E)
 VEHICLE_PARAMETERS = (m_s, I_s, m_u, I_u, K_t, C_t, L_s, L_t, h_2, K_e, g)
 CHAMBER_PARAMETERS = (A_1, A_3, A_FP, A_12, A_13, P_40, V_40, n, rho, C_d, mu, L_p, D, J, E, V_2, x_10, x_30,
-                      m_f, F_c, v_f, p_eps)
+                      m_f, F_c, v_f, p_eps, alpha_0, n_a, p_v, P_a, k_f, l_f, c_f, f_f)
+CAVITATION_PARAMETERS = FORCE_PARAMETERS + (p_v, eps_c, k_c)
+STOP_PARAMETERS = (x_b, x_rb, k_b, l_b, c_b)
+TYRE_PARAMETERS = (K_t, C_t, L_t, W_t, w_t)
 MODELS = ("derived", "published")
 STRUT_TYPES = {"i": A_1 - A_3, "ii": A_1}
 
@@ -121,19 +129,88 @@ def suspension_motion() -> SymbolicFunction:
 
 
 def vehicle_dynamics() -> SymbolicFunction:
-    """Accelerations of the 4-DOF roll-plane vehicle (derived eqs 2.1-2.5, :mod:`derive.vehicle`)."""
-    acc = vehicle.equations()
+    """Accelerations of the 4-DOF roll-plane vehicle (derived eqs 2.1-2.5, :mod:`derive.vehicle`)
+    under given side and tyre forces (the tyre law is chosen by the runtime: :func:`tyres`)."""
+    acc = vehicle.equations(tyre_inputs=True)
     return SymbolicFunction(
         "vehicle_dynamics", "Accelerations of the roll-plane vehicle (eqs 2.1-2.5 as derived), energies.",
         _vehicle_ports() + (
             input_port("road", vehicle.ROAD, "road inputs under the tyres and their rates"),
             input_port("F", vehicle.SIDE_FORCES, "suspension force of each side"),
+            input_port("F_t", vehicle.TYRE_FORCES, "tyre forces, up on the unsprung mass, minus static load"),
             input_port("a_y", (a_y,), "lateral acceleration"),
             input_port("p", VEHICLE_PARAMETERS, "vehicle parameters")),
         (output_port("qdd", {f"{q.name}_dd": acc[q] for q in vehicle.COORDINATES}, "SI", "accelerations"),
-         output_port("energy", vehicle.energies(), "J", "kinetic, tyre, bar and gravity-term energies"),
-         output_port("tyre_force", {f"F_t{s}": vehicle.tyre_force(s) for s in struts.SIDES}, "N",
-                     "dynamic tyre forces (up on the unsprung mass)")))
+         output_port("energy", vehicle.energies(), "J", "kinetic, tyre, bar and gravity-term energies")))
+
+
+def tyres() -> SymbolicFunction:
+    """Tyre forces of the roll-plane vehicle: the thesis' linear tyres and tyres that cannot pull."""
+    sides = struts.SIDES
+    return SymbolicFunction(
+        "tyres", "Tyre forces (up on the unsprung mass, minus static load): linear (thesis) and with lift-off.",
+        _vehicle_ports() + (input_port("road", vehicle.ROAD, "road inputs under the tyres and their rates"),
+                            input_port("p", TYRE_PARAMETERS, "tyre parameters and static load")),
+        (output_port("linear", {f"F_t{s}": vehicle.tyre_force(s) for s in sides}, "N", "linear point-contact tyres"),
+         output_port("contact", {f"F_t{s}": vehicle.tyre_contact_force(s) for s in sides}, "N",
+                     "tyres that cannot pull the road (smooth lift-off)")))
+
+
+def end_stops() -> SymbolicFunction:
+    """Bump and rebound stops of one strut per side: force and stored energy (:mod:`derive.laws`)."""
+    force, energy = {}, sp.S.Zero
+    for s, xs, vs in (("l", x_l, v_l), ("r", x_r, v_r)):
+        force[f"F_stop_{s}"] = (laws.end_stop_force(xs, vs, x_b, k_b, l_b, c_b)
+                                - laws.end_stop_force(-xs, -vs, x_rb, k_b, l_b, c_b))
+        energy += laws.end_stop_energy(xs, x_b, k_b, l_b) + laws.end_stop_energy(-xs, x_rb, k_b, l_b)
+    return SymbolicFunction(
+        "end_stops", "Bump and rebound stops of one strut per side (progressive elastomer law).",
+        (input_port("x", (x_l, x_r), "strut compressions"),
+         input_port("v", (v_l, v_r), "strut compression velocities"),
+         input_port("p", STOP_PARAMETERS, "clearances, stiffness, engagement length, damping")),
+        (output_port("F", force, "N", "stop force on the sprung mass (up), per strut"),
+         output_port("energy", {"stop_energy": energy}, "J", "elastic energy of the stops of one strut per side")))
+
+
+def fluid_properties() -> SymbolicFunction:
+    """Density and effective bulk modulus of the aerated oil (:mod:`derive.fluid`)."""
+    return SymbolicFunction(
+        "fluid_properties", "Aerated oil: mixture density and effective bulk modulus against absolute pressure.",
+        (input_port("P", (P_oil,), "absolute oil pressure"),
+         input_port("p", (rho, rho_a, E, alpha_0, n_a, p_v, P_a), "liquid, air and vapour properties")),
+        (output_port("density", {"rho_mix": fluid.density()}, "kg/m^3", "mixture density"),
+         output_port("bulk_modulus", {"beta": fluid.bulk_modulus()}, "Pa", "effective bulk modulus")))
+
+
+def cavitating_pair(layout: str) -> SymbolicFunction:
+    """Residuals of the incompressible strut pair with cavitating chambers (:mod:`derive.cavitation`)."""
+    m = cavitation.derive(layout)
+    names = [r.name for r in struts.LAYOUTS[layout]]
+    chambers = cavitation.CHAMBERS
+    return SymbolicFunction(
+        f"cavitating_{layout}",
+        f"Incompressible strut pair of the {layout} layout whose chambers 1 and 3 cannot fall below p_v.",
+        (input_port("x", (x_l, x_r), "strut compressions"),
+         input_port("v", (v_l, v_r), "strut compression velocities"),
+         input_port("w", cavitation.UNKNOWNS, "chamber unknowns: pressure above p_v, or cavity growth"),
+         input_port("Q", m.flows, "restriction flows, upstream to downstream"),
+         input_port("p", CAVITATION_PARAMETERS, "parameters")),
+        (output_port("continuity", {f"c_{c}{s}": m.continuity[(c, s)] for c, s in chambers}, "m^3/s",
+                     "liquid continuity of chambers 1 and 3"),
+         output_port("law", {f"law_{k}": _clean(m.law[k]) for k in names}, "Pa",
+                     "restriction laws: P_up - P_down - dp(Q)"),
+         output_port("dp", {f"dp_{k}": m.drops[k] for k in names}, "Pa", "restriction drops P_up - P_down"),
+         output_port("P", {f"P_{c}{s}": m.pressures[(c, s)] for s in struts.SIDES for c in "1234"}, "Pa",
+                     "absolute chamber pressures"),
+         output_port("cavity", {f"s_{c}{s}": m.cavity_rate[(c, s)] for c, s in chambers}, "m^3/s",
+                     "cavity growth rates"),
+         output_port("F", {k: _clean(e) for k, e in _lr(m.force, "F").items()}, "N", "strut force minus static load"),
+         output_port("F_spring", {k: _clean(e) for k, e in _lr(m.spring, "F_s").items()}, "N", "gas-spring part"))
+        + tuple(output_port(c, {f"{c}_{s}": _clean(m.components[(c, s)]) for s in struts.SIDES}, "N",
+                            f"{c} damping component") for c in ("FDS", "FDC", "FDL"))
+        + (output_port("power", {"gas_power": m.gas_power, "dissipation": m.dissipation,
+                                 "cavity_power": m.cavity_power}, "W",
+                       "gas-spring power, restriction dissipation, work of opening the cavities"),))
 
 
 def damping_valve() -> SymbolicFunction:
@@ -211,7 +288,8 @@ def compressible_pair(layout: str) -> SymbolicFunction:
          output_port("V_oil", {f"V_{c}{s}": m.oil_volume[(c, s)] for c in "123" for s in struts.SIDES}, "m^3",
                      "oil volumes of the chambers (with half of each pipe they join)"),
          output_port("Q", {f"Q_{k}": e for k, e in m.flows.items()}, "m^3/s", "restriction flows"),
-         output_port("power", {"dissipation": m.dissipation}, "W", "power dissipated in the restrictions")))
+         output_port("power", {"dissipation": m.dissipation}, "W", "power dissipated in the restrictions"),
+         output_port("F_seat", _lr(m.seat, "F_seat"), "N", "force of each floating piston's stop")))
 
 
 def design(model: str) -> SymbolicFunction:
@@ -290,6 +368,7 @@ def model_module(model: str) -> str:
     functions += [compressible_roll(lay, model) for lay in struts.LAYOUTS]
     if model == "derived":
         functions += [compressible_pair(lay) for lay in struts.LAYOUTS]
+        functions += [cavitating_pair(lay) for lay in struts.LAYOUTS]
     doc = (f"CasADi builders of the {model} model of hpmodel.\n\n"
            "Each function returns a ``casadi.Function``; ``SIGNATURES`` lists the order and\n"
            "units of every input and output.\n")
@@ -312,7 +391,8 @@ def files() -> dict[str, str]:
         **{f"generated/{m}.py": model_module(m) for m in MODELS},
         "generated/common.py": emit_module(
             "CasADi builders of what both models share: the damping valve law and the vehicle.\n",
-            [damping_valve(), suspension_motion(), vehicle_dynamics()]),
+            [damping_valve(), suspension_motion(), vehicle_dynamics(), tyres(), end_stops(),
+             fluid_properties()]),
         "generated/errata.py": errata_module(report),
         "docs/errata.md": stamp(md, "<!--", " -->") + md,
     }

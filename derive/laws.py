@@ -158,3 +158,46 @@ def pipe_pressure_drop(flow, diameter, length, mu, count=1):
     prints ``J`` as a factor instead).
     """
     return pipe_resistance(diameter, length, mu) * flow / count
+
+
+def positive_part(u, eps):
+    """``max(u, 0)`` as ``(u + sqrt(u^2 + eps^2)) / 2``: exact at ``eps = 0``, C-infinity for
+    ``eps > 0`` (it exceeds the exact law by ``eps / 2`` at ``u = 0`` and by ``eps^2 / (4 |u|)``
+    away from it)."""
+    return (u + sp.sqrt(u**2 + eps**2)) / 2
+
+
+def chamber_state(w, p_min, eps, scale):
+    """Pressure and cavity growth of a chamber that cannot fall below ``p_min``.
+
+    One unknown ``w`` per chamber [Pa] carries the complementarity of cavitation: the chamber is
+    full at ``P = p_min + max(w, 0)`` or cavitating at ``P = p_min`` with its cavity growing at
+    ``scale max(-w, 0)`` [m^3/s]; both through :func:`positive_part` (exact at ``eps = 0``).
+    """
+    return p_min + positive_part(w, eps), scale * positive_part(-w, eps)
+
+
+def end_stop_force(x, velocity, clearance, stiffness, engagement, damping):
+    """Force [N] of a progressive elastomer stop met at compression ``x = clearance`` (extension
+    stops: pass ``-x``, ``-velocity`` and negate the result).
+
+    Penetration ``d = max(x - clearance, 0)``; ``F = max(k d^2 + c v d, 0) / (d + l)``: zero
+    inside the clearance, with zero force and stiffness at contact (C^1 onset in ``x``), tangent
+    stiffness rising to ``k`` and damping to ``c`` over the engagement length ``l``; the elastomer
+    pushes and never pulls (the damping part cannot make the force negative on a fast release).
+    """
+    d = sp.Max(x - clearance, 0)
+    return sp.Max(stiffness * d**2 + damping * velocity * d, 0) / (d + engagement)
+
+
+def end_stop_energy(x, clearance, stiffness, engagement):
+    """Energy [J] stored in the stop of :func:`end_stop_force`: the integral of its elastic part,
+    ``k (d^2 / 2 - l d + l^2 ln(1 + d / l))``."""
+    d = sp.Max(x - clearance, 0)
+    return stiffness * (d**2 / 2 - engagement * d + engagement**2 * sp.log(1 + d / engagement))
+
+
+def unilateral(force, width):
+    """A contact force that cannot pull: ``max(f, 0)`` blended over ``|f| < width`` by the C^1
+    quadratic ``(f + width)^2 / (4 width)``; exactly ``f`` above ``width``, 0 below ``-width``."""
+    return sp.Piecewise((0, force <= -width), ((force + width)**2 / (4 * width), force < width), (force, True))

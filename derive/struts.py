@@ -109,6 +109,7 @@ class StrutPair:
     force: dict[str, sp.Expr]           # side -> F [N]
     spring: dict[str, sp.Expr]          # side -> gas-spring part [N]
     components: dict[tuple[str, str], sp.Expr]  # (FDS|FDC|FDL, side) -> [N]
+    drop_coefficients: dict[tuple[str, str], sp.Expr]  # (side, restriction) -> dF/d(dp) [m^2]
     spring_of_gas: dict[str, sp.Expr]   # side -> gas-spring part in terms of GAS pressures [N]
     gas_power: sp.Expr                  # sum (P_4 - P_40) * (-dV_4/dt) [W]
     dissipation: sp.Expr                # sum dp * Q over restrictions [W]
@@ -134,6 +135,12 @@ def _solve_continuity(restrictions, rate):
         raise ValueError("continuity does not determine every flow: the layout is not a valid strut pair")
     sol = sol[0]
     return {k: sp.expand(sol[s]) for k, s in q.items()}, {k: sp.expand(sol[s]) for k, s in ydot.items()}
+
+
+def component_sum(restrictions, coefficients, side: str, component: str, drops) -> sp.Expr:
+    """Damping component ``component`` of strut ``side``: ``sum dF/d(dp_r) dp_r`` over its restrictions."""
+    return sum((coefficients[(side, r.name)] * drops[r.name] for r in restrictions if r.component(side) == component),
+               sp.S.Zero)
 
 
 @cache
@@ -165,14 +172,9 @@ def derive(layout: str) -> StrutPair:
         for s in SIDES
     }
     spring = {s: force_dp[s].subs(at_rest) for s in SIDES}
-    components = {}
-    for s in SIDES:
-        for comp in ("FDS", "FDC", "FDL"):
-            components[(comp, s)] = sum(
-                (sp.diff(force_dp[s], dp[r.name]) * drops[r.name]
-                 for r in restrictions if r.component(s) == comp),
-                sp.S.Zero,
-            )
+    coefficients = {(s, r.name): sp.diff(force_dp[s], dp[r.name]) for s in SIDES for r in restrictions}
+    components = {(comp, s): component_sum(restrictions, coefficients, s, comp, drops)
+                  for s in SIDES for comp in ("FDS", "FDC", "FDL")}
     subs = {dp[k]: drops[k] for k in dp}
     force = {s: spring[s] + sum(components[(c, s)] for c in ("FDS", "FDC", "FDL")) for s in SIDES}
     return StrutPair(
@@ -186,6 +188,7 @@ def derive(layout: str) -> StrutPair:
         force=force,
         spring=spring,
         components=components,
+        drop_coefficients=coefficients,
         spring_of_gas=spring_of_gas,
         gas_power=sum((p4[s] - P_40) * A_FP * ydot[s] for s in SIDES),
         dissipation=sum(drops[k] * flows[k] for k in flows),

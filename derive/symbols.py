@@ -134,6 +134,29 @@ yd_r = _q("yd_r", VELOCITY, "m/s", "floating-piston velocity, right strut", real
 Q_12l = _q("Q_12l", (0, 3, -1), "m^3/s", "flow from chamber 1 to 2 of the left strut (eq 2.33)", real=True)
 Q_1l3r = _q("Q_1l3r", (0, 3, -1), "m^3/s", "flow from chamber 1l to 3r through the pipe (eq 2.33)", real=True)
 
+# physical limits (beyond the thesis) -----------------------------------------------
+alpha_0 = _q("alpha_0", NONE, "1", "entrained-air volume fraction of the oil at atmospheric pressure",
+             nonnegative=True)
+n_a = _q("n_a", NONE, "1", "polytropic index of the entrained air (1: isothermal)")
+p_v = _q("p_v", PRESSURE, "Pa", "minimum (vapour) pressure of the oil, absolute")
+rho_a = _q("rho_a", (1, -3, 0), "kg/m^3", "density of the entrained air at atmospheric pressure")
+P_oil = _q("P_oil", PRESSURE, "Pa", "absolute oil pressure (argument of the fluid laws)")
+eps_c = _q("eps_c", PRESSURE, "Pa", "width of the smooth cavitation law (0: exact)", nonnegative=True)
+k_c = _q("k_c", (-1, 4, 1), "m^3/(s Pa)", "scale of the cavity growth rate per unit of chamber unknown")
+x_b = _q("x_b", LENGTH, "m", "bump-stop clearance: strut compression at first contact")
+x_rb = _q("x_rb", LENGTH, "m", "rebound-stop clearance: strut extension at first contact")
+k_b = _q("k_b", (1, 0, -2), "N/m", "end-stop stiffness once fully engaged")
+l_b = _q("l_b", LENGTH, "m", "end-stop engagement length over which the stiffness builds up")
+c_b = _q("c_b", (1, 0, -1), "N s/m", "end-stop damping once fully engaged", nonnegative=True)
+k_f = _q("k_f", (1, 0, -2), "N/m", "floating-piston stop stiffness once fully engaged", nonnegative=True)
+l_f = _q("l_f", LENGTH, "m", "floating-piston stop engagement length")
+c_f = _q("c_f", (1, 0, -1), "N s/m", "floating-piston stop damping once fully engaged", nonnegative=True)
+f_f = _q("f_f", NONE, "1", "fraction of the chamber-2 oil volume left when the floating piston meets its stop")
+W_t = _q("W_t", FORCE, "N", "static load on the tyres of one side")
+w_t = _q("w_t", FORCE, "N", "force width of the smooth tyre lift-off law")
+F_tl = _q("F_tl", FORCE, "N", "left tyre force on the unsprung mass, up, minus its static load", real=True)
+F_tr = _q("F_tr", FORCE, "N", "right tyre force on the unsprung mass, up, minus its static load", real=True)
+
 # static operating point ----------------------------------------------------
 P_40 = _q("P_40", PRESSURE, "Pa", "absolute gas pressure at static equilibrium")
 V_40 = _q("V_40", VOLUME, "m^3", "gas volume at static equilibrium")
@@ -155,6 +178,11 @@ P_4 = _q("P_4", PRESSURE, "Pa", "instantaneous gas pressure")
 P_4l = _q("P_4l", PRESSURE, "Pa", "gas pressure of the left strut")
 P_4r = _q("P_4r", PRESSURE, "Pa", "gas pressure of the right strut")
 dx_dtheta = _q("dx_dtheta", LENGTH, "m/rad", "heave per roll angle in eqs 2.95-2.96", real=True)
+
+
+def declare(name: str, dim: Dim, unit: str, description: str, **assumptions) -> sp.Symbol:
+    """Create (or return) the registered symbol ``name``: for symbols made per layout."""
+    return _q(name, dim, unit, description, **assumptions)
 
 
 def by_name(name: str) -> sp.Symbol:

@@ -10,6 +10,8 @@ stated assumptions:
   the side force ``F_i`` (strut forces of that side) pushes the sprung point up and the unsprung
   point down;
 * point-contact tyres: force ``K_t (x_oi - z_t) + C_t (x_oi' - z_t')`` up on the unsprung mass;
+  beyond the thesis, a tyre that cannot pull the road (:func:`tyre_contact_force`: the tyre's
+  total load ``W_t + F`` through :func:`derive.laws.unilateral`);
 * anti-roll bar (UC-RB): moment ``T_R = K_e (theta_s - theta_u)``, ``-T_R`` on the sprung and
   ``+T_R`` on the unsprung mass (the signs of eqs 2.2 and 2.4);
 * lateral-acceleration roll moment on the sprung mass, eq 2.5,
@@ -25,8 +27,9 @@ from functools import cache
 
 import sympy as sp
 
+from derive import laws
 from derive.symbols import (
-    C_t, F_l, F_r, I_s, I_u, K_e, K_t, L_s, L_t, a_y, g, h_2, m_s, m_u, theta_s, theta_u, thetad_s,
+    C_t, F_l, F_r, F_tl, F_tr, W_t, w_t, I_s, I_u, K_e, K_t, L_s, L_t, a_y, g, h_2, m_s, m_u, theta_s, theta_u, thetad_s,
     thetad_u, x_ol, x_or, x_s, x_u, xd_ol, xd_or, xd_s, xd_u,
 )
 
@@ -40,6 +43,7 @@ STRUT_Y = {"l": -L_s, "r": L_s}
 TYRE_Y = {"l": -L_t, "r": L_t}
 ROAD_OF = {"l": (x_ol, xd_ol), "r": (x_or, xd_or)}
 FORCE_OF = {"l": F_l, "r": F_r}
+TYRE_FORCES = (F_tl, F_tr)
 
 
 def _rate(expr):
@@ -68,6 +72,13 @@ def tyre_force(side: str) -> sp.Expr:
     return K_t * (road - z) + C_t * (road_rate - _rate(z))
 
 
+def tyre_contact_force(side: str) -> sp.Expr:
+    """Upward tyre force on the unsprung mass [N], minus the static load ``W_t``, for a tyre that
+    cannot pull: ``unilateral(W_t + F, w_t) - W_t`` with ``F`` of :func:`tyre_force`. It equals
+    :func:`tyre_force` while the tyre carries more than ``w_t``, and ``-W_t`` once it has left."""
+    return laws.unilateral(W_t + tyre_force(side), w_t) - W_t
+
+
 def bar_moment() -> sp.Expr:
     """``T_R`` of eqs 2.2 and 2.4 [N m]."""
     return K_e * (theta_s - theta_u)
@@ -79,16 +90,18 @@ def roll_moment() -> sp.Expr:
 
 
 @cache
-def equations() -> dict[sp.Symbol, sp.Expr]:
+def equations(tyre_inputs: bool = False) -> dict[sp.Symbol, sp.Expr]:
     """Accelerations ``{q: q''}``: generalised forces from the virtual work of every force and
-    moment, divided by the mass or inertia of the coordinate."""
+    moment, divided by the mass or inertia of the coordinate. With ``tyre_inputs`` the tyre
+    forces are the symbols :data:`TYRE_FORCES` (any tyre law) instead of :func:`tyre_force`."""
+    tyre = {s: (dict(zip("lr", TYRE_FORCES))[s] if tyre_inputs else tyre_force(s)) for s in ("l", "r")}
     accelerations = {}
     for q, mass in zip(COORDINATES, MASSES):
         total = (roll_moment() - bar_moment()) * sp.diff(theta_s, q) + bar_moment() * sp.diff(theta_u, q)
         for s in ("l", "r"):
             y = STRUT_Y[s]
             total += FORCE_OF[s] * (sp.diff(sprung_point(y), q) - sp.diff(unsprung_point(y), q))
-            total += tyre_force(s) * sp.diff(unsprung_point(TYRE_Y[s]), q)
+            total += tyre[s] * sp.diff(unsprung_point(TYRE_Y[s]), q)
         accelerations[q] = sp.expand(total) / mass
     return accelerations
 

@@ -2,6 +2,7 @@
 
 ``hpmodel static``      static properties (Table 3.3) or a load range (Table 3.4)
 ``hpmodel damping``     force-velocity characteristics and roll damping moments
+``hpmodel limits``      strut velocities at which each configuration starts to cavitate
 ``hpmodel fit``         estimate parameters from measured force-velocity data (Ipopt)
 ``hpmodel identify``    the pipe length the thesis leaves unstated, from Table 3.5
 ``hpmodel simulate``    time response of the roll-plane vehicle (chapter 4)
@@ -25,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from hpmodel import (configs, damping, errata, excitation, fitting, identification, params as hp, reproduce as rp,
-                     simulation, statics, thesis, transmissibility, valves, vehicle)
+                     simulation, statics, thesis, transmissibility, validity, valves, vehicle)
 from hpmodel.model import MODELS
 
 
@@ -125,21 +126,56 @@ def _valve(args) -> valves.Valve | None:
     return None
 
 
+def _warn(command: str, block: dict) -> None:
+    """Print each warning of a validity block on stderr (never in the JSON on stdout)."""
+    for line in block.get("warnings", []):
+        print(f"hpmodel {command}: warning: {line}", file=sys.stderr)
+
+
+def _valve_name(valve) -> str:
+    return {type(None): "none", valves.DampingValve: "damping",
+            valves.InterconnectionValve: "interconnection"}[type(valve)]
+
+
 def cmd_damping(args) -> object:
     p = _damping_params(args)
     config = configs.get(args.config)
     v = damping.parse_velocities(args.velocity)
     valve = _valve(args)
+    cavitation = dict(cavitation=not args.no_cavitation, cavitation_law=args.cavitation_law)
     if args.mode == "roll":
-        rows = damping.roll_moment(config, p, args.model, v, valve)
+        rows = damping.roll_moment(config, p, args.model, v, valve, **cavitation)
         series = {"moment [N m]": [r["moment_nm"] for r in rows]}
         xlabel = "roll velocity [rad/s]"
     else:
-        rows = damping.characteristics(config, p, args.model, v, "vertical", valve)
+        rows = damping.characteristics(config, p, args.model, v, "vertical", valve, **cavitation)
         series = {c.upper(): [r[f"{c}_n"] for r in rows] for c in ("fds", "fdc", "fdl", "fdt")}
         xlabel = "strut velocity [m/s]"
+    block = validity.characteristics(rows, p.fluid.vapour_pressure)
+    _warn("damping", block)
     if args.plot:
         _plot(args.plot, v, series, xlabel, "damping [N or N m]")
+    if args.json:
+        return {"config": config.name, "model": args.model, "mode": args.mode, "valve": _valve_name(valve),
+                "cavitation": args.model == "derived" and not args.no_cavitation, "rows": rows, "validity": block}
+    return rows
+
+
+def cmd_limits(args) -> object:
+    p = _parameters(args)
+    names = args.config or list(configs.PRESETS)
+    rows = []
+    for name in names:
+        config = configs.get(name)
+        choices = [("none", None), ("damping", valves.DampingValve())]
+        if config.interconnected:
+            choices.append(("interconnection", valves.InterconnectionValve()))
+        for label, valve in choices:
+            for mode in damping.MODES:
+                onset = damping.cavitation_onset(config, p, mode, valve)
+                rows.append({"config": config.name, "valve": label, "mode": mode,
+                             "onset_compression_m_per_s": onset["compression"],
+                             "onset_extension_m_per_s": onset["extension"]})
     return rows
 
 
@@ -213,10 +249,14 @@ def cmd_regenerate(args) -> object:
     return result
 
 
+def _assumptions(args) -> vehicle.Assumptions:
+    return vehicle.Assumptions(not getattr(args, "one_strut_per_side", False), not getattr(args, "no_gravity_roll", False),
+                               not args.no_stops, not args.no_lift_off)
+
+
 def cmd_simulate(args) -> object:
     p = _parameters(args)
-    system = vehicle.VehicleSystem(configs.get(args.config), p, args.model, _valve(args),
-                                   vehicle.Assumptions(not args.one_strut_per_side, not args.no_gravity_roll),
+    system = vehicle.VehicleSystem(configs.get(args.config), p, args.model, _valve(args), _assumptions(args),
                                    compressible=args.compressible)
     source = excitation.get(args.excitation, args.amplitude, args.frequency, args.phase)
     if args.sweep:
@@ -231,6 +271,7 @@ def cmd_simulate(args) -> object:
     if not result.success:
         raise simulation.SimulationError(result.message)
     summary = result.summary()
+    _warn("simulate", summary["validity"])
     if args.json:
         return summary
     return [{"response": k, **v} for k, v in summary["responses"].items()]
@@ -245,19 +286,32 @@ def _sweep(args, system, source) -> list[dict]:
     values = damping.parse_velocities(grid, name)
     result = simulation.sweep(system, source, args.duration, {name: values}, max(args.output_step, 1e-3))
     peaks = {k: result.peak(k) for k in ("theta_s", "thetad_s", "x_s", "xd_s", "theta_u")}
-    return [{name: float(v), **{f"peak_{k}": float(peaks[k][i]) for k in peaks}} for i, v in enumerate(values)]
+    rows = []
+    for i, v in enumerate(values):
+        block = result.validity(i)
+        for line in block["warnings"]:
+            print(f"hpmodel simulate: warning: design {name} = {v:.6g}: {line}", file=sys.stderr)
+        low = min(block["min_pressure_pa"].values(), key=lambda m: m["pa"])["pa"]
+        rows.append({name: float(v), **{f"peak_{k}": float(peaks[k][i]) for k in peaks},
+                     "min_pressure_pa": low, "cavitation_s": block["cavitation_s"],
+                     "tyre_lift_off_s": block["tyre_lift_off_s"], "limits_reached": len(block["warnings"])})
+    return rows
 
 
 def cmd_transmissibility(args) -> object:
-    system = vehicle.VehicleSystem(configs.get(args.config), _parameters(args), args.model, _valve(args))
+    system = vehicle.VehicleSystem(configs.get(args.config), _parameters(args), args.model, _valve(args),
+                                   _assumptions(args))
     frequencies = (damping.parse_velocities(args.frequencies, "frequency") if args.frequencies
                    else transmissibility.FREQUENCIES)
     rows = transmissibility.transmissibility(system, frequencies, args.mode, args.amplitude)
+    block = transmissibility.validity(rows)
+    _warn("transmissibility", block)
     if args.plot:
         _plot(args.plot, [r["frequency_hz"] for r in rows], {k: [r[k] for r in rows] for k in ("sprung", "unsprung")},
               "frequency [Hz]", f"{args.mode} transmissibility [-]")
     if args.json:
-        return {"config": args.config, "model": args.model, "mode": args.mode, "rows": rows,
+        return {"config": args.config, "model": args.model, "mode": args.mode, "valve": _valve_name(system.valve),
+                "rows": rows, "validity": block,
                 "peak_frequency_hz": {b: transmissibility.peak_frequency(rows, b) for b in ("sprung", "unsprung")}}
     return rows
 
@@ -313,7 +367,20 @@ def parser() -> argparse.ArgumentParser:
     d.add_argument("--pipes", type=int, help="number J of parallel pipes (eq 2.112)")
     d.add_argument("--model", choices=MODELS, default="derived")
     d.add_argument("--plot", help="write a PNG plot to this file")
+    d.add_argument("--no-cavitation", action="store_true",
+                   help="the thesis' oil: chamber pressures without the vapour-pressure floor (derived model)")
+    d.add_argument("--cavitation-law", choices=("exact", "smooth"), default="exact",
+                   help="exact or smooth (fluid.cavitation_smoothing) cavitation law")
     d.set_defaults(run=cmd_damping)
+
+    lim = sub.add_parser("limits", parents=[common],
+                         help="strut velocities at which each configuration starts to cavitate")
+    lim.add_argument("--config", action="append", help=f"one of {', '.join(configs.PRESETS)} (repeatable; default all)")
+    lim.set_defaults(run=cmd_limits)
+
+    limits = argparse.ArgumentParser(add_help=False)
+    limits.add_argument("--no-stops", action="store_true", help="no bump and rebound stops (the thesis' struts)")
+    limits.add_argument("--no-lift-off", action="store_true", help="linear tyres that may pull the road (the thesis')")
 
     f = sub.add_parser("fit", parents=[common, valve], help="estimate parameters from force-velocity data (Ipopt)")
     f.add_argument("--config", required=True)
@@ -330,7 +397,7 @@ def parser() -> argparse.ArgumentParser:
                    help="3.5: pipe length; 3.6: normally-open valve d and closed velocity")
     i.set_defaults(run=cmd_identify)
 
-    t = sub.add_parser("simulate", parents=[common, valve], help="time response of the roll-plane vehicle (chapter 4)")
+    t = sub.add_parser("simulate", parents=[common, valve, limits], help="time response of the roll-plane vehicle (chapter 4)")
     t.add_argument("--config", required=True, help=f"one of {', '.join(configs.PRESETS)}")
     t.add_argument("--excitation", required=True, metavar="|".join(excitation.NAMES),
                    help="rounded lateral step (eqs 4.1-4.2), bump (eq 4.3), harmonic road input, or a CSV "
@@ -352,7 +419,7 @@ def parser() -> argparse.ArgumentParser:
     t.add_argument("--plot", help="write a PNG of the main responses")
     t.set_defaults(run=cmd_simulate)
 
-    x = sub.add_parser("transmissibility", parents=[common, valve],
+    x = sub.add_parser("transmissibility", parents=[common, valve, limits],
                        help="vertical or roll displacement transmissibility (section 4.5)")
     x.add_argument("--config", required=True, help=f"one of {', '.join(configs.PRESETS)}")
     x.add_argument("--mode", choices=tuple(transmissibility.MODES), default="vertical",

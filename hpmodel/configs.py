@@ -109,6 +109,22 @@ def parameter_values(config: Configuration, p: Parameters) -> dict[str, float]:
         "F_c": p.strut.seal_friction,
         "v_f": p.strut.friction_velocity,
         "p_eps": p.fluid.flow_regularisation_pressure,
+        "p_v": p.fluid.vapour_pressure,
+        "alpha_0": p.fluid.entrained_air,
+        "n_a": p.fluid.air_polytropic_index,
+        "rho_a": p.fluid.air_density,
+        "eps_c": p.fluid.cavitation_smoothing,
+        # cavity growth per unit of the chamber unknown: a main piston at 1 m/s per MPa
+        "k_c": p.strut.main_piston_area * 1.0 / 1e6,
+        "x_b": p.strut.bump_clearance,
+        "x_rb": p.strut.rebound_clearance,
+        "k_b": p.strut.stop_stiffness,
+        "l_b": p.strut.stop_engagement,
+        "c_b": p.strut.stop_damping,
+        "k_f": p.strut.piston_stop_stiffness,
+        "l_f": p.strut.piston_stop_engagement,
+        "c_f": p.strut.piston_stop_damping,
+        "f_f": p.strut.piston_stop_volume_fraction,
     }
 
 

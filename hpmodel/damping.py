@@ -8,12 +8,19 @@ orifices of the same strut, FDC from the orifices of the connected strut, FDL fr
 velocity ``omega`` (eqs 2.105-2.111).
 
 All forces are evaluated at static equilibrium (``x_l = x_r = 0``) with incompressible oil.
+
+Every row also says how physical it is: ``min_pressure_pa`` (the lowest absolute oil pressure of
+the pair), ``min_pressure_chamber`` and ``cavitating`` (a chamber at or below the vapour pressure).
+In the derived model the chambers cannot fall below it (``cavitation=True``, the default; beyond
+the thesis, :mod:`hpmodel.cavitation`); ``cavitation=False`` gives the thesis' assumption set, whose
+pressures may go below it (or below zero). The published model stays as printed; its rows carry the
+chamber pressures of the derived model at the same motion (the printed model gives none).
 """
 from __future__ import annotations
 
 import numpy as np
 
-from hpmodel import model as hm, valves
+from hpmodel import cavitation as hc, model as hm, valves
 from hpmodel.configs import Configuration
 from hpmodel.params import Parameters
 
@@ -51,13 +58,32 @@ def _parameters(base: dict, config: Configuration, params: Parameters, model: st
     return hm.vector(model, name, "p", vals)
 
 
+def pair_state(config: Configuration, params: Parameters, model: str, state, valve=None, cavitation: bool = True,
+               cavitation_law: str = "exact") -> hc.PairState:
+    """The derived strut pair at static equilibrium and strut velocities ``state``: with the pressure
+    floor where ``model`` is derived and ``cavitation`` holds, the explicit (thesis) pair otherwise."""
+    if model == "derived" and cavitation:
+        return hc.state(config, params, [0.0, 0.0], state, valve, cavitation_law)
+    return hc.explicit_state(config, params, [0.0, 0.0], state, valve)
+
+
+def _flags(pair: hc.PairState, params: Parameters) -> dict:
+    low, chamber = pair.min_pressure
+    return {"min_pressure_pa": low, "min_pressure_chamber": chamber,
+            "cavitating": bool(pair.cavitating or low < params.fluid.vapour_pressure)}
+
+
 def characteristics(config: Configuration, params: Parameters, model: str, velocities,
-                    mode: str = "vertical", valve: valves.Valve | None = None) -> list[dict]:
+                    mode: str = "vertical", valve: valves.Valve | None = None, cavitation: bool = True,
+                    cavitation_law: str = "exact") -> list[dict]:
     """Damping force components of one strut at each velocity [m/s].
 
     With ``valve``, a damping valve in the main piston (eq 3.6) or a normally-open valve in
-    the interconnecting pipes (eqs 2.113-2.114, 3.8-3.11).
-    Returns rows with ``velocity_m_per_s``, ``fds_n``, ``fdc_n``, ``fdl_n``, ``fdt_n``.
+    the interconnecting pipes (eqs 2.113-2.114, 3.8-3.11). ``cavitation`` (derived model): chambers
+    held at or above the vapour pressure (module docstring), by the ``cavitation_law`` "exact" or
+    "smooth".
+    Returns rows with ``velocity_m_per_s``, ``fds_n``, ``fdc_n``, ``fdl_n``, ``fdt_n``,
+    ``min_pressure_pa``, ``min_pressure_chamber`` and ``cavitating``.
     """
     name = f"forces_{config.layout}"
     side = 0 if mode == "vertical" else 1
@@ -65,28 +91,40 @@ def characteristics(config: Configuration, params: Parameters, model: str, veloc
     rows = []
     for v in _check_velocities(velocities):
         state = strut_velocities(mode, v)
-        p = _parameters(base, config, params, model, name, state, valve)
-        out = hm.evaluate(model, name, x=[0.0, 0.0], v=state, p=p)
-        parts = {c: float(out[c][side]) for c in COMPONENTS}
+        pair = pair_state(config, params, model, state, valve, cavitation, cavitation_law)
+        if model == "derived":
+            parts = {c: float(pair.components[c][side]) for c in COMPONENTS}
+        else:
+            p = _parameters(base, config, params, model, name, state, valve)
+            out = hm.evaluate(model, name, x=[0.0, 0.0], v=state, p=p)
+            parts = {c: float(out[c][side]) for c in COMPONENTS}
         rows.append({"velocity_m_per_s": float(v), "fds_n": parts["FDS"], "fdc_n": parts["FDC"],
-                     "fdl_n": parts["FDL"], "fdt_n": sum(parts.values())})
+                     "fdl_n": parts["FDL"], "fdt_n": sum(parts.values()), **_flags(pair, params)})
     return rows
 
 
 def roll_moment(config: Configuration, params: Parameters, model: str, roll_velocities,
-                valve: valves.Valve | None = None) -> list[dict]:
+                valve: valves.Valve | None = None, cavitation: bool = True, cavitation_law: str = "exact") -> list[dict]:
     """Roll damping moment per strut pair [N m] at each roll velocity [rad/s] (Figs 3.14-3.15).
 
-    An anti-roll bar adds no damping (section 3.5), so UC-RB equals UC.
+    An anti-roll bar adds no damping (section 3.5), so UC-RB equals UC. Where the derived pair
+    cavitates the moment is ``L_s (FDT_r - FDT_l)`` of the cavitating pair (the generated closed form
+    eqs 2.105-2.111 elsewhere). Rows carry the flags of :func:`characteristics`.
     """
     name = f"roll_damping_{config.layout}"
     half_track = params.vehicle.strut_half_track
     base = hm.values(config, params, model)
     rows = []
     for w in _check_velocities(roll_velocities, "roll velocity"):
-        p = _parameters(base, config, params, model, name, strut_velocities("roll", half_track * w), valve)
-        rows.append({"roll_velocity_rad_per_s": float(w),
-                     "moment_nm": float(hm.evaluate(model, name, omega=w, p=p)["M"][0])})
+        state = strut_velocities("roll", half_track * w)
+        pair = pair_state(config, params, model, state, valve, cavitation, cavitation_law)
+        if model == "derived" and pair.cavitating:
+            damping = pair.force - pair.spring
+            moment = half_track * float(damping[1] - damping[0])
+        else:
+            p = _parameters(base, config, params, model, name, state, valve)
+            moment = float(hm.evaluate(model, name, omega=w, p=p)["M"][0])
+        rows.append({"roll_velocity_rad_per_s": float(w), "moment_nm": moment, **_flags(pair, params)})
     return rows
 
 
@@ -107,3 +145,37 @@ def parse_velocities(text: str, name: str = "velocity") -> np.ndarray:
         if isinstance(err, DampingInputError):
             raise
         raise DampingInputError(f"{name} values {text!r}: use V1,V2,... or START:STOP:N") from None
+
+
+#: largest strut velocity [m/s] searched for the onset of cavitation
+ONSET_SEARCH = 3.0
+
+
+def cavitation_onset(config: Configuration, params: Parameters, mode: str = "vertical",
+                     valve: valves.Valve | None = None) -> dict[str, float | None]:
+    """Strut velocities [m/s] at which the thesis' (explicit, derived) pair first brings a chamber down
+    to the vapour pressure, in compression (``v > 0``) and in extension (``v < 0``), searched up to
+    :data:`ONSET_SEARCH` and refined by bisection to 0.1 mm/s; None where no chamber reaches it.
+    In roll mode ``v`` is the right strut's velocity. Below the onset the cavitating model equals
+    the thesis' exactly.
+    """
+    floor = params.fluid.vapour_pressure
+
+    def margin(v):
+        pair = hc.explicit_state(config, params, [0.0, 0.0], strut_velocities(mode, v), valve)
+        return min(pair.pressures[k] for k in ("P_1l", "P_1r", "P_3l", "P_3r")) - floor
+
+    onset = {}
+    for direction, sign in (("compression", 1.0), ("extension", -1.0)):
+        grid = np.linspace(0.005, ONSET_SEARCH, 120)
+        below = [v for v in grid if margin(sign * v) < 0]
+        if not below:
+            onset[direction] = None
+            continue
+        hi = below[0]
+        lo = max(grid[grid < hi], default=0.0)
+        while hi - lo > 1e-4:
+            mid = (lo + hi) / 2
+            lo, hi = (lo, mid) if margin(sign * mid) < 0 else (mid, hi)
+        onset[direction] = float(sign * hi)
+    return onset

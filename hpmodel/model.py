@@ -16,7 +16,7 @@ import numpy as np
 
 from hpmodel import configs, stamp
 from hpmodel.configs import Configuration
-from hpmodel.params import Parameters
+from hpmodel.params import ParameterError, Parameters
 
 MODELS = ("derived", "published")
 #: generated module of the laws both models share
@@ -105,4 +105,7 @@ def values(config: Configuration, params: Parameters, model: str) -> dict[str, f
     vals = configs.parameter_values(config, params)
     state = evaluate(model, "design", p=vector(model, "design", "p", vals))["state"]
     vals.update(zip(labels(model, "design", "state", "outputs"), state))
+    if not vals["p_v"] < vals["P_40"]:
+        raise ParameterError(f"fluid.vapour_pressure = {vals['p_v']!r} Pa is out of range: valid range is "
+                             f"[0, {vals['P_40']:.6g}) Pa, below the static gas pressure P_40 of {config.name}")
     return vals

@@ -76,6 +76,9 @@ class Vehicle(_Group):
     roll_centre_height: float = _field(1.179, "m", "Table 3.1 h_2")
     struts_per_side: int = _field(2, "1", "Table 3.1 N_u", high=64)
     gravity: float = _field(9.81, "m/s^2", "not stated; standard value that reproduces Table 3.3")
+    lift_off_width: float = _field(
+        500.0, "N", "not stated (beyond the thesis): width of the smooth tyre lift-off law, 0.5 % of "
+        "the static load of one side's tyres", high=1e5)
 
     def __post_init__(self):
         super().__post_init__()
@@ -98,6 +101,19 @@ class Fluid(_Group):
     flow_regularisation_pressure: float = _field(
         1e3, "Pa", "not stated; width p_eps of the regularised orifice law at zero drop (compressible "
         "struts): below it the flow is laminar-like, above it within p_eps^2/(4 dp^2) of eq 2.8", high=1e6)
+    vapour_pressure: float = _field(
+        2e3, "Pa", "not stated (beyond the thesis): absolute pressure p_v below which no chamber can go; "
+        "a few kPa, the cavitation threshold commonly used for mineral oil", low_inclusive=True, high=1e6)
+    entrained_air: float = _field(
+        0.005, "1", "not stated (beyond the thesis): volume fraction alpha_0 of undissolved air at "
+        "atmospheric pressure, 0.5 % (mineral oil in service carries 0.1-1 %); 0 gives the thesis' "
+        "constant-E oil", low_inclusive=True, high=0.999)
+    air_polytropic_index: float = _field(
+        1.0, "1", "not stated (beyond the thesis): n_a of the entrained air, 1 = isothermal (small "
+        "bubbles exchange heat quickly; the hydraulic tools' default)", low=1.0, high=1.4, low_inclusive=True)
+    air_density: float = _field(1.2, "kg/m^3", "air at 20 C and atmospheric pressure (density law only)", high=100.0)
+    cavitation_smoothing: float = _field(
+        1e4, "Pa", "width eps_c of the smooth cavitation law (the exact law is eps_c = 0)", high=1e6)
 
 
 @dataclass(frozen=True)
@@ -131,6 +147,31 @@ class Strut(_Group):
         low_inclusive=True, high=1e4)
     friction_velocity: float = _field(
         0.01, "m/s", "not stated; width of the regularised seal friction F_c tanh(y'/v_f)", high=1.0)
+    bump_clearance: float = _field(
+        0.10, "m", "not stated (beyond the thesis): compression at which the bump stop is met; 5 cm "
+        "before the gas of a type-I strut would vanish (0.152 m) and chamber 1 empty (0.15 m)", high=10.0)
+    rebound_clearance: float = _field(
+        0.06, "m", "not stated (beyond the thesis): extension at which the rebound stop is met; before "
+        "the 1 L chamber 2 of a type-I strut empties (8.4 cm)", high=10.0)
+    stop_stiffness: float = _field(
+        5e6, "N/m", "not stated (beyond the thesis): tangent stiffness of a fully engaged elastomer stop",
+        high=1e10)
+    stop_engagement: float = _field(
+        0.02, "m", "not stated (beyond the thesis): length over which the stop's stiffness builds up", high=1.0)
+    stop_damping: float = _field(
+        5e3, "N s/m", "not stated (beyond the thesis): damping of a fully engaged stop",
+        low_inclusive=True, high=1e8)
+    piston_stop_volume_fraction: float = _field(
+        0.2, "1", "not stated (beyond the thesis; compressible struts): share of chamber 2's oil left when "
+        "the floating piston meets its stop", high=0.9)
+    piston_stop_stiffness: float = _field(
+        2e8, "N/m", "not stated (beyond the thesis): stiffness of the floating piston's stop, enough to hold "
+        "the gas force P_40 A_FP (54 kN) within 2 mm", high=1e11)
+    piston_stop_engagement: float = _field(
+        0.002, "m", "not stated (beyond the thesis): engagement length of the floating piston's stop", high=0.1)
+    piston_stop_damping: float = _field(
+        2e4, "N s/m", "not stated (beyond the thesis): damping of the floating piston's stop (about half "
+        "critical on the 2 kg piston)", low_inclusive=True, high=1e8)
 
     def __post_init__(self):
         super().__post_init__()

@@ -24,6 +24,11 @@ from hpmodel import (configs, damping, excitation, identification, simulation, s
 from hpmodel.model import MODELS
 from hpmodel.params import Parameters
 
+#: the thesis' assumption set, under which its values are reproduced: oil without a pressure floor,
+#: struts without stops, tyres that never leave the road (the section "Physical limits" says where
+#: that set leaves physics and gives the physical model's values beside)
+THESIS_OIL = {"cavitation": False}
+THESIS = vehicle.Assumptions(end_stops=False, tyre_lift_off=False)
 STROKES = np.linspace(-0.1, 0.1, 41)
 ANGLES = np.linspace(-0.1, 0.1, 41)
 
@@ -217,8 +222,8 @@ def table_3_5(p: Parameters) -> tuple[list[Check], dict]:
 
 def roll_moment_check(p: Parameters) -> list[Check]:
     """Section 3.5: IC-IIa roll damping moment is nearly 43 % of IC-I's at 0.6 rad/s."""
-    ratio = {m: damping.roll_moment(configs.get("IC-IIa"), p, m, [0.6])[0]["moment_nm"]
-             / damping.roll_moment(configs.get("IC-I"), p, m, [0.6])[0]["moment_nm"] for m in MODELS}
+    ratio = {m: damping.roll_moment(configs.get("IC-IIa"), p, m, [0.6], **THESIS_OIL)[0]["moment_nm"]
+             / damping.roll_moment(configs.get("IC-I"), p, m, [0.6], **THESIS_OIL)[0]["moment_nm"] for m in MODELS}
     return [Check("roll damping moment IC-IIa / IC-I at 0.6 rad/s", "section 3.5", 0.43,
                   ratio["published"], ratio["derived"], 0.005)]
 
@@ -226,13 +231,13 @@ def roll_moment_check(p: Parameters) -> list[Check]:
 def _components(p: Parameters, name: str, valve: valves.Valve | None = None) -> dict:
     """FDS, FDC, FDL, FDT of ``name`` over :data:`VELOCITIES`, both models."""
     return {c.upper(): _both(lambda m: [r[f"{c}_n"] for r in damping.characteristics(
-        configs.get(name), p, m, VELOCITIES, valve=valve)]) for c in ("fds", "fdc", "fdl", "fdt")}
+        configs.get(name), p, m, VELOCITIES, valve=valve, **THESIS_OIL)]) for c in ("fds", "fdc", "fdl", "fdt")}
 
 
 def damping_figures(out: Path, p: Parameters) -> list[str]:
     """Figs 3.8, 3.9, 3.12(a), 3.13(a), 3.14 as CSV and PNG."""
     def fdt(name, m, valve=None):
-        return [r["fdt_n"] for r in damping.characteristics(configs.get(name), p, m, VELOCITIES, valve=valve)]
+        return [r["fdt_n"] for r in damping.characteristics(configs.get(name), p, m, VELOCITIES, valve=valve, **THESIS_OIL)]
 
     _figure(out, "fig_3_9", "Fig 3.9: vertical force-velocity characteristics", "strut velocity [m/s]",
             "damping force [kN]", VELOCITIES,
@@ -240,10 +245,10 @@ def damping_figures(out: Path, p: Parameters) -> list[str]:
     _figure(out, "fig_3_12", "Figs 3.12(a), 3.13(a): damping force components without valve",
             "strut velocity [m/s]", "force [kN]", VELOCITIES,
             {"IC-I, IC-II": _components(p, "IC-I"), "IC-IIa": _components(p, "IC-IIa")})
-    curves = {c: _both(lambda m: [r["moment_nm"] for r in damping.roll_moment(configs.get(c), p, m, VELOCITIES)])
+    curves = {c: _both(lambda m: [r["moment_nm"] for r in damping.roll_moment(configs.get(c), p, m, VELOCITIES, **THESIS_OIL)])
               for c in ("UC", "IC-I", "IC-II", "IC-IIa")}
     curves["UC, damping valves"] = _both(lambda m: [r["moment_nm"] for r in damping.roll_moment(
-        configs.get("UC"), p, m, VELOCITIES, valves.DampingValve())])
+        configs.get("UC"), p, m, VELOCITIES, valves.DampingValve(), **THESIS_OIL)])
     _figure(out, "fig_3_14", "Fig 3.14: roll damping moment", "roll velocity [rad/s]", "moment [kN m]",
             VELOCITIES, {"roll damping": curves})
     uc = configs.get("UC")
@@ -281,7 +286,7 @@ def table_3_6(p: Parameters) -> tuple[list[Check], dict]:
         for (cfg, v), target in identification.TABLE_3_6.items():
             if cfg != name:
                 continue
-            rows = {m: damping.characteristics(configs.get(cfg), p, m, [v], valve=valve)[0] for m in MODELS}
+            rows = {m: damping.characteristics(configs.get(cfg), p, m, [v], valve=valve, **THESIS_OIL)[0] for m in MODELS}
             for label, key, t in zip(("FDS/FDT", "FDC/FDT", "FDL/FDT"), ("fds_n", "fdc_n", "fdl_n"), target):
                 if cfg == "IC-IIa" and key == "fdc_n":
                     continue
@@ -294,12 +299,12 @@ def valve_text_checks(p: Parameters) -> list[Check]:
     """Section 3.4.2 and 3.5 statements on the normally-open valve (IC-I/IC-II)."""
     ic1, valve = configs.get("IC-I"), valves.InterconnectionValve()
     fine = np.linspace(0.02, 0.6, 59)
-    with_valve = {m: damping.characteristics(ic1, p, m, fine, valve=valve) for m in MODELS}
-    without = {m: damping.characteristics(ic1, p, m, [0.6])[0]["fdt_n"] for m in MODELS}
+    with_valve = {m: damping.characteristics(ic1, p, m, fine, valve=valve, **THESIS_OIL) for m in MODELS}
+    without = {m: damping.characteristics(ic1, p, m, [0.6], **THESIS_OIL)[0]["fdt_n"] for m in MODELS}
     share = {m: with_valve[m][-1]["fdt_n"] / without[m] for m in MODELS}
     cross = {m: _crossing(fine, [-r["fdl_n"] for r in with_valve[m]], [-r["fdc_n"] for r in with_valve[m]])
              for m in MODELS}
-    moment = {m: {k: np.array([r["moment_nm"] for r in damping.roll_moment(ic1, p, m, fine, v)])
+    moment = {m: {k: np.array([r["moment_nm"] for r in damping.roll_moment(ic1, p, m, fine, v, **THESIS_OIL)])
                   for k, v in (("valve", valve), ("none", None))} for m in MODELS}
     rise = {m: _crossing(fine, moment[m]["valve"], 1.01 * moment[m]["none"]) for m in MODELS}
     return [
@@ -336,7 +341,7 @@ def valve_figures(out: Path, p: Parameters) -> list[str]:
     _figure(out, "fig_3_15", "Fig 3.15: roll damping moment without and with valves in the pipes",
             "roll velocity [rad/s]", "moment [kN m]", VELOCITIES,
             {n: {label: _both(lambda m: [r["moment_nm"] for r in damping.roll_moment(
-                configs.get(n), p, m, VELOCITIES, v)]) for label, v in (("no valve", None), ("valves", valve))}
+                configs.get(n), p, m, VELOCITIES, v, **THESIS_OIL)]) for label, v in (("no valve", None), ("valves", valve))}
              for n in ("IC-I", "IC-IIa")})
     return ["fig_3_10b", "fig_3_11", "fig_3_12b", "fig_3_15"]
 
@@ -364,7 +369,7 @@ TIME_VALVES = {"none": None, "damping": valves.DampingValve(), "interconnection"
 
 
 def _run(p: Parameters, name: str, model: str, valve: str, kind: str,
-         assumptions: vehicle.Assumptions = vehicle.Assumptions()) -> simulation.Result | None:
+         assumptions: vehicle.Assumptions = THESIS) -> simulation.Result | None:
     """One chapter-4 run, or None if the model cannot be integrated (the report says why)."""
     system = vehicle.VehicleSystem(configs.get(name), p, model, TIME_VALVES[valve], assumptions)
     result = simulation.simulate(system, TIME_EXCITATIONS[kind], TIME_DURATION, TIME_STEP)
@@ -397,7 +402,7 @@ def _measures(r: simulation.Result | None, quantity: str) -> float | None:
             "peak_roll_acceleration": lambda: float(np.max(np.abs(r["thetadd_s"])))}[quantity]()
 
 
-def _frequency(p: Parameters, name: str, model: str, assumptions=vehicle.Assumptions()) -> float:
+def _frequency(p: Parameters, name: str, model: str, assumptions=THESIS) -> float:
     return vehicle.VehicleSystem(configs.get(name), p, model, assumptions=assumptions).roll_frequency()
 
 
@@ -425,7 +430,7 @@ def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], li
     readings = []
     for count in (True, False):
         for gravity in (True, False):
-            a = vehicle.Assumptions(count, gravity)
+            a = vehicle.Assumptions(count, gravity, end_stops=False, tyre_lift_off=False)
             tag = f"{'N_u' if count else 'one'} strut(s) per side, {'with' if gravity else 'without'} gravity term"
             for n in ("UC", "UC-RB"):
                 peak = thesis.SECTION_4_3_1["peak_roll_rad"][n]
@@ -451,7 +456,7 @@ def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], li
         names.append(fig)
     names.append(compressible_figure(out, p))
     return {"Section 4.3.1 (lateral step)": step, "Section 4.3.2 (bumps)": bumps,
-            "Chapter 4 readings (N_u, gravity term)": readings}, names
+            "Chapter 4 readings (N_u, gravity term)": readings}, names, runs
 
 
 def compressible_figure(out: Path, p: Parameters) -> str:
@@ -459,7 +464,8 @@ def compressible_figure(out: Path, p: Parameters) -> str:
 
     def roll(name, modulus):
         system = vehicle.VehicleSystem(configs.get(name), p if modulus is None else p.replace(
-            {"fluid.bulk_modulus": modulus}), "derived", compressible=modulus is not None)
+            {"fluid.bulk_modulus": modulus, "fluid.entrained_air": 0.0}), "derived", assumptions=THESIS,
+            compressible=modulus is not None)
         r = simulation.simulate(system, TIME_EXCITATIONS["out"], TIME_DURATION, TIME_STEP)
         return r["theta_s"] if r.success else None
 
@@ -479,7 +485,7 @@ TRANSMISSIBILITY_FIGURES = {"fig_4_10": ("vertical", "none"), "fig_4_11": ("vert
 
 def _transmissibility(p: Parameters, name: str, model: str, valve: str, mode: str) -> list[dict] | None:
     """One transmissibility curve, or None where the model cannot be integrated."""
-    system = vehicle.VehicleSystem(configs.get(name), p, model, TIME_VALVES[valve])
+    system = vehicle.VehicleSystem(configs.get(name), p, model, TIME_VALVES[valve], THESIS)
     try:
         return tr.transmissibility(system, tr.FREQUENCIES, mode)
     except simulation.SimulationError:
@@ -521,10 +527,93 @@ def transmissibility_checks(out: Path, p: Parameters) -> tuple[list[Check], list
         _figure(out, fig, f"Fig {fig[4:].replace('_', '.')}: {mode} transmissibility, {label} valves",
                 "frequency [Hz]", f"{mode} transmissibility [-]", tr.FREQUENCIES, panels, scale=1.0)
         names.append(fig)
-    return checks, names
+    return checks, names, curves
 
 
-def _report(checks: dict[str, list[Check]], figure_names: list[str], pipe: dict, valve: dict) -> str:
+#: what each chapter-4 run is judged by in the physical-limits section
+LIMIT_MEASURES = {"lateral": ("peak sprung roll", "rad", lambda r: float(np.max(np.abs(r["theta_s"])))),
+                  "in": ("peak sprung acceleration", "m/s^2", lambda r: float(np.max(np.abs(r["xdd_s"])))),
+                  "out": ("peak sprung roll", "rad", lambda r: float(np.max(np.abs(r["theta_s"]))))}
+
+
+def _limits_text(block: dict) -> str:
+    """The limits a validity block reports, in a few words ('none' if none)."""
+    return "; ".join(block["warnings"]) or "none"
+
+
+def physical_limits(p: Parameters, runs: dict, curves: dict) -> list[dict]:
+    """Section "Physical limits": for every reproduced figure and table, whether the thesis' operating
+    point is physical in the derived model, and the physical model's value beside the thesis set's.
+
+    Quasi-static (Figs 3.8-3.15, Tables 3.5, 3.6): the onset of cavitation of every configuration with
+    and without each valve, and the values at the figures' 0.6 m/s (0.6 rad/s) end with the chambers
+    held at the vapour pressure. Time responses (Figs 4.3-4.9): each derived run's validity under the
+    thesis' set and the run with end stops and tyre lift-off beside it. Transmissibility (Figs
+    4.10-4.15): the frequencies whose steady state leaves physics.
+    """
+    rows = []
+
+    def row(item, source, thesis_set, physical, unit, limits, ok):
+        rows.append({"item": item, "source": source, "thesis_set": _value(thesis_set), "physical": _value(physical),
+                     "unit": unit, "limits_reached": limits, "physical_point": bool(ok)})
+
+    floor = p.fluid.vapour_pressure
+    for name in configs.PRESETS:
+        config = configs.get(name)
+        choices = [("no", None), ("damping", valves.DampingValve())]
+        if config.interconnected:
+            choices.append(("interconnection", valves.InterconnectionValve()))
+        for label, valve in choices:
+            vertical, roll = (damping.cavitation_onset(config, p, mode, valve) for mode in damping.MODES)
+            # in roll one strut extends while the other compresses: one onset (mirror symmetry)
+            for what, onset in (("vertical compression", vertical["compression"]),
+                                ("vertical extension", vertical["extension"]), ("roll", roll["compression"])):
+                row(f"cavitation onset, {name}, {label} valves, {what}", "Figs 3.8-3.15", None, onset, "m/s",
+                    "strut velocity at which a chamber reaches the vapour pressure",
+                    onset is None or abs(onset) > 0.6)
+            for key, velocity, unit, what, call in (
+                    ("fdt_n", 0.6, "N", "FDT at 0.6 m/s (vertical, compression)", damping.characteristics),
+                    ("fdt_n", -0.6, "N", "FDT at -0.6 m/s (vertical, extension)", damping.characteristics),
+                    ("moment_nm", 0.6, "N m", "roll damping moment at 0.6 rad/s", damping.roll_moment)):
+                thesis_row, physical_row = (call(config, p, "derived", [velocity], valve=valve, cavitation=c)[0]
+                                            for c in (False, True))
+                low = thesis_row["min_pressure_pa"]
+                row(f"{what}, {name}, {label} valves", "Figs 3.9, 3.12-3.15", thesis_row[key], physical_row[key], unit,
+                    f"lowest chamber pressure {low / 1e3:.4g} kPa ({thesis_row['min_pressure_chamber']})"
+                    if low < floor else "none", low >= floor)
+    cells = [(f"D = {d} m", "Table 3.5", cfg, p.replace({"pipe.diameter": d}), v, None)
+             for cfg, d, v in identification.TABLE_3_5]
+    cells += [("with valve", "Table 3.6", cfg, p, v, valves.InterconnectionValve()) for cfg, v in identification.TABLE_3_6]
+    for what, source, cfg, q, v, valve in cells:
+        thesis_row, physical_row = (damping.characteristics(configs.get(cfg), q, "derived", [v], valve=valve,
+                                                            cavitation=c)[0] for c in (False, True))
+        low = thesis_row["min_pressure_pa"]
+        row(f"FDS/FDT {cfg} {what}, v = {v} m/s", source, thesis_row["fds_n"] / thesis_row["fdt_n"],
+            physical_row["fds_n"] / physical_row["fdt_n"], "",
+            f"lowest chamber pressure {low / 1e3:.4g} kPa ({thesis_row['min_pressure_chamber']})" if low < floor
+            else "none", low >= floor)
+    for (n, m, v, kind), r in runs.items():
+        if m != "derived" or r is None:
+            continue
+        label, unit, measure = LIMIT_MEASURES[kind]
+        block = r.validity
+        physical = _run(p, n, m, v, kind, vehicle.Assumptions())
+        row(f"{label}, {n}, {'no' if v == 'none' else v} valves, {TIME_EXCITATIONS[kind].label}", "Figs 4.3-4.9",
+            measure(r),
+            None if physical is None else measure(physical), unit, _limits_text(block), not block["warnings"])
+    for (n, m, v, mode), curve in curves.items():
+        if m != "derived" or curve is None:
+            continue
+        block = tr.validity(curve)
+        value = tr.peak_frequency(curve, "sprung")
+        # no limit reached: the stops and the lift-off law are exactly zero there, so the physical curve is it
+        row(f"{mode} transmissibility (sprung peak), {n}, {'no' if v == 'none' else v} valves", "Figs 4.10-4.15",
+            value, None if block["warnings"] else value, "Hz", _limits_text(block), not block["warnings"])
+    return rows
+
+
+def _report(checks: dict[str, list[Check]], figure_names: list[str], pipe: dict, valve: dict,
+            limits: list[dict]) -> str:
     lines = ["# hpmodel reproduction report", "",
              "Each thesis value beside the published model (the printed equations, which should",
              "reproduce it) and the derived model (from the stated assumptions; see docs/errata.md",
@@ -545,6 +634,18 @@ def _report(checks: dict[str, list[Check]], figure_names: list[str], pipe: dict,
                      f"over the {name} cells of Table 3.6 (published model, closing at 0.08 m/s)")
     lines.append("")
     lines += ["## Figures", ""] + [f"- {n}.png, {n}.csv (published solid, derived dashed)" for n in figure_names]
+    lines += ["", "## Physical limits", "",
+              "The values above are reproduced under the thesis' assumption set: oil without a pressure floor,",
+              "struts without stops, tyres that never leave the road. Here, for the derived model, whether that",
+              "set's operating point is physical (no chamber below the vapour pressure, no stop reached, no tyre",
+              "pulling the road), and the physical model's value beside it (chambers held at the vapour pressure;",
+              "end stops and tyre lift-off in the time domain). An onset has no thesis-set value; a",
+              "transmissibility curve whose steady state reaches no limit is its own physical curve.", "",
+              "| item | source | thesis set | physical | unit | limits reached | physical point |",
+              "|---|---|---|---|---|---|---|"]
+    lines += [f"| {r['item']} | {r['source']} | {_text(r['thesis_set']) if r['thesis_set'] is not None else ''} | "
+              f"{_text(r['physical']) if r['physical'] is not None else ''} | {r['unit']} | "
+              f"{r['limits_reached'].replace('|', '/')} | {'yes' if r['physical_point'] else '**no**'} |" for r in limits]
     lines.append("")
     return "\n".join(lines)
 
@@ -559,14 +660,16 @@ def reproduce(out: Path, params: Parameters | None = None) -> dict:
     checks["Section 3.5 text"] = roll_moment_check(p)
     checks["Table 3.6"], valve = table_3_6(p)
     checks["Sections 3.4.2 and 3.5 text (valve)"] = valve_text_checks(p)
-    chapter4, time_names = time_responses(out, p)
+    chapter4, time_names, runs = time_responses(out, p)
     checks.update(chapter4)
-    checks["Section 4.5 (transmissibility)"], transmissibility_names = transmissibility_checks(out, p)
+    checks["Section 4.5 (transmissibility)"], transmissibility_names, curves = transmissibility_checks(out, p)
+    limits = physical_limits(p, runs, curves)
+    _write_csv(out / "physical_limits.csv", list(limits[0]), [list(r.values()) for r in limits])
     for name, group in checks.items():
         stem = name.lower().replace(" ", "_").replace(".", "_").replace("(", "").replace(")", "").replace(",", "")
         _write_csv(out / f"{stem}.csv", list(group[0].as_dict()), [list(c.as_dict().values()) for c in group])
     names = figures(out, p) + damping_figures(out, p) + valve_figures(out, p) + time_names + transmissibility_names
-    (out / "report.md").write_text(_report(checks, names, pipe, valve))
+    (out / "report.md").write_text(_report(checks, names, pipe, valve, limits))
     summary = {
         "out": str(out),
         "checks": {k: [c.as_dict() for c in v] for k, v in checks.items()},
@@ -574,6 +677,7 @@ def reproduce(out: Path, params: Parameters | None = None) -> dict:
         "total": sum(len(v) for v in checks.values()),
         "figures": names,
         "identified": {"pipe.length": pipe, "interconnection valve": valve},
+        "physical_limits": limits,
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
     return summary

@@ -23,7 +23,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from hpmodel import valves, vehicle as hv
+from hpmodel import validity, valves, vehicle as hv
 from hpmodel.excitation import Excitation
 
 #: maximum step as a fraction of the shortest input feature
@@ -51,10 +51,18 @@ class Result:
     """
 
     def __init__(self, time, states: dict[str, np.ndarray], success: bool, message: str, info: dict,
-                 rows=None):
+                 rows=None, limits=None):
         self.time, self.states, self.success, self.message, self.info = time, states, success, message, info
         self._rows = rows
         self._series = None
+        self._limits = limits
+
+    @property
+    def validity(self) -> dict:
+        """Where the run left physics (:func:`hpmodel.validity.time_domain`): chamber pressures against
+        the vapour pressure, stop contacts or strokes past the stops, tyres off the road."""
+        params, assumptions = self._limits
+        return validity.time_domain(self.time, self.series, params, assumptions.end_stops, assumptions.tyre_lift_off)
 
     @property
     def series(self) -> dict[str, np.ndarray]:
@@ -102,6 +110,8 @@ class Result:
         out = {"success": self.success, "message": self.message, **self.info, "responses": {}}
         if not len(self.time):
             return out
+        if self._limits is not None:
+            out["validity"] = self.validity
         for name in ("theta_s", "thetad_s", "thetadd_s", "x_s", "xdd_s", "theta_u", "x_u"):
             y = self[name]
             peak = int(np.argmax(np.abs(y)))
@@ -189,7 +199,8 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
     offset, matrix = f.volumes
     vols = dict(zip(f.volume_names, (offset[:, None] + matrix @ X.T) if len(time) else
                     np.zeros((len(offset), 0))))
-    cut, why = _range_check(time, states, vols)
+    aerated = system.compressible and system.params.fluid.entrained_air > 0
+    cut, why = _range_check(time, states, vols, system.params.fluid.vapour_pressure if aerated else None)
     if cut is not None:
         success, message = False, why
         time, X, Z = time[:cut], X[:cut], Z[:cut]
@@ -200,22 +211,37 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
             "valve": {type(None): "none", valves.DampingValve: "damping",
                       valves.InterconnectionValve: "interconnection"}[type(system.valve)],
             "excitation": excitation.label, "compressible": system.compressible,
-            "count_struts": system.assumptions.count_struts,
-            "gravity_roll_moment": system.assumptions.gravity_roll_moment,
+            **dataclasses.asdict(system.assumptions),
             "max_step_s": max_step, "rtol": rtol, "atol": atol, "duration_s": float(time[-1]) if len(time) else 0.0}
     return Result(time, states, success, message, info,
-                  rows=lambda: _rows(f.outputs, f.output_names, time, X, Z, system.free_values))
+                  rows=lambda: _rows(f.outputs, f.output_names, time, X, Z, system.free_values),
+                  limits=(system.params, system.assumptions))
 
 
 class Sweep:
     """States of many designs over one output grid (:func:`sweep`).
 
     ``states[name]`` has one row per design; ``designs`` the swept values, one row per design.
+    :meth:`series` gives every output series of one design, :meth:`validity` its validity block.
     """
 
-    def __init__(self, time, names, designs, X):
+    def __init__(self, time, names, designs, X, Z=None, outputs=None, limits=None):
         self.time, self.names, self.designs = time, names, designs
         self.states = {name: X[:, i, :] for i, name in enumerate(names)}
+        self._X, self._Z, self._outputs, self._limits = X, Z, outputs, limits
+
+    def series(self, design: int) -> dict[str, np.ndarray]:
+        """Every output series of design number ``design`` (states and the system's named outputs)."""
+        function, names = self._outputs
+        Z = self._Z[design].T if self._Z is not None and self._Z.size else np.zeros((len(self.time), 0))
+        rows = _rows(function, names, self.time, self._X[design].T, Z, self.designs[design])
+        return {**{k: v[design] for k, v in self.states.items()}, **rows}
+
+    def validity(self, design: int) -> dict:
+        """Validity block (:func:`hpmodel.validity.time_domain`) of design number ``design``."""
+        params, assumptions = self._limits
+        return validity.time_domain(self.time, self.series(design), params, assumptions.end_stops,
+                                    assumptions.tyre_lift_off)
 
     def peak(self, name: str) -> np.ndarray:
         """Largest magnitude of state ``name`` over the run, per design."""
@@ -267,14 +293,16 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
     x0 = x0 / scale
     p = np.column_stack([np.zeros(len(designs)), designs])
     try:
-        X, _ = _call(many, x0, np.zeros((len(designs), len(swept.algebraic))), p, n_out)
+        X, Z = _call(many, x0, np.zeros((len(designs), len(swept.algebraic))), p, n_out)
     except RuntimeError as err:
         raise SimulationError(f"{solver.upper()} failed for at least one design: {_reason(err)}; "
                               "simulate the designs one at a time to find which") from None
     X = X.transpose(0, 2, 1) * scale[None, :, None]
     if not np.all(np.isfinite(X)):
         raise SimulationError("the integrator returned non-finite states for at least one design")
-    return Sweep(time, swept.states, designs, X)
+    f = swept.functions(excitation)
+    return Sweep(time, swept.states, designs, X, np.asarray(Z).transpose(0, 2, 1) if np.size(Z) else None,
+                 (f.outputs, f.output_names), (swept.params, swept.assumptions))
 
 
 @functools.lru_cache(maxsize=16)
@@ -367,8 +395,9 @@ def _mapped(function: ca.Function, n: int) -> ca.Function:
     return function.map(n)
 
 
-def _range_check(time, states, volumes) -> tuple[int | None, str]:
-    """First output index at which the run leaves the model's range, and why (None if it does not)."""
+def _range_check(time, states, volumes, floor=None) -> tuple[int | None, str]:
+    """First output index at which the run leaves the model's range, and why (None if it does not).
+    ``floor``: the vapour pressure that the pressure states (aerated compressible oil) must stay above."""
     if not len(time):
         return None, ""
     roll = np.maximum(np.abs(states["theta_s"]), np.abs(states["theta_u"]))
@@ -386,7 +415,16 @@ def _range_check(time, states, volumes) -> tuple[int | None, str]:
         events.append((i, f"{_volume_label(k)} fell to {volumes[k][i]:.4g} m^3 ({fractions[k][i]:.1%} of "
                           f"its static {volumes[k][0]:.4g} m^3) at t = {time[i]:.4g} s, stroke "
                           f"{volumes['x_' + side[0]][i]:.4g} m: beyond the strut's range (the model has no "
-                          f"bump stops; valid: volumes above {hv.MIN_VOLUME_FRACTION:.0%} of static)"))
+                          f"stops, or they did not hold it; valid: volumes above {hv.MIN_VOLUME_FRACTION:.0%} of static)"))
+    pressures = {k: v for k, v in states.items() if k.startswith("P_")}
+    if floor is not None and pressures:
+        lowest = np.min(np.array(list(pressures.values())), axis=0)
+        if np.any(lowest <= floor):
+            i = int(np.flatnonzero(lowest <= floor)[0])
+            k = min(pressures, key=lambda name: pressures[name][i])
+            events.append((i, f"the pressure of chamber {k[2:]} reached {lowest[i]:.4g} Pa at t = {time[i]:.4g} s, "
+                              f"at or below the vapour pressure {floor:.4g} Pa: the integrator left the aerated "
+                              "oil's domain (reduce rtol or max_step)"))
     return min(events) if events else (None, "")
 
 

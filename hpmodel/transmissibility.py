@@ -14,7 +14,10 @@ are then
   ``T = 2 L_s``.
 
 ``settled`` says whether the fundamental's amplitude over the two halves of the window agrees to
-2 %, i.e. whether the run reached its steady state.
+2 %, i.e. whether the run reached its steady state. Each row also says whether the steady state
+it is made of is physical (over the window, :func:`hpmodel.validity.time_domain`): its lowest
+absolute chamber pressure ``min_pressure_pa``, ``cavitation_s``, ``stop_contacts`` and
+``tyre_lift_off_s``; :func:`validity` gathers them for a curve.
 """
 from __future__ import annotations
 
@@ -22,7 +25,7 @@ import math
 
 import numpy as np
 
-from hpmodel import excitation, simulation, vehicle as hv
+from hpmodel import excitation, simulation, validity as hvalid, vehicle as hv
 
 MODES = {"vertical": ("in", "x_s", "x_u"), "roll": ("out", "theta_s", "theta_u")}
 #: largest strut stroke [m] of the linear start: near resonance a lightly damped linearisation
@@ -75,9 +78,30 @@ def transmissibility(system: hv.VehicleSystem, frequencies, mode: str = "vertica
             late = scale * _fundamental(run.time[half], y[half], fi) / amplitude
             z[key + "_late"] = late
         settled = all(abs(z[k + "_late"] - z[k]) <= 0.02 * max(z[k], 1e-12) for k in ("sprung", "unsprung"))
+        series = {k: y[window] for k, y in run.series(i).items()}
+        block = hvalid.time_domain(run.time[window], series, system.params, system.assumptions.end_stops,
+                                   system.assumptions.tyre_lift_off)
         rows.append({"frequency_hz": float(fi), "sprung": z["sprung"], "unsprung": z["unsprung"],
-                     "settled": bool(settled)})
+                     "settled": bool(settled),
+                     "min_pressure_pa": min(m["pa"] for m in block["min_pressure_pa"].values()),
+                     "cavitation_s": block["cavitation_s"],
+                     "stop_contacts": block.get("stop_contacts", {}).get("count", 0),
+                     "tyre_lift_off_s": block["tyre_lift_off_s"]})
     return rows
+
+
+def validity(rows: list[dict]) -> dict:
+    """Validity of a transmissibility curve: the frequencies whose steady state cavitates, meets the
+    stops or lifts a tyre, with one warning per limit reached."""
+    block = {"min_pressure_pa": min(r["min_pressure_pa"] for r in rows), "warnings": []}
+    for key, what in (("cavitation_s", "a chamber reaches the vapour pressure"),
+                      ("stop_contacts", "a strut meets its end stops"), ("tyre_lift_off_s", "a tyre leaves the road")):
+        at = [r["frequency_hz"] for r in rows if r[key] > 0]
+        block[key.removesuffix("_s") + "_frequencies_hz"] = at
+        if at:
+            block["warnings"].append(f"{what} in the steady state at {len(at)} of {len(rows)} frequencies "
+                                     f"({', '.join(f'{f:.3g}' for f in at[:6])}{' ...' if len(at) > 6 else ''} Hz)")
+    return block
 
 
 def _linear_start(system: hv.VehicleSystem, source: excitation.Excitation, frequencies: np.ndarray,

@@ -18,6 +18,20 @@ Assumptions the thesis leaves open (:class:`Assumptions`):
 Both default to ``True``, the physically complete model (README, findings: which reading
 reproduces section 4.3.1).
 
+Physical limits beyond the thesis (also :class:`Assumptions`, each on by default, off for the
+thesis' own set):
+
+* ``end_stops``: bump and rebound stops on every strut (generated ``end_stops``, a progressive
+  elastomer law met at ``strut.bump_clearance`` and ``strut.rebound_clearance``); their elastic
+  energy enters the energy series. Compressible struts also get the floating piston's stop
+  (``strut.piston_stop_*``, ``derive/compressible.py``).
+* ``tyre_lift_off``: tyres that cannot pull the road (generated ``tyres``, output ``contact``).
+
+Every system reports the absolute pressure of each oil chamber (``P_1l`` ... ``P_3r``): states of
+the compressible struts; for incompressible struts the derived model's pressures at the same
+motion (the printed model gives none), which may fall below the vapour pressure - the validity
+block of a result says so (:mod:`hpmodel.validity`).
+
 With a normally-open valve in the pipes (flow-sensed, :class:`hpmodel.valves.InterconnectionValve`)
 each strut's pipe component follows the valve-and-pipe drop of the generated ``pipe_valve``
 (explicit). With a damping valve (eq 3.6) the drop across the 1-2 orifices of each strut is an algebraic
@@ -70,6 +84,8 @@ class Assumptions:
 
     count_struts: bool = True
     gravity_roll_moment: bool = True
+    end_stops: bool = True
+    tyre_lift_off: bool = True
 
 
 def _side_count(params: Parameters, assumptions: Assumptions) -> float:
@@ -85,7 +101,14 @@ def vehicle_values(config: Configuration, params: Parameters, model: str,
             "I_u": v.unsprung_roll_inertia, "K_t": v.tyre_stiffness, "C_t": v.tyre_damping,
             "L_s": v.strut_half_track, "L_t": v.tyre_half_track, "h_2": v.roll_centre_height,
             "K_e": _side_count(params, assumptions) * bar,
-            "g": v.gravity if assumptions.gravity_roll_moment else 0.0}
+            "g": v.gravity if assumptions.gravity_roll_moment else 0.0,
+            "W_t": static_tyre_load(params), "w_t": v.lift_off_width}
+
+
+def static_tyre_load(params: Parameters) -> float:
+    """Static load [N] on the tyres of one side: half the weight of sprung and unsprung masses."""
+    v = params.vehicle
+    return (v.sprung_mass + v.unsprung_mass) * v.gravity / 2
 
 
 class Functions(NamedTuple):
@@ -151,13 +174,17 @@ class VehicleSystem:
         flat = self.params.as_dict()
         return [float(flat[name]) for name in self.free]
 
-    @cached_property
-    def _symbol_values(self) -> dict:
-        """Symbol values of the strut functions, with the ``free`` ones symbolic."""
-        vals = dict(self._values)
+    def _free(self, values: dict) -> dict:
+        """``values`` with the ``free`` parameters' symbols in place of their nominal values."""
+        vals = dict(values)
         for i, name in enumerate(self.free):
             vals.update({label: self.free_symbols[i] for label in FREE[name]})
         return vals
+
+    @cached_property
+    def _symbol_values(self) -> dict:
+        """Symbol values of the strut functions, with the ``free`` ones symbolic."""
+        return self._free(self._values)
 
     def _force_p(self, area=None):
         vals = dict(self._symbol_values)
@@ -200,46 +227,62 @@ class VehicleSystem:
             q=q, qd=qd, p=hm.vector("common", "suspension_motion", "p", vals))
         x, v = motion["x"], motion["v"]
         alg, strut_rate = ca.SX(0, 1), ca.SX(0, 1)
-        oil = None
+        oil = seat = None
         if self.compressible:
-            force, strut_rate, gas, oil = self._compressible(x, v, S)
+            force, strut_rate, gas, oil, pressure, seat = self._compressible(x, v, S)
         else:
             out = hm.function(self.model, self.forces_name)(x=x, v=v, p=self._force_p())
             force, gas = out["F"], out["V_4"]
+            pressure = self._derived_pressures(x, v)
             if isinstance(self.valve, valves.DampingValve):
-                force, alg = self._with_valve(x, v, Z)
+                force, alg, pressure = self._with_valve(x, v, Z)
             elif self.valve is not None:
-                force = self._with_pipe_valve(x, v, out)
+                force, pressure = self._with_pipe_valve(x, v, out, pressure)
         count = _side_count(self.params, self.assumptions)
         exc = self._excitation_symbols
-        dyn = hm.function("common", "vehicle_dynamics")(q=q, qd=qd, road=exc["road"], F=count * force,
+        tyres = hm.function("common", "tyres")(q=q, qd=qd, road=exc["road"],
+                                               p=hm.vector("common", "tyres", "p", vals))
+        tyre = tyres["contact"] if self.assumptions.tyre_lift_off else tyres["linear"]
+        stops = hm.function("common", "end_stops")(x=x, v=v, p=hm.vector("common", "end_stops", "p", self._values))
+        stop = stops["F"] if self.assumptions.end_stops else ca.DM.zeros(2)
+        side_force = count * (force + stop)
+        dyn = hm.function("common", "vehicle_dynamics")(q=q, qd=qd, road=exc["road"], F=side_force, F_t=tyre,
                                                          a_y=exc["a_y"], p=vp)
         rows = {c.replace("_", "dd_", 1): dyn["qdd"][i] for i, c in enumerate(COORDINATES)}
-        side_force = count * force
         for i, side in enumerate("lr"):
             rows.update({f"x_{side}": x[i], f"v_{side}": v[i], f"F_{side}": side_force[i],
-                         f"F_t{side}": dyn["tyre_force"][i], f"V_4{side}": gas[i]})
+                         f"F_t{side}": tyre[i], f"tyre_load_{side}": vals["W_t"] + tyre[i],
+                         f"tyre_load_linear_{side}": vals["W_t"] + tyres["linear"][i],
+                         f"F_stop_{side}": stop[i], f"V_4{side}": gas[i]})
+        rows.update({f"P_{c}{side}": pressure[f"P_{c}{side}"] for c in "123" for side in "lr"})
+        if seat is not None:
+            rows.update({f"F_seat_{side}": seat[i] for i, side in enumerate("lr")})
         if oil is not None:
             rows.update({f"V_{c}{side}": oil[2 * i + j] for i, c in enumerate("123") for j, side in enumerate("lr")})
         if not self.compressible:
-            derived = hm.function("derived", self.forces_name)(x=x, v=v, p=hm.symbolic_vector(
-                "derived", self.forces_name, "p", hm.values(self.config, self.params, "derived")))
-            rows["energy"] = ca.sum1(dyn["energy"]) + count * derived["energy"]
+            derived = self._derived(x, v)
+            stop_energy = stops["energy"] if self.assumptions.end_stops else 0
+            rows["energy"] = ca.sum1(dyn["energy"]) + count * (derived["energy"] + stop_energy)
         return {"t": t, "X": X, "Z": Z, "P": self.free_symbols, "ode": ca.vertcat(qd, dyn["qdd"], strut_rate),
                 "alg": alg, "outputs": rows, "excitation": exc}
 
     def _compressible(self, x, v, S):
-        """Strut forces, state rates, gas and oil volumes of the compressible pair; with a damping valve
-        each strut's 1-2 orifice takes the valve area of its own drop ``P_1 - P_2`` (explicit)."""
+        """Strut forces, state rates, gas and oil volumes, chamber pressures and floating-piston stop forces
+        of the compressible pair;
+        with a damping valve each strut's 1-2 orifice takes the valve area of its own drop ``P_1 - P_2``
+        (explicit)."""
         name = f"compressible_{self.config.layout}"
         f = hm.function("derived", name)
         vals = self._symbol_values
+        if not self.assumptions.end_stops:          # the thesis' floating piston: no stop
+            vals = {**vals, "k_f": 0.0, "c_f": 0.0}
+        labels = hm.labels("derived", name, "s")
+        pressure = {label: S[i] for i, label in enumerate(labels) if label.startswith("P_")}
         if self.valve is None:
             out = f(x=x, v=v, s=S, p=hm.symbolic_vector("derived", name, "p", vals))
-            return out["F"], out["rate"], out["V_4"], out["V_oil"]
+            return out["F"], out["rate"], out["V_4"], out["V_oil"], pressure, out["F_seat"]
         _, p, law, _ = self._valve_law
         area = hm.function("common", "damping_valve")
-        labels = hm.labels("derived", name, "s")
         calls = {}
         for side in "lr":
             drop = S[labels.index(f"P_1{side}")] - S[labels.index(f"P_2{side}")]
@@ -247,37 +290,57 @@ class VehicleSystem:
                                                                   {**vals, "A_12": area(drop, p)[law]}))
         rate = ca.vertcat(*[calls[label[-1]]["rate"][i] if label[1] in "12" else calls["l"]["rate"][i]
                             for i, label in enumerate(labels)])
-        return calls["l"]["F"], rate, calls["l"]["V_4"], calls["l"]["V_oil"]
+        return calls["l"]["F"], rate, calls["l"]["V_4"], calls["l"]["V_oil"], pressure, calls["l"]["F_seat"]
 
     @cached_property
     def _excitation_symbols(self) -> dict:
         return {"road": ca.SX.sym("road", 4), "a_y": ca.SX.sym("a_y")}
 
+    @cached_property
+    def _derived_values(self) -> dict:
+        """Symbol values of the derived model (its design), with the ``free`` ones symbolic."""
+        return self._free(hm.values(self.config, self.params, "derived"))
+
+    def _derived(self, x, v, area=None) -> dict:
+        """The derived strut pair at the motion (its flows follow from continuity in both models)."""
+        vals = self._derived_values if area is None else {**self._derived_values, "A_12": area}
+        return hm.function("derived", self.forces_name)(x=x, v=v, p=hm.symbolic_vector(
+            "derived", self.forces_name, "p", vals))
+
     def _derived_flows(self, x, v) -> dict:
         """Restriction flows by label (continuity: the same in both models)."""
-        q = hm.function("derived", self.forces_name)(x=x, v=v, p=hm.symbolic_vector(
-            "derived", self.forces_name, "p", hm.values(self.config, self.params, "derived")))["Q"]
+        q = self._derived(x, v)["Q"]
         return {k: q[i] for i, k in enumerate(hm.labels("derived", self.forces_name, "Q", "outputs"))}
 
-    def _with_pipe_valve(self, x, v, out):
+    def _derived_pressures(self, x, v, area=None) -> dict:
+        """Absolute chamber pressures by label (``P_1l`` ...) of the derived pair at the motion."""
+        P = self._derived(x, v, area)["P"]
+        return {k: P[i] for i, k in enumerate(hm.labels("derived", self.forces_name, "P", "outputs"))}
+
+    def _with_pipe_valve(self, x, v, out, pressure):
         """Side forces with the normally-open valve in each pipe (eqs 2.113-2.114, 3.8-3.11).
 
         Each strut's FDL comes from the pipe that feeds its chamber 3 (continuity: its flow is
         ``A_3`` times the strut's own velocity) and is linear in that pipe's drop, ``FDL = B dp``;
         the valve replaces the laminar drop by the valve-and-pipe drop of the generated
         ``pipe_valve`` at the pipe's flow, with the opening set by the flow-sensed control drop.
+        Chamber 3 of that strut then sits below its upstream chamber by the derived model's
+        valve-and-pipe drop instead of the laminar one (``pressure`` is corrected accordingly).
         """
         valve = self.valve
         f = hm.function(self.model, "pipe_valve")
         p = valve.parameters(self.config, self.params, self.model)
         flows = self._derived_flows(x, v)
-        fdl = []
+        derived, derived_p = hm.function("derived", "pipe_valve"), valve.parameters(self.config, self.params, "derived")
+        fdl, pressure = [], dict(pressure)
         for i, side in enumerate("lr"):
             label = next(k for k in flows if k.startswith("Q_pipe") and k.endswith(f"_3{side}"))
             q = flows[label]
             control = f(0.0, q, p)[3]
             fdl.append(self._pipe_coefficient(side, label, p) * f(control, q, p)[0][valve.output])
-        return out["F_spring"] + out["FDS"] + out["FDC"] + ca.vertcat(*fdl)
+            laminar = derived(0.0, q, derived_p)[3]
+            pressure[f"P_3{side}"] += laminar - derived(laminar, q, derived_p)[0][valve.output]
+        return out["F_spring"] + out["FDS"] + out["FDC"] + ca.vertcat(*fdl), pressure
 
     def _pipe_coefficient(self, side: str, label: str, p) -> float:
         """``B = FDL / (laminar drop)`` of strut ``side`` (the model's own, sign included)."""
@@ -291,7 +354,8 @@ class VehicleSystem:
         return float(fdl) / laminar
 
     def _with_valve(self, x, v, Z):
-        """Side forces with each strut's valve area, and the residuals of the valve drops."""
+        """Side forces with each strut's valve area, the residuals of the valve drops, and the
+        chamber pressures of each strut at its own valve area."""
         area0, p, law, scale = self._valve_law
         valve_area = hm.function("common", "damping_valve")
         flows = self._derived_flows(x, v)
@@ -307,7 +371,12 @@ class VehicleSystem:
         at = [forces(x=x, v=v, p=self._force_p(a)) for a in areas]
         side = [at[0]["F_spring"][0] + at[0]["FDS"][0] + at[1]["FDC"][0] + at[0]["FDL"][0],
                 at[1]["F_spring"][1] + at[1]["FDS"][1] + at[0]["FDC"][1] + at[1]["FDL"][1]]
-        return ca.vertcat(*side), ca.vertcat(*residuals)
+        # chambers 1 and 2 follow their own strut's valve; chamber 3 the strut whose chamber feeds it
+        # (its own in UC, the other strut's through the pipe when interconnected)
+        at_area = [self._derived_pressures(x, v, a) for a in areas]
+        feeding = {"1": "lr", "2": "lr", "4": "lr", "3": "rl" if self.config.interconnected else "lr"}
+        pressure = {k: at_area[feeding[k[2]].index(k[-1])][k] for k in at_area[0]}
+        return ca.vertcat(*side), ca.vertcat(*residuals), pressure
 
     @functools.lru_cache(maxsize=16)
     def functions(self, excitation) -> "Functions":

@@ -55,18 +55,24 @@ def test_damping_is_odd_in_velocity(config, model, params):
 @pytest.mark.parametrize("config", ["UC", "IC-I", "IC-II", "IC-IIa"])
 def test_derived_roll_moment_is_the_power_of_the_strut_forces(config, params):
     # kinematics of eq 2.105: M omega = F_l v_l + F_r v_r with v_r = -v_l = L_s omega, so M = 2 L_s F_r
+    # where the pair is mirror-antisymmetric: the thesis' oil, no cavitation
     omega = 0.4
-    moment = damping.roll_moment(configs.get(config), params, "derived", [omega])[0]["moment_nm"]
-    right = damping.characteristics(configs.get(config), params, "derived", [L_S * omega], "roll")[0]
+    moment = damping.roll_moment(configs.get(config), params, "derived", [omega], cavitation=False)[0]["moment_nm"]
+    right = damping.characteristics(configs.get(config), params, "derived", [L_S * omega], "roll", cavitation=False)[0]
     assert moment == pytest.approx(2 * L_S * right["fdt_n"], rel=1e-12)
     assert moment > 0
+    # with cavitation (IC-I, IC-II cavitate at this roll velocity) still M omega = F_l v_l + F_r v_r
+    pair = damping.pair_state(configs.get(config), params, "derived", [-L_S * omega, L_S * omega])
+    moment = damping.roll_moment(configs.get(config), params, "derived", [omega])[0]["moment_nm"]
+    damping_force = pair.force - pair.spring
+    assert moment * omega == pytest.approx(damping_force @ [-L_S * omega, L_S * omega], rel=1e-12)
 
 
 @pytest.mark.parametrize("model", MODELS)
 def test_roll_moment_ratio_iia_to_ic1(model, params):
-    # section 3.5: IC-IIa's roll damping moment is nearly 43 % of IC-I's at 0.6 rad/s
-    iia = damping.roll_moment(configs.get("IC-IIa"), params, model, [0.6])[0]["moment_nm"]
-    ic1 = damping.roll_moment(configs.get("IC-I"), params, model, [0.6])[0]["moment_nm"]
+    # section 3.5: IC-IIa's roll damping moment is nearly 43 % of IC-I's at 0.6 rad/s (the thesis' oil)
+    iia = damping.roll_moment(configs.get("IC-IIa"), params, model, [0.6], cavitation=False)[0]["moment_nm"]
+    ic1 = damping.roll_moment(configs.get("IC-I"), params, model, [0.6], cavitation=False)[0]["moment_nm"]
     assert iia / ic1 == pytest.approx(0.43, abs=0.005)
 
 
@@ -154,13 +160,17 @@ def test_velocity_parsing_errors():
 def test_cli_damping_and_fit(capsys, tmp_path, params, rng):
     assert main(["damping", "--config", "IC-I", "--velocity", "0.01,0.05", "--model", "published",
                  "--pipe-diameter", "0.012", "--json", "--plot", str(tmp_path / "fv.png")]) == 0
-    rows = json.loads(capsys.readouterr().out)
-    assert set(rows[0]) == {"velocity_m_per_s", "fds_n", "fdc_n", "fdl_n", "fdt_n"}
+    out = json.loads(capsys.readouterr().out)
+    assert (out["config"], out["model"], out["valve"], out["mode"]) == ("IC-I", "published", "none", "vertical")
+    rows = out["rows"]
+    assert set(rows[0]) == {"velocity_m_per_s", "fds_n", "fdc_n", "fdl_n", "fdt_n", "min_pressure_pa",
+                            "min_pressure_chamber", "cavitating"}
     assert rows[0]["fds_n"] / rows[0]["fdt_n"] == pytest.approx(1.70, abs=0.03)    # Table 3.5
     assert (tmp_path / "fv.png").stat().st_size > 0
     assert main(["damping", "--config", "IC-II", "--mode", "roll", "--velocity", "0:0.6:3", "--json"]) == 0
-    rows = json.loads(capsys.readouterr().out)
-    assert set(rows[0]) == {"roll_velocity_rad_per_s", "moment_nm"}
+    rows = json.loads(capsys.readouterr().out)["rows"]
+    assert set(rows[0]) == {"roll_velocity_rad_per_s", "moment_nm", "min_pressure_pa", "min_pressure_chamber",
+                            "cavitating"}
     assert main(["damping", "--config", "IC-I", "--velocity", "0.1", "--pipe-diameter", "0"]) == 2
     assert "pipe.diameter = 0.0 m is out of range" in capsys.readouterr().err
     _synthetic(params, rng, tmp_path / "d.csv", {"pipe.length": 2.5}, noise=0.0)

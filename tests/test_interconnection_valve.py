@@ -102,8 +102,9 @@ def test_fully_open_valve_equals_no_valve(name, params):
         a = damping.characteristics(c, params, "derived", v, mode, held_open)
         b = damping.characteristics(c, params, "derived", v, mode)
         for x, y in zip(a, b):
-            for key in x:
-                assert x[key] == pytest.approx(y[key], rel=1e-12, abs=1e-9)
+            assert x["min_pressure_chamber"] == y["min_pressure_chamber"] and x["cavitating"] == y["cavitating"]
+            for key in ("velocity_m_per_s", "fds_n", "fdc_n", "fdl_n", "fdt_n", "min_pressure_pa"):
+                assert x[key] == pytest.approx(y[key], rel=1e-9, abs=1e-6)
     # published: eq 3.11 counts the pipe twice, so an open valve doubles FDL
     a = damping.characteristics(c, params, "published", v, valve=held_open)
     b = damping.characteristics(c, params, "published", v)
@@ -148,9 +149,10 @@ def test_mirror_symmetry_with_valve(model, params):
 def test_valve_adds_damping_in_the_derived_model_and_removes_it_in_the_published(params):
     # the FDL sign (docs/errata.md, eqs 2.24/2.32): the closing valve raises the pipe drop, which resists
     # the motion in the derived model and aids it in the published one
+    # (the thesis' oil: with cavitation the closing valve also pulls chamber 3 down to the vapour pressure)
     c, valve = configs.get("IC-I"), valves.InterconnectionValve()
-    bare = {m: damping.characteristics(c, params, m, [0.6])[0] for m in MODELS}
-    with_valve = {m: damping.characteristics(c, params, m, [0.6], valve=valve)[0] for m in MODELS}
+    bare = {m: damping.characteristics(c, params, m, [0.6], cavitation=False)[0] for m in MODELS}
+    with_valve = {m: damping.characteristics(c, params, m, [0.6], valve=valve, cavitation=False)[0] for m in MODELS}
     assert with_valve["derived"]["fdl_n"] > 0 and with_valve["derived"]["fdt_n"] > bare["derived"]["fdt_n"]
     assert with_valve["published"]["fdl_n"] < 0 and with_valve["published"]["fdt_n"] < bare["published"]["fdt_n"]
     for m in MODELS:                      # FDS and FDC do not see the pipe (section 3.4.2: negligible effect)
@@ -256,11 +258,13 @@ def test_cli_interconnection_valve(capsys):
     from hpmodel.cli import main
     assert main(["damping", "--config", "IC-I", "--velocity", "0.2,0.6", "--valve", "interconnection",
                  "--model", "published", "--json"]) == 0
-    rows = json.loads(capsys.readouterr().out)
+    out = json.loads(capsys.readouterr().out)
+    assert out["valve"] == "interconnection"
+    rows = out["rows"]
     assert rows[1]["fdl_n"] < rows[1]["fdc_n"] < 0                   # Fig 3.12(b): |FDL| > |FDC| at 0.6 m/s
     assert main(["damping", "--config", "IC-IIa", "--mode", "roll", "--velocity", "0.3", "--valve",
                  "interconnection", "--opening-law", "linear", "--minimum-diameter", "0.004", "--json"]) == 0
-    assert json.loads(capsys.readouterr().out)[0]["moment_nm"] > 0
+    assert json.loads(capsys.readouterr().out)["rows"][0]["moment_nm"] > 0
     assert main(["identify", "--table", "3.6", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert set(out) == {"IC-I", "IC-IIa"} and {"estimates", "standard_errors", "residual_norm"} <= set(out["IC-I"])

@@ -345,18 +345,20 @@ def test_cli_simulate_errors(capsys):
 
 # --- compressible struts ---------------------------------------------------------------------
 
-def compressible(name, params=P, valve=None):
-    return vehicle.VehicleSystem(configs.get(name), params, "derived", valve, compressible=True)
+def compressible(name, params=P, valve=None, assumptions=vehicle.Assumptions()):
+    return vehicle.VehicleSystem(configs.get(name), params, "derived", valve, assumptions, compressible=True)
 
 
 @pytest.mark.parametrize("name", ["UC", "IC-I", "IC-IIa"])
 def test_compressible_struts_recover_the_incompressible_model_as_e_grows(name):
+    # the thesis' struts: no stops (the incompressible model has no floating-piston travel limit)
     bump = excitation.RoadPulse("out")
-    plain = run(name, bump, 2.0)
+    plain = simulation.simulate(system(name, end_stops=False), bump, 2.0)
     errors = []
     for modulus in (7e8, 7e10):
-        p = P.replace({"fluid.bulk_modulus": modulus, "strut.seal_friction": 0.0})
-        r = simulation.simulate(compressible(name, p), bump, 2.0)
+        # the thesis' constant-E oil: no entrained air (with air the modulus stays finite as E grows)
+        p = P.replace({"fluid.bulk_modulus": modulus, "strut.seal_friction": 0.0, "fluid.entrained_air": 0.0})
+        r = simulation.simulate(compressible(name, p, assumptions=vehicle.Assumptions(end_stops=False)), bump, 2.0)
         assert r.success, r.message
         errors.append(np.max(np.abs(r["theta_s"] - plain["theta_s"])) / np.max(np.abs(plain["theta_s"])))
     assert errors[1] < 2e-3 and errors[1] < 0.2 * errors[0]
@@ -398,10 +400,17 @@ def test_compressible_damping_valve_is_explicit():
 
 
 def test_an_emptied_chamber_is_reported():
-    # a UC strut extends 8 cm under the 3 m/s^2 step: more than its 1 L chamber 2 can give
-    r = simulation.simulate(compressible("UC"), excitation.LateralStep(), 3.0)
+    # without stops a UC strut extends 8 cm under the 3 m/s^2 step: more than its 1 L chamber 2 can give
+    # (it empties at V_2 / A_FP = 1e-3 / 0.01194 = 8.4 cm)
+    bare = vehicle.VehicleSystem(configs.get("UC"), P, "derived", compressible=True,
+                                 assumptions=vehicle.Assumptions(end_stops=False))
+    r = simulation.simulate(bare, excitation.LateralStep(), 3.0)
     assert not r.success and "oil volume of chamber 2 of the right strut fell to" in r.message
     assert all(np.all(np.isfinite(v)) for v in r.series.values())
+    # the rebound stop (met at 6 cm) holds it
+    r = simulation.simulate(compressible("UC"), excitation.LateralStep(), 3.0)
+    assert r.success, r.message
+    assert r.validity["stop_contacts"]["count"] >= 1 and np.min(r["x_l"]) > -0.084
 
 
 def test_compressible_published_model_is_refused():

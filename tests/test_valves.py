@@ -121,7 +121,7 @@ def test_cli_damping_valve(capsys):
     from hpmodel.cli import main
     assert main(["damping", "--config", "UC", "--velocity", "0.1,0.6", "--valve", "damping",
                  "--area-ratio", "2", "--json"]) == 0
-    rows = json.loads(capsys.readouterr().out)
+    rows = json.loads(capsys.readouterr().out)["rows"]
     # bare UC strut at 0.6 m/s, eq 2.84: both orifice sets through 0.75e-4 m^2
     bare = RHO / 2 * (0.6 / (CD * A_UC)) ** 2 * (AE**3 + A3**3)
     assert rows[1]["fdt_n"] < 0.3 * bare
