@@ -78,10 +78,7 @@ def derive(layout: str) -> CavitatingPair:
     continuity = {(c, s): net_inflow((c, s)) - rate[c](s) + cavity[(c, s)] for c, s in CHAMBERS}
     drops = {r.name: pressures[r.upstream] - pressures[r.downstream] for r in restrictions}
     law = {r.name: drops[r.name] - r.pressure_drop(q[r.name]) for r in restrictions}
-    components = {(comp, s): struts.component_sum(restrictions, explicit.drop_coefficients, s, comp, drops)
-                  for s in struts.SIDES for comp in ("FDS", "FDC", "FDL")}
-    force = {s: explicit.spring[s] + sum(components[(comp, s)] for comp in ("FDS", "FDC", "FDL"))
-             for s in struts.SIDES}
+    components, force = struts.split_force(restrictions, explicit.drop_coefficients, explicit.spring, drops)
     return CavitatingPair(
         flows=tuple(q.values()),
         continuity=continuity,

@@ -56,10 +56,13 @@ def _lr(d: dict, prefix: str) -> dict:
     return {f"{prefix}_{s}": d[s] for s in struts.SIDES}
 
 
-def _ports_xv():
+def _motion_ports():
     return (input_port("x", (x_l, x_r), "strut compressions"),
-            input_port("v", (v_l, v_r), "strut compression velocities"),
-            input_port("p", FORCE_PARAMETERS, "parameters"))
+            input_port("v", (v_l, v_r), "strut compression velocities"))
+
+
+def _ports_xv():
+    return _motion_ports() + (input_port("p", FORCE_PARAMETERS, "parameters"),)
 
 
 def _clean(expr):
@@ -165,9 +168,7 @@ def end_stops() -> SymbolicFunction:
         energy += laws.end_stop_energy(xs, x_b, k_b, l_b) + laws.end_stop_energy(-xs, x_rb, k_b, l_b)
     return SymbolicFunction(
         "end_stops", "Bump and rebound stops of one strut per side (progressive elastomer law).",
-        (input_port("x", (x_l, x_r), "strut compressions"),
-         input_port("v", (v_l, v_r), "strut compression velocities"),
-         input_port("p", STOP_PARAMETERS, "clearances, stiffness, engagement length, damping")),
+        _motion_ports() + (input_port("p", STOP_PARAMETERS, "clearances, stiffness, engagement length, damping"),),
         (output_port("F", force, "N", "stop force on the sprung mass (up), per strut"),
          output_port("energy", {"stop_energy": energy}, "J", "elastic energy of the stops of one strut per side")))
 
@@ -190,11 +191,10 @@ def cavitating_pair(layout: str) -> SymbolicFunction:
     return SymbolicFunction(
         f"cavitating_{layout}",
         f"Incompressible strut pair of the {layout} layout whose chambers 1 and 3 cannot fall below p_v.",
-        (input_port("x", (x_l, x_r), "strut compressions"),
-         input_port("v", (v_l, v_r), "strut compression velocities"),
-         input_port("w", cavitation.UNKNOWNS, "chamber unknowns: pressure above p_v, or cavity growth"),
-         input_port("Q", m.flows, "restriction flows, upstream to downstream"),
-         input_port("p", CAVITATION_PARAMETERS, "parameters")),
+        _motion_ports() + (
+            input_port("w", cavitation.UNKNOWNS, "chamber unknowns: pressure above p_v, or cavity growth"),
+            input_port("Q", m.flows, "restriction flows, upstream to downstream"),
+            input_port("p", CAVITATION_PARAMETERS, "parameters")),
         (output_port("continuity", {f"c_{c}{s}": m.continuity[(c, s)] for c, s in chambers}, "m^3/s",
                      "liquid continuity of chambers 1 and 3"),
          output_port("law", {f"law_{k}": _clean(m.law[k]) for k in names}, "Pa",
@@ -278,10 +278,8 @@ def compressible_pair(layout: str) -> SymbolicFunction:
     return SymbolicFunction(
         f"compressible_{layout}",
         f"Compressible strut pair of the {layout} layout: chamber pressures and floating pistons as states.",
-        (input_port("x", (x_l, x_r), "strut compressions"),
-         input_port("v", (v_l, v_r), "strut compression velocities"),
-         input_port("s", comp.STATES, "chamber pressures, floating-piston travel and velocity"),
-         input_port("p", CHAMBER_PARAMETERS, "parameters")),
+        _motion_ports() + (input_port("s", comp.STATES, "chamber pressures, floating-piston travel and velocity"),
+                           input_port("p", CHAMBER_PARAMETERS, "parameters")),
         (output_port("rate", {f"d{k.name}": _clean(m.rates[k]) for k in comp.STATES}, "SI", "state derivatives"),
          output_port("F", {k: _clean(e) for k, e in _lr(m.force, "F").items()}, "N", "strut force minus static load"),
          output_port("V_4", _lr(m.gas_volume, "V_4"), "m^3", "gas volumes"),

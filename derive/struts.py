@@ -137,10 +137,18 @@ def _solve_continuity(restrictions, rate):
     return {k: sp.expand(sol[s]) for k, s in q.items()}, {k: sp.expand(sol[s]) for k, s in ydot.items()}
 
 
-def component_sum(restrictions, coefficients, side: str, component: str, drops) -> sp.Expr:
-    """Damping component ``component`` of strut ``side``: ``sum dF/d(dp_r) dp_r`` over its restrictions."""
-    return sum((coefficients[(side, r.name)] * drops[r.name] for r in restrictions if r.component(side) == component),
-               sp.S.Zero)
+COMPONENTS = ("FDS", "FDC", "FDL")
+
+
+def split_force(restrictions, coefficients, spring, drops) -> tuple[dict, dict]:
+    """``(components, force)``: each damping component of each strut, ``sum dF/d(dp_r) dp_r`` over its
+    restrictions (:meth:`Restriction.component`), and the force, the gas-spring part plus all three.
+    The force is linear in the drops, so the split is exact for any drops that the pressures obey."""
+    components = {(comp, s): sum((coefficients[(s, r.name)] * drops[r.name] for r in restrictions
+                                  if r.component(s) == comp), sp.S.Zero)
+                  for s in SIDES for comp in COMPONENTS}
+    force = {s: spring[s] + sum(components[(comp, s)] for comp in COMPONENTS) for s in SIDES}
+    return components, force
 
 
 @cache
@@ -173,10 +181,8 @@ def derive(layout: str) -> StrutPair:
     }
     spring = {s: force_dp[s].subs(at_rest) for s in SIDES}
     coefficients = {(s, r.name): sp.diff(force_dp[s], dp[r.name]) for s in SIDES for r in restrictions}
-    components = {(comp, s): component_sum(restrictions, coefficients, s, comp, drops)
-                  for s in SIDES for comp in ("FDS", "FDC", "FDL")}
+    components, force = split_force(restrictions, coefficients, spring, drops)
     subs = {dp[k]: drops[k] for k in dp}
-    force = {s: spring[s] + sum(components[(c, s)] for c in ("FDS", "FDC", "FDL")) for s in SIDES}
     return StrutPair(
         layout=layout,
         restrictions=restrictions,

@@ -66,7 +66,7 @@ def _table(rows: list[dict]) -> str:
     if not rows:
         return "(no rows)"
     keys = list(rows[0])
-    fmt = lambda v: f"{v:.6g}" if isinstance(v, float) else str(v)  # noqa: E731
+    fmt = lambda v: f"{v:.6g}" if isinstance(v, float) else "-" if v is None else str(v)  # noqa: E731
     cells = [[fmt(r[k]) for k in keys] for r in rows]
     widths = [max(len(k), *(len(c[i]) for c in cells)) for i, k in enumerate(keys)]
     line = lambda vals: "  ".join(v.rjust(w) for v, w in zip(vals, widths))  # noqa: E731
@@ -132,11 +132,6 @@ def _warn(command: str, block: dict) -> None:
         print(f"hpmodel {command}: warning: {line}", file=sys.stderr)
 
 
-def _valve_name(valve) -> str:
-    return {type(None): "none", valves.DampingValve: "damping",
-            valves.InterconnectionValve: "interconnection"}[type(valve)]
-
-
 def cmd_damping(args) -> object:
     p = _damping_params(args)
     config = configs.get(args.config)
@@ -156,7 +151,7 @@ def cmd_damping(args) -> object:
     if args.plot:
         _plot(args.plot, v, series, xlabel, "damping [N or N m]")
     if args.json:
-        return {"config": config.name, "model": args.model, "mode": args.mode, "valve": _valve_name(valve),
+        return {"config": config.name, "model": args.model, "mode": args.mode, "valve": valves.name(valve),
                 "cavitation": args.model == "derived" and not args.no_cavitation, "rows": rows, "validity": block}
     return rows
 
@@ -167,10 +162,7 @@ def cmd_limits(args) -> object:
     rows = []
     for name in names:
         config = configs.get(name)
-        choices = [("none", None), ("damping", valves.DampingValve())]
-        if config.interconnected:
-            choices.append(("interconnection", valves.InterconnectionValve()))
-        for label, valve in choices:
+        for label, valve in valves.variants(config):
             for mode in damping.MODES:
                 onset = damping.cavitation_onset(config, p, mode, valve)
                 rows.append({"config": config.name, "valve": label, "mode": mode,
@@ -194,6 +186,7 @@ def cmd_fit(args) -> object:
     config = configs.get(args.config)
     valve = _valve(args)
     result = fitting.fit(config, p, args.model, data, names, bounds, valve)
+    _warn("fit", result.extra["validity"])
     if args.plot:
         fitted = p.replace({k: x for k, x in result.estimates.items() if k not in fitting.FITTABLE_VALVE})
         settings = {k.removeprefix("valve."): x for k, x in result.estimates.items() if k in fitting.FITTABLE_VALVE}
@@ -268,10 +261,10 @@ def cmd_simulate(args) -> object:
         names = ("theta_s", "theta_u") if "lateral" in source.label or args.excitation.endswith("out-of-phase") \
             else ("x_s", "x_u")
         _plot(args.plot, result.time, {k: result[k] for k in names}, "time [s]", "[m or rad]")
+    summary = result.summary()
+    _warn("simulate", summary.get("validity", {}))       # also what a failed run reached before it stopped
     if not result.success:
         raise simulation.SimulationError(result.message)
-    summary = result.summary()
-    _warn("simulate", summary["validity"])
     if args.json:
         return summary
     return [{"response": k, **v} for k, v in summary["responses"].items()]
@@ -310,7 +303,7 @@ def cmd_transmissibility(args) -> object:
         _plot(args.plot, [r["frequency_hz"] for r in rows], {k: [r[k] for r in rows] for k in ("sprung", "unsprung")},
               "frequency [Hz]", f"{args.mode} transmissibility [-]")
     if args.json:
-        return {"config": args.config, "model": args.model, "mode": args.mode, "valve": _valve_name(system.valve),
+        return {"config": args.config, "model": args.model, "mode": args.mode, "valve": valves.name(system.valve),
                 "rows": rows, "validity": block,
                 "peak_frequency_hz": {b: transmissibility.peak_frequency(rows, b) for b in ("sprung", "unsprung")}}
     return rows

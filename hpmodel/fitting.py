@@ -9,13 +9,14 @@ measured force-velocity data of any configuration and model.
 from __future__ import annotations
 
 import csv
+import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import casadi as ca
 import numpy as np
 
-from hpmodel import damping, model as hm, valves
+from hpmodel import damping, model as hm, validity, valves
 from hpmodel.configs import Configuration
 from hpmodel.params import Parameters
 
@@ -175,6 +176,10 @@ def fit(config: Configuration, params: Parameters, model: str, data: ForceData,
     from ``params``, with ``valve`` in the pipes if given (its settings estimable for
     ``sensing="pipe"``). Bounds default to a factor 10 either side of the current value
     (valve settings: within the ranges of :data:`hpmodel.valves.SETTING_RANGES`).
+
+    The fit uses the thesis' oil (no pressure floor: the explicit forces, differentiable by AD).
+    ``extra["validity"]`` says at which data velocities the fitted model's chambers would fall to
+    the vapour pressure (:mod:`hpmodel.cavitation`): there the fit describes a strut that cavitates.
     """
     valid = list(FITTABLE) + (list(FITTABLE_VALVE) if valve is not None else [])
     unknown = [n for n in names if n not in valid]
@@ -223,4 +228,13 @@ def fit(config: Configuration, params: Parameters, model: str, data: ForceData,
             out.append(w * (fdt - y))
         return ca.vertcat(*out)
 
-    return least_squares(residual, names, x0, lower, upper)
+    result = least_squares(residual, names, x0, lower, upper)
+    fitted = params.replace({n: x for n, x in result.estimates.items() if n in FITTABLE})
+    fitted_valve = valve
+    if valve is not None and any(n in FITTABLE_VALVE for n in names):
+        fitted_valve = dataclasses.replace(valve, **{n.removeprefix("valve."): x for n, x in result.estimates.items()
+                                                    if n in FITTABLE_VALVE})
+    rows = [damping.characteristics(config, fitted, model, [v], m, fitted_valve, cavitation=False)[0]
+            for v, m in zip(data.velocity, data.mode)]
+    result.extra["validity"] = validity.characteristics(rows, params.fluid.vapour_pressure)
+    return result

@@ -560,10 +560,8 @@ def physical_limits(p: Parameters, runs: dict, curves: dict) -> list[dict]:
     floor = p.fluid.vapour_pressure
     for name in configs.PRESETS:
         config = configs.get(name)
-        choices = [("no", None), ("damping", valves.DampingValve())]
-        if config.interconnected:
-            choices.append(("interconnection", valves.InterconnectionValve()))
-        for label, valve in choices:
+        for label, valve in valves.variants(config):
+            label = "no" if label == "none" else label
             vertical, roll = (damping.cavitation_onset(config, p, mode, valve) for mode in damping.MODES)
             # in roll one strut extends while the other compresses: one onset (mirror symmetry)
             for what, onset in (("vertical compression", vertical["compression"]),
@@ -645,7 +643,7 @@ def _report(checks: dict[str, list[Check]], figure_names: list[str], pipe: dict,
               "|---|---|---|---|---|---|---|"]
     lines += [f"| {r['item']} | {r['source']} | {_text(r['thesis_set']) if r['thesis_set'] is not None else ''} | "
               f"{_text(r['physical']) if r['physical'] is not None else ''} | {r['unit']} | "
-              f"{r['limits_reached'].replace('|', '/')} | {'yes' if r['physical_point'] else '**no**'} |" for r in limits]
+              f"{r['limits_reached'].replace('|', '/')} | {'yes' if r['physical_point'] else '**outside**'} |" for r in limits]
     lines.append("")
     return "\n".join(lines)
 

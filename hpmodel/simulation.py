@@ -208,8 +208,7 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
     elif not success and len(time):
         message += "; " + _smallest_volume(vols)
     info = {"config": system.config.name, "model": system.model, "solver": solver,
-            "valve": {type(None): "none", valves.DampingValve: "damping",
-                      valves.InterconnectionValve: "interconnection"}[type(system.valve)],
+            "valve": valves.name(system.valve),
             "excitation": excitation.label, "compressible": system.compressible,
             **dataclasses.asdict(system.assumptions),
             "max_step_s": max_step, "rtol": rtol, "atol": atol, "duration_s": float(time[-1]) if len(time) else 0.0}

@@ -350,3 +350,16 @@ DEFAULTS = {
 }
 
 Valve = DampingValve | InterconnectionValve
+
+
+def name(valve: Valve | None) -> str:
+    """``"none"``, ``"damping"`` or ``"interconnection"``: the kind of ``valve``, as results name it."""
+    return {type(None): "none", DampingValve: "damping", InterconnectionValve: "interconnection"}[type(valve)]
+
+
+def variants(config: Configuration) -> list[tuple[str, Valve | None]]:
+    """``(name, valve)`` for no valve and each valve ``config`` can carry, at their default settings."""
+    choices = [("none", None), ("damping", DampingValve())]
+    if config.interconnected:
+        choices.append(("interconnection", InterconnectionValve()))
+    return choices

@@ -58,10 +58,7 @@ plt.show()
 rows = []
 for name in configs.PRESETS:
     c = configs.get(name)
-    choices = [("none", None), ("damping", valves.DampingValve())]
-    if c.interconnected:
-        choices.append(("interconnection", valves.InterconnectionValve()))
-    for label, valve in choices:
+    for label, valve in valves.variants(c):
         vertical = damping.cavitation_onset(c, p, "vertical", valve)
         roll = damping.cavitation_onset(c, p, "roll", valve)
         rows.append((name, label, vertical["compression"], vertical["extension"], roll["compression"]))

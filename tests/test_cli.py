@@ -102,6 +102,15 @@ def test_reproduce_writes_tables_figures_and_report(capsys, tmp_path):
     json.loads((tmp_path / "summary.json").read_text(), parse_constant=lambda c: pytest.fail(f"{c} in summary"))
     report = (tmp_path / "report.md").read_text()
     assert report.count("**no**") == summary["total"] - summary["reproduced"]   # every miss is shown
+    # physical limits: UC's rebound at 0.6 m/s needs a negative absolute pressure in chamber 1 (the
+    # closed form of tests/test_physical_limits.py puts its onset at 0.40 m/s); every row outside
+    # physics is marked in the report
+    limits = {r["item"]: r for r in summary["physical_limits"]}
+    rebound = limits["FDT at -0.6 m/s (vertical, extension), UC, no valves"]
+    assert not rebound["physical_point"] and abs(rebound["physical"]) < abs(rebound["thesis_set"])
+    assert limits["FDT at 0.6 m/s (vertical, compression), UC, no valves"]["physical_point"]
+    assert report.count("**outside**") == sum(not r["physical_point"] for r in summary["physical_limits"])
+    assert (tmp_path / "physical_limits.csv").stat().st_size > 0
 
 
 def test_regenerate_check_reports_through_cli(capsys, monkeypatch):
