@@ -12,26 +12,73 @@
 ``hpmodel reproduce``   every reproduced thesis table and figure, with a report
 
 Every command takes ``--json``; parameters come from ``--params FILE.toml`` and
-``--set group.field=value``.
+``--set group.field=value``; ``--verbose`` shows the solvers' own text, ``--quiet`` hides progress.
+
+Exit codes: 0 success; 1 a computation that failed (a fit Ipopt did not solve, a run that stopped,
+a sweep or curve with failed designs), after printing the result that says why; 2 bad input (an
+unknown name, a value out of range, a missing or unwritable file, an option the command does not
+take), with a one-line message.
 """
 from __future__ import annotations
 
 import argparse
 import dataclasses
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from hpmodel import (configs, damping, errata, excitation, fitting, identification, params as hp, reproduce as rp,
-                     simulation, statics, thesis, transmissibility, validity, valves, vehicle)
+from hpmodel import (configs, console, damping, errata, excitation, fitting, identification, params as hp,
+                     reproduce as rp, simulation, statics, thesis, transmissibility, validity, valves, vehicle)
 from hpmodel.model import MODELS
+
+
+EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
 
 
 class UsageError(ValueError):
     """Bad command-line input."""
+
+
+class Failed(Exception):
+    """A computation that failed: ``result`` says why and is printed; the exit code is 1."""
+
+    def __init__(self, result, message: str):
+        super().__init__(message)
+        self.result = result
+
+
+class _Once(argparse.Action):
+    """Store a value, refusing an option given twice (a second value would silently win)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        if getattr(namespace, "_given", None) is None:
+            namespace._given = set()
+        if self.dest in namespace._given:
+            parser.error(f"{option_string} given twice; give it once")
+        namespace._given.add(self.dest)
+        setattr(namespace, self.dest, values)
+
+
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose single-valued options refuse to be given twice."""
+
+    def add_argument(self, *args, **kwargs):
+        if "action" not in kwargs:
+            kwargs["action"] = _Once
+        return super().add_argument(*args, **kwargs)
+
+
+def _save(args, path: str, write, binary: bool = False) -> None:
+    """Write ``path`` atomically; a failure is kept (``args.file_errors``) and reported after the result
+    is printed, so that what was computed is not lost."""
+    try:
+        simulation.atomic_write(path, write, binary)
+    except OSError as err:
+        args.file_errors.append(f"cannot write {path}: {err.strerror or err}")
 
 
 def _parameters(args) -> hp.Parameters:
@@ -65,9 +112,9 @@ def _loads(text: str, nominal: float) -> list[float]:
 def _table(rows: list[dict]) -> str:
     if not rows:
         return "(no rows)"
-    keys = list(rows[0])
+    keys = list(dict.fromkeys(k for r in rows for k in r))       # every column, in order of appearance
     fmt = lambda v: f"{v:.6g}" if isinstance(v, float) else "-" if v is None else str(v)  # noqa: E731
-    cells = [[fmt(r[k]) for k in keys] for r in rows]
+    cells = [[fmt(r[k]) if k in r else "" for k in keys] for r in rows]
     widths = [max(len(k), *(len(c[i]) for c in cells)) for i, k in enumerate(keys)]
     line = lambda vals: "  ".join(v.rjust(w) for v, w in zip(vals, widths))  # noqa: E731
     return "\n".join([line(keys)] + [line(c) for c in cells])
@@ -86,22 +133,33 @@ def cmd_static(args) -> object:
             for row in statics.load_range(c, p, m, loads, args.ride_height_valve)]
 
 
-def _plot(path: str, x, series: dict, xlabel: str, ylabel: str, points=None) -> None:
+def _plot(args, title: str, x, panels: dict[str, dict], xlabel: str, points=None) -> None:
+    """A PNG at ``args.plot``: one panel per y axis label (one unit each), ``title`` naming what is
+    shown, legends beside the axes (never over the data)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(6, 4))
-    for label, y in series.items():
-        ax.plot(x, y, label=label)
-    if points is not None:
-        ax.plot(*points, "k.", label="data")
-    ax.set(xlabel=xlabel, ylabel=ylabel)
-    ax.grid(True, alpha=0.3)
-    ax.legend()
+    fig, axes = plt.subplots(len(panels), 1, figsize=(8, 3.2 * len(panels)), squeeze=False, sharex=True)
+    for ax, (ylabel, series) in zip(axes[:, 0], panels.items()):
+        for label, y in series.items():
+            ax.plot(x, [np.nan if v is None else v for v in y], label=label)
+        if points is not None:
+            ax.plot(*points, "k.", label="data")
+        ax.set(ylabel=ylabel)
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, borderaxespad=0)
+    axes[-1, 0].set(xlabel=xlabel)
+    fig.suptitle(title)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    _save(args, args.plot, lambda fh: fig.savefig(fh, format="png", dpi=110), binary=True)
     plt.close(fig)
+
+
+def _what(config, model: str, valve) -> str:
+    """``"IC-I, derived model, no valve"``: what a plot shows."""
+    kind = valves.name(valve)
+    return f"{config.name}, {model} model, {'no' if kind == 'none' else kind} valve"
 
 
 def _damping_params(args) -> hp.Parameters:
@@ -140,7 +198,7 @@ def cmd_damping(args) -> object:
     cavitation = dict(cavitation=not args.no_cavitation, cavitation_law=args.cavitation_law)
     if args.mode == "roll":
         rows = damping.roll_moment(config, p, args.model, v, valve, **cavitation)
-        series = {"moment [N m]": [r["moment_nm"] for r in rows]}
+        series = {"roll damping moment": [r["moment_nm"] for r in rows]}
         xlabel = "roll velocity [rad/s]"
     else:
         rows = damping.characteristics(config, p, args.model, v, "vertical", valve, **cavitation)
@@ -149,7 +207,8 @@ def cmd_damping(args) -> object:
     block = validity.characteristics(rows, p.fluid.vapour_pressure)
     _warn("damping", block)
     if args.plot:
-        _plot(args.plot, v, series, xlabel, "damping [N or N m]")
+        _plot(args, f"Damping, {args.mode} mode: {_what(config, args.model, valve)}", v,
+              {"moment [N m]" if args.mode == "roll" else "force [N]": series}, xlabel)
     if args.json:
         return {"config": config.name, "model": args.model, "mode": args.mode, "valve": valves.name(valve),
                 "cavitation": args.model == "derived" and not args.no_cavitation, "rows": rows, "validity": block}
@@ -182,32 +241,47 @@ def cmd_fit(args) -> object:
             lo, hi = (float(b) for b in rng.split(":"))
         except ValueError:
             raise UsageError(f"--bounds {text!r}: use NAME=LOWER:UPPER") from None
+        if key not in names:
+            raise UsageError(f"--bounds {text!r}: {key!r} is not estimated; estimated: {', '.join(names)}")
+        if key in bounds:
+            raise UsageError(f"--bounds: {key!r} given twice")
         bounds[key] = (lo, hi)
     config = configs.get(args.config)
     valve = _valve(args)
     result = fitting.fit(config, p, args.model, data, names, bounds, valve)
     _warn("fit", result.extra["validity"])
+    for n in result.at_bounds:
+        print(f"hpmodel fit: warning: {n} = {result.estimates[n]:.6g} is at its bound: the optimum may lie beyond "
+              "(widen --bounds)", file=sys.stderr)
     if args.plot:
         fitted = p.replace({k: x for k, x in result.estimates.items() if k not in fitting.FITTABLE_VALVE})
         settings = {k.removeprefix("valve."): x for k, x in result.estimates.items() if k in fitting.FITTABLE_VALVE}
         if settings:
             valve = dataclasses.replace(valve, **settings)
         v = np.linspace(min(data.velocity), max(data.velocity), 60)
-        rows = damping.characteristics(config, fitted, args.model, v, data.mode[0], valve)
-        _plot(args.plot, v, {"fitted FDT": [r["fdt_n"] for r in rows]}, "velocity [m/s]", "force [N]",
-              (data.velocity, data.force))
-    return result.as_dict() if args.json else [
-        {"parameter": n, "estimate": result.estimates[n], "standard_error": result.standard_errors[n],
-         "residual_norm": result.residual_norm, "condition_number": result.condition_number}
-        for n in result.names]
+        rows = damping.characteristics(config, fitted, args.model, v, data.mode[0], valve, cavitation=False)
+        _plot(args, f"Fit: {_what(config, args.model, valve)}", v, {"force [N]": {"fitted FDT": [r["fdt_n"] for r in rows]}},
+              "velocity [m/s]", (data.velocity, data.force))
+    out = {"config": config.name, "model": args.model, "valve": valves.name(valve), **result.as_dict()}
+    if not args.json:
+        out = [{"parameter": n, "estimate": result.estimates[n], "standard_error": result.standard_errors[n],
+                "at_bound": n in result.at_bounds, "residual_norm_n": result.residual_norm,
+                "condition_number": result.condition_number, "success": result.success} for n in result.names]
+    if not result.success:
+        raise Failed(out, f"Ipopt did not solve the fit: {result.message}")
+    return out
 
 
 def cmd_identify(args) -> object:
     if args.table == "3.6":
         results = {c: identification.identify_interconnection_valve(c, _parameters(args))
                    for c in ("IC-I", "IC-IIa")}
+        failed = [f"{c}: {r.message}" for c, r in results.items() if not r.success]
         if args.json:
-            return {c: r.as_dict() for c, r in results.items()}
+            out = {c: r.as_dict() for c, r in results.items()}
+            if failed:
+                raise Failed(out, "Ipopt did not solve " + "; ".join(failed))
+            return out
         return [{"config": c["config"], "velocity_m_per_s": c["velocity_m_per_s"],
                  "thesis": " ".join(f"{t:+.2f}" for t in c["thesis"]),
                  "published": " ".join(f"{t:+.3f}" for t in c["published"])}
@@ -217,6 +291,8 @@ def cmd_identify(args) -> object:
              "published": f"residual norm {r.residual_norm:.3f}, {r.message}"} for name, r in results.items()]
     result = identification.identify_pipe_length(_parameters(args))
     if args.json:
+        if not result.success:
+            raise Failed(result.as_dict(), f"Ipopt did not solve the identification: {result.message}")
         return result.as_dict()
     return [{"config": c["config"], "diameter_m": c["diameter_m"], "velocity_m_per_s": c["velocity_m_per_s"],
              "thesis": " ".join(f"{t:+.2f}" for t in c["thesis"]),
@@ -229,16 +305,33 @@ def cmd_errata(args) -> object:
     return errata.report() if args.json else errata.rows()
 
 
+def checkout(start: Path | None = None) -> Path | None:
+    """The hpmodel checkout holding ``start`` (default: the working directory) or this package: the
+    nearest folder upwards with ``derive/__main__.py`` and ``generated/``; None if there is none."""
+    for origin in ([start] if start else [Path.cwd(), Path(__file__).resolve().parent]):
+        for folder in (origin, *origin.parents):
+            if (folder / "derive" / "__main__.py").is_file() and (folder / "generated").is_dir():
+                return folder
+    return None
+
+
 def cmd_regenerate(args) -> object:
-    root = Path(__file__).resolve().parent.parent
-    if not (root / "derive" / "__main__.py").exists():
-        raise UsageError("regenerate needs the repository checkout (derive/) and sympy: pip install '.[derive]'")
+    root = checkout()
+    if root is None:
+        raise UsageError(f"regenerate works in a checkout of hpmodel (a folder with derive/ and generated/); none "
+                         f"holds {Path.cwd()} or the installed package {Path(__file__).resolve().parent}: run it from "
+                         "the repository")
+    try:
+        import sympy  # noqa: F401
+    except ImportError:
+        raise UsageError("regenerate needs sympy: pip install '.[derive]' (or '.[test]')") from None
     cmd = [sys.executable, "-m", "derive"] + (["--check"] if args.check else [])
-    done = subprocess.run(cmd, cwd=root, capture_output=True, text=True)
-    result = {"command": " ".join(cmd), "returncode": done.returncode,
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, [str(root), os.environ.get("PYTHONPATH")]))}
+    done = subprocess.run(cmd, cwd=root, capture_output=True, text=True, env=env)
+    result = {"command": " ".join(cmd), "checkout": str(root), "returncode": done.returncode,
               "output": (done.stdout + done.stderr).strip()}
     if done.returncode:
-        raise UsageError(result["output"] or f"{result['command']} failed")
+        raise Failed(result, result["output"] or f"{result['command']} failed")
     return result
 
 
@@ -247,70 +340,105 @@ def _assumptions(args) -> vehicle.Assumptions:
                                not args.no_stops, not args.no_lift_off)
 
 
+def _partial(path: str) -> str:
+    """``run.csv`` -> ``run.partial.csv``: where a failed run's series go, so that ``--out`` never holds
+    a truncated result under its own name."""
+    stem, dot, suffix = path.rpartition(".")
+    return f"{stem}.partial.{suffix}" if dot and stem else f"{path}.partial"
+
+
+#: what the time-response plot shows, by the unit of its axis
+PLOT_RESPONSES = {"bounce [m]": ("x_s", "x_u"), "roll [rad]": ("theta_s", "theta_u")}
+
+
 def cmd_simulate(args) -> object:
     p = _parameters(args)
-    system = vehicle.VehicleSystem(configs.get(args.config), p, args.model, _valve(args), _assumptions(args),
+    config = configs.get(args.config)
+    system = vehicle.VehicleSystem(config, p, args.model, _valve(args), _assumptions(args),
                                    compressible=args.compressible)
     source = excitation.get(args.excitation, args.amplitude, args.frequency, args.phase)
     if args.sweep:
+        if args.out or args.plot:
+            raise UsageError("--out and --plot go with a single run, not with --sweep")
         return _sweep(args, system, source)
     result = simulation.simulate(system, source, args.duration, args.output_step)
-    if args.out and len(result.time):
-        (result.to_parquet if args.out.endswith(".parquet") else result.to_csv)(args.out)
-    if args.plot and len(result.time):
-        names = ("theta_s", "theta_u") if "lateral" in source.label or args.excitation.endswith("out-of-phase") \
-            else ("x_s", "x_u")
-        _plot(args.plot, result.time, {k: result[k] for k in names}, "time [s]", "[m or rad]")
     summary = result.summary()
     _warn("simulate", summary.get("validity", {}))       # also what a failed run reached before it stopped
+    if args.out and len(result.time):
+        out = args.out if result.success else _partial(args.out)
+        summary["out"] = out
+        parquet = args.out.endswith(".parquet")
+        try:
+            (result.to_parquet if parquet else result.to_csv)(out)
+        except OSError as err:
+            args.file_errors.append(f"cannot write {out}: {err.strerror or err}")
+    if args.plot and len(result.time):
+        _plot(args, f"{source.label}: {_what(config, args.model, system.valve)}", result.time,
+              {label: {k: result[k] for k in names} for label, names in PLOT_RESPONSES.items()}, "time [s]")
+    rows = summary if args.json else [{"response": k, **v} for k, v in summary["responses"].items()]
     if not result.success:
-        raise simulation.SimulationError(result.message)
-    if args.json:
-        return summary
-    return [{"response": k, **v} for k, v in summary["responses"].items()]
+        where = f"; the series up to there are in {summary['out']} (partial)" if "out" in summary else ""
+        raise Failed(rows, result.message + where)
+    return rows
 
 
-def _sweep(args, system, source) -> list[dict]:
+def _sweep(args, system, source) -> object:
     """``--sweep NAME=START:STOP:N`` (or ``NAME=V1,V2,...``): peaks of the states for each design
-    (casadi map, threads)."""
+    (casadi map, threads), with each design's success, message and physical limits."""
     name, sep, grid = args.sweep.partition("=")
     if not sep:
         raise UsageError(f"--sweep {args.sweep!r}: use NAME=START:STOP:N")
     values = damping.parse_velocities(grid, name)
     result = simulation.sweep(system, source, args.duration, {name: values}, max(args.output_step, 1e-3))
-    peaks = {k: result.peak(k) for k in ("theta_s", "thetad_s", "x_s", "xd_s", "theta_u")}
+    units = {"theta_s": "rad", "thetad_s": "rad_per_s", "x_s": "m", "xd_s": "m_per_s", "theta_u": "rad"}
+    peaks = {k: result.peak(k) for k in units}
     rows = []
     for i, v in enumerate(values):
         block = result.validity(i)
         for line in block["warnings"]:
             print(f"hpmodel simulate: warning: design {name} = {v:.6g}: {line}", file=sys.stderr)
         low = min(block["min_pressure_pa"].values(), key=lambda m: m["pa"])["pa"]
-        rows.append({name: float(v), **{f"peak_{k}": float(peaks[k][i]) for k in peaks},
+        rows.append({name: float(v), "success": bool(result.success[i]), "message": result.messages[i],
+                     **{f"peak_magnitude_{k}_{u}": float(peaks[k][i]) for k, u in units.items()},
                      "min_pressure_pa": low, "cavitation_s": block["cavitation_s"],
                      "tyre_lift_off_s": block["tyre_lift_off_s"], "limits_reached": len(block["warnings"])})
-    return rows
+    out = rows
+    if args.json:
+        out = {"config": system.config.name, "model": system.model, "valve": valves.name(system.valve),
+               "excitation": source.label, "swept": name, "pressures": "absolute", "rows": rows}
+    failed = [f"{name} = {r[name]:.6g}: {r['message']}" for r in rows if not r["success"]]
+    if failed:
+        raise Failed(out, f"{len(failed)} of {len(rows)} designs failed (the others are complete): " + failed[0])
+    return out
 
 
 def cmd_transmissibility(args) -> object:
-    system = vehicle.VehicleSystem(configs.get(args.config), _parameters(args), args.model, _valve(args),
-                                   _assumptions(args))
+    config = configs.get(args.config)
+    system = vehicle.VehicleSystem(config, _parameters(args), args.model, _valve(args), _assumptions(args))
     frequencies = (damping.parse_velocities(args.frequencies, "frequency") if args.frequencies
                    else transmissibility.FREQUENCIES)
     rows = transmissibility.transmissibility(system, frequencies, args.mode, args.amplitude)
     block = transmissibility.validity(rows)
     _warn("transmissibility", block)
     if args.plot:
-        _plot(args.plot, [r["frequency_hz"] for r in rows], {k: [r[k] for r in rows] for k in ("sprung", "unsprung")},
-              "frequency [Hz]", f"{args.mode} transmissibility [-]")
+        _plot(args, f"{args.mode.capitalize()} transmissibility: {_what(config, args.model, system.valve)}",
+              [r["frequency_hz"] for r in rows],
+              {"transmissibility [-]": {k: [r[k] for r in rows] for k in ("sprung", "unsprung")}}, "frequency [Hz]")
+    out = rows
     if args.json:
-        return {"config": args.config, "model": args.model, "mode": args.mode, "valve": valves.name(system.valve),
-                "rows": rows, "validity": block,
-                "peak_frequency_hz": {b: transmissibility.peak_frequency(rows, b) for b in ("sprung", "unsprung")}}
-    return rows
+        out = {"config": config.name, "model": args.model, "mode": args.mode, "valve": valves.name(system.valve),
+               "amplitude_m": args.amplitude, "rows": rows, "validity": block,
+               "peak_frequency_hz": {b: transmissibility.peak_frequency(rows, b) for b in ("sprung", "unsprung")}}
+    if block["failed_frequencies_hz"]:
+        raise Failed(out, block["warnings"][0] + "; the other frequencies are complete")
+    return out
 
 
 def cmd_reproduce(args) -> object:
-    summary = rp.reproduce(Path(args.out), _parameters(args))
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {args.out}: is a file; give a folder (it is created if missing)")
+    summary = rp.reproduce(out, _parameters(args))
     if args.json:
         return summary
     return [{"item": c["item"], "source": c["source"], "thesis": c["thesis"], "published": c["published"],
@@ -322,10 +450,12 @@ def cmd_reproduce(args) -> object:
 
 
 def parser() -> argparse.ArgumentParser:
-    top = argparse.ArgumentParser(prog="hpmodel", description=__doc__.splitlines()[0])
+    top = _Parser(prog="hpmodel", description=__doc__.splitlines()[0])
     sub = top.add_subparsers(dest="command", required=True)
-    common = argparse.ArgumentParser(add_help=False)
+    common = _Parser(add_help=False)
     common.add_argument("--json", action="store_true", help="print JSON")
+    common.add_argument("--verbose", action="store_true", help="show the solvers' own text (SUNDIALS, Ipopt)")
+    common.add_argument("--quiet", action="store_true", help="no progress display")
     common.add_argument("--params", help="TOML file overriding the thesis parameters")
     common.add_argument("--set", action="append", metavar="GROUP.FIELD=VALUE", help="override one parameter")
 
@@ -337,7 +467,7 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--ride-height-valve", action="store_true", help="with --load-range: gas volume held")
     s.set_defaults(run=cmd_static)
 
-    valve = argparse.ArgumentParser(add_help=False)
+    valve = _Parser(add_help=False)
     valve.add_argument("--valve", "--valves", choices=("none", "damping", "interconnection"), default="none",
                        help="damping: shim-stack valve in the main piston (eq 3.6); interconnection: "
                             "normally-open valve in the pipes (eqs 2.113-2.114, 3.8-3.11)")
@@ -371,7 +501,7 @@ def parser() -> argparse.ArgumentParser:
     lim.add_argument("--config", action="append", help=f"one of {', '.join(configs.PRESETS)} (repeatable; default all)")
     lim.set_defaults(run=cmd_limits)
 
-    limits = argparse.ArgumentParser(add_help=False)
+    limits = _Parser(add_help=False)
     limits.add_argument("--no-stops", action="store_true", help="no bump and rebound stops (the thesis' struts)")
     limits.add_argument("--no-lift-off", action="store_true", help="linear tyres that may pull the road (the thesis')")
 
@@ -436,20 +566,47 @@ def parser() -> argparse.ArgumentParser:
     return top
 
 
-def main(argv: list[str] | None = None) -> int:
-    args = parser().parse_args(argv)
-    try:
-        result = args.run(args)
-    except (ValueError, RuntimeError) as err:  # parameter, configuration, input and model errors
-        print(f"hpmodel {args.command}: error: {err}", file=sys.stderr)
-        return 2
+def _print(args, result) -> None:
     if args.json:
         print(json.dumps(result, indent=1))
     elif isinstance(result, list):
         print(_table(result))
     else:
         print(result.get("output", result))
-    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run one command; return its exit code (module docstring: 0, 1 or 2)."""
+    args = parser().parse_args(argv)
+    args.file_errors = []
+    console.set_verbose(args.verbose)
+    console.set_quiet(args.quiet)
+    code, failure = EXIT_OK, None
+    try:
+        result = args.run(args)
+    except Failed as err:
+        result, code, failure = err.result, EXIT_FAILED, str(err)
+    except OSError as err:           # a missing or unreadable input file, an unwritable folder
+        where = f"{err.filename}: " if err.filename else ""
+        print(f"hpmodel {args.command}: error: {where}{err.strerror or err}", file=sys.stderr)
+        return EXIT_USAGE
+    except ValueError as err:        # parameter, configuration and input errors
+        print(f"hpmodel {args.command}: error: {err}", file=sys.stderr)
+        return EXIT_USAGE
+    except RuntimeError as err:      # a model or solver that failed without a result
+        print(f"hpmodel {args.command}: failed: {err}", file=sys.stderr)
+        return EXIT_FAILED
+    try:
+        _print(args, result)
+        sys.stdout.flush()
+    except BrokenPipeError:          # the reader (e.g. head) has what it wanted
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return code
+    if failure:
+        print(f"hpmodel {args.command}: failed: {failure}", file=sys.stderr)
+    for line in args.file_errors:
+        print(f"hpmodel {args.command}: error: {line}", file=sys.stderr)
+    return EXIT_USAGE if args.file_errors else code
 
 
 if __name__ == "__main__":

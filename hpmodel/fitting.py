@@ -16,7 +16,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from hpmodel import damping, model as hm, validity, valves
+from hpmodel import console, damping, model as hm, validity, valves
 from hpmodel.configs import Configuration
 from hpmodel.params import Parameters
 
@@ -51,13 +51,19 @@ class FitResult:
     correlations: list[list[float]]
     success: bool
     message: str
+    #: estimates that ended on a bound (within 1e-6 of its width): the optimum may lie beyond
+    at_bounds: list[str] = field(default_factory=list)
+    #: unit word of the residuals in field names ("n" for forces in N; "" for ratios, which have none)
+    residual_unit: str = ""
     extra: dict = field(default_factory=dict)
 
     def as_dict(self) -> dict:
+        unit = f"_{self.residual_unit}" if self.residual_unit else ""
         return {"estimates": self.estimates, "standard_errors": self.standard_errors,
-                "residual_norm": self.residual_norm, "residuals": self.residuals, "rank": self.rank,
-                "condition_number": self.condition_number, "correlations": self.correlations,
-                "success": self.success, "message": self.message, **self.extra}
+                f"residual_norm{unit}": self.residual_norm, f"residuals{unit}": self.residuals, "rank": self.rank,
+                "condition_number": self.condition_number,
+                "correlations": {a: dict(zip(self.names, row)) for a, row in zip(self.names, self.correlations)},
+                "at_bounds": self.at_bounds, "success": self.success, "message": self.message, **self.extra}
 
 
 def _sensitivity(jac: np.ndarray, names: list[str], strict: bool = True) -> tuple[int, float, np.ndarray]:
@@ -84,7 +90,7 @@ def _sensitivity(jac: np.ndarray, names: list[str], strict: bool = True) -> tupl
     return rank, cond, corr
 
 
-def least_squares(residual_fn, names: list[str], x0, lower, upper) -> FitResult:
+def least_squares(residual_fn, names: list[str], x0, lower, upper, residual_unit: str = "") -> FitResult:
     """Minimise ``0.5 |r(theta)|^2`` over ``theta`` within bounds, by Ipopt.
 
     Parameters
@@ -106,9 +112,14 @@ def least_squares(residual_fn, names: list[str], x0, lower, upper) -> FitResult:
     jac_fn = ca.Function("residual_jacobian", [z], [r, ca.jacobian(r, z)])
     _, jac0 = (np.array(m.full()) for m in jac_fn(np.ones(len(names))))
     _sensitivity(jac0, names)
+    progress = console.progress(total=3000, description="Ipopt iterations")
+    callback = _IterationProgress("fit_progress", len(names), progress)     # alive until the solve ends
     solver = ca.nlpsol("fit", "ipopt", {"x": z, "f": 0.5 * ca.sumsqr(r)},
-                       {"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False, "ipopt.tol": 1e-12})
-    sol = solver(x0=np.ones(len(names)), lbx=lower / scale, ubx=upper / scale)
+                       {"ipopt.print_level": 5 if console.verbose() else 0, "ipopt.sb": "yes", "print_time": False,
+                        "ipopt.tol": 1e-12, "ipopt.max_iter": 3000, "iteration_callback": callback})
+    with console.captured():
+        sol = solver(x0=np.ones(len(names)), lbx=lower / scale, ubx=upper / scale)
+    progress.close()
     stats = solver.stats()
     zs = np.array(sol["x"].full()).ravel()
     res, jac = (np.array(m.full()) for m in jac_fn(zs))
@@ -116,6 +127,9 @@ def least_squares(residual_fn, names: list[str], x0, lower, upper) -> FitResult:
     if not np.all(np.isfinite(res)):
         raise FitError(f"Ipopt ended at a point where the residuals are not finite ({stats['return_status']})")
     rank, cond, corr = _sensitivity(jac, names, strict=False)
+    width = upper - lower
+    at_bounds = [n for n, v, lo, hi, w in zip(names, zs * scale, lower, upper, width)
+                 if v - lo <= 1e-6 * w or hi - v <= 1e-6 * w]
     dof = max(len(res) - len(names), 1)
     se = [None] * len(names)                # None: not identifiable at the optimum
     if rank == len(names):
@@ -126,7 +140,41 @@ def least_squares(residual_fn, names: list[str], x0, lower, upper) -> FitResult:
         standard_errors=dict(zip(names, se)),
         residuals=res.tolist(), residual_norm=float(np.linalg.norm(res)), rank=rank,
         condition_number=cond, correlations=corr.round(6).tolist(),
-        success=bool(stats["success"]), message=str(stats["return_status"]))
+        success=bool(stats["success"]), message=str(stats["return_status"]), at_bounds=at_bounds,
+        residual_unit=residual_unit)
+
+
+class _IterationProgress(ca.Callback):
+    """Ipopt's per-iteration callback: advances a progress bar (no solver text)."""
+
+    def __init__(self, name: str, nx: int, bar):
+        ca.Callback.__init__(self)
+        self._nx, self._bar = nx, bar
+        self.construct(name, {})
+
+    def get_n_in(self):
+        return ca.nlpsol_n_out()
+
+    def get_n_out(self):
+        return 1
+
+    def get_name_in(self, i):
+        return ca.nlpsol_out(i)
+
+    def get_name_out(self, i):
+        return "ret"
+
+    def get_sparsity_in(self, i):
+        n = ca.nlpsol_out(i)
+        if n == "f":
+            return ca.Sparsity.scalar()
+        if n in ("x", "lam_x"):
+            return ca.Sparsity.dense(self._nx)
+        return ca.Sparsity(0, 0)
+
+    def eval(self, arg):
+        self._bar.update(1)
+        return [0]
 
 
 @dataclass
@@ -228,7 +276,7 @@ def fit(config: Configuration, params: Parameters, model: str, data: ForceData,
             out.append(w * (fdt - y))
         return ca.vertcat(*out)
 
-    result = least_squares(residual, names, x0, lower, upper)
+    result = least_squares(residual, names, x0, lower, upper, residual_unit="n")
     fitted = params.replace({n: x for n, x in result.estimates.items() if n in FITTABLE})
     fitted_valve = valve
     if valve is not None and any(n in FITTABLE_VALVE for n in names):

@@ -17,13 +17,14 @@ import csv
 import dataclasses
 import functools
 import math
+import os
 import re
 from pathlib import Path
 
 import casadi as ca
 import numpy as np
 
-from hpmodel import validity, valves, vehicle as hv
+from hpmodel import console, validity, valves, vehicle as hv
 from hpmodel.excitation import Excitation
 
 #: maximum step as a fraction of the shortest input feature
@@ -43,96 +44,156 @@ class Result:
     ``series`` maps names to arrays over ``time``: the states of the system (coordinates and rates
     of :data:`hpmodel.vehicle.STATES`, with compressible struts also their pressures and pistons),
     accelerations ``xdd_s``, ``thetadd_s``, ``xdd_u``, ``thetadd_u``, strut compressions and
-    velocities ``x_l``, ``x_r``, ``v_l``, ``v_r``, side forces ``F_l``, ``F_r``, dynamic tyre forces
-    ``F_tl``, ``F_tr``, gas volumes ``V_4l``, ``V_4r`` (and oil volumes ``V_1l`` ... ``V_3r``), the
-    energy (incompressible struts: vehicle and derived gas springs) and the inputs ``x_ol``,
-    ``x_or``, ``a_y``. The states are kept as integrated; the other series are evaluated from
-    them, in one vectorised call, when first asked for.
+    velocities ``x_l``, ``x_r``, ``v_l``, ``v_r``, side forces ``F_l``, ``F_r``, tyre forces
+    ``F_tl``, ``F_tr`` and loads, stop forces, gas volumes ``V_4l``, ``V_4r`` (and oil volumes
+    ``V_1l`` ... ``V_3r``), absolute chamber pressures ``P_1l`` ... ``P_3r``, the energy and the
+    inputs ``x_ol``, ``x_or``, ``a_y``, all on the output grid. The run itself is kept on a denser
+    grid (``dense_time``): :meth:`summary` and :attr:`validity` come from it, so that they do not
+    depend on the output step. The other series are evaluated from the states, in one vectorised
+    call, when first asked for.
     """
 
     def __init__(self, time, states: dict[str, np.ndarray], success: bool, message: str, info: dict,
-                 rows=None, limits=None):
-        self.time, self.states, self.success, self.message, self.info = time, states, success, message, info
-        self._rows = rows
-        self._series = None
-        self._limits = limits
+                 rows=None, limits=None, output=None):
+        self.dense_time, self._dense_states = np.asarray(time), states
+        self.success, self.message, self.info = success, message, info
+        self._output = np.arange(len(self.dense_time)) if output is None else np.asarray(output, dtype=int)
+        self._rows, self._dense_series, self._limits = rows, None, limits
+        self.time = self.dense_time[self._output]
+        self.states = {k: v[self._output] for k, v in states.items()}
 
     @property
-    def validity(self) -> dict:
-        """Where the run left physics (:func:`hpmodel.validity.time_domain`): chamber pressures against
-        the vapour pressure, stop contacts or strokes past the stops, tyres off the road."""
-        params, assumptions = self._limits
-        return validity.time_domain(self.time, self.series, params, assumptions.end_stops, assumptions.tyre_lift_off)
-
-    @property
-    def series(self) -> dict[str, np.ndarray]:
-        if self._series is None:
-            series = {**self.states, **(self._rows() if self._rows and len(self.time) else {})}
+    def dense_series(self) -> dict[str, np.ndarray]:
+        """Every series on the dense grid (:attr:`dense_time`); refused if not finite."""
+        if self._dense_series is None:
+            series = {**self._dense_states,
+                      **(self._rows() if self._rows and len(self.dense_time) else {})}
             bad = [k for k, v in series.items() if not np.all(np.isfinite(v))]
             if bad:
                 first = int(np.flatnonzero(~np.isfinite(series[bad[0]]))[0])
-                raise SimulationError(f"{', '.join(bad)} not finite from t = {self.time[first]:.6g} s: the model "
-                                      "left its domain there")
-            self._series = series
-        return self._series
+                raise SimulationError(f"{', '.join(bad)} not finite from t = {self.dense_time[first]:.6g} s: "
+                                      "the model left its domain there")
+            self._dense_series = series
+        return self._dense_series
+
+    @property
+    def series(self) -> dict[str, np.ndarray]:
+        """Every series on the output grid (:attr:`time`)."""
+        return {k: v[self._output] for k, v in self.dense_series.items()}
+
+    @property
+    def validity(self) -> dict:
+        """Where the run left physics (:func:`hpmodel.validity.time_domain`, on the dense grid): chamber
+        pressures against the vapour pressure, stop contacts or strokes past the stops, tyres off the road."""
+        params, assumptions = self._limits
+        return validity.time_domain(self.dense_time, self.dense_series, params, assumptions.end_stops,
+                                    assumptions.tyre_lift_off)
 
     def __getitem__(self, name: str) -> np.ndarray:
         if name in self.states:
             return self.states[name]
         try:
-            return self.series[name]
+            return self.dense_series[name][self._output]
         except KeyError:
-            raise KeyError(f"no series {name!r}; valid: {', '.join(self.series)}") from None
+            raise KeyError(f"no series {name!r}; valid: {', '.join(self.dense_series)}") from None
+
+    def _columns(self) -> tuple[list[str], np.ndarray]:
+        series = self.series
+        return list(series), np.column_stack([self.time] + list(series.values()))
 
     def to_csv(self, path: str | Path) -> Path:
-        """Write ``t`` and every series, one row per output time."""
-        path = Path(path)
-        names = list(self.series)
-        columns = np.column_stack([self.time] + [self.series[k] for k in names])
-        with path.open("w", newline="") as fh:
+        """Write ``t`` and every series, one row per output time (atomically: a failed write leaves no
+        partial file)."""
+        names, columns = self._columns()
+
+        def write(fh):
             w = csv.writer(fh)
             w.writerow(["t"] + names)
             w.writerows(columns.tolist())
-        return path
+        return atomic_write(path, write)
 
     def to_parquet(self, path: str | Path) -> Path:
-        """Write a Parquet file (needs pyarrow)."""
+        """Write a Parquet file (needs pyarrow), atomically."""
         try:
             import pyarrow as pa
             import pyarrow.parquet as pq
         except ImportError:
             raise SimulationError("Parquet export needs pyarrow (pip install pyarrow); use CSV instead") from None
-        pq.write_table(pa.table({"t": self.time, **self.series}), str(path))
-        return Path(path)
+        table = pa.table({"t": self.time, **self.series})
+        return atomic_write(path, lambda fh: pq.write_table(table, fh), binary=True)
 
     def summary(self) -> dict:
-        """Peaks, RMS values and the 2 % settling time of the main responses, and the status."""
+        """Signed and magnitude peaks (with their times), RMS and the 2 % settling time of the main
+        responses, from the dense evaluation, each field named with its unit; and the status."""
         out = {"success": self.success, "message": self.message, **self.info, "responses": {}}
         if not len(self.time):
             return out
         if self._limits is not None:
             out["validity"] = self.validity
-        for name in ("theta_s", "thetad_s", "thetadd_s", "x_s", "xdd_s", "theta_u", "x_u"):
-            y = self[name]
-            peak = int(np.argmax(np.abs(y)))
-            out["responses"][name] = {"peak": float(y[peak]), "peak_time_s": float(self.time[peak]),
-                                      "rms": float(np.sqrt(np.mean(y**2))),
-                                      "settling_time_s": settling_time(self.time, y)}
+        t = self.dense_time
+        for name, unit in RESPONSES.items():
+            y = self.dense_series[name]
+            peak, when = _peak(t, y)
+            rms = float(np.sqrt(_trapezoid(y**2, t) / (t[-1] - t[0]))) if len(t) > 1 else float(abs(y[0]))
+            settle = settling_time(t, y)
+            out["responses"][name] = {f"peak_signed_{unit}": peak, f"peak_magnitude_{unit}": abs(peak),
+                                      "peak_time_s": when, f"rms_{unit}": rms, "settling_time_s": settle}
         return out
 
 
-def settling_time(time: np.ndarray, y: np.ndarray, band: float = 0.02) -> float | None:
-    """Last time ``y`` is outside ``band`` times its peak about its final value (None if it
-    never settles within the run; 0 for a response that is zero to rounding)."""
+#: the responses of :meth:`Result.summary`, with the unit word used in their field names
+RESPONSES = {"theta_s": "rad", "thetad_s": "rad_per_s", "thetadd_s": "rad_per_s2", "x_s": "m",
+             "xdd_s": "m_per_s2", "theta_u": "rad", "x_u": "m"}
+
+
+def _trapezoid(y: np.ndarray, t: np.ndarray) -> float:
+    return float(np.sum((y[1:] + y[:-1]) * np.diff(t)) / 2)
+
+
+def _peak(t: np.ndarray, y: np.ndarray) -> tuple[float, float]:
+    """The value of largest magnitude and its time, refined by a parabola through the largest sample
+    and its neighbours (the solution is smooth between samples)."""
+    i = int(np.argmax(np.abs(y)))
+    if 0 < i < len(y) - 1:
+        (t0, t1, t2), (y0, y1, y2) = t[i - 1:i + 2], y[i - 1:i + 2]
+        a, b, c = np.polyfit([t0 - t1, 0.0, t2 - t1], [y0, y1, y2], 2)
+        if a != 0 and (y1 - y0) * (y2 - y1) < 0:
+            dt = -b / (2 * a)
+            if t0 - t1 <= dt <= t2 - t1:
+                return float(c - b * b / (4 * a)), float(t1 + dt)
+    return float(y[i]), float(t[i])
+
+
+def atomic_write(path: str | Path, write, binary: bool = False) -> Path:
+    """Write ``path`` through ``write(file)`` into a temporary file beside it, then move it into place:
+    a failure leaves the old file (or none), never a truncated one."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp")
+    try:
+        with open(tmp, "wb" if binary else "w", newline=None if binary else "") as fh:
+            write(fh)
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+    return path
+
+
+def settling_time(time: np.ndarray, y: np.ndarray, band: float = 0.02, hold: float = 0.1) -> float | None:
+    """Last time ``y`` is outside ``band`` times its largest excursion about its final value, if it then
+    stays inside for at least the last ``hold`` share of the run; None if it does not settle within the
+    run (a sustained oscillation, a response still moving at the end); 0 for a response that is zero to
+    rounding."""
     if np.max(np.abs(y)) < 1e-12:
         return 0.0
     final = y[-1]
     outside = np.flatnonzero(np.abs(y - final) > band * max(np.max(np.abs(y - final)), np.max(np.abs(y))))
     if not outside.size:
         return 0.0
-    if outside[-1] >= len(y) - 1:
+    settled = float(time[outside[-1] + 1]) if outside[-1] + 1 < len(time) else float(time[-1])
+    if time[-1] - settled < hold * (time[-1] - time[0]):
         return None
-    return float(time[outside[-1] + 1])
+    return settled
 
 
 def _check(duration: float, output_step: float, rtol: float, atol: float):
@@ -146,10 +207,41 @@ def _check(duration: float, output_step: float, rtol: float, atol: float):
             raise SimulationError(f"{name} = {tol!r} is out of range: valid range is (0, 1)")
 
 
-def _grid(duration: float, output_step: float) -> tuple[int, np.ndarray]:
-    """Number of output steps and the output times, from 0."""
-    n_out = int(round(duration / output_step))
-    return n_out, np.linspace(0.0, n_out * output_step, n_out + 1)
+#: spacing [s] of the internal evaluation that summaries (peaks, RMS, validity) are taken from, at most
+SUMMARY_STEP = 5e-3
+#: largest memory [bytes] a run's arrays may take before it is refused up front
+MAX_BYTES = 2 * 1024**3
+
+
+def _grid(duration: float, output_step: float) -> np.ndarray:
+    """Output times from 0 by ``output_step``, ending exactly at ``duration``."""
+    n = int(math.floor(duration / output_step + 1e-9))
+    time = np.arange(n + 1) * output_step
+    if duration - time[-1] > 1e-9 * duration:
+        time = np.append(time, duration)
+    time[-1] = duration
+    return time
+
+
+def _dense(time: np.ndarray, max_step: float) -> tuple[np.ndarray, np.ndarray]:
+    """Integration times: the output times with every interval split so that no gap exceeds
+    ``min(SUMMARY_STEP, max_step / 2)``; and the indices of the output times among them."""
+    target = min(SUMMARY_STEP, max_step / 2)
+    pieces, index = [time[:1]], [0]
+    for a, b in zip(time[:-1], time[1:]):
+        k = max(1, int(math.ceil((b - a) / target - 1e-9)))
+        pieces.append(np.linspace(a, b, k + 1)[1:])
+        index.append(index[-1] + k)
+    return np.concatenate(pieces), np.array(index)
+
+
+def check_size(samples: int, columns: int, designs: int = 1) -> None:
+    """Refuse up front a run whose arrays would need more than :data:`MAX_BYTES`, with the estimate."""
+    need = 8.0 * samples * columns * designs
+    if need > MAX_BYTES:
+        raise SimulationError(f"this run would hold {samples:,} time samples x {columns} series x {designs} "
+                              f"design(s) = {need / 1024**3:.3g} GiB (limit {MAX_BYTES / 1024**3:.0f} GiB): "
+                              "shorten the duration, coarsen the output step or split the sweep")
 
 
 def _default_max_step(excitation: Excitation, duration: float, output_step: float) -> float:
@@ -160,6 +252,10 @@ def _default_max_step(excitation: Excitation, duration: float, output_step: floa
 def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, output_step: float = 1e-3,
              rtol: float = 1e-7, atol: float = 1e-8, max_step: float | None = None) -> Result:
     """Integrate ``system`` under ``excitation`` from its static equilibrium for ``duration`` [s].
+
+    The output grid runs from 0 by ``output_step`` and ends exactly at ``duration``; the solution is
+    also evaluated in between (no gap above ``min(SUMMARY_STEP, max_step / 2)``), and summaries and
+    validity are taken from that denser evaluation, so that they do not depend on the output grid.
 
     Parameters
     ----------
@@ -179,21 +275,23 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
         max_step = _default_max_step(excitation, duration, output_step)
     if not (math.isfinite(max_step) and max_step > 0):
         raise SimulationError(f"max_step = {max_step!r} s is out of range: valid range is (0, inf)")
-    n_out, time = _grid(duration, output_step)
-    whole, solver = _integrator(system, excitation, n_out, output_step, rtol, atol, max_step)
+    check_size(int(duration / min(output_step, SUMMARY_STEP, max_step / 2)) + 2, len(system.states) + 40)
+    output, dense_index = _grid(duration, output_step), None
+    time, dense_index = _dense(output, max_step)
+    whole, solver = _integrator(system, excitation, tuple(np.diff(time)), rtol, atol, max_step)
     scale = np.array(system.scale)
     x0, z0 = system.equilibrium / scale, np.zeros(len(system.algebraic))
+    p = np.array([0.0, *system.free_values])
     success, message = True, "completed"
-    try:
-        X, Z = (a[0] for a in _call(whole, x0, z0, np.array([0.0, *system.free_values]), n_out))
-    except RuntimeError:
-        X, Z, message = _locate_failure(system, excitation, time, x0, z0, rtol, atol, max_step)
+    X, Z, error = _call(whole, x0, z0, p)
+    X, Z = X[0], Z[0]
+    reached = _finite_rows(X, Z)
+    if error is not None or reached < len(time):
         success = False
-    if not np.all(np.isfinite(X)):
-        bad = int(np.flatnonzero(~np.all(np.isfinite(X), axis=1))[0])
-        X, Z, success = X[:bad], Z[:bad], False
-        message = f"{solver.upper()} returned a non-finite state at t = {time[bad]:.6g} s"
-    time, X = time[:len(X)], X * scale
+        message = _locate_failure(system, excitation, time, X[reached - 1], Z[reached - 1], reached - 1, p,
+                                  rtol, atol, max_step, error)
+        time, X, Z = time[:reached], X[:reached], Z[:reached]
+    X = X * scale
     f = system.functions(excitation)
     states = {name: X[:, i] for i, name in enumerate(system.states)}
     offset, matrix = f.volumes
@@ -211,40 +309,69 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
             "valve": valves.name(system.valve),
             "excitation": excitation.label, "compressible": system.compressible,
             **dataclasses.asdict(system.assumptions),
-            "max_step_s": max_step, "rtol": rtol, "atol": atol, "duration_s": float(time[-1]) if len(time) else 0.0}
+            "max_step_s": max_step, "rtol": rtol, "atol": atol, "output_step_s": output_step,
+            "duration_s": float(time[-1]) if len(time) else 0.0, "requested_duration_s": duration}
+    keep = dense_index[dense_index < len(time)]
     return Result(time, states, success, message, info,
                   rows=lambda: _rows(f.outputs, f.output_names, time, X, Z, system.free_values),
-                  limits=(system.params, system.assumptions))
+                  limits=(system.params, system.assumptions), output=keep)
+
+
+def _finite_rows(X: np.ndarray, Z: np.ndarray) -> int:
+    """Number of leading rows of ``X`` (and ``Z``) that are finite: how far a run got."""
+    bad = ~np.all(np.isfinite(X), axis=1)
+    if Z.size:
+        bad |= ~np.all(np.isfinite(Z), axis=1)
+    return int(np.argmax(bad)) if np.any(bad) else len(X)
 
 
 class Sweep:
-    """States of many designs over one output grid (:func:`sweep`).
+    """Many designs over one output grid (:func:`sweep`), each with its own ``success`` and message.
 
-    ``states[name]`` has one row per design; ``designs`` the swept values, one row per design.
-    :meth:`series` gives every output series of one design, :meth:`validity` its validity block.
+    ``states[name]`` has one row per design over :attr:`time` as a masked array: the samples a
+    failed design did not reach (or reached past the model's range) are masked, never NaN.
+    ``designs`` holds the swept values, one row per design; ``success[i]`` and ``messages[i]`` say
+    how design ``i`` ended. :meth:`series` gives every output series of one design, :meth:`validity`
+    its validity block, :meth:`peak` the largest magnitude of a series per design (from the dense
+    evaluation, over what each design reached).
     """
 
-    def __init__(self, time, names, designs, X, Z=None, outputs=None, limits=None):
-        self.time, self.names, self.designs = time, names, designs
-        self.states = {name: X[:, i, :] for i, name in enumerate(names)}
+    def __init__(self, time, names, designs, X, Z, outputs, limits, output, reached, messages):
+        self.dense_time, self.names, self.designs = time, names, designs
         self._X, self._Z, self._outputs, self._limits = X, Z, outputs, limits
+        self._output, self.reached = output, np.asarray(reached)
+        self.messages = list(messages)
+        self.success = np.array([m == "completed" for m in self.messages])
+        self.time = time[output]
+        mask = self._output[None, :] >= self.reached[:, None]
+        self.states = {name: np.ma.masked_array(np.nan_to_num(X[:, i, output]), mask) for i, name in enumerate(names)}
+
+    def dense_series(self, design: int) -> dict[str, np.ndarray]:
+        """Every series of design ``design`` on the dense grid, up to where it got."""
+        function, names = self._outputs
+        n = int(self.reached[design])
+        X = self._X[design][:, :n].T
+        Z = self._Z[design][:, :n].T if self._Z is not None else np.zeros((n, 0))
+        rows = _rows(function, names, self.dense_time[:n], X, Z, self.designs[design])
+        return {**dict(zip(self.names, X.T)), **rows}
 
     def series(self, design: int) -> dict[str, np.ndarray]:
-        """Every output series of design number ``design`` (states and the system's named outputs)."""
-        function, names = self._outputs
-        Z = self._Z[design].T if self._Z is not None and self._Z.size else np.zeros((len(self.time), 0))
-        rows = _rows(function, names, self.time, self._X[design].T, Z, self.designs[design])
-        return {**{k: v[design] for k, v in self.states.items()}, **rows}
+        """Every output series of design ``design`` on the output grid, up to where it got."""
+        keep = self._output[self._output < self.reached[design]]
+        return {k: v[keep] for k, v in self.dense_series(design).items()}
 
     def validity(self, design: int) -> dict:
         """Validity block (:func:`hpmodel.validity.time_domain`) of design number ``design``."""
         params, assumptions = self._limits
-        return validity.time_domain(self.time, self.series(design), params, assumptions.end_stops,
+        n = int(self.reached[design])
+        return validity.time_domain(self.dense_time[:n], self.dense_series(design), params, assumptions.end_stops,
                                     assumptions.tyre_lift_off)
 
     def peak(self, name: str) -> np.ndarray:
-        """Largest magnitude of state ``name`` over the run, per design."""
-        return np.max(np.abs(self.states[name]), axis=1)
+        """Largest magnitude of state ``name`` over what each design reached (dense evaluation)."""
+        i = self.names.index(name)
+        return np.array([abs(_peak(self.dense_time[:n], self._X[d, i, :n])[0]) if n else 0.0
+                         for d, n in enumerate(self.reached)])
 
 
 def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, values: dict[str, list[float]],
@@ -257,11 +384,13 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
     row per design). ``start`` gives each design's initial states (one row per design; default:
     the static equilibrium).
 
+    Every design is judged as :func:`simulate` judges a run (the same range checks): one that fails
+    says where and why in ``messages`` and never discards the others.
+
     Raises
     ------
     SimulationError
-        For a design outside a parameter's valid range, or when the integrator fails for any
-        design (then simulate the designs one at a time to find which).
+        For a design outside a parameter's valid range, or settings that cannot be swept.
     """
     _check(duration, output_step, rtol, atol)
     names = tuple(values)
@@ -281,9 +410,10 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
     if not (isinstance(threads, int) and 1 <= threads <= 64):
         raise SimulationError(f"threads = {threads!r} is out of range: valid range is [1, 64]")
     swept = _swept(system, names)
-    n_out, time = _grid(duration, output_step)
     max_step = _default_max_step(excitation, duration, output_step)
-    one, solver = _integrator(swept, excitation, n_out, output_step, rtol, atol, max_step)
+    time, output = _dense(_grid(duration, output_step), max_step)
+    check_size(len(time), len(swept.states), len(designs))
+    one, solver = _integrator(swept, excitation, tuple(np.diff(time)), rtol, atol, max_step)
     many = _threaded(one, len(designs), threads)
     scale = np.array(swept.scale)
     x0 = np.tile(swept.equilibrium, (len(designs), 1)) if start is None else np.asarray(start, dtype=float)
@@ -291,17 +421,28 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
         raise SimulationError(f"start: need finite initial states of shape {(len(designs), len(scale))}")
     x0 = x0 / scale
     p = np.column_stack([np.zeros(len(designs)), designs])
-    try:
-        X, Z = _call(many, x0, np.zeros((len(designs), len(swept.algebraic))), p, n_out)
-    except RuntimeError as err:
-        raise SimulationError(f"{solver.upper()} failed for at least one design: {_reason(err)}; "
-                              "simulate the designs one at a time to find which") from None
-    X = X.transpose(0, 2, 1) * scale[None, :, None]
-    if not np.all(np.isfinite(X)):
-        raise SimulationError("the integrator returned non-finite states for at least one design")
+    z0 = np.zeros((len(designs), len(swept.algebraic)))
+    X, Z, error = _call(many, x0, z0, p)
     f = swept.functions(excitation)
+    offset, matrix = f.volumes
+    aerated = swept.compressible and swept.params.fluid.entrained_air > 0
+    reached, messages = [], []
+    for d in range(len(designs)):                 # the checks of simulate, design by design
+        n = _finite_rows(X[d], Z[d])
+        message = "completed"
+        if n < len(time):
+            message = _locate_failure(swept, excitation, time, X[d, n - 1], Z[d, n - 1], n - 1, p[d], rtol, atol,
+                                      max_step, error)
+        states = {name: X[d, :n, i] * scale[i] for i, name in enumerate(swept.states)}
+        vols = dict(zip(f.volume_names, offset[:, None] + matrix @ (X[d, :n] * scale).T))
+        cut, why = _range_check(time[:n], states, vols, swept.params.fluid.vapour_pressure if aerated else None)
+        if cut is not None:
+            n, message = cut, why
+        reached.append(n)
+        messages.append(message)
+    X = X.transpose(0, 2, 1) * scale[None, :, None]
     return Sweep(time, swept.states, designs, X, np.asarray(Z).transpose(0, 2, 1) if np.size(Z) else None,
-                 (f.outputs, f.output_names), (swept.params, swept.assumptions))
+                 (f.outputs, f.output_names), (swept.params, swept.assumptions), output, reached, messages)
 
 
 @functools.lru_cache(maxsize=16)
@@ -330,21 +471,24 @@ def _problem(system: hv.VehicleSystem, excitation: Excitation) -> tuple[dict, st
 
 
 @functools.lru_cache(maxsize=32)
-def _integrator(system, excitation, n_out: int, output_step: float, rtol, atol, max_step) -> tuple[ca.Function, str]:
-    """An integrator from 0 over ``n_out`` output steps (cached: repeated runs reuse it)."""
+def _integrator(system, excitation, steps: tuple, rtol, atol, max_step) -> tuple[ca.Function, str]:
+    """An integrator from 0 over the intervals ``steps`` (cached: repeated runs reuse it)."""
     problem, solver = _problem(system, excitation)
-    grid = np.linspace(output_step, n_out * output_step, n_out)
+    grid = np.cumsum(steps)
     opts = {"reltol": rtol, "abstol": atol, "max_step_size": max_step, "max_num_steps": 100000,
             "disable_internal_warnings": True, "show_eval_warnings": False}
     return ca.integrator("vehicle", solver, problem, 0.0, grid, opts), solver
 
 
-def _call(integrator: ca.Function, x0, z0, p, n_out: int) -> tuple[np.ndarray, np.ndarray]:
+def _call(integrator: ca.Function, x0, z0, p) -> tuple[np.ndarray, np.ndarray, str | None]:
     """One evaluation of ``integrator`` (or of its ``map`` over the rows of ``x0``, ``z0``, ``p``)
-    writing straight into numpy arrays: CasADi's buffered call, no conversion of the outputs.
-    Returns arrays ``(designs, n_out + 1, n)``: the start state, then one row per output time."""
+    writing straight into numpy arrays: CasADi's buffered call, no conversion of the outputs, the
+    solvers' text captured (:mod:`hpmodel.console`). Returns arrays ``(designs, n_out + 1, n)`` (the
+    start state, then one row per output time; rows a design did not reach are NaN) and the solver
+    text when the call failed (None when it succeeded)."""
     x0, z0, p = (np.ascontiguousarray(np.atleast_2d(a), dtype=float) for a in (x0, z0, p))
     designs = x0.shape[0]
+    n_out = integrator.size_out(0)[1] // designs      # xf: one column per grid time (and design)
     X = np.empty((designs, n_out + 1, x0.shape[1]))
     Z = np.empty((designs, n_out + 1, z0.shape[1]))
     X[:, 0], Z[:, 0] = x0, z0
@@ -357,27 +501,28 @@ def _call(integrator: ca.Function, x0, z0, p, n_out: int) -> tuple[np.ndarray, n
     buffer.set_res(0, memoryview(out_x))
     if z0.shape[1]:
         buffer.set_res(1, memoryview(out_z))
-    evaluate()
-    if buffer.ret() != 0:        # a threaded map reports a failed design here instead of raising
-        raise RuntimeError("a design failed inside the threaded map (its SUNDIALS flag is printed on stderr)")
-    X[:, 1:], Z[:, 1:] = out_x, out_z
-    return X, Z
-
-
-def _locate_failure(system, excitation, time, x0, z0, rtol, atol, max_step):
-    """After a failed run: step one output interval at a time from the start, keeping what
-    succeeds, to say where it fails. Returns scaled states, algebraic states and the message."""
-    step, solver = _integrator(system, excitation, 1, time[1] - time[0], rtol, atol, max_step)
-    X, Z = [x0], [z0]
-    for k in range(len(time) - 1):
+    error = None
+    with console.captured() as text:
         try:
-            one = step(x0=X[-1], z0=Z[-1], p=[time[k], *system.free_values])
+            evaluate()
+            failed = buffer.ret() != 0     # a threaded map reports a failed design here instead of raising
         except RuntimeError as err:
-            return (np.array(X), np.array(Z).reshape(len(Z), -1),
-                    f"{solver.upper()} failed between t = {time[k]:.6g} s and {time[k + 1]:.6g} s: {_reason(err)}")
-        X.append(np.array(one["xf"].full()).ravel())
-        Z.append(np.array(one["zf"].full()).ravel() if z0.size else z0)
-    return np.array(X), np.array(Z).reshape(len(Z), -1), f"{solver.upper()} failed, but not when stepped alone"
+            failed, error = True, str(err)
+    if failed:
+        error = "\n".join(x for x in (error, text.text) if x) or "the integrator failed"
+    X[:, 1:], Z[:, 1:] = out_x, out_z
+    return X, Z, error
+
+
+def _locate_failure(system, excitation, time, x, z, k, p, rtol, atol, max_step, error) -> str:
+    """Where and why a run failed: the buffered call reached row ``k`` (states ``x``, ``z``, scaled);
+    re-run only the interval after it, alone, for the solver's flag."""
+    if k + 1 >= len(time):
+        return f"the integrator failed after t = {time[k]:.6g} s: {_reason(error)}"
+    step, solver = _integrator(system, excitation, (time[k + 1] - time[k],), rtol, atol, max_step)
+    X, Z, again = _call(step, x, z, np.array([time[k], *p[1:]]))
+    reason = _reason(again or error or "")
+    return f"{solver.upper()} failed between t = {time[k]:.6g} s and {time[k + 1]:.6g} s: {reason}"
 
 
 def _rows(function: ca.Function, names, time, X, Z, P) -> dict[str, np.ndarray]:

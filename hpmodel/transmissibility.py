@@ -54,7 +54,9 @@ def transmissibility(system: hv.VehicleSystem, frequencies, mode: str = "vertica
                      threads: int = 2) -> list[dict]:
     """Sprung and unsprung transmissibility at each frequency [Hz] (module docstring).
 
-    Returns rows with ``frequency_hz``, ``sprung``, ``unsprung`` and ``settled``.
+    Returns rows with ``frequency_hz``, ``sprung``, ``unsprung``, ``settled``, ``success`` and
+    ``message``: a frequency whose run failed keeps its row, with ``None`` magnitudes and the reason,
+    and never takes the others with it.
     """
     if mode not in MODES:
         raise TransmissibilityError(f"unknown mode {mode!r}; valid: {', '.join(MODES)}")
@@ -71,9 +73,14 @@ def transmissibility(system: hv.VehicleSystem, frequencies, mode: str = "vertica
     half = run.time >= DURATION - WINDOW / 2
     rows = []
     for i, fi in enumerate(f):
+        if not run.success[i]:
+            rows.append({"frequency_hz": float(fi), "sprung": None, "unsprung": None, "settled": False,
+                         "success": False, "message": run.messages[i], "min_pressure_pa": None, "cavitation_s": None,
+                         "stop_contacts": None, "tyre_lift_off_s": None})
+            continue
         z = {}
         for key, name in (("sprung", sprung), ("unsprung", unsprung)):
-            y = run.states[name][i]
+            y = run.states[name][i].data
             z[key] = scale * _fundamental(run.time[window], y[window], fi) / amplitude
             late = scale * _fundamental(run.time[half], y[half], fi) / amplitude
             z[key + "_late"] = late
@@ -82,7 +89,7 @@ def transmissibility(system: hv.VehicleSystem, frequencies, mode: str = "vertica
         block = hvalid.time_domain(run.time[window], series, system.params, system.assumptions.end_stops,
                                    system.assumptions.tyre_lift_off)
         rows.append({"frequency_hz": float(fi), "sprung": z["sprung"], "unsprung": z["unsprung"],
-                     "settled": bool(settled),
+                     "settled": bool(settled), "success": True, "message": "completed",
                      "min_pressure_pa": min(m["pa"] for m in block["min_pressure_pa"].values()),
                      "cavitation_s": block["cavitation_s"],
                      "stop_contacts": block.get("stop_contacts", {}).get("count", 0),
@@ -93,7 +100,13 @@ def transmissibility(system: hv.VehicleSystem, frequencies, mode: str = "vertica
 def validity(rows: list[dict]) -> dict:
     """Validity of a transmissibility curve: the frequencies whose steady state cavitates, meets the
     stops or lifts a tyre, with one warning per limit reached."""
-    block = {"min_pressure_pa": min(r["min_pressure_pa"] for r in rows), "warnings": []}
+    good = [r for r in rows if r["success"]]
+    block = {"min_pressure_pa": min((r["min_pressure_pa"] for r in good), default=None),
+             "failed_frequencies_hz": [r["frequency_hz"] for r in rows if not r["success"]], "warnings": []}
+    if block["failed_frequencies_hz"]:
+        block["warnings"].append(f"{len(block['failed_frequencies_hz'])} of {len(rows)} frequencies failed "
+                                 f"({next(r['message'] for r in rows if not r['success'])})")
+    rows = good
     for key, what in (("cavitation_s", "a chamber reaches the vapour pressure"),
                       ("stop_contacts", "a strut meets its end stops"), ("tyre_lift_off_s", "a tyre leaves the road")):
         at = [r["frequency_hz"] for r in rows if r[key] > 0]
@@ -124,9 +137,13 @@ def _linear_start(system: hv.VehicleSystem, source: excitation.Excitation, frequ
     return np.array(rows) + system.equilibrium
 
 
-def peak_frequency(rows: list[dict], body: str) -> float:
-    """Frequency [Hz] of the largest ``body`` ("sprung" or "unsprung") transmissibility, refined by
-    a parabola through the largest value and its neighbours."""
+def peak_frequency(rows: list[dict], body: str) -> float | None:
+    """Frequency [Hz] of the largest ``body`` ("sprung" or "unsprung") transmissibility among the
+    frequencies that succeeded, refined by a parabola through the largest value and its neighbours
+    (None if none succeeded)."""
+    rows = [r for r in rows if r["success"]]
+    if not rows:
+        return None
     f = np.array([r["frequency_hz"] for r in rows])
     z = np.array([r[body] for r in rows])
     i = int(np.argmax(z))

@@ -119,7 +119,20 @@ def test_regenerate_check_reports_through_cli(capsys, monkeypatch):
     monkeypatch.setattr(cli.subprocess, "run", lambda cmd, **kw: calls.append(cmd) or
                         subprocess.CompletedProcess(cmd, 1, "", "stale generated files"))
     code, _, err = run(capsys, "regenerate", "--check")
-    assert code == 2 and "stale generated files" in err and calls[0][-2:] == ["derive", "--check"]
+    # a stale checkout is a failed check (exit 1), with derive's own words
+    assert code == 1 and "stale generated files" in err and calls[0][-2:] == ["derive", "--check"]
+
+
+def test_regenerate_finds_the_checkout_from_the_working_directory(tmp_path, monkeypatch, capsys):
+    # after `pip install .` the package lives in site-packages: the checkout is found from where the
+    # user runs the command, and elsewhere the message says what is missing
+    import hpmodel.cli as cli
+    root = Path(__file__).resolve().parent.parent
+    assert cli.checkout(root / "hpmodel") == root and cli.checkout(root / "tests" / "x") == root
+    assert cli.checkout(tmp_path) is None
+    monkeypatch.setattr(cli, "checkout", lambda start=None: None)
+    code, _, err = run(capsys, "regenerate", "--check")
+    assert code == 2 and "a checkout of hpmodel (a folder with derive/ and generated/)" in err
 
 
 def test_runtime_does_not_import_sympy():

@@ -177,7 +177,8 @@ def test_cli_damping_and_fit(capsys, tmp_path, params, rng):
     assert main(["fit", "--config", "IC-I", "--data", str(tmp_path / "d.csv"), "--estimate", "pipe.length",
                  "--set", "pipe.diameter=0.03", "--json", "--plot", str(tmp_path / "fit.png")]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert {"estimates", "standard_errors", "residual_norm"} <= set(out)
+    assert {"estimates", "standard_errors", "residual_norm_n", "residuals_n", "at_bounds"} <= set(out)
+    assert out["config"] == "IC-I" and out["correlations"]["pipe.length"]["pipe.length"] == pytest.approx(1.0)
     assert out["estimates"]["pipe.length"] == pytest.approx(2.5, rel=1e-3)
     assert main(["fit", "--config", "IC-I", "--data", str(tmp_path / "d.csv"), "--estimate", "pipe.colour"]) == 2
     assert main(["identify"]) == 0

@@ -322,7 +322,7 @@ def test_cli_simulate_json(capsys, tmp_path):
     assert code == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["success"] and summary["config"] == "IC-I" and summary["solver"] == "cvodes"
-    assert summary["responses"]["theta_s"]["peak"] != 0
+    assert summary["responses"]["theta_s"]["peak_signed_rad"] != 0
     assert (tmp_path / "r.png").stat().st_size > 0 and (tmp_path / "r.csv").stat().st_size > 0
 
 
@@ -332,14 +332,15 @@ def test_cli_out_of_phase_harmonic_rolls_without_bouncing_in_the_linear_range(ca
     responses = json.loads(capsys.readouterr().out)["responses"]
     # bounce (from the springs' nonlinearity only) below 5 % of the roll motion at the struts (L_s = 0.8 m,
     # Table 3.1)
-    assert abs(responses["x_s"]["peak"]) < 0.05 * 0.8 * abs(responses["theta_s"]["peak"])
+    assert responses["x_s"]["peak_magnitude_m"] < 0.05 * 0.8 * responses["theta_s"]["peak_magnitude_rad"]
 
 
 def test_cli_simulate_errors(capsys):
     assert cli.main(["simulate", "--config", "IC-I", "--excitation", "jump"]) == 2
     assert "unknown excitation 'jump'" in capsys.readouterr().err
+    # a run that fails is a failed computation (exit 1), with the result and where and why it failed
     assert cli.main(["simulate", "--config", "IC-IIa", "--model", "published", "--excitation", "lateral-step",
-                     "--duration", "1"]) == 2
+                     "--duration", "1"]) == 1
     assert "CVODES failed between" in capsys.readouterr().err
 
 
@@ -453,8 +454,10 @@ def test_bad_sweeps():
 def test_cli_sweep(capsys):
     assert cli.main(["simulate", "--config", "IC-IIa", "--excitation", "bump-out-of-phase", "--duration", "1",
                      "--sweep", "pipe.length=1:3:3", "--json"]) == 0
-    rows = json.loads(capsys.readouterr().out)
-    assert [r["pipe.length"] for r in rows] == [1.0, 2.0, 3.0] and all(r["peak_theta_s"] > 0 for r in rows)
+    out = json.loads(capsys.readouterr().out)
+    assert (out["config"], out["swept"]) == ("IC-IIa", "pipe.length")
+    rows = out["rows"]
+    assert [r["pipe.length"] for r in rows] == [1.0, 2.0, 3.0] and all(r["peak_magnitude_theta_s_rad"] > 0 for r in rows)
 
 
 # --- transmissibility (section 4.5) ------------------------------------------------------------
