@@ -24,7 +24,7 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from hpmodel import model as hm, valves
+from hpmodel import console, model as hm, valves
 from hpmodel.configs import Configuration
 from hpmodel.params import Parameters
 
@@ -147,7 +147,7 @@ def state(config: Configuration, params: Parameters, x, v, valve=None, law: str 
     for smoothing in forms:
         solve, outputs, *_ = _solver(config, params, valve, smoothing)
         try:
-            u = np.array(solve(u, xv).full()).ravel()
+            u = np.array(console.solve(solve, u, xv).full()).ravel()
         except RuntimeError as err:
             raise CavitationError(f"{config.name}: no cavitating state found at strut velocities {list(v)} m/s "
                                   f"({'smooth' if smoothing else 'exact'} law): {str(err).splitlines()[-1]}") from None

@@ -113,7 +113,10 @@ def _table(rows: list[dict]) -> str:
     if not rows:
         return "(no rows)"
     keys = list(dict.fromkeys(k for r in rows for k in r))       # every column, in order of appearance
-    fmt = lambda v: f"{v:.6g}" if isinstance(v, float) else "-" if v is None else str(v)  # noqa: E731
+    def fmt(v):
+        if isinstance(v, list):          # a row's limits: told in full on stderr
+            return f"{len(v)} limit(s)" if v else "-"
+        return f"{v:.6g}" if isinstance(v, float) else "-" if v is None else str(v)
     cells = [[fmt(r[k]) if k in r else "" for k in keys] for r in rows]
     widths = [max(len(k), *(len(c[i]) for c in cells)) for i, k in enumerate(keys)]
     line = lambda vals: "  ".join(v.rjust(w) for v, w in zip(vals, widths))  # noqa: E731
@@ -127,10 +130,22 @@ def cmd_static(args) -> object:
     if args.load_range is None:
         if args.ride_height_valve:
             raise UsageError("--ride-height-valve goes with --load-range")
-        return [statics.static_properties(c, p, m) for m in _models(args.model) for c in chosen]
+        rows = [statics.static_properties(c, p, m) for m in _models(args.model) for c in chosen]
+        _static_warnings(rows)
+        return rows
     loads = _loads(args.load_range, statics.nominal_load(p))
-    return [row for m in _models(args.model) for c in chosen
+    rows = [row for m in _models(args.model) for c in chosen
             for row in statics.load_range(c, p, m, loads, args.ride_height_valve)]
+    _static_warnings(rows)
+    return rows
+
+
+def _static_warnings(rows: list[dict]) -> None:
+    """One warning line per static row outside the strut's geometry (its ``limits``)."""
+    for r in rows:
+        load = f", {r['static_load_n'] / 1e3:.4g} kN" if "static_load_n" in r else ""
+        for line in r["limits"]:
+            print(f"hpmodel static: warning: {r['config']} ({r['model']}{load}): {line}", file=sys.stderr)
 
 
 def _plot(args, title: str, x, panels: dict[str, dict], xlabel: str, points=None) -> None:
@@ -438,7 +453,7 @@ def cmd_reproduce(args) -> object:
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out {args.out}: is a file; give a folder (it is created if missing)")
-    summary = rp.reproduce(out, _parameters(args))
+    summary = rp.reproduce(out, _parameters(args), args.only)
     if args.json:
         return summary
     return [{"item": c["item"], "source": c["source"], "thesis": c["thesis"], "published": c["published"],
@@ -532,7 +547,7 @@ def parser() -> argparse.ArgumentParser:
     t.add_argument("--output-step", type=float, default=1e-3, help="output spacing [s]")
     t.add_argument("--amplitude", type=float, help="step magnitude [m/s^2], bump height or harmonic amplitude [m]")
     t.add_argument("--frequency", type=float, help="bump gamma or harmonic frequency [Hz]")
-    t.add_argument("--phase", choices=excitation.PHASES, default="in", help="harmonic input in or out of phase")
+    t.add_argument("--phase", choices=excitation.PHASES, help="harmonic input in or out of phase (default in)")
     t.add_argument("--one-strut-per-side", action="store_true",
                    help="apply one strut's force per side instead of N_u struts'")
     t.add_argument("--no-gravity-roll", action="store_true", help="drop eq 2.5's m_s h_2 g theta_s term")
@@ -562,6 +577,8 @@ def parser() -> argparse.ArgumentParser:
 
     r = sub.add_parser("reproduce", parents=[common], help="every reproduced table and figure")
     r.add_argument("--out", default="reproduction", help="output folder (default: reproduction)")
+    r.add_argument("--only", choices=rp.SECTIONS, help="one section: chapter3 (Tables 3.3-3.6, Figs 3.2-3.15), "
+                   "chapter4 (Figs 4.3-4.9), transmissibility (Figs 4.10-4.15), limits (quasi-static physical limits)")
     r.set_defaults(run=cmd_reproduce)
     return top
 

@@ -1,10 +1,11 @@
 """What reaches the terminal: solver text captured, progress shown only where a person watches.
 
-CasADi and SUNDIALS write their warnings (``CV_TOO_MUCH_WORK`` ...) from C++ straight to the
-process's file descriptors 1 and 2, past Python's ``sys.stdout``. :func:`captured` redirects both
-descriptors into a temporary file while a solver runs and hands the text back, so that what matters
-of it (the flag, the time, the design) can be folded into a result's message; with
-:func:`set_verbose` (``--verbose``) it is passed through to stderr as well.
+CasADi and SUNDIALS write their warnings (``CV_TOO_MUCH_WORK`` ...) both through Python's
+``sys.stdout``/``sys.stderr`` (CasADi's message callback) and from C straight to the process's file
+descriptors 1 and 2. :func:`captured` redirects both, the Python streams and the descriptors, into
+one temporary file while a solver runs and hands the text back, so that what matters of it (the flag,
+the time, the design) can be folded into a result's message; with :func:`set_verbose`
+(``--verbose``) it is passed through to stderr as well.
 
 :func:`progress` is a `tqdm <https://tqdm.github.io>`_ bar on stderr, shown only when stderr is a
 terminal and not switched off (:func:`set_quiet`, ``--quiet``); it never touches stdout, so
@@ -13,6 +14,7 @@ terminal and not switched off (:func:`set_quiet`, ``--quiet``); it never touches
 from __future__ import annotations
 
 import contextlib
+import io
 import os
 import sys
 import tempfile
@@ -58,11 +60,12 @@ def captured():
     except OSError:                      # no such descriptors (embedded interpreters): nothing to capture
         yield out
         return
-    with tempfile.TemporaryFile(mode="w+b") as sink:
+    with tempfile.TemporaryFile(mode="w+b") as sink, io.StringIO() as python:
         for fd, _ in fds:
             os.dup2(sink.fileno(), fd)
         try:
-            yield out
+            with contextlib.redirect_stdout(python), contextlib.redirect_stderr(python):
+                yield out
         finally:
             sys.stdout.flush()
             sys.stderr.flush()
@@ -70,10 +73,16 @@ def captured():
                 os.dup2(saved, fd)
                 os.close(saved)
             sink.seek(0)
-            out.text = sink.read().decode(errors="replace")
+            out.text = python.getvalue() + sink.read().decode(errors="replace")
             if _STATE["verbose"] and out.text:
                 sys.stderr.write(out.text)
                 sys.stderr.flush()
+
+
+def solve(function, *args):
+    """Call a CasADi solver (rootfinder, integrator) with its own text captured (:func:`captured`)."""
+    with captured():
+        return function(*args)
 
 
 def progress(iterable=None, total=None, description: str = ""):

@@ -221,10 +221,12 @@ class SweptHarmonic(Harmonic):
 
 @dataclass(frozen=True)
 class TimeSeries(Excitation):
-    """A measured or designed input: samples interpolated linearly, zero before the first.
+    """A measured or designed input: samples interpolated linearly.
 
     ``time`` must increase strictly; ``x_ol``, ``x_or`` [m] and ``a_y`` [m/s^2] hold one
-    value per sample. Road rates are the slopes of the interpolation.
+    value per sample. Road rates are the slopes of the interpolation. Outside the table's span
+    every input is held at its first (before) or last (after) sample, with zero rate: value and
+    rate stay consistent, and nothing is extrapolated.
     """
 
     time: tuple
@@ -249,7 +251,8 @@ class TimeSeries(Excitation):
             raise ExcitationError(f"{self.source}: time must increase strictly (sample {bad}: {t[bad]} s)")
 
     def _interp(self, t, values):
-        return ca.pw_lin(t, ca.DM(self.time), ca.DM(values))
+        held = ca.fmin(ca.fmax(t, self.time[0]), self.time[-1])       # no extrapolation outside the span
+        return ca.pw_lin(held, ca.DM(self.time), ca.DM(values))
 
     def _slope(self, t, values):
         tt, vv = np.asarray(self.time, float), np.asarray(values, float)
@@ -300,13 +303,20 @@ class TimeSeries(Excitation):
 
 
 def get(name: str, amplitude: float | None = None, frequency: float | None = None,
-        phase: str = "in") -> Excitation:
+        phase: str | None = None) -> Excitation:
     """The excitation ``name`` of ``hpmodel simulate --excitation`` (see :data:`NAMES`).
 
     ``amplitude`` and ``frequency`` set the harmonic input (defaults 0.01 m, 1 Hz; section
-    4.5's amplitude; ``phase`` in or out), the pulse height and ``gamma``, or the lateral step's
-    magnitude.
+    4.5's amplitude; ``phase`` in or out, default in), the pulse height and ``gamma``, or the
+    lateral step's magnitude. A setting the excitation does not use is refused, naming it.
     """
+    uses = {"lateral-step": ("amplitude",), "bump-in-phase": ("amplitude", "frequency"),
+            "bump-out-of-phase": ("amplitude", "frequency"), "harmonic": ("amplitude", "frequency", "phase")}
+    given = {k: v for k, v in (("amplitude", amplitude), ("frequency", frequency), ("phase", phase)) if v is not None}
+    unused = [k for k in given if k not in uses.get("csv" if name.startswith("csv:") else name, given)]
+    if unused:
+        raise ExcitationError(f"{name} does not use {', '.join(unused)} (--{' --'.join(unused)}); "
+                              f"it takes {', '.join(uses.get(name, ())) or 'no settings (the file holds them)'}")
     if name.startswith("csv:"):
         return TimeSeries.from_csv(name[4:])
     if name == "lateral-step":
@@ -317,5 +327,5 @@ def get(name: str, amplitude: float | None = None, frequency: float | None = Non
                          frequency=1.333 if frequency is None else frequency)
     if name == "harmonic":
         return Harmonic(amplitude=0.01 if amplitude is None else amplitude,
-                        frequency=1.0 if frequency is None else frequency, phase=phase)
+                        frequency=1.0 if frequency is None else frequency, phase=phase or "in")
     raise ExcitationError(f"unknown excitation {name!r}; valid: {', '.join(NAMES)}")

@@ -161,6 +161,9 @@ class Strut(_Group):
     stop_damping: float = _field(
         5e3, "N s/m", "not stated (beyond the thesis): damping of a fully engaged stop",
         low_inclusive=True, high=1e8)
+    max_pressure: float = _field(
+        35e6, "Pa", "not stated (beyond the thesis): highest static gas pressure of hydro-pneumatic practice "
+        "(accumulator and strut ratings of 35 MPa); a design above it is flagged", high=1e9)
     piston_stop_volume_fraction: float = _field(
         0.2, "1", "not stated (beyond the thesis; compressible struts): share of chamber 2's oil left when "
         "the floating piston meets its stop", high=0.9)

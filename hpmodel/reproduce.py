@@ -19,8 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from hpmodel import (configs, damping, excitation, identification, simulation, statics, thesis, transmissibility as tr,
-                     valves, vehicle)
+from hpmodel import (configs, console, damping, excitation, identification, simulation, statics, thesis,
+                     transmissibility as tr, valves, vehicle)
 from hpmodel.model import MODELS
 from hpmodel.params import Parameters
 
@@ -132,17 +132,19 @@ def _figure(out: Path, name: str, title: str, xlabel: str, ylabel: str, x, serie
     import matplotlib.pyplot as plt
 
     header, columns = [xlabel], [np.asarray(x)]
-    fig, axes = plt.subplots(1, len(series), figsize=(max(7.5, 5.5 * len(series)), 4), squeeze=False)
+    entries = max(2 * len(curves) for curves in series.values())
+    fig, axes = plt.subplots(1, len(series), figsize=(max(7.5, 5.5 * len(series)), 4 + 0.16 * entries), squeeze=False)
     for ax, (panel, curves) in zip(axes[0], series.items()):
         for label, by_model in curves.items():
             for model, style in (("published", "-"), ("derived", "--")):
-                y = np.full(len(x), np.nan) if by_model[model] is None else np.asarray(by_model[model])
+                y = np.full(len(x), np.nan) if by_model[model] is None else np.array(
+                    [np.nan if v is None else v for v in by_model[model]], dtype=float)   # a failed point is a gap
                 ax.plot(x, y * scale, style, label=f"{label} ({model})")
                 header.append(f"{panel}: {label} [{model}]")
                 columns.append(y)
         ax.set(title=panel, xlabel=xlabel, ylabel=ylabel)
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)   # below: never on the data
     fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(out / f"{name}.png", dpi=110)
@@ -484,11 +486,12 @@ TRANSMISSIBILITY_FIGURES = {"fig_4_10": ("vertical", "none"), "fig_4_11": ("vert
 
 
 def _transmissibility(p: Parameters, name: str, model: str, valve: str, mode: str) -> list[dict] | None:
-    """One transmissibility curve, or None where the model cannot be integrated."""
+    """One transmissibility curve (a frequency that fails is a gap in it), or None where the model
+    cannot even be linearised."""
     system = vehicle.VehicleSystem(configs.get(name), p, model, TIME_VALVES[valve], THESIS)
     try:
         return tr.transmissibility(system, tr.FREQUENCIES, mode)
-    except simulation.SimulationError:
+    except (simulation.SimulationError, RuntimeError):
         return None
 
 
@@ -513,7 +516,8 @@ def transmissibility_checks(out: Path, p: Parameters) -> tuple[list[Check], list
                                 peak((n, "derived", v, mode), body), thesis.TIME_REL_TOL * value, "Hz"))
     for n, value in thesis.SECTION_4_5_PEAKS.items():
         magnitude = {m: None if curves[(n, m, "none", "vertical")] is None else
-                     max(r["sprung"] for r in curves[(n, m, "none", "vertical")]) for m in MODELS}
+                     max((r["sprung"] for r in curves[(n, m, "none", "vertical")] if r["success"]), default=None)
+                     for m in MODELS}
         checks.append(Check(f"peak vertical sprung transmissibility, {n}", "section 4.5", value,
                             magnitude["published"], magnitude["derived"], thesis.TIME_REL_TOL * value))
     names = []
@@ -610,21 +614,24 @@ def physical_limits(p: Parameters, runs: dict, curves: dict) -> list[dict]:
     return rows
 
 
-def _report(checks: dict[str, list[Check]], figure_names: list[str], pipe: dict, valve: dict,
-            limits: list[dict]) -> str:
+def _report(checks: dict[str, list[Check]], figure_names: list[str], identified: dict, limits: list[dict]) -> str:
     lines = ["# hpmodel reproduction report", "",
              "Each thesis value beside the published model (the printed equations, which should",
              "reproduce it) and the derived model (from the stated assumptions; see docs/errata.md",
-             "for each difference). 'reproduced' means |published - thesis| <= tolerance.", ""]
+             "for each difference). 'reproduced' means |published - thesis| <= tolerance.",
+             f"Gaps: {_gaps(checks)} values our models could not compute (a run that cannot be integrated) or "
+             "whose event they never reach, shown as 'never'.", ""]
     for name, group in checks.items():
         lines += [f"## {name}", "", "| item | source | thesis | published | derived | tolerance | reproduced |",
                   "|---|---|---|---|---|---|---|"]
         lines += [f"| {c.item} | {c.source} | {c.thesis:.6g} {c.unit} | {_text(c.published)} | {_text(c.derived)} | "
                   f"{c.tolerance:.3g} | {'yes' if c.ok else '**no**'} |" for c in group]
         lines.append("")
-    lines += ["## Identified", "",
-              f"- pipe length L = {pipe['pipe_length_m']:.4f} m (standard error {pipe['standard_error_m']:.2g} m, "
-              f"residual norm {pipe['residual_norm']:.3g}) from every cell of Table 3.5, published model"]
+    pipe, valve = identified.get("pipe.length"), identified.get("interconnection valve", {})
+    lines += ["## Identified", ""]
+    if pipe:
+        lines.append(f"- pipe length L = {pipe['pipe_length_m']:.4f} m (standard error {pipe['standard_error_m']:.2g} m, "
+                     f"residual norm {pipe['residual_norm']:.3g}) from every cell of Table 3.5, published model")
     for name, fit in valve.items():
         est = ", ".join(f"{k} = {x:.4g} (SE {fit['standard_errors'][k] or float('nan'):.2g})"
                         for k, x in fit["estimates"].items())
@@ -632,6 +639,8 @@ def _report(checks: dict[str, list[Check]], figure_names: list[str], pipe: dict,
                      f"over the {name} cells of Table 3.6 (published model, closing at 0.08 m/s)")
     lines.append("")
     lines += ["## Figures", ""] + [f"- {n}.png, {n}.csv (published solid, derived dashed)" for n in figure_names]
+    if not limits:
+        return "\n".join(lines)
     lines += ["", "## Physical limits", "",
               "The values above are reproduced under the thesis' assumption set: oil without a pressure floor,",
               "struts without stops, tyres that never leave the road. Here, for the derived model, whether that",
@@ -648,33 +657,65 @@ def _report(checks: dict[str, list[Check]], figure_names: list[str], pipe: dict,
     return "\n".join(lines)
 
 
-def reproduce(out: Path, params: Parameters | None = None) -> dict:
-    """Write every reproduced table and figure below ``out``; return the summary."""
+#: sections of the reproduction that run alone (``hpmodel reproduce --only``)
+SECTIONS = ("chapter3", "chapter4", "transmissibility", "limits")
+
+
+def _gaps(checks: dict[str, list[Check]]) -> int:
+    """Values our models could not compute (a run that cannot be integrated): shown empty, counted."""
+    return sum((c.published is None) + (c.derived is None) for group in checks.values() for c in group)
+
+
+def reproduce(out: Path, params: Parameters | None = None, only: str | None = None) -> dict:
+    """Write every reproduced table and figure below ``out`` (or the section ``only`` of
+    :data:`SECTIONS`; "limits" alone judges the quasi-static values); return the summary."""
+    if only is not None and only not in SECTIONS:
+        raise ValueError(f"unknown section {only!r}; valid: {', '.join(SECTIONS)}")
     p = params or Parameters()
     out.mkdir(parents=True, exist_ok=True)
-    checks = {"Table 3.3": table_3_3(p), "Table 3.4 (type I)": table_3_4(p, "IC-I"),
-              "Table 3.4 (type II)": table_3_4(p, "IC-II"), "Section 3.2 text": text_checks(p)}
-    checks["Table 3.5"], pipe = table_3_5(p)
-    checks["Section 3.5 text"] = roll_moment_check(p)
-    checks["Table 3.6"], valve = table_3_6(p)
-    checks["Sections 3.4.2 and 3.5 text (valve)"] = valve_text_checks(p)
-    chapter4, time_names, runs = time_responses(out, p)
-    checks.update(chapter4)
-    checks["Section 4.5 (transmissibility)"], transmissibility_names, curves = transmissibility_checks(out, p)
-    limits = physical_limits(p, runs, curves)
-    _write_csv(out / "physical_limits.csv", list(limits[0]), [list(r.values()) for r in limits])
+    wanted = SECTIONS if only is None else (only,)
+    checks, names, identified, runs, curves = {}, [], {}, {}, {}
+
+    def chapter3():
+        checks.update({"Table 3.3": table_3_3(p), "Table 3.4 (type I)": table_3_4(p, "IC-I"),
+                       "Table 3.4 (type II)": table_3_4(p, "IC-II"), "Section 3.2 text": text_checks(p)})
+        checks["Table 3.5"], identified["pipe.length"] = table_3_5(p)
+        checks["Section 3.5 text"] = roll_moment_check(p)
+        checks["Table 3.6"], identified["interconnection valve"] = table_3_6(p)
+        checks["Sections 3.4.2 and 3.5 text (valve)"] = valve_text_checks(p)
+        names.extend(figures(out, p) + damping_figures(out, p) + valve_figures(out, p))
+
+    def chapter4():
+        chapter, time_names, done = time_responses(out, p)
+        checks.update(chapter)
+        names.extend(time_names)
+        runs.update(done)
+
+    def section_4_5():
+        checks["Section 4.5 (transmissibility)"], transmissibility_names, done = transmissibility_checks(out, p)
+        names.extend(transmissibility_names)
+        curves.update(done)
+
+    steps = [(k, f) for k, f in (("chapter3", chapter3), ("chapter4", chapter4), ("transmissibility", section_4_5))
+             if k in wanted]
+    for name, step in console.progress(steps, description="reproduce"):
+        step()
+    limits = physical_limits(p, runs, curves) if "limits" in wanted else []
+    if limits:
+        _write_csv(out / "physical_limits.csv", list(limits[0]), [list(r.values()) for r in limits])
     for name, group in checks.items():
         stem = name.lower().replace(" ", "_").replace(".", "_").replace("(", "").replace(")", "").replace(",", "")
         _write_csv(out / f"{stem}.csv", list(group[0].as_dict()), [list(c.as_dict().values()) for c in group])
-    names = figures(out, p) + damping_figures(out, p) + valve_figures(out, p) + time_names + transmissibility_names
-    (out / "report.md").write_text(_report(checks, names, pipe, valve, limits))
+    (out / "report.md").write_text(_report(checks, names, identified, limits))
     summary = {
         "out": str(out),
+        "sections": list(wanted),
         "checks": {k: [c.as_dict() for c in v] for k, v in checks.items()},
         "reproduced": sum(c.ok for v in checks.values() for c in v),
         "total": sum(len(v) for v in checks.values()),
+        "gaps": _gaps(checks),
         "figures": names,
-        "identified": {"pipe.length": pipe, "interconnection valve": valve},
+        "identified": identified,
         "physical_limits": limits,
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=1))

@@ -207,6 +207,8 @@ def _check(duration: float, output_step: float, rtol: float, atol: float):
             raise SimulationError(f"{name} = {tol!r} is out of range: valid range is (0, 1)")
 
 
+#: designs per thread in one threaded map call of a sweep (a progress step)
+CHUNK_PER_THREAD = 4
 #: spacing [s] of the internal evaluation that summaries (peaks, RMS, validity) are taken from, at most
 SUMMARY_STEP = 5e-3
 #: largest memory [bytes] a run's arrays may take before it is refused up front
@@ -414,7 +416,6 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
     time, output = _dense(_grid(duration, output_step), max_step)
     check_size(len(time), len(swept.states), len(designs))
     one, solver = _integrator(swept, excitation, tuple(np.diff(time)), rtol, atol, max_step)
-    many = _threaded(one, len(designs), threads)
     scale = np.array(swept.scale)
     x0 = np.tile(swept.equilibrium, (len(designs), 1)) if start is None else np.asarray(start, dtype=float)
     if x0.shape != (len(designs), len(scale)) or not np.all(np.isfinite(x0)):
@@ -422,7 +423,13 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
     x0 = x0 / scale
     p = np.column_stack([np.zeros(len(designs)), designs])
     z0 = np.zeros((len(designs), len(swept.algebraic)))
-    X, Z, error = _call(many, x0, z0, p)
+    # chunks of CHUNK_PER_THREAD designs per thread, one threaded map call each, so that progress shows
+    size, parts = CHUNK_PER_THREAD * threads, []
+    for start_at in console.progress(range(0, len(designs), size), description=f"{len(designs)} designs"):
+        part = slice(start_at, start_at + size)
+        parts.append(_call(_threaded(one, len(x0[part]), threads), x0[part], z0[part], p[part]))
+    X, Z = (np.concatenate([part[i] for part in parts]) for i in (0, 1))
+    error = "\n".join(part[2] for part in parts if part[2]) or None
     f = swept.functions(excitation)
     offset, matrix = f.volumes
     aerated = swept.compressible and swept.params.fluid.entrained_air > 0

@@ -15,7 +15,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from hpmodel import configs, model as hm
+from hpmodel import configs, console, model as hm
 from hpmodel.configs import Configuration
 from hpmodel.params import Parameters
 
@@ -83,8 +83,30 @@ def _bar(config: Configuration, params: Parameters, model: str) -> float:
     return roll_bar_stiffness(params, model) if config.anti_roll_bar else 0.0
 
 
+def limits(params: Parameters, pressure: float, deflection: float, offset: float = 0.0) -> list[str]:
+    """What is outside the strut's geometry or practice in a static state: a static deflection longer
+    than the stroke (chambers 1 and 3), a static position ``offset`` [m] from the nominal one past the
+    ends of the stroke, a gas pressure above ``strut.max_pressure``. Empty when the state is physical."""
+    s = params.strut
+    stroke = s.chamber1_length + s.chamber3_length
+    out = []
+    if abs(deflection) > stroke:
+        out.append(f"static deflection {deflection:.4g} m is longer than the stroke ({stroke:.4g} m)")
+    if offset > s.chamber1_length:
+        out.append(f"the strut sits {offset:.4g} m compressed from its nominal position, past the end of its "
+                   f"stroke ({s.chamber1_length:.4g} m): it bottoms out")
+    if -offset > s.chamber3_length:
+        out.append(f"the strut sits {-offset:.4g} m extended from its nominal position, past the end of its "
+                   f"stroke ({s.chamber3_length:.4g} m): it tops out")
+    if pressure > s.max_pressure:
+        out.append(f"static gas pressure {pressure / 1e6:.4g} MPa is above {s.max_pressure / 1e6:.4g} MPa "
+                   "(strut.max_pressure)")
+    return out
+
+
 def static_properties(config: Configuration, params: Parameters, model: str = "derived") -> dict:
-    """One row of static properties of ``config`` (fields as in ``hpmodel static --json``)."""
+    """One row of static properties of ``config`` (fields as in ``hpmodel static --json``); ``limits``
+    lists what is outside the strut's geometry (:func:`limits`), empty for a physical design."""
     vals = hm.values(config, params, model)
     s = _statics(config, vals, model)
     roll = float(s["roll_stiffness"][0] + _bar(config, params, model))
@@ -102,7 +124,9 @@ def static_properties(config: Configuration, params: Parameters, model: str = "d
         "anti_roll_bar_nm_per_rad": _bar(config, params, model),
         "natural_frequency_rad_s": s["natural_frequency"][0],
     }
-    return {k: v if isinstance(v, str) else float(v) for k, v in row.items()}
+    row = {k: v if isinstance(v, str) else float(v) for k, v in row.items()}
+    row["limits"] = limits(params, vals["P_40"], row["static_deflection_m"])
+    return row
 
 
 def vertical_rate(config: Configuration, params: Parameters, model: str, strokes, load: float | None = None,
@@ -135,7 +159,7 @@ def roll_stiffness(config: Configuration, params: Parameters, model: str, angles
     for t in angles:
         _statics(config, vals, model, theta=float(t))  # gas volumes positive before the heave search
         try:
-            x = float(solve(0.0, float(t)))
+            x = float(console.solve(solve, 0.0, float(t)))
         except RuntimeError as err:
             raise hm.ModelError(f"{config.name}: no heave equilibrium at roll angle {t} rad: {err}") from None
         out.append(_statics(config, vals, model, x=x, theta=float(t))["roll_stiffness"][0] + bar)
@@ -164,7 +188,7 @@ def compressible_vertical_rate(config: Configuration, params: Parameters, model:
                                  f"valid range: x < {vals['V_40'] / (vals['A_1'] - vals['A_3']):.4g} m")
         guess = vals["P_40"] * (vals["V_40"] / v4) ** vals["n"]
         try:
-            p4 = float(solve(guess, x))
+            p4 = float(console.solve(solve, guess, x))
         except RuntimeError as err:
             raise hm.ModelError(f"{config.name}: gas pressure at stroke {x} m not found: {err}") from None
         rates.append(hm.evaluate(model, name, p=p, x=x, P_4=p4)["vertical_rate"][0])
@@ -202,7 +226,7 @@ def _continue(solve: ca.Function, angle: float, name: str, step: float = 0.01) -
     guess = ca.DM([1.0, 1.0, 0.0])
     try:
         for t in np.linspace(0.0, angle, int(np.ceil(abs(angle) / step)) + 1)[1:]:
-            guess = solve(guess, t)
+            guess = console.solve(solve, guess, t)
         return guess
     except RuntimeError as err:
         if step > 0.002:
@@ -213,7 +237,10 @@ def _continue(solve: ca.Function, angle: float, name: str, step: float = 0.01) -
 
 def load_range(config: Configuration, params: Parameters, model: str, loads,
                ride_height_valve: bool) -> list[dict]:
-    """Static properties of one strut under each static load [N] (Table 3.4)."""
+    """Static properties of one strut under each static load [N] (Table 3.4). Without the ride-height
+    valve the strut settles ``(V_40,nominal - V_40) / A_e`` from its nominal position (continuity);
+    ``limits`` says where that, or the pressure, leaves the strut's geometry (:func:`limits`)."""
+    nominal = hm.values(config, params, model)["V_40"]
     rows = []
     for load in loads:
         point = operating_point(config, params, model, float(load), ride_height_valve)
@@ -225,8 +252,11 @@ def load_range(config: Configuration, params: Parameters, model: str, loads,
             "static_stiffness_n_per_m": s["vertical_rate"][0],
             "static_deflection_m": s["static_deflection"][0],
             "static_pressure_pa": point["P_40"], "gas_volume_m3": point["V_40"],
+            "offset_from_nominal_m": (nominal - point["V_40"]) / (point["A_1"] - point["A_3"]),
         })
         rows[-1] = {k: v if isinstance(v, (str, bool)) else float(v) for k, v in rows[-1].items()}
+        rows[-1]["limits"] = limits(params, point["P_40"], rows[-1]["static_deflection_m"],
+                                    rows[-1]["offset_from_nominal_m"])
     return rows
 
 

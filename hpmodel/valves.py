@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from hpmodel import model as hm
+from hpmodel import console, model as hm
 from hpmodel.configs import Configuration
 from hpmodel.params import Parameters
 
@@ -139,7 +139,7 @@ def effective_area(valve: DampingValve, config: Configuration, params: Parameter
     residual = ca.Function("valve_residual", [d], [(d * a**2 - target) / (scale * p[0] ** 2)])
     solve = ca.rootfinder("valve_drop", "newton", residual, {"abstol": 1e-12, "max_iter": 100})
     try:
-        drop = float(solve(scale))
+        drop = float(console.solve(solve, scale))
     except RuntimeError as err:
         raise hm.ModelError(f"damping valve: no pressure drop found for flow {flow:.4g} m^3/s: {err}") from None
     if not (math.isfinite(drop) and drop > 0):

@@ -57,7 +57,7 @@ from typing import NamedTuple
 import casadi as ca
 import numpy as np
 
-from hpmodel import model as hm, statics, valves
+from hpmodel import console, model as hm, statics, valves
 from hpmodel.fitting import FITTABLE as FREE
 from hpmodel.configs import Configuration
 from hpmodel.params import Parameters
@@ -422,7 +422,7 @@ class VehicleSystem:
         solve = ca.rootfinder("equilibrium", "newton", ca.Function("static_residual", [q], [acc / scale]),
                               {"abstol": 1e-12, "max_iter": 50})
         try:
-            root = np.array(solve(np.zeros(4)).full()).ravel()
+            root = np.array(console.solve(solve, np.zeros(4)).full()).ravel()
         except RuntimeError as err:
             raise hm.ModelError(f"{self.config.name} ({self.model}): no static equilibrium found: {err}") from None
         if not np.all(np.isfinite(root)):

@@ -20,8 +20,9 @@
 
 # %%
 import matplotlib.pyplot as plt
+import numpy as np
 
-from hpmodel import configs, simulation, transmissibility as tr, vehicle
+from hpmodel import configs, transmissibility as tr, vehicle
 from hpmodel.params import Parameters
 
 p = Parameters()
@@ -30,18 +31,17 @@ curves = {}
 for mode, names in (("vertical", ("UC", "IC-I", "IC-IIa")), ("roll", ("UC", "UC-RB", "IC-I", "IC-II"))):
     for name in names:
         for m in MODELS:
-            try:
-                curves[(mode, name, m)] = tr.transmissibility(vehicle.VehicleSystem(configs.get(name), p, m),
-                                                              tr.FREQUENCIES, mode)
-            except simulation.SimulationError as err:    # the published IC-IIa (README, findings)
-                print(mode, name, m, err)
+            rows = tr.transmissibility(vehicle.VehicleSystem(configs.get(name), p, m), tr.FREQUENCIES, mode)
+            curves[(mode, name, m)] = rows
+            for line in tr.validity(rows)["warnings"]:     # failed frequencies, physical limits
+                print(mode, name, m, line)
 
 # %%
 for mode, number in (("vertical", "4.10"), ("roll", "4.13")):
     fig, axes = plt.subplots(1, 2, figsize=(13, 3.5))
     for ax, body in zip(axes, ("sprung", "unsprung")):
         for i, (key, rows) in enumerate((k, v) for k, v in curves.items() if k[0] == mode):
-            ax.plot([r["frequency_hz"] for r in rows], [r[body] for r in rows],
+            ax.plot([r["frequency_hz"] for r in rows], [np.nan if r[body] is None else r[body] for r in rows],
                     "-" if key[2] == "published" else "--", color=f"C{i // 2}", label=f"{key[1]} {key[2]}")
         ax.set(title=f"Fig {number}: {body} mass", xlabel="frequency [Hz]", ylabel=f"{mode} transmissibility")
         ax.grid(alpha=0.3)
@@ -53,5 +53,6 @@ for mode, number in (("vertical", "4.10"), ("roll", "4.13")):
 # the vertical mode, 0.63-0.92 Hz sprung and 3.1-5.6 Hz unsprung in roll):
 
 # %%
-{key: (round(tr.peak_frequency(rows, "sprung"), 2), round(tr.peak_frequency(rows, "unsprung"), 2))
+{key: tuple(None if f is None else round(f, 2) for f in (tr.peak_frequency(rows, "sprung"),
+                                                           tr.peak_frequency(rows, "unsprung")))
  for key, rows in curves.items()}
