@@ -8,10 +8,13 @@ Cases (IC-I, derived model, out-of-phase bump of eq 4.3, 10 s):
 * compressible (chamber pressures and floating pistons as states), 1 ms output: CVODES against
   Radau (the stiff case);
 * a sweep of ``--designs`` orifice areas, 10 ms output: ``simulation.sweep`` (CasADi ``map`` over
-  two threads) against a Python loop of the RK45 baseline.
+  two threads) against a Python loop of the RK45 baseline;
+* the linear frequency response at 1000 frequencies (one eigendecomposition), first call with the
+  linearisation of a new system, and again.
 
 Both sides use the same tolerances (rtol 1e-7, atol 1e-8 on the scaled states) and the same
-maximum step. Needs scipy (``pip install -e ".[bench]"``). Timings are wall-clock medians; they
+maximum step, and the same equations: the thesis' assumption set (no end stops, linear tyres; the
+baseline is the derivation's equations as they stand). Needs scipy (``pip install -e ".[bench]"``). Timings are wall-clock medians; they
 belong in this file's output, never in tests.
 """
 from __future__ import annotations
@@ -30,11 +33,13 @@ import sympy as sp
 
 from derive import compressible as dc, struts, vehicle as dv
 from derive.symbols import by_name
-from hpmodel import configs, excitation, model as hm, simulation, vehicle
+from hpmodel import configs, excitation, model as hm, simulation, transmissibility, vehicle
 from hpmodel.params import Parameters
 
 DURATION, OUTPUT_STEP, SWEEP_STEP = 10.0, 1e-3, 1e-2
 CONFIG = "IC-I"
+#: the baseline's equations: no stops, tyres that never leave the road
+THESIS = vehicle.Assumptions(end_stops=False, tyre_lift_off=False)
 
 
 def baseline(params: Parameters, compressible: bool = False, free: tuple = ()):
@@ -103,7 +108,7 @@ def main(argv=None) -> int:
               "cores": os.cpu_count(), "python": platform.python_version(), "casadi": ca.__version__}
     for label, compressible, method, target in (("incompressible", False, "RK45", 60),
                                                  ("compressible", True, "Radau", 700)):
-        system = vehicle.VehicleSystem(configs.get(CONFIG), p, "derived", compressible=compressible)
+        system = vehicle.VehicleSystem(configs.get(CONFIG), p, "derived", assumptions=THESIS, compressible=compressible)
         simulation.simulate(system, source, DURATION, OUTPUT_STEP)                    # build and cache
         ours, result = median_time(lambda: simulation.simulate(system, source, DURATION, OUTPUT_STEP), args.repeat)
         f = baseline(p, compressible)
@@ -115,7 +120,7 @@ def main(argv=None) -> int:
             "target_speedup": target, "baseline_status": base.message,
             "max_roll_difference_rad": float(np.max(np.abs(base.y[1] * scale[1] - result["theta_s"]))),
         }
-    system = vehicle.VehicleSystem(configs.get(CONFIG), p, "derived")
+    system = vehicle.VehicleSystem(configs.get(CONFIG), p, "derived", assumptions=THESIS)
     areas = np.linspace(0.5, 2.0, args.designs) * configs.get(CONFIG).orifice_area
     sweep = lambda: simulation.sweep(system, source, DURATION, {"strut.orifice_area": areas}, SWEEP_STEP)  # noqa: E731
     sweep()
@@ -123,12 +128,21 @@ def main(argv=None) -> int:
     f = baseline(p, free=("A_12", "A_13"))
     scale = np.array(system.scale)
     start = time.perf_counter()
-    peaks = [np.max(np.abs(run_baseline(f, source, scale, system.equilibrium, "RK45", max_step, SWEEP_STEP,
-                                        (a, a)).y[1] * scale[1])) for a in areas]
+    runs = [run_baseline(f, source, scale, system.equilibrium, "RK45", max_step, SWEEP_STEP, (a, a)) for a in areas]
+    # peaks refined between samples as hpmodel's are (simulation._peak), so that both compare alike
+    peaks = [abs(simulation._peak(r.t, r.y[1] * scale[1])[0]) for r in runs]
     theirs = time.perf_counter() - start
     report["sweep"] = {"designs": args.designs, "hpmodel_map_threads_s": ours, "baseline_python_loop_s": theirs,
                        "speedup": theirs / ours, "target_speedup": 60,
                        "max_peak_roll_difference_rad": float(np.max(np.abs(np.array(peaks) - swept.peak("theta_s"))))}
+    build = time.perf_counter()
+    fresh = vehicle.VehicleSystem(configs.get(CONFIG), p.replace({"pipe.length": 1.5}), "derived")  # nothing cached
+    frequencies = np.linspace(0.1, 15.0, 1000)
+    transmissibility.linear_transmissibility(fresh, frequencies, "vertical")
+    first = time.perf_counter() - build
+    again, _ = median_time(lambda: transmissibility.linear_transmissibility(fresh, frequencies, "roll"), args.repeat)
+    report["linear_frf"] = {"frequencies": len(frequencies), "first_call_with_linearisation_s": first,
+                            "after_linearisation_s": again, "target_s": 0.05}
     Path(args.out).write_text(json.dumps(report, indent=1) + "\n")
     print(json.dumps(report, indent=1))
     return 0

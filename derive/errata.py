@@ -1,11 +1,19 @@
 """Derived against printed: the comparisons behind the errata report.
 
 Every printed equation of :mod:`derive.published` is held against its derived
-counterpart with ``simplify(printed - derived) == 0`` (after writing
-``A_e = A_1 - A_3`` and ``|u| = u sgn(u)``). Printed equations that carry
-``N_u`` are compared with ``N_u`` times the per-strut derived quantity.
+counterpart (after writing ``A_e = A_1 - A_3`` and ``|u| = u sgn(u)``). Printed
+equations that carry ``N_u`` are compared with ``N_u`` times the per-strut derived
+quantity.
 
-Each entry records the verdict, the simplified symbolic difference, its size at
+Verdicts come from a numeric zero test (:func:`is_zero`): the difference evaluated in
+30-digit arithmetic at seeded random points around the thesis parameters, zero where it
+vanishes against the size of both sides at every point. ``simplify`` is used only to
+display a difference, within a size budget, and the shortest of the difference as formed,
+``cancel(together(...))`` and (within the budget) ``simplify`` is shown. Limits are taken
+by substitution; an infinite one (``D -> oo``, ``E -> oo``) by a small parameter
+``eps = 1/D`` evaluated at ``1e-40``.
+
+Each entry records the verdict, the symbolic difference, its size at
 the thesis parameters, and evidence: the dimensional check of the printed
 equation (by :mod:`derive.dimensions`), for strut forces the power balance
 ``sum F_i v_i - (gas power + sum dp Q)`` of the printed forces, the difference
@@ -14,6 +22,7 @@ in limiting cases (pure vertical or roll motion, type-I struts, ``P_a -> 0``,
 """
 from __future__ import annotations
 
+import random
 from dataclasses import dataclass, field
 
 import sympy as sp
@@ -39,7 +48,8 @@ LIMITS = {
     "one pipe (J = 1)": {J: 1},
     "valve fully open (D_v = D)": {D_v: D},
     "strut at rest position (x_l = 0)": {x_l: 0},
-    "no friction, no piston weight": {by_name("F_c"): 0, by_name("m_f"): 0},
+    "no friction, no piston weight, no piston stop": {by_name("F_c"): 0, by_name("m_f"): 0, by_name("k_f"): 0,
+                                                       by_name("c_f"): 0},
     # a symmetric vehicle whose unsprung mass only rolls: no bounce force may result
     "unsprung roll only": {**{q: 0 for q in vehicle.COORDINATES[:3] + vehicle.VELOCITIES[:3]},
                            **{r: 0 for r in vehicle.ROAD + vehicle.SIDE_FORCES}},
@@ -92,12 +102,95 @@ def canonical(expr) -> sp.Expr:
     expr = sp.sympify(expr).subs(A_1, A_e + A_3)
     expr = expr.replace(sp.sign, lambda u: sp.Abs(sp.expand(u)) / u)
     expr = expr.replace(sp.Abs, lambda u: sp.Abs(sp.expand(u)))
-    return expr.replace(sp.Abs, lambda u: sp.Symbol(f"|{u}|", positive=True))
+    return expr.replace(sp.Abs, _abs_atom)
+
+
+#: the positive atoms of :func:`canonical` and the expression whose magnitude each stands for
+ABS_ATOMS: dict[sp.Symbol, sp.Expr] = {}
+
+
+def _abs_atom(u) -> sp.Symbol:
+    atom = sp.Symbol(f"|{u}|", positive=True)
+    ABS_ATOMS[atom] = u
+    return atom
 
 
 def difference(a, b) -> sp.Expr:
-    """``simplify(a - b)`` after :func:`canonical`."""
-    return sp.simplify(canonical(a) - canonical(b))
+    """``a - b`` after :func:`canonical` (not simplified: see :func:`shown`)."""
+    return canonical(a) - canonical(b)
+
+
+#: the numeric zero test: digits, points, seed, and the relative size below which a value is zero
+DIGITS, POINTS, SEED, ZERO = 30, 16, 20181, 1e-18
+#: largest operation count whose difference ``simplify`` may try to shorten for display
+SIMPLIFY_BUDGET = 150
+#: the small parameter of an infinite limit
+EPSILON = sp.Float("1e-40", 60)
+
+
+def _points(symbols, strut_type: str) -> list[dict]:
+    """Seeded random points around the thesis values (each symbol times a factor in [0.7, 1.3]; symbols
+    without a thesis value: in [0.7, 1.3]; signed symbols - motions, flows, drops - over four decades,
+    1e-3 to 10 times their thesis size, with a random sign, so that laws that differ only in another
+    sign pattern or where one motion outgrows another, ``(A_1 v_r - A_3 v_l)^2 sgn(v_r)`` against
+    ``(A_1 v_r - A_3 v_l) |A_1 v_r - A_3 v_l|``, are told apart); the atoms ``|u|`` of :func:`canonical` take the magnitude of their ``u`` at the point."""
+    base = thesis_values(strut_type)
+    rng = random.Random(SEED)
+    atoms = [q for q in symbols if q in ABS_ATOMS]
+    plain = set(symbols) - set(atoms)
+    for a in atoms:
+        plain |= ABS_ATOMS[a].free_symbols
+    plain = sorted(plain, key=lambda q: q.name)
+    points = []
+    for _ in range(POINTS):
+        point = {q: sp.Float((base.get(q) or 1.0) * rng.uniform(0.7, 1.3) if q.is_positive or q.is_nonnegative
+                             else abs(base.get(q) or 1.0) * 10 ** rng.uniform(-3, 1) * rng.choice((-1, 1)), DIGITS)
+                 for q in plain}
+        point.update({a: abs(sp.N(ABS_ATOMS[a].xreplace(point), DIGITS)) for a in atoms})
+        points.append(point)
+    return points
+
+
+def _value(expr, point, digits=DIGITS):
+    return sp.N(expr.xreplace(point), digits)
+
+
+def is_zero(expr, strut_type: str = "I", scale=None) -> bool:
+    """Whether ``expr`` vanishes identically, by the numeric zero test (module docstring): at every
+    point ``|expr| <= ZERO (|scale| + 1)`` with ``scale`` the size of what was subtracted (default
+    ``expr``'s own terms)."""
+    expr = sp.sympify(expr)
+    if expr == 0:
+        return True
+    reference = scale if scale is not None else sp.Add(*[abs(t) for t in sp.Add.make_args(expr)])
+    reference = sp.sympify(reference)
+    for point in _points(expr.free_symbols | reference.free_symbols, strut_type):
+        value, size = _value(expr, point), _value(reference, point)
+        if not (value.is_number and size.is_number):
+            return False
+        if abs(complex(value)) > ZERO * (abs(complex(size)) + 1):
+            return False
+    return True
+
+
+def shown(expr) -> sp.Expr:
+    """The shortest form of ``expr`` for display: as formed, ``cancel(together(...))`` and, within
+    :data:`SIMPLIFY_BUDGET` operations, ``simplify``."""
+    expr = sp.sympify(expr)
+    candidates = [expr, sp.cancel(sp.together(expr))]
+    if sp.count_ops(expr) <= SIMPLIFY_BUDGET:
+        candidates.append(sp.simplify(expr))
+    return min(candidates, key=lambda e: (len(str(e)), str(e)))
+
+
+def _limit(expr, substitution: dict) -> sp.Expr:
+    """``expr`` in the limit ``substitution``; an infinite value by ``1/eps`` at :data:`EPSILON`."""
+    finite = {k: v for k, v in substitution.items() if v is not sp.oo}
+    out = expr.subs(finite)
+    for k, v in substitution.items():
+        if v is sp.oo:
+            out = out.subs(k, 1 / EPSILON)
+    return out
 
 
 def _scaled(printed, derived):
@@ -161,7 +254,7 @@ def comparisons() -> list[Comparison]:
         Comparison("2.40", "type I (compressible)", "floating-piston force balance",
                    _piston_balance(),
                    printed_subs={P_4: compressible.derive("cross_13").gas_pressure["l"].subs(A_FP, A_1 - A_3)},
-                   limits=("no friction, no piston weight",)),
+                   limits=("no friction, no piston weight, no piston stop",)),
         Comparison("2.6", "all", "static load of one strut", ic["load"]),
         Comparison("2.10", "UC, type I", "gas pressure", struts.vertical(m["unconnected"].gas_pressure["l"]), "I"),
         Comparison("2.10", "UC, type II", "gas pressure", struts.vertical(m["unconnected"].gas_pressure["l"]), "II",
@@ -279,7 +372,9 @@ def _printed(c: Comparison) -> sp.Expr:
 
 
 def _numeric(expr, values) -> float | None:
-    val = sp.sympify(expr).subs(values)
+    expr = sp.sympify(expr)
+    atoms = {a: sp.Abs(ABS_ATOMS[a]) for a in expr.free_symbols if a in ABS_ATOMS}
+    val = expr.xreplace(atoms).subs(values)
     try:
         return float(sp.N(val))
     except (TypeError, ValueError):
@@ -305,8 +400,7 @@ def _power_residual(c: Comparison):
     printed = published.forces(layout)["force"]
     printed = {s: printed[s].subs(A_FP, A_FP_OF[c.strut_type]) for s in printed}
     supplied = sum(printed[s] * struts.VELOCITY[s] for s in struts.SIDES)
-    residual = sp.simplify(canonical(supplied - model.gas_power - model.dissipation).subs(A_FP, A_FP_OF[c.strut_type]))
-    return residual
+    return canonical(supplied - model.gas_power - model.dissipation).subs(A_FP, A_FP_OF[c.strut_type])
 
 
 def entry(c: Comparison) -> dict:
@@ -314,35 +408,46 @@ def entry(c: Comparison) -> dict:
     printed = _printed(c)
     derived = _scaled(published.EQUATIONS[c.equation].rhs, c.derived)
     diff = difference(printed, derived)
+    size = abs(canonical(printed)) + abs(canonical(derived))
+    agrees = is_zero(diff, c.strut_type, size)
     values = thesis_values(c.strut_type)
     p_val, d_val = _numeric(printed, values), _numeric(derived, values)
     ok, dim_msg = dimensions.check(published.EQUATIONS[c.equation].rhs, published.EQUATIONS[c.equation].dim)
     evidence = {"dimensions": {"consistent": ok, "detail": dim_msg}}
     if c.power_pair:
         res = _power_residual(c)
+        holds = is_zero(res, c.strut_type)
         evidence["power_balance"] = {
-            "residual": str(res),
+            "residual": "0" if holds else str(shown(res)),
             "residual_at_thesis_state_w": _numeric(res, values),
-            "holds": res == 0,
+            "holds": holds,
         }
     if c.limits:
         evidence["limits"] = {}
         for name in c.limits:
-            lim = sp.simplify(diff.subs(LIMITS[name]))
-            evidence["limits"][name] = {"difference": str(lim), "vanishes": lim == 0}
+            lim = _limit(diff, LIMITS[name])
+            vanishes = is_zero(lim, c.strut_type, _limit(size, LIMITS[name]))
+            if vanishes:
+                text = "0"
+            elif any(v is sp.oo for v in LIMITS[name].values()):
+                text = f"{_numeric(lim, values):.6g} at the thesis state" if _numeric(lim, values) is not None else str(lim)
+            else:
+                text = str(shown(lim))
+            evidence["limits"][name] = {"difference": text, "vanishes": vanishes}
     if c.consistency:
-        evidence["consistency"] = [
-            {"against": other, "note": note, "difference": str(d), "agrees": d == 0}
-            for other, expr, note in c.consistency
-            for d in [difference(printed, expr.subs(A_FP, A_FP_OF[c.strut_type]))]
-        ]
+        evidence["consistency"] = []
+        for other, expr, note in c.consistency:
+            d = difference(printed, expr.subs(A_FP, A_FP_OF[c.strut_type]))
+            same = is_zero(d, c.strut_type)
+            evidence["consistency"].append({"against": other, "note": note, "difference": "0" if same else str(shown(d)),
+                                            "agrees": same})
     return {
         "equation": c.equation,
         "lhs": published.EQUATIONS[c.equation].lhs,
         "configs": c.configs,
         "quantity": c.quantity,
-        "verdict": "agrees" if diff == 0 else "differs",
-        "difference": str(diff),
+        "verdict": "agrees" if agrees else "differs",
+        "difference": "0" if agrees else str(shown(diff)),
         "printed_at_thesis": p_val,
         "derived_at_thesis": d_val,
         "difference_at_thesis": None if p_val is None or d_val is None else p_val - d_val,

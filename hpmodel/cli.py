@@ -222,7 +222,8 @@ def cmd_damping(args) -> object:
     block = validity.characteristics(rows, p.fluid.vapour_pressure)
     _warn("damping", block)
     if args.plot:
-        _plot(args, f"Damping, {args.mode} mode: {_what(config, args.model, valve)}", v,
+        floor = ", vapour-pressure floor" if args.model == "derived" and not args.no_cavitation else ""
+        _plot(args, f"Damping, {args.mode} mode: {_what(config, args.model, valve)}{floor}", v,
               {"moment [N m]" if args.mode == "roll" else "force [N]": series}, xlabel)
     if args.json:
         return {"config": config.name, "model": args.model, "mode": args.mode, "valve": valves.name(valve),
@@ -432,6 +433,12 @@ def cmd_transmissibility(args) -> object:
     system = vehicle.VehicleSystem(config, _parameters(args), args.model, _valve(args), _assumptions(args))
     frequencies = (damping.parse_velocities(args.frequencies, "frequency") if args.frequencies
                    else transmissibility.FREQUENCIES)
+    if args.linear:
+        rows = transmissibility.linear_transmissibility(system, frequencies, args.mode)
+        out = {"config": config.name, "model": args.model, "mode": args.mode, "valve": valves.name(system.valve),
+               "method": "linearised at the static equilibrium (small amplitude)", "rows": rows,
+               "peak_frequency_hz": {b: transmissibility.peak_frequency(rows, b) for b in ("sprung", "unsprung")}}
+        return out if args.json else rows
     rows = transmissibility.transmissibility(system, frequencies, args.mode, args.amplitude)
     block = transmissibility.validity(rows)
     _warn("transmissibility", block)
@@ -566,6 +573,9 @@ def parser() -> argparse.ArgumentParser:
     x.add_argument("--amplitude", type=float, default=0.01, help="road amplitude X_e [m] (section 4.5: 0.01)")
     x.add_argument("--frequencies", metavar="F1,F2,...|START:STOP:N", help="frequencies [Hz] (default 0.5:15 by 0.25)")
     x.add_argument("--plot", help="write a PNG plot to this file")
+    x.add_argument("--linear", action="store_true",
+                   help="the linearised response (one eigendecomposition, any number of frequencies) instead of "
+                        "the nonlinear steady state")
     x.set_defaults(run=cmd_transmissibility)
 
     e = sub.add_parser("errata", parents=[common], help="printed equations against the derivation")

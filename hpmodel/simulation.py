@@ -207,6 +207,8 @@ def _check(duration: float, output_step: float, rtol: float, atol: float):
             raise SimulationError(f"{name} = {tol!r} is out of range: valid range is (0, 1)")
 
 
+#: internal steps allowed when one failed interval is re-run to learn why it failed
+LOCATE_STEPS = 10000
 #: designs per thread in one threaded map call of a sweep (a progress step)
 CHUNK_PER_THREAD = 4
 #: spacing [s] of the internal evaluation that summaries (peaks, RMS, validity) are taken from, at most
@@ -225,16 +227,25 @@ def _grid(duration: float, output_step: float) -> np.ndarray:
     return time
 
 
-def _dense(time: np.ndarray, max_step: float) -> tuple[np.ndarray, np.ndarray]:
-    """Integration times: the output times with every interval split so that no gap exceeds
-    ``min(SUMMARY_STEP, max_step / 2)``; and the indices of the output times among them."""
-    target = min(SUMMARY_STEP, max_step / 2)
-    pieces, index = [time[:1]], [0]
-    for a, b in zip(time[:-1], time[1:]):
-        k = max(1, int(math.ceil((b - a) / target - 1e-9)))
-        pieces.append(np.linspace(a, b, k + 1)[1:])
-        index.append(index[-1] + k)
-    return np.concatenate(pieces), np.array(index)
+@functools.lru_cache(maxsize=64)
+def _times(duration: float, output_step: float, spacing: float | None) -> tuple[np.ndarray, np.ndarray]:
+    """Integration times and the indices of the output times among them: the output grid
+    (:func:`_grid`) with every interval split so that no gap exceeds ``spacing`` (None: not split)."""
+    output = _grid(duration, output_step)
+    gaps = np.diff(output)
+    k = np.ones(len(gaps), dtype=int) if spacing is None else np.maximum(1, np.ceil(gaps / spacing - 1e-9).astype(int))
+    index = np.concatenate([[0], np.cumsum(k)])
+    within = (np.arange(index[-1]) - np.repeat(index[:-1], k) + 1) / np.repeat(k, k)   # 1/k, 2/k, ..., 1
+    time = np.concatenate([output[:1], np.repeat(output[:-1], k) + within * np.repeat(gaps, k)])
+    time[index] = output                      # the output times exactly
+    time.setflags(write=False)
+    index.setflags(write=False)
+    return time, index
+
+
+def dense_spacing(max_step: float) -> float:
+    """Largest gap [s] of the evaluation that a run's summaries come from: ``min(SUMMARY_STEP, max_step / 2)``."""
+    return min(SUMMARY_STEP, max_step / 2)
 
 
 def check_size(samples: int, columns: int, designs: int = 1) -> None:
@@ -277,36 +288,19 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
         max_step = _default_max_step(excitation, duration, output_step)
     if not (math.isfinite(max_step) and max_step > 0):
         raise SimulationError(f"max_step = {max_step!r} s is out of range: valid range is (0, inf)")
-    check_size(int(duration / min(output_step, SUMMARY_STEP, max_step / 2)) + 2, len(system.states) + 40)
-    output, dense_index = _grid(duration, output_step), None
-    time, dense_index = _dense(output, max_step)
-    whole, solver = _integrator(system, excitation, tuple(np.diff(time)), rtol, atol, max_step)
+    check_size(int(duration / min(output_step, dense_spacing(max_step))) + 2, len(system.states) + 40)
+    key = (duration, output_step, dense_spacing(max_step))
+    time, dense_index = _times(*key)
+    whole, solver = _integrator(system, excitation, key, rtol, atol, max_step)
     scale = np.array(system.scale)
     x0, z0 = system.equilibrium / scale, np.zeros(len(system.algebraic))
     p = np.array([0.0, *system.free_values])
-    success, message = True, "completed"
     X, Z, error = _call(whole, x0, z0, p)
-    X, Z = X[0], Z[0]
-    reached = _finite_rows(X, Z)
-    if error is not None or reached < len(time):
-        success = False
-        message = _locate_failure(system, excitation, time, X[reached - 1], Z[reached - 1], reached - 1, p,
-                                  rtol, atol, max_step, error)
-        time, X, Z = time[:reached], X[:reached], Z[:reached]
-    X = X * scale
     f = system.functions(excitation)
+    reached, message = _judge(system, excitation, f, time, X[0], Z[0], p, error, True, rtol, atol, max_step)
+    success = message == "completed"
+    time, X, Z = time[:reached], X[0, :reached] * scale, Z[0, :reached]
     states = {name: X[:, i] for i, name in enumerate(system.states)}
-    offset, matrix = f.volumes
-    vols = dict(zip(f.volume_names, (offset[:, None] + matrix @ X.T) if len(time) else
-                    np.zeros((len(offset), 0))))
-    aerated = system.compressible and system.params.fluid.entrained_air > 0
-    cut, why = _range_check(time, states, vols, system.params.fluid.vapour_pressure if aerated else None)
-    if cut is not None:
-        success, message = False, why
-        time, X, Z = time[:cut], X[:cut], Z[:cut]
-        states = {k: v[:cut] for k, v in states.items()}
-    elif not success and len(time):
-        message += "; " + _smallest_volume(vols)
     info = {"config": system.config.name, "model": system.model, "solver": solver,
             "valve": valves.name(system.valve),
             "excitation": excitation.label, "compressible": system.compressible,
@@ -317,6 +311,30 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
     return Result(time, states, success, message, info,
                   rows=lambda: _rows(f.outputs, f.output_names, time, X, Z, system.free_values),
                   limits=(system.params, system.assumptions), output=keep)
+
+
+def _judge(system, excitation, f, time, X, Z, p, error: str | None, own: bool, rtol, atol, max_step
+           ) -> tuple[int, str]:
+    """How far one design got (rows of ``time``) and how it ended, the same for every path: its finite
+    prefix and, past it, where and why the solver failed (``error``: the call's solver text, ``own``
+    if it is this design's alone, as in :func:`simulate`; in a threaded sweep it may be another's);
+    then the model's range checks on what it reached (roll, gas and oil volumes, aerated-oil pressures)."""
+    n = _finite_rows(X, Z)
+    message = "completed"
+    if n < len(time) or (own and error is not None):
+        message = _locate_failure(system, excitation, time, X[n - 1], Z[n - 1], n - 1, p, rtol, atol, max_step,
+                                  error)
+    scale = np.array(system.scale)
+    states = {name: X[:n, i] * scale[i] for i, name in enumerate(system.states)}
+    offset, matrix = f.volumes
+    vols = dict(zip(f.volume_names, offset[:, None] + matrix @ (X[:n] * scale).T))
+    aerated = system.compressible and system.params.fluid.entrained_air > 0
+    cut, why = _range_check(time[:n], states, vols, system.params.fluid.vapour_pressure if aerated else None)
+    if cut is not None:
+        return cut, why
+    if message != "completed" and n:
+        message += "; " + _smallest_volume(vols)
+    return n, message
 
 
 def _finite_rows(X: np.ndarray, Z: np.ndarray) -> int:
@@ -413,9 +431,10 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
         raise SimulationError(f"threads = {threads!r} is out of range: valid range is [1, 64]")
     swept = _swept(system, names)
     max_step = _default_max_step(excitation, duration, output_step)
-    time, output = _dense(_grid(duration, output_step), max_step)
+    key = (duration, output_step, None)                   # sweeps keep their output grid (peaks refined on it)
+    time, output = _times(*key)
     check_size(len(time), len(swept.states), len(designs))
-    one, solver = _integrator(swept, excitation, tuple(np.diff(time)), rtol, atol, max_step)
+    one, solver = _integrator(swept, excitation, key, rtol, atol, max_step)
     scale = np.array(swept.scale)
     x0 = np.tile(swept.equilibrium, (len(designs), 1)) if start is None else np.asarray(start, dtype=float)
     if x0.shape != (len(designs), len(scale)) or not np.all(np.isfinite(x0)):
@@ -429,24 +448,11 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
         part = slice(start_at, start_at + size)
         parts.append(_call(_threaded(one, len(x0[part]), threads), x0[part], z0[part], p[part]))
     X, Z = (np.concatenate([part[i] for part in parts]) for i in (0, 1))
-    error = "\n".join(part[2] for part in parts if part[2]) or None
+    errors = [part[2] for part in parts for _ in range(len(part[0]))]     # each design's chunk text
     f = swept.functions(excitation)
-    offset, matrix = f.volumes
-    aerated = swept.compressible and swept.params.fluid.entrained_air > 0
-    reached, messages = [], []
-    for d in range(len(designs)):                 # the checks of simulate, design by design
-        n = _finite_rows(X[d], Z[d])
-        message = "completed"
-        if n < len(time):
-            message = _locate_failure(swept, excitation, time, X[d, n - 1], Z[d, n - 1], n - 1, p[d], rtol, atol,
-                                      max_step, error)
-        states = {name: X[d, :n, i] * scale[i] for i, name in enumerate(swept.states)}
-        vols = dict(zip(f.volume_names, offset[:, None] + matrix @ (X[d, :n] * scale).T))
-        cut, why = _range_check(time[:n], states, vols, swept.params.fluid.vapour_pressure if aerated else None)
-        if cut is not None:
-            n, message = cut, why
-        reached.append(n)
-        messages.append(message)
+    judged = [_judge(swept, excitation, f, time, X[d], Z[d], p[d], errors[d], False, rtol, atol, max_step)
+              for d in range(len(designs))]                # the checks of simulate, design by design
+    reached, messages = [n for n, _ in judged], [m for _, m in judged]
     X = X.transpose(0, 2, 1) * scale[None, :, None]
     return Sweep(time, swept.states, designs, X, np.asarray(Z).transpose(0, 2, 1) if np.size(Z) else None,
                  (f.outputs, f.output_names), (swept.params, swept.assumptions), output, reached, messages)
@@ -478,11 +484,14 @@ def _problem(system: hv.VehicleSystem, excitation: Excitation) -> tuple[dict, st
 
 
 @functools.lru_cache(maxsize=32)
-def _integrator(system, excitation, steps: tuple, rtol, atol, max_step) -> tuple[ca.Function, str]:
-    """An integrator from 0 over the intervals ``steps`` (cached: repeated runs reuse it)."""
+def _integrator(system, excitation, grid: tuple, rtol, atol, max_step, max_steps: int = 100000
+                ) -> tuple[ca.Function, str]:
+    """An integrator from 0 (cached: repeated runs reuse it) over the times of
+    ``_times(*grid)`` (``grid = (duration, output_step, spacing)``), or over one interval
+    (``grid = (interval,)``); at most ``max_steps`` internal steps per interval."""
     problem, solver = _problem(system, excitation)
-    grid = np.cumsum(steps)
-    opts = {"reltol": rtol, "abstol": atol, "max_step_size": max_step, "max_num_steps": 100000,
+    grid = np.array(grid) if len(grid) == 1 else _times(*grid)[0][1:]
+    opts = {"reltol": rtol, "abstol": atol, "max_step_size": max_step, "max_num_steps": max_steps,
             "disable_internal_warnings": True, "show_eval_warnings": False}
     return ca.integrator("vehicle", solver, problem, 0.0, grid, opts), solver
 
@@ -522,14 +531,18 @@ def _call(integrator: ca.Function, x0, z0, p) -> tuple[np.ndarray, np.ndarray, s
 
 
 def _locate_failure(system, excitation, time, x, z, k, p, rtol, atol, max_step, error) -> str:
-    """Where and why a run failed: the buffered call reached row ``k`` (states ``x``, ``z``, scaled);
-    re-run only the interval after it, alone, for the solver's flag."""
+    """Where and why a run failed: the buffered call reached row ``k`` (states ``x``, ``z``, scaled),
+    so it failed in the interval after it. Why: the solver's flag in ``error`` when it names one
+    (all its flags alike); otherwise the interval is re-run alone (at most LOCATE_STEPS steps) for it."""
     if k + 1 >= len(time):
         return f"the integrator failed after t = {time[k]:.6g} s: {_reason(error)}"
-    step, solver = _integrator(system, excitation, (time[k + 1] - time[k],), rtol, atol, max_step)
-    X, Z, again = _call(step, x, z, np.array([time[k], *p[1:]]))
-    reason = _reason(again or error or "")
-    return f"{solver.upper()} failed between t = {time[k]:.6g} s and {time[k + 1]:.6g} s: {reason}"
+    _, solver = _problem(system, excitation)
+    flags = set(re.findall(r"(?:CV|IDA)_[A-Z_]+", error or ""))
+    if len(flags) != 1:
+        step, _ = _integrator(system, excitation, (time[k + 1] - time[k],), rtol, atol, max_step, LOCATE_STEPS)
+        _, _, again = _call(step, x, z, np.array([time[k], *p[1:]]))
+        error = again or error or ""
+    return f"{solver.upper()} failed between t = {time[k]:.6g} s and {time[k + 1]:.6g} s: {_reason(error)}"
 
 
 def _rows(function: ca.Function, names, time, X, Z, P) -> dict[str, np.ndarray]:

@@ -117,24 +117,62 @@ def validity(rows: list[dict]) -> dict:
     return block
 
 
+def _road(mode_or_phase: str, w: np.ndarray) -> np.ndarray:
+    """The input vector ``u = (x_ol, x_or, x_ol', x_or', a_y)`` of a unit road sine at ``w`` [rad/s],
+    in phase or out of phase: one column per frequency."""
+    sign = 1.0 if mode_or_phase == "in" else -1.0
+    one = np.ones_like(w)
+    return np.array([one, sign * one, 1j * w, sign * 1j * w, 0 * w], dtype=complex)
+
+
+def linear_frequency_response(system: hv.VehicleSystem, frequencies, mode: str = "vertical") -> dict:
+    """Frequency response of the linearised system to a unit road sine (in phase for ``vertical``,
+    out of phase for ``roll``) at every frequency [Hz], from one eigendecomposition of the state matrix:
+    ``H(jw) = V diag(1 / (jw - lambda)) V^-1 B u``. Returns ``{"frequency_hz", "states"}`` with one complex
+    row per state (order of :attr:`VehicleSystem.states`) and one column per frequency."""
+    if mode not in MODES:
+        raise TransmissibilityError(f"unknown mode {mode!r}; valid: {', '.join(MODES)}")
+    f = np.atleast_1d(np.asarray(frequencies, dtype=float))
+    if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
+        raise TransmissibilityError(f"frequencies {f.tolist()} are out of range: valid range is (0, inf) Hz")
+    lin = system.linearise()
+    lam, vectors = np.linalg.eig(lin["A"])
+    w = 2 * math.pi * f
+    u = lin["B"] @ _road(MODES[mode][0], w)
+    if np.linalg.cond(vectors) > 1e10:        # (nearly) defective: no modal basis, one solve per frequency
+        n = lin["A"].shape[0]
+        states = np.column_stack([np.linalg.solve(1j * wi * np.eye(n) - lin["A"], u[:, i]) for i, wi in enumerate(w)])
+    else:
+        states = vectors @ (np.linalg.solve(vectors, u) / (1j * w[None, :] - lam[:, None]))
+    return {"frequency_hz": f, "states": states}
+
+
+def linear_transmissibility(system: hv.VehicleSystem, frequencies, mode: str = "vertical") -> list[dict]:
+    """Rows like :func:`transmissibility`'s from the linearised system (small amplitude): ``sprung`` and
+    ``unsprung`` magnitudes with the same definitions (roll: ``T theta / X_e``, ``T = 2 L_s``)."""
+    response = linear_frequency_response(system, frequencies, mode)
+    _, sprung, unsprung = MODES[mode]
+    scale = 2 * system.params.vehicle.strut_half_track if mode == "roll" else 1.0
+    states = list(system.states)
+    h = {k: scale * np.abs(response["states"][states.index(name)]) for k, name in (("sprung", sprung),
+                                                                                    ("unsprung", unsprung))}
+    return [{"frequency_hz": float(fi), "sprung": float(h["sprung"][i]), "unsprung": float(h["unsprung"][i]),
+             "settled": True, "success": True, "message": "linearised"} for i, fi in enumerate(response["frequency_hz"])]
+
+
 def _linear_start(system: hv.VehicleSystem, source: excitation.Excitation, frequencies: np.ndarray,
                   amplitude: float, phase: str) -> np.ndarray:
     """States at ``t = 0`` of the linearised system's steady response to ``X_e sin(2 pi f t)``:
-    ``Im(H(j w) U) X_e`` with ``U`` the input's complex amplitude (one row per frequency)."""
-    lin = system.linearise()
-    n = lin["A"].shape[0]
-    sign = 1.0 if phase == "in" else -1.0
+    ``Im(H(j w) U) X_e`` (:func:`linear_frequency_response`), one row per frequency, scaled down to
+    strokes of :data:`START_STROKE`."""
+    mode = "vertical" if phase == "in" else "roll"
+    x = linear_frequency_response(system, frequencies, mode)["states"].imag.T * amplitude
     functions = system.functions(source)
     # the strut compressions are affine in the states: their rows of the volumes map
     strokes = functions.volumes[1][[functions.volume_names.index(k) for k in ("x_l", "x_r")]]
-    rows = []
-    for f in frequencies:
-        w = 2 * math.pi * f
-        u = np.array([1.0, sign, 1j * w, sign * 1j * w, 0.0])
-        x = np.linalg.solve(1j * w * np.eye(n) - lin["A"], lin["B"] @ u).imag * amplitude
-        stroke = np.max(np.abs(strokes @ x))
-        rows.append(x * min(1.0, START_STROKE / stroke) if stroke > 0 else x)
-    return np.array(rows) + system.equilibrium
+    stroke = np.max(np.abs(x @ strokes.T), axis=1)
+    factor = np.where(stroke > 0, np.minimum(1.0, START_STROKE / np.where(stroke > 0, stroke, 1.0)), 1.0)
+    return x * factor[:, None] + system.equilibrium
 
 
 def peak_frequency(rows: list[dict], body: str) -> float | None:

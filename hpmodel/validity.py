@@ -55,7 +55,8 @@ def time_domain(time, series: dict, params, end_stops: bool, tyre_lift_off: bool
         warnings.append(f"oil pressure {pressures[worst]['pa'] / 1e3:.4g} kPa (absolute) in chamber {worst[2:]} at "
                         f"t = {pressures[worst]['time_s']:.4g} s: at or below the vapour pressure "
                         f"{floor / 1e3:.4g} kPa for {cavitation:.4g} s (the oil would cavitate)")
-    block = {"min_pressure_pa": pressures, "vapour_pressure_pa": floor, "cavitation_s": cavitation}
+    block = {"pressures": "absolute", "min_pressure_pa": pressures, "vapour_pressure_pa": floor,
+             "cavitation_s": cavitation}
     x = {s: np.asarray(series[f"x_{s}"]) for s in "lr"}
     if end_stops:
         force = np.maximum(np.abs(series["F_stop_l"]), np.abs(series["F_stop_r"])) if len(time) else np.zeros(0)
@@ -99,7 +100,8 @@ def characteristics(rows: list[dict], floor: float) -> dict:
     key = next(k for k in rows[0] if k.endswith("velocity_m_per_s") or k.endswith("velocity_rad_per_s"))
     worst = min(rows, key=lambda r: r["min_pressure_pa"])
     at_floor = [r[key] for r in rows if r["min_pressure_pa"] < floor or r["cavitating"]]
-    block = {"min_pressure_pa": worst["min_pressure_pa"], "min_pressure_chamber": worst["min_pressure_chamber"],
+    block = {"pressures": "absolute", "min_pressure_pa": worst["min_pressure_pa"],
+             "min_pressure_chamber": worst["min_pressure_chamber"],
              "vapour_pressure_pa": floor, "cavitating_at": at_floor, "warnings": []}
     if at_floor:
         unit = "rad/s" if key.endswith("rad_per_s") else "m/s"

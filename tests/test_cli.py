@@ -8,7 +8,7 @@ import pytest
 
 from hpmodel.cli import main
 
-FIELDS = {"config", "model", "load_capacity_kg", "static_pressure_pa", "charge_pressure_pa", "gas_volume_m3",
+FIELDS = {"config", "model", "load_capacity_kg", "static_pressure_abs_pa", "charge_pressure_abs_pa", "gas_volume_m3",
           "static_deflection_m", "vertical_rate_n_per_m", "roll_stiffness_nm_per_rad", "natural_frequency_rad_s"}
 
 

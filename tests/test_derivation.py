@@ -122,3 +122,32 @@ def test_compressible_rate_tends_to_incompressible_as_bulk_modulus_grows():
     k = closed_form.compressible_vertical_rate()
     incompressible = n * published.P_4 * A_e**2 / (V_40 - A_e * x)
     assert sp.simplify(sp.limit(k, published.E, sp.oo) - incompressible) == 0
+
+
+def test_errata_verdicts_by_the_numeric_zero_test():
+    # verdicts come from the numeric zero test (derive.errata.is_zero), limits by substitution or a small
+    # parameter; the two entries the symbolic simplification got wrong are right now
+    from generated.errata import REPORT
+    entries = {(e["equation"], e["configs"]): e for e in REPORT["entries"]}
+    assert REPORT["summary"] == {"compared": 61, "agree": 22, "differ": 39}
+    # eqs 2.26/2.27 carry the constant P_a A_e per strut (N_u struts): exactly that, gone as P_a -> 0
+    for eq in ("2.26", "2.27"):
+        e = entries[(eq, "IC-I, IC-II")]
+        assert sp.simplify(sp.sympify(e["difference"]) - sp.sympify("A_e*N_u*P_a")) == 0
+        assert e["evidence"]["limits"]["P_a -> 0"]["vanishes"] is True
+    # the E -> oo limits of eqs 2.73/2.79 are evaluated (they came out nan): 2.73 tends to the
+    # incompressible rate, 2.79 does not (its type-II rate uses A_FP A_e)
+    assert entries[("2.73", "type I")]["evidence"]["limits"]["E -> oo (incompressible)"]["vanishes"] is True
+    limit = entries[("2.79", "type II, IIa")]["evidence"]["limits"]["E -> oo (incompressible)"]
+    assert limit["vanishes"] is False and "nan" not in limit["difference"]
+
+
+def test_numeric_zero_test_tells_sign_laws_apart():
+    # (A_1 v_r - A_3 v_l)^2 sgn(v_r) and (A_1 v_r - A_3 v_l)|A_1 v_r - A_3 v_l| agree unless A_3 v_l
+    # outgrows A_1 v_r (eq 2.29 against the derivation): the zero test must find that region
+    from derive import errata
+    from derive.symbols import A_1, A_3, v_l, v_r
+    u = A_1 * v_r - A_3 * v_l
+    assert not errata.is_zero(errata.difference(u**2 * sp.sign(v_r), u * sp.Abs(u)), "I")
+    assert errata.is_zero(errata.difference(u * sp.Abs(u), sp.Abs(u) * u), "I")
+    assert errata.is_zero(errata.difference(sp.sign(u) * u**2, u * sp.Abs(u)), "I")

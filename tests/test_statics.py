@@ -47,11 +47,11 @@ def test_derived_static_properties_against_closed_forms(config, params):
     a_fp = ae if configs.get(config).strut_type == "I" else a1
     v40 = n * a_fp * 0.11                                # design rule eq 3.4 with x_0 = 0.11 m
     k = n * p40 * ae**2 / v40                            # gas shrinks by A_e x (continuity)
-    assert row["static_pressure_pa"] == pytest.approx(p40)
+    assert row["static_pressure_abs_pa"] == pytest.approx(p40)
     assert row["gas_volume_m3"] == pytest.approx(v40)
     assert row["vertical_rate_n_per_m"] == pytest.approx(k)
     assert row["natural_frequency_rad_s"] == pytest.approx(math.sqrt(k * g / w))
-    assert row["charge_pressure_pa"] == pytest.approx(p40 * (v40 / (v40 + ae * 0.11)) ** n)
+    assert row["charge_pressure_abs_pa"] == pytest.approx(p40 * (v40 / (v40 + ae * 0.11)) ** n)
     assert row["static_deflection_m"] == pytest.approx(0.11)
     assert close(row["roll_stiffness_nm_per_rad"], TABLE_3_3_ROLL[config])  # eqs 2.97, 2.98 agree
 

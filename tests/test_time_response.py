@@ -504,3 +504,22 @@ def test_transmissibility_bad_input_and_cli(capsys):
     assert cli.main(["transmissibility", "--config", "IC-II", "--frequencies", "1,2", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert [r["frequency_hz"] for r in out["rows"]] == [1.0, 2.0] and out["rows"][0]["sprung"] > 1
+
+
+def test_linear_frequency_response_is_one_eigendecomposition_of_the_direct_solve(capsys):
+    # independent: (j w I - A)^-1 B u solved at each frequency, u the unit road sine (in/out of phase)
+    from hpmodel import transmissibility as tr
+    s = system("IC-I")
+    lin = s.linearise()
+    f = np.array([0.3, 1.1, 4.0, 12.0])
+    for mode, sign, body, scale in (("vertical", 1, 0, 1.0), ("roll", -1, 1, 2 * 0.8)):
+        rows = tr.linear_transmissibility(s, f, mode)
+        for fi, row in zip(f, rows):
+            w = 2 * math.pi * fi
+            u = np.array([1, sign, 1j * w, sign * 1j * w, 0])
+            h = np.linalg.solve(1j * w * np.eye(8) - lin["A"], lin["B"] @ u)
+            assert row["sprung"] == pytest.approx(scale * abs(h[body]), rel=1e-9)
+    assert cli.main(["transmissibility", "--config", "UC", "--linear", "--frequencies", "0.5:15:1000", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert len(out["rows"]) == 1000 and out["method"].startswith("linearised")
+    assert 1.0 < out["peak_frequency_hz"]["sprung"] < 1.5          # Table 4.1: UC near 1.2 Hz
