@@ -382,10 +382,9 @@ def cmd_simulate(args) -> object:
     _warn("simulate", summary.get("validity", {}))       # also what a failed run reached before it stopped
     if args.out and len(result.time):
         out = args.out if result.success else _partial(args.out)
-        summary["out"] = out
-        parquet = args.out.endswith(".parquet")
         try:
-            (result.to_parquet if parquet else result.to_csv)(out)
+            (result.to_parquet if args.out.endswith(".parquet") else result.to_csv)(out)
+            summary["out"] = out
         except OSError as err:
             args.file_errors.append(f"cannot write {out}: {err.strerror or err}")
     if args.plot and len(result.time):

@@ -207,6 +207,11 @@ def _check(duration: float, output_step: float, rtol: float, atol: float):
             raise SimulationError(f"{name} = {tol!r} is out of range: valid range is (0, 1)")
 
 
+#: highest BDF order for compressible struts: once the seal friction saturates, the floating piston on
+#: the chamber-2 oil is a lightly damped 1-1.3 kHz mode outside the stability wedges of orders 4 and 5,
+#: which make CVODES cut its step; order 3 takes 30 % fewer steps, 1.8 times faster, within 1e-7 rad
+#: of a reference at rtol 1e-10 (IC-I, out-of-phase bump, 10 s; tests/test_time_response.py)
+COMPRESSIBLE_MAX_ORDER = 3
 #: internal steps allowed when one failed interval is re-run to learn why it failed
 LOCATE_STEPS = 10000
 #: designs per thread in one threaded map call of a sweep (a progress step)
@@ -492,6 +497,7 @@ def _integrator(system, excitation, grid: tuple, rtol, atol, max_step, max_steps
     problem, solver = _problem(system, excitation)
     grid = np.array(grid) if len(grid) == 1 else _times(*grid)[0][1:]
     opts = {"reltol": rtol, "abstol": atol, "max_step_size": max_step, "max_num_steps": max_steps,
+            **({"max_order": COMPRESSIBLE_MAX_ORDER} if system.compressible else {}),
             "disable_internal_warnings": True, "show_eval_warnings": False}
     return ca.integrator("vehicle", solver, problem, 0.0, grid, opts), solver
 

@@ -267,10 +267,9 @@ class VehicleSystem:
                 "alg": alg, "outputs": rows, "excitation": exc}
 
     def _compressible(self, x, v, S):
-        """Strut forces, state rates, gas and oil volumes, chamber pressures and floating-piston stop forces
-        of the compressible pair;
-        with a damping valve each strut's 1-2 orifice takes the valve area of its own drop ``P_1 - P_2``
-        (explicit)."""
+        """Strut forces, state rates, gas and oil volumes, chamber pressures and floating-piston stop
+        forces of the compressible pair; with a damping valve each strut's 1-2 orifice takes the valve
+        area of its own drop ``P_1 - P_2`` (explicit)."""
         name = f"compressible_{self.config.layout}"
         f = hm.function("derived", name)
         vals = self._symbol_values

@@ -523,3 +523,13 @@ def test_linear_frequency_response_is_one_eigendecomposition_of_the_direct_solve
     out = json.loads(capsys.readouterr().out)
     assert len(out["rows"]) == 1000 and out["method"].startswith("linearised")
     assert 1.0 < out["peak_frequency_hz"]["sprung"] < 1.5          # Table 4.1: UC near 1.2 Hz
+
+
+def test_compressible_runs_at_bdf_order_3_stay_within_their_stated_error():
+    # simulation.COMPRESSIBLE_MAX_ORDER: within 1e-7 rad of a reference integrated at rtol 1e-10
+    bump = excitation.RoadPulse("out")
+    system = compressible("IC-I")
+    reference = simulation.simulate(system, bump, 3.0, rtol=1e-10, atol=1e-11)
+    run_ = simulation.simulate(system, bump, 3.0)
+    assert simulation.COMPRESSIBLE_MAX_ORDER == 3
+    assert np.max(np.abs(run_["theta_s"] - reference["theta_s"])) < 1e-7
