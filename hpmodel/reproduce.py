@@ -404,8 +404,21 @@ def _measures(r: simulation.Result | None, quantity: str) -> float | None:
             "peak_roll_acceleration": lambda: float(np.max(np.abs(r["thetadd_s"])))}[quantity]()
 
 
-def _frequency(p: Parameters, name: str, model: str, assumptions=THESIS) -> float:
-    return vehicle.VehicleSystem(configs.get(name), p, model, assumptions=assumptions).roll_frequency()
+def _frequency(p: Parameters, name: str, model: str, assumptions=THESIS, how: str = "rest") -> float | None:
+    """Roll frequency [Hz] as section 4.3.1 may read it: ``rest``, the linearisation at rest; ``deflected``,
+    the linearisation about the body rolled by the step's 3 m/s^2; ``response``, the dominant frequency of
+    the step response itself (zero crossings, :func:`hpmodel.simulation.dominant_frequency`)."""
+    system = vehicle.VehicleSystem(configs.get(name), p, model, assumptions=assumptions)
+    if how == "rest":
+        return system.roll_frequency()
+    step = TIME_EXCITATIONS["lateral"].magnitude
+    if how == "deflected":
+        try:
+            return system.roll_frequency(tuple(system.static_state(lateral=step)), (0.0, 0.0, 0.0, 0.0, step))
+        except (RuntimeError, ValueError):
+            return None
+    r = _run(p, name, model, "none", "lateral", assumptions)
+    return None if r is None else simulation.dominant_frequency(r.dense_time, r.dense_series["theta_s"])
 
 
 def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], list[str]]:
@@ -417,8 +430,10 @@ def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], li
     step = [Check(f"peak sprung roll, {n}", "section 4.3.1", value, _measures(runs[(n, "published", "none", "lateral")],
                   "peak_roll_rad"), _measures(runs[(n, "derived", "none", "lateral")], "peak_roll_rad"), tol * value, "rad")
             for n, value in thesis.SECTION_4_3_1["peak_roll_rad"].items()]
-    step += [Check(f"roll frequency (linearised), {n}", "section 4.3.1", value, _frequency(p, n, "published"),
-                   _frequency(p, n, "derived"), tol * value, "Hz")
+    step += [Check(f"roll frequency ({label}), {n}", "section 4.3.1", value, _frequency(p, n, "published", how=how),
+                   _frequency(p, n, "derived", how=how), tol * value, "Hz")
+             for how, label in (("rest", "linearised"), ("deflected", "linearised at the 3 m/s^2 roll"),
+                                ("response", "step response"))
              for n, value in thesis.SECTION_4_3_1["roll_frequency_hz"].items()]
     bumps = []
     for quantity, values in thesis.SECTION_4_3_2.items():
@@ -441,8 +456,11 @@ def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], li
                                       _measures(_run(p, n, "published", "none", "lateral", a), "peak_roll_rad"),
                                       _measures(_run(p, n, "derived", "none", "lateral", a), "peak_roll_rad"),
                                       tol * peak, "rad"))
-                readings.append(Check(f"roll frequency, {n}, {tag}", "section 4.3.1", freq,
-                                      _frequency(p, n, "published", a), _frequency(p, n, "derived", a), tol * freq, "Hz"))
+                for how, label in (("rest", "linearised"), ("deflected", "linearised at the 3 m/s^2 roll"),
+                                   ("response", "step response")):
+                    readings.append(Check(f"roll frequency ({label}), {n}, {tag}", "section 4.3.1", freq,
+                                          _frequency(p, n, "published", a, how), _frequency(p, n, "derived", a, how),
+                                          tol * freq, "Hz"))
     names = []
     for fig, (kind, key, ylabel) in TIME_FIGURES.items():
         def series(n, m, v):

@@ -123,8 +123,9 @@ class Result:
         return atomic_write(path, lambda fh: pq.write_table(table, fh), binary=True)
 
     def summary(self) -> dict:
-        """Signed and magnitude peaks (with their times), RMS and the 2 % settling time of the main
-        responses, from the dense evaluation, each field named with its unit; and the status."""
+        """Signed and magnitude peaks (with their times), RMS, the 2 % settling time and the dominant
+        frequency (:func:`dominant_frequency`) of the main responses, from the dense evaluation, each
+        field named with its unit; and the status."""
         out = {"success": self.success, "message": self.message, **self.info, "responses": {}}
         if not len(self.time):
             return out
@@ -137,7 +138,8 @@ class Result:
             rms = float(np.sqrt(_trapezoid(y**2, t) / (t[-1] - t[0]))) if len(t) > 1 else float(abs(y[0]))
             settle = settling_time(t, y)
             out["responses"][name] = {f"peak_signed_{unit}": peak, f"peak_magnitude_{unit}": abs(peak),
-                                      "peak_time_s": when, f"rms_{unit}": rms, "settling_time_s": settle}
+                                      "peak_time_s": when, f"rms_{unit}": rms, "settling_time_s": settle,
+                                      "dominant_frequency_hz": dominant_frequency(t, y)}
         return out
 
 
@@ -162,6 +164,32 @@ def _peak(t: np.ndarray, y: np.ndarray) -> tuple[float, float]:
             if t0 - t1 <= dt <= t2 - t1:
                 return float(c - b * b / (4 * a)), float(t1 + dt)
     return float(y[i]), float(t[i])
+
+
+def dominant_frequency(time: np.ndarray, y: np.ndarray, start: float | None = None) -> float | None:
+    """Frequency [Hz] of the oscillation in ``y`` as a person reads it off a response: the mean spacing
+    of its upward crossings of its own linear trend, from ``start`` (default: the time of its largest
+    excursion, so that the free oscillation after an input is measured) until it has decayed below
+    1e-3 of that excursion; crossings placed by linear interpolation. None with fewer than two
+    crossings (less than one period)."""
+    t, y = np.asarray(time, float), np.asarray(y, float)
+    if len(t) < 4:
+        return None
+    begin = t[int(np.argmax(np.abs(y - y[0])))] if start is None else start
+    keep = t >= begin
+    t, y = t[keep], y[keep]
+    if len(t) < 4:
+        return None
+    d = y - np.polyval(np.polyfit(t, y, 1), t)
+    live = np.flatnonzero(np.abs(d) > 1e-3 * max(np.max(np.abs(d)), 1e-300))
+    if not live.size:
+        return None
+    t, d = t[:live[-1] + 1], d[:live[-1] + 1]
+    up = np.flatnonzero((d[:-1] < 0) & (d[1:] >= 0))
+    if len(up) < 2:
+        return None
+    crossings = t[up] - d[up] * (t[up + 1] - t[up]) / (d[up + 1] - d[up])
+    return float((len(crossings) - 1) / (crossings[-1] - crossings[0]))
 
 
 def atomic_write(path: str | Path, write, binary: bool = False) -> Path:

@@ -406,35 +406,50 @@ class VehicleSystem:
 
     @cached_property
     def equilibrium(self) -> np.ndarray:
-        """Static state ``X`` with still road and no lateral acceleration: ``q' = 0`` and the
-        root ``q`` of ``q'' = 0`` (Newton). Zero in the derived model; the published forces carry
-        a static offset ``P_a A_e`` (errata 2.14, 2.24), so its equilibrium sits slightly extended.
-        Compressible struts start from their nominal state: every oil pressure ``P_40``, pistons at 0."""
+        """Static state ``X`` with still road and no lateral acceleration (:meth:`static_state`). Zero
+        in the derived model; the published forces carry a static offset ``P_a A_e`` (errata 2.14,
+        2.24), so its equilibrium sits slightly extended. Compressible struts start from their nominal
+        state: every oil pressure ``P_40``, pistons at 0."""
         if self.compressible:
             return np.array([0.0] * 8 + [self._values["P_40"]] * 6 + [0.0] * 4)
+        return self.static_state()
+
+    @functools.lru_cache(maxsize=32)
+    def static_state(self, road: float = 0.0, lateral: float = 0.0) -> np.ndarray:
+        """Static state ``X`` under a still road raised by ``road`` [m] under both tyres and a steady lateral
+        acceleration ``lateral`` [m/s^2]: ``q' = 0`` and the root ``q`` of ``q'' = 0`` (Newton from
+        rest), e.g. the rolled body about which section 4.3.1's step response oscillates. Incompressible
+        struts (a compressible pair's pressures settle only through their flows)."""
+        if self.compressible:
+            raise VehicleError("static_state: for incompressible struts (compressible ones start from P_40)")
         e = self.expressions
         q = ca.SX.sym("q", 4)
         acc = ca.substitute([e["ode"][4:8]], [e["X"], e["Z"], e["excitation"]["road"], e["excitation"]["a_y"], e["P"]],
-                            [ca.vertcat(q, ca.DM.zeros(4)), ca.DM.zeros(e["Z"].numel()), ca.DM.zeros(4), 0,
-                             ca.DM(self.free_values)])[0]
+                            [ca.vertcat(q, ca.DM.zeros(4)), ca.DM.zeros(e["Z"].numel()),
+                             ca.DM([road, road, 0.0, 0.0]), lateral, ca.DM(self.free_values)])[0]
         scale = ca.DM([1e4, 1e4, 1e4, 1e4])
         solve = ca.rootfinder("equilibrium", "newton", ca.Function("static_residual", [q], [acc / scale]),
                               {"abstol": 1e-12, "max_iter": 50})
         try:
             root = np.array(console.solve(solve, np.zeros(4)).full()).ravel()
         except RuntimeError as err:
-            raise hm.ModelError(f"{self.config.name} ({self.model}): no static equilibrium found: {err}") from None
+            raise hm.ModelError(f"{self.config.name} ({self.model}): no static equilibrium found under road "
+                                f"{road} m and {lateral} m/s^2: {err}") from None
         if not np.all(np.isfinite(root)):
             raise hm.ModelError(f"{self.config.name} ({self.model}): static equilibrium is not finite: {root}")
         return np.concatenate([root, np.zeros(4)])
 
     @functools.lru_cache(maxsize=32)
-    def linearise(self) -> dict:
-        """State matrix ``A = df/dX`` and input matrix ``B = df/du`` at :attr:`equilibrium`,
-        ``u = (x_ol, x_or, x_ol', x_or', a_y)``, with the modes' frequencies and damping ratios.
+    def linearise(self, at: tuple | None = None, inputs: tuple | None = None) -> dict:
+        """State matrix ``A = df/dX`` and input matrix ``B = df/du`` at :attr:`equilibrium` (or at the
+        state ``at``, a tuple of :attr:`states`, under the inputs ``inputs``), ``u = (x_ol, x_or, x_ol',
+        x_or', a_y)``, with the modes' frequencies and damping ratios. About a deflected state (the
+        rolled body under a steady lateral acceleration) the gas springs are no longer symmetric and the
+        modes differ from those at rest.
 
-        With a damping valve the valve drops are eliminated (``dZ/dX = -g_Z^-1 g_X``). Cached per
-        system (equal systems share it): treat the result as read-only.
+        With a damping valve the valve drops are eliminated (``dZ/dX = -g_Z^-1 g_X``), at the drops
+        consistent with the state (Newton on the valve residuals). Cached per system and state (equal
+        systems share it): treat the result as read-only.
         """
         e = self.expressions
         u = ca.vertcat(e["excitation"]["road"], e["excitation"]["a_y"])
@@ -442,8 +457,16 @@ class VehicleSystem:
         jac = ca.Function("linearisation", args, [ca.jacobian(e["ode"], e["X"]), ca.jacobian(e["ode"], u),
                                        ca.jacobian(e["ode"], e["Z"]), ca.jacobian(e["alg"], e["X"]),
                                        ca.jacobian(e["alg"], e["Z"]), ca.jacobian(e["alg"], u)])
-        fx, fu, fz, gx, gz, gu = (np.array(m.full()) for m in jac(self.equilibrium, np.zeros(len(self.algebraic)),
-                                                                   np.zeros(5), self.free_values))
+        X = self.equilibrium if at is None else np.asarray(at, dtype=float)
+        U = np.zeros(5) if inputs is None else np.asarray(inputs, dtype=float)
+        if X.shape != (len(self.states),) or U.shape != (5,) or not (np.all(np.isfinite(X)) and np.all(np.isfinite(U))):
+            raise VehicleError(f"linearise: need a finite state of {len(self.states)} values and 5 inputs")
+        Z = np.zeros(len(self.algebraic))
+        if self.algebraic and at is not None:
+            residual = ca.Function("drops", [e["Z"]], [ca.substitute([e["alg"]], [e["X"], u, e["P"]],
+                                                                     [ca.DM(X), ca.DM(U), ca.DM(self.free_values)])[0]])
+            Z = np.array(console.solve(ca.rootfinder("drops", "newton", residual), Z).full()).ravel()
+        fx, fu, fz, gx, gz, gu = (np.array(m.full()) for m in jac(X, Z, U, self.free_values))
         if self.algebraic:
             fx = fx - fz @ np.linalg.solve(gz, gx)
             fu = fu - fz @ np.linalg.solve(gz, gu)
@@ -461,7 +484,8 @@ class VehicleSystem:
                           "damping_ratio": -lam.real / abs(lam)})
         return {"A": fx, "B": fu, "modes": sorted(modes, key=lambda m: m["frequency_hz"])}
 
-    def roll_frequency(self) -> float:
-        """Undamped frequency [Hz] of the mode in which the sprung mass rolls most (linearised)."""
-        modes = self.linearise()["modes"]
+    def roll_frequency(self, at: tuple | None = None, inputs: tuple | None = None) -> float:
+        """Undamped frequency [Hz] of the mode in which the sprung mass rolls most (linearised at rest,
+        or at the state ``at`` under ``inputs``: :meth:`linearise`)."""
+        modes = self.linearise(at, inputs)["modes"]
         return max(modes, key=lambda m: m["participation"]["theta_s"])["frequency_hz"]

@@ -76,6 +76,7 @@ def test_errata_json(capsys):
     assert code == 0 and "2.32" in out
 
 
+@pytest.mark.slow
 def test_reproduce_writes_tables_figures_and_report(capsys, tmp_path):
     code, out, _ = run(capsys, "reproduce", "--out", str(tmp_path), "--json")
     summary = json.loads(out)

@@ -41,6 +41,7 @@ def test_runtime_refuses_an_edited_module(tmp_path, monkeypatch):
     assert stamp.content_problems("x = 1\n") == ["no generated-file stamp"]
 
 
+@pytest.mark.slow
 def test_regeneration_gives_identical_bytes(tmp_path):
     # a separate process with another hash seed: python -m derive pins its own seed
     env = dict(os.environ, PYTHONHASHSEED="12345")

@@ -533,3 +533,38 @@ def test_compressible_runs_at_bdf_order_3_stay_within_their_stated_error():
     run_ = simulation.simulate(system, bump, 3.0)
     assert simulation.COMPRESSIBLE_MAX_ORDER == 3
     assert np.max(np.abs(run_["theta_s"] - reference["theta_s"])) < 1e-7
+
+
+# --- frequencies read off responses (issue 11, in part) ---------------------------------------
+
+def test_dominant_frequency_recovers_a_damped_sine():
+    # closed form: e^(-0.3 t) sin(2 pi 0.8 t) crosses zero upwards every 1/0.8 s
+    t = np.linspace(0, 10, 4001)
+    assert simulation.dominant_frequency(t, np.exp(-0.3 * t) * np.sin(2 * math.pi * 0.8 * t)) == \
+        pytest.approx(0.8, rel=0.01)
+    assert simulation.dominant_frequency(t, 1 - np.exp(-t)) is None        # no oscillation: no frequency
+
+
+def test_a_small_step_oscillates_at_the_linearised_roll_frequency():
+    s = system("UC-RB", end_stops=False, tyre_lift_off=False)
+    r = simulation.simulate(s, excitation.LateralStep(magnitude=0.01), 8.0)
+    roll = max(s.linearise()["modes"], key=lambda m: m["participation"]["theta_s"])
+    assert r.summary()["responses"]["theta_s"]["dominant_frequency_hz"] == pytest.approx(
+        roll["damped_frequency_hz"], rel=0.03)
+
+
+def test_linearisation_about_a_deflected_state():
+    s = system("UC-RB", end_stops=False, tyre_lift_off=False)
+    at_rest = s.linearise(tuple(s.equilibrium), (0.0,) * 5)
+    assert np.allclose(at_rest["A"], s.linearise()["A"], rtol=1e-12, atol=1e-12)
+    # the static roll under a_y is the linear closed form of the test above at small a_y (a linear spring)
+    small = s.static_state(lateral=0.01)
+    lin = s.linearise()
+    linear = -np.linalg.solve(lin["A"], lin["B"] @ np.array([0, 0, 0, 0, 0.01]))
+    assert small[1] == pytest.approx(linear[1], rel=1e-3)
+    # under 3 m/s^2 the gas springs are asymmetric: the roll mode softens (section 4.3.1 reads its
+    # frequencies from that state)
+    rolled = s.static_state(lateral=3.0)
+    assert s.roll_frequency(tuple(rolled), (0, 0, 0, 0, 3.0)) < 0.95 * s.roll_frequency()
+    with pytest.raises(vehicle.VehicleError, match="finite state"):
+        s.linearise((0.0, 1.0), (0.0,) * 5)
