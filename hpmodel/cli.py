@@ -367,6 +367,19 @@ def _partial(path: str) -> str:
 PLOT_RESPONSES = {"bounce [m]": ("x_s", "x_u"), "roll [rad]": ("theta_s", "theta_u")}
 
 
+def _response_table(responses: dict) -> list[dict]:
+    """One table row per response, its unit in a column (the JSON names each field with its unit)."""
+    rows = []
+    for name, fields in responses.items():
+        unit = simulation.RESPONSES[name]
+        rows.append({"response": name, "unit": unit.replace("_per_", "/").replace("s2", "s^2"),
+                     "peak_signed": fields[f"peak_signed_{unit}"], "peak_magnitude": fields[f"peak_magnitude_{unit}"],
+                     "peak_time_s": fields["peak_time_s"], "rms": fields[f"rms_{unit}"],
+                     "settling_time_s": fields["settling_time_s"],
+                     "dominant_frequency_hz": fields["dominant_frequency_hz"]})
+    return rows
+
+
 def cmd_simulate(args) -> object:
     p = _parameters(args)
     config = configs.get(args.config)
@@ -390,7 +403,7 @@ def cmd_simulate(args) -> object:
     if args.plot and len(result.time):
         _plot(args, f"{source.label}: {_what(config, args.model, system.valve)}", result.time,
               {label: {k: result[k] for k in names} for label, names in PLOT_RESPONSES.items()}, "time [s]")
-    rows = summary if args.json else [{"response": k, **v} for k, v in summary["responses"].items()]
+    rows = summary if args.json else _response_table(summary["responses"])
     if not result.success:
         where = f"; the series up to there are in {summary['out']} (partial)" if "out" in summary else ""
         raise Failed(rows, result.message + where)
