@@ -246,6 +246,8 @@ LOCATE_STEPS = 10000
 CHUNK_PER_THREAD = 4
 #: spacing [s] of the internal evaluation that summaries (peaks, RMS, validity) are taken from, at most
 SUMMARY_STEP = 5e-3
+#: spacing [s] of a sweep's evaluation when its output grid is coarser (peaks per design come from it)
+SWEEP_SUMMARY_STEP = 0.01
 #: largest memory [bytes] a run's arrays may take before it is refused up front
 MAX_BYTES = 2 * 1024**3
 
@@ -464,7 +466,8 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
         raise SimulationError(f"threads = {threads!r} is out of range: valid range is [1, 64]")
     swept = _swept(system, names)
     max_step = _default_max_step(excitation, duration, output_step)
-    key = (duration, output_step, None)                   # sweeps keep their output grid (peaks refined on it)
+    # sweeps evaluate no finer than SWEEP_SUMMARY_STEP (their default grid), peaks refined between samples
+    key = (duration, output_step, SWEEP_SUMMARY_STEP if output_step > SWEEP_SUMMARY_STEP else None)
     time, output = _times(*key)
     check_size(len(time), len(swept.states), len(designs))
     one, solver = _integrator(swept, excitation, key, rtol, atol, max_step)

@@ -65,6 +65,16 @@ def test_summaries_do_not_depend_on_the_output_step():
                 assert coarse[name][key] == pytest.approx(fine[name][key], rel=2e-3), (name, key)
 
 
+def test_sweep_peaks_do_not_depend_on_the_output_step():
+    system = vehicle.VehicleSystem(configs.get("IC-I"), P, "derived")
+    bump = excitation.RoadPulse("out")
+    values = {"strut.orifice_area": [5e-5, 8e-5]}
+    fine = simulation.sweep(system, bump, 3.0, values, output_step=0.01).peak("theta_s")
+    coarse = simulation.sweep(system, bump, 3.0, values, output_step=0.5)
+    assert coarse.time[-1] == 3.0 and len(coarse.time) == 7
+    assert coarse.peak("theta_s") == pytest.approx(fine, rel=1e-4)
+
+
 def test_duration_is_exact_and_a_sine_that_never_settles_has_no_settling_time():
     system = vehicle.VehicleSystem(configs.get("IC-I"), P, "derived")
     r = simulation.simulate(system, excitation.Harmonic(0.005, 2.0, "out"), 3.05, output_step=0.1)
