@@ -470,6 +470,9 @@ class VehicleSystem:
         if self.algebraic:
             fx = fx - fz @ np.linalg.solve(gz, gx)
             fu = fu - fz @ np.linalg.solve(gz, gu)
+        if not (np.all(np.isfinite(fx)) and np.all(np.isfinite(fu))):
+            raise hm.ModelError(f"{self.config.name} ({self.model}): the linearisation is not finite at this state: "
+                                "it lies outside the model's domain (a gas volume at or below zero)")
         eig, vec = np.linalg.eig(fx)
         modes = []
         for lam, shape in zip(eig, vec.T):

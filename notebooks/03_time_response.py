@@ -122,3 +122,27 @@ fig, ax = plt.subplots(figsize=(6, 3.5))
 ax.plot(areas * 1e6, swept.peak("theta_s"), "o-")
 ax.set(xlabel="effective orifice area [mm^2]", ylabel="peak sprung roll [rad]", title="IC-I, out-of-phase bump")
 plt.show()
+
+# %% [markdown]
+# ## Section 4.3.1's roll frequencies read as the thesis read them
+#
+# At rest (linearised), about the body rolled by the 3 m/s^2 step (`static_state`, `linearise(at=...)`)
+# and from the step response's own zero crossings (`simulation.dominant_frequency`), for each reading
+# of chapter 4. The thesis gives 0.63 Hz (UC) and 0.68 Hz (UC-RB).
+
+# %%
+step = EXCITATIONS["lateral"]
+for name in ("UC", "UC-RB"):
+    for count, gravity in ((True, True), (True, False), (False, True), (False, False)):
+        a = vehicle.Assumptions(count, gravity, end_stops=False, tyre_lift_off=False)
+        system = vehicle.VehicleSystem(configs.get(name), p, "derived", assumptions=a)
+        try:        # with the gravity term a soft UC has no rolled equilibrium inside the gas range
+            rolled = system.roll_frequency(tuple(system.static_state(lateral=step.magnitude)),
+                                           (0, 0, 0, 0, step.magnitude))
+        except (ValueError, RuntimeError):
+            rolled = None
+        r = simulation.simulate(system, step, 8.0)
+        response = simulation.dominant_frequency(r.time, r["theta_s"]) if r.success else None
+        text = lambda f: "-" if f is None else f"{f:.3f} Hz"  # noqa: E731
+        print(f"{name:6} N_u {'2' if count else '1'} gravity {'on ' if gravity else 'off'}: rest "
+              f"{text(system.roll_frequency())}, rolled body {text(rolled)}, response {text(response)}")

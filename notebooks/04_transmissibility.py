@@ -56,3 +56,20 @@ for mode, number in (("vertical", "4.10"), ("roll", "4.13")):
 {key: tuple(None if f is None else round(f, 2) for f in (tr.peak_frequency(rows, "sprung"),
                                                            tr.peak_frequency(rows, "unsprung")))
  for key, rows in curves.items()}
+
+# %% [markdown]
+# The linearised response (one eigendecomposition, 1000 frequencies) beside the nonlinear steady state
+# at 0.01 m: the quadratic orifices damp the nonlinear body mode more than the linearisation's laminar parts.
+
+# %%
+dense = np.linspace(0.5, 15, 1000)
+fig, ax = plt.subplots(figsize=(7, 3.5))
+for name in ("UC", "IC-I"):
+    system = vehicle.VehicleSystem(configs.get(name), p, "derived")
+    ax.plot(dense, [r["sprung"] for r in tr.linear_transmissibility(system, dense, "vertical")], label=f"{name} linearised")
+    rows = curves[("vertical", name, "derived")]
+    ax.plot([r["frequency_hz"] for r in rows], [r["sprung"] for r in rows], "o", ms=3, label=f"{name} nonlinear, 0.01 m")
+ax.set(xlabel="frequency [Hz]", ylabel="vertical transmissibility X_s/X_e [-]", yscale="log")
+ax.grid(alpha=0.3)
+ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+plt.show()
