@@ -31,6 +31,8 @@ from hpmodel.params import Parameters
 LAWS = ("exact", "smooth")
 #: chambers whose pressure is reported, in the order of the generated ``P`` output
 CHAMBER_LABELS = ("P_1l", "P_2l", "P_3l", "P_4l", "P_1r", "P_2r", "P_3r", "P_4r")
+#: the chambers that may cavitate, in the order of the generated unknowns ``w``
+CAVITATING = ("P_1l", "P_1r", "P_3l", "P_3r")
 
 
 class CavitationError(RuntimeError):
@@ -54,6 +56,11 @@ class PairState:
     cavity_rate: np.ndarray
     power: dict[str, float]
     cavitating: bool
+
+    @property
+    def lowest_cavitating_pressure(self) -> float:
+        """Lowest pressure of the chambers that may cavitate (:data:`CAVITATING`) [Pa], absolute."""
+        return min(self.pressures[k] for k in CAVITATING)
 
     @property
     def min_pressure(self) -> tuple[float, str]:
@@ -137,11 +144,11 @@ def state(config: Configuration, params: Parameters, x, v, valve=None, law: str 
         raise ValueError(f"unknown cavitation law {law!r}; valid: {', '.join(LAWS)}")
     explicit = explicit_state(config, params, x, v, valve)
     p_v = params.fluid.vapour_pressure
-    if min(explicit.pressures[k] for k in ("P_1l", "P_1r", "P_3l", "P_3r")) >= p_v:
+    if explicit.lowest_cavitating_pressure >= p_v:
         return explicit
     forms = [params.fluid.cavitation_smoothing] + ([0.0] if law == "exact" else [])
     solve, _, pressure_scale, flow_scale = _solver(config, params, valve, forms[0])
-    w0 = [max(explicit.pressures[k] - p_v, -pressure_scale) for k in ("P_1l", "P_1r", "P_3l", "P_3r")]
+    w0 = [max(explicit.pressures[k] - p_v, -pressure_scale) for k in CAVITATING]
     u = np.concatenate([np.array(w0) / pressure_scale, explicit.flows / flow_scale])
     xv = list(x) + list(v)
     for smoothing in forms:

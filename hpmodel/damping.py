@@ -163,7 +163,7 @@ def cavitation_onset(config: Configuration, params: Parameters, mode: str = "ver
 
     def margin(v):
         pair = hc.explicit_state(config, params, [0.0, 0.0], strut_velocities(mode, v), valve)
-        return min(pair.pressures[k] for k in ("P_1l", "P_1r", "P_3l", "P_3r")) - floor
+        return pair.lowest_cavitating_pressure - floor
 
     onset = {}
     for direction, sign in (("compression", 1.0), ("extension", -1.0)):

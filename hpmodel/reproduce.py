@@ -404,21 +404,25 @@ def _measures(r: simulation.Result | None, quantity: str) -> float | None:
             "peak_roll_acceleration": lambda: float(np.max(np.abs(r["thetadd_s"])))}[quantity]()
 
 
-def _frequency(p: Parameters, name: str, model: str, assumptions=THESIS, how: str = "rest") -> float | None:
+#: how section 4.3.1's roll frequency may be read (:func:`_frequencies`), with the report's label
+FREQUENCY_READINGS = (("rest", "linearised"), ("deflected", "linearised at the 3 m/s^2 roll"),
+                      ("response", "step response"))
+
+
+def _frequencies(p: Parameters, name: str, model: str, assumptions, step_run) -> dict[str, float | None]:
     """Roll frequency [Hz] as section 4.3.1 may read it: ``rest``, the linearisation at rest; ``deflected``,
     the linearisation about the body rolled by the step's 3 m/s^2; ``response``, the dominant frequency of
-    the step response itself (zero crossings, :func:`hpmodel.simulation.dominant_frequency`)."""
+    the step response ``step_run`` itself (zero crossings, :func:`hpmodel.simulation.dominant_frequency`;
+    None where the run failed)."""
     system = vehicle.VehicleSystem(configs.get(name), p, model, assumptions=assumptions)
-    if how == "rest":
-        return system.roll_frequency()
     step = TIME_EXCITATIONS["lateral"].magnitude
-    if how == "deflected":
-        try:
-            return system.roll_frequency(tuple(system.static_state(lateral=step)), (0.0, 0.0, 0.0, 0.0, step))
-        except (RuntimeError, ValueError):
-            return None
-    r = _run(p, name, model, "none", "lateral", assumptions)
-    return None if r is None else simulation.dominant_frequency(r.dense_time, r.dense_series["theta_s"])
+    try:
+        deflected = system.roll_frequency(tuple(system.static_state(lateral=step)), (0.0, 0.0, 0.0, 0.0, step))
+    except (RuntimeError, ValueError):
+        deflected = None
+    response = None if step_run is None else simulation.dominant_frequency(step_run.dense_time,
+                                                                           step_run.dense_series["theta_s"])
+    return {"rest": system.roll_frequency(), "deflected": deflected, "response": response}
 
 
 def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], list[str]]:
@@ -430,11 +434,11 @@ def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], li
     step = [Check(f"peak sprung roll, {n}", "section 4.3.1", value, _measures(runs[(n, "published", "none", "lateral")],
                   "peak_roll_rad"), _measures(runs[(n, "derived", "none", "lateral")], "peak_roll_rad"), tol * value, "rad")
             for n, value in thesis.SECTION_4_3_1["peak_roll_rad"].items()]
-    step += [Check(f"roll frequency ({label}), {n}", "section 4.3.1", value, _frequency(p, n, "published", how=how),
-                   _frequency(p, n, "derived", how=how), tol * value, "Hz")
-             for how, label in (("rest", "linearised"), ("deflected", "linearised at the 3 m/s^2 roll"),
-                                ("response", "step response"))
-             for n, value in thesis.SECTION_4_3_1["roll_frequency_hz"].items()]
+    frequency = {(n, m): _frequencies(p, n, m, THESIS, runs[(n, m, "none", "lateral")])
+                 for n in thesis.SECTION_4_3_1["roll_frequency_hz"] for m in MODELS}
+    step += [Check(f"roll frequency ({label}), {n}", "section 4.3.1", value, frequency[(n, "published")][how],
+                   frequency[(n, "derived")][how], tol * value, "Hz")
+             for how, label in FREQUENCY_READINGS for n, value in thesis.SECTION_4_3_1["roll_frequency_hz"].items()]
     bumps = []
     for quantity, values in thesis.SECTION_4_3_2.items():
         kind = "out" if quantity.startswith("peak_roll") else "in"
@@ -452,15 +456,14 @@ def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], li
             for n in ("UC", "UC-RB"):
                 peak = thesis.SECTION_4_3_1["peak_roll_rad"][n]
                 freq = thesis.SECTION_4_3_1["roll_frequency_hz"][n]
+                step_runs = {m: _run(p, n, m, "none", "lateral", a) for m in MODELS}
                 readings.append(Check(f"peak sprung roll, {n}, {tag}", "section 4.3.1", peak,
-                                      _measures(_run(p, n, "published", "none", "lateral", a), "peak_roll_rad"),
-                                      _measures(_run(p, n, "derived", "none", "lateral", a), "peak_roll_rad"),
-                                      tol * peak, "rad"))
-                for how, label in (("rest", "linearised"), ("deflected", "linearised at the 3 m/s^2 roll"),
-                                   ("response", "step response")):
-                    readings.append(Check(f"roll frequency ({label}), {n}, {tag}", "section 4.3.1", freq,
-                                          _frequency(p, n, "published", a, how), _frequency(p, n, "derived", a, how),
-                                          tol * freq, "Hz"))
+                                      _measures(step_runs["published"], "peak_roll_rad"),
+                                      _measures(step_runs["derived"], "peak_roll_rad"), tol * peak, "rad"))
+                read = {m: _frequencies(p, n, m, a, step_runs[m]) for m in MODELS}
+                readings += [Check(f"roll frequency ({label}), {n}, {tag}", "section 4.3.1", freq,
+                                   read["published"][how], read["derived"][how], tol * freq, "Hz")
+                             for how, label in FREQUENCY_READINGS]
     names = []
     for fig, (kind, key, ylabel) in TIME_FIGURES.items():
         def series(n, m, v):

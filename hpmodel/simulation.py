@@ -85,9 +85,7 @@ class Result:
     def validity(self) -> dict:
         """Where the run left physics (:func:`hpmodel.validity.time_domain`, on the dense grid): chamber
         pressures against the vapour pressure, stop contacts or strokes past the stops, tyres off the road."""
-        params, assumptions = self._limits
-        return validity.time_domain(self.dense_time, self.dense_series, params, assumptions.end_stops,
-                                    assumptions.tyre_lift_off)
+        return validity.time_domain(self.dense_time, self.dense_series, *self._limits)
 
     def __getitem__(self, name: str) -> np.ndarray:
         if name in self.states:
@@ -97,14 +95,11 @@ class Result:
         except KeyError:
             raise KeyError(f"no series {name!r}; valid: {', '.join(self.dense_series)}") from None
 
-    def _columns(self) -> tuple[list[str], np.ndarray]:
-        series = self.series
-        return list(series), np.column_stack([self.time] + list(series.values()))
-
     def to_csv(self, path: str | Path) -> Path:
         """Write ``t`` and every series, one row per output time (atomically: a failed write leaves no
         partial file)."""
-        names, columns = self._columns()
+        series = self.series
+        names, columns = list(series), np.column_stack([self.time] + list(series.values()))
 
         def write(fh):
             w = csv.writer(fh)
@@ -323,7 +318,8 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
         max_step = _default_max_step(excitation, duration, output_step)
     if not (math.isfinite(max_step) and max_step > 0):
         raise SimulationError(f"max_step = {max_step!r} s is out of range: valid range is (0, inf)")
-    check_size(int(duration / min(output_step, dense_spacing(max_step))) + 2, len(system.states) + 40)
+    f = system.functions(excitation)
+    check_size(int(duration / min(output_step, dense_spacing(max_step))) + 2, len(system.states) + len(f.output_names))
     key = (duration, output_step, dense_spacing(max_step))
     time, dense_index = _times(*key)
     whole, solver = _integrator(system, excitation, key, rtol, atol, max_step)
@@ -331,7 +327,6 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
     x0, z0 = system.equilibrium / scale, np.zeros(len(system.algebraic))
     p = np.array([0.0, *system.free_values])
     X, Z, error = _call(whole, x0, z0, p)
-    f = system.functions(excitation)
     reached, message = _judge(system, excitation, f, time, X[0], Z[0], p, error, True, rtol, atol, max_step)
     success = message == "completed"
     time, X, Z = time[:reached], X[0, :reached] * scale, Z[0, :reached]
@@ -417,10 +412,8 @@ class Sweep:
 
     def validity(self, design: int) -> dict:
         """Validity block (:func:`hpmodel.validity.time_domain`) of design number ``design``."""
-        params, assumptions = self._limits
-        n = int(self.reached[design])
-        return validity.time_domain(self.dense_time[:n], self.dense_series(design), params, assumptions.end_stops,
-                                    assumptions.tyre_lift_off)
+        return validity.time_domain(self.dense_time[:int(self.reached[design])], self.dense_series(design),
+                                    *self._limits)
 
     def peak(self, name: str) -> np.ndarray:
         """Largest magnitude of state ``name`` over what each design reached (dense evaluation)."""

@@ -86,8 +86,7 @@ def transmissibility(system: hv.VehicleSystem, frequencies, mode: str = "vertica
             z[key + "_late"] = late
         settled = all(abs(z[k + "_late"] - z[k]) <= 0.02 * max(z[k], 1e-12) for k in ("sprung", "unsprung"))
         series = {k: y[window] for k, y in run.series(i).items()}
-        block = hvalid.time_domain(run.time[window], series, system.params, system.assumptions.end_stops,
-                                   system.assumptions.tyre_lift_off)
+        block = hvalid.time_domain(run.time[window], series, system.params, system.assumptions)
         rows.append({"frequency_hz": float(fi), "sprung": z["sprung"], "unsprung": z["unsprung"],
                      "settled": bool(settled), "success": True, "message": "completed",
                      "min_pressure_pa": min(m["pa"] for m in block["min_pressure_pa"].values()),

@@ -37,8 +37,10 @@ def _episodes(flag: np.ndarray) -> int:
     return int(np.count_nonzero(flag[1:] & ~flag[:-1]) + (1 if flag.size and flag[0] else 0))
 
 
-def time_domain(time, series: dict, params, end_stops: bool, tyre_lift_off: bool) -> dict:
-    """Validity block of a time response (module docstring); ``series`` by name, as in a result."""
+def time_domain(time, series: dict, params, assumptions) -> dict:
+    """Validity block of a time response (module docstring); ``series`` by name, as in a result, of a
+    system with ``params`` and :class:`hpmodel.vehicle.Assumptions` ``assumptions`` (its stops and tyres)."""
+    end_stops, tyre_lift_off = assumptions.end_stops, assumptions.tyre_lift_off
     time = np.asarray(time)
     floor = params.fluid.vapour_pressure
     warnings = []
