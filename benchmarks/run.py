@@ -39,7 +39,7 @@ from hpmodel.params import Parameters
 DURATION, OUTPUT_STEP, SWEEP_STEP = 10.0, 1e-3, 1e-2
 CONFIG = "IC-I"
 #: the baseline's equations: no stops, tyres that never leave the road
-THESIS = vehicle.Assumptions(end_stops=False, tyre_lift_off=False)
+THESIS = vehicle.THESIS
 
 
 def baseline(params: Parameters, compressible: bool = False, free: tuple = ()):

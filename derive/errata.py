@@ -61,6 +61,8 @@ LIMITS = {
     "opposite side forces only": {**{q: 0 for q in vehicle.COORDINATES + vehicle.VELOCITIES},
                                   **{r: 0 for r in vehicle.ROAD},
                                   vehicle.SIDE_FORCES[1]: -vehicle.SIDE_FORCES[0]},
+    # the roll-centre axis with the roll centre and the unsprung cg on the ground and no arm: the cg axis
+    "roll centre at the cg (h_2 = h_r = h_u = 0)": {by_name("h_2"): 0, by_name("h_r"): 0, by_name("h_u"): 0},
 }
 
 #: eqs 2.95-2.96 measure the heave x as extension (their gas volume grows with x)
@@ -238,9 +240,12 @@ def comparisons() -> list[Comparison]:
     vc = ic["charge_volume"]
     pc = ic["charge_pressure"]
     force_limits = ("pure vertical", "pure roll", "D -> oo (no pipe)")
-    acc = vehicle.equations()
-    generalised = {q: m * acc[q] for q, m in zip(vehicle.COORDINATES, vehicle.MASSES)}
+    generalised = vehicle.generalised_forces()
     q_s, th_s, q_u, th_u = vehicle.COORDINATES
+    # the roll-centre axis (issue 11): the printed m_q q'' = Q_q with the rest of M q'' moved right
+    centre = {q: f + vehicle.inertia_moments("roll_centre")[q]
+              for q, f in vehicle.generalised_forces("roll_centre").items()}
+    axis_limit = ("roll centre at the cg (h_2 = h_r = h_u = 0)",)
     out = [
         Comparison("2.1", "vehicle", "sprung bounce: generalised force", generalised[q_s]),
         Comparison("2.2", "vehicle", "sprung roll: generalised moment", generalised[th_s]),
@@ -249,6 +254,10 @@ def comparisons() -> list[Comparison]:
         Comparison("2.4", "vehicle", "unsprung roll: generalised moment", generalised[th_u],
                    limits=("in-phase road input only", "unsprung roll only", "opposite side forces only")),
         Comparison("2.5", "vehicle", "lateral-acceleration roll moment", vehicle.roll_moment()),
+        Comparison("2.2", "vehicle, roll-centre axis", "sprung roll about the roll centre", centre[th_s],
+                   limits=axis_limit),
+        Comparison("2.4", "vehicle, roll-centre axis", "unsprung roll carrying the roll centre", centre[th_u],
+                   limits=axis_limit + ("opposite side forces only",)),
         Comparison("2.35", "IC-I, IC-II (compressible)", "pressure rate of chamber 1 (no pipe volume)",
                    _chamber_1_rate(), limits=("strut at rest position (x_l = 0)",)),
         Comparison("2.40", "type I (compressible)", "floating-piston force balance",

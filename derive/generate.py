@@ -131,20 +131,22 @@ def suspension_motion() -> SymbolicFunction:
                      "strut compression velocities")))
 
 
-def vehicle_dynamics() -> SymbolicFunction:
-    """Accelerations of the 4-DOF roll-plane vehicle (derived eqs 2.1-2.5, :mod:`derive.vehicle`)
-    under given side and tyre forces (the tyre law is chosen by the runtime: :func:`tyres`)."""
-    acc = vehicle.equations(tyre_inputs=True)
+def vehicle_dynamics(roll_axis: str = "cg") -> SymbolicFunction:
+    """Accelerations of the 4-DOF roll-plane vehicle (derived eqs 2.1-2.5, :mod:`derive.vehicle`) on
+    ``roll_axis`` under given side and tyre forces (the tyre law is chosen by the runtime: :func:`tyres`)."""
+    acc = vehicle.equations(tyre_inputs=True, roll_axis=roll_axis)
+    name, what = (("vehicle_dynamics", "eqs 2.1-2.5 as derived") if roll_axis == "cg" else
+                  (f"vehicle_dynamics_{roll_axis}", "eqs 2.1-2.5 derived with roll about the roll centre"))
     return SymbolicFunction(
-        "vehicle_dynamics", "Accelerations of the roll-plane vehicle (eqs 2.1-2.5 as derived), energies.",
+        name, f"Accelerations of the roll-plane vehicle ({what}), energies.",
         _vehicle_ports() + (
             input_port("road", vehicle.ROAD, "road inputs under the tyres and their rates"),
             input_port("F", vehicle.SIDE_FORCES, "suspension force of each side"),
             input_port("F_t", vehicle.TYRE_FORCES, "tyre forces, up on the unsprung mass, minus static load"),
             input_port("a_y", (a_y,), "lateral acceleration"),
-            input_port("p", VEHICLE_PARAMETERS, "vehicle parameters")),
+            input_port("p", VEHICLE_PARAMETERS + vehicle.ROLL_AXES[roll_axis], "vehicle parameters")),
         (output_port("qdd", {f"{q.name}_dd": acc[q] for q in vehicle.COORDINATES}, "SI", "accelerations"),
-         output_port("energy", vehicle.energies(), "J", "kinetic, tyre, bar and gravity-term energies")))
+         output_port("energy", vehicle.energies(roll_axis), "J", "kinetic, tyre, bar and gravity-term energies")))
 
 
 def tyres() -> SymbolicFunction:
@@ -389,8 +391,8 @@ def files() -> dict[str, str]:
         **{f"generated/{m}.py": model_module(m) for m in MODELS},
         "generated/common.py": emit_module(
             "CasADi builders of what both models share: the damping valve law and the vehicle.\n",
-            [damping_valve(), suspension_motion(), vehicle_dynamics(), tyres(), end_stops(),
-             fluid_properties()]),
+            [damping_valve(), suspension_motion(), *(vehicle_dynamics(axis) for axis in vehicle.ROLL_AXES), tyres(),
+             end_stops(), fluid_properties()]),
         "generated/errata.py": errata_module(report),
         "docs/errata.md": stamp(md, "<!--", " -->") + md,
     }

@@ -289,6 +289,10 @@ def cmd_fit(args) -> object:
 
 
 def cmd_identify(args) -> object:
+    if args.table == "4":
+        return _identify_chapter4(args)
+    if args.estimate or args.roll_axis != "cg":
+        raise UsageError("--estimate and --roll-axis go with --table 4")
     if args.table == "3.6":
         results = {c: identification.identify_interconnection_valve(c, _parameters(args))
                    for c in ("IC-I", "IC-IIa")}
@@ -315,6 +319,30 @@ def cmd_identify(args) -> object:
              "published": " ".join(f"{t:+.3f}" for t in c["published"])} for c in result.extra["cells"]] + [
         {"config": f"L = {result.estimates['pipe.length']:.4f} m +- {result.standard_errors['pipe.length']:.4f}",
          "diameter_m": "", "velocity_m_per_s": "", "thesis": "", "published": result.message}]
+
+
+def _identify_chapter4(args) -> object:
+    """``identify --table 4``: the readings chapter 4 leaves unstated, fitted to its time-domain values."""
+    names = tuple(n.strip() for n in args.estimate.split(",")) if args.estimate else identification.CHAPTER_4_DEFAULT
+    assumptions = dataclasses.replace(vehicle.THESIS, roll_axis=args.roll_axis)
+    try:
+        result = identification.identify_chapter4(names, _parameters(args), assumptions=assumptions)
+    except fitting.FitError as err:
+        raise UsageError(str(err)) from None
+    out = result.as_dict()
+    if args.json:
+        if not result.success:
+            raise Failed(out, f"Ipopt did not solve the identification: {result.message}")
+        return out
+    rows = [{"value": v["value"], "thesis": v["target"], "before": v["before"], "after": v["after"],
+             "within_10_percent": "yes" if v["within_after"] else "no"} for v in result.extra["values"]]
+    rows += [{"value": f"{k} = {x:.4g} {result.extra['units'][k]}", "thesis": "",
+              "before": f"SE {result.standard_errors[k]:.2g}" if result.standard_errors[k] is not None else "SE -",
+              "after": "identified" if result.extra["identified"][k] else "not identified by these values",
+              "within_10_percent": result.message} for k, x in result.estimates.items()]
+    if not result.success:
+        raise Failed(rows, f"Ipopt did not solve the identification: {result.message}")
+    return rows
 
 
 def cmd_errata(args) -> object:
@@ -353,7 +381,7 @@ def cmd_regenerate(args) -> object:
 
 def _assumptions(args) -> vehicle.Assumptions:
     return vehicle.Assumptions(not getattr(args, "one_strut_per_side", False), not getattr(args, "no_gravity_roll", False),
-                               not args.no_stops, not args.no_lift_off)
+                               not args.no_stops, not args.no_lift_off, args.roll_axis)
 
 
 def _partial(path: str) -> str:
@@ -538,6 +566,9 @@ def parser() -> argparse.ArgumentParser:
     limits = _Parser(add_help=False)
     limits.add_argument("--no-stops", action="store_true", help="no bump and rebound stops (the thesis' struts)")
     limits.add_argument("--no-lift-off", action="store_true", help="linear tyres that may pull the road (the thesis')")
+    limits.add_argument("--roll-axis", choices=vehicle.ROLL_AXES, default="cg",
+                        help="cg: bodies roll about their cg (the thesis); roll_centre: the sprung mass held "
+                             "laterally at its roll centre (vehicle.roll_centre_height below its cg)")
 
     f = sub.add_parser("fit", parents=[common, valve], help="estimate parameters from force-velocity data (Ipopt)")
     f.add_argument("--config", required=True)
@@ -550,8 +581,13 @@ def parser() -> argparse.ArgumentParser:
     f.set_defaults(run=cmd_fit)
 
     i = sub.add_parser("identify", parents=[common], help="identify unstated values from Table 3.5 or 3.6")
-    i.add_argument("--table", choices=("3.5", "3.6"), default="3.5",
-                   help="3.5: pipe length; 3.6: normally-open valve d and closed velocity")
+    i.add_argument("--table", choices=("3.5", "3.6", "4"), default="3.5",
+                   help="3.5: pipe length; 3.6: normally-open valve d and closed velocity; 4: the readings "
+                        "chapter 4 leaves unstated, from its time-domain values (section 4.3)")
+    i.add_argument("--estimate", help="with --table 4: comma-separated readings from "
+                   f"{', '.join(identification.CHAPTER_4_READINGS)} (default "
+                   f"{', '.join(identification.CHAPTER_4_DEFAULT)})")
+    i.add_argument("--roll-axis", choices=vehicle.ROLL_AXES, default="cg", help="with --table 4: the roll axis")
     i.set_defaults(run=cmd_identify)
 
     t = sub.add_parser("simulate", parents=[common, valve, limits], help="time response of the roll-plane vehicle (chapter 4)")

@@ -90,13 +90,100 @@ def _sensitivity(jac: np.ndarray, names: list[str], strict: bool = True) -> tupl
     return rank, cond, corr
 
 
-def least_squares(residual_fn, names: list[str], x0, lower, upper, residual_unit: str = "") -> FitResult:
+#: relative step of the central differences of a :class:`NumericResidual` (of each unknown's current value,
+#: or absolute at zero): measures of simulations are smooth in the parameters only to the integrator's
+#: tolerance (1e-7), which a 1 % step keeps below 1e-5
+NUMERIC_STEP = 1e-2
+
+
+class NumericResidual(ca.Callback):
+    """A residual vector computed by Python (from simulations, say) as a CasADi function of the unknowns.
+
+    Its Jacobian is taken by central differences of relative step :data:`NUMERIC_STEP`, and the
+    Jacobian's own derivatives are declared zero: the Hessian CasADi then gives Ipopt for ``0.5 |r|^2``
+    is the Gauss-Newton ``J^T J``, the least-squares Hessian without the residuals' curvature (which a
+    simulation cannot offer).
+    ``fn`` maps a NumPy vector to the residuals.
+    """
+
+    def __init__(self, name: str, fn, n_in: int, n_out: int):
+        ca.Callback.__init__(self)
+        self._fn, self._n_in, self._n_out = fn, n_in, n_out
+        self.construct(name, {})
+
+    def get_n_in(self):
+        return 1
+
+    def get_n_out(self):
+        return 1
+
+    def get_sparsity_in(self, i):
+        return ca.Sparsity.dense(self._n_in)
+
+    def get_sparsity_out(self, i):
+        return ca.Sparsity.dense(self._n_out)
+
+    def eval(self, arg):
+        return [ca.DM(self.residual(np.array(arg[0].full()).ravel()))]
+
+    def residual(self, x: np.ndarray) -> np.ndarray:
+        return np.asarray(self._fn(x), dtype=float).ravel()
+
+    def has_jacobian(self):
+        return True
+
+    def get_jacobian(self, name, inames, onames, opts):
+        self._jacobian = _DifferenceJacobian(name, self)        # the callback must outlive this call
+        return self._jacobian
+
+
+class _DifferenceJacobian(ca.Callback):
+    """Central-difference Jacobian of a :class:`NumericResidual`; its own derivatives are zero."""
+
+    def __init__(self, name: str, residual: NumericResidual):
+        ca.Callback.__init__(self)
+        self._r = residual
+        self.construct(name, {})
+
+    def get_n_in(self):
+        return 2
+
+    def get_n_out(self):
+        return 1
+
+    def get_sparsity_in(self, i):
+        return ca.Sparsity.dense(self._r._n_in if i == 0 else self._r._n_out)
+
+    def get_sparsity_out(self, i):
+        return ca.Sparsity.dense(self._r._n_out, self._r._n_in)
+
+    def eval(self, arg):
+        x = np.array(arg[0].full()).ravel()
+        columns = []
+        for j in range(len(x)):
+            step = np.zeros_like(x)
+            step[j] = NUMERIC_STEP * (abs(x[j]) or 1.0)
+            columns.append((self._r.residual(x + step) - self._r.residual(x - step)) / (2 * step[j]))
+        return [ca.DM(np.column_stack(columns))]
+
+    def has_jacobian(self):
+        return True
+
+    def get_jacobian(self, name, inames, onames, opts):
+        n, m = self._r._n_in, self._r._n_out
+        x, r, j = ca.MX.sym("x", n), ca.MX.sym("r", m), ca.MX.sym("j", m, n)
+        return ca.Function(name, [x, r, j], [ca.MX(m * n, n), ca.MX(m * n, m)], inames, onames, opts)
+
+
+def least_squares(residual_fn, names: list[str], x0, lower, upper, residual_unit: str = "",
+                  numeric: bool = False) -> FitResult:
     """Minimise ``0.5 |r(theta)|^2`` over ``theta`` within bounds, by Ipopt.
 
     Parameters
     ----------
     residual_fn : callable
-        Maps a CasADi ``SX`` vector ``theta`` (in the units of ``x0``) to the residual vector.
+        Maps a CasADi ``SX`` vector ``theta`` (in the units of ``x0``) to the residual vector; with
+        ``numeric``, an ``MX`` vector (through a :class:`NumericResidual`: Gauss-Newton Hessian).
     names, x0, lower, upper
         Names, start values and bounds of the unknowns (finite, ``lower < upper``).
     """
@@ -107,7 +194,7 @@ def least_squares(residual_fn, names: list[str], x0, lower, upper, residual_unit
         if not lo <= a <= hi:
             raise FitError(f"start value of {name!r} = {a} lies outside its bounds [{lo}, {hi}]")
     scale = np.where(x0 != 0, np.abs(x0), np.maximum(np.abs(lower), np.abs(upper)))
-    z = ca.SX.sym("z", len(names))
+    z = (ca.MX if numeric else ca.SX).sym("z", len(names))
     r = residual_fn(z * scale)
     jac_fn = ca.Function("residual_jacobian", [z], [r, ca.jacobian(r, z)])
     _, jac0 = (np.array(m.full()) for m in jac_fn(np.ones(len(names))))
@@ -116,7 +203,8 @@ def least_squares(residual_fn, names: list[str], x0, lower, upper, residual_unit
     callback = _IterationProgress("fit_progress", len(names), progress)     # alive until the solve ends
     solver = ca.nlpsol("fit", "ipopt", {"x": z, "f": 0.5 * ca.sumsqr(r)},
                        {"ipopt.print_level": 5 if console.verbose() else 0, "ipopt.sb": "yes", "print_time": False,
-                        "ipopt.tol": 1e-12, "ipopt.max_iter": 3000, "iteration_callback": callback})
+                        "ipopt.tol": 1e-6 if numeric else 1e-12, "ipopt.max_iter": 100 if numeric else 3000,
+                        "iteration_callback": callback})
     with console.captured():
         sol = solver(x0=np.ones(len(names)), lbx=lower / scale, ubx=upper / scale)
     progress.close()

@@ -1,5 +1,11 @@
 """Values the thesis leaves unstated, identified from its tables with :mod:`hpmodel.fitting`.
 
+Chapter 4 (:func:`identify_chapter4`): the readings the chapter leaves unstated - the arm ``h_2``
+of eq 2.5, the roll centre's height on the roll-centre axis, the rise ``sigma`` of the lateral step,
+the UC-RB bar, the tyre rate - fitted to its time-domain values at once (:data:`CHAPTER_4_VALUES`),
+each relative to the thesis' value, through simulations with central-difference sensitivities
+(:class:`hpmodel.fitting.NumericResidual`).
+
 Pipe length ``L`` (Table 3.5): the published model's component ratios FDS/FDT, FDC/FDT,
 FDL/FDT at the table's pipe diameters and velocities, fitted in ``L`` by Ipopt. The
 default ``pipe.length`` of :mod:`hpmodel.params` cites this identification.
@@ -10,9 +16,12 @@ minimum opening ``d`` and the velocity at which it reaches ``d``; the defaults o
 """
 from __future__ import annotations
 
+import dataclasses
+import math
+
 import casadi as ca
 
-from hpmodel import configs, damping, fitting, model as hm, valves
+from hpmodel import chapter4, configs, damping, fitting, model as hm, statics, thesis, valves, vehicle
 from hpmodel.params import Parameters
 
 #: Table 3.5: (configuration, diameter m, velocity m/s) -> (FDS/FDT, FDC/FDT, FDL/FDT)
@@ -105,4 +114,126 @@ def identify_interconnection_valve(config_name: str, params: Parameters | None =
     result.extra["cells"] = [
         {"config": config_name, "velocity_m_per_s": v, "thesis": list(t),
          "published": [float(ca.DM(x)) for x in ratios(result.estimates, v)]} for v, t in cells.items()]
+    return result
+
+
+#: chapter-4 values the readings are fitted to: label -> (configuration, excitation kind, measure, thesis
+#: value); the roll frequency is read as the linearisation about the rolled body (``deflected``): the
+#: zero-crossing reading of the response is a step function of the parameters (its count of crossings),
+#: the deflected linearisation its smooth counterpart, equal to it at small amplitude (tested)
+CHAPTER_4_VALUES = {
+    **{f"peak sprung roll, {n}, lateral step": (n, "lateral", "peak_roll_rad", v)
+       for n, v in thesis.SECTION_4_3_1["peak_roll_rad"].items()},
+    **{f"roll frequency, {n}, lateral step": (n, "lateral", "roll_frequency_hz", v)
+       for n, v in thesis.SECTION_4_3_1["roll_frequency_hz"].items()},
+    **{f"peak sprung roll, {n}, out-of-phase bump": (n, "out", "peak_roll_rad", v)
+       for (n, valve), v in thesis.SECTION_4_3_2["peak_roll_rad"].items() if not valve},
+    **{f"peak roll acceleration, {n}, out-of-phase bump": (n, "out", "peak_roll_acceleration", v)
+       for (n, valve), v in thesis.SECTION_4_3_2["peak_roll_acceleration"].items() if not valve},
+}
+#: readings :func:`identify_chapter4` can estimate -> (bounds, unit)
+CHAPTER_4_READINGS = {
+    "vehicle.roll_centre_height": ((0.05, 3.0), "m"),
+    "vehicle.roll_centre_ground_height": ((0.05, 3.0), "m"),
+    "lateral_step.sigma": ((0.5, 100.0), "1/s"),
+    "vehicle.roll_bar_stiffness": ((1e3, 1e7), "N m/rad"),
+    "vehicle.tyre_stiffness": ((1e5, 1e8), "N/m"),
+}
+#: the reading identified from all of :data:`CHAPTER_4_VALUES` (derived model, thesis set, cg axis):
+#: ``identify_chapter4(("vehicle.roll_centre_height",))`` gives the arm 0.804 m (SE 0.079 m; Table 3.1:
+#: 1.179 m). With the step's rise or the UC-RB bar estimated as well, neither is identified (standard
+#: errors 58 % and 113 % of the estimates), so they keep their defaults (README, findings)
+CHAPTER_4_IDENTIFIED = {"vehicle.roll_centre_height": 0.804}
+#: largest standard error, relative to the estimate, of a reading the values identify
+IDENTIFIED_RELATIVE_ERROR = 0.5
+#: what :func:`identify_chapter4` estimates unless told
+CHAPTER_4_DEFAULT = ("vehicle.roll_centre_height", "lateral_step.sigma", "vehicle.roll_bar_stiffness")
+
+
+def _reading_values(params: Parameters, readings: dict) -> tuple[Parameters, float]:
+    """``params`` with the ``vehicle.*`` readings set, and the step's ``sigma``."""
+    sigma = readings.get("lateral_step.sigma", chapter4.EXCITATIONS["lateral"].sigma)
+    return params.replace({k: v for k, v in readings.items() if k.startswith("vehicle.")}), sigma
+
+
+def chapter4_values(params: Parameters | None = None, readings: dict | None = None, model: str = "derived",
+                    assumptions: vehicle.Assumptions = vehicle.THESIS,
+                    labels=None) -> dict[str, float | None]:
+    """Our value of each chapter-4 value in ``labels`` (default all of :data:`CHAPTER_4_VALUES`) under the
+    ``readings`` (names of :data:`CHAPTER_4_READINGS`; the others at their defaults); None where a run
+    fails."""
+    p, sigma = _reading_values(params or Parameters(), readings or {})
+    labels = list(CHAPTER_4_VALUES) if labels is None else list(labels)
+    step = dataclasses.replace(chapter4.EXCITATIONS["lateral"], sigma=sigma)
+    runs, out = {}, {}
+    for label in labels:
+        name, kind, quantity, _ = CHAPTER_4_VALUES[label]
+        if quantity == "roll_frequency_hz":
+            out[label] = chapter4.frequencies(p, name, model, assumptions, None, step.magnitude)["deflected"]
+            continue
+        if (name, kind) not in runs:
+            runs[(name, kind)] = chapter4.run(p, name, model, "none", kind, assumptions,
+                                              step if kind == "lateral" else None)
+        out[label] = chapter4.measure(runs[(name, kind)], quantity)
+    return out
+
+
+def identify_chapter4(names=CHAPTER_4_DEFAULT, params: Parameters | None = None, targets: dict | None = None,
+                      model: str = "derived", assumptions: vehicle.Assumptions = vehicle.THESIS,
+                      start: dict | None = None) -> fitting.FitResult:
+    """Least-squares estimate of the chapter-4 readings ``names`` (of :data:`CHAPTER_4_READINGS`) from the
+    ``targets`` (label -> value; default the thesis' :data:`CHAPTER_4_VALUES`), each residual relative to
+    its target, with the model ``model`` under ``assumptions`` (default the thesis' set, cg axis).
+
+    A reading the targets cannot see (zero sensitivity: the roll centre's height on the cg axis, the bar
+    without a UC-RB value) or two the targets cannot tell apart is refused (:class:`hpmodel.fitting.FitError`),
+    not fitted; one whose standard error exceeds :data:`IDENTIFIED_RELATIVE_ERROR` of its estimate is
+    fitted but flagged ``extra["identified"][name] = False``. ``extra["values"]`` holds, per target, the thesis' value and ours before and after, and
+    whether each is within section 4.3's 10 % (:data:`hpmodel.thesis.TIME_REL_TOL`).
+    """
+    p = params or Parameters()
+    names = list(names)
+    unknown = [n for n in names if n not in CHAPTER_4_READINGS]
+    if unknown or not names:
+        raise fitting.FitError(f"cannot estimate chapter-4 reading(s) {unknown or 'none'}; "
+                               f"choose from {', '.join(CHAPTER_4_READINGS)}")
+    targets = {k: v[3] for k, v in CHAPTER_4_VALUES.items()} if targets is None else dict(targets)
+    bad = [k for k in targets if k not in CHAPTER_4_VALUES]
+    if bad or not targets:
+        raise fitting.FitError(f"unknown chapter-4 value(s) {bad or 'none'}; valid: {', '.join(CHAPTER_4_VALUES)}")
+    nominal = {"vehicle.roll_centre_height": p.vehicle.roll_centre_height,
+               "vehicle.roll_centre_ground_height": p.vehicle.roll_centre_ground_height,
+               "lateral_step.sigma": chapter4.EXCITATIONS["lateral"].sigma,
+               "vehicle.roll_bar_stiffness": statics.roll_bar_stiffness(p, model),
+               "vehicle.tyre_stiffness": p.vehicle.tyre_stiffness}
+    x0 = [{**nominal, **(start or {})}[n] for n in names]
+    labels = list(targets)
+
+    def values(theta) -> dict:
+        return chapter4_values(p, dict(zip(names, theta)), model, assumptions, labels)
+
+    def residual(theta):
+        ours = values(theta)
+        failed = [k for k in labels if ours[k] is None or not math.isfinite(ours[k])]
+        if failed:
+            raise fitting.FitError(f"the chapter-4 run for {failed[0]!r} fails at "
+                                   f"{dict(zip(names, map(float, theta)))}: no value to fit")
+        return [ours[k] / targets[k] - 1.0 for k in labels]
+
+    callback = fitting.NumericResidual("chapter4_residual", residual, len(names), len(labels))
+    result = fitting.least_squares(callback, names, x0, [CHAPTER_4_READINGS[n][0][0] for n in names],
+                                   [CHAPTER_4_READINGS[n][0][1] for n in names], numeric=True)
+    before, after = values(x0), values([result.estimates[n] for n in names])
+    tol = thesis.TIME_REL_TOL
+    result.extra["values"] = [{"value": k, "target": targets[k], "before": before[k], "after": after[k],
+                               "within_before": before[k] is not None and abs(before[k] - targets[k]) <= tol * targets[k],
+                               "within_after": after[k] is not None and abs(after[k] - targets[k]) <= tol * targets[k]}
+                              for k in labels]
+    # an estimate whose standard error exceeds half of it is not identified by these values: the data
+    # cannot tell it from zero at two standard errors
+    result.extra["identified"] = {n: result.standard_errors[n] is not None
+                                  and result.standard_errors[n] <= IDENTIFIED_RELATIVE_ERROR * abs(result.estimates[n])
+                                  for n in names}
+    result.extra["roll_axis"] = assumptions.roll_axis
+    result.extra["units"] = {n: CHAPTER_4_READINGS[n][1] for n in names}
     return result

@@ -73,8 +73,23 @@ class Vehicle(_Group):
     tyre_damping: float = _field(12000.0, "N s/m", "Table 3.1 C_tl, C_tr", low_inclusive=True)
     strut_half_track: float = _field(0.8, "m", "Table 3.1 L_sl, L_sr")
     tyre_half_track: float = _field(1.03, "m", "Table 3.1 L_tl, L_tr")
-    roll_centre_height: float = _field(1.179, "m", "Table 3.1 h_2")
+    roll_centre_height: float = _field(
+        1.179, "m", "Table 3.1 h_2, read as eq 2.5 and the nomenclature read it: the arm from the roll centre "
+        "up to the sprung-mass cg", low_inclusive=True)
+    roll_centre_ground_height: float = _field(
+        1.179, "m", "Table 3.1's own description of h_2 (roll centre above the ground); used by the "
+        "roll-centre axis only (vehicle.Assumptions.roll_axis)", low_inclusive=True)
+    unsprung_cg_height: float = _field(
+        0.5, "m", "not stated; the axle height of a bus on 22.5-inch tyres (their loaded radius, about "
+        "0.5 m); used by the roll-centre axis only", low_inclusive=True)
     struts_per_side: int = _field(2, "1", "Table 3.1 N_u", high=64)
+    tyres_per_side: int = _field(
+        2, "1", "not stated; one tyre of Table 3.1's K_t, C_t under each of the N_u struts of a side (the "
+        "masses of Table 3.1 are the whole vehicle's): the unsprung resonances of Tables 4.2 and 4.4 "
+        "support it (README, findings)", high=64)
+    roll_bar_stiffness: float = _field(
+        0.0, "N m/rad", "UC-RB anti-roll bar per strut pair; 0 = Table 3.3's (IC-II's static roll stiffness "
+        "minus UC's)", low_inclusive=True, high=1e8)
     gravity: float = _field(9.81, "m/s^2", "not stated; standard value that reproduces Table 3.3")
     lift_off_width: float = _field(
         500.0, "N", "not stated (beyond the thesis): width of the smooth tyre lift-off law, 0.5 % of "
@@ -82,9 +97,10 @@ class Vehicle(_Group):
 
     def __post_init__(self):
         super().__post_init__()
-        if self.struts_per_side != int(self.struts_per_side):
-            raise ParameterError(
-                f"vehicle.struts_per_side = {self.struts_per_side!r} must be a whole number in [1, 64]")
+        for name in ("struts_per_side", "tyres_per_side"):
+            value = getattr(self, name)
+            if value != int(value):
+                raise ParameterError(f"vehicle.{name} = {value!r} must be a whole number in [1, 64]")
 
 
 @dataclass(frozen=True)

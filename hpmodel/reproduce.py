@@ -13,13 +13,14 @@ Figs 4.10-4.15 and Tables 4.1-4.4 (transmissibility).
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from hpmodel import (configs, console, damping, excitation, identification, simulation, statics, thesis,
+from hpmodel import (chapter4, configs, console, damping, excitation, identification, simulation, statics, thesis,
                      transmissibility as tr, valves, vehicle)
 from hpmodel.model import MODELS
 from hpmodel.params import Parameters
@@ -28,7 +29,7 @@ from hpmodel.params import Parameters
 #: struts without stops, tyres that never leave the road (the section "Physical limits" says where
 #: that set leaves physics and gives the physical model's values beside)
 THESIS_OIL = {"cavitation": False}
-THESIS = vehicle.Assumptions(end_stops=False, tyre_lift_off=False)
+THESIS = vehicle.THESIS
 STROKES = np.linspace(-0.1, 0.1, 41)
 ANGLES = np.linspace(-0.1, 0.1, 41)
 
@@ -348,10 +349,6 @@ def valve_figures(out: Path, p: Parameters) -> list[str]:
     return ["fig_3_10b", "fig_3_11", "fig_3_12b", "fig_3_15"]
 
 
-#: chapter-4 runs: duration and output step [s]
-TIME_DURATION, TIME_STEP = 5.0, 0.005
-TIME_EXCITATIONS = {"lateral": excitation.LateralStep(), "in": excitation.RoadPulse("in"),
-                    "out": excitation.RoadPulse("out")}
 #: figure -> (excitation, series, axis label)
 TIME_FIGURES = {
     "fig_4_3": ("lateral", "theta_s", "sprung roll angle [rad]"),
@@ -362,83 +359,20 @@ TIME_FIGURES = {
     "fig_4_8": ("out", "theta_s", "sprung roll angle [rad]"),
     "fig_4_9": ("out", "thetadd_s", "sprung roll acceleration [rad/s^2]"),
 }
-#: output times of the chapter-4 runs [s]
-TIME_GRID = np.arange(0.0, TIME_DURATION + TIME_STEP / 2, TIME_STEP)
-
-
-#: the valves of Figs 4.3-4.9 (a), (b), (c)
-TIME_VALVES = {"none": None, "damping": valves.DampingValve(), "interconnection": valves.InterconnectionValve()}
-
-
-def _run(p: Parameters, name: str, model: str, valve: str, kind: str,
-         assumptions: vehicle.Assumptions = THESIS) -> simulation.Result | None:
-    """One chapter-4 run, or None if the model cannot be integrated (the report says why)."""
-    system = vehicle.VehicleSystem(configs.get(name), p, model, TIME_VALVES[valve], assumptions)
-    result = simulation.simulate(system, TIME_EXCITATIONS[kind], TIME_DURATION, TIME_STEP)
-    return result if result.success else None
-
-
-def _extrema(y: np.ndarray) -> list[int]:
-    """Indices of the local extrema of ``y`` larger than 10 % of its largest magnitude, in time order."""
-    d = np.diff(y)
-    idx = np.flatnonzero(np.sign(d[:-1]) != np.sign(d[1:])) + 1
-    return [int(i) for i in idx if abs(y[i]) > 0.1 * np.max(np.abs(y))]
-
-
-def _second_positive_peak(r: simulation.Result) -> float | None:
-    peaks = [i for i in _extrema(r["xdd_s"]) if r["xdd_s"][i] > 0]
-    return float(r["xdd_s"][peaks[1]]) if len(peaks) > 1 else None
-
-
-def _negative_peak(r: simulation.Result) -> float:
-    window = (r.time > 0.6) & (r.time < 1.1)
-    return float(-np.min(r["xdd_s"][window]))
-
-
-def _measures(r: simulation.Result | None, quantity: str) -> float | None:
-    if r is None:
-        return None
-    return {"peak_roll_rad": lambda: float(np.max(np.abs(r["theta_s"]))),
-            "second_acceleration_peak": lambda: _second_positive_peak(r),
-            "negative_acceleration_peak": lambda: _negative_peak(r),
-            "peak_roll_acceleration": lambda: float(np.max(np.abs(r["thetadd_s"])))}[quantity]()
-
-
-#: how section 4.3.1's roll frequency may be read (:func:`_frequencies`), with the report's label
-FREQUENCY_READINGS = (("rest", "linearised"), ("deflected", "linearised at the 3 m/s^2 roll"),
-                      ("response", "step response"))
-
-
-def _frequencies(p: Parameters, name: str, model: str, assumptions, step_run) -> dict[str, float | None]:
-    """Roll frequency [Hz] as section 4.3.1 may read it: ``rest``, the linearisation at rest; ``deflected``,
-    the linearisation about the body rolled by the step's 3 m/s^2; ``response``, the dominant frequency of
-    the step response ``step_run`` itself (zero crossings, :func:`hpmodel.simulation.dominant_frequency`;
-    None where the run failed)."""
-    system = vehicle.VehicleSystem(configs.get(name), p, model, assumptions=assumptions)
-    step = TIME_EXCITATIONS["lateral"].magnitude
-    try:
-        deflected = system.roll_frequency(tuple(system.static_state(lateral=step)), (0.0, 0.0, 0.0, 0.0, step))
-    except (RuntimeError, ValueError):
-        deflected = None
-    response = None if step_run is None else simulation.dominant_frequency(step_run.dense_time,
-                                                                           step_run.dense_series["theta_s"])
-    return {"rest": system.roll_frequency(), "deflected": deflected, "response": response}
-
-
 def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], list[str]]:
     """Figs 4.3-4.9 (a: no valves, b: damping valves, c: interconnection valves) and the values of
     section 4.3."""
-    runs = {(n, m, v, k): _run(p, n, m, v, k) for n in configs.PRESETS for m in MODELS for v in TIME_VALVES
-            for k in TIME_EXCITATIONS if v != "interconnection" or configs.get(n).interconnected}
+    runs = {(n, m, v, k): chapter4.run(p, n, m, v, k) for n in configs.PRESETS for m in MODELS for v in chapter4.VALVES
+            for k in chapter4.EXCITATIONS if v != "interconnection" or configs.get(n).interconnected}
     tol = thesis.TIME_REL_TOL
-    step = [Check(f"peak sprung roll, {n}", "section 4.3.1", value, _measures(runs[(n, "published", "none", "lateral")],
-                  "peak_roll_rad"), _measures(runs[(n, "derived", "none", "lateral")], "peak_roll_rad"), tol * value, "rad")
+    step = [Check(f"peak sprung roll, {n}", "section 4.3.1", value, chapter4.measure(runs[(n, "published", "none", "lateral")],
+                  "peak_roll_rad"), chapter4.measure(runs[(n, "derived", "none", "lateral")], "peak_roll_rad"), tol * value, "rad")
             for n, value in thesis.SECTION_4_3_1["peak_roll_rad"].items()]
-    frequency = {(n, m): _frequencies(p, n, m, THESIS, runs[(n, m, "none", "lateral")])
+    frequency = {(n, m): chapter4.frequencies(p, n, m, THESIS, runs[(n, m, "none", "lateral")])
                  for n in thesis.SECTION_4_3_1["roll_frequency_hz"] for m in MODELS}
     step += [Check(f"roll frequency ({label}), {n}", "section 4.3.1", value, frequency[(n, "published")][how],
                    frequency[(n, "derived")][how], tol * value, "Hz")
-             for how, label in FREQUENCY_READINGS for n, value in thesis.SECTION_4_3_1["roll_frequency_hz"].items()]
+             for how, label in chapter4.FREQUENCY_READINGS for n, value in thesis.SECTION_4_3_1["roll_frequency_hz"].items()]
     bumps = []
     for quantity, values in thesis.SECTION_4_3_2.items():
         kind = "out" if quantity.startswith("peak_roll") else "in"
@@ -446,24 +380,8 @@ def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], li
             phase = "in-phase" if kind == "in" else "out-of-phase"
             label = f"{quantity.replace('_', ' ')}, {n}{' with damping valves' if valve else ''}, {phase} bump"
             v = "damping" if valve else "none"
-            bumps.append(Check(label, "section 4.3.2", value, _measures(runs[(n, "published", v, kind)], quantity),
-                               _measures(runs[(n, "derived", v, kind)], quantity), tol * value))
-    readings = []
-    for count in (True, False):
-        for gravity in (True, False):
-            a = vehicle.Assumptions(count, gravity, end_stops=False, tyre_lift_off=False)
-            tag = f"{'N_u' if count else 'one'} strut(s) per side, {'with' if gravity else 'without'} gravity term"
-            for n in ("UC", "UC-RB"):
-                peak = thesis.SECTION_4_3_1["peak_roll_rad"][n]
-                freq = thesis.SECTION_4_3_1["roll_frequency_hz"][n]
-                step_runs = {m: _run(p, n, m, "none", "lateral", a) for m in MODELS}
-                readings.append(Check(f"peak sprung roll, {n}, {tag}", "section 4.3.1", peak,
-                                      _measures(step_runs["published"], "peak_roll_rad"),
-                                      _measures(step_runs["derived"], "peak_roll_rad"), tol * peak, "rad"))
-                read = {m: _frequencies(p, n, m, a, step_runs[m]) for m in MODELS}
-                readings += [Check(f"roll frequency ({label}), {n}, {tag}", "section 4.3.1", freq,
-                                   read["published"][how], read["derived"][how], tol * freq, "Hz")
-                             for how, label in FREQUENCY_READINGS]
+            bumps.append(Check(label, "section 4.3.2", value, chapter4.measure(runs[(n, "published", v, kind)], quantity),
+                               chapter4.measure(runs[(n, "derived", v, kind)], quantity), tol * value))
     names = []
     for fig, (kind, key, ylabel) in TIME_FIGURES.items():
         def series(n, m, v):
@@ -472,14 +390,55 @@ def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], li
         panels = {f"({letter}) {'no' if v == 'none' else v} valves": {n: {m: series(n, m, v) for m in MODELS}
                                                                       for n in configs.PRESETS
                                              if (n, "derived", v, kind) in runs}
-                  for letter, v in zip("abc", TIME_VALVES)}
-        exc = TIME_EXCITATIONS[kind].label
+                  for letter, v in zip("abc", chapter4.VALVES)}
+        exc = chapter4.EXCITATIONS[kind].label
         _figure(out, fig, f"Fig {fig[4:].replace('_', '.')}: {ylabel.split(' [')[0]}, {exc}", "time [s]", ylabel,
-                TIME_GRID, panels, scale=1.0)
+                chapter4.GRID, panels, scale=1.0)
         names.append(fig)
     names.append(compressible_figure(out, p))
-    return {"Section 4.3.1 (lateral step)": step, "Section 4.3.2 (bumps)": bumps,
-            "Chapter 4 readings (N_u, gravity term)": readings}, names, runs
+    return {"Section 4.3.1 (lateral step)": step, "Section 4.3.2 (bumps)": bumps}, names, runs
+
+
+#: readings of chapter 4: the default (the thesis' set on the cg axis with N_u struts and tyres per side and
+#: eq 2.5's gravity term) and those set beside it: name -> (assumptions changed, parameters changed)
+READINGS = {
+    "default": ({}, {}),
+    "one strut per side": ({"count_struts": False}, {}),
+    "no gravity term": ({"gravity_roll_moment": False}, {}),
+    "one strut per side, no gravity term": ({"count_struts": False, "gravity_roll_moment": False}, {}),
+    "one tyre per side": ({}, {"vehicle.tyres_per_side": 1}),
+    "roll-centre axis": ({"roll_axis": "roll_centre"}, {}),
+    "identified arm (cg axis)": ({}, identification.CHAPTER_4_IDENTIFIED),
+}
+
+
+def readings(p: Parameters) -> dict[str, list[Check]]:
+    """The values of section 4.3.1 (peak roll, the roll frequency read three ways) and of section 4.3.2's
+    out-of-phase bump without valves, under each of :data:`READINGS`."""
+    tol = thesis.TIME_REL_TOL
+    out = {}
+    for reading, (changes, values) in READINGS.items():
+        a = dataclasses.replace(THESIS, **changes)
+        q = p.replace(values)
+        rows = []
+        for n in configs.PRESETS:
+            steps = {m: chapter4.run(q, n, m, "none", "lateral", a) for m in MODELS}
+            peak = thesis.SECTION_4_3_1["peak_roll_rad"][n]
+            rows.append(Check(f"peak sprung roll, {n}", "section 4.3.1", peak, chapter4.measure(steps["published"],
+                              "peak_roll_rad"), chapter4.measure(steps["derived"], "peak_roll_rad"), tol * peak, "rad"))
+            freq = thesis.SECTION_4_3_1["roll_frequency_hz"][n]
+            read = {m: chapter4.frequencies(q, n, m, a, steps[m]) for m in MODELS}
+            rows += [Check(f"roll frequency ({label}), {n}", "section 4.3.1", freq, read["published"][how],
+                           read["derived"][how], tol * freq, "Hz") for how, label in chapter4.FREQUENCY_READINGS]
+        for quantity in ("peak_roll_rad", "peak_roll_acceleration"):
+            for (n, valve), value in thesis.SECTION_4_3_2[quantity].items():
+                if valve:
+                    continue
+                bump = {m: chapter4.measure(chapter4.run(q, n, m, "none", "out", a), quantity) for m in MODELS}
+                rows.append(Check(f"{quantity.replace('_', ' ')}, {n}, out-of-phase bump", "section 4.3.2", value,
+                                  bump["published"], bump["derived"], tol * value))
+        out[reading] = rows
+    return out
 
 
 def compressible_figure(out: Path, p: Parameters) -> str:
@@ -489,14 +448,14 @@ def compressible_figure(out: Path, p: Parameters) -> str:
         system = vehicle.VehicleSystem(configs.get(name), p if modulus is None else p.replace(
             {"fluid.bulk_modulus": modulus, "fluid.entrained_air": 0.0}), "derived", assumptions=THESIS,
             compressible=modulus is not None)
-        r = simulation.simulate(system, TIME_EXCITATIONS["out"], TIME_DURATION, TIME_STEP)
+        r = simulation.simulate(system, chapter4.EXCITATIONS["out"], chapter4.DURATION, chapter4.STEP)
         return r["theta_s"] if r.success else None
 
     panels = {name: {label: {"published": None, "derived": roll(name, e)}
                      for label, e in (("incompressible", None), ("E = 7e8 Pa", 7e8), ("E = 7e7 Pa", 7e7))}
               for name in ("IC-I", "IC-IIa")}
     _figure(out, "fig_4_8_compressible", "Fig 4.8 with compressible struts (derived model, eqs 2.33-2.40)",
-            "time [s]", "sprung roll angle [rad]", TIME_GRID, panels, scale=1.0)
+            "time [s]", "sprung roll angle [rad]", chapter4.GRID, panels, scale=1.0)
     return "fig_4_8_compressible"
 
 
@@ -509,7 +468,7 @@ TRANSMISSIBILITY_FIGURES = {"fig_4_10": ("vertical", "none"), "fig_4_11": ("vert
 def _transmissibility(p: Parameters, name: str, model: str, valve: str, mode: str) -> list[dict] | None:
     """One transmissibility curve (a frequency that fails is a gap in it), or None where the model
     cannot even be linearised."""
-    system = vehicle.VehicleSystem(configs.get(name), p, model, TIME_VALVES[valve], THESIS)
+    system = vehicle.VehicleSystem(configs.get(name), p, model, chapter4.VALVES[valve], THESIS)
     try:
         return tr.transmissibility(system, tr.FREQUENCIES, mode)
     except (simulation.SimulationError, RuntimeError):
@@ -520,7 +479,7 @@ def transmissibility_checks(out: Path, p: Parameters) -> tuple[list[Check], list
     """Figs 4.10-4.15 and Tables 4.1-4.4 (peak frequencies), and the peaks stated in section 4.5."""
     vertical = ("UC", "IC-I", "IC-IIa")            # Tables 4.1-4.2: UC = UC-RB, IC-I = IC-II columns
     wanted = {(n, v, mode) for mode, names in (("vertical", vertical), ("roll", tuple(configs.PRESETS)))
-              for n in names for v in TIME_VALVES if v != "interconnection" or configs.get(n).interconnected}
+              for n in names for v in chapter4.VALVES if v != "interconnection" or configs.get(n).interconnected}
     curves = {(n, m, v, mode): _transmissibility(p, n, m, v, mode) for n, v, mode in sorted(wanted) for m in MODELS}
 
     def peak(key, body):
@@ -620,8 +579,8 @@ def physical_limits(p: Parameters, runs: dict, curves: dict) -> list[dict]:
             continue
         label, unit, measure = LIMIT_MEASURES[kind]
         block = r.validity
-        physical = _run(p, n, m, v, kind, vehicle.Assumptions())
-        row(f"{label}, {n}, {'no' if v == 'none' else v} valves, {TIME_EXCITATIONS[kind].label}", "Figs 4.3-4.9",
+        physical = chapter4.run(p, n, m, v, kind, vehicle.Assumptions())
+        row(f"{label}, {n}, {'no' if v == 'none' else v} valves, {chapter4.EXCITATIONS[kind].label}", "Figs 4.3-4.9",
             measure(r),
             None if physical is None else measure(physical), unit, _limits_text(block), not block["warnings"])
     for (n, m, v, mode), curve in curves.items():
@@ -635,7 +594,27 @@ def physical_limits(p: Parameters, runs: dict, curves: dict) -> list[dict]:
     return rows
 
 
-def _report(checks: dict[str, list[Check]], figure_names: list[str], identified: dict, limits: list[dict]) -> str:
+def _readings_text(read: dict[str, list[Check]]) -> list[str]:
+    """The report's section on the readings of chapter 4: a count per reading, then each reading's values
+    (misses in plain 'no': the headline sections above mark the default reading's)."""
+    if not read:
+        return []
+    changes = {k: ", ".join([f"{a} = {b}" for a, b in READINGS[k][0].items()] +
+                            [f"{a} = {b:.6g}" for a, b in READINGS[k][1].items()]) or "-" for k in read}
+    lines = ["## Chapter 4 readings", "",
+             "Section 4.3.1 and section 4.3.2's out-of-phase bump (no valves) under each reading of what chapter 4",
+             "leaves unstated (hpmodel.identification.identify_chapter4 for the identified arm).", "",
+             "| reading | changes | reproduced (published) |", "|---|---|---|"]
+    lines += [f"| {k} | {changes[k]} | {sum(c.ok for c in v)} of {len(v)} |" for k, v in read.items()]
+    for k, group in read.items():
+        lines += ["", f"### {k}", "", "| item | source | thesis | published | derived | reproduced |", "|---|---|---|---|---|---|"]
+        lines += [f"| {c.item} | {c.source} | {c.thesis:.6g} {c.unit} | {_text(c.published)} | {_text(c.derived)} | "
+                  f"{'yes' if c.ok else 'no'} |" for c in group]
+    return lines + [""]
+
+
+def _report(checks: dict[str, list[Check]], figure_names: list[str], identified: dict, limits: list[dict],
+            read: dict[str, list[Check]]) -> str:
     lines = ["# hpmodel reproduction report", "",
              "Each thesis value beside the published model (the printed equations, which should",
              "reproduce it) and the derived model (from the stated assumptions; see docs/errata.md",
@@ -659,6 +638,7 @@ def _report(checks: dict[str, list[Check]], figure_names: list[str], identified:
         lines.append(f"- normally-open valve, {name}: {est}; residual norm {fit['residual_norm']:.3g} "
                      f"over the {name} cells of Table 3.6 (published model, closing at 0.08 m/s)")
     lines.append("")
+    lines += _readings_text(read)
     lines += ["## Figures", ""] + [f"- {n}.png, {n}.csv (published solid, derived dashed)" for n in figure_names]
     if not limits:
         return "\n".join(lines)
@@ -695,9 +675,9 @@ def reproduce(out: Path, params: Parameters | None = None, only: str | None = No
     p = params or Parameters()
     out.mkdir(parents=True, exist_ok=True)
     wanted = SECTIONS if only is None else (only,)
-    checks, names, identified, runs, curves = {}, [], {}, {}, {}
+    checks, names, identified, runs, curves, read = {}, [], {}, {}, {}, {}
 
-    def chapter3():
+    def run_chapter3():
         checks.update({"Table 3.3": table_3_3(p), "Table 3.4 (type I)": table_3_4(p, "IC-I"),
                        "Table 3.4 (type II)": table_3_4(p, "IC-II"), "Section 3.2 text": text_checks(p)})
         checks["Table 3.5"], identified["pipe.length"] = table_3_5(p)
@@ -706,18 +686,19 @@ def reproduce(out: Path, params: Parameters | None = None, only: str | None = No
         checks["Sections 3.4.2 and 3.5 text (valve)"] = valve_text_checks(p)
         names.extend(figures(out, p) + damping_figures(out, p) + valve_figures(out, p))
 
-    def chapter4():
+    def run_chapter4():
         chapter, time_names, done = time_responses(out, p)
         checks.update(chapter)
         names.extend(time_names)
         runs.update(done)
+        read.update(readings(p))
 
-    def section_4_5():
+    def run_section_4_5():
         checks["Section 4.5 (transmissibility)"], transmissibility_names, done = transmissibility_checks(out, p)
         names.extend(transmissibility_names)
         curves.update(done)
 
-    steps = [(k, f) for k, f in (("chapter3", chapter3), ("chapter4", chapter4), ("transmissibility", section_4_5))
+    steps = [(k, f) for k, f in (("chapter3", run_chapter3), ("chapter4", run_chapter4), ("transmissibility", run_section_4_5))
              if k in wanted]
     for name, step in console.progress(steps, description="reproduce"):
         step()
@@ -727,7 +708,10 @@ def reproduce(out: Path, params: Parameters | None = None, only: str | None = No
     for name, group in checks.items():
         stem = name.lower().replace(" ", "_").replace(".", "_").replace("(", "").replace(")", "").replace(",", "")
         _write_csv(out / f"{stem}.csv", list(group[0].as_dict()), [list(c.as_dict().values()) for c in group])
-    (out / "report.md").write_text(_report(checks, names, identified, limits))
+    if read:
+        rows = [[reading, *c.as_dict().values()] for reading, group in read.items() for c in group]
+        _write_csv(out / "chapter_4_readings.csv", ["reading", *Check("", "", 0.0, None, None, 0.0).as_dict()], rows)
+    (out / "report.md").write_text(_report(checks, names, identified, limits, read))
     summary = {
         "out": str(out),
         "sections": list(wanted),
@@ -738,6 +722,8 @@ def reproduce(out: Path, params: Parameters | None = None, only: str | None = No
         "figures": names,
         "identified": identified,
         "physical_limits": limits,
+        "readings": {k: {"reproduced": sum(c.ok for c in v), "total": len(v), "checks": [c.as_dict() for c in v]}
+                     for k, v in read.items()},
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
     return summary

@@ -72,7 +72,10 @@ def _limit(f: ca.Function, p, x, theta) -> str:
 
 
 def roll_bar_stiffness(params: Parameters, model: str) -> float:
-    """UC-RB anti-roll bar [N m/rad] per strut pair: IC-II's static roll stiffness minus UC's (Table 3.3)."""
+    """UC-RB anti-roll bar [N m/rad] per strut pair: ``vehicle.roll_bar_stiffness``, or where that is 0
+    IC-II's static roll stiffness minus UC's (Table 3.3)."""
+    if params.vehicle.roll_bar_stiffness:
+        return params.vehicle.roll_bar_stiffness
     ref, uc = configs.get(configs.ROLL_BAR_REFERENCE), configs.get("UC")
     reference = _statics(ref, hm.values(ref, params, model), model)["roll_stiffness"][0]
     unconnected = _statics(uc, hm.values(uc, params, model), model)["roll_stiffness"][0]

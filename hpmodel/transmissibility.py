@@ -35,6 +35,9 @@ START_STROKE = 0.03
 DURATION, WINDOW, STEP = 10.0, 4.0, 0.004
 #: the frequencies of section 4.5's figures [Hz]: 0.1 Hz apart up to 2 Hz, where the body modes
 #: lie (the roll resonances below the figures' 1 Hz start), 0.5 Hz apart above
+#: lower end [Hz] of the band in which :func:`peak_frequency` looks for the unsprung resonance: above
+#: the body modes of the bus (0.6-1.5 Hz) and below its unsprung modes (3-13 Hz, Tables 4.2, 4.4)
+UNSPRUNG_RESONANCE_HZ = 2.0
 FREQUENCIES = np.concatenate([np.arange(0.5, 1.95, 0.1), np.arange(2.0, 15.01, 0.5)])
 
 
@@ -174,16 +177,30 @@ def _linear_start(system: hv.VehicleSystem, source: excitation.Excitation, frequ
     return x * factor[:, None] + system.equilibrium
 
 
-def peak_frequency(rows: list[dict], body: str) -> float | None:
-    """Frequency [Hz] of the largest ``body`` ("sprung" or "unsprung") transmissibility among the
-    frequencies that succeeded, refined by a parabola through the largest value and its neighbours
-    (None if none succeeded)."""
+def peak_frequency(rows: list[dict], body: str, lowest: float | None = None) -> float | None:
+    """Frequency [Hz] of the resonance of ``body`` ("sprung" or "unsprung") among the frequencies that
+    succeeded, refined by a parabola through the largest value and its neighbours.
+
+    ``sprung``: the largest transmissibility. ``unsprung``: the unsprung mass' own resonance, as
+    Tables 4.2 and 4.4 read it (3-13 Hz, where the unsprung curve is not largest: it follows the body
+    at its modes): the largest local maximum at or above ``lowest`` (default
+    :data:`UNSPRUNG_RESONANCE_HZ`, above every body mode). None if no frequency succeeded or no local
+    maximum lies in the band.
+    """
+    if lowest is None:
+        lowest = UNSPRUNG_RESONANCE_HZ if body == "unsprung" else 0.0
     rows = [r for r in rows if r["success"]]
-    if not rows:
-        return None
     f = np.array([r["frequency_hz"] for r in rows])
     z = np.array([r[body] for r in rows])
-    i = int(np.argmax(z))
+    if lowest > 0:
+        peaks = [k for k in range(1, len(z) - 1) if z[k] > z[k - 1] and z[k] >= z[k + 1] and f[k] >= lowest]
+        if not peaks:
+            return None
+        i = max(peaks, key=lambda k: z[k])
+    elif rows:
+        i = int(np.argmax(z))
+    else:
+        return None
     if 0 < i < len(z) - 1:
         a, b, _ = np.polyfit(f[i - 1:i + 2], z[i - 1:i + 2], 2)
         if a < 0:

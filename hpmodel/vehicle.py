@@ -14,9 +14,19 @@ Assumptions the thesis leaves open (:class:`Assumptions`):
   side, Table 3.1; the anti-roll bar likewise acts ``N_u`` times the per-pair bar of Table 3.3).
   ``False`` applies one strut's force per side, as a per-pair reading of chapter 4 would.
 * ``gravity_roll_moment``: eq 2.5's ``m_s h_2 g theta_s`` term. ``False`` drops it.
+* ``roll_axis``: ``"cg"``, the thesis' bodies rolling about their own cg (section 2.3), or
+  ``"roll_centre"``, the sprung mass held laterally at a roll centre ``h_2`` below its cg
+  (``vehicle.roll_centre_height``) and ``h_r`` above the ground (``vehicle.roll_centre_ground_height``)
+  carried by the unsprung mass (cg ``h_u`` above the ground, ``vehicle.unsprung_cg_height``),
+  derived in ``derive/vehicle.py`` (generated ``vehicle_dynamics_roll_centre``).
 
-Both default to ``True``, the physically complete model (README, findings: which reading
-reproduces section 4.3.1).
+The first two default to ``True``, the physically complete model, the axis to the thesis' ``"cg"``
+(README, findings: which reading reproduces chapter 4).
+
+Lumping (Table 3.1's masses and inertias are the whole vehicle's): each side carries
+``vehicle.struts_per_side`` struts and ``vehicle.tyres_per_side`` tyres of Table 3.1's ``K_t, C_t``
+(default one under each strut, the reading Tables 4.2 and 4.4 support), and UC-RB one anti-roll bar
+of Table 3.3's per-pair stiffness per strut pair.
 
 Physical limits beyond the thesis (also :class:`Assumptions`, each on by default, off for the
 thesis' own set):
@@ -70,6 +80,8 @@ STATE_SCALE = (0.05, 0.05, 0.01, 0.01, 0.5, 0.5, 0.5, 0.5)
 #: states of the compressible strut pair and their scales [Pa, m, m/s]
 STRUT_STATES = ("P_1l", "P_1r", "P_2l", "P_2r", "P_3l", "P_3r", "y_l", "y_r", "yd_l", "yd_r")
 STRUT_SCALE = (1e6,) * 6 + (0.01, 0.01, 0.5, 0.5)
+#: roll axes of :class:`Assumptions` (``derive/vehicle.py``, ``ROLL_AXES``)
+ROLL_AXES = ("cg", "roll_centre")
 #: the simulation stops when a gas or oil volume falls below this fraction of its static value
 MIN_VOLUME_FRACTION = 0.05
 
@@ -86,6 +98,16 @@ class Assumptions:
     gravity_roll_moment: bool = True
     end_stops: bool = True
     tyre_lift_off: bool = True
+    roll_axis: str = "cg"
+
+    def __post_init__(self):
+        if self.roll_axis not in ROLL_AXES:
+            raise VehicleError(f"unknown roll axis {self.roll_axis!r}; valid: {', '.join(ROLL_AXES)}")
+
+
+#: the thesis' own assumption set, under which its values are reproduced: struts without stops, tyres
+#: that never leave the road (the readings of chapter 4 as the defaults)
+THESIS = Assumptions(end_stops=False, tyre_lift_off=False)
 
 
 def _side_count(params: Parameters, assumptions: Assumptions) -> float:
@@ -98,11 +120,17 @@ def vehicle_values(config: Configuration, params: Parameters, model: str,
     v = params.vehicle
     bar = statics.roll_bar_stiffness(params, model) if config.anti_roll_bar else 0.0
     return {"m_s": v.sprung_mass, "I_s": v.sprung_roll_inertia, "m_u": v.unsprung_mass,
-            "I_u": v.unsprung_roll_inertia, "K_t": v.tyre_stiffness, "C_t": v.tyre_damping,
-            "L_s": v.strut_half_track, "L_t": v.tyre_half_track, "h_2": v.roll_centre_height,
+            "I_u": v.unsprung_roll_inertia, "K_t": v.tyres_per_side * v.tyre_stiffness,
+            "C_t": v.tyres_per_side * v.tyre_damping, "L_s": v.strut_half_track, "L_t": v.tyre_half_track,
+            "h_2": v.roll_centre_height, "h_r": v.roll_centre_ground_height, "h_u": v.unsprung_cg_height,
             "K_e": _side_count(params, assumptions) * bar,
             "g": v.gravity if assumptions.gravity_roll_moment else 0.0,
             "W_t": static_tyre_load(params), "w_t": v.lift_off_width}
+
+
+def dynamics_name(assumptions: Assumptions) -> str:
+    """The generated vehicle function of the assumptions' roll axis."""
+    return "vehicle_dynamics" if assumptions.roll_axis == "cg" else f"vehicle_dynamics_{assumptions.roll_axis}"
 
 
 def static_tyre_load(params: Parameters) -> float:
@@ -222,7 +250,8 @@ class VehicleSystem:
         Z = ca.SX.sym("Z", len(self.algebraic))
         q, qd, S = X[:4], X[4:8], X[8:]
         vals = vehicle_values(self.config, self.params, self.model, self.assumptions)
-        vp = hm.vector("common", "vehicle_dynamics", "p", vals)
+        dynamics = dynamics_name(self.assumptions)
+        vp = hm.vector("common", dynamics, "p", vals)
         motion = hm.function("common", "suspension_motion")(
             q=q, qd=qd, p=hm.vector("common", "suspension_motion", "p", vals))
         x, v = motion["x"], motion["v"]
@@ -246,8 +275,8 @@ class VehicleSystem:
         stops = hm.function("common", "end_stops")(x=x, v=v, p=hm.vector("common", "end_stops", "p", self._values))
         stop = stops["F"] if self.assumptions.end_stops else ca.DM.zeros(2)
         side_force = count * (force + stop)
-        dyn = hm.function("common", "vehicle_dynamics")(q=q, qd=qd, road=exc["road"], F=side_force, F_t=tyre,
-                                                         a_y=exc["a_y"], p=vp)
+        dyn = hm.function("common", dynamics)(q=q, qd=qd, road=exc["road"], F=side_force, F_t=tyre,
+                                              a_y=exc["a_y"], p=vp)
         rows = {c.replace("_", "dd_", 1): dyn["qdd"][i] for i, c in enumerate(COORDINATES)}
         for i, side in enumerate("lr"):
             rows.update({f"x_{side}": x[i], f"v_{side}": v[i], f"F_{side}": side_force[i],

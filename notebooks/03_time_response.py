@@ -23,18 +23,17 @@
 import matplotlib.pyplot as plt
 import numpy as np
 
-from hpmodel import configs, excitation, simulation, valves, vehicle
+from hpmodel import chapter4, configs, identification, reproduce, simulation, valves, vehicle
 from hpmodel.params import Parameters
 
 p = Parameters()
 MODELS = ("published", "derived")
-EXCITATIONS = {"lateral": excitation.LateralStep(), "in": excitation.RoadPulse("in"),
-               "out": excitation.RoadPulse("out")}
+EXCITATIONS = chapter4.EXCITATIONS
 
 
 def run(name, model, kind, valve=None, assumptions=vehicle.Assumptions()):
     system = vehicle.VehicleSystem(configs.get(name), p, model, valve, assumptions)
-    return simulation.simulate(system, EXCITATIONS[kind], 5.0, output_step=0.005)
+    return simulation.simulate(system, EXCITATIONS[kind], chapter4.DURATION, output_step=chapter4.STEP)
 
 
 VALVES = {"no": None, "damping": valves.DampingValve(), "interconnection": valves.InterconnectionValve()}
@@ -65,25 +64,47 @@ for number, (kind, key, label) in FIGURES.items():
     plt.show()
 
 # %% [markdown]
-# ## Section 4.3.1: which reading of chapter 4 reproduces the stated roll peaks and frequencies?
+# ## Chapter 4's readings: which one reproduces section 4.3?
 #
-# The thesis does not say whether its vehicle applies the force of one strut or of the
-# `N_u = 2` struts of each side, nor whether it kept eq 2.5's gravity term. The linearised roll
-# frequency and the peak roll under the 3 m/s^2 step, for each reading (derived model):
+# The thesis leaves open whether the side force is one strut's or the `N_u = 2` struts', whether eq
+# 2.5's gravity term is kept, how many tyres a side stands on, and about which axis the body rolls
+# (`hpmodel.reproduce.READINGS`). Section 4.3.1 (peak roll, the roll frequency at rest, about the
+# rolled body and from the response) and section 4.3.2's out-of-phase bump under each reading, counted
+# as the report counts them (published model within 10 %):
 
 # %%
-rows = []
-for count in (True, False):
-    for gravity in (True, False):
-        a = vehicle.Assumptions(count, gravity)
-        for name, (peak, freq) in {"UC": (0.06, 0.63), "UC-RB": (0.05, 0.68)}.items():
-            r = run(name, "derived", "lateral", assumptions=a)
-            f = vehicle.VehicleSystem(configs.get(name), p, "derived", assumptions=a).roll_frequency()
-            rows.append((name, count, gravity, peak, np.max(np.abs(r["theta_s"])) if r.success else None, freq, f))
-print("config  N_u?  gravity  thesis peak  ours   thesis Hz  ours")
-for row in rows:
-    print(f"{row[0]:6s}  {row[1]!s:5s} {row[2]!s:7s}  {row[3]:.3f}        {row[4] if row[4] is None else round(row[4], 3)}"
-          f"   {row[5]:.2f}       {row[6]:.2f}")
+read = reproduce.readings(p)
+for reading, checks in read.items():
+    print(f"{reading:38s} {sum(c.ok for c in checks):2d} of {len(checks)}")
+
+# %% [markdown]
+# ## The arm of eq 2.5, identified from chapter 4 (`hpmodel identify --table 4`)
+#
+# Ipopt least squares through the simulations (central-difference sensitivities, Gauss-Newton
+# Hessian) of the arm `h_2` to the 15 time-domain values of section 4.3; with the rise of the step
+# and the UC-RB bar as well, neither is identified (standard errors above half the estimate). The
+# stored estimate and our values at it (derived model):
+
+# %%
+ours = identification.chapter4_values(p, identification.CHAPTER_4_IDENTIFIED)
+print(identification.CHAPTER_4_IDENTIFIED)
+for label, value in ours.items():
+    target = identification.CHAPTER_4_VALUES[label][3]
+    print(f"{label:48s} thesis {target:7.3f}  ours {value:7.3f}  {'within 10 %' if abs(value / target - 1) <= 0.1 else ''}")
+
+# %% [markdown]
+# ## The roll-centre axis (derived in `derive/vehicle.py`)
+#
+# The sprung mass held laterally at its roll centre `h_2` below its cg, carried by the unsprung mass:
+# the inertia about the roll centre, its coupling with the unsprung roll, and the lateral load transfer
+# through the roll centre. Modes of UC and IC-I on both axes (thesis set):
+
+# %%
+for name in ("UC", "IC-I"):
+    for axis in vehicle.ROLL_AXES:
+        system = vehicle.VehicleSystem(configs.get(name), p, "derived",
+                                       assumptions=vehicle.Assumptions(end_stops=False, tyre_lift_off=False, roll_axis=axis))
+        print(name, axis, [(m["coordinate"], round(m["frequency_hz"], 2)) for m in system.linearise()["modes"]])
 
 # %% [markdown]
 # ## Linearisation: modes of IC-I at static equilibrium (AD Jacobian)
@@ -122,27 +143,3 @@ fig, ax = plt.subplots(figsize=(6, 3.5))
 ax.plot(areas * 1e6, swept.peak("theta_s"), "o-")
 ax.set(xlabel="effective orifice area [mm^2]", ylabel="peak sprung roll [rad]", title="IC-I, out-of-phase bump")
 plt.show()
-
-# %% [markdown]
-# ## Section 4.3.1's roll frequencies read as the thesis read them
-#
-# At rest (linearised), about the body rolled by the 3 m/s^2 step (`static_state`, `linearise(at=...)`)
-# and from the step response's own zero crossings (`simulation.dominant_frequency`), for each reading
-# of chapter 4. The thesis gives 0.63 Hz (UC) and 0.68 Hz (UC-RB).
-
-# %%
-step = EXCITATIONS["lateral"]
-for name in ("UC", "UC-RB"):
-    for count, gravity in ((True, True), (True, False), (False, True), (False, False)):
-        a = vehicle.Assumptions(count, gravity, end_stops=False, tyre_lift_off=False)
-        system = vehicle.VehicleSystem(configs.get(name), p, "derived", assumptions=a)
-        try:        # with the gravity term a soft UC has no rolled equilibrium inside the gas range
-            rolled = system.roll_frequency(tuple(system.static_state(lateral=step.magnitude)),
-                                           (0, 0, 0, 0, step.magnitude))
-        except (ValueError, RuntimeError):
-            rolled = None
-        r = simulation.simulate(system, step, 8.0)
-        response = simulation.dominant_frequency(r.time, r["theta_s"]) if r.success else None
-        text = lambda f: "-" if f is None else f"{f:.3f} Hz"  # noqa: E731
-        print(f"{name:6} N_u {'2' if count else '1'} gravity {'on ' if gravity else 'off'}: rest "
-              f"{text(system.roll_frequency())}, rolled body {text(rolled)}, response {text(response)}")

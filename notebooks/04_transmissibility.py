@@ -50,7 +50,9 @@ for mode, number in (("vertical", "4.10"), ("roll", "4.13")):
 
 # %% [markdown]
 # Frequencies of the peaks (Tables 4.1-4.4 give 1.2 / 1.0 Hz sprung and 4.5 / 4.2 Hz unsprung in
-# the vertical mode, 0.63-0.92 Hz sprung and 3.1-5.6 Hz unsprung in roll):
+# the vertical mode, 0.63-0.92 Hz sprung and 3.1-5.6 Hz unsprung in roll). The unsprung value is the
+# unsprung mass' own resonance as the tables read it: the largest local peak above 2 Hz
+# (`tr.UNSPRUNG_RESONANCE_HZ`), above the body modes where the unsprung curve follows the body:
 
 # %%
 {key: tuple(None if f is None else round(f, 2) for f in (tr.peak_frequency(rows, "sprung"),
@@ -73,3 +75,20 @@ ax.set(xlabel="frequency [Hz]", ylabel="vertical transmissibility X_s/X_e [-]", 
 ax.grid(alpha=0.3)
 ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
 plt.show()
+
+# %% [markdown]
+# ## Lumping: how many tyres stand under each side?
+#
+# Table 3.1's masses are the whole bus', its `N_u = 2` struts per side lumped; its `K_t` is one tyre's.
+# With one tyre per side the unsprung resonances come out below the tables' (a locked suspension on
+# the tyres: 3.0 Hz in bounce); with one tyre under each strut (`vehicle.tyres_per_side = 2`, the
+# default) they meet Tables 4.2 and 4.4 (README, findings). The locked-suspension closed form
+# `sqrt(2 N_t K_t / (m_s + m_u)) / 2 pi` and the linearised modes for each lumping:
+
+# %%
+for tyres in (1, 2):
+    q = p.replace({"vehicle.tyres_per_side": tyres})
+    locked = np.sqrt(2 * tyres * q.vehicle.tyre_stiffness / (q.vehicle.sprung_mass + q.vehicle.unsprung_mass)) / (2 * np.pi)
+    modes = vehicle.VehicleSystem(configs.get("IC-I"), q, "derived").linearise()["modes"]
+    print(f"{tyres} tyre(s) per side: locked bounce {locked:.2f} Hz; IC-I modes",
+          [(m["coordinate"], round(m["frequency_hz"], 2)) for m in modes])

@@ -137,17 +137,17 @@ fig.tight_layout()
 plt.show()
 
 # %% [markdown]
-# ## A lateral step of 8 m/s^2: the right tyre leaves the road and the bus rolls over
+# ## A lateral step of 9 m/s^2: the right tyres leave the road and the bus rolls over
 
 # %%
-r = simulation.simulate(vehicle.VehicleSystem(configs.get("UC"), p, "derived"), excitation.LateralStep(magnitude=8.0), 3.0)
+r = simulation.simulate(vehicle.VehicleSystem(configs.get("UC"), p, "derived"), excitation.LateralStep(magnitude=9.0), 3.0)
 print(r.message)
 print(r.validity["warnings"])
 fig, ax = plt.subplots(figsize=(6, 4))
 ax.plot(r.time, r["tyre_load_l"] / 1e3, label="left tyre")
 ax.plot(r.time, r["tyre_load_r"] / 1e3, label="right tyre")
 ax.plot(r.time, r["tyre_load_linear_r"] / 1e3, ":", label="right tyre, if it could pull")
-ax.set(xlabel="time [s]", ylabel="tyre load [kN]", title="UC, 8 m/s^2 lateral step (derived)")
+ax.set(xlabel="time [s]", ylabel="tyre load [kN]", title="UC, 9 m/s^2 lateral step (derived)")
 ax.grid(True, alpha=0.3)
 ax.legend(fontsize=7)
 plt.show()

@@ -91,14 +91,24 @@ def test_reproduce_writes_tables_figures_and_report(capsys, tmp_path):
     # chapter 4's values are not met by any reading of its vehicle (README, findings); the published
     # IC-IIa cannot be integrated, so its cells are null
     valve_groups = ("Table 3.6", "Sections 3.4.2 and 3.5 text (valve)")
-    time_groups = ("Section 4.3.1 (lateral step)", "Section 4.3.2 (bumps)", "Chapter 4 readings (N_u, gravity term)",
-                   "Section 4.5 (transmissibility)")
+    time_groups = ("Section 4.3.1 (lateral step)", "Section 4.3.2 (bumps)", "Section 4.5 (transmissibility)")
     assert sum(len(m) for g, m in misses.items() if g not in valve_groups + time_groups) == 2
     peaks = {c["item"]: c for c in summary["checks"]["Section 4.3.1 (lateral step)"]}
     assert peaks["peak sprung roll, IC-IIa"]["published"] is None and peaks["peak sprung roll, IC-IIa"]["derived"] > 0
     # Table 4.1 (section 4.5): UC's sprung resonance near 1.2 Hz is met in both models
     table = {c["item"]: c for c in summary["checks"]["Section 4.5 (transmissibility)"]}
     assert table["vertical sprung peak frequency, UC, no valves"]["reproduced"]
+    # Tables 4.2 and 4.4 (the unsprung resonances, 4.2 and 3.1 Hz for IC-I) are met with one tyre under each
+    # strut (vehicle.tyres_per_side = 2, README findings)
+    for item, value in (("vertical unsprung peak frequency, IC-I, no valves", 4.2),
+                        ("roll unsprung peak frequency, IC-I, no valves", 3.1)):
+        assert table[item]["thesis"] == value and abs(table[item]["derived"] - value) <= 0.1 * value
+    # chapter 4's readings, each counted over the same 25 values of section 4.3 (not in the headline count)
+    from hpmodel import reproduce
+    assert list(summary["readings"]) == list(reproduce.READINGS)
+    assert all(r["total"] == 25 and 0 <= r["reproduced"] <= 25 for r in summary["readings"].values())
+    assert "## Chapter 4 readings" in (tmp_path / "report.md").read_text()
+    assert (tmp_path / "chapter_4_readings.csv").stat().st_size > 0
     # strict JSON: a value our model never reaches is null, not NaN
     json.loads((tmp_path / "summary.json").read_text(), parse_constant=lambda c: pytest.fail(f"{c} in summary"))
     report = (tmp_path / "report.md").read_text()

@@ -129,7 +129,8 @@ def test_errata_verdicts_by_the_numeric_zero_test():
     # parameter; the two entries the symbolic simplification got wrong are right now
     from generated.errata import REPORT
     entries = {(e["equation"], e["configs"]): e for e in REPORT["entries"]}
-    assert REPORT["summary"] == {"compared": 61, "agree": 22, "differ": 39}
+    # 61 comparisons of session 4 and the two roll-centre-axis entries of eqs 2.2 and 2.4 (issue 11)
+    assert REPORT["summary"] == {"compared": 63, "agree": 22, "differ": 41}
     # eqs 2.26/2.27 carry the constant P_a A_e per strut (N_u struts): exactly that, gone as P_a -> 0
     for eq in ("2.26", "2.27"):
         e = entries[(eq, "IC-I, IC-II")]

@@ -228,8 +228,8 @@ def test_aerated_compressible_struts_agree_with_the_incompressible_where_nothing
 def test_floors_hold_under_extreme_inputs(name):
     # 0.3 m bumps and an 8 m/s^2 step: no chamber at or below the vapour pressure, no gas volume
     # at zero; a run ends only where the vehicle rolls past the small-angle range (an out-of-phase
-    # 0.3 m bump rolls the axle itself by 0.6 / 2.06 = 0.29 rad; at 8 m/s^2 a tyre lifts and the bus
-    # rolls over), never in a NaN or an emptied chamber
+    # 0.3 m bump rolls the axle itself by 0.6 / 2.06 = 0.29 rad; at 8 m/s^2 the UC's tyres lift), never
+    # in a NaN or an emptied chamber
     for exc in (excitation.RoadPulse("in", height=0.3), excitation.RoadPulse("out", height=0.3),
                 excitation.LateralStep(magnitude=8.0)):
         r = simulation.simulate(physical(name), exc, 3.0)

@@ -21,6 +21,9 @@ P = Parameters()
 CONFIGS = list(configs.PRESETS)
 #: Table 3.1
 M_S, I_S, M_U, I_U, K_TYRE, L_TYRE, H_2, G = 17748.0, 32000.0, 2500.0, 3050.0, 3574800.0, 1.03, 1.179, 9.81
+#: tyres per side: one under each of Table 3.1's N_u = 2 struts (vehicle.tyres_per_side, the lumping
+#: Tables 4.2 and 4.4 support; tests/test_chapter4.py varies it)
+N_T = 2
 #: Table 3.3, per strut (vertical rate) and per strut pair (roll stiffness)
 K_VERTICAL, K_ROLL = {"UC": 406.7e3}, {"UC": 520.6e3, "UC-RB": 851.8e3}
 
@@ -54,7 +57,7 @@ def test_derived_vehicle_equations_are_newton_euler():
 
 def test_printed_eqs_2_3_and_2_4_break_the_symmetry_the_errata_records():
     from hpmodel import errata
-    entries = {e["equation"]: e for e in errata.report()["entries"]}
+    entries = {e["equation"]: e for e in errata.report()["entries"] if e["configs"] == "vehicle"}
     assert [entries[k]["verdict"] for k in ("2.1", "2.2", "2.3", "2.4", "2.5")] == \
         ["agrees", "agrees", "differs", "differs", "agrees"]
     assert entries["2.3"]["evidence"]["limits"]["unsprung roll only"]["vanishes"] is False
@@ -65,16 +68,16 @@ def test_printed_eqs_2_3_and_2_4_break_the_symmetry_the_errata_records():
 @pytest.mark.parametrize("name", ["UC", "UC-RB"])
 @pytest.mark.parametrize("count,gravity", [(True, True), (True, False), (False, False)])
 def test_linearised_roll_frequency_matches_the_two_mass_closed_form(name, count, gravity):
-    # sprung roll on N_u (or 1) times Table 3.3's pair stiffness, on the tyres' 2 K_t L_t^2 (Table 3.1)
+    # sprung roll on N_u (or 1) times Table 3.3's pair stiffness, on the tyres' 2 N_t K_t L_t^2 (Table 3.1)
     n = 2 if count else 1
-    f = two_mass_frequencies(I_S, I_U, n * K_ROLL[name], 2 * K_TYRE * L_TYRE**2, M_S * G * H_2 if gravity else 0)
+    f = two_mass_frequencies(I_S, I_U, n * K_ROLL[name], 2 * N_T * K_TYRE * L_TYRE**2, M_S * G * H_2 if gravity else 0)
     ours = system(name, count_struts=count, gravity_roll_moment=gravity).roll_frequency()
     assert ours == pytest.approx(f[0], rel=5e-3)
 
 
 def test_linearised_bounce_frequency_matches_the_two_mass_closed_form():
-    # sprung bounce on 2 N_u struts of Table 3.3's vertical rate, on two tyres (Table 3.1)
-    f = two_mass_frequencies(M_S, M_U, 4 * K_VERTICAL["UC"], 2 * K_TYRE)
+    # sprung bounce on 2 N_u struts of Table 3.3's vertical rate, on 2 N_t tyres (Table 3.1)
+    f = two_mass_frequencies(M_S, M_U, 4 * K_VERTICAL["UC"], 2 * N_T * K_TYRE)
     modes = system("UC").linearise()["modes"]
     bounce = max(modes, key=lambda m: m["participation"]["x_s"])
     assert bounce["frequency_hz"] == pytest.approx(f[0], rel=5e-3)
@@ -201,7 +204,7 @@ def test_static_roll_under_lateral_acceleration_matches_the_closed_form(gravity)
     # theta_s = m_s h_2 a_y / (k - m_s g h_2), k: 2 x Table 3.3's pair stiffness in series with the tyres
     lin = system("UC-RB", gravity_roll_moment=gravity).linearise()
     x_static = -np.linalg.solve(lin["A"], lin["B"] @ np.array([0, 0, 0, 0, 1.0]))
-    k = 1 / (1 / (2 * K_ROLL["UC-RB"]) + 1 / (2 * K_TYRE * L_TYRE**2))
+    k = 1 / (1 / (2 * K_ROLL["UC-RB"]) + 1 / (2 * N_T * K_TYRE * L_TYRE**2))
     assert x_static[1] == pytest.approx(M_S * H_2 / (k - (M_S * G * H_2 if gravity else 0)), rel=5e-3)
 
 
@@ -246,7 +249,7 @@ def test_csv_input_drives_the_vehicle(tmp_path):
 
 
 def test_a_stroke_that_collapses_the_gas_volume_is_an_error_not_nan():
-    stiff = P.replace({"vehicle.tyre_stiffness": 1e9})
+    stiff = P.replace({"vehicle.tyre_stiffness": 1e9, "vehicle.tyres_per_side": 1})
     r = simulation.simulate(system("UC", params=stiff), excitation.RoadPulse("in", height=1.0, frequency=20.0), 1.0)
     assert not r.success
     assert "gas volume of the left strut fell to" in r.message and "valid: volumes above 5% of static" in r.message
@@ -278,9 +281,11 @@ def test_a_fully_open_interconnection_valve_equals_no_valve(name):
 def test_a_closing_interconnection_valve_dissipates_and_keeps_the_symmetry(name):
     bump = excitation.RoadPulse("out", start=0.1)
     plain, shut = run(name, bump, 3.0), run(name, bump, 3.0, valve=EARLY)
-    # the derived FDL is dissipative: a valve that closes early damps the roll
-    late = plain.time > 1.5
-    assert np.max(np.abs(shut["theta_s"][late])) < np.max(np.abs(plain["theta_s"][late]))
+    # the valve acts (the pipes close) and, the derived valve-and-pipe drop being dissipative, the
+    # energy never grows once the road is still; whether it damps the roll better than the open pipe
+    # depends on the vehicle (with one tyre per side it did, with two it does not: the closed pipes
+    # stiffen the struts)
+    assert np.max(np.abs(shut["theta_s"] - plain["theta_s"])) > 0.05 * np.max(np.abs(plain["theta_s"]))
     after = shut.time > bump.start + bump.duration
     assert np.all(np.diff(shut["energy"][after]) <= 1e-9 * np.max(shut["energy"]))
     in_phase = run(name, excitation.RoadPulse("in"), 2.0, valve=EARLY)
