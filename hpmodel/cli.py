@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hpmodel import (configs, console, damping, errata, excitation, fitting, identification, params as hp,
+from hpmodel import (configs, console, damping, errata, excitation, fitting, identification, metrics, params as hp,
                      reproduce as rp, simulation, statics, thesis, transmissibility, validity, valves, vehicle)
 from hpmodel.model import MODELS
 
@@ -345,6 +345,40 @@ def _identify_chapter4(args) -> object:
     return rows
 
 
+def cmd_road(args) -> object:
+    """``hpmodel road``: two ISO 8608 tracks at a speed, as the CSV ``--excitation csv:FILE`` reads, and
+    the realised PSD and coherence against the class."""
+    track = 2 * _parameters(args).vehicle.tyre_half_track
+    road = excitation.random_road(args.road_class, args.speed, args.duration, args.seed, track)
+    length = args.speed * args.duration
+    x, left, right = excitation.road_profile(args.road_class, max(length, excitation.CHECK_SEGMENT), args.seed, track)
+    check = {"speed_m_per_s": args.speed, "duration_s": args.duration, "seed": args.seed, "track_m": track,
+             "samples": len(road.time), **excitation.road_check(args.road_class, x, left, right, track)}
+    if args.out:
+        def write(fh):
+            fh.write("t,x_ol,x_or\n")
+            for row in zip(road.time, road.x_ol, road.x_or):
+                fh.write(",".join(f"{v:.9g}" for v in row) + "\n")
+        _save(args, args.out, write)
+        check["out"] = args.out
+    if args.plot:
+        _plot(args, road.label, road.time, {"road profile [m]": {"left track": road.x_ol, "right track": road.x_or}},
+              "time [s]")
+    if args.json:
+        return check
+    rows = [{"track": k, "g_d_n0_m3": v["g_d_n0_m3"], "class_g_d_n0_m3": check["g_d_n0_class_m3"],
+             "waviness": v["waviness"], "class_waviness": 2.0} for k, v in check["tracks"].items()]
+    return rows + [{"track": f"coherence at {c['n_cycles_per_m']} cycles/m", "g_d_n0_m3": c["realised"],
+                    "class_g_d_n0_m3": c["model"], "waviness": "", "class_waviness": ""} for c in check["coherence"]]
+
+
+def cmd_weighting(args) -> object:
+    """``hpmodel weighting``: the gain of an ISO 2631-1 weighting at the given frequencies."""
+    f = damping.parse_velocities(args.frequencies, "frequencies")
+    return [{"weighting": args.weighting, "frequency_hz": float(fi), "gain": float(g)}
+            for fi, g in zip(f, metrics.gain(args.weighting, f))]
+
+
 def cmd_errata(args) -> object:
     return errata.report() if args.json else errata.rows()
 
@@ -411,15 +445,22 @@ def _response_table(responses: dict) -> list[dict]:
 def cmd_simulate(args) -> object:
     p = _parameters(args)
     config = configs.get(args.config)
+    source = excitation.get(args.excitation, args.amplitude, args.frequency, args.phase, args.speed, args.seed,
+                            args.duration, 2 * p.vehicle.tyre_half_track)
+    # the ISO 2631-1 filters ride along on roads (and on request): they cost a few linear states
+    ride = args.ride_metrics or args.excitation.startswith("iso8608:")
     system = vehicle.VehicleSystem(config, p, args.model, _valve(args), _assumptions(args),
-                                   compressible=args.compressible)
-    source = excitation.get(args.excitation, args.amplitude, args.frequency, args.phase)
+                                   compressible=args.compressible, ride_filters=ride and not args.sweep)
     if args.sweep:
         if args.out or args.plot:
             raise UsageError("--out and --plot go with a single run, not with --sweep")
         return _sweep(args, system, source)
     result = simulation.simulate(system, source, args.duration, args.output_step)
     summary = result.summary()
+    if result.success:
+        summary["metrics"] = metrics.of_run(result.dense_time, result.dense_series, p)
+        if isinstance(source, excitation.LateralStep) and not system.compressible:
+            summary["metrics"]["roll_gradient_rad_per_m_per_s2"] = system.roll_gradient()
     _warn("simulate", summary.get("validity", {}))       # also what a failed run reached before it stopped
     if args.out and len(result.time):
         out = args.out if result.success else _partial(args.out)
@@ -603,6 +644,10 @@ def parser() -> argparse.ArgumentParser:
     t.add_argument("--amplitude", type=float, help="step magnitude [m/s^2], bump height or harmonic amplitude [m]")
     t.add_argument("--frequency", type=float, help="bump gamma or harmonic frequency [Hz]")
     t.add_argument("--phase", choices=excitation.PHASES, help="harmonic input in or out of phase (default in)")
+    t.add_argument("--speed", type=float, help="iso8608:CLASS: vehicle speed [m/s] (default 25)")
+    t.add_argument("--seed", type=int, help="iso8608:CLASS: seed of the road's random phases (default 1)")
+    t.add_argument("--ride-metrics", action="store_true",
+                   help="append the ISO 2631-1 Wk and We filters for any excitation (on for iso8608 roads)")
     t.add_argument("--one-strut-per-side", action="store_true",
                    help="apply one strut's force per side instead of N_u struts'")
     t.add_argument("--no-gravity-roll", action="store_true", help="drop eq 2.5's m_s h_2 g theta_s term")
@@ -626,6 +671,22 @@ def parser() -> argparse.ArgumentParser:
                         "the nonlinear steady state")
     x.set_defaults(run=cmd_transmissibility)
 
+    rd = sub.add_parser("road", parents=[common], help="two ISO 8608 random road tracks as a CSV excitation")
+    rd.add_argument("--class", dest="road_class", required=True, choices=tuple(excitation.ROAD_CLASSES),
+                    help="ISO 8608 road class (A smoothest ... H)")
+    rd.add_argument("--speed", type=float, default=25.0, help="vehicle speed [m/s]")
+    rd.add_argument("--duration", type=float, default=60.0, help="driven time [s]")
+    rd.add_argument("--seed", type=int, default=1, help="seed of the random phases (same seed, same road)")
+    rd.add_argument("--out", help="write t, x_ol, x_or to this CSV (read by simulate --excitation csv:FILE)")
+    rd.add_argument("--plot", help="write a PNG of both tracks")
+    rd.set_defaults(run=cmd_road)
+
+    w = sub.add_parser("weighting", parents=[common], help="gain of an ISO 2631-1 frequency weighting")
+    w.add_argument("weighting", choices=tuple(metrics.WEIGHTINGS), help="Wk vertical, Wd horizontal, We rotational")
+    w.add_argument("--frequencies", default="0.5,1,2,4,8,16,31.5,63", metavar="F1,F2,...|START:STOP:N",
+                   help="frequencies [Hz]")
+    w.set_defaults(run=cmd_weighting)
+
     e = sub.add_parser("errata", parents=[common], help="printed equations against the derivation")
     e.set_defaults(run=cmd_errata)
 
@@ -636,7 +697,8 @@ def parser() -> argparse.ArgumentParser:
     r = sub.add_parser("reproduce", parents=[common], help="every reproduced table and figure")
     r.add_argument("--out", default="reproduction", help="output folder (default: reproduction)")
     r.add_argument("--only", choices=rp.SECTIONS, help="one section: chapter3 (Tables 3.3-3.6, Figs 3.2-3.15), "
-                   "chapter4 (Figs 4.3-4.9), transmissibility (Figs 4.10-4.15), limits (quasi-static physical limits)")
+                   "chapter4 (Figs 4.3-4.9), transmissibility (Figs 4.10-4.15), limits (quasi-static physical limits), "
+                   "ride (beyond the thesis: each configuration on an ISO 8608 road and in a sine with dwell)")
     r.set_defaults(run=cmd_reproduce)
     return top
 

@@ -16,6 +16,17 @@ Choices where the thesis is silent (README, "Defaults"):
   time of the sprung acceleration's negative peak that section 4.3.2 reports "near 0.87 s".
 * out of phase: the right tyre meets the mirror image (a dip) while the left one meets the
   bump, ``x_or = -x_ol``.
+
+Random roads (beyond the thesis, :func:`road_profile`, :func:`random_road`): ISO 8608 displacement PSD
+``G_d(n) = G_d(n_0) (n / n_0)^-2``, ``n_0 = 0.1`` cycles/m, with the geometric mean of each class
+(:data:`ROAD_CLASSES`), synthesised as a sum of sinusoids with random phases on the discrete Fourier grid
+of the road's length (amplitude ``sqrt(2 G_d(n_k) dn)`` at every ``n_k`` in ISO 8608's band 0.011-2.83
+cycles/m; one inverse FFT), seeded. The two tracks share each sinusoid's phase in the proportion
+``gamma(n)`` and take an independent one for the rest, so that their magnitude-squared coherence is
+``gamma^2(n) = [1 + (2 pi n b / Omega_p)^2]^-p`` (``b`` the tyre track; the presets ``(Omega_p, p)`` per
+class of Project Chrono's random terrain, :data:`ROAD_COHERENCE`; ISO 8608 defines none). At a speed
+``v`` the profile is sampled in time and interpolated inside the integrator (:class:`TimeSeries`),
+faded in over its first :data:`ROAD_FADE` seconds so that the vehicle starts on a level road.
 """
 from __future__ import annotations
 
@@ -28,7 +39,20 @@ import casadi as ca
 import numpy as np
 
 PHASES = ("in", "out")
-NAMES = ("lateral-step", "bump-in-phase", "bump-out-of-phase", "harmonic", "csv:FILE")
+NAMES = ("lateral-step", "sine-with-dwell", "bump-in-phase", "bump-out-of-phase", "harmonic", "iso8608:CLASS",
+         "csv:FILE")
+#: ISO 8608 road classes: G_d(n_0) [m^3], the geometric mean of each class, 16 * 4^k 1e-6 m^3
+ROAD_CLASSES = {c: 16e-6 * 4**k for k, c in enumerate("ABCDEFGH")}
+#: ISO 8608's reference spatial frequency [cycles/m] and the band of its classification [cycles/m]
+ROAD_N0, ROAD_BAND = 0.1, (0.011, 2.83)
+#: spatial sample interval of a synthesised road [m]: 7 samples in the shortest wave of the band
+ROAD_SPACING = 0.05
+#: left/right coherence presets (Omega_p [rad/m], p) per class (Project Chrono's random terrain; F-H, for
+#: which none is given, take E's)
+ROAD_COHERENCE = {"A": (8.5, 3.5), "B": (5.3, 2.2), "C": (3.0, 1.3), "D": (1.6, 0.8),
+                  **{c: (0.8, 0.5) for c in "EFGH"}}
+#: fade-in of a random road in time [s]
+ROAD_FADE = 1.0
 
 
 class ExcitationError(ValueError):
@@ -117,6 +141,48 @@ class LateralStep(Excitation):
     @property
     def label(self) -> str:
         return f"lateral step {self.magnitude:g} m/s^2"
+
+
+@dataclass(frozen=True)
+class SineWithDwell(Excitation):
+    """Sine-with-dwell lateral acceleration (beyond the thesis; the steering profile of FMVSS 126 carried
+    over to the lateral acceleration of the roll plane): from ``start`` one sine of ``frequency`` and
+    ``magnitude`` [m/s^2], held at its second (negative) peak for ``dwell`` [s] before it completes,
+    ``a_y = A sin(2 pi f (t - t_0))`` up to ``t_0 + 3 / (4 f)``, ``-A`` for the dwell, then
+    ``A sin(2 pi f (t - t_0 - dwell))`` until ``t_0 + dwell + 1 / f``, zero otherwise: continuous with a
+    continuous rate (the dwell starts and ends where the sine is flat). Defaults: 3 m/s^2 (section
+    4.2's step), 0.7 Hz and 0.5 s (FMVSS 126's dwell), from 0.5 s.
+    """
+
+    magnitude: float = 3.0
+    frequency: float = 0.7
+    dwell: float = 0.5
+    start: float = 0.5
+
+    def __post_init__(self):
+        _positive("sine-with-dwell magnitude [m/s^2]", self.magnitude, 20.0)
+        _positive("sine-with-dwell frequency [Hz]", self.frequency, 10.0)
+        _positive("sine-with-dwell dwell [s]", self.dwell, 100.0)
+        if not (math.isfinite(self.start) and self.start >= 0):
+            raise ExcitationError(f"sine-with-dwell start = {self.start!r} s is out of range: valid range is [0, inf)")
+
+    def lateral(self, t):
+        w, t0 = 2 * math.pi * self.frequency, self.start
+        hold = t0 + 0.75 / self.frequency
+        resume = hold + self.dwell
+        end = t0 + self.dwell + 1.0 / self.frequency
+        first = self.magnitude * ca.sin(w * (t - t0))
+        last = self.magnitude * ca.sin(w * (t - t0 - self.dwell))
+        return ca.if_else(t < t0, 0.0, ca.if_else(t < hold, first, ca.if_else(t < resume, -self.magnitude,
+                                                                                 ca.if_else(t < end, last, 0.0))))
+
+    @property
+    def shortest_feature(self) -> float:
+        return 0.25 / self.frequency
+
+    @property
+    def label(self) -> str:
+        return f"sine with dwell {self.magnitude:g} m/s^2, {self.frequency:g} Hz, {self.dwell:g} s dwell"
 
 
 @dataclass(frozen=True)
@@ -221,7 +287,9 @@ class SweptHarmonic(Harmonic):
 
 @dataclass(frozen=True)
 class TimeSeries(Excitation):
-    """A measured or designed input: samples interpolated linearly.
+    """A measured or designed input: samples interpolated linearly (or, with ``interpolation =
+    "bspline"``, by the cubic spline through them: a smooth input such as a random road then has no
+    kink at every sample for the integrator to stop at).
 
     ``time`` must increase strictly; ``x_ol``, ``x_or`` [m] and ``a_y`` [m/s^2] hold one
     value per sample. Road rates are the slopes of the interpolation. Outside the table's span
@@ -234,6 +302,7 @@ class TimeSeries(Excitation):
     x_or: tuple
     a_y: tuple
     source: str = "time series"
+    interpolation: str = "linear"
 
     def __post_init__(self):
         t = np.asarray(self.time, float)
@@ -246,22 +315,23 @@ class TimeSeries(Excitation):
             if not np.all(np.isfinite(values)):
                 bad = int(np.flatnonzero(~np.isfinite(values))[0])
                 raise ExcitationError(f"{self.source}: column {name} is not finite at sample {bad}")
+        if self.interpolation not in ("linear", "bspline"):
+            raise ExcitationError(f"{self.source}: unknown interpolation {self.interpolation!r}; valid: linear, bspline")
         if np.any(np.diff(t) <= 0):
             bad = int(np.flatnonzero(np.diff(t) <= 0)[0]) + 1
             raise ExcitationError(f"{self.source}: time must increase strictly (sample {bad}: {t[bad]} s)")
 
     def _interp(self, t, values):
-        held = ca.fmin(ca.fmax(t, self.time[0]), self.time[-1])       # no extrapolation outside the span
-        return ca.pw_lin(held, ca.DM(self.time), ca.DM(values))
-
-    def _slope(self, t, values):
-        tt, vv = np.asarray(self.time, float), np.asarray(values, float)
-        slopes = np.diff(vv) / np.diff(tt)
-        return ca.pw_const(t, ca.DM(tt), ca.DM(np.concatenate([[0.0], slopes, [0.0]])))
+        """Interpolation of ``values`` at ``t`` held inside the span (no extrapolation), by a CasADi
+        interpolant (a binary search per evaluation, whatever the number of samples)."""
+        held = ca.fmin(ca.fmax(t, self.time[0]), self.time[-1])
+        return ca.interpolant("samples", self.interpolation, [np.asarray(self.time, float)],
+                              np.asarray(values, float))(held)
 
     def road(self, t):
-        return (self._interp(t, self.x_ol), self._interp(t, self.x_or),
-                self._slope(t, self.x_ol), self._slope(t, self.x_or))
+        left, right = self._interp(t, self.x_ol), self._interp(t, self.x_or)
+        # rates: the slopes of the interpolation, zero outside the span where the input is held
+        return left, right, ca.jacobian(left, t), ca.jacobian(right, t)
 
     def lateral(self, t):
         return self._interp(t, self.a_y)
@@ -302,25 +372,140 @@ class TimeSeries(Excitation):
         return cls(columns["t"], columns["x_ol"], columns["x_or"], columns["a_y"], source=str(path))
 
 
+def _road_class(road_class: str) -> str:
+    if road_class not in ROAD_CLASSES:
+        raise ExcitationError(f"unknown ISO 8608 road class {road_class!r}; valid: {', '.join(ROAD_CLASSES)}")
+    return road_class
+
+
+def road_coherence(road_class: str, n, track: float) -> np.ndarray:
+    """Magnitude-squared coherence ``gamma^2(n)`` of the two tracks ``track`` [m] apart at spatial
+    frequencies ``n`` [cycles/m] (module docstring)."""
+    omega_p, p = ROAD_COHERENCE[_road_class(road_class)]
+    return (1 + (2 * math.pi * np.asarray(n, float) * track / omega_p) ** 2) ** -p
+
+
+def road_profile(road_class: str, length: float, seed: int, track: float,
+                 spacing: float = ROAD_SPACING) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Distance ``x`` [m] and the left and right profiles [m] of an ISO 8608 road of ``road_class``,
+    ``length`` [m] long, tracks ``track`` [m] apart, from the random phases of ``seed`` (module
+    docstring)."""
+    g0 = ROAD_CLASSES[_road_class(road_class)]
+    _positive("road length [m]", length, 1e6)
+    _positive("track [m]", track, 10.0)
+    n_samples = 2 * math.ceil(length / spacing / 2)
+    if n_samples * spacing * ROAD_BAND[0] < 1:
+        raise ExcitationError(f"road length {length} m is too short: an ISO 8608 road needs at least "
+                              f"{1 / ROAD_BAND[0]:.0f} m (one wave of its longest wavelength)")
+    dn = 1.0 / (n_samples * spacing)
+    n = np.arange(n_samples // 2 + 1) * dn
+    band = (n >= ROAD_BAND[0]) & (n <= ROAD_BAND[1])
+    amplitude = np.where(band, np.sqrt(2 * g0 * (np.where(band, n, ROAD_N0) / ROAD_N0) ** -2 * dn), 0.0)
+    rng = np.random.default_rng(seed)
+    shared, own = (np.exp(2j * math.pi * rng.random(n.size)) for _ in range(2))
+    gamma = np.sqrt(road_coherence(road_class, n, track))
+    scale = n_samples / 2 * amplitude
+    left = np.fft.irfft(scale * shared, n=n_samples)
+    right = np.fft.irfft(scale * (gamma * shared + np.sqrt(1 - gamma**2) * own), n=n_samples)
+    return np.arange(n_samples) * spacing, left, right
+
+
+def random_road(road_class: str, speed: float, duration: float, seed: int, track: float) -> "TimeSeries":
+    """The ISO 8608 road of :func:`road_profile` driven at ``speed`` [m/s] for ``duration`` [s], as a
+    :class:`TimeSeries` (faded in over :data:`ROAD_FADE` s)."""
+    _positive("vehicle speed [m/s]", speed, 100.0)
+    _positive("road duration [s]", duration, 3600.0)
+    length = max(speed * duration, 1 / ROAD_BAND[0]) + ROAD_SPACING
+    x, left, right = road_profile(road_class, length, seed, track)
+    t = x / speed
+    keep = t <= duration + ROAD_SPACING / speed
+    fade = np.where(t < ROAD_FADE, (1 - np.cos(math.pi * np.minimum(t / ROAD_FADE, 1.0))) / 2, 1.0)
+    t, left, right, fade = t[keep], left[keep], right[keep], fade[keep]
+    return TimeSeries(tuple(t), tuple(fade * left), tuple(fade * right), tuple(0 * t),
+                      source=f"ISO 8608 class {road_class} road at {speed:g} m/s (seed {seed})",
+                      interpolation="bspline")
+
+
+def cross_spectral_density(x: np.ndarray, y: np.ndarray, spacing: float,
+                           segment: float) -> tuple[np.ndarray, np.ndarray]:
+    """One-sided cross spectral density of ``x`` and ``y`` sampled ``spacing`` apart: Hann-windowed
+    segments ``segment`` long, half overlapping (Welch)."""
+    m = int(segment / spacing)
+    if m > x.size:
+        raise ExcitationError(f"the profile ({x.size * spacing:.0f} m) is shorter than one PSD segment ({segment:g} m)")
+    window = np.hanning(m)
+    starts = range(0, x.size - m + 1, m // 2)
+    X = np.array([np.fft.rfft(window * x[i:i + m]) for i in starts])
+    Y = np.array([np.fft.rfft(window * y[i:i + m]) for i in starts])
+    density = 2 * spacing * np.mean(X * np.conj(Y), axis=0) / np.sum(window**2)
+    return np.fft.rfftfreq(m, spacing), density
+
+
+#: band [cycles/m] and segment length [m] of :func:`road_check`
+CHECK_BAND, CHECK_SEGMENT = (0.02, 2.0), 200.0
+
+
+def road_check(road_class: str, x: np.ndarray, left: np.ndarray, right: np.ndarray, track: float) -> dict:
+    """The realised PSD of each track against ISO 8608: ``G_d(n_0)`` and the waviness ``w`` of a
+    least-squares line through ``log G_d`` against ``log n`` (Welch, :data:`CHECK_SEGMENT` segments,
+    averaged in tenth-decade bins over :data:`CHECK_BAND`), and the realised coherence beside the model's
+    at 0.05, 0.1, 0.2 and 0.5 cycles/m."""
+    spacing = float(x[1] - x[0])
+    out = {"road_class": road_class, "g_d_n0_class_m3": ROAD_CLASSES[_road_class(road_class)],
+           "waviness_class": 2.0, "band_cycles_per_m": list(CHECK_BAND), "tracks": {}}
+    n, pll = cross_spectral_density(left, left, spacing, CHECK_SEGMENT)
+    _, prr = cross_spectral_density(right, right, spacing, CHECK_SEGMENT)
+    _, plr = cross_spectral_density(left, right, spacing, CHECK_SEGMENT)
+    edges = 10 ** np.arange(math.log10(CHECK_BAND[0]), math.log10(CHECK_BAND[1]) + 1e-9, 0.1)
+    for name, p in (("left", pll.real), ("right", prr.real)):
+        centres, means = [], []
+        for lo, hi in zip(edges[:-1], edges[1:]):
+            inside = (n >= lo) & (n < hi)
+            if np.any(inside):
+                centres.append(math.sqrt(lo * hi))
+                means.append(float(np.mean(p[inside])))
+        slope, intercept = np.polyfit(np.log10(np.array(centres) / ROAD_N0), np.log10(means), 1)
+        out["tracks"][name] = {"g_d_n0_m3": float(10**intercept), "waviness": float(-slope)}
+    coherence = np.abs(plr) ** 2 / (pll.real * prr.real)
+    out["coherence"] = [{"n_cycles_per_m": f, "realised": float(np.interp(f, n, coherence)),
+                         "model": float(road_coherence(road_class, f, track))} for f in (0.05, 0.1, 0.2, 0.5)]
+    return out
+
+
 def get(name: str, amplitude: float | None = None, frequency: float | None = None,
-        phase: str | None = None) -> Excitation:
+        phase: str | None = None, speed: float | None = None, seed: int | None = None,
+        duration: float | None = None, track: float | None = None) -> Excitation:
     """The excitation ``name`` of ``hpmodel simulate --excitation`` (see :data:`NAMES`).
 
     ``amplitude`` and ``frequency`` set the harmonic input (defaults 0.01 m, 1 Hz; section
     4.5's amplitude; ``phase`` in or out, default in), the pulse height and ``gamma``, or the
     lateral step's magnitude. A setting the excitation does not use is refused, naming it.
+    ``iso8608:CLASS`` takes ``speed`` [m/s] (default 25) and ``seed`` (default 1), and needs the run's
+    ``duration`` [s] and the tyre ``track`` [m] (:func:`random_road`).
     """
-    uses = {"lateral-step": ("amplitude",), "bump-in-phase": ("amplitude", "frequency"),
-            "bump-out-of-phase": ("amplitude", "frequency"), "harmonic": ("amplitude", "frequency", "phase")}
-    given = {k: v for k, v in (("amplitude", amplitude), ("frequency", frequency), ("phase", phase)) if v is not None}
-    unused = [k for k in given if k not in uses.get("csv" if name.startswith("csv:") else name, given)]
+    uses = {"lateral-step": ("amplitude",), "sine-with-dwell": ("amplitude", "frequency"),
+            "bump-in-phase": ("amplitude", "frequency"),
+            "bump-out-of-phase": ("amplitude", "frequency"), "harmonic": ("amplitude", "frequency", "phase"),
+            "iso8608": ("speed", "seed")}
+    given = {k: v for k, v in (("amplitude", amplitude), ("frequency", frequency), ("phase", phase),
+                               ("speed", speed), ("seed", seed)) if v is not None}
+    kind = name.partition(":")[0]
+    unused = [k for k in given if k not in uses.get(kind, given)]
     if unused:
         raise ExcitationError(f"{name} does not use {', '.join(unused)} (--{' --'.join(unused)}); "
                               f"it takes {', '.join(uses.get(name, ())) or 'no settings (the file holds them)'}")
     if name.startswith("csv:"):
         return TimeSeries.from_csv(name[4:])
+    if kind == "iso8608":
+        if duration is None or track is None:
+            raise ExcitationError("an ISO 8608 road needs the run's duration and the tyre track")
+        return random_road(_road_class(name.partition(":")[2]), 25.0 if speed is None else speed, duration,
+                           1 if seed is None else seed, track)
     if name == "lateral-step":
         return LateralStep(magnitude=3.0 if amplitude is None else amplitude)
+    if name == "sine-with-dwell":
+        return SineWithDwell(magnitude=3.0 if amplitude is None else amplitude,
+                             frequency=0.7 if frequency is None else frequency)
     if name in ("bump-in-phase", "bump-out-of-phase"):
         return RoadPulse(phase="in" if name == "bump-in-phase" else "out",
                          height=0.05 if amplitude is None else amplitude,

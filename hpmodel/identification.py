@@ -186,10 +186,11 @@ def identify_chapter4(names=CHAPTER_4_DEFAULT, params: Parameters | None = None,
     its target, with the model ``model`` under ``assumptions`` (default the thesis' set, cg axis).
 
     A reading the targets cannot see (zero sensitivity: the roll centre's height on the cg axis, the bar
-    without a UC-RB value) or two the targets cannot tell apart is refused (:class:`hpmodel.fitting.FitError`),
-    not fitted; one whose standard error exceeds :data:`IDENTIFIED_RELATIVE_ERROR` of its estimate is
-    fitted but flagged ``extra["identified"][name] = False``. ``extra["values"]`` holds, per target, the thesis' value and ours before and after, and
-    whether each is within section 4.3's 10 % (:data:`hpmodel.thesis.TIME_REL_TOL`).
+    without a UC-RB value) or two the targets cannot tell apart is refused
+    (:class:`hpmodel.fitting.FitError`), not fitted; one whose standard error exceeds
+    :data:`IDENTIFIED_RELATIVE_ERROR` of its estimate is fitted but flagged
+    ``extra["identified"][name] = False``. ``extra["values"]`` holds, per target, the thesis' value and
+    ours before and after, and whether each is within section 4.3's 10 % (:data:`hpmodel.thesis.TIME_REL_TOL`).
     """
     p = params or Parameters()
     names = list(names)

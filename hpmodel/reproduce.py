@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hpmodel import (chapter4, configs, console, damping, excitation, identification, simulation, statics, thesis,
+from hpmodel import (chapter4, configs, console, damping, excitation, identification, ride, simulation, statics, thesis,
                      transmissibility as tr, valves, vehicle)
 from hpmodel.model import MODELS
 from hpmodel.params import Parameters
@@ -613,6 +613,28 @@ def _readings_text(read: dict[str, list[Check]]) -> list[str]:
     return lines + [""]
 
 
+def _ride_text(rows: list[dict]) -> str:
+    """The report's section "Beyond the thesis: ride and roll" (:func:`hpmodel.ride.compare`)."""
+    if not rows:
+        return ""
+    road_class, speed, duration, seed = ride.ROAD
+    lines = ["", "## Beyond the thesis: ride and roll", "",
+             f"Derived model with the physical limits, ISO 8608 class {road_class} road at {speed:g} m/s for "
+             f"{duration:g} s (seed {seed}) and a {ride.MANOEUVRE.label}; ISO 2631-1 weighted sprung "
+             "accelerations (Wk vertical, We roll), working space, dynamic tyre load (ride.csv has every metric).", "",
+             "| config | valves | Wk RMS [m/s^2] | We RMS [rad/s^2] | 3 sigma stroke / clearance | dynamic tyre load | "
+             "peak roll, manoeuvre [rad] | load transfer, manoeuvre | roll gradient [rad per m/s^2] | limits |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    keys = ("road.weighted_rms_vertical_m_per_s2", "road.weighted_rms_roll_rad_per_s2",
+            "road.working_space_3sigma_over_clearance", "road.dynamic_tyre_load_ratio", "manoeuvre.peak_roll_rad",
+            "manoeuvre.peak_load_transfer_ratio", "roll_gradient_rad_per_m_per_s2")
+    for r in rows:
+        values = " | ".join(_text(r.get(k)) for k in keys)
+        lines.append(f"| {r['config']} | {r['valve']} | {values} | {'; '.join(r['limits']) or 'none'} |"
+                     if r["success"] else f"| {r['config']} | {r['valve']} | failed: {r['message']} |")
+    return "\n".join(lines) + "\n"
+
+
 def _report(checks: dict[str, list[Check]], figure_names: list[str], identified: dict, limits: list[dict],
             read: dict[str, list[Check]]) -> str:
     lines = ["# hpmodel reproduction report", "",
@@ -659,7 +681,7 @@ def _report(checks: dict[str, list[Check]], figure_names: list[str], identified:
 
 
 #: sections of the reproduction that run alone (``hpmodel reproduce --only``)
-SECTIONS = ("chapter3", "chapter4", "transmissibility", "limits")
+SECTIONS = ("chapter3", "chapter4", "transmissibility", "limits", "ride")
 
 
 def _gaps(checks: dict[str, list[Check]]) -> int:
@@ -675,7 +697,7 @@ def reproduce(out: Path, params: Parameters | None = None, only: str | None = No
     p = params or Parameters()
     out.mkdir(parents=True, exist_ok=True)
     wanted = SECTIONS if only is None else (only,)
-    checks, names, identified, runs, curves, read = {}, [], {}, {}, {}, {}
+    checks, names, identified, runs, curves, read, comparison = {}, [], {}, {}, {}, {}, []
 
     def run_chapter3():
         checks.update({"Table 3.3": table_3_3(p), "Table 3.4 (type I)": table_3_4(p, "IC-I"),
@@ -698,8 +720,9 @@ def reproduce(out: Path, params: Parameters | None = None, only: str | None = No
         names.extend(transmissibility_names)
         curves.update(done)
 
-    steps = [(k, f) for k, f in (("chapter3", run_chapter3), ("chapter4", run_chapter4), ("transmissibility", run_section_4_5))
-             if k in wanted]
+    steps = [(k, f) for k, f in (("chapter3", run_chapter3), ("chapter4", run_chapter4),
+                                 ("transmissibility", run_section_4_5),
+                                 ("ride", lambda: comparison.extend(ride.compare(p)))) if k in wanted]
     for name, step in console.progress(steps, description="reproduce"):
         step()
     limits = physical_limits(p, runs, curves) if "limits" in wanted else []
@@ -708,10 +731,14 @@ def reproduce(out: Path, params: Parameters | None = None, only: str | None = No
     for name, group in checks.items():
         stem = name.lower().replace(" ", "_").replace(".", "_").replace("(", "").replace(")", "").replace(",", "")
         _write_csv(out / f"{stem}.csv", list(group[0].as_dict()), [list(c.as_dict().values()) for c in group])
+    if comparison:
+        columns = sorted({k for r in comparison for k in r}, key=lambda k: (k not in ("config", "valve"), k))
+        _write_csv(out / "ride.csv", columns, [[r.get(k) if k != "limits" else "; ".join(r.get(k, []))
+                                                for k in columns] for r in comparison])
     if read:
         rows = [[reading, *c.as_dict().values()] for reading, group in read.items() for c in group]
         _write_csv(out / "chapter_4_readings.csv", ["reading", *Check("", "", 0.0, None, None, 0.0).as_dict()], rows)
-    (out / "report.md").write_text(_report(checks, names, identified, limits, read))
+    (out / "report.md").write_text(_report(checks, names, identified, limits, read) + _ride_text(comparison))
     summary = {
         "out": str(out),
         "sections": list(wanted),
@@ -724,6 +751,7 @@ def reproduce(out: Path, params: Parameters | None = None, only: str | None = No
         "physical_limits": limits,
         "readings": {k: {"reproduced": sum(c.ok for c in v), "total": len(v), "checks": [c.as_dict() for c in v]}
                      for k, v in read.items()},
+        "ride": comparison,
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
     return summary

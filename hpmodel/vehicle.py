@@ -67,7 +67,7 @@ from typing import NamedTuple
 import casadi as ca
 import numpy as np
 
-from hpmodel import console, model as hm, statics, valves
+from hpmodel import console, metrics, model as hm, statics, valves
 from hpmodel.fitting import FITTABLE as FREE
 from hpmodel.configs import Configuration
 from hpmodel.params import Parameters
@@ -80,6 +80,8 @@ STATE_SCALE = (0.05, 0.05, 0.01, 0.01, 0.5, 0.5, 0.5, 0.5)
 #: states of the compressible strut pair and their scales [Pa, m, m/s]
 STRUT_STATES = ("P_1l", "P_1r", "P_2l", "P_2r", "P_3l", "P_3r", "y_l", "y_r", "yd_l", "yd_r")
 STRUT_SCALE = (1e6,) * 6 + (0.01, 0.01, 0.5, 0.5)
+#: ride filters (``ride_filters=True``): weighting and the acceleration it weights (ISO 2631-1, :mod:`hpmodel.metrics`)
+RIDE_FILTERS = {"Wk": "xdd_s", "We": "thetadd_s"}
 #: roll axes of :class:`Assumptions` (``derive/vehicle.py``, ``ROLL_AXES``)
 ROLL_AXES = ("cg", "roll_centre")
 #: the simulation stops when a gas or oil volume falls below this fraction of its static value
@@ -162,6 +164,9 @@ class VehicleSystem:
     #: parameters (names of :data:`hpmodel.fitting.FITTABLE`) left as the parameter vector ``P`` of
     #: the state equation, for sweeps; their values in ``params`` are the nominal ones
     free: tuple[str, ...] = ()
+    #: append the ISO 2631-1 filters of :data:`RIDE_FILTERS` to the state equation (outputs
+    #: ``xdd_s_Wk``, ``thetadd_s_We``: the weighted sprung accelerations, :mod:`hpmodel.metrics`)
+    ride_filters: bool = False
 
     def __post_init__(self):
         hm.check_model(self.model)
@@ -235,12 +240,19 @@ class VehicleSystem:
     @property
     def states(self) -> tuple[str, ...]:
         """Names of the differential states."""
-        return STATES + (STRUT_STATES if self.compressible else ())
+        return STATES + (STRUT_STATES if self.compressible else ()) + self._filter_states
 
     @property
     def scale(self) -> tuple[float, ...]:
         """Typical magnitude of each state (the integrator's tolerances apply to state / scale)."""
-        return STATE_SCALE + (STRUT_SCALE if self.compressible else ())
+        return STATE_SCALE + (STRUT_SCALE if self.compressible else ()) + (1.0,) * len(self._filter_states)
+
+    @property
+    def _filter_states(self) -> tuple[str, ...]:
+        """States of the ride filters (scaled to the magnitude of their input, :func:`metrics.state_space`)."""
+        if not self.ride_filters:
+            return ()
+        return tuple(f"{w}_{i}" for w in RIDE_FILTERS for i in range(metrics.state_space(w).order))
 
     @cached_property
     def expressions(self) -> dict:
@@ -248,7 +260,8 @@ class VehicleSystem:
         t = ca.SX.sym("t")
         X = ca.SX.sym("X", len(self.states))
         Z = ca.SX.sym("Z", len(self.algebraic))
-        q, qd, S = X[:4], X[4:8], X[8:]
+        n_strut = len(STRUT_STATES) if self.compressible else 0
+        q, qd, S, W = X[:4], X[4:8], X[8:8 + n_strut], X[8 + n_strut:]
         vals = vehicle_values(self.config, self.params, self.model, self.assumptions)
         dynamics = dynamics_name(self.assumptions)
         vp = hm.vector("common", dynamics, "p", vals)
@@ -292,7 +305,15 @@ class VehicleSystem:
             derived = self._derived(x, v)
             stop_energy = stops["energy"] if self.assumptions.end_stops else 0
             rows["energy"] = ca.sum1(dyn["energy"]) + count * (derived["energy"] + stop_energy)
-        return {"t": t, "X": X, "Z": Z, "P": self.free_symbols, "ode": ca.vertcat(qd, dyn["qdd"], strut_rate),
+        filter_rate, start = [], 0
+        for weighting, signal in RIDE_FILTERS.items() if self.ride_filters else ():
+            order = metrics.state_space(weighting).order
+            rate, rows[f"{signal}_{weighting}"] = metrics.filter_expressions(weighting, rows[signal],
+                                                                             W[start:start + order])
+            filter_rate.append(rate)
+            start += order
+        ode = ca.vertcat(qd, dyn["qdd"], strut_rate, *filter_rate)
+        return {"t": t, "X": X, "Z": Z, "P": self.free_symbols, "ode": ode,
                 "alg": alg, "outputs": rows, "excitation": exc}
 
     def _compressible(self, x, v, S):
@@ -440,7 +461,7 @@ class VehicleSystem:
         2.24), so its equilibrium sits slightly extended. Compressible struts start from their nominal
         state: every oil pressure ``P_40``, pistons at 0."""
         if self.compressible:
-            return np.array([0.0] * 8 + [self._values["P_40"]] * 6 + [0.0] * 4)
+            return np.array([0.0] * 8 + [self._values["P_40"]] * 6 + [0.0] * 4 + [0.0] * len(self._filter_states))
         return self.static_state()
 
     @functools.lru_cache(maxsize=32)
@@ -454,7 +475,7 @@ class VehicleSystem:
         e = self.expressions
         q = ca.SX.sym("q", 4)
         acc = ca.substitute([e["ode"][4:8]], [e["X"], e["Z"], e["excitation"]["road"], e["excitation"]["a_y"], e["P"]],
-                            [ca.vertcat(q, ca.DM.zeros(4)), ca.DM.zeros(e["Z"].numel()),
+                            [ca.vertcat(q, ca.DM.zeros(e["X"].numel() - 4)), ca.DM.zeros(e["Z"].numel()),
                              ca.DM([road, road, 0.0, 0.0]), lateral, ca.DM(self.free_values)])[0]
         scale = ca.DM([1e4, 1e4, 1e4, 1e4])
         solve = ca.rootfinder("equilibrium", "newton", ca.Function("static_residual", [q], [acc / scale]),
@@ -466,7 +487,7 @@ class VehicleSystem:
                                 f"{road} m and {lateral} m/s^2: {err}") from None
         if not np.all(np.isfinite(root)):
             raise hm.ModelError(f"{self.config.name} ({self.model}): static equilibrium is not finite: {root}")
-        return np.concatenate([root, np.zeros(4)])
+        return np.concatenate([root, np.zeros(len(self.states) - 4)])
 
     @functools.lru_cache(maxsize=32)
     def linearise(self, at: tuple | None = None, inputs: tuple | None = None) -> dict:
@@ -515,6 +536,11 @@ class VehicleSystem:
                           "damped_frequency_hz": lam.imag / (2 * math.pi),
                           "damping_ratio": -lam.real / abs(lam)})
         return {"A": fx, "B": fu, "modes": sorted(modes, key=lambda m: m["frequency_hz"])}
+
+    def roll_gradient(self, lateral: float = 1.0) -> float:
+        """Steady sprung roll per unit lateral acceleration [rad per m/s^2] under ``lateral`` [m/s^2]
+        (:meth:`static_state`; its magnitude: the sign says only which side rises)."""
+        return abs(float(self.static_state(lateral=lateral)[1])) / lateral
 
     def roll_frequency(self, at: tuple | None = None, inputs: tuple | None = None) -> float:
         """Undamped frequency [Hz] of the mode in which the sprung mass rolls most (linearised at rest,

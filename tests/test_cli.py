@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pytest
 
+from hpmodel import configs
 from hpmodel.cli import main
 
 FIELDS = {"config", "model", "load_capacity_kg", "static_pressure_abs_pa", "charge_pressure_abs_pa", "gas_volume_m3",
@@ -109,6 +110,12 @@ def test_reproduce_writes_tables_figures_and_report(capsys, tmp_path):
     assert all(r["total"] == 25 and 0 <= r["reproduced"] <= 25 for r in summary["readings"].values())
     assert "## Chapter 4 readings" in (tmp_path / "report.md").read_text()
     assert (tmp_path / "chapter_4_readings.csv").stat().st_size > 0
+    # beyond the thesis: every configuration without and with damping valves on the road and in the
+    # manoeuvre, with its ISO 2631-1 metrics
+    assert [(r["config"], r["valve"]) for r in summary["ride"]] == [(n, v) for n in configs.PRESETS
+                                                                    for v in ("none", "damping")]
+    assert all(r["success"] and r["road.weighted_rms_vertical_m_per_s2"] > 0 for r in summary["ride"])
+    assert "## Beyond the thesis: ride and roll" in (tmp_path / "report.md").read_text()
     # strict JSON: a value our model never reaches is null, not NaN
     json.loads((tmp_path / "summary.json").read_text(), parse_constant=lambda c: pytest.fail(f"{c} in summary"))
     report = (tmp_path / "report.md").read_text()

@@ -1,0 +1,91 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Ride and roll beyond the thesis: ISO 8608 roads, ISO 2631-1 weightings, a sine with dwell
+#
+# The thesis judges its designs on a bump and a step. A suspension engineer judges them on a standard
+# road at highway speed and in a manoeuvre. This notebook builds an ISO 8608 road, checks its realised
+# spectrum against the class, shows the ISO 2631-1 weightings against the standard's tables, and compares
+# every configuration on a class-C road at 25 m/s and in a sine with dwell (derived model, physical limits on).
+
+# %%
+import matplotlib.pyplot as plt
+import numpy as np
+
+from hpmodel import excitation, metrics, ride
+from hpmodel.params import Parameters
+
+p = Parameters()
+track = 2 * p.vehicle.tyre_half_track
+
+# %% [markdown]
+# ## An ISO 8608 class-C road: two tracks, their spectrum and coherence
+
+# %%
+x, left, right = excitation.road_profile("C", 2000.0, 1, track)
+check = excitation.road_check("C", x, left, right, track)
+print({k: {q: round(v, 6) for q, v in t.items()} for k, t in check["tracks"].items()}, "class:", check["g_d_n0_class_m3"])
+print([(c["n_cycles_per_m"], round(c["realised"], 2), round(c["model"], 2)) for c in check["coherence"]])
+n, psd = excitation.cross_spectral_density(left, left, x[1] - x[0], excitation.CHECK_SEGMENT)
+fig, axes = plt.subplots(1, 2, figsize=(12, 3.5))
+axes[0].plot(x[:4000], left[:4000] * 1e3, label="left track")
+axes[0].plot(x[:4000], right[:4000] * 1e3, label="right track")
+axes[0].set(xlabel="distance [m]", ylabel="profile [mm]", title="ISO 8608 class C, seed 1")
+axes[0].legend(fontsize=7)
+band = (n > 0.01) & (n < 3)
+axes[1].loglog(n[band], psd.real[band], lw=0.7, label="realised (Welch)")
+axes[1].loglog(n[band], check["g_d_n0_class_m3"] * (n[band] / 0.1) ** -2, "k--", label="ISO 8608 class C")
+axes[1].set(xlabel="spatial frequency [cycles/m]", ylabel="G_d [m^3]", title="displacement PSD")
+axes[1].legend(fontsize=7)
+plt.show()
+
+# %% [markdown]
+# ## ISO 2631-1 weightings (the standard's filter cascade) against its tables
+
+# %%
+f = np.logspace(-1, 2, 300)
+fig, ax = plt.subplots(figsize=(7, 3.5))
+for name, points in (("Wk", {1: 0.482, 4: 0.967, 6.3: 1.054, 16: 0.768}), ("We", {1: 0.880, 4: 0.253, 16: 0.0625})):
+    ax.loglog(f, metrics.gain(name, f), label=f"{name} ({metrics.USES[name]})")
+    ax.loglog(list(points), list(points.values()), "o", label=f"{name}, ISO 2631-1 tables")
+ax.set(xlabel="frequency [Hz]", ylabel="weighting [-]")
+ax.grid(alpha=0.3, which="both")
+ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+plt.show()
+
+# %% [markdown]
+# ## Every configuration on the road and in the manoeuvre (`hpmodel reproduce --only ride`)
+
+# %%
+rows = ride.compare(p)
+print(f"{'config':7s} {'valves':8s} {'Wk RMS':>8s} {'We RMS':>8s} {'DTL':>6s} {'roll':>7s} {'LTR':>6s}")
+for r in rows:
+    print(f"{r['config']:7s} {r['valve']:8s} {r['road.weighted_rms_vertical_m_per_s2']:8.3f} "
+          f"{r['road.weighted_rms_roll_rad_per_s2']:8.3f} {r['road.dynamic_tyre_load_ratio']:6.3f} "
+          f"{r['manoeuvre.peak_roll_rad']:7.4f} {r['manoeuvre.peak_load_transfer_ratio']:6.3f}")
+
+# %% [markdown]
+# Ride against roll control: Wk-weighted vertical acceleration on the road against the peak roll in the
+# sine with dwell (lower left is better on both).
+
+# %%
+fig, ax = plt.subplots(figsize=(6, 4))
+for i, name in enumerate(dict.fromkeys(r["config"] for r in rows)):
+    for r in (r for r in rows if r["config"] == name):
+        ax.plot(r["manoeuvre.peak_roll_rad"], r["road.weighted_rms_vertical_m_per_s2"],
+                "o" if r["valve"] == "none" else "s", color=f"C{i}", label=f"{name}, {r['valve']} valves")
+ax.set(xlabel="peak sprung roll, sine with dwell [rad]", ylabel="Wk-weighted RMS, class C at 25 m/s [m/s^2]")
+ax.grid(alpha=0.3)
+ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+plt.show()
