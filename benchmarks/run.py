@@ -33,7 +33,7 @@ import sympy as sp
 
 from derive import compressible as dc, struts, vehicle as dv
 from derive.symbols import by_name
-from hpmodel import configs, excitation, model as hm, simulation, transmissibility, vehicle
+from hpmodel import configs, design, excitation, model as hm, simulation, transmissibility, vehicle
 from hpmodel.params import Parameters
 
 DURATION, OUTPUT_STEP, SWEEP_STEP = 10.0, 1e-3, 1e-2
@@ -95,6 +95,26 @@ def median_time(fn, repeat: int):
     return statistics.median(times), out
 
 
+def design_costs(p: Parameters, repeat: int) -> dict:
+    """Issue 10: the objective (a 20 s class-C road at 25 m/s), its gradient by CVODES forward sensitivities
+    and by central differences in 3 design variables, and one optimisation of the 3 under a roll limit."""
+    names = ("strut.orifice_area", "pipe.diameter", "pipe.length")
+    x = np.array([58e-6, 0.03, 1.539])
+    road = excitation.random_road("C", 25.0, 20.0, 1, 2 * p.vehicle.tyre_half_track)
+    problem = design.Problem(CONFIG, p, names, road, 20.0)
+    z = ca.MX.sym("z", 3)
+    gradient = ca.Function("gradient", [z], [ca.gradient(problem.objective(z), z)])
+    value, _ = median_time(lambda: problem.objective(x), repeat)
+    sensitivities, _ = median_time(lambda: gradient(x), max(1, repeat // 2))
+    start = time.perf_counter()
+    result = design.optimise(CONFIG, {n: design.VARIABLES[n] for n in names}, p, 0.05, ("C", 25.0, 20.0, 1))
+    return {"case": f"{CONFIG}, 3 variables, class C at 25 m/s for 20 s, peak roll <= 0.05 rad",
+            "objective_s": value, "gradient_forward_sensitivities_s": sensitivities,
+            "gradient_central_differences_s_estimated": 2 * len(names) * value,
+            "gradient_over_objective": sensitivities / value, "optimisation_s": time.perf_counter() - start,
+            "optimisation_status": result.status, "iterations": result.iterations}
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m benchmarks.run", description=__doc__.splitlines()[0])
     parser.add_argument("--out", default="benchmarks/results.json")
@@ -143,6 +163,7 @@ def main(argv=None) -> int:
     again, _ = median_time(lambda: transmissibility.linear_transmissibility(fresh, frequencies, "roll"), args.repeat)
     report["linear_frf"] = {"frequencies": len(frequencies), "first_call_with_linearisation_s": first,
                             "after_linearisation_s": again, "target_s": 0.05}
+    report["design"] = design_costs(p, args.repeat)
     Path(args.out).write_text(json.dumps(report, indent=1) + "\n")
     print(json.dumps(report, indent=1))
     return 0

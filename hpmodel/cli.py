@@ -31,8 +31,9 @@ from pathlib import Path
 
 import numpy as np
 
-from hpmodel import (configs, console, damping, errata, excitation, fitting, identification, metrics, params as hp,
-                     reproduce as rp, simulation, statics, thesis, transmissibility, validity, valves, vehicle)
+from hpmodel import (configs, console, damping, design, errata, excitation, fitting, identification, metrics,
+                     params as hp, reproduce as rp, ride, simulation, statics, thesis, transmissibility, validity,
+                     valves, vehicle)
 from hpmodel.model import MODELS
 
 
@@ -379,6 +380,41 @@ def cmd_weighting(args) -> object:
             for fi, g in zip(f, metrics.gain(args.weighting, f))]
 
 
+def cmd_optimise(args) -> object:
+    """``hpmodel optimise``: the design of least Wk-weighted vertical acceleration on a road under a roll limit."""
+    bounds = {}
+    for text in args.vary:
+        name, sep, span = text.partition("=")
+        lo, colon, hi = span.partition(":")
+        try:
+            bounds[name] = (float(lo), float(hi))
+        except ValueError:
+            raise UsageError(f"--vary {text!r}: use NAME=LOWER:UPPER") from None
+        if not (sep and colon):
+            raise UsageError(f"--vary {text!r}: use NAME=LOWER:UPPER")
+    try:
+        result = design.optimise(args.config, bounds, _parameters(args), args.roll_limit,
+                                 (args.road_class, args.speed, args.duration, args.seed))
+    except design.DesignError as err:
+        raise UsageError(str(err)) from None
+    except design.OptimisationError as err:
+        raise Failed({"config": args.config, "success": False, "message": str(err)}, str(err)) from None
+    out = result.as_dict()
+    if not args.json:
+        out = [{"quantity": k, "start": result.start[k], "optimum": v} for k, v in result.variables.items()] + [
+            {"quantity": "Wk-weighted RMS [m/s^2]", "start": result.objective_before, "optimum": result.objective_after},
+            {"quantity": "peak roll, 3 m/s^2 step [rad]", "start": result.peak_roll_before_rad,
+             "optimum": result.peak_roll_after_rad},
+            {"quantity": "re-simulated Wk RMS / peak roll", "start": "",
+             "optimum": f"{result.resimulated['weighted_rms_vertical_m_per_s2']} / {result.resimulated['peak_roll_rad']}"},
+            {"quantity": "Ipopt", "start": f"{result.iterations} iterations", "optimum": result.status}]
+    for line in result.resimulated["physical_limits_on_road"]:
+        print(f"hpmodel optimise: warning: the optimum on the road with the physical limits: {line}", file=sys.stderr)
+    if not result.success:
+        raise Failed(out, f"Ipopt did not find an optimum: {result.status}")
+    return out
+
+
 def cmd_errata(args) -> object:
     return errata.report() if args.json else errata.rows()
 
@@ -686,6 +722,19 @@ def parser() -> argparse.ArgumentParser:
     w.add_argument("--frequencies", default="0.5,1,2,4,8,16,31.5,63", metavar="F1,F2,...|START:STOP:N",
                    help="frequencies [Hz]")
     w.set_defaults(run=cmd_weighting)
+
+    o = sub.add_parser("optimise", parents=[common],
+                       help="least Wk-weighted vertical acceleration on a road under a roll limit (Ipopt)")
+    o.add_argument("--config", required=True, help=f"one of {', '.join(configs.PRESETS)}")
+    o.add_argument("--vary", action="append", required=True, metavar="NAME=LOWER:UPPER",
+                   help=f"a design variable and its bounds (repeatable): {', '.join(design.VARIABLES)}")
+    o.add_argument("--roll-limit", type=float, help="largest |sprung roll| [rad] under the 3 m/s^2 step")
+    o.add_argument("--class", dest="road_class", default=ride.ROAD[0], choices=tuple(excitation.ROAD_CLASSES),
+                   help="ISO 8608 road class")
+    o.add_argument("--speed", type=float, default=ride.ROAD[1], help="vehicle speed [m/s]")
+    o.add_argument("--duration", type=float, default=ride.ROAD[2], help="driven time [s]")
+    o.add_argument("--seed", type=int, default=ride.ROAD[3], help="seed of the road")
+    o.set_defaults(run=cmd_optimise)
 
     e = sub.add_parser("errata", parents=[common], help="printed equations against the derivation")
     e.set_defaults(run=cmd_errata)

@@ -200,7 +200,7 @@ def least_squares(residual_fn, names: list[str], x0, lower, upper, residual_unit
     _, jac0 = (np.array(m.full()) for m in jac_fn(np.ones(len(names))))
     _sensitivity(jac0, names)
     progress = console.progress(total=3000, description="Ipopt iterations")
-    callback = _IterationProgress("fit_progress", len(names), progress)     # alive until the solve ends
+    callback = IterationProgress("fit_progress", len(names), progress)     # alive until the solve ends
     solver = ca.nlpsol("fit", "ipopt", {"x": z, "f": 0.5 * ca.sumsqr(r)},
                        {"ipopt.print_level": 5 if console.verbose() else 0, "ipopt.sb": "yes", "print_time": False,
                         "ipopt.tol": 1e-6 if numeric else 1e-12, "ipopt.max_iter": 100 if numeric else 3000,
@@ -232,7 +232,7 @@ def least_squares(residual_fn, names: list[str], x0, lower, upper, residual_unit
         residual_unit=residual_unit)
 
 
-class _IterationProgress(ca.Callback):
+class IterationProgress(ca.Callback):
     """Ipopt's per-iteration callback: advances a progress bar (no solver text)."""
 
     def __init__(self, name: str, nx: int, bar):

@@ -499,8 +499,9 @@ def _threaded(integrator: ca.Function, designs: int, threads: int) -> ca.Functio
 
 
 @functools.lru_cache(maxsize=32)
-def _problem(system: hv.VehicleSystem, excitation: Excitation) -> tuple[dict, str]:
-    """The integrator's problem on scaled states; parameters: the start time ``t0``, then ``P``."""
+def problem(system: hv.VehicleSystem, excitation: Excitation) -> tuple[dict, str]:
+    """The integrator's problem on scaled states (``X = x * scale``, :attr:`VehicleSystem.scale`);
+    parameters: the start time ``t0``, then ``P``; and the solver it needs (CVODES, or IDAS for a DAE)."""
     dae = system.functions(excitation).dae
     scale = ca.DM(system.scale)
     t0, xi = ca.SX.sym("t0"), ca.SX.sym("xi", len(system.states))
@@ -518,12 +519,12 @@ def _integrator(system, excitation, grid: tuple, rtol, atol, max_step, max_steps
     """An integrator from 0 (cached: repeated runs reuse it) over the times of
     ``_times(*grid)`` (``grid = (duration, output_step, spacing)``), or over one interval
     (``grid = (interval,)``); at most ``max_steps`` internal steps per interval."""
-    problem, solver = _problem(system, excitation)
+    dae, solver = problem(system, excitation)
     grid = np.array(grid) if len(grid) == 1 else _times(*grid)[0][1:]
     opts = {"reltol": rtol, "abstol": atol, "max_step_size": max_step, "max_num_steps": max_steps,
             **({"max_order": COMPRESSIBLE_MAX_ORDER} if system.compressible else {}),
             "disable_internal_warnings": True, "show_eval_warnings": False}
-    return ca.integrator("vehicle", solver, problem, 0.0, grid, opts), solver
+    return ca.integrator("vehicle", solver, dae, 0.0, grid, opts), solver
 
 
 def _call(integrator: ca.Function, x0, z0, p) -> tuple[np.ndarray, np.ndarray, str | None]:
@@ -566,7 +567,7 @@ def _locate_failure(system, excitation, time, x, z, k, p, rtol, atol, max_step, 
     (all its flags alike); otherwise the interval is re-run alone (at most LOCATE_STEPS steps) for it."""
     if k + 1 >= len(time):
         return f"the integrator failed after t = {time[k]:.6g} s: {_reason(error)}"
-    _, solver = _problem(system, excitation)
+    _, solver = problem(system, excitation)
     flags = set(re.findall(r"(?:CV|IDA)_[A-Z_]+", error or ""))
     if len(flags) != 1:
         step, _ = _integrator(system, excitation, (time[k + 1] - time[k],), rtol, atol, max_step, LOCATE_STEPS)

@@ -89,3 +89,20 @@ ax.set(xlabel="peak sprung roll, sine with dwell [rad]", ylabel="Wk-weighted RMS
 ax.grid(alpha=0.3)
 ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
 plt.show()
+
+# %% [markdown]
+# ## A design by Ipopt through the integrator (`hpmodel optimise`)
+#
+# IC-I's orifice area for the least Wk-weighted acceleration on the road (a 2 s stretch here, to keep
+# the notebook quick), with the sprung roll under the 3 m/s^2 step held to 0.05 rad. Gradients by CVODES'
+# forward sensitivities; the optimum re-simulated by `simulate`.
+
+# %%
+from hpmodel import design  # noqa: E402
+
+result = design.optimise("IC-I", {"strut.orifice_area": (2e-5, 3e-4)}, p, roll_limit=0.05, road=("C", 25.0, 2.0, 1))
+print(result.status, result.iterations, "iterations")
+print("orifice area", result.start, "->", result.variables)
+print(f"Wk RMS {result.objective_before:.3f} -> {result.objective_after:.3f} m/s^2 "
+      f"(re-simulated {result.resimulated['weighted_rms_vertical_m_per_s2']:.3f}); "
+      f"peak roll {result.peak_roll_before_rad:.4f} -> {result.peak_roll_after_rad:.4f} rad")
