@@ -392,9 +392,13 @@ def cmd_optimise(args) -> object:
             raise UsageError(f"--vary {text!r}: use NAME=LOWER:UPPER") from None
         if not (sep and colon):
             raise UsageError(f"--vary {text!r}: use NAME=LOWER:UPPER")
+    road = (args.road_class, args.speed, args.duration, args.seed)
+    if args.pareto:
+        if args.roll_limit is not None:
+            raise UsageError("--pareto sweeps the roll limit: leave out --roll-limit")
+        return _pareto(args, bounds, road)
     try:
-        result = design.optimise(args.config, bounds, _parameters(args), args.roll_limit,
-                                 (args.road_class, args.speed, args.duration, args.seed))
+        result = design.optimise(args.config, bounds, _parameters(args), args.roll_limit, road)
     except design.DesignError as err:
         raise UsageError(str(err)) from None
     except design.OptimisationError as err:
@@ -402,16 +406,45 @@ def cmd_optimise(args) -> object:
     out = result.as_dict()
     if not args.json:
         out = [{"quantity": k, "start": result.start[k], "optimum": v} for k, v in result.variables.items()] + [
-            {"quantity": "Wk-weighted RMS [m/s^2]", "start": result.objective_before, "optimum": result.objective_after},
+            {"quantity": "Wk-weighted RMS [m/s^2]", "start": result.objective_before,
+             "optimum": result.objective_after},
             {"quantity": "peak roll, 3 m/s^2 step [rad]", "start": result.peak_roll_before_rad,
              "optimum": result.peak_roll_after_rad},
             {"quantity": "re-simulated Wk RMS / peak roll", "start": "",
-             "optimum": f"{result.resimulated['weighted_rms_vertical_m_per_s2']} / {result.resimulated['peak_roll_rad']}"},
+             "optimum": f"{result.resimulated['weighted_rms_vertical_m_per_s2']} / "
+                        f"{result.resimulated['peak_roll_rad']}"},
             {"quantity": "Ipopt", "start": f"{result.iterations} iterations", "optimum": result.status}]
     for line in result.resimulated["physical_limits_on_road"]:
         print(f"hpmodel optimise: warning: the optimum on the road with the physical limits: {line}", file=sys.stderr)
     if not result.success:
         raise Failed(out, f"Ipopt did not find an optimum: {result.status}")
+    return out
+
+
+def _pareto(args, bounds: dict, road: tuple) -> object:
+    """``optimise --pareto L1,L2,...``: the ride-roll front (epsilon constraint over the roll limit)."""
+    limits = damping.parse_velocities(args.pareto, "roll limits")
+    try:
+        point, results = design.pareto(args.config, bounds, limits, _parameters(args), road)
+    except design.DesignError as err:
+        raise UsageError(str(err)) from None
+    except design.OptimisationError as err:
+        raise Failed({"config": args.config, "success": False, "message": str(err)}, str(err)) from None
+    rows = [{"roll_limit_rad": r.roll_limit_rad, "weighted_rms_vertical_m_per_s2": r.objective_after,
+             "peak_roll_rad": r.peak_roll_after_rad, **r.variables, "success": r.success, "status": r.status}
+            for r in results]
+    if args.plot:
+        _plot(args, f"Ride-roll front, {args.config} (derived model, class {road[0]} at {road[1]:g} m/s)",
+              [r["peak_roll_rad"] for r in rows],
+              {"Wk-weighted RMS [m/s^2]": {"optimum under each roll limit": [
+                  r["weighted_rms_vertical_m_per_s2"] if r["success"] else None for r in rows]}},
+              "peak sprung roll under the 3 m/s^2 step [rad]",
+              points=([point["peak_roll_rad"]], [point["weighted_rms_vertical_m_per_s2"]]))
+    out = {"config": args.config, "road": list(road), "nominal": point, "front": rows} if args.json else rows
+    failed = [f"{r['roll_limit_rad']:g} rad: {r['status']}" for r in rows if not r["success"]]
+    if failed:
+        raise Failed(out, f"{len(failed)} of {len(rows)} limits without an optimum (the others are complete): "
+                     + failed[0])
     return out
 
 
@@ -729,6 +762,9 @@ def parser() -> argparse.ArgumentParser:
     o.add_argument("--vary", action="append", required=True, metavar="NAME=LOWER:UPPER",
                    help=f"a design variable and its bounds (repeatable): {', '.join(design.VARIABLES)}")
     o.add_argument("--roll-limit", type=float, help="largest |sprung roll| [rad] under the 3 m/s^2 step")
+    o.add_argument("--pareto", metavar="L1,L2,...|START:STOP:N",
+                   help="the ride-roll front: one optimum per roll limit [rad] (epsilon constraint)")
+    o.add_argument("--plot", help="with --pareto: write the front (and the nominal design) to this PNG")
     o.add_argument("--class", dest="road_class", default=ride.ROAD[0], choices=tuple(excitation.ROAD_CLASSES),
                    help="ISO 8608 road class")
     o.add_argument("--speed", type=float, default=ride.ROAD[1], help="vehicle speed [m/s]")

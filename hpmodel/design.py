@@ -136,6 +136,17 @@ class Problem:
         return ca.Function("roll", [P], [theta], ["P"], ["theta_s"])
 
 
+def nominal(config: str, names, params: Parameters) -> dict[str, float]:
+    """The nominal design as the model sees it (``strut.orifice_area = 0`` stands for the configuration's own)."""
+    values = hm.values(configs.get(config), params, "derived")
+    return {n: values[FITTABLE[n][0]] for n in names}
+
+
+def _road(road: tuple, params: Parameters) -> tuple[excitation.Excitation, float]:
+    road_class, speed, duration, seed = road
+    return excitation.random_road(road_class, speed, duration, seed, 2 * params.vehicle.tyre_half_track), duration
+
+
 def optimise(config: str, bounds: dict, params: Parameters | None = None, roll_limit: float | None = None,
              road: tuple = ride.ROAD, start: dict | None = None, max_iterations: int = 50) -> DesignResult:
     """Minimise the Wk-weighted RMS sprung vertical acceleration of ``config`` on the ISO 8608 ``road``
@@ -153,12 +164,9 @@ def optimise(config: str, bounds: dict, params: Parameters | None = None, roll_l
         raise DesignError(f"{', '.join(pipes)} cannot change {config}: it has no interconnecting pipes")
     if roll_limit is not None and not (math.isfinite(roll_limit) and 0 < roll_limit < 0.35):
         raise DesignError(f"roll limit {roll_limit!r} rad is out of range: valid range is (0, 0.35)")
-    road_class, speed, duration, seed = road
-    source = excitation.random_road(road_class, speed, duration, seed, 2 * p.vehicle.tyre_half_track)
+    source, duration = _road(road, p)
     problem = Problem(config, p, names, source, duration)
-    # the nominal design as the model sees it (strut.orifice_area = 0 stands for the configuration's own)
-    nominal = {n: hm.values(problem.ride.config, p, "derived")[FITTABLE[n][0]] for n in names}
-    x0 = np.array([min(max((start or {}).get(n, nominal[n]), b[n][0]), b[n][1]) for n in names])
+    x0 = np.array([min(max((start or {}).get(n, v), b[n][0]), b[n][1]) for n, v in nominal(config, names, p).items()])
     scale = x0.copy()
     z = ca.MX.sym("z", len(names))
     f = problem.objective(z * scale)
@@ -217,3 +225,36 @@ def resimulate(config: str, params: Parameters, road: excitation.Excitation, dur
             if on_road.success else None,
             "peak_roll_rad": float(np.max(np.abs(step.dense_series["theta_s"]))) if step.success else None,
             "physical_limits_on_road": physical.validity["warnings"] if len(physical.time) else []}
+
+
+def pareto(config: str, bounds: dict, limits, params: Parameters | None = None, road: tuple = ride.ROAD,
+           max_iterations: int = 50) -> tuple[dict, list[DesignResult]]:
+    """The ride-roll front of ``config`` by the epsilon-constraint method: :func:`optimise` under each roll
+    limit of ``limits`` [rad] (ascending). The problem is not convex: IC-I's peak roll is nearly flat in the
+    orifice area about the nominal design (0.04595-0.04598 rad from 55 to 70 mm^2, where the step's
+    overshoot takes over from its steady roll), and from there Ipopt stops at a point of local
+    infeasibility for a tighter limit that smaller areas meet. So each limit is tried from
+    the previous optimum, the nominal design and the lower corner of the bounds in turn until one succeeds;
+    a limit none of them meets comes back with ``success = False`` (the last attempt's status). Returns the
+    nominal design's point (``variables``, ``weighted_rms_vertical_m_per_s2``, ``peak_roll_rad``; clipped into
+    the bounds) and one result per limit."""
+    values = sorted(float(v) for v in limits)
+    if not values:
+        raise DesignError("a front needs at least one roll limit")
+    b = _bounds(bounds)
+    p = params or Parameters()
+    source, duration = _road(road, p)
+    problem = Problem(config, p, tuple(b), source, duration)
+    x = [min(max(v, b[n][0]), b[n][1]) for n, v in nominal(config, tuple(b), p).items()]
+    point = {"variables": dict(zip(b, x)), "weighted_rms_vertical_m_per_s2": float(problem.objective(x)),
+             "peak_roll_rad": float(np.max(np.abs(problem.peak_roll(x).full())))}
+    corner = {n: lo for n, (lo, _) in b.items()}
+    results, previous = [], None
+    for limit in values:
+        for start in ([previous] if previous else []) + [None, corner]:
+            result = optimise(config, b, params, limit, road, start, max_iterations)
+            if result.success:
+                previous = result.variables
+                break
+        results.append(result)
+    return point, results

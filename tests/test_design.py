@@ -104,3 +104,18 @@ def test_optimise_cli(capsys):
     assert out["peak_roll_after_rad"] == pytest.approx(0.05, rel=1e-4)
     assert cli.main(["optimise", "--config", "IC-I", "--vary", "strut.orifice_area"]) == 2
     assert "NAME=LOWER:UPPER" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_pareto_front_by_epsilon_constraint():
+    # IC-I's peak roll under the step falls from 0.046 rad (nominal area) to 0.044 (the lower bound): a
+    # limit of 0.045 is met only by smaller areas, reached from the lower corner when the nominal start
+    # stalls; a looser limit never rides worse
+    nominal, front = design.pareto("IC-I", {"strut.orifice_area": (2e-5, 3e-4)}, [0.06, 0.045, 0.05], P,
+                                   road=("C", 25.0, 1.0, 1))
+    assert nominal["variables"] == {"strut.orifice_area": 58e-6}           # section 3.3: IC-I's 58 mm^2
+    assert nominal["peak_roll_rad"] > 0.045
+    assert [r.roll_limit_rad for r in front] == [0.045, 0.05, 0.06] and all(r.success for r in front)
+    assert all(r.peak_roll_after_rad <= r.roll_limit_rad + 1e-6 for r in front)
+    rms = [r.objective_after for r in front]
+    assert rms[0] >= rms[1] >= rms[2]
