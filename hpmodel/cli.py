@@ -247,22 +247,29 @@ def cmd_limits(args) -> object:
     return rows
 
 
-def cmd_fit(args) -> object:
-    p = _parameters(args)
-    data = fitting.ForceData.from_csv(args.data)
-    names = [n.strip() for n in args.estimate.split(",") if n.strip()]
+def _bounds(option: str, texts) -> dict[str, tuple[float, float]]:
+    """``NAME=LOWER:UPPER`` values of a repeatable ``option``, by name (a name given twice is refused)."""
     bounds = {}
-    for text in args.bounds or []:
+    for text in texts or []:
         key, _, rng = text.partition("=")
         try:
             lo, hi = (float(b) for b in rng.split(":"))
         except ValueError:
-            raise UsageError(f"--bounds {text!r}: use NAME=LOWER:UPPER") from None
-        if key not in names:
-            raise UsageError(f"--bounds {text!r}: {key!r} is not estimated; estimated: {', '.join(names)}")
+            raise UsageError(f"{option} {text!r}: use NAME=LOWER:UPPER") from None
         if key in bounds:
-            raise UsageError(f"--bounds: {key!r} given twice")
+            raise UsageError(f"{option}: {key!r} given twice")
         bounds[key] = (lo, hi)
+    return bounds
+
+
+def cmd_fit(args) -> object:
+    p = _parameters(args)
+    data = fitting.ForceData.from_csv(args.data)
+    names = [n.strip() for n in args.estimate.split(",") if n.strip()]
+    bounds = _bounds("--bounds", args.bounds)
+    for key in bounds:
+        if key not in names:
+            raise UsageError(f"--bounds: {key!r} is not estimated; estimated: {', '.join(names)}")
     config = configs.get(args.config)
     valve = _valve(args)
     result = fitting.fit(config, p, args.model, data, names, bounds, valve)
@@ -382,27 +389,13 @@ def cmd_weighting(args) -> object:
 
 def cmd_optimise(args) -> object:
     """``hpmodel optimise``: the design of least Wk-weighted vertical acceleration on a road under a roll limit."""
-    bounds = {}
-    for text in args.vary:
-        name, sep, span = text.partition("=")
-        lo, colon, hi = span.partition(":")
-        try:
-            bounds[name] = (float(lo), float(hi))
-        except ValueError:
-            raise UsageError(f"--vary {text!r}: use NAME=LOWER:UPPER") from None
-        if not (sep and colon):
-            raise UsageError(f"--vary {text!r}: use NAME=LOWER:UPPER")
+    bounds = _bounds("--vary", args.vary)
     road = (args.road_class, args.speed, args.duration, args.seed)
     if args.pareto:
         if args.roll_limit is not None:
             raise UsageError("--pareto sweeps the roll limit: leave out --roll-limit")
         return _pareto(args, bounds, road)
-    try:
-        result = design.optimise(args.config, bounds, _parameters(args), args.roll_limit, road)
-    except design.DesignError as err:
-        raise UsageError(str(err)) from None
-    except design.OptimisationError as err:
-        raise Failed({"config": args.config, "success": False, "message": str(err)}, str(err)) from None
+    result = _designed(args, lambda: design.optimise(args.config, bounds, _parameters(args), args.roll_limit, road))
     out = result.as_dict()
     if not args.json:
         out = [{"quantity": k, "start": result.start[k], "optimum": v} for k, v in result.variables.items()] + [
@@ -421,15 +414,21 @@ def cmd_optimise(args) -> object:
     return out
 
 
-def _pareto(args, bounds: dict, road: tuple) -> object:
-    """``optimise --pareto L1,L2,...``: the ride-roll front (epsilon constraint over the roll limit)."""
-    limits = damping.parse_velocities(args.pareto, "roll limits")
+def _designed(args, run):
+    """``run()`` of :mod:`hpmodel.design`: a request it cannot pose is bad input (exit 2), a run it could not
+    integrate a failed computation (exit 1)."""
     try:
-        point, results = design.pareto(args.config, bounds, limits, _parameters(args), road)
+        return run()
     except design.DesignError as err:
         raise UsageError(str(err)) from None
     except design.OptimisationError as err:
         raise Failed({"config": args.config, "success": False, "message": str(err)}, str(err)) from None
+
+
+def _pareto(args, bounds: dict, road: tuple) -> object:
+    """``optimise --pareto L1,L2,...``: the ride-roll front (epsilon constraint over the roll limit)."""
+    limits = damping.parse_velocities(args.pareto, "roll limits")
+    point, results = _designed(args, lambda: design.pareto(args.config, bounds, limits, _parameters(args), road))
     rows = [{"roll_limit_rad": r.roll_limit_rad, "weighted_rms_vertical_m_per_s2": r.objective_after,
              "peak_roll_rad": r.peak_roll_after_rad, **r.variables, "success": r.success, "status": r.status}
             for r in results]
