@@ -1,4 +1,4 @@
-"""``python -m benchmarks.run [--out FILE] [--repeat N] [--designs N]``: hpmodel's CasADi
+"""``python -m benchmarks.run [--out FILE] [--repeat N] [--designs N] [--only GROUP]``: hpmodel's CasADi
 simulations against a baseline of the same equations evaluated with ``sympy.lambdify`` and
 integrated by ``scipy.integrate.solve_ivp``, in one process; medians and ratios go to a JSON file.
 
@@ -10,7 +10,11 @@ Cases (IC-I, derived model, out-of-phase bump of eq 4.3, 10 s):
 * a sweep of ``--designs`` orifice areas, 10 ms output: ``simulation.sweep`` (CasADi ``map`` over
   two threads) against a Python loop of the RK45 baseline;
 * the linear frequency response at 1000 frequencies (one eigendecomposition), first call with the
-  linearisation of a new system, and again.
+  linearisation of a new system, and again;
+* transmissibility curves (section 4.5's 42 frequencies) by the periodic orbit against the time march,
+  without valves, with damping valves (a DAE) and with normally-open valves, and their largest difference;
+* ``--cluster-designs`` (10,000) designs of the sweep in-process against a two-process Dask
+  ``LocalCluster`` in chunks of 10, 100 and 1000 designs (designs per second; needs ``hpmodel[dask]``).
 
 Both sides use the same tolerances (rtol 1e-7, atol 1e-8 on the scaled states) and the same
 maximum step, and the same equations: the thesis' assumption set (no end stops, linear tyres; the
@@ -33,7 +37,7 @@ import sympy as sp
 
 from derive import compressible as dc, struts, vehicle as dv
 from derive.symbols import by_name
-from hpmodel import configs, design, excitation, model as hm, simulation, transmissibility, vehicle
+from hpmodel import chapter4, cluster, configs, design, excitation, model as hm, simulation, transmissibility, vehicle
 from hpmodel.params import Parameters
 
 DURATION, OUTPUT_STEP, SWEEP_STEP = 10.0, 1e-3, 1e-2
@@ -115,17 +119,43 @@ def design_costs(p: Parameters, repeat: int) -> dict:
             "optimisation_status": result.status, "iterations": result.iterations}
 
 
-def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m benchmarks.run", description=__doc__.splitlines()[0])
-    parser.add_argument("--out", default="benchmarks/results.json")
-    parser.add_argument("--repeat", type=int, default=5)
-    parser.add_argument("--designs", type=int, default=100)
-    args = parser.parse_args(argv)
-    p = Parameters()
+#: the transmissibility curves timed per method: no valves, damping valves (a DAE), normally-open valves
+CURVES = (("IC-I", "vertical", "none"), ("UC", "roll", "damping"), ("IC-II", "roll", "interconnection"))
+
+
+def transmissibility_costs(p: Parameters, repeat: int) -> dict:
+    """Issue 13: one transmissibility curve at section 4.5's 42 frequencies by the periodic orbit and by
+    the time march (each built once, then timed), and 30 frequencies without valves by the orbit."""
+    out = {"frequencies": len(transmissibility.FREQUENCIES)}
+    for name, mode, valve in CURVES:
+        system = vehicle.VehicleSystem(configs.get(name), p, "derived", chapter4.VALVES[valve], THESIS)
+        row = {}
+        for method in transmissibility.METHODS:
+            curve = lambda: transmissibility.transmissibility(system, transmissibility.FREQUENCIES, mode,  # noqa: E731
+                                                               method=method)
+            curve()
+            row[f"{method}_s"], rows = median_time(curve, max(1, repeat // 2))
+            row[f"{method}_rows"] = rows
+        row["speedup"] = row["march_s"] / row["periodic_s"]
+        row["max_relative_difference"] = max(abs(a[k] / b[k] - 1) for a, b in zip(row.pop("periodic_rows"),
+                                                                                  row.pop("march_rows"))
+                                             for k in ("sprung", "unsprung"))
+        out[f"{name} {mode}, {valve} valves"] = row
+    system = vehicle.VehicleSystem(configs.get("IC-I"), p, "derived", assumptions=THESIS)
+    thirty = np.linspace(0.5, 15.0, 30)
+    transmissibility.transmissibility(system, thirty)
+    out["IC-I vertical, 30 frequencies, periodic_s"], _ = median_time(
+        lambda: transmissibility.transmissibility(system, thirty), repeat)
+    out["target_30_frequencies_s"] = 1.0
+    return out
+
+
+def simulation_costs(p: Parameters, args) -> dict:
+    """Issue 4's cases: incompressible and compressible runs and a sweep, each against the baseline, and the
+    linear frequency response."""
     source = excitation.RoadPulse("out")
     max_step = simulation.STEP_FRACTION * source.shortest_feature
-    report = {"case": f"{CONFIG} derived, out-of-phase bump, {DURATION:g} s", "machine": platform.platform(),
-              "cores": os.cpu_count(), "python": platform.python_version(), "casadi": ca.__version__}
+    report = {}
     for label, compressible, method, target in (("incompressible", False, "RK45", 60),
                                                  ("compressible", True, "Radau", 700)):
         system = vehicle.VehicleSystem(configs.get(CONFIG), p, "derived", assumptions=THESIS, compressible=compressible)
@@ -163,8 +193,56 @@ def main(argv=None) -> int:
     again, _ = median_time(lambda: transmissibility.linear_transmissibility(fresh, frequencies, "roll"), args.repeat)
     report["linear_frf"] = {"frequencies": len(frequencies), "first_call_with_linearisation_s": first,
                             "after_linearisation_s": again, "target_s": 0.05}
-    report["design"] = design_costs(p, args.repeat)
-    Path(args.out).write_text(json.dumps(report, indent=1) + "\n")
+    return report
+
+
+def cluster_costs(p: Parameters, designs: int) -> dict:
+    """Issue 13: ``designs`` orifice areas of the 10 s bump (10 ms output) in-process (CasADi ``map``, two
+    threads) and on a two-process ``LocalCluster`` in chunks of 10, 100 and 1000 designs."""
+    system = vehicle.VehicleSystem(configs.get(CONFIG), p, "derived", assumptions=THESIS)
+    source = excitation.RoadPulse("out")
+    areas = np.linspace(0.5, 2.0, designs) * configs.get(CONFIG).orifice_area
+    run = lambda **kw: simulation.sweep(system, source, DURATION, {"strut.orifice_area": areas}, SWEEP_STEP, **kw)  # noqa: E731
+    simulation.sweep(system, source, DURATION, {"strut.orifice_area": areas[:4]}, SWEEP_STEP)    # build
+    start = time.perf_counter()
+    here = run()
+    out = {"designs": designs, "in_process_designs_per_s": designs / (time.perf_counter() - start)}
+    cluster.client("local:2")                                   # started once, outside the timings
+    for chunk in (10, 100, 1000):
+        start = time.perf_counter()
+        there = run(scheduler="local:2", chunk=chunk)
+        out[f"local_cluster_2_processes_chunk_{chunk}_designs_per_s"] = designs / (time.perf_counter() - start)
+        out[f"chunk_{chunk}_max_peak_roll_difference_rad"] = float(np.max(np.abs(there.peak("theta_s")
+                                                                                 - here.peak("theta_s"))))
+    return out
+
+
+#: the groups of cases ``--only`` can choose
+GROUPS = ("simulation", "transmissibility", "design", "cluster")
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m benchmarks.run", description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default="benchmarks/results.json")
+    parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--designs", type=int, default=100)
+    parser.add_argument("--cluster-designs", type=int, default=10000)
+    parser.add_argument("--only", choices=GROUPS, help="run one group of cases and update its entries in --out")
+    args = parser.parse_args(argv)
+    p = Parameters()
+    path = Path(args.out)
+    report = json.loads(path.read_text()) if args.only and path.exists() else {}
+    report.update({"case": f"{CONFIG} derived, out-of-phase bump, {DURATION:g} s", "machine": platform.platform(),
+                   "cores": os.cpu_count(), "python": platform.python_version(), "casadi": ca.__version__})
+    if args.only in (None, "simulation"):
+        report.update(simulation_costs(p, args))
+    if args.only in (None, "transmissibility"):
+        report["transmissibility"] = transmissibility_costs(p, args.repeat)
+    if args.only in (None, "design"):
+        report["design"] = design_costs(p, args.repeat)
+    if args.only in (None, "cluster"):
+        report["cluster"] = cluster_costs(p, args.cluster_designs)
+    path.write_text(json.dumps(report, indent=1) + "\n")
     print(json.dumps(report, indent=1))
     return 0
 

@@ -299,8 +299,8 @@ def cmd_fit(args) -> object:
 def cmd_identify(args) -> object:
     if args.table == "4":
         return _identify_chapter4(args)
-    if args.estimate or args.roll_axis != "cg":
-        raise UsageError("--estimate and --roll-axis go with --table 4")
+    if args.estimate or args.roll_axis != "cg" or args.time_domain:
+        raise UsageError("--estimate, --roll-axis and --time-domain go with --table 4")
     if args.table == "3.6":
         results = {c: identification.identify_interconnection_valve(c, _parameters(args))
                    for c in ("IC-I", "IC-IIa")}
@@ -330,11 +330,13 @@ def cmd_identify(args) -> object:
 
 
 def _identify_chapter4(args) -> object:
-    """``identify --table 4``: the readings chapter 4 leaves unstated, fitted to its time-domain values."""
+    """``identify --table 4``: the readings chapter 4 leaves unstated, fitted to its values."""
     names = tuple(n.strip() for n in args.estimate.split(",")) if args.estimate else identification.CHAPTER_4_DEFAULT
     assumptions = dataclasses.replace(vehicle.THESIS, roll_axis=args.roll_axis)
+    targets = ({k: identification.CHAPTER_4_VALUES[k][3] for k in identification.CHAPTER_4_TIME_DOMAIN}
+               if args.time_domain else None)
     try:
-        result = identification.identify_chapter4(names, _parameters(args), assumptions=assumptions)
+        result = identification.identify_chapter4(names, _parameters(args), targets, assumptions=assumptions)
     except fitting.FitError as err:
         raise UsageError(str(err)) from None
     out = result.as_dict()
@@ -523,6 +525,8 @@ def cmd_simulate(args) -> object:
         if args.out or args.plot:
             raise UsageError("--out and --plot go with a single run, not with --sweep")
         return _sweep(args, system, source)
+    if args.scheduler or args.chunk:
+        raise UsageError("--scheduler and --chunk go with --sweep")
     result = simulation.simulate(system, source, args.duration, args.output_step)
     summary = result.summary()
     if result.success:
@@ -554,7 +558,8 @@ def _sweep(args, system, source) -> object:
     if not sep:
         raise UsageError(f"--sweep {args.sweep!r}: use NAME=START:STOP:N")
     values = damping.parse_velocities(grid, name)
-    result = simulation.sweep(system, source, args.duration, {name: values}, max(args.output_step, 1e-3))
+    result = simulation.sweep(system, source, args.duration, {name: values}, max(args.output_step, 1e-3),
+                              scheduler=args.scheduler, chunk=args.chunk)
     units = {"theta_s": "rad", "thetad_s": "rad_per_s", "x_s": "m", "xd_s": "m_per_s", "theta_u": "rad"}
     peaks = {k: result.peak(k) for k in units}
     rows = []
@@ -588,7 +593,8 @@ def cmd_transmissibility(args) -> object:
                "method": "linearised at the static equilibrium (small amplitude)", "rows": rows,
                "peak_frequency_hz": {b: transmissibility.peak_frequency(rows, b) for b in ("sprung", "unsprung")}}
         return out if args.json else rows
-    rows = transmissibility.transmissibility(system, frequencies, args.mode, args.amplitude)
+    rows = transmissibility.transmissibility(system, frequencies, args.mode, args.amplitude, method=args.method,
+                                             scheduler=args.scheduler)
     block = transmissibility.validity(rows)
     _warn("transmissibility", block)
     if args.plot:
@@ -598,7 +604,7 @@ def cmd_transmissibility(args) -> object:
     out = rows
     if args.json:
         out = {"config": config.name, "model": args.model, "mode": args.mode, "valve": valves.name(system.valve),
-               "amplitude_m": args.amplitude, "rows": rows, "validity": block,
+               "amplitude_m": args.amplitude, "method": args.method, "rows": rows, "validity": block,
                "peak_frequency_hz": {b: transmissibility.peak_frequency(rows, b) for b in ("sprung", "unsprung")}}
     if block["failed_frequencies_hz"]:
         raise Failed(out, block["warnings"][0] + "; the other frequencies are complete")
@@ -692,7 +698,10 @@ def parser() -> argparse.ArgumentParser:
     i = sub.add_parser("identify", parents=[common], help="identify unstated values from Table 3.5 or 3.6")
     i.add_argument("--table", choices=("3.5", "3.6", "4"), default="3.5",
                    help="3.5: pipe length; 3.6: normally-open valve d and closed velocity; 4: the readings "
-                        "chapter 4 leaves unstated, from its time-domain values (section 4.3)")
+                        "chapter 4 leaves unstated, from its values (section 4.3's time responses and section "
+                        "4.5's transmissibility peaks)")
+    i.add_argument("--time-domain", action="store_true",
+                   help="with --table 4: fit to section 4.3's time-domain values only (faster)")
     i.add_argument("--estimate", help="with --table 4: comma-separated readings from "
                    f"{', '.join(identification.CHAPTER_4_READINGS)} (default "
                    f"{', '.join(identification.CHAPTER_4_DEFAULT)})")
@@ -721,6 +730,10 @@ def parser() -> argparse.ArgumentParser:
     t.add_argument("--no-gravity-roll", action="store_true", help="drop eq 2.5's m_s h_2 g theta_s term")
     t.add_argument("--sweep", metavar="NAME=START:STOP:N|NAME=V1,V2,...",
                    help=f"peak responses of N designs, NAME one of {', '.join(fitting.FITTABLE)} (no valves)")
+    t.add_argument("--scheduler", metavar="local[:WORKERS]|ADDRESS",
+                   help="with --sweep: run the designs on Dask workers (a local cluster of processes, or a running "
+                        "scheduler's address); needs hpmodel[dask]")
+    t.add_argument("--chunk", type=int, help="with --scheduler: designs per task (default 100)")
     t.add_argument("--out", help="write the time series to this CSV (or .parquet, with pyarrow)")
     t.add_argument("--plot", help="write a PNG of the main responses")
     t.set_defaults(run=cmd_simulate)
@@ -734,6 +747,11 @@ def parser() -> argparse.ArgumentParser:
     x.add_argument("--amplitude", type=float, default=0.01, help="road amplitude X_e [m] (section 4.5: 0.01)")
     x.add_argument("--frequencies", metavar="F1,F2,...|START:STOP:N", help="frequencies [Hz] (default 0.5:15 by 0.25)")
     x.add_argument("--plot", help="write a PNG plot to this file")
+    x.add_argument("--method", choices=transmissibility.METHODS, default="periodic",
+                   help="periodic: the steady orbit by harmonic balance (a time march where none is found); "
+                        "march: 10 s integrated per frequency, the fundamental fitted over the last 4 s")
+    x.add_argument("--scheduler", metavar="local[:WORKERS]|ADDRESS",
+                   help="the time march's frequencies on Dask workers, one per task (needs hpmodel[dask])")
     x.add_argument("--linear", action="store_true",
                    help="the linearised response (one eigendecomposition, any number of frequencies) instead of "
                         "the nonlinear steady state")

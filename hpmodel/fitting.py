@@ -94,6 +94,13 @@ def _sensitivity(jac: np.ndarray, names: list[str], strict: bool = True) -> tupl
 #: or absolute at zero): measures of simulations are smooth in the parameters only to the integrator's
 #: tolerance (1e-7), which a 1 % step keeps below 1e-5
 NUMERIC_STEP = 1e-2
+#: when a numeric fit may stop short of ``tol``: measures of simulations and periodic orbits carry noise
+#: of about 1e-4 (the orbits' resolution switches harmonics as the parameters move), which the 1 %
+#: difference step turns into gradient noise of about 1e-2, so Ipopt's 1e-6 can stay out of reach while
+#: the estimate no longer moves (it then crawls by halved steps); two consecutive iterations with the
+#: error below the noise and the objective changing by less than 1e-6 of itself end the fit
+NUMERIC_ACCEPTABLE = {"ipopt.acceptable_tol": 1e-2, "ipopt.acceptable_iter": 2,
+                      "ipopt.acceptable_obj_change_tol": 1e-6}
 
 
 class NumericResidual(ca.Callback):
@@ -106,9 +113,14 @@ class NumericResidual(ca.Callback):
     ``fn`` maps a NumPy vector to the residuals.
     """
 
+    #: residuals kept per point: Ipopt asks for the residual and its Jacobian at one point several times
+    #: per iteration (objective, gradient, Gauss-Newton Hessian), and each costs simulations
+    CACHE = 32
+
     def __init__(self, name: str, fn, n_in: int, n_out: int):
         ca.Callback.__init__(self)
         self._fn, self._n_in, self._n_out = fn, n_in, n_out
+        self._cache: dict[bytes, np.ndarray] = {}
         self.construct(name, {})
 
     def get_n_in(self):
@@ -127,7 +139,12 @@ class NumericResidual(ca.Callback):
         return [ca.DM(self.residual(np.array(arg[0].full()).ravel()))]
 
     def residual(self, x: np.ndarray) -> np.ndarray:
-        return np.asarray(self._fn(x), dtype=float).ravel()
+        key = np.asarray(x, dtype=float).tobytes()
+        if key not in self._cache:
+            if len(self._cache) >= self.CACHE:
+                self._cache.pop(next(iter(self._cache)))
+            self._cache[key] = np.asarray(self._fn(x), dtype=float).ravel()
+        return self._cache[key]
 
     def has_jacobian(self):
         return True
@@ -204,7 +221,7 @@ def least_squares(residual_fn, names: list[str], x0, lower, upper, residual_unit
     solver = ca.nlpsol("fit", "ipopt", {"x": z, "f": 0.5 * ca.sumsqr(r)},
                        {"ipopt.print_level": 5 if console.verbose() else 0, "ipopt.sb": "yes", "print_time": False,
                         "ipopt.tol": 1e-6 if numeric else 1e-12, "ipopt.max_iter": 100 if numeric else 3000,
-                        "iteration_callback": callback})
+                        **(NUMERIC_ACCEPTABLE if numeric else {}), "iteration_callback": callback})
     with console.captured():
         sol = solver(x0=np.ones(len(names)), lbx=lower / scale, ubx=upper / scale)
     progress.close()

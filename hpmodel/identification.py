@@ -2,9 +2,10 @@
 
 Chapter 4 (:func:`identify_chapter4`): the readings the chapter leaves unstated - the arm ``h_2``
 of eq 2.5, the roll centre's height on the roll-centre axis, the rise ``sigma`` of the lateral step,
-the UC-RB bar, the tyre rate - fitted to its time-domain values at once (:data:`CHAPTER_4_VALUES`),
-each relative to the thesis' value, through simulations with central-difference sensitivities
-(:class:`hpmodel.fitting.NumericResidual`).
+the UC-RB bar, the tyre rate - fitted to all of its values at once (:data:`CHAPTER_4_VALUES`: the
+time-domain values of section 4.3 and the transmissibility peaks of section 4.5 without valves), each
+relative to the thesis' value, through simulations and periodic steady states (:mod:`hpmodel.periodic`)
+with central-difference sensitivities (:class:`hpmodel.fitting.NumericResidual`).
 
 Pipe length ``L`` (Table 3.5): the published model's component ratios FDS/FDT, FDC/FDT,
 FDL/FDT at the table's pipe diameters and velocities, fitted in ``L`` by Ipopt. The
@@ -21,7 +22,8 @@ import math
 
 import casadi as ca
 
-from hpmodel import chapter4, configs, damping, fitting, model as hm, statics, thesis, valves, vehicle
+from hpmodel import chapter4, configs, damping, fitting, model as hm, statics, thesis, transmissibility as tr, \
+    valves, vehicle
 from hpmodel.params import Parameters
 
 #: Table 3.5: (configuration, diameter m, velocity m/s) -> (FDS/FDT, FDC/FDT, FDL/FDT)
@@ -131,6 +133,20 @@ CHAPTER_4_VALUES = {
     **{f"peak roll acceleration, {n}, out-of-phase bump": (n, "out", "peak_roll_acceleration", v)
        for (n, valve), v in thesis.SECTION_4_3_2["peak_roll_acceleration"].items() if not valve},
 }
+#: section 4.5's values without valves: the peak frequencies of Tables 4.1-4.4 (the unsprung one the
+#: mass' own resonance, :func:`hpmodel.transmissibility.peak_frequency`) and the stated peak vertical
+#: transmissibilities, measured on the curves of :data:`hpmodel.transmissibility.FREQUENCIES`
+CHAPTER_4_TRANSMISSIBILITY = {
+    **{f"{mode} {body} peak frequency, {n}, {table}": (n, f"transmissibility:{mode}", f"{body}_peak_frequency_hz", v)
+       for (mode, body), table in ((("vertical", "sprung"), "Table 4.1"), (("vertical", "unsprung"), "Table 4.2"),
+                                   (("roll", "sprung"), "Table 4.3"), (("roll", "unsprung"), "Table 4.4"))
+       for (n, valve), v in thesis.SECTION_4_5[(mode, body)].items() if valve == "none"},
+    **{f"peak vertical sprung transmissibility, {n}, section 4.5": (n, "transmissibility:vertical", "sprung_peak", v)
+       for n, v in thesis.SECTION_4_5_PEAKS.items()},
+}
+#: section 4.3's values alone (time responses: a few seconds per evaluation instead of half a minute)
+CHAPTER_4_TIME_DOMAIN = tuple(CHAPTER_4_VALUES)
+CHAPTER_4_VALUES.update(CHAPTER_4_TRANSMISSIBILITY)
 #: readings :func:`identify_chapter4` can estimate -> (bounds, unit)
 CHAPTER_4_READINGS = {
     "vehicle.roll_centre_height": ((0.05, 3.0), "m"),
@@ -140,14 +156,16 @@ CHAPTER_4_READINGS = {
     "vehicle.tyre_stiffness": ((1e5, 1e8), "N/m"),
 }
 #: the reading identified from all of :data:`CHAPTER_4_VALUES` (derived model, thesis set, cg axis):
-#: ``identify_chapter4(("vehicle.roll_centre_height",))`` gives the arm 0.804 m (SE 0.079 m; Table 3.1:
-#: 1.179 m). With the step's rise or the UC-RB bar estimated as well, neither is identified (standard
-#: errors 58 % and 113 % of the estimates), so they keep their defaults (README, findings)
-CHAPTER_4_IDENTIFIED = {"vehicle.roll_centre_height": 0.804}
+#: ``identify_chapter4(("vehicle.roll_centre_height",))`` gives the arm 0.812 m (SE 0.059 m; Table 3.1:
+#: 1.179 m; from section 4.3's 15 time-domain values alone 0.804 m, SE 0.079 m). With the step's rise or
+#: the UC-RB bar estimated as well, neither is identified by the time-domain values (standard errors 58 %
+#: and 113 % of the estimates), so they keep their defaults (README, findings)
+CHAPTER_4_IDENTIFIED = {"vehicle.roll_centre_height": 0.812}
 #: largest standard error, relative to the estimate, of a reading the values identify
 IDENTIFIED_RELATIVE_ERROR = 0.5
-#: what :func:`identify_chapter4` estimates unless told
-CHAPTER_4_DEFAULT = ("vehicle.roll_centre_height", "lateral_step.sigma", "vehicle.roll_bar_stiffness")
+#: what :func:`identify_chapter4` estimates unless told: the one reading chapter 4's values identify
+#: (each further one costs two sets of simulations, about 20 s, per Ipopt iteration)
+CHAPTER_4_DEFAULT = ("vehicle.roll_centre_height",)
 
 
 def _reading_values(params: Parameters, readings: dict) -> tuple[Parameters, float]:
@@ -165,9 +183,15 @@ def chapter4_values(params: Parameters | None = None, readings: dict | None = No
     p, sigma = _reading_values(params or Parameters(), readings or {})
     labels = list(CHAPTER_4_VALUES) if labels is None else list(labels)
     step = dataclasses.replace(chapter4.EXCITATIONS["lateral"], sigma=sigma)
-    runs, out = {}, {}
+    runs, curves, out = {}, {}, {}
     for label in labels:
         name, kind, quantity, _ = CHAPTER_4_VALUES[label]
+        if kind.startswith("transmissibility:"):
+            if (name, kind) not in curves:
+                system = vehicle.VehicleSystem(configs.get(name), p, model, None, assumptions)
+                curves[(name, kind)] = tr.transmissibility(system, tr.FREQUENCIES, kind.split(":")[1])
+            out[label] = _curve_measure(curves[(name, kind)], quantity)
+            continue
         if quantity == "roll_frequency_hz":
             out[label] = chapter4.frequencies(p, name, model, assumptions, None, step.magnitude)["deflected"]
             continue
@@ -176,6 +200,16 @@ def chapter4_values(params: Parameters | None = None, readings: dict | None = No
                                               step if kind == "lateral" else None)
         out[label] = chapter4.measure(runs[(name, kind)], quantity)
     return out
+
+
+def _curve_measure(rows: list[dict], quantity: str) -> float | None:
+    """A transmissibility curve's peak frequency [Hz] (``sprung_peak_frequency_hz``,
+    ``unsprung_peak_frequency_hz``) or its largest sprung value (``sprung_peak``); None if a frequency failed."""
+    if not all(r["success"] for r in rows):
+        return None
+    if quantity == "sprung_peak":
+        return max(r["sprung"] for r in rows)
+    return tr.peak_frequency(rows, quantity.split("_")[0])
 
 
 def identify_chapter4(names=CHAPTER_4_DEFAULT, params: Parameters | None = None, targets: dict | None = None,

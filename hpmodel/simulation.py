@@ -424,7 +424,7 @@ class Sweep:
 
 def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, values: dict[str, list[float]],
           output_step: float = 0.01, threads: int = 2, rtol: float = 1e-7, atol: float = 1e-8,
-          excitation_values=None, start=None) -> Sweep:
+          excitation_values=None, start=None, scheduler: str | None = None, chunk: int | None = None) -> Sweep:
     """Integrate ``system`` for every design in one call of CasADi's ``map`` over ``threads``
     threads, from the nominal static equilibrium. A design sets the strut parameters of
     ``values`` (equal-length lists keyed by :data:`hpmodel.fitting.FITTABLE` names; may be empty)
@@ -434,6 +434,10 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
 
     Every design is judged as :func:`simulate` judges a run (the same range checks): one that fails
     says where and why in ``messages`` and never discards the others.
+
+    With ``scheduler`` (``"local"``, ``"local:N"`` or a Dask scheduler's address) the designs run in
+    chunks of ``chunk`` (default :data:`hpmodel.cluster.CHUNK`) on Dask workers, one CasADi call per
+    chunk (:mod:`hpmodel.cluster`), results in design order; without it Dask is not imported.
 
     Raises
     ------
@@ -471,13 +475,17 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
     x0 = x0 / scale
     p = np.column_stack([np.zeros(len(designs)), designs])
     z0 = np.zeros((len(designs), len(swept.algebraic)))
-    # chunks of CHUNK_PER_THREAD designs per thread, one threaded map call each, so that progress shows
-    size, parts = CHUNK_PER_THREAD * threads, []
-    for start_at in console.progress(range(0, len(designs), size), description=f"{len(designs)} designs"):
-        part = slice(start_at, start_at + size)
-        parts.append(_call(_threaded(one, len(x0[part]), threads), x0[part], z0[part], p[part]))
-    X, Z = (np.concatenate([part[i] for part in parts]) for i in (0, 1))
-    errors = [part[2] for part in parts for _ in range(len(part[0]))]     # each design's chunk text
+    if scheduler is not None:
+        from hpmodel import cluster
+        X, Z, errors = cluster.map_designs(one, x0, z0, p, scheduler, cluster.CHUNK if chunk is None else chunk)
+    else:
+        # chunks of CHUNK_PER_THREAD designs per thread, one threaded map call each, so that progress shows
+        size, parts = CHUNK_PER_THREAD * threads, []
+        for start_at in console.progress(range(0, len(designs), size), description=f"{len(designs)} designs"):
+            part = slice(start_at, start_at + size)
+            parts.append(_call(_threaded(one, len(x0[part]), threads), x0[part], z0[part], p[part]))
+        X, Z = (np.concatenate([part[i] for part in parts]) for i in (0, 1))
+        errors = [part[2] for part in parts for _ in range(len(part[0]))]     # each design's chunk text
     f = swept.functions(excitation)
     judged = [_judge(swept, excitation, f, time, X[d], Z[d], p[d], errors[d], False, rtol, atol, max_step)
               for d in range(len(designs))]                # the checks of simulate, design by design

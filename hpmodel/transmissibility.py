@@ -1,23 +1,35 @@
 """Displacement transmissibility of the roll-plane vehicle (section 4.5, Figs 4.10-4.15, Tables 4.1-4.4).
 
 Harmonic road input ``X_e sin(2 pi f t)`` under both tyres, in phase (vertical mode) or out of
-phase (roll mode), with ``X_e = 0.01 m``. For each frequency the nonlinear model is integrated
-(every frequency in one CasADi ``map`` call, :func:`hpmodel.simulation.sweep`) from the
-steady state of its linearisation at ``t = 0`` (so that lightly damped modes do not leave a start
-transient in the window; scaled down to strokes of ``START_STROKE``; a DAE, with damping valves,
-starts from rest, since its valve drops would have to start consistent), and the steady-state magnitude is taken as the amplitude of the
-response's fundamental, fitted over the last ``WINDOW`` seconds; section 4.5's transmissibilities
-are then
+phase (roll mode), with ``X_e = 0.01 m``; section 4.5's transmissibilities are the amplitudes of
+the steady response's fundamental over ``X_e``:
 
 * vertical: ``Z_xs = X_s / X_e``, ``Z_xu = X_u / X_e``;
 * roll: ``Z_theta_s = T theta_s / X_e``, ``Z_theta_u = T theta_u / X_e`` with the suspension track
   ``T = 2 L_s``.
 
-``settled`` says whether the fundamental's amplitude over the two halves of the window agrees to
-2 %, i.e. whether the run reached its steady state. Each row also says whether the steady state
-it is made of is physical (over the window, :func:`hpmodel.validity.time_domain`): its lowest
-absolute chamber pressure ``min_pressure_pa``, ``cavitation_s``, ``stop_contacts`` and
-``tyre_lift_off_s``; :func:`validity` gathers them for a curve.
+Two methods find the steady state (``method``):
+
+* ``"periodic"`` (default): the periodic orbit itself, by Fourier collocation (harmonic balance,
+  :mod:`hpmodel.periodic`), from the linearised steady state (scaled down to strokes of
+  ``START_STROKE``) with continuation in frequency. ``residual`` is the orbit's periodicity error
+  (largest scaled residual), ``harmonics`` the harmonics it needed and ``floquet_exponent_per_s`` its
+  largest Floquet exponent; ``settled`` says that Newton converged and the harmonics resolve the orbit
+  (:data:`hpmodel.periodic.TAIL_TOLERANCE`). A frequency whose orbit is not found, or is unstable (a
+  positive exponent: no motion settles on it, as in the published IC-IIa), is computed by the time
+  march instead, its row saying why; so is every frequency of compressible struts
+  (:data:`hpmodel.periodic.COMPRESSIBLE`).
+* ``"march"``: the nonlinear model integrated for ``DURATION`` (every frequency in one CasADi ``map``
+  call, :func:`hpmodel.simulation.sweep`) from the linearised steady state at ``t = 0`` (so that lightly
+  damped modes do not leave a start transient in the window; a DAE, with damping valves, starts from
+  rest, since its valve drops would have to start consistent), the fundamental fitted over the last
+  ``WINDOW`` seconds; ``settled`` says whether its amplitude over the two halves of the window agrees
+  to 2 % (``residual``: their relative difference). The reference the periodic orbits are tested
+  against.
+
+Each row also says whether the steady state is physical (over one period, or the march's window:
+:func:`hpmodel.validity.time_domain`): its lowest absolute chamber pressure ``min_pressure_pa``,
+``cavitation_s``, ``stop_contacts`` and ``tyre_lift_off_s``; :func:`validity` gathers them for a curve.
 """
 from __future__ import annotations
 
@@ -25,9 +37,12 @@ import math
 
 import numpy as np
 
-from hpmodel import excitation, simulation, validity as hvalid, vehicle as hv
+from hpmodel import excitation, periodic, simulation, validity as hvalid, vehicle as hv
 
 MODES = {"vertical": ("in", "x_s", "x_u"), "roll": ("out", "theta_s", "theta_u")}
+METHODS = ("periodic", "march")
+#: points per period at which a periodic orbit is judged physical (its trigonometric interpolant)
+VALIDITY_POINTS = 257
 #: largest strut stroke [m] of the linear start: near resonance a lightly damped linearisation
 #: predicts strokes the gas spring cannot make, so the start is scaled down to this
 START_STROKE = 0.03
@@ -54,48 +69,107 @@ def _fundamental(time: np.ndarray, y: np.ndarray, frequency: float) -> float:
 
 
 def transmissibility(system: hv.VehicleSystem, frequencies, mode: str = "vertical", amplitude: float = 0.01,
-                     threads: int = 2) -> list[dict]:
-    """Sprung and unsprung transmissibility at each frequency [Hz] (module docstring).
+                     threads: int = 2, method: str = "periodic", scheduler: str | None = None) -> list[dict]:
+    """Sprung and unsprung transmissibility at each frequency [Hz] by ``method`` (module docstring);
+    the time march's frequencies on Dask workers with ``scheduler`` (:func:`hpmodel.simulation.sweep`).
 
-    Returns rows with ``frequency_hz``, ``sprung``, ``unsprung``, ``settled``, ``success`` and
-    ``message``: a frequency whose run failed keeps its row, with ``None`` magnitudes and the reason,
-    and never takes the others with it.
+    Returns rows with ``frequency_hz``, ``sprung``, ``unsprung``, ``method``, ``settled``,
+    ``residual``, ``harmonics``, ``success`` and ``message``: a frequency whose run failed keeps its
+    row, with ``None`` magnitudes and the reason, and never takes the others with it.
     """
     if mode not in MODES:
         raise TransmissibilityError(f"unknown mode {mode!r}; valid: {', '.join(MODES)}")
+    if method not in METHODS:
+        raise TransmissibilityError(f"unknown method {method!r}; valid: {', '.join(METHODS)}")
     f = np.atleast_1d(np.asarray(frequencies, dtype=float))
-    if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f < 2 / WINDOW) or np.any(f > 50):
-        raise TransmissibilityError(f"frequencies {f.tolist()} are out of range: valid range is "
-                                    f"[{2 / WINDOW}, 50] Hz (two periods in the {WINDOW:g} s window)")
+    march = method == "march"
+    if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f > 50) or np.any(f < 2 / WINDOW if march else f <= 0):
+        valid = f"[{2 / WINDOW}, 50] Hz (two periods in the {WINDOW:g} s window)" if march else "(0, 50] Hz"
+        raise TransmissibilityError(f"frequencies {f.tolist()} are out of range: valid range is {valid}")
+    if march or system.compressible:
+        rows = _march(system, f, mode, amplitude, threads, scheduler)
+        if not march:
+            for row in rows:
+                row["message"] = f"{row['message']} by the time march: {periodic.COMPRESSIBLE}"
+        return rows
+    rows = _periodic(system, f, mode, amplitude, threads)
+    failed = [i for i, r in enumerate(rows) if not r["success"]]
+    if failed and np.all(f[failed] >= 2 / WINDOW):    # the time march where no orbit was found
+        for i, row in zip(failed, _march(system, f[failed], mode, amplitude, threads, scheduler)):
+            row["message"] = f"{row['message']} by the time march (periodic: {rows[i]['message']})"
+            rows[i] = row
+    return rows
+
+
+def _rows(system: hv.VehicleSystem, frequency: float, z: dict, time, series: dict, **how) -> dict:
+    """One row: magnitudes ``z``, how they were found, and the validity of the steady state's ``series``."""
+    block = hvalid.time_domain(time, series, system.params, system.assumptions)
+    return {"frequency_hz": float(frequency), "sprung": z["sprung"], "unsprung": z["unsprung"], **how,
+            "min_pressure_pa": min(m["pa"] for m in block["min_pressure_pa"].values()),
+            "cavitation_s": block["cavitation_s"], "stop_contacts": block.get("stop_contacts", {}).get("count", 0),
+            "tyre_lift_off_s": block["tyre_lift_off_s"]}
+
+
+def _failed(frequency: float, method: str, message: str) -> dict:
+    return {"frequency_hz": float(frequency), "sprung": None, "unsprung": None, "method": method, "settled": False,
+            "residual": None, "harmonics": None, "floquet_exponent_per_s": None, "success": False, "message": message, "min_pressure_pa": None,
+            "cavitation_s": None, "stop_contacts": None, "tyre_lift_off_s": None}
+
+
+def _periodic(system: hv.VehicleSystem, f: np.ndarray, mode: str, amplitude: float, threads: int) -> list[dict]:
+    """Rows from the periodic orbits (:func:`hpmodel.periodic.steady_states`)."""
     phase, sprung, unsprung = MODES[mode]
     source = excitation.SweptHarmonic(amplitude, float(f.max()), phase)
-    start = None if system.algebraic else _linear_start(system, source, f, amplitude, phase)
-    run = simulation.sweep(system, source, DURATION, {}, STEP, threads, excitation_values=f, start=start)
+    start = _linear_start(system, source, f, amplitude, phase, 2 * periodic.HARMONICS + 1)
+    orbits = periodic.steady_states(system, source, f, start, threads=threads)
+    scale = (2 * system.params.vehicle.strut_half_track if mode == "roll" else 1.0) / amplitude
+    functions = system.functions(source)
+    rows = []
+    for orbit in orbits:
+        if not orbit.success or not orbit.stable:
+            why = orbit.message if not orbit.success else \
+                f"the periodic orbit is unstable (Floquet exponent {orbit.floquet:+.3g} 1/s): no steady state attracts it"
+            rows.append(_failed(orbit.frequency_hz, "periodic", why))
+            continue
+        time, X, Z = orbit.resampled(VALIDITY_POINTS)
+        P = np.r_[system.free_values, orbit.frequency_hz]
+        series = {**dict(zip(system.states, X.T)), **simulation._rows(functions.outputs, functions.output_names,
+                                                                        time, X, Z, P)}
+        z = {k: scale * orbit.amplitude(system.states.index(name)) for k, name in (("sprung", sprung),
+                                                                                 ("unsprung", unsprung))}
+        rows.append(_rows(system, orbit.frequency_hz, z, time, series, method="periodic",
+                          settled=orbit.tail <= periodic.TAIL_TOLERANCE, residual=orbit.residual,
+                          harmonics=orbit.harmonics, floquet_exponent_per_s=orbit.floquet, success=True,
+                          message=orbit.message))
+    return rows
+
+
+def _march(system: hv.VehicleSystem, f: np.ndarray, mode: str, amplitude: float, threads: int,
+           scheduler: str | None = None) -> list[dict]:
+    """Rows from the time march (module docstring)."""
+    phase, sprung, unsprung = MODES[mode]
+    source = excitation.SweptHarmonic(amplitude, float(f.max()), phase)
+    start = None if system.algebraic else _linear_start(system, source, f, amplitude, phase)[:, 0]
+    run = simulation.sweep(system, source, DURATION, {}, STEP, threads, excitation_values=f, start=start,
+                           scheduler=scheduler, chunk=1 if scheduler else None)
     scale = 2 * system.params.vehicle.strut_half_track if mode == "roll" else 1.0
     window = run.time >= DURATION - WINDOW
     half = run.time >= DURATION - WINDOW / 2
     rows = []
     for i, fi in enumerate(f):
         if not run.success[i]:
-            rows.append({"frequency_hz": float(fi), "sprung": None, "unsprung": None, "settled": False,
-                         "success": False, "message": run.messages[i], "min_pressure_pa": None, "cavitation_s": None,
-                         "stop_contacts": None, "tyre_lift_off_s": None})
+            rows.append(_failed(fi, "march", run.messages[i]))
             continue
-        z = {}
+        z, change = {}, 0.0
         for key, name in (("sprung", sprung), ("unsprung", unsprung)):
             y = run.states[name][i].data
             z[key] = scale * _fundamental(run.time[window], y[window], fi) / amplitude
             late = scale * _fundamental(run.time[half], y[half], fi) / amplitude
-            z[key + "_late"] = late
-        settled = all(abs(z[k + "_late"] - z[k]) <= 0.02 * max(z[k], 1e-12) for k in ("sprung", "unsprung"))
+            change = max(change, abs(late - z[key]) / max(z[key], 1e-12))
         series = {k: y[window] for k, y in run.series(i).items()}
-        block = hvalid.time_domain(run.time[window], series, system.params, system.assumptions)
-        rows.append({"frequency_hz": float(fi), "sprung": z["sprung"], "unsprung": z["unsprung"],
-                     "settled": bool(settled), "success": True, "message": "completed",
-                     "min_pressure_pa": min(m["pa"] for m in block["min_pressure_pa"].values()),
-                     "cavitation_s": block["cavitation_s"],
-                     "stop_contacts": block.get("stop_contacts", {}).get("count", 0),
-                     "tyre_lift_off_s": block["tyre_lift_off_s"]})
+        rows.append(_rows(system, fi, z, run.time[window], series, method="march", settled=bool(change <= 0.02),
+                          residual=float(change), harmonics=None, floquet_exponent_per_s=None, success=True,
+                          message="completed"))
     return rows
 
 
@@ -163,18 +237,21 @@ def linear_transmissibility(system: hv.VehicleSystem, frequencies, mode: str = "
 
 
 def _linear_start(system: hv.VehicleSystem, source: excitation.Excitation, frequencies: np.ndarray,
-                  amplitude: float, phase: str) -> np.ndarray:
-    """States at ``t = 0`` of the linearised system's steady response to ``X_e sin(2 pi f t)``:
-    ``Im(H(j w) U) X_e`` (:func:`linear_frequency_response`), one row per frequency, scaled down to
-    strokes of :data:`START_STROKE`."""
+                  amplitude: float, phase: str, points: int = 1) -> np.ndarray:
+    """States of the linearised system's steady response to ``X_e sin(2 pi f t)`` at ``points``
+    equally spaced times of each period from ``t = 0``: ``Im(H(j w) U e^(j w t)) X_e``
+    (:func:`linear_frequency_response`), shape (frequencies, points, states), scaled down to strokes
+    of :data:`START_STROKE`."""
     mode = "vertical" if phase == "in" else "roll"
-    x = linear_frequency_response(system, frequencies, mode)["states"].imag.T * amplitude
+    response = linear_frequency_response(system, frequencies, mode)["states"].T * amplitude      # (F, n)
+    turn = np.exp(2j * math.pi * np.arange(points) / points)
+    x = (response[:, None, :] * turn[None, :, None]).imag                                      # (F, N, n)
     functions = system.functions(source)
     # the strut compressions are affine in the states: their rows of the volumes map
     strokes = functions.volumes[1][[functions.volume_names.index(k) for k in ("x_l", "x_r")]]
-    stroke = np.max(np.abs(x @ strokes.T), axis=1)
+    stroke = np.max(np.abs(x @ strokes.T), axis=(1, 2))
     factor = np.where(stroke > 0, np.minimum(1.0, START_STROKE / np.where(stroke > 0, stroke, 1.0)), 1.0)
-    return x * factor[:, None] + system.equilibrium
+    return x * factor[:, None, None] + system.equilibrium
 
 
 def peak_frequency(rows: list[dict], body: str, lowest: float | None = None) -> float | None:

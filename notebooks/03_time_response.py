@@ -80,10 +80,11 @@ for reading, checks in read.items():
 # %% [markdown]
 # ## The arm of eq 2.5, identified from chapter 4 (`hpmodel identify --table 4`)
 #
-# Ipopt least squares through the simulations (central-difference sensitivities, Gauss-Newton
-# Hessian) of the arm `h_2` to the 15 time-domain values of section 4.3; with the rise of the step
-# and the UC-RB bar as well, neither is identified (standard errors above half the estimate). The
-# stored estimate and our values at it (derived model):
+# Ipopt least squares through the simulations and periodic steady states (central-difference
+# sensitivities, Gauss-Newton Hessian) of the arm `h_2` to all of chapter 4's values at once: the 15
+# time-domain values of section 4.3 and the 18 transmissibility peaks of section 4.5 without valves.
+# With the rise of the step and the UC-RB bar as well, neither is identified (standard errors above
+# half the estimate). The stored estimate and our values at it (derived model):
 
 # %%
 ours = identification.chapter4_values(p, identification.CHAPTER_4_IDENTIFIED)
@@ -143,3 +144,20 @@ fig, ax = plt.subplots(figsize=(6, 3.5))
 ax.plot(areas * 1e6, swept.peak("theta_s"), "o-")
 ax.set(xlabel="effective orifice area [mm^2]", ylabel="peak sprung roll [rad]", title="IC-I, out-of-phase bump")
 plt.show()
+
+# %% [markdown]
+# The same sweep on Dask workers (`hpmodel.cluster`): a local cluster of two worker processes, the
+# designs in chunks of 10, each chunk one thread-mapped CasADi call on a worker; the results come back in
+# design order and equal the in-process ones (on a cluster, pass the scheduler's address instead).
+
+# %%
+from hpmodel import cluster
+
+on_workers = simulation.sweep(vehicle.VehicleSystem(configs.get("IC-I"), p), EXCITATIONS["out"], 5.0,
+                              {"strut.orifice_area": areas}, scheduler="local:2", chunk=10)
+print("largest difference in peak roll [rad]:", float(np.max(np.abs(on_workers.peak("theta_s") - swept.peak("theta_s")))))
+dask_client = cluster.client("local:2")            # the one the sweep started (kept per process)
+local = dask_client.cluster
+dask_client.close()
+local.close()
+cluster.client.cache_clear()

@@ -14,9 +14,11 @@
 # %% [markdown]
 # # Displacement transmissibility (section 4.5, Figs 4.10 and 4.13, Tables 4.1-4.4)
 #
-# Harmonic road input of 0.01 m, in phase (vertical) and out of phase (roll), the nonlinear model
-# integrated for every frequency in one CasADi `map` call; the magnitude is the fundamental's
-# amplitude in the steady state. Published model solid, derived dashed.
+# Harmonic road input of 0.01 m, in phase (vertical) and out of phase (roll); the magnitude is the
+# amplitude of the steady state's fundamental. The steady state is the periodic orbit itself, solved
+# by Fourier collocation (harmonic balance, `hpmodel.periodic`) with its Floquet stability checked;
+# where no stable orbit is found the nonlinear model is integrated instead (the time march). Published
+# model solid, derived dashed.
 
 # %%
 import matplotlib.pyplot as plt
@@ -47,6 +49,25 @@ for mode, number in (("vertical", "4.10"), ("roll", "4.13")):
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7)
     plt.show()
+
+# %% [markdown]
+# The periodic orbit against the time march (10 s integrated per frequency, the fundamental fitted over
+# the last 4 s) for one curve with damping valves (a DAE: the valve drops are collocated too), with
+# each orbit's harmonics, periodicity residual and largest Floquet exponent:
+
+# %%
+import time
+
+from hpmodel import chapter4
+
+system = vehicle.VehicleSystem(configs.get("UC"), p, "derived", chapter4.VALVES["damping"])
+few = [0.7, 1.2, 4.0, 9.0, 13.0]
+for method in tr.METHODS:
+    start = time.perf_counter()
+    rows = tr.transmissibility(system, few, "roll", method=method)
+    print(f"{method:8s} {time.perf_counter() - start:5.2f} s",
+          [(r["frequency_hz"], round(r["sprung"], 4), r["harmonics"],
+            None if r["floquet_exponent_per_s"] is None else round(r["floquet_exponent_per_s"], 2)) for r in rows])
 
 # %% [markdown]
 # Frequencies of the peaks (Tables 4.1-4.4 give 1.2 / 1.0 Hz sprung and 4.5 / 4.2 Hz unsprung in

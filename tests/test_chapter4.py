@@ -177,7 +177,7 @@ def test_unsprung_resonance_is_the_largest_local_peak_above_the_body_modes():
 @pytest.mark.slow
 def test_identification_recovers_known_readings_from_synthetic_values():
     known = {"vehicle.roll_centre_height": 0.8, "vehicle.roll_bar_stiffness": 2.5e5}
-    targets = identification.chapter4_values(readings=known)
+    targets = identification.chapter4_values(readings=known, labels=identification.CHAPTER_4_TIME_DOMAIN)
     result = identification.identify_chapter4(tuple(known), targets=targets)
     assert result.success, result.message
     for name, value in known.items():
@@ -186,12 +186,43 @@ def test_identification_recovers_known_readings_from_synthetic_values():
 
 
 @pytest.mark.slow
-def test_the_stored_chapter_4_reading_is_what_the_identification_gives():
-    # hpmodel.identification.CHAPTER_4_IDENTIFIED records this fit (README, findings): it must stay current
-    result = identification.identify_chapter4(("vehicle.roll_centre_height",))
-    assert result.success and result.extra["identified"]["vehicle.roll_centre_height"]
-    assert result.estimates["vehicle.roll_centre_height"] == pytest.approx(
-        identification.CHAPTER_4_IDENTIFIED["vehicle.roll_centre_height"], abs=2e-3)
+def test_identification_recovers_a_reading_from_synthetic_transmissibility_peaks():
+    # section 4.5's peaks (periodic steady states) see the arm: roll resonances of UC and IC-I
+    labels = ["roll sprung peak frequency, UC, Table 4.3", "roll sprung peak frequency, IC-I, Table 4.3",
+              "roll unsprung peak frequency, IC-I, Table 4.4"]
+    known = {"vehicle.roll_centre_height": 0.9}
+    targets = identification.chapter4_values(readings=known, labels=labels)
+    result = identification.identify_chapter4(tuple(known), targets=targets)
+    assert result.success, result.message
+    assert result.estimates["vehicle.roll_centre_height"] == pytest.approx(0.9, rel=5e-3)
+
+
+def test_chapter_4_values_hold_section_4_5_without_valves():
+    # Tables 4.1-4.4 without valves (3 + 3 + 5 + 5 peak frequencies) and section 4.5's two stated peaks
+    table = identification.CHAPTER_4_TRANSMISSIBILITY
+    assert len(table) == 18 and set(table) <= set(identification.CHAPTER_4_VALUES)
+    assert table["roll sprung peak frequency, UC-RB, Table 4.3"][3] == 0.68                 # Table 4.3
+    assert table["peak vertical sprung transmissibility, UC, section 4.5"][3] == 2.15      # section 4.5
+    assert not set(table) & set(identification.CHAPTER_4_TIME_DOMAIN)
+
+
+@pytest.mark.slow
+def test_the_stored_chapter_4_reading_is_the_least_squares_optimum():
+    # hpmodel.identification.CHAPTER_4_IDENTIFIED records the fit to all chapter-4 values (README,
+    # findings): it must stay current, i.e. stay the minimum of the sum of squared relative residuals
+    # (the full fit, 3 minutes, is what identify --table 4 runs; its recovery of known readings is tested)
+    arm = identification.CHAPTER_4_IDENTIFIED["vehicle.roll_centre_height"]
+    targets = {k: v[3] for k, v in identification.CHAPTER_4_VALUES.items()}
+
+    def cost(h):
+        ours = identification.chapter4_values(readings={"vehicle.roll_centre_height": h})
+        return sum((ours[k] / t - 1) ** 2 for k, t in targets.items())
+
+    at, below, above = cost(arm), cost(arm * 0.98), cost(arm * 1.02)
+    assert at < below and at < above
+    # a parabola through the three points puts the minimum within 0.5 % of the stored arm
+    vertex = arm * (1 - 0.02 * (above - below) / (2 * (above - 2 * at + below)))
+    assert vertex == pytest.approx(arm, rel=5e-3)
 
 
 def test_identification_refuses_a_reading_the_values_cannot_see():

@@ -503,7 +503,9 @@ def test_transmissibility_bad_input_and_cli(capsys):
     with pytest.raises(tr.TransmissibilityError, match="unknown mode"):
         tr.transmissibility(system("UC"), [1.0], "pitch")
     with pytest.raises(tr.TransmissibilityError, match="out of range"):
-        tr.transmissibility(system("UC"), [0.1], "vertical")
+        tr.transmissibility(system("UC"), [0.1], "vertical", method="march")     # two periods in the window
+    with pytest.raises(tr.TransmissibilityError, match="out of range"):
+        tr.transmissibility(system("UC"), [60.0], "vertical")
     assert cli.main(["transmissibility", "--config", "UC", "--frequencies", "fast"]) == 2
     assert "frequency values 'fast': use V1,V2,... or START:STOP:N" in capsys.readouterr().err
     assert cli.main(["transmissibility", "--config", "IC-II", "--frequencies", "1,2", "--json"]) == 0

@@ -1,0 +1,56 @@
+"""``hpmodel reproduce``: every thesis table and figure reproduced so far.
+
+Writes, below the output folder, one CSV per table and one CSV and PNG per
+figure, and ``report.md`` / ``summary.json`` setting each thesis value beside
+the published model (which should reproduce it) and the derived model (which
+may differ; ``docs/errata.md`` says why).
+
+Reproduced: Tables 3.3, 3.4, 3.5, 3.6; Figs 3.2-3.7 (incompressible and compressible); Figs 3.8
+(damping valve), 3.9, 3.10(b), 3.11, 3.12, 3.13, 3.14, 3.15; Figs 4.3-4.9 (a), (b) and (c) with the
+peaks and frequencies of section 4.3, and the readings of chapter 4 (N_u, gravity term) beside them;
+Figs 4.10-4.15 and Tables 4.1-4.4 (transmissibility).
+
+One module per chapter or study (:mod:`~hpmodel.reproduce.chapter3`, :mod:`~hpmodel.reproduce.chapter4`,
+:mod:`~hpmodel.reproduce.transmissibility`, :mod:`~hpmodel.reproduce.limits`, and the ride comparison of
+:mod:`hpmodel.ride`), each adding its checks and figures to one :class:`~hpmodel.reproduce.common.Results`;
+:mod:`~hpmodel.reproduce.report` writes the report. Sections run alone (``hpmodel reproduce --only``).
+"""
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from hpmodel import console, ride
+from hpmodel.params import Parameters
+from hpmodel.reproduce import chapter3, chapter4, limits, report, transmissibility
+from hpmodel.reproduce.chapter4 import READINGS, readings
+from hpmodel.reproduce.common import Check, Results
+
+__all__ = ["READINGS", "SECTIONS", "Check", "Results", "readings", "reproduce"]
+
+
+def _ride(out: Path, p: Parameters, results: Results) -> None:
+    results.ride.extend(ride.compare(p))
+
+
+#: sections of the reproduction that run alone (``hpmodel reproduce --only``), in order: the limits
+#: judge what the sections before them computed
+SECTIONS = {"chapter3": chapter3.run, "chapter4": chapter4.run, "transmissibility": transmissibility.run,
+            "ride": _ride, "limits": limits.run}
+
+
+def reproduce(out: Path, params: Parameters | None = None, only: str | None = None) -> dict:
+    """Write every reproduced table and figure below ``out`` (or the section ``only`` of
+    :data:`SECTIONS`; "limits" alone judges the quasi-static values); return the summary, with each
+    section's time in ``section_seconds``."""
+    if only is not None and only not in SECTIONS:
+        raise ValueError(f"unknown section {only!r}; valid: {', '.join(SECTIONS)}")
+    p = params or Parameters()
+    out.mkdir(parents=True, exist_ok=True)
+    wanted = tuple(SECTIONS) if only is None else (only,)
+    results = Results()
+    for name in console.progress(wanted, description="reproduce"):
+        start = time.perf_counter()
+        SECTIONS[name](out, p, results)
+        results.seconds[name] = time.perf_counter() - start
+    return report.write(out, results, wanted)

@@ -1,0 +1,133 @@
+"""Chapter 4 in the time domain: Figs 4.3-4.9 with the peaks and frequencies of section 4.3 (and Fig
+4.8 with compressible struts), and the readings of what chapter 4 leaves unstated."""
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+from hpmodel import chapter4, configs, identification, simulation, thesis, vehicle
+from hpmodel.model import MODELS
+from hpmodel.params import Parameters
+from hpmodel.reproduce.common import THESIS, Check, Results, _figure
+
+
+#: figure -> (excitation, series, axis label)
+TIME_FIGURES = {
+    "fig_4_3": ("lateral", "theta_s", "sprung roll angle [rad]"),
+    "fig_4_4": ("lateral", "thetad_s", "sprung roll rate [rad/s]"),
+    "fig_4_5": ("lateral", "theta_u", "unsprung roll angle [rad]"),
+    "fig_4_6": ("in", "x_s", "sprung bounce [m]"),
+    "fig_4_7": ("in", "xdd_s", "sprung vertical acceleration [m/s^2]"),
+    "fig_4_8": ("out", "theta_s", "sprung roll angle [rad]"),
+    "fig_4_9": ("out", "thetadd_s", "sprung roll acceleration [rad/s^2]"),
+}
+
+
+def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], list[str]]:
+    """Figs 4.3-4.9 (a: no valves, b: damping valves, c: interconnection valves) and the values of
+    section 4.3."""
+    runs = {(n, m, v, k): chapter4.run(p, n, m, v, k) for n in configs.PRESETS for m in MODELS for v in chapter4.VALVES
+            for k in chapter4.EXCITATIONS if v != "interconnection" or configs.get(n).interconnected}
+    tol = thesis.TIME_REL_TOL
+    step = [Check(f"peak sprung roll, {n}", "section 4.3.1", value, chapter4.measure(runs[(n, "published", "none", "lateral")],
+                  "peak_roll_rad"), chapter4.measure(runs[(n, "derived", "none", "lateral")], "peak_roll_rad"), tol * value, "rad")
+            for n, value in thesis.SECTION_4_3_1["peak_roll_rad"].items()]
+    frequency = {(n, m): chapter4.frequencies(p, n, m, THESIS, runs[(n, m, "none", "lateral")])
+                 for n in thesis.SECTION_4_3_1["roll_frequency_hz"] for m in MODELS}
+    step += [Check(f"roll frequency ({label}), {n}", "section 4.3.1", value, frequency[(n, "published")][how],
+                   frequency[(n, "derived")][how], tol * value, "Hz")
+             for how, label in chapter4.FREQUENCY_READINGS for n, value in thesis.SECTION_4_3_1["roll_frequency_hz"].items()]
+    bumps = []
+    for quantity, values in thesis.SECTION_4_3_2.items():
+        kind = "out" if quantity.startswith("peak_roll") else "in"
+        for (n, valve), value in values.items():
+            phase = "in-phase" if kind == "in" else "out-of-phase"
+            label = f"{quantity.replace('_', ' ')}, {n}{' with damping valves' if valve else ''}, {phase} bump"
+            v = "damping" if valve else "none"
+            bumps.append(Check(label, "section 4.3.2", value, chapter4.measure(runs[(n, "published", v, kind)], quantity),
+                               chapter4.measure(runs[(n, "derived", v, kind)], quantity), tol * value))
+    names = []
+    for fig, (kind, key, ylabel) in TIME_FIGURES.items():
+        def series(n, m, v):
+            r = runs[(n, m, v, kind)]
+            return None if r is None else r[key]
+        panels = {f"({letter}) {'no' if v == 'none' else v} valves": {n: {m: series(n, m, v) for m in MODELS}
+                                                                      for n in configs.PRESETS
+                                             if (n, "derived", v, kind) in runs}
+                  for letter, v in zip("abc", chapter4.VALVES)}
+        exc = chapter4.EXCITATIONS[kind].label
+        _figure(out, fig, f"Fig {fig[4:].replace('_', '.')}: {ylabel.split(' [')[0]}, {exc}", "time [s]", ylabel,
+                chapter4.GRID, panels, scale=1.0)
+        names.append(fig)
+    names.append(compressible_figure(out, p))
+    return {"Section 4.3.1 (lateral step)": step, "Section 4.3.2 (bumps)": bumps}, names, runs
+
+
+#: readings of chapter 4: the default (the thesis' set on the cg axis with N_u struts and tyres per side and
+#: eq 2.5's gravity term) and those set beside it: name -> (assumptions changed, parameters changed)
+READINGS = {
+    "default": ({}, {}),
+    "one strut per side": ({"count_struts": False}, {}),
+    "no gravity term": ({"gravity_roll_moment": False}, {}),
+    "one strut per side, no gravity term": ({"count_struts": False, "gravity_roll_moment": False}, {}),
+    "one tyre per side": ({}, {"vehicle.tyres_per_side": 1}),
+    "roll-centre axis": ({"roll_axis": "roll_centre"}, {}),
+    "identified arm (cg axis)": ({}, identification.CHAPTER_4_IDENTIFIED),
+}
+
+
+def readings(p: Parameters) -> dict[str, list[Check]]:
+    """The values of section 4.3.1 (peak roll, the roll frequency read three ways) and of section 4.3.2's
+    out-of-phase bump without valves, under each of :data:`READINGS`."""
+    tol = thesis.TIME_REL_TOL
+    out = {}
+    for reading, (changes, values) in READINGS.items():
+        a = dataclasses.replace(THESIS, **changes)
+        q = p.replace(values)
+        rows = []
+        for n in configs.PRESETS:
+            steps = {m: chapter4.run(q, n, m, "none", "lateral", a) for m in MODELS}
+            peak = thesis.SECTION_4_3_1["peak_roll_rad"][n]
+            rows.append(Check(f"peak sprung roll, {n}", "section 4.3.1", peak, chapter4.measure(steps["published"],
+                              "peak_roll_rad"), chapter4.measure(steps["derived"], "peak_roll_rad"), tol * peak, "rad"))
+            freq = thesis.SECTION_4_3_1["roll_frequency_hz"][n]
+            read = {m: chapter4.frequencies(q, n, m, a, steps[m]) for m in MODELS}
+            rows += [Check(f"roll frequency ({label}), {n}", "section 4.3.1", freq, read["published"][how],
+                           read["derived"][how], tol * freq, "Hz") for how, label in chapter4.FREQUENCY_READINGS]
+        for quantity in ("peak_roll_rad", "peak_roll_acceleration"):
+            for (n, valve), value in thesis.SECTION_4_3_2[quantity].items():
+                if valve:
+                    continue
+                bump = {m: chapter4.measure(chapter4.run(q, n, m, "none", "out", a), quantity) for m in MODELS}
+                rows.append(Check(f"{quantity.replace('_', ' ')}, {n}, out-of-phase bump", "section 4.3.2", value,
+                                  bump["published"], bump["derived"], tol * value))
+        out[reading] = rows
+    return out
+
+
+def compressible_figure(out: Path, p: Parameters) -> str:
+    """Fig 4.8 with compressible struts (derived model): incompressible, E = 7e8 and 7e7 Pa."""
+
+    def roll(name, modulus):
+        system = vehicle.VehicleSystem(configs.get(name), p if modulus is None else p.replace(
+            {"fluid.bulk_modulus": modulus, "fluid.entrained_air": 0.0}), "derived", assumptions=THESIS,
+            compressible=modulus is not None)
+        r = simulation.simulate(system, chapter4.EXCITATIONS["out"], chapter4.DURATION, chapter4.STEP)
+        return r["theta_s"] if r.success else None
+
+    panels = {name: {label: {"published": None, "derived": roll(name, e)}
+                     for label, e in (("incompressible", None), ("E = 7e8 Pa", 7e8), ("E = 7e7 Pa", 7e7))}
+              for name in ("IC-I", "IC-IIa")}
+    _figure(out, "fig_4_8_compressible", "Fig 4.8 with compressible struts (derived model, eqs 2.33-2.40)",
+            "time [s]", "sprung roll angle [rad]", chapter4.GRID, panels, scale=1.0)
+    return "fig_4_8_compressible"
+
+
+
+def run(out: Path, p: Parameters, results: Results) -> None:
+    """Section 4.3's values and Figs 4.3-4.9, and the readings."""
+    checks, names, runs = time_responses(out, p)
+    results.checks.update(checks)
+    results.figures.extend(names)
+    results.runs.update(runs)
+    results.readings.update(readings(p))

@@ -1,0 +1,72 @@
+"""Section 4.5: Figs 4.10-4.15 and the peak frequencies of Tables 4.1-4.4 (periodic steady states)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from hpmodel import chapter4, configs, simulation, thesis, transmissibility as tr, vehicle
+from hpmodel.model import MODELS
+from hpmodel.params import Parameters
+from hpmodel.reproduce.common import THESIS, Check, Results, _figure
+
+
+#: Figs 4.10-4.15: (mode, valves) of each figure
+TRANSMISSIBILITY_FIGURES = {"fig_4_10": ("vertical", "none"), "fig_4_11": ("vertical", "damping"),
+                            "fig_4_12": ("vertical", "interconnection"), "fig_4_13": ("roll", "none"),
+                            "fig_4_14": ("roll", "damping"), "fig_4_15": ("roll", "interconnection")}
+
+
+def _transmissibility(p: Parameters, name: str, model: str, valve: str, mode: str) -> list[dict] | None:
+    """One transmissibility curve (a frequency that fails is a gap in it), or None where the model
+    cannot even be linearised."""
+    system = vehicle.VehicleSystem(configs.get(name), p, model, chapter4.VALVES[valve], THESIS)
+    try:
+        return tr.transmissibility(system, tr.FREQUENCIES, mode)
+    except (simulation.SimulationError, RuntimeError):
+        return None
+
+
+def transmissibility_checks(out: Path, p: Parameters) -> tuple[list[Check], list[str]]:
+    """Figs 4.10-4.15 and Tables 4.1-4.4 (peak frequencies), and the peaks stated in section 4.5."""
+    vertical = ("UC", "IC-I", "IC-IIa")            # Tables 4.1-4.2: UC = UC-RB, IC-I = IC-II columns
+    wanted = {(n, v, mode) for mode, names in (("vertical", vertical), ("roll", tuple(configs.PRESETS)))
+              for n in names for v in chapter4.VALVES if v != "interconnection" or configs.get(n).interconnected}
+    curves = {(n, m, v, mode): _transmissibility(p, n, m, v, mode) for n, v, mode in sorted(wanted) for m in MODELS}
+
+    def peak(key, body):
+        rows = curves[key]
+        return None if rows is None else tr.peak_frequency(rows, body)
+
+    checks = []
+    table = {("vertical", "sprung"): "Table 4.1", ("vertical", "unsprung"): "Table 4.2",
+             ("roll", "sprung"): "Table 4.3", ("roll", "unsprung"): "Table 4.4"}
+    for (mode, body), values in thesis.SECTION_4_5.items():
+        for (n, v), value in values.items():
+            checks.append(Check(f"{mode} {body} peak frequency, {n}, {'no' if v == 'none' else v} valves",
+                                table[(mode, body)], value, peak((n, "published", v, mode), body),
+                                peak((n, "derived", v, mode), body), thesis.TIME_REL_TOL * value, "Hz"))
+    for n, value in thesis.SECTION_4_5_PEAKS.items():
+        magnitude = {m: None if curves[(n, m, "none", "vertical")] is None else
+                     max((r["sprung"] for r in curves[(n, m, "none", "vertical")] if r["success"]), default=None)
+                     for m in MODELS}
+        checks.append(Check(f"peak vertical sprung transmissibility, {n}", "section 4.5", value,
+                            magnitude["published"], magnitude["derived"], thesis.TIME_REL_TOL * value))
+    names = []
+    for fig, (mode, valve) in TRANSMISSIBILITY_FIGURES.items():
+        chosen = [n for n in (vertical if mode == "vertical" else configs.PRESETS) if (n, "derived", valve, mode) in curves]
+        panels = {f"({letter}) {body} mass": {n: {m: None if curves[(n, m, valve, mode)] is None else
+                                                  [r[body] for r in curves[(n, m, valve, mode)]] for m in MODELS}
+                                              for n in chosen}
+                  for letter, body in (("a", "sprung"), ("b", "unsprung"))}
+        label = "no" if valve == "none" else valve
+        _figure(out, fig, f"Fig {fig[4:].replace('_', '.')}: {mode} transmissibility, {label} valves",
+                "frequency [Hz]", f"{mode} transmissibility [-]", tr.FREQUENCIES, panels, scale=1.0)
+        names.append(fig)
+    return checks, names, curves
+
+
+
+def run(out: Path, p: Parameters, results: Results) -> None:
+    """Section 4.5's values and Figs 4.10-4.15."""
+    results.checks["Section 4.5 (transmissibility)"], names, curves = transmissibility_checks(out, p)
+    results.figures.extend(names)
+    results.curves.update(curves)

@@ -1,0 +1,83 @@
+"""Sweeps on Dask workers (issue 13): a real two-process LocalCluster gives the in-process results in
+design order; a worker killed mid-sweep is retried; a chunk that cannot run leaves its designs failed
+with the reason; bad schedulers are refused. Reference: the in-process sweep (the same integrator)."""
+import os
+import threading
+
+import numpy as np
+import pytest
+
+from hpmodel import cli, cluster, configs, excitation, simulation, vehicle
+from hpmodel.params import Parameters
+
+pytest.importorskip("distributed")
+P = Parameters()
+SYSTEM = vehicle.VehicleSystem(configs.get("IC-I"), P, "derived", assumptions=vehicle.THESIS)
+BUMP = excitation.RoadPulse("out")
+SCHEDULER = "local:2"
+
+
+@pytest.fixture(scope="module")
+def workers():
+    client = cluster.client(SCHEDULER)
+    yield client
+    local = client.cluster
+    client.close()
+    local.close()
+    cluster.client.cache_clear()
+
+
+def sweep(count, **kw):
+    areas = np.linspace(0.5, 2.0, count) * configs.get("IC-I").orifice_area
+    return simulation.sweep(SYSTEM, BUMP, 10.0, {"strut.orifice_area": areas}, 0.01, **kw)
+
+
+def test_cluster_sweep_equals_the_in_process_sweep_in_design_order(workers):
+    here, there = sweep(23), sweep(23, scheduler=SCHEDULER, chunk=5)       # 5 chunks, the last one short
+    assert there.success.all() and there.messages == here.messages
+    for name in ("theta_s", "x_s"):
+        assert there.peak(name) == pytest.approx(here.peak(name), rel=1e-9, abs=1e-12)
+    assert np.array_equal(there.designs, here.designs)
+
+
+def test_a_worker_killed_mid_sweep_is_retried(workers):
+    before = set(workers.run(os.getpid).values())
+    victim = next(iter(workers.scheduler_info()["workers"]))
+    def kill():
+        try:
+            workers.run(os._exit, 1, workers=[victim])
+        except Exception:          # noqa: BLE001 - the worker dies before it can answer
+            pass
+
+    timer = threading.Timer(0.3, kill)
+    timer.start()
+    result = sweep(400, scheduler=SCHEDULER, chunk=10)
+    timer.join()
+    workers.wait_for_workers(2)
+    after = set(workers.run(os.getpid).values())
+    assert before != after                                  # the nanny restarted the killed worker
+    here = sweep(400)
+    assert result.success.all()
+    assert result.peak("theta_s") == pytest.approx(here.peak("theta_s"), rel=1e-9, abs=1e-12)
+
+
+def test_a_chunk_that_cannot_run_leaves_its_designs_failed(workers, monkeypatch):
+    # a worker with another casadi refuses the chunk: every design says why, none is missing
+    monkeypatch.setattr(cluster.ca, "__version__", "0.0.0")
+    result = sweep(6, scheduler=SCHEDULER, chunk=3)
+    assert len(result.messages) == 6 and not result.success.any()
+    assert all("casadi 0.0.0 on the client" in m for m in result.messages)
+
+
+def test_bad_schedulers_are_refused(capsys):
+    for bad in ("", "local:0", "local:many", "somewhere"):
+        with pytest.raises(cluster.SchedulerError):
+            cluster.parse(bad)
+    assert cluster.parse("local:3") == ("local", 3) and cluster.parse("tcp://10.0.0.1:8786")[0] == "tcp://10.0.0.1:8786"
+    with pytest.raises(cluster.SchedulerError, match="chunk"):
+        sweep(2, scheduler=SCHEDULER, chunk=0)
+    assert cli.main(["simulate", "--config", "UC", "--excitation", "bump-out-of-phase", "--scheduler", "local"]) == 2
+    assert "--scheduler and --chunk go with --sweep" in capsys.readouterr().err
+    assert cli.main(["simulate", "--config", "UC", "--excitation", "bump-out-of-phase", "--duration", "1",
+                     "--sweep", "strut.orifice_area=5e-5:1e-4:2", "--scheduler", "local:banana"]) == 2
+    assert "WORKERS must be a whole number" in capsys.readouterr().err
