@@ -14,7 +14,8 @@ Cases (IC-I, derived model, out-of-phase bump of eq 4.3, 10 s):
 * transmissibility curves (section 4.5's 42 frequencies) by the periodic orbit against the time march,
   without valves, with damping valves (a DAE) and with normally-open valves, and their largest difference;
 * ``--cluster-designs`` (10,000) designs of the sweep in-process against a two-process Dask
-  ``LocalCluster`` in chunks of 10, 100 and 1000 designs (designs per second; needs ``hpmodel[dask]``).
+  ``LocalCluster`` in chunks of 10, 100 and 1000 designs (designs per second; needs ``hpmodel[dask]``);
+* ``hpmodel reproduce``, with the time of each section.
 
 Both sides use the same tolerances (rtol 1e-7, atol 1e-8 on the scaled states) and the same
 maximum step, and the same equations: the thesis' assumption set (no end stops, linear tyres; the
@@ -217,8 +218,21 @@ def cluster_costs(p: Parameters, designs: int) -> dict:
     return out
 
 
+def reproduce_costs(p: Parameters) -> dict:
+    """Issue 13: ``hpmodel reproduce`` into a temporary folder, with the time of each section."""
+    import tempfile
+
+    from hpmodel import reproduce
+
+    start = time.perf_counter()
+    with tempfile.TemporaryDirectory() as folder:
+        summary = reproduce.reproduce(Path(folder), p)
+    return {"total_s": time.perf_counter() - start, "section_s": summary["section_seconds"], "target_s": 60,
+            "reproduced": summary["reproduced"], "values": summary["total"]}
+
+
 #: the groups of cases ``--only`` can choose
-GROUPS = ("simulation", "transmissibility", "design", "cluster")
+GROUPS = ("simulation", "transmissibility", "design", "cluster", "reproduce")
 
 
 def main(argv=None) -> int:
@@ -242,6 +256,8 @@ def main(argv=None) -> int:
         report["design"] = design_costs(p, args.repeat)
     if args.only in (None, "cluster"):
         report["cluster"] = cluster_costs(p, args.cluster_designs)
+    if args.only in (None, "reproduce"):
+        report["reproduce"] = reproduce_costs(p)
     path.write_text(json.dumps(report, indent=1) + "\n")
     print(json.dumps(report, indent=1))
     return 0

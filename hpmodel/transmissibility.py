@@ -90,13 +90,13 @@ def transmissibility(system: hv.VehicleSystem, frequencies, mode: str = "vertica
         rows = _march(system, f, mode, amplitude, threads, scheduler)
         if not march:
             for row in rows:
-                row["message"] = f"{row['message']} by the time march: {periodic.COMPRESSIBLE}"
+                row["message"] = f"time march: {row['message']} ({periodic.COMPRESSIBLE})"
         return rows
     rows = _periodic(system, f, mode, amplitude, threads)
     failed = [i for i, r in enumerate(rows) if not r["success"]]
     if failed and np.all(f[failed] >= 2 / WINDOW):    # the time march where no orbit was found
         for i, row in zip(failed, _march(system, f[failed], mode, amplitude, threads, scheduler)):
-            row["message"] = f"{row['message']} by the time march (periodic: {rows[i]['message']})"
+            row["message"] = f"time march: {row['message']} (no periodic steady state: {rows[i]['message']})"
             rows[i] = row
     return rows
 
@@ -112,8 +112,8 @@ def _rows(system: hv.VehicleSystem, frequency: float, z: dict, time, series: dic
 
 def _failed(frequency: float, method: str, message: str) -> dict:
     return {"frequency_hz": float(frequency), "sprung": None, "unsprung": None, "method": method, "settled": False,
-            "residual": None, "harmonics": None, "floquet_exponent_per_s": None, "success": False, "message": message, "min_pressure_pa": None,
-            "cavitation_s": None, "stop_contacts": None, "tyre_lift_off_s": None}
+            "residual": None, "harmonics": None, "floquet_exponent_per_s": None, "success": False, "message": message,
+            "min_pressure_pa": None, "cavitation_s": None, "stop_contacts": None, "tyre_lift_off_s": None}
 
 
 def _periodic(system: hv.VehicleSystem, f: np.ndarray, mode: str, amplitude: float, threads: int) -> list[dict]:
