@@ -41,6 +41,7 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import casadi as ca
 import numpy as np
@@ -76,7 +77,9 @@ class PeriodicError(ValueError):
 @dataclass
 class SteadyState:
     """The periodic orbit at one frequency: states (unscaled, order of :attr:`VehicleSystem.states`)
-    and algebraic variables at the ``N`` collocation times of one period, and how it was found."""
+    and algebraic variables at the ``N`` collocation times of one period, and how it was found. Where
+    Newton did not converge (``success`` False) they are its last iterate, which is finite (a step to a
+    point outside the model's domain is never accepted) but no orbit."""
 
     frequency_hz: float
     time: np.ndarray            # (N,) [s], t_k = k T / N
@@ -107,6 +110,20 @@ class SteadyState:
         period = 1.0 / self.frequency_hz
         return (np.arange(points) * period / points, resample(self.states, points),
                 resample(self.algebraic, points) if self.algebraic.size else np.zeros((points, 0)))
+
+
+class _Attempt(NamedTuple):
+    """How Newton ended at one frequency: the scaled iterate (states and algebraic variables) and its
+    measures."""
+
+    y: np.ndarray
+    converged: bool
+    residual: float
+    iterations: int
+    harmonics: int
+    tail: float
+    message: str
+    floquet: float | None
 
 
 def differentiation_matrix(points: int) -> np.ndarray:
@@ -351,31 +368,30 @@ def steady_states(system: hv.VehicleSystem, excitation: Excitation, frequencies,
             results = _attempt(system, excitation, f, pending, threads)
             failed = {}
             for i, result in results.items():
-                if result[1]:
+                if result.converged:
                     solved[i] = result
                     bar.update(1)
                 else:
                     failed[i] = result
             pending = {}
             for i, result in failed.items():          # continuation: from the nearest converged neighbours
-                below = [j for j in solved if f[j] < f[i] and solved[j][1]]
-                above = [j for j in solved if f[j] > f[i] and solved[j][1]]
+                below = [j for j in solved if f[j] < f[i] and solved[j].converged]
+                above = [j for j in solved if f[j] > f[i] and solved[j].converged]
                 near = [max(below, key=lambda j: f[j])] if below else []
                 near += [min(above, key=lambda j: f[j])] if above else []
                 near = [j for j in near if j not in tried_from[i]]
                 if near:
                     tried_from[i].add(near[0])
-                    pending[i] = (solved[near[0]][0], solved[near[0]][4])
+                    pending[i] = (solved[near[0]].y, solved[near[0]].harmonics)
                 else:
                     solved[i] = result
                     bar.update(1)
     out = []
     for i, fi in enumerate(f):
-        y, converged, residual, iterations, h, tail, message, exponent = solved[i]
-        states = y[:, :len(scale)] * scale
-        out.append(SteadyState(float(fi), np.arange(len(y)) / (len(y) * fi), states if converged else states * np.nan,
-                               y[:, len(scale):], h, residual if converged else None, tail if converged else None,
-                               iterations, bool(converged), message, exponent))
+        a = solved[i]
+        out.append(SteadyState(float(fi), np.arange(len(a.y)) / (len(a.y) * fi), a.y[:, :len(scale)] * scale,
+                               a.y[:, len(scale):], a.harmonics, a.residual if a.converged else None,
+                               a.tail if a.converged else None, a.iterations, a.converged, a.message, a.floquet))
     return out
 
 
@@ -432,6 +448,6 @@ def _attempt(system, excitation, f, pending: dict, threads: int) -> dict:
                 else:
                     message = f"Newton did not converge from this start with {h} harmonics (residual " \
                               f"{residual[k]:.3g} after {iterations[k]} iterations)"
-                results[i] = (y[k], bool(done[k]), float(residual[k]), int(iterations[k]), h, float(tail[k]), message,
-                              float(exponent[k]) if done[k] else None)
+                results[i] = _Attempt(y[k], bool(done[k]), float(residual[k]), int(iterations[k]), h, float(tail[k]),
+                                      message, float(exponent[k]) if done[k] else None)
     return results

@@ -125,6 +125,8 @@ def test_unstable_orbit_is_not_a_steady_state():
 
 def test_orbit_not_found_falls_back_to_the_time_march(monkeypatch):
     monkeypatch.setattr(periodic, "MAX_ITERATIONS", 1)
+    (orbit,), _ = orbits(system("UC"), [1.0])
+    assert not orbit.success and orbit.residual is None and np.all(np.isfinite(orbit.states))   # never NaN
     rows = tr.transmissibility(system("UC"), [1.0, 2.0])
     assert all(r["method"] == "march" and r["success"] and "Newton did not converge" in r["message"] for r in rows)
     compressible = tr.transmissibility(system("IC-I", compressible=True), [2.0])[0]
