@@ -333,7 +333,7 @@ def _identify_chapter4(args) -> object:
     """``identify --table 4``: the readings chapter 4 leaves unstated, fitted to its values."""
     names = tuple(n.strip() for n in args.estimate.split(",")) if args.estimate else identification.CHAPTER_4_DEFAULT
     assumptions = dataclasses.replace(vehicle.THESIS, roll_axis=args.roll_axis)
-    targets = ({k: identification.CHAPTER_4_VALUES[k][3] for k in identification.CHAPTER_4_TIME_DOMAIN}
+    targets = ({k: v[3] for k, v in identification.CHAPTER_4_TIME_DOMAIN.items()}
                if args.time_domain else None)
     try:
         result = identification.identify_chapter4(names, _parameters(args), targets, assumptions=assumptions)

@@ -119,11 +119,11 @@ def identify_interconnection_valve(config_name: str, params: Parameters | None =
     return result
 
 
-#: chapter-4 values the readings are fitted to: label -> (configuration, excitation kind, measure, thesis
-#: value); the roll frequency is read as the linearisation about the rolled body (``deflected``): the
+#: section 4.3's values the readings are fitted to: label -> (configuration, excitation kind, measure,
+#: thesis value); the roll frequency is read as the linearisation about the rolled body (``deflected``): the
 #: zero-crossing reading of the response is a step function of the parameters (its count of crossings),
 #: the deflected linearisation its smooth counterpart, equal to it at small amplitude (tested)
-CHAPTER_4_VALUES = {
+CHAPTER_4_TIME_DOMAIN = {
     **{f"peak sprung roll, {n}, lateral step": (n, "lateral", "peak_roll_rad", v)
        for n, v in thesis.SECTION_4_3_1["peak_roll_rad"].items()},
     **{f"roll frequency, {n}, lateral step": (n, "lateral", "roll_frequency_hz", v)
@@ -144,9 +144,9 @@ CHAPTER_4_TRANSMISSIBILITY = {
     **{f"peak vertical sprung transmissibility, {n}, section 4.5": (n, "transmissibility:vertical", "sprung_peak", v)
        for n, v in thesis.SECTION_4_5_PEAKS.items()},
 }
-#: section 4.3's values alone (time responses: a few seconds per evaluation instead of half a minute)
-CHAPTER_4_TIME_DOMAIN = tuple(CHAPTER_4_VALUES)
-CHAPTER_4_VALUES.update(CHAPTER_4_TRANSMISSIBILITY)
+#: every chapter-4 value :func:`identify_chapter4` fits to (section 4.3's alone, time responses, cost a
+#: few seconds per evaluation; with section 4.5's, about ten)
+CHAPTER_4_VALUES = {**CHAPTER_4_TIME_DOMAIN, **CHAPTER_4_TRANSMISSIBILITY}
 #: readings :func:`identify_chapter4` can estimate -> (bounds, unit)
 CHAPTER_4_READINGS = {
     "vehicle.roll_centre_height": ((0.05, 3.0), "m"),
