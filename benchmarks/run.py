@@ -15,7 +15,13 @@ Cases (IC-I, derived model, out-of-phase bump of eq 4.3, 10 s):
   without valves, with damping valves (a DAE) and with normally-open valves, and their largest difference;
 * ``--cluster-designs`` (10,000) designs of the sweep in-process against a two-process Dask
   ``LocalCluster`` in chunks of 10, 100 and 1000 designs (designs per second; needs ``hpmodel[dask]``);
-* ``hpmodel reproduce``, with the time of each section.
+* ``hpmodel reproduce``, with the time of each section;
+* design (issue 10): the objective on a 20 s road, its gradient by forward sensitivities and by central
+  differences, one 3-variable optimisation, a 10-point ride-roll front, the thesis' designs on the plane,
+  and two fronts in-process against a two-process ``LocalCluster``;
+* ``python -m derive`` with the committed store of displayed differences and without (``--no-cache``);
+* the compressible run's bare integrator: CVODES (steps), CVODES with a compiled right-hand side, and
+  CasADi's L-stable collocation (Radau IIA), each against a tight reference.
 
 Both sides use the same tolerances (rtol 1e-7, atol 1e-8 on the scaled states) and the same
 maximum step, and the same equations: the thesis' assumption set (no end stops, linear tyres; the
@@ -29,6 +35,7 @@ import json
 import os
 import platform
 import statistics
+import tempfile
 import time
 from pathlib import Path
 
@@ -113,11 +120,104 @@ def design_costs(p: Parameters, repeat: int) -> dict:
     sensitivities, _ = median_time(lambda: gradient(x), max(1, repeat // 2))
     start = time.perf_counter()
     result = design.optimise(CONFIG, {n: design.VARIABLES[n] for n in names}, p, 0.05, ("C", 25.0, 20.0, 1))
-    return {"case": f"{CONFIG}, 3 variables, class C at 25 m/s for 20 s, peak roll <= 0.05 rad",
-            "objective_s": value, "gradient_forward_sensitivities_s": sensitivities,
-            "gradient_central_differences_s_estimated": 2 * len(names) * value,
-            "gradient_over_objective": sensitivities / value, "optimisation_s": time.perf_counter() - start,
-            "optimisation_status": result.status, "iterations": result.iterations}
+    out = {"case": f"{CONFIG}, 3 variables, class C at 25 m/s for 20 s, peak roll <= 0.05 rad",
+           "objective_s": value, "gradient_forward_sensitivities_s": sensitivities,
+           "gradient_central_differences_s_estimated": 2 * len(names) * value,
+           "gradient_over_objective": sensitivities / value, "optimisation_s": time.perf_counter() - start,
+           "optimisation_status": result.status, "iterations": result.iterations}
+    limits = np.linspace(0.045, 0.07, 10)
+    start = time.perf_counter()
+    _, front = design.pareto(CONFIG, {"strut.orifice_area": (2e-5, 3e-4)}, limits, p, ("C", 25.0, 2.0, 1))
+    out["front_10_points"] = {"case": f"{CONFIG}, orifice area, class C at 25 m/s for 2 s, roll limits 0.045-0.07 rad",
+                              "s": time.perf_counter() - start, "found": sum(r.success for r in front)}
+    start = time.perf_counter()
+    rows = design.fronts(factors=(), params=p)
+    out["thesis_designs_on_the_plane_s"] = time.perf_counter() - start
+    try:
+        import distributed  # noqa: F401
+    except ImportError:
+        return out
+    pair = ("IC-I", "IC-II")
+    start = time.perf_counter()
+    design.fronts(pair, ("damping",), (1.1,), params=p)
+    here = time.perf_counter() - start
+    design.fronts(pair[:1], ("none",), (), params=p, scheduler="local:2")               # start the cluster
+    start = time.perf_counter()
+    design.fronts(pair, ("damping",), (1.1,), params=p, scheduler="local:2")
+    out["two_fronts_in_process_vs_local_cluster_2"] = {"in_process_s": here, "cluster_s": time.perf_counter() - start,
+                                                       "rows": len(rows)}
+    return out
+
+
+def integrator_costs(p: Parameters, repeat: int) -> dict:
+    """Issue 13: the compressible run (IC-I, out-of-phase bump, 10 s, 1 ms output) by the bare integrator:
+    CVODES as ``simulation`` builds it (BDF order <= 3) with its step count; the same with the right-hand
+    side compiled (an MX oracle calling a jitted SX function, where a C compiler exists); and CasADi's
+    L-stable collocation integrator (Radau IIA, fixed step: one element per output interval, degree 3 and
+    5). Each against a reference at rtol 1e-11, as the largest sprung-roll difference [rad]."""
+    system = vehicle.VehicleSystem(configs.get(CONFIG), p, "derived", assumptions=THESIS, compressible=True)
+    source = excitation.RoadPulse("out")
+    dae, _ = simulation.problem(system, source)
+    grid = np.arange(1, int(round(DURATION / OUTPUT_STEP)) + 1) * OUTPUT_STEP
+    opts = {"reltol": 1e-7, "abstol": 1e-8, "max_step_size": simulation.STEP_FRACTION * source.shortest_feature,
+            "max_num_steps": 100000, "max_order": simulation.COMPRESSIBLE_MAX_ORDER,
+            "disable_internal_warnings": True, "show_eval_warnings": False}
+    x0 = ca.DM(system.equilibrium / np.array(system.scale))
+    p0 = ca.DM.zeros(dae["p"].numel())
+    i = system.states.index("theta_s")
+
+    def run(F, times):
+        F(x0=x0, p=p0)
+        seconds, out = median_time(lambda: F(x0=x0, p=p0), times)
+        return seconds, np.array(out["xf"].full())[i] * system.scale[i]
+
+    reference = run(ca.integrator("reference", "cvodes", dae, 0.0, grid, {**opts, "reltol": 1e-11, "abstol": 1e-12,
+                                                                             "max_num_steps": 10**7}), 1)[1]
+    plain = ca.integrator("cvodes", "cvodes", dae, 0.0, grid, opts)
+    seconds, theta = run(plain, repeat)
+    out = {"case": f"{CONFIG} compressible, out-of-phase bump, {DURATION:g} s, {OUTPUT_STEP * 1e3:g} ms output",
+           "cvodes": {"s": seconds, "steps": int(plain.stats()["nsteps"]),
+                      "max_roll_error_rad": float(np.max(np.abs(theta - reference)))}}
+    T, X, P = (ca.MX.sym(k, dae[k].sparsity()) for k in ("t", "x", "p"))
+    here = os.getcwd()
+    with tempfile.TemporaryDirectory() as tmp:   # CasADi's JIT leaves its C and object files in the cwd
+        os.chdir(tmp)
+        try:
+            start = time.perf_counter()
+            f = ca.Function("ode", [dae["t"], dae["x"], dae["p"]], [dae["ode"]],
+                            {"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O2"], "verbose": False}})
+            jitted = ca.integrator("jit", "cvodes", {"t": T, "x": X, "p": P, "ode": f(T, X, P)}, 0.0, grid, opts)
+            built = time.perf_counter() - start
+            seconds, theta = run(jitted, repeat)
+            out["cvodes_jit"] = {"s": seconds, "compile_s": built,
+                                 "max_roll_error_rad": float(np.max(np.abs(theta - reference)))}
+        except RuntimeError as err:              # no compiler: the plain integrator is what runs
+            out["cvodes_jit"] = {"error": str(err).splitlines()[-1]}
+        finally:
+            os.chdir(here)
+    for degree in (3, 5):
+        radau = ca.integrator("radau", "collocation", dae, 0.0, grid, {
+            "number_of_finite_elements": 1, "interpolation_order": degree, "collocation_scheme": "radau",
+            "rootfinder": "fast_newton"})
+        seconds, theta = run(radau, 1)
+        out[f"collocation_radau_{degree}"] = {"s": seconds, "max_roll_error_rad": float(np.max(np.abs(theta - reference)))}
+    return out
+
+
+def derive_costs() -> dict:
+    """Issue 13: ``python -m derive`` into a temporary folder with the committed store of displayed
+    differences (warm) and without it (``--no-cache``, cold), each in its own process."""
+    import subprocess
+    import sys
+    import tempfile
+    out = {}
+    for label, extra in (("warm_s", []), ("cold_no_cache_s", ["--no-cache"])):
+        with tempfile.TemporaryDirectory() as tmp:
+            start = time.perf_counter()
+            subprocess.run([sys.executable, "-m", "derive", "--out", tmp, *extra], check=True, capture_output=True)
+            out[label] = time.perf_counter() - start
+    out["target_s"] = 30.0
+    return out
 
 
 #: the transmissibility curves timed per method: no valves, damping valves (a DAE), normally-open valves
@@ -232,7 +332,7 @@ def reproduce_costs(p: Parameters) -> dict:
 
 
 #: the groups of cases ``--only`` can choose
-GROUPS = ("simulation", "transmissibility", "design", "cluster", "reproduce")
+GROUPS = ("simulation", "transmissibility", "design", "cluster", "reproduce", "derive", "integrators")
 
 
 def main(argv=None) -> int:
@@ -258,6 +358,10 @@ def main(argv=None) -> int:
         report["cluster"] = cluster_costs(p, args.cluster_designs)
     if args.only in (None, "reproduce"):
         report["reproduce"] = reproduce_costs(p)
+    if args.only in (None, "derive"):
+        report["derive"] = derive_costs()
+    if args.only in (None, "integrators"):
+        report["integrators"] = integrator_costs(p, args.repeat)
     path.write_text(json.dumps(report, indent=1) + "\n")
     print(json.dumps(report, indent=1))
     return 0

@@ -2,7 +2,10 @@
 
 ``--check`` regenerates into a temporary folder and exits 1, naming the stale
 files, if anything differs from what is committed. Generation runs with
-``PYTHONHASHSEED=0`` so that regenerating gives identical bytes.
+``PYTHONHASHSEED=0`` so that regenerating gives identical bytes. The errata's displayed
+differences come from the content-addressed store ``derive/shown.json`` (:mod:`derive.cache`),
+which a regeneration rewrites with what it used and ``--check`` only reads; ``--no-cache``
+computes every one afresh.
 """
 from __future__ import annotations
 
@@ -17,19 +20,25 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m derive", description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true", help="fail if generated files are stale")
     parser.add_argument("--out", type=Path, help="write below this folder instead of the repository")
+    parser.add_argument("--no-cache", action="store_true",
+                        help="compute every displayed difference afresh (ignore and keep derive/shown.json)")
     args = parser.parse_args(argv)
     if os.environ.get("PYTHONHASHSEED") != "0":
         env = dict(os.environ, PYTHONHASHSEED="0")
         os.execvpe(sys.executable, [sys.executable, "-m", "derive", *(argv or sys.argv[1:])], env)
-    from derive import generate
+    from derive import cache, generate
     from derive.emit import ROOT
 
+    store = cache.ShownStore(None if args.no_cache else cache.PATH)
     if not args.check:
-        for path in generate.write(args.out or ROOT):
+        for path in generate.write(args.out or ROOT, store):
             print(f"wrote {path}")
+        if not args.no_cache and args.out is None:
+            store.save()
+            print(f"wrote {cache.PATH} ({len(store.hits)} of {len(store.used)} displayed differences reused)")
         return 0
     with tempfile.TemporaryDirectory() as tmp:
-        written = generate.write(Path(tmp))
+        written = generate.write(Path(tmp), store)
         stale = [p.relative_to(tmp) for p in written
                  if not (ROOT / p.relative_to(tmp)).exists()
                  or (ROOT / p.relative_to(tmp)).read_bytes() != p.read_bytes()]

@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 import sympy as sp
 
 from derive import closed_form, compressible, dimensions, laws, published, struts, vehicle
+from derive.cache import ShownStore
 from derive.symbols import (
     A_1, A_3, A_FP, A_e, C_d, E, D, D_v, J, K_v, L_p, L_s, N_u, P_4, P_40, P_C, P_a, P_ch, P_cl, Q, V_40, V_C,
     by_name, d_v, dp, dx_dtheta, mu, omega, rho, theta, v, v_l, v_r, x, x_0, x_l, x_r,
@@ -383,9 +384,9 @@ def _printed(c: Comparison) -> sp.Expr:
 def _numeric(expr, values) -> float | None:
     expr = sp.sympify(expr)
     atoms = {a: sp.Abs(ABS_ATOMS[a]) for a in expr.free_symbols if a in ABS_ATOMS}
-    val = expr.xreplace(atoms).subs(values)
+    val = expr.xreplace(atoms).xreplace({q: sp.Float(v, DIGITS) for q, v in values.items()})
     try:
-        return float(sp.N(val))
+        return float(sp.N(val, DIGITS))
     except (TypeError, ValueError):
         return None
 
@@ -412,8 +413,13 @@ def _power_residual(c: Comparison):
     return canonical(supplied - model.gas_power - model.dissipation).subs(A_FP, A_FP_OF[c.strut_type])
 
 
-def entry(c: Comparison) -> dict:
-    """Evaluate comparison ``c`` into one errata entry (JSON-ready)."""
+def entry(c: Comparison, store: ShownStore) -> dict:
+    """Evaluate comparison ``c`` into one errata entry (JSON-ready), its displayed differences by
+    way of ``store``."""
+
+    def display(expr) -> str:
+        return store.text(expr, shown, f"SIMPLIFY_BUDGET={SIMPLIFY_BUDGET}")
+
     printed = _printed(c)
     derived = _scaled(published.EQUATIONS[c.equation].rhs, c.derived)
     diff = difference(printed, derived)
@@ -421,13 +427,17 @@ def entry(c: Comparison) -> dict:
     agrees = is_zero(diff, c.strut_type, size)
     values = thesis_values(c.strut_type)
     p_val, d_val = _numeric(printed, values), _numeric(derived, values)
+    # identical where the zero test says so; otherwise the 30-digit difference, not one of doubles
+    gap = 0.0 if agrees else _numeric(printed - derived, values)
+    if gap is not None and p_val is not None and d_val is not None and abs(gap) <= ZERO * (abs(p_val) + abs(d_val)):
+        gap = 0.0                                                    # zero to the test's precision at the state
     ok, dim_msg = dimensions.check(published.EQUATIONS[c.equation].rhs, published.EQUATIONS[c.equation].dim)
     evidence = {"dimensions": {"consistent": ok, "detail": dim_msg}}
     if c.power_pair:
         res = _power_residual(c)
         holds = is_zero(res, c.strut_type)
         evidence["power_balance"] = {
-            "residual": "0" if holds else str(shown(res)),
+            "residual": "0" if holds else display(res),
             "residual_at_thesis_state_w": _numeric(res, values),
             "holds": holds,
         }
@@ -441,14 +451,14 @@ def entry(c: Comparison) -> dict:
             elif any(v is sp.oo for v in LIMITS[name].values()):
                 text = f"{_numeric(lim, values):.6g} at the thesis state" if _numeric(lim, values) is not None else str(lim)
             else:
-                text = str(shown(lim))
+                text = display(lim)
             evidence["limits"][name] = {"difference": text, "vanishes": vanishes}
     if c.consistency:
         evidence["consistency"] = []
         for other, expr, note in c.consistency:
             d = difference(printed, expr.subs(A_FP, A_FP_OF[c.strut_type]))
             same = is_zero(d, c.strut_type)
-            evidence["consistency"].append({"against": other, "note": note, "difference": "0" if same else str(shown(d)),
+            evidence["consistency"].append({"against": other, "note": note, "difference": "0" if same else display(d),
                                             "agrees": same})
     return {
         "equation": c.equation,
@@ -456,20 +466,22 @@ def entry(c: Comparison) -> dict:
         "configs": c.configs,
         "quantity": c.quantity,
         "verdict": "agrees" if agrees else "differs",
-        "difference": "0" if agrees else str(shown(diff)),
+        "difference": "0" if agrees else display(diff),
         "printed_at_thesis": p_val,
         "derived_at_thesis": d_val,
-        "difference_at_thesis": None if p_val is None or d_val is None else p_val - d_val,
-        "relative_difference": (None if p_val is None or d_val is None or d_val == 0
-                                else (p_val - d_val) / abs(d_val)),
+        "difference_at_thesis": None if p_val is None or d_val is None else gap,
+        "relative_difference": (None if p_val is None or d_val is None or d_val == 0 or gap is None
+                                else gap / abs(d_val)),
         "fixes": list(published.EQUATIONS[c.equation].fixes),
         "evidence": evidence,
     }
 
 
-def report() -> dict:
-    """The whole errata report: entries, transcription fixes, evaluation state."""
-    entries = [entry(c) for c in comparisons()]
+def report(store: ShownStore | None = None) -> dict:
+    """The whole errata report: entries, transcription fixes, evaluation state; displayed differences
+    through ``store`` (:mod:`derive.cache`; default an empty one)."""
+    store = store if store is not None else ShownStore(None)
+    entries = [entry(c, store) for c in comparisons()]
     return {
         "state": STATE,
         "transcription_fixes": [{"equation": e, "fix": f} for e, f in published.FIXES],

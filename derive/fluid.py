@@ -18,6 +18,8 @@ The density is ``rho(p) = (rho (1 - alpha_0) + rho_a alpha_0) / V(p)``; the effe
 """
 from __future__ import annotations
 
+import functools
+
 import sympy as sp
 
 from derive.symbols import E, P_a, P_oil, alpha_0, n_a, p_v, rho, rho_a
@@ -30,6 +32,7 @@ def density(p=P_oil):
     return (rho * (1 - alpha_0) + rho_a * alpha_0) / volume
 
 
+@functools.lru_cache(maxsize=None)
 def bulk_modulus(p=P_oil):
     """Effective bulk modulus [Pa] ``rho / (d rho / d p)`` of :func:`density` at ``p``."""
     rho_p = density(p)

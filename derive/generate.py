@@ -29,6 +29,7 @@ from pathlib import Path
 import sympy as sp
 
 from derive import cavitation, closed_form, compressible as comp, errata, fluid, laws, published, struts, vehicle
+from derive.cache import ShownStore
 from derive.emit import SymbolicFunction, emit_module, input_port, output_port, stamp
 from derive.symbols import (
     A_1, A_3, A_12, A_13, A_FP, A_e, C_d, D, D_v, E, G_v, J, L_p, L_s, N_u, P_4, P_40, P_C, P_a, P_ch, P_cl,
@@ -382,9 +383,10 @@ def errata_module(report: dict) -> str:
     return stamp(body) + body
 
 
-def files() -> dict[str, str]:
-    """Every generated file, by path relative to the repository root."""
-    report = errata.report()
+def files(store: ShownStore | None = None) -> dict[str, str]:
+    """Every generated file, by path relative to the repository root; the errata's displayed
+    differences through ``store`` (:mod:`derive.cache`)."""
+    report = errata.report(store)
     md = errata.markdown(report)
     return {
         "generated/__init__.py": stamp(_INIT) + _INIT,
@@ -401,10 +403,10 @@ def files() -> dict[str, str]:
 _INIT = '"""Generated CasADi builders; written only by `python -m derive`."""\n'
 
 
-def write(root: Path) -> list[Path]:
+def write(root: Path, store: ShownStore | None = None) -> list[Path]:
     """Write every generated file below ``root``; return the paths written."""
     written = []
-    for rel, text in files().items():
+    for rel, text in files(store).items():
         path = root / rel
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(text)

@@ -82,6 +82,17 @@ def _save(args, path: str, write, binary: bool = False) -> None:
         args.file_errors.append(f"cannot write {path}: {err.strerror or err}")
 
 
+def _tabled(args, path: str, write) -> None:
+    """``write()`` of a table at ``path`` (:func:`hpmodel.simulation.write_table`): a format that needs a
+    missing library is bad input; a failed write is kept and reported after the result, as :func:`_save`."""
+    try:
+        write()
+    except simulation.SimulationError as err:
+        raise UsageError(str(err)) from None
+    except OSError as err:
+        args.file_errors.append(f"cannot write {path}: {err.strerror or err}")
+
+
 def _parameters(args) -> hp.Parameters:
     p = hp.Parameters.from_toml(args.params) if args.params else hp.Parameters()
     return p.replace(dict(hp.parse_override(s) for s in args.set or []))
@@ -391,13 +402,22 @@ def cmd_weighting(args) -> object:
 
 def cmd_optimise(args) -> object:
     """``hpmodel optimise``: the design of least Wk-weighted vertical acceleration on a road under a roll limit."""
+    if args.fronts:
+        return _fronts(args)
+    if not args.config or not args.vary:
+        raise UsageError("optimise needs --config and --vary (or --fronts for every configuration's front)")
+    if args.scheduler or args.configs:
+        raise UsageError("--scheduler and --configs go with --fronts")
     bounds = _bounds("--vary", args.vary)
     road = (args.road_class, args.speed, args.duration, args.seed)
+    limits = {k: v for k, v in (("working_space", args.max_working_space), ("tyre_load", args.max_tyre_load),
+                                ("min_pressure", args.min_pressure)) if v is not None}
     if args.pareto:
         if args.roll_limit is not None:
             raise UsageError("--pareto sweeps the roll limit: leave out --roll-limit")
-        return _pareto(args, bounds, road)
-    result = _designed(args, lambda: design.optimise(args.config, bounds, _parameters(args), args.roll_limit, road))
+        return _pareto(args, bounds, road, limits)
+    result = _designed(args, lambda: design.optimise(args.config, bounds, _parameters(args), args.roll_limit, road,
+                                                     valve=args.valves, limits=limits))
     out = result.as_dict()
     if not args.json:
         out = [{"quantity": k, "start": result.start[k], "optimum": v} for k, v in result.variables.items()] + [
@@ -408,6 +428,8 @@ def cmd_optimise(args) -> object:
             {"quantity": "re-simulated Wk RMS / peak roll", "start": "",
              "optimum": f"{result.resimulated['weighted_rms_vertical_m_per_s2']} / "
                         f"{result.resimulated['peak_roll_rad']}"},
+            *({"quantity": f"{name} (limit {c['limit']:g}, {c['sense']})", "start": c["before"], "optimum": c["after"]}
+              for name, c in result.constraints.items()),
             {"quantity": "Ipopt", "start": f"{result.iterations} iterations", "optimum": result.status}]
     for line in result.resimulated["physical_limits_on_road"]:
         print(f"hpmodel optimise: warning: the optimum on the road with the physical limits: {line}", file=sys.stderr)
@@ -427,10 +449,29 @@ def _designed(args, run):
         raise Failed({"config": args.config, "success": False, "message": str(err)}, str(err)) from None
 
 
-def _pareto(args, bounds: dict, road: tuple) -> object:
+def _fronts(args) -> object:
+    """``optimise --fronts``: every configuration's ride-roll front, without and with the damping valve."""
+    names = tuple(args.configs.split(",")) if args.configs else tuple(configs.PRESETS)
+    for name in names:
+        configs.get(name)                                   # an unknown name is bad input
+    rows = _designed(args, lambda: design.fronts(names, params=_parameters(args), scheduler=args.scheduler))
+    if args.plot:
+        fig = design.front_figure(rows, "Ride-roll fronts and thesis designs, derived model, class {} at {:g} m/s, "
+                                        "{:g} s".format(*design.FRONT_ROAD[:3]))
+        _save(args, args.plot, lambda fh: fig.savefig(fh, format="png", dpi=110), binary=True)
+    failed = [f"{r['config']} ({r['valve']}): {r['status']}" for r in rows if not r["success"]]
+    out = {"road": list(design.FRONT_ROAD), "factors": list(design.FRONT_FACTORS), "rows": rows} if args.json else rows
+    if failed:
+        raise Failed(out, f"{len(failed)} of {len(rows)} points without an optimum (the others are complete): "
+                     + failed[0])
+    return out
+
+
+def _pareto(args, bounds: dict, road: tuple, road_limits: dict) -> object:
     """``optimise --pareto L1,L2,...``: the ride-roll front (epsilon constraint over the roll limit)."""
     limits = damping.parse_velocities(args.pareto, "roll limits")
-    point, results = _designed(args, lambda: design.pareto(args.config, bounds, limits, _parameters(args), road))
+    point, results = _designed(args, lambda: design.pareto(args.config, bounds, limits, _parameters(args), road,
+                                                           valve=args.valves, road_limits=road_limits))
     rows = [{"roll_limit_rad": r.roll_limit_rad, "weighted_rms_vertical_m_per_s2": r.objective_after,
              "peak_roll_rad": r.peak_roll_after_rad, **r.variables, "success": r.success, "status": r.status}
             for r in results]
@@ -473,7 +514,7 @@ def cmd_regenerate(args) -> object:
         import sympy  # noqa: F401
     except ImportError:
         raise UsageError("regenerate needs sympy: pip install '.[derive]' (or '.[test]')") from None
-    cmd = [sys.executable, "-m", "derive"] + (["--check"] if args.check else [])
+    cmd = [sys.executable, "-m", "derive"] + (["--check"] if args.check else []) + (["--no-cache"] if args.no_cache else [])
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, [str(root), os.environ.get("PYTHONPATH")]))}
     done = subprocess.run(cmd, cwd=root, capture_output=True, text=True, env=env)
     result = {"command": " ".join(cmd), "checkout": str(root), "returncode": done.returncode,
@@ -525,8 +566,8 @@ def cmd_simulate(args) -> object:
         if args.out or args.plot:
             raise UsageError("--out and --plot go with a single run, not with --sweep")
         return _sweep(args, system, source)
-    if args.scheduler or args.chunk:
-        raise UsageError("--scheduler and --chunk go with --sweep")
+    if args.scheduler or args.chunk or args.summaries or args.series:
+        raise UsageError("--scheduler, --chunk, --summaries and --series go with --sweep")
     result = simulation.simulate(system, source, args.duration, args.output_step)
     summary = result.summary()
     if result.success:
@@ -560,18 +601,14 @@ def _sweep(args, system, source) -> object:
     values = damping.parse_velocities(grid, name)
     result = simulation.sweep(system, source, args.duration, {name: values}, max(args.output_step, 1e-3),
                               scheduler=args.scheduler, chunk=args.chunk)
-    units = {"theta_s": "rad", "thetad_s": "rad_per_s", "x_s": "m", "xd_s": "m_per_s", "theta_u": "rad"}
-    peaks = {k: result.peak(k) for k in units}
-    rows = []
-    for i, v in enumerate(values):
-        block = result.validity(i)
-        for line in block["warnings"]:
-            print(f"hpmodel simulate: warning: design {name} = {v:.6g}: {line}", file=sys.stderr)
-        low = min(block["min_pressure_pa"].values(), key=lambda m: m["pa"])["pa"]
-        rows.append({name: float(v), "success": bool(result.success[i]), "message": result.messages[i],
-                     **{f"peak_magnitude_{k}_{u}": float(peaks[k][i]) for k, u in units.items()},
-                     "min_pressure_pa": low, "cavitation_s": block["cavitation_s"],
-                     "tyre_lift_off_s": block["tyre_lift_off_s"], "limits_reached": len(block["warnings"])})
+    rows = result.summaries()
+    for row in rows:
+        for line in row.pop("warnings"):
+            print(f"hpmodel simulate: warning: design {name} = {row[name]:.6g}: {line}", file=sys.stderr)
+    if args.summaries:
+        _tabled(args, args.summaries, lambda: result.write_summaries(args.summaries, rows))
+    if args.series:
+        _tabled(args, args.series, lambda: result.write_series(args.series))
     out = rows
     if args.json:
         out = {"config": system.config.name, "model": system.model, "valve": valves.name(system.valve),
@@ -615,7 +652,7 @@ def cmd_reproduce(args) -> object:
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out {args.out}: is a file; give a folder (it is created if missing)")
-    summary = rp.reproduce(out, _parameters(args), args.only)
+    summary = rp.reproduce(out, _parameters(args), args.only, args.full)
     if args.json:
         return summary
     return [{"item": c["item"], "source": c["source"], "thesis": c["thesis"], "published": c["published"],
@@ -729,7 +766,12 @@ def parser() -> argparse.ArgumentParser:
                    help="apply one strut's force per side instead of N_u struts'")
     t.add_argument("--no-gravity-roll", action="store_true", help="drop eq 2.5's m_s h_2 g theta_s term")
     t.add_argument("--sweep", metavar="NAME=START:STOP:N|NAME=V1,V2,...",
-                   help=f"peak responses of N designs, NAME one of {', '.join(fitting.FITTABLE)} (no valves)")
+                   help=f"peak responses of N designs, NAME one of {', '.join(vehicle.FREE)} (valve.area_ratio "
+                        "with --valves damping; no interconnection valve)")
+    t.add_argument("--summaries", metavar="FILE.parquet|FILE.csv",
+                   help="with --sweep: one row per design (the JSON rows) to a Parquet (needs hpmodel[parquet]) or CSV file")
+    t.add_argument("--series", metavar="FILE.parquet|FILE.csv",
+                   help="with --sweep: every design's states on the output grid, one long table (design, t, states)")
     t.add_argument("--scheduler", metavar="local[:WORKERS]|ADDRESS",
                    help="with --sweep: run the designs on Dask workers (a local cluster of processes, or a running "
                         "scheduler's address); needs hpmodel[dask]")
@@ -775,13 +817,27 @@ def parser() -> argparse.ArgumentParser:
 
     o = sub.add_parser("optimise", parents=[common],
                        help="least Wk-weighted vertical acceleration on a road under a roll limit (Ipopt)")
-    o.add_argument("--config", required=True, help=f"one of {', '.join(configs.PRESETS)}")
-    o.add_argument("--vary", action="append", required=True, metavar="NAME=LOWER:UPPER",
+    o.add_argument("--config", help=f"one of {', '.join(configs.PRESETS)}")
+    o.add_argument("--vary", action="append", metavar="NAME=LOWER:UPPER",
                    help=f"a design variable and its bounds (repeatable): {', '.join(design.VARIABLES)}")
+    o.add_argument("--valves", choices=("none", "damping"), default="none",
+                   help="the damping valve of eq 3.6 (its area ratio may then be varied: valve.area_ratio)")
     o.add_argument("--roll-limit", type=float, help="largest |sprung roll| [rad] under the 3 m/s^2 step")
+    o.add_argument("--max-working-space", type=float, metavar="RATIO",
+                   help="road limit: 3 RMS strokes over the stop clearance <= RATIO (1: stops about 0.3 %% of the time)")
+    o.add_argument("--max-tyre-load", type=float, metavar="RATIO",
+                   help="road limit: RMS dynamic tyre load over the static load <= RATIO (1/3: lift-off about 0.3 %%)")
+    o.add_argument("--min-pressure", type=float, metavar="PA",
+                   help="road limit: every oil chamber's absolute pressure >= PA at every 5 ms of the road run")
+    o.add_argument("--fronts", action="store_true",
+                   help="every configuration's ride-roll front without and with the damping valve, with the "
+                        "thesis' designs (several minutes; --configs to choose)")
+    o.add_argument("--configs", metavar="C1,C2,...", help="with --fronts: the configurations (default: all)")
+    o.add_argument("--scheduler", metavar="local[:WORKERS]|ADDRESS",
+                   help="with --fronts: one front per task on Dask workers (needs hpmodel[dask])")
     o.add_argument("--pareto", metavar="L1,L2,...|START:STOP:N",
                    help="the ride-roll front: one optimum per roll limit [rad] (epsilon constraint)")
-    o.add_argument("--plot", help="with --pareto: write the front (and the nominal design) to this PNG")
+    o.add_argument("--plot", help="with --pareto or --fronts: write the front(s) and the nominal design(s) to this PNG")
     o.add_argument("--class", dest="road_class", default=ride.ROAD[0], choices=tuple(excitation.ROAD_CLASSES),
                    help="ISO 8608 road class")
     o.add_argument("--speed", type=float, default=ride.ROAD[1], help="vehicle speed [m/s]")
@@ -794,13 +850,18 @@ def parser() -> argparse.ArgumentParser:
 
     g = sub.add_parser("regenerate", parents=[common], help="regenerate generated/ (python -m derive)")
     g.add_argument("--check", action="store_true", help="fail if generated/ is stale")
+    g.add_argument("--no-cache", action="store_true", help="recompute every displayed errata difference "
+                   "(ignore derive/shown.json)")
     g.set_defaults(run=cmd_regenerate)
 
     r = sub.add_parser("reproduce", parents=[common], help="every reproduced table and figure")
     r.add_argument("--out", default="reproduction", help="output folder (default: reproduction)")
     r.add_argument("--only", choices=rp.SECTIONS, help="one section: chapter3 (Tables 3.3-3.6, Figs 3.2-3.15), "
                    "chapter4 (Figs 4.3-4.9), transmissibility (Figs 4.10-4.15), limits (quasi-static physical limits), "
-                   "ride (beyond the thesis: each configuration on an ISO 8608 road and in a sine with dwell)")
+                   "ride (beyond the thesis: each configuration on an ISO 8608 road and in a sine with dwell), "
+                   "design (beyond the thesis: the thesis' designs on the ride-roll plane, with --full their fronts)")
+    r.add_argument("--full", action="store_true",
+                   help="add the heavier studies: every configuration's ride-roll front (about 6 minutes more)")
     r.set_defaults(run=cmd_reproduce)
     return top
 

@@ -132,3 +132,23 @@ def map_designs(integrator: ca.Function, x0: np.ndarray, z0: np.ndarray, p: np.n
         X[s], Z[s] = x, z
         errors[s] = [error] * len(x)
     return X, Z, errors
+
+
+def map_tasks(function, tasks: list[tuple], scheduler: str, description: str) -> list:
+    """``function(*task)`` for every task of ``tasks`` on the workers of ``scheduler`` (each task one Dask
+    task: whole studies, such as one ride-roll front, rather than designs of one integrator), results in
+    task order. A task that still fails after Dask's retries gives a :class:`ClusterError` saying why in
+    its place, never taking the others with it. ``function`` must be importable on the workers (a
+    module-level function of hpmodel)."""
+    dask_client = client(scheduler)
+    futures = [dask_client.submit(function, *task, pure=False) for task in tasks]
+    index = {f.key: i for i, f in enumerate(futures)}
+    results: list = [None] * len(tasks)
+    done = _dask().as_completed(futures, with_results=False)
+    for future in console.progress(done, total=len(futures), description=f"{description} on {scheduler}"):
+        i = index[future.key]
+        try:
+            results[i] = future.result()
+        except Exception as err:        # noqa: BLE001 - a task's failure, whatever it is, is its own
+            results[i] = ClusterError(f"the task's worker failed: {type(err).__name__}: {err}")
+    return results

@@ -1,15 +1,20 @@
 """Suspension design by nonlinear programming (issue 10): Ipopt through the integrator.
 
-The design variables (any subset of :data:`VARIABLES`, each within bounds) are left symbolic in the state
-equation (``VehicleSystem(free=...)``). The objective is the Wk-weighted RMS sprung vertical acceleration
+The design variables (any subset of :data:`VARIABLES`, each within bounds: orifice areas, pipe diameter
+and length, the static gas volume through the static deflection, the UC-RB anti-roll bar and the damping
+valve's area ratio and its transition and full-open velocities) are left symbolic in the state equation (``VehicleSystem(free=...)``), with or
+without the damping valve of eq 3.6. The objective is the Wk-weighted RMS sprung vertical acceleration
 on an ISO 8608 road (:data:`hpmodel.ride.ROAD` by default): the ride filters ride along in the state
-equation and ``int a_w^2 dt`` is a quadrature of the same integrator (CVODES). The constraint is the
-sprung roll under the 3 m/s^2 lateral step, ``|theta_s(t_k)| <= roll_limit`` at every output time of a
-second integrator (CVODES on a grid). Gradients: CasADi differentiates both integrators by CVODES'
+equation and ``int a_w^2 dt`` is a quadrature of the same integrator (CVODES, or IDAS with the valve).
+Constraints: the sprung roll under the 3 m/s^2 lateral step, ``|theta_s(t_k)| <= roll_limit`` at every
+output time of a second integrator; and on the road run (:data:`ROAD_LIMITS`) the working space (three
+RMS strokes over the stop clearance), the dynamic tyre load ratio (both by quadratures, as
+:func:`hpmodel.metrics.of_run` defines them) and the lowest absolute oil-chamber pressure at every
+:data:`PRESSURE_GRID` of the run. Gradients: CasADi differentiates both integrators by the solvers'
 forward sensitivities (one sensitivity system per design variable: a gradient costs about ``1 + n``
-simulations, where central differences would cost ``2 n``); Ipopt approximates the Hessian by limited-memory
-updates (second-order sensitivities would cost ``n^2`` more). The optimum is re-simulated by
-:func:`hpmodel.simulation.simulate` to confirm the optimiser's numbers.
+simulations, where central differences would cost ``2 n``); Ipopt approximates the Hessian by
+limited-memory updates (second-order sensitivities would cost ``n^2`` more). The optimum is
+re-simulated by :func:`hpmodel.simulation.simulate` to confirm the optimiser's numbers.
 
 The optimisation runs the thesis' assumption set (no stops, linear tyres: with stops a design could buy
 its ride from them); the re-simulation also runs the optimum with the physical limits on and reports the
@@ -17,18 +22,37 @@ limits it reaches.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import casadi as ca
 import numpy as np
 
-from hpmodel import configs, console, excitation, metrics, model as hm, ride, simulation, vehicle
-from hpmodel.fitting import FITTABLE, IterationProgress
+from hpmodel import configs, console, excitation, metrics, ride, simulation, valves, vehicle
+from hpmodel.fitting import IterationProgress
 from hpmodel.params import Parameters
 
-#: design variables (names of :data:`hpmodel.fitting.FITTABLE`) and their widest bounds
-VARIABLES = {"strut.orifice_area": (1e-5, 5e-4), "pipe.diameter": (0.005, 0.06), "pipe.length": (0.2, 10.0)}
+#: design variables (names of :data:`hpmodel.vehicle.FREE`) and their widest bounds: the damping valve's
+#: area ratio up to 3.5 because UC's valve opens fully at 4 (0.6 / 0.15 m/s, :func:`hpmodel.valves.thresholds`)
+VARIABLES = {"strut.orifice_area": (1e-5, 5e-4), "pipe.diameter": (0.005, 0.06), "pipe.length": (0.2, 10.0),
+             "strut.static_deflection": (0.06, 0.2), "vehicle.roll_bar_stiffness": (1e4, 2e6),
+             "valve.area_ratio": (1.0, 3.5), "valve.transition_velocity": (0.01, 0.3),
+             "valve.full_open_velocity": (0.35, 1.5)}
+#: constraints on the road run: name -> (what is limited, "max" or "min", valid range of the limit)
+ROAD_LIMITS = {
+    "working_space": ("3 RMS strokes over the smaller stop clearance (working_space_3sigma_over_clearance)", "max",
+                      (0.0, 10.0)),
+    "tyre_load": ("RMS dynamic tyre load over the static load (dynamic_tyre_load_ratio)", "max", (0.0, 10.0)),
+    "min_pressure": ("lowest absolute oil-chamber pressure [Pa] at every PRESSURE_GRID of the road run", "min",
+                     (0.0, 1e6)),
+}
+#: time step [s] of the road run's pressure constraint (simulate's dense spacing, so that the re-simulated
+#: minimum is the constrained one)
+PRESSURE_GRID = 0.005
+#: oil chambers whose pressure the constraint holds
+CHAMBERS = tuple(f"P_{c}{side}" for c in "123" for side in "lr")
 #: the lateral step of the roll constraint, its duration and the constraint's time step [s]
 STEP, STEP_DURATION, STEP_GRID = excitation.LateralStep(), 5.0, 0.02
 #: integrator tolerances of the design problem (the re-simulation uses simulate's own)
@@ -62,20 +86,24 @@ class DesignResult:
     primal_infeasibility: float
     dual_infeasibility: float
     resimulated: dict = field(default_factory=dict)
+    valve: str = "none"
+    #: each road limit of :data:`ROAD_LIMITS` asked for: its limit, value before and after, and met
+    constraints: dict = field(default_factory=dict)
 
     def as_dict(self) -> dict:
-        return {"config": self.config, "variables": self.variables, "start": self.start,
+        return {"config": self.config, "valve": self.valve, "variables": self.variables, "start": self.start,
                 "bounds": {k: list(v) for k, v in self.bounds.items()},
                 "objective": "Wk-weighted RMS sprung vertical acceleration [m/s^2]",
                 "weighted_rms_vertical_before_m_per_s2": self.objective_before,
                 "weighted_rms_vertical_after_m_per_s2": self.objective_after,
                 "peak_roll_before_rad": self.peak_roll_before_rad, "peak_roll_after_rad": self.peak_roll_after_rad,
-                "roll_limit_rad": self.roll_limit_rad, "success": self.success, "status": self.status,
-                "iterations": self.iterations, "primal_infeasibility": self.primal_infeasibility,
+                "roll_limit_rad": self.roll_limit_rad, "road_limits": self.constraints, "success": self.success,
+                "status": self.status, "iterations": self.iterations,
+                "primal_infeasibility": self.primal_infeasibility,
                 "dual_infeasibility": self.dual_infeasibility, "resimulated": self.resimulated}
 
 
-def _bounds(bounds: dict) -> dict[str, tuple[float, float]]:
+def _bounds(bounds: dict, config: str, valve) -> dict[str, tuple[float, float]]:
     if not bounds:
         raise DesignError(f"no design variables; choose from {', '.join(VARIABLES)}")
     out = {}
@@ -87,20 +115,51 @@ def _bounds(bounds: dict) -> dict[str, tuple[float, float]]:
             raise DesignError(f"bounds of {name} = [{lo}, {hi}] are out of range: valid range is [{low}, {high}] "
                               "with lower < upper")
         out[name] = (float(lo), float(hi))
+    c = configs.get(config)
+    pipes = [n for n in out if n.startswith("pipe.")]
+    if pipes and not c.interconnected:
+        raise DesignError(f"{', '.join(pipes)} cannot change {config}: it has no interconnecting pipes")
+    if "vehicle.roll_bar_stiffness" in out and not c.anti_roll_bar:
+        raise DesignError(f"vehicle.roll_bar_stiffness cannot change {config}: it has no anti-roll bar (UC-RB has)")
+    settings = [n for n in out if n in vehicle.VALVE_SETTINGS]
+    if settings and not isinstance(valve, valves.DampingValve):
+        raise DesignError(f"{', '.join(settings)} needs the damping valve (--valves damping; valve='damping' in Python)")
+    if valve is not None and not isinstance(valve, valves.DampingValve):
+        raise DesignError("designs take the damping valve or none (the interconnection valve's thresholds are "
+                          "solved from the nominal pipe)")
+    return out
+
+
+def _road_limits(limits: dict | None) -> dict[str, float]:
+    out = {}
+    for name, value in (limits or {}).items():
+        if name not in ROAD_LIMITS:
+            raise DesignError(f"unknown road limit {name!r}; valid: {', '.join(ROAD_LIMITS)}")
+        low, high = ROAD_LIMITS[name][2]
+        if not (math.isfinite(value) and low < value < high):
+            raise DesignError(f"{name} limit {value!r} is out of range: valid range is ({low:g}, {high:g})")
+        out[name] = float(value)
     return out
 
 
 class Problem:
-    """The objective and the roll constraint of a design as CasADi functions of the design variables."""
+    """The objective and the constraints of a design as CasADi functions of the design variables:
+    :attr:`objective` (``P -> weighted RMS``), :attr:`road` (``P ->`` the road run's weighted RMS, working
+    space ratio and tyre load ratio per side), :attr:`pressures` (the chamber pressures at every
+    :data:`PRESSURE_GRID`) and :attr:`peak_roll` (``P -> theta_s`` at every :data:`STEP_GRID` of the step)."""
 
     def __init__(self, config: str, params: Parameters, names: tuple[str, ...], road: excitation.Excitation,
-                 duration: float, model: str = "derived"):
+                 duration: float, model: str = "derived", valve: valves.DampingValve | None = None):
         self.names = names
-        base = dict(params=params, model=model, assumptions=vehicle.THESIS, free=names)
+        self.params = params
+        base = dict(params=params, model=model, valve=valve, assumptions=vehicle.THESIS, free=names)
         self.ride = vehicle.VehicleSystem(configs.get(config), ride_filters=True, **base)
         self.roll = vehicle.VehicleSystem(configs.get(config), **base)
         self.duration = duration
-        self.objective = self._objective(road, duration)
+        self._source = (road, duration)
+        self.road = self._road(road, duration)
+        P = ca.MX.sym("P", len(names))
+        self.objective = ca.Function("objective", [P], [self.road(P)[0]], ["P"], ["weighted_rms"])
         self.peak_roll = self._roll()
 
     @staticmethod
@@ -109,37 +168,94 @@ class Problem:
                 "show_eval_warnings": False,
                 "max_step_size": simulation.STEP_FRACTION * source.shortest_feature}
 
-    def _objective(self, road, duration) -> ca.Function:
-        """``P -> (1/T int a_w^2 dt)^(1/2)`` (quadrature of the ride integrator)."""
-        problem, _ = simulation.problem(self.ride, road)
-        f = self.ride.functions(road)
-        rows = f.output_names
-        scale = ca.DM(self.ride.scale)
-        t0 = problem["p"][0]
-        weighted = f.outputs(problem["t"] + t0, problem["x"] * scale, ca.DM(0, 1), problem["p"][1:])[
-            rows.index("xdd_s_Wk")]
-        F = ca.integrator("ride", "cvodes", {**problem, "quad": weighted**2}, 0.0, duration, self._options(road))
+    def _start(self, system: vehicle.VehicleSystem) -> ca.DM:
+        return ca.DM(np.asarray(system.equilibrium) / np.asarray(system.scale))
+
+    def _road(self, road, duration) -> ca.Function:
+        """``P -> (weighted RMS, working space ratio (l, r), tyre load ratio (l, r))``: the quadratures
+        ``int a_w^2``, ``int (x - x_0)^2`` and ``int F_t^2`` of the ride integrator over the whole run."""
+        problem, solver = simulation.problem(self.ride, road)
+        at = self._rows(road, problem)
+        names = self.ride.functions(road).output_names
+        rest = self._rest(road)
+        strokes = [at(f"x_{s}") - rest[names.index(f"x_{s}")] for s in "lr"]
+        quad = ca.vertcat(at("xdd_s_Wk") ** 2, *[x**2 for x in strokes], *[at(f"F_t{s}") ** 2 for s in "lr"])
+        F = ca.integrator("ride", solver, {**problem, "quad": quad}, 0.0, duration, self._options(road))
         P = ca.MX.sym("P", len(self.names))
-        x0 = ca.DM(np.asarray(self.ride.equilibrium) / np.asarray(self.ride.scale))
-        out = F(x0=x0, p=ca.vertcat(0.0, P))
-        return ca.Function("objective", [P], [ca.sqrt(out["qf"] / duration)], ["P"], ["weighted_rms"])
+        q = F(x0=self._start(self.ride), p=ca.vertcat(0.0, P))["qf"] / duration
+        clearance = min(self.params.strut.bump_clearance, self.params.strut.rebound_clearance)
+        load = vehicle.static_tyre_load(self.params)
+        return ca.Function("road", [P], [ca.sqrt(q[0]), 3 * ca.sqrt(q[1:3]) / clearance, ca.sqrt(q[3:5]) / load],
+                           ["P"], ["weighted_rms", "working_space", "tyre_load"])
+
+    def _rows(self, road, problem):
+        """The ride system's output rows by name, as expressions of the integrator problem's symbols."""
+        f = self.ride.functions(road)
+        z = problem.get("z", ca.SX(0, 1))
+        row = f.outputs(problem["t"] + problem["p"][0], problem["x"] * ca.DM(self.ride.scale), z, problem["p"][1:])
+        return lambda key: row[f.output_names.index(key)]
+
+    def _rest(self, road) -> list[float]:
+        """The ride system's output rows at its static equilibrium."""
+        f = self.ride.functions(road)
+        z = ca.DM.zeros(len(self.ride.algebraic))
+        return np.array(f.outputs(0.0, ca.DM(self.ride.equilibrium), z, self.ride.free_values).full()).ravel().tolist()
+
+    @cached_property
+    def pressures(self) -> ca.Function:
+        """``P ->`` the chamber pressures (rows :data:`CHAMBERS`) at every :data:`PRESSURE_GRID` of the road run
+        (a second integrator on that grid, built only where a pressure limit asks for it)."""
+        road, duration = self._source
+        problem, solver = simulation.problem(self.ride, road)
+        at = self._rows(road, problem)
+        z = problem.get("z", ca.SX(0, 1))
+        grid = np.arange(PRESSURE_GRID, duration + PRESSURE_GRID / 2, PRESSURE_GRID)
+        F = ca.integrator("ride_grid", solver, problem, 0.0, grid, self._options(road))
+        rows = ca.Function("pressures", [problem["t"], problem["x"], z, problem["p"]],
+                           [ca.vertcat(*[at(k) for k in CHAMBERS])])
+        P = ca.MX.sym("P", len(self.names))
+        p = ca.vertcat(0.0, P)
+        out = F(x0=self._start(self.ride), p=p)
+        zf = out["zf"] if z.numel() else ca.MX(0, len(grid))
+        return ca.Function("pressures", [P], [rows.map(len(grid))(ca.DM(grid).T, out["xf"], zf,
+                                                                   ca.repmat(p, 1, len(grid)))], ["P"], ["pressures"])
 
     def _roll(self) -> ca.Function:
-        """``P -> theta_s`` at every :data:`STEP_GRID` of the lateral step (CVODES on a grid)."""
-        problem, _ = simulation.problem(self.roll, STEP)
+        """``P -> theta_s`` at every :data:`STEP_GRID` of the lateral step (CVODES or IDAS on a grid)."""
+        problem, solver = simulation.problem(self.roll, STEP)
         grid = np.arange(STEP_GRID, STEP_DURATION + STEP_GRID / 2, STEP_GRID)
-        F = ca.integrator("roll", "cvodes", problem, 0.0, grid, self._options(STEP))
+        F = ca.integrator("roll", solver, problem, 0.0, grid, self._options(STEP))
         P = ca.MX.sym("P", len(self.names))
-        x0 = ca.DM(np.asarray(self.roll.equilibrium) / np.asarray(self.roll.scale))
-        xf = F(x0=x0, p=ca.vertcat(0.0, P))["xf"]
+        xf = F(x0=self._start(self.roll), p=ca.vertcat(0.0, P))["xf"]
         theta = xf[self.roll.states.index("theta_s"), :].T * self.roll.scale[self.roll.states.index("theta_s")]
         return ca.Function("roll", [P], [theta], ["P"], ["theta_s"])
 
+    def constraints(self, P, roll_limit: float | None, limits: dict[str, float]) -> tuple[ca.MX, np.ndarray,
+                                                                                       np.ndarray]:
+        """``(g, lbg, ubg)`` of the roll limit and the road ``limits`` at the design ``P``."""
+        g, lo, hi = [], [], []
+        if roll_limit is not None:
+            theta = self.peak_roll(P)
+            g.append(theta)
+            lo.append(np.full(theta.numel(), -roll_limit))
+            hi.append(np.full(theta.numel(), roll_limit))
+        road = self.road(P)
+        for name, value in limits.items():               # as value / limit against 1: scaled alike
+            expr = ca.vec(self.pressures(P) if name == "min_pressure"
+                          else road[{"working_space": 1, "tyre_load": 2}[name]]) / value
+            g.append(expr)
+            lo.append(np.full(expr.numel(), 1.0 if ROAD_LIMITS[name][1] == "min" else -np.inf))
+            hi.append(np.full(expr.numel(), 1.0 if ROAD_LIMITS[name][1] == "max" else np.inf))
+        if not g:
+            return ca.MX(0, 1), np.zeros(0), np.zeros(0)
+        return ca.vertcat(*g), np.concatenate(lo), np.concatenate(hi)
 
-def nominal(config: str, names, params: Parameters) -> dict[str, float]:
-    """The nominal design as the model sees it (``strut.orifice_area = 0`` stands for the configuration's own)."""
-    values = hm.values(configs.get(config), params, "derived")
-    return {n: values[FITTABLE[n][0]] for n in names}
+    def road_values(self, x, names) -> dict[str, float]:
+        """The road limits ``names`` at design ``x``: the larger side of each ratio, the lowest pressure."""
+        _, space, tyre = (np.asarray(v.full()) for v in self.road(x))
+        values = {"working_space": lambda: float(np.max(space)), "tyre_load": lambda: float(np.max(tyre)),
+                  "min_pressure": lambda: float(np.min(np.asarray(self.pressures(x).full())))}
+        return {name: values[name]() for name in names}
 
 
 def _road(road: tuple, params: Parameters) -> tuple[excitation.Excitation, float]:
@@ -147,114 +263,245 @@ def _road(road: tuple, params: Parameters) -> tuple[excitation.Excitation, float
     return excitation.random_road(road_class, speed, duration, seed, 2 * params.vehicle.tyre_half_track), duration
 
 
+def _valve(valve) -> valves.DampingValve | None:
+    """The damping valve of ``valve`` ("none", "damping", None or a :class:`DampingValve`)."""
+    if valve in (None, "none"):
+        return None
+    if valve == "damping":
+        return valves.DampingValve()
+    return valve
+
+
 def optimise(config: str, bounds: dict, params: Parameters | None = None, roll_limit: float | None = None,
-             road: tuple = ride.ROAD, start: dict | None = None, max_iterations: int = 50) -> DesignResult:
+             road: tuple = ride.ROAD, start: dict | None = None, max_iterations: int = 50, valve=None,
+             limits: dict | None = None) -> DesignResult:
     """Minimise the Wk-weighted RMS sprung vertical acceleration of ``config`` on the ISO 8608 ``road``
     (class, speed, duration, seed) over the design variables ``bounds`` (name -> (lower, upper), names of
     :data:`VARIABLES`), subject to ``|theta_s| <= roll_limit`` [rad] under the 3 m/s^2 step (None: no
-    constraint), from ``start`` (default the nominal design, clipped into the bounds), by Ipopt.
+    constraint) and the road ``limits`` (names of :data:`ROAD_LIMITS` -> limit), with the damping
+    ``valve`` ("damping" or a :class:`~hpmodel.valves.DampingValve`; default none), from ``start``
+    (default the nominal design, clipped into the bounds), by Ipopt.
 
     An infeasible limit comes back with ``success = False`` and Ipopt's status (for example
     ``Infeasible_Problem_Detected``), never as an optimum."""
     p = params or Parameters()
-    b = _bounds(bounds)
-    names = tuple(b)
-    pipes = [n for n in names if n.startswith("pipe.")]
-    if pipes and not configs.get(config).interconnected:
-        raise DesignError(f"{', '.join(pipes)} cannot change {config}: it has no interconnecting pipes")
-    if roll_limit is not None and not (math.isfinite(roll_limit) and 0 < roll_limit < 0.35):
-        raise DesignError(f"roll limit {roll_limit!r} rad is out of range: valid range is (0, 0.35)")
+    valve = _valve(valve)
+    b = _bounds(bounds, config, valve)
+    road_limits = _road_limits(limits)
+    _roll_limit(roll_limit)
     source, duration = _road(road, p)
-    problem = Problem(config, p, names, source, duration)
-    x0 = np.array([min(max((start or {}).get(n, v), b[n][0]), b[n][1]) for n, v in nominal(config, names, p).items()])
+    problem = Problem(config, p, tuple(b), source, duration, valve=valve)
+    return _solve(problem, config, b, roll_limit, road_limits, start, max_iterations, valve, source)
+
+
+def _roll_limit(value: float | None) -> None:
+    if value is not None and not (math.isfinite(value) and 0 < value < 0.35):
+        raise DesignError(f"roll limit {value!r} rad is out of range: valid range is (0, 0.35)")
+
+
+def _solve(problem: Problem, config: str, b: dict, roll_limit, road_limits: dict, start, max_iterations: int,
+           valve, source) -> DesignResult:
+    """One Ipopt solve of ``problem`` (:func:`optimise`), its result re-simulated."""
+    names = tuple(b)
+    x0 = np.array([min(max((start or {}).get(n, v), b[n][0]), b[n][1]) for n, v in
+                   zip(names, problem.ride.free_values)])
     scale = x0.copy()
     z = ca.MX.sym("z", len(names))
-    f = problem.objective(z * scale)
-    nlp = {"x": z, "f": f}
-    if roll_limit is not None:
-        nlp["g"] = problem.peak_roll(z * scale)
+    g, lbg, ubg = problem.constraints(z * scale, roll_limit, road_limits)
+    nlp = {"x": z, "f": problem.objective(z * scale), "g": g}
     options = {"ipopt.print_level": 5 if console.verbose() else 0, "ipopt.sb": "yes", "print_time": False,
                "ipopt.hessian_approximation": "limited-memory", "ipopt.tol": 1e-6, "ipopt.max_iter": max_iterations,
                "ipopt.acceptable_tol": 1e-4}
     lbx = np.array([b[n][0] for n in names]) / scale
     ubx = np.array([b[n][1] for n in names]) / scale
-    args = {"x0": np.ones(len(names)), "lbx": lbx, "ubx": ubx}
-    if roll_limit is not None:
-        args.update(lbg=-roll_limit, ubg=roll_limit)
     progress = console.progress(total=max_iterations, description="Ipopt iterations")
     callback = IterationProgress("design_progress", len(names), progress)      # alive until the solve ends
     solver = ca.nlpsol("design", "ipopt", nlp, {**options, "iteration_callback": callback})
     try:
         with console.captured():
-            sol = solver(**args)
+            sol = solver(x0=np.ones(len(names)), lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
     except RuntimeError as err:
         raise OptimisationError(f"{config}: a run at one of the designs Ipopt tried could not be integrated "
                                 f"({str(err).splitlines()[-1]})") from None
     finally:
         progress.close()
     stats = solver.stats()
-    zs = np.array(sol["x"].full()).ravel()
-    optimum = dict(zip(names, (zs * scale).tolist()))
-    before_roll = float(np.max(np.abs(problem.peak_roll(x0).full())))
-    after_roll = float(np.max(np.abs(problem.peak_roll(zs * scale).full())))
+    x = np.array(sol["x"].full()).ravel() * scale
+    optimum = dict(zip(names, x.tolist()))
     iterations = stats.get("iterations", {})
+    before, after = problem.road_values(x0, road_limits), problem.road_values(x, road_limits)
     result = DesignResult(
         config=config, variables=optimum, start=dict(zip(names, x0.tolist())), bounds=b,
-        objective_before=float(problem.objective(x0)), objective_after=float(problem.objective(zs * scale)),
-        peak_roll_before_rad=before_roll, peak_roll_after_rad=after_roll, roll_limit_rad=roll_limit,
+        objective_before=float(problem.objective(x0)), objective_after=float(problem.objective(x)),
+        peak_roll_before_rad=float(np.max(np.abs(problem.peak_roll(x0).full()))),
+        peak_roll_after_rad=float(np.max(np.abs(problem.peak_roll(x).full()))), roll_limit_rad=roll_limit,
         success=bool(stats["success"]), status=str(stats["return_status"]),
         iterations=int(stats.get("iter_count", 0)),
         primal_infeasibility=float(iterations["inf_pr"][-1]) if iterations.get("inf_pr") else 0.0,
-        dual_infeasibility=float(iterations["inf_du"][-1]) if iterations.get("inf_du") else 0.0)
-    result.resimulated = resimulate(config, p.replace(optimum), source, duration)
+        dual_infeasibility=float(iterations["inf_du"][-1]) if iterations.get("inf_du") else 0.0,
+        valve="none" if valve is None else "damping",
+        constraints={k: {"limit": v, "sense": ROAD_LIMITS[k][1], "before": before[k], "after": after[k],
+                         "met": bool(after[k] <= v * (1 + 1e-6) if ROAD_LIMITS[k][1] == "max"
+                                     else after[k] >= v * (1 - 1e-6))}
+                     for k, v in road_limits.items()})
+    result.resimulated = resimulate(config, problem.params, optimum, valve, source, problem.duration)
     return result
 
 
-def resimulate(config: str, params: Parameters, road: excitation.Excitation, duration: float) -> dict:
+def _designed(config: str, params: Parameters, variables: dict, valve, physical: bool = False, **kwargs):
+    """The system of ``config`` at the design ``variables`` (the valve's settings on the valve)."""
+    settings = {k.removeprefix("valve."): x for k, x in variables.items() if k.startswith("valve.")}
+    v = dataclasses.replace(valve, **settings) if settings else valve
+    p = params.replace({k: x for k, x in variables.items() if not k.startswith("valve.")})
+    return vehicle.VehicleSystem(configs.get(config), p, "derived", v,
+                                 vehicle.Assumptions() if physical else vehicle.THESIS, **kwargs)
+
+
+def resimulate(config: str, params: Parameters, variables: dict, valve, road: excitation.Excitation,
+               duration: float) -> dict:
     """The design re-run by :func:`hpmodel.simulation.simulate` (the thesis' set, as optimised): its
-    weighted RMS and peak roll under the step, and the physical limits the physical model reaches."""
-    system = vehicle.VehicleSystem(configs.get(config), params, "derived", assumptions=vehicle.THESIS,
-                                   ride_filters=True)
-    on_road = simulation.simulate(system, road, duration)
-    step = simulation.simulate(vehicle.VehicleSystem(configs.get(config), params, "derived",
-                                                     assumptions=vehicle.THESIS), STEP, STEP_DURATION)
-    physical = simulation.simulate(vehicle.VehicleSystem(configs.get(config), params, "derived",
-                                                         ride_filters=True), road, duration)
-    return {"success": on_road.success and step.success, "message": f"road: {on_road.message}; step: {step.message}",
-            "weighted_rms_vertical_m_per_s2": metrics.rms(on_road.dense_time, on_road.dense_series["xdd_s_Wk"])
-            if on_road.success else None,
-            "peak_roll_rad": float(np.max(np.abs(step.dense_series["theta_s"]))) if step.success else None,
-            "physical_limits_on_road": physical.validity["warnings"] if len(physical.time) else []}
+    weighted RMS, road limits and peak roll under the step, and the physical limits the physical model
+    reaches on the road."""
+    on_road = simulation.simulate(_designed(config, params, variables, valve, ride_filters=True), road, duration)
+    step = simulation.simulate(_designed(config, params, variables, valve), STEP, STEP_DURATION)
+    physical = simulation.simulate(_designed(config, params, variables, valve, True, ride_filters=True), road,
+                                   duration)
+    out = {"success": on_road.success and step.success, "message": f"road: {on_road.message}; step: {step.message}",
+           "weighted_rms_vertical_m_per_s2": None, "working_space_3sigma_over_clearance": None,
+           "dynamic_tyre_load_ratio": None, "min_pressure_pa": None,
+           "peak_roll_rad": float(np.max(np.abs(step.dense_series["theta_s"]))) if step.success else None,
+           "physical_limits_on_road": physical.validity["warnings"] if len(physical.time) else []}
+    if on_road.success:
+        m = metrics.of_run(on_road.dense_time, on_road.dense_series, params)
+        out.update({k: m[k] for k in ("weighted_rms_vertical_m_per_s2", "working_space_3sigma_over_clearance",
+                                      "dynamic_tyre_load_ratio")},
+                   min_pressure_pa=float(min(np.min(on_road[k]) for k in CHAMBERS)))
+    return out
 
 
 def pareto(config: str, bounds: dict, limits, params: Parameters | None = None, road: tuple = ride.ROAD,
-           max_iterations: int = 50) -> tuple[dict, list[DesignResult]]:
-    """The ride-roll front of ``config`` by the epsilon-constraint method: :func:`optimise` under each roll
-    limit of ``limits`` [rad] (ascending). The problem is not convex: IC-I's peak roll is nearly flat in the
-    orifice area about the nominal design (0.04595-0.04598 rad from 55 to 70 mm^2, where the step's
-    overshoot takes over from its steady roll), and from there Ipopt stops at a point of local
-    infeasibility for a tighter limit that smaller areas meet. So each limit is tried from
-    the previous optimum, the nominal design and the lower corner of the bounds in turn until one succeeds;
-    a limit none of them meets comes back with ``success = False`` (the last attempt's status). Returns the
-    nominal design's point (``variables``, ``weighted_rms_vertical_m_per_s2``, ``peak_roll_rad``; clipped into
-    the bounds) and one result per limit."""
-    values = sorted(float(v) for v in limits)
-    if not values:
+           max_iterations: int = 50, valve=None, road_limits: dict | None = None,
+           relative: bool = False) -> tuple[dict, list[DesignResult]]:
+    """The ride-roll front of ``config`` (with the damping ``valve`` or none) by the epsilon-constraint
+    method: :func:`optimise` under each roll limit of ``limits`` [rad] (ascending; with ``relative``,
+    factors of the nominal design's own peak roll) and the ``road_limits``, one problem built for all.
+    The problem is not convex: IC-I's peak roll is nearly flat in the orifice area about the nominal
+    design (0.04595-0.04598 rad from 55 to 70 mm^2, where the step's overshoot takes over from its
+    steady roll), and from there Ipopt stops at a point of local infeasibility for a tighter limit that
+    smaller areas meet. So each limit is tried from the previous optimum, the nominal design and the
+    lower corner of the bounds in turn until one succeeds; a limit none of them meets comes back with
+    ``success = False`` (the last attempt's status). Returns the nominal design's point (``variables``,
+    ``weighted_rms_vertical_m_per_s2``, ``peak_roll_rad``; clipped into the bounds) and one result per
+    limit."""
+    valve = _valve(valve)
+    b = _bounds(bounds, config, valve)
+    road_limits = _road_limits(road_limits)
+    if not len(limits):
         raise DesignError("a front needs at least one roll limit")
-    b = _bounds(bounds)
     p = params or Parameters()
     source, duration = _road(road, p)
-    problem = Problem(config, p, tuple(b), source, duration)
-    x = [min(max(v, b[n][0]), b[n][1]) for n, v in nominal(config, tuple(b), p).items()]
-    point = {"variables": dict(zip(b, x)), "weighted_rms_vertical_m_per_s2": float(problem.objective(x)),
-             "peak_roll_rad": float(np.max(np.abs(problem.peak_roll(x).full())))}
+    problem = Problem(config, p, tuple(b), source, duration, valve=valve)
+    point = _nominal(problem, b)
+    values = sorted(float(v) * (point["peak_roll_rad"] if relative else 1.0) for v in limits)
+    for value in values:
+        _roll_limit(value)
     corner = {n: lo for n, (lo, _) in b.items()}
     results, previous = [], None
     for limit in values:
         for start in ([previous] if previous else []) + [None, corner]:
-            result = optimise(config, b, params, limit, road, start, max_iterations)
+            result = _solve(problem, config, b, limit, road_limits, start, max_iterations, valve, source)
             if result.success:
                 previous = result.variables
                 break
         results.append(result)
     return point, results
+
+
+def _nominal(problem: Problem, b: dict) -> dict:
+    """The nominal design's point (clipped into the bounds ``b``): variables, weighted RMS, peak roll."""
+    x = [min(max(v, b[n][0]), b[n][1]) for n, v in zip(b, problem.ride.free_values)]
+    return {"variables": dict(zip(b, x)), "weighted_rms_vertical_m_per_s2": float(problem.objective(x)),
+            "peak_roll_rad": float(np.max(np.abs(problem.peak_roll(x).full())))}
+
+
+#: the study of :func:`fronts`: its road (class, speed, duration, seed), roll limits as factors of each
+#: design's own peak roll, and the damping variables without and with the damping valve
+FRONT_ROAD = ("C", 25.0, 1.0, 1)
+FRONT_FACTORS = (1.0, 1.1, 1.25)
+FRONT_VARIABLES = {"none": {"strut.orifice_area": (2e-5, 3e-4)},
+                   "damping": {"strut.orifice_area": (2e-5, 3e-4), "valve.area_ratio": (1.0, 3.5)}}
+
+
+def fronts(names=tuple(configs.PRESETS), valve_names=tuple(FRONT_VARIABLES), factors=FRONT_FACTORS,
+           road: tuple = FRONT_ROAD, params: Parameters | None = None, scheduler: str | None = None) -> list[dict]:
+    """The thesis' question, which interconnection and valves give the best ride for a given roll control,
+    as ride-roll fronts: for every configuration of ``names`` without and with the damping valve, the
+    thesis' own design (its orifice area, the valve of section 3.3) and the optimum of
+    :data:`FRONT_VARIABLES` under each roll limit of ``factors`` times that design's peak roll
+    (:func:`pareto`; no ``factors``: the thesis' designs alone). One row per point: ``config``, ``valve``,
+    ``kind`` ("thesis design" or "optimum"), ``roll_limit_rad``, ``peak_roll_rad``,
+    ``weighted_rms_vertical_m_per_s2``, the variables, ``success`` and ``status``. A front that cannot be
+    built keeps its row with the reason and never takes the others with it.
+
+    With ``scheduler`` (as :func:`hpmodel.simulation.sweep` takes it) each front is one task on a Dask
+    worker (:func:`hpmodel.cluster.map_tasks`): one design's integrators run on one thread, so the fronts
+    spread over the workers."""
+    tasks = [(n, v, tuple(factors), road, params or Parameters()) for n in names for v in valve_names]
+    if scheduler is None:
+        parts = [_front(*task) for task in console.progress(tasks, description="ride-roll fronts")]
+    else:
+        from hpmodel import cluster
+        parts = [[{"config": task[0], "valve": task[1], "kind": "thesis design", "success": False,
+                   "status": str(part)}] if isinstance(part, Exception) else part
+                 for task, part in zip(tasks, cluster.map_tasks(_front, tasks, scheduler, "ride-roll fronts"))]
+    return [row for part in parts for row in part]
+
+
+def _front(config: str, valve: str, factors: tuple, road: tuple, p: Parameters) -> list[dict]:
+    """The rows of :func:`fronts` for one configuration and valve."""
+    base = {"config": config, "valve": valve}
+    try:
+        if factors:
+            point, results = pareto(config, FRONT_VARIABLES[valve], factors, p, road, valve=valve, relative=True)
+        else:
+            source, duration = _road(road, p)
+            b = _bounds(FRONT_VARIABLES[valve], config, _valve(valve))
+            point = _nominal(Problem(config, p, tuple(b), source, duration, valve=_valve(valve)), b)
+            results = []
+    except (OptimisationError, DesignError) as err:
+        return [{**base, "kind": "thesis design", "success": False, "status": str(err)}]
+    rows = [{**base, "kind": "thesis design", "roll_limit_rad": None, "peak_roll_rad": point["peak_roll_rad"],
+             "weighted_rms_vertical_m_per_s2": point["weighted_rms_vertical_m_per_s2"],
+             **point["variables"], "success": True, "status": "nominal"}]
+    return rows + [{**base, "kind": "optimum", "roll_limit_rad": r.roll_limit_rad, "peak_roll_rad": r.peak_roll_after_rad,
+                    "weighted_rms_vertical_m_per_s2": r.objective_after, **r.variables, "success": r.success,
+                    "status": r.status} for r in results]
+
+
+def front_figure(rows: list[dict], title: str):
+    """The rows of :func:`fronts` in one matplotlib figure: weighted RMS against peak roll, one colour per
+    configuration, each front solid without valve and dashed with the damping valve, the thesis' designs
+    as markers (circles without valve, triangles with)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(8.5, 5))
+    names = list(dict.fromkeys(r["config"] for r in rows))
+    colours = dict(zip(names, plt.rcParams["axes.prop_cycle"].by_key()["color"]))
+    for (config, valve) in dict.fromkeys((r["config"], r["valve"]) for r in rows):
+        mine = [r for r in rows if r["config"] == config and r["valve"] == valve and r["success"]]
+        front = sorted((r["peak_roll_rad"], r["weighted_rms_vertical_m_per_s2"]) for r in mine if r["kind"] == "optimum")
+        style = "-" if valve == "none" else "--"
+        if front:
+            ax.plot(*zip(*front), style, color=colours[config], label=f"{config}, {valve} valve: optimum")
+        for r in mine:
+            if r["kind"] == "thesis design":
+                ax.plot(r["peak_roll_rad"], r["weighted_rms_vertical_m_per_s2"], "o" if valve == "none" else "^",
+                        color=colours[config], label=f"{config}, {valve} valve: thesis design")
+    ax.set(xlabel="peak sprung roll under the 3 m/s^2 step [rad]", ylabel="Wk-weighted RMS sprung acceleration [m/s^2]",
+           title=title)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7, borderaxespad=0)
+    fig.tight_layout()
+    return fig

@@ -73,8 +73,14 @@ def _ordered(model: str, name: str, port: str, values: dict) -> list:
 
 
 def vector(model: str, name: str, port: str, values: dict[str, float]) -> np.ndarray:
-    """Input vector of ``port`` assembled from ``values`` by label."""
-    return np.array([float(v) for v in _ordered(model, name, port, values)])
+    """Input vector of ``port`` assembled from ``values`` by label (numbers only: CasADi turns a
+    symbol into NaN without a word, so a symbolic value is refused; see :func:`symbolic_vector`)."""
+    ordered = _ordered(model, name, port, values)
+    symbolic = [k for k, v in zip(labels(model, name, port), ordered)
+                if isinstance(v, (ca.SX, ca.MX)) and not v.is_constant()]
+    if symbolic:
+        raise ModelError(f"{model}.{name}: {', '.join(symbolic)} symbolic where numbers are needed")
+    return np.array([float(v) for v in ordered])
 
 
 def symbolic_vector(model: str, name: str, port: str, values: dict) -> ca.SX:

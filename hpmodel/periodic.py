@@ -33,8 +33,11 @@ transmissibility the linearised steady state), or from the orbit last converged 
 where that fits better (a smaller residual); one that does not converge is tried again from the
 orbits of its nearest converged neighbours below and above.
 
-What it does not say: whether the orbit is stable. The time march finds the attracting orbit;
-the tests compare both where both converge.
+**Stability.** The largest Floquet exponent of every orbit (Hill's method, :func:`_floquet`), first at
+:data:`FLOQUET_HARMONICS` and repeated at the orbit's own harmonics near the limit; an orbit that still
+needs more harmonics but is unstable beyond doubt (exponent above :data:`FLOQUET_UNSTABLE` at the
+coarse check) is not refined: no motion settles on it, and its caller falls back to the time march.
+The time march finds the attracting orbit; the tests compare both where both converge.
 """
 from __future__ import annotations
 
@@ -61,6 +64,9 @@ MAX_ITERATIONS, MAX_HALVINGS = 40, 12
 #: harmonics of the Floquet check (Hill's method), and the exponent [1/s] above which it is
 #: repeated with the orbit's own harmonics (close to the stability limit the coarse one may err)
 FLOQUET_HARMONICS, FLOQUET_RECHECK = 8, -1.0
+#: an orbit that still needs more harmonics is first screened by the coarse Floquet check: one whose
+#: exponent exceeds this [1/s] is unstable beyond doubt and is not refined (no motion settles on it)
+FLOQUET_UNSTABLE = 1.0
 #: frequencies solved together (one mapped call, one batched LU): memory grows as CHUNK (N n)^2
 CHUNK = 8
 
@@ -433,8 +439,15 @@ def _attempt(system, excitation, f, pending: dict, threads: int) -> dict:
             if done.any():
                 previous = y[np.flatnonzero(done)[-1]]
             refine = done & (tail > TAIL_TOLERANCE) & (2 * h <= MAX_HARMONICS)
-            final = np.flatnonzero(done & ~refine)
             exponent = np.full(len(chunk), np.nan)
+            if refine.any() and h > FLOQUET_HARMONICS:       # unstable beyond doubt: not worth refining
+                coarse = _collocation(system, excitation, 2 * FLOQUET_HARMONICS + 1, threads)
+                ask = np.flatnonzero(refine)
+                screen = _floquet(coarse, f[chunk][ask], resample(y[ask], coarse.points))
+                unstable = ask[screen > FLOQUET_UNSTABLE]
+                exponent[unstable] = screen[screen > FLOQUET_UNSTABLE]
+                refine[unstable] = False
+            final = np.flatnonzero(done & ~refine & np.isnan(exponent))
             if final.size:
                 exponent[final] = _stability(system, excitation, c, f[chunk][final], y[final], threads)
             for k, i in enumerate(chunk):
@@ -442,7 +455,11 @@ def _attempt(system, excitation, f, pending: dict, threads: int) -> dict:
                     groups.setdefault(2 * h, []).append(i)
                     pending[i] = (y[k], 2 * h)
                     continue
-                if done[k]:
+                if done[k] and tail[k] > TAIL_TOLERANCE and 2 * h <= MAX_HARMONICS:
+                    message = f"converged at H = {h}, not resolved ({tail[k]:.2g} of the amplitude in the highest " \
+                              f"harmonics) and not refined: unstable (Floquet exponent {exponent[k]:+.3g} 1/s at " \
+                              f"H = {FLOQUET_HARMONICS})"
+                elif done[k]:
                     message = "converged" if tail[k] <= TAIL_TOLERANCE else \
                         f"converged, but {tail[k]:.2g} of the amplitude lies in the highest harmonics at H = {h}"
                 else:

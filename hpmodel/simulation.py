@@ -108,14 +108,8 @@ class Result:
         return atomic_write(path, write)
 
     def to_parquet(self, path: str | Path) -> Path:
-        """Write a Parquet file (needs pyarrow), atomically."""
-        try:
-            import pyarrow as pa
-            import pyarrow.parquet as pq
-        except ImportError:
-            raise SimulationError("Parquet export needs pyarrow (pip install pyarrow); use CSV instead") from None
-        table = pa.table({"t": self.time, **self.series})
-        return atomic_write(path, lambda fh: pq.write_table(table, fh), binary=True)
+        """Write a Parquet file (needs pyarrow: ``hpmodel[parquet]``), atomically."""
+        return write_table(path, {"t": self.time, **self.series})
 
     def summary(self) -> dict:
         """Signed and magnitude peaks (with their times), RMS, the 2 % settling time and the dominant
@@ -356,8 +350,8 @@ def _judge(system, excitation, f, time, X, Z, p, error: str | None, own: bool, r
                                   error)
     scale = np.array(system.scale)
     states = {name: X[:n, i] * scale[i] for i, name in enumerate(system.states)}
-    offset, matrix = f.volumes
-    vols = dict(zip(f.volume_names, offset[:, None] + matrix @ (X[:n] * scale).T))
+    offset = np.array(f.volume_offset(np.asarray(p, dtype=float)[1:1 + len(system.free)]).full()).ravel()
+    vols = dict(zip(f.volume_names, offset[:, None] + f.volumes[1] @ (X[:n] * scale).T))
     aerated = system.compressible and system.params.fluid.entrained_air > 0
     cut, why = _range_check(time[:n], states, vols, system.params.fluid.vapour_pressure if aerated else None)
     if cut is not None:
@@ -386,8 +380,11 @@ class Sweep:
     evaluation, over what each design reached).
     """
 
-    def __init__(self, time, names, designs, X, Z, outputs, limits, output, reached, messages):
-        self.dense_time, self.names, self.designs = time, names, designs
+    #: the states whose peaks :meth:`summaries` reports, with the unit words of their field names
+    PEAKS = {"theta_s": "rad", "thetad_s": "rad_per_s", "x_s": "m", "xd_s": "m_per_s", "theta_u": "rad"}
+
+    def __init__(self, time, names, designs, X, Z, outputs, limits, output, reached, messages, swept=()):
+        self.dense_time, self.names, self.designs, self.swept = time, names, designs, tuple(swept)
         self._X, self._Z, self._outputs, self._limits = X, Z, outputs, limits
         self._output, self.reached = output, np.asarray(reached)
         self.messages = list(messages)
@@ -420,6 +417,63 @@ class Sweep:
         i = self.names.index(name)
         return np.array([abs(_peak(self.dense_time[:n], self._X[d, i, :n])[0]) if n else 0.0
                          for d, n in enumerate(self.reached)])
+
+    def summaries(self) -> list[dict]:
+        """One row per design: its swept values, ``success``, ``message``, the peak magnitudes of
+        :attr:`PEAKS`, and from its validity block the lowest absolute chamber pressure, the time spent
+        cavitating and with a tyre off the road, the number of physical limits reached and their warnings."""
+        peaks = {k: self.peak(k) for k in self.PEAKS}
+        rows = []
+        for d in range(len(self.designs)):
+            block = self.validity(d)
+            low = min(block["min_pressure_pa"].values(), key=lambda m: m["pa"])["pa"] if block["min_pressure_pa"] \
+                else None
+            rows.append({**{k: float(v) for k, v in zip(self.swept, self.designs[d])}, "success": bool(self.success[d]),
+                         "message": self.messages[d],
+                         **{f"peak_magnitude_{k}_{u}": float(peaks[k][d]) for k, u in self.PEAKS.items()},
+                         "min_pressure_pa": low, "cavitation_s": block["cavitation_s"],
+                         "tyre_lift_off_s": block["tyre_lift_off_s"], "limits_reached": len(block["warnings"]),
+                         "warnings": block["warnings"]})
+        return rows
+
+    def write_summaries(self, path: str | Path, rows: list[dict] | None = None) -> Path:
+        """:meth:`summaries` (or ``rows``) as a table, one row per design: Parquet for a ``.parquet`` path
+        (needs pyarrow: ``hpmodel[parquet]``), CSV otherwise; atomically."""
+        rows = self.summaries() if rows is None else rows
+        columns = {k: [("; ".join(r[k]) if k == "warnings" else r[k]) for r in rows] for k in rows[0]} if rows else {}
+        return write_table(path, columns)
+
+    def write_series(self, path: str | Path) -> Path:
+        """Every design's states on the output grid as one long table (``design``, the swept values, ``t``,
+        the states), up to where each design got: Parquet for a ``.parquet`` path, CSV otherwise."""
+        keep = [np.flatnonzero(self._output < n) for n in self.reached]
+        columns = {"design": np.concatenate([np.full(len(k), d) for d, k in enumerate(keep)]).astype(int)}
+        for j, name in enumerate(self.swept):
+            columns[name] = np.concatenate([np.full(len(k), self.designs[d, j]) for d, k in enumerate(keep)])
+        columns["t"] = np.concatenate([self.dense_time[self._output[k]] for k in keep])
+        for i, name in enumerate(self.names):
+            columns[name] = np.concatenate([self._X[d, i, self._output[k]] for d, k in enumerate(keep)])
+        return write_table(path, columns)
+
+
+def write_table(path: str | Path, columns: dict) -> Path:
+    """Write ``columns`` (name -> equal-length sequence) to ``path``, atomically: Parquet where the path ends
+    in ``.parquet`` (pyarrow, the optional extra ``hpmodel[parquet]``), CSV otherwise."""
+    if str(path).endswith(".parquet"):
+        try:
+            import pyarrow as pa
+            import pyarrow.parquet as pq
+        except ImportError:
+            raise SimulationError("Parquet output needs pyarrow: pip install 'hpmodel[parquet]' (or write .csv)") from None
+        table = pa.table({k: list(v) if not isinstance(v, np.ndarray) else v for k, v in columns.items()})
+        return atomic_write(path, lambda fh: pq.write_table(table, fh), binary=True)
+
+    def write(fh):
+        w = csv.writer(fh)
+        w.writerow(list(columns))
+        w.writerows(zip(*[np.asarray(v, dtype=object).tolist() if not isinstance(v, list) else v
+                          for v in columns.values()]))
+    return atomic_write(path, write)
 
 
 def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, values: dict[str, list[float]],
@@ -456,7 +510,7 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
         raise SimulationError("sweep values: give one or more parameters with the same number (> 0) of designs")
     designs = np.column_stack(columns)
     for row in designs:                                    # every design must be a valid parameter set
-        system.params.replace({k: float(v) for k, v in zip(names, row)})
+        system.check_design({k: float(v) for k, v in zip(names, row)})
     if not np.all(np.isfinite(designs)):
         raise SimulationError("sweep values must be finite")
     if not (isinstance(threads, int) and 1 <= threads <= 64):
@@ -492,7 +546,7 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
     reached, messages = [n for n, _ in judged], [m for _, m in judged]
     X = X.transpose(0, 2, 1) * scale[None, :, None]
     return Sweep(time, swept.states, designs, X, np.asarray(Z).transpose(0, 2, 1) if np.size(Z) else None,
-                 (f.outputs, f.output_names), (swept.params, swept.assumptions), output, reached, messages)
+                 (f.outputs, f.output_names), (swept.params, swept.assumptions), output, reached, messages, names)
 
 
 @functools.lru_cache(maxsize=16)

@@ -58,6 +58,7 @@ sweep over designs (:func:`hpmodel.simulation.sweep`).
 """
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from dataclasses import dataclass
@@ -68,9 +69,19 @@ import casadi as ca
 import numpy as np
 
 from hpmodel import console, metrics, model as hm, statics, valves
-from hpmodel.fitting import FITTABLE as FREE
+from hpmodel.fitting import FITTABLE
 from hpmodel.configs import Configuration
 from hpmodel.params import Parameters
+
+#: parameters a sweep or a design may leave free, by the symbols they set: the strut parameters of
+#: :data:`hpmodel.fitting.FITTABLE`, the static gas volume through the static deflection ``x_0``
+#: (the static design ``P_40``, ``V_40`` follows), the UC-RB anti-roll bar ``K_e`` and the damping
+#: valve's area ratio ``G`` and its transition and full-open velocities (eq 3.6, section 3.3: its
+#: thresholds follow them and the orifice area)
+FREE = {**FITTABLE, "strut.static_deflection": ("x_0",), "vehicle.roll_bar_stiffness": ("K_e",),
+        "valve.area_ratio": ("G",), "valve.transition_velocity": ("v_cl",), "valve.full_open_velocity": ("v_ch",)}
+#: the damping valve's settings among :data:`FREE`
+VALVE_SETTINGS = ("valve.area_ratio", "valve.transition_velocity", "valve.full_open_velocity")
 
 COORDINATES = ("x_s", "theta_s", "x_u", "theta_u")
 RATES = ("xd_s", "thetad_s", "xd_u", "thetad_u")
@@ -149,6 +160,9 @@ class Functions(NamedTuple):
     output_names: list
     volumes: tuple          # (offset, matrix): volumes and strut compressions = offset + matrix @ X
     volume_names: list
+    #: the offset of ``volumes`` as a function of the free parameters ``P`` (a free static deflection
+    #: moves the static gas volume; the matrix never depends on them)
+    volume_offset: ca.Function
 
 
 @dataclass(frozen=True)
@@ -173,8 +187,15 @@ class VehicleSystem:
         unknown = [n for n in self.free if n not in FREE]
         if unknown:
             raise VehicleError(f"cannot sweep {', '.join(unknown)}; valid: {', '.join(FREE)}")
-        if self.free and self.valve is not None:
-            raise VehicleError("sweeps are without valves: the valve thresholds are set from the nominal design")
+        if self.free and isinstance(self.valve, valves.InterconnectionValve):
+            raise VehicleError("sweeps with the interconnection valve are not supported: its thresholds are "
+                               "solved from the nominal pipe (use a damping valve, or no valve)")
+        settings = [n for n in self.free if n in VALVE_SETTINGS]
+        if settings and not isinstance(self.valve, valves.DampingValve):
+            raise VehicleError(f"{', '.join(settings)} can be free only with a damping valve (valve=DampingValve())")
+        if "vehicle.roll_bar_stiffness" in self.free and not self.config.anti_roll_bar:
+            raise VehicleError(f"vehicle.roll_bar_stiffness cannot change {self.config.name}: it has no anti-roll "
+                               "bar (UC-RB has)")
         if self.compressible and self.model != "derived":
             raise VehicleError("compressible struts exist in the derived model only: the thesis prints the "
                                "pressure rate of chamber 1 alone (eqs 2.33-2.37, 2.58-2.59), not a whole model")
@@ -201,23 +222,47 @@ class VehicleSystem:
         """The parameter vector ``P`` of the state equation (one entry per name in ``free``)."""
         return ca.SX.sym("P", len(self.free))
 
+    def check_design(self, design: dict[str, float]) -> None:
+        """Refuse a design (free name -> value) outside a parameter's valid range, naming it: the
+        parameters through :meth:`Parameters.replace`, the valve's settings through
+        :class:`hpmodel.valves.DampingValve` and its thresholds (:func:`hpmodel.valves.thresholds`)."""
+        params = self.params.replace({k: v for k, v in design.items() if not k.startswith("valve.")})
+        settings = {k.removeprefix("valve."): v for k, v in design.items() if k.startswith("valve.")}
+        if isinstance(self.valve, valves.DampingValve):
+            valves.thresholds(dataclasses.replace(self.valve, **settings), self.config, params)
+
     @property
     def free_values(self) -> list[float]:
-        """Nominal values of ``free`` (from ``params``)."""
+        """Nominal values of ``free``: from ``params``, the valve's area ratio, the anti-roll bar of
+        :func:`hpmodel.statics.roll_bar_stiffness` and the configuration's own orifice area where
+        ``strut.orifice_area`` is 0."""
         flat = self.params.as_dict()
-        return [float(flat[name]) for name in self.free]
+        nominal = {"valve.area_ratio": lambda: self.valve.area_ratio,
+                   "valve.transition_velocity": lambda: self.valve.transition(self.config),
+                   "valve.full_open_velocity": lambda: self.valve.full_open_velocity,
+                   "vehicle.roll_bar_stiffness": lambda: statics.roll_bar_stiffness(self.params, self.model),
+                   "strut.orifice_area": lambda: self.config.effective_orifice_area(self.params)}
+        return [float(nominal[name]() if name in nominal else flat[name]) for name in self.free]
 
-    def _free(self, values: dict) -> dict:
-        """``values`` with the ``free`` parameters' symbols in place of their nominal values."""
+    def _free(self, values: dict, model: str) -> dict:
+        """``values`` with the ``free`` parameters' symbols in place of their nominal values; a free
+        static deflection carries the static design of ``model`` (``P_40``, ``V_40``, ...) with it."""
         vals = dict(values)
         for i, name in enumerate(self.free):
             vals.update({label: self.free_symbols[i] for label in FREE[name]})
+        if "strut.static_deflection" in self.free:
+            state = hm.function(model, "design")(hm.symbolic_vector(model, "design", "p", vals))
+            vals.update(zip(hm.labels(model, "design", "state", "outputs"), ca.vertsplit(state)))
         return vals
+
+    def _free_symbol(self, name: str):
+        """The symbol of free parameter ``name``, or None where it is not free."""
+        return self.free_symbols[self.free.index(name)] if name in self.free else None
 
     @cached_property
     def _symbol_values(self) -> dict:
         """Symbol values of the strut functions, with the ``free`` ones symbolic."""
-        return self._free(self._values)
+        return self._free(self._values, self.model)
 
     def _force_p(self, area=None):
         vals = dict(self._symbol_values)
@@ -227,9 +272,19 @@ class VehicleSystem:
 
     @cached_property
     def _valve_law(self):
-        """(orifice area, generated valve p, law index, drop scale P_ch) of the damping valve."""
+        """(orifice area, generated valve p, law index, drop scale P_ch) of the damping valve; with the
+        orifice area ``A``, the area ratio ``G`` or the transition and full-open velocities ``v_cl``,
+        ``v_ch`` free, the thresholds follow them as :func:`hpmodel.valves.thresholds` has them (the
+        orifice flow is proportional to the velocity): ``P_cl ~ (v_cl / A)^2``, ``P_ch ~ (v_ch / (G A))^2``."""
         p = valves._valve_p(self.valve, self.config, self.params)
-        return p[0], p, valves.LAWS.index(self.valve.law), p[3]
+        free = [self._free_symbol(n) for n in ("strut.orifice_area", *VALVE_SETTINGS)]
+        if all(f is None for f in free):
+            return p[0], p, valves.LAWS.index(self.valve.law), p[3]
+        nominal = (p[0], p[1], self.valve.transition(self.config), self.valve.full_open_velocity)
+        a, g, v_cl, v_ch = (n if f is None else f for n, f in zip(nominal, free))
+        low = p[2] * (p[0] * v_cl / (a * nominal[2])) ** 2
+        high = ca.fmax(p[3] * (p[0] * p[1] * v_ch / (a * g * nominal[3])) ** 2, low * (1 + 1e-9))
+        return p[0], ca.vertcat(a, g, low, high, p[4]), valves.LAWS.index(self.valve.law), p[3]
 
     @property
     def algebraic(self) -> tuple[str, ...]:
@@ -263,8 +318,10 @@ class VehicleSystem:
         n_strut = len(STRUT_STATES) if self.compressible else 0
         q, qd, S, W = X[:4], X[4:8], X[8:8 + n_strut], X[8 + n_strut:]
         vals = vehicle_values(self.config, self.params, self.model, self.assumptions)
+        if "vehicle.roll_bar_stiffness" in self.free:
+            vals["K_e"] = _side_count(self.params, self.assumptions) * self._free_symbol("vehicle.roll_bar_stiffness")
         dynamics = dynamics_name(self.assumptions)
-        vp = hm.vector("common", dynamics, "p", vals)
+        vp = hm.symbolic_vector("common", dynamics, "p", vals)
         motion = hm.function("common", "suspension_motion")(
             q=q, qd=qd, p=hm.vector("common", "suspension_motion", "p", vals))
         x, v = motion["x"], motion["v"]
@@ -348,7 +405,7 @@ class VehicleSystem:
     @cached_property
     def _derived_values(self) -> dict:
         """Symbol values of the derived model (its design), with the ``free`` ones symbolic."""
-        return self._free(hm.values(self.config, self.params, "derived"))
+        return self._free(hm.values(self.config, self.params, "derived"), "derived")
 
     def _derived(self, x, v, area=None) -> dict:
         """The derived strut pair at the motion (its flows follow from continuity in both models)."""
@@ -447,12 +504,15 @@ class VehicleSystem:
         volumes = [k for k in rows if k.startswith("V_")] + ["x_l", "x_r"]
         guard = ca.vertcat(*[rows[k] for k in volumes])
         slope = ca.jacobian(guard, e["X"])
-        if ca.depends_on(slope, ca.vertcat(t, e["X"], e["Z"], P)) or ca.depends_on(guard, ca.vertcat(t, e["Z"], P)):
+        if ca.depends_on(slope, ca.vertcat(t, e["X"], e["Z"], P)) or ca.depends_on(
+                guard, ca.vertcat(t, e["Z"], *excitation.symbols)):
             raise VehicleError("the volumes of the struts are expected to be affine in the states (continuity)")
-        at_zero = ca.Function("volumes", [e["X"]], [ca.substitute(guard, e["X"], ca.DM.zeros(e["X"].numel())), slope])
-        offset, matrix = (np.array(m.full()) for m in at_zero(np.zeros(e["X"].numel())))
+        at_zero = ca.Function("volume_offset", [e["P"]], [ca.substitute(guard, e["X"], ca.DM.zeros(e["X"].numel()))],
+                              ["P"], ["offset"])
+        matrix = np.array(ca.Function("slope", [], [slope])()["o0"].full())
+        offset = np.array(at_zero(self.free_values).full()).ravel()
         return Functions({"t": t, "x": e["X"], "z": e["Z"], "p": P, "ode": ode, "alg": alg}, outputs, list(rows),
-                         (offset.ravel(), matrix), volumes)
+                         (offset, matrix), volumes, at_zero)
 
     @cached_property
     def equilibrium(self) -> np.ndarray:

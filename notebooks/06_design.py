@@ -106,3 +106,35 @@ print("orifice area", result.start, "->", result.variables)
 print(f"Wk RMS {result.objective_before:.3f} -> {result.objective_after:.3f} m/s^2 "
       f"(re-simulated {result.resimulated['weighted_rms_vertical_m_per_s2']:.3f}); "
       f"peak roll {result.peak_roll_before_rad:.4f} -> {result.peak_roll_after_rad:.4f} rad")
+
+# %% [markdown]
+# ## With the damping valve, its area ratio and limits on the road
+#
+# The same question with the damping valve of eq 3.6 (an IDAS run: the valve drops are algebraic), its
+# area ratio free beside the orifice area, and a limit on the road run besides the roll: three RMS
+# strokes within the stop clearance (`limits` also takes `tyre_load` and `min_pressure`, every oil
+# chamber's absolute pressure at every 5 ms, which costs a second integrator on that grid).
+
+# %%
+valved = design.optimise("IC-I", {"strut.orifice_area": (2e-5, 3e-4), "valve.area_ratio": (1.0, 3.5)}, p,
+                         roll_limit=0.05, road=("C", 25.0, 1.0, 1), valve="damping", limits={"working_space": 1.0})
+print(valved.status, valved.variables)
+print({k: (round(c["before"], 4), round(c["after"], 4), c["met"]) for k, c in valved.constraints.items()})
+print(f"Wk RMS {valved.objective_before:.3f} -> {valved.objective_after:.3f} m/s^2, re-simulated "
+      f"{valved.resimulated['weighted_rms_vertical_m_per_s2']:.3f}")
+
+# %% [markdown]
+# ## The thesis' designs on the ride-roll plane, and one front
+#
+# Every configuration's own design, without and with the damping valve (`design.fronts` without factors;
+# `hpmodel optimise --fronts` and `hpmodel reproduce --full` add every front, the optimum under 1, 1.1 and
+# 1.25 times each design's peak roll, about 6 minutes: README, findings), with the valved optimum above.
+
+# %%
+rows = design.fronts(factors=(), road=("C", 25.0, 1.0, 1), params=p)
+rows.append({"config": "IC-I", "valve": "damping", "kind": "optimum", "peak_roll_rad": valved.peak_roll_after_rad,
+             "weighted_rms_vertical_m_per_s2": valved.objective_after, "success": valved.success})
+for r in rows:
+    print(r["config"], r["valve"], r["kind"], round(r["peak_roll_rad"], 4), round(r["weighted_rms_vertical_m_per_s2"], 3))
+design.front_figure(rows, "Thesis designs and IC-I's valved optimum under 0.05 rad (class C, 25 m/s, 1 s)")
+plt.show()

@@ -77,7 +77,7 @@ def test_errata_json(capsys):
     assert code == 0 and "2.32" in out
 
 
-@pytest.mark.slow
+@pytest.mark.reproduction
 def test_reproduce_writes_tables_figures_and_report(capsys, tmp_path):
     code, out, _ = run(capsys, "reproduce", "--out", str(tmp_path), "--json")
     summary = json.loads(out)
@@ -165,3 +165,24 @@ def test_installed_console_script(tmp_path):
     done = subprocess.run([str(script), "static", "--config", "UC", "--json"],
                           capture_output=True, text=True, cwd=tmp_path)
     assert done.returncode == 0 and json.loads(done.stdout)[0]["config"] == "UC"
+
+
+def test_the_installed_package_has_every_subpackage(tmp_path):
+    # pytest imports hpmodel from the checkout (pythonpath "."), so a subpackage left out of pyproject's
+    # [tool.setuptools] packages would pass here and break `pip install . && hpmodel reproduce`: import
+    # each one from outside the checkout, as the installed console script does
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+    root = Path(__file__).resolve().parent.parent
+    names = sorted("hpmodel" + "".join("." + part for part in d.relative_to(root / "hpmodel").parts)
+                   for d in [root / "hpmodel", *(root / "hpmodel").rglob("*")]
+                   if d.is_dir() and (d / "__init__.py").is_file() and "__pycache__" not in d.parts)
+    assert {"hpmodel", "hpmodel.generated", "hpmodel.reproduce"} <= set(names)
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    code = "import importlib, sys; [importlib.import_module(n) for n in sys.argv[1:]]; import hpmodel; print(hpmodel.__file__)"
+    done = subprocess.run([sys.executable, "-c", code, *names], cwd=tmp_path, env=env, capture_output=True, text=True)
+    if "No module named 'hpmodel'" in done.stderr:
+        pytest.skip("hpmodel is not installed in this environment (the tests run from the checkout)")
+    assert done.returncode == 0, done.stderr

@@ -69,6 +69,21 @@ def test_a_chunk_that_cannot_run_leaves_its_designs_failed(workers, monkeypatch)
     assert all("casadi 0.0.0 on the client" in m for m in result.messages)
 
 
+def test_fronts_on_workers_equal_the_in_process_fronts(workers):
+    # design.fronts with a scheduler: one task per configuration and valve (cluster.map_tasks), rows in
+    # task order and equal to the in-process ones; a failed task keeps its row with the reason
+    from hpmodel import design
+    road = ("C", 25.0, 0.5, 1)
+    here = design.fronts(("IC-I", "UC"), factors=(), road=road, params=P)
+    there = design.fronts(("IC-I", "UC"), factors=(), road=road, params=P, scheduler=SCHEDULER)
+    assert [(r["config"], r["valve"]) for r in there] == [(r["config"], r["valve"]) for r in here]
+    for a, b in zip(here, there):
+        assert b["weighted_rms_vertical_m_per_s2"] == pytest.approx(a["weighted_rms_vertical_m_per_s2"], rel=1e-9)
+        assert b["peak_roll_rad"] == pytest.approx(a["peak_roll_rad"], rel=1e-9)
+    failed = cluster.map_tasks(divmod, [(7, 2), (1, 0)], SCHEDULER, "test")
+    assert failed[0] == (3, 1) and isinstance(failed[1], cluster.ClusterError) and "ZeroDivisionError" in str(failed[1])
+
+
 def test_bad_schedulers_are_refused(capsys):
     for bad in ("", "local:0", "local:many", "somewhere"):
         with pytest.raises(cluster.SchedulerError):
@@ -77,7 +92,7 @@ def test_bad_schedulers_are_refused(capsys):
     with pytest.raises(cluster.SchedulerError, match="chunk"):
         sweep(2, scheduler=SCHEDULER, chunk=0)
     assert cli.main(["simulate", "--config", "UC", "--excitation", "bump-out-of-phase", "--scheduler", "local"]) == 2
-    assert "--scheduler and --chunk go with --sweep" in capsys.readouterr().err
+    assert "--scheduler, --chunk, --summaries and --series go with --sweep" in capsys.readouterr().err
     assert cli.main(["simulate", "--config", "UC", "--excitation", "bump-out-of-phase", "--duration", "1",
                      "--sweep", "strut.orifice_area=5e-5:1e-4:2", "--scheduler", "local:banana"]) == 2
     assert "WORKERS must be a whole number" in capsys.readouterr().err

@@ -152,3 +152,46 @@ def test_numeric_zero_test_tells_sign_laws_apart():
     assert not errata.is_zero(errata.difference(u**2 * sp.sign(v_r), u * sp.Abs(u)), "I")
     assert errata.is_zero(errata.difference(u * sp.Abs(u), sp.Abs(u) * u), "I")
     assert errata.is_zero(errata.difference(sp.sign(u) * u**2, u * sp.Abs(u)), "I")
+
+
+def test_shown_store_is_content_addressed(tmp_path):
+    # derive.cache: an entry is found only for the same expression, compute code and salt; saving keeps
+    # just the entries used, sorted, so the store regenerates to identical bytes
+    from derive.cache import ShownStore
+    from derive.symbols import A_1, A_3
+    path = tmp_path / "shown.json"
+    store = ShownStore(path)
+    assert store.text(A_1 + A_3, sp.factor) == "A_1 + A_3"
+    assert store.text(A_1 * A_3 + A_1, sp.factor) == "A_1*(A_3 + 1)"
+    store.save()
+    first = path.read_bytes()
+
+    def fail(expr):
+        raise AssertionError("recomputed although stored")
+
+    warm = ShownStore(path)
+    assert warm.key(A_1 + A_3, fail) != warm.key(A_1 + A_3, sp.factor)          # another compute code
+    assert warm.key(A_1 + A_3, sp.factor, "budget=1") != warm.key(A_1 + A_3, sp.factor)
+    warm.stored = {warm.key(e, fail): t for e, t in ((A_1 + A_3, "A_1 + A_3"),)}
+    assert warm.text(A_1 + A_3, fail) == "A_1 + A_3" and warm.hits == {warm.key(A_1 + A_3, fail)}
+    again = ShownStore(path)
+    again.text(A_1 * A_3 + A_1, sp.factor)
+    again.text(A_1 + A_3, sp.factor)
+    again.save()
+    assert path.read_bytes() == first and again.hits == set(again.used)
+    assert ShownStore(None).stored == {} and ShownStore(tmp_path / "absent.json").stored == {}
+
+
+def test_committed_store_equals_a_fresh_computation():
+    # the committed derive/shown.json holds what derive.errata.shown computes: three entries evaluated
+    # with the store and with none give the same report entry (the full check: the slow regeneration
+    # test, which runs python -m derive --no-cache)
+    from derive import errata
+    from derive.cache import ShownStore
+    store = ShownStore()
+    chosen = [c for c in errata.comparisons() if c.equation in ("2.26", "2.112", "3.11")]
+    assert len(chosen) == 3
+    for c in chosen:
+        warm = errata.entry(c, store)
+        assert errata.entry(c, ShownStore(None)) == warm and warm["verdict"] == "differs"
+    assert store.hits, "the committed store missed every displayed difference: run python -m derive"

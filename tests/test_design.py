@@ -22,13 +22,16 @@ NAMES = ("strut.orifice_area", "pipe.diameter", "pipe.length")
 def problem():
     # tight integrator tolerances, so that central differences of 0.1 % resolve the weak pipe parameters
     # (at the default 1e-7 their effect on the objective is below the integration error)
+    # (the integrators take them when the problem is built: restored at once, not at the module's end,
+    # so that the optimisations below run at the design's own tolerances)
     saved = design.RTOL, design.ATOL
     design.RTOL, design.ATOL = 1e-10, 1e-12
     try:
         road = excitation.random_road(*ROAD[:3], ROAD[3], 2 * P.vehicle.tyre_half_track)
-        yield design.Problem("IC-I", P, NAMES, road, ROAD[2])
+        problem = design.Problem("IC-I", P, NAMES, road, ROAD[2])
     finally:
         design.RTOL, design.ATOL = saved
+    return problem
 
 
 @pytest.mark.parametrize("count", [1, 3])
@@ -119,3 +122,106 @@ def test_pareto_front_by_epsilon_constraint():
     assert all(r.peak_roll_after_rad <= r.roll_limit_rad + 1e-6 for r in front)
     rms = [r.objective_after for r in front]
     assert rms[0] >= rms[1] >= rms[2]
+
+
+@pytest.mark.parametrize("config,valve,name,value,source", [
+    ("UC-RB", None, "vehicle.roll_bar_stiffness", 2.0e5, excitation.LateralStep()),
+    ("IC-I", None, "strut.static_deflection", 0.15, excitation.RoadPulse("out")),
+    ("IC-I", "damping", "valve.area_ratio", 2.0, excitation.RoadPulse("out")),
+    ("UC", "damping", "strut.orifice_area", 1.0e-4, excitation.RoadPulse("in")),
+    ("IC-II", "damping", "valve.transition_velocity", 0.1, excitation.RoadPulse("out")),
+    ("UC", "damping", "valve.full_open_velocity", 0.9, excitation.RoadPulse("in")),
+])
+def test_free_design_variables_equal_a_system_built_with_them(config, valve, name, value, source):
+    # each design variable left symbolic (VehicleSystem(free=...)) at a value against the system built
+    # with that value in its parameters (or valve): the same run (reference: simulate of the rebuilt system)
+    from hpmodel import configs, simulation, valves, vehicle
+    v = valves.DampingValve() if valve else None
+    free = vehicle.VehicleSystem(configs.get(config), P, "derived", v, free=(name,))
+    swept = simulation.sweep(free, source, 2.0, {name: [value]})
+    if name.startswith("valve."):
+        rebuilt = vehicle.VehicleSystem(configs.get(config), P, "derived",
+                                        valves.DampingValve(**{name.removeprefix("valve."): value}))
+    else:
+        rebuilt = vehicle.VehicleSystem(configs.get(config), P.replace({name: value}), "derived", v)
+    run = simulation.simulate(rebuilt, source, 2.0)
+    assert swept.success[0] and run.success
+    key = "theta_s" if isinstance(source, excitation.LateralStep) or source.phase == "out" else "x_s"
+    assert swept.peak(key)[0] == pytest.approx(np.max(np.abs(run.dense_series[key])), rel=1e-4)
+
+
+@pytest.mark.parametrize("config,bounds,kwargs,match", [
+    ("IC-I", {"valve.area_ratio": (1.0, 3.0)}, {}, "needs the damping valve"),
+    ("IC-I", {"vehicle.roll_bar_stiffness": (1e4, 1e6)}, {}, "IC-I: it has no anti-roll bar"),
+    ("IC-I", {"strut.orifice_area": (2e-5, 2e-4)}, {"limits": {"stroke": 1.0}}, "unknown road limit 'stroke'"),
+    ("IC-I", {"strut.orifice_area": (2e-5, 2e-4)}, {"limits": {"tyre_load": -0.1}}, "tyre_load limit -0.1"),
+    ("IC-I", {"strut.orifice_area": (2e-5, 2e-4)}, {"valve": "interconnection"}, "damping valve or none"),
+    ("UC", {"valve.area_ratio": (1.0, 5.0)}, {"valve": "damping"}, r"valid range is \[1.0, 3.5\]"),
+])
+def test_bad_design_variables_and_limits_are_refused(config, bounds, kwargs, match):
+    with pytest.raises(design.DesignError, match=match):
+        design.optimise(config, bounds, P, road=ROAD, **kwargs)
+
+
+@pytest.mark.slow
+def test_a_road_limit_binds_and_its_resimulation_confirms_it():
+    # without a roll limit the widest orifice rides best (test_optimise_cli); on this road 3 RMS strokes
+    # reach 0.26 of the 0.06 m clearance at 200 mm^2 and 0.29 at the 300 mm^2 bound, so a limit of 0.25
+    # stops it first: met at the optimum, and simulate's own metric (hpmodel.metrics.of_run) confirms
+    # the optimiser's number
+    result = design.optimise("IC-I", {"strut.orifice_area": (2e-5, 3e-4)}, P, road=("C", 25.0, 1.0, 1),
+                             limits={"working_space": 0.25, "min_pressure": 1e5})
+    assert result.success and result.objective_after <= result.objective_before
+    space = result.constraints["working_space"]
+    assert space["met"] and space["after"] == pytest.approx(0.25, rel=1e-4)      # it binds
+    assert 5.8e-5 < result.variables["strut.orifice_area"] < 2e-4
+    assert result.constraints["min_pressure"]["met"]
+    check = result.resimulated
+    assert check["working_space_3sigma_over_clearance"] == pytest.approx(space["after"], rel=1e-3)
+    assert check["min_pressure_pa"] >= 1e5
+
+
+@pytest.mark.slow
+def test_ride_roll_fronts_of_configurations_with_valves(tmp_path):
+    # design.fronts: the thesis design and the optimum under 1.1 times its peak roll; the optimum meets the
+    # limit and rides no worse than the design it started from (which meets it)
+    rows = design.fronts(("IC-I",), ("damping",), (1.1,), ("C", 25.0, 0.5, 1), P)
+    thesis, optimum = rows
+    assert thesis["kind"] == "thesis design" and thesis["strut.orifice_area"] == 58e-6   # section 3.3
+    assert thesis["valve.area_ratio"] == 2.5                                            # Fig 3.8's middle valve
+    assert optimum["kind"] == "optimum" and optimum["success"]
+    assert optimum["roll_limit_rad"] == pytest.approx(1.1 * thesis["peak_roll_rad"])
+    assert optimum["peak_roll_rad"] <= optimum["roll_limit_rad"] * (1 + 1e-6)
+    assert optimum["weighted_rms_vertical_m_per_s2"] <= thesis["weighted_rms_vertical_m_per_s2"]
+    design.front_figure(rows, "test").savefig(tmp_path / "front.png")
+    assert (tmp_path / "front.png").stat().st_size > 0
+
+
+def test_thesis_designs_on_the_ride_roll_plane():
+    # without factors: the thesis designs alone; the damping valve (G = 2.5) rides better at the same orifice
+    rows = design.fronts(("IC-I",), factors=(), road=("C", 25.0, 0.5, 1), params=P)
+    assert [(r["valve"], r["kind"]) for r in rows] == [("none", "thesis design"), ("damping", "thesis design")]
+    assert rows[1]["weighted_rms_vertical_m_per_s2"] < rows[0]["weighted_rms_vertical_m_per_s2"]
+
+
+def test_five_sensitivities_at_once_with_the_damping_valve():
+    # five parameters differentiated together through IDAS (the damping valve's drops are algebraic), the
+    # case CasADi issue reports name as fragile for CVODES, against central differences of the same problem
+    names = ("strut.orifice_area", "pipe.diameter", "pipe.length", "strut.static_deflection", "valve.area_ratio")
+    saved = design.RTOL, design.ATOL
+    design.RTOL, design.ATOL = 1e-9, 1e-11
+    try:
+        road = excitation.random_road("C", 25.0, 0.5, 1, 2 * P.vehicle.tyre_half_track)
+        problem = design.Problem("IC-I", P, names, road, 0.5, valve=design._valve("damping"))
+    finally:
+        design.RTOL, design.ATOL = saved
+    x = np.array([7e-5, 0.025, 2.0, 0.12, 2.2])
+    z = ca.MX.sym("z", 5)
+    grad = ca.Function("g", [z], [ca.gradient(problem.objective(z), z)])(x).full().ravel()
+    for i in range(5):
+        h = 1e-3 * x[i]
+        up, down = x.copy(), x.copy()
+        up[i] += h
+        down[i] -= h
+        fd = (float(problem.objective(up)) - float(problem.objective(down))) / (2 * h)
+        assert grad[i] == pytest.approx(fd, rel=5e-3, abs=1e-6 * abs(float(problem.objective(x))) / x[i])

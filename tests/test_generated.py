@@ -41,11 +41,12 @@ def test_runtime_refuses_an_edited_module(tmp_path, monkeypatch):
     assert stamp.content_problems("x = 1\n") == ["no generated-file stamp"]
 
 
-@pytest.mark.slow
+@pytest.mark.reproduction
 def test_regeneration_gives_identical_bytes(tmp_path):
     # a separate process with another hash seed: python -m derive pins its own seed
     env = dict(os.environ, PYTHONHASHSEED="12345")
-    subprocess.run([sys.executable, "-m", "derive", "--out", str(tmp_path)], cwd=ROOT, env=env, check=True,
+    # --no-cache: every displayed errata difference computed afresh, so the committed store is checked too
+    subprocess.run([sys.executable, "-m", "derive", "--out", str(tmp_path), "--no-cache"], cwd=ROOT, env=env, check=True,
                    capture_output=True)
     for path in GENERATED:
         fresh = tmp_path / path.relative_to(ROOT)

@@ -452,8 +452,12 @@ def test_bad_sweeps():
         simulation.sweep(system("IC-I"), bump, 1.0, {"pipe.length": [1.0, -1.0]})
     with pytest.raises(simulation.SimulationError, match="same number"):
         simulation.sweep(system("IC-I"), bump, 1.0, {"pipe.length": [1.0], "pipe.diameter": [0.02, 0.03]})
-    with pytest.raises(vehicle.VehicleError, match="without valves"):
-        simulation.sweep(system("IC-I", valve=valves.DampingValve()), bump, 1.0, {"pipe.length": [1.0]})
+    with pytest.raises(vehicle.VehicleError, match="interconnection valve are not supported"):
+        simulation.sweep(system("IC-I", valve=valves.InterconnectionValve()), bump, 1.0, {"pipe.length": [1.0]})
+    with pytest.raises(vehicle.VehicleError, match="valve.area_ratio can be free only with a damping valve"):
+        simulation.sweep(system("IC-I"), bump, 1.0, {"valve.area_ratio": [2.0]})
+    with pytest.raises(ValueError, match="area_ratio = 30.0 is out of range"):
+        simulation.sweep(system("IC-I", valve=valves.DampingValve()), bump, 1.0, {"valve.area_ratio": [30.0]})
 
 
 def test_cli_sweep(capsys):
@@ -463,6 +467,34 @@ def test_cli_sweep(capsys):
     assert (out["config"], out["swept"]) == ("IC-IIa", "pipe.length")
     rows = out["rows"]
     assert [r["pipe.length"] for r in rows] == [1.0, 2.0, 3.0] and all(r["peak_magnitude_theta_s_rad"] > 0 for r in rows)
+
+
+@pytest.mark.parametrize("suffix", ["csv", "parquet"])
+def test_sweep_summaries_and_series_to_tables(capsys, tmp_path, suffix):
+    # simulate --sweep --summaries/--series: the JSON rows, one per design, and every design's states on
+    # the output grid in one long table; read back (reference: the sweep's own JSON rows and its arrays)
+    summaries, series = tmp_path / f"designs.{suffix}", tmp_path / f"states.{suffix}"
+    assert cli.main(["simulate", "--config", "IC-I", "--excitation", "bump-out-of-phase", "--duration", "0.5",
+                     "--sweep", "strut.orifice_area=5e-5:1e-4:3", "--summaries", str(summaries), "--series",
+                     str(series), "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)["rows"]
+    if suffix == "parquet":
+        pq = pytest.importorskip("pyarrow.parquet")
+        table, long = pq.read_table(summaries).to_pydict(), pq.read_table(series).to_pydict()
+    else:
+        import csv
+        read = lambda path: {k: [r[k] for r in list(csv.DictReader(open(path)))] for k in next(csv.reader(open(path)))}  # noqa: E731
+        table, long = read(summaries), read(series)
+    assert [float(v) for v in table["strut.orifice_area"]] == [r["strut.orifice_area"] for r in rows]
+    assert [float(v) for v in table["peak_magnitude_theta_s_rad"]] == [r["peak_magnitude_theta_s_rad"] for r in rows]
+    designs = [int(d) for d in long["design"]]
+    assert sorted(set(designs)) == [0, 1, 2] and designs.count(0) == 501    # 0 to 0.5 s by simulate's 1 ms
+    first = [float(v) for d, v in zip(designs, long["theta_s"]) if d == 0]
+    swept = simulation.sweep(system("IC-I"), excitation.RoadPulse("out"), 0.5, {"strut.orifice_area": [5e-5]}, 0.001)
+    assert np.allclose(first, np.asarray(swept.states["theta_s"][0]), rtol=1e-9, atol=1e-12)
+    assert cli.main(["simulate", "--config", "IC-I", "--excitation", "bump-out-of-phase",
+                     "--summaries", str(summaries)]) == 2
+    assert "go with --sweep" in capsys.readouterr().err
 
 
 # --- transmissibility (section 4.5) ------------------------------------------------------------

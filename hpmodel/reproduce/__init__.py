@@ -11,8 +11,8 @@ peaks and frequencies of section 4.3, and the readings of chapter 4 (N_u, gravit
 Figs 4.10-4.15 and Tables 4.1-4.4 (transmissibility).
 
 One module per chapter or study (:mod:`~hpmodel.reproduce.chapter3`, :mod:`~hpmodel.reproduce.chapter4`,
-:mod:`~hpmodel.reproduce.transmissibility`, :mod:`~hpmodel.reproduce.limits`, and the ride comparison of
-:mod:`hpmodel.ride`), each adding its checks and figures to one :class:`~hpmodel.reproduce.common.Results`;
+:mod:`~hpmodel.reproduce.transmissibility`, :mod:`~hpmodel.reproduce.limits`, the ride comparison of
+:mod:`hpmodel.ride` and the ride-roll design of :mod:`~hpmodel.reproduce.design`), each adding its checks and figures to one :class:`~hpmodel.reproduce.common.Results`;
 :mod:`~hpmodel.reproduce.report` writes the report. Sections run alone (``hpmodel reproduce --only``).
 """
 from __future__ import annotations
@@ -22,7 +22,7 @@ from pathlib import Path
 
 from hpmodel import console, ride
 from hpmodel.params import Parameters
-from hpmodel.reproduce import chapter3, chapter4, limits, report, transmissibility
+from hpmodel.reproduce import chapter3, chapter4, design, limits, report, transmissibility
 from hpmodel.reproduce.chapter4 import READINGS, readings
 from hpmodel.reproduce.common import Check, Results
 
@@ -36,19 +36,20 @@ def _ride(out: Path, p: Parameters, results: Results) -> None:
 #: sections of the reproduction that run alone (``hpmodel reproduce --only``), in order: the limits
 #: judge what the sections before them computed
 SECTIONS = {"chapter3": chapter3.run, "chapter4": chapter4.run, "transmissibility": transmissibility.run,
-            "ride": _ride, "limits": limits.run}
+            "ride": _ride, "design": design.run, "limits": limits.run}
 
 
-def reproduce(out: Path, params: Parameters | None = None, only: str | None = None) -> dict:
+def reproduce(out: Path, params: Parameters | None = None, only: str | None = None, full: bool = False) -> dict:
     """Write every reproduced table and figure below ``out`` (or the section ``only`` of
     :data:`SECTIONS`; "limits" alone judges the quasi-static values); return the summary, with each
-    section's time in ``section_seconds``."""
+    section's time in ``section_seconds``. ``full`` adds the heavier studies (every ride-roll front of
+    :mod:`~hpmodel.reproduce.design`, several minutes)."""
     if only is not None and only not in SECTIONS:
         raise ValueError(f"unknown section {only!r}; valid: {', '.join(SECTIONS)}")
     p = params or Parameters()
     out.mkdir(parents=True, exist_ok=True)
     wanted = tuple(SECTIONS) if only is None else (only,)
-    results = Results()
+    results = Results(full=full)
     for name in console.progress(wanted, description="reproduce"):
         start = time.perf_counter()
         SECTIONS[name](out, p, results)

@@ -101,5 +101,8 @@ class Results:
     curves: dict = field(default_factory=dict)
     readings: dict = field(default_factory=dict)
     ride: list = field(default_factory=list)
+    design: list = field(default_factory=list)
     limits: list = field(default_factory=list)
     seconds: dict = field(default_factory=dict)
+    #: run the heavier studies too (``hpmodel reproduce --full``: every ride-roll front)
+    full: bool = False

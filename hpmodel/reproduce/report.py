@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from hpmodel import ride
+from hpmodel import design, ride
 from hpmodel.reproduce.common import Check, Results, _text, _write_csv
 from hpmodel.reproduce.chapter4 import READINGS
 
@@ -48,6 +48,27 @@ def _ride_text(rows: list[dict]) -> str:
         values = " | ".join(_text(r.get(k)) for k in keys)
         lines.append(f"| {r['config']} | {r['valve']} | {values} | {'; '.join(r['limits']) or 'none'} |"
                      if r["success"] else f"| {r['config']} | {r['valve']} | failed: {r['message']} |")
+    return "\n".join(lines) + "\n"
+
+
+def _design_text(rows: list[dict]) -> str:
+    """The report's section "Beyond the thesis: ride-roll design" (:func:`hpmodel.design.fronts`)."""
+    if not rows:
+        return ""
+    _cell = lambda x: "-" if x is None else f"{x:.4g}"          # noqa: E731
+    road_class, speed, duration, seed = design.FRONT_ROAD
+    lines = ["", "## Beyond the thesis: ride-roll design", "",
+             f"Derived model, thesis' assumption set, ISO 8608 class {road_class} at {speed:g} m/s for {duration:g} s "
+             f"(seed {seed}); roll: the 3 m/s^2 step. Each configuration's thesis design and, with `--full`, the "
+             f"least Wk-weighted RMS over {', '.join(design.FRONT_VARIABLES['damping'])} (the area ratio with the "
+             "damping valve) under 1, 1.1 and 1.25 times that design's peak roll (design_fronts.csv, "
+             "design_fronts.png).", "",
+             "| config | valve | point | roll limit [rad] | peak roll [rad] | Wk RMS [m/s^2] | orifice area [m^2] | "
+             "area ratio | status |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['config']} | {r['valve']} | {r['kind']} | {_cell(r.get('roll_limit_rad'))} | "
+                     f"{_cell(r.get('peak_roll_rad'))} | {_cell(r.get('weighted_rms_vertical_m_per_s2'))} | "
+                     f"{_cell(r.get('strut.orifice_area'))} | {_cell(r.get('valve.area_ratio'))} | {r['status']} |")
     return "\n".join(lines) + "\n"
 
 
@@ -114,11 +135,14 @@ def write(out: Path, results: Results, sections: tuple) -> dict:
         columns = sorted({k for r in comparison for k in r}, key=lambda k: (k not in ("config", "valve"), k))
         _write_csv(out / "ride.csv", columns, [[r.get(k) if k != "limits" else "; ".join(r.get(k, []))
                                                 for k in columns] for r in comparison])
+    if results.design:
+        columns = list(dict.fromkeys(k for r in results.design for k in r))
+        _write_csv(out / "design_fronts.csv", columns, [[r.get(k) for k in columns] for r in results.design])
     if read:
         rows = [[reading, *c.as_dict().values()] for reading, group in read.items() for c in group]
         _write_csv(out / "chapter_4_readings.csv", ["reading", *Check("", "", 0.0, None, None, 0.0).as_dict()], rows)
     (out / "report.md").write_text(_report(checks, results.figures, results.identified, limits, read)
-                                   + _ride_text(comparison))
+                                   + _ride_text(comparison) + _design_text(results.design))
     summary = {
         "out": str(out),
         "sections": list(sections),
@@ -132,6 +156,7 @@ def write(out: Path, results: Results, sections: tuple) -> dict:
         "readings": {k: {"reproduced": sum(c.ok for c in v), "total": len(v), "checks": [c.as_dict() for c in v]}
                      for k, v in read.items()},
         "ride": comparison,
+        "design": results.design,
         "section_seconds": results.seconds,
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=1))

@@ -1,0 +1,27 @@
+"""Beyond the thesis: ride-roll design (:func:`hpmodel.design.fronts`).
+
+By default the thesis' own designs of every configuration, without and with the damping valve, on the
+front road (:data:`hpmodel.design.FRONT_ROAD`): their weighted RMS and peak roll, the points of the
+figure. With ``full`` (``hpmodel reproduce --full``, several minutes) the ride-roll front of each beside
+them: the optimum of the damping variables under 1, 1.1 and 1.25 times the design's own peak roll.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from hpmodel import design
+from hpmodel.params import Parameters
+from hpmodel.reproduce.common import Results
+
+#: the figure's file stem (its data: design_fronts.csv, written by the report)
+FIGURE = "design_fronts"
+
+
+def run(out: Path, p: Parameters, results: Results) -> None:
+    rows = design.fronts(factors=design.FRONT_FACTORS if results.full else (), params=p)
+    results.design.extend(rows)
+    road_class, speed, duration, seed = design.FRONT_ROAD
+    what = "fronts and thesis designs" if results.full else "thesis designs (fronts: reproduce --full)"
+    fig = design.front_figure(rows, f"Ride-roll {what}, derived model, class {road_class} at {speed:g} m/s, "
+                                    f"{duration:g} s")
+    fig.savefig(out / f"{FIGURE}.png", dpi=110)
