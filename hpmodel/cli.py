@@ -417,12 +417,14 @@ def cmd_optimise(args) -> object:
             raise UsageError("--pareto sweeps the roll limit: leave out --roll-limit")
         return _pareto(args, bounds, road, limits)
     result = _designed(args, lambda: design.optimise(args.config, bounds, _parameters(args), args.roll_limit, road,
-                                                     valve=args.valves, limits=limits))
+                                                     valve=args.valves, limits=limits, objective=args.objective))
     out = result.as_dict()
     if not args.json:
         out = [{"quantity": k, "start": result.start[k], "optimum": v} for k, v in result.variables.items()] + [
             {"quantity": "Wk-weighted RMS [m/s^2]", "start": result.objective_before,
              "optimum": result.objective_after},
+            *([{"quantity": f"objective: {design.OBJECTIVES[result.goal]}", "start": result.goal_values[0],
+                "optimum": result.goal_values[1]}] if result.goal != "weighted_rms" else []),
             {"quantity": "peak roll, 3 m/s^2 step [rad]", "start": result.peak_roll_before_rad,
              "optimum": result.peak_roll_after_rad},
             {"quantity": "re-simulated Wk RMS / peak roll", "start": "",
@@ -454,7 +456,9 @@ def _fronts(args) -> object:
     names = tuple(args.configs.split(",")) if args.configs else tuple(configs.PRESETS)
     for name in names:
         configs.get(name)                                   # an unknown name is bad input
-    rows = _designed(args, lambda: design.fronts(names, params=_parameters(args), scheduler=args.scheduler))
+    valve_names = design.FRONT_VALVES + (("interconnection",) if args.valves == "interconnection" else ())
+    rows = _designed(args, lambda: design.fronts(names, valve_names, params=_parameters(args),
+                                                 scheduler=args.scheduler))
     if args.plot:
         fig = design.front_figure(rows, "Ride-roll fronts and thesis designs, derived model, class {} at {:g} m/s, "
                                         "{:g} s".format(*design.FRONT_ROAD[:3]))
@@ -820,8 +824,13 @@ def parser() -> argparse.ArgumentParser:
     o.add_argument("--config", help=f"one of {', '.join(configs.PRESETS)}")
     o.add_argument("--vary", action="append", metavar="NAME=LOWER:UPPER",
                    help=f"a design variable and its bounds (repeatable): {', '.join(design.VARIABLES)}")
-    o.add_argument("--valves", choices=("none", "damping"), default="none",
-                   help="the damping valve of eq 3.6 (its area ratio may then be varied: valve.area_ratio)")
+    o.add_argument("--valves", choices=("none", "damping", "interconnection"), default="none",
+                   help="the damping valve of eq 3.6 (its settings may then be varied: valve.area_ratio, "
+                        "valve.transition_velocity, valve.full_open_velocity) or the normally-open valve of section "
+                        "3.4 (valve.minimum_diameter, valve.closing_velocity, valve.closed_velocity); with --fronts: "
+                        "add the normally-open valve's fronts")
+    o.add_argument("--objective", choices=tuple(design.OBJECTIVES), default="weighted_rms",
+                   help="what to minimise on the road: " + "; ".join(f"{k}: {v}" for k, v in design.OBJECTIVES.items()))
     o.add_argument("--roll-limit", type=float, help="largest |sprung roll| [rad] under the 3 m/s^2 step")
     o.add_argument("--max-working-space", type=float, metavar="RATIO",
                    help="road limit: 3 RMS strokes over the stop clearance <= RATIO (1: stops about 0.3 %% of the time)")

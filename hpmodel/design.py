@@ -30,7 +30,7 @@ from functools import cached_property
 import casadi as ca
 import numpy as np
 
-from hpmodel import configs, console, excitation, metrics, ride, simulation, valves, vehicle
+from hpmodel import chapter4, configs, console, excitation, metrics, ride, simulation, valves, vehicle
 from hpmodel.fitting import IterationProgress
 from hpmodel.params import Parameters
 
@@ -39,7 +39,8 @@ from hpmodel.params import Parameters
 VARIABLES = {"strut.orifice_area": (1e-5, 5e-4), "pipe.diameter": (0.005, 0.06), "pipe.length": (0.2, 10.0),
              "strut.static_deflection": (0.06, 0.2), "vehicle.roll_bar_stiffness": (1e4, 2e6),
              "valve.area_ratio": (1.0, 3.5), "valve.transition_velocity": (0.01, 0.3),
-             "valve.full_open_velocity": (0.35, 1.5)}
+             "valve.full_open_velocity": (0.35, 1.5), "valve.minimum_diameter": (0.001, 0.012),
+             "valve.closing_velocity": (0.01, 0.3), "valve.closed_velocity": (0.35, 1.5)}
 #: constraints on the road run: name -> (what is limited, "max" or "min", valid range of the limit)
 ROAD_LIMITS = {
     "working_space": ("3 RMS strokes over the smaller stop clearance (working_space_3sigma_over_clearance)", "max",
@@ -48,6 +49,11 @@ ROAD_LIMITS = {
     "min_pressure": ("lowest absolute oil-chamber pressure [Pa] at every PRESSURE_GRID of the road run", "min",
                      (0.0, 1e6)),
 }
+#: what a design may minimise on the road run (default the first): name -> what it is; the two-sided ratios
+#: as the RMS of both sides (smooth where their maximum is not)
+OBJECTIVES = {"weighted_rms": "Wk-weighted RMS sprung vertical acceleration [m/s^2]",
+              "working_space": "3 RMS strokes over the stop clearance, RMS of both sides [-]",
+              "tyre_load": "RMS dynamic tyre load over the static load, RMS of both sides [-]"}
 #: time step [s] of the road run's pressure constraint (simulate's dense spacing, so that the re-simulated
 #: minimum is the constrained one)
 PRESSURE_GRID = 0.005
@@ -89,11 +95,16 @@ class DesignResult:
     valve: str = "none"
     #: each road limit of :data:`ROAD_LIMITS` asked for: its limit, value before and after, and met
     constraints: dict = field(default_factory=dict)
+    #: what was minimised (a name of :data:`OBJECTIVES`) and its value before and after
+    goal: str = "weighted_rms"
+    goal_values: tuple = ()
 
     def as_dict(self) -> dict:
         return {"config": self.config, "valve": self.valve, "variables": self.variables, "start": self.start,
                 "bounds": {k: list(v) for k, v in self.bounds.items()},
-                "objective": "Wk-weighted RMS sprung vertical acceleration [m/s^2]",
+                "objective": OBJECTIVES[self.goal], "objective_name": self.goal,
+                "objective_before": self.goal_values[0] if self.goal_values else self.objective_before,
+                "objective_after": self.goal_values[1] if self.goal_values else self.objective_after,
                 "weighted_rms_vertical_before_m_per_s2": self.objective_before,
                 "weighted_rms_vertical_after_m_per_s2": self.objective_after,
                 "peak_roll_before_rad": self.peak_roll_before_rad, "peak_roll_after_rad": self.peak_roll_after_rad,
@@ -121,12 +132,18 @@ def _bounds(bounds: dict, config: str, valve) -> dict[str, tuple[float, float]]:
         raise DesignError(f"{', '.join(pipes)} cannot change {config}: it has no interconnecting pipes")
     if "vehicle.roll_bar_stiffness" in out and not c.anti_roll_bar:
         raise DesignError(f"vehicle.roll_bar_stiffness cannot change {config}: it has no anti-roll bar (UC-RB has)")
-    settings = [n for n in out if n in vehicle.VALVE_SETTINGS]
-    if settings and not isinstance(valve, valves.DampingValve):
-        raise DesignError(f"{', '.join(settings)} needs the damping valve (--valves damping; valve='damping' in Python)")
-    if valve is not None and not isinstance(valve, valves.DampingValve):
-        raise DesignError("designs take the damping valve or none (the interconnection valve's thresholds are "
-                          "solved from the nominal pipe)")
+    for kind, label, names in ((valves.DampingValve, "damping", vehicle.DAMPING_SETTINGS),
+                               (valves.InterconnectionValve, "interconnection", vehicle.PIPE_VALVE_SETTINGS)):
+        settings = [n for n in out if n in names]
+        if settings and not isinstance(valve, kind):
+            raise DesignError(f"{', '.join(settings)} needs the {label} valve (--valves {label}; valve='{label}' in "
+                              "Python)")
+    if isinstance(valve, valves.InterconnectionValve):
+        if not c.interconnected:
+            raise DesignError(f"the interconnection valve needs pipes: {config} has none")
+        if pipes:
+            raise DesignError(f"{', '.join(pipes)} cannot change with the interconnection valve (its thresholds are "
+                              "solved for the nominal pipe): vary its settings instead")
     return out
 
 
@@ -161,6 +178,14 @@ class Problem:
         P = ca.MX.sym("P", len(names))
         self.objective = ca.Function("objective", [P], [self.road(P)[0]], ["P"], ["weighted_rms"])
         self.peak_roll = self._roll()
+
+    def goal(self, name: str) -> ca.Function:
+        """``P ->`` the road metric ``name`` of :data:`OBJECTIVES`."""
+        if name == "weighted_rms":
+            return self.objective
+        P = ca.MX.sym("P", len(self.names))
+        sides = self.road(P)[{"working_space": 1, "tyre_load": 2}[name]]
+        return ca.Function(name, [P], [ca.sqrt(ca.sumsqr(sides) / 2)], ["P"], [name])
 
     @staticmethod
     def _options(source: excitation.Excitation) -> dict:
@@ -263,24 +288,27 @@ def _road(road: tuple, params: Parameters) -> tuple[excitation.Excitation, float
     return excitation.random_road(road_class, speed, duration, seed, 2 * params.vehicle.tyre_half_track), duration
 
 
-def _valve(valve) -> valves.DampingValve | None:
-    """The damping valve of ``valve`` ("none", "damping", None or a :class:`DampingValve`)."""
-    if valve in (None, "none"):
-        return None
-    if valve == "damping":
-        return valves.DampingValve()
+def _valve(valve) -> valves.Valve | None:
+    """The valve of ``valve``: "none" or None, "damping" (:class:`~hpmodel.valves.DampingValve`),
+    "interconnection" (the flow-sensed normally-open valve of section 3.4, as chapter 4 runs it), or a
+    valve object."""
+    if isinstance(valve, str):
+        if valve not in chapter4.VALVES:
+            raise DesignError(f"unknown valve {valve!r}; valid: {', '.join(chapter4.VALVES)}")
+        return chapter4.VALVES[valve]
     return valve
 
 
 def optimise(config: str, bounds: dict, params: Parameters | None = None, roll_limit: float | None = None,
              road: tuple = ride.ROAD, start: dict | None = None, max_iterations: int = 50, valve=None,
-             limits: dict | None = None) -> DesignResult:
+             limits: dict | None = None, objective: str = "weighted_rms") -> DesignResult:
     """Minimise the Wk-weighted RMS sprung vertical acceleration of ``config`` on the ISO 8608 ``road``
     (class, speed, duration, seed) over the design variables ``bounds`` (name -> (lower, upper), names of
     :data:`VARIABLES`), subject to ``|theta_s| <= roll_limit`` [rad] under the 3 m/s^2 step (None: no
     constraint) and the road ``limits`` (names of :data:`ROAD_LIMITS` -> limit), with the damping
-    ``valve`` ("damping" or a :class:`~hpmodel.valves.DampingValve`; default none), from ``start``
-    (default the nominal design, clipped into the bounds), by Ipopt.
+    ``valve`` ("damping", "interconnection" or a valve; default none), from ``start`` (default the
+    nominal design, clipped into the bounds), by Ipopt. ``objective`` picks another road metric of
+    :data:`OBJECTIVES` to minimise instead of the weighted RMS (reported besides it).
 
     An infeasible limit comes back with ``success = False`` and Ipopt's status (for example
     ``Infeasible_Problem_Detected``), never as an optimum."""
@@ -289,9 +317,11 @@ def optimise(config: str, bounds: dict, params: Parameters | None = None, roll_l
     b = _bounds(bounds, config, valve)
     road_limits = _road_limits(limits)
     _roll_limit(roll_limit)
+    if objective not in OBJECTIVES:
+        raise DesignError(f"unknown objective {objective!r}; valid: {', '.join(OBJECTIVES)}")
     source, duration = _road(road, p)
     problem = Problem(config, p, tuple(b), source, duration, valve=valve)
-    return _solve(problem, config, b, roll_limit, road_limits, start, max_iterations, valve, source)
+    return _solve(problem, config, b, roll_limit, road_limits, start, max_iterations, valve, source, objective)
 
 
 def _roll_limit(value: float | None) -> None:
@@ -300,7 +330,7 @@ def _roll_limit(value: float | None) -> None:
 
 
 def _solve(problem: Problem, config: str, b: dict, roll_limit, road_limits: dict, start, max_iterations: int,
-           valve, source) -> DesignResult:
+           valve, source, objective: str = "weighted_rms") -> DesignResult:
     """One Ipopt solve of ``problem`` (:func:`optimise`), its result re-simulated."""
     names = tuple(b)
     x0 = np.array([min(max((start or {}).get(n, v), b[n][0]), b[n][1]) for n, v in
@@ -308,7 +338,8 @@ def _solve(problem: Problem, config: str, b: dict, roll_limit, road_limits: dict
     scale = x0.copy()
     z = ca.MX.sym("z", len(names))
     g, lbg, ubg = problem.constraints(z * scale, roll_limit, road_limits)
-    nlp = {"x": z, "f": problem.objective(z * scale), "g": g}
+    goal = problem.goal(objective)
+    nlp = {"x": z, "f": goal(z * scale), "g": g}
     options = {"ipopt.print_level": 5 if console.verbose() else 0, "ipopt.sb": "yes", "print_time": False,
                "ipopt.hessian_approximation": "limited-memory", "ipopt.tol": 1e-6, "ipopt.max_iter": max_iterations,
                "ipopt.acceptable_tol": 1e-4}
@@ -339,11 +370,12 @@ def _solve(problem: Problem, config: str, b: dict, roll_limit, road_limits: dict
         iterations=int(stats.get("iter_count", 0)),
         primal_infeasibility=float(iterations["inf_pr"][-1]) if iterations.get("inf_pr") else 0.0,
         dual_infeasibility=float(iterations["inf_du"][-1]) if iterations.get("inf_du") else 0.0,
-        valve="none" if valve is None else "damping",
+        valve=valves.name(valve),
         constraints={k: {"limit": v, "sense": ROAD_LIMITS[k][1], "before": before[k], "after": after[k],
                          "met": bool(after[k] <= v * (1 + 1e-6) if ROAD_LIMITS[k][1] == "max"
                                      else after[k] >= v * (1 - 1e-6))}
-                     for k, v in road_limits.items()})
+                     for k, v in road_limits.items()},
+        goal=objective, goal_values=(float(goal(x0)), float(goal(x))))
     result.resimulated = resimulate(config, problem.params, optimum, valve, source, problem.duration)
     return result
 
@@ -429,13 +461,17 @@ def _nominal(problem: Problem, b: dict) -> dict:
 FRONT_ROAD = ("C", 25.0, 1.0, 1)
 FRONT_FACTORS = (1.0, 1.1, 1.25)
 FRONT_VARIABLES = {"none": {"strut.orifice_area": (2e-5, 3e-4)},
-                   "damping": {"strut.orifice_area": (2e-5, 3e-4), "valve.area_ratio": (1.0, 3.5)}}
+                   "damping": {"strut.orifice_area": (2e-5, 3e-4), "valve.area_ratio": (1.0, 3.5)},
+                   "interconnection": {"strut.orifice_area": (2e-5, 3e-4), "valve.minimum_diameter": (0.001, 0.012)}}
+#: the valves of the default study (the normally-open valve on request: interconnected layouts only)
+FRONT_VALVES = ("none", "damping")
 
 
-def fronts(names=tuple(configs.PRESETS), valve_names=tuple(FRONT_VARIABLES), factors=FRONT_FACTORS,
+def fronts(names=tuple(configs.PRESETS), valve_names=FRONT_VALVES, factors=FRONT_FACTORS,
            road: tuple = FRONT_ROAD, params: Parameters | None = None, scheduler: str | None = None) -> list[dict]:
     """The thesis' question, which interconnection and valves give the best ride for a given roll control,
-    as ride-roll fronts: for every configuration of ``names`` without and with the damping valve, the
+    as ride-roll fronts: for every configuration of ``names`` and valve of ``valve_names`` (the
+    normally-open "interconnection" valve for the interconnected layouts only), the
     thesis' own design (its orifice area, the valve of section 3.3) and the optimum of
     :data:`FRONT_VARIABLES` under each roll limit of ``factors`` times that design's peak roll
     (:func:`pareto`; no ``factors``: the thesis' designs alone). One row per point: ``config``, ``valve``,
@@ -446,7 +482,11 @@ def fronts(names=tuple(configs.PRESETS), valve_names=tuple(FRONT_VARIABLES), fac
     With ``scheduler`` (as :func:`hpmodel.simulation.sweep` takes it) each front is one task on a Dask
     worker (:func:`hpmodel.cluster.map_tasks`): one design's integrators run on one thread, so the fronts
     spread over the workers."""
-    tasks = [(n, v, tuple(factors), road, params or Parameters()) for n in names for v in valve_names]
+    for v in valve_names:
+        if v not in FRONT_VARIABLES:
+            raise DesignError(f"unknown valve {v!r} for a front; valid: {', '.join(FRONT_VARIABLES)}")
+    tasks = [(n, v, tuple(factors), road, params or Parameters()) for n in names for v in valve_names
+             if v != "interconnection" or configs.get(n).interconnected]
     if scheduler is None:
         parts = [_front(*task) for task in console.progress(tasks, description="ride-roll fronts")]
     else:
@@ -480,8 +520,8 @@ def _front(config: str, valve: str, factors: tuple, road: tuple, p: Parameters) 
 
 def front_figure(rows: list[dict], title: str):
     """The rows of :func:`fronts` in one matplotlib figure: weighted RMS against peak roll, one colour per
-    configuration, each front solid without valve and dashed with the damping valve, the thesis' designs
-    as markers (circles without valve, triangles with)."""
+    configuration, each front solid without valve, dashed with the damping valve and dotted with the
+    normally-open valve, the thesis' designs as markers (circles, triangles, squares)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -492,12 +532,12 @@ def front_figure(rows: list[dict], title: str):
     for (config, valve) in dict.fromkeys((r["config"], r["valve"]) for r in rows):
         mine = [r for r in rows if r["config"] == config and r["valve"] == valve and r["success"]]
         front = sorted((r["peak_roll_rad"], r["weighted_rms_vertical_m_per_s2"]) for r in mine if r["kind"] == "optimum")
-        style = "-" if valve == "none" else "--"
+        style, marker = {"none": ("-", "o"), "damping": ("--", "^"), "interconnection": (":", "s")}[valve]
         if front:
             ax.plot(*zip(*front), style, color=colours[config], label=f"{config}, {valve} valve: optimum")
         for r in mine:
             if r["kind"] == "thesis design":
-                ax.plot(r["peak_roll_rad"], r["weighted_rms_vertical_m_per_s2"], "o" if valve == "none" else "^",
+                ax.plot(r["peak_roll_rad"], r["weighted_rms_vertical_m_per_s2"], marker,
                         color=colours[config], label=f"{config}, {valve} valve: thesis design")
     ax.set(xlabel="peak sprung roll under the 3 m/s^2 step [rad]", ylabel="Wk-weighted RMS sprung acceleration [m/s^2]",
            title=title)

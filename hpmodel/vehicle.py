@@ -77,11 +77,14 @@ from hpmodel.params import Parameters
 #: :data:`hpmodel.fitting.FITTABLE`, the static gas volume through the static deflection ``x_0``
 #: (the static design ``P_40``, ``V_40`` follows), the UC-RB anti-roll bar ``K_e`` and the damping
 #: valve's area ratio ``G`` and its transition and full-open velocities (eq 3.6, section 3.3: its
-#: thresholds follow them and the orifice area)
+#: thresholds follow them and the orifice area), and the normally-open valve's minimum diameter and
+#: closing and closed velocities (eqs 2.113-2.114, 3.8-3.11: its thresholds follow them)
+#: the damping valve's settings among :data:`FREE` (by the valve's field names after ``valve.``)
+DAMPING_SETTINGS = ("valve.area_ratio", "valve.transition_velocity", "valve.full_open_velocity")
+#: the normally-open interconnection valve's settings among :data:`FREE` (``d``, closing, closed velocity)
+PIPE_VALVE_SETTINGS = ("valve.minimum_diameter", "valve.closing_velocity", "valve.closed_velocity")
 FREE = {**FITTABLE, "strut.static_deflection": ("x_0",), "vehicle.roll_bar_stiffness": ("K_e",),
-        "valve.area_ratio": ("G",), "valve.transition_velocity": ("v_cl",), "valve.full_open_velocity": ("v_ch",)}
-#: the damping valve's settings among :data:`FREE`
-VALVE_SETTINGS = ("valve.area_ratio", "valve.transition_velocity", "valve.full_open_velocity")
+        **{name: () for name in DAMPING_SETTINGS + PIPE_VALVE_SETTINGS}}
 
 COORDINATES = ("x_s", "theta_s", "x_u", "theta_u")
 RATES = ("xd_s", "thetad_s", "xd_u", "thetad_u")
@@ -187,12 +190,15 @@ class VehicleSystem:
         unknown = [n for n in self.free if n not in FREE]
         if unknown:
             raise VehicleError(f"cannot sweep {', '.join(unknown)}; valid: {', '.join(FREE)}")
-        if self.free and isinstance(self.valve, valves.InterconnectionValve):
-            raise VehicleError("sweeps with the interconnection valve are not supported: its thresholds are "
-                               "solved from the nominal pipe (use a damping valve, or no valve)")
-        settings = [n for n in self.free if n in VALVE_SETTINGS]
-        if settings and not isinstance(self.valve, valves.DampingValve):
-            raise VehicleError(f"{', '.join(settings)} can be free only with a damping valve (valve=DampingValve())")
+        pipes = [n for n in self.free if n.startswith("pipe.")]
+        if pipes and isinstance(self.valve, valves.InterconnectionValve):
+            raise VehicleError(f"{', '.join(pipes)} cannot be free with the interconnection valve: its thresholds "
+                               "are solved for the nominal pipe (free its settings, valve.minimum_diameter ...)")
+        for kind, names in ((valves.DampingValve, DAMPING_SETTINGS), (valves.InterconnectionValve, PIPE_VALVE_SETTINGS)):
+            settings = [n for n in self.free if n in names]
+            if settings and not isinstance(self.valve, kind):
+                raise VehicleError(f"{', '.join(settings)} can be free only with a {kind.__name__} "
+                                   f"(valve={kind.__name__}())")
         if "vehicle.roll_bar_stiffness" in self.free and not self.config.anti_roll_bar:
             raise VehicleError(f"vehicle.roll_bar_stiffness cannot change {self.config.name}: it has no anti-roll "
                                "bar (UC-RB has)")
@@ -230,6 +236,8 @@ class VehicleSystem:
         settings = {k.removeprefix("valve."): v for k, v in design.items() if k.startswith("valve.")}
         if isinstance(self.valve, valves.DampingValve):
             valves.thresholds(dataclasses.replace(self.valve, **settings), self.config, params)
+        elif isinstance(self.valve, valves.InterconnectionValve):
+            dataclasses.replace(self.valve, **settings).parameters(self.config, params, self.model)
 
     @property
     def free_values(self) -> list[float]:
@@ -240,6 +248,8 @@ class VehicleSystem:
         nominal = {"valve.area_ratio": lambda: self.valve.area_ratio,
                    "valve.transition_velocity": lambda: self.valve.transition(self.config),
                    "valve.full_open_velocity": lambda: self.valve.full_open_velocity,
+                   **{n: functools.partial(lambda k: self.valve.settings(self.config)[k], n.removeprefix("valve."))
+                      for n in PIPE_VALVE_SETTINGS},
                    "vehicle.roll_bar_stiffness": lambda: statics.roll_bar_stiffness(self.params, self.model),
                    "strut.orifice_area": lambda: self.config.effective_orifice_area(self.params)}
         return [float(nominal[name]() if name in nominal else flat[name]) for name in self.free]
@@ -277,7 +287,7 @@ class VehicleSystem:
         ``v_ch`` free, the thresholds follow them as :func:`hpmodel.valves.thresholds` has them (the
         orifice flow is proportional to the velocity): ``P_cl ~ (v_cl / A)^2``, ``P_ch ~ (v_ch / (G A))^2``."""
         p = valves._valve_p(self.valve, self.config, self.params)
-        free = [self._free_symbol(n) for n in ("strut.orifice_area", *VALVE_SETTINGS)]
+        free = [self._free_symbol(n) for n in ("strut.orifice_area", *DAMPING_SETTINGS)]
         if all(f is None for f in free):
             return p[0], p, valves.LAWS.index(self.valve.law), p[3]
         nominal = (p[0], p[1], self.valve.transition(self.config), self.valve.full_open_velocity)
@@ -435,15 +445,18 @@ class VehicleSystem:
         """
         valve = self.valve
         f = hm.function(self.model, "pipe_valve")
-        p = valve.parameters(self.config, self.params, self.model)
+        settings = {n.removeprefix("valve."): self._free_symbol(n) for n in PIPE_VALVE_SETTINGS if n in self.free}
+        p = valve.parameters(self.config, self.params, self.model, **settings)
+        nominal = valve.parameters(self.config, self.params, self.model)     # the laminar coefficient's
         flows = self._derived_flows(x, v)
-        derived, derived_p = hm.function("derived", "pipe_valve"), valve.parameters(self.config, self.params, "derived")
+        derived = hm.function("derived", "pipe_valve")
+        derived_p = valve.parameters(self.config, self.params, "derived", **settings)
         fdl, pressure = [], dict(pressure)
         for i, side in enumerate("lr"):
             label = next(k for k in flows if k.startswith("Q_pipe") and k.endswith(f"_3{side}"))
             q = flows[label]
             control = f(0.0, q, p)[3]
-            fdl.append(self._pipe_coefficient(side, label, p) * f(control, q, p)[0][valve.output])
+            fdl.append(self._pipe_coefficient(side, label, nominal) * f(control, q, p)[0][valve.output])
             laminar = derived(0.0, q, derived_p)[3]
             pressure[f"P_3{side}"] += laminar - derived(laminar, q, derived_p)[0][valve.output]
         return out["F_spring"] + out["FDS"] + out["FDC"] + ca.vertcat(*fdl), pressure

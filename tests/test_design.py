@@ -131,17 +131,19 @@ def test_pareto_front_by_epsilon_constraint():
     ("UC", "damping", "strut.orifice_area", 1.0e-4, excitation.RoadPulse("in")),
     ("IC-II", "damping", "valve.transition_velocity", 0.1, excitation.RoadPulse("out")),
     ("UC", "damping", "valve.full_open_velocity", 0.9, excitation.RoadPulse("in")),
+    ("IC-I", "interconnection", "valve.minimum_diameter", 0.005, excitation.RoadPulse("out")),
+    ("IC-II", "interconnection", "valve.closed_velocity", 0.5, excitation.RoadPulse("out")),
 ])
 def test_free_design_variables_equal_a_system_built_with_them(config, valve, name, value, source):
     # each design variable left symbolic (VehicleSystem(free=...)) at a value against the system built
     # with that value in its parameters (or valve): the same run (reference: simulate of the rebuilt system)
-    from hpmodel import configs, simulation, valves, vehicle
-    v = valves.DampingValve() if valve else None
+    from hpmodel import chapter4, configs, simulation, vehicle
+    v = chapter4.VALVES[valve] if valve else None
     free = vehicle.VehicleSystem(configs.get(config), P, "derived", v, free=(name,))
     swept = simulation.sweep(free, source, 2.0, {name: [value]})
     if name.startswith("valve."):
         rebuilt = vehicle.VehicleSystem(configs.get(config), P, "derived",
-                                        valves.DampingValve(**{name.removeprefix("valve."): value}))
+                                        type(v)(**{name.removeprefix("valve."): value}))
     else:
         rebuilt = vehicle.VehicleSystem(configs.get(config), P.replace({name: value}), "derived", v)
     run = simulation.simulate(rebuilt, source, 2.0)
@@ -155,7 +157,10 @@ def test_free_design_variables_equal_a_system_built_with_them(config, valve, nam
     ("IC-I", {"vehicle.roll_bar_stiffness": (1e4, 1e6)}, {}, "IC-I: it has no anti-roll bar"),
     ("IC-I", {"strut.orifice_area": (2e-5, 2e-4)}, {"limits": {"stroke": 1.0}}, "unknown road limit 'stroke'"),
     ("IC-I", {"strut.orifice_area": (2e-5, 2e-4)}, {"limits": {"tyre_load": -0.1}}, "tyre_load limit -0.1"),
-    ("IC-I", {"strut.orifice_area": (2e-5, 2e-4)}, {"valve": "interconnection"}, "damping valve or none"),
+    ("IC-I", {"valve.minimum_diameter": (0.002, 0.01)}, {"valve": "damping"}, "needs the interconnection valve"),
+    ("IC-I", {"pipe.diameter": (0.01, 0.05)}, {"valve": "interconnection"}, "cannot change with the interconnection"),
+    ("UC", {"strut.orifice_area": (2e-5, 2e-4)}, {"valve": "interconnection"}, "UC has none"),
+    ("IC-I", {"strut.orifice_area": (2e-5, 2e-4)}, {"valve": "shim"}, "unknown valve 'shim'"),
     ("UC", {"valve.area_ratio": (1.0, 5.0)}, {"valve": "damping"}, r"valid range is \[1.0, 3.5\]"),
 ])
 def test_bad_design_variables_and_limits_are_refused(config, bounds, kwargs, match):
@@ -202,6 +207,12 @@ def test_thesis_designs_on_the_ride_roll_plane():
     rows = design.fronts(("IC-I",), factors=(), road=("C", 25.0, 0.5, 1), params=P)
     assert [(r["valve"], r["kind"]) for r in rows] == [("none", "thesis design"), ("damping", "thesis design")]
     assert rows[1]["weighted_rms_vertical_m_per_s2"] < rows[0]["weighted_rms_vertical_m_per_s2"]
+    # the normally-open valve goes with the interconnected layouts only: UC has no row for it
+    rows = design.fronts(("UC", "IC-I"), ("interconnection",), (), ("C", 25.0, 0.5, 1), P)
+    assert [(r["config"], r["valve"]) for r in rows] == [("IC-I", "interconnection")]
+    assert rows[0]["valve.minimum_diameter"] == pytest.approx(0.00309)   # d identified from Table 3.6 (README)
+    with pytest.raises(design.DesignError, match="unknown valve 'shim'"):
+        design.fronts(("IC-I",), ("shim",), (), ("C", 25.0, 0.5, 1), P)
 
 
 def test_five_sensitivities_at_once_with_the_damping_valve():
@@ -225,3 +236,19 @@ def test_five_sensitivities_at_once_with_the_damping_valve():
         down[i] -= h
         fd = (float(problem.objective(up)) - float(problem.objective(down))) / (2 * h)
         assert grad[i] == pytest.approx(fd, rel=5e-3, abs=1e-6 * abs(float(problem.objective(x))) / x[i])
+
+
+@pytest.mark.slow
+def test_another_objective_is_minimised_and_reported():
+    # the dynamic tyre load instead of the weighted RMS: no worse than the start on it, both reported, and
+    # the re-simulation's own metric (the larger side, hpmodel.metrics.of_run) within the two-side RMS' reach
+    result = design.optimise("IC-I", {"strut.orifice_area": (2e-5, 3e-4)}, P, road=("C", 25.0, 1.0, 1),
+                             objective="tyre_load")
+    out = result.as_dict()
+    assert result.success and out["objective_name"] == "tyre_load"
+    assert out["objective_after"] <= out["objective_before"]
+    assert out["weighted_rms_vertical_after_m_per_s2"] == pytest.approx(result.resimulated[
+        "weighted_rms_vertical_m_per_s2"], rel=1e-3)
+    assert result.resimulated["dynamic_tyre_load_ratio"] >= out["objective_after"] * (1 - 1e-3)
+    with pytest.raises(design.DesignError, match="unknown objective 'comfort'"):
+        design.optimise("IC-I", {"strut.orifice_area": (2e-5, 3e-4)}, P, road=ROAD, objective="comfort")

@@ -452,9 +452,12 @@ def test_bad_sweeps():
         simulation.sweep(system("IC-I"), bump, 1.0, {"pipe.length": [1.0, -1.0]})
     with pytest.raises(simulation.SimulationError, match="same number"):
         simulation.sweep(system("IC-I"), bump, 1.0, {"pipe.length": [1.0], "pipe.diameter": [0.02, 0.03]})
-    with pytest.raises(vehicle.VehicleError, match="interconnection valve are not supported"):
+    with pytest.raises(vehicle.VehicleError, match="pipe.length cannot be free with the interconnection valve"):
         simulation.sweep(system("IC-I", valve=valves.InterconnectionValve()), bump, 1.0, {"pipe.length": [1.0]})
-    with pytest.raises(vehicle.VehicleError, match="valve.area_ratio can be free only with a damping valve"):
+    with pytest.raises(ValueError, match="minimum_diameter = 0.05 m is out of range"):
+        simulation.sweep(system("IC-I", valve=valves.InterconnectionValve()), bump, 1.0,
+                         {"valve.minimum_diameter": [0.05]})
+    with pytest.raises(vehicle.VehicleError, match="valve.area_ratio can be free only with a DampingValve"):
         simulation.sweep(system("IC-I"), bump, 1.0, {"valve.area_ratio": [2.0]})
     with pytest.raises(ValueError, match="area_ratio = 30.0 is out of range"):
         simulation.sweep(system("IC-I", valve=valves.DampingValve()), bump, 1.0, {"valve.area_ratio": [30.0]})
