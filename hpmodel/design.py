@@ -63,6 +63,9 @@ CHAMBERS = tuple(f"P_{c}{side}" for c in "123" for side in "lr")
 STEP, STEP_DURATION, STEP_GRID = excitation.LateralStep(), 5.0, 0.02
 #: integrator tolerances of the design problem (the re-simulation uses simulate's own)
 RTOL, ATOL = 1e-7, 1e-8
+#: Ipopt's options: limited-memory Hessian (second-order sensitivities would cost n^2 more), and its
+#: tolerances
+IPOPT = {"ipopt.hessian_approximation": "limited-memory", "ipopt.tol": 1e-6, "ipopt.acceptable_tol": 1e-4}
 
 
 class DesignError(ValueError):
@@ -166,7 +169,7 @@ class Problem:
     :data:`PRESSURE_GRID`) and :attr:`peak_roll` (``P -> theta_s`` at every :data:`STEP_GRID` of the step)."""
 
     def __init__(self, config: str, params: Parameters, names: tuple[str, ...], road: excitation.Excitation,
-                 duration: float, model: str = "derived", valve: valves.DampingValve | None = None):
+                 duration: float, model: str = "derived", valve: valves.Valve | None = None):
         self.names = names
         self.params = params
         base = dict(params=params, model=model, valve=valve, assumptions=vehicle.THESIS, free=names)
@@ -341,8 +344,7 @@ def _solve(problem: Problem, config: str, b: dict, roll_limit, road_limits: dict
     goal = problem.goal(objective)
     nlp = {"x": z, "f": goal(z * scale), "g": g}
     options = {"ipopt.print_level": 5 if console.verbose() else 0, "ipopt.sb": "yes", "print_time": False,
-               "ipopt.hessian_approximation": "limited-memory", "ipopt.tol": 1e-6, "ipopt.max_iter": max_iterations,
-               "ipopt.acceptable_tol": 1e-4}
+               **IPOPT, "ipopt.max_iter": max_iterations}
     lbx = np.array([b[n][0] for n in names]) / scale
     ubx = np.array([b[n][1] for n in names]) / scale
     progress = console.progress(total=max_iterations, description="Ipopt iterations")
