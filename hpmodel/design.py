@@ -535,14 +535,15 @@ def front_figure(rows: list[dict], title: str):
         mine = [r for r in rows if r["config"] == config and r["valve"] == valve and r["success"]]
         front = sorted((r["peak_roll_rad"], r["weighted_rms_vertical_m_per_s2"]) for r in mine if r["kind"] == "optimum")
         style, marker = {"none": ("-", "o"), "damping": ("--", "^"), "interconnection": (":", "s")}[valve]
+        what = {"none": "no valve", "damping": "damping valve", "interconnection": "normally-open valve"}[valve]
         if front:
-            ax.plot(*zip(*front), style, color=colours[config], label=f"{config}, {valve} valve: optimum")
+            ax.plot(*zip(*front), style, color=colours[config], label=f"{config}, {what}: optimum")
         for r in mine:
             if r["kind"] == "thesis design":
                 ax.plot(r["peak_roll_rad"], r["weighted_rms_vertical_m_per_s2"], marker,
-                        color=colours[config], label=f"{config}, {valve} valve: thesis design")
-    ax.set(xlabel="peak sprung roll under the 3 m/s^2 step [rad]", ylabel="Wk-weighted RMS sprung acceleration [m/s^2]",
-           title=title)
+                        color=colours[config], label=f"{config}, {what}: thesis design")
+    ax.set(xlabel="peak sprung roll under the 3 m/s^2 step [rad]", ylabel="Wk-weighted RMS sprung acceleration [m/s^2]")
+    fig.suptitle(title, fontsize=10)                 # over the whole figure: the legend takes the right
     ax.grid(True, alpha=0.3)
     ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7, borderaxespad=0)
     fig.tight_layout()
