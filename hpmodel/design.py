@@ -1,10 +1,12 @@
 """Suspension design by nonlinear programming (issue 10): Ipopt through the integrator.
 
 The design variables (any subset of :data:`VARIABLES`, each within bounds: orifice areas, pipe diameter
-and length, the static gas volume through the static deflection, the UC-RB anti-roll bar and the damping
-valve's area ratio and its transition and full-open velocities) are left symbolic in the state equation (``VehicleSystem(free=...)``), with or
-without the damping valve of eq 3.6. The objective is the Wk-weighted RMS sprung vertical acceleration
-on an ISO 8608 road (:data:`hpmodel.ride.ROAD` by default): the ride filters ride along in the state
+and length, the static gas volume through the static deflection, the UC-RB anti-roll bar, the damping
+valve's area ratio and transition and full-open velocities, the normally-open valve's minimum diameter
+and closing and closed velocities) are left symbolic in the state equation (``VehicleSystem(free=...)``),
+without a valve, with the damping valve of eq 3.6 or with the normally-open valve of section 3.4. The
+objective is the Wk-weighted RMS sprung vertical acceleration (or another road metric of
+:data:`OBJECTIVES`) on an ISO 8608 road (:data:`hpmodel.ride.ROAD` by default): the ride filters ride along in the state
 equation and ``int a_w^2 dt`` is a quadrature of the same integrator (CVODES, or IDAS with the valve).
 Constraints: the sprung roll under the 3 m/s^2 lateral step, ``|theta_s(t_k)| <= roll_limit`` at every
 output time of a second integrator; and on the road run (:data:`ROAD_LIMITS`) the working space (three
@@ -22,7 +24,6 @@ limits it reaches.
 """
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -175,20 +176,25 @@ class Problem:
         base = dict(params=params, model=model, valve=valve, assumptions=vehicle.THESIS, free=names)
         self.ride = vehicle.VehicleSystem(configs.get(config), ride_filters=True, **base)
         self.roll = vehicle.VehicleSystem(configs.get(config), **base)
-        self.duration = duration
-        self._source = (road, duration)
-        self.road = self._road(road, duration)
+        #: the road run: its excitation and duration [s]
+        self.source = (road, duration)
+        self.road = self._road(*self.source)
         P = ca.MX.sym("P", len(names))
         self.objective = ca.Function("objective", [P], [self.road(P)[0]], ["P"], ["weighted_rms"])
         self.peak_roll = self._roll()
 
+    @staticmethod
+    def _goal_of(name: str, road):
+        """The road metric ``name`` of :data:`OBJECTIVES` from the outputs ``road`` of :attr:`road`
+        (symbolic or numeric)."""
+        if name == "weighted_rms":
+            return road[0]
+        return ca.sqrt(ca.sumsqr(road[{"working_space": 1, "tyre_load": 2}[name]]) / 2)
+
     def goal(self, name: str) -> ca.Function:
         """``P ->`` the road metric ``name`` of :data:`OBJECTIVES`."""
-        if name == "weighted_rms":
-            return self.objective
         P = ca.MX.sym("P", len(self.names))
-        sides = self.road(P)[{"working_space": 1, "tyre_load": 2}[name]]
-        return ca.Function(name, [P], [ca.sqrt(ca.sumsqr(sides) / 2)], ["P"], [name])
+        return ca.Function(name, [P], [self._goal_of(name, self.road(P))], ["P"], [name])
 
     @staticmethod
     def _options(source: excitation.Excitation) -> dict:
@@ -233,7 +239,7 @@ class Problem:
     def pressures(self) -> ca.Function:
         """``P ->`` the chamber pressures (rows :data:`CHAMBERS`) at every :data:`PRESSURE_GRID` of the road run
         (a second integrator on that grid, built only where a pressure limit asks for it)."""
-        road, duration = self._source
+        road, duration = self.source
         problem, solver = simulation.problem(self.ride, road)
         at = self._rows(road, problem)
         z = problem.get("z", ca.SX(0, 1))
@@ -278,12 +284,15 @@ class Problem:
             return ca.MX(0, 1), np.zeros(0), np.zeros(0)
         return ca.vertcat(*g), np.concatenate(lo), np.concatenate(hi)
 
-    def road_values(self, x, names) -> dict[str, float]:
-        """The road limits ``names`` at design ``x``: the larger side of each ratio, the lowest pressure."""
-        _, space, tyre = (np.asarray(v.full()) for v in self.road(x))
-        values = {"working_space": lambda: float(np.max(space)), "tyre_load": lambda: float(np.max(tyre)),
-                  "min_pressure": lambda: float(np.min(np.asarray(self.pressures(x).full())))}
-        return {name: values[name]() for name in names}
+    def measure(self, x, objective: str, limits) -> dict[str, float]:
+        """At design ``x``, from one road run: the weighted RMS, the ``objective`` (as ``"objective"``) and
+        the road limits ``limits`` (the larger side of each ratio, the lowest pressure: a second run)."""
+        road = self.road(x)
+        values = {"working_space": lambda: float(np.max(road[1].full())),
+                  "tyre_load": lambda: float(np.max(road[2].full())),
+                  "min_pressure": lambda: float(np.min(self.pressures(x).full()))}
+        return {"weighted_rms": float(road[0]), "objective": float(self._goal_of(objective, road)),
+                **{name: values[name]() for name in limits}}
 
 
 def _road(road: tuple, params: Parameters) -> tuple[excitation.Excitation, float]:
@@ -315,16 +324,20 @@ def optimise(config: str, bounds: dict, params: Parameters | None = None, roll_l
 
     An infeasible limit comes back with ``success = False`` and Ipopt's status (for example
     ``Infeasible_Problem_Detected``), never as an optimum."""
-    p = params or Parameters()
-    valve = _valve(valve)
-    b = _bounds(bounds, config, valve)
     road_limits = _road_limits(limits)
     _roll_limit(roll_limit)
     if objective not in OBJECTIVES:
         raise DesignError(f"unknown objective {objective!r}; valid: {', '.join(OBJECTIVES)}")
+    problem, b = _problem(config, bounds, params or Parameters(), road, valve)
+    return _solve(problem, b, roll_limit, road_limits, start, max_iterations, objective)
+
+
+def _problem(config: str, bounds: dict, p: Parameters, road: tuple, valve):
+    """``(problem, bounds)`` of a design request, its bounds and valve checked."""
+    valve = _valve(valve)
+    b = _bounds(bounds, config, valve)
     source, duration = _road(road, p)
-    problem = Problem(config, p, tuple(b), source, duration, valve=valve)
-    return _solve(problem, config, b, roll_limit, road_limits, start, max_iterations, valve, source, objective)
+    return Problem(config, p, tuple(b), source, duration, valve=valve), b
 
 
 def _roll_limit(value: float | None) -> None:
@@ -332,10 +345,11 @@ def _roll_limit(value: float | None) -> None:
         raise DesignError(f"roll limit {value!r} rad is out of range: valid range is (0, 0.35)")
 
 
-def _solve(problem: Problem, config: str, b: dict, roll_limit, road_limits: dict, start, max_iterations: int,
-           valve, source, objective: str = "weighted_rms") -> DesignResult:
+def _solve(problem: Problem, b: dict, roll_limit, road_limits: dict, start, max_iterations: int,
+           objective: str = "weighted_rms") -> DesignResult:
     """One Ipopt solve of ``problem`` (:func:`optimise`), its result re-simulated."""
     names = tuple(b)
+    config, valve = problem.ride.config.name, problem.ride.valve
     x0 = np.array([min(max((start or {}).get(n, v), b[n][0]), b[n][1]) for n, v in
                    zip(names, problem.ride.free_values)])
     scale = x0.copy()
@@ -362,10 +376,10 @@ def _solve(problem: Problem, config: str, b: dict, roll_limit, road_limits: dict
     x = np.array(sol["x"].full()).ravel() * scale
     optimum = dict(zip(names, x.tolist()))
     iterations = stats.get("iterations", {})
-    before, after = problem.road_values(x0, road_limits), problem.road_values(x, road_limits)
+    before, after = problem.measure(x0, objective, road_limits), problem.measure(x, objective, road_limits)
     result = DesignResult(
         config=config, variables=optimum, start=dict(zip(names, x0.tolist())), bounds=b,
-        objective_before=float(problem.objective(x0)), objective_after=float(problem.objective(x)),
+        objective_before=before["weighted_rms"], objective_after=after["weighted_rms"],
         peak_roll_before_rad=float(np.max(np.abs(problem.peak_roll(x0).full()))),
         peak_roll_after_rad=float(np.max(np.abs(problem.peak_roll(x).full()))), roll_limit_rad=roll_limit,
         success=bool(stats["success"]), status=str(stats["return_status"]),
@@ -377,18 +391,15 @@ def _solve(problem: Problem, config: str, b: dict, roll_limit, road_limits: dict
                          "met": bool(after[k] <= v * (1 + 1e-6) if ROAD_LIMITS[k][1] == "max"
                                      else after[k] >= v * (1 - 1e-6))}
                      for k, v in road_limits.items()},
-        goal=objective, goal_values=(float(goal(x0)), float(goal(x))))
-    result.resimulated = resimulate(config, problem.params, optimum, valve, source, problem.duration)
+        goal=objective, goal_values=(before["objective"], after["objective"]))
+    result.resimulated = resimulate(config, problem.params, optimum, valve, *problem.source)
     return result
 
 
 def _designed(config: str, params: Parameters, variables: dict, valve, physical: bool = False, **kwargs):
-    """The system of ``config`` at the design ``variables`` (the valve's settings on the valve)."""
-    settings = {k.removeprefix("valve."): x for k, x in variables.items() if k.startswith("valve.")}
-    v = dataclasses.replace(valve, **settings) if settings else valve
-    p = params.replace({k: x for k, x in variables.items() if not k.startswith("valve.")})
-    return vehicle.VehicleSystem(configs.get(config), p, "derived", v,
-                                 vehicle.Assumptions() if physical else vehicle.THESIS, **kwargs)
+    """The system of ``config`` at the design ``variables`` (:meth:`hpmodel.vehicle.VehicleSystem.with_design`)."""
+    return vehicle.VehicleSystem(configs.get(config), params, "derived", valve,
+                                 vehicle.Assumptions() if physical else vehicle.THESIS, **kwargs).with_design(variables)
 
 
 def resimulate(config: str, params: Parameters, variables: dict, valve, road: excitation.Excitation,
@@ -427,14 +438,10 @@ def pareto(config: str, bounds: dict, limits, params: Parameters | None = None, 
     ``success = False`` (the last attempt's status). Returns the nominal design's point (``variables``,
     ``weighted_rms_vertical_m_per_s2``, ``peak_roll_rad``; clipped into the bounds) and one result per
     limit."""
-    valve = _valve(valve)
-    b = _bounds(bounds, config, valve)
     road_limits = _road_limits(road_limits)
     if not len(limits):
         raise DesignError("a front needs at least one roll limit")
-    p = params or Parameters()
-    source, duration = _road(road, p)
-    problem = Problem(config, p, tuple(b), source, duration, valve=valve)
+    problem, b = _problem(config, bounds, params or Parameters(), road, valve)
     point = _nominal(problem, b)
     values = sorted(float(v) * (point["peak_roll_rad"] if relative else 1.0) for v in limits)
     for value in values:
@@ -443,7 +450,7 @@ def pareto(config: str, bounds: dict, limits, params: Parameters | None = None, 
     results, previous = [], None
     for limit in values:
         for start in ([previous] if previous else []) + [None, corner]:
-            result = _solve(problem, config, b, limit, road_limits, start, max_iterations, valve, source)
+            result = _solve(problem, b, limit, road_limits, start, max_iterations)
             if result.success:
                 previous = result.variables
                 break
@@ -506,18 +513,16 @@ def _front(config: str, valve: str, factors: tuple, road: tuple, p: Parameters) 
         if factors:
             point, results = pareto(config, FRONT_VARIABLES[valve], factors, p, road, valve=valve, relative=True)
         else:
-            source, duration = _road(road, p)
-            b = _bounds(FRONT_VARIABLES[valve], config, _valve(valve))
-            point = _nominal(Problem(config, p, tuple(b), source, duration, valve=_valve(valve)), b)
-            results = []
+            problem, b = _problem(config, FRONT_VARIABLES[valve], p, road, valve)
+            point, results = _nominal(problem, b), []
     except (OptimisationError, DesignError) as err:
         return [{**base, "kind": "thesis design", "success": False, "status": str(err)}]
     rows = [{**base, "kind": "thesis design", "roll_limit_rad": None, "peak_roll_rad": point["peak_roll_rad"],
              "weighted_rms_vertical_m_per_s2": point["weighted_rms_vertical_m_per_s2"],
              **point["variables"], "success": True, "status": "nominal"}]
-    return rows + [{**base, "kind": "optimum", "roll_limit_rad": r.roll_limit_rad, "peak_roll_rad": r.peak_roll_after_rad,
-                    "weighted_rms_vertical_m_per_s2": r.objective_after, **r.variables, "success": r.success,
-                    "status": r.status} for r in results]
+    return rows + [{**base, "kind": "optimum", "roll_limit_rad": r.roll_limit_rad,
+                    "peak_roll_rad": r.peak_roll_after_rad, "weighted_rms_vertical_m_per_s2": r.objective_after,
+                    **r.variables, "success": r.success, "status": r.status} for r in results]
 
 
 def front_figure(rows: list[dict], title: str):
@@ -533,7 +538,8 @@ def front_figure(rows: list[dict], title: str):
     colours = dict(zip(names, plt.rcParams["axes.prop_cycle"].by_key()["color"]))
     for (config, valve) in dict.fromkeys((r["config"], r["valve"]) for r in rows):
         mine = [r for r in rows if r["config"] == config and r["valve"] == valve and r["success"]]
-        front = sorted((r["peak_roll_rad"], r["weighted_rms_vertical_m_per_s2"]) for r in mine if r["kind"] == "optimum")
+        front = sorted((r["peak_roll_rad"], r["weighted_rms_vertical_m_per_s2"]) for r in mine
+                       if r["kind"] == "optimum")
         style, marker = {"none": ("-", "o"), "damping": ("--", "^"), "interconnection": (":", "s")}[valve]
         what = {"none": "no valve", "damping": "damping valve", "interconnection": "normally-open valve"}[valve]
         if front:

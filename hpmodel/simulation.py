@@ -510,7 +510,7 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
         raise SimulationError("sweep values: give one or more parameters with the same number (> 0) of designs")
     designs = np.column_stack(columns)
     for row in designs:                                    # every design must be a valid parameter set
-        system.check_design({k: float(v) for k, v in zip(names, row)})
+        system.with_design({k: float(v) for k, v in zip(names, row)})
     if not np.all(np.isfinite(designs)):
         raise SimulationError("sweep values must be finite")
     if not (isinstance(threads, int) and 1 <= threads <= 64):

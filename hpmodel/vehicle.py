@@ -194,7 +194,8 @@ class VehicleSystem:
         if pipes and isinstance(self.valve, valves.InterconnectionValve):
             raise VehicleError(f"{', '.join(pipes)} cannot be free with the interconnection valve: its thresholds "
                                "are solved for the nominal pipe (free its settings, valve.minimum_diameter ...)")
-        for kind, names in ((valves.DampingValve, DAMPING_SETTINGS), (valves.InterconnectionValve, PIPE_VALVE_SETTINGS)):
+        for kind, names in ((valves.DampingValve, DAMPING_SETTINGS),
+                            (valves.InterconnectionValve, PIPE_VALVE_SETTINGS)):
             settings = [n for n in self.free if n in names]
             if settings and not isinstance(self.valve, kind):
                 raise VehicleError(f"{', '.join(settings)} can be free only with a {kind.__name__} "
@@ -228,16 +229,21 @@ class VehicleSystem:
         """The parameter vector ``P`` of the state equation (one entry per name in ``free``)."""
         return ca.SX.sym("P", len(self.free))
 
-    def check_design(self, design: dict[str, float]) -> None:
-        """Refuse a design (free name -> value) outside a parameter's valid range, naming it: the
-        parameters through :meth:`Parameters.replace`, the valve's settings through
-        :class:`hpmodel.valves.DampingValve` and its thresholds (:func:`hpmodel.valves.thresholds`)."""
+    def with_design(self, design: dict[str, float]) -> "VehicleSystem":
+        """This system with the values of ``design`` (names of :data:`FREE` -> value) in its parameters and
+        valve, none of them free. A name this system cannot take is refused as ``free`` refuses it, a
+        value outside a valid range naming it: the parameters through :meth:`Parameters.replace`, the
+        valve's settings through the valve's own checks and its thresholds
+        (:func:`hpmodel.valves.thresholds`, :meth:`~hpmodel.valves.InterconnectionValve.parameters`)."""
+        dataclasses.replace(self, free=tuple(design))             # the names: __post_init__'s checks
         params = self.params.replace({k: v for k, v in design.items() if not k.startswith("valve.")})
         settings = {k.removeprefix("valve."): v for k, v in design.items() if k.startswith("valve.")}
-        if isinstance(self.valve, valves.DampingValve):
-            valves.thresholds(dataclasses.replace(self.valve, **settings), self.config, params)
-        elif isinstance(self.valve, valves.InterconnectionValve):
-            dataclasses.replace(self.valve, **settings).parameters(self.config, params, self.model)
+        valve = dataclasses.replace(self.valve, **settings) if settings else self.valve
+        if isinstance(valve, valves.DampingValve):
+            valves.thresholds(valve, self.config, params)
+        elif isinstance(valve, valves.InterconnectionValve):
+            valve.parameters(self.config, params, self.model)
+        return dataclasses.replace(self, params=params, valve=valve, free=())
 
     @property
     def free_values(self) -> list[float]:
@@ -447,7 +453,7 @@ class VehicleSystem:
         f = hm.function(self.model, "pipe_valve")
         settings = {n.removeprefix("valve."): self._free_symbol(n) for n in PIPE_VALVE_SETTINGS if n in self.free}
         p = valve.parameters(self.config, self.params, self.model, **settings)
-        nominal = valve.parameters(self.config, self.params, self.model)     # the laminar coefficient's
+        nominal = valve.parameters(self.config, self.params, self.model) if settings else p   # B's laminar drop
         flows = self._derived_flows(x, v)
         derived = hm.function("derived", "pipe_valve")
         derived_p = valve.parameters(self.config, self.params, "derived", **settings)
