@@ -25,8 +25,8 @@ Cases (IC-I, derived model, out-of-phase bump of eq 4.3, 10 s):
 
 Both sides use the same tolerances (rtol 1e-7, atol 1e-8 on the scaled states) and the same
 maximum step, and the same equations: the thesis' assumption set (no end stops, linear tyres; the
-baseline is the derivation's equations as they stand). Needs scipy (``pip install -e ".[bench]"``). Timings are wall-clock medians; they
-belong in this file's output, never in tests.
+baseline is the derivation's equations as they stand). Needs sympy (``pip install -e ".[bench]"``).
+Timings are wall-clock medians; they belong in this file's output, never in tests.
 """
 from __future__ import annotations
 
@@ -226,7 +226,8 @@ CURVES = (("IC-I", "vertical", "none"), ("UC", "roll", "damping"), ("IC-II", "ro
 
 def transmissibility_costs(p: Parameters, repeat: int) -> dict:
     """Issue 13: one transmissibility curve at section 4.5's 42 frequencies by the periodic orbit and by
-    the time march (each built once, then timed), and 30 frequencies without valves by the orbit."""
+    the time march (each built once, then timed), 30 frequencies without valves by the orbit, and all
+    of Figs 4.10-4.15 (section 4.5's 42 curves with their figures, as ``hpmodel reproduce`` runs them)."""
     out = {"frequencies": len(transmissibility.FREQUENCIES)}
     for name, mode, valve in CURVES:
         system = vehicle.VehicleSystem(configs.get(name), p, "derived", chapter4.VALVES[valve], THESIS)
@@ -248,6 +249,12 @@ def transmissibility_costs(p: Parameters, repeat: int) -> dict:
     out["IC-I vertical, 30 frequencies, periodic_s"], _ = median_time(
         lambda: transmissibility.transmissibility(system, thirty), repeat)
     out["target_30_frequencies_s"] = 1.0
+    from hpmodel.reproduce import transmissibility as section
+    with tempfile.TemporaryDirectory() as folder:
+        start = time.perf_counter()
+        section.transmissibility_checks(Path(folder), p)
+        out["figs_4_10_to_4_15_s"] = time.perf_counter() - start      # 42 curves, both models, and the figures
+    out["target_figs_4_10_to_4_15_s"] = 20.0
     return out
 
 

@@ -16,38 +16,44 @@ evaluated pointwise and never expanded in harmonics.
 
 **Solver.** Newton's method with the exact Jacobian ``omega D (x) E - blockdiag(J_k)``: the
 state equation and its Jacobian ``J_k`` (CasADi AD) are evaluated at every point of a chunk of
-frequencies in one mapped call, and the dense system is solved by LAPACK's LU (numpy, batched over
-the chunk, one BLAS thread), a few milliseconds for ``N n`` ~ 500 unknowns. Steps are damped by backtracking
-until the residual norm (differential rows over ``omega``) decreases; a point outside the model's
-domain (NaN) counts as an increase. A DAE starts from the valve drops consistent with its start
-states (pointwise Newton on ``g``).
+frequencies in one mapped call. The valve drops of a DAE enter no derivative, so they are eliminated
+point by point (a Schur complement of each point's block) and the dense system in the ``N n_x`` state
+unknowns is factorised by LAPACK's LU (``scipy.linalg.lu_factor``, one BLAS thread, the chunk's
+frequencies on ``threads`` threads), about a millisecond for ``N n_x`` ~ 300 unknowns. A factorisation
+is reused (chord steps) while each step cuts the residual norm to at most :data:`CHORD_CONTRACTION` of
+its previous value. Steps are damped by backtracking until the residual norm (differential rows over
+``omega``) decreases; a point outside the model's domain (NaN) counts as an increase. A DAE starts
+from the valve drops consistent with its start states (pointwise Newton on ``g``).
 
-**Converged** when a full Newton step moves no scaled state by more than :data:`TOLERANCE`;
+**Converged** when a full step (Newton or chord) moves no scaled state by more than :data:`TOLERANCE`;
 ``residual`` is then the largest scaled residual (differential rows over ``omega``), the
 periodicity error. **Resolved** when the harmonics above ``2H/3`` carry at most
 :data:`TAIL_TOLERANCE` of the oscillation's amplitude (``tail``, over all scaled states); if not,
-the orbit is interpolated to twice the harmonics and solved again, up to :data:`MAX_HARMONICS`.
+the orbit is interpolated to :data:`REFINEMENT` times the harmonics and solved again, up to
+:data:`MAX_HARMONICS`.
 
 **Continuation in frequency.** Each frequency starts from the caller's guess (for
 transmissibility the linearised steady state), or from the orbit last converged at a lower frequency
 where that fits better (a smaller residual); one that does not converge is tried again from the
 orbits of its nearest converged neighbours below and above.
 
-**Stability.** The largest Floquet exponent of every orbit (Hill's method, :func:`_floquet`), first at
-:data:`FLOQUET_HARMONICS` and repeated at the orbit's own harmonics near the limit; an orbit that still
-needs more harmonics but is unstable beyond doubt (exponent above :data:`FLOQUET_UNSTABLE` at the
-coarse check) is not refined: no motion settles on it, and its caller falls back to the time march.
-The time march finds the attracting orbit; the tests compare both where both converge.
+**Stability.** The largest Floquet exponent of every converged orbit, from the monodromy matrix of
+the variational equation along it (:func:`_floquet`); an orbit that still needs more harmonics but is
+unstable beyond doubt (exponent above :data:`FLOQUET_UNSTABLE`) is not refined: no motion settles on
+it, and its caller falls back to the time march. The time march finds the attracting orbit; the tests
+compare both where both converge.
 """
 from __future__ import annotations
 
 import functools
 import math
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import NamedTuple
 
 import casadi as ca
 import numpy as np
+from scipy.linalg import lu_factor, lu_solve
 from threadpoolctl import threadpool_limits
 
 from hpmodel import console, simulation, vehicle as hv
@@ -55,19 +61,26 @@ from hpmodel.excitation import Excitation, SWEPT_FREQUENCY
 
 #: harmonics of the first attempt, and the most the resolution check may double them to
 HARMONICS, MAX_HARMONICS = 16, 64
-#: Newton has converged when a full step moves no scaled state by more than this
+#: factor by which the harmonics grow when an orbit is not resolved: the thesis' orbits' tails fall ~12
+#: times from 16 to 32 harmonics, and most of those that need more than 16 are resolved at 24
+REFINEMENT = 1.5
+#: Newton has converged when a full step (Newton or chord) moves no scaled state by more than this
 TOLERANCE = 1e-9
 #: the orbit is resolved when its harmonics above 2H/3 carry at most this share of its amplitude
 TAIL_TOLERANCE = 1e-3
 #: Newton iterations per attempt, and step halvings per iteration
 MAX_ITERATIONS, MAX_HALVINGS = 40, 12
-#: harmonics of the Floquet check (Hill's method), and the exponent [1/s] above which it is
-#: repeated with the orbit's own harmonics (close to the stability limit the coarse one may err)
-FLOQUET_HARMONICS, FLOQUET_RECHECK = 8, -1.0
-#: an orbit that still needs more harmonics is first screened by the coarse Floquet check: one whose
+#: a factorised Newton matrix is reused (chord steps) while each step cuts the residual norm to at
+#: most this share of its previous value
+CHORD_CONTRACTION = 0.3
+#: steps of the monodromy product along one period (exponential midpoint rule, :func:`_floquet`): the
+#: exponents of the thesis' orbits differ by < 0.5 % between 129 and 257 steps
+MONODROMY_STEPS = 129
+#: an orbit that still needs more harmonics is first screened for stability: one whose Floquet
 #: exponent exceeds this [1/s] is unstable beyond doubt and is not refined (no motion settles on it)
 FLOQUET_UNSTABLE = 1.0
-#: frequencies solved together (one mapped call, one batched LU): memory grows as CHUNK (N n)^2
+#: frequencies solved together (one mapped call, their LUs side by side on the threads): memory grows
+#: as CHUNK (N n_x)^2
 CHUNK = 8
 
 
@@ -97,7 +110,7 @@ class SteadyState:
     iterations: int
     success: bool
     message: str
-    #: largest real part [1/s] of the orbit's Floquet exponents (Hill's method; None if not found)
+    #: largest real part [1/s] of the orbit's Floquet exponents (its monodromy matrix; None if not found)
     floquet: float | None = None
 
     @property
@@ -173,59 +186,88 @@ class _Collocation:
         w = ca.vertcat(problem["x"], z)
         args = [problem["t"], w, problem["p"]]
         self.nx, self.nz = problem["x"].numel(), z.numel()
-        self.n, self.points = self.nx + self.nz, points
+        self.n, self.points, self.threads = self.nx + self.nz, points, threads
         jacobian = ca.jacobian(rate, w)
-        self.residual = _mapped(ca.Function("rate", args, [rate]), points * CHUNK, threads)
-        self.jacobian = _mapped(ca.Function("rate_jacobian", args, [rate, jacobian.nz[:]]), points * CHUNK, threads)
+        self.rate = ca.Function("rate", args, [rate])
+        self.rate_jacobian = ca.Function("rate_jacobian", args, [rate, jacobian.nz[:]])
         rows, cols = jacobian.sparsity().get_triplet()
         self.pattern = np.array(rows), np.array(cols)
         if z.numel():                         # the valve drops alone, for consistent starts
             alg = problem["alg"]
-            self.algebraic = _mapped(ca.Function("drops", args, [alg, ca.densify(ca.jacobian(alg, z))]),
-                                     points * CHUNK, threads)
+            self.algebraic = ca.Function("drops", args, [alg, ca.vec(ca.densify(ca.jacobian(alg, z)))])
         self.D = differentiation_matrix(points)
         self.differential = np.r_[np.ones(self.nx), np.zeros(self.nz)]
-        self.K = np.kron(self.D, np.diag(self.differential))
-        k = np.arange(points)[:, None, None] * self.n
-        a = np.arange(self.n)
-        self.rows = np.broadcast_to(k + a[None, :, None], (points, self.n, self.n))
-        self.cols = np.broadcast_to(k + a[None, None, :], (points, self.n, self.n))
+        self.K = np.kron(self.D, np.eye(self.nx))
+        k = np.arange(points)[:, None, None] * self.nx
+        a = np.arange(self.nx)
+        self.rows, self.cols = k + a[None, :, None], k + a[None, None, :]
         self.free = np.asarray(system.free_values, dtype=float)
 
-    def inputs(self, frequencies: np.ndarray, y: np.ndarray):
-        """Times, stacked unknowns and parameters of a chunk (padded to CHUNK frequencies)."""
-        pad = CHUNK - len(frequencies)
-        f = np.r_[frequencies, np.repeat(frequencies[-1:], pad)]
-        y = np.concatenate([y, np.repeat(y[-1:], pad, axis=0)])
-        t = (np.arange(self.points)[None, :] / (self.points * f[:, None])).ravel()
-        p = np.vstack([np.zeros((1, t.size)), np.repeat(self.free[:, None], t.size, axis=1),
-                       np.repeat(f, self.points)[None, :]])
-        return t, y.reshape(-1, self.n).T, p
+    def call(self, function: ca.Function, frequencies: np.ndarray, y: np.ndarray) -> list[np.ndarray]:
+        """``function`` at every point of the orbits ``y`` (frequencies, points, unknowns), in one mapped
+        call (:func:`hpmodel.simulation.mapped_call`). Returns its outputs, each of shape (frequencies,
+        points, values)."""
+        F, points = y.shape[:2]
+        t = (np.arange(points)[None, :] / (points * frequencies[:, None])).ravel()
+        p = np.column_stack([np.zeros(t.size), np.repeat(self.free[None, :], t.size, axis=0),
+                             np.repeat(frequencies, points)])
+        out = simulation.mapped_call(function, (t, y.reshape(-1, self.n), p), self.threads)
+        return [o.reshape(F, points, -1) for o in out]
+
+    def blocks(self, nonzeros: np.ndarray) -> np.ndarray:
+        """The dense Jacobian blocks (frequencies, points, n, n) from their structural non-zeros."""
+        blocks = np.zeros(nonzeros.shape[:2] + (self.n, self.n))
+        blocks[:, :, self.pattern[0], self.pattern[1]] = nonzeros
+        return blocks
 
     def evaluate(self, frequencies: np.ndarray, y: np.ndarray, jacobian: bool = False):
-        """Scaled residuals (F, N, n), differential rows over omega, and (with ``jacobian``) the
-        Newton matrices (F, N n, N n) of the same scaling."""
-        F, omega = len(frequencies), 2 * math.pi * frequencies
-        t, w, p = self.inputs(frequencies, y)
-        out = (self.jacobian if jacobian else self.residual)(t, w, p)
-        rate = np.array((out[0] if jacobian else out).full()).T[:F * self.points].reshape(F, self.points, self.n)
+        """Scaled residuals (F, N, n), differential rows over omega, and (with ``jacobian``) the Jacobian
+        blocks (F, N, n, n) of the same scaling."""
+        omega = 2 * math.pi * frequencies
+        out = self.call(self.rate_jacobian if jacobian else self.rate, frequencies, y)
         dydt = np.einsum("kj,fjn->fkn", self.D, y) * self.differential
         weight = np.where(self.differential > 0, 1.0 / omega[:, None], 1.0)[:, None, :]   # (F, 1, n)
-        residual = dydt - rate * weight
+        residual = dydt - out[0] * weight
         if not jacobian:
             return residual
-        nonzeros = np.array(out[1].full()).T[:F * self.points].reshape(F, self.points, -1)
-        blocks = np.zeros((F, self.points, self.n, self.n))
-        blocks[:, :, self.pattern[0], self.pattern[1]] = nonzeros
-        blocks *= weight[:, :, :, None]
-        matrix = np.repeat(self.K[None], F, axis=0)
-        matrix[:, self.rows, self.cols] -= blocks
-        return residual, matrix
+        return residual, self.blocks(out[1]) * weight[..., None]
+
+    def factor(self, blocks: np.ndarray) -> tuple:
+        """The Newton matrix of one frequency from its Jacobian blocks (N, n, n), factorised: the valve
+        drops eliminated point by point (:meth:`solve`), the state matrix
+        ``K - blockdiag(B_xx - B_xz B_zz^-1 B_zx)`` by LU."""
+        matrix = self.K.copy()
+        matrix[self.rows, self.cols] -= _reduced(blocks, self.nx)
+        lu = lu_factor(matrix, check_finite=False)
+        if not np.all(np.isfinite(lu[0])) or np.min(np.abs(np.diagonal(lu[0]))) == 0:
+            raise np.linalg.LinAlgError("singular Newton matrix")
+        return lu, blocks
+
+    def solve(self, factor: tuple, residual: np.ndarray) -> np.ndarray:
+        """The step ``dy`` of one frequency with ``M dy = -R`` for its residual (N, n) and a factorised
+        Newton matrix ``M`` (:meth:`factor`): ``dz = B_zz^-1 (R_z - B_zx dx)`` and
+        ``(K - blockdiag(B_xx - B_xz B_zz^-1 B_zx)) dx = -R_x + B_xz B_zz^-1 R_z``."""
+        lu, blocks = factor
+        x = slice(0, self.nx)
+        rhs = -residual[:, x]
+        if self.nz:
+            z = slice(self.nx, None)
+            drops = np.linalg.solve(blocks[:, z, z], residual[:, z, None])[..., 0]      # B_zz^-1 R_z
+            rhs = rhs + (blocks[:, x, z] @ drops[..., None])[..., 0]
+        dx = lu_solve(lu, rhs.ravel(), check_finite=False).reshape(self.points, self.nx)
+        if not self.nz:
+            return dx
+        dz = np.linalg.solve(blocks[:, z, z], residual[:, z, None] - blocks[:, z, x] @ dx[..., None])[..., 0]
+        return np.concatenate([dx, dz], axis=1)
 
 
-@functools.lru_cache(maxsize=16)
-def _mapped(function: ca.Function, count: int, threads: int) -> ca.Function:
-    return function.map(count, "thread", threads)
+def _reduced(blocks: np.ndarray, nx: int) -> np.ndarray:
+    """The state blocks with the algebraic variables eliminated: ``J_xx - J_xz J_zz^-1 J_zx`` (a Schur
+    complement of each block, over any leading axes)."""
+    if blocks.shape[-1] == nx:
+        return blocks
+    x, z = slice(0, nx), slice(nx, None)
+    return blocks[..., x, x] - blocks[..., x, z] @ np.linalg.solve(blocks[..., z, z], blocks[..., z, x])
 
 
 @functools.lru_cache(maxsize=8)
@@ -245,11 +287,9 @@ def _consistent(c: _Collocation, frequencies: np.ndarray, y: np.ndarray) -> np.n
     if not c.nz:
         return y
     y = y.copy()
-    F = len(frequencies)
     for _ in range(MAX_ITERATIONS):
-        g, slope = (np.array(m.full()) for m in c.algebraic(*c.inputs(frequencies, y)))
-        g = g.T[:F * c.points].reshape(F, c.points, c.nz)
-        slope = slope.reshape(c.nz, -1, c.nz)[:, :F * c.points].transpose(1, 0, 2).reshape(F, c.points, c.nz, c.nz)
+        g, slope = c.call(c.algebraic, frequencies, y)
+        slope = slope.reshape(slope.shape[:2] + (c.nz, c.nz)).swapaxes(-1, -2)    # column-major blocks
         with np.errstate(all="ignore"):
             try:
                 step = -np.linalg.solve(slope, g[..., None])[..., 0]
@@ -263,66 +303,121 @@ def _consistent(c: _Collocation, frequencies: np.ndarray, y: np.ndarray) -> np.n
 
 
 def _newton(c: _Collocation, frequencies: np.ndarray, y: np.ndarray):
-    """Damped Newton on one chunk from ``y`` (scaled). Returns the iterate, per-frequency converged
-    flag, residual and iteration count."""
+    """Damped Newton on one chunk from ``y`` (scaled), each factorised Newton matrix reused while its
+    steps cut the residual norm to at most :data:`CHORD_CONTRACTION` of its previous value (chord
+    steps; a damped step, or a chord step that finds no decrease, asks for a new matrix). Returns
+    the iterate, per-frequency converged flag, residual and iteration count."""
     F = len(frequencies)
     residual = c.evaluate(frequencies, y)
     norm = _norm(residual)
     done = np.zeros(F, dtype=bool)
     failed = ~np.isfinite(norm)
     iterations = np.zeros(F, dtype=int)
-    for _ in range(MAX_ITERATIONS):
-        active = ~(done | failed)
-        if not active.any():
-            break
-        residual, matrix = c.evaluate(frequencies, y, jacobian=True)
-        step = np.zeros_like(y)
-        for i in np.flatnonzero(active):
-            try:
-                step[i] = np.linalg.solve(matrix[i], -residual[i].ravel()).reshape(c.points, c.n)
-            except np.linalg.LinAlgError:
-                failed[i] = True
-        iterations[active] += 1
-        alpha = np.where(active & ~failed, 1.0, 0.0)
-        accepted = ~(active & ~failed)
-        for _ in range(MAX_HALVINGS):
-            trial = y + alpha[:, None, None] * step
-            new = _norm(c.evaluate(frequencies, trial))
-            ok = ~accepted & (new <= (1 - 1e-4 * alpha) * norm)
-            # a step already below the tolerance cannot lower the residual any further: accept it
-            ok |= ~accepted & (alpha * np.max(np.abs(step), axis=(1, 2)) < TOLERANCE)
-            y[ok], norm[ok] = trial[ok], new[ok]
-            done |= ok & (alpha == 1.0) & (np.max(np.abs(step), axis=(1, 2)) < TOLERANCE)
-            accepted |= ok
-            if accepted.all():
+    factors: list = [None] * F
+    contraction = np.ones(F)                            # of the last step: > CHORD_CONTRACTION asks for a new matrix
+
+    def factor_of(i):
+        try:
+            return c.factor(blocks[i])
+        except np.linalg.LinAlgError:
+            return None
+
+    with ThreadPoolExecutor(c.threads) as pool:        # LAPACK releases the GIL: frequencies side by side
+        for _ in range(MAX_ITERATIONS):
+            active = ~(done | failed)
+            if not active.any():
                 break
-            alpha[~accepted] /= 2
-        failed |= ~accepted
+            fresh = active & (contraction > CHORD_CONTRACTION)
+            if fresh.any():
+                _, blocks = c.evaluate(frequencies[fresh], y[fresh], jacobian=True)
+                blocks = dict(zip(np.flatnonzero(fresh), blocks))
+                for i, found in zip(blocks, pool.map(factor_of, list(blocks))):
+                    factors[i] = found
+                    failed[i] |= found is None
+            go = np.flatnonzero(active & ~failed)
+            step = np.zeros_like(y)
+            for i, found in zip(go, pool.map(lambda i: c.solve(factors[i], residual[i]), go)):
+                step[i] = found
+            iterations[active] += 1
+            alpha = np.ones(F)
+            accepted = ~(active & ~failed)
+            for _ in range(MAX_HALVINGS):
+                at = np.flatnonzero(~accepted)         # only the frequencies still searching are evaluated
+                trial = y[at] + alpha[at, None, None] * step[at]
+                trial_residual = c.evaluate(frequencies[at], trial)
+                new = _norm(trial_residual)
+                # a step already below the tolerance cannot lower the residual any further: accept it
+                small = alpha[at] * np.max(np.abs(step[at]), axis=(1, 2)) < TOLERANCE
+                ok = (new <= (1 - 1e-4 * alpha[at]) * norm[at]) | small
+                took = at[ok]
+                contraction[took] = np.where(alpha[took] == 1.0, new[ok] / np.maximum(norm[took], 1e-300), 1.0)
+                y[took], norm[took], residual[took] = trial[ok], new[ok], trial_residual[ok]
+                done[took] |= (alpha[took] == 1.0) & small[ok]
+                accepted[took] = True
+                stalled = ~accepted & ~fresh            # a chord step is not damped: a new matrix instead
+                contraction[stalled] = 1.0
+                accepted |= stalled
+                if accepted.all():
+                    break
+                alpha[~accepted] /= 2
+            failed |= ~accepted
     residual = c.evaluate(frequencies, y)
     return y, done, np.max(np.abs(residual), axis=(1, 2)), iterations
 
 
 def _floquet(c: _Collocation, frequencies: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """Largest real part [1/s] of the orbits' Floquet exponents, by Hill's method: the exponents
-    ``mu`` of the variational equation ``p' = J(t) p`` solve ``(D - J / omega) p = -(mu / omega) p``
-    on the collocation grid, so they are ``-omega`` times the eigenvalues of the Newton matrix, the
-    valve drops eliminated first (their rows carry no derivative: a Schur complement, pointwise).
-    Of its ``N n_x`` eigenvalues the ``n_x`` with the smallest imaginary part are the exponents in
-    the fundamental strip ``|Im mu| <= omega / 2``; the others are their copies shifted by multiples of
-    ``omega`` and the truncation's spurious ones (Moore, *Floquet theory as a computational tool*,
-    SIAM J. Numer. Anal. 42, 2005)."""
-    _, matrix = c.evaluate(frequencies, y, jacobian=True)
-    x = (np.arange(c.points)[:, None] * c.n + np.arange(c.nx)[None, :]).ravel()
-    out = np.empty(len(frequencies))
-    for i, m in enumerate(matrix):
-        reduced = m[np.ix_(x, x)]
-        if c.nz:
-            z = (np.arange(c.points)[:, None] * c.n + c.nx + np.arange(c.nz)[None, :]).ravel()
-            reduced = reduced - m[np.ix_(x, z)] @ np.linalg.solve(m[np.ix_(z, z)], m[np.ix_(z, x)])
-        lam = np.linalg.eigvals(reduced)
-        strip = lam[np.argsort(np.abs(lam.imag))[:c.nx]]
-        out[i] = float(np.max(-2 * math.pi * frequencies[i] * strip.real))
-    return out
+    """Largest Floquet exponent [1/s] of each orbit: ``ln|rho| / T`` of the eigenvalues ``rho`` of the
+    monodromy matrix of the variational equation ``p' = A(t) p`` along the orbit, with the valve
+    drops eliminated pointwise (``A = J_xx - J_xz J_zz^-1 J_zx``, :func:`_reduced`).
+
+    The monodromy matrix is the product ``prod_k exp(h A(t_k))`` over ``M`` =
+    :data:`MONODROMY_STEPS` steps ``h = T / M`` centred on ``t_k = k h`` (the exponential midpoint
+    rule, second order; its period starts at ``-h / 2``, which leaves the multipliers unchanged), with
+    ``A`` on the orbit's trigonometric interpolant. The matrix exponential keeps the stiff hydraulic
+    modes (``h lambda`` ~ -100) decaying, where Hill's method on the collocation grid would have to
+    sort the exponents of the fundamental strip from their copies and its spurious eigenvalues
+    (Moore, *Floquet theory as a computational tool*, SIAM J. Numer. Anal. 42, 2005)."""
+    M = MONODROMY_STEPS
+    _, nonzeros = c.call(c.rate_jacobian, frequencies, resample(y, M))
+    A = _reduced(c.blocks(nonzeros), c.nx)                       # (F, M, n_x, n_x) [1/s]
+    propagators = expm(A / (M * frequencies)[:, None, None, None])
+    monodromy = propagators[:, 0]
+    for k in range(1, M):
+        monodromy = propagators[:, k] @ monodromy
+    with np.errstate(divide="ignore"):
+        exponents = np.log(np.abs(np.linalg.eigvals(monodromy))) * frequencies[:, None]
+    return np.max(exponents, axis=1)
+
+
+#: the Pade [13/13] approximant's coefficients and the 1-norm up to which it is exact to double
+#: precision without scaling (Higham 2005, Table 2.3 and eq 2.1)
+_PADE = (64764752532480000., 32382376266240000., 7771770303897600., 1187353796428800., 129060195264000.,
+         10559470521600., 670442572800., 33522128640., 1323241920., 40840800., 960960., 16380., 182., 1.)
+_THETA_13 = 5.371920351148152
+
+
+def expm(A: np.ndarray) -> np.ndarray:
+    """Matrix exponential of each matrix of a stack ``A`` (..., n, n), by scaling and squaring with
+    the Pade [13/13] approximant (Higham, *The scaling and squaring method for the matrix exponential
+    revisited*, SIAM J. Matrix Anal. Appl. 26, 2005, Algorithm 2.3 at its largest degree): the stack
+    scaled by ``2^-s`` until every 1-norm is at most ``theta_13``, ``r = (V - U)^-1 (V + U)`` and
+    squared ``s`` times (one ``s`` for the stack: a matrix scaled further than it needs loses only
+    the rounding of its extra squarings). Batched in numpy: ``scipy.linalg.expm`` loops over a stack
+    in Python, 5 times slower for the 2,000 8 x 8 matrices of a monodromy chunk."""
+    norm = float(np.max(np.sum(np.abs(A), axis=-2), initial=0.0))
+    squarings = max(0, math.ceil(math.log2(norm / _THETA_13))) if norm > 0 else 0
+    A = A / 2.0 ** squarings
+    b = _PADE
+    eye = np.broadcast_to(np.eye(A.shape[-1]), A.shape)
+    A2 = A @ A
+    A4 = A2 @ A2
+    A6 = A4 @ A2
+    U = A @ (A6 @ (b[13] * A6 + b[11] * A4 + b[9] * A2) + b[7] * A6 + b[5] * A4 + b[3] * A2 + b[1] * eye)
+    V = A6 @ (b[12] * A6 + b[10] * A4 + b[8] * A2) + b[6] * A6 + b[4] * A4 + b[2] * A2 + b[0] * eye
+    r = np.linalg.solve(V - U, V + U)
+    for _ in range(squarings):
+        r = r @ r
+    return r
 
 
 def _tail(c: _Collocation, y: np.ndarray) -> np.ndarray:
@@ -401,21 +496,6 @@ def steady_states(system: hv.VehicleSystem, excitation: Excitation, frequencies,
     return out
 
 
-def _stability(system, excitation, c: _Collocation, frequencies: np.ndarray, y: np.ndarray, threads: int
-               ) -> np.ndarray:
-    """Largest Floquet exponent [1/s] of each orbit: by :func:`_floquet` at :data:`FLOQUET_HARMONICS`,
-    repeated at the orbit's own harmonics where it exceeds :data:`FLOQUET_RECHECK`."""
-    h = (c.points - 1) // 2
-    if h <= FLOQUET_HARMONICS:
-        return _floquet(c, frequencies, y)
-    coarse = _collocation(system, excitation, 2 * FLOQUET_HARMONICS + 1, threads)
-    exponent = _floquet(coarse, frequencies, resample(y, coarse.points))
-    near = np.flatnonzero(exponent > FLOQUET_RECHECK)
-    if near.size:
-        exponent[near] = _floquet(c, frequencies[near], y[near])
-    return exponent
-
-
 def _attempt(system, excitation, f, pending: dict, threads: int) -> dict:
     """Newton from each pending start, refining the harmonics until the orbit is resolved."""
     results = {}
@@ -436,29 +516,21 @@ def _attempt(system, excitation, f, pending: dict, threads: int) -> dict:
                 y0[better] = near[better]
             y, done, residual, iterations = _newton(c, f[chunk], y0)
             tail = _tail(c, y)
+            exponent = np.full(len(chunk), np.nan)
             if done.any():
                 previous = y[np.flatnonzero(done)[-1]]
-            refine = done & (tail > TAIL_TOLERANCE) & (2 * h <= MAX_HARMONICS)
-            exponent = np.full(len(chunk), np.nan)
-            if refine.any() and h > FLOQUET_HARMONICS:       # unstable beyond doubt: not worth refining
-                coarse = _collocation(system, excitation, 2 * FLOQUET_HARMONICS + 1, threads)
-                ask = np.flatnonzero(refine)
-                screen = _floquet(coarse, f[chunk][ask], resample(y[ask], coarse.points))
-                unstable = ask[screen > FLOQUET_UNSTABLE]
-                exponent[unstable] = screen[screen > FLOQUET_UNSTABLE]
-                refine[unstable] = False
-            final = np.flatnonzero(done & ~refine & np.isnan(exponent))
-            if final.size:
-                exponent[final] = _stability(system, excitation, c, f[chunk][final], y[final], threads)
+                exponent[done] = _floquet(c, f[chunk][done], y[done])
+            # an orbit unstable beyond doubt is not worth refining: no motion settles on it
+            finer = min(math.ceil(REFINEMENT * h), MAX_HARMONICS)
+            refine = done & (tail > TAIL_TOLERANCE) & (h < MAX_HARMONICS) & ~(exponent > FLOQUET_UNSTABLE)
             for k, i in enumerate(chunk):
                 if refine[k]:
-                    groups.setdefault(2 * h, []).append(i)
-                    pending[i] = (y[k], 2 * h)
+                    groups.setdefault(finer, []).append(i)
+                    pending[i] = (y[k], finer)
                     continue
-                if done[k] and tail[k] > TAIL_TOLERANCE and 2 * h <= MAX_HARMONICS:
+                if done[k] and tail[k] > TAIL_TOLERANCE and h < MAX_HARMONICS:
                     message = f"converged at H = {h}, not resolved ({tail[k]:.2g} of the amplitude in the highest " \
-                              f"harmonics) and not refined: unstable (Floquet exponent {exponent[k]:+.3g} 1/s at " \
-                              f"H = {FLOQUET_HARMONICS})"
+                              f"harmonics) and not refined: unstable (Floquet exponent {exponent[k]:+.3g} 1/s)"
                 elif done[k]:
                     message = "converged" if tail[k] <= TAIL_TOLERANCE else \
                         f"converged, but {tail[k]:.2g} of the amplitude lies in the highest harmonics at H = {h}"

@@ -229,8 +229,13 @@ def _check(duration: float, output_step: float, rtol: float, atol: float):
 #: which make CVODES cut its step; order 3 takes 30 % fewer steps, 1.8 times faster, within 1e-7 rad
 #: of a reference at rtol 1e-10 (IC-I, out-of-phase bump, 10 s; tests/test_time_response.py)
 COMPRESSIBLE_MAX_ORDER = 3
+#: internal solver steps allowed per output interval (CVODES' and IDAS' max_num_steps): the published
+#: IC-I with damping valves needs more than 40,000 in one 5 ms interval of the lateral step
+MAX_STEPS = 100000
 #: internal steps allowed when one failed interval is re-run to learn why it failed
 LOCATE_STEPS = 10000
+#: points per call of :func:`mapped_call`
+MAP_CHUNK = 4096
 #: designs per thread in one threaded map call of a sweep (a progress step)
 CHUNK_PER_THREAD = 4
 #: spacing [s] of the internal evaluation that summaries (peaks, RMS, validity) are taken from, at most
@@ -478,13 +483,15 @@ def write_table(path: str | Path, columns: dict) -> Path:
 
 def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, values: dict[str, list[float]],
           output_step: float = 0.01, threads: int = 2, rtol: float = 1e-7, atol: float = 1e-8,
-          excitation_values=None, start=None, scheduler: str | None = None, chunk: int | None = None) -> Sweep:
+          excitation_values=None, start=None, scheduler: str | None = None, chunk: int | None = None,
+          max_steps: int = MAX_STEPS) -> Sweep:
     """Integrate ``system`` for every design in one call of CasADi's ``map`` over ``threads``
     threads, from the nominal static equilibrium. A design sets the strut parameters of
     ``values`` (equal-length lists keyed by :data:`hpmodel.fitting.FITTABLE` names; may be empty)
     and, for an excitation with symbolic parameters, their values (``excitation_values``, one
     row per design). ``start`` gives each design's initial states (one row per design; default:
-    the static equilibrium).
+    the static equilibrium). Each design takes at most ``max_steps`` internal solver steps per output
+    interval (more is reported as a failure there).
 
     Every design is judged as :func:`simulate` judges a run (the same range checks): one that fails
     says where and why in ``messages`` and never discards the others.
@@ -515,13 +522,15 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
         raise SimulationError("sweep values must be finite")
     if not (isinstance(threads, int) and 1 <= threads <= 64):
         raise SimulationError(f"threads = {threads!r} is out of range: valid range is [1, 64]")
+    if not (isinstance(max_steps, int) and max_steps >= 1):
+        raise SimulationError(f"max_steps = {max_steps!r} is out of range: valid range is integers >= 1")
     swept = _swept(system, names)
     max_step = _default_max_step(excitation, duration, output_step)
     # sweeps evaluate no finer than SWEEP_SUMMARY_STEP (their default grid), peaks refined between samples
     key = (duration, output_step, SWEEP_SUMMARY_STEP if output_step > SWEEP_SUMMARY_STEP else None)
     time, output = _times(*key)
     check_size(len(time), len(swept.states), len(designs))
-    one, solver = _integrator(swept, excitation, key, rtol, atol, max_step)
+    one, solver = _integrator(swept, excitation, key, rtol, atol, max_step, max_steps)
     scale = np.array(swept.scale)
     x0 = np.tile(swept.equilibrium, (len(designs), 1)) if start is None else np.asarray(start, dtype=float)
     if x0.shape != (len(designs), len(scale)) or not np.all(np.isfinite(x0)):
@@ -576,7 +585,7 @@ def problem(system: hv.VehicleSystem, excitation: Excitation) -> tuple[dict, str
 
 
 @functools.lru_cache(maxsize=32)
-def _integrator(system, excitation, grid: tuple, rtol, atol, max_step, max_steps: int = 100000
+def _integrator(system, excitation, grid: tuple, rtol, atol, max_step, max_steps: int = MAX_STEPS
                 ) -> tuple[ca.Function, str]:
     """An integrator from 0 (cached: repeated runs reuse it) over the times of
     ``_times(*grid)`` (``grid = (duration, output_step, spacing)``), or over one interval
@@ -642,14 +651,35 @@ def _rows(function: ca.Function, names, time, X, Z, P) -> dict[str, np.ndarray]:
     """Rows of ``function`` evaluated at every output time in one vectorised call."""
     if not len(time):
         return {k: np.zeros(0) for k in names}
-    Zt = Z.T if Z.size else np.zeros((0, len(time)))
-    Pt = np.tile(np.reshape(P, (-1, 1)), (1, len(time)))
-    return dict(zip(names, np.array(_mapped(function, len(time))(time, X.T, Zt, Pt).full())))
+    Zt = Z if Z.size else np.zeros((len(time), 0))
+    (out,) = mapped_call(function, (time, X, Zt, np.tile(np.ravel(P), (len(time), 1))))
+    return dict(zip(names, out.T))
 
 
-@functools.lru_cache(maxsize=64)
-def _mapped(function: ca.Function, n: int) -> ca.Function:
-    return function.map(n)
+def mapped_call(function: ca.Function, args: tuple, threads: int = 1) -> list[np.ndarray]:
+    """``function`` at each of ``count`` points by its ``map`` (over ``threads`` threads), writing straight
+    into numpy arrays: each argument an array of ``count`` rows (or a vector of ``count`` values), each
+    output returned as an array (count, values). CasADi's buffered call: it stores an (n, m) matrix
+    column by column, the bytes of a row-major (m, n) array, so nothing is converted (``DM.full()``
+    cost a fifth of a dense evaluation). The points go :data:`MAP_CHUNK` at a time: CasADi builds a
+    map in time proportional to its size (30 ms for the 40,001 points of a 10 s road's dense grid)."""
+    args = [np.ascontiguousarray(np.reshape(a, (len(a), -1)), dtype=float) for a in args]
+    count = len(args[0])
+    out = [np.empty((count, function.numel_out(i))) for i in range(function.n_out())]
+    for start in range(0, count, MAP_CHUNK):
+        part = slice(start, min(start + MAP_CHUNK, count))
+        buffer, evaluate = _mapped(function, part.stop - part.start, threads).buffer()
+        for i, a in enumerate(args):
+            buffer.set_arg(i, memoryview(a[part]))
+        for i, o in enumerate(out):
+            buffer.set_res(i, memoryview(o[part]))
+        evaluate()
+    return out
+
+
+@functools.lru_cache(maxsize=128)
+def _mapped(function: ca.Function, n: int, threads: int = 1) -> ca.Function:
+    return function.map(n, "thread", threads) if threads > 1 else function.map(n)
 
 
 def _range_check(time, states, volumes, floor=None) -> tuple[int | None, str]:

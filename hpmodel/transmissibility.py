@@ -48,6 +48,10 @@ VALIDITY_POINTS = 257
 START_STROKE = 0.03
 #: duration and steady-state window [s], output step [s]
 DURATION, WINDOW, STEP = 10.0, 4.0, 0.004
+#: internal solver steps allowed per output step of the time march: a steady state takes at most ~40
+#: (IDAS with damping valves at 15 Hz); a diverging run (the published IC-IIa) failed in its first
+#: output step after 0.14 s per frequency at the default 100,000 (:data:`hpmodel.simulation.MAX_STEPS`)
+MARCH_MAX_STEPS = 5000
 #: the frequencies of section 4.5's figures [Hz]: 0.1 Hz apart up to 2 Hz, where the body modes
 #: lie (the roll resonances below the figures' 1 Hz start), 0.5 Hz apart above
 #: lower end [Hz] of the band in which :func:`peak_frequency` looks for the unsprung resonance: above
@@ -151,7 +155,7 @@ def _march(system: hv.VehicleSystem, f: np.ndarray, mode: str, amplitude: float,
     source = excitation.SweptHarmonic(amplitude, float(f.max()), phase)
     start = None if system.algebraic else _linear_start(system, source, f, amplitude, phase)[:, 0]
     run = simulation.sweep(system, source, DURATION, {}, STEP, threads, excitation_values=f, start=start,
-                           scheduler=scheduler, chunk=1 if scheduler else None)
+                           scheduler=scheduler, chunk=1 if scheduler else None, max_steps=MARCH_MAX_STEPS)
     scale = 2 * system.params.vehicle.strut_half_track if mode == "roll" else 1.0
     window = run.time >= DURATION - WINDOW
     half = run.time >= DURATION - WINDOW / 2

@@ -5,11 +5,14 @@ linearisation, Floquet stability, fall-backs and bad input.
 References: the derivative and the interpolant of a trigonometric polynomial (closed form); the time
 march of :func:`hpmodel.transmissibility.transmissibility` (``method="march"``), issue 13's 1 %; the
 eigenvalues of the linearised state matrix (a time-invariant system's Floquet exponents are its
-eigenvalues); CVODES integrating one period from the orbit's own start (periodicity).
+eigenvalues); CVODES integrating one period from the orbit's own start (periodicity) and its
+sensitivities over that period (the monodromy matrix); the matrix exponential of a rotation, a
+diagonal and a nilpotent matrix (closed forms).
 """
 import json
 import math
 
+import casadi as ca
 import numpy as np
 import pytest
 
@@ -50,6 +53,35 @@ def test_resampling_is_the_trigonometric_interpolant():
     out = periodic.resample(y(coarse)[:, None], 21)[:, 0]
     assert out == pytest.approx(y(fine), abs=1e-12)
     assert periodic.resample(out[:, None], 9)[:, 0] == pytest.approx(y(coarse), abs=1e-12)
+
+
+def test_matrix_exponential_of_a_stack_against_closed_forms():
+    # closed forms: exp([[a, b], [-b, a]] t) = e^(a t) [[cos bt, sin bt], [-sin bt, cos bt]];
+    # exp(diag(d)) = diag(e^d) (stiff: d = -300); exp(N) = I + N for N^2 = 0
+    a, b = -0.4, 25.0
+    rotation = np.array([[a, b], [-b, a]])
+    stack = np.stack([rotation * 0.01, rotation * 1.0, np.diag([-300.0, 2.0]), np.array([[0.0, 7.0], [0.0, 0.0]])])
+    out = periodic.expm(stack)
+    for t, got in zip((0.01, 1.0), out[:2]):
+        c, s_ = math.cos(b * t), math.sin(b * t)
+        assert got == pytest.approx(math.exp(a * t) * np.array([[c, s_], [-s_, c]]), rel=1e-12, abs=1e-14)
+    assert out[2] == pytest.approx(np.diag([math.exp(-300.0), math.exp(2.0)]), rel=1e-12, abs=1e-300)
+    assert out[3] == pytest.approx(np.array([[1.0, 7.0], [0.0, 1.0]]), rel=1e-14)
+
+
+def test_floquet_exponent_equals_the_monodromy_of_cvodes_sensitivities():
+    # independent: CVODES integrates one period from the orbit's start with forward sensitivities;
+    # the eigenvalues of d x(T) / d x(0) are the Floquet multipliers (finite amplitude: a nonlinear orbit)
+    s = system("IC-I")
+    (orbit,), source = orbits(s, [3.0])
+    problem, _ = simulation.problem(s, source)
+    period = 1 / 3.0
+    flow = ca.integrator("period", "cvodes", problem, 0.0, period, {"reltol": 1e-11, "abstol": 1e-13})
+    jacobian = flow.factory("monodromy", ["x0", "p"], ["jac:xf:x0"])
+    p = np.r_[0.0, s.free_values, 3.0]
+    monodromy = np.array(jacobian(orbit.states[0] / np.array(s.scale), p).full())     # one output: a DM
+    exponent = float(np.max(np.log(np.abs(np.linalg.eigvals(monodromy)))) / period)
+    assert orbit.floquet == pytest.approx(exponent, rel=0.01)
 
 
 # --- orbits against the time march ---------------------------------------------------------------
@@ -102,7 +134,7 @@ def test_vertical_orbit_is_mirror_symmetric():
     assert orbit.algebraic[:, 0] == pytest.approx(orbit.algebraic[:, 1], abs=1e-9)
 
 
-def test_resolution_doubles_the_harmonics_until_the_tail_is_small(monkeypatch):
+def test_resolution_raises_the_harmonics_until_the_tail_is_small(monkeypatch):
     (orbit,), _ = orbits(system("IC-I"), [9.0])
     assert orbit.tail <= periodic.TAIL_TOLERANCE
     monkeypatch.setattr(periodic, "TAIL_TOLERANCE", 1e-14)            # unreachable: up to the most harmonics

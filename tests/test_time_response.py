@@ -444,6 +444,17 @@ def test_a_sweep_gives_what_single_runs_give():
     assert swept.peak("thetad_s")[0] != swept.peak("thetad_s")[2]
 
 
+def test_a_sweep_reports_designs_past_their_step_budget():
+    # one internal step cannot cross the first 10 ms output interval (CVODES starts with a small step and grows
+    # it): every design says so, none is dropped
+    bump = excitation.RoadPulse("out")
+    swept = simulation.sweep(system("IC-I"), bump, 0.5, {"strut.orifice_area": [40e-6, 58e-6]}, max_steps=1)
+    assert len(swept.messages) == 2
+    assert all("too many internal steps" in m and "between t = 0 s" in m for m in swept.messages)
+    with pytest.raises(simulation.SimulationError, match="max_steps = 0 is out of range"):
+        simulation.sweep(system("IC-I"), bump, 0.5, {"strut.orifice_area": [40e-6]}, max_steps=0)
+
+
 def test_bad_sweeps():
     bump = excitation.RoadPulse("out")
     with pytest.raises(vehicle.VehicleError, match="cannot sweep vehicle.sprung_mass"):

@@ -24,7 +24,7 @@ from hpmodel import console, ride
 from hpmodel.params import Parameters
 from hpmodel.reproduce import chapter3, chapter4, design, limits, report, transmissibility
 from hpmodel.reproduce.chapter4 import READINGS, readings
-from hpmodel.reproduce.common import Check, Results
+from hpmodel.reproduce.common import Check, Results, drawing
 
 __all__ = ["READINGS", "SECTIONS", "Check", "Results", "readings", "reproduce"]
 
@@ -50,8 +50,9 @@ def reproduce(out: Path, params: Parameters | None = None, only: str | None = No
     out.mkdir(parents=True, exist_ok=True)
     wanted = tuple(SECTIONS) if only is None else (only,)
     results = Results(full=full)
-    for name in console.progress(wanted, description="reproduce"):
-        start = time.perf_counter()
-        SECTIONS[name](out, p, results)
-        results.seconds[name] = time.perf_counter() - start
+    with drawing():                         # the figures drawn beside the sections' computations
+        for name in console.progress(wanted, description="reproduce"):
+            start = time.perf_counter()
+            SECTIONS[name](out, p, results)
+            results.seconds[name] = time.perf_counter() - start
     return report.write(out, results, wanted)

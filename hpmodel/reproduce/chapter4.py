@@ -76,17 +76,24 @@ READINGS = {
 }
 
 
-def readings(p: Parameters) -> dict[str, list[Check]]:
+def readings(p: Parameters, runs: dict | None = None) -> dict[str, list[Check]]:
     """The values of section 4.3.1 (peak roll, the roll frequency read three ways) and of section 4.3.2's
-    out-of-phase bump without valves, under each of :data:`READINGS`."""
+    out-of-phase bump without valves, under each of :data:`READINGS`; ``runs`` (keyed as
+    :func:`time_responses` keys them) are chapter 4's runs under the default reading, not run again."""
     tol = thesis.TIME_REL_TOL
     out = {}
     for reading, (changes, values) in READINGS.items():
         a = dataclasses.replace(THESIS, **changes)
         q = p.replace(values)
+        known = runs if runs is not None and not changes and not values else {}
+
+        def run(n, m, kind):
+            key = (n, m, "none", kind)
+            return known[key] if key in known else chapter4.run(q, n, m, "none", kind, a)
+
         rows = []
         for n in configs.PRESETS:
-            steps = {m: chapter4.run(q, n, m, "none", "lateral", a) for m in MODELS}
+            steps = {m: run(n, m, "lateral") for m in MODELS}
             peak = thesis.SECTION_4_3_1["peak_roll_rad"][n]
             rows.append(Check(f"peak sprung roll, {n}", "section 4.3.1", peak, chapter4.measure(steps["published"],
                               "peak_roll_rad"), chapter4.measure(steps["derived"], "peak_roll_rad"), tol * peak, "rad"))
@@ -98,7 +105,7 @@ def readings(p: Parameters) -> dict[str, list[Check]]:
             for (n, valve), value in thesis.SECTION_4_3_2[quantity].items():
                 if valve:
                     continue
-                bump = {m: chapter4.measure(chapter4.run(q, n, m, "none", "out", a), quantity) for m in MODELS}
+                bump = {m: chapter4.measure(run(n, m, "out"), quantity) for m in MODELS}
                 rows.append(Check(f"{quantity.replace('_', ' ')}, {n}, out-of-phase bump", "section 4.3.2", value,
                                   bump["published"], bump["derived"], tol * value))
         out[reading] = rows
@@ -130,4 +137,4 @@ def run(out: Path, p: Parameters, results: Results) -> None:
     results.checks.update(checks)
     results.figures.extend(names)
     results.runs.update(runs)
-    results.readings.update(readings(p))
+    results.readings.update(readings(p, runs))

@@ -2,7 +2,10 @@
 beside ours), the results the sections gather, and the CSV and figure writers."""
 from __future__ import annotations
 
+import contextlib
 import csv
+import multiprocessing
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -57,31 +60,64 @@ def _write_csv(path: Path, header: list[str], rows) -> None:
 
 
 def _figure(out: Path, name: str, title: str, xlabel: str, ylabel: str, x, series: dict[str, dict], scale=1e-3):
-    """Write ``name``.csv and ``name``.png: one panel per group of series, published solid, derived dashed."""
+    """Write ``name``.csv and ``name``.png: one panel per group of series, published solid, derived dashed.
+    The PNG is drawn by :func:`_draw`, in the drawing process where :func:`drawing` opened one."""
+    header, columns, panels = [xlabel], [np.asarray(x)], {}
+    for panel, curves in series.items():
+        panels[panel] = []
+        for label, by_model in curves.items():
+            for model in ("published", "derived"):
+                y = np.full(len(x), np.nan) if by_model[model] is None else np.array(
+                    [np.nan if v is None else v for v in by_model[model]], dtype=float)   # a failed point is a gap
+                panels[panel].append((f"{label} ({model})", model, y * scale))
+                header.append(f"{panel}: {label} [{model}]")
+                columns.append(y)
+    args = (out / f"{name}.png", title, xlabel, ylabel, np.asarray(x), panels)
+    if _DRAWING:
+        _DRAWING[-1][1].append(_DRAWING[-1][0].submit(_draw, *args))
+    else:
+        _draw(*args)
+    rows = [["" if np.isnan(v) else v for v in row] for row in np.column_stack(columns).tolist()]
+    _write_csv(out / f"{name}.csv", header, rows)
+
+
+def _draw(path: Path, title: str, xlabel: str, ylabel: str, x: np.ndarray, panels: dict[str, list]) -> None:
+    """One figure of :func:`_figure`: a panel per entry of ``panels`` (its curves as (label, model, y))."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    header, columns = [xlabel], [np.asarray(x)]
-    entries = max(2 * len(curves) for curves in series.values())
-    fig, axes = plt.subplots(1, len(series), figsize=(max(7.5, 5.5 * len(series)), 4 + 0.16 * entries), squeeze=False)
-    for ax, (panel, curves) in zip(axes[0], series.items()):
-        for label, by_model in curves.items():
-            for model, style in (("published", "-"), ("derived", "--")):
-                y = np.full(len(x), np.nan) if by_model[model] is None else np.array(
-                    [np.nan if v is None else v for v in by_model[model]], dtype=float)   # a failed point is a gap
-                ax.plot(x, y * scale, style, label=f"{label} ({model})")
-                header.append(f"{panel}: {label} [{model}]")
-                columns.append(y)
+    entries = max(len(curves) for curves in panels.values())
+    fig, axes = plt.subplots(1, len(panels), figsize=(max(7.5, 5.5 * len(panels)), 4 + 0.16 * entries), squeeze=False)
+    for ax, (panel, curves) in zip(axes[0], panels.items()):
+        for label, model, y in curves:
+            ax.plot(x, y, "-" if model == "published" else "--", label=label)
         ax.set(title=panel, xlabel=xlabel, ylabel=ylabel)
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)   # below: never on the data
     fig.suptitle(title)
     fig.tight_layout()
-    fig.savefig(out / f"{name}.png", dpi=110)
+    fig.savefig(path, dpi=110)
     plt.close(fig)
-    rows = [["" if np.isnan(v) else v for v in row] for row in np.column_stack(columns).tolist()]
-    _write_csv(out / f"{name}.csv", header, rows)
+
+
+#: the open drawing processes of :func:`drawing` (innermost last): (executor, pending figures)
+_DRAWING: list = []
+
+
+@contextlib.contextmanager
+def drawing():
+    """Draw the figures of :func:`_figure` in one separate process while the block runs (the sections'
+    integrations leave the second core idle; the 29 figures of a reproduction cost about 10 s to draw),
+    every figure written when the block ends; a figure that could not be drawn raises there."""
+    with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:
+        _DRAWING.append((pool, []))
+        try:
+            yield
+        finally:
+            _, pending = _DRAWING.pop()
+        for figure in pending:
+            figure.result()
 
 
 def _both(fn) -> dict:
