@@ -152,7 +152,7 @@ def design_costs(p: Parameters, repeat: int) -> dict:
 def integrator_costs(p: Parameters, repeat: int) -> dict:
     """Issue 13: the compressible run (IC-I, out-of-phase bump, 10 s, 1 ms output) by the bare integrator:
     CVODES as ``simulation`` builds it (BDF order <= 3) with its step count; the same with the right-hand
-    side compiled (an MX oracle calling a jitted SX function, where a C compiler exists); and CasADi's
+    side compiled (``simulation._compiled``, what ``--jit`` runs, where a C compiler exists); and CasADi's
     L-stable collocation integrator (Radau IIA, fixed step: one element per output interval, degree 3 and
     5). Each against a reference at rtol 1e-11, as the largest sprung-roll difference [rad]."""
     system = vehicle.VehicleSystem(configs.get(CONFIG), p, "derived", assumptions=THESIS, compressible=True)
@@ -178,23 +178,14 @@ def integrator_costs(p: Parameters, repeat: int) -> dict:
     out = {"case": f"{CONFIG} compressible, out-of-phase bump, {DURATION:g} s, {OUTPUT_STEP * 1e3:g} ms output",
            "cvodes": {"s": seconds, "steps": int(plain.stats()["nsteps"]),
                       "max_roll_error_rad": float(np.max(np.abs(theta - reference)))}}
-    T, X, P = (ca.MX.sym(k, dae[k].sparsity()) for k in ("t", "x", "p"))
-    here = os.getcwd()
-    with tempfile.TemporaryDirectory() as tmp:   # CasADi's JIT leaves its C and object files in the cwd
-        os.chdir(tmp)
-        try:
-            start = time.perf_counter()
-            f = ca.Function("ode", [dae["t"], dae["x"], dae["p"]], [dae["ode"]],
-                            {"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O2"], "verbose": False}})
-            jitted = ca.integrator("jit", "cvodes", {"t": T, "x": X, "p": P, "ode": f(T, X, P)}, 0.0, grid, opts)
-            built = time.perf_counter() - start
-            seconds, theta = run(jitted, repeat)
-            out["cvodes_jit"] = {"s": seconds, "compile_s": built,
-                                 "max_roll_error_rad": float(np.max(np.abs(theta - reference)))}
-        except RuntimeError as err:              # no compiler: the plain integrator is what runs
-            out["cvodes_jit"] = {"error": str(err).splitlines()[-1]}
-        finally:
-            os.chdir(here)
+    start = time.perf_counter()
+    try:                                         # the compiled right-hand side of simulate(..., jit=True)
+        jitted = ca.integrator("jit", "cvodes", simulation._compiled(dae), 0.0, grid, opts)
+        built = time.perf_counter() - start
+        seconds, theta = run(jitted, repeat)
+        out["cvodes_jit"] = {"s": seconds, "compile_s": built, "max_roll_error_rad": float(np.max(np.abs(theta - reference)))}
+    except RuntimeError as err:                  # no compiler: the plain integrator is what runs
+        out["cvodes_jit"] = {"error": str(err).splitlines()[-1]}
     for degree in (3, 5):
         radau = ca.integrator("radau", "collocation", dae, 0.0, grid, {
             "number_of_finite_elements": 1, "interpolation_order": degree, "collocation_scheme": "radau",

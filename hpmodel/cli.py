@@ -572,7 +572,8 @@ def cmd_simulate(args) -> object:
         return _sweep(args, system, source)
     if args.scheduler or args.chunk or args.summaries or args.series:
         raise UsageError("--scheduler, --chunk, --summaries and --series go with --sweep")
-    result = simulation.simulate(system, source, args.duration, args.output_step)
+    result = simulation.simulate(system, source, args.duration, args.output_step, jit=args.jit)
+    _compiled(args, result.info["jit"])
     summary = result.summary()
     if result.success:
         summary["metrics"] = metrics.of_run(result.dense_time, result.dense_series, p)
@@ -604,7 +605,8 @@ def _sweep(args, system, source) -> object:
         raise UsageError(f"--sweep {args.sweep!r}: use NAME=START:STOP:N")
     values = damping.parse_velocities(grid, name)
     result = simulation.sweep(system, source, args.duration, {name: values}, max(args.output_step, 1e-3),
-                              scheduler=args.scheduler, chunk=args.chunk)
+                              scheduler=args.scheduler, chunk=args.chunk, jit=args.jit)
+    _compiled(args, result.jit)
     rows = result.summaries()
     for row in rows:
         for line in row.pop("warnings"):
@@ -616,11 +618,17 @@ def _sweep(args, system, source) -> object:
     out = rows
     if args.json:
         out = {"config": system.config.name, "model": system.model, "valve": valves.name(system.valve),
-               "excitation": source.label, "swept": name, "pressures": "absolute", "rows": rows}
+               "excitation": source.label, "swept": name, "pressures": "absolute", "jit": result.jit, "rows": rows}
     failed = [f"{name} = {r[name]:.6g}: {r['message']}" for r in rows if not r["success"]]
     if failed:
         raise Failed(out, f"{len(failed)} of {len(rows)} designs failed (the others are complete): " + failed[0])
     return out
+
+
+def _compiled(args, how: str) -> None:
+    """Say on stderr when ``--jit`` asked for a compiled right-hand side and did not get one."""
+    if args.jit and how != "compiled":
+        print(f"hpmodel simulate: warning: --jit: the right-hand side ran uncompiled ({how})", file=sys.stderr)
 
 
 def cmd_transmissibility(args) -> object:
@@ -780,6 +788,9 @@ def parser() -> argparse.ArgumentParser:
                    help="with --sweep: run the designs on Dask workers (a local cluster of processes, or a running "
                         "scheduler's address); needs hpmodel[dask]")
     t.add_argument("--chunk", type=int, help="with --scheduler: designs per task (default 100)")
+    t.add_argument("--jit", action="store_true",
+                   help="compile the right-hand side to C first (about 1 s, then each run ~20 %% faster; needs a C "
+                        "compiler, else it runs uncompiled and says so; not with --scheduler)")
     t.add_argument("--out", help="write the time series to this CSV (or .parquet, with pyarrow)")
     t.add_argument("--plot", help="write a PNG of the main responses")
     t.set_defaults(run=cmd_simulate)

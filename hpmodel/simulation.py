@@ -13,12 +13,15 @@ time series up to the last output time it reached; it never returns NaNs.
 """
 from __future__ import annotations
 
+import atexit
 import csv
 import dataclasses
 import functools
 import math
 import os
 import re
+import shutil
+import tempfile
 from pathlib import Path
 
 import casadi as ca
@@ -234,6 +237,8 @@ COMPRESSIBLE_MAX_ORDER = 3
 MAX_STEPS = 100000
 #: internal steps allowed when one failed interval is re-run to learn why it failed
 LOCATE_STEPS = 10000
+#: the C compiler of compiled right-hand sides (``jit``; None: CasADi's default, ``gcc``) and its flags
+JIT_COMPILER, JIT_FLAGS = None, ("-O2",)
 #: points per call of :func:`mapped_call`
 MAP_CHUNK = 4096
 #: designs per thread in one threaded map call of a sweep (a progress step)
@@ -292,7 +297,7 @@ def _default_max_step(excitation: Excitation, duration: float, output_step: floa
 
 
 def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, output_step: float = 1e-3,
-             rtol: float = 1e-7, atol: float = 1e-8, max_step: float | None = None) -> Result:
+             rtol: float = 1e-7, atol: float = 1e-8, max_step: float | None = None, jit: bool = False) -> Result:
     """Integrate ``system`` under ``excitation`` from its static equilibrium for ``duration`` [s].
 
     The output grid runs from 0 by ``output_step`` and ends exactly at ``duration``; the solution is
@@ -308,6 +313,10 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
     max_step : float or None
         Largest internal step [s]; None: ``STEP_FRACTION`` of the excitation's shortest feature
         (and at most one output step times 100).
+    jit : bool
+        Compile the right-hand side to C first (:func:`_compiled`; about 1 s, then each run ~20 %
+        faster: for many runs of one system). Where no compiler works the run goes uncompiled and
+        ``info["jit"]`` says why ("off", "compiled" or "not compiled: ...").
     """
     _check(duration, output_step, rtol, atol)
     if excitation.symbols:
@@ -321,7 +330,7 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
     check_size(int(duration / min(output_step, dense_spacing(max_step))) + 2, len(system.states) + len(f.output_names))
     key = (duration, output_step, dense_spacing(max_step))
     time, dense_index = _times(*key)
-    whole, solver = _integrator(system, excitation, key, rtol, atol, max_step)
+    whole, solver, compiled = _integrator(system, excitation, key, rtol, atol, max_step, jit=jit)
     scale = np.array(system.scale)
     x0, z0 = system.equilibrium / scale, np.zeros(len(system.algebraic))
     p = np.array([0.0, *system.free_values])
@@ -335,7 +344,7 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
             "excitation": excitation.label, "compressible": system.compressible,
             **dataclasses.asdict(system.assumptions),
             "max_step_s": max_step, "rtol": rtol, "atol": atol, "output_step_s": output_step,
-            "duration_s": float(time[-1]) if len(time) else 0.0, "requested_duration_s": duration}
+            "duration_s": float(time[-1]) if len(time) else 0.0, "requested_duration_s": duration, "jit": compiled}
     keep = dense_index[dense_index < len(time)]
     return Result(time, states, success, message, info,
                   rows=lambda: _rows(f.outputs, f.output_names, time, X, Z, system.free_values),
@@ -382,14 +391,15 @@ class Sweep:
     ``designs`` holds the swept values, one row per design; ``success[i]`` and ``messages[i]`` say
     how design ``i`` ended. :meth:`series` gives every output series of one design, :meth:`validity`
     its validity block, :meth:`peak` the largest magnitude of a series per design (from the dense
-    evaluation, over what each design reached).
+    evaluation, over what each design reached). ``jit``: whether the right-hand side was compiled
+    ("off", "compiled" or "not compiled: ...", :func:`sweep`).
     """
 
     #: the states whose peaks :meth:`summaries` reports, with the unit words of their field names
     PEAKS = {"theta_s": "rad", "thetad_s": "rad_per_s", "x_s": "m", "xd_s": "m_per_s", "theta_u": "rad"}
 
-    def __init__(self, time, names, designs, X, Z, outputs, limits, output, reached, messages, swept=()):
-        self.dense_time, self.names, self.designs, self.swept = time, names, designs, tuple(swept)
+    def __init__(self, time, names, designs, X, Z, outputs, limits, output, reached, messages, swept=(), jit="off"):
+        self.dense_time, self.names, self.designs, self.swept, self.jit = time, names, designs, tuple(swept), jit
         self._X, self._Z, self._outputs, self._limits = X, Z, outputs, limits
         self._output, self.reached = output, np.asarray(reached)
         self.messages = list(messages)
@@ -484,14 +494,15 @@ def write_table(path: str | Path, columns: dict) -> Path:
 def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, values: dict[str, list[float]],
           output_step: float = 0.01, threads: int = 2, rtol: float = 1e-7, atol: float = 1e-8,
           excitation_values=None, start=None, scheduler: str | None = None, chunk: int | None = None,
-          max_steps: int = MAX_STEPS) -> Sweep:
+          max_steps: int = MAX_STEPS, jit: bool = False) -> Sweep:
     """Integrate ``system`` for every design in one call of CasADi's ``map`` over ``threads``
     threads, from the nominal static equilibrium. A design sets the strut parameters of
     ``values`` (equal-length lists keyed by :data:`hpmodel.fitting.FITTABLE` names; may be empty)
     and, for an excitation with symbolic parameters, their values (``excitation_values``, one
     row per design). ``start`` gives each design's initial states (one row per design; default:
     the static equilibrium). Each design takes at most ``max_steps`` internal solver steps per output
-    interval (more is reported as a failure there).
+    interval (more is reported as a failure there). ``jit`` compiles the right-hand side first, as in
+    :func:`simulate` (in-process only; :attr:`Sweep.jit` says whether it was).
 
     Every design is judged as :func:`simulate` judges a run (the same range checks): one that fails
     says where and why in ``messages`` and never discards the others.
@@ -524,13 +535,16 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
         raise SimulationError(f"threads = {threads!r} is out of range: valid range is [1, 64]")
     if not (isinstance(max_steps, int) and max_steps >= 1):
         raise SimulationError(f"max_steps = {max_steps!r} is out of range: valid range is integers >= 1")
+    if jit and scheduler is not None:
+        raise SimulationError("jit goes with in-process sweeps: a worker would need the compiler and the "
+                              "compiled library's folder; leave out jit or the scheduler")
     swept = _swept(system, names)
     max_step = _default_max_step(excitation, duration, output_step)
     # sweeps evaluate no finer than SWEEP_SUMMARY_STEP (their default grid), peaks refined between samples
     key = (duration, output_step, SWEEP_SUMMARY_STEP if output_step > SWEEP_SUMMARY_STEP else None)
     time, output = _times(*key)
     check_size(len(time), len(swept.states), len(designs))
-    one, solver = _integrator(swept, excitation, key, rtol, atol, max_step, max_steps)
+    one, _, compiled = _integrator(swept, excitation, key, rtol, atol, max_step, max_steps, jit)
     scale = np.array(swept.scale)
     x0 = np.tile(swept.equilibrium, (len(designs), 1)) if start is None else np.asarray(start, dtype=float)
     if x0.shape != (len(designs), len(scale)) or not np.all(np.isfinite(x0)):
@@ -555,7 +569,8 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
     reached, messages = [n for n, _ in judged], [m for _, m in judged]
     X = X.transpose(0, 2, 1) * scale[None, :, None]
     return Sweep(time, swept.states, designs, X, np.asarray(Z).transpose(0, 2, 1) if np.size(Z) else None,
-                 (f.outputs, f.output_names), (swept.params, swept.assumptions), output, reached, messages, names)
+                 (f.outputs, f.output_names), (swept.params, swept.assumptions), output, reached, messages, names,
+                 compiled)
 
 
 @functools.lru_cache(maxsize=16)
@@ -585,17 +600,55 @@ def problem(system: hv.VehicleSystem, excitation: Excitation) -> tuple[dict, str
 
 
 @functools.lru_cache(maxsize=32)
-def _integrator(system, excitation, grid: tuple, rtol, atol, max_step, max_steps: int = MAX_STEPS
-                ) -> tuple[ca.Function, str]:
+def _integrator(system, excitation, grid: tuple, rtol, atol, max_step, max_steps: int = MAX_STEPS, jit: bool = False
+                ) -> tuple[ca.Function, str, str]:
     """An integrator from 0 (cached: repeated runs reuse it) over the times of
     ``_times(*grid)`` (``grid = (duration, output_step, spacing)``), or over one interval
-    (``grid = (interval,)``); at most ``max_steps`` internal steps per interval."""
+    (``grid = (interval,)``); at most ``max_steps`` internal steps per interval. With ``jit`` the
+    right-hand side is compiled first (:func:`_compiled`). Returns the integrator, its solver's name
+    and whether it was compiled ("off", "compiled" or "not compiled: why")."""
     dae, solver = problem(system, excitation)
+    compiled = "off"
+    if jit:
+        try:
+            dae, compiled = _compiled(dae), "compiled"
+        except RuntimeError as err:
+            compiled = f"not compiled: {str(err).strip().splitlines()[-1].split(': ', 1)[-1]}"
     grid = np.array(grid) if len(grid) == 1 else _times(*grid)[0][1:]
     opts = {"reltol": rtol, "abstol": atol, "max_step_size": max_step, "max_num_steps": max_steps,
             **({"max_order": COMPRESSIBLE_MAX_ORDER} if system.compressible else {}),
             "disable_internal_warnings": True, "show_eval_warnings": False}
-    return ca.integrator("vehicle", solver, dae, 0.0, grid, opts), solver
+    return ca.integrator("vehicle", solver, dae, 0.0, grid, opts), solver, compiled
+
+
+def _compiled(dae: dict) -> dict:
+    """``dae`` with its right-hand side compiled to C and loaded (CasADi's JIT through the ``shell``
+    compiler, :data:`JIT_COMPILER` with :data:`JIT_FLAGS`), behind an MX oracle that calls the compiled
+    function, so that the integrator's Jacobians come from the compiled function's derivatives (the
+    integrator's own ``jit`` options are refused by CVODES and IDAS). The C, object and library files
+    go to a private temporary folder, removed at exit (CasADi's own clean-up, at its unloading, would
+    come after that and complain; the working directory stays clean). Raises RuntimeError where the
+    compiler fails (its text captured)."""
+    names = [k for k in ("t", "x", "z", "p") if k in dae]
+    outputs = [k for k in ("ode", "alg") if k in dae]
+    options = {"flags": list(JIT_FLAGS), "verbose": False, "directory": _jit_directory(), "cleanup": False}
+    if JIT_COMPILER is not None:
+        options["compiler"] = JIT_COMPILER
+    with console.captured():
+        rhs = ca.Function("hpmodel_rhs", [dae[k] for k in names], [dae[k] for k in outputs],
+                          {"jit": True, "compiler": "shell", "jit_name": "hpmodel_rhs", "jit_cleanup": False,
+                           "jit_options": options})
+    symbols = {k: ca.MX.sym(k, dae[k].sparsity()) for k in names}
+    values = rhs.call([symbols[k] for k in names])
+    return {**symbols, **dict(zip(outputs, values))}
+
+
+@functools.lru_cache(maxsize=1)
+def _jit_directory() -> str:
+    """The private temporary folder of the compiled right-hand sides (removed at exit)."""
+    folder = tempfile.mkdtemp(prefix="hpmodel_jit_")
+    atexit.register(shutil.rmtree, folder, ignore_errors=True)
+    return folder + os.sep
 
 
 def _call(integrator: ca.Function, x0, z0, p) -> tuple[np.ndarray, np.ndarray, str | None]:
@@ -641,7 +694,7 @@ def _locate_failure(system, excitation, time, x, z, k, p, rtol, atol, max_step, 
     _, solver = problem(system, excitation)
     flags = set(re.findall(r"(?:CV|IDA)_[A-Z_]+", error or ""))
     if len(flags) != 1:
-        step, _ = _integrator(system, excitation, (time[k + 1] - time[k],), rtol, atol, max_step, LOCATE_STEPS)
+        step, _, _ = _integrator(system, excitation, (time[k + 1] - time[k],), rtol, atol, max_step, LOCATE_STEPS)
         _, _, again = _call(step, x, z, np.array([time[k], *p[1:]]))
         error = again or error or ""
     return f"{solver.upper()} failed between t = {time[k]:.6g} s and {time[k + 1]:.6g} s: {_reason(error)}"

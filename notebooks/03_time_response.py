@@ -134,6 +134,17 @@ ax.legend()
 plt.show()
 
 # %% [markdown]
+# Many runs of one system can compile its right-hand side to C first (`jit=True`, `--jit`): about a
+# second, then each run of the compressible model about 20 % faster. Without a C compiler the run goes
+# uncompiled and `info["jit"]` says so.
+
+# %%
+compressible = vehicle.VehicleSystem(configs.get("IC-I"), p.replace({"fluid.bulk_modulus": 7e8}), compressible=True)
+fast = simulation.simulate(compressible, bump, 3.0, jit=True)
+slow = simulation.simulate(compressible, bump, 3.0)
+fast.info["jit"], float(np.max(np.abs(fast["theta_s"] - slow["theta_s"])))
+
+# %% [markdown]
 # ## A design sweep: peak roll against the orifice area (one CasADi `map` call, two threads)
 
 # %%

@@ -2,10 +2,13 @@
 
 Reference values name their source: Table 3.1 (vehicle) and Table 3.3 (strut rates) enter
 independent closed forms (two-mass bounce and roll oscillators); everything else is an
-invariant (mirror symmetry, energy) or a limit (linearisation, valve with G = 1).
+invariant (mirror symmetry, energy) or a limit (linearisation, valve with G = 1); the compiled
+right-hand side is held against the same run uncompiled.
 """
 import json
 import math
+import os
+import shutil
 
 import casadi as ca
 import numpy as np
@@ -453,6 +456,42 @@ def test_a_sweep_reports_designs_past_their_step_budget():
     assert all("too many internal steps" in m and "between t = 0 s" in m for m in swept.messages)
     with pytest.raises(simulation.SimulationError, match="max_steps = 0 is out of range"):
         simulation.sweep(system("IC-I"), bump, 0.5, {"strut.orifice_area": [40e-6]}, max_steps=0)
+
+
+@pytest.mark.skipif(shutil.which("gcc") is None, reason="no C compiler (CasADi's default, gcc)")
+def test_a_compiled_right_hand_side_gives_the_uncompiled_run(tmp_path, monkeypatch, capsys):
+    # reference: the same compressible run uncompiled (same integrator and tolerances); nothing left in
+    # the working directory
+    monkeypatch.chdir(tmp_path)
+    s = vehicle.VehicleSystem(configs.get("IC-I"), P, "derived", compressible=True)
+    bump = excitation.RoadPulse("out")
+    plain, compiled = (simulation.simulate(s, bump, 1.5, 1e-3, jit=j) for j in (False, True))
+    assert (plain.info["jit"], compiled.info["jit"]) == ("off", "compiled") and compiled.success
+    # within twice the integrator's relative tolerance (1e-7) of the peak roll: the compiled code rounds
+    # differently (-O2), so CVODES takes other steps
+    assert np.max(np.abs(compiled["theta_s"] - plain["theta_s"])) < 2e-7 * np.max(np.abs(plain["theta_s"]))
+    swept = simulation.sweep(system("IC-I"), bump, 0.5, {"strut.orifice_area": [40e-6, 58e-6]}, jit=True)
+    assert swept.jit == "compiled" and all(swept.success)
+    assert os.listdir(tmp_path) == []
+    assert cli.main(["simulate", "--config", "IC-I", "--excitation", "bump-out-of-phase", "--duration", "0.5",
+                     "--jit", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["jit"] == "compiled"
+
+
+def test_without_a_compiler_the_run_goes_uncompiled_and_says_so(monkeypatch, capsys):
+    monkeypatch.setattr(simulation, "JIT_COMPILER", "no-such-compiler")
+    simulation._integrator.cache_clear()
+    bump = excitation.RoadPulse("out")
+    r = simulation.simulate(system("IC-I"), bump, 0.5, 1e-3, jit=True)
+    assert r.success and r.info["jit"].startswith("not compiled: Compilation failed") and "no-such-compiler" in r.info["jit"]
+    plain = simulation.simulate(system("IC-I"), bump, 0.5, 1e-3)
+    assert np.array_equal(r["theta_s"], plain["theta_s"])
+    assert cli.main(["simulate", "--config", "IC-I", "--excitation", "bump-out-of-phase", "--duration", "0.5",
+                     "--jit"]) == 0
+    assert "warning: --jit: the right-hand side ran uncompiled (not compiled: Compilation failed" in capsys.readouterr().err
+    with pytest.raises(simulation.SimulationError, match="jit goes with in-process sweeps"):
+        simulation.sweep(system("IC-I"), bump, 0.5, {"strut.orifice_area": [40e-6]}, jit=True, scheduler="local:2")
+    simulation._integrator.cache_clear()
 
 
 def test_bad_sweeps():
