@@ -250,8 +250,9 @@ def transmissibility_costs(p: Parameters, repeat: int) -> dict:
 
 
 def simulation_costs(p: Parameters, args) -> dict:
-    """Issue 4's cases: incompressible and compressible runs and a sweep, each against the baseline, and the
-    linear frequency response."""
+    """Issue 4's cases: incompressible and compressible runs (the compressible one also with its
+    right-hand side compiled, ``jit=True``) and a sweep, each against the baseline, and the linear
+    frequency response."""
     source = excitation.RoadPulse("out")
     max_step = simulation.STEP_FRACTION * source.shortest_feature
     report = {}
@@ -262,13 +263,22 @@ def simulation_costs(p: Parameters, args) -> dict:
         ours, result = median_time(lambda: simulation.simulate(system, source, DURATION, OUTPUT_STEP), args.repeat)
         f = baseline(p, compressible)
         scale = np.array(system.scale)
+        # the baseline timed as many times as ours (issue 13)
         theirs, base = median_time(lambda: run_baseline(f, source, scale, system.equilibrium, method, max_step,
-                                                        OUTPUT_STEP), 1)
+                                                        OUTPUT_STEP), args.repeat)
         report[label] = {
             "hpmodel_cvodes_s": ours, f"baseline_lambdify_{method.lower()}_s": theirs, "speedup": theirs / ours,
-            "target_speedup": target, "baseline_status": base.message,
+            "target_speedup": target, "baseline_status": base.message, "repeats": args.repeat,
             "max_roll_difference_rad": float(np.max(np.abs(base.y[1] * scale[1] - result["theta_s"]))),
         }
+        if compressible:                          # the same with the compiled right-hand side (--jit)
+            start = time.perf_counter()
+            first = simulation.simulate(system, source, DURATION, OUTPUT_STEP, jit=True)
+            report[label].update(jit=first.info["jit"], jit_first_run_with_compile_s=time.perf_counter() - start)
+            if first.info["jit"] == "compiled":
+                jitted, _ = median_time(lambda: simulation.simulate(system, source, DURATION, OUTPUT_STEP, jit=True),
+                                        args.repeat)
+                report[label].update(hpmodel_cvodes_jit_s=jitted, speedup_jit=theirs / jitted)
     system = vehicle.VehicleSystem(configs.get(CONFIG), p, "derived", assumptions=THESIS)
     areas = np.linspace(0.5, 2.0, args.designs) * configs.get(CONFIG).orifice_area
     sweep = lambda: simulation.sweep(system, source, DURATION, {"strut.orifice_area": areas}, SWEEP_STEP)  # noqa: E731
