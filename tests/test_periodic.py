@@ -144,6 +144,17 @@ def test_resolution_raises_the_harmonics_until_the_tail_is_small(monkeypatch):
     assert not row["settled"] and row["harmonics"] == periodic.MAX_HARMONICS
 
 
+def test_curves_on_a_process_per_core_equal_the_curves_in_process():
+    # hpmodel reproduce solves section 4.5's curves on one process per core, one thread each
+    from hpmodel.reproduce import transmissibility as section
+    keys = [("UC", "derived", "none", "roll"), ("IC-I", "published", "damping", "vertical")]
+    spread = section._curves(P, keys)
+    for key in keys:
+        here = section._transmissibility(P, *key)
+        for body in ("sprung", "unsprung"):
+            assert [r[body] for r in spread[key]] == pytest.approx([r[body] for r in here], rel=1e-12)
+
+
 # --- where no orbit is the answer ------------------------------------------------------------------
 
 def test_unstable_orbit_is_not_a_steady_state():

@@ -1,6 +1,9 @@
 """Section 4.5: Figs 4.10-4.15 and the peak frequencies of Tables 4.1-4.4 (periodic steady states)."""
 from __future__ import annotations
 
+import multiprocessing
+import os
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from hpmodel import chapter4, configs, simulation, thesis, transmissibility as tr, vehicle
@@ -15,14 +18,27 @@ TRANSMISSIBILITY_FIGURES = {"fig_4_10": ("vertical", "none"), "fig_4_11": ("vert
                             "fig_4_14": ("roll", "damping"), "fig_4_15": ("roll", "interconnection")}
 
 
-def _transmissibility(p: Parameters, name: str, model: str, valve: str, mode: str) -> list[dict] | None:
+def _transmissibility(p: Parameters, name: str, model: str, valve: str, mode: str, threads: int = 2
+                      ) -> list[dict] | None:
     """One transmissibility curve (a frequency that fails is a gap in it), or None where the model
     cannot even be linearised."""
     system = vehicle.VehicleSystem(configs.get(name), p, model, chapter4.VALVES[valve], THESIS)
     try:
-        return tr.transmissibility(system, tr.FREQUENCIES, mode)
+        return tr.transmissibility(system, tr.FREQUENCIES, mode, threads=threads)
     except (simulation.SimulationError, RuntimeError):
         return None
+
+
+def _curves(p: Parameters, keys: list[tuple]) -> dict[tuple, list[dict] | None]:
+    """The curves of ``keys`` (name, model, valve, mode) on one process per core, one thread each: the
+    periodic solver keeps about one core busy (its Python between the threaded solves), and the curves
+    are independent (rows of plain numbers travel back)."""
+    workers = min(len(keys), os.cpu_count() or 1)
+    if workers < 2:
+        return {k: _transmissibility(p, *k) for k in keys}
+    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        futures = {k: pool.submit(_transmissibility, p, *k, threads=1) for k in keys}
+        return {k: f.result() for k, f in futures.items()}
 
 
 def transmissibility_checks(out: Path, p: Parameters) -> tuple[list[Check], list[str]]:
@@ -30,7 +46,7 @@ def transmissibility_checks(out: Path, p: Parameters) -> tuple[list[Check], list
     vertical = ("UC", "IC-I", "IC-IIa")            # Tables 4.1-4.2: UC = UC-RB, IC-I = IC-II columns
     wanted = {(n, v, mode) for mode, names in (("vertical", vertical), ("roll", tuple(configs.PRESETS)))
               for n in names for v in chapter4.VALVES if v != "interconnection" or configs.get(n).interconnected}
-    curves = {(n, m, v, mode): _transmissibility(p, n, m, v, mode) for n, v, mode in sorted(wanted) for m in MODELS}
+    curves = _curves(p, [(n, m, v, mode) for n, v, mode in sorted(wanted) for m in MODELS])
 
     def peak(key, body):
         rows = curves[key]
