@@ -789,7 +789,7 @@ def parser() -> argparse.ArgumentParser:
                         "scheduler's address); needs hpmodel[dask]")
     t.add_argument("--chunk", type=int, help="with --scheduler: designs per task (default 100)")
     t.add_argument("--jit", action="store_true",
-                   help="compile the right-hand side to C first (about 1 s, then each run ~20 %% faster; needs a C "
+                   help="compile the right-hand side to C first (about 1 s, then each compressible run ~16 %% faster; needs a C "
                         "compiler, else it runs uncompiled and says so; not with --scheduler)")
     t.add_argument("--out", help="write the time series to this CSV (or .parquet, with pyarrow)")
     t.add_argument("--plot", help="write a PNG of the main responses")

@@ -18,6 +18,7 @@ import io
 import os
 import sys
 import tempfile
+import threading
 
 from tqdm import tqdm
 
@@ -39,6 +40,11 @@ def set_quiet(flag: bool) -> None:
     _STATE["quiet"] = bool(flag)
 
 
+#: one capture at a time: file descriptors 1 and 2 and ``sys.stdout`` are the process', so two threads
+#: capturing at once would restore each other's sinks (and lose the terminal); their blocks take turns
+_CAPTURE = threading.RLock()
+
+
 class Captured:
     """Text the solvers wrote while :func:`captured` was active (``text`` after the block)."""
 
@@ -50,33 +56,35 @@ def captured():
     """Capture what C/C++ code writes to file descriptors 1 and 2 inside the block.
 
     Yields a :class:`Captured` whose ``text`` holds it afterwards (also when the block raises).
-    Python's own streams are flushed first so that nothing printed before is swallowed.
+    Python's own streams are flushed first so that nothing printed before is swallowed. Blocks in
+    different threads take turns (:data:`_CAPTURE`).
     """
     out = Captured()
-    sys.stdout.flush()
-    sys.stderr.flush()
-    try:
-        fds = [(fd, os.dup(fd)) for fd in (1, 2)]
-    except OSError:                      # no such descriptors (embedded interpreters): nothing to capture
-        yield out
-        return
-    with tempfile.TemporaryFile(mode="w+b") as sink, io.StringIO() as python:
-        for fd, _ in fds:
-            os.dup2(sink.fileno(), fd)
+    with _CAPTURE:
+        sys.stdout.flush()
+        sys.stderr.flush()
         try:
-            with contextlib.redirect_stdout(python), contextlib.redirect_stderr(python):
-                yield out
-        finally:
-            sys.stdout.flush()
-            sys.stderr.flush()
-            for fd, saved in fds:
-                os.dup2(saved, fd)
-                os.close(saved)
-            sink.seek(0)
-            out.text = python.getvalue() + sink.read().decode(errors="replace")
-            if _STATE["verbose"] and out.text:
-                sys.stderr.write(out.text)
+            fds = [(fd, os.dup(fd)) for fd in (1, 2)]
+        except OSError:                  # no such descriptors (embedded interpreters): nothing to capture
+            yield out
+            return
+        with tempfile.TemporaryFile(mode="w+b") as sink, io.StringIO() as python:
+            for fd, _ in fds:
+                os.dup2(sink.fileno(), fd)
+            try:
+                with contextlib.redirect_stdout(python), contextlib.redirect_stderr(python):
+                    yield out
+            finally:
+                sys.stdout.flush()
                 sys.stderr.flush()
+                for fd, saved in fds:
+                    os.dup2(saved, fd)
+                    os.close(saved)
+                sink.seek(0)
+                out.text = python.getvalue() + sink.read().decode(errors="replace")
+                if _STATE["verbose"] and out.text:
+                    sys.stderr.write(out.text)
+                    sys.stderr.flush()
 
 
 def solve(function, *args):

@@ -233,7 +233,7 @@ def _check(duration: float, output_step: float, rtol: float, atol: float):
 #: of a reference at rtol 1e-10 (IC-I, out-of-phase bump, 10 s; tests/test_time_response.py)
 COMPRESSIBLE_MAX_ORDER = 3
 #: internal solver steps allowed per output interval (CVODES' and IDAS' max_num_steps): the published
-#: IC-I with damping valves needs more than 40,000 in one 5 ms interval of the lateral step
+#: IC-I with damping valves needs 50,000-70,000 in one 5 ms interval of the lateral step
 MAX_STEPS = 100000
 #: internal steps allowed when one failed interval is re-run to learn why it failed
 LOCATE_STEPS = 10000
@@ -314,8 +314,8 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
         Largest internal step [s]; None: ``STEP_FRACTION`` of the excitation's shortest feature
         (and at most one output step times 100).
     jit : bool
-        Compile the right-hand side to C first (:func:`_compiled`; about 1 s, then each run ~20 %
-        faster: for many runs of one system). Where no compiler works the run goes uncompiled and
+        Compile the right-hand side to C first (:func:`_compiled`; about 1 s, then each compressible
+        integration about 16 % faster: for many runs of one system). Where no compiler works the run goes uncompiled and
         ``info["jit"]`` says why ("off", "compiled" or "not compiled: ...").
     """
     _check(duration, output_step, rtol, atol)

@@ -135,7 +135,7 @@ plt.show()
 
 # %% [markdown]
 # Many runs of one system can compile its right-hand side to C first (`jit=True`, `--jit`): about a
-# second, then each run of the compressible model about 20 % faster. Without a C compiler the run goes
+# second, then each integration of the compressible model about 16 % faster. Without a C compiler the run goes
 # uncompiled and `info["jit"]` says so.
 
 # %%

@@ -433,6 +433,20 @@ def test_cli_simulate_compressible(capsys):
     assert json.loads(capsys.readouterr().out)["compressible"] is True
 
 
+def test_runs_from_two_threads_give_the_serial_results_and_keep_the_terminal(capfd):
+    # the solvers' text capture redirects the process' file descriptors: two threads take turns, so
+    # neither restores the other's sink (before, the terminal's output was lost after such runs)
+    from concurrent.futures import ThreadPoolExecutor
+    step = excitation.LateralStep()
+    systems = [system(n) for n in ("UC", "IC-I", "IC-IIa")]
+    serial = [simulation.simulate(s, step, 2.0, 0.01)["theta_s"] for s in systems]
+    with ThreadPoolExecutor(2) as pool:
+        threaded = list(pool.map(lambda s: simulation.simulate(s, step, 2.0, 0.01)["theta_s"], systems * 2))
+    assert all(np.array_equal(a, b) for a, b in zip(serial * 2, threaded))
+    print("the terminal is still there")
+    assert "the terminal is still there" in capfd.readouterr().out
+
+
 # --- sweeps ----------------------------------------------------------------------------------
 
 def test_a_sweep_gives_what_single_runs_give():
