@@ -307,7 +307,8 @@ def simulation_costs(p: Parameters, args) -> dict:
 
 def cluster_costs(p: Parameters, designs: int) -> dict:
     """Issue 13: ``designs`` orifice areas of the 10 s bump (10 ms output) in-process (CasADi ``map``, two
-    threads) and on a two-process ``LocalCluster`` in chunks of 10, 100 and 1000 designs."""
+    threads) and on a two-process ``LocalCluster`` in chunks of 10, 100 and 1000 designs, and with only the
+    summary rows travelling back (``sweep_summaries``, chunks of 100)."""
     system = vehicle.VehicleSystem(configs.get(CONFIG), p, "derived", assumptions=THESIS)
     source = excitation.RoadPulse("out")
     areas = np.linspace(0.5, 2.0, designs) * configs.get(CONFIG).orifice_area
@@ -323,6 +324,12 @@ def cluster_costs(p: Parameters, designs: int) -> dict:
         out[f"local_cluster_2_processes_chunk_{chunk}_designs_per_s"] = designs / (time.perf_counter() - start)
         out[f"chunk_{chunk}_max_peak_roll_difference_rad"] = float(np.max(np.abs(there.peak("theta_s")
                                                                                  - here.peak("theta_s"))))
+    start = time.perf_counter()                 # only the summary rows travel (swept whole on the workers)
+    rows = simulation.sweep_summaries(system, source, DURATION, {"strut.orifice_area": areas}, SWEEP_STEP,
+                                      scheduler="local:2", chunk=100)
+    out["summaries_only_chunk_100_designs_per_s"] = designs / (time.perf_counter() - start)
+    out["summaries_only_max_peak_roll_difference_rad"] = float(np.max(np.abs(
+        np.array([r["peak_magnitude_theta_s_rad"] for r in rows]) - here.peak("theta_s"))))
     return out
 
 

@@ -604,21 +604,29 @@ def _sweep(args, system, source) -> object:
     if not sep:
         raise UsageError(f"--sweep {args.sweep!r}: use NAME=START:STOP:N")
     values = damping.parse_velocities(grid, name)
-    result = simulation.sweep(system, source, args.duration, {name: values}, max(args.output_step, 1e-3),
-                              scheduler=args.scheduler, chunk=args.chunk, jit=args.jit)
-    _compiled(args, result.jit)
-    rows = result.summaries()
+    if args.jit and args.scheduler:
+        raise UsageError("--jit goes with in-process sweeps: a worker would need the compiler and the compiled "
+                         "library's folder; leave out --jit or --scheduler")
+    step, jit = max(args.output_step, 1e-3), "off"
+    if args.scheduler and not args.series:          # only the summary rows travel back from the workers
+        rows = simulation.sweep_summaries(system, source, args.duration, {name: values}, step,
+                                          scheduler=args.scheduler, chunk=args.chunk)
+    else:
+        result = simulation.sweep(system, source, args.duration, {name: values}, step, scheduler=args.scheduler,
+                                  chunk=args.chunk, jit=args.jit)
+        _compiled(args, result.jit)
+        rows, jit = result.summaries(), result.jit
     for row in rows:
         for line in row.pop("warnings"):
             print(f"hpmodel simulate: warning: design {name} = {row[name]:.6g}: {line}", file=sys.stderr)
     if args.summaries:
-        _tabled(args, args.summaries, lambda: result.write_summaries(args.summaries, rows))
+        _tabled(args, args.summaries, lambda: simulation.write_summaries(args.summaries, rows))
     if args.series:
         _tabled(args, args.series, lambda: result.write_series(args.series))
     out = rows
     if args.json:
         out = {"config": system.config.name, "model": system.model, "valve": valves.name(system.valve),
-               "excitation": source.label, "swept": name, "pressures": "absolute", "jit": result.jit, "rows": rows}
+               "excitation": source.label, "swept": name, "pressures": "absolute", "jit": jit, "rows": rows}
     failed = [f"{name} = {r[name]:.6g}: {r['message']}" for r in rows if not r["success"]]
     if failed:
         raise Failed(out, f"{len(failed)} of {len(rows)} designs failed (the others are complete): " + failed[0])

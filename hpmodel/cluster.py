@@ -24,6 +24,7 @@ import functools
 import hashlib
 import logging
 import os
+import pickle
 
 import casadi as ca
 import numpy as np
@@ -36,6 +37,8 @@ CHUNK = 100
 WORKER_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 #: deserialised integrators kept by a worker process, by the hash of their serialisation
 _FUNCTIONS: dict[str, ca.Function] = {}
+#: systems and excitations kept by a worker process for summary chunks, by the hash of their pickle
+_SYSTEMS: dict[str, tuple] = {}
 
 
 class SchedulerError(ValueError):
@@ -152,3 +155,48 @@ def map_tasks(function, tasks: list[tuple], scheduler: str, description: str) ->
         except Exception as err:        # noqa: BLE001 - a task's failure, whatever it is, is its own
             results[i] = ClusterError(f"the task's worker failed: {type(err).__name__}: {err}")
     return results
+
+
+def _summarise_chunk(pickled: bytes, key: str, version: str, duration: float, values: dict, output_step: float,
+                     rtol: float, atol: float, excitation_values) -> list[dict]:
+    """On a worker: one chunk's designs swept whole (:func:`hpmodel.simulation.sweep`: integration, judging,
+    summaries) with the system and excitation unpickled once per worker and kept (so are their built
+    integrators); only the summary rows return."""
+    from hpmodel import simulation
+
+    if version != ca.__version__:
+        raise ClusterError(f"casadi {version} on the client but {ca.__version__} on this worker: install the "
+                           "same casadi on both (hpmodel pins casadi==3.8.*)")
+    if key not in _SYSTEMS:
+        _SYSTEMS[key] = pickle.loads(pickled)
+    system, excitation = _SYSTEMS[key]
+    return simulation.sweep(system, excitation, duration, values, output_step, 1, rtol, atol,
+                            excitation_values=excitation_values).summaries()
+
+
+def map_summaries(system, excitation, duration: float, values: dict, output_step: float, rtol: float, atol: float,
+                  excitation_values, scheduler: str, chunk: int = CHUNK) -> list[dict]:
+    """The summary rows of :func:`hpmodel.simulation.sweep_summaries`, each chunk of ``chunk`` designs swept
+    on a worker of ``scheduler`` (one Dask task). Rows in design order; a chunk that still fails after
+    Dask's retries gives its designs rows that say why, never missing."""
+    from hpmodel import simulation
+
+    if not (isinstance(chunk, int) and chunk >= 1):
+        raise SchedulerError(f"chunk = {chunk!r} is out of range: valid range is [1, inf) designs")
+    columns = {k: np.asarray(v, dtype=float).ravel() for k, v in values.items()}
+    inputs = None if excitation_values is None else np.asarray(excitation_values, dtype=float).reshape(
+        -1, len(excitation.symbols))
+    count = len(next(iter(columns.values()))) if columns else len(inputs)
+    pickled = pickle.dumps((system, excitation))
+    key = hashlib.sha256(pickled).hexdigest()
+    parts = [slice(i, min(i + chunk, count)) for i in range(0, count, chunk)]
+    tasks = [(pickled, key, ca.__version__, duration, {k: v[s] for k, v in columns.items()}, output_step, rtol, atol,
+              None if inputs is None else inputs[s]) for s in parts]
+    rows = []
+    for part, result in zip(parts, map_tasks(_summarise_chunk, tasks, scheduler, f"{count} designs")):
+        if isinstance(result, ClusterError):
+            rows += [simulation.summary_row({k: v[i] for k, v in columns.items()}, str(result))
+                     for i in range(part.start, part.stop)]
+        else:
+            rows += result
+    return rows

@@ -438,25 +438,12 @@ class Sweep:
         :attr:`PEAKS`, and from its validity block the lowest absolute chamber pressure, the time spent
         cavitating and with a tyre off the road, the number of physical limits reached and their warnings."""
         peaks = {k: self.peak(k) for k in self.PEAKS}
-        rows = []
-        for d in range(len(self.designs)):
-            block = self.validity(d)
-            low = min(block["min_pressure_pa"].values(), key=lambda m: m["pa"])["pa"] if block["min_pressure_pa"] \
-                else None
-            rows.append({**{k: float(v) for k, v in zip(self.swept, self.designs[d])}, "success": bool(self.success[d]),
-                         "message": self.messages[d],
-                         **{f"peak_magnitude_{k}_{u}": float(peaks[k][d]) for k, u in self.PEAKS.items()},
-                         "min_pressure_pa": low, "cavitation_s": block["cavitation_s"],
-                         "tyre_lift_off_s": block["tyre_lift_off_s"], "limits_reached": len(block["warnings"]),
-                         "warnings": block["warnings"]})
-        return rows
+        return [summary_row(dict(zip(self.swept, self.designs[d])), self.messages[d],
+                            {k: peaks[k][d] for k in self.PEAKS}, self.validity(d)) for d in range(len(self.designs))]
 
     def write_summaries(self, path: str | Path, rows: list[dict] | None = None) -> Path:
-        """:meth:`summaries` (or ``rows``) as a table, one row per design: Parquet for a ``.parquet`` path
-        (needs pyarrow: ``hpmodel[parquet]``), CSV otherwise; atomically."""
-        rows = self.summaries() if rows is None else rows
-        columns = {k: [("; ".join(r[k]) if k == "warnings" else r[k]) for r in rows] for k in rows[0]} if rows else {}
-        return write_table(path, columns)
+        """:meth:`summaries` (or ``rows``) as a table (:func:`write_summaries`)."""
+        return write_summaries(path, self.summaries() if rows is None else rows)
 
     def write_series(self, path: str | Path) -> Path:
         """Every design's states on the output grid as one long table (``design``, the swept values, ``t``,
@@ -489,6 +476,43 @@ def write_table(path: str | Path, columns: dict) -> Path:
         w.writerows(zip(*[np.asarray(v, dtype=object).tolist() if not isinstance(v, list) else v
                           for v in columns.values()]))
     return atomic_write(path, write)
+
+
+def summary_row(values: dict, message: str, peaks: dict | None = None, block: dict | None = None) -> dict:
+    """One design's row of :meth:`Sweep.summaries`: its swept ``values``, ``success`` (``message`` is
+    "completed"), the peak magnitudes of :attr:`Sweep.PEAKS` (``peaks``) and, from its validity
+    ``block``, the lowest absolute chamber pressure, the time spent cavitating and with a tyre off the
+    road, the number of physical limits reached and their warnings; None where a design has none (a
+    chunk that never ran)."""
+    block = block or {"min_pressure_pa": {}, "cavitation_s": None, "tyre_lift_off_s": None, "warnings": []}
+    pressures = block["min_pressure_pa"]
+    return {**{k: float(v) for k, v in values.items()}, "success": message == "completed", "message": message,
+            **{f"peak_magnitude_{k}_{u}": None if peaks is None else float(peaks[k]) for k, u in Sweep.PEAKS.items()},
+            "min_pressure_pa": min(pressures.values(), key=lambda m: m["pa"])["pa"] if pressures else None,
+            "cavitation_s": block["cavitation_s"], "tyre_lift_off_s": block["tyre_lift_off_s"],
+            "limits_reached": len(block["warnings"]), "warnings": block["warnings"]}
+
+
+def write_summaries(path: str | Path, rows: list[dict]) -> Path:
+    """Summary rows (:func:`summary_row`) as a table, one row per design: Parquet for a ``.parquet`` path
+    (needs pyarrow: ``hpmodel[parquet]``), CSV otherwise; atomically."""
+    columns = {k: [("; ".join(r[k]) if k == "warnings" else r[k]) for r in rows] for k in rows[0]} if rows else {}
+    return write_table(path, columns)
+
+
+def sweep_summaries(system: hv.VehicleSystem, excitation: Excitation, duration: float, values: dict[str, list[float]],
+                    output_step: float = 0.01, threads: int = 2, rtol: float = 1e-7, atol: float = 1e-8,
+                    excitation_values=None, scheduler: str | None = None, chunk: int | None = None) -> list[dict]:
+    """:meth:`Sweep.summaries` of :func:`sweep`, one row per design in design order; with ``scheduler``
+    each chunk of ``chunk`` designs is swept whole on a Dask worker (integration, judging and summaries:
+    :func:`hpmodel.cluster.map_summaries`) and only its rows travel back, not the designs' histories
+    (64 kB a design at 10 ms output). A chunk whose worker fails leaves its designs' rows with the reason."""
+    if scheduler is None:
+        return sweep(system, excitation, duration, values, output_step, threads, rtol, atol,
+                     excitation_values=excitation_values).summaries()
+    from hpmodel import cluster
+    return cluster.map_summaries(system, excitation, duration, values, output_step, rtol, atol, excitation_values,
+                                 scheduler, cluster.CHUNK if chunk is None else chunk)
 
 
 def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, values: dict[str, list[float]],

@@ -159,7 +159,8 @@ plt.show()
 # %% [markdown]
 # The same sweep on Dask workers (`hpmodel.cluster`): a local cluster of two worker processes, the
 # designs in chunks of 10, each chunk one thread-mapped CasADi call on a worker; the results come back in
-# design order and equal the in-process ones (on a cluster, pass the scheduler's address instead).
+# design order and equal the in-process ones (on a cluster, pass the scheduler's address instead). With
+# `sweep_summaries` only one row per design comes back.
 
 # %%
 from hpmodel import cluster
@@ -167,6 +168,11 @@ from hpmodel import cluster
 on_workers = simulation.sweep(vehicle.VehicleSystem(configs.get("IC-I"), p), EXCITATIONS["out"], 5.0,
                               {"strut.orifice_area": areas}, scheduler="local:2", chunk=10)
 print("largest difference in peak roll [rad]:", float(np.max(np.abs(on_workers.peak("theta_s") - swept.peak("theta_s")))))
+# for big sweeps only the summaries travel: each chunk swept whole (judged, summarised) on a worker
+rows = simulation.sweep_summaries(vehicle.VehicleSystem(configs.get("IC-I"), p), EXCITATIONS["out"], 5.0,
+                                  {"strut.orifice_area": areas}, scheduler="local:2", chunk=10)
+print("rows:", len(rows), "largest difference in peak roll [rad]:",
+      max(abs(r["peak_magnitude_theta_s_rad"] - q) for r, q in zip(rows, swept.peak("theta_s"))))
 dask_client = cluster.client("local:2")            # the one the sweep started (kept per process)
 local = dask_client.cluster
 dask_client.close()

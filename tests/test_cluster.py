@@ -1,6 +1,7 @@
 """Sweeps on Dask workers (issue 13): a real two-process LocalCluster gives the in-process results in
-design order; a worker killed mid-sweep is retried; a chunk that cannot run leaves its designs failed
-with the reason; bad schedulers are refused. Reference: the in-process sweep (the same integrator)."""
+design order, whole histories or only the summary rows (swept on the workers); a worker killed mid-sweep
+is retried; a chunk that cannot run leaves its designs failed with the reason; bad schedulers are
+refused. Reference: the in-process sweep (the same integrator)."""
 import os
 import threading
 
@@ -62,11 +63,45 @@ def test_a_worker_killed_mid_sweep_is_retried(workers):
 
 
 def test_a_chunk_that_cannot_run_leaves_its_designs_failed(workers, monkeypatch):
-    # a worker with another casadi refuses the chunk: every design says why, none is missing
+    # a worker with another casadi refuses the chunk: every design says why, none is missing (the client's
+    # own model is loaded first: its generated code's stamp check reads the same casadi version)
+    sweep(2)
     monkeypatch.setattr(cluster.ca, "__version__", "0.0.0")
     result = sweep(6, scheduler=SCHEDULER, chunk=3)
     assert len(result.messages) == 6 and not result.success.any()
     assert all("casadi 0.0.0 on the client" in m for m in result.messages)
+
+
+def test_summaries_swept_on_the_workers_equal_the_in_process_summaries(workers, tmp_path, capsys):
+    # each chunk swept whole on a worker (integration, judging, summaries): only the rows travel
+    areas = np.linspace(0.5, 2.0, 23) * configs.get("IC-I").orifice_area
+    values = {"strut.orifice_area": areas}
+    here = simulation.sweep(SYSTEM, BUMP, 10.0, values, 0.01).summaries()
+    there = simulation.sweep_summaries(SYSTEM, BUMP, 10.0, values, 0.01, scheduler=SCHEDULER, chunk=5)
+    assert [r["strut.orifice_area"] for r in there] == [r["strut.orifice_area"] for r in here]
+    assert [r["message"] for r in there] == [r["message"] for r in here]
+    for a, b in zip(here, there):
+        assert b["peak_magnitude_theta_s_rad"] == pytest.approx(a["peak_magnitude_theta_s_rad"], rel=1e-9)
+        assert b["min_pressure_pa"] == pytest.approx(a["min_pressure_pa"], rel=1e-9)
+    table = tmp_path / "designs.csv"
+    assert cli.main(["simulate", "--config", "IC-I", "--excitation", "bump-out-of-phase", "--duration", "1",
+                     "--sweep", "strut.orifice_area=5e-5:1e-4:4", "--scheduler", SCHEDULER, "--summaries", str(table),
+                     "--json"]) == 0
+    out = capsys.readouterr().out
+    assert '"swept": "strut.orifice_area"' in out and len(table.read_text().splitlines()) == 5
+    assert cli.main(["simulate", "--config", "IC-I", "--excitation", "bump-out-of-phase", "--duration", "1",
+                     "--sweep", "strut.orifice_area=5e-5:1e-4:2", "--scheduler", SCHEDULER, "--jit"]) == 2
+    assert "--jit goes with in-process sweeps" in capsys.readouterr().err
+
+
+def test_a_summary_chunk_that_cannot_run_leaves_its_designs_rows_with_the_reason(workers, monkeypatch):
+    sweep(2)                                                # the client's own model loaded first
+    monkeypatch.setattr(cluster.ca, "__version__", "0.0.0")
+    areas = np.linspace(0.5, 2.0, 5) * configs.get("IC-I").orifice_area
+    rows = simulation.sweep_summaries(SYSTEM, BUMP, 1.0, {"strut.orifice_area": areas}, scheduler=SCHEDULER, chunk=2)
+    assert [r["strut.orifice_area"] for r in rows] == pytest.approx(list(areas))
+    assert not any(r["success"] for r in rows) and all("casadi 0.0.0 on the client" in r["message"] for r in rows)
+    assert all(r["peak_magnitude_theta_s_rad"] is None for r in rows)
 
 
 def test_fronts_on_workers_equal_the_in_process_fronts(workers):
