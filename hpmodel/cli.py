@@ -308,13 +308,15 @@ def cmd_fit(args) -> object:
 
 
 def cmd_identify(args) -> object:
+    if args.scheduler and args.table != "3.6":
+        raise UsageError("--scheduler goes with --table 3.6 (its two fits, one task each); tables 3.5 and 4 are "
+                         "one optimisation each")
     if args.table == "4":
         return _identify_chapter4(args)
     if args.estimate or args.roll_axis != "cg" or args.time_domain:
         raise UsageError("--estimate, --roll-axis and --time-domain go with --table 4")
     if args.table == "3.6":
-        results = {c: identification.identify_interconnection_valve(c, _parameters(args))
-                   for c in ("IC-I", "IC-IIa")}
+        results = identification.identify_interconnection_valves(_parameters(args), scheduler=args.scheduler)
         failed = [f"{c}: {r.message}" for c, r in results.items() if not r.success]
         if args.json:
             out = {c: r.as_dict() for c, r in results.items()}
@@ -327,7 +329,8 @@ def cmd_identify(args) -> object:
                 for r in results.values() for c in r.extra["cells"]] + [
             {"config": name, "velocity_m_per_s": "", "thesis": ", ".join(
                 f"{k} = {x:.4g} +- {r.standard_errors[k] or float('nan'):.2g}" for k, x in r.estimates.items()),
-             "published": f"residual norm {r.residual_norm:.3f}, {r.message}"} for name, r in results.items()]
+             "published": r.message if r.residual_norm is None else f"residual norm {r.residual_norm:.3f}, {r.message}"}
+            for name, r in results.items()]
     result = identification.identify_pipe_length(_parameters(args))
     if args.json:
         if not result.success:
@@ -763,6 +766,8 @@ def parser() -> argparse.ArgumentParser:
                    f"{', '.join(identification.CHAPTER_4_READINGS)} (default "
                    f"{', '.join(identification.CHAPTER_4_DEFAULT)})")
     i.add_argument("--roll-axis", choices=vehicle.ROLL_AXES, default="cg", help="with --table 4: the roll axis")
+    i.add_argument("--scheduler", metavar="local[:WORKERS]|ADDRESS",
+                   help="with --table 3.6: each configuration's fit on a Dask worker (needs hpmodel[dask])")
     i.set_defaults(run=cmd_identify)
 
     t = sub.add_parser("simulate", parents=[common, valve, limits], help="time response of the roll-plane vehicle (chapter 4)")

@@ -78,6 +78,25 @@ TABLE_3_6 = {
     ("IC-IIa", 0.5): (2.89, 0.0, -1.89), ("IC-IIa", 0.6): (3.57, 0.0, -2.57),
 }
 
+#: the configurations of Table 3.6, in its order
+TABLE_3_6_CONFIGS = tuple(dict.fromkeys(config for config, _ in TABLE_3_6))
+
+
+def identify_interconnection_valves(params: Parameters | None = None, names=TABLE_3_6_CONFIGS,
+                                    scheduler: str | None = None) -> dict[str, fitting.FitResult]:
+    """:func:`identify_interconnection_valve` for each configuration of ``names`` (Table 3.6's), each fit
+    one Dask task with ``scheduler`` (:func:`hpmodel.cluster.map_tasks`; results equal the in-process
+    ones); a fit whose worker fails keeps its entry, unsuccessful, with the reason and no estimates."""
+    p = params or Parameters()
+    if scheduler is None:
+        return {name: identify_interconnection_valve(name, p) for name in names}
+    from hpmodel import cluster
+    fits = cluster.map_tasks(identify_interconnection_valve, [(name, p) for name in names], scheduler,
+                             "identifications")
+    return {name: fitting.FitResult([], {}, {}, [], None, 0, None, [], False, str(fit), extra={"cells": []})
+            if isinstance(fit, cluster.ClusterError) else fit for name, fit in zip(names, fits)}
+
+
 def identify_interconnection_valve(config_name: str, params: Parameters | None = None,
                                    valve: valves.InterconnectionValve | None = None,
                                    names=("minimum_diameter", "closed_velocity"),

@@ -154,11 +154,11 @@ for ax in axes:
 # the vertical damping, where the published model (FDL sign of eq 2.24) lowers it.
 #
 # Table 3.6, identified: the cosine law cannot close fast enough for the 0.1-0.3 m/s rows while
-# still closing up to 0.6 m/s; the fit lands on one side.
+# still closing up to 0.6 m/s; the fit lands on one side. (`scheduler="local:2"` would run each
+# configuration's fit on a Dask worker, as `hpmodel identify --table 3.6 --scheduler local:2` does.)
 
 # %%
-for name in ("IC-I", "IC-IIa"):
-    fit = identification.identify_interconnection_valve(name, p)
+for name, fit in identification.identify_interconnection_valves(p).items():
     print(name, {k: f"{x:.4g} +- {fit.standard_errors[k]:.2g}" for k, x in fit.estimates.items()},
           f"residual norm {fit.residual_norm:.3f}")
     for cell in fit.extra["cells"]:

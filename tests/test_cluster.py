@@ -1,6 +1,6 @@
 """Sweeps on Dask workers (issue 13): a real two-process LocalCluster gives the in-process results in
-design order, whole histories or only the summary rows (swept on the workers); a worker killed mid-sweep
-is retried; a chunk that cannot run leaves its designs failed with the reason; bad schedulers are
+design order, whole histories or only the summary rows (swept on the workers), and Table 3.6's fits;
+a worker killed mid-sweep is retried; a chunk that cannot run leaves its designs failed with the reason; bad schedulers are
 refused. Reference: the in-process sweep (the same integrator)."""
 import os
 import threading
@@ -117,6 +117,19 @@ def test_fronts_on_workers_equal_the_in_process_fronts(workers):
         assert b["peak_roll_rad"] == pytest.approx(a["peak_roll_rad"], rel=1e-9)
     failed = cluster.map_tasks(divmod, [(7, 2), (1, 0)], SCHEDULER, "test")
     assert failed[0] == (3, 1) and isinstance(failed[1], cluster.ClusterError) and "ZeroDivisionError" in str(failed[1])
+
+
+def test_table_3_6_fits_on_workers_equal_the_in_process_fits(workers, capsys):
+    # one Dask task per configuration (cluster.map_tasks); a fit whose worker fails keeps its entry
+    from hpmodel import identification
+    here = identification.identify_interconnection_valves(P)
+    there = identification.identify_interconnection_valves(P, names=("IC-I", "IC-IIa", "IC-III"), scheduler=SCHEDULER)
+    for name in ("IC-I", "IC-IIa"):
+        assert there[name].success and there[name].estimates == pytest.approx(here[name].estimates, rel=1e-9)
+    lost = there["IC-III"]
+    assert not lost.success and lost.estimates == {} and "the task's worker failed" in lost.message
+    assert cli.main(["identify", "--table", "3.5", "--scheduler", SCHEDULER]) == 2
+    assert "--scheduler goes with --table 3.6" in capsys.readouterr().err
 
 
 def test_bad_schedulers_are_refused(capsys):
