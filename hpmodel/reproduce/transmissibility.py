@@ -29,11 +29,16 @@ def _transmissibility(p: Parameters, name: str, model: str, valve: str, mode: st
         return None
 
 
+#: most processes for the curves: each holds its own CasADi functions, and beyond 8 the slowest curve
+#: (3-4 s, the published IC-IIa with normally-open valves) bounds the section anyway
+CURVE_PROCESSES = 8
+
+
 def _curves(p: Parameters, keys: list[tuple]) -> dict[tuple, list[dict] | None]:
-    """The curves of ``keys`` (name, model, valve, mode) on one process per core, one thread each: the
-    periodic solver keeps about one core busy (its Python between the threaded solves), and the curves
-    are independent (rows of plain numbers travel back)."""
-    workers = min(len(keys), os.cpu_count() or 1)
+    """The curves of ``keys`` (name, model, valve, mode) on one process per core (at most
+    :data:`CURVE_PROCESSES`), one thread each: the periodic solver keeps about one core busy (its Python
+    between the threaded solves), and the curves are independent (rows of plain numbers travel back)."""
+    workers = min(len(keys), os.cpu_count() or 1, CURVE_PROCESSES)
     if workers < 2:
         return {k: _transmissibility(p, *k) for k in keys}
     with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
