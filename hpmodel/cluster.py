@@ -90,18 +90,26 @@ def client(scheduler: str):
         raise ClusterError(f"scheduler {scheduler!r} cannot be reached: {err}") from None
 
 
+def _same_casadi(version: str) -> None:
+    """On a worker: refuse a chunk from a client with another casadi (their functions and results differ)."""
+    if version != ca.__version__:
+        raise ClusterError(f"casadi {version} on the client but {ca.__version__} on this worker: install the "
+                           "same casadi on both (hpmodel pins casadi==3.8.*)")
+
+
+def _check_chunk(chunk) -> None:
+    if not (isinstance(chunk, int) and chunk >= 1):
+        raise SchedulerError(f"chunk = {chunk!r} is out of range: valid range is [1, inf) designs")
+
+
 def _run_chunk(serialized: str, key: str, version: str, x0, z0, p, threads: int):
     """On a worker: the chunk's designs through the integrator (deserialised once per worker)."""
     from hpmodel import simulation
 
-    if version != ca.__version__:
-        raise ClusterError(f"casadi {version} on the client but {ca.__version__} on this worker: install the "
-                           "same casadi on both (hpmodel pins casadi==3.8.*)")
+    _same_casadi(version)
     if key not in _FUNCTIONS:
         _FUNCTIONS[key] = ca.Function.deserialize(serialized)
-    one = _FUNCTIONS[key]
-    mapped = one.map(len(x0), "thread", threads) if len(x0) > 1 else one
-    return simulation._call(mapped, x0, z0, p)
+    return simulation._call(simulation._mapped(_FUNCTIONS[key], len(x0), threads), x0, z0, p)
 
 
 def map_designs(integrator: ca.Function, x0: np.ndarray, z0: np.ndarray, p: np.ndarray, scheduler: str,
@@ -109,8 +117,7 @@ def map_designs(integrator: ca.Function, x0: np.ndarray, z0: np.ndarray, p: np.n
     """``simulation._call`` of ``integrator`` for every design (rows of ``x0``, ``z0``, ``p``), in chunks of
     ``chunk`` designs on the workers of ``scheduler``. Returns ``X``, ``Z`` (design order) and each
     design's solver text (None where it succeeded) or the reason its chunk failed."""
-    if not (isinstance(chunk, int) and chunk >= 1):
-        raise SchedulerError(f"chunk = {chunk!r} is out of range: valid range is [1, inf) designs")
+    _check_chunk(chunk)
     dask_client = client(scheduler)
     serialized = integrator.serialize()
     key = hashlib.sha256(serialized.encode()).hexdigest()
@@ -164,9 +171,7 @@ def _summarise_chunk(pickled: bytes, key: str, version: str, duration: float, va
     integrators); only the summary rows return."""
     from hpmodel import simulation
 
-    if version != ca.__version__:
-        raise ClusterError(f"casadi {version} on the client but {ca.__version__} on this worker: install the "
-                           "same casadi on both (hpmodel pins casadi==3.8.*)")
+    _same_casadi(version)
     if key not in _SYSTEMS:
         _SYSTEMS[key] = pickle.loads(pickled)
     system, excitation = _SYSTEMS[key]
@@ -181,8 +186,7 @@ def map_summaries(system, excitation, duration: float, values: dict, output_step
     Dask's retries gives its designs rows that say why, never missing."""
     from hpmodel import simulation
 
-    if not (isinstance(chunk, int) and chunk >= 1):
-        raise SchedulerError(f"chunk = {chunk!r} is out of range: valid range is [1, inf) designs")
+    _check_chunk(chunk)
     columns = {k: np.asarray(v, dtype=float).ravel() for k, v in values.items()}
     inputs = None if excitation_values is None else np.asarray(excitation_values, dtype=float).reshape(
         -1, len(excitation.symbols))

@@ -55,6 +55,9 @@ ROAD_LIMITS = {
 OBJECTIVES = {"weighted_rms": "Wk-weighted RMS sprung vertical acceleration [m/s^2]",
               "working_space": "3 RMS strokes over the stop clearance, RMS of both sides [-]",
               "tyre_load": "RMS dynamic tyre load over the static load, RMS of both sides [-]"}
+#: the outputs of a problem's road run (:attr:`Problem.road`), in order: the weighted RMS and the
+#: working space and tyre load ratios (left, right)
+ROAD_OUTPUTS = ("weighted_rms", "working_space", "tyre_load")
 #: time step [s] of the road run's pressure constraint (simulate's dense spacing, so that the re-simulated
 #: minimum is the constrained one)
 PRESSURE_GRID = 0.005
@@ -189,7 +192,7 @@ class Problem:
         (symbolic or numeric)."""
         if name == "weighted_rms":
             return road[0]
-        return ca.sqrt(ca.sumsqr(road[{"working_space": 1, "tyre_load": 2}[name]]) / 2)
+        return ca.sqrt(ca.sumsqr(road[ROAD_OUTPUTS.index(name)]) / 2)
 
     def goal(self, name: str) -> ca.Function:
         """``P ->`` the road metric ``name`` of :data:`OBJECTIVES`."""
@@ -220,7 +223,7 @@ class Problem:
         clearance = min(self.params.strut.bump_clearance, self.params.strut.rebound_clearance)
         load = vehicle.static_tyre_load(self.params)
         return ca.Function("road", [P], [ca.sqrt(q[0]), 3 * ca.sqrt(q[1:3]) / clearance, ca.sqrt(q[3:5]) / load],
-                           ["P"], ["weighted_rms", "working_space", "tyre_load"])
+                           ["P"], list(ROAD_OUTPUTS))
 
     def _rows(self, road, problem):
         """The ride system's output rows by name, as expressions of the integrator problem's symbols."""
@@ -276,7 +279,7 @@ class Problem:
         road = self.road(P)
         for name, value in limits.items():               # as value / limit against 1: scaled alike
             expr = ca.vec(self.pressures(P) if name == "min_pressure"
-                          else road[{"working_space": 1, "tyre_load": 2}[name]]) / value
+                          else road[ROAD_OUTPUTS.index(name)]) / value
             g.append(expr)
             lo.append(np.full(expr.numel(), 1.0 if ROAD_LIMITS[name][1] == "min" else -np.inf))
             hi.append(np.full(expr.numel(), 1.0 if ROAD_LIMITS[name][1] == "max" else np.inf))
@@ -288,8 +291,8 @@ class Problem:
         """At design ``x``, from one road run: the weighted RMS, the ``objective`` (as ``"objective"``) and
         the road limits ``limits`` (the larger side of each ratio, the lowest pressure: a second run)."""
         road = self.road(x)
-        values = {"working_space": lambda: float(np.max(road[1].full())),
-                  "tyre_load": lambda: float(np.max(road[2].full())),
+        values = {"working_space": lambda: float(np.max(road[ROAD_OUTPUTS.index("working_space")].full())),
+                  "tyre_load": lambda: float(np.max(road[ROAD_OUTPUTS.index("tyre_load")].full())),
                   "min_pressure": lambda: float(np.min(self.pressures(x).full()))}
         return {"weighted_rms": float(road[0]), "objective": float(self._goal_of(objective, road)),
                 **{name: values[name]() for name in limits}}

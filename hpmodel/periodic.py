@@ -234,20 +234,21 @@ class _Collocation:
 
     def factor(self, blocks: np.ndarray) -> tuple:
         """The Newton matrix of one frequency from its Jacobian blocks (N, n, n), factorised: the valve
-        drops eliminated point by point (:meth:`solve`), the state matrix
-        ``K - blockdiag(B_xx - B_xz B_zz^-1 B_zx)`` by LU."""
+        drops eliminated point by point (:func:`_eliminated`), the state matrix
+        ``K - blockdiag(B_xx - B_xz B_zz^-1 B_zx)`` by LU. Returns what :meth:`solve` needs."""
+        reduced, coupling = _eliminated(blocks, self.nx)
         matrix = self.K.copy()
-        matrix[self.rows, self.cols] -= _reduced(blocks, self.nx)
+        matrix[self.rows, self.cols] -= reduced
         lu = lu_factor(matrix, check_finite=False)
         if not np.all(np.isfinite(lu[0])) or np.min(np.abs(np.diagonal(lu[0]))) == 0:
             raise np.linalg.LinAlgError("singular Newton matrix")
-        return lu, blocks
+        return lu, blocks, coupling
 
     def solve(self, factor: tuple, residual: np.ndarray) -> np.ndarray:
         """The step ``dy`` of one frequency with ``M dy = -R`` for its residual (N, n) and a factorised
-        Newton matrix ``M`` (:meth:`factor`): ``dz = B_zz^-1 (R_z - B_zx dx)`` and
-        ``(K - blockdiag(B_xx - B_xz B_zz^-1 B_zx)) dx = -R_x + B_xz B_zz^-1 R_z``."""
-        lu, blocks = factor
+        Newton matrix ``M`` (:meth:`factor`): ``(K - blockdiag(B_xx - B_xz B_zz^-1 B_zx)) dx = -R_x +
+        B_xz B_zz^-1 R_z`` and ``dz = B_zz^-1 R_z - (B_zz^-1 B_zx) dx``."""
+        lu, blocks, coupling = factor
         x = slice(0, self.nx)
         rhs = -residual[:, x]
         if self.nz:
@@ -257,17 +258,18 @@ class _Collocation:
         dx = lu_solve(lu, rhs.ravel(), check_finite=False).reshape(self.points, self.nx)
         if not self.nz:
             return dx
-        dz = np.linalg.solve(blocks[:, z, z], residual[:, z, None] - blocks[:, z, x] @ dx[..., None])[..., 0]
-        return np.concatenate([dx, dz], axis=1)
+        return np.concatenate([dx, drops - (coupling @ dx[..., None])[..., 0]], axis=1)
 
 
-def _reduced(blocks: np.ndarray, nx: int) -> np.ndarray:
-    """The state blocks with the algebraic variables eliminated: ``J_xx - J_xz J_zz^-1 J_zx`` (a Schur
-    complement of each block, over any leading axes)."""
+def _eliminated(blocks: np.ndarray, nx: int) -> tuple[np.ndarray, np.ndarray | None]:
+    """The state blocks with the algebraic variables eliminated, ``J_xx - J_xz J_zz^-1 J_zx`` (a Schur
+    complement of each block, over any leading axes), and the coupling ``J_zz^-1 J_zx`` (None without
+    algebraic variables)."""
     if blocks.shape[-1] == nx:
-        return blocks
+        return blocks, None
     x, z = slice(0, nx), slice(nx, None)
-    return blocks[..., x, x] - blocks[..., x, z] @ np.linalg.solve(blocks[..., z, z], blocks[..., z, x])
+    coupling = np.linalg.solve(blocks[..., z, z], blocks[..., z, x])
+    return blocks[..., x, x] - blocks[..., x, z] @ coupling, coupling
 
 
 @functools.lru_cache(maxsize=8)
@@ -368,7 +370,7 @@ def _newton(c: _Collocation, frequencies: np.ndarray, y: np.ndarray):
 def _floquet(c: _Collocation, frequencies: np.ndarray, y: np.ndarray) -> np.ndarray:
     """Largest Floquet exponent [1/s] of each orbit: ``ln|rho| / T`` of the eigenvalues ``rho`` of the
     monodromy matrix of the variational equation ``p' = A(t) p`` along the orbit, with the valve
-    drops eliminated pointwise (``A = J_xx - J_xz J_zz^-1 J_zx``, :func:`_reduced`).
+    drops eliminated pointwise (``A = J_xx - J_xz J_zz^-1 J_zx``, :func:`_eliminated`).
 
     The monodromy matrix is the product ``prod_k exp(h A(t_k))`` over ``M`` =
     :data:`MONODROMY_STEPS` steps ``h = T / M`` centred on ``t_k = k h`` (the exponential midpoint
@@ -379,7 +381,7 @@ def _floquet(c: _Collocation, frequencies: np.ndarray, y: np.ndarray) -> np.ndar
     (Moore, *Floquet theory as a computational tool*, SIAM J. Numer. Anal. 42, 2005)."""
     M = MONODROMY_STEPS
     _, nonzeros = c.call(c.rate_jacobian, frequencies, resample(y, M))
-    A = _reduced(c.blocks(nonzeros), c.nx)                       # (F, M, n_x, n_x) [1/s]
+    A, _ = _eliminated(c.blocks(nonzeros), c.nx)                 # (F, M, n_x, n_x) [1/s]
     propagators = expm(A / (M * frequencies)[:, None, None, None])
     monodromy = propagators[:, 0]
     for k in range(1, M):

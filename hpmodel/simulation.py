@@ -315,8 +315,8 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
         (and at most one output step times 100).
     jit : bool
         Compile the right-hand side to C first (:func:`_compiled`; about 1 s, then each compressible
-        integration about 16 % faster: for many runs of one system). Where no compiler works the run goes uncompiled and
-        ``info["jit"]`` says why ("off", "compiled" or "not compiled: ...").
+        integration about 16 % faster: for many runs of one system). Where no compiler works the run
+        goes uncompiled and ``info["jit"]`` says why ("off", "compiled" or "not compiled: ...").
     """
     _check(duration, output_step, rtol, atol)
     if excitation.symbols:
@@ -584,7 +584,7 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
         size, parts = CHUNK_PER_THREAD * threads, []
         for start_at in console.progress(range(0, len(designs), size), description=f"{len(designs)} designs"):
             part = slice(start_at, start_at + size)
-            parts.append(_call(_threaded(one, len(x0[part]), threads), x0[part], z0[part], p[part]))
+            parts.append(_call(_mapped(one, len(x0[part]), threads), x0[part], z0[part], p[part]))
         X, Z = (np.concatenate([part[i] for part in parts]) for i in (0, 1))
         errors = [part[2] for part in parts for _ in range(len(part[0]))]     # each design's chunk text
     f = swept.functions(excitation)
@@ -601,11 +601,6 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
 def _swept(system: hv.VehicleSystem, names: tuple) -> hv.VehicleSystem:
     """``system`` with ``names`` free (one instance per request, so its built functions are reused)."""
     return dataclasses.replace(system, free=names)
-
-
-@functools.lru_cache(maxsize=16)
-def _threaded(integrator: ca.Function, designs: int, threads: int) -> ca.Function:
-    return integrator.map(designs, "thread", threads)
 
 
 @functools.lru_cache(maxsize=32)
@@ -756,6 +751,8 @@ def mapped_call(function: ca.Function, args: tuple, threads: int = 1) -> list[np
 
 @functools.lru_cache(maxsize=128)
 def _mapped(function: ca.Function, n: int, threads: int = 1) -> ca.Function:
+    """``function`` mapped over ``n`` points (a sweep's designs, a grid's times) on ``threads`` threads,
+    built once per size."""
     return function.map(n, "thread", threads) if threads > 1 else function.map(n)
 
 

@@ -52,11 +52,11 @@ DURATION, WINDOW, STEP = 10.0, 4.0, 0.004
 #: (IDAS with damping valves at 15 Hz); a diverging run (the published IC-IIa) failed in its first
 #: output step after 0.14 s per frequency at the default 100,000 (:data:`hpmodel.simulation.MAX_STEPS`)
 MARCH_MAX_STEPS = 5000
-#: the frequencies of section 4.5's figures [Hz]: 0.1 Hz apart up to 2 Hz, where the body modes
-#: lie (the roll resonances below the figures' 1 Hz start), 0.5 Hz apart above
 #: lower end [Hz] of the band in which :func:`peak_frequency` looks for the unsprung resonance: above
 #: the body modes of the bus (0.6-1.5 Hz) and below its unsprung modes (3-13 Hz, Tables 4.2, 4.4)
 UNSPRUNG_RESONANCE_HZ = 2.0
+#: the frequencies of section 4.5's figures [Hz]: 0.1 Hz apart up to 2 Hz, where the body modes
+#: lie (the roll resonances below the figures' 1 Hz start), 0.5 Hz apart above
 FREQUENCIES = np.concatenate([np.arange(0.5, 1.95, 0.1), np.arange(2.0, 15.01, 0.5)])
 
 

@@ -12,8 +12,9 @@ Figs 4.10-4.15 and Tables 4.1-4.4 (transmissibility).
 
 One module per chapter or study (:mod:`~hpmodel.reproduce.chapter3`, :mod:`~hpmodel.reproduce.chapter4`,
 :mod:`~hpmodel.reproduce.transmissibility`, :mod:`~hpmodel.reproduce.limits`, the ride comparison of
-:mod:`hpmodel.ride` and the ride-roll design of :mod:`~hpmodel.reproduce.design`), each adding its checks and figures to one :class:`~hpmodel.reproduce.common.Results`;
-:mod:`~hpmodel.reproduce.report` writes the report. Sections run alone (``hpmodel reproduce --only``).
+:mod:`hpmodel.ride` and the ride-roll design of :mod:`~hpmodel.reproduce.design`), each adding its
+checks and figures to one :class:`~hpmodel.reproduce.common.Results`; :mod:`~hpmodel.reproduce.report`
+writes the report. Sections run alone (``hpmodel reproduce --only``).
 """
 from __future__ import annotations
 

@@ -105,12 +105,18 @@ def _draw(path: Path, title: str, xlabel: str, ylabel: str, x: np.ndarray, panel
 _DRAWING: list = []
 
 
+def processes(workers: int) -> ProcessPoolExecutor:
+    """A pool of ``workers`` spawned processes (not forked: a fork of a process whose CasADi threads
+    hold a lock inherits the lock and may hang), each importing hpmodel afresh."""
+    return ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"))
+
+
 @contextlib.contextmanager
 def drawing():
     """Draw the figures of :func:`_figure` in one separate process while the block runs (the sections'
     integrations leave the second core idle; the 29 figures of a reproduction cost about 10 s to draw),
     every figure written when the block ends; a figure that could not be drawn raises there."""
-    with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:
+    with processes(1) as pool:
         _DRAWING.append((pool, []))
         try:
             yield

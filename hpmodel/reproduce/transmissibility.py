@@ -1,15 +1,13 @@
 """Section 4.5: Figs 4.10-4.15 and the peak frequencies of Tables 4.1-4.4 (periodic steady states)."""
 from __future__ import annotations
 
-import multiprocessing
 import os
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from hpmodel import chapter4, configs, simulation, thesis, transmissibility as tr, vehicle
 from hpmodel.model import MODELS
 from hpmodel.params import Parameters
-from hpmodel.reproduce.common import THESIS, Check, Results, _figure
+from hpmodel.reproduce.common import THESIS, Check, Results, _figure, processes
 
 
 #: Figs 4.10-4.15: (mode, valves) of each figure
@@ -41,7 +39,7 @@ def _curves(p: Parameters, keys: list[tuple]) -> dict[tuple, list[dict] | None]:
     workers = min(len(keys), os.cpu_count() or 1, CURVE_PROCESSES)
     if workers < 2:
         return {k: _transmissibility(p, *k) for k in keys}
-    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+    with processes(workers) as pool:
         futures = {k: pool.submit(_transmissibility, p, *k, threads=1) for k in keys}
         return {k: f.result() for k, f in futures.items()}
 
