@@ -1,9 +1,9 @@
 """Incompressible strut pair whose chambers cannot fall below the oil's minimum pressure.
 
-Beyond the thesis (its oil has no pressure floor). The same layouts and laws as
-:mod:`derive.struts`, with the chamber pressures as unknowns instead of the kinematic flows.
-Chambers 1 and 3 of each strut may cavitate; chamber 2 sits on the massless floating piston
-at the gas pressure ``P_4`` of the strut's position (continuity with no cavity yet, so these are
+Beyond the thesis (its oil has no pressure floor). The same circuits and laws as
+:mod:`derive.network`, with the chamber pressures as unknowns instead of the kinematic flows.
+Every node without gas may cavitate (chambers 1 and 3 of each strut, junctions); a node on a gas (a
+strut's chamber 2, an accumulator) sits on its massless piston at the gas pressure of the motion (continuity with no cavity yet, so these are
 the quasi-static characteristics at the instant a cavity opens). Each chamber ``c`` has one unknown
 ``w_c`` (:func:`derive.laws.chamber_state`): it is either full, at ``P_c = p_v + max(w_c, 0)``,
 or cavitating at ``P_c = p_v`` with a vapour/air cavity growing at ``s_c = k_c max(-w_c, 0)``.
@@ -30,25 +30,35 @@ from functools import cache
 
 import sympy as sp
 
-from derive import laws, struts
-from derive.symbols import A_1, A_3, P_40, PRESSURE, declare, eps_c, k_c, p_v
+from derive import laws, network
+from derive.symbols import PRESSURE, declare, eps_c, k_c, p_v
+from hpmodel import circuit as hc
 
-#: chambers that may cavitate, in the order of the unknowns ``w``
-CHAMBERS = (("1", "l"), ("1", "r"), ("3", "l"), ("3", "r"))
-UNKNOWNS = tuple(declare(f"w_{c}{s}", PRESSURE, "Pa", f"chamber {c}{s}: pressure above p_v, or cavity growth / k_c",
-                         real=True) for c, s in CHAMBERS)
+
+def chambers(circuit: hc.Circuit) -> tuple[hc.Node, ...]:
+    """The nodes that may cavitate, in the order of the unknowns ``w``: chamber by chamber across the corners
+    (``1l, 1r, 3l, 3r``), then the junctions."""
+    out = [n for c in ("1", "3") for s in circuit.ordered_struts for n in circuit.nodes
+           if n.strut == s.name and n.chamber == c]
+    return tuple(out + [n for n in circuit.nodes if n.kind == "junction"])
+
+
+def unknowns(circuit: hc.Circuit) -> tuple[sp.Symbol, ...]:
+    """The chamber unknowns ``w_<label>`` of :func:`chambers`."""
+    return tuple(declare(f"w_{n.label}", PRESSURE, "Pa", f"node {n.label}: pressure above p_v, or cavity growth / k_c",
+                         real=True) for n in chambers(circuit))
 
 
 @dataclass(frozen=True)
-class CavitatingPair:
-    """Symbolic residuals and outputs of one layout (per single strut)."""
+class CavitatingCircuit:
+    """Symbolic residuals and outputs of one circuit (per single strut)."""
 
-    flows: tuple[sp.Symbol, ...]            # restriction flow unknowns, in layout order
-    continuity: dict[tuple[str, str], sp.Expr]  # chamber -> residual [m^3/s]
-    law: dict[str, sp.Expr]                 # restriction -> P_up - P_down - dp_r(Q_r) [Pa]
-    drops: dict[str, sp.Expr]               # restriction -> P_up - P_down [Pa]
-    pressures: dict[tuple[str, str], sp.Expr]
-    cavity_rate: dict[tuple[str, str], sp.Expr]
+    flows: tuple[sp.Symbol, ...]            # branch flow unknowns, in circuit order
+    continuity: dict[str, sp.Expr]          # node label -> residual [m^3/s]
+    law: dict[str, sp.Expr]                 # branch -> P_up - P_down - dp_b(Q_b) [Pa]
+    drops: dict[str, sp.Expr]               # branch -> P_up - P_down [Pa]
+    pressures: dict[str, sp.Expr]           # node and gas label -> pressure [Pa]
+    cavity_rate: dict[str, sp.Expr]         # node label -> [m^3/s]
     force: dict[str, sp.Expr]
     spring: dict[str, sp.Expr]
     components: dict[tuple[str, str], sp.Expr]
@@ -58,28 +68,40 @@ class CavitatingPair:
 
 
 @cache
-def derive(layout: str) -> CavitatingPair:
-    """Residuals and outputs of the cavitating strut pair of ``layout`` (module docstring)."""
-    explicit = struts.derive(layout)
-    restrictions = explicit.restrictions
-    q = {r.name: declare(f"Q_{r.name}", (0, 3, -1), "m^3/s", f"flow through {r.name}, upstream to downstream",
-                         real=True) for r in restrictions}
+def derive(circuit: hc.Circuit) -> CavitatingCircuit:
+    """Residuals and outputs of the cavitating circuit ``circuit`` (module docstring)."""
+    explicit = network.derive(circuit)
+    elems = explicit.elements
+    q = {e.name: declare(f"Q_{e.name}", (0, 3, -1), "m^3/s", f"flow through {e.name}, upstream to downstream",
+                         real=True) for e in elems}
     pressures, cavity = {}, {}
-    for (c, s), w in zip(CHAMBERS, UNKNOWNS):
-        pressures[(c, s)], cavity[(c, s)] = laws.chamber_state(w, p_v, eps_c, k_c)
-    for s in struts.SIDES:
-        pressures[("2", s)] = pressures[("4", s)] = explicit.gas_pressure[s]
-    rate = {"1": lambda s: -A_1 * struts.VELOCITY[s], "3": lambda s: A_3 * struts.VELOCITY[s]}
+    for node, w in zip(chambers(circuit), unknowns(circuit)):
+        pressures[node.label], cavity[node.label] = laws.chamber_state(w, p_v, eps_c, k_c)
+    on_gas = {n.label: network.gas_label(circuit, n.gas) for n in circuit.nodes if n.gas}
+    for label, gas in on_gas.items():
+        pressures[label] = pressures[gas] = explicit.gas_pressure[gas]
+    strut_syms = {s.name: network.strut_symbols(circuit, s) for s in circuit.struts}
 
-    def net_inflow(chamber):
-        return (sum((q[r.name] for r in restrictions if r.downstream == chamber), sp.S.Zero)
-                - sum((q[r.name] for r in restrictions if r.upstream == chamber), sp.S.Zero))
+    def rate(node):
+        a = strut_syms[node.strut]
+        v = network.velocity(circuit.strut_by_name(node.strut).suffix)
+        return -a["main_piston_area"] * v if node.chamber == "1" else a["annular_area"] * v if node.chamber == "3" else 0
 
-    continuity = {(c, s): net_inflow((c, s)) - rate[c](s) + cavity[(c, s)] for c, s in CHAMBERS}
-    drops = {r.name: pressures[r.upstream] - pressures[r.downstream] for r in restrictions}
-    law = {r.name: drops[r.name] - r.pressure_drop(q[r.name]) for r in restrictions}
-    components, force = struts.split_force(restrictions, explicit.drop_coefficients, explicit.spring, drops)
-    return CavitatingPair(
+    def net_inflow(node_name):
+        return (sum((q[e.name] for e in elems if e.downstream.name == node_name), sp.S.Zero)
+                - sum((q[e.name] for e in elems if e.upstream.name == node_name), sp.S.Zero))
+
+    continuity = {n.label: net_inflow(n.name) - (rate(n) if n.kind == "chamber" else 0) + cavity[n.label]
+                  for n in chambers(circuit)}
+    drops = {e.name: pressures[e.upstream.label] - pressures[e.downstream.label] for e in elems}
+    law = {e.name: (q[e.name] - e.flow(drops[e.name]) if e.kind == "check_valve"
+                    else drops[e.name] - e.pressure_drop(q[e.name])) for e in elems}
+    tree = [e for e in elems if e.name in explicit.tree]
+    components, force = network.split_force(tree, explicit.drop_coefficients, explicit.spring, drops,
+                                            circuit.ordered_struts)
+    regions = network.region_of(circuit)
+    static = explicit.static_pressure
+    return CavitatingCircuit(
         flows=tuple(q.values()),
         continuity=continuity,
         law=law,
@@ -89,16 +111,22 @@ def derive(layout: str) -> CavitatingPair:
         force=force,
         spring=explicit.spring,
         components=components,
-        gas_power=sum((explicit.gas_pressure[s] - P_40) * net_inflow(("2", s)) for s in struts.SIDES),
+        gas_power=sum((explicit.gas_pressure[gas] - static[regions[n.name].name]) * net_inflow(n.name)
+                      for n in circuit.nodes if n.gas for gas in (on_gas[n.label],)),
         dissipation=sum(drops[k] * q[k] for k in q),
-        cavity_power=(P_40 - p_v) * sum(cavity.values()),
+        cavity_power=sum((p - p_v) * sum(cavity[n.label] for n in chambers(circuit) if static[regions[n.name].name] == p)
+                         for p in dict.fromkeys(static[regions[n.name].name] for n in chambers(circuit))),
     )
 
 
-def force_identity_residual(layout: str) -> sp.Expr:
-    """``F - (P_1 A_1 - P_3 A_3 - P_40 A_e)`` per side, which must vanish identically: the
-    component split of the explicit derivation holds with the cavitating pressures."""
-    m = derive(layout)
-    return [sp.simplify(m.force[s] - (m.pressures[("1", s)] * A_1 - m.pressures[("3", s)] * A_3
-                                      - P_40 * (A_1 - A_3)))
-            for s in struts.SIDES]
+def force_identity_residual(circuit: hc.Circuit) -> list[sp.Expr]:
+    """``F - (P_1 A_1 - P_3 A_3 - static)`` per strut, which must vanish identically: the component split of
+    the explicit derivation holds with the cavitating pressures."""
+    m = derive(circuit)
+    out = []
+    for s in circuit.ordered_struts:
+        a = network.strut_symbols(circuit, s)
+        absolute = m.pressures[f"1{s.suffix}"] * a["main_piston_area"] - m.pressures[f"3{s.suffix}"] * a["annular_area"]
+        static = network.static_force(circuit, s, a, network.derive(circuit).static_pressure)
+        out.append(sp.simplify(m.force[s.suffix] - (absolute - static)))
+    return out

@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from derive import laws, published, struts
+from derive import laws, network, published, struts
 from derive.symbols import (
     A_1, A_3, A_FP, A_e, E, L_s, P_4, P_40, P_a, V_2, V_40, V_C, dx_dtheta, g, n, omega, theta, x, x_0,
     x_l, x_r,
@@ -48,19 +48,19 @@ def derived(layout: str) -> dict[str, sp.Expr]:
     """Derived static properties of ``layout`` as functions of ``x`` and ``theta``."""
     m = struts.derive(layout)
     rest = {s: 0 for s in (struts.v_l, struts.v_r, struts.x_l, struts.x_r)}
-    absolute_force_at_rest = m.pressures[("1", "l")].subs(rest) * A_1 - m.pressures[("3", "l")].subs(rest) * A_3 - P_a * A_E
+    absolute_force_at_rest = m.pressures["1l"].subs(rest) * A_1 - m.pressures["3l"].subs(rest) * A_3 - P_a * A_E
     load = sp.factor(absolute_force_at_rest)
     vertical_rate = sp.simplify(sp.diff(struts.vertical(m.spring["l"]), x))
-    charge_volume = V_40 + struts.vertical(m.gas_volume_change["l"]).subs(x, x_0)
+    charge_volume = V_40 + struts.vertical(m.gas_volume_change["4l"]).subs(x, x_0)
     return {
         "load": load,
         "charge_volume": sp.expand(charge_volume),
         "charge_pressure": laws.polytropic_pressure(P_40, V_40, charge_volume, n),
-        "static_deflection": sp.simplify((V_C - V_40) / sp.diff(struts.vertical(m.gas_volume_change["l"]), x)),
+        "static_deflection": sp.simplify((V_C - V_40) / sp.diff(struts.vertical(m.gas_volume_change["4l"]), x)),
         "vertical_rate": vertical_rate,
         **roll_properties(m.spring),
         "natural_frequency": sp.sqrt(vertical_rate.subs(x, 0) * g / load),
-        **_gas_volumes({s: V_40 - m.gas_volume_change[s] for s in struts.SIDES}),
+        **_gas_volumes({s: V_40 - m.gas_volume_change[f"4{s}"] for s in struts.SIDES}),
     }
 
 
@@ -127,16 +127,16 @@ def statics(layout: str, model: str) -> dict[str, sp.Expr]:
 ROLL_MOMENT_EQUATION = {"unconnected": "2.107", "cross_13": "2.109", "cross_23": "2.111"}
 
 
-def roll_damping_moment(layout: str, model: str) -> sp.Expr:
+def roll_damping_moment(circuit, model: str) -> sp.Expr:
     """Roll damping moment [N m] per strut pair at roll velocity ``omega`` (eqs 2.105-2.111).
 
-    Derived: ``L_s (F_dr - F_dl)`` with ``v_l = -L_s omega``, ``v_r = L_s omega``, so that
-    ``M omega = F_l v_l + F_r v_r``. Published: the printed eq 2.107, 2.109 or 2.111 per
-    strut pair (divided by ``N_u`` where printed with it).
+    Derived: ``L_s (F_dr - F_dl)`` of the circuit's network with ``v_l = -L_s omega``, ``v_r = L_s omega``, so
+    that ``M omega = F_l v_l + F_r v_r``. Published: the printed eq 2.107, 2.109 or 2.111 of the circuit's
+    thesis layout per strut pair (divided by ``N_u`` where printed with it).
     """
     if model == "published":
-        return published.per_strut(published.EQUATIONS[ROLL_MOMENT_EQUATION[layout]].rhs)
-    m = struts.derive(layout)
+        return published.per_strut(published.EQUATIONS[ROLL_MOMENT_EQUATION[circuit.published]].rhs)
+    m = network.derive(circuit)
     damping = {s: m.force[s] - m.spring[s] for s in struts.SIDES}
     return struts.roll(L_s * (damping["r"] - damping["l"]), omega)
 
@@ -177,7 +177,7 @@ def compressible_roll(layout: str, model: str) -> dict:
         return {"residual": residual, "roll_stiffness": stiffness}
     m = struts.derive(layout)
     residual = [
-        struts.roll(z[i] * (V_40 - m.gas_volume_change[s] + V_2 * (z[i] - P_40) / E)**n - P_40 * V_40**n, heave=x)
+        struts.roll(z[i] * (V_40 - m.gas_volume_change[f"4{s}"] + V_2 * (z[i] - P_40) / E)**n - P_40 * V_40**n, heave=x)
         for i, s in enumerate(struts.SIDES)
     ]
     residual.append(struts.roll(m.spring_of_gas["l"] + m.spring_of_gas["r"], heave=x))

@@ -1,28 +1,33 @@
-"""Derived compressible strut pair: chamber pressures as states (sections 2.4.3, 2.4.5, 2.4.7).
+"""Derived compressible circuit: every node's pressure a state (sections 2.4.3, 2.4.5, 2.4.7).
 
-The same layouts as :mod:`derive.struts`, without its incompressible shortcut. For every oil
-chamber ``c`` of each strut, continuity with bulk modulus ``E`` (eqs 2.33-2.34 generalised):
+The same circuits as :mod:`derive.network`, without its incompressible shortcut. For every oil node
+``c`` (a strut's chambers, an accumulator's oil side, a junction), continuity with bulk modulus
+``E`` (eqs 2.33-2.34 generalised):
 
-``(V_c / beta(P_c)) dP_c/dt = sum Q_in - sum Q_out - dV_c/dt``,
+``(V_c / beta(P_c) + C_g) dP_c/dt = sum Q_in - sum Q_out - dV_c/dt``,
 
 with ``beta`` the effective bulk modulus of the aerated oil (:mod:`derive.fluid`; ``E`` exactly when
-the entrained-air fraction ``alpha_0`` is zero, the thesis' constant-``E`` oil). With air the
-modulus falls as ``n_a (P_c - p_v)`` near the vapour pressure ``p_v``, so ``P_c - p_v`` can only
-decay towards zero: no chamber reaches the floor, and an implicit (BDF) step keeps the sign of
-``P_c - p_v``, since the rate is proportional to it there.
+the entrained-air fraction ``alpha_0`` is zero, the thesis' constant-``E`` oil) and ``C_g`` the
+compliance of an accumulator's gas on its massless piston, ``V_g / (n P)`` with
+``V_g = V_0 (P_0 / P)^(1/n)`` (0 elsewhere). With air the modulus falls as ``n_a (P_c - p_v)`` near
+the vapour pressure ``p_v``, so ``P_c - p_v`` can only decay towards zero: no chamber reaches the
+floor, and an implicit (BDF) step keeps the sign of ``P_c - p_v``, since the rate is proportional to it
+there.
 
-with ``V_1 = A_1 (x_10 - x)``, ``V_3 = A_3 (x_30 + x)``, ``V_2 = V_20 + A_FP y`` and each pipe's
-oil volume split equally between the chambers it joins. Each restriction's flow follows from its
-pressure drop: the orifices through the regularised inverse of eq 2.8 (:func:`laws.orifice_flow`
-with ``p_eps``), the pipes through eq 2.18. The floating piston (eqs 2.40, 2.46) moves ``y`` into
-the gas under ``m_f y'' = (P_2 - P_4) A_FP - F_c tanh(y' / v_f)``, with the polytropic gas of
-eq 2.10, ``P_4 = P_40 V_40^n / (V_40 - A_FP y)^n``; its weight (``m_f g / A_FP``, about 2 kPa) is
-left out so that the static state is ``P_c = P_40``, ``y = 0`` at ``x = 0``. Beyond the thesis, the
-piston meets a stop (:func:`laws.end_stop_force`, stiffness ``k_f``, engagement ``l_f``, damping ``c_f``)
-when chamber 2 holds the fraction ``f_f`` of its oil: from there chamber 2 is no longer held at the
-gas pressure and can fall towards the vapour pressure, instead of emptying (``k_f = c_f = 0``: no stop,
-the thesis' piston). The strut force is
-``F = P_1 A_1 - P_3 A_3 - P_40 A_e``, as in the incompressible derivation.
+The strut chambers hold ``V_1 = A_1 (x_10 - x)``, ``V_3 = A_3 (x_30 + x)``, ``V_2 = V_20 + A_FP y``, and
+each pipe's oil volume is split equally between the nodes it joins (a junction holds only that).
+Each branch's flow follows from its pressure drop: the orifices through the regularised inverse of
+eq 2.8 (:func:`laws.orifice_flow` with ``p_eps``), a check valve likewise above its cracking pressure,
+the pipes through eq 2.18 (with Blasius' friction where turbulent, :meth:`derive.network.Element.flow_of_drop`).
+The floating piston of a strut (eqs 2.40, 2.46) moves ``y`` into the gas under
+``m_f y'' = (P_2 - P_4) A_FP - F_c tanh(y' / v_f)``, with the polytropic gas of eq 2.10,
+``P_4 = P_40 V_40^n / (V_40 - A_FP y)^n``; its weight (``m_f g / A_FP``, about 2 kPa) is left out so that
+the static state is every node at its region's static pressure, ``y = 0`` at ``x = 0``. Beyond the thesis,
+the piston meets a stop (:func:`laws.end_stop_force`, stiffness ``k_f``, engagement ``l_f``, damping
+``c_f``) when chamber 2 holds the fraction ``f_f`` of its oil: from there chamber 2 is no longer held at
+the gas pressure and can fall towards the vapour pressure, instead of emptying (``k_f = c_f = 0``: no
+stop, the thesis' piston). The strut force is ``F = P_1 A_1 - P_3 A_3`` minus its static value, as in
+the incompressible derivation.
 
 As ``E -> oo`` (with ``alpha_0 = 0``) and ``m_f, F_c -> 0`` the pressures follow the incompressible model.
 """
@@ -33,68 +38,115 @@ from functools import cache
 
 import sympy as sp
 
-from derive import fluid, laws, struts
-from derive.symbols import (
-    A_1, A_3, A_FP, C_d, D, F_c, J, L_p, c_f, f_f, k_f, l_f, P_1l, P_1r, P_2l, P_2r, P_3l, P_3r, P_40, V_2, V_40, m_f, mu,
-    n, p_eps, rho, v_f, x_10, x_30, y_l, y_r, yd_l, yd_r,
-)
-
-PRESSURES = {("1", "l"): P_1l, ("1", "r"): P_1r, ("2", "l"): P_2l, ("2", "r"): P_2r,
-             ("3", "l"): P_3l, ("3", "r"): P_3r}
-TRAVEL = {"l": y_l, "r": y_r}
-TRAVEL_RATE = {"l": yd_l, "r": yd_r}
-#: state order of the generated function
-STATES = (P_1l, P_1r, P_2l, P_2r, P_3l, P_3r, y_l, y_r, yd_l, yd_r)
+from derive import fluid, laws, network
+from derive.symbols import (LENGTH, VELOCITY, F_c, J, L_p, D, V_2, c_f, f_f, k_f, l_f, m_f, v_f, x_10, x_30,
+                            declare, by_name)
+from hpmodel import circuit as hc
 
 
 @dataclass(frozen=True)
-class CompressiblePair:
-    """Symbolic state equations of one layout (per single strut)."""
+class CompressibleCircuit:
+    """Symbolic state equations of one circuit (per single strut)."""
 
+    states: tuple[sp.Symbol, ...]       # node pressures, then floating-piston travels and velocities
     rates: dict[sp.Symbol, sp.Expr]     # state -> time derivative
-    force: dict[str, sp.Expr]           # side -> F [N]
-    gas_pressure: dict[str, sp.Expr]    # side -> P_4 [Pa]
-    gas_volume: dict[str, sp.Expr]      # side -> V_4 [m^3]
-    oil_volume: dict[tuple[str, str], sp.Expr]  # (chamber, side) -> oil volume [m^3]
-    flows: dict[str, sp.Expr]           # restriction -> flow [m^3/s]
+    force: dict[str, sp.Expr]           # corner suffix -> F [N]
+    gas_pressure: dict[str, sp.Expr]    # gas label -> P [Pa]
+    gas_volume: dict[str, sp.Expr]      # gas label -> V [m^3]
+    oil_volume: dict[str, sp.Expr]      # node label -> oil volume [m^3]
+    flows: dict[str, sp.Expr]           # branch -> flow [m^3/s]
     dissipation: sp.Expr                # sum dp Q [W]
-    seat: dict[str, sp.Expr]            # side -> force of the floating piston's stop [N]
+    seat: dict[str, sp.Expr]            # corner suffix of a gas strut -> force of its floating piston's stop [N]
 
 
-def _pipe_volume():
-    return sp.pi * D**2 / 4 * L_p * J
+def _travel(suffix: str, rate: bool = False) -> sp.Symbol:
+    name = f"{'yd' if rate else 'y'}_{suffix}"
+    try:
+        return by_name(name)
+    except KeyError:
+        return declare(name, VELOCITY if rate else LENGTH, "m/s" if rate else "m",
+                       f"floating-piston {'velocity' if rate else 'travel into the gas'}, corner {suffix}", real=True)
+
+
+def pressure_states(circuit: hc.Circuit) -> tuple[sp.Symbol, ...]:
+    """Node pressures in state order: chamber by chamber across the corners, then accumulators, junctions."""
+    chambers = [n for c in ("1", "2", "3") for n in circuit.nodes if n.kind == "chamber" and n.chamber == c]
+    chambers.sort(key=lambda nd: (nd.chamber, circuit.corners.index(circuit.strut_by_name(nd.strut).corner)))
+    rest = [n for n in circuit.nodes if n.kind != "chamber"]
+    return tuple(network.node_pressure_symbol(n) for n in chambers + rest)
+
+
+def _pipe_volume(e: network.Element):
+    s = e.symbols
+    return sp.pi * s["diameter"]**2 / 4 * s["length"] * s["count"]
 
 
 @cache
-def derive(layout: str) -> CompressiblePair:
-    restrictions = struts.LAYOUTS[layout]
+def derive(circuit: hc.Circuit) -> CompressibleCircuit:
+    """The compressible state equations of ``circuit`` (module docstring)."""
+    incompressible = network.derive(circuit)
+    elems = incompressible.elements
+    pressure = {n.label: network.node_pressure_symbol(n) for n in circuit.nodes}
     flows, drops = {}, {}
-    for r in restrictions:
-        dp = PRESSURES[r.upstream] - PRESSURES[r.downstream]
-        if r.kind == "orifice":
-            flows[r.name] = laws.orifice_flow(dp, r.area, C_d, rho, p_eps)
+    for e in elems:
+        dp = pressure[e.upstream.label] - pressure[e.downstream.label]
+        flows[e.name], drops[e.name] = e.flow_of_drop(dp), dp
+    regions = network.region_of(circuit)
+    static = incompressible.static_pressure
+    strut_syms = {s.name: network.strut_symbols(circuit, s) for s in circuit.struts}
+    rates, oil_volume, gas_volume, gas_pressure, force, seats = {}, {}, {}, {}, {}, {}
+    travel_states, rate_states = [], []
+    for node in circuit.nodes:
+        pipes = sum((_pipe_volume(e) / 2 for e in elems if e.kind == "pipe"
+                     and node.name in (e.upstream.name, e.downstream.name)), sp.S.Zero)
+        inflow = sum((flows[e.name] for e in elems if e.downstream.name == node.name), sp.S.Zero)
+        outflow = sum((flows[e.name] for e in elems if e.upstream.name == node.name), sp.S.Zero)
+        P = pressure[node.label]
+        compliance, change = sp.S.Zero, sp.S.Zero
+        if node.kind == "chamber":
+            strut = circuit.strut_by_name(node.strut)
+            a, sfx = strut_syms[strut.name], strut.suffix
+            x, v = network.position(sfx), network.velocity(sfx)
+            y, yd = _travel(sfx), _travel(sfx, rate=True)
+            volume = {"1": a["main_piston_area"] * (x_10 - x), "3": a["annular_area"] * (x_30 + x)}
+            change = {"1": -a["main_piston_area"] * v, "3": a["annular_area"] * v}
+            if strut.has_gas:
+                volume["2"], change["2"] = V_2 + a["floating_piston_area"] * y, a["floating_piston_area"] * yd
+            oil_volume[node.label] = volume[node.chamber] + pipes
+            change = change[node.chamber]
+        elif node.kind == "accumulator":
+            v0, n_g = incompressible.static_volume[node.name], network.polytropic_index(circuit, node.name)
+            p0 = static[regions[node.name].name]
+            gas_volume[node.name] = v0 * (p0 / P)**(1 / n_g)
+            gas_pressure[node.name] = P
+            compliance = gas_volume[node.name] / (n_g * P)
+            oil_volume[node.label] = pipes
         else:
-            flows[r.name] = dp / laws.pipe_resistance(D, L_p, mu) * J
-        drops[r.name] = dp
-    rates, oil_volume = {}, {}
-    gas_volume, gas_pressure, force, seats = {}, {}, {}, {}
-    for s in struts.SIDES:
-        x, v = struts.POSITION[s], struts.VELOCITY[s]
-        y, yd = TRAVEL[s], TRAVEL_RATE[s]
-        gas_volume[s] = V_40 - A_FP * y
-        gas_pressure[s] = laws.polytropic_pressure(P_40, V_40, gas_volume[s], n)
-        volume = {"1": A_1 * (x_10 - x), "2": V_2 + A_FP * y, "3": A_3 * (x_30 + x)}
-        change = {"1": -A_1 * v, "2": A_FP * yd, "3": A_3 * v}
-        for c in "123":
-            pipes = sum((1 for r in restrictions if r.kind == "pipe" and (c, s) in (r.upstream, r.downstream)), 0)
-            inflow = sum((flows[r.name] for r in restrictions if r.downstream == (c, s)), sp.S.Zero)
-            outflow = sum((flows[r.name] for r in restrictions if r.upstream == (c, s)), sp.S.Zero)
-            oil_volume[(c, s)] = volume[c] + pipes * _pipe_volume() / 2
-            modulus = fluid.bulk_modulus(PRESSURES[(c, s)])
-            rates[PRESSURES[(c, s)]] = modulus / oil_volume[(c, s)] * (inflow - outflow - change[c])
-        rates[y] = yd
-        seats[s] = laws.end_stop_force(-y, -yd, (1 - f_f) * V_2 / A_FP, k_f, l_f, c_f)
-        rates[yd] = ((PRESSURES[("2", s)] - gas_pressure[s]) * A_FP - laws.seal_friction(yd, F_c, v_f) + seats[s]) / m_f
-        force[s] = PRESSURES[("1", s)] * A_1 - PRESSURES[("3", s)] * A_3 - P_40 * (A_1 - A_3)
-    return CompressiblePair(rates, force, gas_pressure, gas_volume, oil_volume, flows,
-                            sum(drops[k] * flows[k] for k in flows), seats)
+            oil_volume[node.label] = pipes
+        modulus = fluid.bulk_modulus(P)
+        net = inflow - outflow - change
+        rates[P] = modulus / oil_volume[node.label] * net if compliance == 0 else net / (
+            oil_volume[node.label] / modulus + compliance)
+    for strut in circuit.ordered_struts:
+        a, sfx = strut_syms[strut.name], strut.suffix
+        if strut.has_gas:
+            label = f"4{sfx}"
+            y, yd = _travel(sfx), _travel(sfx, rate=True)
+            v0, p0 = incompressible.static_volume[label], static[regions[f"{strut.name}.2"].name]
+            gas_volume[label] = v0 - a["floating_piston_area"] * y
+            gas_pressure[label] = laws.polytropic_pressure(p0, v0, gas_volume[label], network.n)
+            seats[sfx] = laws.end_stop_force(-y, -yd, (1 - f_f) * V_2 / a["floating_piston_area"], k_f, l_f, c_f)
+            rates[y] = yd
+            rates[yd] = ((pressure[f"2{sfx}"] - gas_pressure[label]) * a["floating_piston_area"]
+                         - laws.seal_friction(yd, F_c, v_f) + seats[sfx]) / m_f
+            travel_states.append(y)
+            rate_states.append(yd)
+        static_force = network.static_force(circuit, strut, a, static)
+        force[sfx] = pressure[f"1{sfx}"] * a["main_piston_area"] - pressure[f"3{sfx}"] * a["annular_area"] - static_force
+    states = pressure_states(circuit) + tuple(travel_states) + tuple(rate_states)
+    return CompressibleCircuit(states, {s: rates[s] for s in states}, force, gas_pressure, gas_volume, oil_volume,
+                               flows, sum(drops[k] * flows[k] for k in flows), seats)
+
+
+#: symbols every compressible circuit takes besides its own (the pipe symbols when its pipes take the parameter set's)
+SHARED = (V_2, x_10, x_30, m_f, F_c, v_f, k_f, l_f, c_f, f_f, D, L_p, J)

@@ -30,7 +30,7 @@ import sympy as sp
 from derive import closed_form, compressible, dimensions, laws, published, struts, vehicle
 from derive.cache import ShownStore
 from derive.symbols import (
-    A_1, A_3, A_FP, A_e, C_d, E, D, D_v, J, K_v, L_p, L_s, N_u, P_4, P_40, P_C, P_a, P_ch, P_cl, Q, V_40, V_C,
+    A_1, A_3, A_FP, A_e, C_d, E, D, D_v, J, K_v, L_p, L_s, N_u, P_1l, P_4, P_40, P_C, P_a, P_ch, P_cl, Q, V_40, V_C,
     by_name, d_v, dp, dx_dtheta, mu, omega, rho, theta, v, v_l, v_r, x, x_0, x_l, x_r,
 )
 from hpmodel import configs
@@ -220,8 +220,8 @@ def _roll_force(layout):
 def _chamber_1_rate():
     """Derived dP_1l/dt of IC-I with the flows written as eq 2.33's symbols, pipe volume left out."""
     from derive.symbols import Q_12l, Q_1l3r
-    m = compressible.derive("cross_13")
-    rate = m.rates[compressible.PRESSURES[("1", "l")]]
+    m = compressible.derive(struts.circuit("cross_13"))
+    rate = m.rates[P_1l]
     flows = {m.flows["orifice_12_l"]: Q_12l, m.flows["pipe_1l_3r"]: Q_1l3r}
     return rate.subs(flows).subs(L_p, 0)
 
@@ -229,7 +229,7 @@ def _chamber_1_rate():
 def _piston_balance():
     """Derived ``m_f y''`` of the left type-I floating piston (regularised friction, weight left out)."""
     from derive.symbols import m_f, yd_l
-    return (m_f * compressible.derive("cross_13").rates[yd_l]).subs(A_FP, A_1 - A_3)
+    return (m_f * compressible.derive(struts.circuit("cross_13")).rates[yd_l]).subs(A_FP, A_1 - A_3)
 
 
 def comparisons() -> list[Comparison]:
@@ -263,11 +263,11 @@ def comparisons() -> list[Comparison]:
                    _chamber_1_rate(), limits=("strut at rest position (x_l = 0)",)),
         Comparison("2.40", "type I (compressible)", "floating-piston force balance",
                    _piston_balance(),
-                   printed_subs={P_4: compressible.derive("cross_13").gas_pressure["l"].subs(A_FP, A_1 - A_3)},
+                   printed_subs={P_4: compressible.derive(struts.circuit("cross_13")).gas_pressure["4l"].subs(A_FP, A_1 - A_3)},
                    limits=("no friction, no piston weight, no piston stop",)),
         Comparison("2.6", "all", "static load of one strut", ic["load"]),
-        Comparison("2.10", "UC, type I", "gas pressure", struts.vertical(m["unconnected"].gas_pressure["l"]), "I"),
-        Comparison("2.10", "UC, type II", "gas pressure", struts.vertical(m["unconnected"].gas_pressure["l"]), "II",
+        Comparison("2.10", "UC, type I", "gas pressure", struts.vertical(m["unconnected"].gas_pressure["4l"]), "I"),
+        Comparison("2.10", "UC, type II", "gas pressure", struts.vertical(m["unconnected"].gas_pressure["4l"]), "II",
                    limits=("type I (A_FP = A_e)",)),
     ]
     for t in ("I", "II"):
@@ -345,18 +345,18 @@ def comparisons() -> list[Comparison]:
                    consistency=(("2.95 at theta = 0", eq["2.95"].rhs.subs({x: 0, dx_dtheta: 0, theta: 0}),
                                  "2.97 is stated to follow from 2.95"),)),
         Comparison("2.98", "UC", "static roll stiffness", uc["roll_stiffness"].subs({x: 0, theta: 0})),
-        Comparison("2.107", "UC", "roll damping moment", closed_form.roll_damping_moment("unconnected", "derived"),
+        Comparison("2.107", "UC", "roll damping moment", closed_form.roll_damping_moment(struts.circuit("unconnected"), "derived"),
                    consistency=(("moment of the printed forces 2.14", _printed_roll_moment("unconnected") / N_u,
                                  "L_s (F_r - F_l) of the printed damping forces in pure roll"),)),
         Comparison("2.108", "IC-I, IC-II", "roll-mode damping force", _roll_force("cross_13"),
                    limits=("D -> oo (no pipe)",)),
-        Comparison("2.109", "IC-I, IC-II", "roll damping moment", closed_form.roll_damping_moment("cross_13", "derived"),
+        Comparison("2.109", "IC-I, IC-II", "roll damping moment", closed_form.roll_damping_moment(struts.circuit("cross_13"), "derived"),
                    consistency=(("moment of the printed forces 2.24/2.25", _printed_roll_moment("cross_13"),
                                  "L_s (F_r - F_l) of the printed damping forces in pure roll"),),
                    limits=("D -> oo (no pipe)",)),
         Comparison("2.110", "IC-IIa", "roll-mode damping force", _roll_force("cross_23"),
                    limits=("D -> oo (no pipe)",)),
-        Comparison("2.111", "IC-IIa", "roll damping moment", closed_form.roll_damping_moment("cross_23", "derived"),
+        Comparison("2.111", "IC-IIa", "roll damping moment", closed_form.roll_damping_moment(struts.circuit("cross_23"), "derived"),
                    consistency=(("moment of the printed forces 2.53/2.54", _printed_roll_moment("cross_23"),
                                  "L_s (F_r - F_l) of the printed damping forces in pure roll"),),
                    limits=("D -> oo (no pipe)",)),

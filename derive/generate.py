@@ -28,9 +28,10 @@ from pathlib import Path
 
 import sympy as sp
 
-from derive import cavitation, closed_form, compressible as comp, errata, fluid, laws, published, struts, vehicle
+from derive import cavitation, closed_form, compressible as comp, errata, fluid, laws, network, published, struts, vehicle
 from derive.cache import ShownStore
 from derive.emit import SymbolicFunction, emit_module, input_port, output_port, stamp
+from hpmodel import circuit as hc
 from derive.symbols import (
     A_1, A_3, A_12, A_13, A_FP, A_e, C_d, D, D_v, E, G_v, J, L_p, L_s, N_u, P_4, P_40, P_C, P_a, P_ch, P_cl,
     Q, V_2, V_40, V_C, W, K_v, L_1, L_2, d_v, dp, eps_v, g, mu, n, omega, rho, theta, v_l, v_r, x, x_0,
@@ -38,15 +39,11 @@ from derive.symbols import (
     alpha_0, n_a, p_v, eps_c, k_c, x_b, x_rb, k_b, l_b, c_b, W_t, w_t, P_oil, rho_a, k_f, l_f, c_f, f_f,
 )
 
-FORCE_PARAMETERS = (A_1, A_3, A_FP, A_12, A_13, P_40, V_40, P_a, n, rho, C_d, mu, L_p, D, J)
 STATIC_PARAMETERS = (A_1, A_3, A_FP, L_s, n, P_a, g, P_40, V_40, V_C)
 DESIGN_PARAMETERS = (W, x_0, A_1, A_3, A_FP, n, P_a)
 LOAD_PARAMETERS = (W, P_C, V_C, A_1, A_3, A_FP, n, P_a)
 COMPRESSIBLE_PARAMETERS = (A_1, A_3, A_FP, n, P_40, V_40, V_2, E)
 VEHICLE_PARAMETERS = (m_s, I_s, m_u, I_u, K_t, C_t, L_s, L_t, h_2, K_e, g)
-CHAMBER_PARAMETERS = (A_1, A_3, A_FP, A_12, A_13, P_40, V_40, n, rho, C_d, mu, L_p, D, J, E, V_2, x_10, x_30,
-                      m_f, F_c, v_f, p_eps, alpha_0, n_a, p_v, P_a, k_f, l_f, c_f, f_f)
-CAVITATION_PARAMETERS = FORCE_PARAMETERS + (p_v, eps_c, k_c)
 STOP_PARAMETERS = (x_b, x_rb, k_b, l_b, c_b)
 TYRE_PARAMETERS = (K_t, C_t, L_t, W_t, w_t)
 MODELS = ("derived", "published")
@@ -57,63 +54,96 @@ def _lr(d: dict, prefix: str) -> dict:
     return {f"{prefix}_{s}": d[s] for s in struts.SIDES}
 
 
-def _motion_ports():
-    return (input_port("x", (x_l, x_r), "strut compressions"),
-            input_port("v", (v_l, v_r), "strut compression velocities"))
-
-
-def _ports_xv():
-    return _motion_ports() + (input_port("p", FORCE_PARAMETERS, "parameters"),)
+def _motion_ports(suffixes=struts.SIDES):
+    return (input_port("x", tuple(network.position(s) for s in suffixes), "strut compressions"),
+            input_port("v", tuple(network.velocity(s) for s in suffixes), "strut compression velocities"))
 
 
 def _clean(expr):
     return sp.sympify(expr).subs(A_e, A_1 - A_3)
 
 
-def forces(layout: str, model: str) -> SymbolicFunction:
-    """Strut forces of ``layout`` in ``model`` as a function of (x, v, p)."""
+#: the order in which the thesis' symbols stand in a parameter port; a circuit's own symbols follow by name
+ORDER = (A_1, A_3, A_FP, A_12, A_13, P_40, V_40, P_a, n, rho, C_d, mu, L_p, D, J, E, V_2, x_10, x_30, m_f, F_c, v_f,
+         p_eps, alpha_0, n_a, p_v, k_f, l_f, c_f, f_f, eps_c, k_c, L_s, N_u, W, x_0)
+
+
+def parameter_port(outputs, taken=()) -> "Port":
+    """The parameter port ``p`` of a function with ``outputs``: every symbol they use but those of the other
+    ports (``taken``), the thesis' in :data:`ORDER`, then the circuit's own by name."""
+    used = set().union(*(sp.sympify(e).free_symbols for port in outputs for e in port.items)) - set(taken)
+    extra = sorted((s for s in used if s not in ORDER), key=lambda s: s.name)
+    return input_port("p", tuple(s for s in ORDER if s in used) + tuple(extra), "parameters")
+
+
+def _labels(circuit: hc.Circuit) -> list[tuple[str, str]]:
+    """(pressure label, node or gas label) in output order: each strut's chambers and gas, then the others."""
+    out = []
+    for s in circuit.ordered_struts:
+        out += [(f"P_{c}{s.suffix}", f"{c}{s.suffix}") for c in (*s.chambers, *(("4",) if s.has_gas else ()))]
+    return out + [(f"P_{nd.label}", nd.label) for nd in circuit.nodes if nd.kind != "chamber"]
+
+
+def _volumes(m: network.Network) -> dict:
+    return {f"V_{label}": m.gas_volume[label] for label in m.gas_volume}
+
+
+def forces(circuit: hc.Circuit, model: str) -> SymbolicFunction:
+    """Strut forces of ``circuit`` in ``model`` as a function of (x, v[, s, z], p): derived, the circuit's
+    network (:mod:`derive.network`); published, the printed equations of its thesis layout."""
+    m = network.derive(circuit)
+    sides = m.suffixes
     if model == "derived":
-        m = struts.derive(layout)
-        parts = {c: {s: m.components[(c, s)] for s in struts.SIDES} for c in ("FDS", "FDC", "FDL")}
+        parts = {c: {s: m.components[(c, s)] for s in sides} for c in network.COMPONENTS}
         force, spring = m.force, m.spring
     else:
-        f = published.forces(layout)
-        parts = {c: f[c] for c in ("FDS", "FDC", "FDL")}
+        f = published.forces(circuit.published)
+        parts = {c: f[c] for c in network.COMPONENTS}
         force, spring = f["force"], f["spring"]
+    lr = lambda d, prefix: {f"{prefix}_{s}": d[s] for s in sides}  # noqa: E731
     outputs = [
-        output_port("F", {k: _clean(e) for k, e in _lr(force, "F").items()}, "N", "strut force minus static load"),
-        output_port("F_spring", {k: _clean(e) for k, e in _lr(spring, "F_s").items()}, "N", "gas-spring part"),
-    ] + [output_port(c, {k: _clean(e) for k, e in _lr(parts[c], c).items()}, "N", f"{c} damping component")
-         for c in ("FDS", "FDC", "FDL")]
-    continuity = struts.derive(layout)
-    outputs.append(output_port("V_4", {f"V_4{s}": V_40 - continuity.gas_volume_change[s] for s in struts.SIDES},
-                               "m^3", "gas volume of each strut (continuity)"))
+        output_port("F", {k: _clean(e) for k, e in lr(force, "F").items()}, "N", "strut force minus static load"),
+        output_port("F_spring", {k: _clean(e) for k, e in lr(spring, "F_s").items()}, "N", "gas-spring part"),
+    ] + [output_port(c, {k: _clean(e) for k, e in lr(parts[c], c).items()}, "N", f"{c} damping component")
+         for c in network.COMPONENTS]
+    outputs.append(output_port("V_4", _volumes(m), "m^3", "gas volumes (continuity)"))
     if model == "derived":
         outputs += [
-            output_port("P", {f"P_{c}{s}": m.pressures[(c, s)] if c != "4" else m.gas_pressure[s]
-                              for s in struts.SIDES for c in "1234"}, "Pa", "chamber pressures"),
+            output_port("P", {name: m.pressures[label] for name, label in _labels(circuit)}, "Pa",
+                        "chamber pressures"),
             output_port("Q", {f"Q_{r.name}": m.flows[r.name] for r in m.restrictions}, "m^3/s",
                         "restriction flows, upstream to downstream"),
             output_port("dp", {f"dp_{r.name}": m.pressure_drops[r.name] for r in m.restrictions}, "Pa",
                         "restriction pressure drops, upstream minus downstream"),
             output_port("power", {"gas_power": m.gas_power, "dissipation": m.dissipation}, "W",
                         "power stored in the gas springs and dissipated in the restrictions"),
-            output_port("energy", {"gas_energy": sum(laws.polytropic_energy(P_40, V_40, m.gas_volume_change[s], n)
-                                                     for s in struts.SIDES)}, "J",
-                        "energy stored in the gas springs of the pair, zero at static equilibrium"),
+            output_port("energy", {"gas_energy": m.energy}, "J",
+                        "energy stored in the gas springs, zero at static equilibrium"),
         ]
-    doc = f"{model.capitalize()} strut forces of the {layout} layout, per strut (incompressible)."
-    return SymbolicFunction(f"forces_{layout}", doc, _ports_xv(), tuple(outputs))
+        if m.states:
+            outputs += [output_port("rate", {f"d{s.name}": m.rates[s] for s in m.states}, "m^3/s",
+                                    "rates of the volumes the links pass"),
+                        output_port("residual", {f"r_{z.name}": r for z, r in zip(m.algebraic, m.residuals)}, "Pa",
+                                    "laws of the links (zero on the solution)")]
+    ports = _motion_ports(sides)
+    if model == "derived" and m.algebraic:
+        ports += (input_port("s", m.states, "volumes the links have passed"),
+                  input_port("z", m.algebraic, "flows of the links"))
+    taken = [s for port in ports for s in port.items]
+    name = circuit.published if model == "published" else circuit.key
+    doc = f"{model.capitalize()} strut forces of the {name} circuit, per strut (incompressible)."
+    return SymbolicFunction(f"forces_{name}", doc, ports + (parameter_port(outputs, taken),), tuple(outputs))
 
 
-def roll_damping(layout: str, model: str) -> SymbolicFunction:
+def roll_damping(circuit: hc.Circuit, model: str) -> SymbolicFunction:
     """Roll damping moment per strut pair against roll velocity (Figs 3.14-3.15)."""
-    moment = _clean(closed_form.roll_damping_moment(layout, model))
+    name = circuit.published if model == "published" else circuit.key
+    moment = _clean(closed_form.roll_damping_moment(circuit, model))
+    outputs = (output_port("M", {"M_d": moment}, "N m", "roll damping moment"),)
+    omega_port = input_port("omega", (omega,), "roll velocity")
     return SymbolicFunction(
-        f"roll_damping_{layout}", f"Roll damping moment of the {layout} layout ({model} model), per strut pair.",
-        (input_port("omega", (omega,), "roll velocity"),
-         input_port("p", FORCE_PARAMETERS + (L_s, N_u), "parameters")),
-        (output_port("M", {"M_d": moment}, "N m", "roll damping moment"),))
+        f"roll_damping_{name}", f"Roll damping moment of the {name} circuit ({model} model), per strut pair.",
+        (omega_port, parameter_port(outputs, omega_port.items)), outputs)
 
 
 def _vehicle_ports():
@@ -186,34 +216,41 @@ def fluid_properties() -> SymbolicFunction:
          output_port("bulk_modulus", {"beta": fluid.bulk_modulus()}, "Pa", "effective bulk modulus")))
 
 
-def cavitating_pair(layout: str) -> SymbolicFunction:
-    """Residuals of the incompressible strut pair with cavitating chambers (:mod:`derive.cavitation`)."""
-    m = cavitation.derive(layout)
-    names = [r.name for r in struts.LAYOUTS[layout]]
-    chambers = cavitation.CHAMBERS
-    return SymbolicFunction(
-        f"cavitating_{layout}",
-        f"Incompressible strut pair of the {layout} layout whose chambers 1 and 3 cannot fall below p_v.",
-        _motion_ports() + (
-            input_port("w", cavitation.UNKNOWNS, "chamber unknowns: pressure above p_v, or cavity growth"),
-            input_port("Q", m.flows, "restriction flows, upstream to downstream"),
-            input_port("p", CAVITATION_PARAMETERS, "parameters")),
-        (output_port("continuity", {f"c_{c}{s}": m.continuity[(c, s)] for c, s in chambers}, "m^3/s",
-                     "liquid continuity of chambers 1 and 3"),
-         output_port("law", {f"law_{k}": _clean(m.law[k]) for k in names}, "Pa",
-                     "restriction laws: P_up - P_down - dp(Q)"),
+def cavitating(circuit: hc.Circuit) -> SymbolicFunction:
+    """Residuals of the incompressible circuit with cavitating chambers (:mod:`derive.cavitation`)."""
+    m = cavitation.derive(circuit)
+    net = network.derive(circuit)
+    names = [r.name for r in net.elements]
+    nodes = cavitation.chambers(circuit)
+    sides = net.suffixes
+    lr = lambda d, prefix: {f"{prefix}_{s}": d[s] for s in sides}  # noqa: E731
+    outputs = (
+        (output_port("continuity", {f"c_{nd.label}": m.continuity[nd.label] for nd in nodes}, "m^3/s",
+                     "liquid continuity of the nodes without gas"),
+         output_port("law", {f"law_{k}": _clean(m.law[k]) for k in names},
+                     {f"law_{k}": "m^3/s" if e.kind == "check_valve" else "Pa" for k, e in zip(names, net.elements)},
+                     "restriction laws: P_up - P_down - dp(Q) (a check valve's: Q - Q(P_up - P_down))"),
          output_port("dp", {f"dp_{k}": m.drops[k] for k in names}, "Pa", "restriction drops P_up - P_down"),
-         output_port("P", {f"P_{c}{s}": m.pressures[(c, s)] for s in struts.SIDES for c in "1234"}, "Pa",
+         output_port("P", {name: m.pressures[label] for name, label in _labels(circuit)}, "Pa",
                      "absolute chamber pressures"),
-         output_port("cavity", {f"s_{c}{s}": m.cavity_rate[(c, s)] for c, s in chambers}, "m^3/s",
+         output_port("cavity", {f"s_{nd.label}": m.cavity_rate[nd.label] for nd in nodes}, "m^3/s",
                      "cavity growth rates"),
-         output_port("F", {k: _clean(e) for k, e in _lr(m.force, "F").items()}, "N", "strut force minus static load"),
-         output_port("F_spring", {k: _clean(e) for k, e in _lr(m.spring, "F_s").items()}, "N", "gas-spring part"))
-        + tuple(output_port(c, {f"{c}_{s}": _clean(m.components[(c, s)]) for s in struts.SIDES}, "N",
-                            f"{c} damping component") for c in ("FDS", "FDC", "FDL"))
+         output_port("F", {k: _clean(e) for k, e in lr(m.force, "F").items()}, "N", "strut force minus static load"),
+         output_port("F_spring", {k: _clean(e) for k, e in lr(m.spring, "F_s").items()}, "N", "gas-spring part"))
+        + tuple(output_port(c, {f"{c}_{s}": _clean(m.components[(c, s)]) for s in sides}, "N",
+                            f"{c} damping component") for c in network.COMPONENTS)
         + (output_port("power", {"gas_power": m.gas_power, "dissipation": m.dissipation,
                                  "cavity_power": m.cavity_power}, "W",
                        "gas-spring power, restriction dissipation, work of opening the cavities"),))
+    ports = _motion_ports(sides) + (
+        input_port("w", cavitation.unknowns(circuit), "chamber unknowns: pressure above p_v, or cavity growth"),
+        input_port("Q", m.flows, "restriction flows, upstream to downstream"))
+    if net.states:
+        ports += (input_port("s", net.states, "volumes the links have passed"),)
+    return SymbolicFunction(
+        f"cavitating_{circuit.key}",
+        f"Incompressible {circuit.key} circuit whose nodes without gas cannot fall below p_v.",
+        ports + (parameter_port(outputs, [s for port in ports for s in port.items]),), outputs)
 
 
 def damping_valve() -> SymbolicFunction:
@@ -275,22 +312,60 @@ def pipe_valve(model: str) -> SymbolicFunction:
                      "laminar drop of the open pipe (eq 2.18)")))
 
 
-def compressible_pair(layout: str) -> SymbolicFunction:
-    """State equations of the compressible strut pair of ``layout`` (:mod:`derive.compressible`)."""
-    m = comp.derive(layout)
+def compressible(circuit: hc.Circuit) -> SymbolicFunction:
+    """State equations of the compressible circuit (:mod:`derive.compressible`)."""
+    m = comp.derive(circuit)
+    sides = tuple(s.suffix for s in circuit.ordered_struts)
+    lr = lambda d, prefix: {f"{prefix}_{s}": d[s] for s in d}  # noqa: E731
+    rate_unit = {f"d{k.name}": "Pa/s" if k.name.startswith("P_") else "m/s^2" if k.name.startswith("yd_") else "m/s"
+                 for k in m.states}
+    outputs = (output_port("rate", {f"d{k.name}": _clean(m.rates[k]) for k in m.states}, rate_unit,
+                           "state derivatives"),
+               output_port("F", {k: _clean(e) for k, e in lr(m.force, "F").items()}, "N", "strut force minus static load"),
+               output_port("V_4", {f"V_{k}": e for k, e in m.gas_volume.items()}, "m^3", "gas volumes"),
+               output_port("V_oil", {f"V_{k.name[2:]}": m.oil_volume[k.name[2:]] for k in comp.pressure_states(circuit)},
+                           "m^3",
+                           "oil volumes of the nodes (with half of each pipe they join)"),
+               output_port("Q", {f"Q_{k}": e for k, e in m.flows.items()}, "m^3/s", "restriction flows"),
+               output_port("power", {"dissipation": m.dissipation}, "W", "power dissipated in the restrictions"),
+               output_port("F_seat", lr(m.seat, "F_seat"), "N", "force of each floating piston's stop"))
+    ports = _motion_ports(sides) + (input_port("s", m.states, "node pressures, floating-piston travel and velocity"),)
     return SymbolicFunction(
-        f"compressible_{layout}",
-        f"Compressible strut pair of the {layout} layout: chamber pressures and floating pistons as states.",
-        _motion_ports() + (input_port("s", comp.STATES, "chamber pressures, floating-piston travel and velocity"),
-                           input_port("p", CHAMBER_PARAMETERS, "parameters")),
-        (output_port("rate", {f"d{k.name}": _clean(m.rates[k]) for k in comp.STATES}, "SI", "state derivatives"),
-         output_port("F", {k: _clean(e) for k, e in _lr(m.force, "F").items()}, "N", "strut force minus static load"),
-         output_port("V_4", _lr(m.gas_volume, "V_4"), "m^3", "gas volumes"),
-         output_port("V_oil", {f"V_{c}{s}": m.oil_volume[(c, s)] for c in "123" for s in struts.SIDES}, "m^3",
-                     "oil volumes of the chambers (with half of each pipe they join)"),
-         output_port("Q", {f"Q_{k}": e for k, e in m.flows.items()}, "m^3/s", "restriction flows"),
-         output_port("power", {"dissipation": m.dissipation}, "W", "power dissipated in the restrictions"),
-         output_port("F_seat", _lr(m.seat, "F_seat"), "N", "force of each floating piston's stop")))
+        f"compressible_{circuit.key}",
+        f"Compressible {circuit.key} circuit: node pressures and floating pistons as states.",
+        ports + (parameter_port(outputs, [s for port in ports for s in port.items]),), outputs)
+
+
+def circuit_design(circuit: hc.Circuit) -> SymbolicFunction:
+    """Static state of a circuit under the strut load ``W``: each region's pressure from the struts' force
+    balance (:func:`derive.network.static_pressures`), each strut's gas volume by the thesis' design rule
+    ``V_40 = n A_FP x_0`` (eq 3.4) unless the circuit sets it, each accumulator's from its charge."""
+    net = network.derive(circuit)
+    strut_syms = {s.name: network.strut_symbols(circuit, s) for s in circuit.struts}
+    regions = network.region_of(circuit)
+    out = {}
+    solved = network.static_solution(circuit, strut_syms)
+    for region, symbol_ in net.static_pressure.items():
+        out[symbol_.name] = solved[region]
+    for s in circuit.ordered_struts:
+        if s.has_gas:
+            label, settings = f"4{s.suffix}", dict(s.settings)
+            name = net.static_volume[label].name
+            value = (network.symbol(f"V_s_{s.name}", "m^3", f"static gas volume of strut {s.name} (set)")
+                     if "static_gas_volume" in settings else n * strut_syms[s.name]["floating_piston_area"] * x_0)
+            out[name] = value
+    for acc in circuit.accumulators:
+        settings = dict(acc.settings)
+        if "gas_volume" not in settings:
+            index = network.polytropic_index(circuit, acc.name)
+            charge_p = network.symbol(circuit.accumulator_symbol(acc, "charge_pressure"), "Pa", "charge pressure")
+            charge_v = network.symbol(circuit.accumulator_symbol(acc, "charge_volume"), "m^3", "charge volume")
+            out[net.static_volume[acc.name].name] = charge_v * (charge_p / solved[regions[acc.name].name])**(1 / index)
+    units = {k: "Pa" if k.startswith("P_") else "m^3" for k in out}
+    outputs = (output_port("state", {k: _clean(e) for k, e in out.items()}, units,
+                           "static pressures of the regions, static gas volumes"),)
+    return SymbolicFunction(f"design_{circuit.key}", f"Static state of the {circuit.key} circuit (derived model).",
+                            (parameter_port(outputs),), outputs)
 
 
 def design(model: str) -> SymbolicFunction:
@@ -359,21 +434,61 @@ def compressible_rate(model: str, strut_type: str) -> SymbolicFunction:
          output_port("vertical_rate", {"K_x": rate}, "N/m", "vertical rate")))
 
 
+def circuit_stiffness(circuit: hc.Circuit) -> SymbolicFunction:
+    """Quasi-static stiffness of a circuit at rest (:func:`derive.network.stiffness`): the matrix at the corners,
+    each corner's vertical rate (all corners compressed alike) and, in the roll plane, the roll stiffness per
+    strut pair with the body free to heave (``x = h e + theta r``, ``r = L_s (-1, 1)``, the total force held:
+    ``K_theta = r^T K r - (r^T K e)^2 / e^T K e``)."""
+    K = network.stiffness(circuit)
+    sides = [s.suffix for s in circuit.ordered_struts]
+    e = sp.ones(len(sides), 1)
+    outputs = [output_port("K", {f"K_{a}{b}": _clean(K[i, j]) for i, a in enumerate(sides) for j, b in enumerate(sides)},
+                           "N/m", "stiffness matrix at the corners, per strut"),
+               output_port("vertical_rate", {f"K_x_{a}": _clean(sp.simplify((K * e)[i])) for i, a in enumerate(sides)},
+                           "N/m", "vertical rate of each strut with every corner compressed alike")]
+    if circuit.plane == "roll":
+        r = sp.Matrix([-L_s, L_s])
+        roll = (r.T * K * r)[0] - (r.T * K * e)[0]**2 / (e.T * K * e)[0]
+        outputs.append(output_port("roll_stiffness", {"K_theta": _clean(sp.simplify(roll))}, "N m/rad",
+                                   "roll stiffness per strut pair, the body free to heave"))
+    return SymbolicFunction(f"stiffness_{circuit.key}", f"Quasi-static stiffness of the {circuit.key} circuit at rest.",
+                            (parameter_port(outputs),), tuple(outputs))
+
+
+def circuit_functions(circuit: hc.Circuit) -> list[SymbolicFunction]:
+    """What every circuit gets in the derived model: forces, the compressible and the cavitating circuit, the
+    static design and the stiffness, and (where no oil goes more than one way) the roll damping moment."""
+    out = [forces(circuit, "derived")]
+    if not network.derive(circuit).algebraic:
+        out.append(roll_damping(circuit, "derived"))
+    return out + [compressible(circuit), cavitating(circuit), circuit_design(circuit), circuit_stiffness(circuit)]
+
+
 def model_module(model: str) -> str:
-    """Source of ``generated/<model>.py``."""
-    functions = [forces(lay, model) for lay in struts.LAYOUTS]
-    functions += [roll_damping(lay, model) for lay in struts.LAYOUTS]
+    """Source of ``generated/<model>.py``: the thesis' circuits (one per layout) and what only the thesis has."""
+    thesis = [struts.circuit(lay) for lay in struts.LAYOUTS]
+    functions = [forces(c, model) for c in thesis]
+    functions += [roll_damping(c, model) for c in thesis]
     functions += [pipe_valve(model), design(model), operating_point(model)]
     functions += [statics(lay, model) for lay in struts.LAYOUTS]
     functions += [compressible_rate(model, t) for t in STRUT_TYPES]
     functions += [compressible_roll(lay, model) for lay in struts.LAYOUTS]
     if model == "derived":
-        functions += [compressible_pair(lay) for lay in struts.LAYOUTS]
-        functions += [cavitating_pair(lay) for lay in struts.LAYOUTS]
+        functions += [compressible(c) for c in thesis]
+        functions += [cavitating(c) for c in thesis]
+        functions += [f(c) for f in (circuit_design, circuit_stiffness) for c in thesis]
     doc = (f"CasADi builders of the {model} model of hpmodel.\n\n"
            "Each function returns a ``casadi.Function``; ``SIGNATURES`` lists the order and\n"
            "units of every input and output.\n")
     return emit_module(doc, functions)
+
+
+def circuit_module(circuit: hc.Circuit) -> str:
+    """Source of the module of a user's circuit (:func:`circuit_functions`), stamped."""
+    doc = (f"CasADi builders of the circuit {circuit.name} ({circuit.source}), derived model.\n\n"
+           "Each function returns a ``casadi.Function``; ``SIGNATURES`` lists the order and\n"
+           "units of every input and output.\n")
+    return emit_module(doc, circuit_functions(circuit))
 
 
 def errata_module(report: dict) -> str:

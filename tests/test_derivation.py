@@ -2,7 +2,7 @@
 import pytest
 import sympy as sp
 
-from derive import closed_form, dimensions, published, struts
+from derive import closed_form, dimensions, network, published, struts
 from derive.symbols import (
     A_1, A_3, A_12, A_13, A_FP, C_d, D, FORCE, J, L_p, P_40, V_40, mu, n, rho, theta, v_l, v_r,
     x, x_l, x_r,
@@ -36,13 +36,13 @@ def test_continuity_flows(layout, expected):
     ("cross_23", A_1 * x_l - A_3 * x_r),   # eq 2.21 with the 2-3 layout
 ])
 def test_gas_volume_change(layout, expected):
-    assert sp.expand(struts.derive(layout).gas_volume_change["l"] - expected) == 0
+    assert sp.expand(struts.derive(layout).gas_volume_change["4l"] - expected) == 0
 
 
 @pytest.mark.parametrize("layout", list(struts.LAYOUTS))
 def test_power_balance_holds_identically(layout):
     # sum F_i v_i = gas-spring power + sum over restrictions of dp Q
-    assert struts.power_balance_residual(struts.derive(layout)) == 0
+    assert sp.simplify(network.power_balance_residual(struts.derive(layout))) == 0
 
 
 @pytest.mark.parametrize("layout", list(struts.LAYOUTS))

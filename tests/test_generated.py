@@ -74,7 +74,7 @@ def _numeric_point(rng, symbols):
 @pytest.mark.parametrize("model", generate.MODELS)
 @pytest.mark.parametrize("layout", list(struts.LAYOUTS))
 def test_forces_match_sympy_values_and_jacobians(model, layout, rng):
-    spec = generate.forces(layout, model)
+    spec = generate.forces(struts.circuit(layout), model)
     f = getattr(__import__(f"hpmodel.generated.{model}", fromlist=["x"]), f"forces_{layout}")()
     inputs = [s for port in spec.inputs for s in port.items]
     motion = (x_l, x_r, v_l, v_r)
@@ -87,7 +87,7 @@ def test_forces_match_sympy_values_and_jacobians(model, layout, rng):
             np.testing.assert_allclose(np.array(value.full()).ravel(), expected, rtol=CODEGEN_REL, atol=1e-9)
         # Jacobian of the forces with respect to (x, v): casadi AD against sympy differentiation
         xs, vs = ca.SX.sym("x", 2), ca.SX.sym("v", 2)
-        jac = ca.Function("J", [xs, vs], [ca.jacobian(f(xs, vs, args[2])[0], ca.vertcat(xs, vs))])
+        jac = ca.Function("J", [xs, vs], [ca.jacobian(f(xs, vs, args[2])[0], ca.vertcat(xs, vs))])  # (x, v, p)
         got = np.array(jac(args[0], args[1]).full())
         want = np.array([[float(sp.N(sp.diff(e, m).subs(point))) for m in motion] for e in spec.outputs[0].items])
         np.testing.assert_allclose(got, want, rtol=1e-8, atol=1e-6)

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from derive import cavitation as dc, fluid, laws
+from derive import cavitation as dc, fluid, laws, struts
 from derive.symbols import E, P_a, P_oil, alpha_0, n_a, p_v
 from hpmodel import cli, configs, damping, excitation, model as hm, simulation, valves, vehicle
 from hpmodel.params import ParameterError, Parameters
@@ -90,7 +90,7 @@ def test_elastomer_stop_never_pulls_on_release():
 
 def test_cavitating_force_splits_into_the_explicit_components():
     for layout in LAYOUTS:
-        assert dc.force_identity_residual(layout) == [0, 0]
+        assert dc.force_identity_residual(struts.circuit(layout)) == [0, 0]
 
 
 # --- quasi-static cavitation ------------------------------------------------------------------

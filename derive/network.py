@@ -1,0 +1,497 @@
+"""Derived model of any circuit (:mod:`hpmodel.circuit`): continuity in every node, the gas law in
+every gas volume, one law per branch, the force balance on every piston.
+
+Incompressible oil. The unknowns are the flow ``Q_b`` of every branch and the displacement rate
+``y_g'`` of every gas piston: a strut's floating piston (area ``A_FP``) moving ``y`` into its gas, an
+accumulator's piston (area 1: ``y`` is the oil volume it has taken in). Continuity of every node ``n``,
+
+``sum_{b into n} Q_b - sum_{b out of n} Q_b = dV_n/dt``,
+
+with ``dV/dt = -A_1 v`` for a strut's chamber 1, ``+A_3 v`` for its annulus (chamber 3), ``A_FP y'``
+for its chamber 2, ``y'`` for an accumulator and 0 for a junction, is linear (eqs 2.7, 2.15-2.16,
+2.43-2.44, 2.49-2.50 are instances). Its solution is the kinematic flows plus a combination of
+``k = B + G - N`` free flows (B branches, G gases, N nodes): ``k = 0`` for the thesis' layouts, where
+every flow follows from the strut velocities; ``k > 0`` where oil can go more than one way (an
+accumulator behind an orifice, branches in parallel). The free flows (the links of the solution's
+spanning tree) are algebraic unknowns ``z`` of the model, and the gas displacements that depend on
+them are integrated as states ``s`` (the volumes the links have passed, reduced to independent ones).
+
+Pressures. A node on a gas sits at its polytropic pressure (massless piston, eq 2.10:
+``P = P_0 V_0^n / (V_0 - a y)^n``); every other node follows along the tree branches from
+``P_up - P_down = dp_b(Q_b)`` (eq 2.8's inverse for orifices, eq 2.18 for laminar pipes, Blasius'
+friction where a pipe's ``friction = "turbulent"``), and each link adds the residual
+``P_up - P_down - dp_b(z_b)``, or ``z_b - Q_b(P_up - P_down)`` for a check valve (whose law is a flow
+of its drop; regularised at zero drop as the compressible struts' orifices are).
+
+Force. ``F_i = P_1 A_1 - P_3 A_3 - (p_1 A_1 - p_3 A_3)``, ``p`` the static pressures of the chambers'
+regions (at rest each region holds one pressure: the static load the strut carries); linear in the
+tree drops, so it splits exactly into the gas-spring part and one part per branch, grouped as the
+thesis groups them: FDS (the strut's own branches), FDC (another strut's), FDL (every other branch:
+pipes, accumulators, lines). The power the struts take in equals the power stored in the gases plus
+``sum dp Q`` over every branch (:func:`power_balance_residual`).
+
+The thesis' presets derive to the per-layout models of the thesis (``forces_<layout>``): their symbols
+are the thesis' (``A_12``, ``D``, ``L_p``, ``P_40``, ``V_40``, ...) because their values come from the
+parameter set (:meth:`hpmodel.circuit.Circuit.branch_symbol`).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+
+import sympy as sp
+
+from derive import laws
+from derive.symbols import (AREA, LENGTH, NONE, PRESSURE, VELOCITY, VOLUME, C_d, P_40, P_a, V_40, W, by_name,
+                            declare, mu, n, p_eps, rho)
+from hpmodel import circuit as hc
+
+COMPONENTS = ("FDS", "FDC", "FDL")
+#: dimension of a circuit setting's unit
+DIMENSIONS = {"m^2": AREA, "m": LENGTH, "m^3": VOLUME, "Pa": PRESSURE, "1": NONE, "N m/rad": (1, 2, -2),
+              "m/s": VELOCITY}
+FLOW = (0, 3, -1)
+#: Blasius' turbulent Darcy friction factor ``0.3164 Re^(-1/4)`` (smooth pipes, 4e3 < Re < 1e5); the larger of it
+#: and the laminar law is taken (they cross at Re = 1188)
+BLASIUS = sp.Rational(3164, 10000)
+
+
+def symbol(name: str, unit: str, description: str, **assumptions) -> sp.Symbol:
+    """The registered symbol ``name`` (the thesis' own where it exists), else a new one of ``unit``."""
+    try:
+        return by_name(name)
+    except KeyError:
+        return declare(name, DIMENSIONS.get(unit, NONE), unit, description, **assumptions)
+
+
+def position(suffix: str) -> sp.Symbol:
+    """Compression ``x_<suffix>`` [m] of the strut at a corner (``x_l``, ``x_r``)."""
+    return symbol(f"x_{suffix}", "m", f"strut compression, corner {suffix}", real=True)
+
+
+def velocity(suffix: str) -> sp.Symbol:
+    """Compression velocity ``v_<suffix>`` [m/s] of the strut at a corner."""
+    return symbol(f"v_{suffix}", "m/s", f"strut compression velocity, corner {suffix}", real=True)
+
+
+@dataclass(frozen=True)
+class Element:
+    """A branch with its law's symbols."""
+
+    branch: hc.Branch
+    kind: str
+    upstream: hc.Node
+    downstream: hc.Node
+    symbols: dict
+
+    @property
+    def name(self) -> str:
+        return self.branch.name
+
+    def pressure_drop(self, flow):
+        """``P_up - P_down`` for a flow ``flow`` from upstream to downstream [Pa]."""
+        s = self.symbols
+        if self.kind in ("orifice", "check_valve"):
+            return laws.orifice_pressure_drop(flow, s["area"], s["discharge_coefficient"], rho)
+        laminar = laws.pipe_pressure_drop(flow, s["diameter"], s["length"], mu, s["count"])
+        if self.branch.friction == "laminar":
+            return laminar
+        each = flow / (s["count"] * _bore(s))           # mean velocity in each pipe
+        return sp.sign(flow) * sp.Max(sp.Abs(laminar), _blasius(s) * sp.Abs(each)**sp.Rational(7, 4))
+
+    def flow_of_drop(self, drop):
+        """The flow through the branch at the drop ``drop`` (the compressible model's form of its law): the
+        orifice law regularised at zero drop with ``p_eps`` (eq 2.8), a check valve's above its cracking
+        pressure, the laminar pipe's ``drop / R`` (eq 2.18), or the smaller of it and Blasius' turbulent flow."""
+        s = self.symbols
+        if self.kind == "orifice":
+            return laws.orifice_flow(drop, s["area"], s["discharge_coefficient"], rho, p_eps)
+        if self.kind == "check_valve":
+            return self.flow(drop)
+        laminar = drop / laws.pipe_resistance(s["diameter"], s["length"], mu) * s["count"]
+        if self.branch.friction == "laminar":
+            return laminar
+        turbulent = s["count"] * _bore(s) * (sp.Abs(drop) / _blasius(s))**sp.Rational(4, 7)
+        return sp.sign(drop) * sp.Min(sp.Abs(laminar), turbulent)
+
+    def flow(self, drop, regularised: bool = True):
+        """The flow through a check valve at the drop ``drop``: the orifice law above the cracking pressure,
+        none below (regularised at zero drop with ``p_eps`` unless ``regularised`` is False)."""
+        s = self.symbols
+        opening = drop - s["cracking_pressure"]
+        if not regularised:
+            return laws.orifice_flow(sp.Max(opening, 0), s["area"], s["discharge_coefficient"], rho)
+        return laws.orifice_flow(laws.positive_part(opening, p_eps), s["area"], s["discharge_coefficient"], rho, p_eps)
+
+    def component(self, strut: str) -> str:
+        """The damping component (FDS, FDC, FDL) this branch adds to the strut named ``strut``."""
+        up, down = self.upstream.strut, self.downstream.strut
+        if up is None or up != down:
+            return "FDL"
+        return "FDS" if up == strut else "FDC"
+
+
+def _bore(s):
+    return sp.pi * s["diameter"]**2 / 4
+
+
+def _blasius(s):
+    """``c`` of Blasius' turbulent drop ``dp = c u^(7/4)`` of one pipe (mean velocity ``u``):
+    ``0.3164 Re^(-1/4) (L/D) rho u^2 / 2`` with ``Re = rho u D / mu``."""
+    return BLASIUS * (rho * s["diameter"] / mu)**sp.Rational(-1, 4) * s["length"] / s["diameter"] * rho / 2
+
+
+@dataclass(frozen=True)
+class Network:
+    """Symbolic result of the derivation of one circuit (per strut; labels as the runtime names them)."""
+
+    circuit: hc.Circuit
+    elements: tuple[Element, ...]
+    suffixes: tuple[str, ...]                 # corner suffixes, in the plane's order
+    flows: dict[str, sp.Expr]                 # branch -> flow [m^3/s]
+    pressure_drops: dict[str, sp.Expr]        # branch -> P_up - P_down [Pa] (a link's law: its residual)
+    gas_volume_change: dict[str, sp.Expr]     # gas label (4l, or the accumulator's name) -> V_0 - V [m^3]
+    gas_volume: dict[str, sp.Expr]            # gas label -> V [m^3]
+    gas_pressure: dict[str, sp.Expr]          # gas label -> P [Pa]
+    pressures: dict[str, sp.Expr]             # node and gas label -> absolute pressure [Pa]
+    force: dict[str, sp.Expr]                 # suffix -> F [N]
+    spring: dict[str, sp.Expr]                # suffix -> gas-spring part [N]
+    components: dict[tuple[str, str], sp.Expr]  # (FDS|FDC|FDL, suffix) -> [N]
+    drop_coefficients: dict[tuple[str, str], sp.Expr]  # (suffix, branch) -> dF/d(dp) [m^2]
+    spring_of_gas: dict[str, sp.Expr]         # suffix -> gas-spring part in the gas pressure symbols [N]
+    gas_symbols: dict[str, sp.Symbol]         # gas label -> its pressure as a symbol (spring_of_gas)
+    gas_power: sp.Expr                        # sum (P - P_0) (-dV/dt) [W]
+    dissipation: sp.Expr                      # sum dp Q over every branch, dp the pressures' difference [W]
+    energy: sp.Expr                           # energy stored in the gases, 0 at rest [J]
+    static_pressure: dict[str, sp.Expr]       # region -> static pressure symbol [Pa]
+    static_volume: dict[str, sp.Expr]         # gas label -> static volume symbol [m^3]
+    states: tuple[sp.Symbol, ...]             # volumes passed by the links that move gas [m^3]
+    rates: dict[sp.Symbol, sp.Expr]           # state -> rate [m^3/s]
+    algebraic: tuple[sp.Symbol, ...]          # link flows [m^3/s]
+    residuals: tuple[sp.Expr, ...]            # one law per link [Pa or m^3/s]
+    tree: tuple[str, ...]                     # branches whose flows follow from continuity
+
+    @property
+    def restrictions(self) -> tuple[Element, ...]:
+        return self.elements
+
+    def label(self, node_name: str) -> str:
+        return self.circuit.node(node_name).label
+
+
+def elements(circuit: hc.Circuit) -> tuple[Element, ...]:
+    """Every branch of ``circuit`` with the symbols of its law (:meth:`~hpmodel.circuit.Circuit.branch_symbol`)."""
+    out = []
+    for b in circuit.branches:
+        settings = hc.BRANCH_SETTINGS[b.kind]
+        syms = {key: symbol(circuit.branch_symbol(b, key), s.unit, f"{s.description} of {b.name}")
+                for key, s in settings.items()}
+        if "discharge_coefficient" in syms and circuit.branch_symbol(b, "discharge_coefficient") == "C_d":
+            syms["discharge_coefficient"] = C_d
+        out.append(Element(b, b.kind, circuit.node(b.upstream), circuit.node(b.downstream), syms))
+    return tuple(out)
+
+
+def strut_symbols(circuit: hc.Circuit, strut: hc.Strut) -> dict[str, sp.Symbol]:
+    """``A_1``, ``A_3`` and (with gas) ``A_FP`` of ``strut`` (:meth:`~hpmodel.circuit.Circuit.strut_symbol`)."""
+    keys = ("main_piston_area", "annular_area") + (("floating_piston_area",) if strut.has_gas else ())
+    return {k: symbol(circuit.strut_symbol(strut, k), "m^2", f"{hc.STRUT_SETTINGS[k].description} of {strut.name}")
+            for k in keys}
+
+
+def gas_label(circuit: hc.Circuit, gas: str) -> str:
+    """The label of a gas volume: ``4<suffix>`` for a strut's chamber 4, the accumulator's name."""
+    return f"4{circuit.strut_by_name(gas).suffix}" if gas in {s.name for s in circuit.struts} else gas
+
+
+def _gas_pressure_symbol(circuit: hc.Circuit, gas: str) -> sp.Symbol:
+    if gas in {s.name for s in circuit.struts}:
+        return symbol(f"P_{gas_label(circuit, gas)}", "Pa", f"gas pressure of strut {gas}")
+    return symbol(f"P_g_{gas}", "Pa", f"gas pressure of accumulator {gas}")
+
+
+def node_pressure_symbol(node: hc.Node) -> sp.Symbol:
+    """``P_<label>``: the (absolute) pressure of a node as an unknown."""
+    return symbol(f"P_{node.label}", "Pa", f"oil pressure of {node.name}", real=True)
+
+
+def _volume_rate(circuit, node, strut_syms, rate_of, gas_rate):
+    """``dV_n/dt`` of ``node`` for strut rates ``rate_of`` (velocities or positions) and gas rates."""
+    if node.kind == "chamber":
+        s = strut_syms[node.strut]
+        suffix = circuit.strut_by_name(node.strut).suffix
+        if node.chamber == "1":
+            return -s["main_piston_area"] * rate_of[suffix]
+        if node.chamber == "3":
+            return s["annular_area"] * rate_of[suffix]
+        return s["floating_piston_area"] * gas_rate[node.strut]
+    if node.kind == "accumulator":
+        return gas_rate[node.name]
+    return sp.S.Zero
+
+
+def _continuity(circuit, elems, strut_syms, rate_of, flow_syms, gas_rate):
+    equations = []
+    for node in circuit.nodes:
+        inflow = sum((flow_syms[e.name] for e in elems if e.downstream.name == node.name), sp.S.Zero)
+        outflow = sum((flow_syms[e.name] for e in elems if e.upstream.name == node.name), sp.S.Zero)
+        equations.append(sp.Eq(_volume_rate(circuit, node, strut_syms, rate_of, gas_rate), inflow - outflow))
+    return equations
+
+
+def _solve(circuit, elems, strut_syms, rate_of):
+    """Branch flows and gas displacement rates that satisfy continuity for strut rates ``rate_of``: unique for
+    ``k = 0``; else in terms of the flows of the links (returned)."""
+    q = {e.name: sp.Symbol(f"Q_{e.name}", real=True) for e in elems}
+    y = {g: sp.Symbol(f"ydot_{g}", real=True) for g in circuit.gases}
+    equations = _continuity(circuit, elems, strut_syms, rate_of, q, y)
+    # gases first, then the branches with an explicit drop, check valves last: the free (link) flows are the
+    # non-pivot columns, so that a check valve (whose law gives its flow, not its drop) is a link
+    ordered = list(y.values()) + [q[e.name] for e in elems if e.kind != "check_valve"] + [
+        q[e.name] for e in elems if e.kind == "check_valve"]
+    k = len(q) + len(y) - len(circuit.nodes)
+    if k == 0:
+        sol = sp.solve(equations, list(q.values()) + list(y.values()), dict=True)
+        if len(sol) != 1 or set(sol[0]) != set(q.values()) | set(y.values()):
+            raise hc.CircuitError(f"{circuit.source}: continuity does not determine every flow")
+        sol = sol[0]
+        return ({k_: sp.expand(sol[s]) for k_, s in q.items()}, {k_: sp.expand(sol[s]) for k_, s in y.items()}, ())
+    matrix, rhs = sp.linear_eq_to_matrix([e.lhs - e.rhs for e in equations], ordered)
+    solution, params = matrix.gauss_jordan_solve(rhs)
+    pivots = matrix.rref()[1]
+    free = [u for i, u in enumerate(ordered) if i not in pivots]     # gauss_jordan_solve's tau, in this order
+    if any(f in y.values() for f in free):
+        raise hc.CircuitError(f"{circuit.source}: a gas volume's rate is not determined by continuity")
+    links = tuple(sorted((e for e in elems if q[e.name] in free), key=lambda e: free.index(q[e.name])))
+    tau = dict(zip(params, (q[e.name] for e in links)))
+    value = {u: sp.expand(solution[i].subs(tau)) for i, u in enumerate(ordered)}
+    return ({k_: value[s] for k_, s in q.items()}, {k_: value[s] for k_, s in y.items()}, links)
+
+
+def region_of(circuit: hc.Circuit) -> dict[str, hc.Region]:
+    """The region of every node, by node name."""
+    return {node: r for r in circuit.regions for node in r.nodes}
+
+
+def static_solution(circuit: hc.Circuit, strut_syms: dict) -> dict[str, sp.Expr]:
+    """The static pressure of every region from the force balance of every strut at rest under the load ``W``
+    (one strut of a side's ``N_u``): ``p_1 A_1 - p_3 A_3 - P_a (A_1 - A_3) = W``."""
+    regions = region_of(circuit)
+    unknown = {r.name: sp.Symbol(f"p_{r.name}") for r in circuit.regions}
+    equations = []
+    for strut in circuit.ordered_struts:
+        s = strut_syms[strut.name]
+        p1, p3 = (unknown[regions[f"{strut.name}.{c}"].name] for c in ("1", "3"))
+        equations.append(p1 * s["main_piston_area"] - p3 * s["annular_area"]
+                         - P_a * (s["main_piston_area"] - s["annular_area"]) - W)
+    sol = sp.solve(equations, list(unknown.values()), dict=True)
+    if len(sol) != 1 or set(sol[0]) != set(unknown.values()):
+        raise hc.CircuitError(f"{circuit.source}: the static pressures of its regions ({', '.join(unknown)}) are not "
+                              "determined by the struts' loads: every region must reach a piston, and the pistons "
+                              "must carry the loads at one pressure per region")
+    return {r: sp.simplify(sol[0][u]) for r, u in unknown.items()}
+
+
+def static_pressures(circuit: hc.Circuit, strut_syms: dict) -> dict[str, sp.Symbol]:
+    """The symbol of every region's static pressure (:func:`static_solution`): ``P_40`` where every region's is the
+    thesis' ``P_40 = P_a + W / A_e`` (eq 2.6 solved), else ``P_0_<region>``."""
+    solved = static_solution(circuit, strut_syms)
+    thesis = {sp.simplify(p - (P_a + W / (s["main_piston_area"] - s["annular_area"]))) == 0
+              for p in solved.values() for s in strut_syms.values()}
+    if thesis == {True}:
+        return {r: P_40 for r in solved}
+    return {r: symbol(f"P_0_{r}", "Pa", f"static pressure of region {r}") for r in solved}
+
+
+def static_volumes(circuit: hc.Circuit) -> dict[str, sp.Symbol]:
+    """Static gas volume of every gas: ``V_40`` for the gas struts when they share it (one floating-piston
+    area, the thesis' design rule), else ``V_40_<strut>``; ``V_0_<accumulator>`` for the accumulators."""
+    out = {}
+    gas_struts = [s for s in circuit.ordered_struts if s.has_gas]
+    shared = (len({circuit.strut_symbol(s, "floating_piston_area") for s in gas_struts}) == 1
+              and not any("static_gas_volume" in dict(s.settings) for s in gas_struts))
+    for s in gas_struts:
+        out[s.name] = V_40 if shared else symbol(f"V_40_{s.name}", "m^3", f"static gas volume of strut {s.name}")
+    for a in circuit.accumulators:
+        out[a.name] = symbol(f"V_0_{a.name}", "m^3", f"static gas volume of accumulator {a.name}")
+    return out
+
+
+def polytropic_index(circuit: hc.Circuit, gas: str) -> sp.Symbol:
+    """``n`` of a gas (an accumulator may set its own)."""
+    for a in circuit.accumulators:
+        if a.name == gas and "polytropic_index" in dict(a.settings):
+            return symbol(circuit.accumulator_symbol(a, "polytropic_index"), "1", f"polytropic index of {gas}")
+    return n
+
+
+def split_force(elems, coefficients, spring, drops, struts) -> tuple[dict, dict]:
+    """``(components, force)``: each damping component of each strut, ``sum dF/d(dp_b) dp_b`` over its branches
+    (:meth:`Element.component`), and the force, the gas-spring part plus all three. The force is linear in
+    the drops, so the split is exact for any drops that the pressures obey."""
+    components = {(comp, s.suffix): sum((coefficients[(s.suffix, e.name)] * drops[e.name] for e in elems
+                                         if (s.suffix, e.name) in coefficients and e.component(s.name) == comp),
+                                        sp.S.Zero)
+                  for s in struts for comp in COMPONENTS}
+    force = {s.suffix: spring[s.suffix] + sum(components[(comp, s.suffix)] for comp in COMPONENTS) for s in struts}
+    return components, force
+
+
+@cache
+def derive(circuit: hc.Circuit) -> Network:
+    """Derive the incompressible model of ``circuit`` (module docstring)."""
+    struts = circuit.ordered_struts
+    suffixes = tuple(s.suffix for s in struts)
+    strut_syms = {s.name: strut_symbols(circuit, s) for s in struts}
+    elems = elements(circuit)
+    velocities = {sfx: velocity(sfx) for sfx in suffixes}
+    positions = {sfx: position(sfx) for sfx in suffixes}
+    flows, ydot, links = _solve(circuit, elems, strut_syms, velocities)
+    _, travel, _ = _solve(circuit, elems, strut_syms, positions)
+    link_flows = {e.name: sp.Symbol(f"Q_{e.name}", real=True) for e in links}
+    # the gas displacements: their kinematic part by continuity on positions, the links' part integrated
+    gas_link = sp.Matrix([[sp.diff(ydot[g], link_flows[e.name]) for e in links] for g in circuit.gases])
+    states, rates, link_part = _link_states(circuit, links, link_flows, gas_link)
+    travel = {g: sp.expand(travel[g].subs({q: 0 for q in link_flows.values()}) + link_part[g]) for g in circuit.gases}
+    area = {g: strut_syms[g]["floating_piston_area"] if g in strut_syms else sp.S.One for g in circuit.gases}
+    regions = region_of(circuit)
+    p_static = static_pressures(circuit, strut_syms)
+    v_static = static_volumes(circuit)
+    gas_region = {g: regions[next(nd.name for nd in circuit.nodes if nd.gas == g)].name for g in circuit.gases}
+    p0 = {g: p_static[gas_region[g]] for g in circuit.gases}
+    dv = {g: sp.expand(area[g] * travel[g]) for g in circuit.gases}
+    index = {g: polytropic_index(circuit, g) for g in circuit.gases}
+    p_gas = {g: laws.polytropic_pressure(p0[g], v_static[g], v_static[g] - dv[g], index[g]) for g in circuit.gases}
+    tree = tuple(e for e in elems if e not in links)
+    drops = {e.name: e.pressure_drop(flows[e.name]) for e in tree}
+
+    # pressures from each gas node at its gas pressure and one equation per tree branch, each drop symbolic
+    dp = {e.name: sp.Symbol(f"dp_{e.name}", real=True) for e in tree}
+    gas_symbol = {g: _gas_pressure_symbol(circuit, g) for g in circuit.gases}
+    P = {nd.label: node_pressure_symbol(nd) for nd in circuit.nodes}
+    equations = [sp.Eq(P[nd.label], gas_symbol[nd.gas]) for nd in circuit.nodes if nd.gas]
+    equations += [sp.Eq(P[e.upstream.label] - P[e.downstream.label], dp[e.name]) for e in tree]
+    sol = sp.solve(equations, list(P.values()), dict=True)
+    if len(sol) != 1:
+        raise hc.CircuitError(f"{circuit.source}: the node pressures are not determined")
+    at_rest = {d: 0 for d in dp.values()}
+    static = {s.suffix: static_force(circuit, s, strut_syms[s.name], p_static) for s in struts}
+
+    def strut_force(pressure, s):
+        a = strut_syms[s.name]
+        return sp.expand(pressure[P[f"1{s.suffix}"]] * a["main_piston_area"]
+                         - pressure[P[f"3{s.suffix}"]] * a["annular_area"] - static[s.suffix])
+    spring_of_gas = {s.suffix: strut_force(sol[0], s).subs(at_rest) for s in struts}
+    gas = {gas_symbol[g]: p_gas[g] for g in circuit.gases}
+    pressures_dp = {label: sol[0][sym].subs(gas) for label, sym in P.items()}
+    force_dp = {s.suffix: strut_force({P[k]: v for k, v in pressures_dp.items()}, s) for s in struts}
+    spring = {sfx: force_dp[sfx].subs(at_rest) for sfx in suffixes}
+    coefficients = {(sfx, e.name): sp.diff(force_dp[sfx], dp[e.name]) for sfx in suffixes for e in tree}
+    components, force = split_force(tree, coefficients, spring, drops, struts)
+    subs = {dp[k]: drops[k] for k in dp}
+    pressures = {k: e.subs(subs) for k, e in pressures_dp.items()}
+    residuals = []
+    for e in links:        # a link's drop is the pressures' difference; its law is the residual
+        drops[e.name] = pressures[e.upstream.label] - pressures[e.downstream.label]
+        residuals.append(link_flows[e.name] - e.flow(drops[e.name]) if e.kind == "check_valve"
+                         else drops[e.name] - e.pressure_drop(link_flows[e.name]))
+    all_flows = {**flows, **{e.name: link_flows[e.name] for e in links}}
+    for e in tree:
+        if e.kind == "check_valve":
+            raise hc.CircuitError(f"{circuit.source}: check valve {e.name} is the only way for the oil its pistons "
+                                  "move: it would lock them in one direction (give the oil another path)")
+    label = {g: gas_label(circuit, g) for g in circuit.gases}
+    pressures.update({label[g]: p_gas[g] for g in circuit.gases})
+    return Network(
+        circuit=circuit, elements=elems, suffixes=suffixes,
+        flows={e.name: all_flows[e.name] for e in elems},
+        pressure_drops={e.name: drops[e.name] for e in elems},
+        gas_volume_change={label[g]: dv[g] for g in circuit.gases},
+        gas_volume={label[g]: v_static[g] - dv[g] for g in circuit.gases},
+        gas_pressure={label[g]: p_gas[g] for g in circuit.gases},
+        pressures=pressures, force=force, spring=spring, components=components, drop_coefficients=coefficients,
+        spring_of_gas=spring_of_gas, gas_symbols={label[g]: gas_symbol[g] for g in circuit.gases},
+        gas_power=sum((p_gas[g] - p0[g]) * area[g] * ydot[g] for g in circuit.gases),
+        dissipation=sum(drops[e.name] * all_flows[e.name] for e in elems),
+        energy=sum(laws.polytropic_energy(p0[g], v_static[g], dv[g], index[g]) for g in circuit.gases),
+        static_pressure=p_static, static_volume={label[g]: v_static[g] for g in circuit.gases},
+        states=states, rates=rates,
+        algebraic=tuple(link_flows[e.name] for e in links), residuals=tuple(residuals),
+        tree=tuple(e.name for e in tree),
+    )
+
+
+def static_force(circuit: hc.Circuit, strut: hc.Strut, a: dict, p_static: dict) -> sp.Expr:
+    """The absolute force ``strut`` carries at rest, ``p_1 A_1 - p_3 A_3`` with its chambers' static pressures
+    (``P_40 A_e`` where both are ``P_40``, eq 2.6)."""
+    regions = region_of(circuit)
+    p1, p3 = (p_static[regions[f"{strut.name}.{c}"].name] for c in ("1", "3"))
+    if p1 == p3:
+        return p1 * (a["main_piston_area"] - a["annular_area"])
+    return p1 * a["main_piston_area"] - p3 * a["annular_area"]
+
+
+def _link_states(circuit, links, link_flows, gas_link):
+    """States ``s`` (independent combinations of the volumes the links pass) with their rates, and the part of
+    each gas displacement they carry: ``y_g = y_kinematic + (C s)_g`` with ``G = C T``, ``s' = T z``."""
+    if not links or gas_link.is_zero_matrix:
+        return (), {}, {g: sp.S.Zero for g in circuit.gases}
+    basis = gas_link.columnspace()
+    C = sp.Matrix.hstack(*basis)
+    T = sp.simplify((C.T * C).inv() * C.T * gas_link)
+    z = sp.Matrix([link_flows[e.name] for e in links])
+    states, rates = [], {}
+    for i in range(T.rows):
+        row = list(T.row(i))
+        nonzero = [j for j, t in enumerate(row) if t != 0]
+        name = (f"V_{links[nonzero[0]].name}" if len(nonzero) == 1 and row[nonzero[0]] == 1 else f"V_link_{i}")
+        s = declare(name, VOLUME, "m^3", "oil volume passed by the circuit's links since rest", real=True)
+        states.append(s)
+        rates[s] = sp.expand((T.row(i) * z)[0])
+    part = C * sp.Matrix(states)
+    return tuple(states), rates, {g: sp.expand(part[i]) for i, g in enumerate(circuit.gases)}
+
+
+def power_balance_residual(model: Network) -> sp.Expr:
+    """``sum F_i v_i - (gas power + sum dp Q)``, which must vanish identically (Tellegen's theorem: with links,
+    ``dp`` is the pressures' difference across each branch, the branch's law holding at the residuals' roots)."""
+    supplied = sum(model.force[sfx] * velocity(sfx) for sfx in model.suffixes)
+    return supplied - model.gas_power - model.dissipation
+
+
+def power_balance_error(model: Network, samples: int = 4, seed: int = 0) -> float:
+    """Largest ``|power_balance_residual| / sum |F_i v_i|`` at ``samples`` random points (positive parameters,
+    small motions): the balance checked numerically where sympy cannot merge the gas terms' powers."""
+    import random
+    residual = power_balance_residual(model)
+    supplied = sum(sp.Abs(model.force[sfx] * velocity(sfx)) for sfx in model.suffixes)
+    rng, worst = random.Random(seed), 0.0
+    motion = {*(position(s) for s in model.suffixes), *(velocity(s) for s in model.suffixes), *model.states,
+              *model.algebraic}
+    for _ in range(samples):
+        point = {}
+        for s in residual.free_symbols | supplied.free_symbols:
+            point[s] = rng.uniform(-1e-3, 1e-3) if s in motion else rng.uniform(0.5, 2.0)
+        point.update({s: rng.uniform(-0.3, 0.3) for s in (velocity(x) for x in model.suffixes)})
+        worst = max(worst, abs(float(residual.subs(point))) / float(supplied.subs(point)))
+    return worst
+
+
+def stiffness(circuit: hc.Circuit) -> sp.Matrix:
+    """Quasi-static stiffness matrix [N/m] at the corners, small motion about rest: at zero frequency no oil
+    flows, so each region ``r`` is one gas spring of compliance ``C_r = sum_g V_g / (n_g p_r)`` over its gases
+    on the pistons it reaches, ``a_ri`` the oil corner ``i``'s pistons displace into it per unit compression
+    (``+A_1`` for chamber 1, ``-A_3`` for the annulus): ``K = sum_r a_r a_r^T / C_r``."""
+    strut_syms = {s.name: strut_symbols(circuit, s) for s in circuit.struts}
+    p_static, v_static = static_pressures(circuit, strut_syms), static_volumes(circuit)
+    corners = circuit.corners
+    K = sp.zeros(len(corners), len(corners))
+    for r in circuit.regions:
+        compliance = sum(v_static[g] / (polytropic_index(circuit, g) * p_static[r.name]) for g in r.gases)
+        a = sp.zeros(len(corners), 1)
+        for corner, _, sign in r.pistons:
+            strut = circuit.strut(corner)
+            key = "main_piston_area" if sign > 0 else "annular_area"
+            a[corners.index(corner)] += sign * strut_syms[strut.name][key]
+        K += a * a.T / compliance
+    return K.applyfunc(sp.simplify)

@@ -1,0 +1,641 @@
+"""Hydro-pneumatic circuits as data: struts, accumulators, junctions, branches and links.
+
+A circuit is a TOML file (schema below); the thesis' five configurations are presets written in
+it (``hpmodel/circuits/*.toml``). This module reads and checks a circuit without sympy: the
+runtime uses it to find a circuit's generated functions and parameter values, :mod:`derive.network`
+to derive them. A circuit names
+
+* **struts** at the corners of its plane (``plane = "roll"``: ``left``, ``right``), each of a thesis
+  type (``I``, ``II``, ``IIa``: the areas of the parameter set, the floating piston on the rod
+  area ``A_e`` for type I and on the main piston area ``A_1`` for types II, IIa; section 2.2) or with
+  its own areas; its oil chambers are nodes ``STRUT.1`` (above the main piston), ``STRUT.2`` (on the
+  floating piston, loaded by the gas of chamber 4) and ``STRUT.3`` (the annulus); a strut without a
+  floating piston has chambers 1 and 3 only;
+* **accumulators**: a gas volume on a massless piston, its oil side a node ``NAME``;
+* **junctions** (T-pieces): nodes ``NAME`` that hold no gas;
+* **branches** between two nodes, oil flowing from ``from`` to ``to`` when positive: ``orifice``
+  (turbulent, eq 2.8), ``check_valve`` (an orifice open from ``from`` to ``to`` above its cracking
+  pressure, closed the other way), ``pipe`` (laminar Hagen-Poiseuille, eq 2.18, ``count`` pipes in
+  parallel; ``friction = "turbulent"`` for Blasius' turbulent friction where the flow is fast);
+* **links**: anti-roll bars between corners.
+
+Values left out come from the parameter set (``--set``, ``--params``): an orifice between two
+chambers of one strut takes ``strut.orifice_area`` (0: the circuit's ``orifice_area``, the
+thesis' section 3.3 areas for the presets), a pipe ``pipe.diameter``, ``pipe.length``, ``pipe.count``,
+the struts' areas ``strut.main_piston_area`` and ``strut.annular_area``, an anti-roll bar
+``vehicle.roll_bar_stiffness``. Parameters taken from the parameter set keep the thesis' symbols
+(``A_12``, ``D``, ``L_p``, ...); values set in the file get symbols of their element
+(``A_<branch>``, ``D_<branch>``, ``V_0_<accumulator>``), so that every value stays a parameter of
+the generated functions (sweeps, fits and designs can free it). Misspelt keys, unknown nodes and
+values out of range are errors naming the file, the element and the valid choices.
+
+At rest no oil flows, so each hydraulically connected **region** of the circuit holds one pressure;
+a region must hold gas (a strut's chamber 2 or an accumulator), or the pistons that reach it would be
+locked (:meth:`Circuit.check`).
+
+Schema 1::
+
+    schema = 1
+    name = "IC-I"
+    description = "..."
+    plane = "roll"
+    published = "cross_13"        # presets only: the thesis layout of the printed equations
+    orifice_area = 58e-6          # m^2, the circuit's default of strut.orifice_area
+
+    [struts.left]                 # STRUT: type = "I" | "II" | "IIa", or its own areas:
+    type = "I"                    #   main_piston_area, annular_area [, floating_piston_area]
+                                  #   [, static_gas_volume]; corner = "left" (default: the name)
+    [accumulators.NAME]           # gas_volume (static, at the region's pressure) or
+    gas_volume = 1e-3             #   charge_pressure with charge_volume; polytropic_index
+    [junctions.NAME]              # no settings
+    [[branches]]
+    kind = "pipe"                 # orifice: area, discharge_coefficient; check_valve: the same and
+    from = "left.1"               #   cracking_pressure; pipe: diameter, length, count, friction
+    to = "right.3"
+    name = "pipe_1l_3r"           # optional (default: from the kind and the node labels)
+    [[links]]
+    kind = "anti_roll_bar"
+    corners = ["left", "right"]   # stiffness [N m/rad per strut pair] optional
+"""
+from __future__ import annotations
+
+import math
+import re
+import tomllib
+from dataclasses import dataclass, field
+from functools import cache
+from pathlib import Path
+
+from hpmodel.params import Parameters
+
+SCHEMA = 1
+#: corners of each plane, in the order of the generated functions' entries
+PLANES = {"roll": ("left", "right")}
+#: the suffix a corner's symbols and labels carry (``x_l``, ``P_1l``)
+SUFFIXES = {"left": "l", "right": "r"}
+#: thesis strut types and the area their floating piston rides on (section 2.2)
+STRUT_TYPES = {"I": "effective", "II": "main", "IIa": "main"}
+#: branch kinds
+BRANCH_KINDS = ("orifice", "check_valve", "pipe")
+LINK_KINDS = ("anti_roll_bar",)
+PIPE_FRICTION = ("laminar", "turbulent")
+#: the folder of the shipped presets
+PRESET_FOLDER = Path(__file__).resolve().parent / "circuits"
+#: the order in which the presets are listed
+PRESET_ORDER = ("UC", "UC-RB", "IC-I", "IC-II", "IC-IIa")
+_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
+
+
+class CircuitError(ValueError):
+    """A circuit file that cannot be read, or a circuit that cannot describe a suspension."""
+
+
+@dataclass(frozen=True)
+class Setting:
+    """One numeric setting of an element: unit, valid range, and where its default comes from."""
+
+    unit: str
+    low: float = 0.0
+    high: float = math.inf
+    low_inclusive: bool = False
+    #: the parameter-set field that supplies the value when the file leaves it out (None: no default)
+    default: str | None = None
+    description: str = ""
+
+    def check(self, where: str, key: str, value) -> float:
+        """``value`` as a float, or a :class:`CircuitError` naming ``where``, ``key`` and the range."""
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise CircuitError(f"{where}: {key} must be a number [{self.unit}], got {value!r}")
+        ok_low = value >= self.low if self.low_inclusive else value > self.low
+        if not (math.isfinite(value) and ok_low and value <= self.high):
+            bracket = "[" if self.low_inclusive else "("
+            close = "]" if math.isfinite(self.high) else ")"
+            raise CircuitError(f"{where}: {key} = {value!r} {self.unit} is out of range: valid range is "
+                               f"{bracket}{self.low:g}, {self.high:g}{close} {self.unit}")
+        return float(value)
+
+
+AREA = dict(unit="m^2", high=1.0)
+STRUT_SETTINGS = {
+    "main_piston_area": Setting(**AREA, default="strut.main_piston_area", description="main piston area A_1"),
+    "annular_area": Setting(**AREA, default="strut.annular_area", description="annular area A_3 (chamber 3)"),
+    "floating_piston_area": Setting(**AREA, description="floating piston area A_FP (own struts; a thesis "
+                                    "type sets it)"),
+    "static_gas_volume": Setting(unit="m^3", high=1.0, description="gas volume at static equilibrium (default: "
+                                 "the thesis' design rule n A_FP x_0, eq 3.4)"),
+}
+ACCUMULATOR_SETTINGS = {
+    "gas_volume": Setting(unit="m^3", high=1.0, description="gas volume at static equilibrium"),
+    "charge_pressure": Setting(unit="Pa", high=1e9, description="gas charge pressure (absolute), with charge_volume"),
+    "charge_volume": Setting(unit="m^3", high=1.0, description="gas volume at the charge pressure"),
+    "polytropic_index": Setting(unit="1", low=1.0, high=1.67, low_inclusive=True, default="fluid.polytropic_index",
+                                description="polytropic index of the gas"),
+}
+ORIFICE = {
+    "area": Setting(**AREA, default="strut.orifice_area", description="effective orifice area u a"),
+    "discharge_coefficient": Setting(unit="1", high=1.0, default="fluid.discharge_coefficient",
+                                     description="discharge coefficient C_d"),
+}
+BRANCH_SETTINGS = {
+    "orifice": ORIFICE,
+    "check_valve": {**ORIFICE, "cracking_pressure": Setting(unit="Pa", high=1e8, low_inclusive=True,
+                                                            description="drop at which it opens (default 0)")},
+    "pipe": {"diameter": Setting(unit="m", high=1.0, default="pipe.diameter", description="pipe bore D"),
+             "length": Setting(unit="m", high=1000.0, default="pipe.length", description="pipe length L"),
+             "count": Setting(unit="1", low=1.0, high=1000.0, low_inclusive=True, default="pipe.count",
+                              description="number J of equal pipes in parallel")},
+}
+LINK_SETTINGS = {"anti_roll_bar": {"stiffness": Setting(unit="N m/rad", high=1e9, low_inclusive=True,
+                                                        default="vehicle.roll_bar_stiffness",
+                                                        description="roll stiffness per strut pair")}}
+#: the thesis symbol of each parameter-set field a circuit can take a value from
+THESIS_SYMBOLS = {"strut.main_piston_area": "A_1", "strut.annular_area": "A_3", "pipe.diameter": "D",
+                  "pipe.length": "L_p", "pipe.count": "J", "fluid.discharge_coefficient": "C_d",
+                  "fluid.polytropic_index": "n"}
+
+
+@dataclass(frozen=True)
+class Strut:
+    """A strut at a corner: a thesis type, or its own areas (None: from the parameter set)."""
+
+    name: str
+    corner: str
+    type: str | None
+    settings: tuple[tuple[str, float], ...] = ()
+
+    @property
+    def suffix(self) -> str:
+        """The suffix of this strut's symbols and labels (``l`` for ``left``)."""
+        return SUFFIXES[self.corner]
+
+    @property
+    def has_gas(self) -> bool:
+        """Whether the strut has a floating piston and gas (chambers 2 and 4)."""
+        return self.type is not None or "floating_piston_area" in dict(self.settings)
+
+    @property
+    def chambers(self) -> tuple[str, ...]:
+        return ("1", "2", "3") if self.has_gas else ("1", "3")
+
+
+@dataclass(frozen=True)
+class Accumulator:
+    """A gas volume on a massless piston; its oil side is a node."""
+
+    name: str
+    settings: tuple[tuple[str, float], ...] = ()
+
+
+@dataclass(frozen=True)
+class Branch:
+    """A flow restriction between two nodes; positive flow runs from ``upstream`` to ``downstream``."""
+
+    name: str
+    kind: str
+    upstream: str
+    downstream: str
+    settings: tuple[tuple[str, float], ...] = ()
+    friction: str = "laminar"
+
+
+@dataclass(frozen=True)
+class Link:
+    """A mechanical link between corners (an anti-roll bar)."""
+
+    name: str
+    kind: str
+    corners: tuple[str, ...]
+    settings: tuple[tuple[str, float], ...] = ()
+
+
+@dataclass(frozen=True)
+class Node:
+    """An oil volume of the circuit: a strut chamber, an accumulator's oil side or a junction."""
+
+    name: str       # "left.1", "acc", "j1"
+    label: str      # "1l", "acc", "j1": the label of its pressure P_<label>
+    kind: str       # "chamber", "accumulator", "junction"
+    strut: str | None = None
+    chamber: str | None = None
+
+    @property
+    def gas(self) -> str | None:
+        """The gas volume that loads this node through a massless piston (None: no gas)."""
+        if self.kind == "accumulator":
+            return self.name
+        return self.strut if self.chamber == "2" else None
+
+
+@dataclass(frozen=True)
+class Region:
+    """A hydraulically connected part of the circuit: at rest one pressure on every piston it reaches."""
+
+    name: str
+    nodes: tuple[str, ...]
+    gases: tuple[str, ...]
+    #: the oil each piston displaces into the region per unit compression of its corner: (corner, area, sign)
+    pistons: tuple[tuple[str, str, int], ...]    # (corner, area symbol name, sign)
+
+
+@dataclass(frozen=True)
+class Circuit:
+    """A hydro-pneumatic circuit (module docstring). Build it with :func:`load` or :func:`parse`."""
+
+    name: str
+    description: str
+    plane: str
+    struts: tuple[Strut, ...]
+    accumulators: tuple[Accumulator, ...] = ()
+    junctions: tuple[str, ...] = ()
+    branches: tuple[Branch, ...] = ()
+    links: tuple[Link, ...] = ()
+    published: str | None = None
+    orifice_area: float = 0.0
+    source: str = ""
+    text: str = field(default="", repr=False, compare=False)
+
+    # ---- structure -------------------------------------------------------------------------
+    @property
+    def corners(self) -> tuple[str, ...]:
+        return PLANES[self.plane]
+
+    @property
+    def key(self) -> str:
+        """The name of this circuit's generated functions (``forces_<key>``, ...): the thesis layout for
+        the presets (circuits of one layout share them), else the circuit's name as an identifier."""
+        return self.published or re.sub(r"\W", "_", self.name).lower()
+
+    def strut(self, corner: str) -> Strut:
+        return next(s for s in self.struts if s.corner == corner)
+
+    @property
+    def nodes(self) -> tuple[Node, ...]:
+        out = [Node(f"{s.name}.{c}", f"{c}{s.suffix}", "chamber", s.name, c) for s in self.ordered_struts
+               for c in s.chambers]
+        out += [Node(a.name, a.name, "accumulator") for a in self.accumulators]
+        out += [Node(j, j, "junction") for j in self.junctions]
+        return tuple(out)
+
+    @property
+    def ordered_struts(self) -> tuple[Strut, ...]:
+        """The struts in the order of the plane's corners."""
+        return tuple(self.strut(c) for c in self.corners)
+
+    def node(self, name: str) -> Node:
+        return next(n for n in self.nodes if n.name == name)
+
+    @property
+    def gases(self) -> tuple[str, ...]:
+        """The gas volumes: each gas strut's chamber 4 (by strut name), then each accumulator."""
+        return tuple(s.name for s in self.ordered_struts if s.has_gas) + tuple(a.name for a in self.accumulators)
+
+    @property
+    def interconnected(self) -> bool:
+        """Whether any branch joins nodes of different struts or leaves a strut."""
+        return any(self.node(b.upstream).strut != self.node(b.downstream).strut
+                   or self.node(b.upstream).strut is None for b in self.branches)
+
+    @property
+    def anti_roll_bar(self) -> bool:
+        return any(link.kind == "anti_roll_bar" for link in self.links)
+
+    @property
+    def regions(self) -> tuple[Region, ...]:
+        """Connected parts of the oil network, in node order, each named after its first gas (or node)."""
+        parent = {n.name: n.name for n in self.nodes}
+
+        def root(a):
+            while parent[a] != a:
+                parent[a] = parent[parent[a]]
+                a = parent[a]
+            return a
+        for b in self.branches:
+            parent[root(b.upstream)] = root(b.downstream)
+        groups: dict[str, list[Node]] = {}
+        for n in self.nodes:
+            groups.setdefault(root(n.name), []).append(n)
+        regions = []
+        for members in groups.values():
+            gases = tuple(n.gas for n in members if n.gas)
+            pistons = tuple((self.strut_by_name(n.strut).corner, *_piston(self.strut_by_name(n.strut), n.chamber))
+                            for n in members if n.kind == "chamber" and n.chamber in ("1", "3"))
+            regions.append(Region(gases[0] if gases else members[0].name, tuple(n.name for n in members), gases,
+                                  pistons))
+        return tuple(regions)
+
+    def strut_by_name(self, name: str) -> Strut:
+        return next(s for s in self.struts if s.name == name)
+
+    # ---- parameters --------------------------------------------------------------------------
+    def branch_symbol(self, branch: Branch, key: str) -> str:
+        """The symbol of ``key`` of ``branch``: the thesis' own where the value comes from the parameter
+        set (``A_12`` for an orifice between chambers 1 and 2 of a strut, ``D`` for a pipe's bore), the
+        branch's (``A_<branch>``) where the file sets it."""
+        settings = dict(branch.settings)
+        if key in settings:
+            return f"{_STEMS[key]}_{branch.name}"
+        if key == "area":
+            up, down = self.node(branch.upstream), self.node(branch.downstream)
+            return f"A_{''.join(sorted((up.chamber, down.chamber)))}"
+        return THESIS_SYMBOLS[BRANCH_SETTINGS[branch.kind][key].default]
+
+    def branch_value(self, branch: Branch, key: str, params: Parameters) -> float:
+        """The value of ``key`` of ``branch`` [SI]: the file's, or the parameter set's."""
+        settings = dict(branch.settings)
+        if key in settings:
+            return settings[key]
+        if key == "area":
+            return params.strut.orifice_area or self.orifice_area
+        if key == "cracking_pressure":
+            return 0.0
+        return float(params.as_dict()[BRANCH_SETTINGS[branch.kind][key].default])
+
+    def strut_symbol(self, strut: Strut, key: str) -> str:
+        """``A_1``, ``A_3`` (or ``A_1_<strut>`` where the file sets them) and the floating piston ``A_FP``
+        (``A_FP_<strut>`` unless every gas strut's floating piston has one source)."""
+        settings = dict(strut.settings)
+        if key in ("main_piston_area", "annular_area"):
+            stem = {"main_piston_area": "A_1", "annular_area": "A_3"}[key]
+            return f"{stem}_{strut.name}" if key in settings else stem
+        sources = {self._floating_source(s) for s in self.struts if s.has_gas}
+        return "A_FP" if len(sources) == 1 and "floating_piston_area" not in settings else f"A_FP_{strut.name}"
+
+    def _floating_source(self, strut: Strut):
+        settings = dict(strut.settings)
+        if "floating_piston_area" in settings:
+            return ("value", strut.name)
+        return ("type", STRUT_TYPES[strut.type], settings.get("main_piston_area"), settings.get("annular_area"))
+
+    def strut_value(self, strut: Strut, key: str, params: Parameters) -> float:
+        settings = dict(strut.settings)
+        if key in settings:
+            return settings[key]
+        if key == "main_piston_area":
+            return params.strut.main_piston_area
+        if key == "annular_area":
+            return params.strut.annular_area
+        main, annular = (self.strut_value(strut, k, params) for k in ("main_piston_area", "annular_area"))
+        return main - annular if STRUT_TYPES[strut.type] == "effective" else main
+
+    def parameter_values(self, params: Parameters) -> dict[str, float]:
+        """Values of the circuit's own symbols (element settings, the floating pistons), by symbol name."""
+        vals = {}
+        for s in self.struts:
+            for key in ("main_piston_area", "annular_area"):
+                vals[self.strut_symbol(s, key)] = self.strut_value(s, key, params)
+            if s.has_gas:
+                vals[self.strut_symbol(s, "floating_piston_area")] = self.strut_value(s, "floating_piston_area", params)
+        for b in self.branches:
+            for key in BRANCH_SETTINGS[b.kind]:
+                vals[self.branch_symbol(b, key)] = self.branch_value(b, key, params)
+        for a in self.accumulators:
+            settings = dict(a.settings)
+            vals[self.accumulator_symbol(a, "polytropic_index")] = settings.get(
+                "polytropic_index", params.fluid.polytropic_index)
+            for key in ("gas_volume", "charge_pressure", "charge_volume"):
+                if key in settings:
+                    vals[self.accumulator_symbol(a, key)] = settings[key]
+        return vals
+
+    def accumulator_symbol(self, accumulator: Accumulator, key: str) -> str:
+        if key == "polytropic_index" and key not in dict(accumulator.settings):
+            return "n"
+        return f"{_STEMS[key]}_{accumulator.name}"
+
+    # ---- reading back -------------------------------------------------------------------------
+    def describe(self) -> dict:
+        """What ``hpmodel circuit check`` reports: nodes, branches, regions and what each gas carries."""
+        return {
+            "name": self.name, "source": self.source, "plane": self.plane, "corners": list(self.corners),
+            "published": self.published,
+            "struts": [{"name": s.name, "corner": s.corner, "type": s.type, "chambers": list(s.chambers),
+                        **dict(s.settings)} for s in self.ordered_struts],
+            "accumulators": [{"name": a.name, **dict(a.settings)} for a in self.accumulators],
+            "junctions": list(self.junctions),
+            "branches": [{"name": b.name, "kind": b.kind, "from": b.upstream, "to": b.downstream,
+                          **({"friction": b.friction} if b.kind == "pipe" else {}), **dict(b.settings)}
+                         for b in self.branches],
+            "links": [{"name": lk.name, "kind": lk.kind, "corners": list(lk.corners), **dict(lk.settings)}
+                      for lk in self.links],
+            "regions": [{"name": r.name, "nodes": list(r.nodes), "gases": list(r.gases),
+                         "pistons": [f"{'+' if sign > 0 else '-'}{area} at {corner}" for corner, area, sign in r.pistons]}
+                        for r in self.regions],
+        }
+
+
+#: symbol stems of the settings set in a file
+_STEMS = {"area": "A", "discharge_coefficient": "C_d", "cracking_pressure": "P_cr", "diameter": "D",
+          "length": "L", "count": "J", "gas_volume": "V_0", "charge_pressure": "P_C", "charge_volume": "V_C",
+          "polytropic_index": "n"}
+
+
+def _piston(strut: Strut, chamber: str) -> tuple[str, int]:
+    """(area symbol, sign): the oil a chamber of ``strut`` displaces into its region per unit compression,
+    ``+A_1`` for chamber 1 (it shrinks as the strut compresses), ``-A_3`` for the annulus (it grows)."""
+    if chamber == "1":
+        return ("A_1_" + strut.name if "main_piston_area" in dict(strut.settings) else "A_1"), +1
+    return ("A_3_" + strut.name if "annular_area" in dict(strut.settings) else "A_3"), -1
+
+
+# ---- reading --------------------------------------------------------------------------------
+def _keys(where: str, table, allowed) -> None:
+    if not isinstance(table, dict):
+        raise CircuitError(f"{where} must be a table, got {table!r}")
+    unknown = [k for k in table if k not in allowed]
+    if unknown:
+        raise CircuitError(f"{where}: unknown key {unknown[0]!r}; valid: {', '.join(allowed)}")
+
+
+def _settings(where: str, table: dict, allowed: dict) -> tuple[tuple[str, float], ...]:
+    return tuple((k, allowed[k].check(where, k, table[k])) for k in allowed if k in table)
+
+
+def _identifier(where: str, name) -> str:
+    if not isinstance(name, str) or not _NAME.match(name):
+        raise CircuitError(f"{where}: name {name!r} must start with a letter and hold only letters, digits and _")
+    return name
+
+
+def parse(text: str, source: str = "<string>") -> Circuit:
+    """The circuit in the TOML ``text`` (``source`` names it in messages), checked (:meth:`Circuit.check`)."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise CircuitError(f"{source}: not a TOML file: {err}") from None
+    top = ("schema", "name", "description", "plane", "published", "orifice_area", "struts", "accumulators",
+           "junctions", "branches", "links")
+    _keys(source, data, top)
+    if data.get("schema") != SCHEMA:
+        raise CircuitError(f"{source}: schema = {data.get('schema')!r}; this hpmodel reads schema = {SCHEMA}")
+    name = data.get("name")
+    if not isinstance(name, str) or not name.strip():
+        raise CircuitError(f"{source}: name must be a non-empty string")
+    plane = data.get("plane", "roll")
+    if plane not in PLANES:
+        raise CircuitError(f"{source}: unknown plane {plane!r}; valid: {', '.join(PLANES)}")
+    published = data.get("published")
+    if published is not None and published not in ("unconnected", "cross_13", "cross_23"):
+        raise CircuitError(f"{source}: published = {published!r}: the thesis' printed equations describe the "
+                           "layouts unconnected, cross_13 and cross_23 only")
+    orifice_area = ORIFICE["area"].check(source, "orifice_area", data["orifice_area"]) if "orifice_area" in data else 0.0
+    struts = []
+    for sname, table in (data.get("struts") or {}).items():
+        where = f"{source}: [struts.{sname}]"
+        _identifier(where, sname)
+        _keys(where, table, ("type", "corner", *STRUT_SETTINGS))
+        corner = table.get("corner", sname)
+        if corner not in PLANES[plane]:
+            raise CircuitError(f"{where}: corner {corner!r} is not a corner of the {plane} plane; valid: "
+                               f"{', '.join(PLANES[plane])}")
+        kind = table.get("type")
+        if kind is not None and kind not in STRUT_TYPES:
+            raise CircuitError(f"{where}: unknown type {kind!r}; valid: {', '.join(STRUT_TYPES)} (or leave it out "
+                               "and give main_piston_area, annular_area [, floating_piston_area])")
+        settings = _settings(where, table, STRUT_SETTINGS)
+        given = dict(settings)
+        if kind is None and not {"main_piston_area", "annular_area"} <= set(given):
+            raise CircuitError(f"{where}: a strut without a thesis type needs main_piston_area and annular_area")
+        if kind is not None and "floating_piston_area" in given:
+            raise CircuitError(f"{where}: type {kind} sets the floating piston area; leave out floating_piston_area")
+        if "static_gas_volume" in given and kind is None and "floating_piston_area" not in given:
+            raise CircuitError(f"{where}: static_gas_volume needs a floating piston (floating_piston_area)")
+        struts.append(Strut(sname, corner, kind, settings))
+    taken = {}
+    for s in struts:
+        if s.corner in taken:
+            raise CircuitError(f"{source}: struts {taken[s.corner]} and {s.name} stand on one corner, {s.corner}")
+        taken[s.corner] = s.name
+    missing = [c for c in PLANES[plane] if c not in taken]
+    if missing:
+        raise CircuitError(f"{source}: no strut at corner {', '.join(missing)} (the {plane} plane has "
+                           f"{', '.join(PLANES[plane])})")
+    accumulators = []
+    for aname, table in (data.get("accumulators") or {}).items():
+        where = f"{source}: [accumulators.{aname}]"
+        _identifier(where, aname)
+        _keys(where, table, tuple(ACCUMULATOR_SETTINGS))
+        settings = _settings(where, table, ACCUMULATOR_SETTINGS)
+        given = set(dict(settings))
+        if ("gas_volume" in given) == bool({"charge_pressure", "charge_volume"} & given) or (
+                "gas_volume" not in given and not {"charge_pressure", "charge_volume"} <= given):
+            raise CircuitError(f"{where}: give gas_volume (static, m^3) or both charge_pressure and charge_volume")
+        accumulators.append(Accumulator(aname, settings))
+    junctions = []
+    for jname, table in (data.get("junctions") or {}).items():
+        _identifier(f"{source}: [junctions.{jname}]", jname)
+        _keys(f"{source}: [junctions.{jname}]", table, ())
+        junctions.append(jname)
+    names = [s.name for s in struts] + [a.name for a in accumulators] + junctions
+    clash = sorted({n for n in names if names.count(n) > 1})
+    if clash:
+        raise CircuitError(f"{source}: {clash[0]!r} names more than one strut, accumulator or junction")
+    circuit = Circuit(name, str(data.get("description", "")), plane, tuple(struts), tuple(accumulators),
+                      tuple(junctions), (), (), published, orifice_area, source, text)
+    nodes = {n.name: n for n in circuit.nodes}
+    branches = []
+    for i, table in enumerate(data.get("branches") or []):
+        where = f"{source}: branch {i + 1}"
+        if not isinstance(table, dict):
+            raise CircuitError(f"{where} must be a table [[branches]]")
+        kind = table.get("kind")
+        if kind not in BRANCH_KINDS:
+            raise CircuitError(f"{where}: unknown kind {kind!r}; valid: {', '.join(BRANCH_KINDS)}")
+        _keys(where, table, ("kind", "name", "from", "to", *BRANCH_SETTINGS[kind], *(("friction",) if kind == "pipe" else ())))
+        ends = []
+        for key in ("from", "to"):
+            if key not in table:
+                raise CircuitError(f"{where} ({kind}): no {key!r} node")
+            if table[key] not in nodes:
+                raise CircuitError(f"{where} ({kind}): unknown node {table[key]!r} for {key!r}; valid: "
+                                   f"{', '.join(nodes)}")
+            ends.append(nodes[table[key]])
+        if ends[0] == ends[1]:
+            raise CircuitError(f"{where} ({kind}): joins {ends[0].name} to itself")
+        up, down = ends
+        default = (f"{kind}_{up.chamber}{down.chamber}_{_suffix(circuit, up)}" if up.strut and up.strut == down.strut
+                   else f"{kind}_{up.label}_{down.label}")
+        bname = _identifier(where, table.get("name", default))
+        friction = table.get("friction", "laminar")
+        if friction not in PIPE_FRICTION:
+            raise CircuitError(f"{where} ({kind}): unknown friction {friction!r}; valid: {', '.join(PIPE_FRICTION)}")
+        settings = _settings(f"{where} ({bname})", table, BRANCH_SETTINGS[kind])
+        if kind in ("orifice", "check_valve") and "area" not in dict(settings) and not (
+                up.strut and up.strut == down.strut):
+            raise CircuitError(f"{where} ({bname}): an orifice that leaves a strut needs its own area (m^2)")
+        branches.append(Branch(bname, kind, up.name, down.name, settings, friction))
+    clash = sorted({b.name for b in branches if [x.name for x in branches].count(b.name) > 1})
+    if clash:
+        raise CircuitError(f"{source}: two branches are named {clash[0]!r}: give one a name")
+    links = []
+    for i, table in enumerate(data.get("links") or []):
+        where = f"{source}: link {i + 1}"
+        if not isinstance(table, dict):
+            raise CircuitError(f"{where} must be a table [[links]]")
+        kind = table.get("kind")
+        if kind not in LINK_KINDS:
+            raise CircuitError(f"{where}: unknown kind {kind!r}; valid: {', '.join(LINK_KINDS)}")
+        _keys(where, table, ("kind", "name", "corners", *LINK_SETTINGS[kind]))
+        corners = table.get("corners")
+        if (not isinstance(corners, list) or len(corners) != 2 or len(set(corners)) != 2
+                or any(c not in PLANES[plane] for c in corners)):
+            raise CircuitError(f"{where} ({kind}): corners must name two different corners of {', '.join(PLANES[plane])}")
+        lname = _identifier(where, table.get("name", f"{kind}_{'_'.join(corners)}"))
+        links.append(Link(lname, kind, tuple(corners), _settings(where, table, LINK_SETTINGS[kind])))
+    circuit = Circuit(name, circuit.description, plane, tuple(struts), tuple(accumulators), tuple(junctions),
+                      tuple(branches), tuple(links), published, orifice_area, source, text)
+    check(circuit)
+    return circuit
+
+
+def _suffix(circuit: Circuit, node: Node) -> str:
+    return circuit.strut_by_name(node.strut).suffix
+
+
+def check(circuit: Circuit) -> None:
+    """Refuse a circuit that cannot describe a suspension: a node that no branch reaches, a region of oil
+    with no gas (its pistons would be locked), an orifice of a strut with no area to take."""
+    used = {b.upstream for b in circuit.branches} | {b.downstream for b in circuit.branches}
+    lonely = [n.name for n in circuit.nodes if n.name not in used]
+    if lonely:
+        raise CircuitError(f"{circuit.source}: node {lonely[0]} has no branch: its oil could not move "
+                           "(connect it or remove it)")
+    for r in circuit.regions:
+        if not r.gases:
+            pistons = ", ".join(f"chamber {n}" for n in r.nodes)
+            raise CircuitError(f"{circuit.source}: region {r.name} ({pistons}) holds no gas: incompressible oil would "
+                               "lock the pistons that reach it; join it to a strut's chamber 2 or an accumulator")
+    area_free = [b for b in circuit.branches if b.kind in ("orifice", "check_valve") and "area" not in dict(b.settings)]
+    if area_free and not circuit.orifice_area:
+        raise CircuitError(f"{circuit.source}: branch {area_free[0].name} takes the parameter set's "
+                           "strut.orifice_area, and the circuit sets no orifice_area for it: give the branch an area")
+
+
+def load(what: str | Path) -> Circuit:
+    """The preset called ``what`` (case-insensitive, :data:`PRESET_ORDER`) or the circuit file at ``what``."""
+    text = str(what)
+    for name in presets():
+        if name.lower() == text.lower():
+            return preset(name)
+    path = Path(text)
+    if not path.suffix == ".toml" and not path.exists():
+        raise CircuitError(f"unknown circuit {text!r}: neither a preset ({', '.join(presets())}) nor a .toml file")
+    try:
+        content = path.read_text(encoding="utf-8-sig")
+    except OSError as err:
+        raise CircuitError(f"{path}: cannot read the circuit file: {err.strerror or err}") from None
+    except UnicodeDecodeError:
+        raise CircuitError(f"{path}: not a UTF-8 text file (a circuit is TOML text)") from None
+    return parse(content, str(path))
+
+
+@cache
+def preset(name: str) -> Circuit:
+    """The shipped preset ``name`` (exact name, :data:`PRESET_ORDER`)."""
+    path = PRESET_FOLDER / f"{name}.toml"
+    return parse(path.read_text(encoding="utf-8"), f"preset {name}")
+
+
+def presets() -> tuple[str, ...]:
+    """The names of the shipped presets, the thesis' configurations first."""
+    found = sorted(p.stem for p in PRESET_FOLDER.glob("*.toml"))
+    return tuple(n for n in PRESET_ORDER if n in found) + tuple(n for n in found if n not in PRESET_ORDER)
