@@ -43,7 +43,7 @@ import casadi as ca
 import numpy as np
 import sympy as sp
 
-from derive import compressible as dc, struts, vehicle as dv
+from derive import compressible as dc, network, struts, vehicle as dv
 from derive.symbols import by_name
 from hpmodel import chapter4, cluster, configs, design, excitation, model as hm, simulation, transmissibility, vehicle
 from hpmodel.params import Parameters
@@ -67,11 +67,11 @@ def baseline(params: Parameters, compressible: bool = False, free: tuple = ()):
     motion.update({struts.VELOCITY[s]: dv._rate(dv.strut_compression(s)) for s in struts.SIDES})
     A_e = {by_name("A_e"): by_name("A_1") - by_name("A_3")}
     if compressible:
-        pair = dc.derive(config.layout)
-        force, extra = pair.force, [pair.rates[s] for s in dc.STATES]
-        states = list(dc.STATES)
+        pair = dc.derive(config)
+        force, extra = pair.force, [pair.rates[s] for s in pair.states]
+        states = list(pair.states)
     else:
-        pair = struts.derive(config.layout)
+        pair = network.derive(config)
         force, extra, states = pair.force, [], []
     side = {dv.FORCE_OF[s]: count * force[s].subs(motion) for s in struts.SIDES}
     rhs = [dv.equations()[q].subs(side) for q in dv.COORDINATES] + [e.subs(motion) for e in extra]

@@ -25,7 +25,7 @@ import casadi as ca
 import numpy as np
 
 from hpmodel import console, model as hm, valves
-from hpmodel.configs import Configuration
+from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
 
 LAWS = ("exact", "smooth")
@@ -69,9 +69,9 @@ class PairState:
         return self.pressures[label], label
 
 
-def explicit_state(config: Configuration, params: Parameters, x, v, valve=None) -> PairState:
+def explicit_state(config: Circuit, params: Parameters, x, v, valve=None) -> PairState:
     """The thesis' explicit strut pair (no pressure floor) at compressions ``x`` and velocities ``v``."""
-    name = f"forces_{config.layout}"
+    name = f"forces_{config.key}"
     vals = dict(hm.values(config, params, "derived"))
     if valve is not None:
         vals.update(valve.effective(config, params, "derived", list(v)))
@@ -88,7 +88,7 @@ def _restriction_laws(config, params, valve, q, out):
     laws = out["law"]
     if valve is None:
         return laws
-    labels = hm.labels("derived", f"cavitating_{config.layout}", "Q")
+    labels = hm.labels("derived", f"cavitating_{config.key}", "Q")
     drops = out["dp"]
     rows = [laws[i] for i in range(laws.numel())]
     rho, cd = params.fluid.density, params.fluid.discharge_coefficient
@@ -110,9 +110,9 @@ def _restriction_laws(config, params, valve, q, out):
 
 
 @lru_cache(maxsize=64)
-def _solver(config: Configuration, params: Parameters, valve, smoothing: float):
+def _solver(config: Circuit, params: Parameters, valve, smoothing: float):
     """Rootfinder of the cavitating pair in the scaled unknowns ``u`` for parameters ``(x, v)``."""
-    name = f"cavitating_{config.layout}"
+    name = f"cavitating_{config.key}"
     f = hm.function("derived", name)
     n_q = len(hm.labels("derived", name, "Q"))
     vals = {**hm.values(config, params, "derived"), "eps_c": smoothing}
@@ -131,7 +131,7 @@ def _solver(config: Configuration, params: Parameters, valve, smoothing: float):
     return solve, outputs, pressure_scale, flow_scale
 
 
-def state(config: Configuration, params: Parameters, x, v, valve=None, law: str = "exact") -> PairState:
+def state(config: Circuit, params: Parameters, x, v, valve=None, law: str = "exact") -> PairState:
     """The strut pair at compressions ``x`` [m] and velocities ``v`` [m/s] (``[left, right]``) with
     chambers 1 and 3 held at or above ``fluid.vapour_pressure`` (module docstring).
 

@@ -326,6 +326,34 @@ class Circuit:
     def strut_by_name(self, name: str) -> Strut:
         return next(s for s in self.struts if s.name == name)
 
+    @property
+    def strut_type(self) -> str | None:
+        """The thesis type all of this circuit's struts share (None: mixed, or struts of their own)."""
+        types = {s.type for s in self.struts}
+        return types.pop() if len(types) == 1 else None
+
+    @property
+    def is_preset(self) -> bool:
+        """Whether this is a shipped preset, whose functions are in the package (``generated/``)."""
+        return self.source.startswith("preset ")
+
+    def effective_orifice_area(self, params: Parameters) -> float:
+        """``u_2 a_12`` [m^2] of the orifices that take the parameter set's area: ``strut.orifice_area`` if set,
+        else the circuit's ``orifice_area`` (section 3.3 for the presets)."""
+        return params.strut.orifice_area or self.orifice_area
+
+    def floating_piston_area(self, params: Parameters) -> float:
+        """``A_FP`` [m^2] of the first gas strut: ``A_e`` for type I, ``A_1`` for types II and IIa (section 2.2)."""
+        return self.strut_value(next(s for s in self.ordered_struts if s.has_gas), "floating_piston_area", params)
+
+    def chamber2_oil_volume(self, params: Parameters) -> float:
+        """Oil volume ``V_2`` [m^3] of chamber 2 (eqs 2.69-2.79; the compressible struts): the parameter set's
+        for type I, or for types II and IIa, by the first gas strut's type (a strut of its own: type I's)."""
+        first = next(s for s in self.ordered_struts if s.has_gas)
+        if first.type in ("II", "IIa"):
+            return params.strut.chamber2_oil_volume_type_ii
+        return params.strut.chamber2_oil_volume_type_i
+
     # ---- parameters --------------------------------------------------------------------------
     def branch_symbol(self, branch: Branch, key: str) -> str:
         """The symbol of ``key`` of ``branch``: the thesis' own where the value comes from the parameter
@@ -618,7 +646,7 @@ def load(what: str | Path) -> Circuit:
             return preset(name)
     path = Path(text)
     if not path.suffix == ".toml" and not path.exists():
-        raise CircuitError(f"unknown circuit {text!r}: neither a preset ({', '.join(presets())}) nor a .toml file")
+        raise CircuitError(f"unknown configuration {text!r}; valid: {', '.join(presets())}, or a circuit file (.toml)")
     try:
         content = path.read_text(encoding="utf-8-sig")
     except OSError as err:

@@ -1,9 +1,9 @@
-"""Suspension configurations as presets: strut type x interconnection layout.
+"""The thesis' configurations as circuit presets, and the symbol values of any circuit.
 
-A configuration is not code: it names a strut type (which sets the floating
-piston area ``A_FP`` and so the static gas volume), a layout of restrictions
-(see ``derive.struts.LAYOUTS``), the effective orifice area of section 3.3,
-and whether an anti-roll bar is fitted.
+A configuration is not code: it is a circuit file (:mod:`hpmodel.circuit`), the thesis' five shipped as
+presets in ``hpmodel/circuits``. Each names a strut type (which sets the floating piston area ``A_FP``
+and so the static gas volume), its branches (the orifices in the struts, the interconnecting pipes),
+the effective orifice area of section 3.3, and whether an anti-roll bar is fitted.
 
 ========  ==========  ============  ===============  =========
 name      strut type  layout        orifice area     roll bar
@@ -20,68 +20,25 @@ roll stiffness 520.6 kNm/rad follows from the type-I gas volume).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
+from hpmodel import circuit as hc
+from hpmodel.circuit import Circuit, CircuitError
 from hpmodel.params import Parameters
 
+#: a configuration that cannot be had is a circuit error
+ConfigurationError = CircuitError
 
-class ConfigurationError(ValueError):
-    """Unknown configuration or strut type."""
-
-
-#: strut type -> which area the floating piston has (section 2.2, eq 2.10)
-FLOATING_PISTON = {"I": "effective", "II": "main", "IIa": "main"}
+#: the thesis' configurations, by name
+PRESETS: dict[str, Circuit] = {name: hc.preset(name) for name in hc.PRESET_ORDER}
 
 
-@dataclass(frozen=True)
-class Configuration:
-    """One suspension configuration of the thesis."""
-
-    name: str
-    strut_type: str
-    layout: str
-    orifice_area: float
-    anti_roll_bar: bool = False
-
-    def floating_piston_area(self, p: Parameters) -> float:
-        """``A_FP`` [m^2]: ``A_e`` for type I, ``A_1`` for types II and IIa (section 2.2)."""
-        if FLOATING_PISTON[self.strut_type] == "effective":
-            return p.strut.effective_area
-        return p.strut.main_piston_area
-
-    def effective_orifice_area(self, p: Parameters) -> float:
-        """``u_2 a_12`` [m^2]: the parameter if set, else this configuration's (section 3.3)."""
-        return p.strut.orifice_area or self.orifice_area
-
-    def chamber2_oil_volume(self, p: Parameters) -> float:
-        """Oil volume ``V_2`` [m^3] compressed in series with the gas (eqs 2.69-2.79)."""
-        if self.strut_type == "I":
-            return p.strut.chamber2_oil_volume_type_i
-        return p.strut.chamber2_oil_volume_type_ii
-
-    @property
-    def interconnected(self) -> bool:
-        return self.layout != "unconnected"
-
-
-PRESETS: dict[str, Configuration] = {
-    c.name: c for c in (
-        Configuration("UC", "I", "unconnected", 0.75e-4),
-        Configuration("UC-RB", "I", "unconnected", 0.75e-4, anti_roll_bar=True),
-        Configuration("IC-I", "I", "cross_13", 58e-6),
-        Configuration("IC-II", "II", "cross_13", 58e-6),
-        Configuration("IC-IIa", "IIa", "cross_23", 70e-6),
-    )
-}
-
-def parameter_values(config: Configuration, p: Parameters) -> dict[str, float]:
-    """Values of the model symbols (``derive.symbols`` names) for ``config``.
+def parameter_values(config: Circuit, p: Parameters) -> dict[str, float]:
+    """Values of the model symbols (``derive.symbols`` names, and the circuit's own) for ``config``.
 
     The static operating point (``P_40``, ``V_40``, ``V_C``) is not included:
     it follows from the design functions of each model.
     """
     area = config.effective_orifice_area(p)
-    return {
+    thesis = {
         "A_1": p.strut.main_piston_area,
         "A_3": p.strut.annular_area,
         "A_e": p.strut.effective_area,
@@ -126,15 +83,17 @@ def parameter_values(config: Configuration, p: Parameters) -> dict[str, float]:
         "c_f": p.strut.piston_stop_damping,
         "f_f": p.strut.piston_stop_volume_fraction,
     }
+    return {**thesis, **config.parameter_values(p)}
 
 
 #: UC-RB's bar makes its static roll stiffness equal to this configuration's (Table 3.3)
 ROLL_BAR_REFERENCE = "IC-II"
 
 
-def get(name: str) -> Configuration:
-    """The preset called ``name`` (case-insensitive)."""
-    for key, config in PRESETS.items():
-        if key.lower() == str(name).lower():
-            return config
-    raise ConfigurationError(f"unknown configuration {name!r}; valid: {', '.join(PRESETS)}")
+def get(name: str) -> Circuit:
+    """The preset called ``name`` (case-insensitive) or the circuit in the file ``name``, its functions
+    registered (:func:`hpmodel.model.register`)."""
+    from hpmodel import model
+    circuit = hc.load(name)
+    model.register(circuit)
+    return circuit

@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from hpmodel import cavitation as hc, model as hm, valves
-from hpmodel.configs import Configuration
+from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
 
 MODES = ("vertical", "roll")
@@ -48,7 +48,7 @@ def strut_velocities(mode: str, v: float) -> list[float]:
     return [v, v] if mode == "vertical" else [-v, v]
 
 
-def _parameters(base: dict, config: Configuration, params: Parameters, model: str, name: str, velocities,
+def _parameters(base: dict, config: Circuit, params: Parameters, model: str, name: str, velocities,
                 valve: valves.Valve | None) -> np.ndarray:
     """The ``p`` input of generated function ``name`` from the symbol values ``base``, with
     ``valve`` at its opening for strut velocities ``velocities``."""
@@ -58,7 +58,7 @@ def _parameters(base: dict, config: Configuration, params: Parameters, model: st
     return hm.vector(model, name, "p", vals)
 
 
-def pair_state(config: Configuration, params: Parameters, model: str, state, valve=None, cavitation: bool = True,
+def pair_state(config: Circuit, params: Parameters, model: str, state, valve=None, cavitation: bool = True,
                cavitation_law: str = "exact") -> hc.PairState:
     """The derived strut pair at static equilibrium and strut velocities ``state``: with the pressure
     floor where ``model`` is derived and ``cavitation`` holds, the explicit (thesis) pair otherwise."""
@@ -73,7 +73,7 @@ def _flags(pair: hc.PairState, params: Parameters) -> dict:
             "cavitating": bool(pair.cavitating or low < params.fluid.vapour_pressure)}
 
 
-def characteristics(config: Configuration, params: Parameters, model: str, velocities,
+def characteristics(config: Circuit, params: Parameters, model: str, velocities,
                     mode: str = "vertical", valve: valves.Valve | None = None, cavitation: bool = True,
                     cavitation_law: str = "exact") -> list[dict]:
     """Damping force components of one strut at each velocity [m/s].
@@ -85,7 +85,7 @@ def characteristics(config: Configuration, params: Parameters, model: str, veloc
     Returns rows with ``velocity_m_per_s``, ``fds_n``, ``fdc_n``, ``fdl_n``, ``fdt_n``,
     ``min_pressure_pa``, ``min_pressure_chamber`` and ``cavitating``.
     """
-    name = f"forces_{config.layout}"
+    name = f"forces_{config.key}"
     side = 0 if mode == "vertical" else 1
     base = hm.values(config, params, model)
     rows = []
@@ -103,7 +103,7 @@ def characteristics(config: Configuration, params: Parameters, model: str, veloc
     return rows
 
 
-def roll_moment(config: Configuration, params: Parameters, model: str, roll_velocities,
+def roll_moment(config: Circuit, params: Parameters, model: str, roll_velocities,
                 valve: valves.Valve | None = None, cavitation: bool = True, cavitation_law: str = "exact") -> list[dict]:
     """Roll damping moment per strut pair [N m] at each roll velocity [rad/s] (Figs 3.14-3.15).
 
@@ -111,7 +111,7 @@ def roll_moment(config: Configuration, params: Parameters, model: str, roll_velo
     cavitates the moment is ``L_s (FDT_r - FDT_l)`` of the cavitating pair (the generated closed form
     eqs 2.105-2.111 elsewhere). Rows carry the flags of :func:`characteristics`.
     """
-    name = f"roll_damping_{config.layout}"
+    name = f"roll_damping_{config.key}"
     half_track = params.vehicle.strut_half_track
     base = hm.values(config, params, model)
     rows = []
@@ -151,7 +151,7 @@ def parse_velocities(text: str, name: str = "velocity") -> np.ndarray:
 ONSET_SEARCH = 3.0
 
 
-def cavitation_onset(config: Configuration, params: Parameters, mode: str = "vertical",
+def cavitation_onset(config: Circuit, params: Parameters, mode: str = "vertical",
                      valve: valves.Valve | None = None) -> dict[str, float | None]:
     """Strut velocities [m/s] at which the thesis' (explicit, derived) pair first brings a chamber down
     to the vapour pressure, in compression (``v > 0``) and in extension (``v < 0``), searched up to

@@ -17,7 +17,7 @@ import casadi as ca
 import numpy as np
 
 from hpmodel import console, damping, model as hm, validity, valves
-from hpmodel.configs import Configuration
+from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
 
 #: parameters a force-velocity fit can estimate -> the model symbols they set
@@ -318,7 +318,7 @@ class ForceData:
         return cls(velocity, force, mode, weight)
 
 
-def fit(config: Configuration, params: Parameters, model: str, data: ForceData,
+def fit(config: Circuit, params: Parameters, model: str, data: ForceData,
         names: list[str], bounds: dict[str, tuple[float, float]] | None = None,
         valve: valves.InterconnectionValve | None = None) -> FitResult:
     """Estimate the parameters ``names`` (from :data:`FITTABLE`, and with ``valve`` from
@@ -356,7 +356,7 @@ def fit(config: Configuration, params: Parameters, model: str, data: ForceData,
     bounds = {**default, **(bounds or {})}
     lower = np.array([bounds[n][0] for n in names])
     upper = np.array([bounds[n][1] for n in names])
-    name = f"forces_{config.layout}"
+    name = f"forces_{config.key}"
     f = hm.function(model, name)
     side = [0 if m == "vertical" else 1 for m in data.mode]
     sqrt_w = np.sqrt(data.weight)

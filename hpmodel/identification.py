@@ -41,7 +41,7 @@ def component_ratios(config_name: str, params: Parameters, model: str, velocity:
     """FDS/FDT, FDC/FDT, FDL/FDT of one strut in vertical mode; ``overrides`` (symbol -> value)
     may hold CasADi symbols."""
     config = configs.get(config_name)
-    name = f"forces_{config.layout}"
+    name = f"forces_{config.key}"
     vals = {**hm.values(config, params, model), **(overrides or {})}
     p = hm.symbolic_vector(model, name, "p", vals)
     out = hm.function(model, name)(x=[0, 0], v=[velocity, velocity], p=p)

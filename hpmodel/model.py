@@ -4,10 +4,18 @@ The runtime never imports sympy: it imports ``hpmodel.generated.<model>``,
 checks the file's stamp (no hand edits, same casadi minor version), builds
 each ``casadi.Function`` once, and assembles input vectors by name from the
 generated ``SIGNATURES``.
+
+A circuit of the user's (not a preset) has its functions in a module of its own that
+``hpmodel circuit derive FILE`` writes into the user cache (:func:`circuit_module_path`,
+``$HPMODEL_CACHE`` or ``~/.cache/hpmodel``); :func:`register` loads it (same checks), after which
+its functions are found by name like the package's.
 """
 from __future__ import annotations
 
+import hashlib
 import importlib
+import importlib.util
+import os
 from functools import cache
 from pathlib import Path
 
@@ -15,7 +23,7 @@ import casadi as ca
 import numpy as np
 
 from hpmodel import configs, stamp
-from hpmodel.configs import Configuration
+from hpmodel.circuit import Circuit, CircuitError
 from hpmodel.params import ParameterError, Parameters
 
 MODELS = ("derived", "published")
@@ -33,35 +41,87 @@ def check_model(model: str) -> None:
         raise ValueError(f"unknown model {model!r}; valid: {', '.join(MODELS)}")
 
 
-@cache
-def module(model: str):
-    """The generated module of ``model`` (or :data:`COMMON`), after checking its stamp."""
-    if model != COMMON:
-        check_model(model)
-    mod = importlib.import_module(f"hpmodel.generated.{model}")
-    text = Path(mod.__file__).read_text()
+def _checked(path: Path, fix: str) -> None:
+    """Refuse a generated file without its stamp, edited by hand or made for another casadi."""
+    text = path.read_text()
     problems = stamp.content_problems(text)
     fields, _ = stamp.parse(text) or ({"versions": ""}, "")
     minor = ".".join(ca.__version__.split(".")[:2])
     if f"casadi {minor}" not in fields["versions"]:
         problems.append(f"generated for {fields['versions']}, but casadi {ca.__version__} is installed")
     if problems:
-        raise ModelError(f"{mod.__file__}: " + "; ".join(problems) + " (run `python -m derive`)")
+        raise ModelError(f"{path}: " + "; ".join(problems) + f" ({fix})")
+
+
+@cache
+def module(model: str):
+    """The generated module of ``model`` (or :data:`COMMON`), after checking its stamp."""
+    if model != COMMON:
+        check_model(model)
+    mod = importlib.import_module(f"hpmodel.generated.{model}")
+    _checked(Path(mod.__file__), "run `python -m derive`")
     return mod
+
+
+#: the modules of the user's circuits loaded so far (:func:`register`), by circuit key
+_CIRCUITS: dict = {}
+
+
+def cache_folder() -> Path:
+    """Where the modules of the user's circuits go: ``$HPMODEL_CACHE``, else ``$XDG_CACHE_HOME/hpmodel`` or
+    ``~/.cache/hpmodel``."""
+    if os.environ.get("HPMODEL_CACHE"):
+        return Path(os.environ["HPMODEL_CACHE"])
+    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(base) / "hpmodel"
+
+
+def circuit_module_path(circuit: Circuit) -> Path:
+    """The module of a user's circuit in the cache: named by its key (its name and the hash of its file)."""
+    return cache_folder() / "circuits" / f"{circuit.key}.py"
+
+
+def register(circuit: Circuit) -> None:
+    """Make the functions of ``circuit`` available by name (a preset's are in the package already); a user's
+    circuit must have been derived (``hpmodel circuit derive FILE``)."""
+    if circuit.is_preset or circuit.published or circuit.key in _CIRCUITS:
+        return
+    path = circuit_module_path(circuit)
+    if not path.is_file():
+        raise CircuitError(f"{circuit.source}: circuit {circuit.name!r} is not derived yet: run `hpmodel circuit derive "
+                           f"{circuit.source}` (it needs sympy: pip install 'hpmodel[derive]'), then run this again")
+    _checked(path, f"run `hpmodel circuit derive {circuit.source}` again")
+    spec = importlib.util.spec_from_file_location(f"hpmodel_circuit_{circuit.key}", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    _CIRCUITS[circuit.key] = mod
+
+
+def _home(model: str, name: str):
+    """The module that holds function ``name`` of ``model``: the package's, or a registered circuit's."""
+    mod = module(model)
+    if name in mod.SIGNATURES:
+        return mod
+    for user in _CIRCUITS.values():
+        if model == "derived" and name in user.SIGNATURES:
+            return user
+    raise ModelError(f"{model} model has no function {name!r}")
 
 
 @cache
 def function(model: str, name: str) -> ca.Function:
     """The generated ``casadi.Function`` ``name`` of ``model``."""
-    mod = module(model)
-    if name not in mod.SIGNATURES:
-        raise ModelError(f"{model} model has no function {name!r}")
-    return getattr(mod, name)()
+    return getattr(_home(model, name), name)()
+
+
+def signature(model: str, name: str) -> dict:
+    """Labels and units of every port of function ``name`` (the generated ``SIGNATURES`` entry)."""
+    return _home(model, name).SIGNATURES[name]
 
 
 def labels(model: str, name: str, port: str, kind: str = "inputs") -> list[str]:
     """Entry labels of input (or output) ``port`` of function ``name``."""
-    return [label for label, _ in module(model).SIGNATURES[name][kind][port]]
+    return [label for label, _ in signature(model, name)[kind][port]]
 
 
 def _ordered(model: str, name: str, port: str, values: dict) -> list:
@@ -106,12 +166,24 @@ def evaluate(model: str, name: str, **inputs) -> dict[str, np.ndarray]:
     return result
 
 
-def values(config: Configuration, params: Parameters, model: str) -> dict[str, float]:
-    """Symbol values of ``config`` with the nominal static design of ``model``."""
+def values(config: Circuit, params: Parameters, model: str) -> dict[str, float]:
+    """Symbol values of circuit ``config`` with the nominal static design of ``model``: the thesis' design
+    (``P_40``, ``V_40``, the charge ``V_C``, ``P_C``; eqs 2.6, 3.1-3.4) for the presets, and in the derived
+    model the circuit's own (``design_<key>``: each region's static pressure, each gas volume)."""
+    register(config)
     vals = configs.parameter_values(config, params)
-    state = evaluate(model, "design", p=vector(model, "design", "p", vals))["state"]
-    vals.update(zip(labels(model, "design", "state", "outputs"), state))
-    if not vals["p_v"] < vals["P_40"]:
+    if config.published:
+        state = evaluate(model, "design", p=vector(model, "design", "p", vals))["state"]
+        vals.update(zip(labels(model, "design", "state", "outputs"), state))
+    elif model == "published":
+        raise CircuitError(f"{config.source}: the published model exists for the thesis' circuits only "
+                           f"({', '.join(configs.PRESETS)}); use the derived model")
+    name = f"design_{config.key}"
+    if model == "derived":
+        state = evaluate(model, name, p=vector(model, name, "p", vals))["state"]
+        vals.update(zip(labels(model, name, "state", "outputs"), state))
+    lowest = min(v for k, v in vals.items() if k == "P_40" or k.startswith("P_0_"))
+    if not vals["p_v"] < lowest:
         raise ParameterError(f"fluid.vapour_pressure = {vals['p_v']!r} Pa is out of range: valid range is "
-                             f"[0, {vals['P_40']:.6g}) Pa, below the static gas pressure P_40 of {config.name}")
+                             f"[0, {lowest:.6g}) Pa, below the lowest static gas pressure of {config.name}")
     return vals

@@ -10,6 +10,7 @@ A generated file starts with four comment lines::
 from __future__ import annotations
 
 import hashlib
+from pathlib import Path
 
 FIELDS = ("source-hash", "versions", "content-hash")
 
@@ -42,3 +43,20 @@ def content_problems(text: str) -> list[str]:
     if fields["content-hash"] != body_hash(body):
         return ["edited by hand (content hash does not match)"]
     return []
+
+
+def derivation_sources(root: Path) -> list[Path]:
+    """The files the generated code depends on, below the folder ``root`` that holds ``derive/`` and
+    ``hpmodel/`` (a checkout, or the site-packages of an installed hpmodel)."""
+    return sorted((root / "derive").glob("*.py")) + [
+        root / "hpmodel" / name for name in ("params.py", "configs.py", "stamp.py", "circuit.py")] + sorted(
+        (root / "hpmodel" / "circuits").glob("*.toml"))
+
+
+def source_hash(root: Path) -> str:
+    """SHA-256 over :func:`derivation_sources` (names relative to ``root``, and bytes)."""
+    h = hashlib.sha256()
+    for path in derivation_sources(root):
+        h.update(path.relative_to(root).as_posix().encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()

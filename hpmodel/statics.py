@@ -16,7 +16,7 @@ import casadi as ca
 import numpy as np
 
 from hpmodel import configs, console, model as hm
-from hpmodel.configs import Configuration
+from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
 
 
@@ -24,7 +24,7 @@ class GasVolumeError(ValueError):
     """A stroke or roll angle drives a gas volume to zero or below."""
 
 
-def operating_point(config: Configuration, params: Parameters, model: str, load: float | None = None,
+def operating_point(config: Circuit, params: Parameters, model: str, load: float | None = None,
                     ride_height_valve: bool = True) -> dict[str, float]:
     """Symbol values of ``config`` at static load ``load`` [N] (default: the nominal load).
 
@@ -44,8 +44,8 @@ def operating_point(config: Configuration, params: Parameters, model: str, load:
     return point
 
 
-def _statics(config: Configuration, vals: dict, model: str, x=0.0, theta=0.0) -> dict:
-    name = f"statics_{config.layout}"
+def _statics(config: Circuit, vals: dict, model: str, x=0.0, theta=0.0) -> dict:
+    name = f"statics_{config.key}"
     p = hm.vector(model, name, "p", vals)
     f = hm.function(model, name)
     gas = np.array(f.call({"p": p, "x": x, "theta": theta})["gas_volume"].full()).ravel()
@@ -82,7 +82,7 @@ def roll_bar_stiffness(params: Parameters, model: str) -> float:
     return reference - unconnected
 
 
-def _bar(config: Configuration, params: Parameters, model: str) -> float:
+def _bar(config: Circuit, params: Parameters, model: str) -> float:
     return roll_bar_stiffness(params, model) if config.anti_roll_bar else 0.0
 
 
@@ -107,7 +107,7 @@ def limits(params: Parameters, pressure: float, deflection: float, offset: float
     return out
 
 
-def static_properties(config: Configuration, params: Parameters, model: str = "derived") -> dict:
+def static_properties(config: Circuit, params: Parameters, model: str = "derived") -> dict:
     """One row of static properties of ``config`` (fields as in ``hpmodel static --json``); ``limits``
     lists what is outside the strut's geometry (:func:`limits`), empty for a physical design."""
     vals = hm.values(config, params, model)
@@ -132,7 +132,7 @@ def static_properties(config: Configuration, params: Parameters, model: str = "d
     return row
 
 
-def vertical_rate(config: Configuration, params: Parameters, model: str, strokes, load: float | None = None,
+def vertical_rate(config: Circuit, params: Parameters, model: str, strokes, load: float | None = None,
                   ride_height_valve: bool = True) -> np.ndarray:
     """Incompressible vertical rate [N/m] at each stroke [m] (eqs 2.74, 2.80; Figs 3.2, 3.3, 3.7).
 
@@ -142,7 +142,7 @@ def vertical_rate(config: Configuration, params: Parameters, model: str, strokes
     return np.array([_statics(config, vals, model, x=float(x))["vertical_rate"][0] for x in strokes])
 
 
-def roll_stiffness(config: Configuration, params: Parameters, model: str, angles) -> np.ndarray:
+def roll_stiffness(config: Circuit, params: Parameters, model: str, angles) -> np.ndarray:
     """Roll stiffness [N m/rad] per strut pair at each roll angle [rad] (Figs 3.4-3.6).
 
     The sprung mass is free to heave at constant load: at each angle the heave
@@ -151,7 +151,7 @@ def roll_stiffness(config: Configuration, params: Parameters, model: str, angles
     """
     bar = _bar(config, params, model)
     vals = hm.values(config, params, model)
-    name = f"statics_{config.layout}"
+    name = f"statics_{config.key}"
     f = hm.function(model, name)
     p = hm.vector(model, name, "p", vals)
     heave, angle = ca.SX.sym("x"), ca.SX.sym("theta")
@@ -169,7 +169,7 @@ def roll_stiffness(config: Configuration, params: Parameters, model: str, angles
     return np.array(out)
 
 
-def compressible_vertical_rate(config: Configuration, params: Parameters, model: str, strokes) -> np.ndarray:
+def compressible_vertical_rate(config: Circuit, params: Parameters, model: str, strokes) -> np.ndarray:
     """Vertical rate [N/m] with compressible oil (eqs 2.70-2.79; Fig 3.3).
 
     The gas pressure at each stroke is the root of eq 2.70, found by CasADi's
@@ -198,7 +198,7 @@ def compressible_vertical_rate(config: Configuration, params: Parameters, model:
     return np.array(rates)
 
 
-def compressible_roll_stiffness(config: Configuration, params: Parameters, model: str, angles) -> np.ndarray:
+def compressible_roll_stiffness(config: Circuit, params: Parameters, model: str, angles) -> np.ndarray:
     """Roll stiffness [N m/rad] per strut pair with compressible oil (eqs 2.85-2.104; Figs 3.4-3.5).
 
     At each angle the gas pressures and the heave solve the generated residuals (CasADi
@@ -206,7 +206,7 @@ def compressible_roll_stiffness(config: Configuration, params: Parameters, model
     to 0.00125 rad where Newton fails; UC-RB adds its bar.
     """
     vals = hm.values(config, params, model)
-    name = f"compressible_roll_{config.layout}"
+    name = f"compressible_roll_{config.key}"
     f = hm.function(model, name)
     p = hm.vector(model, name, "p", vals)
     z, angle = ca.SX.sym("z", 3), ca.SX.sym("theta")
@@ -238,7 +238,7 @@ def _continue(solve: ca.Function, angle: float, name: str, step: float = 0.01) -
                             f"(Newton failed with steps of {step} rad): {err}") from None
 
 
-def load_range(config: Configuration, params: Parameters, model: str, loads,
+def load_range(config: Circuit, params: Parameters, model: str, loads,
                ride_height_valve: bool) -> list[dict]:
     """Static properties of one strut under each static load [N] (Table 3.4). Without the ride-height
     valve the strut settles ``(V_40,nominal - V_40) / A_e`` from its nominal position (continuity);

@@ -28,7 +28,7 @@ import casadi as ca
 import numpy as np
 
 from hpmodel import console, model as hm
-from hpmodel.configs import Configuration
+from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
 
 LAWS = ("exact", "smooth")
@@ -78,20 +78,20 @@ class DampingValve:
             raise ValveError(f"valve transition_velocity = {v} m/s is out of range: valid range is "
                              f"(0, full_open_velocity = {self.full_open_velocity}) m/s")
 
-    def transition(self, config: Configuration) -> float:
+    def transition(self, config: Circuit) -> float:
         """Transition velocity [m/s] for ``config`` (section 3.3)."""
         if self.transition_velocity is not None:
             return self.transition_velocity
         return TRANSITION_VELOCITY["interconnected" if config.interconnected else "unconnected"]
 
 
-    def effective(self, config: Configuration, params: Parameters, model: str, velocities) -> dict:
+    def effective(self, config: Circuit, params: Parameters, model: str, velocities) -> dict:
         """Symbol values that put the valve at its opening for strut velocities ``velocities``."""
         area, _ = effective_area(self, config, params, orifice_flow(config, params, velocities))
         return {"A_12": area}
 
 
-def orifice_flow(config: Configuration, params: Parameters, velocities) -> float:
+def orifice_flow(config: Circuit, params: Parameters, velocities) -> float:
     """|flow| [m^3/s] through the 1-2 orifices of the right strut at strut velocities ``[v_l, v_r]``.
 
     In vertical and roll motion both struts' orifices carry the same magnitude.
@@ -99,7 +99,7 @@ def orifice_flow(config: Configuration, params: Parameters, velocities) -> float
     return _right_flow(config, params, velocities, lambda k: k == "Q_orifice_12_r")
 
 
-def thresholds(valve: DampingValve, config: Configuration, params: Parameters) -> tuple[float, float]:
+def thresholds(valve: DampingValve, config: Circuit, params: Parameters) -> tuple[float, float]:
     """``(P_cl, P_ch)`` [Pa] from the transition and full-open velocities."""
     rho, cd = params.fluid.density, params.fluid.discharge_coefficient
     area = config.effective_orifice_area(params)
@@ -114,19 +114,19 @@ def thresholds(valve: DampingValve, config: Configuration, params: Parameters) -
     return p_low, max(p_high, p_low * (1 + 1e-9))
 
 
-def _valve_p(valve: DampingValve, config: Configuration, params: Parameters) -> list[float]:
+def _valve_p(valve: DampingValve, config: Circuit, params: Parameters) -> list[float]:
     p_low, p_high = thresholds(valve, config, params)
     return [config.effective_orifice_area(params), valve.area_ratio, p_low, p_high, valve.smoothing]
 
 
-def area(valve: DampingValve, config: Configuration, params: Parameters, drops) -> np.ndarray:
+def area(valve: DampingValve, config: Circuit, params: Parameters, drops) -> np.ndarray:
     """Total flow area [m^2] at each pressure drop [Pa] (eq 3.6, Fig 3.8(a))."""
     p = _valve_p(valve, config, params)
     index = LAWS.index(valve.law)
     return np.array([hm.evaluate(hm.COMMON, "damping_valve", dp=d, p=p)["area"][index] for d in drops])
 
 
-def effective_area(valve: DampingValve, config: Configuration, params: Parameters, flow: float) -> tuple[float, float]:
+def effective_area(valve: DampingValve, config: Circuit, params: Parameters, flow: float) -> tuple[float, float]:
     """``(area, drop)`` at orifice flow ``flow`` [m^3/s]: the root of the implicit relation."""
     rho, cd = params.fluid.density, params.fluid.discharge_coefficient
     p = _valve_p(valve, config, params)
@@ -222,13 +222,13 @@ class InterconnectionValve:
         """Index of this law among the outputs of the generated ``pipe_valve``."""
         return PIPE_VALVE_LAWS.index((self.opening_law, self.law))
 
-    def settings(self, config: Configuration) -> dict[str, float]:
+    def settings(self, config: Circuit) -> dict[str, float]:
         """``d`` [m], closing and closed velocities [m/s] for ``config``, defaults filled in."""
         if not config.interconnected:
             raise ValveError(f"{config.name} has no interconnecting pipes for an interconnection valve")
         given = {"minimum_diameter": self.minimum_diameter, "closing_velocity": self.closing_velocity,
                  "closed_velocity": self.closed_velocity}
-        out = {k: DEFAULTS[config.layout][k] if v is None else v for k, v in given.items()}
+        out = {k: DEFAULTS[config.key][k] if v is None else v for k, v in given.items()}
         if not out["closing_velocity"] < out["closed_velocity"]:
             raise ValveError(f"valve closing_velocity = {out['closing_velocity']} m/s must be below "
                              f"closed_velocity = {out['closed_velocity']} m/s")
@@ -238,7 +238,7 @@ class InterconnectionValve:
         return ca.vertcat(params.pipe.diameter, d, p_low, p_high, self.severity, self.smoothing,
                           params.fluid.density, params.fluid.viscosity, params.pipe.length, *self.taps)
 
-    def thresholds(self, config: Configuration, params: Parameters, model: str, **settings) -> tuple:
+    def thresholds(self, config: Circuit, params: Parameters, model: str, **settings) -> tuple:
         """``(P_cl, P_ch)`` [Pa]: the control drop at the closing velocity with the valve open,
         and at the closed velocity with the valve at ``d``. ``settings`` (``minimum_diameter``,
         ``closing_velocity``, ``closed_velocity``) may be CasADi symbols."""
@@ -251,7 +251,7 @@ class InterconnectionValve:
             return f(0.0, low, p)[3], f(0.0, high, p)[3]
         return f(0.0, low, p)[0][self.output], f(1e6, high, p)[0][self.output]
 
-    def parameters(self, config: Configuration, params: Parameters, model: str, **settings):
+    def parameters(self, config: Circuit, params: Parameters, model: str, **settings):
         """The ``p`` input of the generated ``pipe_valve`` (``settings`` as for :meth:`thresholds`)."""
         if params.pipe.count != 1:
             raise ValveError(f"the interconnection valve is modelled in a single pipe; pipe.count = "
@@ -262,7 +262,7 @@ class InterconnectionValve:
                              f"is (0, pipe.diameter = {params.pipe.diameter}) m")
         return self._p(params, s["minimum_diameter"], *self.thresholds(config, params, model, **settings))
 
-    def _solve(self, config: Configuration, params: Parameters, model: str, flow, **settings):
+    def _solve(self, config: Circuit, params: Parameters, model: str, flow, **settings):
         """``(control, total drop, p)`` at pipe flow ``flow`` >= 0 [m^3/s] (see :meth:`total_drop`)."""
         p = self.parameters(config, params, model, **settings)
         f = hm.function(model, "pipe_valve")
@@ -292,7 +292,7 @@ class InterconnectionValve:
                                 f"for flow {flow:.4g} m^3/s (root {root:.6g})")
         return root, root, p
 
-    def total_drop(self, config: Configuration, params: Parameters, model: str, flow, **settings):
+    def total_drop(self, config: Circuit, params: Parameters, model: str, flow, **settings):
         """Total drop [Pa] across valve and pipe at pipe flow ``flow`` >= 0 [m^3/s].
 
         Explicit for ``sensing="pipe"`` (and then CasADi-symbolic in ``flow`` and ``settings``);
@@ -301,7 +301,7 @@ class InterconnectionValve:
         """
         return self._solve(config, params, model, flow, **settings)[1]
 
-    def state(self, config: Configuration, params: Parameters, model: str, flow: float) -> dict[str, float]:
+    def state(self, config: Circuit, params: Parameters, model: str, flow: float) -> dict[str, float]:
         """Opening [m], discharge coefficient and drops [Pa] at pipe flow ``flow`` [m^3/s]."""
         flow = abs(float(flow))
         control, drop, p = self._solve(config, params, model, flow)
@@ -310,7 +310,7 @@ class InterconnectionValve:
         return {"opening_m": float(out[1][self.output]), "discharge_coefficient": float(out[2][self.output]),
                 "control_pa": control, "total_drop_pa": drop}
 
-    def effective(self, config: Configuration, params: Parameters, model: str, velocities, **settings) -> dict:
+    def effective(self, config: Circuit, params: Parameters, model: str, velocities, **settings) -> dict:
         """Symbol values that put the valve into the force functions at strut velocities
         ``velocities``: the pipe length whose laminar drop (the generated ``sensed``) is the
         valve's total drop."""
@@ -323,17 +323,17 @@ class InterconnectionValve:
         return {"L_p": params.pipe.length * drop / laminar}
 
 
-def _right_flow(config: Configuration, params: Parameters, velocities, restriction) -> float:
+def _right_flow(config: Circuit, params: Parameters, velocities, restriction) -> float:
     """|flow| [m^3/s] of the first restriction whose label ``restriction(label)`` accepts, at
     strut velocities ``[v_l, v_r]`` and static equilibrium (derived model)."""
-    name = f"forces_{config.layout}"
+    name = f"forces_{config.key}"
     p = hm.vector("derived", name, "p", hm.values(config, params, "derived"))
     q = hm.evaluate("derived", name, x=[0.0, 0.0], v=velocities, p=p)["Q"]
     labels = hm.labels("derived", name, "Q", "outputs")
     return abs(float(q[next(i for i, k in enumerate(labels) if restriction(k))]))
 
 
-def pipe_flow(config: Configuration, params: Parameters, velocities) -> float:
+def pipe_flow(config: Circuit, params: Parameters, velocities) -> float:
     """|flow| [m^3/s] in the pipe feeding the right strut's chamber 3 at ``[v_l, v_r]``."""
     return _right_flow(config, params, velocities, lambda k: k.startswith("Q_pipe") and k.endswith("_3r"))
 
@@ -357,7 +357,7 @@ def name(valve: Valve | None) -> str:
     return {type(None): "none", DampingValve: "damping", InterconnectionValve: "interconnection"}[type(valve)]
 
 
-def variants(config: Configuration) -> list[tuple[str, Valve | None]]:
+def variants(config: Circuit) -> list[tuple[str, Valve | None]]:
     """``(name, valve)`` for no valve and each valve ``config`` can carry, at their default settings."""
     choices = [("none", None), ("damping", DampingValve())]
     if config.interconnected:

@@ -70,7 +70,7 @@ import numpy as np
 
 from hpmodel import console, metrics, model as hm, statics, valves
 from hpmodel.fitting import FITTABLE
-from hpmodel.configs import Configuration
+from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
 
 #: parameters a sweep or a design may leave free, by the symbols they set: the strut parameters of
@@ -130,7 +130,7 @@ def _side_count(params: Parameters, assumptions: Assumptions) -> float:
     return float(params.vehicle.struts_per_side) if assumptions.count_struts else 1.0
 
 
-def vehicle_values(config: Configuration, params: Parameters, model: str,
+def vehicle_values(config: Circuit, params: Parameters, model: str,
                    assumptions: Assumptions = Assumptions()) -> dict[str, float]:
     """Symbol values of ``vehicle_dynamics`` (Table 3.1; bar of Table 3.3 for UC-RB)."""
     v = params.vehicle
@@ -172,7 +172,7 @@ class Functions(NamedTuple):
 class VehicleSystem:
     """The state equation of one configuration, model, valve and set of assumptions."""
 
-    config: Configuration
+    config: Circuit
     params: Parameters
     model: str = "derived"
     valve: valves.Valve | None = None
@@ -222,7 +222,7 @@ class VehicleSystem:
 
     @property
     def forces_name(self) -> str:
-        return f"forces_{self.config.layout}"
+        return f"forces_{self.config.key}"
 
     @cached_property
     def free_symbols(self) -> ca.SX:
@@ -393,7 +393,7 @@ class VehicleSystem:
         """Strut forces, state rates, gas and oil volumes, chamber pressures and floating-piston stop
         forces of the compressible pair; with a damping valve each strut's 1-2 orifice takes the valve
         area of its own drop ``P_1 - P_2`` (explicit)."""
-        name = f"compressible_{self.config.layout}"
+        name = f"compressible_{self.config.key}"
         f = hm.function("derived", name)
         vals = self._symbol_values
         if not self.assumptions.end_stops:          # the thesis' floating piston: no stop

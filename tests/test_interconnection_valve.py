@@ -117,7 +117,7 @@ def test_fully_open_valve_equals_no_valve(name, params):
 def test_power_balance_with_interconnection_valve(name, opening_law, params, rng):
     c = configs.get(name)
     valve = valves.InterconnectionValve(opening_law=opening_law)
-    fn = f"forces_{c.layout}"
+    fn = f"forces_{c.key}"
     for _ in range(4):
         state = damping.strut_velocities(rng.choice(damping.MODES), rng.uniform(-0.8, 0.8))
         vals = {**hm.values(c, params, "derived"), **valve.effective(c, params, "derived", state)}
@@ -134,7 +134,7 @@ def test_mirror_symmetry_with_valve(model, params):
     valve = valves.InterconnectionValve()
     for name in ("IC-I", "IC-IIa"):
         c = configs.get(name)
-        fn = f"forces_{c.layout}"
+        fn = f"forces_{c.key}"
         for mode in damping.MODES:
             state = damping.strut_velocities(mode, 0.45)
             vals = {**hm.values(c, params, model), **valve.effective(c, params, model, state)}

@@ -66,7 +66,7 @@ def test_presets_built_from_strut_type_and_layout(params):
     # section 2.2: A_FP = A_e for type I, A_1 for types II and IIa; section 3.3 orifice areas
     assert configs.get("IC-I").floating_piston_area(params) == pytest.approx(0.01194)
     assert configs.get("IC-II").floating_piston_area(params) == pytest.approx(0.01434)
-    assert configs.get("IC-IIa").layout == "cross_23" and configs.get("IC-II").layout == "cross_13"
+    assert configs.get("IC-IIa").key == "cross_23" and configs.get("IC-II").key == "cross_13"
     assert configs.get("UC").effective_orifice_area(params) == 0.75e-4
     assert configs.get("IC-IIa").effective_orifice_area(params) == 70e-6
     assert configs.get("ic-i") is configs.get("IC-I")

@@ -95,7 +95,7 @@ def test_derived_deflection_grows_with_load_without_rhv(params):
 def test_mirror_symmetry_of_generated_forces(config, model, params, rng):
     c = configs.get(config)
     vals = hm.values(c, params, model)
-    name = f"forces_{c.layout}"
+    name = f"forces_{c.key}"
     p = hm.vector(model, name, "p", vals)
     for _ in range(5):
         x, v = rng.uniform(-0.05, 0.05, 2), rng.uniform(-0.8, 0.8, 2)
@@ -109,7 +109,7 @@ def test_mirror_symmetry_of_generated_forces(config, model, params, rng):
 def test_power_balance_of_derived_forces(config, params, rng):
     c = configs.get(config)
     vals = hm.values(c, params, "derived")
-    name = f"forces_{c.layout}"
+    name = f"forces_{c.key}"
     p = hm.vector("derived", name, "p", vals)
     for _ in range(20):
         x, v = rng.uniform(-0.05, 0.05, 2), rng.uniform(-1.0, 1.0, 2)
@@ -128,8 +128,8 @@ def test_huge_pipe_diameter_removes_fdl(config, model, params):
     c = configs.get(config)
     big = params.replace({"pipe.diameter": 10.0})
     vals = hm.values(c, big, model)
-    out = hm.evaluate(model, f"forces_{c.layout}", x=[0.0, 0.0], v=[0.3, 0.3],
-                      p=hm.vector(model, f"forces_{c.layout}", "p", vals))
+    out = hm.evaluate(model, f"forces_{c.key}", x=[0.0, 0.0], v=[0.3, 0.3],
+                      p=hm.vector(model, f"forces_{c.key}", "p", vals))
     fds = abs(out["FDS"][0])
     assert abs(out["FDL"][0]) < 1e-6 * fds      # 128 mu L Q / (pi D^4) -> 0 as D grows
 

@@ -85,7 +85,7 @@ def test_valve_lowers_high_speed_damping_only(params):
 def test_power_balance_with_damping_valve(config, params, rng):
     c = configs.get(config)
     valve = valves.DampingValve(area_ratio=2.5)
-    name = f"forces_{c.layout}"
+    name = f"forces_{c.key}"
     for _ in range(5):
         mode = rng.choice(damping.MODES)
         state = damping.strut_velocities(mode, rng.uniform(-0.8, 0.8))
