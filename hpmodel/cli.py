@@ -7,6 +7,7 @@
 ``hpmodel identify``    the pipe length the thesis leaves unstated, from Table 3.5
 ``hpmodel simulate``    time response of the roll-plane vehicle (chapter 4)
 ``hpmodel transmissibility``  vertical or roll displacement transmissibility (section 4.5)
+``hpmodel export``      the vehicle as an FMI 3.0 Model Exchange FMU or as C sources, for other tools
 ``hpmodel errata``      the printed equations against the derivation
 ``hpmodel regenerate``  regenerate ``generated/`` (``python -m derive``), or check it
 ``hpmodel reproduce``   every reproduced thesis table and figure, with a report
@@ -31,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hpmodel import (configs, console, damping, design, errata, excitation, fitting, identification, metrics,
+from hpmodel import (configs, console, damping, design, errata, excitation, export, fitting, identification, metrics,
                      params as hp, reproduce as rp, ride, simulation, statics, thesis, transmissibility, validity,
                      valves, vehicle)
 from hpmodel.model import MODELS
@@ -671,6 +672,22 @@ def cmd_transmissibility(args) -> object:
     return out
 
 
+def cmd_export(args) -> object:
+    """``hpmodel export``: the vehicle system as an FMU or C sources (:mod:`hpmodel.export`), with what it holds."""
+    system = vehicle.VehicleSystem(configs.get(args.config), _parameters(args), args.model, _valve(args),
+                                   _assumptions(args), compressible=args.compressible)
+    try:
+        result = export.export(system, args.out, args.format)
+    except export.CompileError as err:
+        raise Failed({"format": args.format, "out": args.out, "success": False, "message": str(err)}, str(err)) from None
+    if args.json:
+        return result
+    rows = [{"kind": kind, "name": r["name"], "unit": r["unit"] or "-", "start": r.get("start", "")}
+            for kind in ("inputs", "states", "outputs", "parameters") for r in result[kind]]
+    rows += [{"kind": "not exported", "name": name, "unit": "", "start": why} for name, why in result["not_exported"].items()]
+    return rows + [{"kind": "written", "name": ", ".join(result["files"]), "unit": "", "start": ""}]
+
+
 def cmd_reproduce(args) -> object:
     out = Path(args.out)
     if out.exists() and not out.is_dir():
@@ -886,6 +903,21 @@ def parser() -> argparse.ArgumentParser:
     g.add_argument("--no-cache", action="store_true", help="recompute every displayed errata difference "
                    "(ignore derive/shown.json)")
     g.set_defaults(run=cmd_regenerate)
+
+    ex = sub.add_parser("export", parents=[common, valve, limits],
+                        help="the vehicle as an FMI 3.0 Model Exchange FMU or as C sources, for other tools")
+    ex.add_argument("--config", required=True, help=f"one of {', '.join(configs.PRESETS)}")
+    ex.add_argument("--model", choices=MODELS, default="derived")
+    ex.add_argument("--compressible", action="store_true",
+                    help="chamber pressures and floating pistons as states (derived model; the damping valve explicit)")
+    ex.add_argument("--one-strut-per-side", action="store_true",
+                    help="apply one strut's force per side instead of N_u struts'")
+    ex.add_argument("--no-gravity-roll", action="store_true", help="drop eq 2.5's m_s h_2 g theta_s term")
+    ex.add_argument("--format", choices=tuple(export.FORMATS), default="fmu",
+                    help="fmu: compiled for this platform (needs a C compiler); c: rhs, Jacobian and outputs as C")
+    ex.add_argument("--out", required=True, metavar="NAME.fmu|NAME.c",
+                    help="the file to write (with --format c its header NAME.h beside it)")
+    ex.set_defaults(run=cmd_export)
 
     r = sub.add_parser("reproduce", parents=[common], help="every reproduced table and figure")
     r.add_argument("--out", default="reproduction", help="output folder (default: reproduction)")
