@@ -52,6 +52,7 @@ import numpy as np
 
 import hpmodel
 from hpmodel import console, model as hm, params as hp, simulation, stamp, valves, vehicle as hv
+from hpmodel.excitation import TimeSeries
 
 #: export formats and the suffix of the file each writes
 FORMATS = {"fmu": ".fmu", "c": ".c"}
@@ -341,7 +342,7 @@ def _builder(iface: Interface, name: str) -> ca.DaeBuilder:
 def _describe(path: Path, iface: Interface) -> None:
     """Complete CasADi's ``modelDescription.xml`` at ``path``: the model's description and version (the
     build stamp), the flat naming convention (CasADi names its binding equations ``__assign__der(x)__``,
-    not a structured name), no initial unknown that the importer sets (CasADi lists every output, the
+    not a structured name), the start values to full precision, no initial unknown that the importer sets (CasADi lists every output, the
     states with their exact start among them; FMI 3.0 section 2.4.8 lists those of initial approx or
     calculated only), a ``UnitDefinitions`` entry per unit used and the stamp as an annotation."""
     tree = ElementTree.parse(path)
@@ -351,6 +352,11 @@ def _describe(path: Path, iface: Interface) -> None:
     root.set("version", f"hpmodel {built['hpmodel']}, generated {built['generated'][s.model]['content-hash'][:12]}")
     root.set("generationTool", f"hpmodel {built['hpmodel']} with CasADi {built['casadi']}")
     root.set("variableNamingConvention", "flat")
+    described = iface.describe()
+    starts = {r["name"]: r["start"] for r in described["states"] + described["parameters"]}
+    for v in root.find("ModelVariables"):
+        if v.get("name") in starts:                 # CasADi writes them to 6 digits (its C code holds 16)
+            v.set("start", repr(float(starts[v.get("name")])))
     exact = {v.get("valueReference") for v in root.find("ModelVariables") if v.get("initial") == "exact"}
     structure = root.find("ModelStructure")
     for known in [u for u in structure.findall("InitialUnknown") if u.get("valueReference") in exact]:
@@ -427,6 +433,34 @@ def _before_end(text: str, block: str) -> str:
     """``text`` (a CasADi-generated C file) with ``block`` inserted before its closing ``extern "C"`` guard."""
     head, guard, tail = text.rpartition("#ifdef __cplusplus")
     return f"{head}{block}\n{guard}{tail}"
+
+
+def input_table(series: TimeSeries, inputs=tuple(INPUTS), substeps: int = 4) -> np.ndarray:
+    """The inputs ``inputs`` (names of :data:`INPUTS`) of a time series (a CSV of ``simulate --excitation
+    csv:FILE``, linearly interpolated) as a table for an importer that holds each input between its
+    solver's stops, as FMPy does (``fmpy.simulate_fmu(..., input=table)``): each sample interval is split
+    into ``substeps`` parts, each held at the midpoint value of the linear interpolation (road rates: the
+    interval's slope, as :class:`~hpmodel.excitation.TimeSeries` has them), each step marked by its time
+    repeated (FMPy stops there). Held this way the inputs differ from the interpolation by at most its
+    slope times half a part, with zero mean over each part. Returns a structured array with ``time``
+    first."""
+    if series.interpolation != "linear":
+        raise ExportError(f"{series.source}: input_table holds a linear interpolation, not {series.interpolation!r}")
+    if not (isinstance(substeps, int) and 1 <= substeps <= 1000):
+        raise ExportError(f"substeps = {substeps!r} is out of range: a whole number in [1, 1000]")
+    unknown = [n for n in inputs if n not in INPUTS]
+    if unknown:
+        raise ExportError(f"unknown inputs {', '.join(unknown)}; valid: {', '.join(INPUTS)}")
+    t = np.asarray(series.time, float)
+    fine = np.concatenate([np.linspace(a, b, substeps + 1)[:-1] for a, b in zip(t[:-1], t[1:])] + [t[-1:]])
+    columns = {n: np.interp(fine, t, np.asarray(getattr(series, n), float)) for n in ("x_ol", "x_or", "a_y")}
+    held = {n: (v[1:] + v[:-1]) / 2 for n, v in columns.items()}
+    held.update({f"xd_{n[2:]}": np.repeat(np.diff(getattr(series, n)) / np.diff(t), substeps) for n in ("x_ol", "x_or")})
+    table = np.zeros(2 * len(fine) - 2, dtype=[("time", float)] + [(n, float) for n in inputs])
+    table["time"] = np.repeat(fine, 2)[1:-1]
+    for n in inputs:
+        table[n] = np.repeat(held[n], 2)
+    return table
 
 
 def export(system: hv.VehicleSystem, path: str | Path, fmt: str = "fmu") -> dict:
