@@ -22,6 +22,8 @@ Cases (IC-I, derived model, out-of-phase bump of eq 4.3, 10 s):
 * ``python -m derive`` with the committed store of displayed differences and without (``--no-cache``);
 * the compressible run's bare integrator: CVODES (steps), CVODES with a compiled right-hand side, and
   CasADi's L-stable collocation (Radau IIA), each against a tight reference.
+* export (issue 26): IC-I as an FMU and as C, and FMPy's CVODE run of the FMU under a CSV bump against
+  hpmodel's CVODES run (inputs held as ``export.input_table`` gives them, or as a plain table).
 
 Both sides use the same tolerances (rtol 1e-7, atol 1e-8 on the scaled states) and the same
 maximum step, and the same equations: the thesis' assumption set (no end stops, linear tyres; the
@@ -346,8 +348,52 @@ def reproduce_costs(p: Parameters) -> dict:
             "reproduced": summary["reproduced"], "values": summary["total"]}
 
 
+def export_costs(p: Parameters, repeat: int) -> dict:
+    """Issue 26: ``export.export`` of IC-I as an FMU (compiled by gcc -O2) and as C, incompressible and
+    compressible; FMPy's CVODE run of the FMU under the out-of-phase bump from a CSV (2 ms samples, 10 s)
+    against ``simulation.simulate`` (CVODES) of the same CSV: with the inputs held as ``export.input_table``
+    gives them (FMPy stops at each of its 4 parts per sample; relative tolerance 1e-9 and 1e-7, the absolute
+    ones that times the system's scales) and with the samples as a plain table (FMPy then holds them over its
+    own steps), each with its largest difference in roll."""
+    import fmpy
+
+    from hpmodel import export
+
+    out = {}
+    with tempfile.TemporaryDirectory() as folder:
+        for label, compressible in (("incompressible", False), ("compressible", True)):
+            system = vehicle.VehicleSystem(configs.get(CONFIG), p, "derived", compressible=compressible)
+            for fmt in export.FORMATS:
+                path = Path(folder, f"{label}{export.FORMATS[fmt]}")
+                seconds, _ = median_time(lambda: export.export(system, path, fmt), max(1, repeat // 2))
+                out[f"{fmt}_{label}_s"] = seconds
+        system = vehicle.VehicleSystem(configs.get(CONFIG), p, "derived")
+        grid = np.arange(0.0, DURATION + 1e-3, 2e-3)
+        road = excitation.RoadPulse("out").sample(grid)
+        series = excitation.TimeSeries(tuple(grid), tuple(road["x_ol"]), tuple(road["x_or"]), tuple(0 * grid))
+        path = Path(folder, "incompressible.fmu")
+        own, reference = median_time(lambda: simulation.simulate(system, series, DURATION), repeat)
+        out["case"] = f"{CONFIG} derived, out-of-phase bump from a CSV of 2 ms samples, {DURATION:g} s, 1 ms output"
+        out["hpmodel_cvodes_s"] = own
+        names = list(export.INPUTS)
+        plain = np.zeros(len(grid), dtype=[("time", float)] + [(n, float) for n in names])
+        plain["time"], plain["x_ol"], plain["x_or"] = grid, road["x_ol"], road["x_or"]
+        plain["xd_ol"], plain["xd_or"] = road["xd_ol"], road["xd_or"]
+        for label, table, rtol in (("held_rtol_1e-9", export.input_table(series, names), 1e-9),
+                                   ("held_rtol_1e-7", export.input_table(series, names), 1e-7),
+                                   ("plain_table_rtol_1e-7", plain, 1e-7)):
+            run = lambda: fmpy.simulate_fmu(str(path), stop_time=DURATION, output_interval=1e-3,  # noqa: E731
+                                            relative_tolerance=rtol, input=table, output=["theta_s"],
+                                            record_events=False)
+            seconds, result = median_time(run, max(1, repeat // 2))
+            out[f"fmpy_cvode_{label}_s"] = seconds
+            out[f"fmpy_cvode_{label}_max_roll_difference_over_peak"] = float(
+                np.max(np.abs(result["theta_s"] - reference["theta_s"])) / np.max(np.abs(reference["theta_s"])))
+    return out
+
+
 #: the groups of cases ``--only`` can choose
-GROUPS = ("simulation", "transmissibility", "design", "cluster", "reproduce", "derive", "integrators")
+GROUPS = ("simulation", "transmissibility", "design", "cluster", "reproduce", "derive", "integrators", "export")
 
 
 def main(argv=None) -> int:
@@ -377,6 +423,8 @@ def main(argv=None) -> int:
         report["derive"] = derive_costs()
     if args.only in (None, "integrators"):
         report["integrators"] = integrator_costs(p, args.repeat)
+    if args.only in (None, "export"):
+        report["export"] = export_costs(p, args.repeat)
     path.write_text(json.dumps(report, indent=1) + "\n")
     print(json.dumps(report, indent=1))
     return 0

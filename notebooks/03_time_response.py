@@ -178,3 +178,43 @@ local = dask_client.cluster
 dask_client.close()
 local.close()
 cluster.client.cache_clear()
+
+# %% [markdown]
+# ## The vehicle in other tools: an FMU checked by another importer
+#
+# `hpmodel.export` writes the state equation as an FMI 3.0 Model Exchange FMU (CasADi's `export_fmu`,
+# compiled here with gcc) for Simulink, Dymola, OpenModelica or a test rig, or as C sources
+# (`format="c"`): inputs the road under each tyre, its rate and the lateral acceleration, the states and
+# `simulate`'s responses as outputs, the free parameters with their units. FMPy, an FMU importer written
+# by others (in the test extra: `pip install fmpy`), integrates it with its own CVODE; its inputs come as a
+# table FMPy holds between its solver's stops (`export.input_table`), here from a CSV bump like
+# `simulate --excitation csv:FILE` reads. Its roll lies on hpmodel's.
+
+# %%
+import tempfile
+from pathlib import Path
+
+import fmpy
+
+from hpmodel import excitation, export
+
+folder = Path(tempfile.mkdtemp())
+ic1 = vehicle.VehicleSystem(configs.get("IC-I"), p)
+report = export.export(ic1, folder / "ic1.fmu", "fmu")
+print("inputs:", [r["name"] for r in report["inputs"]])
+print("parameters:", [f"{r['name']} = {r['start']:.4g} {r['unit']}" for r in report["parameters"]])
+grid = np.arange(0.0, 2.0 + 1e-3, 2e-3)
+road = EXCITATIONS["out"].sample(grid)
+csv_road = excitation.TimeSeries(tuple(grid), tuple(road["x_ol"]), tuple(road["x_or"]), tuple(0 * grid))
+imported = fmpy.simulate_fmu(str(folder / "ic1.fmu"), stop_time=2.0, output_interval=1e-3, relative_tolerance=1e-9,
+                             input=export.input_table(csv_road, [r["name"] for r in report["inputs"]]),
+                             output=["theta_s", "xdd_s"], record_events=False)
+own = simulation.simulate(ic1, csv_road, 2.0)
+fig, ax = plt.subplots(figsize=(7, 3.5))
+ax.plot(own.time, own["theta_s"], "k", label="hpmodel (CVODES)")
+ax.plot(imported["time"], imported["theta_s"], "--", label="the FMU in FMPy (CVODE)")
+ax.set(xlabel="time [s]", ylabel="sprung roll [rad]", title="IC-I, out-of-phase bump from a CSV")
+ax.legend()
+plt.show()
+print("largest difference in roll over its peak:",
+      float(np.max(np.abs(imported["theta_s"] - own["theta_s"])) / np.max(np.abs(own["theta_s"]))))
