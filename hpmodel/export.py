@@ -34,6 +34,13 @@ interconnection valve with a severity other than 2, eq 2.114: an importer locate
 through event indicators, which this export does not declare; the smooth law has none). Exact laws
 with kinks (eq 2.113's linear opening, eq 3.6) stay continuous and are integrated without events, as
 hpmodel's own CVODES does. Every file is written atomically (:func:`hpmodel.simulation.atomic_write`).
+
+Any system with :class:`~hpmodel.vehicle.VehicleSystem`'s interface exports the same way: its
+``expressions`` (``X``, ``P``, ``ode``, ``outputs``, ``excitation``), ``states``, ``scale``,
+``equilibrium``, ``algebraic``, ``free`` and ``free_values`` (with the checks ``dataclasses.replace(system,
+free=...)`` runs), ``config``, ``model``, ``valve``, ``compressible`` and ``assumptions``. CasADi writes,
+compiles and packs an FMU in the working directory: :func:`export_fmu` moves into a private temporary
+folder for it, so two threads must not export at once.
 """
 from __future__ import annotations
 

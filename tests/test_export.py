@@ -224,6 +224,7 @@ def test_cli_export_json_and_text(capsys, tmp_path):
     (["--valves", "damping"], "cannot be exported: the damping valve with incompressible struts is a DAE"),
     (["--out", "x.zip"], "--format fmu writes a .fmu file"),
     (["--format", "c", "--out", "x.fmu"], "--format c writes a .c file"),
+    (["--format", "c", "--out", "nowhere/x.c"], "no folder nowhere"),
     (["--model", "published", "--compressible"], "compressible struts exist in the derived model only")])
 def test_cli_export_errors(capsys, tmp_path, monkeypatch, argv, message):
     monkeypatch.chdir(tmp_path)
