@@ -679,7 +679,8 @@ def cmd_export(args) -> object:
     try:
         result = export.export(system, args.out, args.format)
     except export.CompileError as err:
-        raise Failed({"format": args.format, "out": args.out, "success": False, "message": str(err)}, str(err)) from None
+        row = {"format": args.format, "out": args.out, "success": False, "message": str(err)}
+        raise Failed(row if args.json else [row], str(err)) from None
     if args.json:
         return result
     rows = [{"kind": kind, "name": r["name"], "unit": r["unit"] or "-", "start": r.get("start", "")}

@@ -311,12 +311,16 @@ def export_fmu(system: hv.VehicleSystem, path: str | Path) -> dict:
         with contextlib.chdir(folder):        # CasADi writes, compiles and packs in the working directory
             files = dae.export_fmu({"no_warning": True})
             _describe(Path("modelDescription.xml"), iface)
+            failure = None
             with console.captured() as text:
                 try:
                     files = dae.compile_fmu(files, options)
                 except RuntimeError as err:
-                    raise CompileError(f"{compiler} failed on the exported sources of {name}: "
-                                       f"{(text.text or str(err)).strip()}") from None
+                    failure = str(err).strip().splitlines()[-1]
+            if failure is not None:              # the compiler's own text (not CasADi's clean-up warnings), on one line
+                said = [line for line in text.text.splitlines() if line.strip() and not line.startswith("CasADi - ")]
+                raise CompileError(f"{compiler} failed on the exported sources of {name}: "
+                                   + " ".join(" ".join(said or [failure]).split()))
             packed = Path(folder, dae.pack_fmu(files, {"path": f"{name}.fmu"}))
         simulation.atomic_write(path, lambda fh: fh.write(packed.read_bytes()), binary=True)
     return _report(iface, "fmu", [path], name)
@@ -349,9 +353,10 @@ def _builder(iface: Interface, name: str) -> ca.DaeBuilder:
 def _describe(path: Path, iface: Interface) -> None:
     """Complete CasADi's ``modelDescription.xml`` at ``path``: the model's description and version (the
     build stamp), the flat naming convention (CasADi names its binding equations ``__assign__der(x)__``,
-    not a structured name), the start values to full precision, no initial unknown that the importer sets (CasADi lists every output, the
-    states with their exact start among them; FMI 3.0 section 2.4.8 lists those of initial approx or
-    calculated only), a ``UnitDefinitions`` entry per unit used and the stamp as an annotation."""
+    not a structured name), the start values to full precision (CasADi writes 6 digits), no initial
+    unknown that the importer sets (CasADi lists every output, the states with their exact start among
+    them; FMI 3.0 section 2.4.8 lists those of initial approx or calculated only), a ``UnitDefinitions``
+    entry per unit used and the stamp as an annotation."""
     tree = ElementTree.parse(path)
     root = tree.getroot()
     s, built = iface.system, build_stamp(iface.system)
@@ -362,7 +367,7 @@ def _describe(path: Path, iface: Interface) -> None:
     described = iface.describe()
     starts = {r["name"]: r["start"] for r in described["states"] + described["parameters"]}
     for v in root.find("ModelVariables"):
-        if v.get("name") in starts:                 # CasADi writes them to 6 digits (its C code holds 16)
+        if v.get("name") in starts:
             v.set("start", repr(float(starts[v.get("name")])))
     exact = {v.get("valueReference") for v in root.find("ModelVariables") if v.get("initial") == "exact"}
     structure = root.find("ModelStructure")
