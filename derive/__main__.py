@@ -1,4 +1,6 @@
-"""``python -m derive [--check] [--out DIR]``: regenerate ``generated/`` and ``docs/errata.md``.
+"""``python -m derive [--check] [--out DIR]``: regenerate ``generated/`` and ``docs/errata.md``;
+``python -m derive --circuit FILE [--out FILE.py]``: derive a circuit of the user's into its module in
+the user cache (:func:`hpmodel.model.circuit_module_path`), reused while the file and ``derive/`` are unchanged.
 
 ``--check`` regenerates into a temporary folder and exits 1, naming the stale
 files, if anything differs from what is committed. Generation runs with
@@ -22,12 +24,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, help="write below this folder instead of the repository")
     parser.add_argument("--no-cache", action="store_true",
                         help="compute every displayed difference afresh (ignore and keep derive/shown.json)")
+    parser.add_argument("--circuit", help="derive this circuit file into the user cache (or --out FILE.py)")
     args = parser.parse_args(argv)
     if os.environ.get("PYTHONHASHSEED") != "0":
         env = dict(os.environ, PYTHONHASHSEED="0")
         os.execvpe(sys.executable, [sys.executable, "-m", "derive", *(argv or sys.argv[1:])], env)
     from derive import cache, generate
     from derive.emit import ROOT
+
+    if args.circuit:
+        from derive import circuits
+        return circuits.main(args.circuit, args.out)
 
     store = cache.ShownStore(None if args.no_cache else cache.PATH)
     if not args.check:

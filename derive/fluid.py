@@ -33,7 +33,12 @@ def density(p=P_oil):
 
 
 @functools.lru_cache(maxsize=None)
+def _bulk_modulus() -> sp.Expr:
+    rho_p = density(P_oil)
+    return sp.simplify(rho_p / sp.diff(rho_p, P_oil))
+
+
 def bulk_modulus(p=P_oil):
-    """Effective bulk modulus [Pa] ``rho / (d rho / d p)`` of :func:`density` at ``p``."""
-    rho_p = density(p)
-    return sp.simplify(rho_p / sp.diff(rho_p, p))
+    """Effective bulk modulus [Pa] ``rho / (d rho / d p)`` of :func:`density` at ``p`` (simplified once, at
+    ``P_oil``)."""
+    return _bulk_modulus().xreplace({P_oil: p})

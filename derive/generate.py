@@ -123,8 +123,8 @@ def forces(circuit: hc.Circuit, model: str) -> SymbolicFunction:
         if m.states:
             outputs += [output_port("rate", {f"d{s.name}": m.rates[s] for s in m.states}, "m^3/s",
                                     "rates of the volumes the links pass"),
-                        output_port("residual", {f"r_{z.name}": r for z, r in zip(m.algebraic, m.residuals)}, "Pa",
-                                    "laws of the links (zero on the solution)")]
+                        output_port("residual", {f"r_{z.name}": r for z, r in zip(m.algebraic, m.residuals)},
+                                    "m^3/s", "laws of the links, z - Q(P_up - P_down) (zero on the solution)")]
     ports = _motion_ports(sides)
     if model == "derived" and m.algebraic:
         ports += (input_port("s", m.states, "volumes the links have passed"),

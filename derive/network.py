@@ -20,8 +20,9 @@ Pressures. A node on a gas sits at its polytropic pressure (massless piston, eq 
 ``P = P_0 V_0^n / (V_0 - a y)^n``); every other node follows along the tree branches from
 ``P_up - P_down = dp_b(Q_b)`` (eq 2.8's inverse for orifices, eq 2.18 for laminar pipes, Blasius'
 friction where a pipe's ``friction = "turbulent"``), and each link adds the residual
-``P_up - P_down - dp_b(z_b)``, or ``z_b - Q_b(P_up - P_down)`` for a check valve (whose law is a flow
-of its drop; regularised at zero drop as the compressible struts' orifices are).
+``z_b - Q_b(P_up - P_down)``, its law as a flow of its drop (an orifice's regularised at zero drop with
+``p_eps``, as the compressible struts' are: with the exact law ``dp = k Q |Q|`` a link of orifices would have
+no slope at rest, and the flow through it no equation there).
 
 Force. ``F_i = P_1 A_1 - P_3 A_3 - (p_1 A_1 - p_3 A_3)``, ``p`` the static pressures of the chambers'
 regions (at rest each region holds one pressure: the static load the strut carries); linear in the
@@ -168,7 +169,7 @@ class Network:
     states: tuple[sp.Symbol, ...]             # volumes passed by the links that move gas [m^3]
     rates: dict[sp.Symbol, sp.Expr]           # state -> rate [m^3/s]
     algebraic: tuple[sp.Symbol, ...]          # link flows [m^3/s]
-    residuals: tuple[sp.Expr, ...]            # one law per link [Pa or m^3/s]
+    residuals: tuple[sp.Expr, ...]            # one law per link, z - Q(dp) [m^3/s]
     tree: tuple[str, ...]                     # branches whose flows follow from continuity
 
     @property
@@ -348,7 +349,8 @@ def derive(circuit: hc.Circuit) -> Network:
     positions = {sfx: position(sfx) for sfx in suffixes}
     flows, ydot, links = _solve(circuit, elems, strut_syms, velocities)
     _, travel, _ = _solve(circuit, elems, strut_syms, positions)
-    link_flows = {e.name: sp.Symbol(f"Q_{e.name}", real=True) for e in links}
+    link_flows = {e.name: declare(f"Q_{e.name}", FLOW, "m^3/s", f"flow through {e.name}, upstream to downstream",
+                                  real=True) for e in links}
     # the gas displacements: their kinematic part by continuity on positions, the links' part integrated
     gas_link = sp.Matrix([[sp.diff(ydot[g], link_flows[e.name]) for e in links] for g in circuit.gases])
     states, rates, link_part = _link_states(circuit, links, link_flows, gas_link)
@@ -391,10 +393,9 @@ def derive(circuit: hc.Circuit) -> Network:
     subs = {dp[k]: drops[k] for k in dp}
     pressures = {k: e.subs(subs) for k, e in pressures_dp.items()}
     residuals = []
-    for e in links:        # a link's drop is the pressures' difference; its law is the residual
+    for e in links:        # a link's drop is the pressures' difference; its law, as a flow of it, the residual
         drops[e.name] = pressures[e.upstream.label] - pressures[e.downstream.label]
-        residuals.append(link_flows[e.name] - e.flow(drops[e.name]) if e.kind == "check_valve"
-                         else drops[e.name] - e.pressure_drop(link_flows[e.name]))
+        residuals.append(link_flows[e.name] - e.flow_of_drop(drops[e.name]))
     all_flows = {**flows, **{e.name: link_flows[e.name] for e in links}}
     for e in tree:
         if e.kind == "check_valve":
@@ -465,15 +466,16 @@ def power_balance_error(model: Network, samples: int = 4, seed: int = 0) -> floa
     import random
     residual = power_balance_residual(model)
     supplied = sum(sp.Abs(model.force[sfx] * velocity(sfx)) for sfx in model.suffixes)
+    symbols = sorted(residual.free_symbols | supplied.free_symbols, key=lambda s: s.name)
+    evaluate = sp.lambdify(symbols, (residual, supplied), modules="math")
     rng, worst = random.Random(seed), 0.0
-    motion = {*(position(s) for s in model.suffixes), *(velocity(s) for s in model.suffixes), *model.states,
-              *model.algebraic}
+    small = {*(position(s) for s in model.suffixes), *model.states, *model.algebraic}
+    fast = {velocity(s) for s in model.suffixes}
     for _ in range(samples):
-        point = {}
-        for s in residual.free_symbols | supplied.free_symbols:
-            point[s] = rng.uniform(-1e-3, 1e-3) if s in motion else rng.uniform(0.5, 2.0)
-        point.update({s: rng.uniform(-0.3, 0.3) for s in (velocity(x) for x in model.suffixes)})
-        worst = max(worst, abs(float(residual.subs(point))) / float(supplied.subs(point)))
+        point = [rng.uniform(-1e-3, 1e-3) if s in small else rng.uniform(-0.3, 0.3) if s in fast
+                 else rng.uniform(0.5, 2.0) for s in symbols]
+        r, total = evaluate(*point)
+        worst = max(worst, abs(r) / total)
     return worst
 
 

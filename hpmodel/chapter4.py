@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hpmodel import configs, excitation, simulation, valves, vehicle
+from hpmodel import analysis, configs, excitation, simulation, valves, vehicle
 from hpmodel.params import Parameters
 
 #: duration and output step of the runs [s]
@@ -77,9 +77,10 @@ def frequencies(p: Parameters, name: str, model: str, assumptions: vehicle.Assum
     system = vehicle.VehicleSystem(configs.get(name), p, model, assumptions=assumptions)
     step = EXCITATIONS["lateral"].magnitude if lateral is None else lateral
     try:
-        deflected = system.roll_frequency(tuple(system.static_state(lateral=step)), (0.0, 0.0, 0.0, 0.0, step))
+        deflected = analysis.roll_frequency(system, tuple(analysis.static_state(system, lateral=step)),
+                                             (0.0, 0.0, 0.0, 0.0, step))
     except (RuntimeError, ValueError):
         deflected = None
     response = None if step_run is None else simulation.dominant_frequency(step_run.dense_time,
                                                                            step_run.dense_series["theta_s"])
-    return {"rest": system.roll_frequency(), "deflected": deflected, "response": response}
+    return {"rest": analysis.roll_frequency(system), "deflected": deflected, "response": response}

@@ -59,6 +59,7 @@ Schema 1::
 """
 from __future__ import annotations
 
+import hashlib
 import math
 import re
 import tomllib
@@ -261,9 +262,13 @@ class Circuit:
 
     @property
     def key(self) -> str:
-        """The name of this circuit's generated functions (``forces_<key>``, ...): the thesis layout for
-        the presets (circuits of one layout share them), else the circuit's name as an identifier."""
-        return self.published or re.sub(r"\W", "_", self.name).lower()
+        """The name of this circuit's generated functions (``forces_<key>``, ...): the thesis layout for the
+        presets (circuits of one layout share them), else the circuit's name as an identifier and the hash of
+        its file (two versions of one circuit never share functions)."""
+        if self.published:
+            return self.published
+        digest = hashlib.sha256(self.text.encode()).hexdigest()[:10]
+        return f"{re.sub(r'[^a-z0-9]+', '_', self.name.lower()).strip('_') or 'circuit'}_{digest}"
 
     def strut(self, corner: str) -> Strut:
         return next(s for s in self.struts if s.corner == corner)
@@ -612,7 +617,19 @@ def parse(text: str, source: str = "<string>") -> Circuit:
     circuit = Circuit(name, circuit.description, plane, tuple(struts), tuple(accumulators), tuple(junctions),
                       tuple(branches), tuple(links), published, orifice_area, source, text)
     check(circuit)
+    if published and not source.startswith("preset "):
+        reference = next(preset(n) for n in presets() if preset(n).published == published)
+        if _network(circuit) != _network(reference):
+            raise CircuitError(f"{source}: published = {published!r} says the thesis' printed equations of that layout "
+                               f"describe this circuit, but its struts or branches differ from {reference.name}'s: "
+                               "remove the published line (the derived model is then derived from the file)")
     return circuit
+
+
+def _network(circuit: Circuit) -> tuple:
+    """What the printed equations of a layout fix: thesis struts, and branches by kind and ends, settings unset."""
+    return (tuple((s.corner, s.type is not None, s.settings) for s in circuit.ordered_struts), circuit.accumulators,
+            circuit.junctions, tuple((b.kind, b.upstream, b.downstream, b.settings, b.friction) for b in circuit.branches))
 
 
 def _suffix(circuit: Circuit, node: Node) -> str:

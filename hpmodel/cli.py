@@ -32,9 +32,9 @@ from pathlib import Path
 
 import numpy as np
 
-from hpmodel import (configs, console, damping, design, errata, excitation, export, fitting, identification, metrics,
+from hpmodel import (analysis, configs, console, damping, design, errata, excitation, export, fitting, identification, metrics,
                      params as hp, reproduce as rp, ride, simulation, statics, thesis, transmissibility, validity,
-                     valves, vehicle)
+                     suspension, valves, vehicle)
 from hpmodel.model import MODELS
 
 
@@ -290,8 +290,8 @@ def cmd_fit(args) -> object:
         print(f"hpmodel fit: warning: {n} = {result.estimates[n]:.6g} is at its bound: the optimum may lie beyond "
               "(widen --bounds)", file=sys.stderr)
     if args.plot:
-        fitted = p.replace({k: x for k, x in result.estimates.items() if k not in fitting.FITTABLE_VALVE})
-        settings = {k.removeprefix("valve."): x for k, x in result.estimates.items() if k in fitting.FITTABLE_VALVE}
+        fitted = p.replace({k: x for k, x in result.estimates.items() if k not in suspension.INTERCONNECTION_SETTINGS})
+        settings = {k.removeprefix("valve."): x for k, x in result.estimates.items() if k in suspension.INTERCONNECTION_SETTINGS}
         if settings:
             valve = dataclasses.replace(valve, **settings)
         v = np.linspace(min(data.velocity), max(data.velocity), 60)
@@ -582,7 +582,7 @@ def cmd_simulate(args) -> object:
     if result.success:
         summary["metrics"] = metrics.of_run(result.dense_time, result.dense_series, p)
         if isinstance(source, excitation.LateralStep) and not system.compressible:
-            summary["metrics"]["roll_gradient_rad_per_m_per_s2"] = system.roll_gradient()
+            summary["metrics"]["roll_gradient_rad_per_m_per_s2"] = analysis.roll_gradient(system)
     _warn("simulate", summary.get("validity", {}))       # also what a failed run reached before it stopped
     if args.out and len(result.time):
         out = args.out if result.success else _partial(args.out)
@@ -767,7 +767,7 @@ def parser() -> argparse.ArgumentParser:
     f.add_argument("--config", required=True)
     f.add_argument("--data", required=True, help="CSV with velocity, force [, mode, weight]")
     f.add_argument("--estimate", required=True, help="comma-separated names from "
-                   f"{', '.join(fitting.FITTABLE)} and, with --valve interconnection, {', '.join(fitting.FITTABLE_VALVE)}")
+                   f"{', '.join(suspension.STRUT_FREE)} and, with --valve interconnection, {', '.join(suspension.INTERCONNECTION_SETTINGS)}")
     f.add_argument("--bounds", action="append", metavar="NAME=LOWER:UPPER")
     f.add_argument("--model", choices=MODELS, default="derived")
     f.add_argument("--plot", help="write data and fitted curve to this PNG")
@@ -809,7 +809,7 @@ def parser() -> argparse.ArgumentParser:
                    help="apply one strut's force per side instead of N_u struts'")
     t.add_argument("--no-gravity-roll", action="store_true", help="drop eq 2.5's m_s h_2 g theta_s term")
     t.add_argument("--sweep", metavar="NAME=START:STOP:N|NAME=V1,V2,...",
-                   help=f"peak responses of N designs, NAME one of {', '.join(vehicle.FREE)} (valve.area_ratio "
+                   help=f"peak responses of N designs, NAME one of {', '.join(suspension.FREE)} (valve.area_ratio "
                         "with --valves damping; no interconnection valve)")
     t.add_argument("--summaries", metavar="FILE.parquet|FILE.csv",
                    help="with --sweep: one row per design (the JSON rows) to a Parquet (needs hpmodel[parquet]) or CSV file")

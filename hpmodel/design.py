@@ -31,11 +31,11 @@ from functools import cached_property
 import casadi as ca
 import numpy as np
 
-from hpmodel import chapter4, configs, console, excitation, metrics, ride, simulation, valves, vehicle
+from hpmodel import chapter4, configs, console, excitation, metrics, ride, simulation, suspension, valves, vehicle
 from hpmodel.fitting import IterationProgress
 from hpmodel.params import Parameters
 
-#: design variables (names of :data:`hpmodel.vehicle.FREE`) and their widest bounds: the damping valve's
+#: design variables (names of :data:`hpmodel.suspension.FREE`) and their widest bounds: the damping valve's
 #: area ratio up to 3.5 because UC's valve opens fully at 4 (0.6 / 0.15 m/s, :func:`hpmodel.valves.thresholds`)
 VARIABLES = {"strut.orifice_area": (1e-5, 5e-4), "pipe.diameter": (0.005, 0.06), "pipe.length": (0.2, 10.0),
              "strut.static_deflection": (0.06, 0.2), "vehicle.roll_bar_stiffness": (1e4, 2e6),
@@ -139,8 +139,8 @@ def _bounds(bounds: dict, config: str, valve) -> dict[str, tuple[float, float]]:
         raise DesignError(f"{', '.join(pipes)} cannot change {config}: it has no interconnecting pipes")
     if "vehicle.roll_bar_stiffness" in out and not c.anti_roll_bar:
         raise DesignError(f"vehicle.roll_bar_stiffness cannot change {config}: it has no anti-roll bar (UC-RB has)")
-    for kind, label, names in ((valves.DampingValve, "damping", vehicle.DAMPING_SETTINGS),
-                               (valves.InterconnectionValve, "interconnection", vehicle.PIPE_VALVE_SETTINGS)):
+    for kind, label, names in ((valves.DampingValve, "damping", suspension.DAMPING_SETTINGS),
+                               (valves.InterconnectionValve, "interconnection", suspension.INTERCONNECTION_SETTINGS)):
         settings = [n for n in out if n in names]
         if settings and not isinstance(valve, kind):
             raise DesignError(f"{', '.join(settings)} needs the {label} valve (--valves {label}; valve='{label}' in "

@@ -4,7 +4,7 @@ The state equation ``X' = f(X, u, P)`` of a :class:`hpmodel.vehicle.VehicleSyste
 ``expressions``: the generated CasADi builders composed, section 2.3 with 2.4-2.6 and 3.3) leaves
 hpmodel with the excitation as inputs ``u`` (:data:`INPUTS`: the road under each tyre, its rate where
 the tyre damping needs it, and the lateral acceleration, named as in ``simulate``'s CSV), the states
-and the responses of ``simulate``'s CSV as outputs, and the free parameters ``P`` (:data:`hpmodel.vehicle.FREE`)
+and the responses of ``simulate``'s CSV as outputs, and the free parameters ``P`` (:data:`hpmodel.suspension.FREE`)
 as tunable parameters with their units and nominal values:
 
 * :func:`export_fmu`: CasADi's own FMU export (``DaeBuilder.export_fmu``, ``compile_fmu`` with the
@@ -21,7 +21,7 @@ as tunable parameters with their units and nominal values:
   names, for hardware-in-the-loop use.
 
 Which parameters are exported: those of ``system.free`` or, if it has none, every name of
-:data:`~hpmodel.vehicle.FREE` the system can take, less those the model does not depend on and those
+:data:`~hpmodel.suspension.FREE` the system can take, less those the model does not depend on and those
 that move the rest state the model starts from (the published model's static offset follows the
 static deflection, errata 2.14, 2.24): an FMU given another value of such a parameter would start away
 from its equilibrium, so that value is exported again with ``--set`` instead. The rest state is probed
@@ -58,7 +58,7 @@ import casadi as ca
 import numpy as np
 
 import hpmodel
-from hpmodel import console, model as hm, params as hp, simulation, stamp, valves, vehicle as hv
+from hpmodel import console, model as hm, params as hp, simulation, stamp, suspension, valves, vehicle as hv
 from hpmodel.excitation import TimeSeries
 
 #: export formats and the suffix of the file each writes
@@ -73,7 +73,7 @@ INPUTS = {"x_ol": ("m", "road displacement under the left tyre"),
 UNITS = ((r"theta_[su]", "rad"), (r"thetad_[su]", "rad/s"), (r"thetadd_[su](_We)?", "rad/s^2"),
          (r"x_[sulr]|y_[lr]", "m"), (r"(xd|yd)_[sulr]|v_[lr]", "m/s"), (r"xdd_[su](_Wk)?", "m/s^2"),
          (r"P_\w+", "Pa"), (r"(F|tyre_load)_\w+", "N"), (r"V_\w+", "m^3"), (r"energy", "J"))
-#: units and meaning of the valve settings among :data:`hpmodel.vehicle.FREE`
+#: units and meaning of the valve settings among :data:`hpmodel.suspension.FREE`
 SETTINGS = {"valve.area_ratio": ("1", "damping valve: full over orifice flow area G (eq 3.6)"),
             "valve.transition_velocity": ("m/s", "damping valve: strut velocity at which it starts to open"),
             "valve.full_open_velocity": ("m/s", "damping valve: strut velocity at which it is fully open"),
@@ -211,7 +211,7 @@ def interface(system: hv.VehicleSystem) -> Interface:
     why = _refusal(system)
     if why:
         raise ExportError(f"{system.config.name} ({system.model}) cannot be exported: {why}")
-    candidates = system.free or tuple(n for n in hv.FREE if _takes(system, n))
+    candidates = system.free or tuple(n for n in suspension.FREE if _takes(system, n))
     free = dataclasses.replace(system, free=candidates)
     e = free.expressions
     X0, scale, nominal = free.equilibrium, np.array(free.scale), np.array(free.free_values)

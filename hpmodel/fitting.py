@@ -19,18 +19,10 @@ import numpy as np
 from hpmodel import console, damping, model as hm, validity, valves
 from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
+from hpmodel.suspension import INTERCONNECTION_SETTINGS, STRUT_FREE
 
-#: parameters a force-velocity fit can estimate -> the model symbols they set
-FITTABLE = {
-    "pipe.length": ("L_p",),
-    "pipe.diameter": ("D",),
-    "strut.orifice_area": ("A_12", "A_13"),
-    "fluid.discharge_coefficient": ("C_d",),
-    "fluid.density": ("rho",),
-    "fluid.viscosity": ("mu",),
-}
-#: settings of the normally-open interconnection valve a fit can estimate (needs ``valve``)
-FITTABLE_VALVE = ("valve.minimum_diameter", "valve.closing_velocity", "valve.closed_velocity")
+#: the parameters a force-velocity fit can estimate: the struts' and the fluid's (:data:`hpmodel.suspension.STRUT_FREE`) and, with
+#: the interconnection valve, its settings (:data:`hpmodel.suspension.INTERCONNECTION_SETTINGS`)
 
 
 class FitError(ValueError):
@@ -321,8 +313,8 @@ class ForceData:
 def fit(config: Circuit, params: Parameters, model: str, data: ForceData,
         names: list[str], bounds: dict[str, tuple[float, float]] | None = None,
         valve: valves.InterconnectionValve | None = None) -> FitResult:
-    """Estimate the parameters ``names`` (from :data:`FITTABLE`, and with ``valve`` from
-    :data:`FITTABLE_VALVE`) from force-velocity data.
+    """Estimate the parameters ``names`` (from :data:`~hpmodel.suspension.STRUT_FREE`, and with ``valve`` from
+    :data:`INTERCONNECTION_SETTINGS`) from force-velocity data.
 
     The model force is the total damping force FDT of one strut (vertical rows: both struts
     at the row's velocity; roll rows: out of phase), evaluated with the other parameters
@@ -334,12 +326,12 @@ def fit(config: Circuit, params: Parameters, model: str, data: ForceData,
     ``extra["validity"]`` says at which data velocities the fitted model's chambers would fall to
     the vapour pressure (:mod:`hpmodel.cavitation`): there the fit describes a strut that cavitates.
     """
-    valid = list(FITTABLE) + (list(FITTABLE_VALVE) if valve is not None else [])
+    valid = list(STRUT_FREE) + (list(INTERCONNECTION_SETTINGS) if valve is not None else [])
     unknown = [n for n in names if n not in valid]
     if unknown or not names:
         hint = "" if valve is not None else " (valve.* settings need an interconnection valve)"
         raise FitError(f"cannot estimate {unknown or 'nothing'}; choose from {', '.join(valid)}{hint}")
-    if valve is not None and valve.sensing != "pipe" and any(n in FITTABLE_VALVE for n in names):
+    if valve is not None and valve.sensing != "pipe" and any(n in INTERCONNECTION_SETTINGS for n in names):
         raise FitError("valve settings can be estimated for sensing='pipe' only: with sensing='total' the "
                        "drop is the root of a bistable relation")
     if len(set(names)) != len(names):
@@ -349,9 +341,9 @@ def fit(config: Circuit, params: Parameters, model: str, data: ForceData,
     hm.check_model(model)
     base = hm.values(config, params, model)
     settings = valve.settings(config) if valve is not None else {}
-    x0 = np.array([settings[n.removeprefix("valve.")] if n in FITTABLE_VALVE else base[FITTABLE[n][0]]
+    x0 = np.array([settings[n.removeprefix("valve.")] if n in INTERCONNECTION_SETTINGS else base[STRUT_FREE[n][0]]
                    for n in names])  # the value the model uses now
-    default = {n: valves.SETTING_RANGES[n.removeprefix("valve.")] if n in FITTABLE_VALVE else (v / 10, v * 10)
+    default = {n: valves.SETTING_RANGES[n.removeprefix("valve.")] if n in INTERCONNECTION_SETTINGS else (v / 10, v * 10)
                for n, v in zip(names, x0)}
     bounds = {**default, **(bounds or {})}
     lower = np.array([bounds[n][0] for n in names])
@@ -365,10 +357,10 @@ def fit(config: Circuit, params: Parameters, model: str, data: ForceData,
         symbol_values = dict(base)
         valve_settings = {}
         for n, t in zip(names, ca.vertsplit(theta)):
-            if n in FITTABLE_VALVE:
+            if n in INTERCONNECTION_SETTINGS:
                 valve_settings[n.removeprefix("valve.")] = t
             else:
-                symbol_values.update({s: t for s in FITTABLE[n]})
+                symbol_values.update({s: t for s in STRUT_FREE[n]})
         out = []
         for v, m, s, w, y in zip(data.velocity, data.mode, side, sqrt_w, data.force):
             velocities = damping.strut_velocities(m, v)
@@ -382,11 +374,11 @@ def fit(config: Circuit, params: Parameters, model: str, data: ForceData,
         return ca.vertcat(*out)
 
     result = least_squares(residual, names, x0, lower, upper, residual_unit="n")
-    fitted = params.replace({n: x for n, x in result.estimates.items() if n in FITTABLE})
+    fitted = params.replace({n: x for n, x in result.estimates.items() if n in STRUT_FREE})
     fitted_valve = valve
-    if valve is not None and any(n in FITTABLE_VALVE for n in names):
+    if valve is not None and any(n in INTERCONNECTION_SETTINGS for n in names):
         fitted_valve = dataclasses.replace(valve, **{n.removeprefix("valve."): x for n, x in result.estimates.items()
-                                                    if n in FITTABLE_VALVE})
+                                                    if n in INTERCONNECTION_SETTINGS})
     rows = [damping.characteristics(config, fitted, model, [v], m, fitted_valve, cavitation=False)[0]
             for v, m in zip(data.velocity, data.mode)]
     result.extra["validity"] = validity.characteristics(rows, params.fluid.vapour_pressure)

@@ -8,7 +8,7 @@ model (stops and tyre lift-off on; what the runs reach is in each row's ``limits
 """
 from __future__ import annotations
 
-from hpmodel import configs, excitation, metrics, simulation, valves, vehicle
+from hpmodel import analysis, configs, excitation, metrics, simulation, valves, vehicle
 from hpmodel.params import Parameters
 
 #: the road of :func:`compare`: ISO 8608 class, speed [m/s], duration [s], seed
@@ -44,6 +44,6 @@ def compare(params: Parameters | None = None, names=tuple(configs.PRESETS), mode
                 m = metrics.of_run(runs["manoeuvre"].dense_time, runs["manoeuvre"].dense_series, p)
                 row.update({"manoeuvre.peak_roll_rad": m["peak_roll_rad"],
                             "manoeuvre.peak_load_transfer_ratio": m["peak_load_transfer_ratio"]})
-            row["roll_gradient_rad_per_m_per_s2"] = system.roll_gradient()
+            row["roll_gradient_rad_per_m_per_s2"] = analysis.roll_gradient(system)
             rows.append(row)
     return rows

@@ -521,7 +521,7 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
           max_steps: int = MAX_STEPS, jit: bool = False) -> Sweep:
     """Integrate ``system`` for every design in one call of CasADi's ``map`` over ``threads``
     threads, from the nominal static equilibrium. A design sets the strut parameters of
-    ``values`` (equal-length lists keyed by :data:`hpmodel.fitting.FITTABLE` names; may be empty)
+    ``values`` (equal-length lists keyed by :data:`hpmodel.suspension.FREE` names; may be empty)
     and, for an excitation with symbolic parameters, their values (``excitation_values``, one
     row per design). ``start`` gives each design's initial states (one row per design; default:
     the static equilibrium). Each design takes at most ``max_steps`` internal solver steps per output

@@ -37,7 +37,7 @@ import math
 
 import numpy as np
 
-from hpmodel import excitation, periodic, simulation, validity as hvalid, vehicle as hv
+from hpmodel import analysis, excitation, periodic, simulation, validity as hvalid, vehicle as hv
 
 MODES = {"vertical": ("in", "x_s", "x_u"), "roll": ("out", "theta_s", "theta_u")}
 METHODS = ("periodic", "march")
@@ -215,13 +215,13 @@ def linear_frequency_response(system: hv.VehicleSystem, frequencies, mode: str =
     f = np.atleast_1d(np.asarray(frequencies, dtype=float))
     if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
         raise TransmissibilityError(f"frequencies {f.tolist()} are out of range: valid range is (0, inf) Hz")
-    lin = system.linearise()
-    lam, vectors = np.linalg.eig(lin["A"])
+    lin = analysis.linearise(system)
+    lam, vectors = np.linalg.eig(lin.A)
     w = 2 * math.pi * f
-    u = lin["B"] @ _road(MODES[mode][0], w)
+    u = lin.B @ _road(MODES[mode][0], w)
     if np.linalg.cond(vectors) > 1e10:        # (nearly) defective: no modal basis, one solve per frequency
-        n = lin["A"].shape[0]
-        states = np.column_stack([np.linalg.solve(1j * wi * np.eye(n) - lin["A"], u[:, i]) for i, wi in enumerate(w)])
+        n = lin.A.shape[0]
+        states = np.column_stack([np.linalg.solve(1j * wi * np.eye(n) - lin.A, u[:, i]) for i, wi in enumerate(w)])
     else:
         states = vectors @ (np.linalg.solve(vectors, u) / (1j * w[None, :] - lam[:, None]))
     return {"frequency_hz": f, "states": states}

@@ -23,7 +23,7 @@
 import matplotlib.pyplot as plt
 import numpy as np
 
-from hpmodel import chapter4, configs, identification, reproduce, simulation, valves, vehicle
+from hpmodel import analysis, chapter4, configs, identification, reproduce, simulation, valves, vehicle
 from hpmodel.params import Parameters
 
 p = Parameters()
@@ -105,14 +105,14 @@ for name in ("UC", "IC-I"):
     for axis in vehicle.ROLL_AXES:
         system = vehicle.VehicleSystem(configs.get(name), p, "derived",
                                        assumptions=vehicle.Assumptions(end_stops=False, tyre_lift_off=False, roll_axis=axis))
-        print(name, axis, [(m["coordinate"], round(m["frequency_hz"], 2)) for m in system.linearise()["modes"]])
+        print(name, axis, [(m.coordinate, round(m.frequency_hz, 2)) for m in analysis.linearise(system).modes])
 
 # %% [markdown]
 # ## Linearisation: modes of IC-I at static equilibrium (AD Jacobian)
 
 # %%
-lin = vehicle.VehicleSystem(configs.get("IC-I"), p, "derived").linearise()
-[(m["coordinate"], round(m["frequency_hz"], 3), round(m["damping_ratio"], 4)) for m in lin["modes"]]
+lin = analysis.linearise(vehicle.VehicleSystem(configs.get("IC-I"), p, "derived"))
+[(m.coordinate, round(m.frequency_hz, 3), round(m.damping_ratio, 4)) for m in lin.modes]
 
 # %% [markdown]
 # ## Compressible struts (derived model): chamber pressures and floating pistons as states

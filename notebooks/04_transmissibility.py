@@ -24,7 +24,7 @@
 import matplotlib.pyplot as plt
 import numpy as np
 
-from hpmodel import configs, transmissibility as tr, vehicle
+from hpmodel import analysis, configs, transmissibility as tr, vehicle
 from hpmodel.params import Parameters
 
 p = Parameters()
@@ -110,6 +110,6 @@ plt.show()
 for tyres in (1, 2):
     q = p.replace({"vehicle.tyres_per_side": tyres})
     locked = np.sqrt(2 * tyres * q.vehicle.tyre_stiffness / (q.vehicle.sprung_mass + q.vehicle.unsprung_mass)) / (2 * np.pi)
-    modes = vehicle.VehicleSystem(configs.get("IC-I"), q, "derived").linearise()["modes"]
+    modes = analysis.linearise(vehicle.VehicleSystem(configs.get("IC-I"), q, "derived")).modes
     print(f"{tyres} tyre(s) per side: locked bounce {locked:.2f} Hz; IC-I modes",
-          [(m["coordinate"], round(m["frequency_hz"], 2)) for m in modes])
+          [(m.coordinate, round(m.frequency_hz, 2)) for m in modes])

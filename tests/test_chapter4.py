@@ -14,7 +14,7 @@ import sympy as sp
 
 from derive import vehicle as dv
 from derive.symbols import I_s, h_2, h_r, h_u, m_s
-from hpmodel import cli, configs, excitation, fitting, identification, simulation, transmissibility as tr, vehicle
+from hpmodel import analysis, cli, configs, excitation, fitting, identification, simulation, transmissibility as tr, vehicle
 from hpmodel.params import Parameters
 
 P = Parameters()
@@ -38,7 +38,7 @@ def frequencies(mass, stiffness):
 
 
 def mode(system_, coordinate):
-    return max(system_.linearise()["modes"], key=lambda m: m["participation"][coordinate])["frequency_hz"]
+    return max(analysis.linearise(system_).modes, key=lambda m: m.participation[coordinate]).frequency_hz
 
 
 # --- lumping -----------------------------------------------------------------------------------
@@ -63,7 +63,7 @@ def test_tyres_per_side_equal_one_tyre_of_their_summed_rates():
     lumped = system("IC-I", P.replace({"vehicle.tyres_per_side": 3}))
     single = system("IC-I", P.replace({"vehicle.tyres_per_side": 1, "vehicle.tyre_stiffness": 3 * K_TYRE,
                                        "vehicle.tyre_damping": 3 * C_TYRE}))
-    assert np.allclose(lumped.linearise()["A"], single.linearise()["A"], rtol=1e-12, atol=1e-9)
+    assert np.allclose(analysis.linearise(lumped).A, analysis.linearise(single).A, rtol=1e-12, atol=1e-9)
 
 
 def test_the_roll_bar_is_lumped_per_strut_pair_and_can_be_set():
@@ -131,7 +131,7 @@ def test_roll_centre_axis_carries_the_lateral_load_transfer_to_the_tyres():
     a_y = 1.0
     for axis, moment in (("cg", M_S * a_y * H_2), ("roll_centre", a_y * (M_S * (1.179 + H_2) + M_U * 0.5))):
         s = system("IC-I", roll_axis=axis, gravity_roll_moment=False)
-        X = s.static_state(lateral=a_y)
+        X = analysis.static_state(s, lateral=a_y)
         f = s.functions(excitation.LateralStep(magnitude=a_y))
         rows = dict(zip(f.output_names, np.array(f.outputs(100.0, X, [], []).full()).ravel()))
         transfer = (rows["F_tl"] - rows["F_tr"]) * L_TYRE          # a_y > 0 loads the left tyres

@@ -16,7 +16,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from hpmodel import chapter4, cli, configs, excitation, periodic, simulation, transmissibility as tr, vehicle
+from hpmodel import analysis, chapter4, cli, configs, excitation, periodic, simulation, transmissibility as tr, vehicle
 from hpmodel.params import Parameters
 
 P = Parameters()
@@ -107,7 +107,7 @@ def test_periodic_transmissibility_equals_the_time_march(name, model, valve, mod
 def test_small_amplitude_orbit_has_the_linearisations_floquet_exponents():
     # a time-invariant system's Floquet exponents are the eigenvalues of its state matrix
     s = system("IC-I")
-    lam = np.linalg.eigvals(s.linearise()["A"])
+    lam = np.linalg.eigvals(analysis.linearise(s).A)
     found, _ = orbits(s, [1.0, 5.0], amplitude=1e-7)
     for orbit in found:
         assert orbit.success and orbit.floquet == pytest.approx(float(np.max(lam.real)), rel=0.02)

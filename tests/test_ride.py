@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from hpmodel import cli, configs, excitation, metrics, simulation, vehicle
+from hpmodel import analysis, cli, configs, excitation, metrics, simulation, vehicle
 from hpmodel.params import Parameters
 
 P = Parameters()
@@ -137,7 +137,7 @@ def test_roll_gradient_matches_the_linear_closed_form():
     # in series with the 2 N_t K_t L_t^2 of two tyres per side (Table 3.1)
     k = 1 / (1 / (2 * 851.8e3) + 1 / (2 * 2 * 3574800.0 * 1.03**2))
     s = vehicle.VehicleSystem(configs.get("UC-RB"), P, "derived", assumptions=vehicle.THESIS)
-    assert s.roll_gradient(0.1) == pytest.approx(17748.0 * 1.179 / (k - 17748.0 * 9.81 * 1.179), rel=5e-3)
+    assert analysis.roll_gradient(s, 0.1) == pytest.approx(17748.0 * 1.179 / (k - 17748.0 * 9.81 * 1.179), rel=5e-3)
 
 
 def test_sine_with_dwell_profile():

@@ -17,7 +17,7 @@ import sympy as sp
 
 from derive import vehicle as dv
 from derive.symbols import F_l, F_r, K_e, K_t, L_s, L_t
-from hpmodel import cli, configs, excitation, simulation, valves, vehicle
+from hpmodel import analysis, cli, configs, excitation, simulation, suspension, valves, vehicle
 from hpmodel.params import Parameters
 
 P = Parameters()
@@ -74,16 +74,16 @@ def test_linearised_roll_frequency_matches_the_two_mass_closed_form(name, count,
     # sprung roll on N_u (or 1) times Table 3.3's pair stiffness, on the tyres' 2 N_t K_t L_t^2 (Table 3.1)
     n = 2 if count else 1
     f = two_mass_frequencies(I_S, I_U, n * K_ROLL[name], 2 * N_T * K_TYRE * L_TYRE**2, M_S * G * H_2 if gravity else 0)
-    ours = system(name, count_struts=count, gravity_roll_moment=gravity).roll_frequency()
+    ours = analysis.roll_frequency(system(name, count_struts=count, gravity_roll_moment=gravity))
     assert ours == pytest.approx(f[0], rel=5e-3)
 
 
 def test_linearised_bounce_frequency_matches_the_two_mass_closed_form():
     # sprung bounce on 2 N_u struts of Table 3.3's vertical rate, on 2 N_t tyres (Table 3.1)
     f = two_mass_frequencies(M_S, M_U, 4 * K_VERTICAL["UC"], 2 * N_T * K_TYRE)
-    modes = system("UC").linearise()["modes"]
-    bounce = max(modes, key=lambda m: m["participation"]["x_s"])
-    assert bounce["frequency_hz"] == pytest.approx(f[0], rel=5e-3)
+    modes = analysis.linearise(system("UC")).modes
+    bounce = max(modes, key=lambda m: m.participation["x_s"])
+    assert bounce.frequency_hz == pytest.approx(f[0], rel=5e-3)
 
 
 # --- invariants ------------------------------------------------------------------------------
@@ -151,7 +151,7 @@ def test_damping_dissipates_energy():
 
 def test_small_amplitude_response_matches_the_linearisation():
     s = system("IC-I")
-    lin = s.linearise()
+    lin = analysis.linearise(s)
     errors = []
     for height in (1e-4, 1e-5):
         bump = excitation.RoadPulse("in", height=height)
@@ -159,7 +159,7 @@ def test_small_amplitude_response_matches_the_linearisation():
         t = ca.SX.sym("t")
         X = ca.SX.sym("X", 8)
         u = ca.vertcat(*bump.road(t), bump.lateral(t))
-        f = ca.integrator("linear", "cvodes", {"t": t, "x": X, "ode": ca.DM(lin["A"]) @ X + ca.DM(lin["B"]) @ u},
+        f = ca.integrator("linear", "cvodes", {"t": t, "x": X, "ode": ca.DM(lin.A) @ X + ca.DM(lin.B) @ u},
                           0.0, r.time[1:], {"reltol": 1e-10, "abstol": 1e-14, "max_step_size": 0.01})
         x_lin = np.concatenate([[0.0], np.array(f(x0=np.zeros(8))["xf"].full())[0]])
         errors.append(np.max(np.abs(r["x_s"] - x_lin)) / np.max(np.abs(x_lin)))
@@ -205,8 +205,8 @@ def test_published_ic_iia_is_reported_not_returned_as_nan():
 @pytest.mark.parametrize("gravity", [True, False])
 def test_static_roll_under_lateral_acceleration_matches_the_closed_form(gravity):
     # theta_s = m_s h_2 a_y / (k - m_s g h_2), k: 2 x Table 3.3's pair stiffness in series with the tyres
-    lin = system("UC-RB", gravity_roll_moment=gravity).linearise()
-    x_static = -np.linalg.solve(lin["A"], lin["B"] @ np.array([0, 0, 0, 0, 1.0]))
+    lin = analysis.linearise(system("UC-RB", gravity_roll_moment=gravity))
+    x_static = -np.linalg.solve(lin.A, lin.B @ np.array([0, 0, 0, 0, 1.0]))
     k = 1 / (1 / (2 * K_ROLL["UC-RB"]) + 1 / (2 * N_T * K_TYRE * L_TYRE**2))
     assert x_static[1] == pytest.approx(M_S * H_2 / (k - (M_S * G * H_2 if gravity else 0)), rel=5e-3)
 
@@ -388,7 +388,7 @@ def test_compressible_in_phase_bump_produces_no_roll(name):
     assert r.success, r.message
     assert np.max(np.abs(r["theta_s"])) < 1e-12
     # equal to the solver's absolute tolerance on pressures: atol 1e-8 times their 1e6 Pa scale
-    assert np.max(np.abs(r["P_1l"] - r["P_1r"])) < 1e-8 * vehicle.STRUT_SCALE[0]
+    assert np.max(np.abs(r["P_1l"] - r["P_1r"])) < 1e-8 * suspension.STATE_SCALE["P_"]
 
 
 def test_compressible_dissipation_is_never_negative():
@@ -574,13 +574,13 @@ VISCOUS = P.replace({"fluid.viscosity": 8.2})
 def test_small_amplitude_transmissibility_is_the_linearised_frequency_response():
     from hpmodel import transmissibility as tr
     s = system("IC-I", params=VISCOUS)
-    lin = s.linearise()
+    lin = analysis.linearise(s)
     frequencies = [1.0, 3.0, 8.0]
     rows = tr.transmissibility(s, frequencies, "vertical", amplitude=1e-6)
     for f, row in zip(frequencies, rows):
         w = 2 * math.pi * f
         u = np.array([1, 1, 1j * w, 1j * w, 0])                  # in-phase road, unit amplitude
-        h = np.linalg.solve(1j * w * np.eye(8) - lin["A"], lin["B"] @ u)
+        h = np.linalg.solve(1j * w * np.eye(8) - lin.A, lin.B @ u)
         assert row["settled"]
         assert row["sprung"] == pytest.approx(abs(h[0]), rel=0.01)
         assert row["unsprung"] == pytest.approx(abs(h[2]), rel=0.01)
@@ -589,10 +589,10 @@ def test_small_amplitude_transmissibility_is_the_linearised_frequency_response()
 def test_roll_transmissibility_uses_the_suspension_track():
     from hpmodel import transmissibility as tr
     s = system("IC-I", params=VISCOUS)
-    lin = s.linearise()
+    lin = analysis.linearise(s)
     w = 2 * math.pi * 2.0
     u = np.array([1, -1, 1j * w, -1j * w, 0])                    # out of phase
-    h = np.linalg.solve(1j * w * np.eye(8) - lin["A"], lin["B"] @ u)
+    h = np.linalg.solve(1j * w * np.eye(8) - lin.A, lin.B @ u)
     row = tr.transmissibility(s, [2.0], "roll", amplitude=1e-6)[0]
     assert row["sprung"] == pytest.approx(2 * 0.8 * abs(h[1]), rel=0.01)    # T = 2 L_s, Table 3.1
 
@@ -616,14 +616,14 @@ def test_linear_frequency_response_is_one_eigendecomposition_of_the_direct_solve
     # independent: (j w I - A)^-1 B u solved at each frequency, u the unit road sine (in/out of phase)
     from hpmodel import transmissibility as tr
     s = system("IC-I")
-    lin = s.linearise()
+    lin = analysis.linearise(s)
     f = np.array([0.3, 1.1, 4.0, 12.0])
     for mode, sign, body, scale in (("vertical", 1, 0, 1.0), ("roll", -1, 1, 2 * 0.8)):
         rows = tr.linear_transmissibility(s, f, mode)
         for fi, row in zip(f, rows):
             w = 2 * math.pi * fi
             u = np.array([1, sign, 1j * w, sign * 1j * w, 0])
-            h = np.linalg.solve(1j * w * np.eye(8) - lin["A"], lin["B"] @ u)
+            h = np.linalg.solve(1j * w * np.eye(8) - lin.A, lin.B @ u)
             assert row["sprung"] == pytest.approx(scale * abs(h[body]), rel=1e-9)
     assert cli.main(["transmissibility", "--config", "UC", "--linear", "--frequencies", "0.5:15:1000", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
@@ -654,23 +654,23 @@ def test_dominant_frequency_recovers_a_damped_sine():
 def test_a_small_step_oscillates_at_the_linearised_roll_frequency():
     s = system("UC-RB", end_stops=False, tyre_lift_off=False)
     r = simulation.simulate(s, excitation.LateralStep(magnitude=0.01), 8.0)
-    roll = max(s.linearise()["modes"], key=lambda m: m["participation"]["theta_s"])
+    roll = max(analysis.linearise(s).modes, key=lambda m: m.participation["theta_s"])
     assert r.summary()["responses"]["theta_s"]["dominant_frequency_hz"] == pytest.approx(
-        roll["damped_frequency_hz"], rel=0.03)
+        roll.damped_frequency_hz, rel=0.03)
 
 
 def test_linearisation_about_a_deflected_state():
     s = system("UC-RB", end_stops=False, tyre_lift_off=False)
-    at_rest = s.linearise(tuple(s.equilibrium), (0.0,) * 5)
-    assert np.allclose(at_rest["A"], s.linearise()["A"], rtol=1e-12, atol=1e-12)
+    at_rest = analysis.linearise(s, tuple(s.equilibrium), (0.0,) * 5)
+    assert np.allclose(at_rest.A, analysis.linearise(s).A, rtol=1e-12, atol=1e-12)
     # the static roll under a_y is the linear closed form of the test above at small a_y (a linear spring)
-    small = s.static_state(lateral=0.01)
-    lin = s.linearise()
-    linear = -np.linalg.solve(lin["A"], lin["B"] @ np.array([0, 0, 0, 0, 0.01]))
+    small = analysis.static_state(s, lateral=0.01)
+    lin = analysis.linearise(s)
+    linear = -np.linalg.solve(lin.A, lin.B @ np.array([0, 0, 0, 0, 0.01]))
     assert small[1] == pytest.approx(linear[1], rel=1e-3)
     # under 3 m/s^2 the gas springs are asymmetric: the roll mode softens (section 4.3.1 reads its
     # frequencies from that state)
-    rolled = s.static_state(lateral=3.0)
-    assert s.roll_frequency(tuple(rolled), (0, 0, 0, 0, 3.0)) < 0.95 * s.roll_frequency()
+    rolled = analysis.static_state(s, lateral=3.0)
+    assert analysis.roll_frequency(s, tuple(rolled), (0, 0, 0, 0, 3.0)) < 0.95 * analysis.roll_frequency(s)
     with pytest.raises(vehicle.VehicleError, match="finite state"):
-        s.linearise((0.0, 1.0), (0.0,) * 5)
+        analysis.linearise(s, (0.0, 1.0), (0.0,) * 5)

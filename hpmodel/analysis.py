@@ -1,0 +1,126 @@
+"""Analyses of a vehicle system: its static states, its linearisation and its modes.
+
+Plain result objects (:class:`Linearisation`, :class:`Mode`) from a :class:`hpmodel.vehicle.VehicleSystem`;
+the system itself only states its equations. Cached per system and arguments (equal systems share them):
+treat the results as read-only.
+"""
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from hpmodel import console, model as hm
+from hpmodel.vehicle import COORDINATES, STATE_SCALE, VehicleError, VehicleSystem
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One oscillatory mode of a linearisation: the coordinate it moves most (shares by the states' scales)."""
+
+    coordinate: str
+    participation: dict
+    frequency_hz: float
+    damped_frequency_hz: float
+    damping_ratio: float
+
+
+@dataclass(frozen=True)
+class Linearisation:
+    """``X' = A X + B u`` about a state, ``u = (x_ol, x_or, x_ol', x_or', a_y)``, and its modes by frequency."""
+
+    A: np.ndarray
+    B: np.ndarray
+    modes: tuple[Mode, ...]
+
+
+@functools.lru_cache(maxsize=32)
+def static_state(system: VehicleSystem, road: float = 0.0, lateral: float = 0.0) -> np.ndarray:
+    """Static state ``X`` of ``system`` under a still road raised by ``road`` [m] under both tyres and a steady
+    lateral acceleration ``lateral`` [m/s^2]: ``q' = 0`` and the root ``q`` of ``q'' = 0`` (Newton from rest),
+    e.g. the rolled body about which section 4.3.1's step response oscillates; where the circuit's links move gas,
+    also the volumes they have passed, so that no link carries a drop at rest (``T r(q, s, z = 0) = 0``, ``T``
+    the links' share of the states' rates). Incompressible struts (a compressible pair's pressures settle only
+    through their flows)."""
+    if system.compressible:
+        raise VehicleError("static_state: for incompressible struts (compressible ones start from their static pressures)")
+    e = system.expressions
+    n_s = len(system.suspension.states)
+    q = ca.SX.sym("q", 4 + n_s)
+    X = ca.vertcat(q[:4], ca.DM.zeros(4), q[4:], ca.DM.zeros(e["X"].numel() - 8 - n_s))
+    subs = [e["X"], e["Z"], e["excitation"]["road"], e["excitation"]["a_y"], e["P"]]
+    at = [X, ca.DM.zeros(e["Z"].numel()), ca.DM([road, road, 0.0, 0.0]), lateral, ca.DM(system.free_values)]
+    acc = ca.substitute([e["ode"][4:8]], subs, at)[0]
+    equations = [acc / ca.DM([1e4, 1e4, 1e4, 1e4])]
+    if n_s:
+        share = ca.jacobian(e["ode"][8:8 + n_s], e["Z"])            # s' = T z: constant
+        equations.append(ca.substitute([ca.mtimes(share, e["alg"])], subs, at)[0])
+    solve = ca.rootfinder("equilibrium", "newton", ca.Function("static_residual", [q], [ca.vertcat(*equations)]),
+                          {"abstol": 1e-12, "max_iter": 50})
+    try:
+        root = np.array(console.solve(solve, np.zeros(4 + n_s)).full()).ravel()
+    except RuntimeError as err:
+        raise hm.ModelError(f"{system.config.name} ({system.model}): no static equilibrium found under road "
+                            f"{road} m and {lateral} m/s^2: {err}") from None
+    if not np.all(np.isfinite(root)):
+        raise hm.ModelError(f"{system.config.name} ({system.model}): static equilibrium is not finite: {root}")
+    return np.concatenate([root[:4], np.zeros(4), root[4:], np.zeros(len(system.states) - 8 - n_s)])
+
+
+@functools.lru_cache(maxsize=32)
+def linearise(system: VehicleSystem, at: tuple | None = None, inputs: tuple | None = None) -> Linearisation:
+    """State matrix ``A = df/dX`` and input matrix ``B = df/du`` of ``system`` at its equilibrium (or at the state
+    ``at``, a tuple of its states, under the inputs ``inputs``), ``u = (x_ol, x_or, x_ol', x_or', a_y)``, with the
+    modes' frequencies and damping ratios. About a deflected state (the rolled body under a steady lateral
+    acceleration) the gas springs are no longer symmetric and the modes differ from those at rest.
+
+    Algebraic variables (the damping valve's drops, a circuit's link flows) are eliminated
+    (``dZ/dX = -g_Z^-1 g_X``), at the values consistent with the state (Newton on their residuals).
+    """
+    e = system.expressions
+    u = ca.vertcat(e["excitation"]["road"], e["excitation"]["a_y"])
+    args = [e["X"], e["Z"], u, e["P"]]
+    jac = ca.Function("linearisation", args, [ca.jacobian(e["ode"], e["X"]), ca.jacobian(e["ode"], u),
+                                   ca.jacobian(e["ode"], e["Z"]), ca.jacobian(e["alg"], e["X"]),
+                                   ca.jacobian(e["alg"], e["Z"]), ca.jacobian(e["alg"], u)])
+    X = system.equilibrium if at is None else np.asarray(at, dtype=float)
+    U = np.zeros(5) if inputs is None else np.asarray(inputs, dtype=float)
+    if X.shape != (len(system.states),) or U.shape != (5,) or not (np.all(np.isfinite(X)) and np.all(np.isfinite(U))):
+        raise VehicleError(f"linearise: need a finite state of {len(system.states)} values and 5 inputs")
+    Z = np.zeros(len(system.algebraic))
+    if system.algebraic and at is not None:
+        residual = ca.Function("drops", [e["Z"]], [ca.substitute([e["alg"]], [e["X"], u, e["P"]],
+                                                                 [ca.DM(X), ca.DM(U), ca.DM(system.free_values)])[0]])
+        Z = np.array(console.solve(ca.rootfinder("drops", "newton", residual), Z).full()).ravel()
+    fx, fu, fz, gx, gz, gu = (np.array(m.full()) for m in jac(X, Z, U, system.free_values))
+    if system.algebraic:
+        fx = fx - fz @ np.linalg.solve(gz, gx)
+        fu = fu - fz @ np.linalg.solve(gz, gu)
+    if not (np.all(np.isfinite(fx)) and np.all(np.isfinite(fu))):
+        raise hm.ModelError(f"{system.config.name} ({system.model}): the linearisation is not finite at this state: "
+                            "it lies outside the model's domain (a gas volume at or below zero)")
+    eig, vec = np.linalg.eig(fx)
+    modes = []
+    for lam, shape in zip(eig, vec.T):
+        if lam.imag <= 0:
+            continue
+        share = np.abs(shape[:4]) / np.array(STATE_SCALE[:4]) + 1e-300
+        share = share / share.sum()
+        modes.append(Mode(COORDINATES[int(np.argmax(share))], dict(zip(COORDINATES, share.tolist())),
+                          abs(lam) / (2 * math.pi), lam.imag / (2 * math.pi), -lam.real / abs(lam)))
+    return Linearisation(fx, fu, tuple(sorted(modes, key=lambda m: m.frequency_hz)))
+
+
+def roll_gradient(system: VehicleSystem, lateral: float = 1.0) -> float:
+    """Steady sprung roll per unit lateral acceleration [rad per m/s^2] under ``lateral`` [m/s^2]
+    (:func:`static_state`; its magnitude: the sign says only which side rises)."""
+    return abs(float(static_state(system, lateral=lateral)[1])) / lateral
+
+
+def roll_frequency(system: VehicleSystem, at: tuple | None = None, inputs: tuple | None = None) -> float:
+    """Undamped frequency [Hz] of the mode in which the sprung mass rolls most (linearised at rest, or at the
+    state ``at`` under ``inputs``: :func:`linearise`)."""
+    return max(linearise(system, at, inputs).modes, key=lambda m: m.participation["theta_s"]).frequency_hz

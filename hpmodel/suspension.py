@@ -1,0 +1,411 @@
+"""The suspension's fluid model: one circuit's strut forces as CasADi expressions of the motion.
+
+A :class:`Suspension` is a circuit (:mod:`hpmodel.circuit`; the thesis' configurations are presets) in a
+model (derived or published) with an optional valve of the thesis (:mod:`hpmodel.valves`), incompressible
+or compressible oil, and the names of the parameters left free for sweeps and designs (:data:`FREE`).
+:meth:`Suspension.output` gives, at strut compressions ``x`` and velocities ``v``, each strut's force and
+what it carries with it: the rates of the suspension's own states, the residuals of its algebraic
+variables, the chamber pressures and the gas and oil volumes. The vehicle (:mod:`hpmodel.vehicle`) adds
+its mechanics.
+
+The suspension's own states and algebraic variables:
+
+* incompressible struts: none for the thesis' circuits (every flow follows from the strut velocities);
+  a circuit where oil can go more than one way integrates the volumes its links pass (states ``V_<link>``)
+  with the links' flows as algebraic variables (``Q_<link>``, :mod:`derive.network`);
+* compressible struts (derived model, ``derive/compressible.py``): every node's pressure and each
+  floating piston's travel and velocity;
+* the damping valve of eq 3.6 with incompressible struts: the drop across the 1-2 orifices of each strut is
+  an algebraic variable, the root of ``dp A(dp)^2 = rho Q |Q| / (2 C_d^2)`` with the orifice flow ``Q`` of
+  the strut's velocity (continuity): each strut's own component (FDS) uses its own valve area, the cross
+  component (FDC) the other strut's. With compressible struts the valve is explicit in ``P_1 - P_2``.
+* the normally-open interconnection valve (flow-sensed, :class:`hpmodel.valves.InterconnectionValve`): each
+  strut's pipe component follows the valve-and-pipe drop of the generated ``pipe_valve`` (explicit).
+
+Every suspension reports the absolute pressure of each oil chamber (``P_1l`` ...): states of the
+compressible struts; for incompressible struts the derived model's pressures at the same motion (the
+printed model gives none), which may fall below the vapour pressure (:mod:`hpmodel.validity` says so).
+"""
+from __future__ import annotations
+
+import dataclasses
+import functools
+from dataclasses import dataclass
+from functools import cached_property
+from typing import NamedTuple
+
+import casadi as ca
+
+from hpmodel import model as hm, statics, valves
+from hpmodel.circuit import Circuit
+from hpmodel.params import Parameters
+
+#: strut and fluid parameters a fit, a sweep or a design may leave free, by the symbols they set
+STRUT_FREE = {
+    "pipe.length": ("L_p",),
+    "pipe.diameter": ("D",),
+    "strut.orifice_area": ("A_12", "A_13"),
+    "fluid.discharge_coefficient": ("C_d",),
+    "fluid.density": ("rho",),
+    "fluid.viscosity": ("mu",),
+}
+#: the damping valve's settings that may be free (by the valve's field names after ``valve.``)
+DAMPING_SETTINGS = ("valve.area_ratio", "valve.transition_velocity", "valve.full_open_velocity")
+#: the interconnection valve's settings that may be free (``d``, closing and closed velocity)
+INTERCONNECTION_SETTINGS = ("valve.minimum_diameter", "valve.closing_velocity", "valve.closed_velocity")
+#: every parameter a sweep or a design may leave free, by the symbols it sets: :data:`STRUT_FREE`, the static
+#: gas volume through the static deflection ``x_0`` (the static design ``P_40``, ``V_40`` follows), the UC-RB
+#: anti-roll bar ``K_e`` (the vehicle's) and the valves' settings (their thresholds follow them)
+FREE = {**STRUT_FREE, "strut.static_deflection": ("x_0",), "vehicle.roll_bar_stiffness": ("K_e",),
+        **{name: () for name in DAMPING_SETTINGS + INTERCONNECTION_SETTINGS}}
+#: typical magnitude of a suspension state, by the start of its name, for the integrator's scaled tolerances
+STATE_SCALE = {"P_": 1e6, "y_": 0.01, "yd_": 0.5, "V_": 1e-4}
+#: typical magnitude of a link flow [m^3/s], the scale of its residual
+FLOW_SCALE = 1e-3
+
+
+class SuspensionError(ValueError):
+    """A suspension that cannot be built (a valve on a circuit without its branches, ...)."""
+
+
+class Output(NamedTuple):
+    """What :meth:`Suspension.output` gives at one motion of the struts (per strut, not yet per side)."""
+
+    force: ca.SX            # strut forces minus their static loads [N]
+    rate: ca.SX             # rates of the suspension's states
+    residual: ca.SX         # residuals of its algebraic variables (scaled)
+    pressure: dict          # absolute chamber pressures by label (``P_1l`` ...) [Pa]
+    gas: dict               # gas volumes by label (``V_4l``, ``V_<accumulator>``) [m^3]
+    oil: dict               # oil volumes by label (compressible struts) [m^3]
+    seat: ca.SX | None      # forces of the floating pistons' stops (compressible struts) [N]
+    energy: ca.SX | None    # energy stored in the gases (incompressible, derived) [J]
+
+
+@dataclass(frozen=True)
+class Suspension:
+    """The fluid model of one circuit, model, valve and oil (module docstring)."""
+
+    config: Circuit
+    params: Parameters
+    model: str = "derived"
+    valve: valves.Valve | None = None
+    compressible: bool = False
+    #: parameters (names of :data:`FREE`) left as the parameter vector ``P``, for sweeps and designs
+    free: tuple[str, ...] = ()
+    #: the floating pistons' stops of compressible struts (beyond the thesis)
+    piston_stops: bool = True
+
+    def __post_init__(self):
+        hm.check_model(self.model)
+        unknown = [n for n in self.free if n not in FREE]
+        if unknown:
+            raise SuspensionError(f"cannot sweep {', '.join(unknown)}; valid: {', '.join(FREE)}")
+        pipes = [n for n in self.free if n.startswith("pipe.")]
+        if pipes and isinstance(self.valve, valves.InterconnectionValve):
+            raise SuspensionError(f"{', '.join(pipes)} cannot be free with the interconnection valve: its thresholds "
+                                  "are solved for the nominal pipe (free its settings, valve.minimum_diameter ...)")
+        for kind, names in ((valves.DampingValve, DAMPING_SETTINGS), (valves.InterconnectionValve,
+                                                                     INTERCONNECTION_SETTINGS)):
+            settings = [n for n in self.free if n in names]
+            if settings and not isinstance(self.valve, kind):
+                raise SuspensionError(f"{', '.join(settings)} can be free only with a {kind.__name__} "
+                                      f"(valve={kind.__name__}())")
+        if "vehicle.roll_bar_stiffness" in self.free and not self.config.anti_roll_bar:
+            raise SuspensionError(f"vehicle.roll_bar_stiffness cannot change {self.config.name}: it has no anti-roll "
+                                  "bar (UC-RB has)")
+        if self.compressible and self.model != "derived":
+            raise SuspensionError("compressible struts exist in the derived model only: the thesis prints the "
+                                  "pressure rate of chamber 1 alone (eqs 2.33-2.37, 2.58-2.59), not a whole model")
+        if self.valve is not None and not self.config.published:
+            raise SuspensionError(f"{self.config.source}: the thesis' valves are set for its own circuits (their "
+                                  "thresholds follow the presets' orifice flows); this circuit takes none")
+        if isinstance(self.valve, valves.InterconnectionValve):
+            self.valve.settings(self.config)          # refuses a configuration without pipes
+            if self.valve.sensing != "pipe":
+                raise SuspensionError("in the time domain the interconnection valve is flow-sensed (sensing='pipe'): "
+                                      "driven by the total drop it is bistable (README, findings) and would need "
+                                      "valve dynamics the thesis does not give")
+            if self.compressible:
+                raise SuspensionError("the interconnection valve is modelled with incompressible struts only: with "
+                                      "pressure-driven pipe flow its drop law would have to be inverted")
+
+    # ---- names ------------------------------------------------------------------------------
+    @property
+    def forces_name(self) -> str:
+        return f"forces_{self.config.key}"
+
+    @property
+    def compressible_name(self) -> str:
+        return f"compressible_{self.config.key}"
+
+    @cached_property
+    def links(self) -> tuple[str, ...]:
+        """The links of an incompressible circuit where oil can go more than one way (their flows' labels)."""
+        inputs = hm.signature("derived", self.forces_name)["inputs"]
+        return tuple(label for label, _ in inputs["z"]) if "z" in inputs else ()
+
+    @property
+    def states(self) -> tuple[str, ...]:
+        """The suspension's own states (module docstring)."""
+        if self.compressible:
+            return tuple(hm.labels("derived", self.compressible_name, "s"))
+        if self.links:
+            return tuple(hm.labels("derived", self.forces_name, "s"))
+        return ()
+
+    @property
+    def scale(self) -> tuple[float, ...]:
+        """Typical magnitude of each state (:data:`STATE_SCALE`)."""
+        return tuple(next(v for k, v in STATE_SCALE.items() if s.startswith(k)) for s in self.states)
+
+    @property
+    def algebraic(self) -> tuple[str, ...]:
+        """The suspension's algebraic variables: the normalised valve drops of incompressible struts, or the
+        flows of a circuit's links."""
+        if self.compressible:
+            return ()
+        if isinstance(self.valve, valves.DampingValve):
+            return ("dp_12_l", "dp_12_r")
+        return self.links
+
+    @property
+    def equilibrium(self) -> list[float]:
+        """The suspension's states at static equilibrium: every pressure at its region's static pressure,
+        the pistons and the links' volumes at 0."""
+        vals = self.values
+        regions = {node: r.name for r in self.config.regions for node in r.nodes}
+        labels = {n.label: n.name for n in self.config.nodes}
+        out = []
+        for s in self.states:
+            if s.startswith("P_"):
+                out.append(vals.get(f"P_0_{regions[labels[s[2:]]]}", vals.get("P_40")))
+            else:
+                out.append(0.0)
+        return out
+
+    # ---- values -----------------------------------------------------------------------------
+    @cached_property
+    def values(self) -> dict[str, float]:
+        """Symbol values of the circuit in this model, with the nominal static design (:func:`hpmodel.model.values`)."""
+        return hm.values(self.config, self.params, self.model)
+
+    @cached_property
+    def free_symbols(self) -> ca.SX:
+        """The parameter vector ``P`` (one entry per name in ``free``)."""
+        return ca.SX.sym("P", len(self.free))
+
+    def free_symbol(self, name: str):
+        """The symbol of free parameter ``name``, or None where it is not free."""
+        return self.free_symbols[self.free.index(name)] if name in self.free else None
+
+    @property
+    def free_values(self) -> list[float]:
+        """Nominal values of ``free``: from ``params``, the valve's settings, the anti-roll bar of
+        :func:`hpmodel.statics.roll_bar_stiffness` and the circuit's own orifice area where
+        ``strut.orifice_area`` is 0."""
+        flat = self.params.as_dict()
+        nominal = {"valve.area_ratio": lambda: self.valve.area_ratio,
+                   "valve.transition_velocity": lambda: self.valve.transition(self.config),
+                   "valve.full_open_velocity": lambda: self.valve.full_open_velocity,
+                   **{n: functools.partial(lambda k: self.valve.settings(self.config)[k], n.removeprefix("valve."))
+                      for n in INTERCONNECTION_SETTINGS},
+                   "vehicle.roll_bar_stiffness": lambda: statics.roll_bar_stiffness(self.params, self.model),
+                   "strut.orifice_area": lambda: self.config.effective_orifice_area(self.params)}
+        return [float(nominal[name]() if name in nominal else flat[name]) for name in self.free]
+
+    def with_design(self, design: dict[str, float]) -> "Suspension":
+        """This suspension with the values of ``design`` (names of :data:`FREE` -> value) in its parameters and
+        valve, none of them free; a name it cannot take refused as ``free`` refuses it, a value outside its
+        valid range naming it (the parameters through :meth:`Parameters.replace`, the valve's settings through
+        the valve's own checks and thresholds)."""
+        dataclasses.replace(self, free=tuple(design))             # the names: __post_init__'s checks
+        params = self.params.replace({k: v for k, v in design.items() if not k.startswith("valve.")})
+        settings = {k.removeprefix("valve."): v for k, v in design.items() if k.startswith("valve.")}
+        valve = dataclasses.replace(self.valve, **settings) if settings else self.valve
+        if isinstance(valve, valves.DampingValve):
+            valves.thresholds(valve, self.config, params)
+        elif isinstance(valve, valves.InterconnectionValve):
+            valve.parameters(self.config, params, self.model)
+        return dataclasses.replace(self, params=params, valve=valve, free=())
+
+    def _free(self, values: dict, model: str) -> dict:
+        """``values`` with the ``free`` parameters' symbols in place of their nominal values; a free
+        static deflection carries the static design of ``model`` (``P_40``, ``V_40``, ...) with it."""
+        vals = dict(values)
+        for i, name in enumerate(self.free):
+            vals.update({label: self.free_symbols[i] for label in FREE[name]})
+        if "strut.static_deflection" in self.free:
+            design = "design" if self.config.published else f"design_{self.config.key}"
+            state = hm.function(model, design)(hm.symbolic_vector(model, design, "p", vals))
+            vals.update(zip(hm.labels(model, design, "state", "outputs"), ca.vertsplit(state)))
+        return vals
+
+    @cached_property
+    def _symbol_values(self) -> dict:
+        """Symbol values of the strut functions, with the ``free`` ones symbolic."""
+        return self._free(self.values, self.model)
+
+    @cached_property
+    def _derived_values(self) -> dict:
+        """Symbol values of the derived model (its design), with the ``free`` ones symbolic."""
+        return self._free(hm.values(self.config, self.params, "derived"), "derived")
+
+    def _force_p(self, area=None):
+        vals = dict(self._symbol_values)
+        if area is not None:
+            vals["A_12"] = area
+        return hm.symbolic_vector(self.model, self.forces_name, "p", vals)
+
+    @cached_property
+    def _valve_law(self):
+        """(orifice area, generated valve p, law index, drop scale P_ch) of the damping valve; with the
+        orifice area ``A``, the area ratio ``G`` or the transition and full-open velocities ``v_cl``,
+        ``v_ch`` free, the thresholds follow them as :func:`hpmodel.valves.thresholds` has them (the
+        orifice flow is proportional to the velocity): ``P_cl ~ (v_cl / A)^2``, ``P_ch ~ (v_ch / (G A))^2``."""
+        p = valves._valve_p(self.valve, self.config, self.params)
+        free = [self.free_symbol(n) for n in ("strut.orifice_area", *DAMPING_SETTINGS)]
+        if all(f is None for f in free):
+            return p[0], p, valves.LAWS.index(self.valve.law), p[3]
+        nominal = (p[0], p[1], self.valve.transition(self.config), self.valve.full_open_velocity)
+        a, g, v_cl, v_ch = (n if f is None else f for n, f in zip(nominal, free))
+        low = p[2] * (p[0] * v_cl / (a * nominal[2])) ** 2
+        high = ca.fmax(p[3] * (p[0] * p[1] * v_ch / (a * g * nominal[3])) ** 2, low * (1 + 1e-9))
+        return p[0], ca.vertcat(a, g, low, high, p[4]), valves.LAWS.index(self.valve.law), p[3]
+
+    # ---- the forces ---------------------------------------------------------------------------
+    def output(self, x, v, S, Z) -> Output:
+        """Strut forces and what they carry at compressions ``x``, velocities ``v``, the suspension's states ``S``
+        and algebraic variables ``Z`` (:attr:`states`, :attr:`algebraic`)."""
+        if self.compressible:
+            return self._compressible(x, v, S)
+        if isinstance(self.valve, valves.DampingValve):
+            force, residual, pressure = self._with_valve(x, v, Z)
+            return Output(force, ca.SX(0, 1), residual, pressure, self._gas(self._derived(x, v)), {}, None,
+                          self._derived(x, v)["energy"])
+        if self.links:
+            out = hm.function(self.model, self.forces_name)(x=x, v=v, s=S, z=Z, p=self._force_p())
+            derived = out
+            residual = out["residual"] / FLOW_SCALE
+            rate = out["rate"]
+        else:
+            out = hm.function(self.model, self.forces_name)(x=x, v=v, p=self._force_p())
+            derived = self._derived(x, v)
+            residual, rate = ca.SX(0, 1), ca.SX(0, 1)
+        force = out["F"]
+        pressure = self._pressures(derived)
+        if self.valve is not None:
+            force, pressure = self._with_pipe_valve(x, v, out, pressure)
+        return Output(force, rate, residual, pressure, self._gas(out), {}, None, derived["energy"])
+
+    def _gas(self, out) -> dict:
+        return dict(zip(hm.labels(self.model, self.forces_name, "V_4", "outputs"), ca.vertsplit(out["V_4"])))
+
+    def _compressible(self, x, v, S) -> Output:
+        """Strut forces, state rates, gas and oil volumes, chamber pressures and floating-piston stop forces
+        of the compressible circuit; with a damping valve each strut's 1-2 orifice takes the valve area of its
+        own drop ``P_1 - P_2`` (explicit)."""
+        name = self.compressible_name
+        f = hm.function("derived", name)
+        vals = self._symbol_values
+        if not self.piston_stops:                   # the thesis' floating piston: no stop
+            vals = {**vals, "k_f": 0.0, "c_f": 0.0}
+        labels = hm.labels("derived", name, "s")
+        pressure = {label: S[i] for i, label in enumerate(labels) if label.startswith("P_")}
+        if self.valve is None:
+            out = f(x=x, v=v, s=S, p=hm.symbolic_vector("derived", name, "p", vals))
+            rate, first = out["rate"], out
+        else:
+            _, p, law, _ = self._valve_law
+            area = hm.function("common", "damping_valve")
+            calls = {}
+            for side in "lr":
+                drop = S[labels.index(f"P_1{side}")] - S[labels.index(f"P_2{side}")]
+                calls[side] = f(x=x, v=v, s=S, p=hm.symbolic_vector("derived", name, "p",
+                                                                      {**vals, "A_12": area(drop, p)[law]}))
+            rate = ca.vertcat(*[calls[label[-1]]["rate"][i] if label[1] in "12" else calls["l"]["rate"][i]
+                                for i, label in enumerate(labels)])
+            first = calls["l"]
+        gas = dict(zip(hm.labels("derived", name, "V_4", "outputs"), ca.vertsplit(first["V_4"])))
+        oil = dict(zip(hm.labels("derived", name, "V_oil", "outputs"), ca.vertsplit(first["V_oil"])))
+        return Output(first["F"], rate, ca.SX(0, 1), pressure, gas, oil, first["F_seat"], None)
+
+    def _derived(self, x, v, area=None) -> dict:
+        """The derived pair at the motion (its flows follow from continuity in both models)."""
+        vals = self._derived_values if area is None else {**self._derived_values, "A_12": area}
+        return hm.function("derived", self.forces_name)(x=x, v=v, p=hm.symbolic_vector(
+            "derived", self.forces_name, "p", vals))
+
+    def _derived_flows(self, x, v) -> dict:
+        """Restriction flows by label (continuity: the same in both models)."""
+        q = self._derived(x, v)["Q"]
+        return {k: q[i] for i, k in enumerate(hm.labels("derived", self.forces_name, "Q", "outputs"))}
+
+    def _pressures(self, out) -> dict:
+        """Absolute chamber pressures by label (``P_1l`` ...) of the derived model's output ``out`` (the gas
+        pressures ``P_4`` left out: the gas volumes say what the gas does)."""
+        labels = hm.labels("derived", self.forces_name, "P", "outputs")
+        return {k: out["P"][i] for i, k in enumerate(labels) if not k.startswith("P_4")}
+
+    def _with_pipe_valve(self, x, v, out, pressure):
+        """Forces with the normally-open valve in each pipe (eqs 2.113-2.114, 3.8-3.11).
+
+        Each strut's FDL comes from the pipe that feeds its chamber 3 (continuity: its flow is
+        ``A_3`` times the strut's own velocity) and is linear in that pipe's drop, ``FDL = B dp``;
+        the valve replaces the laminar drop by the valve-and-pipe drop of the generated
+        ``pipe_valve`` at the pipe's flow, with the opening set by the flow-sensed control drop.
+        Chamber 3 of that strut then sits below its upstream chamber by the derived model's
+        valve-and-pipe drop instead of the laminar one (``pressure`` is corrected accordingly).
+        """
+        valve = self.valve
+        f = hm.function(self.model, "pipe_valve")
+        settings = {n.removeprefix("valve."): self.free_symbol(n) for n in INTERCONNECTION_SETTINGS if n in self.free}
+        p = valve.parameters(self.config, self.params, self.model, **settings)
+        nominal = valve.parameters(self.config, self.params, self.model) if settings else p   # B's laminar drop
+        flows = self._derived_flows(x, v)
+        derived = hm.function("derived", "pipe_valve")
+        derived_p = valve.parameters(self.config, self.params, "derived", **settings)
+        fdl, pressure = [], dict(pressure)
+        for i, side in enumerate("lr"):
+            label = next(k for k in flows if k.startswith("Q_pipe") and k.endswith(f"_3{side}"))
+            q = flows[label]
+            control = f(0.0, q, p)[3]
+            fdl.append(self._pipe_coefficient(side, label, nominal) * f(control, q, p)[0][valve.output])
+            laminar = derived(0.0, q, derived_p)[3]
+            pressure[f"P_3{side}"] += laminar - derived(laminar, q, derived_p)[0][valve.output]
+        return out["F_spring"] + out["FDS"] + out["FDC"] + ca.vertcat(*fdl), pressure
+
+    def _pipe_coefficient(self, side: str, label: str, p) -> float:
+        """``B = FDL / (laminar drop)`` of strut ``side`` (the model's own, sign included)."""
+        unit = [1.0, 0.0] if side == "l" else [0.0, 1.0]
+        fdl = hm.evaluate(self.model, self.forces_name, x=[0.0, 0.0], v=unit,
+                          p=hm.vector(self.model, self.forces_name, "p", self.values))["FDL"]["lr".index(side)]
+        q = hm.evaluate("derived", self.forces_name, x=[0.0, 0.0], v=unit, p=hm.vector(
+            "derived", self.forces_name, "p", hm.values(self.config, self.params, "derived")))["Q"]
+        flow = q[hm.labels("derived", self.forces_name, "Q", "outputs").index(label)]
+        laminar = float(hm.function(self.model, "pipe_valve")(0.0, flow, p)[3])
+        return float(fdl) / laminar
+
+    def _with_valve(self, x, v, Z):
+        """Forces with each strut's valve area, the residuals of the valve drops, and the chamber pressures of
+        each strut at its own valve area."""
+        area0, p, law, scale = self._valve_law
+        valve_area = hm.function("common", "damping_valve")
+        flows = self._derived_flows(x, v)
+        rho, cd = self.params.fluid.density, self.params.fluid.discharge_coefficient
+        areas, residuals = [], []
+        for i, side in enumerate("lr"):
+            flow = flows[f"Q_orifice_12_{side}"]
+            drop = scale * Z[i]
+            a = valve_area(drop, p)[law]
+            areas.append(a)
+            residuals.append((drop * a**2 - rho * flow * ca.fabs(flow) / (2 * cd**2)) / (scale * area0**2))
+        forces = hm.function(self.model, self.forces_name)
+        at = [forces(x=x, v=v, p=self._force_p(a)) for a in areas]
+        side = [at[0]["F_spring"][0] + at[0]["FDS"][0] + at[1]["FDC"][0] + at[0]["FDL"][0],
+                at[1]["F_spring"][1] + at[1]["FDS"][1] + at[0]["FDC"][1] + at[1]["FDL"][1]]
+        # chambers 1 and 2 follow their own strut's valve; chamber 3 the strut whose chamber feeds it
+        # (its own in UC, the other strut's through the pipe when interconnected)
+        at_area = [self._pressures(self._derived(x, v, a)) for a in areas]
+        feeding = {"1": "lr", "2": "lr", "3": "rl" if self.config.interconnected else "lr"}
+        pressure = {k: at_area[feeding[k[2]].index(k[-1])][k] for k in at_area[0]}
+        return ca.vertcat(*side), ca.vertcat(*residuals), pressure
