@@ -678,12 +678,21 @@ def cmd_reproduce(args) -> object:
     summary = rp.reproduce(out, _parameters(args), args.only, args.full)
     if args.json:
         return summary
-    return [{"item": c["item"], "source": c["source"], "thesis": c["thesis"], "published": c["published"],
-             "derived": c["derived"], "reproduced": c["reproduced"]}
-            for group in summary["checks"].values() for c in group] + [
-        {"item": f"{summary['reproduced']} of {summary['total']} values reproduced; report: "
-                 f"{Path(args.out) / 'report.md'}", "source": "", "thesis": "", "published": "",
-         "derived": "", "reproduced": ""}]
+    counts = summary["section_counts"]
+    sections = [{"section": n, "reproduced": "{reproduced} of {total}".format(**counts[n]) if counts[n]["total"]
+                 else "-", "time_s": f"{summary['section_seconds'][n]:.1f}"} for n in summary["sections"]]
+    for row in sections:                  # the findings of the sections beyond the thesis
+        if rp.report.findings(summary, row["section"]):
+            row["beyond the thesis"] = rp.report.findings(summary, row["section"])
+    gaps = summary["gaps"]
+    lines = [f"{rp.report.headline(summary)} (published model, each within its tolerance; {gaps} "
+             f"{'gap' if gaps == 1 else 'gaps'}: values our models cannot give)", "", _table(sections), "",
+             f"report: {summary['report']} (beside it report.md, summary.json, a CSV per table and figure"
+             + ("" if args.verbose else "; --verbose prints every value here") + ")"]
+    if args.verbose:
+        lines[:0] = [_table([{k: c[k] for k in ("item", "source", "thesis", "published", "derived", "reproduced")}
+                             for group in summary["checks"].values() for c in group]), ""]
+    return {"output": "\n".join(lines)}
 
 
 def parser() -> argparse.ArgumentParser:

@@ -78,14 +78,22 @@ def test_errata_json(capsys):
 
 
 @pytest.mark.reproduction
-def test_reproduce_writes_tables_figures_and_report(capsys, tmp_path):
+def test_reproduce_writes_tables_figures_and_report(capsys, tmp_path, request):
     code, out, _ = run(capsys, "reproduce", "--out", str(tmp_path), "--json")
     summary = json.loads(out)
     assert code == 0
-    for name in ("table_3_3.csv", "table_3_4_type_i.csv", "report.md", "summary.json",
-                 *(f"fig_3_{i}.{ext}" for i in (*range(2, 8), "8a", "8b", 9, "10b", 11, 12, "12b", 14, 15) for ext in ("csv", "png")),
+    for name in ("table_3_3.csv", "table_3_4_type_i.csv", "report.md", "report.html", "summary.json",
+                 "design_fronts.png",
+                 *(f"fig_3_{i}.{ext}" for i in (*range(2, 8), "8a", "8b", 9, "10b", 11, 12, "12_ratios", "12b",
+                                                "12b_ratios", 14, 15) for ext in ("csv", "png")),
                  *(f"fig_4_{i}.{ext}" for i in range(3, 16) for ext in ("csv", "png"))):
         assert (tmp_path / name).stat().st_size > 0, name
+    # every section's count, adding up to the headline's; every miss explained beside its group
+    assert sum(c["reproduced"] for c in summary["section_counts"].values()) == summary["reproduced"]
+    assert sum(c["total"] for c in summary["section_counts"].values()) == summary["total"]
+    for group, checks in summary["checks"].items():
+        explained = {item for note in summary["notes"].get(group, []) for item in note["items"]}
+        assert {c["item"] for c in checks if not c["reproduced"]} <= explained, group
     misses = {g: [c["item"] for c in group if not c["reproduced"]] for g, group in summary["checks"].items()}
     # known: Table 3.4's 0.17 m cell (type I and II); the normally-open valve cannot meet Table 3.6
     # and the section 3.4.2/3.5 statements with the laws of eqs 2.113-2.114 (README, findings)
@@ -129,6 +137,11 @@ def test_reproduce_writes_tables_figures_and_report(capsys, tmp_path):
     assert limits["FDT at 0.6 m/s (vertical, compression), UC, no valves"]["physical_point"]
     assert report.count("**outside**") == sum(not r["physical_point"] for r in summary["physical_limits"])
     assert (tmp_path / "physical_limits.csv").stat().st_size > 0
+    # report.html in Chromium: the headline on the first screen, every figure loaded, nothing fetched
+    page = request.getfixturevalue("open_report")(tmp_path / "report.html")
+    assert page["headline"] == (f"{summary['reproduced']} of {summary['total']} thesis values reproduced", True)
+    assert [alt for _, alt in page["images"]] == summary["figures"] and all(w > 0 for w, _ in page["images"])
+    assert page["errors"] == [] and page["requests"] == [] and page["scripts"] == 0
 
 
 def test_regenerate_check_reports_through_cli(capsys, monkeypatch):

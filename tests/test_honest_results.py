@@ -242,7 +242,7 @@ def test_a_short_reproduction_prints_no_solver_text(tmp_path, capfd):
         assert text not in err and text not in out
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["sections"] == ["chapter4"] and summary["gaps"] > 0           # the failed runs are gaps
-    assert "Gaps:" in (tmp_path / "report.md").read_text()
+    assert f"an event never reached): {summary['gaps']}, shown as 'never'" in (tmp_path / "report.md").read_text()
 
 
 def test_verbose_passes_the_solver_text_through(capfd):

@@ -1,9 +1,10 @@
 """``hpmodel reproduce``: every thesis table and figure reproduced so far.
 
 Writes, below the output folder, one CSV per table and one CSV and PNG per
-figure, and ``report.md`` / ``summary.json`` setting each thesis value beside
-the published model (which should reproduce it) and the derived model (which
-may differ; ``docs/errata.md`` says why).
+figure (the thesis' values drawn on ours), and ``report.html`` (one page, the
+figures in it), ``report.md`` and ``summary.json`` setting each thesis value
+beside the published model (which should reproduce it) and the derived model
+(which may differ; ``docs/errata.md`` says why), each miss with its explanation.
 
 Reproduced: Tables 3.3, 3.4, 3.5, 3.6; Figs 3.2-3.7 (incompressible and compressible); Figs 3.8
 (damping valve), 3.9, 3.10(b), 3.11, 3.12, 3.13, 3.14, 3.15; Figs 4.3-4.9 (a), (b) and (c) with the
@@ -13,8 +14,8 @@ Figs 4.10-4.15 and Tables 4.1-4.4 (transmissibility).
 One module per chapter or study (:mod:`~hpmodel.reproduce.chapter3`, :mod:`~hpmodel.reproduce.chapter4`,
 :mod:`~hpmodel.reproduce.transmissibility`, :mod:`~hpmodel.reproduce.limits`, the ride comparison of
 :mod:`hpmodel.ride` and the ride-roll design of :mod:`~hpmodel.reproduce.design`), each adding its
-checks and figures to one :class:`~hpmodel.reproduce.common.Results`; :mod:`~hpmodel.reproduce.report`
-writes the report. Sections run alone (``hpmodel reproduce --only``).
+checks, the notes that explain their misses and its figures to one
+:class:`~hpmodel.reproduce.common.Results`; :mod:`~hpmodel.reproduce.report` writes the report. Sections run alone (``hpmodel reproduce --only``).
 """
 from __future__ import annotations
 
@@ -25,9 +26,9 @@ from hpmodel import console, ride
 from hpmodel.params import Parameters
 from hpmodel.reproduce import chapter3, chapter4, design, limits, report, transmissibility
 from hpmodel.reproduce.chapter4 import READINGS, readings
-from hpmodel.reproduce.common import Check, Results, drawing
+from hpmodel.reproduce.common import Check, Note, Results, drawing
 
-__all__ = ["READINGS", "SECTIONS", "Check", "Results", "readings", "reproduce"]
+__all__ = ["READINGS", "SECTIONS", "Check", "Note", "Results", "readings", "reproduce"]
 
 
 def _ride(out: Path, p: Parameters, results: Results) -> None:
@@ -43,8 +44,8 @@ SECTIONS = {"chapter3": chapter3.run, "chapter4": chapter4.run, "transmissibilit
 def reproduce(out: Path, params: Parameters | None = None, only: str | None = None, full: bool = False) -> dict:
     """Write every reproduced table and figure below ``out`` (or the section ``only`` of
     :data:`SECTIONS`; "limits" alone judges the quasi-static values); return the summary, with each
-    section's time in ``section_seconds``. ``full`` adds the heavier studies (every ride-roll front of
-    :mod:`~hpmodel.reproduce.design`, several minutes)."""
+    section's time in ``section_seconds`` and its counts in ``section_counts``. ``full`` adds the
+    heavier studies (every ride-roll front of :mod:`~hpmodel.reproduce.design`, several minutes)."""
     if only is not None and only not in SECTIONS:
         raise ValueError(f"unknown section {only!r}; valid: {', '.join(SECTIONS)}")
     p = params or Parameters()
@@ -53,7 +54,9 @@ def reproduce(out: Path, params: Parameters | None = None, only: str | None = No
     results = Results(full=full)
     with drawing():                         # the figures drawn beside the sections' computations
         for name in console.progress(wanted, description="reproduce"):
-            start = time.perf_counter()
+            start, groups, figures = time.perf_counter(), set(results.checks), len(results.figures)
             SECTIONS[name](out, p, results)
             results.seconds[name] = time.perf_counter() - start
+            results.parts[name] = {"groups": [g for g in results.checks if g not in groups],
+                                   "figures": results.figures[figures:]}
     return report.write(out, results, wanted)

@@ -1,5 +1,5 @@
 """Chapter 3: Tables 3.3-3.6, the values stated in sections 3.2-3.5, Figs 3.2-3.15 (statics, damping
-components, valves) and the identifications of Tables 3.5 and 3.6."""
+components, valves; the tables' values drawn on them) and the identifications of Tables 3.5 and 3.6."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -9,7 +9,7 @@ import numpy as np
 from hpmodel import configs, damping, identification, statics, thesis, valves
 from hpmodel.model import MODELS
 from hpmodel.params import Parameters
-from hpmodel.reproduce.common import THESIS_OIL, Check, Results, _both, _figure
+from hpmodel.reproduce.common import THESIS_OIL, Check, Note, Results, _both, _figure
 
 
 STROKES = np.linspace(-0.1, 0.1, 41)
@@ -81,40 +81,53 @@ def figures(out: Path, p: Parameters) -> list[str]:
     """Figs 3.2-3.7 as CSV and PNG; returns their names."""
     uc, ic1, ic2 = configs.get("UC"), configs.get("IC-I"), configs.get("IC-II")
     nominal = statics.nominal_load(p)
-    _figure(out, "fig_3_2", "Fig 3.2: vertical rate with ride-height valve, load varied", "stroke x [m]",
-            "vertical rate [kN/m]", STROKES,
+    rate, roll = thesis.TABLE_3_3["vertical_rate_n_per_m"], thesis.TABLE_3_3["roll_stiffness_nm_per_rad"]
+    loads = {f"{f:.2f} W": [(0.0, with_rhv[1] * 1e3)]                   # Table 3.4: K with RHV at each load
+             for f, (with_rhv, _) in zip(thesis.LOAD_FACTORS, thesis.TABLE_3_4.values())}
+    _figure(out, "fig_3_2", "Fig 3.2: vertical rate with ride-height valve, load varied (thesis: Table 3.4)",
+            "stroke x [m]", "vertical rate [kN/m]", STROKES,
             {f"type {t}": {f"{f:.2f} W": _both(lambda m: statics.vertical_rate(c, p, m, STROKES, f * nominal, True))
                            for f in thesis.LOAD_FACTORS}
-             for t, c in (("I", ic1), ("II", ic2))})
+             for t, c in (("I", ic1), ("II", ic2))}, thesis={"type I": loads, "type II": loads})
     soft = p.replace({"fluid.bulk_modulus": 7e7})
-    _figure(out, "fig_3_3", "Fig 3.3: effect of oil compressibility on the vertical rate", "stroke x [m]",
-            "vertical rate [kN/m]", STROKES,
+    _figure(out, "fig_3_3", "Fig 3.3: effect of oil compressibility on the vertical rate (thesis: Table 3.3)",
+            "stroke x [m]", "vertical rate [kN/m]", STROKES,
             {f"type {t}": {
                 "incompressible": _both(lambda m: statics.vertical_rate(c, p, m, STROKES)),
                 "E = 7e8 Pa": _both(lambda m: statics.compressible_vertical_rate(c, p, m, STROKES)),
                 "E = 7e7 Pa": _both(lambda m: statics.compressible_vertical_rate(c, soft, m, STROKES)),
-            } for t, c in (("I", ic1), ("II", ic2))})
+            } for t, c in (("I", ic1), ("II", ic2))},
+            thesis={f"type {t}": {"incompressible": [(0.0, rate[c])]} for t, c in (("I", "IC-I"), ("II", "IC-II"))})
     def roll_curves(c):
         return {"incompressible": _both(lambda m: statics.roll_stiffness(c, p, m, ANGLES)),
                 "E = 7e8 Pa": _both(lambda m: statics.compressible_roll_stiffness(c, p, m, ANGLES)),
                 "E = 7e7 Pa": _both(lambda m: statics.compressible_roll_stiffness(c, soft, m, ANGLES))}
 
-    _figure(out, "fig_3_4", "Fig 3.4: roll stiffness of the interconnected configurations", "roll angle [rad]",
-            "roll stiffness [kN m/rad]", ANGLES, {"IC-I": roll_curves(ic1), "IC-II, IC-IIa": roll_curves(ic2)})
-    _figure(out, "fig_3_5", "Fig 3.5: roll stiffness of the unconnected configurations", "roll angle [rad]",
-            "roll stiffness [kN m/rad]", ANGLES,
-            {c: roll_curves(configs.get(c)) for c in ("UC", "UC-RB")})
+    # Table 3.3 at rest (0 rad, 0 m) on the nominal curves: the incompressible one, A_1 x 1.0
+    _figure(out, "fig_3_4", "Fig 3.4: roll stiffness of the interconnected configurations (thesis: Table 3.3)",
+            "roll angle [rad]", "roll stiffness [kN m/rad]", ANGLES,
+            {"IC-I": roll_curves(ic1), "IC-II, IC-IIa": roll_curves(ic2)},
+            thesis={panel: {"incompressible": [(0.0, roll[c])]} for panel, c in (("IC-I", "IC-I"),
+                                                                                ("IC-II, IC-IIa", "IC-II"))})
+    _figure(out, "fig_3_5", "Fig 3.5: roll stiffness of the unconnected configurations (thesis: Table 3.3)",
+            "roll angle [rad]", "roll stiffness [kN m/rad]", ANGLES,
+            {c: roll_curves(configs.get(c)) for c in ("UC", "UC-RB")},
+            thesis={c: {"incompressible": [(0.0, roll[c])]} for c in ("UC", "UC-RB")})
     variants = {f"A_1 x {f}": _area_variant(p, f) for f in (0.95, 1.0, 1.05)}
-    _figure(out, "fig_3_6", "Fig 3.6: effect of the main piston area on the roll stiffness", "roll angle [rad]",
-            "roll stiffness [kN m/rad]", ANGLES,
+    _figure(out, "fig_3_6", "Fig 3.6: effect of the main piston area on the roll stiffness (thesis: Table 3.3)",
+            "roll angle [rad]", "roll stiffness [kN m/rad]", ANGLES,
             {name: {k: _both(lambda m: statics.roll_stiffness(c, v, m, ANGLES)) for k, v in variants.items()}
-             for name, c in (("IC-I", ic1), ("IC-II, IC-IIa", ic2))})
-    _figure(out, "fig_3_7", "Fig 3.7: effect of the main piston area on the vertical rate", "stroke x [m]",
-            "vertical rate [kN/m]", STROKES,
+             for name, c in (("IC-I", ic1), ("IC-II, IC-IIa", ic2))},
+            thesis={panel: {"A_1 x 1.0": [(0.0, roll[c])]} for panel, c in (("IC-I", "IC-I"),
+                                                                           ("IC-II, IC-IIa", "IC-II"))})
+    _figure(out, "fig_3_7", "Fig 3.7: effect of the main piston area on the vertical rate (thesis: Table 3.3)",
+            "stroke x [m]", "vertical rate [kN/m]", STROKES,
             {"IC-II, IC-IIa": {k: _both(lambda m: statics.vertical_rate(ic2, v, m, STROKES))
                                for k, v in variants.items()},
              "UC (type I)": {k: _both(lambda m: statics.vertical_rate(uc, v, m, STROKES))
-                             for k, v in variants.items()}})
+                             for k, v in variants.items()}},
+            thesis={panel: {"A_1 x 1.0": [(0.0, rate[c])]} for panel, c in (("IC-II, IC-IIa", "IC-II"),
+                                                                           ("UC (type I)", "UC"))})
     return [f"fig_3_{i}" for i in range(2, 8)]
 
 
@@ -150,17 +163,42 @@ def _components(p: Parameters, name: str, valve: valves.Valve | None = None) -> 
         configs.get(name), p, m, VELOCITIES, valve=valve, **THESIS_OIL)]) for c in ("fds", "fdc", "fdl", "fdt")}
 
 
+def _ratios(components: dict) -> dict:
+    """FDS/FDT, FDC/FDT, FDL/FDT of :func:`_components` (None at rest, where FDT is zero)."""
+    return {f"{c}/FDT": {m: [a / t if t else None for a, t in zip(components[c][m], components["FDT"][m])]
+                         for m in MODELS} for c in ("FDS", "FDC", "FDL")}
+
+
+#: the panels of Figs 3.12 and 3.13 by the configuration of Tables 3.5 and 3.6
+PANELS = {"IC-I": "IC-I, IC-II", "IC-IIa": "IC-IIa"}
+
+
+def _table_points(cells: dict) -> dict:
+    """Tables 3.5 and 3.6 as the points of :func:`_ratios`' panels: (configuration, velocity) -> ratios."""
+    points: dict = {}
+    for (config, v), ratios in cells.items():
+        for name, r in zip(("FDS/FDT", "FDC/FDT", "FDL/FDT"), ratios):
+            points.setdefault(PANELS[config], {}).setdefault(name, []).append((v, r))
+    return points
+
+
 def damping_figures(out: Path, p: Parameters) -> list[str]:
-    """Figs 3.8, 3.9, 3.12(a), 3.13(a), 3.14 as CSV and PNG."""
+    """Figs 3.8, 3.9, 3.12(a), 3.13(a) (forces, and their ratios with Table 3.5's cells at the pipe's
+    diameter), 3.14 as CSV and PNG."""
     def fdt(name, m, valve=None):
         return [r["fdt_n"] for r in damping.characteristics(configs.get(name), p, m, VELOCITIES, valve=valve, **THESIS_OIL)]
 
     _figure(out, "fig_3_9", "Fig 3.9: vertical force-velocity characteristics", "strut velocity [m/s]",
             "damping force [kN]", VELOCITIES,
             {"FDT": {c: _both(lambda m: fdt(c, m)) for c in ("IC-I", "IC-II", "IC-IIa")}})
+    components = {"IC-I, IC-II": _components(p, "IC-I"), "IC-IIa": _components(p, "IC-IIa")}
     _figure(out, "fig_3_12", "Figs 3.12(a), 3.13(a): damping force components without valve",
-            "strut velocity [m/s]", "force [kN]", VELOCITIES,
-            {"IC-I, IC-II": _components(p, "IC-I"), "IC-IIa": _components(p, "IC-IIa")})
+            "strut velocity [m/s]", "force [kN]", VELOCITIES, components)
+    _figure(out, "fig_3_12_ratios", f"Figs 3.12(a), 3.13(a) as ratios to FDT (thesis: Table 3.5, "
+            f"D = {p.pipe.diameter:g} m)", "strut velocity [m/s]", "ratio to FDT [-]", VELOCITIES,
+            {panel: _ratios(c) for panel, c in components.items()}, scale=1.0,
+            thesis=_table_points({(c, v): r for (c, d, v), r in identification.TABLE_3_5.items()
+                                  if d == p.pipe.diameter}))
     curves = {c: _both(lambda m: [r["moment_nm"] for r in damping.roll_moment(configs.get(c), p, m, VELOCITIES, **THESIS_OIL)])
               for c in ("UC", "IC-I", "IC-II", "IC-IIa")}
     curves["UC, damping valves"] = _both(lambda m: [r["moment_nm"] for r in damping.roll_moment(
@@ -178,7 +216,7 @@ def damping_figures(out: Path, p: Parameters) -> list[str]:
     fv["no valve"] = _both(lambda m: fdt("UC", m))
     _figure(out, "fig_3_8b", "Fig 3.8(b): force-velocity characteristics of the UC strut with damping valves",
             "strut velocity [m/s]", "damping force [kN]", VELOCITIES, {"FDT": fv})
-    return ["fig_3_8a", "fig_3_8b", "fig_3_9", "fig_3_12", "fig_3_14"]
+    return ["fig_3_8a", "fig_3_8b", "fig_3_9", "fig_3_12", "fig_3_12_ratios", "fig_3_14"]
 
 
 def _crossing(x, a, b) -> float | None:
@@ -234,7 +272,8 @@ def valve_text_checks(p: Parameters) -> list[Check]:
 
 
 def valve_figures(out: Path, p: Parameters) -> list[str]:
-    """Figs 3.10(b), 3.11, 3.12(b), 3.13(b), 3.15 (normally-open valve) as CSV and PNG."""
+    """Figs 3.10(b), 3.11, 3.12(b), 3.13(b) (forces, and their ratios with Table 3.6), 3.15
+    (normally-open valve) as CSV and PNG."""
     valve = valves.InterconnectionValve()
 
     held = valves.InterconnectionValve(closing_velocity=1e3, closed_velocity=2e3)   # stays at D
@@ -251,24 +290,53 @@ def valve_figures(out: Path, p: Parameters) -> list[str]:
             "opening diameter [mm]", VELOCITIES,
             {"opening": {n: _both(lambda m: state(n, m, "opening_m")) for n in ("IC-I", "IC-IIa")}}, scale=1e3)
 
+    components = {"IC-I, IC-II": _components(p, "IC-I", valve), "IC-IIa": _components(p, "IC-IIa", valve)}
     _figure(out, "fig_3_12b", "Figs 3.12(b), 3.13(b): damping force components with normally-open valves",
-            "strut velocity [m/s]", "force [kN]", VELOCITIES,
-            {"IC-I, IC-II": _components(p, "IC-I", valve), "IC-IIa": _components(p, "IC-IIa", valve)})
+            "strut velocity [m/s]", "force [kN]", VELOCITIES, components)
+    _figure(out, "fig_3_12b_ratios", "Figs 3.12(b), 3.13(b) as ratios to FDT (thesis: Table 3.6)",
+            "strut velocity [m/s]", "ratio to FDT [-]", VELOCITIES,
+            {panel: _ratios(c) for panel, c in components.items()}, scale=1.0,
+            thesis=_table_points(identification.TABLE_3_6))
     _figure(out, "fig_3_15", "Fig 3.15: roll damping moment without and with valves in the pipes",
             "roll velocity [rad/s]", "moment [kN m]", VELOCITIES,
             {n: {label: _both(lambda m: [r["moment_nm"] for r in damping.roll_moment(
                 configs.get(n), p, m, VELOCITIES, v, **THESIS_OIL)]) for label, v in (("no valve", None), ("valves", valve))}
              for n in ("IC-I", "IC-IIa")})
-    return ["fig_3_10b", "fig_3_11", "fig_3_12b", "fig_3_15"]
+    return ["fig_3_10b", "fig_3_11", "fig_3_12b", "fig_3_12b_ratios", "fig_3_15"]
 
+
+
+#: why Table 3.4's lightest load without the ride-height valve is missed (both strut types)
+DEFLECTION = Note(
+    "erratum", "The table's deflections are the load over the static stiffness, (P_40 - P_a) V_40 / (n P_40 A_FP) "
+    "by eqs 3.2-3.3; eq 3.4, which the published model evaluates, prints V_40 / (n A_FP), the same only if the "
+    "load were P_40 A_e (the absolute pressure, as eq 3.5 also takes it). The two part by P_a / P_40, most at the "
+    "lightest load, where this cell leaves the table's 0.005 m precision.", ("3.4", "3.5"),
+    lambda c: c.item.startswith("static_deflection_m"))
+#: why Table 3.6 is missed
+VALVE_TABLE = Note(
+    "unstated reading", "The normally-open valve's minimum opening and pressure thresholds are unstated; identified "
+    "from this table (Identified, below), no setting of eqs 2.113-2.114 meets it: once the valve is at its minimum "
+    "opening its turbulent drop grows as Q^2, like the orifices', so the ratios stop changing, while the table's "
+    "keep growing up to 0.6 m/s and already move at 0.1-0.2 m/s (an opening that falls to about 6 mm by 0.1 m/s "
+    "and keeps shrinking to 3 mm at 0.6 m/s). The derived model gives FDL the derivation's sign, "
+    "dissipative: there the closing valve raises FDT, and the ratios fall below 1.", ("2.113", "2.114", "3.11", "2.32"))
+#: why the statements of sections 3.4.2 and 3.5 on the valve are missed
+VALVE_TEXT = Note(
+    "unstated reading", "The three statements rest on the valve of Table 3.6 (above): with the settings identified "
+    "from that table the published valve closes later than they say. In the derived model, with FDL's sign from the "
+    "derivation, the closing valve raises FDT instead of lowering it, and FDL never exceeds FDC in the "
+    "magnitude the statement compares.", ("2.113", "2.114", "2.32"))
 
 
 def run(out: Path, p: Parameters, results: Results) -> None:
-    """Chapter 3's tables, stated values, identifications and figures."""
+    """Chapter 3's tables, stated values, identifications and figures, and the notes on its misses."""
     results.checks.update({"Table 3.3": table_3_3(p), "Table 3.4 (type I)": table_3_4(p, "IC-I"),
                            "Table 3.4 (type II)": table_3_4(p, "IC-II"), "Section 3.2 text": text_checks(p)})
     results.checks["Table 3.5"], results.identified["pipe.length"] = table_3_5(p)
     results.checks["Section 3.5 text"] = roll_moment_check(p)
     results.checks["Table 3.6"], results.identified["interconnection valve"] = table_3_6(p)
     results.checks["Sections 3.4.2 and 3.5 text (valve)"] = valve_text_checks(p)
+    results.notes.update({"Table 3.4 (type I)": [DEFLECTION], "Table 3.4 (type II)": [DEFLECTION],
+                          "Table 3.6": [VALVE_TABLE], "Sections 3.4.2 and 3.5 text (valve)": [VALVE_TEXT]})
     results.figures.extend(figures(out, p) + damping_figures(out, p) + valve_figures(out, p))

@@ -1,14 +1,16 @@
-"""Chapter 4 in the time domain: Figs 4.3-4.9 with the peaks and frequencies of section 4.3 (and Fig
-4.8 with compressible struts), and the readings of what chapter 4 leaves unstated."""
+"""Chapter 4 in the time domain: Figs 4.3-4.9 with the peaks and frequencies of section 4.3 (its peaks
+drawn on them; and Fig 4.8 with compressible struts), and the readings of what chapter 4 leaves unstated."""
 from __future__ import annotations
 
 import dataclasses
 from pathlib import Path
 
+import numpy as np
+
 from hpmodel import chapter4, configs, identification, simulation, thesis, vehicle
 from hpmodel.model import MODELS
 from hpmodel.params import Parameters
-from hpmodel.reproduce.common import THESIS, Check, Results, _figure
+from hpmodel.reproduce.common import THESIS, Check, Note, Results, _figure
 
 
 #: figure -> (excitation, series, axis label)
@@ -21,11 +23,41 @@ TIME_FIGURES = {
     "fig_4_8": ("out", "theta_s", "sprung roll angle [rad]"),
     "fig_4_9": ("out", "thetadd_s", "sprung roll acceleration [rad/s^2]"),
 }
+#: section 4.3's values of the figures' quantities: figure -> [(measure, {(configuration, damping valves?): value})]
+#: (the roll frequencies are no plotted quantity)
+THESIS_VALUES = {
+    "fig_4_3": [("peak_roll_rad", {(n, False): v for n, v in thesis.SECTION_4_3_1["peak_roll_rad"].items()})],
+    "fig_4_7": [(q, thesis.SECTION_4_3_2[q]) for q in ("second_acceleration_peak", "negative_acceleration_peak")],
+    "fig_4_8": [("peak_roll_rad", thesis.SECTION_4_3_2["peak_roll_rad"])],
+    "fig_4_9": [("peak_roll_acceleration", thesis.SECTION_4_3_2["peak_roll_acceleration"])],
+}
+
+
+def _reached(r: simulation.Result, key: str, value: float) -> tuple[float, float]:
+    """Where series ``key`` of run ``r`` comes nearest, in magnitude, to ``value`` (our measure of it):
+    the sample's time and sign."""
+    i = int(np.argmin(np.abs(np.abs(r[key]) - value)))
+    return float(r.time[i]), float(np.sign(r[key][i]))
+
+
+def _thesis_points(fig: str, runs: dict, panels: dict[str, str]) -> dict:
+    """:data:`THESIS_VALUES` of ``fig`` as points of its ``panels`` (valves -> panel): each value at the time
+    where our run (published, else derived) reaches our measure of it, with its sign."""
+    kind, key, _ = TIME_FIGURES[fig]
+    points: dict = {}
+    for quantity, values in THESIS_VALUES.get(fig, []):
+        for (n, valve), value in values.items():
+            v = "damping" if valve else "none"
+            r = runs[(n, "published", v, kind)] or runs[(n, "derived", v, kind)]
+            if r is not None:
+                t, sign = _reached(r, key, chapter4.measure(r, quantity))
+                points.setdefault(panels[v], {}).setdefault(n, []).append((t, sign * value))
+    return points
 
 
 def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], list[str]]:
     """Figs 4.3-4.9 (a: no valves, b: damping valves, c: interconnection valves) and the values of
-    section 4.3."""
+    section 4.3, its peaks drawn on the figures (:data:`THESIS_VALUES`)."""
     runs = {(n, m, v, k): chapter4.run(p, n, m, v, k) for n in configs.PRESETS for m in MODELS for v in chapter4.VALVES
             for k in chapter4.EXCITATIONS if v != "interconnection" or configs.get(n).interconnected}
     tol = thesis.TIME_REL_TOL
@@ -51,13 +83,13 @@ def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], li
         def series(n, m, v):
             r = runs[(n, m, v, kind)]
             return None if r is None else r[key]
-        panels = {f"({letter}) {'no' if v == 'none' else v} valves": {n: {m: series(n, m, v) for m in MODELS}
-                                                                      for n in configs.PRESETS
-                                             if (n, "derived", v, kind) in runs}
-                  for letter, v in zip("abc", chapter4.VALVES)}
+        titles = {v: f"({letter}) {'no' if v == 'none' else v} valves" for letter, v in zip("abc", chapter4.VALVES)}
+        panels = {titles[v]: {n: {m: series(n, m, v) for m in MODELS} for n in configs.PRESETS
+                              if (n, "derived", v, kind) in runs} for v in chapter4.VALVES}
         exc = chapter4.EXCITATIONS[kind].label
-        _figure(out, fig, f"Fig {fig[4:].replace('_', '.')}: {ylabel.split(' [')[0]}, {exc}", "time [s]", ylabel,
-                chapter4.GRID, panels, scale=1.0)
+        drawn = " (thesis: section 4.3, at our peaks' times)" if fig in THESIS_VALUES else ""
+        _figure(out, fig, f"Fig {fig[4:].replace('_', '.')}: {ylabel.split(' [')[0]}, {exc}{drawn}", "time [s]",
+                ylabel, chapter4.GRID, panels, scale=1.0, thesis=_thesis_points(fig, runs, titles))
         names.append(fig)
     names.append(compressible_figure(out, p))
     return {"Section 4.3.1 (lateral step)": step, "Section 4.3.2 (bumps)": bumps}, names, runs
@@ -131,10 +163,40 @@ def compressible_figure(out: Path, p: Parameters) -> str:
 
 
 
+#: why section 4.3.1's values are missed
+READING = Note(
+    "unstated reading", "Chapter 4 leaves its vehicle partly unstated: whether its forces count the N_u = 2 struts "
+    "and the tyres of each side, the roll axis (eq 2.5 rolls the body about a point h_2 below its cg, section 2.3 "
+    "about the cg), the gravity term of eq 2.5 and the rise of the lateral step (eq 4.2). No reading tried meets "
+    "these values: Chapter 4 readings (below) counts each over the same values, among them the arm h_2 "
+    "identified from all of chapter 4 (hpmodel identify --table 4). Nor does the text say how it read the roll "
+    "frequency: three readings are rows here.", ("2.5", "2.2", "2.4"))
+#: the published configurations that cannot be integrated
+FAILED = Note(
+    "gap", "The published IC-IIa cannot be integrated: its printed strut forces supply power in roll (eqs 2.53, "
+    "2.54: the power balance fails), and its right-hand side leaves its domain. The published IC-II does not "
+    "integrate under the 3 m/s^2 step: about the rolled body its linearisation has an unstable mode, from the "
+    "printed FDL's negative damping (eq 2.32).", ("2.53", "2.54", "2.32"),
+    lambda c: c.published is None and "IC-II" in c.item)
+#: UC's roll frequencies that neither model gives
+UC_FREQUENCY = Note(
+    "gap", "The published UC has no physical equilibrium rolled by 3 m/s^2 (its roll still grows at 5 s, Fig 4.3 "
+    "(a)), so no linearisation there; in neither model does UC's step response oscillate about a level it "
+    "reaches, so it has no frequency to read.", (), lambda c: c.item.endswith(", UC") and c.published is None)
+#: why section 4.3.2's values are missed
+BUMPS = Note(
+    "open", "No reading of chapter 4 meets the bumps (Chapter 4 readings, below, counts the out-of-phase values "
+    "under each): out of phase our UC and UC-RB roll less and the IC configurations' roll accelerations are "
+    "larger, in phase our accelerations are smaller. The bump itself is a reading: eq 4.3 as a half sine of "
+    "0.375 s (3 m at 8 m/s) from 0.5 s.")
+
+
 def run(out: Path, p: Parameters, results: Results) -> None:
-    """Section 4.3's values and Figs 4.3-4.9, and the readings."""
+    """Section 4.3's values and Figs 4.3-4.9, the readings, and the notes on the misses."""
     checks, names, runs = time_responses(out, p)
     results.checks.update(checks)
+    results.notes.update({"Section 4.3.1 (lateral step)": [READING, FAILED, UC_FREQUENCY],
+                          "Section 4.3.2 (bumps)": [BUMPS, FAILED]})
     results.figures.extend(names)
     results.runs.update(runs)
     results.readings.update(readings(p, runs))

@@ -18,10 +18,15 @@ FIGURE = "design_fronts"
 
 
 def run(out: Path, p: Parameters, results: Results) -> None:
+    """The thesis' designs (with ``full`` their fronts) and the figure of what was computed."""
+    import matplotlib.pyplot as plt
+
     rows = design.fronts(factors=design.FRONT_FACTORS if results.full else (), params=p)
     results.design.extend(rows)
     road_class, speed, duration, seed = design.FRONT_ROAD
-    what = "fronts and thesis designs" if results.full else "thesis designs (fronts: reproduce --full)"
-    fig = design.front_figure(rows, f"Ride-roll {what}, derived model, class {road_class} at {speed:g} m/s, "
-                                    f"{duration:g} s")
+    what = "The thesis' designs and their ride-roll fronts" if results.full else "The thesis' designs"
+    fig = design.front_figure(rows, f"{what} on the ride-roll plane: derived model, ISO 8608 class {road_class} "
+                                    f"at {speed:g} m/s for {duration:g} s, the 3 m/s^2 step")
     fig.savefig(out / f"{FIGURE}.png", dpi=110)
+    plt.close(fig)
+    results.figures.append(FIGURE)

@@ -1,130 +1,405 @@
-"""The report writer: ``report.md`` (each thesis value beside ours, section by section), one CSV per
-group of checks, and ``summary.json``."""
+"""The report writer: ``report.html``, ``report.md``, one CSV per group of checks, and ``summary.json``.
+
+``report.html`` is one self-contained page (its figures embedded as data URIs, its style inline, no
+script, nothing fetched): the headline ("N of M thesis values reproduced"), a table of the sections
+with their counts and times, then each section: its groups of checks (thesis value, published model,
+derived model, tolerance, verdict), each group's misses explained beside it by the sections' notes
+(:class:`~hpmodel.reproduce.common.Note`), its figures, and the findings beyond the thesis (ride and
+roll, ride-roll design, physical limits) as their own sections; last, the errata entries the notes cite.
+Those come from the installed package (:func:`hpmodel.errata.report`, the data ``docs/errata.md`` is
+generated from) and are linked within the page, so the links hold for an installed package, where no
+``docs/`` exists. ``report.md`` is the same document as text, rendered from the same blocks
+(:func:`_blocks`), the figures named.
+"""
 from __future__ import annotations
 
+import base64
+import html
 import json
+import re
 from pathlib import Path
 
-from hpmodel import design, ride
-from hpmodel.reproduce.common import Check, Results, _text, _write_csv
+from hpmodel import design, errata, ride, simulation
 from hpmodel.reproduce.chapter4 import READINGS
+from hpmodel.reproduce.common import NOTE_KINDS, Check, Note, Results, _text, _write_csv
+
+#: each section's title (the sections of :data:`hpmodel.reproduce.SECTIONS`)
+TITLES = {"chapter3": "Chapter 3: statics, damping and valves (Tables 3.3-3.6, Figs 3.2-3.15)",
+          "chapter4": "Chapter 4: time responses (section 4.3, Figs 4.3-4.9)",
+          "transmissibility": "Section 4.5: transmissibility (Tables 4.1-4.4, Figs 4.10-4.15)",
+          "ride": "Beyond the thesis: ride and roll",
+          "design": "Beyond the thesis: ride-roll design",
+          "limits": "Beyond the thesis: physical limits"}
+
+#: what every figure shows (drawn by :func:`hpmodel.reproduce.common._draw`)
+FIGURE_KEY = ("Published model solid, derived dashed, one colour per configuration or case; curves that "
+              "coincide on the figure are drawn once, their legend entry naming them all; the thesis' values "
+              "of the plotted quantity as black-edged diamonds in their curve's colour, a peak frequency the "
+              "thesis gives alone as a triangle on the axis; a panel's title names a curve our model has no "
+              "result for.")
 
 
-def _readings_text(read: dict[str, list[Check]]) -> list[str]:
-    """The report's section on the readings of chapter 4: a count per reading, then each reading's values
-    (misses in plain 'no': the headline sections above mark the default reading's)."""
-    if not read:
-        return []
-    changes = {k: ", ".join([f"{a} = {b}" for a, b in READINGS[k][0].items()] +
-                            [f"{a} = {b:.6g}" for a, b in READINGS[k][1].items()]) or "-" for k in read}
-    lines = ["## Chapter 4 readings", "",
-             "Section 4.3.1 and section 4.3.2's out-of-phase bump (no valves) under each reading of what chapter 4",
-             "leaves unstated (hpmodel.identification.identify_chapter4 for the identified arm).", "",
-             "| reading | changes | reproduced (published) |", "|---|---|---|"]
-    lines += [f"| {k} | {changes[k]} | {sum(c.ok for c in v)} of {len(v)} |" for k, v in read.items()]
-    for k, group in read.items():
-        lines += ["", f"### {k}", "", "| item | source | thesis | published | derived | reproduced |", "|---|---|---|---|---|---|"]
-        lines += [f"| {c.item} | {c.source} | {c.thesis:.6g} {c.unit} | {_text(c.published)} | {_text(c.derived)} | "
-                  f"{'yes' if c.ok else 'no'} |" for c in group]
-    return lines + [""]
+class _Em(str):
+    """A table cell to stand out: a miss ("no"), a point outside physics ("outside")."""
 
 
-def _ride_text(rows: list[dict]) -> str:
-    """The report's section "Beyond the thesis: ride and roll" (:func:`hpmodel.ride.compare`)."""
-    if not rows:
-        return ""
-    road_class, speed, duration, seed = ride.ROAD
-    lines = ["", "## Beyond the thesis: ride and roll", "",
-             f"Derived model with the physical limits, ISO 8608 class {road_class} road at {speed:g} m/s for "
-             f"{duration:g} s (seed {seed}) and a {ride.MANOEUVRE.label}; ISO 2631-1 weighted sprung "
-             "accelerations (Wk vertical, We roll), working space, dynamic tyre load (ride.csv has every metric).", "",
-             "| config | valves | Wk RMS [m/s^2] | We RMS [rad/s^2] | 3 sigma stroke / clearance | dynamic tyre load | "
-             "peak roll, manoeuvre [rad] | load transfer, manoeuvre | roll gradient [rad per m/s^2] | limits |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
-    keys = ("road.weighted_rms_vertical_m_per_s2", "road.weighted_rms_roll_rad_per_s2",
-            "road.working_space_3sigma_over_clearance", "road.dynamic_tyre_load_ratio", "manoeuvre.peak_roll_rad",
-            "manoeuvre.peak_load_transfer_ratio", "roll_gradient_rad_per_m_per_s2")
-    for r in rows:
-        values = " | ".join(_text(r.get(k)) for k in keys)
-        lines.append(f"| {r['config']} | {r['valve']} | {values} | {'; '.join(r['limits']) or 'none'} |"
-                     if r["success"] else f"| {r['config']} | {r['valve']} | failed: {r['message']} |")
-    return "\n".join(lines) + "\n"
+class _Ref(str):
+    """A cell or word linking to ``anchor`` in the page (plain text in report.md)."""
+
+    def __new__(cls, text: str, anchor: str):
+        ref = super().__new__(cls, text)
+        ref.anchor = anchor
+        return ref
 
 
-def _design_text(rows: list[dict]) -> str:
-    """The report's section "Beyond the thesis: ride-roll design" (:func:`hpmodel.design.fronts`)."""
-    if not rows:
-        return ""
-    _cell = lambda x: "-" if x is None else f"{x:.4g}"          # noqa: E731
-    road_class, speed, duration, seed = design.FRONT_ROAD
-    lines = ["", "## Beyond the thesis: ride-roll design", "",
-             f"Derived model, thesis' assumption set, ISO 8608 class {road_class} at {speed:g} m/s for {duration:g} s "
-             f"(seed {seed}); roll: the 3 m/s^2 step. Each configuration's thesis design and, with `--full`, the "
-             f"least Wk-weighted RMS over {', '.join(design.FRONT_VARIABLES['damping'])} (the area ratio with the "
-             "damping valve) under 1, 1.1 and 1.25 times that design's peak roll (design_fronts.csv, "
-             "design_fronts.png).", "",
-             "| config | valve | point | roll limit [rad] | peak roll [rad] | Wk RMS [m/s^2] | orifice area [m^2] | "
-             "area ratio | status |", "|---|---|---|---|---|---|---|---|---|"]
-    for r in rows:
-        lines.append(f"| {r['config']} | {r['valve']} | {r['kind']} | {_cell(r.get('roll_limit_rad'))} | "
-                     f"{_cell(r.get('peak_roll_rad'))} | {_cell(r.get('weighted_rms_vertical_m_per_s2'))} | "
-                     f"{_cell(r.get('strut.orifice_area'))} | {_cell(r.get('valve.area_ratio'))} | {r['status']} |")
-    return "\n".join(lines) + "\n"
+def _anchor(text: str) -> str:
+    return re.sub(r"[^a-z0-9.]+", "-", text.lower()).strip("-")
 
 
-def _report(checks: dict[str, list[Check]], figure_names: list[str], identified: dict, limits: list[dict],
-            read: dict[str, list[Check]]) -> str:
-    lines = ["# hpmodel reproduction report", "",
-             "Each thesis value beside the published model (the printed equations, which should",
-             "reproduce it) and the derived model (from the stated assumptions; see docs/errata.md",
-             "for each difference). 'reproduced' means |published - thesis| <= tolerance.",
-             f"Gaps: {_gaps(checks)} values our models could not compute (a run that cannot be integrated) or "
-             "whose event they never reach, shown as 'never'.", ""]
-    for name, group in checks.items():
-        lines += [f"## {name}", "", "| item | source | thesis | published | derived | tolerance | reproduced |",
-                  "|---|---|---|---|---|---|---|"]
-        lines += [f"| {c.item} | {c.source} | {c.thesis:.6g} {c.unit} | {_text(c.published)} | {_text(c.derived)} | "
-                  f"{c.tolerance:.3g} | {'yes' if c.ok else '**no**'} |" for c in group]
-        lines.append("")
-    pipe, valve = identified.get("pipe.length"), identified.get("interconnection valve", {})
-    lines += ["## Identified", ""]
+def _counts(group: list[Check]) -> tuple[int, int]:
+    return sum(c.ok for c in group), len(group)
+
+
+def section_counts(results: Results, sections: tuple) -> dict:
+    """Thesis values reproduced per section: {section: {"reproduced", "total"}} (zero for the sections beyond
+    the thesis)."""
+    out = {}
+    for name in sections:
+        counts = [_counts(results.checks[g]) for g in results.parts[name]["groups"]]
+        out[name] = {"reproduced": sum(r for r, _ in counts), "total": sum(t for _, t in counts)}
+    return out
+
+
+def findings(summary: dict, name: str) -> str:
+    """What section ``name`` beyond the thesis found, in a few words, from the ``summary`` of
+    :func:`write` (the report's section table, the terminal); "" for the others."""
+    limits, rides, designs = summary["physical_limits"], summary["ride"], summary["design"]
+    if name == "limits" and limits:
+        return (f"{sum(not r['physical_point'] for r in limits)} of {len(limits)} operating points of the "
+                "thesis' set outside physics")
+    if name == "ride" and rides:
+        return f"{sum(r['success'] for r in rides)} of {len(rides)} configurations and valves run"
+    if name == "design" and designs:
+        return f"{len(designs)} designs on the ride-roll plane"
+    return ""
+
+
+def _why(results: Results, groups: list[str]) -> dict[str, int]:
+    """The misses of ``groups`` by the kind of the first note that covers each ("unexplained" for none)."""
+    kinds: dict[str, int] = {}
+    for g in groups:
+        for c in results.checks[g]:
+            if not c.ok:
+                kind = next((n.kind for n in results.notes.get(g, []) if n.covers(c)), "unexplained")
+                kinds[kind] = kinds.get(kind, 0) + 1
+    return {k: kinds[k] for k in (*NOTE_KINDS, "unexplained") if k in kinds}
+
+
+def _group(name: str, group: list[Check], notes: list[Note]) -> list:
+    """One group of checks: a heading with its count, the notes on its misses (tagged a, b, ...), the table
+    whose misses name their notes."""
+    anchor = _anchor(name)
+    tags = {id(note): chr(ord("a") + i) for i, note in enumerate(notes)}
+    ok, total = _counts(group)
+    blocks = [("heading", 3, f"{name}: {ok} of {total} reproduced", anchor)]
+    covered = [(tags[id(n)], n, [c for c in group if not c.ok and n.covers(c)]) for n in notes]
+    covered = [(tag, n, rows) for tag, n, rows in covered if rows]
+    if covered:
+        blocks.append(("notes", anchor, covered))
+    rows = [[c.item, c.source, f"{c.thesis:.6g} {c.unit}".strip(), _text(c.published), _text(c.derived),
+             f"{c.tolerance:.3g}", "yes" if c.ok else _Em("no"),
+             tuple(_Ref(tag, f"{anchor}-{tag}") for tag, n, _ in covered if not c.ok and n.covers(c))]
+            for c in group]
+    blocks.append(("table", ["item", "source", "thesis", "published", "derived", "tolerance", "reproduced", "why"],
+                   rows))
+    return blocks
+
+
+def _identified(results: Results) -> list:
+    """The identifications of chapter 3: the pipe length (Table 3.5), the valve settings (Table 3.6)."""
+    pipe, valve = results.identified.get("pipe.length"), results.identified.get("interconnection valve", {})
+    items = []
     if pipe:
-        lines.append(f"- pipe length L = {pipe['pipe_length_m']:.4f} m (standard error {pipe['standard_error_m']:.2g} m, "
+        items.append(f"pipe length L = {pipe['pipe_length_m']:.4f} m (standard error {pipe['standard_error_m']:.2g} m, "
                      f"residual norm {pipe['residual_norm']:.3g}) from every cell of Table 3.5, published model")
     for name, fit in valve.items():
         est = ", ".join(f"{k} = {x:.4g} (SE {fit['standard_errors'][k] or float('nan'):.2g})"
                         for k, x in fit["estimates"].items())
-        lines.append(f"- normally-open valve, {name}: {est}; residual norm {fit['residual_norm']:.3g} "
+        items.append(f"normally-open valve, {name}: {est}; residual norm {fit['residual_norm']:.3g} "
                      f"over the {name} cells of Table 3.6 (published model, closing at 0.08 m/s)")
-    lines.append("")
-    lines += _readings_text(read)
-    lines += ["## Figures", ""] + [f"- {n}.png, {n}.csv (published solid, derived dashed)" for n in figure_names]
-    if not limits:
-        return "\n".join(lines)
-    lines += ["", "## Physical limits", "",
-              "The values above are reproduced under the thesis' assumption set: oil without a pressure floor,",
-              "struts without stops, tyres that never leave the road. Here, for the derived model, whether that",
-              "set's operating point is physical (no chamber below the vapour pressure, no stop reached, no tyre",
-              "pulling the road), and the physical model's value beside it (chambers held at the vapour pressure;",
-              "end stops and tyre lift-off in the time domain). An onset has no thesis-set value; a",
-              "transmissibility curve whose steady state reaches no limit is its own physical curve.", "",
-              "| item | source | thesis set | physical | unit | limits reached | physical point |",
-              "|---|---|---|---|---|---|---|"]
-    lines += [f"| {r['item']} | {r['source']} | {_text(r['thesis_set']) if r['thesis_set'] is not None else ''} | "
-              f"{_text(r['physical']) if r['physical'] is not None else ''} | {r['unit']} | "
-              f"{r['limits_reached'].replace('|', '/')} | {'yes' if r['physical_point'] else '**outside**'} |" for r in limits]
-    lines.append("")
+    return [("heading", 3, "Identified", "identified"), ("list", items)] if items else []
+
+
+def _readings(results: Results) -> list:
+    """Chapter 4's readings: a count per reading, then each reading's values (its misses in plain 'no':
+    the groups above mark the default reading's)."""
+    read = results.readings
+    if not read:
+        return []
+    changes = {k: ", ".join([f"{a} = {b}" for a, b in READINGS[k][0].items()] +
+                            [f"{a} = {b:.6g}" for a, b in READINGS[k][1].items()]) or "-" for k in read}
+    blocks = [("heading", 3, "Chapter 4 readings", "chapter-4-readings"),
+              ("text", "Section 4.3.1 and section 4.3.2's out-of-phase bump (no valves) under each reading of what "
+                       "chapter 4 leaves unstated (hpmodel.identification.identify_chapter4 for the identified arm)."),
+              ("table", ["reading", "changes", "reproduced (published)"],
+               [[k, changes[k], "{} of {}".format(*_counts(v))] for k, v in read.items()])]
+    for k, group in read.items():
+        blocks += [("heading", 4, f"Reading: {k}", _anchor(f"reading {k}")),
+                   ("table", ["item", "source", "thesis", "published", "derived", "reproduced"],
+                    [[c.item, c.source, f"{c.thesis:.6g} {c.unit}".strip(), _text(c.published), _text(c.derived),
+                      "yes" if c.ok else "no"] for c in group])]
+    return blocks
+
+
+def _ride(results: Results) -> list:
+    """The section "Beyond the thesis: ride and roll" (:func:`hpmodel.ride.compare`)."""
+    rows = results.ride
+    if not rows:
+        return []
+    road_class, speed, duration, seed = ride.ROAD
+    keys = ("road.weighted_rms_vertical_m_per_s2", "road.weighted_rms_roll_rad_per_s2",
+            "road.working_space_3sigma_over_clearance", "road.dynamic_tyre_load_ratio", "manoeuvre.peak_roll_rad",
+            "manoeuvre.peak_load_transfer_ratio", "roll_gradient_rad_per_m_per_s2")
+    return [("text", f"Derived model with the physical limits, ISO 8608 class {road_class} road at {speed:g} m/s for "
+                     f"{duration:g} s (seed {seed}) and a {ride.MANOEUVRE.label}; ISO 2631-1 weighted sprung "
+                     "accelerations (Wk vertical, We roll), working space, dynamic tyre load (ride.csv has every "
+                     "metric)."),
+            ("table", ["config", "valves", "Wk RMS [m/s^2]", "We RMS [rad/s^2]", "3 sigma stroke / clearance",
+                       "dynamic tyre load", "peak roll, manoeuvre [rad]", "load transfer, manoeuvre",
+                       "roll gradient [rad per m/s^2]", "limits"],
+             [[r["config"], r["valve"], *(_text(r.get(k)) for k in keys), "; ".join(r["limits"]) or "none"]
+              if r["success"] else [r["config"], r["valve"], _Em(f"failed: {r['message']}")] for r in rows])]
+
+
+def _design(results: Results) -> list:
+    """The section "Beyond the thesis: ride-roll design" (:func:`hpmodel.design.fronts`)."""
+    rows = results.design
+    if not rows:
+        return []
+    cell = lambda x: "-" if x is None else f"{x:.4g}"          # noqa: E731
+    road_class, speed, duration, seed = design.FRONT_ROAD
+    return [("text", f"Derived model, thesis' assumption set, ISO 8608 class {road_class} at {speed:g} m/s for "
+                     f"{duration:g} s (seed {seed}); roll: the 3 m/s^2 step. Each configuration's thesis design and, "
+                     f"with --full, the least Wk-weighted RMS over {', '.join(design.FRONT_VARIABLES['damping'])} "
+                     "(the area ratio with the damping valve) under 1, 1.1 and 1.25 times that design's peak roll "
+                     "(design_fronts.csv, design_fronts.png)."),
+            ("table", ["config", "valve", "point", "roll limit [rad]", "peak roll [rad]", "Wk RMS [m/s^2]",
+                       "orifice area [m^2]", "area ratio", "status"],
+             [[r["config"], r["valve"], r["kind"], cell(r.get("roll_limit_rad")), cell(r.get("peak_roll_rad")),
+               cell(r.get("weighted_rms_vertical_m_per_s2")), cell(r.get("strut.orifice_area")),
+               cell(r.get("valve.area_ratio")), r["status"]] for r in rows])]
+
+
+def _limits(results: Results) -> list:
+    """The section "Beyond the thesis: physical limits" (:func:`hpmodel.reproduce.limits.physical_limits`)."""
+    rows = results.limits
+    if not rows:
+        return []
+    value = lambda x: "" if x is None else _text(x)          # noqa: E731
+    return [("text", "The values above are reproduced under the thesis' assumption set: oil without a pressure "
+                     "floor, struts without stops, tyres that never leave the road. Here, for the derived model, "
+                     "whether that set's operating point is physical (no chamber below the vapour pressure, no stop "
+                     "reached, no tyre pulling the road), and the physical model's value beside it (chambers held "
+                     "at the vapour pressure; end stops and tyre lift-off in the time domain). An onset has no "
+                     "thesis-set value; a transmissibility curve whose steady state reaches no limit is its own "
+                     "physical curve."),
+            ("table", ["item", "source", "thesis set", "physical", "unit", "limits reached", "physical point"],
+             [[r["item"], r["source"], value(r["thesis_set"]), value(r["physical"]), r["unit"], r["limits_reached"],
+               "yes" if r["physical_point"] else _Em("outside")] for r in rows])]
+
+
+#: what each section adds after its groups of checks
+EXTRAS = {"chapter3": _identified, "chapter4": _readings, "ride": _ride, "design": _design, "limits": _limits}
+
+
+def headline(summary: dict) -> str:
+    """The report's first line: "N of M thesis values reproduced"."""
+    return f"{summary['reproduced']} of {summary['total']} thesis values reproduced"
+
+
+def _blocks(results: Results, sections: tuple, summary: dict) -> list:
+    """The report as blocks, rendered by :func:`_markdown` and :func:`_html`: ("heading", level, text,
+    anchor), ("headline", text, detail), ("text", text), ("list", items), ("table", header, rows),
+    ("notes", anchor, [(tag, note, rows covered)]), ("figures", names), ("errata", equations)."""
+    counts, seconds = summary["section_counts"], summary["section_seconds"]
+    unexplained = _why(results, list(results.checks)).get("unexplained", 0)
+    blocks = [("heading", 1, "hpmodel reproduction report", "top"),
+              ("headline", headline(summary),
+               "by the published model (the thesis' printed equations), each within its tolerance, under the "
+               "thesis' assumption set; the derived model (from the stated assumptions) beside it, the errata "
+               "saying why the two differ. Values our models cannot give (a run that cannot be integrated, an "
+               f"event never reached): {summary['gaps']}, shown as 'never'. "
+               + (f"{unexplained} misses have no explanation yet; the others are explained" if unexplained else
+                  "Every miss is explained") + " beside its group. report.html and report.md hold the same; every "
+               "value is also in summary.json and the CSVs beside them."),
+              ("table", ["section", "thesis values reproduced", "the misses", "time [s]", "beyond the thesis"],
+               [[_Ref(TITLES[n], n), "{reproduced} of {total}".format(**counts[n]) if counts[n]["total"] else "-",
+                 ", ".join(f"{k} {v}" for k, v in _why(results, results.parts[n]["groups"]).items()),
+                 f"{seconds[n]:.1f}", findings(summary, n)] for n in sections]
+               + [["total", "{} of {}".format(summary["reproduced"], summary["total"]),
+                   ", ".join(f"{k} {v}" for k, v in _why(results, list(results.checks)).items()),
+                   f"{sum(seconds.values()):.1f}", ""]] * (len(sections) > 1))]
+    cited = []
+    for name in sections:
+        part = results.parts[name]
+        blocks.append(("heading", 2, TITLES[name], name))
+        for g in part["groups"]:
+            blocks += _group(g, results.checks[g], results.notes.get(g, []))
+            cited += [eq for n in results.notes.get(g, []) if any(not c.ok and n.covers(c) for c in results.checks[g])
+                      for eq in n.equations]
+        blocks += EXTRAS.get(name, lambda _: [])(results)
+        if part["figures"]:
+            blocks += [("heading", 3, "Figures", f"{name}-figures"), ("text", FIGURE_KEY), ("figures", part["figures"])]
+    if cited:
+        blocks += [("heading", 2, "Errata cited", "errata"),
+                   ("text", "The printed equations the notes above rest on, against the derivation (the data "
+                            "docs/errata.md is generated from; `hpmodel errata --json` gives every entry)."),
+                   ("errata", list(dict.fromkeys(cited)))]
+    return blocks
+
+
+def _errata_entries(equations: list[str]) -> dict[str, list[dict]]:
+    entries = errata.report()["entries"]
+    return {eq: [e for e in entries if e["equation"] == eq] for eq in equations}
+
+
+def _entry_text(e: dict) -> str:
+    """One errata entry in a line: what, verdict, the evidence."""
+    evidence = e["evidence"]
+    parts = [f"{e['lhs']}, {e['configs']}: {e['verdict']}"]
+    if e.get("relative_difference") is not None:
+        parts.append(f"relative difference at the thesis' state {e['relative_difference']:.3g}")
+    dims = evidence["dimensions"]
+    parts.append("dimensions consistent" if dims["consistent"] else f"dimensions: {dims['detail']}")
+    if "power_balance" in evidence:
+        parts.append("power balance holds" if evidence["power_balance"]["holds"] else "power balance fails")
+    parts += [f"transcription fix: {fix}" for fix in e.get("fixes", [])]
+    return "; ".join(parts)
+
+
+def _note_head(tag: str, note: Note, rows: list[Check]) -> str:
+    return f"({tag}) {note.kind.capitalize()}, {len(rows)} {'row' if len(rows) == 1 else 'rows'}: "
+
+
+def _markdown(blocks: list) -> str:
+    """``report.md``: the blocks as Markdown, misses in bold, notes before their tables."""
+    def cell(c) -> str:
+        text = (", ".join(c) if isinstance(c, tuple) else str(c)).replace("|", "/")
+        return f"**{text}**" if isinstance(c, _Em) else text
+
+    lines = []
+    for kind, *rest in blocks:
+        if kind == "heading":
+            level, text, _ = rest
+            lines += ["#" * level + " " + text, ""]
+        elif kind == "headline":
+            lines += [f"**{rest[0]}**, {rest[1]}", ""]
+        elif kind == "text":
+            lines += [rest[0], ""]
+        elif kind == "list":
+            lines += [f"- {item}" for item in rest[0]] + [""]
+        elif kind == "table":
+            header, rows = rest
+            lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+            lines += ["| " + " | ".join(cell(c) for c in row) + " |" for row in rows] + [""]
+        elif kind == "notes":
+            lines += ["Why not reproduced:", ""]
+            lines += [f"- {_note_head(tag, note, rows)}{note.text}"
+                      + (f" Errata: {', '.join('eq ' + eq for eq in note.equations)} (Errata cited, below)."
+                         if note.equations else "") for tag, note, rows in rest[1]] + [""]
+        elif kind == "figures":
+            lines += [f"- {n}.png (data: {n}.csv)" for n in rest[0]] + [""]
+        elif kind == "errata":
+            for eq, entries in _errata_entries(rest[0]).items():
+                lines += [f"### eq {eq}", ""] + [f"- {_entry_text(e)}; printed minus derived: `{e['difference']}`"
+                                                 for e in entries] + [""]
     return "\n".join(lines)
 
 
-def _gaps(checks: dict[str, list[Check]]) -> int:
-    """Values our models could not compute (a run that cannot be integrated): shown empty, counted."""
-    return sum((c.published is None) + (c.derived is None) for group in checks.values() for c in group)
+#: the page's style (no external sheet, no script)
+STYLE = """
+body { font: 15px/1.45 system-ui, sans-serif; margin: 0 auto; max-width: 1400px; padding: 1em 2em; color: #222; }
+h1 { margin: 0.2em 0; font-size: 1.6em; }
+.headline { font-size: 2.4em; font-weight: 700; margin: 0.2em 0 0.1em; }
+.detail { color: #555; max-width: 70em; margin-top: 0; }
+h2 { border-bottom: 2px solid #ccc; margin-top: 2.2em; padding-bottom: 0.2em; }
+h3 { margin: 1.6em 0 0.5em; }
+table { border-collapse: collapse; margin: 0.5em 0 1em; font-size: 0.88em; }
+th, td { border: 1px solid #ddd; padding: 0.2em 0.5em; text-align: left; vertical-align: top; }
+th { background: #f2f2f2; }
+tr.miss td { background: #fdecea; }
+td strong { color: #b3261e; }
+.notes { border-left: 4px solid #b3261e; background: #fff8f6; padding: 0.4em 1em; margin: 0.5em 0; max-width: 70em; }
+.notes p { margin: 0.4em 0; }
+.kind { font-weight: 700; }
+.eqs { color: #555; }
+figure { margin: 1em 0 2em; }
+figure img { max-width: 100%; height: auto; border: 1px solid #eee; }
+figcaption { color: #555; font-size: 0.9em; }
+code { font-size: 0.85em; word-break: break-all; }
+"""
 
+
+def _html(blocks: list, out: Path) -> str:
+    """``report.html``: the blocks as one page, the figures of ``out`` embedded as data URIs."""
+    esc = html.escape
+
+    def cell(c) -> str:
+        if isinstance(c, tuple):          # the "why" column: the notes' tags, each a link
+            return ", ".join(cell(r) for r in c)
+        if isinstance(c, _Em):
+            return f"<strong>{esc(c)}</strong>"
+        if isinstance(c, _Ref):
+            return f'<a href="#{c.anchor}">{esc(c)}</a>'
+        return esc(str(c))
+
+    body = []
+    for kind, *rest in blocks:
+        if kind == "heading":
+            level, text, anchor = rest
+            body.append(f'<h{level} id="{anchor}">{esc(text)}</h{level}>')
+        elif kind == "headline":
+            body += [f'<p class="headline">{esc(rest[0])}</p>', f'<p class="detail">{esc(rest[1])}</p>']
+        elif kind == "text":
+            body.append(f"<p>{esc(rest[0])}</p>")
+        elif kind == "list":
+            body.append("<ul>" + "".join(f"<li>{esc(item)}</li>" for item in rest[0]) + "</ul>")
+        elif kind == "table":
+            header, rows = rest
+            lines = ["<table>", "<tr>" + "".join(f"<th>{esc(h)}</th>" for h in header) + "</tr>"]
+            for row in rows:
+                miss = ' class="miss"' if any(isinstance(c, _Em) for c in row) else ""
+                lines.append(f"<tr{miss}>" + "".join(f"<td>{cell(c)}</td>" for c in row) + "</tr>")
+            body.append("\n".join(lines + ["</table>"]))
+        elif kind == "notes":
+            anchor, covered = rest
+            notes = []
+            for tag, note, rows in covered:
+                eqs = ", ".join(f'<a href="#eq-{eq}">eq {eq}</a>' for eq in note.equations)
+                notes.append(f'<p id="{anchor}-{tag}" title="{esc(NOTE_KINDS[note.kind])}">'
+                             f'<span class="kind">{esc(_note_head(tag, note, rows))}</span>{esc(note.text)}'
+                             + (f' <span class="eqs">Errata: {eqs}.</span>' if eqs else "") + "</p>")
+            body.append('<div class="notes">' + "".join(notes) + "</div>")
+        elif kind == "figures":
+            for name in rest[0]:
+                data = base64.b64encode((out / f"{name}.png").read_bytes()).decode("ascii")
+                body.append(f'<figure><img src="data:image/png;base64,{data}" alt="{esc(name)}">'
+                            f'<figcaption>{esc(name)}.png, data: <a href="{esc(name)}.csv">{esc(name)}.csv</a>'
+                            "</figcaption></figure>")
+        elif kind == "errata":
+            for eq, entries in _errata_entries(rest[0]).items():
+                body.append(f'<h3 id="eq-{eq}">eq {eq}</h3><ul>' + "".join(
+                    f"<li>{esc(_entry_text(e))}; printed minus derived: <code>{esc(e['difference'])}</code></li>"
+                    for e in entries) + "</ul>")
+    return ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+            "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
+            f"<title>hpmodel reproduction report</title><style>{STYLE}</style></head><body>\n"
+            + "\n".join(body) + "\n</body></html>\n")
 
 
 def write(out: Path, results: Results, sections: tuple) -> dict:
-    """Write the CSVs, ``report.md`` and ``summary.json`` of ``results`` below ``out``; return the summary."""
+    """Write the CSVs, ``report.html``, ``report.md`` and ``summary.json`` of ``results`` below ``out``;
+    return the summary."""
     checks, read, comparison, limits = results.checks, results.readings, results.ride, results.limits
     if limits:
         _write_csv(out / "physical_limits.csv", list(limits[0]), [list(r.values()) for r in limits])
@@ -141,15 +416,16 @@ def write(out: Path, results: Results, sections: tuple) -> dict:
     if read:
         rows = [[reading, *c.as_dict().values()] for reading, group in read.items() for c in group]
         _write_csv(out / "chapter_4_readings.csv", ["reading", *Check("", "", 0.0, None, None, 0.0).as_dict()], rows)
-    (out / "report.md").write_text(_report(checks, results.figures, results.identified, limits, read)
-                                   + _ride_text(comparison) + _design_text(results.design))
     summary = {
         "out": str(out),
+        "report": str(out / "report.html"),
         "sections": list(sections),
         "checks": {k: [c.as_dict() for c in v] for k, v in checks.items()},
         "reproduced": sum(c.ok for v in checks.values() for c in v),
         "total": sum(len(v) for v in checks.values()),
         "gaps": _gaps(checks),
+        "section_counts": section_counts(results, sections),
+        "notes": {g: [n.as_dict(checks[g]) for n in notes] for g, notes in results.notes.items()},
         "figures": results.figures,
         "identified": results.identified,
         "physical_limits": limits,
@@ -159,5 +435,13 @@ def write(out: Path, results: Results, sections: tuple) -> dict:
         "design": results.design,
         "section_seconds": results.seconds,
     }
-    (out / "summary.json").write_text(json.dumps(summary, indent=1))
+    blocks = _blocks(results, sections, summary)
+    simulation.atomic_write(out / "report.md", lambda fh: fh.write(_markdown(blocks)))
+    simulation.atomic_write(out / "report.html", lambda fh: fh.write(_html(blocks, out)))
+    simulation.atomic_write(out / "summary.json", lambda fh: fh.write(json.dumps(summary, indent=1)))
     return summary
+
+
+def _gaps(checks: dict[str, list[Check]]) -> int:
+    """Values our models could not compute (a run that cannot be integrated): shown as 'never', counted."""
+    return sum((c.published is None) + (c.derived is None) for group in checks.values() for c in group)

@@ -1,4 +1,5 @@
-"""Section 4.5: Figs 4.10-4.15 and the peak frequencies of Tables 4.1-4.4 (periodic steady states)."""
+"""Section 4.5: Figs 4.10-4.15 and the peak frequencies of Tables 4.1-4.4 (periodic steady states), the
+tables' values drawn on the figures."""
 from __future__ import annotations
 
 import os
@@ -7,7 +8,7 @@ from pathlib import Path
 from hpmodel import chapter4, configs, simulation, thesis, transmissibility as tr, vehicle
 from hpmodel.model import MODELS
 from hpmodel.params import Parameters
-from hpmodel.reproduce.common import THESIS, Check, Results, _figure, processes
+from hpmodel.reproduce.common import THESIS, Check, Note, Results, _figure, processes
 
 
 #: Figs 4.10-4.15: (mode, valves) of each figure
@@ -72,20 +73,50 @@ def transmissibility_checks(out: Path, p: Parameters) -> tuple[list[Check], list
     names = []
     for fig, (mode, valve) in TRANSMISSIBILITY_FIGURES.items():
         chosen = [n for n in (vertical if mode == "vertical" else configs.PRESETS) if (n, "derived", valve, mode) in curves]
-        panels = {f"({letter}) {body} mass": {n: {m: None if curves[(n, m, valve, mode)] is None else
-                                                  [r[body] for r in curves[(n, m, valve, mode)]] for m in MODELS}
-                                              for n in chosen}
-                  for letter, body in (("a", "sprung"), ("b", "unsprung"))}
+        titles = {body: f"({letter}) {body} mass" for letter, body in (("a", "sprung"), ("b", "unsprung"))}
+        panels = {titles[body]: {n: {m: None if curves[(n, m, valve, mode)] is None else
+                                     [r[body] for r in curves[(n, m, valve, mode)]] for m in MODELS}
+                                 for n in chosen} for body in titles}
+        # Tables 4.1-4.4 give the peak frequency alone (on the axis), section 4.5 two peaks with their value
+        thesis_points = {titles[body]: {n: [(f, SECTION_4_5_PEAKS.get((mode, body, n, v)))]
+                                        for (n, v), f in values.items() if v == valve and n in chosen}
+                         for (m, body), values in thesis.SECTION_4_5.items() if m == mode}
         label = "no" if valve == "none" else valve
-        _figure(out, fig, f"Fig {fig[4:].replace('_', '.')}: {mode} transmissibility, {label} valves",
-                "frequency [Hz]", f"{mode} transmissibility [-]", tr.FREQUENCIES, panels, scale=1.0)
+        _figure(out, fig, f"Fig {fig[4:].replace('_', '.')}: {mode} transmissibility, {label} valves (thesis: "
+                f"{', '.join(table[(mode, body)] for body in titles)})", "frequency [Hz]",
+                f"{mode} transmissibility [-]", tr.FREQUENCIES, panels, scale=1.0, thesis=thesis_points)
         names.append(fig)
     return checks, names, curves
 
 
+#: section 4.5's stated peaks (vertical, sprung, no valves) by (mode, body, configuration, valves)
+SECTION_4_5_PEAKS = {("vertical", "sprung", n, "none"): value for n, value in thesis.SECTION_4_5_PEAKS.items()}
+
+
+
+#: the published IC-IIa's curves without valves
+UNSTABLE = Note(
+    "gap", "The published IC-IIa without valves has periodic orbits, but unstable ones (largest Floquet exponent "
+    "positive: its printed strut forces supply power in roll, eqs 2.53, 2.54); the periodic solver refuses them "
+    "and leaves gaps, and where one frequency is left its 'peak' is no resonance.", ("2.53", "2.54"),
+    lambda c: ", IC-IIa, no valves" in c.item)
+#: the unsprung peaks with damping valves
+DAMPED = Note(
+    "open", "Not explained: with the damping valves the thesis' unsprung peaks are not ours, and some of our "
+    "unsprung curves have no peak above 2 Hz, where the tables' unsprung resonance is read ('never'). The valves' "
+    "thresholds beyond the stated transition velocities are themselves unstated.", (),
+    lambda c: "unsprung" in c.item and "damping valves" in c.item)
+#: the rest
+OTHERS = Note(
+    "open", "Not explained: IC-I's vertical sprung peak, UC-RB's roll peak (as section 4.3.1's UC-RB roll "
+    "frequency, higher than the printed 0.68 Hz with Table 3.3's anti-roll bar) and IC-IIa's unsprung peaks "
+    "with the normally-open valves.", (),
+    lambda c: not UNSTABLE.covers(c) and not DAMPED.covers(c))
+
 
 def run(out: Path, p: Parameters, results: Results) -> None:
-    """Section 4.5's values and Figs 4.10-4.15."""
+    """Section 4.5's values and Figs 4.10-4.15, and the notes on the misses."""
     results.checks["Section 4.5 (transmissibility)"], names, curves = transmissibility_checks(out, p)
+    results.notes["Section 4.5 (transmissibility)"] = [UNSTABLE, DAMPED, OTHERS]
     results.figures.extend(names)
     results.curves.update(curves)
