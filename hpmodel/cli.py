@@ -678,15 +678,15 @@ def cmd_reproduce(args) -> object:
     summary = rp.reproduce(out, _parameters(args), args.only, args.full)
     if args.json:
         return summary
-    counts = summary["section_counts"]
+    counts = summary["section_counts"]        # each section's count and time, what those beyond the thesis found
     sections = [{"section": n, "reproduced": "{reproduced} of {total}".format(**counts[n]) if counts[n]["total"]
-                 else "-", "time_s": f"{summary['section_seconds'][n]:.1f}"} for n in summary["sections"]]
-    for row in sections:                  # the findings of the sections beyond the thesis
-        if rp.report.findings(summary, row["section"]):
-            row["beyond the thesis"] = rp.report.findings(summary, row["section"])
+                 else "-", "time_s": f"{summary['section_seconds'][n]:.1f}",
+                 **({"beyond the thesis": found} if (found := rp.report.findings(summary, n)) else {})}
+                for n in summary["sections"]]
     gaps = summary["gaps"]
-    lines = [f"{rp.report.headline(summary)} (published model, each within its tolerance; {gaps} "
-             f"{'gap' if gaps == 1 else 'gaps'}: values our models cannot give)", "", _table(sections), "",
+    lines = [rp.report.headline(summary) + (f" (published model, each within its tolerance; {gaps} "
+                                            f"{'gap' if gaps == 1 else 'gaps'}: values our models cannot give)"
+                                            if summary["total"] else ""), "", _table(sections), "",
              f"report: {summary['report']} (beside it report.md, summary.json, a CSV per table and figure"
              + ("" if args.verbose else "; --verbose prints every value here") + ")"]
     if args.verbose:

@@ -210,7 +210,7 @@ def processes(workers: int) -> ProcessPoolExecutor:
 @contextlib.contextmanager
 def drawing():
     """Draw the figures of :func:`_figure` in one separate process while the block runs (the sections'
-    integrations leave the second core idle; the 29 figures of a reproduction cost about 10 s to draw),
+    integrations leave the second core idle; the 31 figures of a reproduction cost about 10 s to draw),
     every figure written when the block ends; a figure that could not be drawn raises there."""
     with processes(1) as pool:
         _DRAWING.append((pool, []))

@@ -60,7 +60,7 @@ def _counts(group: list[Check]) -> tuple[int, int]:
     return sum(c.ok for c in group), len(group)
 
 
-def section_counts(results: Results, sections: tuple) -> dict:
+def _section_counts(results: Results, sections: tuple) -> dict:
     """Thesis values reproduced per section: {section: {"reproduced", "total"}} (zero for the sections beyond
     the thesis)."""
     out = {}
@@ -99,11 +99,10 @@ def _group(name: str, group: list[Check], notes: list[Note]) -> list:
     """One group of checks: a heading with its count, the notes on its misses (tagged a, b, ...), the table
     whose misses name their notes."""
     anchor = _anchor(name)
-    tags = {id(note): chr(ord("a") + i) for i, note in enumerate(notes)}
     ok, total = _counts(group)
     blocks = [("heading", 3, f"{name}: {ok} of {total} reproduced", anchor)]
-    covered = [(tags[id(n)], n, [c for c in group if not c.ok and n.covers(c)]) for n in notes]
-    covered = [(tag, n, rows) for tag, n, rows in covered if rows]
+    covered = [(n, rows) for n in notes if (rows := [c for c in group if not c.ok and n.covers(c)])]
+    covered = [(chr(ord("a") + i), n, rows) for i, (n, rows) in enumerate(covered)]
     if covered:
         blocks.append(("notes", anchor, covered))
     rows = [[c.item, c.source, f"{c.thesis:.6g} {c.unit}".strip(), _text(c.published), _text(c.derived),
@@ -213,7 +212,9 @@ EXTRAS = {"chapter3": _identified, "chapter4": _readings, "ride": _ride, "design
 
 
 def headline(summary: dict) -> str:
-    """The report's first line: "N of M thesis values reproduced"."""
+    """The report's first line: "N of M thesis values reproduced" (or that the sections run hold none)."""
+    if not summary["total"]:
+        return "No thesis values in the sections run (beyond the thesis)"
     return f"{summary['reproduced']} of {summary['total']} thesis values reproduced"
 
 
@@ -222,34 +223,34 @@ def _blocks(results: Results, sections: tuple, summary: dict) -> list:
     anchor), ("headline", text, detail), ("text", text), ("list", items), ("table", header, rows),
     ("notes", anchor, [(tag, note, rows covered)]), ("figures", names), ("errata", equations)."""
     counts, seconds = summary["section_counts"], summary["section_seconds"]
-    unexplained = _why(results, list(results.checks)).get("unexplained", 0)
+    why = {n: _why(results, results.parts[n]["groups"]) for n in sections}
+    unexplained = sum(w.get("unexplained", 0) for w in why.values())
+    reasons = lambda w: ", ".join(f"{k} {v}" for k, v in w.items())          # noqa: E731
+    explained = (f"{unexplained} misses have no explanation yet; the others are explained" if unexplained else
+                 "Every miss is explained")
+    detail = ("by the published model (the thesis' printed equations), each within its tolerance, under the "
+              "thesis' assumption set; the derived model (from the stated assumptions) beside it, the errata "
+              "saying why the two differ. Values our models cannot give (a run that cannot be integrated, an "
+              f"event never reached): {summary['gaps']}, shown as 'never'. {explained} beside its group. "
+              "report.html and report.md hold the same; every value is also in summary.json and the CSVs "
+              "beside them.") if summary["total"] else ""
     blocks = [("heading", 1, "hpmodel reproduction report", "top"),
-              ("headline", headline(summary),
-               "by the published model (the thesis' printed equations), each within its tolerance, under the "
-               "thesis' assumption set; the derived model (from the stated assumptions) beside it, the errata "
-               "saying why the two differ. Values our models cannot give (a run that cannot be integrated, an "
-               f"event never reached): {summary['gaps']}, shown as 'never'. "
-               + (f"{unexplained} misses have no explanation yet; the others are explained" if unexplained else
-                  "Every miss is explained") + " beside its group. report.html and report.md hold the same; every "
-               "value is also in summary.json and the CSVs beside them."),
-              ("table", ["section", "thesis values reproduced", "the misses", "time [s]", "beyond the thesis"],
+              ("headline", headline(summary), detail),
+              ("table", ["section", "thesis values reproduced", "misses by reason", "time [s]", "beyond the thesis"],
                [[_Ref(TITLES[n], n), "{reproduced} of {total}".format(**counts[n]) if counts[n]["total"] else "-",
-                 ", ".join(f"{k} {v}" for k, v in _why(results, results.parts[n]["groups"]).items()),
-                 f"{seconds[n]:.1f}", findings(summary, n)] for n in sections]
+                 reasons(why[n]), f"{seconds[n]:.1f}", findings(summary, n)] for n in sections]
                + [["total", "{} of {}".format(summary["reproduced"], summary["total"]),
-                   ", ".join(f"{k} {v}" for k, v in _why(results, list(results.checks)).items()),
-                   f"{sum(seconds.values()):.1f}", ""]] * (len(sections) > 1))]
-    cited = []
+                   reasons(_why(results, list(results.checks))), f"{sum(seconds.values()):.1f}", ""]]
+               * (len(sections) > 1))]
     for name in sections:
         part = results.parts[name]
         blocks.append(("heading", 2, TITLES[name], name))
         for g in part["groups"]:
             blocks += _group(g, results.checks[g], results.notes.get(g, []))
-            cited += [eq for n in results.notes.get(g, []) if any(not c.ok and n.covers(c) for c in results.checks[g])
-                      for eq in n.equations]
         blocks += EXTRAS.get(name, lambda _: [])(results)
         if part["figures"]:
             blocks += [("heading", 3, "Figures", f"{name}-figures"), ("text", FIGURE_KEY), ("figures", part["figures"])]
+    cited = [eq for kind, *rest in blocks if kind == "notes" for _, note, _ in rest[1] for eq in note.equations]
     if cited:
         blocks += [("heading", 2, "Errata cited", "errata"),
                    ("text", "The printed equations the notes above rest on, against the derivation (the data "
@@ -293,7 +294,7 @@ def _markdown(blocks: list) -> str:
             level, text, _ = rest
             lines += ["#" * level + " " + text, ""]
         elif kind == "headline":
-            lines += [f"**{rest[0]}**, {rest[1]}", ""]
+            lines += [f"**{rest[0]}**" + (f", {rest[1]}" if rest[1] else ""), ""]
         elif kind == "text":
             lines += [rest[0], ""]
         elif kind == "list":
@@ -424,7 +425,7 @@ def write(out: Path, results: Results, sections: tuple) -> dict:
         "reproduced": sum(c.ok for v in checks.values() for c in v),
         "total": sum(len(v) for v in checks.values()),
         "gaps": _gaps(checks),
-        "section_counts": section_counts(results, sections),
+        "section_counts": _section_counts(results, sections),
         "notes": {g: [n.as_dict(checks[g]) for n in notes] for g, notes in results.notes.items()},
         "figures": results.figures,
         "identified": results.identified,
