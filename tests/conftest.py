@@ -50,11 +50,13 @@ def open_report():
         with sync_playwright() as pw:
             browser = pw.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_FLAGS)
             try:
-                page = browser.new_context(java_script_enabled=False, viewport={"width": 1280, "height": 900}).new_page()
+                context = browser.new_context(java_script_enabled=False, viewport={"width": 1280, "height": 900})
+                page = context.new_page()
                 page.on("pageerror", lambda e: seen["errors"].append(f"page error: {e}"))
                 page.on("console", lambda m: m.type == "error" and seen["errors"].append(f"console: {m.text}"))
                 page.on("requestfailed", lambda r: seen["errors"].append(f"failed: {r.url[:80]}"))
-                page.on("request", lambda r: r.url.startswith(("data:", path.as_uri())) or seen["requests"].append(r.url))
+                page.on("request", lambda r: r.url.startswith(("data:", path.as_uri()))
+                        or seen["requests"].append(r.url))
                 page.goto(path.as_uri(), wait_until="load")
                 seen["images"] = page.evaluate("[...document.images].map(i => [i.complete && i.naturalWidth, i.alt])")
                 headline = page.locator(".headline")

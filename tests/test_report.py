@@ -71,3 +71,27 @@ def test_tables_3_5_and_3_6_are_the_points_of_their_ratio_figures():
     # Table 3.6: IC-I at 0.3 m/s, FDL/FDT = -0.89; IC-IIa at 0.6 m/s, FDS/FDT = 3.57 (thesis, Table 3.6)
     assert (0.3, -0.89) in points["IC-I, IC-II"]["FDL/FDT"] and (0.6, 3.57) in points["IC-IIa"]["FDS/FDT"]
     assert all(len(p) == 6 for panel in points.values() for p in panel.values())
+
+
+class _Run:
+    """A stand-in for a chapter-4 run: theta_s a half sine of peak -``peak`` rad at 1 s (negative: the
+    point takes the run's sign)."""
+
+    def __init__(self, peak):
+        self.time = self.dense_time = np.linspace(0.0, 2.0, 401)
+        self.dense_series = {"theta_s": -peak * np.sin(np.pi * self.time / 2.0)}
+
+    def __getitem__(self, key):
+        return self.dense_series[key]
+
+
+def test_section_4_3_peaks_are_drawn_where_our_runs_reach_theirs():
+    from hpmodel.reproduce import chapter4
+    runs = {(n, m, "none", "lateral"): _Run(0.05) for n in ("UC", "UC-RB", "IC-I", "IC-II", "IC-IIa")
+            for m in ("published", "derived")}
+    runs[("IC-IIa", "published", "none", "lateral")] = None          # a failed run: the derived one's time
+    points = chapter4._thesis_points("fig_4_3", runs, {"none": "(a) no valves"})
+    # section 4.3.1's peak roll (thesis): UC 0.06, UC-RB 0.05, IC-I 0.027, IC-II 0.031, IC-IIa 0.035 rad,
+    # at the stand-in's peak, 1 s, with its sign
+    assert points == {"(a) no valves": {"UC": [(1.0, -0.06)], "UC-RB": [(1.0, -0.05)], "IC-I": [(1.0, -0.027)],
+                                        "IC-II": [(1.0, -0.031)], "IC-IIa": [(1.0, -0.035)]}}

@@ -15,7 +15,8 @@ One module per chapter or study (:mod:`~hpmodel.reproduce.chapter3`, :mod:`~hpmo
 :mod:`~hpmodel.reproduce.transmissibility`, :mod:`~hpmodel.reproduce.limits`, the ride comparison of
 :mod:`hpmodel.ride` and the ride-roll design of :mod:`~hpmodel.reproduce.design`), each adding its
 checks, the notes that explain their misses and its figures to one
-:class:`~hpmodel.reproduce.common.Results`; :mod:`~hpmodel.reproduce.report` writes the report. Sections run alone (``hpmodel reproduce --only``).
+:class:`~hpmodel.reproduce.common.Results`; :mod:`~hpmodel.reproduce.report` writes the report.
+Sections run alone (``hpmodel reproduce --only``).
 """
 from __future__ import annotations
 

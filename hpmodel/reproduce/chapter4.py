@@ -48,7 +48,8 @@ def _thesis_points(fig: str, runs: dict, panels: dict[str, str]) -> dict:
     for quantity, values in THESIS_VALUES.get(fig, []):
         for (n, valve), value in values.items():
             v = "damping" if valve else "none"
-            r = runs[(n, "published", v, kind)] or runs[(n, "derived", v, kind)]
+            r = runs[(n, "published", v, kind)]
+            r = runs[(n, "derived", v, kind)] if r is None else r
             if r is not None:
                 t, sign = _reached(r, key, chapter4.measure(r, quantity))
                 points.setdefault(panels[v], {}).setdefault(n, []).append((t, sign * value))

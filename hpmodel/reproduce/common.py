@@ -149,8 +149,9 @@ def _draw(path: Path, title: str, xlabel: str, ylabel: str, x: np.ndarray, panel
     """One figure of :func:`_figure`: a panel per entry of ``panels`` (its curves as (label, model, y)), each
     label in one colour, published solid and derived dashed, curves that look like one drawn once
     (:func:`_coinciding`), a value without a neighbour as a dot; the thesis' points in their label's colour
-    (diamonds, or triangles on the axis for an abscissa alone). The legend lists what is drawn; a curve without a value whose model the figure
-    draws for another label is named in the panel's title ("no result")."""
+    (diamonds, or triangles on the axis for an abscissa alone). The legend lists what is drawn; a curve
+    without a value whose model the figure draws for another label is named in the panel's title ("no
+    result")."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -158,8 +159,7 @@ def _draw(path: Path, title: str, xlabel: str, ylabel: str, x: np.ndarray, panel
 
     groups = {panel: _coinciding(curves) for panel, curves in panels.items()}
     drawn_models = {model for g in groups.values() for members, _ in g for _, model in members}
-    marks = {panel: {m for points in thesis.get(panel, {}).values() for m in ("D" if y is not None else "^"
-                                                                             for _, y in points)}
+    marks = {panel: {"^" if y is None else "D" for points in thesis.get(panel, {}).values() for _, y in points}
              for panel in panels}
     entries = max(len(groups[p]) + len(marks[p]) for p in panels)
     fig, axes = plt.subplots(1, len(panels), figsize=(max(7.5, 5.5 * len(panels)), 4 + 0.16 * entries), squeeze=False)
@@ -190,7 +190,8 @@ def _draw(path: Path, title: str, xlabel: str, ylabel: str, x: np.ndarray, panel
         handles = ax.get_legend_handles_labels()[0] + [
             Line2D([], [], ls="none", marker=m, ms=7 if m == "D" else 8, mfc="0.75", mec="black",
                    label="thesis" if m == "D" else "thesis: peak frequency") for m in sorted(marks[panel])]
-        ax.legend(handles=handles, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)   # below: never on the data
+        ax.legend(handles=handles, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14),
+                  ncol=2)                 # below: never on the data
     fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
