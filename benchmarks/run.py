@@ -21,7 +21,10 @@ Cases (IC-I, derived model, out-of-phase bump of eq 4.3, 10 s):
   and two fronts in-process against a two-process ``LocalCluster``;
 * ``python -m derive`` with the committed store of displayed differences and without (``--no-cache``);
 * the compressible run's bare integrator: CVODES (steps), CVODES with a compiled right-hand side, and
-  CasADi's L-stable collocation (Radau IIA), each against a tight reference.
+  CasADi's L-stable collocation (Radau IIA), each against a tight reference;
+* budgets (issue 20): the road that rolls the bus over (class H at 40 m/s, 10 s: where and when it ends),
+  the cost of integrating in calls of ``simulation.CALL_SPAN`` against one call, and the peak memory a
+  road run grows by per simulated second (a fresh process each) against ``simulation.check_size``'s count.
 
 Both sides use the same tolerances (rtol 1e-7, atol 1e-8 on the scaled states) and the same
 maximum step, and the same equations: the thesis' assumption set (no end stops, linear tyres; the
@@ -333,6 +336,50 @@ def cluster_costs(p: Parameters, designs: int) -> dict:
     return out
 
 
+def budget_costs(p: Parameters, repeat: int) -> dict:
+    """Issue 20: the road that rolls the bus over, the calls of ``CALL_SPAN`` against one call (the bump,
+    10 s: time and largest difference of the roll), and a class-C road's peak memory per simulated second
+    (20 and 40 s at 25 m/s, a fresh process each: the difference over the 20 s between them) against the
+    count of ``simulation.check_size``."""
+    import subprocess
+    import sys
+
+    out = {}
+    system = vehicle.VehicleSystem(configs.get(CONFIG), p, "derived", ride_filters=True)
+    road = excitation.get("iso8608:H", speed=40.0, duration=10.0, track=2 * p.vehicle.tyre_half_track)
+    start = time.perf_counter()
+    run = simulation.simulate(system, road, 10.0)
+    out["rolled_over_road"] = {"wall_s": time.perf_counter() - start, "ended_at_s": run.info["duration_s"],
+                               "message": run.message}
+    bump = vehicle.VehicleSystem(configs.get(CONFIG), p, "derived", assumptions=THESIS)
+    source = excitation.RoadPulse("out")
+    simulation.simulate(bump, source, DURATION, OUTPUT_STEP)                               # build
+    out["calls_s"], calls = median_time(lambda: simulation.simulate(bump, source, DURATION, OUTPUT_STEP), repeat)
+    span, simulation.CALL_SPAN = simulation.CALL_SPAN, 1e9
+    try:
+        simulation.simulate(bump, source, DURATION, OUTPUT_STEP)
+        out["one_call_s"], one = median_time(lambda: simulation.simulate(bump, source, DURATION, OUTPUT_STEP), repeat)
+    finally:
+        simulation.CALL_SPAN = span
+    out["calls_max_roll_difference_rad"] = float(np.max(np.abs(calls["theta_s"] - one["theta_s"])))
+    script = ("import resource, sys; from hpmodel import configs, excitation, simulation, vehicle; "
+              "from hpmodel.params import Parameters; p = Parameters(); d = float(sys.argv[1]); "
+              "s = vehicle.VehicleSystem(configs.get('IC-I'), p, ride_filters=True); "
+              "r = excitation.get('iso8608:C', speed=25.0, duration=d, track=2 * p.vehicle.tyre_half_track); "
+              "x = simulation.simulate(s, r, d, 0.01); x.summary(); "
+              "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)")
+    peak = {d: float(subprocess.run([sys.executable, "-c", script, str(d)], capture_output=True, text=True,
+                                    check=True).stdout) for d in (20.0, 40.0)}
+    counted = {}
+    for d in peak:
+        r = excitation.get("iso8608:C", speed=25.0, duration=d, track=2 * p.vehicle.tyre_half_track)
+        key = (d, 0.01, simulation.dense_spacing(simulation._default_max_step(r, d, 0.01)))
+        counted[d] = 8.0 * simulation._samples(*key) * simulation.run_columns(system) + r.nbytes
+    out["road_memory_per_simulated_s_mb"] = {"measured": (peak[40.0] - peak[20.0]) / 20 / 1e6,
+                                             "counted": (counted[40.0] - counted[20.0]) / 20 / 1e6}
+    return out
+
+
 def reproduce_costs(p: Parameters) -> dict:
     """Issue 13: ``hpmodel reproduce`` into a temporary folder, with the time of each section."""
     import tempfile
@@ -347,7 +394,7 @@ def reproduce_costs(p: Parameters) -> dict:
 
 
 #: the groups of cases ``--only`` can choose
-GROUPS = ("simulation", "transmissibility", "design", "cluster", "reproduce", "derive", "integrators")
+GROUPS = ("simulation", "transmissibility", "design", "cluster", "reproduce", "derive", "integrators", "budget")
 
 
 def main(argv=None) -> int:
@@ -377,6 +424,8 @@ def main(argv=None) -> int:
         report["derive"] = derive_costs()
     if args.only in (None, "integrators"):
         report["integrators"] = integrator_costs(p, args.repeat)
+    if args.only in (None, "budget"):
+        report["budget"] = budget_costs(p, args.repeat)
     path.write_text(json.dumps(report, indent=1) + "\n")
     print(json.dumps(report, indent=1))
     return 0

@@ -14,15 +14,18 @@
 Every command takes ``--json``; parameters come from ``--params FILE.toml`` and
 ``--set group.field=value``; ``--verbose`` shows the solvers' own text, ``--quiet`` hides progress.
 
-Exit codes: 0 success; 1 a computation that failed (a fit Ipopt did not solve, a run that stopped,
-a sweep or curve with failed designs), after printing the result that says why; 2 bad input (an
-unknown name, a value out of range, a missing or unwritable file, an option the command does not
-take), with a one-line message.
+Exit codes: 0 success; 1 a computation that failed (a fit Ipopt did not solve, a run that stopped or
+spent its budget, a sweep or curve with failed designs), after printing the result that says why; 2
+bad input (an unknown name, a value out of range, a missing, unwritable or malformed file, an option
+the command or its mode does not use, or one that contradicts another (the table :data:`USES`), an
+output whose extension names no format or whose path another file of the command has), with a
+one-line message, before any work.
 """
 from __future__ import annotations
 
 import argparse
 import dataclasses
+import importlib.util
 import json
 import os
 import subprocess
@@ -31,9 +34,9 @@ from pathlib import Path
 
 import numpy as np
 
-from hpmodel import (configs, console, damping, design, errata, excitation, fitting, identification, metrics,
-                     params as hp, reproduce as rp, ride, simulation, statics, thesis, transmissibility, validity,
-                     valves, vehicle)
+from hpmodel import (configs, console, damping, design, errata, excitation, fitting, identification, inputs,
+                     metrics, params as hp, reproduce as rp, ride, simulation, statics, thesis, transmissibility,
+                     validity, valves, vehicle)
 from hpmodel.model import MODELS
 
 
@@ -52,24 +55,70 @@ class Failed(Exception):
         self.result = result
 
 
-class _Once(argparse.Action):
-    """Store a value, refusing an option given twice (a second value would silently win)."""
+class _Given:
+    """Records each option given on the command line (``namespace._given``, by destination), so that the
+    table of :data:`USES` is checked against what the user gave, not against argparse's defaults."""
 
-    def __call__(self, parser, namespace, values, option_string=None):
+    def _record(self, parser, namespace, option_string) -> None:
         if getattr(namespace, "_given", None) is None:
             namespace._given = set()
-        if self.dest in namespace._given:
+        if self.dest in namespace._given and self.once:
             parser.error(f"{option_string} given twice; give it once")
         namespace._given.add(self.dest)
+
+
+class _Once(_Given, argparse.Action):
+    """Store a value, refusing an option given twice (a second value would silently win)."""
+
+    once = True
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        self._record(parser, namespace, option_string)
         setattr(namespace, self.dest, values)
 
 
+class _Flag(_Given, argparse._StoreTrueAction):
+    """A flag (``store_true``), recorded as given."""
+
+    once = False
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        self._record(parser, namespace, option_string)
+        super().__call__(parser, namespace, values, option_string)
+
+
+class _Append(_Given, argparse._AppendAction):
+    """A repeatable option (``append``), recorded as given."""
+
+    once = False
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        self._record(parser, namespace, option_string)
+        super().__call__(parser, namespace, values, option_string)
+
+
+def _strict(parse):
+    """The argparse type of an option read by ``parse`` (:func:`hpmodel.inputs.parse_number` or
+    :func:`~hpmodel.inputs.parse_integer`: ``1_5`` is not 15), its refusal argparse's own."""
+    def read(text: str):
+        try:
+            return parse(text, "value")
+        except inputs.InputError as err:
+            raise argparse.ArgumentTypeError(str(err).removeprefix("value: ")) from None
+    return read
+
+
 class _Parser(argparse.ArgumentParser):
-    """An argument parser whose single-valued options refuse to be given twice."""
+    """An argument parser whose options record that they were given (single-valued ones refuse to be
+    given twice) and whose numbers are read strictly."""
+
+    ACTIONS = {None: _Once, "store_true": _Flag, "append": _Append}
+    TYPES = {float: _strict(inputs.parse_number), int: _strict(inputs.parse_integer)}
 
     def add_argument(self, *args, **kwargs):
-        if "action" not in kwargs:
-            kwargs["action"] = _Once
+        kwargs["action"] = self.ACTIONS.get(kwargs.get("action"), kwargs.get("action"))
+        if "type" in kwargs:
+            kwargs["type"] = self.TYPES.get(kwargs["type"], kwargs["type"])
         return super().add_argument(*args, **kwargs)
 
 
@@ -106,19 +155,19 @@ def _loads(text: str, nominal: float) -> list[float]:
     """Loads [N] from ``"table"`` (Table 3.4), ``"a,b,c"`` or ``"start:stop:n"`` in kN."""
     if text == "table":
         return [f * nominal for f in thesis.LOAD_FACTORS]
-    try:
-        if ":" in text:
-            start, stop, count = text.split(":")
-            if int(count) < 1:
-                raise UsageError(f"--load-range {text!r}: N must be at least 1")
-            values = np.linspace(float(start), float(stop), int(count))
-        else:
-            values = [float(v) for v in text.split(",")]
-    except ValueError:
-        raise UsageError(f"--load-range {text!r}: use kN values a,b,c or START:STOP:N") from None
-    if any(v <= 0 for v in values):
-        raise UsageError(f"--load-range {text!r}: loads must be positive (kN)")
-    return [1e3 * v for v in values]
+    what = f"--load-range {text!r}"
+    parts = text.split(":")
+    if len(parts) == 3:
+        count = inputs.parse_integer(parts[2].strip(), f"{what}: N", UsageError)
+        if not 1 <= count <= damping.MAX_POINTS:
+            raise UsageError(f"{what}: N = {count} is out of range: valid range is [1, {damping.MAX_POINTS}]")
+        values = np.linspace(*(inputs.parse_number(v.strip(), what, UsageError) for v in parts[:2]), count)
+    elif len(parts) == 1:
+        values = [inputs.parse_number(v.strip(), what, UsageError) for v in text.split(",")]
+    else:
+        raise UsageError(f"{what}: use kN values a,b,c or START:STOP:N")
+    return [1e3 * inputs.number(float(v), f"{what}: load", UsageError, low=0.0, low_open=True, unit="kN")
+            for v in values]
 
 
 def _table(rows: list[dict]) -> str:
@@ -140,8 +189,6 @@ def cmd_static(args) -> object:
     names = args.config or list(configs.PRESETS)
     chosen = [configs.get(n) for n in names]
     if args.load_range is None:
-        if args.ride_height_valve:
-            raise UsageError("--ride-height-valve goes with --load-range")
         rows = [statics.static_properties(c, p, m) for m in _models(args.model) for c in chosen]
         _static_warnings(rows)
         return rows
@@ -160,9 +207,19 @@ def _static_warnings(rows: list[dict]) -> None:
             print(f"hpmodel static: warning: {r['config']} ({r['model']}{load}): {line}", file=sys.stderr)
 
 
+#: the formats of plots (``--plot``), by the extension that names them (matplotlib's names, without the dot)
+PLOT_FORMATS = (".png", ".svg", ".pdf")
+
+
+def _figure(args, fig) -> None:
+    """Write ``fig`` to ``args.plot`` in the format its extension names (:data:`PLOT_FORMATS`), atomically."""
+    _save(args, args.plot, lambda fh: fig.savefig(fh, format=Path(args.plot).suffix[1:].lower(), dpi=110),
+          binary=True)
+
+
 def _plot(args, title: str, x, panels: dict[str, dict], xlabel: str, points=None) -> None:
-    """A PNG at ``args.plot``: one panel per y axis label (one unit each), ``title`` naming what is
-    shown, legends beside the axes (never over the data)."""
+    """A plot at ``args.plot`` (:func:`_figure`): one panel per y axis label (one unit each), ``title``
+    naming what is shown, legends beside the axes (never over the data)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -179,7 +236,7 @@ def _plot(args, title: str, x, panels: dict[str, dict], xlabel: str, points=None
     axes[-1, 0].set(xlabel=xlabel)
     fig.suptitle(title)
     fig.tight_layout()
-    _save(args, args.plot, lambda fh: fig.savefig(fh, format="png", dpi=110), binary=True)
+    _figure(args, fig)
     plt.close(fig)
 
 
@@ -263,10 +320,9 @@ def _bounds(option: str, texts) -> dict[str, tuple[float, float]]:
     bounds = {}
     for text in texts or []:
         key, _, rng = text.partition("=")
-        try:
-            lo, hi = (float(b) for b in rng.split(":"))
-        except ValueError:
-            raise UsageError(f"{option} {text!r}: use NAME=LOWER:UPPER") from None
+        if rng.count(":") != 1:
+            raise UsageError(f"{option} {text!r}: use NAME=LOWER:UPPER")
+        lo, hi = (inputs.parse_number(v.strip(), f"{option} {text!r}", UsageError) for v in rng.split(":"))
         if key in bounds:
             raise UsageError(f"{option}: {key!r} given twice")
         bounds[key] = (lo, hi)
@@ -308,13 +364,8 @@ def cmd_fit(args) -> object:
 
 
 def cmd_identify(args) -> object:
-    if args.scheduler and args.table != "3.6":
-        raise UsageError("--scheduler goes with --table 3.6 (its two fits, one task each); tables 3.5 and 4 are "
-                         "one optimisation each")
     if args.table == "4":
         return _identify_chapter4(args)
-    if args.estimate or args.roll_axis != "cg" or args.time_domain:
-        raise UsageError("--estimate, --roll-axis and --time-domain go with --table 4")
     if args.table == "3.6":
         results = identification.identify_interconnection_valves(_parameters(args), scheduler=args.scheduler)
         failed = [f"{c}: {r.message}" for c, r in results.items() if not r.success]
@@ -371,19 +422,17 @@ def _identify_chapter4(args) -> object:
 
 def cmd_road(args) -> object:
     """``hpmodel road``: two ISO 8608 tracks at a speed, as the CSV ``--excitation csv:FILE`` reads, and
-    the realised PSD and coherence against the class."""
+    the realised PSD and coherence of the same road against the class (flagged where it is too short)."""
     track = 2 * _parameters(args).vehicle.tyre_half_track
     road = excitation.random_road(args.road_class, args.speed, args.duration, args.seed, track)
-    length = args.speed * args.duration
-    x, left, right = excitation.road_profile(args.road_class, max(length, excitation.CHECK_SEGMENT), args.seed, track)
+    x, left, right = excitation.road_profile(args.road_class, excitation.road_length(args.speed, args.duration),
+                                             args.seed, track)
     check = {"speed_m_per_s": args.speed, "duration_s": args.duration, "seed": args.seed, "track_m": track,
              "samples": len(road.time), **excitation.road_check(args.road_class, x, left, right, track)}
+    _warn("road", check)
     if args.out:
-        def write(fh):
-            fh.write("t,x_ol,x_or\n")
-            for row in zip(road.time, road.x_ol, road.x_or):
-                fh.write(",".join(f"{v:.9g}" for v in row) + "\n")
-        _save(args, args.out, write)
+        _tabled(args, args.out, lambda: simulation.write_table(args.out, {"t": road.time, "x_ol": road.x_ol,
+                                                                           "x_or": road.x_or}))
         check["out"] = args.out
     if args.plot:
         _plot(args, road.label, road.time, {"road profile [m]": {"left track": road.x_ol, "right track": road.x_or}},
@@ -409,16 +458,13 @@ def cmd_optimise(args) -> object:
         return _fronts(args)
     if not args.config or not args.vary:
         raise UsageError("optimise needs --config and --vary (or --fronts for every configuration's front)")
-    if args.scheduler or args.configs:
-        raise UsageError("--scheduler and --configs go with --fronts")
     bounds = _bounds("--vary", args.vary)
     road = (args.road_class, args.speed, args.duration, args.seed)
     limits = {k: v for k, v in (("working_space", args.max_working_space), ("tyre_load", args.max_tyre_load),
                                 ("min_pressure", args.min_pressure)) if v is not None}
     if args.pareto:
-        if args.roll_limit is not None:
-            raise UsageError("--pareto sweeps the roll limit: leave out --roll-limit")
         return _pareto(args, bounds, road, limits)
+    _work(args, road, len(bounds), 1)
     result = _designed(args, lambda: design.optimise(args.config, bounds, _parameters(args), args.roll_limit, road,
                                                      valve=args.valves, limits=limits, objective=args.objective))
     out = result.as_dict()
@@ -443,6 +489,17 @@ def cmd_optimise(args) -> object:
     return out
 
 
+def _work(args, road: tuple, variables: int, solves: int) -> None:
+    """Warn before a design starts whose work (:func:`hpmodel.design.work`, 50 Ipopt iterations at most)
+    may exceed :data:`hpmodel.design.WORK_WARNING` (one above :data:`hpmodel.design.WORK_LIMIT` is refused
+    by the design itself)."""
+    w = _designed(args, lambda: design.work(road, variables, 50, solves))
+    if design.WORK_WARNING < w["seconds"] <= design.WORK_LIMIT:
+        print(f"hpmodel optimise: warning: this design may take up to {w['seconds'] / 60:.3g} min ({solves} solve(s) "
+              f"x 50 Ipopt iterations x {2 + variables} road runs of {w['samples']:,} road samples, about "
+              f"{w['seconds_per_run']:.2g} s each)", file=sys.stderr)
+
+
 def _designed(args, run):
     """``run()`` of :mod:`hpmodel.design`: a request it cannot pose is bad input (exit 2), a run it could not
     integrate a failed computation (exit 1)."""
@@ -465,7 +522,7 @@ def _fronts(args) -> object:
     if args.plot:
         fig = design.front_figure(rows, "Ride-roll fronts and thesis designs, derived model, class {} at {:g} m/s, "
                                         "{:g} s".format(*design.FRONT_ROAD[:3]))
-        _save(args, args.plot, lambda fh: fig.savefig(fh, format="png", dpi=110), binary=True)
+        _figure(args, fig)
     failed = [f"{r['config']} ({r['valve']}): {r['status']}" for r in rows if not r["success"]]
     out = {"road": list(design.FRONT_ROAD), "factors": list(design.FRONT_FACTORS), "rows": rows} if args.json else rows
     if failed:
@@ -477,6 +534,7 @@ def _fronts(args) -> object:
 def _pareto(args, bounds: dict, road: tuple, road_limits: dict) -> object:
     """``optimise --pareto L1,L2,...``: the ride-roll front (epsilon constraint over the roll limit)."""
     limits = damping.parse_velocities(args.pareto, "roll limits")
+    _work(args, road, len(bounds), len(limits))
     point, results = _designed(args, lambda: design.pareto(args.config, bounds, limits, _parameters(args), road,
                                                            valve=args.valves, road_limits=road_limits))
     rows = [{"roll_limit_rad": r.roll_limit_rad, "weighted_rms_vertical_m_per_s2": r.objective_after,
@@ -570,12 +628,9 @@ def cmd_simulate(args) -> object:
     system = vehicle.VehicleSystem(config, p, args.model, _valve(args), _assumptions(args),
                                    compressible=args.compressible, ride_filters=ride and not args.sweep)
     if args.sweep:
-        if args.out or args.plot:
-            raise UsageError("--out and --plot go with a single run, not with --sweep")
         return _sweep(args, system, source)
-    if args.scheduler or args.chunk or args.summaries or args.series:
-        raise UsageError("--scheduler, --chunk, --summaries and --series go with --sweep")
-    result = simulation.simulate(system, source, args.duration, args.output_step, jit=args.jit)
+    result = simulation.simulate(system, source, args.duration, args.output_step, jit=args.jit,
+                                 time_limit=args.time_limit)
     _compiled(args, result.info["jit"])
     summary = result.summary()
     if result.success:
@@ -583,13 +638,12 @@ def cmd_simulate(args) -> object:
         if isinstance(source, excitation.LateralStep) and not system.compressible:
             summary["metrics"]["roll_gradient_rad_per_m_per_s2"] = system.roll_gradient()
     _warn("simulate", summary.get("validity", {}))       # also what a failed run reached before it stopped
+    _warn("simulate", {"warnings": result.info["shortfalls"]})
     if args.out and len(result.time):
         out = args.out if result.success else _partial(args.out)
-        try:
-            (result.to_parquet if args.out.endswith(".parquet") else result.to_csv)(out)
+        _tabled(args, out, lambda: simulation.write_table(out, {"t": result.time, **result.series}))
+        if not args.file_errors:
             summary["out"] = out
-        except OSError as err:
-            args.file_errors.append(f"cannot write {out}: {err.strerror or err}")
     if args.plot and len(result.time):
         _plot(args, f"{source.label}: {_what(config, args.model, system.valve)}", result.time,
               {label: {k: result[k] for k in names} for label, names in PLOT_RESPONSES.items()}, "time [s]")
@@ -600,6 +654,10 @@ def cmd_simulate(args) -> object:
     return rows
 
 
+#: the finest output step [s] of a sweep from the command line
+SWEEP_STEP = 1e-3
+
+
 def _sweep(args, system, source) -> object:
     """``--sweep NAME=START:STOP:N`` (or ``NAME=V1,V2,...``): peaks of the states for each design
     (casadi map, threads), with each design's success, message and physical limits."""
@@ -607,16 +665,17 @@ def _sweep(args, system, source) -> object:
     if not sep:
         raise UsageError(f"--sweep {args.sweep!r}: use NAME=START:STOP:N")
     values = damping.parse_velocities(grid, name)
-    if args.jit and args.scheduler:
-        raise UsageError("--jit goes with in-process sweeps: a worker would need the compiler and the compiled "
-                         "library's folder; leave out --jit or --scheduler")
-    step, jit = max(args.output_step, 1e-3), "off"
+    if args.output_step < SWEEP_STEP:
+        raise UsageError(f"--output-step {args.output_step:g} with --sweep: at least {SWEEP_STEP:g} s (every design "
+                         "holds the whole grid)")
+    step, jit = args.output_step, "off"
+    _warn("simulate", {"warnings": source.shortfalls(args.duration)})
     if args.scheduler and not args.series:          # only the summary rows travel back from the workers
         rows = simulation.sweep_summaries(system, source, args.duration, {name: values}, step,
-                                          scheduler=args.scheduler, chunk=args.chunk)
+                                          scheduler=args.scheduler, chunk=args.chunk, time_limit=args.time_limit)
     else:
         result = simulation.sweep(system, source, args.duration, {name: values}, step, scheduler=args.scheduler,
-                                  chunk=args.chunk, jit=args.jit)
+                                  chunk=args.chunk, jit=args.jit, time_limit=args.time_limit)
         _compiled(args, result.jit)
         rows, jit = result.summaries(), result.jit
     for row in rows:
@@ -629,7 +688,8 @@ def _sweep(args, system, source) -> object:
     out = rows
     if args.json:
         out = {"config": system.config.name, "model": system.model, "valve": valves.name(system.valve),
-               "excitation": source.label, "swept": name, "pressures": "absolute", "jit": jit, "rows": rows}
+               "excitation": source.label, "swept": name, "pressures": "absolute", "jit": jit,
+               "shortfalls": source.shortfalls(args.duration), "rows": rows}
     failed = [f"{name} = {r[name]:.6g}: {r['message']}" for r in rows if not r["success"]]
     if failed:
         raise Failed(out, f"{len(failed)} of {len(rows)} designs failed (the others are complete): " + failed[0])
@@ -649,18 +709,21 @@ def cmd_transmissibility(args) -> object:
                    else transmissibility.FREQUENCIES)
     if args.linear:
         rows = transmissibility.linear_transmissibility(system, frequencies, args.mode)
+    else:
+        rows = transmissibility.transmissibility(system, frequencies, args.mode, args.amplitude, method=args.method,
+                                                 scheduler=args.scheduler)
+        block = transmissibility.validity(rows)
+        _warn("transmissibility", block)
+    if args.plot:
+        how = ", linearised" if args.linear else ""
+        _plot(args, f"{args.mode.capitalize()} transmissibility{how}: {_what(config, args.model, system.valve)}",
+              [r["frequency_hz"] for r in rows],
+              {"transmissibility [-]": {k: [r[k] for r in rows] for k in ("sprung", "unsprung")}}, "frequency [Hz]")
+    if args.linear:
         out = {"config": config.name, "model": args.model, "mode": args.mode, "valve": valves.name(system.valve),
                "method": "linearised at the static equilibrium (small amplitude)", "rows": rows,
                "peak_frequency_hz": {b: transmissibility.peak_frequency(rows, b) for b in ("sprung", "unsprung")}}
         return out if args.json else rows
-    rows = transmissibility.transmissibility(system, frequencies, args.mode, args.amplitude, method=args.method,
-                                             scheduler=args.scheduler)
-    block = transmissibility.validity(rows)
-    _warn("transmissibility", block)
-    if args.plot:
-        _plot(args, f"{args.mode.capitalize()} transmissibility: {_what(config, args.model, system.valve)}",
-              [r["frequency_hz"] for r in rows],
-              {"transmissibility [-]": {k: [r[k] for r in rows] for k in ("sprung", "unsprung")}}, "frequency [Hz]")
     out = rows
     if args.json:
         out = {"config": config.name, "model": args.model, "mode": args.mode, "valve": valves.name(system.valve),
@@ -684,6 +747,138 @@ def cmd_reproduce(args) -> object:
         {"item": f"{summary['reproduced']} of {summary['total']} values reproduced; report: "
                  f"{Path(args.out) / 'report.md'}", "source": "", "thesis": "", "published": "",
          "derived": "", "reproduced": ""}]
+
+
+# --- which options each command and mode uses, and what its outputs may be (issue 20) ---------------------
+# One table, checked once and generically (:func:`_check_options`) against the options the user gave
+# (recorded by the actions of :class:`_Parser`, never argparse's defaults), before any work: an option its
+# command or mode does not use, or one that contradicts another, is refused naming both.
+
+
+@dataclasses.dataclass(frozen=True)
+class _Uses:
+    """Where an option is used: wherever one of ``alternatives`` holds, each a tuple of terms that all
+    hold. A term is ``"--x"`` (given), ``"--x|--y"`` (either given), ``"!--x|--y"`` (neither given),
+    ``"--x=a|b"`` (its value, given or default, is a or b; compared without case) or ``"!--x=a"``. No
+    alternatives: the command never uses it. ``why`` is added to the refusal."""
+
+    alternatives: tuple
+    why: str = ""
+
+
+def _uses(*terms: str, why: str = "") -> _Uses:
+    """An option used where all of ``terms`` hold (:class:`_Uses`)."""
+    return _Uses((terms,), why)
+
+
+#: the valve options, by the valve they set
+VALVE_USES = {"--area-ratio": _uses("--valve=damping"), "--valve-law": _uses("--valve=damping|interconnection"),
+              **{o: _uses("--valve=interconnection") for o in ("--opening-law", "--minimum-diameter",
+                                                              "--closing-velocity", "--closed-velocity", "--sensing")}}
+#: options of commands that take no parameters
+NO_PARAMETERS = {o: _Uses((), "it takes no parameters") for o in ("--params", "--set")}
+_ROAD = ("--class", "--speed", "--duration", "--seed")
+USES = {
+    "static": {"--ride-height-valve": _uses("--load-range")},
+    "damping": {**VALVE_USES, "--no-cavitation": _uses("--model=derived", why="the published model has no floor"),
+                "--cavitation-law": _uses("--model=derived", "!--no-cavitation"),
+                **{o: _uses("--config=IC-I|IC-II|IC-IIa", why="unconnected struts have no pipes")
+                   for o in ("--pipe-diameter", "--pipes")}},
+    "fit": VALVE_USES,
+    "identify": {"--scheduler": _uses("--table=3.6", why="tables 3.5 and 4 are one optimisation each"),
+                 **{o: _uses("--table=4") for o in ("--estimate", "--roll-axis", "--time-domain")}},
+    "simulate": {**VALVE_USES, **{o: _uses("--sweep") for o in ("--summaries", "--series", "--scheduler")},
+                 "--chunk": _uses("--scheduler"),
+                 "--jit": _uses("!--scheduler", why="a worker would need the compiler and the compiled library's "
+                                                    "folder: --jit goes with in-process sweeps"),
+                 **{o: _uses("!--sweep", why="they go with a single run") for o in ("--out", "--plot")},
+                 "--ride-metrics": _uses("!--sweep", why="a sweep reports peaks, not ride metrics")},
+    "transmissibility": {**VALVE_USES, **{o: _uses("!--linear", why="the linearised response has no amplitude, "
+                                                                     "method or time march")
+                                          for o in ("--amplitude", "--method", "--scheduler")}},
+    "optimise": {**{o: _uses("!--fronts", why="--fronts runs its own study: design.FRONT_ROAD and FRONT_VARIABLES")
+                    for o in ("--config", "--vary", "--pareto", "--max-working-space", "--max-tyre-load",
+                              "--min-pressure", *_ROAD)},
+                 **{o: _uses("!--fronts|--pareto", why="a front minimises the weighted RMS under each roll limit")
+                    for o in ("--objective", "--roll-limit")},
+                 **{o: _uses("--fronts") for o in ("--configs", "--scheduler")},
+                 "--valves": _Uses((("!--fronts",), ("--valves=none|interconnection",)),
+                                   "--fronts runs without and with the damping valve; --valves interconnection adds "
+                                   "the normally-open valve's fronts"),
+                 "--plot": _uses("--pareto|--fronts", why="a single optimisation has no front to draw")},
+    "weighting": NO_PARAMETERS, "errata": NO_PARAMETERS, "regenerate": NO_PARAMETERS,
+    "reproduce": {"--full": _Uses((("!--only",), ("--only=design",)), "--full adds the design section's fronts")},
+}
+
+#: each command's output files and the formats they may take (tables: simulation.TABLE_FORMATS)
+TABLE_FORMATS = simulation.TABLE_FORMATS
+OUTPUTS = {"simulate": {"--out": TABLE_FORMATS, "--plot": PLOT_FORMATS, "--summaries": TABLE_FORMATS,
+                        "--series": TABLE_FORMATS},
+           "road": {"--out": TABLE_FORMATS, "--plot": PLOT_FORMATS},
+           **{c: {"--plot": PLOT_FORMATS} for c in ("damping", "fit", "transmissibility", "optimise")}}
+#: input files an output must not overwrite
+INPUTS = ("--params", "--data", "--excitation")
+
+
+def _shown(option: str, args, options: dict) -> str:
+    """``option`` as given: with its value where it has one (``--valves damping``), alone for a flag."""
+    value = getattr(args, options[option])
+    return f"{option} {value}" if isinstance(value, (str, int, float)) and not isinstance(value, bool) else option
+
+
+def _unmet(term: str, args, options: dict) -> str | None:
+    """Why ``term`` (:class:`_Uses`) does not hold for ``args``, or None where it holds."""
+    negate, body = term.startswith("!"), term.lstrip("!")
+    name, valued, allowed = body.partition("=")
+    if valued:
+        value = getattr(args, options[name])
+        inside = str(value).lower() in allowed.lower().split("|")
+        if inside != negate:
+            return None
+        shown = f"{name} {value}" if value is not None else f"no {name}"
+        return f"does not go with {shown}" if negate else \
+            f"goes with {name} {' or '.join(allowed.split('|'))}, not {shown}"
+    present = [n for n in name.split("|") if options[n] in args._given]
+    if negate:
+        return None if not present else f"does not go with {_shown(present[0], args, options)}"
+    return None if present else f"goes with {' or '.join(name.split('|'))}"
+
+
+def _check_options(args) -> None:
+    """Refuse (:class:`UsageError`) an option the command or its mode does not use (:data:`USES`), an output
+    whose extension is not one of its formats (:data:`OUTPUTS`), and two outputs, or an output and an input,
+    given the same path; before any work."""
+    options = args._options
+    for option, rule in USES.get(args.command, {}).items():
+        if options[option] not in args._given:
+            continue
+        unmet = [next((u for u in (_unmet(t, args, options) for t in terms) if u), None) for terms in rule.alternatives]
+        if all(unmet):
+            given = _shown(option, args, options)
+            reason = f"{given} {unmet[0]}" if unmet else f"{given} is not used by hpmodel {args.command}"
+            raise UsageError(reason + (f" ({rule.why})" if rule.why else ""))
+    outputs = {o: getattr(args, options[o]) for o in OUTPUTS.get(args.command, {})}
+    paths = {}
+    for option, path in outputs.items():
+        if path is not None:
+            paths.setdefault(Path(path).resolve(), []).append(option)
+    for option in INPUTS:
+        path = getattr(args, options[option], None) if option in options else None
+        if isinstance(path, str) and option == "--excitation":
+            path = path[4:] if path.startswith("csv:") else None
+        if path and Path(path).resolve() in paths:
+            paths[Path(path).resolve()].append(option)
+    for path, given in paths.items():
+        if len(given) > 1:
+            raise UsageError(f"{' and '.join(given)} name the same file {path}: one would overwrite the other")
+    for option, path in outputs.items():
+        formats = OUTPUTS[args.command][option]
+        if path is not None and Path(path).suffix.lower() not in formats:
+            raise UsageError(f"{option} {path}: the extension {Path(path).suffix or '(none)'!r} names no format it "
+                             f"writes; use {', '.join(formats)}")
+        if path is not None and Path(path).suffix.lower() == ".parquet" and importlib.util.find_spec("pyarrow") is None:
+            raise UsageError(f"{option} {path}: Parquet output needs pyarrow: pip install 'hpmodel[parquet]' (or "
+                             "write .csv)")
 
 
 def parser() -> argparse.ArgumentParser:
@@ -780,6 +975,10 @@ def parser() -> argparse.ArgumentParser:
                    help="chamber pressures and floating pistons as states (derived model; fluid.bulk_modulus)")
     t.add_argument("--duration", type=float, default=5.0, help="simulated time [s]")
     t.add_argument("--output-step", type=float, default=1e-3, help="output spacing [s]")
+    t.add_argument("--time-limit", type=float, default=simulation.TIME_LIMIT, metavar="SECONDS",
+                   help=f"wall-clock budget of the run, or of each design of a sweep (default "
+                        f"{simulation.TIME_LIMIT:g}; read between integrator calls of {simulation.CALL_SPAN:g} s "
+                        "simulated)")
     t.add_argument("--amplitude", type=float, help="step magnitude [m/s^2], bump height or harmonic amplitude [m]")
     t.add_argument("--frequency", type=float, help="bump gamma or harmonic frequency [Hz]")
     t.add_argument("--phase", choices=excitation.PHASES, help="harmonic input in or out of phase (default in)")
@@ -896,6 +1095,8 @@ def parser() -> argparse.ArgumentParser:
     r.add_argument("--full", action="store_true",
                    help="add the heavier studies: every configuration's ride-roll front (about 6 minutes more)")
     r.set_defaults(run=cmd_reproduce)
+    for command in sub.choices.values():            # each command's option strings, for _check_options
+        command.set_defaults(_options={o: a.dest for a in command._actions for o in a.option_strings})
     return top
 
 
@@ -912,10 +1113,12 @@ def main(argv: list[str] | None = None) -> int:
     """Run one command; return its exit code (module docstring: 0, 1 or 2)."""
     args = parser().parse_args(argv)
     args.file_errors = []
+    args._given = getattr(args, "_given", None) or set()
     console.set_verbose(args.verbose)
     console.set_quiet(args.quiet)
     code, failure = EXIT_OK, None
     try:
+        _check_options(args)
         result = args.run(args)
     except Failed as err:
         result, code, failure = err.result, EXIT_FAILED, str(err)

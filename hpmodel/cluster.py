@@ -1,14 +1,15 @@
 """Sweeps beyond one process: the designs of :func:`hpmodel.simulation.sweep` in chunks on Dask workers.
 
 ``scheduler`` is ``"local"`` (a ``distributed.LocalCluster`` of worker processes, one per core),
-``"local:N"`` (``N`` worker processes) or the address of a running Dask scheduler (``tcp://host:8786``;
+``"local:N"`` (``N`` worker processes, at most one per core and per task) or the address of a running Dask
+scheduler (``tcp://host:8786``;
 start one with ``dask scheduler`` and ``dask worker tcp://host:8786 --nthreads 1`` on each machine).
 
-Each chunk of :data:`CHUNK` designs is one call of the integrator mapped over the chunk's designs with
-CasADi's ``thread`` map on one worker, as in-process. The integrator travels once per worker as CasADi's
-own serialisation (``Function.serialize``: no Python callbacks in it), and each worker deserialises it
-once and keeps it (keyed by the text's hash). Worker and client must run the same CasADi (hpmodel pins
-``casadi==3.8.*``; a worker with another version refuses the chunk, saying both versions). Workers
+Each chunk of :data:`CHUNK` designs is marched through the integrator's calls on one worker, as
+in-process (:func:`hpmodel.simulation._march`, with the same budget). The integrators travel once per
+worker as CasADi's own serialisation (``Function.serialize``: no Python callbacks in them), and each worker
+deserialises them once and keeps them (keyed by the text's hash). Worker and client must run the same
+CasADi (hpmodel pins ``casadi==3.8.*``; a worker with another version refuses the chunk, saying both versions). Workers
 started here run with ``OMP_NUM_THREADS=1`` and one BLAS thread; the parallelism is the workers' and
 CasADi's threads.
 
@@ -20,7 +21,6 @@ optional extra ``hpmodel[dask]``).
 """
 from __future__ import annotations
 
-import functools
 import hashlib
 import logging
 import os
@@ -74,20 +74,53 @@ def parse(scheduler: str) -> tuple[str, int | None]:
     return scheduler, None
 
 
-@functools.lru_cache(maxsize=4)
-def client(scheduler: str):
-    """A Dask client for ``scheduler`` (module docstring), started once per process and kept."""
-    kind, workers = parse(scheduler)
+#: the clients started or connected by :func:`client`, by scheduler
+_CLIENTS: dict = {}
+
+
+def workers(scheduler: str, tasks: int | None = None) -> int | None:
+    """Workers a local ``scheduler`` gets for ``tasks`` tasks: no more than the cores, than ``local:N``
+    asks for, or than the tasks (None: as many as it may); None for a running scheduler's address."""
+    kind, requested = parse(scheduler)
+    if kind != "local":
+        return None
+    most = min(requested or os.cpu_count() or 1, os.cpu_count() or 1)
+    return max(1, min(most, tasks or most))
+
+
+def client(scheduler: str, tasks: int | None = None):
+    """A Dask client for ``scheduler`` (module docstring), started once per process and kept (:func:`close`
+    ends it); a local cluster has the :func:`workers` of the ``tasks`` it is started for, and a later call
+    with more tasks adds workers up to that bound."""
+    kind, _ = parse(scheduler)
     distributed = _dask()
+    wanted = workers(scheduler, tasks)
+    if scheduler in _CLIENTS:
+        known = _CLIENTS[scheduler]
+        if kind == "local" and len(known.scheduler_info()["workers"]) < wanted:
+            known.cluster.scale(wanted)
+            known.wait_for_workers(wanted)
+        return known
     try:
         if kind == "local":
-            cluster = distributed.LocalCluster(n_workers=workers or os.cpu_count(), threads_per_worker=1,
-                                               processes=True, dashboard_address=None, silence_logs=logging.ERROR,
-                                               env=WORKER_ENV)
-            return distributed.Client(cluster)
-        return distributed.Client(kind, timeout="10s")
+            cluster = distributed.LocalCluster(n_workers=wanted, threads_per_worker=1, processes=True,
+                                               dashboard_address=None, silence_logs=logging.ERROR, env=WORKER_ENV)
+            _CLIENTS[scheduler] = distributed.Client(cluster)
+        else:
+            _CLIENTS[scheduler] = distributed.Client(kind, timeout="10s")
     except (OSError, TimeoutError) as err:
         raise ClusterError(f"scheduler {scheduler!r} cannot be reached: {err}") from None
+    return _CLIENTS[scheduler]
+
+
+def close(scheduler: str) -> None:
+    """End the client of ``scheduler`` (:func:`client`) and the local cluster it started, if any."""
+    known = _CLIENTS.pop(scheduler, None)
+    if known is not None:
+        local = known.cluster if parse(scheduler)[0] == "local" else None
+        known.close()
+        if local is not None:
+            local.close()
 
 
 def _same_casadi(version: str) -> None:
@@ -102,46 +135,57 @@ def _check_chunk(chunk) -> None:
         raise SchedulerError(f"chunk = {chunk!r} is out of range: valid range is [1, inf) designs")
 
 
-def _run_chunk(serialized: str, key: str, version: str, x0, z0, p, threads: int):
-    """On a worker: the chunk's designs through the integrator (deserialised once per worker)."""
+def _run_chunk(serialized: list[str], keys: list[str], calls: list[tuple], time, version: str, x0, z0, p,
+               threads: int, time_limit: float, watch: tuple):
+    """On a worker: the chunk's designs marched through the integrators (:func:`hpmodel.simulation._march`;
+    each integrator deserialised once per worker)."""
     from hpmodel import simulation
 
     _same_casadi(version)
-    if key not in _FUNCTIONS:
-        _FUNCTIONS[key] = ca.Function.deserialize(serialized)
-    return simulation._call(simulation._mapped(_FUNCTIONS[key], len(x0), threads), x0, z0, p)
+    for key, text in zip(keys, serialized):
+        if key not in _FUNCTIONS:
+            _FUNCTIONS[key] = ca.Function.deserialize(text)
+    plan = [(first, last, _FUNCTIONS[keys[i]]) for first, last, i in calls]
+    return simulation._march(plan, time, x0, z0, p, threads, time_limit, watch)
 
 
-def map_designs(integrator: ca.Function, x0: np.ndarray, z0: np.ndarray, p: np.ndarray, scheduler: str,
-                chunk: int = CHUNK, threads: int = 1) -> tuple[np.ndarray, np.ndarray, list]:
-    """``simulation._call`` of ``integrator`` for every design (rows of ``x0``, ``z0``, ``p``), in chunks of
-    ``chunk`` designs on the workers of ``scheduler``. Returns ``X``, ``Z`` (design order) and each
-    design's solver text (None where it succeeded) or the reason its chunk failed."""
+def map_designs(calls: list, time: np.ndarray, x0: np.ndarray, z0: np.ndarray, p: np.ndarray, scheduler: str,
+                chunk: int = CHUNK, threads: int = 1, time_limit: float | None = None, watch: tuple = ()
+                ) -> tuple[np.ndarray, np.ndarray, list, list]:
+    """:func:`hpmodel.simulation._march` of the ``calls`` (:func:`hpmodel.simulation._plan`) for every design
+    (rows of ``x0``, ``z0``, ``p``), in chunks of ``chunk`` designs on the workers of ``scheduler``, each
+    design with its ``time_limit``. Returns ``X``, ``Z`` (design order), each design's solver text (None
+    where it succeeded) or the reason its chunk failed, and why it was stopped (None where it was not)."""
+    from hpmodel import simulation
+
     _check_chunk(chunk)
-    dask_client = client(scheduler)
-    serialized = integrator.serialize()
-    key = hashlib.sha256(serialized.encode()).hexdigest()
-    shared = dask_client.scatter(serialized, broadcast=True)
     parts = [slice(i, i + chunk) for i in range(0, len(x0), chunk)]
-    futures = [dask_client.submit(_run_chunk, shared, key, ca.__version__, x0[s], z0[s], p[s], threads, pure=False)
-               for s in parts]
-    n_out = integrator.size_out(0)[1]
-    X = np.full((len(x0), n_out + 1, x0.shape[1]), np.nan)
-    Z = np.full((len(x0), n_out + 1, z0.shape[1]), np.nan)
+    dask_client = client(scheduler, len(parts))
+    unique = list({id(f): f for _, _, f in calls}.values())
+    texts = [f.serialize() for f in unique]
+    keys = [hashlib.sha256(t.encode()).hexdigest() for t in texts]
+    layout = [(first, last, [id(u) for u in unique].index(id(f))) for first, last, f in calls]
+    shared = dask_client.scatter([texts], broadcast=True)[0]          # the list as one object
+    limit = simulation.TIME_LIMIT if time_limit is None else time_limit
+    futures = [dask_client.submit(_run_chunk, shared, keys, layout, time, ca.__version__, x0[s], z0[s], p[s],
+                                  threads, limit, watch, pure=False) for s in parts]
+    X = np.full((len(x0), len(time), x0.shape[1]), np.nan)
+    Z = np.full((len(x0), len(time), z0.shape[1]), np.nan)
     errors: list = [None] * len(x0)
+    stopped: list = [None] * len(x0)
     order = {f.key: s for f, s in zip(futures, parts)}
     done = _dask().as_completed(futures, with_results=False)
     for future in console.progress(done, total=len(futures), description=f"{len(x0)} designs on {scheduler}"):
         s = order[future.key]
         try:
-            x, z, error = future.result()
+            x, z, error, stop = future.result()
         except Exception as err:        # noqa: BLE001 - a chunk's failure, whatever it is, is its designs'
             errors[s] = [f"the chunk's worker failed: {type(err).__name__}: {err}"] * len(range(*s.indices(len(x0))))
             X[s, 0], Z[s, 0] = x0[s], z0[s]
             continue
         X[s], Z[s] = x, z
-        errors[s] = [error] * len(x)
-    return X, Z, errors
+        errors[s], stopped[s] = error, stop
+    return X, Z, errors, stopped
 
 
 def map_tasks(function, tasks: list[tuple], scheduler: str, description: str) -> list:
@@ -150,7 +194,7 @@ def map_tasks(function, tasks: list[tuple], scheduler: str, description: str) ->
     task order. A task that still fails after Dask's retries gives a :class:`ClusterError` saying why in
     its place, never taking the others with it. ``function`` must be importable on the workers (a
     module-level function of hpmodel)."""
-    dask_client = client(scheduler)
+    dask_client = client(scheduler, len(tasks))
     futures = [dask_client.submit(function, *task, pure=False) for task in tasks]
     index = {f.key: i for i, f in enumerate(futures)}
     results: list = [None] * len(tasks)
@@ -165,7 +209,7 @@ def map_tasks(function, tasks: list[tuple], scheduler: str, description: str) ->
 
 
 def _summarise_chunk(pickled: bytes, key: str, version: str, duration: float, values: dict, output_step: float,
-                     rtol: float, atol: float, excitation_values) -> list[dict]:
+                     rtol: float, atol: float, excitation_values, time_limit: float) -> list[dict]:
     """On a worker: one chunk's designs swept whole (:func:`hpmodel.simulation.sweep`: integration, judging,
     summaries) with the system and excitation unpickled once per worker and kept (so are their built
     integrators); only the summary rows return."""
@@ -176,11 +220,11 @@ def _summarise_chunk(pickled: bytes, key: str, version: str, duration: float, va
         _SYSTEMS[key] = pickle.loads(pickled)
     system, excitation = _SYSTEMS[key]
     return simulation.sweep(system, excitation, duration, values, output_step, 1, rtol, atol,
-                            excitation_values=excitation_values).summaries()
+                            excitation_values=excitation_values, time_limit=time_limit).summaries()
 
 
 def map_summaries(system, excitation, duration: float, values: dict, output_step: float, rtol: float, atol: float,
-                  excitation_values, scheduler: str, chunk: int = CHUNK) -> list[dict]:
+                  excitation_values, scheduler: str, chunk: int = CHUNK, time_limit: float | None = None) -> list[dict]:
     """The summary rows of :func:`hpmodel.simulation.sweep_summaries`, each chunk of ``chunk`` designs swept
     on a worker of ``scheduler`` (one Dask task). Rows in design order; a chunk that still fails after
     Dask's retries gives its designs rows that say why, never missing."""
@@ -194,8 +238,9 @@ def map_summaries(system, excitation, duration: float, values: dict, output_step
     pickled = pickle.dumps((system, excitation))
     key = hashlib.sha256(pickled).hexdigest()
     parts = [slice(i, min(i + chunk, count)) for i in range(0, count, chunk)]
+    limit = simulation.TIME_LIMIT if time_limit is None else time_limit
     tasks = [(pickled, key, ca.__version__, duration, {k: v[s] for k, v in columns.items()}, output_step, rtol, atol,
-              None if inputs is None else inputs[s]) for s in parts]
+              None if inputs is None else inputs[s], limit) for s in parts]
     rows = []
     for part, result in zip(parts, map_tasks(_summarise_chunk, tasks, scheduler, f"{count} designs")):
         if isinstance(result, ClusterError):

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hpmodel import cavitation as hc, model as hm, valves
+from hpmodel import cavitation as hc, inputs, model as hm, valves
 from hpmodel.configs import Configuration
 from hpmodel.params import Parameters
 
@@ -33,12 +33,16 @@ class DampingInputError(ValueError):
 
 
 def _check_velocities(velocities, name="velocity") -> np.ndarray:
-    v = np.atleast_1d(np.asarray(velocities, dtype=float))
-    if v.size == 0:
-        raise DampingInputError(f"{name}: give at least one value")
-    if not np.all(np.isfinite(v)):
-        raise DampingInputError(f"{name}: every value must be finite, got {v.tolist()}")
-    return v
+    return inputs.numbers(velocities, name, DampingInputError, scalar=True)
+
+
+def _arguments(config, params, model, valve, mode, cavitation, cavitation_law) -> tuple:
+    """The arguments of :func:`characteristics` and :func:`roll_moment`, checked (:mod:`hpmodel.inputs`)."""
+    config, params, model, valve = inputs.model_arguments(config, params, model, valve, DampingInputError)
+    inputs.choice(mode, "mode", MODES, DampingInputError)
+    inputs.flag(cavitation, "cavitation", DampingInputError)
+    inputs.choice(cavitation_law, "cavitation law", hc.LAWS, DampingInputError)
+    return config, params, model, valve
 
 
 def strut_velocities(mode: str, v: float) -> list[float]:
@@ -85,6 +89,7 @@ def characteristics(config: Configuration, params: Parameters, model: str, veloc
     Returns rows with ``velocity_m_per_s``, ``fds_n``, ``fdc_n``, ``fdl_n``, ``fdt_n``,
     ``min_pressure_pa``, ``min_pressure_chamber`` and ``cavitating``.
     """
+    config, params, model, valve = _arguments(config, params, model, valve, mode, cavitation, cavitation_law)
     name = f"forces_{config.layout}"
     side = 0 if mode == "vertical" else 1
     base = hm.values(config, params, model)
@@ -111,6 +116,7 @@ def roll_moment(config: Configuration, params: Parameters, model: str, roll_velo
     cavitates the moment is ``L_s (FDT_r - FDT_l)`` of the cavitating pair (the generated closed form
     eqs 2.105-2.111 elsewhere). Rows carry the flags of :func:`characteristics`.
     """
+    config, params, model, valve = _arguments(config, params, model, valve, "roll", cavitation, cavitation_law)
     name = f"roll_damping_{config.layout}"
     half_track = params.vehicle.strut_half_track
     base = hm.values(config, params, model)
@@ -128,23 +134,28 @@ def roll_moment(config: Configuration, params: Parameters, model: str, roll_velo
     return rows
 
 
+#: most values a START:STOP:N range may ask for (each is at least one model evaluation)
+MAX_POINTS = 10000
+
+
 def parse_velocities(text: str, name: str = "velocity") -> np.ndarray:
     """Values (velocities, or what ``name`` says) from ``"v1,v2,..."`` or ``"START:STOP:N"``
-    (START < STOP, N >= 2)."""
-    try:
-        if ":" in text:
-            start, stop, count = text.split(":")
-            start, stop, count = float(start), float(stop), int(count)
-            if not start < stop:
-                raise DampingInputError(f"{name} range {text!r}: START must be below STOP")
-            if count < 2:
-                raise DampingInputError(f"{name} range {text!r}: N must be at least 2")
-            return np.linspace(start, stop, count)
-        return _check_velocities([float(v) for v in text.split(",")], name)
-    except ValueError as err:
-        if isinstance(err, DampingInputError):
-            raise
-        raise DampingInputError(f"{name} values {text!r}: use V1,V2,... or START:STOP:N") from None
+    (START < STOP, 2 <= N <= :data:`MAX_POINTS`), each number read strictly (:func:`hpmodel.inputs.parse_number`)."""
+    parts = text.split(":")
+    if len(parts) not in (1, 3):
+        raise DampingInputError(f"{name} values {text!r}: use V1,V2,... or START:STOP:N")
+    if len(parts) == 3:
+        start, stop = (inputs.parse_number(v.strip(), f"{name} range {text!r}", DampingInputError) for v in parts[:2])
+        count = inputs.parse_integer(parts[2].strip(), f"{name} range {text!r}: N", DampingInputError)
+        _check_velocities([start, stop], name)
+        if not start < stop:
+            raise DampingInputError(f"{name} range {text!r}: START must be below STOP")
+        if not 2 <= count <= MAX_POINTS:
+            raise DampingInputError(f"{name} range {text!r}: N = {count} is out of range: valid range is "
+                                    f"[2, {MAX_POINTS}]")
+        return np.linspace(start, stop, count)
+    return _check_velocities([inputs.parse_number(v.strip(), f"{name} values {text!r}", DampingInputError)
+                              for v in text.split(",")], name)
 
 
 #: largest strut velocity [m/s] searched for the onset of cavitation

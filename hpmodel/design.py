@@ -24,14 +24,13 @@ limits it reaches.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from functools import cached_property
 
 import casadi as ca
 import numpy as np
 
-from hpmodel import chapter4, configs, console, excitation, metrics, ride, simulation, valves, vehicle
+from hpmodel import chapter4, configs, console, excitation, inputs, metrics, ride, simulation, valves, vehicle
 from hpmodel.fitting import IterationProgress
 from hpmodel.params import Parameters
 
@@ -70,6 +69,16 @@ RTOL, ATOL = 1e-7, 1e-8
 #: Ipopt's options: limited-memory Hessian (second-order sensitivities would cost n^2 more), and its
 #: tolerances
 IPOPT = {"ipopt.hessian_approximation": "limited-memory", "ipopt.tol": 1e-6, "ipopt.acceptable_tol": 1e-4}
+
+
+#: seconds one road run of a design problem takes per road sample (the profile's 5 cm spacing driven at
+#: the road's speed), measured on 2 shared cores: 1-3 s for the 5,000 samples of the default road (IC-I,
+#: class C at 25 m/s for 10 s), so 4e-4 s a sample at the upper end
+SECONDS_PER_SAMPLE = 4e-4
+#: largest estimated work [s] of an optimisation (or a front's) before it is refused up front, and the
+#: work above which the command line warns before it starts (the estimate is an upper bound: Ipopt takes
+#: 10-20 of its 50 iterations on the default road)
+WORK_LIMIT, WORK_WARNING = 4 * 3600.0, 600.0
 
 
 class DesignError(ValueError):
@@ -122,14 +131,16 @@ class DesignResult:
 
 
 def _bounds(bounds: dict, config: str, valve) -> dict[str, tuple[float, float]]:
-    if not bounds:
+    if not inputs.mapping(bounds, "bounds", DesignError):
         raise DesignError(f"no design variables; choose from {', '.join(VARIABLES)}")
     out = {}
-    for name, (lo, hi) in bounds.items():
+    for name, pair in bounds.items():
         if name not in VARIABLES:
             raise DesignError(f"cannot design {name!r}; valid: {', '.join(VARIABLES)}")
-        low, high = VARIABLES[name]
-        if not (math.isfinite(lo) and math.isfinite(hi) and low <= lo < hi <= high):
+        if len(inputs.numbers(pair, f"bounds of {name}", DesignError)) != 2:
+            raise DesignError(f"bounds of {name} must be (lower, upper), got {pair!r}")
+        (lo, hi), (low, high) = pair, VARIABLES[name]
+        if not low <= lo < hi <= high:
             raise DesignError(f"bounds of {name} = [{lo}, {hi}] are out of range: valid range is [{low}, {high}] "
                               "with lower < upper")
         out[name] = (float(lo), float(hi))
@@ -156,13 +167,12 @@ def _bounds(bounds: dict, config: str, valve) -> dict[str, tuple[float, float]]:
 
 def _road_limits(limits: dict | None) -> dict[str, float]:
     out = {}
-    for name, value in (limits or {}).items():
+    for name, value in inputs.mapping(limits or {}, "limits", DesignError).items():
         if name not in ROAD_LIMITS:
             raise DesignError(f"unknown road limit {name!r}; valid: {', '.join(ROAD_LIMITS)}")
         low, high = ROAD_LIMITS[name][2]
-        if not (math.isfinite(value) and low < value < high):
-            raise DesignError(f"{name} limit {value!r} is out of range: valid range is ({low:g}, {high:g})")
-        out[name] = float(value)
+        out[name] = inputs.number(value, f"{name} limit", DesignError, low=low, high=high, low_open=True,
+                                  high_open=True)
     return out
 
 
@@ -299,8 +309,49 @@ class Problem:
 
 
 def _road(road: tuple, params: Parameters) -> tuple[excitation.Excitation, float]:
-    road_class, speed, duration, seed = road
+    road_class, speed, duration, seed = _road_tuple(road)
     return excitation.random_road(road_class, speed, duration, seed, 2 * params.vehicle.tyre_half_track), duration
+
+
+def _road_tuple(road) -> tuple:
+    """``road`` checked: (ISO 8608 class, speed [m/s], duration [s], seed)."""
+    if not (isinstance(road, (tuple, list)) and len(road) == 4):
+        raise DesignError(f"road must be (class, speed [m/s], duration [s], seed), got {road!r}")
+    road_class, speed, duration, seed = road
+    inputs.choice(road_class, "road class", tuple(excitation.ROAD_CLASSES), DesignError)
+    inputs.number(speed, "road speed", DesignError, low=0.0, high=100.0, low_open=True, unit="m/s")
+    inputs.number(duration, "road duration", DesignError, low=0.0, high=3600.0, low_open=True, unit="s")
+    inputs.integer(seed, "road seed", DesignError, low=0)
+    return tuple(road)
+
+
+def work(road: tuple, variables: int, iterations: int, solves: int = 1) -> dict:
+    """The work of ``solves`` design optimisations of ``variables`` design variables on ``road`` (class,
+    speed, duration, seed), each of at most ``iterations`` Ipopt iterations, estimated before any of it:
+    each iteration costs about ``2 + variables`` road runs (the objective, its line search and the
+    gradient's forward sensitivities, one per variable), each :data:`SECONDS_PER_SAMPLE` a road sample.
+    Returns the road's ``samples``, ``seconds_per_run`` and the largest ``seconds`` in all, and the
+    ``bytes`` the pressure limit's states and their sensitivities hold."""
+    _, speed, duration, _ = _road_tuple(road)
+    samples = excitation.road_length(speed, duration) / excitation.ROAD_SPACING
+    run = samples * SECONDS_PER_SAMPLE
+    states = len(vehicle.STATES) + len(vehicle.STRUT_STATES) + 8      # with the ride filters, compressible at most
+    return {"samples": int(samples), "seconds_per_run": run, "seconds": solves * iterations * (2 + variables) * run,
+            "bytes": 8 * (duration / PRESSURE_GRID) * states * (1 + variables)}
+
+
+def _afford(road: tuple, variables: int, iterations: int, solves: int = 1) -> None:
+    """Refuse up front (:class:`DesignError`) a design whose :func:`work` exceeds :data:`WORK_LIMIT` or the
+    memory of :data:`hpmodel.simulation.MAX_BYTES`, saying how long and how large."""
+    w = work(road, variables, iterations, solves)
+    if w["seconds"] > WORK_LIMIT:
+        raise DesignError(f"this design would take up to about {w['seconds'] / 3600:.2g} h ({solves} solve(s) x "
+                          f"{iterations} Ipopt iterations x {2 + variables} road runs of {w['samples']:,} road "
+                          f"samples, about {w['seconds_per_run']:.3g} s each; limit {WORK_LIMIT / 3600:g} h): shorten "
+                          "the road's duration, lower its speed or take fewer variables or limits")
+    if w["bytes"] > simulation.MAX_BYTES:
+        raise DesignError(f"this design would hold {w['bytes'] / 1024**3:.3g} GiB of states and sensitivities "
+                          f"(limit {simulation.MAX_BYTES / 1024**3:g} GiB): shorten the road's duration")
 
 
 def _valve(valve) -> valves.Valve | None:
@@ -329,14 +380,25 @@ def optimise(config: str, bounds: dict, params: Parameters | None = None, roll_l
     ``Infeasible_Problem_Detected``), never as an optimum."""
     road_limits = _road_limits(limits)
     _roll_limit(roll_limit)
-    if objective not in OBJECTIVES:
-        raise DesignError(f"unknown objective {objective!r}; valid: {', '.join(OBJECTIVES)}")
-    problem, b = _problem(config, bounds, params or Parameters(), road, valve)
-    return _solve(problem, b, roll_limit, road_limits, start, max_iterations, objective)
+    inputs.choice(objective, "objective", tuple(OBJECTIVES), DesignError)
+    inputs.integer(max_iterations, "max_iterations", DesignError, low=1, high=10000)
+    _afford(road, len(inputs.mapping(bounds, "bounds", DesignError)), max_iterations)
+    problem, b = _problem(config, bounds, params, road, valve)
+    return _solve(problem, b, roll_limit, road_limits, _start(start), max_iterations, objective)
 
 
-def _problem(config: str, bounds: dict, p: Parameters, road: tuple, valve):
-    """``(problem, bounds)`` of a design request, its bounds and valve checked."""
+def _start(start: dict | None) -> dict | None:
+    if start is not None:
+        for name, value in inputs.mapping(start, "start", DesignError).items():
+            inputs.number(value, f"start of {name}", DesignError)
+    return start
+
+
+def _problem(config: str, bounds: dict, p: Parameters | None, road: tuple, valve):
+    """``(problem, bounds)`` of a design request, its configuration (a name or a
+    :class:`~hpmodel.configs.Configuration`), parameters, bounds and valve checked."""
+    p = inputs.parameters(p, DesignError)
+    config = inputs.model_arguments(config, p, "derived", None, DesignError)[0].name
     valve = _valve(valve)
     b = _bounds(bounds, config, valve)
     source, duration = _road(road, p)
@@ -344,8 +406,8 @@ def _problem(config: str, bounds: dict, p: Parameters, road: tuple, valve):
 
 
 def _roll_limit(value: float | None) -> None:
-    if value is not None and not (math.isfinite(value) and 0 < value < 0.35):
-        raise DesignError(f"roll limit {value!r} rad is out of range: valid range is (0, 0.35)")
+    if value is not None:
+        inputs.number(value, "roll limit", DesignError, low=0.0, high=0.35, low_open=True, high_open=True, unit="rad")
 
 
 def _solve(problem: Problem, b: dict, roll_limit, road_limits: dict, start, max_iterations: int,
@@ -442,9 +504,11 @@ def pareto(config: str, bounds: dict, limits, params: Parameters | None = None, 
     ``weighted_rms_vertical_m_per_s2``, ``peak_roll_rad``; clipped into the bounds) and one result per
     limit."""
     road_limits = _road_limits(road_limits)
-    if not len(limits):
-        raise DesignError("a front needs at least one roll limit")
-    problem, b = _problem(config, bounds, params or Parameters(), road, valve)
+    limits = inputs.numbers(limits, "roll limits", DesignError)
+    inputs.flag(relative, "relative", DesignError)
+    inputs.integer(max_iterations, "max_iterations", DesignError, low=1, high=10000)
+    _afford(road, len(inputs.mapping(bounds, "bounds", DesignError)), max_iterations, len(limits))
+    problem, b = _problem(config, bounds, params, road, valve)
     point = _nominal(problem, b)
     values = sorted(float(v) * (point["peak_roll_rad"] if relative else 1.0) for v in limits)
     for value in values:
@@ -497,7 +561,7 @@ def fronts(names=tuple(configs.PRESETS), valve_names=FRONT_VALVES, factors=FRONT
     for v in valve_names:
         if v not in FRONT_VARIABLES:
             raise DesignError(f"unknown valve {v!r} for a front; valid: {', '.join(FRONT_VARIABLES)}")
-    tasks = [(n, v, tuple(factors), road, params or Parameters()) for n in names for v in valve_names
+    tasks = [(n, v, tuple(factors), road, inputs.parameters(params, DesignError)) for n in names for v in valve_names
              if v != "interconnection" or configs.get(n).interconnected]
     if scheduler is None:
         parts = [_front(*task) for task in console.progress(tasks, description="ride-roll fronts")]

@@ -30,13 +30,14 @@ faded in over its first :data:`ROAD_FADE` seconds so that the vehicle starts on 
 """
 from __future__ import annotations
 
-import csv
 import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import casadi as ca
 import numpy as np
+
+from hpmodel import inputs
 
 PHASES = ("in", "out")
 NAMES = ("lateral-step", "sine-with-dwell", "bump-in-phase", "bump-out-of-phase", "harmonic", "iso8608:CLASS",
@@ -60,11 +61,7 @@ class ExcitationError(ValueError):
 
 
 def _positive(name: str, value: float, high: float = math.inf) -> float:
-    value = float(value)
-    if not (math.isfinite(value) and 0 < value <= high):
-        bound = "" if math.isinf(high) else f", {high}"
-        raise ExcitationError(f"{name} = {value!r} is out of range: valid range is (0{bound or ', inf'})")
-    return value
+    return inputs.number(value, name, ExcitationError, low=0.0, high=high, low_open=True)
 
 
 def _phase_word(phase: str) -> str:
@@ -72,9 +69,11 @@ def _phase_word(phase: str) -> str:
 
 
 def _phase(phase: str) -> float:
-    if phase not in PHASES:
-        raise ExcitationError(f"unknown phase {phase!r}; valid: {', '.join(PHASES)}")
-    return 1.0 if phase == "in" else -1.0
+    return 1.0 if inputs.choice(phase, "phase", PHASES, ExcitationError) == "in" else -1.0
+
+
+def _start(name: str, value: float) -> float:
+    return inputs.number(value, f"{name} start [s]", ExcitationError, low=0.0)
 
 
 @dataclass(frozen=True)
@@ -103,6 +102,26 @@ class Excitation:
     @property
     def label(self) -> str:
         return type(self).__name__
+
+    @property
+    def nbytes(self) -> int:
+        """Memory [bytes] the input's own tables take in a run (:func:`hpmodel.simulation.check_size`)."""
+        return 0
+
+    @property
+    def end(self) -> float:
+        """Time [s] at which the input has done what it does (a bump passed, a manoeuvre completed): a run
+        shorter than that cuts it (:meth:`shortfalls`); 0 for an input that is the same all along."""
+        return 0.0
+
+    def shortfalls(self, duration: float) -> list[str]:
+        """Why a run of ``duration`` [s] under this input gives statistics of less than the input: cut before
+        the input's :attr:`end`; for a table, samples that do not cover the run or a run inside its fade-in
+        (:class:`TimeSeries`). Empty when the run holds the whole input."""
+        if duration < self.end:
+            return [f"the run ends at {duration:g} s, before the {self.label} ends at {self.end:.4g} s: its peaks "
+                    "and metrics are of the part it reached"]
+        return []
 
     def sample(self, times) -> dict[str, np.ndarray]:
         """The input at ``times`` [s]: road inputs, their rates and ``a_y``."""
@@ -139,6 +158,11 @@ class LateralStep(Excitation):
         return 1.0 / self.sigma
 
     @property
+    def end(self) -> float:
+        """When the step has risen to 99 % of its magnitude: ``e^(-x) (1 + x) = 0.01`` at ``x = sigma t = 6.64``."""
+        return 6.64 / self.sigma
+
+    @property
     def label(self) -> str:
         return f"lateral step {self.magnitude:g} m/s^2"
 
@@ -163,8 +187,7 @@ class SineWithDwell(Excitation):
         _positive("sine-with-dwell magnitude [m/s^2]", self.magnitude, 20.0)
         _positive("sine-with-dwell frequency [Hz]", self.frequency, 10.0)
         _positive("sine-with-dwell dwell [s]", self.dwell, 100.0)
-        if not (math.isfinite(self.start) and self.start >= 0):
-            raise ExcitationError(f"sine-with-dwell start = {self.start!r} s is out of range: valid range is [0, inf)")
+        _start("sine-with-dwell", self.start)
 
     def lateral(self, t):
         w, t0 = 2 * math.pi * self.frequency, self.start
@@ -179,6 +202,10 @@ class SineWithDwell(Excitation):
     @property
     def shortest_feature(self) -> float:
         return 0.25 / self.frequency
+
+    @property
+    def end(self) -> float:
+        return self.start + self.dwell + 1.0 / self.frequency
 
     @property
     def label(self) -> str:
@@ -210,13 +237,16 @@ class RoadPulse(Excitation):
         _phase(self.phase)
         _positive("pulse height [m]", self.height, 1.0)
         _positive("pulse frequency [Hz]", self.frequency, 1e4)
-        if not (math.isfinite(self.start) and self.start >= 0):
-            raise ExcitationError(f"pulse start = {self.start!r} s is out of range: valid range is [0, inf)")
+        _start("pulse", self.start)
 
     @property
     def duration(self) -> float:
         """``b_e - b_o`` [s]."""
         return 0.5 / self.frequency
+
+    @property
+    def end(self) -> float:
+        return self.start + self.duration
 
     def road(self, t):
         w = 2 * math.pi * self.frequency
@@ -303,8 +333,13 @@ class TimeSeries(Excitation):
     a_y: tuple
     source: str = "time series"
     interpolation: str = "linear"
+    #: time [s] over which the input is faded in from zero (a random road's :data:`ROAD_FADE`; 0: none)
+    fade: float = 0.0
 
     def __post_init__(self):
+        for name in ("time", "x_ol", "x_or", "a_y"):
+            inputs.numbers(getattr(self, name), f"{self.source}: column {name}", ExcitationError)
+        inputs.number(self.fade, f"{self.source}: fade", ExcitationError, low=0.0)
         t = np.asarray(self.time, float)
         if t.size < 2:
             raise ExcitationError(f"{self.source}: need at least two samples, got {t.size}")
@@ -334,7 +369,7 @@ class TimeSeries(Excitation):
         return left, right, ca.jacobian(left, t), ca.jacobian(right, t)
 
     def lateral(self, t):
-        return self._interp(t, self.a_y)
+        return self._interp(t, self.a_y) if any(self.a_y) else 0.0     # a road has none: no spline to build
 
     @property
     def shortest_feature(self) -> float:
@@ -344,32 +379,51 @@ class TimeSeries(Excitation):
     def label(self) -> str:
         return self.source
 
+    #: the share of a run a fade-in may take before the run's statistics are flagged as the fade's
+    FADE_SHARE = 0.1
+    #: memory [bytes] a sample takes in a run: four tuple columns of Python floats (32 bytes a value) and
+    #: up to three CasADi interpolants with their rates (8 bytes a value each)
+    SAMPLE_BYTES = 4 * 32 + 3 * 2 * 8
+
+    @property
+    def nbytes(self) -> int:
+        return len(self.time) * self.SAMPLE_BYTES
+
+    def shortfalls(self, duration: float) -> list[str]:
+        """Samples that do not cover the run (the input is held at the first or last sample there), and a
+        run whose fade-in is more than :data:`FADE_SHARE` of it."""
+        out = []
+        if self.time[0] > 0:
+            out.append(f"{self.source}: the samples start at {self.time[0]:g} s: the input is held at its first "
+                       "sample before")
+        if self.time[-1] < duration:
+            out.append(f"{self.source}: the samples end at {self.time[-1]:g} s, before the run's {duration:g} s: "
+                       "the input is held at its last sample for the rest")
+        if self.fade > self.FADE_SHARE * duration:
+            out.append(f"{self.source}: the road fades in over its first {self.fade:g} s, {self.fade / duration:.0%} "
+                       f"of this {duration:g} s run: the ride metrics understate the road (run at least "
+                       f"{self.fade / self.FADE_SHARE:g} s)")
+        return out
+
     @classmethod
     def from_csv(cls, path: str | Path) -> "TimeSeries":
-        """Read columns ``t`` [s] and any of ``x_ol``, ``x_or`` [m], ``a_y`` [m/s^2] (absent: 0)."""
-        path = Path(path)
+        """Read columns ``t`` [s] and any of ``x_ol``, ``x_or`` [m], ``a_y`` [m/s^2] (absent: 0) by
+        :func:`hpmodel.inputs.read_csv`; times must increase strictly (a line that does not is refused by
+        its number, never sorted or dropped)."""
         try:
-            with path.open(newline="") as fh:
-                rows = list(csv.DictReader(fh))
-        except OSError as err:
-            raise ExcitationError(f"{path}: cannot read ({err.strerror})") from None
-        if not rows or "t" not in rows[0]:
-            raise ExcitationError(f"{path}: need a header with a column t and any of x_ol, x_or, a_y")
-        unknown = set(rows[0]) - {"t", "x_ol", "x_or", "a_y"}
-        if unknown:
-            raise ExcitationError(f"{path}: unknown columns {', '.join(sorted(map(str, unknown)))}; "
-                                  "valid: t, x_ol, x_or, a_y")
-        columns = {}
-        for name in ("t", "x_ol", "x_or", "a_y"):
-            values = []
-            for line, row in enumerate(rows, start=2):
-                text = row.get(name) if name in rows[0] else "0"
-                try:
-                    values.append(float(text))
-                except (TypeError, ValueError):
-                    raise ExcitationError(f"{path}, line {line}: column {name} = {text!r} is not a number") from None
-            columns[name] = tuple(values)
-        return cls(columns["t"], columns["x_ol"], columns["x_or"], columns["a_y"], source=str(path))
+            columns, lines = inputs.read_csv(path, ("t",), ("x_ol", "x_or", "a_y"))
+        except inputs.InputError as err:
+            raise ExcitationError(str(err)) from None
+        if len(columns) < 2:
+            raise ExcitationError(f"{path}: only a column t; give any of x_ol, x_or, a_y beside it")
+        t = np.array(columns["t"])
+        back = np.flatnonzero(np.diff(t) <= 0)
+        if back.size:
+            i = int(back[0])
+            raise ExcitationError(f"{path}, line {lines[i + 1]}: t = {t[i + 1]:g} s does not increase on line "
+                                  f"{lines[i]}'s {t[i]:g} s: times must increase strictly")
+        zero = (0.0,) * len(t)
+        return cls(tuple(t), *(tuple(columns.get(k, zero)) for k in ("x_ol", "x_or", "a_y")), source=str(path))
 
 
 def _road_class(road_class: str) -> str:
@@ -393,6 +447,7 @@ def road_profile(road_class: str, length: float, seed: int, track: float,
     g0 = ROAD_CLASSES[_road_class(road_class)]
     _positive("road length [m]", length, 1e6)
     _positive("track [m]", track, 10.0)
+    inputs.integer(seed, "seed", ExcitationError, low=0)
     n_samples = 2 * math.ceil(length / spacing / 2)
     if n_samples * spacing * ROAD_BAND[0] < 1:
         raise ExcitationError(f"road length {length} m is too short: an ISO 8608 road needs at least "
@@ -410,20 +465,25 @@ def road_profile(road_class: str, length: float, seed: int, track: float,
     return np.arange(n_samples) * spacing, left, right
 
 
+def road_length(speed: float, duration: float) -> float:
+    """Length [m] of the profile :func:`random_road` drives: ``speed * duration`` (at least one wave of the
+    band's longest wavelength) and one sample more."""
+    _positive("vehicle speed [m/s]", speed, 100.0)
+    _positive("road duration [s]", duration, 3600.0)
+    return max(speed * duration, 1 / ROAD_BAND[0]) + ROAD_SPACING
+
+
 def random_road(road_class: str, speed: float, duration: float, seed: int, track: float) -> "TimeSeries":
     """The ISO 8608 road of :func:`road_profile` driven at ``speed`` [m/s] for ``duration`` [s], as a
     :class:`TimeSeries` (faded in over :data:`ROAD_FADE` s)."""
-    _positive("vehicle speed [m/s]", speed, 100.0)
-    _positive("road duration [s]", duration, 3600.0)
-    length = max(speed * duration, 1 / ROAD_BAND[0]) + ROAD_SPACING
-    x, left, right = road_profile(road_class, length, seed, track)
+    x, left, right = road_profile(road_class, road_length(speed, duration), seed, track)
     t = x / speed
     keep = t <= duration + ROAD_SPACING / speed
     fade = np.where(t < ROAD_FADE, (1 - np.cos(math.pi * np.minimum(t / ROAD_FADE, 1.0))) / 2, 1.0)
     t, left, right, fade = t[keep], left[keep], right[keep], fade[keep]
     return TimeSeries(tuple(t), tuple(fade * left), tuple(fade * right), tuple(0 * t),
                       source=f"ISO 8608 class {road_class} road at {speed:g} m/s (seed {seed})",
-                      interpolation="bspline")
+                      interpolation="bspline", fade=ROAD_FADE)
 
 
 def cross_spectral_density(x: np.ndarray, y: np.ndarray, spacing: float,
@@ -443,16 +503,43 @@ def cross_spectral_density(x: np.ndarray, y: np.ndarray, spacing: float,
 
 #: band [cycles/m] and segment length [m] of :func:`road_check`
 CHECK_BAND, CHECK_SEGMENT = (0.02, 2.0), 200.0
+#: fewest Welch segments :func:`road_check` averages before it reports a coherence: the estimate of one
+#: segment is exactly 1 at every frequency, and its bias towards 1 falls only as 1/segments
+CHECK_SEGMENTS = 8
+
+
+def welch_segments(samples: int, spacing: float, segment: float = CHECK_SEGMENT) -> int:
+    """Number of half-overlapping segments :func:`cross_spectral_density` averages over ``samples``."""
+    m = int(segment / spacing)
+    return 0 if m > samples else (samples - m) // (m // 2) + 1
 
 
 def road_check(road_class: str, x: np.ndarray, left: np.ndarray, right: np.ndarray, track: float) -> dict:
     """The realised PSD of each track against ISO 8608: ``G_d(n_0)`` and the waviness ``w`` of a
     least-squares line through ``log G_d`` against ``log n`` (Welch, :data:`CHECK_SEGMENT` segments,
     averaged in tenth-decade bins over :data:`CHECK_BAND`), and the realised coherence beside the model's
-    at 0.05, 0.1, 0.2 and 0.5 cycles/m."""
+    at 0.05, 0.1, 0.2 and 0.5 cycles/m. A road too short for them says so in ``warnings``: shorter than
+    one segment, no PSD (``None``); fewer than :data:`CHECK_SEGMENTS` segments, a PSD flagged as scattered
+    and no realised coherence (``None``)."""
     spacing = float(x[1] - x[0])
+    segments = welch_segments(x.size, spacing)
+    length = x.size * spacing
     out = {"road_class": road_class, "g_d_n0_class_m3": ROAD_CLASSES[_road_class(road_class)],
-           "waviness_class": 2.0, "band_cycles_per_m": list(CHECK_BAND), "tracks": {}}
+           "waviness_class": 2.0, "band_cycles_per_m": list(CHECK_BAND), "segments": segments, "tracks": {},
+           "warnings": []}
+    model = [(f, float(road_coherence(road_class, f, track))) for f in (0.05, 0.1, 0.2, 0.5)]
+    if not segments:
+        out["warnings"].append(f"the road is {length:.0f} m, shorter than one {CHECK_SEGMENT:g} m PSD segment: "
+                               f"its PSD and coherence are not checked (drive at least {CHECK_SEGMENT:g} m)")
+        out["tracks"] = {k: {"g_d_n0_m3": None, "waviness": None} for k in ("left", "right")}
+        out["coherence"] = [{"n_cycles_per_m": f, "realised": None, "model": m} for f, m in model]
+        return out
+    enough = (CHECK_SEGMENTS + 1) * CHECK_SEGMENT / 2
+    if segments < CHECK_SEGMENTS:
+        out["warnings"].append(
+            f"the road is {length:.0f} m: {segments} Welch segment(s) of {CHECK_SEGMENT:g} m, fewer than "
+            f"{CHECK_SEGMENTS}: its PSD scatters by about {1 / math.sqrt(segments):.0%} per frequency and its "
+            f"coherence is not reported (one segment gives exactly 1; drive at least {enough:.0f} m)")
     n, pll = cross_spectral_density(left, left, spacing, CHECK_SEGMENT)
     _, prr = cross_spectral_density(right, right, spacing, CHECK_SEGMENT)
     _, plr = cross_spectral_density(left, right, spacing, CHECK_SEGMENT)
@@ -467,8 +554,8 @@ def road_check(road_class: str, x: np.ndarray, left: np.ndarray, right: np.ndarr
         slope, intercept = np.polyfit(np.log10(np.array(centres) / ROAD_N0), np.log10(means), 1)
         out["tracks"][name] = {"g_d_n0_m3": float(10**intercept), "waviness": float(-slope)}
     coherence = np.abs(plr) ** 2 / (pll.real * prr.real)
-    out["coherence"] = [{"n_cycles_per_m": f, "realised": float(np.interp(f, n, coherence)),
-                         "model": float(road_coherence(road_class, f, track))} for f in (0.05, 0.1, 0.2, 0.5)]
+    out["coherence"] = [{"n_cycles_per_m": f, "model": m, "realised": float(np.interp(f, n, coherence))
+                         if segments >= CHECK_SEGMENTS else None} for f, m in model]
     return out
 
 
@@ -483,6 +570,7 @@ def get(name: str, amplitude: float | None = None, frequency: float | None = Non
     ``iso8608:CLASS`` takes ``speed`` [m/s] (default 25) and ``seed`` (default 1), and needs the run's
     ``duration`` [s] and the tyre ``track`` [m] (:func:`random_road`).
     """
+    inputs.instance(name, "excitation name", str, ExcitationError, f"one of {', '.join(NAMES)}")
     uses = {"lateral-step": ("amplitude",), "sine-with-dwell": ("amplitude", "frequency"),
             "bump-in-phase": ("amplitude", "frequency"),
             "bump-out-of-phase": ("amplitude", "frequency"), "harmonic": ("amplitude", "frequency", "phase"),

@@ -8,7 +8,6 @@ measured force-velocity data of any configuration and model.
 """
 from __future__ import annotations
 
-import csv
 import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -16,7 +15,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from hpmodel import console, damping, model as hm, validity, valves
+from hpmodel import console, damping, inputs, model as hm, validity, valves
 from hpmodel.configs import Configuration
 from hpmodel.params import Parameters
 
@@ -31,6 +30,10 @@ FITTABLE = {
 }
 #: settings of the normally-open interconnection valve a fit can estimate (needs ``valve``)
 FITTABLE_VALVE = ("valve.minimum_diameter", "valve.closing_velocity", "valve.closed_velocity")
+#: what sets the damping valve's opening (eq 3.6: its thresholds and the drop through it): with the damping
+#: valve a fit holds the opening of each data velocity at the given values, so these cannot be estimated
+#: (the orifice flow it opens to is the pistons' displacement, whatever the pipes and the oil's viscosity)
+DAMPING_VALVE_INPUTS = ("strut.orifice_area", "fluid.density", "fluid.discharge_coefficient")
 
 
 class FitError(ValueError):
@@ -291,55 +294,80 @@ class ForceData:
     mode: list[str]
     weight: np.ndarray
 
+    def __post_init__(self):
+        self.velocity = inputs.numbers(self.velocity, "data velocity", FitError, unit="m/s")
+        self.force = inputs.numbers(self.force, "data force", FitError, unit="N")
+        self.weight = inputs.numbers(self.weight, "data weight", FitError, low=0.0)
+        if isinstance(self.mode, str) or not all(m in damping.MODES for m in self.mode):
+            raise FitError(f"data mode must be a list of {' or '.join(damping.MODES)} per point, got {self.mode!r}")
+        self.mode = list(self.mode)
+        if not len(self.velocity) == len(self.force) == len(self.mode) == len(self.weight):
+            raise FitError(f"data: {len(self.velocity)} velocities, {len(self.force)} forces, {len(self.mode)} "
+                           f"modes and {len(self.weight)} weights: give one of each per point")
+
     @classmethod
     def from_csv(cls, path: str | Path) -> "ForceData":
-        """Read columns ``velocity`` [m/s], ``force`` [N], optional ``mode`` and ``weight``."""
-        with open(path, newline="") as fh:
-            rows = list(csv.DictReader(fh))
-        if not rows:
-            raise FitError(f"{path}: no data rows (need a header with velocity,force and one row at least)")
-        missing = {"velocity", "force"} - set(rows[0])
-        if missing:
-            raise FitError(f"{path}: missing column(s) {', '.join(sorted(missing))}; "
-                           "columns are velocity, force and optionally mode, weight")
+        """Read columns ``velocity`` [m/s], ``force`` [N], optional ``mode`` (vertical or roll) and ``weight``
+        (:func:`hpmodel.inputs.read_csv`: every cell filled, numbers read strictly; messages name the file
+        and line)."""
         try:
-            velocity = np.array([float(r["velocity"]) for r in rows])
-            force = np.array([float(r["force"]) for r in rows])
-            weight = np.array([float(r.get("weight") or 1.0) for r in rows])
-        except ValueError as err:
-            raise FitError(f"{path}: {err}") from None
-        mode = [r.get("mode") or "vertical" for r in rows]
-        for m in set(mode):
-            damping.strut_velocities(m, 0.0)
-        if not (np.all(np.isfinite(velocity)) and np.all(np.isfinite(force))):
-            raise FitError(f"{path}: velocity and force must be finite numbers")
-        if np.any(weight < 0):
-            raise FitError(f"{path}: weights must be non-negative")
-        return cls(velocity, force, mode, weight)
+            columns, lines = inputs.read_csv(path, ("velocity", "force"), ("mode", "weight"),
+                                             numeric=("velocity", "force", "weight"))
+        except inputs.InputError as err:
+            raise FitError(str(err)) from None
+        count = len(lines)
+        mode = columns.get("mode", ["vertical"] * count)
+        for line, m in zip(lines, mode):
+            if m not in damping.MODES:
+                raise FitError(f"{path}, line {line}: mode {m!r} is not one of {', '.join(damping.MODES)}")
+        for name in ("velocity", "force", "weight"):
+            for line, v in zip(lines, columns.get(name, ())):
+                if not np.isfinite(v) or (name == "weight" and v < 0):
+                    raise FitError(f"{path}, line {line}: {name} = {v!r} is out of range: valid range is "
+                                   f"{'[0, inf)' if name == 'weight' else '(-inf, inf)'}")
+        return cls(np.array(columns["velocity"]), np.array(columns["force"]), mode,
+                   np.array(columns.get("weight", [1.0] * count)))
 
 
 def fit(config: Configuration, params: Parameters, model: str, data: ForceData,
         names: list[str], bounds: dict[str, tuple[float, float]] | None = None,
-        valve: valves.InterconnectionValve | None = None) -> FitResult:
-    """Estimate the parameters ``names`` (from :data:`FITTABLE`, and with ``valve`` from
-    :data:`FITTABLE_VALVE`) from force-velocity data.
+        valve: valves.Valve | None = None) -> FitResult:
+    """Estimate the parameters ``names`` (from :data:`FITTABLE`, and with an interconnection ``valve``
+    from :data:`FITTABLE_VALVE`) from force-velocity data.
 
     The model force is the total damping force FDT of one strut (vertical rows: both struts
     at the row's velocity; roll rows: out of phase), evaluated with the other parameters
-    from ``params``, with ``valve`` in the pipes if given (its settings estimable for
-    ``sensing="pipe"``). Bounds default to a factor 10 either side of the current value
-    (valve settings: within the ranges of :data:`hpmodel.valves.SETTING_RANGES`).
+    from ``params``, with ``valve`` if given: a normally-open valve in the pipes (its settings estimable
+    for ``sensing="pipe"``), or the damping valve in the main piston at its opening for each data
+    velocity (eq 3.6), which is why what sets that opening (:data:`DAMPING_VALVE_INPUTS`) is refused with
+    it. Bounds default to a factor 10 either side of the current value (valve settings: within the
+    ranges of :data:`hpmodel.valves.SETTING_RANGES`).
 
     The fit uses the thesis' oil (no pressure floor: the explicit forces, differentiable by AD).
     ``extra["validity"]`` says at which data velocities the fitted model's chambers would fall to
     the vapour pressure (:mod:`hpmodel.cavitation`): there the fit describes a strut that cavitates.
     """
-    valid = list(FITTABLE) + (list(FITTABLE_VALVE) if valve is not None else [])
+    config, params, model, valve = inputs.model_arguments(config, params, model, valve, FitError)
+    inputs.instance(data, "data", ForceData, FitError, "fitting.ForceData.from_csv(path)")
+    if isinstance(names, str) or not isinstance(names, (list, tuple)) or not all(isinstance(n, str) for n in names):
+        raise FitError(f"names must be a list of parameter names, got {names!r}")
+    for name, pair in inputs.mapping(bounds or {}, "bounds", FitError).items():
+        inputs.numbers(pair, f"bounds of {name!r}", FitError)
+        if len(pair) != 2:
+            raise FitError(f"bounds of {name!r} must be (lower, upper), got {pair!r}")
+    pipe_valve = isinstance(valve, valves.InterconnectionValve)
+    valid = list(FITTABLE) + (list(FITTABLE_VALVE) if pipe_valve else [])
     unknown = [n for n in names if n not in valid]
     if unknown or not names:
-        hint = "" if valve is not None else " (valve.* settings need an interconnection valve)"
+        hint = "" if pipe_valve else " (valve.* settings need an interconnection valve)"
         raise FitError(f"cannot estimate {unknown or 'nothing'}; choose from {', '.join(valid)}{hint}")
-    if valve is not None and valve.sensing != "pipe" and any(n in FITTABLE_VALVE for n in names):
+    moved = [n for n in names if n in DAMPING_VALVE_INPUTS] if isinstance(valve, valves.DampingValve) else []
+    if moved:
+        free = [n for n in FITTABLE if n not in DAMPING_VALVE_INPUTS]
+        raise FitError(f"{', '.join(moved)} cannot be estimated with the damping valve: it sets the valve's opening "
+                       f"(eq 3.6), which the fit holds at each data velocity; estimate {', '.join(free)}, or fit "
+                       "without the valve")
+    if pipe_valve and valve.sensing != "pipe" and any(n in FITTABLE_VALVE for n in names):
         raise FitError("valve settings can be estimated for sensing='pipe' only: with sensing='total' the "
                        "drop is the root of a bistable relation")
     if len(set(names)) != len(names):
@@ -348,7 +376,7 @@ def fit(config: Configuration, params: Parameters, model: str, data: ForceData,
         raise FitError(f"{len(data.velocity)} data points cannot determine {len(names)} parameter(s)")
     hm.check_model(model)
     base = hm.values(config, params, model)
-    settings = valve.settings(config) if valve is not None else {}
+    settings = valve.settings(config) if pipe_valve else {}
     x0 = np.array([settings[n.removeprefix("valve.")] if n in FITTABLE_VALVE else base[FITTABLE[n][0]]
                    for n in names])  # the value the model uses now
     default = {n: valves.SETTING_RANGES[n.removeprefix("valve.")] if n in FITTABLE_VALVE else (v / 10, v * 10)
@@ -374,7 +402,8 @@ def fit(config: Configuration, params: Parameters, model: str, data: ForceData,
             velocities = damping.strut_velocities(m, v)
             row = dict(symbol_values)
             if valve is not None:
-                row.update(valve.effective(config, params, model, velocities, **valve_settings))
+                row.update(valve.effective(config, params, model, velocities, **valve_settings) if pipe_valve
+                           else valve.effective(config, params, model, velocities))
             p = hm.symbolic_vector(model, name, "p", row)
             res = f(x=[0, 0], v=velocities, p=p)
             fdt = sum(res[c][s] for c in damping.COMPONENTS)

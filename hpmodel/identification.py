@@ -22,7 +22,7 @@ import math
 
 import casadi as ca
 
-from hpmodel import chapter4, configs, damping, fitting, model as hm, statics, thesis, transmissibility as tr, \
+from hpmodel import chapter4, configs, damping, fitting, inputs, model as hm, statics, thesis, transmissibility as tr, \
     valves, vehicle
 from hpmodel.params import Parameters
 
@@ -52,7 +52,7 @@ def component_ratios(config_name: str, params: Parameters, model: str, velocity:
 
 def identify_pipe_length(params: Parameters | None = None) -> fitting.FitResult:
     """Least-squares estimate of ``L`` from every cell of Table 3.5 (published model)."""
-    p = params or Parameters()
+    p = inputs.parameters(params, fitting.FitError)
 
     def residual(theta):
         return ca.vertcat(*[
@@ -87,7 +87,7 @@ def identify_interconnection_valves(params: Parameters | None = None, names=TABL
     """:func:`identify_interconnection_valve` for each configuration of ``names`` (Table 3.6's), each fit
     one Dask task with ``scheduler`` (:func:`hpmodel.cluster.map_tasks`; results equal the in-process
     ones); a fit whose worker fails keeps its entry, unsuccessful, with the reason and no estimates."""
-    p = params or Parameters()
+    p = inputs.parameters(params, fitting.FitError)
     if scheduler is None:
         return {name: identify_interconnection_valve(name, p) for name in names}
     from hpmodel import cluster
@@ -109,7 +109,7 @@ def identify_interconnection_valve(config_name: str, params: Parameters | None =
     valve that closes fully between two of the table's velocities fits either one, so the
     result depends on ``start`` (default: d = 3 mm, closed at 0.4 m/s).
     """
-    p = params or Parameters()
+    p = inputs.parameters(params, fitting.FitError)
     valve = valve or valves.InterconnectionValve(closing_velocity=0.08)
     config = configs.get(config_name)
     cells = {v: t for (c, v), t in TABLE_3_6.items() if c == config_name}
@@ -199,7 +199,7 @@ def chapter4_values(params: Parameters | None = None, readings: dict | None = No
     """Our value of each chapter-4 value in ``labels`` (default all of :data:`CHAPTER_4_VALUES`) under the
     ``readings`` (names of :data:`CHAPTER_4_READINGS`; the others at their defaults); None where a run
     fails."""
-    p, sigma = _reading_values(params or Parameters(), readings or {})
+    p, sigma = _reading_values(inputs.parameters(params, fitting.FitError), readings or {})
     labels = list(CHAPTER_4_VALUES) if labels is None else list(labels)
     step = dataclasses.replace(chapter4.EXCITATIONS["lateral"], sigma=sigma)
     runs, curves, out = {}, {}, {}
@@ -245,7 +245,7 @@ def identify_chapter4(names=CHAPTER_4_DEFAULT, params: Parameters | None = None,
     ``extra["identified"][name] = False``. ``extra["values"]`` holds, per target, the thesis' value and
     ours before and after, and whether each is within section 4.3's 10 % (:data:`hpmodel.thesis.TIME_REL_TOL`).
     """
-    p = params or Parameters()
+    p = inputs.parameters(params, fitting.FitError)
     names = list(names)
     unknown = [n for n in names if n not in CHAPTER_4_READINGS]
     if unknown or not names:

@@ -25,6 +25,8 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from hpmodel import inputs
+
 #: ISO 2631-1:1997 Table A.2: f1, f2, f3, f4 [Hz], Q4, f5 [Hz], Q5, f6 [Hz], Q6 (None: no upward step)
 WEIGHTINGS = {
     "Wk": (0.4, 100.0, 12.5, 12.5, 0.63, 2.37, 0.91, 3.35, 0.91),
@@ -41,9 +43,7 @@ class MetricsError(ValueError):
 
 
 def _check(name: str) -> tuple:
-    if name not in WEIGHTINGS:
-        raise MetricsError(f"unknown weighting {name!r}; valid: {', '.join(WEIGHTINGS)}")
-    return WEIGHTINGS[name]
+    return WEIGHTINGS[inputs.choice(name, "weighting", tuple(WEIGHTINGS), MetricsError)]
 
 
 def sections(name: str) -> list[tuple[tuple[float, float, float], tuple[float, float]]]:
@@ -63,9 +63,7 @@ def sections(name: str) -> list[tuple[tuple[float, float, float], tuple[float, f
 def gain(name: str, frequencies) -> np.ndarray:
     """``|W(j 2 pi f)|`` of weighting ``name`` at each frequency [Hz] (the standard's tables list it as
     the weighting factor)."""
-    f = np.atleast_1d(np.asarray(frequencies, dtype=float))
-    if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
-        raise MetricsError(f"frequencies {f.tolist()} are out of range: valid range is (0, inf) Hz")
+    f = inputs.numbers(frequencies, "frequencies", MetricsError, low=0.0, low_open=True, unit="Hz", scalar=True)
     p = 2j * math.pi * f
     total = np.ones_like(p)
     for (b2, b1, b0), (a1, a0) in sections(name):

@@ -114,4 +114,12 @@ def values(config: Configuration, params: Parameters, model: str) -> dict[str, f
     if not vals["p_v"] < vals["P_40"]:
         raise ParameterError(f"fluid.vapour_pressure = {vals['p_v']!r} Pa is out of range: valid range is "
                              f"[0, {vals['P_40']:.6g}) Pa, below the static gas pressure P_40 of {config.name}")
+    if not vals["P_C"] >= vals["P_a"]:
+        raise ParameterError(f"{config.name}: the gas charge pressure P_C = {vals['P_C']:.6g} Pa is below "
+                             f"fluid.atmospheric_pressure = {vals['P_a']:.6g} Pa: no strut is charged below the "
+                             f"atmosphere (the static load {vals['W']:.6g} N per strut is too light for the areas)")
+    if not vals["E"] > vals["n"] * vals["P_40"]:
+        raise ParameterError(f"fluid.bulk_modulus = {vals['E']:.6g} Pa is out of range: valid range is above the "
+                             f"static gas's own bulk modulus n P_40 = {vals['n'] * vals['P_40']:.6g} Pa of "
+                             f"{config.name} (oil softer than the gas: no hydro-pneumatic strut)")
     return vals

@@ -15,9 +15,10 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from hpmodel import inputs
 
 
 class ParameterError(ValueError):
@@ -131,6 +132,11 @@ class Fluid(_Group):
     cavitation_smoothing: float = _field(
         1e4, "Pa", "width eps_c of the smooth cavitation law (the exact law is eps_c = 0)", high=1e6)
 
+    def __post_init__(self):
+        super().__post_init__()
+        _below("fluid.vapour_pressure", self.vapour_pressure, "fluid.atmospheric_pressure",
+               self.atmospheric_pressure, "Pa", "oil whose vapour pressure is above the atmosphere boils at rest")
+
 
 @dataclass(frozen=True)
 class Strut(_Group):
@@ -194,11 +200,11 @@ class Strut(_Group):
 
     def __post_init__(self):
         super().__post_init__()
-        if self.annular_area >= self.main_piston_area:
-            raise ParameterError(
-                f"strut.annular_area = {self.annular_area} m^2 is out of range: valid range is "
-                f"(0, strut.main_piston_area = {self.main_piston_area}) m^2"
-            )
+        _below("strut.annular_area", self.annular_area, "strut.main_piston_area", self.main_piston_area, "m^2",
+               "the annulus is the main piston less its rod")
+        if self.orifice_area:
+            _below("strut.orifice_area", self.orifice_area, "strut.annular_area", self.annular_area, "m^2",
+                   "the orifices pass through the piston, whose smaller face is the annulus")
 
     @property
     def effective_area(self) -> float:
@@ -226,6 +232,18 @@ class Pipe(_Group):
             raise ParameterError(f"pipe.count = {self.count!r} must be a whole number in [1, 1000]")
 
 
+def _below(name: str, value: float, other: str, limit: float, unit: str, why: str) -> None:
+    """Refuse ``value`` of ``name`` unless it is below ``limit``, the value of ``other`` (a cross-check:
+    each may be in its own range and still impossible beside the other)."""
+    if not value < limit:
+        raise ParameterError(f"{name} = {value:g} {unit} is out of range beside {other} = {limit:g} {unit}: "
+                             f"valid range is below it ({why})")
+
+
+#: how far from the vehicle a height may lie, in tyre tracks (a road vehicle is about as tall as it is wide,
+#: a tall bus twice)
+MAX_HEIGHT_TRACKS = 2.0
+
 _GROUPS = {"vehicle": Vehicle, "fluid": Fluid, "strut": Strut, "pipe": Pipe}
 
 
@@ -238,10 +256,21 @@ class Parameters:
     strut: Strut = field(default_factory=Strut)
     pipe: Pipe = field(default_factory=Pipe)
 
+    def __post_init__(self):
+        for name, value in (("strut", self.strut), ("pipe", self.pipe), ("vehicle", self.vehicle),
+                            ("fluid", self.fluid)):
+            if not isinstance(value, _GROUPS[name]):
+                raise ParameterError(f"Parameters.{name} must be a {_GROUPS[name].__name__}, got {value!r}")
+        v = self.vehicle
+        track = 2 * v.tyre_half_track
+        for name in ("roll_centre_height", "roll_centre_ground_height", "unsprung_cg_height"):
+            _below(f"vehicle.{name}", getattr(v, name), f"{MAX_HEIGHT_TRACKS:g} tyre tracks (vehicle.tyre_half_track "
+                   f"= {v.tyre_half_track:g} m)", MAX_HEIGHT_TRACKS * track, "m", "far outside the vehicle")
+
     def replace(self, overrides: dict[str, float]) -> "Parameters":
         """Return a copy with ``{"group.field": value}`` overrides applied and validated."""
         grouped: dict[str, dict[str, float]] = {}
-        for key, value in overrides.items():
+        for key, value in inputs.mapping(overrides, "overrides", ParameterError).items():
             group, _, name = key.partition(".")
             if group not in _GROUPS or name not in {f.name for f in dataclasses.fields(_GROUPS[group])}:
                 raise ParameterError(f"unknown parameter {key!r}; valid names: {', '.join(names())}")
@@ -252,15 +281,21 @@ class Parameters:
 
     @classmethod
     def from_toml(cls, path: str | Path) -> "Parameters":
-        """Thesis defaults overridden by the tables of the TOML file ``path``."""
-        with open(path, "rb") as fh:
-            data = tomllib.load(fh)
+        """Thesis defaults overridden by the tables of the TOML file ``path`` (:func:`hpmodel.inputs.read_toml`);
+        every error names the file."""
+        try:
+            data = inputs.read_toml(path)
+        except inputs.InputError as err:
+            raise ParameterError(str(err)) from None
         flat = {}
         for group, table in data.items():
             if not isinstance(table, dict):
                 raise ParameterError(f"{path}: top-level key {group!r} must be a table [{group}]")
             flat.update({f"{group}.{k}": v for k, v in table.items()})
-        return cls().replace(flat)
+        try:
+            return cls().replace(flat)
+        except ParameterError as err:
+            raise ParameterError(f"{path}: {err}") from None
 
     def as_dict(self) -> dict[str, float]:
         """Flat ``{"group.field": value}`` view."""
@@ -273,11 +308,9 @@ def names() -> list[str]:
 
 
 def parse_override(text: str) -> tuple[str, float]:
-    """Parse ``"group.field=value"`` into ``(name, float)``."""
+    """Parse ``"group.field=value"`` into ``(name, float)``, the value strictly
+    (:func:`hpmodel.inputs.parse_number`: ``1_5`` is not 15)."""
     key, sep, value = text.partition("=")
     if not sep:
         raise ParameterError(f"override {text!r} must look like group.field=value")
-    try:
-        return key.strip(), float(value)
-    except ValueError:
-        raise ParameterError(f"override {text!r}: {value!r} is not a number") from None
+    return key.strip(), inputs.parse_number(value, f"override {text!r}", ParameterError)

@@ -8,7 +8,7 @@ model (stops and tyre lift-off on; what the runs reach is in each row's ``limits
 """
 from __future__ import annotations
 
-from hpmodel import configs, excitation, metrics, simulation, valves, vehicle
+from hpmodel import configs, excitation, inputs, metrics, simulation, valves, vehicle
 from hpmodel.params import Parameters
 
 #: the road of :func:`compare`: ISO 8608 class, speed [m/s], duration [s], seed
@@ -24,7 +24,8 @@ def compare(params: Parameters | None = None, names=tuple(configs.PRESETS), mode
     """One row per configuration and valve: ``config``, ``valve``, ``success``, ``message``, the road's
     metrics (``road.*``), the manoeuvre's peak roll and load transfer (``manoeuvre.*``), the roll gradient
     and the limits either run reached. A run that fails keeps its row, with its message and no metrics."""
-    p = params or Parameters()
+    p = inputs.parameters(params)
+    inputs.instance(assumptions, "assumptions", vehicle.Assumptions)
     road_class, speed, duration, seed = ROAD
     road = excitation.random_road(road_class, speed, duration, seed, 2 * p.vehicle.tyre_half_track)
     rows = []

@@ -4,9 +4,11 @@ The state equation of :class:`hpmodel.vehicle.VehicleSystem` is integrated on sc
 (``X / system.scale``) with relative tolerance ``rtol`` and absolute tolerance ``atol`` on the
 scaled states, exact Jacobians by AD, and a maximum step of a quarter of the excitation's
 shortest feature (a rise time, pulse length, period or sample interval), so that no input can
-be stepped over. The whole output grid is one buffered call of one integrator (no per-step
-Python; integrators are cached per system, excitation and grid); only after a failure is the run
-repeated one output interval at a time, to say where it failed.
+be stepped over. The grid goes in buffered calls of :data:`CALL_SPAN` simulated seconds (no per-step
+Python; one integrator, cached per system, excitation and grid, serves every call), and every run is
+bounded: between calls its wall-clock budget (:data:`TIME_LIMIT`) is read and a run past the model's
+range stops; within a call each interval has its step budget (:data:`MAX_STEPS`). Only after a failure
+is one interval repeated alone, to say why it failed.
 
 A run that fails says where and why (``Result.success``, ``Result.message``) and keeps the
 time series up to the last output time it reached; it never returns NaNs.
@@ -17,17 +19,19 @@ import atexit
 import csv
 import dataclasses
 import functools
+import json
 import math
 import os
 import re
 import shutil
 import tempfile
+import time as clock
 from pathlib import Path
 
 import casadi as ca
 import numpy as np
 
-from hpmodel import console, validity, valves, vehicle as hv
+from hpmodel import console, inputs, validity, valves, vehicle as hv
 from hpmodel.excitation import Excitation
 
 #: maximum step as a fraction of the shortest input feature
@@ -216,15 +220,19 @@ def settling_time(time: np.ndarray, y: np.ndarray, band: float = 0.02, hold: flo
     return settled
 
 
-def _check(duration: float, output_step: float, rtol: float, atol: float):
-    if not (math.isfinite(duration) and duration > 0):
-        raise SimulationError(f"duration = {duration!r} s is out of range: valid range is (0, inf)")
-    if not (math.isfinite(output_step) and 0 < output_step <= duration):
-        raise SimulationError(f"output step = {output_step!r} s is out of range: valid range is "
-                              f"(0, duration = {duration}]")
+def _check(system, excitation, duration: float, output_step: float, rtol: float, atol: float, jit: bool,
+           time_limit: float, max_steps: int) -> None:
+    """The arguments :func:`simulate` and :func:`sweep` share, checked at the boundary (:mod:`hpmodel.inputs`)."""
+    inputs.instance(system, "system", hv.VehicleSystem, SimulationError, "vehicle.VehicleSystem(...)")
+    inputs.instance(excitation, "excitation", Excitation, SimulationError,
+                    "an hpmodel.excitation input, e.g. excitation.get('bump-in-phase')")
+    inputs.number(duration, "duration", SimulationError, low=0.0, low_open=True, unit="s")
+    inputs.number(output_step, "output step", SimulationError, low=0.0, high=duration, low_open=True, unit="s")
     for name, tol in (("rtol", rtol), ("atol", atol)):
-        if not (math.isfinite(tol) and 0 < tol < 1):
-            raise SimulationError(f"{name} = {tol!r} is out of range: valid range is (0, 1)")
+        inputs.number(tol, name, SimulationError, low=0.0, high=1.0, low_open=True, high_open=True)
+    inputs.flag(jit, "jit", SimulationError)
+    inputs.number(time_limit, "time_limit", SimulationError, low=0.0, low_open=True, unit="s")
+    inputs.integer(max_steps, "max_steps", SimulationError, low=1)
 
 
 #: highest BDF order for compressible struts: once the seal friction saturates, the floating piston on
@@ -232,9 +240,18 @@ def _check(duration: float, output_step: float, rtol: float, atol: float):
 #: which make CVODES cut its step; order 3 takes 30 % fewer steps, 1.8 times faster, within 1e-7 rad
 #: of a reference at rtol 1e-10 (IC-I, out-of-phase bump, 10 s; tests/test_time_response.py)
 COMPRESSIBLE_MAX_ORDER = 3
-#: internal solver steps allowed per output interval (CVODES' and IDAS' max_num_steps): the published
-#: IC-I with damping valves needs 50,000-70,000 in one 5 ms interval of the lateral step
+#: internal solver steps allowed per interval of the integration grid (CVODES' and IDAS' max_num_steps,
+#: the step budget): the published IC-I with damping valves needs 50,000-70,000 in one 5 ms interval of
+#: the lateral step
 MAX_STEPS = 100000
+#: simulated time [s] of one integrator call: a run goes call by call, so that its wall-clock budget is
+#: read between calls and a run that left the model's range (roll) stops there instead of integrating a
+#: diverging state to the end. The solver restarts at each call: the 10 s bump costs 9 % more CPU time
+#: than in one call (19 % with calls of 1 s; min of 15 runs each), a road nothing to speak of
+CALL_SPAN = 2.0
+#: wall-clock budget [s] of one run, and of each design of a sweep (a chunk of designs side by side on
+#: ``threads`` threads has its designs' per thread), read between calls of :data:`CALL_SPAN`
+TIME_LIMIT = 600.0
 #: internal steps allowed when one failed interval is re-run to learn why it failed
 LOCATE_STEPS = 10000
 #: the C compiler of compiled right-hand sides (``jit``; None: CasADi's default, ``gcc``) and its flags
@@ -261,6 +278,12 @@ def _grid(duration: float, output_step: float) -> np.ndarray:
     return time
 
 
+def _samples(duration: float, output_step: float, spacing: float | None) -> int:
+    """Number of times :func:`_times` gives, without building them (for :func:`check_size`, before any work)."""
+    gaps = math.ceil(duration / output_step - 1e-9)
+    return gaps * (1 if spacing is None else max(1, math.ceil(output_step / spacing - 1e-9))) + 1
+
+
 @functools.lru_cache(maxsize=64)
 def _times(duration: float, output_step: float, spacing: float | None) -> tuple[np.ndarray, np.ndarray]:
     """Integration times and the indices of the output times among them: the output grid
@@ -282,13 +305,31 @@ def dense_spacing(max_step: float) -> float:
     return min(SUMMARY_STEP, max_step / 2)
 
 
-def check_size(samples: int, columns: int, designs: int = 1) -> None:
-    """Refuse up front a run whose arrays would need more than :data:`MAX_BYTES`, with the estimate."""
-    need = 8.0 * samples * columns * designs
+def run_columns(system: hv.VehicleSystem) -> int:
+    """Values a run of :func:`simulate` holds per time of its dense grid: the marched states and algebraic
+    variables, the states again scaled back, every output series of its dense evaluation
+    (:attr:`~hpmodel.vehicle.VehicleSystem.output_names`), and the integrator's work of one call (about the
+    states again: the call's outputs before they are copied into place)."""
+    return 3 * len(system.states) + 2 * len(system.algebraic) + len(system.output_names)
+
+
+def sweep_columns(system: hv.VehicleSystem) -> int:
+    """Values a sweep holds per design and time of its grid: the marched and rescaled states and algebraic
+    variables (the series of one design at a time are evaluated when asked for)."""
+    return 2 * (len(system.states) + len(system.algebraic))
+
+
+def check_size(samples: int, columns: int, designs: int = 1, excitation: Excitation | None = None) -> None:
+    """Refuse up front a run whose arrays would need more than :data:`MAX_BYTES` (8 bytes a value: ``samples``
+    times of ``columns`` values per design, :func:`run_columns` and :func:`sweep_columns`, and the
+    ``excitation``'s own tables, :attr:`hpmodel.excitation.Excitation.nbytes`), with the estimate."""
+    table = excitation.nbytes if excitation is not None else 0
+    need = 8.0 * samples * columns * designs + table
     if need > MAX_BYTES:
-        raise SimulationError(f"this run would hold {samples:,} time samples x {columns} series x {designs} "
-                              f"design(s) = {need / 1024**3:.3g} GiB (limit {MAX_BYTES / 1024**3:.0f} GiB): "
-                              "shorten the duration, coarsen the output step or split the sweep")
+        raise SimulationError(f"this run would hold {samples:,} time samples x {columns} values x {designs} "
+                              f"design(s){' and its input table' if table else ''} = {need / 1024**3:.3g} GiB "
+                              f"(limit {MAX_BYTES / 1024**3:.0f} GiB): shorten the duration, coarsen the output step "
+                              "or split the sweep")
 
 
 def _default_max_step(excitation: Excitation, duration: float, output_step: float) -> float:
@@ -297,7 +338,8 @@ def _default_max_step(excitation: Excitation, duration: float, output_step: floa
 
 
 def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, output_step: float = 1e-3,
-             rtol: float = 1e-7, atol: float = 1e-8, max_step: float | None = None, jit: bool = False) -> Result:
+             rtol: float = 1e-7, atol: float = 1e-8, max_step: float | None = None, jit: bool = False,
+             time_limit: float = TIME_LIMIT, max_steps: int = MAX_STEPS) -> Result:
     """Integrate ``system`` under ``excitation`` from its static equilibrium for ``duration`` [s].
 
     The output grid runs from 0 by ``output_step`` and ends exactly at ``duration``; the solution is
@@ -317,25 +359,34 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
         Compile the right-hand side to C first (:func:`_compiled`; about 1 s, then each compressible
         integration about 16 % faster: for many runs of one system). Where no compiler works the run
         goes uncompiled and ``info["jit"]`` says why ("off", "compiled" or "not compiled: ...").
+    time_limit, max_steps : float, int
+        The run's budget: wall-clock seconds, read between integrator calls of :data:`CALL_SPAN`
+        simulated seconds, and internal solver steps per interval of the integration grid. A run that
+        spends either stops there and says where (``success`` False, ``message``), keeping what it reached.
+
+    Every integration is bounded: by the budget, and by the model's range, read between calls too (a run
+    past :data:`MAX_ROLL` stops at the end of that call, not after integrating a diverging state to the
+    end). ``info["shortfalls"]`` says where the run holds less than its input (cut before a manoeuvre
+    ends, samples that do not cover it, a road's fade-in: :meth:`hpmodel.excitation.Excitation.shortfalls`).
     """
-    _check(duration, output_step, rtol, atol)
+    _check(system, excitation, duration, output_step, rtol, atol, jit, time_limit, max_steps)
     if excitation.symbols:
         raise SimulationError(f"{excitation.label}: an excitation with symbolic parameters is swept (sweep), "
                               "not simulated")
     if max_step is None:
         max_step = _default_max_step(excitation, duration, output_step)
-    if not (math.isfinite(max_step) and max_step > 0):
-        raise SimulationError(f"max_step = {max_step!r} s is out of range: valid range is (0, inf)")
-    f = system.functions(excitation)
-    check_size(int(duration / min(output_step, dense_spacing(max_step))) + 2, len(system.states) + len(f.output_names))
+    inputs.number(max_step, "max_step", SimulationError, low=0.0, low_open=True, unit="s")
     key = (duration, output_step, dense_spacing(max_step))
+    check_size(_samples(*key), run_columns(system), excitation=excitation)         # before any function is built
+    f = system.functions(excitation)
     time, dense_index = _times(*key)
-    whole, solver, compiled = _integrator(system, excitation, key, rtol, atol, max_step, jit=jit)
+    calls, solver, compiled = _plan(system, excitation, time, rtol, atol, max_step, max_steps, jit)
     scale = np.array(system.scale)
     x0, z0 = system.equilibrium / scale, np.zeros(len(system.algebraic))
     p = np.array([0.0, *system.free_values])
-    X, Z, error = _call(whole, x0, z0, p)
-    reached, message = _judge(system, excitation, f, time, X[0], Z[0], p, error, True, rtol, atol, max_step)
+    X, Z, errors, stopped = _march(calls, time, x0[None], z0[None], p[None], 1, time_limit, _watch(system))
+    reached, message = _judge(system, excitation, f, time, X[0], Z[0], p, errors[0], rtol, atol, max_step,
+                              stopped[0])
     success = message == "completed"
     time, X, Z = time[:reached], X[0, :reached] * scale, Z[0, :reached]
     states = {name: X[:, i] for i, name in enumerate(system.states)}
@@ -344,24 +395,21 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
             "excitation": excitation.label, "compressible": system.compressible,
             **dataclasses.asdict(system.assumptions),
             "max_step_s": max_step, "rtol": rtol, "atol": atol, "output_step_s": output_step,
-            "duration_s": float(time[-1]) if len(time) else 0.0, "requested_duration_s": duration, "jit": compiled}
+            "duration_s": float(time[-1]) if len(time) else 0.0, "requested_duration_s": duration, "jit": compiled,
+            "time_limit_s": time_limit, "max_steps": max_steps, "shortfalls": excitation.shortfalls(duration)}
     keep = dense_index[dense_index < len(time)]
     return Result(time, states, success, message, info,
                   rows=lambda: _rows(f.outputs, f.output_names, time, X, Z, system.free_values),
                   limits=(system.params, system.assumptions), output=keep)
 
 
-def _judge(system, excitation, f, time, X, Z, p, error: str | None, own: bool, rtol, atol, max_step
-           ) -> tuple[int, str]:
-    """How far one design got (rows of ``time``) and how it ended, the same for every path: its finite
-    prefix and, past it, where and why the solver failed (``error``: the call's solver text, ``own``
-    if it is this design's alone, as in :func:`simulate`; in a threaded sweep it may be another's);
-    then the model's range checks on what it reached (roll, gas and oil volumes, aerated-oil pressures)."""
+def _judge(system, excitation, f, time, X, Z, p, error: str | None, rtol, atol, max_step,
+           stopped: str | None = None) -> tuple[int, str]:
+    """How far one design got (rows of ``time``) and how it ended, the same for every path: the model's
+    range checks on its finite prefix (roll, gas and oil volumes, aerated-oil pressures); else the budget
+    that stopped it (``stopped``, :func:`_march`); else, past its prefix, where and why the solver failed
+    (``error``: its own solver text)."""
     n = _finite_rows(X, Z)
-    message = "completed"
-    if n < len(time) or (own and error is not None):
-        message = _locate_failure(system, excitation, time, X[n - 1], Z[n - 1], n - 1, p, rtol, atol, max_step,
-                                  error)
     scale = np.array(system.scale)
     states = {name: X[:n, i] * scale[i] for i, name in enumerate(system.states)}
     offset = np.array(f.volume_offset(np.asarray(p, dtype=float)[1:1 + len(system.free)]).full()).ravel()
@@ -370,6 +418,12 @@ def _judge(system, excitation, f, time, X, Z, p, error: str | None, own: bool, r
     cut, why = _range_check(time[:n], states, vols, system.params.fluid.vapour_pressure if aerated else None)
     if cut is not None:
         return cut, why
+    message = "completed"
+    if stopped is not None:
+        message = stopped
+    elif n < len(time) or error is not None:
+        message = _locate_failure(system, excitation, time, X[n - 1], Z[n - 1], n - 1, p, rtol, atol, max_step,
+                                  error)
     if message != "completed" and n:
         message += "; " + _smallest_volume(vols)
     return n, message
@@ -458,10 +512,22 @@ class Sweep:
         return write_table(path, columns)
 
 
+#: the formats of :func:`write_table`, by the extension that names them
+TABLE_FORMATS = (".csv", ".json", ".parquet")
+
+
 def write_table(path: str | Path, columns: dict) -> Path:
-    """Write ``columns`` (name -> equal-length sequence) to ``path``, atomically: Parquet where the path ends
-    in ``.parquet`` (pyarrow, the optional extra ``hpmodel[parquet]``), CSV otherwise."""
-    if str(path).endswith(".parquet"):
+    """Write ``columns`` (name -> equal-length sequence) to ``path``, atomically, in the format its extension
+    names (:data:`TABLE_FORMATS`; another extension is refused): CSV, JSON (one object, column name -> list
+    of values) or Parquet (pyarrow, the optional extra ``hpmodel[parquet]``)."""
+    suffix = Path(path).suffix.lower()
+    if suffix not in TABLE_FORMATS:
+        raise SimulationError(f"{path}: the extension {suffix or '(none)'!r} names no table format; use "
+                              f"{', '.join(TABLE_FORMATS)}")
+    if suffix == ".json":
+        plain = {k: np.asarray(v, dtype=object).tolist() if not isinstance(v, list) else v for k, v in columns.items()}
+        return atomic_write(path, lambda fh: json.dump(plain, fh))
+    if suffix == ".parquet":
         try:
             import pyarrow as pa
             import pyarrow.parquet as pq
@@ -502,30 +568,32 @@ def write_summaries(path: str | Path, rows: list[dict]) -> Path:
 
 def sweep_summaries(system: hv.VehicleSystem, excitation: Excitation, duration: float, values: dict[str, list[float]],
                     output_step: float = 0.01, threads: int = 2, rtol: float = 1e-7, atol: float = 1e-8,
-                    excitation_values=None, scheduler: str | None = None, chunk: int | None = None) -> list[dict]:
+                    excitation_values=None, scheduler: str | None = None, chunk: int | None = None,
+                    time_limit: float = TIME_LIMIT) -> list[dict]:
     """:meth:`Sweep.summaries` of :func:`sweep`, one row per design in design order; with ``scheduler``
     each chunk of ``chunk`` designs is swept whole on a Dask worker (integration, judging and summaries:
     :func:`hpmodel.cluster.map_summaries`) and only its rows travel back, not the designs' histories
     (64 kB a design at 10 ms output). A chunk whose worker fails leaves its designs' rows with the reason."""
     if scheduler is None:
         return sweep(system, excitation, duration, values, output_step, threads, rtol, atol,
-                     excitation_values=excitation_values).summaries()
+                     excitation_values=excitation_values, time_limit=time_limit).summaries()
     from hpmodel import cluster
     return cluster.map_summaries(system, excitation, duration, values, output_step, rtol, atol, excitation_values,
-                                 scheduler, cluster.CHUNK if chunk is None else chunk)
+                                 scheduler, cluster.CHUNK if chunk is None else chunk, time_limit)
 
 
 def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, values: dict[str, list[float]],
           output_step: float = 0.01, threads: int = 2, rtol: float = 1e-7, atol: float = 1e-8,
           excitation_values=None, start=None, scheduler: str | None = None, chunk: int | None = None,
-          max_steps: int = MAX_STEPS, jit: bool = False) -> Sweep:
+          max_steps: int = MAX_STEPS, jit: bool = False, time_limit: float = TIME_LIMIT) -> Sweep:
     """Integrate ``system`` for every design in one call of CasADi's ``map`` over ``threads``
     threads, from the nominal static equilibrium. A design sets the strut parameters of
     ``values`` (equal-length lists keyed by :data:`hpmodel.fitting.FITTABLE` names; may be empty)
     and, for an excitation with symbolic parameters, their values (``excitation_values``, one
     row per design). ``start`` gives each design's initial states (one row per design; default:
-    the static equilibrium). Each design takes at most ``max_steps`` internal solver steps per output
-    interval (more is reported as a failure there). ``jit`` compiles the right-hand side first, as in
+    the static equilibrium). Each design has the budget of :func:`simulate`: at most ``max_steps`` internal
+    solver steps per interval and ``time_limit`` seconds of wall clock (more is reported as a failure
+    there). ``jit`` compiles the right-hand side first, as in
     :func:`simulate` (in-process only; :attr:`Sweep.jit` says whether it was).
 
     Every design is judged as :func:`simulate` judges a run (the same range checks): one that fails
@@ -540,12 +608,13 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
     SimulationError
         For a design outside a parameter's valid range, or settings that cannot be swept.
     """
-    _check(duration, output_step, rtol, atol)
-    names = tuple(values)
-    columns = [np.asarray(values[k], dtype=float).ravel() for k in names]
+    _check(system, excitation, duration, output_step, rtol, atol, jit, time_limit, max_steps)
+    names = tuple(inputs.mapping(values, "values", SimulationError))
+    columns = [inputs.numbers(values[k], f"values of {k}", SimulationError, scalar=True) for k in names]
     if excitation.symbols:
-        inputs = np.asarray(excitation_values, dtype=float).reshape(-1, len(excitation.symbols))
-        columns += list(inputs.T)
+        given = inputs.numbers(np.ravel(excitation_values) if isinstance(excitation_values, (list, tuple, np.ndarray))
+                               else excitation_values, "excitation_values", SimulationError)
+        columns += list(given.reshape(-1, len(excitation.symbols)).T)
     elif excitation_values is not None:
         raise SimulationError(f"{excitation.label} has no symbolic parameters for excitation_values")
     if not columns or len({c.size for c in columns}) != 1 or columns[0].size == 0:
@@ -555,10 +624,7 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
         system.with_design({k: float(v) for k, v in zip(names, row)})
     if not np.all(np.isfinite(designs)):
         raise SimulationError("sweep values must be finite")
-    if not (isinstance(threads, int) and 1 <= threads <= 64):
-        raise SimulationError(f"threads = {threads!r} is out of range: valid range is [1, 64]")
-    if not (isinstance(max_steps, int) and max_steps >= 1):
-        raise SimulationError(f"max_steps = {max_steps!r} is out of range: valid range is integers >= 1")
+    inputs.integer(threads, "threads", SimulationError, low=1, high=64)
     if jit and scheduler is not None:
         raise SimulationError("jit goes with in-process sweeps: a worker would need the compiler and the "
                               "compiled library's folder; leave out jit or the scheduler")
@@ -566,9 +632,10 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
     max_step = _default_max_step(excitation, duration, output_step)
     # sweeps evaluate no finer than SWEEP_SUMMARY_STEP (their default grid), peaks refined between samples
     key = (duration, output_step, SWEEP_SUMMARY_STEP if output_step > SWEEP_SUMMARY_STEP else None)
+    check_size(_samples(*key), sweep_columns(swept), len(designs), excitation)
+    f = swept.functions(excitation)
     time, output = _times(*key)
-    check_size(len(time), len(swept.states), len(designs))
-    one, _, compiled = _integrator(swept, excitation, key, rtol, atol, max_step, max_steps, jit)
+    calls, _, compiled = _plan(swept, excitation, time, rtol, atol, max_step, max_steps, jit)
     scale = np.array(swept.scale)
     x0 = np.tile(swept.equilibrium, (len(designs), 1)) if start is None else np.asarray(start, dtype=float)
     if x0.shape != (len(designs), len(scale)) or not np.all(np.isfinite(x0)):
@@ -576,19 +643,20 @@ def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, val
     x0 = x0 / scale
     p = np.column_stack([np.zeros(len(designs)), designs])
     z0 = np.zeros((len(designs), len(swept.algebraic)))
+    watch = _watch(swept)
     if scheduler is not None:
         from hpmodel import cluster
-        X, Z, errors = cluster.map_designs(one, x0, z0, p, scheduler, cluster.CHUNK if chunk is None else chunk)
+        X, Z, errors, stopped = cluster.map_designs(calls, time, x0, z0, p, scheduler,
+                                                    cluster.CHUNK if chunk is None else chunk, 1, time_limit, watch)
     else:
-        # chunks of CHUNK_PER_THREAD designs per thread, one threaded map call each, so that progress shows
+        # chunks of CHUNK_PER_THREAD designs per thread, marched side by side, so that progress shows
         size, parts = CHUNK_PER_THREAD * threads, []
         for start_at in console.progress(range(0, len(designs), size), description=f"{len(designs)} designs"):
             part = slice(start_at, start_at + size)
-            parts.append(_call(_mapped(one, len(x0[part]), threads), x0[part], z0[part], p[part]))
+            parts.append(_march(calls, time, x0[part], z0[part], p[part], threads, time_limit, watch))
         X, Z = (np.concatenate([part[i] for part in parts]) for i in (0, 1))
-        errors = [part[2] for part in parts for _ in range(len(part[0]))]     # each design's chunk text
-    f = swept.functions(excitation)
-    judged = [_judge(swept, excitation, f, time, X[d], Z[d], p[d], errors[d], False, rtol, atol, max_step)
+        errors, stopped = ([e for part in parts for e in part[i]] for i in (2, 3))
+    judged = [_judge(swept, excitation, f, time, X[d], Z[d], p[d], errors[d], rtol, atol, max_step, stopped[d])
               for d in range(len(designs))]                # the checks of simulate, design by design
     reached, messages = [n for n, _ in judged], [m for _, m in judged]
     X = X.transpose(0, 2, 1) * scale[None, :, None]
@@ -619,13 +687,10 @@ def problem(system: hv.VehicleSystem, excitation: Excitation) -> tuple[dict, str
 
 
 @functools.lru_cache(maxsize=32)
-def _integrator(system, excitation, grid: tuple, rtol, atol, max_step, max_steps: int = MAX_STEPS, jit: bool = False
-                ) -> tuple[ca.Function, str, str]:
-    """An integrator from 0 (cached: repeated runs reuse it) over the times of
-    ``_times(*grid)`` (``grid = (duration, output_step, spacing)``), or over one interval
-    (``grid = (interval,)``); at most ``max_steps`` internal steps per interval. With ``jit`` the
-    right-hand side is compiled first (:func:`_compiled`). Returns the integrator, its solver's name
-    and whether it was compiled ("off", "compiled" or "not compiled: why")."""
+def _problem(system, excitation, jit: bool = False) -> tuple[dict, str, str]:
+    """:func:`problem`, with ``jit`` its right-hand side compiled (:func:`_compiled`, once per system and
+    excitation): the problem, its solver's name and whether it was compiled ("off", "compiled" or
+    "not compiled: why")."""
     dae, solver = problem(system, excitation)
     compiled = "off"
     if jit:
@@ -633,11 +698,95 @@ def _integrator(system, excitation, grid: tuple, rtol, atol, max_step, max_steps
             dae, compiled = _compiled(dae), "compiled"
         except RuntimeError as err:
             compiled = f"not compiled: {str(err).strip().splitlines()[-1].split(': ', 1)[-1]}"
-    grid = np.array(grid) if len(grid) == 1 else _times(*grid)[0][1:]
+    return dae, solver, compiled
+
+
+@functools.lru_cache(maxsize=32)
+def _integrator(system, excitation, grid: tuple, rtol, atol, max_step, max_steps: int = MAX_STEPS, jit: bool = False
+                ) -> tuple[ca.Function, str, str]:
+    """An integrator from 0 (cached: repeated runs reuse it) over the times ``grid`` (a tuple, from the start
+    time ``t0`` of its parameters); at most ``max_steps`` internal steps per interval. With ``jit`` the
+    right-hand side is compiled first (:func:`_problem`). Returns the integrator, its solver's name and
+    whether it was compiled ("off", "compiled" or "not compiled: why")."""
+    dae, solver, compiled = _problem(system, excitation, jit)
     opts = {"reltol": rtol, "abstol": atol, "max_step_size": max_step, "max_num_steps": max_steps,
             **({"max_order": COMPRESSIBLE_MAX_ORDER} if system.compressible else {}),
             "disable_internal_warnings": True, "show_eval_warnings": False}
-    return ca.integrator("vehicle", solver, dae, 0.0, grid, opts), solver, compiled
+    return ca.integrator("vehicle", solver, dae, 0.0, np.array(grid), opts), solver, compiled
+
+
+def _plan(system, excitation, time: np.ndarray, rtol, atol, max_step, max_steps: int, jit: bool
+          ) -> tuple[list, str, str]:
+    """The calls that integrate over ``time`` (:func:`_march`): ``(first, last, integrator)`` rows of
+    :data:`CALL_SPAN` simulated seconds each (the grid's uniform part shares one integrator, started at
+    each call's time), the rest in one last call; the solver's name and whether it was compiled."""
+    h = time[1] - time[0]
+    uneven = np.flatnonzero(np.abs(np.diff(time) - h) > 1e-6 * h)
+    uniform = int(uneven[0]) if uneven.size else len(time) - 1        # intervals of spacing h from 0
+    span = max(1, int(round(CALL_SPAN / h)))
+    options = (rtol, atol, max_step, max_steps, jit)
+    calls, first = [], 0
+    if span < uniform:
+        step, solver, compiled = _integrator(system, excitation, tuple(np.arange(1, span + 1) * h), *options)
+        while first + span <= uniform and first + span < len(time) - 1:
+            calls.append((first, first + span, step))
+            first += span
+    rest, solver, compiled = _integrator(system, excitation, tuple(time[first + 1:] - time[first]), *options)
+    return calls + [(first, len(time) - 1, rest)], solver, compiled
+
+
+def _watch(system) -> tuple[list[int], np.ndarray]:
+    """The rolls :func:`_march` watches between calls (:data:`MAX_ROLL`): their indices among the states
+    and their scales."""
+    index = [system.states.index(k) for k in ("theta_s", "theta_u")]
+    return index, np.array(system.scale)[index]
+
+
+def _march(calls: list, time: np.ndarray, x0: np.ndarray, z0: np.ndarray, p: np.ndarray, threads: int,
+           time_limit: float, watch: tuple) -> tuple[np.ndarray, np.ndarray, list, list]:
+    """Designs (rows of the scaled ``x0``, ``z0`` and of ``p``) integrated side by side over ``time``, call by
+    call (:func:`_plan`; a call of several designs is one ``map`` over ``threads`` threads). Between calls
+    a design leaves the march when it failed, or rolled past :data:`MAX_ROLL` (``watch``, :func:`_watch`;
+    :func:`_judge` then cuts it there), and every design still marching stops, saying where, once the
+    designs' wall-clock budget (``time_limit`` each, per thread) is spent. A map call that failed loses
+    its designs' results (CasADi's map): its designs are run again one by one, so that each keeps its own
+    result and solver text. Returns ``X``, ``Z`` (designs, times, values; NaN where not reached), each
+    design's solver text (None where it did not fail) and why it was stopped (None where it was not)."""
+    designs = len(x0)
+    X = np.full((designs, len(time), x0.shape[1]), np.nan)
+    Z = np.full((designs, len(time), z0.shape[1]), np.nan)
+    X[:, 0], Z[:, 0] = x0, z0
+    errors, stopped = [None] * designs, [None] * designs
+    alive = list(range(designs))
+    budget, began = time_limit * math.ceil(designs / threads), clock.monotonic()
+    for first, last, integrator in calls:
+        spent = clock.monotonic() - began
+        if alive and first and spent > budget:             # read between calls: the first always runs
+            for d in alive:
+                stopped[d] = (f"stopped at t = {time[first]:.6g} s of {time[-1]:.6g} s: its wall-clock budget was "
+                              f"spent ({spent:.3g} s for {designs} design(s) on {threads} thread(s), time_limit = "
+                              f"{time_limit:g} s each)")
+            break
+        if not alive:
+            break
+        at = np.array(alive)
+        start = np.array(p[at], dtype=float)
+        start[:, 0] = time[first]
+        run = _mapped(integrator, len(at), threads) if len(at) > 1 else integrator
+        x, z, error = _call(run, X[at, first], Z[at, first], start)
+        texts = [error] * len(at)
+        if error is not None and len(at) > 1:
+            parts = [_call(integrator, X[d, first], Z[d, first], start[j]) for j, d in enumerate(at)]
+            x, z = (np.concatenate([part[i] for part in parts]) for i in (0, 1))
+            texts = [part[2] for part in parts]
+        X[at, first:last + 1], Z[at, first:last + 1] = x, z
+        alive = []
+        for j, d in enumerate(at):
+            if texts[j] is not None or not (np.all(np.isfinite(x[j])) and np.all(np.isfinite(z[j]))):
+                errors[d] = texts[j]
+            elif np.max(np.abs(x[j][:, watch[0]] * watch[1])) <= MAX_ROLL:
+                alive.append(d)
+    return X, Z, errors, stopped
 
 
 def _compiled(dae: dict) -> dict:

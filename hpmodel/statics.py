@@ -15,13 +15,23 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from hpmodel import configs, console, model as hm
+from hpmodel import configs, console, inputs, model as hm
 from hpmodel.configs import Configuration
 from hpmodel.params import Parameters
 
 
 class GasVolumeError(ValueError):
     """A stroke or roll angle drives a gas volume to zero or below."""
+
+
+class StaticsError(ValueError):
+    """Arguments a static computation cannot take (:mod:`hpmodel.inputs`)."""
+
+
+def _arguments(config, params, model, values=None, what: str = "") -> tuple:
+    """``(config, params, model)`` checked, and ``values`` (strokes, angles, loads) as numbers."""
+    config, params, model, _ = inputs.model_arguments(config, params, model, None, StaticsError)
+    return config, params, model, None if values is None else inputs.numbers(values, what, StaticsError, scalar=True)
 
 
 def operating_point(config: Configuration, params: Parameters, model: str, load: float | None = None,
@@ -110,6 +120,7 @@ def limits(params: Parameters, pressure: float, deflection: float, offset: float
 def static_properties(config: Configuration, params: Parameters, model: str = "derived") -> dict:
     """One row of static properties of ``config`` (fields as in ``hpmodel static --json``); ``limits``
     lists what is outside the strut's geometry (:func:`limits`), empty for a physical design."""
+    config, params, model, _ = _arguments(config, params, model)
     vals = hm.values(config, params, model)
     s = _statics(config, vals, model)
     roll = float(s["roll_stiffness"][0] + _bar(config, params, model))
@@ -138,6 +149,7 @@ def vertical_rate(config: Configuration, params: Parameters, model: str, strokes
 
     ``load`` [N] and ``ride_height_valve`` select the operating point (see :func:`operating_point`).
     """
+    config, params, model, strokes = _arguments(config, params, model, strokes, "strokes [m]")
     vals = operating_point(config, params, model, load, ride_height_valve)
     return np.array([_statics(config, vals, model, x=float(x))["vertical_rate"][0] for x in strokes])
 
@@ -149,6 +161,7 @@ def roll_stiffness(config: Configuration, params: Parameters, model: str, angles
     ``x`` is the root of the heave force (CasADi Newton rootfinder), as the
     ``dx/dtheta`` term of eqs 2.95-2.96 expresses.
     """
+    config, params, model, angles = _arguments(config, params, model, angles, "roll angles [rad]")
     bar = _bar(config, params, model)
     vals = hm.values(config, params, model)
     name = f"statics_{config.layout}"
@@ -175,6 +188,7 @@ def compressible_vertical_rate(config: Configuration, params: Parameters, model:
     The gas pressure at each stroke is the root of eq 2.70, found by CasADi's
     Newton rootfinder from the incompressible pressure.
     """
+    config, params, model, strokes = _arguments(config, params, model, strokes, "strokes [m]")
     vals = hm.values(config, params, model)
     name = f"compressible_rate_type_{'i' if config.strut_type == 'I' else 'ii'}"
     f = hm.function(model, name)
@@ -205,6 +219,7 @@ def compressible_roll_stiffness(config: Configuration, params: Parameters, model
     Newton rootfinder), continued from the static state in steps of 0.01 rad, halved down
     to 0.00125 rad where Newton fails; UC-RB adds its bar.
     """
+    config, params, model, angles = _arguments(config, params, model, angles, "roll angles [rad]")
     vals = hm.values(config, params, model)
     name = f"compressible_roll_{config.layout}"
     f = hm.function(model, name)
@@ -243,6 +258,8 @@ def load_range(config: Configuration, params: Parameters, model: str, loads,
     """Static properties of one strut under each static load [N] (Table 3.4). Without the ride-height
     valve the strut settles ``(V_40,nominal - V_40) / A_e`` from its nominal position (continuity);
     ``limits`` says where that, or the pressure, leaves the strut's geometry (:func:`limits`)."""
+    config, params, model, loads = _arguments(config, params, model, loads, "loads [N]")
+    inputs.flag(ride_height_valve, "ride_height_valve", StaticsError)
     nominal = hm.values(config, params, model)["V_40"]
     rows = []
     for load in loads:

@@ -37,7 +37,7 @@ import math
 
 import numpy as np
 
-from hpmodel import excitation, periodic, simulation, validity as hvalid, vehicle as hv
+from hpmodel import excitation, inputs, periodic, simulation, validity as hvalid, vehicle as hv
 
 MODES = {"vertical": ("in", "x_s", "x_u"), "roll": ("out", "theta_s", "theta_u")}
 METHODS = ("periodic", "march")
@@ -81,11 +81,12 @@ def transmissibility(system: hv.VehicleSystem, frequencies, mode: str = "vertica
     ``residual``, ``harmonics``, ``success`` and ``message``: a frequency whose run failed keeps its
     row, with ``None`` magnitudes and the reason, and never takes the others with it.
     """
-    if mode not in MODES:
-        raise TransmissibilityError(f"unknown mode {mode!r}; valid: {', '.join(MODES)}")
-    if method not in METHODS:
-        raise TransmissibilityError(f"unknown method {method!r}; valid: {', '.join(METHODS)}")
-    f = np.atleast_1d(np.asarray(frequencies, dtype=float))
+    inputs.instance(system, "system", hv.VehicleSystem, TransmissibilityError, "vehicle.VehicleSystem(...)")
+    inputs.choice(mode, "mode", tuple(MODES), TransmissibilityError)
+    inputs.choice(method, "method", METHODS, TransmissibilityError)
+    inputs.number(amplitude, "amplitude", TransmissibilityError, low=0.0, high=1.0, low_open=True, unit="m")
+    inputs.integer(threads, "threads", TransmissibilityError, low=1, high=64)
+    f = inputs.numbers(frequencies, "frequencies", TransmissibilityError, unit="Hz", scalar=True)
     march = method == "march"
     if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f > 50) or np.any(f < 2 / WINDOW if march else f <= 0):
         valid = f"[{2 / WINDOW}, 50] Hz (two periods in the {WINDOW:g} s window)" if march else "(0, 50] Hz"
@@ -210,11 +211,10 @@ def linear_frequency_response(system: hv.VehicleSystem, frequencies, mode: str =
     out of phase for ``roll``) at every frequency [Hz], from one eigendecomposition of the state matrix:
     ``H(jw) = V diag(1 / (jw - lambda)) V^-1 B u``. Returns ``{"frequency_hz", "states"}`` with one complex
     row per state (order of :attr:`VehicleSystem.states`) and one column per frequency."""
-    if mode not in MODES:
-        raise TransmissibilityError(f"unknown mode {mode!r}; valid: {', '.join(MODES)}")
-    f = np.atleast_1d(np.asarray(frequencies, dtype=float))
-    if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
-        raise TransmissibilityError(f"frequencies {f.tolist()} are out of range: valid range is (0, inf) Hz")
+    inputs.instance(system, "system", hv.VehicleSystem, TransmissibilityError, "vehicle.VehicleSystem(...)")
+    inputs.choice(mode, "mode", tuple(MODES), TransmissibilityError)
+    f = inputs.numbers(frequencies, "frequencies", TransmissibilityError, low=0.0, low_open=True, unit="Hz",
+                       scalar=True)
     lin = system.linearise()
     lam, vectors = np.linalg.eig(lin["A"])
     w = 2 * math.pi * f

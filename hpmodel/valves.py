@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from hpmodel import console, model as hm
+from hpmodel import console, inputs, model as hm
 from hpmodel.configs import Configuration
 from hpmodel.params import Parameters
 
@@ -65,16 +65,14 @@ class DampingValve:
     smoothing: float = 0.05
 
     def __post_init__(self):
-        if not (math.isfinite(self.area_ratio) and 1.0 <= self.area_ratio <= 20.0):
-            raise ValveError(f"valve area_ratio = {self.area_ratio} is out of range: valid range is [1, 20]")
-        if self.law not in LAWS:
-            raise ValveError(f"unknown valve law {self.law!r}; valid: {', '.join(LAWS)}")
-        if not (math.isfinite(self.smoothing) and 0 < self.smoothing <= 0.5):
-            raise ValveError(f"valve smoothing = {self.smoothing} is out of range: valid range is (0, 0.5]")
-        if not (math.isfinite(self.full_open_velocity) and self.full_open_velocity > 0):
-            raise ValveError(f"valve full_open_velocity = {self.full_open_velocity} m/s must be positive")
+        inputs.number(self.area_ratio, "valve area_ratio", ValveError, low=1.0, high=20.0)
+        inputs.choice(self.law, "valve law", LAWS, ValveError)
+        inputs.number(self.smoothing, "valve smoothing", ValveError, low=0.0, high=0.5, low_open=True)
+        inputs.number(self.full_open_velocity, "valve full_open_velocity", ValveError, low=0.0, low_open=True,
+                      unit="m/s")
         v = self.transition_velocity
-        if v is not None and not (math.isfinite(v) and 0 < v < self.full_open_velocity):
+        if v is not None and not 0 < inputs.number(v, "valve transition_velocity", ValveError) < \
+                self.full_open_velocity:
             raise ValveError(f"valve transition_velocity = {v} m/s is out of range: valid range is "
                              f"(0, full_open_velocity = {self.full_open_velocity}) m/s")
 
@@ -204,17 +202,15 @@ class InterconnectionValve:
     def __post_init__(self):
         for name, value, valid in (("opening_law", self.opening_law, OPENING_LAWS), ("law", self.law, LAWS),
                                    ("sensing", self.sensing, SENSING)):
-            if value not in valid:
-                raise ValveError(f"unknown interconnection valve {name} {value!r}; valid: {', '.join(valid)}")
-        if not (math.isfinite(self.severity) and 1.0 <= self.severity <= 4.0):
-            raise ValveError(f"valve severity = {self.severity} is out of range: valid range is [1, 4]")
-        if not (math.isfinite(self.smoothing) and 0 < self.smoothing <= 0.5):
-            raise ValveError(f"valve smoothing = {self.smoothing} is out of range: valid range is (0, 0.5]")
+            inputs.choice(value, f"interconnection valve {name}", valid, ValveError)
+        inputs.number(self.severity, "valve severity", ValveError, low=1.0, high=4.0)
+        inputs.number(self.smoothing, "valve smoothing", ValveError, low=0.0, high=0.5, low_open=True)
         for name in ("minimum_diameter", "closing_velocity", "closed_velocity"):
             value = getattr(self, name)
-            if value is not None and not (math.isfinite(value) and value > 0):
+            if value is not None and not inputs.number(value, f"valve {name}", ValveError) > 0:
                 raise ValveError(f"valve {name} = {value} must be positive and finite")
-        if len(self.taps) != 2 or any(not (math.isfinite(t) and 0 <= t <= 10) for t in self.taps):
+        taps = inputs.numbers(self.taps, "valve taps", ValveError)
+        if len(taps) != 2 or any(not 0 <= t <= 10 for t in taps):
             raise ValveError(f"valve taps = {self.taps} are out of range: two values in [0, 10]")
 
     @property

@@ -68,7 +68,7 @@ from typing import NamedTuple
 import casadi as ca
 import numpy as np
 
-from hpmodel import console, metrics, model as hm, statics, valves
+from hpmodel import console, inputs, metrics, model as hm, statics, valves
 from hpmodel.fitting import FITTABLE
 from hpmodel.configs import Configuration
 from hpmodel.params import Parameters
@@ -117,8 +117,9 @@ class Assumptions:
     roll_axis: str = "cg"
 
     def __post_init__(self):
-        if self.roll_axis not in ROLL_AXES:
-            raise VehicleError(f"unknown roll axis {self.roll_axis!r}; valid: {', '.join(ROLL_AXES)}")
+        for name in ("count_struts", "gravity_roll_moment", "end_stops", "tyre_lift_off"):
+            inputs.flag(getattr(self, name), f"Assumptions.{name}", VehicleError)
+        inputs.choice(self.roll_axis, "roll axis", ROLL_AXES, VehicleError)
 
 
 #: the thesis' own assumption set, under which its values are reproduced: struts without stops, tyres
@@ -186,7 +187,14 @@ class VehicleSystem:
     ride_filters: bool = False
 
     def __post_init__(self):
-        hm.check_model(self.model)
+        inputs.model_arguments(self.config, self.params, self.model, self.valve, VehicleError)
+        if isinstance(self.config, str):
+            raise VehicleError(f"config must be a Configuration (configs.get({self.config!r})), got {self.config!r}")
+        inputs.instance(self.assumptions, "assumptions", Assumptions, VehicleError, "vehicle.Assumptions(...)")
+        inputs.flag(self.compressible, "compressible", VehicleError)
+        inputs.flag(self.ride_filters, "ride_filters", VehicleError)
+        if not isinstance(self.free, tuple) or not all(isinstance(n, str) for n in self.free):
+            raise VehicleError(f"free must be a tuple of parameter names, got {self.free!r}")
         unknown = [n for n in self.free if n not in FREE]
         if unknown:
             raise VehicleError(f"cannot sweep {', '.join(unknown)}; valid: {', '.join(FREE)}")
@@ -503,6 +511,11 @@ class VehicleSystem:
         pressure = {k: at_area[feeding[k[2]].index(k[-1])][k] for k in at_area[0]}
         return ca.vertcat(*side), ca.vertcat(*residuals), pressure
 
+    @property
+    def output_names(self) -> list[str]:
+        """Names of the output rows of :meth:`functions`, whatever the excitation (the inputs last)."""
+        return [*self.expressions["outputs"], "x_ol", "x_or", "a_y"]
+
     @functools.lru_cache(maxsize=16)
     def functions(self, excitation) -> "Functions":
         """The DAE with ``excitation`` inserted, and its outputs: the outputs function gives one
@@ -517,7 +530,7 @@ class VehicleSystem:
                                          [e["excitation"]["a_y"]], [a_y])[0]
         ode, alg = sub(e["ode"]), sub(e["alg"])
         P = ca.vertcat(e["P"], *excitation.symbols)
-        rows = {**e["outputs"], "x_ol": road[0], "x_or": road[1], "a_y": a_y}
+        rows = dict(zip(self.output_names, [*e["outputs"].values(), road[0], road[1], a_y]))
         outputs = ca.Function("outputs", [t, e["X"], e["Z"], P], [sub(ca.vertcat(*rows.values()))],
                               ["t", "X", "Z", "P"], ["rows"])
         volumes = [k for k in rows if k.startswith("V_")] + ["x_l", "x_r"]

@@ -173,8 +173,4 @@ rows = simulation.sweep_summaries(vehicle.VehicleSystem(configs.get("IC-I"), p),
                                   {"strut.orifice_area": areas}, scheduler="local:2", chunk=10)
 print("rows:", len(rows), "largest difference in peak roll [rad]:",
       max(abs(r["peak_magnitude_theta_s_rad"] - q) for r, q in zip(rows, swept.peak("theta_s"))))
-dask_client = cluster.client("local:2")            # the one the sweep started (kept per process)
-local = dask_client.cluster
-dask_client.close()
-local.close()
-cluster.client.cache_clear()
+cluster.close("local:2")                          # the cluster the sweep started (kept per process)

@@ -51,6 +51,25 @@ axes[1].legend(fontsize=7)
 plt.show()
 
 # %% [markdown]
+# ## Too little road, and runs that hold less than their input (issue 20)
+#
+# A 200 m road holds one 200 m Welch segment: its coherence would be exactly 1 at every frequency, so the
+# check withholds it and says why. A run whose road fade-in is a third of it is flagged, and a class-H road
+# at 40 m/s that rolls the bus over stops at the integrator call past the small-angle range, not after
+# integrating the diverging state for the rest of the 10 s.
+
+# %%
+from hpmodel import configs, simulation, vehicle
+
+short = excitation.road_check("C", *excitation.road_profile("C", excitation.road_length(20.0, 10.0), 1, track), track)
+print(short["segments"], "segment:", short["warnings"][0])
+print([c["realised"] for c in short["coherence"]])
+bus = vehicle.VehicleSystem(configs.get("IC-I"), p, ride_filters=True)
+print(excitation.random_road("C", 25.0, 3.0, 1, track).shortfalls(3.0))
+rough = simulation.simulate(bus, excitation.random_road("H", 40.0, 10.0, 1, track), 10.0)
+print(f"ended at {rough.info['duration_s']:.3g} s of 10 s:", rough.message[:90])
+
+# %% [markdown]
 # ## ISO 2631-1 weightings (the standard's filter cascade) against its tables
 
 # %%

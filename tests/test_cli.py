@@ -54,10 +54,12 @@ def test_parameter_overrides_from_cli_and_toml(capsys, tmp_path):
 
 @pytest.mark.parametrize("argv, message", [
     (["static", "--config", "IC-III"], "unknown configuration 'IC-III'"),
-    (["static", "--set", "strut.annular_area=1"], "strut.annular_area = 1.0 m^2 is out of range"),
+    (["static", "--set", "strut.annular_area=1"], "strut.annular_area = 1 m^2 is out of range beside "
+                                                  "strut.main_piston_area = 0.01434 m^2"),
     (["static", "--set", "strut.nothing=1"], "unknown parameter 'strut.nothing'"),
-    (["static", "--load-range", "a:b:c"], "use kN values"),
-    (["static", "--load-range=-5,10"], "loads must be positive"),
+    (["static", "--load-range", "a:b:c"], "--load-range 'a:b:c': N: 'c' is not a whole number"),
+    (["static", "--load-range", "a:b"], "use kN values a,b,c or START:STOP:N"),
+    (["static", "--load-range=-5,10"], "load = -5.0 kN is out of range: valid range is (0, inf)"),
     (["static", "--ride-height-valve"], "--ride-height-valve goes with --load-range"),
 ])
 def test_errors_are_clear(capsys, argv, message):

@@ -20,12 +20,8 @@ SCHEDULER = "local:2"
 
 @pytest.fixture(scope="module")
 def workers():
-    client = cluster.client(SCHEDULER)
-    yield client
-    local = client.cluster
-    client.close()
-    local.close()
-    cluster.client.cache_clear()
+    yield cluster.client(SCHEDULER)
+    cluster.close(SCHEDULER)
 
 
 def sweep(count, **kw):
@@ -129,7 +125,7 @@ def test_table_3_6_fits_on_workers_equal_the_in_process_fits(workers, capsys):
     lost = there["IC-III"]
     assert not lost.success and lost.estimates == {} and "the task's worker failed" in lost.message
     assert cli.main(["identify", "--table", "3.5", "--scheduler", SCHEDULER]) == 2
-    assert "--scheduler goes with --table 3.6" in capsys.readouterr().err
+    assert "--scheduler local:2 goes with --table 3.6, not --table 3.5" in capsys.readouterr().err
 
 
 def test_bad_schedulers_are_refused(capsys):
@@ -140,7 +136,7 @@ def test_bad_schedulers_are_refused(capsys):
     with pytest.raises(cluster.SchedulerError, match="chunk"):
         sweep(2, scheduler=SCHEDULER, chunk=0)
     assert cli.main(["simulate", "--config", "UC", "--excitation", "bump-out-of-phase", "--scheduler", "local"]) == 2
-    assert "--scheduler, --chunk, --summaries and --series go with --sweep" in capsys.readouterr().err
+    assert "--scheduler local goes with --sweep" in capsys.readouterr().err
     assert cli.main(["simulate", "--config", "UC", "--excitation", "bump-out-of-phase", "--duration", "1",
                      "--sweep", "strut.orifice_area=5e-5:1e-4:2", "--scheduler", "local:banana"]) == 2
     assert "WORKERS must be a whole number" in capsys.readouterr().err

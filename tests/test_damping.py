@@ -143,14 +143,14 @@ def test_fit_errors(params, rng, tmp_path):
     with pytest.raises(fitting.FitError, match="missing column\\(s\\) velocity"):
         fitting.ForceData.from_csv(empty)
     empty.write_text("velocity,force,mode\n0.1,3,sideways\n")
-    with pytest.raises(damping.DampingInputError, match="unknown mode 'sideways'"):
+    with pytest.raises(fitting.FitError, match="empty.csv, line 2: mode 'sideways' is not one of vertical, roll"):
         fitting.ForceData.from_csv(empty)
 
 
 def test_velocity_parsing_errors():
     with pytest.raises(damping.DampingInputError, match="START must be below STOP"):
         damping.parse_velocities("0.6:0.1:5")
-    with pytest.raises(damping.DampingInputError, match="V1,V2"):
+    with pytest.raises(damping.DampingInputError, match="velocity values 'fast': 'fast' is not a number"):
         damping.parse_velocities("fast")
     with pytest.raises(damping.DampingInputError, match="finite"):
         damping.parse_velocities("nan")

@@ -85,7 +85,7 @@ def test_an_infeasible_roll_limit_is_reported_not_optimised():
     ({"strut.gas_volume": (1e-3, 2e-3)}, None, "cannot design 'strut.gas_volume'"),
     ({"strut.orifice_area": (1e-6, 2e-4)}, None, r"out of range: valid range is \[1e-05, 0.0005\]"),
     ({"strut.orifice_area": (2e-4, 1e-4)}, None, "lower < upper"),
-    ({"strut.orifice_area": (2e-5, 2e-4)}, 0.5, "roll limit 0.5 rad is out of range"),
+    ({"strut.orifice_area": (2e-5, 2e-4)}, 0.5, "roll limit = 0.5 rad is out of range"),
 ])
 def test_bad_design_requests_are_refused(bounds, limit, match):
     with pytest.raises(design.DesignError, match=match):
@@ -156,7 +156,7 @@ def test_free_design_variables_equal_a_system_built_with_them(config, valve, nam
     ("IC-I", {"valve.area_ratio": (1.0, 3.0)}, {}, "needs the damping valve"),
     ("IC-I", {"vehicle.roll_bar_stiffness": (1e4, 1e6)}, {}, "IC-I: it has no anti-roll bar"),
     ("IC-I", {"strut.orifice_area": (2e-5, 2e-4)}, {"limits": {"stroke": 1.0}}, "unknown road limit 'stroke'"),
-    ("IC-I", {"strut.orifice_area": (2e-5, 2e-4)}, {"limits": {"tyre_load": -0.1}}, "tyre_load limit -0.1"),
+    ("IC-I", {"strut.orifice_area": (2e-5, 2e-4)}, {"limits": {"tyre_load": -0.1}}, "tyre_load limit = -0.1"),
     ("IC-I", {"valve.minimum_diameter": (0.002, 0.01)}, {"valve": "damping"}, "needs the interconnection valve"),
     ("IC-I", {"pipe.diameter": (0.01, 0.05)}, {"valve": "interconnection"}, "cannot change with the interconnection"),
     ("UC", {"strut.orifice_area": (2e-5, 2e-4)}, {"valve": "interconnection"}, "UC has none"),

@@ -135,7 +135,8 @@ def test_atomic_write_leaves_no_truncated_file(tmp_path):
     (["--excitation", "lateral-step", "--config", "UC"], "--config given twice"),
     (["--excitation", "bump-in-phase", "--sweep", "pipe.length=1,2", "--sweep", "pipe.length=3,4"],
      "--sweep given twice"),
-    (["--excitation", "bump-in-phase", "--sweep", "pipe.length=1,2", "--out", "x.csv"], "not with --sweep"),
+    (["--excitation", "bump-in-phase", "--sweep", "pipe.length=1,2", "--out", "x.csv"],
+     "--out x.csv does not go with --sweep"),
 ])
 def test_ignored_inputs_are_refused(capsys, argv, message):
     try:

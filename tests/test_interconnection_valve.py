@@ -220,7 +220,7 @@ def test_fit_recovers_valve_settings_from_noisy_synthetic_data(params, rng, tmp_
     ({"sensing": "gas"}, r"unknown interconnection valve sensing 'gas'; valid: pipe, total"),
     ({"severity": 0.5}, r"severity = 0.5 is out of range: valid range is \[1, 4\]"),
     ({"minimum_diameter": -0.003}, r"minimum_diameter = -0.003 must be positive"),
-    ({"closed_velocity": math.nan}, r"closed_velocity = nan must be positive"),
+    ({"closed_velocity": math.nan}, r"closed_velocity = nan is not finite"),
     ({"taps": (0.0, -1.0)}, r"taps = \(0.0, -1.0\) are out of range"),
 ])
 def test_bad_valve_settings(kwargs, message):

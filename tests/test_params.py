@@ -23,7 +23,7 @@ def test_toml_override(tmp_path):
 
 
 @pytest.mark.parametrize("override, message", [
-    ({"strut.annular_area": 0.02}, r"strut.annular_area = 0.02 m\^2 is out of range: valid range is \(0, strut.main_piston_area"),
+    ({"strut.annular_area": 0.02}, r"strut.annular_area = 0.02 m\^2 is out of range beside strut.main_piston_area"),
     ({"strut.main_piston_area": -1.0}, r"strut.main_piston_area = -1.0 m\^2 is out of range: valid range is \(0.0, inf\)"),
     ({"fluid.polytropic_index": 1.8}, r"fluid.polytropic_index = 1.8 is out of range: valid range is \[1.0, 1.67\]"),
     ({"pipe.diameter": math.nan}, r"pipe.diameter = nan m is out of range"),

@@ -229,10 +229,10 @@ def test_unknown_excitation_and_bad_settings():
 
 
 @pytest.mark.parametrize("text,match", [
-    ("t,x_ol\n0,0\n0.1,abc\n", "line 3: column x_ol = 'abc' is not a number"),
-    ("t,x_ol\n0,0\n0,0.01\n", "time must increase strictly"),
-    ("x_ol\n0\n", "need a header with a column t"),
-    ("t,z\n0,0\n1,0\n", "unknown columns z"),
+    ("t,x_ol\n0,0\n0.1,abc\n", "line 3, column x_ol: 'abc' is not a number"),
+    ("t,x_ol\n0,0\n0,0.01\n", "line 3: t = 0 s does not increase on line 2's 0 s: times must increase strictly"),
+    ("x_ol\n0\n", "line 1: missing column.s. t"),
+    ("t,z\n0,0\n1,0\n", "unknown column.s. 'z'"),
     ("t,x_ol\n0,0\n", "at least two samples"),
 ])
 def test_malformed_csv(tmp_path, text, match):
@@ -495,6 +495,7 @@ def test_a_compiled_right_hand_side_gives_the_uncompiled_run(tmp_path, monkeypat
 def test_without_a_compiler_the_run_goes_uncompiled_and_says_so(monkeypatch, capsys):
     monkeypatch.setattr(simulation, "JIT_COMPILER", "no-such-compiler")
     simulation._integrator.cache_clear()
+    simulation._problem.cache_clear()
     bump = excitation.RoadPulse("out")
     r = simulation.simulate(system("IC-I"), bump, 0.5, 1e-3, jit=True)
     assert r.success and r.info["jit"].startswith("not compiled: Compilation failed") and "no-such-compiler" in r.info["jit"]
@@ -506,6 +507,7 @@ def test_without_a_compiler_the_run_goes_uncompiled_and_says_so(monkeypatch, cap
     with pytest.raises(simulation.SimulationError, match="jit goes with in-process sweeps"):
         simulation.sweep(system("IC-I"), bump, 0.5, {"strut.orifice_area": [40e-6]}, jit=True, scheduler="local:2")
     simulation._integrator.cache_clear()
+    simulation._problem.cache_clear()
 
 
 def test_bad_sweeps():
@@ -561,7 +563,7 @@ def test_sweep_summaries_and_series_to_tables(capsys, tmp_path, suffix):
     assert np.allclose(first, np.asarray(swept.states["theta_s"][0]), rtol=1e-9, atol=1e-12)
     assert cli.main(["simulate", "--config", "IC-I", "--excitation", "bump-out-of-phase",
                      "--summaries", str(summaries)]) == 2
-    assert "go with --sweep" in capsys.readouterr().err
+    assert "goes with --sweep" in capsys.readouterr().err
 
 
 # --- transmissibility (section 4.5) ------------------------------------------------------------
@@ -606,7 +608,7 @@ def test_transmissibility_bad_input_and_cli(capsys):
     with pytest.raises(tr.TransmissibilityError, match="out of range"):
         tr.transmissibility(system("UC"), [60.0], "vertical")
     assert cli.main(["transmissibility", "--config", "UC", "--frequencies", "fast"]) == 2
-    assert "frequency values 'fast': use V1,V2,... or START:STOP:N" in capsys.readouterr().err
+    assert "frequency values 'fast': 'fast' is not a number" in capsys.readouterr().err
     assert cli.main(["transmissibility", "--config", "IC-II", "--frequencies", "1,2", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert [r["frequency_hz"] for r in out["rows"]] == [1.0, 2.0] and out["rows"][0]["sprung"] > 1

@@ -21,7 +21,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from hpmodel import console, ride
+from hpmodel import console, inputs, ride
 from hpmodel.params import Parameters
 from hpmodel.reproduce import chapter3, chapter4, design, limits, report, transmissibility
 from hpmodel.reproduce.chapter4 import READINGS, readings
@@ -47,7 +47,7 @@ def reproduce(out: Path, params: Parameters | None = None, only: str | None = No
     :mod:`~hpmodel.reproduce.design`, several minutes)."""
     if only is not None and only not in SECTIONS:
         raise ValueError(f"unknown section {only!r}; valid: {', '.join(SECTIONS)}")
-    p = params or Parameters()
+    p = inputs.parameters(params)
     out.mkdir(parents=True, exist_ok=True)
     wanted = tuple(SECTIONS) if only is None else (only,)
     results = Results(full=full)
