@@ -338,7 +338,7 @@ def cluster_costs(p: Parameters, designs: int) -> dict:
 
 def budget_costs(p: Parameters, repeat: int) -> dict:
     """Issue 20: the road that rolls the bus over, the calls of ``CALL_SPAN`` against one call (the bump,
-    10 s: time and largest difference of the roll), and a class-C road's peak memory per simulated second
+    10 s: least CPU time and largest difference of the roll), and a class-C road's peak memory per simulated second
     (20 and 40 s at 25 m/s, a fresh process each: the difference over the 20 s between them) against the
     count of ``simulation.check_size``."""
     import subprocess
@@ -353,14 +353,23 @@ def budget_costs(p: Parameters, repeat: int) -> dict:
                                "message": run.message}
     bump = vehicle.VehicleSystem(configs.get(CONFIG), p, "derived", assumptions=THESIS)
     source = excitation.RoadPulse("out")
-    simulation.simulate(bump, source, DURATION, OUTPUT_STEP)                               # build
-    out["calls_s"], calls = median_time(lambda: simulation.simulate(bump, source, DURATION, OUTPUT_STEP), repeat)
-    span, simulation.CALL_SPAN = simulation.CALL_SPAN, 1e9
-    try:
-        simulation.simulate(bump, source, DURATION, OUTPUT_STEP)
-        out["one_call_s"], one = median_time(lambda: simulation.simulate(bump, source, DURATION, OUTPUT_STEP), repeat)
-    finally:
-        simulation.CALL_SPAN = span
+    def cpu(span: float) -> tuple[float, simulation.Result]:
+        """The least CPU time of ``3 * repeat`` runs with calls of ``span`` (a shared machine's load barely
+        touches it), and the run."""
+        saved, simulation.CALL_SPAN = simulation.CALL_SPAN, span
+        try:
+            simulation.simulate(bump, source, DURATION, OUTPUT_STEP)                       # build
+            times = []
+            for _ in range(3 * repeat):
+                start = time.process_time()
+                run = simulation.simulate(bump, source, DURATION, OUTPUT_STEP)
+                times.append(time.process_time() - start)
+            return min(times), run
+        finally:
+            simulation.CALL_SPAN = saved
+
+    out["calls_cpu_s"], calls = cpu(simulation.CALL_SPAN)
+    out["one_call_cpu_s"], one = cpu(1e9)
     out["calls_max_roll_difference_rad"] = float(np.max(np.abs(calls["theta_s"] - one["theta_s"])))
     script = ("import resource, sys; from hpmodel import configs, excitation, simulation, vehicle; "
               "from hpmodel.params import Parameters; p = Parameters(); d = float(sys.argv[1]); "

@@ -921,7 +921,7 @@ def parser() -> argparse.ArgumentParser:
     d.add_argument("--pipe-diameter", type=float, help="interconnecting pipe diameter [m]")
     d.add_argument("--pipes", type=int, help="number J of parallel pipes (eq 2.112)")
     d.add_argument("--model", choices=MODELS, default="derived")
-    d.add_argument("--plot", help="write a PNG plot to this file")
+    d.add_argument("--plot", help="write a plot to this file (.png, .svg or .pdf)")
     d.add_argument("--no-cavitation", action="store_true",
                    help="the thesis' oil: chamber pressures without the vapour-pressure floor (derived model)")
     d.add_argument("--cavitation-law", choices=("exact", "smooth"), default="exact",
@@ -947,7 +947,7 @@ def parser() -> argparse.ArgumentParser:
                    f"{', '.join(fitting.FITTABLE)} and, with --valve interconnection, {', '.join(fitting.FITTABLE_VALVE)}")
     f.add_argument("--bounds", action="append", metavar="NAME=LOWER:UPPER")
     f.add_argument("--model", choices=MODELS, default="derived")
-    f.add_argument("--plot", help="write data and fitted curve to this PNG")
+    f.add_argument("--plot", help="write data and fitted curve to this plot (.png, .svg or .pdf)")
     f.set_defaults(run=cmd_fit)
 
     i = sub.add_parser("identify", parents=[common], help="identify unstated values from Table 3.5 or 3.6")
@@ -992,9 +992,10 @@ def parser() -> argparse.ArgumentParser:
     t.add_argument("--sweep", metavar="NAME=START:STOP:N|NAME=V1,V2,...",
                    help=f"peak responses of N designs, NAME one of {', '.join(vehicle.FREE)} (valve.area_ratio "
                         "with --valves damping; no interconnection valve)")
-    t.add_argument("--summaries", metavar="FILE.parquet|FILE.csv",
-                   help="with --sweep: one row per design (the JSON rows) to a Parquet (needs hpmodel[parquet]) or CSV file")
-    t.add_argument("--series", metavar="FILE.parquet|FILE.csv",
+    t.add_argument("--summaries", metavar="FILE.csv|FILE.json|FILE.parquet",
+                   help="with --sweep: one row per design (the JSON rows) to a table (.csv, .json, or .parquet with "
+                        "hpmodel[parquet])")
+    t.add_argument("--series", metavar="FILE.csv|FILE.json|FILE.parquet",
                    help="with --sweep: every design's states on the output grid, one long table (design, t, states)")
     t.add_argument("--scheduler", metavar="local[:WORKERS]|ADDRESS",
                    help="with --sweep: run the designs on Dask workers (a local cluster of processes, or a running "
@@ -1003,8 +1004,8 @@ def parser() -> argparse.ArgumentParser:
     t.add_argument("--jit", action="store_true",
                    help="compile the right-hand side to C first (about 1 s, then each compressible run ~16 %% faster; needs a C "
                         "compiler, else it runs uncompiled and says so; not with --scheduler)")
-    t.add_argument("--out", help="write the time series to this CSV (or .parquet, with pyarrow)")
-    t.add_argument("--plot", help="write a PNG of the main responses")
+    t.add_argument("--out", help="write the time series to this table (.csv, .json, or .parquet with pyarrow)")
+    t.add_argument("--plot", help="write a plot of the main responses (.png, .svg or .pdf)")
     t.set_defaults(run=cmd_simulate)
 
     x = sub.add_parser("transmissibility", parents=[common, valve, limits],
@@ -1015,7 +1016,7 @@ def parser() -> argparse.ArgumentParser:
     x.add_argument("--model", choices=MODELS, default="derived")
     x.add_argument("--amplitude", type=float, default=0.01, help="road amplitude X_e [m] (section 4.5: 0.01)")
     x.add_argument("--frequencies", metavar="F1,F2,...|START:STOP:N", help="frequencies [Hz] (default 0.5:15 by 0.25)")
-    x.add_argument("--plot", help="write a PNG plot to this file")
+    x.add_argument("--plot", help="write a plot to this file (.png, .svg or .pdf)")
     x.add_argument("--method", choices=transmissibility.METHODS, default="periodic",
                    help="periodic: the steady orbit by harmonic balance (a time march where none is found); "
                         "march: 10 s integrated per frequency, the fundamental fitted over the last 4 s")
@@ -1032,8 +1033,9 @@ def parser() -> argparse.ArgumentParser:
     rd.add_argument("--speed", type=float, default=25.0, help="vehicle speed [m/s]")
     rd.add_argument("--duration", type=float, default=60.0, help="driven time [s]")
     rd.add_argument("--seed", type=int, default=1, help="seed of the random phases (same seed, same road)")
-    rd.add_argument("--out", help="write t, x_ol, x_or to this CSV (read by simulate --excitation csv:FILE)")
-    rd.add_argument("--plot", help="write a PNG of both tracks")
+    rd.add_argument("--out", help="write t, x_ol, x_or to this table (.csv, read by simulate --excitation csv:FILE; "
+                    ".json or .parquet)")
+    rd.add_argument("--plot", help="write a plot of both tracks (.png, .svg or .pdf)")
     rd.set_defaults(run=cmd_road)
 
     w = sub.add_parser("weighting", parents=[common], help="gain of an ISO 2631-1 frequency weighting")
@@ -1069,7 +1071,8 @@ def parser() -> argparse.ArgumentParser:
                    help="with --fronts: one front per task on Dask workers (needs hpmodel[dask])")
     o.add_argument("--pareto", metavar="L1,L2,...|START:STOP:N",
                    help="the ride-roll front: one optimum per roll limit [rad] (epsilon constraint)")
-    o.add_argument("--plot", help="with --pareto or --fronts: write the front(s) and the nominal design(s) to this PNG")
+    o.add_argument("--plot", help="with --pareto or --fronts: write the front(s) and the nominal design(s) to this "
+                   "plot (.png, .svg or .pdf)")
     o.add_argument("--class", dest="road_class", default=ride.ROAD[0], choices=tuple(excitation.ROAD_CLASSES),
                    help="ISO 8608 road class")
     o.add_argument("--speed", type=float, default=ride.ROAD[1], help="vehicle speed [m/s]")

@@ -246,8 +246,9 @@ COMPRESSIBLE_MAX_ORDER = 3
 MAX_STEPS = 100000
 #: simulated time [s] of one integrator call: a run goes call by call, so that its wall-clock budget is
 #: read between calls and a run that left the model's range (roll) stops there instead of integrating a
-#: diverging state to the end. The solver restarts at each call: the 10 s bump costs 9 % more CPU time
-#: than in one call (19 % with calls of 1 s; min of 15 runs each), a road nothing to speak of
+#: diverging state to the end. The solver restarts at each call: the 10 s bump costs 9-15 % more CPU time
+#: than in one call (least of 15 runs; the benchmarks' budget group), 19 % with calls of 1 s; a road run
+#: nothing to speak of
 CALL_SPAN = 2.0
 #: wall-clock budget [s] of one run, and of each design of a sweep (a chunk of designs side by side on
 #: ``threads`` threads has its designs' per thread), read between calls of :data:`CALL_SPAN`
@@ -501,7 +502,7 @@ class Sweep:
 
     def write_series(self, path: str | Path) -> Path:
         """Every design's states on the output grid as one long table (``design``, the swept values, ``t``,
-        the states), up to where each design got: Parquet for a ``.parquet`` path, CSV otherwise."""
+        the states), up to where each design got, in the format the path's extension names (:func:`write_table`)."""
         keep = [np.flatnonzero(self._output < n) for n in self.reached]
         columns = {"design": np.concatenate([np.full(len(k), d) for d, k in enumerate(keep)]).astype(int)}
         for j, name in enumerate(self.swept):
@@ -560,8 +561,8 @@ def summary_row(values: dict, message: str, peaks: dict | None = None, block: di
 
 
 def write_summaries(path: str | Path, rows: list[dict]) -> Path:
-    """Summary rows (:func:`summary_row`) as a table, one row per design: Parquet for a ``.parquet`` path
-    (needs pyarrow: ``hpmodel[parquet]``), CSV otherwise; atomically."""
+    """Summary rows (:func:`summary_row`) as a table, one row per design, in the format the path's extension
+    names (:func:`write_table`: CSV, JSON or Parquet); atomically."""
     columns = {k: [("; ".join(r[k]) if k == "warnings" else r[k]) for r in rows] for k in rows[0]} if rows else {}
     return write_table(path, columns)
 
