@@ -335,9 +335,13 @@ def work(road: tuple, variables: int, iterations: int, solves: int = 1) -> dict:
     _, speed, duration, _ = _road_tuple(road)
     samples = excitation.road_length(speed, duration) / excitation.ROAD_SPACING
     run = samples * SECONDS_PER_SAMPLE
-    states = len(vehicle.STATES) + len(vehicle.STRUT_STATES) + 8      # with the ride filters, compressible at most
+    states = len(vehicle.STATES) + COMPRESSIBLE_STATES + 8      # with the ride filters, compressible at most
     return {"samples": int(samples), "seconds_per_run": run, "seconds": solves * iterations * (2 + variables) * run,
             "bytes": 8 * (duration / PRESSURE_GRID) * states * (1 + variables)}
+
+
+#: the suspension states of the thesis' compressible strut pair (six pressures, two pistons' travel and velocity)
+COMPRESSIBLE_STATES = 10
 
 
 def _afford(road: tuple, variables: int, iterations: int, solves: int = 1) -> None:
