@@ -50,7 +50,10 @@ import sympy as sp
 
 from derive import compressible as dc, network, struts, vehicle as dv
 from derive.symbols import by_name
-from hpmodel import chapter4, cluster, configs, design, excitation, model as hm, simulation, transmissibility, vehicle
+from hpmodel import signals
+from hpmodel.simulation import integration
+from hpmodel import cluster, configs, design, excitation, model as hm, simulation, transmissibility, vehicle
+from hpmodel.thesis import chapter4
 from hpmodel.params import Parameters
 
 DURATION, OUTPUT_STEP, SWEEP_STEP = 10.0, 1e-3, 1e-2
@@ -157,7 +160,7 @@ def design_costs(p: Parameters, repeat: int) -> dict:
 def integrator_costs(p: Parameters, repeat: int) -> dict:
     """Issue 13: the compressible run (IC-I, out-of-phase bump, 10 s, 1 ms output) by the bare integrator:
     CVODES as ``simulation`` builds it (BDF order <= 3) with its step count; the same with the right-hand
-    side compiled (``simulation._compiled``, what ``--jit`` runs, where a C compiler exists); and CasADi's
+    side compiled (``integration.compile_rhs``, what ``--jit`` runs, where a C compiler exists); and CasADi's
     L-stable collocation integrator (Radau IIA, fixed step: one element per output interval, degree 3 and
     5). Each against a reference at rtol 1e-11, as the largest sprung-roll difference [rad]."""
     system = vehicle.VehicleSystem(configs.get(CONFIG), p, "derived", assumptions=THESIS, compressible=True)
@@ -165,7 +168,7 @@ def integrator_costs(p: Parameters, repeat: int) -> dict:
     dae, _ = simulation.problem(system, source)
     grid = np.arange(1, int(round(DURATION / OUTPUT_STEP)) + 1) * OUTPUT_STEP
     opts = {"reltol": 1e-7, "abstol": 1e-8, "max_step_size": simulation.STEP_FRACTION * source.shortest_feature,
-            "max_num_steps": 100000, "max_order": simulation.COMPRESSIBLE_MAX_ORDER,
+            "max_num_steps": 100000, "max_order": integration.COMPRESSIBLE_MAX_ORDER,
             "disable_internal_warnings": True, "show_eval_warnings": False}
     x0 = ca.DM(system.equilibrium / np.array(system.scale))
     p0 = ca.DM.zeros(dae["p"].numel())
@@ -185,7 +188,7 @@ def integrator_costs(p: Parameters, repeat: int) -> dict:
                       "max_roll_error_rad": float(np.max(np.abs(theta - reference)))}}
     start = time.perf_counter()
     try:                                         # the compiled right-hand side of simulate(..., jit=True)
-        jitted = ca.integrator("jit", "cvodes", simulation._compiled(dae), 0.0, grid, opts)
+        jitted = ca.integrator("jit", "cvodes", integration.compile_rhs(dae), 0.0, grid, opts)
         built = time.perf_counter() - start
         seconds, theta = run(jitted, repeat)
         out["cvodes_jit"] = {"s": seconds, "compile_s": built, "max_roll_error_rad": float(np.max(np.abs(theta - reference)))}
@@ -245,7 +248,7 @@ def transmissibility_costs(p: Parameters, repeat: int) -> dict:
     out["IC-I vertical, 30 frequencies, periodic_s"], _ = median_time(
         lambda: transmissibility.transmissibility(system, thirty), repeat)
     out["target_30_frequencies_s"] = 1.0
-    from hpmodel.reproduce import transmissibility as section
+    from hpmodel.thesis.reproduce import section_4_5 as section
     with tempfile.TemporaryDirectory() as folder:
         start = time.perf_counter()
         section.transmissibility_checks(Path(folder), p)
@@ -293,8 +296,8 @@ def simulation_costs(p: Parameters, args) -> dict:
     scale = np.array(system.scale)
     start = time.perf_counter()
     runs = [run_baseline(f, source, scale, system.equilibrium, "RK45", max_step, SWEEP_STEP, (a, a)) for a in areas]
-    # peaks refined between samples as hpmodel's are (simulation._peak), so that both compare alike
-    peaks = [abs(simulation._peak(r.t, r.y[1] * scale[1])[0]) for r in runs]
+    # peaks refined between samples as hpmodel's are (signals.peak), so that both compare alike
+    peaks = [abs(signals.peak(r.t, r.y[1] * scale[1])[0]) for r in runs]
     theirs = time.perf_counter() - start
     report["sweep"] = {"designs": args.designs, "hpmodel_map_threads_s": ours, "baseline_python_loop_s": theirs,
                        "speedup": theirs / ours, "target_speedup": 60,
@@ -384,8 +387,8 @@ def budget_costs(p: Parameters, repeat: int) -> dict:
     counted = {}
     for d in peak:
         r = excitation.get("iso8608:C", speed=25.0, duration=d, track=2 * p.vehicle.tyre_half_track)
-        key = (d, 0.01, simulation.dense_spacing(simulation._default_max_step(r, d, 0.01)))
-        counted[d] = 8.0 * simulation._samples(*key) * simulation.run_columns(system) + r.nbytes
+        key = (d, 0.01, integration.dense_spacing(integration.default_max_step(r, d, 0.01)))
+        counted[d] = 8.0 * integration.samples(*key) * integration.run_columns(system) + r.nbytes
     out["road_memory_per_simulated_s_mb"] = {"measured": (peak[40.0] - peak[20.0]) / 20 / 1e6,
                                              "counted": (counted[40.0] - counted[20.0]) / 20 / 1e6}
     return out
@@ -395,7 +398,7 @@ def reproduce_costs(p: Parameters) -> dict:
     """Issue 13: ``hpmodel reproduce`` into a temporary folder, with the time of each section."""
     import tempfile
 
-    from hpmodel import reproduce
+    from hpmodel.thesis import reproduce
 
     start = time.perf_counter()
     with tempfile.TemporaryDirectory() as folder:

@@ -35,9 +35,10 @@ from pathlib import Path
 
 import numpy as np
 
-from hpmodel import (analysis, configs, console, damping, design, errata, excitation, export, fitting, identification,
-                     inputs, metrics, params as hp, reproduce as rp, ride, simulation, statics, suspension, thesis,
-                     transmissibility, validity, valves, vehicle)
+from hpmodel import files
+from hpmodel import (analysis, configs, console, damping, design, excitation, export, fitting, inputs, metrics,
+                     params as hp, ride, simulation, statics, suspension, transmissibility, validity, valves, vehicle)
+from hpmodel.thesis import errata, identification, reproduce as rp, values as thesis
 from hpmodel.model import MODELS
 
 
@@ -127,17 +128,17 @@ def _save(args, path: str, write, binary: bool = False) -> None:
     """Write ``path`` atomically; a failure is kept (``args.file_errors``) and reported after the result
     is printed, so that what was computed is not lost."""
     try:
-        simulation.atomic_write(path, write, binary)
+        files.atomic_write(path, write, binary)
     except OSError as err:
         args.file_errors.append(f"cannot write {path}: {err.strerror or err}")
 
 
 def _tabled(args, path: str, write) -> None:
-    """``write()`` of a table at ``path`` (:func:`hpmodel.simulation.write_table`): a format that needs a
+    """``write()`` of a table at ``path`` (:func:`hpmodel.files.write_table`): a format that needs a
     missing library is bad input; a failed write is kept and reported after the result, as :func:`_save`."""
     try:
         write()
-    except simulation.SimulationError as err:
+    except (files.FileFormatError, simulation.SimulationError) as err:
         raise UsageError(str(err)) from None
     except OSError as err:
         args.file_errors.append(f"cannot write {path}: {err.strerror or err}")
@@ -432,7 +433,7 @@ def cmd_road(args) -> object:
              "samples": len(road.time), **excitation.road_check(args.road_class, x, left, right, track)}
     _warn("road", check)
     if args.out:
-        _tabled(args, args.out, lambda: simulation.write_table(args.out, {"t": road.time, "x_ol": road.x_ol,
+        _tabled(args, args.out, lambda: files.write_table(args.out, {"t": road.time, "x_ol": road.x_ol,
                                                                            "x_or": road.x_or}))
         check["out"] = args.out
     if args.plot:
@@ -642,7 +643,7 @@ def cmd_simulate(args) -> object:
     _warn("simulate", {"warnings": result.info["shortfalls"]})
     if args.out and len(result.time):
         out = args.out if result.success else _partial(args.out)
-        _tabled(args, out, lambda: simulation.write_table(out, {"t": result.time, **result.series}))
+        _tabled(args, out, lambda: files.write_table(out, {"t": result.time, **result.series}))
         if not args.file_errors:
             summary["out"] = out
     if args.plot and len(result.time):
@@ -837,8 +838,8 @@ USES = {
     "reproduce": {"--full": _Uses((("!--only",), ("--only=design",)), "--full adds the design section's fronts")},
 }
 
-#: each command's output files and the formats they may take (tables: simulation.TABLE_FORMATS)
-TABLE_FORMATS = simulation.TABLE_FORMATS
+#: each command's output files and the formats they may take (tables: files.TABLE_FORMATS)
+TABLE_FORMATS = files.TABLE_FORMATS
 OUTPUTS = {"simulate": {"--out": TABLE_FORMATS, "--plot": PLOT_FORMATS, "--summaries": TABLE_FORMATS,
                         "--series": TABLE_FORMATS},
            "road": {"--out": TABLE_FORMATS, "--plot": PLOT_FORMATS},

@@ -6,7 +6,7 @@ scheduler (``tcp://host:8786``;
 start one with ``dask scheduler`` and ``dask worker tcp://host:8786 --nthreads 1`` on each machine).
 
 Each chunk of :data:`CHUNK` designs is marched through the integrator's calls on one worker, as
-in-process (:func:`hpmodel.simulation._march`, with the same budget). The integrators travel once per
+in-process (:func:`hpmodel.integration.march`, with the same budget). The integrators travel once per
 worker as CasADi's own serialisation (``Function.serialize``: no Python callbacks in them), and each worker
 deserialises them once and keeps them (keyed by the text's hash). Worker and client must run the same
 CasADi (hpmodel pins ``casadi==3.8.*``; a worker with another version refuses the chunk, saying both versions). Workers
@@ -29,6 +29,7 @@ import pickle
 import casadi as ca
 import numpy as np
 
+from hpmodel.simulation import integration
 from hpmodel import console
 
 #: designs per chunk (one task, one mapped CasADi call on a worker)
@@ -137,7 +138,7 @@ def _check_chunk(chunk) -> None:
 
 def _run_chunk(serialized: list[str], keys: list[str], calls: list[tuple], time, version: str, x0, z0, p,
                threads: int, time_limit: float, watch: tuple):
-    """On a worker: the chunk's designs marched through the integrators (:func:`hpmodel.simulation._march`;
+    """On a worker: the chunk's designs marched through the integrators (:func:`hpmodel.integration.march`;
     each integrator deserialised once per worker)."""
     from hpmodel import simulation
 
@@ -146,13 +147,13 @@ def _run_chunk(serialized: list[str], keys: list[str], calls: list[tuple], time,
         if key not in _FUNCTIONS:
             _FUNCTIONS[key] = ca.Function.deserialize(text)
     plan = [(first, last, _FUNCTIONS[keys[i]]) for first, last, i in calls]
-    return simulation._march(plan, time, x0, z0, p, threads, time_limit, watch)
+    return integration.march(plan, time, x0, z0, p, threads, time_limit, watch)
 
 
 def map_designs(calls: list, time: np.ndarray, x0: np.ndarray, z0: np.ndarray, p: np.ndarray, scheduler: str,
                 chunk: int = CHUNK, threads: int = 1, time_limit: float | None = None, watch: tuple = ()
                 ) -> tuple[np.ndarray, np.ndarray, list, list]:
-    """:func:`hpmodel.simulation._march` of the ``calls`` (:func:`hpmodel.simulation._plan`) for every design
+    """:func:`hpmodel.integration.march` of the ``calls`` (:func:`hpmodel.integration.plan`) for every design
     (rows of ``x0``, ``z0``, ``p``), in chunks of ``chunk`` designs on the workers of ``scheduler``, each
     design with its ``time_limit``. Returns ``X``, ``Z`` (design order), each design's solver text (None
     where it succeeded) or the reason its chunk failed, and why it was stopped (None where it was not)."""

@@ -30,7 +30,8 @@ from functools import cached_property
 import casadi as ca
 import numpy as np
 
-from hpmodel import chapter4, configs, console, excitation, inputs, metrics, ride, simulation, suspension, valves, vehicle
+from hpmodel import configs, console, excitation, inputs, metrics, ride, simulation, suspension, valves, vehicle
+from hpmodel.thesis import chapter4
 from hpmodel.fitting import IterationProgress
 from hpmodel.params import Parameters
 

@@ -33,7 +33,7 @@ damping valve with incompressible struts: its drops are algebraic, an FMU from C
 interconnection valve with a severity other than 2, eq 2.114: an importer locates such a switch only
 through event indicators, which this export does not declare; the smooth law has none). Exact laws
 with kinks (eq 2.113's linear opening, eq 3.6) stay continuous and are integrated without events, as
-hpmodel's own CVODES does. Every file is written atomically (:func:`hpmodel.simulation.atomic_write`).
+hpmodel's own CVODES does. Every file is written atomically (:func:`hpmodel.files.atomic_write`).
 
 Any system with :class:`~hpmodel.vehicle.VehicleSystem`'s interface exports the same way: its
 ``expressions`` (``X``, ``P``, ``ode``, ``outputs``, ``excitation``), ``states``, ``scale``,
@@ -58,6 +58,8 @@ import casadi as ca
 import numpy as np
 
 import hpmodel
+from hpmodel import files
+from hpmodel.simulation import integration
 from hpmodel import console, model as hm, params as hp, simulation, stamp, suspension, valves, vehicle as hv
 from hpmodel.excitation import TimeSeries
 
@@ -266,8 +268,8 @@ def _target(path: str | Path, fmt: str) -> Path:
 
 
 def _compiler() -> str:
-    """The C compiler of the machine (that of :data:`hpmodel.simulation.JIT_COMPILER`, default gcc)."""
-    name = simulation.JIT_COMPILER or "gcc"
+    """The C compiler of the machine (that of :data:`hpmodel.integration.JIT_COMPILER`, default gcc)."""
+    name = integration.JIT_COMPILER or "gcc"
     if shutil.which(name) is None:
         raise ExportError(f"an FMU is compiled for this platform with a C compiler, and {name!r} is not on the PATH: "
                           "install one (Debian: apt-get install gcc), or export the C sources with --format c")
@@ -286,9 +288,9 @@ def _valve_words(system: hv.VehicleSystem) -> str:
     return "no valve" if kind == "none" else f"{kind} valve"
 
 
-def _report(iface: Interface, fmt: str, files: list[Path], name: str) -> dict:
+def _report(iface: Interface, fmt: str, written: list[Path], name: str) -> dict:
     s = iface.system
-    return {"format": fmt, "files": [str(f) for f in files], "identifier": name, "config": s.config.name,
+    return {"format": fmt, "files": [str(f) for f in written], "identifier": name, "config": s.config.name,
             "model": s.model, "valve": valves.name(s.valve), "compressible": s.compressible,
             **dataclasses.asdict(s.assumptions), **iface.describe(), "stamp": build_stamp(s)}
 
@@ -306,23 +308,23 @@ def export_fmu(system: hv.VehicleSystem, path: str | Path) -> dict:
     name = identifier(path)
     dae = _builder(iface, name)
     options = {"include_dirs": [str(HEADERS)],
-               "compiler_options": {"compiler": compiler, "linker": compiler, "flags": list(simulation.JIT_FLAGS)}}
+               "compiler_options": {"compiler": compiler, "linker": compiler, "flags": list(integration.JIT_FLAGS)}}
     with tempfile.TemporaryDirectory(prefix="hpmodel_fmu_") as folder:
         with contextlib.chdir(folder):        # CasADi writes, compiles and packs in the working directory
-            files = dae.export_fmu({"no_warning": True})
+            sources = dae.export_fmu({"no_warning": True})
             _describe(Path("modelDescription.xml"), iface)
             failure = None
             with console.captured() as text:
                 try:
-                    files = dae.compile_fmu(files, options)
+                    sources = dae.compile_fmu(sources, options)
                 except RuntimeError as err:
                     failure = str(err).strip().splitlines()[-1]
             if failure is not None:              # the compiler's own text (not CasADi's clean-up warnings), on one line
                 said = [line for line in text.text.splitlines() if line.strip() and not line.startswith("CasADi - ")]
                 raise CompileError(f"{compiler} failed on the exported sources of {name}: "
                                    + " ".join(" ".join(said or [failure]).split()))
-            packed = Path(folder, dae.pack_fmu(files, {"path": f"{name}.fmu"}))
-        simulation.atomic_write(path, lambda fh: fh.write(packed.read_bytes()), binary=True)
+            packed = Path(folder, dae.pack_fmu(sources, {"path": f"{name}.fmu"}))
+        files.atomic_write(path, lambda fh: fh.write(packed.read_bytes()), binary=True)
     return _report(iface, "fmu", [path], name)
 
 
@@ -419,10 +421,10 @@ def export_c(system: hv.VehicleSystem, path: str | Path) -> dict:
                      for m, fields in built["generated"].items())
     header = (f"/* {title(iface.system)}\n * built with hpmodel {built['hpmodel']}, casadi {built['casadi']}{stamps} */\n"
               + _before_end(header, declarations))
-    files = [path.with_suffix(".h"), path]
-    for target, text in zip(files, (header, _before_end(source, data))):
-        simulation.atomic_write(target, lambda fh, text=text: fh.write(text))
-    return _report(iface, "c", files, name)
+    written = [path.with_suffix(".h"), path]
+    for target, text in zip(written, (header, _before_end(source, data))):
+        files.atomic_write(target, lambda fh, text=text: fh.write(text))
+    return _report(iface, "c", written, name)
 
 
 def _c_data(iface: Interface, name: str, described: dict) -> tuple[str, str]:

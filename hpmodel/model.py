@@ -53,12 +53,33 @@ def _checked(path: Path, fix: str) -> None:
         raise ModelError(f"{path}: " + "; ".join(problems) + f" ({fix})")
 
 
+#: where a checkout keeps the generated modules (an installed hpmodel has them as ``hpmodel.generated``)
+CHECKOUT_GENERATED = Path(__file__).resolve().parent.parent / "generated"
+
+
 @cache
 def module(model: str):
-    """The generated module of ``model`` (or :data:`COMMON`), after checking its stamp."""
+    """The generated module of ``model`` (or :data:`COMMON`), after checking its stamp (:func:`generated`)."""
     if model != COMMON:
         check_model(model)
-    mod = importlib.import_module(f"hpmodel.generated.{model}")
+    return generated(model)
+
+
+@cache
+def generated(name: str):
+    """The generated module ``name`` (``derived``, ``published``, ``common``, ``errata``), its stamp checked: the
+    installed package's ``hpmodel.generated`` (pyproject maps the top-level ``generated/`` there), or a
+    checkout's ``generated/``."""
+    try:
+        mod = importlib.import_module(f"hpmodel.generated.{name}")
+    except ModuleNotFoundError:
+        path = CHECKOUT_GENERATED / f"{name}.py"
+        if not path.is_file():
+            raise ModelError(f"no generated module {name!r}: neither hpmodel.generated nor {path} (run "
+                             "`python -m derive` in a checkout, or reinstall hpmodel)") from None
+        spec = importlib.util.spec_from_file_location(f"hpmodel.generated.{name}", path)
+        mod = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(mod)
     _checked(Path(mod.__file__), "run `python -m derive`")
     return mod
 

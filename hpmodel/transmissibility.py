@@ -37,6 +37,7 @@ import math
 
 import numpy as np
 
+from hpmodel.simulation import vectorised
 from hpmodel import analysis, excitation, inputs, periodic, simulation, validity as hvalid, vehicle as hv
 
 MODES = {"vertical": ("in", "x_s", "x_u"), "roll": ("out", "theta_s", "theta_u")}
@@ -138,7 +139,7 @@ def _periodic(system: hv.VehicleSystem, f: np.ndarray, mode: str, amplitude: flo
             continue
         time, X, Z = orbit.resampled(VALIDITY_POINTS)
         P = np.r_[system.free_values, orbit.frequency_hz]
-        series = {**dict(zip(system.states, X.T)), **simulation._rows(functions.outputs, functions.output_names,
+        series = {**dict(zip(system.states, X.T)), **vectorised.rows(functions.outputs, functions.output_names,
                                                                         time, X, Z, P)}
         z = {k: scale * orbit.amplitude(system.states.index(name)) for k, name in (("sprung", sprung),
                                                                                  ("unsprung", unsprung))}

@@ -23,7 +23,8 @@
 import matplotlib.pyplot as plt
 import numpy as np
 
-from hpmodel import configs, errata, statics, thesis
+from hpmodel import configs, statics
+from hpmodel.thesis import errata, values as thesis
 from hpmodel.params import Parameters
 
 p = Parameters()

@@ -22,7 +22,8 @@
 import matplotlib.pyplot as plt
 import numpy as np
 
-from hpmodel import configs, damping, fitting, identification, valves
+from hpmodel import configs, damping, fitting, valves
+from hpmodel.thesis import identification
 from hpmodel.params import Parameters
 
 p = Parameters()

@@ -23,7 +23,8 @@
 import matplotlib.pyplot as plt
 import numpy as np
 
-from hpmodel import analysis, chapter4, configs, identification, reproduce, simulation, valves, vehicle
+from hpmodel import analysis, configs, simulation, valves, vehicle
+from hpmodel.thesis import chapter4, identification, reproduce
 from hpmodel.params import Parameters
 
 p = Parameters()
@@ -68,7 +69,7 @@ for number, (kind, key, label) in FIGURES.items():
 #
 # The thesis leaves open whether the side force is one strut's or the `N_u = 2` struts', whether eq
 # 2.5's gravity term is kept, how many tyres a side stands on, and about which axis the body rolls
-# (`hpmodel.reproduce.READINGS`). Section 4.3.1 (peak roll, the roll frequency at rest, about the
+# (`hpmodel.thesis.reproduce.READINGS`). Section 4.3.1 (peak roll, the roll frequency at rest, about the
 # rolled body and from the response) and section 4.3.2's out-of-phase bump under each reading, counted
 # as the report counts them (published model within 10 %):
 

@@ -58,7 +58,7 @@ for mode, number in (("vertical", "4.10"), ("roll", "4.13")):
 # %%
 import time
 
-from hpmodel import chapter4
+from hpmodel.thesis import chapter4
 
 system = vehicle.VehicleSystem(configs.get("UC"), p, "derived", chapter4.VALVES["damping"])
 few = [0.7, 1.2, 4.0, 9.0, 13.0]

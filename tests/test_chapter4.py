@@ -14,7 +14,8 @@ import sympy as sp
 
 from derive import vehicle as dv
 from derive.symbols import I_s, h_2, h_r, h_u, m_s
-from hpmodel import analysis, cli, configs, excitation, fitting, identification, simulation, transmissibility as tr, vehicle
+from hpmodel import analysis, cli, configs, excitation, fitting, simulation, transmissibility as tr, vehicle
+from hpmodel.thesis import identification
 from hpmodel.params import Parameters
 
 P = Parameters()
@@ -144,7 +145,7 @@ def test_unknown_roll_axis_is_refused():
 
 
 def test_errata_compare_the_roll_centre_axis_with_the_printed_roll_equations():
-    from hpmodel import errata
+    from hpmodel.thesis import errata
     entries = [e for e in errata.report()["entries"] if e["configs"] == "vehicle, roll-centre axis"]
     assert [(e["equation"], e["verdict"]) for e in entries] == [("2.2", "differs"), ("2.4", "differs")]
     # printed eq 2.2 is the derived cg axis (errata 2.2 agrees): at zero arm the roll-centre axis is too

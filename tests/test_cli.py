@@ -115,7 +115,7 @@ def test_reproduce_writes_tables_figures_and_report(capsys, tmp_path, request):
                         ("roll unsprung peak frequency, IC-I, no valves", 3.1)):
         assert table[item]["thesis"] == value and abs(table[item]["derived"] - value) <= 0.1 * value
     # chapter 4's readings, each counted over the same 25 values of section 4.3 (not in the headline count)
-    from hpmodel import reproduce
+    from hpmodel.thesis import reproduce
     assert list(summary["readings"]) == list(reproduce.READINGS)
     assert all(r["total"] == 25 and 0 <= r["reproduced"] <= 25 for r in summary["readings"].values())
     assert "## Chapter 4 readings" in (tmp_path / "report.md").read_text()
@@ -169,7 +169,7 @@ def test_regenerate_finds_the_checkout_from_the_working_directory(tmp_path, monk
 
 
 def test_runtime_does_not_import_sympy():
-    code = ("import sys; from hpmodel import statics, configs, params, errata; "
+    code = ("import sys; from hpmodel import statics, configs, params; from hpmodel.thesis import errata; "
             "statics.static_properties(configs.get('IC-I'), params.Parameters(), 'published'); errata.report(); "
             "assert 'sympy' not in sys.modules, 'sympy imported'")
     subprocess.run([sys.executable, "-c", code], check=True, cwd=Path(__file__).resolve().parent.parent)
@@ -194,7 +194,8 @@ def test_the_installed_package_has_every_subpackage(tmp_path):
     names = sorted("hpmodel" + "".join("." + part for part in d.relative_to(root / "hpmodel").parts)
                    for d in [root / "hpmodel", *(root / "hpmodel").rglob("*")]
                    if d.is_dir() and (d / "__init__.py").is_file() and "__pycache__" not in d.parts)
-    assert {"hpmodel", "hpmodel.generated", "hpmodel.reproduce"} <= set(names)
+    assert {"hpmodel", "hpmodel.thesis", "hpmodel.thesis.reproduce"} <= set(names)
+    names += ["hpmodel.generated", "hpmodel.generated.derived", "derive"]       # mapped from generated/, and derive/
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     code = "import importlib, sys; [importlib.import_module(n) for n in sys.argv[1:]]; import hpmodel; print(hpmodel.__file__)"
     done = subprocess.run([sys.executable, "-c", code, *names], cwd=tmp_path, env=env, capture_output=True, text=True)

@@ -117,7 +117,7 @@ def test_fronts_on_workers_equal_the_in_process_fronts(workers):
 
 def test_table_3_6_fits_on_workers_equal_the_in_process_fits(workers, capsys):
     # one Dask task per configuration (cluster.map_tasks); a fit whose worker fails keeps its entry
-    from hpmodel import identification
+    from hpmodel.thesis import identification
     here = identification.identify_interconnection_valves(P)
     there = identification.identify_interconnection_valves(P, names=("IC-I", "IC-IIa", "IC-III"), scheduler=SCHEDULER)
     for name in ("IC-I", "IC-IIa"):

@@ -6,7 +6,8 @@ import re
 import numpy as np
 import pytest
 
-from hpmodel import configs, damping, fitting, identification
+from hpmodel import configs, damping, fitting
+from hpmodel.thesis import identification
 from hpmodel.cli import main
 from tests.conftest import MODELS
 

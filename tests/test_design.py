@@ -137,7 +137,8 @@ def test_pareto_front_by_epsilon_constraint():
 def test_free_design_variables_equal_a_system_built_with_them(config, valve, name, value, source):
     # each design variable left symbolic (VehicleSystem(free=...)) at a value against the system built
     # with that value in its parameters (or valve): the same run (reference: simulate of the rebuilt system)
-    from hpmodel import chapter4, configs, simulation, vehicle
+    from hpmodel import configs, simulation, vehicle
+    from hpmodel.thesis import chapter4
     v = chapter4.VALVES[valve] if valve else None
     free = vehicle.VehicleSystem(configs.get(config), P, "derived", v, free=(name,))
     swept = simulation.sweep(free, source, 2.0, {name: [value]})

@@ -29,6 +29,7 @@ from fmpy.validation import validate_fmu
 
 import hpmodel
 from hpmodel import configs, excitation, export, simulation, stamp, valves, vehicle
+from hpmodel.simulation import integration
 from hpmodel.cli import main
 from hpmodel.params import Parameters
 
@@ -238,12 +239,12 @@ def test_cli_export_errors(capsys, tmp_path, monkeypatch, argv, message):
 def test_no_compiler_and_a_failing_compiler(capsys, tmp_path, monkeypatch):
     out = tmp_path / "m.fmu"
     out.write_bytes(b"an earlier export")
-    monkeypatch.setattr(simulation, "JIT_COMPILER", "no-such-cc")
+    monkeypatch.setattr(integration, "JIT_COMPILER", "no-such-cc")
     assert main(["export", "--config", "UC", "--out", str(out)]) == 2
     err = capsys.readouterr().err
     assert "'no-such-cc' is not on the PATH" in err and "--format c" in err and len(err.strip().splitlines()) == 1
-    monkeypatch.setattr(simulation, "JIT_COMPILER", None)
-    monkeypatch.setattr(simulation, "JIT_FLAGS", ("-fno-such-option",))
+    monkeypatch.setattr(integration, "JIT_COMPILER", None)
+    monkeypatch.setattr(integration, "JIT_FLAGS", ("-fno-such-option",))
     assert main(["export", "--config", "UC", "--out", str(out)]) == 1
     assert "gcc failed on the exported sources" in capsys.readouterr().err
     assert out.read_bytes() == b"an earlier export" and sorted(p.name for p in tmp_path.iterdir()) == ["m.fmu"]

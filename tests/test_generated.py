@@ -11,6 +11,7 @@ import sympy as sp
 
 from derive import emit, generate, struts
 from derive.symbols import x_l, x_r, v_l, v_r
+from hpmodel import model as hm
 from tests.conftest import CODEGEN_REL
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -75,7 +76,7 @@ def _numeric_point(rng, symbols):
 @pytest.mark.parametrize("layout", list(struts.LAYOUTS))
 def test_forces_match_sympy_values_and_jacobians(model, layout, rng):
     spec = generate.forces(struts.circuit(layout), model)
-    f = getattr(__import__(f"hpmodel.generated.{model}", fromlist=["x"]), f"forces_{layout}")()
+    f = hm.function(model, f"forces_{layout}")
     inputs = [s for port in spec.inputs for s in port.items]
     motion = (x_l, x_r, v_l, v_r)
     for _ in range(3):
@@ -96,7 +97,7 @@ def test_forces_match_sympy_values_and_jacobians(model, layout, rng):
 @pytest.mark.parametrize("model", generate.MODELS)
 def test_statics_match_sympy(model, rng):
     spec = generate.statics("cross_13", model)
-    f = getattr(__import__(f"hpmodel.generated.{model}", fromlist=["x"]), "statics_cross_13")()
+    f = hm.function(model, "statics_cross_13")
     point = {s: v for s, v in zip(spec.inputs[0].items,
                                   [0.01434, 0.0024, 0.01194, 0.8, 1.38, 101325, 9.81, 3.7e6, 1.8e-3, 3.1e-3])}
     point.update({spec.inputs[1].items[0]: 0.01, spec.inputs[2].items[0]: 0.02})
@@ -108,8 +109,7 @@ def test_statics_match_sympy(model, rng):
 
 def test_shared_valve_law_matches_sympy():
     from derive import laws
-    from hpmodel.generated import common
-    f = common.damping_valve()
+    f = hm.function("common", "damping_valve")
     spec = generate.damping_valve()
     p = [6e-5, 2.5, 5e5, 1.5e6, 0.05]
     for drop in (-2e6, 1e5, 5e5, 9e5, 1.5e6, 3e6):

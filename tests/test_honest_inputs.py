@@ -15,6 +15,8 @@ import casadi as ca
 import numpy as np
 import pytest
 
+from hpmodel import files
+from hpmodel.simulation import integration
 from hpmodel import (cli, cluster, configs, damping, design, excitation, fitting, inputs, metrics, simulation,
                      statics, transmissibility, valves, vehicle)
 from hpmodel.params import ParameterError, Parameters
@@ -83,7 +85,7 @@ def test_a_failed_design_in_a_threaded_map_keeps_the_others():
     f = ca.integrator("toy", "cvodes", {"x": x, "p": ca.vertcat(t0, k), "ode": k * x**2}, 0.0, np.array(grid),
                       {"disable_internal_warnings": True, "show_eval_warnings": False})
     k_values = np.array([0.1, 1.0, 0.2])
-    X, _, errors, stopped = simulation._march([(0, 6, f)], time, np.ones((3, 1)), np.zeros((3, 0)),
+    X, _, errors, stopped = integration.march([(0, 6, f)], time, np.ones((3, 1)), np.zeros((3, 0)),
                                               np.column_stack([np.zeros(3), k_values]), 2, 60.0, ([0], np.ones(1)))
     for d in (0, 2):
         assert X[d, :, 0] == pytest.approx(1 / (1 - k_values[d] * time), rel=1e-5) and errors[d] is None
@@ -224,8 +226,8 @@ def test_each_file_takes_the_format_its_extension_names(capsys, tmp_path):
     code, _, _ = run(capsys, "road", "--class", "C", "--speed", "20", "--duration", "12", "--out",
                      str(tmp_path / "road.json"), "--json")
     assert code == 0 and list(json.loads((tmp_path / "road.json").read_text())) == ["t", "x_ol", "x_or"]
-    with pytest.raises(simulation.SimulationError, match="names no table format"):
-        simulation.write_table(tmp_path / "t.txt", {"t": [0.0]})
+    with pytest.raises(files.FileFormatError, match="names no table format"):
+        files.write_table(tmp_path / "t.txt", {"t": [0.0]})
 
 
 # --- 4. readers that blame the wrong thing or alter data ------------------------------------------------

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from hpmodel import files, signals
 from hpmodel import cli, configs, excitation, fitting, simulation, statics, vehicle
 from hpmodel.params import Parameters
 
@@ -85,10 +86,10 @@ def test_duration_is_exact_and_a_sine_that_never_settles_has_no_settling_time():
 def test_peak_and_rms_of_a_sine_from_a_coarse_grid():
     # closed form: sin(2 pi t) on [0, 1] has peak 1 at t = 0.25 and RMS 1/sqrt(2)
     t = np.linspace(0, 1, 41)
-    peak, when = simulation._peak(t, np.sin(2 * np.pi * t + 0.3))
+    peak, when = signals.peak(t, np.sin(2 * np.pi * t + 0.3))
     assert peak == pytest.approx(1.0, abs=1e-4) and when == pytest.approx((0.25 - 0.3 / (2 * np.pi)), abs=1e-3)
     t = np.linspace(0, 1, 2001)
-    rms = math.sqrt(simulation._trapezoid(np.sin(2 * np.pi * t) ** 2, t))
+    rms = math.sqrt(signals.trapezoid(np.sin(2 * np.pi * t) ** 2, t))
     assert rms == pytest.approx(1 / math.sqrt(2), rel=1e-6)
 
 
@@ -123,7 +124,7 @@ def test_atomic_write_leaves_no_truncated_file(tmp_path):
         fh.write("half")
         raise OSError("disk full")
     with pytest.raises(OSError):
-        simulation.atomic_write(path, broken)
+        files.atomic_write(path, broken)
     assert path.read_text() == "old\n" and not list(tmp_path.glob(".*.tmp"))
 
 

@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from hpmodel import configs, damping, fitting, identification, model as hm, valves
+from hpmodel import configs, damping, fitting, model as hm, valves
+from hpmodel.thesis import identification
 from tests.conftest import MODELS, POWER_ABS
 
 RHO, MU, D = 912.0, 0.082, 0.03      # Table 3.1

@@ -16,7 +16,8 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from hpmodel import analysis, chapter4, cli, configs, excitation, periodic, simulation, transmissibility as tr, vehicle
+from hpmodel import analysis, cli, configs, excitation, periodic, simulation, transmissibility as tr, vehicle
+from hpmodel.thesis import chapter4
 from hpmodel.params import Parameters
 
 P = Parameters()
@@ -146,7 +147,7 @@ def test_resolution_raises_the_harmonics_until_the_tail_is_small(monkeypatch):
 
 def test_curves_on_a_process_per_core_equal_the_curves_in_process():
     # hpmodel reproduce solves section 4.5's curves on one process per core, one thread each
-    from hpmodel.reproduce import transmissibility as section
+    from hpmodel.thesis.reproduce import section_4_5 as section
     keys = [("UC", "derived", "none", "roll"), ("IC-I", "published", "damping", "vertical")]
     spread = section._curves(P, keys)
     for key in keys:

@@ -4,8 +4,9 @@ import json
 
 import numpy as np
 
-from hpmodel import cli, identification
-from hpmodel.reproduce import chapter3, common
+from hpmodel import cli
+from hpmodel.thesis import identification
+from hpmodel.thesis.reproduce import chapter3, common
 
 
 def test_a_short_reproduction_reads_in_a_browser(tmp_path, capsys, monkeypatch, open_report):
@@ -86,11 +87,11 @@ class _Run:
 
 
 def test_section_4_3_peaks_are_drawn_where_our_runs_reach_theirs():
-    from hpmodel.reproduce import chapter4
+    from hpmodel.thesis.reproduce import section_4_3
     runs = {(n, m, "none", "lateral"): _Run(0.05) for n in ("UC", "UC-RB", "IC-I", "IC-II", "IC-IIa")
             for m in ("published", "derived")}
     runs[("IC-IIa", "published", "none", "lateral")] = None          # a failed run: the derived one's time
-    points = chapter4._thesis_points("fig_4_3", runs, {"none": "(a) no valves"})
+    points = section_4_3._thesis_points("fig_4_3", runs, {"none": "(a) no valves"})
     # section 4.3.1's peak roll (thesis): UC 0.06, UC-RB 0.05, IC-I 0.027, IC-II 0.031, IC-IIa 0.035 rad,
     # at the stand-in's peak, 1 s, with its sign
     assert points == {"(a) no valves": {"UC": [(1.0, -0.06)], "UC-RB": [(1.0, -0.05)], "IC-I": [(1.0, -0.027)],

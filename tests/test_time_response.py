@@ -17,6 +17,8 @@ import sympy as sp
 
 from derive import vehicle as dv
 from derive.symbols import F_l, F_r, K_e, K_t, L_s, L_t
+from hpmodel import signals
+from hpmodel.simulation import integration
 from hpmodel import analysis, cli, configs, excitation, simulation, suspension, valves, vehicle
 from hpmodel.params import Parameters
 
@@ -59,7 +61,7 @@ def test_derived_vehicle_equations_are_newton_euler():
 
 
 def test_printed_eqs_2_3_and_2_4_break_the_symmetry_the_errata_records():
-    from hpmodel import errata
+    from hpmodel.thesis import errata
     entries = {e["equation"]: e for e in errata.report()["entries"] if e["configs"] == "vehicle"}
     assert [entries[k]["verdict"] for k in ("2.1", "2.2", "2.3", "2.4", "2.5")] == \
         ["agrees", "agrees", "differs", "differs", "agrees"]
@@ -317,7 +319,7 @@ def test_result_exports_parquet_or_says_what_it_needs(tmp_path):
     try:
         import pyarrow.parquet as pq
     except ImportError:
-        with pytest.raises(simulation.SimulationError, match="Parquet export needs pyarrow"):
+        with pytest.raises(files.FileFormatError, match="Parquet output needs pyarrow"):
             r.to_parquet(tmp_path / "run.parquet")
         return
     table = pq.read_table(r.to_parquet(tmp_path / "run.parquet"))
@@ -493,9 +495,9 @@ def test_a_compiled_right_hand_side_gives_the_uncompiled_run(tmp_path, monkeypat
 
 
 def test_without_a_compiler_the_run_goes_uncompiled_and_says_so(monkeypatch, capsys):
-    monkeypatch.setattr(simulation, "JIT_COMPILER", "no-such-compiler")
-    simulation._integrator.cache_clear()
-    simulation._problem.cache_clear()
+    monkeypatch.setattr(integration, "JIT_COMPILER", "no-such-compiler")
+    integration.integrator.cache_clear()
+    integration.compiled_problem.cache_clear()
     bump = excitation.RoadPulse("out")
     r = simulation.simulate(system("IC-I"), bump, 0.5, 1e-3, jit=True)
     assert r.success and r.info["jit"].startswith("not compiled: Compilation failed") and "no-such-compiler" in r.info["jit"]
@@ -506,8 +508,8 @@ def test_without_a_compiler_the_run_goes_uncompiled_and_says_so(monkeypatch, cap
     assert "warning: --jit: the right-hand side ran uncompiled (not compiled: Compilation failed" in capsys.readouterr().err
     with pytest.raises(simulation.SimulationError, match="jit goes with in-process sweeps"):
         simulation.sweep(system("IC-I"), bump, 0.5, {"strut.orifice_area": [40e-6]}, jit=True, scheduler="local:2")
-    simulation._integrator.cache_clear()
-    simulation._problem.cache_clear()
+    integration.integrator.cache_clear()
+    integration.compiled_problem.cache_clear()
 
 
 def test_bad_sweeps():
@@ -634,12 +636,12 @@ def test_linear_frequency_response_is_one_eigendecomposition_of_the_direct_solve
 
 
 def test_compressible_runs_at_bdf_order_3_stay_within_their_stated_error():
-    # simulation.COMPRESSIBLE_MAX_ORDER: within 1e-7 rad of a reference integrated at rtol 1e-10
+    # integration.COMPRESSIBLE_MAX_ORDER: within 1e-7 rad of a reference integrated at rtol 1e-10
     bump = excitation.RoadPulse("out")
     system = compressible("IC-I")
     reference = simulation.simulate(system, bump, 3.0, rtol=1e-10, atol=1e-11)
     run_ = simulation.simulate(system, bump, 3.0)
-    assert simulation.COMPRESSIBLE_MAX_ORDER == 3
+    assert integration.COMPRESSIBLE_MAX_ORDER == 3
     assert np.max(np.abs(run_["theta_s"] - reference["theta_s"])) < 1e-7
 
 
@@ -648,9 +650,9 @@ def test_compressible_runs_at_bdf_order_3_stay_within_their_stated_error():
 def test_dominant_frequency_recovers_a_damped_sine():
     # closed form: e^(-0.3 t) sin(2 pi 0.8 t) crosses zero upwards every 1/0.8 s
     t = np.linspace(0, 10, 4001)
-    assert simulation.dominant_frequency(t, np.exp(-0.3 * t) * np.sin(2 * math.pi * 0.8 * t)) == \
+    assert signals.dominant_frequency(t, np.exp(-0.3 * t) * np.sin(2 * math.pi * 0.8 * t)) == \
         pytest.approx(0.8, rel=0.01)
-    assert simulation.dominant_frequency(t, 1 - np.exp(-t)) is None        # no oscillation: no frequency
+    assert signals.dominant_frequency(t, 1 - np.exp(-t)) is None        # no oscillation: no frequency
 
 
 def test_a_small_step_oscillates_at_the_linearised_roll_frequency():

@@ -7,10 +7,11 @@ from pathlib import Path
 
 import numpy as np
 
-from hpmodel import chapter4, configs, identification, simulation, thesis, vehicle
+from hpmodel import configs, simulation, vehicle
+from hpmodel.thesis import chapter4, identification, values as thesis
 from hpmodel.model import MODELS
 from hpmodel.params import Parameters
-from hpmodel.reproduce.common import THESIS, Check, Note, Results, _figure
+from hpmodel.thesis.reproduce.common import THESIS, Check, Note, Results, _figure
 
 
 #: figure -> (excitation, series, axis label)

@@ -4,7 +4,7 @@
 script, nothing fetched): the headline ("N of M thesis values reproduced"), a table of the sections
 with their counts and times, then each section: its groups of checks (thesis value, published model,
 derived model, tolerance, verdict), each group's misses explained beside it by the sections' notes
-(:class:`~hpmodel.reproduce.common.Note`), its figures, and the findings beyond the thesis (ride and
+(:class:`~hpmodel.thesis.reproduce.common.Note`), its figures, and the findings beyond the thesis (ride and
 roll, ride-roll design, physical limits) as their own sections; last, the errata entries the notes cite.
 Those come from the installed package (:func:`hpmodel.errata.report`, the data ``docs/errata.md`` is
 generated from) and are linked within the page, so the links hold for an installed package, where no
@@ -19,11 +19,13 @@ import json
 import re
 from pathlib import Path
 
-from hpmodel import design, errata, ride, simulation
-from hpmodel.reproduce.chapter4 import READINGS
-from hpmodel.reproduce.common import NOTE_KINDS, Check, Note, Results, _text, _write_csv
+from hpmodel import files
+from hpmodel import design, ride, simulation
+from hpmodel.thesis import errata
+from hpmodel.thesis.reproduce.section_4_3 import READINGS
+from hpmodel.thesis.reproduce.common import NOTE_KINDS, Check, Note, Results, _text, _write_csv
 
-#: each section's title (the sections of :data:`hpmodel.reproduce.SECTIONS`)
+#: each section's title (the sections of :data:`hpmodel.thesis.reproduce.SECTIONS`)
 TITLES = {"chapter3": "Chapter 3: statics, damping and valves (Tables 3.3-3.6, Figs 3.2-3.15)",
           "chapter4": "Chapter 4: time responses (section 4.3, Figs 4.3-4.9)",
           "transmissibility": "Section 4.5: transmissibility (Tables 4.1-4.4, Figs 4.10-4.15)",
@@ -31,7 +33,7 @@ TITLES = {"chapter3": "Chapter 3: statics, damping and valves (Tables 3.3-3.6, F
           "design": "Beyond the thesis: ride-roll design",
           "limits": "Beyond the thesis: physical limits"}
 
-#: what every figure shows (drawn by :func:`hpmodel.reproduce.common._draw`)
+#: what every figure shows (drawn by :func:`hpmodel.thesis.reproduce.common._draw`)
 FIGURE_KEY = ("Published model solid, derived dashed, one colour per configuration or case; curves that "
               "coincide on the figure are drawn once, their legend entry naming them all; the thesis' values "
               "of the plotted quantity as black-edged diamonds in their curve's colour, a peak frequency the "
@@ -190,7 +192,7 @@ def _design(results: Results) -> list:
 
 
 def _limits(results: Results) -> list:
-    """The section "Beyond the thesis: physical limits" (:func:`hpmodel.reproduce.limits.physical_limits`)."""
+    """The section "Beyond the thesis: physical limits" (:func:`hpmodel.thesis.reproduce.limits.physical_limits`)."""
     rows = results.limits
     if not rows:
         return []
@@ -437,9 +439,9 @@ def write(out: Path, results: Results, sections: tuple) -> dict:
         "section_seconds": results.seconds,
     }
     blocks = _blocks(results, sections, summary)
-    simulation.atomic_write(out / "report.md", lambda fh: fh.write(_markdown(blocks)))
-    simulation.atomic_write(out / "report.html", lambda fh: fh.write(_html(blocks, out)))
-    simulation.atomic_write(out / "summary.json", lambda fh: fh.write(json.dumps(summary, indent=1)))
+    files.atomic_write(out / "report.md", lambda fh: fh.write(_markdown(blocks)))
+    files.atomic_write(out / "report.html", lambda fh: fh.write(_html(blocks, out)))
+    files.atomic_write(out / "summary.json", lambda fh: fh.write(json.dumps(summary, indent=1)))
     return summary
 
 

@@ -1,20 +1,12 @@
 """The generated errata report (see ``docs/errata.md``), for the CLI and notebooks."""
 from __future__ import annotations
 
-import importlib
-from pathlib import Path
-
-from hpmodel import stamp
-from hpmodel.model import ModelError
+from hpmodel import model as hm
 
 
 def report() -> dict:
     """The errata report: entries, transcription fixes, summary."""
-    mod = importlib.import_module("hpmodel.generated.errata")
-    problems = stamp.content_problems(Path(mod.__file__).read_text())
-    if problems:
-        raise ModelError(f"{mod.__file__}: " + "; ".join(problems) + " (run `python -m derive`)")
-    return mod.REPORT
+    return hm.generated("errata").REPORT
 
 
 def rows() -> list[dict]:

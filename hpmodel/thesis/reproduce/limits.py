@@ -6,9 +6,10 @@ from pathlib import Path
 
 import numpy as np
 
-from hpmodel import chapter4, configs, damping, identification, transmissibility as tr, valves, vehicle
+from hpmodel import configs, damping, transmissibility as tr, valves, vehicle
+from hpmodel.thesis import chapter4, identification
 from hpmodel.params import Parameters
-from hpmodel.reproduce.common import Results, _value
+from hpmodel.thesis.reproduce.common import Results, _value
 
 
 #: what each chapter-4 run is judged by in the physical-limits section

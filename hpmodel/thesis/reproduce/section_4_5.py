@@ -5,10 +5,11 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from hpmodel import chapter4, configs, simulation, thesis, transmissibility as tr, vehicle
+from hpmodel import configs, simulation, transmissibility as tr, vehicle
+from hpmodel.thesis import chapter4, values as thesis
 from hpmodel.model import MODELS
 from hpmodel.params import Parameters
-from hpmodel.reproduce.common import THESIS, Check, Note, Results, _figure, processes
+from hpmodel.thesis.reproduce.common import THESIS, Check, Note, Results, _figure, processes
 
 
 #: Figs 4.10-4.15: (mode, valves) of each figure

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from hpmodel import signals
 from hpmodel import analysis, configs, excitation, simulation, valves, vehicle
 from hpmodel.params import Parameters
 
@@ -57,7 +58,7 @@ def measure(r: simulation.Result | None, quantity: str) -> float | None:
     ``negative_acceleration_peak`` (near 0.87 s), ``peak_roll_acceleration``."""
     if r is None:
         return None
-    return {"peak_roll_rad": lambda: abs(simulation._peak(r.dense_time, r.dense_series["theta_s"])[0]),
+    return {"peak_roll_rad": lambda: abs(signals.peak(r.dense_time, r.dense_series["theta_s"])[0]),
             "second_acceleration_peak": lambda: _second_positive_peak(r),
             "negative_acceleration_peak": lambda: _negative_peak(r),
             "peak_roll_acceleration": lambda: float(np.max(np.abs(r["thetadd_s"])))}[quantity]()
@@ -73,7 +74,7 @@ def frequencies(p: Parameters, name: str, model: str, assumptions: vehicle.Assum
     """Roll frequency [Hz] as section 4.3.1 may read it: ``rest``, the linearisation at rest; ``deflected``,
     the linearisation about the body rolled by the step's steady ``lateral`` acceleration (default
     3 m/s^2); ``response``, the dominant frequency of the step response ``step_run`` itself (zero
-    crossings, :func:`hpmodel.simulation.dominant_frequency`; None where the run failed)."""
+    crossings, :func:`hpmodel.signals.dominant_frequency`; None where the run failed)."""
     system = vehicle.VehicleSystem(configs.get(name), p, model, assumptions=assumptions)
     step = EXCITATIONS["lateral"].magnitude if lateral is None else lateral
     try:
@@ -81,6 +82,6 @@ def frequencies(p: Parameters, name: str, model: str, assumptions: vehicle.Assum
                                              (0.0, 0.0, 0.0, 0.0, step))
     except (RuntimeError, ValueError):
         deflected = None
-    response = None if step_run is None else simulation.dominant_frequency(step_run.dense_time,
+    response = None if step_run is None else signals.dominant_frequency(step_run.dense_time,
                                                                            step_run.dense_series["theta_s"])
     return {"rest": analysis.roll_frequency(system), "deflected": deflected, "response": response}

@@ -6,10 +6,11 @@ from pathlib import Path
 
 import numpy as np
 
-from hpmodel import configs, damping, identification, statics, thesis, valves
+from hpmodel import configs, damping, statics, valves
+from hpmodel.thesis import identification, values as thesis
 from hpmodel.model import MODELS
 from hpmodel.params import Parameters
-from hpmodel.reproduce.common import THESIS_OIL, Check, Note, Results, _both, _figure
+from hpmodel.thesis.reproduce.common import THESIS_OIL, Check, Note, Results, _both, _figure
 
 
 STROKES = np.linspace(-0.1, 0.1, 41)

@@ -11,7 +11,7 @@ from pathlib import Path
 
 from hpmodel import design
 from hpmodel.params import Parameters
-from hpmodel.reproduce.common import Results
+from hpmodel.thesis.reproduce.common import Results
 
 #: the figure's file stem (its data: design_fronts.csv, written by the report)
 FIGURE = "design_fronts"

@@ -11,11 +11,12 @@ Reproduced: Tables 3.3, 3.4, 3.5, 3.6; Figs 3.2-3.7 (incompressible and compress
 peaks and frequencies of section 4.3, and the readings of chapter 4 (N_u, gravity term) beside them;
 Figs 4.10-4.15 and Tables 4.1-4.4 (transmissibility).
 
-One module per chapter or study (:mod:`~hpmodel.reproduce.chapter3`, :mod:`~hpmodel.reproduce.chapter4`,
-:mod:`~hpmodel.reproduce.transmissibility`, :mod:`~hpmodel.reproduce.limits`, the ride comparison of
-:mod:`hpmodel.ride` and the ride-roll design of :mod:`~hpmodel.reproduce.design`), each adding its
+One module per chapter or study (:mod:`~hpmodel.thesis.reproduce.chapter3`, section 4.3's time responses in
+:mod:`~hpmodel.thesis.reproduce.section_4_3`, section 4.5's transmissibility in
+:mod:`~hpmodel.thesis.reproduce.section_4_5`, :mod:`~hpmodel.thesis.reproduce.limits`, the ride comparison of
+:mod:`hpmodel.ride` and the ride-roll design of :mod:`~hpmodel.thesis.reproduce.ride_roll`), each adding its
 checks, the notes that explain their misses and its figures to one
-:class:`~hpmodel.reproduce.common.Results`; :mod:`~hpmodel.reproduce.report` writes the report.
+:class:`~hpmodel.thesis.reproduce.common.Results`; :mod:`~hpmodel.thesis.reproduce.report` writes the report.
 Sections run alone (``hpmodel reproduce --only``).
 """
 from __future__ import annotations
@@ -25,9 +26,9 @@ from pathlib import Path
 
 from hpmodel import console, inputs, ride
 from hpmodel.params import Parameters
-from hpmodel.reproduce import chapter3, chapter4, design, limits, report, transmissibility
-from hpmodel.reproduce.chapter4 import READINGS, readings
-from hpmodel.reproduce.common import Check, Note, Results, drawing
+from hpmodel.thesis.reproduce import chapter3, limits, report, ride_roll, section_4_3, section_4_5
+from hpmodel.thesis.reproduce.section_4_3 import READINGS, readings
+from hpmodel.thesis.reproduce.common import Check, Note, Results, drawing
 
 __all__ = ["READINGS", "SECTIONS", "Check", "Note", "Results", "readings", "reproduce"]
 
@@ -38,15 +39,15 @@ def _ride(out: Path, p: Parameters, results: Results) -> None:
 
 #: sections of the reproduction that run alone (``hpmodel reproduce --only``), in order: the limits
 #: judge what the sections before them computed
-SECTIONS = {"chapter3": chapter3.run, "chapter4": chapter4.run, "transmissibility": transmissibility.run,
-            "ride": _ride, "design": design.run, "limits": limits.run}
+SECTIONS = {"chapter3": chapter3.run, "chapter4": section_4_3.run, "transmissibility": section_4_5.run,
+            "ride": _ride, "design": ride_roll.run, "limits": limits.run}
 
 
 def reproduce(out: Path, params: Parameters | None = None, only: str | None = None, full: bool = False) -> dict:
     """Write every reproduced table and figure below ``out`` (or the section ``only`` of
     :data:`SECTIONS`; "limits" alone judges the quasi-static values); return the summary, with each
     section's time in ``section_seconds`` and its counts in ``section_counts``. ``full`` adds the
-    heavier studies (every ride-roll front of :mod:`~hpmodel.reproduce.design`, several minutes)."""
+    heavier studies (every ride-roll front of :mod:`~hpmodel.thesis.reproduce.ride_roll`, several minutes)."""
     if only is not None and only not in SECTIONS:
         raise ValueError(f"unknown section {only!r}; valid: {', '.join(SECTIONS)}")
     p = inputs.parameters(params)

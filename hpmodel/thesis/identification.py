@@ -22,8 +22,9 @@ import math
 
 import casadi as ca
 
-from hpmodel import chapter4, configs, damping, fitting, inputs, model as hm, statics, thesis, transmissibility as tr, \
-    valves, vehicle
+from hpmodel import (configs, damping, fitting, inputs, model as hm, statics, transmissibility as tr, valves,
+                     vehicle)
+from hpmodel.thesis import chapter4, values as thesis
 from hpmodel.params import Parameters
 
 #: Table 3.5: (configuration, diameter m, velocity m/s) -> (FDS/FDT, FDC/FDT, FDL/FDT)
