@@ -30,7 +30,7 @@ import sympy as sp
 
 from derive import cavitation, closed_form, compressible as comp, errata, fluid, laws, network, published, struts, vehicle
 from derive.cache import ShownStore
-from derive.emit import SymbolicFunction, emit_module, input_port, output_port, stamp
+from derive.emit import Port, SymbolicFunction, emit_module, input_port, output_port, stamp
 from hpmodel import circuit as hc
 from derive.symbols import (
     A_1, A_3, A_12, A_13, A_FP, A_e, C_d, D, D_v, E, G_v, J, L_p, L_s, N_u, P_4, P_40, P_C, P_a, P_ch, P_cl,
@@ -68,7 +68,7 @@ ORDER = (A_1, A_3, A_FP, A_12, A_13, P_40, V_40, P_a, n, rho, C_d, mu, L_p, D, J
          p_eps, alpha_0, n_a, p_v, k_f, l_f, c_f, f_f, eps_c, k_c, L_s, N_u, W, x_0)
 
 
-def parameter_port(outputs, taken=()) -> "Port":
+def parameter_port(outputs, taken=()) -> Port:
     """The parameter port ``p`` of a function with ``outputs``: every symbol they use but those of the other
     ports (``taken``), the thesis' in :data:`ORDER`, then the circuit's own by name."""
     used = set().union(*(sp.sympify(e).free_symbols for port in outputs for e in port.items)) - set(taken)

@@ -140,7 +140,6 @@ def _run_chunk(serialized: list[str], keys: list[str], calls: list[tuple], time,
                threads: int, time_limit: float, watch: tuple):
     """On a worker: the chunk's designs marched through the integrators (:func:`hpmodel.integration.march`;
     each integrator deserialised once per worker)."""
-    from hpmodel import simulation
 
     _same_casadi(version)
     for key, text in zip(keys, serialized):

@@ -60,7 +60,7 @@ import numpy as np
 import hpmodel
 from hpmodel import files
 from hpmodel.simulation import integration
-from hpmodel import console, model as hm, params as hp, simulation, stamp, suspension, valves, vehicle as hv
+from hpmodel import console, model as hm, params as hp, stamp, suspension, valves, vehicle as hv
 from hpmodel.excitation import TimeSeries
 
 #: export formats and the suffix of the file each writes

@@ -12,7 +12,6 @@ its functions are found by name like the package's.
 """
 from __future__ import annotations
 
-import hashlib
 import importlib
 import importlib.util
 import os

@@ -59,7 +59,7 @@ import numpy as np
 from hpmodel import inputs, metrics, model as hm, statics, valves
 from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
-from hpmodel.suspension import FREE, Suspension, SuspensionError
+from hpmodel.suspension import Suspension, SuspensionError
 
 COORDINATES = ("x_s", "theta_s", "x_u", "theta_u")
 RATES = ("xd_s", "thetad_s", "xd_u", "thetad_u")

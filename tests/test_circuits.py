@@ -1,7 +1,6 @@
 """Circuits as data (hpmodel.circuit, derive.network): the thesis presets through the circuit path, the
 derivation of other circuits, their closed forms and the refusals of a circuit that cannot be a suspension."""
 import json
-import random
 from pathlib import Path
 
 import numpy as np
@@ -9,7 +8,7 @@ import pytest
 import sympy as sp
 
 from derive import network, struts
-from derive.symbols import A_1, A_3, P_40, V_40, n, x_l, x_r
+from derive.symbols import P_40, V_40
 from hpmodel import circuit as hc, model as hm
 
 DATA = json.loads((Path(__file__).parent / "data" / "thesis_functions.json").read_text())

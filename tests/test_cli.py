@@ -149,7 +149,7 @@ def test_reproduce_writes_tables_figures_and_report(capsys, tmp_path, request):
 def test_regenerate_check_reports_through_cli(capsys, monkeypatch):
     import hpmodel.cli as cli
     calls = []
-    monkeypatch.setattr(cli.subprocess, "run", lambda cmd, **kw: calls.append(cmd) or
+    monkeypatch.setattr(cli.thesis.subprocess, "run", lambda cmd, **kw: calls.append(cmd) or
                         subprocess.CompletedProcess(cmd, 1, "", "stale generated files"))
     code, _, err = run(capsys, "regenerate", "--check")
     # a stale checkout is a failed check (exit 1), with derive's own words
@@ -161,9 +161,9 @@ def test_regenerate_finds_the_checkout_from_the_working_directory(tmp_path, monk
     # user runs the command, and elsewhere the message says what is missing
     import hpmodel.cli as cli
     root = Path(__file__).resolve().parent.parent
-    assert cli.checkout(root / "hpmodel") == root and cli.checkout(root / "tests" / "x") == root
-    assert cli.checkout(tmp_path) is None
-    monkeypatch.setattr(cli, "checkout", lambda start=None: None)
+    assert cli.thesis.checkout(root / "hpmodel") == root and cli.thesis.checkout(root / "tests" / "x") == root
+    assert cli.thesis.checkout(tmp_path) is None
+    monkeypatch.setattr(cli.thesis, "checkout", lambda start=None: None)
     code, _, err = run(capsys, "regenerate", "--check")
     assert code == 2 and "a checkout of hpmodel (a folder with derive/ and generated/)" in err
 

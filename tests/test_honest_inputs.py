@@ -171,7 +171,8 @@ def test_an_option_its_mode_does_not_use_is_refused_naming_both(capsys, argv, me
 def test_every_option_in_the_table_is_an_option_of_its_command():
     # the table's keys and every option its terms name exist in that command's parser (no silent typo)
     commands = cli.parser()._subparsers._group_actions[0].choices
-    for command, rules in cli.USES.items():
+    commands = {**commands, **{f"circuit {k}": v for k, v in commands["circuit"]._subparsers._group_actions[0].choices.items()}}
+    for command, rules in cli.options.USES.items():
         options = {o for a in commands[command]._actions for o in a.option_strings}
         named = {o for rule in rules.values() for terms in rule.alternatives for t in terms
                  for o in t.lstrip("!").partition("=")[0].split("|")}

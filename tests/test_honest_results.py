@@ -231,7 +231,7 @@ def test_json_fields_carry_units_and_what_was_computed(capsys):
     curve = json.loads(out)
     assert (curve["config"], curve["valve"], curve["amplitude_m"]) == ("UC", "none", 0.01)
     assert all(r["success"] for r in curve["rows"])
-    assert cli._what(configs.get("IC-I"), "published", None) == "IC-I, published model, no valve"
+    assert cli.output.description(configs.get("IC-I"), "published", None) == "IC-I, published model, no valve"
 
 
 # --- quiet solvers and progress ---------------------------------------------------------------

@@ -35,7 +35,7 @@ def test_a_short_reproduction_reads_in_a_browser(tmp_path, capsys, monkeypatch, 
     assert page["headline"] == (headline, True)
     assert (tmp_path / "report.png").stat().st_size > 0
     # --verbose prints every value before the summary
-    monkeypatch.setattr(cli.rp, "reproduce", lambda *args: summary)
+    monkeypatch.setattr(cli.thesis.rp, "reproduce", lambda *args: summary)
     assert cli.main(["reproduce", "--only", "chapter3", "--out", str(tmp_path), "--verbose"]) == 0
     out = capsys.readouterr().out
     assert "FDS/FDT IC-I with valve, v = 0.6 m/s" in out and out.rstrip().splitlines()[-1].startswith("report:")

@@ -19,7 +19,7 @@ from derive import vehicle as dv
 from derive.symbols import F_l, F_r, K_e, K_t, L_s, L_t
 from hpmodel import signals
 from hpmodel.simulation import integration
-from hpmodel import analysis, cli, configs, excitation, simulation, suspension, valves, vehicle
+from hpmodel import analysis, cli, files, configs, excitation, simulation, suspension, valves, vehicle
 from hpmodel.params import Parameters
 
 P = Parameters()

@@ -10,9 +10,9 @@ The names most callers need are here: :func:`simulate`, :func:`sweep`, :func:`sw
 """
 from hpmodel.simulation.vectorised import mapped_call
 from hpmodel.simulation.integration import (
-    CALL_SPAN, MAX_BYTES, MAX_ROLL, MAX_STEPS, STEP_FRACTION, TIME_LIMIT, SimulationError, check_size, problem,
-    simulate,
+    CALL_SPAN, MAX_BYTES, MAX_ROLL, MAX_STEPS, STEP_FRACTION, TIME_LIMIT, check_size, problem, simulate,
 )
+from hpmodel.simulation.errors import SimulationError
 from hpmodel.simulation.results import RESPONSES, Result, Sweep, summary_row, write_summaries
 from hpmodel.simulation.sweeps import sweep, sweep_summaries
 

@@ -28,9 +28,10 @@ import time as clock
 import casadi as ca
 import numpy as np
 
-from hpmodel import console, files, inputs, validity, valves, vehicle as hv
+from hpmodel import console, inputs, valves, vehicle as hv
 from hpmodel.excitation import Excitation
 from hpmodel.simulation import results, vectorised
+from hpmodel.simulation.errors import SimulationError
 
 #: maximum step as a fraction of the shortest input feature
 STEP_FRACTION = 0.25
@@ -41,8 +42,6 @@ STEP_FRACTION = 0.25
 MAX_ROLL = 0.35
 
 
-class SimulationError(ValueError):
-    """Settings that cannot be simulated (duration, output step, tolerances)."""
 
 
 def check(system, excitation, duration: float, output_step: float, rtol: float, atol: float, jit: bool,
@@ -173,7 +172,7 @@ def default_max_step(excitation: Excitation, duration: float, output_step: float
 
 def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, output_step: float = 1e-3,
              rtol: float = 1e-7, atol: float = 1e-8, max_step: float | None = None, jit: bool = False,
-             time_limit: float = TIME_LIMIT, max_steps: int = MAX_STEPS) -> Result:
+             time_limit: float = TIME_LIMIT, max_steps: int = MAX_STEPS) -> results.Result:
     """Integrate ``system`` under ``excitation`` from its static equilibrium for ``duration`` [s].
 
     The output grid runs from 0 by ``output_step`` and ends exactly at ``duration``; the solution is

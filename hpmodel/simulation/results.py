@@ -9,6 +9,7 @@ import numpy as np
 
 from hpmodel import files, signals, validity
 from hpmodel.simulation import vectorised
+from hpmodel.simulation.errors import SimulationError
 
 class Result:
     """Named time series of one simulation and how it ended.

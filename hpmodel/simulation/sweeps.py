@@ -7,9 +7,9 @@ import functools
 
 import numpy as np
 
-from hpmodel import console, inputs, valves, vehicle as hv
+from hpmodel import console, inputs, vehicle as hv
 from hpmodel.excitation import Excitation
-from hpmodel.simulation import integration, results, vectorised
+from hpmodel.simulation import integration, results
 
 #: designs per thread in one threaded map call of a sweep (a progress step)
 CHUNK_PER_THREAD = 4
@@ -38,7 +38,7 @@ def sweep_summaries(system: hv.VehicleSystem, excitation: Excitation, duration: 
 def sweep(system: hv.VehicleSystem, excitation: Excitation, duration: float, values: dict[str, list[float]],
           output_step: float = 0.01, threads: int = 2, rtol: float = 1e-7, atol: float = 1e-8,
           excitation_values=None, start=None, scheduler: str | None = None, chunk: int | None = None,
-          max_steps: int = integration.MAX_STEPS, jit: bool = False, time_limit: float = integration.TIME_LIMIT) -> Sweep:
+          max_steps: int = integration.MAX_STEPS, jit: bool = False, time_limit: float = integration.TIME_LIMIT) -> results.Sweep:
     """Integrate ``system`` for every design in one call of CasADi's ``map`` over ``threads``
     threads, from the nominal static equilibrium. A design sets the strut parameters of
     ``values`` (equal-length lists keyed by :data:`hpmodel.suspension.FREE` names; may be empty)

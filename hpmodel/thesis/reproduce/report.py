@@ -20,7 +20,7 @@ import re
 from pathlib import Path
 
 from hpmodel import files
-from hpmodel import design, ride, simulation
+from hpmodel import design, ride
 from hpmodel.thesis import errata
 from hpmodel.thesis.reproduce.section_4_3 import READINGS
 from hpmodel.thesis.reproduce.common import NOTE_KINDS, Check, Note, Results, _text, _write_csv

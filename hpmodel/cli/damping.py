@@ -1,0 +1,121 @@
+"""Force-velocity characteristics and their fits: ``hpmodel damping``, ``hpmodel fit``."""
+from __future__ import annotations
+
+import dataclasses
+import sys
+
+import numpy as np
+
+from hpmodel import configs, damping, fitting, params as hp, suspension, validity, valves
+from hpmodel.cli.options import UsageError, Failed, parameters, parsed_bounds, chosen_valve, uses, VALVE_USES, PLOT_FORMATS
+from hpmodel.cli.output import plot, description, warn
+from hpmodel.model import MODELS
+
+#: which options each command of this group and its modes use (:class:`hpmodel.cli.options.Uses`)
+USES = {
+    "damping": {**VALVE_USES, "--no-cavitation": uses("--model=derived", why="the published model has no floor"),
+                "--cavitation-law": uses("--model=derived", "!--no-cavitation"),
+                **{o: uses("--config=IC-I|IC-II|IC-IIa", why="unconnected struts have no pipes")
+                   for o in ("--pipe-diameter", "--pipes")}},
+    "fit": VALVE_USES,
+}
+
+#: the outputs of this group's commands and the formats they may take
+OUTPUTS = {c: {"--plot": PLOT_FORMATS} for c in ("damping", "fit")}
+
+def _damping_params(args) -> hp.Parameters:
+    p = parameters(args)
+    overrides = {}
+    if args.pipe_diameter is not None:
+        overrides["pipe.diameter"] = args.pipe_diameter
+    if args.pipes is not None:
+        overrides["pipe.count"] = args.pipes
+    return p.replace(overrides)
+
+
+def cmd_damping(args) -> object:
+    p = _damping_params(args)
+    config = configs.get(args.config)
+    v = damping.parse_velocities(args.velocity)
+    valve = chosen_valve(args)
+    cavitation = dict(cavitation=not args.no_cavitation, cavitation_law=args.cavitation_law)
+    if args.mode == "roll":
+        rows = damping.roll_moment(config, p, args.model, v, valve, **cavitation)
+        series = {"roll damping moment": [r["moment_nm"] for r in rows]}
+        xlabel = "roll velocity [rad/s]"
+    else:
+        rows = damping.characteristics(config, p, args.model, v, "vertical", valve, **cavitation)
+        series = {c.upper(): [r[f"{c}_n"] for r in rows] for c in ("fds", "fdc", "fdl", "fdt")}
+        xlabel = "strut velocity [m/s]"
+    block = validity.characteristics(rows, p.fluid.vapour_pressure)
+    warn("damping", block)
+    if args.plot:
+        floor = ", vapour-pressure floor" if args.model == "derived" and not args.no_cavitation else ""
+        plot(args, f"Damping, {args.mode} mode: {description(config, args.model, valve)}{floor}", v,
+              {"moment [N m]" if args.mode == "roll" else "force [N]": series}, xlabel)
+    if args.json:
+        return {"config": config.name, "model": args.model, "mode": args.mode, "valve": valves.name(valve),
+                "cavitation": args.model == "derived" and not args.no_cavitation, "rows": rows, "validity": block}
+    return rows
+
+
+def cmd_fit(args) -> object:
+    p = parameters(args)
+    data = fitting.ForceData.from_csv(args.data)
+    names = [n.strip() for n in args.estimate.split(",") if n.strip()]
+    bounds = parsed_bounds("--bounds", args.bounds)
+    for key in bounds:
+        if key not in names:
+            raise UsageError(f"--bounds: {key!r} is not estimated; estimated: {', '.join(names)}")
+    config = configs.get(args.config)
+    valve = chosen_valve(args)
+    result = fitting.fit(config, p, args.model, data, names, bounds, valve)
+    warn("fit", result.extra["validity"])
+    for n in result.at_bounds:
+        print(f"hpmodel fit: warning: {n} = {result.estimates[n]:.6g} is at its bound: the optimum may lie beyond "
+              "(widen --bounds)", file=sys.stderr)
+    if args.plot:
+        fitted = p.replace({k: x for k, x in result.estimates.items() if k not in suspension.INTERCONNECTION_SETTINGS})
+        settings = {k.removeprefix("valve."): x for k, x in result.estimates.items() if k in suspension.INTERCONNECTION_SETTINGS}
+        if settings:
+            valve = dataclasses.replace(valve, **settings)
+        v = np.linspace(min(data.velocity), max(data.velocity), 60)
+        rows = damping.characteristics(config, fitted, args.model, v, data.mode[0], valve, cavitation=False)
+        plot(args, f"Fit: {description(config, args.model, valve)}", v, {"force [N]": {"fitted FDT": [r["fdt_n"] for r in rows]}},
+              "velocity [m/s]", (data.velocity, data.force))
+    out = {"config": config.name, "model": args.model, "valve": valves.name(valve), **result.as_dict()}
+    if not args.json:
+        out = [{"parameter": n, "estimate": result.estimates[n], "standard_error": result.standard_errors[n],
+                "at_bound": n in result.at_bounds, "residual_norm_n": result.residual_norm,
+                "condition_number": result.condition_number, "success": result.success} for n in result.names]
+    if not result.success:
+        raise Failed(out, f"Ipopt did not solve the fit: {result.message}")
+    return out
+
+
+def add_parsers(sub, parents: dict) -> None:
+    """The sub-commands of this group (their parents: ``common``, ``valve``, ``assumptions``)."""
+    d = sub.add_parser("damping", parents=[parents["common"], parents["valve"]], help="force-velocity characteristics, roll damping moment")
+    d.add_argument("--config", required=True, help=f"one of {', '.join(configs.PRESETS)}")
+    d.add_argument("--mode", choices=damping.MODES, default="vertical")
+    d.add_argument("--velocity", required=True, metavar="V1,V2,...|START:STOP:N",
+                   help="strut velocities [m/s] (vertical) or roll velocities [rad/s] (roll)")
+    d.add_argument("--pipe-diameter", type=float, help="interconnecting pipe diameter [m]")
+    d.add_argument("--pipes", type=int, help="number J of parallel pipes (eq 2.112)")
+    d.add_argument("--model", choices=MODELS, default="derived")
+    d.add_argument("--plot", help="write a plot to this file (.png, .svg or .pdf)")
+    d.add_argument("--no-cavitation", action="store_true",
+                   help="the thesis' oil: chamber pressures without the vapour-pressure floor (derived model)")
+    d.add_argument("--cavitation-law", choices=("exact", "smooth"), default="exact",
+                   help="exact or smooth (fluid.cavitation_smoothing) cavitation law")
+    d.set_defaults(run=cmd_damping)
+
+    f = sub.add_parser("fit", parents=[parents["common"], parents["valve"]], help="estimate parameters from force-velocity data (Ipopt)")
+    f.add_argument("--config", required=True)
+    f.add_argument("--data", required=True, help="CSV with velocity, force [, mode, weight]")
+    f.add_argument("--estimate", required=True, help="comma-separated names from "
+                   f"{', '.join(suspension.STRUT_FREE)} and, with --valve interconnection, {', '.join(suspension.INTERCONNECTION_SETTINGS)}")
+    f.add_argument("--bounds", action="append", metavar="NAME=LOWER:UPPER")
+    f.add_argument("--model", choices=MODELS, default="derived")
+    f.add_argument("--plot", help="write data and fitted curve to this plot (.png, .svg or .pdf)")
+    f.set_defaults(run=cmd_fit)

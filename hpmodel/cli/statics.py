@@ -1,0 +1,88 @@
+"""Static properties and the cavitation limits: ``hpmodel static``, ``hpmodel limits``."""
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+
+from hpmodel import configs, damping, inputs, statics, valves
+from hpmodel.cli.options import UsageError, parameters, models, uses
+from hpmodel.model import MODELS
+from hpmodel.thesis import values as thesis
+
+#: which options each command of this group and its modes use (:class:`hpmodel.cli.options.Uses`)
+USES = {
+    "static": {"--ride-height-valve": uses("--load-range")},
+}
+
+def _loads(text: str, nominal: float) -> list[float]:
+    """Loads [N] from ``"table"`` (Table 3.4), ``"a,b,c"`` or ``"start:stop:n"`` in kN."""
+    if text == "table":
+        return [f * nominal for f in thesis.LOAD_FACTORS]
+    what = f"--load-range {text!r}"
+    parts = text.split(":")
+    if len(parts) == 3:
+        count = inputs.parse_integer(parts[2].strip(), f"{what}: N", UsageError)
+        if not 1 <= count <= damping.MAX_POINTS:
+            raise UsageError(f"{what}: N = {count} is out of range: valid range is [1, {damping.MAX_POINTS}]")
+        values = np.linspace(*(inputs.parse_number(v.strip(), what, UsageError) for v in parts[:2]), count)
+    elif len(parts) == 1:
+        values = [inputs.parse_number(v.strip(), what, UsageError) for v in text.split(",")]
+    else:
+        raise UsageError(f"{what}: use kN values a,b,c or START:STOP:N")
+    return [1e3 * inputs.number(float(v), f"{what}: load", UsageError, low=0.0, low_open=True, unit="kN")
+            for v in values]
+
+
+def cmd_static(args) -> object:
+    p = parameters(args)
+    names = args.config or list(configs.PRESETS)
+    chosen = [configs.get(n) for n in names]
+    if args.load_range is None:
+        rows = [statics.static_properties(c, p, m) for m in models(args.model) for c in chosen]
+        _static_warnings(rows)
+        return rows
+    loads = _loads(args.load_range, statics.nominal_load(p))
+    rows = [row for m in models(args.model) for c in chosen
+            for row in statics.load_range(c, p, m, loads, args.ride_height_valve)]
+    _static_warnings(rows)
+    return rows
+
+
+def _static_warnings(rows: list[dict]) -> None:
+    """One warning line per static row outside the strut's geometry (its ``limits``)."""
+    for r in rows:
+        load = f", {r['static_load_n'] / 1e3:.4g} kN" if "static_load_n" in r else ""
+        for line in r["limits"]:
+            print(f"hpmodel static: warning: {r['config']} ({r['model']}{load}): {line}", file=sys.stderr)
+
+
+def cmd_limits(args) -> object:
+    p = parameters(args)
+    names = args.config or list(configs.PRESETS)
+    rows = []
+    for name in names:
+        config = configs.get(name)
+        for label, valve in valves.variants(config):
+            for mode in damping.MODES:
+                onset = damping.cavitation_onset(config, p, mode, valve)
+                rows.append({"config": config.name, "valve": label, "mode": mode,
+                             "onset_compression_m_per_s": onset["compression"],
+                             "onset_extension_m_per_s": onset["extension"]})
+    return rows
+
+
+def add_parsers(sub, parents: dict) -> None:
+    """The sub-commands of this group (their parents: ``common``, ``valve``, ``assumptions``)."""
+    s = sub.add_parser("static", parents=[parents["common"]], help="static properties (Tables 3.3, 3.4)")
+    s.add_argument("--config", action="append", help=f"one of {', '.join(configs.PRESETS)} (repeatable)")
+    s.add_argument("--model", choices=(*MODELS, "both"), default="derived")
+    s.add_argument("--load-range", nargs="?", const="table", metavar="KN",
+                   help="loads in kN (a,b,c or START:STOP:N); alone: the loads of Table 3.4")
+    s.add_argument("--ride-height-valve", action="store_true", help="with --load-range: gas volume held")
+    s.set_defaults(run=cmd_static)
+
+    lim = sub.add_parser("limits", parents=[parents["common"]],
+                         help="strut velocities at which each configuration starts to cavitate")
+    lim.add_argument("--config", action="append", help=f"one of {', '.join(configs.PRESETS)} (repeatable; default all)")
+    lim.set_defaults(run=cmd_limits)

@@ -1,0 +1,6 @@
+"""The error of a run that cannot be simulated as asked."""
+
+
+class SimulationError(ValueError):
+    """Settings that cannot be simulated (duration, output step, tolerances), or a run's series that left the
+    model's domain."""
