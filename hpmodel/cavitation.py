@@ -1,10 +1,11 @@
 """Quasi-static strut pair with cavitating chambers (beyond the thesis; ``derive/cavitation.py``).
 
 The thesis' incompressible oil has no pressure floor: at high rebound velocities its orifice drops
-exceed the static pressure and a chamber would need a negative absolute pressure. Here chambers 1
-and 3 of each strut cannot fall below the oil's vapour pressure ``p_v``
-(``fluid.vapour_pressure``): a chamber that would is held at ``p_v``, the flow into it is set by
-``P_up - p_v``, and a cavity takes up the rest of its volume change.
+exceed the static pressure and a chamber would need a negative absolute pressure. Here the nodes
+without gas (chambers 1 and 3 of each strut, a circuit's junctions) cannot fall below the oil's vapour
+pressure ``p_v`` (``fluid.vapour_pressure``): a chamber that would is held at ``p_v``, the flow into it is
+set by ``P_up - p_v``, and a cavity takes up the rest of its volume change. A circuit whose oil can go
+more than one way is taken at rest (its links' volumes at 0), its links' flows solved with the rest.
 
 :func:`state` evaluates the explicit (thesis) model first. Where every chamber stays at or above
 ``p_v`` that is the answer, exactly (no cavity opens). Otherwise the generated residuals of
@@ -29,10 +30,6 @@ from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
 
 LAWS = ("exact", "smooth")
-#: chambers whose pressure is reported, in the order of the generated ``P`` output
-CHAMBER_LABELS = ("P_1l", "P_2l", "P_3l", "P_4l", "P_1r", "P_2r", "P_3r", "P_4r")
-#: the chambers that may cavitate, in the order of the generated unknowns ``w``
-CAVITATING = ("P_1l", "P_1r", "P_3l", "P_3r")
 
 
 class CavitationError(RuntimeError):
@@ -45,7 +42,8 @@ class PairState:
 
     ``components`` holds FDS, FDC, FDL per strut ``[left, right]``; ``pressures`` the absolute
     chamber pressures by label (``P_1l`` ...); ``cavity_rate`` the growth of each cavity
-    [m^3/s] (zero where the chamber is full); ``power`` the gas, dissipation and cavity terms.
+    [m^3/s] (zero where the chamber is full); ``power`` the gas, dissipation and cavity terms;
+    ``floored`` the labels of the pressures that may cavitate.
     """
 
     force: np.ndarray
@@ -56,11 +54,12 @@ class PairState:
     cavity_rate: np.ndarray
     power: dict[str, float]
     cavitating: bool
+    floored: tuple[str, ...]
 
     @property
     def lowest_cavitating_pressure(self) -> float:
-        """Lowest pressure of the chambers that may cavitate (:data:`CAVITATING`) [Pa], absolute."""
-        return min(self.pressures[k] for k in CAVITATING)
+        """Lowest pressure of the chambers that may cavitate (:attr:`floored`) [Pa], absolute."""
+        return min(self.pressures[k] for k in self.floored)
 
     @property
     def min_pressure(self) -> tuple[float, str]:
@@ -69,18 +68,51 @@ class PairState:
         return self.pressures[label], label
 
 
+def floored(config: Circuit) -> tuple[str, ...]:
+    """The pressures that may cavitate (the nodes without gas), in the order of the generated unknowns ``w``."""
+    return tuple("P_" + w.removeprefix("w_") for w in hm.labels("derived", f"cavitating_{config.key}", "w"))
+
+
+@lru_cache(maxsize=64)
+def _links(config: Circuit, params: Parameters):
+    """For a circuit with links: a rootfinder of their flows ``z`` at rest (their volumes at 0) for ``(x, v)``."""
+    name = f"forces_{config.key}"
+    f = hm.function("derived", name)
+    n_s, n_z = (len(hm.labels("derived", name, port)) for port in ("s", "z"))
+    p = hm.vector("derived", name, "p", hm.values(config, params, "derived"))
+    z, xv = ca.SX.sym("z", n_z), ca.SX.sym("xv", 4)
+    residual = f(x=xv[:2], v=xv[2:], s=ca.DM.zeros(n_s), z=z * FLOW_SCALE, p=p)["residual"] / FLOW_SCALE
+    return ca.rootfinder("links", "newton", ca.Function("link_residual", [z, xv], [residual]),
+                         {"abstol": 1e-12, "max_iter": 100, "error_on_fail": True}), n_s
+
+
+#: typical magnitude of a link's flow [m^3/s], the scale of its unknown
+FLOW_SCALE = 1e-3
+
+
 def explicit_state(config: Circuit, params: Parameters, x, v, valve=None) -> PairState:
-    """The thesis' explicit strut pair (no pressure floor) at compressions ``x`` and velocities ``v``."""
+    """The thesis' explicit strut pair (no pressure floor) at compressions ``x`` and velocities ``v``; a circuit
+    with links at rest, its links' flows solved (:func:`_links`)."""
     name = f"forces_{config.key}"
     vals = dict(hm.values(config, params, "derived"))
     if valve is not None:
         vals.update(valve.effective(config, params, "derived", list(v)))
-    out = hm.evaluate("derived", name, x=list(x), v=list(v), p=hm.vector("derived", name, "p", vals))
+    links = {}
+    if "z" in hm.signature("derived", name)["inputs"]:
+        solve, n_s = _links(config, params)
+        try:
+            z = np.array(console.solve(solve, np.zeros(solve.size1_in(0)), list(x) + list(v)).full()).ravel()
+        except RuntimeError as err:
+            raise CavitationError(f"{config.name}: no flows of its links found at strut velocities {list(v)} m/s: "
+                                  f"{str(err).splitlines()[-1]}") from None
+        links = {"s": np.zeros(n_s), "z": z * FLOW_SCALE}
+    out = hm.evaluate("derived", name, x=list(x), v=list(v), p=hm.vector("derived", name, "p", vals), **links)
     pressures = dict(zip(hm.labels("derived", name, "P", "outputs"), out["P"].tolist()))
+    chambers = floored(config)
     return PairState(out["F"], out["F_spring"], {c: out[c] for c in ("FDS", "FDC", "FDL")}, pressures,
-                     out["Q"], np.zeros(4), {"gas_power": float(out["power"][0]),
-                                             "dissipation": float(out["power"][1]), "cavity_power": 0.0},
-                     False)
+                     out["Q"], np.zeros(len(chambers)), {"gas_power": float(out["power"][0]),
+                                                         "dissipation": float(out["power"][1]), "cavity_power": 0.0},
+                     False, chambers)
 
 
 def _restriction_laws(config, params, valve, q, out):
@@ -114,14 +146,16 @@ def _solver(config: Circuit, params: Parameters, valve, smoothing: float):
     """Rootfinder of the cavitating pair in the scaled unknowns ``u`` for parameters ``(x, v)``."""
     name = f"cavitating_{config.key}"
     f = hm.function("derived", name)
-    n_q = len(hm.labels("derived", name, "Q"))
+    n_q, n_w = (len(hm.labels("derived", name, port)) for port in ("Q", "w"))
     vals = {**hm.values(config, params, "derived"), "eps_c": smoothing}
     p = hm.vector("derived", name, "p", vals)
-    pressure_scale, flow_scale = vals["P_40"], vals["A_1"]
-    u = ca.SX.sym("u", 4 + n_q)
+    pressure_scale = min(v for k, v in vals.items() if k == "P_40" or k.startswith("P_0_"))
+    flow_scale = vals["A_1"]
+    u = ca.SX.sym("u", n_w + n_q)
     xv = ca.SX.sym("xv", 4)
-    w, q = pressure_scale * u[:4], flow_scale * u[4:]
-    out = f(x=xv[:2], v=xv[2:], w=w, Q=q, p=p)
+    w, q = pressure_scale * u[:n_w], flow_scale * u[n_w:]
+    states = {"s": ca.DM.zeros(len(hm.labels("derived", name, "s")))} if "s" in hm.signature("derived", name)["inputs"] else {}
+    out = f(x=xv[:2], v=xv[2:], w=w, Q=q, p=p, **states)
     laws = _restriction_laws(config, params, valve, q, out)
     residual = ca.vertcat(out["continuity"] / flow_scale, laws / pressure_scale)
     g = ca.Function("cavitation_residual", [u, xv], [residual])
@@ -133,7 +167,7 @@ def _solver(config: Circuit, params: Parameters, valve, smoothing: float):
 
 def state(config: Circuit, params: Parameters, x, v, valve=None, law: str = "exact") -> PairState:
     """The strut pair at compressions ``x`` [m] and velocities ``v`` [m/s] (``[left, right]``) with
-    chambers 1 and 3 held at or above ``fluid.vapour_pressure`` (module docstring).
+    the nodes without gas held at or above ``fluid.vapour_pressure`` (module docstring).
 
     Raises
     ------
@@ -148,7 +182,7 @@ def state(config: Circuit, params: Parameters, x, v, valve=None, law: str = "exa
         return explicit
     forms = [params.fluid.cavitation_smoothing] + ([0.0] if law == "exact" else [])
     solve, _, pressure_scale, flow_scale = _solver(config, params, valve, forms[0])
-    w0 = [max(explicit.pressures[k] - p_v, -pressure_scale) for k in CAVITATING]
+    w0 = [max(explicit.pressures[k] - p_v, -pressure_scale) for k in explicit.floored]
     u = np.concatenate([np.array(w0) / pressure_scale, explicit.flows / flow_scale])
     xv = list(x) + list(v)
     for smoothing in forms:
@@ -161,5 +195,7 @@ def state(config: Circuit, params: Parameters, x, v, valve=None, law: str = "exa
     F, Fs, fds, fdc, fdl, P, q, s, power = (np.array(m.full()).ravel() for m in outputs(u, xv))
     if not np.all(np.isfinite(np.concatenate([F, P, q, s]))):
         raise CavitationError(f"{config.name}: the cavitating state at strut velocities {list(v)} m/s is not finite")
-    return PairState(F, Fs, {"FDS": fds, "FDC": fdc, "FDL": fdl}, dict(zip(CHAMBER_LABELS, P.tolist())), q, s,
-                     dict(zip(("gas_power", "dissipation", "cavity_power"), power.tolist())), bool(np.any(s > 0)))
+    labels = hm.labels("derived", f"cavitating_{config.key}", "P", "outputs")
+    return PairState(F, Fs, {"FDS": fds, "FDC": fdc, "FDL": fdl}, dict(zip(labels, P.tolist())), q, s,
+                     dict(zip(("gas_power", "dissipation", "cavity_power"), power.tolist())), bool(np.any(s > 0)),
+                     explicit.floored)

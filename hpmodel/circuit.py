@@ -342,6 +342,14 @@ class Circuit:
         """Whether this is a shipped preset, whose functions are in the package (``generated/``)."""
         return self.source.startswith("preset ")
 
+    def roll_bar_stiffness(self) -> float | None:
+        """The stiffness its anti-roll bars set in the file [N m/rad per strut pair] (None: none set, the parameter
+        set's ``vehicle.roll_bar_stiffness`` and the thesis' rule apply; 0 where it has no bar)."""
+        bars = [dict(lk.settings).get("stiffness") for lk in self.links if lk.kind == "anti_roll_bar"]
+        if not bars:
+            return 0.0
+        return None if any(b is None for b in bars) else sum(bars)
+
     def effective_orifice_area(self, params: Parameters) -> float:
         """``u_2 a_12`` [m^2] of the orifices that take the parameter set's area: ``strut.orifice_area`` if set,
         else the circuit's ``orifice_area`` (section 3.3 for the presets)."""

@@ -113,8 +113,9 @@ def roll_moment(config: Circuit, params: Parameters, model: str, roll_velocities
     """Roll damping moment per strut pair [N m] at each roll velocity [rad/s] (Figs 3.14-3.15).
 
     An anti-roll bar adds no damping (section 3.5), so UC-RB equals UC. Where the derived pair
-    cavitates the moment is ``L_s (FDT_r - FDT_l)`` of the cavitating pair (the generated closed form
-    eqs 2.105-2.111 elsewhere). Rows carry the flags of :func:`characteristics`.
+    cavitates, or a circuit's oil can go more than one way (its links at rest), the moment is
+    ``L_s (FDT_r - FDT_l)`` of the pair (the generated closed form eqs 2.105-2.111 elsewhere). Rows carry
+    the flags of :func:`characteristics`.
     """
     config, params, model, valve = _arguments(config, params, model, valve, "roll", cavitation, cavitation_law)
     name = f"roll_damping_{config.key}"
@@ -124,7 +125,7 @@ def roll_moment(config: Circuit, params: Parameters, model: str, roll_velocities
     for w in _check_velocities(roll_velocities, "roll velocity"):
         state = strut_velocities("roll", half_track * w)
         pair = pair_state(config, params, model, state, valve, cavitation, cavitation_law)
-        if model == "derived" and pair.cavitating:
+        if model == "derived" and (pair.cavitating or "z" in hm.signature("derived", f"forces_{config.key}")["inputs"]):
             damping = pair.force - pair.spring
             moment = half_track * float(damping[1] - damping[0])
         else:

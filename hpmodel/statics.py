@@ -55,6 +55,10 @@ def operating_point(config: Circuit, params: Parameters, model: str, load: float
 
 
 def _statics(config: Circuit, vals: dict, model: str, x=0.0, theta=0.0) -> dict:
+    if not config.published:
+        raise StaticsError(f"{config.source}: rate curves, load ranges and compressible rates are the thesis' closed "
+                           "forms of its own circuits; a circuit of yours has its quasi-static stiffness at rest "
+                           "(hpmodel static --circuit FILE)")
     name = f"statics_{config.key}"
     p = hm.vector(model, name, "p", vals)
     f = hm.function(model, name)
@@ -92,8 +96,11 @@ def roll_bar_stiffness(params: Parameters, model: str) -> float:
     return reference - unconnected
 
 
-def _bar(config: Circuit, params: Parameters, model: str) -> float:
-    return roll_bar_stiffness(params, model) if config.anti_roll_bar else 0.0
+def bar(config: Circuit, params: Parameters, model: str) -> float:
+    """The anti-roll bar of ``config`` [N m/rad per strut pair]: its file's, else :func:`roll_bar_stiffness` where it
+    has one, else 0."""
+    own = config.roll_bar_stiffness()
+    return own if own is not None else roll_bar_stiffness(params, model)
 
 
 def limits(params: Parameters, pressure: float, deflection: float, offset: float = 0.0) -> list[str]:
@@ -121,9 +128,11 @@ def static_properties(config: Circuit, params: Parameters, model: str = "derived
     """One row of static properties of ``config`` (fields as in ``hpmodel static --json``); ``limits``
     lists what is outside the strut's geometry (:func:`limits`), empty for a physical design."""
     config, params, model, _ = _arguments(config, params, model)
+    if not config.published:
+        return circuit_properties(config, params)
     vals = hm.values(config, params, model)
     s = _statics(config, vals, model)
-    roll = float(s["roll_stiffness"][0] + _bar(config, params, model))
+    roll = float(s["roll_stiffness"][0] + bar(config, params, model))
     row = {
         "config": config.name,
         "model": model,
@@ -135,11 +144,48 @@ def static_properties(config: Circuit, params: Parameters, model: str = "derived
         "vertical_rate_n_per_m": s["vertical_rate"][0],
         "roll_stiffness_nm_per_rad": roll,
         "roll_stiffness_vehicle_nm_per_rad": roll * params.vehicle.struts_per_side,
-        "anti_roll_bar_nm_per_rad": _bar(config, params, model),
+        "anti_roll_bar_nm_per_rad": bar(config, params, model),
         "natural_frequency_rad_s": s["natural_frequency"][0],
     }
     row = {k: v if isinstance(v, str) else float(v) for k, v in row.items()}
     row["limits"] = limits(params, vals["P_40"], row["static_deflection_m"])
+    return row
+
+
+def stiffness(config: Circuit, params: Parameters) -> dict:
+    """The quasi-static stiffness of a circuit at rest (derived model, generated ``stiffness_<key>``: each
+    hydraulically connected region one gas spring on the pistons it reaches): ``K`` the matrix at the corners
+    [N/m] by label (``K_ll`` ...), each strut's ``vertical_rate`` [N/m] and the ``roll_stiffness`` per strut pair
+    [N m/rad] with the body free to heave (the bar not included)."""
+    name = f"stiffness_{config.key}"
+    out = hm.evaluate("derived", name, p=hm.vector("derived", name, "p", hm.values(config, params, "derived")))
+    labels = {port: hm.labels("derived", name, port, "outputs") for port in out}
+    return {"K": dict(zip(labels["K"], out["K"].tolist())),
+            "vertical_rate": dict(zip(labels["vertical_rate"], out["vertical_rate"].tolist())),
+            "roll_stiffness": float(out["roll_stiffness"][0])}
+
+
+def circuit_properties(config: Circuit, params: Parameters) -> dict:
+    """One row of static properties of a circuit of the user's (derived model; :func:`stiffness` and the circuit's
+    static design): the load each strut carries, each region's static pressure and each gas volume, the left strut's
+    vertical rate, the roll stiffness per strut pair and per vehicle, the natural frequency ``sqrt(K g / W)`` of a
+    strut carrying its load, and ``limits`` (:func:`limits`)."""
+    vals = hm.values(config, params, "derived")
+    k = stiffness(config, params)
+    bar_ = bar(config, params, "derived")
+    roll = k["roll_stiffness"] + bar_
+    rate = k["vertical_rate"][f"K_x_{config.ordered_struts[0].suffix}"]
+    pressures = {label: value for label, value in vals.items() if label == "P_40" or label.startswith("P_0_")}
+    gases = {label: value for label, value in vals.items() if label == "V_40" or label.startswith(("V_40_", "V_0_"))}
+    row = {"config": config.name, "model": "derived", "load_capacity_kg": vals["W"] / params.vehicle.gravity,
+           **{f"static_pressure_{k_}_abs_pa" if k_ != "P_40" else "static_pressure_abs_pa": v for k_, v in pressures.items()},
+           **{f"gas_volume_{k_.removeprefix('V_0_').removeprefix('V_40_')}_m3" if k_ != "V_40" else "gas_volume_m3": v
+              for k_, v in gases.items()},
+           "vertical_rate_n_per_m": rate, "roll_stiffness_nm_per_rad": roll,
+           "roll_stiffness_vehicle_nm_per_rad": roll * params.vehicle.struts_per_side, "anti_roll_bar_nm_per_rad": bar_,
+           "natural_frequency_rad_s": (rate * params.vehicle.gravity / vals["W"]) ** 0.5}
+    row = {key: v if isinstance(v, str) else float(v) for key, v in row.items()}
+    row["limits"] = limits(params, max(pressures.values()), vals["x_0"])
     return row
 
 
@@ -162,7 +208,7 @@ def roll_stiffness(config: Circuit, params: Parameters, model: str, angles) -> n
     ``dx/dtheta`` term of eqs 2.95-2.96 expresses.
     """
     config, params, model, angles = _arguments(config, params, model, angles, "roll angles [rad]")
-    bar = _bar(config, params, model)
+    bar = bar(config, params, model)
     vals = hm.values(config, params, model)
     name = f"statics_{config.key}"
     f = hm.function(model, name)
@@ -230,7 +276,7 @@ def compressible_roll_stiffness(config: Circuit, params: Parameters, model: str,
     r = f(p, angle, unit @ z)[0] / scale
     solve = ca.rootfinder("compressible_roll", "newton", ca.Function("R", [z, angle], [r]),
                           {"abstol": 1e-12, "max_iter": 50})
-    bar = _bar(config, params, model)
+    bar = bar(config, params, model)
     out = []
     for t in angles:
         _statics(config, vals, model, theta=float(t))   # gas volumes positive

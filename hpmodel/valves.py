@@ -354,7 +354,10 @@ def name(valve: Valve | None) -> str:
 
 
 def variants(config: Circuit) -> list[tuple[str, Valve | None]]:
-    """``(name, valve)`` for no valve and each valve ``config`` can carry, at their default settings."""
+    """``(name, valve)`` for no valve and each valve ``config`` can carry, at their default settings (the thesis'
+    valves are set for its own circuits: a circuit of the user's carries none)."""
+    if not config.published:
+        return [("none", None)]
     choices = [("none", None), ("damping", DampingValve())]
     if config.interconnected:
         choices.append(("interconnection", InterconnectionValve()))

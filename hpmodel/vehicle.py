@@ -112,7 +112,7 @@ def vehicle_values(config: Circuit, params: Parameters, model: str,
                    assumptions: Assumptions = Assumptions()) -> dict[str, float]:
     """Symbol values of ``vehicle_dynamics`` (Table 3.1; bar of Table 3.3 for UC-RB)."""
     v = params.vehicle
-    bar = statics.roll_bar_stiffness(params, model) if config.anti_roll_bar else 0.0
+    bar = statics.bar(config, params, model)
     return {"m_s": v.sprung_mass, "I_s": v.sprung_roll_inertia, "m_u": v.unsprung_mass,
             "I_u": v.unsprung_roll_inertia, "K_t": v.tyres_per_side * v.tyre_stiffness,
             "C_t": v.tyres_per_side * v.tyre_damping, "L_s": v.strut_half_track, "L_t": v.tyre_half_track,

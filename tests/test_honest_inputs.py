@@ -148,7 +148,7 @@ VARY = ["--config", "IC-I", "--vary", "strut.orifice_area=2e-5:3e-4"]
     (["simulate", "--config", "IC-I", "--excitation", "bump-in-phase", "--sweep", "pipe.length=1,2",
       "--output-step", "1e-4"], "--output-step 0.0001 with --sweep: at least 0.001 s"),
     (["damping", "--config", "UC", "--velocity", "0:1:3", "--pipes", "2"],
-     "--pipes 2 goes with --config IC-I or IC-II or IC-IIa, not --config UC"),
+     "--pipes: UC has no pipe that takes the parameter set's pipe.diameter"),
     (["damping", "--config", "IC-I", "--velocity", "0:1:3", "--model", "published", "--no-cavitation"],
      "--no-cavitation goes with --model derived, not --model published"),
     (["damping", "--config", "IC-I", "--velocity", "0:1:3", "--no-cavitation", "--cavitation-law", "smooth"],

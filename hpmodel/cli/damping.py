@@ -7,24 +7,29 @@ import sys
 import numpy as np
 
 from hpmodel import configs, damping, fitting, params as hp, suspension, validity, valves
-from hpmodel.cli.options import UsageError, Failed, parameters, parsed_bounds, chosen_valve, uses, VALVE_USES, PLOT_FORMATS
+from hpmodel.cli.options import (CIRCUIT_HELP, PLOT_FORMATS, VALVE_USES, Failed, UsageError, chosen_valve, parameters,
+                                 parsed_bounds, uses)
 from hpmodel.cli.output import plot, description, warn
 from hpmodel.model import MODELS
 
 #: which options each command of this group and its modes use (:class:`hpmodel.cli.options.Uses`)
 USES = {
     "damping": {**VALVE_USES, "--no-cavitation": uses("--model=derived", why="the published model has no floor"),
-                "--cavitation-law": uses("--model=derived", "!--no-cavitation"),
-                **{o: uses("--config=IC-I|IC-II|IC-IIa", why="unconnected struts have no pipes")
-                   for o in ("--pipe-diameter", "--pipes")}},
+                "--cavitation-law": uses("--model=derived", "!--no-cavitation")},
     "fit": VALVE_USES,
 }
 
 #: the outputs of this group's commands and the formats they may take
 OUTPUTS = {c: {"--plot": PLOT_FORMATS} for c in ("damping", "fit")}
 
-def _damping_params(args) -> hp.Parameters:
+
+def _damping_params(args, config) -> hp.Parameters:
+    """The parameters with ``--pipe-diameter`` and ``--pipes``, which need a pipe of the circuit that takes them."""
     p = parameters(args)
+    given = [o for o, value in (("--pipe-diameter", args.pipe_diameter), ("--pipes", args.pipes)) if value is not None]
+    if given and not any(b.kind == "pipe" and "diameter" not in dict(b.settings) for b in config.branches):
+        raise UsageError(f"{' and '.join(given)}: {config.name} has no pipe that takes the parameter set's pipe.diameter "
+                         "and pipe.count (unconnected struts have no pipes; a circuit's own pipes set their own)")
     overrides = {}
     if args.pipe_diameter is not None:
         overrides["pipe.diameter"] = args.pipe_diameter
@@ -34,8 +39,8 @@ def _damping_params(args) -> hp.Parameters:
 
 
 def cmd_damping(args) -> object:
-    p = _damping_params(args)
     config = configs.get(args.config)
+    p = _damping_params(args, config)
     v = damping.parse_velocities(args.velocity)
     valve = chosen_valve(args)
     cavitation = dict(cavitation=not args.no_cavitation, cavitation_law=args.cavitation_law)
@@ -96,7 +101,7 @@ def cmd_fit(args) -> object:
 def add_parsers(sub, parents: dict) -> None:
     """The sub-commands of this group (their parents: ``common``, ``valve``, ``assumptions``)."""
     d = sub.add_parser("damping", parents=[parents["common"], parents["valve"]], help="force-velocity characteristics, roll damping moment")
-    d.add_argument("--config", required=True, help=f"one of {', '.join(configs.PRESETS)}")
+    d.add_argument("--config", "--circuit", required=True, metavar="NAME|FILE", help=CIRCUIT_HELP)
     d.add_argument("--mode", choices=damping.MODES, default="vertical")
     d.add_argument("--velocity", required=True, metavar="V1,V2,...|START:STOP:N",
                    help="strut velocities [m/s] (vertical) or roll velocities [rad/s] (roll)")
@@ -111,7 +116,7 @@ def add_parsers(sub, parents: dict) -> None:
     d.set_defaults(run=cmd_damping)
 
     f = sub.add_parser("fit", parents=[parents["common"], parents["valve"]], help="estimate parameters from force-velocity data (Ipopt)")
-    f.add_argument("--config", required=True)
+    f.add_argument("--config", "--circuit", required=True, metavar="NAME|FILE", help=CIRCUIT_HELP)
     f.add_argument("--data", required=True, help="CSV with velocity, force [, mode, weight]")
     f.add_argument("--estimate", required=True, help="comma-separated names from "
                    f"{', '.join(suspension.STRUT_FREE)} and, with --valve interconnection, {', '.join(suspension.INTERCONNECTION_SETTINGS)}")

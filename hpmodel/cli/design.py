@@ -4,7 +4,7 @@ from __future__ import annotations
 import sys
 
 from hpmodel import configs, damping, design, excitation, ride
-from hpmodel.cli.options import UsageError, Failed, parameters, parsed_bounds, Uses, uses, ROAD_OPTIONS, PLOT_FORMATS
+from hpmodel.cli.options import CIRCUIT_HELP, UsageError, Failed, parameters, parsed_bounds, Uses, uses, ROAD_OPTIONS, PLOT_FORMATS
 from hpmodel.cli.output import save_figure, plot
 
 #: which options each command of this group and its modes use (:class:`hpmodel.cli.options.Uses`)
@@ -131,7 +131,7 @@ def add_parsers(sub, parents: dict) -> None:
     """The sub-commands of this group (their parents: ``common``, ``valve``, ``assumptions``)."""
     o = sub.add_parser("optimise", parents=[parents["common"]],
                        help="least Wk-weighted vertical acceleration on a road under a roll limit (Ipopt)")
-    o.add_argument("--config", help=f"one of {', '.join(configs.PRESETS)}")
+    o.add_argument("--config", "--circuit", metavar="NAME|FILE", help=CIRCUIT_HELP)
     o.add_argument("--vary", action="append", metavar="NAME=LOWER:UPPER",
                    help=f"a design variable and its bounds (repeatable): {', '.join(design.VARIABLES)}")
     o.add_argument("--valves", choices=("none", "damping", "interconnection"), default="none",

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from hpmodel import configs, export, vehicle
-from hpmodel.cli.options import Failed, parameters, chosen_valve, chosen_assumptions
+from hpmodel.cli.options import CIRCUIT_HELP, Failed, parameters, chosen_valve, chosen_assumptions
 from hpmodel.model import MODELS
 
 
@@ -27,7 +27,7 @@ def add_parsers(sub, parents: dict) -> None:
     """The sub-commands of this group (their parents: ``common``, ``valve``, ``assumptions``)."""
     ex = sub.add_parser("export", parents=[parents["common"], parents["valve"], parents["assumptions"]],
                         help="the vehicle as an FMI 3.0 Model Exchange FMU or as C sources, for other tools")
-    ex.add_argument("--config", required=True, help=f"one of {', '.join(configs.PRESETS)}")
+    ex.add_argument("--config", "--circuit", required=True, metavar="NAME|FILE", help=CIRCUIT_HELP)
     ex.add_argument("--model", choices=MODELS, default="derived")
     ex.add_argument("--compressible", action="store_true",
                     help="chamber pressures and floating pistons as states (derived model; the damping valve explicit)")

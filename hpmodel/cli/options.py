@@ -12,7 +12,7 @@ import dataclasses
 import importlib.util
 from pathlib import Path
 
-from hpmodel import files, inputs, params as hp, valves, vehicle
+from hpmodel import configs, files, inputs, params as hp, valves, vehicle
 from hpmodel.model import MODELS
 
 
@@ -93,6 +93,10 @@ class Parser(argparse.ArgumentParser):
         if "type" in kwargs:
             kwargs["type"] = self.TYPES.get(kwargs["type"], kwargs["type"])
         return super().add_argument(*args, **kwargs)
+
+
+#: the help of ``--config`` (alias ``--circuit``): a preset, or a circuit of the user's
+CIRCUIT_HELP = (f"a preset ({', '.join(configs.PRESETS)}) or a circuit file (.toml; hpmodel circuit derive it first)")
 
 
 def common_parser() -> Parser:

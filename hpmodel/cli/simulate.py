@@ -4,7 +4,7 @@ from __future__ import annotations
 import sys
 
 from hpmodel import analysis, configs, damping, excitation, files, metrics, simulation, suspension, transmissibility, valves, vehicle
-from hpmodel.cli.options import UsageError, Failed, parameters, chosen_valve, chosen_assumptions, uses, VALVE_USES, TABLE_FORMATS, PLOT_FORMATS
+from hpmodel.cli.options import CIRCUIT_HELP, UsageError, Failed, parameters, chosen_valve, chosen_assumptions, uses, VALVE_USES, TABLE_FORMATS, PLOT_FORMATS
 from hpmodel.cli.output import save_table, plot, description, warn, partial_path
 from hpmodel.model import MODELS
 
@@ -162,7 +162,7 @@ def cmd_transmissibility(args) -> object:
 def add_parsers(sub, parents: dict) -> None:
     """The sub-commands of this group (their parents: ``common``, ``valve``, ``assumptions``)."""
     t = sub.add_parser("simulate", parents=[parents["common"], parents["valve"], parents["assumptions"]], help="time response of the roll-plane vehicle (chapter 4)")
-    t.add_argument("--config", required=True, help=f"one of {', '.join(configs.PRESETS)}")
+    t.add_argument("--config", "--circuit", required=True, metavar="NAME|FILE", help=CIRCUIT_HELP)
     t.add_argument("--excitation", required=True, metavar="|".join(excitation.NAMES),
                    help="rounded lateral step (eqs 4.1-4.2), bump (eq 4.3), harmonic road input, or a CSV "
                         "with columns t and any of x_ol, x_or, a_y")
@@ -203,7 +203,7 @@ def add_parsers(sub, parents: dict) -> None:
 
     x = sub.add_parser("transmissibility", parents=[parents["common"], parents["valve"], parents["assumptions"]],
                        help="vertical or roll displacement transmissibility (section 4.5)")
-    x.add_argument("--config", required=True, help=f"one of {', '.join(configs.PRESETS)}")
+    x.add_argument("--config", "--circuit", required=True, metavar="NAME|FILE", help=CIRCUIT_HELP)
     x.add_argument("--mode", choices=tuple(transmissibility.MODES), default="vertical",
                    help="vertical: in-phase road input; roll: out of phase")
     x.add_argument("--model", choices=MODELS, default="derived")

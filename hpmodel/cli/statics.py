@@ -6,7 +6,7 @@ import sys
 import numpy as np
 
 from hpmodel import configs, damping, inputs, statics, valves
-from hpmodel.cli.options import UsageError, parameters, models, uses
+from hpmodel.cli.options import CIRCUIT_HELP, UsageError, parameters, models, uses
 from hpmodel.model import MODELS
 from hpmodel.thesis import values as thesis
 
@@ -75,7 +75,7 @@ def cmd_limits(args) -> object:
 def add_parsers(sub, parents: dict) -> None:
     """The sub-commands of this group (their parents: ``common``, ``valve``, ``assumptions``)."""
     s = sub.add_parser("static", parents=[parents["common"]], help="static properties (Tables 3.3, 3.4)")
-    s.add_argument("--config", action="append", help=f"one of {', '.join(configs.PRESETS)} (repeatable)")
+    s.add_argument("--config", "--circuit", action="append", metavar="NAME|FILE", help=CIRCUIT_HELP + " (repeatable)")
     s.add_argument("--model", choices=(*MODELS, "both"), default="derived")
     s.add_argument("--load-range", nargs="?", const="table", metavar="KN",
                    help="loads in kN (a,b,c or START:STOP:N); alone: the loads of Table 3.4")
@@ -84,5 +84,6 @@ def add_parsers(sub, parents: dict) -> None:
 
     lim = sub.add_parser("limits", parents=[parents["common"]],
                          help="strut velocities at which each configuration starts to cavitate")
-    lim.add_argument("--config", action="append", help=f"one of {', '.join(configs.PRESETS)} (repeatable; default all)")
+    lim.add_argument("--config", "--circuit", action="append", metavar="NAME|FILE",
+                     help=CIRCUIT_HELP + " (repeatable; default: every preset)")
     lim.set_defaults(run=cmd_limits)
