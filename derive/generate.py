@@ -120,7 +120,7 @@ def forces(circuit: hc.Circuit, model: str) -> SymbolicFunction:
             output_port("energy", {"gas_energy": m.energy}, "J",
                         "energy stored in the gas springs, zero at static equilibrium"),
         ]
-        if m.states:
+        if m.algebraic:
             outputs += [output_port("rate", {f"d{s.name}": m.rates[s] for s in m.states}, "m^3/s",
                                     "rates of the volumes the links pass"),
                         output_port("residual", {f"r_{z.name}": r for z, r in zip(m.algebraic, m.residuals)},

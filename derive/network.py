@@ -246,10 +246,11 @@ def _solve(circuit, elems, strut_syms, rate_of):
     q = {e.name: sp.Symbol(f"Q_{e.name}", real=True) for e in elems}
     y = {g: sp.Symbol(f"ydot_{g}", real=True) for g in circuit.gases}
     equations = _continuity(circuit, elems, strut_syms, rate_of, q, y)
-    # gases first, then the branches with an explicit drop, check valves last: the free (link) flows are the
-    # non-pivot columns, so that a check valve (whose law gives its flow, not its drop) is a link
-    ordered = list(y.values()) + [q[e.name] for e in elems if e.kind != "check_valve"] + [
-        q[e.name] for e in elems if e.kind == "check_valve"]
+    # gases first, then orifices, pipes, check valves last: the free (link) flows are the non-pivot columns,
+    # so that a check valve (whose law gives its flow, not its drop) is a link before a pipe (whose exact
+    # law is linear at rest), and a pipe before an orifice (whose law is regularised at zero flow)
+    rank = {"orifice": 0, "pipe": 1, "check_valve": 2}
+    ordered = list(y.values()) + [q[e.name] for e in sorted(elems, key=lambda e: rank[e.kind])]
     k = len(q) + len(y) - len(circuit.nodes)
     if k == 0:
         sol = sp.solve(equations, list(q.values()) + list(y.values()), dict=True)

@@ -356,14 +356,16 @@ class Circuit:
         return params.strut.orifice_area or self.orifice_area
 
     def floating_piston_area(self, params: Parameters) -> float:
-        """``A_FP`` [m^2] of the first gas strut: ``A_e`` for type I, ``A_1`` for types II and IIa (section 2.2)."""
-        return self.strut_value(next(s for s in self.ordered_struts if s.has_gas), "floating_piston_area", params)
+        """``A_FP`` [m^2] of the first gas strut: ``A_e`` for type I, ``A_1`` for types II and IIa (section 2.2); 0
+        where no strut has gas."""
+        first = next((s for s in self.ordered_struts if s.has_gas), None)
+        return 0.0 if first is None else self.strut_value(first, "floating_piston_area", params)
 
     def chamber2_oil_volume(self, params: Parameters) -> float:
         """Oil volume ``V_2`` [m^3] of chamber 2 (eqs 2.69-2.79; the compressible struts): the parameter set's
         for type I, or for types II and IIa, by the first gas strut's type (a strut of its own: type I's)."""
-        first = next(s for s in self.ordered_struts if s.has_gas)
-        if first.type in ("II", "IIa"):
+        first = next((s for s in self.ordered_struts if s.has_gas), None)
+        if first is not None and first.type in ("II", "IIa"):
             return params.strut.chamber2_oil_volume_type_ii
         return params.strut.chamber2_oil_volume_type_i
 
@@ -373,7 +375,7 @@ class Circuit:
         set (``A_12`` for an orifice between chambers 1 and 2 of a strut, ``D`` for a pipe's bore), the
         branch's (``A_<branch>``) where the file sets it."""
         settings = dict(branch.settings)
-        if key in settings:
+        if key in settings or (BRANCH_SETTINGS[branch.kind][key].default is None and key != "area"):
             return f"{_STEMS[key]}_{branch.name}"
         if key == "area":
             up, down = self.node(branch.upstream), self.node(branch.downstream)

@@ -260,7 +260,7 @@ class VehicleSystem:
             rows.update({f"x_{side}": x[i], f"v_{side}": v[i], f"F_{side}": side_force[i],
                          f"F_t{side}": tyre[i], f"tyre_load_{side}": vals["W_t"] + tyre[i],
                          f"tyre_load_linear_{side}": vals["W_t"] + tyres["linear"][i],
-                         f"F_stop_{side}": stop[i], f"V_4{side}": out.gas[f"V_4{side}"]})
+                         f"F_stop_{side}": stop[i], **{k: out.gas[k] for k in (f"V_4{side}",) if k in out.gas}})
         rows.update(out.gas)                      # the accumulators' after the struts'
         rows.update(sorted(out.pressure.items(), key=lambda kv: _chamber_order(kv[0])))
         if out.seat is not None:
