@@ -208,7 +208,7 @@ def roll_stiffness(config: Circuit, params: Parameters, model: str, angles) -> n
     ``dx/dtheta`` term of eqs 2.95-2.96 expresses.
     """
     config, params, model, angles = _arguments(config, params, model, angles, "roll angles [rad]")
-    bar = bar(config, params, model)
+    bar_rate = bar(config, params, model)
     vals = hm.values(config, params, model)
     name = f"statics_{config.key}"
     f = hm.function(model, name)
@@ -224,7 +224,7 @@ def roll_stiffness(config: Circuit, params: Parameters, model: str, angles) -> n
             x = float(console.solve(solve, 0.0, float(t)))
         except RuntimeError as err:
             raise hm.ModelError(f"{config.name}: no heave equilibrium at roll angle {t} rad: {err}") from None
-        out.append(_statics(config, vals, model, x=x, theta=float(t))["roll_stiffness"][0] + bar)
+        out.append(_statics(config, vals, model, x=x, theta=float(t))["roll_stiffness"][0] + bar_rate)
     return np.array(out)
 
 
@@ -276,12 +276,12 @@ def compressible_roll_stiffness(config: Circuit, params: Parameters, model: str,
     r = f(p, angle, unit @ z)[0] / scale
     solve = ca.rootfinder("compressible_roll", "newton", ca.Function("R", [z, angle], [r]),
                           {"abstol": 1e-12, "max_iter": 50})
-    bar = bar(config, params, model)
+    bar_rate = bar(config, params, model)
     out = []
     for t in angles:
         _statics(config, vals, model, theta=float(t))   # gas volumes positive
         state = np.array((unit @ _continue(solve, float(t), config.name)).full()).ravel()
-        out.append(hm.evaluate(model, name, p=p, theta=float(t), z=state)["roll_stiffness"][0] + bar)
+        out.append(hm.evaluate(model, name, p=p, theta=float(t), z=state)["roll_stiffness"][0] + bar_rate)
     return np.array(out)
 
 
