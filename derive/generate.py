@@ -465,7 +465,8 @@ def circuit_functions(circuit: hc.Circuit) -> list[SymbolicFunction]:
 
 
 def model_module(model: str) -> str:
-    """Source of ``generated/<model>.py``: the thesis' circuits (one per layout) and what only the thesis has."""
+    """Source of ``generated/<model>.py``: the thesis' circuits (one per layout), what only the thesis has and,
+    in the derived model, the shipped example circuits (the presets without a thesis layout)."""
     thesis = [struts.circuit(lay) for lay in struts.LAYOUTS]
     functions = [forces(c, model) for c in thesis]
     functions += [roll_damping(c, model) for c in thesis]
@@ -477,6 +478,8 @@ def model_module(model: str) -> str:
         functions += [compressible(c) for c in thesis]
         functions += [cavitating(c) for c in thesis]
         functions += [f(c) for f in (circuit_design, circuit_stiffness) for c in thesis]
+        examples = [hc.preset(n) for n in hc.presets() if not hc.preset(n).published]
+        functions += [f for c in examples for f in circuit_functions(c)]
     doc = (f"CasADi builders of the {model} model of hpmodel.\n\n"
            "Each function returns a ``casadi.Function``; ``SIGNATURES`` lists the order and\n"
            "units of every input and output.\n")

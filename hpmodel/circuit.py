@@ -263,12 +263,12 @@ class Circuit:
     @property
     def key(self) -> str:
         """The name of this circuit's generated functions (``forces_<key>``, ...): the thesis layout for the
-        presets (circuits of one layout share them), else the circuit's name as an identifier and the hash of
-        its file (two versions of one circuit never share functions)."""
+        presets (circuits of one layout share them), the name as an identifier for the shipped examples, else
+        the name and the hash of the file (two versions of one circuit never share functions)."""
         if self.published:
             return self.published
-        digest = hashlib.sha256(self.text.encode()).hexdigest()[:10]
-        return f"{re.sub(r'[^a-z0-9]+', '_', self.name.lower()).strip('_') or 'circuit'}_{digest}"
+        slug = re.sub(r'[^a-z0-9]+', '_', self.name.lower()).strip('_') or 'circuit'
+        return slug if self.is_preset else f"{slug}_{hashlib.sha256(self.text.encode()).hexdigest()[:10]}"
 
     def strut(self, corner: str) -> Strut:
         return next(s for s in self.struts if s.corner == corner)

@@ -414,3 +414,17 @@ def test_the_circuit_commands(tmp_path, cache, capsys):
     (tmp_path / "bad.toml").write_text(text.replace("[struts.right]", "[struts.right]\ncolour = 1"))
     assert main(["circuit", "check", str(tmp_path / "bad.toml")]) == 2
     assert "unknown key 'colour'" in capsys.readouterr().err
+
+
+def test_the_example_circuit_in_the_reproduction(tmp_path):
+    from hpmodel.thesis import reproduce
+    summary = reproduce.reproduce(tmp_path, only="circuits")
+    rows = {r["item"]: r for r in summary["circuits"]}
+    # closed form (as above, eqs 2.85-2.87 with continuity): IC-I-ACC's regions hold V_40 + 1 L each
+    closed = 2 * N * P40 * (A1 + A3)**2 * 0.8**2 / (V40 + 1e-3)
+    assert rows["IC-I-ACC: roll stiffness"]["circuit"] == pytest.approx(closed, rel=1e-9)
+    # Table 3.3's derived IC-I roll stiffness, eqs 2.85-2.87: 2 n P_40 (A_1 + A_3)^2 L_s^2 / V_40
+    assert rows["IC-I: roll stiffness"]["circuit"] == pytest.approx(closed * (V40 + 1e-3) / V40, rel=1e-9)
+    assert [r["item"] for r in rows.values() if r["closed_form"] is not None and not r["agree"]] == []
+    assert {"circuits.csv", "circuit_ic_i_acc.png", "circuits_roll_damping.png"} <= {p.name for p in tmp_path.iterdir()}
+    assert "Beyond the thesis: circuits as data" in (tmp_path / "report.md").read_text()

@@ -39,6 +39,8 @@ def _state(circuit: hc.Circuit) -> str:
     cache, or nowhere yet."""
     if circuit.published:
         return f"ships with hpmodel (the thesis' {circuit.published} circuit)"
+    if circuit.is_preset:
+        return "ships with hpmodel (an example circuit)"
     path = hm.circuit_module_path(circuit)
     return f"derived: {path}" if path.is_file() else f"not derived yet: hpmodel circuit derive {circuit.source}"
 
@@ -75,6 +77,9 @@ def cmd_derive(args) -> object:
     """``circuit derive FILE``: ``python -m derive --circuit FILE`` in a process of its own (the runtime never
     imports sympy), its module written to the user cache or reused while the file and ``derive/`` are unchanged."""
     circuit = hc.load(args.file)
+    if circuit.is_preset:
+        return {"circuit": circuit.name, "module": _state(circuit),
+                "output": f"{circuit.name}: {_state(circuit)}, derived in the package (nothing to do)"}
     for package, extra in (("sympy", "pip install 'hpmodel[derive]'"), ("derive", "reinstall hpmodel")):
         if importlib.util.find_spec(package) is None:
             raise UsageError(f"deriving a circuit needs {package}: {extra}")

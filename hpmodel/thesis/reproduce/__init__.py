@@ -9,12 +9,15 @@ beside the published model (which should reproduce it) and the derived model
 Reproduced: Tables 3.3, 3.4, 3.5, 3.6; Figs 3.2-3.7 (incompressible and compressible); Figs 3.8
 (damping valve), 3.9, 3.10(b), 3.11, 3.12, 3.13, 3.14, 3.15; Figs 4.3-4.9 (a), (b) and (c) with the
 peaks and frequencies of section 4.3, and the readings of chapter 4 (N_u, gravity term) beside them;
-Figs 4.10-4.15 and Tables 4.1-4.4 (transmissibility).
+Figs 4.10-4.15 and Tables 4.1-4.4 (transmissibility). Beyond the thesis: ride and roll, ride-roll design,
+circuits as data (the presets through their circuit files against the closed forms, and the example
+circuit IC-I-ACC beside IC-I), physical limits.
 
 One module per chapter or study (:mod:`~hpmodel.thesis.reproduce.chapter3`, section 4.3's time responses in
 :mod:`~hpmodel.thesis.reproduce.section_4_3`, section 4.5's transmissibility in
 :mod:`~hpmodel.thesis.reproduce.section_4_5`, :mod:`~hpmodel.thesis.reproduce.limits`, the ride comparison of
-:mod:`hpmodel.ride` and the ride-roll design of :mod:`~hpmodel.thesis.reproduce.ride_roll`), each adding its
+:mod:`hpmodel.ride`, the ride-roll design of :mod:`~hpmodel.thesis.reproduce.ride_roll` and the circuits of
+:mod:`~hpmodel.thesis.reproduce.circuits`), each adding its
 checks, the notes that explain their misses and its figures to one
 :class:`~hpmodel.thesis.reproduce.common.Results`; :mod:`~hpmodel.thesis.reproduce.report` writes the report.
 Sections run alone (``hpmodel reproduce --only``).
@@ -26,7 +29,7 @@ from pathlib import Path
 
 from hpmodel import console, inputs, ride
 from hpmodel.params import Parameters
-from hpmodel.thesis.reproduce import chapter3, limits, report, ride_roll, section_4_3, section_4_5
+from hpmodel.thesis.reproduce import chapter3, circuits, limits, report, ride_roll, section_4_3, section_4_5
 from hpmodel.thesis.reproduce.section_4_3 import READINGS, readings
 from hpmodel.thesis.reproduce.common import Check, Note, Results, drawing
 
@@ -40,7 +43,7 @@ def _ride(out: Path, p: Parameters, results: Results) -> None:
 #: sections of the reproduction that run alone (``hpmodel reproduce --only``), in order: the limits
 #: judge what the sections before them computed
 SECTIONS = {"chapter3": chapter3.run, "chapter4": section_4_3.run, "transmissibility": section_4_5.run,
-            "ride": _ride, "design": ride_roll.run, "limits": limits.run}
+            "ride": _ride, "design": ride_roll.run, "circuits": circuits.run, "limits": limits.run}
 
 
 def reproduce(out: Path, params: Parameters | None = None, only: str | None = None, full: bool = False) -> dict:

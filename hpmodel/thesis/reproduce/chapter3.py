@@ -10,7 +10,7 @@ from hpmodel import configs, damping, statics, valves
 from hpmodel.thesis import identification, values as thesis
 from hpmodel.model import MODELS
 from hpmodel.params import Parameters
-from hpmodel.thesis.reproduce.common import THESIS_OIL, Check, Note, Results, _both, _figure
+from hpmodel.thesis.reproduce.common import THESIS_OIL, Check, Note, Results, both, figure
 
 
 STROKES = np.linspace(-0.1, 0.1, 41)
@@ -85,47 +85,47 @@ def figures(out: Path, p: Parameters) -> list[str]:
     rate, roll = thesis.TABLE_3_3["vertical_rate_n_per_m"], thesis.TABLE_3_3["roll_stiffness_nm_per_rad"]
     loads = {f"{f:.2f} W": [(0.0, with_rhv[1] * 1e3)]                   # Table 3.4: K with RHV at each load
              for f, (with_rhv, _) in zip(thesis.LOAD_FACTORS, thesis.TABLE_3_4.values())}
-    _figure(out, "fig_3_2", "Fig 3.2: vertical rate with ride-height valve, load varied (thesis: Table 3.4)",
+    figure(out, "fig_3_2", "Fig 3.2: vertical rate with ride-height valve, load varied (thesis: Table 3.4)",
             "stroke x [m]", "vertical rate [kN/m]", STROKES,
-            {f"type {t}": {f"{f:.2f} W": _both(lambda m: statics.vertical_rate(c, p, m, STROKES, f * nominal, True))
+            {f"type {t}": {f"{f:.2f} W": both(lambda m: statics.vertical_rate(c, p, m, STROKES, f * nominal, True))
                            for f in thesis.LOAD_FACTORS}
              for t, c in (("I", ic1), ("II", ic2))}, thesis={"type I": loads, "type II": loads})
     soft = p.replace({"fluid.bulk_modulus": 7e7})
-    _figure(out, "fig_3_3", "Fig 3.3: effect of oil compressibility on the vertical rate (thesis: Table 3.3)",
+    figure(out, "fig_3_3", "Fig 3.3: effect of oil compressibility on the vertical rate (thesis: Table 3.3)",
             "stroke x [m]", "vertical rate [kN/m]", STROKES,
             {f"type {t}": {
-                "incompressible": _both(lambda m: statics.vertical_rate(c, p, m, STROKES)),
-                "E = 7e8 Pa": _both(lambda m: statics.compressible_vertical_rate(c, p, m, STROKES)),
-                "E = 7e7 Pa": _both(lambda m: statics.compressible_vertical_rate(c, soft, m, STROKES)),
+                "incompressible": both(lambda m: statics.vertical_rate(c, p, m, STROKES)),
+                "E = 7e8 Pa": both(lambda m: statics.compressible_vertical_rate(c, p, m, STROKES)),
+                "E = 7e7 Pa": both(lambda m: statics.compressible_vertical_rate(c, soft, m, STROKES)),
             } for t, c in (("I", ic1), ("II", ic2))},
             thesis={f"type {t}": {"incompressible": [(0.0, rate[c])]} for t, c in (("I", "IC-I"), ("II", "IC-II"))})
     def roll_curves(c):
-        return {"incompressible": _both(lambda m: statics.roll_stiffness(c, p, m, ANGLES)),
-                "E = 7e8 Pa": _both(lambda m: statics.compressible_roll_stiffness(c, p, m, ANGLES)),
-                "E = 7e7 Pa": _both(lambda m: statics.compressible_roll_stiffness(c, soft, m, ANGLES))}
+        return {"incompressible": both(lambda m: statics.roll_stiffness(c, p, m, ANGLES)),
+                "E = 7e8 Pa": both(lambda m: statics.compressible_roll_stiffness(c, p, m, ANGLES)),
+                "E = 7e7 Pa": both(lambda m: statics.compressible_roll_stiffness(c, soft, m, ANGLES))}
 
     # Table 3.3 at rest (0 rad, 0 m) on the nominal curves: the incompressible one, A_1 x 1.0
-    _figure(out, "fig_3_4", "Fig 3.4: roll stiffness of the interconnected configurations (thesis: Table 3.3)",
+    figure(out, "fig_3_4", "Fig 3.4: roll stiffness of the interconnected configurations (thesis: Table 3.3)",
             "roll angle [rad]", "roll stiffness [kN m/rad]", ANGLES,
             {"IC-I": roll_curves(ic1), "IC-II, IC-IIa": roll_curves(ic2)},
             thesis={panel: {"incompressible": [(0.0, roll[c])]} for panel, c in (("IC-I", "IC-I"),
                                                                                 ("IC-II, IC-IIa", "IC-II"))})
-    _figure(out, "fig_3_5", "Fig 3.5: roll stiffness of the unconnected configurations (thesis: Table 3.3)",
+    figure(out, "fig_3_5", "Fig 3.5: roll stiffness of the unconnected configurations (thesis: Table 3.3)",
             "roll angle [rad]", "roll stiffness [kN m/rad]", ANGLES,
             {c: roll_curves(configs.get(c)) for c in ("UC", "UC-RB")},
             thesis={c: {"incompressible": [(0.0, roll[c])]} for c in ("UC", "UC-RB")})
     variants = {f"A_1 x {f}": _area_variant(p, f) for f in (0.95, 1.0, 1.05)}
-    _figure(out, "fig_3_6", "Fig 3.6: effect of the main piston area on the roll stiffness (thesis: Table 3.3)",
+    figure(out, "fig_3_6", "Fig 3.6: effect of the main piston area on the roll stiffness (thesis: Table 3.3)",
             "roll angle [rad]", "roll stiffness [kN m/rad]", ANGLES,
-            {name: {k: _both(lambda m: statics.roll_stiffness(c, v, m, ANGLES)) for k, v in variants.items()}
+            {name: {k: both(lambda m: statics.roll_stiffness(c, v, m, ANGLES)) for k, v in variants.items()}
              for name, c in (("IC-I", ic1), ("IC-II, IC-IIa", ic2))},
             thesis={panel: {"A_1 x 1.0": [(0.0, roll[c])]} for panel, c in (("IC-I", "IC-I"),
                                                                            ("IC-II, IC-IIa", "IC-II"))})
-    _figure(out, "fig_3_7", "Fig 3.7: effect of the main piston area on the vertical rate (thesis: Table 3.3)",
+    figure(out, "fig_3_7", "Fig 3.7: effect of the main piston area on the vertical rate (thesis: Table 3.3)",
             "stroke x [m]", "vertical rate [kN/m]", STROKES,
-            {"IC-II, IC-IIa": {k: _both(lambda m: statics.vertical_rate(ic2, v, m, STROKES))
+            {"IC-II, IC-IIa": {k: both(lambda m: statics.vertical_rate(ic2, v, m, STROKES))
                                for k, v in variants.items()},
-             "UC (type I)": {k: _both(lambda m: statics.vertical_rate(uc, v, m, STROKES))
+             "UC (type I)": {k: both(lambda m: statics.vertical_rate(uc, v, m, STROKES))
                              for k, v in variants.items()}},
             thesis={panel: {"A_1 x 1.0": [(0.0, rate[c])]} for panel, c in (("IC-II, IC-IIa", "IC-II"),
                                                                            ("UC (type I)", "UC"))})
@@ -160,7 +160,7 @@ def roll_moment_check(p: Parameters) -> list[Check]:
 
 def _components(p: Parameters, name: str, valve: valves.Valve | None = None) -> dict:
     """FDS, FDC, FDL, FDT of ``name`` over :data:`VELOCITIES`, both models."""
-    return {c.upper(): _both(lambda m: [r[f"{c}_n"] for r in damping.characteristics(
+    return {c.upper(): both(lambda m: [r[f"{c}_n"] for r in damping.characteristics(
         configs.get(name), p, m, VELOCITIES, valve=valve, **THESIS_OIL)]) for c in ("fds", "fdc", "fdl", "fdt")}
 
 
@@ -189,33 +189,33 @@ def damping_figures(out: Path, p: Parameters) -> list[str]:
     def fdt(name, m, valve=None):
         return [r["fdt_n"] for r in damping.characteristics(configs.get(name), p, m, VELOCITIES, valve=valve, **THESIS_OIL)]
 
-    _figure(out, "fig_3_9", "Fig 3.9: vertical force-velocity characteristics", "strut velocity [m/s]",
+    figure(out, "fig_3_9", "Fig 3.9: vertical force-velocity characteristics", "strut velocity [m/s]",
             "damping force [kN]", VELOCITIES,
-            {"FDT": {c: _both(lambda m: fdt(c, m)) for c in ("IC-I", "IC-II", "IC-IIa")}})
+            {"FDT": {c: both(lambda m: fdt(c, m)) for c in ("IC-I", "IC-II", "IC-IIa")}})
     components = {"IC-I, IC-II": _components(p, "IC-I"), "IC-IIa": _components(p, "IC-IIa")}
-    _figure(out, "fig_3_12", "Figs 3.12(a), 3.13(a): damping force components without valve",
+    figure(out, "fig_3_12", "Figs 3.12(a), 3.13(a): damping force components without valve",
             "strut velocity [m/s]", "force [kN]", VELOCITIES, components)
-    _figure(out, "fig_3_12_ratios", f"Figs 3.12(a), 3.13(a) as ratios to FDT (thesis: Table 3.5, "
+    figure(out, "fig_3_12_ratios", f"Figs 3.12(a), 3.13(a) as ratios to FDT (thesis: Table 3.5, "
             f"D = {p.pipe.diameter:g} m)", "strut velocity [m/s]", "ratio to FDT [-]", VELOCITIES,
             {panel: _ratios(c) for panel, c in components.items()}, scale=1.0,
             thesis=_table_points({(c, v): r for (c, d, v), r in identification.TABLE_3_5.items()
                                   if d == p.pipe.diameter}))
-    curves = {c: _both(lambda m: [r["moment_nm"] for r in damping.roll_moment(configs.get(c), p, m, VELOCITIES, **THESIS_OIL)])
+    curves = {c: both(lambda m: [r["moment_nm"] for r in damping.roll_moment(configs.get(c), p, m, VELOCITIES, **THESIS_OIL)])
               for c in ("UC", "IC-I", "IC-II", "IC-IIa")}
-    curves["UC, damping valves"] = _both(lambda m: [r["moment_nm"] for r in damping.roll_moment(
+    curves["UC, damping valves"] = both(lambda m: [r["moment_nm"] for r in damping.roll_moment(
         configs.get("UC"), p, m, VELOCITIES, valves.DampingValve(), **THESIS_OIL)])
-    _figure(out, "fig_3_14", "Fig 3.14: roll damping moment", "roll velocity [rad/s]", "moment [kN m]",
+    figure(out, "fig_3_14", "Fig 3.14: roll damping moment", "roll velocity [rad/s]", "moment [kN m]",
             VELOCITIES, {"roll damping": curves})
     uc = configs.get("UC")
     drops = np.linspace(0.0, 3e6, 61)
     ratios = (2.0, 2.5, 3.0)
-    _figure(out, "fig_3_8a", "Fig 3.8(a): total flow area of the UC strut's damping valve (eq 3.6)",
+    figure(out, "fig_3_8a", "Fig 3.8(a): total flow area of the UC strut's damping valve (eq 3.6)",
             "pressure drop [Pa]", "flow area [m^2]", drops,
             {"flow area": {f"G = {g}": {m: valves.area(valves.DampingValve(area_ratio=g), uc, p, drops)
                                         for m in MODELS} for g in ratios}}, scale=1.0)
-    fv = {f"G = {g}": _both(lambda m: fdt("UC", m, valves.DampingValve(area_ratio=g))) for g in ratios}
-    fv["no valve"] = _both(lambda m: fdt("UC", m))
-    _figure(out, "fig_3_8b", "Fig 3.8(b): force-velocity characteristics of the UC strut with damping valves",
+    fv = {f"G = {g}": both(lambda m: fdt("UC", m, valves.DampingValve(area_ratio=g))) for g in ratios}
+    fv["no valve"] = both(lambda m: fdt("UC", m))
+    figure(out, "fig_3_8b", "Fig 3.8(b): force-velocity characteristics of the UC strut with damping valves",
             "strut velocity [m/s]", "damping force [kN]", VELOCITIES, {"FDT": fv})
     return ["fig_3_8a", "fig_3_8b", "fig_3_9", "fig_3_12", "fig_3_12_ratios", "fig_3_14"]
 
@@ -283,24 +283,24 @@ def valve_figures(out: Path, p: Parameters) -> list[str]:
         c = configs.get(name)
         return [v.state(c, p, m, valves.pipe_flow(c, p, [x, x]))[key] for x in VELOCITIES]
 
-    _figure(out, "fig_3_10b", "Fig 3.10(b): total drop across the interconnecting pipe (eq 3.11)",
+    figure(out, "fig_3_10b", "Fig 3.10(b): total drop across the interconnecting pipe (eq 3.11)",
             "strut velocity [m/s]", "drop [MPa]", VELOCITIES,
-            {n: {"with valve": _both(lambda m: state(n, m, "total_drop_pa")),
-                 "valve open (D_v = D)": _both(lambda m: state(n, m, "total_drop_pa", held))} for n in ("IC-I", "IC-IIa")}, scale=1e-6)
-    _figure(out, "fig_3_11", "Fig 3.11: opening of the normally-open valve (eq 2.114)", "strut velocity [m/s]",
+            {n: {"with valve": both(lambda m: state(n, m, "total_drop_pa")),
+                 "valve open (D_v = D)": both(lambda m: state(n, m, "total_drop_pa", held))} for n in ("IC-I", "IC-IIa")}, scale=1e-6)
+    figure(out, "fig_3_11", "Fig 3.11: opening of the normally-open valve (eq 2.114)", "strut velocity [m/s]",
             "opening diameter [mm]", VELOCITIES,
-            {"opening": {n: _both(lambda m: state(n, m, "opening_m")) for n in ("IC-I", "IC-IIa")}}, scale=1e3)
+            {"opening": {n: both(lambda m: state(n, m, "opening_m")) for n in ("IC-I", "IC-IIa")}}, scale=1e3)
 
     components = {"IC-I, IC-II": _components(p, "IC-I", valve), "IC-IIa": _components(p, "IC-IIa", valve)}
-    _figure(out, "fig_3_12b", "Figs 3.12(b), 3.13(b): damping force components with normally-open valves",
+    figure(out, "fig_3_12b", "Figs 3.12(b), 3.13(b): damping force components with normally-open valves",
             "strut velocity [m/s]", "force [kN]", VELOCITIES, components)
-    _figure(out, "fig_3_12b_ratios", "Figs 3.12(b), 3.13(b) as ratios to FDT (thesis: Table 3.6)",
+    figure(out, "fig_3_12b_ratios", "Figs 3.12(b), 3.13(b) as ratios to FDT (thesis: Table 3.6)",
             "strut velocity [m/s]", "ratio to FDT [-]", VELOCITIES,
             {panel: _ratios(c) for panel, c in components.items()}, scale=1.0,
             thesis=_table_points(identification.TABLE_3_6))
-    _figure(out, "fig_3_15", "Fig 3.15: roll damping moment without and with valves in the pipes",
+    figure(out, "fig_3_15", "Fig 3.15: roll damping moment without and with valves in the pipes",
             "roll velocity [rad/s]", "moment [kN m]", VELOCITIES,
-            {n: {label: _both(lambda m: [r["moment_nm"] for r in damping.roll_moment(
+            {n: {label: both(lambda m: [r["moment_nm"] for r in damping.roll_moment(
                 configs.get(n), p, m, VELOCITIES, v, **THESIS_OIL)]) for label, v in (("no valve", None), ("valves", valve))}
              for n in ("IC-I", "IC-IIa")})
     return ["fig_3_10b", "fig_3_11", "fig_3_12b", "fig_3_12b_ratios", "fig_3_15"]

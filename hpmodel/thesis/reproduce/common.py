@@ -42,7 +42,7 @@ class Check:
 
     def as_dict(self) -> dict:
         return {"item": self.item, "source": self.source, "unit": self.unit, "thesis": self.thesis,
-                "published": _value(self.published), "derived": _value(self.derived),
+                "published": as_number(self.published), "derived": as_number(self.derived),
                 "tolerance": self.tolerance, "reproduced": bool(self.ok)}
 
 
@@ -69,22 +69,22 @@ class Note:
                 "items": [c.item for c in group if not c.ok and self.covers(c)]}
 
 
-def _value(x: float | None) -> float | None:
+def as_number(x: float | None) -> float | None:
     return None if x is None else float(x)
 
 
-def _text(x: float | None) -> str:
+def shown(x: float | None) -> str:
     return "never" if x is None else f"{x:.6g}"
 
 
-def _write_csv(path: Path, header: list[str], rows) -> None:
+def write_csv(path: Path, header: list[str], rows) -> None:
     with open(path, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(header)
         w.writerows(rows)
 
 
-def _figure(out: Path, name: str, title: str, xlabel: str, ylabel: str, x, series: dict[str, dict], scale=1e-3,
+def figure(out: Path, name: str, title: str, xlabel: str, ylabel: str, x, series: dict[str, dict], scale=1e-3,
             thesis: dict[str, dict] | None = None):
     """Write ``name``.csv and ``name``.png: one panel per group of series, published solid, derived dashed,
     and the thesis' values of the plotted quantity as points, ``thesis[panel][label]`` a list of (x, y)
@@ -108,7 +108,7 @@ def _figure(out: Path, name: str, title: str, xlabel: str, ylabel: str, x, serie
     else:
         _draw(*args)
     rows = [["" if np.isnan(v) else v for v in row] for row in np.column_stack(columns).tolist()]
-    _write_csv(out / f"{name}.csv", header, rows)
+    write_csv(out / f"{name}.csv", header, rows)
 
 
 #: curves of a panel that differ by at most this fraction of the panel's range look like one (about a
@@ -146,7 +146,7 @@ def _legend(members: list[tuple[str, str]]) -> str:
 
 def _draw(path: Path, title: str, xlabel: str, ylabel: str, x: np.ndarray, panels: dict[str, list],
           thesis: dict[str, dict]) -> None:
-    """One figure of :func:`_figure`: a panel per entry of ``panels`` (its curves as (label, model, y)), each
+    """One figure of :func:`figure`: a panel per entry of ``panels`` (its curves as (label, model, y)), each
     label in one colour, published solid and derived dashed, curves that look like one drawn once
     (:func:`_coinciding`), a value without a neighbour as a dot; the thesis' points in their label's colour
     (diamonds, or triangles on the axis for an abscissa alone). The legend lists what is drawn; a curve
@@ -210,7 +210,7 @@ def processes(workers: int) -> ProcessPoolExecutor:
 
 @contextlib.contextmanager
 def drawing():
-    """Draw the figures of :func:`_figure` in one separate process while the block runs (the sections'
+    """Draw the figures of :func:`figure` in one separate process while the block runs (the sections'
     integrations leave the second core idle; the 31 figures of a reproduction cost about 10 s to draw),
     every figure written when the block ends; a figure that could not be drawn raises there."""
     with processes(1) as pool:
@@ -219,11 +219,11 @@ def drawing():
             yield
         finally:
             _, pending = _DRAWING.pop()
-        for figure in pending:
-            figure.result()
+        for pending_figure in pending:
+            pending_figure.result()
 
 
-def _both(fn) -> dict:
+def both(fn) -> dict:
     return {m: fn(m) for m in MODELS}
 
 
@@ -231,7 +231,7 @@ def _both(fn) -> dict:
 class Results:
     """What the sections of one reproduction gather: checks by group with the notes that explain their
     misses, the figures written, and what later sections and the report use (the identifications,
-    chapter 4's runs and curves, its readings, the ride comparison, the physical limits), with each
+    chapter 4's runs and curves, its readings, the ride comparison, the physical limits, the circuits), with each
     section's time [s] and the groups and figures it added (``parts``: section -> {"groups", "figures"})."""
 
     checks: dict = field(default_factory=dict)
@@ -244,6 +244,7 @@ class Results:
     ride: list = field(default_factory=list)
     design: list = field(default_factory=list)
     limits: list = field(default_factory=list)
+    circuits: list = field(default_factory=list)
     seconds: dict = field(default_factory=dict)
     parts: dict = field(default_factory=dict)
     #: run the heavier studies too (``hpmodel reproduce --full``: every ride-roll front)

@@ -9,7 +9,7 @@ import numpy as np
 from hpmodel import configs, damping, transmissibility as tr, valves, vehicle
 from hpmodel.thesis import chapter4, identification
 from hpmodel.params import Parameters
-from hpmodel.thesis.reproduce.common import Results, _value
+from hpmodel.thesis.reproduce.common import Results, as_number
 
 
 #: what each chapter-4 run is judged by in the physical-limits section
@@ -36,7 +36,7 @@ def physical_limits(p: Parameters, runs: dict, curves: dict) -> list[dict]:
     rows = []
 
     def row(item, source, thesis_set, physical, unit, limits, ok):
-        rows.append({"item": item, "source": source, "thesis_set": _value(thesis_set), "physical": _value(physical),
+        rows.append({"item": item, "source": source, "thesis_set": as_number(thesis_set), "physical": as_number(physical),
                      "unit": unit, "limits_reached": limits, "physical_point": bool(ok)})
 
     floor = p.fluid.vapour_pressure

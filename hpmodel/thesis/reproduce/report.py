@@ -23,7 +23,7 @@ from hpmodel import files
 from hpmodel import design, ride
 from hpmodel.thesis import errata
 from hpmodel.thesis.reproduce.section_4_3 import READINGS
-from hpmodel.thesis.reproduce.common import NOTE_KINDS, Check, Note, Results, _text, _write_csv
+from hpmodel.thesis.reproduce.common import NOTE_KINDS, Check, Note, Results, shown, write_csv
 
 #: each section's title (the sections of :data:`hpmodel.thesis.reproduce.SECTIONS`)
 TITLES = {"chapter3": "Chapter 3: statics, damping and valves (Tables 3.3-3.6, Figs 3.2-3.15)",
@@ -31,6 +31,7 @@ TITLES = {"chapter3": "Chapter 3: statics, damping and valves (Tables 3.3-3.6, F
           "transmissibility": "Section 4.5: transmissibility (Tables 4.1-4.4, Figs 4.10-4.15)",
           "ride": "Beyond the thesis: ride and roll",
           "design": "Beyond the thesis: ride-roll design",
+          "circuits": "Beyond the thesis: circuits as data",
           "limits": "Beyond the thesis: physical limits"}
 
 #: what every figure shows (drawn by :func:`hpmodel.thesis.reproduce.common._draw`)
@@ -83,6 +84,9 @@ def findings(summary: dict, name: str) -> str:
         return f"{sum(r['success'] for r in rides)} of {len(rides)} configurations and valves run"
     if name == "design" and designs:
         return f"{len(designs)} designs on the ride-roll plane"
+    checked = [r for r in summary["circuits"] if r["closed_form"] is not None]
+    if name == "circuits" and checked:
+        return f"{sum(r['agree'] for r in checked)} of {len(checked)} circuit rates equal their closed forms"
     return ""
 
 
@@ -107,7 +111,7 @@ def _group(name: str, group: list[Check], notes: list[Note]) -> list:
     covered = [(chr(ord("a") + i), n, rows) for i, (n, rows) in enumerate(covered)]
     if covered:
         blocks.append(("notes", anchor, covered))
-    rows = [[c.item, c.source, f"{c.thesis:.6g} {c.unit}".strip(), _text(c.published), _text(c.derived),
+    rows = [[c.item, c.source, f"{c.thesis:.6g} {c.unit}".strip(), shown(c.published), shown(c.derived),
              f"{c.tolerance:.3g}", "yes" if c.ok else _Em("no"),
              tuple(_Ref(tag, f"{anchor}-{tag}") for tag, n, _ in covered if not c.ok and n.covers(c))]
             for c in group]
@@ -147,7 +151,7 @@ def _readings(results: Results) -> list:
     for k, group in read.items():
         blocks += [("heading", 4, f"Reading: {k}", _anchor(f"reading {k}")),
                    ("table", ["item", "source", "thesis", "published", "derived", "reproduced"],
-                    [[c.item, c.source, f"{c.thesis:.6g} {c.unit}".strip(), _text(c.published), _text(c.derived),
+                    [[c.item, c.source, f"{c.thesis:.6g} {c.unit}".strip(), shown(c.published), shown(c.derived),
                       "yes" if c.ok else "no"] for c in group])]
     return blocks
 
@@ -168,7 +172,7 @@ def _ride(results: Results) -> list:
             ("table", ["config", "valves", "Wk RMS [m/s^2]", "We RMS [rad/s^2]", "3 sigma stroke / clearance",
                        "dynamic tyre load", "peak roll, manoeuvre [rad]", "load transfer, manoeuvre",
                        "roll gradient [rad per m/s^2]", "limits"],
-             [[r["config"], r["valve"], *(_text(r.get(k)) for k in keys), "; ".join(r["limits"]) or "none"]
+             [[r["config"], r["valve"], *(shown(r.get(k)) for k in keys), "; ".join(r["limits"]) or "none"]
               if r["success"] else [r["config"], r["valve"], _Em(f"failed: {r['message']}")] for r in rows])]
 
 
@@ -196,7 +200,7 @@ def _limits(results: Results) -> list:
     rows = results.limits
     if not rows:
         return []
-    value = lambda x: "" if x is None else _text(x)          # noqa: E731
+    value = lambda x: "" if x is None else shown(x)          # noqa: E731
     return [("text", "The values above are reproduced under the thesis' assumption set: oil without a pressure "
                      "floor, struts without stops, tyres that never leave the road. Here, for the derived model, "
                      "whether that set's operating point is physical (no chamber below the vapour pressure, no stop "
@@ -209,8 +213,28 @@ def _limits(results: Results) -> list:
                "yes" if r["physical_point"] else _Em("outside")] for r in rows])]
 
 
+def _circuits(results: Results) -> list:
+    """The section "Beyond the thesis: circuits as data" (:mod:`hpmodel.thesis.reproduce.circuits`)."""
+    rows = results.circuits
+    if not rows:
+        return []
+    checked = [r for r in rows if r["closed_form"] is not None]
+    beside = [r for r in rows if r["closed_form"] is None]
+    return [("text", "Every configuration is a circuit file (hpmodel/circuits/*.toml, docs/circuits.md) derived by one "
+                     "mechanism (derive/network.py). The thesis' configurations through their files give the rates "
+                     "of the thesis' closed forms (derived model, at rest); IC-I-ACC, a circuit beyond the thesis "
+                     "(IC-I with a 1 L accumulator on each cross line behind an orifice), gives its own closed "
+                     "form's, and its roll damping and peak roll are set beside IC-I's (thesis' assumption set)."),
+            ("table", ["item", "closed form", "circuit", "unit", "relative difference", "equal", "source"],
+             [[r["item"], shown(r["closed_form"]), shown(r["circuit"]), r["unit"], f"{r['relative_difference']:.1e}",
+               "yes" if r["agree"] else _Em("no"), r["source"]] for r in checked]),
+            ("table", ["item", "IC-I-ACC", "IC-I", "unit"],
+             [[r["item"], shown(r["circuit"]), shown(r["IC-I"]), r["unit"]] for r in beside])]
+
+
 #: what each section adds after its groups of checks
-EXTRAS = {"chapter3": _identified, "chapter4": _readings, "ride": _ride, "design": _design, "limits": _limits}
+EXTRAS = {"chapter3": _identified, "chapter4": _readings, "ride": _ride, "design": _design, "circuits": _circuits,
+          "limits": _limits}
 
 
 def headline(summary: dict) -> str:
@@ -405,20 +429,22 @@ def write(out: Path, results: Results, sections: tuple) -> dict:
     return the summary."""
     checks, read, comparison, limits = results.checks, results.readings, results.ride, results.limits
     if limits:
-        _write_csv(out / "physical_limits.csv", list(limits[0]), [list(r.values()) for r in limits])
+        write_csv(out / "physical_limits.csv", list(limits[0]), [list(r.values()) for r in limits])
     for name, group in checks.items():
         stem = name.lower().replace(" ", "_").replace(".", "_").replace("(", "").replace(")", "").replace(",", "")
-        _write_csv(out / f"{stem}.csv", list(group[0].as_dict()), [list(c.as_dict().values()) for c in group])
+        write_csv(out / f"{stem}.csv", list(group[0].as_dict()), [list(c.as_dict().values()) for c in group])
     if comparison:
         columns = sorted({k for r in comparison for k in r}, key=lambda k: (k not in ("config", "valve"), k))
-        _write_csv(out / "ride.csv", columns, [[r.get(k) if k != "limits" else "; ".join(r.get(k, []))
+        write_csv(out / "ride.csv", columns, [[r.get(k) if k != "limits" else "; ".join(r.get(k, []))
                                                 for k in columns] for r in comparison])
-    if results.design:
-        columns = list(dict.fromkeys(k for r in results.design for k in r))
-        _write_csv(out / "design_fronts.csv", columns, [[r.get(k) for k in columns] for r in results.design])
+    for name, rows in (("design_fronts", results.design), ("circuits", results.circuits)):
+        if not rows:
+            continue
+        columns = list(dict.fromkeys(k for r in rows for k in r))
+        write_csv(out / f"{name}.csv", columns, [[r.get(k) for k in columns] for r in rows])
     if read:
         rows = [[reading, *c.as_dict().values()] for reading, group in read.items() for c in group]
-        _write_csv(out / "chapter_4_readings.csv", ["reading", *Check("", "", 0.0, None, None, 0.0).as_dict()], rows)
+        write_csv(out / "chapter_4_readings.csv", ["reading", *Check("", "", 0.0, None, None, 0.0).as_dict()], rows)
     summary = {
         "out": str(out),
         "report": str(out / "report.html"),
@@ -436,6 +462,7 @@ def write(out: Path, results: Results, sections: tuple) -> dict:
                      for k, v in read.items()},
         "ride": comparison,
         "design": results.design,
+        "circuits": results.circuits,
         "section_seconds": results.seconds,
     }
     blocks = _blocks(results, sections, summary)

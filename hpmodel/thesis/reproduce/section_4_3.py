@@ -11,7 +11,7 @@ from hpmodel import configs, simulation, vehicle
 from hpmodel.thesis import chapter4, identification, values as thesis
 from hpmodel.model import MODELS
 from hpmodel.params import Parameters
-from hpmodel.thesis.reproduce.common import THESIS, Check, Note, Results, _figure
+from hpmodel.thesis.reproduce.common import THESIS, Check, Note, Results, figure
 
 
 #: figure -> (excitation, series, axis label)
@@ -90,7 +90,7 @@ def time_responses(out: Path, p: Parameters) -> tuple[dict[str, list[Check]], li
                               if (n, "derived", v, kind) in runs} for v in chapter4.VALVES}
         exc = chapter4.EXCITATIONS[kind].label
         drawn = " (thesis: section 4.3, at our peaks' times)" if fig in THESIS_VALUES else ""
-        _figure(out, fig, f"Fig {fig[4:].replace('_', '.')}: {ylabel.split(' [')[0]}, {exc}{drawn}", "time [s]",
+        figure(out, fig, f"Fig {fig[4:].replace('_', '.')}: {ylabel.split(' [')[0]}, {exc}{drawn}", "time [s]",
                 ylabel, chapter4.GRID, panels, scale=1.0, thesis=_thesis_points(fig, runs, titles))
         names.append(fig)
     names.append(compressible_figure(out, p))
@@ -159,7 +159,7 @@ def compressible_figure(out: Path, p: Parameters) -> str:
     panels = {name: {label: {"published": None, "derived": roll(name, e)}
                      for label, e in (("incompressible", None), ("E = 7e8 Pa", 7e8), ("E = 7e7 Pa", 7e7))}
               for name in ("IC-I", "IC-IIa")}
-    _figure(out, "fig_4_8_compressible", "Fig 4.8 with compressible struts (derived model, eqs 2.33-2.40)",
+    figure(out, "fig_4_8_compressible", "Fig 4.8 with compressible struts (derived model, eqs 2.33-2.40)",
             "time [s]", "sprung roll angle [rad]", chapter4.GRID, panels, scale=1.0)
     return "fig_4_8_compressible"
 

@@ -9,7 +9,7 @@ from hpmodel import configs, simulation, transmissibility as tr, vehicle
 from hpmodel.thesis import chapter4, values as thesis
 from hpmodel.model import MODELS
 from hpmodel.params import Parameters
-from hpmodel.thesis.reproduce.common import THESIS, Check, Note, Results, _figure, processes
+from hpmodel.thesis.reproduce.common import THESIS, Check, Note, Results, figure, processes
 
 
 #: Figs 4.10-4.15: (mode, valves) of each figure
@@ -83,7 +83,7 @@ def transmissibility_checks(out: Path, p: Parameters) -> tuple[list[Check], list
                                         for (n, v), f in values.items() if v == valve and n in chosen}
                          for (m, body), values in thesis.SECTION_4_5.items() if m == mode}
         label = "no" if valve == "none" else valve
-        _figure(out, fig, f"Fig {fig[4:].replace('_', '.')}: {mode} transmissibility, {label} valves (thesis: "
+        figure(out, fig, f"Fig {fig[4:].replace('_', '.')}: {mode} transmissibility, {label} valves (thesis: "
                 f"{', '.join(table[(mode, body)] for body in titles)})", "frequency [Hz]",
                 f"{mode} transmissibility [-]", tr.FREQUENCIES, panels, scale=1.0, thesis=thesis_points)
         names.append(fig)
