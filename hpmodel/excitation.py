@@ -5,7 +5,7 @@ its own loop (no Python call per step), and states its shortest feature (a rise 
 length, a period, a sample interval): the integrator's maximum step is tied to it so that no
 input can be stepped over.
 
-Choices where the thesis is silent (README, "Defaults"):
+Choices where the thesis is silent (docs/defaults.md):
 
 * eq 4.2's ``f`` and ``tau_s`` appear only as ``sigma = pi / (f tau_s)``; the default
   ``sigma = 2 pi 1/s`` (``f tau_s = 0.5 s``) lets the acceleration reach 90 % of its

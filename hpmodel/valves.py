@@ -183,7 +183,7 @@ class InterconnectionValve:
         opening; the drop is the root of ``T = drop(opening(T), Q)``, found by CasADi's Newton
         rootfinder on the branch reached from rest (the lowest root). That loop is bistable: its
         gain ``4 T (D - d) / (D_v (P_ch - P_cl))`` (linear law) exceeds 1 near closure, so the
-        valve snaps shut instead of closing progressively (see README, findings).
+        valve snaps shut instead of closing progressively (see docs/findings.md).
     taps : (float, float)
         Tap distances ``L_1``, ``L_2`` over the pipe diameter in eq 3.9; the thesis does not
         state them: corner taps (0, 0).
@@ -339,7 +339,7 @@ def pipe_flow(config: Circuit, params: Parameters, velocities) -> float:
 #: Table 3.6 (published model, exact cosine law, pipe sensing, closing at 0.08 m/s; Ipopt least
 #: squares, :func:`hpmodel.identification.identify_interconnection_valve`): IC-I/IC-II
 #: d = 3.09 mm (SE 0.02 mm), 0.418 m/s (SE 0.005 m/s); IC-IIa d = 2.97 mm (SE 0.02 mm; the stated
-#: 3 mm kept), 0.313 m/s (SE 0.003 m/s). The fits leave most cells of the table unmet (README).
+#: 3 mm kept), 0.313 m/s (SE 0.003 m/s). The fits leave most cells of the table unmet (docs/findings.md).
 DEFAULTS = {
     "cross_13": {"minimum_diameter": 0.00309, "closing_velocity": 0.08, "closed_velocity": 0.418},
     "cross_23": {"minimum_diameter": 0.003, "closing_velocity": 0.08, "closed_velocity": 0.313},

@@ -21,7 +21,7 @@ Assumptions the thesis leaves open (:class:`Assumptions`):
   derived in ``derive/vehicle.py`` (generated ``vehicle_dynamics_roll_centre``).
 
 The first two default to ``True``, the physically complete model, the axis to the thesis' ``"cg"``
-(README, findings: which reading reproduces chapter 4).
+(docs/findings.md: which reading reproduces chapter 4).
 
 Lumping (Table 3.1's masses and inertias are the whole vehicle's): each side carries
 ``vehicle.struts_per_side`` struts and ``vehicle.tyres_per_side`` tyres of Table 3.1's ``K_t, C_t``

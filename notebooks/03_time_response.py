@@ -17,7 +17,7 @@
 # The 4-DOF vehicle of section 2.3 (eqs 2.1-2.5 as derived; the printed 2.3-2.4 break the
 # mirror symmetry, `docs/errata.md`) with incompressible struts, integrated by CVODES (IDAS with
 # damping valves). Published model solid, derived dashed. The published IC-IIa forces cannot be
-# integrated: the run stops and says where and why (README, findings).
+# integrated: the run stops and says where and why (docs/findings.md).
 
 # %%
 import matplotlib.pyplot as plt

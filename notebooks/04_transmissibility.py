@@ -103,7 +103,7 @@ plt.show()
 # Table 3.1's masses are the whole bus', its `N_u = 2` struts per side lumped; its `K_t` is one tyre's.
 # With one tyre per side the unsprung resonances come out below the tables' (a locked suspension on
 # the tyres: 3.0 Hz in bounce); with one tyre under each strut (`vehicle.tyres_per_side = 2`, the
-# default) they meet Tables 4.2 and 4.4 (README, findings). The locked-suspension closed form
+# default) they meet Tables 4.2 and 4.4 (docs/findings.md). The locked-suspension closed form
 # `sqrt(2 N_t K_t / (m_s + m_u)) / 2 pi` and the linearised modes for each lumping:
 
 # %%

@@ -147,7 +147,7 @@ print(f"Wk RMS {valved.objective_before:.3f} -> {valved.objective_after:.3f} m/s
 #
 # Every configuration's own design, without and with the damping valve (`design.fronts` without factors;
 # `hpmodel optimise --fronts` and `hpmodel reproduce --full` add every front, the optimum under 1, 1.1 and
-# 1.25 times each design's peak roll, about 6 minutes: README, findings), with the valved optimum above.
+# 1.25 times each design's peak roll, about 6 minutes: docs/ride-roll.md), with the valved optimum above.
 
 # %%
 rows = design.fronts(factors=(), road=("C", 25.0, 1.0, 1), params=p)

@@ -209,8 +209,8 @@ def test_chapter_4_values_hold_section_4_5_without_valves():
 
 @pytest.mark.slow
 def test_the_stored_chapter_4_reading_is_the_least_squares_optimum():
-    # hpmodel.identification.CHAPTER_4_IDENTIFIED records the fit to all chapter-4 values (README,
-    # findings): it must stay current, i.e. stay the minimum of the sum of squared relative residuals
+    # hpmodel.identification.CHAPTER_4_IDENTIFIED records the fit to all chapter-4 values
+    # (docs/findings.md): it must stay current, i.e. stay the minimum of the sum of squared relative residuals
     # (the full fit, 3 minutes, is what identify --table 4 runs; its recovery of known readings is tested)
     arm = identification.CHAPTER_4_IDENTIFIED["vehicle.roll_centre_height"]
     targets = {k: v[3] for k, v in identification.CHAPTER_4_VALUES.items()}

@@ -98,8 +98,8 @@ def test_reproduce_writes_tables_figures_and_report(capsys, tmp_path, request):
         assert {c["item"] for c in checks if not c["reproduced"]} <= explained, group
     misses = {g: [c["item"] for c in group if not c["reproduced"]] for g, group in summary["checks"].items()}
     # known: Table 3.4's 0.17 m cell (type I and II); the normally-open valve cannot meet Table 3.6
-    # and the section 3.4.2/3.5 statements with the laws of eqs 2.113-2.114 (README, findings)
-    # chapter 4's values are not met by any reading of its vehicle (README, findings); the published
+    # and the section 3.4.2/3.5 statements with the laws of eqs 2.113-2.114 (docs/findings.md)
+    # chapter 4's values are not met by any reading of its vehicle (docs/findings.md); the published
     # IC-IIa cannot be integrated, so its cells are null
     valve_groups = ("Table 3.6", "Sections 3.4.2 and 3.5 text (valve)")
     time_groups = ("Section 4.3.1 (lateral step)", "Section 4.3.2 (bumps)", "Section 4.5 (transmissibility)")
@@ -110,7 +110,7 @@ def test_reproduce_writes_tables_figures_and_report(capsys, tmp_path, request):
     table = {c["item"]: c for c in summary["checks"]["Section 4.5 (transmissibility)"]}
     assert table["vertical sprung peak frequency, UC, no valves"]["reproduced"]
     # Tables 4.2 and 4.4 (the unsprung resonances, 4.2 and 3.1 Hz for IC-I) are met with one tyre under each
-    # strut (vehicle.tyres_per_side = 2, README findings)
+    # strut (vehicle.tyres_per_side = 2, docs/findings.md)
     for item, value in (("vertical unsprung peak frequency, IC-I, no valves", 4.2),
                         ("roll unsprung peak frequency, IC-I, no valves", 3.1)):
         assert table[item]["thesis"] == value and abs(table[item]["derived"] - value) <= 0.1 * value

@@ -211,7 +211,7 @@ def test_thesis_designs_on_the_ride_roll_plane():
     # the normally-open valve goes with the interconnected layouts only: UC has no row for it
     rows = design.fronts(("UC", "IC-I"), ("interconnection",), (), ("C", 25.0, 0.5, 1), P)
     assert [(r["config"], r["valve"]) for r in rows] == [("IC-I", "interconnection")]
-    assert rows[0]["valve.minimum_diameter"] == pytest.approx(0.00309)   # d identified from Table 3.6 (README)
+    assert rows[0]["valve.minimum_diameter"] == pytest.approx(0.00309)   # d identified from Table 3.6 (docs/defaults.md)
     with pytest.raises(design.DesignError, match="unknown valve 'shim'"):
         design.fronts(("IC-I",), ("shim",), (), ("C", 25.0, 0.5, 1), P)
 

@@ -151,7 +151,7 @@ def test_ignored_inputs_are_refused(capsys, argv, message):
 
 def test_a_sweep_applies_the_range_checks_of_simulate(capfd):
     system = vehicle.VehicleSystem(configs.get("UC"), P, "derived")
-    step = excitation.LateralStep(magnitude=9.0)          # rolls the UC over (README, findings)
+    step = excitation.LateralStep(magnitude=9.0)          # rolls the UC over (docs/findings.md)
     alone = simulation.simulate(vehicle.VehicleSystem(configs.get("UC"), P.replace({"pipe.length": 2.0}), "derived"),
                                 step, 3.0)
     swept = simulation.sweep(system, step, 3.0, {"strut.orifice_area": [0.75e-4, 3e-4]})

@@ -193,7 +193,7 @@ def test_identification_from_table_3_6(params):
                                                              rel=2e-3)
     assert iia.estimates["closed_velocity"] == pytest.approx(valves.DEFAULTS["cross_23"]["closed_velocity"],
                                                              rel=2e-3)
-    # Table 3.6 at 0.4 m/s (IC-I) is met; the 0.1-0.3 m/s rows are not (reported in the README)
+    # Table 3.6 at 0.4 m/s (IC-I) is met; the 0.1-0.3 m/s rows are not (reported in docs/findings.md)
     cell = {c["velocity_m_per_s"]: c for c in ic1.extra["cells"]}
     np.testing.assert_allclose(cell[0.4]["published"], (2.48, -0.41, -1.07), atol=0.03)   # Table 3.6
     assert abs(cell[0.2]["published"][2] - (-0.24)) > 0.2                                 # Table 3.6

@@ -221,7 +221,7 @@ def test_aerated_compressible_struts_agree_with_the_incompressible_where_nothing
     assert plain.success and aerated.success
     assert plain.validity["cavitation_s"] == 0
     error = np.max(np.abs(aerated["theta_s"] - plain["theta_s"])) / np.max(np.abs(plain["theta_s"]))
-    assert error < 0.05        # the compressible oil's own effect at E = 7e8 Pa is 2.7 % (README)
+    assert error < 0.05        # the compressible oil's own effect at E = 7e8 Pa is 2.7 % (docs/models.md)
 
 
 @pytest.mark.parametrize("name", ["UC", "IC-I", "IC-II", "IC-IIa"])

@@ -179,7 +179,7 @@ CHAPTER_4_READINGS = {
 #: ``identify_chapter4(("vehicle.roll_centre_height",))`` gives the arm 0.812 m (SE 0.059 m; Table 3.1:
 #: 1.179 m; from section 4.3's 15 time-domain values alone 0.804 m, SE 0.079 m). With the step's rise or
 #: the UC-RB bar estimated as well, neither is identified by the time-domain values (standard errors 58 %
-#: and 113 % of the estimates), so they keep their defaults (README, findings)
+#: and 113 % of the estimates), so they keep their defaults (docs/findings.md)
 CHAPTER_4_IDENTIFIED = {"vehicle.roll_centre_height": 0.812}
 #: largest standard error, relative to the estimate, of a reading the values identify
 IDENTIFIED_RELATIVE_ERROR = 0.5
