@@ -20,6 +20,9 @@ Cases (IC-I, derived model, out-of-phase bump of eq 4.3, 10 s):
   differences, one 3-variable optimisation, a 10-point ride-roll front, the thesis' designs on the plane,
   and two fronts in-process against a two-process ``LocalCluster``;
 * ``python -m derive`` with the committed store of displayed differences and without (``--no-cache``);
+* circuits (issue 22): ``hpmodel circuit derive`` of a user's circuit (IC-I-ACC renamed: a file of its own)
+  in a fresh process, and again (reused from the cache); a lateral step of the presets against the example
+  IC-I-ACC (its links: a DAE);
 * the compressible run's bare integrator: CVODES (steps), CVODES with a compiled right-hand side, and
   CasADi's L-stable collocation (Radau IIA), each against a tight reference;
 * export (issue 26): IC-I as an FMU and as C, and FMPy's CVODE run of the FMU under a CSV bump against
@@ -216,6 +219,32 @@ def derive_costs() -> dict:
             subprocess.run([sys.executable, "-m", "derive", "--out", tmp, *extra], check=True, capture_output=True)
             out[label] = time.perf_counter() - start
     out["target_s"] = 30.0
+    return out
+
+
+def circuit_costs(p: Parameters, repeat: int) -> dict:
+    """Issue 22: the derivation of a user's circuit by ``hpmodel circuit derive`` in a fresh process (its module
+    written into an empty cache), the same call again (the module reused), and the 4 s lateral step of IC-I
+    (the preset, the thesis' functions) against IC-I-ACC (a circuit whose links are algebraic: IDAS)."""
+    import subprocess
+    import sys
+    from hpmodel import circuit as hc
+    out = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "mine.toml"
+        path.write_text((hc.PRESET_FOLDER / "IC-I-ACC.toml").read_text().replace('name = "IC-I-ACC"', 'name = "mine"'))
+        env = {**os.environ, "HPMODEL_CACHE": str(Path(tmp) / "cache")}
+        for label in ("derive_new_circuit_s", "derive_again_reused_s"):
+            start = time.perf_counter()
+            subprocess.run([sys.executable, "-m", "hpmodel", "circuit", "derive", str(path)], check=True,
+                           capture_output=True, env=env)
+            out[label] = time.perf_counter() - start
+    step = excitation.LateralStep()
+    for name in ("IC-I", "IC-I-ACC"):
+        system = vehicle.VehicleSystem(configs.get(name), p, assumptions=vehicle.THESIS)
+        simulation.simulate(system, step, 4.0, output_step=0.01)              # built and compiled once
+        out[f"lateral_step_4s_{name}_s"], _ = median_time(
+            lambda: simulation.simulate(system, step, 4.0, output_step=0.01), repeat)
     return out
 
 
@@ -453,7 +482,7 @@ def export_costs(p: Parameters, repeat: int) -> dict:
 
 #: the groups of cases ``--only`` can choose
 GROUPS = ("simulation", "transmissibility", "design", "cluster", "reproduce", "derive", "integrators", "export",
-          "budget")
+          "budget", "circuits")
 
 
 def main(argv=None) -> int:
@@ -481,6 +510,8 @@ def main(argv=None) -> int:
         report["reproduce"] = reproduce_costs(p)
     if args.only in (None, "derive"):
         report["derive"] = derive_costs()
+    if args.only in (None, "circuits"):
+        report["circuits"] = circuit_costs(p, args.repeat)
     if args.only in (None, "integrators"):
         report["integrators"] = integrator_costs(p, args.repeat)
     if args.only in (None, "export"):
