@@ -36,6 +36,7 @@ maximum step, and the same equations: the thesis' assumption set (no end stops, 
 baseline is the derivation's equations as they stand). Needs sympy (``pip install -e ".[bench]"``).
 Timings are wall-clock medians; they belong in this file's output, never in tests.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -51,13 +52,15 @@ import casadi as ca
 import numpy as np
 import sympy as sp
 
-from derive import compressible as dc, network, struts, vehicle as dv
+from derive import compressible as dc
+from derive import network, struts
+from derive import vehicle as dv
 from derive.symbols import by_name
-from hpmodel import signals
-from hpmodel.simulation import integration
-from hpmodel import cluster, configs, design, excitation, model as hm, simulation, transmissibility, vehicle
-from hpmodel.thesis import chapter4
+from hpmodel import cluster, configs, design, excitation, signals, simulation, transmissibility, vehicle
+from hpmodel import model as hm
 from hpmodel.params import Parameters
+from hpmodel.simulation import integration
+from hpmodel.thesis import chapter4
 
 DURATION, OUTPUT_STEP, SWEEP_STEP = 10.0, 1e-3, 1e-2
 CONFIG = "IC-I"
@@ -104,9 +107,8 @@ def run_baseline(f, source, scale, x0, method: str, max_step: float, step: float
         return np.concatenate([X[4:8], f(*X, *u, *extra)]) / scale
 
     grid = np.arange(0.0, DURATION + step / 2, step)
-    with np.errstate(invalid="ignore"):     # trial stages of the explicit method may leave the gas range
-        return solve_ivp(rhs, (0.0, DURATION), x0 / scale, method, t_eval=grid, rtol=1e-7, atol=1e-8,
-                         max_step=max_step)
+    with np.errstate(invalid="ignore"):  # trial stages of the explicit method may leave the gas range
+        return solve_ivp(rhs, (0.0, DURATION), x0 / scale, method, t_eval=grid, rtol=1e-7, atol=1e-8, max_step=max_step)
 
 
 def median_time(fn, repeat: int):
@@ -131,16 +133,24 @@ def design_costs(p: Parameters, repeat: int) -> dict:
     sensitivities, _ = median_time(lambda: gradient(x), max(1, repeat // 2))
     start = time.perf_counter()
     result = design.optimise(CONFIG, {n: design.VARIABLES[n] for n in names}, p, 0.05, ("C", 25.0, 20.0, 1))
-    out = {"case": f"{CONFIG}, 3 variables, class C at 25 m/s for 20 s, peak roll <= 0.05 rad",
-           "objective_s": value, "gradient_forward_sensitivities_s": sensitivities,
-           "gradient_central_differences_s_estimated": 2 * len(names) * value,
-           "gradient_over_objective": sensitivities / value, "optimisation_s": time.perf_counter() - start,
-           "optimisation_status": result.status, "iterations": result.iterations}
+    out = {
+        "case": f"{CONFIG}, 3 variables, class C at 25 m/s for 20 s, peak roll <= 0.05 rad",
+        "objective_s": value,
+        "gradient_forward_sensitivities_s": sensitivities,
+        "gradient_central_differences_s_estimated": 2 * len(names) * value,
+        "gradient_over_objective": sensitivities / value,
+        "optimisation_s": time.perf_counter() - start,
+        "optimisation_status": result.status,
+        "iterations": result.iterations,
+    }
     limits = np.linspace(0.045, 0.07, 10)
     start = time.perf_counter()
     _, front = design.pareto(CONFIG, {"strut.orifice_area": (2e-5, 3e-4)}, limits, p, ("C", 25.0, 2.0, 1))
-    out["front_10_points"] = {"case": f"{CONFIG}, orifice area, class C at 25 m/s for 2 s, roll limits 0.045-0.07 rad",
-                              "s": time.perf_counter() - start, "found": sum(r.success for r in front)}
+    out["front_10_points"] = {
+        "case": f"{CONFIG}, orifice area, class C at 25 m/s for 2 s, roll limits 0.045-0.07 rad",
+        "s": time.perf_counter() - start,
+        "found": sum(r.success for r in front),
+    }
     start = time.perf_counter()
     rows = design.fronts(factors=(), params=p)
     out["thesis_designs_on_the_plane_s"] = time.perf_counter() - start
@@ -152,11 +162,14 @@ def design_costs(p: Parameters, repeat: int) -> dict:
     start = time.perf_counter()
     design.fronts(pair, ("damping",), (1.1,), params=p)
     here = time.perf_counter() - start
-    design.fronts(pair[:1], ("none",), (), params=p, scheduler="local:2")               # start the cluster
+    design.fronts(pair[:1], ("none",), (), params=p, scheduler="local:2")  # start the cluster
     start = time.perf_counter()
     design.fronts(pair, ("damping",), (1.1,), params=p, scheduler="local:2")
-    out["two_fronts_in_process_vs_local_cluster_2"] = {"in_process_s": here, "cluster_s": time.perf_counter() - start,
-                                                       "rows": len(rows)}
+    out["two_fronts_in_process_vs_local_cluster_2"] = {
+        "in_process_s": here,
+        "cluster_s": time.perf_counter() - start,
+        "rows": len(rows),
+    }
     return out
 
 
@@ -170,9 +183,15 @@ def integrator_costs(p: Parameters, repeat: int) -> dict:
     source = excitation.RoadPulse("out")
     dae, _ = simulation.problem(system, source)
     grid = np.arange(1, int(round(DURATION / OUTPUT_STEP)) + 1) * OUTPUT_STEP
-    opts = {"reltol": 1e-7, "abstol": 1e-8, "max_step_size": simulation.STEP_FRACTION * source.shortest_feature,
-            "max_num_steps": 100000, "max_order": integration.COMPRESSIBLE_MAX_ORDER,
-            "disable_internal_warnings": True, "show_eval_warnings": False}
+    opts = {
+        "reltol": 1e-7,
+        "abstol": 1e-8,
+        "max_step_size": simulation.STEP_FRACTION * source.shortest_feature,
+        "max_num_steps": 100000,
+        "max_order": integration.COMPRESSIBLE_MAX_ORDER,
+        "disable_internal_warnings": True,
+        "show_eval_warnings": False,
+    }
     x0 = ca.DM(system.equilibrium / np.array(system.scale))
     p0 = ca.DM.zeros(dae["p"].numel())
     i = system.states.index("theta_s")
@@ -182,27 +201,53 @@ def integrator_costs(p: Parameters, repeat: int) -> dict:
         seconds, out = median_time(lambda: F(x0=x0, p=p0), times)
         return seconds, np.array(out["xf"].full())[i] * system.scale[i]
 
-    reference = run(ca.integrator("reference", "cvodes", dae, 0.0, grid, {**opts, "reltol": 1e-11, "abstol": 1e-12,
-                                                                             "max_num_steps": 10**7}), 1)[1]
+    reference = run(
+        ca.integrator(
+            "reference", "cvodes", dae, 0.0, grid, {**opts, "reltol": 1e-11, "abstol": 1e-12, "max_num_steps": 10**7}
+        ),
+        1,
+    )[1]
     plain = ca.integrator("cvodes", "cvodes", dae, 0.0, grid, opts)
     seconds, theta = run(plain, repeat)
-    out = {"case": f"{CONFIG} compressible, out-of-phase bump, {DURATION:g} s, {OUTPUT_STEP * 1e3:g} ms output",
-           "cvodes": {"s": seconds, "steps": int(plain.stats()["nsteps"]),
-                      "max_roll_error_rad": float(np.max(np.abs(theta - reference)))}}
+    out = {
+        "case": f"{CONFIG} compressible, out-of-phase bump, {DURATION:g} s, {OUTPUT_STEP * 1e3:g} ms output",
+        "cvodes": {
+            "s": seconds,
+            "steps": int(plain.stats()["nsteps"]),
+            "max_roll_error_rad": float(np.max(np.abs(theta - reference))),
+        },
+    }
     start = time.perf_counter()
-    try:                                         # the compiled right-hand side of simulate(..., jit=True)
+    try:  # the compiled right-hand side of simulate(..., jit=True)
         jitted = ca.integrator("jit", "cvodes", integration.compile_rhs(dae), 0.0, grid, opts)
         built = time.perf_counter() - start
         seconds, theta = run(jitted, repeat)
-        out["cvodes_jit"] = {"s": seconds, "compile_s": built, "max_roll_error_rad": float(np.max(np.abs(theta - reference)))}
-    except RuntimeError as err:                  # no compiler: the plain integrator is what runs
+        out["cvodes_jit"] = {
+            "s": seconds,
+            "compile_s": built,
+            "max_roll_error_rad": float(np.max(np.abs(theta - reference))),
+        }
+    except RuntimeError as err:  # no compiler: the plain integrator is what runs
         out["cvodes_jit"] = {"error": str(err).splitlines()[-1]}
     for degree in (3, 5):
-        radau = ca.integrator("radau", "collocation", dae, 0.0, grid, {
-            "number_of_finite_elements": 1, "interpolation_order": degree, "collocation_scheme": "radau",
-            "rootfinder": "fast_newton"})
+        radau = ca.integrator(
+            "radau",
+            "collocation",
+            dae,
+            0.0,
+            grid,
+            {
+                "number_of_finite_elements": 1,
+                "interpolation_order": degree,
+                "collocation_scheme": "radau",
+                "rootfinder": "fast_newton",
+            },
+        )
         seconds, theta = run(radau, 1)
-        out[f"collocation_radau_{degree}"] = {"s": seconds, "max_roll_error_rad": float(np.max(np.abs(theta - reference)))}
+        out[f"collocation_radau_{degree}"] = {
+            "s": seconds,
+            "max_roll_error_rad": float(np.max(np.abs(theta - reference))),
+        }
     return out
 
 
@@ -212,6 +257,7 @@ def derive_costs() -> dict:
     import subprocess
     import sys
     import tempfile
+
     out = {}
     for label, extra in (("warm_s", []), ("cold_no_cache_s", ["--no-cache"])):
         with tempfile.TemporaryDirectory() as tmp:
@@ -228,7 +274,9 @@ def circuit_costs(p: Parameters, repeat: int) -> dict:
     (the preset, the thesis' functions) against IC-I-ACC (a circuit whose links are algebraic: IDAS)."""
     import subprocess
     import sys
+
     from hpmodel import circuit as hc
+
     out = {}
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "mine.toml"
@@ -236,15 +284,20 @@ def circuit_costs(p: Parameters, repeat: int) -> dict:
         env = {**os.environ, "HPMODEL_CACHE": str(Path(tmp) / "cache")}
         for label in ("derive_new_circuit_s", "derive_again_reused_s"):
             start = time.perf_counter()
-            subprocess.run([sys.executable, "-m", "hpmodel", "circuit", "derive", str(path)], check=True,
-                           capture_output=True, env=env)
+            subprocess.run(
+                [sys.executable, "-m", "hpmodel", "circuit", "derive", str(path)],
+                check=True,
+                capture_output=True,
+                env=env,
+            )
             out[label] = time.perf_counter() - start
     step = excitation.LateralStep()
     for name in ("IC-I", "IC-I-ACC"):
         system = vehicle.VehicleSystem(configs.get(name), p, assumptions=vehicle.THESIS)
-        simulation.simulate(system, step, 4.0, output_step=0.01)              # built and compiled once
+        simulation.simulate(system, step, 4.0, output_step=0.01)  # built and compiled once
         out[f"lateral_step_4s_{name}_s"], _ = median_time(
-            lambda: simulation.simulate(system, step, 4.0, output_step=0.01), repeat)
+            lambda: simulation.simulate(system, step, 4.0, output_step=0.01), repeat
+        )
     return out
 
 
@@ -261,27 +314,35 @@ def transmissibility_costs(p: Parameters, repeat: int) -> dict:
         system = vehicle.VehicleSystem(configs.get(name), p, "derived", chapter4.VALVES[valve], THESIS)
         row = {}
         for method in transmissibility.METHODS:
-            curve = lambda: transmissibility.transmissibility(system, transmissibility.FREQUENCIES, mode,  # noqa: E731
-                                                               method=method)
+            curve = lambda: transmissibility.transmissibility(
+                system,
+                transmissibility.FREQUENCIES,
+                mode,  # noqa: E731
+                method=method,
+            )
             curve()
             row[f"{method}_s"], rows = median_time(curve, max(1, repeat // 2))
             row[f"{method}_rows"] = rows
         row["speedup"] = row["march_s"] / row["periodic_s"]
-        row["max_relative_difference"] = max(abs(a[k] / b[k] - 1) for a, b in zip(row.pop("periodic_rows"),
-                                                                                  row.pop("march_rows"))
-                                             for k in ("sprung", "unsprung"))
+        row["max_relative_difference"] = max(
+            abs(a[k] / b[k] - 1)
+            for a, b in zip(row.pop("periodic_rows"), row.pop("march_rows"))
+            for k in ("sprung", "unsprung")
+        )
         out[f"{name} {mode}, {valve} valves"] = row
     system = vehicle.VehicleSystem(configs.get("IC-I"), p, "derived", assumptions=THESIS)
     thirty = np.linspace(0.5, 15.0, 30)
     transmissibility.transmissibility(system, thirty)
     out["IC-I vertical, 30 frequencies, periodic_s"], _ = median_time(
-        lambda: transmissibility.transmissibility(system, thirty), repeat)
+        lambda: transmissibility.transmissibility(system, thirty), repeat
+    )
     out["target_30_frequencies_s"] = 1.0
     from hpmodel.thesis.reproduce import section_4_5 as section
+
     with tempfile.TemporaryDirectory() as folder:
         start = time.perf_counter()
         section.transmissibility_checks(Path(folder), p)
-        out["figs_4_10_to_4_15_s"] = time.perf_counter() - start      # 42 curves, both models, and the figures
+        out["figs_4_10_to_4_15_s"] = time.perf_counter() - start  # 42 curves, both models, and the figures
     out["target_figs_4_10_to_4_15_s"] = 20.0
     return out
 
@@ -293,28 +354,36 @@ def simulation_costs(p: Parameters, args) -> dict:
     source = excitation.RoadPulse("out")
     max_step = simulation.STEP_FRACTION * source.shortest_feature
     report = {}
-    for label, compressible, method, target in (("incompressible", False, "RK45", 60),
-                                                 ("compressible", True, "Radau", 700)):
+    for label, compressible, method, target in (
+        ("incompressible", False, "RK45", 60),
+        ("compressible", True, "Radau", 700),
+    ):
         system = vehicle.VehicleSystem(configs.get(CONFIG), p, "derived", assumptions=THESIS, compressible=compressible)
-        simulation.simulate(system, source, DURATION, OUTPUT_STEP)                    # build and cache
+        simulation.simulate(system, source, DURATION, OUTPUT_STEP)  # build and cache
         ours, result = median_time(lambda: simulation.simulate(system, source, DURATION, OUTPUT_STEP), args.repeat)
         f = baseline(p, compressible)
         scale = np.array(system.scale)
         # the baseline timed as many times as ours (issue 13)
-        theirs, base = median_time(lambda: run_baseline(f, source, scale, system.equilibrium, method, max_step,
-                                                        OUTPUT_STEP), args.repeat)
+        theirs, base = median_time(
+            lambda: run_baseline(f, source, scale, system.equilibrium, method, max_step, OUTPUT_STEP), args.repeat
+        )
         report[label] = {
-            "hpmodel_cvodes_s": ours, f"baseline_lambdify_{method.lower()}_s": theirs, "speedup": theirs / ours,
-            "target_speedup": target, "baseline_status": base.message, "repeats": args.repeat,
+            "hpmodel_cvodes_s": ours,
+            f"baseline_lambdify_{method.lower()}_s": theirs,
+            "speedup": theirs / ours,
+            "target_speedup": target,
+            "baseline_status": base.message,
+            "repeats": args.repeat,
             "max_roll_difference_rad": float(np.max(np.abs(base.y[1] * scale[1] - result["theta_s"]))),
         }
-        if compressible:                          # the same with the compiled right-hand side (--jit)
+        if compressible:  # the same with the compiled right-hand side (--jit)
             start = time.perf_counter()
             first = simulation.simulate(system, source, DURATION, OUTPUT_STEP, jit=True)
             report[label].update(jit=first.info["jit"], jit_first_run_with_compile_s=time.perf_counter() - start)
             if first.info["jit"] == "compiled":
-                jitted, _ = median_time(lambda: simulation.simulate(system, source, DURATION, OUTPUT_STEP, jit=True),
-                                        args.repeat)
+                jitted, _ = median_time(
+                    lambda: simulation.simulate(system, source, DURATION, OUTPUT_STEP, jit=True), args.repeat
+                )
                 report[label].update(hpmodel_cvodes_jit_s=jitted, speedup_jit=theirs / jitted)
     system = vehicle.VehicleSystem(configs.get(CONFIG), p, "derived", assumptions=THESIS)
     areas = np.linspace(0.5, 2.0, args.designs) * configs.get(CONFIG).orifice_area
@@ -328,17 +397,26 @@ def simulation_costs(p: Parameters, args) -> dict:
     # peaks refined between samples as hpmodel's are (signals.peak), so that both compare alike
     peaks = [abs(signals.peak(r.t, r.y[1] * scale[1])[0]) for r in runs]
     theirs = time.perf_counter() - start
-    report["sweep"] = {"designs": args.designs, "hpmodel_map_threads_s": ours, "baseline_python_loop_s": theirs,
-                       "speedup": theirs / ours, "target_speedup": 60,
-                       "max_peak_roll_difference_rad": float(np.max(np.abs(np.array(peaks) - swept.peak("theta_s"))))}
+    report["sweep"] = {
+        "designs": args.designs,
+        "hpmodel_map_threads_s": ours,
+        "baseline_python_loop_s": theirs,
+        "speedup": theirs / ours,
+        "target_speedup": 60,
+        "max_peak_roll_difference_rad": float(np.max(np.abs(np.array(peaks) - swept.peak("theta_s")))),
+    }
     build = time.perf_counter()
     fresh = vehicle.VehicleSystem(configs.get(CONFIG), p.replace({"pipe.length": 1.5}), "derived")  # nothing cached
     frequencies = np.linspace(0.1, 15.0, 1000)
     transmissibility.linear_transmissibility(fresh, frequencies, "vertical")
     first = time.perf_counter() - build
     again, _ = median_time(lambda: transmissibility.linear_transmissibility(fresh, frequencies, "roll"), args.repeat)
-    report["linear_frf"] = {"frequencies": len(frequencies), "first_call_with_linearisation_s": first,
-                            "after_linearisation_s": again, "target_s": 0.05}
+    report["linear_frf"] = {
+        "frequencies": len(frequencies),
+        "first_call_with_linearisation_s": first,
+        "after_linearisation_s": again,
+        "target_s": 0.05,
+    }
     return report
 
 
@@ -350,23 +428,26 @@ def cluster_costs(p: Parameters, designs: int) -> dict:
     source = excitation.RoadPulse("out")
     areas = np.linspace(0.5, 2.0, designs) * configs.get(CONFIG).orifice_area
     run = lambda **kw: simulation.sweep(system, source, DURATION, {"strut.orifice_area": areas}, SWEEP_STEP, **kw)  # noqa: E731
-    simulation.sweep(system, source, DURATION, {"strut.orifice_area": areas[:4]}, SWEEP_STEP)    # build
+    simulation.sweep(system, source, DURATION, {"strut.orifice_area": areas[:4]}, SWEEP_STEP)  # build
     start = time.perf_counter()
     here = run()
     out = {"designs": designs, "in_process_designs_per_s": designs / (time.perf_counter() - start)}
-    cluster.client("local:2")                                   # started once, outside the timings
+    cluster.client("local:2")  # started once, outside the timings
     for chunk in (10, 100, 1000):
         start = time.perf_counter()
         there = run(scheduler="local:2", chunk=chunk)
         out[f"local_cluster_2_processes_chunk_{chunk}_designs_per_s"] = designs / (time.perf_counter() - start)
-        out[f"chunk_{chunk}_max_peak_roll_difference_rad"] = float(np.max(np.abs(there.peak("theta_s")
-                                                                                 - here.peak("theta_s"))))
-    start = time.perf_counter()                 # only the summary rows travel (swept whole on the workers)
-    rows = simulation.sweep_summaries(system, source, DURATION, {"strut.orifice_area": areas}, SWEEP_STEP,
-                                      scheduler="local:2", chunk=100)
+        out[f"chunk_{chunk}_max_peak_roll_difference_rad"] = float(
+            np.max(np.abs(there.peak("theta_s") - here.peak("theta_s")))
+        )
+    start = time.perf_counter()  # only the summary rows travel (swept whole on the workers)
+    rows = simulation.sweep_summaries(
+        system, source, DURATION, {"strut.orifice_area": areas}, SWEEP_STEP, scheduler="local:2", chunk=100
+    )
     out["summaries_only_chunk_100_designs_per_s"] = designs / (time.perf_counter() - start)
-    out["summaries_only_max_peak_roll_difference_rad"] = float(np.max(np.abs(
-        np.array([r["peak_magnitude_theta_s_rad"] for r in rows]) - here.peak("theta_s"))))
+    out["summaries_only_max_peak_roll_difference_rad"] = float(
+        np.max(np.abs(np.array([r["peak_magnitude_theta_s_rad"] for r in rows]) - here.peak("theta_s")))
+    )
     return out
 
 
@@ -383,16 +464,20 @@ def budget_costs(p: Parameters, repeat: int) -> dict:
     road = excitation.get("iso8608:H", speed=40.0, duration=10.0, track=2 * p.vehicle.tyre_half_track)
     start = time.perf_counter()
     run = simulation.simulate(system, road, 10.0)
-    out["rolled_over_road"] = {"wall_s": time.perf_counter() - start, "ended_at_s": run.info["duration_s"],
-                               "message": run.message}
+    out["rolled_over_road"] = {
+        "wall_s": time.perf_counter() - start,
+        "ended_at_s": run.info["duration_s"],
+        "message": run.message,
+    }
     bump = vehicle.VehicleSystem(configs.get(CONFIG), p, "derived", assumptions=THESIS)
     source = excitation.RoadPulse("out")
+
     def cpu(span: float) -> tuple[float, simulation.Result]:
         """The least CPU time of ``3 * repeat`` runs with calls of ``span`` (a shared machine's load barely
         touches it), and the run."""
         saved, simulation.CALL_SPAN = simulation.CALL_SPAN, span
         try:
-            simulation.simulate(bump, source, DURATION, OUTPUT_STEP)                       # build
+            simulation.simulate(bump, source, DURATION, OUTPUT_STEP)  # build
             times = []
             for _ in range(3 * repeat):
                 start = time.process_time()
@@ -405,21 +490,29 @@ def budget_costs(p: Parameters, repeat: int) -> dict:
     out["calls_cpu_s"], calls = cpu(simulation.CALL_SPAN)
     out["one_call_cpu_s"], one = cpu(1e9)
     out["calls_max_roll_difference_rad"] = float(np.max(np.abs(calls["theta_s"] - one["theta_s"])))
-    script = ("import resource, sys; from hpmodel import configs, excitation, simulation, vehicle; "
-              "from hpmodel.params import Parameters; p = Parameters(); d = float(sys.argv[1]); "
-              "s = vehicle.VehicleSystem(configs.get('IC-I'), p, ride_filters=True); "
-              "r = excitation.get('iso8608:C', speed=25.0, duration=d, track=2 * p.vehicle.tyre_half_track); "
-              "x = simulation.simulate(s, r, d, 0.01); x.summary(); "
-              "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)")
-    peak = {d: float(subprocess.run([sys.executable, "-c", script, str(d)], capture_output=True, text=True,
-                                    check=True).stdout) for d in (20.0, 40.0)}
+    script = (
+        "import resource, sys; from hpmodel import configs, excitation, simulation, vehicle; "
+        "from hpmodel.params import Parameters; p = Parameters(); d = float(sys.argv[1]); "
+        "s = vehicle.VehicleSystem(configs.get('IC-I'), p, ride_filters=True); "
+        "r = excitation.get('iso8608:C', speed=25.0, duration=d, track=2 * p.vehicle.tyre_half_track); "
+        "x = simulation.simulate(s, r, d, 0.01); x.summary(); "
+        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)"
+    )
+    peak = {
+        d: float(
+            subprocess.run([sys.executable, "-c", script, str(d)], capture_output=True, text=True, check=True).stdout
+        )
+        for d in (20.0, 40.0)
+    }
     counted = {}
     for d in peak:
         r = excitation.get("iso8608:C", speed=25.0, duration=d, track=2 * p.vehicle.tyre_half_track)
         key = (d, 0.01, integration.dense_spacing(integration.default_max_step(r, d, 0.01)))
         counted[d] = 8.0 * integration.samples(*key) * integration.run_columns(system) + r.nbytes
-    out["road_memory_per_simulated_s_mb"] = {"measured": (peak[40.0] - peak[20.0]) / 20 / 1e6,
-                                             "counted": (counted[40.0] - counted[20.0]) / 20 / 1e6}
+    out["road_memory_per_simulated_s_mb"] = {
+        "measured": (peak[40.0] - peak[20.0]) / 20 / 1e6,
+        "counted": (counted[40.0] - counted[20.0]) / 20 / 1e6,
+    }
     return out
 
 
@@ -432,8 +525,13 @@ def reproduce_costs(p: Parameters) -> dict:
     start = time.perf_counter()
     with tempfile.TemporaryDirectory() as folder:
         summary = reproduce.reproduce(Path(folder), p)
-    return {"total_s": time.perf_counter() - start, "section_s": summary["section_seconds"], "target_s": 60,
-            "reproduced": summary["reproduced"], "values": summary["total"]}
+    return {
+        "total_s": time.perf_counter() - start,
+        "section_s": summary["section_seconds"],
+        "target_s": 60,
+        "reproduced": summary["reproduced"],
+        "values": summary["total"],
+    }
 
 
 def export_costs(p: Parameters, repeat: int) -> dict:
@@ -467,22 +565,41 @@ def export_costs(p: Parameters, repeat: int) -> dict:
         plain = np.zeros(len(grid), dtype=[("time", float)] + [(n, float) for n in names])
         plain["time"], plain["x_ol"], plain["x_or"] = grid, road["x_ol"], road["x_or"]
         plain["xd_ol"], plain["xd_or"] = road["xd_ol"], road["xd_or"]
-        for label, table, rtol in (("held_rtol_1e-9", export.input_table(series, names), 1e-9),
-                                   ("held_rtol_1e-7", export.input_table(series, names), 1e-7),
-                                   ("plain_table_rtol_1e-7", plain, 1e-7)):
-            run = lambda: fmpy.simulate_fmu(str(path), stop_time=DURATION, output_interval=1e-3,  # noqa: E731
-                                            relative_tolerance=rtol, input=table, output=["theta_s"],
-                                            record_events=False)
+        for label, table, rtol in (
+            ("held_rtol_1e-9", export.input_table(series, names), 1e-9),
+            ("held_rtol_1e-7", export.input_table(series, names), 1e-7),
+            ("plain_table_rtol_1e-7", plain, 1e-7),
+        ):
+            run = lambda: fmpy.simulate_fmu(
+                str(path),
+                stop_time=DURATION,
+                output_interval=1e-3,  # noqa: E731
+                relative_tolerance=rtol,
+                input=table,
+                output=["theta_s"],
+                record_events=False,
+            )
             seconds, result = median_time(run, max(1, repeat // 2))
             out[f"fmpy_cvode_{label}_s"] = seconds
             out[f"fmpy_cvode_{label}_max_roll_difference_over_peak"] = float(
-                np.max(np.abs(result["theta_s"] - reference["theta_s"])) / np.max(np.abs(reference["theta_s"])))
+                np.max(np.abs(result["theta_s"] - reference["theta_s"])) / np.max(np.abs(reference["theta_s"]))
+            )
     return out
 
 
 #: the groups of cases ``--only`` can choose
-GROUPS = ("simulation", "transmissibility", "design", "cluster", "reproduce", "derive", "integrators", "export",
-          "budget", "circuits")
+GROUPS = (
+    "simulation",
+    "transmissibility",
+    "design",
+    "cluster",
+    "reproduce",
+    "derive",
+    "integrators",
+    "export",
+    "budget",
+    "circuits",
+)
 
 
 def main(argv=None) -> int:
@@ -496,8 +613,15 @@ def main(argv=None) -> int:
     p = Parameters()
     path = Path(args.out)
     report = json.loads(path.read_text()) if args.only and path.exists() else {}
-    report.update({"case": f"{CONFIG} derived, out-of-phase bump, {DURATION:g} s", "machine": platform.platform(),
-                   "cores": os.cpu_count(), "python": platform.python_version(), "casadi": ca.__version__})
+    report.update(
+        {
+            "case": f"{CONFIG} derived, out-of-phase bump, {DURATION:g} s",
+            "machine": platform.platform(),
+            "cores": os.cpu_count(),
+            "python": platform.python_version(),
+            "casadi": ca.__version__,
+        }
+    )
     if args.only in (None, "simulation"):
         report.update(simulation_costs(p, args))
     if args.only in (None, "transmissibility"):

@@ -4,6 +4,7 @@ timers (issue 13). A two-state stiff linear ODE, integrated by CVODES for 20 s a
 ``strace -f -c -e trace=clock_gettime python -m benchmarks.timers`` to count the timer calls: CasADi
 reads ``CLOCK_PROCESS_CPUTIME_ID`` (a system call, not the vDSO) about twice per evaluation, with or
 without the integrator option ``record_time = False``."""
+
 from __future__ import annotations
 
 import sys
@@ -23,8 +24,10 @@ def main(argv=None) -> int:
     start = time.perf_counter()
     F(x0=[1, 0])
     stats = F.stats()
-    print(f"{' '.join(args) or 'default'}: {time.perf_counter() - start:.3f} s, {stats['nsteps']} steps, "
-          f"{stats['nfevals']} right-hand-side evaluations")
+    print(
+        f"{' '.join(args) or 'default'}: {time.perf_counter() - start:.3f} s, {stats['nsteps']} steps, "
+        f"{stats['nfevals']} right-hand-side evaluations"
+    )
     return 0
 
 

@@ -9,6 +9,7 @@ differences come from the content-addressed store ``derive/shown.json`` (:mod:`d
 which a regeneration rewrites with what it used and ``--check`` only reads; ``--no-cache``
 computes every one afresh.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -22,8 +23,11 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m derive", description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true", help="fail if generated files are stale")
     parser.add_argument("--out", type=Path, help="write below this folder instead of the repository")
-    parser.add_argument("--no-cache", action="store_true",
-                        help="compute every displayed difference afresh (ignore and keep derive/shown.json)")
+    parser.add_argument(
+        "--no-cache",
+        action="store_true",
+        help="compute every displayed difference afresh (ignore and keep derive/shown.json)",
+    )
     parser.add_argument("--circuit", help="derive this circuit file into the user cache (or --out FILE.py)")
     args = parser.parse_args(argv)
     if os.environ.get("PYTHONHASHSEED") != "0":
@@ -34,6 +38,7 @@ def main(argv: list[str] | None = None) -> int:
 
     if args.circuit:
         from derive import circuits
+
         return circuits.main(args.circuit, args.out)
 
     store = cache.ShownStore(None if args.no_cache else cache.PATH)
@@ -46,9 +51,11 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     with tempfile.TemporaryDirectory() as tmp:
         written = generate.write(Path(tmp), store)
-        stale = [p.relative_to(tmp) for p in written
-                 if not (ROOT / p.relative_to(tmp)).exists()
-                 or (ROOT / p.relative_to(tmp)).read_bytes() != p.read_bytes()]
+        stale = [
+            p.relative_to(tmp)
+            for p in written
+            if not (ROOT / p.relative_to(tmp)).exists() or (ROOT / p.relative_to(tmp)).read_bytes() != p.read_bytes()
+        ]
     if stale:
         print("stale generated files (run `python -m derive`):", *stale, sep="\n  ", file=sys.stderr)
         return 1

@@ -9,6 +9,7 @@ store (``derive/shown.json``, committed so that a fresh clone and CI start warm)
 entries of the last full regeneration, sorted by key, so that it too regenerates to identical
 bytes. ``python -m derive --no-cache`` ignores it (the byte-identical regeneration test does).
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -34,8 +35,7 @@ class ShownStore:
 
     def __init__(self, path: Path | None = PATH):
         self.path = path
-        self.stored: dict[str, str] = (json.loads(path.read_text()) if path is not None and path.exists()
-                                       else {})
+        self.stored: dict[str, str] = json.loads(path.read_text()) if path is not None and path.exists() else {}
         self.used: dict[str, str] = {}
         self.hits: set[str] = set()
 

@@ -23,6 +23,7 @@ differ by the restriction drops along the same paths). Power: with ``s_c`` the c
 the last term the work the static pressure does in opening the cavities (the cavity itself, at
 ``p_v``, takes no work relative to the floor).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -38,27 +39,36 @@ from hpmodel import circuit as hc
 def chambers(circuit: hc.Circuit) -> tuple[hc.Node, ...]:
     """The nodes that may cavitate, in the order of the unknowns ``w``: chamber by chamber across the corners
     (``1l, 1r, 3l, 3r``), then the junctions."""
-    out = [n for c in ("1", "3") for s in circuit.ordered_struts for n in circuit.nodes
-           if n.strut == s.name and n.chamber == c]
+    out = [
+        n
+        for c in ("1", "3")
+        for s in circuit.ordered_struts
+        for n in circuit.nodes
+        if n.strut == s.name and n.chamber == c
+    ]
     return tuple(out + [n for n in circuit.nodes if n.kind == "junction"])
 
 
 def unknowns(circuit: hc.Circuit) -> tuple[sp.Symbol, ...]:
     """The chamber unknowns ``w_<label>`` of :func:`chambers`."""
-    return tuple(declare(f"w_{n.label}", PRESSURE, "Pa", f"node {n.label}: pressure above p_v, or cavity growth / k_c",
-                         real=True) for n in chambers(circuit))
+    return tuple(
+        declare(
+            f"w_{n.label}", PRESSURE, "Pa", f"node {n.label}: pressure above p_v, or cavity growth / k_c", real=True
+        )
+        for n in chambers(circuit)
+    )
 
 
 @dataclass(frozen=True)
 class CavitatingCircuit:
     """Symbolic residuals and outputs of one circuit (per single strut)."""
 
-    flows: tuple[sp.Symbol, ...]            # branch flow unknowns, in circuit order
-    continuity: dict[str, sp.Expr]          # node label -> residual [m^3/s]
-    law: dict[str, sp.Expr]                 # branch -> P_up - P_down - dp_b(Q_b) [Pa]
-    drops: dict[str, sp.Expr]               # branch -> P_up - P_down [Pa]
-    pressures: dict[str, sp.Expr]           # node and gas label -> pressure [Pa]
-    cavity_rate: dict[str, sp.Expr]         # node label -> [m^3/s]
+    flows: tuple[sp.Symbol, ...]  # branch flow unknowns, in circuit order
+    continuity: dict[str, sp.Expr]  # node label -> residual [m^3/s]
+    law: dict[str, sp.Expr]  # branch -> P_up - P_down - dp_b(Q_b) [Pa]
+    drops: dict[str, sp.Expr]  # branch -> P_up - P_down [Pa]
+    pressures: dict[str, sp.Expr]  # node and gas label -> pressure [Pa]
+    cavity_rate: dict[str, sp.Expr]  # node label -> [m^3/s]
     force: dict[str, sp.Expr]
     spring: dict[str, sp.Expr]
     components: dict[tuple[str, str], sp.Expr]
@@ -72,8 +82,10 @@ def derive(circuit: hc.Circuit) -> CavitatingCircuit:
     """Residuals and outputs of the cavitating circuit ``circuit`` (module docstring)."""
     explicit = network.derive(circuit)
     elems = explicit.elements
-    q = {e.name: declare(f"Q_{e.name}", (0, 3, -1), "m^3/s", f"flow through {e.name}, upstream to downstream",
-                         real=True) for e in elems}
+    q = {
+        e.name: declare(f"Q_{e.name}", (0, 3, -1), "m^3/s", f"flow through {e.name}, upstream to downstream", real=True)
+        for e in elems
+    }
     pressures, cavity = {}, {}
     for node, w in zip(chambers(circuit), unknowns(circuit)):
         pressures[node.label], cavity[node.label] = laws.chamber_state(w, p_v, eps_c, k_c)
@@ -85,20 +97,30 @@ def derive(circuit: hc.Circuit) -> CavitatingCircuit:
     def rate(node):
         a = strut_syms[node.strut]
         v = network.velocity(circuit.strut_by_name(node.strut).suffix)
-        return -a["main_piston_area"] * v if node.chamber == "1" else a["annular_area"] * v if node.chamber == "3" else 0
+        return (
+            -a["main_piston_area"] * v if node.chamber == "1" else a["annular_area"] * v if node.chamber == "3" else 0
+        )
 
     def net_inflow(node_name):
-        return (sum((q[e.name] for e in elems if e.downstream.name == node_name), sp.S.Zero)
-                - sum((q[e.name] for e in elems if e.upstream.name == node_name), sp.S.Zero))
+        return sum((q[e.name] for e in elems if e.downstream.name == node_name), sp.S.Zero) - sum(
+            (q[e.name] for e in elems if e.upstream.name == node_name), sp.S.Zero
+        )
 
-    continuity = {n.label: net_inflow(n.name) - (rate(n) if n.kind == "chamber" else 0) + cavity[n.label]
-                  for n in chambers(circuit)}
+    continuity = {
+        n.label: net_inflow(n.name) - (rate(n) if n.kind == "chamber" else 0) + cavity[n.label]
+        for n in chambers(circuit)
+    }
     drops = {e.name: pressures[e.upstream.label] - pressures[e.downstream.label] for e in elems}
-    law = {e.name: (q[e.name] - e.flow(drops[e.name]) if e.kind == "check_valve"
-                    else drops[e.name] - e.pressure_drop(q[e.name])) for e in elems}
+    law = {
+        e.name: (
+            q[e.name] - e.flow(drops[e.name]) if e.kind == "check_valve" else drops[e.name] - e.pressure_drop(q[e.name])
+        )
+        for e in elems
+    }
     tree = [e for e in elems if e.name in explicit.tree]
-    components, force = network.split_force(tree, explicit.drop_coefficients, explicit.spring, drops,
-                                            circuit.ordered_struts)
+    components, force = network.split_force(
+        tree, explicit.drop_coefficients, explicit.spring, drops, circuit.ordered_struts
+    )
     regions = network.region_of(circuit)
     static = explicit.static_pressure
     return CavitatingCircuit(
@@ -111,11 +133,17 @@ def derive(circuit: hc.Circuit) -> CavitatingCircuit:
         force=force,
         spring=explicit.spring,
         components=components,
-        gas_power=sum((explicit.gas_pressure[gas] - static[regions[n.name].name]) * net_inflow(n.name)
-                      for n in circuit.nodes if n.gas for gas in (on_gas[n.label],)),
+        gas_power=sum(
+            (explicit.gas_pressure[gas] - static[regions[n.name].name]) * net_inflow(n.name)
+            for n in circuit.nodes
+            if n.gas
+            for gas in (on_gas[n.label],)
+        ),
         dissipation=sum(drops[k] * q[k] for k in q),
-        cavity_power=sum((p - p_v) * sum(cavity[n.label] for n in chambers(circuit) if static[regions[n.name].name] == p)
-                         for p in dict.fromkeys(static[regions[n.name].name] for n in chambers(circuit))),
+        cavity_power=sum(
+            (p - p_v) * sum(cavity[n.label] for n in chambers(circuit) if static[regions[n.name].name] == p)
+            for p in dict.fromkeys(static[regions[n.name].name] for n in chambers(circuit))
+        ),
     )
 
 

@@ -7,6 +7,7 @@ checked: every strut force is a force (:mod:`derive.dimensions`), and the power 
 power stored in the gases plus ``sum dp Q`` over every branch at random states
 (:func:`derive.network.power_balance_error`).
 """
+
 from __future__ import annotations
 
 import sys
@@ -15,7 +16,9 @@ from pathlib import Path
 
 from derive import dimensions, emit, generate, network
 from derive.symbols import FORCE
-from hpmodel import circuit as hc, model as hm, stamp
+from hpmodel import circuit as hc
+from hpmodel import model as hm
+from hpmodel import stamp
 
 #: largest relative power-balance error accepted at the random states (rounding only)
 POWER_TOLERANCE = 1e-9
@@ -59,7 +62,9 @@ def main(file: str, out: str | None = None) -> int:
         print(f"python -m derive: error: {err}", file=sys.stderr)
         return 2
     if circuit.published:
-        print(f"{circuit.name}: the thesis' {circuit.published} circuit, whose functions ship with hpmodel: nothing to derive")
+        print(
+            f"{circuit.name}: the thesis' {circuit.published} circuit, whose functions ship with hpmodel: nothing to derive"
+        )
         return 0
     start = time.perf_counter()
     try:

@@ -24,14 +24,34 @@ Both models share the design rule of the thesis for the static gas volume,
 ``V_40 = n A_FP x_0`` (eq 3.4 solved for V_40), so that they describe the same
 hardware and differ only in their equations.
 """
+
 from __future__ import annotations
 
 import sympy as sp
 
 from derive import laws, network, published, struts
 from derive.symbols import (
-    A_1, A_3, A_FP, A_e, E, L_s, P_4, P_40, P_a, V_2, V_40, V_C, dx_dtheta, g, n, omega, theta, x, x_0,
-    x_l, x_r,
+    A_1,
+    A_3,
+    A_FP,
+    P_4,
+    P_40,
+    V_2,
+    V_40,
+    V_C,
+    A_e,
+    E,
+    L_s,
+    P_a,
+    dx_dtheta,
+    g,
+    n,
+    omega,
+    theta,
+    x,
+    x_0,
+    x_l,
+    x_r,
 )
 
 #: the thesis' design rule for the static gas volume (eq 3.4 solved for V_40)
@@ -177,7 +197,9 @@ def compressible_roll(layout: str, model: str) -> dict:
         return {"residual": residual, "roll_stiffness": stiffness}
     m = struts.derive(layout)
     residual = [
-        struts.roll(z[i] * (V_40 - m.gas_volume_change[f"4{s}"] + V_2 * (z[i] - P_40) / E)**n - P_40 * V_40**n, heave=x)
+        struts.roll(
+            z[i] * (V_40 - m.gas_volume_change[f"4{s}"] + V_2 * (z[i] - P_40) / E) ** n - P_40 * V_40**n, heave=x
+        )
         for i, s in enumerate(struts.SIDES)
     ]
     residual.append(struts.roll(m.spring_of_gas["l"] + m.spring_of_gas["r"], heave=x))
@@ -196,5 +218,4 @@ def compressible_roll_static(layout: str) -> sp.Expr:
 
 def compressible_gas_pressure_residual() -> sp.Expr:
     """``phi(P_4, x)`` whose root is the gas pressure of the compressible strut."""
-    return P_4 * (V_40 - A_E * x + V_2 / E * (P_4 - P_40))**n - P_40 * V_40**n
-
+    return P_4 * (V_40 - A_E * x + V_2 / E * (P_4 - P_40)) ** n - P_40 * V_40**n

@@ -31,6 +31,7 @@ the incompressible derivation.
 
 As ``E -> oo`` (with ``alpha_0 = 0``) and ``m_f, F_c -> 0`` the pressures follow the incompressible model.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -39,8 +40,25 @@ from functools import cache
 import sympy as sp
 
 from derive import fluid, laws, network
-from derive.symbols import (LENGTH, VELOCITY, F_c, J, L_p, D, V_2, c_f, f_f, k_f, l_f, m_f, v_f, x_10, x_30,
-                            declare, by_name)
+from derive.symbols import (
+    LENGTH,
+    V_2,
+    VELOCITY,
+    D,
+    F_c,
+    J,
+    L_p,
+    by_name,
+    c_f,
+    declare,
+    f_f,
+    k_f,
+    l_f,
+    m_f,
+    v_f,
+    x_10,
+    x_30,
+)
 from hpmodel import circuit as hc
 
 
@@ -48,15 +66,15 @@ from hpmodel import circuit as hc
 class CompressibleCircuit:
     """Symbolic state equations of one circuit (per single strut)."""
 
-    states: tuple[sp.Symbol, ...]       # node pressures, then floating-piston travels and velocities
-    rates: dict[sp.Symbol, sp.Expr]     # state -> time derivative
-    force: dict[str, sp.Expr]           # corner suffix -> F [N]
-    gas_pressure: dict[str, sp.Expr]    # gas label -> P [Pa]
-    gas_volume: dict[str, sp.Expr]      # gas label -> V [m^3]
-    oil_volume: dict[str, sp.Expr]      # node label -> oil volume [m^3]
-    flows: dict[str, sp.Expr]           # branch -> flow [m^3/s]
-    dissipation: sp.Expr                # sum dp Q [W]
-    seat: dict[str, sp.Expr]            # corner suffix of a gas strut -> force of its floating piston's stop [N]
+    states: tuple[sp.Symbol, ...]  # node pressures, then floating-piston travels and velocities
+    rates: dict[sp.Symbol, sp.Expr]  # state -> time derivative
+    force: dict[str, sp.Expr]  # corner suffix -> F [N]
+    gas_pressure: dict[str, sp.Expr]  # gas label -> P [Pa]
+    gas_volume: dict[str, sp.Expr]  # gas label -> V [m^3]
+    oil_volume: dict[str, sp.Expr]  # node label -> oil volume [m^3]
+    flows: dict[str, sp.Expr]  # branch -> flow [m^3/s]
+    dissipation: sp.Expr  # sum dp Q [W]
+    seat: dict[str, sp.Expr]  # corner suffix of a gas strut -> force of its floating piston's stop [N]
 
 
 def _travel(suffix: str, rate: bool = False) -> sp.Symbol:
@@ -64,8 +82,13 @@ def _travel(suffix: str, rate: bool = False) -> sp.Symbol:
     try:
         return by_name(name)
     except KeyError:
-        return declare(name, VELOCITY if rate else LENGTH, "m/s" if rate else "m",
-                       f"floating-piston {'velocity' if rate else 'travel into the gas'}, corner {suffix}", real=True)
+        return declare(
+            name,
+            VELOCITY if rate else LENGTH,
+            "m/s" if rate else "m",
+            f"floating-piston {'velocity' if rate else 'travel into the gas'}, corner {suffix}",
+            real=True,
+        )
 
 
 def pressure_states(circuit: hc.Circuit) -> tuple[sp.Symbol, ...]:
@@ -78,7 +101,7 @@ def pressure_states(circuit: hc.Circuit) -> tuple[sp.Symbol, ...]:
 
 def _pipe_volume(e: network.Element):
     s = e.symbols
-    return sp.pi * s["diameter"]**2 / 4 * s["length"] * s["count"]
+    return sp.pi * s["diameter"] ** 2 / 4 * s["length"] * s["count"]
 
 
 @cache
@@ -97,8 +120,14 @@ def derive(circuit: hc.Circuit) -> CompressibleCircuit:
     rates, oil_volume, gas_volume, gas_pressure, force, seats = {}, {}, {}, {}, {}, {}
     travel_states, rate_states = [], []
     for node in circuit.nodes:
-        pipes = sum((_pipe_volume(e) / 2 for e in elems if e.kind == "pipe"
-                     and node.name in (e.upstream.name, e.downstream.name)), sp.S.Zero)
+        pipes = sum(
+            (
+                _pipe_volume(e) / 2
+                for e in elems
+                if e.kind == "pipe" and node.name in (e.upstream.name, e.downstream.name)
+            ),
+            sp.S.Zero,
+        )
         inflow = sum((flows[e.name] for e in elems if e.downstream.name == node.name), sp.S.Zero)
         outflow = sum((flows[e.name] for e in elems if e.upstream.name == node.name), sp.S.Zero)
         P = pressure[node.label]
@@ -117,7 +146,7 @@ def derive(circuit: hc.Circuit) -> CompressibleCircuit:
         elif node.kind == "accumulator":
             v0, n_g = incompressible.static_volume[node.name], network.polytropic_index(circuit, node.name)
             p0 = static[regions[node.name].name]
-            gas_volume[node.name] = v0 * (p0 / P)**(1 / n_g)
+            gas_volume[node.name] = v0 * (p0 / P) ** (1 / n_g)
             gas_pressure[node.name] = P
             compliance = gas_volume[node.name] / (n_g * P)
             oil_volume[node.label] = pipes
@@ -125,8 +154,11 @@ def derive(circuit: hc.Circuit) -> CompressibleCircuit:
             oil_volume[node.label] = pipes
         modulus = fluid.bulk_modulus(P)
         net = inflow - outflow - change
-        rates[P] = modulus / oil_volume[node.label] * net if compliance == 0 else net / (
-            oil_volume[node.label] / modulus + compliance)
+        rates[P] = (
+            modulus / oil_volume[node.label] * net
+            if compliance == 0
+            else net / (oil_volume[node.label] / modulus + compliance)
+        )
     for strut in circuit.ordered_struts:
         a, sfx = strut_syms[strut.name], strut.suffix
         if strut.has_gas:
@@ -137,15 +169,29 @@ def derive(circuit: hc.Circuit) -> CompressibleCircuit:
             gas_pressure[label] = laws.polytropic_pressure(p0, v0, gas_volume[label], network.n)
             seats[sfx] = laws.end_stop_force(-y, -yd, (1 - f_f) * V_2 / a["floating_piston_area"], k_f, l_f, c_f)
             rates[y] = yd
-            rates[yd] = ((pressure[f"2{sfx}"] - gas_pressure[label]) * a["floating_piston_area"]
-                         - laws.seal_friction(yd, F_c, v_f) + seats[sfx]) / m_f
+            rates[yd] = (
+                (pressure[f"2{sfx}"] - gas_pressure[label]) * a["floating_piston_area"]
+                - laws.seal_friction(yd, F_c, v_f)
+                + seats[sfx]
+            ) / m_f
             travel_states.append(y)
             rate_states.append(yd)
         static_force = network.static_force(circuit, strut, a, static)
-        force[sfx] = pressure[f"1{sfx}"] * a["main_piston_area"] - pressure[f"3{sfx}"] * a["annular_area"] - static_force
+        force[sfx] = (
+            pressure[f"1{sfx}"] * a["main_piston_area"] - pressure[f"3{sfx}"] * a["annular_area"] - static_force
+        )
     states = pressure_states(circuit) + tuple(travel_states) + tuple(rate_states)
-    return CompressibleCircuit(states, {s: rates[s] for s in states}, force, gas_pressure, gas_volume, oil_volume,
-                               flows, sum(drops[k] * flows[k] for k in flows), seats)
+    return CompressibleCircuit(
+        states,
+        {s: rates[s] for s in states},
+        force,
+        gas_pressure,
+        gas_volume,
+        oil_volume,
+        flows,
+        sum(drops[k] * flows[k] for k in flows),
+        seats,
+    )
 
 
 #: symbols every compressible circuit takes besides its own (the pipe symbols when its pipes take the parameter set's)

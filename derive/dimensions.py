@@ -7,6 +7,7 @@ polytropic index ``n`` gives symbolic exponents, so ``V^n / (V - A x)^n`` is
 recognised as dimensionless), and ``sign``, ``cos``, ``exp`` need a
 dimensionless argument (``sign`` also accepts any: its value is dimensionless).
 """
+
 from __future__ import annotations
 
 import sympy as sp
@@ -46,9 +47,7 @@ def dimension(expr) -> Dim:
         dims = [dimension(t) for t in expr.args]
         for t, d in zip(expr.args[1:], dims[1:]):
             if not _same(d, dims[0]):
-                raise DimensionError(
-                    f"sum mixes [{_fmt(dims[0])}] ({expr.args[0]}) with [{_fmt(d)}] ({t})"
-                )
+                raise DimensionError(f"sum mixes [{_fmt(dims[0])}] ({expr.args[0]}) with [{_fmt(d)}] ({t})")
         return dims[0]
     if expr.is_Mul:
         total = [0, 0, 0]

@@ -9,6 +9,7 @@ Every generated file starts with a stamp: the hash of the derivation sources
 the file's own body, so that a stale or hand-edited file is detected
 (:func:`check_stamp`).
 """
+
 from __future__ import annotations
 
 import json
@@ -46,8 +47,12 @@ def stamp(body: str, comment: str = "#", end: str = "") -> str:
 
     ``comment`` and ``end`` wrap each line (``"<!--"``, ``" -->"`` for Markdown).
     """
-    lines = [STAMP[2:], f"source-hash: {source_hash()}", f"versions: {VERSIONS}",
-             f"content-hash: {hpstamp.body_hash(body)}"]
+    lines = [
+        STAMP[2:],
+        f"source-hash: {source_hash()}",
+        f"versions: {VERSIONS}",
+        f"content-hash: {hpstamp.body_hash(body)}",
+    ]
     return "".join(f"{comment} {line}{end}\n" for line in lines)
 
 
@@ -68,8 +73,17 @@ def check_stamp(text: str) -> list[str]:
 class CasadiPrinter(PythonCodePrinter):
     """Print sympy expressions as casadi expressions (module alias ``ca``)."""
 
-    _unary = {"Abs": "fabs", "sign": "sign", "cos": "cos", "sin": "sin", "exp": "exp",
-              "log": "log", "tanh": "tanh", "sqrt": "sqrt", "atan": "atan"}
+    _unary = {
+        "Abs": "fabs",
+        "sign": "sign",
+        "cos": "cos",
+        "sin": "sin",
+        "exp": "exp",
+        "log": "log",
+        "tanh": "tanh",
+        "sqrt": "sqrt",
+        "atan": "atan",
+    }
 
     def _print_Function(self, expr):
         name = type(expr).__name__
@@ -186,13 +200,15 @@ def emit_function(f: SymbolicFunction, printer: CasadiPrinter) -> str:
     code += [f"    {t} = {printer.doprint(e)}" for t, e in temps]
     k = 0
     for p in f.outputs:
-        parts = [printer.doprint(e) for e in reduced[k:k + len(p.items)]]
+        parts = [printer.doprint(e) for e in reduced[k : k + len(p.items)]]
         k += len(p.items)
         code.append(f"    out_{p.name} = ca.vertcat(\n" + "".join(f"        {s},\n" for s in parts) + "    )")
     names = lambda ports, prefix="": ", ".join(f"{prefix}{p.name}" for p in ports)  # noqa: E731
     quoted = lambda ports: ", ".join(f'"{p.name}"' for p in ports)  # noqa: E731
-    code.append(f'    return ca.Function("{f.name}", [{names(f.inputs)}], [{names(f.outputs, "out_")}],'
-                f"\n                       [{quoted(f.inputs)}], [{quoted(f.outputs)}])")
+    code.append(
+        f'    return ca.Function("{f.name}", [{names(f.inputs)}], [{names(f.outputs, "out_")}],'
+        f"\n                       [{quoted(f.inputs)}], [{quoted(f.outputs)}])"
+    )
     return "\n".join(code) + "\n"
 
 
@@ -200,16 +216,18 @@ def emit_module(doc: str, functions: list[SymbolicFunction]) -> str:
     """A whole generated module, stamped."""
     printer = CasadiPrinter({"fully_qualified_modules": False, "strict": True})
     signatures = {f.name: f.signature() for f in functions}
-    body = "\n".join([
-        '"""' + doc + '"""',
-        "import casadi as ca",
-        "",
-        "#: labels and units of every input and output, by function",
-        "SIGNATURES = {",
-        *(f"    {json.dumps(k)}: {json.dumps(v)}," for k, v in signatures.items()),
-        "}",
-        "",
-        "",
-        "\n\n".join(emit_function(f, printer) for f in functions),
-    ])
+    body = "\n".join(
+        [
+            '"""' + doc + '"""',
+            "import casadi as ca",
+            "",
+            "#: labels and units of every input and output, by function",
+            "SIGNATURES = {",
+            *(f"    {json.dumps(k)}: {json.dumps(v)}," for k, v in signatures.items()),
+            "}",
+            "",
+            "",
+            "\n\n".join(emit_function(f, printer) for f in functions),
+        ]
+    )
     return stamp(body) + body

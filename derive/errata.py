@@ -20,6 +20,7 @@ equation (by :mod:`derive.dimensions`), for strut forces the power balance
 in limiting cases (pure vertical or roll motion, type-I struts, ``P_a -> 0``,
 ``D -> oo``, ``E -> oo``), and printed-against-printed consistency checks.
 """
+
 from __future__ import annotations
 
 import random
@@ -30,8 +31,44 @@ import sympy as sp
 from derive import closed_form, compressible, dimensions, laws, published, struts, vehicle
 from derive.cache import ShownStore
 from derive.symbols import (
-    A_1, A_3, A_FP, A_e, C_d, E, D, D_v, J, K_v, L_p, L_s, N_u, P_1l, P_4, P_40, P_C, P_a, P_ch, P_cl, Q, V_40, V_C,
-    by_name, d_v, dp, dx_dtheta, mu, omega, rho, theta, v, v_l, v_r, x, x_0, x_l, x_r,
+    A_1,
+    A_3,
+    A_FP,
+    P_4,
+    P_40,
+    P_C,
+    V_40,
+    V_C,
+    A_e,
+    C_d,
+    D,
+    D_v,
+    E,
+    J,
+    K_v,
+    L_p,
+    L_s,
+    N_u,
+    P_1l,
+    P_a,
+    P_ch,
+    P_cl,
+    Q,
+    by_name,
+    d_v,
+    dp,
+    dx_dtheta,
+    mu,
+    omega,
+    rho,
+    theta,
+    v,
+    v_l,
+    v_r,
+    x,
+    x_0,
+    x_l,
+    x_r,
 )
 from hpmodel import configs
 from hpmodel.params import Parameters
@@ -49,19 +86,31 @@ LIMITS = {
     "one pipe (J = 1)": {J: 1},
     "valve fully open (D_v = D)": {D_v: D},
     "strut at rest position (x_l = 0)": {x_l: 0},
-    "no friction, no piston weight, no piston stop": {by_name("F_c"): 0, by_name("m_f"): 0, by_name("k_f"): 0,
-                                                       by_name("c_f"): 0},
+    "no friction, no piston weight, no piston stop": {
+        by_name("F_c"): 0,
+        by_name("m_f"): 0,
+        by_name("k_f"): 0,
+        by_name("c_f"): 0,
+    },
     # a symmetric vehicle whose unsprung mass only rolls: no bounce force may result
-    "unsprung roll only": {**{q: 0 for q in vehicle.COORDINATES[:3] + vehicle.VELOCITIES[:3]},
-                           **{r: 0 for r in vehicle.ROAD + vehicle.SIDE_FORCES}},
+    "unsprung roll only": {
+        **{q: 0 for q in vehicle.COORDINATES[:3] + vehicle.VELOCITIES[:3]},
+        **{r: 0 for r in vehicle.ROAD + vehicle.SIDE_FORCES},
+    },
     # a still vehicle lifted evenly by the road: no roll moment may result
-    "in-phase road input only": {**{q: 0 for q in vehicle.COORDINATES + vehicle.VELOCITIES},
-                                 vehicle.SIDE_FORCES[0]: 0, vehicle.SIDE_FORCES[1]: 0,
-                                 vehicle.ROAD[1]: vehicle.ROAD[0], vehicle.ROAD[3]: vehicle.ROAD[2]},
+    "in-phase road input only": {
+        **{q: 0 for q in vehicle.COORDINATES + vehicle.VELOCITIES},
+        vehicle.SIDE_FORCES[0]: 0,
+        vehicle.SIDE_FORCES[1]: 0,
+        vehicle.ROAD[1]: vehicle.ROAD[0],
+        vehicle.ROAD[3]: vehicle.ROAD[2],
+    },
     # opposite strut forces: their moment on the unsprung mass must oppose the one on the sprung mass
-    "opposite side forces only": {**{q: 0 for q in vehicle.COORDINATES + vehicle.VELOCITIES},
-                                  **{r: 0 for r in vehicle.ROAD},
-                                  vehicle.SIDE_FORCES[1]: -vehicle.SIDE_FORCES[0]},
+    "opposite side forces only": {
+        **{q: 0 for q in vehicle.COORDINATES + vehicle.VELOCITIES},
+        **{r: 0 for r in vehicle.ROAD},
+        vehicle.SIDE_FORCES[1]: -vehicle.SIDE_FORCES[0],
+    },
     # the roll-centre axis with the roll centre and the unsprung cg on the ground and no arm: the cg axis
     "roll centre at the cg (h_2 = h_r = h_u = 0)": {by_name("h_2"): 0, by_name("h_r"): 0, by_name("h_u"): 0},
 }
@@ -70,9 +119,24 @@ LIMITS = {
 EXTENSION_X = {x: -x, dx_dtheta: -dx_dtheta}
 
 #: state at which sizes are evaluated: mixed motion, so that sign laws differ
-STATE = {"Q": 1e-4, "D_v": 0.01, "dp": 3e6, "P_cl": 1e6, "P_ch": 5e6, "d_v": 0.003, "K_v": 2.0,
-         "x_l": 0.02, "x_r": -0.01, "v_l": 0.05, "v_r": 0.5, "x": 0.02, "v": 0.3,
-         "theta": 0.02, "omega": 0.3, "dx_dtheta": 0.0}
+STATE = {
+    "Q": 1e-4,
+    "D_v": 0.01,
+    "dp": 3e6,
+    "P_cl": 1e6,
+    "P_ch": 5e6,
+    "d_v": 0.003,
+    "K_v": 2.0,
+    "x_l": 0.02,
+    "x_r": -0.01,
+    "v_l": 0.05,
+    "v_r": 0.5,
+    "x": 0.02,
+    "v": 0.3,
+    "theta": 0.02,
+    "omega": 0.3,
+    "dx_dtheta": 0.0,
+}
 
 
 def _closing_range(opening):
@@ -146,9 +210,15 @@ def _points(symbols, strut_type: str) -> list[dict]:
     plain = sorted(plain, key=lambda q: q.name)
     points = []
     for _ in range(POINTS):
-        point = {q: sp.Float((base.get(q) or 1.0) * rng.uniform(0.7, 1.3) if q.is_positive or q.is_nonnegative
-                             else abs(base.get(q) or 1.0) * 10 ** rng.uniform(-3, 1) * rng.choice((-1, 1)), DIGITS)
-                 for q in plain}
+        point = {
+            q: sp.Float(
+                (base.get(q) or 1.0) * rng.uniform(0.7, 1.3)
+                if q.is_positive or q.is_nonnegative
+                else abs(base.get(q) or 1.0) * 10 ** rng.uniform(-3, 1) * rng.choice((-1, 1)),
+                DIGITS,
+            )
+            for q in plain
+        }
         point.update({a: abs(sp.N(ABS_ATOMS[a].xreplace(point), DIGITS)) for a in atoms})
         points.append(point)
     return points
@@ -219,7 +289,8 @@ def _roll_force(layout):
 
 def _chamber_1_rate():
     """Derived dP_1l/dt of IC-I with the flows written as eq 2.33's symbols, pipe volume left out."""
-    from derive.symbols import Q_12l, Q_1l3r
+    from derive.symbols import Q_1l3r, Q_12l
+
     m = compressible.derive(struts.circuit("cross_13"))
     rate = m.rates[P_1l]
     flows = {m.flows["orifice_12_l"]: Q_12l, m.flows["pipe_1l_3r"]: Q_1l3r}
@@ -229,6 +300,7 @@ def _chamber_1_rate():
 def _piston_balance():
     """Derived ``m_f y''`` of the left type-I floating piston (regularised friction, weight left out)."""
     from derive.symbols import m_f, yd_l
+
     return (m_f * compressible.derive(struts.circuit("cross_13")).rates[yd_l]).subs(A_FP, A_1 - A_3)
 
 
@@ -244,134 +316,353 @@ def comparisons() -> list[Comparison]:
     generalised = vehicle.generalised_forces()
     q_s, th_s, q_u, th_u = vehicle.COORDINATES
     # the roll-centre axis (issue 11): the printed m_q q'' = Q_q with the rest of M q'' moved right
-    centre = {q: f + vehicle.inertia_moments("roll_centre")[q]
-              for q, f in vehicle.generalised_forces("roll_centre").items()}
+    centre = {
+        q: f + vehicle.inertia_moments("roll_centre")[q] for q, f in vehicle.generalised_forces("roll_centre").items()
+    }
     axis_limit = ("roll centre at the cg (h_2 = h_r = h_u = 0)",)
     out = [
         Comparison("2.1", "vehicle", "sprung bounce: generalised force", generalised[q_s]),
         Comparison("2.2", "vehicle", "sprung roll: generalised moment", generalised[th_s]),
-        Comparison("2.3", "vehicle", "unsprung bounce: generalised force", generalised[q_u],
-                   limits=("unsprung roll only",)),
-        Comparison("2.4", "vehicle", "unsprung roll: generalised moment", generalised[th_u],
-                   limits=("in-phase road input only", "unsprung roll only", "opposite side forces only")),
+        Comparison(
+            "2.3", "vehicle", "unsprung bounce: generalised force", generalised[q_u], limits=("unsprung roll only",)
+        ),
+        Comparison(
+            "2.4",
+            "vehicle",
+            "unsprung roll: generalised moment",
+            generalised[th_u],
+            limits=("in-phase road input only", "unsprung roll only", "opposite side forces only"),
+        ),
         Comparison("2.5", "vehicle", "lateral-acceleration roll moment", vehicle.roll_moment()),
-        Comparison("2.2", "vehicle, roll-centre axis", "sprung roll about the roll centre", centre[th_s],
-                   limits=axis_limit),
-        Comparison("2.4", "vehicle, roll-centre axis", "unsprung roll carrying the roll centre", centre[th_u],
-                   limits=axis_limit + ("opposite side forces only",)),
-        Comparison("2.35", "IC-I, IC-II (compressible)", "pressure rate of chamber 1 (no pipe volume)",
-                   _chamber_1_rate(), limits=("strut at rest position (x_l = 0)",)),
-        Comparison("2.40", "type I (compressible)", "floating-piston force balance",
-                   _piston_balance(),
-                   printed_subs={P_4: compressible.derive(struts.circuit("cross_13")).gas_pressure["4l"].subs(A_FP, A_1 - A_3)},
-                   limits=("no friction, no piston weight, no piston stop",)),
+        Comparison(
+            "2.2", "vehicle, roll-centre axis", "sprung roll about the roll centre", centre[th_s], limits=axis_limit
+        ),
+        Comparison(
+            "2.4",
+            "vehicle, roll-centre axis",
+            "unsprung roll carrying the roll centre",
+            centre[th_u],
+            limits=axis_limit + ("opposite side forces only",),
+        ),
+        Comparison(
+            "2.35",
+            "IC-I, IC-II (compressible)",
+            "pressure rate of chamber 1 (no pipe volume)",
+            _chamber_1_rate(),
+            limits=("strut at rest position (x_l = 0)",),
+        ),
+        Comparison(
+            "2.40",
+            "type I (compressible)",
+            "floating-piston force balance",
+            _piston_balance(),
+            printed_subs={
+                P_4: compressible.derive(struts.circuit("cross_13")).gas_pressure["4l"].subs(A_FP, A_1 - A_3)
+            },
+            limits=("no friction, no piston weight, no piston stop",),
+        ),
         Comparison("2.6", "all", "static load of one strut", ic["load"]),
         Comparison("2.10", "UC, type I", "gas pressure", struts.vertical(m["unconnected"].gas_pressure["4l"]), "I"),
-        Comparison("2.10", "UC, type II", "gas pressure", struts.vertical(m["unconnected"].gas_pressure["4l"]), "II",
-                   limits=("type I (A_FP = A_e)",)),
+        Comparison(
+            "2.10",
+            "UC, type II",
+            "gas pressure",
+            struts.vertical(m["unconnected"].gas_pressure["4l"]),
+            "II",
+            limits=("type I (A_FP = A_e)",),
+        ),
     ]
     for t in ("I", "II"):
-        out.append(Comparison("2.14", f"UC, type {t}", "strut force", m["unconnected"].force["l"], t,
-                              limits=("P_a -> 0", "type I (A_FP = A_e)"), power_pair=("2.14", "2.14")))
+        out.append(
+            Comparison(
+                "2.14",
+                f"UC, type {t}",
+                "strut force",
+                m["unconnected"].force["l"],
+                t,
+                limits=("P_a -> 0", "type I (A_FP = A_e)"),
+                power_pair=("2.14", "2.14"),
+            )
+        )
     for number, side in (("2.24", "l"), ("2.25", "r")):
-        out.append(Comparison(number, "IC-I, IC-II", "strut force", m["cross_13"].force[side],
-                              limits=force_limits + ("P_a -> 0",), power_pair=("2.24", "2.25")))
+        out.append(
+            Comparison(
+                number,
+                "IC-I, IC-II",
+                "strut force",
+                m["cross_13"].force[side],
+                limits=force_limits + ("P_a -> 0",),
+                power_pair=("2.24", "2.25"),
+            )
+        )
     for number, side in (("2.26", "l"), ("2.27", "r")):
-        out.append(Comparison(number, "IC-I, IC-II", "gas-spring force", m["cross_13"].spring[side],
-                              limits=("P_a -> 0",)))
+        out.append(
+            Comparison(number, "IC-I, IC-II", "gas-spring force", m["cross_13"].spring[side], limits=("P_a -> 0",))
+        )
     for comp, numbers in (("FDS", ("2.28", "2.29")), ("FDC", ("2.30", "2.31"))):
         for number, side in zip(numbers, struts.SIDES):
-            out.append(Comparison(number, "IC-I, IC-II", comp, m["cross_13"].components[(comp, side)],
-                                  limits=("pure vertical", "pure roll")))
-    out.append(Comparison("2.32", "IC-I, IC-II", "FDL", m["cross_13"].components[("FDL", "l")],
-                          limits=("D -> oo (no pipe)",)))
+            out.append(
+                Comparison(
+                    number,
+                    "IC-I, IC-II",
+                    comp,
+                    m["cross_13"].components[(comp, side)],
+                    limits=("pure vertical", "pure roll"),
+                )
+            )
+    out.append(
+        Comparison("2.32", "IC-I, IC-II", "FDL", m["cross_13"].components[("FDL", "l")], limits=("D -> oo (no pipe)",))
+    )
     for number, side in (("2.53", "l"), ("2.54", "r")):
-        spring_plus_parts = (eq["2.26" if side == "l" else "2.27"].rhs
-                             + eq["2.55" if side == "l" else "2.56"].rhs
-                             + N_u * eq["2.57"].rhs.subs({v_l: v_l if side == "l" else v_r}))
-        out.append(Comparison(number, "IC-IIa", "strut force", m["cross_23"].force[side],
-                              limits=force_limits + ("P_a -> 0",), power_pair=("2.53", "2.54"),
-                              consistency=(("2.26/2.27 + 2.55/2.56 + 2.57", spring_plus_parts,
-                                            "printed total against the sum of its printed components"),)))
+        spring_plus_parts = (
+            eq["2.26" if side == "l" else "2.27"].rhs
+            + eq["2.55" if side == "l" else "2.56"].rhs
+            + N_u * eq["2.57"].rhs.subs({v_l: v_l if side == "l" else v_r})
+        )
+        out.append(
+            Comparison(
+                number,
+                "IC-IIa",
+                "strut force",
+                m["cross_23"].force[side],
+                limits=force_limits + ("P_a -> 0",),
+                power_pair=("2.53", "2.54"),
+                consistency=(
+                    (
+                        "2.26/2.27 + 2.55/2.56 + 2.57",
+                        spring_plus_parts,
+                        "printed total against the sum of its printed components",
+                    ),
+                ),
+            )
+        )
     for number, side in (("2.55", "l"), ("2.56", "r")):
         out.append(Comparison(number, "IC-IIa", "FDS", m["cross_23"].components[("FDS", side)]))
-    out.append(Comparison("2.57", "IC-IIa", "FDL", m["cross_23"].components[("FDL", "l")],
-                          limits=("D -> oo (no pipe)",)))
+    out.append(
+        Comparison("2.57", "IC-IIa", "FDL", m["cross_23"].components[("FDL", "l")], limits=("D -> oo (no pipe)",))
+    )
     out += [
-        Comparison("2.112", "IC, J pipes", "pipe pressure drop", laws.pipe_pressure_drop(Q, D, L_p, mu, J),
-                   limits=("one pipe (J = 1)",)),
+        Comparison(
+            "2.112",
+            "IC, J pipes",
+            "pipe pressure drop",
+            laws.pipe_pressure_drop(Q, D, L_p, mu, J),
+            limits=("one pipe (J = 1)",),
+        ),
         Comparison("2.65", "all", "static load of one side", ic["load"]),
-        Comparison("2.113", "IC with valve", "linear valve opening, closing range",
-                   _closing_range(laws.valve_opening(dp, D, d_v, P_cl, P_ch, "linear"))),
-        Comparison("2.114", "IC with valve", "cosine valve opening, closing range",
-                   _closing_range(laws.valve_opening(dp, D, d_v, P_cl, P_ch, "cosine", K_v))),
-        Comparison("3.11", "IC with valve", "pipe and valve pressure drop (Q > 0)",
-                   (laws.orifice_meter_drop(Q, D_v, D, C_d, rho) + laws.pipe_pressure_drop(Q, D, L_p, mu))
-                   .subs(sp.Abs(Q), Q), limits=("valve fully open (D_v = D)",)),
-        Comparison("2.66", "all", "charge pressure", pc, printed_subs={V_C: vc},
-                   consistency=(("3.2, type II", eq["3.2"].rhs.subs({A_FP: A_1, V_C: V_40 + A_1 * x_0}),
-                                 "both give P_C; 2.66 shrinks the gas by A_e x_0, 3.2 by A_FP x_0"),)),
-        Comparison("2.73", "type I", "compressible vertical rate", closed_form.compressible_vertical_rate(),
-                   limits=("E -> oo (incompressible)",)),
+        Comparison(
+            "2.113",
+            "IC with valve",
+            "linear valve opening, closing range",
+            _closing_range(laws.valve_opening(dp, D, d_v, P_cl, P_ch, "linear")),
+        ),
+        Comparison(
+            "2.114",
+            "IC with valve",
+            "cosine valve opening, closing range",
+            _closing_range(laws.valve_opening(dp, D, d_v, P_cl, P_ch, "cosine", K_v)),
+        ),
+        Comparison(
+            "3.11",
+            "IC with valve",
+            "pipe and valve pressure drop (Q > 0)",
+            (laws.orifice_meter_drop(Q, D_v, D, C_d, rho) + laws.pipe_pressure_drop(Q, D, L_p, mu)).subs(sp.Abs(Q), Q),
+            limits=("valve fully open (D_v = D)",),
+        ),
+        Comparison(
+            "2.66",
+            "all",
+            "charge pressure",
+            pc,
+            printed_subs={V_C: vc},
+            consistency=(
+                (
+                    "3.2, type II",
+                    eq["3.2"].rhs.subs({A_FP: A_1, V_C: V_40 + A_1 * x_0}),
+                    "both give P_C; 2.66 shrinks the gas by A_e x_0, 3.2 by A_FP x_0",
+                ),
+            ),
+        ),
+        Comparison(
+            "2.73",
+            "type I",
+            "compressible vertical rate",
+            closed_form.compressible_vertical_rate(),
+            limits=("E -> oo (incompressible)",),
+        ),
         Comparison("2.74", "type I", "vertical rate", ic["vertical_rate"]),
-        Comparison("2.79", "type II, IIa", "compressible vertical rate", closed_form.compressible_vertical_rate(),
-                   "II", limits=("E -> oo (incompressible)",)),
-        Comparison("2.80", "type II, IIa", "vertical rate", ic["vertical_rate"], "II",
-                   limits=("type I (A_FP = A_e)",),
-                   consistency=(("d/dx of 2.26 (vertical)", sp.diff(struts.vertical(eq["2.26"].rhs), x) / N_u,
-                                 "the printed IC gas-spring force gives A_e^2, not A_FP A_e"),)),
-        Comparison("2.82", "IC-I, IC-II", "vertical damping force", struts.vertical(_damping("cross_13", "l")),
-                   limits=("D -> oo (no pipe)",)),
-        Comparison("2.83", "IC-IIa", "vertical damping force", struts.vertical(_damping("cross_23", "l")),
-                   limits=("D -> oo (no pipe)",)),
+        Comparison(
+            "2.79",
+            "type II, IIa",
+            "compressible vertical rate",
+            closed_form.compressible_vertical_rate(),
+            "II",
+            limits=("E -> oo (incompressible)",),
+        ),
+        Comparison(
+            "2.80",
+            "type II, IIa",
+            "vertical rate",
+            ic["vertical_rate"],
+            "II",
+            limits=("type I (A_FP = A_e)",),
+            consistency=(
+                (
+                    "d/dx of 2.26 (vertical)",
+                    sp.diff(struts.vertical(eq["2.26"].rhs), x) / N_u,
+                    "the printed IC gas-spring force gives A_e^2, not A_FP A_e",
+                ),
+            ),
+        ),
+        Comparison(
+            "2.82",
+            "IC-I, IC-II",
+            "vertical damping force",
+            struts.vertical(_damping("cross_13", "l")),
+            limits=("D -> oo (no pipe)",),
+        ),
+        Comparison(
+            "2.83",
+            "IC-IIa",
+            "vertical damping force",
+            struts.vertical(_damping("cross_23", "l")),
+            limits=("D -> oo (no pipe)",),
+        ),
         Comparison("2.84", "UC", "vertical damping force", struts.vertical(_damping("unconnected", "l"))),
-        Comparison("2.95", "IC", "roll stiffness along a heave path x(theta)", ic["roll_stiffness_path"],
-                   printed_subs=EXTENSION_X),
-        Comparison("2.96", "UC, type I", "roll stiffness along a heave path x(theta)",
-                   uc["roll_stiffness_path"], "I", printed_subs=EXTENSION_X),
-        Comparison("2.96", "UC, type II", "roll stiffness along a heave path x(theta)",
-                   uc["roll_stiffness_path"], "II", printed_subs=EXTENSION_X,
-                   limits=("heave x -> 0", "type I (A_FP = A_e)")),
-        Comparison("2.93", "IC-I (static, P_4l = P_40)", "compressible static roll stiffness",
-                   closed_form.compressible_roll_static("cross_13"), printed_subs={P_4: P_40},
-                   limits=("E -> oo (incompressible)",)),
-        Comparison("2.94", "UC (static, P_4l = P_40)", "compressible static roll stiffness",
-                   closed_form.compressible_roll_static("unconnected"), printed_subs={P_4: P_40},
-                   limits=("E -> oo (incompressible)",)),
-        Comparison("2.104", "IC-II, IC-IIa (static, P_4l = P_40)", "compressible static roll stiffness",
-                   closed_form.compressible_roll_static("cross_23"), printed_subs={P_4: P_40},
-                   limits=("E -> oo (incompressible)",)),
-        Comparison("2.97", "IC", "static roll stiffness", ic["roll_stiffness"].subs({x: 0, theta: 0}),
-                   consistency=(("2.95 at theta = 0", eq["2.95"].rhs.subs({x: 0, dx_dtheta: 0, theta: 0}),
-                                 "2.97 is stated to follow from 2.95"),)),
+        Comparison(
+            "2.95",
+            "IC",
+            "roll stiffness along a heave path x(theta)",
+            ic["roll_stiffness_path"],
+            printed_subs=EXTENSION_X,
+        ),
+        Comparison(
+            "2.96",
+            "UC, type I",
+            "roll stiffness along a heave path x(theta)",
+            uc["roll_stiffness_path"],
+            "I",
+            printed_subs=EXTENSION_X,
+        ),
+        Comparison(
+            "2.96",
+            "UC, type II",
+            "roll stiffness along a heave path x(theta)",
+            uc["roll_stiffness_path"],
+            "II",
+            printed_subs=EXTENSION_X,
+            limits=("heave x -> 0", "type I (A_FP = A_e)"),
+        ),
+        Comparison(
+            "2.93",
+            "IC-I (static, P_4l = P_40)",
+            "compressible static roll stiffness",
+            closed_form.compressible_roll_static("cross_13"),
+            printed_subs={P_4: P_40},
+            limits=("E -> oo (incompressible)",),
+        ),
+        Comparison(
+            "2.94",
+            "UC (static, P_4l = P_40)",
+            "compressible static roll stiffness",
+            closed_form.compressible_roll_static("unconnected"),
+            printed_subs={P_4: P_40},
+            limits=("E -> oo (incompressible)",),
+        ),
+        Comparison(
+            "2.104",
+            "IC-II, IC-IIa (static, P_4l = P_40)",
+            "compressible static roll stiffness",
+            closed_form.compressible_roll_static("cross_23"),
+            printed_subs={P_4: P_40},
+            limits=("E -> oo (incompressible)",),
+        ),
+        Comparison(
+            "2.97",
+            "IC",
+            "static roll stiffness",
+            ic["roll_stiffness"].subs({x: 0, theta: 0}),
+            consistency=(
+                (
+                    "2.95 at theta = 0",
+                    eq["2.95"].rhs.subs({x: 0, dx_dtheta: 0, theta: 0}),
+                    "2.97 is stated to follow from 2.95",
+                ),
+            ),
+        ),
         Comparison("2.98", "UC", "static roll stiffness", uc["roll_stiffness"].subs({x: 0, theta: 0})),
-        Comparison("2.107", "UC", "roll damping moment", closed_form.roll_damping_moment(struts.circuit("unconnected"), "derived"),
-                   consistency=(("moment of the printed forces 2.14", _printed_roll_moment("unconnected") / N_u,
-                                 "L_s (F_r - F_l) of the printed damping forces in pure roll"),)),
-        Comparison("2.108", "IC-I, IC-II", "roll-mode damping force", _roll_force("cross_13"),
-                   limits=("D -> oo (no pipe)",)),
-        Comparison("2.109", "IC-I, IC-II", "roll damping moment", closed_form.roll_damping_moment(struts.circuit("cross_13"), "derived"),
-                   consistency=(("moment of the printed forces 2.24/2.25", _printed_roll_moment("cross_13"),
-                                 "L_s (F_r - F_l) of the printed damping forces in pure roll"),),
-                   limits=("D -> oo (no pipe)",)),
-        Comparison("2.110", "IC-IIa", "roll-mode damping force", _roll_force("cross_23"),
-                   limits=("D -> oo (no pipe)",)),
-        Comparison("2.111", "IC-IIa", "roll damping moment", closed_form.roll_damping_moment(struts.circuit("cross_23"), "derived"),
-                   consistency=(("moment of the printed forces 2.53/2.54", _printed_roll_moment("cross_23"),
-                                 "L_s (F_r - F_l) of the printed damping forces in pure roll"),),
-                   limits=("D -> oo (no pipe)",)),
+        Comparison(
+            "2.107",
+            "UC",
+            "roll damping moment",
+            closed_form.roll_damping_moment(struts.circuit("unconnected"), "derived"),
+            consistency=(
+                (
+                    "moment of the printed forces 2.14",
+                    _printed_roll_moment("unconnected") / N_u,
+                    "L_s (F_r - F_l) of the printed damping forces in pure roll",
+                ),
+            ),
+        ),
+        Comparison(
+            "2.108", "IC-I, IC-II", "roll-mode damping force", _roll_force("cross_13"), limits=("D -> oo (no pipe)",)
+        ),
+        Comparison(
+            "2.109",
+            "IC-I, IC-II",
+            "roll damping moment",
+            closed_form.roll_damping_moment(struts.circuit("cross_13"), "derived"),
+            consistency=(
+                (
+                    "moment of the printed forces 2.24/2.25",
+                    _printed_roll_moment("cross_13"),
+                    "L_s (F_r - F_l) of the printed damping forces in pure roll",
+                ),
+            ),
+            limits=("D -> oo (no pipe)",),
+        ),
+        Comparison(
+            "2.110", "IC-IIa", "roll-mode damping force", _roll_force("cross_23"), limits=("D -> oo (no pipe)",)
+        ),
+        Comparison(
+            "2.111",
+            "IC-IIa",
+            "roll damping moment",
+            closed_form.roll_damping_moment(struts.circuit("cross_23"), "derived"),
+            consistency=(
+                (
+                    "moment of the printed forces 2.53/2.54",
+                    _printed_roll_moment("cross_23"),
+                    "L_s (F_r - F_l) of the printed damping forces in pure roll",
+                ),
+            ),
+            limits=("D -> oo (no pipe)",),
+        ),
         Comparison("3.1", "all", "static gas volume", V_40, printed_subs={V_C: vc, P_C: pc}),
     ]
     for t in ("I", "II"):
         lim = ("type I (A_FP = A_e)",) if t == "II" else ()
         out += [
-            Comparison("3.2", f"type {t}", "charge pressure", pc, t,
-                       printed_subs={V_C: V_40 + A_FP_OF[t] * x_0}, limits=lim),
+            Comparison(
+                "3.2", f"type {t}", "charge pressure", pc, t, printed_subs={V_C: V_40 + A_FP_OF[t] * x_0}, limits=lim
+            ),
             Comparison("3.3", f"type {t}", "static vertical rate", ic["vertical_rate"].subs(x, 0), t, limits=lim),
-            Comparison("3.4", f"type {t}", "static deflection (load / static rate)",
-                       ic["load"] / ic["vertical_rate"].subs(x, 0), t, limits=lim + ("P_a -> 0",)),
-            Comparison("3.5", f"type {t}", "natural frequency [Hz]",
-                       ic["natural_frequency"] / (2 * sp.pi), t, limits=lim + ("P_a -> 0",)),
+            Comparison(
+                "3.4",
+                f"type {t}",
+                "static deflection (load / static rate)",
+                ic["load"] / ic["vertical_rate"].subs(x, 0),
+                t,
+                limits=lim + ("P_a -> 0",),
+            ),
+            Comparison(
+                "3.5",
+                f"type {t}",
+                "natural frequency [Hz]",
+                ic["natural_frequency"] / (2 * sp.pi),
+                t,
+                limits=lim + ("P_a -> 0",),
+            ),
         ]
     return out
 
@@ -430,7 +721,7 @@ def entry(c: Comparison, store: ShownStore) -> dict:
     # identical where the zero test says so; otherwise the 30-digit difference, not one of doubles
     gap = 0.0 if agrees else _numeric(printed - derived, values)
     if gap is not None and p_val is not None and d_val is not None and abs(gap) <= ZERO * (abs(p_val) + abs(d_val)):
-        gap = 0.0                                                    # zero to the test's precision at the state
+        gap = 0.0  # zero to the test's precision at the state
     ok, dim_msg = dimensions.check(published.EQUATIONS[c.equation].rhs, published.EQUATIONS[c.equation].dim)
     evidence = {"dimensions": {"consistent": ok, "detail": dim_msg}}
     if c.power_pair:
@@ -449,7 +740,11 @@ def entry(c: Comparison, store: ShownStore) -> dict:
             if vanishes:
                 text = "0"
             elif any(v is sp.oo for v in LIMITS[name].values()):
-                text = f"{_numeric(lim, values):.6g} at the thesis state" if _numeric(lim, values) is not None else str(lim)
+                text = (
+                    f"{_numeric(lim, values):.6g} at the thesis state"
+                    if _numeric(lim, values) is not None
+                    else str(lim)
+                )
             else:
                 text = display(lim)
             evidence["limits"][name] = {"difference": text, "vanishes": vanishes}
@@ -458,8 +753,9 @@ def entry(c: Comparison, store: ShownStore) -> dict:
         for other, expr, note in c.consistency:
             d = difference(printed, expr.subs(A_FP, A_FP_OF[c.strut_type]))
             same = is_zero(d, c.strut_type)
-            evidence["consistency"].append({"against": other, "note": note, "difference": "0" if same else display(d),
-                                            "agrees": same})
+            evidence["consistency"].append(
+                {"against": other, "note": note, "difference": "0" if same else display(d), "agrees": same}
+            )
     return {
         "equation": c.equation,
         "lhs": published.EQUATIONS[c.equation].lhs,
@@ -470,8 +766,9 @@ def entry(c: Comparison, store: ShownStore) -> dict:
         "printed_at_thesis": p_val,
         "derived_at_thesis": d_val,
         "difference_at_thesis": None if p_val is None or d_val is None else gap,
-        "relative_difference": (None if p_val is None or d_val is None or d_val == 0 or gap is None
-                                else gap / abs(d_val)),
+        "relative_difference": (
+            None if p_val is None or d_val is None or d_val == 0 or gap is None else gap / abs(d_val)
+        ),
         "fixes": list(published.EQUATIONS[c.equation].fixes),
         "evidence": evidence,
     }
@@ -500,32 +797,53 @@ def _num(value) -> str:
 
 def markdown(report: dict) -> str:
     """Render ``report`` as the Markdown errata document."""
-    out = ["# Errata: the thesis' printed equations against the derived model", "",
-           "Generated by `python -m derive` from `derive/errata.py`; do not edit. Each printed",
-           "equation is held against the model derived from the stated assumptions (continuity,",
-           "polytropic gas, orifice and pipe laws, force balance). Values are at the thesis",
-           f"parameters and the state {report['state']}.", "",
-           f"Compared: {report['summary']['compared']}; agree: {report['summary']['agree']}; "
-           f"differ: {report['summary']['differ']}.", "",
-           "## Transcription fixes", ""]
+    out = [
+        "# Errata: the thesis' printed equations against the derived model",
+        "",
+        "Generated by `python -m derive` from `derive/errata.py`; do not edit. Each printed",
+        "equation is held against the model derived from the stated assumptions (continuity,",
+        "polytropic gas, orifice and pipe laws, force balance). Values are at the thesis",
+        f"parameters and the state {report['state']}.",
+        "",
+        f"Compared: {report['summary']['compared']}; agree: {report['summary']['agree']}; "
+        f"differ: {report['summary']['differ']}.",
+        "",
+        "## Transcription fixes",
+        "",
+    ]
     out += [f"- eq {f['equation']}: {f['fix']}" for f in report["transcription_fixes"]]
-    out += ["", "## Summary", "", "| eq | quantity | configurations | verdict | relative difference | dimensions |",
-            "|---|---|---|---|---|---|"]
+    out += [
+        "",
+        "## Summary",
+        "",
+        "| eq | quantity | configurations | verdict | relative difference | dimensions |",
+        "|---|---|---|---|---|---|",
+    ]
     for e in report["entries"]:
-        dims = "ok" if e["evidence"]["dimensions"]["consistent"] else "**" + e["evidence"]["dimensions"]["detail"] + "**"
-        out.append(f"| {e['equation']} | {e['quantity']} | {e['configs']} | {e['verdict']} | "
-                   f"{_num(e['relative_difference'])} | {dims} |")
+        dims = (
+            "ok" if e["evidence"]["dimensions"]["consistent"] else "**" + e["evidence"]["dimensions"]["detail"] + "**"
+        )
+        out.append(
+            f"| {e['equation']} | {e['quantity']} | {e['configs']} | {e['verdict']} | "
+            f"{_num(e['relative_difference'])} | {dims} |"
+        )
     for e in report["entries"]:
         ev = e["evidence"]
-        out += ["", f"## eq {e['equation']}: {e['lhs']}, {e['configs']} ({e['verdict']})", "",
-                f"- printed {_num(e['printed_at_thesis'])}, derived {_num(e['derived_at_thesis'])}, "
-                f"difference {_num(e['difference_at_thesis'])}",
-                f"- printed minus derived: `{e['difference']}`",
-                f"- dimensions of the printed equation: {ev['dimensions']['detail']}"]
+        out += [
+            "",
+            f"## eq {e['equation']}: {e['lhs']}, {e['configs']} ({e['verdict']})",
+            "",
+            f"- printed {_num(e['printed_at_thesis'])}, derived {_num(e['derived_at_thesis'])}, "
+            f"difference {_num(e['difference_at_thesis'])}",
+            f"- printed minus derived: `{e['difference']}`",
+            f"- dimensions of the printed equation: {ev['dimensions']['detail']}",
+        ]
         if "power_balance" in ev:
             pb = ev["power_balance"]
-            out.append(f"- power balance of the printed forces, sum F_i v_i - gas power - sum dp Q: "
-                       f"`{pb['residual']}` ({_num(pb['residual_at_thesis_state_w'])} W at the state)")
+            out.append(
+                f"- power balance of the printed forces, sum F_i v_i - gas power - sum dp Q: "
+                f"`{pb['residual']}` ({_num(pb['residual_at_thesis_state_w'])} W at the state)"
+            )
         for name, lim in ev.get("limits", {}).items():
             out.append(f"- limit {name}: difference {'vanishes' if lim['vanishes'] else '`' + lim['difference'] + '`'}")
         for c in ev.get("consistency", []):

@@ -16,6 +16,7 @@ The density is ``rho(p) = (rho (1 - alpha_0) + rho_a alpha_0) / V(p)``; the effe
 ``beta(p) = rho / (d rho / d p)`` is obtained from it by differentiation, not written by hand. With
 ``alpha_0 = 0`` it is ``E`` exactly; near the floor ``beta -> n_a (p - p_v)``.
 """
+
 from __future__ import annotations
 
 import functools
@@ -27,8 +28,7 @@ from derive.symbols import E, P_a, P_oil, alpha_0, n_a, p_v, rho, rho_a
 
 def density(p=P_oil):
     """Mixture density [kg/m^3] at absolute pressure ``p`` (module docstring)."""
-    volume = ((1 - alpha_0) * sp.exp(-(p - P_a) / E)
-              + alpha_0 * ((P_a - p_v) / (p - p_v)) ** (1 / n_a))
+    volume = (1 - alpha_0) * sp.exp(-(p - P_a) / E) + alpha_0 * ((P_a - p_v) / (p - p_v)) ** (1 / n_a)
     return (rho * (1 - alpha_0) + rho_a * alpha_0) / volume
 
 

@@ -21,6 +21,7 @@ roll-plane vehicle (``suspension_motion``, ``vehicle_dynamics``, eqs 2.1-2.5 as 
 ``generated/errata.py`` holds the errata report as data; ``docs/errata.md``
 renders it.
 """
+
 from __future__ import annotations
 
 import pprint
@@ -28,16 +29,91 @@ from pathlib import Path
 
 import sympy as sp
 
-from derive import cavitation, closed_form, compressible as comp, errata, fluid, laws, network, published, struts, vehicle
+from derive import cavitation, closed_form, errata, fluid, laws, network, published, struts, vehicle
+from derive import compressible as comp
 from derive.cache import ShownStore
 from derive.emit import Port, SymbolicFunction, emit_module, input_port, output_port, stamp
-from hpmodel import circuit as hc
 from derive.symbols import (
-    A_1, A_3, A_12, A_13, A_FP, A_e, C_d, D, D_v, E, G_v, J, L_p, L_s, N_u, P_4, P_40, P_C, P_a, P_ch, P_cl,
-    Q, V_2, V_40, V_C, W, K_v, L_1, L_2, d_v, dp, eps_v, g, mu, n, omega, rho, theta, v_l, v_r, x, x_0,
-    x_l, x_r, C_t, I_s, I_u, K_e, K_t, L_t, a_y, h_2, m_s, m_u, F_c, m_f, p_eps, v_f, x_10, x_30,
-    alpha_0, n_a, p_v, eps_c, k_c, x_b, x_rb, k_b, l_b, c_b, W_t, w_t, P_oil, rho_a, k_f, l_f, c_f, f_f,
+    A_1,
+    A_3,
+    A_12,
+    A_13,
+    A_FP,
+    L_1,
+    L_2,
+    P_4,
+    P_40,
+    P_C,
+    V_2,
+    V_40,
+    V_C,
+    A_e,
+    C_d,
+    C_t,
+    D,
+    D_v,
+    E,
+    F_c,
+    G_v,
+    I_s,
+    I_u,
+    J,
+    K_e,
+    K_t,
+    K_v,
+    L_p,
+    L_s,
+    L_t,
+    N_u,
+    P_a,
+    P_ch,
+    P_cl,
+    P_oil,
+    Q,
+    W,
+    W_t,
+    a_y,
+    alpha_0,
+    c_b,
+    c_f,
+    d_v,
+    dp,
+    eps_c,
+    eps_v,
+    f_f,
+    g,
+    h_2,
+    k_b,
+    k_c,
+    k_f,
+    l_b,
+    l_f,
+    m_f,
+    m_s,
+    m_u,
+    mu,
+    n,
+    n_a,
+    omega,
+    p_eps,
+    p_v,
+    rho,
+    rho_a,
+    theta,
+    v_f,
+    v_l,
+    v_r,
+    w_t,
+    x,
+    x_0,
+    x_10,
+    x_30,
+    x_b,
+    x_l,
+    x_r,
+    x_rb,
 )
+from hpmodel import circuit as hc
 
 STATIC_PARAMETERS = (A_1, A_3, A_FP, L_s, n, P_a, g, P_40, V_40, V_C)
 DESIGN_PARAMETERS = (W, x_0, A_1, A_3, A_FP, n, P_a)
@@ -55,8 +131,10 @@ def _lr(d: dict, prefix: str) -> dict:
 
 
 def _motion_ports(suffixes=struts.SIDES):
-    return (input_port("x", tuple(network.position(s) for s in suffixes), "strut compressions"),
-            input_port("v", tuple(network.velocity(s) for s in suffixes), "strut compression velocities"))
+    return (
+        input_port("x", tuple(network.position(s) for s in suffixes), "strut compressions"),
+        input_port("v", tuple(network.velocity(s) for s in suffixes), "strut compression velocities"),
+    )
 
 
 def _clean(expr):
@@ -64,8 +142,44 @@ def _clean(expr):
 
 
 #: the order in which the thesis' symbols stand in a parameter port; a circuit's own symbols follow by name
-ORDER = (A_1, A_3, A_FP, A_12, A_13, P_40, V_40, P_a, n, rho, C_d, mu, L_p, D, J, E, V_2, x_10, x_30, m_f, F_c, v_f,
-         p_eps, alpha_0, n_a, p_v, k_f, l_f, c_f, f_f, eps_c, k_c, L_s, N_u, W, x_0)
+ORDER = (
+    A_1,
+    A_3,
+    A_FP,
+    A_12,
+    A_13,
+    P_40,
+    V_40,
+    P_a,
+    n,
+    rho,
+    C_d,
+    mu,
+    L_p,
+    D,
+    J,
+    E,
+    V_2,
+    x_10,
+    x_30,
+    m_f,
+    F_c,
+    v_f,
+    p_eps,
+    alpha_0,
+    n_a,
+    p_v,
+    k_f,
+    l_f,
+    c_f,
+    f_f,
+    eps_c,
+    k_c,
+    L_s,
+    N_u,
+    W,
+    x_0,
+)
 
 
 def parameter_port(outputs, taken=()) -> Port:
@@ -104,31 +218,54 @@ def forces(circuit: hc.Circuit, model: str) -> SymbolicFunction:
     outputs = [
         output_port("F", {k: _clean(e) for k, e in lr(force, "F").items()}, "N", "strut force minus static load"),
         output_port("F_spring", {k: _clean(e) for k, e in lr(spring, "F_s").items()}, "N", "gas-spring part"),
-    ] + [output_port(c, {k: _clean(e) for k, e in lr(parts[c], c).items()}, "N", f"{c} damping component")
-         for c in network.COMPONENTS]
+    ] + [
+        output_port(c, {k: _clean(e) for k, e in lr(parts[c], c).items()}, "N", f"{c} damping component")
+        for c in network.COMPONENTS
+    ]
     outputs.append(output_port("V_4", _volumes(m), "m^3", "gas volumes (continuity)"))
     if model == "derived":
         outputs += [
-            output_port("P", {name: m.pressures[label] for name, label in _labels(circuit)}, "Pa",
-                        "chamber pressures"),
-            output_port("Q", {f"Q_{r.name}": m.flows[r.name] for r in m.restrictions}, "m^3/s",
-                        "restriction flows, upstream to downstream"),
-            output_port("dp", {f"dp_{r.name}": m.pressure_drops[r.name] for r in m.restrictions}, "Pa",
-                        "restriction pressure drops, upstream minus downstream"),
-            output_port("power", {"gas_power": m.gas_power, "dissipation": m.dissipation}, "W",
-                        "power stored in the gas springs and dissipated in the restrictions"),
-            output_port("energy", {"gas_energy": m.energy}, "J",
-                        "energy stored in the gas springs, zero at static equilibrium"),
+            output_port("P", {name: m.pressures[label] for name, label in _labels(circuit)}, "Pa", "chamber pressures"),
+            output_port(
+                "Q",
+                {f"Q_{r.name}": m.flows[r.name] for r in m.restrictions},
+                "m^3/s",
+                "restriction flows, upstream to downstream",
+            ),
+            output_port(
+                "dp",
+                {f"dp_{r.name}": m.pressure_drops[r.name] for r in m.restrictions},
+                "Pa",
+                "restriction pressure drops, upstream minus downstream",
+            ),
+            output_port(
+                "power",
+                {"gas_power": m.gas_power, "dissipation": m.dissipation},
+                "W",
+                "power stored in the gas springs and dissipated in the restrictions",
+            ),
+            output_port(
+                "energy", {"gas_energy": m.energy}, "J", "energy stored in the gas springs, zero at static equilibrium"
+            ),
         ]
         if m.algebraic:
-            outputs += [output_port("rate", {f"d{s.name}": m.rates[s] for s in m.states}, "m^3/s",
-                                    "rates of the volumes the links pass"),
-                        output_port("residual", {f"r_{z.name}": r for z, r in zip(m.algebraic, m.residuals)},
-                                    "m^3/s", "laws of the links, z - Q(P_up - P_down) (zero on the solution)")]
+            outputs += [
+                output_port(
+                    "rate", {f"d{s.name}": m.rates[s] for s in m.states}, "m^3/s", "rates of the volumes the links pass"
+                ),
+                output_port(
+                    "residual",
+                    {f"r_{z.name}": r for z, r in zip(m.algebraic, m.residuals)},
+                    "m^3/s",
+                    "laws of the links, z - Q(P_up - P_down) (zero on the solution)",
+                ),
+            ]
     ports = _motion_ports(sides)
     if model == "derived" and m.algebraic:
-        ports += (input_port("s", m.states, "volumes the links have passed"),
-                  input_port("z", m.algebraic, "flows of the links"))
+        ports += (
+            input_port("s", m.states, "volumes the links have passed"),
+            input_port("z", m.algebraic, "flows of the links"),
+        )
     taken = [s for port in ports for s in port.items]
     name = circuit.published if model == "published" else circuit.key
     doc = f"{model.capitalize()} strut forces of the {name} circuit, per strut (incompressible)."
@@ -142,78 +279,122 @@ def roll_damping(circuit: hc.Circuit, model: str) -> SymbolicFunction:
     outputs = (output_port("M", {"M_d": moment}, "N m", "roll damping moment"),)
     omega_port = input_port("omega", (omega,), "roll velocity")
     return SymbolicFunction(
-        f"roll_damping_{name}", f"Roll damping moment of the {name} circuit ({model} model), per strut pair.",
-        (omega_port, parameter_port(outputs, omega_port.items)), outputs)
+        f"roll_damping_{name}",
+        f"Roll damping moment of the {name} circuit ({model} model), per strut pair.",
+        (omega_port, parameter_port(outputs, omega_port.items)),
+        outputs,
+    )
 
 
 def _vehicle_ports():
-    return (input_port("q", vehicle.COORDINATES, "bounce and roll of sprung and unsprung masses"),
-            input_port("qd", vehicle.VELOCITIES, "their rates"))
+    return (
+        input_port("q", vehicle.COORDINATES, "bounce and roll of sprung and unsprung masses"),
+        input_port("qd", vehicle.VELOCITIES, "their rates"),
+    )
 
 
 def suspension_motion() -> SymbolicFunction:
     """Strut compressions and velocities of the roll-plane vehicle (section 2.3)."""
     sides = struts.SIDES
     return SymbolicFunction(
-        "suspension_motion", "Compression and compression velocity of the struts of each side.",
+        "suspension_motion",
+        "Compression and compression velocity of the struts of each side.",
         _vehicle_ports() + (input_port("p", (L_s,), "strut half track"),),
-        (output_port("x", {f"x_{s}": vehicle.strut_compression(s) for s in sides}, "m", "strut compressions"),
-         output_port("v", {f"v_{s}": vehicle._rate(vehicle.strut_compression(s)) for s in sides}, "m/s",
-                     "strut compression velocities")))
+        (
+            output_port("x", {f"x_{s}": vehicle.strut_compression(s) for s in sides}, "m", "strut compressions"),
+            output_port(
+                "v",
+                {f"v_{s}": vehicle._rate(vehicle.strut_compression(s)) for s in sides},
+                "m/s",
+                "strut compression velocities",
+            ),
+        ),
+    )
 
 
 def vehicle_dynamics(roll_axis: str = "cg") -> SymbolicFunction:
     """Accelerations of the 4-DOF roll-plane vehicle (derived eqs 2.1-2.5, :mod:`derive.vehicle`) on
     ``roll_axis`` under given side and tyre forces (the tyre law is chosen by the runtime: :func:`tyres`)."""
     acc = vehicle.equations(tyre_inputs=True, roll_axis=roll_axis)
-    name, what = (("vehicle_dynamics", "eqs 2.1-2.5 as derived") if roll_axis == "cg" else
-                  (f"vehicle_dynamics_{roll_axis}", "eqs 2.1-2.5 derived with roll about the roll centre"))
+    name, what = (
+        ("vehicle_dynamics", "eqs 2.1-2.5 as derived")
+        if roll_axis == "cg"
+        else (f"vehicle_dynamics_{roll_axis}", "eqs 2.1-2.5 derived with roll about the roll centre")
+    )
     return SymbolicFunction(
-        name, f"Accelerations of the roll-plane vehicle ({what}), energies.",
-        _vehicle_ports() + (
+        name,
+        f"Accelerations of the roll-plane vehicle ({what}), energies.",
+        _vehicle_ports()
+        + (
             input_port("road", vehicle.ROAD, "road inputs under the tyres and their rates"),
             input_port("F", vehicle.SIDE_FORCES, "suspension force of each side"),
             input_port("F_t", vehicle.TYRE_FORCES, "tyre forces, up on the unsprung mass, minus static load"),
             input_port("a_y", (a_y,), "lateral acceleration"),
-            input_port("p", VEHICLE_PARAMETERS + vehicle.ROLL_AXES[roll_axis], "vehicle parameters")),
-        (output_port("qdd", {f"{q.name}_dd": acc[q] for q in vehicle.COORDINATES}, "SI", "accelerations"),
-         output_port("energy", vehicle.energies(roll_axis), "J", "kinetic, tyre, bar and gravity-term energies")))
+            input_port("p", VEHICLE_PARAMETERS + vehicle.ROLL_AXES[roll_axis], "vehicle parameters"),
+        ),
+        (
+            output_port("qdd", {f"{q.name}_dd": acc[q] for q in vehicle.COORDINATES}, "SI", "accelerations"),
+            output_port("energy", vehicle.energies(roll_axis), "J", "kinetic, tyre, bar and gravity-term energies"),
+        ),
+    )
 
 
 def tyres() -> SymbolicFunction:
     """Tyre forces of the roll-plane vehicle: the thesis' linear tyres and tyres that cannot pull."""
     sides = struts.SIDES
     return SymbolicFunction(
-        "tyres", "Tyre forces (up on the unsprung mass, minus static load): linear (thesis) and with lift-off.",
-        _vehicle_ports() + (input_port("road", vehicle.ROAD, "road inputs under the tyres and their rates"),
-                            input_port("p", TYRE_PARAMETERS, "tyre parameters and static load")),
-        (output_port("linear", {f"F_t{s}": vehicle.tyre_force(s) for s in sides}, "N", "linear point-contact tyres"),
-         output_port("contact", {f"F_t{s}": vehicle.tyre_contact_force(s) for s in sides}, "N",
-                     "tyres that cannot pull the road (smooth lift-off)")))
+        "tyres",
+        "Tyre forces (up on the unsprung mass, minus static load): linear (thesis) and with lift-off.",
+        _vehicle_ports()
+        + (
+            input_port("road", vehicle.ROAD, "road inputs under the tyres and their rates"),
+            input_port("p", TYRE_PARAMETERS, "tyre parameters and static load"),
+        ),
+        (
+            output_port("linear", {f"F_t{s}": vehicle.tyre_force(s) for s in sides}, "N", "linear point-contact tyres"),
+            output_port(
+                "contact",
+                {f"F_t{s}": vehicle.tyre_contact_force(s) for s in sides},
+                "N",
+                "tyres that cannot pull the road (smooth lift-off)",
+            ),
+        ),
+    )
 
 
 def end_stops() -> SymbolicFunction:
     """Bump and rebound stops of one strut per side: force and stored energy (:mod:`derive.laws`)."""
     force, energy = {}, sp.S.Zero
     for s, xs, vs in (("l", x_l, v_l), ("r", x_r, v_r)):
-        force[f"F_stop_{s}"] = (laws.end_stop_force(xs, vs, x_b, k_b, l_b, c_b)
-                                - laws.end_stop_force(-xs, -vs, x_rb, k_b, l_b, c_b))
+        force[f"F_stop_{s}"] = laws.end_stop_force(xs, vs, x_b, k_b, l_b, c_b) - laws.end_stop_force(
+            -xs, -vs, x_rb, k_b, l_b, c_b
+        )
         energy += laws.end_stop_energy(xs, x_b, k_b, l_b) + laws.end_stop_energy(-xs, x_rb, k_b, l_b)
     return SymbolicFunction(
-        "end_stops", "Bump and rebound stops of one strut per side (progressive elastomer law).",
+        "end_stops",
+        "Bump and rebound stops of one strut per side (progressive elastomer law).",
         _motion_ports() + (input_port("p", STOP_PARAMETERS, "clearances, stiffness, engagement length, damping"),),
-        (output_port("F", force, "N", "stop force on the sprung mass (up), per strut"),
-         output_port("energy", {"stop_energy": energy}, "J", "elastic energy of the stops of one strut per side")))
+        (
+            output_port("F", force, "N", "stop force on the sprung mass (up), per strut"),
+            output_port("energy", {"stop_energy": energy}, "J", "elastic energy of the stops of one strut per side"),
+        ),
+    )
 
 
 def fluid_properties() -> SymbolicFunction:
     """Density and effective bulk modulus of the aerated oil (:mod:`derive.fluid`)."""
     return SymbolicFunction(
-        "fluid_properties", "Aerated oil: mixture density and effective bulk modulus against absolute pressure.",
-        (input_port("P", (P_oil,), "absolute oil pressure"),
-         input_port("p", (rho, rho_a, E, alpha_0, n_a, p_v, P_a), "liquid, air and vapour properties")),
-        (output_port("density", {"rho_mix": fluid.density()}, "kg/m^3", "mixture density"),
-         output_port("bulk_modulus", {"beta": fluid.bulk_modulus()}, "Pa", "effective bulk modulus")))
+        "fluid_properties",
+        "Aerated oil: mixture density and effective bulk modulus against absolute pressure.",
+        (
+            input_port("P", (P_oil,), "absolute oil pressure"),
+            input_port("p", (rho, rho_a, E, alpha_0, n_a, p_v, P_a), "liquid, air and vapour properties"),
+        ),
+        (
+            output_port("density", {"rho_mix": fluid.density()}, "kg/m^3", "mixture density"),
+            output_port("bulk_modulus", {"beta": fluid.bulk_modulus()}, "Pa", "effective bulk modulus"),
+        ),
+    )
 
 
 def cavitating(circuit: hc.Circuit) -> SymbolicFunction:
@@ -225,43 +406,75 @@ def cavitating(circuit: hc.Circuit) -> SymbolicFunction:
     sides = net.suffixes
     lr = lambda d, prefix: {f"{prefix}_{s}": d[s] for s in sides}  # noqa: E731
     outputs = (
-        (output_port("continuity", {f"c_{nd.label}": m.continuity[nd.label] for nd in nodes}, "m^3/s",
-                     "liquid continuity of the nodes without gas"),
-         output_port("law", {f"law_{k}": _clean(m.law[k]) for k in names},
-                     {f"law_{k}": "m^3/s" if e.kind == "check_valve" else "Pa" for k, e in zip(names, net.elements)},
-                     "restriction laws: P_up - P_down - dp(Q) (a check valve's: Q - Q(P_up - P_down))"),
-         output_port("dp", {f"dp_{k}": m.drops[k] for k in names}, "Pa", "restriction drops P_up - P_down"),
-         output_port("P", {name: m.pressures[label] for name, label in _labels(circuit)}, "Pa",
-                     "absolute chamber pressures"),
-         output_port("cavity", {f"s_{nd.label}": m.cavity_rate[nd.label] for nd in nodes}, "m^3/s",
-                     "cavity growth rates"),
-         output_port("F", {k: _clean(e) for k, e in lr(m.force, "F").items()}, "N", "strut force minus static load"),
-         output_port("F_spring", {k: _clean(e) for k, e in lr(m.spring, "F_s").items()}, "N", "gas-spring part"))
-        + tuple(output_port(c, {f"{c}_{s}": _clean(m.components[(c, s)]) for s in sides}, "N",
-                            f"{c} damping component") for c in network.COMPONENTS)
-        + (output_port("power", {"gas_power": m.gas_power, "dissipation": m.dissipation,
-                                 "cavity_power": m.cavity_power}, "W",
-                       "gas-spring power, restriction dissipation, work of opening the cavities"),))
+        (
+            output_port(
+                "continuity",
+                {f"c_{nd.label}": m.continuity[nd.label] for nd in nodes},
+                "m^3/s",
+                "liquid continuity of the nodes without gas",
+            ),
+            output_port(
+                "law",
+                {f"law_{k}": _clean(m.law[k]) for k in names},
+                {f"law_{k}": "m^3/s" if e.kind == "check_valve" else "Pa" for k, e in zip(names, net.elements)},
+                "restriction laws: P_up - P_down - dp(Q) (a check valve's: Q - Q(P_up - P_down))",
+            ),
+            output_port("dp", {f"dp_{k}": m.drops[k] for k in names}, "Pa", "restriction drops P_up - P_down"),
+            output_port(
+                "P", {name: m.pressures[label] for name, label in _labels(circuit)}, "Pa", "absolute chamber pressures"
+            ),
+            output_port(
+                "cavity", {f"s_{nd.label}": m.cavity_rate[nd.label] for nd in nodes}, "m^3/s", "cavity growth rates"
+            ),
+            output_port("F", {k: _clean(e) for k, e in lr(m.force, "F").items()}, "N", "strut force minus static load"),
+            output_port("F_spring", {k: _clean(e) for k, e in lr(m.spring, "F_s").items()}, "N", "gas-spring part"),
+        )
+        + tuple(
+            output_port(c, {f"{c}_{s}": _clean(m.components[(c, s)]) for s in sides}, "N", f"{c} damping component")
+            for c in network.COMPONENTS
+        )
+        + (
+            output_port(
+                "power",
+                {"gas_power": m.gas_power, "dissipation": m.dissipation, "cavity_power": m.cavity_power},
+                "W",
+                "gas-spring power, restriction dissipation, work of opening the cavities",
+            ),
+        )
+    )
     ports = _motion_ports(sides) + (
         input_port("w", cavitation.unknowns(circuit), "chamber unknowns: pressure above p_v, or cavity growth"),
-        input_port("Q", m.flows, "restriction flows, upstream to downstream"))
+        input_port("Q", m.flows, "restriction flows, upstream to downstream"),
+    )
     if net.states:
         ports += (input_port("s", net.states, "volumes the links have passed"),)
     return SymbolicFunction(
         f"cavitating_{circuit.key}",
         f"Incompressible {circuit.key} circuit whose nodes without gas cannot fall below p_v.",
-        ports + (parameter_port(outputs, [s for port in ports for s in port.items]),), outputs)
+        ports + (parameter_port(outputs, [s for port in ports for s in port.items]),),
+        outputs,
+    )
 
 
 def damping_valve() -> SymbolicFunction:
     """Shim-stack damping valve: total flow area against pressure drop, exact and smooth (eq 3.6)."""
     args = (dp, A_12, G_v, P_cl, P_ch)
     return SymbolicFunction(
-        "damping_valve", "Total flow area of orifices and damping valve (eq 3.6), exact and smooth.",
-        (input_port("dp", (dp,), "pressure drop across the main piston"),
-         input_port("p", (A_12, G_v, P_cl, P_ch, eps_v), "orifice area, area ratio, thresholds, smoothing")),
-        (output_port("area", {"exact": laws.damping_valve_area(*args),
-                              "smooth": laws.damping_valve_area(*args, eps=eps_v)}, "m^2", "total flow area"),))
+        "damping_valve",
+        "Total flow area of orifices and damping valve (eq 3.6), exact and smooth.",
+        (
+            input_port("dp", (dp,), "pressure drop across the main piston"),
+            input_port("p", (A_12, G_v, P_cl, P_ch, eps_v), "orifice area, area ratio, thresholds, smoothing"),
+        ),
+        (
+            output_port(
+                "area",
+                {"exact": laws.damping_valve_area(*args), "smooth": laws.damping_valve_area(*args, eps=eps_v)},
+                "m^2",
+                "total flow area",
+            ),
+        ),
+    )
 
 
 def compressible_roll(layout: str, model: str) -> SymbolicFunction:
@@ -270,12 +483,21 @@ def compressible_roll(layout: str, model: str) -> SymbolicFunction:
     return SymbolicFunction(
         f"compressible_roll_{layout}",
         f"Compressible roll stiffness of the {layout} layout ({model} model), per strut pair.",
-        (input_port("p", (A_1, A_3, L_s, n, P_40, V_40, V_2, E), "geometry, static state, oil"),
-         input_port("theta", (theta,), "suspension roll angle"),
-         input_port("z", (struts.GAS["l"], struts.GAS["r"], x), "gas pressures and heave")),
-        (output_port("residual", {f"r_{i}": _clean(r) for i, r in enumerate(c["residual"])}, "SI",
-                     "zero at the state of roll angle theta"),
-         output_port("roll_stiffness", {"K_theta": _clean(c["roll_stiffness"])}, "N m/rad", "roll stiffness")))
+        (
+            input_port("p", (A_1, A_3, L_s, n, P_40, V_40, V_2, E), "geometry, static state, oil"),
+            input_port("theta", (theta,), "suspension roll angle"),
+            input_port("z", (struts.GAS["l"], struts.GAS["r"], x), "gas pressures and heave"),
+        ),
+        (
+            output_port(
+                "residual",
+                {f"r_{i}": _clean(r) for i, r in enumerate(c["residual"])},
+                "SI",
+                "zero at the state of roll angle theta",
+            ),
+            output_port("roll_stiffness", {"K_theta": _clean(c["roll_stiffness"])}, "N m/rad", "roll stiffness"),
+        ),
+    )
 
 
 VALVE_VARIANTS = (("linear", None), ("cosine", None), ("linear", eps_v), ("cosine", eps_v))
@@ -301,15 +523,25 @@ def pipe_valve(model: str) -> SymbolicFunction:
             drop[label] = published.EQUATIONS["3.11"].rhs.subs(Q**2, Q * sp.Abs(Q)).subs({D_v: dv, C_d: cd})
         opening[label], coefficient[label] = dv, cd
     return SymbolicFunction(
-        "pipe_valve", f"Pipe with a normally-open valve ({model} model): drop, opening, discharge coefficient.",
-        (input_port("dp", (dp,), "pressure drop that drives the valve"),
-         input_port("Q", (Q,), "flow through the pipe"),
-         input_port("p", (D, d_v, P_cl, P_ch, K_v, eps_v, rho, mu, L_p, L_1, L_2), "valve and pipe")),
-        (output_port("drop", drop, "Pa", "total drop across valve and pipe, per valve law"),
-         output_port("opening", opening, "m", "valve opening diameter, per valve law"),
-         output_port("C_d", coefficient, "1", "Stolz discharge coefficient (eq 3.9), per valve law"),
-         output_port("sensed", {"sensed": laws.pipe_pressure_drop(Q, D, L_p, mu)}, "Pa",
-                     "laminar drop of the open pipe (eq 2.18)")))
+        "pipe_valve",
+        f"Pipe with a normally-open valve ({model} model): drop, opening, discharge coefficient.",
+        (
+            input_port("dp", (dp,), "pressure drop that drives the valve"),
+            input_port("Q", (Q,), "flow through the pipe"),
+            input_port("p", (D, d_v, P_cl, P_ch, K_v, eps_v, rho, mu, L_p, L_1, L_2), "valve and pipe"),
+        ),
+        (
+            output_port("drop", drop, "Pa", "total drop across valve and pipe, per valve law"),
+            output_port("opening", opening, "m", "valve opening diameter, per valve law"),
+            output_port("C_d", coefficient, "1", "Stolz discharge coefficient (eq 3.9), per valve law"),
+            output_port(
+                "sensed",
+                {"sensed": laws.pipe_pressure_drop(Q, D, L_p, mu)},
+                "Pa",
+                "laminar drop of the open pipe (eq 2.18)",
+            ),
+        ),
+    )
 
 
 def compressible(circuit: hc.Circuit) -> SymbolicFunction:
@@ -317,23 +549,31 @@ def compressible(circuit: hc.Circuit) -> SymbolicFunction:
     m = comp.derive(circuit)
     sides = tuple(s.suffix for s in circuit.ordered_struts)
     lr = lambda d, prefix: {f"{prefix}_{s}": d[s] for s in d}  # noqa: E731
-    rate_unit = {f"d{k.name}": "Pa/s" if k.name.startswith("P_") else "m/s^2" if k.name.startswith("yd_") else "m/s"
-                 for k in m.states}
-    outputs = (output_port("rate", {f"d{k.name}": _clean(m.rates[k]) for k in m.states}, rate_unit,
-                           "state derivatives"),
-               output_port("F", {k: _clean(e) for k, e in lr(m.force, "F").items()}, "N", "strut force minus static load"),
-               output_port("V_4", {f"V_{k}": e for k, e in m.gas_volume.items()}, "m^3", "gas volumes"),
-               output_port("V_oil", {f"V_{k.name[2:]}": m.oil_volume[k.name[2:]] for k in comp.pressure_states(circuit)},
-                           "m^3",
-                           "oil volumes of the nodes (with half of each pipe they join)"),
-               output_port("Q", {f"Q_{k}": e for k, e in m.flows.items()}, "m^3/s", "restriction flows"),
-               output_port("power", {"dissipation": m.dissipation}, "W", "power dissipated in the restrictions"),
-               output_port("F_seat", lr(m.seat, "F_seat"), "N", "force of each floating piston's stop"))
+    rate_unit = {
+        f"d{k.name}": "Pa/s" if k.name.startswith("P_") else "m/s^2" if k.name.startswith("yd_") else "m/s"
+        for k in m.states
+    }
+    outputs = (
+        output_port("rate", {f"d{k.name}": _clean(m.rates[k]) for k in m.states}, rate_unit, "state derivatives"),
+        output_port("F", {k: _clean(e) for k, e in lr(m.force, "F").items()}, "N", "strut force minus static load"),
+        output_port("V_4", {f"V_{k}": e for k, e in m.gas_volume.items()}, "m^3", "gas volumes"),
+        output_port(
+            "V_oil",
+            {f"V_{k.name[2:]}": m.oil_volume[k.name[2:]] for k in comp.pressure_states(circuit)},
+            "m^3",
+            "oil volumes of the nodes (with half of each pipe they join)",
+        ),
+        output_port("Q", {f"Q_{k}": e for k, e in m.flows.items()}, "m^3/s", "restriction flows"),
+        output_port("power", {"dissipation": m.dissipation}, "W", "power dissipated in the restrictions"),
+        output_port("F_seat", lr(m.seat, "F_seat"), "N", "force of each floating piston's stop"),
+    )
     ports = _motion_ports(sides) + (input_port("s", m.states, "node pressures, floating-piston travel and velocity"),)
     return SymbolicFunction(
         f"compressible_{circuit.key}",
         f"Compressible {circuit.key} circuit: node pressures and floating pistons as states.",
-        ports + (parameter_port(outputs, [s for port in ports for s in port.items]),), outputs)
+        ports + (parameter_port(outputs, [s for port in ports for s in port.items]),),
+        outputs,
+    )
 
 
 def circuit_design(circuit: hc.Circuit) -> SymbolicFunction:
@@ -351,8 +591,11 @@ def circuit_design(circuit: hc.Circuit) -> SymbolicFunction:
         if s.has_gas:
             label, settings = f"4{s.suffix}", dict(s.settings)
             name = net.static_volume[label].name
-            value = (network.symbol(f"V_s_{s.name}", "m^3", f"static gas volume of strut {s.name} (set)")
-                     if "static_gas_volume" in settings else n * strut_syms[s.name]["floating_piston_area"] * x_0)
+            value = (
+                network.symbol(f"V_s_{s.name}", "m^3", f"static gas volume of strut {s.name} (set)")
+                if "static_gas_volume" in settings
+                else n * strut_syms[s.name]["floating_piston_area"] * x_0
+            )
             out[name] = value
     for acc in circuit.accumulators:
         settings = dict(acc.settings)
@@ -360,12 +603,24 @@ def circuit_design(circuit: hc.Circuit) -> SymbolicFunction:
             index = network.polytropic_index(circuit, acc.name)
             charge_p = network.symbol(circuit.accumulator_symbol(acc, "charge_pressure"), "Pa", "charge pressure")
             charge_v = network.symbol(circuit.accumulator_symbol(acc, "charge_volume"), "m^3", "charge volume")
-            out[net.static_volume[acc.name].name] = charge_v * (charge_p / solved[regions[acc.name].name])**(1 / index)
+            out[net.static_volume[acc.name].name] = charge_v * (charge_p / solved[regions[acc.name].name]) ** (
+                1 / index
+            )
     units = {k: "Pa" if k.startswith("P_") else "m^3" for k in out}
-    outputs = (output_port("state", {k: _clean(e) for k, e in out.items()}, units,
-                           "static pressures of the regions, static gas volumes"),)
-    return SymbolicFunction(f"design_{circuit.key}", f"Static state of the {circuit.key} circuit (derived model).",
-                            (parameter_port(outputs),), outputs)
+    outputs = (
+        output_port(
+            "state",
+            {k: _clean(e) for k, e in out.items()},
+            units,
+            "static pressures of the regions, static gas volumes",
+        ),
+    )
+    return SymbolicFunction(
+        f"design_{circuit.key}",
+        f"Static state of the {circuit.key} circuit (derived model).",
+        (parameter_port(outputs),),
+        outputs,
+    )
 
 
 def design(model: str) -> SymbolicFunction:
@@ -376,10 +631,16 @@ def design(model: str) -> SymbolicFunction:
     vc = s["charge_volume"].subs(V_40, v40)
     pc = s["charge_pressure"].subs(V_C, s["charge_volume"]).subs({P_40: p40, V_40: v40})
     out = {"P_40": p40, "V_40": v40, "V_C": vc, "P_C": pc}
-    return SymbolicFunction("design", f"Nominal static design ({model} model).",
-                            (input_port("p", DESIGN_PARAMETERS, "design parameters"),),
-                            (output_port("state", {k: _clean(e) for k, e in out.items()}, "SI",
-                                         "P_40 [Pa], V_40 [m^3], V_C [m^3], P_C [Pa]"),))
+    return SymbolicFunction(
+        "design",
+        f"Nominal static design ({model} model).",
+        (input_port("p", DESIGN_PARAMETERS, "design parameters"),),
+        (
+            output_port(
+                "state", {k: _clean(e) for k, e in out.items()}, "SI", "P_40 [Pa], V_40 [m^3], V_C [m^3], P_C [Pa]"
+            ),
+        ),
+    )
 
 
 def operating_point(model: str) -> SymbolicFunction:
@@ -392,28 +653,45 @@ def operating_point(model: str) -> SymbolicFunction:
     else:
         v40 = published.EQUATIONS["3.1"].rhs
     out = {"P_40": p40, "V_40": v40.subs(P_40, p40)}
-    return SymbolicFunction("operating_point", f"Static state without ride-height valve ({model} model).",
-                            (input_port("p", LOAD_PARAMETERS, "load and charge"),),
-                            (output_port("state", {k: _clean(e) for k, e in out.items()}, "SI",
-                                         "P_40 [Pa], V_40 [m^3]"),))
+    return SymbolicFunction(
+        "operating_point",
+        f"Static state without ride-height valve ({model} model).",
+        (input_port("p", LOAD_PARAMETERS, "load and charge"),),
+        (output_port("state", {k: _clean(e) for k, e in out.items()}, "SI", "P_40 [Pa], V_40 [m^3]"),),
+    )
 
 
 def statics(layout: str, model: str) -> SymbolicFunction:
     """Static properties; vertical rate at stroke ``x``; roll stiffness and heave force at
     roll ``theta`` about heave ``x`` (the free-heave state is the root of the heave force)."""
     s = closed_form.statics(layout, model)
-    units = {"load": "N", "static_deflection": "m", "vertical_rate": "N/m",
-             "roll_stiffness": "N m/rad", "heave_force": "N", "natural_frequency": "rad/s"}
+    units = {
+        "load": "N",
+        "static_deflection": "m",
+        "vertical_rate": "N/m",
+        "roll_stiffness": "N m/rad",
+        "heave_force": "N",
+        "natural_frequency": "rad/s",
+    }
     outputs = tuple(output_port(k, {k: _clean(s[k])}, u, k.replace("_", " ")) for k, u in units.items())
-    outputs += (output_port("gas_volume", {k: s[k] for k in ("gas_volume_vertical", "gas_volume_roll_l",
-                                                               "gas_volume_roll_r")},
-                            "m^3", "gas volume at stroke x, and of each strut at roll angle theta"),)
+    outputs += (
+        output_port(
+            "gas_volume",
+            {k: s[k] for k in ("gas_volume_vertical", "gas_volume_roll_l", "gas_volume_roll_r")},
+            "m^3",
+            "gas volume at stroke x, and of each strut at roll angle theta",
+        ),
+    )
     return SymbolicFunction(
-        f"statics_{layout}", f"Static properties of the {layout} layout ({model} model), per strut pair.",
-        (input_port("p", STATIC_PARAMETERS, "geometry and static state"),
-         input_port("x", (x,), "common strut compression"),
-         input_port("theta", (theta,), "suspension roll angle")),
-        outputs)
+        f"statics_{layout}",
+        f"Static properties of the {layout} layout ({model} model), per strut pair.",
+        (
+            input_port("p", STATIC_PARAMETERS, "geometry and static state"),
+            input_port("x", (x,), "common strut compression"),
+            input_port("theta", (theta,), "suspension roll angle"),
+        ),
+        outputs,
+    )
 
 
 def compressible_rate(model: str, strut_type: str) -> SymbolicFunction:
@@ -426,12 +704,21 @@ def compressible_rate(model: str, strut_type: str) -> SymbolicFunction:
     return SymbolicFunction(
         f"compressible_rate_type_{strut_type}",
         f"Compressible vertical rate of a type-{strut_type.upper()} strut ({model} model).",
-        (input_port("p", COMPRESSIBLE_PARAMETERS, "geometry, static state, oil"),
-         input_port("x", (x,), "strut compression"),
-         input_port("P_4", (P_4,), "gas pressure")),
-        (output_port("residual", {"phi": closed_form.compressible_gas_pressure_residual()}, "Pa m^3n",
-                     "zero at the gas pressure of stroke x"),
-         output_port("vertical_rate", {"K_x": rate}, "N/m", "vertical rate")))
+        (
+            input_port("p", COMPRESSIBLE_PARAMETERS, "geometry, static state, oil"),
+            input_port("x", (x,), "strut compression"),
+            input_port("P_4", (P_4,), "gas pressure"),
+        ),
+        (
+            output_port(
+                "residual",
+                {"phi": closed_form.compressible_gas_pressure_residual()},
+                "Pa m^3n",
+                "zero at the gas pressure of stroke x",
+            ),
+            output_port("vertical_rate", {"K_x": rate}, "N/m", "vertical rate"),
+        ),
+    )
 
 
 def circuit_stiffness(circuit: hc.Circuit) -> SymbolicFunction:
@@ -442,17 +729,37 @@ def circuit_stiffness(circuit: hc.Circuit) -> SymbolicFunction:
     K = network.stiffness(circuit)
     sides = [s.suffix for s in circuit.ordered_struts]
     e = sp.ones(len(sides), 1)
-    outputs = [output_port("K", {f"K_{a}{b}": _clean(K[i, j]) for i, a in enumerate(sides) for j, b in enumerate(sides)},
-                           "N/m", "stiffness matrix at the corners, per strut"),
-               output_port("vertical_rate", {f"K_x_{a}": _clean(sp.simplify((K * e)[i])) for i, a in enumerate(sides)},
-                           "N/m", "vertical rate of each strut with every corner compressed alike")]
+    outputs = [
+        output_port(
+            "K",
+            {f"K_{a}{b}": _clean(K[i, j]) for i, a in enumerate(sides) for j, b in enumerate(sides)},
+            "N/m",
+            "stiffness matrix at the corners, per strut",
+        ),
+        output_port(
+            "vertical_rate",
+            {f"K_x_{a}": _clean(sp.simplify((K * e)[i])) for i, a in enumerate(sides)},
+            "N/m",
+            "vertical rate of each strut with every corner compressed alike",
+        ),
+    ]
     if circuit.plane == "roll":
         r = sp.Matrix([-L_s, L_s])
-        roll = (r.T * K * r)[0] - (r.T * K * e)[0]**2 / (e.T * K * e)[0]
-        outputs.append(output_port("roll_stiffness", {"K_theta": _clean(sp.simplify(roll))}, "N m/rad",
-                                   "roll stiffness per strut pair, the body free to heave"))
-    return SymbolicFunction(f"stiffness_{circuit.key}", f"Quasi-static stiffness of the {circuit.key} circuit at rest.",
-                            (parameter_port(outputs),), tuple(outputs))
+        roll = (r.T * K * r)[0] - (r.T * K * e)[0] ** 2 / (e.T * K * e)[0]
+        outputs.append(
+            output_port(
+                "roll_stiffness",
+                {"K_theta": _clean(sp.simplify(roll))},
+                "N m/rad",
+                "roll stiffness per strut pair, the body free to heave",
+            )
+        )
+    return SymbolicFunction(
+        f"stiffness_{circuit.key}",
+        f"Quasi-static stiffness of the {circuit.key} circuit at rest.",
+        (parameter_port(outputs),),
+        tuple(outputs),
+    )
 
 
 def circuit_functions(circuit: hc.Circuit) -> list[SymbolicFunction]:
@@ -480,24 +787,30 @@ def model_module(model: str) -> str:
         functions += [f(c) for f in (circuit_design, circuit_stiffness) for c in thesis]
         examples = [hc.preset(n) for n in hc.presets() if not hc.preset(n).published]
         functions += [f for c in examples for f in circuit_functions(c)]
-    doc = (f"CasADi builders of the {model} model of hpmodel.\n\n"
-           "Each function returns a ``casadi.Function``; ``SIGNATURES`` lists the order and\n"
-           "units of every input and output.\n")
+    doc = (
+        f"CasADi builders of the {model} model of hpmodel.\n\n"
+        "Each function returns a ``casadi.Function``; ``SIGNATURES`` lists the order and\n"
+        "units of every input and output.\n"
+    )
     return emit_module(doc, functions)
 
 
 def circuit_module(circuit: hc.Circuit) -> str:
     """Source of the module of a user's circuit (:func:`circuit_functions`), stamped."""
-    doc = (f"CasADi builders of the circuit {circuit.name} ({circuit.source}), derived model.\n\n"
-           "Each function returns a ``casadi.Function``; ``SIGNATURES`` lists the order and\n"
-           "units of every input and output.\n")
+    doc = (
+        f"CasADi builders of the circuit {circuit.name} ({circuit.source}), derived model.\n\n"
+        "Each function returns a ``casadi.Function``; ``SIGNATURES`` lists the order and\n"
+        "units of every input and output.\n"
+    )
     return emit_module(doc, circuit_functions(circuit))
 
 
 def errata_module(report: dict) -> str:
     """Source of ``generated/errata.py``: the report as a Python literal."""
-    body = ('"""Errata report: derived model against printed equations (data)."""\n\n'
-            "REPORT = " + pprint.pformat(report, width=110, sort_dicts=False) + "\n")
+    body = (
+        '"""Errata report: derived model against printed equations (data)."""\n\n'
+        "REPORT = " + pprint.pformat(report, width=110, sort_dicts=False) + "\n"
+    )
     return stamp(body) + body
 
 
@@ -511,8 +824,15 @@ def files(store: ShownStore | None = None) -> dict[str, str]:
         **{f"generated/{m}.py": model_module(m) for m in MODELS},
         "generated/common.py": emit_module(
             "CasADi builders of what both models share: the damping valve law and the vehicle.\n",
-            [damping_valve(), suspension_motion(), *(vehicle_dynamics(axis) for axis in vehicle.ROLL_AXES), tyres(),
-             end_stops(), fluid_properties()]),
+            [
+                damping_valve(),
+                suspension_motion(),
+                *(vehicle_dynamics(axis) for axis in vehicle.ROLL_AXES),
+                tyres(),
+                end_stops(),
+                fluid_properties(),
+            ],
+        ),
         "generated/errata.py": errata_module(report),
         "docs/errata.md": stamp(md, "<!--", " -->") + md,
     }

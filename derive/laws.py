@@ -9,6 +9,7 @@ incompressible model needs no regularisation; the forward law ``Q(dp)`` has an
 infinite slope at ``dp = 0`` and is regularised where a model is driven by
 pressure (compressible struts).
 """
+
 from __future__ import annotations
 
 import sympy as sp
@@ -33,7 +34,7 @@ def polytropic_energy(p0, v0, compression, n):
     """Energy [J] stored in a gas spring compressed by volume ``compression`` from ``(p0, v0)``,
     relative to the static load: ``integral_0^c (p(v0 - s) - p0) ds`` with ``p`` of eq 2.10,
     ``p0 v0^n ((v0 - c)^(1-n) - v0^(1-n)) / (n - 1) - p0 c``."""
-    return p0 * v0**n * ((v0 - compression)**(1 - n) - v0**(1 - n)) / (n - 1) - p0 * compression
+    return p0 * v0**n * ((v0 - compression) ** (1 - n) - v0 ** (1 - n)) / (n - 1) - p0 * compression
 
 
 def orifice_flow(dp, area, cd, rho, p_eps=None):
@@ -71,7 +72,7 @@ def smooth_unit_clamp(u, eps):
     ``0.5 (u + sqrt(u^2 + eps^2)) - 0.5 ((u - 1) + sqrt((u - 1)^2 + eps^2))``; it differs from
     the clamp by at most ``eps / 2`` at the corners and by ``O(eps^2)`` away from them.
     """
-    return (u + sp.sqrt(u**2 + eps**2)) / 2 - ((u - 1) + sp.sqrt((u - 1)**2 + eps**2)) / 2
+    return (u + sp.sqrt(u**2 + eps**2)) / 2 - ((u - 1) + sp.sqrt((u - 1) ** 2 + eps**2)) / 2
 
 
 def damping_valve_area(dp, area, ratio, p_low, p_high, eps=None):
@@ -121,9 +122,14 @@ def stolz_discharge_coefficient(beta, reynolds, l1, l2):
     ``beta`` opening over pipe diameter, ``reynolds`` pipe Reynolds number, ``l1``, ``l2`` tap
     distances over pipe diameter. ISO 5167 states it for ``Re_D`` of several thousand and up.
     """
-    return (0.5959 + 0.0312 * beta**sp.Rational(21, 10) - 0.184 * beta**8
-            + 0.0029 * beta**sp.Rational(5, 2) * (10**6 / reynolds)**sp.Rational(3, 4)
-            + 0.09 * l1 * beta**4 / (1 - beta**4) - 0.0337 * l2 * beta**3)
+    return (
+        0.5959
+        + 0.0312 * beta ** sp.Rational(21, 10)
+        - 0.184 * beta**8
+        + 0.0029 * beta ** sp.Rational(5, 2) * (10**6 / reynolds) ** sp.Rational(3, 4)
+        + 0.09 * l1 * beta**4 / (1 - beta**4)
+        - 0.0337 * l2 * beta**3
+    )
 
 
 #: largest diameter ratio at which eq 3.9 is evaluated: at beta = 1 its term
@@ -200,4 +206,4 @@ def end_stop_energy(x, clearance, stiffness, engagement):
 def unilateral(force, width):
     """A contact force that cannot pull: ``max(f, 0)`` blended over ``|f| < width`` by the C^1
     quadratic ``(f + width)^2 / (4 width)``; exactly ``f`` above ``width``, 0 below ``-width``."""
-    return sp.Piecewise((0, force <= -width), ((force + width)**2 / (4 * width), force < width), (force, True))
+    return sp.Piecewise((0, force <= -width), ((force + width) ** 2 / (4 * width), force < width), (force, True))

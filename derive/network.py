@@ -35,6 +35,7 @@ The thesis' presets derive to the per-layout models of the thesis (``forces_<lay
 are the thesis' (``A_12``, ``D``, ``L_p``, ``P_40``, ``V_40``, ...) because their values come from the
 parameter set (:meth:`hpmodel.circuit.Circuit.branch_symbol`).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -43,14 +44,38 @@ from functools import cache
 import sympy as sp
 
 from derive import laws
-from derive.symbols import (AREA, LENGTH, NONE, PRESSURE, VELOCITY, VOLUME, C_d, P_40, P_a, V_40, W, by_name,
-                            declare, mu, n, p_eps, rho)
+from derive.symbols import (
+    AREA,
+    LENGTH,
+    NONE,
+    P_40,
+    PRESSURE,
+    V_40,
+    VELOCITY,
+    VOLUME,
+    C_d,
+    P_a,
+    W,
+    by_name,
+    declare,
+    mu,
+    n,
+    p_eps,
+    rho,
+)
 from hpmodel import circuit as hc
 
 COMPONENTS = ("FDS", "FDC", "FDL")
 #: dimension of a circuit setting's unit
-DIMENSIONS = {"m^2": AREA, "m": LENGTH, "m^3": VOLUME, "Pa": PRESSURE, "1": NONE, "N m/rad": (1, 2, -2),
-              "m/s": VELOCITY}
+DIMENSIONS = {
+    "m^2": AREA,
+    "m": LENGTH,
+    "m^3": VOLUME,
+    "Pa": PRESSURE,
+    "1": NONE,
+    "N m/rad": (1, 2, -2),
+    "m/s": VELOCITY,
+}
 FLOW = (0, 3, -1)
 #: Blasius' turbulent Darcy friction factor ``0.3164 Re^(-1/4)`` (smooth pipes, 4e3 < Re < 1e5); the larger of it
 #: and the laminar law is taken (they cross at Re = 1188)
@@ -97,8 +122,8 @@ class Element:
         laminar = laws.pipe_pressure_drop(flow, s["diameter"], s["length"], mu, s["count"])
         if self.branch.friction == "laminar":
             return laminar
-        each = flow / (s["count"] * _bore(s))           # mean velocity in each pipe
-        return sp.sign(flow) * sp.Max(sp.Abs(laminar), _blasius(s) * sp.Abs(each)**sp.Rational(7, 4))
+        each = flow / (s["count"] * _bore(s))  # mean velocity in each pipe
+        return sp.sign(flow) * sp.Max(sp.Abs(laminar), _blasius(s) * sp.Abs(each) ** sp.Rational(7, 4))
 
     def flow_of_drop(self, drop):
         """The flow through the branch at the drop ``drop`` (the compressible model's form of its law): the
@@ -112,7 +137,7 @@ class Element:
         laminar = drop / laws.pipe_resistance(s["diameter"], s["length"], mu) * s["count"]
         if self.branch.friction == "laminar":
             return laminar
-        turbulent = s["count"] * _bore(s) * (sp.Abs(drop) / _blasius(s))**sp.Rational(4, 7)
+        turbulent = s["count"] * _bore(s) * (sp.Abs(drop) / _blasius(s)) ** sp.Rational(4, 7)
         return sp.sign(drop) * sp.Min(sp.Abs(laminar), turbulent)
 
     def flow(self, drop, regularised: bool = True):
@@ -133,13 +158,13 @@ class Element:
 
 
 def _bore(s):
-    return sp.pi * s["diameter"]**2 / 4
+    return sp.pi * s["diameter"] ** 2 / 4
 
 
 def _blasius(s):
     """``c`` of Blasius' turbulent drop ``dp = c u^(7/4)`` of one pipe (mean velocity ``u``):
     ``0.3164 Re^(-1/4) (L/D) rho u^2 / 2`` with ``Re = rho u D / mu``."""
-    return BLASIUS * (rho * s["diameter"] / mu)**sp.Rational(-1, 4) * s["length"] / s["diameter"] * rho / 2
+    return BLASIUS * (rho * s["diameter"] / mu) ** sp.Rational(-1, 4) * s["length"] / s["diameter"] * rho / 2
 
 
 @dataclass(frozen=True)
@@ -148,29 +173,29 @@ class Network:
 
     circuit: hc.Circuit
     elements: tuple[Element, ...]
-    suffixes: tuple[str, ...]                 # corner suffixes, in the plane's order
-    flows: dict[str, sp.Expr]                 # branch -> flow [m^3/s]
-    pressure_drops: dict[str, sp.Expr]        # branch -> P_up - P_down [Pa] (a link's law: its residual)
-    gas_volume_change: dict[str, sp.Expr]     # gas label (4l, or the accumulator's name) -> V_0 - V [m^3]
-    gas_volume: dict[str, sp.Expr]            # gas label -> V [m^3]
-    gas_pressure: dict[str, sp.Expr]          # gas label -> P [Pa]
-    pressures: dict[str, sp.Expr]             # node and gas label -> absolute pressure [Pa]
-    force: dict[str, sp.Expr]                 # suffix -> F [N]
-    spring: dict[str, sp.Expr]                # suffix -> gas-spring part [N]
+    suffixes: tuple[str, ...]  # corner suffixes, in the plane's order
+    flows: dict[str, sp.Expr]  # branch -> flow [m^3/s]
+    pressure_drops: dict[str, sp.Expr]  # branch -> P_up - P_down [Pa] (a link's law: its residual)
+    gas_volume_change: dict[str, sp.Expr]  # gas label (4l, or the accumulator's name) -> V_0 - V [m^3]
+    gas_volume: dict[str, sp.Expr]  # gas label -> V [m^3]
+    gas_pressure: dict[str, sp.Expr]  # gas label -> P [Pa]
+    pressures: dict[str, sp.Expr]  # node and gas label -> absolute pressure [Pa]
+    force: dict[str, sp.Expr]  # suffix -> F [N]
+    spring: dict[str, sp.Expr]  # suffix -> gas-spring part [N]
     components: dict[tuple[str, str], sp.Expr]  # (FDS|FDC|FDL, suffix) -> [N]
     drop_coefficients: dict[tuple[str, str], sp.Expr]  # (suffix, branch) -> dF/d(dp) [m^2]
-    spring_of_gas: dict[str, sp.Expr]         # suffix -> gas-spring part in the gas pressure symbols [N]
-    gas_symbols: dict[str, sp.Symbol]         # gas label -> its pressure as a symbol (spring_of_gas)
-    gas_power: sp.Expr                        # sum (P - P_0) (-dV/dt) [W]
-    dissipation: sp.Expr                      # sum dp Q over every branch, dp the pressures' difference [W]
-    energy: sp.Expr                           # energy stored in the gases, 0 at rest [J]
-    static_pressure: dict[str, sp.Expr]       # region -> static pressure symbol [Pa]
-    static_volume: dict[str, sp.Expr]         # gas label -> static volume symbol [m^3]
-    states: tuple[sp.Symbol, ...]             # volumes passed by the links that move gas [m^3]
-    rates: dict[sp.Symbol, sp.Expr]           # state -> rate [m^3/s]
-    algebraic: tuple[sp.Symbol, ...]          # link flows [m^3/s]
-    residuals: tuple[sp.Expr, ...]            # one law per link, z - Q(dp) [m^3/s]
-    tree: tuple[str, ...]                     # branches whose flows follow from continuity
+    spring_of_gas: dict[str, sp.Expr]  # suffix -> gas-spring part in the gas pressure symbols [N]
+    gas_symbols: dict[str, sp.Symbol]  # gas label -> its pressure as a symbol (spring_of_gas)
+    gas_power: sp.Expr  # sum (P - P_0) (-dV/dt) [W]
+    dissipation: sp.Expr  # sum dp Q over every branch, dp the pressures' difference [W]
+    energy: sp.Expr  # energy stored in the gases, 0 at rest [J]
+    static_pressure: dict[str, sp.Expr]  # region -> static pressure symbol [Pa]
+    static_volume: dict[str, sp.Expr]  # gas label -> static volume symbol [m^3]
+    states: tuple[sp.Symbol, ...]  # volumes passed by the links that move gas [m^3]
+    rates: dict[sp.Symbol, sp.Expr]  # state -> rate [m^3/s]
+    algebraic: tuple[sp.Symbol, ...]  # link flows [m^3/s]
+    residuals: tuple[sp.Expr, ...]  # one law per link, z - Q(dp) [m^3/s]
+    tree: tuple[str, ...]  # branches whose flows follow from continuity
 
     @property
     def restrictions(self) -> tuple[Element, ...]:
@@ -185,8 +210,10 @@ def elements(circuit: hc.Circuit) -> tuple[Element, ...]:
     out = []
     for b in circuit.branches:
         settings = hc.BRANCH_SETTINGS[b.kind]
-        syms = {key: symbol(circuit.branch_symbol(b, key), s.unit, f"{s.description} of {b.name}")
-                for key, s in settings.items()}
+        syms = {
+            key: symbol(circuit.branch_symbol(b, key), s.unit, f"{s.description} of {b.name}")
+            for key, s in settings.items()
+        }
         if "discharge_coefficient" in syms and circuit.branch_symbol(b, "discharge_coefficient") == "C_d":
             syms["discharge_coefficient"] = C_d
         out.append(Element(b, b.kind, circuit.node(b.upstream), circuit.node(b.downstream), syms))
@@ -196,8 +223,10 @@ def elements(circuit: hc.Circuit) -> tuple[Element, ...]:
 def strut_symbols(circuit: hc.Circuit, strut: hc.Strut) -> dict[str, sp.Symbol]:
     """``A_1``, ``A_3`` and (with gas) ``A_FP`` of ``strut`` (:meth:`~hpmodel.circuit.Circuit.strut_symbol`)."""
     keys = ("main_piston_area", "annular_area") + (("floating_piston_area",) if strut.has_gas else ())
-    return {k: symbol(circuit.strut_symbol(strut, k), "m^2", f"{hc.STRUT_SETTINGS[k].description} of {strut.name}")
-            for k in keys}
+    return {
+        k: symbol(circuit.strut_symbol(strut, k), "m^2", f"{hc.STRUT_SETTINGS[k].description} of {strut.name}")
+        for k in keys
+    }
 
 
 def gas_label(circuit: hc.Circuit, gas: str) -> str:
@@ -261,7 +290,7 @@ def _solve(circuit, elems, strut_syms, rate_of):
     matrix, rhs = sp.linear_eq_to_matrix([e.lhs - e.rhs for e in equations], ordered)
     solution, params = matrix.gauss_jordan_solve(rhs)
     pivots = matrix.rref()[1]
-    free = [u for i, u in enumerate(ordered) if i not in pivots]     # gauss_jordan_solve's tau, in this order
+    free = [u for i, u in enumerate(ordered) if i not in pivots]  # gauss_jordan_solve's tau, in this order
     if any(f in y.values() for f in free):
         raise hc.CircuitError(f"{circuit.source}: a gas volume's rate is not determined by continuity")
     links = tuple(sorted((e for e in elems if q[e.name] in free), key=lambda e: free.index(q[e.name])))
@@ -284,13 +313,16 @@ def static_solution(circuit: hc.Circuit, strut_syms: dict) -> dict[str, sp.Expr]
     for strut in circuit.ordered_struts:
         s = strut_syms[strut.name]
         p1, p3 = (unknown[regions[f"{strut.name}.{c}"].name] for c in ("1", "3"))
-        equations.append(p1 * s["main_piston_area"] - p3 * s["annular_area"]
-                         - P_a * (s["main_piston_area"] - s["annular_area"]) - W)
+        equations.append(
+            p1 * s["main_piston_area"] - p3 * s["annular_area"] - P_a * (s["main_piston_area"] - s["annular_area"]) - W
+        )
     sol = sp.solve(equations, list(unknown.values()), dict=True)
     if len(sol) != 1 or set(sol[0]) != set(unknown.values()):
-        raise hc.CircuitError(f"{circuit.source}: the static pressures of its regions ({', '.join(unknown)}) are not "
-                              "determined by the struts' loads: every region must reach a piston, and the pistons "
-                              "must carry the loads at one pressure per region")
+        raise hc.CircuitError(
+            f"{circuit.source}: the static pressures of its regions ({', '.join(unknown)}) are not "
+            "determined by the struts' loads: every region must reach a piston, and the pistons "
+            "must carry the loads at one pressure per region"
+        )
     return {r: sp.simplify(sol[0][u]) for r, u in unknown.items()}
 
 
@@ -298,8 +330,11 @@ def static_pressures(circuit: hc.Circuit, strut_syms: dict) -> dict[str, sp.Symb
     """The symbol of every region's static pressure (:func:`static_solution`): ``P_40`` where every region's is the
     thesis' ``P_40 = P_a + W / A_e`` (eq 2.6 solved), else ``P_0_<region>``."""
     solved = static_solution(circuit, strut_syms)
-    thesis = {sp.simplify(p - (P_a + W / (s["main_piston_area"] - s["annular_area"]))) == 0
-              for p in solved.values() for s in strut_syms.values()}
+    thesis = {
+        sp.simplify(p - (P_a + W / (s["main_piston_area"] - s["annular_area"]))) == 0
+        for p in solved.values()
+        for s in strut_syms.values()
+    }
     if thesis == {True}:
         return {r: P_40 for r in solved}
     return {r: symbol(f"P_0_{r}", "Pa", f"static pressure of region {r}") for r in solved}
@@ -310,8 +345,9 @@ def static_volumes(circuit: hc.Circuit) -> dict[str, sp.Symbol]:
     area, the thesis' design rule), else ``V_40_<strut>``; ``V_0_<accumulator>`` for the accumulators."""
     out = {}
     gas_struts = [s for s in circuit.ordered_struts if s.has_gas]
-    shared = (len({circuit.strut_symbol(s, "floating_piston_area") for s in gas_struts}) == 1
-              and not any("static_gas_volume" in dict(s.settings) for s in gas_struts))
+    shared = len({circuit.strut_symbol(s, "floating_piston_area") for s in gas_struts}) == 1 and not any(
+        "static_gas_volume" in dict(s.settings) for s in gas_struts
+    )
     for s in gas_struts:
         out[s.name] = V_40 if shared else symbol(f"V_40_{s.name}", "m^3", f"static gas volume of strut {s.name}")
     for a in circuit.accumulators:
@@ -331,10 +367,18 @@ def split_force(elems, coefficients, spring, drops, struts) -> tuple[dict, dict]
     """``(components, force)``: each damping component of each strut, ``sum dF/d(dp_b) dp_b`` over its branches
     (:meth:`Element.component`), and the force, the gas-spring part plus all three. The force is linear in
     the drops, so the split is exact for any drops that the pressures obey."""
-    components = {(comp, s.suffix): sum((coefficients[(s.suffix, e.name)] * drops[e.name] for e in elems
-                                         if (s.suffix, e.name) in coefficients and e.component(s.name) == comp),
-                                        sp.S.Zero)
-                  for s in struts for comp in COMPONENTS}
+    components = {
+        (comp, s.suffix): sum(
+            (
+                coefficients[(s.suffix, e.name)] * drops[e.name]
+                for e in elems
+                if (s.suffix, e.name) in coefficients and e.component(s.name) == comp
+            ),
+            sp.S.Zero,
+        )
+        for s in struts
+        for comp in COMPONENTS
+    }
     force = {s.suffix: spring[s.suffix] + sum(components[(comp, s.suffix)] for comp in COMPONENTS) for s in struts}
     return components, force
 
@@ -350,8 +394,10 @@ def derive(circuit: hc.Circuit) -> Network:
     positions = {sfx: position(sfx) for sfx in suffixes}
     flows, ydot, links = _solve(circuit, elems, strut_syms, velocities)
     _, travel, _ = _solve(circuit, elems, strut_syms, positions)
-    link_flows = {e.name: declare(f"Q_{e.name}", FLOW, "m^3/s", f"flow through {e.name}, upstream to downstream",
-                                  real=True) for e in links}
+    link_flows = {
+        e.name: declare(f"Q_{e.name}", FLOW, "m^3/s", f"flow through {e.name}, upstream to downstream", real=True)
+        for e in links
+    }
     # the gas displacements: their kinematic part by continuity on positions, the links' part integrated
     gas_link = sp.Matrix([[sp.diff(ydot[g], link_flows[e.name]) for e in links] for g in circuit.gases])
     states, rates, link_part = _link_states(circuit, links, link_flows, gas_link)
@@ -382,8 +428,12 @@ def derive(circuit: hc.Circuit) -> Network:
 
     def strut_force(pressure, s):
         a = strut_syms[s.name]
-        return sp.expand(pressure[P[f"1{s.suffix}"]] * a["main_piston_area"]
-                         - pressure[P[f"3{s.suffix}"]] * a["annular_area"] - static[s.suffix])
+        return sp.expand(
+            pressure[P[f"1{s.suffix}"]] * a["main_piston_area"]
+            - pressure[P[f"3{s.suffix}"]] * a["annular_area"]
+            - static[s.suffix]
+        )
+
     spring_of_gas = {s.suffix: strut_force(sol[0], s).subs(at_rest) for s in struts}
     gas = {gas_symbol[g]: p_gas[g] for g in circuit.gases}
     pressures_dp = {label: sol[0][sym].subs(gas) for label, sym in P.items()}
@@ -394,31 +444,43 @@ def derive(circuit: hc.Circuit) -> Network:
     subs = {dp[k]: drops[k] for k in dp}
     pressures = {k: e.subs(subs) for k, e in pressures_dp.items()}
     residuals = []
-    for e in links:        # a link's drop is the pressures' difference; its law, as a flow of it, the residual
+    for e in links:  # a link's drop is the pressures' difference; its law, as a flow of it, the residual
         drops[e.name] = pressures[e.upstream.label] - pressures[e.downstream.label]
         residuals.append(link_flows[e.name] - e.flow_of_drop(drops[e.name]))
     all_flows = {**flows, **{e.name: link_flows[e.name] for e in links}}
     for e in tree:
         if e.kind == "check_valve":
-            raise hc.CircuitError(f"{circuit.source}: check valve {e.name} is the only way for the oil its pistons "
-                                  "move: it would lock them in one direction (give the oil another path)")
+            raise hc.CircuitError(
+                f"{circuit.source}: check valve {e.name} is the only way for the oil its pistons "
+                "move: it would lock them in one direction (give the oil another path)"
+            )
     label = {g: gas_label(circuit, g) for g in circuit.gases}
     pressures.update({label[g]: p_gas[g] for g in circuit.gases})
     return Network(
-        circuit=circuit, elements=elems, suffixes=suffixes,
+        circuit=circuit,
+        elements=elems,
+        suffixes=suffixes,
         flows={e.name: all_flows[e.name] for e in elems},
         pressure_drops={e.name: drops[e.name] for e in elems},
         gas_volume_change={label[g]: dv[g] for g in circuit.gases},
         gas_volume={label[g]: v_static[g] - dv[g] for g in circuit.gases},
         gas_pressure={label[g]: p_gas[g] for g in circuit.gases},
-        pressures=pressures, force=force, spring=spring, components=components, drop_coefficients=coefficients,
-        spring_of_gas=spring_of_gas, gas_symbols={label[g]: gas_symbol[g] for g in circuit.gases},
+        pressures=pressures,
+        force=force,
+        spring=spring,
+        components=components,
+        drop_coefficients=coefficients,
+        spring_of_gas=spring_of_gas,
+        gas_symbols={label[g]: gas_symbol[g] for g in circuit.gases},
         gas_power=sum((p_gas[g] - p0[g]) * area[g] * ydot[g] for g in circuit.gases),
         dissipation=sum(drops[e.name] * all_flows[e.name] for e in elems),
         energy=sum(laws.polytropic_energy(p0[g], v_static[g], dv[g], index[g]) for g in circuit.gases),
-        static_pressure=p_static, static_volume={label[g]: v_static[g] for g in circuit.gases},
-        states=states, rates=rates,
-        algebraic=tuple(link_flows[e.name] for e in links), residuals=tuple(residuals),
+        static_pressure=p_static,
+        static_volume={label[g]: v_static[g] for g in circuit.gases},
+        states=states,
+        rates=rates,
+        algebraic=tuple(link_flows[e.name] for e in links),
+        residuals=tuple(residuals),
         tree=tuple(e.name for e in tree),
     )
 
@@ -446,7 +508,7 @@ def _link_states(circuit, links, link_flows, gas_link):
     for i in range(T.rows):
         row = list(T.row(i))
         nonzero = [j for j, t in enumerate(row) if t != 0]
-        name = (f"V_{links[nonzero[0]].name}" if len(nonzero) == 1 and row[nonzero[0]] == 1 else f"V_link_{i}")
+        name = f"V_{links[nonzero[0]].name}" if len(nonzero) == 1 and row[nonzero[0]] == 1 else f"V_link_{i}"
         s = declare(name, VOLUME, "m^3", "oil volume passed by the circuit's links since rest", real=True)
         states.append(s)
         rates[s] = sp.expand((T.row(i) * z)[0])
@@ -465,6 +527,7 @@ def power_balance_error(model: Network, samples: int = 4, seed: int = 0) -> floa
     """Largest ``|power_balance_residual| / sum |F_i v_i|`` at ``samples`` random points (positive parameters,
     small motions): the balance checked numerically where sympy cannot merge the gas terms' powers."""
     import random
+
     residual = power_balance_residual(model)
     supplied = sum(sp.Abs(model.force[sfx] * velocity(sfx)) for sfx in model.suffixes)
     symbols = sorted(residual.free_symbols | supplied.free_symbols, key=lambda s: s.name)
@@ -473,8 +536,10 @@ def power_balance_error(model: Network, samples: int = 4, seed: int = 0) -> floa
     small = {*(position(s) for s in model.suffixes), *model.states, *model.algebraic}
     fast = {velocity(s) for s in model.suffixes}
     for _ in range(samples):
-        point = [rng.uniform(-1e-3, 1e-3) if s in small else rng.uniform(-0.3, 0.3) if s in fast
-                 else rng.uniform(0.5, 2.0) for s in symbols]
+        point = [
+            rng.uniform(-1e-3, 1e-3) if s in small else rng.uniform(-0.3, 0.3) if s in fast else rng.uniform(0.5, 2.0)
+            for s in symbols
+        ]
         r, total = evaluate(*point)
         worst = max(worst, abs(r) / total)
     return worst

@@ -6,6 +6,7 @@ its preset (``hpmodel/circuits``: UC for ``unconnected``, IC-I for ``cross_13``,
 (:mod:`derive.closed_form`) and the errata (:mod:`derive.errata`) compare these with the printed
 equations; the restrictions below set the roll plane's pure vertical and pure roll motions (eq 2.105).
 """
+
 from __future__ import annotations
 
 from derive import network

@@ -14,6 +14,7 @@ Sign conventions (derived model)
 * Strut force ``F_i`` [N]: force pushing the sprung mass up, minus the static
   load it carries, so ``F_i = 0`` at static equilibrium.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -141,8 +142,7 @@ Q_12l = _q("Q_12l", (0, 3, -1), "m^3/s", "flow from chamber 1 to 2 of the left s
 Q_1l3r = _q("Q_1l3r", (0, 3, -1), "m^3/s", "flow from chamber 1l to 3r through the pipe (eq 2.33)", real=True)
 
 # physical limits (beyond the thesis) -----------------------------------------------
-alpha_0 = _q("alpha_0", NONE, "1", "entrained-air volume fraction of the oil at atmospheric pressure",
-             nonnegative=True)
+alpha_0 = _q("alpha_0", NONE, "1", "entrained-air volume fraction of the oil at atmospheric pressure", nonnegative=True)
 n_a = _q("n_a", NONE, "1", "polytropic index of the entrained air (1: isothermal)")
 p_v = _q("p_v", PRESSURE, "Pa", "minimum (vapour) pressure of the oil, absolute")
 rho_a = _q("rho_a", (1, -3, 0), "kg/m^3", "density of the entrained air at atmospheric pressure")
@@ -205,4 +205,3 @@ def quantity(s: sp.Symbol) -> Quantity:
         return _REGISTRY[s]
     except KeyError:
         raise KeyError(f"symbol {s} has no registered dimension") from None
-

@@ -37,6 +37,7 @@ the virtual work of every force and moment, ``M q'' = Q``:
 Energies (kinetic, tyre, bar and the gravity term's ``-m_s g h_2 theta_s^2 / 2``) are returned
 for the energy balance.
 """
+
 from __future__ import annotations
 
 from functools import cache
@@ -45,8 +46,42 @@ import sympy as sp
 
 from derive import laws
 from derive.symbols import (
-    C_t, F_l, F_r, F_tl, F_tr, W_t, w_t, I_s, I_u, K_e, K_t, L_s, L_t, a_y, g, h_2, h_r, h_u, m_s, m_u, theta_s,
-    theta_u, thetad_s, thetad_u, thetadd_s, thetadd_u, x_ol, x_or, x_s, x_u, xd_ol, xd_or, xd_s, xd_u, xdd_s, xdd_u,
+    C_t,
+    F_l,
+    F_r,
+    F_tl,
+    F_tr,
+    I_s,
+    I_u,
+    K_e,
+    K_t,
+    L_s,
+    L_t,
+    W_t,
+    a_y,
+    g,
+    h_2,
+    h_r,
+    h_u,
+    m_s,
+    m_u,
+    theta_s,
+    theta_u,
+    thetad_s,
+    thetad_u,
+    thetadd_s,
+    thetadd_u,
+    w_t,
+    x_ol,
+    x_or,
+    x_s,
+    x_u,
+    xd_ol,
+    xd_or,
+    xd_s,
+    xd_u,
+    xdd_s,
+    xdd_u,
 )
 
 COORDINATES = (x_s, theta_s, x_u, theta_u)
@@ -125,7 +160,7 @@ def kinetic_energy(roll_axis: str = "cg") -> sp.Expr:
     """``T`` [J]: vertical and roll motion of both bodies plus their lateral motion on the roll axis."""
     y_s, y_u = lateral_displacements(roll_axis)
     own = sum((m * qd**2 for m, qd in zip(MASSES, VELOCITIES)), sp.S.Zero)
-    return (own + m_s * _rate(y_s)**2 + m_u * _rate(y_u)**2) / 2
+    return (own + m_s * _rate(y_s) ** 2 + m_u * _rate(y_u) ** 2) / 2
 
 
 def mass_matrix(roll_axis: str = "cg") -> sp.Matrix:
@@ -161,8 +196,10 @@ def equations(tyre_inputs: bool = False, roll_axis: str = "cg") -> dict[sp.Symbo
     """Accelerations ``{q: q''}`` from ``M q'' = Q`` (:func:`mass_matrix`, :func:`generalised_forces`)."""
     Q = generalised_forces(roll_axis, tyre_inputs)
     inverse = mass_matrix(roll_axis).inv().applyfunc(sp.factor)
-    return {q: sum((inverse[i, j] * Q[p] for j, p in enumerate(COORDINATES) if inverse[i, j] != 0), sp.S.Zero)
-            for i, q in enumerate(COORDINATES)}
+    return {
+        q: sum((inverse[i, j] * Q[p] for j, p in enumerate(COORDINATES) if inverse[i, j] != 0), sp.S.Zero)
+        for i, q in enumerate(COORDINATES)
+    }
 
 
 def inertia_moments(roll_axis: str) -> dict[sp.Symbol, sp.Expr]:
@@ -178,6 +215,10 @@ def energies(roll_axis: str = "cg") -> dict[str, sp.Expr]:
     """Kinetic energy, tyre and bar potential energy, and the potential of the gravity term of
     eq 2.5 (``-m_s g h_2 theta_s^2 / 2``) [J]; with the gas energy of the struts their sum is
     conserved when nothing dissipates and the road and ``a_y`` are still."""
-    tyre = sum((K_t * (unsprung_point(TYRE_Y[s]) - ROAD_OF[s][0])**2 for s in ("l", "r")), sp.S.Zero) / 2
-    return {"kinetic": kinetic_energy(roll_axis), "tyre": tyre, "bar": K_e * (theta_s - theta_u)**2 / 2,
-            "gravity_roll": -m_s * g * h_2 * theta_s**2 / 2}
+    tyre = sum((K_t * (unsprung_point(TYRE_Y[s]) - ROAD_OF[s][0]) ** 2 for s in ("l", "r")), sp.S.Zero) / 2
+    return {
+        "kinetic": kinetic_energy(roll_axis),
+        "tyre": tyre,
+        "bar": K_e * (theta_s - theta_u) ** 2 / 2,
+        "gravity_roll": -m_s * g * h_2 * theta_s**2 / 2,
+    }

@@ -14,4 +14,5 @@ default) and ``published`` (the printed equations). Submodules:
 ``reproduce`` every reproduced table and figure
 ``cli``      the ``hpmodel`` command
 """
+
 __version__ = "0.1.0"

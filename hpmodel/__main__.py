@@ -1,3 +1,5 @@
-from hpmodel.cli import main
 import sys
+
+from hpmodel.cli import main
+
 sys.exit(main())

@@ -4,6 +4,7 @@ Plain result objects (:class:`Linearisation`, :class:`Mode`) from a :class:`hpmo
 the system itself only states its equations. Cached per system and arguments (equal systems share them):
 treat the results as read-only.
 """
+
 from __future__ import annotations
 
 import functools
@@ -13,7 +14,8 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from hpmodel import console, model as hm
+from hpmodel import console
+from hpmodel import model as hm
 from hpmodel.vehicle import COORDINATES, STATE_SCALE, VehicleError, VehicleSystem
 
 
@@ -46,7 +48,9 @@ def static_state(system: VehicleSystem, road: float = 0.0, lateral: float = 0.0)
     the links' share of the states' rates). Incompressible struts (a compressible pair's pressures settle only
     through their flows)."""
     if system.compressible:
-        raise VehicleError("static_state: for incompressible struts (compressible ones start from their static pressures)")
+        raise VehicleError(
+            "static_state: for incompressible struts (compressible ones start from their static pressures)"
+        )
     e = system.expressions
     n_s = len(system.suspension.states)
     q = ca.SX.sym("q", 4 + n_s)
@@ -56,15 +60,21 @@ def static_state(system: VehicleSystem, road: float = 0.0, lateral: float = 0.0)
     acc = ca.substitute([e["ode"][4:8]], subs, at)[0]
     equations = [acc / ca.DM([1e4, 1e4, 1e4, 1e4])]
     if n_s:
-        share = ca.jacobian(e["ode"][8:8 + n_s], e["Z"])            # s' = T z: constant
+        share = ca.jacobian(e["ode"][8 : 8 + n_s], e["Z"])  # s' = T z: constant
         equations.append(ca.substitute([ca.mtimes(share, e["alg"])], subs, at)[0])
-    solve = ca.rootfinder("equilibrium", "newton", ca.Function("static_residual", [q], [ca.vertcat(*equations)]),
-                          {"abstol": 1e-12, "max_iter": 50})
+    solve = ca.rootfinder(
+        "equilibrium",
+        "newton",
+        ca.Function("static_residual", [q], [ca.vertcat(*equations)]),
+        {"abstol": 1e-12, "max_iter": 50},
+    )
     try:
         root = np.array(console.solve(solve, np.zeros(4 + n_s)).full()).ravel()
     except RuntimeError as err:
-        raise hm.ModelError(f"{system.config.name} ({system.model}): no static equilibrium found under road "
-                            f"{road} m and {lateral} m/s^2: {err}") from None
+        raise hm.ModelError(
+            f"{system.config.name} ({system.model}): no static equilibrium found under road "
+            f"{road} m and {lateral} m/s^2: {err}"
+        ) from None
     if not np.all(np.isfinite(root)):
         raise hm.ModelError(f"{system.config.name} ({system.model}): static equilibrium is not finite: {root}")
     return np.concatenate([root[:4], np.zeros(4), root[4:], np.zeros(len(system.states) - 8 - n_s)])
@@ -83,25 +93,39 @@ def linearise(system: VehicleSystem, at: tuple | None = None, inputs: tuple | No
     e = system.expressions
     u = ca.vertcat(e["excitation"]["road"], e["excitation"]["a_y"])
     args = [e["X"], e["Z"], u, e["P"]]
-    jac = ca.Function("linearisation", args, [ca.jacobian(e["ode"], e["X"]), ca.jacobian(e["ode"], u),
-                                   ca.jacobian(e["ode"], e["Z"]), ca.jacobian(e["alg"], e["X"]),
-                                   ca.jacobian(e["alg"], e["Z"]), ca.jacobian(e["alg"], u)])
+    jac = ca.Function(
+        "linearisation",
+        args,
+        [
+            ca.jacobian(e["ode"], e["X"]),
+            ca.jacobian(e["ode"], u),
+            ca.jacobian(e["ode"], e["Z"]),
+            ca.jacobian(e["alg"], e["X"]),
+            ca.jacobian(e["alg"], e["Z"]),
+            ca.jacobian(e["alg"], u),
+        ],
+    )
     X = system.equilibrium if at is None else np.asarray(at, dtype=float)
     U = np.zeros(5) if inputs is None else np.asarray(inputs, dtype=float)
     if X.shape != (len(system.states),) or U.shape != (5,) or not (np.all(np.isfinite(X)) and np.all(np.isfinite(U))):
         raise VehicleError(f"linearise: need a finite state of {len(system.states)} values and 5 inputs")
     Z = np.zeros(len(system.algebraic))
     if system.algebraic and at is not None:
-        residual = ca.Function("drops", [e["Z"]], [ca.substitute([e["alg"]], [e["X"], u, e["P"]],
-                                                                 [ca.DM(X), ca.DM(U), ca.DM(system.free_values)])[0]])
+        residual = ca.Function(
+            "drops",
+            [e["Z"]],
+            [ca.substitute([e["alg"]], [e["X"], u, e["P"]], [ca.DM(X), ca.DM(U), ca.DM(system.free_values)])[0]],
+        )
         Z = np.array(console.solve(ca.rootfinder("drops", "newton", residual), Z).full()).ravel()
     fx, fu, fz, gx, gz, gu = (np.array(m.full()) for m in jac(X, Z, U, system.free_values))
     if system.algebraic:
         fx = fx - fz @ np.linalg.solve(gz, gx)
         fu = fu - fz @ np.linalg.solve(gz, gu)
     if not (np.all(np.isfinite(fx)) and np.all(np.isfinite(fu))):
-        raise hm.ModelError(f"{system.config.name} ({system.model}): the linearisation is not finite at this state: "
-                            "it lies outside the model's domain (a gas volume at or below zero)")
+        raise hm.ModelError(
+            f"{system.config.name} ({system.model}): the linearisation is not finite at this state: "
+            "it lies outside the model's domain (a gas volume at or below zero)"
+        )
     eig, vec = np.linalg.eig(fx)
     modes = []
     for lam, shape in zip(eig, vec.T):
@@ -109,8 +133,15 @@ def linearise(system: VehicleSystem, at: tuple | None = None, inputs: tuple | No
             continue
         share = np.abs(shape[:4]) / np.array(STATE_SCALE[:4]) + 1e-300
         share = share / share.sum()
-        modes.append(Mode(COORDINATES[int(np.argmax(share))], dict(zip(COORDINATES, share.tolist())),
-                          abs(lam) / (2 * math.pi), lam.imag / (2 * math.pi), -lam.real / abs(lam)))
+        modes.append(
+            Mode(
+                COORDINATES[int(np.argmax(share))],
+                dict(zip(COORDINATES, share.tolist())),
+                abs(lam) / (2 * math.pi),
+                lam.imag / (2 * math.pi),
+                -lam.real / abs(lam),
+            )
+        )
     return Linearisation(fx, fu, tuple(sorted(modes, key=lambda m: m.frequency_hz)))
 
 

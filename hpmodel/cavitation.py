@@ -17,6 +17,7 @@ Valves enter the restriction laws explicitly in the drops: the damping valve's a
 own drop ``P_1 - P_2`` (eq 3.6); the normally-open valve's drop follows its control signal
 (the laminar drop of the flow, or the total drop with ``sensing="total"``).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -25,7 +26,8 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from hpmodel import console, model as hm, valves
+from hpmodel import console, valves
+from hpmodel import model as hm
 from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
 
@@ -82,8 +84,12 @@ def _links(config: Circuit, params: Parameters):
     p = hm.vector("derived", name, "p", hm.values(config, params, "derived"))
     z, xv = ca.SX.sym("z", n_z), ca.SX.sym("xv", 4)
     residual = f(x=xv[:2], v=xv[2:], s=ca.DM.zeros(n_s), z=z * FLOW_SCALE, p=p)["residual"] / FLOW_SCALE
-    return ca.rootfinder("links", "newton", ca.Function("link_residual", [z, xv], [residual]),
-                         {"abstol": 1e-12, "max_iter": 100, "error_on_fail": True}), n_s
+    return ca.rootfinder(
+        "links",
+        "newton",
+        ca.Function("link_residual", [z, xv], [residual]),
+        {"abstol": 1e-12, "max_iter": 100, "error_on_fail": True},
+    ), n_s
 
 
 #: typical magnitude of a link's flow [m^3/s], the scale of its unknown
@@ -103,16 +109,25 @@ def explicit_state(config: Circuit, params: Parameters, x, v, valve=None) -> Pai
         try:
             z = np.array(console.solve(solve, np.zeros(solve.size1_in(0)), list(x) + list(v)).full()).ravel()
         except RuntimeError as err:
-            raise CavitationError(f"{config.name}: no flows of its links found at strut velocities {list(v)} m/s: "
-                                  f"{str(err).splitlines()[-1]}") from None
+            raise CavitationError(
+                f"{config.name}: no flows of its links found at strut velocities {list(v)} m/s: "
+                f"{str(err).splitlines()[-1]}"
+            ) from None
         links = {"s": np.zeros(n_s), "z": z * FLOW_SCALE}
     out = hm.evaluate("derived", name, x=list(x), v=list(v), p=hm.vector("derived", name, "p", vals), **links)
     pressures = dict(zip(hm.labels("derived", name, "P", "outputs"), out["P"].tolist()))
     chambers = floored(config)
-    return PairState(out["F"], out["F_spring"], {c: out[c] for c in ("FDS", "FDC", "FDL")}, pressures,
-                     out["Q"], np.zeros(len(chambers)), {"gas_power": float(out["power"][0]),
-                                                         "dissipation": float(out["power"][1]), "cavity_power": 0.0},
-                     False, chambers)
+    return PairState(
+        out["F"],
+        out["F_spring"],
+        {c: out[c] for c in ("FDS", "FDC", "FDL")},
+        pressures,
+        out["Q"],
+        np.zeros(len(chambers)),
+        {"gas_power": float(out["power"][0]), "dissipation": float(out["power"][1]), "cavity_power": 0.0},
+        False,
+        chambers,
+    )
 
 
 def _restriction_laws(config, params, valve, q, out):
@@ -154,14 +169,21 @@ def _solver(config: Circuit, params: Parameters, valve, smoothing: float):
     u = ca.SX.sym("u", n_w + n_q)
     xv = ca.SX.sym("xv", 4)
     w, q = pressure_scale * u[:n_w], flow_scale * u[n_w:]
-    states = {"s": ca.DM.zeros(len(hm.labels("derived", name, "s")))} if "s" in hm.signature("derived", name)["inputs"] else {}
+    states = (
+        {"s": ca.DM.zeros(len(hm.labels("derived", name, "s")))}
+        if "s" in hm.signature("derived", name)["inputs"]
+        else {}
+    )
     out = f(x=xv[:2], v=xv[2:], w=w, Q=q, p=p, **states)
     laws = _restriction_laws(config, params, valve, q, out)
     residual = ca.vertcat(out["continuity"] / flow_scale, laws / pressure_scale)
     g = ca.Function("cavitation_residual", [u, xv], [residual])
     solve = ca.rootfinder("cavitation", "newton", g, {"abstol": 1e-12, "max_iter": 200, "error_on_fail": True})
-    outputs = ca.Function("cavitation_outputs", [u, xv], [out["F"], out["F_spring"], out["FDS"], out["FDC"],
-                                                            out["FDL"], out["P"], q, out["cavity"], out["power"]])
+    outputs = ca.Function(
+        "cavitation_outputs",
+        [u, xv],
+        [out["F"], out["F_spring"], out["FDS"], out["FDC"], out["FDL"], out["P"], q, out["cavity"], out["power"]],
+    )
     return solve, outputs, pressure_scale, flow_scale
 
 
@@ -190,12 +212,22 @@ def state(config: Circuit, params: Parameters, x, v, valve=None, law: str = "exa
         try:
             u = np.array(console.solve(solve, u, xv).full()).ravel()
         except RuntimeError as err:
-            raise CavitationError(f"{config.name}: no cavitating state found at strut velocities {list(v)} m/s "
-                                  f"({'smooth' if smoothing else 'exact'} law): {str(err).splitlines()[-1]}") from None
+            raise CavitationError(
+                f"{config.name}: no cavitating state found at strut velocities {list(v)} m/s "
+                f"({'smooth' if smoothing else 'exact'} law): {str(err).splitlines()[-1]}"
+            ) from None
     F, Fs, fds, fdc, fdl, P, q, s, power = (np.array(m.full()).ravel() for m in outputs(u, xv))
     if not np.all(np.isfinite(np.concatenate([F, P, q, s]))):
         raise CavitationError(f"{config.name}: the cavitating state at strut velocities {list(v)} m/s is not finite")
     labels = hm.labels("derived", f"cavitating_{config.key}", "P", "outputs")
-    return PairState(F, Fs, {"FDS": fds, "FDC": fdc, "FDL": fdl}, dict(zip(labels, P.tolist())), q, s,
-                     dict(zip(("gas_power", "dissipation", "cavity_power"), power.tolist())), bool(np.any(s > 0)),
-                     explicit.floored)
+    return PairState(
+        F,
+        Fs,
+        {"FDS": fds, "FDC": fdc, "FDL": fdl},
+        dict(zip(labels, P.tolist())),
+        q,
+        s,
+        dict(zip(("gas_power", "dissipation", "cavity_power"), power.tolist())),
+        bool(np.any(s > 0)),
+        explicit.floored,
+    )

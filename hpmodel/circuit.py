@@ -57,6 +57,7 @@ Schema 1::
     kind = "anti_roll_bar"
     corners = ["left", "right"]   # stiffness [N m/rad per strut pair] optional
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -111,8 +112,10 @@ class Setting:
         if not (math.isfinite(value) and ok_low and value <= self.high):
             bracket = "[" if self.low_inclusive else "("
             close = "]" if math.isfinite(self.high) else ")"
-            raise CircuitError(f"{where}: {key} = {value!r} {self.unit} is out of range: valid range is "
-                               f"{bracket}{self.low:g}, {self.high:g}{close} {self.unit}")
+            raise CircuitError(
+                f"{where}: {key} = {value!r} {self.unit} is out of range: valid range is "
+                f"{bracket}{self.low:g}, {self.high:g}{close} {self.unit}"
+            )
         return float(value)
 
 
@@ -120,39 +123,76 @@ AREA = dict(unit="m^2", high=1.0)
 STRUT_SETTINGS = {
     "main_piston_area": Setting(**AREA, default="strut.main_piston_area", description="main piston area A_1"),
     "annular_area": Setting(**AREA, default="strut.annular_area", description="annular area A_3 (chamber 3)"),
-    "floating_piston_area": Setting(**AREA, description="floating piston area A_FP (own struts; a thesis "
-                                    "type sets it)"),
-    "static_gas_volume": Setting(unit="m^3", high=1.0, description="gas volume at static equilibrium (default: "
-                                 "the thesis' design rule n A_FP x_0, eq 3.4)"),
+    "floating_piston_area": Setting(
+        **AREA, description="floating piston area A_FP (own struts; a thesis type sets it)"
+    ),
+    "static_gas_volume": Setting(
+        unit="m^3",
+        high=1.0,
+        description="gas volume at static equilibrium (default: the thesis' design rule n A_FP x_0, eq 3.4)",
+    ),
 }
 ACCUMULATOR_SETTINGS = {
     "gas_volume": Setting(unit="m^3", high=1.0, description="gas volume at static equilibrium"),
     "charge_pressure": Setting(unit="Pa", high=1e9, description="gas charge pressure (absolute), with charge_volume"),
     "charge_volume": Setting(unit="m^3", high=1.0, description="gas volume at the charge pressure"),
-    "polytropic_index": Setting(unit="1", low=1.0, high=1.67, low_inclusive=True, default="fluid.polytropic_index",
-                                description="polytropic index of the gas"),
+    "polytropic_index": Setting(
+        unit="1",
+        low=1.0,
+        high=1.67,
+        low_inclusive=True,
+        default="fluid.polytropic_index",
+        description="polytropic index of the gas",
+    ),
 }
 ORIFICE = {
     "area": Setting(**AREA, default="strut.orifice_area", description="effective orifice area u a"),
-    "discharge_coefficient": Setting(unit="1", high=1.0, default="fluid.discharge_coefficient",
-                                     description="discharge coefficient C_d"),
+    "discharge_coefficient": Setting(
+        unit="1", high=1.0, default="fluid.discharge_coefficient", description="discharge coefficient C_d"
+    ),
 }
 BRANCH_SETTINGS = {
     "orifice": ORIFICE,
-    "check_valve": {**ORIFICE, "cracking_pressure": Setting(unit="Pa", high=1e8, low_inclusive=True,
-                                                            description="drop at which it opens (default 0)")},
-    "pipe": {"diameter": Setting(unit="m", high=1.0, default="pipe.diameter", description="pipe bore D"),
-             "length": Setting(unit="m", high=1000.0, default="pipe.length", description="pipe length L"),
-             "count": Setting(unit="1", low=1.0, high=1000.0, low_inclusive=True, default="pipe.count",
-                              description="number J of equal pipes in parallel")},
+    "check_valve": {
+        **ORIFICE,
+        "cracking_pressure": Setting(
+            unit="Pa", high=1e8, low_inclusive=True, description="drop at which it opens (default 0)"
+        ),
+    },
+    "pipe": {
+        "diameter": Setting(unit="m", high=1.0, default="pipe.diameter", description="pipe bore D"),
+        "length": Setting(unit="m", high=1000.0, default="pipe.length", description="pipe length L"),
+        "count": Setting(
+            unit="1",
+            low=1.0,
+            high=1000.0,
+            low_inclusive=True,
+            default="pipe.count",
+            description="number J of equal pipes in parallel",
+        ),
+    },
 }
-LINK_SETTINGS = {"anti_roll_bar": {"stiffness": Setting(unit="N m/rad", high=1e9, low_inclusive=True,
-                                                        default="vehicle.roll_bar_stiffness",
-                                                        description="roll stiffness per strut pair")}}
+LINK_SETTINGS = {
+    "anti_roll_bar": {
+        "stiffness": Setting(
+            unit="N m/rad",
+            high=1e9,
+            low_inclusive=True,
+            default="vehicle.roll_bar_stiffness",
+            description="roll stiffness per strut pair",
+        )
+    }
+}
 #: the thesis symbol of each parameter-set field a circuit can take a value from
-THESIS_SYMBOLS = {"strut.main_piston_area": "A_1", "strut.annular_area": "A_3", "pipe.diameter": "D",
-                  "pipe.length": "L_p", "pipe.count": "J", "fluid.discharge_coefficient": "C_d",
-                  "fluid.polytropic_index": "n"}
+THESIS_SYMBOLS = {
+    "strut.main_piston_area": "A_1",
+    "strut.annular_area": "A_3",
+    "pipe.diameter": "D",
+    "pipe.length": "L_p",
+    "pipe.count": "J",
+    "fluid.discharge_coefficient": "C_d",
+    "fluid.polytropic_index": "n",
+}
 
 
 @dataclass(frozen=True)
@@ -213,9 +253,9 @@ class Link:
 class Node:
     """An oil volume of the circuit: a strut chamber, an accumulator's oil side or a junction."""
 
-    name: str       # "left.1", "acc", "j1"
-    label: str      # "1l", "acc", "j1": the label of its pressure P_<label>
-    kind: str       # "chamber", "accumulator", "junction"
+    name: str  # "left.1", "acc", "j1"
+    label: str  # "1l", "acc", "j1": the label of its pressure P_<label>
+    kind: str  # "chamber", "accumulator", "junction"
     strut: str | None = None
     chamber: str | None = None
 
@@ -235,7 +275,7 @@ class Region:
     nodes: tuple[str, ...]
     gases: tuple[str, ...]
     #: the oil each piston displaces into the region per unit compression of its corner: (corner, area, sign)
-    pistons: tuple[tuple[str, str, int], ...]    # (corner, area symbol name, sign)
+    pistons: tuple[tuple[str, str, int], ...]  # (corner, area symbol name, sign)
 
 
 @dataclass(frozen=True)
@@ -267,7 +307,7 @@ class Circuit:
         the name and the hash of the file (two versions of one circuit never share functions)."""
         if self.published:
             return self.published
-        slug = re.sub(r'[^a-z0-9]+', '_', self.name.lower()).strip('_') or 'circuit'
+        slug = re.sub(r"[^a-z0-9]+", "_", self.name.lower()).strip("_") or "circuit"
         return slug if self.is_preset else f"{slug}_{hashlib.sha256(self.text.encode()).hexdigest()[:10]}"
 
     def strut(self, corner: str) -> Strut:
@@ -275,8 +315,11 @@ class Circuit:
 
     @property
     def nodes(self) -> tuple[Node, ...]:
-        out = [Node(f"{s.name}.{c}", f"{c}{s.suffix}", "chamber", s.name, c) for s in self.ordered_struts
-               for c in s.chambers]
+        out = [
+            Node(f"{s.name}.{c}", f"{c}{s.suffix}", "chamber", s.name, c)
+            for s in self.ordered_struts
+            for c in s.chambers
+        ]
         out += [Node(a.name, a.name, "accumulator") for a in self.accumulators]
         out += [Node(j, j, "junction") for j in self.junctions]
         return tuple(out)
@@ -297,8 +340,10 @@ class Circuit:
     @property
     def interconnected(self) -> bool:
         """Whether any branch joins nodes of different struts or leaves a strut."""
-        return any(self.node(b.upstream).strut != self.node(b.downstream).strut
-                   or self.node(b.upstream).strut is None for b in self.branches)
+        return any(
+            self.node(b.upstream).strut != self.node(b.downstream).strut or self.node(b.upstream).strut is None
+            for b in self.branches
+        )
 
     @property
     def anti_roll_bar(self) -> bool:
@@ -314,6 +359,7 @@ class Circuit:
                 parent[a] = parent[parent[a]]
                 a = parent[a]
             return a
+
         for b in self.branches:
             parent[root(b.upstream)] = root(b.downstream)
         groups: dict[str, list[Node]] = {}
@@ -322,10 +368,14 @@ class Circuit:
         regions = []
         for members in groups.values():
             gases = tuple(n.gas for n in members if n.gas)
-            pistons = tuple((self.strut_by_name(n.strut).corner, *_piston(self.strut_by_name(n.strut), n.chamber))
-                            for n in members if n.kind == "chamber" and n.chamber in ("1", "3"))
-            regions.append(Region(gases[0] if gases else members[0].name, tuple(n.name for n in members), gases,
-                                  pistons))
+            pistons = tuple(
+                (self.strut_by_name(n.strut).corner, *_piston(self.strut_by_name(n.strut), n.chamber))
+                for n in members
+                if n.kind == "chamber" and n.chamber in ("1", "3")
+            )
+            regions.append(
+                Region(gases[0] if gases else members[0].name, tuple(n.name for n in members), gases, pistons)
+            )
         return tuple(regions)
 
     def strut_by_name(self, name: str) -> Strut:
@@ -434,7 +484,8 @@ class Circuit:
         for a in self.accumulators:
             settings = dict(a.settings)
             vals[self.accumulator_symbol(a, "polytropic_index")] = settings.get(
-                "polytropic_index", params.fluid.polytropic_index)
+                "polytropic_index", params.fluid.polytropic_index
+            )
             for key in ("gas_volume", "charge_pressure", "charge_volume"):
                 if key in settings:
                     vals[self.accumulator_symbol(a, key)] = settings[key]
@@ -449,27 +500,57 @@ class Circuit:
     def describe(self) -> dict:
         """What ``hpmodel circuit check`` reports: nodes, branches, regions and what each gas carries."""
         return {
-            "name": self.name, "source": self.source, "plane": self.plane, "corners": list(self.corners),
+            "name": self.name,
+            "source": self.source,
+            "plane": self.plane,
+            "corners": list(self.corners),
             "published": self.published,
-            "struts": [{"name": s.name, "corner": s.corner, "type": s.type, "chambers": list(s.chambers),
-                        **dict(s.settings)} for s in self.ordered_struts],
+            "struts": [
+                {"name": s.name, "corner": s.corner, "type": s.type, "chambers": list(s.chambers), **dict(s.settings)}
+                for s in self.ordered_struts
+            ],
             "accumulators": [{"name": a.name, **dict(a.settings)} for a in self.accumulators],
             "junctions": list(self.junctions),
-            "branches": [{"name": b.name, "kind": b.kind, "from": b.upstream, "to": b.downstream,
-                          **({"friction": b.friction} if b.kind == "pipe" else {}), **dict(b.settings)}
-                         for b in self.branches],
-            "links": [{"name": lk.name, "kind": lk.kind, "corners": list(lk.corners), **dict(lk.settings)}
-                      for lk in self.links],
-            "regions": [{"name": r.name, "nodes": list(r.nodes), "gases": list(r.gases),
-                         "pistons": [f"{'+' if sign > 0 else '-'}{area} at {corner}" for corner, area, sign in r.pistons]}
-                        for r in self.regions],
+            "branches": [
+                {
+                    "name": b.name,
+                    "kind": b.kind,
+                    "from": b.upstream,
+                    "to": b.downstream,
+                    **({"friction": b.friction} if b.kind == "pipe" else {}),
+                    **dict(b.settings),
+                }
+                for b in self.branches
+            ],
+            "links": [
+                {"name": lk.name, "kind": lk.kind, "corners": list(lk.corners), **dict(lk.settings)}
+                for lk in self.links
+            ],
+            "regions": [
+                {
+                    "name": r.name,
+                    "nodes": list(r.nodes),
+                    "gases": list(r.gases),
+                    "pistons": [f"{'+' if sign > 0 else '-'}{area} at {corner}" for corner, area, sign in r.pistons],
+                }
+                for r in self.regions
+            ],
         }
 
 
 #: symbol stems of the settings set in a file
-_STEMS = {"area": "A", "discharge_coefficient": "C_d", "cracking_pressure": "P_cr", "diameter": "D",
-          "length": "L", "count": "J", "gas_volume": "V_0", "charge_pressure": "P_C", "charge_volume": "V_C",
-          "polytropic_index": "n"}
+_STEMS = {
+    "area": "A",
+    "discharge_coefficient": "C_d",
+    "cracking_pressure": "P_cr",
+    "diameter": "D",
+    "length": "L",
+    "count": "J",
+    "gas_volume": "V_0",
+    "charge_pressure": "P_C",
+    "charge_volume": "V_C",
+    "polytropic_index": "n",
+}
 
 
 def _piston(strut: Strut, chamber: str) -> tuple[str, int]:
@@ -505,8 +586,19 @@ def parse(text: str, source: str = "<string>") -> Circuit:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise CircuitError(f"{source}: not a TOML file: {err}") from None
-    top = ("schema", "name", "description", "plane", "published", "orifice_area", "struts", "accumulators",
-           "junctions", "branches", "links")
+    top = (
+        "schema",
+        "name",
+        "description",
+        "plane",
+        "published",
+        "orifice_area",
+        "struts",
+        "accumulators",
+        "junctions",
+        "branches",
+        "links",
+    )
     _keys(source, data, top)
     if data.get("schema") != SCHEMA:
         raise CircuitError(f"{source}: schema = {data.get('schema')!r}; this hpmodel reads schema = {SCHEMA}")
@@ -518,9 +610,13 @@ def parse(text: str, source: str = "<string>") -> Circuit:
         raise CircuitError(f"{source}: unknown plane {plane!r}; valid: {', '.join(PLANES)}")
     published = data.get("published")
     if published is not None and published not in ("unconnected", "cross_13", "cross_23"):
-        raise CircuitError(f"{source}: published = {published!r}: the thesis' printed equations describe the "
-                           "layouts unconnected, cross_13 and cross_23 only")
-    orifice_area = ORIFICE["area"].check(source, "orifice_area", data["orifice_area"]) if "orifice_area" in data else 0.0
+        raise CircuitError(
+            f"{source}: published = {published!r}: the thesis' printed equations describe the "
+            "layouts unconnected, cross_13 and cross_23 only"
+        )
+    orifice_area = (
+        ORIFICE["area"].check(source, "orifice_area", data["orifice_area"]) if "orifice_area" in data else 0.0
+    )
     struts = []
     for sname, table in (data.get("struts") or {}).items():
         where = f"{source}: [struts.{sname}]"
@@ -528,12 +624,15 @@ def parse(text: str, source: str = "<string>") -> Circuit:
         _keys(where, table, ("type", "corner", *STRUT_SETTINGS))
         corner = table.get("corner", sname)
         if corner not in PLANES[plane]:
-            raise CircuitError(f"{where}: corner {corner!r} is not a corner of the {plane} plane; valid: "
-                               f"{', '.join(PLANES[plane])}")
+            raise CircuitError(
+                f"{where}: corner {corner!r} is not a corner of the {plane} plane; valid: {', '.join(PLANES[plane])}"
+            )
         kind = table.get("type")
         if kind is not None and kind not in STRUT_TYPES:
-            raise CircuitError(f"{where}: unknown type {kind!r}; valid: {', '.join(STRUT_TYPES)} (or leave it out "
-                               "and give main_piston_area, annular_area [, floating_piston_area])")
+            raise CircuitError(
+                f"{where}: unknown type {kind!r}; valid: {', '.join(STRUT_TYPES)} (or leave it out "
+                "and give main_piston_area, annular_area [, floating_piston_area])"
+            )
         settings = _settings(where, table, STRUT_SETTINGS)
         given = dict(settings)
         if kind is None and not {"main_piston_area", "annular_area"} <= set(given):
@@ -550,8 +649,9 @@ def parse(text: str, source: str = "<string>") -> Circuit:
         taken[s.corner] = s.name
     missing = [c for c in PLANES[plane] if c not in taken]
     if missing:
-        raise CircuitError(f"{source}: no strut at corner {', '.join(missing)} (the {plane} plane has "
-                           f"{', '.join(PLANES[plane])})")
+        raise CircuitError(
+            f"{source}: no strut at corner {', '.join(missing)} (the {plane} plane has {', '.join(PLANES[plane])})"
+        )
     accumulators = []
     for aname, table in (data.get("accumulators") or {}).items():
         where = f"{source}: [accumulators.{aname}]"
@@ -560,7 +660,8 @@ def parse(text: str, source: str = "<string>") -> Circuit:
         settings = _settings(where, table, ACCUMULATOR_SETTINGS)
         given = set(dict(settings))
         if ("gas_volume" in given) == bool({"charge_pressure", "charge_volume"} & given) or (
-                "gas_volume" not in given and not {"charge_pressure", "charge_volume"} <= given):
+            "gas_volume" not in given and not {"charge_pressure", "charge_volume"} <= given
+        ):
             raise CircuitError(f"{where}: give gas_volume (static, m^3) or both charge_pressure and charge_volume")
         accumulators.append(Accumulator(aname, settings))
     junctions = []
@@ -572,8 +673,20 @@ def parse(text: str, source: str = "<string>") -> Circuit:
     clash = sorted({n for n in names if names.count(n) > 1})
     if clash:
         raise CircuitError(f"{source}: {clash[0]!r} names more than one strut, accumulator or junction")
-    circuit = Circuit(name, str(data.get("description", "")), plane, tuple(struts), tuple(accumulators),
-                      tuple(junctions), (), (), published, orifice_area, source, text)
+    circuit = Circuit(
+        name,
+        str(data.get("description", "")),
+        plane,
+        tuple(struts),
+        tuple(accumulators),
+        tuple(junctions),
+        (),
+        (),
+        published,
+        orifice_area,
+        source,
+        text,
+    )
     nodes = {n.name: n for n in circuit.nodes}
     branches = []
     for i, table in enumerate(data.get("branches") or []):
@@ -583,27 +696,38 @@ def parse(text: str, source: str = "<string>") -> Circuit:
         kind = table.get("kind")
         if kind not in BRANCH_KINDS:
             raise CircuitError(f"{where}: unknown kind {kind!r}; valid: {', '.join(BRANCH_KINDS)}")
-        _keys(where, table, ("kind", "name", "from", "to", *BRANCH_SETTINGS[kind], *(("friction",) if kind == "pipe" else ())))
+        _keys(
+            where,
+            table,
+            ("kind", "name", "from", "to", *BRANCH_SETTINGS[kind], *(("friction",) if kind == "pipe" else ())),
+        )
         ends = []
         for key in ("from", "to"):
             if key not in table:
                 raise CircuitError(f"{where} ({kind}): no {key!r} node")
             if table[key] not in nodes:
-                raise CircuitError(f"{where} ({kind}): unknown node {table[key]!r} for {key!r}; valid: "
-                                   f"{', '.join(nodes)}")
+                raise CircuitError(
+                    f"{where} ({kind}): unknown node {table[key]!r} for {key!r}; valid: {', '.join(nodes)}"
+                )
             ends.append(nodes[table[key]])
         if ends[0] == ends[1]:
             raise CircuitError(f"{where} ({kind}): joins {ends[0].name} to itself")
         up, down = ends
-        default = (f"{kind}_{up.chamber}{down.chamber}_{_suffix(circuit, up)}" if up.strut and up.strut == down.strut
-                   else f"{kind}_{up.label}_{down.label}")
+        default = (
+            f"{kind}_{up.chamber}{down.chamber}_{_suffix(circuit, up)}"
+            if up.strut and up.strut == down.strut
+            else f"{kind}_{up.label}_{down.label}"
+        )
         bname = _identifier(where, table.get("name", default))
         friction = table.get("friction", "laminar")
         if friction not in PIPE_FRICTION:
             raise CircuitError(f"{where} ({kind}): unknown friction {friction!r}; valid: {', '.join(PIPE_FRICTION)}")
         settings = _settings(f"{where} ({bname})", table, BRANCH_SETTINGS[kind])
-        if kind in ("orifice", "check_valve") and "area" not in dict(settings) and not (
-                up.strut and up.strut == down.strut):
+        if (
+            kind in ("orifice", "check_valve")
+            and "area" not in dict(settings)
+            and not (up.strut and up.strut == down.strut)
+        ):
             raise CircuitError(f"{where} ({bname}): an orifice that leaves a strut needs its own area (m^2)")
         branches.append(Branch(bname, kind, up.name, down.name, settings, friction))
     clash = sorted({b.name for b in branches if [x.name for x in branches].count(b.name) > 1})
@@ -619,27 +743,51 @@ def parse(text: str, source: str = "<string>") -> Circuit:
             raise CircuitError(f"{where}: unknown kind {kind!r}; valid: {', '.join(LINK_KINDS)}")
         _keys(where, table, ("kind", "name", "corners", *LINK_SETTINGS[kind]))
         corners = table.get("corners")
-        if (not isinstance(corners, list) or len(corners) != 2 or len(set(corners)) != 2
-                or any(c not in PLANES[plane] for c in corners)):
-            raise CircuitError(f"{where} ({kind}): corners must name two different corners of {', '.join(PLANES[plane])}")
+        if (
+            not isinstance(corners, list)
+            or len(corners) != 2
+            or len(set(corners)) != 2
+            or any(c not in PLANES[plane] for c in corners)
+        ):
+            raise CircuitError(
+                f"{where} ({kind}): corners must name two different corners of {', '.join(PLANES[plane])}"
+            )
         lname = _identifier(where, table.get("name", f"{kind}_{'_'.join(corners)}"))
         links.append(Link(lname, kind, tuple(corners), _settings(where, table, LINK_SETTINGS[kind])))
-    circuit = Circuit(name, circuit.description, plane, tuple(struts), tuple(accumulators), tuple(junctions),
-                      tuple(branches), tuple(links), published, orifice_area, source, text)
+    circuit = Circuit(
+        name,
+        circuit.description,
+        plane,
+        tuple(struts),
+        tuple(accumulators),
+        tuple(junctions),
+        tuple(branches),
+        tuple(links),
+        published,
+        orifice_area,
+        source,
+        text,
+    )
     check(circuit)
     if published and not source.startswith("preset "):
         reference = next(preset(n) for n in presets() if preset(n).published == published)
         if _network(circuit) != _network(reference):
-            raise CircuitError(f"{source}: published = {published!r} says the thesis' printed equations of that layout "
-                               f"describe this circuit, but its struts or branches differ from {reference.name}'s: "
-                               "remove the published line (the derived model is then derived from the file)")
+            raise CircuitError(
+                f"{source}: published = {published!r} says the thesis' printed equations of that layout "
+                f"describe this circuit, but its struts or branches differ from {reference.name}'s: "
+                "remove the published line (the derived model is then derived from the file)"
+            )
     return circuit
 
 
 def _network(circuit: Circuit) -> tuple:
     """What the printed equations of a layout fix: thesis struts, and branches by kind and ends, settings unset."""
-    return (tuple((s.corner, s.type is not None, s.settings) for s in circuit.ordered_struts), circuit.accumulators,
-            circuit.junctions, tuple((b.kind, b.upstream, b.downstream, b.settings, b.friction) for b in circuit.branches))
+    return (
+        tuple((s.corner, s.type is not None, s.settings) for s in circuit.ordered_struts),
+        circuit.accumulators,
+        circuit.junctions,
+        tuple((b.kind, b.upstream, b.downstream, b.settings, b.friction) for b in circuit.branches),
+    )
 
 
 def _suffix(circuit: Circuit, node: Node) -> str:
@@ -652,17 +800,22 @@ def check(circuit: Circuit) -> None:
     used = {b.upstream for b in circuit.branches} | {b.downstream for b in circuit.branches}
     lonely = [n.name for n in circuit.nodes if n.name not in used]
     if lonely:
-        raise CircuitError(f"{circuit.source}: node {lonely[0]} has no branch: its oil could not move "
-                           "(connect it or remove it)")
+        raise CircuitError(
+            f"{circuit.source}: node {lonely[0]} has no branch: its oil could not move (connect it or remove it)"
+        )
     for r in circuit.regions:
         if not r.gases:
             pistons = ", ".join(f"chamber {n}" for n in r.nodes)
-            raise CircuitError(f"{circuit.source}: region {r.name} ({pistons}) holds no gas: incompressible oil would "
-                               "lock the pistons that reach it; join it to a strut's chamber 2 or an accumulator")
+            raise CircuitError(
+                f"{circuit.source}: region {r.name} ({pistons}) holds no gas: incompressible oil would "
+                "lock the pistons that reach it; join it to a strut's chamber 2 or an accumulator"
+            )
     area_free = [b for b in circuit.branches if b.kind in ("orifice", "check_valve") and "area" not in dict(b.settings)]
     if area_free and not circuit.orifice_area:
-        raise CircuitError(f"{circuit.source}: branch {area_free[0].name} takes the parameter set's "
-                           "strut.orifice_area, and the circuit sets no orifice_area for it: give the branch an area")
+        raise CircuitError(
+            f"{circuit.source}: branch {area_free[0].name} takes the parameter set's "
+            "strut.orifice_area, and the circuit sets no orifice_area for it: give the branch an area"
+        )
 
 
 def load(what: str | Path) -> Circuit:

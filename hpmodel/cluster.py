@@ -19,6 +19,7 @@ one that still fails leaves its designs marked failed with the reason, never sil
 never takes the other chunks with it. Dask is imported only when a scheduler is asked for (the
 optional extra ``hpmodel[dask]``).
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -29,8 +30,8 @@ import pickle
 import casadi as ca
 import numpy as np
 
-from hpmodel.simulation import integration
 from hpmodel import console
+from hpmodel.simulation import integration
 
 #: designs per chunk (one task, one mapped CasADi call on a worker)
 CHUNK = 100
@@ -70,8 +71,7 @@ def parse(scheduler: str) -> tuple[str, int | None]:
             raise SchedulerError(f"scheduler {scheduler!r}: WORKERS must be a whole number in [1, 256]")
         return "local", int(count)
     if "://" not in scheduler and ":" not in scheduler:
-        raise SchedulerError(f"scheduler {scheduler!r}: use local, local:WORKERS or an address such as "
-                             "tcp://host:8786")
+        raise SchedulerError(f"scheduler {scheduler!r}: use local, local:WORKERS or an address such as tcp://host:8786")
     return scheduler, None
 
 
@@ -104,8 +104,14 @@ def client(scheduler: str, tasks: int | None = None):
         return known
     try:
         if kind == "local":
-            cluster = distributed.LocalCluster(n_workers=wanted, threads_per_worker=1, processes=True,
-                                               dashboard_address=None, silence_logs=logging.ERROR, env=WORKER_ENV)
+            cluster = distributed.LocalCluster(
+                n_workers=wanted,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+                silence_logs=logging.ERROR,
+                env=WORKER_ENV,
+            )
             _CLIENTS[scheduler] = distributed.Client(cluster)
         else:
             _CLIENTS[scheduler] = distributed.Client(kind, timeout="10s")
@@ -127,8 +133,10 @@ def close(scheduler: str) -> None:
 def _same_casadi(version: str) -> None:
     """On a worker: refuse a chunk from a client with another casadi (their functions and results differ)."""
     if version != ca.__version__:
-        raise ClusterError(f"casadi {version} on the client but {ca.__version__} on this worker: install the "
-                           "same casadi on both (hpmodel pins casadi==3.8.*)")
+        raise ClusterError(
+            f"casadi {version} on the client but {ca.__version__} on this worker: install the "
+            "same casadi on both (hpmodel pins casadi==3.8.*)"
+        )
 
 
 def _check_chunk(chunk) -> None:
@@ -136,11 +144,21 @@ def _check_chunk(chunk) -> None:
         raise SchedulerError(f"chunk = {chunk!r} is out of range: valid range is [1, inf) designs")
 
 
-def _run_chunk(serialized: list[str], keys: list[str], calls: list[tuple], time, version: str, x0, z0, p,
-               threads: int, time_limit: float, watch: tuple):
+def _run_chunk(
+    serialized: list[str],
+    keys: list[str],
+    calls: list[tuple],
+    time,
+    version: str,
+    x0,
+    z0,
+    p,
+    threads: int,
+    time_limit: float,
+    watch: tuple,
+):
     """On a worker: the chunk's designs marched through the integrators (:func:`hpmodel.integration.march`;
     each integrator deserialised once per worker)."""
-
     _same_casadi(version)
     for key, text in zip(keys, serialized):
         if key not in _FUNCTIONS:
@@ -149,9 +167,18 @@ def _run_chunk(serialized: list[str], keys: list[str], calls: list[tuple], time,
     return integration.march(plan, time, x0, z0, p, threads, time_limit, watch)
 
 
-def map_designs(calls: list, time: np.ndarray, x0: np.ndarray, z0: np.ndarray, p: np.ndarray, scheduler: str,
-                chunk: int = CHUNK, threads: int = 1, time_limit: float | None = None, watch: tuple = ()
-                ) -> tuple[np.ndarray, np.ndarray, list, list]:
+def map_designs(
+    calls: list,
+    time: np.ndarray,
+    x0: np.ndarray,
+    z0: np.ndarray,
+    p: np.ndarray,
+    scheduler: str,
+    chunk: int = CHUNK,
+    threads: int = 1,
+    time_limit: float | None = None,
+    watch: tuple = (),
+) -> tuple[np.ndarray, np.ndarray, list, list]:
     """:func:`hpmodel.integration.march` of the ``calls`` (:func:`hpmodel.integration.plan`) for every design
     (rows of ``x0``, ``z0``, ``p``), in chunks of ``chunk`` designs on the workers of ``scheduler``, each
     design with its ``time_limit``. Returns ``X``, ``Z`` (design order), each design's solver text (None
@@ -165,10 +192,26 @@ def map_designs(calls: list, time: np.ndarray, x0: np.ndarray, z0: np.ndarray, p
     texts = [f.serialize() for f in unique]
     keys = [hashlib.sha256(t.encode()).hexdigest() for t in texts]
     layout = [(first, last, [id(u) for u in unique].index(id(f))) for first, last, f in calls]
-    shared = dask_client.scatter([texts], broadcast=True)[0]          # the list as one object
+    shared = dask_client.scatter([texts], broadcast=True)[0]  # the list as one object
     limit = simulation.TIME_LIMIT if time_limit is None else time_limit
-    futures = [dask_client.submit(_run_chunk, shared, keys, layout, time, ca.__version__, x0[s], z0[s], p[s],
-                                  threads, limit, watch, pure=False) for s in parts]
+    futures = [
+        dask_client.submit(
+            _run_chunk,
+            shared,
+            keys,
+            layout,
+            time,
+            ca.__version__,
+            x0[s],
+            z0[s],
+            p[s],
+            threads,
+            limit,
+            watch,
+            pure=False,
+        )
+        for s in parts
+    ]
     X = np.full((len(x0), len(time), x0.shape[1]), np.nan)
     Z = np.full((len(x0), len(time), z0.shape[1]), np.nan)
     errors: list = [None] * len(x0)
@@ -179,7 +222,7 @@ def map_designs(calls: list, time: np.ndarray, x0: np.ndarray, z0: np.ndarray, p
         s = order[future.key]
         try:
             x, z, error, stop = future.result()
-        except Exception as err:        # noqa: BLE001 - a chunk's failure, whatever it is, is its designs'
+        except Exception as err:  # noqa: BLE001 - a chunk's failure, whatever it is, is its designs'
             errors[s] = [f"the chunk's worker failed: {type(err).__name__}: {err}"] * len(range(*s.indices(len(x0))))
             X[s, 0], Z[s, 0] = x0[s], z0[s]
             continue
@@ -203,13 +246,23 @@ def map_tasks(function, tasks: list[tuple], scheduler: str, description: str) ->
         i = index[future.key]
         try:
             results[i] = future.result()
-        except Exception as err:        # noqa: BLE001 - a task's failure, whatever it is, is its own
+        except Exception as err:  # noqa: BLE001 - a task's failure, whatever it is, is its own
             results[i] = ClusterError(f"the task's worker failed: {type(err).__name__}: {err}")
     return results
 
 
-def _summarise_chunk(pickled: bytes, key: str, version: str, duration: float, values: dict, output_step: float,
-                     rtol: float, atol: float, excitation_values, time_limit: float) -> list[dict]:
+def _summarise_chunk(
+    pickled: bytes,
+    key: str,
+    version: str,
+    duration: float,
+    values: dict,
+    output_step: float,
+    rtol: float,
+    atol: float,
+    excitation_values,
+    time_limit: float,
+) -> list[dict]:
     """On a worker: one chunk's designs swept whole (:func:`hpmodel.simulation.sweep`: integration, judging,
     summaries) with the system and excitation unpickled once per worker and kept (so are their built
     integrators); only the summary rows return."""
@@ -219,12 +272,33 @@ def _summarise_chunk(pickled: bytes, key: str, version: str, duration: float, va
     if key not in _SYSTEMS:
         _SYSTEMS[key] = pickle.loads(pickled)
     system, excitation = _SYSTEMS[key]
-    return simulation.sweep(system, excitation, duration, values, output_step, 1, rtol, atol,
-                            excitation_values=excitation_values, time_limit=time_limit).summaries()
+    return simulation.sweep(
+        system,
+        excitation,
+        duration,
+        values,
+        output_step,
+        1,
+        rtol,
+        atol,
+        excitation_values=excitation_values,
+        time_limit=time_limit,
+    ).summaries()
 
 
-def map_summaries(system, excitation, duration: float, values: dict, output_step: float, rtol: float, atol: float,
-                  excitation_values, scheduler: str, chunk: int = CHUNK, time_limit: float | None = None) -> list[dict]:
+def map_summaries(
+    system,
+    excitation,
+    duration: float,
+    values: dict,
+    output_step: float,
+    rtol: float,
+    atol: float,
+    excitation_values,
+    scheduler: str,
+    chunk: int = CHUNK,
+    time_limit: float | None = None,
+) -> list[dict]:
     """The summary rows of :func:`hpmodel.simulation.sweep_summaries`, each chunk of ``chunk`` designs swept
     on a worker of ``scheduler`` (one Dask task). Rows in design order; a chunk that still fails after
     Dask's retries gives its designs rows that say why, never missing."""
@@ -232,20 +306,38 @@ def map_summaries(system, excitation, duration: float, values: dict, output_step
 
     _check_chunk(chunk)
     columns = {k: np.asarray(v, dtype=float).ravel() for k, v in values.items()}
-    inputs = None if excitation_values is None else np.asarray(excitation_values, dtype=float).reshape(
-        -1, len(excitation.symbols))
+    inputs = (
+        None
+        if excitation_values is None
+        else np.asarray(excitation_values, dtype=float).reshape(-1, len(excitation.symbols))
+    )
     count = len(next(iter(columns.values()))) if columns else len(inputs)
     pickled = pickle.dumps((system, excitation))
     key = hashlib.sha256(pickled).hexdigest()
     parts = [slice(i, min(i + chunk, count)) for i in range(0, count, chunk)]
     limit = simulation.TIME_LIMIT if time_limit is None else time_limit
-    tasks = [(pickled, key, ca.__version__, duration, {k: v[s] for k, v in columns.items()}, output_step, rtol, atol,
-              None if inputs is None else inputs[s], limit) for s in parts]
+    tasks = [
+        (
+            pickled,
+            key,
+            ca.__version__,
+            duration,
+            {k: v[s] for k, v in columns.items()},
+            output_step,
+            rtol,
+            atol,
+            None if inputs is None else inputs[s],
+            limit,
+        )
+        for s in parts
+    ]
     rows = []
     for part, result in zip(parts, map_tasks(_summarise_chunk, tasks, scheduler, f"{count} designs")):
         if isinstance(result, ClusterError):
-            rows += [simulation.summary_row({k: v[i] for k, v in columns.items()}, str(result))
-                     for i in range(part.start, part.stop)]
+            rows += [
+                simulation.summary_row({k: v[i] for k, v in columns.items()}, str(result))
+                for i in range(part.start, part.stop)
+            ]
         else:
             rows += result
     return rows

@@ -18,6 +18,7 @@ IC-IIa    IIa         cross_23      70e-6 m^2        no
 Table 3.3 evaluates the unconnected configurations with type-I struts (their
 roll stiffness 520.6 kNm/rad follows from the type-I gas volume).
 """
+
 from __future__ import annotations
 
 from hpmodel import circuit as hc
@@ -94,6 +95,7 @@ def get(name: str) -> Circuit:
     """The preset called ``name`` (case-insensitive) or the circuit in the file ``name``, its functions
     registered (:func:`hpmodel.model.register`)."""
     from hpmodel import model
+
     circuit = hc.load(name)
     model.register(circuit)
     return circuit

@@ -11,6 +11,7 @@ the time, the design) can be folded into a result's message; with :func:`set_ver
 terminal and not switched off (:func:`set_quiet`, ``--quiet``); it never touches stdout, so
 ``--json`` output stays clean.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -65,7 +66,7 @@ def captured():
         sys.stderr.flush()
         try:
             fds = [(fd, os.dup(fd)) for fd in (1, 2)]
-        except OSError:                  # no such descriptors (embedded interpreters): nothing to capture
+        except OSError:  # no such descriptors (embedded interpreters): nothing to capture
             yield out
             return
         with tempfile.TemporaryFile(mode="w+b") as sink, io.StringIO() as python:
@@ -96,5 +97,6 @@ def solve(function, *args):
 def progress(iterable=None, total=None, description: str = ""):
     """A progress bar over ``iterable`` on stderr, shown only on a terminal and unless quiet."""
     disable = _STATE["quiet"] or not sys.stderr.isatty()
-    return tqdm(iterable, total=total, desc=description, disable=disable, leave=False, file=sys.stderr,
-                dynamic_ncols=True)
+    return tqdm(
+        iterable, total=total, desc=description, disable=disable, leave=False, file=sys.stderr, dynamic_ncols=True
+    )

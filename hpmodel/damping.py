@@ -16,11 +16,14 @@ the thesis, :mod:`hpmodel.cavitation`); ``cavitation=False`` gives the thesis' a
 pressures may go below it (or below zero). The published model stays as printed; its rows carry the
 chamber pressures of the derived model at the same motion (the printed model gives none).
 """
+
 from __future__ import annotations
 
 import numpy as np
 
-from hpmodel import cavitation as hc, inputs, model as hm, valves
+from hpmodel import cavitation as hc
+from hpmodel import inputs, valves
+from hpmodel import model as hm
 from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
 
@@ -52,8 +55,9 @@ def strut_velocities(mode: str, v: float) -> list[float]:
     return [v, v] if mode == "vertical" else [-v, v]
 
 
-def _parameters(base: dict, config: Circuit, params: Parameters, model: str, name: str, velocities,
-                valve: valves.Valve | None) -> np.ndarray:
+def _parameters(
+    base: dict, config: Circuit, params: Parameters, model: str, name: str, velocities, valve: valves.Valve | None
+) -> np.ndarray:
     """The ``p`` input of generated function ``name`` from the symbol values ``base``, with
     ``valve`` at its opening for strut velocities ``velocities``."""
     vals = dict(base)
@@ -62,8 +66,15 @@ def _parameters(base: dict, config: Circuit, params: Parameters, model: str, nam
     return hm.vector(model, name, "p", vals)
 
 
-def pair_state(config: Circuit, params: Parameters, model: str, state, valve=None, cavitation: bool = True,
-               cavitation_law: str = "exact") -> hc.PairState:
+def pair_state(
+    config: Circuit,
+    params: Parameters,
+    model: str,
+    state,
+    valve=None,
+    cavitation: bool = True,
+    cavitation_law: str = "exact",
+) -> hc.PairState:
     """The derived strut pair at static equilibrium and strut velocities ``state``: with the pressure
     floor where ``model`` is derived and ``cavitation`` holds, the explicit (thesis) pair otherwise."""
     if model == "derived" and cavitation:
@@ -73,13 +84,23 @@ def pair_state(config: Circuit, params: Parameters, model: str, state, valve=Non
 
 def _flags(pair: hc.PairState, params: Parameters) -> dict:
     low, chamber = pair.min_pressure
-    return {"min_pressure_pa": low, "min_pressure_chamber": chamber,
-            "cavitating": bool(pair.cavitating or low < params.fluid.vapour_pressure)}
+    return {
+        "min_pressure_pa": low,
+        "min_pressure_chamber": chamber,
+        "cavitating": bool(pair.cavitating or low < params.fluid.vapour_pressure),
+    }
 
 
-def characteristics(config: Circuit, params: Parameters, model: str, velocities,
-                    mode: str = "vertical", valve: valves.Valve | None = None, cavitation: bool = True,
-                    cavitation_law: str = "exact") -> list[dict]:
+def characteristics(
+    config: Circuit,
+    params: Parameters,
+    model: str,
+    velocities,
+    mode: str = "vertical",
+    valve: valves.Valve | None = None,
+    cavitation: bool = True,
+    cavitation_law: str = "exact",
+) -> list[dict]:
     """Damping force components of one strut at each velocity [m/s].
 
     With ``valve``, a damping valve in the main piston (eq 3.6) or a normally-open valve in
@@ -103,13 +124,28 @@ def characteristics(config: Circuit, params: Parameters, model: str, velocities,
             p = _parameters(base, config, params, model, name, state, valve)
             out = hm.evaluate(model, name, x=[0.0, 0.0], v=state, p=p)
             parts = {c: float(out[c][side]) for c in COMPONENTS}
-        rows.append({"velocity_m_per_s": float(v), "fds_n": parts["FDS"], "fdc_n": parts["FDC"],
-                     "fdl_n": parts["FDL"], "fdt_n": sum(parts.values()), **_flags(pair, params)})
+        rows.append(
+            {
+                "velocity_m_per_s": float(v),
+                "fds_n": parts["FDS"],
+                "fdc_n": parts["FDC"],
+                "fdl_n": parts["FDL"],
+                "fdt_n": sum(parts.values()),
+                **_flags(pair, params),
+            }
+        )
     return rows
 
 
-def roll_moment(config: Circuit, params: Parameters, model: str, roll_velocities,
-                valve: valves.Valve | None = None, cavitation: bool = True, cavitation_law: str = "exact") -> list[dict]:
+def roll_moment(
+    config: Circuit,
+    params: Parameters,
+    model: str,
+    roll_velocities,
+    valve: valves.Valve | None = None,
+    cavitation: bool = True,
+    cavitation_law: str = "exact",
+) -> list[dict]:
     """Roll damping moment per strut pair [N m] at each roll velocity [rad/s] (Figs 3.14-3.15).
 
     An anti-roll bar adds no damping (section 3.5), so UC-RB equals UC. Where the derived pair
@@ -152,19 +188,22 @@ def parse_velocities(text: str, name: str = "velocity") -> np.ndarray:
         if not start < stop:
             raise DampingInputError(f"{name} range {text!r}: START must be below STOP")
         if not 2 <= count <= MAX_POINTS:
-            raise DampingInputError(f"{name} range {text!r}: N = {count} is out of range: valid range is "
-                                    f"[2, {MAX_POINTS}]")
+            raise DampingInputError(
+                f"{name} range {text!r}: N = {count} is out of range: valid range is [2, {MAX_POINTS}]"
+            )
         return np.linspace(start, stop, count)
-    return _check_velocities([inputs.parse_number(v.strip(), f"{name} values {text!r}", DampingInputError)
-                              for v in text.split(",")], name)
+    return _check_velocities(
+        [inputs.parse_number(v.strip(), f"{name} values {text!r}", DampingInputError) for v in text.split(",")], name
+    )
 
 
 #: largest strut velocity [m/s] searched for the onset of cavitation
 ONSET_SEARCH = 3.0
 
 
-def cavitation_onset(config: Circuit, params: Parameters, mode: str = "vertical",
-                     valve: valves.Valve | None = None) -> dict[str, float | None]:
+def cavitation_onset(
+    config: Circuit, params: Parameters, mode: str = "vertical", valve: valves.Valve | None = None
+) -> dict[str, float | None]:
     """Strut velocities [m/s] at which the thesis' (explicit, derived) pair first brings a chamber down
     to the vapour pressure, in compression (``v > 0``) and in extension (``v < 0``), searched up to
     :data:`ONSET_SEARCH` and refined by bisection to 0.1 mm/s; None where no chamber reaches it.

@@ -22,6 +22,7 @@ The optimisation runs the thesis' assumption set (no stops, linear tyres: with s
 its ride from them); the re-simulation also runs the optimum with the physical limits on and reports the
 limits it reaches.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -31,30 +32,46 @@ import casadi as ca
 import numpy as np
 
 from hpmodel import configs, console, excitation, inputs, metrics, ride, simulation, suspension, valves, vehicle
-from hpmodel.thesis import chapter4
 from hpmodel.fitting import IterationProgress
 from hpmodel.params import Parameters
+from hpmodel.thesis import chapter4
 
 #: design variables (names of :data:`hpmodel.suspension.FREE`) and their widest bounds: the damping valve's
 #: area ratio up to 3.5 because UC's valve opens fully at 4 (0.6 / 0.15 m/s, :func:`hpmodel.valves.thresholds`)
-VARIABLES = {"strut.orifice_area": (1e-5, 5e-4), "pipe.diameter": (0.005, 0.06), "pipe.length": (0.2, 10.0),
-             "strut.static_deflection": (0.06, 0.2), "vehicle.roll_bar_stiffness": (1e4, 2e6),
-             "valve.area_ratio": (1.0, 3.5), "valve.transition_velocity": (0.01, 0.3),
-             "valve.full_open_velocity": (0.35, 1.5), "valve.minimum_diameter": (0.001, 0.012),
-             "valve.closing_velocity": (0.01, 0.3), "valve.closed_velocity": (0.35, 1.5)}
+VARIABLES = {
+    "strut.orifice_area": (1e-5, 5e-4),
+    "pipe.diameter": (0.005, 0.06),
+    "pipe.length": (0.2, 10.0),
+    "strut.static_deflection": (0.06, 0.2),
+    "vehicle.roll_bar_stiffness": (1e4, 2e6),
+    "valve.area_ratio": (1.0, 3.5),
+    "valve.transition_velocity": (0.01, 0.3),
+    "valve.full_open_velocity": (0.35, 1.5),
+    "valve.minimum_diameter": (0.001, 0.012),
+    "valve.closing_velocity": (0.01, 0.3),
+    "valve.closed_velocity": (0.35, 1.5),
+}
 #: constraints on the road run: name -> (what is limited, "max" or "min", valid range of the limit)
 ROAD_LIMITS = {
-    "working_space": ("3 RMS strokes over the smaller stop clearance (working_space_3sigma_over_clearance)", "max",
-                      (0.0, 10.0)),
+    "working_space": (
+        "3 RMS strokes over the smaller stop clearance (working_space_3sigma_over_clearance)",
+        "max",
+        (0.0, 10.0),
+    ),
     "tyre_load": ("RMS dynamic tyre load over the static load (dynamic_tyre_load_ratio)", "max", (0.0, 10.0)),
-    "min_pressure": ("lowest absolute oil-chamber pressure [Pa] at every PRESSURE_GRID of the road run", "min",
-                     (0.0, 1e6)),
+    "min_pressure": (
+        "lowest absolute oil-chamber pressure [Pa] at every PRESSURE_GRID of the road run",
+        "min",
+        (0.0, 1e6),
+    ),
 }
 #: what a design may minimise on the road run (default the first): name -> what it is; the two-sided ratios
 #: as the RMS of both sides (smooth where their maximum is not)
-OBJECTIVES = {"weighted_rms": "Wk-weighted RMS sprung vertical acceleration [m/s^2]",
-              "working_space": "3 RMS strokes over the stop clearance, RMS of both sides [-]",
-              "tyre_load": "RMS dynamic tyre load over the static load, RMS of both sides [-]"}
+OBJECTIVES = {
+    "weighted_rms": "Wk-weighted RMS sprung vertical acceleration [m/s^2]",
+    "working_space": "3 RMS strokes over the stop clearance, RMS of both sides [-]",
+    "tyre_load": "RMS dynamic tyre load over the static load, RMS of both sides [-]",
+}
 #: the outputs of a problem's road run (:attr:`Problem.road`), in order: the weighted RMS and the
 #: working space and tyre load ratios (left, right)
 ROAD_OUTPUTS = ("weighted_rms", "working_space", "tyre_load")
@@ -117,18 +134,29 @@ class DesignResult:
     goal_values: tuple = ()
 
     def as_dict(self) -> dict:
-        return {"config": self.config, "valve": self.valve, "variables": self.variables, "start": self.start,
-                "bounds": {k: list(v) for k, v in self.bounds.items()},
-                "objective": OBJECTIVES[self.goal], "objective_name": self.goal,
-                "objective_before": self.goal_values[0] if self.goal_values else self.objective_before,
-                "objective_after": self.goal_values[1] if self.goal_values else self.objective_after,
-                "weighted_rms_vertical_before_m_per_s2": self.objective_before,
-                "weighted_rms_vertical_after_m_per_s2": self.objective_after,
-                "peak_roll_before_rad": self.peak_roll_before_rad, "peak_roll_after_rad": self.peak_roll_after_rad,
-                "roll_limit_rad": self.roll_limit_rad, "road_limits": self.constraints, "success": self.success,
-                "status": self.status, "iterations": self.iterations,
-                "primal_infeasibility": self.primal_infeasibility,
-                "dual_infeasibility": self.dual_infeasibility, "resimulated": self.resimulated}
+        return {
+            "config": self.config,
+            "valve": self.valve,
+            "variables": self.variables,
+            "start": self.start,
+            "bounds": {k: list(v) for k, v in self.bounds.items()},
+            "objective": OBJECTIVES[self.goal],
+            "objective_name": self.goal,
+            "objective_before": self.goal_values[0] if self.goal_values else self.objective_before,
+            "objective_after": self.goal_values[1] if self.goal_values else self.objective_after,
+            "weighted_rms_vertical_before_m_per_s2": self.objective_before,
+            "weighted_rms_vertical_after_m_per_s2": self.objective_after,
+            "peak_roll_before_rad": self.peak_roll_before_rad,
+            "peak_roll_after_rad": self.peak_roll_after_rad,
+            "roll_limit_rad": self.roll_limit_rad,
+            "road_limits": self.constraints,
+            "success": self.success,
+            "status": self.status,
+            "iterations": self.iterations,
+            "primal_infeasibility": self.primal_infeasibility,
+            "dual_infeasibility": self.dual_infeasibility,
+            "resimulated": self.resimulated,
+        }
 
 
 def _bounds(bounds: dict, config: str, valve) -> dict[str, tuple[float, float]]:
@@ -142,8 +170,9 @@ def _bounds(bounds: dict, config: str, valve) -> dict[str, tuple[float, float]]:
             raise DesignError(f"bounds of {name} must be (lower, upper), got {pair!r}")
         (lo, hi), (low, high) = pair, VARIABLES[name]
         if not low <= lo < hi <= high:
-            raise DesignError(f"bounds of {name} = [{lo}, {hi}] are out of range: valid range is [{low}, {high}] "
-                              "with lower < upper")
+            raise DesignError(
+                f"bounds of {name} = [{lo}, {hi}] are out of range: valid range is [{low}, {high}] with lower < upper"
+            )
         out[name] = (float(lo), float(hi))
     c = configs.get(config)
     pipes = [n for n in out if n.startswith("pipe.")]
@@ -151,18 +180,23 @@ def _bounds(bounds: dict, config: str, valve) -> dict[str, tuple[float, float]]:
         raise DesignError(f"{', '.join(pipes)} cannot change {config}: it has no interconnecting pipes")
     if "vehicle.roll_bar_stiffness" in out and not c.anti_roll_bar:
         raise DesignError(f"vehicle.roll_bar_stiffness cannot change {config}: it has no anti-roll bar (UC-RB has)")
-    for kind, label, names in ((valves.DampingValve, "damping", suspension.DAMPING_SETTINGS),
-                               (valves.InterconnectionValve, "interconnection", suspension.INTERCONNECTION_SETTINGS)):
+    for kind, label, names in (
+        (valves.DampingValve, "damping", suspension.DAMPING_SETTINGS),
+        (valves.InterconnectionValve, "interconnection", suspension.INTERCONNECTION_SETTINGS),
+    ):
         settings = [n for n in out if n in names]
         if settings and not isinstance(valve, kind):
-            raise DesignError(f"{', '.join(settings)} needs the {label} valve (--valves {label}; valve='{label}' in "
-                              "Python)")
+            raise DesignError(
+                f"{', '.join(settings)} needs the {label} valve (--valves {label}; valve='{label}' in Python)"
+            )
     if isinstance(valve, valves.InterconnectionValve):
         if not c.interconnected:
             raise DesignError(f"the interconnection valve needs pipes: {config} has none")
         if pipes:
-            raise DesignError(f"{', '.join(pipes)} cannot change with the interconnection valve (its thresholds are "
-                              "solved for the nominal pipe): vary its settings instead")
+            raise DesignError(
+                f"{', '.join(pipes)} cannot change with the interconnection valve (its thresholds are "
+                "solved for the nominal pipe): vary its settings instead"
+            )
     return out
 
 
@@ -172,8 +206,9 @@ def _road_limits(limits: dict | None) -> dict[str, float]:
         if name not in ROAD_LIMITS:
             raise DesignError(f"unknown road limit {name!r}; valid: {', '.join(ROAD_LIMITS)}")
         low, high = ROAD_LIMITS[name][2]
-        out[name] = inputs.number(value, f"{name} limit", DesignError, low=low, high=high, low_open=True,
-                                  high_open=True)
+        out[name] = inputs.number(
+            value, f"{name} limit", DesignError, low=low, high=high, low_open=True, high_open=True
+        )
     return out
 
 
@@ -183,8 +218,16 @@ class Problem:
     space ratio and tyre load ratio per side), :attr:`pressures` (the chamber pressures at every
     :data:`PRESSURE_GRID`) and :attr:`peak_roll` (``P -> theta_s`` at every :data:`STEP_GRID` of the step)."""
 
-    def __init__(self, config: str, params: Parameters, names: tuple[str, ...], road: excitation.Excitation,
-                 duration: float, model: str = "derived", valve: valves.Valve | None = None):
+    def __init__(
+        self,
+        config: str,
+        params: Parameters,
+        names: tuple[str, ...],
+        road: excitation.Excitation,
+        duration: float,
+        model: str = "derived",
+        valve: valves.Valve | None = None,
+    ):
         self.names = names
         self.params = params
         base = dict(params=params, model=model, valve=valve, assumptions=vehicle.THESIS, free=names)
@@ -212,9 +255,14 @@ class Problem:
 
     @staticmethod
     def _options(source: excitation.Excitation) -> dict:
-        return {"reltol": RTOL, "abstol": ATOL, "max_num_steps": 200000, "disable_internal_warnings": True,
-                "show_eval_warnings": False,
-                "max_step_size": simulation.STEP_FRACTION * source.shortest_feature}
+        return {
+            "reltol": RTOL,
+            "abstol": ATOL,
+            "max_num_steps": 200000,
+            "disable_internal_warnings": True,
+            "show_eval_warnings": False,
+            "max_step_size": simulation.STEP_FRACTION * source.shortest_feature,
+        }
 
     def _start(self, system: vehicle.VehicleSystem) -> ca.DM:
         return ca.DM(np.asarray(system.equilibrium) / np.asarray(system.scale))
@@ -233,8 +281,13 @@ class Problem:
         q = F(x0=self._start(self.ride), p=ca.vertcat(0.0, P))["qf"] / duration
         clearance = min(self.params.strut.bump_clearance, self.params.strut.rebound_clearance)
         load = vehicle.static_tyre_load(self.params)
-        return ca.Function("road", [P], [ca.sqrt(q[0]), 3 * ca.sqrt(q[1:3]) / clearance, ca.sqrt(q[3:5]) / load],
-                           ["P"], list(ROAD_OUTPUTS))
+        return ca.Function(
+            "road",
+            [P],
+            [ca.sqrt(q[0]), 3 * ca.sqrt(q[1:3]) / clearance, ca.sqrt(q[3:5]) / load],
+            ["P"],
+            list(ROAD_OUTPUTS),
+        )
 
     def _rows(self, road, problem):
         """The ride system's output rows by name, as expressions of the integrator problem's symbols."""
@@ -259,14 +312,20 @@ class Problem:
         z = problem.get("z", ca.SX(0, 1))
         grid = np.arange(PRESSURE_GRID, duration + PRESSURE_GRID / 2, PRESSURE_GRID)
         F = ca.integrator("ride_grid", solver, problem, 0.0, grid, self._options(road))
-        rows = ca.Function("pressures", [problem["t"], problem["x"], z, problem["p"]],
-                           [ca.vertcat(*[at(k) for k in CHAMBERS])])
+        rows = ca.Function(
+            "pressures", [problem["t"], problem["x"], z, problem["p"]], [ca.vertcat(*[at(k) for k in CHAMBERS])]
+        )
         P = ca.MX.sym("P", len(self.names))
         p = ca.vertcat(0.0, P)
         out = F(x0=self._start(self.ride), p=p)
         zf = out["zf"] if z.numel() else ca.MX(0, len(grid))
-        return ca.Function("pressures", [P], [rows.map(len(grid))(ca.DM(grid).T, out["xf"], zf,
-                                                                   ca.repmat(p, 1, len(grid)))], ["P"], ["pressures"])
+        return ca.Function(
+            "pressures",
+            [P],
+            [rows.map(len(grid))(ca.DM(grid).T, out["xf"], zf, ca.repmat(p, 1, len(grid)))],
+            ["P"],
+            ["pressures"],
+        )
 
     def _roll(self) -> ca.Function:
         """``P -> theta_s`` at every :data:`STEP_GRID` of the lateral step (CVODES or IDAS on a grid)."""
@@ -278,8 +337,9 @@ class Problem:
         theta = xf[self.roll.states.index("theta_s"), :].T * self.roll.scale[self.roll.states.index("theta_s")]
         return ca.Function("roll", [P], [theta], ["P"], ["theta_s"])
 
-    def constraints(self, P, roll_limit: float | None, limits: dict[str, float]) -> tuple[ca.MX, np.ndarray,
-                                                                                       np.ndarray]:
+    def constraints(
+        self, P, roll_limit: float | None, limits: dict[str, float]
+    ) -> tuple[ca.MX, np.ndarray, np.ndarray]:
         """``(g, lbg, ubg)`` of the roll limit and the road ``limits`` at the design ``P``."""
         g, lo, hi = [], [], []
         if roll_limit is not None:
@@ -288,9 +348,8 @@ class Problem:
             lo.append(np.full(theta.numel(), -roll_limit))
             hi.append(np.full(theta.numel(), roll_limit))
         road = self.road(P)
-        for name, value in limits.items():               # as value / limit against 1: scaled alike
-            expr = ca.vec(self.pressures(P) if name == "min_pressure"
-                          else road[ROAD_OUTPUTS.index(name)]) / value
+        for name, value in limits.items():  # as value / limit against 1: scaled alike
+            expr = ca.vec(self.pressures(P) if name == "min_pressure" else road[ROAD_OUTPUTS.index(name)]) / value
             g.append(expr)
             lo.append(np.full(expr.numel(), 1.0 if ROAD_LIMITS[name][1] == "min" else -np.inf))
             hi.append(np.full(expr.numel(), 1.0 if ROAD_LIMITS[name][1] == "max" else np.inf))
@@ -302,11 +361,16 @@ class Problem:
         """At design ``x``, from one road run: the weighted RMS, the ``objective`` (as ``"objective"``) and
         the road limits ``limits`` (the larger side of each ratio, the lowest pressure: a second run)."""
         road = self.road(x)
-        values = {"working_space": lambda: float(np.max(road[ROAD_OUTPUTS.index("working_space")].full())),
-                  "tyre_load": lambda: float(np.max(road[ROAD_OUTPUTS.index("tyre_load")].full())),
-                  "min_pressure": lambda: float(np.min(self.pressures(x).full()))}
-        return {"weighted_rms": float(road[0]), "objective": float(self._goal_of(objective, road)),
-                **{name: values[name]() for name in limits}}
+        values = {
+            "working_space": lambda: float(np.max(road[ROAD_OUTPUTS.index("working_space")].full())),
+            "tyre_load": lambda: float(np.max(road[ROAD_OUTPUTS.index("tyre_load")].full())),
+            "min_pressure": lambda: float(np.min(self.pressures(x).full())),
+        }
+        return {
+            "weighted_rms": float(road[0]),
+            "objective": float(self._goal_of(objective, road)),
+            **{name: values[name]() for name in limits},
+        }
 
 
 def _road(road: tuple, params: Parameters) -> tuple[excitation.Excitation, float]:
@@ -336,9 +400,13 @@ def work(road: tuple, variables: int, iterations: int, solves: int = 1) -> dict:
     _, speed, duration, _ = _road_tuple(road)
     samples = excitation.road_length(speed, duration) / excitation.ROAD_SPACING
     run = samples * SECONDS_PER_SAMPLE
-    states = len(vehicle.STATES) + COMPRESSIBLE_STATES + 8      # with the ride filters, compressible at most
-    return {"samples": int(samples), "seconds_per_run": run, "seconds": solves * iterations * (2 + variables) * run,
-            "bytes": 8 * (duration / PRESSURE_GRID) * states * (1 + variables)}
+    states = len(vehicle.STATES) + COMPRESSIBLE_STATES + 8  # with the ride filters, compressible at most
+    return {
+        "samples": int(samples),
+        "seconds_per_run": run,
+        "seconds": solves * iterations * (2 + variables) * run,
+        "bytes": 8 * (duration / PRESSURE_GRID) * states * (1 + variables),
+    }
 
 
 #: the suspension states of the thesis' compressible strut pair (six pressures, two pistons' travel and velocity)
@@ -350,13 +418,17 @@ def _afford(road: tuple, variables: int, iterations: int, solves: int = 1) -> No
     memory of :data:`hpmodel.simulation.MAX_BYTES`, saying how long and how large."""
     w = work(road, variables, iterations, solves)
     if w["seconds"] > WORK_LIMIT:
-        raise DesignError(f"this design would take up to about {w['seconds'] / 3600:.2g} h ({solves} solve(s) x "
-                          f"{iterations} Ipopt iterations x {2 + variables} road runs of {w['samples']:,} road "
-                          f"samples, about {w['seconds_per_run']:.3g} s each; limit {WORK_LIMIT / 3600:g} h): shorten "
-                          "the road's duration, lower its speed or take fewer variables or limits")
+        raise DesignError(
+            f"this design would take up to about {w['seconds'] / 3600:.2g} h ({solves} solve(s) x "
+            f"{iterations} Ipopt iterations x {2 + variables} road runs of {w['samples']:,} road "
+            f"samples, about {w['seconds_per_run']:.3g} s each; limit {WORK_LIMIT / 3600:g} h): shorten "
+            "the road's duration, lower its speed or take fewer variables or limits"
+        )
     if w["bytes"] > simulation.MAX_BYTES:
-        raise DesignError(f"this design would hold {w['bytes'] / 1024**3:.3g} GiB of states and sensitivities "
-                          f"(limit {simulation.MAX_BYTES / 1024**3:g} GiB): shorten the road's duration")
+        raise DesignError(
+            f"this design would hold {w['bytes'] / 1024**3:.3g} GiB of states and sensitivities "
+            f"(limit {simulation.MAX_BYTES / 1024**3:g} GiB): shorten the road's duration"
+        )
 
 
 def _valve(valve) -> valves.Valve | None:
@@ -370,9 +442,18 @@ def _valve(valve) -> valves.Valve | None:
     return valve
 
 
-def optimise(config: str, bounds: dict, params: Parameters | None = None, roll_limit: float | None = None,
-             road: tuple = ride.ROAD, start: dict | None = None, max_iterations: int = 50, valve=None,
-             limits: dict | None = None, objective: str = "weighted_rms") -> DesignResult:
+def optimise(
+    config: str,
+    bounds: dict,
+    params: Parameters | None = None,
+    roll_limit: float | None = None,
+    road: tuple = ride.ROAD,
+    start: dict | None = None,
+    max_iterations: int = 50,
+    valve=None,
+    limits: dict | None = None,
+    objective: str = "weighted_rms",
+) -> DesignResult:
     """Minimise the Wk-weighted RMS sprung vertical acceleration of ``config`` on the ISO 8608 ``road``
     (class, speed, duration, seed) over the design variables ``bounds`` (name -> (lower, upper), names of
     :data:`VARIABLES`), subject to ``|theta_s| <= roll_limit`` [rad] under the 3 m/s^2 step (None: no
@@ -415,31 +496,45 @@ def _roll_limit(value: float | None) -> None:
         inputs.number(value, "roll limit", DesignError, low=0.0, high=0.35, low_open=True, high_open=True, unit="rad")
 
 
-def _solve(problem: Problem, b: dict, roll_limit, road_limits: dict, start, max_iterations: int,
-           objective: str = "weighted_rms") -> DesignResult:
+def _solve(
+    problem: Problem,
+    b: dict,
+    roll_limit,
+    road_limits: dict,
+    start,
+    max_iterations: int,
+    objective: str = "weighted_rms",
+) -> DesignResult:
     """One Ipopt solve of ``problem`` (:func:`optimise`), its result re-simulated."""
     names = tuple(b)
     config, valve = problem.ride.config.name, problem.ride.valve
-    x0 = np.array([min(max((start or {}).get(n, v), b[n][0]), b[n][1]) for n, v in
-                   zip(names, problem.ride.free_values)])
+    x0 = np.array(
+        [min(max((start or {}).get(n, v), b[n][0]), b[n][1]) for n, v in zip(names, problem.ride.free_values)]
+    )
     scale = x0.copy()
     z = ca.MX.sym("z", len(names))
     g, lbg, ubg = problem.constraints(z * scale, roll_limit, road_limits)
     goal = problem.goal(objective)
     nlp = {"x": z, "f": goal(z * scale), "g": g}
-    options = {"ipopt.print_level": 5 if console.verbose() else 0, "ipopt.sb": "yes", "print_time": False,
-               **IPOPT, "ipopt.max_iter": max_iterations}
+    options = {
+        "ipopt.print_level": 5 if console.verbose() else 0,
+        "ipopt.sb": "yes",
+        "print_time": False,
+        **IPOPT,
+        "ipopt.max_iter": max_iterations,
+    }
     lbx = np.array([b[n][0] for n in names]) / scale
     ubx = np.array([b[n][1] for n in names]) / scale
     progress = console.progress(total=max_iterations, description="Ipopt iterations")
-    callback = IterationProgress("design_progress", len(names), progress)      # alive until the solve ends
+    callback = IterationProgress("design_progress", len(names), progress)  # alive until the solve ends
     solver = ca.nlpsol("design", "ipopt", nlp, {**options, "iteration_callback": callback})
     try:
         with console.captured():
             sol = solver(x0=np.ones(len(names)), lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
     except RuntimeError as err:
-        raise OptimisationError(f"{config}: a run at one of the designs Ipopt tried could not be integrated "
-                                f"({str(err).splitlines()[-1]})") from None
+        raise OptimisationError(
+            f"{config}: a run at one of the designs Ipopt tried could not be integrated ({str(err).splitlines()[-1]})"
+        ) from None
     finally:
         progress.close()
     stats = solver.stats()
@@ -448,55 +543,91 @@ def _solve(problem: Problem, b: dict, roll_limit, road_limits: dict, start, max_
     iterations = stats.get("iterations", {})
     before, after = problem.measure(x0, objective, road_limits), problem.measure(x, objective, road_limits)
     result = DesignResult(
-        config=config, variables=optimum, start=dict(zip(names, x0.tolist())), bounds=b,
-        objective_before=before["weighted_rms"], objective_after=after["weighted_rms"],
+        config=config,
+        variables=optimum,
+        start=dict(zip(names, x0.tolist())),
+        bounds=b,
+        objective_before=before["weighted_rms"],
+        objective_after=after["weighted_rms"],
         peak_roll_before_rad=float(np.max(np.abs(problem.peak_roll(x0).full()))),
-        peak_roll_after_rad=float(np.max(np.abs(problem.peak_roll(x).full()))), roll_limit_rad=roll_limit,
-        success=bool(stats["success"]), status=str(stats["return_status"]),
+        peak_roll_after_rad=float(np.max(np.abs(problem.peak_roll(x).full()))),
+        roll_limit_rad=roll_limit,
+        success=bool(stats["success"]),
+        status=str(stats["return_status"]),
         iterations=int(stats.get("iter_count", 0)),
         primal_infeasibility=float(iterations["inf_pr"][-1]) if iterations.get("inf_pr") else 0.0,
         dual_infeasibility=float(iterations["inf_du"][-1]) if iterations.get("inf_du") else 0.0,
         valve=valves.name(valve),
-        constraints={k: {"limit": v, "sense": ROAD_LIMITS[k][1], "before": before[k], "after": after[k],
-                         "met": bool(after[k] <= v * (1 + 1e-6) if ROAD_LIMITS[k][1] == "max"
-                                     else after[k] >= v * (1 - 1e-6))}
-                     for k, v in road_limits.items()},
-        goal=objective, goal_values=(before["objective"], after["objective"]))
+        constraints={
+            k: {
+                "limit": v,
+                "sense": ROAD_LIMITS[k][1],
+                "before": before[k],
+                "after": after[k],
+                "met": bool(after[k] <= v * (1 + 1e-6) if ROAD_LIMITS[k][1] == "max" else after[k] >= v * (1 - 1e-6)),
+            }
+            for k, v in road_limits.items()
+        },
+        goal=objective,
+        goal_values=(before["objective"], after["objective"]),
+    )
     result.resimulated = resimulate(config, problem.params, optimum, valve, *problem.source)
     return result
 
 
 def _designed(config: str, params: Parameters, variables: dict, valve, physical: bool = False, **kwargs):
     """The system of ``config`` at the design ``variables`` (:meth:`hpmodel.vehicle.VehicleSystem.with_design`)."""
-    return vehicle.VehicleSystem(configs.get(config), params, "derived", valve,
-                                 vehicle.Assumptions() if physical else vehicle.THESIS, **kwargs).with_design(variables)
+    return vehicle.VehicleSystem(
+        configs.get(config), params, "derived", valve, vehicle.Assumptions() if physical else vehicle.THESIS, **kwargs
+    ).with_design(variables)
 
 
-def resimulate(config: str, params: Parameters, variables: dict, valve, road: excitation.Excitation,
-               duration: float) -> dict:
+def resimulate(
+    config: str, params: Parameters, variables: dict, valve, road: excitation.Excitation, duration: float
+) -> dict:
     """The design re-run by :func:`hpmodel.simulation.simulate` (the thesis' set, as optimised): its
     weighted RMS, road limits and peak roll under the step, and the physical limits the physical model
     reaches on the road."""
     on_road = simulation.simulate(_designed(config, params, variables, valve, ride_filters=True), road, duration)
     step = simulation.simulate(_designed(config, params, variables, valve), STEP, STEP_DURATION)
-    physical = simulation.simulate(_designed(config, params, variables, valve, True, ride_filters=True), road,
-                                   duration)
-    out = {"success": on_road.success and step.success, "message": f"road: {on_road.message}; step: {step.message}",
-           "weighted_rms_vertical_m_per_s2": None, "working_space_3sigma_over_clearance": None,
-           "dynamic_tyre_load_ratio": None, "min_pressure_pa": None,
-           "peak_roll_rad": float(np.max(np.abs(step.dense_series["theta_s"]))) if step.success else None,
-           "physical_limits_on_road": physical.validity["warnings"] if len(physical.time) else []}
+    physical = simulation.simulate(_designed(config, params, variables, valve, True, ride_filters=True), road, duration)
+    out = {
+        "success": on_road.success and step.success,
+        "message": f"road: {on_road.message}; step: {step.message}",
+        "weighted_rms_vertical_m_per_s2": None,
+        "working_space_3sigma_over_clearance": None,
+        "dynamic_tyre_load_ratio": None,
+        "min_pressure_pa": None,
+        "peak_roll_rad": float(np.max(np.abs(step.dense_series["theta_s"]))) if step.success else None,
+        "physical_limits_on_road": physical.validity["warnings"] if len(physical.time) else [],
+    }
     if on_road.success:
         m = metrics.of_run(on_road.dense_time, on_road.dense_series, params)
-        out.update({k: m[k] for k in ("weighted_rms_vertical_m_per_s2", "working_space_3sigma_over_clearance",
-                                      "dynamic_tyre_load_ratio")},
-                   min_pressure_pa=float(min(np.min(on_road[k]) for k in CHAMBERS)))
+        out.update(
+            {
+                k: m[k]
+                for k in (
+                    "weighted_rms_vertical_m_per_s2",
+                    "working_space_3sigma_over_clearance",
+                    "dynamic_tyre_load_ratio",
+                )
+            },
+            min_pressure_pa=float(min(np.min(on_road[k]) for k in CHAMBERS)),
+        )
     return out
 
 
-def pareto(config: str, bounds: dict, limits, params: Parameters | None = None, road: tuple = ride.ROAD,
-           max_iterations: int = 50, valve=None, road_limits: dict | None = None,
-           relative: bool = False) -> tuple[dict, list[DesignResult]]:
+def pareto(
+    config: str,
+    bounds: dict,
+    limits,
+    params: Parameters | None = None,
+    road: tuple = ride.ROAD,
+    max_iterations: int = 50,
+    valve=None,
+    road_limits: dict | None = None,
+    relative: bool = False,
+) -> tuple[dict, list[DesignResult]]:
     """The ride-roll front of ``config`` (with the damping ``valve`` or none) by the epsilon-constraint
     method: :func:`optimise` under each roll limit of ``limits`` [rad] (ascending; with ``relative``,
     factors of the nominal design's own peak roll) and the ``road_limits``, one problem built for all.
@@ -533,23 +664,34 @@ def pareto(config: str, bounds: dict, limits, params: Parameters | None = None, 
 def _nominal(problem: Problem, b: dict) -> dict:
     """The nominal design's point (clipped into the bounds ``b``): variables, weighted RMS, peak roll."""
     x = [min(max(v, b[n][0]), b[n][1]) for n, v in zip(b, problem.ride.free_values)]
-    return {"variables": dict(zip(b, x)), "weighted_rms_vertical_m_per_s2": float(problem.objective(x)),
-            "peak_roll_rad": float(np.max(np.abs(problem.peak_roll(x).full())))}
+    return {
+        "variables": dict(zip(b, x)),
+        "weighted_rms_vertical_m_per_s2": float(problem.objective(x)),
+        "peak_roll_rad": float(np.max(np.abs(problem.peak_roll(x).full()))),
+    }
 
 
 #: the study of :func:`fronts`: its road (class, speed, duration, seed), roll limits as factors of each
 #: design's own peak roll, and the damping variables without and with the damping valve
 FRONT_ROAD = ("C", 25.0, 1.0, 1)
 FRONT_FACTORS = (1.0, 1.1, 1.25)
-FRONT_VARIABLES = {"none": {"strut.orifice_area": (2e-5, 3e-4)},
-                   "damping": {"strut.orifice_area": (2e-5, 3e-4), "valve.area_ratio": (1.0, 3.5)},
-                   "interconnection": {"strut.orifice_area": (2e-5, 3e-4), "valve.minimum_diameter": (0.001, 0.012)}}
+FRONT_VARIABLES = {
+    "none": {"strut.orifice_area": (2e-5, 3e-4)},
+    "damping": {"strut.orifice_area": (2e-5, 3e-4), "valve.area_ratio": (1.0, 3.5)},
+    "interconnection": {"strut.orifice_area": (2e-5, 3e-4), "valve.minimum_diameter": (0.001, 0.012)},
+}
 #: the valves of the default study (the normally-open valve on request: interconnected layouts only)
 FRONT_VALVES = ("none", "damping")
 
 
-def fronts(names=tuple(configs.PRESETS), valve_names=FRONT_VALVES, factors=FRONT_FACTORS,
-           road: tuple = FRONT_ROAD, params: Parameters | None = None, scheduler: str | None = None) -> list[dict]:
+def fronts(
+    names=tuple(configs.PRESETS),
+    valve_names=FRONT_VALVES,
+    factors=FRONT_FACTORS,
+    road: tuple = FRONT_ROAD,
+    params: Parameters | None = None,
+    scheduler: str | None = None,
+) -> list[dict]:
     """The thesis' question, which interconnection and valves give the best ride for a given roll control,
     as ride-roll fronts: for every configuration of ``names`` and valve of ``valve_names`` (the
     normally-open "interconnection" valve for the interconnected layouts only), the
@@ -566,15 +708,23 @@ def fronts(names=tuple(configs.PRESETS), valve_names=FRONT_VALVES, factors=FRONT
     for v in valve_names:
         if v not in FRONT_VARIABLES:
             raise DesignError(f"unknown valve {v!r} for a front; valid: {', '.join(FRONT_VARIABLES)}")
-    tasks = [(n, v, tuple(factors), road, inputs.parameters(params, DesignError)) for n in names for v in valve_names
-             if v != "interconnection" or configs.get(n).interconnected]
+    tasks = [
+        (n, v, tuple(factors), road, inputs.parameters(params, DesignError))
+        for n in names
+        for v in valve_names
+        if v != "interconnection" or configs.get(n).interconnected
+    ]
     if scheduler is None:
         parts = [_front(*task) for task in console.progress(tasks, description="ride-roll fronts")]
     else:
         from hpmodel import cluster
-        parts = [[{"config": task[0], "valve": task[1], "kind": "thesis design", "success": False,
-                   "status": str(part)}] if isinstance(part, Exception) else part
-                 for task, part in zip(tasks, cluster.map_tasks(_front, tasks, scheduler, "ride-roll fronts"))]
+
+        parts = [
+            [{"config": task[0], "valve": task[1], "kind": "thesis design", "success": False, "status": str(part)}]
+            if isinstance(part, Exception)
+            else part
+            for task, part in zip(tasks, cluster.map_tasks(_front, tasks, scheduler, "ride-roll fronts"))
+        ]
     return [row for part in parts for row in part]
 
 
@@ -589,12 +739,31 @@ def _front(config: str, valve: str, factors: tuple, road: tuple, p: Parameters) 
             point, results = _nominal(problem, b), []
     except (OptimisationError, DesignError) as err:
         return [{**base, "kind": "thesis design", "success": False, "status": str(err)}]
-    rows = [{**base, "kind": "thesis design", "roll_limit_rad": None, "peak_roll_rad": point["peak_roll_rad"],
-             "weighted_rms_vertical_m_per_s2": point["weighted_rms_vertical_m_per_s2"],
-             **point["variables"], "success": True, "status": "nominal"}]
-    return rows + [{**base, "kind": "optimum", "roll_limit_rad": r.roll_limit_rad,
-                    "peak_roll_rad": r.peak_roll_after_rad, "weighted_rms_vertical_m_per_s2": r.objective_after,
-                    **r.variables, "success": r.success, "status": r.status} for r in results]
+    rows = [
+        {
+            **base,
+            "kind": "thesis design",
+            "roll_limit_rad": None,
+            "peak_roll_rad": point["peak_roll_rad"],
+            "weighted_rms_vertical_m_per_s2": point["weighted_rms_vertical_m_per_s2"],
+            **point["variables"],
+            "success": True,
+            "status": "nominal",
+        }
+    ]
+    return rows + [
+        {
+            **base,
+            "kind": "optimum",
+            "roll_limit_rad": r.roll_limit_rad,
+            "peak_roll_rad": r.peak_roll_after_rad,
+            "weighted_rms_vertical_m_per_s2": r.objective_after,
+            **r.variables,
+            "success": r.success,
+            "status": r.status,
+        }
+        for r in results
+    ]
 
 
 def front_figure(rows: list[dict], title: str):
@@ -602,26 +771,33 @@ def front_figure(rows: list[dict], title: str):
     configuration, each front solid without valve, dashed with the damping valve and dotted with the
     normally-open valve, the thesis' designs as markers (circles, triangles, squares)."""
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(8.5, 5))
     names = list(dict.fromkeys(r["config"] for r in rows))
     colours = dict(zip(names, plt.rcParams["axes.prop_cycle"].by_key()["color"]))
-    for (config, valve) in dict.fromkeys((r["config"], r["valve"]) for r in rows):
+    for config, valve in dict.fromkeys((r["config"], r["valve"]) for r in rows):
         mine = [r for r in rows if r["config"] == config and r["valve"] == valve and r["success"]]
-        front = sorted((r["peak_roll_rad"], r["weighted_rms_vertical_m_per_s2"]) for r in mine
-                       if r["kind"] == "optimum")
+        front = sorted(
+            (r["peak_roll_rad"], r["weighted_rms_vertical_m_per_s2"]) for r in mine if r["kind"] == "optimum"
+        )
         style, marker = {"none": ("-", "o"), "damping": ("--", "^"), "interconnection": (":", "s")}[valve]
         what = {"none": "no valve", "damping": "damping valve", "interconnection": "normally-open valve"}[valve]
         if front:
             ax.plot(*zip(*front), style, color=colours[config], label=f"{config}, {what}: optimum")
         for r in mine:
             if r["kind"] == "thesis design":
-                ax.plot(r["peak_roll_rad"], r["weighted_rms_vertical_m_per_s2"], marker,
-                        color=colours[config], label=f"{config}, {what}: thesis design")
+                ax.plot(
+                    r["peak_roll_rad"],
+                    r["weighted_rms_vertical_m_per_s2"],
+                    marker,
+                    color=colours[config],
+                    label=f"{config}, {what}: thesis design",
+                )
     ax.set(xlabel="peak sprung roll under the 3 m/s^2 step [rad]", ylabel="Wk-weighted RMS sprung acceleration [m/s^2]")
-    fig.suptitle(title, fontsize=10)                 # over the whole figure: the legend takes the right
+    fig.suptitle(title, fontsize=10)  # over the whole figure: the legend takes the right
     ax.grid(True, alpha=0.3)
     ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7, borderaxespad=0)
     fig.tight_layout()

@@ -28,6 +28,7 @@ class of Project Chrono's random terrain, :data:`ROAD_COHERENCE`; ISO 8608 defin
 ``v`` the profile is sampled in time and interpolated inside the integrator (:class:`TimeSeries`),
 faded in over its first :data:`ROAD_FADE` seconds so that the vehicle starts on a level road.
 """
+
 from __future__ import annotations
 
 import math
@@ -40,8 +41,15 @@ import numpy as np
 from hpmodel import inputs
 
 PHASES = ("in", "out")
-NAMES = ("lateral-step", "sine-with-dwell", "bump-in-phase", "bump-out-of-phase", "harmonic", "iso8608:CLASS",
-         "csv:FILE")
+NAMES = (
+    "lateral-step",
+    "sine-with-dwell",
+    "bump-in-phase",
+    "bump-out-of-phase",
+    "harmonic",
+    "iso8608:CLASS",
+    "csv:FILE",
+)
 #: ISO 8608 road classes: G_d(n_0) [m^3], the geometric mean of each class, 16 * 4^k 1e-6 m^3
 ROAD_CLASSES = {c: 16e-6 * 4**k for k, c in enumerate("ABCDEFGH")}
 #: ISO 8608's reference spatial frequency [cycles/m] and the band of its classification [cycles/m]
@@ -50,8 +58,7 @@ ROAD_N0, ROAD_BAND = 0.1, (0.011, 2.83)
 ROAD_SPACING = 0.05
 #: left/right coherence presets (Omega_p [rad/m], p) per class (Project Chrono's random terrain; F-H, for
 #: which none is given, take E's)
-ROAD_COHERENCE = {"A": (8.5, 3.5), "B": (5.3, 2.2), "C": (3.0, 1.3), "D": (1.6, 0.8),
-                  **{c: (0.8, 0.5) for c in "EFGH"}}
+ROAD_COHERENCE = {"A": (8.5, 3.5), "B": (5.3, 2.2), "C": (3.0, 1.3), "D": (1.6, 0.8), **{c: (0.8, 0.5) for c in "EFGH"}}
 #: fade-in of a random road in time [s]
 ROAD_FADE = 1.0
 
@@ -119,8 +126,10 @@ class Excitation:
         the input's :attr:`end`; for a table, samples that do not cover the run or a run inside its fade-in
         (:class:`TimeSeries`). Empty when the run holds the whole input."""
         if duration < self.end:
-            return [f"the run ends at {duration:g} s, before the {self.label} ends at {self.end:.4g} s: its peaks "
-                    "and metrics are of the part it reached"]
+            return [
+                f"the run ends at {duration:g} s, before the {self.label} ends at {self.end:.4g} s: its peaks "
+                "and metrics are of the part it reached"
+            ]
         return []
 
     def sample(self, times) -> dict[str, np.ndarray]:
@@ -196,8 +205,11 @@ class SineWithDwell(Excitation):
         end = t0 + self.dwell + 1.0 / self.frequency
         first = self.magnitude * ca.sin(w * (t - t0))
         last = self.magnitude * ca.sin(w * (t - t0 - self.dwell))
-        return ca.if_else(t < t0, 0.0, ca.if_else(t < hold, first, ca.if_else(t < resume, -self.magnitude,
-                                                                                 ca.if_else(t < end, last, 0.0))))
+        return ca.if_else(
+            t < t0,
+            0.0,
+            ca.if_else(t < hold, first, ca.if_else(t < resume, -self.magnitude, ca.if_else(t < end, last, 0.0))),
+        )
 
     @property
     def shortest_feature(self) -> float:
@@ -351,7 +363,9 @@ class TimeSeries(Excitation):
                 bad = int(np.flatnonzero(~np.isfinite(values))[0])
                 raise ExcitationError(f"{self.source}: column {name} is not finite at sample {bad}")
         if self.interpolation not in ("linear", "bspline"):
-            raise ExcitationError(f"{self.source}: unknown interpolation {self.interpolation!r}; valid: linear, bspline")
+            raise ExcitationError(
+                f"{self.source}: unknown interpolation {self.interpolation!r}; valid: linear, bspline"
+            )
         if np.any(np.diff(t) <= 0):
             bad = int(np.flatnonzero(np.diff(t) <= 0)[0]) + 1
             raise ExcitationError(f"{self.source}: time must increase strictly (sample {bad}: {t[bad]} s)")
@@ -360,8 +374,9 @@ class TimeSeries(Excitation):
         """Interpolation of ``values`` at ``t`` held inside the span (no extrapolation), by a CasADi
         interpolant (a binary search per evaluation, whatever the number of samples)."""
         held = ca.fmin(ca.fmax(t, self.time[0]), self.time[-1])
-        return ca.interpolant("samples", self.interpolation, [np.asarray(self.time, float)],
-                              np.asarray(values, float))(held)
+        return ca.interpolant("samples", self.interpolation, [np.asarray(self.time, float)], np.asarray(values, float))(
+            held
+        )
 
     def road(self, t):
         left, right = self._interp(t, self.x_ol), self._interp(t, self.x_or)
@@ -369,7 +384,7 @@ class TimeSeries(Excitation):
         return left, right, ca.jacobian(left, t), ca.jacobian(right, t)
 
     def lateral(self, t):
-        return self._interp(t, self.a_y) if any(self.a_y) else 0.0     # a road has none: no spline to build
+        return self._interp(t, self.a_y) if any(self.a_y) else 0.0  # a road has none: no spline to build
 
     @property
     def shortest_feature(self) -> float:
@@ -394,15 +409,20 @@ class TimeSeries(Excitation):
         run whose fade-in is more than :data:`FADE_SHARE` of it."""
         out = []
         if self.time[0] > 0:
-            out.append(f"{self.source}: the samples start at {self.time[0]:g} s: the input is held at its first "
-                       "sample before")
+            out.append(
+                f"{self.source}: the samples start at {self.time[0]:g} s: the input is held at its first sample before"
+            )
         if self.time[-1] < duration:
-            out.append(f"{self.source}: the samples end at {self.time[-1]:g} s, before the run's {duration:g} s: "
-                       "the input is held at its last sample for the rest")
+            out.append(
+                f"{self.source}: the samples end at {self.time[-1]:g} s, before the run's {duration:g} s: "
+                "the input is held at its last sample for the rest"
+            )
         if self.fade > self.FADE_SHARE * duration:
-            out.append(f"{self.source}: the road fades in over its first {self.fade:g} s, {self.fade / duration:.0%} "
-                       f"of this {duration:g} s run: the ride metrics understate the road (run at least "
-                       f"{self.fade / self.FADE_SHARE:g} s)")
+            out.append(
+                f"{self.source}: the road fades in over its first {self.fade:g} s, {self.fade / duration:.0%} "
+                f"of this {duration:g} s run: the ride metrics understate the road (run at least "
+                f"{self.fade / self.FADE_SHARE:g} s)"
+            )
         return out
 
     @classmethod
@@ -420,8 +440,10 @@ class TimeSeries(Excitation):
         back = np.flatnonzero(np.diff(t) <= 0)
         if back.size:
             i = int(back[0])
-            raise ExcitationError(f"{path}, line {lines[i + 1]}: t = {t[i + 1]:g} s does not increase on line "
-                                  f"{lines[i]}'s {t[i]:g} s: times must increase strictly")
+            raise ExcitationError(
+                f"{path}, line {lines[i + 1]}: t = {t[i + 1]:g} s does not increase on line "
+                f"{lines[i]}'s {t[i]:g} s: times must increase strictly"
+            )
         zero = (0.0,) * len(t)
         return cls(tuple(t), *(tuple(columns.get(k, zero)) for k in ("x_ol", "x_or", "a_y")), source=str(path))
 
@@ -439,8 +461,9 @@ def road_coherence(road_class: str, n, track: float) -> np.ndarray:
     return (1 + (2 * math.pi * np.asarray(n, float) * track / omega_p) ** 2) ** -p
 
 
-def road_profile(road_class: str, length: float, seed: int, track: float,
-                 spacing: float = ROAD_SPACING) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def road_profile(
+    road_class: str, length: float, seed: int, track: float, spacing: float = ROAD_SPACING
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Distance ``x`` [m] and the left and right profiles [m] of an ISO 8608 road of ``road_class``,
     ``length`` [m] long, tracks ``track`` [m] apart, from the random phases of ``seed`` (module
     docstring)."""
@@ -450,8 +473,10 @@ def road_profile(road_class: str, length: float, seed: int, track: float,
     inputs.integer(seed, "seed", ExcitationError, low=0)
     n_samples = 2 * math.ceil(length / spacing / 2)
     if n_samples * spacing * ROAD_BAND[0] < 1:
-        raise ExcitationError(f"road length {length} m is too short: an ISO 8608 road needs at least "
-                              f"{1 / ROAD_BAND[0]:.0f} m (one wave of its longest wavelength)")
+        raise ExcitationError(
+            f"road length {length} m is too short: an ISO 8608 road needs at least "
+            f"{1 / ROAD_BAND[0]:.0f} m (one wave of its longest wavelength)"
+        )
     dn = 1.0 / (n_samples * spacing)
     n = np.arange(n_samples // 2 + 1) * dn
     band = (n >= ROAD_BAND[0]) & (n <= ROAD_BAND[1])
@@ -481,13 +506,20 @@ def random_road(road_class: str, speed: float, duration: float, seed: int, track
     keep = t <= duration + ROAD_SPACING / speed
     fade = np.where(t < ROAD_FADE, (1 - np.cos(math.pi * np.minimum(t / ROAD_FADE, 1.0))) / 2, 1.0)
     t, left, right, fade = t[keep], left[keep], right[keep], fade[keep]
-    return TimeSeries(tuple(t), tuple(fade * left), tuple(fade * right), tuple(0 * t),
-                      source=f"ISO 8608 class {road_class} road at {speed:g} m/s (seed {seed})",
-                      interpolation="bspline", fade=ROAD_FADE)
+    return TimeSeries(
+        tuple(t),
+        tuple(fade * left),
+        tuple(fade * right),
+        tuple(0 * t),
+        source=f"ISO 8608 class {road_class} road at {speed:g} m/s (seed {seed})",
+        interpolation="bspline",
+        fade=ROAD_FADE,
+    )
 
 
-def cross_spectral_density(x: np.ndarray, y: np.ndarray, spacing: float,
-                           segment: float) -> tuple[np.ndarray, np.ndarray]:
+def cross_spectral_density(
+    x: np.ndarray, y: np.ndarray, spacing: float, segment: float
+) -> tuple[np.ndarray, np.ndarray]:
     """One-sided cross spectral density of ``x`` and ``y`` sampled ``spacing`` apart: Hann-windowed
     segments ``segment`` long, half overlapping (Welch)."""
     m = int(segment / spacing)
@@ -495,8 +527,8 @@ def cross_spectral_density(x: np.ndarray, y: np.ndarray, spacing: float,
         raise ExcitationError(f"the profile ({x.size * spacing:.0f} m) is shorter than one PSD segment ({segment:g} m)")
     window = np.hanning(m)
     starts = range(0, x.size - m + 1, m // 2)
-    X = np.array([np.fft.rfft(window * x[i:i + m]) for i in starts])
-    Y = np.array([np.fft.rfft(window * y[i:i + m]) for i in starts])
+    X = np.array([np.fft.rfft(window * x[i : i + m]) for i in starts])
+    Y = np.array([np.fft.rfft(window * y[i : i + m]) for i in starts])
     density = 2 * spacing * np.mean(X * np.conj(Y), axis=0) / np.sum(window**2)
     return np.fft.rfftfreq(m, spacing), density
 
@@ -524,13 +556,21 @@ def road_check(road_class: str, x: np.ndarray, left: np.ndarray, right: np.ndarr
     spacing = float(x[1] - x[0])
     segments = welch_segments(x.size, spacing)
     length = x.size * spacing
-    out = {"road_class": road_class, "g_d_n0_class_m3": ROAD_CLASSES[_road_class(road_class)],
-           "waviness_class": 2.0, "band_cycles_per_m": list(CHECK_BAND), "segments": segments, "tracks": {},
-           "warnings": []}
+    out = {
+        "road_class": road_class,
+        "g_d_n0_class_m3": ROAD_CLASSES[_road_class(road_class)],
+        "waviness_class": 2.0,
+        "band_cycles_per_m": list(CHECK_BAND),
+        "segments": segments,
+        "tracks": {},
+        "warnings": [],
+    }
     model = [(f, float(road_coherence(road_class, f, track))) for f in (0.05, 0.1, 0.2, 0.5)]
     if not segments:
-        out["warnings"].append(f"the road is {length:.0f} m, shorter than one {CHECK_SEGMENT:g} m PSD segment: "
-                               f"its PSD and coherence are not checked (drive at least {CHECK_SEGMENT:g} m)")
+        out["warnings"].append(
+            f"the road is {length:.0f} m, shorter than one {CHECK_SEGMENT:g} m PSD segment: "
+            f"its PSD and coherence are not checked (drive at least {CHECK_SEGMENT:g} m)"
+        )
         out["tracks"] = {k: {"g_d_n0_m3": None, "waviness": None} for k in ("left", "right")}
         out["coherence"] = [{"n_cycles_per_m": f, "realised": None, "model": m} for f, m in model]
         return out
@@ -539,7 +579,8 @@ def road_check(road_class: str, x: np.ndarray, left: np.ndarray, right: np.ndarr
         out["warnings"].append(
             f"the road is {length:.0f} m: {segments} Welch segment(s) of {CHECK_SEGMENT:g} m, fewer than "
             f"{CHECK_SEGMENTS}: its PSD scatters by about {1 / math.sqrt(segments):.0%} per frequency and its "
-            f"coherence is not reported (one segment gives exactly 1; drive at least {enough:.0f} m)")
+            f"coherence is not reported (one segment gives exactly 1; drive at least {enough:.0f} m)"
+        )
     n, pll = cross_spectral_density(left, left, spacing, CHECK_SEGMENT)
     _, prr = cross_spectral_density(right, right, spacing, CHECK_SEGMENT)
     _, plr = cross_spectral_density(left, right, spacing, CHECK_SEGMENT)
@@ -554,14 +595,27 @@ def road_check(road_class: str, x: np.ndarray, left: np.ndarray, right: np.ndarr
         slope, intercept = np.polyfit(np.log10(np.array(centres) / ROAD_N0), np.log10(means), 1)
         out["tracks"][name] = {"g_d_n0_m3": float(10**intercept), "waviness": float(-slope)}
     coherence = np.abs(plr) ** 2 / (pll.real * prr.real)
-    out["coherence"] = [{"n_cycles_per_m": f, "model": m, "realised": float(np.interp(f, n, coherence))
-                         if segments >= CHECK_SEGMENTS else None} for f, m in model]
+    out["coherence"] = [
+        {
+            "n_cycles_per_m": f,
+            "model": m,
+            "realised": float(np.interp(f, n, coherence)) if segments >= CHECK_SEGMENTS else None,
+        }
+        for f, m in model
+    ]
     return out
 
 
-def get(name: str, amplitude: float | None = None, frequency: float | None = None,
-        phase: str | None = None, speed: float | None = None, seed: int | None = None,
-        duration: float | None = None, track: float | None = None) -> Excitation:
+def get(
+    name: str,
+    amplitude: float | None = None,
+    frequency: float | None = None,
+    phase: str | None = None,
+    speed: float | None = None,
+    seed: int | None = None,
+    duration: float | None = None,
+    track: float | None = None,
+) -> Excitation:
     """The excitation ``name`` of ``hpmodel simulate --excitation`` (see :data:`NAMES`).
 
     ``amplitude`` and ``frequency`` set the harmonic input (defaults 0.01 m, 1 Hz; section
@@ -571,34 +625,60 @@ def get(name: str, amplitude: float | None = None, frequency: float | None = Non
     ``duration`` [s] and the tyre ``track`` [m] (:func:`random_road`).
     """
     inputs.instance(name, "excitation name", str, ExcitationError, f"one of {', '.join(NAMES)}")
-    uses = {"lateral-step": ("amplitude",), "sine-with-dwell": ("amplitude", "frequency"),
-            "bump-in-phase": ("amplitude", "frequency"),
-            "bump-out-of-phase": ("amplitude", "frequency"), "harmonic": ("amplitude", "frequency", "phase"),
-            "iso8608": ("speed", "seed")}
-    given = {k: v for k, v in (("amplitude", amplitude), ("frequency", frequency), ("phase", phase),
-                               ("speed", speed), ("seed", seed)) if v is not None}
+    uses = {
+        "lateral-step": ("amplitude",),
+        "sine-with-dwell": ("amplitude", "frequency"),
+        "bump-in-phase": ("amplitude", "frequency"),
+        "bump-out-of-phase": ("amplitude", "frequency"),
+        "harmonic": ("amplitude", "frequency", "phase"),
+        "iso8608": ("speed", "seed"),
+    }
+    given = {
+        k: v
+        for k, v in (
+            ("amplitude", amplitude),
+            ("frequency", frequency),
+            ("phase", phase),
+            ("speed", speed),
+            ("seed", seed),
+        )
+        if v is not None
+    }
     kind = name.partition(":")[0]
     unused = [k for k in given if k not in uses.get(kind, given)]
     if unused:
-        raise ExcitationError(f"{name} does not use {', '.join(unused)} (--{' --'.join(unused)}); "
-                              f"it takes {', '.join(uses.get(name, ())) or 'no settings (the file holds them)'}")
+        raise ExcitationError(
+            f"{name} does not use {', '.join(unused)} (--{' --'.join(unused)}); "
+            f"it takes {', '.join(uses.get(name, ())) or 'no settings (the file holds them)'}"
+        )
     if name.startswith("csv:"):
         return TimeSeries.from_csv(name[4:])
     if kind == "iso8608":
         if duration is None or track is None:
             raise ExcitationError("an ISO 8608 road needs the run's duration and the tyre track")
-        return random_road(_road_class(name.partition(":")[2]), 25.0 if speed is None else speed, duration,
-                           1 if seed is None else seed, track)
+        return random_road(
+            _road_class(name.partition(":")[2]),
+            25.0 if speed is None else speed,
+            duration,
+            1 if seed is None else seed,
+            track,
+        )
     if name == "lateral-step":
         return LateralStep(magnitude=3.0 if amplitude is None else amplitude)
     if name == "sine-with-dwell":
-        return SineWithDwell(magnitude=3.0 if amplitude is None else amplitude,
-                             frequency=0.7 if frequency is None else frequency)
+        return SineWithDwell(
+            magnitude=3.0 if amplitude is None else amplitude, frequency=0.7 if frequency is None else frequency
+        )
     if name in ("bump-in-phase", "bump-out-of-phase"):
-        return RoadPulse(phase="in" if name == "bump-in-phase" else "out",
-                         height=0.05 if amplitude is None else amplitude,
-                         frequency=1.333 if frequency is None else frequency)
+        return RoadPulse(
+            phase="in" if name == "bump-in-phase" else "out",
+            height=0.05 if amplitude is None else amplitude,
+            frequency=1.333 if frequency is None else frequency,
+        )
     if name == "harmonic":
-        return Harmonic(amplitude=0.01 if amplitude is None else amplitude,
-                        frequency=1.0 if frequency is None else frequency, phase=phase or "in")
+        return Harmonic(
+            amplitude=0.01 if amplitude is None else amplitude,
+            frequency=1.0 if frequency is None else frequency,
+            phase=phase or "in",
+        )
     raise ExcitationError(f"unknown excitation {name!r}; valid: {', '.join(NAMES)}")

@@ -42,6 +42,7 @@ free=...)`` runs), ``config``, ``model``, ``valve``, ``compressible`` and ``assu
 compiles and packs an FMU in the working directory: :func:`export_fmu` moves into a private temporary
 folder for it, so two threads must not export at once.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -58,33 +59,56 @@ import casadi as ca
 import numpy as np
 
 import hpmodel
-from hpmodel import files
-from hpmodel.simulation import integration
-from hpmodel import console, model as hm, params as hp, stamp, suspension, valves, vehicle as hv
+from hpmodel import console, files, stamp, suspension, valves
+from hpmodel import model as hm
+from hpmodel import params as hp
+from hpmodel import vehicle as hv
 from hpmodel.excitation import TimeSeries
+from hpmodel.simulation import integration
 
 #: export formats and the suffix of the file each writes
 FORMATS = {"fmu": ".fmu", "c": ".c"}
 #: the excitation as inputs, in the order of ``expressions["excitation"]`` (road, then ``a_y``): unit, description
-INPUTS = {"x_ol": ("m", "road displacement under the left tyre"),
-          "x_or": ("m", "road displacement under the right tyre"),
-          "xd_ol": ("m/s", "rate of the road displacement under the left tyre"),
-          "xd_or": ("m/s", "rate of the road displacement under the right tyre"),
-          "a_y": ("m/s^2", "lateral acceleration acting on the vehicle")}
+INPUTS = {
+    "x_ol": ("m", "road displacement under the left tyre"),
+    "x_or": ("m", "road displacement under the right tyre"),
+    "xd_ol": ("m/s", "rate of the road displacement under the left tyre"),
+    "xd_or": ("m/s", "rate of the road displacement under the right tyre"),
+    "a_y": ("m/s^2", "lateral acceleration acting on the vehicle"),
+}
 #: units of states and outputs by name (``simulate``'s CSV names); a name none matches is listed as without unit
-UNITS = ((r"theta_[su]", "rad"), (r"thetad_[su]", "rad/s"), (r"thetadd_[su](_We)?", "rad/s^2"),
-         (r"x_[sulr]|y_[lr]", "m"), (r"(xd|yd)_[sulr]|v_[lr]", "m/s"), (r"xdd_[su](_Wk)?", "m/s^2"),
-         (r"P_\w+", "Pa"), (r"(F|tyre_load)_\w+", "N"), (r"V_\w+", "m^3"), (r"energy", "J"))
+UNITS = (
+    (r"theta_[su]", "rad"),
+    (r"thetad_[su]", "rad/s"),
+    (r"thetadd_[su](_We)?", "rad/s^2"),
+    (r"x_[sulr]|y_[lr]", "m"),
+    (r"(xd|yd)_[sulr]|v_[lr]", "m/s"),
+    (r"xdd_[su](_Wk)?", "m/s^2"),
+    (r"P_\w+", "Pa"),
+    (r"(F|tyre_load)_\w+", "N"),
+    (r"V_\w+", "m^3"),
+    (r"energy", "J"),
+)
 #: units and meaning of the valve settings among :data:`hpmodel.suspension.FREE`
-SETTINGS = {"valve.area_ratio": ("1", "damping valve: full over orifice flow area G (eq 3.6)"),
-            "valve.transition_velocity": ("m/s", "damping valve: strut velocity at which it starts to open"),
-            "valve.full_open_velocity": ("m/s", "damping valve: strut velocity at which it is fully open"),
-            "valve.minimum_diameter": ("m", "interconnection valve: smallest opening d (eqs 2.113-2.114)"),
-            "valve.closing_velocity": ("m/s", "interconnection valve: strut velocity at which it starts to close"),
-            "valve.closed_velocity": ("m/s", "interconnection valve: strut velocity at which it reaches d")}
+SETTINGS = {
+    "valve.area_ratio": ("1", "damping valve: full over orifice flow area G (eq 3.6)"),
+    "valve.transition_velocity": ("m/s", "damping valve: strut velocity at which it starts to open"),
+    "valve.full_open_velocity": ("m/s", "damping valve: strut velocity at which it is fully open"),
+    "valve.minimum_diameter": ("m", "interconnection valve: smallest opening d (eqs 2.113-2.114)"),
+    "valve.closing_velocity": ("m/s", "interconnection valve: strut velocity at which it starts to close"),
+    "valve.closed_velocity": ("m/s", "interconnection valve: strut velocity at which it reaches d"),
+}
 #: SI base units (FMI 3.0 ``BaseUnit`` exponents) of the unit words used
-BASE_UNITS = {"1": {}, "kg": {"kg": 1}, "m": {"m": 1}, "s": {"s": 1}, "rad": {"rad": 1},
-              "N": {"kg": 1, "m": 1, "s": -2}, "Pa": {"kg": 1, "m": -1, "s": -2}, "J": {"kg": 1, "m": 2, "s": -2}}
+BASE_UNITS = {
+    "1": {},
+    "kg": {"kg": 1},
+    "m": {"m": 1},
+    "s": {"s": 1},
+    "rad": {"rad": 1},
+    "N": {"kg": 1, "m": 1, "s": -2},
+    "Pa": {"kg": 1, "m": -1, "s": -2},
+    "J": {"kg": 1, "m": 2, "s": -2},
+}
 #: factors of a parameter's nominal value at which the rest state is probed, and the largest rate of a
 #: state there (per unit of its scale, 1/s) that still counts as rest
 REST_PROBES, REST_TOLERANCE = (0.8, 1.25), 1e-6
@@ -123,8 +147,11 @@ def base_unit(text: str) -> dict[str, int]:
 
 def _parameter_fields() -> dict[str, dict]:
     """Unit, range and source of every parameter of :class:`hpmodel.params.Parameters`."""
-    return {f"{group.name}.{f.name}": f.metadata for group in dataclasses.fields(hp.Parameters)
-            for f in dataclasses.fields(group.default_factory)}
+    return {
+        f"{group.name}.{f.name}": f.metadata
+        for group in dataclasses.fields(hp.Parameters)
+        for f in dataclasses.fields(group.default_factory)
+    }
 
 
 def build_stamp(system: hv.VehicleSystem) -> dict:
@@ -144,17 +171,25 @@ def _refusal(system: hv.VehicleSystem) -> str | None:
     if system.algebraic:
         why = f"it has algebraic states ({', '.join(system.algebraic)}) and an FMU or C export holds an ODE"
         if isinstance(system.valve, valves.DampingValve):
-            return (f"the damping valve with incompressible struts is a DAE: {why} (the valve drops, solved with "
-                    "the state by IDAS); export the ODE form, --compressible (hpmodel.vehicle.VehicleSystem("
-                    "compressible=True)), where the valve is explicit in the chamber pressures")
+            return (
+                f"the damping valve with incompressible struts is a DAE: {why} (the valve drops, solved with "
+                "the state by IDAS); export the ODE form, --compressible (hpmodel.vehicle.VehicleSystem("
+                "compressible=True)), where the valve is explicit in the chamber pressures"
+            )
         return why
     valve = system.valve
-    if (isinstance(valve, valves.InterconnectionValve) and valve.law == "exact" and valve.opening_law == "cosine"
-            and valve.severity != 2.0):
-        return (f"the exact cosine law of the interconnection valve with severity {valve.severity:g} (eq 2.114) jumps "
-                "to d where the control drop reaches P_ch: a switch an importer can locate only through event "
-                "indicators, which this export does not declare; use the smooth law (--valve-law smooth, "
-                "InterconnectionValve(law='smooth')) or severity 2")
+    if (
+        isinstance(valve, valves.InterconnectionValve)
+        and valve.law == "exact"
+        and valve.opening_law == "cosine"
+        and valve.severity != 2.0
+    ):
+        return (
+            f"the exact cosine law of the interconnection valve with severity {valve.severity:g} (eq 2.114) jumps "
+            "to d where the control drop reaches P_ch: a switch an importer can locate only through event "
+            "indicators, which this export does not declare; use the smooth law (--valve-law smooth, "
+            "InterconnectionValve(law='smooth')) or severity 2"
+        )
     return None
 
 
@@ -177,8 +212,9 @@ class Interface:
         chosen = [u[list(INPUTS).index(n)] for n in self.inputs]
         rows = e["outputs"]
         y = ca.vertcat(*[rows[n] for n in self.outputs])
-        return ca.Function("vehicle", [e["X"], ca.vertcat(*chosen), e["P"]], [e["ode"], y],
-                           ["X", "u", "P"], ["ode", "y"])
+        return ca.Function(
+            "vehicle", [e["X"], ca.vertcat(*chosen), e["P"]], [e["ode"], y], ["X", "u", "P"], ["ode", "y"]
+        )
 
     def describe(self) -> dict:
         """Inputs, states (with start and nominal), outputs and parameters (with unit, start, range and
@@ -189,15 +225,31 @@ class Interface:
         for name, value in zip(s.free, s.free_values):
             meta = fields.get(name)
             u, meaning = (meta["unit"], meta["source"]) if meta else SETTINGS[name]
-            low, high = ((meta["low"], meta["high"]) if meta else
-                         valves.SETTING_RANGES.get(name.removeprefix("valve."), (None, None)))
-            parameters.append({"name": name, "unit": u, "start": value, "min": low,
-                               "max": high if high is None or np.isfinite(high) else None, "description": meaning})
-        return {"inputs": [{"name": n, "unit": INPUTS[n][0], "description": INPUTS[n][1]} for n in self.inputs],
-                "states": [{"name": n, "unit": unit(n), "start": float(x), "nominal": float(k)}
-                           for n, x, k in zip(s.states, s.equilibrium, s.scale)],
-                "outputs": [{"name": n, "unit": unit(n)} for n in self.outputs],
-                "parameters": parameters, "not_exported": dict(self.not_exported)}
+            low, high = (
+                (meta["low"], meta["high"])
+                if meta
+                else valves.SETTING_RANGES.get(name.removeprefix("valve."), (None, None))
+            )
+            parameters.append(
+                {
+                    "name": name,
+                    "unit": u,
+                    "start": value,
+                    "min": low,
+                    "max": high if high is None or np.isfinite(high) else None,
+                    "description": meaning,
+                }
+            )
+        return {
+            "inputs": [{"name": n, "unit": INPUTS[n][0], "description": INPUTS[n][1]} for n in self.inputs],
+            "states": [
+                {"name": n, "unit": unit(n), "start": float(x), "nominal": float(k)}
+                for n, x, k in zip(s.states, s.equilibrium, s.scale)
+            ],
+            "outputs": [{"name": n, "unit": unit(n)} for n in self.outputs],
+            "parameters": parameters,
+            "not_exported": dict(self.not_exported),
+        }
 
 
 def _inputs(expressions: dict) -> list:
@@ -230,9 +282,11 @@ def interface(system: hv.VehicleSystem) -> Interface:
             P[i] = P[i] * factor if P[i] else factor - 1
             rest = np.max(np.abs(np.array(rates(X0, np.zeros(len(signals)), P).full()).ravel() / scale))
             if not rest <= REST_TOLERANCE:
-                not_exported[name] = ("it moves the rest state the model starts from (the rates there reach "
-                                      f"{rest:.3g} state scales per second at {factor:g} times its nominal "
-                                      f"{nominal[i]:.6g}): export that value with --set instead")
+                not_exported[name] = (
+                    "it moves the rest state the model starts from (the rates there reach "
+                    f"{rest:.3g} state scales per second at {factor:g} times its nominal "
+                    f"{nominal[i]:.6g}): export that value with --set instead"
+                )
                 break
     kept = tuple(n for n in candidates if n not in not_exported)
     inputs = tuple(n for n, sym in zip(INPUTS, signals) if ca.depends_on(everything, sym))
@@ -271,16 +325,20 @@ def _compiler() -> str:
     """The C compiler of the machine (that of :data:`hpmodel.integration.JIT_COMPILER`, default gcc)."""
     name = integration.JIT_COMPILER or "gcc"
     if shutil.which(name) is None:
-        raise ExportError(f"an FMU is compiled for this platform with a C compiler, and {name!r} is not on the PATH: "
-                          "install one (Debian: apt-get install gcc), or export the C sources with --format c")
+        raise ExportError(
+            f"an FMU is compiled for this platform with a C compiler, and {name!r} is not on the PATH: "
+            "install one (Debian: apt-get install gcc), or export the C sources with --format c"
+        )
     return name
 
 
 def title(system: hv.VehicleSystem) -> str:
     """What an exported model is, in one line (the FMU's description, the C header's first line)."""
-    return (f"hpmodel {hpmodel.__version__}: roll-plane vehicle (Sundaresan 2018), {system.config.name}, "
-            f"{system.model} model, {_valve_words(system)}, "
-            f"{'compressible' if system.compressible else 'incompressible'} struts")
+    return (
+        f"hpmodel {hpmodel.__version__}: roll-plane vehicle (Sundaresan 2018), {system.config.name}, "
+        f"{system.model} model, {_valve_words(system)}, "
+        f"{'compressible' if system.compressible else 'incompressible'} struts"
+    )
 
 
 def _valve_words(system: hv.VehicleSystem) -> str:
@@ -290,9 +348,18 @@ def _valve_words(system: hv.VehicleSystem) -> str:
 
 def _report(iface: Interface, fmt: str, written: list[Path], name: str) -> dict:
     s = iface.system
-    return {"format": fmt, "files": [str(f) for f in written], "identifier": name, "config": s.config.name,
-            "model": s.model, "valve": valves.name(s.valve), "compressible": s.compressible,
-            **dataclasses.asdict(s.assumptions), **iface.describe(), "stamp": build_stamp(s)}
+    return {
+        "format": fmt,
+        "files": [str(f) for f in written],
+        "identifier": name,
+        "config": s.config.name,
+        "model": s.model,
+        "valve": valves.name(s.valve),
+        "compressible": s.compressible,
+        **dataclasses.asdict(s.assumptions),
+        **iface.describe(),
+        "stamp": build_stamp(s),
+    }
 
 
 def export_fmu(system: hv.VehicleSystem, path: str | Path) -> dict:
@@ -307,10 +374,12 @@ def export_fmu(system: hv.VehicleSystem, path: str | Path) -> dict:
     iface = interface(system)
     name = identifier(path)
     dae = _builder(iface, name)
-    options = {"include_dirs": [str(HEADERS)],
-               "compiler_options": {"compiler": compiler, "linker": compiler, "flags": list(integration.JIT_FLAGS)}}
+    options = {
+        "include_dirs": [str(HEADERS)],
+        "compiler_options": {"compiler": compiler, "linker": compiler, "flags": list(integration.JIT_FLAGS)},
+    }
     with tempfile.TemporaryDirectory(prefix="hpmodel_fmu_") as folder:
-        with contextlib.chdir(folder):        # CasADi writes, compiles and packs in the working directory
+        with contextlib.chdir(folder):  # CasADi writes, compiles and packs in the working directory
             sources = dae.export_fmu({"no_warning": True})
             _describe(Path("modelDescription.xml"), iface)
             failure = None
@@ -319,10 +388,12 @@ def export_fmu(system: hv.VehicleSystem, path: str | Path) -> dict:
                     sources = dae.compile_fmu(sources, options)
                 except RuntimeError as err:
                     failure = str(err).strip().splitlines()[-1]
-            if failure is not None:              # the compiler's own text (not CasADi's clean-up warnings), on one line
+            if failure is not None:  # the compiler's own text (not CasADi's clean-up warnings), on one line
                 said = [line for line in text.text.splitlines() if line.strip() and not line.startswith("CasADi - ")]
-                raise CompileError(f"{compiler} failed on the exported sources of {name}: "
-                                   + " ".join(" ".join(said or [failure]).split()))
+                raise CompileError(
+                    f"{compiler} failed on the exported sources of {name}: "
+                    + " ".join(" ".join(said or [failure]).split())
+                )
             packed = Path(folder, dae.pack_fmu(sources, {"path": f"{name}.fmu"}))
         files.atomic_write(path, lambda fh: fh.write(packed.read_bytes()), binary=True)
     return _report(iface, "fmu", [path], name)
@@ -334,13 +405,27 @@ def _builder(iface: Interface, name: str) -> ca.DaeBuilder:
     described = iface.describe()
     dae = ca.DaeBuilder(name)
     with_unit = lambda row, **more: {**more, **({"unit": row["unit"]} if row["unit"] else {})}  # noqa: E731
-    X = [dae.add(r["name"], "output", with_unit(r, start=r["start"], initial="exact", nominal=r["nominal"]))
-         for r in described["states"]]
-    u = [dae.add(r["name"], "input", with_unit(r, start=0.0, description=r["description"]))
-         for r in described["inputs"]]
-    P = [dae.add(r["name"], "parameter", "tunable", with_unit(
-        r, start=r["start"], description=r["description"],
-        **{k: float(r[k]) for k in ("min", "max") if r[k] is not None})) for r in described["parameters"]]
+    X = [
+        dae.add(r["name"], "output", with_unit(r, start=r["start"], initial="exact", nominal=r["nominal"]))
+        for r in described["states"]
+    ]
+    u = [
+        dae.add(r["name"], "input", with_unit(r, start=0.0, description=r["description"])) for r in described["inputs"]
+    ]
+    P = [
+        dae.add(
+            r["name"],
+            "parameter",
+            "tunable",
+            with_unit(
+                r,
+                start=r["start"],
+                description=r["description"],
+                **{k: float(r[k]) for k in ("min", "max") if r[k] is not None},
+            ),
+        )
+        for r in described["parameters"]
+    ]
     ode, y = iface.function(ca.vertcat(*X), ca.vertcat(*u), ca.vertcat(*P))
     for i, x in enumerate(X):
         dae.eq(dae.der(x), ode[i])
@@ -377,15 +462,27 @@ def _describe(path: Path, iface: Interface) -> None:
         structure.remove(known)
     units = ElementTree.Element("UnitDefinitions")
     for name in sorted({v.get("unit") for v in root.iter() if v.get("unit")}):
-        ElementTree.SubElement(ElementTree.SubElement(units, "Unit", name=name), "BaseUnit",
-                               {k: str(n) for k, n in base_unit(name).items()})
+        ElementTree.SubElement(
+            ElementTree.SubElement(units, "Unit", name=name),
+            "BaseUnit",
+            {k: str(n) for k, n in base_unit(name).items()},
+        )
     root.insert(list(root).index(root.find("ModelExchange")) + 1, units)
     annotations = ElementTree.SubElement(root, "Annotations")
     note = ElementTree.SubElement(annotations, "Annotation", type="org.hpmodel.build")
-    ElementTree.SubElement(note, "hpmodel", {"version": built["hpmodel"], "casadi": built["casadi"],
-                                             "config": s.config.name, "model": s.model,
-                                             "valve": valves.name(s.valve), "compressible": str(s.compressible).lower(),
-                                             **{k: str(v).lower() for k, v in dataclasses.asdict(s.assumptions).items()}})
+    ElementTree.SubElement(
+        note,
+        "hpmodel",
+        {
+            "version": built["hpmodel"],
+            "casadi": built["casadi"],
+            "config": s.config.name,
+            "model": s.model,
+            "valve": valves.name(s.valve),
+            "compressible": str(s.compressible).lower(),
+            **{k: str(v).lower() for k, v in dataclasses.asdict(s.assumptions).items()},
+        },
+    )
     for module, fields in built["generated"].items():
         ElementTree.SubElement(note, "generated", {"module": module, **fields})
     ElementTree.indent(tree)
@@ -408,8 +505,11 @@ def export_c(system: hv.VehicleSystem, path: str | Path) -> dict:
     X, u, P = (ca.SX.sym(k, f.sparsity_in(i)) for i, k in enumerate(("x", "u", "p")))
     ode, y = f(X, u, P)
     gen = ca.CodeGenerator(f"{name}.c", {"with_header": True})
-    for suffix, value, label in (("rhs", ode, "xdot"), ("jacobian", ca.densify(ca.jacobian(ode, X)), "dxdot_dx"),
-                                 ("outputs", y, "y")):
+    for suffix, value, label in (
+        ("rhs", ode, "xdot"),
+        ("jacobian", ca.densify(ca.jacobian(ode, X)), "dxdot_dx"),
+        ("outputs", y, "y"),
+    ):
         gen.add(ca.Function(f"{name}_{suffix}", [X, u, P], [value], ["x", "u", "p"], [label]))
     with tempfile.TemporaryDirectory(prefix="hpmodel_c_") as folder:
         gen.generate(folder + "/")
@@ -417,10 +517,14 @@ def export_c(system: hv.VehicleSystem, path: str | Path) -> dict:
     described = iface.describe()
     data, declarations = _c_data(iface, name, described)
     built = build_stamp(iface.system)
-    stamps = "".join(f"\n * generated/{m}.py: " + ", ".join(f"{k} {v}" for k, v in fields.items())
-                     for m, fields in built["generated"].items())
-    header = (f"/* {title(iface.system)}\n * built with hpmodel {built['hpmodel']}, casadi {built['casadi']}{stamps} */\n"
-              + _before_end(header, declarations))
+    stamps = "".join(
+        f"\n * generated/{m}.py: " + ", ".join(f"{k} {v}" for k, v in fields.items())
+        for m, fields in built["generated"].items()
+    )
+    header = (
+        f"/* {title(iface.system)}\n * built with hpmodel {built['hpmodel']}, casadi {built['casadi']}{stamps} */\n"
+        + _before_end(header, declarations)
+    )
     written = [path.with_suffix(".h"), path]
     for target, text in zip(written, (header, _before_end(source, data))):
         files.atomic_write(target, lambda fh, text=text: fh.write(text))
@@ -430,16 +534,25 @@ def export_c(system: hv.VehicleSystem, path: str | Path) -> dict:
 def _c_data(iface: Interface, name: str, described: dict) -> tuple[str, str]:
     """Definitions (for the ``.c``) and declarations (for the ``.h``) of the sizes, names, start state and
     nominal parameters."""
-    groups = {(symbol, word.upper()): described[word] for symbol, word in
-              (("X", "states"), ("U", "inputs"), ("Y", "outputs"), ("P", "parameters"))}
-    lines = [f"/* {k.lower()} {s}: " + ", ".join(f"{r['name']} [{r['unit'] or '-'}]" for r in rows) + " */"
-             for (s, k), rows in groups.items()]
+    groups = {
+        (symbol, word.upper()): described[word]
+        for symbol, word in (("X", "states"), ("U", "inputs"), ("Y", "outputs"), ("P", "parameters"))
+    }
+    lines = [
+        f"/* {k.lower()} {s}: " + ", ".join(f"{r['name']} [{r['unit'] or '-'}]" for r in rows) + " */"
+        for (s, k), rows in groups.items()
+    ]
     lines += [f"#define {name}_N{s} {len(rows)}" for (s, _), rows in groups.items()]
     lines += [f'#define {name}_{k} "{",".join(r["name"] for r in rows)}"' for (_, k), rows in groups.items()]
     values = {"x0": [r["start"] for r in described["states"]], "p0": [r["start"] for r in described["parameters"]]}
-    declarations = "\n".join(lines + [f"extern const casadi_real {name}_{k}[{len(v)}];" for k, v in values.items() if v])
-    data = "\n".join(f"const casadi_real {name}_{k}[{len(v)}] = {{{', '.join(repr(float(x)) for x in v)}}};"
-                     for k, v in values.items() if v)
+    declarations = "\n".join(
+        lines + [f"extern const casadi_real {name}_{k}[{len(v)}];" for k, v in values.items() if v]
+    )
+    data = "\n".join(
+        f"const casadi_real {name}_{k}[{len(v)}] = {{{', '.join(repr(float(x)) for x in v)}}};"
+        for k, v in values.items()
+        if v
+    )
     return data + "\n", declarations + "\n"
 
 
@@ -469,7 +582,9 @@ def input_table(series: TimeSeries, inputs=tuple(INPUTS), substeps: int = 4) -> 
     fine = np.concatenate([np.linspace(a, b, substeps + 1)[:-1] for a, b in zip(t[:-1], t[1:])] + [t[-1:]])
     columns = {n: np.interp(fine, t, np.asarray(getattr(series, n), float)) for n in ("x_ol", "x_or", "a_y")}
     held = {n: (v[1:] + v[:-1]) / 2 for n, v in columns.items()}
-    held.update({f"xd_{n[2:]}": np.repeat(np.diff(getattr(series, n)) / np.diff(t), substeps) for n in ("x_ol", "x_or")})
+    held.update(
+        {f"xd_{n[2:]}": np.repeat(np.diff(getattr(series, n)) / np.diff(t), substeps) for n in ("x_ol", "x_or")}
+    )
     table = np.zeros(2 * len(fine) - 2, dtype=[("time", float)] + [(n, float) for n in inputs])
     table["time"] = np.repeat(fine, 2)[1:-1]
     for n in inputs:

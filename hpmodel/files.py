@@ -1,5 +1,6 @@
 """Writing result files: atomically (a failure leaves the old file, never a truncated one), in the format the
 extension names (CSV, JSON, Parquet)."""
+
 from __future__ import annotations
 
 import csv
@@ -39,8 +40,9 @@ def write_table(path: str | Path, columns: dict) -> Path:
     of values) or Parquet (pyarrow, the optional extra ``hpmodel[parquet]``)."""
     suffix = Path(path).suffix.lower()
     if suffix not in TABLE_FORMATS:
-        raise FileFormatError(f"{path}: the extension {suffix or '(none)'!r} names no table format; use "
-                              f"{', '.join(TABLE_FORMATS)}")
+        raise FileFormatError(
+            f"{path}: the extension {suffix or '(none)'!r} names no table format; use {', '.join(TABLE_FORMATS)}"
+        )
     if suffix == ".json":
         plain = {k: np.asarray(v, dtype=object).tolist() if not isinstance(v, list) else v for k, v in columns.items()}
         return atomic_write(path, lambda fh: json.dump(plain, fh))
@@ -49,13 +51,17 @@ def write_table(path: str | Path, columns: dict) -> Path:
             import pyarrow as pa
             import pyarrow.parquet as pq
         except ImportError:
-            raise FileFormatError("Parquet output needs pyarrow: pip install 'hpmodel[parquet]' (or write .csv)") from None
+            raise FileFormatError(
+                "Parquet output needs pyarrow: pip install 'hpmodel[parquet]' (or write .csv)"
+            ) from None
         table = pa.table({k: list(v) if not isinstance(v, np.ndarray) else v for k, v in columns.items()})
         return atomic_write(path, lambda fh: pq.write_table(table, fh), binary=True)
 
     def write(fh):
         w = csv.writer(fh)
         w.writerow(list(columns))
-        w.writerows(zip(*[np.asarray(v, dtype=object).tolist() if not isinstance(v, list) else v
-                          for v in columns.values()]))
+        w.writerows(
+            zip(*[np.asarray(v, dtype=object).tolist() if not isinstance(v, list) else v for v in columns.values()])
+        )
+
     return atomic_write(path, write)

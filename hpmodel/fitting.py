@@ -6,6 +6,7 @@ and an identifiability report (rank and condition of the sensitivity matrix,
 correlations, standard errors from ``s^2 (J^T J)^-1``). :func:`fit` applies it to
 measured force-velocity data of any configuration and model.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -15,7 +16,8 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from hpmodel import console, damping, inputs, model as hm, validity, valves
+from hpmodel import console, damping, inputs, validity, valves
+from hpmodel import model as hm
 from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
 from hpmodel.suspension import INTERCONNECTION_SETTINGS, STRUT_FREE
@@ -54,11 +56,19 @@ class FitResult:
 
     def as_dict(self) -> dict:
         unit = f"_{self.residual_unit}" if self.residual_unit else ""
-        return {"estimates": self.estimates, "standard_errors": self.standard_errors,
-                f"residual_norm{unit}": self.residual_norm, f"residuals{unit}": self.residuals, "rank": self.rank,
-                "condition_number": self.condition_number,
-                "correlations": {a: dict(zip(self.names, row)) for a, row in zip(self.names, self.correlations)},
-                "at_bounds": self.at_bounds, "success": self.success, "message": self.message, **self.extra}
+        return {
+            "estimates": self.estimates,
+            "standard_errors": self.standard_errors,
+            f"residual_norm{unit}": self.residual_norm,
+            f"residuals{unit}": self.residuals,
+            "rank": self.rank,
+            "condition_number": self.condition_number,
+            "correlations": {a: dict(zip(self.names, row)) for a, row in zip(self.names, self.correlations)},
+            "at_bounds": self.at_bounds,
+            "success": self.success,
+            "message": self.message,
+            **self.extra,
+        }
 
 
 def _sensitivity(jac: np.ndarray, names: list[str], strict: bool = True) -> tuple[int, float, np.ndarray]:
@@ -69,8 +79,10 @@ def _sensitivity(jac: np.ndarray, names: list[str], strict: bool = True) -> tupl
     """
     for j, name in enumerate(names):
         if strict and not np.any(jac[:, j]):
-            raise FitError(f"parameter {name!r} has no effect on these residuals (zero sensitivity): "
-                           "it cannot be identified from these data")
+            raise FitError(
+                f"parameter {name!r} has no effect on these residuals (zero sensitivity): "
+                "it cannot be identified from these data"
+            )
     s = np.linalg.svd(jac, compute_uv=False)
     rank = int(np.sum(s > s[0] * 1e-10))
     cond = float(s[0] / s[-1]) if s[-1] > 0 else float("inf")
@@ -78,10 +90,11 @@ def _sensitivity(jac: np.ndarray, names: list[str], strict: bool = True) -> tupl
         norm = jac / np.linalg.norm(jac, axis=0)
     corr = np.nan_to_num(norm.T @ norm)
     if strict and rank < len(names):
-        i, j = max(((i, j) for i in range(len(names)) for j in range(i + 1, len(names))),
-                   key=lambda ij: abs(corr[ij]))
-        raise FitError(f"parameters {names[i]!r} and {names[j]!r} are not separately identifiable "
-                       f"(sensitivity rank {rank} < {len(names)}, correlation {corr[i, j]:+.6f})")
+        i, j = max(((i, j) for i in range(len(names)) for j in range(i + 1, len(names))), key=lambda ij: abs(corr[ij]))
+        raise FitError(
+            f"parameters {names[i]!r} and {names[j]!r} are not separately identifiable "
+            f"(sensitivity rank {rank} < {len(names)}, correlation {corr[i, j]:+.6f})"
+        )
     return rank, cond, corr
 
 
@@ -94,8 +107,7 @@ NUMERIC_STEP = 1e-2
 #: difference step turns into gradient noise of about 1e-2, so Ipopt's 1e-6 can stay out of reach while
 #: the estimate no longer moves (it then crawls by halved steps); two consecutive iterations with the
 #: error below the noise and the objective changing by less than 1e-6 of itself end the fit
-NUMERIC_ACCEPTABLE = {"ipopt.acceptable_tol": 1e-2, "ipopt.acceptable_iter": 2,
-                      "ipopt.acceptable_obj_change_tol": 1e-6}
+NUMERIC_ACCEPTABLE = {"ipopt.acceptable_tol": 1e-2, "ipopt.acceptable_iter": 2, "ipopt.acceptable_obj_change_tol": 1e-6}
 
 
 class NumericResidual(ca.Callback):
@@ -145,7 +157,7 @@ class NumericResidual(ca.Callback):
         return True
 
     def get_jacobian(self, name, inames, onames, opts):
-        self._jacobian = _DifferenceJacobian(name, self)        # the callback must outlive this call
+        self._jacobian = _DifferenceJacobian(name, self)  # the callback must outlive this call
         return self._jacobian
 
 
@@ -187,8 +199,9 @@ class _DifferenceJacobian(ca.Callback):
         return ca.Function(name, [x, r, j], [ca.MX(m * n, n), ca.MX(m * n, m)], inames, onames, opts)
 
 
-def least_squares(residual_fn, names: list[str], x0, lower, upper, residual_unit: str = "",
-                  numeric: bool = False) -> FitResult:
+def least_squares(
+    residual_fn, names: list[str], x0, lower, upper, residual_unit: str = "", numeric: bool = False
+) -> FitResult:
     """Minimise ``0.5 |r(theta)|^2`` over ``theta`` within bounds, by Ipopt.
 
     Parameters
@@ -212,11 +225,21 @@ def least_squares(residual_fn, names: list[str], x0, lower, upper, residual_unit
     _, jac0 = (np.array(m.full()) for m in jac_fn(np.ones(len(names))))
     _sensitivity(jac0, names)
     progress = console.progress(total=3000, description="Ipopt iterations")
-    callback = IterationProgress("fit_progress", len(names), progress)     # alive until the solve ends
-    solver = ca.nlpsol("fit", "ipopt", {"x": z, "f": 0.5 * ca.sumsqr(r)},
-                       {"ipopt.print_level": 5 if console.verbose() else 0, "ipopt.sb": "yes", "print_time": False,
-                        "ipopt.tol": 1e-6 if numeric else 1e-12, "ipopt.max_iter": 100 if numeric else 3000,
-                        **(NUMERIC_ACCEPTABLE if numeric else {}), "iteration_callback": callback})
+    callback = IterationProgress("fit_progress", len(names), progress)  # alive until the solve ends
+    solver = ca.nlpsol(
+        "fit",
+        "ipopt",
+        {"x": z, "f": 0.5 * ca.sumsqr(r)},
+        {
+            "ipopt.print_level": 5 if console.verbose() else 0,
+            "ipopt.sb": "yes",
+            "print_time": False,
+            "ipopt.tol": 1e-6 if numeric else 1e-12,
+            "ipopt.max_iter": 100 if numeric else 3000,
+            **(NUMERIC_ACCEPTABLE if numeric else {}),
+            "iteration_callback": callback,
+        },
+    )
     with console.captured():
         sol = solver(x0=np.ones(len(names)), lbx=lower / scale, ubx=upper / scale)
     progress.close()
@@ -228,20 +251,27 @@ def least_squares(residual_fn, names: list[str], x0, lower, upper, residual_unit
         raise FitError(f"Ipopt ended at a point where the residuals are not finite ({stats['return_status']})")
     rank, cond, corr = _sensitivity(jac, names, strict=False)
     width = upper - lower
-    at_bounds = [n for n, v, lo, hi, w in zip(names, zs * scale, lower, upper, width)
-                 if v - lo <= 1e-6 * w or hi - v <= 1e-6 * w]
+    at_bounds = [
+        n for n, v, lo, hi, w in zip(names, zs * scale, lower, upper, width) if v - lo <= 1e-6 * w or hi - v <= 1e-6 * w
+    ]
     dof = max(len(res) - len(names), 1)
-    se = [None] * len(names)                # None: not identifiable at the optimum
+    se = [None] * len(names)  # None: not identifiable at the optimum
     if rank == len(names):
         se = (np.sqrt(np.diag((res @ res / dof) * np.linalg.inv(jac.T @ jac))) * scale).tolist()
     return FitResult(
         names=list(names),
         estimates={n: float(v) for n, v in zip(names, zs * scale)},
         standard_errors=dict(zip(names, se)),
-        residuals=res.tolist(), residual_norm=float(np.linalg.norm(res)), rank=rank,
-        condition_number=cond, correlations=corr.round(6).tolist(),
-        success=bool(stats["success"]), message=str(stats["return_status"]), at_bounds=at_bounds,
-        residual_unit=residual_unit)
+        residuals=res.tolist(),
+        residual_norm=float(np.linalg.norm(res)),
+        rank=rank,
+        condition_number=cond,
+        correlations=corr.round(6).tolist(),
+        success=bool(stats["success"]),
+        message=str(stats["return_status"]),
+        at_bounds=at_bounds,
+        residual_unit=residual_unit,
+    )
 
 
 class IterationProgress(ca.Callback):
@@ -294,8 +324,10 @@ class ForceData:
             raise FitError(f"data mode must be a list of {' or '.join(damping.MODES)} per point, got {self.mode!r}")
         self.mode = list(self.mode)
         if not len(self.velocity) == len(self.force) == len(self.mode) == len(self.weight):
-            raise FitError(f"data: {len(self.velocity)} velocities, {len(self.force)} forces, {len(self.mode)} "
-                           f"modes and {len(self.weight)} weights: give one of each per point")
+            raise FitError(
+                f"data: {len(self.velocity)} velocities, {len(self.force)} forces, {len(self.mode)} "
+                f"modes and {len(self.weight)} weights: give one of each per point"
+            )
 
     @classmethod
     def from_csv(cls, path: str | Path) -> "ForceData":
@@ -303,8 +335,9 @@ class ForceData:
         (:func:`hpmodel.inputs.read_csv`: every cell filled, numbers read strictly; messages name the file
         and line)."""
         try:
-            columns, lines = inputs.read_csv(path, ("velocity", "force"), ("mode", "weight"),
-                                             numeric=("velocity", "force", "weight"))
+            columns, lines = inputs.read_csv(
+                path, ("velocity", "force"), ("mode", "weight"), numeric=("velocity", "force", "weight")
+            )
         except inputs.InputError as err:
             raise FitError(str(err)) from None
         count = len(lines)
@@ -315,15 +348,27 @@ class ForceData:
         for name in ("velocity", "force", "weight"):
             for line, v in zip(lines, columns.get(name, ())):
                 if not np.isfinite(v) or (name == "weight" and v < 0):
-                    raise FitError(f"{path}, line {line}: {name} = {v!r} is out of range: valid range is "
-                                   f"{'[0, inf)' if name == 'weight' else '(-inf, inf)'}")
-        return cls(np.array(columns["velocity"]), np.array(columns["force"]), mode,
-                   np.array(columns.get("weight", [1.0] * count)))
+                    raise FitError(
+                        f"{path}, line {line}: {name} = {v!r} is out of range: valid range is "
+                        f"{'[0, inf)' if name == 'weight' else '(-inf, inf)'}"
+                    )
+        return cls(
+            np.array(columns["velocity"]),
+            np.array(columns["force"]),
+            mode,
+            np.array(columns.get("weight", [1.0] * count)),
+        )
 
 
-def fit(config: Circuit, params: Parameters, model: str, data: ForceData,
-        names: list[str], bounds: dict[str, tuple[float, float]] | None = None,
-        valve: valves.Valve | None = None) -> FitResult:
+def fit(
+    config: Circuit,
+    params: Parameters,
+    model: str,
+    data: ForceData,
+    names: list[str],
+    bounds: dict[str, tuple[float, float]] | None = None,
+    valve: valves.Valve | None = None,
+) -> FitResult:
     """Estimate the parameters ``names`` (from :data:`~hpmodel.suspension.STRUT_FREE`, and with an interconnection
     ``valve`` from :data:`~hpmodel.suspension.INTERCONNECTION_SETTINGS`) from force-velocity data.
 
@@ -356,12 +401,16 @@ def fit(config: Circuit, params: Parameters, model: str, data: ForceData,
     moved = [n for n in names if n in DAMPING_VALVE_INPUTS] if isinstance(valve, valves.DampingValve) else []
     if moved:
         free = [n for n in STRUT_FREE if n not in DAMPING_VALVE_INPUTS]
-        raise FitError(f"{', '.join(moved)} cannot be estimated with the damping valve: it sets the valve's opening "
-                       f"(eq 3.6), which the fit holds at each data velocity; estimate {', '.join(free)}, or fit "
-                       "without the valve")
+        raise FitError(
+            f"{', '.join(moved)} cannot be estimated with the damping valve: it sets the valve's opening "
+            f"(eq 3.6), which the fit holds at each data velocity; estimate {', '.join(free)}, or fit "
+            "without the valve"
+        )
     if pipe_valve and valve.sensing != "pipe" and any(n in INTERCONNECTION_SETTINGS for n in names):
-        raise FitError("valve settings can be estimated for sensing='pipe' only: with sensing='total' the "
-                       "drop is the root of a bistable relation")
+        raise FitError(
+            "valve settings can be estimated for sensing='pipe' only: with sensing='total' the "
+            "drop is the root of a bistable relation"
+        )
     if len(set(names)) != len(names):
         raise FitError(f"parameters named twice in {names}")
     if len(data.velocity) <= len(names):
@@ -369,10 +418,13 @@ def fit(config: Circuit, params: Parameters, model: str, data: ForceData,
     hm.check_model(model)
     base = hm.values(config, params, model)
     settings = valve.settings(config) if pipe_valve else {}
-    x0 = np.array([settings[n.removeprefix("valve.")] if n in INTERCONNECTION_SETTINGS else base[STRUT_FREE[n][0]]
-                   for n in names])  # the value the model uses now
-    default = {n: valves.SETTING_RANGES[n.removeprefix("valve.")] if n in INTERCONNECTION_SETTINGS else (v / 10, v * 10)
-               for n, v in zip(names, x0)}
+    x0 = np.array(
+        [settings[n.removeprefix("valve.")] if n in INTERCONNECTION_SETTINGS else base[STRUT_FREE[n][0]] for n in names]
+    )  # the value the model uses now
+    default = {
+        n: valves.SETTING_RANGES[n.removeprefix("valve.")] if n in INTERCONNECTION_SETTINGS else (v / 10, v * 10)
+        for n, v in zip(names, x0)
+    }
     bounds = {**default, **(bounds or {})}
     lower = np.array([bounds[n][0] for n in names])
     upper = np.array([bounds[n][1] for n in names])
@@ -394,8 +446,11 @@ def fit(config: Circuit, params: Parameters, model: str, data: ForceData,
             velocities = damping.strut_velocities(m, v)
             row = dict(symbol_values)
             if valve is not None:
-                row.update(valve.effective(config, params, model, velocities, **valve_settings) if pipe_valve
-                           else valve.effective(config, params, model, velocities))
+                row.update(
+                    valve.effective(config, params, model, velocities, **valve_settings)
+                    if pipe_valve
+                    else valve.effective(config, params, model, velocities)
+                )
             p = hm.symbolic_vector(model, name, "p", row)
             res = f(x=[0, 0], v=velocities, p=p)
             fdt = sum(res[c][s] for c in damping.COMPONENTS)
@@ -406,9 +461,12 @@ def fit(config: Circuit, params: Parameters, model: str, data: ForceData,
     fitted = params.replace({n: x for n, x in result.estimates.items() if n in STRUT_FREE})
     fitted_valve = valve
     if valve is not None and any(n in INTERCONNECTION_SETTINGS for n in names):
-        fitted_valve = dataclasses.replace(valve, **{n.removeprefix("valve."): x for n, x in result.estimates.items()
-                                                    if n in INTERCONNECTION_SETTINGS})
-    rows = [damping.characteristics(config, fitted, model, [v], m, fitted_valve, cavitation=False)[0]
-            for v, m in zip(data.velocity, data.mode)]
+        fitted_valve = dataclasses.replace(
+            valve, **{n.removeprefix("valve."): x for n, x in result.estimates.items() if n in INTERCONNECTION_SETTINGS}
+        )
+    rows = [
+        damping.characteristics(config, fitted, model, [v], m, fitted_valve, cavitation=False)[0]
+        for v, m in zip(data.velocity, data.mode)
+    ]
     result.extra["validity"] = validity.characteristics(rows, params.fluid.vapour_pressure)
     return result

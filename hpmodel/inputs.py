@@ -18,6 +18,7 @@ argument (and the file and line) and what is valid, before any work: never an in
 * :func:`read_toml`: a TOML file, UTF-8 with or without a byte-order mark; a syntax error names the
   file and its line (TOML's own number syntax holds: there ``1_000`` is 1000 by the specification).
 """
+
 from __future__ import annotations
 
 import codecs
@@ -46,23 +47,33 @@ def _range(low: float, high: float, low_open: bool, high_open: bool) -> str:
     return f"{opening}{low:g}, {high:g}{closing}"
 
 
-def number(value, what: str, error=InputError, low: float = -math.inf, high: float = math.inf,
-           low_open: bool = False, high_open: bool = False, unit: str = "") -> float:
+def number(
+    value,
+    what: str,
+    error=InputError,
+    low: float = -math.inf,
+    high: float = math.inf,
+    low_open: bool = False,
+    high_open: bool = False,
+    unit: str = "",
+) -> float:
     """``value`` as a finite float within ``[low, high]`` (open ends with ``low_open``, ``high_open``).
     Integers and floats (also NumPy's) are numbers; a boolean, a string (even ``"3"``) or None is not."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, _numbers.Real):
         raise error(f"{what} must be a number{f' [{unit}]' if unit else ''}, got {_kind(value)}")
     value = float(value)
-    inside = ((value > low if low_open else value >= low) and (value < high if high_open else value <= high))
+    inside = (value > low if low_open else value >= low) and (value < high if high_open else value <= high)
     if not math.isfinite(value) and math.isinf(low) and math.isinf(high):
         raise error(f"{what} = {value!r}{f' {unit}' if unit else ''} is not finite: give a number")
     if not (math.isfinite(value) and inside):
-        raise error(f"{what} = {value!r}{f' {unit}' if unit else ''} is out of range: valid range is "
-                    f"{_range(low, high, low_open, high_open)}")
+        raise error(
+            f"{what} = {value!r}{f' {unit}' if unit else ''} is out of range: valid range is "
+            f"{_range(low, high, low_open, high_open)}"
+        )
     return value
 
 
-def integer(value, what: str, error=InputError, low: int = -2**63, high: int = 2**63 - 1) -> int:
+def integer(value, what: str, error=InputError, low: int = -(2**63), high: int = 2**63 - 1) -> int:
     """``value`` as an int within ``[low, high]``; a float (even ``2.0``), a boolean or a string is refused."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, _numbers.Integral):
         raise error(f"{what} must be a whole number (int), got {_kind(value)}")
@@ -78,8 +89,17 @@ def flag(value, what: str, error=InputError) -> bool:
     return bool(value)
 
 
-def numbers(values, what: str, error=InputError, low: float = -math.inf, high: float = math.inf,
-            low_open: bool = False, high_open: bool = False, unit: str = "", scalar: bool = False) -> np.ndarray:
+def numbers(
+    values,
+    what: str,
+    error=InputError,
+    low: float = -math.inf,
+    high: float = math.inf,
+    low_open: bool = False,
+    high_open: bool = False,
+    unit: str = "",
+    scalar: bool = False,
+) -> np.ndarray:
     """``values`` (a list, tuple or array of numbers; with ``scalar`` also one number) as a 1-D float array,
     each finite and within the range of :func:`number`; a string, a mapping or an empty sequence is refused."""
     if isinstance(values, _numbers.Real) and not isinstance(values, (bool, np.bool_)) and scalar:
@@ -93,8 +113,11 @@ def numbers(values, what: str, error=InputError, low: float = -math.inf, high: f
         bad = next((v for v in values if isinstance(v, (bool, np.bool_)) or not isinstance(v, _numbers.Real)), None)
         raise error(f"{what} must hold numbers only, got {_kind(bad)}")
     array = array.astype(float)
-    outside = ~np.isfinite(array) | ((array <= low) if low_open else (array < low)) | \
-        ((array >= high) if high_open else (array > high))
+    outside = (
+        ~np.isfinite(array)
+        | ((array <= low) if low_open else (array < low))
+        | ((array >= high) if high_open else (array > high))
+    )
     if outside.any():
         number(float(array[np.argmax(outside)]), what, error, low, high, low_open, high_open, unit)
     return array
@@ -128,7 +151,8 @@ def model_arguments(config, params, model: str, valve=None, error=InputError) ->
     :class:`~hpmodel.circuit.Circuit` (or the name of a preset or circuit file), ``params`` a
     :class:`~hpmodel.params.Parameters`, ``model`` "derived" or "published", ``valve`` None or a valve of
     :mod:`hpmodel.valves` (not its name). Returns them, the configuration looked up by name."""
-    from hpmodel import configs, params as hp, valves
+    from hpmodel import configs, valves
+    from hpmodel import params as hp
     from hpmodel.circuit import Circuit
     from hpmodel.model import MODELS
 
@@ -138,8 +162,13 @@ def model_arguments(config, params, model: str, valve=None, error=InputError) ->
     instance(params, "params", hp.Parameters, error, "hpmodel.params.Parameters()")
     choice(model, "model", MODELS, error)
     if valve is not None:
-        instance(valve, "valve", (valves.DampingValve, valves.InterconnectionValve), error,
-                 "valves.DampingValve() or valves.InterconnectionValve(), or None")
+        instance(
+            valve,
+            "valve",
+            (valves.DampingValve, valves.InterconnectionValve),
+            error,
+            "valves.DampingValve() or valves.InterconnectionValve(), or None",
+        )
     return config, params, model, valve
 
 
@@ -147,8 +176,11 @@ def parameters(params, error=InputError):
     """``params``, a :class:`~hpmodel.params.Parameters`, or the thesis' own where it is None."""
     from hpmodel.params import Parameters
 
-    return Parameters() if params is None else instance(params, "params", Parameters, error,
-                                                        "hpmodel.params.Parameters(), or None")
+    return (
+        Parameters()
+        if params is None
+        else instance(params, "params", Parameters, error, "hpmodel.params.Parameters(), or None")
+    )
 
 
 #: a number as a person types it: optional sign, digits with an optional point (or a point and digits),
@@ -191,13 +223,16 @@ def _text(path: Path) -> str:
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as err:
-        line = data[:err.start].count(b"\n") + 1
-        raise InputError(f"{path}, line {line}: not UTF-8 text (byte 0x{data[err.start]:02x}); save the file as "
-                         "UTF-8 (\"CSV UTF-8\" in a spreadsheet)") from None
+        line = data[: err.start].count(b"\n") + 1
+        raise InputError(
+            f"{path}, line {line}: not UTF-8 text (byte 0x{data[err.start]:02x}); save the file as "
+            'UTF-8 ("CSV UTF-8" in a spreadsheet)'
+        ) from None
 
 
-def read_csv(path: str | Path, required: tuple[str, ...], optional: tuple[str, ...] = (),
-             numeric: tuple[str, ...] | None = None) -> tuple[dict[str, list], list[int]]:
+def read_csv(
+    path: str | Path, required: tuple[str, ...], optional: tuple[str, ...] = (), numeric: tuple[str, ...] | None = None
+) -> tuple[dict[str, list], list[int]]:
     """The columns of the CSV file ``path`` (module docstring): a header naming every column once, all of
     ``required`` and any of ``optional``, then one row per line with one field per column. Returns
     ``(columns, lines)``: each column's values (floats for the ``numeric`` columns, default every column;
@@ -214,39 +249,45 @@ def read_csv(path: str | Path, required: tuple[str, ...], optional: tuple[str, .
     delimiter = max(found, key=lambda d: len(known & {c.strip() for c in first.split(d)})) if found else ","
     rows = list(csv.reader(io.StringIO(text, newline=""), delimiter=delimiter))
     numbered = [(n + 1, r) for n, r in enumerate(rows)]
-    numbered = [(n, r) for n, r in numbered if any(c.strip() for c in r)]      # blank lines carry nothing
+    numbered = [(n, r) for n, r in numbered if any(c.strip() for c in r)]  # blank lines carry nothing
     (_, header), body = numbered[0], numbered[1:]
     header = [c.strip() for c in header]
     named = f"{path}, line {header_line + 1}"
     if "" in header:
-        raise InputError(f"{named}: column {header.index('') + 1} has no name (a trailing delimiter?); the "
-                         f"header must name every column: {', '.join(required + optional)}")
+        raise InputError(
+            f"{named}: column {header.index('') + 1} has no name (a trailing delimiter?); the "
+            f"header must name every column: {', '.join(required + optional)}"
+        )
     repeated = [c for c in dict.fromkeys(header) if header.count(c) > 1]
     if repeated:
-        raise InputError(f"{named}: column {repeated[0]!r} appears {header.count(repeated[0])} times; name each "
-                         "column once")
+        raise InputError(
+            f"{named}: column {repeated[0]!r} appears {header.count(repeated[0])} times; name each column once"
+        )
     unknown = [c for c in header if c not in known]
     missing = [c for c in required if c not in header]
     if unknown or missing:
         problems = [f"missing column(s) {', '.join(missing)}"] if missing else []
         if unknown:
             problems.append(f"unknown column(s) {', '.join(map(repr, unknown))}")
-        raise InputError(f"{named}: {'; '.join(problems)}; valid: {', '.join(required + optional)} (delimiter "
-                         f"{delimiter!r}, read from the header)")
+        raise InputError(
+            f"{named}: {'; '.join(problems)}; valid: {', '.join(required + optional)} (delimiter "
+            f"{delimiter!r}, read from the header)"
+        )
     if not body:
         raise InputError(f"{path}: no data rows after the header")
     numeric = tuple(header) if numeric is None else numeric
     columns = {c: [] for c in header}
     for line, row in body:
         if len(row) != len(header):
-            raise InputError(f"{path}, line {line}: {len(row)} field(s) where the header has {len(header)} "
-                             f"({', '.join(header)}; delimiter {delimiter!r})")
+            raise InputError(
+                f"{path}, line {line}: {len(row)} field(s) where the header has {len(header)} "
+                f"({', '.join(header)}; delimiter {delimiter!r})"
+            )
         for name, cell in zip(header, row):
             cell = cell.strip()
             if not cell:
                 raise InputError(f"{path}, line {line}: column {name} is empty")
-            columns[name].append(parse_number(cell, f"{path}, line {line}, column {name}") if name in numeric
-                                 else cell)
+            columns[name].append(parse_number(cell, f"{path}, line {line}, column {name}") if name in numeric else cell)
     return columns, [line for line, _ in body]
 
 

@@ -17,6 +17,7 @@ Metrics of a weighted signal ``a_w(t)`` over a run: RMS ``(1/T int a_w^2 dt)^(1/
 value ``VDV = (int a_w^4 dt)^(1/4)`` [m s^-1.75] and crest factor ``max |a_w| / RMS`` (the RMS method
 holds for crest factors up to 9, section 6.2.1 of the standard).
 """
+
 from __future__ import annotations
 
 import math
@@ -51,12 +52,14 @@ def sections(name: str) -> list[tuple[tuple[float, float, float], tuple[float, f
     ``(b2 p^2 + b1 p + b0) / (p^2 + a1 p + a0)`` (module docstring)."""
     f1, f2, f3, f4, q4, f5, q5, f6, q6 = _check(name)
     w1, w2, w3, w4 = (2 * math.pi * f for f in (f1, f2, f3, f4))
-    out = [((1.0, 0.0, 0.0), (w1 / BAND_Q, w1**2)),                  # H_h
-           ((0.0, 0.0, w2**2), (w2 / BAND_Q, w2**2)),                 # H_l
-           ((0.0, w4**2 / w3, w4**2), (w4 / q4, w4**2))]              # H_t = (w4^2 / w3) (p + w3) / (...)
+    out = [
+        ((1.0, 0.0, 0.0), (w1 / BAND_Q, w1**2)),  # H_h
+        ((0.0, 0.0, w2**2), (w2 / BAND_Q, w2**2)),  # H_l
+        ((0.0, w4**2 / w3, w4**2), (w4 / q4, w4**2)),
+    ]  # H_t = (w4^2 / w3) (p + w3) / (...)
     if f5 is not None:
         w5, w6 = 2 * math.pi * f5, 2 * math.pi * f6
-        out.append(((1.0, w5 / q5, w5**2), (w6 / q6, w6**2)))        # H_s
+        out.append(((1.0, w5 / q5, w5**2), (w6 / q6, w6**2)))  # H_s
     return out
 
 
@@ -165,22 +168,34 @@ def of_run(time, series: dict, params) -> dict:
     """
     t = np.asarray(time, dtype=float)
     out = {}
-    for key, word, unit in (("xdd_s_Wk", "vertical", ("m_per_s2", "m_per_s1_75")),
-                            ("thetadd_s_We", "roll", ("rad_per_s2", "rad_per_s1_75"))):
+    for key, word, unit in (
+        ("xdd_s_Wk", "vertical", ("m_per_s2", "m_per_s1_75")),
+        ("thetadd_s_We", "roll", ("rad_per_s2", "rad_per_s1_75")),
+    ):
         if key in series:
             y = series[key]
-            out.update({f"weighted_rms_{word}_{unit[0]}": rms(t, y), f"vdv_{word}_{unit[1]}": vdv(t, y),
-                        f"crest_factor_{word}": crest_factor(t, y)})
+            out.update(
+                {
+                    f"weighted_rms_{word}_{unit[0]}": rms(t, y),
+                    f"vdv_{word}_{unit[1]}": vdv(t, y),
+                    f"crest_factor_{word}": crest_factor(t, y),
+                }
+            )
     stroke = [series["x_l"], series["x_r"]]
     clearance = min(params.strut.bump_clearance, params.strut.rebound_clearance)
     spread = max(rms(t, x - x[0]) for x in stroke)
     load = (params.vehicle.sprung_mass + params.vehicle.unsprung_mass) * params.vehicle.gravity / 2
     total = series["tyre_load_r"] + series["tyre_load_l"]
-    carried = total > 0.01 * 2 * load          # the ratio is undefined while both sides are off the road
+    carried = total > 0.01 * 2 * load  # the ratio is undefined while both sides are off the road
     transfer = (series["tyre_load_r"] - series["tyre_load_l"])[carried] / total[carried]
-    out.update({"working_space_rms_m": spread, "working_space_peak_m": float(max(np.max(np.abs(x)) for x in stroke)),
-                "working_space_3sigma_over_clearance": 3 * spread / clearance,
-                "dynamic_tyre_load_ratio": max(rms(t, series[f"F_t{s}"]) for s in "lr") / load,
-                "peak_roll_rad": float(np.max(np.abs(series["theta_s"]))),
-                "peak_load_transfer_ratio": float(np.max(np.abs(transfer))) if transfer.size else None})
+    out.update(
+        {
+            "working_space_rms_m": spread,
+            "working_space_peak_m": float(max(np.max(np.abs(x)) for x in stroke)),
+            "working_space_3sigma_over_clearance": 3 * spread / clearance,
+            "dynamic_tyre_load_ratio": max(rms(t, series[f"F_t{s}"]) for s in "lr") / load,
+            "peak_roll_rad": float(np.max(np.abs(series["theta_s"]))),
+            "peak_load_transfer_ratio": float(np.max(np.abs(transfer))) if transfer.size else None,
+        }
+    )
     return out

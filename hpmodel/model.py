@@ -10,6 +10,7 @@ A circuit of the user's (not a preset) has its functions in a module of its own 
 ``$HPMODEL_CACHE`` or ``~/.cache/hpmodel``); :func:`register` loads it (same checks), after which
 its functions are found by name like the package's.
 """
+
 from __future__ import annotations
 
 import importlib
@@ -74,8 +75,10 @@ def generated(name: str):
     except ModuleNotFoundError:
         path = CHECKOUT_GENERATED / f"{name}.py"
         if not path.is_file():
-            raise ModelError(f"no generated module {name!r}: neither hpmodel.generated nor {path} (run "
-                             "`python -m derive` in a checkout, or reinstall hpmodel)") from None
+            raise ModelError(
+                f"no generated module {name!r}: neither hpmodel.generated nor {path} (run "
+                "`python -m derive` in a checkout, or reinstall hpmodel)"
+            ) from None
         spec = importlib.util.spec_from_file_location(f"hpmodel.generated.{name}", path)
         mod = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(mod)
@@ -108,8 +111,10 @@ def register(circuit: Circuit) -> None:
         return
     path = circuit_module_path(circuit)
     if not path.is_file():
-        raise CircuitError(f"{circuit.source}: circuit {circuit.name!r} is not derived yet: run `hpmodel circuit derive "
-                           f"{circuit.source}` (it needs sympy: pip install 'hpmodel[derive]'), then run this again")
+        raise CircuitError(
+            f"{circuit.source}: circuit {circuit.name!r} is not derived yet: run `hpmodel circuit derive "
+            f"{circuit.source}` (it needs sympy: pip install 'hpmodel[derive]'), then run this again"
+        )
     _checked(path, f"run `hpmodel circuit derive {circuit.source}` again")
     spec = importlib.util.spec_from_file_location(f"hpmodel_circuit_{circuit.key}", path)
     mod = importlib.util.module_from_spec(spec)
@@ -156,8 +161,9 @@ def vector(model: str, name: str, port: str, values: dict[str, float]) -> np.nda
     """Input vector of ``port`` assembled from ``values`` by label (numbers only: CasADi turns a
     symbol into NaN without a word, so a symbolic value is refused; see :func:`symbolic_vector`)."""
     ordered = _ordered(model, name, port, values)
-    symbolic = [k for k, v in zip(labels(model, name, port), ordered)
-                if isinstance(v, (ca.SX, ca.MX)) and not v.is_constant()]
+    symbolic = [
+        k for k, v in zip(labels(model, name, port), ordered) if isinstance(v, (ca.SX, ca.MX)) and not v.is_constant()
+    ]
     if symbolic:
         raise ModelError(f"{model}.{name}: {', '.join(symbolic)} symbolic where numbers are needed")
     return np.array([float(v) for v in ordered])
@@ -181,8 +187,10 @@ def evaluate(model: str, name: str, **inputs) -> dict[str, np.ndarray]:
     result = {k: np.array(v.full()).ravel() for k, v in out.items()}
     bad = [k for k, v in result.items() if not np.all(np.isfinite(v))]
     if bad:
-        raise ModelError(f"{model}.{name} returned non-finite {', '.join(bad)} for inputs "
-                         + ", ".join(f"{k}={np.atleast_1d(v).tolist()}" for k, v in inputs.items()))
+        raise ModelError(
+            f"{model}.{name} returned non-finite {', '.join(bad)} for inputs "
+            + ", ".join(f"{k}={np.atleast_1d(v).tolist()}" for k, v in inputs.items())
+        )
     return result
 
 
@@ -196,22 +204,30 @@ def values(config: Circuit, params: Parameters, model: str) -> dict[str, float]:
         state = evaluate(model, "design", p=vector(model, "design", "p", vals))["state"]
         vals.update(zip(labels(model, "design", "state", "outputs"), state))
     elif model == "published":
-        raise CircuitError(f"{config.source}: the published model exists for the thesis' circuits only "
-                           f"({', '.join(configs.PRESETS)}); use the derived model")
+        raise CircuitError(
+            f"{config.source}: the published model exists for the thesis' circuits only "
+            f"({', '.join(configs.PRESETS)}); use the derived model"
+        )
     name = f"design_{config.key}"
     if model == "derived":
         state = evaluate(model, name, p=vector(model, name, "p", vals))["state"]
         vals.update(zip(labels(model, name, "state", "outputs"), state))
     lowest = min(v for k, v in vals.items() if k == "P_40" or k.startswith("P_0_"))
     if not vals["p_v"] < lowest:
-        raise ParameterError(f"fluid.vapour_pressure = {vals['p_v']!r} Pa is out of range: valid range is "
-                             f"[0, {lowest:.6g}) Pa, below the lowest static gas pressure of {config.name}")
+        raise ParameterError(
+            f"fluid.vapour_pressure = {vals['p_v']!r} Pa is out of range: valid range is "
+            f"[0, {lowest:.6g}) Pa, below the lowest static gas pressure of {config.name}"
+        )
     if "P_C" in vals and not vals["P_C"] >= vals["P_a"]:
-        raise ParameterError(f"{config.name}: the gas charge pressure P_C = {vals['P_C']:.6g} Pa is below "
-                             f"fluid.atmospheric_pressure = {vals['P_a']:.6g} Pa: no strut is charged below the "
-                             f"atmosphere (the static load {vals['W']:.6g} N per strut is too light for the areas)")
+        raise ParameterError(
+            f"{config.name}: the gas charge pressure P_C = {vals['P_C']:.6g} Pa is below "
+            f"fluid.atmospheric_pressure = {vals['P_a']:.6g} Pa: no strut is charged below the "
+            f"atmosphere (the static load {vals['W']:.6g} N per strut is too light for the areas)"
+        )
     if not vals["E"] > vals["n"] * lowest:
-        raise ParameterError(f"fluid.bulk_modulus = {vals['E']:.6g} Pa is out of range: valid range is above the "
-                             f"static gas's own bulk modulus n P = {vals['n'] * lowest:.6g} Pa of "
-                             f"{config.name} (oil softer than the gas: no hydro-pneumatic strut)")
+        raise ParameterError(
+            f"fluid.bulk_modulus = {vals['E']:.6g} Pa is out of range: valid range is above the "
+            f"static gas's own bulk modulus n P = {vals['n'] * lowest:.6g} Pa of "
+            f"{config.name} (oil softer than the gas: no hydro-pneumatic strut)"
+        )
     return vals

@@ -11,6 +11,7 @@ Examples
 >>> p.strut.static_deflection
 0.12
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -26,9 +27,16 @@ class ParameterError(ValueError):
 
 
 def _field(default, unit: str, source: str, low=0.0, high=math.inf, low_inclusive=False):
-    return field(default=default, metadata={
-        "unit": unit, "source": source, "low": low, "high": high, "low_inclusive": low_inclusive,
-    })
+    return field(
+        default=default,
+        metadata={
+            "unit": unit,
+            "source": source,
+            "low": low,
+            "high": high,
+            "low_inclusive": low_inclusive,
+        },
+    )
 
 
 class _Group:
@@ -47,16 +55,19 @@ class _Group:
                 close = "]" if math.isfinite(high) else ")"
                 unit = "" if f.metadata["unit"] == "1" else f" {f.metadata['unit']}"
                 raise ParameterError(
-                    f"{name} = {value!r}{unit} is out of range: "
-                    f"valid range is {bracket}{low}, {high}{close}"
+                    f"{name} = {value!r}{unit} is out of range: valid range is {bracket}{low}, {high}{close}"
                 )
 
     @classmethod
     def describe(cls) -> list[dict]:
         """One row per field: name, default, unit, source."""
         return [
-            {"name": f"{cls._group}.{f.name}", "default": f.default,
-             "unit": f.metadata["unit"], "source": f.metadata["source"]}
+            {
+                "name": f"{cls._group}.{f.name}",
+                "default": f.default,
+                "unit": f.metadata["unit"],
+                "source": f.metadata["source"],
+            }
             for f in dataclasses.fields(cls)
         ]
 
@@ -75,26 +86,50 @@ class Vehicle(_Group):
     strut_half_track: float = _field(0.8, "m", "Table 3.1 L_sl, L_sr")
     tyre_half_track: float = _field(1.03, "m", "Table 3.1 L_tl, L_tr")
     roll_centre_height: float = _field(
-        1.179, "m", "Table 3.1 h_2, read as eq 2.5 and the nomenclature read it: the arm from the roll centre "
-        "up to the sprung-mass cg", low_inclusive=True)
+        1.179,
+        "m",
+        "Table 3.1 h_2, read as eq 2.5 and the nomenclature read it: the arm from the roll centre "
+        "up to the sprung-mass cg",
+        low_inclusive=True,
+    )
     roll_centre_ground_height: float = _field(
-        1.179, "m", "Table 3.1's own description of h_2 (roll centre above the ground); used by the "
-        "roll-centre axis only (vehicle.Assumptions.roll_axis)", low_inclusive=True)
+        1.179,
+        "m",
+        "Table 3.1's own description of h_2 (roll centre above the ground); used by the "
+        "roll-centre axis only (vehicle.Assumptions.roll_axis)",
+        low_inclusive=True,
+    )
     unsprung_cg_height: float = _field(
-        0.5, "m", "not stated; the axle height of a bus on 22.5-inch tyres (their loaded radius, about "
-        "0.5 m); used by the roll-centre axis only", low_inclusive=True)
+        0.5,
+        "m",
+        "not stated; the axle height of a bus on 22.5-inch tyres (their loaded radius, about "
+        "0.5 m); used by the roll-centre axis only",
+        low_inclusive=True,
+    )
     struts_per_side: int = _field(2, "1", "Table 3.1 N_u", high=64)
     tyres_per_side: int = _field(
-        2, "1", "not stated; one tyre of Table 3.1's K_t, C_t under each of the N_u struts of a side (the "
+        2,
+        "1",
+        "not stated; one tyre of Table 3.1's K_t, C_t under each of the N_u struts of a side (the "
         "masses of Table 3.1 are the whole vehicle's): the unsprung resonances of Tables 4.2 and 4.4 "
-        "support it (README, findings)", high=64)
+        "support it (README, findings)",
+        high=64,
+    )
     roll_bar_stiffness: float = _field(
-        0.0, "N m/rad", "UC-RB anti-roll bar per strut pair; 0 = Table 3.3's (IC-II's static roll stiffness "
-        "minus UC's)", low_inclusive=True, high=1e8)
+        0.0,
+        "N m/rad",
+        "UC-RB anti-roll bar per strut pair; 0 = Table 3.3's (IC-II's static roll stiffness minus UC's)",
+        low_inclusive=True,
+        high=1e8,
+    )
     gravity: float = _field(9.81, "m/s^2", "not stated; standard value that reproduces Table 3.3")
     lift_off_width: float = _field(
-        500.0, "N", "not stated (beyond the thesis): width of the smooth tyre lift-off law, 0.5 % of "
-        "the static load of one side's tyres", high=1e5)
+        500.0,
+        "N",
+        "not stated (beyond the thesis): width of the smooth tyre lift-off law, 0.5 % of "
+        "the static load of one side's tyres",
+        high=1e5,
+    )
 
     def __post_init__(self):
         super().__post_init__()
@@ -116,26 +151,53 @@ class Fluid(_Group):
     density: float = _field(912.0, "kg/m^3", "Table 3.1 rho")
     bulk_modulus: float = _field(7e8, "Pa", "section 3.2.1, nominal E (7e7 is the soft case)")
     flow_regularisation_pressure: float = _field(
-        1e3, "Pa", "not stated; width p_eps of the regularised orifice law at zero drop (compressible "
-        "struts): below it the flow is laminar-like, above it within p_eps^2/(4 dp^2) of eq 2.8", high=1e6)
+        1e3,
+        "Pa",
+        "not stated; width p_eps of the regularised orifice law at zero drop (compressible "
+        "struts): below it the flow is laminar-like, above it within p_eps^2/(4 dp^2) of eq 2.8",
+        high=1e6,
+    )
     vapour_pressure: float = _field(
-        2e3, "Pa", "not stated (beyond the thesis): absolute pressure p_v below which no chamber can go; "
-        "a few kPa, the cavitation threshold commonly used for mineral oil", low_inclusive=True, high=1e6)
+        2e3,
+        "Pa",
+        "not stated (beyond the thesis): absolute pressure p_v below which no chamber can go; "
+        "a few kPa, the cavitation threshold commonly used for mineral oil",
+        low_inclusive=True,
+        high=1e6,
+    )
     entrained_air: float = _field(
-        0.005, "1", "not stated (beyond the thesis): volume fraction alpha_0 of undissolved air at "
+        0.005,
+        "1",
+        "not stated (beyond the thesis): volume fraction alpha_0 of undissolved air at "
         "atmospheric pressure, 0.5 % (mineral oil in service carries 0.1-1 %); 0 gives the thesis' "
-        "constant-E oil", low_inclusive=True, high=0.999)
+        "constant-E oil",
+        low_inclusive=True,
+        high=0.999,
+    )
     air_polytropic_index: float = _field(
-        1.0, "1", "not stated (beyond the thesis): n_a of the entrained air, 1 = isothermal (small "
-        "bubbles exchange heat quickly; the hydraulic tools' default)", low=1.0, high=1.4, low_inclusive=True)
+        1.0,
+        "1",
+        "not stated (beyond the thesis): n_a of the entrained air, 1 = isothermal (small "
+        "bubbles exchange heat quickly; the hydraulic tools' default)",
+        low=1.0,
+        high=1.4,
+        low_inclusive=True,
+    )
     air_density: float = _field(1.2, "kg/m^3", "air at 20 C and atmospheric pressure (density law only)", high=100.0)
     cavitation_smoothing: float = _field(
-        1e4, "Pa", "width eps_c of the smooth cavitation law (the exact law is eps_c = 0)", high=1e6)
+        1e4, "Pa", "width eps_c of the smooth cavitation law (the exact law is eps_c = 0)", high=1e6
+    )
 
     def __post_init__(self):
         super().__post_init__()
-        _below("fluid.vapour_pressure", self.vapour_pressure, "fluid.atmospheric_pressure",
-               self.atmospheric_pressure, "Pa", "oil whose vapour pressure is above the atmosphere boils at rest")
+        _below(
+            "fluid.vapour_pressure",
+            self.vapour_pressure,
+            "fluid.atmospheric_pressure",
+            self.atmospheric_pressure,
+            "Pa",
+            "oil whose vapour pressure is above the atmosphere boils at rest",
+        )
 
 
 @dataclass(frozen=True)
@@ -152,59 +214,112 @@ class Strut(_Group):
     annular_area: float = _field(0.0024, "m^2", "Table 3.2 A_3")
     static_deflection: float = _field(0.11, "m", "section 3.2 text after Table 3.4 (x_o)")
     chamber2_oil_volume_type_i: float = _field(
-        1.0e-3, "m^3", "not stated; 1 L, more than type II as section 3.2.1 says; with 0.5 L for type II "
-        "it reproduces section 3.2.1's 14.7-16.5 % IC-II/IC-I roll-stiffness gap", high=1.0)
+        1.0e-3,
+        "m^3",
+        "not stated; 1 L, more than type II as section 3.2.1 says; with 0.5 L for type II "
+        "it reproduces section 3.2.1's 14.7-16.5 % IC-II/IC-I roll-stiffness gap",
+        high=1.0,
+    )
     chamber2_oil_volume_type_ii: float = _field(
-        0.5e-3, "m^3", "not stated; 0.5 L, less than type I as section 3.2.1 says", high=1.0)
-    orifice_area: float = _field(0.0, "m^2", "section 3.3; 0 = configuration default",
-                                 low_inclusive=True, high=1.0)
+        0.5e-3, "m^3", "not stated; 0.5 L, less than type I as section 3.2.1 says", high=1.0
+    )
+    orifice_area: float = _field(0.0, "m^2", "section 3.3; 0 = configuration default", low_inclusive=True, high=1.0)
     chamber1_length: float = _field(
-        0.15, "m", "not stated (x_10 of eq 2.35); half of a 0.3 m stroke, more than the 0.15 m that "
-        "empties the gas of a type-I strut", high=10.0)
+        0.15,
+        "m",
+        "not stated (x_10 of eq 2.35); half of a 0.3 m stroke, more than the 0.15 m that "
+        "empties the gas of a type-I strut",
+        high=10.0,
+    )
     chamber3_length: float = _field(0.15, "m", "not stated; the annulus over the same half stroke", high=10.0)
     floating_piston_mass: float = _field(
-        2.0, "kg", "not stated (m_f of eqs 2.40, 2.46); a 15 mm steel disc of the main-piston bore", high=100.0)
+        2.0, "kg", "not stated (m_f of eqs 2.40, 2.46); a 15 mm steel disc of the main-piston bore", high=100.0
+    )
     seal_friction: float = _field(
-        100.0, "N", "not stated (F_c of eqs 2.40, 2.46); a typical O-ring on a 135 mm bore at 4 MPa",
-        low_inclusive=True, high=1e4)
+        100.0,
+        "N",
+        "not stated (F_c of eqs 2.40, 2.46); a typical O-ring on a 135 mm bore at 4 MPa",
+        low_inclusive=True,
+        high=1e4,
+    )
     friction_velocity: float = _field(
-        0.01, "m/s", "not stated; width of the regularised seal friction F_c tanh(y'/v_f)", high=1.0)
+        0.01, "m/s", "not stated; width of the regularised seal friction F_c tanh(y'/v_f)", high=1.0
+    )
     bump_clearance: float = _field(
-        0.10, "m", "not stated (beyond the thesis): compression at which the bump stop is met; 5 cm "
-        "before the gas of a type-I strut would vanish (0.152 m) and chamber 1 empty (0.15 m)", high=10.0)
+        0.10,
+        "m",
+        "not stated (beyond the thesis): compression at which the bump stop is met; 5 cm "
+        "before the gas of a type-I strut would vanish (0.152 m) and chamber 1 empty (0.15 m)",
+        high=10.0,
+    )
     rebound_clearance: float = _field(
-        0.06, "m", "not stated (beyond the thesis): extension at which the rebound stop is met; before "
-        "the 1 L chamber 2 of a type-I strut empties (8.4 cm)", high=10.0)
+        0.06,
+        "m",
+        "not stated (beyond the thesis): extension at which the rebound stop is met; before "
+        "the 1 L chamber 2 of a type-I strut empties (8.4 cm)",
+        high=10.0,
+    )
     stop_stiffness: float = _field(
-        5e6, "N/m", "not stated (beyond the thesis): tangent stiffness of a fully engaged elastomer stop",
-        high=1e10)
+        5e6, "N/m", "not stated (beyond the thesis): tangent stiffness of a fully engaged elastomer stop", high=1e10
+    )
     stop_engagement: float = _field(
-        0.02, "m", "not stated (beyond the thesis): length over which the stop's stiffness builds up", high=1.0)
+        0.02, "m", "not stated (beyond the thesis): length over which the stop's stiffness builds up", high=1.0
+    )
     stop_damping: float = _field(
-        5e3, "N s/m", "not stated (beyond the thesis): damping of a fully engaged stop",
-        low_inclusive=True, high=1e8)
+        5e3, "N s/m", "not stated (beyond the thesis): damping of a fully engaged stop", low_inclusive=True, high=1e8
+    )
     max_pressure: float = _field(
-        35e6, "Pa", "not stated (beyond the thesis): highest static gas pressure of hydro-pneumatic practice "
-        "(accumulator and strut ratings of 35 MPa); a design above it is flagged", high=1e9)
+        35e6,
+        "Pa",
+        "not stated (beyond the thesis): highest static gas pressure of hydro-pneumatic practice "
+        "(accumulator and strut ratings of 35 MPa); a design above it is flagged",
+        high=1e9,
+    )
     piston_stop_volume_fraction: float = _field(
-        0.2, "1", "not stated (beyond the thesis; compressible struts): share of chamber 2's oil left when "
-        "the floating piston meets its stop", high=0.9)
+        0.2,
+        "1",
+        "not stated (beyond the thesis; compressible struts): share of chamber 2's oil left when "
+        "the floating piston meets its stop",
+        high=0.9,
+    )
     piston_stop_stiffness: float = _field(
-        2e8, "N/m", "not stated (beyond the thesis): stiffness of the floating piston's stop, enough to hold "
-        "the gas force P_40 A_FP (54 kN) within 2 mm", high=1e11)
+        2e8,
+        "N/m",
+        "not stated (beyond the thesis): stiffness of the floating piston's stop, enough to hold "
+        "the gas force P_40 A_FP (54 kN) within 2 mm",
+        high=1e11,
+    )
     piston_stop_engagement: float = _field(
-        0.002, "m", "not stated (beyond the thesis): engagement length of the floating piston's stop", high=0.1)
+        0.002, "m", "not stated (beyond the thesis): engagement length of the floating piston's stop", high=0.1
+    )
     piston_stop_damping: float = _field(
-        2e4, "N s/m", "not stated (beyond the thesis): damping of the floating piston's stop (about half "
-        "critical on the 2 kg piston)", low_inclusive=True, high=1e8)
+        2e4,
+        "N s/m",
+        "not stated (beyond the thesis): damping of the floating piston's stop (about half "
+        "critical on the 2 kg piston)",
+        low_inclusive=True,
+        high=1e8,
+    )
 
     def __post_init__(self):
         super().__post_init__()
-        _below("strut.annular_area", self.annular_area, "strut.main_piston_area", self.main_piston_area, "m^2",
-               "the annulus is the main piston less its rod")
+        _below(
+            "strut.annular_area",
+            self.annular_area,
+            "strut.main_piston_area",
+            self.main_piston_area,
+            "m^2",
+            "the annulus is the main piston less its rod",
+        )
         if self.orifice_area:
-            _below("strut.orifice_area", self.orifice_area, "strut.annular_area", self.annular_area, "m^2",
-                   "the orifices pass through the piston, whose smaller face is the annulus")
+            _below(
+                "strut.orifice_area",
+                self.orifice_area,
+                "strut.annular_area",
+                self.annular_area,
+                "m^2",
+                "the orifices pass through the piston, whose smaller face is the annulus",
+            )
 
     @property
     def effective_area(self) -> float:
@@ -219,12 +334,15 @@ class Pipe(_Group):
     _group = "pipe"
     diameter: float = _field(0.03, "m", "Table 3.1 D")
     length: float = _field(
-        1.539, "m",
+        1.539,
+        "m",
         "not stated; identified from Table 3.5 (published model, Ipopt least squares, "
         "hpmodel.identification.identify_pipe_length: 1.539 m, standard error 0.0003 m)",
-        high=100.0)
-    count: int = _field(1, "1", "section 2.6, eq 2.112: number J of parallel pipes (1 in the thesis' tables)",
-                        high=1000)
+        high=100.0,
+    )
+    count: int = _field(
+        1, "1", "section 2.6, eq 2.112: number J of parallel pipes (1 in the thesis' tables)", high=1000
+    )
 
     def __post_init__(self):
         super().__post_init__()
@@ -236,8 +354,10 @@ def _below(name: str, value: float, other: str, limit: float, unit: str, why: st
     """Refuse ``value`` of ``name`` unless it is below ``limit``, the value of ``other`` (a cross-check:
     each may be in its own range and still impossible beside the other)."""
     if not value < limit:
-        raise ParameterError(f"{name} = {value:g} {unit} is out of range beside {other} = {limit:g} {unit}: "
-                             f"valid range is below it ({why})")
+        raise ParameterError(
+            f"{name} = {value:g} {unit} is out of range beside {other} = {limit:g} {unit}: "
+            f"valid range is below it ({why})"
+        )
 
 
 #: how far from the vehicle a height may lie, in tyre tracks (a road vehicle is about as tall as it is wide,
@@ -257,15 +377,25 @@ class Parameters:
     pipe: Pipe = field(default_factory=Pipe)
 
     def __post_init__(self):
-        for name, value in (("strut", self.strut), ("pipe", self.pipe), ("vehicle", self.vehicle),
-                            ("fluid", self.fluid)):
+        for name, value in (
+            ("strut", self.strut),
+            ("pipe", self.pipe),
+            ("vehicle", self.vehicle),
+            ("fluid", self.fluid),
+        ):
             if not isinstance(value, _GROUPS[name]):
                 raise ParameterError(f"Parameters.{name} must be a {_GROUPS[name].__name__}, got {value!r}")
         v = self.vehicle
         track = 2 * v.tyre_half_track
         for name in ("roll_centre_height", "roll_centre_ground_height", "unsprung_cg_height"):
-            _below(f"vehicle.{name}", getattr(v, name), f"{MAX_HEIGHT_TRACKS:g} tyre tracks (vehicle.tyre_half_track "
-                   f"= {v.tyre_half_track:g} m)", MAX_HEIGHT_TRACKS * track, "m", "far outside the vehicle")
+            _below(
+                f"vehicle.{name}",
+                getattr(v, name),
+                f"{MAX_HEIGHT_TRACKS:g} tyre tracks (vehicle.tyre_half_track = {v.tyre_half_track:g} m)",
+                MAX_HEIGHT_TRACKS * track,
+                "m",
+                "far outside the vehicle",
+            )
 
     def replace(self, overrides: dict[str, float]) -> "Parameters":
         """Return a copy with ``{"group.field": value}`` overrides applied and validated."""
@@ -275,9 +405,9 @@ class Parameters:
             if group not in _GROUPS or name not in {f.name for f in dataclasses.fields(_GROUPS[group])}:
                 raise ParameterError(f"unknown parameter {key!r}; valid names: {', '.join(names())}")
             grouped.setdefault(group, {})[name] = value
-        return dataclasses.replace(self, **{
-            g: dataclasses.replace(getattr(self, g), **vals) for g, vals in grouped.items()
-        })
+        return dataclasses.replace(
+            self, **{g: dataclasses.replace(getattr(self, g), **vals) for g, vals in grouped.items()}
+        )
 
     @classmethod
     def from_toml(cls, path: str | Path) -> "Parameters":

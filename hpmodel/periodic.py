@@ -43,6 +43,7 @@ unstable beyond doubt (exponent above :data:`FLOQUET_UNSTABLE`) is not refined: 
 it, and its caller falls back to the time march. The time march finds the attracting orbit; the tests
 compare both where both converge.
 """
+
 from __future__ import annotations
 
 import functools
@@ -56,8 +57,9 @@ import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 from threadpoolctl import threadpool_limits
 
-from hpmodel import console, simulation, vehicle as hv
-from hpmodel.excitation import Excitation, SWEPT_FREQUENCY
+from hpmodel import console, simulation
+from hpmodel import vehicle as hv
+from hpmodel.excitation import SWEPT_FREQUENCY, Excitation
 
 #: harmonics of the first attempt, and the most the resolution check may double them to
 HARMONICS, MAX_HARMONICS = 16, 64
@@ -85,8 +87,10 @@ CHUNK = 8
 
 
 #: why compressible struts are not solved for their orbits
-COMPRESSIBLE = ("compressible struts conserve the oil mass of each circuit, so their periodic orbits form a family "
-                "(one per oil mass) that only the start selects: Newton does not converge on one")
+COMPRESSIBLE = (
+    "compressible struts conserve the oil mass of each circuit, so their periodic orbits form a family "
+    "(one per oil mass) that only the start selects: Newton does not converge on one"
+)
 
 
 class PeriodicError(ValueError):
@@ -101,9 +105,9 @@ class SteadyState:
     point outside the model's domain is never accepted) but no orbit."""
 
     frequency_hz: float
-    time: np.ndarray            # (N,) [s], t_k = k T / N
-    states: np.ndarray          # (N, n_x)
-    algebraic: np.ndarray       # (N, n_z)
+    time: np.ndarray  # (N,) [s], t_k = k T / N
+    states: np.ndarray  # (N, n_x)
+    algebraic: np.ndarray  # (N, n_z)
     harmonics: int
     residual: float | None
     tail: float | None
@@ -127,8 +131,11 @@ class SteadyState:
         """Times, states and algebraic variables on ``points`` (odd) equally spaced times of the
         period, by trigonometric interpolation of the orbit."""
         period = 1.0 / self.frequency_hz
-        return (np.arange(points) * period / points, resample(self.states, points),
-                resample(self.algebraic, points) if self.algebraic.size else np.zeros((points, 0)))
+        return (
+            np.arange(points) * period / points,
+            resample(self.states, points),
+            resample(self.algebraic, points) if self.algebraic.size else np.zeros((points, 0)),
+        )
 
 
 class _Attempt(NamedTuple):
@@ -169,7 +176,7 @@ def resample(values: np.ndarray, points: int) -> np.ndarray:
     h, hp = (n - 1) // 2, (points - 1) // 2
     keep = min(h, hp)
     out = np.zeros(values.shape[:-2] + (points, values.shape[-1]), dtype=complex)
-    out[..., :keep + 1, :] = c[..., :keep + 1, :]
+    out[..., : keep + 1, :] = c[..., : keep + 1, :]
     if keep:
         out[..., -keep:, :] = c[..., -keep:, :]
     return np.real(np.fft.ifft(out, axis=-2)) * points / n
@@ -192,7 +199,7 @@ class _Collocation:
         self.rate_jacobian = ca.Function("rate_jacobian", args, [rate, jacobian.nz[:]])
         rows, cols = jacobian.sparsity().get_triplet()
         self.pattern = np.array(rows), np.array(cols)
-        if z.numel():                         # the valve drops alone, for consistent starts
+        if z.numel():  # the valve drops alone, for consistent starts
             alg = problem["alg"]
             self.algebraic = ca.Function("drops", args, [alg, ca.vec(ca.densify(ca.jacobian(alg, z)))])
         self.D = differentiation_matrix(points)
@@ -209,8 +216,9 @@ class _Collocation:
         points, values)."""
         F, points = y.shape[:2]
         t = (np.arange(points)[None, :] / (points * frequencies[:, None])).ravel()
-        p = np.column_stack([np.zeros(t.size), np.repeat(self.free[None, :], t.size, axis=0),
-                             np.repeat(frequencies, points)])
+        p = np.column_stack(
+            [np.zeros(t.size), np.repeat(self.free[None, :], t.size, axis=0), np.repeat(frequencies, points)]
+        )
         out = simulation.mapped_call(function, (t, y.reshape(-1, self.n), p), self.threads)
         return [o.reshape(F, points, -1) for o in out]
 
@@ -226,7 +234,7 @@ class _Collocation:
         omega = 2 * math.pi * frequencies
         out = self.call(self.rate_jacobian if jacobian else self.rate, frequencies, y)
         dydt = np.einsum("kj,fjn->fkn", self.D, y) * self.differential
-        weight = np.where(self.differential > 0, 1.0 / omega[:, None], 1.0)[:, None, :]   # (F, 1, n)
+        weight = np.where(self.differential > 0, 1.0 / omega[:, None], 1.0)[:, None, :]  # (F, 1, n)
         residual = dydt - out[0] * weight
         if not jacobian:
             return residual
@@ -253,7 +261,7 @@ class _Collocation:
         rhs = -residual[:, x]
         if self.nz:
             z = slice(self.nx, None)
-            drops = np.linalg.solve(blocks[:, z, z], residual[:, z, None])[..., 0]      # B_zz^-1 R_z
+            drops = np.linalg.solve(blocks[:, z, z], residual[:, z, None])[..., 0]  # B_zz^-1 R_z
             rhs = rhs + (blocks[:, x, z] @ drops[..., None])[..., 0]
         dx = lu_solve(lu, rhs.ravel(), check_finite=False).reshape(self.points, self.nx)
         if not self.nz:
@@ -291,14 +299,14 @@ def _consistent(c: _Collocation, frequencies: np.ndarray, y: np.ndarray) -> np.n
     y = y.copy()
     for _ in range(MAX_ITERATIONS):
         g, slope = c.call(c.algebraic, frequencies, y)
-        slope = slope.reshape(slope.shape[:2] + (c.nz, c.nz)).swapaxes(-1, -2)    # column-major blocks
+        slope = slope.reshape(slope.shape[:2] + (c.nz, c.nz)).swapaxes(-1, -2)  # column-major blocks
         with np.errstate(all="ignore"):
             try:
                 step = -np.linalg.solve(slope, g[..., None])[..., 0]
             except np.linalg.LinAlgError:
                 break
         step = np.clip(np.nan_to_num(step), -1.0, 1.0)
-        y[:, :, c.nx:] += step
+        y[:, :, c.nx :] += step
         if np.max(np.abs(step)) < 1e-6:
             break
     return y
@@ -316,7 +324,7 @@ def _newton(c: _Collocation, frequencies: np.ndarray, y: np.ndarray):
     failed = ~np.isfinite(norm)
     iterations = np.zeros(F, dtype=int)
     factors: list = [None] * F
-    contraction = np.ones(F)                            # of the last step: > CHORD_CONTRACTION asks for a new matrix
+    contraction = np.ones(F)  # of the last step: > CHORD_CONTRACTION asks for a new matrix
 
     def factor_of(i):
         try:
@@ -324,7 +332,7 @@ def _newton(c: _Collocation, frequencies: np.ndarray, y: np.ndarray):
         except np.linalg.LinAlgError:
             return None
 
-    with ThreadPoolExecutor(c.threads) as pool:        # LAPACK releases the GIL: frequencies side by side
+    with ThreadPoolExecutor(c.threads) as pool:  # LAPACK releases the GIL: frequencies side by side
         for _ in range(MAX_ITERATIONS):
             active = ~(done | failed)
             if not active.any():
@@ -344,7 +352,7 @@ def _newton(c: _Collocation, frequencies: np.ndarray, y: np.ndarray):
             alpha = np.ones(F)
             accepted = ~(active & ~failed)
             for _ in range(MAX_HALVINGS):
-                at = np.flatnonzero(~accepted)         # only the frequencies still searching are evaluated
+                at = np.flatnonzero(~accepted)  # only the frequencies still searching are evaluated
                 trial = y[at] + alpha[at, None, None] * step[at]
                 trial_residual = c.evaluate(frequencies[at], trial)
                 new = _norm(trial_residual)
@@ -356,7 +364,7 @@ def _newton(c: _Collocation, frequencies: np.ndarray, y: np.ndarray):
                 y[took], norm[took], residual[took] = trial[ok], new[ok], trial_residual[ok]
                 done[took] |= (alpha[took] == 1.0) & small[ok]
                 accepted[took] = True
-                stalled = ~accepted & ~fresh            # a chord step is not damped: a new matrix instead
+                stalled = ~accepted & ~fresh  # a chord step is not damped: a new matrix instead
                 contraction[stalled] = 1.0
                 accepted |= stalled
                 if accepted.all():
@@ -381,7 +389,7 @@ def _floquet(c: _Collocation, frequencies: np.ndarray, y: np.ndarray) -> np.ndar
     (Moore, *Floquet theory as a computational tool*, SIAM J. Numer. Anal. 42, 2005)."""
     M = MONODROMY_STEPS
     _, nonzeros = c.call(c.rate_jacobian, frequencies, resample(y, M))
-    A, _ = _eliminated(c.blocks(nonzeros), c.nx)                 # (F, M, n_x, n_x) [1/s]
+    A, _ = _eliminated(c.blocks(nonzeros), c.nx)  # (F, M, n_x, n_x) [1/s]
     propagators = expm(A / (M * frequencies)[:, None, None, None])
     monodromy = propagators[:, 0]
     for k in range(1, M):
@@ -393,8 +401,22 @@ def _floquet(c: _Collocation, frequencies: np.ndarray, y: np.ndarray) -> np.ndar
 
 #: the Pade [13/13] approximant's coefficients and the 1-norm up to which it is exact to double
 #: precision without scaling (Higham 2005, Table 2.3 and eq 2.1)
-_PADE = (64764752532480000., 32382376266240000., 7771770303897600., 1187353796428800., 129060195264000.,
-         10559470521600., 670442572800., 33522128640., 1323241920., 40840800., 960960., 16380., 182., 1.)
+_PADE = (
+    64764752532480000.0,
+    32382376266240000.0,
+    7771770303897600.0,
+    1187353796428800.0,
+    129060195264000.0,
+    10559470521600.0,
+    670442572800.0,
+    33522128640.0,
+    1323241920.0,
+    40840800.0,
+    960960.0,
+    16380.0,
+    182.0,
+    1.0,
+)
 _THETA_13 = 5.371920351148152
 
 
@@ -408,7 +430,7 @@ def expm(A: np.ndarray) -> np.ndarray:
     in Python, 5 times slower for the 2,000 8 x 8 matrices of a monodromy chunk."""
     norm = float(np.max(np.sum(np.abs(A), axis=-2), initial=0.0))
     squarings = max(0, math.ceil(math.log2(norm / _THETA_13))) if norm > 0 else 0
-    A = A / 2.0 ** squarings
+    A = A / 2.0**squarings
     b = _PADE
     eye = np.broadcast_to(np.eye(A.shape[-1]), A.shape)
     A2 = A @ A
@@ -424,15 +446,21 @@ def expm(A: np.ndarray) -> np.ndarray:
 
 def _tail(c: _Collocation, y: np.ndarray) -> np.ndarray:
     """Share of the oscillation's amplitude in the harmonics above 2H/3, per frequency."""
-    spectrum = np.abs(np.fft.fft(y[:, :, :c.nx], axis=1)) ** 2
+    spectrum = np.abs(np.fft.fft(y[:, :, : c.nx], axis=1)) ** 2
     h = (c.points - 1) // 2
-    total = np.sum(spectrum[:, 1:h + 1], axis=(1, 2))
-    high = np.sum(spectrum[:, 2 * h // 3 + 1:h + 1], axis=(1, 2))
+    total = np.sum(spectrum[:, 1 : h + 1], axis=(1, 2))
+    high = np.sum(spectrum[:, 2 * h // 3 + 1 : h + 1], axis=(1, 2))
     return np.sqrt(high / np.where(total > 0, total, 1.0))
 
 
-def steady_states(system: hv.VehicleSystem, excitation: Excitation, frequencies, start: np.ndarray,
-                  harmonics: int = HARMONICS, threads: int = 2) -> list[SteadyState]:
+def steady_states(
+    system: hv.VehicleSystem,
+    excitation: Excitation,
+    frequencies,
+    start: np.ndarray,
+    harmonics: int = HARMONICS,
+    threads: int = 2,
+) -> list[SteadyState]:
     """Periodic steady states of ``system`` under ``excitation`` at each of ``frequencies`` [Hz]
     (module docstring).
 
@@ -443,8 +471,10 @@ def steady_states(system: hv.VehicleSystem, excitation: Excitation, frequencies,
     False and the reason, and never takes the others with it.
     """
     if tuple(excitation.symbols) != (SWEPT_FREQUENCY,):
-        raise PeriodicError(f"{excitation.label}: a periodic steady state needs the swept frequency as the "
-                            "excitation's only parameter (SweptHarmonic)")
+        raise PeriodicError(
+            f"{excitation.label}: a periodic steady state needs the swept frequency as the "
+            "excitation's only parameter (SweptHarmonic)"
+        )
     if system.compressible:
         raise PeriodicError(COMPRESSIBLE)
     f = np.atleast_1d(np.asarray(frequencies, dtype=float))
@@ -454,8 +484,13 @@ def steady_states(system: hv.VehicleSystem, excitation: Excitation, frequencies,
         raise PeriodicError(f"harmonics = {harmonics!r} is out of range: valid range is [1, {MAX_HARMONICS}]")
     scale = np.array(system.scale)
     start = np.asarray(start, dtype=float)
-    if start.ndim != 3 or start.shape[0] != f.size or start.shape[2] != scale.size or start.shape[1] % 2 == 0 \
-            or not np.all(np.isfinite(start)):
+    if (
+        start.ndim != 3
+        or start.shape[0] != f.size
+        or start.shape[2] != scale.size
+        or start.shape[1] % 2 == 0
+        or not np.all(np.isfinite(start))
+    ):
         raise PeriodicError(f"start: need finite states of shape ({f.size}, odd number of times, {scale.size})")
     order = np.argsort(f)
     nz = len(system.algebraic)
@@ -465,8 +500,10 @@ def steady_states(system: hv.VehicleSystem, excitation: Excitation, frequencies,
     tried_from: dict[int, set] = {i: set() for i in pending}
     # one BLAS thread: the matrices are small, and BLAS threads spinning beside CasADi's (or another
     # process') make the solves many times slower on a busy machine
-    with console.progress(total=f.size, description=f"{f.size} periodic steady states") as bar, \
-            threadpool_limits(limits=1, user_api="blas"):
+    with (
+        console.progress(total=f.size, description=f"{f.size} periodic steady states") as bar,
+        threadpool_limits(limits=1, user_api="blas"),
+    ):
         while pending:
             results = _attempt(system, excitation, f, pending, threads)
             failed = {}
@@ -477,7 +514,7 @@ def steady_states(system: hv.VehicleSystem, excitation: Excitation, frequencies,
                 else:
                     failed[i] = result
             pending = {}
-            for i, result in failed.items():          # continuation: from the nearest converged neighbours
+            for i, result in failed.items():  # continuation: from the nearest converged neighbours
                 below = [j for j in solved if f[j] < f[i] and solved[j].converged]
                 above = [j for j in solved if f[j] > f[i] and solved[j].converged]
                 near = [max(below, key=lambda j: f[j])] if below else []
@@ -492,9 +529,21 @@ def steady_states(system: hv.VehicleSystem, excitation: Excitation, frequencies,
     out = []
     for i, fi in enumerate(f):
         a = solved[i]
-        out.append(SteadyState(float(fi), np.arange(len(a.y)) / (len(a.y) * fi), a.y[:, :len(scale)] * scale,
-                               a.y[:, len(scale):], a.harmonics, a.residual if a.converged else None,
-                               a.tail if a.converged else None, a.iterations, a.converged, a.message, a.floquet))
+        out.append(
+            SteadyState(
+                float(fi),
+                np.arange(len(a.y)) / (len(a.y) * fi),
+                a.y[:, : len(scale)] * scale,
+                a.y[:, len(scale) :],
+                a.harmonics,
+                a.residual if a.converged else None,
+                a.tail if a.converged else None,
+                a.iterations,
+                a.converged,
+                a.message,
+                a.floquet,
+            )
+        )
     return out
 
 
@@ -508,11 +557,11 @@ def _attempt(system, excitation, f, pending: dict, threads: int) -> dict:
         h = min(groups)
         members = sorted(groups.pop(h), key=lambda i: f[i])
         c = _collocation(system, excitation, 2 * h + 1, threads)
-        previous = None                        # the last orbit converged at these harmonics
+        previous = None  # the last orbit converged at these harmonics
         for at in range(0, len(members), CHUNK):
-            chunk = members[at:at + CHUNK]
+            chunk = members[at : at + CHUNK]
             y0 = _consistent(c, f[chunk], np.stack([resample(pending[i][0], c.points) for i in chunk]))
-            if previous is not None:           # continuation: the neighbour's orbit where it fits better
+            if previous is not None:  # continuation: the neighbour's orbit where it fits better
                 near = _consistent(c, f[chunk], np.repeat(previous[None], len(chunk), axis=0))
                 better = _norm(c.evaluate(f[chunk], near)) < _norm(c.evaluate(f[chunk], y0))
                 y0[better] = near[better]
@@ -531,14 +580,29 @@ def _attempt(system, excitation, f, pending: dict, threads: int) -> dict:
                     pending[i] = (y[k], finer)
                     continue
                 if done[k] and tail[k] > TAIL_TOLERANCE and h < MAX_HARMONICS:
-                    message = f"converged at H = {h}, not resolved ({tail[k]:.2g} of the amplitude in the highest " \
-                              f"harmonics) and not refined: unstable (Floquet exponent {exponent[k]:+.3g} 1/s)"
+                    message = (
+                        f"converged at H = {h}, not resolved ({tail[k]:.2g} of the amplitude in the highest "
+                        f"harmonics) and not refined: unstable (Floquet exponent {exponent[k]:+.3g} 1/s)"
+                    )
                 elif done[k]:
-                    message = "converged" if tail[k] <= TAIL_TOLERANCE else \
-                        f"converged, but {tail[k]:.2g} of the amplitude lies in the highest harmonics at H = {h}"
+                    message = (
+                        "converged"
+                        if tail[k] <= TAIL_TOLERANCE
+                        else f"converged, but {tail[k]:.2g} of the amplitude lies in the highest harmonics at H = {h}"
+                    )
                 else:
-                    message = f"Newton did not converge from this start with {h} harmonics (residual " \
-                              f"{residual[k]:.3g} after {iterations[k]} iterations)"
-                results[i] = _Attempt(y[k], bool(done[k]), float(residual[k]), int(iterations[k]), h, float(tail[k]),
-                                      message, float(exponent[k]) if done[k] else None)
+                    message = (
+                        f"Newton did not converge from this start with {h} harmonics (residual "
+                        f"{residual[k]:.3g} after {iterations[k]} iterations)"
+                    )
+                results[i] = _Attempt(
+                    y[k],
+                    bool(done[k]),
+                    float(residual[k]),
+                    int(iterations[k]),
+                    h,
+                    float(tail[k]),
+                    message,
+                    float(exponent[k]) if done[k] else None,
+                )
     return results

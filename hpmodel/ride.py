@@ -6,6 +6,7 @@ the state equation) and through a sine-with-dwell of lateral acceleration (:data
 reports the metrics of :func:`hpmodel.metrics.of_run` with the roll gradient, under the physical
 model (stops and tyre lift-off on; what the runs reach is in each row's ``limits``).
 """
+
 from __future__ import annotations
 
 from hpmodel import analysis, configs, excitation, inputs, metrics, simulation, valves, vehicle
@@ -19,8 +20,12 @@ MANOEUVRE, MANOEUVRE_DURATION = excitation.SineWithDwell(), 5.0
 VALVES = {"none": None, "damping": valves.DampingValve()}
 
 
-def compare(params: Parameters | None = None, names=tuple(configs.PRESETS), model: str = "derived",
-            assumptions: vehicle.Assumptions = vehicle.Assumptions()) -> list[dict]:
+def compare(
+    params: Parameters | None = None,
+    names=tuple(configs.PRESETS),
+    model: str = "derived",
+    assumptions: vehicle.Assumptions = vehicle.Assumptions(),
+) -> list[dict]:
     """One row per configuration and valve: ``config``, ``valve``, ``success``, ``message``, the road's
     metrics (``road.*``), the manoeuvre's peak roll and load transfer (``manoeuvre.*``), the roll gradient
     and the limits either run reached. A run that fails keeps its row, with its message and no metrics."""
@@ -33,18 +38,33 @@ def compare(params: Parameters | None = None, names=tuple(configs.PRESETS), mode
         for label, valve in VALVES.items():
             row = {"config": name, "valve": label}
             system = vehicle.VehicleSystem(configs.get(name), p, model, valve, assumptions, ride_filters=True)
-            runs = {"road": simulation.simulate(system, road, duration, 0.01),
-                    "manoeuvre": simulation.simulate(system, MANOEUVRE, MANOEUVRE_DURATION, 0.01)}
+            runs = {
+                "road": simulation.simulate(system, road, duration, 0.01),
+                "manoeuvre": simulation.simulate(system, MANOEUVRE, MANOEUVRE_DURATION, 0.01),
+            }
             failed = [f"{k}: {r.message}" for k, r in runs.items() if not r.success]
-            row.update({"success": not failed, "message": "; ".join(failed) or "completed",
-                        "limits": [f"{k}: {w}" for k, r in runs.items() if len(r.time) for w in r.validity["warnings"]]})
+            row.update(
+                {
+                    "success": not failed,
+                    "message": "; ".join(failed) or "completed",
+                    "limits": [f"{k}: {w}" for k, r in runs.items() if len(r.time) for w in r.validity["warnings"]],
+                }
+            )
             if runs["road"].success:
-                row.update({f"road.{k}": v for k, v in metrics.of_run(runs["road"].dense_time,
-                                                                      runs["road"].dense_series, p).items()})
+                row.update(
+                    {
+                        f"road.{k}": v
+                        for k, v in metrics.of_run(runs["road"].dense_time, runs["road"].dense_series, p).items()
+                    }
+                )
             if runs["manoeuvre"].success:
                 m = metrics.of_run(runs["manoeuvre"].dense_time, runs["manoeuvre"].dense_series, p)
-                row.update({"manoeuvre.peak_roll_rad": m["peak_roll_rad"],
-                            "manoeuvre.peak_load_transfer_ratio": m["peak_load_transfer_ratio"]})
+                row.update(
+                    {
+                        "manoeuvre.peak_roll_rad": m["peak_roll_rad"],
+                        "manoeuvre.peak_load_transfer_ratio": m["peak_load_transfer_ratio"],
+                    }
+                )
             row["roll_gradient_rad_per_m_per_s2"] = analysis.roll_gradient(system)
             rows.append(row)
     return rows

@@ -45,6 +45,7 @@ fixed rules, so that one circuit always gives one image and a mirrored circuit t
 Texts are placed by their estimated size (:func:`text_size`). Ties of every ordering are broken by the
 order of the file.
 """
+
 from __future__ import annotations
 
 import itertools
@@ -84,7 +85,7 @@ GAS = "#dfe3e8"
 METAL = "#5f6670"
 FONT = 7
 
-_T_PISTON = 0.14        # thickness of the main piston, the floating piston and the plate
+_T_PISTON = 0.14  # thickness of the main piston, the floating piston and the plate
 _ANNULUS = (CYLINDER + ROD) / 2
 _EPS = 1e-9
 
@@ -113,10 +114,25 @@ class Shape:
 
 
 SHAPES = {
-    "rod": Shape("rod", top=3.0, piston=2.0, rod_end=-2.0, floating=-0.9,
-                 chambers={"1": (0.0, 2.53), "2": (0.0, -0.45), "3": (-_ANNULUS, 1.0)}, gas_label=(0.0, -1.45)),
-    "head": Shape("head", top=4.0, piston=1.2, rod_end=-1.0, floating=3.05, plate=2.25,
-                  chambers={"1": (0.0, 1.73), "2": (0.0, 2.65), "3": (-_ANNULUS, 0.56)}, gas_label=(0.0, 3.55)),
+    "rod": Shape(
+        "rod",
+        top=3.0,
+        piston=2.0,
+        rod_end=-2.0,
+        floating=-0.9,
+        chambers={"1": (0.0, 2.53), "2": (0.0, -0.45), "3": (-_ANNULUS, 1.0)},
+        gas_label=(0.0, -1.45),
+    ),
+    "head": Shape(
+        "head",
+        top=4.0,
+        piston=1.2,
+        rod_end=-1.0,
+        floating=3.05,
+        plate=2.25,
+        chambers={"1": (0.0, 1.73), "2": (0.0, 2.65), "3": (-_ANNULUS, 0.56)},
+        gas_label=(0.0, 3.55),
+    ),
     None: Shape(None, top=3.0, piston=1.5, rod_end=-1.0, chambers={"1": (0.0, 2.28), "3": (-_ANNULUS, 0.72)}),
 }
 
@@ -256,8 +272,10 @@ def layout(circuit: Circuit) -> Layout:
         The positions of the struts, ports, junctions and accumulators, every branch's line and marks.
     """
     if set(circuit.corners) != set(SIDES):
-        raise ValueError(f"{circuit.source}: the schematic draws the roll plane ({', '.join(SIDES)}); "
-                         f"this circuit's plane is {circuit.plane}")
+        raise ValueError(
+            f"{circuit.source}: the schematic draws the roll plane ({', '.join(SIDES)}); "
+            f"this circuit's plane is {circuit.plane}"
+        )
     nodes = {n.name: n for n in circuit.nodes}
     struts = {s.name: s for s in circuit.struts}
 
@@ -271,13 +289,19 @@ def layout(circuit: Circuit) -> Layout:
     def other(b, name):
         return b.downstream if b.upstream == name else b.upstream
 
-    inner = [b for b in circuit.branches if nodes[b.upstream].strut is not None
-             and nodes[b.upstream].strut == nodes[b.downstream].strut]
+    inner = [
+        b
+        for b in circuit.branches
+        if nodes[b.upstream].strut is not None and nodes[b.upstream].strut == nodes[b.downstream].strut
+    ]
     centre = [b for b in circuit.branches if b not in inner]
     free = [n.name for n in circuit.nodes if n.strut is None]
     reaches = {f: [b for b in centre if f in (b.upstream, b.downstream)] for f in free}
-    hanging = {f: other(reaches[f][0], f) for f in free if len(reaches[f]) == 1
-               and len(reaches.get(other(reaches[f][0], f), ())) > 1}
+    hanging = {
+        f: other(reaches[f][0], f)
+        for f in free
+        if len(reaches[f]) == 1 and len(reaches.get(other(reaches[f][0], f), ())) > 1
+    }
     standing = [f for f in free if f not in hanging]
     hung = {f: tuple(h for h in free if hanging.get(h) == f) for f in standing}
 
@@ -295,12 +319,14 @@ def layout(circuit: Circuit) -> Layout:
     # rows, top down, at the heights nearest their wanted ones that keep order and pitch
     crossing = [b for b in centre if b.upstream not in reaches and b.downstream not in reaches]
     rows = [_Row(("node", f), (f,), hung[f], height[f]) for f in standing] + [
-        _Row(("branch", b.name), (), (), (port_y(b.upstream) + port_y(b.downstream)) / 2) for b in crossing]
-    rows.sort(key=lambda row: -round(row.wanted, 9))            # stable: ties in the file's order
-    size = {f: _node_box(circuit, nodes[f], (0.0, 0.0)) for f in free}      # (-w/2, w/2, bottom, top)
+        _Row(("branch", b.name), (), (), (port_y(b.upstream) + port_y(b.downstream)) / 2) for b in crossing
+    ]
+    rows.sort(key=lambda row: -round(row.wanted, 9))  # stable: ties in the file's order
+    size = {f: _node_box(circuit, nodes[f], (0.0, 0.0)) for f in free}  # (-w/2, w/2, bottom, top)
 
-    def rise(names):                 # how far the tallest of these nodes reaches above its point
+    def rise(names):  # how far the tallest of these nodes reaches above its point
         return max((size[f][3] for f in names), default=0.0)
+
     hang_rise = {f: HANG + rise((f,)) for f in standing}
     gaps = [ROW_PITCH + (rise(row.hung) + hang_rise[row.held[0]] if row.hung else rise(row.held)) for row in rows]
     level = dict(zip((row.owner for row in rows), _stack([row.wanted for row in rows], gaps)))
@@ -320,7 +346,8 @@ def layout(circuit: Circuit) -> Layout:
     lane_index = {(lane[0], lane[1]): k for mine in lanes.values() for k, lane in enumerate(_lane_order(mine))}
     spacing = {f: max((size[h][1] * 2 for h in hung[f]), default=0.0) + 0.3 for f in standing}
     reach = (CENTRE_WIDTH if rows else 0.5) / 2 + max(
-        [(len(hung[f]) - 1) * spacing[f] / 2 for f in standing if hung[f]], default=0.0)
+        [(len(hung[f]) - 1) * spacing[f] / 2 for f in standing if hung[f]], default=0.0
+    )
     count = max(len(v) for v in lanes.values())
     strut_x = CYLINDER + LANE_GAP + max(count - 1, 0) * LANE_PITCH + 0.5 + reach
     inner_lane = strut_x - CYLINDER - LANE_GAP - max(count - 1, 0) * LANE_PITCH
@@ -339,9 +366,11 @@ def layout(circuit: Circuit) -> Layout:
             points[h] = (points[f][0] + slot * spacing[f], points[f][1] + hang_rise[f])
     boxes = {f: _node_box(circuit, nodes[f], points[f]) for f in free}
 
-    routes = [_bracket(b, [x for x in inner if nodes[x.upstream].strut == nodes[b.upstream].strut], port_y, ports,
-                       strut_x) for b in inner]
-    verticals = []                    # the centre's verticals between junctions and accumulators: (x, low, high)
+    routes = [
+        _bracket(b, [x for x in inner if nodes[x.upstream].strut == nodes[b.upstream].strut], port_y, ports, strut_x)
+        for b in inner
+    ]
+    verticals = []  # the centre's verticals between junctions and accumulators: (x, low, high)
     for i, b in enumerate(centre):
         ends = (b.upstream, b.downstream)
         if all(e in reaches for e in ends):
@@ -352,8 +381,11 @@ def layout(circuit: Circuit) -> Layout:
                 path = [a, (z[0], a[1]), z]
             else:
                 # clear of every other node, and of its own ends' accumulator bodies
-                keep_out = [box if f not in ends else (box[0], box[1], box[2] + NECK, box[3])
-                            for f, box in boxes.items() if f not in ends or nodes[f].kind == "accumulator"]
+                keep_out = [
+                    box if f not in ends else (box[0], box[1], box[2] + NECK, box[3])
+                    for f, box in boxes.items()
+                    if f not in ends or nodes[f].kind == "accumulator"
+                ]
                 x = _free_vertical((a[0], z[0], (a[0] + z[0]) / 2), a[1], z[1], verticals, keep_out)
                 path = [a, (x, a[1]), (x, z[1]), z]
             x = path[1][0] if b.upstream in hanging else path[-2][0]
@@ -380,17 +412,27 @@ def layout(circuit: Circuit) -> Layout:
     for f in free:
         if nodes[f].kind == "junction":
             (x, y), out = points[f], _outwards(points[f][0])
-            labels[f] = _place(taken, [Label(f, x, y - 0.12, va="top"), Label(f, x, y + 0.12, va="bottom"),
-                                       Label(f, x + 0.12 * out, y, ha=_towards(out)),
-                                       Label(f, x - 0.12 * out, y, ha=_towards(-out))])
+            labels[f] = _place(
+                taken,
+                [
+                    Label(f, x, y - 0.12, va="top"),
+                    Label(f, x, y + 0.12, va="bottom"),
+                    Label(f, x + 0.12 * out, y, ha=_towards(out)),
+                    Label(f, x - 0.12 * out, y, ha=_towards(-out)),
+                ],
+            )
     for r in routes:
         m = marks[r.branch.name]
         marks[r.branch.name] = Mark(m.at, m.direction, _place(taken, _label_spots(r.branch, m, strut_x, inner_lane)))
-    bottom = min([SHAPES[gas_place(s)].rod_end - 0.36 for s in circuit.struts]
-                 + [b[2] for b in boxes.values()] + [p[1] for r in routes for p in r.points])
+    bottom = min(
+        [SHAPES[gas_place(s)].rod_end - 0.36 for s in circuit.struts]
+        + [b[2] for b in boxes.values()]
+        + [p[1] for r in routes for p in r.points]
+    )
     bars = {lk.name: bottom - 0.5 - 0.5 * k for k, lk in enumerate(circuit.links)}
-    return Layout(circuit, strut_x, ports, points, tuple(routes), marks, labels, tuple(_tees(routes, node_points)),
-                  bars)
+    return Layout(
+        circuit, strut_x, ports, points, tuple(routes), marks, labels, tuple(_tees(routes, node_points)), bars
+    )
 
 
 def _outwards(x: float) -> float:
@@ -412,20 +454,29 @@ def _label_spots(branch: Branch, mark: Mark, strut_x: float, inner_lane: float) 
     gap = 0.15 if branch.kind == "pipe" else 0.24
     if abs(dy) < _EPS:
         slide = -_outwards(x)
-        return [Label(branch.name, x + k * slide * 0.4, y + side * gap, va="bottom" if side > 0 else "top")
-                for side in (1, -1) for k in (0, 1, -1, 2, -2)]
+        return [
+            Label(branch.name, x + k * slide * 0.4, y + side * gap, va="bottom" if side > 0 else "top")
+            for side in (1, -1)
+            for k in (0, 1, -1, 2, -2)
+        ]
     prefer = -_outwards(x) if inner_lane - _EPS < abs(x) < strut_x else _outwards(x)
-    return [Label(branch.name, x + side * gap, y + k * 0.4, rotation, ha=_towards(side))
-            for rotation in (90.0, 0.0) for side in (prefer, -prefer) for k in (0, 1, -1, 2, -2)]
+    return [
+        Label(branch.name, x + side * gap, y + k * 0.4, rotation, ha=_towards(side))
+        for rotation in (90.0, 0.0)
+        for side in (prefer, -prefer)
+        for k in (0, 1, -1, 2, -2)
+    ]
 
 
 def _place(taken: list, spots: list[Label]) -> Label:
     """The first of ``spots`` that overlaps none of the boxes ``taken`` (else the one that overlaps least),
     added to ``taken``."""
+
     def overlap(label):
         x0, x1, y0, y1 = label.box
         area = sum(max(0.0, min(x1, b[1]) - max(x0, b[0])) * max(0.0, min(y1, b[3]) - max(y0, b[2])) for b in taken)
         return area if area > _EPS else 0.0
+
     best = spots[min(range(len(spots)), key=lambda i: (overlap(spots[i]), i))]
     taken.append(best.box)
     return best
@@ -468,7 +519,7 @@ def _stack(wanted: list[float], gaps: list[float]) -> list[float]:
     """Heights ``y`` nearest ``wanted`` in least squares with ``y[i] <= y[i-1] - gaps[i]`` (the rows top down):
     with ``z = y + cumsum(gaps)`` the pool-adjacent-violators fit of a non-increasing sequence."""
     offsets = list(itertools.accumulate(gaps))
-    blocks = []                                   # [sum of targets, count]
+    blocks = []  # [sum of targets, count]
     for w, g in zip(wanted, offsets):
         blocks.append([w + g, 1])
         while len(blocks) > 1 and blocks[-1][0] / blocks[-1][1] > blocks[-2][0] / blocks[-2][1]:
@@ -493,11 +544,12 @@ def _lane_order(lanes: list) -> list:
     the order that crosses least: a line leaving a port crosses the lanes nearer the wall whose span
     holds its height, a row crosses the lanes farther out whose span holds it; a line lying on another
     node's line counts 100 crossings. Ties: the first order in the file's order."""
+
     def cost(order):
         total = 0
         for i, near in enumerate(order):
             lo_n, hi_n = sorted(near[2:4])
-            for far in order[i + 1:]:
+            for far in order[i + 1 :]:
                 lo_f, hi_f = sorted(far[2:4])
                 if far[1] != near[1]:
                     total += lo_n + _EPS < far[2] < hi_n - _EPS
@@ -505,6 +557,7 @@ def _lane_order(lanes: list) -> list:
                 if far[4] != near[4]:
                     total += lo_f + _EPS < near[3] < hi_f - _EPS
         return total
+
     lanes = sorted(lanes)
     if len(lanes) > EXHAUSTIVE_LANES:
         return lanes
@@ -518,7 +571,9 @@ def _free_vertical(candidates, y0, y1, verticals, keep_out) -> float:
     low, high = min(y0, y1), max(y0, y1)
     steps = itertools.chain(candidates, (candidates[-1] + k * s * LANE_PITCH for k in range(1, 40) for s in (1, -1)))
     for c in steps:
-        lies = any(abs(c - vx) < LANE_PITCH / 2 and vlo < high - _EPS and vhi > low + _EPS for vx, vlo, vhi in verticals)
+        lies = any(
+            abs(c - vx) < LANE_PITCH / 2 and vlo < high - _EPS and vhi > low + _EPS for vx, vlo, vhi in verticals
+        )
         passes = any(x0 < c < x1 and b0 < high and b1 > low for x0, x1, b0, b1 in keep_out)
         if not (lies or passes):
             return c
@@ -560,8 +615,10 @@ def _crossing(seg, other) -> float | None:
         return None
     h, v = (seg, other) if _horizontal(seg) else (other, seg)
     x, y = v[0][0], h[0][1]
-    if (min(h[0][0], h[1][0]) - _EPS <= x <= max(h[0][0], h[1][0]) + _EPS
-            and min(v[0][1], v[1][1]) - _EPS <= y <= max(v[0][1], v[1][1]) + _EPS):
+    if (
+        min(h[0][0], h[1][0]) - _EPS <= x <= max(h[0][0], h[1][0]) + _EPS
+        and min(v[0][1], v[1][1]) - _EPS <= y <= max(v[0][1], v[1][1]) + _EPS
+    ):
         return _along(seg, (x, y))
     return None
 
@@ -573,15 +630,24 @@ def _mark(route: Route, routes, boxes) -> Mark:
     for seg in route.segments:
         length = _length(*seg)
         blocked = _shared_spans(seg, route, routes) + [s for box in boxes if (s := _inside(seg, box))]
-        cuts = [0.0, length] + [c for other in routes if other is not route for o in other.segments
-                                if (c := _crossing(seg, o)) is not None] + [c for s in blocked for c in s]
+        cuts = (
+            [0.0, length]
+            + [
+                c
+                for other in routes
+                if other is not route
+                for o in other.segments
+                if (c := _crossing(seg, o)) is not None
+            ]
+            + [c for s in blocked for c in s]
+        )
         cuts = sorted(c for c in cuts if -_EPS <= c <= length + _EPS)
         for lo, hi in zip(cuts, cuts[1:]):
             mid = (lo + hi) / 2
             if hi - lo > _EPS and not any(a - _EPS <= mid <= b + _EPS for a, b in blocked):
                 if best is None or hi - lo > best[0] + _EPS:
                     best = (hi - lo, seg, mid)
-    if best is None:                # every stretch shared: the middle of the longest segment
+    if best is None:  # every stretch shared: the middle of the longest segment
         seg = max(route.segments, key=lambda s: _length(*s))
         best = (_length(*seg), seg, _length(*seg) / 2)
     _, seg, mid = best
@@ -638,6 +704,7 @@ def _frame(at, direction, scale):
 
     def to(a, b):
         return cx + scale * (a * dx - b * dy), cy + scale * (a * dy + b * dx)
+
     return to
 
 
@@ -648,28 +715,53 @@ def _symbol(kind: str, at, direction, scale, transform, colour) -> list:
     to = _frame(at, direction, scale)
     if kind == "orifice":
         arc = [(0.16 * t / 4, 0.17 - 0.08 * (1 - (t / 4) ** 2)) for t in range(-4, 5)]
-        return [lines.Line2D(*zip(*[to(a, s * b) for a, b in arc]), color=colour, lw=1.3, transform=transform,
-                             solid_capstyle="round") for s in (1, -1)]
+        return [
+            lines.Line2D(
+                *zip(*[to(a, s * b) for a, b in arc]), color=colour, lw=1.3, transform=transform, solid_capstyle="round"
+            )
+            for s in (1, -1)
+        ]
     if kind == "check_valve":
-        return [patches.Polygon([to(-0.14, 0.13), to(-0.14, -0.13), to(0.11, 0.0)], closed=True, fc=colour,
-                                ec=colour, lw=0.8, transform=transform),
-                lines.Line2D(*zip(to(0.13, 0.15), to(0.13, -0.15)), color=colour, lw=1.6, transform=transform)]
+        return [
+            patches.Polygon(
+                [to(-0.14, 0.13), to(-0.14, -0.13), to(0.11, 0.0)],
+                closed=True,
+                fc=colour,
+                ec=colour,
+                lw=0.8,
+                transform=transform,
+            ),
+            lines.Line2D(*zip(to(0.13, 0.15), to(0.13, -0.15)), color=colour, lw=1.6, transform=transform),
+        ]
     return []
 
 
 def _arrowhead(at, direction, scale, transform, colour) -> lines.Line2D:
     """An open arrowhead (the direction of positive flow) at ``at`` along ``direction``."""
     to = _frame(at, direction, scale)
-    return lines.Line2D(*zip(to(-0.07, 0.08), to(0.03, 0.0), to(-0.07, -0.08)), color=colour, lw=1.2,
-                        transform=transform, solid_joinstyle="miter")
+    return lines.Line2D(
+        *zip(to(-0.07, 0.08), to(0.03, 0.0), to(-0.07, -0.08)),
+        color=colour,
+        lw=1.2,
+        transform=transform,
+        solid_joinstyle="miter",
+    )
 
 
 #: how each kind of branch is drawn: line width and dash pattern, and its legend entry
-LINE = {"orifice": (1.2, "-"), "check_valve": (1.2, "-"), ("pipe", "laminar"): (2.8, "-"),
-        ("pipe", "turbulent"): (2.8, (0, (3, 1.5)))}
-LEGEND = {"orifice": "orifice", "check_valve": "check valve (open from -> to)",
-          ("pipe", "laminar"): "pipe, laminar", ("pipe", "turbulent"): "pipe, turbulent friction",
-          "anti_roll_bar": "anti-roll bar"}
+LINE = {
+    "orifice": (1.2, "-"),
+    "check_valve": (1.2, "-"),
+    ("pipe", "laminar"): (2.8, "-"),
+    ("pipe", "turbulent"): (2.8, (0, (3, 1.5))),
+}
+LEGEND = {
+    "orifice": "orifice",
+    "check_valve": "check valve (open from -> to)",
+    ("pipe", "laminar"): "pipe, laminar",
+    ("pipe", "turbulent"): "pipe, turbulent friction",
+    "anti_roll_bar": "anti-roll bar",
+}
 
 
 def _style(branch: Branch):
@@ -693,10 +785,12 @@ class _EntryHandler(HandlerBase):
             return [lines.Line2D([-xdescent, width - xdescent], [y, y], color=METAL, lw=3.0, transform=trans)]
         kind = handle.style[0] if isinstance(handle.style, tuple) else handle.style
         lw, dash = LINE[handle.style]
-        scale, symbol = height * 3.5, kind != "pipe"            # the symbol at 2/5, its arrowhead at 4/5
-        return ([lines.Line2D([-xdescent, width - xdescent], [y, y], color="k", lw=lw, ls=dash, transform=trans)]
-                + _symbol(kind, (0.4 * width - xdescent, y), (1.0, 0.0), scale, trans, "k")
-                + [_arrowhead(((0.8 if symbol else 0.5) * width - xdescent, y), (1.0, 0.0), scale, trans, "k")])
+        scale, symbol = height * 3.5, kind != "pipe"  # the symbol at 2/5, its arrowhead at 4/5
+        return (
+            [lines.Line2D([-xdescent, width - xdescent], [y, y], color="k", lw=lw, ls=dash, transform=trans)]
+            + _symbol(kind, (0.4 * width - xdescent, y), (1.0, 0.0), scale, trans, "k")
+            + [_arrowhead(((0.8 if symbol else 0.5) * width - xdescent, y), (1.0, 0.0), scale, trans, "k")]
+        )
 
 
 class _Sheet:
@@ -725,15 +819,26 @@ class _Sheet:
 
     def dot(self, at, radius, colour, **kw):
         x, y = at
-        return self.patch(patches.Circle(at, radius, fc=colour, ec=kw.pop("ec", colour), zorder=5, **kw),
-                          [(x - radius, y - radius), (x + radius, y + radius)])
+        return self.patch(
+            patches.Circle(at, radius, fc=colour, ec=kw.pop("ec", colour), zorder=5, **kw),
+            [(x - radius, y - radius), (x + radius, y + radius)],
+        )
 
     def label(self, label: Label, **kw):
         """``label``, with matplotlib's text properties ``kw``."""
         x0, x1, y0, y1 = label.box
         self.cover((x0, y0), (x1, y1))
-        return self.ax.text(label.x, label.y, label.text, fontsize=label.size, rotation=label.rotation, ha=label.ha,
-                            va=label.va, zorder=6, **kw)
+        return self.ax.text(
+            label.x,
+            label.y,
+            label.text,
+            fontsize=label.size,
+            rotation=label.rotation,
+            ha=label.ha,
+            va=label.va,
+            zorder=6,
+            **kw,
+        )
 
     def text(self, x, y, s, size=FONT, va="center", **kw):
         """``s`` at (x, y), centred across."""
@@ -742,7 +847,7 @@ class _Sheet:
 
 def _tint(colour: str, alpha: float = 0.2) -> tuple:
     """``colour`` blended with white (the oil of its region)."""
-    r, g, b = (int(colour[i:i + 2], 16) / 255 for i in (1, 3, 5))
+    r, g, b = (int(colour[i : i + 2], 16) / 255 for i in (1, 3, 5))
     return tuple(1 - alpha * (1 - c) for c in (r, g, b))
 
 
@@ -788,17 +893,24 @@ def _draw_strut(sheet: _Sheet, lay: Layout, strut: Strut, colours: dict) -> None
     solid(-CYLINDER, CYLINDER, s.piston - t, s.piston + t)
     rect(-CYLINDER, CYLINDER, 0.0, s.top, fc="none", ec="k", lw=1.6, zorder=2)
     x, _ = lay.world(strut, 0.0, 0.0)
-    for y, sign in ((s.top, 1), (s.rod_end, -1)):               # the eyes: body above, wheel below
+    for y, sign in ((s.top, 1), (s.rod_end, -1)):  # the eyes: body above, wheel below
         sheet.line([x, x], [y, y + sign * 0.2], color="k", lw=1.3, zorder=2)
-        sheet.patch(patches.Circle((x, y + sign * 0.28), 0.08, fc="w", ec="k", lw=1.3, zorder=2),
-                    [(x - 0.08, y + sign * 0.36), (x + 0.08, y + sign * 0.2)])
+        sheet.patch(
+            patches.Circle((x, y + sign * 0.28), 0.08, fc="w", ec="k", lw=1.3, zorder=2),
+            [(x - 0.08, y + sign * 0.36), (x + 0.08, y + sign * 0.2)],
+        )
     for chamber, (u, y) in s.chambers.items():
         sheet.text(*lay.world(strut, u, y), f"{strut.name}.{chamber}")
     if s.gas_label:
         sheet.text(*lay.world(strut, *s.gas_label), "gas", color="#4a525c", style="italic")
     what = f"type {strut.type}" if strut.type else "own areas"
-    sheet.text(*lay.world(strut, 0.0, s.top + 0.5), f"{strut.name}\n{what}, {strut.corner} corner", size=FONT + 1,
-               va="bottom", weight="bold")
+    sheet.text(
+        *lay.world(strut, 0.0, s.top + 0.5),
+        f"{strut.name}\n{what}, {strut.corner} corner",
+        size=FONT + 1,
+        va="bottom",
+        weight="bold",
+    )
 
 
 def _number(value: float) -> str:
@@ -827,8 +939,12 @@ def _draw_node(sheet: _Sheet, lay: Layout, name: str, colour: str) -> None:
     sheet.line([x, x], [y, base], color=colour, lw=1.2, zorder=3)
     sheet.rect(x - w / 2, x + w / 2, base, base + h / 2, fc=_tint(colour), ec="none", zorder=1)
     _gas(sheet, x - w / 2, x + w / 2, base + h / 2, base + h)
-    sheet.patch(patches.FancyBboxPatch((x - w / 2, base), w, h, boxstyle="round,pad=0,rounding_size=0.12",
-                                       fc="none", ec="k", lw=1.4, zorder=2), [])
+    sheet.patch(
+        patches.FancyBboxPatch(
+            (x - w / 2, base), w, h, boxstyle="round,pad=0,rounding_size=0.12", fc="none", ec="k", lw=1.4, zorder=2
+        ),
+        [],
+    )
     sheet.line([x - w / 2, x + w / 2], [base + h / 2] * 2, color=METAL, lw=2.5, zorder=2)
     gas = _accumulator_text(lay.circuit, name)
     sheet.text(x, base + h + 0.04, gas, va="bottom")
@@ -839,16 +955,22 @@ def _draw_route(sheet: _Sheet, lay: Layout, route: Route, colour: str) -> None:
     """A branch's line by kind, with its symbol, arrowhead of positive flow and name at its mark."""
     b, mark = route.branch, lay.marks[route.branch.name]
     lw, dash = LINE[_style(b)]
-    for points, shared in lay.stretches(route):                 # a manifold thin, the branch's own line by kind
-        sheet.line(*zip(*points), color=colour, lw=LINE["orifice"][0] if shared else lw, ls="-" if shared else dash,
-                   zorder=3, solid_joinstyle="miter", dash_joinstyle="miter")
+    for points, shared in lay.stretches(route):  # a manifold thin, the branch's own line by kind
+        sheet.line(
+            *zip(*points),
+            color=colour,
+            lw=LINE["orifice"][0] if shared else lw,
+            ls="-" if shared else dash,
+            zorder=3,
+            solid_joinstyle="miter",
+            dash_joinstyle="miter",
+        )
     for art in _symbol(b.kind, mark.at, mark.direction, 1.0, sheet.ax.transData, colour):
         art.set_zorder(4)
         sheet.ax.add_artist(art)
     (x, y), (dx, dy) = mark.at, mark.direction
-    ahead = 0.0 if b.kind == "pipe" else 0.33                   # beyond the symbol
-    sheet.ax.add_artist(_arrowhead((x + ahead * dx, y + ahead * dy), mark.direction, 1.0, sheet.ax.transData,
-                                   colour))
+    ahead = 0.0 if b.kind == "pipe" else 0.33  # beyond the symbol
+    sheet.ax.add_artist(_arrowhead((x + ahead * dx, y + ahead * dy), mark.direction, 1.0, sheet.ax.transData, colour))
     sheet.label(mark.label, color=colour)
 
 
@@ -906,8 +1028,11 @@ def figure(circuit: Circuit) -> Figure:
     pad = 0.25
     x0, x1, y0, y1 = min(sheet.xs) - pad, max(sheet.xs) + pad, min(sheet.ys) - pad, max(sheet.ys) + pad
     width, height = (x1 - x0) * SCALE, (y1 - y0) * SCALE
-    title = "\n".join(textwrap.wrap(f"{circuit.name}: {circuit.description}" if circuit.description
-                                    else circuit.name, width=int(width * 11)))
+    title = "\n".join(
+        textwrap.wrap(
+            f"{circuit.name}: {circuit.description}" if circuit.description else circuit.name, width=int(width * 11)
+        )
+    )
     styles = sorted({_style(b) for b in circuit.branches} | {lk.kind for lk in circuit.links}, key=list(LEGEND).index)
     region_labels = ["\n".join(textwrap.wrap(f"{r.name}: {', '.join(r.nodes)}", 48)) for r in regions]
     rows = max(len(styles), sum(label.count("\n") + 1 for label in region_labels))
@@ -918,9 +1043,22 @@ def figure(circuit: Circuit) -> Figure:
     ax.set(xlim=(x0, x1), ylim=(y0, y1), aspect="equal")
     fig.suptitle(title, fontsize=FONT + 3, y=1 - 0.12 / total, va="top")
     legend = dict(fontsize=FONT + 1, title_fontsize=FONT + 1, frameon=False, alignment="left")
-    fig.legend([_Entry(k) for k in styles], [LEGEND[k] for k in styles], handler_map={_Entry: _EntryHandler()},
-               loc="lower left", bbox_to_anchor=(0.02, 0.02), handlelength=4.5,
-               title="drawn (arrowhead: positive flow, from -> to)", **legend)
-    fig.legend([patches.Patch(fc=_tint(c, 0.45), ec=c) for c in palette], region_labels, loc="lower right",
-               bbox_to_anchor=(0.98, 0.02), title="regions (one pressure at rest)", **legend)
+    fig.legend(
+        [_Entry(k) for k in styles],
+        [LEGEND[k] for k in styles],
+        handler_map={_Entry: _EntryHandler()},
+        loc="lower left",
+        bbox_to_anchor=(0.02, 0.02),
+        handlelength=4.5,
+        title="drawn (arrowhead: positive flow, from -> to)",
+        **legend,
+    )
+    fig.legend(
+        [patches.Patch(fc=_tint(c, 0.45), ec=c) for c in palette],
+        region_labels,
+        loc="lower right",
+        bbox_to_anchor=(0.98, 0.02),
+        title="regions (one pressure at rest)",
+        **legend,
+    )
     return fig

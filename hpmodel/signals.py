@@ -1,7 +1,9 @@
 """Measures of a signal over time, as a person reads them off a response: peaks, RMS, frequency, settling."""
+
 from __future__ import annotations
 
 import numpy as np
+
 
 def trapezoid(y: np.ndarray, t: np.ndarray) -> float:
     return float(np.sum((y[1:] + y[:-1]) * np.diff(t)) / 2)
@@ -12,7 +14,7 @@ def peak(t: np.ndarray, y: np.ndarray) -> tuple[float, float]:
     and its neighbours (the solution is smooth between samples)."""
     i = int(np.argmax(np.abs(y)))
     if 0 < i < len(y) - 1:
-        (t0, t1, t2), (y0, y1, y2) = t[i - 1:i + 2], y[i - 1:i + 2]
+        (t0, t1, t2), (y0, y1, y2) = t[i - 1 : i + 2], y[i - 1 : i + 2]
         a, b, c = np.polyfit([t0 - t1, 0.0, t2 - t1], [y0, y1, y2], 2)
         if a != 0 and (y1 - y0) * (y2 - y1) < 0:
             dt = -b / (2 * a)
@@ -39,7 +41,7 @@ def dominant_frequency(time: np.ndarray, y: np.ndarray, start: float | None = No
     live = np.flatnonzero(np.abs(d) > 1e-3 * max(np.max(np.abs(d)), 1e-300))
     if not live.size:
         return None
-    t, d = t[:live[-1] + 1], d[:live[-1] + 1]
+    t, d = t[: live[-1] + 1], d[: live[-1] + 1]
     up = np.flatnonzero((d[:-1] < 0) & (d[1:] >= 0))
     if len(up) < 2:
         return None

@@ -7,6 +7,7 @@ A generated file starts with four comment lines::
     # versions: sympy X.Y, casadi X.Y, emitter N
     # content-hash: <sha256 of everything after these lines>
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -48,9 +49,11 @@ def content_problems(text: str) -> list[str]:
 def derivation_sources(root: Path) -> list[Path]:
     """The files the generated code depends on, below the folder ``root`` that holds ``derive/`` and
     ``hpmodel/`` (a checkout, or the site-packages of an installed hpmodel)."""
-    return sorted((root / "derive").glob("*.py")) + [
-        root / "hpmodel" / name for name in ("params.py", "configs.py", "stamp.py", "circuit.py")] + sorted(
-        (root / "hpmodel" / "circuits").glob("*.toml"))
+    return (
+        sorted((root / "derive").glob("*.py"))
+        + [root / "hpmodel" / name for name in ("params.py", "configs.py", "stamp.py", "circuit.py")]
+        + sorted((root / "hpmodel" / "circuits").glob("*.toml"))
+    )
 
 
 def source_hash(root: Path) -> str:

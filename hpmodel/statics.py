@@ -10,12 +10,14 @@ compressible vertical rate (Fig 3.3).
 All values come from the generated CasADi functions; see ``docs/errata.md``
 for where the derived and published models differ and why.
 """
+
 from __future__ import annotations
 
 import casadi as ca
 import numpy as np
 
-from hpmodel import configs, console, inputs, model as hm
+from hpmodel import configs, console, inputs
+from hpmodel import model as hm
 from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
 
@@ -34,8 +36,9 @@ def _arguments(config, params, model, values=None, what: str = "") -> tuple:
     return config, params, model, None if values is None else inputs.numbers(values, what, StaticsError, scalar=True)
 
 
-def operating_point(config: Circuit, params: Parameters, model: str, load: float | None = None,
-                    ride_height_valve: bool = True) -> dict[str, float]:
+def operating_point(
+    config: Circuit, params: Parameters, model: str, load: float | None = None, ride_height_valve: bool = True
+) -> dict[str, float]:
     """Symbol values of ``config`` at static load ``load`` [N] (default: the nominal load).
 
     With the ride-height valve the gas volume stays at its nominal value and the
@@ -56,9 +59,11 @@ def operating_point(config: Circuit, params: Parameters, model: str, load: float
 
 def _statics(config: Circuit, vals: dict, model: str, x=0.0, theta=0.0) -> dict:
     if not config.published:
-        raise StaticsError(f"{config.source}: rate curves, load ranges and compressible rates are the thesis' closed "
-                           "forms of its own circuits; a circuit of yours has its quasi-static stiffness at rest "
-                           "(hpmodel static --circuit FILE)")
+        raise StaticsError(
+            f"{config.source}: rate curves, load ranges and compressible rates are the thesis' closed "
+            "forms of its own circuits; a circuit of yours has its quasi-static stiffness at rest "
+            "(hpmodel static --circuit FILE)"
+        )
     name = f"statics_{config.key}"
     p = hm.vector(model, name, "p", vals)
     f = hm.function(model, name)
@@ -67,7 +72,8 @@ def _statics(config: Circuit, vals: dict, model: str, x=0.0, theta=0.0) -> dict:
         limit = _limit(f, p, x, theta)
         raise GasVolumeError(
             f"{config.name}: stroke x = {x} m, roll angle theta = {theta} rad drive a gas volume to "
-            f"{gas.min():.3g} m^3; valid range keeps it positive: {limit}")
+            f"{gas.min():.3g} m^3; valid range keeps it positive: {limit}"
+        )
     return hm.evaluate(model, name, p=p, x=x, theta=theta)
 
 
@@ -78,8 +84,11 @@ def _limit(f: ca.Function, p, x, theta) -> str:
         if value == 0:
             continue
         g0 = np.array(f.call({"p": p, "x": 0.0, "theta": 0.0})["gas_volume"].full()).ravel()
-        g1 = np.array(f.call({"p": p, "x": x if arg == "x" else 0.0,
-                              "theta": theta if arg == "theta" else 0.0})["gas_volume"].full()).ravel()
+        g1 = np.array(
+            f.call({"p": p, "x": x if arg == "x" else 0.0, "theta": theta if arg == "theta" else 0.0})[
+                "gas_volume"
+            ].full()
+        ).ravel()
         bounds = [g0[i] * value / (g0[i] - g1[i]) for i in outputs if g1[i] < g0[i]]
         parts.append(f"|{arg}| < {min(abs(b) for b in bounds):.4g} {unit}")
     return ", ".join(parts)
@@ -113,14 +122,19 @@ def limits(params: Parameters, pressure: float, deflection: float, offset: float
     if abs(deflection) > stroke:
         out.append(f"static deflection {deflection:.4g} m is longer than the stroke ({stroke:.4g} m)")
     if offset > s.chamber1_length:
-        out.append(f"the strut sits {offset:.4g} m compressed from its nominal position, past the end of its "
-                   f"stroke ({s.chamber1_length:.4g} m): it bottoms out")
+        out.append(
+            f"the strut sits {offset:.4g} m compressed from its nominal position, past the end of its "
+            f"stroke ({s.chamber1_length:.4g} m): it bottoms out"
+        )
     if -offset > s.chamber3_length:
-        out.append(f"the strut sits {-offset:.4g} m extended from its nominal position, past the end of its "
-                   f"stroke ({s.chamber3_length:.4g} m): it tops out")
+        out.append(
+            f"the strut sits {-offset:.4g} m extended from its nominal position, past the end of its "
+            f"stroke ({s.chamber3_length:.4g} m): it tops out"
+        )
     if pressure > s.max_pressure:
-        out.append(f"static gas pressure {pressure / 1e6:.4g} MPa is above {s.max_pressure / 1e6:.4g} MPa "
-                   "(strut.max_pressure)")
+        out.append(
+            f"static gas pressure {pressure / 1e6:.4g} MPa is above {s.max_pressure / 1e6:.4g} MPa (strut.max_pressure)"
+        )
     return out
 
 
@@ -160,9 +174,11 @@ def stiffness(config: Circuit, params: Parameters) -> dict:
     name = f"stiffness_{config.key}"
     out = hm.evaluate("derived", name, p=hm.vector("derived", name, "p", hm.values(config, params, "derived")))
     labels = {port: hm.labels("derived", name, port, "outputs") for port in out}
-    return {"K": dict(zip(labels["K"], out["K"].tolist())),
-            "vertical_rate": dict(zip(labels["vertical_rate"], out["vertical_rate"].tolist())),
-            "roll_stiffness": float(out["roll_stiffness"][0])}
+    return {
+        "K": dict(zip(labels["K"], out["K"].tolist())),
+        "vertical_rate": dict(zip(labels["vertical_rate"], out["vertical_rate"].tolist())),
+        "roll_stiffness": float(out["roll_stiffness"][0]),
+    }
 
 
 def circuit_properties(config: Circuit, params: Parameters) -> dict:
@@ -177,20 +193,32 @@ def circuit_properties(config: Circuit, params: Parameters) -> dict:
     rate = k["vertical_rate"][f"K_x_{config.ordered_struts[0].suffix}"]
     pressures = {label: value for label, value in vals.items() if label == "P_40" or label.startswith("P_0_")}
     gases = {label: value for label, value in vals.items() if label == "V_40" or label.startswith(("V_40_", "V_0_"))}
-    row = {"config": config.name, "model": "derived", "load_capacity_kg": vals["W"] / params.vehicle.gravity,
-           **{f"static_pressure_{k_}_abs_pa" if k_ != "P_40" else "static_pressure_abs_pa": v for k_, v in pressures.items()},
-           **{f"gas_volume_{k_.removeprefix('V_0_').removeprefix('V_40_')}_m3" if k_ != "V_40" else "gas_volume_m3": v
-              for k_, v in gases.items()},
-           "vertical_rate_n_per_m": rate, "roll_stiffness_nm_per_rad": roll,
-           "roll_stiffness_vehicle_nm_per_rad": roll * params.vehicle.struts_per_side, "anti_roll_bar_nm_per_rad": bar_,
-           "natural_frequency_rad_s": (rate * params.vehicle.gravity / vals["W"]) ** 0.5}
+    row = {
+        "config": config.name,
+        "model": "derived",
+        "load_capacity_kg": vals["W"] / params.vehicle.gravity,
+        **{
+            f"static_pressure_{k_}_abs_pa" if k_ != "P_40" else "static_pressure_abs_pa": v
+            for k_, v in pressures.items()
+        },
+        **{
+            f"gas_volume_{k_.removeprefix('V_0_').removeprefix('V_40_')}_m3" if k_ != "V_40" else "gas_volume_m3": v
+            for k_, v in gases.items()
+        },
+        "vertical_rate_n_per_m": rate,
+        "roll_stiffness_nm_per_rad": roll,
+        "roll_stiffness_vehicle_nm_per_rad": roll * params.vehicle.struts_per_side,
+        "anti_roll_bar_nm_per_rad": bar_,
+        "natural_frequency_rad_s": (rate * params.vehicle.gravity / vals["W"]) ** 0.5,
+    }
     row = {key: v if isinstance(v, str) else float(v) for key, v in row.items()}
     row["limits"] = limits(params, max(pressures.values()), vals["x_0"])
     return row
 
 
-def vertical_rate(config: Circuit, params: Parameters, model: str, strokes, load: float | None = None,
-                  ride_height_valve: bool = True) -> np.ndarray:
+def vertical_rate(
+    config: Circuit, params: Parameters, model: str, strokes, load: float | None = None, ride_height_valve: bool = True
+) -> np.ndarray:
     """Incompressible vertical rate [N/m] at each stroke [m] (eqs 2.74, 2.80; Figs 3.2, 3.3, 3.7).
 
     ``load`` [N] and ``ride_height_valve`` select the operating point (see :func:`operating_point`).
@@ -215,8 +243,9 @@ def roll_stiffness(config: Circuit, params: Parameters, model: str, angles) -> n
     p = hm.vector(model, name, "p", vals)
     heave, angle = ca.SX.sym("x"), ca.SX.sym("theta")
     g = f.call({"p": p, "x": heave, "theta": angle})["heave_force"] / vals["W"]
-    solve = ca.rootfinder("free_heave", "newton", ca.Function("G", [heave, angle], [g]),
-                          {"abstol": 1e-12, "max_iter": 50})
+    solve = ca.rootfinder(
+        "free_heave", "newton", ca.Function("G", [heave, angle], [g]), {"abstol": 1e-12, "max_iter": 50}
+    )
     out = []
     for t in angles:
         _statics(config, vals, model, theta=float(t))  # gas volumes positive before the heave search
@@ -241,14 +270,18 @@ def compressible_vertical_rate(config: Circuit, params: Parameters, model: str, 
     p = hm.vector(model, name, "p", vals)
     pressure = ca.SX.sym("P_4")
     stroke = ca.SX.sym("x")
-    residual = ca.Function("phi", [pressure, stroke], [f(p, stroke, pressure)[0] / vals["P_40"] / vals["V_40"]**vals["n"]])
+    residual = ca.Function(
+        "phi", [pressure, stroke], [f(p, stroke, pressure)[0] / vals["P_40"] / vals["V_40"] ** vals["n"]]
+    )
     solve = ca.rootfinder("gas_pressure", "newton", residual, {"abstol": 1e-12, "max_iter": 50})
     rates = []
     for x in strokes:
         v4 = vals["V_40"] - (vals["A_1"] - vals["A_3"]) * x
         if v4 <= 0:
-            raise GasVolumeError(f"{config.name}: stroke x = {x} m drives the gas volume to {v4:.3g} m^3; "
-                                 f"valid range: x < {vals['V_40'] / (vals['A_1'] - vals['A_3']):.4g} m")
+            raise GasVolumeError(
+                f"{config.name}: stroke x = {x} m drives the gas volume to {v4:.3g} m^3; "
+                f"valid range: x < {vals['V_40'] / (vals['A_1'] - vals['A_3']):.4g} m"
+            )
         guess = vals["P_40"] * (vals["V_40"] / v4) ** vals["n"]
         try:
             p4 = float(console.solve(solve, guess, x))
@@ -272,14 +305,15 @@ def compressible_roll_stiffness(config: Circuit, params: Parameters, model: str,
     p = hm.vector(model, name, "p", vals)
     z, angle = ca.SX.sym("z", 3), ca.SX.sym("theta")
     scale = ca.DM([vals["P_40"] * vals["V_40"] ** vals["n"]] * 2 + [vals["W"]])
-    unit = ca.diag(ca.DM([vals["P_40"], vals["P_40"], 0.01]))   # unknowns of order one
+    unit = ca.diag(ca.DM([vals["P_40"], vals["P_40"], 0.01]))  # unknowns of order one
     r = f(p, angle, unit @ z)[0] / scale
-    solve = ca.rootfinder("compressible_roll", "newton", ca.Function("R", [z, angle], [r]),
-                          {"abstol": 1e-12, "max_iter": 50})
+    solve = ca.rootfinder(
+        "compressible_roll", "newton", ca.Function("R", [z, angle], [r]), {"abstol": 1e-12, "max_iter": 50}
+    )
     bar_rate = bar(config, params, model)
     out = []
     for t in angles:
-        _statics(config, vals, model, theta=float(t))   # gas volumes positive
+        _statics(config, vals, model, theta=float(t))  # gas volumes positive
         state = np.array((unit @ _continue(solve, float(t), config.name)).full()).ravel()
         out.append(hm.evaluate(model, name, p=p, theta=float(t), z=state)["roll_stiffness"][0] + bar_rate)
     return np.array(out)
@@ -295,12 +329,12 @@ def _continue(solve: ca.Function, angle: float, name: str, step: float = 0.01) -
     except RuntimeError as err:
         if step > 0.002:
             return _continue(solve, angle, name, step / 2)
-        raise hm.ModelError(f"{name}: compressible roll state at {angle} rad not found "
-                            f"(Newton failed with steps of {step} rad): {err}") from None
+        raise hm.ModelError(
+            f"{name}: compressible roll state at {angle} rad not found (Newton failed with steps of {step} rad): {err}"
+        ) from None
 
 
-def load_range(config: Circuit, params: Parameters, model: str, loads,
-               ride_height_valve: bool) -> list[dict]:
+def load_range(config: Circuit, params: Parameters, model: str, loads, ride_height_valve: bool) -> list[dict]:
     """Static properties of one strut under each static load [N] (Table 3.4). Without the ride-height
     valve the strut settles ``(V_40,nominal - V_40) / A_e`` from its nominal position (continuity);
     ``limits`` says where that, or the pressure, leaves the strut's geometry (:func:`limits`)."""
@@ -311,18 +345,24 @@ def load_range(config: Circuit, params: Parameters, model: str, loads,
     for load in loads:
         point = operating_point(config, params, model, float(load), ride_height_valve)
         s = _statics(config, point, model)
-        rows.append({
-            "config": config.name, "model": model, "ride_height_valve": ride_height_valve,
-            "static_load_n": float(load),
-            "natural_frequency_rad_s": s["natural_frequency"][0],
-            "static_stiffness_n_per_m": s["vertical_rate"][0],
-            "static_deflection_m": s["static_deflection"][0],
-            "static_pressure_abs_pa": point["P_40"], "gas_volume_m3": point["V_40"],
-            "offset_from_nominal_m": (nominal - point["V_40"]) / (point["A_1"] - point["A_3"]),
-        })
+        rows.append(
+            {
+                "config": config.name,
+                "model": model,
+                "ride_height_valve": ride_height_valve,
+                "static_load_n": float(load),
+                "natural_frequency_rad_s": s["natural_frequency"][0],
+                "static_stiffness_n_per_m": s["vertical_rate"][0],
+                "static_deflection_m": s["static_deflection"][0],
+                "static_pressure_abs_pa": point["P_40"],
+                "gas_volume_m3": point["V_40"],
+                "offset_from_nominal_m": (nominal - point["V_40"]) / (point["A_1"] - point["A_3"]),
+            }
+        )
         rows[-1] = {k: v if isinstance(v, (str, bool)) else float(v) for k, v in rows[-1].items()}
-        rows[-1]["limits"] = limits(params, point["P_40"], rows[-1]["static_deflection_m"],
-                                    rows[-1]["offset_from_nominal_m"])
+        rows[-1]["limits"] = limits(
+            params, point["P_40"], rows[-1]["static_deflection_m"], rows[-1]["offset_from_nominal_m"]
+        )
     return rows
 
 

@@ -26,6 +26,7 @@ Every suspension reports the absolute pressure of each oil chamber (``P_1l`` ...
 compressible struts; for incompressible struts the derived model's pressures at the same motion (the
 printed model gives none), which may fall below the vapour pressure (:mod:`hpmodel.validity` says so).
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -36,7 +37,8 @@ from typing import NamedTuple
 
 import casadi as ca
 
-from hpmodel import model as hm, statics, valves
+from hpmodel import model as hm
+from hpmodel import statics, valves
 from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
 
@@ -56,8 +58,12 @@ INTERCONNECTION_SETTINGS = ("valve.minimum_diameter", "valve.closing_velocity", 
 #: every parameter a sweep or a design may leave free, by the symbols it sets: :data:`STRUT_FREE`, the static
 #: gas volume through the static deflection ``x_0`` (the static design ``P_40``, ``V_40`` follows), the UC-RB
 #: anti-roll bar ``K_e`` (the vehicle's) and the valves' settings (their thresholds follow them)
-FREE = {**STRUT_FREE, "strut.static_deflection": ("x_0",), "vehicle.roll_bar_stiffness": ("K_e",),
-        **{name: () for name in DAMPING_SETTINGS + INTERCONNECTION_SETTINGS}}
+FREE = {
+    **STRUT_FREE,
+    "strut.static_deflection": ("x_0",),
+    "vehicle.roll_bar_stiffness": ("K_e",),
+    **{name: () for name in DAMPING_SETTINGS + INTERCONNECTION_SETTINGS},
+}
 #: typical magnitude of a suspension state, by the start of its name, for the integrator's scaled tolerances
 STATE_SCALE = {"P_": 1e6, "y_": 0.01, "yd_": 0.5, "V_": 1e-4}
 #: typical magnitude of a link flow [m^3/s], the scale of its residual
@@ -71,14 +77,14 @@ class SuspensionError(ValueError):
 class Output(NamedTuple):
     """What :meth:`Suspension.output` gives at one motion of the struts (per strut, not yet per side)."""
 
-    force: ca.SX            # strut forces minus their static loads [N]
-    rate: ca.SX             # rates of the suspension's states
-    residual: ca.SX         # residuals of its algebraic variables (scaled)
-    pressure: dict          # absolute chamber pressures by label (``P_1l`` ...) [Pa]
-    gas: dict               # gas volumes by label (``V_4l``, ``V_<accumulator>``) [m^3]
-    oil: dict               # oil volumes by label (compressible struts) [m^3]
-    seat: ca.SX | None      # forces of the floating pistons' stops (compressible struts) [N]
-    energy: ca.SX | None    # energy stored in the gases (incompressible, derived) [J]
+    force: ca.SX  # strut forces minus their static loads [N]
+    rate: ca.SX  # rates of the suspension's states
+    residual: ca.SX  # residuals of its algebraic variables (scaled)
+    pressure: dict  # absolute chamber pressures by label (``P_1l`` ...) [Pa]
+    gas: dict  # gas volumes by label (``V_4l``, ``V_<accumulator>``) [m^3]
+    oil: dict  # oil volumes by label (compressible struts) [m^3]
+    seat: ca.SX | None  # forces of the floating pistons' stops (compressible struts) [N]
+    energy: ca.SX | None  # energy stored in the gases (incompressible, derived) [J]
 
 
 @dataclass(frozen=True)
@@ -102,32 +108,46 @@ class Suspension:
             raise SuspensionError(f"cannot sweep {', '.join(unknown)}; valid: {', '.join(FREE)}")
         pipes = [n for n in self.free if n.startswith("pipe.")]
         if pipes and isinstance(self.valve, valves.InterconnectionValve):
-            raise SuspensionError(f"{', '.join(pipes)} cannot be free with the interconnection valve: its thresholds "
-                                  "are solved for the nominal pipe (free its settings, valve.minimum_diameter ...)")
-        for kind, names in ((valves.DampingValve, DAMPING_SETTINGS), (valves.InterconnectionValve,
-                                                                     INTERCONNECTION_SETTINGS)):
+            raise SuspensionError(
+                f"{', '.join(pipes)} cannot be free with the interconnection valve: its thresholds "
+                "are solved for the nominal pipe (free its settings, valve.minimum_diameter ...)"
+            )
+        for kind, names in (
+            (valves.DampingValve, DAMPING_SETTINGS),
+            (valves.InterconnectionValve, INTERCONNECTION_SETTINGS),
+        ):
             settings = [n for n in self.free if n in names]
             if settings and not isinstance(self.valve, kind):
-                raise SuspensionError(f"{', '.join(settings)} can be free only with a {kind.__name__} "
-                                      f"(valve={kind.__name__}())")
+                raise SuspensionError(
+                    f"{', '.join(settings)} can be free only with a {kind.__name__} (valve={kind.__name__}())"
+                )
         if "vehicle.roll_bar_stiffness" in self.free and not self.config.anti_roll_bar:
-            raise SuspensionError(f"vehicle.roll_bar_stiffness cannot change {self.config.name}: it has no anti-roll "
-                                  "bar (UC-RB has)")
+            raise SuspensionError(
+                f"vehicle.roll_bar_stiffness cannot change {self.config.name}: it has no anti-roll bar (UC-RB has)"
+            )
         if self.compressible and self.model != "derived":
-            raise SuspensionError("compressible struts exist in the derived model only: the thesis prints the "
-                                  "pressure rate of chamber 1 alone (eqs 2.33-2.37, 2.58-2.59), not a whole model")
+            raise SuspensionError(
+                "compressible struts exist in the derived model only: the thesis prints the "
+                "pressure rate of chamber 1 alone (eqs 2.33-2.37, 2.58-2.59), not a whole model"
+            )
         if self.valve is not None and not self.config.published:
-            raise SuspensionError(f"{self.config.source}: the thesis' valves are set for its own circuits (their "
-                                  "thresholds follow the presets' orifice flows); this circuit takes none")
+            raise SuspensionError(
+                f"{self.config.source}: the thesis' valves are set for its own circuits (their "
+                "thresholds follow the presets' orifice flows); this circuit takes none"
+            )
         if isinstance(self.valve, valves.InterconnectionValve):
-            self.valve.settings(self.config)          # refuses a configuration without pipes
+            self.valve.settings(self.config)  # refuses a configuration without pipes
             if self.valve.sensing != "pipe":
-                raise SuspensionError("in the time domain the interconnection valve is flow-sensed (sensing='pipe'): "
-                                      "driven by the total drop it is bistable (README, findings) and would need "
-                                      "valve dynamics the thesis does not give")
+                raise SuspensionError(
+                    "in the time domain the interconnection valve is flow-sensed (sensing='pipe'): "
+                    "driven by the total drop it is bistable (README, findings) and would need "
+                    "valve dynamics the thesis does not give"
+                )
             if self.compressible:
-                raise SuspensionError("the interconnection valve is modelled with incompressible struts only: with "
-                                      "pressure-driven pipe flow its drop law would have to be inverted")
+                raise SuspensionError(
+                    "the interconnection valve is modelled with incompressible struts only: with "
+                    "pressure-driven pipe flow its drop law would have to be inverted"
+                )
 
     # ---- names ------------------------------------------------------------------------------
     @property
@@ -204,13 +224,17 @@ class Suspension:
         :func:`hpmodel.statics.roll_bar_stiffness` and the circuit's own orifice area where
         ``strut.orifice_area`` is 0."""
         flat = self.params.as_dict()
-        nominal = {"valve.area_ratio": lambda: self.valve.area_ratio,
-                   "valve.transition_velocity": lambda: self.valve.transition(self.config),
-                   "valve.full_open_velocity": lambda: self.valve.full_open_velocity,
-                   **{n: functools.partial(lambda k: self.valve.settings(self.config)[k], n.removeprefix("valve."))
-                      for n in INTERCONNECTION_SETTINGS},
-                   "vehicle.roll_bar_stiffness": lambda: statics.roll_bar_stiffness(self.params, self.model),
-                   "strut.orifice_area": lambda: self.config.effective_orifice_area(self.params)}
+        nominal = {
+            "valve.area_ratio": lambda: self.valve.area_ratio,
+            "valve.transition_velocity": lambda: self.valve.transition(self.config),
+            "valve.full_open_velocity": lambda: self.valve.full_open_velocity,
+            **{
+                n: functools.partial(lambda k: self.valve.settings(self.config)[k], n.removeprefix("valve."))
+                for n in INTERCONNECTION_SETTINGS
+            },
+            "vehicle.roll_bar_stiffness": lambda: statics.roll_bar_stiffness(self.params, self.model),
+            "strut.orifice_area": lambda: self.config.effective_orifice_area(self.params),
+        }
         return [float(nominal[name]() if name in nominal else flat[name]) for name in self.free]
 
     def with_design(self, design: dict[str, float]) -> "Suspension":
@@ -218,7 +242,7 @@ class Suspension:
         valve, none of them free; a name it cannot take refused as ``free`` refuses it, a value outside its
         valid range naming it (the parameters through :meth:`Parameters.replace`, the valve's settings through
         the valve's own checks and thresholds)."""
-        dataclasses.replace(self, free=tuple(design))             # the names: __post_init__'s checks
+        dataclasses.replace(self, free=tuple(design))  # the names: __post_init__'s checks
         params = self.params.replace({k: v for k, v in design.items() if not k.startswith("valve.")})
         settings = {k.removeprefix("valve."): v for k, v in design.items() if k.startswith("valve.")}
         valve = dataclasses.replace(self.valve, **settings) if settings else self.valve
@@ -280,8 +304,16 @@ class Suspension:
             return self._compressible(x, v, S)
         if isinstance(self.valve, valves.DampingValve):
             force, residual, pressure = self._with_valve(x, v, Z)
-            return Output(force, ca.SX(0, 1), residual, pressure, self._gas(self._derived(x, v)), {}, None,
-                          self._derived(x, v)["energy"])
+            return Output(
+                force,
+                ca.SX(0, 1),
+                residual,
+                pressure,
+                self._gas(self._derived(x, v)),
+                {},
+                None,
+                self._derived(x, v)["energy"],
+            )
         if self.links:
             out = hm.function(self.model, self.forces_name)(x=x, v=v, s=S, z=Z, p=self._force_p())
             derived = out
@@ -307,7 +339,7 @@ class Suspension:
         name = self.compressible_name
         f = hm.function("derived", name)
         vals = self._symbol_values
-        if not self.piston_stops:                   # the thesis' floating piston: no stop
+        if not self.piston_stops:  # the thesis' floating piston: no stop
             vals = {**vals, "k_f": 0.0, "c_f": 0.0}
         labels = hm.labels("derived", name, "s")
         pressure = {label: S[i] for i, label in enumerate(labels) if label.startswith("P_")}
@@ -320,10 +352,15 @@ class Suspension:
             calls = {}
             for side in "lr":
                 drop = S[labels.index(f"P_1{side}")] - S[labels.index(f"P_2{side}")]
-                calls[side] = f(x=x, v=v, s=S, p=hm.symbolic_vector("derived", name, "p",
-                                                                      {**vals, "A_12": area(drop, p)[law]}))
-            rate = ca.vertcat(*[calls[label[-1]]["rate"][i] if label[1] in "12" else calls["l"]["rate"][i]
-                                for i, label in enumerate(labels)])
+                calls[side] = f(
+                    x=x, v=v, s=S, p=hm.symbolic_vector("derived", name, "p", {**vals, "A_12": area(drop, p)[law]})
+                )
+            rate = ca.vertcat(
+                *[
+                    calls[label[-1]]["rate"][i] if label[1] in "12" else calls["l"]["rate"][i]
+                    for i, label in enumerate(labels)
+                ]
+            )
             first = calls["l"]
         gas = dict(zip(hm.labels("derived", name, "V_4", "outputs"), ca.vertsplit(first["V_4"])))
         oil = dict(zip(hm.labels("derived", name, "V_oil", "outputs"), ca.vertsplit(first["V_oil"])))
@@ -332,8 +369,9 @@ class Suspension:
     def _derived(self, x, v, area=None) -> dict:
         """The derived pair at the motion (its flows follow from continuity in both models)."""
         vals = self._derived_values if area is None else {**self._derived_values, "A_12": area}
-        return hm.function("derived", self.forces_name)(x=x, v=v, p=hm.symbolic_vector(
-            "derived", self.forces_name, "p", vals))
+        return hm.function("derived", self.forces_name)(
+            x=x, v=v, p=hm.symbolic_vector("derived", self.forces_name, "p", vals)
+        )
 
     def _derived_flows(self, x, v) -> dict:
         """Restriction flows by label (continuity: the same in both models)."""
@@ -360,7 +398,7 @@ class Suspension:
         f = hm.function(self.model, "pipe_valve")
         settings = {n.removeprefix("valve."): self.free_symbol(n) for n in INTERCONNECTION_SETTINGS if n in self.free}
         p = valve.parameters(self.config, self.params, self.model, **settings)
-        nominal = valve.parameters(self.config, self.params, self.model) if settings else p   # B's laminar drop
+        nominal = valve.parameters(self.config, self.params, self.model) if settings else p  # B's laminar drop
         flows = self._derived_flows(x, v)
         derived = hm.function("derived", "pipe_valve")
         derived_p = valve.parameters(self.config, self.params, "derived", **settings)
@@ -377,10 +415,20 @@ class Suspension:
     def _pipe_coefficient(self, side: str, label: str, p) -> float:
         """``B = FDL / (laminar drop)`` of strut ``side`` (the model's own, sign included)."""
         unit = [1.0, 0.0] if side == "l" else [0.0, 1.0]
-        fdl = hm.evaluate(self.model, self.forces_name, x=[0.0, 0.0], v=unit,
-                          p=hm.vector(self.model, self.forces_name, "p", self.values))["FDL"]["lr".index(side)]
-        q = hm.evaluate("derived", self.forces_name, x=[0.0, 0.0], v=unit, p=hm.vector(
-            "derived", self.forces_name, "p", hm.values(self.config, self.params, "derived")))["Q"]
+        fdl = hm.evaluate(
+            self.model,
+            self.forces_name,
+            x=[0.0, 0.0],
+            v=unit,
+            p=hm.vector(self.model, self.forces_name, "p", self.values),
+        )["FDL"]["lr".index(side)]
+        q = hm.evaluate(
+            "derived",
+            self.forces_name,
+            x=[0.0, 0.0],
+            v=unit,
+            p=hm.vector("derived", self.forces_name, "p", hm.values(self.config, self.params, "derived")),
+        )["Q"]
         flow = q[hm.labels("derived", self.forces_name, "Q", "outputs").index(label)]
         laminar = float(hm.function(self.model, "pipe_valve")(0.0, flow, p)[3])
         return float(fdl) / laminar
@@ -401,8 +449,10 @@ class Suspension:
             residuals.append((drop * a**2 - rho * flow * ca.fabs(flow) / (2 * cd**2)) / (scale * area0**2))
         forces = hm.function(self.model, self.forces_name)
         at = [forces(x=x, v=v, p=self._force_p(a)) for a in areas]
-        side = [at[0]["F_spring"][0] + at[0]["FDS"][0] + at[1]["FDC"][0] + at[0]["FDL"][0],
-                at[1]["F_spring"][1] + at[1]["FDS"][1] + at[0]["FDC"][1] + at[1]["FDL"][1]]
+        side = [
+            at[0]["F_spring"][0] + at[0]["FDS"][0] + at[1]["FDC"][0] + at[0]["FDL"][0],
+            at[1]["F_spring"][1] + at[1]["FDS"][1] + at[0]["FDC"][1] + at[1]["FDL"][1],
+        ]
         # chambers 1 and 2 follow their own strut's valve; chamber 3 the strut whose chamber feeds it
         # (its own in UC, the other strut's through the pipe when interconnected)
         at_area = [self._pressures(self._derived(x, v, a)) for a in areas]

@@ -31,14 +31,17 @@ Each row also says whether the steady state is physical (over one period, or the
 :func:`hpmodel.validity.time_domain`): its lowest absolute chamber pressure ``min_pressure_pa``,
 ``cavitation_s``, ``stop_contacts`` and ``tyre_lift_off_s``; :func:`validity` gathers them for a curve.
 """
+
 from __future__ import annotations
 
 import math
 
 import numpy as np
 
+from hpmodel import analysis, excitation, inputs, periodic, simulation
+from hpmodel import validity as hvalid
+from hpmodel import vehicle as hv
 from hpmodel.simulation import vectorised
-from hpmodel import analysis, excitation, inputs, periodic, simulation, validity as hvalid, vehicle as hv
 
 MODES = {"vertical": ("in", "x_s", "x_u"), "roll": ("out", "theta_s", "theta_u")}
 METHODS = ("periodic", "march")
@@ -73,8 +76,15 @@ def _fundamental(time: np.ndarray, y: np.ndarray, frequency: float) -> float:
     return float(math.hypot(a, b))
 
 
-def transmissibility(system: hv.VehicleSystem, frequencies, mode: str = "vertical", amplitude: float = 0.01,
-                     threads: int = 2, method: str = "periodic", scheduler: str | None = None) -> list[dict]:
+def transmissibility(
+    system: hv.VehicleSystem,
+    frequencies,
+    mode: str = "vertical",
+    amplitude: float = 0.01,
+    threads: int = 2,
+    method: str = "periodic",
+    scheduler: str | None = None,
+) -> list[dict]:
     """Sprung and unsprung transmissibility at each frequency [Hz] by ``method`` (module docstring);
     the time march's frequencies on Dask workers with ``scheduler`` (:func:`hpmodel.simulation.sweep`).
 
@@ -100,7 +110,7 @@ def transmissibility(system: hv.VehicleSystem, frequencies, mode: str = "vertica
         return rows
     rows = _periodic(system, f, mode, amplitude, threads)
     failed = [i for i, r in enumerate(rows) if not r["success"]]
-    if failed and np.all(f[failed] >= 2 / WINDOW):    # the time march where no orbit was found
+    if failed and np.all(f[failed] >= 2 / WINDOW):  # the time march where no orbit was found
         for i, row in zip(failed, _march(system, f[failed], mode, amplitude, threads, scheduler)):
             row["message"] = f"time march: {row['message']} (no periodic steady state: {rows[i]['message']})"
             rows[i] = row
@@ -110,16 +120,35 @@ def transmissibility(system: hv.VehicleSystem, frequencies, mode: str = "vertica
 def _rows(system: hv.VehicleSystem, frequency: float, z: dict, time, series: dict, **how) -> dict:
     """One row: magnitudes ``z``, how they were found, and the validity of the steady state's ``series``."""
     block = hvalid.time_domain(time, series, system.params, system.assumptions)
-    return {"frequency_hz": float(frequency), "sprung": z["sprung"], "unsprung": z["unsprung"], **how,
-            "min_pressure_pa": min(m["pa"] for m in block["min_pressure_pa"].values()),
-            "cavitation_s": block["cavitation_s"], "stop_contacts": block.get("stop_contacts", {}).get("count", 0),
-            "tyre_lift_off_s": block["tyre_lift_off_s"]}
+    return {
+        "frequency_hz": float(frequency),
+        "sprung": z["sprung"],
+        "unsprung": z["unsprung"],
+        **how,
+        "min_pressure_pa": min(m["pa"] for m in block["min_pressure_pa"].values()),
+        "cavitation_s": block["cavitation_s"],
+        "stop_contacts": block.get("stop_contacts", {}).get("count", 0),
+        "tyre_lift_off_s": block["tyre_lift_off_s"],
+    }
 
 
 def _failed(frequency: float, method: str, message: str) -> dict:
-    return {"frequency_hz": float(frequency), "sprung": None, "unsprung": None, "method": method, "settled": False,
-            "residual": None, "harmonics": None, "floquet_exponent_per_s": None, "success": False, "message": message,
-            "min_pressure_pa": None, "cavitation_s": None, "stop_contacts": None, "tyre_lift_off_s": None}
+    return {
+        "frequency_hz": float(frequency),
+        "sprung": None,
+        "unsprung": None,
+        "method": method,
+        "settled": False,
+        "residual": None,
+        "harmonics": None,
+        "floquet_exponent_per_s": None,
+        "success": False,
+        "message": message,
+        "min_pressure_pa": None,
+        "cavitation_s": None,
+        "stop_contacts": None,
+        "tyre_lift_off_s": None,
+    }
 
 
 def _periodic(system: hv.VehicleSystem, f: np.ndarray, mode: str, amplitude: float, threads: int) -> list[dict]:
@@ -133,31 +162,62 @@ def _periodic(system: hv.VehicleSystem, f: np.ndarray, mode: str, amplitude: flo
     rows = []
     for orbit in orbits:
         if not orbit.success or not orbit.stable:
-            why = orbit.message if not orbit.success else \
-                f"the periodic orbit is unstable (Floquet exponent {orbit.floquet:+.3g} 1/s): no steady state attracts it"
+            why = (
+                orbit.message
+                if not orbit.success
+                else f"the periodic orbit is unstable (Floquet exponent {orbit.floquet:+.3g} 1/s): no steady state attracts it"
+            )
             rows.append(_failed(orbit.frequency_hz, "periodic", why))
             continue
         time, X, Z = orbit.resampled(VALIDITY_POINTS)
         P = np.r_[system.free_values, orbit.frequency_hz]
-        series = {**dict(zip(system.states, X.T)), **vectorised.rows(functions.outputs, functions.output_names,
-                                                                        time, X, Z, P)}
-        z = {k: scale * orbit.amplitude(system.states.index(name)) for k, name in (("sprung", sprung),
-                                                                                 ("unsprung", unsprung))}
-        rows.append(_rows(system, orbit.frequency_hz, z, time, series, method="periodic",
-                          settled=orbit.tail <= periodic.TAIL_TOLERANCE, residual=orbit.residual,
-                          harmonics=orbit.harmonics, floquet_exponent_per_s=orbit.floquet, success=True,
-                          message=orbit.message))
+        series = {
+            **dict(zip(system.states, X.T)),
+            **vectorised.rows(functions.outputs, functions.output_names, time, X, Z, P),
+        }
+        z = {
+            k: scale * orbit.amplitude(system.states.index(name))
+            for k, name in (("sprung", sprung), ("unsprung", unsprung))
+        }
+        rows.append(
+            _rows(
+                system,
+                orbit.frequency_hz,
+                z,
+                time,
+                series,
+                method="periodic",
+                settled=orbit.tail <= periodic.TAIL_TOLERANCE,
+                residual=orbit.residual,
+                harmonics=orbit.harmonics,
+                floquet_exponent_per_s=orbit.floquet,
+                success=True,
+                message=orbit.message,
+            )
+        )
     return rows
 
 
-def _march(system: hv.VehicleSystem, f: np.ndarray, mode: str, amplitude: float, threads: int,
-           scheduler: str | None = None) -> list[dict]:
+def _march(
+    system: hv.VehicleSystem, f: np.ndarray, mode: str, amplitude: float, threads: int, scheduler: str | None = None
+) -> list[dict]:
     """Rows from the time march (module docstring)."""
     phase, sprung, unsprung = MODES[mode]
     source = excitation.SweptHarmonic(amplitude, float(f.max()), phase)
     start = None if system.algebraic else _linear_start(system, source, f, amplitude, phase)[:, 0]
-    run = simulation.sweep(system, source, DURATION, {}, STEP, threads, excitation_values=f, start=start,
-                           scheduler=scheduler, chunk=1 if scheduler else None, max_steps=MARCH_MAX_STEPS)
+    run = simulation.sweep(
+        system,
+        source,
+        DURATION,
+        {},
+        STEP,
+        threads,
+        excitation_values=f,
+        start=start,
+        scheduler=scheduler,
+        chunk=1 if scheduler else None,
+        max_steps=MARCH_MAX_STEPS,
+    )
     scale = 2 * system.params.vehicle.strut_half_track if mode == "roll" else 1.0
     window = run.time >= DURATION - WINDOW
     half = run.time >= DURATION - WINDOW / 2
@@ -173,9 +233,22 @@ def _march(system: hv.VehicleSystem, f: np.ndarray, mode: str, amplitude: float,
             late = scale * _fundamental(run.time[half], y[half], fi) / amplitude
             change = max(change, abs(late - z[key]) / max(z[key], 1e-12))
         series = {k: y[window] for k, y in run.series(i).items()}
-        rows.append(_rows(system, fi, z, run.time[window], series, method="march", settled=bool(change <= 0.02),
-                          residual=float(change), harmonics=None, floquet_exponent_per_s=None, success=True,
-                          message="completed"))
+        rows.append(
+            _rows(
+                system,
+                fi,
+                z,
+                run.time[window],
+                series,
+                method="march",
+                settled=bool(change <= 0.02),
+                residual=float(change),
+                harmonics=None,
+                floquet_exponent_per_s=None,
+                success=True,
+                message="completed",
+            )
+        )
     return rows
 
 
@@ -183,19 +256,29 @@ def validity(rows: list[dict]) -> dict:
     """Validity of a transmissibility curve: the frequencies whose steady state cavitates, meets the
     stops or lifts a tyre, with one warning per limit reached."""
     good = [r for r in rows if r["success"]]
-    block = {"min_pressure_pa": min((r["min_pressure_pa"] for r in good), default=None),
-             "failed_frequencies_hz": [r["frequency_hz"] for r in rows if not r["success"]], "warnings": []}
+    block = {
+        "min_pressure_pa": min((r["min_pressure_pa"] for r in good), default=None),
+        "failed_frequencies_hz": [r["frequency_hz"] for r in rows if not r["success"]],
+        "warnings": [],
+    }
     if block["failed_frequencies_hz"]:
-        block["warnings"].append(f"{len(block['failed_frequencies_hz'])} of {len(rows)} frequencies failed "
-                                 f"({next(r['message'] for r in rows if not r['success'])})")
+        block["warnings"].append(
+            f"{len(block['failed_frequencies_hz'])} of {len(rows)} frequencies failed "
+            f"({next(r['message'] for r in rows if not r['success'])})"
+        )
     rows = good
-    for key, what in (("cavitation_s", "a chamber reaches the vapour pressure"),
-                      ("stop_contacts", "a strut meets its end stops"), ("tyre_lift_off_s", "a tyre leaves the road")):
+    for key, what in (
+        ("cavitation_s", "a chamber reaches the vapour pressure"),
+        ("stop_contacts", "a strut meets its end stops"),
+        ("tyre_lift_off_s", "a tyre leaves the road"),
+    ):
         at = [r["frequency_hz"] for r in rows if r[key] > 0]
         block[key.removesuffix("_s") + "_frequencies_hz"] = at
         if at:
-            block["warnings"].append(f"{what} in the steady state at {len(at)} of {len(rows)} frequencies "
-                                     f"({', '.join(f'{f:.3g}' for f in at[:6])}{' ...' if len(at) > 6 else ''} Hz)")
+            block["warnings"].append(
+                f"{what} in the steady state at {len(at)} of {len(rows)} frequencies "
+                f"({', '.join(f'{f:.3g}' for f in at[:6])}{' ...' if len(at) > 6 else ''} Hz)"
+            )
     return block
 
 
@@ -214,13 +297,14 @@ def linear_frequency_response(system: hv.VehicleSystem, frequencies, mode: str =
     row per state (order of :attr:`VehicleSystem.states`) and one column per frequency."""
     inputs.instance(system, "system", hv.VehicleSystem, TransmissibilityError, "vehicle.VehicleSystem(...)")
     inputs.choice(mode, "mode", tuple(MODES), TransmissibilityError)
-    f = inputs.numbers(frequencies, "frequencies", TransmissibilityError, low=0.0, low_open=True, unit="Hz",
-                       scalar=True)
+    f = inputs.numbers(
+        frequencies, "frequencies", TransmissibilityError, low=0.0, low_open=True, unit="Hz", scalar=True
+    )
     lin = analysis.linearise(system)
     lam, vectors = np.linalg.eig(lin.A)
     w = 2 * math.pi * f
     u = lin.B @ _road(MODES[mode][0], w)
-    if np.linalg.cond(vectors) > 1e10:        # (nearly) defective: no modal basis, one solve per frequency
+    if np.linalg.cond(vectors) > 1e10:  # (nearly) defective: no modal basis, one solve per frequency
         n = lin.A.shape[0]
         states = np.column_stack([np.linalg.solve(1j * wi * np.eye(n) - lin.A, u[:, i]) for i, wi in enumerate(w)])
     else:
@@ -235,22 +319,39 @@ def linear_transmissibility(system: hv.VehicleSystem, frequencies, mode: str = "
     _, sprung, unsprung = MODES[mode]
     scale = 2 * system.params.vehicle.strut_half_track if mode == "roll" else 1.0
     states = list(system.states)
-    h = {k: scale * np.abs(response["states"][states.index(name)]) for k, name in (("sprung", sprung),
-                                                                                    ("unsprung", unsprung))}
-    return [{"frequency_hz": float(fi), "sprung": float(h["sprung"][i]), "unsprung": float(h["unsprung"][i]),
-             "settled": True, "success": True, "message": "linearised"} for i, fi in enumerate(response["frequency_hz"])]
+    h = {
+        k: scale * np.abs(response["states"][states.index(name)])
+        for k, name in (("sprung", sprung), ("unsprung", unsprung))
+    }
+    return [
+        {
+            "frequency_hz": float(fi),
+            "sprung": float(h["sprung"][i]),
+            "unsprung": float(h["unsprung"][i]),
+            "settled": True,
+            "success": True,
+            "message": "linearised",
+        }
+        for i, fi in enumerate(response["frequency_hz"])
+    ]
 
 
-def _linear_start(system: hv.VehicleSystem, source: excitation.Excitation, frequencies: np.ndarray,
-                  amplitude: float, phase: str, points: int = 1) -> np.ndarray:
+def _linear_start(
+    system: hv.VehicleSystem,
+    source: excitation.Excitation,
+    frequencies: np.ndarray,
+    amplitude: float,
+    phase: str,
+    points: int = 1,
+) -> np.ndarray:
     """States of the linearised system's steady response to ``X_e sin(2 pi f t)`` at ``points``
     equally spaced times of each period from ``t = 0``: ``Im(H(j w) U e^(j w t)) X_e``
     (:func:`linear_frequency_response`), shape (frequencies, points, states), scaled down to strokes
     of :data:`START_STROKE`."""
     mode = "vertical" if phase == "in" else "roll"
-    response = linear_frequency_response(system, frequencies, mode)["states"].T * amplitude      # (F, n)
+    response = linear_frequency_response(system, frequencies, mode)["states"].T * amplitude  # (F, n)
     turn = np.exp(2j * math.pi * np.arange(points) / points)
-    x = (response[:, None, :] * turn[None, :, None]).imag                                      # (F, N, n)
+    x = (response[:, None, :] * turn[None, :, None]).imag  # (F, N, n)
     functions = system.functions(source)
     # the strut compressions are affine in the states: their rows of the volumes map
     strokes = functions.volumes[1][[functions.volume_names.index(k) for k in ("x_l", "x_r")]]
@@ -284,7 +385,7 @@ def peak_frequency(rows: list[dict], body: str, lowest: float | None = None) -> 
     else:
         return None
     if 0 < i < len(z) - 1:
-        a, b, _ = np.polyfit(f[i - 1:i + 2], z[i - 1:i + 2], 2)
+        a, b, _ = np.polyfit(f[i - 1 : i + 2], z[i - 1 : i + 2], 2)
         if a < 0:
             return float(-b / (2 * a))
     return float(f[i])

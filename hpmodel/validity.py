@@ -16,6 +16,7 @@ A number outside physics is never printed as a normal result without saying so. 
 
 ``warnings`` holds one line per limit reached; the CLI prints them to stderr.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -54,32 +55,44 @@ def time_domain(time, series: dict, params, assumptions) -> dict:
     cavitation = _duration(time, below)
     if np.any(below):
         worst = min(pressures, key=lambda k: pressures[k]["pa"])
-        warnings.append(f"oil pressure {pressures[worst]['pa'] / 1e3:.4g} kPa (absolute) in chamber {worst[2:]} at "
-                        f"t = {pressures[worst]['time_s']:.4g} s: at or below the vapour pressure "
-                        f"{floor / 1e3:.4g} kPa for {cavitation:.4g} s (the oil would cavitate)")
-    block = {"pressures": "absolute", "min_pressure_pa": pressures, "vapour_pressure_pa": floor,
-             "cavitation_s": cavitation}
+        warnings.append(
+            f"oil pressure {pressures[worst]['pa'] / 1e3:.4g} kPa (absolute) in chamber {worst[2:]} at "
+            f"t = {pressures[worst]['time_s']:.4g} s: at or below the vapour pressure "
+            f"{floor / 1e3:.4g} kPa for {cavitation:.4g} s (the oil would cavitate)"
+        )
+    block = {
+        "pressures": "absolute",
+        "min_pressure_pa": pressures,
+        "vapour_pressure_pa": floor,
+        "cavitation_s": cavitation,
+    }
     x = {s: np.asarray(series[f"x_{s}"]) for s in "lr"}
     if end_stops:
         force = np.maximum(np.abs(series["F_stop_l"]), np.abs(series["F_stop_r"])) if len(time) else np.zeros(0)
         contacts = _episodes(np.abs(series["F_stop_l"]) > 0) + _episodes(np.abs(series["F_stop_r"]) > 0)
         block["stop_contacts"] = {"count": contacts, "peak_force_n": float(force.max()) if force.size else 0.0}
         if contacts:
-            warnings.append(f"end stops met {contacts} time(s), peak stop force {block['stop_contacts']['peak_force_n'] / 1e3:.4g} kN per strut")
-        if "F_seat_l" in series:            # compressible struts: the floating piston's own stop
+            warnings.append(
+                f"end stops met {contacts} time(s), peak stop force {block['stop_contacts']['peak_force_n'] / 1e3:.4g} kN per strut"
+            )
+        if "F_seat_l" in series:  # compressible struts: the floating piston's own stop
             seated = _episodes(np.asarray(series["F_seat_l"]) > 0) + _episodes(np.asarray(series["F_seat_r"]) > 0)
             block["piston_stop_contacts"] = seated
             if seated:
-                warnings.append(f"a floating piston met its stop {seated} time(s): chamber 2 ran nearly empty "
-                                "(its oil no longer held at the gas pressure)")
+                warnings.append(
+                    f"a floating piston met its stop {seated} time(s): chamber 2 ran nearly empty "
+                    "(its oil no longer held at the gas pressure)"
+                )
     else:
         past = np.zeros(len(time), dtype=bool)
         for s in "lr":
             past |= (x[s] > params.strut.bump_clearance) | (-x[s] > params.strut.rebound_clearance)
         block["stroke_exceeded_s"] = _duration(time, past)
         if np.any(past):
-            warnings.append(f"a strut went past its stop clearances (bump {params.strut.bump_clearance} m, rebound "
-                            f"{params.strut.rebound_clearance} m) for {block['stroke_exceeded_s']:.4g} s, with no stops modelled")
+            warnings.append(
+                f"a strut went past its stop clearances (bump {params.strut.bump_clearance} m, rebound "
+                f"{params.strut.rebound_clearance} m) for {block['stroke_exceeded_s']:.4g} s, with no stops modelled"
+            )
     load = np.min([series["tyre_load_linear_l"], series["tyre_load_linear_r"]], axis=0) if len(time) else np.zeros(0)
     off = load < 0
     block["tyre_lift_off_s"] = _duration(time, off)
@@ -88,7 +101,9 @@ def time_domain(time, series: dict, params, assumptions) -> dict:
             warnings.append(f"a tyre left the road for {block['tyre_lift_off_s']:.4g} s")
         else:
             block["tyre_pulls_road"] = True
-            warnings.append(f"a tyre pulled the road for {block['tyre_lift_off_s']:.4g} s (linear tyres cannot lift off)")
+            warnings.append(
+                f"a tyre pulled the road for {block['tyre_lift_off_s']:.4g} s (linear tyres cannot lift off)"
+            )
     block["warnings"] = warnings
     return block
 
@@ -102,13 +117,19 @@ def characteristics(rows: list[dict], floor: float) -> dict:
     key = next(k for k in rows[0] if k.endswith("velocity_m_per_s") or k.endswith("velocity_rad_per_s"))
     worst = min(rows, key=lambda r: r["min_pressure_pa"])
     at_floor = [r[key] for r in rows if r["min_pressure_pa"] < floor or r["cavitating"]]
-    block = {"pressures": "absolute", "min_pressure_pa": worst["min_pressure_pa"],
-             "min_pressure_chamber": worst["min_pressure_chamber"],
-             "vapour_pressure_pa": floor, "cavitating_at": at_floor, "warnings": []}
+    block = {
+        "pressures": "absolute",
+        "min_pressure_pa": worst["min_pressure_pa"],
+        "min_pressure_chamber": worst["min_pressure_chamber"],
+        "vapour_pressure_pa": floor,
+        "cavitating_at": at_floor,
+        "warnings": [],
+    }
     if at_floor:
         unit = "rad/s" if key.endswith("rad_per_s") else "m/s"
         block["warnings"].append(
             f"chamber pressures reach the vapour pressure ({floor / 1e3:.4g} kPa) at {len(at_floor)} of {len(rows)} "
             f"velocities ({min(at_floor, key=abs):.4g} {unit} and beyond); lowest "
-            f"{worst['min_pressure_pa'] / 1e3:.4g} kPa in {worst['min_pressure_chamber']}")
+            f"{worst['min_pressure_pa'] / 1e3:.4g} kPa in {worst['min_pressure_chamber']}"
+        )
     return block

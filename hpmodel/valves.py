@@ -19,6 +19,7 @@ differentiable) and ``smooth`` (C-infinity, the normalised drop passed through a
 clamp of width ``smoothing``), for integrators and Ipopt. They agree to ``O(smoothing^2)``
 away from the two transitions.
 """
+
 from __future__ import annotations
 
 import math
@@ -27,7 +28,8 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from hpmodel import console, inputs, model as hm
+from hpmodel import console, inputs
+from hpmodel import model as hm
 from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
 
@@ -68,20 +70,24 @@ class DampingValve:
         inputs.number(self.area_ratio, "valve area_ratio", ValveError, low=1.0, high=20.0)
         inputs.choice(self.law, "valve law", LAWS, ValveError)
         inputs.number(self.smoothing, "valve smoothing", ValveError, low=0.0, high=0.5, low_open=True)
-        inputs.number(self.full_open_velocity, "valve full_open_velocity", ValveError, low=0.0, low_open=True,
-                      unit="m/s")
+        inputs.number(
+            self.full_open_velocity, "valve full_open_velocity", ValveError, low=0.0, low_open=True, unit="m/s"
+        )
         v = self.transition_velocity
-        if v is not None and not 0 < inputs.number(v, "valve transition_velocity", ValveError) < \
-                self.full_open_velocity:
-            raise ValveError(f"valve transition_velocity = {v} m/s is out of range: valid range is "
-                             f"(0, full_open_velocity = {self.full_open_velocity}) m/s")
+        if (
+            v is not None
+            and not 0 < inputs.number(v, "valve transition_velocity", ValveError) < self.full_open_velocity
+        ):
+            raise ValveError(
+                f"valve transition_velocity = {v} m/s is out of range: valid range is "
+                f"(0, full_open_velocity = {self.full_open_velocity}) m/s"
+            )
 
     def transition(self, config: Circuit) -> float:
         """Transition velocity [m/s] for ``config`` (section 3.3)."""
         if self.transition_velocity is not None:
             return self.transition_velocity
         return TRANSITION_VELOCITY["interconnected" if config.interconnected else "unconnected"]
-
 
     def effective(self, config: Circuit, params: Parameters, model: str, velocities) -> dict:
         """Symbol values that put the valve at its opening for strut velocities ``velocities``."""
@@ -107,8 +113,10 @@ def thresholds(valve: DampingValve, config: Circuit, params: Parameters) -> tupl
     p_low = rho / 2 * (q_low / (cd * area)) ** 2
     p_high = rho / 2 * (q_high / (cd * valve.area_ratio * area)) ** 2
     if valve.area_ratio > 1 and not p_high > p_low:
-        raise ValveError(f"valve opens fully below its transition: P_ch = {p_high:.4g} Pa <= P_cl = {p_low:.4g} Pa; "
-                         "lower area_ratio or raise full_open_velocity")
+        raise ValveError(
+            f"valve opens fully below its transition: P_ch = {p_high:.4g} Pa <= P_cl = {p_low:.4g} Pa; "
+            "lower area_ratio or raise full_open_velocity"
+        )
     return p_low, max(p_high, p_low * (1 + 1e-9))
 
 
@@ -133,7 +141,7 @@ def effective_area(valve: DampingValve, config: Circuit, params: Parameters, flo
         return p[0], 0.0
     d = ca.SX.sym("dp")
     a = hm.function(hm.COMMON, "damping_valve")(d, p)[LAWS.index(valve.law)]
-    scale = target / p[0] ** 2                      # the drop through the bare orifices
+    scale = target / p[0] ** 2  # the drop through the bare orifices
     residual = ca.Function("valve_residual", [d], [(d * a**2 - target) / (scale * p[0] ** 2)])
     solve = ca.rootfinder("valve_drop", "newton", residual, {"abstol": 1e-12, "max_iter": 100})
     try:
@@ -150,8 +158,7 @@ PIPE_VALVE_LAWS = (("linear", "exact"), ("cosine", "exact"), ("linear", "smooth"
 OPENING_LAWS = ("cosine", "linear")
 SENSING = ("pipe", "total")
 #: ranges of the settings that fits may estimate (bounds of :mod:`hpmodel.fitting`)
-SETTING_RANGES = {"minimum_diameter": (0.001, 0.029), "closing_velocity": (0.001, 0.5),
-                  "closed_velocity": (0.05, 1.5)}
+SETTING_RANGES = {"minimum_diameter": (0.001, 0.029), "closing_velocity": (0.001, 0.5), "closed_velocity": (0.05, 1.5)}
 
 
 @dataclass(frozen=True)
@@ -200,8 +207,11 @@ class InterconnectionValve:
     taps: tuple[float, float] = (0.0, 0.0)
 
     def __post_init__(self):
-        for name, value, valid in (("opening_law", self.opening_law, OPENING_LAWS), ("law", self.law, LAWS),
-                                   ("sensing", self.sensing, SENSING)):
+        for name, value, valid in (
+            ("opening_law", self.opening_law, OPENING_LAWS),
+            ("law", self.law, LAWS),
+            ("sensing", self.sensing, SENSING),
+        ):
             inputs.choice(value, f"interconnection valve {name}", valid, ValveError)
         inputs.number(self.severity, "valve severity", ValveError, low=1.0, high=4.0)
         inputs.number(self.smoothing, "valve smoothing", ValveError, low=0.0, high=0.5, low_open=True)
@@ -222,27 +232,42 @@ class InterconnectionValve:
         """``d`` [m], closing and closed velocities [m/s] for ``config``, defaults filled in."""
         if not config.interconnected:
             raise ValveError(f"{config.name} has no interconnecting pipes for an interconnection valve")
-        given = {"minimum_diameter": self.minimum_diameter, "closing_velocity": self.closing_velocity,
-                 "closed_velocity": self.closed_velocity}
+        given = {
+            "minimum_diameter": self.minimum_diameter,
+            "closing_velocity": self.closing_velocity,
+            "closed_velocity": self.closed_velocity,
+        }
         out = {k: DEFAULTS[config.key][k] if v is None else v for k, v in given.items()}
         if not out["closing_velocity"] < out["closed_velocity"]:
-            raise ValveError(f"valve closing_velocity = {out['closing_velocity']} m/s must be below "
-                             f"closed_velocity = {out['closed_velocity']} m/s")
+            raise ValveError(
+                f"valve closing_velocity = {out['closing_velocity']} m/s must be below "
+                f"closed_velocity = {out['closed_velocity']} m/s"
+            )
         return out
 
     def _p(self, params: Parameters, d, p_low, p_high):
-        return ca.vertcat(params.pipe.diameter, d, p_low, p_high, self.severity, self.smoothing,
-                          params.fluid.density, params.fluid.viscosity, params.pipe.length, *self.taps)
+        return ca.vertcat(
+            params.pipe.diameter,
+            d,
+            p_low,
+            p_high,
+            self.severity,
+            self.smoothing,
+            params.fluid.density,
+            params.fluid.viscosity,
+            params.pipe.length,
+            *self.taps,
+        )
 
     def thresholds(self, config: Circuit, params: Parameters, model: str, **settings) -> tuple:
         """``(P_cl, P_ch)`` [Pa]: the control drop at the closing velocity with the valve open,
         and at the closed velocity with the valve at ``d``. ``settings`` (``minimum_diameter``,
         ``closing_velocity``, ``closed_velocity``) may be CasADi symbols."""
         s = {**self.settings(config), **settings}
-        unit = pipe_flow(config, params, [1.0, 1.0])          # pipe flow per unit strut velocity
+        unit = pipe_flow(config, params, [1.0, 1.0])  # pipe flow per unit strut velocity
         low, high = unit * s["closing_velocity"], unit * s["closed_velocity"]
         f = hm.function(model, "pipe_valve")
-        p = self._p(params, s["minimum_diameter"], 0.0, 1.0)   # unit thresholds: dp = 0 open, 1e6 at d
+        p = self._p(params, s["minimum_diameter"], 0.0, 1.0)  # unit thresholds: dp = 0 open, 1e6 at d
         if self.sensing == "pipe":
             return f(0.0, low, p)[3], f(0.0, high, p)[3]
         return f(0.0, low, p)[0][self.output], f(1e6, high, p)[0][self.output]
@@ -250,12 +275,15 @@ class InterconnectionValve:
     def parameters(self, config: Circuit, params: Parameters, model: str, **settings):
         """The ``p`` input of the generated ``pipe_valve`` (``settings`` as for :meth:`thresholds`)."""
         if params.pipe.count != 1:
-            raise ValveError(f"the interconnection valve is modelled in a single pipe; pipe.count = "
-                             f"{params.pipe.count} (valid: 1)")
+            raise ValveError(
+                f"the interconnection valve is modelled in a single pipe; pipe.count = {params.pipe.count} (valid: 1)"
+            )
         s = {**self.settings(config), **settings}
         if isinstance(s["minimum_diameter"], float) and not s["minimum_diameter"] < params.pipe.diameter:
-            raise ValveError(f"valve minimum_diameter = {s['minimum_diameter']} m is out of range: valid range "
-                             f"is (0, pipe.diameter = {params.pipe.diameter}) m")
+            raise ValveError(
+                f"valve minimum_diameter = {s['minimum_diameter']} m is out of range: valid range "
+                f"is (0, pipe.diameter = {params.pipe.diameter}) m"
+            )
         return self._p(params, s["minimum_diameter"], *self.thresholds(config, params, model, **settings))
 
     def _solve(self, config: Circuit, params: Parameters, model: str, flow, **settings):
@@ -275,8 +303,10 @@ class InterconnectionValve:
         if values[0] >= 0:
             return float(grid[0]), float(grid[0]), p
         if not crossing.size:
-            raise hm.ModelError(f"interconnection valve: no total drop found for flow {flow:.4g} m^3/s "
-                                f"between {grid[0]:.4g} and {grid[-1]:.4g} Pa")
+            raise hm.ModelError(
+                f"interconnection valve: no total drop found for flow {flow:.4g} m^3/s "
+                f"between {grid[0]:.4g} and {grid[-1]:.4g} Pa"
+            )
         lo, hi = grid[crossing[0]], grid[crossing[0] + 1]
         solve = ca.rootfinder("valve_total_drop", "newton", g, {"abstol": 1e-6, "max_iter": 100})
         try:
@@ -284,8 +314,10 @@ class InterconnectionValve:
         except RuntimeError as err:
             raise hm.ModelError(f"interconnection valve: Newton failed for flow {flow:.4g} m^3/s: {err}") from None
         if not lo * (1 - 1e-9) <= root <= hi * (1 + 1e-9):
-            raise hm.ModelError(f"interconnection valve: Newton left the bracket [{lo:.6g}, {hi:.6g}] Pa "
-                                f"for flow {flow:.4g} m^3/s (root {root:.6g})")
+            raise hm.ModelError(
+                f"interconnection valve: Newton left the bracket [{lo:.6g}, {hi:.6g}] Pa "
+                f"for flow {flow:.4g} m^3/s (root {root:.6g})"
+            )
         return root, root, p
 
     def total_drop(self, config: Circuit, params: Parameters, model: str, flow, **settings):
@@ -303,8 +335,12 @@ class InterconnectionValve:
         control, drop, p = self._solve(config, params, model, flow)
         control, drop = float(control), float(drop)
         out = hm.function(model, "pipe_valve")(control, flow, p)
-        return {"opening_m": float(out[1][self.output]), "discharge_coefficient": float(out[2][self.output]),
-                "control_pa": control, "total_drop_pa": drop}
+        return {
+            "opening_m": float(out[1][self.output]),
+            "discharge_coefficient": float(out[2][self.output]),
+            "control_pa": control,
+            "total_drop_pa": drop,
+        }
 
     def effective(self, config: Circuit, params: Parameters, model: str, velocities, **settings) -> dict:
         """Symbol values that put the valve into the force functions at strut velocities

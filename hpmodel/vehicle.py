@@ -45,6 +45,7 @@ in :mod:`hpmodel.analysis`.
 ``free`` leaves strut parameters symbolic (the vector ``P``) so that one integrator serves a
 sweep over designs (:func:`hpmodel.simulation.sweep`; :data:`hpmodel.suspension.FREE`).
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -56,7 +57,8 @@ from typing import NamedTuple
 import casadi as ca
 import numpy as np
 
-from hpmodel import inputs, metrics, model as hm, statics, valves
+from hpmodel import inputs, metrics, statics, valves
+from hpmodel import model as hm
 from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
 from hpmodel.suspension import Suspension, SuspensionError
@@ -108,18 +110,29 @@ def _chamber_order(label: str) -> tuple:
     return (0, label[2], "lr".index(label[3])) if strut else (1, "", 0)
 
 
-def vehicle_values(config: Circuit, params: Parameters, model: str,
-                   assumptions: Assumptions = Assumptions()) -> dict[str, float]:
+def vehicle_values(
+    config: Circuit, params: Parameters, model: str, assumptions: Assumptions = Assumptions()
+) -> dict[str, float]:
     """Symbol values of ``vehicle_dynamics`` (Table 3.1; bar of Table 3.3 for UC-RB)."""
     v = params.vehicle
     bar = statics.bar(config, params, model)
-    return {"m_s": v.sprung_mass, "I_s": v.sprung_roll_inertia, "m_u": v.unsprung_mass,
-            "I_u": v.unsprung_roll_inertia, "K_t": v.tyres_per_side * v.tyre_stiffness,
-            "C_t": v.tyres_per_side * v.tyre_damping, "L_s": v.strut_half_track, "L_t": v.tyre_half_track,
-            "h_2": v.roll_centre_height, "h_r": v.roll_centre_ground_height, "h_u": v.unsprung_cg_height,
-            "K_e": _side_count(params, assumptions) * bar,
-            "g": v.gravity if assumptions.gravity_roll_moment else 0.0,
-            "W_t": static_tyre_load(params), "w_t": v.lift_off_width}
+    return {
+        "m_s": v.sprung_mass,
+        "I_s": v.sprung_roll_inertia,
+        "m_u": v.unsprung_mass,
+        "I_u": v.unsprung_roll_inertia,
+        "K_t": v.tyres_per_side * v.tyre_stiffness,
+        "C_t": v.tyres_per_side * v.tyre_damping,
+        "L_s": v.strut_half_track,
+        "L_t": v.tyre_half_track,
+        "h_2": v.roll_centre_height,
+        "h_r": v.roll_centre_ground_height,
+        "h_u": v.unsprung_cg_height,
+        "K_e": _side_count(params, assumptions) * bar,
+        "g": v.gravity if assumptions.gravity_roll_moment else 0.0,
+        "W_t": static_tyre_load(params),
+        "w_t": v.lift_off_width,
+    }
 
 
 def dynamics_name(assumptions: Assumptions) -> str:
@@ -139,7 +152,7 @@ class Functions(NamedTuple):
     dae: dict
     outputs: ca.Function
     output_names: list
-    volumes: tuple          # (offset, matrix): volumes and strut compressions = offset + matrix @ X
+    volumes: tuple  # (offset, matrix): volumes and strut compressions = offset + matrix @ X
     volume_names: list
     #: the offset of ``volumes`` as a function of the free parameters ``P`` (a free static deflection
     #: moves the static gas volume; the matrix never depends on them)
@@ -173,13 +186,20 @@ class VehicleSystem:
         inputs.flag(self.ride_filters, "ride_filters", VehicleError)
         if not isinstance(self.free, tuple) or not all(isinstance(n, str) for n in self.free):
             raise VehicleError(f"free must be a tuple of parameter names, got {self.free!r}")
-        self.suspension                                 # the suspension's own checks
+        self.suspension  # the suspension's own checks
 
     @cached_property
     def suspension(self) -> Suspension:
         """The circuit's fluid model in this system's model, valve, oil and free parameters."""
-        return Suspension(self.config, self.params, self.model, self.valve, self.compressible, self.free,
-                          piston_stops=self.assumptions.end_stops)
+        return Suspension(
+            self.config,
+            self.params,
+            self.model,
+            self.valve,
+            self.compressible,
+            self.free,
+            piston_stops=self.assumptions.end_stops,
+        )
 
     @property
     def _values(self) -> dict[str, float]:
@@ -234,34 +254,44 @@ class VehicleSystem:
         X = ca.SX.sym("X", len(self.states))
         Z = ca.SX.sym("Z", len(self.algebraic))
         n_strut = len(self.suspension.states)
-        q, qd, S, W = X[:4], X[4:8], X[8:8 + n_strut], X[8 + n_strut:]
+        q, qd, S, W = X[:4], X[4:8], X[8 : 8 + n_strut], X[8 + n_strut :]
         vals = vehicle_values(self.config, self.params, self.model, self.assumptions)
         if "vehicle.roll_bar_stiffness" in self.free:
             vals["K_e"] = _side_count(self.params, self.assumptions) * self.suspension.free_symbol(
-                "vehicle.roll_bar_stiffness")
+                "vehicle.roll_bar_stiffness"
+            )
         dynamics = dynamics_name(self.assumptions)
         vp = hm.symbolic_vector("common", dynamics, "p", vals)
         motion = hm.function("common", "suspension_motion")(
-            q=q, qd=qd, p=hm.vector("common", "suspension_motion", "p", vals))
+            q=q, qd=qd, p=hm.vector("common", "suspension_motion", "p", vals)
+        )
         x, v = motion["x"], motion["v"]
         out = self.suspension.output(x, v, S, Z)
         count = _side_count(self.params, self.assumptions)
         exc = self._excitation_symbols
-        tyres = hm.function("common", "tyres")(q=q, qd=qd, road=exc["road"],
-                                               p=hm.vector("common", "tyres", "p", vals))
+        tyres = hm.function("common", "tyres")(q=q, qd=qd, road=exc["road"], p=hm.vector("common", "tyres", "p", vals))
         tyre = tyres["contact"] if self.assumptions.tyre_lift_off else tyres["linear"]
         stops = hm.function("common", "end_stops")(x=x, v=v, p=hm.vector("common", "end_stops", "p", self._values))
         stop = stops["F"] if self.assumptions.end_stops else ca.DM.zeros(2)
         side_force = count * (out.force + stop)
-        dyn = hm.function("common", dynamics)(q=q, qd=qd, road=exc["road"], F=side_force, F_t=tyre,
-                                              a_y=exc["a_y"], p=vp)
+        dyn = hm.function("common", dynamics)(
+            q=q, qd=qd, road=exc["road"], F=side_force, F_t=tyre, a_y=exc["a_y"], p=vp
+        )
         rows = {c.replace("_", "dd_", 1): dyn["qdd"][i] for i, c in enumerate(COORDINATES)}
         for i, side in enumerate("lr"):
-            rows.update({f"x_{side}": x[i], f"v_{side}": v[i], f"F_{side}": side_force[i],
-                         f"F_t{side}": tyre[i], f"tyre_load_{side}": vals["W_t"] + tyre[i],
-                         f"tyre_load_linear_{side}": vals["W_t"] + tyres["linear"][i],
-                         f"F_stop_{side}": stop[i], **{k: out.gas[k] for k in (f"V_4{side}",) if k in out.gas}})
-        rows.update(out.gas)                      # the accumulators' after the struts'
+            rows.update(
+                {
+                    f"x_{side}": x[i],
+                    f"v_{side}": v[i],
+                    f"F_{side}": side_force[i],
+                    f"F_t{side}": tyre[i],
+                    f"tyre_load_{side}": vals["W_t"] + tyre[i],
+                    f"tyre_load_linear_{side}": vals["W_t"] + tyres["linear"][i],
+                    f"F_stop_{side}": stop[i],
+                    **{k: out.gas[k] for k in (f"V_4{side}",) if k in out.gas},
+                }
+            )
+        rows.update(out.gas)  # the accumulators' after the struts'
         rows.update(sorted(out.pressure.items(), key=lambda kv: _chamber_order(kv[0])))
         if out.seat is not None:
             rows.update({f"F_seat_{side}": out.seat[i] for i, side in enumerate("lr")})
@@ -272,13 +302,22 @@ class VehicleSystem:
         filter_rate, start = [], 0
         for weighting, signal in RIDE_FILTERS.items() if self.ride_filters else ():
             order = metrics.state_space(weighting).order
-            rate, rows[f"{signal}_{weighting}"] = metrics.filter_expressions(weighting, rows[signal],
-                                                                             W[start:start + order])
+            rate, rows[f"{signal}_{weighting}"] = metrics.filter_expressions(
+                weighting, rows[signal], W[start : start + order]
+            )
             filter_rate.append(rate)
             start += order
         ode = ca.vertcat(qd, dyn["qdd"], out.rate, *filter_rate)
-        return {"t": t, "X": X, "Z": Z, "P": self.free_symbols, "ode": ode,
-                "alg": out.residual, "outputs": rows, "excitation": exc}
+        return {
+            "t": t,
+            "X": X,
+            "Z": Z,
+            "P": self.free_symbols,
+            "ode": ode,
+            "alg": out.residual,
+            "outputs": rows,
+            "excitation": exc,
+        }
 
     @cached_property
     def _excitation_symbols(self) -> dict:
@@ -299,25 +338,35 @@ class VehicleSystem:
         t = e["t"]
         road = ca.vertcat(*excitation.road(t))
         a_y = excitation.lateral(t)
-        sub = lambda expr: ca.substitute([ca.substitute(expr, e["excitation"]["road"], road)],
-                                         [e["excitation"]["a_y"]], [a_y])[0]
+        sub = lambda expr: ca.substitute(
+            [ca.substitute(expr, e["excitation"]["road"], road)], [e["excitation"]["a_y"]], [a_y]
+        )[0]
         ode, alg = sub(e["ode"]), sub(e["alg"])
         P = ca.vertcat(e["P"], *excitation.symbols)
         rows = dict(zip(self.output_names, [*e["outputs"].values(), road[0], road[1], a_y]))
-        outputs = ca.Function("outputs", [t, e["X"], e["Z"], P], [sub(ca.vertcat(*rows.values()))],
-                              ["t", "X", "Z", "P"], ["rows"])
+        outputs = ca.Function(
+            "outputs", [t, e["X"], e["Z"], P], [sub(ca.vertcat(*rows.values()))], ["t", "X", "Z", "P"], ["rows"]
+        )
         volumes = [k for k in rows if k.startswith("V_")] + ["x_l", "x_r"]
         guard = ca.vertcat(*[rows[k] for k in volumes])
         slope = ca.jacobian(guard, e["X"])
         if ca.depends_on(slope, ca.vertcat(t, e["X"], e["Z"], P)) or ca.depends_on(
-                guard, ca.vertcat(t, e["Z"], *excitation.symbols)):
+            guard, ca.vertcat(t, e["Z"], *excitation.symbols)
+        ):
             raise VehicleError("the volumes of the struts are expected to be affine in the states (continuity)")
-        at_zero = ca.Function("volume_offset", [e["P"]], [ca.substitute(guard, e["X"], ca.DM.zeros(e["X"].numel()))],
-                              ["P"], ["offset"])
+        at_zero = ca.Function(
+            "volume_offset", [e["P"]], [ca.substitute(guard, e["X"], ca.DM.zeros(e["X"].numel()))], ["P"], ["offset"]
+        )
         matrix = np.array(ca.Function("slope", [], [slope])()["o0"].full())
         offset = np.array(at_zero(self.free_values).full()).ravel()
-        return Functions({"t": t, "x": e["X"], "z": e["Z"], "p": P, "ode": ode, "alg": alg}, outputs, list(rows),
-                         (offset, matrix), volumes, at_zero)
+        return Functions(
+            {"t": t, "x": e["X"], "z": e["Z"], "p": P, "ode": ode, "alg": alg},
+            outputs,
+            list(rows),
+            (offset, matrix),
+            volumes,
+            at_zero,
+        )
 
     @cached_property
     def equilibrium(self) -> np.ndarray:
@@ -328,4 +377,5 @@ class VehicleSystem:
         if self.compressible:
             return np.array([0.0] * 8 + self.suspension.equilibrium + [0.0] * len(self._filter_states))
         from hpmodel import analysis
+
         return analysis.static_state(self)

@@ -24,8 +24,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from hpmodel import configs, statics
-from hpmodel.thesis import errata, values as thesis
 from hpmodel.params import Parameters
+from hpmodel.thesis import errata
+from hpmodel.thesis import values as thesis
 
 p = Parameters()
 MODELS = ("published", "derived")
@@ -34,14 +35,18 @@ MODELS = ("published", "derived")
 # ## Table 3.3: load capacity, vertical rate, static roll stiffness (per strut pair)
 
 # %%
-print(f"{'config':8s} {'model':10s} {'load kg':>9s} {'K_x kN/m':>9s} {'K_theta kNm/rad':>16s} "
-      f"{'thesis':>8s} {'omega_n rad/s':>14s}")
+print(
+    f"{'config':8s} {'model':10s} {'load kg':>9s} {'K_x kN/m':>9s} {'K_theta kNm/rad':>16s} "
+    f"{'thesis':>8s} {'omega_n rad/s':>14s}"
+)
 for name, config in configs.PRESETS.items():
     for m in MODELS:
         r = statics.static_properties(config, p, m)
-        print(f"{name:8s} {m:10s} {r['load_capacity_kg']:9.2f} {r['vertical_rate_n_per_m'] / 1e3:9.1f} "
-              f"{r['roll_stiffness_nm_per_rad'] / 1e3:16.1f} "
-              f"{thesis.TABLE_3_3['roll_stiffness_nm_per_rad'][name] / 1e3:8.1f} {r['natural_frequency_rad_s']:14.2f}")
+        print(
+            f"{name:8s} {m:10s} {r['load_capacity_kg']:9.2f} {r['vertical_rate_n_per_m'] / 1e3:9.1f} "
+            f"{r['roll_stiffness_nm_per_rad'] / 1e3:16.1f} "
+            f"{thesis.TABLE_3_3['roll_stiffness_nm_per_rad'][name] / 1e3:8.1f} {r['natural_frequency_rad_s']:14.2f}"
+        )
 
 # %% [markdown]
 # The derived type-II rate is lower: with incompressible oil the gas volume shrinks by
@@ -58,12 +63,15 @@ loads = [f * nominal for f in thesis.LOAD_FACTORS]
 for rhv in (True, False):
     print("with RHV" if rhv else "without RHV")
     for m in MODELS:
-        for row, (kn, cells) in zip(statics.load_range(configs.get("IC-I"), p, m, loads, rhv),
-                                    thesis.TABLE_3_4.items()):
+        for row, (kn, cells) in zip(
+            statics.load_range(configs.get("IC-I"), p, m, loads, rhv), thesis.TABLE_3_4.items()
+        ):
             ref = cells[0 if rhv else 1]
-            print(f"  {m:9s} {kn:5.1f} kN  omega {row['natural_frequency_rad_s']:6.2f} ({ref[0]:5.2f})  "
-                  f"K {row['static_stiffness_n_per_m'] / 1e3:6.1f} ({ref[1]:6.1f})  "
-                  f"x {row['static_deflection_m']:6.3f} ({ref[2]:4.2f})")
+            print(
+                f"  {m:9s} {kn:5.1f} kN  omega {row['natural_frequency_rad_s']:6.2f} ({ref[0]:5.2f})  "
+                f"K {row['static_stiffness_n_per_m'] / 1e3:6.1f} ({ref[1]:6.1f})  "
+                f"x {row['static_deflection_m']:6.3f} ({ref[2]:4.2f})"
+            )
 
 # %% [markdown]
 # Without the valve the derived deflection (compression from the charge state) grows
@@ -78,21 +86,24 @@ x = np.linspace(-0.1, 0.1, 41)
 fig, axes = plt.subplots(1, 3, figsize=(15, 4))
 for f in thesis.LOAD_FACTORS:
     for m, style in zip(MODELS, ("-", "--")):
-        axes[0].plot(x, statics.vertical_rate(configs.get("IC-II"), p, m, x, f * nominal) / 1e3, style,
-                     label=f"{f} W {m}")
+        axes[0].plot(
+            x, statics.vertical_rate(configs.get("IC-II"), p, m, x, f * nominal) / 1e3, style, label=f"{f} W {m}"
+        )
 axes[0].set_title("Fig 3.2: type II, ride-height valve")
 soft = p.replace({"fluid.bulk_modulus": 7e7})
 for m, style in zip(MODELS, ("-", "--")):
     axes[1].plot(x, statics.vertical_rate(configs.get("IC-I"), p, m, x) / 1e3, style, label=f"incompressible {m}")
-    axes[1].plot(x, statics.compressible_vertical_rate(configs.get("IC-I"), soft, m, x) / 1e3, style,
-                 label=f"E = 7e7 Pa {m}")
+    axes[1].plot(
+        x, statics.compressible_vertical_rate(configs.get("IC-I"), soft, m, x) / 1e3, style, label=f"E = 7e7 Pa {m}"
+    )
 axes[1].set_title("Fig 3.3(a): type I, compressibility")
 for factor in (0.95, 1.0, 1.05):
     a1 = p.strut.main_piston_area * factor
     variant = p.replace({"strut.main_piston_area": a1, "strut.annular_area": a1 - p.strut.effective_area})
     for m, style in zip(MODELS, ("-", "--")):
-        axes[2].plot(x, statics.vertical_rate(configs.get("IC-II"), variant, m, x) / 1e3, style,
-                     label=f"A_1 x {factor} {m}")
+        axes[2].plot(
+            x, statics.vertical_rate(configs.get("IC-II"), variant, m, x) / 1e3, style, label=f"A_1 x {factor} {m}"
+        )
 axes[2].set_title("Fig 3.7: type II, main piston area")
 for ax in axes:
     ax.set(xlabel="stroke x [m]", ylabel="vertical rate [kN/m]")
@@ -107,8 +118,11 @@ fig, ax = plt.subplots(figsize=(6, 4))
 for name in configs.PRESETS:
     k = statics.roll_stiffness(configs.get(name), p, "derived", theta)
     ax.plot(theta, k / 1e3, label=name)
-ax.set(xlabel="roll angle [rad]", ylabel="roll stiffness per strut pair [kN m/rad]",
-       title="Figs 3.4, 3.5 (both models agree here)")
+ax.set(
+    xlabel="roll angle [rad]",
+    ylabel="roll stiffness per strut pair [kN m/rad]",
+    title="Figs 3.4, 3.5 (both models agree here)",
+)
 ax.legend()
 
 # %% [markdown]

@@ -23,8 +23,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from hpmodel import configs, damping, fitting, valves
-from hpmodel.thesis import identification
 from hpmodel.params import Parameters
+from hpmodel.thesis import identification
 
 p = Parameters()
 MODELS = ("published", "derived")
@@ -37,8 +37,12 @@ v = np.linspace(0.0, 0.6, 31)
 fig, axes = plt.subplots(1, 3, figsize=(15, 4))
 for name in ("IC-I", "IC-II", "IC-IIa"):
     for m, style in zip(MODELS, ("-", "--")):
-        axes[0].plot(v, [r["fdt_n"] / 1e3 for r in damping.characteristics(configs.get(name), p, m, v)],
-                     style, label=f"{name} {m}")
+        axes[0].plot(
+            v,
+            [r["fdt_n"] / 1e3 for r in damping.characteristics(configs.get(name), p, m, v)],
+            style,
+            label=f"{name} {m}",
+        )
 axes[0].set_title("Fig 3.9: FDT")
 for ax, name in zip(axes[1:], ("IC-I", "IC-IIa")):
     for m, style in zip(MODELS, ("-", "--")):
@@ -64,8 +68,9 @@ for g in (2.0, 2.5, 3.0):
     drops = np.linspace(0, 3e6, 61)
     axes[0].plot(drops / 1e6, valves.area(exact, uc, p, drops) * 1e4, label=f"G = {g}")
     axes[0].plot(drops / 1e6, valves.area(smooth, uc, p, drops) * 1e4, ":", label=f"G = {g} smooth")
-    axes[1].plot(v, [r["fdt_n"] / 1e3 for r in damping.characteristics(uc, p, "derived", v, valve=exact)],
-                 label=f"G = {g}")
+    axes[1].plot(
+        v, [r["fdt_n"] / 1e3 for r in damping.characteristics(uc, p, "derived", v, valve=exact)], label=f"G = {g}"
+    )
 axes[1].plot(v, [r["fdt_n"] / 1e3 for r in damping.characteristics(uc, p, "derived", v)], "k--", label="no valve")
 axes[0].set(xlabel="pressure drop [MPa]", ylabel="total flow area [cm^2]", title="Fig 3.8(a)")
 axes[1].set(xlabel="strut velocity [m/s]", ylabel="FDT [kN]", title="Fig 3.8(b)")
@@ -79,14 +84,25 @@ for ax in axes:
 
 # %%
 result = identification.identify_pipe_length(p)
-print(f"L = {result.estimates['pipe.length']:.4f} m, standard error {result.standard_errors['pipe.length']:.2g} m, "
-      f"residual norm {result.residual_norm:.3g}, {result.message}")
+print(
+    f"L = {result.estimates['pipe.length']:.4f} m, standard error {result.standard_errors['pipe.length']:.2g} m, "
+    f"residual norm {result.residual_norm:.3g}, {result.message}"
+)
 for cell in result.extra["cells"]:
-    derived = [float(x) for x in identification.component_ratios(cell["config"], p, "derived",
-                                                                 cell["velocity_m_per_s"], {"D": cell["diameter_m"]})]
-    print(f"{cell['config']:7s} D={cell['diameter_m']:5.3f} v={cell['velocity_m_per_s']:4.2f}  thesis "
-          + " ".join(f"{x:+.2f}" for x in cell["thesis"]) + "  published "
-          + " ".join(f"{x:+.3f}" for x in cell["published"]) + "  derived " + " ".join(f"{x:+.3f}" for x in derived))
+    derived = [
+        float(x)
+        for x in identification.component_ratios(
+            cell["config"], p, "derived", cell["velocity_m_per_s"], {"D": cell["diameter_m"]}
+        )
+    ]
+    print(
+        f"{cell['config']:7s} D={cell['diameter_m']:5.3f} v={cell['velocity_m_per_s']:4.2f}  thesis "
+        + " ".join(f"{x:+.2f}" for x in cell["thesis"])
+        + "  published "
+        + " ".join(f"{x:+.3f}" for x in cell["published"])
+        + "  derived "
+        + " ".join(f"{x:+.3f}" for x in derived)
+    )
 
 # %% [markdown]
 # ## Fig 3.14: roll damping moment against roll velocity
@@ -96,12 +112,18 @@ w = np.linspace(0.0, 0.6, 31)
 fig, ax = plt.subplots(figsize=(6, 4))
 for name in ("UC", "IC-I", "IC-II", "IC-IIa"):
     for m, style in zip(MODELS, ("-", "--")):
-        ax.plot(w, [r["moment_nm"] / 1e3 for r in damping.roll_moment(configs.get(name), p, m, w)], style,
-                label=f"{name} {m}")
+        ax.plot(
+            w,
+            [r["moment_nm"] / 1e3 for r in damping.roll_moment(configs.get(name), p, m, w)],
+            style,
+            label=f"{name} {m}",
+        )
 ax.set(xlabel="roll velocity [rad/s]", ylabel="roll damping moment [kN m]")
 ax.legend(fontsize=7)
-ratio = (damping.roll_moment(configs.get("IC-IIa"), p, "derived", [0.6])[0]["moment_nm"]
-         / damping.roll_moment(configs.get("IC-I"), p, "derived", [0.6])[0]["moment_nm"])
+ratio = (
+    damping.roll_moment(configs.get("IC-IIa"), p, "derived", [0.6])[0]["moment_nm"]
+    / damping.roll_moment(configs.get("IC-I"), p, "derived", [0.6])[0]["moment_nm"]
+)
 print(f"IC-IIa / IC-I at 0.6 rad/s: {ratio:.3f} (section 3.5: nearly 43 %)")
 
 # %% [markdown]
@@ -160,11 +182,18 @@ for ax in axes:
 
 # %%
 for name, fit in identification.identify_interconnection_valves(p).items():
-    print(name, {k: f"{x:.4g} +- {fit.standard_errors[k]:.2g}" for k, x in fit.estimates.items()},
-          f"residual norm {fit.residual_norm:.3f}")
+    print(
+        name,
+        {k: f"{x:.4g} +- {fit.standard_errors[k]:.2g}" for k, x in fit.estimates.items()},
+        f"residual norm {fit.residual_norm:.3f}",
+    )
     for cell in fit.extra["cells"]:
-        print(f"  v={cell['velocity_m_per_s']:.1f} thesis " + " ".join(f"{x:+.2f}" for x in cell["thesis"])
-              + "  published " + " ".join(f"{x:+.3f}" for x in cell["published"]))
+        print(
+            f"  v={cell['velocity_m_per_s']:.1f} thesis "
+            + " ".join(f"{x:+.2f}" for x in cell["thesis"])
+            + "  published "
+            + " ".join(f"{x:+.3f}" for x in cell["published"])
+        )
 
 # %% [markdown]
 # Fig 3.15: roll damping moment without and with valves.
@@ -175,7 +204,11 @@ fig, ax = plt.subplots(figsize=(6, 4))
 for name in ("IC-I", "IC-IIa"):
     for v, label in ((None, "no valve"), (valve, "valves")):
         for m, style in zip(MODELS, ("-", "--")):
-            ax.plot(w, [r["moment_nm"] / 1e3 for r in damping.roll_moment(configs.get(name), p, m, w, v)], style,
-                    label=f"{name} {label} {m}")
+            ax.plot(
+                w,
+                [r["moment_nm"] / 1e3 for r in damping.roll_moment(configs.get(name), p, m, w, v)],
+                style,
+                label=f"{name} {label} {m}",
+            )
 ax.set(xlabel="roll velocity [rad/s]", ylabel="roll damping moment [kN m]")
 ax.legend(fontsize=7)

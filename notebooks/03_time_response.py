@@ -24,8 +24,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from hpmodel import analysis, configs, simulation, valves, vehicle
-from hpmodel.thesis import chapter4, identification, reproduce
 from hpmodel.params import Parameters
+from hpmodel.thesis import chapter4, identification, reproduce
 
 p = Parameters()
 MODELS = ("published", "derived")
@@ -38,8 +38,14 @@ def run(name, model, kind, valve=None, assumptions=vehicle.Assumptions()):
 
 
 VALVES = {"no": None, "damping": valves.DampingValve(), "interconnection": valves.InterconnectionValve()}
-runs = {(n, m, v, k): run(n, m, k, VALVES[v]) for n in configs.PRESETS for m in MODELS for v in VALVES
-        for k in EXCITATIONS if v != "interconnection" or configs.get(n).interconnected}
+runs = {
+    (n, m, v, k): run(n, m, k, VALVES[v])
+    for n in configs.PRESETS
+    for m in MODELS
+    for v in VALVES
+    for k in EXCITATIONS
+    if v != "interconnection" or configs.get(n).interconnected
+}
 failed = {key: r.message for key, r in runs.items() if not r.success}
 failed
 
@@ -47,10 +53,15 @@ failed
 # ## Figs 4.3-4.9: (a) without valves, (b) with damping valves, (c) IC with interconnection valves
 
 # %%
-FIGURES = {"4.3": ("lateral", "theta_s", "sprung roll [rad]"), "4.4": ("lateral", "thetad_s", "sprung roll rate [rad/s]"),
-           "4.5": ("lateral", "theta_u", "unsprung roll [rad]"), "4.6": ("in", "x_s", "sprung bounce [m]"),
-           "4.7": ("in", "xdd_s", "sprung acceleration [m/s^2]"), "4.8": ("out", "theta_s", "sprung roll [rad]"),
-           "4.9": ("out", "thetadd_s", "sprung roll acceleration [rad/s^2]")}
+FIGURES = {
+    "4.3": ("lateral", "theta_s", "sprung roll [rad]"),
+    "4.4": ("lateral", "thetad_s", "sprung roll rate [rad/s]"),
+    "4.5": ("lateral", "theta_u", "unsprung roll [rad]"),
+    "4.6": ("in", "x_s", "sprung bounce [m]"),
+    "4.7": ("in", "xdd_s", "sprung acceleration [m/s^2]"),
+    "4.8": ("out", "theta_s", "sprung roll [rad]"),
+    "4.9": ("out", "thetadd_s", "sprung roll acceleration [rad/s^2]"),
+}
 for number, (kind, key, label) in FIGURES.items():
     fig, axes = plt.subplots(1, 3, figsize=(16, 3.5), sharey=True)
     for ax, valve, letter in zip(axes, VALVES, "abc"):
@@ -92,7 +103,9 @@ ours = identification.chapter4_values(p, identification.CHAPTER_4_IDENTIFIED)
 print(identification.CHAPTER_4_IDENTIFIED)
 for label, value in ours.items():
     target = identification.CHAPTER_4_VALUES[label][3]
-    print(f"{label:48s} thesis {target:7.3f}  ours {value:7.3f}  {'within 10 %' if abs(value / target - 1) <= 0.1 else ''}")
+    print(
+        f"{label:48s} thesis {target:7.3f}  ours {value:7.3f}  {'within 10 %' if abs(value / target - 1) <= 0.1 else ''}"
+    )
 
 # %% [markdown]
 # ## The roll-centre axis (derived in `derive/vehicle.py`)
@@ -104,8 +117,12 @@ for label, value in ours.items():
 # %%
 for name in ("UC", "IC-I"):
     for axis in vehicle.ROLL_AXES:
-        system = vehicle.VehicleSystem(configs.get(name), p, "derived",
-                                       assumptions=vehicle.Assumptions(end_stops=False, tyre_lift_off=False, roll_axis=axis))
+        system = vehicle.VehicleSystem(
+            configs.get(name),
+            p,
+            "derived",
+            assumptions=vehicle.Assumptions(end_stops=False, tyre_lift_off=False, roll_axis=axis),
+        )
         print(name, axis, [(m.coordinate, round(m.frequency_hz, 2)) for m in analysis.linearise(system).modes])
 
 # %% [markdown]
@@ -150,8 +167,9 @@ fast.info["jit"], float(np.max(np.abs(fast["theta_s"] - slow["theta_s"])))
 
 # %%
 areas = np.linspace(30e-6, 120e-6, 40)
-swept = simulation.sweep(vehicle.VehicleSystem(configs.get("IC-I"), p), EXCITATIONS["out"], 5.0,
-                         {"strut.orifice_area": areas})
+swept = simulation.sweep(
+    vehicle.VehicleSystem(configs.get("IC-I"), p), EXCITATIONS["out"], 5.0, {"strut.orifice_area": areas}
+)
 fig, ax = plt.subplots(figsize=(6, 3.5))
 ax.plot(areas * 1e6, swept.peak("theta_s"), "o-")
 ax.set(xlabel="effective orifice area [mm^2]", ylabel="peak sprung roll [rad]", title="IC-I, out-of-phase bump")
@@ -166,15 +184,33 @@ plt.show()
 # %%
 from hpmodel import cluster
 
-on_workers = simulation.sweep(vehicle.VehicleSystem(configs.get("IC-I"), p), EXCITATIONS["out"], 5.0,
-                              {"strut.orifice_area": areas}, scheduler="local:2", chunk=10)
-print("largest difference in peak roll [rad]:", float(np.max(np.abs(on_workers.peak("theta_s") - swept.peak("theta_s")))))
+on_workers = simulation.sweep(
+    vehicle.VehicleSystem(configs.get("IC-I"), p),
+    EXCITATIONS["out"],
+    5.0,
+    {"strut.orifice_area": areas},
+    scheduler="local:2",
+    chunk=10,
+)
+print(
+    "largest difference in peak roll [rad]:", float(np.max(np.abs(on_workers.peak("theta_s") - swept.peak("theta_s"))))
+)
 # for big sweeps only the summaries travel: each chunk swept whole (judged, summarised) on a worker
-rows = simulation.sweep_summaries(vehicle.VehicleSystem(configs.get("IC-I"), p), EXCITATIONS["out"], 5.0,
-                                  {"strut.orifice_area": areas}, scheduler="local:2", chunk=10)
-print("rows:", len(rows), "largest difference in peak roll [rad]:",
-      max(abs(r["peak_magnitude_theta_s_rad"] - q) for r, q in zip(rows, swept.peak("theta_s"))))
-cluster.close("local:2")                          # the cluster the sweep started (kept per process)
+rows = simulation.sweep_summaries(
+    vehicle.VehicleSystem(configs.get("IC-I"), p),
+    EXCITATIONS["out"],
+    5.0,
+    {"strut.orifice_area": areas},
+    scheduler="local:2",
+    chunk=10,
+)
+print(
+    "rows:",
+    len(rows),
+    "largest difference in peak roll [rad]:",
+    max(abs(r["peak_magnitude_theta_s_rad"] - q) for r, q in zip(rows, swept.peak("theta_s"))),
+)
+cluster.close("local:2")  # the cluster the sweep started (kept per process)
 
 # %% [markdown]
 # ## The vehicle in other tools: an FMU checked by another importer
@@ -203,9 +239,15 @@ print("parameters:", [f"{r['name']} = {r['start']:.4g} {r['unit']}" for r in rep
 grid = np.arange(0.0, 2.0 + 1e-3, 2e-3)
 road = EXCITATIONS["out"].sample(grid)
 csv_road = excitation.TimeSeries(tuple(grid), tuple(road["x_ol"]), tuple(road["x_or"]), tuple(0 * grid))
-imported = fmpy.simulate_fmu(str(folder / "ic1.fmu"), stop_time=2.0, output_interval=1e-3, relative_tolerance=1e-9,
-                             input=export.input_table(csv_road, [r["name"] for r in report["inputs"]]),
-                             output=["theta_s", "xdd_s"], record_events=False)
+imported = fmpy.simulate_fmu(
+    str(folder / "ic1.fmu"),
+    stop_time=2.0,
+    output_interval=1e-3,
+    relative_tolerance=1e-9,
+    input=export.input_table(csv_road, [r["name"] for r in report["inputs"]]),
+    output=["theta_s", "xdd_s"],
+    record_events=False,
+)
 own = simulation.simulate(ic1, csv_road, 2.0)
 fig, ax = plt.subplots(figsize=(7, 3.5))
 ax.plot(own.time, own["theta_s"], "k", label="hpmodel (CVODES)")
@@ -213,5 +255,7 @@ ax.plot(imported["time"], imported["theta_s"], "--", label="the FMU in FMPy (CVO
 ax.set(xlabel="time [s]", ylabel="sprung roll [rad]", title="IC-I, out-of-phase bump from a CSV")
 ax.legend()
 plt.show()
-print("largest difference in roll over its peak:",
-      float(np.max(np.abs(imported["theta_s"] - own["theta_s"])) / np.max(np.abs(own["theta_s"]))))
+print(
+    "largest difference in roll over its peak:",
+    float(np.max(np.abs(imported["theta_s"] - own["theta_s"])) / np.max(np.abs(own["theta_s"]))),
+)

@@ -24,7 +24,8 @@
 import matplotlib.pyplot as plt
 import numpy as np
 
-from hpmodel import analysis, configs, transmissibility as tr, vehicle
+from hpmodel import analysis, configs, vehicle
+from hpmodel import transmissibility as tr
 from hpmodel.params import Parameters
 
 p = Parameters()
@@ -35,7 +36,7 @@ for mode, names in (("vertical", ("UC", "IC-I", "IC-IIa")), ("roll", ("UC", "UC-
         for m in MODELS:
             rows = tr.transmissibility(vehicle.VehicleSystem(configs.get(name), p, m), tr.FREQUENCIES, mode)
             curves[(mode, name, m)] = rows
-            for line in tr.validity(rows)["warnings"]:     # failed frequencies, physical limits
+            for line in tr.validity(rows)["warnings"]:  # failed frequencies, physical limits
                 print(mode, name, m, line)
 
 # %%
@@ -43,8 +44,13 @@ for mode, number in (("vertical", "4.10"), ("roll", "4.13")):
     fig, axes = plt.subplots(1, 2, figsize=(13, 3.5))
     for ax, body in zip(axes, ("sprung", "unsprung")):
         for i, (key, rows) in enumerate((k, v) for k, v in curves.items() if k[0] == mode):
-            ax.plot([r["frequency_hz"] for r in rows], [np.nan if r[body] is None else r[body] for r in rows],
-                    "-" if key[2] == "published" else "--", color=f"C{i // 2}", label=f"{key[1]} {key[2]}")
+            ax.plot(
+                [r["frequency_hz"] for r in rows],
+                [np.nan if r[body] is None else r[body] for r in rows],
+                "-" if key[2] == "published" else "--",
+                color=f"C{i // 2}",
+                label=f"{key[1]} {key[2]}",
+            )
         ax.set(title=f"Fig {number}: {body} mass", xlabel="frequency [Hz]", ylabel=f"{mode} transmissibility")
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7)
@@ -65,9 +71,18 @@ few = [0.7, 1.2, 4.0, 9.0, 13.0]
 for method in tr.METHODS:
     start = time.perf_counter()
     rows = tr.transmissibility(system, few, "roll", method=method)
-    print(f"{method:8s} {time.perf_counter() - start:5.2f} s",
-          [(r["frequency_hz"], round(r["sprung"], 4), r["harmonics"],
-            None if r["floquet_exponent_per_s"] is None else round(r["floquet_exponent_per_s"], 2)) for r in rows])
+    print(
+        f"{method:8s} {time.perf_counter() - start:5.2f} s",
+        [
+            (
+                r["frequency_hz"],
+                round(r["sprung"], 4),
+                r["harmonics"],
+                None if r["floquet_exponent_per_s"] is None else round(r["floquet_exponent_per_s"], 2),
+            )
+            for r in rows
+        ],
+    )
 
 # %% [markdown]
 # Frequencies of the peaks (Tables 4.1-4.4 give 1.2 / 1.0 Hz sprung and 4.5 / 4.2 Hz unsprung in
@@ -76,9 +91,13 @@ for method in tr.METHODS:
 # (`tr.UNSPRUNG_RESONANCE_HZ`), above the body modes where the unsprung curve follows the body:
 
 # %%
-{key: tuple(None if f is None else round(f, 2) for f in (tr.peak_frequency(rows, "sprung"),
-                                                           tr.peak_frequency(rows, "unsprung")))
- for key, rows in curves.items()}
+{
+    key: tuple(
+        None if f is None else round(f, 2)
+        for f in (tr.peak_frequency(rows, "sprung"), tr.peak_frequency(rows, "unsprung"))
+    )
+    for key, rows in curves.items()
+}
 
 # %% [markdown]
 # The linearised response (one eigendecomposition, 1000 frequencies) beside the nonlinear steady state
@@ -89,9 +108,13 @@ dense = np.linspace(0.5, 15, 1000)
 fig, ax = plt.subplots(figsize=(7, 3.5))
 for name in ("UC", "IC-I"):
     system = vehicle.VehicleSystem(configs.get(name), p, "derived")
-    ax.plot(dense, [r["sprung"] for r in tr.linear_transmissibility(system, dense, "vertical")], label=f"{name} linearised")
+    ax.plot(
+        dense, [r["sprung"] for r in tr.linear_transmissibility(system, dense, "vertical")], label=f"{name} linearised"
+    )
     rows = curves[("vertical", name, "derived")]
-    ax.plot([r["frequency_hz"] for r in rows], [r["sprung"] for r in rows], "o", ms=3, label=f"{name} nonlinear, 0.01 m")
+    ax.plot(
+        [r["frequency_hz"] for r in rows], [r["sprung"] for r in rows], "o", ms=3, label=f"{name} nonlinear, 0.01 m"
+    )
 ax.set(xlabel="frequency [Hz]", ylabel="vertical transmissibility X_s/X_e [-]", yscale="log")
 ax.grid(alpha=0.3)
 ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
@@ -109,7 +132,11 @@ plt.show()
 # %%
 for tyres in (1, 2):
     q = p.replace({"vehicle.tyres_per_side": tyres})
-    locked = np.sqrt(2 * tyres * q.vehicle.tyre_stiffness / (q.vehicle.sprung_mass + q.vehicle.unsprung_mass)) / (2 * np.pi)
+    locked = np.sqrt(2 * tyres * q.vehicle.tyre_stiffness / (q.vehicle.sprung_mass + q.vehicle.unsprung_mass)) / (
+        2 * np.pi
+    )
     modes = analysis.linearise(vehicle.VehicleSystem(configs.get("IC-I"), q, "derived")).modes
-    print(f"{tyres} tyre(s) per side: locked bounce {locked:.2f} Hz; IC-I modes",
-          [(m.coordinate, round(m.frequency_hz, 2)) for m in modes])
+    print(
+        f"{tyres} tyre(s) per side: locked bounce {locked:.2f} Hz; IC-I modes",
+        [(m.coordinate, round(m.frequency_hz, 2)) for m in modes],
+    )

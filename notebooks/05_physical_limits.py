@@ -38,12 +38,22 @@ props = hm.function("common", "fluid_properties")
 pressures = np.geomspace(2.5e3, 2e7, 200)
 fig, ax = plt.subplots(figsize=(6, 4))
 for alpha in (0.0, 0.001, 0.005, 0.02):
-    values = [p.fluid.density, p.fluid.air_density, p.fluid.bulk_modulus, alpha, p.fluid.air_polytropic_index,
-              p.fluid.vapour_pressure, p.fluid.atmospheric_pressure]
+    values = [
+        p.fluid.density,
+        p.fluid.air_density,
+        p.fluid.bulk_modulus,
+        alpha,
+        p.fluid.air_polytropic_index,
+        p.fluid.vapour_pressure,
+        p.fluid.atmospheric_pressure,
+    ]
     beta = [float(props(P=x, p=values)["bulk_modulus"]) for x in pressures]
     ax.loglog(pressures / 1e6, np.array(beta) / 1e6, label=f"alpha_0 = {alpha:g}")
-ax.set(xlabel="absolute pressure [MPa]", ylabel="effective bulk modulus [MPa]",
-       title="Aerated oil (E = 700 MPa, vapour pressure 2 kPa)")
+ax.set(
+    xlabel="absolute pressure [MPa]",
+    ylabel="effective bulk modulus [MPa]",
+    title="Aerated oil (E = 700 MPa, vapour pressure 2 kPa)",
+)
 ax.grid(True, which="both", alpha=0.3)
 ax.legend()
 plt.show()
@@ -81,8 +91,11 @@ for name in ("IC-I", "IC-IIa"):
         axes[1].plot(v, [r["min_pressure_pa"] / 1e6 for r in rows], style, label=label)
 axes[0].set(xlabel="strut velocity [m/s]", ylabel="FDT [kN]", title="Damping force, derived model, no valves")
 axes[1].axhline(p.fluid.vapour_pressure / 1e6, color="k", lw=0.8)
-axes[1].set(xlabel="strut velocity [m/s]", ylabel="lowest absolute chamber pressure [MPa]",
-            title="The thesis' oil goes below zero")
+axes[1].set(
+    xlabel="strut velocity [m/s]",
+    ylabel="lowest absolute chamber pressure [MPa]",
+    title="The thesis' oil goes below zero",
+)
 for ax in axes:
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7)
@@ -140,7 +153,9 @@ plt.show()
 # ## A lateral step of 9 m/s^2: the right tyres leave the road and the bus rolls over
 
 # %%
-r = simulation.simulate(vehicle.VehicleSystem(configs.get("UC"), p, "derived"), excitation.LateralStep(magnitude=9.0), 3.0)
+r = simulation.simulate(
+    vehicle.VehicleSystem(configs.get("UC"), p, "derived"), excitation.LateralStep(magnitude=9.0), 3.0
+)
 print(r.message)
 print(r.validity["warnings"])
 fig, ax = plt.subplots(figsize=(6, 4))

@@ -35,7 +35,9 @@ track = 2 * p.vehicle.tyre_half_track
 # %%
 x, left, right = excitation.road_profile("C", 2000.0, 1, track)
 check = excitation.road_check("C", x, left, right, track)
-print({k: {q: round(v, 6) for q, v in t.items()} for k, t in check["tracks"].items()}, "class:", check["g_d_n0_class_m3"])
+print(
+    {k: {q: round(v, 6) for q, v in t.items()} for k, t in check["tracks"].items()}, "class:", check["g_d_n0_class_m3"]
+)
 print([(c["n_cycles_per_m"], round(c["realised"], 2), round(c["model"], 2)) for c in check["coherence"]])
 n, psd = excitation.cross_spectral_density(left, left, x[1] - x[0], excitation.CHECK_SEGMENT)
 fig, axes = plt.subplots(1, 2, figsize=(12, 3.5))
@@ -90,9 +92,11 @@ plt.show()
 rows = ride.compare(p)
 print(f"{'config':7s} {'valves':8s} {'Wk RMS':>8s} {'We RMS':>8s} {'DTL':>6s} {'roll':>7s} {'LTR':>6s}")
 for r in rows:
-    print(f"{r['config']:7s} {r['valve']:8s} {r['road.weighted_rms_vertical_m_per_s2']:8.3f} "
-          f"{r['road.weighted_rms_roll_rad_per_s2']:8.3f} {r['road.dynamic_tyre_load_ratio']:6.3f} "
-          f"{r['manoeuvre.peak_roll_rad']:7.4f} {r['manoeuvre.peak_load_transfer_ratio']:6.3f}")
+    print(
+        f"{r['config']:7s} {r['valve']:8s} {r['road.weighted_rms_vertical_m_per_s2']:8.3f} "
+        f"{r['road.weighted_rms_roll_rad_per_s2']:8.3f} {r['road.dynamic_tyre_load_ratio']:6.3f} "
+        f"{r['manoeuvre.peak_roll_rad']:7.4f} {r['manoeuvre.peak_load_transfer_ratio']:6.3f}"
+    )
 
 # %% [markdown]
 # Ride against roll control: Wk-weighted vertical acceleration on the road against the peak roll in the
@@ -102,8 +106,13 @@ for r in rows:
 fig, ax = plt.subplots(figsize=(6, 4))
 for i, name in enumerate(dict.fromkeys(r["config"] for r in rows)):
     for r in (r for r in rows if r["config"] == name):
-        ax.plot(r["manoeuvre.peak_roll_rad"], r["road.weighted_rms_vertical_m_per_s2"],
-                "o" if r["valve"] == "none" else "s", color=f"C{i}", label=f"{name}, {r['valve']} valves")
+        ax.plot(
+            r["manoeuvre.peak_roll_rad"],
+            r["road.weighted_rms_vertical_m_per_s2"],
+            "o" if r["valve"] == "none" else "s",
+            color=f"C{i}",
+            label=f"{name}, {r['valve']} valves",
+        )
 ax.set(xlabel="peak sprung roll, sine with dwell [rad]", ylabel="Wk-weighted RMS, class C at 25 m/s [m/s^2]")
 ax.grid(alpha=0.3)
 ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
@@ -122,9 +131,11 @@ from hpmodel import design  # noqa: E402
 result = design.optimise("IC-I", {"strut.orifice_area": (2e-5, 3e-4)}, p, roll_limit=0.05, road=("C", 25.0, 2.0, 1))
 print(result.status, result.iterations, "iterations")
 print("orifice area", result.start, "->", result.variables)
-print(f"Wk RMS {result.objective_before:.3f} -> {result.objective_after:.3f} m/s^2 "
-      f"(re-simulated {result.resimulated['weighted_rms_vertical_m_per_s2']:.3f}); "
-      f"peak roll {result.peak_roll_before_rad:.4f} -> {result.peak_roll_after_rad:.4f} rad")
+print(
+    f"Wk RMS {result.objective_before:.3f} -> {result.objective_after:.3f} m/s^2 "
+    f"(re-simulated {result.resimulated['weighted_rms_vertical_m_per_s2']:.3f}); "
+    f"peak roll {result.peak_roll_before_rad:.4f} -> {result.peak_roll_after_rad:.4f} rad"
+)
 
 # %% [markdown]
 # ## With the damping valve, its area ratio and limits on the road
@@ -135,12 +146,21 @@ print(f"Wk RMS {result.objective_before:.3f} -> {result.objective_after:.3f} m/s
 # chamber's absolute pressure at every 5 ms, which costs a second integrator on that grid).
 
 # %%
-valved = design.optimise("IC-I", {"strut.orifice_area": (2e-5, 3e-4), "valve.area_ratio": (1.0, 3.5)}, p,
-                         roll_limit=0.05, road=("C", 25.0, 1.0, 1), valve="damping", limits={"working_space": 1.0})
+valved = design.optimise(
+    "IC-I",
+    {"strut.orifice_area": (2e-5, 3e-4), "valve.area_ratio": (1.0, 3.5)},
+    p,
+    roll_limit=0.05,
+    road=("C", 25.0, 1.0, 1),
+    valve="damping",
+    limits={"working_space": 1.0},
+)
 print(valved.status, valved.variables)
 print({k: (round(c["before"], 4), round(c["after"], 4), c["met"]) for k, c in valved.constraints.items()})
-print(f"Wk RMS {valved.objective_before:.3f} -> {valved.objective_after:.3f} m/s^2, re-simulated "
-      f"{valved.resimulated['weighted_rms_vertical_m_per_s2']:.3f}")
+print(
+    f"Wk RMS {valved.objective_before:.3f} -> {valved.objective_after:.3f} m/s^2, re-simulated "
+    f"{valved.resimulated['weighted_rms_vertical_m_per_s2']:.3f}"
+)
 
 # %% [markdown]
 # ## The thesis' designs on the ride-roll plane, and one front
@@ -151,9 +171,19 @@ print(f"Wk RMS {valved.objective_before:.3f} -> {valved.objective_after:.3f} m/s
 
 # %%
 rows = design.fronts(factors=(), road=("C", 25.0, 1.0, 1), params=p)
-rows.append({"config": "IC-I", "valve": "damping", "kind": "optimum", "peak_roll_rad": valved.peak_roll_after_rad,
-             "weighted_rms_vertical_m_per_s2": valved.objective_after, "success": valved.success})
+rows.append(
+    {
+        "config": "IC-I",
+        "valve": "damping",
+        "kind": "optimum",
+        "peak_roll_rad": valved.peak_roll_after_rad,
+        "weighted_rms_vertical_m_per_s2": valved.objective_after,
+        "success": valved.success,
+    }
+)
 for r in rows:
-    print(r["config"], r["valve"], r["kind"], round(r["peak_roll_rad"], 4), round(r["weighted_rms_vertical_m_per_s2"], 3))
+    print(
+        r["config"], r["valve"], r["kind"], round(r["peak_roll_rad"], 4), round(r["weighted_rms_vertical_m_per_s2"], 3)
+    )
 design.front_figure(rows, "Thesis designs and IC-I's valved optimum under 0.05 rad (class C, 25 m/s, 1 s)")
 plt.show()

@@ -59,8 +59,10 @@ schematic.figure(acc)
 # %%
 rows = {c.name: statics.static_properties(c, p) for c in (ic, acc)}
 for name, row in rows.items():
-    print(f"{name:9s} vertical rate {row['vertical_rate_n_per_m']:9.0f} N/m, "
-          f"roll stiffness {row['roll_stiffness_nm_per_rad']:9.0f} N m/rad per pair")
+    print(
+        f"{name:9s} vertical rate {row['vertical_rate_n_per_m']:9.0f} N/m, "
+        f"roll stiffness {row['roll_stiffness_nm_per_rad']:9.0f} N m/rad per pair"
+    )
 V40, Vacc = rows["IC-I"]["gas_volume_m3"], 1e-3
 closed = rows["IC-I"]["roll_stiffness_nm_per_rad"] * V40 / (V40 + Vacc)
 print(f"closed form {closed:.0f} N m/rad; derived {rows['IC-I-ACC']['roll_stiffness_nm_per_rad']:.0f} N m/rad")
@@ -80,8 +82,12 @@ for c, style in ((ic, "-"), (acc, "--")):
     rows = damping.characteristics(c, p, "derived", v)
     for comp in ("fds", "fdl", "fdt"):
         axes[0].plot(v, [r[f"{comp}_n"] / 1e3 for r in rows], style, label=f"{comp.upper()} {c.name}")
-    axes[1].plot(roll_rates, [r["moment_nm"] / 1e3 for r in damping.roll_moment(c, p, "derived", roll_rates)],
-                 style, label=c.name)
+    axes[1].plot(
+        roll_rates,
+        [r["moment_nm"] / 1e3 for r in damping.roll_moment(c, p, "derived", roll_rates)],
+        style,
+        label=c.name,
+    )
 axes[0].set(xlabel="strut velocity [m/s]", ylabel="force [kN]", title="vertical mode")
 axes[1].set(xlabel="roll velocity [rad/s]", ylabel="roll damping moment [kN m]", title="roll mode, per strut pair")
 for ax in axes:
@@ -114,9 +120,12 @@ ax.grid(alpha=0.3)
 folder = Path(tempfile.mkdtemp())
 os.environ["HPMODEL_CACHE"] = str(folder / "cache")
 mine = folder / "mine.toml"
-mine.write_text(hc.PRESET_FOLDER.joinpath("IC-I-ACC.toml").read_text()
-                .replace('name = "IC-I-ACC"', 'name = "half accumulators"')
-                .replace("gas_volume = 1e-3", "gas_volume = 0.5e-3"))
+mine.write_text(
+    hc.PRESET_FOLDER.joinpath("IC-I-ACC.toml")
+    .read_text()
+    .replace('name = "IC-I-ACC"', 'name = "half accumulators"')
+    .replace("gas_volume = 1e-3", "gas_volume = 0.5e-3")
+)
 for command in (["circuit", "derive", str(mine)], ["static", "--circuit", str(mine)]):
     done = subprocess.run([sys.executable, "-m", "hpmodel", *command], capture_output=True, text=True)
     print(f"$ hpmodel {' '.join(command)}\n{done.stdout}{done.stderr}")
@@ -125,6 +134,6 @@ for command in (["circuit", "derive", str(mine)], ["static", "--circuit", str(mi
 # %%
 half = configs.get(str(mine))
 k = statics.static_properties(half, p)["roll_stiffness_nm_per_rad"]
-expected = closed * (V40 + Vacc) / (V40 + 0.5e-3)       # the closed form above, V_acc = 0.5 L
+expected = closed * (V40 + Vacc) / (V40 + 0.5e-3)  # the closed form above, V_acc = 0.5 L
 print(f"0.5 L accumulators: {k:.0f} N m/rad per pair; closed form {expected:.0f} N m/rad")
 assert abs(k / expected - 1) < 1e-9

@@ -1,4 +1,5 @@
 """Shared fixtures and the tolerances of the test suite (kept in one place)."""
+
 import numpy as np
 import pytest
 
@@ -27,8 +28,15 @@ def rng():
 
 #: Debian's Chromium, which the browser tests drive (``.ci/run`` installs it; Playwright never fetches its own)
 CHROMIUM = "/usr/bin/chromium"
-CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking",
-                  "--disable-component-update", "--disable-sync"]
+CHROMIUM_FLAGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
 
 
 @pytest.fixture
@@ -55,8 +63,9 @@ def open_report():
                 page.on("pageerror", lambda e: seen["errors"].append(f"page error: {e}"))
                 page.on("console", lambda m: m.type == "error" and seen["errors"].append(f"console: {m.text}"))
                 page.on("requestfailed", lambda r: seen["errors"].append(f"failed: {r.url[:80]}"))
-                page.on("request", lambda r: r.url.startswith(("data:", path.as_uri()))
-                        or seen["requests"].append(r.url))
+                page.on(
+                    "request", lambda r: r.url.startswith(("data:", path.as_uri())) or seen["requests"].append(r.url)
+                )
                 page.goto(path.as_uri(), wait_until="load")
                 seen["images"] = page.evaluate("[...document.images].map(i => [i.complete && i.naturalWidth, i.alt])")
                 headline = page.locator(".headline")

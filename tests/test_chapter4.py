@@ -5,6 +5,7 @@ Reference values name their source: Table 3.1 (vehicle) and Table 3.3 (strut rat
 closed forms (two-mass oscillators, the roll block about the roll centre); the identification recovers
 readings it was given; everything else is a limit (zero arm) or an invariant (energy).
 """
+
 import json
 import math
 
@@ -14,9 +15,10 @@ import sympy as sp
 
 from derive import vehicle as dv
 from derive.symbols import I_s, h_2, h_r, h_u, m_s
-from hpmodel import analysis, cli, configs, excitation, fitting, simulation, transmissibility as tr, vehicle
-from hpmodel.thesis import identification
+from hpmodel import analysis, cli, configs, excitation, fitting, simulation, vehicle
+from hpmodel import transmissibility as tr
 from hpmodel.params import Parameters
+from hpmodel.thesis import identification
 
 P = Parameters()
 #: Table 3.1
@@ -28,8 +30,12 @@ THESIS = vehicle.Assumptions(end_stops=False, tyre_lift_off=False)
 
 
 def system(name, params=P, **assumptions):
-    return vehicle.VehicleSystem(configs.get(name), params, "derived",
-                                 assumptions=vehicle.Assumptions(end_stops=False, tyre_lift_off=False, **assumptions))
+    return vehicle.VehicleSystem(
+        configs.get(name),
+        params,
+        "derived",
+        assumptions=vehicle.Assumptions(end_stops=False, tyre_lift_off=False, **assumptions),
+    )
 
 
 def frequencies(mass, stiffness):
@@ -43,6 +49,7 @@ def mode(system_, coordinate):
 
 
 # --- lumping -----------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("tyres", [1, 2, 3])
 def test_tyres_per_side_multiply_the_tyre_rates_in_bounce_and_roll(tyres):
@@ -62,8 +69,12 @@ def test_tyres_per_side_multiply_the_tyre_rates_in_bounce_and_roll(tyres):
 
 def test_tyres_per_side_equal_one_tyre_of_their_summed_rates():
     lumped = system("IC-I", P.replace({"vehicle.tyres_per_side": 3}))
-    single = system("IC-I", P.replace({"vehicle.tyres_per_side": 1, "vehicle.tyre_stiffness": 3 * K_TYRE,
-                                       "vehicle.tyre_damping": 3 * C_TYRE}))
+    single = system(
+        "IC-I",
+        P.replace(
+            {"vehicle.tyres_per_side": 1, "vehicle.tyre_stiffness": 3 * K_TYRE, "vehicle.tyre_damping": 3 * C_TYRE}
+        ),
+    )
     assert np.allclose(analysis.linearise(lumped).A, analysis.linearise(single).A, rtol=1e-12, atol=1e-9)
 
 
@@ -84,6 +95,7 @@ def test_tyres_per_side_must_be_a_whole_number_in_range(value):
 
 
 # --- the roll-centre axis ----------------------------------------------------------------------
+
 
 def test_roll_centre_axis_reduces_to_the_cg_axis_at_zero_arm():
     centre, cg = dv.equations(True, "roll_centre"), dv.equations(True, "cg")
@@ -135,7 +147,7 @@ def test_roll_centre_axis_carries_the_lateral_load_transfer_to_the_tyres():
         X = analysis.static_state(s, lateral=a_y)
         f = s.functions(excitation.LateralStep(magnitude=a_y))
         rows = dict(zip(f.output_names, np.array(f.outputs(100.0, X, [], []).full()).ravel()))
-        transfer = (rows["F_tl"] - rows["F_tr"]) * L_TYRE          # a_y > 0 loads the left tyres
+        transfer = (rows["F_tl"] - rows["F_tr"]) * L_TYRE  # a_y > 0 loads the left tyres
         assert transfer == pytest.approx(moment, rel=1e-6)
 
 
@@ -146,6 +158,7 @@ def test_unknown_roll_axis_is_refused():
 
 def test_errata_compare_the_roll_centre_axis_with_the_printed_roll_equations():
     from hpmodel.thesis import errata
+
     entries = [e for e in errata.report()["entries"] if e["configs"] == "vehicle, roll-centre axis"]
     assert [(e["equation"], e["verdict"]) for e in entries] == [("2.2", "differs"), ("2.4", "differs")]
     # printed eq 2.2 is the derived cg axis (errata 2.2 agrees): at zero arm the roll-centre axis is too
@@ -154,18 +167,33 @@ def test_errata_compare_the_roll_centre_axis_with_the_printed_roll_equations():
 
 
 def test_simulate_cli_takes_the_roll_axis(capsys):
-    code = cli.main(["simulate", "--config", "IC-I", "--excitation", "lateral-step", "--duration", "2", "--roll-axis",
-                     "roll_centre", "--no-stops", "--no-lift-off", "--json"])
+    code = cli.main(
+        [
+            "simulate",
+            "--config",
+            "IC-I",
+            "--excitation",
+            "lateral-step",
+            "--duration",
+            "2",
+            "--roll-axis",
+            "roll_centre",
+            "--no-stops",
+            "--no-lift-off",
+            "--json",
+        ]
+    )
     out = json.loads(capsys.readouterr().out)
     assert code == 0 and out["roll_axis"] == "roll_centre"
 
 
 # --- the unsprung resonance ----------------------------------------------------------------------
 
+
 def test_unsprung_resonance_is_the_largest_local_peak_above_the_body_modes():
     f = np.arange(0.5, 15.01, 0.25)
-    body = 3.0 / np.hypot(1 - (f / 1.2)**2, 0.2 * f / 1.2)        # largest, at the body mode
-    hop = 1.5 / np.hypot(1 - (f / 9.0)**2, 0.3 * f / 9.0)          # the unsprung mass' own, near 9 Hz
+    body = 3.0 / np.hypot(1 - (f / 1.2) ** 2, 0.2 * f / 1.2)  # largest, at the body mode
+    hop = 1.5 / np.hypot(1 - (f / 9.0) ** 2, 0.3 * f / 9.0)  # the unsprung mass' own, near 9 Hz
     rows = [{"frequency_hz": fi, "unsprung": u, "sprung": u, "success": True} for fi, u in zip(f, body + hop)]
     assert tr.peak_frequency(rows, "sprung") == pytest.approx(1.2, abs=0.1)
     assert tr.peak_frequency(rows, "unsprung") == pytest.approx(9.0, abs=0.5)
@@ -174,6 +202,7 @@ def test_unsprung_resonance_is_the_largest_local_peak_above_the_body_modes():
 
 
 # --- identification of the readings ------------------------------------------------------------
+
 
 @pytest.mark.slow
 def test_identification_recovers_known_readings_from_synthetic_values():
@@ -189,8 +218,11 @@ def test_identification_recovers_known_readings_from_synthetic_values():
 @pytest.mark.slow
 def test_identification_recovers_a_reading_from_synthetic_transmissibility_peaks():
     # section 4.5's peaks (periodic steady states) see the arm: roll resonances of UC and IC-I
-    labels = ["roll sprung peak frequency, UC, Table 4.3", "roll sprung peak frequency, IC-I, Table 4.3",
-              "roll unsprung peak frequency, IC-I, Table 4.4"]
+    labels = [
+        "roll sprung peak frequency, UC, Table 4.3",
+        "roll sprung peak frequency, IC-I, Table 4.3",
+        "roll unsprung peak frequency, IC-I, Table 4.4",
+    ]
     known = {"vehicle.roll_centre_height": 0.9}
     targets = identification.chapter4_values(readings=known, labels=labels)
     result = identification.identify_chapter4(tuple(known), targets=targets)
@@ -202,8 +234,8 @@ def test_chapter_4_values_hold_section_4_5_without_valves():
     # Tables 4.1-4.4 without valves (3 + 3 + 5 + 5 peak frequencies) and section 4.5's two stated peaks
     table = identification.CHAPTER_4_TRANSMISSIBILITY
     assert len(table) == 18 and set(table) <= set(identification.CHAPTER_4_VALUES)
-    assert table["roll sprung peak frequency, UC-RB, Table 4.3"][3] == 0.68                 # Table 4.3
-    assert table["peak vertical sprung transmissibility, UC, section 4.5"][3] == 2.15      # section 4.5
+    assert table["roll sprung peak frequency, UC-RB, Table 4.3"][3] == 0.68  # Table 4.3
+    assert table["peak vertical sprung transmissibility, UC, section 4.5"][3] == 2.15  # section 4.5
     assert not set(table) & set(identification.CHAPTER_4_TIME_DOMAIN)
 
 
@@ -229,12 +261,14 @@ def test_the_stored_chapter_4_reading_is_the_least_squares_optimum():
 def test_identification_refuses_a_reading_the_values_cannot_see():
     # on the cg axis the roll centre's height above the ground enters nothing
     with pytest.raises(fitting.FitError, match="roll_centre_ground_height.*no effect"):
-        identification.identify_chapter4(("vehicle.roll_centre_ground_height",),
-                                         targets={"peak sprung roll, IC-I, lateral step": 0.027})
+        identification.identify_chapter4(
+            ("vehicle.roll_centre_ground_height",), targets={"peak sprung roll, IC-I, lateral step": 0.027}
+        )
     # the bar acts on UC-RB only
     with pytest.raises(fitting.FitError, match="roll_bar_stiffness.*no effect"):
-        identification.identify_chapter4(("vehicle.roll_bar_stiffness",),
-                                         targets={"peak sprung roll, IC-I, lateral step": 0.027})
+        identification.identify_chapter4(
+            ("vehicle.roll_bar_stiffness",), targets={"peak sprung roll, IC-I, lateral step": 0.027}
+        )
 
 
 def test_identification_refuses_unknown_readings_and_values():

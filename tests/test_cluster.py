@@ -2,6 +2,7 @@
 design order, whole histories or only the summary rows (swept on the workers), and Table 3.6's fits;
 a worker killed mid-sweep is retried; a chunk that cannot run leaves its designs failed with the reason; bad schedulers are
 refused. Reference: the in-process sweep (the same integrator)."""
+
 import os
 import threading
 
@@ -30,7 +31,7 @@ def sweep(count, **kw):
 
 
 def test_cluster_sweep_equals_the_in_process_sweep_in_design_order(workers):
-    here, there = sweep(23), sweep(23, scheduler=SCHEDULER, chunk=5)       # 5 chunks, the last one short
+    here, there = sweep(23), sweep(23, scheduler=SCHEDULER, chunk=5)  # 5 chunks, the last one short
     assert there.success.all() and there.messages == here.messages
     for name in ("theta_s", "x_s"):
         assert there.peak(name) == pytest.approx(here.peak(name), rel=1e-9, abs=1e-12)
@@ -40,10 +41,11 @@ def test_cluster_sweep_equals_the_in_process_sweep_in_design_order(workers):
 def test_a_worker_killed_mid_sweep_is_retried(workers):
     before = set(workers.run(os.getpid).values())
     victim = next(iter(workers.scheduler_info()["workers"]))
+
     def kill():
         try:
             workers.run(os._exit, 1, workers=[victim])
-        except Exception:          # noqa: BLE001 - the worker dies before it can answer
+        except Exception:  # noqa: BLE001 - the worker dies before it can answer
             pass
 
     timer = threading.Timer(0.3, kill)
@@ -52,7 +54,7 @@ def test_a_worker_killed_mid_sweep_is_retried(workers):
     timer.join()
     workers.wait_for_workers(2)
     after = set(workers.run(os.getpid).values())
-    assert before != after                                  # the nanny restarted the killed worker
+    assert before != after  # the nanny restarted the killed worker
     here = sweep(400)
     assert result.success.all()
     assert result.peak("theta_s") == pytest.approx(here.peak("theta_s"), rel=1e-9, abs=1e-12)
@@ -80,18 +82,53 @@ def test_summaries_swept_on_the_workers_equal_the_in_process_summaries(workers, 
         assert b["peak_magnitude_theta_s_rad"] == pytest.approx(a["peak_magnitude_theta_s_rad"], rel=1e-9)
         assert b["min_pressure_pa"] == pytest.approx(a["min_pressure_pa"], rel=1e-9)
     table = tmp_path / "designs.csv"
-    assert cli.main(["simulate", "--config", "IC-I", "--excitation", "bump-out-of-phase", "--duration", "1",
-                     "--sweep", "strut.orifice_area=5e-5:1e-4:4", "--scheduler", SCHEDULER, "--summaries", str(table),
-                     "--json"]) == 0
+    assert (
+        cli.main(
+            [
+                "simulate",
+                "--config",
+                "IC-I",
+                "--excitation",
+                "bump-out-of-phase",
+                "--duration",
+                "1",
+                "--sweep",
+                "strut.orifice_area=5e-5:1e-4:4",
+                "--scheduler",
+                SCHEDULER,
+                "--summaries",
+                str(table),
+                "--json",
+            ]
+        )
+        == 0
+    )
     out = capsys.readouterr().out
     assert '"swept": "strut.orifice_area"' in out and len(table.read_text().splitlines()) == 5
-    assert cli.main(["simulate", "--config", "IC-I", "--excitation", "bump-out-of-phase", "--duration", "1",
-                     "--sweep", "strut.orifice_area=5e-5:1e-4:2", "--scheduler", SCHEDULER, "--jit"]) == 2
+    assert (
+        cli.main(
+            [
+                "simulate",
+                "--config",
+                "IC-I",
+                "--excitation",
+                "bump-out-of-phase",
+                "--duration",
+                "1",
+                "--sweep",
+                "strut.orifice_area=5e-5:1e-4:2",
+                "--scheduler",
+                SCHEDULER,
+                "--jit",
+            ]
+        )
+        == 2
+    )
     assert "--jit goes with in-process sweeps" in capsys.readouterr().err
 
 
 def test_a_summary_chunk_that_cannot_run_leaves_its_designs_rows_with_the_reason(workers, monkeypatch):
-    sweep(2)                                                # the client's own model loaded first
+    sweep(2)  # the client's own model loaded first
     monkeypatch.setattr(cluster.ca, "__version__", "0.0.0")
     areas = np.linspace(0.5, 2.0, 5) * configs.get("IC-I").orifice_area
     rows = simulation.sweep_summaries(SYSTEM, BUMP, 1.0, {"strut.orifice_area": areas}, scheduler=SCHEDULER, chunk=2)
@@ -104,6 +141,7 @@ def test_fronts_on_workers_equal_the_in_process_fronts(workers):
     # design.fronts with a scheduler: one task per configuration and valve (cluster.map_tasks), rows in
     # task order and equal to the in-process ones; a failed task keeps its row with the reason
     from hpmodel import design
+
     road = ("C", 25.0, 0.5, 1)
     here = design.fronts(("IC-I", "UC"), factors=(), road=road, params=P)
     there = design.fronts(("IC-I", "UC"), factors=(), road=road, params=P, scheduler=SCHEDULER)
@@ -118,6 +156,7 @@ def test_fronts_on_workers_equal_the_in_process_fronts(workers):
 def test_table_3_6_fits_on_workers_equal_the_in_process_fits(workers, capsys):
     # one Dask task per configuration (cluster.map_tasks); a fit whose worker fails keeps its entry
     from hpmodel.thesis import identification
+
     here = identification.identify_interconnection_valves(P)
     there = identification.identify_interconnection_valves(P, names=("IC-I", "IC-IIa", "IC-III"), scheduler=SCHEDULER)
     for name in ("IC-I", "IC-IIa"):
@@ -137,6 +176,22 @@ def test_bad_schedulers_are_refused(capsys):
         sweep(2, scheduler=SCHEDULER, chunk=0)
     assert cli.main(["simulate", "--config", "UC", "--excitation", "bump-out-of-phase", "--scheduler", "local"]) == 2
     assert "--scheduler local goes with --sweep" in capsys.readouterr().err
-    assert cli.main(["simulate", "--config", "UC", "--excitation", "bump-out-of-phase", "--duration", "1",
-                     "--sweep", "strut.orifice_area=5e-5:1e-4:2", "--scheduler", "local:banana"]) == 2
+    assert (
+        cli.main(
+            [
+                "simulate",
+                "--config",
+                "UC",
+                "--excitation",
+                "bump-out-of-phase",
+                "--duration",
+                "1",
+                "--sweep",
+                "strut.orifice_area=5e-5:1e-4:2",
+                "--scheduler",
+                "local:banana",
+            ]
+        )
+        == 2
+    )
     assert "WORKERS must be a whole number" in capsys.readouterr().err

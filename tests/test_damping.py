@@ -1,4 +1,5 @@
 """Force-velocity characteristics, roll damping, pipes, identification and fitting."""
+
 import json
 import math
 import re
@@ -7,18 +8,18 @@ import numpy as np
 import pytest
 
 from hpmodel import configs, damping, fitting
-from hpmodel.thesis import identification
 from hpmodel.cli import main
+from hpmodel.thesis import identification
 from tests.conftest import MODELS
 
-RHO, CD, MU = 912.0, 0.7, 0.082                       # Table 3.1
-A1, A3 = 0.01434, 0.0024                              # Table 3.2
+RHO, CD, MU = 912.0, 0.7, 0.082  # Table 3.1
+A1, A3 = 0.01434, 0.0024  # Table 3.2
 AE = A1 - A3
-L_S = 0.8                                             # Table 3.1
+L_S = 0.8  # Table 3.1
 
 
 def pipe_r(d, length, j=1):
-    return 128 * MU * length / (math.pi * d**4 * j)   # eq 2.18, J pipes in parallel
+    return 128 * MU * length / (math.pi * d**4 * j)  # eq 2.18, J pipes in parallel
 
 
 def test_vertical_components_published_ic1(params):
@@ -28,22 +29,24 @@ def test_vertical_components_published_ic1(params):
     row = damping.characteristics(configs.get("IC-I"), params, "published", [v])[0]
     assert row["fds_n"] == pytest.approx(dp * A1, rel=1e-12)
     assert row["fdc_n"] == pytest.approx(-dp * A3, rel=1e-12)
-    assert row["fdl_n"] == pytest.approx(-A3**2 * v * pipe_r(0.03, params.pipe.length), rel=1e-12)  # eq 2.32
-    assert row["fdt_n"] == pytest.approx(row["fds_n"] + row["fdc_n"] + row["fdl_n"])                # eq 2.81
+    assert row["fdl_n"] == pytest.approx(-(A3**2) * v * pipe_r(0.03, params.pipe.length), rel=1e-12)  # eq 2.32
+    assert row["fdt_n"] == pytest.approx(row["fds_n"] + row["fdc_n"] + row["fdl_n"])  # eq 2.81
 
 
 @pytest.mark.parametrize("config", ["IC-I", "IC-II", "IC-IIa"])
 def test_derived_fdl_is_dissipative_and_parallel_pipes_share_the_flow(config, params):
     v = 0.2
     one = damping.characteristics(configs.get(config), params.replace({"pipe.diameter": 0.012}), "derived", [v])[0]
-    four = damping.characteristics(configs.get(config), params.replace({"pipe.diameter": 0.012, "pipe.count": 4}),
-                                   "derived", [v])[0]
+    four = damping.characteristics(
+        configs.get(config), params.replace({"pipe.diameter": 0.012, "pipe.count": 4}), "derived", [v]
+    )[0]
     assert one["fdl_n"] == pytest.approx(A3**2 * v * pipe_r(0.012, params.pipe.length), rel=1e-12)
-    assert four["fdl_n"] == pytest.approx(one["fdl_n"] / 4, rel=1e-12)      # Hagen-Poiseuille in parallel
+    assert four["fdl_n"] == pytest.approx(one["fdl_n"] / 4, rel=1e-12)  # Hagen-Poiseuille in parallel
     pub1 = damping.characteristics(configs.get(config), params.replace({"pipe.diameter": 0.012}), "published", [v])[0]
-    pub4 = damping.characteristics(configs.get(config), params.replace({"pipe.diameter": 0.012, "pipe.count": 4}),
-                                   "published", [v])[0]
-    assert pub4["fdl_n"] == pytest.approx(4 * pub1["fdl_n"], rel=1e-12)     # eq 2.112 as printed
+    pub4 = damping.characteristics(
+        configs.get(config), params.replace({"pipe.diameter": 0.012, "pipe.count": 4}), "published", [v]
+    )[0]
+    assert pub4["fdl_n"] == pytest.approx(4 * pub1["fdl_n"], rel=1e-12)  # eq 2.112 as printed
 
 
 @pytest.mark.parametrize("model", MODELS)
@@ -100,7 +103,7 @@ def test_pipe_length_identified_from_table_3_5(params):
     assert result.success
     assert result.estimates["pipe.length"] == pytest.approx(length, abs=0.02)
     assert result.standard_errors["pipe.length"] < 0.01
-    for cell in result.extra["cells"]:                  # Table 3.5 within 0.03 absolute
+    for cell in result.extra["cells"]:  # Table 3.5 within 0.03 absolute
         assert np.allclose(cell["published"], cell["thesis"], atol=0.03), cell
 
 
@@ -114,11 +117,10 @@ def _synthetic(params, rng, path, truth, config="IC-I", noise=0.005):
 
 
 def test_fit_recovers_known_parameters_from_noisy_synthetic_data(params, rng, tmp_path):
-    truth = {"pipe.length": 3.0, "strut.orifice_area": 5.0e-5}      # chosen, not computed
-    narrow = params.replace({"pipe.diameter": 0.009})   # a capillary pipe makes FDL informative
+    truth = {"pipe.length": 3.0, "strut.orifice_area": 5.0e-5}  # chosen, not computed
+    narrow = params.replace({"pipe.diameter": 0.009})  # a capillary pipe makes FDL informative
     data = _synthetic(narrow, rng, tmp_path / "d.csv", truth)
-    result = fitting.fit(configs.get("IC-I"), narrow, "derived", data,
-                         ["pipe.length", "strut.orifice_area"])
+    result = fitting.fit(configs.get("IC-I"), narrow, "derived", data, ["pipe.length", "strut.orifice_area"])
     assert result.success and result.rank == 2
     for name, value in truth.items():
         assert abs(result.estimates[name] - value) < 4 * result.standard_errors[name] + 1e-3 * value, name
@@ -159,24 +161,71 @@ def test_velocity_parsing_errors():
 
 
 def test_cli_damping_and_fit(capsys, tmp_path, params, rng):
-    assert main(["damping", "--config", "IC-I", "--velocity", "0.01,0.05", "--model", "published",
-                 "--pipe-diameter", "0.012", "--json", "--plot", str(tmp_path / "fv.png")]) == 0
+    assert (
+        main(
+            [
+                "damping",
+                "--config",
+                "IC-I",
+                "--velocity",
+                "0.01,0.05",
+                "--model",
+                "published",
+                "--pipe-diameter",
+                "0.012",
+                "--json",
+                "--plot",
+                str(tmp_path / "fv.png"),
+            ]
+        )
+        == 0
+    )
     out = json.loads(capsys.readouterr().out)
     assert (out["config"], out["model"], out["valve"], out["mode"]) == ("IC-I", "published", "none", "vertical")
     rows = out["rows"]
-    assert set(rows[0]) == {"velocity_m_per_s", "fds_n", "fdc_n", "fdl_n", "fdt_n", "min_pressure_pa",
-                            "min_pressure_chamber", "cavitating"}
-    assert rows[0]["fds_n"] / rows[0]["fdt_n"] == pytest.approx(1.70, abs=0.03)    # Table 3.5
+    assert set(rows[0]) == {
+        "velocity_m_per_s",
+        "fds_n",
+        "fdc_n",
+        "fdl_n",
+        "fdt_n",
+        "min_pressure_pa",
+        "min_pressure_chamber",
+        "cavitating",
+    }
+    assert rows[0]["fds_n"] / rows[0]["fdt_n"] == pytest.approx(1.70, abs=0.03)  # Table 3.5
     assert (tmp_path / "fv.png").stat().st_size > 0
     assert main(["damping", "--config", "IC-II", "--mode", "roll", "--velocity", "0:0.6:3", "--json"]) == 0
     rows = json.loads(capsys.readouterr().out)["rows"]
-    assert set(rows[0]) == {"roll_velocity_rad_per_s", "moment_nm", "min_pressure_pa", "min_pressure_chamber",
-                            "cavitating"}
+    assert set(rows[0]) == {
+        "roll_velocity_rad_per_s",
+        "moment_nm",
+        "min_pressure_pa",
+        "min_pressure_chamber",
+        "cavitating",
+    }
     assert main(["damping", "--config", "IC-I", "--velocity", "0.1", "--pipe-diameter", "0"]) == 2
     assert "pipe.diameter = 0.0 m is out of range" in capsys.readouterr().err
     _synthetic(params, rng, tmp_path / "d.csv", {"pipe.length": 2.5}, noise=0.0)
-    assert main(["fit", "--config", "IC-I", "--data", str(tmp_path / "d.csv"), "--estimate", "pipe.length",
-                 "--set", "pipe.diameter=0.03", "--json", "--plot", str(tmp_path / "fit.png")]) == 0
+    assert (
+        main(
+            [
+                "fit",
+                "--config",
+                "IC-I",
+                "--data",
+                str(tmp_path / "d.csv"),
+                "--estimate",
+                "pipe.length",
+                "--set",
+                "pipe.diameter=0.03",
+                "--json",
+                "--plot",
+                str(tmp_path / "fit.png"),
+            ]
+        )
+        == 0
+    )
     out = json.loads(capsys.readouterr().out)
     assert {"estimates", "standard_errors", "residual_norm_n", "residuals_n", "at_bounds"} <= set(out)
     assert out["config"] == "IC-I" and out["correlations"]["pipe.length"]["pipe.length"] == pytest.approx(1.0)

@@ -1,11 +1,31 @@
 """The derived model in sympy: continuity, power balance, symmetry, closed forms."""
+
 import pytest
 import sympy as sp
 
 from derive import closed_form, dimensions, network, published, struts
 from derive.symbols import (
-    A_1, A_3, A_12, A_13, A_FP, C_d, D, FORCE, J, L_p, P_40, V_40, mu, n, rho, theta, v_l, v_r,
-    x, x_l, x_r,
+    A_1,
+    A_3,
+    A_12,
+    A_13,
+    A_FP,
+    FORCE,
+    P_40,
+    V_40,
+    C_d,
+    D,
+    J,
+    L_p,
+    mu,
+    n,
+    rho,
+    theta,
+    v_l,
+    v_r,
+    x,
+    x_l,
+    x_r,
 )
 
 A_e = A_1 - A_3
@@ -16,25 +36,31 @@ def _mirror(e):
     return e.subs({x_l: x_r, x_r: x_l, v_l: v_r, v_r: v_l}, simultaneous=True)
 
 
-@pytest.mark.parametrize("layout, expected", [
-    # eqs 2.7, 2.9: chamber 3 of a UC strut is fed through the 1-3 orifice, the rest goes to chamber 2
-    ("unconnected", {"orifice_12_l": A_e * v_l, "orifice_13_l": A_3 * v_l}),
-    # eqs 2.15, 2.21: chamber 3 of the other strut is fed through the pipe
-    ("cross_13", {"orifice_12_l": A_1 * v_l - A_3 * v_r, "pipe_1l_3r": A_3 * v_r, "pipe_1r_3l": A_3 * v_l}),
-    # eqs 2.49-2.50: chamber 1 exchanges only with chamber 2; chamber 3 with chamber 2 of the other
-    ("cross_23", {"orifice_12_l": A_1 * v_l, "pipe_2l_3r": A_3 * v_r, "pipe_2r_3l": A_3 * v_l}),
-])
+@pytest.mark.parametrize(
+    "layout, expected",
+    [
+        # eqs 2.7, 2.9: chamber 3 of a UC strut is fed through the 1-3 orifice, the rest goes to chamber 2
+        ("unconnected", {"orifice_12_l": A_e * v_l, "orifice_13_l": A_3 * v_l}),
+        # eqs 2.15, 2.21: chamber 3 of the other strut is fed through the pipe
+        ("cross_13", {"orifice_12_l": A_1 * v_l - A_3 * v_r, "pipe_1l_3r": A_3 * v_r, "pipe_1r_3l": A_3 * v_l}),
+        # eqs 2.49-2.50: chamber 1 exchanges only with chamber 2; chamber 3 with chamber 2 of the other
+        ("cross_23", {"orifice_12_l": A_1 * v_l, "pipe_2l_3r": A_3 * v_r, "pipe_2r_3l": A_3 * v_l}),
+    ],
+)
 def test_continuity_flows(layout, expected):
     flows = struts.derive(layout).flows
     for name, q in expected.items():
         assert sp.expand(flows[name] - q) == 0, name
 
 
-@pytest.mark.parametrize("layout, expected", [
-    ("unconnected", A_e * x_l),            # sealed strut: gas shrinks by the rod volume (eq 2.11)
-    ("cross_13", A_1 * x_l - A_3 * x_r),   # eq 2.21
-    ("cross_23", A_1 * x_l - A_3 * x_r),   # eq 2.21 with the 2-3 layout
-])
+@pytest.mark.parametrize(
+    "layout, expected",
+    [
+        ("unconnected", A_e * x_l),  # sealed strut: gas shrinks by the rod volume (eq 2.11)
+        ("cross_13", A_1 * x_l - A_3 * x_r),  # eq 2.21
+        ("cross_23", A_1 * x_l - A_3 * x_r),  # eq 2.21 with the 2-3 layout
+    ],
+)
 def test_gas_volume_change(layout, expected):
     assert sp.expand(struts.derive(layout).gas_volume_change["4l"] - expected) == 0
 
@@ -50,9 +76,21 @@ def test_dissipation_is_a_sum_of_nonnegative_terms(layout):
     m = struts.derive(layout)
     for r in m.restrictions:
         for sv in ({v_l: 1, v_r: -2}, {v_l: -1, v_r: 3}, {v_l: 0.5, v_r: 0.5}):
-            val = sp.N(m.pressure_drops[r.name].subs(sv) * m.flows[r.name].subs(sv),
-                       subs={A_1: 0.014, A_3: 0.0024, A_12: 6e-5, A_13: 6e-5, C_d: 0.7, rho: 900,
-                             mu: 0.08, L_p: 1.5, D: 0.03, J: 2})
+            val = sp.N(
+                m.pressure_drops[r.name].subs(sv) * m.flows[r.name].subs(sv),
+                subs={
+                    A_1: 0.014,
+                    A_3: 0.0024,
+                    A_12: 6e-5,
+                    A_13: 6e-5,
+                    C_d: 0.7,
+                    rho: 900,
+                    mu: 0.08,
+                    L_p: 1.5,
+                    D: 0.03,
+                    J: 2,
+                },
+            )
             assert float(val) >= 0, r.name
 
 
@@ -128,6 +166,7 @@ def test_errata_verdicts_by_the_numeric_zero_test():
     # verdicts come from the numeric zero test (derive.errata.is_zero), limits by substitution or a small
     # parameter; the two entries the symbolic simplification got wrong are right now
     from generated.errata import REPORT
+
     entries = {(e["equation"], e["configs"]): e for e in REPORT["entries"]}
     # 61 comparisons of session 4 and the two roll-centre-axis entries of eqs 2.2 and 2.4 (issue 11)
     assert REPORT["summary"] == {"compared": 63, "agree": 22, "differ": 41}
@@ -148,6 +187,7 @@ def test_numeric_zero_test_tells_sign_laws_apart():
     # outgrows A_1 v_r (eq 2.29 against the derivation): the zero test must find that region
     from derive import errata
     from derive.symbols import A_1, A_3, v_l, v_r
+
     u = A_1 * v_r - A_3 * v_l
     assert not errata.is_zero(errata.difference(u**2 * sp.sign(v_r), u * sp.Abs(u)), "I")
     assert errata.is_zero(errata.difference(u * sp.Abs(u), sp.Abs(u) * u), "I")
@@ -159,6 +199,7 @@ def test_shown_store_is_content_addressed(tmp_path):
     # just the entries used, sorted, so the store regenerates to identical bytes
     from derive.cache import ShownStore
     from derive.symbols import A_1, A_3
+
     path = tmp_path / "shown.json"
     store = ShownStore(path)
     assert store.text(A_1 + A_3, sp.factor) == "A_1 + A_3"
@@ -170,7 +211,7 @@ def test_shown_store_is_content_addressed(tmp_path):
         raise AssertionError("recomputed although stored")
 
     warm = ShownStore(path)
-    assert warm.key(A_1 + A_3, fail) != warm.key(A_1 + A_3, sp.factor)          # another compute code
+    assert warm.key(A_1 + A_3, fail) != warm.key(A_1 + A_3, sp.factor)  # another compute code
     assert warm.key(A_1 + A_3, sp.factor, "budget=1") != warm.key(A_1 + A_3, sp.factor)
     warm.stored = {warm.key(e, fail): t for e, t in ((A_1 + A_3, "A_1 + A_3"),)}
     assert warm.text(A_1 + A_3, fail) == "A_1 + A_3" and warm.hits == {warm.key(A_1 + A_3, fail)}
@@ -188,6 +229,7 @@ def test_committed_store_equals_a_fresh_computation():
     # test, which runs python -m derive --no-cache)
     from derive import errata
     from derive.cache import ShownStore
+
     store = ShownStore()
     chosen = [c for c in errata.comparisons() if c.equation in ("2.26", "2.112", "3.11")]
     assert len(chosen) == 3

@@ -1,4 +1,5 @@
 """The documentation: the CLI reference is the parser's, and every link between the pages leads somewhere."""
+
 from __future__ import annotations
 
 import re
@@ -27,8 +28,10 @@ def test_cli_reference_lists_every_command_and_option():
     text = reference.render()
     top = reference.cli.parser()
     for name, command in reference.subcommands(top).items():
-        for sub, parser in {name: command, **{f"{name} {s}": p for s, p in
-                                              reference.subcommands(command).items()}}.items():
+        for sub, parser in {
+            name: command,
+            **{f"{name} {s}": p for s, p in reference.subcommands(command).items()},
+        }.items():
             assert f"### `hpmodel {sub}`" in text
             for action in reference.arguments(parser):
                 assert reference.option_line(action).split(":")[0] in text
@@ -52,7 +55,7 @@ def _targets(page: Path) -> list[tuple[str, str]]:
     here = page.parent.relative_to(ROOT)
     out = []
     for target in LINK.findall(text):
-        if re.match(r"[a-z]+:", target):                    # http:, https:, mailto:
+        if re.match(r"[a-z]+:", target):  # http:, https:, mailto:
             continue
         path, _, anchor = target.partition("#")
         file = (here / path).as_posix() if path else page.relative_to(ROOT).as_posix()

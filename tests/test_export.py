@@ -13,12 +13,13 @@ m/s^3``), 1.1e-3 rad/s^2 under the lateral step, 0.25 % of its peak (measured 0.
 sprung accelerations; the unsprung accelerations follow the road's hold directly through the tyre
 stiffness and are not compared.
 """
+
 import ctypes
 import dataclasses
 import json
 import subprocess
-import zipfile
 import xml.etree.ElementTree as ElementTree
+import zipfile
 from pathlib import Path
 
 import casadi as ca
@@ -29,9 +30,9 @@ from fmpy.validation import validate_fmu
 
 import hpmodel
 from hpmodel import configs, excitation, export, simulation, stamp, valves, vehicle
-from hpmodel.simulation import integration
 from hpmodel.cli import main
 from hpmodel.params import Parameters
+from hpmodel.simulation import integration
 
 ROOT = Path(__file__).resolve().parent.parent
 #: sprung roll: the integrators' tolerances (measured 3e-6-9e-5 of the peak)
@@ -46,12 +47,18 @@ SAMPLE, OUTPUT = 2e-3, 1e-3
 
 #: every exported configuration: both models of the five presets, the interconnection valve (exact and
 #: smooth), the compressible struts (with the damping valve, explicit there)
-CASES = {**{f"{c}-{m}": (c, m, None, False) for c in configs.PRESETS for m in ("derived", "published")},
-         "IC-I-derived-interconnection": ("IC-I", "derived", valves.InterconnectionValve(), False),
-         "IC-IIa-published-interconnection-smooth": ("IC-IIa", "published", valves.InterconnectionValve(
-             law="smooth", opening_law="linear"), False),
-         "UC-compressible": ("UC", "derived", None, True),
-         "IC-I-compressible-damping": ("IC-I", "derived", valves.DampingValve(), True)}
+CASES = {
+    **{f"{c}-{m}": (c, m, None, False) for c in configs.PRESETS for m in ("derived", "published")},
+    "IC-I-derived-interconnection": ("IC-I", "derived", valves.InterconnectionValve(), False),
+    "IC-IIa-published-interconnection-smooth": (
+        "IC-IIa",
+        "published",
+        valves.InterconnectionValve(law="smooth", opening_law="linear"),
+        False,
+    ),
+    "UC-compressible": ("UC", "derived", None, True),
+    "IC-I-compressible-damping": ("IC-I", "derived", valves.DampingValve(), True),
+}
 
 
 def system(case: str, params: Parameters = Parameters()) -> vehicle.VehicleSystem:
@@ -71,13 +78,14 @@ def fmu(tmp_path_factory):
         if case not in _EXPORTED:
             _EXPORTED[case] = export.export(system(case), folder / f"{case}.fmu", "fmu")
         return Path(_EXPORTED[case]["files"][0]), _EXPORTED[case]
+
     return get
 
 
 @pytest.mark.parametrize("case", CASES)
 def test_every_configuration_is_a_valid_fmu(fmu, case):
     path, report = fmu(case)
-    assert validate_fmu(str(path)) == []              # FMPy: schema, names, structure, start values, units
+    assert validate_fmu(str(path)) == []  # FMPy: schema, names, structure, start values, units
     md = fmpy.read_model_description(str(path))
     variables = {v.name: v for v in md.modelVariables}
     s = system(case)
@@ -86,11 +94,11 @@ def test_every_configuration_is_a_valid_fmu(fmu, case):
     outputs = {v.name for v in md.modelVariables if v.causality == "output"}
     assert set(s.states) | {"xdd_s", "thetadd_s", "F_l", "F_tr", "P_1l", "P_3r", "V_4l"} <= outputs
     assert not outputs & set(export.INPUTS)
-    for name, x0, scale in zip(s.states, s.equilibrium, s.scale):   # simulate's start, the scales as nominals
+    for name, x0, scale in zip(s.states, s.equilibrium, s.scale):  # simulate's start, the scales as nominals
         assert float(variables[name].start) == pytest.approx(x0, rel=1e-15, abs=1e-300)
         assert float(variables[name].nominal) == scale
     assert (variables["theta_s"].unit, variables["P_1l"].unit, variables["a_y"].unit) == ("rad", "Pa", "m/s^2")
-    for p in report["parameters"]:                     # the nominal values and the units of hpmodel.params
+    for p in report["parameters"]:  # the nominal values and the units of hpmodel.params
         assert variables[p["name"]].causality == "parameter" and float(variables[p["name"]].start) == p["start"]
     units = {u.name: u.baseUnit for u in md.unitDefinitions}
     assert (units["N"].kg, units["N"].m, units["N"].s) == (1, 1, -2)
@@ -104,10 +112,13 @@ def test_the_stamp_is_in_the_model_description(fmu):
     note = root.find("Annotations/Annotation[@type='org.hpmodel.build']")
     assert note.find("hpmodel").attrib["config"] == "IC-I" and note.find("hpmodel").attrib["model"] == "published"
     generated = {g.attrib["module"]: g.attrib for g in note.findall("generated")}
-    for module in ("common", "derived", "published"):       # each generated file's own header
+    for module in ("common", "derived", "published"):  # each generated file's own header
         fields, _ = stamp.parse((ROOT / "generated" / f"{module}.py").read_text())
-        assert generated[module]["content-hash"] == fields["content-hash"] == \
-            report["stamp"]["generated"][module]["content-hash"]
+        assert (
+            generated[module]["content-hash"]
+            == fields["content-hash"]
+            == report["stamp"]["generated"][module]["content-hash"]
+        )
         assert generated[module]["source-hash"] == fields["source-hash"]
 
 
@@ -116,14 +127,21 @@ def test_parameters_that_keep_the_rest_state(fmu):
     model's static offset follows the static deflection, errata 2.14, 2.24)."""
     _, derived = fmu("IC-I-derived")
     assert {p["name"] for p in derived["parameters"]} == {
-        "pipe.length", "pipe.diameter", "strut.orifice_area", "fluid.discharge_coefficient", "fluid.density",
-        "fluid.viscosity", "strut.static_deflection"} and not derived["not_exported"]
+        "pipe.length",
+        "pipe.diameter",
+        "strut.orifice_area",
+        "fluid.discharge_coefficient",
+        "fluid.density",
+        "fluid.viscosity",
+        "strut.static_deflection",
+    } and not derived["not_exported"]
     _, uc = fmu("UC-published")
     assert "moves the rest state" in uc["not_exported"]["strut.static_deflection"]
-    assert uc["not_exported"]["pipe.length"] == "the model does not depend on it"     # UC has no pipes
+    assert uc["not_exported"]["pipe.length"] == "the model does not depend on it"  # UC has no pipes
     _, valve = fmu("IC-I-derived-interconnection")
-    assert {"valve.minimum_diameter", "valve.closing_velocity", "valve.closed_velocity"} <= \
-        {p["name"] for p in valve["parameters"]}
+    assert {"valve.minimum_diameter", "valve.closing_velocity", "valve.closed_velocity"} <= {
+        p["name"] for p in valve["parameters"]
+    }
     _, rb = fmu("UC-RB-derived")
     assert "vehicle.roll_bar_stiffness" in {p["name"] for p in rb["parameters"]}
 
@@ -138,20 +156,33 @@ def _csv(path: Path, time, **columns) -> excitation.TimeSeries:
 
 def _bump(path: Path, duration: float) -> excitation.TimeSeries:
     grid = np.arange(0.0, duration + SAMPLE / 2, SAMPLE)
-    road = excitation.RoadPulse("out").sample(grid)               # eq 4.3, out of phase
+    road = excitation.RoadPulse("out").sample(grid)  # eq 4.3, out of phase
     return _csv(path, grid, x_ol=road["x_ol"], x_or=road["x_or"])
 
 
-def _compare(path: Path, report: dict, s: vehicle.VehicleSystem, series: excitation.TimeSeries,
-             duration: float, start_values=None) -> dict:
+def _compare(
+    path: Path,
+    report: dict,
+    s: vehicle.VehicleSystem,
+    series: excitation.TimeSeries,
+    duration: float,
+    start_values=None,
+) -> dict:
     """FMPy's run of the FMU against ``hpmodel simulate`` of ``s``: the largest difference of each
     compared response over its peak; asserts the tolerances."""
     reference = simulation.simulate(s, series, duration, output_step=OUTPUT)
     assert reference.success, reference.message
     names = ("theta_s", "xdd_s", "thetadd_s")
-    run = fmpy.simulate_fmu(str(path), stop_time=duration, output_interval=OUTPUT, relative_tolerance=FMPY_RTOL,
-                            input=export.input_table(series, [r["name"] for r in report["inputs"]]),
-                            output=list(names), start_values=start_values or {}, record_events=False)
+    run = fmpy.simulate_fmu(
+        str(path),
+        stop_time=duration,
+        output_interval=OUTPUT,
+        relative_tolerance=FMPY_RTOL,
+        input=export.input_table(series, [r["name"] for r in report["inputs"]]),
+        output=list(names),
+        start_values=start_values or {},
+        record_events=False,
+    )
     assert np.allclose(run["time"], reference.time, rtol=0, atol=1e-12)
     errors = {n: float(np.max(np.abs(run[n] - reference[n])) / np.max(np.abs(reference[n]))) for n in names}
     assert errors["theta_s"] <= ROLL_REL, errors
@@ -177,7 +208,7 @@ def test_fmpy_runs_a_random_road_as_hpmodel_does(fmu, tmp_path, capsys):
 def test_fmpy_runs_the_lateral_step_as_hpmodel_does(fmu, tmp_path, case):
     duration = 1.5 if case.endswith("interconnection") else 1.0
     grid = np.arange(0.0, duration + SAMPLE / 2, SAMPLE)
-    series = _csv(tmp_path / "step.csv", grid, a_y=excitation.LateralStep().sample(grid)["a_y"])   # eqs 4.1-4.2
+    series = _csv(tmp_path / "step.csv", grid, a_y=excitation.LateralStep().sample(grid)["a_y"])  # eqs 4.1-4.2
     path, report = fmu(case)
     _compare(path, report, system(case), series, duration)
 
@@ -194,9 +225,13 @@ def test_fmu_parameters_act_as_set_does(fmu, tmp_path):
     assert change > 20 * ROLL_REL
 
 
-@pytest.mark.parametrize("valve, compressible, words", [
-    (valves.DampingValve(), False, ["DAE", "dp_12_l", "--compressible"]),
-    (valves.InterconnectionValve(severity=3.0), False, ["eq 2.114", "event indicators", "--valve-law smooth"])])
+@pytest.mark.parametrize(
+    "valve, compressible, words",
+    [
+        (valves.DampingValve(), False, ["DAE", "dp_12_l", "--compressible"]),
+        (valves.InterconnectionValve(severity=3.0), False, ["eq 2.114", "event indicators", "--valve-law smooth"]),
+    ],
+)
 def test_what_cannot_be_exported_is_refused_before_writing(tmp_path, valve, compressible, words):
     s = vehicle.VehicleSystem(configs.get("IC-I"), Parameters(), "derived", valve, compressible=compressible)
     for fmt, name in (("fmu", "x.fmu"), ("c", "x.c")):
@@ -208,8 +243,21 @@ def test_what_cannot_be_exported_is_refused_before_writing(tmp_path, valve, comp
 
 def test_cli_export_json_and_text(capsys, tmp_path):
     out = tmp_path / "ic1.fmu"
-    code = main(["export", "--config", "IC-I", "--valves", "interconnection", "--no-stops", "--format", "fmu",
-                 "--out", str(out), "--json"])
+    code = main(
+        [
+            "export",
+            "--config",
+            "IC-I",
+            "--valves",
+            "interconnection",
+            "--no-stops",
+            "--format",
+            "fmu",
+            "--out",
+            str(out),
+            "--json",
+        ]
+    )
     report = json.loads(capsys.readouterr().out)
     assert code == 0 and report["files"] == [str(out)] and out.is_file() and validate_fmu(str(out)) == []
     assert (report["identifier"], report["valve"], report["end_stops"]) == ("ic1", "interconnection", False)
@@ -221,12 +269,16 @@ def test_cli_export_json_and_text(capsys, tmp_path):
     assert (tmp_path / "uc.c").is_file() and (tmp_path / "uc.h").is_file()
 
 
-@pytest.mark.parametrize("argv, message", [
-    (["--valves", "damping"], "cannot be exported: the damping valve with incompressible struts is a DAE"),
-    (["--out", "x.zip"], "--format fmu writes a .fmu file"),
-    (["--format", "c", "--out", "x.fmu"], "--format c writes a .c file"),
-    (["--format", "c", "--out", "nowhere/x.c"], "no folder nowhere"),
-    (["--model", "published", "--compressible"], "compressible struts exist in the derived model only")])
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["--valves", "damping"], "cannot be exported: the damping valve with incompressible struts is a DAE"),
+        (["--out", "x.zip"], "--format fmu writes a .fmu file"),
+        (["--format", "c", "--out", "x.fmu"], "--format c writes a .c file"),
+        (["--format", "c", "--out", "nowhere/x.c"], "no folder nowhere"),
+        (["--model", "published", "--compressible"], "compressible struts exist in the derived model only"),
+    ],
+)
 def test_cli_export_errors(capsys, tmp_path, monkeypatch, argv, message):
     monkeypatch.chdir(tmp_path)
     args = ["export", "--config", "IC-I", *argv]
@@ -254,8 +306,8 @@ def test_input_table_holds_midpoints_and_slopes():
     series = excitation.TimeSeries((0.0, 1.0, 3.0), (0.0, 2.0, 0.0), (0.0, 0.0, 0.0), (1.0, 1.0, 3.0))
     table = export.input_table(series, ("x_ol", "xd_ol", "a_y"), substeps=2)
     assert table["time"].tolist() == [0, 0.5, 0.5, 1, 1, 2, 2, 3]
-    assert table["x_ol"].tolist() == [0.5, 0.5, 1.5, 1.5, 1.5, 1.5, 0.5, 0.5]      # midpoints of the parts
-    assert table["xd_ol"].tolist() == [2, 2, 2, 2, -1, -1, -1, -1]               # slopes of the samples
+    assert table["x_ol"].tolist() == [0.5, 0.5, 1.5, 1.5, 1.5, 1.5, 0.5, 0.5]  # midpoints of the parts
+    assert table["xd_ol"].tolist() == [2, 2, 2, 2, -1, -1, -1, -1]  # slopes of the samples
     assert table["a_y"].tolist() == [1, 1, 1, 1, 1.5, 1.5, 2.5, 2.5]
 
 
@@ -280,11 +332,12 @@ def test_c_export_compiles_and_equals_the_casadi_functions(tmp_path, rng):
     s = system("IC-I-compressible-damping")
     report = export.export(s, tmp_path / "hil.c", "c")
     library = tmp_path / "libhil.so"
-    subprocess.run(["gcc", "-shared", "-fPIC", "-O1", "-o", str(library), str(tmp_path / "hil.c")], check=True,
-                   capture_output=True)
+    subprocess.run(
+        ["gcc", "-shared", "-fPIC", "-O1", "-o", str(library), str(tmp_path / "hil.c")], check=True, capture_output=True
+    )
     lib = ctypes.CDLL(str(library))
     names = [p["name"] for p in report["parameters"]]
-    reference = dataclasses.replace(s, free=tuple(names)).expressions      # the system's own CasADi expressions
+    reference = dataclasses.replace(s, free=tuple(names)).expressions  # the system's own CasADi expressions
     u = ca.vertcat(reference["excitation"]["road"], reference["excitation"]["a_y"])
     args = [reference["X"], u, reference["P"]]
     rhs = ca.Function("rhs", args, [reference["ode"]])
@@ -297,14 +350,24 @@ def test_c_export_compiles_and_equals_the_casadi_functions(tmp_path, rng):
         X = s.equilibrium + 0.2 * scale * rng.standard_normal(nx)
         U = np.array([0.02, -0.01, 0.3, -0.2, 2.0]) * rng.standard_normal(5)
         P = np.array([p["start"] for p in report["parameters"]]) * (1 + 0.1 * rng.standard_normal(len(names)))
-        xdot, jac = _casadi_call(lib, "hil_rhs", [X, U, P], [nx])[0], _casadi_call(lib, "hil_jacobian", [X, U, P], [nx * nx])[0]
+        xdot, jac = (
+            _casadi_call(lib, "hil_rhs", [X, U, P], [nx])[0],
+            _casadi_call(lib, "hil_jacobian", [X, U, P], [nx * nx])[0],
+        )
         y = _casadi_call(lib, "hil_outputs", [X, U, P], [len(report["outputs"])])[0]
         expected = np.array(rhs(X, U, P).full()).ravel()
         assert np.allclose(xdot, expected, rtol=1e-12, atol=1e-12 * np.max(np.abs(expected)))
         assert np.allclose(y, np.array(outputs(X, U, P).full()).ravel(), rtol=1e-12, atol=1e-9)
         # the Jacobian against central differences of the CasADi right-hand side (column-major, df/dX)
         h = 1e-6 * scale
-        fd = np.column_stack([(np.array(rhs(X + h[j] * np.eye(nx)[j], U, P).full()).ravel()
-                               - np.array(rhs(X - h[j] * np.eye(nx)[j], U, P).full()).ravel()) / (2 * h[j])
-                              for j in range(nx)])
+        fd = np.column_stack(
+            [
+                (
+                    np.array(rhs(X + h[j] * np.eye(nx)[j], U, P).full()).ravel()
+                    - np.array(rhs(X - h[j] * np.eye(nx)[j], U, P).full()).ravel()
+                )
+                / (2 * h[j])
+                for j in range(nx)
+            ]
+        )
         assert np.allclose(jac.reshape(nx, nx, order="F"), fd, rtol=1e-4, atol=1e-6 * np.max(np.abs(fd)))

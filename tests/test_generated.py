@@ -1,4 +1,5 @@
 """Generated code: provably current, byte-identical on regeneration, equal to sympy."""
+
 import os
 import subprocess
 import sys
@@ -10,7 +11,7 @@ import pytest
 import sympy as sp
 
 from derive import emit, generate, struts
-from derive.symbols import x_l, x_r, v_l, v_r
+from derive.symbols import v_l, v_r, x_l, x_r
 from hpmodel import model as hm
 from tests.conftest import CODEGEN_REL
 
@@ -25,7 +26,9 @@ def test_generated_file_is_current_and_unedited(path):
 
 def test_hand_edit_is_detected():
     text = (ROOT / "generated" / "derived.py").read_text()
-    assert "edited by hand (content hash does not match)" in emit.check_stamp(text.replace("ca.vertcat", "ca.horzcat", 1))
+    assert "edited by hand (content hash does not match)" in emit.check_stamp(
+        text.replace("ca.vertcat", "ca.horzcat", 1)
+    )
 
 
 def test_changed_derivation_sources_are_detected(monkeypatch):
@@ -36,6 +39,7 @@ def test_changed_derivation_sources_are_detected(monkeypatch):
 
 def test_runtime_refuses_an_edited_module(tmp_path, monkeypatch):
     from hpmodel import stamp
+
     text = (ROOT / "generated" / "published.py").read_text()
     assert stamp.content_problems(text) == []
     assert stamp.content_problems(text + "\n# tweak\n") == ["edited by hand (content hash does not match)"]
@@ -47,8 +51,13 @@ def test_regeneration_gives_identical_bytes(tmp_path):
     # a separate process with another hash seed: python -m derive pins its own seed
     env = dict(os.environ, PYTHONHASHSEED="12345")
     # --no-cache: every displayed errata difference computed afresh, so the committed store is checked too
-    subprocess.run([sys.executable, "-m", "derive", "--out", str(tmp_path), "--no-cache"], cwd=ROOT, env=env, check=True,
-                   capture_output=True)
+    subprocess.run(
+        [sys.executable, "-m", "derive", "--out", str(tmp_path), "--no-cache"],
+        cwd=ROOT,
+        env=env,
+        check=True,
+        capture_output=True,
+    )
     for path in GENERATED:
         fresh = tmp_path / path.relative_to(ROOT)
         assert fresh.read_bytes() == path.read_bytes(), path.name
@@ -66,9 +75,27 @@ def test_printer_is_strict():
 
 def _numeric_point(rng, symbols):
     """Seeded random values near the thesis operating point for each symbol."""
-    base = {"A_1": 0.01434, "A_3": 0.0024, "A_FP": 0.013, "A_12": 6e-5, "A_13": 7e-5, "P_40": 3.7e6,
-            "V_40": 2e-3, "P_a": 1e5, "n": 1.38, "rho": 912, "C_d": 0.7, "mu": 0.082, "L_p": 1.5, "D": 0.02, "J": 2.0,
-            "x_l": 0.02, "x_r": -0.03, "v_l": 0.3, "v_r": -0.4}
+    base = {
+        "A_1": 0.01434,
+        "A_3": 0.0024,
+        "A_FP": 0.013,
+        "A_12": 6e-5,
+        "A_13": 7e-5,
+        "P_40": 3.7e6,
+        "V_40": 2e-3,
+        "P_a": 1e5,
+        "n": 1.38,
+        "rho": 912,
+        "C_d": 0.7,
+        "mu": 0.082,
+        "L_p": 1.5,
+        "D": 0.02,
+        "J": 2.0,
+        "x_l": 0.02,
+        "x_r": -0.03,
+        "v_l": 0.3,
+        "v_r": -0.4,
+    }
     return {s: base[s.name] * rng.uniform(0.7, 1.3) for s in symbols}
 
 
@@ -98,8 +125,12 @@ def test_forces_match_sympy_values_and_jacobians(model, layout, rng):
 def test_statics_match_sympy(model, rng):
     spec = generate.statics("cross_13", model)
     f = hm.function(model, "statics_cross_13")
-    point = {s: v for s, v in zip(spec.inputs[0].items,
-                                  [0.01434, 0.0024, 0.01194, 0.8, 1.38, 101325, 9.81, 3.7e6, 1.8e-3, 3.1e-3])}
+    point = {
+        s: v
+        for s, v in zip(
+            spec.inputs[0].items, [0.01434, 0.0024, 0.01194, 0.8, 1.38, 101325, 9.81, 3.7e6, 1.8e-3, 3.1e-3]
+        )
+    }
     point.update({spec.inputs[1].items[0]: 0.01, spec.inputs[2].items[0]: 0.02})
     out = f(*[np.array([point[s] for s in port.items]) for port in spec.inputs])
     for port, value in zip(spec.outputs, out):
@@ -109,6 +140,7 @@ def test_statics_match_sympy(model, rng):
 
 def test_shared_valve_law_matches_sympy():
     from derive import laws
+
     f = hm.function("common", "damping_valve")
     spec = generate.damping_valve()
     p = [6e-5, 2.5, 5e5, 1.5e6, 0.05]

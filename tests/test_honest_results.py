@@ -4,6 +4,7 @@ tracebacks, unbounded work, absurd states, self-describing output, quiet solvers
 Reference values name their source: a sine's peak and RMS (closed form), the output grid's own
 arithmetic; everything else is a behaviour the issue defines (exit codes 0/1/2, messages).
 """
+
 import json
 import math
 import os
@@ -14,8 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hpmodel import files, signals
-from hpmodel import cli, configs, excitation, fitting, simulation, statics, vehicle
+from hpmodel import cli, configs, excitation, files, fitting, signals, simulation, statics, vehicle
 from hpmodel.params import Parameters
 
 P = Parameters()
@@ -30,15 +30,37 @@ def run(capsys, *argv):
 
 # --- 1. exit codes and success ----------------------------------------------------------------
 
+
 def test_exit_codes_of_success_failure_and_bad_input(capsys, monkeypatch, tmp_path):
     data = tmp_path / "d.csv"
     data.write_text("velocity,force\n" + "".join(f"{v},{1e5 * v}\n" for v in np.linspace(0.01, 0.3, 12)))
-    code, out, err = run(capsys, "fit", "--config", "IC-I", "--data", str(data), "--estimate", "pipe.length",
-                         "--bounds", "strut.orifice_area=1e-5:1e-4")
+    code, out, err = run(
+        capsys,
+        "fit",
+        "--config",
+        "IC-I",
+        "--data",
+        str(data),
+        "--estimate",
+        "pipe.length",
+        "--bounds",
+        "strut.orifice_area=1e-5:1e-4",
+    )
     assert code == 2 and "'strut.orifice_area' is not estimated" in err
     # a fit whose optimum lies beyond the bounds: solved, but the estimate sits on a bound and says so
-    code, out, err = run(capsys, "fit", "--config", "IC-I", "--data", str(data), "--estimate", "pipe.length",
-                         "--bounds", "pipe.length=1.5:1.6", "--json")
+    code, out, err = run(
+        capsys,
+        "fit",
+        "--config",
+        "IC-I",
+        "--data",
+        str(data),
+        "--estimate",
+        "pipe.length",
+        "--bounds",
+        "pipe.length=1.5:1.6",
+        "--json",
+    )
     result = json.loads(out)
     assert code == 0 and result["at_bounds"] == ["pipe.length"] and "at its bound" in err
     # a fit Ipopt did not solve: exit 1, the result printed with success false and the reason
@@ -48,12 +70,14 @@ def test_exit_codes_of_success_failure_and_bad_input(capsys, monkeypatch, tmp_pa
         r = real(*args, **kw)
         r.success, r.message = False, "Maximum_Iterations_Exceeded"
         return r
+
     monkeypatch.setattr(fitting, "least_squares", unsolved)
     code, out, err = run(capsys, "fit", "--config", "IC-I", "--data", str(data), "--estimate", "pipe.length")
     assert code == 1 and "success" in out and "False" in out and "Maximum_Iterations_Exceeded" in err
 
 
 # --- 2. summaries from the solution, not the output grid --------------------------------------
+
 
 def test_summaries_do_not_depend_on_the_output_step():
     system = vehicle.VehicleSystem(configs.get("IC-I"), P, "derived")
@@ -95,6 +119,7 @@ def test_peak_and_rms_of_a_sine_from_a_coarse_grid():
 
 # --- 3. inputs outside their span -------------------------------------------------------------
 
+
 def test_a_table_is_held_outside_its_span_with_zero_rate():
     series = excitation.TimeSeries((1.0, 2.0, 3.0), (0.01, 0.03, 0.02), (0.0, 0.0, 0.0), (0.0, 1.0, 2.0))
     sample = series.sample(np.array([0.0, 0.5, 1.5, 3.5, 10.0]))
@@ -105,11 +130,24 @@ def test_a_table_is_held_outside_its_span_with_zero_rate():
 
 # --- 4. files ---------------------------------------------------------------------------------
 
+
 def test_a_failed_run_never_overwrites_out(capsys, tmp_path):
     out = tmp_path / "run.csv"
     out.write_text("earlier result\n")
-    code, _, err = run(capsys, "simulate", "--config", "IC-IIa", "--model", "published", "--excitation", "lateral-step",
-                       "--duration", "1", "--out", str(out))
+    code, _, err = run(
+        capsys,
+        "simulate",
+        "--config",
+        "IC-IIa",
+        "--model",
+        "published",
+        "--excitation",
+        "lateral-step",
+        "--duration",
+        "1",
+        "--out",
+        str(out),
+    )
     assert code == 1 and out.read_text() == "earlier result\n"
     partial = tmp_path / "run.partial.csv"
     assert partial.exists() and "(partial)" in err and str(partial) in err
@@ -123,6 +161,7 @@ def test_atomic_write_leaves_no_truncated_file(tmp_path):
     def broken(fh):
         fh.write("half")
         raise OSError("disk full")
+
     with pytest.raises(OSError):
         files.atomic_write(path, broken)
     assert path.read_text() == "old\n" and not list(tmp_path.glob(".*.tmp"))
@@ -130,30 +169,40 @@ def test_atomic_write_leaves_no_truncated_file(tmp_path):
 
 # --- 5. inputs silently ignored ---------------------------------------------------------------
 
-@pytest.mark.parametrize("argv, message", [
-    (["--excitation", "bump-in-phase", "--phase", "out"], "does not use phase"),
-    (["--excitation", "lateral-step", "--frequency", "2"], "does not use frequency"),
-    (["--excitation", "lateral-step", "--config", "UC"], "--config given twice"),
-    (["--excitation", "bump-in-phase", "--sweep", "pipe.length=1,2", "--sweep", "pipe.length=3,4"],
-     "--sweep given twice"),
-    (["--excitation", "bump-in-phase", "--sweep", "pipe.length=1,2", "--out", "x.csv"],
-     "--out x.csv does not go with --sweep"),
-])
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["--excitation", "bump-in-phase", "--phase", "out"], "does not use phase"),
+        (["--excitation", "lateral-step", "--frequency", "2"], "does not use frequency"),
+        (["--excitation", "lateral-step", "--config", "UC"], "--config given twice"),
+        (
+            ["--excitation", "bump-in-phase", "--sweep", "pipe.length=1,2", "--sweep", "pipe.length=3,4"],
+            "--sweep given twice",
+        ),
+        (
+            ["--excitation", "bump-in-phase", "--sweep", "pipe.length=1,2", "--out", "x.csv"],
+            "--out x.csv does not go with --sweep",
+        ),
+    ],
+)
 def test_ignored_inputs_are_refused(capsys, argv, message):
     try:
         code = cli.main(["simulate", "--config", "IC-I", "--duration", "0.5", *argv])
-    except SystemExit as stop:                     # argparse refuses a repeated option itself
+    except SystemExit as stop:  # argparse refuses a repeated option itself
         code = stop.code
     assert code == 2 and message in capsys.readouterr().err
 
 
 # --- 6. one set of checks for every path ------------------------------------------------------
 
+
 def test_a_sweep_applies_the_range_checks_of_simulate(capfd):
     system = vehicle.VehicleSystem(configs.get("UC"), P, "derived")
-    step = excitation.LateralStep(magnitude=9.0)          # rolls the UC over (docs/findings.md)
-    alone = simulation.simulate(vehicle.VehicleSystem(configs.get("UC"), P.replace({"pipe.length": 2.0}), "derived"),
-                                step, 3.0)
+    step = excitation.LateralStep(magnitude=9.0)  # rolls the UC over (docs/findings.md)
+    alone = simulation.simulate(
+        vehicle.VehicleSystem(configs.get("UC"), P.replace({"pipe.length": 2.0}), "derived"), step, 3.0
+    )
     swept = simulation.sweep(system, step, 3.0, {"strut.orifice_area": [0.75e-4, 3e-4]})
     assert not alone.success and "small-angle range" in alone.message
     assert list(swept.success) == [False, False] and all("small-angle range" in m for m in swept.messages)
@@ -167,26 +216,53 @@ def test_one_failed_design_never_discards_the_others(capfd):
     system = vehicle.VehicleSystem(configs.get("IC-IIa"), P, "published")
     swept = simulation.sweep(system, excitation.LateralStep(), 1.0, {"pipe.length": [1.5, 3.0]})
     assert not any(swept.success) and all("failed between" in m for m in swept.messages)
-    good = simulation.sweep(vehicle.VehicleSystem(configs.get("IC-I"), P, "derived"), excitation.LateralStep(magnitude=8),
-                            2.0, {"strut.orifice_area": [5e-5, 2e-3]})
+    good = simulation.sweep(
+        vehicle.VehicleSystem(configs.get("IC-I"), P, "derived"),
+        excitation.LateralStep(magnitude=8),
+        2.0,
+        {"strut.orifice_area": [5e-5, 2e-3]},
+    )
     assert good.messages[0] == "completed" or "small-angle" in good.messages[0]
     out, err = capfd.readouterr()
-    assert "CV_" not in out + err and "CasADi" not in out + err          # no solver text on the terminal
+    assert "CV_" not in out + err and "CasADi" not in out + err  # no solver text on the terminal
 
 
 # --- 7. no tracebacks on ordinary mistakes ----------------------------------------------------
 
+
 def test_ordinary_mistakes_are_one_line_messages(capsys, tmp_path):
-    code, out, err = run(capsys, "simulate", "--config", "IC-I", "--excitation", "bump-in-phase", "--duration", "0.5",
-                         "--out", str(tmp_path / "no" / "such" / "run.csv"), "--json")
-    assert code == 2 and json.loads(out)["success"] and "cannot write" in err     # the result is not lost
-    code, out, err = run(capsys, "simulate", "--config", "IC-I", "--excitation", "bump-in-phase", "--duration", "0.5",
-                         "--plot", str(tmp_path / "no" / "plot.png"))
+    code, out, err = run(
+        capsys,
+        "simulate",
+        "--config",
+        "IC-I",
+        "--excitation",
+        "bump-in-phase",
+        "--duration",
+        "0.5",
+        "--out",
+        str(tmp_path / "no" / "such" / "run.csv"),
+        "--json",
+    )
+    assert code == 2 and json.loads(out)["success"] and "cannot write" in err  # the result is not lost
+    code, out, err = run(
+        capsys,
+        "simulate",
+        "--config",
+        "IC-I",
+        "--excitation",
+        "bump-in-phase",
+        "--duration",
+        "0.5",
+        "--plot",
+        str(tmp_path / "no" / "plot.png"),
+    )
     assert code == 2 and "theta_s" in out and "cannot write" in err
     code, _, err = run(capsys, "static", "--params", str(tmp_path / "missing.toml"))
     assert code == 2 and "missing.toml" in err and "Traceback" not in err
-    code, _, err = run(capsys, "fit", "--config", "IC-I", "--data", str(tmp_path / "missing.csv"), "--estimate",
-                       "pipe.length")
+    code, _, err = run(
+        capsys, "fit", "--config", "IC-I", "--data", str(tmp_path / "missing.csv"), "--estimate", "pipe.length"
+    )
     assert code == 2 and "missing.csv" in err
     (tmp_path / "file").write_text("")
     code, _, err = run(capsys, "reproduce", "--out", str(tmp_path / "file"))
@@ -195,12 +271,14 @@ def test_ordinary_mistakes_are_one_line_messages(capsys, tmp_path):
 
 def test_output_piped_into_head_ends_quietly():
     script = Path(sys.executable).parent / "hpmodel"
-    done = subprocess.run(f"'{script}' static --load-range 10:80:400 | head -n 2", shell=True, capture_output=True,
-                          text=True, cwd=ROOT)
+    done = subprocess.run(
+        f"'{script}' static --load-range 10:80:400 | head -n 2", shell=True, capture_output=True, text=True, cwd=ROOT
+    )
     assert len(done.stdout.splitlines()) == 2 and "Traceback" not in done.stderr and "Error" not in done.stderr
 
 
 # --- 8. unbounded work ------------------------------------------------------------------------
+
 
 def test_work_that_needs_gigabytes_is_refused_up_front(capsys):
     code, _, err = run(capsys, "simulate", "--config", "IC-I", "--excitation", "lateral-step", "--duration", "1e7")
@@ -208,6 +286,7 @@ def test_work_that_needs_gigabytes_is_refused_up_front(capsys):
 
 
 # --- 9. absurd states -------------------------------------------------------------------------
+
 
 def test_static_states_outside_the_geometry_are_flagged(capsys):
     rows = statics.load_range(configs.get("UC"), P, "derived", [5e3, 20e3], ride_height_valve=False)
@@ -220,9 +299,11 @@ def test_static_states_outside_the_geometry_are_flagged(capsys):
 
 # --- 10. self-describing output ---------------------------------------------------------------
 
+
 def test_json_fields_carry_units_and_what_was_computed(capsys):
-    code, out, _ = run(capsys, "simulate", "--config", "IC-I", "--excitation", "bump-out-of-phase", "--duration", "1",
-                       "--json")
+    code, out, _ = run(
+        capsys, "simulate", "--config", "IC-I", "--excitation", "bump-out-of-phase", "--duration", "1", "--json"
+    )
     summary = json.loads(out)
     assert (summary["config"], summary["model"], summary["valve"]) == ("IC-I", "derived", "none")
     assert {"peak_signed_rad", "peak_magnitude_rad", "rms_rad", "peak_time_s"} <= set(summary["responses"]["theta_s"])
@@ -236,6 +317,7 @@ def test_json_fields_carry_units_and_what_was_computed(capsys):
 
 # --- quiet solvers and progress ---------------------------------------------------------------
 
+
 def test_a_short_reproduction_prints_no_solver_text(tmp_path, capfd):
     # chapter 4 holds the published IC-IIa runs that fail inside SUNDIALS
     assert cli.main(["reproduce", "--only", "chapter4", "--out", str(tmp_path)]) == 0
@@ -243,13 +325,28 @@ def test_a_short_reproduction_prints_no_solver_text(tmp_path, capfd):
     for text in ("CasADi", "CV_", "CVODE", "mxstep", "WARNING"):
         assert text not in err and text not in out
     summary = json.loads((tmp_path / "summary.json").read_text())
-    assert summary["sections"] == ["chapter4"] and summary["gaps"] > 0           # the failed runs are gaps
+    assert summary["sections"] == ["chapter4"] and summary["gaps"] > 0  # the failed runs are gaps
     assert f"an event never reached): {summary['gaps']}, shown as 'never'" in (tmp_path / "report.md").read_text()
 
 
 def test_verbose_passes_the_solver_text_through(capfd):
-    assert cli.main(["simulate", "--config", "IC-IIa", "--model", "published", "--excitation", "lateral-step",
-                     "--duration", "1", "--verbose"]) == 1
+    assert (
+        cli.main(
+            [
+                "simulate",
+                "--config",
+                "IC-IIa",
+                "--model",
+                "published",
+                "--excitation",
+                "lateral-step",
+                "--duration",
+                "1",
+                "--verbose",
+            ]
+        )
+        == 1
+    )
     assert "CV_" in capfd.readouterr().err
 
 
@@ -265,7 +362,7 @@ def _on_a_terminal(argv) -> str:
     while True:
         try:
             data = os.read(master, 4096)
-        except OSError:                  # the terminal closed with the process
+        except OSError:  # the terminal closed with the process
             break
         if not data:
             break
@@ -277,10 +374,20 @@ def _on_a_terminal(argv) -> str:
 
 def test_progress_shows_on_a_terminal_only():
     script = str(Path(sys.executable).parent / "hpmodel")
-    argv = [script, "simulate", "--config", "IC-I", "--excitation", "bump-out-of-phase", "--duration", "1",
-            "--sweep", "strut.orifice_area=4e-5:1e-4:20"]
+    argv = [
+        script,
+        "simulate",
+        "--config",
+        "IC-I",
+        "--excitation",
+        "bump-out-of-phase",
+        "--duration",
+        "1",
+        "--sweep",
+        "strut.orifice_area=4e-5:1e-4:20",
+    ]
     assert "20 designs" in _on_a_terminal(argv)
     assert "20 designs" not in _on_a_terminal(argv + ["--quiet"])
     piped = subprocess.run(argv + ["--json"], capture_output=True, text=True)
     assert piped.returncode == 0 and "20 designs" not in piped.stderr
-    assert json.loads(piped.stdout)["rows"][0]["success"]               # stdout is clean JSON
+    assert json.loads(piped.stdout)["rows"][0]["success"]  # stdout is clean JSON

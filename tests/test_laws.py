@@ -1,4 +1,5 @@
 """Each constitutive law alone, against independent closed forms."""
+
 import pytest
 import sympy as sp
 
@@ -39,19 +40,21 @@ def test_pipe_law_is_hagen_poiseuille_in_radius_form():
 
 def test_regularised_root_is_odd_smooth_and_close_to_the_exact_root():
     from derive.laws import regularised_root
+
     dp, eps = sp.symbols("dp eps", positive=True)
     f = regularised_root(dp, eps)
-    assert sp.simplify(regularised_root(-dp, eps) + f) == 0                      # odd
-    assert sp.limit(sp.diff(f, dp), dp, 0) == 1 / sp.sqrt(eps)                   # finite slope at zero
+    assert sp.simplify(regularised_root(-dp, eps) + f) == 0  # odd
+    assert sp.limit(sp.diff(f, dp), dp, 0) == 1 / sp.sqrt(eps)  # finite slope at zero
     # closed form: at dp = 10 eps the relative error is 1 - 10 / (101^(1/4) sqrt(10)) = 0.248 %,
     # within the stated bound eps^2 / (4 dp^2) = 0.25 %
     ratio = float((f / sp.sqrt(dp)).subs({dp: 10, eps: 1}))
-    assert 1 - ratio == pytest.approx(1 - 10 / (101 ** 0.25 * 10 ** 0.5), rel=1e-12)
+    assert 1 - ratio == pytest.approx(1 - 10 / (101**0.25 * 10**0.5), rel=1e-12)
     assert 1 - ratio < 0.0025
 
 
 def test_seal_friction_is_a_regularised_coulomb_law():
     from derive.laws import seal_friction
+
     v, w, fc = sp.symbols("v w F_c", positive=True)
-    assert sp.limit(seal_friction(v, fc, w), w, 0) == fc                        # F_c sgn(v) as w -> 0
+    assert sp.limit(seal_friction(v, fc, w), w, 0) == fc  # F_c sgn(v) as w -> 0
     assert sp.simplify(seal_friction(-v, fc, w) + seal_friction(v, fc, w)) == 0

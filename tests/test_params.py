@@ -1,4 +1,5 @@
 """Parameters: thesis defaults, TOML and string overrides, validation messages."""
+
 import math
 
 import pytest
@@ -22,16 +23,28 @@ def test_toml_override(tmp_path):
     assert p.vehicle == Parameters().vehicle
 
 
-@pytest.mark.parametrize("override, message", [
-    ({"strut.annular_area": 0.02}, r"strut.annular_area = 0.02 m\^2 is out of range beside strut.main_piston_area"),
-    ({"strut.main_piston_area": -1.0}, r"strut.main_piston_area = -1.0 m\^2 is out of range: valid range is \(0.0, inf\)"),
-    ({"fluid.polytropic_index": 1.8}, r"fluid.polytropic_index = 1.8 is out of range: valid range is \[1.0, 1.67\]"),
-    ({"pipe.diameter": math.nan}, r"pipe.diameter = nan m is out of range"),
-    ({"fluid.discharge_coefficient": 0.0}, r"fluid.discharge_coefficient = 0.0 is out of range: valid range is \(0.0, 1.0\]"),
-    ({"vehicle.struts_per_side": 2.5}, r"vehicle.struts_per_side = 2.5 must be a whole number"),
-    ({"strut.bogus": 1.0}, r"unknown parameter 'strut.bogus'; valid names: vehicle.sprung_mass"),
-    ({"nogroup": 1.0}, r"unknown parameter 'nogroup'"),
-])
+@pytest.mark.parametrize(
+    "override, message",
+    [
+        ({"strut.annular_area": 0.02}, r"strut.annular_area = 0.02 m\^2 is out of range beside strut.main_piston_area"),
+        (
+            {"strut.main_piston_area": -1.0},
+            r"strut.main_piston_area = -1.0 m\^2 is out of range: valid range is \(0.0, inf\)",
+        ),
+        (
+            {"fluid.polytropic_index": 1.8},
+            r"fluid.polytropic_index = 1.8 is out of range: valid range is \[1.0, 1.67\]",
+        ),
+        ({"pipe.diameter": math.nan}, r"pipe.diameter = nan m is out of range"),
+        (
+            {"fluid.discharge_coefficient": 0.0},
+            r"fluid.discharge_coefficient = 0.0 is out of range: valid range is \(0.0, 1.0\]",
+        ),
+        ({"vehicle.struts_per_side": 2.5}, r"vehicle.struts_per_side = 2.5 must be a whole number"),
+        ({"strut.bogus": 1.0}, r"unknown parameter 'strut.bogus'; valid names: vehicle.sprung_mass"),
+        ({"nogroup": 1.0}, r"unknown parameter 'nogroup'"),
+    ],
+)
 def test_bad_values_name_the_parameter_and_range(params, override, message):
     with pytest.raises(ParameterError, match=message):
         params.replace(override)
@@ -57,6 +70,7 @@ def test_parse_override():
 
 def test_every_parameter_has_a_source():
     from hpmodel.params import Fluid, Pipe, Strut, Vehicle
+
     rows = [r for cls in (Vehicle, Fluid, Strut, Pipe) for r in cls.describe()]
     assert [r["name"] for r in rows] == names()
     assert all(r["source"] for r in rows)

@@ -9,6 +9,7 @@ eigenvalues); CVODES integrating one period from the orbit's own start (periodic
 sensitivities over that period (the monodromy matrix); the matrix exponential of a rotation, a
 diagonal and a nilpotent matrix (closed forms).
 """
+
 import json
 import math
 
@@ -16,9 +17,10 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from hpmodel import analysis, cli, configs, excitation, periodic, simulation, transmissibility as tr, vehicle
-from hpmodel.thesis import chapter4
+from hpmodel import analysis, cli, configs, excitation, periodic, simulation, vehicle
+from hpmodel import transmissibility as tr
 from hpmodel.params import Parameters
+from hpmodel.thesis import chapter4
 
 P = Parameters()
 
@@ -35,6 +37,7 @@ def orbits(s, frequencies, mode="vertical", amplitude=0.01, harmonics=periodic.H
 
 
 # --- the collocation ----------------------------------------------------------------------------
+
 
 def test_differentiation_matrix_is_exact_for_the_resolved_harmonics():
     # closed form: d/dtheta sin(k theta + 0.3) = k cos(k theta + 0.3), k = 0 ... H, N = 2H + 1
@@ -80,20 +83,24 @@ def test_floquet_exponent_equals_the_monodromy_of_cvodes_sensitivities():
     flow = ca.integrator("period", "cvodes", problem, 0.0, period, {"reltol": 1e-11, "abstol": 1e-13})
     jacobian = flow.factory("monodromy", ["x0", "p"], ["jac:xf:x0"])
     p = np.r_[0.0, s.free_values, 3.0]
-    monodromy = np.array(jacobian(orbit.states[0] / np.array(s.scale), p).full())     # one output: a DM
+    monodromy = np.array(jacobian(orbit.states[0] / np.array(s.scale), p).full())  # one output: a DM
     exponent = float(np.max(np.log(np.abs(np.linalg.eigvals(monodromy)))) / period)
     assert orbit.floquet == pytest.approx(exponent, rel=0.01)
 
 
 # --- orbits against the time march ---------------------------------------------------------------
 
-@pytest.mark.parametrize("name, model, valve, mode, frequencies", [
-    ("IC-I", "derived", "none", "vertical", [0.8, 1.2, 4.0, 9.0]),
-    ("UC", "derived", "damping", "roll", [0.7, 4.0, 12.0]),                 # a DAE: valve drops collocated
-    ("IC-II", "derived", "interconnection", "roll", [1.0, 3.0, 8.0]),
-    ("IC-I", "published", "none", "vertical", [1.0, 5.0]),
-    ("UC-RB", "derived", "none", "roll", [0.9, 6.0]),
-])
+
+@pytest.mark.parametrize(
+    "name, model, valve, mode, frequencies",
+    [
+        ("IC-I", "derived", "none", "vertical", [0.8, 1.2, 4.0, 9.0]),
+        ("UC", "derived", "damping", "roll", [0.7, 4.0, 12.0]),  # a DAE: valve drops collocated
+        ("IC-II", "derived", "interconnection", "roll", [1.0, 3.0, 8.0]),
+        ("IC-I", "published", "none", "vertical", [1.0, 5.0]),
+        ("UC-RB", "derived", "none", "roll", [0.9, 6.0]),
+    ],
+)
 def test_periodic_transmissibility_equals_the_time_march(name, model, valve, mode, frequencies):
     s = system(name, model, valve)
     periodic_rows = tr.transmissibility(s, frequencies, mode)
@@ -102,7 +109,7 @@ def test_periodic_transmissibility_equals_the_time_march(name, model, valve, mod
         assert a["method"] == "periodic" and a["settled"] and a["success"] and b["settled"]
         assert a["residual"] < 1e-8 and a["floquet_exponent_per_s"] < 0
         for body in ("sprung", "unsprung"):
-            assert a[body] == pytest.approx(b[body], rel=0.01)          # issue 13: within 1 %
+            assert a[body] == pytest.approx(b[body], rel=0.01)  # issue 13: within 1 %
 
 
 def test_small_amplitude_orbit_has_the_linearisations_floquet_exponents():
@@ -118,8 +125,9 @@ def test_an_orbit_is_periodic_under_the_integrator():
     # CVODES started on the orbit at t = 0 returns to it one period later (independent integration)
     s = system("IC-I")
     (orbit,), source = orbits(s, [2.0])
-    run = simulation.sweep(s, source, 0.5, {}, 0.005, 1, rtol=1e-10, atol=1e-12, excitation_values=[2.0],
-                           start=orbit.states[:1])
+    run = simulation.sweep(
+        s, source, 0.5, {}, 0.005, 1, rtol=1e-10, atol=1e-12, excitation_values=[2.0], start=orbit.states[:1]
+    )
     end = np.array([run.states[name][0].data[-1] for name in s.states])
     # to the orbit's stated resolution: its highest harmonics carry at most TAIL_TOLERANCE of each motion
     size = np.max(np.abs(orbit.states - orbit.states.mean(axis=0)), axis=0)
@@ -138,7 +146,7 @@ def test_vertical_orbit_is_mirror_symmetric():
 def test_resolution_raises_the_harmonics_until_the_tail_is_small(monkeypatch):
     (orbit,), _ = orbits(system("IC-I"), [9.0])
     assert orbit.tail <= periodic.TAIL_TOLERANCE
-    monkeypatch.setattr(periodic, "TAIL_TOLERANCE", 1e-14)            # unreachable: up to the most harmonics
+    monkeypatch.setattr(periodic, "TAIL_TOLERANCE", 1e-14)  # unreachable: up to the most harmonics
     (orbit,), _ = orbits(system("IC-I"), [9.0])
     assert orbit.success and orbit.harmonics == periodic.MAX_HARMONICS and "highest harmonics" in orbit.message
     row = tr.transmissibility(system("IC-I"), [9.0])[0]
@@ -148,6 +156,7 @@ def test_resolution_raises_the_harmonics_until_the_tail_is_small(monkeypatch):
 def test_curves_on_a_process_per_core_equal_the_curves_in_process():
     # hpmodel reproduce solves section 4.5's curves on one process per core, one thread each
     from hpmodel.thesis.reproduce import section_4_5 as section
+
     keys = [("UC", "derived", "none", "roll"), ("IC-I", "published", "damping", "vertical")]
     spread = section._curves(P, keys)
     for key in keys:
@@ -157,6 +166,7 @@ def test_curves_on_a_process_per_core_equal_the_curves_in_process():
 
 
 # --- where no orbit is the answer ------------------------------------------------------------------
+
 
 def test_unstable_orbit_is_not_a_steady_state():
     # the published IC-IIa (printed FDL): orbits exist, with a positive Floquet exponent; no motion
@@ -170,7 +180,7 @@ def test_unstable_orbit_is_not_a_steady_state():
 def test_orbit_not_found_falls_back_to_the_time_march(monkeypatch):
     monkeypatch.setattr(periodic, "MAX_ITERATIONS", 1)
     (orbit,), _ = orbits(system("UC"), [1.0])
-    assert not orbit.success and orbit.residual is None and np.all(np.isfinite(orbit.states))   # never NaN
+    assert not orbit.success and orbit.residual is None and np.all(np.isfinite(orbit.states))  # never NaN
     rows = tr.transmissibility(system("UC"), [1.0, 2.0])
     assert all(r["method"] == "march" and r["success"] and "Newton did not converge" in r["message"] for r in rows)
     compressible = tr.transmissibility(system("IC-I", compressible=True), [2.0])[0]

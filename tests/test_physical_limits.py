@@ -5,6 +5,7 @@ Liquid closed form; the cavitation onset of the UC strut against the orifice law
 flows of continuity; everything else is an invariant (power balance, mirror symmetry, energy), a
 limit (no air, no cavitation, inside the clearances) or a floor (no chamber below the vapour pressure).
 """
+
 import json
 import math
 
@@ -12,9 +13,11 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from derive import cavitation as dc, fluid, laws, struts
+from derive import cavitation as dc
+from derive import fluid, laws, struts
 from derive.symbols import E, P_a, P_oil, alpha_0, n_a, p_v
-from hpmodel import cli, configs, damping, excitation, model as hm, simulation, valves, vehicle
+from hpmodel import cli, configs, damping, excitation, simulation, valves, vehicle
+from hpmodel import model as hm
 from hpmodel.params import ParameterError, Parameters
 from tests.conftest import CONFIGS
 
@@ -23,6 +26,7 @@ LAYOUTS = ("unconnected", "cross_13", "cross_23")
 
 
 # --- aerated oil ------------------------------------------------------------------------------
+
 
 def test_no_air_recovers_the_constant_bulk_modulus_exactly():
     assert sp.simplify(fluid.bulk_modulus().subs(alpha_0, 0) - E) == 0
@@ -39,8 +43,13 @@ def test_bulk_modulus_is_the_density_law_differentiated():
     ours = fluid.bulk_modulus().subs(p_v, 0)
     rng = np.random.default_rng(9)
     for _ in range(20):
-        point = {E: 10 ** rng.uniform(8, 10), alpha_0: rng.uniform(0, 0.2), n_a: rng.uniform(1, 1.4),
-                 P_a: 101325.0, P_oil: 10 ** rng.uniform(3, 7.5)}
+        point = {
+            E: 10 ** rng.uniform(8, 10),
+            alpha_0: rng.uniform(0, 0.2),
+            n_a: rng.uniform(1, 1.4),
+            P_a: 101325.0,
+            P_oil: 10 ** rng.uniform(3, 7.5),
+        }
         assert float(ours.subs(point)) == pytest.approx(float(simscape.subs(point)), rel=1e-12)
 
 
@@ -57,10 +66,11 @@ def test_generated_fluid_properties_match_the_sympy_law():
     out = f(P=3e6, p=values)
     expr = fluid.bulk_modulus().subs(dict(zip((E, alpha_0, n_a, p_v, P_a), values[2:]))).subs(P_oil, 3e6)
     assert float(out["bulk_modulus"]) == pytest.approx(float(expr), rel=1e-12)
-    assert float(out["bulk_modulus"]) < 7e8        # air makes the oil softer
+    assert float(out["bulk_modulus"]) < 7e8  # air makes the oil softer
 
 
 # --- laws -------------------------------------------------------------------------------------
+
 
 def test_stops_and_lift_off_vanish_inside_their_clearance():
     stops = hm.function("common", "end_stops")
@@ -68,24 +78,24 @@ def test_stops_and_lift_off_vanish_inside_their_clearance():
     for x in np.linspace(-0.06, 0.1, 33):
         for v in (-1.0, 0.0, 1.0):
             assert float(stops(x=[x, -x], v=[v, -v], p=p)["F"][0]) == 0.0
-    assert float(stops(x=[0.1001, 0], v=[0, 0], p=p)["F"][0]) > 0         # bump stop pushes the body up
-    assert float(stops(x=[-0.0601, 0], v=[0, 0], p=p)["F"][0]) < 0        # rebound stop pulls it down
+    assert float(stops(x=[0.1001, 0], v=[0, 0], p=p)["F"][0]) > 0  # bump stop pushes the body up
+    assert float(stops(x=[-0.0601, 0], v=[0, 0], p=p)["F"][0]) < 0  # rebound stop pulls it down
     # C^1 onset: zero stiffness at contact, k d^2 / (d + l) beyond (derive/laws.py)
     d = 1e-4
     assert float(stops(x=[0.1 + d, 0], v=[0, 0], p=p)["F"][0]) == pytest.approx(5e6 * d**2 / (d + 0.02), rel=1e-9)
     tyres = hm.function("common", "tyres")
-    for road in np.linspace(-0.02, 0.02, 9):       # in contact: the contact law is the linear tyre (to rounding
+    for road in np.linspace(-0.02, 0.02, 9):  # in contact: the contact law is the linear tyre (to rounding
         # of (W_t + F) - W_t at W_t = 99 kN)
         out = tyres(q=[0, 0, 0, 0], qd=[0, 0, 0, 0], road=[road, -road, 0, 0], p=[3.5748e6, 1.2e4, 1.03, 99e3, 500.0])
         assert np.max(np.abs(np.array(out["contact"]) - np.array(out["linear"]))) < 1e-9
     out = tyres(q=[0.2, 0, 0.2, 0], qd=[0, 0, 0, 0], road=[0, 0, 0, 0], p=[3.5748e6, 1.2e4, 1.03, 99e3, 500.0])
-    assert float(out["contact"][0]) == -99e3        # the wheel has left: the tyre carries nothing
+    assert float(out["contact"][0]) == -99e3  # the wheel has left: the tyre carries nothing
 
 
 def test_elastomer_stop_never_pulls_on_release():
     x = sp.Symbol("x", real=True)
     force = laws.end_stop_force(x, -10.0, 0.1, 5e6, 0.02, 5e3)
-    assert float(force.subs(x, 0.101)) == 0.0       # fast release: damping cannot make it pull
+    assert float(force.subs(x, 0.101)) == 0.0  # fast release: damping cannot make it pull
 
 
 def test_cavitating_force_splits_into_the_explicit_components():
@@ -94,6 +104,7 @@ def test_cavitating_force_splits_into_the_explicit_components():
 
 
 # --- quasi-static cavitation ------------------------------------------------------------------
+
 
 def uc_onset(params):
     """UC extension: chamber 1 = P_40 - rho (A_e v)^2 / (2 C_d^2 A_12^2) (eq 2.8 with the flow A_e v
@@ -106,7 +117,7 @@ def uc_onset(params):
 
 def test_cavitation_onset_matches_the_orifice_law():
     onset = damping.cavitation_onset(configs.get("UC"), P, "vertical")
-    assert onset["compression"] is None             # compression only raises the pressures
+    assert onset["compression"] is None  # compression only raises the pressures
     assert onset["extension"] == pytest.approx(-uc_onset(P), abs=2e-4)
 
 
@@ -128,7 +139,7 @@ def test_no_chamber_falls_below_the_vapour_pressure_up_to_1_5_m_per_s(name, law)
     for mode in damping.MODES:
         thesis = damping.characteristics(c, P, "derived", v, mode, cavitation=False)
         rows = damping.characteristics(c, P, "derived", v, mode, cavitation=True, cavitation_law=law)
-        assert min(r["min_pressure_pa"] for r in thesis) < 0           # the thesis' oil goes below zero
+        assert min(r["min_pressure_pa"] for r in thesis) < 0  # the thesis' oil goes below zero
         floor = P.fluid.vapour_pressure - (0 if law == "exact" else 1e-9)
         assert min(r["min_pressure_pa"] for r in rows) >= floor - 1e-6
         assert any(r["cavitating"] for r in rows)
@@ -143,9 +154,11 @@ def test_exact_and_smooth_cavitation_agree_away_from_the_onset():
         assert b["fdt_n"] == pytest.approx(a["fdt_n"], rel=0.01)
 
 
-@pytest.mark.parametrize("valve", [None, valves.DampingValve(), valves.InterconnectionValve(),
-                                   valves.InterconnectionValve(sensing="total")],
-                         ids=["none", "damping", "interconnection", "total-sensed"])
+@pytest.mark.parametrize(
+    "valve",
+    [None, valves.DampingValve(), valves.InterconnectionValve(), valves.InterconnectionValve(sensing="total")],
+    ids=["none", "damping", "interconnection", "total-sensed"],
+)
 @pytest.mark.parametrize("name", ["UC", "IC-I", "IC-IIa"])
 def test_power_balance_closes_with_cavities(name, valve):
     c = configs.get(name)
@@ -209,6 +222,7 @@ def test_cli_limits(capsys):
 
 # --- time domain ------------------------------------------------------------------------------
 
+
 def physical(name, params=P, **kw):
     return vehicle.VehicleSystem(configs.get(name), params, "derived", compressible=True, **kw)
 
@@ -221,7 +235,7 @@ def test_aerated_compressible_struts_agree_with_the_incompressible_where_nothing
     assert plain.success and aerated.success
     assert plain.validity["cavitation_s"] == 0
     error = np.max(np.abs(aerated["theta_s"] - plain["theta_s"])) / np.max(np.abs(plain["theta_s"]))
-    assert error < 0.05        # the compressible oil's own effect at E = 7e8 Pa is 2.7 % (docs/models.md)
+    assert error < 0.05  # the compressible oil's own effect at E = 7e8 Pa is 2.7 % (docs/models.md)
 
 
 @pytest.mark.parametrize("name", ["UC", "IC-I", "IC-II", "IC-IIa"])
@@ -230,8 +244,11 @@ def test_floors_hold_under_extreme_inputs(name):
     # at zero; a run ends only where the vehicle rolls past the small-angle range (an out-of-phase
     # 0.3 m bump rolls the axle itself by 0.6 / 2.06 = 0.29 rad; at 8 m/s^2 the UC's tyres lift), never
     # in a NaN or an emptied chamber
-    for exc in (excitation.RoadPulse("in", height=0.3), excitation.RoadPulse("out", height=0.3),
-                excitation.LateralStep(magnitude=8.0)):
+    for exc in (
+        excitation.RoadPulse("in", height=0.3),
+        excitation.RoadPulse("out", height=0.3),
+        excitation.LateralStep(magnitude=8.0),
+    ):
         r = simulation.simulate(physical(name), exc, 3.0)
         assert r.success or "small-angle range" in r.message, r.message
         for k in ("P_1l", "P_1r", "P_2l", "P_2r", "P_3l", "P_3r"):
@@ -242,8 +259,11 @@ def test_floors_hold_under_extreme_inputs(name):
 
 def test_large_bump_goes_through_the_stops_not_the_volume_guard():
     bump = excitation.RoadPulse("in", height=0.3)
-    bare = simulation.simulate(vehicle.VehicleSystem(configs.get("IC-I"), P, "derived",
-                                                     assumptions=vehicle.Assumptions(end_stops=False)), bump, 3.0)
+    bare = simulation.simulate(
+        vehicle.VehicleSystem(configs.get("IC-I"), P, "derived", assumptions=vehicle.Assumptions(end_stops=False)),
+        bump,
+        3.0,
+    )
     r = simulation.simulate(vehicle.VehicleSystem(configs.get("IC-I"), P, "derived"), bump, 3.0)
     assert r.success, r.message
     assert r.validity["stop_contacts"]["count"] >= 1 and np.max(r["x_l"]) < P.strut.bump_clearance + 0.05
@@ -253,10 +273,13 @@ def test_large_bump_goes_through_the_stops_not_the_volume_guard():
 def test_energy_is_conserved_through_stop_contact():
     # no damping (orifice drops scale with the density, pipe drops with the viscosity), stops without
     # damping, linear tyres: gas, stop, tyre and kinetic energy together are conserved
-    p = P.replace({"fluid.density": 1e-9, "fluid.viscosity": 1e-12, "vehicle.tyre_damping": 0.0,
-                   "strut.stop_damping": 0.0})
+    p = P.replace(
+        {"fluid.density": 1e-9, "fluid.viscosity": 1e-12, "vehicle.tyre_damping": 0.0, "strut.stop_damping": 0.0}
+    )
     bump = excitation.RoadPulse("in", height=0.12, start=0.1)
-    system = vehicle.VehicleSystem(configs.get("IC-I"), p, "derived", assumptions=vehicle.Assumptions(tyre_lift_off=False))
+    system = vehicle.VehicleSystem(
+        configs.get("IC-I"), p, "derived", assumptions=vehicle.Assumptions(tyre_lift_off=False)
+    )
     r = simulation.simulate(system, bump, 2.0, rtol=1e-10, atol=1e-12)
     assert r.success, r.message
     assert r.validity["stop_contacts"]["count"] >= 1
@@ -270,8 +293,11 @@ def test_tyre_lift_off_is_reported_and_the_tyre_never_pulls():
     r = simulation.simulate(vehicle.VehicleSystem(configs.get("UC"), P, "derived"), step, 3.0)
     assert r.validity["tyre_lift_off_s"] > 0
     assert np.min(r["tyre_load_r"]) >= 0 and np.min(r["tyre_load_linear_r"]) < 0
-    linear = simulation.simulate(vehicle.VehicleSystem(configs.get("UC"), P, "derived",
-                                                       assumptions=vehicle.Assumptions(tyre_lift_off=False)), step, 3.0)
+    linear = simulation.simulate(
+        vehicle.VehicleSystem(configs.get("UC"), P, "derived", assumptions=vehicle.Assumptions(tyre_lift_off=False)),
+        step,
+        3.0,
+    )
     assert linear.validity.get("tyre_pulls_road") and np.min(linear["tyre_load_r"]) < 0
 
 
@@ -286,8 +312,9 @@ def test_results_are_unchanged_where_no_limit_is_reached():
 
 
 def test_incompressible_runs_report_chamber_pressures_below_the_floor():
-    r = simulation.simulate(vehicle.VehicleSystem(configs.get("IC-I"), P, "derived"),
-                            excitation.RoadPulse("out", height=0.3), 1.0)
+    r = simulation.simulate(
+        vehicle.VehicleSystem(configs.get("IC-I"), P, "derived"), excitation.RoadPulse("out", height=0.3), 1.0
+    )
     block = r.validity
     assert block["cavitation_s"] > 0 and any("cavitate" in w for w in block["warnings"])
     assert min(m["pa"] for m in block["min_pressure_pa"].values()) < P.fluid.vapour_pressure
@@ -302,7 +329,7 @@ def test_mirror_symmetry_with_stops_and_lift_off():
     system = vehicle.VehicleSystem(configs.get("IC-IIa"), P, "derived")
     ra, rb = simulation.simulate(system, a, 1.5), simulation.simulate(system, b, 1.5)
     assert ra.success and rb.success
-    assert ra.validity["stop_contacts"]["count"] + ra.validity["tyre_lift_off_s"] > 0    # the limits act
+    assert ra.validity["stop_contacts"]["count"] + ra.validity["tyre_lift_off_s"] > 0  # the limits act
     scale = np.max(np.abs(ra["theta_s"]))
     assert np.max(np.abs(ra["theta_s"] + rb["theta_s"])) < 1e-5 * scale
     for left, right in (("F_stop_l", "F_stop_r"), ("tyre_load_l", "tyre_load_r"), ("P_1l", "P_1r")):
@@ -310,14 +337,44 @@ def test_mirror_symmetry_with_stops_and_lift_off():
 
 
 def test_cli_simulate_prints_warnings_on_stderr_not_in_json(capsys):
-    assert cli.main(["simulate", "--config", "IC-I", "--excitation", "bump-out-of-phase", "--amplitude", "0.25",
-                     "--duration", "0.7", "--json"]) == 0
+    assert (
+        cli.main(
+            [
+                "simulate",
+                "--config",
+                "IC-I",
+                "--excitation",
+                "bump-out-of-phase",
+                "--amplitude",
+                "0.25",
+                "--duration",
+                "0.7",
+                "--json",
+            ]
+        )
+        == 0
+    )
     captured = capsys.readouterr()
     summary = json.loads(captured.out)
     assert summary["validity"]["cavitation_s"] > 0
     assert "hpmodel simulate: warning: oil pressure" in captured.err
-    assert cli.main(["simulate", "--config", "IC-I", "--excitation", "bump-in-phase", "--duration", "1",
-                     "--no-stops", "--no-lift-off", "--json"]) == 0
+    assert (
+        cli.main(
+            [
+                "simulate",
+                "--config",
+                "IC-I",
+                "--excitation",
+                "bump-in-phase",
+                "--duration",
+                "1",
+                "--no-stops",
+                "--no-lift-off",
+                "--json",
+            ]
+        )
+        == 0
+    )
     summary = json.loads(capsys.readouterr().out)
     assert summary["end_stops"] is False and summary["tyre_lift_off"] is False
 
@@ -329,8 +386,9 @@ def test_sweep_designs_carry_the_validity_of_their_single_runs():
     areas = [4e-5, 1.2e-4]
     result = simulation.sweep(system, bump, 0.7, {"strut.orifice_area": areas}, output_step=1e-3)
     for i, area in enumerate(areas):
-        alone = simulation.simulate(vehicle.VehicleSystem(configs.get("IC-I"), P.replace({"strut.orifice_area": area}),
-                                                          "derived"), bump, 0.7)
+        alone = simulation.simulate(
+            vehicle.VehicleSystem(configs.get("IC-I"), P.replace({"strut.orifice_area": area}), "derived"), bump, 0.7
+        )
         swept, single = result.validity(i), alone.validity
         assert swept["cavitation_s"] == pytest.approx(single["cavitation_s"], abs=2e-3)
         for k, m in single["min_pressure_pa"].items():

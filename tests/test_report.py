@@ -1,5 +1,6 @@
 """The reproduction as people read it: report.html in a real browser, report.md, the terminal's summary,
 and the figures' legends and thesis points."""
+
 import json
 
 import numpy as np
@@ -24,7 +25,7 @@ def test_a_short_reproduction_reads_in_a_browser(tmp_path, capsys, monkeypatch, 
     for group, checks in summary["checks"].items():
         ok = sum(c["reproduced"] for c in checks)
         assert f"### {group}: {ok} of {len(checks)} reproduced" in md
-    table_3_6 = md[md.index("### Table 3.6:"):]
+    table_3_6 = md[md.index("### Table 3.6:") :]
     assert table_3_6.index("Why not reproduced") < table_3_6.index("**no**")
     assert md.count("**no**") == summary["total"] - summary["reproduced"]
     # the page in Chromium, without JavaScript: no error, nothing fetched, every figure loaded, the headline
@@ -50,17 +51,25 @@ def test_a_note_names_the_misses_it_covers():
 
 def test_curves_that_look_like_one_are_drawn_once_and_named_together():
     x = np.linspace(0.0, 1.0, 11)
-    curves = [("IC-I", "published", x), ("IC-I", "derived", x + 1e-4), ("IC-II", "published", x),
-              ("IC-II", "derived", x + 1e-4), ("IC-IIa", "published", np.full(11, np.nan)),
-              ("IC-IIa", "derived", 2 * x)]
+    curves = [
+        ("IC-I", "published", x),
+        ("IC-I", "derived", x + 1e-4),
+        ("IC-II", "published", x),
+        ("IC-II", "derived", x + 1e-4),
+        ("IC-IIa", "published", np.full(11, np.nan)),
+        ("IC-IIa", "derived", 2 * x),
+    ]
     groups = common._coinciding(curves)
     # within COINCIDE of the panel's range (0 to 2): one curve for IC-I and IC-II, none for the failed run
     assert [members for members, _ in groups] == [
         [("IC-I", "published"), ("IC-I", "derived"), ("IC-II", "published"), ("IC-II", "derived")],
-        [("IC-IIa", "derived")]]
+        [("IC-IIa", "derived")],
+    ]
     assert [common._legend(m) for m, _ in groups] == ["IC-I, IC-II (published = derived)", "IC-IIa (derived)"]
-    assert common._legend([("A", "published"), ("B", "published"), ("B", "derived")]) == \
-        "A (published), B (published = derived)"
+    assert (
+        common._legend([("A", "published"), ("B", "published"), ("B", "derived")])
+        == "A (published), B (published = derived)"
+    )
     # a gap apart is another curve
     gap = x.copy()
     gap[3] = np.nan
@@ -88,11 +97,22 @@ class _Run:
 
 def test_section_4_3_peaks_are_drawn_where_our_runs_reach_theirs():
     from hpmodel.thesis.reproduce import section_4_3
-    runs = {(n, m, "none", "lateral"): _Run(0.05) for n in ("UC", "UC-RB", "IC-I", "IC-II", "IC-IIa")
-            for m in ("published", "derived")}
-    runs[("IC-IIa", "published", "none", "lateral")] = None          # a failed run: the derived one's time
+
+    runs = {
+        (n, m, "none", "lateral"): _Run(0.05)
+        for n in ("UC", "UC-RB", "IC-I", "IC-II", "IC-IIa")
+        for m in ("published", "derived")
+    }
+    runs[("IC-IIa", "published", "none", "lateral")] = None  # a failed run: the derived one's time
     points = section_4_3._thesis_points("fig_4_3", runs, {"none": "(a) no valves"})
     # section 4.3.1's peak roll (thesis): UC 0.06, UC-RB 0.05, IC-I 0.027, IC-II 0.031, IC-IIa 0.035 rad,
     # at the stand-in's peak, 1 s, with its sign
-    assert points == {"(a) no valves": {"UC": [(1.0, -0.06)], "UC-RB": [(1.0, -0.05)], "IC-I": [(1.0, -0.027)],
-                                        "IC-II": [(1.0, -0.031)], "IC-IIa": [(1.0, -0.035)]}}
+    assert points == {
+        "(a) no valves": {
+            "UC": [(1.0, -0.06)],
+            "UC-RB": [(1.0, -0.05)],
+            "IC-I": [(1.0, -0.027)],
+            "IC-II": [(1.0, -0.031)],
+            "IC-IIa": [(1.0, -0.035)],
+        }
+    }

@@ -5,6 +5,7 @@ Reference values name their source: ISO 8608 (class G_d(n_0), waviness 2), ISO 2
 (weighting factors at the one-third-octave band centres), closed forms of a sine's RMS, VDV and crest
 factor, Table 3.1 and Table 3.3 in the static roll of a linear vehicle.
 """
+
 import json
 import math
 
@@ -15,7 +16,7 @@ from hpmodel import analysis, cli, configs, excitation, metrics, simulation, veh
 from hpmodel.params import Parameters
 
 P = Parameters()
-TRACK = 2 * 1.03                         # Table 3.1: tyres 1.03 m either side of the unsprung cg
+TRACK = 2 * 1.03  # Table 3.1: tyres 1.03 m either side of the unsprung cg
 #: ISO 8608: G_d(n_0) of classes A and C [m^3] (geometric means), waviness w = 2
 G_A, G_C = 16e-6, 256e-6
 #: ISO 2631-1:1997 Table 3 (Wk, Wd) and Table 4 (We): weighting factors x 1000 at band centres [Hz]
@@ -27,6 +28,7 @@ ISO_2631 = {
 
 
 # --- roads -------------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("road_class,g_d", [("A", G_A), ("C", G_C)])
 @pytest.mark.parametrize("seed", [1, 2, 3])
@@ -59,15 +61,18 @@ def test_a_road_at_speed_is_the_profile_in_time_faded_in():
     t = np.asarray(road.time)
     assert t[-1] >= 10.0 and road.x_ol[0] == 0.0
     late = t > excitation.ROAD_FADE
-    assert np.allclose(np.asarray(road.x_ol)[late], left[:t.size][late], atol=1e-12)
-    assert np.allclose(t, x[:t.size] / 20.0)
+    assert np.allclose(np.asarray(road.x_ol)[late], left[: t.size][late], atol=1e-12)
+    assert np.allclose(t, x[: t.size] / 20.0)
 
 
-@pytest.mark.parametrize("kwargs,match", [
-    ({"road_class": "Z"}, "unknown ISO 8608 road class 'Z'; valid: A, B, C, D, E, F, G, H"),
-    ({"speed": -5.0}, r"vehicle speed \[m/s\] = -5.0 is out of range"),
-    ({"duration": math.nan}, r"road duration \[s\] = nan is out of range"),
-])
+@pytest.mark.parametrize(
+    "kwargs,match",
+    [
+        ({"road_class": "Z"}, "unknown ISO 8608 road class 'Z'; valid: A, B, C, D, E, F, G, H"),
+        ({"speed": -5.0}, r"vehicle speed \[m/s\] = -5.0 is out of range"),
+        ({"duration": math.nan}, r"road duration \[s\] = nan is out of range"),
+    ],
+)
 def test_bad_road_settings_are_refused(kwargs, match):
     settings = {"road_class": "C", "speed": 20.0, "duration": 10.0, "seed": 1, "track": TRACK, **kwargs}
     with pytest.raises(excitation.ExcitationError, match=match):
@@ -80,6 +85,7 @@ def test_a_road_shorter_than_its_longest_wave_is_refused():
 
 
 # --- weightings and metrics --------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("name", list(ISO_2631))
 def test_weighting_gains_match_the_standards_tables(name):
@@ -94,7 +100,7 @@ def test_weighting_state_space_has_the_standards_gains(name):
         p = 2j * math.pi * f
         response = s.C @ np.linalg.solve(p * np.eye(s.order) - s.A, s.B) + s.D
         assert abs(response) == pytest.approx(factor / 1000, rel=0.01)
-    assert np.all(np.linalg.eigvals(s.A).real < 0)          # a stable filter
+    assert np.all(np.linalg.eigvals(s.A).real < 0)  # a stable filter
 
 
 def test_metrics_of_a_sine_equal_their_closed_forms():
@@ -126,8 +132,9 @@ def test_ride_filters_in_the_state_equation_weight_the_sprung_acceleration():
     late = r.time > 6.0
     ratio = np.ptp(r["xdd_s_Wk"][late]) / np.ptp(r["xdd_s"][late])
     assert ratio == pytest.approx(0.967, rel=0.02)
-    plain = simulation.simulate(vehicle.VehicleSystem(configs.get("IC-I"), P, "derived", assumptions=vehicle.THESIS),
-                                road, 8.0, 0.001)
+    plain = simulation.simulate(
+        vehicle.VehicleSystem(configs.get("IC-I"), P, "derived", assumptions=vehicle.THESIS), road, 8.0, 0.001
+    )
     # the filters only observe: the motion is unchanged to the solver tolerance (their states change the steps)
     assert np.max(np.abs(plain["x_s"] - r["x_s"])) < 1e-4 * np.max(np.abs(plain["x_s"]))
 
@@ -146,30 +153,55 @@ def test_sine_with_dwell_profile():
     t = np.array([0.2, 0.5 + 0.25 / 0.7, 0.5 + 0.75 / 0.7 + 0.25, 0.5 + 0.5 + 1 / 0.7 + 0.1])
     assert np.allclose(s.sample(t)["a_y"], [0.0, 3.0, -3.0, 0.0], atol=1e-12)
     dense = s.sample(np.linspace(0, 4, 40001))["a_y"]
-    assert np.max(np.abs(np.diff(dense))) < 2 * math.pi * 0.7 * 3.0 * 1e-4 * 1.01     # continuous, rate <= A w
+    assert np.max(np.abs(np.diff(dense))) < 2 * math.pi * 0.7 * 3.0 * 1e-4 * 1.01  # continuous, rate <= A w
 
 
 # --- CLI -----------------------------------------------------------------------------------------
 
+
 def test_road_cli_writes_a_csv_simulate_reads(capsys, tmp_path):
     out = tmp_path / "road.csv"
-    assert cli.main(["road", "--class", "C", "--speed", "20", "--duration", "12", "--seed", "1",
-                     "--out", str(out), "--json"]) == 0
+    assert (
+        cli.main(
+            ["road", "--class", "C", "--speed", "20", "--duration", "12", "--seed", "1", "--out", str(out), "--json"]
+        )
+        == 0
+    )
     check = json.loads(capsys.readouterr().out)
-    assert check["tracks"]["left"]["g_d_n0_m3"] == pytest.approx(G_C, rel=0.35)     # 240 m: few segments
+    assert check["tracks"]["left"]["g_d_n0_m3"] == pytest.approx(G_C, rel=0.35)  # 240 m: few segments
     assert out.read_text().splitlines()[0] == "t,x_ol,x_or"
     assert cli.main(["simulate", "--config", "IC-I", "--excitation", f"csv:{out}", "--duration", "2", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["success"]
 
 
 def test_simulate_on_an_iso_road_reports_ride_metrics(capsys):
-    code = cli.main(["simulate", "--config", "IC-I", "--excitation", "iso8608:B", "--speed", "20", "--seed", "2",
-                     "--duration", "4", "--json"])
+    code = cli.main(
+        [
+            "simulate",
+            "--config",
+            "IC-I",
+            "--excitation",
+            "iso8608:B",
+            "--speed",
+            "20",
+            "--seed",
+            "2",
+            "--duration",
+            "4",
+            "--json",
+        ]
+    )
     out = json.loads(capsys.readouterr().out)
     assert code == 0
-    for field in ("weighted_rms_vertical_m_per_s2", "vdv_vertical_m_per_s1_75", "crest_factor_vertical",
-                  "weighted_rms_roll_rad_per_s2", "working_space_rms_m", "dynamic_tyre_load_ratio",
-                  "peak_load_transfer_ratio"):
+    for field in (
+        "weighted_rms_vertical_m_per_s2",
+        "vdv_vertical_m_per_s1_75",
+        "crest_factor_vertical",
+        "weighted_rms_roll_rad_per_s2",
+        "working_space_rms_m",
+        "dynamic_tyre_load_ratio",
+        "peak_load_transfer_ratio",
+    ):
         assert out["metrics"][field] is not None and out["metrics"][field] >= 0, field
     assert out["excitation"] == "ISO 8608 class B road at 20 m/s (seed 2)"
 
@@ -183,4 +215,4 @@ def test_weighting_cli_rows(capsys):
     assert cli.main(["weighting", "Wk", "--frequencies", "1,4,6.3", "--json"]) == 0
     rows = json.loads(capsys.readouterr().out)
     assert [r["frequency_hz"] for r in rows] == [1.0, 4.0, 6.3]
-    assert [round(r["gain"], 2) for r in rows] == [0.48, 0.97, 1.05]          # ISO 2631-1 Table 3
+    assert [round(r["gain"], 2) for r in rows] == [0.48, 0.97, 1.05]  # ISO 2631-1 Table 3

@@ -1,13 +1,15 @@
 """The schematic of a circuit (hpmodel.schematic): every preset and user circuits draw, every node and branch
 is named in the drawing, a mirrored circuit draws mirrored, no line hides another's, the legend lists what
 is drawn and nothing is left to pyplot."""
+
 import io
 
 import matplotlib.pyplot as plt
 import pytest
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-from hpmodel import circuit as hc, schematic
+from hpmodel import circuit as hc
+from hpmodel import schematic
 
 #: a user circuit with what the presets lack: struts of two types, accumulators (a static gas volume, a charge),
 #: junctions in a chain, check valves in a strut and on a line, a turbulent pipe, an accumulator on a chamber
@@ -157,15 +159,23 @@ from = "right.3"
 to = "acc"
 """
 
-CIRCUITS = {**{name: (lambda name=name: hc.preset(name)) for name in hc.PRESET_ORDER},
-            "user": lambda: hc.parse(USER, "user"), "cross": lambda: hc.parse(CROSS, "cross"),
-            "own": lambda: hc.parse(OWN, "own")}
+CIRCUITS = {
+    **{name: (lambda name=name: hc.preset(name)) for name in hc.PRESET_ORDER},
+    "user": lambda: hc.parse(USER, "user"),
+    "cross": lambda: hc.parse(CROSS, "cross"),
+    "own": lambda: hc.parse(OWN, "own"),
+}
 #: the legend's entries, by hand from each file's branch kinds and links
-LEGENDS = {"UC": {"orifice"}, "UC-RB": {"orifice", "anti-roll bar"}, "IC-I": {"orifice", "pipe, laminar"},
-           "IC-II": {"orifice", "pipe, laminar"}, "IC-IIa": {"orifice", "pipe, laminar"},
-           "user": {"orifice", "check valve (open from -> to)", "pipe, laminar", "pipe, turbulent friction",
-                    "anti-roll bar"},
-           "cross": {"orifice", "pipe, laminar"}, "own": {"orifice", "pipe, laminar"}}
+LEGENDS = {
+    "UC": {"orifice"},
+    "UC-RB": {"orifice", "anti-roll bar"},
+    "IC-I": {"orifice", "pipe, laminar"},
+    "IC-II": {"orifice", "pipe, laminar"},
+    "IC-IIa": {"orifice", "pipe, laminar"},
+    "user": {"orifice", "check valve (open from -> to)", "pipe, laminar", "pipe, turbulent friction", "anti-roll bar"},
+    "cross": {"orifice", "pipe, laminar"},
+    "own": {"orifice", "pipe, laminar"},
+}
 
 
 @pytest.fixture(scope="module")
@@ -210,17 +220,18 @@ def test_no_line_lies_on_another_branch_s_line_unless_they_share_a_node(key):
 
     def overlap(s, t):
         for axis in (0, 1):
-            if all(abs(p[axis] - s[0][axis]) < 1e-9 for p in (*s, *t)):       # both on one line x = k or y = k
+            if all(abs(p[axis] - s[0][axis]) < 1e-9 for p in (*s, *t)):  # both on one line x = k or y = k
                 lo = max(min(s[0][1 - axis], s[1][1 - axis]), min(t[0][1 - axis], t[1][1 - axis]))
                 hi = min(max(s[0][1 - axis], s[1][1 - axis]), max(t[0][1 - axis], t[1][1 - axis]))
                 return hi - lo > 1e-9
         return False
+
     for i, r in enumerate(routes):
-        for q in routes[i + 1:]:
+        for q in routes[i + 1 :]:
             if any(overlap(s, t) for s in segments(r) for t in segments(q)):
                 ends = {r.branch.upstream, r.branch.downstream} & {q.branch.upstream, q.branch.downstream}
                 assert ends, (r.branch.name, q.branch.name)
-    if key.startswith("IC"):            # the pipes across the vehicle lie on nothing at all
+    if key.startswith("IC"):  # the pipes across the vehicle lie on nothing at all
         pipes = [r for r in routes if r.branch.kind == "pipe"]
         assert not any(overlap(s, t) for s in segments(pipes[0]) for t in segments(pipes[1]))
 
@@ -238,16 +249,24 @@ def test_a_mirrored_circuit_draws_mirrored(drawn):
     words = {m.name: b.name for m, b in zip(mirror.branches, c.branches)}
 
     def texts_at(f, sign):
-        return sorted((words.get(t.get_text(), swap(t.get_text(), "left corner", "right corner")) if sign < 0
-                       else t.get_text(), round(sign * t.get_position()[0], 9) + 0.0, round(t.get_position()[1], 9))
-                      for t in f.axes[0].texts)
+        return sorted(
+            (
+                words.get(t.get_text(), swap(t.get_text(), "left corner", "right corner"))
+                if sign < 0
+                else t.get_text(),
+                round(sign * t.get_position()[0], 9) + 0.0,
+                round(t.get_position()[1], 9),
+            )
+            for t in f.axes[0].texts
+        )
 
-    def strokes(f, sign):            # each line's points, either way along it
+    def strokes(f, sign):  # each line's points, either way along it
         out = []
         for line in f.axes[0].lines:
             points = [(round(sign * x, 9) + 0.0, round(y, 9)) for x, y in zip(line.get_xdata(), line.get_ydata())]
             out.append(min(points, points[::-1]))
         return sorted(out)
+
     assert texts_at(other, -1) == texts_at(fig, 1)
     assert strokes(other, -1) == strokes(fig, 1)
     x = {t.get_text(): t.get_position()[0] for t in fig.axes[0].texts}
@@ -265,9 +284,12 @@ def test_a_symmetric_circuit_draws_symmetric_struts(drawn):
 def test_the_floating_piston_lies_where_section_2_2_puts_it():
     # thesis section 2.2, Fig 2.1: type I's floating piston in the rod (A_FP = A_e), types II, IIa's above chamber 1
     assert {s.type: schematic.gas_place(s) for n in ("IC-I", "IC-II", "IC-IIa") for s in hc.preset(n).struts} == {
-        "I": "rod", "II": "head", "IIa": "head"}
+        "I": "rod",
+        "II": "head",
+        "IIa": "head",
+    }
     own = hc.parse(OWN, "own")
-    assert [schematic.gas_place(s) for s in own.ordered_struts] == [None, "head"]     # 2.5e-3 > 3e-3 - 1e-3
+    assert [schematic.gas_place(s) for s in own.ordered_struts] == [None, "head"]  # 2.5e-3 > 3e-3 - 1e-3
 
 
 def test_the_figure_is_its_own_and_pyplot_keeps_nothing():
@@ -282,4 +304,5 @@ def test_one_circuit_one_image(drawn):
         out = io.BytesIO()
         fig.savefig(out, format="png", dpi=schematic.DPI)
         return out.getvalue()
+
     assert png(schematic.figure(hc.parse(USER, "user"))) == png(drawn["user"][1])

@@ -1,10 +1,12 @@
 """Static properties in both models against Tables 3.3-3.4 and independent closed forms."""
+
 import math
 
 import numpy as np
 import pytest
 
-from hpmodel import configs, model as hm, statics
+from hpmodel import configs, statics
+from hpmodel import model as hm
 from tests.conftest import CONFIGS, MODELS, POWER_ABS, TABLE_REL
 
 # Table 3.3 (per strut; roll stiffness per strut pair)
@@ -39,14 +41,14 @@ def test_table_3_3_published(config, params):
 @pytest.mark.parametrize("config", CONFIGS)
 def test_derived_static_properties_against_closed_forms(config, params):
     row = statics.static_properties(configs.get(config), params, "derived")
-    n, pa, g = 1.38, 101325.0, 9.81                      # Table 3.1, standard g
-    a1, a3 = 0.01434, 0.0024                             # Table 3.2
+    n, pa, g = 1.38, 101325.0, 9.81  # Table 3.1, standard g
+    a1, a3 = 0.01434, 0.0024  # Table 3.2
     ae = a1 - a3
-    w = 17748 * g / 4                                    # a quarter of the sprung weight
-    p40 = w / ae + pa                                    # eq 2.6
+    w = 17748 * g / 4  # a quarter of the sprung weight
+    p40 = w / ae + pa  # eq 2.6
     a_fp = ae if configs.get(config).strut_type == "I" else a1
-    v40 = n * a_fp * 0.11                                # design rule eq 3.4 with x_0 = 0.11 m
-    k = n * p40 * ae**2 / v40                            # gas shrinks by A_e x (continuity)
+    v40 = n * a_fp * 0.11  # design rule eq 3.4 with x_0 = 0.11 m
+    k = n * p40 * ae**2 / v40  # gas shrinks by A_e x (continuity)
     assert row["static_pressure_abs_pa"] == pytest.approx(p40)
     assert row["gas_volume_m3"] == pytest.approx(v40)
     assert row["vertical_rate_n_per_m"] == pytest.approx(k)
@@ -60,8 +62,7 @@ def test_derived_static_properties_against_closed_forms(config, params):
 @pytest.mark.parametrize("rhv", [True, False])
 def test_table_3_4_published(strut, rhv, params):
     nominal = 17748 * 9.81 / 4
-    rows = statics.load_range(configs.get(strut), params, "published",
-                              [FACTORS[kn] * nominal for kn in TABLE_3_4], rhv)
+    rows = statics.load_range(configs.get(strut), params, "published", [FACTORS[kn] * nominal for kn in TABLE_3_4], rhv)
     for row, (kn, cells) in zip(rows, TABLE_3_4.items()):
         omega, k, deflection = cells[0 if rhv else 1]
         assert abs(row["static_load_n"] / 1e3 - kn) < 0.05
@@ -116,7 +117,7 @@ def test_power_balance_of_derived_forces(config, params, rng):
         out = hm.evaluate("derived", name, x=x, v=v, p=p)
         gas_power, dissipation = out["power"]
         assert float(out["F"] @ v) == pytest.approx(gas_power + dissipation, abs=POWER_ABS)
-        assert np.all(out["dp"] * out["Q"] >= 0)      # every restriction dissipates
+        assert np.all(out["dp"] * out["Q"] >= 0)  # every restriction dissipates
         assert dissipation >= 0
         parts = out["FDS"] + out["FDC"] + out["FDL"]
         np.testing.assert_allclose(out["F"] - out["F_spring"], parts, rtol=1e-12, atol=1e-9)
@@ -128,10 +129,11 @@ def test_huge_pipe_diameter_removes_fdl(config, model, params):
     c = configs.get(config)
     big = params.replace({"pipe.diameter": 10.0})
     vals = hm.values(c, big, model)
-    out = hm.evaluate(model, f"forces_{c.key}", x=[0.0, 0.0], v=[0.3, 0.3],
-                      p=hm.vector(model, f"forces_{c.key}", "p", vals))
+    out = hm.evaluate(
+        model, f"forces_{c.key}", x=[0.0, 0.0], v=[0.3, 0.3], p=hm.vector(model, f"forces_{c.key}", "p", vals)
+    )
     fds = abs(out["FDS"][0])
-    assert abs(out["FDL"][0]) < 1e-6 * fds      # 128 mu L Q / (pi D^4) -> 0 as D grows
+    assert abs(out["FDL"][0]) < 1e-6 * fds  # 128 mu L Q / (pi D^4) -> 0 as D grows
 
 
 @pytest.mark.parametrize("model", MODELS)
@@ -139,8 +141,11 @@ def test_compressible_rate_tends_to_incompressible(model, params):
     c = configs.get("IC-I")
     strokes = [-0.05, 0.0, 0.05]
     stiff = params.replace({"fluid.bulk_modulus": 1e15})
-    np.testing.assert_allclose(statics.compressible_vertical_rate(c, stiff, model, strokes),
-                               statics.vertical_rate(c, params, model, strokes), rtol=1e-6)
+    np.testing.assert_allclose(
+        statics.compressible_vertical_rate(c, stiff, model, strokes),
+        statics.vertical_rate(c, params, model, strokes),
+        rtol=1e-6,
+    )
     soft = statics.compressible_vertical_rate(c, params.replace({"fluid.bulk_modulus": 7e7}), "derived", [0.0])
     # series springs: 1/K = V_40/(n P_40 A_e^2) + V_2/(E A_e^2)
     ae, n = 0.01194, 1.38
@@ -154,7 +159,7 @@ def test_roll_stiffness_curve_is_symmetric_and_peaks_at_zero(params):
         k = statics.roll_stiffness(configs.get(config), params, "derived", angles)
         np.testing.assert_allclose(k, k[::-1], rtol=1e-9)
         assert k[2] == pytest.approx(TABLE_3_3_ROLL[config], rel=TABLE_REL)
-        assert k[2] > k[1] > k[0]   # section 3.2.1: stiffness falls with roll deflection
+        assert k[2] > k[1] > k[0]  # section 3.2.1: stiffness falls with roll deflection
 
 
 def test_gas_volume_driven_to_zero_is_an_error(params):
@@ -175,8 +180,13 @@ def test_non_finite_results_are_errors(params):
     c = configs.get("IC-I")
     vals = hm.values(c, params, "derived")
     with pytest.raises(hm.ModelError, match="non-finite"):
-        hm.evaluate("derived", "forces_cross_13", x=[float("nan"), 0.0], v=[0.0, 0.0],
-                    p=hm.vector("derived", "forces_cross_13", "p", vals))
+        hm.evaluate(
+            "derived",
+            "forces_cross_13",
+            x=[float("nan"), 0.0],
+            v=[0.0, 0.0],
+            p=hm.vector("derived", "forces_cross_13", "p", vals),
+        )
 
 
 @pytest.mark.parametrize("model", MODELS)
@@ -185,8 +195,11 @@ def test_compressible_roll_stiffness_limits(config, model, params):
     c = configs.get(config)
     angles = [-0.06, 0.0, 0.05]
     stiff = params.replace({"fluid.bulk_modulus": 1e15})
-    np.testing.assert_allclose(statics.compressible_roll_stiffness(c, stiff, model, angles),
-                               statics.roll_stiffness(c, params, model, angles), rtol=1e-6)  # E -> oo
+    np.testing.assert_allclose(
+        statics.compressible_roll_stiffness(c, stiff, model, angles),
+        statics.roll_stiffness(c, params, model, angles),
+        rtol=1e-6,
+    )  # E -> oo
 
 
 @pytest.mark.parametrize("config, area", [("IC-I", 0.01434 + 0.0024), ("IC-II", 0.01434 + 0.0024), ("UC", 0.01194)])
@@ -197,6 +210,7 @@ def test_compressible_static_roll_stiffness_is_a_series_spring(config, area, par
     a_fp = 0.01194 if configs.get(config).strut_type == "I" else 0.01434
     v40, v2 = n * a_fp * 0.11, (1e-3 if configs.get(config).strut_type == "I" else 0.5e-3)
     expected = 2 * ls**2 * area**2 / (v40 / (n * p40) + v2 / e)
-    got = statics.compressible_roll_stiffness(configs.get(config), params.replace({"fluid.bulk_modulus": e}),
-                                              "derived", [0.0])[0]
-    assert got == pytest.approx(expected, rel=1e-3)   # 43527 N: the load rounded to 1 N
+    got = statics.compressible_roll_stiffness(
+        configs.get(config), params.replace({"fluid.bulk_modulus": e}), "derived", [0.0]
+    )[0]
+    assert got == pytest.approx(expected, rel=1e-3)  # 43527 N: the load rounded to 1 N

@@ -5,6 +5,7 @@ independent closed forms (two-mass bounce and roll oscillators); everything else
 invariant (mirror symmetry, energy) or a limit (linearisation, valve with G = 1); the compiled
 right-hand side is held against the same run uncompiled.
 """
+
 import json
 import math
 import os
@@ -17,10 +18,9 @@ import sympy as sp
 
 from derive import vehicle as dv
 from derive.symbols import F_l, F_r, K_e, K_t, L_s, L_t
-from hpmodel import signals
-from hpmodel.simulation import integration
-from hpmodel import analysis, cli, files, configs, excitation, simulation, suspension, valves, vehicle
+from hpmodel import analysis, cli, configs, excitation, files, signals, simulation, suspension, valves, vehicle
 from hpmodel.params import Parameters
+from hpmodel.simulation import integration
 
 P = Parameters()
 CONFIGS = list(configs.PRESETS)
@@ -46,6 +46,7 @@ def two_mass_frequencies(m1, m2, k1, k2, destabilising=0.0):
 
 # --- equations -------------------------------------------------------------------------------
 
+
 def test_derived_vehicle_equations_are_newton_euler():
     acc = dv.equations()
     xs, ths, xu, thu = dv.COORDINATES
@@ -62,9 +63,15 @@ def test_derived_vehicle_equations_are_newton_euler():
 
 def test_printed_eqs_2_3_and_2_4_break_the_symmetry_the_errata_records():
     from hpmodel.thesis import errata
+
     entries = {e["equation"]: e for e in errata.report()["entries"] if e["configs"] == "vehicle"}
-    assert [entries[k]["verdict"] for k in ("2.1", "2.2", "2.3", "2.4", "2.5")] == \
-        ["agrees", "agrees", "differs", "differs", "agrees"]
+    assert [entries[k]["verdict"] for k in ("2.1", "2.2", "2.3", "2.4", "2.5")] == [
+        "agrees",
+        "agrees",
+        "differs",
+        "differs",
+        "agrees",
+    ]
     assert entries["2.3"]["evidence"]["limits"]["unsprung roll only"]["vanishes"] is False
     assert entries["2.4"]["evidence"]["limits"]["opposite side forces only"]["vanishes"] is False
     assert entries["2.4"]["evidence"]["limits"]["in-phase road input only"]["vanishes"] is True
@@ -89,6 +96,7 @@ def test_linearised_bounce_frequency_matches_the_two_mass_closed_form():
 
 
 # --- invariants ------------------------------------------------------------------------------
+
 
 def run(name, source, duration=3.0, model="derived", valve=None, params=P, **kw):
     r = simulation.simulate(system(name, model, valve, params), source, duration, **kw)
@@ -161,8 +169,14 @@ def test_small_amplitude_response_matches_the_linearisation():
         t = ca.SX.sym("t")
         X = ca.SX.sym("X", 8)
         u = ca.vertcat(*bump.road(t), bump.lateral(t))
-        f = ca.integrator("linear", "cvodes", {"t": t, "x": X, "ode": ca.DM(lin.A) @ X + ca.DM(lin.B) @ u},
-                          0.0, r.time[1:], {"reltol": 1e-10, "abstol": 1e-14, "max_step_size": 0.01})
+        f = ca.integrator(
+            "linear",
+            "cvodes",
+            {"t": t, "x": X, "ode": ca.DM(lin.A) @ X + ca.DM(lin.B) @ u},
+            0.0,
+            r.time[1:],
+            {"reltol": 1e-10, "abstol": 1e-14, "max_step_size": 0.01},
+        )
         x_lin = np.concatenate([[0.0], np.array(f(x0=np.zeros(8))["xf"].full())[0]])
         errors.append(np.max(np.abs(r["x_s"] - x_lin)) / np.max(np.abs(x_lin)))
     # the quadratic orifice law makes the relative difference proportional to the amplitude
@@ -171,16 +185,17 @@ def test_small_amplitude_response_matches_the_linearisation():
 
 
 def test_a_pulse_shorter_than_the_default_step_is_resolved():
-    short = excitation.RoadPulse("in", height=1e-3, frequency=250.0, start=0.5)   # 2 ms long
+    short = excitation.RoadPulse("in", height=1e-3, frequency=250.0, start=0.5)  # 2 ms long
     resolved = run("UC", short, 1.0)
     fine = run("UC", short, 1.0, max_step=5e-5)
     assert np.max(resolved["x_u"]) > 1e-5
     assert np.max(np.abs(resolved["x_u"] - fine["x_u"])) < 0.01 * np.max(fine["x_u"])
-    coarse = run("UC", short, 1.0, max_step=0.1)        # a step not tied to the input skips it
+    coarse = run("UC", short, 1.0, max_step=0.1)  # a step not tied to the input skips it
     assert np.max(np.abs(coarse["x_u"])) < 0.1 * np.max(fine["x_u"])
 
 
 # --- valves and models -----------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("name", ["UC", "IC-I", "IC-IIa"])
 def test_a_damping_valve_that_adds_no_area_equals_no_valve(name):
@@ -193,8 +208,10 @@ def test_a_damping_valve_that_adds_no_area_equals_no_valve(name):
 
 def test_damping_valves_lower_the_acceleration_peaks():
     # section 4.3.2: damping valves reduce the acceleration response to the in-phase bump
-    plain, valved = run("IC-I", excitation.RoadPulse("in")), run("IC-I", excitation.RoadPulse("in"),
-                                                               valve=valves.DampingValve())
+    plain, valved = (
+        run("IC-I", excitation.RoadPulse("in")),
+        run("IC-I", excitation.RoadPulse("in"), valve=valves.DampingValve()),
+    )
     assert np.max(np.abs(valved["xdd_s"])) < np.max(np.abs(plain["xdd_s"]))
 
 
@@ -215,6 +232,7 @@ def test_static_roll_under_lateral_acceleration_matches_the_closed_form(gravity)
 
 # --- bad input -------------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("duration", [-1.0, 0.0, math.nan])
 def test_bad_duration(duration):
     with pytest.raises(simulation.SimulationError, match="duration"):
@@ -230,13 +248,16 @@ def test_unknown_excitation_and_bad_settings():
         excitation.Harmonic(phase="sideways")
 
 
-@pytest.mark.parametrize("text,match", [
-    ("t,x_ol\n0,0\n0.1,abc\n", "line 3, column x_ol: 'abc' is not a number"),
-    ("t,x_ol\n0,0\n0,0.01\n", "line 3: t = 0 s does not increase on line 2's 0 s: times must increase strictly"),
-    ("x_ol\n0\n", "line 1: missing column.s. t"),
-    ("t,z\n0,0\n1,0\n", "unknown column.s. 'z'"),
-    ("t,x_ol\n0,0\n", "at least two samples"),
-])
+@pytest.mark.parametrize(
+    "text,match",
+    [
+        ("t,x_ol\n0,0\n0.1,abc\n", "line 3, column x_ol: 'abc' is not a number"),
+        ("t,x_ol\n0,0\n0,0.01\n", "line 3: t = 0 s does not increase on line 2's 0 s: times must increase strictly"),
+        ("x_ol\n0\n", "line 1: missing column.s. t"),
+        ("t,z\n0,0\n1,0\n", "unknown column.s. 'z'"),
+        ("t,x_ol\n0,0\n", "at least two samples"),
+    ],
+)
 def test_malformed_csv(tmp_path, text, match):
     path = tmp_path / "road.csv"
     path.write_text(text)
@@ -270,7 +291,7 @@ def test_interconnection_valve_uses_that_cannot_be_simulated_are_refused():
         system("UC", valve=valves.InterconnectionValve())
 
 
-OPEN = valves.InterconnectionValve(closing_velocity=1e3, closed_velocity=2e3)      # stays at the bore D
+OPEN = valves.InterconnectionValve(closing_velocity=1e3, closed_velocity=2e3)  # stays at the bore D
 EARLY = valves.InterconnectionValve(closing_velocity=0.005, closed_velocity=0.05)  # shut by 0.05 m/s
 
 
@@ -299,12 +320,30 @@ def test_a_closing_interconnection_valve_dissipates_and_keeps_the_symmetry(name)
 
 def test_interconnection_valve_in_both_models_through_the_cli(capsys):
     for model in ("derived", "published"):
-        assert cli.main(["simulate", "--config", "IC-II", "--excitation", "bump-in-phase", "--valves",
-                         "interconnection", "--model", model, "--duration", "1", "--json"]) == 0
+        assert (
+            cli.main(
+                [
+                    "simulate",
+                    "--config",
+                    "IC-II",
+                    "--excitation",
+                    "bump-in-phase",
+                    "--valves",
+                    "interconnection",
+                    "--model",
+                    model,
+                    "--duration",
+                    "1",
+                    "--json",
+                ]
+            )
+            == 0
+        )
         assert json.loads(capsys.readouterr().out)["valve"] == "interconnection"
 
 
 # --- result and CLI ----------------------------------------------------------------------------
+
 
 def test_result_exports_csv(tmp_path):
     r = run("UC", excitation.RoadPulse("in"), 1.0, output_step=0.01)
@@ -327,8 +366,22 @@ def test_result_exports_parquet_or_says_what_it_needs(tmp_path):
 
 
 def test_cli_simulate_json(capsys, tmp_path):
-    code = cli.main(["simulate", "--config", "IC-I", "--excitation", "bump-out-of-phase", "--duration", "2",
-                     "--out", str(tmp_path / "r.csv"), "--plot", str(tmp_path / "r.png"), "--json"])
+    code = cli.main(
+        [
+            "simulate",
+            "--config",
+            "IC-I",
+            "--excitation",
+            "bump-out-of-phase",
+            "--duration",
+            "2",
+            "--out",
+            str(tmp_path / "r.csv"),
+            "--plot",
+            str(tmp_path / "r.png"),
+            "--json",
+        ]
+    )
     assert code == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["success"] and summary["config"] == "IC-I" and summary["solver"] == "cvodes"
@@ -337,8 +390,27 @@ def test_cli_simulate_json(capsys, tmp_path):
 
 
 def test_cli_out_of_phase_harmonic_rolls_without_bouncing_in_the_linear_range(capsys):
-    assert cli.main(["simulate", "--config", "UC-RB", "--excitation", "harmonic", "--phase", "out",
-                     "--amplitude", "0.001", "--frequency", "2", "--duration", "3", "--json"]) == 0
+    assert (
+        cli.main(
+            [
+                "simulate",
+                "--config",
+                "UC-RB",
+                "--excitation",
+                "harmonic",
+                "--phase",
+                "out",
+                "--amplitude",
+                "0.001",
+                "--frequency",
+                "2",
+                "--duration",
+                "3",
+                "--json",
+            ]
+        )
+        == 0
+    )
     responses = json.loads(capsys.readouterr().out)["responses"]
     # bounce (from the springs' nonlinearity only) below 5 % of the roll motion at the struts (L_s = 0.8 m,
     # Table 3.1)
@@ -349,12 +421,27 @@ def test_cli_simulate_errors(capsys):
     assert cli.main(["simulate", "--config", "IC-I", "--excitation", "jump"]) == 2
     assert "unknown excitation 'jump'" in capsys.readouterr().err
     # a run that fails is a failed computation (exit 1), with the result and where and why it failed
-    assert cli.main(["simulate", "--config", "IC-IIa", "--model", "published", "--excitation", "lateral-step",
-                     "--duration", "1"]) == 1
+    assert (
+        cli.main(
+            [
+                "simulate",
+                "--config",
+                "IC-IIa",
+                "--model",
+                "published",
+                "--excitation",
+                "lateral-step",
+                "--duration",
+                "1",
+            ]
+        )
+        == 1
+    )
     assert "CVODES failed between" in capsys.readouterr().err
 
 
 # --- compressible struts ---------------------------------------------------------------------
+
 
 def compressible(name, params=P, valve=None, assumptions=vehicle.Assumptions()):
     return vehicle.VehicleSystem(configs.get(name), params, "derived", valve, assumptions, compressible=True)
@@ -395,6 +482,7 @@ def test_compressible_in_phase_bump_produces_no_roll(name):
 
 def test_compressible_dissipation_is_never_negative():
     from hpmodel import model as hm
+
     f = hm.function("derived", "compressible_cross_13")
     p = hm.vector("derived", "compressible_cross_13", "p", hm.values(configs.get("IC-I"), P, "derived"))
     rng = np.random.default_rng(1)
@@ -413,8 +501,9 @@ def test_compressible_damping_valve_is_explicit():
 def test_an_emptied_chamber_is_reported():
     # without stops a UC strut extends 8 cm under the 3 m/s^2 step: more than its 1 L chamber 2 can give
     # (it empties at V_2 / A_FP = 1e-3 / 0.01194 = 8.4 cm)
-    bare = vehicle.VehicleSystem(configs.get("UC"), P, "derived", compressible=True,
-                                 assumptions=vehicle.Assumptions(end_stops=False))
+    bare = vehicle.VehicleSystem(
+        configs.get("UC"), P, "derived", compressible=True, assumptions=vehicle.Assumptions(end_stops=False)
+    )
     r = simulation.simulate(bare, excitation.LateralStep(), 3.0)
     assert not r.success and "oil volume of chamber 2 of the right strut fell to" in r.message
     assert all(np.all(np.isfinite(v)) for v in r.series.values())
@@ -430,8 +519,22 @@ def test_compressible_published_model_is_refused():
 
 
 def test_cli_simulate_compressible(capsys):
-    assert cli.main(["simulate", "--config", "IC-IIa", "--excitation", "bump-in-phase", "--compressible",
-                     "--duration", "1", "--json"]) == 0
+    assert (
+        cli.main(
+            [
+                "simulate",
+                "--config",
+                "IC-IIa",
+                "--excitation",
+                "bump-in-phase",
+                "--compressible",
+                "--duration",
+                "1",
+                "--json",
+            ]
+        )
+        == 0
+    )
     assert json.loads(capsys.readouterr().out)["compressible"] is True
 
 
@@ -439,6 +542,7 @@ def test_runs_from_two_threads_give_the_serial_results_and_keep_the_terminal(cap
     # the solvers' text capture redirects the process' file descriptors: two threads take turns, so
     # neither restores the other's sink (before, the terminal's output was lost after such runs)
     from concurrent.futures import ThreadPoolExecutor
+
     step = excitation.LateralStep()
     systems = [system(n) for n in ("UC", "IC-I", "IC-IIa")]
     serial = [simulation.simulate(s, step, 2.0, 0.01)["theta_s"] for s in systems]
@@ -450,6 +554,7 @@ def test_runs_from_two_threads_give_the_serial_results_and_keep_the_terminal(cap
 
 
 # --- sweeps ----------------------------------------------------------------------------------
+
 
 def test_a_sweep_gives_what_single_runs_give():
     areas = [40e-6, 58e-6, 90e-6]
@@ -489,8 +594,22 @@ def test_a_compiled_right_hand_side_gives_the_uncompiled_run(tmp_path, monkeypat
     swept = simulation.sweep(system("IC-I"), bump, 0.5, {"strut.orifice_area": [40e-6, 58e-6]}, jit=True)
     assert swept.jit == "compiled" and all(swept.success)
     assert os.listdir(tmp_path) == []
-    assert cli.main(["simulate", "--config", "IC-I", "--excitation", "bump-out-of-phase", "--duration", "0.5",
-                     "--jit", "--json"]) == 0
+    assert (
+        cli.main(
+            [
+                "simulate",
+                "--config",
+                "IC-I",
+                "--excitation",
+                "bump-out-of-phase",
+                "--duration",
+                "0.5",
+                "--jit",
+                "--json",
+            ]
+        )
+        == 0
+    )
     assert json.loads(capsys.readouterr().out)["jit"] == "compiled"
 
 
@@ -500,12 +619,21 @@ def test_without_a_compiler_the_run_goes_uncompiled_and_says_so(monkeypatch, cap
     integration.compiled_problem.cache_clear()
     bump = excitation.RoadPulse("out")
     r = simulation.simulate(system("IC-I"), bump, 0.5, 1e-3, jit=True)
-    assert r.success and r.info["jit"].startswith("not compiled: Compilation failed") and "no-such-compiler" in r.info["jit"]
+    assert (
+        r.success
+        and r.info["jit"].startswith("not compiled: Compilation failed")
+        and "no-such-compiler" in r.info["jit"]
+    )
     plain = simulation.simulate(system("IC-I"), bump, 0.5, 1e-3)
     assert np.array_equal(r["theta_s"], plain["theta_s"])
-    assert cli.main(["simulate", "--config", "IC-I", "--excitation", "bump-out-of-phase", "--duration", "0.5",
-                     "--jit"]) == 0
-    assert "warning: --jit: the right-hand side ran uncompiled (not compiled: Compilation failed" in capsys.readouterr().err
+    assert (
+        cli.main(["simulate", "--config", "IC-I", "--excitation", "bump-out-of-phase", "--duration", "0.5", "--jit"])
+        == 0
+    )
+    assert (
+        "warning: --jit: the right-hand side ran uncompiled (not compiled: Compilation failed"
+        in capsys.readouterr().err
+    )
     with pytest.raises(simulation.SimulationError, match="jit goes with in-process sweeps"):
         simulation.sweep(system("IC-I"), bump, 0.5, {"strut.orifice_area": [40e-6]}, jit=True, scheduler="local:2")
     integration.integrator.cache_clear()
@@ -523,8 +651,9 @@ def test_bad_sweeps():
     with pytest.raises(vehicle.VehicleError, match="pipe.length cannot be free with the interconnection valve"):
         simulation.sweep(system("IC-I", valve=valves.InterconnectionValve()), bump, 1.0, {"pipe.length": [1.0]})
     with pytest.raises(ValueError, match="minimum_diameter = 0.05 m is out of range"):
-        simulation.sweep(system("IC-I", valve=valves.InterconnectionValve()), bump, 1.0,
-                         {"valve.minimum_diameter": [0.05]})
+        simulation.sweep(
+            system("IC-I", valve=valves.InterconnectionValve()), bump, 1.0, {"valve.minimum_diameter": [0.05]}
+        )
     with pytest.raises(vehicle.VehicleError, match="valve.area_ratio can be free only with a DampingValve"):
         simulation.sweep(system("IC-I"), bump, 1.0, {"valve.area_ratio": [2.0]})
     with pytest.raises(ValueError, match="area_ratio = 30.0 is out of range"):
@@ -532,12 +661,29 @@ def test_bad_sweeps():
 
 
 def test_cli_sweep(capsys):
-    assert cli.main(["simulate", "--config", "IC-IIa", "--excitation", "bump-out-of-phase", "--duration", "1",
-                     "--sweep", "pipe.length=1:3:3", "--json"]) == 0
+    assert (
+        cli.main(
+            [
+                "simulate",
+                "--config",
+                "IC-IIa",
+                "--excitation",
+                "bump-out-of-phase",
+                "--duration",
+                "1",
+                "--sweep",
+                "pipe.length=1:3:3",
+                "--json",
+            ]
+        )
+        == 0
+    )
     out = json.loads(capsys.readouterr().out)
     assert (out["config"], out["swept"]) == ("IC-IIa", "pipe.length")
     rows = out["rows"]
-    assert [r["pipe.length"] for r in rows] == [1.0, 2.0, 3.0] and all(r["peak_magnitude_theta_s_rad"] > 0 for r in rows)
+    assert [r["pipe.length"] for r in rows] == [1.0, 2.0, 3.0] and all(
+        r["peak_magnitude_theta_s_rad"] > 0 for r in rows
+    )
 
 
 @pytest.mark.parametrize("suffix", ["csv", "parquet"])
@@ -545,26 +691,47 @@ def test_sweep_summaries_and_series_to_tables(capsys, tmp_path, suffix):
     # simulate --sweep --summaries/--series: the JSON rows, one per design, and every design's states on
     # the output grid in one long table; read back (reference: the sweep's own JSON rows and its arrays)
     summaries, series = tmp_path / f"designs.{suffix}", tmp_path / f"states.{suffix}"
-    assert cli.main(["simulate", "--config", "IC-I", "--excitation", "bump-out-of-phase", "--duration", "0.5",
-                     "--sweep", "strut.orifice_area=5e-5:1e-4:3", "--summaries", str(summaries), "--series",
-                     str(series), "--json"]) == 0
+    assert (
+        cli.main(
+            [
+                "simulate",
+                "--config",
+                "IC-I",
+                "--excitation",
+                "bump-out-of-phase",
+                "--duration",
+                "0.5",
+                "--sweep",
+                "strut.orifice_area=5e-5:1e-4:3",
+                "--summaries",
+                str(summaries),
+                "--series",
+                str(series),
+                "--json",
+            ]
+        )
+        == 0
+    )
     rows = json.loads(capsys.readouterr().out)["rows"]
     if suffix == "parquet":
         pq = pytest.importorskip("pyarrow.parquet")
         table, long = pq.read_table(summaries).to_pydict(), pq.read_table(series).to_pydict()
     else:
         import csv
+
         read = lambda path: {k: [r[k] for r in list(csv.DictReader(open(path)))] for k in next(csv.reader(open(path)))}  # noqa: E731
         table, long = read(summaries), read(series)
     assert [float(v) for v in table["strut.orifice_area"]] == [r["strut.orifice_area"] for r in rows]
     assert [float(v) for v in table["peak_magnitude_theta_s_rad"]] == [r["peak_magnitude_theta_s_rad"] for r in rows]
     designs = [int(d) for d in long["design"]]
-    assert sorted(set(designs)) == [0, 1, 2] and designs.count(0) == 501    # 0 to 0.5 s by simulate's 1 ms
+    assert sorted(set(designs)) == [0, 1, 2] and designs.count(0) == 501  # 0 to 0.5 s by simulate's 1 ms
     first = [float(v) for d, v in zip(designs, long["theta_s"]) if d == 0]
     swept = simulation.sweep(system("IC-I"), excitation.RoadPulse("out"), 0.5, {"strut.orifice_area": [5e-5]}, 0.001)
     assert np.allclose(first, np.asarray(swept.states["theta_s"][0]), rtol=1e-9, atol=1e-12)
-    assert cli.main(["simulate", "--config", "IC-I", "--excitation", "bump-out-of-phase",
-                     "--summaries", str(summaries)]) == 2
+    assert (
+        cli.main(["simulate", "--config", "IC-I", "--excitation", "bump-out-of-phase", "--summaries", str(summaries)])
+        == 2
+    )
     assert "goes with --sweep" in capsys.readouterr().err
 
 
@@ -577,13 +744,14 @@ VISCOUS = P.replace({"fluid.viscosity": 8.2})
 
 def test_small_amplitude_transmissibility_is_the_linearised_frequency_response():
     from hpmodel import transmissibility as tr
+
     s = system("IC-I", params=VISCOUS)
     lin = analysis.linearise(s)
     frequencies = [1.0, 3.0, 8.0]
     rows = tr.transmissibility(s, frequencies, "vertical", amplitude=1e-6)
     for f, row in zip(frequencies, rows):
         w = 2 * math.pi * f
-        u = np.array([1, 1, 1j * w, 1j * w, 0])                  # in-phase road, unit amplitude
+        u = np.array([1, 1, 1j * w, 1j * w, 0])  # in-phase road, unit amplitude
         h = np.linalg.solve(1j * w * np.eye(8) - lin.A, lin.B @ u)
         assert row["settled"]
         assert row["sprung"] == pytest.approx(abs(h[0]), rel=0.01)
@@ -592,21 +760,23 @@ def test_small_amplitude_transmissibility_is_the_linearised_frequency_response()
 
 def test_roll_transmissibility_uses_the_suspension_track():
     from hpmodel import transmissibility as tr
+
     s = system("IC-I", params=VISCOUS)
     lin = analysis.linearise(s)
     w = 2 * math.pi * 2.0
-    u = np.array([1, -1, 1j * w, -1j * w, 0])                    # out of phase
+    u = np.array([1, -1, 1j * w, -1j * w, 0])  # out of phase
     h = np.linalg.solve(1j * w * np.eye(8) - lin.A, lin.B @ u)
     row = tr.transmissibility(s, [2.0], "roll", amplitude=1e-6)[0]
-    assert row["sprung"] == pytest.approx(2 * 0.8 * abs(h[1]), rel=0.01)    # T = 2 L_s, Table 3.1
+    assert row["sprung"] == pytest.approx(2 * 0.8 * abs(h[1]), rel=0.01)  # T = 2 L_s, Table 3.1
 
 
 def test_transmissibility_bad_input_and_cli(capsys):
     from hpmodel import transmissibility as tr
+
     with pytest.raises(tr.TransmissibilityError, match="unknown mode"):
         tr.transmissibility(system("UC"), [1.0], "pitch")
     with pytest.raises(tr.TransmissibilityError, match="out of range"):
-        tr.transmissibility(system("UC"), [0.1], "vertical", method="march")     # two periods in the window
+        tr.transmissibility(system("UC"), [0.1], "vertical", method="march")  # two periods in the window
     with pytest.raises(tr.TransmissibilityError, match="out of range"):
         tr.transmissibility(system("UC"), [60.0], "vertical")
     assert cli.main(["transmissibility", "--config", "UC", "--frequencies", "fast"]) == 2
@@ -619,6 +789,7 @@ def test_transmissibility_bad_input_and_cli(capsys):
 def test_linear_frequency_response_is_one_eigendecomposition_of_the_direct_solve(capsys):
     # independent: (j w I - A)^-1 B u solved at each frequency, u the unit road sine (in/out of phase)
     from hpmodel import transmissibility as tr
+
     s = system("IC-I")
     lin = analysis.linearise(s)
     f = np.array([0.3, 1.1, 4.0, 12.0])
@@ -632,7 +803,7 @@ def test_linear_frequency_response_is_one_eigendecomposition_of_the_direct_solve
     assert cli.main(["transmissibility", "--config", "UC", "--linear", "--frequencies", "0.5:15:1000", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert len(out["rows"]) == 1000 and out["method"].startswith("linearised")
-    assert 1.0 < out["peak_frequency_hz"]["sprung"] < 1.5          # Table 4.1: UC near 1.2 Hz
+    assert 1.0 < out["peak_frequency_hz"]["sprung"] < 1.5  # Table 4.1: UC near 1.2 Hz
 
 
 def test_compressible_runs_at_bdf_order_3_stay_within_their_stated_error():
@@ -647,12 +818,14 @@ def test_compressible_runs_at_bdf_order_3_stay_within_their_stated_error():
 
 # --- frequencies read off responses (issue 11, in part) ---------------------------------------
 
+
 def test_dominant_frequency_recovers_a_damped_sine():
     # closed form: e^(-0.3 t) sin(2 pi 0.8 t) crosses zero upwards every 1/0.8 s
     t = np.linspace(0, 10, 4001)
-    assert signals.dominant_frequency(t, np.exp(-0.3 * t) * np.sin(2 * math.pi * 0.8 * t)) == \
-        pytest.approx(0.8, rel=0.01)
-    assert signals.dominant_frequency(t, 1 - np.exp(-t)) is None        # no oscillation: no frequency
+    assert signals.dominant_frequency(t, np.exp(-0.3 * t) * np.sin(2 * math.pi * 0.8 * t)) == pytest.approx(
+        0.8, rel=0.01
+    )
+    assert signals.dominant_frequency(t, 1 - np.exp(-t)) is None  # no oscillation: no frequency
 
 
 def test_a_small_step_oscillates_at_the_linearised_roll_frequency():
@@ -660,7 +833,8 @@ def test_a_small_step_oscillates_at_the_linearised_roll_frequency():
     r = simulation.simulate(s, excitation.LateralStep(magnitude=0.01), 8.0)
     roll = max(analysis.linearise(s).modes, key=lambda m: m.participation["theta_s"])
     assert r.summary()["responses"]["theta_s"]["dominant_frequency_hz"] == pytest.approx(
-        roll.damped_frequency_hz, rel=0.03)
+        roll.damped_frequency_hz, rel=0.03
+    )
 
 
 def test_linearisation_about_a_deflected_state():

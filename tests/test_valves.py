@@ -1,16 +1,18 @@
 """Shim-stack damping valve (eq 3.6): law, implicit drop, exact against smooth, limits, power."""
+
 import math
 
 import numpy as np
 import pytest
 
-from hpmodel import configs, damping, model as hm, valves
+from hpmodel import configs, damping, valves
+from hpmodel import model as hm
 from tests.conftest import MODELS, POWER_ABS
 
-RHO, CD = 912.0, 0.7                 # Table 3.1
-A1, A3 = 0.01434, 0.0024             # Table 3.2
+RHO, CD = 912.0, 0.7  # Table 3.1
+A1, A3 = 0.01434, 0.0024  # Table 3.2
 AE = A1 - A3
-A_UC = 0.75e-4                       # section 3.3, UC effective orifice area
+A_UC = 0.75e-4  # section 3.3, UC effective orifice area
 
 
 def test_thresholds_from_the_transition_velocities(params):
@@ -30,7 +32,7 @@ def test_area_law_of_eq_3_6(ratio, params):
     p_low, p_high = valves.thresholds(valve, uc, params)
     mid = (p_low + p_high) / 2
     a = valves.area(valve, uc, params, [0.5 * p_low, p_low, mid, p_high, 2 * p_high, -mid])
-    n = (ratio - 1) / 2                                  # G = 2N + 1
+    n = (ratio - 1) / 2  # G = 2N + 1
     expected = [A_UC, A_UC, (n + 1) * A_UC, ratio * A_UC, ratio * A_UC, (n + 1) * A_UC]  # cos(pi/2) = 0
     np.testing.assert_allclose(a, expected, rtol=1e-12)
 
@@ -41,7 +43,7 @@ def test_implicit_drop_satisfies_the_orifice_law(params):
     for v in (0.05, 0.2, 0.4, 0.8):
         q = AE * v
         area, drop = valves.effective_area(valve, uc, params, q)
-        assert drop == pytest.approx(RHO * q**2 / (2 * CD**2 * area**2), rel=1e-9)   # eq 2.8 at the open area
+        assert drop == pytest.approx(RHO * q**2 / (2 * CD**2 * area**2), rel=1e-9)  # eq 2.8 at the open area
         assert area == pytest.approx(float(valves.area(valve, uc, params, [drop])[0]), rel=1e-12)
 
 
@@ -57,15 +59,16 @@ def test_fully_open_valve_equals_no_valve(model, params):
 
 def test_exact_and_smooth_laws_agree_away_from_the_transitions(params):
     uc = configs.get("UC")
-    exact, smooth = valves.DampingValve(area_ratio=3.0), valves.DampingValve(area_ratio=3.0, law="smooth",
-                                                                              smoothing=0.02)
+    exact, smooth = (
+        valves.DampingValve(area_ratio=3.0),
+        valves.DampingValve(area_ratio=3.0, law="smooth", smoothing=0.02),
+    )
     p_low, p_high = valves.thresholds(exact, uc, params)
     span = p_high - p_low
     away = [0.5 * p_low, p_low + 0.3 * span, p_low + 0.7 * span, p_high + 0.5 * span]
-    np.testing.assert_allclose(valves.area(smooth, uc, params, away), valves.area(exact, uc, params, away),
-                               rtol=2e-3)
+    np.testing.assert_allclose(valves.area(smooth, uc, params, away), valves.area(exact, uc, params, away), rtol=2e-3)
     near = valves.area(smooth, uc, params, [p_low]) - valves.area(exact, uc, params, [p_low])
-    assert 0 < near[0] < 0.02 * A_UC          # they part at the corner, by at most O(smoothing) of the area
+    assert 0 < near[0] < 0.02 * A_UC  # they part at the corner, by at most O(smoothing) of the area
     va, vs = (damping.characteristics(uc, params, "derived", [0.05, 0.35, 1.0], valve=x) for x in (exact, smooth))
     for a, b in zip(va, vs):
         assert b["fdt_n"] == pytest.approx(a["fdt_n"], rel=5e-3)
@@ -75,7 +78,7 @@ def test_valve_lowers_high_speed_damping_only(params):
     uc = configs.get("UC")
     with_valve = damping.characteristics(uc, params, "derived", [0.1, 0.6], valve=valves.DampingValve(area_ratio=2.0))
     bare = damping.characteristics(uc, params, "derived", [0.1, 0.6])
-    assert with_valve[0]["fdt_n"] == pytest.approx(bare[0]["fdt_n"])         # below 0.15 m/s: closed
+    assert with_valve[0]["fdt_n"] == pytest.approx(bare[0]["fdt_n"])  # below 0.15 m/s: closed
     # at 0.6 m/s the 1-2 area is doubled: that drop falls to a quarter (eq 2.8)
     fds12 = RHO / 2 * (AE * 0.6 / (CD * A_UC)) ** 2 * AE
     assert bare[1]["fdt_n"] - with_valve[1]["fdt_n"] == pytest.approx(0.75 * fds12, rel=1e-6)
@@ -104,13 +107,16 @@ def test_valve_roll_moment_is_lower(params):
     assert with_valve < damping.roll_moment(uc, params, "derived", [0.5])[0]["moment_nm"]
 
 
-@pytest.mark.parametrize("kwargs, message", [
-    ({"area_ratio": 0.5}, r"area_ratio = 0.5 is out of range: valid range is \[1, 20\]"),
-    ({"law": "linear"}, r"unknown valve law 'linear'; valid: exact, smooth"),
-    ({"smoothing": 0.0}, r"smoothing = 0.0 is out of range"),
-    ({"transition_velocity": 0.9}, r"transition_velocity = 0.9 m/s is out of range"),
-    ({"area_ratio": math.nan}, r"area_ratio = nan"),
-])
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"area_ratio": 0.5}, r"area_ratio = 0.5 is out of range: valid range is \[1, 20\]"),
+        ({"law": "linear"}, r"unknown valve law 'linear'; valid: exact, smooth"),
+        ({"smoothing": 0.0}, r"smoothing = 0.0 is out of range"),
+        ({"transition_velocity": 0.9}, r"transition_velocity = 0.9 m/s is out of range"),
+        ({"area_ratio": math.nan}, r"area_ratio = nan"),
+    ],
+)
 def test_bad_valve_settings(kwargs, message):
     with pytest.raises(valves.ValveError, match=message):
         valves.DampingValve(**kwargs)
@@ -118,9 +124,15 @@ def test_bad_valve_settings(kwargs, message):
 
 def test_cli_damping_valve(capsys):
     import json
+
     from hpmodel.cli import main
-    assert main(["damping", "--config", "UC", "--velocity", "0.1,0.6", "--valve", "damping",
-                 "--area-ratio", "2", "--json"]) == 0
+
+    assert (
+        main(
+            ["damping", "--config", "UC", "--velocity", "0.1,0.6", "--valve", "damping", "--area-ratio", "2", "--json"]
+        )
+        == 0
+    )
     rows = json.loads(capsys.readouterr().out)["rows"]
     # bare UC strut at 0.6 m/s, eq 2.84: both orifice sets through 0.75e-4 m^2
     bare = RHO / 2 * (0.6 / (CD * A_UC)) ** 2 * (AE**3 + A3**3)

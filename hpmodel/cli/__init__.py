@@ -28,6 +28,7 @@ One module per command group (:mod:`~hpmodel.cli.statics`, :mod:`~hpmodel.cli.da
 :mod:`~hpmodel.cli.circuit`, :mod:`~hpmodel.cli.thesis`), each its commands, their parsers and its table of which
 options each mode uses; the shared parts in :mod:`~hpmodel.cli.options` and :mod:`~hpmodel.cli.output`.
 """
+
 from __future__ import annotations
 
 import os
@@ -51,11 +52,14 @@ def parser() -> Parser:
     """The ``hpmodel`` command's parser: every group's sub-commands."""
     top = Parser(prog="hpmodel", description=__doc__.splitlines()[0])
     sub = top.add_subparsers(dest="command", required=True)
-    parents = {"common": options.common_parser(), "valve": options.valve_parser(),
-               "assumptions": options.assumption_parser()}
+    parents = {
+        "common": options.common_parser(),
+        "valve": options.valve_parser(),
+        "assumptions": options.assumption_parser(),
+    }
     for group in GROUPS:
         group.add_parsers(sub, parents)
-    for command in sub.choices.values():            # each command's option strings, for check_options
+    for command in sub.choices.values():  # each command's option strings, for check_options
         command.set_defaults(_options={o: a.dest for a in command._actions for o in a.option_strings})
     return top
 
@@ -73,20 +77,20 @@ def main(argv: list[str] | None = None) -> int:
         result = args.run(args)
     except Failed as err:
         result, code, failure = err.result, EXIT_FAILED, str(err)
-    except OSError as err:           # a missing or unreadable input file, an unwritable folder
+    except OSError as err:  # a missing or unreadable input file, an unwritable folder
         where = f"{err.filename}: " if err.filename else ""
         print(f"hpmodel {args.command}: error: {where}{err.strerror or err}", file=sys.stderr)
         return EXIT_USAGE
-    except ValueError as err:        # parameter, configuration and input errors
+    except ValueError as err:  # parameter, configuration and input errors
         print(f"hpmodel {args.command}: error: {err}", file=sys.stderr)
         return EXIT_USAGE
-    except RuntimeError as err:      # a model or solver that failed without a result
+    except RuntimeError as err:  # a model or solver that failed without a result
         print(f"hpmodel {args.command}: failed: {err}", file=sys.stderr)
         return EXIT_FAILED
     try:
         print_result(args, result)
         sys.stdout.flush()
-    except BrokenPipeError:          # the reader (e.g. head) has what it wanted
+    except BrokenPipeError:  # the reader (e.g. head) has what it wanted
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return code
     if failure:

@@ -6,6 +6,7 @@
 ``derive FILE``                  its model, derived in sympy (the ``derive`` extra) into the user cache, where every
                                  command taking ``--circuit FILE`` then finds it
 """
+
 from __future__ import annotations
 
 import importlib.util
@@ -14,7 +15,8 @@ import subprocess
 import sys
 from pathlib import Path
 
-from hpmodel import circuit as hc, model as hm
+from hpmodel import circuit as hc
+from hpmodel import model as hm
 from hpmodel.cli.options import NO_PARAMETERS, PLOT_FORMATS, Failed, UsageError
 from hpmodel.cli.output import save, save_figure, table
 
@@ -27,8 +29,9 @@ OUTPUTS = {"circuit export": {"--out": (".toml",)}, "circuit draw": {"--out": PL
 def cmd_export(args) -> object:
     """``circuit export NAME --out FILE``: the preset's file, comments and all."""
     if args.name not in hc.presets():
-        raise UsageError(f"unknown preset {args.name!r}; valid: {', '.join(hc.presets())} (a circuit file is its own "
-                         "export)")
+        raise UsageError(
+            f"unknown preset {args.name!r}; valid: {', '.join(hc.presets())} (a circuit file is its own export)"
+        )
     text = (hc.PRESET_FOLDER / f"{args.name}.toml").read_text(encoding="utf-8")
     save(args, args.out, lambda fh: fh.write(text))
     return {"preset": args.name, "out": args.out, "output": f"{args.name}: written to {args.out}"}
@@ -51,19 +54,34 @@ def cmd_check(args) -> object:
     report = {**circuit.describe(), "model": _state(circuit)}
     if args.json:
         return report
-    rows = [{"region": r["name"], "nodes": " ".join(r["nodes"]), "gases": " ".join(r["gases"]),
-             "pistons": " ".join(r["pistons"])} for r in report["regions"]]
+    rows = [
+        {
+            "region": r["name"],
+            "nodes": " ".join(r["nodes"]),
+            "gases": " ".join(r["gases"]),
+            "pistons": " ".join(r["pistons"]),
+        }
+        for r in report["regions"]
+    ]
     branches = ", ".join(f"{b['name']} ({b['kind']}, {b['from']} -> {b['to']})" for b in report["branches"])
-    lines = [f"{circuit.name}: {circuit.description}", "struts: " + ", ".join(
-        f"{s['name']} at {s['corner']} ({s['type'] or 'own areas'}, chambers {' '.join(s['chambers'])})"
-        for s in report["struts"]), f"branches: {branches}",
-        f"links: {', '.join(lk['name'] for lk in report['links']) or 'none'}", f"model: {report['model']}"]
+    lines = [
+        f"{circuit.name}: {circuit.description}",
+        "struts: "
+        + ", ".join(
+            f"{s['name']} at {s['corner']} ({s['type'] or 'own areas'}, chambers {' '.join(s['chambers'])})"
+            for s in report["struts"]
+        ),
+        f"branches: {branches}",
+        f"links: {', '.join(lk['name'] for lk in report['links']) or 'none'}",
+        f"model: {report['model']}",
+    ]
     return {"output": "\n".join(lines + ["", table(rows)])}
 
 
 def cmd_draw(args) -> object:
     """``circuit draw FILE --out FILE.png``: the schematic."""
     from hpmodel import schematic
+
     circuit = hc.load(args.file)
     try:
         figure = schematic.figure(circuit)
@@ -78,15 +96,22 @@ def cmd_derive(args) -> object:
     imports sympy), its module written to the user cache or reused while the file and ``derive/`` are unchanged."""
     circuit = hc.load(args.file)
     if circuit.is_preset:
-        return {"circuit": circuit.name, "module": _state(circuit),
-                "output": f"{circuit.name}: {_state(circuit)}, derived in the package (nothing to do)"}
+        return {
+            "circuit": circuit.name,
+            "module": _state(circuit),
+            "output": f"{circuit.name}: {_state(circuit)}, derived in the package (nothing to do)",
+        }
     for package, extra in (("sympy", "pip install 'hpmodel[derive]'"), ("derive", "reinstall hpmodel")):
         if importlib.util.find_spec(package) is None:
             raise UsageError(f"deriving a circuit needs {package}: {extra}")
     root = Path(importlib.util.find_spec("derive").origin).resolve().parent.parent
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, [str(root), os.environ.get("PYTHONPATH")]))}
-    done = subprocess.run([sys.executable, "-m", "derive", "--circuit", str(Path(args.file).resolve())],
-                          capture_output=True, text=True, env=env)
+    done = subprocess.run(
+        [sys.executable, "-m", "derive", "--circuit", str(Path(args.file).resolve())],
+        capture_output=True,
+        text=True,
+        env=env,
+    )
     said = (done.stdout + done.stderr).strip()
     if done.returncode == 2:
         raise UsageError(said.removeprefix("python -m derive: error: "))
@@ -98,25 +123,35 @@ def cmd_derive(args) -> object:
 
 def add_parsers(sub, parents: dict) -> None:
     """The ``circuit`` command and its actions."""
-    c = sub.add_parser("circuit", parents=[parents["common"]],
-                       help="a circuit file: export a preset, check, draw or derive one (hpmodel.circuit)")
+    c = sub.add_parser(
+        "circuit",
+        parents=[parents["common"]],
+        help="a circuit file: export a preset, check, draw or derive one (hpmodel.circuit)",
+    )
     actions = c.add_subparsers(dest="action", required=True)
     e = actions.add_parser("export", parents=[parents["common"]], help="write a preset as its circuit file")
     e.add_argument("name", help=f"one of {', '.join(hc.presets())}")
     e.add_argument("--out", required=True, metavar="FILE.toml", help="the file to write")
     e.set_defaults(run=cmd_export)
-    k = actions.add_parser("check", parents=[parents["common"]],
-                           help="list a circuit's nodes, branches and regions, or say why it cannot be a suspension")
+    k = actions.add_parser(
+        "check",
+        parents=[parents["common"]],
+        help="list a circuit's nodes, branches and regions, or say why it cannot be a suspension",
+    )
     k.add_argument("file", metavar="FILE|NAME", help="a circuit file (.toml) or a preset's name")
     k.set_defaults(run=cmd_check)
     d = actions.add_parser("draw", parents=[parents["common"]], help="draw a circuit's schematic")
     d.add_argument("file", metavar="FILE|NAME", help="a circuit file (.toml) or a preset's name")
     d.add_argument("--out", required=True, metavar="FILE.png", help="the plot to write (.png, .svg or .pdf)")
     d.set_defaults(run=cmd_draw)
-    v = actions.add_parser("derive", parents=[parents["common"]],
-                           help="derive a circuit's model into the user cache (needs hpmodel[derive])")
+    v = actions.add_parser(
+        "derive",
+        parents=[parents["common"]],
+        help="derive a circuit's model into the user cache (needs hpmodel[derive])",
+    )
     v.add_argument("file", metavar="FILE", help="a circuit file (.toml)")
     v.set_defaults(run=cmd_derive)
     for action, parser in actions.choices.items():
-        parser.set_defaults(command=f"circuit {action}",
-                            _options={o: a.dest for a in parser._actions for o in a.option_strings})
+        parser.set_defaults(
+            command=f"circuit {action}", _options={o: a.dest for a in parser._actions for o in a.option_strings}
+        )

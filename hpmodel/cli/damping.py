@@ -1,4 +1,5 @@
 """Force-velocity characteristics and their fits: ``hpmodel damping``, ``hpmodel fit``."""
+
 from __future__ import annotations
 
 import dataclasses
@@ -6,16 +7,29 @@ import sys
 
 import numpy as np
 
-from hpmodel import configs, damping, fitting, params as hp, suspension, validity, valves
-from hpmodel.cli.options import (CIRCUIT_HELP, PLOT_FORMATS, VALVE_USES, Failed, UsageError, chosen_valve, parameters,
-                                 parsed_bounds, uses)
-from hpmodel.cli.output import plot, description, warn
+from hpmodel import configs, damping, fitting, suspension, validity, valves
+from hpmodel import params as hp
+from hpmodel.cli.options import (
+    CIRCUIT_HELP,
+    PLOT_FORMATS,
+    VALVE_USES,
+    Failed,
+    UsageError,
+    chosen_valve,
+    parameters,
+    parsed_bounds,
+    uses,
+)
+from hpmodel.cli.output import description, plot, warn
 from hpmodel.model import MODELS
 
 #: which options each command of this group and its modes use (:class:`hpmodel.cli.options.Uses`)
 USES = {
-    "damping": {**VALVE_USES, "--no-cavitation": uses("--model=derived", why="the published model has no floor"),
-                "--cavitation-law": uses("--model=derived", "!--no-cavitation")},
+    "damping": {
+        **VALVE_USES,
+        "--no-cavitation": uses("--model=derived", why="the published model has no floor"),
+        "--cavitation-law": uses("--model=derived", "!--no-cavitation"),
+    },
     "fit": VALVE_USES,
 }
 
@@ -28,8 +42,10 @@ def _damping_params(args, config) -> hp.Parameters:
     p = parameters(args)
     given = [o for o, value in (("--pipe-diameter", args.pipe_diameter), ("--pipes", args.pipes)) if value is not None]
     if given and not any(b.kind == "pipe" and "diameter" not in dict(b.settings) for b in config.branches):
-        raise UsageError(f"{' and '.join(given)}: {config.name} has no pipe that takes the parameter set's pipe.diameter "
-                         "and pipe.count (unconnected struts have no pipes; a circuit's own pipes set their own)")
+        raise UsageError(
+            f"{' and '.join(given)}: {config.name} has no pipe that takes the parameter set's pipe.diameter "
+            "and pipe.count (unconnected struts have no pipes; a circuit's own pipes set their own)"
+        )
     overrides = {}
     if args.pipe_diameter is not None:
         overrides["pipe.diameter"] = args.pipe_diameter
@@ -56,11 +72,23 @@ def cmd_damping(args) -> object:
     warn("damping", block)
     if args.plot:
         floor = ", vapour-pressure floor" if args.model == "derived" and not args.no_cavitation else ""
-        plot(args, f"Damping, {args.mode} mode: {description(config, args.model, valve)}{floor}", v,
-              {"moment [N m]" if args.mode == "roll" else "force [N]": series}, xlabel)
+        plot(
+            args,
+            f"Damping, {args.mode} mode: {description(config, args.model, valve)}{floor}",
+            v,
+            {"moment [N m]" if args.mode == "roll" else "force [N]": series},
+            xlabel,
+        )
     if args.json:
-        return {"config": config.name, "model": args.model, "mode": args.mode, "valve": valves.name(valve),
-                "cavitation": args.model == "derived" and not args.no_cavitation, "rows": rows, "validity": block}
+        return {
+            "config": config.name,
+            "model": args.model,
+            "mode": args.mode,
+            "valve": valves.name(valve),
+            "cavitation": args.model == "derived" and not args.no_cavitation,
+            "rows": rows,
+            "validity": block,
+        }
     return rows
 
 
@@ -77,22 +105,42 @@ def cmd_fit(args) -> object:
     result = fitting.fit(config, p, args.model, data, names, bounds, valve)
     warn("fit", result.extra["validity"])
     for n in result.at_bounds:
-        print(f"hpmodel fit: warning: {n} = {result.estimates[n]:.6g} is at its bound: the optimum may lie beyond "
-              "(widen --bounds)", file=sys.stderr)
+        print(
+            f"hpmodel fit: warning: {n} = {result.estimates[n]:.6g} is at its bound: the optimum may lie beyond "
+            "(widen --bounds)",
+            file=sys.stderr,
+        )
     if args.plot:
         fitted = p.replace({k: x for k, x in result.estimates.items() if k not in suspension.INTERCONNECTION_SETTINGS})
-        settings = {k.removeprefix("valve."): x for k, x in result.estimates.items() if k in suspension.INTERCONNECTION_SETTINGS}
+        settings = {
+            k.removeprefix("valve."): x for k, x in result.estimates.items() if k in suspension.INTERCONNECTION_SETTINGS
+        }
         if settings:
             valve = dataclasses.replace(valve, **settings)
         v = np.linspace(min(data.velocity), max(data.velocity), 60)
         rows = damping.characteristics(config, fitted, args.model, v, data.mode[0], valve, cavitation=False)
-        plot(args, f"Fit: {description(config, args.model, valve)}", v, {"force [N]": {"fitted FDT": [r["fdt_n"] for r in rows]}},
-              "velocity [m/s]", (data.velocity, data.force))
+        plot(
+            args,
+            f"Fit: {description(config, args.model, valve)}",
+            v,
+            {"force [N]": {"fitted FDT": [r["fdt_n"] for r in rows]}},
+            "velocity [m/s]",
+            (data.velocity, data.force),
+        )
     out = {"config": config.name, "model": args.model, "valve": valves.name(valve), **result.as_dict()}
     if not args.json:
-        out = [{"parameter": n, "estimate": result.estimates[n], "standard_error": result.standard_errors[n],
-                "at_bound": n in result.at_bounds, "residual_norm_n": result.residual_norm,
-                "condition_number": result.condition_number, "success": result.success} for n in result.names]
+        out = [
+            {
+                "parameter": n,
+                "estimate": result.estimates[n],
+                "standard_error": result.standard_errors[n],
+                "at_bound": n in result.at_bounds,
+                "residual_norm_n": result.residual_norm,
+                "condition_number": result.condition_number,
+                "success": result.success,
+            }
+            for n in result.names
+        ]
     if not result.success:
         raise Failed(out, f"Ipopt did not solve the fit: {result.message}")
     return out
@@ -100,26 +148,49 @@ def cmd_fit(args) -> object:
 
 def add_parsers(sub, parents: dict) -> None:
     """The sub-commands of this group (their parents: ``common``, ``valve``, ``assumptions``)."""
-    d = sub.add_parser("damping", parents=[parents["common"], parents["valve"]], help="force-velocity characteristics, roll damping moment")
+    d = sub.add_parser(
+        "damping",
+        parents=[parents["common"], parents["valve"]],
+        help="force-velocity characteristics, roll damping moment",
+    )
     d.add_argument("--config", "--circuit", required=True, metavar="NAME|FILE", help=CIRCUIT_HELP)
     d.add_argument("--mode", choices=damping.MODES, default="vertical")
-    d.add_argument("--velocity", required=True, metavar="V1,V2,...|START:STOP:N",
-                   help="strut velocities [m/s] (vertical) or roll velocities [rad/s] (roll)")
+    d.add_argument(
+        "--velocity",
+        required=True,
+        metavar="V1,V2,...|START:STOP:N",
+        help="strut velocities [m/s] (vertical) or roll velocities [rad/s] (roll)",
+    )
     d.add_argument("--pipe-diameter", type=float, help="interconnecting pipe diameter [m]")
     d.add_argument("--pipes", type=int, help="number J of parallel pipes (eq 2.112)")
     d.add_argument("--model", choices=MODELS, default="derived")
     d.add_argument("--plot", help="write a plot to this file (.png, .svg or .pdf)")
-    d.add_argument("--no-cavitation", action="store_true",
-                   help="the thesis' oil: chamber pressures without the vapour-pressure floor (derived model)")
-    d.add_argument("--cavitation-law", choices=("exact", "smooth"), default="exact",
-                   help="exact or smooth (fluid.cavitation_smoothing) cavitation law")
+    d.add_argument(
+        "--no-cavitation",
+        action="store_true",
+        help="the thesis' oil: chamber pressures without the vapour-pressure floor (derived model)",
+    )
+    d.add_argument(
+        "--cavitation-law",
+        choices=("exact", "smooth"),
+        default="exact",
+        help="exact or smooth (fluid.cavitation_smoothing) cavitation law",
+    )
     d.set_defaults(run=cmd_damping)
 
-    f = sub.add_parser("fit", parents=[parents["common"], parents["valve"]], help="estimate parameters from force-velocity data (Ipopt)")
+    f = sub.add_parser(
+        "fit",
+        parents=[parents["common"], parents["valve"]],
+        help="estimate parameters from force-velocity data (Ipopt)",
+    )
     f.add_argument("--config", "--circuit", required=True, metavar="NAME|FILE", help=CIRCUIT_HELP)
     f.add_argument("--data", required=True, help="CSV with velocity, force [, mode, weight]")
-    f.add_argument("--estimate", required=True, help="comma-separated names from "
-                   f"{', '.join(suspension.STRUT_FREE)} and, with --valve interconnection, {', '.join(suspension.INTERCONNECTION_SETTINGS)}")
+    f.add_argument(
+        "--estimate",
+        required=True,
+        help="comma-separated names from "
+        f"{', '.join(suspension.STRUT_FREE)} and, with --valve interconnection, {', '.join(suspension.INTERCONNECTION_SETTINGS)}",
+    )
     f.add_argument("--bounds", action="append", metavar="NAME=LOWER:UPPER")
     f.add_argument("--model", choices=MODELS, default="derived")
     f.add_argument("--plot", help="write data and fitted curve to this plot (.png, .svg or .pdf)")

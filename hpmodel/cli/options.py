@@ -5,6 +5,7 @@ the one declarative check of which options each command and mode uses (:class:`U
 Each command group (a module of :mod:`hpmodel.cli`) states its own table ``USES`` and its outputs
 ``OUTPUTS`` beside its parsers; :mod:`hpmodel.cli` gathers them into :data:`USES` and :data:`OUTPUTS`.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -12,7 +13,8 @@ import dataclasses
 import importlib.util
 from pathlib import Path
 
-from hpmodel import configs, files, inputs, params as hp, valves, vehicle
+from hpmodel import configs, files, inputs, valves, vehicle
+from hpmodel import params as hp
 from hpmodel.model import MODELS
 
 
@@ -73,11 +75,13 @@ class _Append(_Given, argparse._AppendAction):
 def _strict(parse):
     """The argparse type of an option read by ``parse`` (:func:`hpmodel.inputs.parse_number` or
     :func:`~hpmodel.inputs.parse_integer`: ``1_5`` is not 15), its refusal argparse's own."""
+
     def read(text: str):
         try:
             return parse(text, "value")
         except inputs.InputError as err:
             raise argparse.ArgumentTypeError(str(err).removeprefix("value: ")) from None
+
     return read
 
 
@@ -96,7 +100,7 @@ class Parser(argparse.ArgumentParser):
 
 
 #: the help of ``--config`` (alias ``--circuit``): a preset, or a circuit of the user's
-CIRCUIT_HELP = (f"a preset ({', '.join(configs.PRESETS)}) or a circuit file (.toml; hpmodel circuit derive it first)")
+CIRCUIT_HELP = f"a preset ({', '.join(configs.PRESETS)}) or a circuit file (.toml; hpmodel circuit derive it first)"
 
 
 def common_parser() -> Parser:
@@ -113,18 +117,31 @@ def common_parser() -> Parser:
 def valve_parser() -> Parser:
     """The valve options (:func:`chosen_valve`)."""
     parser = Parser(add_help=False)
-    parser.add_argument("--valve", "--valves", choices=("none", "damping", "interconnection"), default="none",
-                        help="damping: shim-stack valve in the main piston (eq 3.6); interconnection: "
-                            "normally-open valve in the pipes (eqs 2.113-2.114, 3.8-3.11)")
+    parser.add_argument(
+        "--valve",
+        "--valves",
+        choices=("none", "damping", "interconnection"),
+        default="none",
+        help="damping: shim-stack valve in the main piston (eq 3.6); interconnection: "
+        "normally-open valve in the pipes (eqs 2.113-2.114, 3.8-3.11)",
+    )
     parser.add_argument("--area-ratio", type=float, default=2.5, help="damping valve area ratio G (Fig 3.8: 2-3)")
     parser.add_argument("--valve-law", choices=valves.LAWS, default="exact", help="exact or smooth valve law")
-    parser.add_argument("--opening-law", choices=valves.OPENING_LAWS, default="cosine",
-                        help="interconnection valve: cosine (eq 2.114) or linear (eq 2.113)")
+    parser.add_argument(
+        "--opening-law",
+        choices=valves.OPENING_LAWS,
+        default="cosine",
+        help="interconnection valve: cosine (eq 2.114) or linear (eq 2.113)",
+    )
     parser.add_argument("--minimum-diameter", type=float, help="interconnection valve d [m] (default identified)")
     parser.add_argument("--closing-velocity", type=float, help="strut velocity [m/s] where it starts to close")
     parser.add_argument("--closed-velocity", type=float, help="strut velocity [m/s] where it reaches d")
-    parser.add_argument("--sensing", choices=valves.SENSING, default="pipe",
-                        help="what drives the interconnection valve: pipe flow, or total drop (bistable)")
+    parser.add_argument(
+        "--sensing",
+        choices=valves.SENSING,
+        default="pipe",
+        help="what drives the interconnection valve: pipe flow, or total drop (bistable)",
+    )
     return parser
 
 
@@ -133,11 +150,16 @@ def assumption_parser() -> Parser:
     parser = Parser(add_help=False)
     parser.add_argument("--no-stops", action="store_true", help="no bump and rebound stops (the thesis' struts)")
     parser.add_argument("--no-lift-off", action="store_true", help="linear tyres that may pull the road (the thesis')")
-    parser.add_argument("--roll-axis", choices=vehicle.ROLL_AXES, default="cg",
-                        help="cg: bodies roll about their cg (the thesis); roll_centre: the sprung mass held "
-                             "laterally at its roll centre (vehicle.roll_centre_height below its cg)")
-    parser.add_argument("--one-strut-per-side", action="store_true",
-                        help="apply one strut's force per side instead of N_u struts'")
+    parser.add_argument(
+        "--roll-axis",
+        choices=vehicle.ROLL_AXES,
+        default="cg",
+        help="cg: bodies roll about their cg (the thesis); roll_centre: the sprung mass held "
+        "laterally at its roll centre (vehicle.roll_centre_height below its cg)",
+    )
+    parser.add_argument(
+        "--one-strut-per-side", action="store_true", help="apply one strut's force per side instead of N_u struts'"
+    )
     parser.add_argument("--no-gravity-roll", action="store_true", help="drop eq 2.5's m_s h_2 g theta_s term")
     return parser
 
@@ -171,15 +193,24 @@ def chosen_valve(args) -> valves.Valve | None:
         return valves.DampingValve(area_ratio=args.area_ratio, law=args.valve_law)
     if args.valve == "interconnection":
         return valves.InterconnectionValve(
-            minimum_diameter=args.minimum_diameter, closing_velocity=args.closing_velocity,
-            closed_velocity=args.closed_velocity, opening_law=args.opening_law, law=args.valve_law,
-            sensing=args.sensing)
+            minimum_diameter=args.minimum_diameter,
+            closing_velocity=args.closing_velocity,
+            closed_velocity=args.closed_velocity,
+            opening_law=args.opening_law,
+            law=args.valve_law,
+            sensing=args.sensing,
+        )
     return None
 
 
 def chosen_assumptions(args) -> vehicle.Assumptions:
-    return vehicle.Assumptions(not getattr(args, "one_strut_per_side", False), not getattr(args, "no_gravity_roll", False),
-                               not args.no_stops, not args.no_lift_off, args.roll_axis)
+    return vehicle.Assumptions(
+        not getattr(args, "one_strut_per_side", False),
+        not getattr(args, "no_gravity_roll", False),
+        not args.no_stops,
+        not args.no_lift_off,
+        args.roll_axis,
+    )
 
 
 @dataclasses.dataclass(frozen=True)
@@ -199,9 +230,14 @@ def uses(*terms: str, why: str = "") -> Uses:
 
 
 #: the valve options, by the valve they set
-VALVE_USES = {"--area-ratio": uses("--valve=damping"), "--valve-law": uses("--valve=damping|interconnection"),
-              **{o: uses("--valve=interconnection") for o in ("--opening-law", "--minimum-diameter",
-                                                              "--closing-velocity", "--closed-velocity", "--sensing")}}
+VALVE_USES = {
+    "--area-ratio": uses("--valve=damping"),
+    "--valve-law": uses("--valve=damping|interconnection"),
+    **{
+        o: uses("--valve=interconnection")
+        for o in ("--opening-law", "--minimum-diameter", "--closing-velocity", "--closed-velocity", "--sensing")
+    },
+}
 
 
 #: options of commands that take no parameters
@@ -245,8 +281,11 @@ def _unmet(term: str, args, options: dict) -> str | None:
         if inside != negate:
             return None
         shown = f"{name} {value}" if value is not None else f"no {name}"
-        return f"does not go with {shown}" if negate else \
-            f"goes with {name} {' or '.join(allowed.split('|'))}, not {shown}"
+        return (
+            f"does not go with {shown}"
+            if negate
+            else f"goes with {name} {' or '.join(allowed.split('|'))}, not {shown}"
+        )
     present = [n for n in name.split("|") if options[n] in args._given]
     if negate:
         return None if not present else f"does not go with {_shown(present[0], args, options)}"
@@ -283,8 +322,11 @@ def check_options(args) -> None:
     for option, path in outputs.items():
         formats = OUTPUTS[args.command][option]
         if path is not None and Path(path).suffix.lower() not in formats:
-            raise UsageError(f"{option} {path}: the extension {Path(path).suffix or '(none)'!r} names no format it "
-                             f"writes; use {', '.join(formats)}")
+            raise UsageError(
+                f"{option} {path}: the extension {Path(path).suffix or '(none)'!r} names no format it "
+                f"writes; use {', '.join(formats)}"
+            )
         if path is not None and Path(path).suffix.lower() == ".parquet" and importlib.util.find_spec("pyarrow") is None:
-            raise UsageError(f"{option} {path}: Parquet output needs pyarrow: pip install 'hpmodel[parquet]' (or "
-                             "write .csv)")
+            raise UsageError(
+                f"{option} {path}: Parquet output needs pyarrow: pip install 'hpmodel[parquet]' (or write .csv)"
+            )

@@ -1,5 +1,6 @@
 """What a command prints and writes: its table, its plots and files (atomically; a failure kept and said after
 the result), its warnings on stderr."""
+
 from __future__ import annotations
 
 import json
@@ -35,11 +36,13 @@ def save_table(args, path: str, write) -> None:
 def table(rows: list[dict]) -> str:
     if not rows:
         return "(no rows)"
-    keys = list(dict.fromkeys(k for r in rows for k in r))       # every column, in order of appearance
+    keys = list(dict.fromkeys(k for r in rows for k in r))  # every column, in order of appearance
+
     def fmt(v):
-        if isinstance(v, list):          # a row's limits: told in full on stderr
+        if isinstance(v, list):  # a row's limits: told in full on stderr
             return f"{len(v)} limit(s)" if v else "-"
         return f"{v:.6g}" if isinstance(v, float) else "-" if v is None else str(v)
+
     cells = [[fmt(r[k]) if k in r else "" for k in keys] for r in rows]
     widths = [max(len(k), *(len(c[i]) for c in cells)) for i, k in enumerate(keys)]
     line = lambda vals: "  ".join(v.rjust(w) for v, w in zip(vals, widths))  # noqa: E731
@@ -57,6 +60,7 @@ def plot(args, title: str, x, panels: dict[str, dict], xlabel: str, points=None)
     """A plot at ``args.plot`` (:func:`save_figure`): one panel per y axis label (one unit each), ``title``
     naming what is shown, legends beside the axes (never over the data)."""
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 

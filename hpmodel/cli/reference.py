@@ -7,6 +7,7 @@ are listed once, and each command names the sets it takes. The markdown is built
 help formatter, so it does not depend on the terminal's width; ``tests/test_docs.py`` fails when
 ``docs/cli.md`` differs from it.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -17,9 +18,11 @@ from hpmodel import cli, files
 from hpmodel.cli import options
 
 #: the shared option sets, by the title the reference gives them, with the parser that holds each
-SHARED = {"Options every command takes": options.common_parser,
-          "Valve options": options.valve_parser,
-          "Assumption options": options.assumption_parser}
+SHARED = {
+    "Options every command takes": options.common_parser,
+    "Valve options": options.valve_parser,
+    "Assumption options": options.assumption_parser,
+}
 
 #: how to write the reference, named at its top
 COMMAND = "python -m hpmodel.cli.reference --out docs/cli.md"
@@ -43,8 +46,11 @@ def _helps(parser: argparse.ArgumentParser) -> dict[str, str]:
 
 def arguments(parser: argparse.ArgumentParser) -> list[argparse.Action]:
     """A parser's own arguments: neither ``--help`` nor the sub-command choice."""
-    return [a for a in parser._actions
-            if not isinstance(a, (argparse._HelpAction, argparse._SubParsersAction)) and a.help != argparse.SUPPRESS]
+    return [
+        a
+        for a in parser._actions
+        if not isinstance(a, (argparse._HelpAction, argparse._SubParsersAction)) and a.help != argparse.SUPPRESS
+    ]
 
 
 def _key(action: argparse.Action) -> tuple:
@@ -84,8 +90,12 @@ def option_line(action: argparse.Action) -> str:
         notes.append("repeatable")
     if action.nargs == "?" and action.const is not None:
         notes.append(f"`{action.const}` when given without a value")
-    if (takes_value and action.default not in (None, argparse.SUPPRESS) and action.option_strings
-            and "default" not in text):
+    if (
+        takes_value
+        and action.default not in (None, argparse.SUPPRESS)
+        and action.option_strings
+        and "default" not in text
+    ):
         notes.append(f"default `{action.default}`")
     return " ".join(filter(None, [f"- {spelled}:", text, f"({'; '.join(notes)})" if notes else ""]))
 
@@ -97,7 +107,7 @@ def _expanded(action: argparse.Action) -> str:
 
 
 def _markdown(text: str) -> str:
-    """reStructuredText's inline literals (double backquotes) and roles (``:mod:`x```) as markdown's code."""
+    """ReStructuredText's inline literals (double backquotes) and roles (``:mod:`x```) as markdown's code."""
     return re.sub(r":\w+:`~?([^`]+)`", r"`\1`", text.replace("``", "`"))
 
 
@@ -141,10 +151,15 @@ def render() -> str:
     commands = subcommands(top)
     helps = _helps(top)
     shared = {title: {_key(a) for a in arguments(make())} for title, make in SHARED.items()}
-    lines = ["# Command-line reference", "",
-             f"Generated from `hpmodel`'s parser by `{COMMAND}`; do not edit (`tests/test_docs.py` fails when "
-             "this page differs from the parser). `hpmodel COMMAND --help` prints the same per command.", "",
-             _markdown(top.description).rstrip(".") + ".", ""]
+    lines = [
+        "# Command-line reference",
+        "",
+        f"Generated from `hpmodel`'s parser by `{COMMAND}`; do not edit (`tests/test_docs.py` fails when "
+        "this page differs from the parser). `hpmodel COMMAND --help` prints the same per command.",
+        "",
+        _markdown(top.description).rstrip(".") + ".",
+        "",
+    ]
     for title, make in SHARED.items():
         lines += [f"## {title}", ""] + [option_line(a) for a in arguments(make())] + [""]
     for group in cli.GROUPS:

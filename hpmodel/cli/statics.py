@@ -1,4 +1,5 @@
 """Static properties and the cavitation limits: ``hpmodel static``, ``hpmodel limits``."""
+
 from __future__ import annotations
 
 import sys
@@ -6,7 +7,7 @@ import sys
 import numpy as np
 
 from hpmodel import configs, damping, inputs, statics, valves
-from hpmodel.cli.options import CIRCUIT_HELP, UsageError, parameters, models, uses
+from hpmodel.cli.options import CIRCUIT_HELP, UsageError, models, parameters, uses
 from hpmodel.model import MODELS
 from hpmodel.thesis import values as thesis
 
@@ -14,6 +15,7 @@ from hpmodel.thesis import values as thesis
 USES = {
     "static": {"--ride-height-valve": uses("--load-range")},
 }
+
 
 def _loads(text: str, nominal: float) -> list[float]:
     """Loads [N] from ``"table"`` (Table 3.4), ``"a,b,c"`` or ``"start:stop:n"`` in kN."""
@@ -30,8 +32,9 @@ def _loads(text: str, nominal: float) -> list[float]:
         values = [inputs.parse_number(v.strip(), what, UsageError) for v in text.split(",")]
     else:
         raise UsageError(f"{what}: use kN values a,b,c or START:STOP:N")
-    return [1e3 * inputs.number(float(v), f"{what}: load", UsageError, low=0.0, low_open=True, unit="kN")
-            for v in values]
+    return [
+        1e3 * inputs.number(float(v), f"{what}: load", UsageError, low=0.0, low_open=True, unit="kN") for v in values
+    ]
 
 
 def cmd_static(args) -> object:
@@ -43,8 +46,12 @@ def cmd_static(args) -> object:
         _static_warnings(rows)
         return rows
     loads = _loads(args.load_range, statics.nominal_load(p))
-    rows = [row for m in models(args.model) for c in chosen
-            for row in statics.load_range(c, p, m, loads, args.ride_height_valve)]
+    rows = [
+        row
+        for m in models(args.model)
+        for c in chosen
+        for row in statics.load_range(c, p, m, loads, args.ride_height_valve)
+    ]
     _static_warnings(rows)
     return rows
 
@@ -66,9 +73,15 @@ def cmd_limits(args) -> object:
         for label, valve in valves.variants(config):
             for mode in damping.MODES:
                 onset = damping.cavitation_onset(config, p, mode, valve)
-                rows.append({"config": config.name, "valve": label, "mode": mode,
-                             "onset_compression_m_per_s": onset["compression"],
-                             "onset_extension_m_per_s": onset["extension"]})
+                rows.append(
+                    {
+                        "config": config.name,
+                        "valve": label,
+                        "mode": mode,
+                        "onset_compression_m_per_s": onset["compression"],
+                        "onset_extension_m_per_s": onset["extension"],
+                    }
+                )
     return rows
 
 
@@ -77,13 +90,24 @@ def add_parsers(sub, parents: dict) -> None:
     s = sub.add_parser("static", parents=[parents["common"]], help="static properties (Tables 3.3, 3.4)")
     s.add_argument("--config", "--circuit", action="append", metavar="NAME|FILE", help=CIRCUIT_HELP + " (repeatable)")
     s.add_argument("--model", choices=(*MODELS, "both"), default="derived")
-    s.add_argument("--load-range", nargs="?", const="table", metavar="KN",
-                   help="loads in kN (a,b,c or START:STOP:N); alone: the loads of Table 3.4")
+    s.add_argument(
+        "--load-range",
+        nargs="?",
+        const="table",
+        metavar="KN",
+        help="loads in kN (a,b,c or START:STOP:N); alone: the loads of Table 3.4",
+    )
     s.add_argument("--ride-height-valve", action="store_true", help="with --load-range: gas volume held")
     s.set_defaults(run=cmd_static)
 
-    lim = sub.add_parser("limits", parents=[parents["common"]],
-                         help="strut velocities at which each configuration starts to cavitate")
-    lim.add_argument("--config", "--circuit", action="append", metavar="NAME|FILE",
-                     help=CIRCUIT_HELP + " (repeatable; default: every preset)")
+    lim = sub.add_parser(
+        "limits", parents=[parents["common"]], help="strut velocities at which each configuration starts to cavitate"
+    )
+    lim.add_argument(
+        "--config",
+        "--circuit",
+        action="append",
+        metavar="NAME|FILE",
+        help=CIRCUIT_HELP + " (repeatable; default: every preset)",
+    )
     lim.set_defaults(run=cmd_limits)

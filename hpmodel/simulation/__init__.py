@@ -8,14 +8,40 @@
 The names most callers need are here: :func:`simulate`, :func:`sweep`, :func:`sweep_summaries`,
 :class:`Result`, :class:`Sweep`, :class:`SimulationError`.
 """
-from hpmodel.simulation.vectorised import mapped_call
-from hpmodel.simulation.integration import (
-    CALL_SPAN, MAX_BYTES, MAX_ROLL, MAX_STEPS, STEP_FRACTION, TIME_LIMIT, check_size, problem, simulate,
-)
+
 from hpmodel.simulation.errors import SimulationError
+from hpmodel.simulation.integration import (
+    CALL_SPAN,
+    MAX_BYTES,
+    MAX_ROLL,
+    MAX_STEPS,
+    STEP_FRACTION,
+    TIME_LIMIT,
+    check_size,
+    problem,
+    simulate,
+)
 from hpmodel.simulation.results import RESPONSES, Result, Sweep, summary_row, write_summaries
 from hpmodel.simulation.sweeps import sweep, sweep_summaries
+from hpmodel.simulation.vectorised import mapped_call
 
-__all__ = ["CALL_SPAN", "MAX_BYTES", "MAX_ROLL", "MAX_STEPS", "RESPONSES", "STEP_FRACTION", "TIME_LIMIT", "Result",
-           "SimulationError", "Sweep", "check_size", "mapped_call", "problem", "simulate", "summary_row", "sweep",
-           "sweep_summaries", "write_summaries"]
+__all__ = [
+    "CALL_SPAN",
+    "MAX_BYTES",
+    "MAX_ROLL",
+    "MAX_STEPS",
+    "RESPONSES",
+    "STEP_FRACTION",
+    "TIME_LIMIT",
+    "Result",
+    "SimulationError",
+    "Sweep",
+    "check_size",
+    "mapped_call",
+    "problem",
+    "simulate",
+    "summary_row",
+    "sweep",
+    "sweep_summaries",
+    "write_summaries",
+]

@@ -13,6 +13,7 @@ is one interval repeated alone, to say why it failed.
 A run that fails says where and why (``Result.success``, ``Result.message``) and keeps the
 time series up to the last output time it reached; it never returns NaNs.
 """
+
 from __future__ import annotations
 
 import atexit
@@ -28,7 +29,8 @@ import time as clock
 import casadi as ca
 import numpy as np
 
-from hpmodel import console, inputs, valves, vehicle as hv
+from hpmodel import console, inputs, valves
+from hpmodel import vehicle as hv
 from hpmodel.excitation import Excitation
 from hpmodel.simulation import results, vectorised
 from hpmodel.simulation.errors import SimulationError
@@ -42,14 +44,26 @@ STEP_FRACTION = 0.25
 MAX_ROLL = 0.35
 
 
-
-
-def check(system, excitation, duration: float, output_step: float, rtol: float, atol: float, jit: bool,
-           time_limit: float, max_steps: int) -> None:
+def check(
+    system,
+    excitation,
+    duration: float,
+    output_step: float,
+    rtol: float,
+    atol: float,
+    jit: bool,
+    time_limit: float,
+    max_steps: int,
+) -> None:
     """The arguments :func:`simulate` and :func:`sweep` share, checked at the boundary (:mod:`hpmodel.inputs`)."""
     inputs.instance(system, "system", hv.VehicleSystem, SimulationError, "vehicle.VehicleSystem(...)")
-    inputs.instance(excitation, "excitation", Excitation, SimulationError,
-                    "an hpmodel.excitation input, e.g. excitation.get('bump-in-phase')")
+    inputs.instance(
+        excitation,
+        "excitation",
+        Excitation,
+        SimulationError,
+        "an hpmodel.excitation input, e.g. excitation.get('bump-in-phase')",
+    )
     inputs.number(duration, "duration", SimulationError, low=0.0, low_open=True, unit="s")
     inputs.number(output_step, "output step", SimulationError, low=0.0, high=duration, low_open=True, unit="s")
     for name, tol in (("rtol", rtol), ("atol", atol)):
@@ -125,9 +139,9 @@ def times(duration: float, output_step: float, spacing: float | None) -> tuple[n
     gaps = np.diff(output)
     k = np.ones(len(gaps), dtype=int) if spacing is None else np.maximum(1, np.ceil(gaps / spacing - 1e-9).astype(int))
     index = np.concatenate([[0], np.cumsum(k)])
-    within = (np.arange(index[-1]) - np.repeat(index[:-1], k) + 1) / np.repeat(k, k)   # 1/k, 2/k, ..., 1
+    within = (np.arange(index[-1]) - np.repeat(index[:-1], k) + 1) / np.repeat(k, k)  # 1/k, 2/k, ..., 1
     time = np.concatenate([output[:1], np.repeat(output[:-1], k) + within * np.repeat(gaps, k)])
-    time[index] = output                      # the output times exactly
+    time[index] = output  # the output times exactly
     time.setflags(write=False)
     index.setflags(write=False)
     return time, index
@@ -159,10 +173,12 @@ def check_size(samples: int, columns: int, designs: int = 1, excitation: Excitat
     table = excitation.nbytes if excitation is not None else 0
     need = 8.0 * samples * columns * designs + table
     if need > MAX_BYTES:
-        raise SimulationError(f"this run would hold {samples:,} time samples x {columns} values x {designs} "
-                              f"design(s){' and its input table' if table else ''} = {need / 1024**3:.3g} GiB "
-                              f"(limit {MAX_BYTES / 1024**3:.0f} GiB): shorten the duration, coarsen the output step "
-                              "or split the sweep")
+        raise SimulationError(
+            f"this run would hold {samples:,} time samples x {columns} values x {designs} "
+            f"design(s){' and its input table' if table else ''} = {need / 1024**3:.3g} GiB "
+            f"(limit {MAX_BYTES / 1024**3:.0f} GiB): shorten the duration, coarsen the output step "
+            "or split the sweep"
+        )
 
 
 def default_max_step(excitation: Excitation, duration: float, output_step: float) -> float:
@@ -170,9 +186,18 @@ def default_max_step(excitation: Excitation, duration: float, output_step: float
     return min(STEP_FRACTION * excitation.shortest_feature, 100 * output_step, duration)
 
 
-def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, output_step: float = 1e-3,
-             rtol: float = 1e-7, atol: float = 1e-8, max_step: float | None = None, jit: bool = False,
-             time_limit: float = TIME_LIMIT, max_steps: int = MAX_STEPS) -> results.Result:
+def simulate(
+    system: hv.VehicleSystem,
+    excitation: Excitation,
+    duration: float,
+    output_step: float = 1e-3,
+    rtol: float = 1e-7,
+    atol: float = 1e-8,
+    max_step: float | None = None,
+    jit: bool = False,
+    time_limit: float = TIME_LIMIT,
+    max_steps: int = MAX_STEPS,
+) -> results.Result:
     """Integrate ``system`` under ``excitation`` from its static equilibrium for ``duration`` [s].
 
     The output grid runs from 0 by ``output_step`` and ends exactly at ``duration``; the solution is
@@ -204,13 +229,14 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
     """
     check(system, excitation, duration, output_step, rtol, atol, jit, time_limit, max_steps)
     if excitation.symbols:
-        raise SimulationError(f"{excitation.label}: an excitation with symbolic parameters is swept (sweep), "
-                              "not simulated")
+        raise SimulationError(
+            f"{excitation.label}: an excitation with symbolic parameters is swept (sweep), not simulated"
+        )
     if max_step is None:
         max_step = default_max_step(excitation, duration, output_step)
     inputs.number(max_step, "max_step", SimulationError, low=0.0, low_open=True, unit="s")
     key = (duration, output_step, dense_spacing(max_step))
-    check_size(samples(*key), run_columns(system), excitation=excitation)         # before any function is built
+    check_size(samples(*key), run_columns(system), excitation=excitation)  # before any function is built
     f = system.functions(excitation)
     time, dense_index = times(*key)
     calls, solver, compiled = plan(system, excitation, time, rtol, atol, max_step, max_steps, jit)
@@ -218,26 +244,45 @@ def simulate(system: hv.VehicleSystem, excitation: Excitation, duration: float, 
     x0, z0 = system.equilibrium / scale, np.zeros(len(system.algebraic))
     p = np.array([0.0, *system.free_values])
     X, Z, errors, stopped = march(calls, time, x0[None], z0[None], p[None], 1, time_limit, watch(system))
-    reached, message = judge(system, excitation, f, time, X[0], Z[0], p, errors[0], rtol, atol, max_step,
-                              stopped[0])
+    reached, message = judge(system, excitation, f, time, X[0], Z[0], p, errors[0], rtol, atol, max_step, stopped[0])
     success = message == "completed"
     time, X, Z = time[:reached], X[0, :reached] * scale, Z[0, :reached]
     states = {name: X[:, i] for i, name in enumerate(system.states)}
-    info = {"config": system.config.name, "model": system.model, "solver": solver,
-            "valve": valves.name(system.valve),
-            "excitation": excitation.label, "compressible": system.compressible,
-            **dataclasses.asdict(system.assumptions),
-            "max_step_s": max_step, "rtol": rtol, "atol": atol, "output_step_s": output_step,
-            "duration_s": float(time[-1]) if len(time) else 0.0, "requested_duration_s": duration, "jit": compiled,
-            "time_limit_s": time_limit, "max_steps": max_steps, "shortfalls": excitation.shortfalls(duration)}
+    info = {
+        "config": system.config.name,
+        "model": system.model,
+        "solver": solver,
+        "valve": valves.name(system.valve),
+        "excitation": excitation.label,
+        "compressible": system.compressible,
+        **dataclasses.asdict(system.assumptions),
+        "max_step_s": max_step,
+        "rtol": rtol,
+        "atol": atol,
+        "output_step_s": output_step,
+        "duration_s": float(time[-1]) if len(time) else 0.0,
+        "requested_duration_s": duration,
+        "jit": compiled,
+        "time_limit_s": time_limit,
+        "max_steps": max_steps,
+        "shortfalls": excitation.shortfalls(duration),
+    }
     keep = dense_index[dense_index < len(time)]
-    return results.Result(time, states, success, message, info,
-                  rows=lambda: vectorised.rows(f.outputs, f.output_names, time, X, Z, system.free_values),
-                  limits=(system.params, system.assumptions), output=keep)
+    return results.Result(
+        time,
+        states,
+        success,
+        message,
+        info,
+        rows=lambda: vectorised.rows(f.outputs, f.output_names, time, X, Z, system.free_values),
+        limits=(system.params, system.assumptions),
+        output=keep,
+    )
 
 
-def judge(system, excitation, f, time, X, Z, p, error: str | None, rtol, atol, max_step,
-           stopped: str | None = None) -> tuple[int, str]:
+def judge(
+    system, excitation, f, time, X, Z, p, error: str | None, rtol, atol, max_step, stopped: str | None = None
+) -> tuple[int, str]:
     """How far one design got (rows of ``time``) and how it ended, the same for every path: the model's
     range checks on its finite prefix (roll, gas and oil volumes, aerated-oil pressures); else the budget
     that stopped it (``stopped``, :func:`march`); else, past its prefix, where and why the solver failed
@@ -245,7 +290,7 @@ def judge(system, excitation, f, time, X, Z, p, error: str | None, rtol, atol, m
     n = _finite_rows(X, Z)
     scale = np.array(system.scale)
     states = {name: X[:n, i] * scale[i] for i, name in enumerate(system.states)}
-    offset = np.array(f.volume_offset(np.asarray(p, dtype=float)[1:1 + len(system.free)]).full()).ravel()
+    offset = np.array(f.volume_offset(np.asarray(p, dtype=float)[1 : 1 + len(system.free)]).full()).ravel()
     vols = dict(zip(f.volume_names, offset[:, None] + f.volumes[1] @ (X[:n] * scale).T))
     aerated = system.compressible and system.params.fluid.entrained_air > 0
     cut, why = _range_check(time[:n], states, vols, system.params.fluid.vapour_pressure if aerated else None)
@@ -255,8 +300,7 @@ def judge(system, excitation, f, time, X, Z, p, error: str | None, rtol, atol, m
     if stopped is not None:
         message = stopped
     elif n < len(time) or error is not None:
-        message = _locate_failure(system, excitation, time, X[n - 1], Z[n - 1], n - 1, p, rtol, atol, max_step,
-                                  error)
+        message = _locate_failure(system, excitation, time, X[n - 1], Z[n - 1], n - 1, p, rtol, atol, max_step, error)
     if message != "completed" and n:
         message += "; " + _smallest_volume(vols)
     return n, message
@@ -301,27 +345,35 @@ def compiled_problem(system, excitation, jit: bool = False) -> tuple[dict, str, 
 
 
 @functools.lru_cache(maxsize=32)
-def integrator(system, excitation, grid: tuple, rtol, atol, max_step, max_steps: int = MAX_STEPS, jit: bool = False
-                ) -> tuple[ca.Function, str, str]:
+def integrator(
+    system, excitation, grid: tuple, rtol, atol, max_step, max_steps: int = MAX_STEPS, jit: bool = False
+) -> tuple[ca.Function, str, str]:
     """An integrator from 0 (cached: repeated runs reuse it) over the times ``grid`` (a tuple, from the start
     time ``t0`` of its parameters); at most ``max_steps`` internal steps per interval. With ``jit`` the
     right-hand side is compiled first (:func:`compiled_problem`). Returns the integrator, its solver's name and
     whether it was compiled ("off", "compiled" or "not compiled: why")."""
     dae, solver, compiled = compiled_problem(system, excitation, jit)
-    opts = {"reltol": rtol, "abstol": atol, "max_step_size": max_step, "max_num_steps": max_steps,
-            **({"max_order": COMPRESSIBLE_MAX_ORDER} if system.compressible else {}),
-            "disable_internal_warnings": True, "show_eval_warnings": False}
+    opts = {
+        "reltol": rtol,
+        "abstol": atol,
+        "max_step_size": max_step,
+        "max_num_steps": max_steps,
+        **({"max_order": COMPRESSIBLE_MAX_ORDER} if system.compressible else {}),
+        "disable_internal_warnings": True,
+        "show_eval_warnings": False,
+    }
     return ca.integrator("vehicle", solver, dae, 0.0, np.array(grid), opts), solver, compiled
 
 
-def plan(system, excitation, time: np.ndarray, rtol, atol, max_step, max_steps: int, jit: bool
-          ) -> tuple[list, str, str]:
+def plan(
+    system, excitation, time: np.ndarray, rtol, atol, max_step, max_steps: int, jit: bool
+) -> tuple[list, str, str]:
     """The calls that integrate over ``time`` (:func:`march`): ``(first, last, integrator)`` rows of
     :data:`CALL_SPAN` simulated seconds each (the grid's uniform part shares one integrator, started at
     each call's time), the rest in one last call; the solver's name and whether it was compiled."""
     h = time[1] - time[0]
     uneven = np.flatnonzero(np.abs(np.diff(time) - h) > 1e-6 * h)
-    uniform = int(uneven[0]) if uneven.size else len(time) - 1        # intervals of spacing h from 0
+    uniform = int(uneven[0]) if uneven.size else len(time) - 1  # intervals of spacing h from 0
     span = max(1, int(round(CALL_SPAN / h)))
     options = (rtol, atol, max_step, max_steps, jit)
     calls, first = [], 0
@@ -330,7 +382,7 @@ def plan(system, excitation, time: np.ndarray, rtol, atol, max_step, max_steps: 
         while first + span <= uniform and first + span < len(time) - 1:
             calls.append((first, first + span, step))
             first += span
-    rest, solver, compiled = integrator(system, excitation, tuple(time[first + 1:] - time[first]), *options)
+    rest, solver, compiled = integrator(system, excitation, tuple(time[first + 1 :] - time[first]), *options)
     return calls + [(first, len(time) - 1, rest)], solver, compiled
 
 
@@ -341,8 +393,16 @@ def watch(system) -> tuple[list[int], np.ndarray]:
     return index, np.array(system.scale)[index]
 
 
-def march(calls: list, time: np.ndarray, x0: np.ndarray, z0: np.ndarray, p: np.ndarray, threads: int,
-           time_limit: float, watch: tuple) -> tuple[np.ndarray, np.ndarray, list, list]:
+def march(
+    calls: list,
+    time: np.ndarray,
+    x0: np.ndarray,
+    z0: np.ndarray,
+    p: np.ndarray,
+    threads: int,
+    time_limit: float,
+    watch: tuple,
+) -> tuple[np.ndarray, np.ndarray, list, list]:
     """Designs (rows of the scaled ``x0``, ``z0`` and of ``p``) integrated side by side over ``time``, call by
     call (:func:`plan`; a call of several designs is one ``map`` over ``threads`` threads). Between calls
     a design leaves the march when it failed, or rolled past :data:`MAX_ROLL` (``watch``, :func:`watch`;
@@ -360,11 +420,13 @@ def march(calls: list, time: np.ndarray, x0: np.ndarray, z0: np.ndarray, p: np.n
     budget, began = time_limit * math.ceil(designs / threads), clock.monotonic()
     for first, last, integrator in calls:
         spent = clock.monotonic() - began
-        if alive and first and spent > budget:             # read between calls: the first always runs
+        if alive and first and spent > budget:  # read between calls: the first always runs
             for d in alive:
-                stopped[d] = (f"stopped at t = {time[first]:.6g} s of {time[-1]:.6g} s: its wall-clock budget was "
-                              f"spent ({spent:.3g} s for {designs} design(s) on {threads} thread(s), time_limit = "
-                              f"{time_limit:g} s each)")
+                stopped[d] = (
+                    f"stopped at t = {time[first]:.6g} s of {time[-1]:.6g} s: its wall-clock budget was "
+                    f"spent ({spent:.3g} s for {designs} design(s) on {threads} thread(s), time_limit = "
+                    f"{time_limit:g} s each)"
+                )
             break
         if not alive:
             break
@@ -378,7 +440,7 @@ def march(calls: list, time: np.ndarray, x0: np.ndarray, z0: np.ndarray, p: np.n
             parts = [call(integrator, X[d, first], Z[d, first], start[j]) for j, d in enumerate(at)]
             x, z = (np.concatenate([part[i] for part in parts]) for i in (0, 1))
             texts = [part[2] for part in parts]
-        X[at, first:last + 1], Z[at, first:last + 1] = x, z
+        X[at, first : last + 1], Z[at, first : last + 1] = x, z
         alive = []
         for j, d in enumerate(at):
             if texts[j] is not None or not (np.all(np.isfinite(x[j])) and np.all(np.isfinite(z[j]))):
@@ -402,9 +464,12 @@ def compile_rhs(dae: dict) -> dict:
     if JIT_COMPILER is not None:
         options["compiler"] = JIT_COMPILER
     with console.captured():
-        rhs = ca.Function("hpmodel_rhs", [dae[k] for k in names], [dae[k] for k in outputs],
-                          {"jit": True, "compiler": "shell", "jit_name": "hpmodel_rhs", "jit_cleanup": False,
-                           "jit_options": options})
+        rhs = ca.Function(
+            "hpmodel_rhs",
+            [dae[k] for k in names],
+            [dae[k] for k in outputs],
+            {"jit": True, "compiler": "shell", "jit_name": "hpmodel_rhs", "jit_cleanup": False, "jit_options": options},
+        )
     symbols = {k: ca.MX.sym(k, dae[k].sparsity()) for k in names}
     values = rhs.call([symbols[k] for k in names])
     return {**symbols, **dict(zip(outputs, values))}
@@ -426,7 +491,7 @@ def call(integrator: ca.Function, x0, z0, p) -> tuple[np.ndarray, np.ndarray, st
     text when the call failed (None when it succeeded)."""
     x0, z0, p = (np.ascontiguousarray(np.atleast_2d(a), dtype=float) for a in (x0, z0, p))
     designs = x0.shape[0]
-    n_out = integrator.size_out(0)[1] // designs      # xf: one column per grid time (and design)
+    n_out = integrator.size_out(0)[1] // designs  # xf: one column per grid time (and design)
     X = np.empty((designs, n_out + 1, x0.shape[1]))
     Z = np.empty((designs, n_out + 1, z0.shape[1]))
     X[:, 0], Z[:, 0] = x0, z0
@@ -443,7 +508,7 @@ def call(integrator: ca.Function, x0, z0, p) -> tuple[np.ndarray, np.ndarray, st
     with console.captured() as text:
         try:
             evaluate()
-            failed = buffer.ret() != 0     # a threaded map reports a failed design here instead of raising
+            failed = buffer.ret() != 0  # a threaded map reports a failed design here instead of raising
         except RuntimeError as err:
             failed, error = True, str(err)
     if failed:
@@ -467,8 +532,6 @@ def _locate_failure(system, excitation, time, x, z, k, p, rtol, atol, max_step, 
     return f"{solver.upper()} failed between t = {time[k]:.6g} s and {time[k + 1]:.6g} s: {_reason(error)}"
 
 
-
-
 def _range_check(time, states, volumes, floor=None) -> tuple[int | None, str]:
     """First output index at which the run leaves the model's range, and why (None if it does not).
     ``floor``: the vapour pressure that the pressure states (aerated compressible oil) must stay above."""
@@ -480,25 +543,40 @@ def _range_check(time, states, volumes, floor=None) -> tuple[int | None, str]:
     events = []
     if np.any(roll > MAX_ROLL):
         i = int(np.flatnonzero(roll > MAX_ROLL)[0])
-        events.append((i, f"roll reached {roll[i]:.3g} rad at t = {time[i]:.4g} s, beyond the small-angle range "
-                          f"of eq 2.5 (valid: |roll| <= {MAX_ROLL} rad); the vehicle rolls over or the model is unstable"))
+        events.append(
+            (
+                i,
+                f"roll reached {roll[i]:.3g} rad at t = {time[i]:.4g} s, beyond the small-angle range "
+                f"of eq 2.5 (valid: |roll| <= {MAX_ROLL} rad); the vehicle rolls over or the model is unstable",
+            )
+        )
     if np.any(low < hv.MIN_VOLUME_FRACTION):
         i = int(np.flatnonzero(low < hv.MIN_VOLUME_FRACTION)[0])
         k = min(fractions, key=lambda name: fractions[name][i])
         side = "left" if k.endswith("l") else "right"
-        events.append((i, f"{_volume_label(k)} fell to {volumes[k][i]:.4g} m^3 ({fractions[k][i]:.1%} of "
-                          f"its static {volumes[k][0]:.4g} m^3) at t = {time[i]:.4g} s, stroke "
-                          f"{volumes['x_' + side[0]][i]:.4g} m: beyond the strut's range (the model has no "
-                          f"stops, or they did not hold it; valid: volumes above {hv.MIN_VOLUME_FRACTION:.0%} of static)"))
+        events.append(
+            (
+                i,
+                f"{_volume_label(k)} fell to {volumes[k][i]:.4g} m^3 ({fractions[k][i]:.1%} of "
+                f"its static {volumes[k][0]:.4g} m^3) at t = {time[i]:.4g} s, stroke "
+                f"{volumes['x_' + side[0]][i]:.4g} m: beyond the strut's range (the model has no "
+                f"stops, or they did not hold it; valid: volumes above {hv.MIN_VOLUME_FRACTION:.0%} of static)",
+            )
+        )
     pressures = {k: v for k, v in states.items() if k.startswith("P_")}
     if floor is not None and pressures:
         lowest = np.min(np.array(list(pressures.values())), axis=0)
         if np.any(lowest <= floor):
             i = int(np.flatnonzero(lowest <= floor)[0])
             k = min(pressures, key=lambda name: pressures[name][i])
-            events.append((i, f"the pressure of chamber {k[2:]} reached {lowest[i]:.4g} Pa at t = {time[i]:.4g} s, "
-                              f"at or below the vapour pressure {floor:.4g} Pa: the integrator left the aerated "
-                              "oil's domain (reduce rtol or max_step)"))
+            events.append(
+                (
+                    i,
+                    f"the pressure of chamber {k[2:]} reached {lowest[i]:.4g} Pa at t = {time[i]:.4g} s, "
+                    f"at or below the vapour pressure {floor:.4g} Pa: the integrator left the aerated "
+                    "oil's domain (reduce rtol or max_step)",
+                )
+            )
     return min(events) if events else (None, "")
 
 
@@ -512,8 +590,10 @@ def _smallest_volume(series: dict[str, np.ndarray]) -> str:
     """Which gas or oil volume is smallest, relative to static, at the last recorded point."""
     fractions = {k: v[-1] / v[0] for k, v in series.items() if k.startswith("V_")}
     k = min(fractions, key=fractions.get)
-    return (f"at the last good point (t shown above) the smallest volume is {_volume_label(k)}, "
-            f"{fractions[k]:.1%} of static")
+    return (
+        f"at the last good point (t shown above) the smallest volume is {_volume_label(k)}, "
+        f"{fractions[k]:.1%} of static"
+    )
 
 
 #: what the SUNDIALS return flags mean for this model

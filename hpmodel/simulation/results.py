@@ -1,5 +1,6 @@
 """Results of time-domain runs: one run (:class:`Result`) and many designs over one grid (:class:`Sweep`), each
 with how it ended, its validity block and its summaries."""
+
 from __future__ import annotations
 
 import csv
@@ -10,6 +11,7 @@ import numpy as np
 from hpmodel import files, signals, validity
 from hpmodel.simulation import vectorised
 from hpmodel.simulation.errors import SimulationError
+
 
 class Result:
     """Named time series of one simulation and how it ended.
@@ -26,8 +28,17 @@ class Result:
     call, when first asked for.
     """
 
-    def __init__(self, time, states: dict[str, np.ndarray], success: bool, message: str, info: dict,
-                 rows=None, limits=None, output=None):
+    def __init__(
+        self,
+        time,
+        states: dict[str, np.ndarray],
+        success: bool,
+        message: str,
+        info: dict,
+        rows=None,
+        limits=None,
+        output=None,
+    ):
         self.dense_time, self._dense_states = np.asarray(time), states
         self.success, self.message, self.info = success, message, info
         self._output = np.arange(len(self.dense_time)) if output is None else np.asarray(output, dtype=int)
@@ -39,13 +50,14 @@ class Result:
     def dense_series(self) -> dict[str, np.ndarray]:
         """Every series on the dense grid (:attr:`dense_time`); refused if not finite."""
         if self._dense_series is None:
-            series = {**self._dense_states,
-                      **(self._rows() if self._rows and len(self.dense_time) else {})}
+            series = {**self._dense_states, **(self._rows() if self._rows and len(self.dense_time) else {})}
             bad = [k for k, v in series.items() if not np.all(np.isfinite(v))]
             if bad:
                 first = int(np.flatnonzero(~np.isfinite(series[bad[0]]))[0])
-                raise SimulationError(f"{', '.join(bad)} not finite from t = {self.dense_time[first]:.6g} s: "
-                                      "the model left its domain there")
+                raise SimulationError(
+                    f"{', '.join(bad)} not finite from t = {self.dense_time[first]:.6g} s: "
+                    "the model left its domain there"
+                )
             self._dense_series = series
         return self._dense_series
 
@@ -78,6 +90,7 @@ class Result:
             w = csv.writer(fh)
             w.writerow(["t"] + names)
             w.writerows(columns.tolist())
+
         return files.atomic_write(path, write)
 
     def to_parquet(self, path: str | Path) -> Path:
@@ -99,15 +112,27 @@ class Result:
             peak, when = signals.peak(t, y)
             rms = float(np.sqrt(signals.trapezoid(y**2, t) / (t[-1] - t[0]))) if len(t) > 1 else float(abs(y[0]))
             settle = signals.settling_time(t, y)
-            out["responses"][name] = {f"peak_signed_{unit}": peak, f"peak_magnitude_{unit}": abs(peak),
-                                      "peak_time_s": when, f"rms_{unit}": rms, "settling_time_s": settle,
-                                      "dominant_frequency_hz": signals.dominant_frequency(t, y)}
+            out["responses"][name] = {
+                f"peak_signed_{unit}": peak,
+                f"peak_magnitude_{unit}": abs(peak),
+                "peak_time_s": when,
+                f"rms_{unit}": rms,
+                "settling_time_s": settle,
+                "dominant_frequency_hz": signals.dominant_frequency(t, y),
+            }
         return out
 
 
 #: the responses of :meth:`Result.summary`, with the unit word used in their field names
-RESPONSES = {"theta_s": "rad", "thetad_s": "rad_per_s", "thetadd_s": "rad_per_s2", "x_s": "m",
-             "xdd_s": "m_per_s2", "theta_u": "rad", "x_u": "m"}
+RESPONSES = {
+    "theta_s": "rad",
+    "thetad_s": "rad_per_s",
+    "thetadd_s": "rad_per_s2",
+    "x_s": "m",
+    "xdd_s": "m_per_s2",
+    "theta_u": "rad",
+    "x_u": "m",
+}
 
 
 class Sweep:
@@ -151,22 +176,34 @@ class Sweep:
 
     def validity(self, design: int) -> dict:
         """Validity block (:func:`hpmodel.validity.time_domain`) of design number ``design``."""
-        return validity.time_domain(self.dense_time[:int(self.reached[design])], self.dense_series(design),
-                                    *self._limits)
+        return validity.time_domain(
+            self.dense_time[: int(self.reached[design])], self.dense_series(design), *self._limits
+        )
 
     def peak(self, name: str) -> np.ndarray:
         """Largest magnitude of state ``name`` over what each design reached (dense evaluation)."""
         i = self.names.index(name)
-        return np.array([abs(signals.peak(self.dense_time[:n], self._X[d, i, :n])[0]) if n else 0.0
-                         for d, n in enumerate(self.reached)])
+        return np.array(
+            [
+                abs(signals.peak(self.dense_time[:n], self._X[d, i, :n])[0]) if n else 0.0
+                for d, n in enumerate(self.reached)
+            ]
+        )
 
     def summaries(self) -> list[dict]:
         """One row per design: its swept values, ``success``, ``message``, the peak magnitudes of
         :attr:`PEAKS`, and from its validity block the lowest absolute chamber pressure, the time spent
         cavitating and with a tyre off the road, the number of physical limits reached and their warnings."""
         peaks = {k: self.peak(k) for k in self.PEAKS}
-        return [summary_row(dict(zip(self.swept, self.designs[d])), self.messages[d],
-                            {k: peaks[k][d] for k in self.PEAKS}, self.validity(d)) for d in range(len(self.designs))]
+        return [
+            summary_row(
+                dict(zip(self.swept, self.designs[d])),
+                self.messages[d],
+                {k: peaks[k][d] for k in self.PEAKS},
+                self.validity(d),
+            )
+            for d in range(len(self.designs))
+        ]
 
     def write_summaries(self, path: str | Path, rows: list[dict] | None = None) -> Path:
         """:meth:`summaries` (or ``rows``) as a table (:func:`write_summaries`)."""
@@ -193,11 +230,17 @@ def summary_row(values: dict, message: str, peaks: dict | None = None, block: di
     chunk that never ran)."""
     block = block or {"min_pressure_pa": {}, "cavitation_s": None, "tyre_lift_off_s": None, "warnings": []}
     pressures = block["min_pressure_pa"]
-    return {**{k: float(v) for k, v in values.items()}, "success": message == "completed", "message": message,
-            **{f"peak_magnitude_{k}_{u}": None if peaks is None else float(peaks[k]) for k, u in Sweep.PEAKS.items()},
-            "min_pressure_pa": min(pressures.values(), key=lambda m: m["pa"])["pa"] if pressures else None,
-            "cavitation_s": block["cavitation_s"], "tyre_lift_off_s": block["tyre_lift_off_s"],
-            "limits_reached": len(block["warnings"]), "warnings": block["warnings"]}
+    return {
+        **{k: float(v) for k, v in values.items()},
+        "success": message == "completed",
+        "message": message,
+        **{f"peak_magnitude_{k}_{u}": None if peaks is None else float(peaks[k]) for k, u in Sweep.PEAKS.items()},
+        "min_pressure_pa": min(pressures.values(), key=lambda m: m["pa"])["pa"] if pressures else None,
+        "cavitation_s": block["cavitation_s"],
+        "tyre_lift_off_s": block["tyre_lift_off_s"],
+        "limits_reached": len(block["warnings"]),
+        "warnings": block["warnings"],
+    }
 
 
 def write_summaries(path: str | Path, rows: list[dict]) -> Path:

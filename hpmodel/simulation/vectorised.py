@@ -1,4 +1,5 @@
 """Buffered CasADi calls: a function at many points through its ``map``, straight into numpy arrays."""
+
 from __future__ import annotations
 
 import functools

@@ -1,4 +1,5 @@
 """The generated errata report (see ``docs/errata.md``), for the CLI and notebooks."""
+
 from __future__ import annotations
 
 from hpmodel import model as hm
@@ -11,7 +12,11 @@ def report() -> dict:
 
 def rows() -> list[dict]:
     """One short row per entry: equation, quantity, configurations, verdict, relative difference."""
-    return [{k: e[k] for k in ("equation", "quantity", "configs", "verdict", "relative_difference")}
-            | {"dimensions_consistent": e["evidence"]["dimensions"]["consistent"],
-               "power_balance_holds": e["evidence"].get("power_balance", {}).get("holds")}
-            for e in report()["entries"]]
+    return [
+        {k: e[k] for k in ("equation", "quantity", "configs", "verdict", "relative_difference")}
+        | {
+            "dimensions_consistent": e["evidence"]["dimensions"]["consistent"],
+            "power_balance_holds": e["evidence"].get("power_balance", {}).get("holds"),
+        }
+        for e in report()["entries"]
+    ]

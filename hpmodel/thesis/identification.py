@@ -15,6 +15,7 @@ Normally-open valve (Table 3.6): the same ratios with the valve in the pipes, fi
 minimum opening ``d`` and the velocity at which it reaches ``d``; the defaults of
 :data:`hpmodel.valves.DEFAULTS` cite this identification.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -22,19 +23,27 @@ import math
 
 import casadi as ca
 
-from hpmodel import (configs, damping, fitting, inputs, model as hm, statics, transmissibility as tr, valves,
-                     vehicle)
-from hpmodel.thesis import chapter4, values as thesis
+from hpmodel import configs, damping, fitting, inputs, statics, valves, vehicle
+from hpmodel import model as hm
+from hpmodel import transmissibility as tr
 from hpmodel.params import Parameters
+from hpmodel.thesis import chapter4
+from hpmodel.thesis import values as thesis
 
 #: Table 3.5: (configuration, diameter m, velocity m/s) -> (FDS/FDT, FDC/FDT, FDL/FDT)
 TABLE_3_5 = {
-    ("IC-I", 0.012, 0.01): (1.70, -0.28, -0.42), ("IC-I", 0.012, 0.05): (1.27, -0.21, -0.06),
-    ("IC-IIa", 0.009, 0.01): (5.16, 0.0, -4.16), ("IC-IIa", 0.009, 0.05): (1.19, 0.0, -0.19),
-    ("IC-I", 0.03, 0.01): (1.2, -0.2, 0.0), ("IC-I", 0.03, 0.05): (1.2, -0.2, 0.0),
-    ("IC-IIa", 0.03, 0.01): (1.0, 0.0, 0.0), ("IC-IIa", 0.03, 0.05): (1.0, 0.0, 0.0),
-    ("IC-I", 0.048, 0.01): (1.2, -0.2, 0.0), ("IC-I", 0.048, 0.05): (1.2, -0.2, 0.0),
-    ("IC-IIa", 0.051, 0.01): (1.0, 0.0, 0.0), ("IC-IIa", 0.051, 0.05): (1.0, 0.0, 0.0),
+    ("IC-I", 0.012, 0.01): (1.70, -0.28, -0.42),
+    ("IC-I", 0.012, 0.05): (1.27, -0.21, -0.06),
+    ("IC-IIa", 0.009, 0.01): (5.16, 0.0, -4.16),
+    ("IC-IIa", 0.009, 0.05): (1.19, 0.0, -0.19),
+    ("IC-I", 0.03, 0.01): (1.2, -0.2, 0.0),
+    ("IC-I", 0.03, 0.05): (1.2, -0.2, 0.0),
+    ("IC-IIa", 0.03, 0.01): (1.0, 0.0, 0.0),
+    ("IC-IIa", 0.03, 0.05): (1.0, 0.0, 0.0),
+    ("IC-I", 0.048, 0.01): (1.2, -0.2, 0.0),
+    ("IC-I", 0.048, 0.05): (1.2, -0.2, 0.0),
+    ("IC-IIa", 0.051, 0.01): (1.0, 0.0, 0.0),
+    ("IC-IIa", 0.051, 0.05): (1.0, 0.0, 0.0),
 }
 
 
@@ -56,35 +65,54 @@ def identify_pipe_length(params: Parameters | None = None) -> fitting.FitResult:
     p = inputs.parameters(params, fitting.FitError)
 
     def residual(theta):
-        return ca.vertcat(*[
-            r - t for (cfg, d, v), target in TABLE_3_5.items()
-            for r, t in zip(component_ratios(cfg, p, "published", v, {"D": d, "L_p": theta[0]}), target)])
+        return ca.vertcat(
+            *[
+                r - t
+                for (cfg, d, v), target in TABLE_3_5.items()
+                for r, t in zip(component_ratios(cfg, p, "published", v, {"D": d, "L_p": theta[0]}), target)
+            ]
+        )
 
     result = fitting.least_squares(residual, ["pipe.length"], [p.pipe.length], [0.1], [20.0])
     result.extra["cells"] = [
-        {"config": cfg, "diameter_m": d, "velocity_m_per_s": v, "thesis": list(target),
-         "published": [float(ca.DM(x)) for x in component_ratios(cfg, p, "published", v, {
-             "D": d, "L_p": result.estimates["pipe.length"]})]}
-        for (cfg, d, v), target in TABLE_3_5.items()]
+        {
+            "config": cfg,
+            "diameter_m": d,
+            "velocity_m_per_s": v,
+            "thesis": list(target),
+            "published": [
+                float(ca.DM(x))
+                for x in component_ratios(cfg, p, "published", v, {"D": d, "L_p": result.estimates["pipe.length"]})
+            ],
+        }
+        for (cfg, d, v), target in TABLE_3_5.items()
+    ]
     return result
 
 
 #: Table 3.6 (normally-open valves): (configuration, velocity m/s) -> (FDS/FDT, FDC/FDT, FDL/FDT)
 TABLE_3_6 = {
-    ("IC-I", 0.1): (1.25, -0.20, -0.04), ("IC-I", 0.2): (1.49, -0.25, -0.24),
-    ("IC-I", 0.3): (2.27, -0.38, -0.89), ("IC-I", 0.4): (2.48, -0.41, -1.07),
-    ("IC-I", 0.5): (3.21, -0.53, -1.67), ("IC-I", 0.6): (3.9, -0.65, -2.24),
-    ("IC-IIa", 0.1): (1.03, 0.0, -0.03), ("IC-IIa", 0.2): (1.25, 0.0, -0.25),
-    ("IC-IIa", 0.3): (1.98, 0.0, -0.98), ("IC-IIa", 0.4): (2.18, 0.0, -1.18),
-    ("IC-IIa", 0.5): (2.89, 0.0, -1.89), ("IC-IIa", 0.6): (3.57, 0.0, -2.57),
+    ("IC-I", 0.1): (1.25, -0.20, -0.04),
+    ("IC-I", 0.2): (1.49, -0.25, -0.24),
+    ("IC-I", 0.3): (2.27, -0.38, -0.89),
+    ("IC-I", 0.4): (2.48, -0.41, -1.07),
+    ("IC-I", 0.5): (3.21, -0.53, -1.67),
+    ("IC-I", 0.6): (3.9, -0.65, -2.24),
+    ("IC-IIa", 0.1): (1.03, 0.0, -0.03),
+    ("IC-IIa", 0.2): (1.25, 0.0, -0.25),
+    ("IC-IIa", 0.3): (1.98, 0.0, -0.98),
+    ("IC-IIa", 0.4): (2.18, 0.0, -1.18),
+    ("IC-IIa", 0.5): (2.89, 0.0, -1.89),
+    ("IC-IIa", 0.6): (3.57, 0.0, -2.57),
 }
 
 #: the configurations of Table 3.6, in its order
 TABLE_3_6_CONFIGS = tuple(dict.fromkeys(config for config, _ in TABLE_3_6))
 
 
-def identify_interconnection_valves(params: Parameters | None = None, names=TABLE_3_6_CONFIGS,
-                                    scheduler: str | None = None) -> dict[str, fitting.FitResult]:
+def identify_interconnection_valves(
+    params: Parameters | None = None, names=TABLE_3_6_CONFIGS, scheduler: str | None = None
+) -> dict[str, fitting.FitResult]:
     """:func:`identify_interconnection_valve` for each configuration of ``names`` (Table 3.6's), each fit
     one Dask task with ``scheduler`` (:func:`hpmodel.cluster.map_tasks`; results equal the in-process
     ones); a fit whose worker fails keeps its entry, unsuccessful, with the reason and no estimates."""
@@ -92,16 +120,25 @@ def identify_interconnection_valves(params: Parameters | None = None, names=TABL
     if scheduler is None:
         return {name: identify_interconnection_valve(name, p) for name in names}
     from hpmodel import cluster
-    fits = cluster.map_tasks(identify_interconnection_valve, [(name, p) for name in names], scheduler,
-                             "identifications")
-    return {name: fitting.FitResult([], {}, {}, [], None, 0, None, [], False, str(fit), extra={"cells": []})
-            if isinstance(fit, cluster.ClusterError) else fit for name, fit in zip(names, fits)}
+
+    fits = cluster.map_tasks(
+        identify_interconnection_valve, [(name, p) for name in names], scheduler, "identifications"
+    )
+    return {
+        name: fitting.FitResult([], {}, {}, [], None, 0, None, [], False, str(fit), extra={"cells": []})
+        if isinstance(fit, cluster.ClusterError)
+        else fit
+        for name, fit in zip(names, fits)
+    }
 
 
-def identify_interconnection_valve(config_name: str, params: Parameters | None = None,
-                                   valve: valves.InterconnectionValve | None = None,
-                                   names=("minimum_diameter", "closed_velocity"),
-                                   start: dict | None = None) -> fitting.FitResult:
+def identify_interconnection_valve(
+    config_name: str,
+    params: Parameters | None = None,
+    valve: valves.InterconnectionValve | None = None,
+    names=("minimum_diameter", "closed_velocity"),
+    start: dict | None = None,
+) -> fitting.FitResult:
     """Least-squares estimate of the valve settings ``names`` from the ``config_name`` cells of Table 3.6.
 
     Published model; the residuals are the table's three ratios at its six velocities; the
@@ -118,8 +155,9 @@ def identify_interconnection_valve(config_name: str, params: Parameters | None =
         raise fitting.FitError(f"Table 3.6 has no cells for {config_name}; it has IC-I (for IC-I/IC-II) and IC-IIa")
     unknown = [n for n in names if n not in valves.SETTING_RANGES]
     if unknown or not names:
-        raise fitting.FitError(f"cannot estimate valve setting(s) {unknown or 'none'}; "
-                               f"choose from {', '.join(valves.SETTING_RANGES)}")
+        raise fitting.FitError(
+            f"cannot estimate valve setting(s) {unknown or 'none'}; choose from {', '.join(valves.SETTING_RANGES)}"
+        )
     start = {"minimum_diameter": 0.003, "closed_velocity": 0.4, **(start or {})}
     x0 = [start.get(n, valve.settings(config)[n]) for n in names]
 
@@ -131,11 +169,22 @@ def identify_interconnection_valve(config_name: str, params: Parameters | None =
         settings = dict(zip(names, ca.vertsplit(theta)))
         return ca.vertcat(*[r - t for v, target in cells.items() for r, t in zip(ratios(settings, v), target)])
 
-    result = fitting.least_squares(residual, list(names), x0, [valves.SETTING_RANGES[n][0] for n in names],
-                                   [valves.SETTING_RANGES[n][1] for n in names])
+    result = fitting.least_squares(
+        residual,
+        list(names),
+        x0,
+        [valves.SETTING_RANGES[n][0] for n in names],
+        [valves.SETTING_RANGES[n][1] for n in names],
+    )
     result.extra["cells"] = [
-        {"config": config_name, "velocity_m_per_s": v, "thesis": list(t),
-         "published": [float(ca.DM(x)) for x in ratios(result.estimates, v)]} for v, t in cells.items()]
+        {
+            "config": config_name,
+            "velocity_m_per_s": v,
+            "thesis": list(t),
+            "published": [float(ca.DM(x)) for x in ratios(result.estimates, v)],
+        }
+        for v, t in cells.items()
+    ]
     return result
 
 
@@ -144,25 +193,44 @@ def identify_interconnection_valve(config_name: str, params: Parameters | None =
 #: zero-crossing reading of the response is a step function of the parameters (its count of crossings),
 #: the deflected linearisation its smooth counterpart, equal to it at small amplitude (tested)
 CHAPTER_4_TIME_DOMAIN = {
-    **{f"peak sprung roll, {n}, lateral step": (n, "lateral", "peak_roll_rad", v)
-       for n, v in thesis.SECTION_4_3_1["peak_roll_rad"].items()},
-    **{f"roll frequency, {n}, lateral step": (n, "lateral", "roll_frequency_hz", v)
-       for n, v in thesis.SECTION_4_3_1["roll_frequency_hz"].items()},
-    **{f"peak sprung roll, {n}, out-of-phase bump": (n, "out", "peak_roll_rad", v)
-       for (n, valve), v in thesis.SECTION_4_3_2["peak_roll_rad"].items() if not valve},
-    **{f"peak roll acceleration, {n}, out-of-phase bump": (n, "out", "peak_roll_acceleration", v)
-       for (n, valve), v in thesis.SECTION_4_3_2["peak_roll_acceleration"].items() if not valve},
+    **{
+        f"peak sprung roll, {n}, lateral step": (n, "lateral", "peak_roll_rad", v)
+        for n, v in thesis.SECTION_4_3_1["peak_roll_rad"].items()
+    },
+    **{
+        f"roll frequency, {n}, lateral step": (n, "lateral", "roll_frequency_hz", v)
+        for n, v in thesis.SECTION_4_3_1["roll_frequency_hz"].items()
+    },
+    **{
+        f"peak sprung roll, {n}, out-of-phase bump": (n, "out", "peak_roll_rad", v)
+        for (n, valve), v in thesis.SECTION_4_3_2["peak_roll_rad"].items()
+        if not valve
+    },
+    **{
+        f"peak roll acceleration, {n}, out-of-phase bump": (n, "out", "peak_roll_acceleration", v)
+        for (n, valve), v in thesis.SECTION_4_3_2["peak_roll_acceleration"].items()
+        if not valve
+    },
 }
 #: section 4.5's values without valves: the peak frequencies of Tables 4.1-4.4 (the unsprung one the
 #: mass' own resonance, :func:`hpmodel.transmissibility.peak_frequency`) and the stated peak vertical
 #: transmissibilities, measured on the curves of :data:`hpmodel.transmissibility.FREQUENCIES`
 CHAPTER_4_TRANSMISSIBILITY = {
-    **{f"{mode} {body} peak frequency, {n}, {table}": (n, f"transmissibility:{mode}", f"{body}_peak_frequency_hz", v)
-       for (mode, body), table in ((("vertical", "sprung"), "Table 4.1"), (("vertical", "unsprung"), "Table 4.2"),
-                                   (("roll", "sprung"), "Table 4.3"), (("roll", "unsprung"), "Table 4.4"))
-       for (n, valve), v in thesis.SECTION_4_5[(mode, body)].items() if valve == "none"},
-    **{f"peak vertical sprung transmissibility, {n}, section 4.5": (n, "transmissibility:vertical", "sprung_peak", v)
-       for n, v in thesis.SECTION_4_5_PEAKS.items()},
+    **{
+        f"{mode} {body} peak frequency, {n}, {table}": (n, f"transmissibility:{mode}", f"{body}_peak_frequency_hz", v)
+        for (mode, body), table in (
+            (("vertical", "sprung"), "Table 4.1"),
+            (("vertical", "unsprung"), "Table 4.2"),
+            (("roll", "sprung"), "Table 4.3"),
+            (("roll", "unsprung"), "Table 4.4"),
+        )
+        for (n, valve), v in thesis.SECTION_4_5[(mode, body)].items()
+        if valve == "none"
+    },
+    **{
+        f"peak vertical sprung transmissibility, {n}, section 4.5": (n, "transmissibility:vertical", "sprung_peak", v)
+        for n, v in thesis.SECTION_4_5_PEAKS.items()
+    },
 }
 #: every chapter-4 value :func:`identify_chapter4` fits to (section 4.3's alone, time responses, cost a
 #: few seconds per evaluation; with section 4.5's, about ten)
@@ -194,9 +262,13 @@ def _reading_values(params: Parameters, readings: dict) -> tuple[Parameters, flo
     return params.replace({k: v for k, v in readings.items() if k.startswith("vehicle.")}), sigma
 
 
-def chapter4_values(params: Parameters | None = None, readings: dict | None = None, model: str = "derived",
-                    assumptions: vehicle.Assumptions = vehicle.THESIS,
-                    labels=None) -> dict[str, float | None]:
+def chapter4_values(
+    params: Parameters | None = None,
+    readings: dict | None = None,
+    model: str = "derived",
+    assumptions: vehicle.Assumptions = vehicle.THESIS,
+    labels=None,
+) -> dict[str, float | None]:
     """Our value of each chapter-4 value in ``labels`` (default all of :data:`CHAPTER_4_VALUES`) under the
     ``readings`` (names of :data:`CHAPTER_4_READINGS`; the others at their defaults); None where a run
     fails."""
@@ -216,8 +288,9 @@ def chapter4_values(params: Parameters | None = None, readings: dict | None = No
             out[label] = chapter4.frequencies(p, name, model, assumptions, None, step.magnitude)["deflected"]
             continue
         if (name, kind) not in runs:
-            runs[(name, kind)] = chapter4.run(p, name, model, "none", kind, assumptions,
-                                              step if kind == "lateral" else None)
+            runs[(name, kind)] = chapter4.run(
+                p, name, model, "none", kind, assumptions, step if kind == "lateral" else None
+            )
         out[label] = chapter4.measure(runs[(name, kind)], quantity)
     return out
 
@@ -232,9 +305,14 @@ def _curve_measure(rows: list[dict], quantity: str) -> float | None:
     return tr.peak_frequency(rows, quantity.split("_")[0])
 
 
-def identify_chapter4(names=CHAPTER_4_DEFAULT, params: Parameters | None = None, targets: dict | None = None,
-                      model: str = "derived", assumptions: vehicle.Assumptions = vehicle.THESIS,
-                      start: dict | None = None) -> fitting.FitResult:
+def identify_chapter4(
+    names=CHAPTER_4_DEFAULT,
+    params: Parameters | None = None,
+    targets: dict | None = None,
+    model: str = "derived",
+    assumptions: vehicle.Assumptions = vehicle.THESIS,
+    start: dict | None = None,
+) -> fitting.FitResult:
     """Least-squares estimate of the chapter-4 readings ``names`` (of :data:`CHAPTER_4_READINGS`) from the
     ``targets`` (label -> value; default the thesis' :data:`CHAPTER_4_VALUES`), each residual relative to
     its target, with the model ``model`` under ``assumptions`` (default the thesis' set, cg axis).
@@ -250,17 +328,20 @@ def identify_chapter4(names=CHAPTER_4_DEFAULT, params: Parameters | None = None,
     names = list(names)
     unknown = [n for n in names if n not in CHAPTER_4_READINGS]
     if unknown or not names:
-        raise fitting.FitError(f"cannot estimate chapter-4 reading(s) {unknown or 'none'}; "
-                               f"choose from {', '.join(CHAPTER_4_READINGS)}")
+        raise fitting.FitError(
+            f"cannot estimate chapter-4 reading(s) {unknown or 'none'}; choose from {', '.join(CHAPTER_4_READINGS)}"
+        )
     targets = {k: v[3] for k, v in CHAPTER_4_VALUES.items()} if targets is None else dict(targets)
     bad = [k for k in targets if k not in CHAPTER_4_VALUES]
     if bad or not targets:
         raise fitting.FitError(f"unknown chapter-4 value(s) {bad or 'none'}; valid: {', '.join(CHAPTER_4_VALUES)}")
-    nominal = {"vehicle.roll_centre_height": p.vehicle.roll_centre_height,
-               "vehicle.roll_centre_ground_height": p.vehicle.roll_centre_ground_height,
-               "lateral_step.sigma": chapter4.EXCITATIONS["lateral"].sigma,
-               "vehicle.roll_bar_stiffness": statics.roll_bar_stiffness(p, model),
-               "vehicle.tyre_stiffness": p.vehicle.tyre_stiffness}
+    nominal = {
+        "vehicle.roll_centre_height": p.vehicle.roll_centre_height,
+        "vehicle.roll_centre_ground_height": p.vehicle.roll_centre_ground_height,
+        "lateral_step.sigma": chapter4.EXCITATIONS["lateral"].sigma,
+        "vehicle.roll_bar_stiffness": statics.roll_bar_stiffness(p, model),
+        "vehicle.tyre_stiffness": p.vehicle.tyre_stiffness,
+    }
     x0 = [{**nominal, **(start or {})}[n] for n in names]
     labels = list(targets)
 
@@ -271,24 +352,40 @@ def identify_chapter4(names=CHAPTER_4_DEFAULT, params: Parameters | None = None,
         ours = values(theta)
         failed = [k for k in labels if ours[k] is None or not math.isfinite(ours[k])]
         if failed:
-            raise fitting.FitError(f"the chapter-4 run for {failed[0]!r} fails at "
-                                   f"{dict(zip(names, map(float, theta)))}: no value to fit")
+            raise fitting.FitError(
+                f"the chapter-4 run for {failed[0]!r} fails at {dict(zip(names, map(float, theta)))}: no value to fit"
+            )
         return [ours[k] / targets[k] - 1.0 for k in labels]
 
     callback = fitting.NumericResidual("chapter4_residual", residual, len(names), len(labels))
-    result = fitting.least_squares(callback, names, x0, [CHAPTER_4_READINGS[n][0][0] for n in names],
-                                   [CHAPTER_4_READINGS[n][0][1] for n in names], numeric=True)
+    result = fitting.least_squares(
+        callback,
+        names,
+        x0,
+        [CHAPTER_4_READINGS[n][0][0] for n in names],
+        [CHAPTER_4_READINGS[n][0][1] for n in names],
+        numeric=True,
+    )
     before, after = values(x0), values([result.estimates[n] for n in names])
     tol = thesis.TIME_REL_TOL
-    result.extra["values"] = [{"value": k, "target": targets[k], "before": before[k], "after": after[k],
-                               "within_before": before[k] is not None and abs(before[k] - targets[k]) <= tol * targets[k],
-                               "within_after": after[k] is not None and abs(after[k] - targets[k]) <= tol * targets[k]}
-                              for k in labels]
+    result.extra["values"] = [
+        {
+            "value": k,
+            "target": targets[k],
+            "before": before[k],
+            "after": after[k],
+            "within_before": before[k] is not None and abs(before[k] - targets[k]) <= tol * targets[k],
+            "within_after": after[k] is not None and abs(after[k] - targets[k]) <= tol * targets[k],
+        }
+        for k in labels
+    ]
     # an estimate whose standard error exceeds half of it is not identified by these values: the data
     # cannot tell it from zero at two standard errors
-    result.extra["identified"] = {n: result.standard_errors[n] is not None
-                                  and result.standard_errors[n] <= IDENTIFIED_RELATIVE_ERROR * abs(result.estimates[n])
-                                  for n in names}
+    result.extra["identified"] = {
+        n: result.standard_errors[n] is not None
+        and result.standard_errors[n] <= IDENTIFIED_RELATIVE_ERROR * abs(result.estimates[n])
+        for n in names
+    }
     result.extra["roll_axis"] = assumptions.roll_axis
     result.extra["units"] = {n: CHAPTER_4_READINGS[n][1] for n in names}
     return result

@@ -22,6 +22,7 @@ checks, the notes that explain their misses and its figures to one
 :class:`~hpmodel.thesis.reproduce.common.Results`; :mod:`~hpmodel.thesis.reproduce.report` writes the report.
 Sections run alone (``hpmodel reproduce --only``).
 """
+
 from __future__ import annotations
 
 import time
@@ -30,8 +31,8 @@ from pathlib import Path
 from hpmodel import console, inputs, ride
 from hpmodel.params import Parameters
 from hpmodel.thesis.reproduce import chapter3, circuits, limits, report, ride_roll, section_4_3, section_4_5
-from hpmodel.thesis.reproduce.section_4_3 import READINGS, readings
 from hpmodel.thesis.reproduce.common import Check, Note, Results, drawing
+from hpmodel.thesis.reproduce.section_4_3 import READINGS, readings
 
 __all__ = ["READINGS", "SECTIONS", "Check", "Note", "Results", "readings", "reproduce"]
 
@@ -42,8 +43,15 @@ def _ride(out: Path, p: Parameters, results: Results) -> None:
 
 #: sections of the reproduction that run alone (``hpmodel reproduce --only``), in order: the limits
 #: judge what the sections before them computed
-SECTIONS = {"chapter3": chapter3.run, "chapter4": section_4_3.run, "transmissibility": section_4_5.run,
-            "ride": _ride, "design": ride_roll.run, "circuits": circuits.run, "limits": limits.run}
+SECTIONS = {
+    "chapter3": chapter3.run,
+    "chapter4": section_4_3.run,
+    "transmissibility": section_4_5.run,
+    "ride": _ride,
+    "design": ride_roll.run,
+    "circuits": circuits.run,
+    "limits": limits.run,
+}
 
 
 def reproduce(out: Path, params: Parameters | None = None, only: str | None = None, full: bool = False) -> dict:
@@ -57,11 +65,13 @@ def reproduce(out: Path, params: Parameters | None = None, only: str | None = No
     out.mkdir(parents=True, exist_ok=True)
     wanted = tuple(SECTIONS) if only is None else (only,)
     results = Results(full=full)
-    with drawing():                         # the figures drawn beside the sections' computations
+    with drawing():  # the figures drawn beside the sections' computations
         for name in console.progress(wanted, description="reproduce"):
             start, groups, figures = time.perf_counter(), set(results.checks), len(results.figures)
             SECTIONS[name](out, p, results)
             results.seconds[name] = time.perf_counter() - start
-            results.parts[name] = {"groups": [g for g in results.checks if g not in groups],
-                                   "figures": results.figures[figures:]}
+            results.parts[name] = {
+                "groups": [g for g in results.checks if g not in groups],
+                "figures": results.figures[figures:],
+            }
     return report.write(out, results, wanted)

@@ -8,6 +8,7 @@ as one spring on the pistons that reach it) are set beside the closed forms of e
 rates are set beside their own closed form: its accumulators add their gas to the regions of IC-I, so
 each rate is IC-I's times ``V_40 / (V_40 + V_acc)`` (eq 2.10 linearised, ``dP/dV = -n P / V``).
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -32,8 +33,15 @@ RATES = (("vertical rate", "vertical_rate_n_per_m", "N/m"), ("roll stiffness", "
 
 def _row(item: str, closed: float, circuit: float, unit: str, source: str) -> dict:
     difference = abs(circuit - closed) / abs(closed)
-    return {"item": item, "source": source, "closed_form": closed, "circuit": circuit, "unit": unit,
-            "relative_difference": difference, "agree": bool(difference <= AGREE)}
+    return {
+        "item": item,
+        "source": source,
+        "closed_form": closed,
+        "circuit": circuit,
+        "unit": unit,
+        "relative_difference": difference,
+        "agree": bool(difference <= AGREE),
+    }
 
 
 def equality(p: Parameters) -> list[dict]:
@@ -43,10 +51,14 @@ def equality(p: Parameters) -> list[dict]:
     for name in configs.PRESETS:
         config = configs.get(name)
         k, closed = statics.stiffness(config, p), statics.static_properties(config, p, "derived")
-        ours = {"vertical_rate_n_per_m": k["vertical_rate"]["K_x_l"],    # the gas, and the circuit's anti-roll bar
-                "roll_stiffness_nm_per_rad": k["roll_stiffness"] + statics.bar(config, p, "derived")}
-        rows += [_row(f"{name}: {what}", closed[key], ours[key], unit, "eqs 3.1-3.3 (closed form)")
-                 for what, key, unit in RATES]
+        ours = {
+            "vertical_rate_n_per_m": k["vertical_rate"]["K_x_l"],  # the gas, and the circuit's anti-roll bar
+            "roll_stiffness_nm_per_rad": k["roll_stiffness"] + statics.bar(config, p, "derived"),
+        }
+        rows += [
+            _row(f"{name}: {what}", closed[key], ours[key], unit, "eqs 3.1-3.3 (closed form)")
+            for what, key, unit in RATES
+        ]
     return rows
 
 
@@ -56,19 +68,43 @@ def example(p: Parameters) -> list[dict]:
     base, ext = configs.get(BASE), configs.get(EXAMPLE)
     rows_base, rows_ext = statics.static_properties(base, p), statics.static_properties(ext, p)
     v40 = rows_base["gas_volume_m3"]
-    v_acc = rows_ext["gas_volume_acc_l_m3"]                    # each region holds one accumulator
-    rows = [_row(f"{EXAMPLE}: {what}", rows_base[key] * v40 / (v40 + v_acc), rows_ext[key], unit,
-                 f"{BASE}'s times V_40 / (V_40 + V_acc) (eq 2.10)") for what, key, unit in RATES]
+    v_acc = rows_ext["gas_volume_acc_l_m3"]  # each region holds one accumulator
+    rows = [
+        _row(
+            f"{EXAMPLE}: {what}",
+            rows_base[key] * v40 / (v40 + v_acc),
+            rows_ext[key],
+            unit,
+            f"{BASE}'s times V_40 / (V_40 + V_acc) (eq 2.10)",
+        )
+        for what, key, unit in RATES
+    ]
     for rate in (0.1, 0.3, 0.5):
         moments = [damping.roll_moment(c, p, "derived", [rate], **THESIS_OIL)[0]["moment_nm"] for c in (base, ext)]
-        rows.append({"item": f"{EXAMPLE}: roll damping moment at {rate:g} rad/s", "source": f"beside {BASE}",
-                     "closed_form": None, "circuit": moments[1], "unit": "N m", BASE: moments[0]})
+        rows.append(
+            {
+                "item": f"{EXAMPLE}: roll damping moment at {rate:g} rad/s",
+                "source": f"beside {BASE}",
+                "closed_form": None,
+                "circuit": moments[1],
+                "unit": "N m",
+                BASE: moments[0],
+            }
+        )
     peaks = []
     for c in (base, ext):
         run = simulation.simulate(vehicle.VehicleSystem(c, p, assumptions=THESIS), STEP, DURATION, output_step=0.01)
         peaks.append(float(np.max(np.abs(run["theta_s"]))) if run.success else None)
-    rows.append({"item": f"{EXAMPLE}: peak sprung roll, {STEP.label}", "source": f"beside {BASE}", "closed_form": None,
-                 "circuit": peaks[1], "unit": "rad", BASE: peaks[0]})
+    rows.append(
+        {
+            "item": f"{EXAMPLE}: peak sprung roll, {STEP.label}",
+            "source": f"beside {BASE}",
+            "closed_form": None,
+            "circuit": peaks[1],
+            "unit": "rad",
+            BASE: peaks[0],
+        }
+    )
     return rows
 
 
@@ -77,9 +113,17 @@ def run(out: Path, p: Parameters, results: Results) -> None:
     results.circuits.extend(equality(p) + example(p))
     drawn = schematic.figure(configs.get(EXAMPLE))
     drawn.savefig(out / f"{SCHEMATIC}.png", dpi=110)
-    moments = {c: [r["moment_nm"] for r in damping.roll_moment(configs.get(c), p, "derived", ROLL_RATES, **THESIS_OIL)]
-               for c in (BASE, EXAMPLE)}
-    figure(out, ROLL_FIGURE, f"Roll damping moment of {BASE} and {EXAMPLE} (a circuit beyond the thesis), per strut pair",
-           "roll velocity [rad/s]", "roll damping moment [kN m]", ROLL_RATES,
-           {"roll damping": {c: {"published": None, "derived": m} for c, m in moments.items()}})
+    moments = {
+        c: [r["moment_nm"] for r in damping.roll_moment(configs.get(c), p, "derived", ROLL_RATES, **THESIS_OIL)]
+        for c in (BASE, EXAMPLE)
+    }
+    figure(
+        out,
+        ROLL_FIGURE,
+        f"Roll damping moment of {BASE} and {EXAMPLE} (a circuit beyond the thesis), per strut pair",
+        "roll velocity [rad/s]",
+        "roll damping moment [kN m]",
+        ROLL_RATES,
+        {"roll damping": {c: {"published": None, "derived": m} for c, m in moments.items()}},
+    )
     results.figures += [SCHEMATIC, ROLL_FIGURE]

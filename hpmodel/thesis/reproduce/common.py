@@ -1,6 +1,7 @@
 """What every section of the reproduction shares: the thesis' assumption set, a check (a thesis value
 beside ours) and the note that explains a miss, the results the sections gather, and the CSV and figure
 writers."""
+
 from __future__ import annotations
 
 import contextlib
@@ -15,7 +16,6 @@ import numpy as np
 
 from hpmodel import vehicle
 from hpmodel.model import MODELS
-
 
 #: the thesis' assumption set, under which its values are reproduced: oil without a pressure floor,
 #: struts without stops, tyres that never leave the road (the section "Physical limits" says where
@@ -41,16 +41,25 @@ class Check:
         return self.published is not None and bool(abs(self.published - self.thesis) <= self.tolerance)
 
     def as_dict(self) -> dict:
-        return {"item": self.item, "source": self.source, "unit": self.unit, "thesis": self.thesis,
-                "published": as_number(self.published), "derived": as_number(self.derived),
-                "tolerance": self.tolerance, "reproduced": bool(self.ok)}
+        return {
+            "item": self.item,
+            "source": self.source,
+            "unit": self.unit,
+            "thesis": self.thesis,
+            "published": as_number(self.published),
+            "derived": as_number(self.derived),
+            "tolerance": self.tolerance,
+            "reproduced": bool(self.ok),
+        }
 
 
 #: what a :class:`Note` may say of the misses it covers
-NOTE_KINDS = {"erratum": "a printed equation or value the misses rest on is wrong",
-              "unstated reading": "the thesis leaves an input unstated, and no reading tried meets the values",
-              "gap": "our model gives no value (a run that cannot be integrated, an event never reached)",
-              "open": "no explanation found"}
+NOTE_KINDS = {
+    "erratum": "a printed equation or value the misses rest on is wrong",
+    "unstated reading": "the thesis leaves an input unstated, and no reading tried meets the values",
+    "gap": "our model gives no value (a run that cannot be integrated, an event never reached)",
+    "open": "no explanation found",
+}
 
 
 @dataclass(frozen=True)
@@ -65,8 +74,12 @@ class Note:
     covers: Callable[[Check], bool] = lambda check: True
 
     def as_dict(self, group: list[Check]) -> dict:
-        return {"kind": self.kind, "text": self.text, "equations": list(self.equations),
-                "items": [c.item for c in group if not c.ok and self.covers(c)]}
+        return {
+            "kind": self.kind,
+            "text": self.text,
+            "equations": list(self.equations),
+            "items": [c.item for c in group if not c.ok and self.covers(c)],
+        }
 
 
 def as_number(x: float | None) -> float | None:
@@ -84,8 +97,17 @@ def write_csv(path: Path, header: list[str], rows) -> None:
         w.writerows(rows)
 
 
-def figure(out: Path, name: str, title: str, xlabel: str, ylabel: str, x, series: dict[str, dict], scale=1e-3,
-            thesis: dict[str, dict] | None = None):
+def figure(
+    out: Path,
+    name: str,
+    title: str,
+    xlabel: str,
+    ylabel: str,
+    x,
+    series: dict[str, dict],
+    scale=1e-3,
+    thesis: dict[str, dict] | None = None,
+):
     """Write ``name``.csv and ``name``.png: one panel per group of series, published solid, derived dashed,
     and the thesis' values of the plotted quantity as points, ``thesis[panel][label]`` a list of (x, y)
     in the series' units (y None: an abscissa alone, such as a peak frequency, marked on the axis).
@@ -95,13 +117,20 @@ def figure(out: Path, name: str, title: str, xlabel: str, ylabel: str, x, series
         panels[panel] = []
         for label, by_model in curves.items():
             for model in ("published", "derived"):
-                y = np.full(len(x), np.nan) if by_model[model] is None else np.array(
-                    [np.nan if v is None else v for v in by_model[model]], dtype=float)   # a failed point is a gap
+                y = (
+                    np.full(len(x), np.nan)
+                    if by_model[model] is None
+                    else np.array([np.nan if v is None else v for v in by_model[model]], dtype=float)
+                )  # a failed point is a gap
                 panels[panel].append((label, model, y * scale))
                 header.append(f"{panel}: {label} [{model}]")
                 columns.append(y)
-    points = {panel: {label: [(px, None if py is None else py * scale) for px, py in marks]
-                      for label, marks in labels.items()} for panel, labels in (thesis or {}).items()}
+    points = {
+        panel: {
+            label: [(px, None if py is None else py * scale) for px, py in marks] for label, marks in labels.items()
+        }
+        for panel, labels in (thesis or {}).items()
+    }
     args = (out / f"{name}.png", title, xlabel, ylabel, np.asarray(x), panels, points)
     if _DRAWING:
         _DRAWING[-1][1].append(_DRAWING[-1][0].submit(_draw, *args))
@@ -144,8 +173,9 @@ def _legend(members: list[tuple[str, str]]) -> str:
     return ", ".join(f"{label} ({' = '.join(m)})" for label, m in models.items())
 
 
-def _draw(path: Path, title: str, xlabel: str, ylabel: str, x: np.ndarray, panels: dict[str, list],
-          thesis: dict[str, dict]) -> None:
+def _draw(
+    path: Path, title: str, xlabel: str, ylabel: str, x: np.ndarray, panels: dict[str, list], thesis: dict[str, dict]
+) -> None:
     """One figure of :func:`figure`: a panel per entry of ``panels`` (its curves as (label, model, y)), each
     label in one colour, published solid and derived dashed, curves that look like one drawn once
     (:func:`_coinciding`), a value without a neighbour as a dot; the thesis' points in their label's colour
@@ -153,14 +183,17 @@ def _draw(path: Path, title: str, xlabel: str, ylabel: str, x: np.ndarray, panel
     without a value whose model the figure draws for another label is named in the panel's title ("no
     result")."""
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.lines import Line2D
 
     groups = {panel: _coinciding(curves) for panel, curves in panels.items()}
     drawn_models = {model for g in groups.values() for members, _ in g for _, model in members}
-    marks = {panel: {"^" if y is None else "D" for points in thesis.get(panel, {}).values() for _, y in points}
-             for panel in panels}
+    marks = {
+        panel: {"^" if y is None else "D" for points in thesis.get(panel, {}).values() for _, y in points}
+        for panel in panels
+    }
     entries = max(len(groups[p]) + len(marks[p]) for p in panels)
     fig, axes = plt.subplots(1, len(panels), figsize=(max(7.5, 5.5 * len(panels)), 4 + 0.16 * entries), squeeze=False)
     for ax, (panel, curves) in zip(axes[0], panels.items()):
@@ -171,27 +204,46 @@ def _draw(path: Path, title: str, xlabel: str, ylabel: str, x: np.ndarray, panel
             solid = any(model == "published" for _, model in members)
             finite = np.isfinite(y)
             alone = np.flatnonzero(finite & ~np.r_[False, finite[:-1]] & ~np.r_[finite[1:], False])  # no line
-            ax.plot(x, y, "-" if solid else "--", color=c, label=_legend(members),
-                    **({"marker": "o", "ms": 3, "markevery": alone.tolist()} if alone.size else {}))
+            ax.plot(
+                x,
+                y,
+                "-" if solid else "--",
+                color=c,
+                label=_legend(members),
+                **({"marker": "o", "ms": 3, "markevery": alone.tolist()} if alone.size else {}),
+            )
             for member in members:
                 colour[member] = c
         for label, points in thesis.get(panel, {}).items():
             c = colour.get((label, "published"), colour.get((label, "derived"), f"C{labels.index(label) % 10}"))
             for px, py in points:
-                if py is None:            # on the axis: a blended transform, x in data, y in axes fraction
-                    ax.plot(px, 0.02, "^", ms=8, mfc=c, mec="black", mew=0.8, transform=ax.get_xaxis_transform(),
-                            zorder=5)
+                if py is None:  # on the axis: a blended transform, x in data, y in axes fraction
+                    ax.plot(
+                        px, 0.02, "^", ms=8, mfc=c, mec="black", mew=0.8, transform=ax.get_xaxis_transform(), zorder=5
+                    )
                 else:
                     ax.plot(px, py, "D", ms=6, mfc=c, mec="black", mew=0.8, zorder=5)
-        missing = [f"{label} ({model})" for label, model, _ in curves if model in drawn_models
-                   and (label, model) not in colour]
+        missing = [
+            f"{label} ({model})" for label, model, _ in curves if model in drawn_models and (label, model) not in colour
+        ]
         ax.set(title=panel + (f"\nno result: {', '.join(missing)}" if missing else ""), xlabel=xlabel, ylabel=ylabel)
         ax.grid(True, alpha=0.3)
         handles = ax.get_legend_handles_labels()[0] + [
-            Line2D([], [], ls="none", marker=m, ms=7 if m == "D" else 8, mfc="0.75", mec="black",
-                   label="thesis" if m == "D" else "thesis: peak frequency") for m in sorted(marks[panel])]
-        ax.legend(handles=handles, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14),
-                  ncol=2)                 # below: never on the data
+            Line2D(
+                [],
+                [],
+                ls="none",
+                marker=m,
+                ms=7 if m == "D" else 8,
+                mfc="0.75",
+                mec="black",
+                label="thesis" if m == "D" else "thesis: peak frequency",
+            )
+            for m in sorted(marks[panel])
+        ]
+        ax.legend(
+            handles=handles, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2
+        )  # below: never on the data
     fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(path, dpi=110)

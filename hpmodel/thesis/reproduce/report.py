@@ -11,6 +11,7 @@ generated from) and are linked within the page, so the links hold for an install
 ``docs/`` exists. ``report.md`` is the same document as text, rendered from the same blocks
 (:func:`_blocks`), the figures named.
 """
+
 from __future__ import annotations
 
 import base64
@@ -19,27 +20,30 @@ import json
 import re
 from pathlib import Path
 
-from hpmodel import files
-from hpmodel import design, ride
+from hpmodel import design, files, ride
 from hpmodel.thesis import errata
-from hpmodel.thesis.reproduce.section_4_3 import READINGS
 from hpmodel.thesis.reproduce.common import NOTE_KINDS, Check, Note, Results, shown, write_csv
+from hpmodel.thesis.reproduce.section_4_3 import READINGS
 
 #: each section's title (the sections of :data:`hpmodel.thesis.reproduce.SECTIONS`)
-TITLES = {"chapter3": "Chapter 3: statics, damping and valves (Tables 3.3-3.6, Figs 3.2-3.15)",
-          "chapter4": "Chapter 4: time responses (section 4.3, Figs 4.3-4.9)",
-          "transmissibility": "Section 4.5: transmissibility (Tables 4.1-4.4, Figs 4.10-4.15)",
-          "ride": "Beyond the thesis: ride and roll",
-          "design": "Beyond the thesis: ride-roll design",
-          "circuits": "Beyond the thesis: circuits as data",
-          "limits": "Beyond the thesis: physical limits"}
+TITLES = {
+    "chapter3": "Chapter 3: statics, damping and valves (Tables 3.3-3.6, Figs 3.2-3.15)",
+    "chapter4": "Chapter 4: time responses (section 4.3, Figs 4.3-4.9)",
+    "transmissibility": "Section 4.5: transmissibility (Tables 4.1-4.4, Figs 4.10-4.15)",
+    "ride": "Beyond the thesis: ride and roll",
+    "design": "Beyond the thesis: ride-roll design",
+    "circuits": "Beyond the thesis: circuits as data",
+    "limits": "Beyond the thesis: physical limits",
+}
 
 #: what every figure shows (drawn by :func:`hpmodel.thesis.reproduce.common._draw`)
-FIGURE_KEY = ("Published model solid, derived dashed, one colour per configuration or case; curves that "
-              "coincide on the figure are drawn once, their legend entry naming them all; the thesis' values "
-              "of the plotted quantity as black-edged diamonds in their curve's colour, a peak frequency the "
-              "thesis gives alone as a triangle on the axis; a panel's title names a curve our model has no "
-              "result for.")
+FIGURE_KEY = (
+    "Published model solid, derived dashed, one colour per configuration or case; curves that "
+    "coincide on the figure are drawn once, their legend entry naming them all; the thesis' values "
+    "of the plotted quantity as black-edged diamonds in their curve's colour, a peak frequency the "
+    "thesis gives alone as a triangle on the axis; a panel's title names a curve our model has no "
+    "result for."
+)
 
 
 class _Em(str):
@@ -78,8 +82,10 @@ def findings(summary: dict, name: str) -> str:
     :func:`write` (the report's section table, the terminal); "" for the others."""
     limits, rides, designs = summary["physical_limits"], summary["ride"], summary["design"]
     if name == "limits" and limits:
-        return (f"{sum(not r['physical_point'] for r in limits)} of {len(limits)} operating points of the "
-                "thesis' set outside physics")
+        return (
+            f"{sum(not r['physical_point'] for r in limits)} of {len(limits)} operating points of the "
+            "thesis' set outside physics"
+        )
     if name == "ride" and rides:
         return f"{sum(r['success'] for r in rides)} of {len(rides)} configurations and valves run"
     if name == "design" and designs:
@@ -111,12 +117,22 @@ def _group(name: str, group: list[Check], notes: list[Note]) -> list:
     covered = [(chr(ord("a") + i), n, rows) for i, (n, rows) in enumerate(covered)]
     if covered:
         blocks.append(("notes", anchor, covered))
-    rows = [[c.item, c.source, f"{c.thesis:.6g} {c.unit}".strip(), shown(c.published), shown(c.derived),
-             f"{c.tolerance:.3g}", "yes" if c.ok else _Em("no"),
-             tuple(_Ref(tag, f"{anchor}-{tag}") for tag, n, _ in covered if not c.ok and n.covers(c))]
-            for c in group]
-    blocks.append(("table", ["item", "source", "thesis", "published", "derived", "tolerance", "reproduced", "why"],
-                   rows))
+    rows = [
+        [
+            c.item,
+            c.source,
+            f"{c.thesis:.6g} {c.unit}".strip(),
+            shown(c.published),
+            shown(c.derived),
+            f"{c.tolerance:.3g}",
+            "yes" if c.ok else _Em("no"),
+            tuple(_Ref(tag, f"{anchor}-{tag}") for tag, n, _ in covered if not c.ok and n.covers(c)),
+        ]
+        for c in group
+    ]
+    blocks.append(
+        ("table", ["item", "source", "thesis", "published", "derived", "tolerance", "reproduced", "why"], rows)
+    )
     return blocks
 
 
@@ -125,13 +141,18 @@ def _identified(results: Results) -> list:
     pipe, valve = results.identified.get("pipe.length"), results.identified.get("interconnection valve", {})
     items = []
     if pipe:
-        items.append(f"pipe length L = {pipe['pipe_length_m']:.4f} m (standard error {pipe['standard_error_m']:.2g} m, "
-                     f"residual norm {pipe['residual_norm']:.3g}) from every cell of Table 3.5, published model")
+        items.append(
+            f"pipe length L = {pipe['pipe_length_m']:.4f} m (standard error {pipe['standard_error_m']:.2g} m, "
+            f"residual norm {pipe['residual_norm']:.3g}) from every cell of Table 3.5, published model"
+        )
     for name, fit in valve.items():
-        est = ", ".join(f"{k} = {x:.4g} (SE {fit['standard_errors'][k] or float('nan'):.2g})"
-                        for k, x in fit["estimates"].items())
-        items.append(f"normally-open valve, {name}: {est}; residual norm {fit['residual_norm']:.3g} "
-                     f"over the {name} cells of Table 3.6 (published model, closing at 0.08 m/s)")
+        est = ", ".join(
+            f"{k} = {x:.4g} (SE {fit['standard_errors'][k] or float('nan'):.2g})" for k, x in fit["estimates"].items()
+        )
+        items.append(
+            f"normally-open valve, {name}: {est}; residual norm {fit['residual_norm']:.3g} "
+            f"over the {name} cells of Table 3.6 (published model, closing at 0.08 m/s)"
+        )
     return [("heading", 3, "Identified", "identified"), ("list", items)] if items else []
 
 
@@ -141,18 +162,45 @@ def _readings(results: Results) -> list:
     read = results.readings
     if not read:
         return []
-    changes = {k: ", ".join([f"{a} = {b}" for a, b in READINGS[k][0].items()] +
-                            [f"{a} = {b:.6g}" for a, b in READINGS[k][1].items()]) or "-" for k in read}
-    blocks = [("heading", 3, "Chapter 4 readings", "chapter-4-readings"),
-              ("text", "Section 4.3.1 and section 4.3.2's out-of-phase bump (no valves) under each reading of what "
-                       "chapter 4 leaves unstated (hpmodel.identification.identify_chapter4 for the identified arm)."),
-              ("table", ["reading", "changes", "reproduced (published)"],
-               [[k, changes[k], "{} of {}".format(*_counts(v))] for k, v in read.items()])]
+    changes = {
+        k: ", ".join(
+            [f"{a} = {b}" for a, b in READINGS[k][0].items()] + [f"{a} = {b:.6g}" for a, b in READINGS[k][1].items()]
+        )
+        or "-"
+        for k in read
+    }
+    blocks = [
+        ("heading", 3, "Chapter 4 readings", "chapter-4-readings"),
+        (
+            "text",
+            "Section 4.3.1 and section 4.3.2's out-of-phase bump (no valves) under each reading of what "
+            "chapter 4 leaves unstated (hpmodel.identification.identify_chapter4 for the identified arm).",
+        ),
+        (
+            "table",
+            ["reading", "changes", "reproduced (published)"],
+            [[k, changes[k], "{} of {}".format(*_counts(v))] for k, v in read.items()],
+        ),
+    ]
     for k, group in read.items():
-        blocks += [("heading", 4, f"Reading: {k}", _anchor(f"reading {k}")),
-                   ("table", ["item", "source", "thesis", "published", "derived", "reproduced"],
-                    [[c.item, c.source, f"{c.thesis:.6g} {c.unit}".strip(), shown(c.published), shown(c.derived),
-                      "yes" if c.ok else "no"] for c in group])]
+        blocks += [
+            ("heading", 4, f"Reading: {k}", _anchor(f"reading {k}")),
+            (
+                "table",
+                ["item", "source", "thesis", "published", "derived", "reproduced"],
+                [
+                    [
+                        c.item,
+                        c.source,
+                        f"{c.thesis:.6g} {c.unit}".strip(),
+                        shown(c.published),
+                        shown(c.derived),
+                        "yes" if c.ok else "no",
+                    ]
+                    for c in group
+                ],
+            ),
+        ]
     return blocks
 
 
@@ -162,18 +210,45 @@ def _ride(results: Results) -> list:
     if not rows:
         return []
     road_class, speed, duration, seed = ride.ROAD
-    keys = ("road.weighted_rms_vertical_m_per_s2", "road.weighted_rms_roll_rad_per_s2",
-            "road.working_space_3sigma_over_clearance", "road.dynamic_tyre_load_ratio", "manoeuvre.peak_roll_rad",
-            "manoeuvre.peak_load_transfer_ratio", "roll_gradient_rad_per_m_per_s2")
-    return [("text", f"Derived model with the physical limits, ISO 8608 class {road_class} road at {speed:g} m/s for "
-                     f"{duration:g} s (seed {seed}) and a {ride.MANOEUVRE.label}; ISO 2631-1 weighted sprung "
-                     "accelerations (Wk vertical, We roll), working space, dynamic tyre load (ride.csv has every "
-                     "metric)."),
-            ("table", ["config", "valves", "Wk RMS [m/s^2]", "We RMS [rad/s^2]", "3 sigma stroke / clearance",
-                       "dynamic tyre load", "peak roll, manoeuvre [rad]", "load transfer, manoeuvre",
-                       "roll gradient [rad per m/s^2]", "limits"],
-             [[r["config"], r["valve"], *(shown(r.get(k)) for k in keys), "; ".join(r["limits"]) or "none"]
-              if r["success"] else [r["config"], r["valve"], _Em(f"failed: {r['message']}")] for r in rows])]
+    keys = (
+        "road.weighted_rms_vertical_m_per_s2",
+        "road.weighted_rms_roll_rad_per_s2",
+        "road.working_space_3sigma_over_clearance",
+        "road.dynamic_tyre_load_ratio",
+        "manoeuvre.peak_roll_rad",
+        "manoeuvre.peak_load_transfer_ratio",
+        "roll_gradient_rad_per_m_per_s2",
+    )
+    return [
+        (
+            "text",
+            f"Derived model with the physical limits, ISO 8608 class {road_class} road at {speed:g} m/s for "
+            f"{duration:g} s (seed {seed}) and a {ride.MANOEUVRE.label}; ISO 2631-1 weighted sprung "
+            "accelerations (Wk vertical, We roll), working space, dynamic tyre load (ride.csv has every "
+            "metric).",
+        ),
+        (
+            "table",
+            [
+                "config",
+                "valves",
+                "Wk RMS [m/s^2]",
+                "We RMS [rad/s^2]",
+                "3 sigma stroke / clearance",
+                "dynamic tyre load",
+                "peak roll, manoeuvre [rad]",
+                "load transfer, manoeuvre",
+                "roll gradient [rad per m/s^2]",
+                "limits",
+            ],
+            [
+                [r["config"], r["valve"], *(shown(r.get(k)) for k in keys), "; ".join(r["limits"]) or "none"]
+                if r["success"]
+                else [r["config"], r["valve"], _Em(f"failed: {r['message']}")]
+                for r in rows
+            ],
+        ),
+    ]
 
 
 def _design(results: Results) -> list:
@@ -181,18 +256,46 @@ def _design(results: Results) -> list:
     rows = results.design
     if not rows:
         return []
-    cell = lambda x: "-" if x is None else f"{x:.4g}"          # noqa: E731
+    cell = lambda x: "-" if x is None else f"{x:.4g}"  # noqa: E731
     road_class, speed, duration, seed = design.FRONT_ROAD
-    return [("text", f"Derived model, thesis' assumption set, ISO 8608 class {road_class} at {speed:g} m/s for "
-                     f"{duration:g} s (seed {seed}); roll: the 3 m/s^2 step. Each configuration's thesis design and, "
-                     f"with --full, the least Wk-weighted RMS over {', '.join(design.FRONT_VARIABLES['damping'])} "
-                     "(the area ratio with the damping valve) under 1, 1.1 and 1.25 times that design's peak roll "
-                     "(design_fronts.csv, design_fronts.png)."),
-            ("table", ["config", "valve", "point", "roll limit [rad]", "peak roll [rad]", "Wk RMS [m/s^2]",
-                       "orifice area [m^2]", "area ratio", "status"],
-             [[r["config"], r["valve"], r["kind"], cell(r.get("roll_limit_rad")), cell(r.get("peak_roll_rad")),
-               cell(r.get("weighted_rms_vertical_m_per_s2")), cell(r.get("strut.orifice_area")),
-               cell(r.get("valve.area_ratio")), r["status"]] for r in rows])]
+    return [
+        (
+            "text",
+            f"Derived model, thesis' assumption set, ISO 8608 class {road_class} at {speed:g} m/s for "
+            f"{duration:g} s (seed {seed}); roll: the 3 m/s^2 step. Each configuration's thesis design and, "
+            f"with --full, the least Wk-weighted RMS over {', '.join(design.FRONT_VARIABLES['damping'])} "
+            "(the area ratio with the damping valve) under 1, 1.1 and 1.25 times that design's peak roll "
+            "(design_fronts.csv, design_fronts.png).",
+        ),
+        (
+            "table",
+            [
+                "config",
+                "valve",
+                "point",
+                "roll limit [rad]",
+                "peak roll [rad]",
+                "Wk RMS [m/s^2]",
+                "orifice area [m^2]",
+                "area ratio",
+                "status",
+            ],
+            [
+                [
+                    r["config"],
+                    r["valve"],
+                    r["kind"],
+                    cell(r.get("roll_limit_rad")),
+                    cell(r.get("peak_roll_rad")),
+                    cell(r.get("weighted_rms_vertical_m_per_s2")),
+                    cell(r.get("strut.orifice_area")),
+                    cell(r.get("valve.area_ratio")),
+                    r["status"],
+                ]
+                for r in rows
+            ],
+        ),
+    ]
 
 
 def _limits(results: Results) -> list:
@@ -200,17 +303,35 @@ def _limits(results: Results) -> list:
     rows = results.limits
     if not rows:
         return []
-    value = lambda x: "" if x is None else shown(x)          # noqa: E731
-    return [("text", "The values above are reproduced under the thesis' assumption set: oil without a pressure "
-                     "floor, struts without stops, tyres that never leave the road. Here, for the derived model, "
-                     "whether that set's operating point is physical (no chamber below the vapour pressure, no stop "
-                     "reached, no tyre pulling the road), and the physical model's value beside it (chambers held "
-                     "at the vapour pressure; end stops and tyre lift-off in the time domain). An onset has no "
-                     "thesis-set value; a transmissibility curve whose steady state reaches no limit is its own "
-                     "physical curve."),
-            ("table", ["item", "source", "thesis set", "physical", "unit", "limits reached", "physical point"],
-             [[r["item"], r["source"], value(r["thesis_set"]), value(r["physical"]), r["unit"], r["limits_reached"],
-               "yes" if r["physical_point"] else _Em("outside")] for r in rows])]
+    value = lambda x: "" if x is None else shown(x)  # noqa: E731
+    return [
+        (
+            "text",
+            "The values above are reproduced under the thesis' assumption set: oil without a pressure "
+            "floor, struts without stops, tyres that never leave the road. Here, for the derived model, "
+            "whether that set's operating point is physical (no chamber below the vapour pressure, no stop "
+            "reached, no tyre pulling the road), and the physical model's value beside it (chambers held "
+            "at the vapour pressure; end stops and tyre lift-off in the time domain). An onset has no "
+            "thesis-set value; a transmissibility curve whose steady state reaches no limit is its own "
+            "physical curve.",
+        ),
+        (
+            "table",
+            ["item", "source", "thesis set", "physical", "unit", "limits reached", "physical point"],
+            [
+                [
+                    r["item"],
+                    r["source"],
+                    value(r["thesis_set"]),
+                    value(r["physical"]),
+                    r["unit"],
+                    r["limits_reached"],
+                    "yes" if r["physical_point"] else _Em("outside"),
+                ]
+                for r in rows
+            ],
+        ),
+    ]
 
 
 def _circuits(results: Results) -> list:
@@ -220,21 +341,48 @@ def _circuits(results: Results) -> list:
         return []
     checked = [r for r in rows if r["closed_form"] is not None]
     beside = [r for r in rows if r["closed_form"] is None]
-    return [("text", "Every configuration is a circuit file (hpmodel/circuits/*.toml, docs/circuits.md) derived by one "
-                     "mechanism (derive/network.py). The thesis' configurations through their files give the rates "
-                     "of the thesis' closed forms (derived model, at rest); IC-I-ACC, a circuit beyond the thesis "
-                     "(IC-I with a 1 L accumulator on each cross line behind an orifice), gives its own closed "
-                     "form's, and its roll damping and peak roll are set beside IC-I's (thesis' assumption set)."),
-            ("table", ["item", "closed form", "circuit", "unit", "relative difference", "equal", "source"],
-             [[r["item"], shown(r["closed_form"]), shown(r["circuit"]), r["unit"], f"{r['relative_difference']:.1e}",
-               "yes" if r["agree"] else _Em("no"), r["source"]] for r in checked]),
-            ("table", ["item", "IC-I-ACC", "IC-I", "unit"],
-             [[r["item"], shown(r["circuit"]), shown(r["IC-I"]), r["unit"]] for r in beside])]
+    return [
+        (
+            "text",
+            "Every configuration is a circuit file (hpmodel/circuits/*.toml, docs/circuits.md) derived by one "
+            "mechanism (derive/network.py). The thesis' configurations through their files give the rates "
+            "of the thesis' closed forms (derived model, at rest); IC-I-ACC, a circuit beyond the thesis "
+            "(IC-I with a 1 L accumulator on each cross line behind an orifice), gives its own closed "
+            "form's, and its roll damping and peak roll are set beside IC-I's (thesis' assumption set).",
+        ),
+        (
+            "table",
+            ["item", "closed form", "circuit", "unit", "relative difference", "equal", "source"],
+            [
+                [
+                    r["item"],
+                    shown(r["closed_form"]),
+                    shown(r["circuit"]),
+                    r["unit"],
+                    f"{r['relative_difference']:.1e}",
+                    "yes" if r["agree"] else _Em("no"),
+                    r["source"],
+                ]
+                for r in checked
+            ],
+        ),
+        (
+            "table",
+            ["item", "IC-I-ACC", "IC-I", "unit"],
+            [[r["item"], shown(r["circuit"]), shown(r["IC-I"]), r["unit"]] for r in beside],
+        ),
+    ]
 
 
 #: what each section adds after its groups of checks
-EXTRAS = {"chapter3": _identified, "chapter4": _readings, "ride": _ride, "design": _design, "circuits": _circuits,
-          "limits": _limits}
+EXTRAS = {
+    "chapter3": _identified,
+    "chapter4": _readings,
+    "ride": _ride,
+    "design": _design,
+    "circuits": _circuits,
+    "limits": _limits,
+}
 
 
 def headline(summary: dict) -> str:
@@ -251,23 +399,52 @@ def _blocks(results: Results, sections: tuple, summary: dict) -> list:
     counts, seconds = summary["section_counts"], summary["section_seconds"]
     why = {n: _why(results, results.parts[n]["groups"]) for n in sections}
     unexplained = sum(w.get("unexplained", 0) for w in why.values())
-    reasons = lambda w: ", ".join(f"{k} {v}" for k, v in w.items())          # noqa: E731
-    explained = (f"{unexplained} misses have no explanation yet; the others are explained" if unexplained else
-                 "Every miss is explained")
-    detail = ("by the published model (the thesis' printed equations), each within its tolerance, under the "
-              "thesis' assumption set; the derived model (from the stated assumptions) beside it, the errata "
-              "saying why the two differ. Values our models cannot give (a run that cannot be integrated, an "
-              f"event never reached): {summary['gaps']}, shown as 'never'. {explained} beside its group. "
-              "report.html and report.md hold the same; every value is also in summary.json and the CSVs "
-              "beside them.") if summary["total"] else ""
-    blocks = [("heading", 1, "hpmodel reproduction report", "top"),
-              ("headline", headline(summary), detail),
-              ("table", ["section", "thesis values reproduced", "misses by reason", "time [s]", "beyond the thesis"],
-               [[_Ref(TITLES[n], n), "{reproduced} of {total}".format(**counts[n]) if counts[n]["total"] else "-",
-                 reasons(why[n]), f"{seconds[n]:.1f}", findings(summary, n)] for n in sections]
-               + [["total", "{} of {}".format(summary["reproduced"], summary["total"]),
-                   reasons(_why(results, list(results.checks))), f"{sum(seconds.values()):.1f}", ""]]
-               * (len(sections) > 1))]
+    reasons = lambda w: ", ".join(f"{k} {v}" for k, v in w.items())  # noqa: E731
+    explained = (
+        f"{unexplained} misses have no explanation yet; the others are explained"
+        if unexplained
+        else "Every miss is explained"
+    )
+    detail = (
+        (
+            "by the published model (the thesis' printed equations), each within its tolerance, under the "
+            "thesis' assumption set; the derived model (from the stated assumptions) beside it, the errata "
+            "saying why the two differ. Values our models cannot give (a run that cannot be integrated, an "
+            f"event never reached): {summary['gaps']}, shown as 'never'. {explained} beside its group. "
+            "report.html and report.md hold the same; every value is also in summary.json and the CSVs "
+            "beside them."
+        )
+        if summary["total"]
+        else ""
+    )
+    blocks = [
+        ("heading", 1, "hpmodel reproduction report", "top"),
+        ("headline", headline(summary), detail),
+        (
+            "table",
+            ["section", "thesis values reproduced", "misses by reason", "time [s]", "beyond the thesis"],
+            [
+                [
+                    _Ref(TITLES[n], n),
+                    "{reproduced} of {total}".format(**counts[n]) if counts[n]["total"] else "-",
+                    reasons(why[n]),
+                    f"{seconds[n]:.1f}",
+                    findings(summary, n),
+                ]
+                for n in sections
+            ]
+            + [
+                [
+                    "total",
+                    "{} of {}".format(summary["reproduced"], summary["total"]),
+                    reasons(_why(results, list(results.checks))),
+                    f"{sum(seconds.values()):.1f}",
+                    "",
+                ]
+            ]
+            * (len(sections) > 1),
+        ),
+    ]
     for name in sections:
         part = results.parts[name]
         blocks.append(("heading", 2, TITLES[name], name))
@@ -278,10 +455,15 @@ def _blocks(results: Results, sections: tuple, summary: dict) -> list:
             blocks += [("heading", 3, "Figures", f"{name}-figures"), ("text", FIGURE_KEY), ("figures", part["figures"])]
     cited = [eq for kind, *rest in blocks if kind == "notes" for _, note, _ in rest[1] for eq in note.equations]
     if cited:
-        blocks += [("heading", 2, "Errata cited", "errata"),
-                   ("text", "The printed equations the notes above rest on, against the derivation (the data "
-                            "docs/errata.md is generated from; `hpmodel errata --json` gives every entry)."),
-                   ("errata", list(dict.fromkeys(cited)))]
+        blocks += [
+            ("heading", 2, "Errata cited", "errata"),
+            (
+                "text",
+                "The printed equations the notes above rest on, against the derivation (the data "
+                "docs/errata.md is generated from; `hpmodel errata --json` gives every entry).",
+            ),
+            ("errata", list(dict.fromkeys(cited))),
+        ]
     return blocks
 
 
@@ -310,6 +492,7 @@ def _note_head(tag: str, note: Note, rows: list[Check]) -> str:
 
 def _markdown(blocks: list) -> str:
     """``report.md``: the blocks as Markdown, misses in bold, notes before their tables."""
+
     def cell(c) -> str:
         text = (", ".join(c) if isinstance(c, tuple) else str(c)).replace("|", "/")
         return f"**{text}**" if isinstance(c, _Em) else text
@@ -331,15 +514,24 @@ def _markdown(blocks: list) -> str:
             lines += ["| " + " | ".join(cell(c) for c in row) + " |" for row in rows] + [""]
         elif kind == "notes":
             lines += ["Why not reproduced:", ""]
-            lines += [f"- {_note_head(tag, note, rows)}{note.text}"
-                      + (f" Errata: {', '.join('eq ' + eq for eq in note.equations)} (Errata cited, below)."
-                         if note.equations else "") for tag, note, rows in rest[1]] + [""]
+            lines += [
+                f"- {_note_head(tag, note, rows)}{note.text}"
+                + (
+                    f" Errata: {', '.join('eq ' + eq for eq in note.equations)} (Errata cited, below)."
+                    if note.equations
+                    else ""
+                )
+                for tag, note, rows in rest[1]
+            ] + [""]
         elif kind == "figures":
             lines += [f"- {n}.png (data: {n}.csv)" for n in rest[0]] + [""]
         elif kind == "errata":
             for eq, entries in _errata_entries(rest[0]).items():
-                lines += [f"### eq {eq}", ""] + [f"- {_entry_text(e)}; printed minus derived: `{e['difference']}`"
-                                                 for e in entries] + [""]
+                lines += (
+                    [f"### eq {eq}", ""]
+                    + [f"- {_entry_text(e)}; printed minus derived: `{e['difference']}`" for e in entries]
+                    + [""]
+                )
     return "\n".join(lines)
 
 
@@ -372,7 +564,7 @@ def _html(blocks: list, out: Path) -> str:
     esc = html.escape
 
     def cell(c) -> str:
-        if isinstance(c, tuple):          # the "why" column: the notes' tags, each a link
+        if isinstance(c, tuple):  # the "why" column: the notes' tags, each a link
             return ", ".join(cell(r) for r in c)
         if isinstance(c, _Em):
             return f"<strong>{esc(c)}</strong>"
@@ -403,25 +595,38 @@ def _html(blocks: list, out: Path) -> str:
             notes = []
             for tag, note, rows in covered:
                 eqs = ", ".join(f'<a href="#eq-{eq}">eq {eq}</a>' for eq in note.equations)
-                notes.append(f'<p id="{anchor}-{tag}" title="{esc(NOTE_KINDS[note.kind])}">'
-                             f'<span class="kind">{esc(_note_head(tag, note, rows))}</span>{esc(note.text)}'
-                             + (f' <span class="eqs">Errata: {eqs}.</span>' if eqs else "") + "</p>")
+                notes.append(
+                    f'<p id="{anchor}-{tag}" title="{esc(NOTE_KINDS[note.kind])}">'
+                    f'<span class="kind">{esc(_note_head(tag, note, rows))}</span>{esc(note.text)}'
+                    + (f' <span class="eqs">Errata: {eqs}.</span>' if eqs else "")
+                    + "</p>"
+                )
             body.append('<div class="notes">' + "".join(notes) + "</div>")
         elif kind == "figures":
             for name in rest[0]:
                 data = base64.b64encode((out / f"{name}.png").read_bytes()).decode("ascii")
-                body.append(f'<figure><img src="data:image/png;base64,{data}" alt="{esc(name)}">'
-                            f'<figcaption>{esc(name)}.png, data: <a href="{esc(name)}.csv">{esc(name)}.csv</a>'
-                            "</figcaption></figure>")
+                body.append(
+                    f'<figure><img src="data:image/png;base64,{data}" alt="{esc(name)}">'
+                    f'<figcaption>{esc(name)}.png, data: <a href="{esc(name)}.csv">{esc(name)}.csv</a>'
+                    "</figcaption></figure>"
+                )
         elif kind == "errata":
             for eq, entries in _errata_entries(rest[0]).items():
-                body.append(f'<h3 id="eq-{eq}">eq {eq}</h3><ul>' + "".join(
-                    f"<li>{esc(_entry_text(e))}; printed minus derived: <code>{esc(e['difference'])}</code></li>"
-                    for e in entries) + "</ul>")
-    return ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
-            "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
-            f"<title>hpmodel reproduction report</title><style>{STYLE}</style></head><body>\n"
-            + "\n".join(body) + "\n</body></html>\n")
+                body.append(
+                    f'<h3 id="eq-{eq}">eq {eq}</h3><ul>'
+                    + "".join(
+                        f"<li>{esc(_entry_text(e))}; printed minus derived: <code>{esc(e['difference'])}</code></li>"
+                        for e in entries
+                    )
+                    + "</ul>"
+                )
+    return (
+        '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
+        '<meta name="viewport" content="width=device-width, initial-scale=1">'
+        f"<title>hpmodel reproduction report</title><style>{STYLE}</style></head><body>\n"
+        + "\n".join(body)
+        + "\n</body></html>\n"
+    )
 
 
 def write(out: Path, results: Results, sections: tuple) -> dict:
@@ -435,8 +640,11 @@ def write(out: Path, results: Results, sections: tuple) -> dict:
         write_csv(out / f"{stem}.csv", list(group[0].as_dict()), [list(c.as_dict().values()) for c in group])
     if comparison:
         columns = sorted({k for r in comparison for k in r}, key=lambda k: (k not in ("config", "valve"), k))
-        write_csv(out / "ride.csv", columns, [[r.get(k) if k != "limits" else "; ".join(r.get(k, []))
-                                                for k in columns] for r in comparison])
+        write_csv(
+            out / "ride.csv",
+            columns,
+            [[r.get(k) if k != "limits" else "; ".join(r.get(k, [])) for k in columns] for r in comparison],
+        )
     for name, rows in (("design_fronts", results.design), ("circuits", results.circuits)):
         if not rows:
             continue
@@ -458,8 +666,10 @@ def write(out: Path, results: Results, sections: tuple) -> dict:
         "figures": results.figures,
         "identified": results.identified,
         "physical_limits": limits,
-        "readings": {k: {"reproduced": sum(c.ok for c in v), "total": len(v), "checks": [c.as_dict() for c in v]}
-                     for k, v in read.items()},
+        "readings": {
+            k: {"reproduced": sum(c.ok for c in v), "total": len(v), "checks": [c.as_dict() for c in v]}
+            for k, v in read.items()
+        },
         "ride": comparison,
         "design": results.design,
         "circuits": results.circuits,

@@ -5,6 +5,7 @@ front road (:data:`hpmodel.design.FRONT_ROAD`): their weighted RMS and peak roll
 figure. With ``full`` (``hpmodel reproduce --full``, several minutes) the ride-roll front of each beside
 them: the optimum of the damping variables under 1, 1.1 and 1.25 times the design's own peak roll.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -25,8 +26,11 @@ def run(out: Path, p: Parameters, results: Results) -> None:
     results.design.extend(rows)
     road_class, speed, duration, seed = design.FRONT_ROAD
     what = "The thesis' designs and their ride-roll fronts" if results.full else "The thesis' designs"
-    fig = design.front_figure(rows, f"{what} on the ride-roll plane: derived model, ISO 8608 class {road_class} "
-                                    f"at {speed:g} m/s for {duration:g} s, the 3 m/s^2 step")
+    fig = design.front_figure(
+        rows,
+        f"{what} on the ride-roll plane: derived model, ISO 8608 class {road_class} "
+        f"at {speed:g} m/s for {duration:g} s, the 3 m/s^2 step",
+    )
     fig.savefig(out / f"{FIGURE}.png", dpi=110)
     plt.close(fig)
     results.figures.append(FIGURE)
