@@ -123,6 +123,11 @@ VEHICLE_PARAMETERS = (m_s, I_s, m_u, I_u, K_t, C_t, L_s, L_t, h_2, K_e, g)
 STOP_PARAMETERS = (x_b, x_rb, k_b, l_b, c_b)
 TYRE_PARAMETERS = (K_t, C_t, L_t, W_t, w_t)
 MODELS = ("derived", "published")
+#: units of the static gas state and charge of the design functions
+STATE_UNITS = {"P_40": "Pa", "V_40": "m^3", "V_C": "m^3", "P_C": "Pa"}
+#: units of the compressible roll residuals: derived, the polytropic invariants of the two gases ``P V^n`` and the
+#: vertical force; published, eq 2.90's volume, eq 2.91's pressure sum and the heave
+COMPRESSIBLE_ROLL_RESIDUAL_UNITS = {"derived": ("Pa m^(3n)", "Pa m^(3n)", "N"), "published": ("m^3", "Pa", "m")}
 STRUT_TYPES = {"i": A_1 - A_3, "ii": A_1}
 
 
@@ -304,7 +309,7 @@ def suspension_motion() -> SymbolicFunction:
             output_port("x", {f"x_{s}": vehicle.strut_compression(s) for s in sides}, "m", "strut compressions"),
             output_port(
                 "v",
-                {f"v_{s}": vehicle._rate(vehicle.strut_compression(s)) for s in sides},
+                {f"v_{s}": vehicle.time_rate(vehicle.strut_compression(s)) for s in sides},
                 "m/s",
                 "strut compression velocities",
             ),
@@ -333,7 +338,12 @@ def vehicle_dynamics(roll_axis: str = "cg") -> SymbolicFunction:
             input_port("p", VEHICLE_PARAMETERS + vehicle.ROLL_AXES[roll_axis], "vehicle parameters"),
         ),
         (
-            output_port("qdd", {f"{q.name}_dd": acc[q] for q in vehicle.COORDINATES}, "SI", "accelerations"),
+            output_port(
+                "qdd",
+                {f"{q.name}_dd": acc[q] for q in vehicle.COORDINATES},
+                {f"{q.name}_dd": "rad/s^2" if q.name.startswith("theta") else "m/s^2" for q in vehicle.COORDINATES},
+                "accelerations",
+            ),
             output_port("energy", vehicle.energies(roll_axis), "J", "kinetic, tyre, bar and gravity-term energies"),
         ),
     )
@@ -492,7 +502,7 @@ def compressible_roll(layout: str, model: str) -> SymbolicFunction:
             output_port(
                 "residual",
                 {f"r_{i}": _clean(r) for i, r in enumerate(c["residual"])},
-                "SI",
+                dict(zip(("r_0", "r_1", "r_2"), COMPRESSIBLE_ROLL_RESIDUAL_UNITS[model])),
                 "zero at the state of roll angle theta",
             ),
             output_port("roll_stiffness", {"K_theta": _clean(c["roll_stiffness"])}, "N m/rad", "roll stiffness"),
@@ -504,7 +514,7 @@ VALVE_VARIANTS = (("linear", None), ("cosine", None), ("linear", eps_v), ("cosin
 VALVE_LABELS = ("linear", "cosine", "linear_smooth", "cosine_smooth")
 
 
-def pipe_valve(model: str) -> SymbolicFunction:
+def interconnection_valve(model: str) -> SymbolicFunction:
     """Interconnecting pipe with a normally-open valve (eqs 2.113-2.114, 3.8-3.11).
 
     The opening follows the control drop ``dp`` (eq 2.113 linear, eq 2.114 cosine, each exact
@@ -523,7 +533,7 @@ def pipe_valve(model: str) -> SymbolicFunction:
             drop[label] = published.EQUATIONS["3.11"].rhs.subs(Q**2, Q * sp.Abs(Q)).subs({D_v: dv, C_d: cd})
         opening[label], coefficient[label] = dv, cd
     return SymbolicFunction(
-        "pipe_valve",
+        "interconnection_valve",
         f"Pipe with a normally-open valve ({model} model): drop, opening, discharge coefficient.",
         (
             input_port("dp", (dp,), "pressure drop that drives the valve"),
@@ -635,11 +645,7 @@ def design(model: str) -> SymbolicFunction:
         "design",
         f"Nominal static design ({model} model).",
         (input_port("p", DESIGN_PARAMETERS, "design parameters"),),
-        (
-            output_port(
-                "state", {k: _clean(e) for k, e in out.items()}, "SI", "P_40 [Pa], V_40 [m^3], V_C [m^3], P_C [Pa]"
-            ),
-        ),
+        (output_port("state", {k: _clean(e) for k, e in out.items()}, STATE_UNITS, "static gas state and charge"),),
     )
 
 
@@ -657,7 +663,7 @@ def operating_point(model: str) -> SymbolicFunction:
         "operating_point",
         f"Static state without ride-height valve ({model} model).",
         (input_port("p", LOAD_PARAMETERS, "load and charge"),),
-        (output_port("state", {k: _clean(e) for k, e in out.items()}, "SI", "P_40 [Pa], V_40 [m^3]"),),
+        (output_port("state", {k: _clean(e) for k, e in out.items()}, STATE_UNITS, "static gas state"),),
     )
 
 
@@ -777,7 +783,7 @@ def model_module(model: str) -> str:
     thesis = [struts.circuit(lay) for lay in struts.LAYOUTS]
     functions = [forces(c, model) for c in thesis]
     functions += [roll_damping(c, model) for c in thesis]
-    functions += [pipe_valve(model), design(model), operating_point(model)]
+    functions += [interconnection_valve(model), design(model), operating_point(model)]
     functions += [statics(lay, model) for lay in struts.LAYOUTS]
     functions += [compressible_rate(model, t) for t in STRUT_TYPES]
     functions += [compressible_roll(lay, model) for lay in struts.LAYOUTS]

@@ -100,7 +100,7 @@ FORCE_OF = {"l": F_l, "r": F_r}
 TYRE_FORCES = (F_tl, F_tr)
 
 
-def _rate(expr):
+def time_rate(expr):
     """Time derivative of an expression linear in the coordinates."""
     return sum((sp.diff(expr, q) * qd for q, qd in zip(COORDINATES, VELOCITIES)), sp.S.Zero)
 
@@ -123,7 +123,7 @@ def tyre_force(side: str) -> sp.Expr:
     """Upward tyre force on the unsprung mass [N]."""
     z = unsprung_point(TYRE_Y[side])
     road, road_rate = ROAD_OF[side]
-    return K_t * (road - z) + C_t * (road_rate - _rate(z))
+    return K_t * (road - z) + C_t * (road_rate - time_rate(z))
 
 
 def tyre_contact_force(side: str) -> sp.Expr:
@@ -160,7 +160,7 @@ def kinetic_energy(roll_axis: str = "cg") -> sp.Expr:
     """``T`` [J]: vertical and roll motion of both bodies plus their lateral motion on the roll axis."""
     y_s, y_u = lateral_displacements(roll_axis)
     own = sum((m * qd**2 for m, qd in zip(MASSES, VELOCITIES)), sp.S.Zero)
-    return (own + m_s * _rate(y_s) ** 2 + m_u * _rate(y_u) ** 2) / 2
+    return (own + m_s * time_rate(y_s) ** 2 + m_u * time_rate(y_u) ** 2) / 2
 
 
 def mass_matrix(roll_axis: str = "cg") -> sp.Matrix:

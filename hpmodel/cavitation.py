@@ -140,14 +140,14 @@ def _restriction_laws(config, params, valve, q, out):
     rows = [laws[i] for i in range(laws.numel())]
     rho, cd = params.fluid.density, params.fluid.discharge_coefficient
     if isinstance(valve, valves.DampingValve):
-        p, law = valves._valve_p(valve, config, params), valves.LAWS.index(valve.law)
+        p, law = valves.damping_valve_parameters(valve, config, params), valves.LAWS.index(valve.law)
         area = hm.function("common", "damping_valve")
         for i, label in enumerate(labels):
             if label.startswith("Q_orifice_12"):
                 a = area(drops[i], p)[law]
                 rows[i] = drops[i] - rho * q[i] * ca.fabs(q[i]) / (2 * cd**2 * a**2)
         return ca.vertcat(*rows)
-    f = hm.function("derived", "pipe_valve")
+    f = hm.function("derived", "interconnection_valve")
     p = valve.parameters(config, params, "derived")
     for i, label in enumerate(labels):
         if label.startswith("Q_pipe"):

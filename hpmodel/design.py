@@ -115,8 +115,9 @@ class DesignResult:
     variables: dict[str, float]
     start: dict[str, float]
     bounds: dict[str, tuple[float, float]]
-    objective_before: float
-    objective_after: float
+    #: the ISO 2631-1 Wk-weighted vertical RMS [m/s^2] at the start and at the optimum (whatever was minimised)
+    weighted_rms_before: float
+    weighted_rms_after: float
     peak_roll_before_rad: float
     peak_roll_after_rad: float
     roll_limit_rad: float | None
@@ -130,8 +131,8 @@ class DesignResult:
     #: each road limit of :data:`ROAD_LIMITS` asked for: its limit, value before and after, and met
     constraints: dict = field(default_factory=dict)
     #: what was minimised (a name of :data:`OBJECTIVES`) and its value before and after
-    goal: str = "weighted_rms"
-    goal_values: tuple = ()
+    objective: str = "weighted_rms"
+    objective_values: tuple = ()
 
     def as_dict(self) -> dict:
         return {
@@ -140,12 +141,12 @@ class DesignResult:
             "variables": self.variables,
             "start": self.start,
             "bounds": {k: list(v) for k, v in self.bounds.items()},
-            "objective": OBJECTIVES[self.goal],
-            "objective_name": self.goal,
-            "objective_before": self.goal_values[0] if self.goal_values else self.objective_before,
-            "objective_after": self.goal_values[1] if self.goal_values else self.objective_after,
-            "weighted_rms_vertical_before_m_per_s2": self.objective_before,
-            "weighted_rms_vertical_after_m_per_s2": self.objective_after,
+            "objective": OBJECTIVES[self.objective],
+            "objective_name": self.objective,
+            "objective_before": self.objective_values[0] if self.objective_values else self.weighted_rms_before,
+            "objective_after": self.objective_values[1] if self.objective_values else self.weighted_rms_after,
+            "weighted_rms_vertical_before_m_per_s2": self.weighted_rms_before,
+            "weighted_rms_vertical_after_m_per_s2": self.weighted_rms_after,
             "peak_roll_before_rad": self.peak_roll_before_rad,
             "peak_roll_after_rad": self.peak_roll_after_rad,
             "roll_limit_rad": self.roll_limit_rad,
@@ -248,7 +249,7 @@ class Problem:
             return road[0]
         return ca.sqrt(ca.sumsqr(road[ROAD_OUTPUTS.index(name)]) / 2)
 
-    def goal(self, name: str) -> ca.Function:
+    def objective_function(self, name: str) -> ca.Function:
         """``P ->`` the road metric ``name`` of :data:`OBJECTIVES`."""
         P = ca.MX.sym("P", len(self.names))
         return ca.Function(name, [P], [self._goal_of(name, self.road(P))], ["P"], [name])
@@ -514,8 +515,8 @@ def _solve(
     scale = x0.copy()
     z = ca.MX.sym("z", len(names))
     g, lbg, ubg = problem.constraints(z * scale, roll_limit, road_limits)
-    goal = problem.goal(objective)
-    nlp = {"x": z, "f": goal(z * scale), "g": g}
+    minimised = problem.objective_function(objective)
+    nlp = {"x": z, "f": minimised(z * scale), "g": g}
     options = {
         "ipopt.print_level": 5 if console.verbose() else 0,
         "ipopt.sb": "yes",
@@ -547,8 +548,8 @@ def _solve(
         variables=optimum,
         start=dict(zip(names, x0.tolist())),
         bounds=b,
-        objective_before=before["weighted_rms"],
-        objective_after=after["weighted_rms"],
+        weighted_rms_before=before["weighted_rms"],
+        weighted_rms_after=after["weighted_rms"],
         peak_roll_before_rad=float(np.max(np.abs(problem.peak_roll(x0).full()))),
         peak_roll_after_rad=float(np.max(np.abs(problem.peak_roll(x).full()))),
         roll_limit_rad=roll_limit,
@@ -568,8 +569,8 @@ def _solve(
             }
             for k, v in road_limits.items()
         },
-        goal=objective,
-        goal_values=(before["objective"], after["objective"]),
+        objective=objective,
+        objective_values=(before["objective"], after["objective"]),
     )
     result.resimulated = resimulate(config, problem.params, optimum, valve, *problem.source)
     return result
@@ -757,7 +758,7 @@ def _front(config: str, valve: str, factors: tuple, road: tuple, p: Parameters) 
             "kind": "optimum",
             "roll_limit_rad": r.roll_limit_rad,
             "peak_roll_rad": r.peak_roll_after_rad,
-            "weighted_rms_vertical_m_per_s2": r.objective_after,
+            "weighted_rms_vertical_m_per_s2": r.weighted_rms_after,
             **r.variables,
             "success": r.success,
             "status": r.status,

@@ -392,11 +392,11 @@ def fit(
         inputs.numbers(pair, f"bounds of {name!r}", FitError)
         if len(pair) != 2:
             raise FitError(f"bounds of {name!r} must be (lower, upper), got {pair!r}")
-    pipe_valve = isinstance(valve, valves.InterconnectionValve)
-    valid = list(STRUT_FREE) + (list(INTERCONNECTION_SETTINGS) if pipe_valve else [])
+    interconnection_valve = isinstance(valve, valves.InterconnectionValve)
+    valid = list(STRUT_FREE) + (list(INTERCONNECTION_SETTINGS) if interconnection_valve else [])
     unknown = [n for n in names if n not in valid]
     if unknown or not names:
-        hint = "" if pipe_valve else " (valve.* settings need an interconnection valve)"
+        hint = "" if interconnection_valve else " (valve.* settings need an interconnection valve)"
         raise FitError(f"cannot estimate {unknown or 'nothing'}; choose from {', '.join(valid)}{hint}")
     moved = [n for n in names if n in DAMPING_VALVE_INPUTS] if isinstance(valve, valves.DampingValve) else []
     if moved:
@@ -406,7 +406,7 @@ def fit(
             f"(eq 3.6), which the fit holds at each data velocity; estimate {', '.join(free)}, or fit "
             "without the valve"
         )
-    if pipe_valve and valve.sensing != "pipe" and any(n in INTERCONNECTION_SETTINGS for n in names):
+    if interconnection_valve and valve.sensing != "pipe" and any(n in INTERCONNECTION_SETTINGS for n in names):
         raise FitError(
             "valve settings can be estimated for sensing='pipe' only: with sensing='total' the "
             "drop is the root of a bistable relation"
@@ -417,7 +417,7 @@ def fit(
         raise FitError(f"{len(data.velocity)} data points cannot determine {len(names)} parameter(s)")
     hm.check_model(model)
     base = hm.values(config, params, model)
-    settings = valve.settings(config) if pipe_valve else {}
+    settings = valve.settings(config) if interconnection_valve else {}
     x0 = np.array(
         [settings[n.removeprefix("valve.")] if n in INTERCONNECTION_SETTINGS else base[STRUT_FREE[n][0]] for n in names]
     )  # the value the model uses now
@@ -448,7 +448,7 @@ def fit(
             if valve is not None:
                 row.update(
                     valve.effective(config, params, model, velocities, **valve_settings)
-                    if pipe_valve
+                    if interconnection_valve
                     else valve.effective(config, params, model, velocities)
                 )
             p = hm.symbolic_vector(model, name, "p", row)

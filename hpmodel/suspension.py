@@ -20,7 +20,7 @@ The suspension's own states and algebraic variables:
   the strut's velocity (continuity): each strut's own component (FDS) uses its own valve area, the cross
   component (FDC) the other strut's. With compressible struts the valve is explicit in ``P_1 - P_2``.
 * the normally-open interconnection valve (flow-sensed, :class:`hpmodel.valves.InterconnectionValve`): each
-  strut's pipe component follows the valve-and-pipe drop of the generated ``pipe_valve`` (explicit).
+  strut's pipe component follows the valve-and-pipe drop of the generated ``interconnection_valve`` (explicit).
 
 Every suspension reports the absolute pressure of each oil chamber (``P_1l`` ...): states of the
 compressible struts; for incompressible struts the derived model's pressures at the same motion (the
@@ -286,7 +286,7 @@ class Suspension:
         orifice area ``A``, the area ratio ``G`` or the transition and full-open velocities ``v_cl``,
         ``v_ch`` free, the thresholds follow them as :func:`hpmodel.valves.thresholds` has them (the
         orifice flow is proportional to the velocity): ``P_cl ~ (v_cl / A)^2``, ``P_ch ~ (v_ch / (G A))^2``."""
-        p = valves._valve_p(self.valve, self.config, self.params)
+        p = valves.damping_valve_parameters(self.valve, self.config, self.params)
         free = [self.free_symbol(n) for n in ("strut.orifice_area", *DAMPING_SETTINGS)]
         if all(f is None for f in free):
             return p[0], p, valves.LAWS.index(self.valve.law), p[3]
@@ -326,7 +326,7 @@ class Suspension:
         force = out["F"]
         pressure = self._pressures(derived)
         if self.valve is not None:
-            force, pressure = self._with_pipe_valve(x, v, out, pressure)
+            force, pressure = self._with_interconnection_valve(x, v, out, pressure)
         return Output(force, rate, residual, pressure, self._gas(out), {}, None, derived["energy"])
 
     def _gas(self, out) -> dict:
@@ -384,23 +384,23 @@ class Suspension:
         labels = hm.labels("derived", self.forces_name, "P", "outputs")
         return {k: out["P"][i] for i, k in enumerate(labels) if not k.startswith("P_4")}
 
-    def _with_pipe_valve(self, x, v, out, pressure):
+    def _with_interconnection_valve(self, x, v, out, pressure):
         """Forces with the normally-open valve in each pipe (eqs 2.113-2.114, 3.8-3.11).
 
         Each strut's FDL comes from the pipe that feeds its chamber 3 (continuity: its flow is
         ``A_3`` times the strut's own velocity) and is linear in that pipe's drop, ``FDL = B dp``;
         the valve replaces the laminar drop by the valve-and-pipe drop of the generated
-        ``pipe_valve`` at the pipe's flow, with the opening set by the flow-sensed control drop.
+        ``interconnection_valve`` at the pipe's flow, with the opening set by the flow-sensed control drop.
         Chamber 3 of that strut then sits below its upstream chamber by the derived model's
         valve-and-pipe drop instead of the laminar one (``pressure`` is corrected accordingly).
         """
         valve = self.valve
-        f = hm.function(self.model, "pipe_valve")
+        f = hm.function(self.model, "interconnection_valve")
         settings = {n.removeprefix("valve."): self.free_symbol(n) for n in INTERCONNECTION_SETTINGS if n in self.free}
         p = valve.parameters(self.config, self.params, self.model, **settings)
         nominal = valve.parameters(self.config, self.params, self.model) if settings else p  # B's laminar drop
         flows = self._derived_flows(x, v)
-        derived = hm.function("derived", "pipe_valve")
+        derived = hm.function("derived", "interconnection_valve")
         derived_p = valve.parameters(self.config, self.params, "derived", **settings)
         fdl, pressure = [], dict(pressure)
         for i, side in enumerate("lr"):
@@ -430,7 +430,7 @@ class Suspension:
             p=hm.vector("derived", self.forces_name, "p", hm.values(self.config, self.params, "derived")),
         )["Q"]
         flow = q[hm.labels("derived", self.forces_name, "Q", "outputs").index(label)]
-        laminar = float(hm.function(self.model, "pipe_valve")(0.0, flow, p)[3])
+        laminar = float(hm.function(self.model, "interconnection_valve")(0.0, flow, p)[3])
         return float(fdl) / laminar
 
     def _with_valve(self, x, v, Z):

@@ -120,14 +120,16 @@ def thresholds(valve: DampingValve, config: Circuit, params: Parameters) -> tupl
     return p_low, max(p_high, p_low * (1 + 1e-9))
 
 
-def _valve_p(valve: DampingValve, config: Circuit, params: Parameters) -> list[float]:
+def damping_valve_parameters(valve: DampingValve, config: Circuit, params: Parameters) -> list[float]:
+    """The parameter vector ``p`` of the generated ``damping_valve`` law (eq 3.6): the effective orifice area
+    [m^2], the area ratio G, the opening and fully-open drops [Pa] (:func:`thresholds`) and the smoothing."""
     p_low, p_high = thresholds(valve, config, params)
     return [config.effective_orifice_area(params), valve.area_ratio, p_low, p_high, valve.smoothing]
 
 
 def area(valve: DampingValve, config: Circuit, params: Parameters, drops) -> np.ndarray:
     """Total flow area [m^2] at each pressure drop [Pa] (eq 3.6, Fig 3.8(a))."""
-    p = _valve_p(valve, config, params)
+    p = damping_valve_parameters(valve, config, params)
     index = LAWS.index(valve.law)
     return np.array([hm.evaluate(hm.COMMON, "damping_valve", dp=d, p=p)["area"][index] for d in drops])
 
@@ -135,7 +137,7 @@ def area(valve: DampingValve, config: Circuit, params: Parameters, drops) -> np.
 def effective_area(valve: DampingValve, config: Circuit, params: Parameters, flow: float) -> tuple[float, float]:
     """``(area, drop)`` at orifice flow ``flow`` [m^3/s]: the root of the implicit relation."""
     rho, cd = params.fluid.density, params.fluid.discharge_coefficient
-    p = _valve_p(valve, config, params)
+    p = damping_valve_parameters(valve, config, params)
     target = rho * flow**2 / (2 * cd**2)
     if target == 0:
         return p[0], 0.0
@@ -153,8 +155,8 @@ def effective_area(valve: DampingValve, config: Circuit, params: Parameters, flo
     return float(hm.evaluate(hm.COMMON, "damping_valve", dp=drop, p=p)["area"][LAWS.index(valve.law)]), drop
 
 
-#: orders of the generated ``pipe_valve`` outputs: (opening law, form)
-PIPE_VALVE_LAWS = (("linear", "exact"), ("cosine", "exact"), ("linear", "smooth"), ("cosine", "smooth"))
+#: orders of the generated ``interconnection_valve`` outputs: (opening law, form)
+INTERCONNECTION_VALVE_LAWS = (("linear", "exact"), ("cosine", "exact"), ("linear", "smooth"), ("cosine", "smooth"))
 OPENING_LAWS = ("cosine", "linear")
 SENSING = ("pipe", "total")
 #: ranges of the settings that fits may estimate (bounds of :mod:`hpmodel.fitting`)
@@ -225,8 +227,8 @@ class InterconnectionValve:
 
     @property
     def output(self) -> int:
-        """Index of this law among the outputs of the generated ``pipe_valve``."""
-        return PIPE_VALVE_LAWS.index((self.opening_law, self.law))
+        """Index of this law among the outputs of the generated ``interconnection_valve``."""
+        return INTERCONNECTION_VALVE_LAWS.index((self.opening_law, self.law))
 
     def settings(self, config: Circuit) -> dict[str, float]:
         """``d`` [m], closing and closed velocities [m/s] for ``config``, defaults filled in."""
@@ -266,14 +268,14 @@ class InterconnectionValve:
         s = {**self.settings(config), **settings}
         unit = pipe_flow(config, params, [1.0, 1.0])  # pipe flow per unit strut velocity
         low, high = unit * s["closing_velocity"], unit * s["closed_velocity"]
-        f = hm.function(model, "pipe_valve")
+        f = hm.function(model, "interconnection_valve")
         p = self._p(params, s["minimum_diameter"], 0.0, 1.0)  # unit thresholds: dp = 0 open, 1e6 at d
         if self.sensing == "pipe":
             return f(0.0, low, p)[3], f(0.0, high, p)[3]
         return f(0.0, low, p)[0][self.output], f(1e6, high, p)[0][self.output]
 
     def parameters(self, config: Circuit, params: Parameters, model: str, **settings):
-        """The ``p`` input of the generated ``pipe_valve`` (``settings`` as for :meth:`thresholds`)."""
+        """The ``p`` input of the generated ``interconnection_valve`` (``settings`` as for :meth:`thresholds`)."""
         if params.pipe.count != 1:
             raise ValveError(
                 f"the interconnection valve is modelled in a single pipe; pipe.count = {params.pipe.count} (valid: 1)"
@@ -289,7 +291,7 @@ class InterconnectionValve:
     def _solve(self, config: Circuit, params: Parameters, model: str, flow, **settings):
         """``(control, total drop, p)`` at pipe flow ``flow`` >= 0 [m^3/s] (see :meth:`total_drop`)."""
         p = self.parameters(config, params, model, **settings)
-        f = hm.function(model, "pipe_valve")
+        f = hm.function(model, "interconnection_valve")
         if self.sensing == "pipe":
             control = f(0.0, flow, p)[3]
             return control, f(control, flow, p)[0][self.output], p
@@ -334,7 +336,7 @@ class InterconnectionValve:
         flow = abs(float(flow))
         control, drop, p = self._solve(config, params, model, flow)
         control, drop = float(control), float(drop)
-        out = hm.function(model, "pipe_valve")(control, flow, p)
+        out = hm.function(model, "interconnection_valve")(control, flow, p)
         return {
             "opening_m": float(out[1][self.output]),
             "discharge_coefficient": float(out[2][self.output]),
@@ -351,7 +353,7 @@ class InterconnectionValve:
         if flow == 0:
             return {}
         _, drop, p = self._solve(config, params, model, flow, **settings)
-        laminar = hm.function(model, "pipe_valve")(0.0, flow, p)[3]
+        laminar = hm.function(model, "interconnection_valve")(0.0, flow, p)[3]
         return {"L_p": params.pipe.length * drop / laminar}
 
 

@@ -132,7 +132,7 @@ result = design.optimise("IC-I", {"strut.orifice_area": (2e-5, 3e-4)}, p, roll_l
 print(result.status, result.iterations, "iterations")
 print("orifice area", result.start, "->", result.variables)
 print(
-    f"Wk RMS {result.objective_before:.3f} -> {result.objective_after:.3f} m/s^2 "
+    f"Wk RMS {result.weighted_rms_before:.3f} -> {result.weighted_rms_after:.3f} m/s^2 "
     f"(re-simulated {result.resimulated['weighted_rms_vertical_m_per_s2']:.3f}); "
     f"peak roll {result.peak_roll_before_rad:.4f} -> {result.peak_roll_after_rad:.4f} rad"
 )
@@ -158,7 +158,7 @@ valved = design.optimise(
 print(valved.status, valved.variables)
 print({k: (round(c["before"], 4), round(c["after"], 4), c["met"]) for k, c in valved.constraints.items()})
 print(
-    f"Wk RMS {valved.objective_before:.3f} -> {valved.objective_after:.3f} m/s^2, re-simulated "
+    f"Wk RMS {valved.weighted_rms_before:.3f} -> {valved.weighted_rms_after:.3f} m/s^2, re-simulated "
     f"{valved.resimulated['weighted_rms_vertical_m_per_s2']:.3f}"
 )
 
@@ -177,7 +177,7 @@ rows.append(
         "valve": "damping",
         "kind": "optimum",
         "peak_roll_rad": valved.peak_roll_after_rad,
-        "weighted_rms_vertical_m_per_s2": valved.objective_after,
+        "weighted_rms_vertical_m_per_s2": valved.weighted_rms_after,
         "success": valved.success,
     }
 )

@@ -64,12 +64,12 @@ def test_the_optimum_meets_the_limit_and_its_resimulation_confirms_it():
     result = design.optimise("IC-I", {"strut.orifice_area": (2e-5, 3e-4)}, P, roll_limit=0.05, road=ROAD)
     assert result.success and result.status == "Solve_Succeeded"
     assert result.primal_infeasibility < 1e-6 and result.dual_infeasibility < 1e-5
-    assert result.objective_after <= result.objective_before
+    assert result.weighted_rms_after <= result.weighted_rms_before
     assert result.peak_roll_after_rad <= 0.05 + 1e-6
     # simulate, with its own tolerances and summary, confirms the optimiser's numbers
     check = result.resimulated
     assert check["success"]
-    assert check["weighted_rms_vertical_m_per_s2"] == pytest.approx(result.objective_after, rel=1e-3)
+    assert check["weighted_rms_vertical_m_per_s2"] == pytest.approx(result.weighted_rms_after, rel=1e-3)
     assert check["peak_roll_rad"] == pytest.approx(result.peak_roll_after_rad, rel=1e-3)
 
 
@@ -141,7 +141,7 @@ def test_pareto_front_by_epsilon_constraint():
     assert nominal["peak_roll_rad"] > 0.045
     assert [r.roll_limit_rad for r in front] == [0.045, 0.05, 0.06] and all(r.success for r in front)
     assert all(r.peak_roll_after_rad <= r.roll_limit_rad + 1e-6 for r in front)
-    rms = [r.objective_after for r in front]
+    rms = [r.weighted_rms_after for r in front]
     assert rms[0] >= rms[1] >= rms[2]
 
 
@@ -216,7 +216,7 @@ def test_a_road_limit_binds_and_its_resimulation_confirms_it():
         road=("C", 25.0, 1.0, 1),
         limits={"working_space": 0.25, "min_pressure": 1e5},
     )
-    assert result.success and result.objective_after <= result.objective_before
+    assert result.success and result.weighted_rms_after <= result.weighted_rms_before
     space = result.constraints["working_space"]
     assert space["met"] and space["after"] == pytest.approx(0.25, rel=1e-4)  # it binds
     assert 5.8e-5 < result.variables["strut.orifice_area"] < 2e-4

@@ -149,3 +149,22 @@ def test_shared_valve_law_matches_sympy():
         expected = [float(sp.N(e.subs(point))) for e in spec.outputs[0].items]
         np.testing.assert_allclose(np.array(f(drop, p).full()).ravel(), expected, rtol=CODEGEN_REL)
     assert laws.damping_valve_area(sp.Symbol("d"), 1, 3, 1, 2).has(sp.Piecewise)  # exact law is piecewise
+
+
+#: the units a generated entry may carry: SI units and their products, never a placeholder ("SI", "")
+UNIT = r"(1|rad|Pa|N|m|s|kg|J|W|K)([ /*^()0-9n.-]*(1|rad|Pa|N|m|s|kg|J|W|K|n|\)|[0-9]))*"
+
+
+@pytest.mark.parametrize("model", ("common", "derived", "published"))
+def test_every_generated_entry_names_its_unit(model):
+    import re
+
+    bad = [
+        (name, port, label, unit)
+        for name, sig in hm.module(model).SIGNATURES.items()
+        for kind in ("inputs", "outputs")
+        for port, entries in sig[kind].items()
+        for label, unit in entries
+        if not re.fullmatch(UNIT, unit)
+    ]
+    assert bad == []

@@ -212,17 +212,27 @@ def test_a_sweep_applies_the_range_checks_of_simulate(capfd):
 
 
 def test_one_failed_design_never_discards_the_others(capfd):
-    # the published IC-IIa supplies power in roll (errata): its lateral step fails; the bump succeeds
-    system = vehicle.VehicleSystem(configs.get("IC-IIa"), P, "published")
-    swept = simulation.sweep(system, excitation.LateralStep(), 1.0, {"pipe.length": [1.5, 3.0]})
-    assert not any(swept.success) and all("failed between" in m for m in swept.messages)
-    good = simulation.sweep(
-        vehicle.VehicleSystem(configs.get("IC-I"), P, "derived"),
-        excitation.LateralStep(magnitude=8),
+    # UC-RB in a 9 m/s^2 step: without a bar (and with a 1 kN m/rad one) it rolls past eq 2.5's small-angle range
+    # of 0.35 rad (the UC rolls over, docs/findings.md); with Table 3.3's bar rate of about 3.3e5 N m/rad and more
+    # it stays upright. One sweep of the three: the failures say where, the survivor is whole.
+    system = vehicle.VehicleSystem(configs.get("UC-RB"), P, "derived")
+    step, bars = excitation.LateralStep(magnitude=9.0), [0.0, 2e6, 1e3]
+    swept = simulation.sweep(system, step, 2.0, {"vehicle.roll_bar_stiffness": bars})
+    assert list(swept.success) == [False, True, False]
+    assert all("small-angle range" in swept.messages[i] and "t = " in swept.messages[i] for i in (0, 2))
+    assert swept.messages[1] == "completed"
+    # the survivor equals the same design run alone, to the integrators' tolerance
+    alone = simulation.simulate(
+        vehicle.VehicleSystem(configs.get("UC-RB"), P.replace({"vehicle.roll_bar_stiffness": 2e6}), "derived"),
+        step,
         2.0,
-        {"strut.orifice_area": [5e-5, 2e-3]},
+        output_step=0.01,  # the sweep's output step
     )
-    assert good.messages[0] == "completed" or "small-angle" in good.messages[0]
+    mine = swept.series(1)
+    assert len(mine["theta_s"]) == len(alone["theta_s"])
+    assert np.allclose(mine["theta_s"], alone["theta_s"], rtol=1e-5, atol=1e-7)
+    # the failed designs keep what they reached, up to where they stopped
+    assert 0 < len(swept.series(0)["theta_s"]) < len(mine["theta_s"])
     out, err = capfd.readouterr()
     assert "CV_" not in out + err and "CasADi" not in out + err  # no solver text on the terminal
 

@@ -17,12 +17,12 @@ IC = ("IC-I", "IC-II", "IC-IIa")
 
 
 def _p(d=0.003, p_low=1e5, p_high=5e5, severity=2.0, eps=0.05, length=1.5, taps=(0.0, 0.0)):
-    """``p`` of the generated ``pipe_valve``, from chosen numbers."""
+    """``p`` of the generated ``interconnection_valve``, from chosen numbers."""
     return [D, d, p_low, p_high, severity, eps, RHO, MU, length, *taps]
 
 
 def _call(model, dp, q, p):
-    out = hm.evaluate(model, "pipe_valve", dp=dp, Q=q, p=p)
+    out = hm.evaluate(model, "interconnection_valve", dp=dp, Q=q, p=p)
     return {
         k: dict(zip(("linear", "cosine", "linear_smooth", "cosine_smooth"), v)) if len(v) == 4 else v[0]
         for k, v in out.items()
@@ -183,7 +183,7 @@ def test_total_drop_sensing_is_bistable(params):
     )
     p = valve.parameters(c, params, "derived")
     q = valves.pipe_flow(c, params, [0.6, 0.6])
-    drop = hm.function("derived", "pipe_valve")
+    drop = hm.function("derived", "interconnection_valve")
 
     def residual(t):
         return t - float(drop(t, q, p)[0][valve.output])

@@ -241,15 +241,16 @@ def test_aerated_compressible_struts_agree_with_the_incompressible_where_nothing
 @pytest.mark.parametrize("name", ["UC", "IC-I", "IC-II", "IC-IIa"])
 def test_floors_hold_under_extreme_inputs(name):
     # 0.3 m bumps and an 8 m/s^2 step: no chamber at or below the vapour pressure, no gas volume
-    # at zero; a run ends only where the vehicle rolls past the small-angle range (an out-of-phase
-    # 0.3 m bump rolls the axle itself by 0.6 / 2.06 = 0.29 rad; at 8 m/s^2 the UC's tyres lift), never
-    # in a NaN or an emptied chamber
-    for exc in (
-        excitation.RoadPulse("in", height=0.3),
-        excitation.RoadPulse("out", height=0.3),
-        excitation.LateralStep(magnitude=8.0),
+    # at zero, never a NaN or an emptied chamber. The in-phase bump and the step complete; the out-of-phase
+    # 0.3 m bump rolls the axle itself by 0.6 / 2.06 = 0.29 rad (the tyre track, eq 2.5's geometry) and the body
+    # past eq 2.5's small-angle range of 0.35 rad, where the run ends saying so
+    for exc, completes in (
+        (excitation.RoadPulse("in", height=0.3), True),
+        (excitation.RoadPulse("out", height=0.3), False),
+        (excitation.LateralStep(magnitude=8.0), True),
     ):
         r = simulation.simulate(physical(name), exc, 3.0)
+        assert r.success == completes, r.message
         assert r.success or "small-angle range" in r.message, r.message
         for k in ("P_1l", "P_1r", "P_2l", "P_2r", "P_3l", "P_3r"):
             assert np.min(r[k]) > P.fluid.vapour_pressure
@@ -267,7 +268,8 @@ def test_large_bump_goes_through_the_stops_not_the_volume_guard():
     r = simulation.simulate(vehicle.VehicleSystem(configs.get("IC-I"), P, "derived"), bump, 3.0)
     assert r.success, r.message
     assert r.validity["stop_contacts"]["count"] >= 1 and np.max(r["x_l"]) < P.strut.bump_clearance + 0.05
-    assert bare.validity.get("stroke_exceeded_s", 0) > 0 or not bare.success
+    # without stops the strut runs past its stroke: the run completes and its validity block says for how long
+    assert bare.success and bare.validity["stroke_exceeded_s"] > 0
 
 
 def test_energy_is_conserved_through_stop_contact():

@@ -89,18 +89,18 @@ def cmd_optimise(args) -> object:
         out = [{"quantity": k, "start": result.start[k], "optimum": v} for k, v in result.variables.items()] + [
             {
                 "quantity": "Wk-weighted RMS [m/s^2]",
-                "start": result.objective_before,
-                "optimum": result.objective_after,
+                "start": result.weighted_rms_before,
+                "optimum": result.weighted_rms_after,
             },
             *(
                 [
                     {
-                        "quantity": f"objective: {design.OBJECTIVES[result.goal]}",
-                        "start": result.goal_values[0],
-                        "optimum": result.goal_values[1],
+                        "quantity": f"objective: {design.OBJECTIVES[result.objective]}",
+                        "start": result.objective_values[0],
+                        "optimum": result.objective_values[1],
                     }
                 ]
-                if result.goal != "weighted_rms"
+                if result.objective != "weighted_rms"
                 else []
             ),
             {
@@ -193,7 +193,7 @@ def _pareto(args, bounds: dict, road: tuple, road_limits: dict) -> object:
     rows = [
         {
             "roll_limit_rad": r.roll_limit_rad,
-            "weighted_rms_vertical_m_per_s2": r.objective_after,
+            "weighted_rms_vertical_m_per_s2": r.weighted_rms_after,
             "peak_roll_rad": r.peak_roll_after_rad,
             **r.variables,
             "success": r.success,
