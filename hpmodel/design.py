@@ -134,6 +134,7 @@ class DesignResult:
     goal_values: tuple = ()
 
     def as_dict(self) -> dict:
+        """JSON-ready record of the optimum (the ``--json`` output of ``hpmodel design``)."""
         return {
             "config": self.config,
             "valve": self.valve,

@@ -85,6 +85,7 @@ class StateSpace:
 
     @property
     def order(self) -> int:
+        """Number of states of the filter (the size of ``A``)."""
         return self.A.shape[0]
 
 
@@ -153,8 +154,9 @@ def crest_factor(time, y) -> float:
 
 
 def of_run(time, series: dict, params) -> dict:
-    """The metrics a run's dense ``series`` (:attr:`hpmodel.simulation.Result.dense_series`) allows, each
-    named with its unit:
+    """The metrics a run's dense ``series`` (:attr:`hpmodel.simulation.Result.dense_series`) allows.
+
+    Each is named with its unit:
 
     * with the ride filters (``xdd_s_Wk``, ``thetadd_s_We``): weighted RMS, VDV and crest factor of the
       sprung vertical (Wk) and roll (We) acceleration;

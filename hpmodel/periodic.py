@@ -551,7 +551,7 @@ def _attempt(system, excitation, f, pending: dict, threads: int) -> dict:
     """Newton from each pending start, refining the harmonics until the orbit is resolved."""
     results = {}
     groups: dict[int, list] = {}
-    for i, (y, h) in pending.items():
+    for i, (_, h) in pending.items():
         groups.setdefault(h, []).append(i)
     while groups:
         h = min(groups)

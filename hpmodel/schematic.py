@@ -22,12 +22,13 @@ fixed rules, so that one circuit always gives one image and a mirrored circuit t
   each row as near that height as the order and the pitch (more above an accumulator) allow (least
   squares). A junction or accumulator sits on its row at the mean sideways position of its
   neighbours (a strut counting as the edge of the space between the struts); one joined only to a
-  junction or accumulator with other branches hangs on a row above it (beside an accumulator). A line leaves a port inboard
-  to a vertical **lane** of its own beside the strut and runs along its row; the lanes at each strut
-  are ordered to cross least (all orders up to :data:`EXHAUSTIVE_LANES` lanes); a branch between two
-  junctions or accumulators runs down a vertical of its own from one of them (else nearest their
-  middle) that passes no other node. Two branches share a line only next to a node they share (a
-  manifold: drawn thin, a dot where they part); crossing lines do not join.
+  junction or accumulator with other branches hangs on a row above it (beside an accumulator). A
+  line leaves a port inboard to a vertical **lane** of its own beside the strut and runs along its
+  row; the lanes at each strut are ordered to cross least (all orders up to
+  :data:`EXHAUSTIVE_LANES` lanes); a branch between two junctions or accumulators runs down a
+  vertical of its own from one of them (else nearest their middle) that passes no other node. Two
+  branches share a line only next to a node they share (a manifold: drawn thin, a dot where they
+  part); crossing lines do not join.
 * **Symbols** by kind: an orifice is two arcs, a check valve a triangle against its seat pointing in
   its open direction (from -> to), a pipe a thick line (dashed: turbulent friction). Every branch
   has an open arrowhead in its direction of positive flow (``from`` -> ``to``) at the middle of the

@@ -152,10 +152,12 @@ class Suspension:
     # ---- names ------------------------------------------------------------------------------
     @property
     def forces_name(self) -> str:
+        """Name of the generated strut-force function of this circuit (incompressible)."""
         return f"forces_{self.config.key}"
 
     @property
     def compressible_name(self) -> str:
+        """Name of the generated compressible model of this circuit (node pressures as states)."""
         return f"compressible_{self.config.key}"
 
     @cached_property
@@ -238,7 +240,7 @@ class Suspension:
         return [float(nominal[name]() if name in nominal else flat[name]) for name in self.free]
 
     def with_design(self, design: dict[str, float]) -> "Suspension":
-        """This suspension with the values of ``design`` (names of :data:`FREE` -> value) in its parameters and
+        """Copy of this suspension with the values of ``design`` (names of :data:`FREE` -> value) in its parameters and
         valve, none of them free; a name it cannot take refused as ``free`` refuses it, a value outside its
         valid range naming it (the parameters through :meth:`Parameters.replace`, the valve's settings through
         the valve's own checks and thresholds)."""
@@ -403,7 +405,7 @@ class Suspension:
         derived = hm.function("derived", "pipe_valve")
         derived_p = valve.parameters(self.config, self.params, "derived", **settings)
         fdl, pressure = [], dict(pressure)
-        for i, side in enumerate("lr"):
+        for side in "lr":
             label = next(k for k in flows if k.startswith("Q_pipe") and k.endswith(f"_3{side}"))
             q = flows[label]
             control = f(0.0, q, p)[3]

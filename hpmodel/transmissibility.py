@@ -165,7 +165,8 @@ def _periodic(system: hv.VehicleSystem, f: np.ndarray, mode: str, amplitude: flo
             why = (
                 orbit.message
                 if not orbit.success
-                else f"the periodic orbit is unstable (Floquet exponent {orbit.floquet:+.3g} 1/s): no steady state attracts it"
+                else f"the periodic orbit is unstable (Floquet exponent {orbit.floquet:+.3g} 1/s): "
+                "no steady state attracts it"
             )
             rows.append(_failed(orbit.frequency_hz, "periodic", why))
             continue

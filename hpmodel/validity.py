@@ -73,7 +73,8 @@ def time_domain(time, series: dict, params, assumptions) -> dict:
         block["stop_contacts"] = {"count": contacts, "peak_force_n": float(force.max()) if force.size else 0.0}
         if contacts:
             warnings.append(
-                f"end stops met {contacts} time(s), peak stop force {block['stop_contacts']['peak_force_n'] / 1e3:.4g} kN per strut"
+                f"end stops met {contacts} time(s), "
+                f"peak stop force {block['stop_contacts']['peak_force_n'] / 1e3:.4g} kN per strut"
             )
         if "F_seat_l" in series:  # compressible struts: the floating piston's own stop
             seated = _episodes(np.asarray(series["F_seat_l"]) > 0) + _episodes(np.asarray(series["F_seat_r"]) > 0)

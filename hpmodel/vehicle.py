@@ -186,7 +186,7 @@ class VehicleSystem:
         inputs.flag(self.ride_filters, "ride_filters", VehicleError)
         if not isinstance(self.free, tuple) or not all(isinstance(n, str) for n in self.free):
             raise VehicleError(f"free must be a tuple of parameter names, got {self.free!r}")
-        self.suspension  # the suspension's own checks
+        _ = self.suspension  # built now, so that the suspension's own checks refuse bad input here
 
     @cached_property
     def suspension(self) -> Suspension:
@@ -207,6 +207,7 @@ class VehicleSystem:
 
     @property
     def forces_name(self) -> str:
+        """Name of the generated strut-force function of the suspension's circuit."""
         return self.suspension.forces_name
 
     @property
@@ -220,7 +221,7 @@ class VehicleSystem:
         return self.suspension.free_values
 
     def with_design(self, design: dict[str, float]) -> "VehicleSystem":
-        """This system with the values of ``design`` (names of :data:`hpmodel.suspension.FREE` -> value) in its
+        """Copy of this system with the values of ``design`` (names of :data:`hpmodel.suspension.FREE` -> value) in its
         parameters and valve, none of them free (:meth:`hpmodel.suspension.Suspension.with_design`)."""
         s = self.suspension.with_design(design)
         return dataclasses.replace(self, params=s.params, valve=s.valve, free=())
@@ -328,45 +329,12 @@ class VehicleSystem:
         """Names of the output rows of :meth:`functions`, whatever the excitation (the inputs last)."""
         return [*self.expressions["outputs"], "x_ol", "x_or", "a_y"]
 
-    @functools.lru_cache(maxsize=16)
     def functions(self, excitation) -> "Functions":
         """The DAE with ``excitation`` inserted, and its outputs: the outputs function gives one
         row per name (accelerations, strut motions and forces, tyre forces, volumes, energy,
         inputs). The gas and oil volumes and the strut compressions (the range checks of a run)
         are affine in the states by continuity: ``volumes`` holds their offset and matrix."""
-        e = self.expressions
-        t = e["t"]
-        road = ca.vertcat(*excitation.road(t))
-        a_y = excitation.lateral(t)
-        sub = lambda expr: ca.substitute(
-            [ca.substitute(expr, e["excitation"]["road"], road)], [e["excitation"]["a_y"]], [a_y]
-        )[0]
-        ode, alg = sub(e["ode"]), sub(e["alg"])
-        P = ca.vertcat(e["P"], *excitation.symbols)
-        rows = dict(zip(self.output_names, [*e["outputs"].values(), road[0], road[1], a_y]))
-        outputs = ca.Function(
-            "outputs", [t, e["X"], e["Z"], P], [sub(ca.vertcat(*rows.values()))], ["t", "X", "Z", "P"], ["rows"]
-        )
-        volumes = [k for k in rows if k.startswith("V_")] + ["x_l", "x_r"]
-        guard = ca.vertcat(*[rows[k] for k in volumes])
-        slope = ca.jacobian(guard, e["X"])
-        if ca.depends_on(slope, ca.vertcat(t, e["X"], e["Z"], P)) or ca.depends_on(
-            guard, ca.vertcat(t, e["Z"], *excitation.symbols)
-        ):
-            raise VehicleError("the volumes of the struts are expected to be affine in the states (continuity)")
-        at_zero = ca.Function(
-            "volume_offset", [e["P"]], [ca.substitute(guard, e["X"], ca.DM.zeros(e["X"].numel()))], ["P"], ["offset"]
-        )
-        matrix = np.array(ca.Function("slope", [], [slope])()["o0"].full())
-        offset = np.array(at_zero(self.free_values).full()).ravel()
-        return Functions(
-            {"t": t, "x": e["X"], "z": e["Z"], "p": P, "ode": ode, "alg": alg},
-            outputs,
-            list(rows),
-            (offset, matrix),
-            volumes,
-            at_zero,
-        )
+        return _functions(self, excitation)
 
     @cached_property
     def equilibrium(self) -> np.ndarray:
@@ -379,3 +347,41 @@ class VehicleSystem:
         from hpmodel import analysis
 
         return analysis.static_state(self)
+
+
+@functools.lru_cache(maxsize=16)
+def _functions(system: VehicleSystem, excitation) -> Functions:
+    """:meth:`VehicleSystem.functions`, cached per system and excitation (equal systems share them)."""
+    e = system.expressions
+    t = e["t"]
+    road = ca.vertcat(*excitation.road(t))
+    a_y = excitation.lateral(t)
+    sub = lambda expr: ca.substitute(
+        [ca.substitute(expr, e["excitation"]["road"], road)], [e["excitation"]["a_y"]], [a_y]
+    )[0]
+    ode, alg = sub(e["ode"]), sub(e["alg"])
+    P = ca.vertcat(e["P"], *excitation.symbols)
+    rows = dict(zip(system.output_names, [*e["outputs"].values(), road[0], road[1], a_y]))
+    outputs = ca.Function(
+        "outputs", [t, e["X"], e["Z"], P], [sub(ca.vertcat(*rows.values()))], ["t", "X", "Z", "P"], ["rows"]
+    )
+    volumes = [k for k in rows if k.startswith("V_")] + ["x_l", "x_r"]
+    guard = ca.vertcat(*[rows[k] for k in volumes])
+    slope = ca.jacobian(guard, e["X"])
+    if ca.depends_on(slope, ca.vertcat(t, e["X"], e["Z"], P)) or ca.depends_on(
+        guard, ca.vertcat(t, e["Z"], *excitation.symbols)
+    ):
+        raise VehicleError("the volumes of the struts are expected to be affine in the states (continuity)")
+    at_zero = ca.Function(
+        "volume_offset", [e["P"]], [ca.substitute(guard, e["X"], ca.DM.zeros(e["X"].numel()))], ["P"], ["offset"]
+    )
+    matrix = np.array(ca.Function("slope", [], [slope])()["o0"].full())
+    offset = np.array(at_zero(system.free_values).full()).ravel()
+    return Functions(
+        {"t": t, "x": e["X"], "z": e["Z"], "p": P, "ode": ode, "alg": alg},
+        outputs,
+        list(rows),
+        (offset, matrix),
+        volumes,
+        at_zero,
+    )

@@ -103,9 +103,8 @@ ours = identification.chapter4_values(p, identification.CHAPTER_4_IDENTIFIED)
 print(identification.CHAPTER_4_IDENTIFIED)
 for label, value in ours.items():
     target = identification.CHAPTER_4_VALUES[label][3]
-    print(
-        f"{label:48s} thesis {target:7.3f}  ours {value:7.3f}  {'within 10 %' if abs(value / target - 1) <= 0.1 else ''}"
-    )
+    within = "within 10 %" if abs(value / target - 1) <= 0.1 else ""
+    print(f"{label:48s} thesis {target:7.3f}  ours {value:7.3f}  {within}")
 
 # %% [markdown]
 # ## The roll-centre axis (derived in `derive/vehicle.py`)

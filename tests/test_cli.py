@@ -243,7 +243,10 @@ def test_the_installed_package_has_every_subpackage(tmp_path):
     assert {"hpmodel", "hpmodel.thesis", "hpmodel.thesis.reproduce"} <= set(names)
     names += ["hpmodel.generated", "hpmodel.generated.derived", "derive"]  # mapped from generated/, and derive/
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
-    code = "import importlib, sys; [importlib.import_module(n) for n in sys.argv[1:]]; import hpmodel; print(hpmodel.__file__)"
+    code = (
+        "import importlib, sys; [importlib.import_module(n) for n in sys.argv[1:]]; "
+        "import hpmodel; print(hpmodel.__file__)"
+    )
     done = subprocess.run([sys.executable, "-c", code, *names], cwd=tmp_path, env=env, capture_output=True, text=True)
     if "No module named 'hpmodel'" in done.stderr:
         pytest.skip("hpmodel is not installed in this environment (the tests run from the checkout)")

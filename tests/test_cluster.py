@@ -1,7 +1,7 @@
 """Sweeps on Dask workers (issue 13): a real two-process LocalCluster gives the in-process results in
 design order, whole histories or only the summary rows (swept on the workers), and Table 3.6's fits;
-a worker killed mid-sweep is retried; a chunk that cannot run leaves its designs failed with the reason; bad schedulers are
-refused. Reference: the in-process sweep (the same integrator)."""
+a worker killed mid-sweep is retried; a chunk that cannot run leaves its designs failed with the reason;
+bad schedulers are refused. Reference: the in-process sweep (the same integrator)."""
 
 import os
 import threading

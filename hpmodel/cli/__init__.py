@@ -19,9 +19,9 @@ Every command takes ``--json``; parameters come from ``--params FILE.toml`` and
 Exit codes: 0 success; 1 a computation that failed (a fit Ipopt did not solve, a run that stopped or
 spent its budget, a sweep or curve with failed designs), after printing the result that says why; 2
 bad input (an unknown name, a value out of range, a missing, unwritable or malformed file, an option
-the command or its mode does not use, or one that contradicts another (the tables of :data:`hpmodel.cli.options.USES`), an
-output whose extension names no format or whose path another file of the command has), with a
-one-line message, before any work.
+the command or its mode does not use, or one that contradicts another (the tables of
+:data:`hpmodel.cli.options.USES`), an output whose extension names no format or whose path another
+file of the command has), with a one-line message, before any work.
 
 One module per command group (:mod:`~hpmodel.cli.statics`, :mod:`~hpmodel.cli.damping`,
 :mod:`~hpmodel.cli.simulate`, :mod:`~hpmodel.cli.roads`, :mod:`~hpmodel.cli.design`, :mod:`~hpmodel.cli.export`,

@@ -189,7 +189,8 @@ def add_parsers(sub, parents: dict) -> None:
         "--estimate",
         required=True,
         help="comma-separated names from "
-        f"{', '.join(suspension.STRUT_FREE)} and, with --valve interconnection, {', '.join(suspension.INTERCONNECTION_SETTINGS)}",
+        f"{', '.join(suspension.STRUT_FREE)} and, with --valve interconnection, "
+        f"{', '.join(suspension.INTERCONNECTION_SETTINGS)}",
     )
     f.add_argument("--bounds", action="append", metavar="NAME=LOWER:UPPER")
     f.add_argument("--model", choices=MODELS, default="derived")
