@@ -216,6 +216,7 @@ class Strut:
 
     @property
     def chambers(self) -> tuple[str, ...]:
+        """The strut's oil chambers: 1 and 3, and 2 (under the floating piston) where it has gas."""
         return ("1", "2", "3") if self.has_gas else ("1", "3")
 
 
@@ -298,6 +299,7 @@ class Circuit:
     # ---- structure -------------------------------------------------------------------------
     @property
     def corners(self) -> tuple[str, ...]:
+        """The plane's corners, in order (:data:`PLANES`)."""
         return PLANES[self.plane]
 
     @property
@@ -311,10 +313,12 @@ class Circuit:
         return slug if self.is_preset else f"{slug}_{hashlib.sha256(self.text.encode()).hexdigest()[:10]}"
 
     def strut(self, corner: str) -> Strut:
+        """The strut at ``corner``."""
         return next(s for s in self.struts if s.corner == corner)
 
     @property
     def nodes(self) -> tuple[Node, ...]:
+        """The oil volumes: each strut's chambers (in corner order), then the accumulators, then the junctions."""
         out = [
             Node(f"{s.name}.{c}", f"{c}{s.suffix}", "chamber", s.name, c)
             for s in self.ordered_struts
@@ -330,6 +334,7 @@ class Circuit:
         return tuple(self.strut(c) for c in self.corners)
 
     def node(self, name: str) -> Node:
+        """The node called ``name`` (``left.1``, an accumulator's or a junction's name)."""
         return next(n for n in self.nodes if n.name == name)
 
     @property
@@ -347,6 +352,7 @@ class Circuit:
 
     @property
     def anti_roll_bar(self) -> bool:
+        """Whether the circuit has an anti-roll bar among its links."""
         return any(link.kind == "anti_roll_bar" for link in self.links)
 
     @property
@@ -379,6 +385,7 @@ class Circuit:
         return tuple(regions)
 
     def strut_by_name(self, name: str) -> Strut:
+        """The strut called ``name``."""
         return next(s for s in self.struts if s.name == name)
 
     @property
@@ -460,6 +467,8 @@ class Circuit:
         return ("type", STRUT_TYPES[strut.type], settings.get("main_piston_area"), settings.get("annular_area"))
 
     def strut_value(self, strut: Strut, key: str, params: Parameters) -> float:
+        """The area [m^2] ``key`` of ``strut``: the file's, the parameter set's, or for the floating piston
+        the area its type rides on (section 2.2: ``A_1 - A_3`` for type I, else ``A_1``)."""
         settings = dict(strut.settings)
         if key in settings:
             return settings[key]
@@ -492,6 +501,8 @@ class Circuit:
         return vals
 
     def accumulator_symbol(self, accumulator: Accumulator, key: str) -> str:
+        """The symbol of setting ``key`` of ``accumulator``: ``<stem>_<name>``, or the fluid's ``n`` for a
+        polytropic index the file does not set."""
         if key == "polytropic_index" and key not in dict(accumulator.settings):
             return "n"
         return f"{_STEMS[key]}_{accumulator.name}"

@@ -108,6 +108,7 @@ class Excitation:
 
     @property
     def label(self) -> str:
+        """Name of the input in messages and reports (here the class name)."""
         return type(self).__name__
 
     @property
@@ -160,10 +161,12 @@ class LateralStep(Excitation):
         _positive("lateral step sigma [1/s]", self.sigma, 1e4)
 
     def lateral(self, t):
+        """``a_y`` [m/s^2] at time ``t``: eq 4.2's rounded step."""
         return self.magnitude * (1 - ca.exp(-self.sigma * t) * (1 + self.sigma * t))
 
     @property
     def shortest_feature(self) -> float:
+        """``1 / sigma`` [s], the time constant of the rise."""
         return 1.0 / self.sigma
 
     @property
@@ -173,6 +176,7 @@ class LateralStep(Excitation):
 
     @property
     def label(self) -> str:
+        """Name in messages: the step and its magnitude [m/s^2]."""
         return f"lateral step {self.magnitude:g} m/s^2"
 
 
@@ -199,6 +203,7 @@ class SineWithDwell(Excitation):
         _start("sine-with-dwell", self.start)
 
     def lateral(self, t):
+        """``a_y`` [m/s^2] at time ``t``: the sine, its dwell at ``-A``, then its last quarter (class docstring)."""
         w, t0 = 2 * math.pi * self.frequency, self.start
         hold = t0 + 0.75 / self.frequency
         resume = hold + self.dwell
@@ -213,14 +218,17 @@ class SineWithDwell(Excitation):
 
     @property
     def shortest_feature(self) -> float:
+        """A quarter period ``1 / (4 f)`` [s]: the rise from zero to the first peak."""
         return 0.25 / self.frequency
 
     @property
     def end(self) -> float:
+        """Time [s] at which the sine completes, ``t_0 + dwell + 1 / f``."""
         return self.start + self.dwell + 1.0 / self.frequency
 
     @property
     def label(self) -> str:
+        """Name in messages: magnitude [m/s^2], frequency [Hz] and dwell [s]."""
         return f"sine with dwell {self.magnitude:g} m/s^2, {self.frequency:g} Hz, {self.dwell:g} s dwell"
 
 
@@ -258,9 +266,11 @@ class RoadPulse(Excitation):
 
     @property
     def end(self) -> float:
+        """Time ``b_e`` [s] at which the tyres leave the bump."""
         return self.start + self.duration
 
     def road(self, t):
+        """``(x_ol, x_or, x_ol', x_or')`` [m, m/s]: eq 4.3's half sine and its rate (mirrored out of phase)."""
         w = 2 * math.pi * self.frequency
         inside = ca.logic_and(t >= self.start, t <= self.start + self.duration)
         x = ca.if_else(inside, self.height * ca.sin(w * (t - self.start)), 0.0)
@@ -270,10 +280,12 @@ class RoadPulse(Excitation):
 
     @property
     def shortest_feature(self) -> float:
+        """The pulse's :attr:`duration` [s]."""
         return self.duration
 
     @property
     def label(self) -> str:
+        """Name in messages: the phase and height [m] of the bump."""
         return f"{_phase_word(self.phase)}-phase bump {self.height:g} m"
 
 
@@ -294,6 +306,7 @@ class Harmonic(Excitation):
         return 2 * math.pi * self.frequency
 
     def road(self, t):
+        """``(x_ol, x_or, x_ol', x_or')`` [m, m/s]: ``X sin(2 pi f t)`` and its rate (mirrored out of phase)."""
         w = self._omega()
         x, xd = self.amplitude * ca.sin(w * t), self.amplitude * w * ca.cos(w * t)
         s = _phase(self.phase)
@@ -301,10 +314,12 @@ class Harmonic(Excitation):
 
     @property
     def shortest_feature(self) -> float:
+        """The period ``1 / f`` [s]."""
         return 1.0 / self.frequency
 
     @property
     def label(self) -> str:
+        """Name in messages: phase, amplitude [m] and frequency [Hz]."""
         return f"{_phase_word(self.phase)}-phase harmonic {self.amplitude:g} m at {self.frequency:g} Hz"
 
 
@@ -324,6 +339,7 @@ class SweptHarmonic(Harmonic):
 
     @property
     def label(self) -> str:
+        """Name in messages: phase, amplitude [m] and the highest frequency swept [Hz]."""
         return f"{_phase_word(self.phase)}-phase harmonic {self.amplitude:g} m, swept up to {self.frequency:g} Hz"
 
 
@@ -379,19 +395,23 @@ class TimeSeries(Excitation):
         )
 
     def road(self, t):
+        """``(x_ol, x_or, x_ol', x_or')`` [m, m/s] at time ``t``: the interpolated samples and their slopes."""
         left, right = self._interp(t, self.x_ol), self._interp(t, self.x_or)
         # rates: the slopes of the interpolation, zero outside the span where the input is held
         return left, right, ca.jacobian(left, t), ca.jacobian(right, t)
 
     def lateral(self, t):
+        """``a_y`` [m/s^2] at time ``t``, interpolated (0 for a table without lateral acceleration)."""
         return self._interp(t, self.a_y) if any(self.a_y) else 0.0  # a road has none: no spline to build
 
     @property
     def shortest_feature(self) -> float:
+        """The smallest sample interval [s]."""
         return float(np.min(np.diff(self.time)))
 
     @property
     def label(self) -> str:
+        """The table's ``source``: its file, or the road it was synthesised as."""
         return self.source
 
     #: the share of a run a fade-in may take before the run's statistics are flagged as the fade's
@@ -402,6 +422,7 @@ class TimeSeries(Excitation):
 
     @property
     def nbytes(self) -> int:
+        """Memory [bytes] of the samples in a run, :data:`SAMPLE_BYTES` each."""
         return len(self.time) * self.SAMPLE_BYTES
 
     def shortfalls(self, duration: float) -> list[str]:

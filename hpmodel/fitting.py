@@ -55,6 +55,7 @@ class FitResult:
     extra: dict = field(default_factory=dict)
 
     def as_dict(self) -> dict:
+        """JSON-ready record of the fit: estimates, standard errors, residuals (with their unit), identifiability."""
         unit = f"_{self.residual_unit}" if self.residual_unit else ""
         return {
             "estimates": self.estimates,
@@ -131,21 +132,27 @@ class NumericResidual(ca.Callback):
         self.construct(name, {})
 
     def get_n_in(self):
+        """CasADi callback protocol: one input, the unknowns."""
         return 1
 
     def get_n_out(self):
+        """CasADi callback protocol: one output, the residuals."""
         return 1
 
     def get_sparsity_in(self, i):
+        """CasADi callback protocol: the unknowns, a dense vector."""
         return ca.Sparsity.dense(self._n_in)
 
     def get_sparsity_out(self, i):
+        """CasADi callback protocol: the residuals, a dense vector."""
         return ca.Sparsity.dense(self._n_out)
 
     def eval(self, arg):
+        """CasADi callback protocol: the residuals at the unknowns ``arg[0]`` (:meth:`residual`)."""
         return [ca.DM(self.residual(np.array(arg[0].full()).ravel()))]
 
     def residual(self, x: np.ndarray) -> np.ndarray:
+        """The residuals of ``fn`` at ``x``, kept for the last :data:`CACHE` points."""
         key = np.asarray(x, dtype=float).tobytes()
         if key not in self._cache:
             if len(self._cache) >= self.CACHE:
@@ -154,9 +161,11 @@ class NumericResidual(ca.Callback):
         return self._cache[key]
 
     def has_jacobian(self):
+        """CasADi callback protocol: the Jacobian is given (by central differences)."""
         return True
 
     def get_jacobian(self, name, inames, onames, opts):
+        """CasADi callback protocol: the central-difference Jacobian (kept on ``self``: CasADi holds no reference)."""
         self._jacobian = _DifferenceJacobian(name, self)  # the callback must outlive this call
         return self._jacobian
 
@@ -283,18 +292,23 @@ class IterationProgress(ca.Callback):
         self.construct(name, {})
 
     def get_n_in(self):
+        """CasADi callback protocol: the inputs are Ipopt's outputs."""
         return ca.nlpsol_n_out()
 
     def get_n_out(self):
+        """CasADi callback protocol: one output, ignored."""
         return 1
 
     def get_name_in(self, i):
+        """CasADi callback protocol: the name of Ipopt's output ``i``."""
         return ca.nlpsol_out(i)
 
     def get_name_out(self, i):
+        """CasADi callback protocol: the output's name."""
         return "ret"
 
     def get_sparsity_in(self, i):
+        """CasADi callback protocol: the objective a scalar, ``x`` and ``lam_x`` dense vectors, the rest not taken."""
         n = ca.nlpsol_out(i)
         if n == "f":
             return ca.Sparsity.scalar()
@@ -303,6 +317,7 @@ class IterationProgress(ca.Callback):
         return ca.Sparsity(0, 0)
 
     def eval(self, arg):
+        """Advance the progress bar by one iteration; 0 (Ipopt goes on)."""
         self._bar.update(1)
         return [0]
 

@@ -38,9 +38,11 @@ class Check:
 
     @property
     def ok(self) -> bool:
+        """Whether the published model's value is within ``tolerance`` of the thesis value (None never is)."""
         return self.published is not None and bool(abs(self.published - self.thesis) <= self.tolerance)
 
     def as_dict(self) -> dict:
+        """JSON-ready record of the check, with whether it is reproduced."""
         return {
             "item": self.item,
             "source": self.source,
@@ -74,6 +76,7 @@ class Note:
     covers: Callable[[Check], bool] = lambda check: True
 
     def as_dict(self, group: list[Check]) -> dict:
+        """JSON-ready record of the note, with the items of the misses in ``group`` it covers."""
         return {
             "kind": self.kind,
             "text": self.text,
@@ -83,14 +86,17 @@ class Note:
 
 
 def as_number(x: float | None) -> float | None:
+    """``x`` as a JSON number (None stays None: a value our model never reaches)."""
     return None if x is None else float(x)
 
 
 def shown(x: float | None) -> str:
+    """``x`` for a report table, to 6 significant digits; ``never`` for None (an event our model never reaches)."""
     return "never" if x is None else f"{x:.6g}"
 
 
 def write_csv(path: Path, header: list[str], rows) -> None:
+    """Write ``header`` and ``rows`` as the CSV file ``path``."""
     with open(path, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(header)
@@ -276,6 +282,7 @@ def drawing():
 
 
 def both(fn) -> dict:
+    """``fn(model)`` of each model of :data:`hpmodel.model.MODELS`, by model name."""
     return {m: fn(m) for m in MODELS}
 
 
