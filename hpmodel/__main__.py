@@ -1,3 +1,5 @@
+"""``python -m hpmodel``: the command line (:func:`hpmodel.cli.main`)."""
+
 import sys
 
 from hpmodel.cli import main

@@ -159,6 +159,7 @@ class Route:
 
     @property
     def segments(self) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+        """The line's straight pieces, each a pair of points (pieces of no length dropped)."""
         return [(a, b) for a, b in zip(self.points, self.points[1:]) if _length(a, b) > _EPS]
 
 
@@ -215,9 +216,11 @@ class Layout:
     bars: dict
 
     def side(self, strut: Strut) -> int:
+        """The side of ``strut``'s corner: -1 left of the centre line, +1 right (:data:`SIDES`)."""
         return SIDES[strut.corner]
 
     def shape(self, strut: Strut) -> Shape:
+        """The drawing of ``strut`` in its own frame, by where its floating piston lies (:func:`gas_place`)."""
         return SHAPES[gas_place(strut)]
 
     def world(self, strut: Strut, u: float, y: float) -> tuple[float, float]:

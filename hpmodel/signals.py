@@ -6,6 +6,7 @@ import numpy as np
 
 
 def trapezoid(y: np.ndarray, t: np.ndarray) -> float:
+    """Integral of ``y`` over the times ``t`` by the trapezoidal rule (in the units of ``y`` times [s])."""
     return float(np.sum((y[1:] + y[:-1]) * np.diff(t)) / 2)
 
 

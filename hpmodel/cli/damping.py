@@ -55,6 +55,8 @@ def _damping_params(args, config) -> hp.Parameters:
 
 
 def cmd_damping(args) -> object:
+    """``hpmodel damping``: the force-velocity characteristics (vertical mode) or the roll damping moment
+    (roll mode) at the given velocities, with their validity warnings."""
     config = configs.get(args.config)
     p = _damping_params(args, config)
     v = damping.parse_velocities(args.velocity)
@@ -93,6 +95,8 @@ def cmd_damping(args) -> object:
 
 
 def cmd_fit(args) -> object:
+    """``hpmodel fit``: the parameters ``--estimate`` names, fitted to force-velocity data by Ipopt
+    (:func:`hpmodel.fitting.fit`), with their standard errors; a warning for each estimate on its bound."""
     p = parameters(args)
     data = fitting.ForceData.from_csv(args.data)
     names = [n.strip() for n in args.estimate.split(",") if n.strip()]

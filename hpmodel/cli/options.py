@@ -93,6 +93,8 @@ class Parser(argparse.ArgumentParser):
     TYPES = {float: _strict(inputs.parse_number), int: _strict(inputs.parse_integer)}
 
     def add_argument(self, *args, **kwargs):
+        """Add an option whose action records that it was given (:data:`ACTIONS`) and whose float or int type
+        is read strictly (:data:`TYPES`)."""
         kwargs["action"] = self.ACTIONS.get(kwargs.get("action"), kwargs.get("action"))
         if "type" in kwargs:
             kwargs["type"] = self.TYPES.get(kwargs["type"], kwargs["type"])
@@ -165,11 +167,13 @@ def assumption_parser() -> Parser:
 
 
 def parameters(args) -> hp.Parameters:
+    """The parameter set of ``--params`` (default: the thesis') with each ``--set NAME=VALUE`` applied."""
     p = hp.Parameters.from_toml(args.params) if args.params else hp.Parameters()
     return p.replace(dict(hp.parse_override(s) for s in args.set or []))
 
 
 def models(choice: str) -> tuple[str, ...]:
+    """The models ``--model`` names: both of :data:`hpmodel.model.MODELS` for ``both``, else the one."""
     return MODELS if choice == "both" else (choice,)
 
 
@@ -204,6 +208,8 @@ def chosen_valve(args) -> valves.Valve | None:
 
 
 def chosen_assumptions(args) -> vehicle.Assumptions:
+    """The vehicle assumptions of the command's options (:class:`hpmodel.vehicle.Assumptions`; a command
+    without ``--one-strut-per-side`` or ``--no-gravity-roll`` keeps the thesis' choice)."""
     return vehicle.Assumptions(
         not getattr(args, "one_strut_per_side", False),
         not getattr(args, "no_gravity_roll", False),

@@ -34,6 +34,8 @@ def save_table(args, path: str, write) -> None:
 
 
 def table(rows: list[dict]) -> str:
+    """``rows`` as a plain-text table, a column per key in order of first appearance (floats to 6 significant
+    digits, ``-`` for None)."""
     if not rows:
         return "(no rows)"
     keys = list(dict.fromkeys(k for r in rows for k in r))  # every column, in order of appearance
@@ -100,6 +102,8 @@ def partial_path(path: str) -> str:
 
 
 def print_result(args, result) -> None:
+    """Print a command's result: as JSON with ``--json``, else a list of rows as a :func:`table`, else its
+    ``output`` text."""
     if args.json:
         print(json.dumps(result, indent=1))
     elif isinstance(result, list):

@@ -90,6 +90,9 @@ def _response_table(responses: dict) -> list[dict]:
 
 
 def cmd_simulate(args) -> object:
+    """``hpmodel simulate``: a time response of the roll-plane vehicle to ``--excitation`` (chapter 4): the
+    peaks of its responses and its ride metrics, the series written to ``--out``; ``--sweep`` runs one per
+    design instead."""
     p = parameters(args)
     config = configs.get(args.config)
     source = excitation.get(
@@ -222,6 +225,8 @@ def _compiled(args, how: str) -> None:
 
 
 def cmd_transmissibility(args) -> object:
+    """``hpmodel transmissibility``: the sprung and unsprung displacement transmissibility per frequency
+    (section 4.5), from periodic orbits, or linearised at the static equilibrium with ``--linear``."""
     config = configs.get(args.config)
     system = vehicle.VehicleSystem(config, parameters(args), args.model, chosen_valve(args), chosen_assumptions(args))
     frequencies = (

@@ -38,6 +38,8 @@ def _loads(text: str, nominal: float) -> list[float]:
 
 
 def cmd_static(args) -> object:
+    """``hpmodel static``: static properties of each circuit (Table 3.3), or over a range of loads with
+    ``--load-range`` (Table 3.4), with a warning per row outside the strut's geometry."""
     p = parameters(args)
     names = args.config or list(configs.PRESETS)
     chosen = [configs.get(n) for n in names]
@@ -65,6 +67,8 @@ def _static_warnings(rows: list[dict]) -> None:
 
 
 def cmd_limits(args) -> object:
+    """``hpmodel limits``: the strut velocities [m/s] at which each circuit and valve variant starts to
+    cavitate, in compression and extension, per mode (:func:`hpmodel.damping.cavitation_onset`)."""
     p = parameters(args)
     names = args.config or list(configs.PRESETS)
     rows = []

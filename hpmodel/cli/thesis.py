@@ -27,6 +27,8 @@ USES = {
 
 
 def cmd_identify(args) -> object:
+    """``hpmodel identify``: the values the thesis leaves unstated, fitted to its tables: the pipe length to
+    Table 3.5, the interconnection valves to Table 3.6, chapter 4's readings with ``--table 4``."""
     if args.table == "4":
         return _identify_chapter4(args)
     if args.table == "3.6":
@@ -124,6 +126,7 @@ def _identify_chapter4(args) -> object:
 
 
 def cmd_errata(args) -> object:
+    """``hpmodel errata``: the printed equations against the derivation (:mod:`hpmodel.thesis.errata`)."""
     return errata.report() if args.json else errata.rows()
 
 
@@ -138,6 +141,8 @@ def checkout(start: Path | None = None) -> Path | None:
 
 
 def cmd_regenerate(args) -> object:
+    """``hpmodel regenerate``: ``python -m derive`` in the checkout (``--check``: fail if ``generated/`` is
+    stale), with its output."""
     root = checkout()
     if root is None:
         raise UsageError(
@@ -168,6 +173,8 @@ def cmd_regenerate(args) -> object:
 
 
 def cmd_reproduce(args) -> object:
+    """``hpmodel reproduce``: every reproduced table and figure written to ``--out``, with a line per section
+    (``--verbose``: every value)."""
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out {args.out}: is a file; give a folder (it is created if missing)")
