@@ -20,6 +20,7 @@ from pathlib import Path
 
 
 def main(argv: list[str] | None = None) -> int:
+    """``python -m derive`` with the arguments ``argv`` (module docstring); returns the exit code."""
     parser = argparse.ArgumentParser(prog="python -m derive", description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true", help="fail if generated files are stale")
     parser.add_argument("--out", type=Path, help="write below this folder instead of the repository")

@@ -3,11 +3,12 @@
 Shortening a difference for display (:func:`derive.errata.shown`, ``simplify`` within a budget) is
 most of what ``python -m derive`` costs. Its result depends only on the expression, on the code of
 the shortening and on sympy, so it is stored under the SHA-256 of those three
-(:meth:`ShownStore.key`, with the constants it reads): an expression that changed, a changed ``shown`` or another sympy version
-misses and is computed afresh, and a stored entry can never stand for another expression. The
-store (``derive/shown.json``, committed so that a fresh clone and CI start warm) keeps only the
-entries of the last full regeneration, sorted by key, so that it too regenerates to identical
-bytes. ``python -m derive --no-cache`` ignores it (the byte-identical regeneration test does).
+(:meth:`ShownStore.key`, with the constants it reads): an expression that changed, a changed
+``shown`` or another sympy version misses and is computed afresh, and a stored entry can never
+stand for another expression. The store (``derive/shown.json``, committed so that a fresh clone and
+CI start warm) keeps only the entries of the last full regeneration, sorted by key, so that it too
+regenerates to identical bytes. ``python -m derive --no-cache`` ignores it (the byte-identical
+regeneration test does).
 """
 
 from __future__ import annotations

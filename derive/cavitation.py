@@ -3,10 +3,11 @@
 Beyond the thesis (its oil has no pressure floor). The same circuits and laws as
 :mod:`derive.network`, with the chamber pressures as unknowns instead of the kinematic flows.
 Every node without gas may cavitate (chambers 1 and 3 of each strut, junctions); a node on a gas (a
-strut's chamber 2, an accumulator) sits on its massless piston at the gas pressure of the motion (continuity with no cavity yet, so these are
-the quasi-static characteristics at the instant a cavity opens). Each chamber ``c`` has one unknown
-``w_c`` (:func:`derive.laws.chamber_state`): it is either full, at ``P_c = p_v + max(w_c, 0)``,
-or cavitating at ``P_c = p_v`` with a vapour/air cavity growing at ``s_c = k_c max(-w_c, 0)``.
+strut's chamber 2, an accumulator) sits on its massless piston at the gas pressure of the motion
+(continuity with no cavity yet, so these are the quasi-static characteristics at the instant a
+cavity opens). Each chamber ``c`` has one unknown ``w_c`` (:func:`derive.laws.chamber_state`): it
+is either full, at ``P_c = p_v + max(w_c, 0)``, or cavitating at ``P_c = p_v`` with a vapour/air
+cavity growing at ``s_c = k_c max(-w_c, 0)``.
 Continuity of the liquid in the chamber,
 
 ``sum Q_in - sum Q_out - dV_c/dt + s_c = 0``  (``dV_1/dt = -A_1 v``, ``dV_3/dt = A_3 v``),

@@ -63,7 +63,8 @@ def main(file: str, out: str | None = None) -> int:
         return 2
     if circuit.published:
         print(
-            f"{circuit.name}: the thesis' {circuit.published} circuit, whose functions ship with hpmodel: nothing to derive"
+            f"{circuit.name}: the thesis' {circuit.published} circuit, whose functions ship with hpmodel: "
+            "nothing to derive"
         )
         return 0
     start = time.perf_counter()

@@ -132,6 +132,7 @@ class CasadiPrinter(PythonCodePrinter):
         return f"({expr.p}/{expr.q})"
 
     def emptyPrinter(self, expr):
+        """Refuse an expression this printer has no rule for (sympy's fallback for an unknown type)."""
         raise NotImplementedError(f"cannot print {type(expr).__name__} for casadi")
 
     def _print_not_supported(self, expr):
@@ -173,8 +174,8 @@ class SymbolicFunction:
     def signature(self) -> dict:
         """Labels and units of every port (JSON-ready)."""
         return {
-            "inputs": {p.name: [[l, u] for l, u in zip(p.labels, p.units)] for p in self.inputs},
-            "outputs": {p.name: [[l, u] for l, u in zip(p.labels, p.units)] for p in self.outputs},
+            "inputs": {p.name: [[label, u] for label, u in zip(p.labels, p.units)] for p in self.inputs},
+            "outputs": {p.name: [[label, u] for label, u in zip(p.labels, p.units)] for p in self.outputs},
         }
 
 
@@ -185,8 +186,8 @@ def _docstring(f: SymbolicFunction) -> str:
             lines += ["", "Outputs", "-------"]
             continue
         lines.append(f"{p.name} : ({len(p.labels)},) {p.doc}")
-        lines += [f"    {i}. {l} [{u}]" for i, (l, u) in enumerate(zip(p.labels, p.units))]
-    return "\n".join("    " + l if l else "" for l in lines)
+        lines += [f"    {i}. {label} [{u}]" for i, (label, u) in enumerate(zip(p.labels, p.units))]
+    return "\n".join("    " + line if line else "" for line in lines)
 
 
 def emit_function(f: SymbolicFunction, printer: CasadiPrinter) -> str:

@@ -200,7 +200,8 @@ def _points(symbols, strut_type: str) -> list[dict]:
     without a thesis value: in [0.7, 1.3]; signed symbols - motions, flows, drops - over four decades,
     1e-3 to 10 times their thesis size, with a random sign, so that laws that differ only in another
     sign pattern or where one motion outgrows another, ``(A_1 v_r - A_3 v_l)^2 sgn(v_r)`` against
-    ``(A_1 v_r - A_3 v_l) |A_1 v_r - A_3 v_l|``, are told apart); the atoms ``|u|`` of :func:`canonical` take the magnitude of their ``u`` at the point."""
+    ``(A_1 v_r - A_3 v_l) |A_1 v_r - A_3 v_l|``, are told apart); the atoms ``|u|`` of
+    :func:`canonical` take the magnitude of their ``u`` at the point."""
     base = thesis_values(strut_type)
     rng = random.Random(SEED)
     atoms = [q for q in symbols if q in ABS_ATOMS]
@@ -258,10 +259,10 @@ def shown(expr) -> sp.Expr:
 
 def _limit(expr, substitution: dict) -> sp.Expr:
     """``expr`` in the limit ``substitution``; an infinite value by ``1/eps`` at :data:`EPSILON`."""
-    finite = {k: v for k, v in substitution.items() if v is not sp.oo}
+    finite = {k: value for k, value in substitution.items() if value is not sp.oo}
     out = expr.subs(finite)
-    for k, v in substitution.items():
-        if v is sp.oo:
+    for k, value in substitution.items():
+        if value is sp.oo:
             out = out.subs(k, 1 / EPSILON)
     return out
 

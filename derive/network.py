@@ -112,6 +112,7 @@ class Element:
 
     @property
     def name(self) -> str:
+        """The branch's name in the circuit file."""
         return self.branch.name
 
     def pressure_drop(self, flow):
@@ -199,9 +200,11 @@ class Network:
 
     @property
     def restrictions(self) -> tuple[Element, ...]:
+        """The branches with their laws' symbols (:attr:`elements`), as the flows and pressure drops are named."""
         return self.elements
 
     def label(self, node_name: str) -> str:
+        """The pressure label of the node ``node_name`` (``1l`` for ``left.1``): ``P_<label>``."""
         return self.circuit.node(node_name).label
 
 

@@ -106,10 +106,12 @@ def _rate(expr):
 
 
 def sprung_point(y):
+    """Upward displacement [m] of the sprung mass at the lateral position ``y`` [m]: ``x_s + y theta_s``."""
     return x_s + y * theta_s
 
 
 def unsprung_point(y):
+    """Upward displacement [m] of the unsprung mass at the lateral position ``y`` [m]: ``x_u + y theta_u``."""
     return x_u + y * theta_u
 
 
