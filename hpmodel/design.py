@@ -135,6 +135,7 @@ class DesignResult:
     objective_values: tuple = ()
 
     def as_dict(self) -> dict:
+        """JSON-ready record of the optimum (the ``--json`` output of ``hpmodel design``)."""
         return {
             "config": self.config,
             "valve": self.valve,

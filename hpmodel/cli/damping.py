@@ -55,6 +55,8 @@ def _damping_params(args, config) -> hp.Parameters:
 
 
 def cmd_damping(args) -> object:
+    """``hpmodel damping``: the force-velocity characteristics (vertical mode) or the roll damping moment
+    (roll mode) at the given velocities, with their validity warnings."""
     config = configs.get(args.config)
     p = _damping_params(args, config)
     v = damping.parse_velocities(args.velocity)
@@ -93,6 +95,8 @@ def cmd_damping(args) -> object:
 
 
 def cmd_fit(args) -> object:
+    """``hpmodel fit``: the parameters ``--estimate`` names, fitted to force-velocity data by Ipopt
+    (:func:`hpmodel.fitting.fit`), with their standard errors; a warning for each estimate on its bound."""
     p = parameters(args)
     data = fitting.ForceData.from_csv(args.data)
     names = [n.strip() for n in args.estimate.split(",") if n.strip()]
@@ -189,7 +193,8 @@ def add_parsers(sub, parents: dict) -> None:
         "--estimate",
         required=True,
         help="comma-separated names from "
-        f"{', '.join(suspension.STRUT_FREE)} and, with --valve interconnection, {', '.join(suspension.INTERCONNECTION_SETTINGS)}",
+        f"{', '.join(suspension.STRUT_FREE)} and, with --valve interconnection, "
+        f"{', '.join(suspension.INTERCONNECTION_SETTINGS)}",
     )
     f.add_argument("--bounds", action="append", metavar="NAME=LOWER:UPPER")
     f.add_argument("--model", choices=MODELS, default="derived")
