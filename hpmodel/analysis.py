@@ -18,6 +18,8 @@ from hpmodel import console
 from hpmodel import model as hm
 from hpmodel.vehicle import COORDINATES, STATE_SCALE, VehicleError, VehicleSystem
 
+__all__ = ["Linearisation", "linearise", "Mode", "roll_frequency", "roll_gradient", "static_state"]
+
 
 @dataclass(frozen=True)
 class Mode:

@@ -31,6 +31,8 @@ from hpmodel import model as hm
 from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
 
+__all__ = ["CavitationError", "explicit_state", "floored", "FLOW_SCALE", "LAWS", "PairState", "state"]
+
 LAWS = ("exact", "smooth")
 
 

@@ -70,6 +70,39 @@ from pathlib import Path
 
 from hpmodel.params import Parameters
 
+__all__ = [
+    "Accumulator",
+    "ACCUMULATOR_SETTINGS",
+    "AREA",
+    "Branch",
+    "BRANCH_KINDS",
+    "BRANCH_SETTINGS",
+    "check",
+    "Circuit",
+    "CircuitError",
+    "Link",
+    "LINK_KINDS",
+    "LINK_SETTINGS",
+    "load",
+    "Node",
+    "ORIFICE",
+    "parse",
+    "PIPE_FRICTION",
+    "PLANES",
+    "preset",
+    "PRESET_FOLDER",
+    "PRESET_ORDER",
+    "presets",
+    "Region",
+    "SCHEMA",
+    "Setting",
+    "Strut",
+    "STRUT_SETTINGS",
+    "STRUT_TYPES",
+    "SUFFIXES",
+    "THESIS_SYMBOLS",
+]
+
 SCHEMA = 1
 #: corners of each plane, in the order of the generated functions' entries
 PLANES = {"roll": ("left", "right")}

@@ -33,6 +33,20 @@ import numpy as np
 from hpmodel import console
 from hpmodel.simulation import integration
 
+__all__ = [
+    "CHUNK",
+    "client",
+    "close",
+    "ClusterError",
+    "map_designs",
+    "map_summaries",
+    "map_tasks",
+    "parse",
+    "SchedulerError",
+    "WORKER_ENV",
+    "workers",
+]
+
 #: designs per chunk (one task, one mapped CasADi call on a worker)
 CHUNK = 100
 #: environment of the worker processes started here

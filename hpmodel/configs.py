@@ -25,6 +25,8 @@ from hpmodel import circuit as hc
 from hpmodel.circuit import Circuit, CircuitError
 from hpmodel.params import Parameters
 
+__all__ = ["ConfigurationError", "get", "parameter_values", "PRESETS", "ROLL_BAR_REFERENCE"]
+
 #: a configuration that cannot be had is a circuit error
 ConfigurationError = CircuitError
 

@@ -23,6 +23,8 @@ import threading
 
 from tqdm import tqdm
 
+__all__ = ["Captured", "captured", "progress", "set_quiet", "set_verbose", "solve", "verbose"]
+
 _STATE = {"verbose": False, "quiet": False}
 
 

@@ -27,6 +27,20 @@ from hpmodel import model as hm
 from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
 
+__all__ = [
+    "cavitation_onset",
+    "characteristics",
+    "COMPONENTS",
+    "DampingInputError",
+    "MAX_POINTS",
+    "MODES",
+    "ONSET_SEARCH",
+    "pair_state",
+    "parse_velocities",
+    "roll_moment",
+    "strut_velocities",
+]
+
 MODES = ("vertical", "roll")
 COMPONENTS = ("FDS", "FDC", "FDL")
 

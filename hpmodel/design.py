@@ -36,6 +36,32 @@ from hpmodel.fitting import IterationProgress
 from hpmodel.params import Parameters
 from hpmodel.thesis import chapter4
 
+__all__ = [
+    "CHAMBERS",
+    "COMPRESSIBLE_STATES",
+    "DesignError",
+    "DesignResult",
+    "FRONT_FACTORS",
+    "front_figure",
+    "FRONT_ROAD",
+    "FRONT_VALVES",
+    "FRONT_VARIABLES",
+    "fronts",
+    "IPOPT",
+    "OBJECTIVES",
+    "OptimisationError",
+    "optimise",
+    "pareto",
+    "PRESSURE_GRID",
+    "Problem",
+    "resimulate",
+    "ROAD_LIMITS",
+    "ROAD_OUTPUTS",
+    "SECONDS_PER_SAMPLE",
+    "VARIABLES",
+    "work",
+]
+
 #: design variables (names of :data:`hpmodel.suspension.FREE`) and their widest bounds: the damping valve's
 #: area ratio up to 3.5 because UC's valve opens fully at 4 (0.6 / 0.15 m/s, :func:`hpmodel.valves.thresholds`)
 VARIABLES = {

@@ -40,6 +40,33 @@ import numpy as np
 
 from hpmodel import inputs
 
+__all__ = [
+    "CHECK_SEGMENTS",
+    "cross_spectral_density",
+    "Excitation",
+    "ExcitationError",
+    "get",
+    "Harmonic",
+    "LateralStep",
+    "NAMES",
+    "PHASES",
+    "random_road",
+    "road_check",
+    "ROAD_CLASSES",
+    "ROAD_COHERENCE",
+    "road_coherence",
+    "ROAD_FADE",
+    "road_length",
+    "road_profile",
+    "ROAD_SPACING",
+    "RoadPulse",
+    "SineWithDwell",
+    "SWEPT_FREQUENCY",
+    "SweptHarmonic",
+    "TimeSeries",
+    "welch_segments",
+]
+
 PHASES = ("in", "out")
 NAMES = (
     "lateral-step",

@@ -66,6 +66,28 @@ from hpmodel import vehicle as hv
 from hpmodel.excitation import TimeSeries
 from hpmodel.simulation import integration
 
+__all__ = [
+    "base_unit",
+    "BASE_UNITS",
+    "build_stamp",
+    "CompileError",
+    "export",
+    "export_c",
+    "export_fmu",
+    "ExportError",
+    "FORMATS",
+    "HEADERS",
+    "identifier",
+    "input_table",
+    "INPUTS",
+    "Interface",
+    "interface",
+    "SETTINGS",
+    "title",
+    "unit",
+    "UNITS",
+]
+
 #: export formats and the suffix of the file each writes
 FORMATS = {"fmu": ".fmu", "c": ".c"}
 #: the excitation as inputs, in the order of ``expressions["excitation"]`` (road, then ``a_y``): unit, description

@@ -10,6 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
+__all__ = ["atomic_write", "FileFormatError", "TABLE_FORMATS", "write_table"]
+
 
 class FileFormatError(ValueError):
     """An output whose format cannot be written here (a missing library)."""

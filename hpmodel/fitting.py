@@ -22,6 +22,19 @@ from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
 from hpmodel.suspension import INTERCONNECTION_SETTINGS, STRUT_FREE
 
+__all__ = [
+    "DAMPING_VALVE_INPUTS",
+    "fit",
+    "FitError",
+    "FitResult",
+    "ForceData",
+    "IterationProgress",
+    "least_squares",
+    "NUMERIC_ACCEPTABLE",
+    "NUMERIC_STEP",
+    "NumericResidual",
+]
+
 #: the parameters a force-velocity fit can estimate: the struts' and the fluid's (:data:`hpmodel.suspension.STRUT_FREE`)
 #: and, with the interconnection valve, its settings (:data:`hpmodel.suspension.INTERCONNECTION_SETTINGS`)
 #: what sets the damping valve's opening (eq 3.6: its thresholds and the drop through it): with the damping

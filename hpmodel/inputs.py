@@ -32,6 +32,26 @@ from pathlib import Path
 
 import numpy as np
 
+__all__ = [
+    "choice",
+    "DELIMITERS",
+    "flag",
+    "InputError",
+    "instance",
+    "integer",
+    "INTEGER",
+    "mapping",
+    "model_arguments",
+    "number",
+    "NUMBER",
+    "numbers",
+    "parameters",
+    "parse_integer",
+    "parse_number",
+    "read_csv",
+    "read_toml",
+]
+
 
 class InputError(ValueError):
     """An argument, a typed number or a file that cannot be taken as it is."""

@@ -28,6 +28,22 @@ import numpy as np
 
 from hpmodel import inputs
 
+__all__ = [
+    "BAND_Q",
+    "crest_factor",
+    "filter_expressions",
+    "gain",
+    "MetricsError",
+    "of_run",
+    "rms",
+    "sections",
+    "state_space",
+    "StateSpace",
+    "USES",
+    "vdv",
+    "WEIGHTINGS",
+]
+
 #: ISO 2631-1:1997 Table A.2: f1, f2, f3, f4 [Hz], Q4, f5 [Hz], Q5, f6 [Hz], Q6 (None: no upward step)
 WEIGHTINGS = {
     "Wk": (0.4, 100.0, 12.5, 12.5, 0.63, 2.37, 0.91, 3.35, 0.91),

@@ -26,6 +26,26 @@ from hpmodel import configs, stamp
 from hpmodel.circuit import Circuit, CircuitError
 from hpmodel.params import ParameterError, Parameters
 
+__all__ = [
+    "cache_folder",
+    "check_model",
+    "CHECKOUT_GENERATED",
+    "circuit_module_path",
+    "COMMON",
+    "evaluate",
+    "function",
+    "generated",
+    "labels",
+    "ModelError",
+    "MODELS",
+    "module",
+    "register",
+    "signature",
+    "symbolic_vector",
+    "values",
+    "vector",
+]
+
 MODELS = ("derived", "published")
 #: generated module of the laws both models share
 COMMON = "common"

@@ -21,6 +21,18 @@ from pathlib import Path
 
 from hpmodel import inputs
 
+__all__ = [
+    "Fluid",
+    "MAX_HEIGHT_TRACKS",
+    "names",
+    "ParameterError",
+    "Parameters",
+    "parse_override",
+    "Pipe",
+    "Strut",
+    "Vehicle",
+]
+
 
 class ParameterError(ValueError):
     """A parameter is unknown or outside its valid range."""

@@ -61,6 +61,23 @@ from hpmodel import console, simulation
 from hpmodel import vehicle as hv
 from hpmodel.excitation import SWEPT_FREQUENCY, Excitation
 
+__all__ = [
+    "CHORD_CONTRACTION",
+    "CHUNK",
+    "COMPRESSIBLE",
+    "differentiation_matrix",
+    "expm",
+    "FLOQUET_UNSTABLE",
+    "MONODROMY_STEPS",
+    "PeriodicError",
+    "REFINEMENT",
+    "resample",
+    "steady_states",
+    "SteadyState",
+    "TAIL_TOLERANCE",
+    "TOLERANCE",
+]
+
 #: harmonics of the first attempt, and the most the resolution check may double them to
 HARMONICS, MAX_HARMONICS = 16, 64
 #: factor by which the harmonics grow when an orbit is not resolved: the thesis' orbits' tails fall ~12

@@ -12,6 +12,8 @@ from __future__ import annotations
 from hpmodel import analysis, configs, excitation, inputs, metrics, simulation, valves, vehicle
 from hpmodel.params import Parameters
 
+__all__ = ["compare", "ROAD", "VALVES"]
+
 #: the road of :func:`compare`: ISO 8608 class, speed [m/s], duration [s], seed
 ROAD = ("C", 25.0, 10.0, 1)
 #: the manoeuvre of :func:`compare` and its duration [s]

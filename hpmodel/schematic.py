@@ -61,6 +61,38 @@ from matplotlib.legend_handler import HandlerBase
 
 from hpmodel.circuit import STRUT_TYPES, Branch, Circuit, Strut
 
+__all__ = [
+    "ACCUMULATOR",
+    "CENTRE_WIDTH",
+    "CYLINDER",
+    "DPI",
+    "EXHAUSTIVE_LANES",
+    "figure",
+    "FONT",
+    "GAS",
+    "gas_place",
+    "HANG",
+    "Label",
+    "LANE_GAP",
+    "LANE_PITCH",
+    "Layout",
+    "layout",
+    "LEGEND",
+    "LINE",
+    "Mark",
+    "METAL",
+    "NECK",
+    "REGION_COLOURS",
+    "ROD",
+    "Route",
+    "ROW_PITCH",
+    "SCALE",
+    "Shape",
+    "SHAPES",
+    "SIDES",
+    "text_size",
+]
+
 #: inches per drawing unit; the figure's resolution [dpi] (110 like hpmodel's other plots)
 SCALE = 0.8
 DPI = 110

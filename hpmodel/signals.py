@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+__all__ = ["dominant_frequency", "peak", "settling_time", "trapezoid"]
+
 
 def trapezoid(y: np.ndarray, t: np.ndarray) -> float:
     """Integral of ``y`` over the times ``t`` by the trapezoidal rule (in the units of ``y`` times [s])."""

@@ -13,6 +13,8 @@ from __future__ import annotations
 import hashlib
 from pathlib import Path
 
+__all__ = ["body_hash", "content_problems", "derivation_sources", "FIELDS", "parse", "source_hash"]
+
 FIELDS = ("source-hash", "versions", "content-hash")
 
 

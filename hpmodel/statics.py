@@ -21,6 +21,24 @@ from hpmodel import model as hm
 from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
 
+__all__ = [
+    "bar",
+    "circuit_properties",
+    "compressible_roll_stiffness",
+    "compressible_vertical_rate",
+    "GasVolumeError",
+    "limits",
+    "load_range",
+    "nominal_load",
+    "operating_point",
+    "roll_bar_stiffness",
+    "roll_stiffness",
+    "static_properties",
+    "StaticsError",
+    "stiffness",
+    "vertical_rate",
+]
+
 
 class GasVolumeError(ValueError):
     """A stroke or roll angle drives a gas volume to zero or below."""

@@ -42,6 +42,18 @@ from hpmodel import statics, valves
 from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
 
+__all__ = [
+    "DAMPING_SETTINGS",
+    "FLOW_SCALE",
+    "FREE",
+    "INTERCONNECTION_SETTINGS",
+    "Output",
+    "STATE_SCALE",
+    "STRUT_FREE",
+    "Suspension",
+    "SuspensionError",
+]
+
 #: strut and fluid parameters a fit, a sweep or a design may leave free, by the symbols they set
 STRUT_FREE = {
     "pipe.length": ("L_p",),

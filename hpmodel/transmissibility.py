@@ -43,6 +43,22 @@ from hpmodel import validity as hvalid
 from hpmodel import vehicle as hv
 from hpmodel.simulation import vectorised
 
+__all__ = [
+    "FREQUENCIES",
+    "linear_frequency_response",
+    "linear_transmissibility",
+    "MARCH_MAX_STEPS",
+    "METHODS",
+    "MODES",
+    "peak_frequency",
+    "START_STROKE",
+    "transmissibility",
+    "TransmissibilityError",
+    "UNSPRUNG_RESONANCE_HZ",
+    "validity",
+    "VALIDITY_POINTS",
+]
+
 MODES = {"vertical": ("in", "x_s", "x_u"), "roll": ("out", "theta_s", "theta_u")}
 METHODS = ("periodic", "march")
 #: points per period at which a periodic orbit is judged physical (its trigonometric interpolant)

@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import numpy as np
 
+__all__ = ["characteristics", "OIL_CHAMBERS", "time_domain"]
+
 OIL_CHAMBERS = ("P_1l", "P_1r", "P_2l", "P_2r", "P_3l", "P_3r")
 
 

@@ -33,6 +33,28 @@ from hpmodel import model as hm
 from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
 
+__all__ = [
+    "area",
+    "damping_valve_parameters",
+    "DampingValve",
+    "DEFAULTS",
+    "effective_area",
+    "INTERCONNECTION_VALVE_LAWS",
+    "InterconnectionValve",
+    "LAWS",
+    "name",
+    "OPENING_LAWS",
+    "orifice_flow",
+    "pipe_flow",
+    "SENSING",
+    "SETTING_RANGES",
+    "thresholds",
+    "TRANSITION_VELOCITY",
+    "Valve",
+    "ValveError",
+    "variants",
+]
+
 LAWS = ("exact", "smooth")
 #: transition velocities of section 3.3 [m/s]
 TRANSITION_VELOCITY = {"unconnected": 0.15, "interconnected": 0.045}

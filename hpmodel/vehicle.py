@@ -63,6 +63,24 @@ from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
 from hpmodel.suspension import Suspension, SuspensionError
 
+__all__ = [
+    "Assumptions",
+    "COORDINATES",
+    "dynamics_name",
+    "Functions",
+    "MIN_VOLUME_FRACTION",
+    "RATES",
+    "RIDE_FILTERS",
+    "ROLL_AXES",
+    "STATE_SCALE",
+    "STATES",
+    "static_tyre_load",
+    "THESIS",
+    "vehicle_values",
+    "VehicleError",
+    "VehicleSystem",
+]
+
 COORDINATES = ("x_s", "theta_s", "x_u", "theta_u")
 RATES = ("xd_s", "thetad_s", "xd_u", "thetad_u")
 STATES = COORDINATES + RATES

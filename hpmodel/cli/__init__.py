@@ -39,6 +39,8 @@ from hpmodel.cli import circuit, damping, design, export, options, roads, simula
 from hpmodel.cli.options import Failed, Parser, check_options
 from hpmodel.cli.output import print_result
 
+__all__ = ["GROUPS", "main", "parser"]
+
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
 #: the command groups, in the order ``hpmodel --help`` lists them
 GROUPS = (statics, damping, simulate, roads, design, export, circuit, thesis)

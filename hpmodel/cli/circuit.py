@@ -20,6 +20,8 @@ from hpmodel import model as hm
 from hpmodel.cli.options import NO_PARAMETERS, PLOT_FORMATS, Failed, UsageError
 from hpmodel.cli.output import save, save_figure, table
 
+__all__ = ["add_parsers", "cmd_check", "cmd_derive", "cmd_draw", "cmd_export", "OUTPUTS", "USES"]
+
 #: the circuit commands take no parameters: a circuit's values are its file's and, at run time, the parameter set's
 USES = {f"circuit {action}": NO_PARAMETERS for action in ("export", "check", "draw", "derive")}
 #: the outputs of this group's commands and the formats they may take

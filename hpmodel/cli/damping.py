@@ -23,6 +23,8 @@ from hpmodel.cli.options import (
 from hpmodel.cli.output import description, plot, warn
 from hpmodel.model import MODELS
 
+__all__ = ["add_parsers", "cmd_damping", "cmd_fit", "OUTPUTS", "USES"]
+
 #: which options each command of this group and its modes use (:class:`hpmodel.cli.options.Uses`)
 USES = {
     "damping": {

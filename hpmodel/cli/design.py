@@ -18,6 +18,8 @@ from hpmodel.cli.options import (
 )
 from hpmodel.cli.output import plot, save_figure
 
+__all__ = ["add_parsers", "cmd_optimise", "OUTPUTS", "USES"]
+
 #: which options each command of this group and its modes use (:class:`hpmodel.cli.options.Uses`)
 USES = {
     "optimise": {

@@ -6,6 +6,8 @@ from hpmodel import configs, export, vehicle
 from hpmodel.cli.options import CIRCUIT_HELP, Failed, chosen_assumptions, chosen_valve, parameters
 from hpmodel.model import MODELS
 
+__all__ = ["add_parsers", "cmd_export"]
+
 
 def cmd_export(args) -> object:
     """``hpmodel export``: the vehicle system as an FMU or C sources (:mod:`hpmodel.export`), with what it holds."""

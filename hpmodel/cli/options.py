@@ -17,6 +17,32 @@ from hpmodel import configs, files, inputs, valves, vehicle
 from hpmodel import params as hp
 from hpmodel.model import MODELS
 
+__all__ = [
+    "assumption_parser",
+    "check_options",
+    "chosen_assumptions",
+    "chosen_valve",
+    "CIRCUIT_HELP",
+    "common_parser",
+    "Failed",
+    "INPUTS",
+    "models",
+    "NO_PARAMETERS",
+    "OUTPUTS",
+    "parameters",
+    "parsed_bounds",
+    "Parser",
+    "PLOT_FORMATS",
+    "ROAD_OPTIONS",
+    "TABLE_FORMATS",
+    "UsageError",
+    "Uses",
+    "uses",
+    "USES",
+    "valve_parser",
+    "VALVE_USES",
+]
+
 
 class UsageError(ValueError):
     """Bad command-line input."""

@@ -12,6 +12,8 @@ import numpy as np
 from hpmodel import files, simulation, valves
 from hpmodel.cli.options import UsageError
 
+__all__ = ["description", "partial_path", "plot", "print_result", "save", "save_figure", "save_table", "table", "warn"]
+
 
 def save(args, path: str, write, binary: bool = False) -> None:
     """Write ``path`` atomically; a failure is kept (``args.file_errors``) and reported after the result

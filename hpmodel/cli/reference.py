@@ -4,7 +4,7 @@
 group (:data:`hpmodel.cli.GROUPS`, in their order), its help, and every option with its value, choices,
 default and help. The options several commands share (the parent parsers of :mod:`hpmodel.cli.options`)
 are listed once, and each command names the sets it takes. The markdown is built here, not by argparse's
-help formatter, so it does not depend on the terminal's width; ``tests/test_docs.py`` fails when
+help formatter, so it does not depend on the terminal's width; ``tests/cli/test_docs.py`` fails when
 ``docs/cli.md`` differs from it.
 """
 
@@ -16,6 +16,8 @@ import sys
 
 from hpmodel import cli, files
 from hpmodel.cli import options
+
+__all__ = ["arguments", "COMMAND", "main", "option_line", "render", "SHARED", "subcommands"]
 
 #: the shared option sets, by the title the reference gives them, with the parser that holds each
 SHARED = {
@@ -154,7 +156,7 @@ def render() -> str:
     lines = [
         "# Command-line reference",
         "",
-        f"Generated from `hpmodel`'s parser by `{COMMAND}`; do not edit (`tests/test_docs.py` fails when "
+        f"Generated from `hpmodel`'s parser by `{COMMAND}`; do not edit (`tests/cli/test_docs.py` fails when "
         "this page differs from the parser). `hpmodel COMMAND --help` prints the same per command.",
         "",
         _markdown(top.description).rstrip(".") + ".",

@@ -6,6 +6,8 @@ from hpmodel import damping, excitation, files, metrics
 from hpmodel.cli.options import NO_PARAMETERS, PLOT_FORMATS, TABLE_FORMATS, parameters
 from hpmodel.cli.output import plot, save_table, warn
 
+__all__ = ["add_parsers", "cmd_road", "cmd_weighting", "OUTPUTS", "USES"]
+
 #: which options each command of this group and its modes use (:class:`hpmodel.cli.options.Uses`)
 USES = {
     "weighting": NO_PARAMETERS,

@@ -32,6 +32,8 @@ from hpmodel.cli.options import (
 from hpmodel.cli.output import description, partial_path, plot, save_table, warn
 from hpmodel.model import MODELS
 
+__all__ = ["add_parsers", "cmd_simulate", "cmd_transmissibility", "OUTPUTS", "PLOT_RESPONSES", "SWEEP_STEP", "USES"]
+
 #: which options each command of this group and its modes use (:class:`hpmodel.cli.options.Uses`)
 USES = {
     "simulate": {

@@ -11,6 +11,8 @@ from hpmodel.cli.options import CIRCUIT_HELP, UsageError, models, parameters, us
 from hpmodel.model import MODELS
 from hpmodel.thesis import values as thesis
 
+__all__ = ["add_parsers", "cmd_limits", "cmd_static", "USES"]
+
 #: which options each command of this group and its modes use (:class:`hpmodel.cli.options.Uses`)
 USES = {
     "static": {"--ride-height-valve": uses("--load-range")},

@@ -14,6 +14,8 @@ from hpmodel.cli.output import table
 from hpmodel.thesis import errata, identification
 from hpmodel.thesis import reproduce as rp
 
+__all__ = ["add_parsers", "checkout", "cmd_errata", "cmd_identify", "cmd_regenerate", "cmd_reproduce", "USES"]
+
 #: which options each command of this group and its modes use (:class:`hpmodel.cli.options.Uses`)
 USES = {
     "identify": {

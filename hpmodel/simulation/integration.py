@@ -35,6 +35,37 @@ from hpmodel.excitation import Excitation
 from hpmodel.simulation import results, vectorised
 from hpmodel.simulation.errors import SimulationError
 
+__all__ = [
+    "call",
+    "CALL_SPAN",
+    "check",
+    "check_size",
+    "compile_rhs",
+    "compiled_problem",
+    "COMPRESSIBLE_MAX_ORDER",
+    "default_max_step",
+    "dense_spacing",
+    "FLAGS",
+    "integrator",
+    "judge",
+    "LOCATE_STEPS",
+    "march",
+    "MAX_BYTES",
+    "MAX_ROLL",
+    "MAX_STEPS",
+    "plan",
+    "problem",
+    "run_columns",
+    "samples",
+    "simulate",
+    "STEP_FRACTION",
+    "SUMMARY_STEP",
+    "sweep_columns",
+    "TIME_LIMIT",
+    "times",
+    "watch",
+]
+
 #: maximum step as a fraction of the shortest input feature
 STEP_FRACTION = 0.25
 
@@ -76,7 +107,7 @@ def check(
 #: highest BDF order for compressible struts: once the seal friction saturates, the floating piston on
 #: the chamber-2 oil is a lightly damped 1-1.3 kHz mode outside the stability wedges of orders 4 and 5,
 #: which make CVODES cut its step; order 3 takes 30 % fewer steps, 1.8 times faster, within 1e-7 rad
-#: of a reference at rtol 1e-10 (IC-I, out-of-phase bump, 10 s; tests/test_time_response.py)
+#: of a reference at rtol 1e-10 (IC-I, out-of-phase bump, 10 s; tests/runtime/test_time_response.py)
 COMPRESSIBLE_MAX_ORDER = 3
 
 

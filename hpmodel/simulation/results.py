@@ -12,6 +12,8 @@ from hpmodel import files, signals, validity
 from hpmodel.simulation import vectorised
 from hpmodel.simulation.errors import SimulationError
 
+__all__ = ["RESPONSES", "Result", "summary_row", "Sweep", "write_summaries"]
+
 
 class Result:
     """Named time series of one simulation and how it ended.

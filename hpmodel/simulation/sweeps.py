@@ -13,6 +13,8 @@ from hpmodel import vehicle as hv
 from hpmodel.excitation import Excitation
 from hpmodel.simulation import integration, results
 
+__all__ = ["CHUNK_PER_THREAD", "sweep", "sweep_summaries", "SWEEP_SUMMARY_STEP"]
+
 #: designs per thread in one threaded map call of a sweep (a progress step)
 CHUNK_PER_THREAD = 4
 

@@ -7,6 +7,8 @@ import functools
 import casadi as ca
 import numpy as np
 
+__all__ = ["MAP_CHUNK", "mapped", "mapped_call", "rows"]
+
 #: points per call of :func:`mapped_call`
 MAP_CHUNK = 4096
 

@@ -15,6 +15,8 @@ import numpy as np
 from hpmodel import analysis, configs, excitation, signals, simulation, valves, vehicle
 from hpmodel.params import Parameters
 
+__all__ = ["EXCITATIONS", "frequencies", "FREQUENCY_READINGS", "GRID", "measure", "run", "VALVES"]
+
 #: duration and output step of the runs [s]
 DURATION, STEP = 5.0, 0.005
 EXCITATIONS = {

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from hpmodel import model as hm
 
+__all__ = ["report", "rows"]
+
 
 def report() -> dict:
     """The errata report: entries, transcription fixes, summary."""

@@ -30,6 +30,25 @@ from hpmodel.params import Parameters
 from hpmodel.thesis import chapter4
 from hpmodel.thesis import values as thesis
 
+__all__ = [
+    "chapter4_values",
+    "CHAPTER_4_DEFAULT",
+    "CHAPTER_4_IDENTIFIED",
+    "CHAPTER_4_READINGS",
+    "CHAPTER_4_TIME_DOMAIN",
+    "CHAPTER_4_TRANSMISSIBILITY",
+    "CHAPTER_4_VALUES",
+    "component_ratios",
+    "IDENTIFIED_RELATIVE_ERROR",
+    "identify_chapter4",
+    "identify_interconnection_valve",
+    "identify_interconnection_valves",
+    "identify_pipe_length",
+    "TABLE_3_5",
+    "TABLE_3_6",
+    "TABLE_3_6_CONFIGS",
+]
+
 #: Table 3.5: (configuration, diameter m, velocity m/s) -> (FDS/FDT, FDC/FDT, FDL/FDT)
 TABLE_3_5 = {
     ("IC-I", 0.012, 0.01): (1.70, -0.28, -0.42),

@@ -6,6 +6,19 @@ expected value from the code under test).
 
 from __future__ import annotations
 
+__all__ = [
+    "LOAD_FACTORS",
+    "REL_TOL",
+    "SECTION_4_3_1",
+    "SECTION_4_3_2",
+    "SECTION_4_5",
+    "SECTION_4_5_PEAKS",
+    "TABLE_3_3",
+    "TABLE_3_4",
+    "TEXT",
+    "TIME_REL_TOL",
+]
+
 #: Table 3.3, per strut (load, rate) and per strut pair (roll stiffness)
 TABLE_3_3 = {
     "load_capacity_kg": {"UC": 4437.04, "UC-RB": 4437.04, "IC-I": 4437.04, "IC-II": 4437.04, "IC-IIa": 4437.04},

@@ -14,6 +14,27 @@ from hpmodel.thesis import identification
 from hpmodel.thesis import values as thesis
 from hpmodel.thesis.reproduce.common import THESIS_OIL, Check, Note, Results, both, figure
 
+__all__ = [
+    "ANGLES",
+    "damping_figures",
+    "DEFLECTION",
+    "figures",
+    "PANELS",
+    "roll_moment_check",
+    "run",
+    "STROKES",
+    "table_3_3",
+    "table_3_4",
+    "table_3_5",
+    "table_3_6",
+    "text_checks",
+    "valve_figures",
+    "VALVE_TABLE",
+    "VALVE_TEXT",
+    "valve_text_checks",
+    "VELOCITIES",
+]
+
 STROKES = np.linspace(-0.1, 0.1, 41)
 ANGLES = np.linspace(-0.1, 0.1, 41)
 

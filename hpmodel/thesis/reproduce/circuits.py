@@ -19,6 +19,8 @@ from hpmodel import configs, damping, excitation, schematic, simulation, statics
 from hpmodel.params import Parameters
 from hpmodel.thesis.reproduce.common import THESIS, THESIS_OIL, Results, figure
 
+__all__ = ["AGREE", "equality", "example", "RATES", "ROLL_RATES", "run"]
+
 #: the example circuit beyond the thesis and the thesis layout it extends
 EXAMPLE, BASE = "IC-I-ACC", "IC-I"
 #: relative difference under which two derivations of one value agree (rounding of the generated code)

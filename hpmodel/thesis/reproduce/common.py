@@ -17,6 +17,23 @@ import numpy as np
 from hpmodel import vehicle
 from hpmodel.model import MODELS
 
+__all__ = [
+    "as_number",
+    "both",
+    "Check",
+    "COINCIDE",
+    "drawing",
+    "figure",
+    "Note",
+    "NOTE_KINDS",
+    "processes",
+    "Results",
+    "shown",
+    "THESIS",
+    "THESIS_OIL",
+    "write_csv",
+]
+
 #: the thesis' assumption set, under which its values are reproduced: oil without a pressure floor,
 #: struts without stops, tyres that never leave the road (the section "Physical limits" says where
 #: that set leaves physics and gives the physical model's values beside)

@@ -13,6 +13,8 @@ from hpmodel.params import Parameters
 from hpmodel.thesis import chapter4, identification
 from hpmodel.thesis.reproduce.common import Results, as_number
 
+__all__ = ["LIMIT_MEASURES", "physical_limits", "run"]
+
 #: what each chapter-4 run is judged by in the physical-limits section
 LIMIT_MEASURES = {
     "lateral": ("peak sprung roll", "rad", lambda r: float(np.max(np.abs(r["theta_s"])))),

@@ -25,6 +25,8 @@ from hpmodel.thesis import errata
 from hpmodel.thesis.reproduce.common import NOTE_KINDS, Check, Note, Results, shown, write_csv
 from hpmodel.thesis.reproduce.section_4_3 import READINGS
 
+__all__ = ["EXTRAS", "FIGURE_KEY", "findings", "headline", "STYLE", "TITLES", "write"]
+
 #: each section's title (the sections of :data:`hpmodel.thesis.reproduce.SECTIONS`)
 TITLES = {
     "chapter3": "Chapter 3: statics, damping and valves (Tables 3.3-3.6, Figs 3.2-3.15)",

@@ -14,6 +14,8 @@ from hpmodel import design
 from hpmodel.params import Parameters
 from hpmodel.thesis.reproduce.common import Results
 
+__all__ = ["FIGURE", "run"]
+
 #: the figure's file stem (its data: design_fronts.csv, written by the report)
 FIGURE = "design_fronts"
 

@@ -15,6 +15,20 @@ from hpmodel.thesis import chapter4, identification
 from hpmodel.thesis import values as thesis
 from hpmodel.thesis.reproduce.common import THESIS, Check, Note, Results, figure
 
+__all__ = [
+    "BUMPS",
+    "compressible_figure",
+    "FAILED",
+    "READING",
+    "READINGS",
+    "readings",
+    "run",
+    "THESIS_VALUES",
+    "TIME_FIGURES",
+    "time_responses",
+    "UC_FREQUENCY",
+]
+
 #: figure -> (excitation, series, axis label)
 TIME_FIGURES = {
     "fig_4_3": ("lateral", "theta_s", "sprung roll angle [rad]"),

@@ -14,6 +14,17 @@ from hpmodel.thesis import chapter4
 from hpmodel.thesis import values as thesis
 from hpmodel.thesis.reproduce.common import THESIS, Check, Note, Results, figure, processes
 
+__all__ = [
+    "CURVE_PROCESSES",
+    "DAMPED",
+    "OTHERS",
+    "run",
+    "SECTION_4_5_PEAKS",
+    "transmissibility_checks",
+    "TRANSMISSIBILITY_FIGURES",
+    "UNSTABLE",
+]
+
 #: Figs 4.10-4.15: (mode, valves) of each figure
 TRANSMISSIBILITY_FIGURES = {
     "fig_4_10": ("vertical", "none"),

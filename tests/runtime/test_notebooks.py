@@ -6,11 +6,16 @@ import jupytext
 import nbclient
 import pytest
 
-ROOT = Path(__file__).resolve().parent.parent
-NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.py"))
+ROOT = Path(__file__).resolve().parents[2]
+#: the notebooks that execute in under 10 s (--durations); the others are out of the quick run
+QUICK = {"01_static_properties"}
+NOTEBOOKS = [
+    pytest.param(p, id=p.stem, marks=() if p.stem in QUICK else pytest.mark.slow)
+    for p in sorted((ROOT / "notebooks").glob("*.py"))
+]
 
 
-@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", NOTEBOOKS)
 def test_notebook_executes(path):
     nb = jupytext.read(path)
     client = nbclient.NotebookClient(

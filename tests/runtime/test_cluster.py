@@ -13,6 +13,8 @@ from hpmodel import cli, cluster, configs, excitation, simulation, vehicle
 from hpmodel.params import Parameters
 
 pytest.importorskip("distributed")
+#: Dask clusters start in seconds and a killed worker is waited for (19 s measured): out of the quick run
+pytestmark = pytest.mark.slow
 P = Parameters()
 SYSTEM = vehicle.VehicleSystem(configs.get("IC-I"), P, "derived", assumptions=vehicle.THESIS)
 BUMP = excitation.RoadPulse("out")

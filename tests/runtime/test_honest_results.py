@@ -19,7 +19,7 @@ from hpmodel import cli, configs, excitation, files, fitting, signals, simulatio
 from hpmodel.params import Parameters
 
 P = Parameters()
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def run(capsys, *argv):
@@ -328,6 +328,7 @@ def test_json_fields_carry_units_and_what_was_computed(capsys):
 # --- quiet solvers and progress ---------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_a_short_reproduction_prints_no_solver_text(tmp_path, capfd):
     # chapter 4 holds the published IC-IIa runs that fail inside SUNDIALS
     assert cli.main(["reproduce", "--only", "chapter4", "--out", str(tmp_path)]) == 0

@@ -34,7 +34,7 @@ from hpmodel.cli import main
 from hpmodel.params import Parameters
 from hpmodel.simulation import integration
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 #: sprung roll: the integrators' tolerances (measured 3e-6-9e-5 of the peak)
 ROLL_REL = 5e-4
 #: sprung vertical and roll accelerations: the hold's feedthrough (module docstring; measured 7e-5-7e-4, the

@@ -13,7 +13,7 @@ from derive.symbols import P_40, V_40
 from hpmodel import circuit as hc
 from hpmodel import model as hm
 
-DATA = json.loads((Path(__file__).parent / "data" / "thesis_functions.json").read_text())
+DATA = json.loads((Path(__file__).resolve().parents[1] / "data" / "thesis_functions.json").read_text())
 #: labels the circuit path renamed (one name per concept: the gas volumes are V_4l, V_4r everywhere)
 RENAMED = {"V_4_l": "V_4l", "V_4_r": "V_4r"}
 
@@ -207,7 +207,7 @@ def test_two_accumulators_on_a_line_act_as_their_summed_volume(cache, tmp_path_f
     summed = N * P40 * AE**2 / 2e-3
     assert statics.stiffness(c, Parameters())["vertical_rate"]["K_x_l"] == pytest.approx(summed, rel=1e-9)
     # the dynamic model at zero frequency: the static roll under 0.1 m/s^2 (the links' volumes solved so that no link
-    # carries a drop) against the two-mass closed form of tests/test_ride.py with K_theta = 2 L_s^2 K per pair
+    # carries a drop) against the two-mass closed form of tests/runtime/test_ride.py with K_theta = 2 L_s^2 K per pair
     s = vehicle.VehicleSystem(c, Parameters(), "derived", assumptions=vehicle.THESIS)
     k = 1 / (1 / (2 * 2 * 0.8**2 * summed) + 1 / (2 * 2 * 3574800.0 * 1.03**2))
     assert analysis.roll_gradient(s, 0.1) == pytest.approx(17748.0 * 1.179 / (k - 17748.0 * 9.81 * 1.179), rel=5e-3)

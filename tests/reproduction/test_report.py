@@ -10,6 +10,7 @@ from hpmodel.thesis import identification
 from hpmodel.thesis.reproduce import chapter3, common
 
 
+@pytest.mark.slow
 def test_a_short_reproduction_reads_in_a_browser(tmp_path, capsys, monkeypatch, open_report):
     assert cli.main(["reproduce", "--only", "chapter3", "--out", str(tmp_path), "--quiet"]) == 0
     out = capsys.readouterr().out

@@ -166,7 +166,7 @@ def test_reproduce_writes_tables_figures_and_report(capsys, tmp_path, request):
     report = (tmp_path / "report.md").read_text()
     assert report.count("**no**") == summary["total"] - summary["reproduced"]  # every miss is shown
     # physical limits: UC's rebound at 0.6 m/s needs a negative absolute pressure in chamber 1 (the
-    # closed form of tests/test_physical_limits.py puts its onset at 0.40 m/s); every row outside
+    # closed form of tests/runtime/test_physical_limits.py puts its onset at 0.40 m/s); every row outside
     # physics is marked in the report
     limits = {r["item"]: r for r in summary["physical_limits"]}
     rebound = limits["FDT at -0.6 m/s (vertical, extension), UC, no valves"]
@@ -200,7 +200,7 @@ def test_regenerate_finds_the_checkout_from_the_working_directory(tmp_path, monk
     # user runs the command, and elsewhere the message says what is missing
     import hpmodel.cli as cli
 
-    root = Path(__file__).resolve().parent.parent
+    root = Path(__file__).resolve().parents[2]
     assert cli.thesis.checkout(root / "hpmodel") == root and cli.thesis.checkout(root / "tests" / "x") == root
     assert cli.thesis.checkout(tmp_path) is None
     monkeypatch.setattr(cli.thesis, "checkout", lambda start=None: None)
@@ -214,7 +214,7 @@ def test_runtime_does_not_import_sympy():
         "statics.static_properties(configs.get('IC-I'), params.Parameters(), 'published'); errata.report(); "
         "assert 'sympy' not in sys.modules, 'sympy imported'"
     )
-    subprocess.run([sys.executable, "-c", code], check=True, cwd=Path(__file__).resolve().parent.parent)
+    subprocess.run([sys.executable, "-c", code], check=True, cwd=Path(__file__).resolve().parents[2])
 
 
 def test_installed_console_script(tmp_path):
@@ -234,7 +234,7 @@ def test_the_installed_package_has_every_subpackage(tmp_path):
     import sys
     from pathlib import Path
 
-    root = Path(__file__).resolve().parent.parent
+    root = Path(__file__).resolve().parents[2]
     names = sorted(
         "hpmodel" + "".join("." + part for part in d.relative_to(root / "hpmodel").parts)
         for d in [root / "hpmodel", *(root / "hpmodel").rglob("*")]

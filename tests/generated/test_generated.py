@@ -15,7 +15,7 @@ from derive.symbols import v_l, v_r, x_l, x_r
 from hpmodel import model as hm
 from tests.conftest import CODEGEN_REL
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 GENERATED = sorted((ROOT / "generated").glob("*.py")) + [ROOT / "docs" / "errata.md"]
 
 

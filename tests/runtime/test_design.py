@@ -35,7 +35,7 @@ def problem():
     return problem
 
 
-@pytest.mark.parametrize("count", [1, 3])
+@pytest.mark.parametrize("count", [1, pytest.param(3, marks=pytest.mark.slow)])  # three: 14-16 s
 @pytest.mark.parametrize("point", [(58e-6, 0.03, 1.539), (1.2e-4, 0.015, 3.0)])
 def test_sensitivities_equal_central_differences(problem, count, point):
     # CasADi's CVODES forward sensitivities, one and three parameters at once (issue reports of wrong
@@ -75,7 +75,7 @@ def test_the_optimum_meets_the_limit_and_its_resimulation_confirms_it():
 
 @pytest.mark.slow
 def test_an_infeasible_roll_limit_is_reported_not_optimised():
-    # 5 mrad under 3 m/s^2 is below even the static roll (0.013 rad per m/s^2, tests/test_ride.py)
+    # 5 mrad under 3 m/s^2 is below even the static roll (0.013 rad per m/s^2, tests/runtime/test_ride.py)
     result = design.optimise(
         "IC-I", {"strut.orifice_area": (2e-5, 3e-4)}, P, roll_limit=0.005, road=("C", 25.0, 1.0, 1)
     )
