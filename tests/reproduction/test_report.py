@@ -4,6 +4,7 @@ and the figures' legends and thesis points."""
 import json
 
 import numpy as np
+import pytest
 
 from hpmodel import cli
 from hpmodel.thesis import identification
