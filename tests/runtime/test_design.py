@@ -35,7 +35,8 @@ def problem():
     return problem
 
 
-@pytest.mark.parametrize("count", [1, pytest.param(3, marks=pytest.mark.slow)])  # three: 14-16 s
+@pytest.mark.slow  # 8-16 s each (--durations)
+@pytest.mark.parametrize("count", [1, 3])
 @pytest.mark.parametrize("point", [(58e-6, 0.03, 1.539), (1.2e-4, 0.015, 3.0)])
 def test_sensitivities_equal_central_differences(problem, count, point):
     # CasADi's CVODES forward sensitivities, one and three parameters at once (issue reports of wrong
@@ -255,6 +256,7 @@ def test_thesis_designs_on_the_ride_roll_plane():
         design.fronts(("IC-I",), ("shim",), (), ("C", 25.0, 0.5, 1), P)
 
 
+@pytest.mark.slow  # 8-9 s
 def test_five_sensitivities_at_once_with_the_damping_valve():
     # five parameters differentiated together through IDAS (the damping valve's drops are algebraic), the
     # case CasADi issue reports name as fragile for CVODES, against central differences of the same problem

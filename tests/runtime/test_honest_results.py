@@ -383,6 +383,7 @@ def _on_a_terminal(argv) -> str:
     return shown.decode(errors="replace")
 
 
+@pytest.mark.slow  # a pseudo-terminal run of 20 designs, 7 s
 def test_progress_shows_on_a_terminal_only():
     script = str(Path(sys.executable).parent / "hpmodel")
     argv = [

@@ -153,6 +153,7 @@ def test_resolution_raises_the_harmonics_until_the_tail_is_small(monkeypatch):
     assert not row["settled"] and row["harmonics"] == periodic.MAX_HARMONICS
 
 
+@pytest.mark.slow  # two processes started, 5-7 s
 def test_curves_on_a_process_per_core_equal_the_curves_in_process():
     # hpmodel reproduce solves section 4.5's curves on one process per core, one thread each
     from hpmodel.thesis.reproduce import section_4_5 as section
