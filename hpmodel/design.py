@@ -25,8 +25,10 @@ limits it reaches.
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
@@ -35,6 +37,9 @@ from hpmodel import configs, console, excitation, inputs, metrics, ride, simulat
 from hpmodel.fitting import IterationProgress
 from hpmodel.params import Parameters
 from hpmodel.thesis import chapter4
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = [
     "CHAMBERS",
@@ -366,7 +371,7 @@ class Problem:
         return ca.Function("roll", [P], [theta], ["P"], ["theta_s"])
 
     def constraints(
-        self, P, roll_limit: float | None, limits: dict[str, float]
+        self, P: ca.MX, roll_limit: float | None, limits: dict[str, float]
     ) -> tuple[ca.MX, np.ndarray, np.ndarray]:
         """``(g, lbg, ubg)`` of the roll limit and the road ``limits`` at the design ``P``."""
         g, lo, hi = [], [], []
@@ -385,7 +390,7 @@ class Problem:
             return ca.MX(0, 1), np.zeros(0), np.zeros(0)
         return ca.vertcat(*g), np.concatenate(lo), np.concatenate(hi)
 
-    def measure(self, x, objective: str, limits) -> dict[str, float]:
+    def measure(self, x: np.ndarray, objective: str, limits: Iterable[str]) -> dict[str, float]:
         """At design ``x``, from one road run: the weighted RMS, the ``objective`` (as ``"objective"``) and
         the road limits ``limits`` (the larger side of each ratio, the lowest pressure: a second run)."""
         road = self.road(x)
@@ -478,7 +483,7 @@ def optimise(
     road: tuple = ride.ROAD,
     start: dict | None = None,
     max_iterations: int = 50,
-    valve=None,
+    valve: str | valves.Valve | None = None,
     limits: dict | None = None,
     objective: str = "weighted_rms",
 ) -> DesignResult:
@@ -611,7 +616,12 @@ def _designed(config: str, params: Parameters, variables: dict, valve, physical:
 
 
 def resimulate(
-    config: str, params: Parameters, variables: dict, valve, road: excitation.Excitation, duration: float
+    config: str,
+    params: Parameters,
+    variables: dict,
+    valve: valves.Valve | None,
+    road: excitation.Excitation,
+    duration: float,
 ) -> dict:
     """The design re-run by :func:`hpmodel.simulation.simulate` (the thesis' set, as optimised): its
     weighted RMS, road limits and peak roll under the step, and the physical limits the physical model
@@ -648,11 +658,11 @@ def resimulate(
 def pareto(
     config: str,
     bounds: dict,
-    limits,
+    limits: Sequence[float] | np.ndarray,
     params: Parameters | None = None,
     road: tuple = ride.ROAD,
     max_iterations: int = 50,
-    valve=None,
+    valve: str | valves.Valve | None = None,
     road_limits: dict | None = None,
     relative: bool = False,
 ) -> tuple[dict, list[DesignResult]]:
@@ -713,9 +723,9 @@ FRONT_VALVES = ("none", "damping")
 
 
 def fronts(
-    names=tuple(configs.PRESETS),
-    valve_names=FRONT_VALVES,
-    factors=FRONT_FACTORS,
+    names: Sequence[str] = tuple(configs.PRESETS),
+    valve_names: Sequence[str] = FRONT_VALVES,
+    factors: Sequence[float] = FRONT_FACTORS,
     road: tuple = FRONT_ROAD,
     params: Parameters | None = None,
     scheduler: str | None = None,
@@ -794,7 +804,7 @@ def _front(config: str, valve: str, factors: tuple, road: tuple, p: Parameters) 
     ]
 
 
-def front_figure(rows: list[dict], title: str):
+def front_figure(rows: list[dict], title: str) -> Figure:
     """The rows of :func:`fronts` in one matplotlib figure: weighted RMS against peak roll, one colour per
     configuration, each front solid without valve, dashed with the damping valve and dotted with the
     normally-open valve, the thesis' designs as markers (circles, triangles, squares)."""

@@ -32,11 +32,13 @@ faded in over its first :data:`ROAD_FADE` seconds so that the vehicle starts on 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import casadi as ca
 import numpy as np
+from numpy.typing import ArrayLike
 
 from hpmodel import inputs
 
@@ -120,11 +122,11 @@ class Excitation:
 
     symbols = ()
 
-    def road(self, t):
+    def road(self, t: ca.SX) -> tuple[ca.SX | float, ...]:
         """``(x_ol, x_or, x_ol', x_or')`` [m, m/s] at time ``t`` (CasADi expression)."""
         return (0.0, 0.0, 0.0, 0.0)
 
-    def lateral(self, t):
+    def lateral(self, t: ca.SX) -> ca.SX | float:
         """Lateral acceleration ``a_y`` [m/s^2] at time ``t`` (CasADi expression)."""
         return 0.0
 
@@ -160,7 +162,7 @@ class Excitation:
             ]
         return []
 
-    def sample(self, times) -> dict[str, np.ndarray]:
+    def sample(self, times: Sequence[float] | np.ndarray) -> dict[str, np.ndarray]:
         """The input at ``times`` [s]: road inputs, their rates and ``a_y``."""
         t = ca.SX.sym("t")
         f = ca.Function("input", [t], [ca.vertcat(*self.road(t), self.lateral(t))])
@@ -187,7 +189,7 @@ class LateralStep(Excitation):
         _positive("lateral step magnitude [m/s^2]", self.magnitude, 20.0)
         _positive("lateral step sigma [1/s]", self.sigma, 1e4)
 
-    def lateral(self, t):
+    def lateral(self, t: ca.SX) -> ca.SX | float:
         """``a_y`` [m/s^2] at time ``t``: eq 4.2's rounded step."""
         return self.magnitude * (1 - ca.exp(-self.sigma * t) * (1 + self.sigma * t))
 
@@ -229,7 +231,7 @@ class SineWithDwell(Excitation):
         _positive("sine-with-dwell dwell [s]", self.dwell, 100.0)
         _start("sine-with-dwell", self.start)
 
-    def lateral(self, t):
+    def lateral(self, t: ca.SX) -> ca.SX | float:
         """``a_y`` [m/s^2] at time ``t``: the sine, its dwell at ``-A``, then its last quarter (class docstring)."""
         w, t0 = 2 * math.pi * self.frequency, self.start
         hold = t0 + 0.75 / self.frequency
@@ -296,7 +298,7 @@ class RoadPulse(Excitation):
         """Time ``b_e`` [s] at which the tyres leave the bump."""
         return self.start + self.duration
 
-    def road(self, t):
+    def road(self, t: ca.SX) -> tuple[ca.SX | float, ...]:
         """``(x_ol, x_or, x_ol', x_or')`` [m, m/s]: eq 4.3's half sine and its rate (mirrored out of phase)."""
         w = 2 * math.pi * self.frequency
         inside = ca.logic_and(t >= self.start, t <= self.start + self.duration)
@@ -332,7 +334,7 @@ class Harmonic(Excitation):
     def _omega(self):
         return 2 * math.pi * self.frequency
 
-    def road(self, t):
+    def road(self, t: ca.SX) -> tuple[ca.SX | float, ...]:
         """``(x_ol, x_or, x_ol', x_or')`` [m, m/s]: ``X sin(2 pi f t)`` and its rate (mirrored out of phase)."""
         w = self._omega()
         x, xd = self.amplitude * ca.sin(w * t), self.amplitude * w * ca.cos(w * t)
@@ -421,13 +423,13 @@ class TimeSeries(Excitation):
             held
         )
 
-    def road(self, t):
+    def road(self, t: ca.SX) -> tuple[ca.SX | float, ...]:
         """``(x_ol, x_or, x_ol', x_or')`` [m, m/s] at time ``t``: the interpolated samples and their slopes."""
         left, right = self._interp(t, self.x_ol), self._interp(t, self.x_or)
         # rates: the slopes of the interpolation, zero outside the span where the input is held
         return left, right, ca.jacobian(left, t), ca.jacobian(right, t)
 
-    def lateral(self, t):
+    def lateral(self, t: ca.SX) -> ca.SX | float:
         """``a_y`` [m/s^2] at time ``t``, interpolated (0 for a table without lateral acceleration)."""
         return self._interp(t, self.a_y) if any(self.a_y) else 0.0  # a road has none: no spline to build
 
@@ -502,7 +504,7 @@ def _road_class(road_class: str) -> str:
     return road_class
 
 
-def road_coherence(road_class: str, n, track: float) -> np.ndarray:
+def road_coherence(road_class: str, n: ArrayLike, track: float) -> np.ndarray:
     """Magnitude-squared coherence ``gamma^2(n)`` of the two tracks ``track`` [m] apart at spatial
     frequencies ``n`` [cycles/m] (module docstring)."""
     omega_p, p = ROAD_COHERENCE[_road_class(road_class)]

@@ -10,11 +10,13 @@ measured force-velocity data of any configuration and model.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import casadi as ca
 import numpy as np
+from numpy.typing import ArrayLike
 
 from hpmodel import console, damping, inputs, validity, valves
 from hpmodel import model as hm
@@ -144,23 +146,23 @@ class NumericResidual(ca.Callback):
         self._cache: dict[bytes, np.ndarray] = {}
         self.construct(name, {})
 
-    def get_n_in(self):
+    def get_n_in(self) -> int:
         """CasADi callback protocol: one input, the unknowns."""
         return 1
 
-    def get_n_out(self):
+    def get_n_out(self) -> int:
         """CasADi callback protocol: one output, the residuals."""
         return 1
 
-    def get_sparsity_in(self, i):
+    def get_sparsity_in(self, i: int) -> ca.Sparsity:
         """CasADi callback protocol: the unknowns, a dense vector."""
         return ca.Sparsity.dense(self._n_in)
 
-    def get_sparsity_out(self, i):
+    def get_sparsity_out(self, i: int) -> ca.Sparsity:
         """CasADi callback protocol: the residuals, a dense vector."""
         return ca.Sparsity.dense(self._n_out)
 
-    def eval(self, arg):
+    def eval(self, arg: list[ca.DM]) -> list[ca.DM]:
         """CasADi callback protocol: the residuals at the unknowns ``arg[0]`` (:meth:`residual`)."""
         return [ca.DM(self.residual(np.array(arg[0].full()).ravel()))]
 
@@ -173,11 +175,13 @@ class NumericResidual(ca.Callback):
             self._cache[key] = np.asarray(self._fn(x), dtype=float).ravel()
         return self._cache[key]
 
-    def has_jacobian(self):
+    def has_jacobian(self) -> bool:
         """CasADi callback protocol: the Jacobian is given (by central differences)."""
         return True
 
-    def get_jacobian(self, name, inames, onames, opts):
+    def get_jacobian(
+        self, name: str, inames: list[str], onames: list[str], opts: dict[str, object]
+    ) -> _DifferenceJacobian:
         """CasADi callback protocol: the central-difference Jacobian (kept on ``self``: CasADi holds no reference)."""
         self._jacobian = _DifferenceJacobian(name, self)  # the callback must outlive this call
         return self._jacobian
@@ -222,7 +226,13 @@ class _DifferenceJacobian(ca.Callback):
 
 
 def least_squares(
-    residual_fn, names: list[str], x0, lower, upper, residual_unit: str = "", numeric: bool = False
+    residual_fn: Callable[[ca.SX | ca.MX], ca.SX | ca.MX],
+    names: list[str],
+    x0: ArrayLike,
+    lower: ArrayLike,
+    upper: ArrayLike,
+    residual_unit: str = "",
+    numeric: bool = False,
 ) -> FitResult:
     """Minimise ``0.5 |r(theta)|^2`` over ``theta`` within bounds, by Ipopt.
 
@@ -304,23 +314,23 @@ class IterationProgress(ca.Callback):
         self._nx, self._bar = nx, bar
         self.construct(name, {})
 
-    def get_n_in(self):
+    def get_n_in(self) -> int:
         """CasADi callback protocol: the inputs are Ipopt's outputs."""
         return ca.nlpsol_n_out()
 
-    def get_n_out(self):
+    def get_n_out(self) -> int:
         """CasADi callback protocol: one output, ignored."""
         return 1
 
-    def get_name_in(self, i):
+    def get_name_in(self, i: int) -> str:
         """CasADi callback protocol: the name of Ipopt's output ``i``."""
         return ca.nlpsol_out(i)
 
-    def get_name_out(self, i):
+    def get_name_out(self, i: int) -> str:
         """CasADi callback protocol: the output's name."""
         return "ret"
 
-    def get_sparsity_in(self, i):
+    def get_sparsity_in(self, i: int) -> ca.Sparsity:
         """CasADi callback protocol: the objective a scalar, ``x`` and ``lam_x`` dense vectors, the rest not taken."""
         n = ca.nlpsol_out(i)
         if n == "f":
@@ -329,7 +339,7 @@ class IterationProgress(ca.Callback):
             return ca.Sparsity.dense(self._nx)
         return ca.Sparsity(0, 0)
 
-    def eval(self, arg):
+    def eval(self, arg: list[ca.DM]) -> list[int]:
         """Advance the progress bar by one iteration; 0 (Ipopt goes on)."""
         self._bar.update(1)
         return [0]

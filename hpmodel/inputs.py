@@ -28,9 +28,18 @@ import math
 import numbers as _numbers
 import re
 import tomllib
+from collections.abc import Collection
 from pathlib import Path
+from typing import TYPE_CHECKING, TypeVar
 
 import numpy as np
+
+if TYPE_CHECKING:  # inputs is imported by the modules these come from
+    from hpmodel.circuit import Circuit
+    from hpmodel.params import Parameters
+    from hpmodel.valves import Valve
+
+_T = TypeVar("_T")
 
 __all__ = [
     "choice",
@@ -68,9 +77,9 @@ def _range(low: float, high: float, low_open: bool, high_open: bool) -> str:
 
 
 def number(
-    value,
+    value: object,
     what: str,
-    error=InputError,
+    error: type[Exception] = InputError,
     low: float = -math.inf,
     high: float = math.inf,
     low_open: bool = False,
@@ -93,7 +102,7 @@ def number(
     return value
 
 
-def integer(value, what: str, error=InputError, low: int = -(2**63), high: int = 2**63 - 1) -> int:
+def integer(value: object, what: str, error: type[Exception] = InputError, low: int = -(2**63), high: int = 2**63 - 1) -> int:
     """``value`` as an int within ``[low, high]``; a float (even ``2.0``), a boolean or a string is refused."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, _numbers.Integral):
         raise error(f"{what} must be a whole number (int), got {_kind(value)}")
@@ -102,7 +111,7 @@ def integer(value, what: str, error=InputError, low: int = -(2**63), high: int =
     return int(value)
 
 
-def flag(value, what: str, error=InputError) -> bool:
+def flag(value: object, what: str, error: type[Exception] = InputError) -> bool:
     """``value`` as a flag: True or False only (``"no"``, 0 or None are refused: ``"no"`` would be true)."""
     if not isinstance(value, (bool, np.bool_)):
         raise error(f"{what} must be True or False, got {_kind(value)}")
@@ -110,9 +119,9 @@ def flag(value, what: str, error=InputError) -> bool:
 
 
 def numbers(
-    values,
+    values: object,
     what: str,
-    error=InputError,
+    error: type[Exception] = InputError,
     low: float = -math.inf,
     high: float = math.inf,
     low_open: bool = False,
@@ -143,14 +152,16 @@ def numbers(
     return array
 
 
-def choice(value, what: str, valid, error=InputError) -> str:
+def choice(value: object, what: str, valid: Collection[str], error: type[Exception] = InputError) -> str:
     """``value``, one of ``valid`` (compared exactly)."""
     if not isinstance(value, str) or value not in valid:
         raise error(f"unknown {what} {value!r}; valid: {', '.join(map(str, valid))}")
     return value
 
 
-def instance(value, what: str, kind, error=InputError, hint: str = ""):
+def instance(
+    value: _T, what: str, kind: type | tuple[type, ...], error: type[Exception] = InputError, hint: str = ""
+) -> _T:
     """``value`` if it is a ``kind`` (a class or a tuple of classes), else refused naming what it is."""
     if not isinstance(value, kind):
         names = " or ".join(k.__name__ for k in (kind if isinstance(kind, tuple) else (kind,)))
@@ -159,14 +170,16 @@ def instance(value, what: str, kind, error=InputError, hint: str = ""):
     return value
 
 
-def mapping(value, what: str, error=InputError) -> dict:
+def mapping(value: object, what: str, error: type[Exception] = InputError) -> dict:
     """``value`` as a dict with string keys (``{"group.field": value}``)."""
     if not isinstance(value, dict) or not all(isinstance(k, str) for k in value):
         raise error(f"{what} must be a dict of names to values, got {_kind(value)}")
     return value
 
 
-def model_arguments(config, params, model: str, valve=None, error=InputError) -> tuple:
+def model_arguments(
+    config: Circuit | str, params: Parameters, model: str, valve: Valve | None = None, error: type[Exception] = InputError
+) -> tuple[Circuit, Parameters, str, Valve | None]:
     """The arguments most public functions begin with, checked: ``config`` a
     :class:`~hpmodel.circuit.Circuit` (or the name of a preset or circuit file), ``params`` a
     :class:`~hpmodel.params.Parameters`, ``model`` "derived" or "published", ``valve`` None or a valve of
@@ -192,7 +205,7 @@ def model_arguments(config, params, model: str, valve=None, error=InputError) ->
     return config, params, model, valve
 
 
-def parameters(params, error=InputError):
+def parameters(params: Parameters | None, error: type[Exception] = InputError) -> Parameters:
     """``params``, a :class:`~hpmodel.params.Parameters`, or the thesis' own where it is None."""
     from hpmodel.params import Parameters
 
@@ -209,7 +222,7 @@ NUMBER = re.compile(r"[+-]?(?:(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|i
 INTEGER = re.compile(r"[+-]?[0-9]+")
 
 
-def parse_number(text: str, what: str, error=InputError) -> float:
+def parse_number(text: str, what: str, error: type[Exception] = InputError) -> float:
     """The number ``text`` (see :data:`NUMBER`), or ``error`` naming ``what``, the text and, for a
     decimal comma or a digit separator, the fix."""
     if not isinstance(text, str) or not NUMBER.fullmatch(text):
@@ -224,7 +237,7 @@ def parse_number(text: str, what: str, error=InputError) -> float:
     return float(text)
 
 
-def parse_integer(text: str, what: str, error=InputError) -> int:
+def parse_integer(text: str, what: str, error: type[Exception] = InputError) -> int:
     """The whole number ``text`` (digits with an optional sign), or ``error`` naming ``what``."""
     if not isinstance(text, str) or not INTEGER.fullmatch(text):
         raise error(f"{what}: {text!r} is not a whole number (digits only)")

@@ -28,6 +28,7 @@ import time as clock
 
 import casadi as ca
 import numpy as np
+from numpy.typing import ArrayLike
 
 from hpmodel import console, inputs, valves
 from hpmodel import vehicle as hv
@@ -76,8 +77,8 @@ MAX_ROLL = 0.35
 
 
 def check(
-    system,
-    excitation,
+    system: hv.VehicleSystem,
+    excitation: Excitation,
     duration: float,
     output_step: float,
     rtol: float,
@@ -312,7 +313,18 @@ def simulate(
 
 
 def judge(
-    system, excitation, f, time, X, Z, p, error: str | None, rtol, atol, max_step, stopped: str | None = None
+    system: hv.VehicleSystem,
+    excitation: Excitation,
+    f: hv.Functions,
+    time: np.ndarray,
+    X: np.ndarray,
+    Z: np.ndarray,
+    p: np.ndarray,
+    error: str | None,
+    rtol: float,
+    atol: float,
+    max_step: float,
+    stopped: str | None = None,
 ) -> tuple[int, str]:
     """How far one design got (rows of ``time``) and how it ended, the same for every path: the model's
     range checks on its finite prefix (roll, gas and oil volumes, aerated-oil pressures); else the budget
@@ -361,7 +373,7 @@ def problem(system: hv.VehicleSystem, excitation: Excitation) -> tuple[dict, str
 
 
 @functools.lru_cache(maxsize=32)
-def compiled_problem(system, excitation, jit: bool = False) -> tuple[dict, str, str]:
+def compiled_problem(system: hv.VehicleSystem, excitation: Excitation, jit: bool = False) -> tuple[dict, str, str]:
     """:func:`problem`, with ``jit`` its right-hand side compiled (:func:`compile_rhs`, once per system and
     excitation): the problem, its solver's name and whether it was compiled ("off", "compiled" or
     "not compiled: why")."""
@@ -377,7 +389,14 @@ def compiled_problem(system, excitation, jit: bool = False) -> tuple[dict, str, 
 
 @functools.lru_cache(maxsize=32)
 def integrator(
-    system, excitation, grid: tuple, rtol, atol, max_step, max_steps: int = MAX_STEPS, jit: bool = False
+    system: hv.VehicleSystem,
+    excitation: Excitation,
+    grid: tuple,
+    rtol: float,
+    atol: float,
+    max_step: float,
+    max_steps: int = MAX_STEPS,
+    jit: bool = False,
 ) -> tuple[ca.Function, str, str]:
     """An integrator from 0 (cached: repeated runs reuse it) over the times ``grid`` (a tuple, from the start
     time ``t0`` of its parameters); at most ``max_steps`` internal steps per interval. With ``jit`` the
@@ -397,7 +416,14 @@ def integrator(
 
 
 def plan(
-    system, excitation, time: np.ndarray, rtol, atol, max_step, max_steps: int, jit: bool
+    system: hv.VehicleSystem,
+    excitation: Excitation,
+    time: np.ndarray,
+    rtol: float,
+    atol: float,
+    max_step: float,
+    max_steps: int,
+    jit: bool,
 ) -> tuple[list, str, str]:
     """The calls that integrate over ``time`` (:func:`march`): ``(first, last, integrator)`` rows of
     :data:`CALL_SPAN` simulated seconds each (the grid's uniform part shares one integrator, started at
@@ -417,7 +443,7 @@ def plan(
     return calls + [(first, len(time) - 1, rest)], solver, compiled
 
 
-def watch(system) -> tuple[list[int], np.ndarray]:
+def watch(system: hv.VehicleSystem) -> tuple[list[int], np.ndarray]:
     """The rolls :func:`march` watches between calls (:data:`MAX_ROLL`): their indices among the states
     and their scales."""
     index = [system.states.index(k) for k in ("theta_s", "theta_u")]
@@ -514,7 +540,7 @@ def _jit_directory() -> str:
     return folder + os.sep
 
 
-def call(integrator: ca.Function, x0, z0, p) -> tuple[np.ndarray, np.ndarray, str | None]:
+def call(integrator: ca.Function, x0: ArrayLike, z0: ArrayLike, p: ArrayLike) -> tuple[np.ndarray, np.ndarray, str | None]:
     """One evaluation of ``integrator`` (or of its ``map`` over the rows of ``x0``, ``z0``, ``p``)
     writing straight into numpy arrays: CasADi's buffered call, no conversion of the outputs, the
     solvers' text captured (:mod:`hpmodel.console`). Returns arrays ``(designs, n_out + 1, n)`` (the
