@@ -102,7 +102,9 @@ def number(
     return value
 
 
-def integer(value: object, what: str, error: type[Exception] = InputError, low: int = -(2**63), high: int = 2**63 - 1) -> int:
+def integer(
+    value: object, what: str, error: type[Exception] = InputError, low: int = -(2**63), high: int = 2**63 - 1
+) -> int:
     """``value`` as an int within ``[low, high]``; a float (even ``2.0``), a boolean or a string is refused."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, _numbers.Integral):
         raise error(f"{what} must be a whole number (int), got {_kind(value)}")
@@ -178,7 +180,11 @@ def mapping(value: object, what: str, error: type[Exception] = InputError) -> di
 
 
 def model_arguments(
-    config: Circuit | str, params: Parameters, model: str, valve: Valve | None = None, error: type[Exception] = InputError
+    config: Circuit | str,
+    params: Parameters,
+    model: str,
+    valve: Valve | None = None,
+    error: type[Exception] = InputError,
 ) -> tuple[Circuit, Parameters, str, Valve | None]:
     """The arguments most public functions begin with, checked: ``config`` a
     :class:`~hpmodel.circuit.Circuit` (or the name of a preset or circuit file), ``params`` a

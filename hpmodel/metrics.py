@@ -25,8 +25,10 @@ from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
+from numpy.typing import ArrayLike
 
 from hpmodel import inputs
+from hpmodel.params import Parameters
 
 __all__ = [
     "BAND_Q",
@@ -79,7 +81,7 @@ def sections(name: str) -> list[tuple[tuple[float, float, float], tuple[float, f
     return out
 
 
-def gain(name: str, frequencies) -> np.ndarray:
+def gain(name: str, frequencies: ArrayLike) -> np.ndarray:
     """``|W(j 2 pi f)|`` of weighting ``name`` at each frequency [Hz] (the standard's tables list it as
     the weighting factor)."""
     f = inputs.numbers(frequencies, "frequencies", MetricsError, low=0.0, low_open=True, unit="Hz", scalar=True)
@@ -132,7 +134,7 @@ def state_space(name: str) -> StateSpace:
     return StateSpace(A, B, C, D)
 
 
-def filter_expressions(name: str, u, x) -> tuple:
+def filter_expressions(name: str, u: ca.SX, x: ca.SX) -> tuple[ca.SX, ca.SX]:
     """CasADi rate ``x'`` and output ``y`` of weighting ``name`` for input ``u`` and states ``x``."""
     s = state_space(name)
     return ca.mtimes(ca.DM(s.A), x) + ca.DM(s.B) * u, ca.dot(ca.DM(s.C), x) + s.D * u
@@ -151,25 +153,25 @@ def _integral(t: np.ndarray, y: np.ndarray) -> float:
     return float(np.sum((y[1:] + y[:-1]) * np.diff(t)) / 2)
 
 
-def rms(time, y) -> float:
+def rms(time: ArrayLike, y: ArrayLike) -> float:
     """``(1/T int y^2 dt)^(1/2)`` (trapezoidal rule)."""
     t, y = _signal(time, y)
     return math.sqrt(_integral(t, y**2) / (t[-1] - t[0]))
 
 
-def vdv(time, y) -> float:
+def vdv(time: ArrayLike, y: ArrayLike) -> float:
     """Vibration dose value ``(int y^4 dt)^(1/4)``."""
     t, y = _signal(time, y)
     return _integral(t, y**4) ** 0.25
 
 
-def crest_factor(time, y) -> float:
+def crest_factor(time: ArrayLike, y: ArrayLike) -> float:
     """``max |y| / RMS`` (infinite for a zero signal with a nonzero peak cannot occur: 0 / 0 gives 0)."""
     value = rms(time, y)
     return float(np.max(np.abs(y)) / value) if value > 0 else 0.0
 
 
-def of_run(time, series: dict, params) -> dict:
+def of_run(time: ArrayLike, series: dict, params: Parameters) -> dict:
     """The metrics a run's dense ``series`` (:attr:`hpmodel.simulation.Result.dense_series`) allows.
 
     Each is named with its unit:

@@ -23,6 +23,7 @@ away from the two transitions.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import casadi as ca
@@ -111,13 +112,13 @@ class DampingValve:
             return self.transition_velocity
         return TRANSITION_VELOCITY["interconnected" if config.interconnected else "unconnected"]
 
-    def effective(self, config: Circuit, params: Parameters, model: str, velocities) -> dict:
+    def effective(self, config: Circuit, params: Parameters, model: str, velocities: Sequence[float]) -> dict:
         """Symbol values that put the valve at its opening for strut velocities ``velocities``."""
         area, _ = effective_area(self, config, params, orifice_flow(config, params, velocities))
         return {"A_12": area}
 
 
-def orifice_flow(config: Circuit, params: Parameters, velocities) -> float:
+def orifice_flow(config: Circuit, params: Parameters, velocities: Sequence[float]) -> float:
     """|flow| [m^3/s] through the 1-2 orifices of the right strut at strut velocities ``[v_l, v_r]``.
 
     In vertical and roll motion both struts' orifices carry the same magnitude.
@@ -149,7 +150,7 @@ def damping_valve_parameters(valve: DampingValve, config: Circuit, params: Param
     return [config.effective_orifice_area(params), valve.area_ratio, p_low, p_high, valve.smoothing]
 
 
-def area(valve: DampingValve, config: Circuit, params: Parameters, drops) -> np.ndarray:
+def area(valve: DampingValve, config: Circuit, params: Parameters, drops: Iterable[float]) -> np.ndarray:
     """Total flow area [m^2] at each pressure drop [Pa] (eq 3.6, Fig 3.8(a))."""
     p = damping_valve_parameters(valve, config, params)
     index = LAWS.index(valve.law)
@@ -283,7 +284,7 @@ class InterconnectionValve:
             *self.taps,
         )
 
-    def thresholds(self, config: Circuit, params: Parameters, model: str, **settings) -> tuple:
+    def thresholds(self, config: Circuit, params: Parameters, model: str, **settings: float | ca.SX) -> tuple:
         """``(P_cl, P_ch)`` [Pa]: the control drop at the closing velocity with the valve open,
         and at the closed velocity with the valve at ``d``. ``settings`` (``minimum_diameter``,
         ``closing_velocity``, ``closed_velocity``) may be CasADi symbols."""
@@ -296,7 +297,7 @@ class InterconnectionValve:
             return f(0.0, low, p)[3], f(0.0, high, p)[3]
         return f(0.0, low, p)[0][self.output], f(1e6, high, p)[0][self.output]
 
-    def parameters(self, config: Circuit, params: Parameters, model: str, **settings):
+    def parameters(self, config: Circuit, params: Parameters, model: str, **settings: float | ca.SX) -> ca.DM | ca.SX:
         """The ``p`` input of the generated ``interconnection_valve`` (``settings`` as for :meth:`thresholds`)."""
         if params.pipe.count != 1:
             raise ValveError(
@@ -344,7 +345,9 @@ class InterconnectionValve:
             )
         return root, root, p
 
-    def total_drop(self, config: Circuit, params: Parameters, model: str, flow, **settings):
+    def total_drop(
+        self, config: Circuit, params: Parameters, model: str, flow: float | ca.SX, **settings: float | ca.SX
+    ) -> float | ca.DM | ca.SX:
         """Total drop [Pa] across valve and pipe at pipe flow ``flow`` >= 0 [m^3/s].
 
         Explicit for ``sensing="pipe"`` (and then CasADi-symbolic in ``flow`` and ``settings``);
@@ -366,7 +369,9 @@ class InterconnectionValve:
             "total_drop_pa": drop,
         }
 
-    def effective(self, config: Circuit, params: Parameters, model: str, velocities, **settings) -> dict:
+    def effective(
+        self, config: Circuit, params: Parameters, model: str, velocities: Sequence[float], **settings: float | ca.SX
+    ) -> dict:
         """Symbol values that put the valve into the force functions at strut velocities
         ``velocities``: the pipe length whose laminar drop (the generated ``sensed``) is the
         valve's total drop."""
@@ -389,7 +394,7 @@ def _right_flow(config: Circuit, params: Parameters, velocities, restriction) ->
     return abs(float(q[next(i for i, k in enumerate(labels) if restriction(k))]))
 
 
-def pipe_flow(config: Circuit, params: Parameters, velocities) -> float:
+def pipe_flow(config: Circuit, params: Parameters, velocities: Sequence[float]) -> float:
     """|flow| [m^3/s] in the pipe feeding the right strut's chamber 3 at ``[v_l, v_r]``."""
     return _right_flow(config, params, velocities, lambda k: k.startswith("Q_pipe") and k.endswith("_3r"))
 

@@ -9,6 +9,7 @@
 
 from __future__ import annotations
 
+import argparse
 import importlib.util
 import os
 import subprocess
@@ -28,7 +29,7 @@ USES = {f"circuit {action}": NO_PARAMETERS for action in ("export", "check", "dr
 OUTPUTS = {"circuit export": {"--out": (".toml",)}, "circuit draw": {"--out": PLOT_FORMATS}}
 
 
-def cmd_export(args) -> object:
+def cmd_export(args: argparse.Namespace) -> object:
     """``circuit export NAME --out FILE``: the preset's file, comments and all."""
     if args.name not in hc.presets():
         raise UsageError(
@@ -50,7 +51,7 @@ def _state(circuit: hc.Circuit) -> str:
     return f"derived: {path}" if path.is_file() else f"not derived yet: hpmodel circuit derive {circuit.source}"
 
 
-def cmd_check(args) -> object:
+def cmd_check(args: argparse.Namespace) -> object:
     """``circuit check FILE``: what the circuit holds, or the reason it cannot be a suspension."""
     circuit = hc.load(args.file)
     report = {**circuit.describe(), "model": _state(circuit)}
@@ -80,7 +81,7 @@ def cmd_check(args) -> object:
     return {"output": "\n".join(lines + ["", table(rows)])}
 
 
-def cmd_draw(args) -> object:
+def cmd_draw(args: argparse.Namespace) -> object:
     """``circuit draw FILE --out FILE.png``: the schematic."""
     from hpmodel import schematic
 
@@ -93,7 +94,7 @@ def cmd_draw(args) -> object:
     return {"circuit": circuit.name, "out": args.out, "output": f"{circuit.name}: schematic written to {args.out}"}
 
 
-def cmd_derive(args) -> object:
+def cmd_derive(args: argparse.Namespace) -> object:
     """``circuit derive FILE``: ``python -m derive --circuit FILE`` in a process of its own (the runtime never
     imports sympy), its module written to the user cache or reused while the file and ``derive/`` are unchanged."""
     circuit = hc.load(args.file)
@@ -123,7 +124,7 @@ def cmd_derive(args) -> object:
     return result
 
 
-def add_parsers(sub, parents: dict) -> None:
+def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
     """The ``circuit`` command and its actions."""
     c = sub.add_parser(
         "circuit",

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import sys
 
@@ -56,7 +57,7 @@ def _damping_params(args, config) -> hp.Parameters:
     return p.replace(overrides)
 
 
-def cmd_damping(args) -> object:
+def cmd_damping(args: argparse.Namespace) -> object:
     """``hpmodel damping``: the force-velocity characteristics (vertical mode) or the roll damping moment
     (roll mode) at the given velocities, with their validity warnings."""
     config = configs.get(args.config)
@@ -96,7 +97,7 @@ def cmd_damping(args) -> object:
     return rows
 
 
-def cmd_fit(args) -> object:
+def cmd_fit(args: argparse.Namespace) -> object:
     """``hpmodel fit``: the parameters ``--estimate`` names, fitted to force-velocity data by Ipopt
     (:func:`hpmodel.fitting.fit`), with their standard errors; a warning for each estimate on its bound."""
     p = parameters(args)
@@ -152,7 +153,7 @@ def cmd_fit(args) -> object:
     return out
 
 
-def add_parsers(sub, parents: dict) -> None:
+def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
     """The sub-commands of this group (their parents: ``common``, ``valve``, ``assumptions``)."""
     d = sub.add_parser(
         "damping",

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import sys
 
 from hpmodel import configs, damping, design, excitation, ride
@@ -53,7 +54,7 @@ USES = {
 OUTPUTS = {"optimise": {"--plot": PLOT_FORMATS}}
 
 
-def cmd_optimise(args) -> object:
+def cmd_optimise(args: argparse.Namespace) -> object:
     """``hpmodel optimise``: the design of least Wk-weighted vertical acceleration on a road under a roll limit."""
     if args.fronts:
         return _fronts(args)
@@ -227,7 +228,7 @@ def _pareto(args, bounds: dict, road: tuple, road_limits: dict) -> object:
     return out
 
 
-def add_parsers(sub, parents: dict) -> None:
+def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
     """The sub-commands of this group (their parents: ``common``, ``valve``, ``assumptions``)."""
     o = sub.add_parser(
         "optimise",

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import argparse
+
 from hpmodel import configs, export, vehicle
 from hpmodel.cli.options import CIRCUIT_HELP, Failed, chosen_assumptions, chosen_valve, parameters
 from hpmodel.model import MODELS
@@ -9,7 +11,7 @@ from hpmodel.model import MODELS
 __all__ = ["add_parsers", "cmd_export"]
 
 
-def cmd_export(args) -> object:
+def cmd_export(args: argparse.Namespace) -> object:
     """``hpmodel export``: the vehicle system as an FMU or C sources (:mod:`hpmodel.export`), with what it holds."""
     system = vehicle.VehicleSystem(
         configs.get(args.config),
@@ -37,7 +39,7 @@ def cmd_export(args) -> object:
     return rows + [{"kind": "written", "name": ", ".join(result["files"]), "unit": "", "start": ""}]
 
 
-def add_parsers(sub, parents: dict) -> None:
+def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
     """The sub-commands of this group (their parents: ``common``, ``valve``, ``assumptions``)."""
     ex = sub.add_parser(
         "export",

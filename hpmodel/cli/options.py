@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import importlib.util
+from collections.abc import Iterable
 from pathlib import Path
 
 from hpmodel import configs, files, inputs, valves, vehicle
@@ -118,7 +119,7 @@ class Parser(argparse.ArgumentParser):
     ACTIONS = {None: _Once, "store_true": _Flag, "append": _Append}
     TYPES = {float: _strict(inputs.parse_number), int: _strict(inputs.parse_integer)}
 
-    def add_argument(self, *args, **kwargs):
+    def add_argument(self, *args: str, **kwargs: object) -> argparse.Action:
         """Add an option whose action records that it was given (:data:`ACTIONS`) and whose float or int type
         is read strictly (:data:`TYPES`)."""
         kwargs["action"] = self.ACTIONS.get(kwargs.get("action"), kwargs.get("action"))
@@ -192,7 +193,7 @@ def assumption_parser() -> Parser:
     return parser
 
 
-def parameters(args) -> hp.Parameters:
+def parameters(args: argparse.Namespace) -> hp.Parameters:
     """The parameter set of ``--params`` (default: the thesis') with each ``--set NAME=VALUE`` applied."""
     p = hp.Parameters.from_toml(args.params) if args.params else hp.Parameters()
     return p.replace(dict(hp.parse_override(s) for s in args.set or []))
@@ -203,7 +204,7 @@ def models(choice: str) -> tuple[str, ...]:
     return MODELS if choice == "both" else (choice,)
 
 
-def parsed_bounds(option: str, texts) -> dict[str, tuple[float, float]]:
+def parsed_bounds(option: str, texts: Iterable[str] | None) -> dict[str, tuple[float, float]]:
     """``NAME=LOWER:UPPER`` values of a repeatable ``option``, by name (a name given twice is refused)."""
     bounds = {}
     for text in texts or []:
@@ -217,7 +218,7 @@ def parsed_bounds(option: str, texts) -> dict[str, tuple[float, float]]:
     return bounds
 
 
-def chosen_valve(args) -> valves.Valve | None:
+def chosen_valve(args: argparse.Namespace) -> valves.Valve | None:
     """The valve chosen by ``--valve`` and its options."""
     if args.valve == "damping":
         return valves.DampingValve(area_ratio=args.area_ratio, law=args.valve_law)
@@ -233,7 +234,7 @@ def chosen_valve(args) -> valves.Valve | None:
     return None
 
 
-def chosen_assumptions(args) -> vehicle.Assumptions:
+def chosen_assumptions(args: argparse.Namespace) -> vehicle.Assumptions:
     """The vehicle assumptions of the command's options (:class:`hpmodel.vehicle.Assumptions`; a command
     without ``--one-strut-per-side`` or ``--no-gravity-roll`` keeps the thesis' choice)."""
     return vehicle.Assumptions(
@@ -324,7 +325,7 @@ def _unmet(term: str, args, options: dict) -> str | None:
     return None if present else f"goes with {' or '.join(name.split('|'))}"
 
 
-def check_options(args) -> None:
+def check_options(args: argparse.Namespace) -> None:
     """Refuse (:class:`UsageError`) an option the command or its mode does not use (:data:`USES`), an output
     whose extension is not one of its formats (:data:`OUTPUTS`), and two outputs, or an output and an input,
     given the same path; before any work."""

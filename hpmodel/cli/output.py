@@ -3,19 +3,27 @@ the result), its warnings on stderr."""
 
 from __future__ import annotations
 
+import argparse
 import json
 import sys
+from collections.abc import Callable
 from pathlib import Path
+from typing import IO, TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from hpmodel import files, simulation, valves
+from hpmodel.circuit import Circuit
 from hpmodel.cli.options import UsageError
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["description", "partial_path", "plot", "print_result", "save", "save_figure", "save_table", "table", "warn"]
 
 
-def save(args, path: str, write, binary: bool = False) -> None:
+def save(args: argparse.Namespace, path: str, write: Callable[[IO], object], binary: bool = False) -> None:
     """Write ``path`` atomically; a failure is kept (``args.file_errors``) and reported after the result
     is printed, so that what was computed is not lost."""
     try:
@@ -24,7 +32,7 @@ def save(args, path: str, write, binary: bool = False) -> None:
         args.file_errors.append(f"cannot write {path}: {err.strerror or err}")
 
 
-def save_table(args, path: str, write) -> None:
+def save_table(args: argparse.Namespace, path: str, write: Callable[[], object]) -> None:
     """``write()`` of a table at ``path`` (:func:`hpmodel.files.write_table`): a format that needs a
     missing library is bad input; a failed write is kept and reported after the result, as :func:`save`."""
     try:
@@ -53,14 +61,21 @@ def table(rows: list[dict]) -> str:
     return "\n".join([line(keys)] + [line(c) for c in cells])
 
 
-def save_figure(args, fig, path: str | None = None) -> None:
+def save_figure(args: argparse.Namespace, fig: Figure, path: str | None = None) -> None:
     """Write ``fig`` to ``path`` (default ``args.plot``) in the format its extension names (:data:`PLOT_FORMATS`),
     atomically."""
     path = args.plot if path is None else path
     save(args, path, lambda fh: fig.savefig(fh, format=Path(path).suffix[1:].lower(), dpi=110), binary=True)
 
 
-def plot(args, title: str, x, panels: dict[str, dict], xlabel: str, points=None) -> None:
+def plot(
+    args: argparse.Namespace,
+    title: str,
+    x: ArrayLike,
+    panels: dict[str, dict],
+    xlabel: str,
+    points: tuple[ArrayLike, ArrayLike] | None = None,
+) -> None:
     """A plot at ``args.plot`` (:func:`save_figure`): one panel per y axis label (one unit each), ``title``
     naming what is shown, legends beside the axes (never over the data)."""
     import matplotlib
@@ -84,7 +99,7 @@ def plot(args, title: str, x, panels: dict[str, dict], xlabel: str, points=None)
     plt.close(fig)
 
 
-def description(config, model: str, valve) -> str:
+def description(config: Circuit, model: str, valve: valves.Valve | None) -> str:
     """``"IC-I, derived model, no valve"``: what a plot shows."""
     kind = valves.name(valve)
     return f"{config.name}, {model} model, {'no' if kind == 'none' else kind} valve"
@@ -103,7 +118,7 @@ def partial_path(path: str) -> str:
     return f"{stem}.partial.{suffix}" if dot and stem else f"{path}.partial"
 
 
-def print_result(args, result) -> None:
+def print_result(args: argparse.Namespace, result: dict | list[dict]) -> None:
     """Print a command's result: as JSON with ``--json``, else a list of rows as a :func:`table`, else its
     ``output`` text."""
     if args.json:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import argparse
+
 from hpmodel import damping, excitation, files, metrics
 from hpmodel.cli.options import NO_PARAMETERS, PLOT_FORMATS, TABLE_FORMATS, parameters
 from hpmodel.cli.output import plot, save_table, warn
@@ -17,7 +19,7 @@ USES = {
 OUTPUTS = {"road": {"--out": TABLE_FORMATS, "--plot": PLOT_FORMATS}}
 
 
-def cmd_road(args) -> object:
+def cmd_road(args: argparse.Namespace) -> object:
     """``hpmodel road``: two ISO 8608 tracks at a speed, as the CSV ``--excitation csv:FILE`` reads, and
     the realised PSD and coherence of the same road against the class (flagged where it is too short)."""
     track = 2 * parameters(args).vehicle.tyre_half_track
@@ -71,7 +73,7 @@ def cmd_road(args) -> object:
     ]
 
 
-def cmd_weighting(args) -> object:
+def cmd_weighting(args: argparse.Namespace) -> object:
     """``hpmodel weighting``: the gain of an ISO 2631-1 weighting at the given frequencies."""
     f = damping.parse_velocities(args.frequencies, "frequencies")
     return [
@@ -80,7 +82,7 @@ def cmd_weighting(args) -> object:
     ]
 
 
-def add_parsers(sub, parents: dict) -> None:
+def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
     """The sub-commands of this group (their parents: ``common``, ``valve``, ``assumptions``)."""
     rd = sub.add_parser("road", parents=[parents["common"]], help="two ISO 8608 random road tracks as a CSV excitation")
     rd.add_argument(

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import sys
 
 from hpmodel import (
@@ -91,7 +92,7 @@ def _response_table(responses: dict) -> list[dict]:
     return rows
 
 
-def cmd_simulate(args) -> object:
+def cmd_simulate(args: argparse.Namespace) -> object:
     """``hpmodel simulate``: a time response of the roll-plane vehicle to ``--excitation`` (chapter 4): the
     peaks of its responses and its ride metrics, the series written to ``--out``; ``--sweep`` runs one per
     design instead."""
@@ -226,7 +227,7 @@ def _compiled(args, how: str) -> None:
         print(f"hpmodel simulate: warning: --jit: the right-hand side ran uncompiled ({how})", file=sys.stderr)
 
 
-def cmd_transmissibility(args) -> object:
+def cmd_transmissibility(args: argparse.Namespace) -> object:
     """``hpmodel transmissibility``: the sprung and unsprung displacement transmissibility per frequency
     (section 4.5), from periodic orbits, or linearised at the static equilibrium with ``--linear``."""
     config = configs.get(args.config)
@@ -280,7 +281,7 @@ def cmd_transmissibility(args) -> object:
     return out
 
 
-def add_parsers(sub, parents: dict) -> None:
+def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
     """The sub-commands of this group (their parents: ``common``, ``valve``, ``assumptions``)."""
     t = sub.add_parser(
         "simulate",

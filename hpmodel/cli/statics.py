@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import sys
 
 import numpy as np
@@ -39,7 +40,7 @@ def _loads(text: str, nominal: float) -> list[float]:
     ]
 
 
-def cmd_static(args) -> object:
+def cmd_static(args: argparse.Namespace) -> object:
     """``hpmodel static``: static properties of each circuit (Table 3.3), or over a range of loads with
     ``--load-range`` (Table 3.4), with a warning per row outside the strut's geometry."""
     p = parameters(args)
@@ -68,7 +69,7 @@ def _static_warnings(rows: list[dict]) -> None:
             print(f"hpmodel static: warning: {r['config']} ({r['model']}{load}): {line}", file=sys.stderr)
 
 
-def cmd_limits(args) -> object:
+def cmd_limits(args: argparse.Namespace) -> object:
     """``hpmodel limits``: the strut velocities [m/s] at which each circuit and valve variant starts to
     cavitate, in compression and extension, per mode (:func:`hpmodel.damping.cavitation_onset`)."""
     p = parameters(args)
@@ -91,7 +92,7 @@ def cmd_limits(args) -> object:
     return rows
 
 
-def add_parsers(sub, parents: dict) -> None:
+def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
     """The sub-commands of this group (their parents: ``common``, ``valve``, ``assumptions``)."""
     s = sub.add_parser("static", parents=[parents["common"]], help="static properties (Tables 3.3, 3.4)")
     s.add_argument("--config", "--circuit", action="append", metavar="NAME|FILE", help=CIRCUIT_HELP + " (repeatable)")

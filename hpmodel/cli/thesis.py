@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import os
 import subprocess
@@ -28,7 +29,7 @@ USES = {
 }
 
 
-def cmd_identify(args) -> object:
+def cmd_identify(args: argparse.Namespace) -> object:
     """``hpmodel identify``: the values the thesis leaves unstated, fitted to its tables: the pipe length to
     Table 3.5, the interconnection valves to Table 3.6, chapter 4's readings with ``--table 4``."""
     if args.table == "4":
@@ -127,7 +128,7 @@ def _identify_chapter4(args) -> object:
     return rows
 
 
-def cmd_errata(args) -> object:
+def cmd_errata(args: argparse.Namespace) -> object:
     """``hpmodel errata``: the printed equations against the derivation (:mod:`hpmodel.thesis.errata`)."""
     return errata.report() if args.json else errata.rows()
 
@@ -142,7 +143,7 @@ def checkout(start: Path | None = None) -> Path | None:
     return None
 
 
-def cmd_regenerate(args) -> object:
+def cmd_regenerate(args: argparse.Namespace) -> object:
     """``hpmodel regenerate``: ``python -m derive`` in the checkout (``--check``: fail if ``generated/`` is
     stale), with its output."""
     root = checkout()
@@ -174,7 +175,7 @@ def cmd_regenerate(args) -> object:
     return result
 
 
-def cmd_reproduce(args) -> object:
+def cmd_reproduce(args: argparse.Namespace) -> object:
     """``hpmodel reproduce``: every reproduced table and figure written to ``--out``, with a line per section
     (``--verbose``: every value)."""
     out = Path(args.out)
@@ -223,7 +224,7 @@ def cmd_reproduce(args) -> object:
     return {"output": "\n".join(lines)}
 
 
-def add_parsers(sub, parents: dict) -> None:
+def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
     """The sub-commands of this group (their parents: ``common``, ``valve``, ``assumptions``)."""
     i = sub.add_parser("identify", parents=[parents["common"]], help="identify unstated values from Table 3.5 or 3.6")
     i.add_argument(

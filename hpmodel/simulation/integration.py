@@ -540,7 +540,9 @@ def _jit_directory() -> str:
     return folder + os.sep
 
 
-def call(integrator: ca.Function, x0: ArrayLike, z0: ArrayLike, p: ArrayLike) -> tuple[np.ndarray, np.ndarray, str | None]:
+def call(
+    integrator: ca.Function, x0: ArrayLike, z0: ArrayLike, p: ArrayLike
+) -> tuple[np.ndarray, np.ndarray, str | None]:
     """One evaluation of ``integrator`` (or of its ``map`` over the rows of ``x0``, ``z0``, ``p``)
     writing straight into numpy arrays: CasADi's buffered call, no conversion of the outputs, the
     solvers' text captured (:mod:`hpmodel.console`). Returns arrays ``(designs, n_out + 1, n)`` (the
