@@ -20,6 +20,7 @@ own drop ``P_1 - P_2`` (eq 3.6); the normally-open valve's drop follows its cont
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -98,7 +99,9 @@ def _links(config: Circuit, params: Parameters):
 FLOW_SCALE = 1e-3
 
 
-def explicit_state(config: Circuit, params: Parameters, x, v, valve=None) -> PairState:
+def explicit_state(
+    config: Circuit, params: Parameters, x: Sequence[float], v: Sequence[float], valve: valves.Valve | None = None
+) -> PairState:
     """The thesis' explicit strut pair (no pressure floor) at compressions ``x`` and velocities ``v``; a circuit
     with links at rest, its links' flows solved (:func:`_links`)."""
     name = f"forces_{config.key}"
@@ -189,7 +192,14 @@ def _solver(config: Circuit, params: Parameters, valve, smoothing: float):
     return solve, outputs, pressure_scale, flow_scale
 
 
-def state(config: Circuit, params: Parameters, x, v, valve=None, law: str = "exact") -> PairState:
+def state(
+    config: Circuit,
+    params: Parameters,
+    x: Sequence[float],
+    v: Sequence[float],
+    valve: valves.Valve | None = None,
+    law: str = "exact",
+) -> PairState:
     """The strut pair at compressions ``x`` [m] and velocities ``v`` [m/s] (``[left, right]``) with
     the nodes without gas held at or above ``fluid.vapour_pressure`` (module docstring).
 

@@ -137,7 +137,7 @@ class Setting:
     default: str | None = None
     description: str = ""
 
-    def check(self, where: str, key: str, value) -> float:
+    def check(self, where: str, key: str, value: object) -> float:
         """``value`` as a float, or a :class:`CircuitError` naming ``where``, ``key`` and the range."""
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise CircuitError(f"{where}: {key} must be a number [{self.unit}], got {value!r}")

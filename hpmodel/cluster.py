@@ -26,12 +26,21 @@ import hashlib
 import logging
 import os
 import pickle
+from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
+from numpy.typing import ArrayLike
 
 from hpmodel import console
 from hpmodel.simulation import integration
+
+if TYPE_CHECKING:
+    import distributed
+
+    from hpmodel.excitation import Excitation
+    from hpmodel.vehicle import VehicleSystem
 
 __all__ = [
     "CHUNK",
@@ -103,7 +112,7 @@ def workers(scheduler: str, tasks: int | None = None) -> int | None:
     return max(1, min(most, tasks or most))
 
 
-def client(scheduler: str, tasks: int | None = None):
+def client(scheduler: str, tasks: int | None = None) -> distributed.Client:
     """A Dask client for ``scheduler`` (module docstring), started once per process and kept (:func:`close`
     ends it); a local cluster has the :func:`workers` of the ``tasks`` it is started for, and a later call
     with more tasks adds workers up to that bound."""
@@ -245,7 +254,7 @@ def map_designs(
     return X, Z, errors, stopped
 
 
-def map_tasks(function, tasks: list[tuple], scheduler: str, description: str) -> list:
+def map_tasks(function: Callable[..., object], tasks: list[tuple], scheduler: str, description: str) -> list:
     """``function(*task)`` for every task of ``tasks`` on the workers of ``scheduler`` (each task one Dask
     task: whole studies, such as one ride-roll front, rather than designs of one integrator), results in
     task order. A task that still fails after Dask's retries gives a :class:`ClusterError` saying why in
@@ -301,14 +310,14 @@ def _summarise_chunk(
 
 
 def map_summaries(
-    system,
-    excitation,
+    system: VehicleSystem,
+    excitation: Excitation,
     duration: float,
     values: dict,
     output_step: float,
     rtol: float,
     atol: float,
-    excitation_values,
+    excitation_values: ArrayLike | None,
     scheduler: str,
     chunk: int = CHUNK,
     time_limit: float | None = None,

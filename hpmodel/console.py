@@ -20,6 +20,7 @@ import os
 import sys
 import tempfile
 import threading
+from collections.abc import Callable, Iterable, Iterator
 
 from tqdm import tqdm
 
@@ -55,7 +56,7 @@ class Captured:
 
 
 @contextlib.contextmanager
-def captured():
+def captured() -> Iterator[Captured]:
     """Capture what C/C++ code writes to file descriptors 1 and 2 inside the block.
 
     Yields a :class:`Captured` whose ``text`` holds it afterwards (also when the block raises).
@@ -90,13 +91,13 @@ def captured():
                     sys.stderr.flush()
 
 
-def solve(function, *args):
+def solve(function: Callable[..., object], *args: object) -> object:
     """Call a CasADi solver (rootfinder, integrator) with its own text captured (:func:`captured`)."""
     with captured():
         return function(*args)
 
 
-def progress(iterable=None, total=None, description: str = ""):
+def progress(iterable: Iterable | None = None, total: int | None = None, description: str = "") -> tqdm:
     """A progress bar over ``iterable`` on stderr, shown only on a terminal and unless quiet."""
     disable = _STATE["quiet"] or not sys.stderr.isatty()
     return tqdm(

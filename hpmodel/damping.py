@@ -19,7 +19,10 @@ chamber pressures of the derived model at the same motion (the printed model giv
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from hpmodel import cavitation as hc
 from hpmodel import inputs, valves
@@ -84,8 +87,8 @@ def pair_state(
     config: Circuit,
     params: Parameters,
     model: str,
-    state,
-    valve=None,
+    state: Sequence[float],
+    valve: valves.Valve | None = None,
     cavitation: bool = True,
     cavitation_law: str = "exact",
 ) -> hc.PairState:
@@ -109,7 +112,7 @@ def characteristics(
     config: Circuit,
     params: Parameters,
     model: str,
-    velocities,
+    velocities: ArrayLike,
     mode: str = "vertical",
     valve: valves.Valve | None = None,
     cavitation: bool = True,
@@ -155,7 +158,7 @@ def roll_moment(
     config: Circuit,
     params: Parameters,
     model: str,
-    roll_velocities,
+    roll_velocities: ArrayLike,
     valve: valves.Valve | None = None,
     cavitation: bool = True,
     cavitation_law: str = "exact",

@@ -51,6 +51,7 @@ import re
 import shutil
 import tempfile
 import xml.etree.ElementTree as ElementTree
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -584,7 +585,7 @@ def _before_end(text: str, block: str) -> str:
     return f"{head}{block}\n{guard}{tail}"
 
 
-def input_table(series: TimeSeries, inputs=tuple(INPUTS), substeps: int = 4) -> np.ndarray:
+def input_table(series: TimeSeries, inputs: Sequence[str] = tuple(INPUTS), substeps: int = 4) -> np.ndarray:
     """The inputs ``inputs`` (names of :data:`INPUTS`) of a time series (a CSV of ``simulate --excitation
     csv:FILE``, linearly interpolated) as a table for an importer that holds each input between its
     solver's stops, as FMPy does (``fmpy.simulate_fmu(..., input=table)``): each sample interval is split

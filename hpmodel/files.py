@@ -6,7 +6,9 @@ from __future__ import annotations
 import csv
 import json
 import os
+from collections.abc import Callable
 from pathlib import Path
+from typing import IO
 
 import numpy as np
 
@@ -17,7 +19,7 @@ class FileFormatError(ValueError):
     """An output whose format cannot be written here (a missing library)."""
 
 
-def atomic_write(path: str | Path, write, binary: bool = False) -> Path:
+def atomic_write(path: str | Path, write: Callable[[IO], object], binary: bool = False) -> Path:
     """Write ``path`` through ``write(file)`` into a temporary file beside it, then move it into place:
     a failure leaves the old file (or none), never a truncated one."""
     path = Path(path)

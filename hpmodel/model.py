@@ -18,6 +18,7 @@ import importlib.util
 import os
 from functools import cache
 from pathlib import Path
+from types import ModuleType
 
 import casadi as ca
 import numpy as np
@@ -78,7 +79,7 @@ CHECKOUT_GENERATED = Path(__file__).resolve().parent.parent / "generated"
 
 
 @cache
-def module(model: str):
+def module(model: str) -> ModuleType:
     """The generated module of ``model`` (or :data:`COMMON`), after checking its stamp (:func:`generated`)."""
     if model != COMMON:
         check_model(model)
@@ -86,7 +87,7 @@ def module(model: str):
 
 
 @cache
-def generated(name: str):
+def generated(name: str) -> ModuleType:
     """The generated module ``name`` (``derived``, ``published``, ``common``, ``errata``), its stamp checked: the
     installed package's ``hpmodel.generated`` (pyproject maps the top-level ``generated/`` there), or a
     checkout's ``generated/``."""

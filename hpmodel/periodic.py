@@ -54,6 +54,7 @@ from typing import NamedTuple
 
 import casadi as ca
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.linalg import lu_factor, lu_solve
 from threadpoolctl import threadpool_limits
 
@@ -473,7 +474,7 @@ def _tail(c: _Collocation, y: np.ndarray) -> np.ndarray:
 def steady_states(
     system: hv.VehicleSystem,
     excitation: Excitation,
-    frequencies,
+    frequencies: ArrayLike,
     start: np.ndarray,
     harmonics: int = HARMONICS,
     threads: int = 2,

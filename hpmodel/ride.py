@@ -9,6 +9,8 @@ model (stops and tyre lift-off on; what the runs reach is in each row's ``limits
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 from hpmodel import analysis, configs, excitation, inputs, metrics, simulation, valves, vehicle
 from hpmodel.params import Parameters
 
@@ -24,7 +26,7 @@ VALVES = {"none": None, "damping": valves.DampingValve()}
 
 def compare(
     params: Parameters | None = None,
-    names=tuple(configs.PRESETS),
+    names: Iterable[str] = tuple(configs.PRESETS),
     model: str = "derived",
     assumptions: vehicle.Assumptions = vehicle.Assumptions(),
 ) -> list[dict]:

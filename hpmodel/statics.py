@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import casadi as ca
 import numpy as np
+from numpy.typing import ArrayLike
 
 from hpmodel import configs, console, inputs
 from hpmodel import model as hm
@@ -235,7 +236,12 @@ def circuit_properties(config: Circuit, params: Parameters) -> dict:
 
 
 def vertical_rate(
-    config: Circuit, params: Parameters, model: str, strokes, load: float | None = None, ride_height_valve: bool = True
+    config: Circuit,
+    params: Parameters,
+    model: str,
+    strokes: ArrayLike,
+    load: float | None = None,
+    ride_height_valve: bool = True,
 ) -> np.ndarray:
     """Incompressible vertical rate [N/m] at each stroke [m] (eqs 2.74, 2.80; Figs 3.2, 3.3, 3.7).
 
@@ -246,7 +252,7 @@ def vertical_rate(
     return np.array([_statics(config, vals, model, x=float(x))["vertical_rate"][0] for x in strokes])
 
 
-def roll_stiffness(config: Circuit, params: Parameters, model: str, angles) -> np.ndarray:
+def roll_stiffness(config: Circuit, params: Parameters, model: str, angles: ArrayLike) -> np.ndarray:
     """Roll stiffness [N m/rad] per strut pair at each roll angle [rad] (Figs 3.4-3.6).
 
     The sprung mass is free to heave at constant load: at each angle the heave
@@ -275,7 +281,7 @@ def roll_stiffness(config: Circuit, params: Parameters, model: str, angles) -> n
     return np.array(out)
 
 
-def compressible_vertical_rate(config: Circuit, params: Parameters, model: str, strokes) -> np.ndarray:
+def compressible_vertical_rate(config: Circuit, params: Parameters, model: str, strokes: ArrayLike) -> np.ndarray:
     """Vertical rate [N/m] with compressible oil (eqs 2.70-2.79; Fig 3.3).
 
     The gas pressure at each stroke is the root of eq 2.70, found by CasADi's
@@ -309,7 +315,7 @@ def compressible_vertical_rate(config: Circuit, params: Parameters, model: str, 
     return np.array(rates)
 
 
-def compressible_roll_stiffness(config: Circuit, params: Parameters, model: str, angles) -> np.ndarray:
+def compressible_roll_stiffness(config: Circuit, params: Parameters, model: str, angles: ArrayLike) -> np.ndarray:
     """Roll stiffness [N m/rad] per strut pair with compressible oil (eqs 2.85-2.104; Figs 3.4-3.5).
 
     At each angle the gas pressures and the heave solve the generated residuals (CasADi
@@ -352,7 +358,9 @@ def _continue(solve: ca.Function, angle: float, name: str, step: float = 0.01) -
         ) from None
 
 
-def load_range(config: Circuit, params: Parameters, model: str, loads, ride_height_valve: bool) -> list[dict]:
+def load_range(
+    config: Circuit, params: Parameters, model: str, loads: ArrayLike, ride_height_valve: bool
+) -> list[dict]:
     """Static properties of one strut under each static load [N] (Table 3.4). Without the ride-height
     valve the strut settles ``(V_40,nominal - V_40) / A_e`` from its nominal position (continuity);
     ``limits`` says where that, or the pressure, leaves the strut's geometry (:func:`limits`)."""

@@ -228,7 +228,7 @@ class Suspension:
         """The parameter vector ``P`` (one entry per name in ``free``)."""
         return ca.SX.sym("P", len(self.free))
 
-    def free_symbol(self, name: str):
+    def free_symbol(self, name: str) -> ca.SX | None:
         """The symbol of free parameter ``name``, or None where it is not free."""
         return self.free_symbols[self.free.index(name)] if name in self.free else None
 
@@ -311,7 +311,7 @@ class Suspension:
         return p[0], ca.vertcat(a, g, low, high, p[4]), valves.LAWS.index(self.valve.law), p[3]
 
     # ---- the forces ---------------------------------------------------------------------------
-    def output(self, x, v, S, Z) -> Output:
+    def output(self, x: ca.SX, v: ca.SX, S: ca.SX, Z: ca.SX) -> Output:
         """Strut forces and what they carry at compressions ``x``, velocities ``v``, the suspension's states ``S``
         and algebraic variables ``Z`` (:attr:`states`, :attr:`algebraic`)."""
         if self.compressible:

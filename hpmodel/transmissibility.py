@@ -37,6 +37,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from hpmodel import analysis, excitation, inputs, periodic, simulation
 from hpmodel import validity as hvalid
@@ -94,7 +95,7 @@ def _fundamental(time: np.ndarray, y: np.ndarray, frequency: float) -> float:
 
 def transmissibility(
     system: hv.VehicleSystem,
-    frequencies,
+    frequencies: ArrayLike,
     mode: str = "vertical",
     amplitude: float = 0.01,
     threads: int = 2,
@@ -307,7 +308,7 @@ def _road(mode_or_phase: str, w: np.ndarray) -> np.ndarray:
     return np.array([one, sign * one, 1j * w, sign * 1j * w, 0 * w], dtype=complex)
 
 
-def linear_frequency_response(system: hv.VehicleSystem, frequencies, mode: str = "vertical") -> dict:
+def linear_frequency_response(system: hv.VehicleSystem, frequencies: ArrayLike, mode: str = "vertical") -> dict:
     """Frequency response of the linearised system to a unit road sine (in phase for ``vertical``,
     out of phase for ``roll``) at every frequency [Hz], from one eigendecomposition of the state matrix:
     ``H(jw) = V diag(1 / (jw - lambda)) V^-1 B u``. Returns ``{"frequency_hz", "states"}`` with one complex
@@ -329,7 +330,7 @@ def linear_frequency_response(system: hv.VehicleSystem, frequencies, mode: str =
     return {"frequency_hz": f, "states": states}
 
 
-def linear_transmissibility(system: hv.VehicleSystem, frequencies, mode: str = "vertical") -> list[dict]:
+def linear_transmissibility(system: hv.VehicleSystem, frequencies: ArrayLike, mode: str = "vertical") -> list[dict]:
     """Rows like :func:`transmissibility`'s from the linearised system (small amplitude): ``sprung`` and
     ``unsprung`` magnitudes with the same definitions (roll: ``T theta / X_e``, ``T = 2 L_s``)."""
     response = linear_frequency_response(system, frequencies, mode)

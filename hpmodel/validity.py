@@ -19,7 +19,14 @@ A number outside physics is never printed as a normal result without saying so. 
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+from numpy.typing import ArrayLike
+
+if TYPE_CHECKING:
+    from hpmodel.params import Parameters
+    from hpmodel.vehicle import Assumptions
 
 __all__ = ["characteristics", "OIL_CHAMBERS", "time_domain"]
 
@@ -40,7 +47,7 @@ def _episodes(flag: np.ndarray) -> int:
     return int(np.count_nonzero(flag[1:] & ~flag[:-1]) + (1 if flag.size and flag[0] else 0))
 
 
-def time_domain(time, series: dict, params, assumptions) -> dict:
+def time_domain(time: ArrayLike, series: dict, params: Parameters, assumptions: Assumptions) -> dict:
     """Validity block of a time response (module docstring); ``series`` by name, as in a result, of a
     system with ``params`` and :class:`hpmodel.vehicle.Assumptions` ``assumptions`` (its stops and tyres)."""
     end_stops, tyre_lift_off = assumptions.end_stops, assumptions.tyre_lift_off

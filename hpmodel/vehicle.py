@@ -52,7 +52,7 @@ import dataclasses
 import functools
 from dataclasses import dataclass
 from functools import cached_property
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import casadi as ca
 import numpy as np
@@ -62,6 +62,9 @@ from hpmodel import model as hm
 from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
 from hpmodel.suspension import Suspension, SuspensionError
+
+if TYPE_CHECKING:
+    from hpmodel.excitation import Excitation
 
 __all__ = [
     "Assumptions",
@@ -347,7 +350,7 @@ class VehicleSystem:
         """Names of the output rows of :meth:`functions`, whatever the excitation (the inputs last)."""
         return [*self.expressions["outputs"], "x_ol", "x_or", "a_y"]
 
-    def functions(self, excitation) -> "Functions":
+    def functions(self, excitation: Excitation) -> "Functions":
         """The DAE with ``excitation`` inserted, and its outputs: the outputs function gives one
         row per name (accelerations, strut motions and forces, tyre forces, volumes, energy,
         inputs). The gas and oil volumes and the strut compressions (the range checks of a run)

@@ -7,6 +7,7 @@ import dataclasses
 import functools
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from hpmodel import console, inputs
 from hpmodel import vehicle as hv
@@ -32,7 +33,7 @@ def sweep_summaries(
     threads: int = 2,
     rtol: float = 1e-7,
     atol: float = 1e-8,
-    excitation_values=None,
+    excitation_values: ArrayLike | None = None,
     scheduler: str | None = None,
     chunk: int | None = None,
     time_limit: float = integration.TIME_LIMIT,
@@ -80,8 +81,8 @@ def sweep(
     threads: int = 2,
     rtol: float = 1e-7,
     atol: float = 1e-8,
-    excitation_values=None,
-    start=None,
+    excitation_values: ArrayLike | None = None,
+    start: ArrayLike | None = None,
     scheduler: str | None = None,
     chunk: int | None = None,
     max_steps: int = integration.MAX_STEPS,

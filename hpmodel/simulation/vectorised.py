@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import functools
+from collections.abc import Sequence
 
 import casadi as ca
 import numpy as np
+from numpy.typing import ArrayLike
 
 __all__ = ["MAP_CHUNK", "mapped", "mapped_call", "rows"]
 
@@ -41,7 +43,9 @@ def mapped(function: ca.Function, n: int, threads: int = 1) -> ca.Function:
     return function.map(n, "thread", threads) if threads > 1 else function.map(n)
 
 
-def rows(function: ca.Function, names, time, X, Z, P) -> dict[str, np.ndarray]:
+def rows(
+    function: ca.Function, names: Sequence[str], time: np.ndarray, X: np.ndarray, Z: np.ndarray, P: ArrayLike
+) -> dict[str, np.ndarray]:
     """Rows of ``function`` evaluated at every output time in one vectorised call."""
     if not len(time):
         return {k: np.zeros(0) for k in names}

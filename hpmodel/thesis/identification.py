@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Iterable, Sequence
 
 import casadi as ca
 
@@ -66,7 +67,9 @@ TABLE_3_5 = {
 }
 
 
-def component_ratios(config_name: str, params: Parameters, model: str, velocity: float, overrides=None):
+def component_ratios(
+    config_name: str, params: Parameters, model: str, velocity: float, overrides: dict[str, float | ca.SX] | None = None
+) -> list[ca.DM | ca.SX]:
     """FDS/FDT, FDC/FDT, FDL/FDT of one strut in vertical mode; ``overrides`` (symbol -> value)
     may hold CasADi symbols."""
     config = configs.get(config_name)
@@ -130,7 +133,7 @@ TABLE_3_6_CONFIGS = tuple(dict.fromkeys(config for config, _ in TABLE_3_6))
 
 
 def identify_interconnection_valves(
-    params: Parameters | None = None, names=TABLE_3_6_CONFIGS, scheduler: str | None = None
+    params: Parameters | None = None, names: Sequence[str] = TABLE_3_6_CONFIGS, scheduler: str | None = None
 ) -> dict[str, fitting.FitResult]:
     """:func:`identify_interconnection_valve` for each configuration of ``names`` (Table 3.6's), each fit
     one Dask task with ``scheduler`` (:func:`hpmodel.cluster.map_tasks`; results equal the in-process
@@ -155,7 +158,7 @@ def identify_interconnection_valve(
     config_name: str,
     params: Parameters | None = None,
     valve: valves.InterconnectionValve | None = None,
-    names=("minimum_diameter", "closed_velocity"),
+    names: Sequence[str] = ("minimum_diameter", "closed_velocity"),
     start: dict | None = None,
 ) -> fitting.FitResult:
     """Least-squares estimate of the valve settings ``names`` from the ``config_name`` cells of Table 3.6.
@@ -286,7 +289,7 @@ def chapter4_values(
     readings: dict | None = None,
     model: str = "derived",
     assumptions: vehicle.Assumptions = vehicle.THESIS,
-    labels=None,
+    labels: Iterable[str] | None = None,
 ) -> dict[str, float | None]:
     """Our value of each chapter-4 value in ``labels`` (default all of :data:`CHAPTER_4_VALUES`) under the
     ``readings`` (names of :data:`CHAPTER_4_READINGS`; the others at their defaults); None where a run
@@ -325,7 +328,7 @@ def _curve_measure(rows: list[dict], quantity: str) -> float | None:
 
 
 def identify_chapter4(
-    names=CHAPTER_4_DEFAULT,
+    names: Iterable[str] = CHAPTER_4_DEFAULT,
     params: Parameters | None = None,
     targets: dict | None = None,
     model: str = "derived",

@@ -7,12 +7,13 @@ from __future__ import annotations
 import contextlib
 import csv
 import multiprocessing
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from hpmodel import vehicle
 from hpmodel.model import MODELS
@@ -112,7 +113,7 @@ def shown(x: float | None) -> str:
     return "never" if x is None else f"{x:.6g}"
 
 
-def write_csv(path: Path, header: list[str], rows) -> None:
+def write_csv(path: Path, header: list[str], rows: Iterable[Iterable[object]]) -> None:
     """Write ``header`` and ``rows`` as the CSV file ``path``."""
     with open(path, "w", newline="") as fh:
         w = csv.writer(fh)
@@ -126,11 +127,11 @@ def figure(
     title: str,
     xlabel: str,
     ylabel: str,
-    x,
+    x: ArrayLike,
     series: dict[str, dict],
-    scale=1e-3,
+    scale: float = 1e-3,
     thesis: dict[str, dict] | None = None,
-):
+) -> None:
     """Write ``name``.csv and ``name``.png: one panel per group of series, published solid, derived dashed,
     and the thesis' values of the plotted quantity as points, ``thesis[panel][label]`` a list of (x, y)
     in the series' units (y None: an abscissa alone, such as a peak frequency, marked on the axis).
@@ -284,7 +285,7 @@ def processes(workers: int) -> ProcessPoolExecutor:
 
 
 @contextlib.contextmanager
-def drawing():
+def drawing() -> Iterator[None]:
     """Draw the figures of :func:`figure` in one separate process while the block runs (the sections'
     integrations leave the second core idle; the 31 figures of a reproduction cost about 10 s to draw),
     every figure written when the block ends; a figure that could not be drawn raises there."""
@@ -298,7 +299,7 @@ def drawing():
             pending_figure.result()
 
 
-def both(fn) -> dict:
+def both(fn: Callable[[str], object]) -> dict:
     """``fn(model)`` of each model of :data:`hpmodel.model.MODELS`, by model name."""
     return {m: fn(m) for m in MODELS}
 
