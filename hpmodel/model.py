@@ -22,6 +22,7 @@ from types import ModuleType
 
 import casadi as ca
 import numpy as np
+from numpy.typing import ArrayLike
 
 from hpmodel import configs, stamp
 from hpmodel.circuit import Circuit, CircuitError
@@ -195,7 +196,7 @@ def symbolic_vector(model: str, name: str, port: str, values: dict) -> ca.SX:
     return ca.vertcat(*_ordered(model, name, port, values))
 
 
-def evaluate(model: str, name: str, **inputs) -> dict[str, np.ndarray]:
+def evaluate(model: str, name: str, **inputs: ArrayLike) -> dict[str, np.ndarray]:
     """Call function ``name`` with named inputs; return named outputs as flat arrays.
 
     Raises

@@ -45,3 +45,26 @@ def test_no_module_uses_another_modules_private_name():
         if "`" not in line  # a docstring's reference (:func:`module._name`) is not a use
     ]
     assert uses == []
+
+
+def _unannotated(body: list[ast.stmt], where: str) -> list[str]:
+    """The public functions and methods of ``body`` (and of its public classes) with a parameter (not
+    ``self``/``cls``) or a return without an annotation, as ``where:line name [parameters]``."""
+    out = []
+    for node in body:
+        if isinstance(node, ast.FunctionDef) and not node.name.startswith("_"):
+            a = node.args
+            given = [*a.posonlyargs, *a.args, *a.kwonlyargs, *filter(None, (a.vararg, a.kwarg))]
+            missing = [p.arg for p in given if p.arg not in ("self", "cls") and p.annotation is None]
+            if missing or node.returns is None:
+                out.append(f"{where}:{node.lineno} {node.name} {missing}{'' if node.returns else ' no return'}")
+        elif isinstance(node, ast.ClassDef) and not node.name.startswith("_"):
+            out += _unannotated(node.body, where)
+    return out
+
+
+def test_the_public_api_is_annotated():
+    # every public function and method of the runtime package: each parameter (*args and **kwargs too) and
+    # its return (issue 21)
+    missing = [m for p in MODULES for m in _unannotated(ast.parse(p.read_text()).body, str(p.relative_to(ROOT)))]
+    assert missing == []
