@@ -18,9 +18,11 @@ import importlib.util
 import os
 from functools import cache
 from pathlib import Path
+from types import ModuleType
 
 import casadi as ca
 import numpy as np
+from numpy.typing import ArrayLike
 
 from hpmodel import configs, stamp
 from hpmodel.circuit import Circuit, CircuitError
@@ -78,7 +80,7 @@ CHECKOUT_GENERATED = Path(__file__).resolve().parent.parent / "generated"
 
 
 @cache
-def module(model: str):
+def module(model: str) -> ModuleType:
     """The generated module of ``model`` (or :data:`COMMON`), after checking its stamp (:func:`generated`)."""
     if model != COMMON:
         check_model(model)
@@ -86,7 +88,7 @@ def module(model: str):
 
 
 @cache
-def generated(name: str):
+def generated(name: str) -> ModuleType:
     """The generated module ``name`` (``derived``, ``published``, ``common``, ``errata``), its stamp checked: the
     installed package's ``hpmodel.generated`` (pyproject maps the top-level ``generated/`` there), or a
     checkout's ``generated/``."""
@@ -194,7 +196,7 @@ def symbolic_vector(model: str, name: str, port: str, values: dict) -> ca.SX:
     return ca.vertcat(*_ordered(model, name, port, values))
 
 
-def evaluate(model: str, name: str, **inputs) -> dict[str, np.ndarray]:
+def evaluate(model: str, name: str, **inputs: ArrayLike) -> dict[str, np.ndarray]:
     """Call function ``name`` with named inputs; return named outputs as flat arrays.
 
     Raises
