@@ -733,13 +733,7 @@ def parse(text: str, source: str = "<string>") -> Circuit:
     )
     nodes = {n.name: n for n in circuit.nodes}
     branches = []
-    for i, table in enumerate(data.get("branches") or []):
-        where = f"{source}: branch {i + 1}"
-        if not isinstance(table, dict):
-            raise CircuitError(f"{where} must be a table [[branches]]")
-        kind = table.get("kind")
-        if kind not in BRANCH_KINDS:
-            raise CircuitError(f"{where}: unknown kind {kind!r}; valid: {', '.join(BRANCH_KINDS)}")
+    for where, table, kind in _elements(data, source, "branches", "branch", BRANCH_KINDS):
         _keys(
             where,
             table,
@@ -778,13 +772,7 @@ def parse(text: str, source: str = "<string>") -> Circuit:
     if clash:
         raise CircuitError(f"{source}: two branches are named {clash[0]!r}: give one a name")
     links = []
-    for i, table in enumerate(data.get("links") or []):
-        where = f"{source}: link {i + 1}"
-        if not isinstance(table, dict):
-            raise CircuitError(f"{where} must be a table [[links]]")
-        kind = table.get("kind")
-        if kind not in LINK_KINDS:
-            raise CircuitError(f"{where}: unknown kind {kind!r}; valid: {', '.join(LINK_KINDS)}")
+    for where, table, kind in _elements(data, source, "links", "link", LINK_KINDS):
         _keys(where, table, ("kind", "name", "corners", *LINK_SETTINGS[kind]))
         corners = table.get("corners")
         if (
@@ -860,6 +848,19 @@ def check(circuit: Circuit) -> None:
             f"{circuit.source}: branch {area_free[0].name} takes the parameter set's "
             "strut.orifice_area, and the circuit sets no orifice_area for it: give the branch an area"
         )
+
+
+def _elements(data: dict, source: str, array: str, element: str, kinds: tuple[str, ...]):
+    """Each table of the array ``array`` (``branches``, ``links``) as (where it is: the ``element`` and its
+    number, the table, its kind), refusing an entry that is not a table or a kind not among ``kinds``."""
+    for i, table in enumerate(data.get(array) or []):
+        where = f"{source}: {element} {i + 1}"
+        if not isinstance(table, dict):
+            raise CircuitError(f"{where} must be a table [[{array}]]")
+        kind = table.get("kind")
+        if kind not in kinds:
+            raise CircuitError(f"{where}: unknown kind {kind!r}; valid: {', '.join(kinds)}")
+        yield where, table, kind
 
 
 def load(what: str | Path) -> Circuit:

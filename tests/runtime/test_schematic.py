@@ -75,58 +75,6 @@ kind = "anti_roll_bar"
 corners = ["left", "right"]
 """
 
-#: IC-I with an accumulator on a junction of each cross line (issue 22's example of a new circuit)
-CROSS = """
-schema = 1
-name = "IC-I-acc"
-description = "IC-I with an accumulator on each cross line"
-orifice_area = 58e-6
-[struts.left]
-type = "I"
-[struts.right]
-type = "I"
-[accumulators.acc_l]
-gas_volume = 1e-3
-[accumulators.acc_r]
-gas_volume = 1e-3
-[junctions.j_l]
-[junctions.j_r]
-[[branches]]
-kind = "orifice"
-from = "left.1"
-to = "left.2"
-[[branches]]
-kind = "orifice"
-from = "right.1"
-to = "right.2"
-[[branches]]
-kind = "pipe"
-from = "left.1"
-to = "j_l"
-[[branches]]
-kind = "pipe"
-from = "j_l"
-to = "right.3"
-[[branches]]
-kind = "pipe"
-from = "right.1"
-to = "j_r"
-[[branches]]
-kind = "pipe"
-from = "j_r"
-to = "left.3"
-[[branches]]
-kind = "orifice"
-from = "j_l"
-to = "acc_l"
-area = 1e-4
-[[branches]]
-kind = "orifice"
-from = "j_r"
-to = "acc_r"
-area = 1e-4
-"""
-
 #: struts of their own areas: one without gas, one whose floating piston is wider than its rod
 OWN = """
 schema = 1
@@ -162,7 +110,7 @@ to = "acc"
 CIRCUITS = {
     **{name: (lambda name=name: hc.preset(name)) for name in hc.PRESET_ORDER},
     "user": lambda: hc.parse(USER, "user"),
-    "cross": lambda: hc.parse(CROSS, "cross"),
+    "cross": lambda: hc.preset("IC-I-ACC"),  # IC-I with an accumulator on a junction of each cross line
     "own": lambda: hc.parse(OWN, "own"),
 }
 #: the legend's entries, by hand from each file's branch kinds and links
