@@ -64,11 +64,12 @@ def dimension(expr) -> Dim:
         return NONE
     if isinstance(expr, sp.Abs):
         return dimension(expr.args[0])
-    if isinstance(expr, sp.Piecewise):
-        dims = [dimension(e) for e, _ in expr.args]
+    if isinstance(expr, (sp.Piecewise, sp.Max, sp.Min)):
+        terms = [e for e, _ in expr.args] if isinstance(expr, sp.Piecewise) else list(expr.args)
+        dims = [dimension(e) for e in terms]
         for d in dims[1:]:
             if not _same(d, dims[0]):
-                raise DimensionError(f"Piecewise branches differ in dimension in {expr}")
+                raise DimensionError(f"{expr.func.__name__} of terms that differ in dimension in {expr}")
         return dims[0]
     if isinstance(expr, sp.Function):
         for a in expr.args:

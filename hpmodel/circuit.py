@@ -145,9 +145,10 @@ class Setting:
         if not (math.isfinite(value) and ok_low and value <= self.high):
             bracket = "[" if self.low_inclusive else "("
             close = "]" if math.isfinite(self.high) else ")"
+            unit = "" if self.unit == "1" else f" {self.unit}"  # a dimensionless setting shows no unit
             raise CircuitError(
-                f"{where}: {key} = {value!r} {self.unit} is out of range: valid range is "
-                f"{bracket}{self.low:g}, {self.high:g}{close} {self.unit}"
+                f"{where}: {key} = {value!r}{unit} is out of range: valid range is "
+                f"{bracket}{self.low:g}, {self.high:g}{close}{unit}"
             )
         return float(value)
 
@@ -683,6 +684,17 @@ def parse(text: str, source: str = "<string>") -> Circuit:
             raise CircuitError(f"{where}: a strut without a thesis type needs main_piston_area and annular_area")
         if kind is not None and "floating_piston_area" in given:
             raise CircuitError(f"{where}: type {kind} sets the floating piston area; leave out floating_piston_area")
+        main = given.get("main_piston_area")
+        if main is not None and not given.get("annular_area", 0.0) < main:
+            raise CircuitError(
+                f"{where}: annular_area = {given['annular_area']!r} m^2 is out of range: valid range is (0, "
+                f"{main:g}) m^2, below main_piston_area (the annulus is the main piston less the rod)"
+            )
+        if main is not None and not given.get("floating_piston_area", 0.0) <= main:
+            raise CircuitError(
+                f"{where}: floating_piston_area = {given['floating_piston_area']!r} m^2 is out of range: valid range "
+                f"is (0, {main:g}] m^2, at most main_piston_area (it rides in the rod or in the head above chamber 1)"
+            )
         if "static_gas_volume" in given and kind is None and "floating_piston_area" not in given:
             raise CircuitError(f"{where}: static_gas_volume needs a floating piston (floating_piston_area)")
         struts.append(Strut(sname, corner, kind, settings))

@@ -14,7 +14,8 @@ import importlib.util
 from collections.abc import Iterable
 from pathlib import Path
 
-from hpmodel import configs, files, inputs, valves, vehicle
+from hpmodel import circuit as hc
+from hpmodel import files, inputs, valves, vehicle
 from hpmodel import params as hp
 from hpmodel.model import MODELS
 
@@ -129,7 +130,7 @@ class Parser(argparse.ArgumentParser):
 
 
 #: the help of ``--config`` (alias ``--circuit``): a preset, or a circuit of the user's
-CIRCUIT_HELP = f"a preset ({', '.join(configs.PRESETS)}) or a circuit file (.toml; hpmodel circuit derive it first)"
+CIRCUIT_HELP = f"a preset ({', '.join(hc.presets())}) or a circuit file (.toml; hpmodel circuit derive it first)"
 
 
 def common_parser() -> Parser:

@@ -102,10 +102,17 @@ def test_errata_json(capsys):
 
 
 @pytest.mark.reproduction
-def test_reproduce_writes_tables_figures_and_report(capsys, tmp_path, request):
-    code, out, _ = run(capsys, "reproduce", "--out", str(tmp_path), "--json")
+def test_reproduce_writes_tables_figures_and_report(capfd, tmp_path, request):
+    code = main(["reproduce", "--out", str(tmp_path), "--json"])
+    out, err = capfd.readouterr()  # what reaches the terminal, the solvers' C code included
     summary = json.loads(out)
     assert code == 0
+    # chapter 4 holds the published IC-IIa runs that fail inside SUNDIALS: no solver text on the terminal, the
+    # failed runs counted as gaps and said so
+    for text in ("CasADi", "CV_", "CVODE", "mxstep", "WARNING"):
+        assert text not in err and text not in out
+    assert summary["gaps"] > 0
+    assert f"an event never reached): {summary['gaps']}, shown as 'never'" in (tmp_path / "report.md").read_text()
     for name in (
         "table_3_3.csv",
         "table_3_4_type_i.csv",

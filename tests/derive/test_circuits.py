@@ -2,6 +2,7 @@
 derivation of other circuits, their closed forms and the refusals of a circuit that cannot be a suspension."""
 
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -408,6 +409,21 @@ STRUTS = '[struts.left]\ntype = "I"\n[struts.right]\ntype = "I"\n'
             "main_piston_area = -0.01 m^2 is out of range",
         ),
         (_circuit(STRUTS + "[accumulators.a]\npolytropic_index = 1.4\n"), "give gas_volume"),
+        (
+            _circuit('[struts.left]\nmain_piston_area = 3e-3\nannular_area = 4e-3\n[struts.right]\ntype = "I"\n'),
+            "annular_area = 0.004 m^2 is out of range: valid range is (0, 0.003) m^2, below main_piston_area",
+        ),
+        (
+            _circuit(
+                "[struts.left]\nmain_piston_area = 3e-3\nannular_area = 1e-3\nfloating_piston_area = 4e-3\n"
+                '[struts.right]\ntype = "I"\n'
+            ),
+            "floating_piston_area = 0.004 m^2 is out of range: valid range is (0, 0.003] m^2",
+        ),
+        (
+            _circuit(STRUTS + "[accumulators.a]\ngas_volume = 1e-3\npolytropic_index = 2\n"),
+            "polytropic_index = 2 is out of range: valid range is [1, 1.67]",
+        ),
     ],
 )
 def test_a_bad_circuit_file_is_refused_naming_the_problem(text, message):
@@ -523,3 +539,28 @@ def test_the_example_circuit_in_the_reproduction(tmp_path):
     assert [r["item"] for r in rows.values() if r["closed_form"] is not None and not r["agree"]] == []
     assert {"circuits.csv", "circuit_ic_i_acc.png", "circuits_roll_damping.png"} <= {p.name for p in tmp_path.iterdir()}
     assert "Beyond the thesis: circuits as data" in (tmp_path / "report.md").read_text()
+
+
+def test_a_turbulent_pipe_drops_by_blasius_where_the_flow_is_fast(cache, tmp_path_factory):
+    from hpmodel import damping
+    from hpmodel.params import Parameters
+
+    text = hc.preset("IC-I").text.replace('published = "cross_13"\n', "").replace('name = "IC-I"', 'name = "turbulent"')
+    text = text.replace('to = "right.3"\n', 'to = "right.3"\nfriction = "turbulent"\n').replace(
+        'to = "left.3"\n', 'to = "left.3"\nfriction = "turbulent"\n'
+    )
+    c = _derived(text, cache, tmp_path_factory)
+    p = Parameters()
+    rho, mu, d, length = p.fluid.density, p.fluid.viscosity, p.pipe.diameter, p.pipe.length
+    for v in (0.02, 2.0):
+        # closed form: in bounce each cross pipe carries the annulus' flow Q = A_3 v (eq 2.15); its drop is the larger
+        # of Hagen-Poiseuille's 128 mu L Q / (pi D^4) (eq 2.18) and Blasius' f L rho u^2 / (2 D), f = 0.3164 Re^-1/4
+        # (smooth pipes), u = 4 Q / (pi D^2), Re = rho u D / mu; it acts on the annulus: FDL = A_3 dp
+        q = A3 * v
+        u = 4 * q / (math.pi * d**2)
+        laminar = 128 * mu * length * q / (math.pi * d**4)
+        blasius = 0.3164 * (rho * u * d / mu) ** -0.25 * length / d * rho * u**2 / 2
+        row = damping.characteristics(c, p, "derived", [v], cavitation=False)[0]
+        assert row["fdl_n"] == pytest.approx(A3 * max(laminar, blasius), rel=1e-9)
+        # the laminar law rules at the slow point, Blasius' at the fast one (Re above 1188 from about 1 m/s)
+        assert (blasius > laminar) == (v > 1.0)

@@ -328,18 +328,6 @@ def test_json_fields_carry_units_and_what_was_computed(capsys):
 # --- quiet solvers and progress ---------------------------------------------------------------
 
 
-@pytest.mark.slow
-def test_a_short_reproduction_prints_no_solver_text(tmp_path, capfd):
-    # chapter 4 holds the published IC-IIa runs that fail inside SUNDIALS
-    assert cli.main(["reproduce", "--only", "chapter4", "--out", str(tmp_path)]) == 0
-    out, err = capfd.readouterr()
-    for text in ("CasADi", "CV_", "CVODE", "mxstep", "WARNING"):
-        assert text not in err and text not in out
-    summary = json.loads((tmp_path / "summary.json").read_text())
-    assert summary["sections"] == ["chapter4"] and summary["gaps"] > 0  # the failed runs are gaps
-    assert f"an event never reached): {summary['gaps']}, shown as 'never'" in (tmp_path / "report.md").read_text()
-
-
 def test_verbose_passes_the_solver_text_through(capfd):
     assert (
         cli.main(

@@ -17,7 +17,7 @@ import numpy as np
 
 from hpmodel import configs, damping, excitation, schematic, simulation, statics, vehicle
 from hpmodel.params import Parameters
-from hpmodel.thesis.reproduce.common import THESIS, THESIS_OIL, Results, figure
+from hpmodel.thesis.reproduce.common import THESIS, THESIS_OIL, Results, figure, write_csv
 
 __all__ = ["AGREE", "equality", "example", "RATES", "ROLL_RATES", "run"]
 
@@ -113,11 +113,19 @@ def example(p: Parameters) -> list[dict]:
 def run(out: Path, p: Parameters, results: Results) -> None:
     """The presets' equality, the example beside IC-I, the example's schematic and roll damping figure."""
     results.circuits.extend(equality(p) + example(p))
-    drawn = schematic.figure(configs.get(EXAMPLE))
-    drawn.savefig(out / f"{SCHEMATIC}.png", dpi=110)
+    circuit = configs.get(EXAMPLE)
+    schematic.figure(circuit).savefig(out / f"{SCHEMATIC}.png", dpi=110)
+    write_csv(  # the schematic's data: the branches it draws
+        out / f"{SCHEMATIC}.csv",
+        ["branch", "kind", "from", "to", "settings"],
+        [
+            [b.name, b.kind, b.upstream, b.downstream, " ".join(f"{k}={v:g}" for k, v in b.settings)]
+            for b in circuit.branches
+        ],
+    )
     moments = {
-        c: [r["moment_nm"] for r in damping.roll_moment(configs.get(c), p, "derived", ROLL_RATES, **THESIS_OIL)]
-        for c in (BASE, EXAMPLE)
+        (c, m): [r["moment_nm"] for r in damping.roll_moment(configs.get(c), p, m, ROLL_RATES, **THESIS_OIL)]
+        for c, m in ((BASE, "published"), (BASE, "derived"), (EXAMPLE, "derived"))
     }
     figure(
         out,
@@ -126,6 +134,6 @@ def run(out: Path, p: Parameters, results: Results) -> None:
         "roll velocity [rad/s]",
         "roll damping moment [kN m]",
         ROLL_RATES,
-        {"roll damping": {c: {"published": None, "derived": m} for c, m in moments.items()}},
+        {"roll damping": {c: {m: moments.get((c, m)) for m in ("published", "derived")} for c in (BASE, EXAMPLE)}},
     )
     results.figures += [SCHEMATIC, ROLL_FIGURE]

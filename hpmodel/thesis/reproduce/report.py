@@ -350,7 +350,8 @@ def _circuits(results: Results) -> list:
             "mechanism (derive/network.py). The thesis' configurations through their files give the rates "
             "of the thesis' closed forms (derived model, at rest); IC-I-ACC, a circuit beyond the thesis "
             "(IC-I with a 1 L accumulator on each cross line behind an orifice), gives its own closed "
-            "form's, and its roll damping and peak roll are set beside IC-I's (thesis' assumption set).",
+            "form's, and its roll damping and peak roll are set beside IC-I's (thesis' assumption set: oil without "
+            "a pressure floor, struts without stops; docs/circuits.md gives the physical model's).",
         ),
         (
             "table",
