@@ -37,8 +37,6 @@ __all__ = [
     "NumericResidual",
 ]
 
-#: the parameters a force-velocity fit can estimate: the struts' and the fluid's (:data:`hpmodel.suspension.STRUT_FREE`)
-#: and, with the interconnection valve, its settings (:data:`hpmodel.suspension.INTERCONNECTION_SETTINGS`)
 #: what sets the damping valve's opening (eq 3.6: its thresholds and the drop through it): with the damping
 #: valve a fit holds the opening of each data velocity at the given values, so these cannot be estimated
 #: (the orifice flow it opens to is the pistons' displacement, whatever the pipes and the oil's viscosity)
