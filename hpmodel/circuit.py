@@ -65,7 +65,7 @@ import math
 import re
 import tomllib
 from dataclasses import dataclass, field
-from functools import cache
+from functools import cache, cached_property
 from pathlib import Path
 
 from hpmodel.params import Parameters
@@ -350,7 +350,7 @@ class Circuit:
         """The strut at ``corner``."""
         return next(s for s in self.struts if s.corner == corner)
 
-    @property
+    @cached_property
     def nodes(self) -> tuple[Node, ...]:
         """The oil volumes: each strut's chambers (in corner order), then the accumulators, then the junctions."""
         out = [
@@ -362,7 +362,7 @@ class Circuit:
         out += [Node(j, j, "junction") for j in self.junctions]
         return tuple(out)
 
-    @property
+    @cached_property
     def ordered_struts(self) -> tuple[Strut, ...]:
         """The struts in the order of the plane's corners."""
         return tuple(self.strut(c) for c in self.corners)
@@ -482,7 +482,7 @@ class Circuit:
             return params.strut.orifice_area or self.orifice_area
         if key == "cracking_pressure":
             return 0.0
-        return float(params.as_dict()[BRANCH_SETTINGS[branch.kind][key].default])
+        return float(params.value(BRANCH_SETTINGS[branch.kind][key].default))
 
     def strut_symbol(self, strut: Strut, key: str) -> str:
         """``A_1``, ``A_3`` (or ``A_1_<strut>`` where the file sets them) and the floating piston ``A_FP``

@@ -441,7 +441,14 @@ class Parameters:
 
     def as_dict(self) -> dict[str, float]:
         """Flat ``{"group.field": value}`` view."""
-        return {f"{g}.{k}": v for g in _GROUPS for k, v in dataclasses.asdict(getattr(self, g)).items()}
+        return {
+            f"{g}.{f.name}": getattr(getattr(self, g), f.name) for g in _GROUPS for f in dataclasses.fields(_GROUPS[g])
+        }
+
+    def value(self, name: str) -> float:
+        """The value of parameter ``name`` (``"group.field"``)."""
+        group, _, field_name = name.partition(".")
+        return getattr(getattr(self, group), field_name)
 
 
 def names() -> list[str]:
