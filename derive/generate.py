@@ -791,7 +791,7 @@ def model_module(model: str) -> str:
         functions += [compressible(c) for c in thesis]
         functions += [cavitating(c) for c in thesis]
         functions += [f(c) for f in (circuit_design, circuit_stiffness) for c in thesis]
-        examples = [hc.preset(n) for n in hc.presets() if not hc.preset(n).published]
+        examples = [c for c in map(hc.preset, hc.presets()) if not c.published]
         functions += [f for c in examples for f in circuit_functions(c)]
     doc = (
         f"CasADi builders of the {model} model of hpmodel.\n\n"

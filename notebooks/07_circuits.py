@@ -57,16 +57,16 @@ schematic.figure(acc)
 # `dP/dV = -n P / V`): `K_roll(IC-I-ACC) = K_roll(IC-I) V_40 / (V_40 + V_acc)`.
 
 # %%
-rows = {c.name: statics.static_properties(c, p) for c in (ic, acc)}
-for name, row in rows.items():
+static = {c.name: statics.static_properties(c, p) for c in (ic, acc)}
+for name, row in static.items():
     print(
         f"{name:9s} vertical rate {row['vertical_rate_n_per_m']:9.0f} N/m, "
         f"roll stiffness {row['roll_stiffness_nm_per_rad']:9.0f} N m/rad per pair"
     )
-V40, Vacc = rows["IC-I"]["gas_volume_m3"], 1e-3
-closed = rows["IC-I"]["roll_stiffness_nm_per_rad"] * V40 / (V40 + Vacc)
-print(f"closed form {closed:.0f} N m/rad; derived {rows['IC-I-ACC']['roll_stiffness_nm_per_rad']:.0f} N m/rad")
-assert abs(rows["IC-I-ACC"]["roll_stiffness_nm_per_rad"] / closed - 1) < 1e-9
+V40, Vacc = static["IC-I"]["gas_volume_m3"], 1e-3
+closed = static["IC-I"]["roll_stiffness_nm_per_rad"] * V40 / (V40 + Vacc)
+print(f"closed form {closed:.0f} N m/rad; derived {static['IC-I-ACC']['roll_stiffness_nm_per_rad']:.0f} N m/rad")
+assert abs(static["IC-I-ACC"]["roll_stiffness_nm_per_rad"] / closed - 1) < 1e-9
 
 # %% [markdown]
 # ## Force-velocity characteristics and the roll damping moment

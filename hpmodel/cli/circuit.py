@@ -99,10 +99,11 @@ def cmd_derive(args: argparse.Namespace) -> object:
     imports sympy), its module written to the user cache or reused while the file and ``derive/`` are unchanged."""
     circuit = hc.load(args.file)
     if circuit.is_preset:
+        state = _state(circuit)
         return {
             "circuit": circuit.name,
-            "module": _state(circuit),
-            "output": f"{circuit.name}: {_state(circuit)}, derived in the package (nothing to do)",
+            "module": state,
+            "output": f"{circuit.name}: {state}, derived in the package (nothing to do)",
         }
     for package, extra in (("sympy", "pip install 'hpmodel[derive]'"), ("derive", "reinstall hpmodel")):
         if importlib.util.find_spec(package) is None:

@@ -19,14 +19,26 @@ from hpmodel import configs, damping, excitation, schematic, simulation, statics
 from hpmodel.params import Parameters
 from hpmodel.thesis.reproduce.common import THESIS, THESIS_OIL, Results, figure, write_csv
 
-__all__ = ["AGREE", "equality", "example", "RATES", "ROLL_RATES", "run"]
+__all__ = [
+    "AGREE",
+    "BASE",
+    "EXAMPLE",
+    "equality",
+    "example",
+    "RATES",
+    "roll_moments",
+    "ROLL_RATES",
+    "run",
+    "TABLE_RATES",
+]
 
 #: the example circuit beyond the thesis and the thesis layout it extends
 EXAMPLE, BASE = "IC-I-ACC", "IC-I"
 #: relative difference under which two derivations of one value agree (rounding of the generated code)
 AGREE = 1e-9
-#: the roll velocities [rad/s] of the example's roll damping comparison (Figs 3.14-3.15's range)
-ROLL_RATES = np.linspace(0.0, 0.6, 13)
+#: the roll velocities [rad/s] of the example's roll damping comparison (Figs 3.14-3.15's range), and those of
+#: its table
+ROLL_RATES, TABLE_RATES = np.round(np.linspace(0.0, 0.6, 13), 12), (0.1, 0.3, 0.5)
 #: the lateral step and its duration [s] of the example's time-domain comparison (chapter 4's manoeuvre)
 STEP, DURATION = excitation.LateralStep(), 4.0
 SCHEMATIC, ROLL_FIGURE = "circuit_ic_i_acc", "circuits_roll_damping"
@@ -64,9 +76,19 @@ def equality(p: Parameters) -> list[dict]:
     return rows
 
 
-def example(p: Parameters) -> list[dict]:
-    """The example's rates against their closed form (module docstring), and its roll damping moment and peak
-    roll in the lateral step beside IC-I's (no closed form: the comparison a designer reads)."""
+def roll_moments(p: Parameters) -> dict[tuple[str, str], list[float]]:
+    """The roll damping moment [N m per strut pair] at :data:`ROLL_RATES` of IC-I (both models) and of the example
+    (derived), under the thesis' oil (no pressure floor), by (circuit, model)."""
+    return {
+        (c, m): [r["moment_nm"] for r in damping.roll_moment(configs.get(c), p, m, ROLL_RATES, **THESIS_OIL)]
+        for c, m in ((BASE, "published"), (BASE, "derived"), (EXAMPLE, "derived"))
+    }
+
+
+def example(p: Parameters, moments: dict[tuple[str, str], list[float]]) -> list[dict]:
+    """The example's rates against their closed form (module docstring), and its roll damping moment (of
+    :func:`roll_moments` at :data:`TABLE_RATES`) and peak roll in the lateral step beside IC-I's (no closed form:
+    the comparison a designer reads)."""
     base, ext = configs.get(BASE), configs.get(EXAMPLE)
     rows_base, rows_ext = statics.static_properties(base, p), statics.static_properties(ext, p)
     v40 = rows_base["gas_volume_m3"]
@@ -81,16 +103,16 @@ def example(p: Parameters) -> list[dict]:
         )
         for what, key, unit in RATES
     ]
-    for rate in (0.1, 0.3, 0.5):
-        moments = [damping.roll_moment(c, p, "derived", [rate], **THESIS_OIL)[0]["moment_nm"] for c in (base, ext)]
+    for rate in TABLE_RATES:
+        i = list(ROLL_RATES).index(rate)
         rows.append(
             {
                 "item": f"{EXAMPLE}: roll damping moment at {rate:g} rad/s",
                 "source": f"beside {BASE}",
                 "closed_form": None,
-                "circuit": moments[1],
+                "circuit": moments[(EXAMPLE, "derived")][i],
                 "unit": "N m",
-                BASE: moments[0],
+                BASE: moments[(BASE, "derived")][i],
             }
         )
     peaks = []
@@ -112,7 +134,8 @@ def example(p: Parameters) -> list[dict]:
 
 def run(out: Path, p: Parameters, results: Results) -> None:
     """The presets' equality, the example beside IC-I, the example's schematic and roll damping figure."""
-    results.circuits.extend(equality(p) + example(p))
+    moments = roll_moments(p)
+    results.circuits.extend(equality(p) + example(p, moments))
     circuit = configs.get(EXAMPLE)
     schematic.figure(circuit).savefig(out / f"{SCHEMATIC}.png", dpi=110)
     write_csv(  # the schematic's data: the branches it draws
@@ -123,10 +146,6 @@ def run(out: Path, p: Parameters, results: Results) -> None:
             for b in circuit.branches
         ],
     )
-    moments = {
-        (c, m): [r["moment_nm"] for r in damping.roll_moment(configs.get(c), p, m, ROLL_RATES, **THESIS_OIL)]
-        for c, m in ((BASE, "published"), (BASE, "derived"), (EXAMPLE, "derived"))
-    }
     figure(
         out,
         ROLL_FIGURE,
