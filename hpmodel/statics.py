@@ -165,7 +165,8 @@ def static_properties(config: Circuit, params: Parameters, model: str = "derived
         return circuit_properties(config, params)
     vals = hm.values(config, params, model)
     s = _statics(config, vals, model)
-    roll = float(s["roll_stiffness"][0] + bar(config, params, model))
+    bar_rate = bar(config, params, model)
+    roll = float(s["roll_stiffness"][0] + bar_rate)
     row = {
         "config": config.name,
         "model": model,
@@ -177,7 +178,7 @@ def static_properties(config: Circuit, params: Parameters, model: str = "derived
         "vertical_rate_n_per_m": s["vertical_rate"][0],
         "roll_stiffness_nm_per_rad": roll,
         "roll_stiffness_vehicle_nm_per_rad": roll * params.vehicle.struts_per_side,
-        "anti_roll_bar_nm_per_rad": bar(config, params, model),
+        "anti_roll_bar_nm_per_rad": bar_rate,
         "natural_frequency_rad_s": s["natural_frequency"][0],
     }
     row = {k: v if isinstance(v, str) else float(v) for k, v in row.items()}

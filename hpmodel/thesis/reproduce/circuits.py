@@ -67,7 +67,7 @@ def equality(p: Parameters) -> list[dict]:
         k, closed = statics.stiffness(config, p), statics.static_properties(config, p, "derived")
         ours = {
             "vertical_rate_n_per_m": k["vertical_rate"]["K_x_l"],  # the gas, and the circuit's anti-roll bar
-            "roll_stiffness_nm_per_rad": k["roll_stiffness"] + statics.bar(config, p, "derived"),
+            "roll_stiffness_nm_per_rad": k["roll_stiffness"] + closed["anti_roll_bar_nm_per_rad"],
         }
         rows += [
             _row(f"{name}: {what}", closed[key], ours[key], unit, "eqs 3.1-3.3 (closed form)")
