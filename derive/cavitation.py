@@ -112,12 +112,7 @@ def derive(circuit: hc.Circuit) -> CavitatingCircuit:
         for n in chambers(circuit)
     }
     drops = {e.name: pressures[e.upstream.label] - pressures[e.downstream.label] for e in elems}
-    law = {
-        e.name: (
-            q[e.name] - e.flow(drops[e.name]) if e.kind == "check_valve" else drops[e.name] - e.pressure_drop(q[e.name])
-        )
-        for e in elems
-    }
+    law = {e.name: e.law(q[e.name], drops[e.name]) for e in elems}
     tree = [e for e in elems if e.name in explicit.tree]
     components, force = network.split_force(
         tree, explicit.drop_coefficients, explicit.spring, drops, circuit.ordered_struts

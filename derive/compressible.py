@@ -104,6 +104,12 @@ def _pipe_volume(e: network.Element):
     return sp.pi * s["diameter"] ** 2 / 4 * s["length"] * s["count"]
 
 
+def derivable(circuit: hc.Circuit) -> bool:
+    """Whether every branch of ``circuit`` gives its flow as a function of its drop, as this model needs (a
+    normally-open valve does not: its opening follows its flow)."""
+    return all(b.kind != "normally_open_valve" for b in circuit.branches)
+
+
 @cache
 def derive(circuit: hc.Circuit) -> CompressibleCircuit:
     """The compressible state equations of ``circuit`` (module docstring)."""

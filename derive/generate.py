@@ -261,15 +261,16 @@ def forces(circuit: hc.Circuit, model: str) -> SymbolicFunction:
                 output_port(
                     "residual",
                     {f"r_{z.name}": r for z, r in zip(m.algebraic, m.residuals)},
-                    "m^3/s",
-                    "laws of the links, z - Q(P_up - P_down) (zero on the solution)",
+                    {f"r_{z.name}": u for z, u in zip(m.algebraic, m.residual_units)},
+                    "laws of the links (z - Q(P_up - P_down)) and of the valves whose drops are unknowns "
+                    "(zero on the solution)",
                 ),
             ]
     ports = _motion_ports(sides)
     if model == "derived" and m.algebraic:
         ports += (
             input_port("s", m.states, "volumes the links have passed"),
-            input_port("z", m.algebraic, "flows of the links"),
+            input_port("z", m.algebraic, "flows of the links, drops of the damping valves in the tree"),
         )
     taken = [s for port in ports for s in port.items]
     name = circuit.published if model == "published" else circuit.key
@@ -426,7 +427,7 @@ def cavitating(circuit: hc.Circuit) -> SymbolicFunction:
             output_port(
                 "law",
                 {f"law_{k}": _clean(m.law[k]) for k in names},
-                {f"law_{k}": "m^3/s" if e.kind == "check_valve" else "Pa" for k, e in zip(names, net.elements)},
+                {f"law_{k}": e.law_unit for k, e in zip(names, net.elements)},
                 "restriction laws: P_up - P_down - dp(Q) (a check valve's: Q - Q(P_up - P_down))",
             ),
             output_port("dp", {f"dp_{k}": m.drops[k] for k in names}, "Pa", "restriction drops P_up - P_down"),
@@ -769,12 +770,15 @@ def circuit_stiffness(circuit: hc.Circuit) -> SymbolicFunction:
 
 
 def circuit_functions(circuit: hc.Circuit) -> list[SymbolicFunction]:
-    """What every circuit gets in the derived model: forces, the compressible and the cavitating circuit, the
-    static design and the stiffness, and (where no oil goes more than one way) the roll damping moment."""
+    """What every circuit gets in the derived model: forces, the cavitating circuit, the static design and the
+    stiffness, the compressible circuit (where every branch's flow follows from its drop) and the roll damping
+    moment (where no oil goes more than one way and no valve's drop is an unknown)."""
     out = [forces(circuit, "derived")]
     if not network.derive(circuit).algebraic:
         out.append(roll_damping(circuit, "derived"))
-    return out + [compressible(circuit), cavitating(circuit), circuit_design(circuit), circuit_stiffness(circuit)]
+    if comp.derivable(circuit):
+        out.append(compressible(circuit))
+    return out + [cavitating(circuit), circuit_design(circuit), circuit_stiffness(circuit)]
 
 
 def model_module(model: str) -> str:

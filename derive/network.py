@@ -115,26 +115,90 @@ class Element:
         """The branch's name in the circuit file."""
         return self.branch.name
 
+    @property
+    def law_form(self) -> str:
+        """How the branch's law is written: ``drop`` (the drop as a function of the flow: orifices, pipes, the
+        flow-sensed normally-open valve) or ``flow`` (the flow as a function of the drop: a check valve, and a
+        damping valve, whose area follows its drop)."""
+        return "flow" if self.kind in ("check_valve", "damping_valve") else "drop"
+
+    @property
+    def law_unit(self) -> str:
+        """The unit of :meth:`law`: ``m^3/s`` for a check valve, else ``Pa``."""
+        return "m^3/s" if self.kind == "check_valve" else "Pa"
+
     def pressure_drop(self, flow):
-        """``P_up - P_down`` for a flow ``flow`` from upstream to downstream [Pa]."""
+        """``P_up - P_down`` for a flow ``flow`` from upstream to downstream [Pa] (the branches whose
+        :attr:`law_form` is ``drop``): eq 2.8's inverse, the laminar pipe of eq 2.18 or the larger of it and
+        Blasius' turbulent drop, the normally-open valve's orifice meter and pipe (eqs 3.8-3.11)."""
         s = self.symbols
-        if self.kind in ("orifice", "check_valve"):
+        if self.kind == "orifice":
             return laws.orifice_pressure_drop(flow, s["area"], s["discharge_coefficient"], rho)
+        if self.kind == "normally_open_valve":
+            return self._valve_drop(flow)
         laminar = laws.pipe_pressure_drop(flow, s["diameter"], s["length"], mu, s["count"])
         if self.branch.friction == "laminar":
             return laminar
         each = flow / (s["count"] * _bore(s))  # mean velocity in each pipe
         return sp.sign(flow) * sp.Max(sp.Abs(laminar), _blasius(s) * sp.Abs(each) ** sp.Rational(7, 4))
 
+    def _valve_drop(self, flow):
+        """The normally-open valve in its pipe, flow-sensed as :class:`hpmodel.valves.InterconnectionValve`: the
+        control drop is the open pipe's laminar drop (eq 2.18), the opening follows it (eq 2.114 cosine or eq
+        2.113 linear), the drop is the orifice meter's with the Stolz coefficient (eqs 3.8-3.10) plus the pipe's."""
+        s, law = self.symbols, self.branch.option("law")
+        laminar = laws.pipe_pressure_drop(flow, s["diameter"], s["length"], mu)
+        opening = laws.valve_opening(
+            laminar,
+            s["diameter"],
+            s["minimum_diameter"],
+            s["closing_pressure"],
+            s["closed_pressure"],
+            self.branch.option("opening_law"),
+            s["severity"],
+            s["smoothing"] if law == "smooth" else None,
+        )
+        cd = laws.valve_discharge_coefficient(
+            flow, opening, s["diameter"], rho, mu, s["upstream_tap"], s["downstream_tap"]
+        )
+        return laws.orifice_meter_drop(flow, opening, s["diameter"], cd, rho) + laminar
+
+    def valve_area(self, drop):
+        """The total flow area of a damping valve at the drop ``drop`` (eq 3.6, exact or smooth) [m^2]."""
+        s = self.symbols
+        eps = s["smoothing"] if self.branch.option("law") == "smooth" else None
+        return laws.damping_valve_area(
+            drop, s["area"], s["area_ratio"], s["opening_pressure"], s["full_open_pressure"], eps
+        )
+
+    def law(self, flow, drop):
+        """The branch's law as a residual, zero where ``flow`` and ``drop`` obey it: a check valve's
+        ``Q - Q_cv(dp)`` [m^3/s]; a damping valve's ``dp - rho Q |Q| / (2 C_d^2 A(dp)^2)`` [Pa] (eq 3.6 in eq
+        2.8's inverse: exact, with the slope 1 in ``dp`` at rest); every other ``dp - dp(Q)`` [Pa]."""
+        if self.kind == "check_valve":
+            return flow - self.flow(drop)
+        if self.kind == "damping_valve":
+            s = self.symbols
+            return drop - laws.orifice_pressure_drop(flow, self.valve_area(drop), s["discharge_coefficient"], rho)
+        return drop - self.pressure_drop(flow)
+
     def flow_of_drop(self, drop):
         """The flow through the branch at the drop ``drop`` (the compressible model's form of its law): the
-        orifice law regularised at zero drop with ``p_eps`` (eq 2.8), a check valve's above its cracking
-        pressure, the laminar pipe's ``drop / R`` (eq 2.18), or the smaller of it and Blasius' turbulent flow."""
+        orifice law regularised at zero drop with ``p_eps`` (eq 2.8; a damping valve's at its area of eq 3.6), a
+        check valve's above its cracking pressure, the laminar pipe's ``drop / R`` (eq 2.18), or the smaller of
+        it and Blasius' turbulent flow. A normally-open valve has none: its opening follows its flow."""
         s = self.symbols
-        if self.kind == "orifice":
-            return laws.orifice_flow(drop, s["area"], s["discharge_coefficient"], rho, p_eps)
+        if self.kind in ("orifice", "damping_valve"):
+            area = s["area"] if self.kind == "orifice" else self.valve_area(drop)
+            return laws.orifice_flow(drop, area, s["discharge_coefficient"], rho, p_eps)
         if self.kind == "check_valve":
             return self.flow(drop)
+        if self.kind == "normally_open_valve":
+            raise hc.CircuitError(
+                f"{self.branch.name}: a normally-open valve's opening follows its flow, so its flow is not a "
+                "function of its drop, as the compressible model needs (its valve is modelled with incompressible "
+                "oil, as the thesis' interconnection valve)"
+            )
         laminar = drop / laws.pipe_resistance(s["diameter"], s["length"], mu) * s["count"]
         if self.branch.friction == "laminar":
             return laminar
@@ -194,8 +258,9 @@ class Network:
     static_volume: dict[str, sp.Expr]  # gas label -> static volume symbol [m^3]
     states: tuple[sp.Symbol, ...]  # volumes passed by the links that move gas [m^3]
     rates: dict[sp.Symbol, sp.Expr]  # state -> rate [m^3/s]
-    algebraic: tuple[sp.Symbol, ...]  # link flows [m^3/s]
-    residuals: tuple[sp.Expr, ...]  # one law per link, z - Q(dp) [m^3/s]
+    algebraic: tuple[sp.Symbol, ...]  # link flows [m^3/s], then the drops of the damping valves in the tree [Pa]
+    residuals: tuple[sp.Expr, ...]  # one law per algebraic unknown (Element.law, or a link's z - Q(dp))
+    residual_units: tuple[str, ...]  # the unit of each residual
     tree: tuple[str, ...]  # branches whose flows follow from continuity
 
     @property
@@ -278,10 +343,11 @@ def _solve(circuit, elems, strut_syms, rate_of):
     q = {e.name: sp.Symbol(f"Q_{e.name}", real=True) for e in elems}
     y = {g: sp.Symbol(f"ydot_{g}", real=True) for g in circuit.gases}
     equations = _continuity(circuit, elems, strut_syms, rate_of, q, y)
-    # gases first, then orifices, pipes, check valves last: the free (link) flows are the non-pivot columns,
-    # so that a check valve (whose law gives its flow, not its drop) is a link before a pipe (whose exact
-    # law is linear at rest), and a pipe before an orifice (whose law is regularised at zero flow)
-    rank = {"orifice": 0, "pipe": 1, "check_valve": 2}
+    # gases first, then orifices, pipes, valves, check valves last: the free (link) flows are the non-pivot
+    # columns, so that a check valve (whose law gives its flow, not its drop) is a link before a damping valve
+    # (likewise, but with a drop of its own where it is a tree branch), a valve before a pipe (whose exact law
+    # is linear at rest), and a pipe before an orifice (whose law is regularised at zero flow)
+    rank = {"orifice": 0, "pipe": 1, "normally_open_valve": 1, "damping_valve": 2, "check_valve": 3}
     ordered = list(y.values()) + [q[e.name] for e in sorted(elems, key=lambda e: rank[e.kind])]
     k = len(q) + len(y) - len(circuit.nodes)
     if k == 0:
@@ -415,7 +481,19 @@ def derive(circuit: hc.Circuit) -> Network:
     index = {g: polytropic_index(circuit, g) for g in circuit.gases}
     p_gas = {g: laws.polytropic_pressure(p0[g], v_static[g], v_static[g] - dv[g], index[g]) for g in circuit.gases}
     tree = tuple(e for e in elems if e not in links)
-    drops = {e.name: e.pressure_drop(flows[e.name]) for e in tree}
+    for e in tree:
+        if e.kind == "check_valve":
+            raise hc.CircuitError(
+                f"{circuit.source}: check valve {e.name} is the only way for the oil its pistons "
+                "move: it would lock them in one direction (give the oil another path)"
+            )
+    # a tree branch whose law gives its flow (a damping valve) has its drop as an unknown, its law the residual
+    implicit = {
+        e.name: declare(f"dp_{e.name}", PRESSURE, "Pa", f"pressure drop across {e.name}", real=True)
+        for e in tree
+        if e.law_form == "flow"
+    }
+    drops = {e.name: implicit[e.name] if e.name in implicit else e.pressure_drop(flows[e.name]) for e in tree}
 
     # pressures from each gas node at its gas pressure and one equation per tree branch, each drop symbolic
     dp = {e.name: sp.Symbol(f"dp_{e.name}", real=True) for e in tree}
@@ -449,14 +527,11 @@ def derive(circuit: hc.Circuit) -> Network:
     residuals = []
     for e in links:  # a link's drop is the pressures' difference; its law, as a flow of it, the residual
         drops[e.name] = pressures[e.upstream.label] - pressures[e.downstream.label]
-        residuals.append(link_flows[e.name] - e.flow_of_drop(drops[e.name]))
+        z = link_flows[e.name]
+        drop = drops[e.name]
+        residuals.append(e.law(z, drop) if e.kind == "normally_open_valve" else z - e.flow_of_drop(drop))
+    residuals += [e.law(flows[e.name], implicit[e.name]) for e in tree if e.name in implicit]
     all_flows = {**flows, **{e.name: link_flows[e.name] for e in links}}
-    for e in tree:
-        if e.kind == "check_valve":
-            raise hc.CircuitError(
-                f"{circuit.source}: check valve {e.name} is the only way for the oil its pistons "
-                "move: it would lock them in one direction (give the oil another path)"
-            )
     label = {g: gas_label(circuit, g) for g in circuit.gases}
     pressures.update({label[g]: p_gas[g] for g in circuit.gases})
     return Network(
@@ -482,8 +557,10 @@ def derive(circuit: hc.Circuit) -> Network:
         static_volume={label[g]: v_static[g] for g in circuit.gases},
         states=states,
         rates=rates,
-        algebraic=tuple(link_flows[e.name] for e in links),
+        algebraic=tuple(link_flows[e.name] for e in links) + tuple(implicit.values()),
         residuals=tuple(residuals),
+        residual_units=tuple("Pa" if e.kind == "normally_open_valve" else "m^3/s" for e in links)
+        + tuple("Pa" for _ in implicit),
         tree=tuple(e.name for e in tree),
     )
 

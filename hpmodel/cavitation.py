@@ -31,8 +31,9 @@ from hpmodel import console, valves
 from hpmodel import model as hm
 from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
+from hpmodel.suspension import algebraic_scale
 
-__all__ = ["CavitationError", "explicit_state", "floored", "FLOW_SCALE", "LAWS", "PairState", "state"]
+__all__ = ["CavitationError", "explicit_state", "floored", "LAWS", "PairState", "state"]
 
 LAWS = ("exact", "smooth")
 
@@ -80,23 +81,26 @@ def floored(config: Circuit) -> tuple[str, ...]:
 
 @lru_cache(maxsize=64)
 def _links(config: Circuit, params: Parameters):
-    """For a circuit with links: a rootfinder of their flows ``z`` at rest (their volumes at 0) for ``(x, v)``."""
+    """For a circuit with algebraic unknowns (its links' flows, its valves' drops, :attr:`Suspension.links`): a
+    rootfinder of them, scaled (:func:`hpmodel.suspension.algebraic_scale`), at rest (the links' volumes at 0) for
+    ``(x, v)``; their scales."""
     name = f"forces_{config.key}"
     f = hm.function("derived", name)
-    n_s, n_z = (len(hm.labels("derived", name, port)) for port in ("s", "z"))
+    n_s = len(hm.labels("derived", name, "s"))
+    scale = algebraic_scale(tuple(hm.labels("derived", name, "z")))
     p = hm.vector("derived", name, "p", hm.values(config, params, "derived"))
-    z, xv = ca.SX.sym("z", n_z), ca.SX.sym("xv", 4)
-    residual = f(x=xv[:2], v=xv[2:], s=ca.DM.zeros(n_s), z=z * FLOW_SCALE, p=p)["residual"] / FLOW_SCALE
-    return ca.rootfinder(
-        "links",
-        "newton",
-        ca.Function("link_residual", [z, xv], [residual]),
-        {"abstol": 1e-12, "max_iter": 100, "error_on_fail": True},
-    ), n_s
-
-
-#: typical magnitude of a link's flow [m^3/s], the scale of its unknown
-FLOW_SCALE = 1e-3
+    z, xv = ca.SX.sym("z", scale.numel()), ca.SX.sym("xv", 4)
+    residual = f(x=xv[:2], v=xv[2:], s=ca.DM.zeros(n_s), z=z * scale, p=p)["residual"] / scale
+    return (
+        ca.rootfinder(
+            "links",
+            "newton",
+            ca.Function("link_residual", [z, xv], [residual]),
+            {"abstol": 1e-12, "max_iter": 100, "error_on_fail": True},
+        ),
+        n_s,
+        np.array(scale).ravel(),
+    )
 
 
 def explicit_state(
@@ -110,15 +114,15 @@ def explicit_state(
         vals.update(valve.effective(config, params, "derived", list(v)))
     links = {}
     if "z" in hm.signature("derived", name)["inputs"]:
-        solve, n_s = _links(config, params)
+        solve, n_s, scale = _links(config, params)
         try:
             z = np.array(console.solve(solve, np.zeros(solve.size1_in(0)), list(x) + list(v)).full()).ravel()
         except RuntimeError as err:
             raise CavitationError(
-                f"{config.name}: no flows of its links found at strut velocities {list(v)} m/s: "
+                f"{config.name}: its links' flows and valves' drops not found at strut velocities {list(v)} m/s: "
                 f"{str(err).splitlines()[-1]}"
             ) from None
-        links = {"s": np.zeros(n_s), "z": z * FLOW_SCALE}
+        links = {"s": np.zeros(n_s), "z": z * scale}
     out = hm.evaluate("derived", name, x=list(x), v=list(v), p=hm.vector("derived", name, "p", vals), **links)
     pressures = dict(zip(hm.labels("derived", name, "P", "outputs"), out["P"].tolist()))
     chambers = floored(config)

@@ -61,6 +61,7 @@ Schema 1::
 from __future__ import annotations
 
 import hashlib
+import json
 import math
 import re
 import tomllib
@@ -76,6 +77,7 @@ __all__ = [
     "AREA",
     "Branch",
     "BRANCH_KINDS",
+    "BRANCH_OPTIONS",
     "BRANCH_SETTINGS",
     "check",
     "Circuit",
@@ -101,6 +103,8 @@ __all__ = [
     "STRUT_TYPES",
     "SUFFIXES",
     "THESIS_SYMBOLS",
+    "to_toml",
+    "VALVE_LAWS",
 ]
 
 SCHEMA = 1
@@ -111,7 +115,7 @@ SUFFIXES = {"left": "l", "right": "r"}
 #: thesis strut types and the area their floating piston rides on (section 2.2)
 STRUT_TYPES = {"I": "effective", "II": "main", "IIa": "main"}
 #: branch kinds
-BRANCH_KINDS = ("orifice", "check_valve", "pipe")
+BRANCH_KINDS = ("orifice", "check_valve", "pipe", "damping_valve", "normally_open_valve")
 LINK_KINDS = ("anti_roll_bar",)
 PIPE_FRICTION = ("laminar", "turbulent")
 #: the folder of the shipped presets
@@ -133,9 +137,11 @@ class Setting:
     low: float = 0.0
     high: float = math.inf
     low_inclusive: bool = False
-    #: the parameter-set field that supplies the value when the file leaves it out (None: no default)
+    #: the parameter-set field that supplies the value when the file leaves it out (None: no such field)
     default: str | None = None
     description: str = ""
+    #: the value taken when the file leaves it out and no parameter-set field supplies it (None: required)
+    value: float | None = None
 
     def check(self, where: str, key: str, value: object) -> float:
         """``value`` as a float, or a :class:`CircuitError` naming ``where``, ``key`` and the range."""
@@ -185,17 +191,23 @@ ORIFICE = {
         unit="1", high=1.0, default="fluid.discharge_coefficient", description="discharge coefficient C_d"
     ),
 }
+PIPE = {
+    "diameter": Setting(unit="m", high=1.0, default="pipe.diameter", description="pipe bore D"),
+    "length": Setting(unit="m", high=1000.0, default="pipe.length", description="pipe length L"),
+}
+SMOOTHING = Setting(
+    unit="1", high=0.5, value=0.05, description="width of the smooth law, a fraction of the thresholds' span"
+)
 BRANCH_SETTINGS = {
     "orifice": ORIFICE,
     "check_valve": {
         **ORIFICE,
         "cracking_pressure": Setting(
-            unit="Pa", high=1e8, low_inclusive=True, description="drop at which it opens (default 0)"
+            unit="Pa", high=1e8, low_inclusive=True, value=0.0, description="drop at which it opens"
         ),
     },
     "pipe": {
-        "diameter": Setting(unit="m", high=1.0, default="pipe.diameter", description="pipe bore D"),
-        "length": Setting(unit="m", high=1000.0, default="pipe.length", description="pipe length L"),
+        **PIPE,
         "count": Setting(
             unit="1",
             low=1.0,
@@ -205,6 +217,40 @@ BRANCH_SETTINGS = {
             description="number J of equal pipes in parallel",
         ),
     },
+    "damping_valve": {
+        **ORIFICE,
+        "area_ratio": Setting(
+            unit="1", low=1.0, high=20.0, low_inclusive=True, description="G: full area over the orifice area"
+        ),
+        "opening_pressure": Setting(unit="Pa", high=1e8, description="P_cl: drop at which the valve starts to open"),
+        "full_open_pressure": Setting(unit="Pa", high=1e8, description="P_ch: drop at which it is fully open"),
+        "smoothing": SMOOTHING,
+    },
+    "normally_open_valve": {
+        **PIPE,
+        "minimum_diameter": Setting(unit="m", high=1.0, description="d: the valve's opening when closed"),
+        "closing_pressure": Setting(unit="Pa", high=1e8, description="P_cl: control drop at which it starts to close"),
+        "closed_pressure": Setting(unit="Pa", high=1e8, description="P_ch: control drop at which it is at d"),
+        "severity": Setting(
+            unit="1", low=1.0, high=4.0, low_inclusive=True, value=2.0, description="K of the cosine law (eq 2.114)"
+        ),
+        "smoothing": SMOOTHING,
+        "upstream_tap": Setting(
+            unit="1", high=10.0, low_inclusive=True, value=0.0, description="L_1: upstream tap over the bore (eq 3.9)"
+        ),
+        "downstream_tap": Setting(
+            unit="1", high=10.0, low_inclusive=True, value=0.0, description="L_2: downstream tap over the bore"
+        ),
+    },
+}
+#: the branches' options, each with its choices (the first the default)
+VALVE_LAWS = ("exact", "smooth")
+BRANCH_OPTIONS = {
+    "orifice": {},
+    "check_valve": {},
+    "pipe": {"friction": PIPE_FRICTION},
+    "damping_valve": {"law": VALVE_LAWS},
+    "normally_open_valve": {"opening_law": ("cosine", "linear"), "law": VALVE_LAWS},
 }
 LINK_SETTINGS = {
     "anti_roll_bar": {
@@ -271,7 +317,17 @@ class Branch:
     upstream: str
     downstream: str
     settings: tuple[tuple[str, float], ...] = ()
-    friction: str = "laminar"
+    #: the options the file sets (:data:`BRANCH_OPTIONS`), by name
+    options: tuple[tuple[str, object], ...] = ()
+
+    def option(self, key: str) -> object:
+        """The option ``key`` of this branch: the file's, or its default (the first choice)."""
+        return dict(self.options).get(key, BRANCH_OPTIONS[self.kind][key][0])
+
+    @property
+    def friction(self) -> str:
+        """A pipe's friction law: ``laminar`` (Hagen-Poiseuille, eq 2.18) or ``turbulent`` (Blasius above it)."""
+        return self.option("friction")
 
 
 @dataclass(frozen=True)
@@ -480,9 +536,10 @@ class Circuit:
             return settings[key]
         if key == "area":
             return params.strut.orifice_area or self.orifice_area
-        if key == "cracking_pressure":
-            return 0.0
-        return float(params.value(BRANCH_SETTINGS[branch.kind][key].default))
+        setting = BRANCH_SETTINGS[branch.kind][key]
+        if setting.default is None:
+            return setting.value
+        return float(params.value(setting.default))
 
     def strut_symbol(self, strut: Strut, key: str) -> str:
         """``A_1``, ``A_3`` (or ``A_1_<strut>`` where the file sets them) and the floating piston ``A_FP``
@@ -562,7 +619,7 @@ class Circuit:
                     "kind": b.kind,
                     "from": b.upstream,
                     "to": b.downstream,
-                    **({"friction": b.friction} if b.kind == "pipe" else {}),
+                    **{key: b.option(key) for key in BRANCH_OPTIONS[b.kind]},
                     **dict(b.settings),
                 }
                 for b in self.branches
@@ -588,6 +645,16 @@ _STEMS = {
     "area": "A",
     "discharge_coefficient": "C_d",
     "cracking_pressure": "P_cr",
+    "area_ratio": "G",
+    "opening_pressure": "P_cl",
+    "full_open_pressure": "P_ch",
+    "smoothing": "eps",
+    "minimum_diameter": "d",
+    "closing_pressure": "P_cl",
+    "closed_pressure": "P_ch",
+    "severity": "K",
+    "upstream_tap": "L_1",
+    "downstream_tap": "L_2",
     "diameter": "D",
     "length": "L",
     "count": "J",
@@ -596,6 +663,45 @@ _STEMS = {
     "charge_volume": "V_C",
     "polytropic_index": "n",
 }
+
+
+def _toml_value(value: object) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value)
+    return json.dumps(value)
+
+
+def _toml_table(header: str, pairs: dict) -> list[str]:
+    return ["", header, *(f"{k} = {_toml_value(v)}" for k, v in pairs.items())]
+
+
+def to_toml(circuit: Circuit, comment: str = "") -> str:
+    """The circuit file of ``circuit`` (schema 1), ``comment`` on its first lines: :func:`parse` reads it back to
+    an equal circuit (every value written exactly)."""
+    lines = [f"# {line}".rstrip() for line in comment.splitlines()]
+    top = {"schema": SCHEMA, "name": circuit.name, "description": circuit.description, "plane": circuit.plane}
+    if circuit.published:
+        top["published"] = circuit.published
+    if circuit.orifice_area:
+        top["orifice_area"] = circuit.orifice_area
+    lines += [f"{k} = {_toml_value(v)}" for k, v in top.items()]
+    for s in circuit.struts:
+        own = {"type": s.type} if s.type else {}
+        corner = {} if s.corner == s.name else {"corner": s.corner}
+        lines += _toml_table(f"[struts.{s.name}]", {**own, **corner, **dict(s.settings)})
+    for a in circuit.accumulators:
+        lines += _toml_table(f"[accumulators.{a.name}]", dict(a.settings))
+    for j in circuit.junctions:
+        lines += _toml_table(f"[junctions.{j}]", {})
+    for b in circuit.branches:
+        ends = {"name": b.name, "kind": b.kind, "from": b.upstream, "to": b.downstream}
+        lines += _toml_table("[[branches]]", {**ends, **dict(b.options), **dict(b.settings)})
+    for lk in circuit.links:
+        lines += _toml_table("[[links]]", {"name": lk.name, "kind": lk.kind, **dict(lk.settings)})
+        lines.insert(len(lines) - len(lk.settings), f"corners = {json.dumps(list(lk.corners))}")
+    return "\n".join(lines) + "\n"
 
 
 def _piston(strut: Strut, chamber: str) -> tuple[str, int]:
@@ -749,7 +855,7 @@ def parse(text: str, source: str = "<string>") -> Circuit:
         _keys(
             where,
             table,
-            ("kind", "name", "from", "to", *BRANCH_SETTINGS[kind], *(("friction",) if kind == "pipe" else ())),
+            ("kind", "name", "from", "to", *BRANCH_SETTINGS[kind], *BRANCH_OPTIONS[kind]),
         )
         ends = []
         for key in ("from", "to"):
@@ -769,17 +875,34 @@ def parse(text: str, source: str = "<string>") -> Circuit:
             else f"{kind}_{up.label}_{down.label}"
         )
         bname = _identifier(where, table.get("name", default))
-        friction = table.get("friction", "laminar")
-        if friction not in PIPE_FRICTION:
-            raise CircuitError(f"{where} ({kind}): unknown friction {friction!r}; valid: {', '.join(PIPE_FRICTION)}")
+        options = []
+        for key, choices in BRANCH_OPTIONS[kind].items():
+            if key in table:
+                if table[key] not in choices or isinstance(table[key], bool) != isinstance(choices[0], bool):
+                    valid = ", ".join(map(repr, choices))
+                    raise CircuitError(f"{where} ({kind}): unknown {key} {table[key]!r}; valid: {valid}")
+                options.append((key, table[key]))
         settings = _settings(f"{where} ({bname})", table, BRANCH_SETTINGS[kind])
-        if (
-            kind in ("orifice", "check_valve")
-            and "area" not in dict(settings)
-            and not (up.strut and up.strut == down.strut)
-        ):
+        given = dict(settings)
+        if "area" in BRANCH_SETTINGS[kind] and "area" not in given and not (up.strut and up.strut == down.strut):
             raise CircuitError(f"{where} ({bname}): an orifice that leaves a strut needs its own area (m^2)")
-        branches.append(Branch(bname, kind, up.name, down.name, settings, friction))
+        required = [k for k, st in BRANCH_SETTINGS[kind].items() if st.default is None and st.value is None]
+        missing = [k for k in required if k not in given]
+        if missing:
+            units = ", ".join(f"{k} [{BRANCH_SETTINGS[kind][k].unit}]" for k in missing)
+            raise CircuitError(f"{where} ({bname}): a {kind} needs {units}")
+        for low, high in (("opening_pressure", "full_open_pressure"), ("closing_pressure", "closed_pressure")):
+            if low in given and not given[low] < given[high]:
+                raise CircuitError(
+                    f"{where} ({bname}): {high} = {given[high]:g} Pa is out of range: valid range is above "
+                    f"{low} = {given[low]:g} Pa"
+                )
+        if "minimum_diameter" in given and "diameter" in given and not given["minimum_diameter"] < given["diameter"]:
+            raise CircuitError(
+                f"{where} ({bname}): minimum_diameter = {given['minimum_diameter']:g} m is out of range: valid range "
+                f"is (0, {given['diameter']:g}) m, below the pipe's diameter"
+            )
+        branches.append(Branch(bname, kind, up.name, down.name, settings, tuple(options)))
     clash = sorted({b.name for b in branches if [x.name for x in branches].count(b.name) > 1})
     if clash:
         raise CircuitError(f"{source}: two branches are named {clash[0]!r}: give one a name")
@@ -830,7 +953,7 @@ def _network(circuit: Circuit) -> tuple:
         tuple((s.corner, s.type is not None, s.settings) for s in circuit.ordered_struts),
         circuit.accumulators,
         circuit.junctions,
-        tuple((b.kind, b.upstream, b.downstream, b.settings, b.friction) for b in circuit.branches),
+        tuple((b.kind, b.upstream, b.downstream, b.settings, b.options) for b in circuit.branches),
     )
 
 
@@ -854,7 +977,7 @@ def check(circuit: Circuit) -> None:
                 f"{circuit.source}: region {r.name} ({pistons}) holds no gas: incompressible oil would "
                 "lock the pistons that reach it; join it to a strut's chamber 2 or an accumulator"
             )
-    area_free = [b for b in circuit.branches if b.kind in ("orifice", "check_valve") and "area" not in dict(b.settings)]
+    area_free = [b for b in circuit.branches if "area" in BRANCH_SETTINGS[b.kind] and "area" not in dict(b.settings)]
     if area_free and not circuit.orifice_area:
         raise CircuitError(
             f"{circuit.source}: branch {area_free[0].name} takes the parameter set's "

@@ -29,8 +29,9 @@ fixed rules, so that one circuit always gives one image and a mirrored circuit t
   vertical of its own from one of them (else nearest their middle) that passes no other node. Two
   branches share a line only next to a node they share (a manifold: drawn thin, a dot where they
   part); crossing lines do not join.
-* **Symbols** by kind: an orifice is two arcs, a check valve a triangle against its seat pointing in
-  its open direction (from -> to), a pipe a thick line (dashed: turbulent friction). Every branch
+* **Symbols** by kind: an orifice is two arcs (crossed by a slanted arrow: a damping valve), a check valve a
+  triangle against its seat pointing in its open direction (from -> to), a pipe a thick line (dashed: turbulent
+  friction; with two hollow triangles tip to tip: a normally-open valve). Every branch
   has an open arrowhead in its direction of positive flow (``from`` -> ``to``) at the middle of the
   longest stretch of its line that no other line shares or crosses and no node covers, its symbol
   there and its name beside it, where it overlaps least what is drawn (first beside the mark: above a
@@ -746,16 +747,37 @@ def _frame(at, direction, scale):
 
 def _symbol(kind: str, at, direction, scale, transform, colour) -> list:
     """The artists of a branch kind's symbol at ``at`` pointing along ``direction`` (unit), in ``transform``:
-    an orifice two arcs pinching the line, a check valve a triangle against its seat (open along
-    ``direction``); a pipe none."""
+    an orifice two arcs pinching the line, a damping valve the same crossed by the slanted arrow of a variable
+    restriction, a check valve a triangle against its seat (open along ``direction``), a normally-open valve two
+    hollow triangles tip to tip (a valve drawn open); a pipe none."""
     to = _frame(at, direction, scale)
-    if kind == "orifice":
+    if kind in ("orifice", "damping_valve"):
         arc = [(0.16 * t / 4, 0.17 - 0.08 * (1 - (t / 4) ** 2)) for t in range(-4, 5)]
-        return [
+        out = [
             lines.Line2D(
                 *zip(*[to(a, s * b) for a, b in arc]), color=colour, lw=1.3, transform=transform, solid_capstyle="round"
             )
             for s in (1, -1)
+        ]
+        if kind == "damping_valve":
+            out += [
+                lines.Line2D(*zip(to(-0.16, -0.2), to(0.16, 0.2)), color=colour, lw=1.1, transform=transform),
+                lines.Line2D(
+                    *zip(to(0.07, 0.2), to(0.16, 0.2), to(0.16, 0.09)), color=colour, lw=1.1, transform=transform
+                ),
+            ]
+        return out
+    if kind == "normally_open_valve":
+        return [
+            patches.Polygon(
+                [to(0.0, 0.0), to(side * 0.17, 0.12), to(side * 0.17, -0.12)],
+                closed=True,
+                fc="white",
+                ec=colour,
+                lw=1.2,
+                transform=transform,
+            )
+            for side in (1, -1)
         ]
     if kind == "check_valve":
         return [
@@ -790,12 +812,16 @@ LINE = {
     "check_valve": (1.2, "-"),
     ("pipe", "laminar"): (2.8, "-"),
     ("pipe", "turbulent"): (2.8, (0, (3, 1.5))),
+    "damping_valve": (1.2, "-"),
+    "normally_open_valve": (2.8, "-"),
 }
 LEGEND = {
     "orifice": "orifice",
     "check_valve": "check valve (open from -> to)",
     ("pipe", "laminar"): "pipe, laminar",
     ("pipe", "turbulent"): "pipe, turbulent friction",
+    "damping_valve": "damping valve (eq 3.6)",
+    "normally_open_valve": "pipe with a normally-open valve",
     "anti_roll_bar": "anti-roll bar",
 }
 

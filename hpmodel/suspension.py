@@ -44,10 +44,12 @@ from hpmodel.params import Parameters
 
 __all__ = [
     "DAMPING_SETTINGS",
+    "algebraic_scale",
     "FLOW_SCALE",
     "FREE",
     "INTERCONNECTION_SETTINGS",
     "Output",
+    "PRESSURE_SCALE",
     "STATE_SCALE",
     "STRUT_FREE",
     "Suspension",
@@ -80,6 +82,15 @@ FREE = {
 STATE_SCALE = {"P_": 1e6, "y_": 0.01, "yd_": 0.5, "V_": 1e-4}
 #: typical magnitude of a link flow [m^3/s], the scale of its residual
 FLOW_SCALE = 1e-3
+#: typical magnitude of a valve's drop [Pa] where it is an unknown (a damping valve of a circuit's tree)
+PRESSURE_SCALE = 1e6
+
+
+def algebraic_scale(labels: tuple[str, ...]) -> ca.DM:
+    """The typical magnitude of each algebraic unknown of a circuit, by its label (a link's flow ``Q_<branch>``
+    [m^3/s], :data:`FLOW_SCALE`; a valve's drop ``dp_<branch>`` [Pa], :data:`PRESSURE_SCALE`): the scale of its
+    residual (:meth:`derive.network.Element.law`, whose unit is the unknown's)."""
+    return ca.DM([PRESSURE_SCALE if label.startswith("dp_") else FLOW_SCALE for label in labels])
 
 
 class SuspensionError(ValueError):
@@ -145,7 +156,15 @@ class Suspension:
         if self.valve is not None and not self.config.published:
             raise SuspensionError(
                 f"{self.config.source}: the thesis' valves are set for its own circuits (their "
-                "thresholds follow the presets' orifice flows); this circuit takes none"
+                "thresholds follow the presets' orifice flows); this circuit takes none (a valve of its own is a "
+                "branch of its file: damping_valve, normally_open_valve)"
+            )
+        valved = [b.name for b in self.config.branches if b.kind == "normally_open_valve"]
+        if self.compressible and valved:
+            raise SuspensionError(
+                f"{self.config.source}: its normally-open valves ({', '.join(valved)}) are modelled with "
+                "incompressible oil only, as the thesis' interconnection valve: their opening follows their flow, and "
+                "pressure-driven flow would need their drop law inverted"
             )
         if isinstance(self.valve, valves.InterconnectionValve):
             self.valve.settings(self.config)  # refuses a configuration without pipes
@@ -174,7 +193,8 @@ class Suspension:
 
     @cached_property
     def links(self) -> tuple[str, ...]:
-        """The links of an incompressible circuit where oil can go more than one way (their flows' labels)."""
+        """The algebraic unknowns of an incompressible circuit: the flows of its links where oil can go more than one
+        way (``Q_<branch>``), the drops of the damping valves that are the only way for their oil (``dp_<branch>``)."""
         inputs = hm.signature("derived", self.forces_name)["inputs"]
         return tuple(label for label, _ in inputs["z"]) if "z" in inputs else ()
 
@@ -331,7 +351,7 @@ class Suspension:
         if self.links:
             out = hm.function(self.model, self.forces_name)(x=x, v=v, s=S, z=Z, p=self._force_p())
             derived = out
-            residual = out["residual"] / FLOW_SCALE
+            residual = out["residual"] / algebraic_scale(self.links)
             rate = out["rate"]
         else:
             out = hm.function(self.model, self.forces_name)(x=x, v=v, p=self._force_p())
@@ -371,7 +391,7 @@ class Suspension:
                 )
             rate = ca.vertcat(
                 *[
-                    calls[label[-1]]["rate"][i] if label[1] in "12" else calls["l"]["rate"][i]
+                    calls[label[-1]]["rate"][i] if label[2] in "12" else calls["l"]["rate"][i]
                     for i, label in enumerate(labels)
                 ]
             )

@@ -22,6 +22,7 @@ away from the two transitions.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -29,6 +30,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from hpmodel import circuit as hc
 from hpmodel import console, inputs
 from hpmodel import model as hm
 from hpmodel.circuit import Circuit
@@ -36,6 +38,8 @@ from hpmodel.params import Parameters
 
 __all__ = [
     "area",
+    "as_branches",
+    "BRANCH_SUFFIX",
     "damping_valve_parameters",
     "DampingValve",
     "DEFAULTS",
@@ -411,6 +415,64 @@ DEFAULTS = {
 }
 
 Valve = DampingValve | InterconnectionValve
+
+
+#: the names of a preset's circuit with the thesis' valve as branches, by valve kind
+BRANCH_SUFFIX = {DampingValve: "DV", InterconnectionValve: "NOV"}
+
+
+def as_branches(valve: Valve, config: Circuit, params: Parameters) -> Circuit:
+    """``config`` (a thesis preset) with ``valve`` as branches of its file, at the thresholds ``valve`` sets for
+    ``params``: a damping valve (``damping_valve``, eq 3.6) in place of each strut's 1-2 orifices, a normally-open
+    valve (``normally_open_valve``, eqs 2.113-2.114, 3.8-3.11, flow-sensed) in place of each pipe. Its derived model
+    (:mod:`derive.network`) is the thesis' valve path of :mod:`hpmodel.suspension`, derived instead of solved at run
+    time; its thresholds are pressures, fixed, where the thesis' follow the velocities it states."""
+    if not config.published:
+        raise ValveError(f"{config.source}: the thesis' valves are set for its own circuits (a preset of the thesis)")
+    if isinstance(valve, InterconnectionValve):
+        if valve.sensing != "pipe":
+            raise ValveError("a normally-open valve branch is flow-sensed: sensing='pipe' (the time-domain valve)")
+        settings = valve.settings(config)
+        p_low, p_high = (float(t) for t in valve.thresholds(config, params, "derived"))
+        valve.parameters(config, params, "derived")  # refuses pipe.count != 1 and d >= D
+        own = {
+            "minimum_diameter": settings["minimum_diameter"],
+            "closing_pressure": p_low,
+            "closed_pressure": p_high,
+            "severity": valve.severity,
+            "smoothing": valve.smoothing,
+            "upstream_tap": valve.taps[0],
+            "downstream_tap": valve.taps[1],
+        }
+        options = (("opening_law", valve.opening_law), ("law", valve.law))
+        kind, replaced = "normally_open_valve", [b for b in config.branches if b.kind == "pipe"]
+    else:
+        p_low, p_high = thresholds(valve, config, params)
+        own = {"area_ratio": valve.area_ratio, "opening_pressure": p_low, "full_open_pressure": p_high}
+        own["smoothing"] = valve.smoothing
+        options = (("law", valve.law),)
+        kind = "damping_valve"
+        ends = {b.name: {config.node(n).chamber for n in (b.upstream, b.downstream)} for b in config.branches}
+        replaced = [b for b in config.branches if ends[b.name] == {"1", "2"}]
+    branches = tuple(
+        dataclasses.replace(
+            b, name=b.name.replace(b.kind, kind, 1), kind=kind, settings=tuple(own.items()), options=options
+        )
+        if b in replaced
+        else b
+        for b in config.branches
+    )
+    name_ = f"{config.name}-{BRANCH_SUFFIX[type(valve)]}"
+    what = "damping valves in the struts" if kind == "damping_valve" else "normally-open valves in the pipes"
+    out = dataclasses.replace(
+        config,
+        name=name_,
+        description=f"{config.description}; the thesis' {what} as branches",
+        branches=branches,
+        published=None,
+        source=name_,
+    )
+    return hc.parse(hc.to_toml(out), name_)
 
 
 def name(valve: Valve | None) -> str:

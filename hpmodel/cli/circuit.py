@@ -1,6 +1,7 @@
 """Circuits as files: ``hpmodel circuit export|check|draw|derive`` (:mod:`hpmodel.circuit`).
 
-``export NAME --out FILE.toml``  a preset as its file, to copy and edit
+``export NAME --out FILE.toml``  a preset as its file, to copy and edit; ``--valve damping|interconnection``: a
+                                 thesis preset with the thesis' valve as branches, at the parameter set's thresholds
 ``check FILE``                   nodes, branches, regions and what each gas carries; a bad circuit refused
 ``draw FILE --out FILE.png``     its schematic (:mod:`hpmodel.schematic`)
 ``derive FILE``                  its model, derived in sympy (the ``derive`` extra) into the user cache, where every
@@ -18,26 +19,60 @@ from pathlib import Path
 
 from hpmodel import circuit as hc
 from hpmodel import model as hm
-from hpmodel.cli.options import NO_PARAMETERS, PLOT_FORMATS, Failed, UsageError
+from hpmodel import valves
+from hpmodel.cli.options import (
+    NO_PARAMETERS,
+    PLOT_FORMATS,
+    VALVE_USES,
+    Failed,
+    UsageError,
+    Uses,
+    chosen_valve,
+    parameters,
+    uses,
+)
 from hpmodel.cli.output import save, save_figure, table
 
-__all__ = ["add_parsers", "cmd_check", "cmd_derive", "cmd_draw", "cmd_export", "OUTPUTS", "USES"]
+__all__ = ["add_parsers", "cmd_check", "cmd_derive", "cmd_draw", "cmd_export", "export_comment", "OUTPUTS", "USES"]
 
-#: the circuit commands take no parameters: a circuit's values are its file's and, at run time, the parameter set's
-USES = {f"circuit {action}": NO_PARAMETERS for action in ("export", "check", "draw", "derive")}
+#: the circuit commands take no parameters (a circuit's values are its file's and, at run time, the parameter set's),
+#: but for the export of a preset with the thesis' valve, whose thresholds the parameter set sets
+USES = {f"circuit {action}": NO_PARAMETERS for action in ("check", "draw", "derive")}
+USES["circuit export"] = {
+    **{o: uses("--valve=damping|interconnection", why="its thresholds are set for it") for o in ("--params", "--set")},
+    **VALVE_USES,
+    "--sensing": Uses((), "a normally-open valve branch is flow-sensed (the thesis' time-domain valve)"),
+}
 #: the outputs of this group's commands and the formats they may take
 OUTPUTS = {"circuit export": {"--out": (".toml",)}, "circuit draw": {"--out": PLOT_FORMATS}}
 
 
 def cmd_export(args: argparse.Namespace) -> object:
-    """``circuit export NAME --out FILE``: the preset's file, comments and all."""
+    """``circuit export NAME --out FILE``: the preset's file, comments and all; with ``--valve``, the preset with
+    the thesis' valve as branches (:func:`hpmodel.valves.as_branches`)."""
     if args.name not in hc.presets():
         raise UsageError(
             f"unknown preset {args.name!r}; valid: {', '.join(hc.presets())} (a circuit file is its own export)"
         )
-    text = (hc.PRESET_FOLDER / f"{args.name}.toml").read_text(encoding="utf-8")
+    valve = chosen_valve(args)
+    if valve is None:
+        text = (hc.PRESET_FOLDER / f"{args.name}.toml").read_text(encoding="utf-8")
+        name = args.name
+    else:
+        circuit = valves.as_branches(valve, hc.preset(args.name), parameters(args))
+        text, name = hc.to_toml(circuit, export_comment(args.name, args.valve, circuit)), circuit.name
     save(args, args.out, lambda fh: fh.write(text))
-    return {"preset": args.name, "out": args.out, "output": f"{args.name}: written to {args.out}"}
+    return {"preset": args.name, "circuit": name, "out": args.out, "output": f"{name}: written to {args.out}"}
+
+
+def export_comment(preset: str, valve: str, circuit: hc.Circuit) -> str:
+    """The comment heading the file of ``preset`` with the thesis' ``valve`` as branches."""
+    kinds = sorted({b.kind for b in circuit.branches} - {b.kind for b in hc.preset(preset).branches})
+    return (
+        f"hpmodel circuit (schema 1): the thesis' {preset} with its {valve} valves as branches ({', '.join(kinds)}),\n"
+        f"written by `hpmodel circuit export {preset} --valve {valve}` at the thesis' valve settings and the\n"
+        "parameter set's thresholds (the valve options and --set give others). Check it: `hpmodel circuit check FILE`."
+    )
 
 
 def _state(circuit: hc.Circuit) -> str:
@@ -133,7 +168,9 @@ def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
         help="a circuit file: export a preset, check, draw or derive one (hpmodel.circuit)",
     )
     actions = c.add_subparsers(dest="action", required=True)
-    e = actions.add_parser("export", parents=[parents["common"]], help="write a preset as its circuit file")
+    e = actions.add_parser(
+        "export", parents=[parents["common"], parents["valve"]], help="write a preset as its circuit file"
+    )
     e.add_argument("name", help=f"one of {', '.join(hc.presets())}")
     e.add_argument("--out", required=True, metavar="FILE.toml", help="the file to write")
     e.set_defaults(run=cmd_export)

@@ -144,32 +144,6 @@ TWO_ON_A_LINE = _gasless(
 )
 
 
-@pytest.fixture(scope="module")
-def cache(tmp_path_factory):
-    """A user cache of its own (``$HPMODEL_CACHE``) for the circuits these tests derive."""
-    import os
-
-    folder = tmp_path_factory.mktemp("cache")
-    old = os.environ.get("HPMODEL_CACHE")
-    os.environ["HPMODEL_CACHE"] = str(folder)
-    yield folder
-    if old is None:
-        del os.environ["HPMODEL_CACHE"]
-    else:
-        os.environ["HPMODEL_CACHE"] = old
-
-
-def _derived(text: str, cache, tmp_path_factory) -> hc.Circuit:
-    from derive import circuits
-
-    path = tmp_path_factory.mktemp("circuit") / "circuit.toml"
-    path.write_text(text)
-    c = hc.load(path)
-    circuits.derive(c)
-    hm.register(c)
-    return c
-
-
 # Table 3.1 and 3.2 values and the thesis' design (eq 2.6, eq 3.4): the closed forms' numbers
 N, P_A, W_STRUT, A1, A3, X0 = 1.38, 101325.0, 17748.0 * 9.81 / 4, 0.01434, 0.0024, 0.11
 AE = A1 - A3
@@ -177,11 +151,11 @@ P40 = P_A + W_STRUT / AE  # eq 2.6 solved for P_40: 3.7468 MPa
 V40 = N * AE * X0  # eq 3.4 solved for V_40 (type I)
 
 
-def test_a_strut_whose_gas_is_in_an_accumulator_behind_a_wide_pipe_has_the_rate_n_p_a2_v(cache, tmp_path_factory):
+def test_a_strut_whose_gas_is_in_an_accumulator_behind_a_wide_pipe_has_the_rate_n_p_a2_v(derive_text):
     from hpmodel import statics
     from hpmodel.params import Parameters
 
-    c = _derived(SEPARATE, cache, tmp_path_factory)
+    c = derive_text(SEPARATE)
     k = statics.stiffness(c, Parameters())
     # closed form: the region's one gas spring on the displaced area A_e: K = n P A_e^2 / V (2 L)
     assert k["vertical_rate"]["K_x_l"] == pytest.approx(N * P40 * AE**2 / 2e-3, rel=1e-9)
@@ -199,11 +173,11 @@ def test_a_strut_whose_gas_is_in_an_accumulator_behind_a_wide_pipe_has_the_rate_
     assert abs(float(out["FDL"][0])) < 1e-4 * abs(float(out["FDS"][0]))
 
 
-def test_two_accumulators_on_a_line_act_as_their_summed_volume(cache, tmp_path_factory):
+def test_two_accumulators_on_a_line_act_as_their_summed_volume(derive_text):
     from hpmodel import analysis, statics, vehicle
     from hpmodel.params import Parameters
 
-    c = _derived(TWO_ON_A_LINE, cache, tmp_path_factory)
+    c = derive_text(TWO_ON_A_LINE)
     # closed form: the region's gases in parallel, V = 1.2 + 0.8 L
     summed = N * P40 * AE**2 / 2e-3
     assert statics.stiffness(c, Parameters())["vertical_rate"]["K_x_l"] == pytest.approx(summed, rel=1e-9)
@@ -214,11 +188,11 @@ def test_two_accumulators_on_a_line_act_as_their_summed_volume(cache, tmp_path_f
     assert analysis.roll_gradient(s, 0.1) == pytest.approx(17748.0 * 1.179 / (k - 17748.0 * 9.81 * 1.179), rel=5e-3)
 
 
-def test_accumulators_on_the_cross_lines_soften_ic_i_as_their_volume_says(cache, tmp_path_factory):
+def test_accumulators_on_the_cross_lines_soften_ic_i_as_their_volume_says(derive_text):
     from hpmodel import analysis, statics, vehicle
     from hpmodel.params import Parameters
 
-    c = _derived(IC_ACC, cache, tmp_path_factory)
+    c = derive_text(IC_ACC)
     # closed form (eqs 2.85-2.87 with continuity): each cross region's gas V_40 + 1 L on the roll's displaced area
     # (A_1 + A_3) L_s per radian: K_theta = 2 n P_40 (A_1 + A_3)^2 L_s^2 / (V_40 + 1 L) per strut pair
     closed = 2 * N * P40 * (A1 + A3) ** 2 * 0.8**2 / (V40 + 1e-3)
@@ -242,7 +216,7 @@ def test_the_stiffness_of_a_preset_is_its_closed_form(name):
     assert k["roll_stiffness"] == pytest.approx(row["roll_stiffness_nm_per_rad"], rel=1e-9)
 
 
-def test_a_pipe_of_huge_bore_is_a_direct_connection(cache, tmp_path_factory):
+def test_a_pipe_of_huge_bore_is_a_direct_connection(derive_text):
     from hpmodel import cavitation
     from hpmodel.params import Parameters
 
@@ -271,7 +245,7 @@ def test_a_pipe_of_huge_bore_is_a_direct_connection(cache, tmp_path_factory):
             f'from = "j_{s}"\nto = "{"right" if s == "l" else "left"}.3"\n',
             f'from = "j_{s}"\nto = "{"right" if s == "l" else "left"}.3"\nlength = 1.539\n',
         )
-    direct, wide = (_derived(t, cache, tmp_path_factory) for t in (direct, wide))
+    direct, wide = (derive_text(t) for t in (direct, wide))
     # the links differ (an orifice of the direct circuit, the pipe of the wide one): the orifice law's
     # regularisation width made negligible, p_eps^2 / (4 dp^2) < 1e-12 at these drops (params, eq 2.8)
     params = Parameters().replace({"fluid.flow_regularisation_pressure": 1.0})
@@ -282,7 +256,7 @@ def test_a_pipe_of_huge_bore_is_a_direct_connection(cache, tmp_path_factory):
         assert np.allclose(a.force, b.force, rtol=1e-9)
 
 
-def test_a_check_valve_passes_no_reverse_flow(cache, tmp_path_factory):
+def test_a_check_valve_passes_no_reverse_flow(derive_text):
     from hpmodel import cavitation
     from hpmodel.params import Parameters
 
@@ -313,7 +287,7 @@ area = 1e-4
         ),
         "check valves",
     )
-    c = _derived(text, cache, tmp_path_factory)
+    c = derive_text(text)
     net = network.derive(c)
     cv = next(e for e in net.elements if e.kind == "check_valve")
     drop = sp.Symbol("d", real=True)
@@ -339,18 +313,16 @@ def _reordered(text: str, rename: dict) -> str:
     return out
 
 
-def test_a_circuit_gives_the_same_results_in_another_order_and_with_other_names(cache, tmp_path_factory):
+def test_a_circuit_gives_the_same_results_in_another_order_and_with_other_names(derive_text):
     from hpmodel import cavitation, excitation, simulation, statics, vehicle
     from hpmodel.params import Parameters
 
-    a = _derived(IC_ACC, cache, tmp_path_factory)
-    b = _derived(
+    a = derive_text(IC_ACC)
+    b = derive_text(
         _reordered(
             IC_ACC.replace('name = "IC-I with accumulators"', 'name = "renamed"'),
             {"acc_l": "tank_a", "acc_r": "tank_b", "j_l": "tee_a", "j_r": "tee_b"},
-        ),
-        cache,
-        tmp_path_factory,
+        )
     )
     assert [br.name for br in b.branches][0].startswith("orifice_tee_b")  # reordered and renamed indeed
     p = Parameters()
@@ -365,7 +337,7 @@ def test_a_circuit_gives_the_same_results_in_another_order_and_with_other_names(
     assert np.max(np.abs(runs[0]["theta_s"] - runs[1]["theta_s"])) < 1e-6 * np.max(np.abs(runs[0]["theta_s"]))
 
 
-def test_a_mirrored_circuit_gives_mirrored_forces(cache, tmp_path_factory):
+def test_a_mirrored_circuit_gives_mirrored_forces(derive_text):
     from hpmodel import cavitation, statics
     from hpmodel.params import Parameters
 
@@ -383,7 +355,7 @@ def test_a_mirrored_circuit_gives_mirrored_forces(cache, tmp_path_factory):
         ),
         mirrored,
     )
-    a, b = (_derived(t, cache, tmp_path_factory) for t in (one_sided, mirrored))
+    a, b = (derive_text(t) for t in (one_sided, mirrored))
     p = Parameters()
     ka, kb = statics.stiffness(a, p)["K"], statics.stiffness(b, p)["K"]
     assert ka["K_ll"] == pytest.approx(kb["K_rr"], rel=1e-12) and ka["K_lr"] == pytest.approx(kb["K_rl"], rel=1e-12)
@@ -541,7 +513,7 @@ def test_the_example_circuit_in_the_reproduction(tmp_path):
     assert "Beyond the thesis: circuits as data" in (tmp_path / "report.md").read_text()
 
 
-def test_a_turbulent_pipe_drops_by_blasius_where_the_flow_is_fast(cache, tmp_path_factory):
+def test_a_turbulent_pipe_drops_by_blasius_where_the_flow_is_fast(derive_text):
     from hpmodel import damping
     from hpmodel.params import Parameters
 
@@ -549,7 +521,7 @@ def test_a_turbulent_pipe_drops_by_blasius_where_the_flow_is_fast(cache, tmp_pat
     text = text.replace('to = "right.3"\n', 'to = "right.3"\nfriction = "turbulent"\n').replace(
         'to = "left.3"\n', 'to = "left.3"\nfriction = "turbulent"\n'
     )
-    c = _derived(text, cache, tmp_path_factory)
+    c = derive_text(text)
     p = Parameters()
     rho, mu, d, length = p.fluid.density, p.fluid.viscosity, p.pipe.diameter, p.pipe.length
     for v in (0.02, 2.0):

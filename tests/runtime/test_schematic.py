@@ -112,6 +112,8 @@ CIRCUITS = {
     "user": lambda: hc.parse(USER, "user"),
     "cross": lambda: hc.preset("IC-I-ACC"),  # IC-I with an accumulator on a junction of each cross line
     "own": lambda: hc.parse(OWN, "own"),
+    "UC-DV": lambda: hc.preset("UC-DV"),
+    "IC-I-NOV": lambda: hc.preset("IC-I-NOV"),
 }
 #: the legend's entries, by hand from each file's branch kinds and links
 LEGENDS = {
@@ -123,6 +125,8 @@ LEGENDS = {
     "user": {"orifice", "check valve (open from -> to)", "pipe, laminar", "pipe, turbulent friction", "anti-roll bar"},
     "cross": {"orifice", "pipe, laminar"},
     "own": {"orifice", "pipe, laminar"},
+    "UC-DV": {"orifice", "damping valve (eq 3.6)"},
+    "IC-I-NOV": {"orifice", "pipe with a normally-open valve"},
 }
 
 
@@ -180,7 +184,7 @@ def test_no_line_lies_on_another_branch_s_line_unless_they_share_a_node(key):
                 ends = {r.branch.upstream, r.branch.downstream} & {q.branch.upstream, q.branch.downstream}
                 assert ends, (r.branch.name, q.branch.name)
     if key.startswith("IC"):  # the pipes across the vehicle lie on nothing at all
-        pipes = [r for r in routes if r.branch.kind == "pipe"]
+        pipes = [r for r in routes if r.branch.kind in ("pipe", "normally_open_valve")]
         assert not any(overlap(s, t) for s in segments(pipes[0]) for t in segments(pipes[1]))
 
 

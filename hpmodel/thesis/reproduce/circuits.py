@@ -6,7 +6,9 @@ static rates from the circuit's quasi-static stiffness (:func:`hpmodel.statics.s
 as one spring on the pistons that reach it) are set beside the closed forms of eqs 3.1-3.3
 (:func:`hpmodel.statics.static_properties`, derived separately in :mod:`derive.closed_form`). The example's
 rates are set beside their own closed form: its accumulators add their gas to the regions of IC-I, so
-each rate is IC-I's times ``V_40 / (V_40 + V_acc)`` (eq 2.10 linearised, ``dP/dV = -n P / V``).
+each rate is IC-I's times ``V_40 / (V_40 + V_acc)`` (eq 2.10 linearised, ``dP/dV = -n P / V``). The thesis'
+valves as branches of a circuit file (the presets ``UC-DV`` and ``IC-I-NOV``, written by ``hpmodel circuit export
+--valve``) give the damping forces of the thesis' valve path (:mod:`hpmodel.valves`, solved at run time).
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hpmodel import configs, damping, excitation, schematic, simulation, statics, vehicle
+from hpmodel import configs, damping, excitation, schematic, simulation, statics, valves, vehicle
 from hpmodel.params import Parameters
 from hpmodel.thesis.reproduce.common import THESIS, THESIS_OIL, Results, figure, write_csv
 
@@ -30,6 +32,9 @@ __all__ = [
     "ROLL_RATES",
     "run",
     "TABLE_RATES",
+    "VALVE_BRANCHES",
+    "VALVE_VELOCITIES",
+    "valves_as_branches",
 ]
 
 #: the example circuit beyond the thesis and the thesis layout it extends
@@ -72,6 +77,32 @@ def equality(p: Parameters) -> list[dict]:
         rows += [
             _row(f"{name}: {what}", closed[key], ours[key], unit, "eqs 3.1-3.3 (closed form)")
             for what, key, unit in RATES
+        ]
+    return rows
+
+
+#: the circuits with the thesis' valves as branches, with the preset and the valve of the thesis' path
+VALVE_BRANCHES = {"UC-DV": ("UC", valves.DampingValve()), "IC-I-NOV": ("IC-I", valves.InterconnectionValve())}
+#: the strut velocities [m/s] of their comparison (vertical mode): below, across and above the valves' transitions
+VALVE_VELOCITIES = (0.05, 0.2, 0.6)
+
+
+def valves_as_branches(p: Parameters) -> list[dict]:
+    """The damping force of one strut (vertical mode, the thesis' oil) of each circuit of :data:`VALVE_BRANCHES`
+    beside the thesis' valve path on its preset (derived model)."""
+    rows = []
+    for name, (preset, valve) in VALVE_BRANCHES.items():
+        ours = damping.characteristics(configs.get(name), p, "derived", VALVE_VELOCITIES, **THESIS_OIL)
+        ref = damping.characteristics(configs.get(preset), p, "derived", VALVE_VELOCITIES, valve=valve, **THESIS_OIL)
+        rows += [
+            _row(
+                f"{name}: damping force at {r['velocity_m_per_s']:g} m/s",
+                t["fdt_n"],
+                r["fdt_n"],
+                "N",
+                f"{preset} with the thesis' {valves.name(valve)} valve (hpmodel.valves)",
+            )
+            for r, t in zip(ours, ref)
         ]
     return rows
 
@@ -135,7 +166,7 @@ def example(p: Parameters, moments: dict[tuple[str, str], list[float]]) -> list[
 def run(out: Path, p: Parameters, results: Results) -> None:
     """The presets' equality, the example beside IC-I, the example's schematic and roll damping figure."""
     moments = roll_moments(p)
-    results.circuits.extend(equality(p) + example(p, moments))
+    results.circuits.extend(equality(p) + valves_as_branches(p) + example(p, moments))
     circuit = configs.get(EXAMPLE)
     schematic.figure(circuit).savefig(out / f"{SCHEMATIC}.png", dpi=110)
     write_csv(  # the schematic's data: the branches it draws

@@ -94,7 +94,7 @@ def findings(summary: dict, name: str) -> str:
         return f"{len(designs)} designs on the ride-roll plane"
     checked = [r for r in summary["circuits"] if r["closed_form"] is not None]
     if name == "circuits" and checked:
-        return f"{sum(r['agree'] for r in checked)} of {len(checked)} circuit rates equal their closed forms"
+        return f"{sum(r['agree'] for r in checked)} of {len(checked)} circuit values equal their references"
     return ""
 
 
@@ -348,14 +348,16 @@ def _circuits(results: Results) -> list:
             "text",
             "Every configuration is a circuit file (hpmodel/circuits/*.toml, docs/circuits.md) derived by one "
             "mechanism (derive/network.py). The thesis' configurations through their files give the rates "
-            "of the thesis' closed forms (derived model, at rest); IC-I-ACC, a circuit beyond the thesis "
+            "of the thesis' closed forms (derived model, at rest); the thesis' valves as branches of a file (UC-DV, "
+            "IC-I-NOV: `hpmodel circuit export UC --valve damping`) give the damping forces of the thesis' valve "
+            "path, which solves the valves at run time; IC-I-ACC, a circuit beyond the thesis "
             "(IC-I with a 1 L accumulator on each cross line behind an orifice), gives its own closed "
             "form's, and its roll damping and peak roll are set beside IC-I's (thesis' assumption set: oil without "
             "a pressure floor, struts without stops; docs/circuits.md gives the physical model's).",
         ),
         (
             "table",
-            ["item", "closed form", "circuit", "unit", "relative difference", "equal", "source"],
+            ["item", "reference", "circuit", "unit", "relative difference", "equal", "source"],
             [
                 [
                     r["item"],
