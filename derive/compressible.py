@@ -18,7 +18,10 @@ The strut chambers hold ``V_1 = A_1 (x_10 - x)``, ``V_3 = A_3 (x_30 + x)``, ``V_
 each pipe's oil volume is split equally between the nodes it joins (a junction holds only that).
 Each branch's flow follows from its pressure drop: the orifices through the regularised inverse of
 eq 2.8 (:func:`laws.orifice_flow` with ``p_eps``), a check valve likewise above its cracking pressure,
-the pipes through eq 2.18 (with Blasius' friction where turbulent, :meth:`derive.network.Element.flow_of_drop`).
+the pipes through eq 2.18 (with Blasius' friction where turbulent, :meth:`derive.network.Element.flow_of_drop`);
+a branch with fluid inertance ``I = rho L / (J A)`` (``inertance = true``) has its flow as a state,
+``I dQ/dt = P_up - P_down - dp(Q)`` (the oil's momentum in the pipe; with a normally-open valve, its flow-sensed
+drop).
 The floating piston of a strut (eqs 2.40, 2.46) moves ``y`` into the gas under
 ``m_f y'' = (P_2 - P_4) A_FP - F_c tanh(y' / v_f)``, with the polytropic gas of eq 2.10,
 ``P_4 = P_40 V_40^n / (V_40 - A_FP y)^n``; its weight (``m_f g / A_FP``, about 2 kPa) is left out so that
@@ -73,7 +76,7 @@ class CompressibleCircuit:
     gas_volume: dict[str, sp.Expr]  # gas label -> V [m^3]
     oil_volume: dict[str, sp.Expr]  # node label -> oil volume [m^3]
     flows: dict[str, sp.Expr]  # branch -> flow [m^3/s]
-    dissipation: sp.Expr  # sum dp Q [W]
+    dissipation: sp.Expr  # sum dp Q, dp each branch's law's drop [W]
     seat: dict[str, sp.Expr]  # corner suffix of a gas strut -> force of its floating piston's stop [N]
 
 
@@ -101,13 +104,19 @@ def pressure_states(circuit: hc.Circuit) -> tuple[sp.Symbol, ...]:
 
 def _pipe_volume(e: network.Element):
     s = e.symbols
-    return sp.pi * s["diameter"] ** 2 / 4 * s["length"] * s["count"]
+    return sp.pi * s["diameter"] ** 2 / 4 * s["length"] * s.get("count", sp.S.One)
 
 
 def derivable(circuit: hc.Circuit) -> bool:
-    """Whether every branch of ``circuit`` gives its flow as a function of its drop, as this model needs (a
-    normally-open valve does not: its opening follows its flow)."""
-    return all(b.kind != "normally_open_valve" for b in circuit.branches)
+    """Whether every branch of ``circuit`` gives its flow as a function of its drop or has its flow as a state (its
+    inertance), as this model needs (a normally-open valve without inertance does not: its opening follows its
+    flow)."""
+    return all(b.kind != "normally_open_valve" or b.option("inertance") for b in circuit.branches)
+
+
+def inertant_flow(e: network.Element) -> sp.Symbol:
+    """``Q_<branch>`` [m^3/s]: the flow of a branch with inertance, a state."""
+    return declare(f"Q_{e.name}", (0, 3, -1), "m^3/s", f"flow through {e.name}, upstream to downstream", real=True)
 
 
 @cache
@@ -116,21 +125,26 @@ def derive(circuit: hc.Circuit) -> CompressibleCircuit:
     incompressible = network.derive(circuit)
     elems = incompressible.elements
     pressure = {n.label: network.node_pressure_symbol(n) for n in circuit.nodes}
-    flows, drops = {}, {}
+    flows, drops, rates = {}, {}, {}
     for e in elems:
         dp = pressure[e.upstream.label] - pressure[e.downstream.label]
-        flows[e.name], drops[e.name] = e.flow_of_drop(dp), dp
+        if e.inertance is None:
+            flows[e.name], drops[e.name] = e.flow_of_drop(dp), dp
+        else:  # the oil's momentum in the pipe: its flow a state, accelerated by the drop its law leaves
+            q = flows[e.name] = inertant_flow(e)
+            drops[e.name] = e.pressure_drop(q)
+            rates[q] = (dp - drops[e.name]) / e.inertance
     regions = network.region_of(circuit)
     static = incompressible.static_pressure
     strut_syms = {s.name: network.strut_symbols(circuit, s) for s in circuit.struts}
-    rates, oil_volume, gas_volume, gas_pressure, force, seats = {}, {}, {}, {}, {}, {}
+    oil_volume, gas_volume, gas_pressure, force, seats = {}, {}, {}, {}, {}
     travel_states, rate_states = [], []
     for node in circuit.nodes:
         pipes = sum(
             (
                 _pipe_volume(e) / 2
                 for e in elems
-                if e.kind == "pipe" and node.name in (e.upstream.name, e.downstream.name)
+                if e.kind in ("pipe", "normally_open_valve") and node.name in (e.upstream.name, e.downstream.name)
             ),
             sp.S.Zero,
         )
@@ -186,7 +200,8 @@ def derive(circuit: hc.Circuit) -> CompressibleCircuit:
         force[sfx] = (
             pressure[f"1{sfx}"] * a["main_piston_area"] - pressure[f"3{sfx}"] * a["annular_area"] - static_force
         )
-    states = pressure_states(circuit) + tuple(travel_states) + tuple(rate_states)
+    inertant = tuple(flows[e.name] for e in elems if e.inertance is not None)
+    states = pressure_states(circuit) + tuple(travel_states) + tuple(rate_states) + inertant
     return CompressibleCircuit(
         states,
         {s: rates[s] for s in states},

@@ -207,6 +207,11 @@ def _volumes(m: network.Network) -> dict:
     return {f"V_{label}": m.gas_volume[label] for label in m.gas_volume}
 
 
+def _kinetic(expr: sp.Expr, what: str) -> dict:
+    """``{"oil_kinetic_<what>": expr}`` where the oil's inertia enters (``expr`` not zero), else nothing."""
+    return {} if expr == 0 else {f"oil_kinetic_{what}": expr}
+
+
 def forces(circuit: hc.Circuit, model: str) -> SymbolicFunction:
     """Strut forces of ``circuit`` in ``model`` as a function of (x, v[, s, z], p): derived, the circuit's
     network (:mod:`derive.network`); published, the printed equations of its thesis layout."""
@@ -245,19 +250,31 @@ def forces(circuit: hc.Circuit, model: str) -> SymbolicFunction:
             ),
             output_port(
                 "power",
-                {"gas_power": m.gas_power, "dissipation": m.dissipation},
+                {"gas_power": m.gas_power, "dissipation": m.dissipation, **_kinetic(m.kinetic_power, "power")},
                 "W",
-                "power stored in the gas springs and dissipated in the restrictions",
+                "power stored in the gas springs and dissipated in the restrictions"
+                + (", the oil's kinetic power" if m.kinetic_power != 0 else ""),
             ),
             output_port(
-                "energy", {"gas_energy": m.energy}, "J", "energy stored in the gas springs, zero at static equilibrium"
+                "energy",
+                {"gas_energy": m.energy, **_kinetic(m.kinetic_energy, "energy")},
+                "J",
+                "energy stored in the gas springs, zero at static equilibrium"
+                + (", the oil's kinetic energy" if m.kinetic_energy != 0 else ""),
             ),
         ]
+        if m.states:
+            outputs.append(
+                output_port(
+                    "rate",
+                    {f"d{s.name}": m.rates[s] for s in m.states},
+                    {f"d{s.name}": "m^3/s^2" if s.name.startswith("Q_") else "m^3/s" for s in m.states},
+                    "rates of the volumes the links pass"
+                    + (", of the inertant links' flows" if m.kinetic_energy != 0 else ""),
+                )
+            )
         if m.algebraic:
             outputs += [
-                output_port(
-                    "rate", {f"d{s.name}": m.rates[s] for s in m.states}, "m^3/s", "rates of the volumes the links pass"
-                ),
                 output_port(
                     "residual",
                     {f"r_{z.name}": r for z, r in zip(m.algebraic, m.residuals)},
@@ -267,11 +284,13 @@ def forces(circuit: hc.Circuit, model: str) -> SymbolicFunction:
                 ),
             ]
     ports = _motion_ports(sides)
+    if model == "derived" and m.accelerations:
+        ports += (input_port("a", m.accelerations, "strut compression accelerations (the oil's inertia)"),)
+    if model == "derived" and m.states:
+        what = "volumes the links have passed" + (", the inertant links' flows" if m.kinetic_energy != 0 else "")
+        ports += (input_port("s", m.states, what),)
     if model == "derived" and m.algebraic:
-        ports += (
-            input_port("s", m.states, "volumes the links have passed"),
-            input_port("z", m.algebraic, "flows of the links, drops of the damping valves in the tree"),
-        )
+        ports += (input_port("z", m.algebraic, "flows of the links, drops of the damping valves in the tree"),)
     taken = [s for port in ports for s in port.items]
     name = circuit.published if model == "published" else circuit.key
     doc = f"{model.capitalize()} strut forces of the {name} circuit, per strut (incompressible)."
@@ -560,10 +579,9 @@ def compressible(circuit: hc.Circuit) -> SymbolicFunction:
     m = comp.derive(circuit)
     sides = tuple(s.suffix for s in circuit.ordered_struts)
     lr = lambda d, prefix: {f"{prefix}_{s}": d[s] for s in d}  # noqa: E731
-    rate_unit = {
-        f"d{k.name}": "Pa/s" if k.name.startswith("P_") else "m/s^2" if k.name.startswith("yd_") else "m/s"
-        for k in m.states
-    }
+    unit = {"P_": "Pa/s", "yd_": "m/s^2", "y_": "m/s", "Q_": "m^3/s^2"}
+    inertant = any(k.name.startswith("Q_") for k in m.states)
+    rate_unit = {f"d{k.name}": next(u for p, u in unit.items() if k.name.startswith(p)) for k in m.states}
     outputs = (
         output_port("rate", {f"d{k.name}": _clean(m.rates[k]) for k in m.states}, rate_unit, "state derivatives"),
         output_port("F", {k: _clean(e) for k, e in lr(m.force, "F").items()}, "N", "strut force minus static load"),
@@ -578,7 +596,13 @@ def compressible(circuit: hc.Circuit) -> SymbolicFunction:
         output_port("power", {"dissipation": m.dissipation}, "W", "power dissipated in the restrictions"),
         output_port("F_seat", lr(m.seat, "F_seat"), "N", "force of each floating piston's stop"),
     )
-    ports = _motion_ports(sides) + (input_port("s", m.states, "node pressures, floating-piston travel and velocity"),)
+    ports = _motion_ports(sides) + (
+        input_port(
+            "s",
+            m.states,
+            "node pressures, floating-piston travel and velocity" + (", inertant branches' flows" if inertant else ""),
+        ),
+    )
     return SymbolicFunction(
         f"compressible_{circuit.key}",
         f"Compressible {circuit.key} circuit: node pressures and floating pistons as states.",
@@ -774,7 +798,8 @@ def circuit_functions(circuit: hc.Circuit) -> list[SymbolicFunction]:
     stiffness, the compressible circuit (where every branch's flow follows from its drop) and the roll damping
     moment (where no oil goes more than one way and no valve's drop is an unknown)."""
     out = [forces(circuit, "derived")]
-    if not network.derive(circuit).algebraic:
+    net = network.derive(circuit)
+    if not (net.algebraic or net.states or net.accelerations):
         out.append(roll_damping(circuit, "derived"))
     if comp.derivable(circuit):
         out.append(compressible(circuit))

@@ -31,6 +31,15 @@ thesis groups them: FDS (the strut's own branches), FDC (another strut's), FDL (
 pipes, accumulators, lines). The power the struts take in equals the power stored in the gases plus
 ``sum dp Q`` over every branch (:func:`power_balance_residual`).
 
+Valves and inertance. A damping valve (eq 3.6) gives its flow of its drop: as a tree branch its drop is an
+algebraic unknown ``dp_<branch>`` with its law the residual (:meth:`Element.law`); a normally-open valve
+(flow-sensed, eqs 2.113-2.114, 3.8-3.11) gives its drop of its flow, and as a link its law is its residual in
+that form. A pipe with ``inertance = true`` adds ``I dQ/dt`` (``I = rho L / (J pi D^2 / 4)``) to its drop: it is a
+link where it can be (its flow then a state, ``I dQ/dt = P_up - P_down - dp(Q)``), else its flow is the pistons'
+(``sum c_i v_i``) and its drop adds ``I sum c_i a_i``: the struts' forces depend on their accelerations ``a``
+(an added mass, which :mod:`hpmodel.vehicle` solves with the vehicle's equations); the oil's kinetic power is in
+the balance (``kinetic_power``), its energy beside the gases' (``kinetic_energy``).
+
 The thesis' presets derive to the per-layout models of the thesis (``forces_<layout>``): their symbols
 are the thesis' (``A_12``, ``D``, ``L_p``, ``P_40``, ``V_40``, ...) because their values come from the
 parameter set (:meth:`hpmodel.circuit.Circuit.branch_symbol`).
@@ -75,6 +84,7 @@ DIMENSIONS = {
     "1": NONE,
     "N m/rad": (1, 2, -2),
     "m/s": VELOCITY,
+    "m/s^2": (0, 1, -2),
 }
 FLOW = (0, 3, -1)
 #: Blasius' turbulent Darcy friction factor ``0.3164 Re^(-1/4)`` (smooth pipes, 4e3 < Re < 1e5); the larger of it
@@ -100,6 +110,11 @@ def velocity(suffix: str) -> sp.Symbol:
     return symbol(f"v_{suffix}", "m/s", f"strut compression velocity, corner {suffix}", real=True)
 
 
+def acceleration(suffix: str) -> sp.Symbol:
+    """Compression acceleration ``a_<suffix>`` [m/s^2] of the strut at a corner (the oil's inertia)."""
+    return symbol(f"a_{suffix}", "m/s^2", f"strut compression acceleration, corner {suffix}", real=True)
+
+
 @dataclass(frozen=True)
 class Element:
     """A branch with its law's symbols."""
@@ -114,6 +129,16 @@ class Element:
     def name(self) -> str:
         """The branch's name in the circuit file."""
         return self.branch.name
+
+    @property
+    def inertance(self) -> sp.Expr | None:
+        """The fluid inertance ``rho L / (J A)`` [kg/m^4] of a pipe (or a normally-open valve's pipe) whose file sets
+        ``inertance = true``, the oil's momentum in it: the drop ``I dQ/dt`` that accelerates the flow; None where
+        it is not set (the thesis: a pipe's drop is its friction's alone)."""
+        if self.kind not in ("pipe", "normally_open_valve") or not self.branch.option("inertance"):
+            return None
+        s = self.symbols
+        return rho * s["length"] / (s.get("count", sp.S.One) * _bore(s))
 
     @property
     def law_form(self) -> str:
@@ -252,11 +277,14 @@ class Network:
     spring_of_gas: dict[str, sp.Expr]  # suffix -> gas-spring part in the gas pressure symbols [N]
     gas_symbols: dict[str, sp.Symbol]  # gas label -> its pressure as a symbol (spring_of_gas)
     gas_power: sp.Expr  # sum (P - P_0) (-dV/dt) [W]
-    dissipation: sp.Expr  # sum dp Q over every branch, dp the pressures' difference [W]
+    dissipation: sp.Expr  # sum dp Q over every branch, dp its law's drop (the pressures' difference but inertia) [W]
     energy: sp.Expr  # energy stored in the gases, 0 at rest [J]
+    kinetic_power: sp.Expr  # sum I Q dQ/dt over the branches with inertance [W]
+    kinetic_energy: sp.Expr  # sum I Q^2 / 2 over them, the oil's kinetic energy [J]
+    accelerations: tuple[sp.Symbol, ...]  # the struts' accelerations the forces depend on (the oil's inertia)
     static_pressure: dict[str, sp.Expr]  # region -> static pressure symbol [Pa]
     static_volume: dict[str, sp.Expr]  # gas label -> static volume symbol [m^3]
-    states: tuple[sp.Symbol, ...]  # volumes passed by the links that move gas [m^3]
+    states: tuple[sp.Symbol, ...]  # volumes passed by the links that move gas [m^3], the inertant links' flows
     rates: dict[sp.Symbol, sp.Expr]  # state -> rate [m^3/s]
     algebraic: tuple[sp.Symbol, ...]  # link flows [m^3/s], then the drops of the damping valves in the tree [Pa]
     residuals: tuple[sp.Expr, ...]  # one law per algebraic unknown (Element.law, or a link's z - Q(dp))
@@ -347,8 +375,11 @@ def _solve(circuit, elems, strut_syms, rate_of):
     # columns, so that a check valve (whose law gives its flow, not its drop) is a link before a damping valve
     # (likewise, but with a drop of its own where it is a tree branch), a valve before a pipe (whose exact law
     # is linear at rest), and a pipe before an orifice (whose law is regularised at zero flow)
+    # (and a branch with fluid inertance a link before everything: its flow a state, its law its rate)
     rank = {"orifice": 0, "pipe": 1, "normally_open_valve": 1, "damping_valve": 2, "check_valve": 3}
-    ordered = list(y.values()) + [q[e.name] for e in sorted(elems, key=lambda e: rank[e.kind])]
+    ordered = list(y.values()) + [
+        q[e.name] for e in sorted(elems, key=lambda e: 4 if e.inertance is not None else rank[e.kind])
+    ]
     k = len(q) + len(y) - len(circuit.nodes)
     if k == 0:
         sol = sp.solve(equations, list(q.values()) + list(y.values()), dict=True)
@@ -493,7 +524,12 @@ def derive(circuit: hc.Circuit) -> Network:
         for e in tree
         if e.law_form == "flow"
     }
-    drops = {e.name: implicit[e.name] if e.name in implicit else e.pressure_drop(flows[e.name]) for e in tree}
+    law_drops = {e.name: implicit[e.name] if e.name in implicit else e.pressure_drop(flows[e.name]) for e in tree}
+    accelerations = {sfx: acceleration(sfx) for sfx in suffixes}
+    drops = {
+        e.name: law_drops[e.name] + _inertial_drop(circuit, e, flows[e.name], link_flows, velocities, accelerations)
+        for e in tree
+    }
 
     # pressures from each gas node at its gas pressure and one equation per tree branch, each drop symbolic
     dp = {e.name: sp.Symbol(f"dp_{e.name}", real=True) for e in tree}
@@ -524,13 +560,18 @@ def derive(circuit: hc.Circuit) -> Network:
     components, force = split_force(tree, coefficients, spring, drops, struts)
     subs = {dp[k]: drops[k] for k in dp}
     pressures = {k: e.subs(subs) for k, e in pressures_dp.items()}
-    residuals = []
+    residuals, momentum = [], {}
     for e in links:  # a link's drop is the pressures' difference; its law, as a flow of it, the residual
-        drops[e.name] = pressures[e.upstream.label] - pressures[e.downstream.label]
+        drops[e.name] = drop = pressures[e.upstream.label] - pressures[e.downstream.label]
         z = link_flows[e.name]
-        drop = drops[e.name]
+        if e.inertance is not None:  # the oil's momentum: the flow a state, accelerated by what its law leaves
+            law_drops[e.name] = e.pressure_drop(z)
+            momentum[z] = (drop - law_drops[e.name]) / e.inertance
+            continue
+        law_drops[e.name] = drop
         residuals.append(e.law(z, drop) if e.kind == "normally_open_valve" else z - e.flow_of_drop(drop))
     residuals += [e.law(flows[e.name], implicit[e.name]) for e in tree if e.name in implicit]
+    inertial = [e for e in elems if e.inertance is not None]
     all_flows = {**flows, **{e.name: link_flows[e.name] for e in links}}
     label = {g: gas_label(circuit, g) for g in circuit.gases}
     pressures.update({label[g]: p_gas[g] for g in circuit.gases})
@@ -551,18 +592,40 @@ def derive(circuit: hc.Circuit) -> Network:
         spring_of_gas=spring_of_gas,
         gas_symbols={label[g]: gas_symbol[g] for g in circuit.gases},
         gas_power=sum((p_gas[g] - p0[g]) * area[g] * ydot[g] for g in circuit.gases),
-        dissipation=sum(drops[e.name] * all_flows[e.name] for e in elems),
+        dissipation=sum(law_drops[e.name] * all_flows[e.name] for e in elems),
         energy=sum(laws.polytropic_energy(p0[g], v_static[g], dv[g], index[g]) for g in circuit.gases),
+        kinetic_power=sum(((drops[e.name] - law_drops[e.name]) * all_flows[e.name] for e in inertial), sp.S.Zero),
+        kinetic_energy=sum((e.inertance * all_flows[e.name] ** 2 / 2 for e in inertial), sp.S.Zero),
+        accelerations=tuple(a for a in accelerations.values() if any(d.has(a) for d in drops.values())),
         static_pressure=p_static,
         static_volume={label[g]: v_static[g] for g in circuit.gases},
-        states=states,
-        rates=rates,
-        algebraic=tuple(link_flows[e.name] for e in links) + tuple(implicit.values()),
+        states=states + tuple(momentum),
+        rates={**rates, **momentum},
+        algebraic=tuple(link_flows[e.name] for e in links if e.inertance is None) + tuple(implicit.values()),
         residuals=tuple(residuals),
-        residual_units=tuple("Pa" if e.kind == "normally_open_valve" else "m^3/s" for e in links)
+        residual_units=tuple("Pa" if e.kind == "normally_open_valve" else "m^3/s" for e in links if e.inertance is None)
         + tuple("Pa" for _ in implicit),
         tree=tuple(e.name for e in tree),
     )
+
+
+def _inertial_drop(
+    circuit: hc.Circuit, e: Element, flow: sp.Expr, link_flows: dict, velocities: dict, accelerations: dict
+) -> sp.Expr:
+    """``I dQ/dt`` of a tree branch with inertance whose flow ``flow`` is the struts' (``sum c_i v_i``, constant
+    ``c_i``): ``I sum c_i a_i``, an added mass of the struts; 0 without inertance. A branch whose flow depends on a
+    link's is refused: the incompressible model does not differentiate the links' flows."""
+    if e.inertance is None:
+        return sp.S.Zero
+    others = flow.free_symbols & set(link_flows.values())
+    if others:
+        raise hc.CircuitError(
+            f"{circuit.source}: the inertance of {e.name}: its flow follows from "
+            f"{', '.join(sorted(str(s) for s in others))} besides the struts' velocities, which the incompressible "
+            "model does not differentiate; give inertance to the branches that close its loops (they become the "
+            "links, their flows states), or leave it out"
+        )
+    return e.inertance * sum(sp.diff(flow, velocities[sfx]) * a for sfx, a in accelerations.items())
 
 
 def static_force(circuit: hc.Circuit, strut: hc.Strut, a: dict, p_static: dict) -> sp.Expr:
@@ -597,10 +660,11 @@ def _link_states(circuit, links, link_flows, gas_link):
 
 
 def power_balance_residual(model: Network) -> sp.Expr:
-    """``sum F_i v_i - (gas power + sum dp Q)``, which must vanish identically (Tellegen's theorem: with links,
-    ``dp`` is the pressures' difference across each branch, the branch's law holding at the residuals' roots)."""
+    """``sum F_i v_i - (gas power + sum dp Q + the oil's kinetic power)``, which must vanish identically (Tellegen's
+    theorem: with links, ``dp`` is the pressures' difference across each branch, the branch's law holding at the
+    residuals' roots; an inertant link's flow accelerated by the difference its law leaves)."""
     supplied = sum(model.force[sfx] * velocity(sfx) for sfx in model.suffixes)
-    return supplied - model.gas_power - model.dissipation
+    return supplied - model.gas_power - model.dissipation - model.kinetic_power
 
 
 def power_balance_error(model: Network, samples: int = 4, seed: int = 0) -> float:

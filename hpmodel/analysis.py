@@ -47,23 +47,33 @@ def static_state(system: VehicleSystem, road: float = 0.0, lateral: float = 0.0)
     lateral acceleration ``lateral`` [m/s^2]: ``q' = 0`` and the root ``q`` of ``q'' = 0`` (Newton from rest),
     e.g. the rolled body about which section 4.3.1's step response oscillates; where the circuit's links move gas,
     also the volumes they have passed, so that no link carries a drop at rest (``T r(q, s, z = 0) = 0``, ``T``
-    the links' share of the states' rates). Incompressible struts (a compressible pair's pressures settle only
-    through their flows)."""
+    the links' share of the states' rates; an inertant link's flow, a state, is zero at rest, and its rate, the
+    drop its law leaves over its inertance, its ``r``). Incompressible struts (a compressible pair's pressures
+    settle only through their flows)."""
     if system.compressible:
         raise VehicleError(
             "static_state: for incompressible struts (compressible ones start from their static pressures)"
         )
     e = system.expressions
-    n_s = len(system.suspension.states)
+    states = system.suspension.states
+    flows = [8 + i for i, s in enumerate(states) if s.startswith("Q_")]  # the inertant links' flows: 0 at rest
+    volumes = [8 + i for i, s in enumerate(states) if not s.startswith("Q_")]
+    n_s = len(volumes)
     q = ca.SX.sym("q", 4 + n_s)
-    X = ca.vertcat(q[:4], ca.DM.zeros(4), q[4:], ca.DM.zeros(e["X"].numel() - 8 - n_s))
+    X = ca.SX.zeros(e["X"].numel())
+    X[:4] = q[:4]
+    for k, i in enumerate(volumes):
+        X[i] = q[4 + k]
     subs = [e["X"], e["Z"], e["excitation"]["road"], e["excitation"]["a_y"], e["P"]]
     at = [X, ca.DM.zeros(e["Z"].numel()), ca.DM([road, road, 0.0, 0.0]), lateral, ca.DM(system.free_values)]
     acc = ca.substitute([e["ode"][4:8]], subs, at)[0]
     equations = [acc / ca.DM([1e4, 1e4, 1e4, 1e4])]
     if n_s:
-        share = ca.jacobian(e["ode"][8 : 8 + n_s], e["Z"])  # s' = T z: constant
-        equations.append(ca.substitute([ca.mtimes(share, e["alg"])], subs, at)[0])
+        rates = e["ode"][volumes]
+        r = ca.mtimes(ca.jacobian(rates, e["Z"]), e["alg"])  # s' = T z: constant
+        if flows:
+            r += ca.mtimes(ca.jacobian(rates, e["X"][flows]), e["ode"][flows])
+        equations.append(ca.substitute([r], subs, at)[0])
     solve = ca.rootfinder(
         "equilibrium",
         "newton",
@@ -79,7 +89,9 @@ def static_state(system: VehicleSystem, road: float = 0.0, lateral: float = 0.0)
         ) from None
     if not np.all(np.isfinite(root)):
         raise hm.ModelError(f"{system.config.name} ({system.model}): static equilibrium is not finite: {root}")
-    return np.concatenate([root[:4], np.zeros(4), root[4:], np.zeros(len(system.states) - 8 - n_s)])
+    out = np.zeros(len(system.states))
+    out[:4], out[volumes] = root[:4], root[4:]
+    return out
 
 
 @functools.lru_cache(maxsize=32)

@@ -31,7 +31,7 @@ from hpmodel import console, valves
 from hpmodel import model as hm
 from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
-from hpmodel.suspension import algebraic_scale
+from hpmodel.suspension import FLOW_SCALE, algebraic_scale
 
 __all__ = ["CavitationError", "explicit_state", "floored", "LAWS", "PairState", "state"]
 
@@ -81,25 +81,40 @@ def floored(config: Circuit) -> tuple[str, ...]:
 
 @lru_cache(maxsize=64)
 def _links(config: Circuit, params: Parameters):
-    """For a circuit with algebraic unknowns (its links' flows, its valves' drops, :attr:`Suspension.links`): a
-    rootfinder of them, scaled (:func:`hpmodel.suspension.algebraic_scale`), at rest (the links' volumes at 0) for
-    ``(x, v)``; their scales."""
+    """For a circuit with unknowns of a steady motion (its links' flows and its valves' drops, the algebraic unknowns
+    of :attr:`Suspension.links`; its inertant links' flows, states ``Q_<branch>`` whose rates vanish): a rootfinder
+    of them, scaled (:func:`hpmodel.suspension.algebraic_scale`), at rest (the links' volumes at 0) for ``(x, v)``;
+    the number of states, the indices of the flows among them, the number of algebraic unknowns and the scales."""
     name = f"forces_{config.key}"
     f = hm.function("derived", name)
-    n_s = len(hm.labels("derived", name, "s"))
-    scale = algebraic_scale(tuple(hm.labels("derived", name, "z")))
+    taken = hm.signature("derived", name)["inputs"]
+    states = hm.labels("derived", name, "s") if "s" in taken else []
+    flows = [i for i, label in enumerate(states) if label.startswith("Q_")]
+    algebraic = np.array(algebraic_scale(tuple(hm.labels("derived", name, "z")) if "z" in taken else ())).ravel()
+    scale = np.concatenate([algebraic, np.full(len(flows), FLOW_SCALE)])
     p = hm.vector("derived", name, "p", hm.values(config, params, "derived"))
-    z, xv = ca.SX.sym("z", scale.numel()), ca.SX.sym("xv", 4)
-    residual = f(x=xv[:2], v=xv[2:], s=ca.DM.zeros(n_s), z=z * scale, p=p)["residual"] / scale
+    u, xv = ca.SX.sym("u", len(scale)), ca.SX.sym("xv", 4)
+    s = ca.SX.zeros(len(states))
+    for k, i in enumerate(flows):
+        s[i] = u[algebraic.size + k] * FLOW_SCALE
+    args = {"x": xv[:2], "v": xv[2:], "p": p}
+    args.update({"s": s} if states else {})
+    args.update({"z": u[: algebraic.size] * algebraic} if algebraic.size else {})
+    out = f(**args)
+    equations = ([out["residual"] / algebraic] if algebraic.size else []) + (
+        [out["rate"][flows] / FLOW_SCALE] if flows else []
+    )
     return (
         ca.rootfinder(
             "links",
             "newton",
-            ca.Function("link_residual", [z, xv], [residual]),
+            ca.Function("link_residual", [u, xv], [ca.vertcat(*equations)]),
             {"abstol": 1e-12, "max_iter": 100, "error_on_fail": True},
         ),
-        n_s,
-        np.array(scale).ravel(),
+        len(states),
+        flows,
+        algebraic.size,
+        scale,
     )
 
 
@@ -113,8 +128,8 @@ def explicit_state(
     if valve is not None:
         vals.update(valve.effective(config, params, "derived", list(v)))
     links = {}
-    if "z" in hm.signature("derived", name)["inputs"]:
-        solve, n_s, scale = _links(config, params)
+    if {"s", "z"} & set(hm.signature("derived", name)["inputs"]):
+        solve, n_s, flows, n_z, scale = _links(config, params)
         try:
             z = np.array(console.solve(solve, np.zeros(solve.size1_in(0)), list(x) + list(v)).full()).ravel()
         except RuntimeError as err:
@@ -122,7 +137,10 @@ def explicit_state(
                 f"{config.name}: its links' flows and valves' drops not found at strut velocities {list(v)} m/s: "
                 f"{str(err).splitlines()[-1]}"
             ) from None
-        links = {"s": np.zeros(n_s), "z": z * scale}
+        u = z * scale
+        states = np.zeros(n_s)
+        states[flows] = u[n_z:]
+        links = {**({"s": states} if n_s else {}), **({"z": u[:n_z]} if n_z else {})}
     out = hm.evaluate("derived", name, x=list(x), v=list(v), p=hm.vector("derived", name, "p", vals), **links)
     pressures = dict(zip(hm.labels("derived", name, "P", "outputs"), out["P"].tolist()))
     chambers = floored(config)

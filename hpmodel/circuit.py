@@ -16,7 +16,11 @@ to derive them. A circuit names
 * **branches** between two nodes, oil flowing from ``from`` to ``to`` when positive: ``orifice``
   (turbulent, eq 2.8), ``check_valve`` (an orifice open from ``from`` to ``to`` above its cracking
   pressure, closed the other way), ``pipe`` (laminar Hagen-Poiseuille, eq 2.18, ``count`` pipes in
-  parallel; ``friction = "turbulent"`` for Blasius' turbulent friction where the flow is fast);
+  parallel; ``friction = "turbulent"`` for Blasius' turbulent friction where the flow is fast; ``inertance =
+  true`` for the oil's momentum), ``damping_valve`` (the thesis' shim-stack valve with its orifices, eq 3.6:
+  ``area_ratio``, ``opening_pressure``, ``full_open_pressure``, ``law``) and ``normally_open_valve`` (the thesis'
+  interconnection valve in its pipe, eqs 2.113-2.114, 3.8-3.11, flow-sensed: ``minimum_diameter``,
+  ``closing_pressure``, ``closed_pressure``, ``opening_law``, ``law``; ``inertance``);
 * **links**: anti-roll bars between corners.
 
 Values left out come from the parameter set (``--set``, ``--params``): an orifice between two
@@ -50,7 +54,8 @@ Schema 1::
     [junctions.NAME]              # no settings
     [[branches]]
     kind = "pipe"                 # orifice: area, discharge_coefficient; check_valve: the same and
-    from = "left.1"               #   cracking_pressure; pipe: diameter, length, count, friction
+    from = "left.1"               #   cracking_pressure; pipe: diameter, length, count, friction, inertance;
+                                  #   damping_valve, normally_open_valve: BRANCH_SETTINGS, BRANCH_OPTIONS
     to = "right.3"
     name = "pipe_1l_3r"           # optional (default: from the kind and the node labels)
     [[links]]
@@ -248,9 +253,9 @@ VALVE_LAWS = ("exact", "smooth")
 BRANCH_OPTIONS = {
     "orifice": {},
     "check_valve": {},
-    "pipe": {"friction": PIPE_FRICTION},
+    "pipe": {"friction": PIPE_FRICTION, "inertance": (False, True)},
     "damping_valve": {"law": VALVE_LAWS},
-    "normally_open_valve": {"opening_law": ("cosine", "linear"), "law": VALVE_LAWS},
+    "normally_open_valve": {"opening_law": ("cosine", "linear"), "law": VALVE_LAWS, "inertance": (False, True)},
 }
 LINK_SETTINGS = {
     "anti_roll_bar": {

@@ -166,7 +166,8 @@ def roll_moment(
     """Roll damping moment per strut pair [N m] at each roll velocity [rad/s] (Figs 3.14-3.15).
 
     An anti-roll bar adds no damping (section 3.5), so UC-RB equals UC. Where the derived pair
-    cavitates, or a circuit's oil can go more than one way (its links at rest), the moment is
+    cavitates, or a circuit has no closed form (its oil can go more than one way, its links at rest; a valve's drop
+    is an unknown; its pipes have inertance), the moment is
     ``L_s (FDT_r - FDT_l)`` of the pair (the generated closed form eqs 2.105-2.111 elsewhere). Rows carry
     the flags of :func:`characteristics`.
     """
@@ -178,7 +179,7 @@ def roll_moment(
     for w in _check_velocities(roll_velocities, "roll velocity"):
         state = strut_velocities("roll", half_track * w)
         pair = pair_state(config, params, model, state, valve, cavitation, cavitation_law)
-        if model == "derived" and (pair.cavitating or "z" in hm.signature("derived", f"forces_{config.key}")["inputs"]):
+        if model == "derived" and (pair.cavitating or not hm.has("derived", name)):
             damping = pair.force - pair.spring
             moment = half_track * float(damping[1] - damping[0])
         else:

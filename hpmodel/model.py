@@ -36,6 +36,7 @@ __all__ = [
     "COMMON",
     "evaluate",
     "function",
+    "has",
     "generated",
     "labels",
     "ModelError",
@@ -153,6 +154,15 @@ def _home(model: str, name: str):
         if model == "derived" and name in user.SIGNATURES:
             return user
     raise ModelError(f"{model} model has no function {name!r}")
+
+
+def has(model: str, name: str) -> bool:
+    """Whether ``model`` has the generated function ``name`` (the package's, or a registered circuit's)."""
+    try:
+        _home(model, name)
+    except ModelError:
+        return False
+    return True
 
 
 @cache

@@ -79,7 +79,7 @@ FREE = {
     **{name: () for name in DAMPING_SETTINGS + INTERCONNECTION_SETTINGS},
 }
 #: typical magnitude of a suspension state, by the start of its name, for the integrator's scaled tolerances
-STATE_SCALE = {"P_": 1e6, "y_": 0.01, "yd_": 0.5, "V_": 1e-4}
+STATE_SCALE = {"P_": 1e6, "y_": 0.01, "yd_": 0.5, "V_": 1e-4, "Q_": 1e-3}
 #: typical magnitude of a link flow [m^3/s], the scale of its residual
 FLOW_SCALE = 1e-3
 #: typical magnitude of a valve's drop [Pa] where it is an unknown (a damping valve of a circuit's tree)
@@ -159,12 +159,12 @@ class Suspension:
                 "thresholds follow the presets' orifice flows); this circuit takes none (a valve of its own is a "
                 "branch of its file: damping_valve, normally_open_valve)"
             )
-        valved = [b.name for b in self.config.branches if b.kind == "normally_open_valve"]
+        valved = [b.name for b in self.config.branches if b.kind == "normally_open_valve" and not b.option("inertance")]
         if self.compressible and valved:
             raise SuspensionError(
                 f"{self.config.source}: its normally-open valves ({', '.join(valved)}) are modelled with "
                 "incompressible oil only, as the thesis' interconnection valve: their opening follows their flow, and "
-                "pressure-driven flow would need their drop law inverted"
+                "pressure-driven flow would need their drop law inverted (with inertance = true their flows are states)"
             )
         if isinstance(self.valve, valves.InterconnectionValve):
             self.valve.settings(self.config)  # refuses a configuration without pipes
@@ -203,7 +203,7 @@ class Suspension:
         """The suspension's own states (module docstring)."""
         if self.compressible:
             return tuple(hm.labels("derived", self.compressible_name, "s"))
-        if self.links:
+        if "s" in hm.signature("derived", self.forces_name)["inputs"]:
             return tuple(hm.labels("derived", self.forces_name, "s"))
         return ()
 
@@ -331,9 +331,11 @@ class Suspension:
         return p[0], ca.vertcat(a, g, low, high, p[4]), valves.LAWS.index(self.valve.law), p[3]
 
     # ---- the forces ---------------------------------------------------------------------------
-    def output(self, x: ca.SX, v: ca.SX, S: ca.SX, Z: ca.SX) -> Output:
+    def output(self, x: ca.SX, v: ca.SX, S: ca.SX, Z: ca.SX, a: ca.SX | None = None) -> Output:
         """Strut forces and what they carry at compressions ``x``, velocities ``v``, the suspension's states ``S``
-        and algebraic variables ``Z`` (:attr:`states`, :attr:`algebraic`)."""
+        and algebraic variables ``Z`` (:attr:`states`, :attr:`algebraic`), and the struts' compression accelerations
+        ``a`` (the oil's inertia in a circuit's pipes with ``inertance = true``: forces linear in them, an added
+        mass; None: a steady motion, ``a = 0``)."""
         if self.compressible:
             return self._compressible(x, v, S)
         if isinstance(self.valve, valves.DampingValve):
@@ -348,11 +350,13 @@ class Suspension:
                 None,
                 self._derived(x, v)["energy"],
             )
-        if self.links:
-            out = hm.function(self.model, self.forces_name)(x=x, v=v, s=S, z=Z, p=self._force_p())
+        taken = hm.signature(self.model, self.forces_name)["inputs"]
+        extra = {k: u for k, u in (("s", S), ("z", Z), ("a", ca.DM.zeros(2) if a is None else a)) if k in taken}
+        if extra:  # a circuit's own states, algebraic unknowns or the struts' accelerations (derived model)
+            out = hm.function(self.model, self.forces_name)(x=x, v=v, p=self._force_p(), **extra)
             derived = out
-            residual = out["residual"] / algebraic_scale(self.links)
-            rate = out["rate"]
+            residual = out["residual"] / algebraic_scale(self.links) if self.links else ca.SX(0, 1)
+            rate = out["rate"] if self.states else ca.SX(0, 1)
         else:
             out = hm.function(self.model, self.forces_name)(x=x, v=v, p=self._force_p())
             derived = self._derived(x, v)
@@ -361,7 +365,7 @@ class Suspension:
         pressure = self._pressures(derived)
         if self.valve is not None:
             force, pressure = self._with_interconnection_valve(x, v, out, pressure)
-        return Output(force, rate, residual, pressure, self._gas(out), {}, None, derived["energy"])
+        return Output(force, rate, residual, pressure, self._gas(out), {}, None, ca.sum1(derived["energy"]))
 
     def _gas(self, out) -> dict:
         return dict(zip(hm.labels(self.model, self.forces_name, "V_4", "outputs"), ca.vertsplit(out["V_4"])))

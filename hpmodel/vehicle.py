@@ -288,7 +288,8 @@ class VehicleSystem:
             q=q, qd=qd, p=hm.vector("common", "suspension_motion", "p", vals)
         )
         x, v = motion["x"], motion["v"]
-        out = self.suspension.output(x, v, S, Z)
+        accel = ca.SX.sym("a_strut", 2)  # the struts' compression accelerations, where the oil's inertia needs them
+        out = self.suspension.output(x, v, S, Z, accel)
         count = _side_count(self.params, self.assumptions)
         exc = self._excitation_symbols
         tyres = hm.function("common", "tyres")(q=q, qd=qd, road=exc["road"], p=hm.vector("common", "tyres", "p", vals))
@@ -299,6 +300,11 @@ class VehicleSystem:
         dyn = hm.function("common", dynamics)(
             q=q, qd=qd, road=exc["road"], F=side_force, F_t=tyre, a_y=exc["a_y"], p=vp
         )
+        if ca.depends_on(side_force, accel):
+            resolved = _added_mass(dyn, side_force, accel, q, qd, v)
+            dyn = {**dyn, "qdd": resolved["qdd"]}
+            side_force = ca.substitute(side_force, accel, resolved["a"])
+            out = _substituted(out, accel, resolved["a"])
         rows = {c.replace("_", "dd_", 1): dyn["qdd"][i] for i, c in enumerate(COORDINATES)}
         for i, side in enumerate("lr"):
             rows.update(
@@ -368,6 +374,32 @@ class VehicleSystem:
         from hpmodel import analysis
 
         return analysis.static_state(self)
+
+
+def _substituted(out, symbol: ca.SX, value: ca.SX):
+    """The suspension's output ``out`` with ``value`` in place of ``symbol`` in every expression it holds."""
+
+    def put(item):
+        if isinstance(item, dict):
+            return {k: put(e) for k, e in item.items()}
+        return item if item is None else ca.substitute(item, symbol, value)
+
+    return type(out)(*(put(item) for item in out))
+
+
+def _added_mass(dyn: dict, force: ca.SX, accel: ca.SX, q: ca.SX, qd: ca.SX, v: ca.SX) -> dict:
+    """The accelerations where the side forces ``force`` are linear in the struts' compression accelerations
+    ``accel`` (the oil's inertia: ``F = F_0 + M_a a``, an added mass). The vehicle's equations are linear in the
+    forces, so ``qdd = qdd_0 + G a`` with ``G = dqdd/da``; with ``a = (dv/dq) qd + (dv/dqd) qdd`` of the struts'
+    velocities ``v(q, qd)``, ``(I - G dv/dqd) qdd = qdd_0 + G (dv/dq) qd``. Returns ``qdd`` and ``a``."""
+    qdd = dyn["qdd"]
+    if ca.depends_on(ca.jacobian(force, accel), accel):
+        raise VehicleError("the strut forces are expected to be linear in the struts' accelerations (oil inertia)")
+    gain = ca.jacobian(qdd, accel)
+    at_rest = ca.substitute(qdd, accel, ca.DM.zeros(accel.numel()))
+    slope, bias = ca.jacobian(v, qd), ca.jtimes(v, q, qd)
+    solved = ca.solve(ca.SX.eye(qdd.numel()) - gain @ slope, at_rest + gain @ bias)
+    return {"qdd": solved, "a": bias + slope @ solved}
 
 
 @functools.lru_cache(maxsize=16)

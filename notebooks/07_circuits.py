@@ -33,7 +33,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from hpmodel import circuit as hc
-from hpmodel import configs, damping, excitation, schematic, simulation, statics, vehicle
+from hpmodel import configs, damping, excitation, schematic, simulation, statics, valves, vehicle
 from hpmodel.params import Parameters
 
 p = Parameters()
@@ -137,3 +137,67 @@ k = statics.static_properties(half, p)["roll_stiffness_nm_per_rad"]
 expected = closed * (V40 + Vacc) / (V40 + 0.5e-3)  # the closed form above, V_acc = 0.5 L
 print(f"0.5 L accumulators: {k:.0f} N m/rad per pair; closed form {expected:.0f} N m/rad")
 assert abs(k / expected - 1) < 1e-9
+
+# %% [markdown]
+# ## The thesis' valves as branches of the file
+#
+# The thesis' damping valve (eq 3.6) and its normally-open valve in the pipes (eqs 2.113-2.114,
+# 3.8-3.11) are branch kinds too, `damping_valve` and `normally_open_valve`.
+# `hpmodel circuit export UC --valve damping --out uc-dv.toml` writes the thesis' UC with its valves as
+# branches, at the thresholds the thesis' valve sets (section 3.3's transition and full-open velocities as
+# pressures); the preset `UC-DV` is that file. Derived from the file, its forces are those of the thesis'
+# valve path, which solves the valve's drop at run time.
+
+# %%
+uc_dv = configs.get("UC-DV")
+print(next(b for b in uc_dv.describe()["branches"] if b["kind"] == "damping_valve"))
+speeds = np.linspace(0.01, 0.6, 12)
+from_file = [r["fdt_n"] for r in damping.characteristics(uc_dv, p, "derived", speeds)]
+thesis_path = [
+    r["fdt_n"] for r in damping.characteristics(configs.get("UC"), p, "derived", speeds, valve=valves.DampingValve())
+]
+plain = [r["fdt_n"] for r in damping.characteristics(configs.get("UC"), p, "derived", speeds)]
+fig, ax = plt.subplots()
+ax.plot(speeds, np.array(plain) / 1e3, label="UC, orifices alone")
+ax.plot(speeds, np.array(thesis_path) / 1e3, "o", label="UC with the thesis' damping valve")
+ax.plot(speeds, np.array(from_file) / 1e3, "-", label="UC-DV: the valves as branches")
+ax.set(xlabel="strut velocity [m/s]", ylabel="damping force [kN]")
+ax.legend()
+print(f"largest relative difference: {max(abs(a / b - 1) for a, b in zip(from_file, thesis_path)):.1e}")
+assert max(abs(a / b - 1) for a, b in zip(from_file, thesis_path)) < 1e-9
+
+# %% [markdown]
+# ## The oil's inertance in the pipes
+#
+# With `inertance = true` a pipe's drop adds `I dQ/dt`, `I = rho L / (pi D^2 / 4)`. In IC-I each pipe's
+# flow is `A_3 v` of the strut it feeds, so the oil in it is an added mass of that strut,
+# `rho L A_3^2 / (pi D^2 / 4)`: 11.4 kg for the thesis' 1.54 m of 30 mm pipe, and four times that with a
+# 15 mm bore. Against the vehicle's masses that is little: in an out-of-phase bump with 15 mm pipes the wheels'
+# peak roll moves by 0.04 % and the body's peak bounce acceleration by about 3 %.
+
+# %%
+inert = folder / "inert.toml"
+inert.write_text(
+    hc.PRESET_FOLDER.joinpath("IC-I.toml")
+    .read_text()
+    .replace('name = "IC-I"', 'name = "IC-I with inertance"')
+    .replace('published = "cross_13"\n', "")
+    .replace('kind = "pipe"', 'kind = "pipe"\ninertance = true')
+)
+done = subprocess.run(
+    [sys.executable, "-m", "hpmodel", "circuit", "derive", str(inert)], capture_output=True, text=True
+)
+assert done.returncode == 0, done.stderr
+bump = excitation.RoadPulse("out")
+runs = {
+    name: simulation.simulate(vehicle.VehicleSystem(configs.get(c), p.replace({"pipe.diameter": 0.015})), bump, 2.0)
+    for name, c in (("IC-I", "IC-I"), ("with inertance", str(inert)))
+}
+fig, ax = plt.subplots()
+for name, run in runs.items():
+    ax.plot(run.time, run["theta_u"], label=name)
+ax.set(xlabel="time [s]", ylabel="unsprung roll [rad]", title="0.05 m out-of-phase bump, 15 mm pipes")
+ax.legend()
+for name, run in runs.items():
+    peaks = np.max(np.abs(run["theta_u"])), np.max(np.abs(run["xdd_s"]))
+    print(f"{name}: peak unsprung roll {peaks[0]:.5f} rad, peak bounce acceleration {peaks[1]:.4f} m/s^2")

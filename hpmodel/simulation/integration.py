@@ -597,7 +597,8 @@ def _range_check(time, states, volumes, floor=None) -> tuple[int | None, str]:
     if not len(time):
         return None, ""
     roll = np.maximum(np.abs(states["theta_s"]), np.abs(states["theta_u"]))
-    fractions = {k: v / v[0] for k, v in volumes.items() if k.startswith("V_")}
+    # every volume against its start (an accumulator's oil side holds none at rest: its gas is checked instead)
+    fractions = {k: v / v[0] for k, v in volumes.items() if k.startswith("V_") and v[0] > 0}
     low = np.min(np.array(list(fractions.values())), axis=0)
     events = []
     if np.any(roll > MAX_ROLL):

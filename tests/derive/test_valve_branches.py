@@ -3,6 +3,7 @@ presets UC-DV and IC-I-NOV against the thesis' valve path of hpmodel.suspension 
 implementation), the laws' limits in closed form, the power balance, and the refusals."""
 
 import dataclasses
+import json
 import math
 
 import numpy as np
@@ -279,3 +280,28 @@ def test_the_valves_refuse_what_they_do_not_model():
         valves.as_branches(valves.DampingValve(), hc.preset("UC-DV"), P)
     with pytest.raises(vehicle.VehicleError, match="a valve of its own is a branch of its file"):
         vehicle.VehicleSystem(hc.preset("UC-DV"), P, valve=valves.DampingValve())
+
+
+def test_circuit_export_writes_a_thesis_preset_with_its_valve_as_branches(tmp_path, capsys):
+    from hpmodel.cli import main
+
+    out = tmp_path / "uc-dv.toml"
+    assert main(["circuit", "export", "UC", "--valve", "damping", "--out", str(out), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["circuit"] == "UC-DV"
+    written = hc.load(out)
+    assert dataclasses.replace(written, source="x") == dataclasses.replace(hc.preset("UC-DV"), source="x")
+    # the valve's options and the parameter set reach the file: G = 3 and a smaller orifice move its thresholds
+    other = tmp_path / "other.toml"
+    argv = ["circuit", "export", "UC", "--valve", "damping", "--area-ratio", "3", "--set", "strut.orifice_area=6e-5"]
+    assert main([*argv, "--out", str(other)]) == 0
+    branch = dict(next(b for b in hc.load(other).branches if b.kind == "damping_valve").settings)
+    # section 3.3's rule (hpmodel.valves.thresholds): P_cl = rho / 2 (Q(0.15 m/s) / (C_d a))^2, Q = A_e v (UC)
+    q = (1434e-5 - 240e-5) * 0.15
+    assert branch["area_ratio"] == 3 and branch["opening_pressure"] == pytest.approx(912 / 2 * (q / (0.7 * 6e-5)) ** 2)
+    capsys.readouterr()
+    assert main(["circuit", "export", "UC", "--sensing", "total", "--out", str(other)]) == 2
+    assert "--sensing total is not used by hpmodel circuit export" in capsys.readouterr().err
+    assert main(["circuit", "export", "UC", "--set", "pipe.length=2", "--out", str(other)]) == 2
+    assert "--set goes with --valve damping or interconnection" in capsys.readouterr().err
+    assert main(["circuit", "export", "UC", "--valve", "interconnection", "--out", str(other)]) == 2
+    assert "UC has no interconnecting pipes" in capsys.readouterr().err
