@@ -271,33 +271,67 @@ def derive_costs() -> dict:
 def circuit_costs(p: Parameters, repeat: int) -> dict:
     """Issue 22: the derivation of a user's circuit by ``hpmodel circuit derive`` in a fresh process (its module
     written into an empty cache), the same call again (the module reused), and the 4 s lateral step of IC-I
-    (the preset, the thesis' functions) against IC-I-ACC (a circuit whose links are algebraic: IDAS)."""
+    (the preset, the thesis' functions) against IC-I-ACC (a circuit whose links are algebraic: IDAS); the 2 s
+    out-of-phase bump of the thesis' valves solved at run time (UC and IC-I with the valve) against the same
+    valves as branches of the file (UC-DV: the valves' drops algebraic; IC-I-NOV: explicit), and of IC-I against
+    IC-I with the oil's inertance in its pipes (an added mass the vehicle solves with its accelerations)."""
     import subprocess
     import sys
 
     from hpmodel import circuit as hc
+    from hpmodel import valves
 
     out = {}
+    old = os.environ.get("HPMODEL_CACHE")
     with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "mine.toml"
-        path.write_text((hc.PRESET_FOLDER / "IC-I-ACC.toml").read_text().replace('name = "IC-I-ACC"', 'name = "mine"'))
-        env = {**os.environ, "HPMODEL_CACHE": str(Path(tmp) / "cache")}
-        for label in ("derive_new_circuit_s", "derive_again_reused_s"):
-            start = time.perf_counter()
-            subprocess.run(
-                [sys.executable, "-m", "hpmodel", "circuit", "derive", str(path)],
-                check=True,
-                capture_output=True,
-                env=env,
+        os.environ["HPMODEL_CACHE"] = str(Path(tmp) / "cache")
+        try:
+            path = Path(tmp) / "mine.toml"
+            path.write_text(
+                (hc.PRESET_FOLDER / "IC-I-ACC.toml").read_text().replace('name = "IC-I-ACC"', 'name = "mine"')
             )
-            out[label] = time.perf_counter() - start
-    step = excitation.LateralStep()
-    for name in ("IC-I", "IC-I-ACC"):
-        system = vehicle.VehicleSystem(configs.get(name), p, assumptions=vehicle.THESIS)
-        simulation.simulate(system, step, 4.0, output_step=0.01)  # built and compiled once
-        out[f"lateral_step_4s_{name}_s"], _ = median_time(
-            lambda: simulation.simulate(system, step, 4.0, output_step=0.01), repeat
-        )
+            for label in ("derive_new_circuit_s", "derive_again_reused_s"):
+                start = time.perf_counter()
+                subprocess.run([sys.executable, "-m", "hpmodel", "circuit", "derive", str(path)], check=True)
+                out[label] = time.perf_counter() - start
+            inert = Path(tmp) / "inert.toml"
+            inert.write_text(
+                (hc.PRESET_FOLDER / "IC-I.toml")
+                .read_text()
+                .replace('name = "IC-I"', 'name = "IC-I inertance"')
+                .replace('published = "cross_13"\n', "")
+                .replace('kind = "pipe"', 'kind = "pipe"\ninertance = true')
+            )
+            subprocess.run([sys.executable, "-m", "hpmodel", "circuit", "derive", str(inert)], check=True)
+            cases = {
+                "lateral_step_4s": (excitation.LateralStep(), 4.0, (("IC-I", None), ("IC-I-ACC", None))),
+                "bump_2s": (
+                    excitation.RoadPulse("out"),
+                    2.0,
+                    (
+                        ("UC", valves.DampingValve()),
+                        ("UC-DV", None),
+                        ("IC-I", valves.InterconnectionValve()),
+                        ("IC-I-NOV", None),
+                        ("IC-I", None),
+                        (str(inert), None),
+                    ),
+                ),
+            }
+            for label, (source, duration, runs) in cases.items():
+                for name, valve in runs:
+                    circuit = configs.get(name)
+                    system = vehicle.VehicleSystem(circuit, p, "derived", valve, vehicle.THESIS)
+                    simulation.simulate(system, source, duration, output_step=0.01)  # built and compiled once
+                    case = f"{circuit.name.replace(' ', '_')}{'_valve_at_run_time' if valve else ''}"
+                    out[f"{label}_{case}_s"], _ = median_time(
+                        lambda: simulation.simulate(system, source, duration, output_step=0.01), repeat
+                    )
+        finally:
+            if old is None:
+                del os.environ["HPMODEL_CACHE"]
+            else:
+                os.environ["HPMODEL_CACHE"] = old
     return out
 
 
