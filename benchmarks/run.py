@@ -22,7 +22,9 @@ Cases (IC-I, derived model, out-of-phase bump of eq 4.3, 10 s):
 * ``python -m derive`` with the committed store of displayed differences and without (``--no-cache``);
 * circuits (issue 22): ``hpmodel circuit derive`` of a user's circuit (IC-I-ACC renamed: a file of its own)
   in a fresh process, and again (reused from the cache); a lateral step of the presets against the example
-  IC-I-ACC (its links: a DAE);
+  IC-I-ACC (its links: a DAE); the thesis' valves at run time against the valves as branches, and the oil's
+  inertance;
+* spectral (issue 24): the spectral ride metrics of one design against the time domain's mean of 4 roads;
 * the compressible run's bare integrator: CVODES (steps), CVODES with a compiled right-hand side, and
   CasADi's L-stable collocation (Radau IIA), each against a tight reference;
 * export (issue 26): IC-I as an FMU and as C, and FMPy's CVODE run of the FMU under a CSV bump against
@@ -633,7 +635,24 @@ GROUPS = (
     "export",
     "budget",
     "circuits",
+    "spectral",
 )
+
+
+def spectral_costs(p: Parameters, repeat: int) -> dict:
+    """Issue 24: the spectral ride metrics of IC-I on a class-C road at 25 m/s (``hpmodel.spectral.ride``, the
+    statistical linearisation's fixed point) against the time domain's mean of 4 roads of 20 s, and the two
+    answers' weighted vertical accelerations."""
+    from hpmodel import spectral
+
+    system = vehicle.VehicleSystem(configs.get("IC-I"), p, ride_filters=True)
+    out = {}
+    out["spectral_s"], answer = median_time(lambda: spectral.ride(system, "C", 25.0), repeat)
+    out["time_domain_4x20s_s"], judge = median_time(lambda: spectral.time_domain(system, "C", 25.0, 4, 20.0), 1)
+    out["iterations"] = answer.iterations
+    out["weighted_rms_vertical_spectral_m_per_s2"] = answer.metrics["weighted_rms_vertical_m_per_s2"]
+    out["weighted_rms_vertical_time_m_per_s2"] = judge["metrics"]["weighted_rms_vertical_m_per_s2"]
+    return out
 
 
 def main(argv=None) -> int:
@@ -676,6 +695,8 @@ def main(argv=None) -> int:
         report["export"] = export_costs(p, args.repeat)
     if args.only in (None, "budget"):
         report["budget"] = budget_costs(p, args.repeat)
+    if args.only in (None, "spectral"):
+        report["spectral"] = spectral_costs(p, args.repeat)
     path.write_text(json.dumps(report, indent=1) + "\n")
     print(json.dumps(report, indent=1))
     return 0

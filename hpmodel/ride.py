@@ -4,14 +4,15 @@
 highway speed (:data:`ROAD`: class C at 25 m/s for 10 s, seed 1; the ride filters of ISO 2631-1 in
 the state equation) and through a sine-with-dwell of lateral acceleration (:data:`MANOEUVRE`), and
 reports the metrics of :func:`hpmodel.metrics.of_run` with the roll gradient, under the physical
-model (stops and tyre lift-off on; what the runs reach is in each row's ``limits``).
+model (stops and tyre lift-off on; what the runs reach is in each row's ``limits``), and beside them the
+frequency-domain answer on the same road class and speed (:func:`hpmodel.spectral.ride`, ``spectral.*``).
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable
 
-from hpmodel import analysis, configs, excitation, inputs, metrics, simulation, valves, vehicle
+from hpmodel import analysis, configs, excitation, inputs, metrics, simulation, spectral, valves, vehicle
 from hpmodel.params import Parameters
 
 __all__ = ["compare", "ROAD", "VALVES"]
@@ -70,5 +71,11 @@ def compare(
                     }
                 )
             row["roll_gradient_rad_per_m_per_s2"] = analysis.roll_gradient(system)
+            try:  # the frequency-domain answer on the same road class and speed (hpmodel.spectral)
+                answer = spectral.ride(system, road_class, speed)
+                row.update({f"spectral.{k}": v for k, v in answer.metrics.items()})
+                row["spectral.converged"] = answer.converged
+            except spectral.SpectralError as err:
+                row["spectral.message"] = str(err)
             rows.append(row)
     return rows

@@ -7,6 +7,7 @@
 ``hpmodel identify``    the pipe length the thesis leaves unstated, from Table 3.5
 ``hpmodel simulate``    time response of the roll-plane vehicle (chapter 4)
 ``hpmodel transmissibility``  vertical or roll displacement transmissibility (section 4.5)
+``hpmodel ride``        ride metrics of one design on an ISO 8608 road: spectral, or the mean of time-domain runs
 ``hpmodel export``      the vehicle as an FMI 3.0 Model Exchange FMU or as C sources, for other tools
 ``hpmodel circuit``     a circuit file: export a preset, check, draw or derive one
 ``hpmodel errata``      the printed equations against the derivation
@@ -24,9 +25,10 @@ the command or its mode does not use, or one that contradicts another (the table
 file of the command has), with a one-line message, before any work.
 
 One module per command group (:mod:`~hpmodel.cli.statics`, :mod:`~hpmodel.cli.damping`,
-:mod:`~hpmodel.cli.simulate`, :mod:`~hpmodel.cli.roads`, :mod:`~hpmodel.cli.design`, :mod:`~hpmodel.cli.export`,
-:mod:`~hpmodel.cli.circuit`, :mod:`~hpmodel.cli.thesis`), each its commands, their parsers and its table of which
-options each mode uses; the shared parts in :mod:`~hpmodel.cli.options` and :mod:`~hpmodel.cli.output`.
+:mod:`~hpmodel.cli.simulate`, :mod:`~hpmodel.cli.ride`, :mod:`~hpmodel.cli.roads`, :mod:`~hpmodel.cli.design`,
+:mod:`~hpmodel.cli.export`, :mod:`~hpmodel.cli.circuit`, :mod:`~hpmodel.cli.thesis`), each its commands, their
+parsers and its table of which options each mode uses; the shared parts in :mod:`~hpmodel.cli.options` and
+:mod:`~hpmodel.cli.output`.
 """
 
 from __future__ import annotations
@@ -35,7 +37,7 @@ import os
 import sys
 
 from hpmodel import console
-from hpmodel.cli import circuit, damping, design, export, options, roads, simulate, statics, thesis
+from hpmodel.cli import circuit, damping, design, export, options, ride, roads, simulate, statics, thesis
 from hpmodel.cli.options import Failed, Parser, check_options
 from hpmodel.cli.output import print_result
 
@@ -43,7 +45,7 @@ __all__ = ["GROUPS", "main", "parser"]
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
 #: the command groups, in the order ``hpmodel --help`` lists them
-GROUPS = (statics, damping, simulate, roads, design, export, circuit, thesis)
+GROUPS = (statics, damping, simulate, ride, roads, design, export, circuit, thesis)
 
 for _group in GROUPS:
     options.USES.update(getattr(_group, "USES", {}))

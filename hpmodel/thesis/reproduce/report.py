@@ -214,6 +214,7 @@ def _ride(results: Results) -> list:
     road_class, speed, duration, seed = ride.ROAD
     keys = (
         "road.weighted_rms_vertical_m_per_s2",
+        "spectral.weighted_rms_vertical_m_per_s2",
         "road.weighted_rms_roll_rad_per_s2",
         "road.working_space_3sigma_over_clearance",
         "road.dynamic_tyre_load_ratio",
@@ -227,7 +228,8 @@ def _ride(results: Results) -> list:
             f"Derived model with the physical limits, ISO 8608 class {road_class} road at {speed:g} m/s for "
             f"{duration:g} s (seed {seed}) and a {ride.MANOEUVRE.label}; ISO 2631-1 weighted sprung "
             "accelerations (Wk vertical, We roll), working space, dynamic tyre load (ride.csv has every "
-            "metric).",
+            "metric, and the spectral answer's of each: hpmodel.spectral, the statistically linearised vehicle on "
+            "the road's spectrum, beside the one run; docs/ride-roll.md compares it with the mean of several).",
         ),
         (
             "table",
@@ -235,6 +237,7 @@ def _ride(results: Results) -> list:
                 "config",
                 "valves",
                 "Wk RMS [m/s^2]",
+                "Wk RMS, spectral [m/s^2]",
                 "We RMS [rad/s^2]",
                 "3 sigma stroke / clearance",
                 "dynamic tyre load",

@@ -1,0 +1,91 @@
+"""The ride metrics of one design on an ISO 8608 road: ``hpmodel ride`` (:mod:`hpmodel.spectral`).
+
+``--spectral``: the statistically linearised vehicle's response spectra (seconds); else the mean of time-domain
+runs over ``--seeds`` roads of ``--duration`` seconds (the judge), with each mean's standard error.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from hpmodel import configs, excitation, spectral, vehicle
+from hpmodel.cli.options import (
+    CIRCUIT_HELP,
+    VALVE_USES,
+    chosen_assumptions,
+    chosen_valve,
+    parameters,
+    uses,
+)
+from hpmodel.cli.output import table, warn
+from hpmodel.model import MODELS
+
+__all__ = ["add_parsers", "cmd_ride", "USES"]
+
+USES = {
+    "ride": {
+        **VALVE_USES,
+        **{o: uses("!--spectral", why="the spectral answer drives no road") for o in ("--seeds", "--duration")},
+    }
+}
+
+
+def cmd_ride(args: argparse.Namespace) -> object:
+    """``hpmodel ride``: the ride metrics of one design, spectral or as the mean of time-domain runs."""
+    config = configs.get(args.config)
+    system = vehicle.VehicleSystem(
+        config,
+        parameters(args),
+        args.model,
+        chosen_valve(args),
+        chosen_assumptions(args),
+        compressible=args.compressible,
+        ride_filters=True,
+    )
+    head = {"config": config.name, "road_class": args.road_class, "speed_m_per_s": args.speed}
+    if args.spectral:
+        r = spectral.ride(system, args.road_class, args.speed)
+        result = {
+            **head,
+            "method": "spectral",
+            "metrics": r.metrics,
+            "strut_velocity_rms_m_per_s": list(r.strut_velocity_rms_m_per_s),
+            "iterations": r.iterations,
+            "converged": r.converged,
+            "warnings": list(r.warnings),
+        }
+        spread = {}
+    else:
+        r = spectral.time_domain(system, args.road_class, args.speed, args.seeds, args.duration)
+        result = {**head, "method": "time", "seeds": args.seeds, "duration_s": args.duration, **r}
+        result["warnings"] = r["limits"]
+        spread = r["spread"]
+    warn("ride", result)
+    if not args.json:
+        rows = [
+            {"metric": k, "value": v, **({"standard_error": spread.get(k)} if spread else {})}
+            for k, v in result["metrics"].items()
+        ]
+        how = "spectral (statistical linearisation)" if args.spectral else f"mean of {args.seeds} runs"
+        result["output"] = f"{config.name}: ISO 8608 class {args.road_class} at {args.speed:g} m/s, {how}\n" + table(
+            rows
+        )
+    return result
+
+
+def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
+    """The ``ride`` command."""
+    r = sub.add_parser(
+        "ride",
+        parents=[parents["common"], parents["valve"], parents["assumptions"]],
+        help="ride metrics of one design on an ISO 8608 road: spectral, or the mean of time-domain runs",
+    )
+    r.add_argument("--config", "--circuit", required=True, metavar="NAME|FILE", help=CIRCUIT_HELP)
+    r.add_argument("--class", dest="road_class", choices=tuple(excitation.ROAD_CLASSES), default="C")
+    r.add_argument("--speed", type=float, default=25.0, help="vehicle speed [m/s] (default 25)")
+    r.add_argument("--spectral", action="store_true", help="the frequency-domain answer (hpmodel.spectral)")
+    r.add_argument("--seeds", type=int, default=4, help="time domain: the number of roads (seeds 1..N; default 4)")
+    r.add_argument("--duration", type=float, default=20.0, help="time domain: each run's duration [s] (default 20)")
+    r.add_argument("--model", choices=MODELS, default="derived")
+    r.add_argument("--compressible", action="store_true", help="compressible oil (derived model)")
+    r.set_defaults(run=cmd_ride)

@@ -1,0 +1,132 @@
+"""Spectral ride metrics (hpmodel.spectral): the response spectra against closed forms, the statistical
+linearisation of a quadratic damper, the road's spectrum against ISO 8608, and the spectral answer against the
+mean of time-domain runs (the judge)."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from hpmodel import configs, excitation, spectral, vehicle
+from hpmodel.params import Parameters
+
+P = Parameters()
+
+
+def test_a_linear_oscillator_under_white_noise_has_the_closed_form_variance():
+    # x'' + 2 zeta w x' + w^2 x = u, u of one-sided PSD G_0 [1/Hz]: sigma_x^2 = G_0 / (8 zeta w^3)
+    # (int_0^oo |H(W)|^2 dW = pi / (4 zeta w^3), df = dW / 2 pi)
+    w, zeta, g0 = 2 * math.pi * 1.5, 0.2, 3.0
+    A, B = np.array([[0.0, 1.0], [-(w**2), -2 * zeta * w]]), np.array([[0.0], [1.0]])
+    C, D = np.array([[1.0, 0.0], [0.0, 1.0]]), np.zeros((2, 1))
+    f = np.geomspace(1e-6, 1e4, 40000)
+    psd = np.real(spectral.spectra(spectral.transfer(A, B, C, D, f), np.full((f.size, 1, 1), g0)))
+    variance = np.trapezoid(psd, f, axis=0)
+    assert variance[0, 0] == pytest.approx(g0 / (8 * zeta * w**3), rel=1e-4)
+    assert variance[1, 1] == pytest.approx(g0 / (8 * zeta * w), rel=1e-4)  # x': w^2 times as much
+    assert abs(variance[0, 1]) < 1e-6 * variance[0, 0]  # x and x' uncorrelated in the stationary state
+
+
+@pytest.mark.parametrize("sigma", [0.05, 0.3])
+def test_the_statistical_linearisation_of_a_quadratic_damper_is_its_closed_form(sigma):
+    # F = c v |v| over a Gaussian v: c_eq = E[dF/dv] = 2 c E|v| = 2 c sqrt(2 / pi) sigma (the issue's closed form),
+    # by Stein's lemma E[F v] / sigma^2 at the default 13 Gauss-Hermite points: within 0.3 % (E|v|^3 of a kink)
+    c = 1.7e5
+    covariance = np.array([[sigma**2]])
+    nodes, weights = spectral.gaussian_nodes(covariance)
+    force = c * nodes * np.abs(nodes)
+    slope = spectral.stein_slope(force, nodes, weights, covariance)[0, 0]
+    assert slope == pytest.approx(2 * c * math.sqrt(2 / math.pi) * sigma, rel=3e-3)
+    # the slope's own mean, the kink integrated, is off by 6 % at those points (why Stein's form)
+    direct = np.sum(weights * 2 * c * np.abs(nodes[:, 0]))
+    assert abs(direct / (2 * c * math.sqrt(2 / math.pi) * sigma) - 1) > 0.05
+
+
+def test_gaussian_nodes_carry_their_covariance():
+    covariance = np.array([[0.04, 0.01], [0.01, 0.09]])
+    nodes, weights = spectral.gaussian_nodes(covariance)
+    assert weights.sum() == pytest.approx(1.0, rel=1e-12)
+    assert np.allclose(np.einsum("k,ki,kj->ij", weights, nodes, nodes), covariance, rtol=1e-12)
+
+
+def test_the_road_spectrum_is_iso_8608_s_on_its_band():
+    # one track's displacement variance: int G_d(n_0) (n / n_0)^-2 dn over 0.011-2.83 cycles/m
+    # = G_d(n_0) n_0^2 (1 / 0.011 - 1 / 2.83), whatever the speed; class C: G_d(n_0) = 256e-6 m^3 (ISO 8608)
+    closed = 256e-6 * 0.1**2 * (1 / 0.011 - 1 / 2.83)
+    for speed in (15.0, 30.0):
+        f = np.geomspace(0.011 * speed, 2.83 * speed, 20000)
+        s = spectral.road_spectrum("C", speed, 2.0, f)
+        assert np.trapezoid(s[:, 0, 0], f) == pytest.approx(closed, rel=1e-6)
+        # the tracks' cross spectrum: the coherence's root of the PSD (they share a phase in that proportion)
+        assert np.allclose(s[:, 0, 1] / s[:, 0, 0], np.sqrt(excitation.road_coherence("C", f / speed, 2.0)))
+    assert spectral.road_spectrum("C", 25.0, 2.0, np.array([0.1, 80.0]))[:, 0, 0].tolist() == [0.0, 0.0]
+
+
+@pytest.fixture(scope="module")
+def ic_i():
+    return spectral.ride(vehicle.VehicleSystem(configs.get("IC-I"), P), "C", 25.0)
+
+
+def test_the_fixed_point_converges_and_the_struts_mirror(ic_i):
+    assert ic_i.converged and ic_i.iterations < 20
+    left, right = ic_i.strut_velocity_rms_m_per_s
+    assert left == pytest.approx(right, rel=1e-9)  # a mirror-symmetric vehicle on statistically equal tracks
+    assert 0.05 < left < 0.5  # m/s: the order of the thesis' force-velocity range (Figs 3.12-3.13)
+
+
+def test_a_rougher_road_and_a_higher_speed_ride_worse(ic_i):
+    system = vehicle.VehicleSystem(configs.get("IC-I"), P)
+    rough = spectral.ride(system, "D", 25.0).metrics
+    fast = spectral.ride(system, "C", 30.0).metrics
+    for key in ("weighted_rms_vertical_m_per_s2", "dynamic_tyre_load_ratio"):
+        assert rough[key] > ic_i.metrics[key] and fast[key] > ic_i.metrics[key]
+    # class D's PSD is 4 times class C's: a linear vehicle's response would grow by exactly 2; the orifices'
+    # equivalent damping grows with the response and passes more of the road to the body (a harsher ride)
+    assert rough["weighted_rms_vertical_m_per_s2"] / ic_i.metrics["weighted_rms_vertical_m_per_s2"] > 2.1
+
+
+def test_bad_input_is_refused():
+    system = vehicle.VehicleSystem(configs.get("IC-I"), P)
+    with pytest.raises(spectral.SpectralError, match="unknown road class 'Z'"):
+        spectral.ride(system, "Z", 25.0)
+    with pytest.raises(spectral.SpectralError, match="speed = -1"):
+        spectral.ride(system, "C", -1.0)
+    with pytest.raises(spectral.SpectralError, match="points = 2 is out of range"):
+        spectral.ride(system, "C", 25.0, points=2)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["UC", "IC-I"])
+def test_the_spectral_answer_against_the_mean_of_time_domain_runs(name, request):
+    # the judge: 4 roads of 20 s (seeds 1-4) with the physical limits on, as `hpmodel simulate --ride-metrics` gives
+    # them; the statistical linearisation's error is the finding (docs/ride-roll.md: measured +6-7 % on the weighted
+    # vertical acceleration, -8 to -9 % on the working space, +1.5 to +3 % on the tyre load, the runs' standard
+    # errors under 1 %), bounded here with a margin
+    system = vehicle.VehicleSystem(configs.get(name), P)
+    spec = spectral.ride(system, "C", 25.0).metrics
+    time = spectral.time_domain(system, "C", 25.0, seeds=4, duration=20.0)
+    for key, band in (
+        ("weighted_rms_vertical_m_per_s2", 0.12),
+        ("working_space_rms_m", 0.12),
+        ("dynamic_tyre_load_ratio", 0.06),
+    ):
+        assert spec[key] == pytest.approx(time["metrics"][key], rel=band), key
+
+
+def test_the_ride_command(capsys):
+    from hpmodel.cli import main
+
+    assert main(["ride", "--config", "IC-I", "--spectral", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["method"] == "spectral" and out["converged"]
+    # the names hpmodel simulate gives a run's metrics (hpmodel.metrics.of_run)
+    assert {"weighted_rms_vertical_m_per_s2", "working_space_rms_m", "dynamic_tyre_load_ratio"} <= set(out["metrics"])
+    assert main(["ride", "--config", "IC-I", "--seeds", "2", "--duration", "3", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["method"] == "time" and out["seeds"] == 2 and out["spread"]["weighted_rms_vertical_m_per_s2"] >= 0
+    assert main(["ride", "--config", "IC-I", "--spectral", "--seeds", "3"]) == 2
+    assert "--seeds 3 does not go with --spectral" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as refused:  # argparse's own refusal of a choice, exit code 2
+        main(["ride", "--config", "IC-I", "--class", "Z"])
+    assert refused.value.code == 2 and "invalid choice: 'Z'" in capsys.readouterr().err
