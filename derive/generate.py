@@ -238,13 +238,13 @@ def forces(circuit: hc.Circuit, model: str) -> SymbolicFunction:
             output_port("P", {name: m.pressures[label] for name, label in _labels(circuit)}, "Pa", "chamber pressures"),
             output_port(
                 "Q",
-                {f"Q_{r.name}": m.flows[r.name] for r in m.restrictions},
+                {f"Q_{r.name}": m.flows[r.name] for r in m.elements},
                 "m^3/s",
                 "restriction flows, upstream to downstream",
             ),
             output_port(
                 "dp",
-                {f"dp_{r.name}": m.pressure_drops[r.name] for r in m.restrictions},
+                {f"dp_{r.name}": m.pressure_drops[r.name] for r in m.elements},
                 "Pa",
                 "restriction pressure drops, upstream minus downstream",
             ),

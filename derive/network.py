@@ -291,11 +291,6 @@ class Network:
     residual_units: tuple[str, ...]  # the unit of each residual
     tree: tuple[str, ...]  # branches whose flows follow from continuity
 
-    @property
-    def restrictions(self) -> tuple[Element, ...]:
-        """The branches with their laws' symbols (:attr:`elements`), as the flows and pressure drops are named."""
-        return self.elements
-
     def label(self, node_name: str) -> str:
         """The pressure label of the node ``node_name`` (``1l`` for ``left.1``): ``P_<label>``."""
         return self.circuit.node(node_name).label
@@ -526,9 +521,15 @@ def derive(circuit: hc.Circuit) -> Network:
     }
     law_drops = {e.name: implicit[e.name] if e.name in implicit else e.pressure_drop(flows[e.name]) for e in tree}
     accelerations = {sfx: acceleration(sfx) for sfx in suffixes}
+    # the inertant links' flow rates, unknowns until their laws give them (a linear system: below)
+    qdot = {
+        link_flows[e.name]: declare(f"Qdot_{e.name}", (0, 3, -2), "m^3/s^2", f"rate of the flow through {e.name}")
+        for e in links
+        if e.inertance is not None
+    }
+    motion = (velocities, accelerations)
     drops = {
-        e.name: law_drops[e.name] + _inertial_drop(circuit, e, flows[e.name], link_flows, velocities, accelerations)
-        for e in tree
+        e.name: law_drops[e.name] + _inertial_drop(circuit, e, flows[e.name], link_flows, qdot, *motion) for e in tree
     }
 
     # pressures from each gas node at its gas pressure and one equation per tree branch, each drop symbolic
@@ -557,16 +558,29 @@ def derive(circuit: hc.Circuit) -> Network:
     force_dp = {s.suffix: strut_force({P[k]: v for k, v in pressures_dp.items()}, s) for s in struts}
     spring = {sfx: force_dp[sfx].subs(at_rest) for sfx in suffixes}
     coefficients = {(sfx, e.name): sp.diff(force_dp[sfx], dp[e.name]) for sfx in suffixes for e in tree}
-    components, force = split_force(tree, coefficients, spring, drops, struts)
     subs = {dp[k]: drops[k] for k in dp}
     pressures = {k: e.subs(subs) for k, e in pressures_dp.items()}
+    if qdot:  # the oil's momentum in the inertant links: I dQ/dt = P_up - P_down - dp(Q), linear in the rates
+        momentum = {
+            z: pressures[e.upstream.label] - pressures[e.downstream.label] - e.pressure_drop(z) - e.inertance * qdot[z]
+            for e in links
+            for z in [link_flows[e.name]]
+            if e.inertance is not None
+        }
+        solved = sp.solve(list(momentum.values()), list(qdot.values()), dict=True)
+        if len(solved) != 1:
+            raise hc.CircuitError(f"{circuit.source}: the inertant links' flow rates are not determined")
+        rate_of = {s: sp.expand(v) for s, v in solved[0].items()}
+        drops = {k: sp.expand(v.subs(rate_of)) for k, v in drops.items()}
+        pressures = {k: sp.expand(v.subs(rate_of)) for k, v in pressures.items()}
+    components, force = split_force(tree, coefficients, spring, drops, struts)
     residuals, momentum = [], {}
     for e in links:  # a link's drop is the pressures' difference; its law, as a flow of it, the residual
         drops[e.name] = drop = pressures[e.upstream.label] - pressures[e.downstream.label]
         z = link_flows[e.name]
         if e.inertance is not None:  # the oil's momentum: the flow a state, accelerated by what its law leaves
             law_drops[e.name] = e.pressure_drop(z)
-            momentum[z] = (drop - law_drops[e.name]) / e.inertance
+            momentum[z] = rate_of[qdot[z]]
             continue
         law_drops[e.name] = drop
         residuals.append(e.law(z, drop) if e.kind == "normally_open_valve" else z - e.flow_of_drop(drop))
@@ -610,22 +624,25 @@ def derive(circuit: hc.Circuit) -> Network:
 
 
 def _inertial_drop(
-    circuit: hc.Circuit, e: Element, flow: sp.Expr, link_flows: dict, velocities: dict, accelerations: dict
+    circuit: hc.Circuit,
+    e: Element,
+    flow: sp.Expr,
+    link_flows: dict,
+    rates: dict,
+    velocities: dict,
+    accelerations: dict,
 ) -> sp.Expr:
-    """``I dQ/dt`` of a tree branch with inertance whose flow ``flow`` is the struts' (``sum c_i v_i``, constant
-    ``c_i``): ``I sum c_i a_i``, an added mass of the struts; 0 without inertance. A branch whose flow depends on a
-    link's is refused: the incompressible model does not differentiate the links' flows."""
+    """``I dQ/dt`` of a tree branch with inertance whose flow ``flow`` is the struts' and the inertant links'
+    (``sum c_i v_i + sum e_l Q_l``, constant coefficients): ``I (sum c_i a_i + sum e_l dQ_l/dt)`` with the links'
+    rates ``rates`` (symbols, solved with the links' laws); 0 without inertance. Its flow never depends on a link
+    without inertance (an algebraic unknown, whose rate the model has not): the spanning tree is the greedy one of
+    the branches ranked inertant last (:func:`_solve`), so a link's fundamental loop holds no tree branch ranked above
+    it."""
     if e.inertance is None:
         return sp.S.Zero
-    others = flow.free_symbols & set(link_flows.values())
-    if others:
-        raise hc.CircuitError(
-            f"{circuit.source}: the inertance of {e.name}: its flow follows from "
-            f"{', '.join(sorted(str(s) for s in others))} besides the struts' velocities, which the incompressible "
-            "model does not differentiate; give inertance to the branches that close its loops (they become the "
-            "links, their flows states), or leave it out"
-        )
-    return e.inertance * sum(sp.diff(flow, velocities[sfx]) * a for sfx, a in accelerations.items())
+    assert not flow.free_symbols & (set(link_flows.values()) - set(rates)), f"{circuit.source}: {e.name}'s flow"
+    pistons = sum(sp.diff(flow, velocities[sfx]) * a for sfx, a in accelerations.items())
+    return e.inertance * (pistons + sum(sp.diff(flow, q) * rate for q, rate in rates.items()))
 
 
 def static_force(circuit: hc.Circuit, strut: hc.Strut, a: dict, p_static: dict) -> sp.Expr:

@@ -109,6 +109,7 @@ __all__ = [
     "SUFFIXES",
     "THESIS_SYMBOLS",
     "to_toml",
+    "to_toml_value",
     "VALVE_LAWS",
 ]
 
@@ -586,6 +587,13 @@ class Circuit:
         for b in self.branches:
             for key in BRANCH_SETTINGS[b.kind]:
                 vals[self.branch_symbol(b, key)] = self.branch_value(b, key, params)
+            if b.kind == "normally_open_valve":
+                d, bore = (self.branch_value(b, k, params) for k in ("minimum_diameter", "diameter"))
+                if not d < bore:
+                    raise CircuitError(
+                        f"{self.source}: branch {b.name}: minimum_diameter = {d:g} m is out of range: valid range is "
+                        f"(0, {bore:g}) m, below the pipe's diameter (pipe.diameter where the file sets none)"
+                    )
         for a in self.accumulators:
             settings = dict(a.settings)
             vals[self.accumulator_symbol(a, "polytropic_index")] = settings.get(
@@ -670,7 +678,8 @@ _STEMS = {
 }
 
 
-def _toml_value(value: object) -> str:
+def to_toml_value(value: object) -> str:
+    """``value`` as TOML writes it (``true``, an exact float, a quoted string)."""
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, float):
@@ -679,7 +688,7 @@ def _toml_value(value: object) -> str:
 
 
 def _toml_table(header: str, pairs: dict) -> list[str]:
-    return ["", header, *(f"{k} = {_toml_value(v)}" for k, v in pairs.items())]
+    return ["", header, *(f"{k} = {to_toml_value(v)}" for k, v in pairs.items())]
 
 
 def to_toml(circuit: Circuit, comment: str = "") -> str:
@@ -691,7 +700,7 @@ def to_toml(circuit: Circuit, comment: str = "") -> str:
         top["published"] = circuit.published
     if circuit.orifice_area:
         top["orifice_area"] = circuit.orifice_area
-    lines += [f"{k} = {_toml_value(v)}" for k, v in top.items()]
+    lines += [f"{k} = {to_toml_value(v)}" for k, v in top.items()]
     for s in circuit.struts:
         own = {"type": s.type} if s.type else {}
         corner = {} if s.corner == s.name else {"corner": s.corner}
@@ -884,8 +893,8 @@ def parse(text: str, source: str = "<string>") -> Circuit:
         for key, choices in BRANCH_OPTIONS[kind].items():
             if key in table:
                 if table[key] not in choices or isinstance(table[key], bool) != isinstance(choices[0], bool):
-                    valid = ", ".join(map(repr, choices))
-                    raise CircuitError(f"{where} ({kind}): unknown {key} {table[key]!r}; valid: {valid}")
+                    valid = ", ".join(map(to_toml_value, choices))
+                    raise CircuitError(f"{where} ({bname}): unknown {key} {table[key]!r}; valid: {valid}")
                 options.append((key, table[key]))
         settings = _settings(f"{where} ({bname})", table, BRANCH_SETTINGS[kind])
         given = dict(settings)
@@ -944,10 +953,14 @@ def parse(text: str, source: str = "<string>") -> Circuit:
     if published and not source.startswith("preset "):
         reference = next(preset(n) for n in presets() if preset(n).published == published)
         if _network(circuit) != _network(reference):
+            ours, theirs = (_network(c) for c in (circuit, reference))
+            pairs = zip(circuit.branches, reference.branches)
+            differ = [b.name for b, r in pairs if _network_branch(b) != _network_branch(r)]
+            what = f"branch {differ[0]}" if differ and ours[:3] == theirs[:3] else "its struts or branches"
             raise CircuitError(
                 f"{source}: published = {published!r} says the thesis' printed equations of that layout "
-                f"describe this circuit, but its struts or branches differ from {reference.name}'s: "
-                "remove the published line (the derived model is then derived from the file)"
+                f"describe this circuit, but {what} differ from {reference.name}'s (kind, ends, settings and "
+                "options): remove the published line (the derived model is then derived from the file)"
             )
     return circuit
 
@@ -958,8 +971,12 @@ def _network(circuit: Circuit) -> tuple:
         tuple((s.corner, s.type is not None, s.settings) for s in circuit.ordered_struts),
         circuit.accumulators,
         circuit.junctions,
-        tuple((b.kind, b.upstream, b.downstream, b.settings, b.options) for b in circuit.branches),
+        tuple(_network_branch(b) for b in circuit.branches),
     )
+
+
+def _network_branch(b: Branch) -> tuple:
+    return (b.kind, b.upstream, b.downstream, b.settings, b.options)
 
 
 def _suffix(circuit: Circuit, node: Node) -> str:

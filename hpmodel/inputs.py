@@ -208,6 +208,12 @@ def model_arguments(
             error,
             "valves.DampingValve() or valves.InterconnectionValve(), or None",
         )
+        if not config.published:
+            raise error(
+                f"{config.source}: the thesis' valves are set for its own circuits (their thresholds follow the "
+                "presets' orifice flows); this circuit takes none (a valve of its own is a branch of its file: "
+                "damping_valve, normally_open_valve)"
+            )
     return config, params, model, valve
 
 

@@ -171,7 +171,7 @@ def crest_factor(time: ArrayLike, y: ArrayLike) -> float:
     return float(np.max(np.abs(y)) / value) if value > 0 else 0.0
 
 
-def of_run(time: ArrayLike, series: dict, params: Parameters) -> dict:
+def of_run(time: ArrayLike, series: dict, params: Parameters, rest: dict | None = None) -> dict:
     """The metrics a run's dense ``series`` (:attr:`hpmodel.simulation.Result.dense_series`) allows.
 
     Each is named with its unit:
@@ -185,6 +185,9 @@ def of_run(time: ArrayLike, series: dict, params: Parameters) -> dict:
       (1/3 or more: the tyres leave the road about 0.3 % of the time or more);
     * roll: peak sprung roll and peak lateral load transfer ratio ``(F_zr - F_zl) / (F_zr + F_zl)``
       (over the instants when the tyres carry at least 1 % of the static load: airborne, it is undefined).
+
+    The strokes are taken about ``rest`` (``{"x_l": ..., "x_r": ...}``: their static values), or about their first
+    values (a run from the static state).
     """
     t = np.asarray(time, dtype=float)
     out = {}
@@ -203,7 +206,8 @@ def of_run(time: ArrayLike, series: dict, params: Parameters) -> dict:
             )
     stroke = [series["x_l"], series["x_r"]]
     clearance = min(params.strut.bump_clearance, params.strut.rebound_clearance)
-    spread = max(rms(t, x - x[0]) for x in stroke)
+    start = [x[0] for x in stroke] if rest is None else [rest["x_l"], rest["x_r"]]
+    spread = max(rms(t, x - x0) for x, x0 in zip(stroke, start))
     load = (params.vehicle.sprung_mass + params.vehicle.unsprung_mass) * params.vehicle.gravity / 2
     total = series["tyre_load_r"] + series["tyre_load_l"]
     carried = total > 0.01 * 2 * load  # the ratio is undefined while both sides are off the road

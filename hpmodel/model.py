@@ -16,7 +16,7 @@ from __future__ import annotations
 import importlib
 import importlib.util
 import os
-from functools import cache
+from functools import cache, lru_cache
 from pathlib import Path
 from types import ModuleType
 
@@ -229,8 +229,14 @@ def evaluate(model: str, name: str, **inputs: ArrayLike) -> dict[str, np.ndarray
 def values(config: Circuit, params: Parameters, model: str) -> dict[str, float]:
     """Symbol values of circuit ``config`` with the nominal static design of ``model``: the thesis' design
     (``P_40``, ``V_40``, the charge ``V_C``, ``P_C``; eqs 2.6, 3.1-3.4) for the presets, and in the derived
-    model the circuit's own (``design_<key>``: each region's static pressure, each gas volume)."""
+    model the circuit's own (``design_<key>``: each region's static pressure, each gas volume). A copy of the
+    values computed once per circuit, parameter set and model."""
     register(config)
+    return dict(_values(config, params, model))
+
+
+@lru_cache(maxsize=256)
+def _values(config: Circuit, params: Parameters, model: str) -> dict[str, float]:
     vals = configs.parameter_values(config, params)
     if config.published:
         state = evaluate(model, "design", p=vector(model, "design", "p", vals))["state"]

@@ -34,18 +34,26 @@ assumptions, and :func:`ride` says so in ``warnings``.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
 
-from hpmodel import console, excitation, inputs, metrics, simulation
+from hpmodel import configs, console, excitation, inputs, metrics, simulation, valves
+from hpmodel import model as hm
+from hpmodel.params import Parameters
 from hpmodel.vehicle import VehicleError, VehicleSystem
 
 __all__ = [
+    "check",
+    "CHECK_CLASSES",
+    "CHECK_KEYS",
+    "CHECK_SPEEDS",
     "FREQUENCIES",
     "gaussian_nodes",
+    "MEASURED",
     "POINTS",
     "ride",
     "road_spectrum",
@@ -64,6 +72,8 @@ POINTS = 13
 FREQUENCIES = 3000
 #: the RMS strut velocity [m/s] the fixed point starts from
 START = 0.1
+#: the shortest time [s] a time-domain run measures after its road has faded in
+MEASURED = 4.0
 #: the outputs the metrics read, in this order
 OUTPUTS = ("xdd_s_Wk", "thetadd_s_We", "x_l", "x_r", "F_tl", "F_tr", "v_l", "v_r")
 
@@ -185,6 +195,12 @@ def ride(
     inputs.number(tolerance, "tolerance", SpectralError, low=0.0, high=0.1, low_open=True)
     inputs.integer(max_iterations, "max_iterations", SpectralError, low=1, high=1000)
     inputs.integer(points, "points", SpectralError, low=3, high=41)
+    if system.compressible:
+        raise SpectralError(
+            f"{system.config.name}: the spectral answer is for incompressible struts: it linearises the vehicle "
+            "statistically along the struts' velocities, and with compressible oil the orifices' flows follow the "
+            "chambers' pressures instead (use the time domain: hpmodel ride without --spectral)"
+        )
     if not system.ride_filters:
         system = dataclasses.replace(system, ride_filters=True)
     p = system.params
@@ -219,8 +235,8 @@ def ride(
         A, B = mean[0] @ across + slope_f @ velocity, mean[1]
         C, D = mean[2] @ across + slope_h @ velocity, mean[3]
         poles = np.linalg.eigvals(A)
-        if np.max(poles.real) >= 0:
-            raise SpectralError(
+        if np.max(poles.real) > 1e-9 * np.max(np.abs(poles)):  # a neutral mode (oil volume kept) is no instability
+            raise hm.ModelError(
                 f"{system.config.name}: the statistically linearised vehicle is unstable at RMS strut velocities "
                 f"{sigma[0]:.3g}, {sigma[1]:.3g} m/s (a pole at {poles[np.argmax(poles.real)]:.3g} 1/s)"
             )
@@ -249,19 +265,33 @@ def ride(
         "working_space_3sigma_over_clearance": float(3 * stroke / clearance),
         "dynamic_tyre_load_ratio": float(max(rms["F_tl"], rms["F_tr"]) / load),
     }
+    if system.suspension.states:
+        warnings.append(
+            f"{system.config.name}'s links carry flows of their own ({', '.join(system.suspension.states)}): the "
+            "statistical linearisation along the struts' velocities takes them at their response to those velocities "
+            "alone, an approximation"
+        )
     if out["working_space_3sigma_over_clearance"] >= 1:
-        warnings.append("3 sigma of the stroke reaches a stop: the struts meet them, outside the linear answer")
+        warnings.append(
+            "3 sigma of the stroke reaches a stop: the struts meet their stops, outside the linear answer's assumptions"
+        )
     if out["dynamic_tyre_load_ratio"] >= 1 / 3:
-        warnings.append("3 sigma of the tyre force reaches the static load: tyres leave the road, outside it")
+        warnings.append(
+            "3 sigma of the tyre force reaches the static load: the tyres leave the road, outside the linear answer's "
+            "assumptions"
+        )
     return SpectralRide(out, tuple(float(s) for s in sigma), iteration, converged, tuple(warnings))
 
 
 def time_domain(system: VehicleSystem, road_class: str, speed: float, seeds: int = 4, duration: float = 20.0) -> dict:
     """The mean over ``seeds`` random roads (seeds 1, 2, ...) of the time-domain metrics
-    (:func:`hpmodel.metrics.of_run`, as ``hpmodel simulate --ride-metrics`` gives them: each run ``duration`` [s]
-    from the static state, its road faded in over :data:`hpmodel.excitation.ROAD_FADE` s); ``spread`` the standard
-    error of each mean, ``limits`` what the runs reached."""
+    (:func:`hpmodel.metrics.of_run`), each run ``duration`` [s] from the static state, the first
+    :data:`hpmodel.excitation.ROAD_FADE` s (the road fading in) left out and the strokes taken about the static
+    state; ``standard_error`` the standard error of each mean (None for one road; few roads estimate it
+    roughly), ``limits`` what the runs reached."""
     inputs.integer(seeds, "seeds", SpectralError, low=1, high=64)
+    shortest = excitation.ROAD_FADE + MEASURED
+    inputs.number(duration, "duration", SpectralError, low=shortest, high=3600.0, unit="s")
     if not system.ride_filters:
         system = dataclasses.replace(system, ride_filters=True)
     rows, limits = [], []
@@ -270,9 +300,57 @@ def time_domain(system: VehicleSystem, road_class: str, speed: float, seeds: int
         run = simulation.simulate(system, road, duration, 0.01)
         if not run.success:
             raise VehicleError(f"{system.config.name}: the road of seed {seed} failed: {run.message}")
-        rows.append(metrics.of_run(run.dense_time, run.dense_series, system.params))
+        dense = run.dense_series
+        rest = {k: float(dense[k][0]) for k in ("x_l", "x_r")}  # the static state the run starts from
+        keep = run.dense_time >= excitation.ROAD_FADE
+        rows.append(metrics.of_run(run.dense_time[keep], {k: v[keep] for k, v in dense.items()}, system.params, rest))
         limits += [f"seed {seed}: {w}" for w in run.validity["warnings"]]
     keys = [k for k in rows[0] if isinstance(rows[0][k], float)]
     mean = {k: float(np.mean([r[k] for r in rows])) for k in keys}
-    spread = {k: float(np.std([r[k] for r in rows], ddof=1) / math.sqrt(seeds)) if seeds > 1 else None for k in keys}
-    return {"metrics": mean, "spread": spread, "limits": limits}
+    error = {k: float(np.std([r[k] for r in rows], ddof=1) / math.sqrt(seeds)) if seeds > 1 else None for k in keys}
+    return {"metrics": mean, "standard_error": error, "limits": limits}
+
+
+#: the study of :func:`check`: ISO 8608 classes, speeds [m/s] and the metrics compared
+CHECK_CLASSES, CHECK_SPEEDS = ("B", "C", "D"), (15.0, 30.0)
+CHECK_KEYS = (
+    "weighted_rms_vertical_m_per_s2",
+    "weighted_rms_roll_rad_per_s2",
+    "working_space_rms_m",
+    "dynamic_tyre_load_ratio",
+)
+
+
+def check(
+    params: Parameters,
+    names: tuple[str, ...] = tuple(configs.PRESETS),
+    classes: tuple[str, ...] = CHECK_CLASSES,
+    speeds: tuple[float, ...] = CHECK_SPEEDS,
+    seeds: int = 2,
+    duration: float = 20.0,
+) -> list[dict]:
+    """The spectral answer against the time domain's mean (:func:`time_domain`) for each configuration of ``names``
+    without and with damping valves, on each road class and speed: one row per case with each metric of
+    :data:`CHECK_KEYS` both ways (``spectral.*``, ``time.*``), their relative difference (``difference.*``), the
+    time domain's standard errors (``standard_error.*``) and ``outside_assumptions`` where the runs reached a
+    physical limit or the spectral answer says it is outside its assumptions (``limits``). A case that fails keeps
+    its row, with its ``message``; the others go on."""
+    rows = []
+    cases = list(itertools.product(names, (("none", None), ("damping", valves.DampingValve())), classes, speeds))
+    for name, (label, valve), road_class, speed in console.progress(cases, description="spectral check"):
+        row = {"config": name, "valve": label, "road_class": road_class, "speed_m_per_s": speed}
+        system = VehicleSystem(configs.get(name), params, "derived", valve, ride_filters=True)
+        try:
+            answer = ride(system, road_class, speed)
+            judge = time_domain(system, road_class, speed, seeds, duration)
+        except (SpectralError, VehicleError, hm.ModelError) as err:
+            rows.append({**row, "message": str(err)})
+            continue
+        for key in CHECK_KEYS:
+            a, b = answer.metrics[key], judge["metrics"][key]
+            row.update({f"spectral.{key}": a, f"time.{key}": b, f"standard_error.{key}": judge["standard_error"][key]})
+            row[f"difference.{key}"] = a / b - 1
+        row["limits"] = list(answer.warnings) + judge["limits"]
+        row["outside_assumptions"] = bool(row["limits"])
+        rows.append(row)
+    return rows

@@ -101,7 +101,18 @@ def cmd_check(args: argparse.Namespace) -> object:
         }
         for r in report["regions"]
     ]
-    branches = ", ".join(f"{b['name']} ({b['kind']}, {b['from']} -> {b['to']})" for b in report["branches"])
+    fixed = {"name", "kind", "from", "to"}
+
+    def branch(b: dict) -> str:
+        units = {k: "" if s.unit == "1" else f" {s.unit}" for k, s in hc.BRANCH_SETTINGS[b["kind"]].items()}
+        values = ", ".join(
+            f"{k} {v:.6g}{units[k]}" if k in units else f"{k} {str(v).lower() if isinstance(v, bool) else v}"
+            for k, v in b.items()
+            if k not in fixed
+        )
+        return f"\n  {b['name']} ({b['kind']}, {b['from']} -> {b['to']})" + (f": {values}" if values else "")
+
+    branches = "".join(branch(b) for b in report["branches"])
     lines = [
         f"{circuit.name}: {circuit.description}",
         "struts: "
@@ -109,7 +120,7 @@ def cmd_check(args: argparse.Namespace) -> object:
             f"{s['name']} at {s['corner']} ({s['type'] or 'own areas'}, chambers {' '.join(s['chambers'])})"
             for s in report["struts"]
         ),
-        f"branches: {branches}",
+        f"branches:{branches}",
         f"links: {', '.join(lk['name'] for lk in report['links']) or 'none'}",
         f"model: {report['model']}",
     ]

@@ -12,6 +12,7 @@ from hpmodel import configs, excitation, spectral, vehicle
 from hpmodel.cli.options import (
     CIRCUIT_HELP,
     VALVE_USES,
+    UsageError,
     chosen_assumptions,
     chosen_valve,
     parameters,
@@ -26,12 +27,42 @@ USES = {
     "ride": {
         **VALVE_USES,
         **{o: uses("!--spectral", why="the spectral answer drives no road") for o in ("--seeds", "--duration")},
+        **{
+            o: uses(
+                "!--check",
+                why="the check runs every preset without and with damping valves, classes B-D at 15 "
+                "and 30 m/s, spectral and in the time domain",
+            )
+            for o in ("--config", "--valve", "--class", "--speed", "--spectral", "--model", "--compressible")
+        },
     }
 }
 
 
 def cmd_ride(args: argparse.Namespace) -> object:
-    """``hpmodel ride``: the ride metrics of one design, spectral or as the mean of time-domain runs."""
+    """``hpmodel ride``: the ride metrics of one design, spectral or as the mean of time-domain runs; with
+    ``--check``, the spectral answer against the time domain over the presets, valves, classes and speeds."""
+    if args.check:
+        rows = spectral.check(parameters(args), seeds=args.seeds, duration=args.duration)
+        if args.json:
+            return rows
+        keys = spectral.CHECK_KEYS
+        return [
+            {
+                "config": r["config"],
+                "valve": r["valve"],
+                "class": r["road_class"],
+                "speed_m_per_s": r["speed_m_per_s"],
+                **(
+                    {f"{k}_difference": r[f"difference.{k}"] for k in keys} | {"outside": r["outside_assumptions"]}
+                    if "message" not in r
+                    else {"message": r["message"]}
+                ),
+            }
+            for r in rows
+        ]
+    if args.config is None:
+        raise UsageError("give --config NAME|FILE (or --check)")
     config = configs.get(args.config)
     system = vehicle.VehicleSystem(
         config,
@@ -54,19 +85,27 @@ def cmd_ride(args: argparse.Namespace) -> object:
             "converged": r.converged,
             "warnings": list(r.warnings),
         }
-        spread = {}
+        error = {}
     else:
         r = spectral.time_domain(system, args.road_class, args.speed, args.seeds, args.duration)
-        result = {**head, "method": "time", "seeds": args.seeds, "duration_s": args.duration, **r}
-        result["warnings"] = r["limits"]
-        spread = r["spread"]
+        result = {
+            **head,
+            "method": "time",
+            "seeds": args.seeds,
+            "duration_s": args.duration,
+            "metrics": r["metrics"],
+            "standard_error": r["standard_error"],
+            "warnings": r["limits"],
+        }
+        error = r["standard_error"]
     warn("ride", result)
     if not args.json:
         rows = [
-            {"metric": k, "value": v, **({"standard_error": spread.get(k)} if spread else {})}
+            {"metric": k, "value": v, **({"standard_error": error.get(k)} if error else {})}
             for k, v in result["metrics"].items()
         ]
-        how = "spectral (statistical linearisation)" if args.spectral else f"mean of {args.seeds} runs"
+        runs = f"{args.seeds} runs" if args.seeds > 1 else "1 run"
+        how = "spectral (statistical linearisation)" if args.spectral else f"mean of {runs} of {args.duration:g} s"
         result["output"] = f"{config.name}: ISO 8608 class {args.road_class} at {args.speed:g} m/s, {how}\n" + table(
             rows
         )
@@ -80,7 +119,7 @@ def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
         parents=[parents["common"], parents["valve"], parents["assumptions"]],
         help="ride metrics of one design on an ISO 8608 road: spectral, or the mean of time-domain runs",
     )
-    r.add_argument("--config", "--circuit", required=True, metavar="NAME|FILE", help=CIRCUIT_HELP)
+    r.add_argument("--config", "--circuit", metavar="NAME|FILE", help=CIRCUIT_HELP)
     r.add_argument("--class", dest="road_class", choices=tuple(excitation.ROAD_CLASSES), default="C")
     r.add_argument("--speed", type=float, default=25.0, help="vehicle speed [m/s] (default 25)")
     r.add_argument("--spectral", action="store_true", help="the frequency-domain answer (hpmodel.spectral)")
@@ -88,4 +127,10 @@ def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
     r.add_argument("--duration", type=float, default=20.0, help="time domain: each run's duration [s] (default 20)")
     r.add_argument("--model", choices=MODELS, default="derived")
     r.add_argument("--compressible", action="store_true", help="compressible oil (derived model)")
+    r.add_argument(
+        "--check",
+        action="store_true",
+        help="the spectral answer against the time domain: every preset, without and with damping valves, "
+        "classes B-D at 15 and 30 m/s (minutes)",
+    )
     r.set_defaults(run=cmd_ride)

@@ -74,7 +74,7 @@ def test_power_balance_holds_identically(layout):
 @pytest.mark.parametrize("layout", list(struts.LAYOUTS))
 def test_dissipation_is_a_sum_of_nonnegative_terms(layout):
     m = struts.derive(layout)
-    for r in m.restrictions:
+    for r in m.elements:
         for sv in ({v_l: 1, v_r: -2}, {v_l: -1, v_r: 3}, {v_l: 0.5, v_r: 0.5}):
             val = sp.N(
                 m.pressure_drops[r.name].subs(sv) * m.flows[r.name].subs(sv),

@@ -98,7 +98,7 @@ def test_the_oil_s_kinetic_energy_closes_the_energy_balance(derive_text, which):
     energy = r["energy"][after]
     # the oil's kinetic energy (its largest value, 1/2 M_a v^2 per strut pair of the tree pipes, at least) is in the
     # balance: what the balance leaves is under a thousandth of it, and the energy never grows
-    kinetic = 0.5 * RHO * (L / 2 if which == "ACC" else L) * A3**2 / (math.pi * D**2 / 4)
+    kinetic = 0.5 * RHO * {"IC_I": L, "ACC": L / 2}[which] * A3**2 / (math.pi * D**2 / 4)
     oil = kinetic * np.max(r["v_l"] ** 2 + r["v_r"] ** 2)
     assert np.ptp(energy) < 1e-3 * oil
     assert np.all(np.diff(energy) <= 1e-9 * np.max(np.abs(energy)))
@@ -141,11 +141,44 @@ def test_a_normally_open_valve_with_inertance_stands_in_the_compressible_model(d
     assert r.success, r.message
 
 
-def test_an_inertance_the_incompressible_model_cannot_take_is_refused():
-    # two inertant pipes side by side: one is the link (its flow a state), the other's flow the pistons' less the
-    # link's, whose rate the incompressible model does not give it
-    text = IC_I + _branch("pipe", "left.1", "right.3", 'name = "twin"\ninertance = true\n')
-    with pytest.raises(hc.CircuitError, match="the inertance of .*: its flow follows from Q_"):
-        network.derive(hc.parse(text, "refused"))
-    with pytest.raises(hc.CircuitError, match="unknown inertance 'yes'; valid: False, True"):
+#: two inertant pipes in series (through a T-piece) beside the orifice of the left strut: a loop the second pipe
+#: closes (its flow a state), the first carrying the same flow (it adds its inertance to the loop's)
+SERIES = (
+    'name = "two inertant pipes in series"\n'
+    + STRUTS
+    + "[junctions.j]\n"
+    + ORIFICES
+    + _branch("pipe", "left.1", "j", 'name = "p1"\ninertance = true\n')
+    + _branch("pipe", "j", "left.2", 'name = "p2"\ninertance = true\n')
+    + _branch("pipe", "left.1", "right.3")
+    + _branch("pipe", "right.1", "left.3")
+)
+
+
+def test_inertant_pipes_in_series_add_their_inertances():
+    import sympy as sp
+
+    net = network.derive(hc.parse(SERIES, "series"))
+    (state,) = net.states
+    assert state.name == "Q_p2" and net.flows["p1"] == state
+    # the loop's momentum, closed form: (I_1 + I_2) dQ/dt = P_1l - P_2l - (R_1 + R_2) Q with I = rho L / (J pi D^2 / 4)
+    # and R = 128 mu L / (pi D^4 J) of each pipe (eq 2.18, J pipes in parallel)
+    e = {x.name: x for x in network.elements(net.circuit)}
+    inertance = e["p1"].inertance + e["p2"].inertance
+    resistance = sum(
+        128 * network.mu * e[n].symbols["length"] / (sp.pi * e[n].symbols["diameter"] ** 4 * e[n].symbols["count"])
+        for n in ("p1", "p2")
+    )
+    closed = (net.pressures["1l"] - net.pressures["2l"] - resistance * state) / inertance
+    symbols = sorted(closed.free_symbols | net.rates[state].free_symbols, key=str)
+    both = sp.lambdify(symbols, (net.rates[state], closed))
+    rng = np.random.default_rng(0)
+    for point in rng.uniform(0.5, 2.0, (5, len(symbols))):  # numbers: sympy's simplify leaves Abs terms unmerged
+        ours, want = both(*point)
+        assert ours == pytest.approx(want, rel=1e-12)
+    assert network.power_balance_error(net) < 1e-12
+
+
+def test_a_bad_inertance_option_is_refused():
+    with pytest.raises(hc.CircuitError, match="unknown inertance 'yes'; valid: false, true"):
         hc.parse(IC_I.replace("inertance = true", 'inertance = "yes"'), "bad")

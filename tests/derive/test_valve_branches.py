@@ -248,7 +248,7 @@ def test_a_normally_open_valve_as_a_link_has_its_law_as_a_drop_residual(derive_t
             "full_open_pressure = 400000 Pa is out of range: valid range is above opening_pressure = 500000 Pa",
         ),
         ("damping_valve", DV.replace("2.5", "0.5"), r"area_ratio = 0.5 is out of range: valid range is \[1, 20\]"),
-        ("damping_valve", DV + 'law = "fast"\n', "unknown law 'fast'; valid: 'exact', 'smooth'"),
+        ("damping_valve", DV + 'law = "fast"\n', 'unknown law \'fast\'; valid: "exact", "smooth"'),
         (
             "normally_open_valve",
             NOV + "diameter = 0.002\n",
@@ -258,10 +258,10 @@ def test_a_normally_open_valve_as_a_link_has_its_law_as_a_drop_residual(derive_t
         (
             "normally_open_valve",
             NOV + 'opening_law = "step"\n',
-            "unknown opening_law 'step'; valid: 'cosine', 'linear'",
+            'unknown opening_law \'step\'; valid: "cosine", "linear"',
         ),
         ("normally_open_valve", NOV + "count = 2\n", "unknown key 'count'"),
-        ("pipe", "friction = true\n", "unknown friction True; valid: 'laminar', 'turbulent'"),
+        ("pipe", "friction = true\n", 'unknown friction True; valid: "laminar", "turbulent"'),
     ],
 )
 def test_a_bad_valve_branch_is_refused_naming_it(kind, settings, message):
@@ -305,3 +305,21 @@ def test_circuit_export_writes_a_thesis_preset_with_its_valve_as_branches(tmp_pa
     assert "--set goes with --valve damping or interconnection" in capsys.readouterr().err
     assert main(["circuit", "export", "UC", "--valve", "interconnection", "--out", str(other)]) == 2
     assert "UC has no interconnecting pipes" in capsys.readouterr().err
+
+
+def test_the_valve_circuits_refuse_what_does_not_fit_them(capsys):
+    from hpmodel.cli import main
+
+    # the thesis' valve options are for the thesis' presets: a circuit with valves of its own is refused, saying so
+    assert main(["damping", "--circuit", "UC-DV", "--valve", "damping", "--velocity", "0.1"]) == 2
+    assert "the thesis' valves are set for its own circuits" in capsys.readouterr().err
+    # a normally-open valve's d below a bore that comes from the parameter set
+    with pytest.raises(
+        hc.CircuitError, match=r"minimum_diameter = 0.00309 m is out of range: valid range is \(0, 0.003\)"
+    ):
+        hc.preset("IC-I-NOV").parameter_values(P.replace({"pipe.diameter": 0.003}))
+    # the listing names every branch's options and settings, with units
+    assert main(["circuit", "check", "UC-DV"]) == 0
+    listing = capsys.readouterr().out
+    assert "damping_valve_12_l (damping_valve, left.1 -> left.2): law exact, area_ratio 2.5" in listing
+    assert "opening_pressure 530686 Pa" in listing

@@ -122,11 +122,33 @@ def test_the_ride_command(capsys):
     assert out["method"] == "spectral" and out["converged"]
     # the names hpmodel simulate gives a run's metrics (hpmodel.metrics.of_run)
     assert {"weighted_rms_vertical_m_per_s2", "working_space_rms_m", "dynamic_tyre_load_ratio"} <= set(out["metrics"])
-    assert main(["ride", "--config", "IC-I", "--seeds", "2", "--duration", "3", "--json"]) == 0
+    assert main(["ride", "--config", "IC-I", "--seeds", "2", "--duration", "5", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["method"] == "time" and out["seeds"] == 2 and out["spread"]["weighted_rms_vertical_m_per_s2"] >= 0
+    assert out["method"] == "time" and out["seeds"] == 2
+    assert out["standard_error"]["weighted_rms_vertical_m_per_s2"] >= 0
+    # a run too short to measure after the road has faded in (1 s) is refused, saying why
+    assert main(["ride", "--config", "IC-I", "--duration", "3"]) == 2
+    assert "duration = 3.0 s is out of range: valid range is [5, 3600]" in capsys.readouterr().err
     assert main(["ride", "--config", "IC-I", "--spectral", "--seeds", "3"]) == 2
     assert "--seeds 3 does not go with --spectral" in capsys.readouterr().err
     with pytest.raises(SystemExit) as refused:  # argparse's own refusal of a choice, exit code 2
         main(["ride", "--config", "IC-I", "--class", "Z"])
     assert refused.value.code == 2 and "invalid choice: 'Z'" in capsys.readouterr().err
+
+
+def test_the_check_keeps_every_case_and_a_failed_one_says_why(monkeypatch):
+    real = spectral.ride
+
+    def failing(system, road_class, speed, **kw):
+        if system.valve is not None:
+            raise spectral.SpectralError("made to fail")
+        return real(system, road_class, speed, **kw)
+
+    monkeypatch.setattr(spectral, "ride", failing)
+    rows = spectral.check(P, ("UC",), ("C",), (20.0,), seeds=1, duration=5.0)
+    assert [(r["config"], r["valve"]) for r in rows] == [("UC", "none"), ("UC", "damping")]
+    assert rows[1]["message"] == "made to fail" and "difference.weighted_rms_vertical_m_per_s2" not in rows[1]
+    ok = rows[0]
+    for key in spectral.CHECK_KEYS:
+        assert ok[f"difference.{key}"] == pytest.approx(ok[f"spectral.{key}"] / ok[f"time.{key}"] - 1, rel=1e-12)
+    assert isinstance(ok["outside_assumptions"], bool) and ok["outside_assumptions"] == bool(ok["limits"])

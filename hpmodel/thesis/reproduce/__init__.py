@@ -28,7 +28,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from hpmodel import console, inputs, ride
+from hpmodel import console, inputs, ride, spectral
 from hpmodel.params import Parameters
 from hpmodel.thesis.reproduce import chapter3, circuits, limits, report, ride_roll, section_4_3, section_4_5
 from hpmodel.thesis.reproduce.common import Check, Note, Results, drawing
@@ -39,6 +39,8 @@ __all__ = ["READINGS", "SECTIONS", "Check", "Note", "Results", "readings", "repr
 
 def _ride(out: Path, p: Parameters, results: Results) -> None:
     results.ride.extend(ride.compare(p))
+    if results.full:  # the spectral answer against the time domain over classes and speeds (minutes)
+        results.spectral.extend(spectral.check(p))
 
 
 #: sections of the reproduction that run alone (``hpmodel reproduce --only``), in order: the limits

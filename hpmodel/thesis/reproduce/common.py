@@ -319,6 +319,8 @@ class Results:
     curves: dict = field(default_factory=dict)
     readings: dict = field(default_factory=dict)
     ride: list = field(default_factory=list)
+    #: the spectral answer against the time domain over classes and speeds (``--full``, :func:`hpmodel.spectral.check`)
+    spectral: list = field(default_factory=list)
     design: list = field(default_factory=list)
     limits: list = field(default_factory=list)
     circuits: list = field(default_factory=list)

@@ -253,6 +253,37 @@ def _ride(results: Results) -> list:
                 for r in rows
             ],
         ),
+        *_spectral_check(results.spectral),
+    ]
+
+
+def _spectral_check(rows: list[dict]) -> list:
+    """The spectral answer against the time domain's mean over classes and speeds (``--full``), if it ran."""
+    if not rows:
+        return []
+    heads = {"weighted_rms_vertical_m_per_s2": "Wk RMS", "weighted_rms_roll_rad_per_s2": "We RMS"}
+    heads.update({"working_space_rms_m": "working space RMS", "dynamic_tyre_load_ratio": "dynamic tyre load"})
+    return [
+        (
+            "text",
+            "The spectral answer against the mean of time-domain runs (hpmodel.spectral.check: 2 roads of 20 s "
+            "each; spectral_check.csv has both values and the runs' standard errors): the relative difference of "
+            "each metric, the statistical linearisation's error and what the runs reach that a linear answer "
+            "cannot (outside its assumptions).",
+        ),
+        (
+            "table",
+            ["config", "valves", "class", "speed [m/s]", *(f"{h}, difference" for h in heads.values()), "outside"],
+            [
+                [r["config"], r["valve"], r["road_class"], shown(r["speed_m_per_s"])]
+                + (
+                    [f"{100 * r[f'difference.{k}']:+.1f} %" for k in heads] + [str(r["outside_assumptions"])]
+                    if "message" not in r
+                    else [_Em(f"failed: {r['message']}")]
+                )
+                for r in rows
+            ],
+        ),
     ]
 
 
@@ -653,7 +684,11 @@ def write(out: Path, results: Results, sections: tuple) -> dict:
             columns,
             [[r.get(k) if k != "limits" else "; ".join(r.get(k, [])) for k in columns] for r in comparison],
         )
-    for name, rows in (("design_fronts", results.design), ("circuits", results.circuits)):
+    for name, rows in (
+        ("design_fronts", results.design),
+        ("circuits", results.circuits),
+        ("spectral_check", results.spectral),
+    ):
         if not rows:
             continue
         columns = list(dict.fromkeys(k for r in rows for k in r))
@@ -679,6 +714,7 @@ def write(out: Path, results: Results, sections: tuple) -> dict:
             for k, v in read.items()
         },
         "ride": comparison,
+        "spectral_check": results.spectral,
         "design": results.design,
         "circuits": results.circuits,
         "section_seconds": results.seconds,
