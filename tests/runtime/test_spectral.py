@@ -99,10 +99,9 @@ def test_bad_input_is_refused():
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["UC", "IC-I"])
 def test_the_spectral_answer_against_the_mean_of_time_domain_runs(name, request):
-    # the judge: 4 roads of 20 s (seeds 1-4) with the physical limits on, as `hpmodel simulate --ride-metrics` gives
-    # them; the statistical linearisation's error is the finding (docs/ride-roll.md: measured +6-7 % on the weighted
-    # vertical acceleration, -8 to -9 % on the working space, +1.5 to +3 % on the tyre load, the runs' standard
-    # errors under 1 %), bounded here with a margin
+    # the judge: 4 roads of 20 s (seeds 1-4) with the physical limits on, the fade-in left out; class C at 25 m/s
+    # reaches them (the tyres leave the road), so the linear answer is outside its assumptions here and the bands are
+    # those of such cases in the study of docs/ride-roll.md (spectral.check: up to +20 %, -38 %, +14 % on class D)
     system = vehicle.VehicleSystem(configs.get(name), P)
     spec = spectral.ride(system, "C", 25.0).metrics
     time = spectral.time_domain(system, "C", 25.0, seeds=4, duration=20.0)
