@@ -101,13 +101,14 @@ def test_bad_input_is_refused():
 def test_the_spectral_answer_against_the_mean_of_time_domain_runs(name, request):
     # the judge: 4 roads of 20 s (seeds 1-4) with the physical limits on, the fade-in left out; class C at 25 m/s
     # reaches them (the tyres leave the road), so the linear answer is outside its assumptions here and the bands are
-    # those of such cases in the study of docs/ride-roll.md (spectral.check: up to +20 %, -38 %, +14 % on class D)
+    # those of such cases in the study of docs/ride-roll.md (spectral.check: up to +20 %, -38 %, +14 % on class D; on
+    # class C at 15 and 30 m/s within +1 to +5 %, -9 to -12 %, -2 to -1 %), with a margin
     system = vehicle.VehicleSystem(configs.get(name), P)
     spec = spectral.ride(system, "C", 25.0).metrics
     time = spectral.time_domain(system, "C", 25.0, seeds=4, duration=20.0)
     for key, band in (
-        ("weighted_rms_vertical_m_per_s2", 0.12),
-        ("working_space_rms_m", 0.12),
+        ("weighted_rms_vertical_m_per_s2", 0.10),
+        ("working_space_rms_m", 0.18),
         ("dynamic_tyre_load_ratio", 0.06),
     ):
         assert spec[key] == pytest.approx(time["metrics"][key], rel=band), key
