@@ -25,7 +25,12 @@ USES = {
     },
     "errata": NO_PARAMETERS,
     "regenerate": NO_PARAMETERS,
-    "reproduce": {"--full": Uses((("!--only",), ("--only=design",)), "--full adds the design section's fronts")},
+    "reproduce": {
+        "--full": Uses(
+            (("!--only",), ("--only=design|ride",)),
+            "--full adds the design section's fronts and the ride section's spectral check",
+        )
+    },
 }
 
 
@@ -271,12 +276,14 @@ def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
         choices=rp.SECTIONS,
         help="one section: chapter3 (Tables 3.3-3.6, Figs 3.2-3.15), "
         "chapter4 (Figs 4.3-4.9), transmissibility (Figs 4.10-4.15), limits (quasi-static physical limits), "
-        "ride (beyond the thesis: each configuration on an ISO 8608 road and in a sine with dwell), "
+        "ride (beyond the thesis: each configuration on an ISO 8608 road and in a sine with dwell, with --full the "
+        "spectral answer's check against the time domain), "
         "design (beyond the thesis: the thesis' designs on the ride-roll plane, with --full their fronts)",
     )
     r.add_argument(
         "--full",
         action="store_true",
-        help="add the heavier studies: every configuration's ride-roll front (about 6 minutes more)",
+        help="add the heavier studies: every configuration's ride-roll front (about 6 minutes more) and the spectral "
+        "ride answer against the time domain over road classes and speeds (about 15 minutes more)",
     )
     r.set_defaults(run=cmd_reproduce)
