@@ -218,7 +218,13 @@ def ride(
     def linear(X):
         Z = np.zeros(len(system.algebraic))
         if drops is not None:
-            Z = np.array(console.solve(drops, Z, X).full()).ravel()
+            try:
+                Z = np.array(console.solve(drops, Z, X).full()).ravel()
+            except RuntimeError as err:
+                raise hm.ModelError(
+                    f"{system.config.name}: its algebraic variables ({', '.join(system.algebraic)}) not found at a "
+                    f"point of the statistical linearisation's quadrature: {str(err).splitlines()[-1]}"
+                ) from None
         return _reduced(jacobians(X, Z, np.zeros(n_u), P))
 
     velocity = linear(X0)[4][6:8]  # v = V X: the struts' velocities (OUTPUTS)
