@@ -217,6 +217,7 @@ def forces(circuit: hc.Circuit, model: str) -> SymbolicFunction:
     network (:mod:`derive.network`); published, the printed equations of its thesis layout."""
     m = network.derive(circuit)
     sides = m.suffixes
+    inertant = any(s.name.startswith("Q_") for s in m.states)  # the inertant links' flows, states
     if model == "derived":
         parts = {c: {s: m.components[(c, s)] for s in sides} for c in network.COMPONENTS}
         force, spring = m.force, m.spring
@@ -269,8 +270,7 @@ def forces(circuit: hc.Circuit, model: str) -> SymbolicFunction:
                     "rate",
                     {f"d{s.name}": m.rates[s] for s in m.states},
                     {f"d{s.name}": "m^3/s^2" if s.name.startswith("Q_") else "m^3/s" for s in m.states},
-                    "rates of the volumes the links pass"
-                    + (", of the inertant links' flows" if m.kinetic_energy != 0 else ""),
+                    "rates of the volumes the links pass" + (", of the inertant links' flows" if inertant else ""),
                 )
             )
         if m.algebraic:
@@ -287,7 +287,7 @@ def forces(circuit: hc.Circuit, model: str) -> SymbolicFunction:
     if model == "derived" and m.accelerations:
         ports += (input_port("a", m.accelerations, "strut compression accelerations (the oil's inertia)"),)
     if model == "derived" and m.states:
-        what = "volumes the links have passed" + (", the inertant links' flows" if m.kinetic_energy != 0 else "")
+        what = "volumes the links have passed" + (", the inertant links' flows" if inertant else "")
         ports += (input_port("s", m.states, what),)
     if model == "derived" and m.algebraic:
         ports += (input_port("z", m.algebraic, "flows of the links, drops of the damping valves in the tree"),)

@@ -152,6 +152,16 @@ class Element:
         """The unit of :meth:`law`: ``m^3/s`` for a check valve, else ``Pa``."""
         return "m^3/s" if self.kind == "check_valve" else "Pa"
 
+    def link_law(self, flow, drop):
+        """The law of a link (a branch whose flow is an algebraic unknown) as its residual: the flow less its flow
+        of its drop (:meth:`flow_of_drop`) [m^3/s], or where it has none (a normally-open valve) :meth:`law` [Pa]."""
+        return self.law(flow, drop) if self.kind == "normally_open_valve" else flow - self.flow_of_drop(drop)
+
+    @property
+    def link_unit(self) -> str:
+        """The unit of :meth:`link_law`."""
+        return "Pa" if self.kind == "normally_open_valve" else "m^3/s"
+
     def pressure_drop(self, flow):
         """``P_up - P_down`` for a flow ``flow`` from upstream to downstream [Pa] (the branches whose
         :attr:`law_form` is ``drop``): eq 2.8's inverse, the laminar pipe of eq 2.18 or the larger of it and
@@ -561,13 +571,13 @@ def derive(circuit: hc.Circuit) -> Network:
     subs = {dp[k]: drops[k] for k in dp}
     pressures = {k: e.subs(subs) for k, e in pressures_dp.items()}
     if qdot:  # the oil's momentum in the inertant links: I dQ/dt = P_up - P_down - dp(Q), linear in the rates
-        momentum = {
-            z: pressures[e.upstream.label] - pressures[e.downstream.label] - e.pressure_drop(z) - e.inertance * qdot[z]
+        balances = [
+            pressures[e.upstream.label] - pressures[e.downstream.label] - e.pressure_drop(z) - e.inertance * qdot[z]
             for e in links
             for z in [link_flows[e.name]]
             if e.inertance is not None
-        }
-        solved = sp.solve(list(momentum.values()), list(qdot.values()), dict=True)
+        ]
+        solved = sp.solve(balances, list(qdot.values()), dict=True)
         if len(solved) != 1:
             raise hc.CircuitError(f"{circuit.source}: the inertant links' flow rates are not determined")
         rate_of = {s: sp.expand(v) for s, v in solved[0].items()}
@@ -583,7 +593,7 @@ def derive(circuit: hc.Circuit) -> Network:
             momentum[z] = rate_of[qdot[z]]
             continue
         law_drops[e.name] = drop
-        residuals.append(e.law(z, drop) if e.kind == "normally_open_valve" else z - e.flow_of_drop(drop))
+        residuals.append(e.link_law(z, drop))
     residuals += [e.law(flows[e.name], implicit[e.name]) for e in tree if e.name in implicit]
     inertial = [e for e in elems if e.inertance is not None]
     all_flows = {**flows, **{e.name: link_flows[e.name] for e in links}}
@@ -617,8 +627,7 @@ def derive(circuit: hc.Circuit) -> Network:
         rates={**rates, **momentum},
         algebraic=tuple(link_flows[e.name] for e in links if e.inertance is None) + tuple(implicit.values()),
         residuals=tuple(residuals),
-        residual_units=tuple("Pa" if e.kind == "normally_open_valve" else "m^3/s" for e in links if e.inertance is None)
-        + tuple("Pa" for _ in implicit),
+        residual_units=tuple(e.link_unit for e in links if e.inertance is None) + tuple("Pa" for _ in implicit),
         tree=tuple(e.name for e in tree),
     )
 

@@ -589,11 +589,7 @@ class Circuit:
                 vals[self.branch_symbol(b, key)] = self.branch_value(b, key, params)
             if b.kind == "normally_open_valve":
                 d, bore = (self.branch_value(b, k, params) for k in ("minimum_diameter", "diameter"))
-                if not d < bore:
-                    raise CircuitError(
-                        f"{self.source}: branch {b.name}: minimum_diameter = {d:g} m is out of range: valid range is "
-                        f"(0, {bore:g}) m, below the pipe's diameter (pipe.diameter where the file sets none)"
-                    )
+                _below_bore(f"{self.source}: branch {b.name}", d, bore, " (pipe.diameter where the file sets none)")
         for a in self.accumulators:
             settings = dict(a.settings)
             vals[self.accumulator_symbol(a, "polytropic_index")] = settings.get(
@@ -911,11 +907,8 @@ def parse(text: str, source: str = "<string>") -> Circuit:
                     f"{where} ({bname}): {high} = {given[high]:g} Pa is out of range: valid range is above "
                     f"{low} = {given[low]:g} Pa"
                 )
-        if "minimum_diameter" in given and "diameter" in given and not given["minimum_diameter"] < given["diameter"]:
-            raise CircuitError(
-                f"{where} ({bname}): minimum_diameter = {given['minimum_diameter']:g} m is out of range: valid range "
-                f"is (0, {given['diameter']:g}) m, below the pipe's diameter"
-            )
+        if "minimum_diameter" in given and "diameter" in given:
+            _below_bore(f"{where} ({bname})", given["minimum_diameter"], given["diameter"])
         branches.append(Branch(bname, kind, up.name, down.name, settings, tuple(options)))
     clash = sorted({b.name for b in branches if [x.name for x in branches].count(b.name) > 1})
     if clash:
@@ -973,6 +966,15 @@ def _network(circuit: Circuit) -> tuple:
         circuit.junctions,
         tuple(_network_branch(b) for b in circuit.branches),
     )
+
+
+def _below_bore(where: str, minimum: float, bore: float, whence: str = "") -> None:
+    """Refuse a normally-open valve's ``minimum_diameter`` at or above its pipe's bore, naming ``where``."""
+    if not minimum < bore:
+        raise CircuitError(
+            f"{where}: minimum_diameter = {minimum:g} m is out of range: valid range is (0, {bore:g}) m, below the "
+            f"pipe's diameter{whence}"
+        )
 
 
 def _network_branch(b: Branch) -> tuple:

@@ -13,6 +13,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 
 from hpmodel import analysis, configs, excitation, inputs, metrics, simulation, spectral, valves, vehicle
+from hpmodel import model as hm
 from hpmodel.params import Parameters
 
 __all__ = ["compare", "ROAD", "VALVES"]
@@ -75,7 +76,7 @@ def compare(
                 answer = spectral.ride(system, road_class, speed)
                 row.update({f"spectral.{k}": v for k, v in answer.metrics.items()})
                 row["spectral.converged"] = answer.converged
-            except spectral.SpectralError as err:
+            except (spectral.SpectralError, hm.ModelError) as err:  # one failed answer keeps the row, saying why
                 row["spectral.message"] = str(err)
             rows.append(row)
     return rows

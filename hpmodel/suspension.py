@@ -37,8 +37,8 @@ from typing import NamedTuple
 
 import casadi as ca
 
+from hpmodel import inputs, statics, valves
 from hpmodel import model as hm
-from hpmodel import statics, valves
 from hpmodel.circuit import Circuit
 from hpmodel.params import Parameters
 
@@ -153,12 +153,7 @@ class Suspension:
                 "compressible struts exist in the derived model only: the thesis prints the "
                 "pressure rate of chamber 1 alone (eqs 2.33-2.37, 2.58-2.59), not a whole model"
             )
-        if self.valve is not None and not self.config.published:
-            raise SuspensionError(
-                f"{self.config.source}: the thesis' valves are set for its own circuits (their "
-                "thresholds follow the presets' orifice flows); this circuit takes none (a valve of its own is a "
-                "branch of its file: damping_valve, normally_open_valve)"
-            )
+        inputs.model_arguments(self.config, self.params, self.model, self.valve, SuspensionError)
         valved = [b.name for b in self.config.branches if b.kind == "normally_open_valve" and not b.option("inertance")]
         if self.compressible and valved:
             raise SuspensionError(

@@ -427,8 +427,7 @@ def as_branches(valve: Valve, config: Circuit, params: Parameters) -> Circuit:
     valve (``normally_open_valve``, eqs 2.113-2.114, 3.8-3.11, flow-sensed) in place of each pipe. Its derived model
     (:mod:`derive.network`) is the thesis' valve path of :mod:`hpmodel.suspension`, derived instead of solved at run
     time; its thresholds are pressures, fixed, where the thesis' follow the velocities it states."""
-    if not config.published:
-        raise ValveError(f"{config.source}: the thesis' valves are set for its own circuits (a preset of the thesis)")
+    inputs.model_arguments(config, params, "derived", valve, ValveError)  # a thesis preset, and a valve
     if isinstance(valve, InterconnectionValve):
         if valve.sensing != "pipe":
             raise ValveError("a normally-open valve branch is flow-sensed: sensing='pipe' (the time-domain valve)")
@@ -448,8 +447,12 @@ def as_branches(valve: Valve, config: Circuit, params: Parameters) -> Circuit:
         kind, replaced = "normally_open_valve", [b for b in config.branches if b.kind == "pipe"]
     else:
         p_low, p_high = thresholds(valve, config, params)
-        own = {"area_ratio": valve.area_ratio, "opening_pressure": p_low, "full_open_pressure": p_high}
-        own["smoothing"] = valve.smoothing
+        own = {
+            "area_ratio": valve.area_ratio,
+            "opening_pressure": p_low,
+            "full_open_pressure": p_high,
+            "smoothing": valve.smoothing,
+        }
         options = (("law", valve.law),)
         kind = "damping_valve"
         ends = {b.name: {config.node(n).chamber for n in (b.upstream, b.downstream)} for b in config.branches}
