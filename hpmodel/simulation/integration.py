@@ -558,11 +558,7 @@ def call(
     out_x = np.full((designs, n_out, x0.shape[1]), np.nan)
     out_z = np.full((designs, n_out, z0.shape[1]), np.nan)
     buffer, evaluate = integrator.buffer()
-    for i, a in enumerate((x0, z0, p)):
-        buffer.set_arg(i, memoryview(a))
-    buffer.set_res(0, memoryview(out_x))
-    if z0.shape[1]:
-        buffer.set_res(1, memoryview(out_z))
+    vectorised.bind(buffer, (x0, z0, p), (out_x, out_z))
     error = None
     with console.captured() as text:
         try:

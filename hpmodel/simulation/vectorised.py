@@ -9,7 +9,7 @@ import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike
 
-__all__ = ["MAP_CHUNK", "mapped", "mapped_call", "rows"]
+__all__ = ["MAP_CHUNK", "bind", "mapped", "mapped_call", "rows"]
 
 #: points per call of :func:`mapped_call`
 MAP_CHUNK = 4096
@@ -28,12 +28,22 @@ def mapped_call(function: ca.Function, args: tuple, threads: int = 1) -> list[np
     for start in range(0, count, MAP_CHUNK):
         part = slice(start, min(start + MAP_CHUNK, count))
         buffer, evaluate = mapped(function, part.stop - part.start, threads).buffer()
-        for i, a in enumerate(args):
-            buffer.set_arg(i, memoryview(a[part]))
-        for i, o in enumerate(out):
-            buffer.set_res(i, memoryview(o[part]))
+        bind(buffer, [a[part] for a in args], [o[part] for o in out])
         evaluate()
     return out
+
+
+def bind(buffer, args: Sequence[np.ndarray], results: Sequence[np.ndarray]) -> None:
+    """Point a CasADi function buffer's inputs and outputs at numpy arrays (C-contiguous, float). An
+    empty array is left unbound (a null pointer, which CasADi reads as zeros and skips as an output):
+    the address numpy gives an empty array is arbitrary, and CasADi refuses one that falls inside its
+    work vector ("Memory corruption detected for input ..."), at random from run to run."""
+    for i, a in enumerate(args):
+        if a.size:
+            buffer.set_arg(i, memoryview(a))
+    for i, o in enumerate(results):
+        if o.size:
+            buffer.set_res(i, memoryview(o))
 
 
 @functools.lru_cache(maxsize=128)
