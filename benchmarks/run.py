@@ -16,7 +16,7 @@ Cases (IC-I, derived model, out-of-phase bump of eq 4.3, 10 s):
 * ``--cluster-designs`` (10,000) designs of the sweep in-process against a two-process Dask
   ``LocalCluster`` in chunks of 10, 100 and 1000 designs (designs per second; needs ``hpmodel[dask]``);
 * ``hpmodel reproduce``, with the time of each section;
-* design (issue 10): the objective on a 20 s road, its gradient by forward sensitivities and by central
+* design (issue 10): the objective on a 20 s road, its gradient by CVODES' adjoint sensitivities and by central
   differences, one 3-variable optimisation, a 10-point ride-roll front, the thesis' designs on the plane,
   and two fronts in-process against a two-process ``LocalCluster``;
 * ``python -m derive`` with the committed store of displayed differences and without (``--no-cache``);
@@ -25,6 +25,10 @@ Cases (IC-I, derived model, out-of-phase bump of eq 4.3, 10 s):
   IC-I-ACC (its links: a DAE); the thesis' valves at run time against the valves as branches, and the oil's
   inertance;
 * spectral (issue 24): the spectral ride metrics of one design against the time domain's mean of 4 roads;
+* spectral-design (issue 24): the spectral function of 3 design variables, its exact gradient and Hessian; the
+  benchmark's 3-variable design by the spectral method and by spectral+time, beside the time method's record;
+  the time method's gradient by adjoint sensitivities (CasADi's choice) against forward ones forced; a 10-point
+  front by the spectral method;
 * the compressible run's bare integrator: CVODES (steps), CVODES with a compiled right-hand side, and
   CasADi's L-stable collocation (Radau IIA), each against a tight reference;
 * export (issue 26): IC-I as an FMU and as C, and FMPy's CVODE run of the FMU under a CSV bump against
@@ -123,7 +127,8 @@ def median_time(fn, repeat: int):
 
 
 def design_costs(p: Parameters, repeat: int) -> dict:
-    """Issue 10: the objective (a 20 s class-C road at 25 m/s), its gradient by CVODES forward sensitivities
+    """Issue 10: the objective (a 20 s class-C road at 25 m/s), its gradient by CVODES' adjoint sensitivities
+    (CasADi's choice for a scalar output; ``spectral_design_costs`` forces forward ones against them)
     and by central differences in 3 design variables, and one optimisation of the 3 under a roll limit."""
     names = ("strut.orifice_area", "pipe.diameter", "pipe.length")
     x = np.array([58e-6, 0.03, 1.539])
@@ -138,7 +143,7 @@ def design_costs(p: Parameters, repeat: int) -> dict:
     out = {
         "case": f"{CONFIG}, 3 variables, class C at 25 m/s for 20 s, peak roll <= 0.05 rad",
         "objective_s": value,
-        "gradient_forward_sensitivities_s": sensitivities,
+        "gradient_adjoint_sensitivities_s": sensitivities,
         "gradient_central_differences_s_estimated": 2 * len(names) * value,
         "gradient_over_objective": sensitivities / value,
         "optimisation_s": time.perf_counter() - start,
@@ -636,6 +641,7 @@ GROUPS = (
     "budget",
     "circuits",
     "spectral",
+    "spectral-design",
 )
 
 
@@ -652,6 +658,50 @@ def spectral_costs(p: Parameters, repeat: int) -> dict:
     out["iterations"] = answer.iterations
     out["weighted_rms_vertical_spectral_m_per_s2"] = answer.metrics["weighted_rms_vertical_m_per_s2"]
     out["weighted_rms_vertical_time_m_per_s2"] = judge["metrics"]["weighted_rms_vertical_m_per_s2"]
+    return out
+
+
+def spectral_design_costs(p: Parameters, repeat: int) -> dict:
+    """Issue 24: design by the spectral metrics (``design.optimise(method=...)``) on the benchmark's case, the
+    spectral function's own costs and the time method's gradient by adjoint against forward sensitivities."""
+    from hpmodel import spectral
+
+    names = ("strut.orifice_area", "pipe.diameter", "pipe.length")
+    x = np.array([58e-6, 0.03, 1.539])
+    linear = spectral.Linearisation(vehicle.VehicleSystem(configs.get(CONFIG), p, free=names), "C", 25.0)
+    z = ca.MX.sym("z", 3)
+    wk = linear.function(z)[0][0]
+    out = {"case": f"{CONFIG}, 3 variables, class C at 25 m/s, peak roll <= 0.05 rad (judge: 20 s, seed 1)"}
+    for key, expr in (("function_s", wk), ("gradient_s", ca.gradient(wk, z)), ("hessian_s", ca.hessian(wk, z)[0])):
+        f = ca.Function(key, [z], [expr])
+        out[key], _ = median_time(lambda f=f: f(x * 1.1), repeat)
+    for method in ("spectral", "spectral+time"):
+        start = time.perf_counter()
+        result = design.optimise(
+            CONFIG, {n: design.VARIABLES[n] for n in names}, p, 0.05, ("C", 25.0, 20.0, 1), method=method
+        )
+        out[method] = {
+            "s": time.perf_counter() - start,
+            "status": result.status,
+            "iterations": result.iterations,
+            "variables": result.variables,
+            "weighted_rms_after": result.weighted_rms_after,
+            "resimulated_difference": result.resimulated["weighted_rms_vertical_difference"],
+            "spectral_stage": result.spectral_start,
+        }
+    road = excitation.random_road("C", 25.0, 5.0, 1, 2 * p.vehicle.tyre_half_track)
+    problem = design.Problem(CONFIG, p, names, road, 5.0)
+    gradient = ca.Function("gradient", [z], [ca.gradient(problem.objective(z), z)])
+    out["time_gradient_5s_road_adjoint_s"], _ = median_time(lambda: gradient(x), 1)
+    forced = problem.objective.forward(3)  # forward sensitivities, one direction per variable
+    forward = ca.Function("forward", [z], [forced(z, problem.objective(z), ca.DM.eye(3))])
+    out["time_gradient_5s_road_forward_s"], _ = median_time(lambda: forward(x), 1)
+    limits = np.linspace(0.045, 0.07, 10)
+    start = time.perf_counter()
+    _, front = design.pareto(
+        CONFIG, {"strut.orifice_area": (2e-5, 3e-4)}, limits, p, ("C", 25.0, 2.0, 1), method="spectral"
+    )
+    out["front_10_points_spectral"] = {"s": time.perf_counter() - start, "found": sum(r.success for r in front)}
     return out
 
 
@@ -697,6 +747,8 @@ def main(argv=None) -> int:
         report["budget"] = budget_costs(p, args.repeat)
     if args.only in (None, "spectral"):
         report["spectral"] = spectral_costs(p, args.repeat)
+    if args.only in (None, "spectral-design"):
+        report["spectral_design"] = spectral_design_costs(p, args.repeat)
     path.write_text(json.dumps(report, indent=1) + "\n")
     print(json.dumps(report, indent=1))
     return 0

@@ -12,11 +12,19 @@ Constraints: the sprung roll under the 3 m/s^2 lateral step, ``|theta_s(t_k)| <=
 output time of a second integrator; and on the road run (:data:`ROAD_LIMITS`) the working space (three
 RMS strokes over the stop clearance), the dynamic tyre load ratio (both by quadratures, as
 :func:`hpmodel.metrics.of_run` defines them) and the lowest absolute oil-chamber pressure at every
-:data:`PRESSURE_GRID` of the run. Gradients: CasADi differentiates both integrators by the solvers'
-forward sensitivities (one sensitivity system per design variable: a gradient costs about ``1 + n``
-simulations, where central differences would cost ``2 n``); Ipopt approximates the Hessian by
-limited-memory updates (second-order sensitivities would cost ``n^2`` more). The optimum is
+:data:`PRESSURE_GRID` of the run. Gradients: CasADi differentiates both integrators by the solvers' own
+sensitivities, choosing the direction by the outputs against the inputs: the scalar objective's gradient by
+the road run's adjoint (backward) sensitivities, one backward run whatever the number of variables (measured
+in ``benchmarks`` against forward sensitivities forced, one direction per variable: 2.2 s against 5.0 s for 3
+variables on a 5 s road), the step's hundreds of roll constraints by forward sensitivities; Ipopt approximates
+the Hessian by limited-memory updates (second-order sensitivities would cost ``n^2`` more). The optimum is
 re-simulated by :func:`hpmodel.simulation.simulate` to confirm the optimiser's numbers.
+
+``method="spectral"`` replaces the road run by the spectral ride metrics of the statistically linearised
+vehicle on the road's class and speed (:class:`hpmodel.spectral.Linearisation`): explicit functions of the
+design with exact first and second derivatives, so Ipopt runs with the exact Hessian; ``"spectral+time"``
+starts the time-domain optimisation at the spectral optimum. Either way the re-simulation judges the optimum
+on the road and reports the difference.
 
 The optimisation runs the thesis' assumption set (no stops, linear tyres: with stops a design could buy
 its ride from them); the re-simulation also runs the optimum with the physical limits on and reports the
@@ -25,6 +33,7 @@ limits it reaches.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -33,7 +42,20 @@ from typing import TYPE_CHECKING
 import casadi as ca
 import numpy as np
 
-from hpmodel import configs, console, excitation, inputs, metrics, ride, simulation, suspension, valves, vehicle
+from hpmodel import (
+    configs,
+    console,
+    excitation,
+    inputs,
+    metrics,
+    ride,
+    simulation,
+    spectral,
+    suspension,
+    valves,
+    vehicle,
+)
+from hpmodel import model as hm
 from hpmodel.fitting import IterationProgress
 from hpmodel.params import Parameters
 from hpmodel.thesis import chapter4
@@ -53,6 +75,7 @@ __all__ = [
     "FRONT_VARIABLES",
     "fronts",
     "IPOPT",
+    "METHODS",
     "OBJECTIVES",
     "OptimisationError",
     "optimise",
@@ -63,6 +86,7 @@ __all__ = [
     "ROAD_LIMITS",
     "ROAD_OUTPUTS",
     "SECONDS_PER_SAMPLE",
+    "SPECTRAL_IPOPT",
     "VARIABLES",
     "work",
 ]
@@ -118,6 +142,15 @@ RTOL, ATOL = 1e-7, 1e-8
 #: Ipopt's options: limited-memory Hessian (second-order sensitivities would cost n^2 more), and its
 #: tolerances
 IPOPT = {"ipopt.hessian_approximation": "limited-memory", "ipopt.tol": 1e-6, "ipopt.acceptable_tol": 1e-4}
+#: how a design's road metrics are computed (:func:`optimise`'s ``method``)
+METHODS = {
+    "time": "the road run integrated with its sensitivities (adjoint for the objective), limited-memory Hessian",
+    "spectral": "the spectral metrics of the statistically linearised vehicle (hpmodel.spectral), exact Hessian",
+    "spectral+time": "the spectral optimum as the start of the time-domain optimisation",
+}
+#: Ipopt's options of the spectral method: the objective and the road limits are explicit functions of the design
+#: with exact second derivatives (the roll limit's step run by second-order sensitivities)
+SPECTRAL_IPOPT = {**IPOPT, "ipopt.hessian_approximation": "exact"}
 
 
 #: seconds one road run of a design problem takes per road sample (the profile's 5 cm spacing driven at
@@ -164,6 +197,10 @@ class DesignResult:
     #: what was minimised (a name of :data:`OBJECTIVES`) and its value before and after
     objective: str = "weighted_rms"
     objective_values: tuple = ()
+    #: how the road metrics were computed (a name of :data:`METHODS`)
+    method: str = "time"
+    #: with "spectral+time": the spectral stage's optimum, status, iterations and seconds
+    spectral_start: dict | None = None
 
     def as_dict(self) -> dict:
         """JSON-ready record of the optimum (the ``--json`` output of ``hpmodel design``)."""
@@ -189,6 +226,8 @@ class DesignResult:
             "primal_infeasibility": self.primal_infeasibility,
             "dual_infeasibility": self.dual_infeasibility,
             "resimulated": self.resimulated,
+            "method": self.method,
+            "spectral_start": self.spectral_start,
         }
 
 
@@ -248,7 +287,8 @@ def _road_limits(limits: dict | None) -> dict[str, float]:
 class Problem:
     """The objective and the constraints of a design as CasADi functions of the design variables:
     :attr:`objective` (``P -> weighted RMS``), :attr:`road` (``P ->`` the road run's weighted RMS, working
-    space ratio and tyre load ratio per side), :attr:`pressures` (the chamber pressures at every
+    space ratio and tyre load ratio per side; with ``spectrum`` (ISO 8608 class, speed [m/s]) their spectral
+    values on that road, :mod:`hpmodel.spectral`), :attr:`pressures` (the chamber pressures at every
     :data:`PRESSURE_GRID`) and :attr:`peak_roll` (``P -> theta_s`` at every :data:`STEP_GRID` of the step)."""
 
     def __init__(
@@ -260,6 +300,7 @@ class Problem:
         duration: float,
         model: str = "derived",
         valve: valves.Valve | None = None,
+        spectrum: tuple[str, float] | None = None,
     ):
         self.names = names
         self.params = params
@@ -268,7 +309,9 @@ class Problem:
         self.roll = vehicle.VehicleSystem(configs.get(config), **base)
         #: the road run: its excitation and duration [s]
         self.source = (road, duration)
-        self.road = self._road(*self.source)
+        #: "spectral" or "time": how :attr:`road` computes the metrics
+        self.method = "time" if spectrum is None else "spectral"
+        self.road = self._road(*self.source) if spectrum is None else self._spectral(*spectrum)
         P = ca.MX.sym("P", len(names))
         self.objective = ca.Function("objective", [P], [self.road(P)[0]], ["P"], ["weighted_rms"])
         self.peak_roll = self._roll()
@@ -281,10 +324,19 @@ class Problem:
             return road[0]
         return ca.sqrt(ca.sumsqr(road[ROAD_OUTPUTS.index(name)]) / 2)
 
-    def objective_function(self, name: str) -> ca.Function:
-        """``P ->`` the road metric ``name`` of :data:`OBJECTIVES`."""
-        P = ca.MX.sym("P", len(self.names))
-        return ca.Function(name, [P], [self._goal_of(name, self.road(P))], ["P"], [name])
+    def formulation(self, P: ca.MX, start: np.ndarray) -> tuple:
+        """The road outputs of the NLP at the design ``P`` and the unknowns they add, ``(road, Y, y0, lby, uby,
+        h)``: for the time method :attr:`road` at ``P`` and none; for the spectral method the fixed point's root
+        ``R`` (:class:`hpmodel.spectral.Linearisation`) as unknowns ``Y`` of the NLP, its residual ``h = 0`` as
+        constraints and the outputs explicit in ``(P, R)`` (the simultaneous form: no rootfinder inside the
+        NLP's functions, whose derivatives are then those of explicit expressions), started at the root of the
+        start design ``start``."""
+        if self.method == "time":
+            return self.road(P), ca.MX(0, 1), [], [], [], ca.MX(0, 1)
+        R = ca.MX.sym("R", 3)
+        y0 = np.array(self.linear.function(start)[2].full()).ravel()
+        road = self._spectral_outputs(self.linear.response(R, P)[0])
+        return road, R, y0, [0.0, -np.inf, 0.0], [np.inf] * 3, self.linear.residual(R, P)
 
     @staticmethod
     def _options(source: excitation.Excitation) -> dict:
@@ -321,6 +373,23 @@ class Problem:
             ["P"],
             list(ROAD_OUTPUTS),
         )
+
+    def _spectral(self, road_class: str, speed: float) -> ca.Function:
+        """``P -> (weighted RMS, working space ratio (l, r), tyre load ratio (l, r))`` of the statistically
+        linearised vehicle on the ISO 8608 road of ``road_class`` at ``speed`` (:class:`hpmodel.spectral.Linearisation`:
+        exact first and second derivatives)."""
+        try:
+            #: the statistically linearised vehicle (the spectral method)
+            self.linear = spectral.Linearisation(self.ride, road_class, speed)
+        except (spectral.SpectralError, hm.ModelError) as err:
+            raise DesignError(f"no spectral method for this design: {err}") from None
+        P = ca.MX.sym("P", len(self.names))
+        return ca.Function("road", [P], self._spectral_outputs(self.linear.function(P)[0]), ["P"], list(ROAD_OUTPUTS))
+
+    def _spectral_outputs(self, rms) -> list:
+        """:data:`ROAD_OUTPUTS` from the RMS of :data:`hpmodel.spectral.RAW_OUTPUTS`."""
+        clearance = min(self.params.strut.bump_clearance, self.params.strut.rebound_clearance)
+        return [rms[0], 3 * rms[2:4] / clearance, rms[4:6] / vehicle.static_tyre_load(self.params)]
 
     def _rows(self, road, problem):
         """The ride system's output rows by name, as expressions of the integrator problem's symbols."""
@@ -371,16 +440,17 @@ class Problem:
         return ca.Function("roll", [P], [theta], ["P"], ["theta_s"])
 
     def constraints(
-        self, P: ca.MX, roll_limit: float | None, limits: dict[str, float]
+        self, P: ca.MX, roll_limit: float | None, limits: dict[str, float], road: list | None = None
     ) -> tuple[ca.MX, np.ndarray, np.ndarray]:
-        """``(g, lbg, ubg)`` of the roll limit and the road ``limits`` at the design ``P``."""
+        """``(g, lbg, ubg)`` of the roll limit and the road ``limits`` at the design ``P`` (the road outputs
+        ``road``, default :attr:`road` at ``P``)."""
         g, lo, hi = [], [], []
         if roll_limit is not None:
             theta = self.peak_roll(P)
             g.append(theta)
             lo.append(np.full(theta.numel(), -roll_limit))
             hi.append(np.full(theta.numel(), roll_limit))
-        road = self.road(P)
+        road = self.road(P) if road is None else road
         for name, value in limits.items():  # as value / limit against 1: scaled alike
             expr = ca.vec(self.pressures(P) if name == "min_pressure" else road[ROAD_OUTPUTS.index(name)]) / value
             g.append(expr)
@@ -486,6 +556,7 @@ def optimise(
     valve: str | valves.Valve | None = None,
     limits: dict | None = None,
     objective: str = "weighted_rms",
+    method: str = "time",
 ) -> DesignResult:
     """Minimise the Wk-weighted RMS sprung vertical acceleration of ``config`` on the ISO 8608 ``road``
     (class, speed, duration, seed) over the design variables ``bounds`` (name -> (lower, upper), names of
@@ -493,7 +564,12 @@ def optimise(
     constraint) and the road ``limits`` (names of :data:`ROAD_LIMITS` -> limit), with the damping
     ``valve`` ("damping", "interconnection" or a valve; default none), from ``start`` (default the
     nominal design, clipped into the bounds), by Ipopt. ``objective`` picks another road metric of
-    :data:`OBJECTIVES` to minimise instead of the weighted RMS (reported besides it).
+    :data:`OBJECTIVES` to minimise instead of the weighted RMS (reported besides it). ``method`` (a name of
+    :data:`METHODS`): the road metrics of the road run ("time"), their spectral values on the road's class and
+    speed ("spectral": its duration and seed unused; no ``min_pressure`` limit, a spectral answer has RMS values
+    only), or the spectral optimum as the start of the time-domain optimisation ("spectral+time"). Either way the
+    optimum is re-simulated on the road and ``resimulated`` says by how much its weighted RMS differs from the
+    optimiser's.
 
     An infeasible limit comes back with ``success = False`` and Ipopt's status (for example
     ``Infeasible_Problem_Detected``), never as an optimum."""
@@ -501,9 +577,57 @@ def optimise(
     _roll_limit(roll_limit)
     inputs.choice(objective, "objective", tuple(OBJECTIVES), DesignError)
     inputs.integer(max_iterations, "max_iterations", DesignError, low=1, high=10000)
-    _afford(road, len(inputs.mapping(bounds, "bounds", DesignError)), max_iterations)
-    problem, b = _problem(config, bounds, params, road, valve)
-    return _solve(problem, b, roll_limit, road_limits, _start(start), max_iterations, objective)
+    stages = _stages(method, road_limits)
+    if "time" in stages:
+        _afford(road, len(inputs.mapping(bounds, "bounds", DesignError)), max_iterations)
+    problems, b = _problems(config, bounds, params, road, valve, stages)
+    return _staged(problems, b, roll_limit, road_limits, _start(start), max_iterations, objective)
+
+
+def _stages(method: str, road_limits: dict) -> tuple[str, ...]:
+    """The problems ``method`` solves in turn, the road limits checked against it."""
+    inputs.choice(method, "method", tuple(METHODS), DesignError)
+    if method == "spectral" and "min_pressure" in road_limits:
+        raise DesignError(
+            "the min_pressure limit has no spectral value (a spectral answer gives RMS values, not a run's lowest "
+            "pressure): use method time or spectral+time (which holds it in its time-domain stage)"
+        )
+    return tuple(method.split("+"))
+
+
+def _problems(config: str, bounds: dict, p: Parameters | None, road: tuple, valve, stages: tuple[str, ...]):
+    """``(problems, bounds)``: one :class:`Problem` per stage (:func:`_stages`), built once."""
+    problems = []
+    for stage in stages:
+        problem, b = _problem(config, bounds, p, road, valve, stage)
+        problems.append(problem)
+    return problems, b
+
+
+def _staged(
+    problems: list[Problem], b: dict, roll_limit, road_limits: dict, start, max_iterations: int, objective: str
+) -> DesignResult:
+    """One design by its stages: each stage's optimum (where it succeeded) the next one's start; the last one
+    re-simulated. A spectral stage holds no ``min_pressure`` limit (the time-domain stage after it does)."""
+    first = None
+    for i, problem in enumerate(problems):
+        last = i == len(problems) - 1
+        held = {k: v for k, v in road_limits.items() if problem.method == "time" or k != "min_pressure"}
+        began = time.perf_counter()
+        result = _solve(problem, b, roll_limit, held, start, max_iterations, objective, judge=last)
+        if not last:
+            first = {
+                "variables": result.variables,
+                "objective_after": result.objective_values[1],
+                "success": result.success,
+                "status": result.status,
+                "iterations": result.iterations,
+                "seconds": time.perf_counter() - began,
+            }
+            start = result.variables if result.success else start
+    result.method = "+".join(p.method for p in problems)
+    result.spectral_start = first
+    return result
 
 
 def _start(start: dict | None) -> dict | None:
@@ -513,15 +637,17 @@ def _start(start: dict | None) -> dict | None:
     return start
 
 
-def _problem(config: str, bounds: dict, p: Parameters | None, road: tuple, valve):
+def _problem(config: str, bounds: dict, p: Parameters | None, road: tuple, valve, method: str = "time"):
     """``(problem, bounds)`` of a design request, its configuration (a name or a
-    :class:`~hpmodel.circuit.Circuit`), parameters, bounds and valve checked."""
+    :class:`~hpmodel.circuit.Circuit`), parameters, bounds and valve checked; ``method`` "time" or "spectral"
+    (the road's class and speed)."""
     p = inputs.parameters(p, DesignError)
     config = inputs.model_arguments(config, p, "derived", None, DesignError)[0].name
     valve = _valve(valve)
     b = _bounds(bounds, config, valve)
     source, duration = _road(road, p)
-    return Problem(config, p, tuple(b), source, duration, valve=valve), b
+    spectrum = tuple(road[:2]) if method == "spectral" else None
+    return Problem(config, p, tuple(b), source, duration, valve=valve, spectrum=spectrum), b
 
 
 def _roll_limit(value: float | None) -> None:
@@ -537,8 +663,9 @@ def _solve(
     start,
     max_iterations: int,
     objective: str = "weighted_rms",
+    judge: bool = True,
 ) -> DesignResult:
-    """One Ipopt solve of ``problem`` (:func:`optimise`), its result re-simulated."""
+    """One Ipopt solve of ``problem`` (:func:`optimise`), its result re-simulated (with ``judge``)."""
     names = tuple(b)
     config, valve = problem.ride.config.name, problem.ride.valve
     x0 = np.array(
@@ -546,24 +673,25 @@ def _solve(
     )
     scale = x0.copy()
     z = ca.MX.sym("z", len(names))
-    g, lbg, ubg = problem.constraints(z * scale, roll_limit, road_limits)
-    minimised = problem.objective_function(objective)
-    nlp = {"x": z, "f": minimised(z * scale), "g": g}
+    road, Y, y0, lby, uby, h = problem.formulation(z * scale, x0)
+    g, lbg, ubg = problem.constraints(z * scale, roll_limit, road_limits, road)
+    nlp = {"x": ca.vertcat(z, Y), "f": problem._goal_of(objective, road), "g": ca.vertcat(g, h)}
+    lbg, ubg = (np.concatenate([b, np.zeros(h.numel())]) for b in (lbg, ubg))
     options = {
         "ipopt.print_level": 5 if console.verbose() else 0,
         "ipopt.sb": "yes",
         "print_time": False,
-        **IPOPT,
+        **(SPECTRAL_IPOPT if problem.method == "spectral" else IPOPT),
         "ipopt.max_iter": max_iterations,
     }
-    lbx = np.array([b[n][0] for n in names]) / scale
-    ubx = np.array([b[n][1] for n in names]) / scale
+    lbx = np.concatenate([[b[n][0] for n in names] / scale, lby])
+    ubx = np.concatenate([[b[n][1] for n in names] / scale, uby])
     progress = console.progress(total=max_iterations, description="Ipopt iterations")
-    callback = IterationProgress("design_progress", len(names), progress)  # alive until the solve ends
+    callback = IterationProgress("design_progress", lbx.size, progress)  # alive until the solve ends
     solver = ca.nlpsol("design", "ipopt", nlp, {**options, "iteration_callback": callback})
     try:
         with console.captured():
-            sol = solver(x0=np.ones(len(names)), lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+            sol = solver(x0=np.concatenate([np.ones(len(names)), y0]), lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
     except RuntimeError as err:
         raise OptimisationError(
             f"{config}: a run at one of the designs Ipopt tried could not be integrated ({str(err).splitlines()[-1]})"
@@ -571,7 +699,7 @@ def _solve(
     finally:
         progress.close()
     stats = solver.stats()
-    x = np.array(sol["x"].full()).ravel() * scale
+    x = np.array(sol["x"].full()).ravel()[: len(names)] * scale
     optimum = dict(zip(names, x.tolist()))
     iterations = stats.get("iterations", {})
     before, after = problem.measure(x0, objective, road_limits), problem.measure(x, objective, road_limits)
@@ -604,7 +732,13 @@ def _solve(
         objective=objective,
         objective_values=(before["objective"], after["objective"]),
     )
-    result.resimulated = resimulate(config, problem.params, optimum, valve, *problem.source)
+    result.method = problem.method
+    if judge:
+        result.resimulated = resimulate(config, problem.params, optimum, valve, *problem.source)
+        judged = result.resimulated["weighted_rms_vertical_m_per_s2"]
+        result.resimulated["weighted_rms_vertical_difference"] = (
+            judged / result.weighted_rms_after - 1 if judged is not None else None
+        )
     return result
 
 
@@ -665,6 +799,7 @@ def pareto(
     valve: str | valves.Valve | None = None,
     road_limits: dict | None = None,
     relative: bool = False,
+    method: str = "time",
 ) -> tuple[dict, list[DesignResult]]:
     """The ride-roll front of ``config`` (with the damping ``valve`` or none) by the epsilon-constraint
     method: :func:`optimise` under each roll limit of ``limits`` [rad] (ascending; with ``relative``,
@@ -674,16 +809,18 @@ def pareto(
     steady roll), and from there Ipopt stops at a point of local infeasibility for a tighter limit that
     smaller areas meet. So each limit is tried from the previous optimum, the nominal design and the
     lower corner of the bounds in turn until one succeeds; a limit none of them meets comes back with
-    ``success = False`` (the last attempt's status). Returns the nominal design's point (``variables``,
-    ``weighted_rms_vertical_m_per_s2``, ``peak_roll_rad``; clipped into the bounds) and one result per
-    limit."""
+    ``success = False`` (the last attempt's status). ``method`` as :func:`optimise` takes it. Returns the nominal
+    design's point (``variables``, ``weighted_rms_vertical_m_per_s2`` by the last stage's method, ``peak_roll_rad``;
+    clipped into the bounds) and one result per limit."""
     road_limits = _road_limits(road_limits)
     limits = inputs.numbers(limits, "roll limits", DesignError)
     inputs.flag(relative, "relative", DesignError)
     inputs.integer(max_iterations, "max_iterations", DesignError, low=1, high=10000)
-    _afford(road, len(inputs.mapping(bounds, "bounds", DesignError)), max_iterations, len(limits))
-    problem, b = _problem(config, bounds, params, road, valve)
-    point = _nominal(problem, b)
+    stages = _stages(method, road_limits)
+    if "time" in stages:
+        _afford(road, len(inputs.mapping(bounds, "bounds", DesignError)), max_iterations, len(limits))
+    problems, b = _problems(config, bounds, params, road, valve, stages)
+    point = _nominal(problems[-1], b)
     values = sorted(float(v) * (point["peak_roll_rad"] if relative else 1.0) for v in limits)
     for value in values:
         _roll_limit(value)
@@ -691,7 +828,7 @@ def pareto(
     results, previous = [], None
     for limit in values:
         for start in ([previous] if previous else []) + [None, corner]:
-            result = _solve(problem, b, limit, road_limits, start, max_iterations)
+            result = _staged(problems, b, limit, road_limits, start, max_iterations, "weighted_rms")
             if result.success:
                 previous = result.variables
                 break
@@ -729,6 +866,7 @@ def fronts(
     road: tuple = FRONT_ROAD,
     params: Parameters | None = None,
     scheduler: str | None = None,
+    method: str = "time",
 ) -> list[dict]:
     """The thesis' question, which interconnection and valves give the best ride for a given roll control,
     as ride-roll fronts: for every configuration of ``names`` and valve of ``valve_names`` (the
@@ -738,16 +876,18 @@ def fronts(
     (:func:`pareto`; no ``factors``: the thesis' designs alone). One row per point: ``config``, ``valve``,
     ``kind`` ("thesis design" or "optimum"), ``roll_limit_rad``, ``peak_roll_rad``,
     ``weighted_rms_vertical_m_per_s2``, the variables, ``success`` and ``status``. A front that cannot be
-    built keeps its row with the reason and never takes the others with it.
+    built keeps its row with the reason and never takes the others with it. ``method`` as :func:`optimise`
+    takes it (each row's ``method``).
 
     With ``scheduler`` (as :func:`hpmodel.simulation.sweep` takes it) each front is one task on a Dask
     worker (:func:`hpmodel.cluster.map_tasks`): one design's integrators run on one thread, so the fronts
     spread over the workers."""
+    _stages(method, {})
     for v in valve_names:
         if v not in FRONT_VARIABLES:
             raise DesignError(f"unknown valve {v!r} for a front; valid: {', '.join(FRONT_VARIABLES)}")
     tasks = [
-        (n, v, tuple(factors), road, inputs.parameters(params, DesignError))
+        (n, v, tuple(factors), road, inputs.parameters(params, DesignError), method)
         for n in names
         for v in valve_names
         if v != "interconnection" or configs.get(n).interconnected
@@ -766,15 +906,17 @@ def fronts(
     return [row for part in parts for row in part]
 
 
-def _front(config: str, valve: str, factors: tuple, road: tuple, p: Parameters) -> list[dict]:
+def _front(config: str, valve: str, factors: tuple, road: tuple, p: Parameters, method: str) -> list[dict]:
     """The rows of :func:`fronts` for one configuration and valve."""
-    base = {"config": config, "valve": valve}
+    base = {"config": config, "valve": valve, "method": method}
     try:
         if factors:
-            point, results = pareto(config, FRONT_VARIABLES[valve], factors, p, road, valve=valve, relative=True)
+            point, results = pareto(
+                config, FRONT_VARIABLES[valve], factors, p, road, valve=valve, relative=True, method=method
+            )
         else:
-            problem, b = _problem(config, FRONT_VARIABLES[valve], p, road, valve)
-            point, results = _nominal(problem, b), []
+            problems, b = _problems(config, FRONT_VARIABLES[valve], p, road, valve, _stages(method, {}))
+            point, results = _nominal(problems[-1], b), []
     except (OptimisationError, DesignError) as err:
         return [{**base, "kind": "thesis design", "success": False, "status": str(err)}]
     rows = [
@@ -796,6 +938,7 @@ def _front(config: str, valve: str, factors: tuple, road: tuple, p: Parameters) 
             "roll_limit_rad": r.roll_limit_rad,
             "peak_roll_rad": r.peak_roll_after_rad,
             "weighted_rms_vertical_m_per_s2": r.weighted_rms_after,
+            "judged_weighted_rms_vertical_m_per_s2": r.resimulated.get("weighted_rms_vertical_m_per_s2"),
             **r.variables,
             "success": r.success,
             "status": r.status,
@@ -807,7 +950,9 @@ def _front(config: str, valve: str, factors: tuple, road: tuple, p: Parameters) 
 def front_figure(rows: list[dict], title: str) -> Figure:
     """The rows of :func:`fronts` in one matplotlib figure: weighted RMS against peak roll, one colour per
     configuration, each front solid without valve, dashed with the damping valve and dotted with the
-    normally-open valve, the thesis' designs as markers (circles, triangles, squares)."""
+    normally-open valve, the thesis' designs as markers (circles, triangles, squares). The optima of a spectral
+    method are crosses at their re-simulated (road run's) weighted RMS, so that every point of the plane is a
+    time-domain one (their thesis designs are the time method's)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -816,13 +961,27 @@ def front_figure(rows: list[dict], title: str) -> Figure:
     fig, ax = plt.subplots(figsize=(8.5, 5))
     names = list(dict.fromkeys(r["config"] for r in rows))
     colours = dict(zip(names, plt.rcParams["axes.prop_cycle"].by_key()["color"]))
-    for config, valve in dict.fromkeys((r["config"], r["valve"]) for r in rows):
-        mine = [r for r in rows if r["config"] == config and r["valve"] == valve and r["success"]]
+    for config, valve, method in dict.fromkeys((r["config"], r["valve"], r.get("method", "time")) for r in rows):
+        mine = [
+            r
+            for r in rows
+            if (r["config"], r["valve"], r.get("method", "time")) == (config, valve, method) and r["success"]
+        ]
+        style, marker = {"none": ("-", "o"), "damping": ("--", "^"), "interconnection": (":", "s")}[valve]
+        what = {"none": "no valve", "damping": "damping valve", "interconnection": "normally-open valve"}[valve]
+        if method != "time":
+            judged = [
+                (r["peak_roll_rad"], r["judged_weighted_rms_vertical_m_per_s2"])
+                for r in mine
+                if r["kind"] == "optimum" and r.get("judged_weighted_rms_vertical_m_per_s2") is not None
+            ]
+            if judged:
+                label = f"{config}, {what}: {method} optimum, re-simulated"
+                ax.plot(*zip(*judged), "x", color=colours[config], markersize=9, label=label)
+            continue
         front = sorted(
             (r["peak_roll_rad"], r["weighted_rms_vertical_m_per_s2"]) for r in mine if r["kind"] == "optimum"
         )
-        style, marker = {"none": ("-", "o"), "damping": ("--", "^"), "interconnection": (":", "s")}[valve]
-        what = {"none": "no valve", "damping": "damping valve", "interconnection": "normally-open valve"}[valve]
         if front:
             ax.plot(*zip(*front), style, color=colours[config], label=f"{config}, {what}: optimum")
         for r in mine:

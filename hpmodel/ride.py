@@ -75,7 +75,6 @@ def compare(
             try:  # the frequency-domain answer on the same road class and speed (hpmodel.spectral)
                 answer = spectral.ride(system, road_class, speed)
                 row.update({f"spectral.{k}": v for k, v in answer.metrics.items()})
-                row["spectral.converged"] = answer.converged
             except (spectral.SpectralError, hm.ModelError) as err:  # one failed answer keeps the row, saying why
                 row["spectral.message"] = str(err)
             rows.append(row)

@@ -7,24 +7,27 @@ displacement PSD ``G_d(n) = G_d(n_0) (n / n_0)^-2`` on ISO 8608's band ``0.011 <
 correlated with the coherence ``gamma^2(n)`` of :func:`hpmodel.excitation.road_coherence` and no phase (they share
 each sinusoid's phase in the proportion ``gamma``): ``S_lr = gamma S``.
 
-The vehicle (:class:`hpmodel.vehicle.VehicleSystem` with its ride filters, ISO 2631-1) is linearised about its
-static state by **statistical (Gaussian) linearisation**: its state matrix is the expectation of the Jacobian of
-its right-hand side over the Gaussian strut velocities ``v`` of the response, ``A_eq = E[df/dX]``: along the
-struts' velocities by Stein's lemma, ``E[df/dv] = E[f v^T] Sigma_v^-1`` (the least-squares linear fit of the
-nonlinear force over that Gaussian; the integrand of the value, not of the slope, so that a law with a kink in
-its slope at rest, the exact orifice's, is integrated to 0.3 % by 13 points instead of 6 %), in every other direction
-as the mean Jacobian; both by Gauss-Hermite quadrature in the plane of the two strut velocities (:data:`POINTS`
-per axis), the algebraic variables solved at each point. For a turbulent orifice ``F = c v |v|`` it gives
-``c_eq = E[2 c |v|] = 2 c sqrt(2 / pi) sigma_v``. The
-strut velocities' covariance is the response's own: a fixed point, iterated from :data:`START` (each new
-covariance averaged with the last) until the RMS strut velocities change by less than ``tolerance``.
+The vehicle (:class:`hpmodel.vehicle.VehicleSystem`) is linearised about its static state by **statistical
+(Gaussian) linearisation**: its state matrix is the expectation of the Jacobian of its right-hand side over the
+Gaussian strut velocities ``v`` of the response, ``A_eq = E[df/dX]``: along the struts' velocities by Stein's
+lemma, ``E[df/dv] = E[f v^T] Sigma_v^-1`` (the least-squares linear fit of the nonlinear force over that Gaussian;
+the integrand of the value, not of the slope, so that a law with a kink in its slope at rest, the exact orifice's,
+is integrated to 0.3 % by 13 points instead of 6 %), in every other direction as the mean Jacobian; both by
+Gauss-Hermite quadrature in the plane of the two strut velocities (:data:`POINTS` per axis, the nodes ``R xi`` with
+``R`` the covariance's symmetric root), the algebraic variables solved at each point. For a turbulent orifice
+``F = c v |v|`` it gives ``c_eq = E[2 c |v|] = 2 c sqrt(2 / pi) sigma_v``. The strut velocities' covariance is the
+response's own: a fixed point in ``R``, solved by Newton's method from the nominal design's root (that one from
+:data:`START`), so that the whole answer is one CasADi function of the design variables with exact derivatives
+(:class:`Linearisation`).
 
 Each output's PSD is ``H S H^*`` with ``H(f) = C (j 2 pi f I - A)^-1 B_u T + D_u T`` (``T`` the road's
 displacement to the inputs ``(x_ol, x_or, x_ol', x_or', a_y)``), its variance the integral over the band (trapezoid
-on :data:`FREQUENCIES` log-spaced points). The metrics carry the names :func:`hpmodel.metrics.of_run` gives a
-time-domain run: the weighted RMS of the sprung vertical (Wk) and roll (We) acceleration, the working space (the
-larger RMS stroke of the two sides, and three RMS strokes over the smaller stop clearance) and the dynamic tyre
-load ratio (the larger RMS tyre force about its static load, over that load).
+on :data:`FREQUENCIES` log-spaced points); the accelerations' transfers are scaled by the ISO 2631-1 weightings'
+gains (:func:`hpmodel.metrics.gain`), the same weighted variance the filters' states would give. The metrics carry
+the names :func:`hpmodel.metrics.of_run` gives a time-domain run: the weighted RMS of the sprung vertical (Wk) and
+roll (We) acceleration, the working space (the larger RMS stroke of the two sides, and three RMS strokes over the
+smaller stop clearance) and the dynamic tyre load ratio (the larger RMS tyre force about its static load, over that
+load).
 
 The answer is a linear (Gaussian) one: where the time-domain runs reach a physical limit (a stop, a tyre off the
 road, a chamber at its vapour pressure), or where ``3 sigma`` reaches one, the spectral answer is outside its
@@ -36,6 +39,7 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
+import time as clock
 from dataclasses import dataclass
 
 import casadi as ca
@@ -44,7 +48,7 @@ import numpy as np
 from hpmodel import configs, console, excitation, inputs, metrics, simulation, valves
 from hpmodel import model as hm
 from hpmodel.params import Parameters
-from hpmodel.vehicle import VehicleError, VehicleSystem
+from hpmodel.vehicle import VehicleError, VehicleSystem, static_tyre_load
 
 __all__ = [
     "check",
@@ -52,30 +56,40 @@ __all__ = [
     "CHECK_KEYS",
     "CHECK_SPEEDS",
     "FREQUENCIES",
-    "gaussian_nodes",
+    "hermite_grid",
+    "Linearisation",
+    "MAX_SWEEP",
     "MEASURED",
     "POINTS",
+    "RAW_OUTPUTS",
     "ride",
+    "ride_metrics",
     "road_spectrum",
     "spectra",
     "SpectralError",
     "SpectralRide",
+    "sweep",
+    "SWEEP_CHUNK",
     "START",
+    "START_ROOT",
     "stein_slope",
+    "symmetric_root",
     "time_domain",
     "transfer",
 ]
 
 #: Gauss-Hermite points per strut velocity (their square in the plane of the two)
 POINTS = 13
-#: log-spaced frequencies over the road's band
-FREQUENCIES = 3000
-#: the RMS strut velocity [m/s] the fixed point starts from
+#: log-spaced frequencies over the road's band (200: the metrics within 1e-4 of 3000's, IC-I and UC with damping
+#: valves on class C at 25 m/s; the statistical linearisation's own error is percents)
+FREQUENCIES = 200
+#: the RMS strut velocity [m/s] the fixed point starts from (uncorrelated struts), and its root ``(R_ll, R_lr, R_rr)``
 START = 0.1
+START_ROOT = (START, 0.0, START)
 #: the shortest time [s] a time-domain run measures after its road has faded in
 MEASURED = 4.0
-#: the outputs the metrics read, in this order
-OUTPUTS = ("xdd_s_Wk", "thetadd_s_We", "x_l", "x_r", "F_tl", "F_tr", "v_l", "v_r")
+#: the outputs the metrics read, in this order (the accelerations weighted by their ISO 2631-1 gains)
+RAW_OUTPUTS = ("xdd_s", "thetadd_s", "x_l", "x_r", "F_tl", "F_tr", "v_l", "v_r")
 
 
 class SpectralError(ValueError):
@@ -97,25 +111,33 @@ def road_spectrum(road_class: str, speed: float, track: float, frequencies: np.n
     return out
 
 
-def gaussian_nodes(covariance: np.ndarray, points: int = POINTS) -> tuple[np.ndarray, np.ndarray]:
-    """Gauss-Hermite nodes and weights of the zero-mean Gaussian of ``covariance`` (``k x k``): ``points^k`` nodes
-    ``L xi`` (``L L^T`` the covariance, ``xi`` the probabilists' Hermite nodes) and their weights (summing to 1),
-    so that ``E[g(v)] = sum w_i g(v_i)`` (exact for polynomials of degree below ``2 points``)."""
+def hermite_grid(points: int = POINTS, k: int = 2) -> tuple[np.ndarray, np.ndarray]:
+    """The probabilists' Gauss-Hermite rule in ``k`` dimensions: ``points^k`` nodes ``xi`` (shape ``(k, points^k)``)
+    of the standard Gaussian and their weights (summing to 1), so that ``E[g(R xi)] = sum w_i g(R xi_i)`` for the
+    zero-mean Gaussian of covariance ``R R^T`` (exact for polynomials of degree below ``2 points``)."""
     xi, w = np.polynomial.hermite_e.hermegauss(points)
     w = w / w.sum()
-    k = covariance.shape[0]
-    grid = np.array(np.meshgrid(*[xi] * k, indexing="ij")).reshape(k, -1).T
-    weights = np.prod(np.array(np.meshgrid(*[w] * k, indexing="ij")).reshape(k, -1).T, axis=1)
-    vals, vecs = np.linalg.eigh((covariance + covariance.T) / 2)
-    root = vecs @ np.diag(np.sqrt(np.clip(vals, 0.0, None)))
-    return grid @ root.T, weights
+    grid = np.array(np.meshgrid(*[xi] * k, indexing="ij")).reshape(k, -1)
+    weights = np.prod(np.array(np.meshgrid(*[w] * k, indexing="ij")).reshape(k, -1), axis=0)
+    return grid, weights
 
 
-def stein_slope(values: np.ndarray, nodes: np.ndarray, weights: np.ndarray, covariance: np.ndarray) -> np.ndarray:
-    """``E[g(v) v^T] Sigma^-1``: the statistical slope ``E[dg/dv]`` of a function of a zero-mean Gaussian ``v``
-    (Stein's lemma) from its ``values`` at the ``nodes`` and ``weights`` of :func:`gaussian_nodes` (one row per
-    node), shape ``(outputs, k)``."""
-    return np.linalg.solve(covariance, np.einsum("k,ki,kj->ji", weights, values, nodes)).T
+def symmetric_root(covariance: np.ndarray | ca.MX) -> tuple:
+    """The symmetric square root ``R`` of a 2 x 2 covariance (``R R = Sigma``, ``R = R^T``) in closed form,
+    ``R = (Sigma + s I) / t`` with ``s = sqrt(det Sigma)``, ``t = sqrt(tr Sigma + 2 s)``; numpy or CasADi. The
+    symmetric root keeps the nodes ``R xi`` of a mirror-symmetric covariance mirror-symmetric (a triangular root
+    would not)."""
+    a, b, c = covariance[0, 0], covariance[1, 0], covariance[1, 1]
+    root_det = (a * c - b * b) ** 0.5
+    t = (a + c + 2 * root_det) ** 0.5
+    return (a + root_det) / t, b / t, (c + root_det) / t
+
+
+def stein_slope(values: np.ndarray, xi: np.ndarray, weights: np.ndarray, root: np.ndarray) -> np.ndarray:
+    """``E[g(v) v^T] Sigma^-1 = E[g(R xi) xi^T] R^-1``: the statistical slope ``E[dg/dv]`` of a function of a
+    zero-mean Gaussian ``v = R xi`` (Stein's lemma) from its ``values`` at the nodes of :func:`hermite_grid` (one
+    column per node), shape ``(outputs, k)``."""
+    return np.linalg.solve(np.asarray(root).T, (np.asarray(values) * weights) @ np.asarray(xi).T).T
 
 
 def transfer(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray, frequencies: np.ndarray) -> np.ndarray:
@@ -138,139 +160,175 @@ class SpectralRide:
 
     metrics: dict
     strut_velocity_rms_m_per_s: tuple[float, float]
+    #: Newton iterations of the fixed point
     iterations: int
-    converged: bool
     warnings: tuple[str, ...]
 
 
-def _jacobians(system: VehicleSystem):
-    """``[X, Z, u, P] ->`` the right-hand side, the residuals and the outputs :data:`OUTPUTS`, and their Jacobians
-    in ``X``, ``Z`` and the inputs ``u``; the number of inputs."""
-    e = system.expressions
-    u = ca.vertcat(e["excitation"]["road"], e["excitation"]["a_y"])
-    missing = [k for k in OUTPUTS if k not in e["outputs"]]
-    if missing:
-        raise SpectralError(f"the vehicle has no output {', '.join(missing)} (ride filters needed)")
-    h = ca.vertcat(*[e["outputs"][k] for k in OUTPUTS])
-    X, Z, P = e["X"], e["Z"], e["P"]
-    parts = [e["ode"], h] + [ca.jacobian(f, v) for f in (e["ode"], e["alg"], h) for v in (X, Z, u)]
-    return ca.Function("spectral_jacobians", [X, Z, u, P], parts), u.numel()
+class Linearisation:
+    """The statistically linearised vehicle on one road as CasADi functions of the design (module docstring).
 
+    The unknown of the fixed point is the symmetric root ``R`` of the struts' velocities' covariance (its entries
+    ``(R_ll, R_lr, R_rr)``): :attr:`residual` ``(R, P) -> root(Sigma(R)) - R``, with ``Sigma(R)`` the response's
+    covariance of the vehicle linearised at ``R``; :attr:`solver` its Newton rootfinder (the derivatives of its root
+    in ``P`` by the implicit function theorem: exact); :attr:`response` ``(R, P) ->`` the RMS of each of
+    :data:`OUTPUTS` and the state matrix; :attr:`function` ``P -> (rms, root, A)``, all of it one function of the
+    design variables ``P`` (the system's ``free``) with exact first and second derivatives. The ride filters are
+    applied to the accelerations' spectra by their gains (:func:`hpmodel.metrics.gain`): the same weighted RMS as
+    the filters' states would give, without them in the state matrix."""
 
-def _reduced(parts) -> tuple[np.ndarray, ...]:
-    """The values and the Jacobians with the algebraic variables eliminated (``dZ/dX = -g_Z^-1 g_X``)."""
-    f, h, fx, fz, fu, gx, gz, gu, hx, hz, hu = (np.array(m.full()) for m in parts)
-    if gz.size:
-        fx, fu = fx - fz @ np.linalg.solve(gz, gx), fu - fz @ np.linalg.solve(gz, gu)
-        hx, hu = hx - hz @ np.linalg.solve(gz, gx), hu - hz @ np.linalg.solve(gz, gu)
-    return f.ravel(), h.ravel(), fx, fu, hx, hu
-
-
-def _algebraic(system: VehicleSystem):
-    """A rootfinder of the algebraic variables at a state (still road), or None without them."""
-    if not system.algebraic:
-        return None
-    e = system.expressions
-    g = ca.substitute(
-        [e["alg"]],
-        [e["excitation"]["road"], e["excitation"]["a_y"], e["P"]],
-        [ca.DM.zeros(4), 0, ca.reshape(ca.DM(system.free_values), e["P"].numel(), 1)],
-    )[0]
-    return ca.rootfinder("spectral_drops", "newton", ca.Function("g", [e["Z"], e["X"]], [g]), {"error_on_fail": True})
-
-
-def ride(
-    system: VehicleSystem,
-    road_class: str = "C",
-    speed: float = 25.0,
-    tolerance: float = 1e-4,
-    max_iterations: int = 60,
-    points: int = POINTS,
-) -> SpectralRide:
-    """The ride metrics of ``system`` on an ISO 8608 road of ``road_class`` driven at ``speed`` [m/s], in the
-    frequency domain (module docstring). The fixed point stops when the RMS strut velocities change by less than
-    ``tolerance`` (relative) or after ``max_iterations`` (``converged`` False, and a warning)."""
-    inputs.choice(road_class, "road class", tuple(excitation.ROAD_CLASSES), SpectralError)
-    inputs.number(speed, "speed", SpectralError, low=0.0, high=100.0, low_open=True, unit="m/s")
-    inputs.number(tolerance, "tolerance", SpectralError, low=0.0, high=0.1, low_open=True)
-    inputs.integer(max_iterations, "max_iterations", SpectralError, low=1, high=1000)
-    inputs.integer(points, "points", SpectralError, low=3, high=41)
-    if system.compressible:
-        raise SpectralError(
-            f"{system.config.name}: the spectral answer is for incompressible struts: it linearises the vehicle "
-            "statistically along the struts' velocities, and with compressible oil the orifices' flows follow the "
-            "chambers' pressures instead (use the time domain: hpmodel ride without --spectral)"
-        )
-    if not system.ride_filters:
-        system = dataclasses.replace(system, ride_filters=True)
-    p = system.params
-    jacobians, n_u = _jacobians(system)
-    drops = _algebraic(system)
-    X0 = np.asarray(system.equilibrium, float)
-    low, high = (b * speed for b in excitation.ROAD_BAND)
-    f = np.geomspace(low, high, FREQUENCIES)
-    road = road_spectrum(road_class, speed, 2 * p.vehicle.tyre_half_track, f)
-    T = np.zeros((f.size, n_u, 2), complex)  # road displacement -> (x_ol, x_or, x_ol', x_or', a_y)
-    T[:, 0, 0] = T[:, 1, 1] = 1.0
-    T[:, 2, 0] = T[:, 3, 1] = 2j * math.pi * f
-    P = system.free_values
-
-    def linear(X):
-        Z = np.zeros(len(system.algebraic))
-        if drops is not None:
-            try:
-                Z = np.array(console.solve(drops, Z, X).full()).ravel()
-            except RuntimeError as err:
-                raise hm.ModelError(
-                    f"{system.config.name}: its algebraic variables ({', '.join(system.algebraic)}) not found at a "
-                    f"point of the statistical linearisation's quadrature: {str(err).splitlines()[-1]}"
-                ) from None
-        return _reduced(jacobians(X, Z, np.zeros(n_u), P))
-
-    velocity = linear(X0)[4][6:8]  # v = V X: the struts' velocities (OUTPUTS)
-    lift = np.linalg.pinv(velocity)
-    across = np.eye(len(X0)) - lift @ velocity  # the directions that move no strut
-    covariance = START**2 * np.eye(2)
-    warnings, converged, sigma = [], False, np.sqrt(np.diag(covariance))
-    for iteration in range(1, max_iterations + 1):
-        nodes, weights = gaussian_nodes(covariance, points)
-        at = [linear(X0 + lift @ node) for node in nodes]
-        mean = [sum(w * a[i] for w, a in zip(weights, at)) for i in (2, 3, 4, 5)]
-        slope_f = stein_slope(np.array([a[0] for a in at]), nodes, weights, covariance)
-        slope_h = stein_slope(np.array([a[1] for a in at]), nodes, weights, covariance)
-        A, B = mean[0] @ across + slope_f @ velocity, mean[1]
-        C, D = mean[2] @ across + slope_h @ velocity, mean[3]
-        poles = np.linalg.eigvals(A)
-        if np.max(poles.real) > 1e-9 * np.max(np.abs(poles)):  # a neutral mode (oil volume kept) is no instability
-            raise hm.ModelError(
-                f"{system.config.name}: the statistically linearised vehicle is unstable at RMS strut velocities "
-                f"{sigma[0]:.3g}, {sigma[1]:.3g} m/s (a pole at {poles[np.argmax(poles.real)]:.3g} 1/s)"
+    def __init__(self, system: VehicleSystem, road_class: str, speed: float, points: int = POINTS):
+        inputs.choice(road_class, "road class", tuple(excitation.ROAD_CLASSES), SpectralError)
+        inputs.number(speed, "speed", SpectralError, low=0.0, high=100.0, low_open=True, unit="m/s")
+        inputs.integer(points, "points", SpectralError, low=3, high=41)
+        if system.compressible:
+            raise SpectralError(
+                f"{system.config.name}: the spectral answer is for incompressible struts: it linearises the vehicle "
+                "statistically along the struts' velocities, and with compressible oil the orifices' flows follow "
+                "the chambers' pressures instead (use the time domain: hpmodel ride without --spectral)"
             )
-        covariances = np.real(np.trapezoid(spectra(transfer(A, B, C, D, f) @ T, road), f, axis=0))
-        variance = np.diag(covariances)
-        new = covariances[6:8, 6:8]  # the struts' velocities' (v_l, v_r)
-        new_sigma = np.sqrt(np.diag(new))
-        change = np.max(np.abs(new_sigma / sigma - 1))
-        covariance, sigma = (covariance + new) / 2 if iteration > 1 else new, new_sigma
-        if change < tolerance:
-            converged = True
-            break
-    if not converged:
-        warnings.append(
-            f"the statistical linearisation did not converge in {max_iterations} iterations (last change "
-            f"{change:.2g} of the RMS strut velocities)"
+        self.system = dataclasses.replace(system, ride_filters=False)
+        e = self.system.expressions
+        missing = [k for k in RAW_OUTPUTS if k not in e["outputs"]]
+        if missing:
+            raise SpectralError(f"the vehicle has no output {', '.join(missing)}")
+        P = ca.MX.sym("P", e["P"].numel())
+        R = ca.MX.sym("R", 3)
+        A, B, C, D = self._linear(R, P, points)
+        velocity = self._covariance(A, B, C[6:8, :], D[6:8, :], road_class, speed, (1.0, 1.0))
+        self.residual = ca.Function("spectral_residual", [R, P], [ca.vertcat(*symmetric_root(velocity)) - R])
+        self.solver = ca.rootfinder(
+            "spectral_fixed_point", "newton", self.residual, {"error_on_fail": True, "abstol": 1e-10}
         )
-    rms = dict(zip(OUTPUTS, np.sqrt(variance)))
-    load = (p.vehicle.sprung_mass + p.vehicle.unsprung_mass) * p.vehicle.gravity / 2
-    clearance = min(p.strut.bump_clearance, p.strut.rebound_clearance)
-    stroke = max(rms["x_l"], rms["x_r"])
-    out = {
-        "weighted_rms_vertical_m_per_s2": float(rms["xdd_s_Wk"]),
-        "weighted_rms_roll_rad_per_s2": float(rms["thetadd_s_We"]),
-        "working_space_rms_m": float(stroke),
-        "working_space_3sigma_over_clearance": float(3 * stroke / clearance),
-        "dynamic_tyre_load_ratio": float(max(rms["F_tl"], rms["F_tr"]) / load),
-    }
+        gains = ("Wk", "We") + (1.0,) * (len(RAW_OUTPUTS) - 2)
+        rms = ca.sqrt(ca.diag(self._covariance(A, B, C, D, road_class, speed, gains)))
+        self.response = ca.Function("spectral_response", [R, P], [rms, A], ["R", "P"], ["rms", "A"])
+        #: the fixed point at the nominal design, the start of Newton's iterations at any other
+        self.nominal = self._nominal()
+        root = self.solver(ca.DM(self.nominal), P)
+        self.function = ca.Function("spectral_ride", [P], [*self.response(root, P), root], ["P"], ["rms", "A", "R"])
+        # the same without raising where Newton fails, its residual beside it: a sweep keeps the other designs
+        tolerant = ca.rootfinder(
+            "spectral_fixed_point_tolerant", "newton", self.residual, {"error_on_fail": False, "abstol": 1e-10}
+        )
+        root = tolerant(ca.DM(self.nominal), P)
+        self.screening = ca.Function(
+            "spectral_screening",
+            [P],
+            [*self.response(root, P), ca.norm_inf(self.residual(root, P))],
+            ["P"],
+            ["rms", "A", "residual"],
+        )
+
+    def _nominal(self) -> tuple[float, float, float]:
+        """The fixed point's root at the system's nominal design, from :data:`START_ROOT`."""
+        try:
+            with console.captured():
+                root = self.solver(ca.DM(START_ROOT), self.system.free_values)
+        except RuntimeError as err:
+            raise hm.ModelError(
+                f"{self.system.config.name}: no fixed point of the statistical linearisation from RMS strut "
+                f"velocities {START:g} m/s ({str(err).splitlines()[-1]})"
+            ) from None
+        self.iterations = int(self.solver.stats().get("iter_count", 0))
+        return tuple(np.array(root.full()).ravel())
+
+    def _linear(self, R: ca.MX, P: ca.MX, points: int) -> tuple[ca.MX, ...]:
+        """``A, B, C, D`` (inputs the road's displacements and velocities and ``a_y``, outputs :data:`RAW_OUTPUTS`)
+        of the vehicle linearised statistically over the Gaussian strut velocities of root ``R``: along them the
+        Stein slopes of the right-hand side and the outputs, in every other direction their mean Jacobians, the
+        algebraic variables solved at each node and eliminated (``dZ/dX = -g_Z^-1 g_X``)."""
+        e = self.system.expressions
+        X, Z, Ps = e["X"], e["Z"], e["P"]
+        u = ca.vertcat(e["excitation"]["road"], e["excitation"]["a_y"])
+        still = ca.DM.zeros(u.numel())
+        full = (e["ode"], e["alg"], ca.vertcat(*[e["outputs"][k] for k in RAW_OUTPUTS]))
+        f, g, h = (ca.substitute(x, u, still) for x in full)  # the still road: the inputs enter through B, D
+        du = [ca.substitute(ca.jacobian(x, u), u, still) for x in full]
+        parts = [f, h] + [ca.jacobian(x, v) for x in (f, g, h) for v in (X, Z)]
+        jacobians = ca.Function("spectral_jacobians", [X, Z, Ps], parts + du)
+        X0 = np.asarray(self.system.equilibrium, float)
+        hx = np.array(ca.Function("velocity", [X, Z, Ps], [ca.jacobian(h[6:8], X)])(X0, 0, self.system.free_values))
+        lift = np.linalg.pinv(hx)  # v = hx X: the struts' velocities (RAW_OUTPUTS), linear in the states
+        across = ca.DM(np.eye(X0.size) - lift @ hx)  # the directions that move no strut
+        xi, weight = ca.MX.sym("xi", 2), ca.MX.sym("w")
+        root = ca.vertcat(ca.horzcat(R[0], R[1]), ca.horzcat(R[1], R[2]))
+        state = ca.DM(X0) + ca.DM(lift) @ (root @ xi)
+        if Z.numel():
+            drops = ca.rootfinder(
+                "spectral_drops", "newton", ca.Function("g", [Z, X, Ps], [g]), {"error_on_fail": True}
+            )
+            algebraic = drops(ca.DM.zeros(Z.numel()), state, P)
+        else:
+            algebraic = ca.MX(0, 1)
+        fv, hv, fx, fz, gx, gz, hx_, hz, fu, gu, hu = jacobians(state, algebraic, P)
+        if Z.numel():
+            sx, su = ca.solve(gz, gx), ca.solve(gz, gu)
+            fx, fu, hx_, hu = fx - fz @ sx, fu - fz @ su, hx_ - hz @ sx, hu - hz @ su
+        node = ca.Function(
+            "spectral_node", [R, xi, weight, P], [weight * m for m in (fx, fu, hx_, hu, fv @ xi.T, hv @ xi.T)]
+        )
+        grid, weights = hermite_grid(points)
+        mean_fx, B, mean_hx, D, moment_f, moment_h = node.map(
+            "spectral_nodes", "serial", grid.shape[1], [0, 3], list(range(6))
+        )(R, ca.DM(grid), ca.DM(weights).T, P)
+        along = ca.inv(root) @ ca.DM(hx)  # E[g xi^T] R^-1 v(X): the Stein slope along the struts' velocities
+        return mean_fx @ across + moment_f @ along, B, mean_hx @ across + moment_h @ along, D
+
+    def _covariance(self, A, B, C, D, road_class: str, speed: float, gains: tuple) -> ca.MX:
+        """The outputs' covariance ``int Re(H S H^*) df`` over the road's band (trapezoid on :data:`FREQUENCIES`
+        log-spaced points), each output's transfer scaled by ``gains`` (a weighting's name, its gain; or 1).
+        ``(j w - A)^-1 = (-A - j w)(A^2 + w^2 I)^-1``: one real solve per frequency."""
+        n, m = A.shape[0], C.shape[0]
+        low, high = (b * speed for b in excitation.ROAD_BAND)
+        freq = np.geomspace(low, high, FREQUENCIES)
+        trapezoid = np.zeros(freq.size)
+        trapezoid[1:] += np.diff(freq) / 2
+        trapezoid[:-1] += np.diff(freq) / 2
+        road = road_spectrum(road_class, speed, 2 * self.system.params.vehicle.tyre_half_track, freq)
+        scale = np.array([metrics.gain(g, freq) if isinstance(g, str) else np.full(freq.size, g) for g in gains])
+        a, b, c, d = (
+            ca.SX.sym("A", n, n),
+            ca.SX.sym("B", n, B.shape[1]),
+            ca.SX.sym("C", m, n),
+            ca.SX.sym("D", m, D.shape[1]),
+        )
+        w, dw, coherence, gain = ca.SX.sym("w"), ca.SX.sym("dw"), ca.SX.sym("gamma"), ca.SX.sym("gain", m)
+        y = ca.solve(a @ a + w**2 * ca.SX.eye(n), ca.horzcat(b[:, 0:2], w * b[:, 2:4]))
+        real = (c @ (w * y[:, 2:4] - a @ y[:, 0:2]) + d[:, 0:2]) * ca.repmat(gain, 1, 2)
+        imag = (c @ (-a @ y[:, 2:4] - w * y[:, 0:2]) + w * d[:, 2:4]) * ca.repmat(gain, 1, 2)
+        S = ca.vertcat(ca.horzcat(1, coherence), ca.horzcat(coherence, 1))
+        one = ca.Function(
+            "spectral_frequency", [a, b, c, d, w, dw, coherence, gain], [dw * (real @ S @ real.T + imag @ S @ imag.T)]
+        )
+        return one.map("spectral_frequencies", "serial", freq.size, [0, 1, 2, 3], [0])(
+            A,
+            B,
+            C,
+            D,
+            ca.DM(2 * math.pi * freq).T,
+            ca.DM(trapezoid * road[:, 0, 0]).T,
+            ca.DM(np.divide(road[:, 0, 1], road[:, 0, 0], out=np.zeros(freq.size), where=road[:, 0, 0] > 0)).T,
+            ca.DM(scale),
+        )
+
+
+def ride(system: VehicleSystem, road_class: str = "C", speed: float = 25.0, points: int = POINTS) -> SpectralRide:
+    """The ride metrics of ``system`` on an ISO 8608 road of ``road_class`` driven at ``speed`` [m/s], in the
+    frequency domain (module docstring), at the system's nominal design."""
+    linear = Linearisation(system, road_class, speed, points)
+    R = np.array(linear.nominal)
+    rms, A = (np.array(x.full()) for x in linear.response(R, linear.system.free_values))
+    covariance = np.array([[R[0], R[1]], [R[1], R[2]]]) @ np.array([[R[0], R[1]], [R[1], R[2]]])
+    sigma = np.sqrt(np.diag(covariance))
+    poles = np.linalg.eigvals(A)
+    if np.max(poles.real) > 1e-9 * np.max(np.abs(poles)):  # a neutral mode (oil volume kept) is no instability
+        raise hm.ModelError(
+            f"{system.config.name}: the statistically linearised vehicle is unstable at RMS strut velocities "
+            f"{sigma[0]:.3g}, {sigma[1]:.3g} m/s (a pole at {poles[np.argmax(poles.real)]:.3g} 1/s)"
+        )
+    out = ride_metrics(rms.ravel(), system.params)
+    warnings = []
     if system.suspension.states:
         warnings.append(
             f"{system.config.name}'s links carry flows of their own ({', '.join(system.suspension.states)}): the "
@@ -286,7 +344,87 @@ def ride(
             "3 sigma of the tyre force reaches the static load: the tyres leave the road, outside the linear answer's "
             "assumptions"
         )
-    return SpectralRide(out, tuple(float(s) for s in sigma), iteration, converged, tuple(warnings))
+    return SpectralRide(out, tuple(float(s) for s in sigma), linear.iterations, tuple(warnings))
+
+
+#: largest number of designs of one sweep, and the designs per mapped call (one progress step)
+MAX_SWEEP, SWEEP_CHUNK = 100_000, 64
+
+
+def sweep(
+    system: VehicleSystem,
+    grid: dict[str, np.ndarray],
+    road_class: str = "C",
+    speed: float = 25.0,
+    best: int = 3,
+    seeds: int = 2,
+    duration: float = 20.0,
+    threads: int = 2,
+) -> dict:
+    """The spectral ride metrics of every design of ``grid`` (names of the system's ``free`` -> values; their
+    Cartesian product) on the ISO 8608 road of ``road_class`` at ``speed``, ranked by the weighted vertical RMS,
+    and the time domain's check (:func:`time_domain`, ``seeds`` roads of ``duration`` s) of the ``best`` of them.
+    One call of the mapped :attr:`Linearisation.screening` per :data:`SWEEP_CHUNK` designs over ``threads``
+    threads; a design whose fixed point fails, or whose linearisation is unstable, keeps its row with its
+    ``message`` and never takes the others with it. Returns ``designs``, ``seconds`` (the screening's),
+    ``rows`` (every design, ranked, the failed ones last) and ``best`` (the checked ones, with ``time.*``,
+    ``difference.*`` and ``limits``)."""
+    names = tuple(inputs.mapping(grid, "grid", SpectralError))
+    if names != tuple(system.free):
+        raise SpectralError(f"the grid's variables {names} must be the system's free ones {tuple(system.free)}")
+    values = [inputs.numbers(grid[n], f"values of {n}", SpectralError, low=0.0, low_open=True) for n in names]
+    count = math.prod(len(v) for v in values)
+    inputs.integer(count, "designs", SpectralError, low=1, high=MAX_SWEEP)
+    inputs.integer(best, "best", SpectralError, low=0, high=min(count, 20))
+    inputs.integer(threads, "threads", SpectralError, low=1, high=64)
+    linear = Linearisation(system, road_class, speed)
+    n = linear.system.expressions["X"].numel()
+    designs = np.array(list(itertools.product(*values)), float).reshape(count, len(names))
+    began = clock.perf_counter()
+    rms, A, residual = (np.empty((count, k)) for k in (len(RAW_OUTPUTS), n * n, 1))
+    for start in console.progress(range(0, count, SWEEP_CHUNK), description="spectral sweep"):
+        part = slice(start, min(start + SWEEP_CHUNK, count))
+        rms[part], A[part], residual[part] = simulation.mapped_call(linear.screening, (designs[part],), threads)
+    seconds = clock.perf_counter() - began
+    rows = [_screened(dict(zip(names, x.tolist())), *at, n, system.params) for x, *at in zip(designs, rms, A, residual)]
+    key = "spectral.weighted_rms_vertical_m_per_s2"
+    rows.sort(key=lambda r: (key not in r, r.get(key, 0.0)))
+    checked = []
+    for row in [r for r in rows if key in r][:best]:
+        judge = time_domain(system.with_design({k: row[k] for k in names}), road_class, speed, seeds, duration)
+        out = {**row, "limits": judge["limits"]}
+        for k in CHECK_KEYS:
+            out[f"time.{k}"] = judge["metrics"][k]
+            out[f"difference.{k}"] = row[f"spectral.{k}"] / judge["metrics"][k] - 1
+        checked.append(out)
+    return {"designs": count, "seconds": seconds, "rows": rows, "best": checked}
+
+
+def _screened(row: dict, rms: np.ndarray, A: np.ndarray, residual: np.ndarray, n: int, params: Parameters) -> dict:
+    """One design's row of :func:`sweep` from its screening (the RMS, the state matrix by columns, the fixed
+    point's residual): its spectral metrics, or why it has none."""
+    if not (np.isfinite(residual[0]) and residual[0] < 1e-8 and np.all(np.isfinite(rms)) and np.all(np.isfinite(A))):
+        return {**row, "message": f"no fixed point of the statistical linearisation (residual {residual[0]:.2g} m/s)"}
+    poles = np.linalg.eigvals(A.reshape(n, n, order="F"))
+    if np.max(poles.real) > 1e-9 * np.max(np.abs(poles)):  # a neutral mode (oil volume kept) is no instability
+        pole = poles[np.argmax(poles.real)]
+        return {**row, "message": f"the statistically linearised vehicle is unstable (a pole at {pole:.3g} 1/s)"}
+    return {**row, **{f"spectral.{k}": v for k, v in ride_metrics(rms, params).items()}}
+
+
+def ride_metrics(rms: np.ndarray, params: Parameters) -> dict:
+    """The metrics of :func:`hpmodel.metrics.of_run`'s names from the RMS of :data:`RAW_OUTPUTS` (module
+    docstring)."""
+    load = static_tyre_load(params)
+    clearance = min(params.strut.bump_clearance, params.strut.rebound_clearance)
+    stroke = max(rms[2], rms[3])
+    return {
+        "weighted_rms_vertical_m_per_s2": float(rms[0]),
+        "weighted_rms_roll_rad_per_s2": float(rms[1]),
+        "working_space_rms_m": float(stroke),
+        "working_space_3sigma_over_clearance": float(3 * stroke / clearance),
+        "dynamic_tyre_load_ratio": float(max(rms[4], rms[5]) / load),
+    }
 
 
 def time_domain(system: VehicleSystem, road_class: str, speed: float, seeds: int = 4, duration: float = 20.0) -> dict:

@@ -123,7 +123,8 @@ plt.show()
 #
 # IC-I's orifice area for the least Wk-weighted acceleration on the road (a 2 s stretch here, to keep
 # the notebook quick), with the sprung roll under the 3 m/s^2 step held to 0.05 rad. Gradients by CVODES'
-# forward sensitivities; the optimum re-simulated by `simulate`.
+# sensitivities (adjoint for the objective, forward for the roll constraints, as CasADi chooses); the optimum
+# re-simulated by `simulate`.
 
 # %%
 from hpmodel import design  # noqa: E402
@@ -186,4 +187,50 @@ for r in rows:
         r["config"], r["valve"], r["kind"], round(r["peak_roll_rad"], 4), round(r["weighted_rms_vertical_m_per_s2"], 3)
     )
 design.front_figure(rows, "Thesis designs and IC-I's valved optimum under 0.05 rad (class C, 25 m/s, 1 s)")
+plt.show()
+
+# %% [markdown]
+# ## Design by the spectral metrics (issue 24): exact Hessian, seconds, the time domain as the judge
+#
+# `method="spectral"` replaces the road run by the spectral ride metrics of the statistically linearised vehicle
+# on the road's class and speed (`hpmodel.spectral`): explicit functions of the design, so Ipopt runs with the
+# exact Hessian (the fixed point's root an unknown of the NLP, its residual a constraint). The same IC-I question
+# as above, spectral and then `spectral+time` (the spectral optimum as the time domain's start); each optimum
+# re-simulated on the road, its difference from the optimiser's number reported.
+
+# %%
+import time  # noqa: E402
+
+for method in ("spectral", "spectral+time"):
+    began = time.perf_counter()
+    r = design.optimise(
+        "IC-I", {"strut.orifice_area": (2e-5, 3e-4)}, p, roll_limit=0.05, road=("C", 25.0, 2.0, 1), method=method
+    )
+    print(
+        f"{method}: {r.status} in {r.iterations} iterations, {time.perf_counter() - began:.1f} s; area "
+        f"{r.variables['strut.orifice_area'] * 1e6:.1f} mm^2, Wk RMS {r.weighted_rms_after:.3f} m/s^2, re-simulated "
+        f"{r.resimulated['weighted_rms_vertical_m_per_s2']:.3f} "
+        f"({r.resimulated['weighted_rms_vertical_difference']:+.1%})"
+    )
+    if r.spectral_start:
+        print("  spectral stage:", r.spectral_start["status"], r.spectral_start["iterations"], "iterations")
+
+# %% [markdown]
+# ## A faster front: IC-I's orifice area under two roll limits by the spectral method
+#
+# The spectral front's optima re-simulated on the road (crosses) beside the time method's front of the same
+# limits (a 1 s road, as above).
+
+# %%
+began = time.perf_counter()
+spectral_rows = design.fronts(("IC-I",), ("none",), (1.1, 1.25), ("C", 25.0, 1.0, 1), p, method="spectral")
+spectral_seconds = time.perf_counter() - began
+began = time.perf_counter()
+time_rows = design.fronts(("IC-I",), ("none",), (1.1, 1.25), ("C", 25.0, 1.0, 1), p)
+print(f"spectral front {spectral_seconds:.0f} s, time front {time.perf_counter() - began:.0f} s")
+for r in spectral_rows + time_rows:
+    if r["kind"] == "optimum":
+        judged = r.get("judged_weighted_rms_vertical_m_per_s2")
+        print(r["method"], round(r["roll_limit_rad"], 4), round(r["weighted_rms_vertical_m_per_s2"], 3), judged)
+design.front_figure(time_rows + spectral_rows, "IC-I's front by the time method and by the spectral method")
 plt.show()

@@ -42,9 +42,9 @@ p = Parameters()
 # %%
 c = 1.7e5
 for sigma in (0.05, 0.1, 0.3):
-    cov = np.array([[sigma**2]])
-    nodes, weights = spectral.gaussian_nodes(cov)
-    slope = spectral.stein_slope(c * nodes * np.abs(nodes), nodes, weights, cov)[0, 0]
+    xi, weights = spectral.hermite_grid(k=1)
+    v = sigma * xi  # the nodes of the Gaussian of RMS sigma
+    slope = spectral.stein_slope(c * v * np.abs(v), xi, weights, np.array([[sigma]]))[0, 0]
     closed = 2 * c * math.sqrt(2 / math.pi) * sigma
     print(f"sigma {sigma:.2f} m/s: c_eq {slope:.1f} N s/m, closed form {closed:.1f} ({slope / closed - 1:+.1e})")
 
@@ -54,7 +54,7 @@ for sigma in (0.05, 0.1, 0.3):
 # %%
 system = vehicle.VehicleSystem(configs.get("IC-I"), p, ride_filters=True)
 answer = spectral.ride(system, "C", 25.0)
-print(f"{answer.iterations} iterations, converged: {answer.converged}")
+print(f"fixed point in {answer.iterations} Newton iterations")
 print("RMS strut velocities [m/s]:", answer.strut_velocity_rms_m_per_s)
 for k, v in answer.metrics.items():
     print(f"  {k}: {v:.4g}")

@@ -85,6 +85,7 @@ def cmd_optimise(args: argparse.Namespace) -> object:
             valve=args.valves,
             limits=limits,
             objective=args.objective,
+            method=args.method,
         ),
     )
     out = result.as_dict()
@@ -117,6 +118,22 @@ def cmd_optimise(args: argparse.Namespace) -> object:
                 "optimum": f"{result.resimulated['weighted_rms_vertical_m_per_s2']} / "
                 f"{result.resimulated['peak_roll_rad']}",
             },
+            {
+                "quantity": "re-simulated Wk RMS against the optimiser's",
+                "start": "",
+                "optimum": _relative(result.resimulated["weighted_rms_vertical_difference"]),
+            },
+            *(
+                [
+                    {
+                        "quantity": "spectral stage: Ipopt",
+                        "start": f"{result.spectral_start['iterations']} iterations",
+                        "optimum": f"{result.spectral_start['status']} ({result.spectral_start['seconds']:.3g} s)",
+                    }
+                ]
+                if result.spectral_start
+                else []
+            ),
             *(
                 {
                     "quantity": f"{name} (limit {c['limit']:g}, {c['sense']})",
@@ -125,7 +142,11 @@ def cmd_optimise(args: argparse.Namespace) -> object:
                 }
                 for name, c in result.constraints.items()
             ),
-            {"quantity": "Ipopt", "start": f"{result.iterations} iterations", "optimum": result.status},
+            {
+                "quantity": f"Ipopt ({result.method})",
+                "start": f"{result.iterations} iterations",
+                "optimum": result.status,
+            },
         ]
     for line in result.resimulated["physical_limits_on_road"]:
         print(f"hpmodel optimise: warning: the optimum on the road with the physical limits: {line}", file=sys.stderr)
@@ -134,10 +155,16 @@ def cmd_optimise(args: argparse.Namespace) -> object:
     return out
 
 
+def _relative(value: float | None) -> str:
+    return "not re-simulated" if value is None else f"{value:+.2%}"
+
+
 def _work(args, road: tuple, variables: int, solves: int) -> None:
     """Warn before a design starts whose work (:func:`hpmodel.design.work`, 50 Ipopt iterations at most)
     may exceed :data:`hpmodel.design.WORK_WARNING` (one above :data:`hpmodel.design.WORK_LIMIT` is refused
-    by the design itself)."""
+    by the design itself); the spectral method integrates no road run."""
+    if "time" not in args.method.split("+"):
+        return
     w = _designed(args, lambda: design.work(road, variables, 50, solves))
     if design.WORK_WARNING < w["seconds"] <= design.WORK_LIMIT:
         print(
@@ -165,7 +192,12 @@ def _fronts(args) -> object:
     for name in names:
         configs.get(name)  # an unknown name is bad input
     valve_names = design.FRONT_VALVES + (("interconnection",) if args.valves == "interconnection" else ())
-    rows = _designed(args, lambda: design.fronts(names, valve_names, params=parameters(args), scheduler=args.scheduler))
+    rows = _designed(
+        args,
+        lambda: design.fronts(
+            names, valve_names, params=parameters(args), scheduler=args.scheduler, method=args.method
+        ),
+    )
     if args.plot:
         fig = design.front_figure(
             rows,
@@ -190,7 +222,14 @@ def _pareto(args, bounds: dict, road: tuple, road_limits: dict) -> object:
     point, results = _designed(
         args,
         lambda: design.pareto(
-            args.config, bounds, limits, parameters(args), road, valve=args.valves, road_limits=road_limits
+            args.config,
+            bounds,
+            limits,
+            parameters(args),
+            road,
+            valve=args.valves,
+            road_limits=road_limits,
+            method=args.method,
         ),
     )
     rows = [
@@ -256,6 +295,12 @@ def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
         choices=tuple(design.OBJECTIVES),
         default="weighted_rms",
         help="what to minimise on the road: " + "; ".join(f"{k}: {v}" for k, v in design.OBJECTIVES.items()),
+    )
+    o.add_argument(
+        "--method",
+        choices=tuple(design.METHODS),
+        default="time",
+        help="how the road metrics are computed: " + "; ".join(f"{k}: {v}" for k, v in design.METHODS.items()),
     )
     o.add_argument("--roll-limit", type=float, help="largest |sprung roll| [rad] under the 3 m/s^2 step")
     o.add_argument(

@@ -1,14 +1,18 @@
 """The ride metrics of one design on an ISO 8608 road: ``hpmodel ride`` (:mod:`hpmodel.spectral`).
 
 ``--spectral``: the statistically linearised vehicle's response spectra (seconds); else the mean of time-domain
-runs over ``--seeds`` roads of ``--duration`` seconds (the judge), with each mean's standard error.
+runs over ``--seeds`` roads of ``--duration`` seconds (the judge), with each mean's standard error. ``--sweep``:
+the spectral metrics of every design of a grid, ranked, the ``--best`` of them checked in the time domain.
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 
-from hpmodel import configs, excitation, spectral, vehicle
+import numpy as np
+
+from hpmodel import configs, design, excitation, inputs, spectral, vehicle
 from hpmodel.cli.options import (
     CIRCUIT_HELP,
     VALVE_USES,
@@ -26,7 +30,14 @@ __all__ = ["add_parsers", "cmd_ride", "USES"]
 USES = {
     "ride": {
         **VALVE_USES,
-        **{o: uses("!--spectral", why="the spectral answer drives no road") for o in ("--seeds", "--duration")},
+        **{
+            o: uses("!--spectral", why="the spectral answer drives no road (with --sweep: the best ones' check)")
+            for o in ("--seeds", "--duration")
+        },
+        "--best": uses("--sweep", why="it is the number of a sweep's designs checked in the time domain"),
+        "--sweep": uses(
+            "!--spectral", "!--check", why="a sweep is spectral, its best designs checked in the time domain"
+        ),
         **{
             o: uses(
                 "!--check",
@@ -64,6 +75,7 @@ def cmd_ride(args: argparse.Namespace) -> object:
     if args.config is None:
         raise UsageError("give --config NAME|FILE (or --check)")
     config = configs.get(args.config)
+    grid = _grid(args.sweep)
     system = vehicle.VehicleSystem(
         config,
         parameters(args),
@@ -72,7 +84,10 @@ def cmd_ride(args: argparse.Namespace) -> object:
         chosen_assumptions(args),
         compressible=args.compressible,
         ride_filters=True,
+        free=tuple(grid),
     )
+    if grid:
+        return _sweep(args, system, grid)
     head = {"config": config.name, "road_class": args.road_class, "speed_m_per_s": args.speed}
     if args.spectral:
         r = spectral.ride(system, args.road_class, args.speed)
@@ -82,7 +97,6 @@ def cmd_ride(args: argparse.Namespace) -> object:
             "metrics": r.metrics,
             "strut_velocity_rms_m_per_s": list(r.strut_velocity_rms_m_per_s),
             "iterations": r.iterations,
-            "converged": r.converged,
             "warnings": list(r.warnings),
         }
         error = {}
@@ -112,6 +126,74 @@ def cmd_ride(args: argparse.Namespace) -> object:
     return result
 
 
+def _grid(texts: list[str] | None) -> dict[str, np.ndarray]:
+    """``NAME=LOWER:UPPER:N`` values of ``--sweep``: ``N`` evenly spaced values of a design variable (a name of
+    :data:`hpmodel.design.VARIABLES`, within its range)."""
+    grid = {}
+    for text in texts or []:
+        name, _, spec = text.partition("=")
+        parts = spec.split(":")
+        if len(parts) != 3:
+            raise UsageError(f"--sweep {text!r}: use NAME=LOWER:UPPER:N")
+        if name not in design.VARIABLES:
+            raise UsageError(f"--sweep: cannot vary {name!r}; valid: {', '.join(design.VARIABLES)}")
+        low, high = (inputs.parse_number(v.strip(), f"--sweep {text!r}", UsageError) for v in parts[:2])
+        if not parts[2].strip().isdigit():
+            raise UsageError(f"--sweep {text!r}: N must be a whole number of values, got {parts[2]!r}")
+        count = inputs.integer(int(parts[2]), f"--sweep {name}'s N", UsageError, low=1, high=spectral.MAX_SWEEP)
+        lo, hi = design.VARIABLES[name]
+        if not lo <= low <= high <= hi:
+            raise UsageError(f"--sweep {name} = [{low:g}, {high:g}] is out of range: valid range is [{lo:g}, {hi:g}]")
+        if name in grid:
+            raise UsageError(f"--sweep: {name!r} given twice")
+        grid[name] = np.linspace(low, high, count)
+    return grid
+
+
+def _sweep(args: argparse.Namespace, system: vehicle.VehicleSystem, grid: dict) -> object:
+    """``ride --sweep``: every design's spectral metrics, ranked, the best ones checked in the time domain."""
+    result = spectral.sweep(system, grid, args.road_class, args.speed, args.best, args.seeds, args.duration)
+    failed = [r for r in result["rows"] if "message" in r]
+    out = {
+        "config": system.config.name,
+        "road_class": args.road_class,
+        "speed_m_per_s": args.speed,
+        "designs": result["designs"],
+        "seconds": result["seconds"],
+        "designs_per_second": result["designs"] / result["seconds"],
+        "failed": len(failed),
+        "rows": result["rows"],
+        "best": result["best"],
+    }
+    for row in result["best"]:
+        for line in row["limits"]:
+            print(f"hpmodel ride: warning: a best design's road run: {line}", file=sys.stderr)
+    if failed:
+        print(
+            f"hpmodel ride: warning: {len(failed)} of {result['designs']} designs have no spectral answer "
+            f"(rows with a message), e.g. {failed[0]['message']}",
+            file=sys.stderr,
+        )
+    if args.json:
+        return out
+    key = "weighted_rms_vertical_m_per_s2"
+    rows = [
+        {
+            **{n: r[n] for n in grid},
+            f"spectral {key}": r[f"spectral.{key}"],
+            f"time {key}": r[f"time.{key}"],
+            "difference": f"{r[f'difference.{key}']:+.1%}",
+        }
+        for r in result["best"]
+    ]
+    out["output"] = (
+        f"{system.config.name}: {result['designs']} designs in {result['seconds']:.3g} s (spectral), class "
+        f"{args.road_class} at {args.speed:g} m/s; the best {len(rows)} against the mean of {args.seeds} runs of "
+        f"{args.duration:g} s\n" + table(rows)
+    )
+    return out
+
+
 def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
     """The ``ride`` command."""
     r = sub.add_parser(
@@ -127,6 +209,14 @@ def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
     r.add_argument("--duration", type=float, default=20.0, help="time domain: each run's duration [s] (default 20)")
     r.add_argument("--model", choices=MODELS, default="derived")
     r.add_argument("--compressible", action="store_true", help="compressible oil (derived model)")
+    r.add_argument(
+        "--sweep",
+        action="append",
+        metavar="NAME=LOWER:UPPER:N",
+        help="the spectral metrics of every design of a grid (repeatable; the Cartesian product), ranked by the "
+        f"weighted vertical RMS: {', '.join(design.VARIABLES)}",
+    )
+    r.add_argument("--best", type=int, default=3, help="with --sweep: the designs checked in the time domain")
     r.add_argument(
         "--check",
         action="store_true",

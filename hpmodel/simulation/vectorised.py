@@ -33,7 +33,7 @@ def mapped_call(function: ca.Function, args: tuple, threads: int = 1) -> list[np
     return out
 
 
-def bind(buffer, args: Sequence[np.ndarray], results: Sequence[np.ndarray]) -> None:
+def bind(buffer: ca.FunctionBuffer, args: Sequence[np.ndarray], results: Sequence[np.ndarray]) -> None:
     """Point a CasADi function buffer's inputs and outputs at numpy arrays (C-contiguous, float). An
     empty array is left unbound (a null pointer, which CasADi reads as zeros and skips as an output):
     the address numpy gives an empty array is arbitrary, and CasADi refuses one that falls inside its

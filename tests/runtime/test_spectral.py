@@ -28,26 +28,52 @@ def test_a_linear_oscillator_under_white_noise_has_the_closed_form_variance():
     assert abs(variance[0, 1]) < 1e-6 * variance[0, 0]  # x and x' uncorrelated in the stationary state
 
 
+def test_a_quarter_car_under_white_road_velocity_has_the_closed_form_variances():
+    # quarter car (m_s, m_u, k, c, k_t), road velocity white of one-sided PSD G [m^2/s^2/Hz] (intensity q = G / 2):
+    # the stationary Lyapunov equation's solution in closed form (the form of Gobbi and Mastinu, J. Sound Vib. 245
+    # (2001) 457-481): sigma^2(body acceleration) = G (k_t c^2 + k^2 (m_s + m_u)) / (4 c m_s^2) and
+    # sigma^2(stroke) = G (m_s + m_u) / (4 c)
+    ms, mu, k, c, kt, g = 4000.0, 450.0, 1.6e5, 1.2e4, 1.6e6, 2e-3
+    # states: stroke z_s - z_u, body velocity, tyre deflection z_u - z_r, wheel velocity; input the road velocity
+    A = np.array(
+        [[0, 1, 0, -1], [-k / ms, -c / ms, 0, c / ms], [0, 0, 0, 1], [k / mu, c / mu, -kt / mu, -c / mu]], float
+    )
+    B = np.array([[0.0], [0.0], [-1.0], [0.0]])
+    C = np.vstack([A[1], [1.0, 0, 0, 0]])
+    f = np.geomspace(1e-4, 1e3, 20000)
+    psd = np.real(spectral.spectra(spectral.transfer(A, B, C, np.zeros((2, 1)), f), np.full((f.size, 1, 1), g)))
+    variance = np.trapezoid(psd, f, axis=0)
+    assert variance[0, 0] == pytest.approx(g * (kt * c**2 + k**2 * (ms + mu)) / (4 * c * ms**2), rel=1e-4)
+    assert variance[1, 1] == pytest.approx(g * (ms + mu) / (4 * c), rel=1e-4)
+
+
 @pytest.mark.parametrize("sigma", [0.05, 0.3])
 def test_the_statistical_linearisation_of_a_quadratic_damper_is_its_closed_form(sigma):
     # F = c v |v| over a Gaussian v: c_eq = E[dF/dv] = 2 c E|v| = 2 c sqrt(2 / pi) sigma (the issue's closed form),
     # by Stein's lemma E[F v] / sigma^2 at the default 13 Gauss-Hermite points: within 0.3 % (E|v|^3 of a kink)
     c = 1.7e5
-    covariance = np.array([[sigma**2]])
-    nodes, weights = spectral.gaussian_nodes(covariance)
-    force = c * nodes * np.abs(nodes)
-    slope = spectral.stein_slope(force, nodes, weights, covariance)[0, 0]
+    xi, weights = spectral.hermite_grid(k=1)
+    v = sigma * xi
+    slope = spectral.stein_slope(c * v * np.abs(v), xi, weights, np.array([[sigma]]))[0, 0]
     assert slope == pytest.approx(2 * c * math.sqrt(2 / math.pi) * sigma, rel=3e-3)
     # the slope's own mean, the kink integrated, is off by 6 % at those points (why Stein's form)
-    direct = np.sum(weights * 2 * c * np.abs(nodes[:, 0]))
+    direct = np.sum(weights * 2 * c * np.abs(v[0]))
     assert abs(direct / (2 * c * math.sqrt(2 / math.pi) * sigma) - 1) > 0.05
 
 
-def test_gaussian_nodes_carry_their_covariance():
+def test_the_nodes_of_the_symmetric_root_carry_their_covariance():
     covariance = np.array([[0.04, 0.01], [0.01, 0.09]])
-    nodes, weights = spectral.gaussian_nodes(covariance)
+    r = spectral.symmetric_root(covariance)
+    root = np.array([[r[0], r[1]], [r[1], r[2]]])
+    assert np.allclose(root @ root, covariance, rtol=1e-12)  # the definition of the symmetric root
+    xi, weights = spectral.hermite_grid()
+    nodes = root @ xi
     assert weights.sum() == pytest.approx(1.0, rel=1e-12)
-    assert np.allclose(np.einsum("k,ki,kj->ij", weights, nodes, nodes), covariance, rtol=1e-12)
+    assert np.allclose((nodes * weights) @ nodes.T, covariance, rtol=1e-12)
+    # a mirror-symmetric covariance keeps a mirror-symmetric node set (left and right swapped: the same nodes)
+    r = spectral.symmetric_root(np.array([[0.04, 0.01], [0.01, 0.04]]))
+    nodes = np.array([[r[0], r[1]], [r[1], r[2]]]) @ xi
+    assert sorted(map(tuple, np.round(nodes.T, 14))) == sorted(map(tuple, np.round(nodes[::-1].T, 14)))
 
 
 def test_the_road_spectrum_is_iso_8608_s_on_its_band():
@@ -69,7 +95,7 @@ def ic_i():
 
 
 def test_the_fixed_point_converges_and_the_struts_mirror(ic_i):
-    assert ic_i.converged and ic_i.iterations < 20
+    assert ic_i.iterations < 10  # Newton's
     left, right = ic_i.strut_velocity_rms_m_per_s
     assert left == pytest.approx(right, rel=1e-9)  # a mirror-symmetric vehicle on statistically equal tracks
     assert 0.05 < left < 0.5  # m/s: the order of the thesis' force-velocity range (Figs 3.12-3.13)
@@ -119,7 +145,7 @@ def test_the_ride_command(capsys):
 
     assert main(["ride", "--config", "IC-I", "--spectral", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["method"] == "spectral" and out["converged"]
+    assert out["method"] == "spectral" and out["iterations"] >= 1
     # the names hpmodel simulate gives a run's metrics (hpmodel.metrics.of_run)
     assert {"weighted_rms_vertical_m_per_s2", "working_space_rms_m", "dynamic_tyre_load_ratio"} <= set(out["metrics"])
     assert main(["ride", "--config", "IC-I", "--seeds", "2", "--duration", "5", "--json"]) == 0

@@ -301,17 +301,22 @@ def _design(results: Results) -> list:
             f"{duration:g} s (seed {seed}); roll: the 3 m/s^2 step. Each configuration's thesis design and, "
             f"with --full, the least Wk-weighted RMS over {', '.join(design.FRONT_VARIABLES['damping'])} "
             "(the area ratio with the damping valve) under 1, 1.1 and 1.25 times that design's peak roll "
-            "(design_fronts.csv, design_fronts.png).",
+            "(design_fronts.csv, design_fronts.png). Rows of method spectral: the optimum by the spectral ride "
+            "metrics (hpmodel.spectral, exact Hessian), its Wk RMS the spectral one and, beside it, the road run's "
+            "at that optimum (re-simulated, the judge); their thesis-design row is the spectral answer at the "
+            "thesis design.",
         ),
         (
             "table",
             [
                 "config",
                 "valve",
+                "method",
                 "point",
                 "roll limit [rad]",
                 "peak roll [rad]",
                 "Wk RMS [m/s^2]",
+                "re-simulated Wk RMS [m/s^2]",
                 "orifice area [m^2]",
                 "area ratio",
                 "status",
@@ -320,10 +325,12 @@ def _design(results: Results) -> list:
                 [
                     r["config"],
                     r["valve"],
+                    r.get("method", "time"),
                     r["kind"],
                     cell(r.get("roll_limit_rad")),
                     cell(r.get("peak_roll_rad")),
                     cell(r.get("weighted_rms_vertical_m_per_s2")),
+                    cell(r.get("judged_weighted_rms_vertical_m_per_s2")),
                     cell(r.get("strut.orifice_area")),
                     cell(r.get("valve.area_ratio")),
                     r["status"],

@@ -1,0 +1,170 @@
+"""Design by the spectral metrics (issue 24): one CasADi function of the design variables with exact first and
+second derivatives (hpmodel.spectral.Linearisation), Ipopt with the exact Hessian, the time domain as the judge."""
+
+import json
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from hpmodel import configs, design, spectral, vehicle
+from hpmodel.params import Parameters
+
+P = Parameters()
+ROAD = ("C", 25.0, 2.0, 1)  # the spectral method reads its class and speed; the judge's run is 2 s
+NAMES = ("strut.orifice_area", "pipe.diameter")
+
+
+@pytest.fixture(scope="module")
+def linear():
+    return spectral.Linearisation(vehicle.VehicleSystem(configs.get("IC-I"), P, free=NAMES), "C", 25.0)
+
+
+def test_the_function_at_the_nominal_design_is_the_ride_answer(linear):
+    # the design function and hpmodel.spectral.ride are one computation: equal at the nominal design, to the
+    # fixed point's Newton tolerance (1e-10 m/s on a root of 0.13 m/s)
+    answer = spectral.ride(vehicle.VehicleSystem(configs.get("IC-I"), P), "C", 25.0)
+    rms = np.array(linear.function(linear.system.free_values)[0].full()).ravel()
+    assert spectral.ride_metrics(rms, P) == pytest.approx(answer.metrics, rel=1e-8)
+
+
+def test_exact_gradient_and_hessian_equal_central_differences(linear):
+    # reference: central differences of the function's value (an independent estimate of its derivatives)
+    x = ca.MX.sym("x", 2)
+    wk = linear.function(x)[0][0]
+    gradient = ca.Function("g", [x], [ca.gradient(wk, x)])
+    hessian = ca.Function("h", [x], [ca.hessian(wk, x)[0]])
+    point = np.array([8e-5, 0.02])
+    value = ca.Function("f", [x], [wk])
+    steps = point * 1e-4
+    fd_gradient, fd_hessian = np.zeros(2), np.zeros((2, 2))
+    for i in range(2):
+        e = np.zeros(2)
+        e[i] = steps[i]
+        fd_gradient[i] = (float(value(point + e)) - float(value(point - e))) / (2 * steps[i])
+        fd_hessian[:, i] = (
+            np.array(gradient(point + e).full()).ravel() - np.array(gradient(point - e).full()).ravel()
+        ) / (2 * steps[i])
+    assert np.array(gradient(point).full()).ravel() == pytest.approx(fd_gradient, rel=1e-5)
+    assert np.array(hessian(point).full()) == pytest.approx(fd_hessian, rel=1e-4, abs=1e-6 * np.abs(fd_hessian).max())
+
+
+@pytest.fixture(scope="module")
+def spectral_optimum():
+    return design.optimise("UC", {"strut.orifice_area": (2e-5, 3e-4)}, P, road=ROAD, method="spectral")
+
+
+def test_the_spectral_optimum_is_stationary_and_judged_in_the_time_domain(spectral_optimum):
+    r = spectral_optimum
+    assert r.success and r.status == "Solve_Succeeded" and r.method == "spectral"
+    area = r.variables["strut.orifice_area"]
+    assert 2e-5 < area < 3e-4  # inside the bounds: the objective's own minimum
+
+    # KKT at an interior optimum: the slope vanishes; reference: central differences of the spectral answer
+    def wk(a):
+        system = vehicle.VehicleSystem(configs.get("UC"), P.replace({"strut.orifice_area": a}))
+        return spectral.ride(system, "C", 25.0).metrics["weighted_rms_vertical_m_per_s2"]
+
+    h = 1e-3 * area
+    slope = (wk(area + h) - wk(area - h)) / (2 * h)
+    assert abs(slope * area) < 1e-4 * r.weighted_rms_after  # |d f / d ln a| within Ipopt's tolerance
+    assert r.weighted_rms_after < r.weighted_rms_before
+    # the judge: the re-simulated road, its difference from the optimiser's number reported
+    judged = r.resimulated["weighted_rms_vertical_m_per_s2"]
+    assert r.resimulated["weighted_rms_vertical_difference"] == pytest.approx(judged / r.weighted_rms_after - 1)
+
+
+@pytest.mark.slow  # 40 s: the spectral stage, then the time domain's from its optimum
+def test_spectral_then_time_starts_the_time_domain_at_the_spectral_optimum():
+    r = design.optimise("IC-I", {"strut.orifice_area": (2e-5, 3e-4)}, P, 0.05, ROAD, method="spectral+time")
+    first = r.spectral_start
+    assert r.method == "spectral+time" and first["success"] and r.success
+    assert r.start == pytest.approx(first["variables"], rel=1e-12)
+    # the roll limit binds both ways: the same area to Ipopt's tolerance (it sets the step's roll, not the road)
+    assert r.variables["strut.orifice_area"] == pytest.approx(first["variables"]["strut.orifice_area"], rel=1e-4)
+    assert r.peak_roll_after_rad <= 0.05 * (1 + 1e-6)
+    assert r.resimulated["weighted_rms_vertical_difference"] == pytest.approx(0.0, abs=1e-5)  # its own road
+
+
+def test_the_spectral_method_refuses_what_it_cannot_answer():
+    with pytest.raises(design.DesignError, match="min_pressure limit has no spectral value"):
+        design.optimise(
+            "UC", {"strut.orifice_area": (2e-5, 3e-4)}, P, road=ROAD, method="spectral", limits={"min_pressure": 1e5}
+        )
+    with pytest.raises(design.DesignError, match="unknown method 'fast'"):
+        design.optimise("UC", {"strut.orifice_area": (2e-5, 3e-4)}, P, road=ROAD, method="fast")
+
+
+@pytest.mark.slow  # 15 s
+def test_optimise_cli_with_the_spectral_method(capsys):
+    from hpmodel.cli import main
+
+    code = main(
+        [
+            "optimise",
+            "--config",
+            "UC",
+            "--vary",
+            "strut.orifice_area=2e-5:3e-4",
+            "--method",
+            "spectral",
+            "--duration",
+            "2",
+            "--json",
+        ]
+    )
+    out = json.loads(capsys.readouterr().out)
+    assert code == 0 and out["method"] == "spectral" and out["status"] == "Solve_Succeeded"
+    assert out["resimulated"]["weighted_rms_vertical_difference"] is not None
+
+
+@pytest.fixture(scope="module")
+def swept():
+    system = vehicle.VehicleSystem(configs.get("IC-I"), P, free=("strut.orifice_area",))
+    return spectral.sweep(
+        system, {"strut.orifice_area": [3e-5, 1e-4, 2.5e-4]}, "C", 25.0, best=1, seeds=1, duration=5.0
+    )
+
+
+def test_a_sweep_ranks_every_design_and_checks_the_best_in_the_time_domain(swept):
+    rows = swept["rows"]
+    assert swept["designs"] == 3 and len(rows) == 3 and all("message" not in r for r in rows)
+    key = "spectral.weighted_rms_vertical_m_per_s2"
+    assert [r[key] for r in rows] == sorted(r[key] for r in rows)
+    # each row is the spectral answer of the system built with that design (hpmodel.spectral.ride: its own
+    # fixed point, not the mapped screening), to Newton's tolerance
+    for r in rows:
+        system = vehicle.VehicleSystem(configs.get("IC-I"), P.replace({"strut.orifice_area": r["strut.orifice_area"]}))
+        answer = spectral.ride(system, "C", 25.0).metrics
+        assert {k: r[f"spectral.{k}"] for k in answer} == pytest.approx(answer, rel=1e-8)
+    (best,) = swept["best"]
+    assert best["strut.orifice_area"] == rows[0]["strut.orifice_area"]
+    k = "weighted_rms_vertical_m_per_s2"
+    assert best[f"difference.{k}"] == pytest.approx(best[f"spectral.{k}"] / best[f"time.{k}"] - 1, rel=1e-12)
+
+
+def test_a_design_without_an_answer_keeps_its_row_saying_why():
+    # the screening's outputs of a design whose Newton iterations failed (a residual left) and of an unstable one
+    n = 2
+    failed = spectral._screened({"x": 1.0}, np.ones(8), np.zeros(n * n), np.array([0.3]), n, P)
+    assert failed["message"].startswith("no fixed point") and "spectral.dynamic_tyre_load_ratio" not in failed
+    unstable = spectral._screened({"x": 1.0}, np.ones(8), np.array([1.0, 0.0, 0.0, -1.0]), np.array([0.0]), n, P)
+    assert "unstable (a pole at 1" in unstable["message"]
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["--sweep", "strut.orifice_area=2e-5:3e-4"], "use NAME=LOWER:UPPER:N"),
+        (["--sweep", "strut.orifice_area=2e-5:3e-4:2.5"], "N must be a whole number of values, got '2.5'"),
+        (["--sweep", "strut.colour=1:2:3"], "cannot vary 'strut.colour'; valid: strut.orifice_area"),
+        (["--sweep", "strut.orifice_area=1e-6:3e-4:3"], "is out of range: valid range is [1e-05, 0.0005]"),
+        (["--best", "2"], "--best 2 goes with --sweep"),
+        (["--sweep", "strut.orifice_area=2e-5:3e-4:3", "--spectral"], "does not go with"),
+    ],
+)
+def test_bad_sweeps_are_refused(argv, message, capsys):
+    from hpmodel.cli import main
+
+    assert main(["ride", "--config", "IC-I", *argv]) == 2
+    assert message in capsys.readouterr().err
