@@ -330,11 +330,15 @@ class Problem:
         ``R`` (:class:`hpmodel.spectral.Linearisation`) as unknowns ``Y`` of the NLP, its residual ``h = 0`` as
         constraints and the outputs explicit in ``(P, R)`` (the simultaneous form: no rootfinder inside the
         NLP's functions, whose derivatives are then those of explicit expressions), started at the root of the
-        start design ``start``."""
+        start design ``start`` (the nominal design's where Newton's method finds none there)."""
         if self.method == "time":
             return self.road(P), ca.MX(0, 1), [], [], [], ca.MX(0, 1)
         R = ca.MX.sym("R", 3)
-        y0 = np.array(self.linear.function(start)[2].full()).ravel()
+        try:
+            with console.captured():
+                y0 = np.array(self.linear.function(start)[2].full()).ravel()
+        except RuntimeError:  # no fixed point from the nominal one's at this start: Ipopt's constraints find it
+            y0 = np.array(self.linear.nominal)
         road = self._spectral_outputs(self.linear.response(R, P)[0])
         return road, R, y0, [0.0, -np.inf, 0.0], [np.inf] * 3, self.linear.residual(R, P)
 
@@ -676,7 +680,7 @@ def _solve(
     road, Y, y0, lby, uby, h = problem.formulation(z * scale, x0)
     g, lbg, ubg = problem.constraints(z * scale, roll_limit, road_limits, road)
     nlp = {"x": ca.vertcat(z, Y), "f": problem._goal_of(objective, road), "g": ca.vertcat(g, h)}
-    lbg, ubg = (np.concatenate([b, np.zeros(h.numel())]) for b in (lbg, ubg))
+    lbg, ubg = (np.concatenate([bound, np.zeros(h.numel())]) for bound in (lbg, ubg))
     options = {
         "ipopt.print_level": 5 if console.verbose() else 0,
         "ipopt.sb": "yes",

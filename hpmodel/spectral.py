@@ -172,8 +172,9 @@ class Linearisation:
     ``(R_ll, R_lr, R_rr)``): :attr:`residual` ``(R, P) -> root(Sigma(R)) - R``, with ``Sigma(R)`` the response's
     covariance of the vehicle linearised at ``R``; :attr:`solver` its Newton rootfinder (the derivatives of its root
     in ``P`` by the implicit function theorem: exact); :attr:`response` ``(R, P) ->`` the RMS of each of
-    :data:`OUTPUTS` and the state matrix; :attr:`function` ``P -> (rms, root, A)``, all of it one function of the
-    design variables ``P`` (the system's ``free``) with exact first and second derivatives. The ride filters are
+    :data:`RAW_OUTPUTS` and the state matrix; :attr:`function` ``P -> (rms, A, R)``, all of it one function of the
+    design variables ``P`` (the system's ``free``) with exact first and second derivatives; :attr:`screening`
+    ``P -> (rms, A, residual)`` the same without raising where Newton fails (:func:`sweep`). The ride filters are
     applied to the accelerations' spectra by their gains (:func:`hpmodel.metrics.gain`): the same weighted RMS as
     the filters' states would give, without them in the state matrix."""
 
@@ -230,6 +231,7 @@ class Linearisation:
                 f"{self.system.config.name}: no fixed point of the statistical linearisation from RMS strut "
                 f"velocities {START:g} m/s ({str(err).splitlines()[-1]})"
             ) from None
+        #: Newton's iterations to the nominal design's fixed point
         self.iterations = int(self.solver.stats().get("iter_count", 0))
         return tuple(np.array(root.full()).ravel())
 
@@ -384,20 +386,38 @@ def sweep(
     rms, A, residual = (np.empty((count, k)) for k in (len(RAW_OUTPUTS), n * n, 1))
     for start in console.progress(range(0, count, SWEEP_CHUNK), description="spectral sweep"):
         part = slice(start, min(start + SWEEP_CHUNK, count))
-        rms[part], A[part], residual[part] = simulation.mapped_call(linear.screening, (designs[part],), threads)
+        try:
+            with console.captured():
+                rms[part], A[part], residual[part] = simulation.mapped_call(linear.screening, (designs[part],), threads)
+        except RuntimeError:  # an algebraic variable not found at a node raises: then the chunk's designs one by one
+            for i in range(part.start, part.stop):
+                rms[i], A[i], residual[i] = _screened_alone(linear.screening, designs[i])
     seconds = clock.perf_counter() - began
     rows = [_screened(dict(zip(names, x.tolist())), *at, n, system.params) for x, *at in zip(designs, rms, A, residual)]
     key = "spectral.weighted_rms_vertical_m_per_s2"
     rows.sort(key=lambda r: (key not in r, r.get(key, 0.0)))
     checked = []
     for row in [r for r in rows if key in r][:best]:
-        judge = time_domain(system.with_design({k: row[k] for k in names}), road_class, speed, seeds, duration)
+        try:
+            judge = time_domain(system.with_design({k: row[k] for k in names}), road_class, speed, seeds, duration)
+        except (VehicleError, hm.ModelError) as err:  # the other best designs are still checked
+            checked.append({**row, "limits": [], "message": f"the time domain's check failed: {err}"})
+            continue
         out = {**row, "limits": judge["limits"]}
         for k in CHECK_KEYS:
             out[f"time.{k}"] = judge["metrics"][k]
             out[f"difference.{k}"] = row[f"spectral.{k}"] / judge["metrics"][k] - 1
         checked.append(out)
     return {"designs": count, "seconds": seconds, "rows": rows, "best": checked}
+
+
+def _screened_alone(screening: ca.Function, design: np.ndarray) -> tuple[np.ndarray, ...]:
+    """One design's screening outputs, NaN where its evaluation raised (an algebraic variable not found)."""
+    try:
+        with console.captured():
+            return tuple(np.array(x.full()).ravel(order="F") for x in screening(design))
+    except RuntimeError:
+        return np.full(screening.numel_out(0), np.nan), np.full(screening.numel_out(1), np.nan), np.array([np.nan])
 
 
 def _screened(row: dict, rms: np.ndarray, A: np.ndarray, residual: np.ndarray, n: int, params: Parameters) -> dict:

@@ -181,8 +181,8 @@ def _sweep(args: argparse.Namespace, system: vehicle.VehicleSystem, grid: dict) 
         {
             **{n: r[n] for n in grid},
             f"spectral {key}": r[f"spectral.{key}"],
-            f"time {key}": r[f"time.{key}"],
-            "difference": f"{r[f'difference.{key}']:+.1%}",
+            f"time {key}": r.get(f"time.{key}", ""),
+            "difference": f"{r[f'difference.{key}']:+.1%}" if "message" not in r else r["message"],
         }
         for r in result["best"]
     ]

@@ -143,6 +143,18 @@ def test_a_sweep_ranks_every_design_and_checks_the_best_in_the_time_domain(swept
     assert best[f"difference.{k}"] == pytest.approx(best[f"spectral.{k}"] / best[f"time.{k}"] - 1, rel=1e-12)
 
 
+def test_a_design_whose_screening_raises_reads_as_no_answer():
+    # a function that raises for its input (a rootfinder without a real root: z^2 + 1 = 0), as an algebraic
+    # variable not found at a node would: NaN outputs, which the sweep's row then says has no fixed point
+    z, p = ca.SX.sym("z"), ca.SX.sym("p")
+    never = ca.rootfinder("never", "newton", ca.Function("g", [z, p], [z**2 + p]), {"error_on_fail": True})
+    x = ca.MX.sym("x")
+    screening = ca.Function("s", [x], [ca.repmat(never(0.5, x), 8, 1), ca.MX.zeros(4, 1), never(0.5, x)])
+    rms, A, residual = spectral._screened_alone(screening, np.array([1.0]))
+    assert rms.shape == (8,) and np.isnan(rms).all() and np.isnan(residual).all()
+    assert spectral._screened({}, rms, A, residual, 2, P)["message"].startswith("no fixed point")
+
+
 def test_a_design_without_an_answer_keeps_its_row_saying_why():
     # the screening's outputs of a design whose Newton iterations failed (a residual left) and of an unstable one
     n = 2
