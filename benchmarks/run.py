@@ -29,6 +29,7 @@ Cases (IC-I, derived model, out-of-phase bump of eq 4.3, 10 s):
   benchmark's 3-variable design by the spectral method and by spectral+time, beside the time method's record;
   the time method's gradient by adjoint sensitivities (CasADi's choice) against forward ones forced; a 10-point
   front by the spectral method;
+* spectral-sweep (issue 24): ``hpmodel ride --sweep``'s screening of 64 designs, uncompiled and compiled to C;
 * the compressible run's bare integrator: CVODES (steps), CVODES with a compiled right-hand side, and
   CasADi's L-stable collocation (Radau IIA), each against a tight reference;
 * export (issue 26): IC-I as an FMU and as C, and FMPy's CVODE run of the FMU under a CSV bump against
@@ -642,6 +643,7 @@ GROUPS = (
     "circuits",
     "spectral",
     "spectral-design",
+    "spectral-sweep",
 )
 
 
@@ -705,6 +707,25 @@ def spectral_design_costs(p: Parameters, repeat: int) -> dict:
     return out
 
 
+def spectral_sweep_costs(p: Parameters) -> dict:
+    """Issue 24: the spectral screening of 64 designs of IC-I's orifice area (``spectral.sweep``, 2 threads),
+    uncompiled and compiled to C (``jit``, its compilation timed apart)."""
+    from hpmodel import spectral
+
+    system = vehicle.VehicleSystem(configs.get(CONFIG), p, free=("strut.orifice_area",))
+    grid = {"strut.orifice_area": np.linspace(2e-5, 3e-4, 64)}
+    out = {"case": f"{CONFIG}, 64 orifice areas, class C at 25 m/s, 2 threads"}
+    for jit in (False, True):
+        result = spectral.sweep(system, grid, "C", 25.0, best=0, jit=jit)
+        out["compiled" if jit else "uncompiled"] = {
+            "jit": result["jit"],
+            "compile_s": result["compile_seconds"],
+            "screening_s": result["seconds"],
+            "designs_per_second": result["designs"] / result["seconds"],
+        }
+    return out
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m benchmarks.run", description=__doc__.splitlines()[0])
     parser.add_argument("--out", default="benchmarks/results.json")
@@ -749,6 +770,8 @@ def main(argv=None) -> int:
         report["spectral"] = spectral_costs(p, args.repeat)
     if args.only in (None, "spectral-design"):
         report["spectral_design"] = spectral_design_costs(p, args.repeat)
+    if args.only in (None, "spectral-sweep"):
+        report["spectral_sweep"] = spectral_sweep_costs(p)
     path.write_text(json.dumps(report, indent=1) + "\n")
     print(json.dumps(report, indent=1))
     return 0

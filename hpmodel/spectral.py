@@ -173,7 +173,7 @@ class Linearisation:
     covariance of the vehicle linearised at ``R``; :attr:`solver` its Newton rootfinder (the derivatives of its root
     in ``P`` by the implicit function theorem: exact); :attr:`response` ``(R, P) ->`` the RMS of each of
     :data:`RAW_OUTPUTS` and the state matrix; :attr:`function` ``P -> (rms, A, R)``, all of it one function of the
-    design variables ``P`` (the system's ``free``) with exact first and second derivatives; :attr:`screening`
+    design variables ``P`` (the system's ``free``) with exact first and second derivatives; :meth:`screening`
     ``P -> (rms, A, residual)`` the same without raising where Newton fails (:func:`sweep`). The ride filters are
     applied to the accelerations' spectra by their gains (:func:`hpmodel.metrics.gain`): the same weighted RMS as
     the filters' states would give, without them in the state matrix."""
@@ -209,17 +209,24 @@ class Linearisation:
         root = self.solver(ca.DM(self.nominal), P)
         self.function = ca.Function("spectral_ride", [P], [*self.response(root, P), root], ["P"], ["rms", "A", "R"])
         # the same without raising where Newton fails, its residual beside it: a sweep keeps the other designs
+        # (CasADi's fast_newton, which C code generation takes, for screening(jit=True))
         tolerant = ca.rootfinder(
-            "spectral_fixed_point_tolerant", "newton", self.residual, {"error_on_fail": False, "abstol": 1e-10}
+            "spectral_fixed_point_tolerant",
+            "fast_newton",
+            self.residual,
+            {"error_on_fail": False, "abstol": 1e-10, "max_iter": 30},
         )
         root = tolerant(ca.DM(self.nominal), P)
-        self.screening = ca.Function(
-            "spectral_screening",
-            [P],
-            [*self.response(root, P), ca.norm_inf(self.residual(root, P))],
-            ["P"],
-            ["rms", "A", "residual"],
-        )
+        self._screened_outputs = (P, [*self.response(root, P), ca.norm_inf(self.residual(root, P))])
+
+    def screening(self, jit: bool = False) -> ca.Function:
+        """``P -> (rms, A, residual)``: :attr:`function` without raising where Newton fails, the fixed point's
+        residual beside it (:func:`sweep`); with ``jit`` compiled to C and loaded (about 20 s once; each design
+        then 8 times as fast), RuntimeError where the compiler fails."""
+        P, outputs = self._screened_outputs
+        options = simulation.jit_options("hpmodel_spectral_screening") if jit else {}
+        with console.captured():
+            return ca.Function("spectral_screening", [P], outputs, ["P"], ["rms", "A", "residual"], options)
 
     def _nominal(self) -> tuple[float, float, float]:
         """The fixed point's root at the system's nominal design, from :data:`START_ROOT`."""
@@ -362,15 +369,17 @@ def sweep(
     seeds: int = 2,
     duration: float = 20.0,
     threads: int = 2,
+    jit: bool = False,
 ) -> dict:
     """The spectral ride metrics of every design of ``grid`` (names of the system's ``free`` -> values; their
     Cartesian product) on the ISO 8608 road of ``road_class`` at ``speed``, ranked by the weighted vertical RMS,
     and the time domain's check (:func:`time_domain`, ``seeds`` roads of ``duration`` s) of the ``best`` of them.
-    One call of the mapped :attr:`Linearisation.screening` per :data:`SWEEP_CHUNK` designs over ``threads``
-    threads; a design whose fixed point fails, or whose linearisation is unstable, keeps its row with its
-    ``message`` and never takes the others with it. Returns ``designs``, ``seconds`` (the screening's),
-    ``rows`` (every design, ranked, the failed ones last) and ``best`` (the checked ones, with ``time.*``,
-    ``difference.*`` and ``limits``)."""
+    One call of the mapped :meth:`Linearisation.screening` per :data:`SWEEP_CHUNK` designs over ``threads``
+    threads (with ``jit`` compiled to C first, where a compiler works); a design whose fixed point fails, or whose
+    linearisation is unstable, keeps its row with its ``message`` and never takes the others with it. Returns
+    ``designs``, ``seconds`` (the screening's), ``jit`` ("off", "compiled" or "not compiled: ..." and why) with
+    ``compile_seconds``, ``rows`` (every design, ranked, the failed ones last) and ``best`` (the checked ones, with
+    ``time.*``, ``difference.*`` and ``limits``)."""
     names = tuple(inputs.mapping(grid, "grid", SpectralError))
     if names != tuple(system.free):
         raise SpectralError(f"the grid's variables {names} must be the system's free ones {tuple(system.free)}")
@@ -379,8 +388,17 @@ def sweep(
     inputs.integer(count, "designs", SpectralError, low=1, high=MAX_SWEEP)
     inputs.integer(best, "best", SpectralError, low=0, high=min(count, 20))
     inputs.integer(threads, "threads", SpectralError, low=1, high=64)
+    inputs.flag(jit, "jit", SpectralError)
     linear = Linearisation(system, road_class, speed)
     n = linear.system.expressions["X"].numel()
+    began, compiled = clock.perf_counter(), "off"
+    screening = linear.screening()
+    if jit:
+        try:
+            screening, compiled = linear.screening(jit=True), "compiled"
+        except RuntimeError as err:
+            compiled = f"not compiled: {str(err).splitlines()[-1]}"
+    compile_seconds = clock.perf_counter() - began
     designs = np.array(list(itertools.product(*values)), float).reshape(count, len(names))
     began = clock.perf_counter()
     rms, A, residual = (np.empty((count, k)) for k in (len(RAW_OUTPUTS), n * n, 1))
@@ -388,10 +406,10 @@ def sweep(
         part = slice(start, min(start + SWEEP_CHUNK, count))
         try:
             with console.captured():
-                rms[part], A[part], residual[part] = simulation.mapped_call(linear.screening, (designs[part],), threads)
+                rms[part], A[part], residual[part] = simulation.mapped_call(screening, (designs[part],), threads)
         except RuntimeError:  # an algebraic variable not found at a node raises: then the chunk's designs one by one
             for i in range(part.start, part.stop):
-                rms[i], A[i], residual[i] = _screened_alone(linear.screening, designs[i])
+                rms[i], A[i], residual[i] = _screened_alone(screening, designs[i])
     seconds = clock.perf_counter() - began
     rows = [_screened(dict(zip(names, x.tolist())), *at, n, system.params) for x, *at in zip(designs, rms, A, residual)]
     key = "spectral.weighted_rms_vertical_m_per_s2"
@@ -408,7 +426,14 @@ def sweep(
             out[f"time.{k}"] = judge["metrics"][k]
             out[f"difference.{k}"] = row[f"spectral.{k}"] / judge["metrics"][k] - 1
         checked.append(out)
-    return {"designs": count, "seconds": seconds, "rows": rows, "best": checked}
+    return {
+        "designs": count,
+        "seconds": seconds,
+        "jit": compiled,
+        "compile_seconds": compile_seconds,
+        "rows": rows,
+        "best": checked,
+    }
 
 
 def _screened_alone(screening: ca.Function, design: np.ndarray) -> tuple[np.ndarray, ...]:

@@ -35,6 +35,7 @@ USES = {
             for o in ("--seeds", "--duration")
         },
         "--best": uses("--sweep", why="it is the number of a sweep's designs checked in the time domain"),
+        "--jit": uses("--sweep", why="it compiles a sweep's screening"),
         "--sweep": uses(
             "!--spectral", "!--check", why="a sweep is spectral, its best designs checked in the time domain"
         ),
@@ -152,7 +153,11 @@ def _grid(texts: list[str] | None) -> dict[str, np.ndarray]:
 
 def _sweep(args: argparse.Namespace, system: vehicle.VehicleSystem, grid: dict) -> object:
     """``ride --sweep``: every design's spectral metrics, ranked, the best ones checked in the time domain."""
-    result = spectral.sweep(system, grid, args.road_class, args.speed, args.best, args.seeds, args.duration)
+    result = spectral.sweep(
+        system, grid, args.road_class, args.speed, args.best, args.seeds, args.duration, jit=args.jit
+    )
+    if result["jit"].startswith("not compiled"):
+        print(f"hpmodel ride: warning: the screening ran uncompiled ({result['jit']})", file=sys.stderr)
     failed = [r for r in result["rows"] if "message" in r]
     out = {
         "config": system.config.name,
@@ -161,6 +166,8 @@ def _sweep(args: argparse.Namespace, system: vehicle.VehicleSystem, grid: dict) 
         "designs": result["designs"],
         "seconds": result["seconds"],
         "designs_per_second": result["designs"] / result["seconds"],
+        "jit": result["jit"],
+        "compile_seconds": result["compile_seconds"],
         "failed": len(failed),
         "rows": result["rows"],
         "best": result["best"],
@@ -217,6 +224,12 @@ def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
         f"weighted vertical RMS: {', '.join(design.VARIABLES)}",
     )
     r.add_argument("--best", type=int, default=3, help="with --sweep: the designs checked in the time domain")
+    r.add_argument(
+        "--jit",
+        action="store_true",
+        help="with --sweep: compile the screening to C first (a C compiler; about 20 s once, each design then "
+        "about 8 times as fast)",
+    )
     r.add_argument(
         "--check",
         action="store_true",

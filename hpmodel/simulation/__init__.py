@@ -18,6 +18,7 @@ from hpmodel.simulation.integration import (
     STEP_FRACTION,
     TIME_LIMIT,
     check_size,
+    jit_options,
     problem,
     simulate,
 )
@@ -37,6 +38,7 @@ __all__ = [
     "SimulationError",
     "Sweep",
     "check_size",
+    "jit_options",
     "mapped_call",
     "problem",
     "simulate",

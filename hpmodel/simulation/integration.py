@@ -48,6 +48,7 @@ __all__ = [
     "dense_spacing",
     "FLAGS",
     "integrator",
+    "jit_options",
     "judge",
     "LOCATE_STEPS",
     "march",
@@ -517,19 +518,20 @@ def compile_rhs(dae: dict) -> dict:
     compiler fails (its text captured)."""
     names = [k for k in ("t", "x", "z", "p") if k in dae]
     outputs = [k for k in ("ode", "alg") if k in dae]
-    options = {"flags": list(JIT_FLAGS), "verbose": False, "directory": _jit_directory(), "cleanup": False}
-    if JIT_COMPILER is not None:
-        options["compiler"] = JIT_COMPILER
     with console.captured():
-        rhs = ca.Function(
-            "hpmodel_rhs",
-            [dae[k] for k in names],
-            [dae[k] for k in outputs],
-            {"jit": True, "compiler": "shell", "jit_name": "hpmodel_rhs", "jit_cleanup": False, "jit_options": options},
-        )
+        rhs = ca.Function("hpmodel_rhs", [dae[k] for k in names], [dae[k] for k in outputs], jit_options("hpmodel_rhs"))
     symbols = {k: ca.MX.sym(k, dae[k].sparsity()) for k in names}
     values = rhs.call([symbols[k] for k in names])
     return {**symbols, **dict(zip(outputs, values))}
+
+
+def jit_options(name: str) -> dict:
+    """CasADi's options of a function compiled to C and loaded under ``name``: its ``shell`` compiler
+    (:data:`JIT_COMPILER`, :data:`JIT_FLAGS`), its files in the private folder of :func:`_jit_directory`."""
+    options = {"flags": list(JIT_FLAGS), "verbose": False, "directory": _jit_directory(), "cleanup": False}
+    if JIT_COMPILER is not None:
+        options["compiler"] = JIT_COMPILER
+    return {"jit": True, "compiler": "shell", "jit_name": name, "jit_cleanup": False, "jit_options": options}
 
 
 @functools.lru_cache(maxsize=1)

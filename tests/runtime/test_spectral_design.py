@@ -180,3 +180,21 @@ def test_bad_sweeps_are_refused(argv, message, capsys):
 
     assert main(["ride", "--config", "IC-I", *argv]) == 2
     assert message in capsys.readouterr().err
+
+
+@pytest.mark.slow  # 25 s: the screening's compilation
+def test_a_compiled_sweep_equals_the_uncompiled_one(swept):
+    system = vehicle.VehicleSystem(configs.get("IC-I"), P, free=("strut.orifice_area",))
+    compiled = spectral.sweep(system, {"strut.orifice_area": [3e-5, 1e-4, 2.5e-4]}, "C", 25.0, best=0, jit=True)
+    assert compiled["jit"] == "compiled"
+    for a, b in zip(compiled["rows"], swept["rows"]):  # the same C of the same expressions: to rounding
+        assert a == pytest.approx(b, rel=1e-12)
+
+
+def test_a_sweep_without_a_compiler_runs_uncompiled_and_says_why(monkeypatch):
+    from hpmodel.simulation import integration
+
+    monkeypatch.setattr(integration, "JIT_COMPILER", "no-such-compiler")
+    system = vehicle.VehicleSystem(configs.get("IC-I"), P, free=("strut.orifice_area",))
+    out = spectral.sweep(system, {"strut.orifice_area": [1e-4]}, "C", 25.0, best=0, jit=True)
+    assert out["jit"].startswith("not compiled") and "spectral.weighted_rms_vertical_m_per_s2" in out["rows"][0]
