@@ -86,3 +86,21 @@ ax.bar(x + 0.2, [r[1]["weighted_rms_vertical_m_per_s2"] for r in rows], 0.4, lab
 ax.set_xticks(x, [r[0] for r in rows])
 ax.set(ylabel="Wk-weighted RMS sprung acceleration [m/s^2]", title="ISO 8608 class C at 25 m/s")
 ax.legend()
+
+# %% [markdown]
+# ## A screening of designs (`hpmodel ride --sweep`)
+#
+# The spectral metrics of a grid of IC-I's orifice areas and pipe diameters (the mapped spectral function, 2 threads;
+# `jit=True` compiles it to C first, about 20 s, each design then about 8 times as fast), ranked by the weighted
+# vertical RMS; the best one checked in the time domain (one road of 5 s here).
+
+# %%
+grid = {"strut.orifice_area": np.linspace(4e-5, 3e-4, 4), "pipe.diameter": np.array([0.015, 0.03])}
+swept = spectral.sweep(
+    vehicle.VehicleSystem(configs.get("IC-I"), p, free=tuple(grid)), grid, "C", 25.0, best=1, seeds=1, duration=5.0
+)
+print(f"{swept['designs']} designs in {swept['seconds']:.1f} s")
+for r in swept["rows"]:
+    print(r["strut.orifice_area"], r["pipe.diameter"], round(r["spectral.weighted_rms_vertical_m_per_s2"], 3))
+best = swept["best"][0]
+print("best, time domain:", round(best["time.weighted_rms_vertical_m_per_s2"], 3), best["limits"])
