@@ -86,8 +86,8 @@ __all__ = [
     "ROAD_LIMITS",
     "ROAD_OUTPUTS",
     "SECONDS_PER_SAMPLE",
-    "SPECTRAL_IPOPT",
     "VARIABLES",
+    "applicable",
     "work",
 ]
 
@@ -145,12 +145,10 @@ IPOPT = {"ipopt.hessian_approximation": "limited-memory", "ipopt.tol": 1e-6, "ip
 #: how a design's road metrics are computed (:func:`optimise`'s ``method``)
 METHODS = {
     "time": "the road run integrated with its sensitivities (adjoint for the objective), limited-memory Hessian",
-    "spectral": "the spectral metrics of the statistically linearised vehicle (hpmodel.spectral), exact Hessian",
+    "spectral": "the spectral metrics of the statistically linearised vehicle (hpmodel.spectral), exact Hessian "
+    "(limited-memory where the roll step is a DAE)",
     "spectral+time": "the spectral optimum as the start of the time-domain optimisation",
 }
-#: Ipopt's options of the spectral method: the objective and the road limits are explicit functions of the design
-#: with exact second derivatives (the roll limit's step run by second-order sensitivities)
-SPECTRAL_IPOPT = {**IPOPT, "ipopt.hessian_approximation": "exact"}
 
 
 #: seconds one road run of a design problem takes per road sample (the profile's 5 cm spacing driven at
@@ -201,6 +199,8 @@ class DesignResult:
     method: str = "time"
     #: with "spectral+time": the spectral stage's optimum, status, iterations and seconds
     spectral_start: dict | None = None
+    #: Ipopt's Hessian: "exact" or "limited-memory" (:meth:`Problem.hessian`)
+    hessian: str = "limited-memory"
 
     def as_dict(self) -> dict:
         """JSON-ready record of the optimum (the ``--json`` output of ``hpmodel design``)."""
@@ -227,6 +227,7 @@ class DesignResult:
             "dual_infeasibility": self.dual_infeasibility,
             "resimulated": self.resimulated,
             "method": self.method,
+            "hessian": self.hessian,
             "spectral_start": self.spectral_start,
         }
 
@@ -246,30 +247,38 @@ def _bounds(bounds: dict, config: str, valve) -> dict[str, tuple[float, float]]:
                 f"bounds of {name} = [{lo}, {hi}] are out of range: valid range is [{low}, {high}] with lower < upper"
             )
         out[name] = (float(lo), float(hi))
+    applicable(tuple(out), config, valve)
+    return out
+
+
+def applicable(names: tuple[str, ...], config: str, valve, error: type[Exception] = DesignError) -> None:
+    """Refuse (``error``) design variables of :data:`VARIABLES` that ``config`` with ``valve`` does not have: pipes
+    without interconnecting pipes, the anti-roll bar without one, a valve's settings without that valve, the
+    pipes with the normally-open valve (its thresholds are solved for the nominal pipe)."""
     c = configs.get(config)
-    pipes = [n for n in out if n.startswith("pipe.")]
+    pipes = [n for n in names if n.startswith("pipe.")]
     if pipes and not c.interconnected:
-        raise DesignError(f"{', '.join(pipes)} cannot change {config}: it has no interconnecting pipes")
-    if "vehicle.roll_bar_stiffness" in out and not c.anti_roll_bar:
-        raise DesignError(f"vehicle.roll_bar_stiffness cannot change {config}: it has no anti-roll bar (UC-RB has)")
-    for kind, label, names in (
+        raise error(f"{', '.join(pipes)} cannot change {config}: it has no interconnecting pipes")
+    if "vehicle.roll_bar_stiffness" in names and not c.anti_roll_bar:
+        raise error(f"vehicle.roll_bar_stiffness cannot change {config}: it has no anti-roll bar (UC-RB has)")
+    for kind, label, owned in (
         (valves.DampingValve, "damping", suspension.DAMPING_SETTINGS),
         (valves.InterconnectionValve, "interconnection", suspension.INTERCONNECTION_SETTINGS),
     ):
-        settings = [n for n in out if n in names]
+        settings = [n for n in names if n in owned]
         if settings and not isinstance(valve, kind):
-            raise DesignError(
-                f"{', '.join(settings)} needs the {label} valve (--valves {label}; valve='{label}' in Python)"
+            raise error(
+                f"{', '.join(settings)} needs the {label} valve (valve='{label}' in Python; on the command line "
+                f"--valves {label} for optimise, --valve {label} for ride)"
             )
     if isinstance(valve, valves.InterconnectionValve):
         if not c.interconnected:
-            raise DesignError(f"the interconnection valve needs pipes: {config} has none")
+            raise error(f"the interconnection valve needs pipes: {config} has none")
         if pipes:
-            raise DesignError(
+            raise error(
                 f"{', '.join(pipes)} cannot change with the interconnection valve (its thresholds are "
                 "solved for the nominal pipe): vary its settings instead"
             )
-    return out
 
 
 def _road_limits(limits: dict | None) -> dict[str, float]:
@@ -323,6 +332,14 @@ class Problem:
         if name == "weighted_rms":
             return road[0]
         return ca.sqrt(ca.sumsqr(road[ROAD_OUTPUTS.index(name)]) / 2)
+
+    def hessian(self, roll_limit: float | None) -> str:
+        """Ipopt's Hessian of this problem: "exact" for the spectral method (the objective and the road limits are
+        explicit functions of the design, the roll limit's step run by second-order sensitivities) unless that
+        step run is a DAE, with valves or links (IDAS's second-order sensitivities fail there:
+        Invalid_Number_Detected), else "limited-memory"."""
+        exact = self.method == "spectral" and (roll_limit is None or not self.roll.algebraic)
+        return "exact" if exact else "limited-memory"
 
     def formulation(self, P: ca.MX, start: np.ndarray) -> tuple:
         """The road outputs of the NLP at the design ``P`` and the unknowns they add, ``(road, Y, y0, lby, uby,
@@ -685,7 +702,8 @@ def _solve(
         "ipopt.print_level": 5 if console.verbose() else 0,
         "ipopt.sb": "yes",
         "print_time": False,
-        **(SPECTRAL_IPOPT if problem.method == "spectral" else IPOPT),
+        **IPOPT,
+        "ipopt.hessian_approximation": problem.hessian(roll_limit),
         "ipopt.max_iter": max_iterations,
     }
     lbx = np.concatenate([[b[n][0] for n in names] / scale, lby])
@@ -736,10 +754,12 @@ def _solve(
         objective=objective,
         objective_values=(before["objective"], after["objective"]),
     )
-    result.method = problem.method
+    result.method, result.hessian = problem.method, problem.hessian(roll_limit)
     if judge:
         result.resimulated = resimulate(config, problem.params, optimum, valve, *problem.source)
-        judged = result.resimulated["weighted_rms_vertical_m_per_s2"]
+        # the time method's objective integrates the whole run, the spectral one is the stationary response's
+        key = "stationary_weighted_rms_vertical_m_per_s2" if problem.method == "spectral" else None
+        judged = result.resimulated[key or "weighted_rms_vertical_m_per_s2"]
         result.resimulated["weighted_rms_vertical_difference"] = (
             judged / result.weighted_rms_after - 1 if judged is not None else None
         )
@@ -763,7 +783,8 @@ def resimulate(
 ) -> dict:
     """The design re-run by :func:`hpmodel.simulation.simulate` (the thesis' set, as optimised): its
     weighted RMS, road limits and peak roll under the step, and the physical limits the physical model
-    reaches on the road."""
+    reaches on the road; with a road of at least ``ROAD_FADE + spectral.MEASURED`` s also the weighted RMS of
+    its stationary part (:func:`hpmodel.spectral.stationary_metrics`, what the spectral method answers)."""
     on_road = simulation.simulate(_designed(config, params, variables, valve, ride_filters=True), road, duration)
     step = simulation.simulate(_designed(config, params, variables, valve), STEP, STEP_DURATION)
     physical = simulation.simulate(_designed(config, params, variables, valve, True, ride_filters=True), road, duration)
@@ -774,6 +795,7 @@ def resimulate(
         "working_space_3sigma_over_clearance": None,
         "dynamic_tyre_load_ratio": None,
         "min_pressure_pa": None,
+        "stationary_weighted_rms_vertical_m_per_s2": None,
         "peak_roll_rad": float(np.max(np.abs(step.dense_series["theta_s"]))) if step.success else None,
         "physical_limits_on_road": physical.validity["warnings"] if len(physical.time) else [],
     }
@@ -790,6 +812,9 @@ def resimulate(
             },
             min_pressure_pa=float(min(np.min(on_road[k]) for k in CHAMBERS)),
         )
+        if duration >= excitation.ROAD_FADE + spectral.MEASURED:  # long enough to measure after the fade-in
+            stationary = spectral.stationary_metrics(on_road, params)["weighted_rms_vertical_m_per_s2"]
+            out["stationary_weighted_rms_vertical_m_per_s2"] = stationary
     return out
 
 

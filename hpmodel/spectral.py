@@ -68,10 +68,15 @@ __all__ = [
     "spectra",
     "SpectralError",
     "SpectralRide",
+    "outside",
+    "SECONDS_PER_DESIGN",
     "sweep",
     "SWEEP_CHUNK",
+    "SWEEP_LIMIT",
+    "sweep_work",
     "START",
     "START_ROOT",
+    "stationary_metrics",
     "stein_slope",
     "symmetric_root",
     "time_domain",
@@ -186,7 +191,8 @@ class Linearisation:
             raise SpectralError(
                 f"{system.config.name}: the spectral answer is for incompressible struts: it linearises the vehicle "
                 "statistically along the struts' velocities, and with compressible oil the orifices' flows follow "
-                "the chambers' pressures instead (use the time domain: hpmodel ride without --spectral)"
+                "the chambers' pressures instead (use the time domain: hpmodel ride --seeds N, without --spectral "
+                "or --sweep)"
             )
         self.system = dataclasses.replace(system, ride_filters=False)
         e = self.system.expressions
@@ -337,27 +343,44 @@ def ride(system: VehicleSystem, road_class: str = "C", speed: float = 25.0, poin
             f"{sigma[0]:.3g}, {sigma[1]:.3g} m/s (a pole at {poles[np.argmax(poles.real)]:.3g} 1/s)"
         )
     out = ride_metrics(rms.ravel(), system.params)
-    warnings = []
-    if system.suspension.states:
-        warnings.append(
+    links = (
+        [
             f"{system.config.name}'s links carry flows of their own ({', '.join(system.suspension.states)}): the "
-            "statistical linearisation along the struts' velocities takes them at their response to those velocities "
-            "alone, an approximation"
-        )
-    if out["working_space_3sigma_over_clearance"] >= 1:
+            "statistical linearisation along the struts' velocities takes them at their response to those "
+            "velocities alone, an approximation"
+        ]
+        if system.suspension.states
+        else []
+    )
+    return SpectralRide(out, tuple(float(s) for s in sigma), linear.iterations, tuple(links + outside(out)))
+
+
+def outside(metrics: dict) -> list[str]:
+    """Where the spectral ``metrics`` (:func:`ride_metrics`) say the linear answer is outside its assumptions: 3
+    sigma of the stroke at a stop, 3 sigma of the tyre force at the static load."""
+    warnings = []
+    if metrics["working_space_3sigma_over_clearance"] >= 1:
         warnings.append(
             "3 sigma of the stroke reaches a stop: the struts meet their stops, outside the linear answer's assumptions"
         )
-    if out["dynamic_tyre_load_ratio"] >= 1 / 3:
+    if metrics["dynamic_tyre_load_ratio"] >= 1 / 3:
         warnings.append(
             "3 sigma of the tyre force reaches the static load: the tyres leave the road, outside the linear answer's "
             "assumptions"
         )
-    return SpectralRide(out, tuple(float(s) for s in sigma), linear.iterations, tuple(warnings))
+    return warnings
 
 
 #: largest number of designs of one sweep, and the designs per mapped call (one progress step)
 MAX_SWEEP, SWEEP_CHUNK = 100_000, 64
+#: seconds a design of a sweep takes on 2 threads, uncompiled and compiled (benchmarks ``--only spectral-sweep``:
+#: 7 and 46 designs a second, rounded up), and the largest estimated work [s] of one sweep (refused above)
+SECONDS_PER_DESIGN, SWEEP_LIMIT = {False: 0.15, True: 0.025}, 4 * 3600.0
+
+
+def sweep_work(designs: int, jit: bool) -> float:
+    """The estimated seconds of a sweep's screening of ``designs`` designs (:data:`SECONDS_PER_DESIGN`)."""
+    return designs * SECONDS_PER_DESIGN[bool(jit)]
 
 
 def sweep(
@@ -389,6 +412,12 @@ def sweep(
     inputs.integer(best, "best", SpectralError, low=0, high=min(count, 20))
     inputs.integer(threads, "threads", SpectralError, low=1, high=64)
     inputs.flag(jit, "jit", SpectralError)
+    if sweep_work(count, jit) > SWEEP_LIMIT:
+        raise SpectralError(
+            f"{count:,} designs would take about {sweep_work(count, jit) / 3600:.2g} h to screen "
+            f"({SECONDS_PER_DESIGN[bool(jit)]:g} s each{'' if jit else '; --jit compiles the screening first'}; "
+            f"limit {SWEEP_LIMIT / 3600:g} h): take fewer values"
+        )
     linear = Linearisation(system, road_class, speed)
     n = linear.system.expressions["X"].numel()
     began, compiled = clock.perf_counter(), "off"
@@ -454,7 +483,8 @@ def _screened(row: dict, rms: np.ndarray, A: np.ndarray, residual: np.ndarray, n
     if np.max(poles.real) > 1e-9 * np.max(np.abs(poles)):  # a neutral mode (oil volume kept) is no instability
         pole = poles[np.argmax(poles.real)]
         return {**row, "message": f"the statistically linearised vehicle is unstable (a pole at {pole:.3g} 1/s)"}
-    return {**row, **{f"spectral.{k}": v for k, v in ride_metrics(rms, params).items()}}
+    out = ride_metrics(rms, params)
+    return {**row, **{f"spectral.{k}": v for k, v in out.items()}, "warnings": outside(out)}
 
 
 def ride_metrics(rms: np.ndarray, params: Parameters) -> dict:
@@ -489,15 +519,22 @@ def time_domain(system: VehicleSystem, road_class: str, speed: float, seeds: int
         run = simulation.simulate(system, road, duration, 0.01)
         if not run.success:
             raise VehicleError(f"{system.config.name}: the road of seed {seed} failed: {run.message}")
-        dense = run.dense_series
-        rest = {k: float(dense[k][0]) for k in ("x_l", "x_r")}  # the static state the run starts from
-        keep = run.dense_time >= excitation.ROAD_FADE
-        rows.append(metrics.of_run(run.dense_time[keep], {k: v[keep] for k, v in dense.items()}, system.params, rest))
+        rows.append(stationary_metrics(run, system.params))
         limits += [f"seed {seed}: {w}" for w in run.validity["warnings"]]
     keys = [k for k in rows[0] if isinstance(rows[0][k], float)]
     mean = {k: float(np.mean([r[k] for r in rows])) for k in keys}
     error = {k: float(np.std([r[k] for r in rows], ddof=1) / math.sqrt(seeds)) if seeds > 1 else None for k in keys}
     return {"metrics": mean, "standard_error": error, "limits": limits}
+
+
+def stationary_metrics(run: simulation.Result, params: Parameters) -> dict:
+    """The metrics of a road run (:func:`hpmodel.metrics.of_run`) over its stationary part, the spectral answer's
+    counterpart: the first :data:`hpmodel.excitation.ROAD_FADE` s (the road fading in) left out, the strokes about
+    the static state the run starts from."""
+    dense = run.dense_series
+    rest = {k: float(dense[k][0]) for k in ("x_l", "x_r")}
+    keep = run.dense_time >= excitation.ROAD_FADE
+    return metrics.of_run(run.dense_time[keep], {k: v[keep] for k, v in dense.items()}, params, rest)
 
 
 #: the study of :func:`check`: ISO 8608 classes, speeds [m/s] and the metrics compared

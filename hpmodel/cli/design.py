@@ -17,7 +17,7 @@ from hpmodel.cli.options import (
     parsed_bounds,
     uses,
 )
-from hpmodel.cli.output import plot, save_figure
+from hpmodel.cli.output import plot, save_figure, table
 
 __all__ = ["add_parsers", "cmd_optimise", "OUTPUTS", "USES"]
 
@@ -115,11 +115,14 @@ def cmd_optimise(args: argparse.Namespace) -> object:
             {
                 "quantity": "re-simulated Wk RMS / peak roll",
                 "start": "",
-                "optimum": f"{result.resimulated['weighted_rms_vertical_m_per_s2']} / "
-                f"{result.resimulated['peak_roll_rad']}",
+                "optimum": " / ".join(
+                    "failed (see --json: resimulated.message)" if v is None else f"{v:.6g}"
+                    for v in (result.resimulated["weighted_rms_vertical_m_per_s2"], result.resimulated["peak_roll_rad"])
+                ),
             },
             {
-                "quantity": "re-simulated Wk RMS against the optimiser's",
+                "quantity": "re-simulated Wk RMS against the optimiser's"
+                + (" (the run after its 1 s fade-in)" if result.method == "spectral" else ""),
                 "start": "",
                 "optimum": _relative(result.resimulated["weighted_rms_vertical_difference"]),
             },
@@ -143,13 +146,24 @@ def cmd_optimise(args: argparse.Namespace) -> object:
                 for name, c in result.constraints.items()
             ),
             {
-                "quantity": f"Ipopt ({result.method})",
+                "quantity": f"Ipopt ({result.method}, {result.hessian} Hessian)",
                 "start": f"{result.iterations} iterations",
                 "optimum": result.status,
             },
         ]
     for line in result.resimulated["physical_limits_on_road"]:
         print(f"hpmodel optimise: warning: the optimum on the road with the physical limits: {line}", file=sys.stderr)
+    for name, value in result.variables.items():
+        low, high = result.bounds[name]
+        if min(value - low, high - value) <= 1e-6 * (high - low):
+            side = "lower" if value - low < high - value else "upper"
+            print(
+                f"hpmodel optimise: warning: {name} = {value:.6g} is at its {side} bound: a wider range may do better",
+                file=sys.stderr,
+            )
+    if not args.json:
+        road_text = f"ISO 8608 class {road[0]} at {road[1]:g} m/s for {road[2]:g} s (seed {road[3]})"
+        out = {"output": f"{args.config}, {result.method} method, {road_text}\n" + table(out)}
     if not result.success:
         raise Failed(out, f"Ipopt did not find an optimum: {result.status}")
     return out

@@ -12,7 +12,7 @@ import sys
 
 import numpy as np
 
-from hpmodel import configs, design, excitation, inputs, spectral, vehicle
+from hpmodel import configs, design, excitation, inputs, spectral, valves, vehicle
 from hpmodel.cli.options import (
     CIRCUIT_HELP,
     VALVE_USES,
@@ -77,6 +77,10 @@ def cmd_ride(args: argparse.Namespace) -> object:
         raise UsageError("give --config NAME|FILE (or --check)")
     config = configs.get(args.config)
     grid = _grid(args.sweep)
+    design.applicable(tuple(grid), config.name, chosen_valve(args), UsageError)
+    fixed = [n for n in grid if any(s.partition("=")[0].strip() == n for s in args.set or [])]
+    if fixed:
+        raise UsageError(f"--sweep varies {', '.join(fixed)}, which --set also sets: give it one way")
     system = vehicle.VehicleSystem(
         config,
         parameters(args),
@@ -89,7 +93,13 @@ def cmd_ride(args: argparse.Namespace) -> object:
     )
     if grid:
         return _sweep(args, system, grid)
-    head = {"config": config.name, "road_class": args.road_class, "speed_m_per_s": args.speed}
+    head = {
+        "config": config.name,
+        "valve": valves.name(system.valve),
+        "model": args.model,
+        "road_class": args.road_class,
+        "speed_m_per_s": args.speed,
+    }
     if args.spectral:
         r = spectral.ride(system, args.road_class, args.speed)
         result = {
@@ -143,8 +153,14 @@ def _grid(texts: list[str] | None) -> dict[str, np.ndarray]:
             raise UsageError(f"--sweep {text!r}: N must be a whole number of values, got {parts[2]!r}")
         count = inputs.integer(int(parts[2]), f"--sweep {name}'s N", UsageError, low=1, high=spectral.MAX_SWEEP)
         lo, hi = design.VARIABLES[name]
-        if not lo <= low <= high <= hi:
+        if not (lo <= low <= hi and lo <= high <= hi):
             raise UsageError(f"--sweep {name} = [{low:g}, {high:g}] is out of range: valid range is [{lo:g}, {hi:g}]")
+        if (low < high) != (count > 1):
+            raise UsageError(
+                f"--sweep {text!r}: give LOWER < UPPER with N > 1 values (or LOWER = UPPER with N = 1)"
+                if low <= high
+                else f"--sweep {text!r}: LOWER {low:g} is above UPPER {high:g}"
+            )
         if name in grid:
             raise UsageError(f"--sweep: {name!r} given twice")
         grid[name] = np.linspace(low, high, count)
@@ -153,14 +169,24 @@ def _grid(texts: list[str] | None) -> dict[str, np.ndarray]:
 
 def _sweep(args: argparse.Namespace, system: vehicle.VehicleSystem, grid: dict) -> object:
     """``ride --sweep``: every design's spectral metrics, ranked, the best ones checked in the time domain."""
+    count = int(np.prod([len(v) for v in grid.values()]))
+    seconds = spectral.sweep_work(count, args.jit)
+    if WORK_WARNING < seconds <= spectral.SWEEP_LIMIT:
+        print(
+            f"hpmodel ride: warning: screening {count:,} designs may take about {seconds / 60:.3g} min",
+            file=sys.stderr,
+        )
     result = spectral.sweep(
         system, grid, args.road_class, args.speed, args.best, args.seeds, args.duration, jit=args.jit
     )
     if result["jit"].startswith("not compiled"):
         print(f"hpmodel ride: warning: the screening ran uncompiled ({result['jit']})", file=sys.stderr)
     failed = [r for r in result["rows"] if "message" in r]
+    outside = [r for r in result["rows"] if r.get("warnings")]
     out = {
         "config": system.config.name,
+        "valve": valves.name(system.valve),
+        "model": args.model,
         "road_class": args.road_class,
         "speed_m_per_s": args.speed,
         "designs": result["designs"],
@@ -169,6 +195,7 @@ def _sweep(args: argparse.Namespace, system: vehicle.VehicleSystem, grid: dict) 
         "jit": result["jit"],
         "compile_seconds": result["compile_seconds"],
         "failed": len(failed),
+        "outside_assumptions": len(outside),
         "rows": result["rows"],
         "best": result["best"],
     }
@@ -181,24 +208,40 @@ def _sweep(args: argparse.Namespace, system: vehicle.VehicleSystem, grid: dict) 
             f"(rows with a message), e.g. {failed[0]['message']}",
             file=sys.stderr,
         )
+    if outside:
+        print(
+            f"hpmodel ride: warning: {len(outside)} of {result['designs']} designs are outside the spectral answer's "
+            f"assumptions (rows with warnings), e.g. {outside[0]['warnings'][0]}",
+            file=sys.stderr,
+        )
     if args.json:
         return out
     key = "weighted_rms_vertical_m_per_s2"
-    rows = [
-        {
-            **{n: r[n] for n in grid},
-            f"spectral {key}": r[f"spectral.{key}"],
-            f"time {key}": r.get(f"time.{key}", ""),
-            "difference": f"{r[f'difference.{key}']:+.1%}" if "message" not in r else r["message"],
-        }
-        for r in result["best"]
-    ]
+    checked = {tuple(r[n] for n in grid): r for r in result["best"]}
+    rows = []
+    for r in result["rows"][:SHOWN]:
+        judge = checked.get(tuple(r[n] for n in grid), {})
+        rows.append(
+            {
+                **{n: r[n] for n in grid},
+                f"spectral {key}": r.get(f"spectral.{key}", r.get("message", "")),
+                "outside assumptions": "yes" if r.get("warnings") else "",
+                f"time {key}": judge.get(f"time.{key}", judge.get("message", "")),
+                "difference": f"{judge[f'difference.{key}']:+.1%}" if f"difference.{key}" in judge else "",
+            }
+        )
+    shown = f"the first {len(rows)} of the ranking" if len(rows) < result["designs"] else "the ranking"
     out["output"] = (
-        f"{system.config.name}: {result['designs']} designs in {result['seconds']:.3g} s (spectral), class "
-        f"{args.road_class} at {args.speed:g} m/s; the best {len(rows)} against the mean of {args.seeds} runs of "
-        f"{args.duration:g} s\n" + table(rows)
+        f"{system.config.name} ({valves.name(system.valve)}): {result['designs']} designs in "
+        f"{result['seconds']:.3g} s (spectral, {result['jit']}), class {args.road_class} at {args.speed:g} m/s; "
+        f"{shown}, the best {len(checked)} against the mean of {args.seeds} runs of {args.duration:g} s\n" + table(rows)
     )
     return out
+
+
+#: the ranked designs ``ride --sweep`` shows on the terminal (all of them with --json), and the estimated seconds
+#: of screening above which it warns before it starts
+SHOWN, WORK_WARNING = 20, 600.0
 
 
 def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:

@@ -51,7 +51,8 @@ def test_exact_gradient_and_hessian_equal_central_differences(linear):
 
 @pytest.fixture(scope="module")
 def spectral_optimum():
-    return design.optimise("UC", {"strut.orifice_area": (2e-5, 3e-4)}, P, road=ROAD, method="spectral")
+    # a 6 s judge: its stationary part (after the 1 s fade-in) long enough to measure (spectral.MEASURED)
+    return design.optimise("UC", {"strut.orifice_area": (2e-5, 3e-4)}, P, road=("C", 25.0, 6.0, 1), method="spectral")
 
 
 def test_the_spectral_optimum_is_stationary_and_judged_in_the_time_domain(spectral_optimum):
@@ -69,9 +70,21 @@ def test_the_spectral_optimum_is_stationary_and_judged_in_the_time_domain(spectr
     slope = (wk(area + h) - wk(area - h)) / (2 * h)
     assert abs(slope * area) < 1e-4 * r.weighted_rms_after  # |d f / d ln a| within Ipopt's tolerance
     assert r.weighted_rms_after < r.weighted_rms_before
-    # the judge: the re-simulated road, its difference from the optimiser's number reported
-    judged = r.resimulated["weighted_rms_vertical_m_per_s2"]
+    # the judge: the re-simulated road's stationary part (what the spectral answer is of), its difference reported
+    judged = r.resimulated["stationary_weighted_rms_vertical_m_per_s2"]
     assert r.resimulated["weighted_rms_vertical_difference"] == pytest.approx(judged / r.weighted_rms_after - 1)
+    assert r.hessian == "exact"  # no roll limit: nothing but explicit functions
+
+
+def test_the_hessian_is_exact_unless_the_roll_step_is_a_dae():
+    # IDAS gives no second-order sensitivities of the step run with valves (Invalid_Number_Detected otherwise)
+    plain = design.Problem("UC", P, ("strut.orifice_area",), *design._road(ROAD, P), spectrum=("C", 25.0))
+    valved = design.Problem(
+        "UC", P, ("strut.orifice_area",), *design._road(ROAD, P), valve=design._valve("damping"), spectrum=("C", 25.0)
+    )
+    assert (plain.hessian(0.05), valved.hessian(0.05), valved.hessian(None)) == ("exact", "limited-memory", "exact")
+    time_method = design.Problem("UC", P, ("strut.orifice_area",), *design._road(ROAD, P))
+    assert time_method.hessian(0.05) == "limited-memory"
 
 
 @pytest.mark.slow  # 40 s: the spectral stage, then the time domain's from its optimum
@@ -109,7 +122,7 @@ def test_optimise_cli_with_the_spectral_method(capsys):
             "--method",
             "spectral",
             "--duration",
-            "2",
+            "6",
             "--json",
         ]
     )
@@ -173,6 +186,11 @@ def test_a_design_without_an_answer_keeps_its_row_saying_why():
         (["--sweep", "strut.orifice_area=1e-6:3e-4:3"], "is out of range: valid range is [1e-05, 0.0005]"),
         (["--best", "2"], "--best 2 goes with --sweep"),
         (["--sweep", "strut.orifice_area=2e-5:3e-4:3", "--spectral"], "does not go with"),
+        (["--sweep", "strut.orifice_area=3e-4:2e-5:3"], "LOWER 0.0003 is above UPPER 2e-05"),
+        (["--sweep", "strut.orifice_area=2e-5:3e-4:1"], "give LOWER < UPPER with N > 1 values"),
+        (["--sweep", "strut.orifice_area=2e-5:3e-4:3", "--set", "strut.orifice_area=1e-4"], "which --set also sets"),
+        (["--sweep", "valve.area_ratio=1:2:3"], "valve.area_ratio needs the damping valve"),
+        (["--sweep", "strut.orifice_area=2e-5:3e-4:100000"], "would take about 4.2 h to screen"),
     ],
 )
 def test_bad_sweeps_are_refused(argv, message, capsys):
@@ -180,6 +198,21 @@ def test_bad_sweeps_are_refused(argv, message, capsys):
 
     assert main(["ride", "--config", "IC-I", *argv]) == 2
     assert message in capsys.readouterr().err
+
+
+def test_a_sweep_of_a_variable_the_configuration_lacks_is_refused(capsys):
+    from hpmodel.cli import main
+
+    assert main(["ride", "--config", "UC", "--sweep", "pipe.diameter=0.01:0.05:3"]) == 2
+    assert "pipe.diameter cannot change UC: it has no interconnecting pipes" in capsys.readouterr().err
+
+
+def test_a_sweep_s_rows_say_where_the_linear_answer_is_outside_its_assumptions():
+    # RMS (RAW_OUTPUTS order) with the tyre force at 0.6 of the static load: 3 sigma lifts the tyres off
+    load = vehicle.static_tyre_load(P)
+    rms = np.array([1.0, 0.1, 0.005, 0.005, 0.6 * load, 0.6 * load, 0.2, 0.2])
+    row = spectral._screened({}, rms, np.array([-1.0, 0.0, 0.0, -2.0]), np.array([0.0]), 2, P)
+    assert any("the tyres leave the road" in w for w in row["warnings"])
 
 
 @pytest.mark.slow  # 25 s: the screening's compilation
