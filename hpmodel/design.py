@@ -251,7 +251,9 @@ def _bounds(bounds: dict, config: str, valve) -> dict[str, tuple[float, float]]:
     return out
 
 
-def applicable(names: tuple[str, ...], config: str, valve, error: type[Exception] = DesignError) -> None:
+def applicable(
+    names: tuple[str, ...], config: str, valve: valves.Valve | None, error: type[Exception] = DesignError
+) -> None:
     """Refuse (``error``) design variables of :data:`VARIABLES` that ``config`` with ``valve`` does not have: pipes
     without interconnecting pipes, the anti-roll bar without one, a valve's settings without that valve, the
     pipes with the normally-open valve (its thresholds are solved for the nominal pipe)."""

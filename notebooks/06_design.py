@@ -195,8 +195,9 @@ plt.show()
 # `method="spectral"` replaces the road run by the spectral ride metrics of the statistically linearised vehicle
 # on the road's class and speed (`hpmodel.spectral`): explicit functions of the design, so Ipopt runs with the
 # exact Hessian (the fixed point's root an unknown of the NLP, its residual a constraint). The same IC-I question
-# as above, spectral and then `spectral+time` (the spectral optimum as the time domain's start); each optimum
-# re-simulated on the road, its difference from the optimiser's number reported.
+# as above, spectral and then `spectral+time` (the spectral optimum as the time domain's start), on a 6 s road; each
+# optimum re-simulated on it, its difference from the optimiser's number reported (for the spectral method the run
+# after its 1 s fade-in: the stationary response the spectral answer is of).
 
 # %%
 import time  # noqa: E402
@@ -204,7 +205,7 @@ import time  # noqa: E402
 for method in ("spectral", "spectral+time"):
     began = time.perf_counter()
     r = design.optimise(
-        "IC-I", {"strut.orifice_area": (2e-5, 3e-4)}, p, roll_limit=0.05, road=("C", 25.0, 2.0, 1), method=method
+        "IC-I", {"strut.orifice_area": (2e-5, 3e-4)}, p, roll_limit=0.05, road=("C", 25.0, 6.0, 1), method=method
     )
     print(
         f"{method}: {r.status} in {r.iterations} iterations, {time.perf_counter() - began:.1f} s; area "

@@ -221,7 +221,8 @@ def test_a_compiled_sweep_equals_the_uncompiled_one(swept):
     compiled = spectral.sweep(system, {"strut.orifice_area": [3e-5, 1e-4, 2.5e-4]}, "C", 25.0, best=0, jit=True)
     assert compiled["jit"] == "compiled"
     for a, b in zip(compiled["rows"], swept["rows"]):  # the same C of the same expressions: to rounding
-        assert a == pytest.approx(b, rel=1e-12)
+        assert a.pop("warnings") == b["warnings"]
+        assert a == pytest.approx({k: v for k, v in b.items() if k != "warnings"}, rel=1e-12)
 
 
 def test_a_sweep_without_a_compiler_runs_uncompiled_and_says_why(monkeypatch):
