@@ -386,16 +386,8 @@ class Problem:
         quad = ca.vertcat(at("xdd_s_Wk") ** 2, *[x**2 for x in strokes], *[at(f"F_t{s}") ** 2 for s in "lr"])
         F = ca.integrator("ride", solver, {**problem, "quad": quad}, 0.0, duration, self._options(road))
         P = ca.MX.sym("P", len(self.names))
-        q = F(x0=self._start(self.ride), p=ca.vertcat(0.0, P))["qf"] / duration
-        clearance = min(self.params.strut.bump_clearance, self.params.strut.rebound_clearance)
-        load = vehicle.static_tyre_load(self.params)
-        return ca.Function(
-            "road",
-            [P],
-            [ca.sqrt(q[0]), 3 * ca.sqrt(q[1:3]) / clearance, ca.sqrt(q[3:5]) / load],
-            ["P"],
-            list(ROAD_OUTPUTS),
-        )
+        rms = ca.sqrt(F(x0=self._start(self.ride), p=ca.vertcat(0.0, P))["qf"] / duration)
+        return ca.Function("road", [P], self._ratios(rms[0], rms[1:3], rms[3:5]), ["P"], list(ROAD_OUTPUTS))
 
     def _spectral(self, road_class: str, speed: float) -> ca.Function:
         """``P -> (weighted RMS, working space ratio (l, r), tyre load ratio (l, r))`` of the statistically
@@ -411,8 +403,14 @@ class Problem:
 
     def _spectral_outputs(self, rms) -> list:
         """:data:`ROAD_OUTPUTS` from the RMS of :data:`hpmodel.spectral.RAW_OUTPUTS`."""
+        return self._ratios(rms[0], rms[2:4], rms[4:6])
+
+    def _ratios(self, weighted, strokes, tyres) -> list:
+        """:data:`ROAD_OUTPUTS` from the weighted RMS and the RMS strokes and tyre forces (left, right): three
+        strokes over the smaller stop clearance, the tyre force over the static load (as
+        :func:`hpmodel.metrics.of_run` defines them)."""
         clearance = min(self.params.strut.bump_clearance, self.params.strut.rebound_clearance)
-        return [rms[0], 3 * rms[2:4] / clearance, rms[4:6] / vehicle.static_tyre_load(self.params)]
+        return [weighted, 3 * strokes / clearance, tyres / vehicle.static_tyre_load(self.params)]
 
     def _rows(self, road, problem):
         """The ride system's output rows by name, as expressions of the integrator problem's symbols."""
@@ -463,17 +461,16 @@ class Problem:
         return ca.Function("roll", [P], [theta], ["P"], ["theta_s"])
 
     def constraints(
-        self, P: ca.MX, roll_limit: float | None, limits: dict[str, float], road: list | None = None
+        self, P: ca.MX, roll_limit: float | None, limits: dict[str, float], road: list
     ) -> tuple[ca.MX, np.ndarray, np.ndarray]:
-        """``(g, lbg, ubg)`` of the roll limit and the road ``limits`` at the design ``P`` (the road outputs
-        ``road``, default :attr:`road` at ``P``)."""
+        """``(g, lbg, ubg)`` of the roll limit and the road ``limits`` at the design ``P``, whose road outputs
+        are ``road`` (:meth:`formulation`)."""
         g, lo, hi = [], [], []
         if roll_limit is not None:
             theta = self.peak_roll(P)
             g.append(theta)
             lo.append(np.full(theta.numel(), -roll_limit))
             hi.append(np.full(theta.numel(), roll_limit))
-        road = self.road(P) if road is None else road
         for name, value in limits.items():  # as value / limit against 1: scaled alike
             expr = ca.vec(self.pressures(P) if name == "min_pressure" else road[ROAD_OUTPUTS.index(name)]) / value
             g.append(expr)
@@ -760,8 +757,8 @@ def _solve(
     if judge:
         result.resimulated = resimulate(config, problem.params, optimum, valve, *problem.source)
         # the time method's objective integrates the whole run, the spectral one is the stationary response's
-        key = "stationary_weighted_rms_vertical_m_per_s2" if problem.method == "spectral" else None
-        judged = result.resimulated[key or "weighted_rms_vertical_m_per_s2"]
+        stationary = "stationary_" if problem.method == "spectral" else ""
+        judged = result.resimulated[f"{stationary}weighted_rms_vertical_m_per_s2"]
         result.resimulated["weighted_rms_vertical_difference"] = (
             judged / result.weighted_rms_after - 1 if judged is not None else None
         )

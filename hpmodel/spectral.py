@@ -336,11 +336,11 @@ def ride(system: VehicleSystem, road_class: str = "C", speed: float = 25.0, poin
     rms, A = (np.array(x.full()) for x in linear.response(R, linear.system.free_values))
     covariance = np.array([[R[0], R[1]], [R[1], R[2]]]) @ np.array([[R[0], R[1]], [R[1], R[2]]])
     sigma = np.sqrt(np.diag(covariance))
-    poles = np.linalg.eigvals(A)
-    if np.max(poles.real) > 1e-9 * np.max(np.abs(poles)):  # a neutral mode (oil volume kept) is no instability
+    pole = _unstable_pole(A)
+    if pole is not None:
         raise hm.ModelError(
             f"{system.config.name}: the statistically linearised vehicle is unstable at RMS strut velocities "
-            f"{sigma[0]:.3g}, {sigma[1]:.3g} m/s (a pole at {poles[np.argmax(poles.real)]:.3g} 1/s)"
+            f"{sigma[0]:.3g}, {sigma[1]:.3g} m/s (a pole at {pole:.3g} 1/s)"
         )
     out = ride_metrics(rms.ravel(), system.params)
     links = (
@@ -421,12 +421,13 @@ def sweep(
     linear = Linearisation(system, road_class, speed)
     n = linear.system.expressions["X"].numel()
     began, compiled = clock.perf_counter(), "off"
-    screening = linear.screening()
     if jit:
         try:
             screening, compiled = linear.screening(jit=True), "compiled"
         except RuntimeError as err:
             compiled = f"not compiled: {str(err).splitlines()[-1]}"
+    if compiled != "compiled":
+        screening = linear.screening()
     compile_seconds = clock.perf_counter() - began
     designs = np.array(list(itertools.product(*values)), float).reshape(count, len(names))
     began = clock.perf_counter()
@@ -450,11 +451,8 @@ def sweep(
         except (VehicleError, hm.ModelError) as err:  # the other best designs are still checked
             checked.append({**row, "limits": [], "message": f"the time domain's check failed: {err}"})
             continue
-        out = {**row, "limits": judge["limits"]}
-        for k in CHECK_KEYS:
-            out[f"time.{k}"] = judge["metrics"][k]
-            out[f"difference.{k}"] = row[f"spectral.{k}"] / judge["metrics"][k] - 1
-        checked.append(out)
+        spectral_metrics = {k: row[f"spectral.{k}"] for k in CHECK_KEYS}
+        checked.append({**row, "limits": judge["limits"], **_against(spectral_metrics, judge["metrics"])})
     return {
         "designs": count,
         "seconds": seconds,
@@ -463,6 +461,24 @@ def sweep(
         "rows": rows,
         "best": checked,
     }
+
+
+def _against(spectral_metrics: dict, time_metrics: dict) -> dict:
+    """The time domain's value (``time.*``) of each metric of :data:`CHECK_KEYS` and the spectral one's relative
+    difference from it (``difference.*``)."""
+    out = {}
+    for key in CHECK_KEYS:
+        out[f"time.{key}"] = time_metrics[key]
+        out[f"difference.{key}"] = spectral_metrics[key] / time_metrics[key] - 1
+    return out
+
+
+def _unstable_pole(A: np.ndarray) -> complex | None:
+    """The pole of the state matrix ``A`` with the largest real part where that part is positive (a neutral mode,
+    the oil volume kept, is no instability), else None."""
+    poles = np.linalg.eigvals(A)
+    pole = poles[np.argmax(poles.real)]
+    return pole if pole.real > 1e-9 * np.max(np.abs(poles)) else None
 
 
 def _screened_alone(screening: ca.Function, design: np.ndarray) -> tuple[np.ndarray, ...]:
@@ -479,9 +495,8 @@ def _screened(row: dict, rms: np.ndarray, A: np.ndarray, residual: np.ndarray, n
     point's residual): its spectral metrics, or why it has none."""
     if not (np.isfinite(residual[0]) and residual[0] < 1e-8 and np.all(np.isfinite(rms)) and np.all(np.isfinite(A))):
         return {**row, "message": f"no fixed point of the statistical linearisation (residual {residual[0]:.2g} m/s)"}
-    poles = np.linalg.eigvals(A.reshape(n, n, order="F"))
-    if np.max(poles.real) > 1e-9 * np.max(np.abs(poles)):  # a neutral mode (oil volume kept) is no instability
-        pole = poles[np.argmax(poles.real)]
+    pole = _unstable_pole(A.reshape(n, n, order="F"))
+    if pole is not None:
         return {**row, "message": f"the statistically linearised vehicle is unstable (a pole at {pole:.3g} 1/s)"}
     out = ride_metrics(rms, params)
     return {**row, **{f"spectral.{k}": v for k, v in out.items()}, "warnings": outside(out)}
@@ -572,10 +587,9 @@ def check(
         except (SpectralError, VehicleError, hm.ModelError) as err:
             rows.append({**row, "message": str(err)})
             continue
-        for key in CHECK_KEYS:
-            a, b = answer.metrics[key], judge["metrics"][key]
-            row.update({f"spectral.{key}": a, f"time.{key}": b, f"standard_error.{key}": judge["standard_error"][key]})
-            row[f"difference.{key}"] = a / b - 1
+        row.update({f"spectral.{key}": answer.metrics[key] for key in CHECK_KEYS})
+        row.update({f"standard_error.{key}": judge["standard_error"][key] for key in CHECK_KEYS})
+        row.update(_against(answer.metrics, judge["metrics"]))
         row["limits"] = list(answer.warnings) + judge["limits"]
         row["outside_assumptions"] = bool(row["limits"])
         rows.append(row)

@@ -171,7 +171,7 @@ def _sweep(args: argparse.Namespace, system: vehicle.VehicleSystem, grid: dict) 
     """``ride --sweep``: every design's spectral metrics, ranked, the best ones checked in the time domain."""
     count = int(np.prod([len(v) for v in grid.values()]))
     seconds = spectral.sweep_work(count, args.jit)
-    if WORK_WARNING < seconds <= spectral.SWEEP_LIMIT:
+    if design.WORK_WARNING < seconds <= spectral.SWEEP_LIMIT:
         print(
             f"hpmodel ride: warning: screening {count:,} designs may take about {seconds / 60:.3g} min",
             file=sys.stderr,
@@ -239,9 +239,8 @@ def _sweep(args: argparse.Namespace, system: vehicle.VehicleSystem, grid: dict) 
     return out
 
 
-#: the ranked designs ``ride --sweep`` shows on the terminal (all of them with --json), and the estimated seconds
-#: of screening above which it warns before it starts
-SHOWN, WORK_WARNING = 20, 600.0
+#: the ranked designs ``ride --sweep`` shows on the terminal (all of them with --json)
+SHOWN = 20
 
 
 def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
