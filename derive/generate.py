@@ -29,7 +29,7 @@ from pathlib import Path
 
 import sympy as sp
 
-from derive import cavitation, closed_form, errata, fluid, gas, laws, network, published, struts, vehicle
+from derive import cavitation, closed_form, errata, fluid, full_vehicle, gas, laws, network, published, struts, vehicle
 from derive import compressible as comp
 from derive.cache import ShownStore
 from derive.emit import Port, SymbolicFunction, emit_module, input_port, output_port, stamp
@@ -407,6 +407,84 @@ def tyres() -> SymbolicFunction:
                 "N",
                 "tyres that cannot pull the road (smooth lift-off)",
             ),
+        ),
+    )
+
+
+def _full_ports(model: str):
+    qs = full_vehicle.coordinates(model)
+    rates = tuple(full_vehicle.VELOCITIES[full_vehicle.COORDINATES.index(q)] for q in qs)
+    return (
+        input_port("q", qs, "bounce, roll and pitch of the body; bounce and roll of each axle"),
+        input_port("qd", rates, "their rates"),
+    )
+
+
+def _full_road():
+    return input_port("road", full_vehicle.ROAD + full_vehicle.ROAD_RATES, "road inputs under the tyres, their rates")
+
+
+def full_motion() -> SymbolicFunction:
+    """Strut compressions and velocities of the full vehicle at its corners (:mod:`derive.full_vehicle`)."""
+    corners = full_vehicle.CORNERS
+    x = {f"x_{c}": full_vehicle.strut_compression(c) for c in corners}
+    return SymbolicFunction(
+        "full_motion",
+        "Compression and compression velocity of the struts of each corner of the full vehicle.",
+        _full_ports("full") + (input_port("p", (L_s, *full_vehicle.l_a.values()), "strut half track, axles"),),
+        (
+            output_port("x", x, "m", "strut compressions"),
+            output_port(
+                "v", {f"v_{c}": full_vehicle.time_rate(e) for c, e in zip(corners, x.values())}, "m/s", "velocities"
+            ),
+        ),
+    )
+
+
+def full_tyres() -> SymbolicFunction:
+    """Tyre forces at the corners of the full vehicle: linear, and tyres that cannot pull."""
+    corners = full_vehicle.CORNERS
+    return SymbolicFunction(
+        "full_tyres",
+        "Tyre forces of the full vehicle (up on the axle, minus static load): linear and with lift-off.",
+        _full_ports("full") + (_full_road(), input_port("p", full_vehicle.TYRE_PARAMETERS, "tyres, static loads")),
+        (
+            output_port("linear", {f"F_t{c}": full_vehicle.tyre_force(c) for c in corners}, "N", "linear tyres"),
+            output_port(
+                "contact",
+                {f"F_t{c}": full_vehicle.tyre_contact_force(c) for c in corners},
+                "N",
+                "tyres that cannot pull the road (smooth lift-off)",
+            ),
+        ),
+    )
+
+
+def full_dynamics(model: str) -> SymbolicFunction:
+    """Accelerations of the full vehicle (``model = "full"``) or its pitch plane (``"pitch"``) under given corner and
+    tyre forces (:func:`derive.full_vehicle.equations`)."""
+    acc = full_vehicle.equations(model)
+    qs = full_vehicle.coordinates(model)
+    angle = lambda q: q.name.startswith(("theta", "phi"))
+    return SymbolicFunction(
+        f"vehicle_dynamics_{model}",
+        f"Accelerations of the {'7-DOF full vehicle' if model == 'full' else 'pitch-plane vehicle'}, energies.",
+        _full_ports(model)
+        + (
+            _full_road(),
+            input_port("F", full_vehicle.FORCES, "suspension force of each corner"),
+            input_port("F_t", full_vehicle.TYRE_FORCES, "tyre forces, up on the axle, minus static load"),
+            input_port("a", (a_y, full_vehicle.a_x), "lateral and longitudinal acceleration"),
+            input_port("p", full_vehicle.PARAMETERS, "vehicle parameters"),
+        ),
+        (
+            output_port(
+                "qdd",
+                {f"{q.name}_dd": acc[q] for q in qs},
+                {f"{q.name}_dd": "rad/s^2" if angle(q) else "m/s^2" for q in qs},
+                "accelerations",
+            ),
+            output_port("energy", full_vehicle.energies(model), "J", "kinetic, tyre, bar and gravity-term energies"),
         ),
     )
 
@@ -854,7 +932,7 @@ def circuit_functions(circuit: hc.Circuit, thermal: bool = True) -> list[Symboli
     thermal = thermal and not net.accelerations and not any(s.name.startswith("Q_") for s in net.states)
     if thermal:
         out.append(forces(circuit, "derived", "thermal"))
-    if not (net.algebraic or net.states or net.accelerations):
+    if circuit.plane == "roll" and not (net.algebraic or net.states or net.accelerations):
         out.append(roll_damping(circuit, "derived"))
     if comp.derivable(circuit):
         out.append(compressible(circuit))
@@ -879,10 +957,24 @@ def model_module(model: str) -> str:
         functions += [compressible(c, "thermal") for c in thesis]
         functions += [cavitating(c) for c in thesis]
         functions += [f(c) for f in (circuit_design, circuit_stiffness) for c in thesis]
-        examples = [c for c in map(hc.preset, hc.presets()) if not c.published]
+        examples = [c for c in map(hc.preset, hc.presets()) if not c.published and c.plane == "roll"]
         functions += [f for c in examples for f in circuit_functions(c)]
     doc = (
         f"CasADi builders of the {model} model of hpmodel.\n\n"
+        "Each function returns a ``casadi.Function``; ``SIGNATURES`` lists the order and\n"
+        "units of every input and output.\n"
+    )
+    return emit_module(doc, functions)
+
+
+def full_module() -> str:
+    """Source of ``generated/full.py``: the full vehicle and its pitch plane (:mod:`derive.full_vehicle`) and the
+    four-wheel presets' circuits (derived model; their thermal gas on request, as a user's circuit's)."""
+    four_wheel = [c for c in map(hc.preset, hc.presets()) if c.plane == "full"]
+    functions = [full_motion(), full_tyres(), *(full_dynamics(m) for m in full_vehicle.LOCKED)]
+    functions += [f for c in four_wheel for f in circuit_functions(c, thermal=False)]
+    doc = (
+        "CasADi builders of the full vehicle and the four-wheel circuits (derived model).\n\n"
         "Each function returns a ``casadi.Function``; ``SIGNATURES`` lists the order and\n"
         "units of every input and output.\n"
     )
@@ -929,6 +1021,7 @@ def files(store: ShownStore | None = None) -> dict[str, str]:
                 gas_properties(),
             ],
         ),
+        "generated/full.py": full_module(),
         "generated/errata.py": errata_module(report),
         "docs/errata.md": stamp(md, "<!--", " -->") + md,
     }

@@ -417,26 +417,46 @@ def region_of(circuit: hc.Circuit) -> dict[str, hc.Region]:
     return {node: r for r in circuit.regions for node in r.nodes}
 
 
+def strut_load(circuit: hc.Circuit, strut: hc.Strut) -> sp.Symbol:
+    """The static load of one strut at the corner of ``strut``: ``W`` in the roll plane (one strut of a side's
+    ``N_u``), ``W_f`` or ``W_r`` on the front or rear axle of the full plane (one strut of a corner's)."""
+    if circuit.plane == "roll":
+        return W
+    axle = strut.suffix[0]
+    return symbol(f"W_{axle}", "N", f"static load of one strut, {'front' if axle == 'f' else 'rear'} axle")
+
+
 def static_solution(circuit: hc.Circuit, strut_syms: dict) -> dict[str, sp.Expr]:
-    """The static pressure of every region from the force balance of every strut at rest under the load ``W``
-    (one strut of a side's ``N_u``): ``p_1 A_1 - p_3 A_3 - P_a (A_1 - A_3) = W``."""
+    """The static pressure of every region from the force balance of every strut at rest under its load
+    (:func:`strut_load`): ``p_1 A_1 - p_3 A_3 - P_a (A_1 - A_3) = W``."""
     regions = region_of(circuit)
     unknown = {r.name: sp.Symbol(f"p_{r.name}") for r in circuit.regions}
+    preset = {}  # the regions whose accumulator sets their static pressure (a precharge the loads leave open)
+    for acc in circuit.accumulators:
+        if "static_pressure" in dict(acc.settings):
+            name = circuit.accumulator_symbol(acc, "static_pressure")
+            preset[regions[acc.name].name] = symbol(name, "Pa", f"static pressure set by accumulator {acc.name}")
     equations = []
     for strut in circuit.ordered_struts:
         s = strut_syms[strut.name]
         p1, p3 = (unknown[regions[f"{strut.name}.{c}"].name] for c in ("1", "3"))
         equations.append(
-            p1 * s["main_piston_area"] - p3 * s["annular_area"] - P_a * (s["main_piston_area"] - s["annular_area"]) - W
+            p1 * s["main_piston_area"]
+            - p3 * s["annular_area"]
+            - P_a * (s["main_piston_area"] - s["annular_area"])
+            - strut_load(circuit, strut)
         )
-    sol = sp.solve(equations, list(unknown.values()), dict=True)
-    if len(sol) != 1 or set(sol[0]) != set(unknown.values()):
+    equations = [e.subs({unknown[r]: p for r, p in preset.items()}) for e in equations]
+    open_ = [u for r, u in unknown.items() if r not in preset]
+    sol = sp.solve(equations, open_, dict=True)
+    if len(sol) != 1 or set(sol[0]) != set(open_):
         raise hc.CircuitError(
             f"{circuit.source}: the static pressures of its regions ({', '.join(unknown)}) are not "
             "determined by the struts' loads: every region must reach a piston, and the pistons "
-            "must carry the loads at one pressure per region"
+            "must carry the loads at one pressure per region (where struts are preloaded against each "
+            "other, set static_pressure on an accumulator of a region the loads leave open)"
         )
-    return {r: sp.simplify(sol[0][u]) for r, u in unknown.items()}
+    return {r: preset[r] if r in preset else sp.simplify(sol[0][u]) for r, u in unknown.items()}
 
 
 def static_pressures(circuit: hc.Circuit, strut_syms: dict) -> dict[str, sp.Symbol]:

@@ -16,9 +16,18 @@ import numpy as np
 
 from hpmodel import console
 from hpmodel import model as hm
-from hpmodel.vehicle import COORDINATES, STATE_SCALE, VehicleError, VehicleSystem
+from hpmodel.vehicle import VehicleError, VehicleSystem
 
-__all__ = ["Linearisation", "linearise", "Mode", "roll_frequency", "roll_gradient", "static_state"]
+__all__ = [
+    "inputs_of",
+    "Linearisation",
+    "linearise",
+    "Mode",
+    "pitch_gradient",
+    "roll_frequency",
+    "roll_gradient",
+    "static_state",
+]
 
 
 @dataclass(frozen=True)
@@ -34,17 +43,32 @@ class Mode:
 
 @dataclass(frozen=True)
 class Linearisation:
-    """``X' = A X + B u`` about a state, ``u = (x_ol, x_or, x_ol', x_or', a_y)``, and its modes by frequency."""
+    """``X' = A X + B u`` about a state, ``u`` of :func:`inputs_of`, and its modes by frequency."""
 
     A: np.ndarray
     B: np.ndarray
     modes: tuple[Mode, ...]
 
 
+def inputs_of(system: VehicleSystem) -> tuple[str, ...]:
+    """The input vector ``u`` of :func:`linearise`: the road under each tyre and its rate, ``a_y`` and, on two
+    axles, ``a_x`` (roll plane: ``x_ol, x_or, x_ol', x_or', a_y``)."""
+    road = system.road_names
+    return (*road, *(f"xd{r[1:]}" for r in road), "a_y", *(("a_x",) if system.mechanics.two_axles else ()))
+
+
+def _inputs(system: VehicleSystem) -> ca.SX:
+    e = system.expressions["excitation"]
+    return ca.vertcat(e["road"], e["a_y"], *((e["a_x"],) if system.mechanics.two_axles else ()))
+
+
 @functools.lru_cache(maxsize=32)
-def static_state(system: VehicleSystem, road: float = 0.0, lateral: float = 0.0) -> np.ndarray:
-    """Static state ``X`` of ``system`` under a still road raised by ``road`` [m] under both tyres and a steady
-    lateral acceleration ``lateral`` [m/s^2]: ``q' = 0`` and the root ``q`` of ``q'' = 0`` (Newton from rest),
+def static_state(
+    system: VehicleSystem, road: float = 0.0, lateral: float = 0.0, longitudinal: float = 0.0
+) -> np.ndarray:
+    """Static state ``X`` of ``system`` under a still road raised by ``road`` [m] under every tyre, a steady
+    lateral acceleration ``lateral`` and (two axles) longitudinal acceleration ``longitudinal`` [m/s^2]: ``q' = 0``
+    and the root ``q`` of ``q'' = 0`` (Newton from rest),
     e.g. the rolled body about which section 4.3.1's step response oscillates; where the circuit's links move gas,
     also the volumes they have passed, so that no link carries a drop at rest (``T r(q, s, z = 0) = 0``, ``T``
     the links' share of the states' rates; an inertant link's flow, a state, is zero at rest, and its rate, the
@@ -57,22 +81,25 @@ def static_state(system: VehicleSystem, road: float = 0.0, lateral: float = 0.0)
         )
     e = system.expressions
     states = system.suspension.states
-    flows = [8 + i for i, s in enumerate(states) if s.startswith("Q_")]  # the inertant links' flows: 0 at rest
-    temperatures = [8 + i for i, s in enumerate(states) if s.startswith("T_")]
-    volumes = [8 + i for i, s in enumerate(states) if not s.startswith(("Q_", "T_"))]
+    n = len(system.mechanics.coordinates)
+    flows = [2 * n + i for i, s in enumerate(states) if s.startswith("Q_")]  # the inertant links' flows: 0 at rest
+    temperatures = [2 * n + i for i, s in enumerate(states) if s.startswith("T_")]
+    volumes = [2 * n + i for i, s in enumerate(states) if not s.startswith(("Q_", "T_"))]
     n_s = len(volumes)
-    q = ca.SX.sym("q", 4 + n_s)
+    q = ca.SX.sym("q", n + n_s)
     X = ca.SX.zeros(e["X"].numel())
-    X[:4] = q[:4]
+    X[:n] = q[:n]
     wall = system.params.gas.wall_temperature
     for i in temperatures:
         X[i] = wall
     for k, i in enumerate(volumes):
-        X[i] = q[4 + k]
-    subs = [e["X"], e["Z"], e["excitation"]["road"], e["excitation"]["a_y"], e["P"]]
-    at = [X, ca.DM.zeros(e["Z"].numel()), ca.DM([road, road, 0.0, 0.0]), lateral, ca.DM(system.free_values)]
-    acc = ca.substitute([e["ode"][4:8]], subs, at)[0]
-    equations = [acc / ca.DM([1e4, 1e4, 1e4, 1e4])]
+        X[i] = q[n + k]
+    tyres = len(system.road_names)
+    u = [road] * tyres + [0.0] * tyres + [lateral] + ([longitudinal] if system.mechanics.two_axles else [])
+    subs = [e["X"], e["Z"], _inputs(system), e["P"]]
+    at = [X, ca.DM.zeros(e["Z"].numel()), ca.DM(u), ca.DM(system.free_values)]
+    acc = ca.substitute([e["ode"][n : 2 * n]], subs, at)[0]
+    equations = [acc / 1e4]
     if n_s:
         rates = e["ode"][volumes]
         r = ca.mtimes(ca.jacobian(rates, e["Z"]), e["alg"])  # s' = T z: constant
@@ -86,7 +113,7 @@ def static_state(system: VehicleSystem, road: float = 0.0, lateral: float = 0.0)
         {"abstol": 1e-12, "max_iter": 50},
     )
     try:
-        root = np.array(console.solve(solve, np.zeros(4 + n_s)).full()).ravel()
+        root = np.array(console.solve(solve, np.zeros(n + n_s)).full()).ravel()
     except RuntimeError as err:
         raise hm.ModelError(
             f"{system.config.name} ({system.model}): no static equilibrium found under road "
@@ -95,14 +122,14 @@ def static_state(system: VehicleSystem, road: float = 0.0, lateral: float = 0.0)
     if not np.all(np.isfinite(root)):
         raise hm.ModelError(f"{system.config.name} ({system.model}): static equilibrium is not finite: {root}")
     out = np.zeros(len(system.states))
-    out[:4], out[volumes], out[temperatures] = root[:4], root[4:], wall
+    out[:n], out[volumes], out[temperatures] = root[:n], root[n:], wall
     return out
 
 
 @functools.lru_cache(maxsize=32)
 def linearise(system: VehicleSystem, at: tuple | None = None, inputs: tuple | None = None) -> Linearisation:
     """State matrix ``A = df/dX`` and input matrix ``B = df/du`` of ``system`` at its equilibrium (or at the state
-    ``at``, a tuple of its states, under the inputs ``inputs``), ``u = (x_ol, x_or, x_ol', x_or', a_y)``, with the
+    ``at``, a tuple of its states, under the inputs ``inputs``), ``u`` of :func:`inputs_of`, with the
     modes' frequencies and damping ratios. About a deflected state (the rolled body under a steady lateral
     acceleration) the gas springs are no longer symmetric and the modes differ from those at rest.
 
@@ -110,7 +137,7 @@ def linearise(system: VehicleSystem, at: tuple | None = None, inputs: tuple | No
     (``dZ/dX = -g_Z^-1 g_X``), at the values consistent with the state (Newton on their residuals).
     """
     e = system.expressions
-    u = ca.vertcat(e["excitation"]["road"], e["excitation"]["a_y"])
+    u = _inputs(system)
     args = [e["X"], e["Z"], u, e["P"]]
     jac = ca.Function(
         "linearisation",
@@ -125,9 +152,10 @@ def linearise(system: VehicleSystem, at: tuple | None = None, inputs: tuple | No
         ],
     )
     X = system.equilibrium if at is None else np.asarray(at, dtype=float)
-    U = np.zeros(5) if inputs is None else np.asarray(inputs, dtype=float)
-    if X.shape != (len(system.states),) or U.shape != (5,) or not (np.all(np.isfinite(X)) and np.all(np.isfinite(U))):
-        raise VehicleError(f"linearise: need a finite state of {len(system.states)} values and 5 inputs")
+    m = u.numel()
+    U = np.zeros(m) if inputs is None else np.asarray(inputs, dtype=float)
+    if X.shape != (len(system.states),) or U.shape != (m,) or not (np.all(np.isfinite(X)) and np.all(np.isfinite(U))):
+        raise VehicleError(f"linearise: need a finite state of {len(system.states)} values and {m} inputs")
     Z = np.zeros(len(system.algebraic))
     if system.algebraic and at is not None:
         residual = ca.Function(
@@ -146,16 +174,18 @@ def linearise(system: VehicleSystem, at: tuple | None = None, inputs: tuple | No
             "it lies outside the model's domain (a gas volume at or below zero)"
         )
     eig, vec = np.linalg.eig(fx)
+    coordinates = system.mechanics.coordinates
+    n = len(coordinates)
     modes = []
     for lam, shape in zip(eig, vec.T):
         if lam.imag <= 0:
             continue
-        share = np.abs(shape[:4]) / np.array(STATE_SCALE[:4]) + 1e-300
+        share = np.abs(shape[:n]) / np.array(system.mechanics.scale[:n]) + 1e-300
         share = share / share.sum()
         modes.append(
             Mode(
-                COORDINATES[int(np.argmax(share))],
-                dict(zip(COORDINATES, share.tolist())),
+                coordinates[int(np.argmax(share))],
+                dict(zip(coordinates, share.tolist())),
                 abs(lam) / (2 * math.pi),
                 lam.imag / (2 * math.pi),
                 -lam.real / abs(lam),
@@ -168,6 +198,15 @@ def roll_gradient(system: VehicleSystem, lateral: float = 1.0) -> float:
     """Steady sprung roll per unit lateral acceleration [rad per m/s^2] under ``lateral`` [m/s^2]
     (:func:`static_state`; its magnitude: the sign says only which side rises)."""
     return abs(float(static_state(system, lateral=lateral)[1])) / lateral
+
+
+def pitch_gradient(system: VehicleSystem, longitudinal: float = -1.0) -> float:
+    """Steady body pitch per unit deceleration [rad per m/s^2] under ``longitudinal`` [m/s^2] (braking: negative) of
+    a two-axle vehicle (:func:`static_state`; nose down positive)."""
+    if not system.mechanics.two_axles:
+        raise VehicleError(f"pitch_gradient: the {system.vehicle} vehicle does not pitch")
+    phi = float(static_state(system, longitudinal=longitudinal)[system.mechanics.coordinates.index("phi_s")])
+    return phi / -longitudinal
 
 
 def roll_frequency(system: VehicleSystem, at: tuple | None = None, inputs: tuple | None = None) -> float:

@@ -5,9 +5,11 @@ it (``hpmodel/circuits/*.toml``). This module reads and checks a circuit without
 runtime uses it to find a circuit's generated functions and parameter values, :mod:`derive.network`
 to derive them. A circuit names
 
-* **struts** at the corners of its plane (``plane = "roll"``: ``left``, ``right``), each of a thesis
+* **struts** at the corners of its plane (``plane = "roll"``: ``left``, ``right``; ``plane = "full"``:
+  ``front_left``, ``front_right``, ``rear_left``, ``rear_right``), each of a thesis
   type (``I``, ``II``, ``IIa``: the areas of the parameter set, the floating piston on the rod
-  area ``A_e`` for type I and on the main piston area ``A_1`` for types II, IIa; section 2.2) or with
+  area ``A_e`` for type I and on the main piston area ``A_1`` for types II, IIa; section 2.2; ``ram``: those
+  areas without a floating piston, no gas) or with
   its own areas; its oil chambers are nodes ``STRUT.1`` (above the main piston), ``STRUT.2`` (on the
   floating piston, loaded by the gas of chamber 4) and ``STRUT.3`` (the annulus); a strut without a
   floating piston has chambers 1 and 3 only;
@@ -46,7 +48,7 @@ Schema 1::
     published = "cross_13"        # presets only: the thesis layout of the printed equations
     orifice_area = 58e-6          # m^2, the circuit's default of strut.orifice_area
 
-    [struts.left]                 # STRUT: type = "I" | "II" | "IIa", or its own areas:
+    [struts.left]                 # STRUT: type = "I" | "II" | "IIa" | "ram", or its own areas:
     type = "I"                    #   main_piston_area, annular_area [, floating_piston_area]
                                   #   [, static_gas_volume]; corner = "left" (default: the name)
     [accumulators.NAME]           # gas_volume (static, at the region's pressure) or
@@ -87,6 +89,7 @@ __all__ = [
     "check",
     "Circuit",
     "CircuitError",
+    "FOUR_WHEEL_ORDER",
     "Link",
     "LINK_KINDS",
     "LINK_SETTINGS",
@@ -115,11 +118,13 @@ __all__ = [
 
 SCHEMA = 1
 #: corners of each plane, in the order of the generated functions' entries
-PLANES = {"roll": ("left", "right")}
+PLANES = {"roll": ("left", "right"), "full": ("front_left", "front_right", "rear_left", "rear_right")}
 #: the suffix a corner's symbols and labels carry (``x_l``, ``P_1l``)
-SUFFIXES = {"left": "l", "right": "r"}
+SUFFIXES = {"left": "l", "right": "r", "front_left": "fl", "front_right": "fr", "rear_left": "rl", "rear_right": "rr"}
 #: thesis strut types and the area their floating piston rides on (section 2.2)
-STRUT_TYPES = {"I": "effective", "II": "main", "IIa": "main"}
+#: strut types and the area their floating piston rides on (section 2.2); ``ram``: the thesis' areas without a
+#: floating piston (chambers 1 and 3, no gas: a double-acting ram of circuits whose gas is in accumulators)
+STRUT_TYPES = {"I": "effective", "II": "main", "IIa": "main", "ram": None}
 #: branch kinds
 BRANCH_KINDS = ("orifice", "check_valve", "pipe", "damping_valve", "normally_open_valve")
 LINK_KINDS = ("anti_roll_bar",)
@@ -128,6 +133,8 @@ PIPE_FRICTION = ("laminar", "turbulent")
 PRESET_FOLDER = Path(__file__).resolve().parent / "circuits"
 #: the order in which the presets are listed
 PRESET_ORDER = ("UC", "UC-RB", "IC-I", "IC-II", "IC-IIa")
+#: the four-wheel presets (plane ``full``), in the order they are listed and compared
+FOUR_WHEEL_ORDER = ("full-UC", "full-IC-I", "full-IC-IIa", "full-X", "full-anti-pitch", "full-warp-free")
 _NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
 
 
@@ -189,6 +196,12 @@ ACCUMULATOR_SETTINGS = {
         low_inclusive=True,
         default="fluid.polytropic_index",
         description="polytropic index of the gas",
+    ),
+    "static_pressure": Setting(
+        unit="Pa",
+        high=1e9,
+        description="static pressure (absolute) of the accumulator's region, its precharge: only where the struts' "
+        "loads leave it open (struts preloaded against each other, as in a warp-free circuit)",
     ),
 }
 ORIFICE = {
@@ -298,7 +311,9 @@ class Strut:
     @property
     def has_gas(self) -> bool:
         """Whether the strut has a floating piston and gas (chambers 2 and 4)."""
-        return self.type is not None or "floating_piston_area" in dict(self.settings)
+        return (self.type is not None and STRUT_TYPES[self.type] is not None) or "floating_piston_area" in dict(
+            self.settings
+        )
 
     @property
     def chambers(self) -> tuple[str, ...]:
@@ -600,7 +615,7 @@ class Circuit:
             vals[self.accumulator_symbol(a, "polytropic_index")] = settings.get(
                 "polytropic_index", params.fluid.polytropic_index
             )
-            for key in ("gas_volume", "charge_pressure", "charge_volume"):
+            for key in ("gas_volume", "charge_pressure", "charge_volume", "static_pressure"):
                 if key in settings:
                     vals[self.accumulator_symbol(a, key)] = settings[key]
         return vals
@@ -676,6 +691,7 @@ _STEMS = {
     "charge_pressure": "P_C",
     "charge_volume": "V_C",
     "polytropic_index": "n",
+    "static_pressure": "P_set",
 }
 
 
@@ -803,7 +819,7 @@ def parse(text: str, source: str = "<string>") -> Circuit:
         given = dict(settings)
         if kind is None and not {"main_piston_area", "annular_area"} <= set(given):
             raise CircuitError(f"{where}: a strut without a thesis type needs main_piston_area and annular_area")
-        if kind is not None and "floating_piston_area" in given:
+        if STRUT_TYPES.get(kind) is not None and "floating_piston_area" in given:
             raise CircuitError(f"{where}: type {kind} sets the floating piston area; leave out floating_piston_area")
         main = given.get("main_piston_area")
         if main is not None and not given.get("annular_area", 0.0) < main:
@@ -1053,6 +1069,9 @@ def preset(name: str) -> Circuit:
 
 
 def presets() -> tuple[str, ...]:
-    """The names of the shipped presets, the thesis' configurations first."""
+    """The names of the shipped presets: the thesis' configurations, the other roll-plane examples, the four-wheel
+    circuits."""
     found = sorted(p.stem for p in PRESET_FOLDER.glob("*.toml"))
-    return tuple(n for n in PRESET_ORDER if n in found) + tuple(n for n in found if n not in PRESET_ORDER)
+    ordered = PRESET_ORDER + FOUR_WHEEL_ORDER
+    rest = tuple(n for n in found if n not in ordered)
+    return tuple(n for n in PRESET_ORDER if n in found) + rest + tuple(n for n in FOUR_WHEEL_ORDER if n in found)

@@ -86,6 +86,10 @@ def parameter_values(config: Circuit, p: Parameters) -> dict[str, float]:
         "c_f": p.strut.piston_stop_damping,
         "f_f": p.strut.piston_stop_volume_fraction,
     }
+    if config.plane == "full":  # one strut of a corner's (half a side's N_u) carries its axle's share of the weight
+        per_corner = p.vehicle.struts_per_side / 2
+        share = {"f": p.axles.front_share, "r": 1 - p.axles.front_share}
+        thesis.update({f"W_{a}": share[a] * p.vehicle.sprung_mass * p.vehicle.gravity / (2 * per_corner) for a in "fr"})
     return {**thesis, **config.parameter_values(p)}
 
 

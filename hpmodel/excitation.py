@@ -43,6 +43,7 @@ from numpy.typing import ArrayLike
 from hpmodel import inputs
 
 __all__ = [
+    "BrakingStep",
     "CHECK_SEGMENTS",
     "cross_spectral_density",
     "Excitation",
@@ -66,12 +67,15 @@ __all__ = [
     "SWEPT_FREQUENCY",
     "SweptHarmonic",
     "TimeSeries",
+    "TwistDitch",
     "welch_segments",
 ]
 
 PHASES = ("in", "out")
 NAMES = (
     "lateral-step",
+    "braking-step",
+    "twist-ditch",
     "sine-with-dwell",
     "bump-in-phase",
     "bump-out-of-phase",
@@ -121,13 +125,30 @@ class Excitation:
     """
 
     symbols = ()
+    #: whether the input needs two axles (a longitudinal acceleration, a twist of the road under four tyres)
+    two_axles = False
+    #: the speed [m/s] at which the vehicle drives over the input, for a two-axle vehicle's rear axle to meet it
+    #: ``axles.wheelbase / speed`` after the front (:meth:`corners`); None: every axle at once (a four-post rig)
+    speed = None
 
     def road(self, t: ca.SX) -> tuple[ca.SX | float, ...]:
         """``(x_ol, x_or, x_ol', x_or')`` [m, m/s] at time ``t`` (CasADi expression)."""
         return (0.0, 0.0, 0.0, 0.0)
 
+    def corners(self, t: ca.SX, delay: float) -> tuple[ca.SX | float, ...]:
+        """The road under the four tyres of a two-axle vehicle and its rates, ``(x_ofl, x_ofr, x_orl, x_orr,
+        x_ofl', ...)`` [m, m/s]: the front axle on :meth:`road` at ``t``, the rear on it at ``t - delay``."""
+        tau = ca.SX.sym("tau")  # the road of a symbol, then at t - delay (a table's rates differentiate in time)
+        front = self.road(t)
+        rear = [ca.substitute(ca.SX(e), tau, t - delay) for e in self.road(tau)]
+        return (front[0], front[1], rear[0], rear[1], front[2], front[3], rear[2], rear[3])
+
     def lateral(self, t: ca.SX) -> ca.SX | float:
         """Lateral acceleration ``a_y`` [m/s^2] at time ``t`` (CasADi expression)."""
+        return 0.0
+
+    def longitudinal(self, t: ca.SX) -> ca.SX | float:
+        """Longitudinal acceleration ``a_x`` [m/s^2] at time ``t`` (forward positive; two-axle vehicles only)."""
         return 0.0
 
     @property
@@ -163,11 +184,16 @@ class Excitation:
         return []
 
     def sample(self, times: Sequence[float] | np.ndarray) -> dict[str, np.ndarray]:
-        """The input at ``times`` [s]: road inputs, their rates and ``a_y``."""
+        """The input at ``times`` [s]: road inputs, their rates, ``a_y`` and ``a_x``."""
         t = ca.SX.sym("t")
-        f = ca.Function("input", [t], [ca.vertcat(*self.road(t), self.lateral(t))])
+        f = ca.Function("input", [t], [ca.vertcat(*self.road(t), self.lateral(t), self.longitudinal(t))])
         values = np.array(f.map(len(times))(np.asarray(times, float)).full())
-        return dict(zip(("x_ol", "x_or", "xd_ol", "xd_or", "a_y"), values))
+        return dict(zip(("x_ol", "x_or", "xd_ol", "xd_or", "a_y", "a_x"), values))
+
+
+def _rounded_step(magnitude: float, sigma: float, t: ca.SX) -> ca.SX:
+    """Eq 4.2's rounded step ``X (1 - e^(-sigma t) (1 + sigma t))``."""
+    return magnitude * (1 - ca.exp(-sigma * t) * (1 + sigma * t))
 
 
 @dataclass(frozen=True)
@@ -191,7 +217,7 @@ class LateralStep(Excitation):
 
     def lateral(self, t: ca.SX) -> ca.SX | float:
         """``a_y`` [m/s^2] at time ``t``: eq 4.2's rounded step."""
-        return self.magnitude * (1 - ca.exp(-self.sigma * t) * (1 + self.sigma * t))
+        return _rounded_step(self.magnitude, self.sigma, t)
 
     @property
     def shortest_feature(self) -> float:
@@ -207,6 +233,90 @@ class LateralStep(Excitation):
     def label(self) -> str:
         """Name in messages: the step and its magnitude [m/s^2]."""
         return f"lateral step {self.magnitude:g} m/s^2"
+
+
+@dataclass(frozen=True)
+class BrakingStep(LateralStep):
+    """Rounded step of deceleration (beyond the thesis; two-axle vehicles): eq 4.2's shape in the longitudinal
+    acceleration, ``a_x = -X (1 - e^(-sigma t) (1 + sigma t))``, ``X`` [m/s^2] (default 3, a firm stop) and ``sigma``
+    as :class:`LateralStep`'s."""
+
+    two_axles = True
+
+    def __post_init__(self):
+        _positive("braking step magnitude [m/s^2]", self.magnitude, 20.0)
+        _positive("braking step sigma [1/s]", self.sigma, 1e4)
+
+    def lateral(self, t: ca.SX) -> ca.SX | float:
+        """No lateral acceleration."""
+        return 0.0
+
+    def longitudinal(self, t: ca.SX) -> ca.SX | float:
+        """``a_x`` [m/s^2] at time ``t``: the rounded step of deceleration."""
+        return -_rounded_step(self.magnitude, self.sigma, t)
+
+    @property
+    def label(self) -> str:
+        """Name in messages: the step and its magnitude [m/s^2]."""
+        return f"braking step {self.magnitude:g} m/s^2"
+
+
+@dataclass(frozen=True)
+class TwistDitch(Excitation):
+    """A twist ditch (beyond the thesis; two-axle vehicles): from ``start`` the front-left and rear-right tyres rise
+    by ``height`` [m] and the front-right and rear-left fall by it, each along a half-cosine ramp of ``ramp`` [s], held
+    ``hold`` [s], then back along the same ramp: a pure warp input, the road under the diagonals against each other.
+    Defaults: 0.05 m (a 0.1 m twist between the diagonals, within the thesis' struts' rebound clearance on the coach's
+    beam axles), 1 s ramps, 2 s held."""
+
+    two_axles = True
+    height: float = 0.05
+    ramp: float = 1.0
+    hold: float = 2.0
+    start: float = 0.5
+
+    def __post_init__(self):
+        _positive("twist ditch height [m]", self.height, 1.0)
+        _positive("twist ditch ramp [s]", self.ramp, 100.0)
+        _positive("twist ditch hold [s]", self.hold, 1000.0)
+        _start("twist ditch", self.start)
+
+    def _profile(self, t: ca.SX) -> tuple[ca.SX, ca.SX]:
+        up, down = self.start + self.ramp + self.hold, self.start + 2 * self.ramp + self.hold
+        w = math.pi / self.ramp
+        rise = (1 - ca.cos(w * (t - self.start))) / 2
+        fall = (1 + ca.cos(w * (t - up))) / 2
+        shape = ca.if_else(
+            t < self.start,
+            0.0,
+            ca.if_else(t < self.start + self.ramp, rise, ca.if_else(t < up, 1.0, ca.if_else(t < down, fall, 0.0))),
+        )
+        return self.height * shape, ca.jacobian(self.height * shape, t)
+
+    def road(self, t: ca.SX) -> tuple[ca.SX | float, ...]:
+        """The front axle's part, ``(h, -h, h', -h')``."""
+        z, rate = self._profile(t)
+        return z, -z, rate, -rate
+
+    def corners(self, t: ca.SX, delay: float) -> tuple[ca.SX | float, ...]:
+        """The four tyres at once (no delay: the vehicle stands on the ditch): fl, rr up and fr, rl down."""
+        z, rate = self._profile(t)
+        return z, -z, -z, z, rate, -rate, -rate, rate
+
+    @property
+    def shortest_feature(self) -> float:
+        """A quarter of the ramp [s]."""
+        return self.ramp / 4
+
+    @property
+    def end(self) -> float:
+        """When the tyres are level again [s]."""
+        return self.start + 2 * self.ramp + self.hold
+
+    @property
+    def label(self) -> str:
+        """Name in messages: the height [m]."""
+        return f"twist ditch {self.height:g} m"
 
 
 @dataclass(frozen=True)
@@ -281,9 +391,12 @@ class RoadPulse(Excitation):
     height: float = 0.05
     frequency: float = 1.333
     start: float = 0.5
+    #: the speed [m/s] over the bump (section 4.2: 3 m at 8 m/s), for a two-axle vehicle's rear axle
+    speed: float = 8.0
 
     def __post_init__(self):
         _phase(self.phase)
+        _positive("pulse speed [m/s]", self.speed, 100.0)
         _positive("pulse height [m]", self.height, 1.0)
         _positive("pulse frequency [Hz]", self.frequency, 1e4)
         _start("pulse", self.start)
@@ -392,6 +505,8 @@ class TimeSeries(Excitation):
     interpolation: str = "linear"
     #: time [s] over which the input is faded in from zero (a random road's :data:`ROAD_FADE`; 0: none)
     fade: float = 0.0
+    #: the speed [m/s] the samples were driven at (a random road's; None: a table under every axle at once)
+    speed: float | None = None
 
     def __post_init__(self):
         for name in ("time", "x_ol", "x_or", "a_y"):
@@ -564,6 +679,7 @@ def random_road(road_class: str, speed: float, duration: float, seed: int, track
         source=f"ISO 8608 class {road_class} road at {speed:g} m/s (seed {seed})",
         interpolation="bspline",
         fade=ROAD_FADE,
+        speed=speed,
     )
 
 
@@ -677,6 +793,8 @@ def get(
     inputs.instance(name, "excitation name", str, ExcitationError, f"one of {', '.join(NAMES)}")
     uses = {
         "lateral-step": ("amplitude",),
+        "braking-step": ("amplitude",),
+        "twist-ditch": ("amplitude",),
         "sine-with-dwell": ("amplitude", "frequency"),
         "bump-in-phase": ("amplitude", "frequency"),
         "bump-out-of-phase": ("amplitude", "frequency"),
@@ -715,6 +833,10 @@ def get(
         )
     if name == "lateral-step":
         return LateralStep(magnitude=3.0 if amplitude is None else amplitude)
+    if name == "braking-step":
+        return BrakingStep(magnitude=3.0 if amplitude is None else amplitude)
+    if name == "twist-ditch":
+        return TwistDitch(height=0.05 if amplitude is None else amplitude)
     if name == "sine-with-dwell":
         return SineWithDwell(
             magnitude=3.0 if amplitude is None else amplitude, frequency=0.7 if frequency is None else frequency

@@ -181,10 +181,14 @@ def of_run(time: ArrayLike, series: dict, params: Parameters, rest: dict | None 
     * suspension working space: the larger RMS and peak stroke of the two sides, and three RMS strokes
       over the smaller stop clearance (``strut.bump_clearance``, ``strut.rebound_clearance``: 1 or more
       means the struts reach their stops about 0.3 % of the time or more);
-    * dynamic tyre load: the larger RMS of a side's tyre force about its static load, over that load
+    * dynamic tyre load: the largest RMS of a side's (corner's) tyre force about its static load, over that load
       (1/3 or more: the tyres leave the road about 0.3 % of the time or more);
     * roll: peak sprung roll and peak lateral load transfer ratio ``(F_zr - F_zl) / (F_zr + F_zl)``
-      (over the instants when the tyres carry at least 1 % of the static load: airborne, it is undefined).
+      (over the instants when the tyres carry at least 1 % of the static load: airborne, it is undefined);
+    * two axles (``phi_s``): peak pitch, weighted pitch acceleration (``phidd_s_We``) and the wheel-load spread,
+      the largest difference between the four tyre loads over their mean static load (a twist ditch's
+      wheel-load equalisation: 0 for loads that stay equal, 1 for a corner that has lost a mean load against
+      another).
 
     The strokes are taken about ``rest`` (``{"x_l": ..., "x_r": ...}``: their static values), or about their first
     values (a run from the static state).
@@ -194,6 +198,7 @@ def of_run(time: ArrayLike, series: dict, params: Parameters, rest: dict | None 
     for key, word, unit in (
         ("xdd_s_Wk", "vertical", ("m_per_s2", "m_per_s1_75")),
         ("thetadd_s_We", "roll", ("rad_per_s2", "rad_per_s1_75")),
+        ("phidd_s_We", "pitch", ("rad_per_s2", "rad_per_s1_75")),
     ):
         if key in series:
             y = series[key]
@@ -204,22 +209,31 @@ def of_run(time: ArrayLike, series: dict, params: Parameters, rest: dict | None 
                     f"crest_factor_{word}": crest_factor(t, y),
                 }
             )
-    stroke = [series["x_l"], series["x_r"]]
+    sides = [c for c in ("l", "r", "fl", "fr", "rl", "rr") if f"x_{c}" in series]
+    stroke = [series[f"x_{c}"] for c in sides]
     clearance = min(params.strut.bump_clearance, params.strut.rebound_clearance)
-    start = [x[0] for x in stroke] if rest is None else [rest["x_l"], rest["x_r"]]
+    start = [x[0] for x in stroke] if rest is None else [rest[f"x_{c}"] for c in sides]
     spread = max(rms(t, x - x0) for x, x0 in zip(stroke, start))
-    load = (params.vehicle.sprung_mass + params.vehicle.unsprung_mass) * params.vehicle.gravity / 2
-    total = series["tyre_load_r"] + series["tyre_load_l"]
-    carried = total > 0.01 * 2 * load  # the ratio is undefined while both sides are off the road
-    transfer = (series["tyre_load_r"] - series["tyre_load_l"])[carried] / total[carried]
+    static = {c: float(np.median(series[f"tyre_load_{c}"] - series[f"F_t{c}"])) for c in sides}  # constant: W_t
+    loads = {c: np.asarray(series[f"tyre_load_{c}"]) for c in sides}
+    right = sum(loads[c] for c in sides if c.endswith("r"))
+    left = sum(loads[c] for c in sides if c.endswith("l"))
+    total = right + left
+    carried = total > 0.01 * sum(static.values())  # the ratio is undefined while every tyre is off the road
+    transfer = (right - left)[carried] / total[carried]
     out.update(
         {
             "working_space_rms_m": spread,
             "working_space_peak_m": float(max(np.max(np.abs(x)) for x in stroke)),
             "working_space_3sigma_over_clearance": 3 * spread / clearance,
-            "dynamic_tyre_load_ratio": max(rms(t, series[f"F_t{s}"]) for s in "lr") / load,
-            "peak_roll_rad": float(np.max(np.abs(series["theta_s"]))),
+            "dynamic_tyre_load_ratio": max(rms(t, series[f"F_t{c}"]) / static[c] for c in sides),
+            "peak_roll_rad": float(np.max(np.abs(series["theta_s"]))) if "theta_s" in series else 0.0,
             "peak_load_transfer_ratio": float(np.max(np.abs(transfer))) if transfer.size else None,
         }
     )
+    if "phi_s" in series:  # two axles: pitch and the spread of the four wheel loads
+        mean = sum(static.values()) / len(static)
+        corner_loads = np.array([loads[c] for c in sides])
+        out["peak_pitch_rad"] = float(np.max(np.abs(series["phi_s"])))
+        out["wheel_load_spread_ratio"] = float(np.max(corner_loads.max(axis=0) - corner_loads.min(axis=0)) / mean)
     return out

@@ -35,6 +35,7 @@ __all__ = [
     "circuit_module_path",
     "COMMON",
     "evaluate",
+    "FULL",
     "function",
     "has",
     "generated",
@@ -53,6 +54,8 @@ __all__ = [
 MODELS = ("derived", "published")
 #: generated module of the laws both models share
 COMMON = "common"
+#: generated module of the two-axle vehicles and the four-wheel circuits (derived model)
+FULL = "full"
 
 
 class ModelError(RuntimeError):
@@ -84,7 +87,7 @@ CHECKOUT_GENERATED = Path(__file__).resolve().parent.parent / "generated"
 @cache
 def module(model: str) -> ModuleType:
     """The generated module of ``model`` (or :data:`COMMON`), after checking its stamp (:func:`generated`)."""
-    if model != COMMON:
+    if model not in (COMMON, FULL):
         check_model(model)
     return generated(model)
 
@@ -155,6 +158,8 @@ def _home(model: str, name: str):
     mod = module(model)
     if name in mod.SIGNATURES:
         return mod
+    if model == "derived" and name in generated(FULL).SIGNATURES:
+        return generated(FULL)
     for user, _ in _CIRCUITS.values():
         if model == "derived" and name in user.SIGNATURES:
             return user

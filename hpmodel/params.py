@@ -3,7 +3,7 @@
 Every field names its source. Values the thesis leaves unstated carry a
 documented default and say so. Parameters are frozen and validated on
 construction; they are overridden from a TOML file (``[vehicle]``, ``[fluid]``,
-``[strut]``, ``[pipe]``, ``[gas]`` tables) or from ``"group.field=value"`` strings.
+``[strut]``, ``[pipe]``, ``[gas]``, ``[axles]`` tables) or from ``"group.field=value"`` strings.
 
 Examples
 --------
@@ -22,6 +22,7 @@ from pathlib import Path
 from hpmodel import inputs
 
 __all__ = [
+    "Axles",
     "Fluid",
     "Gas",
     "MAX_HEIGHT_TRACKS",
@@ -150,6 +151,50 @@ class Vehicle(_Group):
             value = getattr(self, name)
             if value != int(value):
                 raise ParameterError(f"vehicle.{name} = {value!r} must be a whole number in [1, 64]")
+
+
+@dataclass(frozen=True)
+class Axles(_Group):
+    """The roll plane's vehicle (:class:`Vehicle`: its masses, inertias, tracks, struts and tyres are the whole
+    vehicle's) on two axles, for the pitch-plane and full vehicles (beyond the thesis, which models one axle)."""
+
+    _group = "axles"
+    wheelbase: float = _field(
+        6.0, "m", "not stated; a 12 m two-axle highway coach's wheelbase is about 6 m (an estimate)", high=50.0
+    )
+    front_share: float = _field(
+        0.5,
+        "1",
+        "not stated; share of the sprung weight on the front axle (the cg's place: l_f = (1 - share) wheelbase); "
+        "0.5 puts the thesis' axle under both ends, a loaded coach carries more on the rear",
+        high=1.0,
+    )
+    front_unsprung_share: float = _field(
+        0.5,
+        "1",
+        "not stated; share of vehicle.unsprung_mass and vehicle.unsprung_roll_inertia on the front axle",
+        high=1.0,
+    )
+    pitch_inertia: float = _field(
+        230000.0,
+        "kg m^2",
+        "not stated; the sprung mass as a uniform 12 m by 3.5 m box, m_s (12^2 + 3.5^2) / 12 (an estimate)",
+        high=1e8,
+    )
+    pitch_centre_height: float = _field(
+        1.2,
+        "m",
+        "not stated; height h_p of the sprung cg above the pitch axis, taken as vehicle.roll_centre_height's "
+        "value (1.179 m) rounded: the arm of the braking moment on the springs (no anti-dive geometry)",
+        low_inclusive=True,
+        high=20.0,
+    )
+
+    def __post_init__(self):
+        super().__post_init__()
+        for name in ("front_share", "front_unsprung_share"):
+            if not 0.0 < getattr(self, name) < 1.0:
+                raise ParameterError(f"axles.{name} = {getattr(self, name)!r} is out of range: valid range is (0, 1)")
 
 
 @dataclass(frozen=True)
@@ -400,7 +445,7 @@ def _below(name: str, value: float, other: str, limit: float, unit: str, why: st
 #: a tall bus twice)
 MAX_HEIGHT_TRACKS = 2.0
 
-_GROUPS = {"vehicle": Vehicle, "fluid": Fluid, "strut": Strut, "pipe": Pipe, "gas": Gas}
+_GROUPS = {"vehicle": Vehicle, "fluid": Fluid, "strut": Strut, "pipe": Pipe, "gas": Gas, "axles": Axles}
 
 
 @dataclass(frozen=True)
@@ -412,6 +457,7 @@ class Parameters:
     strut: Strut = field(default_factory=Strut)
     pipe: Pipe = field(default_factory=Pipe)
     gas: Gas = field(default_factory=Gas)
+    axles: Axles = field(default_factory=Axles)
 
     def __post_init__(self):
         for name, value in (
@@ -420,6 +466,7 @@ class Parameters:
             ("gas", self.gas),
             ("vehicle", self.vehicle),
             ("fluid", self.fluid),
+            ("axles", self.axles),
         ):
             if not isinstance(value, _GROUPS[name]):
                 raise ParameterError(f"Parameters.{name} must be a {_GROUPS[name].__name__}, got {value!r}")

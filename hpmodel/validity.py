@@ -32,9 +32,20 @@ if TYPE_CHECKING:
     from hpmodel.params import Parameters
     from hpmodel.vehicle import Assumptions
 
-__all__ = ["characteristics", "OIL_CHAMBERS", "time_domain"]
+__all__ = ["characteristics", "CORNERS", "corners", "oil_chambers", "time_domain"]
 
-OIL_CHAMBERS = ("P_1l", "P_1r", "P_2l", "P_2r", "P_3l", "P_3r")
+#: the corners' suffixes of every vehicle model: the roll plane's sides, the two axles' corners
+CORNERS = ("l", "r", "fl", "fr", "rl", "rr")
+
+
+def corners(series: dict) -> list[str]:
+    """The corners of the run ``series`` holds (those with a strut compression ``x_<corner>``)."""
+    return [c for c in CORNERS if f"x_{c}" in series]
+
+
+def oil_chambers(series: dict) -> list[str]:
+    """The struts' oil chamber pressures among ``series`` (``P_1l`` ... ``P_3rr``)."""
+    return [f"P_{k}{c}" for k in "123" for c in corners(series) if f"P_{k}{c}" in series]
 
 
 def _duration(time: np.ndarray, flag: np.ndarray) -> float:
@@ -59,11 +70,12 @@ def time_domain(time: ArrayLike, series: dict, params: Parameters, assumptions: 
     floor = params.fluid.vapour_pressure
     warnings = []
     pressures = {}
-    for k in OIL_CHAMBERS:
+    chambers = oil_chambers(series)
+    for k in chambers:
         y = np.asarray(series[k])
         i = int(np.argmin(y)) if y.size else 0
         pressures[k] = {"pa": float(y[i]) if y.size else None, "time_s": float(time[i]) if y.size else None}
-    lowest = np.min([series[k] for k in OIL_CHAMBERS], axis=0) if len(time) else np.zeros(0)
+    lowest = np.min([series[k] for k in chambers], axis=0) if len(time) else np.zeros(0)
     below = lowest <= floor + params.fluid.cavitation_smoothing
     cavitation = _duration(time, below)
     if np.any(below):
@@ -79,18 +91,19 @@ def time_domain(time: ArrayLike, series: dict, params: Parameters, assumptions: 
         "vapour_pressure_pa": floor,
         "cavitation_s": cavitation,
     }
-    x = {s: np.asarray(series[f"x_{s}"]) for s in "lr"}
+    sides = corners(series)
+    x = {s: np.asarray(series[f"x_{s}"]) for s in sides}
     if end_stops:
-        force = np.maximum(np.abs(series["F_stop_l"]), np.abs(series["F_stop_r"])) if len(time) else np.zeros(0)
-        contacts = _episodes(np.abs(series["F_stop_l"]) > 0) + _episodes(np.abs(series["F_stop_r"]) > 0)
+        force = np.max([np.abs(series[f"F_stop_{s}"]) for s in sides], axis=0) if len(time) else np.zeros(0)
+        contacts = sum(_episodes(np.abs(series[f"F_stop_{s}"]) > 0) for s in sides)
         block["stop_contacts"] = {"count": contacts, "peak_force_n": float(force.max()) if force.size else 0.0}
         if contacts:
             warnings.append(
                 f"end stops met {contacts} time(s), "
                 f"peak stop force {block['stop_contacts']['peak_force_n'] / 1e3:.4g} kN per strut"
             )
-        if "F_seat_l" in series:  # compressible struts: the floating piston's own stop
-            seated = _episodes(np.asarray(series["F_seat_l"]) > 0) + _episodes(np.asarray(series["F_seat_r"]) > 0)
+        if any(f"F_seat_{s}" in series for s in sides):  # compressible struts: the floating piston's own stop
+            seated = sum(_episodes(np.asarray(series[f"F_seat_{s}"]) > 0) for s in sides if f"F_seat_{s}" in series)
             block["piston_stop_contacts"] = seated
             if seated:
                 warnings.append(
@@ -99,7 +112,7 @@ def time_domain(time: ArrayLike, series: dict, params: Parameters, assumptions: 
                 )
     else:
         past = np.zeros(len(time), dtype=bool)
-        for s in "lr":
+        for s in sides:
             past |= (x[s] > params.strut.bump_clearance) | (-x[s] > params.strut.rebound_clearance)
         block["stroke_exceeded_s"] = _duration(time, past)
         if np.any(past):
@@ -107,7 +120,7 @@ def time_domain(time: ArrayLike, series: dict, params: Parameters, assumptions: 
                 f"a strut went past its stop clearances (bump {params.strut.bump_clearance} m, rebound "
                 f"{params.strut.rebound_clearance} m) for {block['stroke_exceeded_s']:.4g} s, with no stops modelled"
             )
-    load = np.min([series["tyre_load_linear_l"], series["tyre_load_linear_r"]], axis=0) if len(time) else np.zeros(0)
+    load = np.min([series[f"tyre_load_linear_{s}"] for s in sides], axis=0) if len(time) else np.zeros(0)
     off = load < 0
     block["tyre_lift_off_s"] = _duration(time, off)
     if np.any(off):
@@ -120,7 +133,7 @@ def time_domain(time: ArrayLike, series: dict, params: Parameters, assumptions: 
             )
     temperatures = [np.asarray(series[k]) for k in series if k.startswith("T_")]
     if temperatures and len(time):
-        _gas(block, warnings, temperatures, [np.asarray(series[k]) for k in ("P_2l", "P_2r") if k in series])
+        _gas(block, warnings, temperatures, [np.asarray(series[f"P_2{s}"]) for s in sides if f"P_2{s}" in series])
     block["warnings"] = warnings
     return block
 

@@ -68,6 +68,9 @@ if TYPE_CHECKING:
 
 __all__ = [
     "Assumptions",
+    "axle_values",
+    "FULL_COORDINATES",
+    "Mechanics",
     "COORDINATES",
     "dynamics_name",
     "Functions",
@@ -81,6 +84,7 @@ __all__ = [
     "THESIS",
     "vehicle_values",
     "VehicleError",
+    "VEHICLES",
     "VehicleSystem",
 ]
 
@@ -89,8 +93,85 @@ RATES = ("xd_s", "thetad_s", "xd_u", "thetad_u")
 STATES = COORDINATES + RATES
 #: typical magnitudes of the states, for the integrator's scaled tolerances [m, rad, m/s, rad/s]
 STATE_SCALE = (0.05, 0.05, 0.01, 0.01, 0.5, 0.5, 0.5, 0.5)
-#: ride filters (``ride_filters=True``): weighting and the acceleration it weights (ISO 2631-1, :mod:`hpmodel.metrics`)
-RIDE_FILTERS = {"Wk": "xdd_s", "We": "thetadd_s"}
+#: ride filters (``ride_filters=True``) of the roll plane: weighting and the acceleration it weights (ISO 2631-1,
+#: :mod:`hpmodel.metrics`)
+RIDE_FILTERS = (("Wk", "xdd_s"), ("We", "thetadd_s"))
+
+
+@dataclass(frozen=True)
+class Mechanics:
+    """A vehicle model: its coordinates, the circuit plane it takes, its corners and its generated functions."""
+
+    name: str
+    #: the plane of the circuits it takes (:data:`hpmodel.circuit.PLANES`)
+    plane: str
+    coordinates: tuple[str, ...]
+    #: the corners' suffixes, in the plane's order
+    corners: tuple[str, ...]
+    #: ride filters: (weighting, weighted acceleration)
+    ride_filters: tuple[tuple[str, str], ...]
+    #: the generated dynamics (the roll plane's by roll axis, :func:`dynamics_name`)
+    dynamics: str
+    description: str
+
+    @property
+    def rates(self) -> tuple[str, ...]:
+        """Names of the coordinates' rates (``xd_s``, ``thetad_s``, ...)."""
+        return tuple(c.replace("_", "d_", 1) for c in self.coordinates)
+
+    @property
+    def accelerations(self) -> tuple[str, ...]:
+        """Names of the coordinates' accelerations (``xdd_s``, ...), the outputs of the dynamics."""
+        return tuple(c.replace("_", "dd_", 1) for c in self.coordinates)
+
+    @property
+    def states(self) -> tuple[str, ...]:
+        """The vehicle's states: coordinates and rates."""
+        return self.coordinates + self.rates
+
+    @property
+    def scale(self) -> tuple[float, ...]:
+        """Typical magnitudes of the states [m, rad; m/s, rad/s]: the body's 0.05, an axle's 0.01, every rate 0.5."""
+        return tuple(0.05 if c.endswith("_s") else 0.01 for c in self.coordinates) + (0.5,) * len(self.coordinates)
+
+    @property
+    def two_axles(self) -> bool:
+        """Whether the model has two axles (pitch plane, full vehicle)."""
+        return self.plane == "full"
+
+
+#: the full vehicle's coordinates (``derive/full_vehicle.py``): the body's bounce, roll, pitch; each axle's bounce, roll
+FULL_COORDINATES = ("x_s", "theta_s", "phi_s", "x_uf", "theta_uf", "x_ur", "theta_ur")
+#: vehicle models by name (``--vehicle``)
+VEHICLES = {
+    "roll-plane": Mechanics(
+        "roll-plane",
+        "roll",
+        COORDINATES,
+        ("l", "r"),
+        RIDE_FILTERS,
+        "vehicle_dynamics",
+        "the thesis' 4-DOF roll plane (section 2.3): bounce and roll of the body and of one axle",
+    ),
+    "pitch-plane": Mechanics(
+        "pitch-plane",
+        "full",
+        ("x_s", "phi_s", "x_uf", "x_ur"),
+        ("fl", "fr", "rl", "rr"),
+        (("Wk", "xdd_s"), ("We", "phidd_s")),
+        "vehicle_dynamics_pitch",
+        "bounce and pitch of the body, bounce of each axle: the full vehicle with left and right moving together",
+    ),
+    "full": Mechanics(
+        "full",
+        "full",
+        FULL_COORDINATES,
+        ("fl", "fr", "rl", "rr"),
+        (("Wk", "xdd_s"), ("We", "thetadd_s"), ("We", "phidd_s")),
+        "vehicle_dynamics_full",
+        "the 7-DOF full vehicle: bounce, roll and pitch of the body, bounce and roll of each axle",
+    ),
+}
 #: roll axes of :class:`Assumptions` (``derive/vehicle.py``, ``ROLL_AXES``)
 ROLL_AXES = ("cg", "roll_centre")
 #: the simulation stops when a gas or oil volume falls below this fraction of its static value
@@ -125,10 +206,73 @@ def _side_count(params: Parameters, assumptions: Assumptions) -> float:
     return float(params.vehicle.struts_per_side) if assumptions.count_struts else 1.0
 
 
-def _chamber_order(label: str) -> tuple:
-    """Chamber pressures chamber by chamber across the sides (``P_1l, P_1r, P_2l, ...``), then the other nodes'."""
-    strut = len(label) == 4 and label[2] in "123" and label[3] in "lr"
-    return (0, label[2], "lr".index(label[3])) if strut else (1, "", 0)
+def _corner_count(params: Parameters, assumptions: Assumptions) -> float:
+    """Struts per corner of a two-axle vehicle: a side's ``N_u`` over its two axles."""
+    return params.vehicle.struts_per_side / 2 if assumptions.count_struts else 1.0
+
+
+def _axle_bars(config: Circuit, params: Parameters, model: str) -> dict[str, float]:
+    """The anti-roll bar of each axle of a four-wheel circuit [N m/rad per strut pair] (0 where it has none)."""
+    bars = {"f": 0.0, "r": 0.0}
+    for link in config.links:
+        axles = {corner.split("_")[0][0] for corner in link.corners}
+        sides = {corner.split("_")[1] for corner in link.corners}
+        if len(axles) != 1 or len(sides) != 2:
+            raise VehicleError(
+                f"{config.source}: the anti-roll bar {link.name} joins {' and '.join(link.corners)}; on the two-axle "
+                "vehicles a bar joins the left and right corners of one axle"
+            )
+        bars[axles.pop()] = statics.bar(config, params, model)
+    return bars
+
+
+def axle_values(config: Circuit, params: Parameters, model: str, assumptions: Assumptions = Assumptions()) -> dict:
+    """Symbol values of the two-axle vehicle's generated functions (``derive/full_vehicle.py``): the roll plane's
+    vehicle (whole-vehicle masses, inertias, counts) split over the axles by ``axles.front_share`` (the sprung
+    weight) and ``axles.front_unsprung_share``; each corner carries half a side's struts and tyres."""
+    v, a = params.vehicle, params.axles
+    for name in ("struts_per_side", "tyres_per_side"):
+        if getattr(v, name) % 2:
+            raise VehicleError(
+                f"vehicle.{name} = {getattr(v, name)} must be even on the two-axle vehicles (half of a side's on "
+                "each axle)"
+            )
+    share = {"f": a.front_share, "r": 1 - a.front_share}
+    unsprung = {"f": a.front_unsprung_share, "r": 1 - a.front_unsprung_share}
+    tyres = v.tyres_per_side / 2
+    bars = _axle_bars(config, params, model)
+    count = _corner_count(params, assumptions)
+    out = {
+        "m_s": v.sprung_mass,
+        "I_s": v.sprung_roll_inertia,
+        "I_p": a.pitch_inertia,
+        "L_s": v.strut_half_track,
+        "L_t": v.tyre_half_track,
+        "l_f": share["r"] * a.wheelbase,
+        "l_r": share["f"] * a.wheelbase,
+        "h_2": v.roll_centre_height,
+        "h_p": a.pitch_centre_height,
+        "g": v.gravity if assumptions.gravity_roll_moment else 0.0,
+        "w_t": v.lift_off_width / 2,
+    }
+    for axle in "fr":
+        out.update(
+            {
+                f"m_u{axle}": unsprung[axle] * v.unsprung_mass,
+                f"I_u{axle}": unsprung[axle] * v.unsprung_roll_inertia,
+                f"K_t{axle}": tyres * v.tyre_stiffness,
+                f"C_t{axle}": tyres * v.tyre_damping,
+                f"K_e{axle}": count * bars[axle],
+                f"W_t{axle}": (share[axle] * v.sprung_mass + unsprung[axle] * v.unsprung_mass) * v.gravity / 2,
+            }
+        )
+    return out
+
+
+def _chamber_order(label: str, corners: tuple[str, ...] = ("l", "r")) -> tuple:
+    """Chamber pressures chamber by chamber across the corners (``P_1l, P_1r, P_2l, ...``), then the other nodes'."""
+    strut = label[:2] == "P_" and label[2:3] in ("1", "2", "3") and label[3:] in corners
+    return (0, label[2], corners.index(label[3:])) if strut else (1, "", 0)
 
 
 def vehicle_values(
@@ -199,17 +343,50 @@ class VehicleSystem:
     ride_filters: bool = False
     #: the gas law of the suspension (:data:`hpmodel.gas.LAWS`; a thermal gas adds a temperature state per gas volume)
     gas: str = "polytropic"
+    #: the vehicle model (:data:`VEHICLES`): the thesis' roll plane, or the pitch plane or full vehicle of a
+    #: four-wheel circuit; None: the one its circuit's plane takes (roll-plane, or full for a four-wheel circuit)
+    vehicle: str | None = None
 
     def __post_init__(self):
         inputs.model_arguments(self.config, self.params, self.model, self.valve, VehicleError)
         if isinstance(self.config, str):
             raise VehicleError(f"config must be a circuit (configs.get({self.config!r})), got {self.config!r}")
+        if self.vehicle is None:
+            object.__setattr__(self, "vehicle", "full" if self.config.plane == "full" else "roll-plane")
+        inputs.choice(self.vehicle, "vehicle", tuple(VEHICLES), VehicleError)
+        plane = self.mechanics.plane
+        if self.config.plane != plane:
+            wanted = (
+                'a four-wheel circuit (plane = "full", e.g. full-UC)' if plane == "full" else "a roll-plane circuit"
+            )
+            fits = "--vehicle full or pitch-plane" if self.config.plane == "full" else "--vehicle roll-plane"
+            raise VehicleError(
+                f"the {self.vehicle} vehicle takes {wanted}; {self.config.name} is a {self.config.plane}-plane "
+                f"circuit ({fits})"
+            )
+        if self.mechanics.two_axles:
+            if self.assumptions.roll_axis != "cg":
+                raise VehicleError(
+                    f"the {self.vehicle} vehicle rolls about the bodies' cg (the thesis' axis); roll axis "
+                    f"{self.assumptions.roll_axis!r} is derived for the roll plane only"
+                )
+            if self.valve is not None:
+                raise VehicleError(
+                    "the thesis' valves solved at run time are written for its roll-plane pair; on a four-wheel "
+                    "circuit put the valve in the file as a branch (damping_valve, normally_open_valve)"
+                )
+            axle_values(self.config, self.params, self.model, self.assumptions)  # refuses what cannot be split
         inputs.instance(self.assumptions, "assumptions", Assumptions, VehicleError, "vehicle.Assumptions(...)")
         inputs.flag(self.compressible, "compressible", VehicleError)
         inputs.flag(self.ride_filters, "ride_filters", VehicleError)
         if not isinstance(self.free, tuple) or not all(isinstance(n, str) for n in self.free):
             raise VehicleError(f"free must be a tuple of parameter names, got {self.free!r}")
         _ = self.suspension  # built now, so that the suspension's own checks refuse bad input here
+
+    @property
+    def mechanics(self) -> Mechanics:
+        """The vehicle model (:data:`VEHICLES`)."""
+        return VEHICLES[self.vehicle]
 
     @cached_property
     def suspension(self) -> Suspension:
@@ -258,19 +435,23 @@ class VehicleSystem:
     @property
     def states(self) -> tuple[str, ...]:
         """Names of the differential states: the vehicle's, the suspension's, the ride filters'."""
-        return STATES + self.suspension.states + self._filter_states
+        return self.mechanics.states + self.suspension.states + self._filter_states
 
     @property
     def scale(self) -> tuple[float, ...]:
         """Typical magnitude of each state (the integrator's tolerances apply to state / scale)."""
-        return STATE_SCALE + self.suspension.scale + (1.0,) * len(self._filter_states)
+        return self.mechanics.scale + self.suspension.scale + (1.0,) * len(self._filter_states)
 
     @property
     def _filter_states(self) -> tuple[str, ...]:
         """States of the ride filters (scaled to the magnitude of their input, :func:`metrics.state_space`)."""
         if not self.ride_filters:
             return ()
-        return tuple(f"{w}_{i}" for w in RIDE_FILTERS for i in range(metrics.state_space(w).order))
+        return tuple(
+            f"{signal}_{w}_{i}"
+            for w, signal in self.mechanics.ride_filters
+            for i in range(metrics.state_space(w).order)
+        )
 
     @cached_property
     def expressions(self) -> dict:
@@ -278,60 +459,52 @@ class VehicleSystem:
         t = ca.SX.sym("t")
         X = ca.SX.sym("X", len(self.states))
         Z = ca.SX.sym("Z", len(self.algebraic))
-        n_strut = len(self.suspension.states)
-        q, qd, S, W = X[:4], X[4:8], X[8 : 8 + n_strut], X[8 + n_strut :]
-        vals = vehicle_values(self.config, self.params, self.model, self.assumptions)
-        if "vehicle.roll_bar_stiffness" in self.free:
-            vals["K_e"] = _side_count(self.params, self.assumptions) * self.suspension.free_symbol(
-                "vehicle.roll_bar_stiffness"
-            )
-        dynamics = dynamics_name(self.assumptions)
-        vp = hm.symbolic_vector("common", dynamics, "p", vals)
-        motion = hm.function("common", "suspension_motion")(
-            q=q, qd=qd, p=hm.vector("common", "suspension_motion", "p", vals)
-        )
-        x, v = motion["x"], motion["v"]
-        accel = ca.SX.sym("a_strut", 2)  # the struts' compression accelerations, where the oil's inertia needs them
-        out = self.suspension.output(x, v, S, Z, accel)
-        count = _side_count(self.params, self.assumptions)
+        n, n_strut = len(self.mechanics.coordinates), len(self.suspension.states)
+        q, qd, S, W = X[:n], X[n : 2 * n], X[2 * n : 2 * n + n_strut], X[2 * n + n_strut :]
         exc = self._excitation_symbols
-        tyres = hm.function("common", "tyres")(q=q, qd=qd, road=exc["road"], p=hm.vector("common", "tyres", "p", vals))
-        tyre = tyres["contact"] if self.assumptions.tyre_lift_off else tyres["linear"]
-        stops = hm.function("common", "end_stops")(x=x, v=v, p=hm.vector("common", "end_stops", "p", self._values))
-        stop = stops["F"] if self.assumptions.end_stops else ca.DM.zeros(2)
-        side_force = count * (out.force + stop)
-        dyn = hm.function("common", dynamics)(
-            q=q, qd=qd, road=exc["road"], F=side_force, F_t=tyre, a_y=exc["a_y"], p=vp
-        )
-        if ca.depends_on(side_force, accel):
-            resolved = _added_mass(dyn, side_force, accel, q, qd, v)
+        corners = self.mechanics.corners
+        body = self._axles(q, qd, exc) if self.mechanics.two_axles else self._roll_plane(q, qd, exc)
+        x, v, tyre, linear = body["x"], body["v"], body["tyre"], body["linear"]
+        accel = ca.SX.sym("a_strut", len(corners))  # the struts' compression accelerations (the oil's inertia)
+        out = self.suspension.output(x, v, S, Z, accel)
+        stop_p = hm.vector("common", "end_stops", "p", self._values)
+        stops = [
+            hm.function("common", "end_stops")(x=x[i : i + 2], v=v[i : i + 2], p=stop_p)
+            for i in range(0, len(corners), 2)
+        ]
+        stop = ca.vertcat(*[st["F"] for st in stops]) if self.assumptions.end_stops else ca.DM.zeros(len(corners))
+        count = body["count"]
+        corner_force = count * (out.force + stop)
+        dyn = body["dynamics"](corner_force)
+        if ca.depends_on(corner_force, accel):
+            resolved = _added_mass(dyn, corner_force, accel, q, qd, v)
             dyn = {**dyn, "qdd": resolved["qdd"]}
-            side_force = ca.substitute(side_force, accel, resolved["a"])
+            corner_force = ca.substitute(corner_force, accel, resolved["a"])
             out = _substituted(out, accel, resolved["a"])
-        rows = {c.replace("_", "dd_", 1): dyn["qdd"][i] for i, c in enumerate(COORDINATES)}
-        for i, side in enumerate("lr"):
+        rows = {name: dyn["qdd"][i] for i, name in enumerate(self.mechanics.accelerations)}
+        for i, c in enumerate(corners):
             rows.update(
                 {
-                    f"x_{side}": x[i],
-                    f"v_{side}": v[i],
-                    f"F_{side}": side_force[i],
-                    f"F_t{side}": tyre[i],
-                    f"tyre_load_{side}": vals["W_t"] + tyre[i],
-                    f"tyre_load_linear_{side}": vals["W_t"] + tyres["linear"][i],
-                    f"F_stop_{side}": stop[i],
-                    **{k: out.gas[k] for k in (f"V_4{side}",) if k in out.gas},
+                    f"x_{c}": x[i],
+                    f"v_{c}": v[i],
+                    f"F_{c}": corner_force[i],
+                    f"F_t{c}": tyre[i],
+                    f"tyre_load_{c}": body["static_tyre_load"][i] + tyre[i],
+                    f"tyre_load_linear_{c}": body["static_tyre_load"][i] + linear[i],
+                    f"F_stop_{c}": stop[i],
+                    **{k: out.gas[k] for k in (f"V_4{c}",) if k in out.gas},
                 }
             )
         rows.update(out.gas)  # the accumulators' after the struts'
-        rows.update(sorted(out.pressure.items(), key=lambda kv: _chamber_order(kv[0])))
+        rows.update(sorted(out.pressure.items(), key=lambda kv: _chamber_order(kv[0], corners)))
         if out.seat is not None:
-            rows.update({f"F_seat_{side}": out.seat[i] for i, side in enumerate("lr")})
+            rows.update({f"F_seat_{c}": out.seat[i] for i, c in enumerate(corners)})
         rows.update(out.oil)
         if out.energy is not None:
-            stop_energy = stops["energy"] if self.assumptions.end_stops else 0
+            stop_energy = sum(st["energy"] for st in stops) if self.assumptions.end_stops else 0
             rows["energy"] = ca.sum1(dyn["energy"]) + count * (out.energy + stop_energy)
         filter_rate, start = [], 0
-        for weighting, signal in RIDE_FILTERS.items() if self.ride_filters else ():
+        for weighting, signal in self.mechanics.ride_filters if self.ride_filters else ():
             order = metrics.state_space(weighting).order
             rate, rows[f"{signal}_{weighting}"] = metrics.filter_expressions(
                 weighting, rows[signal], W[start : start + order]
@@ -350,14 +523,91 @@ class VehicleSystem:
             "excitation": exc,
         }
 
+    def _roll_plane(self, q, qd, exc) -> dict:
+        """The roll plane's mechanics (``derive/vehicle.py``): strut motion, tyres, and the dynamics of side forces."""
+        vals = vehicle_values(self.config, self.params, self.model, self.assumptions)
+        if "vehicle.roll_bar_stiffness" in self.free:
+            vals["K_e"] = _side_count(self.params, self.assumptions) * self.suspension.free_symbol(
+                "vehicle.roll_bar_stiffness"
+            )
+        dynamics = dynamics_name(self.assumptions)
+        vp = hm.symbolic_vector("common", dynamics, "p", vals)
+        motion = hm.function("common", "suspension_motion")(
+            q=q, qd=qd, p=hm.vector("common", "suspension_motion", "p", vals)
+        )
+        tyres = hm.function("common", "tyres")(q=q, qd=qd, road=exc["road"], p=hm.vector("common", "tyres", "p", vals))
+        return {
+            "x": motion["x"],
+            "v": motion["v"],
+            "tyre": tyres["contact"] if self.assumptions.tyre_lift_off else tyres["linear"],
+            "linear": tyres["linear"],
+            "count": _side_count(self.params, self.assumptions),
+            "static_tyre_load": [vals["W_t"]] * 2,
+            "dynamics": lambda F: hm.function("common", dynamics)(
+                q=q, qd=qd, road=exc["road"], F=F, F_t=self._tyre_choice(tyres), a_y=exc["a_y"], p=vp
+            ),
+        }
+
+    def _tyre_choice(self, tyres: dict):
+        return tyres["contact"] if self.assumptions.tyre_lift_off else tyres["linear"]
+
+    def _axles(self, q, qd, exc) -> dict:
+        """The two-axle mechanics (``derive/full_vehicle.py``); the pitch plane's coordinates enter the full vehicle's
+        motion and tyres with the rolls at zero."""
+        vals = axle_values(self.config, self.params, self.model, self.assumptions)
+        if "vehicle.roll_bar_stiffness" in self.free:
+            bar = _corner_count(self.params, self.assumptions) * self.suspension.free_symbol(
+                "vehicle.roll_bar_stiffness"
+            )
+            vals.update({f"K_e{a}": bar for a in "fr" if vals[f"K_e{a}"]})
+        full = FULL_COORDINATES
+        index = [self.mechanics.coordinates.index(c) if c in self.mechanics.coordinates else None for c in full]
+        q7 = ca.vertcat(*[q[i] if i is not None else 0 for i in index])
+        qd7 = ca.vertcat(*[qd[i] if i is not None else 0 for i in index])
+        motion = hm.function("full", "full_motion")(q=q7, qd=qd7, p=hm.vector("full", "full_motion", "p", vals))
+        tyres = hm.function("full", "full_tyres")(
+            q=q7, qd=qd7, road=exc["road"], p=hm.vector("full", "full_tyres", "p", vals)
+        )
+        dynamics = self.mechanics.dynamics
+        vp = hm.symbolic_vector("full", dynamics, "p", vals)
+        return {
+            "x": motion["x"],
+            "v": motion["v"],
+            "tyre": self._tyre_choice(tyres),
+            "linear": tyres["linear"],
+            "count": _corner_count(self.params, self.assumptions),
+            "static_tyre_load": [vals["W_tf"]] * 2 + [vals["W_tr"]] * 2,
+            "dynamics": lambda F: hm.function("full", dynamics)(
+                q=q,
+                qd=qd,
+                road=exc["road"],
+                F=F,
+                F_t=self._tyre_choice(tyres),
+                a=ca.vertcat(exc["a_y"], exc["a_x"]),
+                p=vp,
+            ),
+        }
+
     @cached_property
     def _excitation_symbols(self) -> dict:
-        return {"road": ca.SX.sym("road", 4), "a_y": ca.SX.sym("a_y")}
+        tracks = 2 * len(self.mechanics.corners)
+        return {"road": ca.SX.sym("road", tracks), "a_y": ca.SX.sym("a_y"), "a_x": ca.SX.sym("a_x")}
+
+    def axle_delay(self, excitation: Excitation) -> float:
+        """Time [s] the rear axle meets the road after the front: ``axles.wheelbase`` over the excitation's speed (0
+        for an input without one, a four-post rig's)."""
+        return 0.0 if excitation.speed is None else self.params.axles.wheelbase / excitation.speed
+
+    @property
+    def road_names(self) -> tuple[str, ...]:
+        """The road inputs under the tyres (``x_ol``, ``x_or``; ``x_ofl``, ... on two axles)."""
+        return tuple(f"x_o{c}" for c in self.mechanics.corners)
 
     @property
     def output_names(self) -> list[str]:
-        """Names of the output rows of :meth:`functions`, whatever the excitation (the inputs last)."""
-        return [*self.expressions["outputs"], "x_ol", "x_or", "a_y"]
+        """Names of the output rows of :meth:`functions`, whatever the excitation (the inputs last: the road under
+        each tyre, ``a_y`` and, on two axles, ``a_x``)."""
+        return [*self.expressions["outputs"], *self.road_names, "a_y", *(("a_x",) if self.mechanics.two_axles else ())]
 
     def functions(self, excitation: Excitation) -> "Functions":
         """The DAE with ``excitation`` inserted, and its outputs: the outputs function gives one
@@ -373,7 +623,8 @@ class VehicleSystem:
         its equilibrium sits slightly extended. Compressible struts start from their nominal state: every oil
         pressure at its region's static pressure, pistons at 0."""
         if self.compressible:
-            return np.array([0.0] * 8 + self.suspension.equilibrium + [0.0] * len(self._filter_states))
+            vehicle = [0.0] * len(self.mechanics.states)
+            return np.array(vehicle + self.suspension.equilibrium + [0.0] * len(self._filter_states))
         from hpmodel import analysis
 
         return analysis.static_state(self)
@@ -410,18 +661,23 @@ def _functions(system: VehicleSystem, excitation) -> Functions:
     """:meth:`VehicleSystem.functions`, cached per system and excitation (equal systems share them)."""
     e = system.expressions
     t = e["t"]
-    road = ca.vertcat(*excitation.road(t))
-    a_y = excitation.lateral(t)
-    sub = lambda expr: ca.substitute(
-        [ca.substitute(expr, e["excitation"]["road"], road)], [e["excitation"]["a_y"]], [a_y]
-    )[0]
+    two_axles = system.mechanics.two_axles
+    if excitation.two_axles and not two_axles:
+        raise VehicleError(
+            f"the {excitation.label} needs two axles (--vehicle full or pitch-plane, a four-wheel circuit)"
+        )
+    road = ca.vertcat(*(excitation.corners(t, system.axle_delay(excitation)) if two_axles else excitation.road(t)))
+    a_y, a_x = excitation.lateral(t), excitation.longitudinal(t)
+    symbols, values = e["excitation"], {"road": road, "a_y": a_y, "a_x": a_x}
+    sub = lambda expr: ca.substitute([expr], [symbols[k] for k in values], [ca.vertcat(values[k]) for k in values])[0]
     ode, alg = sub(e["ode"]), sub(e["alg"])
     P = ca.vertcat(e["P"], *excitation.symbols)
-    rows = dict(zip(system.output_names, [*e["outputs"].values(), road[0], road[1], a_y]))
+    inputs_ = [road[i] for i in range(len(system.road_names))] + [a_y] + ([a_x] if two_axles else [])
+    rows = dict(zip(system.output_names, [*e["outputs"].values(), *inputs_]))
     outputs = ca.Function(
         "outputs", [t, e["X"], e["Z"], P], [sub(ca.vertcat(*rows.values()))], ["t", "X", "Z", "P"], ["rows"]
     )
-    volumes = [k for k in rows if k.startswith("V_")] + ["x_l", "x_r"]
+    volumes = [k for k in rows if k.startswith("V_")] + [f"x_{c}" for c in system.mechanics.corners]
     guard = ca.vertcat(*[rows[k] for k in volumes])
     slope = ca.jacobian(guard, e["X"])
     if ca.depends_on(slope, ca.vertcat(t, e["X"], e["Z"], P)) or ca.depends_on(

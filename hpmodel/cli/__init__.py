@@ -5,7 +5,8 @@
 ``hpmodel limits``      strut velocities at which each configuration starts to cavitate
 ``hpmodel fit``         estimate parameters from measured force-velocity data (Ipopt)
 ``hpmodel identify``    the pipe length the thesis leaves unstated, from Table 3.5
-``hpmodel simulate``    time response of the roll-plane vehicle (chapter 4)
+``hpmodel simulate``    time response of the roll-plane vehicle (chapter 4), or of the pitch-plane or full vehicle
+``hpmodel modes``       modal stiffness of bounce, pitch, roll and warp, natural modes, modal damping (two axles)
 ``hpmodel transmissibility``  vertical or roll displacement transmissibility (section 4.5)
 ``hpmodel ride``        ride metrics of one design on an ISO 8608 road: spectral, or the mean of time-domain runs
 ``hpmodel export``      the vehicle as an FMI 3.0 Model Exchange FMU or as C sources, for other tools
@@ -25,10 +26,10 @@ the command or its mode does not use, or one that contradicts another (the table
 file of the command has), with a one-line message, before any work.
 
 One module per command group (:mod:`~hpmodel.cli.statics`, :mod:`~hpmodel.cli.damping`,
-:mod:`~hpmodel.cli.simulate`, :mod:`~hpmodel.cli.ride`, :mod:`~hpmodel.cli.roads`, :mod:`~hpmodel.cli.design`,
-:mod:`~hpmodel.cli.export`, :mod:`~hpmodel.cli.circuit`, :mod:`~hpmodel.cli.thesis`), each its commands, their
-parsers and its table of which options each mode uses; the shared parts in :mod:`~hpmodel.cli.options` and
-:mod:`~hpmodel.cli.output`.
+:mod:`~hpmodel.cli.simulate`, :mod:`~hpmodel.cli.modes`, :mod:`~hpmodel.cli.ride`, :mod:`~hpmodel.cli.roads`,
+:mod:`~hpmodel.cli.design`, :mod:`~hpmodel.cli.export`, :mod:`~hpmodel.cli.circuit`, :mod:`~hpmodel.cli.thesis`),
+each its commands, their parsers and its table of which options each mode uses; the shared parts in
+:mod:`~hpmodel.cli.options` and :mod:`~hpmodel.cli.output`.
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ import os
 import sys
 
 from hpmodel import console
-from hpmodel.cli import circuit, damping, design, export, options, ride, roads, simulate, statics, thesis
+from hpmodel.cli import circuit, damping, design, export, modes, options, ride, roads, simulate, statics, thesis
 from hpmodel.cli.options import Failed, Parser, check_options
 from hpmodel.cli.output import print_result
 
@@ -45,7 +46,7 @@ __all__ = ["GROUPS", "main", "parser"]
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
 #: the command groups, in the order ``hpmodel --help`` lists them
-GROUPS = (statics, damping, simulate, ride, roads, design, export, circuit, thesis)
+GROUPS = (statics, damping, simulate, modes, ride, roads, design, export, circuit, thesis)
 
 for _group in GROUPS:
     options.USES.update(getattr(_group, "USES", {}))
@@ -61,6 +62,7 @@ def parser() -> Parser:
         "valve": options.valve_parser(),
         "assumptions": options.assumption_parser(),
         "gas": options.gas_parser(),
+        "vehicle": options.vehicle_parser(),
     }
     for group in GROUPS:
         group.add_parsers(sub, parents)

@@ -24,6 +24,7 @@ __all__ = [
     "check_options",
     "chosen_assumptions",
     "chosen_valve",
+    "chosen_vehicle",
     "CIRCUIT_HELP",
     "common_parser",
     "Failed",
@@ -42,6 +43,7 @@ __all__ = [
     "UsageError",
     "USES",
     "uses",
+    "vehicle_parser",
     "Uses",
     "valve_parser",
     "VALVE_USES",
@@ -261,6 +263,25 @@ def chosen_valve(args: argparse.Namespace) -> valves.Valve | None:
             sensing=args.sensing,
         )
     return None
+
+
+def vehicle_parser() -> Parser:
+    """``--vehicle``: the vehicle model of a circuit (:data:`hpmodel.vehicle.VEHICLES`)."""
+    parser = Parser(add_help=False)
+    parser.add_argument(
+        "--vehicle",
+        choices=tuple(vehicle.VEHICLES),
+        help="roll-plane: the thesis' 4-DOF axle (roll-plane circuits); full: the 7-DOF two-axle vehicle, "
+        "pitch-plane: its bounce and pitch (four-wheel circuits); default: the circuit's own plane's (roll-plane "
+        "or full)",
+    )
+    return parser
+
+
+def chosen_vehicle(args: argparse.Namespace, config: hc.Circuit) -> str:
+    """The vehicle model of ``--vehicle``, or the one the circuit's plane takes (roll-plane, full)."""
+    given = getattr(args, "vehicle", None)
+    return given or ("full" if config.plane == "full" else "roll-plane")
 
 
 def chosen_assumptions(args: argparse.Namespace) -> vehicle.Assumptions:

@@ -28,6 +28,7 @@ from hpmodel.cli.options import (
     UsageError,
     chosen_assumptions,
     chosen_valve,
+    chosen_vehicle,
     parameters,
     uses,
 )
@@ -72,7 +73,11 @@ OUTPUTS = {
 }
 
 #: what the time-response plot shows, by the unit of its axis
-PLOT_RESPONSES = {"bounce [m]": ("x_s", "x_u"), "roll [rad]": ("theta_s", "theta_u")}
+PLOT_RESPONSES = {
+    "bounce [m]": ("x_s", "x_u", "x_uf", "x_ur"),
+    "roll [rad]": ("theta_s", "theta_u", "theta_uf", "theta_ur"),
+    "pitch [rad]": ("phi_s",),
+}
 
 
 def _response_table(responses: dict) -> list[dict]:
@@ -101,6 +106,7 @@ def cmd_simulate(args: argparse.Namespace) -> object:
     design instead."""
     p = parameters(args)
     config = configs.get(args.config)
+    chosen = chosen_vehicle(args, config)
     source = excitation.get(
         args.excitation,
         args.amplitude,
@@ -122,6 +128,7 @@ def cmd_simulate(args: argparse.Namespace) -> object:
         compressible=args.compressible,
         ride_filters=ride and not args.sweep,
         gas=args.gas,
+        vehicle=chosen,
     )
     if args.sweep:
         return _sweep(args, system, source)
@@ -132,7 +139,9 @@ def cmd_simulate(args: argparse.Namespace) -> object:
     summary = result.summary()
     if result.success:
         summary["metrics"] = metrics.of_run(result.dense_time, result.dense_series, p)
-        if isinstance(source, excitation.LateralStep) and not system.compressible:
+        if isinstance(source, excitation.BrakingStep) and not system.compressible:
+            summary["metrics"]["pitch_gradient_rad_per_m_per_s2"] = analysis.pitch_gradient(system)
+        elif isinstance(source, excitation.LateralStep) and not system.compressible and chosen != "pitch-plane":
             summary["metrics"]["roll_gradient_rad_per_m_per_s2"] = analysis.roll_gradient(system)
     warn("simulate", summary.get("validity", {}))  # also what a failed run reached before it stopped
     warn("simulate", {"warnings": result.info["shortfalls"]})
@@ -146,7 +155,11 @@ def cmd_simulate(args: argparse.Namespace) -> object:
             args,
             f"{source.label}: {description(config, args.model, system.valve)}",
             result.time,
-            {label: {k: result[k] for k in names} for label, names in PLOT_RESPONSES.items()},
+            {
+                label: {k: result[k] for k in names if k in result.series}
+                for label, names in PLOT_RESPONSES.items()
+                if any(k in result.series for k in names)
+            },
             "time [s]",
         )
     rows = summary if args.json else _response_table(summary["responses"])
@@ -294,7 +307,7 @@ def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
     """The sub-commands of this group (their parents: ``common``, ``valve``, ``assumptions``)."""
     t = sub.add_parser(
         "simulate",
-        parents=[parents["common"], parents["valve"], parents["assumptions"], parents["gas"]],
+        parents=[parents["common"], parents["valve"], parents["assumptions"], parents["gas"], parents["vehicle"]],
         help="time response of the roll-plane vehicle (chapter 4)",
     )
     t.add_argument("--config", "--circuit", required=True, metavar="NAME|FILE", help=CIRCUIT_HELP)
@@ -302,8 +315,9 @@ def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
         "--excitation",
         required=True,
         metavar="|".join(excitation.NAMES),
-        help="rounded lateral step (eqs 4.1-4.2), bump (eq 4.3), harmonic road input, or a CSV "
-        "with columns t and any of x_ol, x_or, a_y",
+        help="rounded lateral step (eqs 4.1-4.2), bump (eq 4.3), harmonic road input, an ISO 8608 road, a CSV "
+        "with columns t and any of x_ol, x_or, a_y; two axles also a braking step and a twist ditch (on two axles "
+        "the rear tyres meet a bump or road wheelbase / speed after the front)",
     )
     t.add_argument("--model", choices=MODELS, default="derived")
     t.add_argument(

@@ -448,8 +448,13 @@ def plan(
 def watch(system: hv.VehicleSystem) -> tuple[list[int], np.ndarray]:
     """The rolls :func:`march` watches between calls (:data:`MAX_ROLL`): their indices among the states
     and their scales."""
-    index = [system.states.index(k) for k in ("theta_s", "theta_u")]
+    index = [system.states.index(k) for k in _angles(system.mechanics.coordinates)]
     return index, np.array(system.scale)[index]
+
+
+def _angles(names) -> list[str]:
+    """The rolls and pitches among ``names`` (the coordinates :func:`watch` and the range check bound)."""
+    return [k for k in names if k.startswith(("theta_", "phi_"))]
 
 
 def march(
@@ -595,7 +600,7 @@ def _range_check(time, states, volumes, floor=None) -> tuple[int | None, str]:
     ``floor``: the vapour pressure that the pressure states (aerated compressible oil) must stay above."""
     if not len(time):
         return None, ""
-    roll = np.maximum(np.abs(states["theta_s"]), np.abs(states["theta_u"]))
+    roll = np.max([np.abs(states[k]) for k in _angles(states)], axis=0)
     # every volume against its start (an accumulator's oil side holds none at rest: its gas is checked instead)
     fractions = {k: v / v[0] for k, v in volumes.items() if k.startswith("V_") and v[0] > 0}
     low = np.min(np.array(list(fractions.values())), axis=0)
@@ -605,7 +610,7 @@ def _range_check(time, states, volumes, floor=None) -> tuple[int | None, str]:
         events.append(
             (
                 i,
-                f"roll reached {roll[i]:.3g} rad at t = {time[i]:.4g} s, beyond the small-angle range "
+                f"roll (or pitch) reached {roll[i]:.3g} rad at t = {time[i]:.4g} s, beyond the small-angle range "
                 f"of eq 2.5 (valid: |roll| <= {MAX_ROLL} rad); the vehicle rolls over or the model is unstable",
             )
         )

@@ -110,6 +110,8 @@ class Result:
             out["validity"] = self.validity
         t = self.dense_time
         for name, unit in RESPONSES.items():
+            if name not in self.dense_series:  # the other vehicle model's coordinates
+                continue
             y = self.dense_series[name]
             peak, when = signals.peak(t, y)
             rms = float(np.sqrt(signals.trapezoid(y**2, t) / (t[-1] - t[0]))) if len(t) > 1 else float(abs(y[0]))
@@ -134,6 +136,8 @@ RESPONSES = {
     "xdd_s": "m_per_s2",
     "theta_u": "rad",
     "x_u": "m",
+    "phi_s": "rad",
+    "phidd_s": "rad_per_s2",
 }
 
 
@@ -196,12 +200,12 @@ class Sweep:
         """One row per design: its swept values, ``success``, ``message``, the peak magnitudes of
         :attr:`PEAKS`, and from its validity block the lowest absolute chamber pressure, the time spent
         cavitating and with a tyre off the road, the number of physical limits reached and their warnings."""
-        peaks = {k: self.peak(k) for k in self.PEAKS}
+        peaks = {k: self.peak(k) for k in self.PEAKS if k in self.names}
         return [
             summary_row(
                 dict(zip(self.swept, self.designs[d])),
                 self.messages[d],
-                {k: peaks[k][d] for k in self.PEAKS},
+                {k: peaks[k][d] for k in peaks},
                 self.validity(d),
             )
             for d in range(len(self.designs))
@@ -236,7 +240,10 @@ def summary_row(values: dict, message: str, peaks: dict | None = None, block: di
         **{k: float(v) for k, v in values.items()},
         "success": message == "completed",
         "message": message,
-        **{f"peak_magnitude_{k}_{u}": None if peaks is None else float(peaks[k]) for k, u in Sweep.PEAKS.items()},
+        **{
+            f"peak_magnitude_{k}_{u}": None if peaks is None or k not in peaks else float(peaks[k])
+            for k, u in Sweep.PEAKS.items()
+        },
         "min_pressure_pa": min(pressures.values(), key=lambda m: m["pa"])["pa"] if pressures else None,
         "cavitation_s": block["cavitation_s"],
         "tyre_lift_off_s": block["tyre_lift_off_s"],

@@ -69,9 +69,9 @@ def test_parse_override():
 
 
 def test_every_parameter_has_a_source():
-    from hpmodel.params import Fluid, Gas, Pipe, Strut, Vehicle
+    from hpmodel.params import Axles, Fluid, Gas, Pipe, Strut, Vehicle
 
-    rows = [r for cls in (Vehicle, Fluid, Strut, Pipe, Gas) for r in cls.describe()]
+    rows = [r for cls in (Vehicle, Fluid, Strut, Pipe, Gas, Axles) for r in cls.describe()]
     assert [r["name"] for r in rows] == names()
     assert all(r["source"] for r in rows)
 

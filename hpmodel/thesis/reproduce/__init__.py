@@ -11,13 +11,15 @@ Reproduced: Tables 3.3, 3.4, 3.5, 3.6; Figs 3.2-3.7 (incompressible and compress
 peaks and frequencies of section 4.3, and the readings of chapter 4 (N_u, gravity term) beside them;
 Figs 4.10-4.15 and Tables 4.1-4.4 (transmissibility). Beyond the thesis: ride and roll, ride-roll design,
 circuits as data (the presets through their circuit files against the closed forms, and the example
-circuit IC-I-ACC beside IC-I), gas thermodynamics (the thermal gas's rates beside the thesis'), physical limits.
+circuit IC-I-ACC beside IC-I), gas thermodynamics (the thermal gas's rates beside the thesis'), the full vehicle
+(the four-wheel circuits compared), physical limits.
 
 One module per chapter or study (:mod:`~hpmodel.thesis.reproduce.chapter3`, section 4.3's time responses in
 :mod:`~hpmodel.thesis.reproduce.section_4_3`, section 4.5's transmissibility in
 :mod:`~hpmodel.thesis.reproduce.section_4_5`, :mod:`~hpmodel.thesis.reproduce.limits`, the ride comparison of
 :mod:`hpmodel.ride`, the ride-roll design of :mod:`~hpmodel.thesis.reproduce.ride_roll`, the circuits of
-:mod:`~hpmodel.thesis.reproduce.circuits` and the gas of :mod:`~hpmodel.thesis.reproduce.gas`), each adding its
+:mod:`~hpmodel.thesis.reproduce.circuits`, the gas of :mod:`~hpmodel.thesis.reproduce.gas` and the full vehicle of
+:mod:`~hpmodel.thesis.reproduce.full_vehicle`), each adding its
 checks, the notes that explain their misses and its figures to one
 :class:`~hpmodel.thesis.reproduce.common.Results`; :mod:`~hpmodel.thesis.reproduce.report` writes the report.
 Sections run alone (``hpmodel reproduce --only``).
@@ -30,7 +32,17 @@ from pathlib import Path
 
 from hpmodel import console, inputs, ride, spectral
 from hpmodel.params import Parameters
-from hpmodel.thesis.reproduce import chapter3, circuits, gas, limits, report, ride_roll, section_4_3, section_4_5
+from hpmodel.thesis.reproduce import (
+    chapter3,
+    circuits,
+    full_vehicle,
+    gas,
+    limits,
+    report,
+    ride_roll,
+    section_4_3,
+    section_4_5,
+)
 from hpmodel.thesis.reproduce.common import Check, Note, Results, drawing
 from hpmodel.thesis.reproduce.section_4_3 import READINGS, readings
 
@@ -53,6 +65,7 @@ SECTIONS = {
     "design": ride_roll.run,
     "circuits": circuits.run,
     "gas": gas.run,
+    "vehicle": full_vehicle.run,
     "limits": limits.run,
 }
 

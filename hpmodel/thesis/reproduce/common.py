@@ -332,6 +332,9 @@ class Results:
     circuits: list = field(default_factory=list)
     #: the thermal gas's rates beside the thesis' (:mod:`hpmodel.thesis.reproduce.gas`)
     gas: list = field(default_factory=list)
+    #: the four-wheel presets compared (:mod:`hpmodel.thesis.reproduce.full_vehicle`), and their closed forms
+    full_vehicle: list = field(default_factory=list)
+    full_vehicle_checks: list = field(default_factory=list)
     seconds: dict = field(default_factory=dict)
     parts: dict = field(default_factory=dict)
     #: run the heavier studies too (``hpmodel reproduce --full``: every ride-roll front)

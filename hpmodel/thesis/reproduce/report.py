@@ -36,6 +36,7 @@ TITLES = {
     "design": "Beyond the thesis: ride-roll design",
     "circuits": "Beyond the thesis: circuits as data",
     "gas": "Beyond the thesis: gas thermodynamics",
+    "vehicle": "Beyond the thesis: the full vehicle",
     "limits": "Beyond the thesis: physical limits",
 }
 
@@ -98,6 +99,13 @@ def findings(summary: dict, name: str) -> str:
         return (
             f"the thermal gas's vertical rate {slow['thermal'] / slow['thesis'] - 1:+.0%} (slow) and "
             f"{body['thermal'] / body['thesis'] - 1:+.0%} (1 Hz) of the thesis'"
+        )
+    if name == "vehicle" and summary["full_vehicle"]:
+        spread = {r["circuit"]: r["wheel_load_spread_ratio"] for r in summary["full_vehicle"]}
+        agree = summary["full_vehicle_checks"]
+        return (
+            f"{sum(r['agree'] for r in agree)} of {len(agree)} closed forms; twist-ditch wheel-load spread "
+            f"{min(spread.values()):.2f} ({min(spread, key=spread.get)}) to {max(spread.values()):.2f}"
         )
     checked = [r for r in summary["circuits"] if r["closed_form"] is not None]
     if name == "circuits" and checked:
@@ -453,6 +461,80 @@ def _gas(results: Results) -> list:
     ]
 
 
+def _full_vehicle(results: Results) -> list:
+    """The section "Beyond the thesis: the full vehicle" (:mod:`hpmodel.thesis.reproduce.full_vehicle`)."""
+    rows, checks = results.full_vehicle, results.full_vehicle_checks
+    if not rows:
+        return []
+    limited = [r for r in rows if r["limits"]]
+    return [
+        (
+            "text",
+            "The thesis' axle under both ends of a two-axle coach (Table 3.1's masses and counts split over two "
+            "axles, a 6 m wheelbase, the cg mid-wheelbase: axles.*, estimates; docs/full-vehicle.md), the 7-DOF "
+            "vehicle derived by Lagrange. Modal stiffness of the suspension (`hpmodel modes --compare`) against "
+            "Table 3.3's axle:",
+        ),
+        (
+            "table",
+            ["item", "ours", "reference", "unit", "reference's source", "agree"],
+            [
+                [
+                    r["item"],
+                    shown(r["ours"]),
+                    shown(r["reference"]),
+                    r["unit"],
+                    r["source"],
+                    "yes" if r["agree"] else _Em("no"),
+                ]
+                for r in checks
+            ],
+        ),
+        (
+            "text",
+            "Each four-wheel preset: stiffness of the suspension [MN/m, MN m/rad], the equivalent damping ratio of "
+            "its orifices at 0.1 m/s, peak roll in section 4.2's 3 m/s^2 lateral step, pitch gradient under a 3 "
+            "m/s^2 braking step, the largest spread of the four wheel loads over their mean static load in a 5 cm "
+            "twist ditch, and the ISO 2631-1 weighted RMS on a class-C road at 25 m/s (12 s).",
+        ),
+        (
+            "table",
+            [
+                "circuit",
+                "bounce",
+                "pitch",
+                "roll",
+                "warp",
+                "damping (roll)",
+                "peak roll [rad]",
+                "pitch gradient [rad per m/s^2]",
+                "wheel-load spread",
+                "Wk vertical [m/s^2]",
+                "limits",
+            ],
+            [
+                [
+                    r["circuit"],
+                    *(shown(r[f"{m}_stiffness"] / 1e6) for m in ("bounce", "pitch", "roll", "warp")),
+                    shown(r["roll_damping_ratio"]),
+                    shown(r["peak_roll_rad"]),
+                    shown(r["pitch_gradient_rad_per_m_per_s2"]),
+                    shown(r["wheel_load_spread_ratio"]),
+                    shown(r["weighted_rms_vertical_m_per_s2"]),
+                    _Em(f"{len(r['limits'])} reached") if r["limits"] else "none",
+                ]
+                for r in rows
+            ],
+        ),
+        (
+            "text",
+            "Physical limits the runs reached (each run's warnings): "
+            + ("; ".join(f"{r['circuit']}: {', '.join(r['limits'])}" for r in limited) if limited else "none")
+            + ".",
+        ),
+    ]
+
+
 #: what each section adds after its groups of checks
 EXTRAS = {
     "chapter3": _identified,
@@ -461,6 +543,7 @@ EXTRAS = {
     "design": _design,
     "circuits": _circuits,
     "gas": _gas,
+    "vehicle": _full_vehicle,
     "limits": _limits,
 }
 
@@ -729,6 +812,8 @@ def write(out: Path, results: Results, sections: tuple) -> dict:
         ("design_fronts", results.design),
         ("circuits", results.circuits),
         ("gas", results.gas),
+        ("full_vehicle", [{**r, "limits": "; ".join(r["limits"])} for r in results.full_vehicle]),
+        ("full_vehicle_checks", results.full_vehicle_checks),
         ("spectral_check", results.spectral),
     ):
         if not rows:
@@ -760,6 +845,8 @@ def write(out: Path, results: Results, sections: tuple) -> dict:
         "design": results.design,
         "circuits": results.circuits,
         "gas": results.gas,
+        "full_vehicle": results.full_vehicle,
+        "full_vehicle_checks": results.full_vehicle_checks,
         "section_seconds": results.seconds,
     }
     blocks = _blocks(results, sections, summary)

@@ -1,0 +1,121 @@
+"""Beyond the thesis: the full vehicle (:mod:`hpmodel.modes`, ``derive/full_vehicle.py``).
+
+The thesis models one axle in the roll plane. This section puts its axle under both ends of a two-axle coach (the
+default ``axles.*``) and compares the four-wheel presets: their modal stiffness of bounce, pitch, roll and warp
+(suspension alone and with the tyres) with the orifices' equivalent damping ratio, the closed forms that tie
+``full-UC`` and ``full-IC-I`` to Table 3.3's axle, and their time responses: peak roll in section 4.2's lateral
+step, pitch gradient under braking, the spread of the four wheel loads in a twist ditch and ride on a class-C road.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from hpmodel import analysis, configs, excitation, metrics, modes, simulation, vehicle
+from hpmodel import circuit as hc
+from hpmodel.params import Parameters
+from hpmodel.thesis import values as thesis
+from hpmodel.thesis.reproduce.common import Results, figure, write_csv
+
+__all__ = ["closed_forms", "comparison", "DURATION", "MODAL_FIGURE", "ROAD", "run", "TWIST_FIGURE"]
+
+MODAL_FIGURE, TWIST_FIGURE = "full_vehicle_modal_stiffness", "full_vehicle_twist_ditch"
+#: the manoeuvres' duration [s]
+DURATION = 5.0
+#: the road of the ride comparison: class, speed [m/s], duration [s], seed
+ROAD = ("C", 25.0, 12.0, 1)
+
+
+def closed_forms(p: Parameters) -> list[dict]:
+    """The four-wheel presets' modal stiffness against Table 3.3's axle: ``full-UC``'s bounce is four struts' vertical
+    rate, its roll UC-RB's roll stiffness on both axles, ``full-IC-I``'s roll IC-I's on both (one strut pair per
+    axle)."""
+    rows = []
+    for circuit, mode, table, config, factor in (
+        ("full-UC", "bounce", "vertical_rate_n_per_m", "UC", 4),
+        ("full-UC", "roll", "roll_stiffness_nm_per_rad", "UC-RB", 2),
+        ("full-IC-I", "roll", "roll_stiffness_nm_per_rad", "IC-I", 2),
+    ):
+        ours = modes.modal_stiffness(vehicle.VehicleSystem(configs.get(circuit), p)).suspension[mode]
+        reference = factor * thesis.TABLE_3_3[table][config]
+        rows.append(
+            {
+                "item": f"{circuit}: {mode} stiffness of the suspension",
+                "ours": ours,
+                "reference": reference,
+                "unit": modes.UNITS[mode],
+                "source": f"{factor} x Table 3.3's {config} ({table.rsplit('_', 3)[0].replace('_', ' ')})",
+                "agree": abs(ours / reference - 1) <= 0.005,
+            }
+        )
+    return rows
+
+
+def comparison(p: Parameters) -> tuple[list[dict], dict]:
+    """One row per four-wheel preset: modal stiffness (suspension, with the tyres) and equivalent damping ratio of
+    each mode, peak roll in the lateral step, pitch gradient under braking, the wheel-load spread in the twist ditch,
+    ride on :data:`ROAD`, and the physical limits the runs reached; with the twist ditch's front-right tyre load
+    series for the figure."""
+    road = excitation.random_road(*ROAD[:3], ROAD[3], 2 * p.vehicle.tyre_half_track)
+    rows, twist = [], {}
+    for name in (n for n in hc.presets() if hc.preset(n).plane == "full"):
+        system = vehicle.VehicleSystem(configs.get(name), p)
+        stiffness = modes.modal_stiffness(system)
+        damping = {r["mode"]: r["damping_ratio"] for r in modes.equivalent_damping(system)}
+        row = {"circuit": name}
+        for mode in modes.MODES:
+            row[f"{mode}_stiffness"] = stiffness.suspension[mode]
+            row[f"{mode}_stiffness_with_tyres"] = stiffness.with_tyres[mode]
+            row[f"{mode}_damping_ratio"] = damping[mode]
+        limits = []
+        for label, source in (
+            ("lateral step", excitation.LateralStep()),
+            ("braking step", excitation.BrakingStep()),
+            ("twist ditch", excitation.TwistDitch()),
+        ):
+            run = simulation.simulate(system, source, DURATION, output_step=0.01)
+            m = metrics.of_run(run.dense_time, run.dense_series, p)
+            limits += [f"{label}: {w}" for w in run.validity["warnings"]]
+            if label == "lateral step":
+                row["peak_roll_rad"] = m["peak_roll_rad"]
+            elif label == "braking step":
+                row["pitch_gradient_rad_per_m_per_s2"] = analysis.pitch_gradient(system)
+            else:
+                row["wheel_load_spread_ratio"] = m["wheel_load_spread_ratio"]
+                twist = {"time": run.time, **twist, name: run["tyre_load_fr"]}
+        ridden = vehicle.VehicleSystem(configs.get(name), p, ride_filters=True)
+        run = simulation.simulate(ridden, road, ROAD[2], output_step=0.01)
+        m = metrics.of_run(run.dense_time, run.dense_series, p)
+        for key in ("weighted_rms_vertical_m_per_s2", "weighted_rms_roll_rad_per_s2", "weighted_rms_pitch_rad_per_s2"):
+            row[key] = m[key]
+        row["dynamic_tyre_load_ratio"] = m["dynamic_tyre_load_ratio"]
+        limits += [f"class {ROAD[0]} road: {w}" for w in run.validity["warnings"]]
+        row["limits"] = limits
+        rows.append(row)
+    return rows, twist
+
+
+def run(out: Path, p: Parameters, results: Results) -> None:
+    """The closed forms, the comparison, the modal stiffness bar chart and the twist ditch's wheel loads."""
+    results.full_vehicle_checks.extend(closed_forms(p))
+    rows, twist = comparison(p)
+    results.full_vehicle.extend(rows)
+    stiffness = modes.compare(params=p)
+    fig = modes.figure(stiffness)
+    fig.savefig(out / f"{MODAL_FIGURE}.png", dpi=110)
+    columns = list(stiffness[0])
+    write_csv(out / f"{MODAL_FIGURE}.csv", columns, [[r[k] for k in columns] for r in stiffness])
+    results.figures.append(MODAL_FIGURE)
+    time = np.asarray(twist.pop("time"))
+    figure(
+        out,
+        TWIST_FIGURE,
+        "Twist ditch (front-left and rear-right up 5 cm, the others down): the front-right tyre's load",
+        "time [s]",
+        "tyre load [kN]",
+        time,
+        {"tyre load [kN]": {name: {"published": None, "derived": list(y)} for name, y in twist.items()}},
+    )
+    results.figures.append(TWIST_FIGURE)

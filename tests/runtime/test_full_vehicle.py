@@ -1,0 +1,260 @@
+"""The two-axle vehicles (issue 23): the derivation, its reductions, the four-wheel presets, modal analysis.
+
+Reference values name their source: Table 3.1 (the vehicle), Table 3.3 (strut rates and roll stiffness), the
+closed forms of eqs 2.6 and 3.4 (a strut's rate ``P_40 A_e / x_0``), of springs in series and of the describing
+function of a quadratic damper (``8 / (3 pi)``); everything else is an invariant (the roll plane and the pitch
+plane as reductions of the full vehicle, mirror and front/rear symmetry, energy) or a limit.
+"""
+
+import json
+import math
+
+import casadi as ca
+import numpy as np
+import pytest
+import sympy as sp
+
+from derive import full_vehicle as fv
+from derive.symbols import L_t as L_T_SYMBOL
+from derive.symbols import a_y
+from hpmodel import analysis, cli, configs, excitation, modes, simulation, vehicle
+from hpmodel import circuit as hc
+from hpmodel.params import ParameterError, Parameters
+
+P = Parameters()
+FOUR_WHEEL = [n for n in hc.presets() if hc.preset(n).plane == "full"]
+#: Table 3.1: sprung mass, tyre stiffness and half tracks; Table 3.2 areas; section 3.2's static deflection
+M_S, K_TYRE, L_S, L_T = 17748.0, 3574800.0, 0.8, 1.03
+A_1, A_3, X_0, P_A, G = 0.01434, 0.0024, 0.11, 101325.0, 9.81
+A_E = A_1 - A_3
+#: Table 3.3, per strut pair: UC-RB's and IC-I's roll stiffness (the roll plane of one axle)
+K_ROLL = {"UC-RB": 851.8e3, "IC-I": 1023e3}
+
+
+def system(name, vehicle_model="full", params=P, **kw):
+    return vehicle.VehicleSystem(configs.get(name), params, vehicle=vehicle_model, **kw)
+
+
+def run(sys_, source, duration=3.0):
+    r = simulation.simulate(sys_, source, duration, output_step=0.01)
+    assert r.success, r.message
+    return r
+
+
+# --- the derivation ---------------------------------------------------------------------------
+
+
+def test_the_pitch_plane_is_the_full_vehicle_with_its_rolls_locked():
+    full, pitch = fv.equations("full"), fv.equations("pitch")
+    locked = {s: 0 for q, qd in zip(fv.COORDINATES, fv.VELOCITIES) if q in fv.LOCKED["pitch"] for s in (q, qd)}
+    assert set(pitch) == {fv.x_s, fv.phi_s, fv.x_uf, fv.x_ur}
+    assert all(sp.simplify(pitch[q] - full[q].subs(locked)) == 0 for q in pitch)
+
+
+def test_the_derived_equations_conserve_energy_with_the_forces_doing_work():
+    # d/dt (T + V) = -sum F_c x_c' + sum tyre damping work, still road, no accelerations (Lagrange's check)
+    acc = fv.equations("full")
+    energy = sum(fv.energies("full").values())
+    rates = dict(zip(fv.ACCELERATIONS, [acc[q] for q in fv.COORDINATES]))
+    d_energy = sum(
+        sp.diff(energy, q) * qd + sp.diff(energy, qd) * rates[qdd]
+        for q, qd, qdd in zip(fv.COORDINATES, fv.VELOCITIES, fv.ACCELERATIONS)
+    )
+    still = {s: 0 for s in fv.ROAD + fv.ROAD_RATES + (fv.a_x, a_y)}
+    strut_power = -sum(F * fv.time_rate(fv.strut_compression(c)) for c, F in zip(fv.CORNERS, fv.FORCES))
+    # with the tyres' elastic part in V, the tyre forces do the work of their damping only
+    tyre_power = sum(
+        (F_t - fv.K_ta[c[0]] * (fv.ROAD[i] - fv.axle_point(c, fv.SIDE_Y[c[1]] * L_T_SYMBOL)))
+        * fv.time_rate(fv.axle_point(c, fv.SIDE_Y[c[1]] * L_T_SYMBOL))
+        for i, (c, F_t) in enumerate(zip(fv.CORNERS, fv.TYRE_FORCES))
+    )
+    assert sp.simplify((d_energy - strut_power - tyre_power).subs(still)) == 0
+
+
+# --- reductions and symmetry in the time domain ----------------------------------------------------
+
+
+def test_the_full_vehicle_of_two_equal_axles_rolls_as_the_roll_plane():
+    # pitch does not enter a lateral step on a symmetric vehicle: each axle is the roll plane's, half of it
+    roll_plane = run(vehicle.VehicleSystem(configs.get("UC-RB"), P), excitation.LateralStep())
+    full = run(system("full-UC"), excitation.LateralStep())
+    assert np.max(np.abs(full["theta_s"] - roll_plane["theta_s"])) < 1e-6
+    assert np.max(np.abs(full["theta_uf"] - roll_plane["theta_u"])) < 1e-6
+    assert np.max(np.abs(full["phi_s"])) < 1e-9
+
+
+def test_the_pitch_plane_pitches_as_the_full_vehicle_under_braking():
+    full = run(system("full-IC-I"), excitation.BrakingStep())
+    pitch = run(system("full-IC-I", "pitch-plane"), excitation.BrakingStep())
+    assert np.max(np.abs(full["phi_s"] - pitch["phi_s"])) < 1e-6 * np.max(np.abs(full["phi_s"]))
+    assert np.max(np.abs(full["theta_s"])) < 1e-9
+
+
+@pytest.mark.parametrize("name", FOUR_WHEEL)
+def test_a_lateral_load_and_its_mirror_roll_the_body_opposite_ways(name):
+    # a steady a_y and -a_y: the body rolls opposite ways and each corner strokes as its mirror corner
+    held = {a: excitation.TimeSeries((0.0, 10.0), (0.0, 0.0), (0.0, 0.0), (a, a)) for a in (2.0, -2.0)}
+    plus, minus = (run(system(name), held[a], 2.0) for a in (2.0, -2.0))
+    assert np.max(np.abs(plus["theta_s"])) > 1e-3
+    assert np.max(np.abs(plus["theta_s"] + minus["theta_s"])) < 1e-8
+    for a, b in (("fl", "fr"), ("rl", "rr")):
+        assert np.max(np.abs(plus[f"x_{a}"] - minus[f"x_{b}"])) < 1e-8
+
+
+def test_braking_and_accelerating_pitch_a_symmetric_vehicle_front_for_rear():
+    # cg mid-wheelbase, axles alike: a_x and -a_x are mirror images front for rear
+    sys_ = system("full-UC")
+    nose_down = analysis.static_state(sys_, longitudinal=-2.0)
+    nose_up = analysis.static_state(sys_, longitudinal=2.0)
+    i = sys_.states.index("phi_s")
+    assert nose_down[i] > 0 and nose_up[i] == pytest.approx(-nose_down[i], rel=1e-9)
+    assert nose_down[sys_.states.index("x_uf")] == pytest.approx(nose_up[sys_.states.index("x_ur")], rel=1e-9)
+    assert analysis.pitch_gradient(sys_, -2.0) == pytest.approx(nose_down[i] / 2.0)
+
+
+def test_the_rear_axle_meets_a_bump_wheelbase_over_speed_later():
+    r = run(system("full-UC"), excitation.RoadPulse(speed=10.0), 2.0)
+    delay = P.axles.wheelbase / 10.0
+    t = r.time
+    front = np.interp(t - delay, t, r["x_ofl"], left=0.0)
+    assert np.max(np.abs(r["x_orl"] - front)) < 2e-3 * 0.05  # the output grid's interpolation
+
+
+def test_a_twist_ditch_lifts_the_diagonals_and_a_braking_step_decelerates():
+    t = np.linspace(0.0, 5.0, 51)
+    ditch = excitation.TwistDitch(height=0.04)
+    s = ca.SX.sym("t")
+    f = ca.Function("c", [s], [ca.vertcat(*ditch.corners(s, 0.3))])
+    held = np.array(f(2.0).full()).ravel()
+    assert held[:4].tolist() == pytest.approx([0.04, -0.04, -0.04, 0.04])  # fl, rr up; fr, rl down
+    brake = excitation.BrakingStep().sample(t)
+    assert brake["a_x"][-1] == pytest.approx(-3.0, rel=1e-3) and np.all(brake["a_y"] == 0)
+
+
+@pytest.mark.parametrize("name", ["full-UC", "full-warp-free"])
+def test_energy_only_falls_once_the_road_is_still(name):
+    # after a bump the orifices only dissipate: the vehicle's energy (with the gas's) never rises
+    r = run(system(name, assumptions=vehicle.Assumptions(tyre_lift_off=False)), excitation.RoadPulse(speed=20.0), 3.0)
+    after = r.time > 0.5 + 0.375 + P.axles.wheelbase / 20.0
+    energy = r["energy"][after]
+    assert np.all(np.diff(energy) <= 1e-6 * np.max(np.abs(energy)))
+
+
+# --- modal analysis ------------------------------------------------------------------------------
+
+
+def test_full_uc_modal_stiffness_is_the_closed_form():
+    k = modes.modal_stiffness(system("full-UC"))
+    # eqs 2.6 and 3.4: a strut's rate P_40 A_e / x_0 with P_40 = P_a + W / A_e, W of Table 3.1 over 4 struts
+    rate = (P_A + M_S * G / 4 / A_E) * A_E / X_0
+    assert k.suspension["bounce"] == pytest.approx(4 * rate, rel=1e-9)
+    # roll: the front and rear axle, each Table 3.3's UC-RB pair
+    assert k.suspension["roll"] == pytest.approx(2 * K_ROLL["UC-RB"], rel=5e-3)
+    # pitch: the corners at l_f = l_r = wheelbase / 2
+    assert k.suspension["pitch"] == pytest.approx(4 * rate * (P.axles.wheelbase / 2) ** 2, rel=1e-9)
+    # bounce in series with the tyres (beam axles: the tyres' rate 4 K_t)
+    assert k.with_tyres["bounce"] == pytest.approx(1 / (1 / (4 * rate) + 1 / (4 * K_TYRE)), rel=1e-9)
+    # the patterns decouple on a symmetric vehicle
+    off = k.coupling - np.diag(np.diag(k.coupling))
+    assert np.max(np.abs(off)) < 1e-9 * np.max(np.abs(k.coupling))
+
+
+def test_full_ic_i_rolls_as_two_ic_i_axles():
+    k = modes.modal_stiffness(system("full-IC-I"))
+    assert k.suspension["roll"] == pytest.approx(2 * K_ROLL["IC-I"], rel=5e-3)  # Table 3.3, per pair
+
+
+def test_the_warp_free_circuit_is_warp_soft_and_roll_stiff():
+    uc, free = (modes.modal_stiffness(system(n)) for n in ("full-UC", "full-warp-free"))
+    assert free.suspension["warp"] <= uc.suspension["warp"] / 10
+    assert free.suspension["roll"] >= uc.suspension["roll"]
+    assert free.with_tyres["warp"] <= uc.with_tyres["warp"] / 10
+
+
+def test_the_patterns_are_orthogonal_for_a_mid_wheelbase_cg():
+    psi = modes.patterns(system("full-X"))
+    gram = psi @ psi.T
+    assert np.max(np.abs(gram - np.diag(np.diag(gram)))) < 1e-12
+
+
+def test_equivalent_damping_of_quadratic_orifices_is_the_describing_function():
+    # UC's orifices (eq 2.8, derived UC strut): F_d = rho (A_e^3 + A_3^3) v|v| / (2 C_d^2 a^2) per strut; a
+    # harmonic v of amplitude V through c v|v| dissipates as the viscous 8 c V / (3 pi)
+    rho, c_d, a, V = 912.0, 0.7, 0.75e-4, 0.1
+    c = rho * (A_E**3 + A_3**3) / (2 * c_d**2 * a**2)
+    bounce = next(r for r in modes.equivalent_damping(system("full-UC"), V) if r["mode"] == "bounce")
+    assert bounce["damping_coefficient"] == pytest.approx(4 * 8 * c * V / (3 * math.pi), rel=1e-6)
+
+
+def test_the_natural_modes_are_named_by_what_moves():
+    rows = modes.natural_modes(system("full-UC"))
+    names = [r["mode"] for r in rows]
+    assert names[:3] == ["roll", "pitch", "bounce"]
+    assert {"wheel hop (front)", "wheel hop (rear)", "warp", "axle roll"} <= set(names)
+    bounce = next(r for r in rows if r["mode"] == "bounce")
+    k = modes.modal_stiffness(system("full-UC")).with_tyres["bounce"]
+    # the body on the struts in series with the tyres (the axles' 2500 kg against 17748: within 10 %)
+    assert bounce["frequency_hz"] == pytest.approx(math.sqrt(k / M_S) / (2 * math.pi), rel=0.1)
+
+
+# --- presets, parameters and bad input ------------------------------------------------------------
+
+
+def test_the_four_wheel_presets_are_there():
+    assert FOUR_WHEEL == ["full-UC", "full-IC-I", "full-IC-IIa", "full-X", "full-anti-pitch", "full-warp-free"]
+
+
+def test_a_roll_plane_circuit_on_two_axles_and_a_four_wheel_one_on_the_roll_plane_are_refused():
+    with pytest.raises(vehicle.VehicleError, match="four-wheel circuit"):
+        vehicle.VehicleSystem(configs.get("UC"), P, vehicle="full")
+    with pytest.raises(vehicle.VehicleError, match="roll-plane circuit"):
+        vehicle.VehicleSystem(configs.get("full-UC"), P, vehicle="roll-plane")
+    with pytest.raises(vehicle.VehicleError, match="needs two axles"):
+        vehicle.VehicleSystem(configs.get("UC"), P).functions(excitation.BrakingStep())
+    with pytest.raises(vehicle.VehicleError, match="unknown vehicle|valid"):
+        vehicle.VehicleSystem(configs.get("full-UC"), P, vehicle="bicycle")
+
+
+def test_axle_parameters_are_checked():
+    with pytest.raises(ParameterError, match="axles.front_share"):
+        P.replace({"axles.front_share": 1.0})
+    with pytest.raises(vehicle.VehicleError, match="must be even"):
+        system("full-UC", params=P.replace({"vehicle.struts_per_side": 3}))
+
+
+def test_a_rear_heavy_vehicle_carries_its_loads_at_rest():
+    p = P.replace({"axles.front_share": 0.4})
+    sys_ = system("full-IC-I", params=p)
+    r = run(sys_, excitation.Excitation(), 1.0)
+    assert np.max(np.abs(r["x_s"])) < 1e-9 and np.max(np.abs(r["phi_s"])) < 1e-9
+    loads = {c: r[f"tyre_load_{c}"][0] for c in ("fl", "rl")}
+    assert loads["rl"] / loads["fl"] == pytest.approx((0.6 * M_S + 1250) / (0.4 * M_S + 1250), rel=1e-9)
+
+
+# --- CLI ---------------------------------------------------------------------------------------------
+
+
+def test_the_modes_command(capsys, tmp_path):
+    assert cli.main(["modes", "--circuit", "full-UC", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    rows = {r["mode"]: r for r in out["rows"]}
+    assert rows["bounce"]["unit"] == "N/m" and rows["roll"]["unit"] == "N m/rad"
+    assert set(out["patterns"]) == set(modes.MODES)
+    figure = tmp_path / "modes.png"
+    assert cli.main(["modes", "--compare", "--plot", str(figure), "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)["rows"]
+    assert {r["circuit"] for r in rows} == set(FOUR_WHEEL) and figure.stat().st_size > 10_000
+    assert cli.main(["modes", "--circuit", "UC"]) == 2
+    assert "two-axle vehicles" in capsys.readouterr().err
+    assert cli.main(["modes", "--circuit", "full-UC", "--plot", str(figure)]) == 2
+    assert "--compare" in capsys.readouterr().err
+
+
+def test_simulate_drives_the_full_vehicle(capsys):
+    assert (
+        cli.main(["simulate", "--config", "full-UC", "--excitation", "braking-step", "--duration", "3", "--json"]) == 0
+    )
+    out = json.loads(capsys.readouterr().out)
+    assert out["metrics"]["pitch_gradient_rad_per_m_per_s2"] > 0  # nose down under braking
+    assert cli.main(["simulate", "--config", "UC", "--excitation", "twist-ditch"]) == 2
+    assert "needs two axles" in capsys.readouterr().err
