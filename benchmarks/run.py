@@ -645,6 +645,7 @@ GROUPS = (
     "spectral-design",
     "spectral-sweep",
     "gas",
+    "full-vehicle",
 )
 
 
@@ -756,12 +757,40 @@ def gas_costs(p: Parameters, repeat: int) -> dict:
     return out
 
 
+def full_vehicle_costs(p: Parameters, repeat: int, designs: int) -> dict:
+    """Issue 23: a 10 s run of the 7-DOF full vehicle (full-IC-I, its out-of-phase bump reaching the rear axle
+    wheelbase / speed later) against the roll plane's (IC-I), the pitch plane's, the modal analysis of one circuit,
+    and a sweep of ``designs`` full-vehicle designs (strut.orifice_area, 2 threads; 5 s of the lateral step)."""
+    from hpmodel import modes
+
+    source = excitation.get("bump-out-of-phase")
+    out = {"case": "out-of-phase bump, 10 s: full-IC-I (full and pitch plane) against IC-I (roll plane)"}
+    for label, name, model in (
+        ("roll_plane", CONFIG, None),
+        ("full", "full-IC-I", "full"),
+        ("pitch_plane", "full-IC-I", "pitch-plane"),
+    ):
+        system = vehicle.VehicleSystem(configs.get(name), p, vehicle=model)
+        out[f"run_10s_{label}_s"], _ = median_time(lambda s=system: simulation.simulate(s, source, 10.0), repeat)
+        out[f"{label}_states"] = len(system.states)
+    full = vehicle.VehicleSystem(configs.get("full-IC-I"), p)
+    out["modes_table_s"], _ = median_time(lambda: modes.table(full), repeat)
+    swept = vehicle.VehicleSystem(configs.get("full-IC-I"), p, free=("strut.orifice_area",))
+    grid = list(np.geomspace(2e-5, 3e-4, designs))
+    out[f"sweep_{designs}_designs_5s_s"], result = median_time(
+        lambda: simulation.sweep(swept, excitation.LateralStep(), 5.0, {"strut.orifice_area": grid}, 0.01), 1
+    )
+    out[f"sweep_{designs}_designs_completed"] = int(np.sum(result.success))
+    return out
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m benchmarks.run", description=__doc__.splitlines()[0])
     parser.add_argument("--out", default="benchmarks/results.json")
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--designs", type=int, default=100)
     parser.add_argument("--cluster-designs", type=int, default=10000)
+    parser.add_argument("--sweep-designs", type=int, default=1000, help="designs of the full vehicle's sweep")
     parser.add_argument("--only", choices=GROUPS, help="run one group of cases and update its entries in --out")
     args = parser.parse_args(argv)
     p = Parameters()
@@ -804,6 +833,8 @@ def main(argv=None) -> int:
         report["spectral_sweep"] = spectral_sweep_costs(p)
     if args.only in (None, "gas"):
         report["gas"] = gas_costs(p, args.repeat)
+    if args.only in (None, "full-vehicle"):
+        report["full_vehicle"] = full_vehicle_costs(p, args.repeat, args.sweep_designs)
     path.write_text(json.dumps(report, indent=1) + "\n")
     print(json.dumps(report, indent=1))
     return 0

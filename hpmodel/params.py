@@ -31,6 +31,7 @@ __all__ = [
     "Parameters",
     "parse_override",
     "Pipe",
+    "SETS",
     "Strut",
     "Vehicle",
 ]
@@ -445,6 +446,9 @@ def _below(name: str, value: float, other: str, limit: float, unit: str, why: st
 #: a tall bus twice)
 MAX_HEIGHT_TRACKS = 2.0
 
+#: the shipped parameter sets, by name (``--params NAME``): ``hpmodel/vehicles/NAME.toml``
+SETS = {p.stem: p for p in sorted((Path(__file__).parent / "vehicles").glob("*.toml"))}
+
 _GROUPS = {"vehicle": Vehicle, "fluid": Fluid, "strut": Strut, "pipe": Pipe, "gas": Gas, "axles": Axles}
 
 
@@ -496,8 +500,12 @@ class Parameters:
 
     @classmethod
     def from_toml(cls, path: str | Path) -> "Parameters":
-        """Thesis defaults overridden by the tables of the TOML file ``path`` (:func:`hpmodel.inputs.read_toml`);
-        every error names the file."""
+        """Thesis defaults overridden by the tables of the TOML file ``path`` (:func:`hpmodel.inputs.read_toml`), or
+        of the shipped parameter set of that name (:data:`SETS`: ``passenger-car``); every error names the file."""
+        if str(path) in SETS:
+            path = SETS[str(path)]
+        if not Path(path).is_file():
+            raise ParameterError(f"{path}: no such parameter file (the shipped sets: {', '.join(SETS)})")
         try:
             data = inputs.read_toml(path)
         except inputs.InputError as err:

@@ -4,28 +4,40 @@
 fixed rules, so that one circuit always gives one image and a mirrored circuit the mirror image
 (lengths in drawing units, :data:`SCALE` inches each):
 
-* **Struts** stand at their corners (roll plane: ``left`` on the left, ``right`` on the right, their axes
-  at x = -/+ :attr:`Layout.strut_x`): a cylinder hung from the body (eye at the top), its main piston and
+* **Struts** stand at their corners, the left ones (:data:`SIDES`) with their axes at x =
+  -:attr:`Layout.strut_x`, the right ones at +: in the roll plane ``left`` and ``right`` side by side; in
+  the full plane the front axle (``front_left``, ``front_right``) in a **band** above the rear axle
+  (``rear_left``, ``rear_right``; :data:`BANDS`), as if seen from above with the front at the top, a
+  clear :data:`BAND_GAP` between the names of the rear struts and the wheel eyes (and bars) of the front
+  ones. Each is a cylinder hung from the body (eye at the top), its main piston and
   rod down to the wheel (eye at the bottom), chamber 1 above the main piston and the annulus 3 around
   the rod. A strut with gas has its floating piston with chamber 2 on its oil side and the gas 4
   behind it: in the hollow rod where the floating piston rides on the rod area (type I, ``A_FP = A_e``;
   a strut of its own areas with ``A_FP <= A_1 - A_3``), else in the head of the cylinder above
-  chamber 1, behind a fixed plate (types II, IIa: ``A_FP = A_1``; section 2.2, Fig 2.1). Every chamber
-  carries its node name (``left.1``), the strut its name, type and corner.
+  chamber 1, behind a fixed plate (types II, IIa: ``A_FP = A_1``; section 2.2, Fig 2.1); a strut without
+  gas (type ``ram``, or its own areas without a floating piston) a solid rod, chambers 1 and 3 only. Every
+  chamber carries its node name (``left.1``), the strut its name, type and corner.
 * **Ports**: each chamber has one on each side wall at the height of its label (chamber 2 in the rod:
   on the rod's wall, below the cylinder), inboard (towards x = 0) and outboard.
 * **Branches between two chambers of one strut** (the orifices of its pistons and plate) run outboard
   as brackets, as a hydraulic schematic draws internal passages; the widest bracket outermost.
 * **Every other branch** runs between the struts on orthogonal lines. Every junction, accumulator and
-  branch from one strut to the other holds a **row** (a height of its own), ordered top down by the
+  branch from a strut on one side to one on the other (in the full plane: along an axle or across a
+  diagonal) holds a **row** (a height of its own), ordered top down by the
   mean height of the ports it joins (a junction's or accumulator's neighbours: their mean, in turn),
   each row as near that height as the order and the pitch (more above an accumulator) allow (least
-  squares). A junction or accumulator sits on its row at the mean sideways position of its
+  squares; an upper band's anti-roll bars are rows pinned where they hang). A junction or accumulator
+  sits on its row at the mean sideways position of its
   neighbours (a strut counting as the edge of the space between the struts); one joined only to a
-  junction or accumulator with other branches hangs on a row above it (beside an accumulator). A
+  junction or accumulator with other branches hangs on a row above it (beside an accumulator). In the
+  full plane two rows that want one height share it where each holds a node whose lines come from one
+  side only (the left's and the right's) and they keep a pitch apart across. A
   line leaves a port inboard to a vertical **lane** of its own beside the strut and runs along its
-  row; the lanes at each strut are ordered to cross least (all orders up to
-  :data:`EXHAUSTIVE_LANES` lanes); a branch between two junctions or accumulators runs down a
+  row; a branch between the front and the rear strut of one side runs down a lane alone, from port to
+  port, never across the centre (a diagonal always crosses it). The lanes of each side are ordered to
+  cross least (all orders up to :data:`EXHAUSTIVE_LANES` lanes); in the full plane two lanes of a side
+  more than :data:`BAND_GAP` apart in height share an x (each band's lanes as the roll plane's). A
+  branch between two junctions or accumulators runs down a
   vertical of its own from one of them (else nearest their middle) that passes no other node. Two
   branches share a line only next to a node they share (a manifold: drawn thin, a dot where they
   part); crossing lines do not join.
@@ -40,7 +52,9 @@ fixed rules, so that one circuit always gives one image and a mirrored circuit t
   :attr:`~hpmodel.circuit.Circuit.regions`), gas grey and dotted.
 * **Accumulators**: a gas volume over oil on a massless piston, the oil port below, their name and
   gas volume (as the file gives it) above; **junctions** dots, their name below (else above, beside).
-* **Links**: an anti-roll bar is a bar between the wheel eyes of its corners, below everything.
+* **Links**: an anti-roll bar is a bar between the wheel eyes of its corners, below everything; in the
+  full plane a bar of the front axle below the front wheel eyes, in the gap between the bands (no mark
+  on it), and the arm of a front corner joined to a rear one down outboard of everything.
 * **Legends** list the kinds of branch and link drawn, and the regions; the title holds the circuit's
   name and description.
 
@@ -53,7 +67,7 @@ from __future__ import annotations
 import itertools
 import math
 import textwrap
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from matplotlib import lines, patches
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -64,6 +78,8 @@ from hpmodel.circuit import STRUT_TYPES, Branch, Circuit, Strut
 
 __all__ = [
     "ACCUMULATOR",
+    "BAND_GAP",
+    "BANDS",
     "CENTRE_WIDTH",
     "CYLINDER",
     "DPI",
@@ -98,7 +114,12 @@ __all__ = [
 SCALE = 0.8
 DPI = 110
 #: the side of each corner (-1: left of the centre line)
-SIDES = {"left": -1, "right": 1}
+SIDES = {"left": -1, "right": 1, "front_left": -1, "front_right": 1, "rear_left": -1, "rear_right": 1}
+#: the band of each corner, bottom up: the roll plane's one; the full plane's rear axle, its front axle above it
+BANDS = {"left": 0, "right": 0, "front_left": 1, "front_right": 1, "rear_left": 0, "rear_right": 0}
+#: the least clear height between two bands (the wheel eyes and bars of the upper, the struts' names of the lower);
+#: two lanes of one column farther apart than this share an x
+BAND_GAP = 1.0
 #: half widths of the cylinder and the rod; the lane nearest a strut and the spacing of lanes and brackets
 CYLINDER = 0.95
 ROD = 0.3
@@ -247,18 +268,24 @@ class Layout:
     tees: tuple
     #: each link's bar height
     bars: dict
+    #: each corner's band's height over the bottom band's (0 in the roll plane), by corner
+    lifts: dict = field(default_factory=dict)
 
     def side(self, strut: Strut) -> int:
         """The side of ``strut``'s corner: -1 left of the centre line, +1 right (:data:`SIDES`)."""
         return SIDES[strut.corner]
+
+    def lift(self, strut: Strut) -> float:
+        """The height of ``strut``'s frame over the bottom band's (its band, :data:`BANDS`)."""
+        return self.lifts.get(strut.corner, 0.0)
 
     def shape(self, strut: Strut) -> Shape:
         """The drawing of ``strut`` in its own frame, by where its floating piston lies (:func:`gas_place`)."""
         return SHAPES[gas_place(strut)]
 
     def world(self, strut: Strut, u: float, y: float) -> tuple[float, float]:
-        """The drawing's point of ``strut``'s local point (``u`` outboard from its axis)."""
-        return self.side(strut) * (self.strut_x + u), y
+        """The drawing's point of ``strut``'s local point (``u`` outboard from its axis, ``y`` up in its band)."""
+        return self.side(strut) * (self.strut_x + u), y + self.lift(strut)
 
     def stretches(self, route: Route) -> list[tuple[list, bool]]:
         """``route``'s line in stretches (points, whether another branch's line lies on it: a manifold)."""
@@ -279,8 +306,9 @@ class Layout:
 @dataclass(frozen=True)
 class _Row:
     """A height of the space between the struts: the line of a junction or accumulator (``owner``
-    ``("node", name)``, standing on it: ``held``; hanging above it: ``hung``) or of a branch from strut to
-    strut (``("branch", name)``), and the height it wants."""
+    ``("node", name)``, standing on it: ``held``; hanging above it: ``hung``), of a branch from strut to
+    strut (``("branch", name)``) or an upper band's anti-roll bar (``("link", name)``, pinned), and the height
+    it wants."""
 
     owner: tuple[str, str]
     held: tuple[str, ...]
@@ -301,30 +329,38 @@ def layout(circuit: Circuit) -> Layout:
     Parameters
     ----------
     circuit : Circuit
-        Any circuit of the roll plane.
+        Any circuit, of the roll plane or the full plane.
 
     Returns
     -------
     Layout
         The positions of the struts, ports, junctions and accumulators, every branch's line and marks.
     """
-    if set(circuit.corners) != set(SIDES):
+    unknown = [c for c in circuit.corners if c not in SIDES]
+    if unknown:
         raise ValueError(
-            f"{circuit.source}: the schematic draws the roll plane ({', '.join(SIDES)}); "
-            f"this circuit's plane is {circuit.plane}"
+            f"{circuit.source}: the schematic draws the corners {', '.join(SIDES)}; "
+            f"this circuit's plane {circuit.plane} has {', '.join(unknown)}"
         )
     nodes = {n.name: n for n in circuit.nodes}
     struts = {s.name: s for s in circuit.struts}
+    lifts = _lifts(circuit)
+    banded = len({BANDS[c] for c in circuit.corners}) > 1
 
     def port_y(name):
         n = nodes[name]
-        return SHAPES[gas_place(struts[n.strut])].chambers[n.chamber][1]
+        return SHAPES[gas_place(struts[n.strut])].chambers[n.chamber][1] + lifts[struts[n.strut].corner]
 
     def side(name):
         return SIDES[struts[nodes[name].strut].corner]
 
     def other(b, name):
         return b.downstream if b.upstream == name else b.upstream
+
+    def column(b):
+        """Whether ``b`` joins chambers of two struts on one side (front and rear): a lane of its own, no row."""
+        up, down = nodes[b.upstream], nodes[b.downstream]
+        return None not in (up.strut, down.strut) and up.strut != down.strut and side(up.name) == side(down.name)
 
     inner = [
         b
@@ -354,19 +390,75 @@ def layout(circuit: Circuit) -> Layout:
                 across[f] = sum(across[e] if e in across else side(e) for e in ends) / len(ends)
 
     # rows, top down, at the heights nearest their wanted ones that keep order and pitch
-    crossing = [b for b in centre if b.upstream not in reaches and b.downstream not in reaches]
+    crossing = [b for b in centre if b.upstream not in reaches and b.downstream not in reaches and not column(b)]
     rows = [_Row(("node", f), (f,), hung[f], height[f]) for f in standing] + [
         _Row(("branch", b.name), (), (), (port_y(b.upstream) + port_y(b.downstream)) / 2) for b in crossing
     ]
     rows.sort(key=lambda row: -round(row.wanted, 9))  # stable: ties in the file's order
     size = {f: _node_box(circuit, nodes[f], (0.0, 0.0)) for f in free}  # (-w/2, w/2, bottom, top)
+    spacing = {f: max((size[h][1] * 2 for h in hung[f]), default=0.0) + 0.3 for f in standing}
+    reach = (CENTRE_WIDTH if rows else 0.5) / 2 + max(
+        [(len(hung[f]) - 1) * spacing[f] / 2 for f in standing if hung[f]], default=0.0
+    )
 
     def rise(names):  # how far the tallest of these nodes reaches above its point
         return max((size[f][3] for f in names), default=0.0)
 
     hang_rise = {f: HANG + rise((f,)) for f in standing}
-    gaps = [ROW_PITCH + (rise(row.hung) + hang_rise[row.held[0]] if row.hung else rise(row.held)) for row in rows]
-    level = dict(zip((row.owner for row in rows), _stack([row.wanted for row in rows], gaps)))
+
+    def place(f, y):
+        """The points of the standing node ``f`` on its row at height ``y`` and of the nodes hung on it."""
+        x = across[f] * max(0.0, reach - size[f][1] - 0.6)
+        out = {f: (x, y)}
+        for k, h in enumerate(hung[f]):
+            # centred over a junction; beside an accumulator (towards the centre), clear of its body
+            slot = k - (len(hung[f]) - 1) / 2 if nodes[f].kind == "junction" else -_outwards(x) * (k + 1)
+            out[h] = (x + slot * spacing[f], y + hang_rise[f])
+        return out
+
+    def one_side(row):
+        """The side whose chambers alone a node row's lines reach (besides the nodes hung on it), else None."""
+        if row.owner[0] != "node":
+            return None
+        f = row.owner[1]
+        ends = {side(e) if nodes[e].strut is not None else e for b in reaches[f] for e in [other(b, f)]}
+        ends -= set(hung[f])
+        return ends.pop() if len(ends) == 1 and ends <= set(SIDES.values()) else None
+
+    def spread(row):
+        """The x from and to which a node row's nodes reach."""
+        xs = [x + size[n][k] for n, (x, _) in place(row.owner[1], 0.0).items() for k in (0, 1)]
+        return min(xs), max(xs)
+
+    # in a column of bands, the rows of two nodes each on its side's lines alone that want one height share it
+    groups = []
+    for row in rows:
+        last = groups[-1] if groups else None
+        if (
+            banded
+            and last is not None
+            and len(last) == 1
+            and round(last[0].wanted, 9) == round(row.wanted, 9)
+            and {one_side(last[0]), one_side(row)} == set(SIDES.values())
+        ):
+            left, right = sorted((last[0], row), key=one_side)
+            if spread(left)[1] + ROW_PITCH < spread(right)[0]:
+                last.append(row)
+                continue
+        groups.append([row])
+    # an upper band's bars, pinned below its wheel eyes, as rows that the others keep their pitch from (and names)
+    pinned = _upper_bars(circuit, lifts)
+    groups = sorted(
+        groups + [[_Row(("link", k), (), (), y)] for k, y in pinned.items()], key=lambda g: -round(g[0].wanted, 9)
+    )
+    gaps = [
+        max(ROW_PITCH + (rise(row.hung) + hang_rise[row.held[0]] if row.hung else rise(row.held)) for row in group)
+        + (0.12 + text_size("x")[1] if k and groups[k - 1][0].owner[0] == "link" else 0.0)
+        for k, group in enumerate(groups)
+    ]
+    weights = [1e6 if group[0].owner[0] == "link" else 1 for group in groups]
+    heights = _stack([group[0].wanted for group in groups], gaps, weights)
+    level = {row.owner: y for group, y in zip(groups, heights) for row in group}
 
     def row_of(b, end):
         """The height of the row that the branch ``b`` runs along from its chamber ``end``, and the row's owner."""
@@ -374,18 +466,23 @@ def layout(circuit: Circuit) -> Layout:
         owner = ("node", far) if far in reaches else ("branch", b.name)
         return level[owner], owner
 
-    # lanes at each strut, ordered to cross least
+    # lanes at each side's struts, ordered to cross least; in a column of bands, lanes far apart share an x
     lanes = {s: [] for s in SIDES.values()}
     for i, b in enumerate(centre):
+        if column(b):
+            legs = tuple((port_y(end), "wall", end) for end in (b.upstream, b.downstream))
+            lanes[side(b.upstream)].append((i, b.upstream, legs))
+            continue
         for end in (b.upstream, b.downstream):
             if nodes[end].strut is not None:
-                lanes[side(end)].append((i, end, port_y(end), *row_of(b, end)))
-    lane_index = {(lane[0], lane[1]): k for mine in lanes.values() for k, lane in enumerate(_lane_order(mine))}
-    spacing = {f: max((size[h][1] * 2 for h in hung[f]), default=0.0) + 0.3 for f in standing}
-    reach = (CENTRE_WIDTH if rows else 0.5) / 2 + max(
-        [(len(hung[f]) - 1) * spacing[f] / 2 for f in standing if hung[f]], default=0.0
-    )
-    count = max(len(v) for v in lanes.values())
+                level_y, owner = row_of(b, end)
+                lanes[side(end)].append((i, end, ((port_y(end), "wall", end), (level_y, "row", owner))))
+    lane_index = {}
+    for mine in lanes.values():
+        order = _lane_order(mine)
+        for lane, k in zip(order, _lane_slots(order) if banded else range(len(order))):
+            lane_index[(lane[0], lane[1])] = k
+    count = max((k + 1 for k in lane_index.values()), default=0)
     strut_x = CYLINDER + LANE_GAP + max(count - 1, 0) * LANE_PITCH + 0.5 + reach
     inner_lane = strut_x - CYLINDER - LANE_GAP - max(count - 1, 0) * LANE_PITCH
 
@@ -393,14 +490,11 @@ def layout(circuit: Circuit) -> Layout:
     for n in circuit.nodes:
         if n.strut is not None:
             shape, s = SHAPES[gas_place(struts[n.strut])], SIDES[struts[n.strut].corner]
-            w, y = shape.port_u(n.chamber), shape.chambers[n.chamber][1]
+            w, y = shape.port_u(n.chamber), port_y(n.name)
             ports[n.name] = {"in": (s * (strut_x - w), y), "out": (s * (strut_x + w), y)}
-    points = {f: (across[f] * max(0.0, reach - size[f][1] - 0.6), level[("node", f)]) for f in standing}
-    for f in standing:
-        for k, h in enumerate(hung[f]):
-            # centred over a junction; beside an accumulator (towards the centre), clear of its body
-            slot = k - (len(hung[f]) - 1) / 2 if nodes[f].kind == "junction" else -_outwards(points[f][0]) * (k + 1)
-            points[h] = (points[f][0] + slot * spacing[f], points[f][1] + hang_rise[f])
+    placed = {f: place(f, level[("node", f)]) for f in standing}
+    points = {f: placed[f][f] for f in standing}  # the standing nodes first, then those hung on them
+    points.update({h: p for f in standing for h, p in placed[f].items() if h != f})
     boxes = {f: _node_box(circuit, nodes[f], points[f]) for f in free}
 
     routes = [
@@ -427,6 +521,10 @@ def layout(circuit: Circuit) -> Layout:
                 path = [a, (x, a[1]), (x, z[1]), z]
             x = path[1][0] if b.upstream in hanging else path[-2][0]
             verticals.append((x, min(a[1], z[1]), max(a[1], z[1])))
+        elif column(b):
+            a, z = ports[b.upstream]["in"], ports[b.downstream]["in"]
+            x = side(b.upstream) * (strut_x - CYLINDER - LANE_GAP - lane_index[(i, b.upstream)] * LANE_PITCH)
+            path = [a, (x, a[1]), (x, z[1]), z]
         else:
             legs = []
             for end in ends:
@@ -439,10 +537,13 @@ def layout(circuit: Circuit) -> Layout:
         routes.append(Route(b, tuple(path)))
     routes.sort(key=lambda r: circuit.branches.index(r.branch))
     node_points = list(points.values()) + [p for pp in ports.values() for p in pp.values()]
-    marks = {r.branch.name: _mark(r, routes, boxes.values()) for r in routes}
+    # an upper band's bars (from wheel eye to wheel eye) and their names: no mark on them, no name over them
+    pinned_boxes = [_thin(((-strut_x, y), (strut_x, y))) for y in pinned.values()]
+    pinned_boxes += [Label(name, 0.0, y - 0.12, va="top").box for name, y in pinned.items()]
+    marks = {r.branch.name: _mark(r, routes, [*boxes.values(), *pinned_boxes]) for r in routes}
 
     # names where they overlap least: the junctions' first, then the branches' in file order
-    taken = [_strut_box(strut_x, s) for s in circuit.struts] + list(boxes.values())
+    taken = [_strut_box(strut_x, s, lifts[s.corner]) for s in circuit.struts] + list(boxes.values()) + pinned_boxes
     taken += [_thin(seg) for r in routes for seg in r.segments]
     taken += [_symbol_box(marks[r.branch.name], r.branch.kind) for r in routes]
     labels = {}
@@ -461,15 +562,66 @@ def layout(circuit: Circuit) -> Layout:
     for r in routes:
         m = marks[r.branch.name]
         marks[r.branch.name] = Mark(m.at, m.direction, _place(taken, _label_spots(r.branch, m, strut_x, inner_lane)))
+    # bars below everything; an upper band's own bars (of two corners of it) below its wheel eyes
     bottom = min(
-        [SHAPES[gas_place(s)].rod_end - 0.36 for s in circuit.struts]
+        [SHAPES[gas_place(s)].rod_end - 0.36 + lifts[s.corner] for s in circuit.struts]
         + [b[2] for b in boxes.values()]
         + [p[1] for r in routes for p in r.points]
     )
-    bars = {lk.name: bottom - 0.5 - 0.5 * k for k, lk in enumerate(circuit.links)}
+    lowest = [lk.name for lk in circuit.links if lk.name not in pinned]
+    bars = {
+        lk.name: pinned[lk.name] if lk.name in pinned else bottom - 0.5 - 0.5 * lowest.index(lk.name)
+        for lk in circuit.links
+    }
     return Layout(
-        circuit, strut_x, ports, points, tuple(routes), marks, labels, tuple(_tees(routes, node_points)), bars
+        circuit,
+        strut_x,
+        ports,
+        points,
+        tuple(routes),
+        marks,
+        labels,
+        tuple(_tees(routes, node_points)),
+        bars,
+        lifts,
     )
+
+
+def _band_extent(circuit: Circuit, band: int) -> tuple[float, float]:
+    """The bottom and top, in their own frames, of the struts of ``band`` and their names (:func:`_strut_box`)."""
+    boxes = [_strut_box(0.0, s) for s in circuit.struts if BANDS[s.corner] == band]
+    return min(b[2] for b in boxes), max(b[3] for b in boxes)
+
+
+def _upper_bars(circuit: Circuit, lifts: dict) -> dict[str, float]:
+    """The heights of the bars of the bands above the bottom one (:func:`_link_band`), by link name: each band's
+    half a unit apart below its struts' wheel eyes, in the file's order."""
+    out, count = {}, {}
+    for lk in circuit.links:
+        band = _link_band(circuit, lk)
+        if band is not None:
+            count[band] = count.get(band, -1) + 1
+            out[lk.name] = _band_extent(circuit, band)[0] + lifts[lk.corners[0]] - 0.5 - 0.5 * count[band]
+    return out
+
+
+def _link_band(circuit: Circuit, link) -> int | None:
+    """The band above the bottom one whose wheel eyes ``link``'s bar hangs below (both its corners in it), else None
+    (below everything)."""
+    bands = {BANDS[c] for c in link.corners}
+    return bands.pop() if len(bands) == 1 and min(BANDS[c] for c in circuit.corners) not in bands else None
+
+
+def _lifts(circuit: Circuit) -> dict[str, float]:
+    """Each corner's band's height over the bottom band's: each band above the one below by :data:`BAND_GAP`
+    between the names of the struts below and the wheel eyes and bars (with their names) of the struts above."""
+    bands = sorted({BANDS[c] for c in circuit.corners})
+    lift = {bands[0]: 0.0}
+    for lower, upper in zip(bands, bands[1:]):
+        own = [lk for lk in circuit.links if _link_band(circuit, lk) == upper]
+        drop = 0.5 * len(own) + 0.12 + max(text_size(lk.name)[1] for lk in own) if own else 0.0
+        lift[upper] = lift[lower] + _band_extent(circuit, lower)[1] - _band_extent(circuit, upper)[0] + drop + BAND_GAP
+    return {c: lift[BANDS[c]] for c in circuit.corners}
 
 
 def _outwards(x: float) -> float:
@@ -519,10 +671,11 @@ def _place(taken: list, spots: list[Label]) -> Label:
     return best
 
 
-def _strut_box(strut_x: float, strut: Strut) -> tuple[float, float, float, float]:
-    """The box a strut's drawing and its name cover."""
+def _strut_box(strut_x: float, strut: Strut, lift: float = 0.0) -> tuple[float, float, float, float]:
+    """The box a strut's drawing and its name cover, its frame ``lift`` up."""
     shape, x = SHAPES[gas_place(strut)], SIDES[strut.corner] * strut_x
-    return x - CYLINDER, x + CYLINDER, shape.rod_end - 0.36, shape.top + 0.5 + 2 * text_size("x", FONT + 1)[1]
+    top = shape.top + 0.5 + 2 * text_size("x", FONT + 1)[1]
+    return x - CYLINDER, x + CYLINDER, shape.rod_end - 0.36 + lift, top + lift
 
 
 def _thin(seg) -> tuple[float, float, float, float]:
@@ -552,18 +705,20 @@ def _node_box(circuit: Circuit, node, at) -> tuple[float, float, float, float]:
     return x - w - 0.05, x + w + 0.05, y, y + NECK + ACCUMULATOR[1] + 0.06 + h
 
 
-def _stack(wanted: list[float], gaps: list[float]) -> list[float]:
-    """Heights ``y`` nearest ``wanted`` in least squares with ``y[i] <= y[i-1] - gaps[i]`` (the rows top down):
-    with ``z = y + cumsum(gaps)`` the pool-adjacent-violators fit of a non-increasing sequence."""
+def _stack(wanted: list[float], gaps: list[float], weights: list[float] | None = None) -> list[float]:
+    """Heights ``y`` nearest ``wanted`` in least squares (each of ``weights``, default 1) with ``y[i] <= y[i-1] -
+    gaps[i]`` (the rows top down): with ``z = y + cumsum(gaps)`` the pool-adjacent-violators fit of a
+    non-increasing sequence."""
     offsets = list(itertools.accumulate(gaps))
-    blocks = []  # [sum of targets, count]
-    for w, g in zip(wanted, offsets):
-        blocks.append([w + g, 1])
+    blocks = []  # [weighted sum of targets, sum of weights, count]
+    for w, g, weight in zip(wanted, offsets, weights or [1] * len(wanted)):
+        blocks.append([weight * (w + g), weight, 1])
         while len(blocks) > 1 and blocks[-1][0] / blocks[-1][1] > blocks[-2][0] / blocks[-2][1]:
-            total, n = blocks.pop()
+            total, mass, n = blocks.pop()
             blocks[-1][0] += total
-            blocks[-1][1] += n
-    z = [t / n for t, n in blocks for _ in range(n)]
+            blocks[-1][1] += mass
+            blocks[-1][2] += n
+    z = [t / m for t, m, n in blocks for _ in range(n)]
     return [zi - g for zi, g in zip(z, offsets)]
 
 
@@ -577,28 +732,53 @@ def _bracket(b: Branch, mine: list, port_y, ports, strut_x: float) -> Route:
 
 
 def _lane_order(lanes: list) -> list:
-    """``lanes`` (branch index, port node, port height, row height, row owner) from the wall outwards, in
-    the order that crosses least: a line leaving a port crosses the lanes nearer the wall whose span
-    holds its height, a row crosses the lanes farther out whose span holds it; a line lying on another
-    node's line counts 100 crossings. Ties: the first order in the file's order."""
+    """``lanes`` (branch index, port node, legs) from the wall outwards, in the order that crosses least. Each leg
+    (height, ``"wall"`` or ``"row"``, its node or row owner) is a line from the lane to a port on the wall (a
+    lane between two struts of one side has two) or out to a row: a line to the wall crosses the lanes nearer
+    the wall whose span holds its height, a row crosses the lanes farther out whose span holds it; a line lying
+    on another node's line counts 100 crossings. Ties: the first order in the file's order."""
 
     def cost(order):
         total = 0
         for i, near in enumerate(order):
-            lo_n, hi_n = sorted(near[2:4])
+            lo_n, hi_n = _span(near)
+            nodes_n = {who for _, kind, who in near[2] if kind == "wall"}
             for far in order[i + 1 :]:
-                lo_f, hi_f = sorted(far[2:4])
-                if far[1] != near[1]:
-                    total += lo_n + _EPS < far[2] < hi_n - _EPS
-                    total += 100 * (abs(far[2] - near[3]) < _EPS)
-                if far[4] != near[4]:
-                    total += lo_f + _EPS < near[3] < hi_f - _EPS
+                lo_f, hi_f = _span(far)
+                for y, kind, who in far[2]:
+                    if kind == "wall" and who not in nodes_n:
+                        total += lo_n + _EPS < y < hi_n - _EPS
+                        total += 100 * sum(abs(y - yn) < _EPS for yn, kind_n, who_n in near[2] if who_n != who)
+                owners_f = {who for _, kind, who in far[2] if kind == "row"}
+                for y, kind, who in near[2]:
+                    if kind == "row" and who not in owners_f:
+                        total += lo_f + _EPS < y < hi_f - _EPS
         return total
 
-    lanes = sorted(lanes)
+    lanes = sorted(lanes, key=lambda lane: lane[:2])
     if len(lanes) > EXHAUSTIVE_LANES:
         return lanes
     return list(min(itertools.permutations(lanes), key=cost))
+
+
+def _span(lane) -> tuple[float, float]:
+    """The lowest and highest of a lane's legs (:func:`_lane_order`)."""
+    ys = [y for y, _, _ in lane[2]]
+    return min(ys), max(ys)
+
+
+def _lane_slots(order: list) -> list[int]:
+    """The slot of each of the lanes ``order`` (from the wall outwards, :func:`_lane_order`) in a column of bands:
+    the next beyond each lane before it whose span comes within :data:`BAND_GAP` of its own, so that lanes beside
+    different struts share an x and every pair that may cross keeps its order."""
+    slots = []
+    for k, lane in enumerate(order):
+        lo, hi = _span(lane)
+        near = [
+            slots[j] for j, o in enumerate(order[:k]) if _span(o)[0] < hi + BAND_GAP and _span(o)[1] > lo - BAND_GAP
+        ]
+        slots.append(max(near, default=-1) + 1)
+    return slots
 
 
 def _free_vertical(candidates, y0, y1, verticals, keep_out) -> float:
@@ -922,15 +1102,15 @@ def _draw_strut(sheet: _Sheet, lay: Layout, strut: Strut, colours: dict) -> None
     s, t = lay.shape(strut), _T_PISTON / 2
 
     def rect(u0, u1, y0, y1, **kw):
-        (x0, _), (x1, _) = lay.world(strut, u0, 0), lay.world(strut, u1, 0)
-        return sheet.rect(x0, x1, y0, y1, **kw)
+        (x0, b0), (x1, b1) = lay.world(strut, u0, y0), lay.world(strut, u1, y1)
+        return sheet.rect(x0, x1, b0, b1, **kw)
 
     def oil(chamber, u0, u1, y0, y1):
         rect(u0, u1, y0, y1, fc=_tint(colours[f"{strut.name}.{chamber}"]), ec="none", zorder=1)
 
     def gas(u0, u1, y0, y1):
-        (x0, _), (x1, _) = lay.world(strut, u0, 0), lay.world(strut, u1, 0)
-        _gas(sheet, x0, x1, y0, y1)
+        (x0, b0), (x1, b1) = lay.world(strut, u0, y0), lay.world(strut, u1, y1)
+        _gas(sheet, x0, x1, b0, b1)
 
     def solid(u0, u1, y0, y1):
         rect(u0, u1, y0, y1, fc=METAL, ec="k", lw=0.6, zorder=2)
@@ -954,8 +1134,8 @@ def _draw_strut(sheet: _Sheet, lay: Layout, strut: Strut, colours: dict) -> None
         solid(-ROD, ROD, s.rod_end, s.piston)
     solid(-CYLINDER, CYLINDER, s.piston - t, s.piston + t)
     rect(-CYLINDER, CYLINDER, 0.0, s.top, fc="none", ec="k", lw=1.6, zorder=2)
-    x, _ = lay.world(strut, 0.0, 0.0)
-    for y, sign in ((s.top, 1), (s.rod_end, -1)):  # the eyes: body above, wheel below
+    x, lift = lay.world(strut, 0.0, 0.0)
+    for y, sign in ((s.top + lift, 1), (s.rod_end + lift, -1)):  # the eyes: body above, wheel below
         sheet.line([x, x], [y, y + sign * 0.2], color="k", lw=1.3, zorder=2)
         sheet.patch(
             patches.Circle((x, y + sign * 0.28), 0.08, fc="w", ec="k", lw=1.3, zorder=2),
@@ -1037,12 +1217,21 @@ def _draw_route(sheet: _Sheet, lay: Layout, route: Route, colour: str) -> None:
 
 
 def _draw_link(sheet: _Sheet, lay: Layout, link) -> None:
-    """An anti-roll bar: arms down from its corners' wheel eyes to a bar between them, its name below."""
+    """An anti-roll bar: arms down from its corners' wheel eyes to a bar between them, its name below; the arm of
+    a corner in a band above the other's runs down outboard of everything (past the struts below)."""
     y = lay.bars[link.name]
     struts = [lay.circuit.strut(c) for c in link.corners]
-    xs = [lay.world(s, 0.0, 0.0)[0] for s in struts]
-    for s, x in zip(struts, xs):
-        sheet.line([x, x], [lay.shape(s).rod_end - 0.36, y], color=METAL, lw=1.5, zorder=2)
+    low = min(lay.lift(s) for s in struts)
+    wide = max([abs(x) for r in lay.routes for x, _ in r.points] + [lay.strut_x + CYLINDER]) + LANE_PITCH
+    xs = []
+    for s in struts:
+        x, eye = lay.world(s, 0.0, lay.shape(s).rod_end - 0.36)
+        path = [(x, eye), (x, y)]
+        if lay.lift(s) > low + _EPS:
+            out = math.copysign(wide, x)
+            path = [(x, eye), (x, eye - 0.25), (out, eye - 0.25), (out, y)]
+        sheet.line(*zip(*path), color=METAL, lw=1.5, zorder=2)
+        xs.append(path[-1][0])
     sheet.line(xs, [y, y], color=METAL, lw=3.0, zorder=2, solid_capstyle="round")
     sheet.text(sum(xs) / 2, y - 0.12, link.name, va="top", color=METAL)
 
@@ -1053,7 +1242,7 @@ def figure(circuit: Circuit) -> Figure:
     Parameters
     ----------
     circuit : Circuit
-        Any roll-plane circuit (:func:`hpmodel.circuit.load`).
+        Any circuit, of the roll or the full plane (:func:`hpmodel.circuit.load`).
 
     Returns
     -------

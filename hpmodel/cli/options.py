@@ -143,7 +143,10 @@ def common_parser() -> Parser:
     common.add_argument("--json", action="store_true", help="print JSON")
     common.add_argument("--verbose", action="store_true", help="show the solvers' own text (SUNDIALS, Ipopt)")
     common.add_argument("--quiet", action="store_true", help="no progress display")
-    common.add_argument("--params", help="TOML file overriding the thesis parameters")
+    common.add_argument(
+        "--params",
+        help=f"TOML file overriding the thesis parameters, or a shipped set ({', '.join(hp.SETS)})",
+    )
     common.add_argument("--set", action="append", metavar="GROUP.FIELD=VALUE", help="override one parameter")
     return common
 

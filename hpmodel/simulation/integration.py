@@ -600,31 +600,34 @@ def _range_check(time, states, volumes, floor=None) -> tuple[int | None, str]:
     ``floor``: the vapour pressure that the pressure states (aerated compressible oil) must stay above."""
     if not len(time):
         return None, ""
-    roll = np.max([np.abs(states[k]) for k in _angles(states)], axis=0)
     # every volume against its start (an accumulator's oil side holds none at rest: its gas is checked instead)
     fractions = {k: v / v[0] for k, v in volumes.items() if k.startswith("V_") and v[0] > 0}
     low = np.min(np.array(list(fractions.values())), axis=0)
     events = []
-    if np.any(roll > MAX_ROLL):
-        i = int(np.flatnonzero(roll > MAX_ROLL)[0])
-        events.append(
-            (
-                i,
-                f"roll (or pitch) reached {roll[i]:.3g} rad at t = {time[i]:.4g} s, beyond the small-angle range "
-                f"of eq 2.5 (valid: |roll| <= {MAX_ROLL} rad); the vehicle rolls over or the model is unstable",
+    for k in _angles(states):  # each roll and pitch against the small-angle range
+        angle = np.abs(states[k])
+        if np.any(angle > MAX_ROLL):
+            i = int(np.flatnonzero(angle > MAX_ROLL)[0])
+            word = "pitch" if k.startswith("phi") else "roll"
+            events.append(
+                (
+                    i,
+                    f"{word} reached {angle[i]:.3g} rad at t = {time[i]:.4g} s, beyond the small-angle range of eq "
+                    f"2.5 (valid: |{word}| <= {MAX_ROLL} rad); the vehicle rolls over or the model is unstable",
+                )
             )
-        )
     if np.any(low < hv.MIN_VOLUME_FRACTION):
         i = int(np.flatnonzero(low < hv.MIN_VOLUME_FRACTION)[0])
         k = min(fractions, key=lambda name: fractions[name][i])
-        side = "left" if k.endswith("l") else "right"
+        corner = _corner(k)
+        stroke = f", stroke {volumes['x_' + corner][i]:.4g} m" if corner is not None else ""
         events.append(
             (
                 i,
                 f"{_volume_label(k)} fell to {volumes[k][i]:.4g} m^3 ({fractions[k][i]:.1%} of "
-                f"its static {volumes[k][0]:.4g} m^3) at t = {time[i]:.4g} s, stroke "
-                f"{volumes['x_' + side[0]][i]:.4g} m: beyond the strut's range (the model has no "
-                f"stops, or they did not hold it; valid: volumes above {hv.MIN_VOLUME_FRACTION:.0%} of static)",
+                f"its static {volumes[k][0]:.4g} m^3) at t = {time[i]:.4g} s{stroke}: beyond the strut's range "
+                f"(the model has no stops, or they did not hold it; valid: volumes above "
+                f"{hv.MIN_VOLUME_FRACTION:.0%} of static)",
             )
         )
     pressures = {k: v for k, v in states.items() if k.startswith("P_")}
@@ -644,10 +647,32 @@ def _range_check(time, states, volumes, floor=None) -> tuple[int | None, str]:
     return min(events) if events else (None, "")
 
 
+#: the corners' names by their suffixes (the roll plane's sides, the two axles' corners)
+_CORNER_NAMES = {
+    "fl": "front-left",
+    "fr": "front-right",
+    "rl": "rear-left",
+    "rr": "rear-right",
+    "l": "left",
+    "r": "right",
+}
+
+
+def _corner(name: str) -> str | None:
+    """The corner suffix of a strut volume's name (``"V_4fl"`` -> ``"fl"``); None for an accumulator's gas."""
+    if name[2] not in "1234":
+        return None
+    return next((c for c in _CORNER_NAMES if name[3:] == c), None)
+
+
 def _volume_label(name: str) -> str:
-    """``"V_4l"`` -> "the gas volume of the left strut", ``"V_2r"`` -> "the oil volume of chamber 2 of ..."."""
+    """``"V_4l"`` -> "the gas volume of the left strut", ``"V_2rr"`` -> "the oil volume of chamber 2 of the rear-right
+    strut", ``"V_acc_l"`` -> "the gas volume of accumulator acc_l"."""
+    corner = _corner(name)
+    if corner is None:
+        return f"the gas volume of accumulator {name[2:]}"
     what = "the gas volume" if name[2] == "4" else f"the oil volume of chamber {name[2]}"
-    return f"{what} of the {'left' if name.endswith('l') else 'right'} strut"
+    return f"{what} of the {_CORNER_NAMES[corner]} strut"
 
 
 def _smallest_volume(series: dict[str, np.ndarray]) -> str:

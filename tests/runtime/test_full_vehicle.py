@@ -258,3 +258,15 @@ def test_simulate_drives_the_full_vehicle(capsys):
     assert out["metrics"]["pitch_gradient_rad_per_m_per_s2"] > 0  # nose down under braking
     assert cli.main(["simulate", "--config", "UC", "--excitation", "twist-ditch"]) == 2
     assert "needs two axles" in capsys.readouterr().err
+
+
+def test_the_passenger_car_set_loads_its_axles_by_its_front_share():
+    car = Parameters.from_toml("passenger-car")
+    assert car.axles.wheelbase == 2.7 and car.vehicle.sprung_mass == 1300.0  # hpmodel/vehicles/passenger-car.toml
+    k = modes.modal_stiffness(system("full-UC", params=car)).suspension["bounce"]
+    # eqs 2.6 and 3.4 per axle: each strut's rate (P_a + W_a / A_e) A_e / x_0, W_a its axle's share over 2 struts
+    a_e, x_0 = 1.0e-3 - 0.3e-3, 0.12
+    rates = [(P_A + share * 1300.0 * G / 2 / a_e) * a_e / x_0 for share in (0.55, 0.45)]
+    assert k == pytest.approx(2 * sum(rates), rel=1e-9)
+    with pytest.raises(ParameterError, match="no-such-set"):
+        Parameters.from_toml("no-such-set")

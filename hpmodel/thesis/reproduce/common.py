@@ -335,6 +335,7 @@ class Results:
     #: the four-wheel presets compared (:mod:`hpmodel.thesis.reproduce.full_vehicle`), and their closed forms
     full_vehicle: list = field(default_factory=list)
     full_vehicle_checks: list = field(default_factory=list)
+    full_vehicle_study: list = field(default_factory=list)
     seconds: dict = field(default_factory=dict)
     parts: dict = field(default_factory=dict)
     #: run the heavier studies too (``hpmodel reproduce --full``: every ride-roll front)

@@ -9,17 +9,29 @@ step, pitch gradient under braking, the spread of the four wheel loads in a twis
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
 
-from hpmodel import analysis, configs, excitation, metrics, modes, simulation, vehicle
+from hpmodel import analysis, configs, excitation, metrics, modes, simulation, statics, vehicle
 from hpmodel import circuit as hc
 from hpmodel.params import Parameters
 from hpmodel.thesis import values as thesis
 from hpmodel.thesis.reproduce.common import Results, figure, write_csv
 
-__all__ = ["closed_forms", "comparison", "DURATION", "MODAL_FIGURE", "ROAD", "run", "TWIST_FIGURE"]
+__all__ = [
+    "closed_forms",
+    "comparison",
+    "DURATION",
+    "equal_roll_gradient",
+    "matched_bar",
+    "MODAL_FIGURE",
+    "ROAD",
+    "run",
+    "statics_bar",
+    "TWIST_FIGURE",
+]
 
 MODAL_FIGURE, TWIST_FIGURE = "full_vehicle_modal_stiffness", "full_vehicle_twist_ditch"
 #: the manoeuvres' duration [s]
@@ -97,9 +109,68 @@ def comparison(p: Parameters) -> tuple[list[dict], dict]:
     return rows, twist
 
 
+def matched_bar(p: Parameters, circuit: str = "full-UC", target: str = "full-warp-free") -> float:
+    """The anti-roll bar [N m/rad per strut pair] that gives ``circuit`` the roll gradient of ``target`` (steady
+    lateral acceleration, :func:`hpmodel.analysis.roll_gradient`): bisection in the bar's logarithm, the roll
+    gradient falling as the bar stiffens."""
+    goal = analysis.roll_gradient(vehicle.VehicleSystem(configs.get(target), p))
+    gradient = lambda bar: analysis.roll_gradient(  # noqa: E731
+        vehicle.VehicleSystem(configs.get(circuit), p.replace({"vehicle.roll_bar_stiffness": bar}))
+    )
+    low, high = 1e3, 1e8
+    if not gradient(high) <= goal <= gradient(low):
+        raise ValueError(f"no bar in [{low:g}, {high:g}] N m/rad gives {circuit} the roll gradient of {target}")
+    for _ in range(60):
+        mid = math.sqrt(low * high)
+        low, high = (mid, high) if gradient(mid) > goal else (low, mid)
+    return math.sqrt(low * high)
+
+
+def equal_roll_gradient(p: Parameters) -> list[dict]:
+    """The study of issue 23: the warp-free circuit against ``full-UC`` at equal roll gradient (``full-UC``'s bars
+    stiffened to the warp-free circuit's roll gradient, :func:`matched_bar`), beside ``full-UC`` with Table 3.3's
+    bars: roll and pitch gradients, warp stiffness, the twist ditch's wheel-load spread and ride on :data:`ROAD`."""
+    bar = matched_bar(p)
+    road = excitation.random_road(*ROAD[:3], ROAD[3], 2 * p.vehicle.tyre_half_track)
+    rows = []
+    for label, name, params in (
+        ("full-UC (Table 3.3's bars)", "full-UC", p),
+        ("full-UC (bars for the warp-free roll gradient)", "full-UC", p.replace({"vehicle.roll_bar_stiffness": bar})),
+        ("full-warp-free", "full-warp-free", p),
+    ):
+        system = vehicle.VehicleSystem(configs.get(name), params)
+        twist = simulation.simulate(system, excitation.TwistDitch(), DURATION, output_step=0.01)
+        ridden = simulation.simulate(
+            vehicle.VehicleSystem(configs.get(name), params, ride_filters=True), road, ROAD[2], output_step=0.01
+        )
+        ride = metrics.of_run(ridden.dense_time, ridden.dense_series, params)
+        rows.append(
+            {
+                "design": label,
+                "roll_bar_nm_per_rad": statics_bar(system),
+                "roll_gradient_rad_per_m_per_s2": analysis.roll_gradient(system),
+                "pitch_gradient_rad_per_m_per_s2": analysis.pitch_gradient(system),
+                "warp_stiffness_n_per_m": modes.modal_stiffness(system).suspension["warp"],
+                "wheel_load_spread_ratio": metrics.of_run(twist.dense_time, twist.dense_series, params)[
+                    "wheel_load_spread_ratio"
+                ],
+                "weighted_rms_vertical_m_per_s2": ride["weighted_rms_vertical_m_per_s2"],
+                "weighted_rms_roll_rad_per_s2": ride["weighted_rms_roll_rad_per_s2"],
+                "limits": twist.validity["warnings"] + ridden.validity["warnings"],
+            }
+        )
+    return rows
+
+
+def statics_bar(system: vehicle.VehicleSystem) -> float:
+    """The anti-roll bar per strut pair of ``system``'s circuit (0 where it has none)."""
+    return statics.bar(system.config, system.params, system.model) if system.config.anti_roll_bar else 0.0
+
+
 def run(out: Path, p: Parameters, results: Results) -> None:
     """The closed forms, the comparison, the modal stiffness bar chart and the twist ditch's wheel loads."""
     results.full_vehicle_checks.extend(closed_forms(p))
+    results.full_vehicle_study.extend(equal_roll_gradient(p))
     rows, twist = comparison(p)
     results.full_vehicle.extend(rows)
     stiffness = modes.compare(params=p)

@@ -528,6 +528,38 @@ def _full_vehicle(results: Results) -> list:
         ),
         (
             "text",
+            "The warp-free circuit against full-UC at equal roll gradient: full-UC's two bars stiffened until its "
+            "steady roll per unit lateral acceleration is the warp-free circuit's (bisection), beside full-UC with "
+            "Table 3.3's bars; the twist ditch and the class-C road as above.",
+        ),
+        (
+            "table",
+            [
+                "design",
+                "bar [N m/rad per pair]",
+                "roll gradient",
+                "pitch gradient",
+                "warp [N/m]",
+                "wheel-load spread",
+                "Wk vertical [m/s^2]",
+                "limits",
+            ],
+            [
+                [
+                    r["design"],
+                    shown(r["roll_bar_nm_per_rad"]),
+                    shown(r["roll_gradient_rad_per_m_per_s2"]),
+                    shown(r["pitch_gradient_rad_per_m_per_s2"]),
+                    shown(r["warp_stiffness_n_per_m"]),
+                    shown(r["wheel_load_spread_ratio"]),
+                    shown(r["weighted_rms_vertical_m_per_s2"]),
+                    _Em(f"{len(r['limits'])} reached") if r["limits"] else "none",
+                ]
+                for r in results.full_vehicle_study
+            ],
+        ),
+        (
+            "text",
             "Physical limits the runs reached (each run's warnings): "
             + ("; ".join(f"{r['circuit']}: {', '.join(r['limits'])}" for r in limited) if limited else "none")
             + ".",
@@ -814,6 +846,7 @@ def write(out: Path, results: Results, sections: tuple) -> dict:
         ("gas", results.gas),
         ("full_vehicle", [{**r, "limits": "; ".join(r["limits"])} for r in results.full_vehicle]),
         ("full_vehicle_checks", results.full_vehicle_checks),
+        ("full_vehicle_study", [{**r, "limits": "; ".join(r["limits"])} for r in results.full_vehicle_study]),
         ("spectral_check", results.spectral),
     ):
         if not rows:
@@ -847,6 +880,7 @@ def write(out: Path, results: Results, sections: tuple) -> dict:
         "gas": results.gas,
         "full_vehicle": results.full_vehicle,
         "full_vehicle_checks": results.full_vehicle_checks,
+        "full_vehicle_study": results.full_vehicle_study,
         "section_seconds": results.seconds,
     }
     blocks = _blocks(results, sections, summary)
