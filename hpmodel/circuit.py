@@ -67,6 +67,7 @@ Schema 1::
 
 from __future__ import annotations
 
+import fnmatch
 import hashlib
 import json
 import math
@@ -96,6 +97,7 @@ __all__ = [
     "load",
     "Node",
     "ORIFICE",
+    "OwnSetting",
     "parse",
     "PIPE_FRICTION",
     "PLANES",
@@ -292,6 +294,22 @@ THESIS_SYMBOLS = {
     "fluid.discharge_coefficient": "C_d",
     "fluid.polytropic_index": "n",
 }
+
+
+#: the settings that fix a circuit's state at rest (its static design), not parameters of its motion
+_AT_REST = ("charge_pressure", "charge_volume", "static_pressure")
+
+
+@dataclass(frozen=True)
+class OwnSetting:
+    """A value a circuit file sets, as a parameter (:meth:`Circuit.own_setting`): its name, the symbols it sets, the
+    file's value and the setting's valid range."""
+
+    name: str
+    symbols: tuple[str, ...]
+    value: float
+    low: float
+    high: float
 
 
 @dataclass(frozen=True)
@@ -543,6 +561,47 @@ class Circuit:
         return params.strut.chamber2_oil_volume_type_i
 
     # ---- parameters --------------------------------------------------------------------------
+    def own_setting(self, name: str) -> OwnSetting:
+        """The value the file sets that ``name`` names, ``circuit.ELEMENT.SETTING`` (an accumulator's or a branch's
+        setting; ``ELEMENT`` may hold ``*`` to take every element it matches, one value for all, as mirrored
+        accumulators share one), as a parameter that sweeps, fits and designs can free (:class:`OwnSetting`). Only
+        values set in the file, and not those that set its state at rest (an accumulator's charge, from which its
+        static volume follows, and its region's precharge ``static_pressure``: free ``gas_volume`` instead)."""
+        prefix, _, rest = name.partition(".")
+        pattern, _, key = rest.rpartition(".")
+        if prefix != "circuit" or not pattern or not key:
+            raise CircuitError(f"{name!r}: a circuit's own value is named circuit.ELEMENT.SETTING")
+        found = []
+        for element, settings, table, symbol in (
+            *(
+                (a.name, a.settings, ACCUMULATOR_SETTINGS, lambda k, a=a: self.accumulator_symbol(a, k))
+                for a in self.accumulators
+            ),
+            *(
+                (b.name, b.settings, BRANCH_SETTINGS[b.kind], lambda k, b=b: self.branch_symbol(b, k))
+                for b in self.branches
+            ),
+        ):
+            if fnmatch.fnmatchcase(element, pattern) and key in dict(settings):
+                found.append((symbol(key), dict(settings)[key], table[key]))
+        if key in _AT_REST:
+            raise CircuitError(f"{name}: {key} sets the circuit's state at rest, not a parameter of its motion")
+        if not found:
+            own = sorted(
+                f"circuit.{e.name}.{k}"
+                for e in (*self.accumulators, *self.branches)
+                for k, v in e.settings
+                if isinstance(v, (int, float)) and not isinstance(v, bool) and k not in _AT_REST
+            )
+            raise CircuitError(
+                f"{self.source}: {name} names no value set in the file; its own values: {', '.join(own) or 'none'}"
+            )
+        values = {v for _, v, _ in found}
+        if len(values) != 1:
+            raise CircuitError(f"{name}: the elements it matches set different values ({sorted(values)}); name one")
+        setting = found[0][2]
+        return OwnSetting(name, tuple(sym for sym, _, _ in found), values.pop(), setting.low, setting.high)
+
     def branch_symbol(self, branch: Branch, key: str) -> str:
         """The symbol of ``key`` of ``branch``: the thesis' own where the value comes from the parameter
         set (``A_12`` for an orifice between chambers 1 and 2 of a strut, ``D`` for a pipe's bore), the

@@ -52,6 +52,7 @@ from hpmodel import (
     simulation,
     spectral,
     suspension,
+    validity,
     valves,
     vehicle,
 )
@@ -65,6 +66,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "CHAMBERS",
+    "chambers_of",
     "COMPRESSIBLE_STATES",
     "DesignError",
     "DesignResult",
@@ -87,6 +89,7 @@ __all__ = [
     "ROAD_OUTPUTS",
     "SECONDS_PER_SAMPLE",
     "VARIABLES",
+    "variable_range",
     "applicable",
     "work",
 ]
@@ -135,6 +138,15 @@ ROAD_OUTPUTS = ("weighted_rms", "working_space", "tyre_load")
 PRESSURE_GRID = 0.005
 #: oil chambers whose pressure the constraint holds
 CHAMBERS = tuple(f"P_{c}{side}" for c in "123" for side in "lr")
+
+
+def chambers_of(system: vehicle.VehicleSystem) -> list[str]:
+    """The oil chambers' pressure rows of ``system`` (:data:`CHAMBERS` in the roll plane; every corner's chambers 1-3
+    its struts have on two axles)."""
+    names = set(system.output_names)
+    return [f"P_{c}{side}" for c in "123" for side in system.mechanics.corners if f"P_{c}{side}" in names]
+
+
 #: the lateral step of the roll constraint, its duration and the constraint's time step [s]
 STEP, STEP_DURATION, STEP_GRID = excitation.LateralStep(), 5.0, 0.02
 #: integrator tolerances of the design problem (the re-simulation uses simulate's own)
@@ -240,11 +252,14 @@ def _bounds(bounds: dict, config: str, valve) -> dict[str, tuple[float, float]]:
         raise DesignError(f"no design variables; choose from {', '.join(VARIABLES)}")
     out = {}
     for name, pair in bounds.items():
-        if name not in VARIABLES:
-            raise DesignError(f"cannot design {name!r}; valid: {', '.join(VARIABLES)}")
+        if name not in VARIABLES and not str(name).startswith("circuit."):
+            raise DesignError(
+                f"cannot design {name!r}; valid: {', '.join(VARIABLES)}, or a value the circuit file sets, "
+                "circuit.ELEMENT.SETTING"
+            )
         if len(inputs.numbers(pair, f"bounds of {name}", DesignError)) != 2:
             raise DesignError(f"bounds of {name} must be (lower, upper), got {pair!r}")
-        (lo, hi), (low, high) = pair, VARIABLES[name]
+        (lo, hi), (low, high) = pair, variable_range(name, config)
         if not low <= lo < hi <= high:
             raise DesignError(
                 f"bounds of {name} = [{lo}, {hi}] are out of range: valid range is [{low}, {high}] with lower < upper"
@@ -252,6 +267,18 @@ def _bounds(bounds: dict, config: str, valve) -> dict[str, tuple[float, float]]:
         out[name] = (float(lo), float(hi))
     applicable(tuple(out), config, valve)
     return out
+
+
+def variable_range(name: str, config: str) -> tuple[float, float]:
+    """The range a design variable may take: :data:`VARIABLES`' or, for a value of the circuit file's own
+    (``circuit.ELEMENT.SETTING``, :meth:`hpmodel.circuit.Circuit.own_setting`), its setting's."""
+    if name in VARIABLES:
+        return VARIABLES[name]
+    try:
+        setting = configs.get(config).own_setting(name)
+    except ValueError as err:
+        raise DesignError(str(err)) from None
+    return setting.low, setting.high
 
 
 def applicable(
@@ -339,7 +366,8 @@ class Problem:
         (symbolic or numeric)."""
         if name == "weighted_rms":
             return road[0]
-        return ca.sqrt(ca.sumsqr(road[ROAD_OUTPUTS.index(name)]) / 2)
+        ratios = road[ROAD_OUTPUTS.index(name)]
+        return ca.sqrt(ca.sumsqr(ratios) / ratios.numel())
 
     def hessian(self, roll_limit: float | None) -> str:
         """Ipopt's Hessian of this problem: "exact" for the spectral method (the objective and the road limits are
@@ -388,12 +416,16 @@ class Problem:
         at = self._rows(road, problem)
         names = self.ride.functions(road).output_names
         rest = self._rest(road)
-        strokes = [at(f"x_{s}") - rest[names.index(f"x_{s}")] for s in "lr"]
-        quad = ca.vertcat(at("xdd_s_Wk") ** 2, *[x**2 for x in strokes], *[at(f"F_t{s}") ** 2 for s in "lr"])
+        corners = self.ride.mechanics.corners
+        strokes = [at(f"x_{s}") - rest[names.index(f"x_{s}")] for s in corners]
+        quad = ca.vertcat(at("xdd_s_Wk") ** 2, *[x**2 for x in strokes], *[at(f"F_t{s}") ** 2 for s in corners])
         F = ca.integrator("ride", solver, {**problem, "quad": quad}, 0.0, duration, self._options(road))
         P = ca.MX.sym("P", len(self.names))
         rms = ca.sqrt(F(x0=self._start(self.ride), p=ca.vertcat(0.0, P))["qf"] / duration)
-        return ca.Function("road", [P], self._ratios(rms[0], rms[1:3], rms[3:5]), ["P"], list(ROAD_OUTPUTS))
+        n = len(corners)
+        return ca.Function(
+            "road", [P], self._ratios(rms[0], rms[1 : 1 + n], rms[1 + n : 1 + 2 * n]), ["P"], list(ROAD_OUTPUTS)
+        )
 
     def _spectral(self, road_class: str, speed: float) -> ca.Function:
         """``P -> (weighted RMS, working space ratio (l, r), tyre load ratio (l, r))`` of the statistically
@@ -412,11 +444,19 @@ class Problem:
         return self._ratios(rms[0], rms[2:4], rms[4:6])
 
     def _ratios(self, weighted, strokes, tyres) -> list:
-        """:data:`ROAD_OUTPUTS` from the weighted RMS and the RMS strokes and tyre forces (left, right): three
-        strokes over the smaller stop clearance, the tyre force over the static load (as
+        """:data:`ROAD_OUTPUTS` from the weighted RMS and the RMS strokes and tyre forces (per side, or per corner on
+        two axles): three strokes over the smaller stop clearance, the tyre force over its static load (as
         :func:`hpmodel.metrics.of_run` defines them)."""
         clearance = min(self.params.strut.bump_clearance, self.params.strut.rebound_clearance)
-        return [weighted, 3 * strokes / clearance, tyres / vehicle.static_tyre_load(self.params)]
+        return [weighted, 3 * strokes / clearance, tyres / ca.DM(self._static_tyre_loads)]
+
+    @property
+    def _static_tyre_loads(self) -> list[float]:
+        """The static load [N] of each side's (corner's) tyres."""
+        if not self.ride.mechanics.two_axles:
+            return [vehicle.static_tyre_load(self.params)] * 2
+        values = vehicle.axle_values(self.ride.config, self.params, self.ride.model, self.ride.assumptions)
+        return [values["W_tf"]] * 2 + [values["W_tr"]] * 2
 
     def _rows(self, road, problem):
         """The ride system's output rows by name, as expressions of the integrator problem's symbols."""
@@ -433,7 +473,7 @@ class Problem:
 
     @cached_property
     def pressures(self) -> ca.Function:
-        """``P ->`` the chamber pressures (rows :data:`CHAMBERS`) at every :data:`PRESSURE_GRID` of the road run
+        """``P ->`` the chamber pressures (rows :func:`chambers_of`) at every :data:`PRESSURE_GRID` of the road run
         (a second integrator on that grid, built only where a pressure limit asks for it)."""
         road, duration = self.source
         problem, solver = simulation.problem(self.ride, road)
@@ -441,8 +481,9 @@ class Problem:
         z = problem.get("z", ca.SX(0, 1))
         grid = np.arange(PRESSURE_GRID, duration + PRESSURE_GRID / 2, PRESSURE_GRID)
         F = ca.integrator("ride_grid", solver, problem, 0.0, grid, self._options(road))
+        chambers = chambers_of(self.ride)
         rows = ca.Function(
-            "pressures", [problem["t"], problem["x"], z, problem["p"]], [ca.vertcat(*[at(k) for k in CHAMBERS])]
+            "pressures", [problem["t"], problem["x"], z, problem["p"]], [ca.vertcat(*[at(k) for k in chambers])]
         )
         P = ca.MX.sym("P", len(self.names))
         p = ca.vertcat(0.0, P)
@@ -823,7 +864,7 @@ def resimulate(
                     "dynamic_tyre_load_ratio",
                 )
             },
-            min_pressure_pa=float(min(np.min(on_road[k]) for k in CHAMBERS)),
+            min_pressure_pa=float(min(np.min(on_road[k]) for k in validity.oil_chambers(on_road.series))),
         )
         if duration >= excitation.ROAD_FADE + spectral.MEASURED:  # long enough to measure after the fade-in
             stationary = spectral.stationary_metrics(on_road, params)["weighted_rms_vertical_m_per_s2"]

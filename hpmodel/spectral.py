@@ -45,7 +45,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from hpmodel import configs, console, excitation, inputs, metrics, simulation, valves
+from hpmodel import configs, console, excitation, inputs, metrics, simulation, validity, valves
 from hpmodel import model as hm
 from hpmodel.params import Parameters
 from hpmodel.vehicle import VehicleError, VehicleSystem, static_tyre_load
@@ -187,6 +187,11 @@ class Linearisation:
         inputs.choice(road_class, "road class", tuple(excitation.ROAD_CLASSES), SpectralError)
         inputs.number(speed, "speed", SpectralError, low=0.0, high=100.0, low_open=True, unit="m/s")
         inputs.integer(points, "points", SpectralError, low=3, high=41)
+        if system.mechanics.two_axles:
+            raise SpectralError(
+                f"{system.config.name}: the spectral answer is written for the roll plane's two tracks; the "
+                f"{system.vehicle} vehicle's four (the rear delayed) are not in it yet: use the time domain"
+            )
         if system.compressible:
             raise SpectralError(
                 f"{system.config.name}: the spectral answer is for incompressible struts: it linearises the vehicle "
@@ -549,7 +554,7 @@ def stationary_metrics(run: simulation.Result, params: Parameters) -> dict:
     counterpart: the first :data:`hpmodel.excitation.ROAD_FADE` s (the road fading in) left out, the strokes about
     the static state the run starts from."""
     dense = run.dense_series
-    rest = {k: float(dense[k][0]) for k in ("x_l", "x_r")}
+    rest = {f"x_{c}": float(dense[f"x_{c}"][0]) for c in validity.corners(dense)}
     keep = run.dense_time >= excitation.ROAD_FADE
     return metrics.of_run(run.dense_time[keep], {k: v[keep] for k, v in dense.items()}, params, rest)
 

@@ -39,7 +39,7 @@ import casadi as ca
 
 from hpmodel import gas, inputs, statics, valves
 from hpmodel import model as hm
-from hpmodel.circuit import Circuit
+from hpmodel.circuit import Circuit, OwnSetting
 from hpmodel.params import Parameters
 
 __all__ = [
@@ -125,6 +125,9 @@ class Suspension:
     piston_stops: bool = True
     #: the gas law (:data:`hpmodel.gas.LAWS`): the thesis' polytropic gas, or a thermal gas (beyond the thesis)
     gas: str = "polytropic"
+    #: values in place of the circuit file's own (``circuit.ELEMENT.SETTING`` -> value,
+    #: :meth:`hpmodel.circuit.Circuit.own_setting`): a design's accumulator volumes, branch areas, ...
+    settings: tuple[tuple[str, float], ...] = ()
 
     def __post_init__(self):
         hm.check_model(self.model)
@@ -154,9 +157,14 @@ class Suspension:
                         else f"; derive it: hpmodel circuit derive {self.config.source} --gas thermal"
                     )
                 )
-        unknown = [n for n in self.free if n not in FREE]
+        unknown = [n for n in self.free if n not in FREE and not n.startswith("circuit.")]
         if unknown:
-            raise SuspensionError(f"cannot sweep {', '.join(unknown)}; valid: {', '.join(FREE)}")
+            raise SuspensionError(
+                f"cannot sweep {', '.join(unknown)}; valid: {', '.join(FREE)}, or a value of the circuit file's own, "
+                "circuit.ELEMENT.SETTING"
+            )
+        for name in [n for n in self.free if n.startswith("circuit.")] + [n for n, _ in self.settings]:
+            self.own_setting(name)  # refuses a value the file does not set
         pipes = [n for n in self.free if n.startswith("pipe.")]
         if pipes and isinstance(self.valve, valves.InterconnectionValve):
             raise SuspensionError(
@@ -268,9 +276,24 @@ class Suspension:
     def values(self) -> dict[str, float]:
         """Symbol values of the circuit in this model, with the nominal static design (:func:`hpmodel.model.values`)
         and, with a thermal gas, its values (:func:`hpmodel.gas.thermal_values`)."""
-        vals = hm.values(self.config, self.params, self.model)
+        vals = self._circuit_values(self.model)
         if self.gas != "polytropic":
             vals.update(gas.thermal_values(self.config, vals, self.params, self.gas))
+        return vals
+
+    def own_setting(self, name: str) -> OwnSetting:
+        """The circuit's own value ``name`` (:meth:`hpmodel.circuit.Circuit.own_setting`), refused as a
+        :class:`SuspensionError`."""
+        try:
+            return self.config.own_setting(name)
+        except ValueError as err:
+            raise SuspensionError(str(err)) from None
+
+    def _circuit_values(self, model: str) -> dict:
+        """The symbol values of the circuit in ``model`` with :attr:`settings` in place of the file's own."""
+        vals = hm.values(self.config, self.params, model)
+        for name, value in self.settings:
+            vals.update({symbol: value for symbol in self.own_setting(name).symbols})
         return vals
 
     @cached_property
@@ -299,6 +322,10 @@ class Suspension:
             "vehicle.roll_bar_stiffness": lambda: statics.roll_bar_stiffness(self.params, self.model),
             "strut.orifice_area": lambda: self.config.effective_orifice_area(self.params),
         }
+        own = dict(self.settings)
+        for name in self.free:
+            if name.startswith("circuit."):
+                nominal[name] = functools.partial(lambda n: own.get(n, self.own_setting(n).value), name)
         return [float(nominal[name]() if name in nominal else flat[name]) for name in self.free]
 
     def with_design(self, design: dict[str, float]) -> "Suspension":
@@ -307,21 +334,31 @@ class Suspension:
         valid range naming it (the parameters through :meth:`Parameters.replace`, the valve's settings through
         the valve's own checks and thresholds)."""
         dataclasses.replace(self, free=tuple(design))  # the names: __post_init__'s checks
+        own = {k: v for k, v in design.items() if k.startswith("circuit.")}
+        for name, value in own.items():
+            setting = self.own_setting(name)
+            if not setting.low < value <= setting.high:
+                raise SuspensionError(
+                    f"{name} = {value!r} is out of range: valid range is ({setting.low:g}, {setting.high:g}]"
+                )
+        settings = tuple(sorted({**dict(self.settings), **own}.items()))
+        design = {k: v for k, v in design.items() if not k.startswith("circuit.")}
         params = self.params.replace({k: v for k, v in design.items() if not k.startswith("valve.")})
-        settings = {k.removeprefix("valve."): v for k, v in design.items() if k.startswith("valve.")}
-        valve = dataclasses.replace(self.valve, **settings) if settings else self.valve
+        valve_settings = {k.removeprefix("valve."): v for k, v in design.items() if k.startswith("valve.")}
+        valve = dataclasses.replace(self.valve, **valve_settings) if valve_settings else self.valve
         if isinstance(valve, valves.DampingValve):
             valves.thresholds(valve, self.config, params)
         elif isinstance(valve, valves.InterconnectionValve):
             valve.parameters(self.config, params, self.model)
-        return dataclasses.replace(self, params=params, valve=valve, free=())
+        return dataclasses.replace(self, params=params, valve=valve, free=(), settings=settings)
 
     def _free(self, values: dict, model: str) -> dict:
         """``values`` with the ``free`` parameters' symbols in place of their nominal values; a free
         static deflection carries the static design of ``model`` (``P_40``, ``V_40``, ...) with it."""
         vals = dict(values)
         for i, name in enumerate(self.free):
-            vals.update({label: self.free_symbols[i] for label in FREE[name]})
+            labels = self.own_setting(name).symbols if name.startswith("circuit.") else FREE[name]
+            vals.update({label: self.free_symbols[i] for label in labels})
         if "strut.static_deflection" in self.free:
             design = "design" if self.config.published else f"design_{self.config.key}"
             state = hm.function(model, design)(hm.symbolic_vector(model, design, "p", vals))
@@ -338,7 +375,7 @@ class Suspension:
     @cached_property
     def _derived_values(self) -> dict:
         """Symbol values of the derived model (its design), with the ``free`` ones symbolic."""
-        return self._free(hm.values(self.config, self.params, "derived"), "derived")
+        return self._free(self._circuit_values("derived"), "derived")
 
     def _force_p(self, area=None):
         vals = dict(self._symbol_values)

@@ -346,6 +346,8 @@ class VehicleSystem:
     #: the vehicle model (:data:`VEHICLES`): the thesis' roll plane, or the pitch plane or full vehicle of a
     #: four-wheel circuit; None: the one its circuit's plane takes (roll-plane, or full for a four-wheel circuit)
     vehicle: str | None = None
+    #: values in place of the circuit file's own (:attr:`hpmodel.suspension.Suspension.settings`)
+    settings: tuple[tuple[str, float], ...] = ()
 
     def __post_init__(self):
         inputs.model_arguments(self.config, self.params, self.model, self.valve, VehicleError)
@@ -400,6 +402,7 @@ class VehicleSystem:
             self.free,
             piston_stops=self.assumptions.end_stops,
             gas=self.gas,
+            settings=self.settings,
         )
 
     @property
@@ -425,7 +428,7 @@ class VehicleSystem:
         """Copy of this system with the values of ``design`` (names of :data:`hpmodel.suspension.FREE` -> value) in its
         parameters and valve, none of them free (:meth:`hpmodel.suspension.Suspension.with_design`)."""
         s = self.suspension.with_design(design)
-        return dataclasses.replace(self, params=s.params, valve=s.valve, free=())
+        return dataclasses.replace(self, params=s.params, valve=s.valve, free=(), settings=s.settings)
 
     @property
     def algebraic(self) -> tuple[str, ...]:

@@ -298,7 +298,8 @@ def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
         "--vary",
         action="append",
         metavar="NAME=LOWER:UPPER",
-        help=f"a design variable and its bounds (repeatable): {', '.join(design.VARIABLES)}",
+        help=f"a design variable and its bounds (repeatable): {', '.join(design.VARIABLES)}, or a value the circuit "
+        "file sets, circuit.ELEMENT.SETTING (ELEMENT may hold *: circuit.acc_side_*.gas_volume)",
     )
     o.add_argument(
         "--valves",

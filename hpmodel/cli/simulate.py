@@ -350,7 +350,7 @@ def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
         "--sweep",
         metavar="NAME=START:STOP:N|NAME=V1,V2,...",
         help=f"peak responses of N designs, NAME one of {', '.join(suspension.FREE)} (valve.area_ratio "
-        "with --valves damping; no interconnection valve)",
+        "with --valves damping; no interconnection valve), or a value the circuit file sets, circuit.ELEMENT.SETTING",
     )
     t.add_argument(
         "--summaries",

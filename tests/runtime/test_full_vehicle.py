@@ -140,6 +140,18 @@ def test_energy_only_falls_once_the_road_is_still(name):
     assert np.all(np.diff(energy) <= 1e-6 * np.max(np.abs(energy)))
 
 
+def test_a_deep_twist_ditch_meets_the_stops_and_lifts_a_tyre_and_says_so():
+    # 0.1 m a corner on the coach's beam axles: 0.078 m at the struts, past the 0.06 m rebound clearance (defaults)
+    physical = run(system("full-UC"), excitation.TwistDitch(height=0.1), 5.0)
+    block = physical.validity
+    assert block["stop_contacts"]["count"] >= 1 and block["tyre_lift_off_s"] > 0
+    assert any("end stops met" in w for w in block["warnings"]) and any("left the road" in w for w in block["warnings"])
+    thesis = run(system("full-UC", assumptions=vehicle.THESIS), excitation.TwistDitch(height=0.1), 5.0)
+    # the thesis' struts have no stops: the stroke past the clearances is reported instead
+    assert thesis.validity["stroke_exceeded_s"] > 0
+    assert any("past its stop clearances" in w for w in thesis.validity["warnings"])
+
+
 # --- modal analysis ------------------------------------------------------------------------------
 
 
@@ -270,3 +282,52 @@ def test_the_passenger_car_set_loads_its_axles_by_its_front_share():
     assert k == pytest.approx(2 * sum(rates), rel=1e-9)
     with pytest.raises(ParameterError, match="no-such-set"):
         Parameters.from_toml("no-such-set")
+
+
+# --- design --------------------------------------------------------------------------------------------
+
+
+def test_a_four_wheel_circuit_is_designed_under_a_roll_limit_and_its_resimulation_confirms_it():
+    from hpmodel import design
+
+    bounds = {"strut.orifice_area": (2e-5, 3e-4), "pipe.diameter": (0.01, 0.05)}
+    result = design.optimise("full-IC-I", bounds, P, roll_limit=0.05, road=("C", 25.0, 2.0, 1))
+    assert result.success and result.status == "Solve_Succeeded"
+    assert result.weighted_rms_after <= result.weighted_rms_before
+    assert result.peak_roll_after_rad <= 0.05 + 1e-6
+    check = result.resimulated  # simulate, with its own tolerances, confirms the optimiser's numbers
+    assert check["success"]
+    assert check["weighted_rms_vertical_m_per_s2"] == pytest.approx(result.weighted_rms_after, rel=1e-3)
+    assert check["peak_roll_rad"] == pytest.approx(result.peak_roll_after_rad, rel=1e-3)
+    with pytest.raises(design.DesignError, match="roll plane's two tracks"):
+        design.optimise("full-IC-I", bounds, P, road=("C", 25.0, 2.0, 1), method="spectral")
+
+
+def test_a_circuit_s_own_value_is_a_parameter_and_its_closed_form_holds():
+    # the warp-free circuit's roll stiffness is its two side lines' gas springs, n P A^2 / V (eq 2.10 at rest): a
+    # doubled side volume halves it, and the axle lines see no roll
+    base = system("full-warp-free")
+    doubled = base.with_design({"circuit.acc_side_*.gas_volume": 2 * 2.6e-3})  # the file's 2.6 L, doubled
+    assert dict(doubled.settings) == {"circuit.acc_side_*.gas_volume": 5.2e-3}
+    k0, k1 = (modes.modal_stiffness(s).suspension["roll"] for s in (base, doubled))
+    assert k1 == pytest.approx(k0 / 2, rel=1e-9)
+    free = vehicle.VehicleSystem(configs.get("full-warp-free"), P, free=("circuit.acc_side_*.gas_volume",))
+    assert free.free_values == [2.6e-3]
+    with pytest.raises(vehicle.VehicleError, match="names no value set in the file"):
+        vehicle.VehicleSystem(configs.get("full-warp-free"), P, free=("circuit.acc_nowhere.gas_volume",))
+    with pytest.raises(vehicle.VehicleError, match="state at rest"):
+        vehicle.VehicleSystem(configs.get("full-warp-free"), P, free=("circuit.acc_axle_f.static_pressure",))
+    with pytest.raises(vehicle.VehicleError, match="out of range"):
+        base.with_design({"circuit.acc_side_*.gas_volume": -1.0})
+
+
+def test_the_warp_free_circuit_s_accumulators_are_designed_under_a_roll_limit():
+    from hpmodel import design
+
+    bounds = {"circuit.acc_side_*.gas_volume": (1e-3, 8e-3)}
+    result = design.optimise("full-warp-free", bounds, P, roll_limit=0.05, road=("C", 25.0, 2.0, 1))
+    assert result.success, result.status
+    assert result.peak_roll_after_rad <= 0.05 + 1e-6
+    assert result.resimulated["peak_roll_rad"] == pytest.approx(result.peak_roll_after_rad, rel=1e-3)
+    with pytest.raises(design.DesignError, match="out of range"):
+        design.optimise("full-warp-free", {"circuit.acc_side_*.gas_volume": (1e-3, 2.0)}, P, road=("C", 25.0, 2.0, 1))
