@@ -29,6 +29,19 @@ The kinetic energy is ``(m_s x_s'^2 + I_s theta_s'^2 + I_p phi_s'^2 + sum_a m_ua
 theta_ua'^2) / 2``. The **pitch plane** is the same Lagrangian with the rolls locked (``theta_s =
 theta_uf = theta_ur = 0``: left and right move together, :data:`LOCKED`): its four coordinates
 ``(x_s, phi_s, x_uf, x_ur)`` take the full vehicle's forces at every corner.
+
+Two roll axes (:data:`ROLL_AXES`), as in the roll plane (:mod:`derive.vehicle`):
+
+* ``cg``: the bodies rotate about their own cg (above); nothing holds them laterally.
+* ``roll_centre``: the body is held laterally at a roll centre on each axle, ``h_2`` below its cg and ``h_ra``
+  above the ground, carried by that axle, whose tyres do not slip laterally at the ground ``h_u`` below its cg.
+  The body's lateral displacement at axle ``a`` is then ``-(h_2 theta_s + h_ra theta_ua)``; the two axles fix
+  its lateral displacement at the cg, ``y_s = -h_2 theta_s - (l_r h_rf theta_uf + l_f h_rr theta_ur) / (l_f +
+  l_r)``, and its yaw, ``psi = (h_rr theta_ur - h_rf theta_uf) / (l_f + l_r)`` (axles rolling apart steer the
+  body); an axle moves ``y_ua = -h_u theta_ua``. The kinetic energy gains ``m_s y_s'^2 / 2 + I_z psi'^2 / 2 + sum
+  m_ua y_ua'^2 / 2`` and the lateral acceleration does its work on the lateral displacements, ``-a_y (m_s dy_s +
+  sum m_ua dy_ua)``, in place of eq 2.5's ``a_y`` term. With both axles alike and rolling alike it is the roll
+  plane's roll-centre model; the pitch plane, whose rolls are locked, has no lateral motion.
 """
 
 from __future__ import annotations
@@ -38,7 +51,7 @@ from functools import cache
 import sympy as sp
 
 from derive import laws
-from derive.symbols import LENGTH, NONE, VELOCITY, I_s, L_s, L_t, a_y, declare, g, h_2, m_s, w_t
+from derive.symbols import LENGTH, NONE, VELOCITY, I_s, L_s, L_t, a_y, declare, g, h_2, h_u, m_s, w_t
 
 MASS, INERTIA, STIFF, DAMP = (1, 0, 0), (1, 2, 0), (1, 0, -2), (1, 0, -1)
 FORCE, MOMENT = (1, 1, -2), (1, 2, -2)
@@ -93,6 +106,10 @@ C_ta = {a: declare(f"C_t{a}", DAMP, "N s/m", f"tyre damping per corner, {a} axle
 K_ea = {a: declare(f"K_e{a}", MOMENT, "N m/rad", f"anti-roll bar of the {a} axle", nonnegative=True) for a in AXLES}
 W_ta = {a: declare(f"W_t{a}", FORCE, "N", f"static load on one corner's tyres, {a} axle") for a in AXLES}
 COORD_OF = {"f": (x_uf, theta_uf), "r": (x_ur, theta_ur)}
+h_ra = {a: declare(f"h_r{a}", LENGTH, "m", f"roll centre of the {a} axle above the ground") for a in AXLES}
+I_z = declare("I_z", INERTIA, "kg m^2", "body yaw moment of inertia (roll-centre axis)")
+#: the roll axes and the parameters each adds (module docstring)
+ROLL_AXES = {"cg": (), "roll_centre": (h_ra["f"], h_ra["r"], h_u, I_z)}
 ROAD = tuple(declare(f"x_o{c}", LENGTH, "m", f"road input under the {c} tyre", real=True) for c in CORNERS)
 ROAD_RATES = tuple(declare(f"xd_o{c}", VELOCITY, "m/s", f"road input velocity, {c} tyre", real=True) for c in CORNERS)
 FORCES = tuple(declare(f"F_{c}", FORCE, "N", f"suspension force of corner {c} on the body", real=True) for c in CORNERS)
@@ -181,18 +198,55 @@ def body_moments() -> tuple[sp.Expr, sp.Expr]:
     return m_s * a_y * h_2 + m_s * h_2 * g * theta_s, -m_s * a_x * h_p + m_s * h_p * g * phi_s
 
 
-def kinetic_energy() -> sp.Expr:
-    """``T`` [J] of the full vehicle."""
-    return sum((m * qd**2 for m, qd in zip(MASSES, VELOCITIES)), sp.S.Zero) / 2
+def _axis(roll_axis: str) -> None:
+    if roll_axis not in ROLL_AXES:
+        raise ValueError(f"unknown roll axis {roll_axis!r}; valid: {', '.join(ROLL_AXES)}")
 
 
-def generalised_forces() -> dict[sp.Symbol, sp.Expr]:
+def lateral_motion(roll_axis: str = "cg") -> dict[str, sp.Expr]:
+    """The lateral displacements [m] of the body's cg (``body``) and of each axle's (``f``, ``r``) and the body's yaw
+    ``psi`` [rad] (module docstring; all zero about the cg axis)."""
+    _axis(roll_axis)
+    if roll_axis == "cg":
+        return {"body": sp.S.Zero, "f": sp.S.Zero, "r": sp.S.Zero, "psi": sp.S.Zero}
+    wheelbase = l_a["f"] + l_a["r"]
+    return {
+        "body": -h_2 * theta_s - (l_a["r"] * h_ra["f"] * theta_uf + l_a["f"] * h_ra["r"] * theta_ur) / wheelbase,
+        "f": -h_u * theta_uf,
+        "r": -h_u * theta_ur,
+        "psi": (h_ra["r"] * theta_ur - h_ra["f"] * theta_uf) / wheelbase,
+    }
+
+
+def kinetic_energy(roll_axis: str = "cg") -> sp.Expr:
+    """``T`` [J] of the full vehicle: its vertical and rotational motion, and on the roll-centre axis its lateral
+    motion and yaw."""
+    lateral = lateral_motion(roll_axis)
+    own = sum((m * qd**2 for m, qd in zip(MASSES, VELOCITIES)), sp.S.Zero)
+    own += m_s * time_rate(lateral["body"]) ** 2 + I_z * time_rate(lateral["psi"]) ** 2
+    own += sum((m_ua[a] * time_rate(lateral[a]) ** 2 for a in AXLES), sp.S.Zero)
+    return own / 2
+
+
+def mass_matrix(roll_axis: str = "cg") -> sp.Matrix:
+    """``M = d^2 T / dq' dq'`` (constant: small angles)."""
+    T = kinetic_energy(roll_axis)
+    n = len(COORDINATES)
+    return sp.Matrix(n, n, lambda i, j: sp.expand(sp.diff(T, VELOCITIES[i], VELOCITIES[j])))
+
+
+def generalised_forces(roll_axis: str = "cg") -> dict[sp.Symbol, sp.Expr]:
     """``Q``: the virtual work of the strut and tyre forces (the symbols :data:`FORCES`, :data:`TYRE_FORCES`), the
-    bars and the body moments, on every coordinate of the full vehicle."""
+    bars and the body moments, on every coordinate of the full vehicle; on the roll-centre axis the lateral
+    acceleration's work on the lateral displacements in place of eq 2.5's ``a_y`` term."""
     roll, pitch = body_moments()
+    lateral = lateral_motion(roll_axis)
+    if roll_axis != "cg":
+        roll = m_s * h_2 * g * theta_s
     out = {}
     for q in COORDINATES:
         total = roll * sp.diff(theta_s, q) + pitch * sp.diff(phi_s, q)
+        total -= a_y * (m_s * sp.diff(lateral["body"], q) + sum((m_ua[a] * sp.diff(lateral[a], q) for a in AXLES), 0))
         for axle in AXLES:
             total += bar_moment(axle) * (sp.diff(COORD_OF[axle][1], q) - sp.diff(theta_s, q))
         for c, F, F_t in zip(CORNERS, FORCES, TYRE_FORCES):
@@ -203,14 +257,23 @@ def generalised_forces() -> dict[sp.Symbol, sp.Expr]:
 
 
 @cache
-def equations(model: str = "full") -> dict[sp.Symbol, sp.Expr]:
-    """Accelerations ``{q: q''}`` of ``model`` from Lagrange's equations of the Lagrangian with its locked
-    coordinates at zero: ``m_q q'' = Q_q`` (the mass matrix is diagonal)."""
-    Q = generalised_forces()
-    return {q: _lock(Q[q], model) / MASSES[COORDINATES.index(q)] for q in coordinates(model)}
+def equations(model: str = "full", roll_axis: str = "cg") -> dict[sp.Symbol, sp.Expr]:
+    """Accelerations ``{q: q''}`` of ``model`` on ``roll_axis`` from Lagrange's equations of the Lagrangian with its
+    locked coordinates at zero, ``M q'' = Q`` (``M`` diagonal about the cg axis)."""
+    Q = generalised_forces(roll_axis)
+    qs = coordinates(model)
+    index = [COORDINATES.index(q) for q in qs]
+    M = mass_matrix(roll_axis).extract(index, index)
+    if M.is_diagonal():
+        return {q: _lock(Q[q], model) / M[i, i] for i, q in enumerate(qs)}
+    inverse = M.inv().applyfunc(sp.factor)
+    return {
+        q: sum((inverse[i, j] * _lock(Q[p], model) for j, p in enumerate(qs) if inverse[i, j] != 0), sp.S.Zero)
+        for i, q in enumerate(qs)
+    }
 
 
-def energies(model: str = "full") -> dict[str, sp.Expr]:
+def energies(model: str = "full", roll_axis: str = "cg") -> dict[str, sp.Expr]:
     """Kinetic, tyre and bar energies and the potential of the body moments' gravity terms [J]."""
     tyre = (
         sum(
@@ -223,5 +286,10 @@ def energies(model: str = "full") -> dict[str, sp.Expr]:
     gravity = -m_s * g * (h_2 * theta_s**2 + h_p * phi_s**2) / 2
     return {
         k: _lock(e, model)
-        for k, e in {"kinetic": kinetic_energy(), "tyre": tyre, "bar": bars, "gravity_moments": gravity}.items()
+        for k, e in {
+            "kinetic": kinetic_energy(roll_axis),
+            "tyre": tyre,
+            "bar": bars,
+            "gravity_moments": gravity,
+        }.items()
     }

@@ -460,14 +460,15 @@ def full_tyres() -> SymbolicFunction:
     )
 
 
-def full_dynamics(model: str) -> SymbolicFunction:
-    """Accelerations of the full vehicle (``model = "full"``) or its pitch plane (``"pitch"``) under given corner and
-    tyre forces (:func:`derive.full_vehicle.equations`)."""
-    acc = full_vehicle.equations(model)
+def full_dynamics(model: str, roll_axis: str = "cg") -> SymbolicFunction:
+    """Accelerations of the full vehicle (``model = "full"``) or its pitch plane (``"pitch"``) on ``roll_axis`` under
+    given corner and tyre forces (:func:`derive.full_vehicle.equations`)."""
+    acc = full_vehicle.equations(model, roll_axis)
     qs = full_vehicle.coordinates(model)
     angle = lambda q: q.name.startswith(("theta", "phi"))
+    suffix = "" if roll_axis == "cg" else f"_{roll_axis}"
     return SymbolicFunction(
-        f"vehicle_dynamics_{model}",
+        f"vehicle_dynamics_{model}{suffix}",
         f"Accelerations of the {'7-DOF full vehicle' if model == 'full' else 'pitch-plane vehicle'}, energies.",
         _full_ports(model)
         + (
@@ -475,7 +476,7 @@ def full_dynamics(model: str) -> SymbolicFunction:
             input_port("F", full_vehicle.FORCES, "suspension force of each corner"),
             input_port("F_t", full_vehicle.TYRE_FORCES, "tyre forces, up on the axle, minus static load"),
             input_port("a", (a_y, full_vehicle.a_x), "lateral and longitudinal acceleration"),
-            input_port("p", full_vehicle.PARAMETERS, "vehicle parameters"),
+            input_port("p", full_vehicle.PARAMETERS + full_vehicle.ROLL_AXES[roll_axis], "vehicle parameters"),
         ),
         (
             output_port(
@@ -484,7 +485,9 @@ def full_dynamics(model: str) -> SymbolicFunction:
                 {f"{q.name}_dd": "rad/s^2" if angle(q) else "m/s^2" for q in qs},
                 "accelerations",
             ),
-            output_port("energy", full_vehicle.energies(model), "J", "kinetic, tyre, bar and gravity-term energies"),
+            output_port(
+                "energy", full_vehicle.energies(model, roll_axis), "J", "kinetic, tyre, bar and gravity-term energies"
+            ),
         ),
     )
 
@@ -972,6 +975,7 @@ def full_module() -> str:
     four-wheel presets' circuits (derived model; their thermal gas on request, as a user's circuit's)."""
     four_wheel = [c for c in map(hc.preset, hc.presets()) if c.plane == "full"]
     functions = [full_motion(), full_tyres(), *(full_dynamics(m) for m in full_vehicle.LOCKED)]
+    functions.append(full_dynamics("full", "roll_centre"))
     functions += [f for c in four_wheel for f in circuit_functions(c, thermal=False)]
     doc = (
         "CasADi builders of the full vehicle and the four-wheel circuits (derived model).\n\n"

@@ -188,7 +188,7 @@ def of_run(time: ArrayLike, series: dict, params: Parameters, rest: dict | None 
     * two axles (``phi_s``): peak pitch, weighted pitch acceleration (``phidd_s_We``) and the wheel-load spread,
       the largest difference between the four tyre loads over their mean static load (a twist ditch's
       wheel-load equalisation: 0 for loads that stay equal, 1 for a corner that has lost a mean load against
-      another).
+      another), and under ``corners`` each corner's RMS stroke and dynamic tyre load ratio.
 
     The strokes are taken about ``rest`` (``{"x_l": ..., "x_r": ...}``: their static values), or about their first
     values (a run from the static state).
@@ -231,7 +231,14 @@ def of_run(time: ArrayLike, series: dict, params: Parameters, rest: dict | None 
             "peak_load_transfer_ratio": float(np.max(np.abs(transfer))) if transfer.size else None,
         }
     )
-    if "phi_s" in series:  # two axles: pitch and the spread of the four wheel loads
+    if "phi_s" in series:  # two axles: pitch, the spread of the four wheel loads, each corner's stroke and tyre
+        out["corners"] = {
+            c: {
+                "working_space_rms_m": rms(t, x - x0),
+                "dynamic_tyre_load_ratio": rms(t, series[f"F_t{c}"]) / static[c],
+            }
+            for c, x, x0 in zip(sides, stroke, start)
+        }
         mean = sum(static.values()) / len(static)
         corner_loads = np.array([loads[c] for c in sides])
         out["peak_pitch_rad"] = float(np.max(np.abs(series["phi_s"])))

@@ -214,12 +214,19 @@ def _group_shares(system: VehicleSystem, shape: np.ndarray) -> dict:
     return {k: v / total for k, v in shares.items()}
 
 
-def natural_modes(system: VehicleSystem) -> list[dict]:
-    """The natural modes at rest (module docstring), by frequency: ``mode`` (the group of :data:`GROUPS` with the
-    largest share), ``frequency_hz``, ``damped_frequency_hz``, ``damping_ratio``, ``participation`` (the groups'
-    shares of its kinetic energy)."""
+def natural_modes(system: VehicleSystem, lateral: float = 0.0, longitudinal: float = 0.0) -> list[dict]:
+    """The natural modes at rest, or about the static state under a steady ``lateral`` and ``longitudinal``
+    acceleration [m/s^2] (the rolled and pitched body, :func:`hpmodel.analysis.static_state`; its gas springs no
+    longer symmetric), by frequency (module docstring): ``mode`` (the group of :data:`GROUPS` with the largest
+    share), ``frequency_hz``, ``damped_frequency_hz``, ``damping_ratio``, ``participation`` (the groups' shares of its
+    kinetic energy)."""
     _two_axles(system)
-    lin = analysis.linearise(system)
+    if lateral or longitudinal:
+        state = analysis.static_state(system, lateral=lateral, longitudinal=longitudinal)
+        tyres = len(system.road_names)
+        lin = analysis.linearise(system, tuple(state), (0.0,) * (2 * tyres) + (lateral, longitudinal))
+    else:
+        lin = analysis.linearise(system)
     n = len(system.mechanics.coordinates)
     eig, vec = np.linalg.eig(lin.A)
     rows = []
@@ -322,12 +329,15 @@ def compare(
     return rows
 
 
-def table(system: VehicleSystem, velocity: float = VELOCITY_AMPLITUDE) -> list[dict]:
+def table(
+    system: VehicleSystem, velocity: float = VELOCITY_AMPLITUDE, lateral: float = 0.0, longitudinal: float = 0.0
+) -> list[dict]:
     """The rows of ``hpmodel modes --circuit``: one per mode of :data:`MODES` (its modal stiffness, suspension and
-    with the tyres; the natural mode of that name, its frequency, damping ratio at rest and participation; the
-    equivalent damping ratio at ``velocity``), then one per other natural mode (wheel hop, axle roll)."""
+    with the tyres; the natural mode of that name, its frequency, damping ratio and participation, at rest or about
+    the steady ``lateral`` and ``longitudinal`` acceleration's state, :func:`natural_modes`; the equivalent damping
+    ratio at ``velocity``), then one per other natural mode (wheel hop, axle roll)."""
     stiffness = modal_stiffness(system)
-    natural = natural_modes(system)
+    natural = natural_modes(system, lateral, longitudinal)
     try:
         damping = {r["mode"]: r["damping_ratio"] for r in equivalent_damping(system, velocity)}
     except VehicleError:

@@ -182,6 +182,13 @@ class Axles(_Group):
         "not stated; the sprung mass as a uniform 12 m by 3.5 m box, m_s (12^2 + 3.5^2) / 12 (an estimate)",
         high=1e8,
     )
+    yaw_inertia: float = _field(
+        220000.0,
+        "kg m^2",
+        "not stated; the sprung mass as a uniform 12 m by 2.55 m box, m_s (12^2 + 2.55^2) / 12 (an estimate); used "
+        "by the roll-centre axis only (axles rolling apart steer the body)",
+        high=1e8,
+    )
     pitch_centre_height: float = _field(
         1.2,
         "m",

@@ -254,6 +254,10 @@ def axle_values(config: Circuit, params: Parameters, model: str, assumptions: As
         "h_p": a.pitch_centre_height,
         "g": v.gravity if assumptions.gravity_roll_moment else 0.0,
         "w_t": v.lift_off_width / 2,
+        "h_rf": v.roll_centre_ground_height,
+        "h_rr": v.roll_centre_ground_height,
+        "h_u": v.unsprung_cg_height,
+        "I_z": a.yaw_inertia,
     }
     for axle in "fr":
         out.update(
@@ -367,10 +371,10 @@ class VehicleSystem:
                 f"circuit ({fits})"
             )
         if self.mechanics.two_axles:
-            if self.assumptions.roll_axis != "cg":
+            if self.assumptions.roll_axis != "cg" and self.vehicle == "pitch-plane":
                 raise VehicleError(
-                    f"the {self.vehicle} vehicle rolls about the bodies' cg (the thesis' axis); roll axis "
-                    f"{self.assumptions.roll_axis!r} is derived for the roll plane only"
+                    f"the pitch plane's rolls are locked: roll axis {self.assumptions.roll_axis!r} moves nothing in "
+                    "it (--vehicle full, or the cg axis)"
                 )
             if self.valve is not None:
                 raise VehicleError(
@@ -571,7 +575,8 @@ class VehicleSystem:
         tyres = hm.function("full", "full_tyres")(
             q=q7, qd=qd7, road=exc["road"], p=hm.vector("full", "full_tyres", "p", vals)
         )
-        dynamics = self.mechanics.dynamics
+        axis = self.assumptions.roll_axis
+        dynamics = self.mechanics.dynamics + ("" if axis == "cg" else f"_{axis}")
         vp = hm.symbolic_vector("full", dynamics, "p", vals)
         return {
             "x": motion["x"],

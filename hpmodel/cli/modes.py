@@ -15,6 +15,10 @@ USES = {
     "modes": {
         "--vehicle": uses("--circuit", why="--compare compares the full vehicles"),
         "--plot": uses("--compare", why="the figure is the comparison's bar chart"),
+        **{
+            o: uses("--circuit", why="--compare compares the modal stiffness at rest")
+            for o in ("--lateral", "--longitudinal")
+        },
     }
 }
 #: the outputs and their formats
@@ -38,7 +42,7 @@ def cmd_modes(args: argparse.Namespace) -> object:
     system = vehicle.VehicleSystem(
         config, p, assumptions=chosen_assumptions(args), vehicle=chosen_vehicle(args, config)
     )
-    rows = modes.table(system, args.velocity)
+    rows = modes.table(system, args.velocity, args.lateral, args.longitudinal)
     if args.json:
         stiffness = modes.modal_stiffness(system)
         return {
@@ -49,7 +53,8 @@ def cmd_modes(args: argparse.Namespace) -> object:
             "units": modes.UNITS,
             "coupling": {"modes": list(modes.MODES), "matrix": stiffness.coupling.tolist()},
             "rows": rows,
-            "natural_modes": modes.natural_modes(system),
+            "about": {"lateral_m_per_s2": args.lateral, "longitudinal_m_per_s2": args.longitudinal},
+            "natural_modes": modes.natural_modes(system, args.lateral, args.longitudinal),
         }
     return rows
 
@@ -70,5 +75,14 @@ def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
         metavar="M_PER_S",
         help=f"strut velocity amplitude of the equivalent damping [m/s] (default {modes.VELOCITY_AMPLITUDE:g})",
     )
+    for option, what in (("--lateral", "lateral"), ("--longitudinal", "longitudinal (braking negative)")):
+        m.add_argument(
+            option,
+            type=float,
+            default=0.0,
+            metavar="M_PER_S2",
+            help=f"the natural modes about the static state under a steady {what} acceleration [m/s^2] (default 0: "
+            "at rest)",
+        )
     m.add_argument("--plot", help="with --compare: the bar chart of the modal stiffnesses (.png, .svg or .pdf)")
     m.set_defaults(run=cmd_modes)

@@ -17,7 +17,7 @@ import sympy as sp
 from derive import full_vehicle as fv
 from derive.symbols import L_t as L_T_SYMBOL
 from derive.symbols import a_y
-from hpmodel import analysis, cli, configs, excitation, modes, simulation, vehicle
+from hpmodel import analysis, cli, configs, excitation, metrics, modes, simulation, vehicle
 from hpmodel import circuit as hc
 from hpmodel.params import ParameterError, Parameters
 
@@ -81,6 +81,42 @@ def test_the_full_vehicle_of_two_equal_axles_rolls_as_the_roll_plane():
     assert np.max(np.abs(full["theta_s"] - roll_plane["theta_s"])) < 1e-6
     assert np.max(np.abs(full["theta_uf"] - roll_plane["theta_u"])) < 1e-6
     assert np.max(np.abs(full["phi_s"])) < 1e-9
+
+
+def test_about_roll_centres_two_equal_axles_roll_as_the_roll_plane_about_its_roll_centre():
+    # the roll-centre axis on both axles alike: the axles roll alike, the body does not yaw, and each axle is half
+    # of the roll plane's roll-centre model (derive/vehicle.py against derive/full_vehicle.py)
+    axis = vehicle.Assumptions(roll_axis="roll_centre")
+    roll_plane = run(vehicle.VehicleSystem(configs.get("UC-RB"), P, assumptions=axis), excitation.LateralStep())
+    full = run(system("full-UC", assumptions=axis), excitation.LateralStep())
+    assert np.max(np.abs(full["theta_s"] - roll_plane["theta_s"])) < 1e-6
+    assert np.max(np.abs(full["theta_uf"] - roll_plane["theta_u"])) < 1e-6
+    cg = run(system("full-UC"), excitation.LateralStep())
+    assert np.max(np.abs(full["theta_s"] - cg["theta_s"])) > 1e-3  # the axis matters
+    with pytest.raises(vehicle.VehicleError, match="rolls are locked"):
+        system("full-UC", "pitch-plane", assumptions=axis)
+
+
+def test_the_roll_centre_axis_conserves_energy_and_steers_the_body_when_the_axles_roll_apart():
+    acc = fv.equations("full", "roll_centre")
+    energy = sum(fv.energies("full", "roll_centre").values())
+    rates = dict(zip(fv.ACCELERATIONS, [acc[q] for q in fv.COORDINATES]))
+    d_energy = sum(
+        sp.diff(energy, q) * qd + sp.diff(energy, qd) * rates[qdd]
+        for q, qd, qdd in zip(fv.COORDINATES, fv.VELOCITIES, fv.ACCELERATIONS)
+    )
+    still = {s: 0 for s in fv.ROAD + fv.ROAD_RATES + (fv.a_x, a_y) + fv.FORCES + fv.TYRE_FORCES}
+    # no forces, no road, no accelerations: T + V conserved; the tyres' elastic energy and the bars' balance them
+    tyre = sum(
+        fv.K_ta[c[0]]
+        * (fv.ROAD[i] - fv.axle_point(c, fv.SIDE_Y[c[1]] * L_T_SYMBOL))
+        * fv.time_rate(fv.axle_point(c, fv.SIDE_Y[c[1]] * L_T_SYMBOL))
+        for i, c in enumerate(fv.CORNERS)
+    )
+    assert sp.simplify((d_energy + tyre).subs(still)) == 0
+    psi = fv.lateral_motion("roll_centre")["psi"]
+    assert psi.subs({fv.theta_uf: 0.01, fv.theta_ur: 0.01, fv.h_ra["f"]: 1.0, fv.h_ra["r"]: 1.0}) == 0
+    assert psi.subs({fv.theta_uf: 0.0, fv.theta_ur: 0.01}) != 0
 
 
 def test_the_pitch_plane_pitches_as_the_full_vehicle_under_braking():
@@ -152,6 +188,29 @@ def test_a_deep_twist_ditch_meets_the_stops_and_lifts_a_tyre_and_says_so():
     assert any("past its stop clearances" in w for w in thesis.validity["warnings"])
 
 
+@pytest.mark.parametrize("name", FOUR_WHEEL)
+def test_the_four_wheel_circuits_balance_their_power(name, rng):
+    # Tellegen, symbolically: the struts' power is the gas springs' plus sum dp Q over every branch; numerically at
+    # random motions every restriction dissipates (dp Q >= 0) and the left/right mirror of the motion mirrors the forces
+    from derive import network
+
+    c = configs.get(name)
+    assert network.power_balance_error(network.derive(c)) < 1e-12
+    from hpmodel import model as hm
+
+    fn = f"forces_{c.key}"
+    p = hm.vector("derived", fn, "p", hm.values(c, P, "derived"))
+    mirror = [1, 0, 3, 2]  # fl <-> fr, rl <-> rr
+    for _ in range(10):
+        x, v = rng.uniform(-0.05, 0.05, 4), rng.uniform(-1.0, 1.0, 4)
+        out = hm.evaluate("derived", fn, x=x, v=v, p=p)
+        gas_power, dissipation = out["power"]
+        assert float(out["F"] @ v) == pytest.approx(gas_power + dissipation, rel=1e-9, abs=1e-6)
+        assert np.all(out["dp"] * out["Q"] >= -1e-9) and dissipation >= 0
+        flipped = hm.evaluate("derived", fn, x=x[mirror], v=v[mirror], p=p)
+        np.testing.assert_allclose(flipped["F"], out["F"][mirror], rtol=1e-9, atol=1e-6)
+
+
 # --- modal analysis ------------------------------------------------------------------------------
 
 
@@ -207,6 +266,25 @@ def test_the_natural_modes_are_named_by_what_moves():
     k = modes.modal_stiffness(system("full-UC")).with_tyres["bounce"]
     # the body on the struts in series with the tyres (the axles' 2500 kg against 17748: within 10 %)
     assert bounce["frequency_hz"] == pytest.approx(math.sqrt(k / M_S) / (2 * math.pi), rel=0.1)
+
+
+def test_the_natural_modes_about_a_rolled_state_are_mirror_symmetric():
+    # a steady lateral load and its mirror: the same frequencies (mirror symmetry); not those at rest (the gas
+    # springs of the rolled body are no longer alike)
+    sys_ = system("full-IC-I")
+    rest, left, right = ([r["frequency_hz"] for r in modes.natural_modes(sys_, lateral=a)] for a in (0.0, 2.0, -2.0))
+    assert left == pytest.approx(right, rel=1e-9)
+    assert max(abs(a / b - 1) for a, b in zip(left, rest)) > 1e-3
+
+
+def test_a_road_run_reports_each_corner():
+    r = run(system("full-UC", ride_filters=True), excitation.random_road("C", 20.0, 3.0, 1, 2 * L_T), 3.0)
+    m = metrics.of_run(r.dense_time, r.dense_series, P)
+    assert set(m["corners"]) == {"fl", "fr", "rl", "rr"}
+    assert max(c["dynamic_tyre_load_ratio"] for c in m["corners"].values()) == pytest.approx(
+        m["dynamic_tyre_load_ratio"]
+    )
+    assert m["weighted_rms_pitch_rad_per_s2"] > 0 and m["peak_pitch_rad"] > 0
 
 
 # --- presets, parameters and bad input ------------------------------------------------------------
