@@ -125,25 +125,20 @@ def _stiffness_matrix(system: VehicleSystem) -> tuple[np.ndarray, np.ndarray, np
     """The full vehicle's stiffness matrix in its coordinates (struts and bars through the corner matrix, the
     tyres), the tyres' Jacobian and their stiffnesses: without gravity terms (module docstring)."""
     e = system.expressions
-    n = len(system.mechanics.coordinates)
-    q = e["X"][:n]
+    q = e["X"][: len(system.mechanics.coordinates)]
     x = ca.vertcat(*[e["outputs"][f"x_{c}"] for c in system.mechanics.corners])
-    road = system.expressions["excitation"]["road"][:4]
+    road = e["excitation"]["road"]
     tyre = ca.vertcat(*[e["outputs"][f"F_t{c}"] for c in system.mechanics.corners])
     f = ca.Function(
-        "jacobians", [e["X"], e["Z"], e["excitation"]["road"], e["P"]], [ca.jacobian(x, q), ca.jacobian(tyre, road)]
+        "jacobians",
+        [e["X"], e["Z"], road, e["P"]],
+        [ca.jacobian(x, q), ca.jacobian(tyre, road[:4]), ca.jacobian(tyre, q)],
     )
-    Jx, Kt = (
-        np.array(m.full())
-        for m in f(system.equilibrium, np.zeros(len(system.algebraic)), np.zeros(8), system.free_values)
-    )
-    # tyre displacement at the contact per coordinate: the tyre force's slope in q over its slope in the road
-    g = ca.Function("tyre_q", [e["X"], e["Z"], e["excitation"]["road"], e["P"]], [ca.jacobian(tyre, q)])
-    Jt = -np.array(g(system.equilibrium, np.zeros(len(system.algebraic)), np.zeros(8), system.free_values).full())
-    Kt_diag = np.diag(Kt)
-    Jt = Jt / Kt_diag[:, None]
-    Kc = corner_stiffness(system)
-    K = Jx.T @ Kc @ Jx + Jt.T @ np.diag(Kt_diag) @ Jt
+    at = (system.equilibrium, np.zeros(len(system.algebraic)), np.zeros(road.numel()), system.free_values)
+    Jx, slope, tyre_q = (np.array(m.full()) for m in f(*at))
+    Kt_diag = np.diag(slope)  # each tyre's stiffness: its force's slope in its own road input
+    Jt = -tyre_q / Kt_diag[:, None]  # the contact points' displacement per coordinate
+    K = Jx.T @ corner_stiffness(system) @ Jx + Jt.T @ np.diag(Kt_diag) @ Jt
     return K, Jt, Kt_diag
 
 
