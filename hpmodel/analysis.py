@@ -19,7 +19,6 @@ from hpmodel import model as hm
 from hpmodel.vehicle import VehicleError, VehicleSystem
 
 __all__ = [
-    "inputs_of",
     "Linearisation",
     "linearise",
     "Mode",
@@ -27,6 +26,7 @@ __all__ = [
     "roll_frequency",
     "roll_gradient",
     "static_state",
+    "steady_inputs",
 ]
 
 
@@ -43,18 +43,21 @@ class Mode:
 
 @dataclass(frozen=True)
 class Linearisation:
-    """``X' = A X + B u`` about a state, ``u`` of :func:`inputs_of`, and its modes by frequency."""
+    """``X' = A X + B u`` about a state, ``u`` ordered as :func:`steady_inputs`, and its modes by frequency."""
 
     A: np.ndarray
     B: np.ndarray
     modes: tuple[Mode, ...]
 
 
-def inputs_of(system: VehicleSystem) -> tuple[str, ...]:
-    """The input vector ``u`` of :func:`linearise`: the road under each tyre and its rate, ``a_y`` and, on two
-    axles, ``a_x`` (roll plane: ``x_ol, x_or, x_ol', x_or', a_y``)."""
-    road = system.road_names
-    return (*road, *(f"xd{r[1:]}" for r in road), "a_y", *(("a_x",) if system.mechanics.two_axles else ()))
+def steady_inputs(
+    system: VehicleSystem, road: float = 0.0, lateral: float = 0.0, longitudinal: float = 0.0
+) -> tuple[float, ...]:
+    """The input vector ``u`` of :func:`linearise` for a still road raised by ``road`` [m] under every tyre and steady
+    accelerations [m/s^2]: the road under each tyre, their rates, ``a_y`` and, on two axles, ``a_x`` (roll plane:
+    ``x_ol, x_or, x_ol', x_or', a_y``)."""
+    tyres = len(system.road_names)
+    return (road,) * tyres + (0.0,) * tyres + (lateral,) + ((longitudinal,) if system.mechanics.two_axles else ())
 
 
 def _inputs(system: VehicleSystem) -> ca.SX:
@@ -94,10 +97,13 @@ def static_state(
         X[i] = wall
     for k, i in enumerate(volumes):
         X[i] = q[n + k]
-    tyres = len(system.road_names)
-    u = [road] * tyres + [0.0] * tyres + [lateral] + ([longitudinal] if system.mechanics.two_axles else [])
     subs = [e["X"], e["Z"], _inputs(system), e["P"]]
-    at = [X, ca.DM.zeros(e["Z"].numel()), ca.DM(u), ca.DM(system.free_values)]
+    at = [
+        X,
+        ca.DM.zeros(e["Z"].numel()),
+        ca.DM(steady_inputs(system, road, lateral, longitudinal)),
+        ca.DM(system.free_values),
+    ]
     acc = ca.substitute([e["ode"][n : 2 * n]], subs, at)[0]
     equations = [acc / 1e4]
     if n_s:
@@ -129,7 +135,7 @@ def static_state(
 @functools.lru_cache(maxsize=32)
 def linearise(system: VehicleSystem, at: tuple | None = None, inputs: tuple | None = None) -> Linearisation:
     """State matrix ``A = df/dX`` and input matrix ``B = df/du`` of ``system`` at its equilibrium (or at the state
-    ``at``, a tuple of its states, under the inputs ``inputs``), ``u`` of :func:`inputs_of`, with the
+    ``at``, a tuple of its states, under the inputs ``inputs``), ``u`` ordered as :func:`steady_inputs`, with the
     modes' frequencies and damping ratios. About a deflected state (the rolled body under a steady lateral
     acceleration) the gas springs are no longer symmetric and the modes differ from those at rest.
 

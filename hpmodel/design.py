@@ -448,15 +448,7 @@ class Problem:
         two axles): three strokes over the smaller stop clearance, the tyre force over its static load (as
         :func:`hpmodel.metrics.of_run` defines them)."""
         clearance = min(self.params.strut.bump_clearance, self.params.strut.rebound_clearance)
-        return [weighted, 3 * strokes / clearance, tyres / ca.DM(self._static_tyre_loads)]
-
-    @property
-    def _static_tyre_loads(self) -> list[float]:
-        """The static load [N] of each side's (corner's) tyres."""
-        if not self.ride.mechanics.two_axles:
-            return [vehicle.static_tyre_load(self.params)] * 2
-        values = vehicle.axle_values(self.ride.config, self.params, self.ride.model, self.ride.assumptions)
-        return [values["W_tf"]] * 2 + [values["W_tr"]] * 2
+        return [weighted, 3 * strokes / clearance, tyres / ca.DM(self.ride.static_tyre_loads)]
 
     def _rows(self, road, problem):
         """The ride system's output rows by name, as expressions of the integrator problem's symbols."""

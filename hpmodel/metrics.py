@@ -27,7 +27,7 @@ import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike
 
-from hpmodel import inputs
+from hpmodel import inputs, validity
 from hpmodel.params import Parameters
 
 __all__ = [
@@ -209,7 +209,7 @@ def of_run(time: ArrayLike, series: dict, params: Parameters, rest: dict | None 
                     f"crest_factor_{word}": crest_factor(t, y),
                 }
             )
-    sides = [c for c in ("l", "r", "fl", "fr", "rl", "rr") if f"x_{c}" in series]
+    sides = validity.corners(series)
     stroke = [series[f"x_{c}"] for c in sides]
     clearance = min(params.strut.bump_clearance, params.strut.rebound_clearance)
     start = [x[0] for x in stroke] if rest is None else [rest[f"x_{c}"] for c in sides]

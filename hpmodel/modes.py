@@ -112,8 +112,7 @@ def corner_stiffness(system: VehicleSystem) -> np.ndarray:
     vals = system.suspension.values
     K = hm.evaluate("derived", name, p=hm.vector("derived", name, "p", vals))["K"].reshape(4, 4)
     av = axle_values(system.config, system.params, system.model, system.assumptions)
-    count = system.params.vehicle.struts_per_side / 2 if system.assumptions.count_struts else 1.0
-    K = count * K
+    K = system.strut_count * K
     L = av["L_s"]
     for i, axle in ((0, "f"), (2, "r")):
         bar = av[f"K_e{axle}"] / (2 * L) ** 2
@@ -218,8 +217,7 @@ def natural_modes(system: VehicleSystem, lateral: float = 0.0, longitudinal: flo
     _two_axles(system)
     if lateral or longitudinal:
         state = analysis.static_state(system, lateral=lateral, longitudinal=longitudinal)
-        tyres = len(system.road_names)
-        lin = analysis.linearise(system, tuple(state), (0.0,) * (2 * tyres) + (lateral, longitudinal))
+        lin = analysis.linearise(system, tuple(state), analysis.steady_inputs(system, 0.0, lateral, longitudinal))
     else:
         lin = analysis.linearise(system)
     n = len(system.mechanics.coordinates)
@@ -254,10 +252,10 @@ def equivalent_damping(system: VehicleSystem, velocity: float = VELOCITY_AMPLITU
         )
     stiffness = modal_stiffness(system)
     vals = axle_values(system.config, system.params, system.model, system.assumptions)
-    count = system.params.vehicle.struts_per_side / 2 if system.assumptions.count_struts else 1.0
     x, v = ca.SX.sym("x", 4), ca.SX.sym("v", 4)
     out = system.suspension.output(x, v, ca.SX(0, 1), ca.SX(0, 1))
-    force = ca.Function("corner_force", [x, v], [count * out.force])
+    force = ca.Function("corner_force", [x, v], [system.strut_count * out.force])
+    F0 = np.array(force(np.zeros(4), np.zeros(4)).full()).ravel()  # at rest: no damping force
     nodes, weights = np.polynomial.legendre.leggauss(_CYCLE_POINTS)
     tau = math.pi * (nodes + 1)  # over [0, 2 pi]
     masses = {
@@ -271,17 +269,12 @@ def equivalent_damping(system: VehicleSystem, velocity: float = VELOCITY_AMPLITU
         Q = velocity / np.max(np.abs(psi))
         speeds = np.outer(psi * Q, np.cos(tau))
         F = np.array(force.map(len(tau))(np.zeros((4, len(tau))), speeds).full())
-        F0 = np.array(force(np.zeros(4), np.zeros(4)).full()).ravel()
         work = np.sum(weights * np.cos(tau) * (psi @ (F - F0[:, None]))) * math.pi
         c = float(work / (math.pi * Q))
         if mode == "warp":
             k = stiffness.suspension["warp"] + 4 * vals["K_tf"] * (vals["L_t"] / vals["L_s"]) ** 2
         else:
-            k = (
-                stiffness.with_tyres.get(mode, stiffness.suspension[mode])
-                if stiffness.with_tyres
-                else stiffness.suspension[mode]
-            )
+            k = stiffness.with_tyres.get(mode, stiffness.suspension[mode])  # the pitch plane: the suspension's
         rows.append(
             {
                 "mode": mode,

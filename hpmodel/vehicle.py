@@ -110,7 +110,7 @@ class Mechanics:
     corners: tuple[str, ...]
     #: ride filters: (weighting, weighted acceleration)
     ride_filters: tuple[tuple[str, str], ...]
-    #: the generated dynamics (the roll plane's by roll axis, :func:`dynamics_name`)
+    #: the generated dynamics about the cg axis (another roll axis's: :func:`dynamics_name`)
     dynamics: str
     description: str
 
@@ -304,9 +304,10 @@ def vehicle_values(
     }
 
 
-def dynamics_name(assumptions: Assumptions) -> str:
-    """The generated vehicle function of the assumptions' roll axis."""
-    return "vehicle_dynamics" if assumptions.roll_axis == "cg" else f"vehicle_dynamics_{assumptions.roll_axis}"
+def dynamics_name(assumptions: Assumptions, vehicle: str = "roll-plane") -> str:
+    """The generated dynamics of the vehicle model ``vehicle`` (:data:`VEHICLES`) on the assumptions' roll axis."""
+    base = VEHICLES[vehicle].dynamics
+    return base if assumptions.roll_axis == "cg" else f"{base}_{assumptions.roll_axis}"
 
 
 def static_tyre_load(params: Parameters) -> float:
@@ -480,7 +481,7 @@ class VehicleSystem:
             for i in range(0, len(corners), 2)
         ]
         stop = ca.vertcat(*[st["F"] for st in stops]) if self.assumptions.end_stops else ca.DM.zeros(len(corners))
-        count = body["count"]
+        count = self.strut_count
         corner_force = count * (out.force + stop)
         dyn = body["dynamics"](corner_force)
         if ca.depends_on(corner_force, accel):
@@ -496,8 +497,8 @@ class VehicleSystem:
                     f"v_{c}": v[i],
                     f"F_{c}": corner_force[i],
                     f"F_t{c}": tyre[i],
-                    f"tyre_load_{c}": body["static_tyre_load"][i] + tyre[i],
-                    f"tyre_load_linear_{c}": body["static_tyre_load"][i] + linear[i],
+                    f"tyre_load_{c}": self.static_tyre_loads[i] + tyre[i],
+                    f"tyre_load_linear_{c}": self.static_tyre_loads[i] + linear[i],
                     f"F_stop_{c}": stop[i],
                     **{k: out.gas[k] for k in (f"V_4{c}",) if k in out.gas},
                 }
@@ -543,20 +544,36 @@ class VehicleSystem:
             q=q, qd=qd, p=hm.vector("common", "suspension_motion", "p", vals)
         )
         tyres = hm.function("common", "tyres")(q=q, qd=qd, road=exc["road"], p=hm.vector("common", "tyres", "p", vals))
+        tyre = self._tyre_choice(tyres)
         return {
             "x": motion["x"],
             "v": motion["v"],
-            "tyre": tyres["contact"] if self.assumptions.tyre_lift_off else tyres["linear"],
+            "tyre": tyre,
             "linear": tyres["linear"],
-            "count": _side_count(self.params, self.assumptions),
-            "static_tyre_load": [vals["W_t"]] * 2,
             "dynamics": lambda F: hm.function("common", dynamics)(
-                q=q, qd=qd, road=exc["road"], F=F, F_t=self._tyre_choice(tyres), a_y=exc["a_y"], p=vp
+                q=q, qd=qd, road=exc["road"], F=F, F_t=tyre, a_y=exc["a_y"], p=vp
             ),
         }
 
     def _tyre_choice(self, tyres: dict):
+        """The tyre forces of the assumptions: tyres that cannot pull the road, or the thesis' linear ones."""
         return tyres["contact"] if self.assumptions.tyre_lift_off else tyres["linear"]
+
+    @property
+    def strut_count(self) -> float:
+        """The struts whose force acts at each side (roll plane: ``N_u``) or corner (two axles: half a side's); one
+        where the assumptions apply one strut's force (``count_struts=False``)."""
+        if self.mechanics.two_axles:
+            return _corner_count(self.params, self.assumptions)
+        return _side_count(self.params, self.assumptions)
+
+    @cached_property
+    def static_tyre_loads(self) -> list[float]:
+        """The static load [N] on the tyres of each side (roll plane) or corner (two axles)."""
+        if not self.mechanics.two_axles:
+            return [static_tyre_load(self.params)] * 2
+        vals = axle_values(self.config, self.params, self.model, self.assumptions)
+        return [vals["W_tf"]] * 2 + [vals["W_tr"]] * 2
 
     def _axles(self, q, qd, exc) -> dict:
         """The two-axle mechanics (``derive/full_vehicle.py``); the pitch plane's coordinates enter the full vehicle's
@@ -575,22 +592,20 @@ class VehicleSystem:
         tyres = hm.function("full", "full_tyres")(
             q=q7, qd=qd7, road=exc["road"], p=hm.vector("full", "full_tyres", "p", vals)
         )
-        axis = self.assumptions.roll_axis
-        dynamics = self.mechanics.dynamics + ("" if axis == "cg" else f"_{axis}")
+        dynamics = dynamics_name(self.assumptions, self.vehicle)
         vp = hm.symbolic_vector("full", dynamics, "p", vals)
+        tyre = self._tyre_choice(tyres)
         return {
             "x": motion["x"],
             "v": motion["v"],
-            "tyre": self._tyre_choice(tyres),
+            "tyre": tyre,
             "linear": tyres["linear"],
-            "count": _corner_count(self.params, self.assumptions),
-            "static_tyre_load": [vals["W_tf"]] * 2 + [vals["W_tr"]] * 2,
             "dynamics": lambda F: hm.function("full", dynamics)(
                 q=q,
                 qd=qd,
                 road=exc["road"],
                 F=F,
-                F_t=self._tyre_choice(tyres),
+                F_t=tyre,
                 a=ca.vertcat(exc["a_y"], exc["a_x"]),
                 p=vp,
             ),

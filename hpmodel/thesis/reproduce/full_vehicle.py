@@ -15,7 +15,6 @@ from pathlib import Path
 import numpy as np
 
 from hpmodel import analysis, configs, excitation, metrics, modes, simulation, statics, vehicle
-from hpmodel import circuit as hc
 from hpmodel.params import Parameters
 from hpmodel.thesis import values as thesis
 from hpmodel.thesis.reproduce.common import Results, figure, write_csv
@@ -29,7 +28,6 @@ __all__ = [
     "MODAL_FIGURE",
     "ROAD",
     "run",
-    "statics_bar",
     "TWIST_FIGURE",
 ]
 
@@ -65,46 +63,52 @@ def closed_forms(p: Parameters) -> list[dict]:
     return rows
 
 
-def comparison(p: Parameters) -> tuple[list[dict], dict]:
-    """One row per four-wheel preset: modal stiffness (suspension, with the tyres) and equivalent damping ratio of
-    each mode, peak roll in the lateral step, pitch gradient under braking, the wheel-load spread in the twist ditch,
-    ride on :data:`ROAD`, and the physical limits the runs reached; with the twist ditch's front-right tyre load
-    series for the figure."""
-    road = excitation.random_road(*ROAD[:3], ROAD[3], 2 * p.vehicle.tyre_half_track)
+def _twist_and_road(name: str, p: Parameters, road: excitation.Excitation) -> tuple:
+    """The twist ditch's run of preset ``name`` and its metrics, the metrics of its run on ``road`` (the ride
+    filters on), and the physical limits both reached."""
+    twist = simulation.simulate(vehicle.VehicleSystem(configs.get(name), p), excitation.TwistDitch(), DURATION, 0.01)
+    ridden = vehicle.VehicleSystem(configs.get(name), p, ride_filters=True)
+    run = simulation.simulate(ridden, road, ROAD[2], output_step=0.01)
+    limits = [f"twist ditch: {w}" for w in twist.validity["warnings"]]
+    limits += [f"class {ROAD[0]} road: {w}" for w in run.validity["warnings"]]
+    return (
+        twist,
+        metrics.of_run(twist.dense_time, twist.dense_series, p),
+        metrics.of_run(run.dense_time, run.dense_series, p),
+        limits,
+    )
+
+
+def _road(p: Parameters) -> excitation.Excitation:
+    return excitation.random_road(*ROAD[:3], ROAD[3], 2 * p.vehicle.tyre_half_track)
+
+
+def comparison(p: Parameters, stiffness: list[dict]) -> tuple[list[dict], dict]:
+    """One row per four-wheel preset: its modal stiffness (suspension, with the tyres) and equivalent damping ratio
+    of each mode (the rows of :func:`hpmodel.modes.compare`, ``stiffness``), peak roll in the lateral step, pitch
+    gradient under braking, the wheel-load spread in the twist ditch, ride on :data:`ROAD`, and the physical limits
+    the runs reached; with the twist ditch's front-right tyre load series for the figure."""
+    road = _road(p)
     rows, twist = [], {}
-    for name in (n for n in hc.presets() if hc.preset(n).plane == "full"):
+    for name in dict.fromkeys(r["circuit"] for r in stiffness):
         system = vehicle.VehicleSystem(configs.get(name), p)
-        stiffness = modes.modal_stiffness(system)
-        damping = {r["mode"]: r["damping_ratio"] for r in modes.equivalent_damping(system)}
         row = {"circuit": name}
-        for mode in modes.MODES:
-            row[f"{mode}_stiffness"] = stiffness.suspension[mode]
-            row[f"{mode}_stiffness_with_tyres"] = stiffness.with_tyres[mode]
-            row[f"{mode}_damping_ratio"] = damping[mode]
-        limits = []
-        for label, source in (
-            ("lateral step", excitation.LateralStep()),
-            ("braking step", excitation.BrakingStep()),
-            ("twist ditch", excitation.TwistDitch()),
-        ):
-            run = simulation.simulate(system, source, DURATION, output_step=0.01)
-            m = metrics.of_run(run.dense_time, run.dense_series, p)
-            limits += [f"{label}: {w}" for w in run.validity["warnings"]]
-            if label == "lateral step":
-                row["peak_roll_rad"] = m["peak_roll_rad"]
-            elif label == "braking step":
-                row["pitch_gradient_rad_per_m_per_s2"] = analysis.pitch_gradient(system)
-            else:
-                row["wheel_load_spread_ratio"] = m["wheel_load_spread_ratio"]
-                twist = {"time": run.time, **twist, name: run["tyre_load_fr"]}
-        ridden = vehicle.VehicleSystem(configs.get(name), p, ride_filters=True)
-        run = simulation.simulate(ridden, road, ROAD[2], output_step=0.01)
-        m = metrics.of_run(run.dense_time, run.dense_series, p)
+        for r in (r for r in stiffness if r["circuit"] == name):
+            row[f"{r['mode']}_stiffness"] = r["modal_stiffness"]
+            row[f"{r['mode']}_stiffness_with_tyres"] = r["with_tyres"]
+            row[f"{r['mode']}_damping_ratio"] = r["damping_ratio"]
+        step = simulation.simulate(system, excitation.LateralStep(), DURATION, output_step=0.01)
+        braking = simulation.simulate(system, excitation.BrakingStep(), DURATION, output_step=0.01)
+        ditch, twisted, ride, limits = _twist_and_road(name, p, road)
+        row["peak_roll_rad"] = metrics.of_run(step.dense_time, step.dense_series, p)["peak_roll_rad"]
+        row["pitch_gradient_rad_per_m_per_s2"] = analysis.pitch_gradient(system)
+        row["wheel_load_spread_ratio"] = twisted["wheel_load_spread_ratio"]
+        twist = {"time": ditch.time, **twist, name: ditch["tyre_load_fr"]}
         for key in ("weighted_rms_vertical_m_per_s2", "weighted_rms_roll_rad_per_s2", "weighted_rms_pitch_rad_per_s2"):
-            row[key] = m[key]
-        row["dynamic_tyre_load_ratio"] = m["dynamic_tyre_load_ratio"]
-        limits += [f"class {ROAD[0]} road: {w}" for w in run.validity["warnings"]]
-        row["limits"] = limits
+            row[key] = ride[key]
+        row["dynamic_tyre_load_ratio"] = ride["dynamic_tyre_load_ratio"]
+        manoeuvres = (("lateral step", step), ("braking step", braking))
+        row["limits"] = [f"{label}: {w}" for label, r in manoeuvres for w in r.validity["warnings"]] + limits
         rows.append(row)
     return rows, twist
 
@@ -131,7 +135,7 @@ def equal_roll_gradient(p: Parameters) -> list[dict]:
     stiffened to the warp-free circuit's roll gradient, :func:`matched_bar`), beside ``full-UC`` with Table 3.3's
     bars: roll and pitch gradients, warp stiffness, the twist ditch's wheel-load spread and ride on :data:`ROAD`."""
     bar = matched_bar(p)
-    road = excitation.random_road(*ROAD[:3], ROAD[3], 2 * p.vehicle.tyre_half_track)
+    road = _road(p)
     rows = []
     for label, name, params in (
         ("full-UC (Table 3.3's bars)", "full-UC", p),
@@ -139,41 +143,30 @@ def equal_roll_gradient(p: Parameters) -> list[dict]:
         ("full-warp-free", "full-warp-free", p),
     ):
         system = vehicle.VehicleSystem(configs.get(name), params)
-        twist = simulation.simulate(system, excitation.TwistDitch(), DURATION, output_step=0.01)
-        ridden = simulation.simulate(
-            vehicle.VehicleSystem(configs.get(name), params, ride_filters=True), road, ROAD[2], output_step=0.01
-        )
-        ride = metrics.of_run(ridden.dense_time, ridden.dense_series, params)
+        _, twisted, ride, limits = _twist_and_road(name, params, road)
         rows.append(
             {
                 "design": label,
-                "roll_bar_nm_per_rad": statics_bar(system),
+                "roll_bar_nm_per_rad": statics.bar(system.config, params, system.model),
                 "roll_gradient_rad_per_m_per_s2": analysis.roll_gradient(system),
                 "pitch_gradient_rad_per_m_per_s2": analysis.pitch_gradient(system),
                 "warp_stiffness_n_per_m": modes.modal_stiffness(system).suspension["warp"],
-                "wheel_load_spread_ratio": metrics.of_run(twist.dense_time, twist.dense_series, params)[
-                    "wheel_load_spread_ratio"
-                ],
+                "wheel_load_spread_ratio": twisted["wheel_load_spread_ratio"],
                 "weighted_rms_vertical_m_per_s2": ride["weighted_rms_vertical_m_per_s2"],
                 "weighted_rms_roll_rad_per_s2": ride["weighted_rms_roll_rad_per_s2"],
-                "limits": twist.validity["warnings"] + ridden.validity["warnings"],
+                "limits": limits,
             }
         )
     return rows
-
-
-def statics_bar(system: vehicle.VehicleSystem) -> float:
-    """The anti-roll bar per strut pair of ``system``'s circuit (0 where it has none)."""
-    return statics.bar(system.config, system.params, system.model) if system.config.anti_roll_bar else 0.0
 
 
 def run(out: Path, p: Parameters, results: Results) -> None:
     """The closed forms, the comparison, the modal stiffness bar chart and the twist ditch's wheel loads."""
     results.full_vehicle_checks.extend(closed_forms(p))
     results.full_vehicle_study.extend(equal_roll_gradient(p))
-    rows, twist = comparison(p)
-    results.full_vehicle.extend(rows)
     stiffness = modes.compare(params=p)
+    rows, twist = comparison(p, stiffness)
+    results.full_vehicle.extend(rows)
     fig = modes.figure(stiffness)
     fig.savefig(out / f"{MODAL_FIGURE}.png", dpi=110)
     columns = list(stiffness[0])
