@@ -87,6 +87,12 @@ VELOCITY_AMPLITUDE = 0.1
 _CYCLE_POINTS = 64
 
 
+def _velocity(velocity: float) -> None:
+    """Refuse a strut velocity amplitude outside (0, 10] m/s (NaN included)."""
+    if not (isinstance(velocity, (int, float)) and math.isfinite(velocity) and 0 < velocity <= 10):
+        raise VehicleError(f"velocity amplitude {velocity!r} m/s is out of range: valid range is (0, 10] m/s")
+
+
 def _two_axles(system: VehicleSystem) -> None:
     if not system.mechanics.two_axles:
         raise VehicleError(
@@ -242,8 +248,7 @@ def natural_modes(system: VehicleSystem, lateral: float = 0.0, longitudinal: flo
 def equivalent_damping(system: VehicleSystem, velocity: float = VELOCITY_AMPLITUDE) -> list[dict]:
     """The equivalent viscous damping of the circuit along each modal pattern at the strut velocity amplitude
     ``velocity`` [m/s] (module docstring): ``damping_coefficient`` (N s/m or N m s/rad) and ``damping_ratio``."""
-    if not (isinstance(velocity, (int, float)) and math.isfinite(velocity) and 0 < velocity <= 10):
-        raise VehicleError(f"velocity amplitude {velocity!r} m/s is out of range: valid range is (0, 10] m/s")
+    _velocity(velocity)
     _two_axles(system)
     if system.suspension.states or system.algebraic:
         raise VehicleError(
@@ -294,6 +299,7 @@ def compare(
     and with the tyres) and, where the circuit has a force-velocity law, its equivalent damping ratio."""
     from hpmodel import circuit as hc
 
+    _velocity(velocity)
     circuits = circuits or [configs.get(n) for n in hc.presets() if hc.preset(n).plane == "full"]
     rows = []
     for c in circuits:
@@ -324,6 +330,7 @@ def table(
     with the tyres; the natural mode of that name, its frequency, damping ratio and participation, at rest or about
     the steady ``lateral`` and ``longitudinal`` acceleration's state, :func:`natural_modes`; the equivalent damping
     ratio at ``velocity``), then one per other natural mode (wheel hop, axle roll)."""
+    _velocity(velocity)  # refused here: a circuit without a force-velocity law only goes without its damping
     stiffness = modal_stiffness(system)
     natural = natural_modes(system, lateral, longitudinal)
     try:

@@ -338,6 +338,10 @@ def test_the_modes_command(capsys, tmp_path):
     assert "two-axle vehicles" in capsys.readouterr().err
     assert cli.main(["modes", "--circuit", "full-UC", "--plot", str(figure)]) == 2
     assert "--compare" in capsys.readouterr().err
+    for bad in ("nan", "0", "-1", "11"):  # the velocity amplitude's range, (0, 10] m/s
+        for where in (["--circuit", "full-UC"], ["--compare"]):
+            assert cli.main(["modes", *where, "--velocity", bad]) == 2
+            assert "valid range is (0, 10] m/s" in capsys.readouterr().err
 
 
 def test_simulate_drives_the_full_vehicle(capsys):
