@@ -30,6 +30,8 @@ Cases (IC-I, derived model, out-of-phase bump of eq 4.3, 10 s):
   the time method's gradient by adjoint sensitivities (CasADi's choice) against forward ones forced; a 10-point
   front by the spectral method;
 * spectral-sweep (issue 24): ``hpmodel ride --sweep``'s screening of 64 designs, uncompiled and compiled to C;
+* spectral-four-wheel (issue 24): the spectral answer of a four-wheel circuit against the time domain's mean of 4
+  roads, and a 6-variable design of the warp-free circuit by the spectral method;
 * the compressible run's bare integrator: CVODES (steps), CVODES with a compiled right-hand side, and
   CasADi's L-stable collocation (Radau IIA), each against a tight reference;
 * export (issue 26): IC-I as an FMU and as C, and FMPy's CVODE run of the FMU under a CSV bump against
@@ -644,6 +646,7 @@ GROUPS = (
     "spectral",
     "spectral-design",
     "spectral-sweep",
+    "spectral-four-wheel",
     "gas",
     "full-vehicle",
 )
@@ -725,6 +728,56 @@ def spectral_sweep_costs(p: Parameters) -> dict:
             "screening_s": result["seconds"],
             "designs_per_second": result["designs"] / result["seconds"],
         }
+    return out
+
+
+#: the 6-variable design of a four-wheel circuit (issue 24's target: converged within 10 minutes): the warp-free
+#: circuit's side and axle accumulators and orifices, the pipes' diameter and length, within these bounds
+FOUR_WHEEL_DESIGN = {
+    "circuit.acc_side_*.gas_volume": (1e-3, 8e-3),
+    "circuit.acc_axle_*.gas_volume": (1e-4, 2e-3),
+    "circuit.orifice_side_*.area": (2e-5, 2e-3),
+    "circuit.orifice_axle_*.area": (2e-5, 2e-3),
+    "pipe.diameter": (0.01, 0.05),
+    "circuit.pipe_*.length": (1.0, 6.0),
+}
+
+
+def spectral_four_wheel_costs(p: Parameters) -> dict:
+    """Issue 24 on two axles: full-UC's spectral ride on class C at 25 m/s against the time domain's mean of 4 roads
+    of 20 s, and the 6-variable design of ``full-warp-free`` (:data:`FOUR_WHEEL_DESIGN`) by the spectral method
+    under full-UC's peak roll of docs/full-vehicle.md (0.0589 rad) and a working space of 0.8, judged on a 5 s road
+    (seed 1)."""
+    from hpmodel import spectral
+
+    system = vehicle.VehicleSystem(configs.get("full-UC"), p, ride_filters=True)
+    out = {}
+    out["spectral_s"], answer = median_time(lambda: spectral.ride(system, "C", 25.0), 1)
+    out["time_domain_4x20s_s"], judge = median_time(lambda: spectral.time_domain(system, "C", 25.0, 4, 20.0), 1)
+    out["weighted_rms_vertical_spectral_m_per_s2"] = answer.metrics["weighted_rms_vertical_m_per_s2"]
+    out["weighted_rms_vertical_time_m_per_s2"] = judge["metrics"]["weighted_rms_vertical_m_per_s2"]
+    start = time.perf_counter()
+    result = design.optimise(
+        "full-warp-free",
+        FOUR_WHEEL_DESIGN,
+        p,
+        0.0589,
+        ("C", 25.0, 5.0, 1),
+        method="spectral",
+        limits={"working_space": 0.8},
+    )
+    out["design_6_variables"] = {
+        "case": "full-warp-free, 6 variables, class C at 25 m/s, peak roll <= 0.0589 rad, working space <= 0.8",
+        "s": time.perf_counter() - start,
+        "status": result.status,
+        "iterations": result.iterations,
+        "variables": result.variables,
+        "weighted_rms_before": result.weighted_rms_before,
+        "weighted_rms_after": result.weighted_rms_after,
+        "peak_roll_after_rad": result.peak_roll_after_rad,
+        "working_space_after": result.constraints["working_space"]["after"],
+        "resimulated_difference": result.resimulated["weighted_rms_vertical_difference"],
+    }
     return out
 
 
@@ -831,6 +884,8 @@ def main(argv=None) -> int:
         report["spectral_design"] = spectral_design_costs(p, args.repeat)
     if args.only in (None, "spectral-sweep"):
         report["spectral_sweep"] = spectral_sweep_costs(p)
+    if args.only in (None, "spectral-four-wheel"):
+        report["spectral_four_wheel"] = spectral_four_wheel_costs(p)
     if args.only in (None, "gas"):
         report["gas"] = gas_costs(p, args.repeat)
     if args.only in (None, "full-vehicle"):

@@ -379,21 +379,27 @@ class Problem:
 
     def formulation(self, P: ca.MX, start: np.ndarray) -> tuple:
         """The road outputs of the NLP at the design ``P`` and the unknowns they add, ``(road, Y, y0, lby, uby,
-        h)``: for the time method :attr:`road` at ``P`` and none; for the spectral method the fixed point's root
-        ``R`` (:class:`hpmodel.spectral.Linearisation`) as unknowns ``Y`` of the NLP, its residual ``h = 0`` as
-        constraints and the outputs explicit in ``(P, R)`` (the simultaneous form: no rootfinder inside the
+        h, lbh, ubh)``: for the time method :attr:`road` at ``P`` and none; for the spectral method the fixed point's
+        root ``R`` (:class:`hpmodel.spectral.Linearisation`) as unknowns ``Y`` of the NLP, its residual ``= 0`` and
+        the root's positive definiteness (:meth:`hpmodel.spectral.Linearisation.definite`) as constraints ``h`` and
+        the outputs explicit in ``(P, R)`` (the simultaneous form: no rootfinder inside the
         NLP's functions, whose derivatives are then those of explicit expressions), started at the root of the
         start design ``start`` (the nominal design's where Newton's method finds none there)."""
         if self.method == "time":
-            return self.road(P), ca.MX(0, 1), [], [], [], ca.MX(0, 1)
-        R = ca.MX.sym("R", 3)
+            return self.road(P), ca.MX(0, 1), [], [], [], ca.MX(0, 1), [], []
+        R = ca.MX.sym("R", len(self.linear.nominal))
         try:
             with console.captured():
                 y0 = np.array(self.linear.function(start)[2].full()).ravel()
         except RuntimeError:  # no fixed point from the nominal one's at this start: Ipopt's constraints find it
             y0 = np.array(self.linear.nominal)
         road = self._spectral_outputs(self.linear.response(R, P)[0])
-        return road, R, y0, [0.0, -np.inf, 0.0], [np.inf] * 3, self.linear.residual(R, P)
+        residual = self.linear.residual(R, P)
+        definite, floor = self.linear.definite(R)
+        h = ca.vertcat(residual, definite)
+        lbh = np.concatenate([np.zeros(residual.numel()), floor])
+        ubh = np.concatenate([np.zeros(residual.numel()), np.full(floor.size, np.inf)])
+        return road, R, y0, *self.linear.root_bounds, h, lbh, ubh
 
     @staticmethod
     def _options(source: excitation.Excitation) -> dict:
@@ -440,8 +446,14 @@ class Problem:
         return ca.Function("road", [P], self._spectral_outputs(self.linear.function(P)[0]), ["P"], list(ROAD_OUTPUTS))
 
     def _spectral_outputs(self, rms) -> list:
-        """:data:`ROAD_OUTPUTS` from the RMS of :data:`hpmodel.spectral.RAW_OUTPUTS`."""
-        return self._ratios(rms[0], rms[2:4], rms[4:6])
+        """:data:`ROAD_OUTPUTS` from the RMS of :attr:`hpmodel.spectral.Linearisation.outputs`."""
+        at = self.linear.outputs.index
+        corners = self.ride.mechanics.corners
+        return self._ratios(
+            rms[0],
+            ca.vertcat(*[rms[at(f"x_{c}")] for c in corners]),
+            ca.vertcat(*[rms[at(f"F_t{c}")] for c in corners]),
+        )
 
     def _ratios(self, weighted, strokes, tyres) -> list:
         """:data:`ROAD_OUTPUTS` from the weighted RMS and the RMS strokes and tyre forces (per side, or per corner on
@@ -519,10 +531,17 @@ class Problem:
             return ca.MX(0, 1), np.zeros(0), np.zeros(0)
         return ca.vertcat(*g), np.concatenate(lo), np.concatenate(hi)
 
-    def measure(self, x: np.ndarray, objective: str, limits: Iterable[str]) -> dict[str, float]:
+    def measure(
+        self, x: np.ndarray, objective: str, limits: Iterable[str], root: np.ndarray | None = None
+    ) -> dict[str, float]:
         """At design ``x``, from one road run: the weighted RMS, the ``objective`` (as ``"objective"``) and
-        the road limits ``limits`` (the larger side of each ratio, the lowest pressure: a second run)."""
-        road = self.road(x)
+        the road limits ``limits`` (the larger side of each ratio, the lowest pressure: a second run); for the
+        spectral method at the fixed point's ``root`` where given (the NLP's: Newton's method from the nominal
+        design's root need not find it at a distant design), else at the one :attr:`road` solves for."""
+        if root is None or self.method == "time":
+            road = self.road(x)
+        else:
+            road = self._spectral_outputs(self.linear.response(root, x)[0])
         values = {
             "working_space": lambda: float(np.max(road[ROAD_OUTPUTS.index("working_space")].full())),
             "tyre_load": lambda: float(np.max(road[ROAD_OUTPUTS.index("tyre_load")].full())),
@@ -735,10 +754,10 @@ def _solve(
     )
     scale = x0.copy()
     z = ca.MX.sym("z", len(names))
-    road, Y, y0, lby, uby, h = problem.formulation(z * scale, x0)
+    road, Y, y0, lby, uby, h, lbh, ubh = problem.formulation(z * scale, x0)
     g, lbg, ubg = problem.constraints(z * scale, roll_limit, road_limits, road)
     nlp = {"x": ca.vertcat(z, Y), "f": problem._goal_of(objective, road), "g": ca.vertcat(g, h)}
-    lbg, ubg = (np.concatenate([bound, np.zeros(h.numel())]) for bound in (lbg, ubg))
+    lbg, ubg = np.concatenate([lbg, lbh]), np.concatenate([ubg, ubh])
     options = {
         "ipopt.print_level": 5 if console.verbose() else 0,
         "ipopt.sb": "yes",
@@ -765,7 +784,8 @@ def _solve(
     x = np.array(sol["x"].full()).ravel()[: len(names)] * scale
     optimum = dict(zip(names, x.tolist()))
     iterations = stats.get("iterations", {})
-    before, after = problem.measure(x0, objective, road_limits), problem.measure(x, objective, road_limits)
+    root = np.array(sol["x"].full()).ravel()[len(names) :]
+    before, after = problem.measure(x0, objective, road_limits), problem.measure(x, objective, road_limits, root)
     result = DesignResult(
         config=config,
         variables=optimum,

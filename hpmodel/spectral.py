@@ -5,7 +5,9 @@ The road (:mod:`hpmodel.excitation`'s model, band-limited as the time-domain roa
 displacement PSD ``G_d(n) = G_d(n_0) (n / n_0)^-2`` on ISO 8608's band ``0.011 <= n <= 2.83`` cycles/m, driven at
 ``V`` [m/s], is ``S(f) = G_d(f / V) / V`` [m^2/Hz] (one-sided) on ``0.011 V <= f <= 2.83 V``; the two tracks are
 correlated with the coherence ``gamma^2(n)`` of :func:`hpmodel.excitation.road_coherence` and no phase (they share
-each sinusoid's phase in the proportion ``gamma``): ``S_lr = gamma S``.
+each sinusoid's phase in the proportion ``gamma``): ``S_lr = gamma S``. On two axles the rear tyres run on the
+front ones' tracks ``tau = axles.wheelbase / V`` later (as the time-domain roads do): the rear's transfers enter
+multiplied by ``e^(-j 2 pi f tau)``.
 
 The vehicle (:class:`hpmodel.vehicle.VehicleSystem`) is linearised about its static state by **statistical
 (Gaussian) linearisation**: its state matrix is the expectation of the Jacobian of its right-hand side over the
@@ -13,21 +15,23 @@ Gaussian strut velocities ``v`` of the response, ``A_eq = E[df/dX]``: along the 
 lemma, ``E[df/dv] = E[f v^T] Sigma_v^-1`` (the least-squares linear fit of the nonlinear force over that Gaussian;
 the integrand of the value, not of the slope, so that a law with a kink in its slope at rest, the exact orifice's,
 is integrated to 0.3 % by 13 points instead of 6 %), in every other direction as the mean Jacobian; both by
-Gauss-Hermite quadrature in the plane of the two strut velocities (:data:`POINTS` per axis, the nodes ``R xi`` with
-``R`` the covariance's symmetric root), the algebraic variables solved at each point. For a turbulent orifice
-``F = c v |v|`` it gives ``c_eq = E[2 c |v|] = 2 c sqrt(2 / pi) sigma_v``. The strut velocities' covariance is the
-response's own: a fixed point in ``R``, solved by Newton's method from the nominal design's root (that one from
-:data:`START`), so that the whole answer is one CasADi function of the design variables with exact derivatives
-(:class:`Linearisation`).
+Gauss-Hermite quadrature in the space of the strut velocities (two in the roll plane, four on two axles;
+:data:`POINTS` per axis, the nodes ``R xi`` with ``R`` a symmetric root of the covariance, ``R R = Sigma``), the
+algebraic variables solved at each point. For a turbulent orifice ``F = c v |v|`` it gives
+``c_eq = E[2 c |v|] = 2 c sqrt(2 / pi) sigma_v``. The strut velocities' covariance is the response's own: a fixed
+point in ``R`` (``R R = Sigma(R)``), solved by Newton's method from the nominal design's root (that one from
+:data:`START` on its diagonal), so that the whole answer is one CasADi function of the design variables with exact
+derivatives (:class:`Linearisation`).
 
 Each output's PSD is ``H S H^*`` with ``H(f) = C (j 2 pi f I - A)^-1 B_u T + D_u T`` (``T`` the road's
-displacement to the inputs ``(x_ol, x_or, x_ol', x_or', a_y)``), its variance the integral over the band (trapezoid
+displacement to the inputs: each tyre's road and its rate, ``(x_ol, x_or, x_ol', x_or')`` or the four corners'),
+its variance the integral over the band (trapezoid
 on :data:`FREQUENCIES` log-spaced points); the accelerations' transfers are scaled by the ISO 2631-1 weightings'
 gains (:func:`hpmodel.metrics.gain`), the same weighted variance the filters' states would give. The metrics carry
-the names :func:`hpmodel.metrics.of_run` gives a time-domain run: the weighted RMS of the sprung vertical (Wk) and
-roll (We) acceleration, the working space (the larger RMS stroke of the two sides, and three RMS strokes over the
-smaller stop clearance) and the dynamic tyre load ratio (the larger RMS tyre force about its static load, over that
-load).
+the names :func:`hpmodel.metrics.of_run` gives a time-domain run: the weighted RMS of the sprung vertical (Wk),
+roll (We) and, on two axles, pitch (We) acceleration, the working space (the largest RMS stroke of the sides or
+corners, and three RMS strokes over the smaller stop clearance) and the dynamic tyre load ratio (the largest RMS
+tyre force about its static load, over that load).
 
 The answer is a linear (Gaussian) one: where the time-domain runs reach a physical limit (a stop, a tyre off the
 road, a chamber at its vapour pressure), or where ``3 sigma`` reaches one, the spectral answer is outside its
@@ -48,7 +52,7 @@ import numpy as np
 from hpmodel import configs, console, excitation, inputs, metrics, simulation, validity, valves
 from hpmodel import model as hm
 from hpmodel.params import Parameters
-from hpmodel.vehicle import VehicleError, VehicleSystem, static_tyre_load
+from hpmodel.vehicle import VehicleError, VehicleSystem
 
 __all__ = [
     "check",
@@ -58,13 +62,15 @@ __all__ = [
     "FREQUENCIES",
     "hermite_grid",
     "Linearisation",
+    "lower_triangle",
     "MAX_SWEEP",
     "MEASURED",
     "POINTS",
-    "RAW_OUTPUTS",
+    "RESIDUAL",
+    "raw_outputs",
     "ride",
-    "ride_metrics",
     "road_spectrum",
+    "root_matrix",
     "spectra",
     "SpectralError",
     "SpectralRide",
@@ -75,26 +81,57 @@ __all__ = [
     "SWEEP_LIMIT",
     "sweep_work",
     "START",
-    "START_ROOT",
     "stationary_metrics",
     "stein_slope",
-    "symmetric_root",
     "time_domain",
     "transfer",
+    "WEIGHTED",
 ]
 
-#: Gauss-Hermite points per strut velocity (their square in the plane of the two)
-POINTS = 13
+#: Gauss-Hermite points per strut velocity by the number of struts (their power the nodes in the space of the struts'
+#: velocities): 13 in the roll plane (169 nodes: a kinked law's slope, ``E|v|^3``, to 0.3 %), 5 on two axles (625
+#: nodes, 2.4 %: the metrics of full-UC on class C at 25 m/s within 1 % of 9 points', in a quarter of 7 points' time)
+POINTS = {2: 13, 4: 5}
 #: log-spaced frequencies over the road's band (200: the metrics within 1e-4 of 3000's, IC-I and UC with damping
 #: valves on class C at 25 m/s; the statistical linearisation's own error is percents)
 FREQUENCIES = 200
-#: the RMS strut velocity [m/s] the fixed point starts from (uncorrelated struts), and its root ``(R_ll, R_lr, R_rr)``
+#: the RMS strut velocity [m/s] the fixed point starts from (uncorrelated struts)
 START = 0.1
-START_ROOT = (START, 0.0, START)
+#: the largest residual [m^2/s^2] of a fixed point (Newton's tolerance 1e-10 on covariances of about 1e-2)
+RESIDUAL = 1e-8
 #: the shortest time [s] a time-domain run measures after its road has faded in
 MEASURED = 4.0
-#: the outputs the metrics read, in this order (the accelerations weighted by their ISO 2631-1 gains)
-RAW_OUTPUTS = ("xdd_s", "thetadd_s", "x_l", "x_r", "F_tl", "F_tr", "v_l", "v_r")
+#: the weighted accelerations: output, its ISO 2631-1 weighting and the metric's name (:func:`hpmodel.metrics.of_run`)
+WEIGHTED = (
+    ("xdd_s", "Wk", "vertical_m_per_s2"),
+    ("thetadd_s", "We", "roll_rad_per_s2"),
+    ("phidd_s", "We", "pitch_rad_per_s2"),
+)
+
+
+def raw_outputs(system: VehicleSystem) -> tuple[str, ...]:
+    """The outputs whose RMS the metrics read, in this order: the weighted accelerations (:data:`WEIGHTED`; pitch
+    on two axles), each corner's stroke, tyre force and strut velocity."""
+    corners = system.mechanics.corners
+    accelerations = tuple(name for name, _, _ in WEIGHTED if name != "phidd_s" or system.mechanics.two_axles)
+    return accelerations + tuple(f"{q}{c}" for q in ("x_", "F_t", "v_") for c in corners)
+
+
+def root_matrix(entries: list | ca.MX, k: int) -> ca.MX | ca.DM:
+    """The symmetric ``k x k`` matrix of its lower triangle's ``entries`` by columns (CasADi)."""
+    rows = [[None] * k for _ in range(k)]
+    index = 0
+    for j in range(k):
+        for i in range(j, k):
+            rows[i][j] = rows[j][i] = entries[index]
+            index += 1
+    return ca.vertcat(*[ca.horzcat(*row) for row in rows])
+
+
+def lower_triangle(matrix: ca.MX | ca.DM) -> ca.MX | ca.DM:
+    """The lower triangle of a square CasADi matrix by columns (:func:`root_matrix`'s entries)."""
+    k = matrix.shape[0]
+    return ca.vertcat(*[matrix[i, j] for j in range(k) for i in range(j, k)])
 
 
 class SpectralError(ValueError):
@@ -116,7 +153,7 @@ def road_spectrum(road_class: str, speed: float, track: float, frequencies: np.n
     return out
 
 
-def hermite_grid(points: int = POINTS, k: int = 2) -> tuple[np.ndarray, np.ndarray]:
+def hermite_grid(points: int = POINTS[2], k: int = 2) -> tuple[np.ndarray, np.ndarray]:
     """The probabilists' Gauss-Hermite rule in ``k`` dimensions: ``points^k`` nodes ``xi`` (shape ``(k, points^k)``)
     of the standard Gaussian and their weights (summing to 1), so that ``E[g(R xi)] = sum w_i g(R xi_i)`` for the
     zero-mean Gaussian of covariance ``R R^T`` (exact for polynomials of degree below ``2 points``)."""
@@ -125,17 +162,6 @@ def hermite_grid(points: int = POINTS, k: int = 2) -> tuple[np.ndarray, np.ndarr
     grid = np.array(np.meshgrid(*[xi] * k, indexing="ij")).reshape(k, -1)
     weights = np.prod(np.array(np.meshgrid(*[w] * k, indexing="ij")).reshape(k, -1), axis=0)
     return grid, weights
-
-
-def symmetric_root(covariance: np.ndarray | ca.MX) -> tuple:
-    """The symmetric square root ``R`` of a 2 x 2 covariance (``R R = Sigma``, ``R = R^T``) in closed form,
-    ``R = (Sigma + s I) / t`` with ``s = sqrt(det Sigma)``, ``t = sqrt(tr Sigma + 2 s)``; numpy or CasADi. The
-    symmetric root keeps the nodes ``R xi`` of a mirror-symmetric covariance mirror-symmetric (a triangular root
-    would not)."""
-    a, b, c = covariance[0, 0], covariance[1, 0], covariance[1, 1]
-    root_det = (a * c - b * b) ** 0.5
-    t = (a + c + 2 * root_det) ** 0.5
-    return (a + root_det) / t, b / t, (c + root_det) / t
 
 
 def stein_slope(values: np.ndarray, xi: np.ndarray, weights: np.ndarray, root: np.ndarray) -> np.ndarray:
@@ -173,25 +199,23 @@ class SpectralRide:
 class Linearisation:
     """The statistically linearised vehicle on one road as CasADi functions of the design (module docstring).
 
-    The unknown of the fixed point is the symmetric root ``R`` of the struts' velocities' covariance (its entries
-    ``(R_ll, R_lr, R_rr)``): :attr:`residual` ``(R, P) -> root(Sigma(R)) - R``, with ``Sigma(R)`` the response's
-    covariance of the vehicle linearised at ``R``; :attr:`solver` its Newton rootfinder (the derivatives of its root
-    in ``P`` by the implicit function theorem: exact); :attr:`response` ``(R, P) ->`` the RMS of each of
-    :data:`RAW_OUTPUTS` and the state matrix; :attr:`function` ``P -> (rms, A, R)``, all of it one function of the
-    design variables ``P`` (the system's ``free``) with exact first and second derivatives; :meth:`screening`
-    ``P -> (rms, A, residual)`` the same without raising where Newton fails (:func:`sweep`). The ride filters are
-    applied to the accelerations' spectra by their gains (:func:`hpmodel.metrics.gain`): the same weighted RMS as
-    the filters' states would give, without them in the state matrix."""
+    The unknown of the fixed point is the symmetric root ``R`` of the struts' velocities' covariance, its lower
+    triangle by columns (roll plane ``(R_ll, R_lr, R_rr)``; two axles the ten entries of the four corners'):
+    :attr:`residual` ``(R, P) -> R R - Sigma(R)`` (that lower triangle), with ``Sigma(R)`` the response's covariance
+    of the vehicle linearised at ``R``; :attr:`solver` its Newton rootfinder (the derivatives of its root in ``P``
+    by the implicit function theorem: exact); :attr:`response` ``(R, P) ->`` the RMS of each of :attr:`outputs` and
+    the state matrix; :attr:`function` ``P -> (rms, A, R)``, all of it one function of the design variables ``P``
+    (the system's ``free``) with exact first and second derivatives; :meth:`screening` ``P -> (rms, A, residual)``
+    the same without raising where Newton fails (:func:`sweep`). The ride filters are applied to the accelerations'
+    spectra by their gains (:func:`hpmodel.metrics.gain`): the same weighted RMS as the filters' states would give,
+    without them in the state matrix."""
 
-    def __init__(self, system: VehicleSystem, road_class: str, speed: float, points: int = POINTS):
+    def __init__(self, system: VehicleSystem, road_class: str, speed: float, points: int | None = None):
         inputs.choice(road_class, "road class", tuple(excitation.ROAD_CLASSES), SpectralError)
         inputs.number(speed, "speed", SpectralError, low=0.0, high=100.0, low_open=True, unit="m/s")
+        corners = system.mechanics.corners
+        points = POINTS[len(corners)] if points is None else points
         inputs.integer(points, "points", SpectralError, low=3, high=41)
-        if system.mechanics.two_axles:
-            raise SpectralError(
-                f"{system.config.name}: the spectral answer is written for the roll plane's two tracks; the "
-                f"{system.vehicle} vehicle's four (the rear delayed) are not in it yet: use the time domain"
-            )
         if system.compressible:
             raise SpectralError(
                 f"{system.config.name}: the spectral answer is for incompressible struts: it linearises the vehicle "
@@ -200,25 +224,33 @@ class Linearisation:
                 "or --sweep)"
             )
         self.system = dataclasses.replace(system, ride_filters=False)
+        #: the RMS outputs, in this order (:func:`raw_outputs`)
+        self.outputs = raw_outputs(self.system)
+        #: the Gauss-Hermite points per strut velocity
+        self.points = points
         e = self.system.expressions
-        missing = [k for k in RAW_OUTPUTS if k not in e["outputs"]]
+        missing = [k for k in self.outputs if k not in e["outputs"]]
         if missing:
             raise SpectralError(f"the vehicle has no output {', '.join(missing)}")
+        k = len(corners)
         P = ca.MX.sym("P", e["P"].numel())
-        R = ca.MX.sym("R", 3)
-        A, B, C, D = self._linear(R, P, points)
-        velocity = self._covariance(A, B, C[6:8, :], D[6:8, :], road_class, speed, (1.0, 1.0))
-        self.residual = ca.Function("spectral_residual", [R, P], [ca.vertcat(*symmetric_root(velocity)) - R])
+        R = ca.MX.sym("R", k * (k + 1) // 2)
+        root = root_matrix(R, k)
+        A, B, C, D = self._linear(root, P, points)
+        velocities = [self.outputs.index(f"v_{c}") for c in corners]
+        velocity = self._covariance(A, B, C[velocities, :], D[velocities, :], road_class, speed, (1.0,) * k)
+        self.residual = ca.Function("spectral_residual", [R, P], [lower_triangle(root @ root - velocity)])
         self.solver = ca.rootfinder(
             "spectral_fixed_point", "newton", self.residual, {"error_on_fail": True, "abstol": 1e-10}
         )
-        gains = ("Wk", "We") + (1.0,) * (len(RAW_OUTPUTS) - 2)
+        weightings = {name: weighting for name, weighting, _ in WEIGHTED}
+        gains = tuple(weightings.get(name, 1.0) for name in self.outputs)
         rms = ca.sqrt(ca.diag(self._covariance(A, B, C, D, road_class, speed, gains)))
         self.response = ca.Function("spectral_response", [R, P], [rms, A], ["R", "P"], ["rms", "A"])
         #: the fixed point at the nominal design, the start of Newton's iterations at any other
         self.nominal = self._nominal()
-        root = self.solver(ca.DM(self.nominal), P)
-        self.function = ca.Function("spectral_ride", [P], [*self.response(root, P), root], ["P"], ["rms", "A", "R"])
+        solved = self.solver(ca.DM(self.nominal), P)
+        self.function = ca.Function("spectral_ride", [P], [*self.response(solved, P), solved], ["P"], ["rms", "A", "R"])
         # the same without raising where Newton fails, its residual beside it: a sweep keeps the other designs
         # (CasADi's fast_newton, which C code generation takes, for screening(jit=True))
         tolerant = ca.rootfinder(
@@ -227,8 +259,45 @@ class Linearisation:
             self.residual,
             {"error_on_fail": False, "abstol": 1e-10, "max_iter": 30},
         )
-        root = tolerant(ca.DM(self.nominal), P)
-        self._screened_outputs = (P, [*self.response(root, P), ca.norm_inf(self.residual(root, P))])
+        solved = tolerant(ca.DM(self.nominal), P)
+        self._screened_outputs = (P, [*self.response(solved, P), ca.norm_inf(self.residual(solved, P))])
+
+    @property
+    def root_bounds(self) -> tuple[list[float], list[float]]:
+        """Bounds of the root's entries (:attr:`residual`'s ``R``) as unknowns of an NLP: its diagonal (RMS-like
+        velocities) not negative, the rest free."""
+        k = len(self.system.mechanics.corners)
+        diagonal = [i == j for j in range(k) for i in range(j, k)]
+        return [0.0 if d else -np.inf for d in diagonal], [np.inf] * len(diagonal)
+
+    def definite(self, R: ca.MX) -> tuple[ca.MX, np.ndarray]:
+        """The leading principal minors of the root of entries ``R`` (Sylvester's criterion) and their floors
+        ``(START / 100)^j``: the root positive definite, the principal one, its inverse in the Stein slope finite (a
+        constraint of the design's NLP, whose iterates would otherwise reach singular roots where a circuit's lines
+        lock the struts' velocities together)."""
+        k = len(self.system.mechanics.corners)
+        root = root_matrix(R, k)
+        minors = ca.vertcat(*[ca.det(root[:j, :j]) for j in range(1, k + 1)])
+        return minors, (START / 100) ** np.arange(1, k + 1)
+
+    def metrics(self, rms: np.ndarray) -> dict:
+        """The metrics of :func:`hpmodel.metrics.of_run`'s names from the RMS of :attr:`outputs` (module docstring):
+        the weighted RMS accelerations, the working space (the largest RMS stroke of the corners; three of it over
+        the smaller stop clearance) and the dynamic tyre load ratio (the largest of a corner's RMS tyre force over
+        its static load)."""
+        params = self.system.params
+        value = dict(zip(self.outputs, np.asarray(rms, float).ravel().tolist()))
+        corners = self.system.mechanics.corners
+        clearance = min(params.strut.bump_clearance, params.strut.rebound_clearance)
+        stroke = max(value[f"x_{c}"] for c in corners)
+        loads = self.system.static_tyre_loads
+        out = {f"weighted_rms_{metric}": value[name] for name, _, metric in WEIGHTED if name in value}
+        return {
+            **out,
+            "working_space_rms_m": stroke,
+            "working_space_3sigma_over_clearance": 3 * stroke / clearance,
+            "dynamic_tyre_load_ratio": max(value[f"F_t{c}"] / w for c, w in zip(corners, loads)),
+        }
 
     def screening(self, jit: bool = False) -> ca.Function:
         """``P -> (rms, A, residual)``: :attr:`function` without raising where Newton fails, the fixed point's
@@ -239,11 +308,13 @@ class Linearisation:
         with console.captured():
             return ca.Function("spectral_screening", [P], outputs, ["P"], ["rms", "A", "residual"], options)
 
-    def _nominal(self) -> tuple[float, float, float]:
-        """The fixed point's root at the system's nominal design, from :data:`START_ROOT`."""
+    def _nominal(self) -> tuple[float, ...]:
+        """The fixed point's root at the system's nominal design, from :data:`START` on the diagonal."""
+        k = len(self.system.mechanics.corners)
+        start = lower_triangle(ca.DM.eye(k) * START)
         try:
             with console.captured():
-                root = self.solver(ca.DM(START_ROOT), self.system.free_values)
+                root = self.solver(start, self.system.free_values)
         except RuntimeError as err:
             raise hm.ModelError(
                 f"{self.system.config.name}: no fixed point of the statistical linearisation from RMS strut "
@@ -253,27 +324,30 @@ class Linearisation:
         self.iterations = int(self.solver.stats().get("iter_count", 0))
         return tuple(np.array(root.full()).ravel())
 
-    def _linear(self, R: ca.MX, P: ca.MX, points: int) -> tuple[ca.MX, ...]:
-        """``A, B, C, D`` (inputs the road's displacements and velocities and ``a_y``, outputs :data:`RAW_OUTPUTS`)
-        of the vehicle linearised statistically over the Gaussian strut velocities of root ``R``: along them the
-        Stein slopes of the right-hand side and the outputs, in every other direction their mean Jacobians, the
-        algebraic variables solved at each node and eliminated (``dZ/dX = -g_Z^-1 g_X``)."""
+    def _linear(self, root: ca.MX, P: ca.MX, points: int) -> tuple[ca.MX, ...]:
+        """``A, B, C, D`` (inputs the road's displacements and velocities under each tyre and the accelerations,
+        outputs :attr:`outputs`) of the vehicle linearised statistically over the Gaussian strut velocities of
+        symmetric root ``root``: along them the Stein slopes of the right-hand side and the outputs, in every other
+        direction their mean Jacobians, the algebraic variables solved at each node and eliminated
+        (``dZ/dX = -g_Z^-1 g_X``)."""
         e = self.system.expressions
         X, Z, Ps = e["X"], e["Z"], e["P"]
-        u = ca.vertcat(e["excitation"]["road"], e["excitation"]["a_y"])
+        u = ca.vertcat(e["excitation"]["road"], e["excitation"]["a_y"], e["excitation"]["a_x"])
         still = ca.DM.zeros(u.numel())
-        full = (e["ode"], e["alg"], ca.vertcat(*[e["outputs"][k] for k in RAW_OUTPUTS]))
+        full = (e["ode"], e["alg"], ca.vertcat(*[e["outputs"][k] for k in self.outputs]))
         f, g, h = (ca.substitute(x, u, still) for x in full)  # the still road: the inputs enter through B, D
         du = [ca.substitute(ca.jacobian(x, u), u, still) for x in full]
         parts = [f, h] + [ca.jacobian(x, v) for x in (f, g, h) for v in (X, Z)]
         jacobians = ca.Function("spectral_jacobians", [X, Z, Ps], parts + du)
         X0 = np.asarray(self.system.equilibrium, float)
-        hx = np.array(ca.Function("velocity", [X, Z, Ps], [ca.jacobian(h[6:8], X)])(X0, 0, self.system.free_values))
-        lift = np.linalg.pinv(hx)  # v = hx X: the struts' velocities (RAW_OUTPUTS), linear in the states
+        k = root.shape[0]
+        velocities = ca.vertcat(*[e["outputs"][f"v_{c}"] for c in self.system.mechanics.corners])
+        hx = np.array(ca.Function("velocity", [X, Z, Ps], [ca.jacobian(velocities, X)])(X0, 0, self.system.free_values))
+        lift = np.linalg.pinv(hx)  # v = hx X: the struts' velocities, linear in the states
         across = ca.DM(np.eye(X0.size) - lift @ hx)  # the directions that move no strut
-        xi, weight = ca.MX.sym("xi", 2), ca.MX.sym("w")
-        root = ca.vertcat(ca.horzcat(R[0], R[1]), ca.horzcat(R[1], R[2]))
-        state = ca.DM(X0) + ca.DM(lift) @ (root @ xi)
+        xi, weight = ca.MX.sym("xi", k), ca.MX.sym("w")
+        R = ca.MX.sym("R", k, k)
+        state = ca.DM(X0) + ca.DM(lift) @ (R @ xi)
         if Z.numel():
             drops = ca.rootfinder(
                 "spectral_drops", "newton", ca.Function("g", [Z, X, Ps], [g]), {"error_on_fail": True}
@@ -288,18 +362,22 @@ class Linearisation:
         node = ca.Function(
             "spectral_node", [R, xi, weight, P], [weight * m for m in (fx, fu, hx_, hu, fv @ xi.T, hv @ xi.T)]
         )
-        grid, weights = hermite_grid(points)
+        grid, weights = hermite_grid(points, k)
         mean_fx, B, mean_hx, D, moment_f, moment_h = node.map(
             "spectral_nodes", "serial", grid.shape[1], [0, 3], list(range(6))
-        )(R, ca.DM(grid), ca.DM(weights).T, P)
-        along = ca.inv(root) @ ca.DM(hx)  # E[g xi^T] R^-1 v(X): the Stein slope along the struts' velocities
+        )(root, ca.DM(grid), ca.DM(weights).T, P)
+        along = ca.solve(root, ca.DM(hx))  # E[g xi^T] R^-1 v(X): the Stein slope along the struts' velocities
         return mean_fx @ across + moment_f @ along, B, mean_hx @ across + moment_h @ along, D
 
     def _covariance(self, A, B, C, D, road_class: str, speed: float, gains: tuple) -> ca.MX:
-        """The outputs' covariance ``int Re(H S H^*) df`` over the road's band (trapezoid on :data:`FREQUENCIES`
-        log-spaced points), each output's transfer scaled by ``gains`` (a weighting's name, its gain; or 1).
+        """The outputs' covariance ``int Re(G S G^*) df`` over the road's band (trapezoid on :data:`FREQUENCIES`
+        log-spaced points), each output's transfer scaled by ``gains`` (a weighting's name, its gain; or 1). ``G``
+        the transfer from the road's two tracks (PSD matrix ``S``, :func:`road_spectrum`): each tyre's transfer
+        ``H`` on its track, the rear axle's delayed by ``axles.wheelbase / speed`` (``e^(-j w tau)``).
         ``(j w - A)^-1 = (-A - j w)(A^2 + w^2 I)^-1``: one real solve per frequency."""
         n, m = A.shape[0], C.shape[0]
+        corners = self.system.mechanics.corners
+        tracks = len(corners)
         low, high = (b * speed for b in excitation.ROAD_BAND)
         freq = np.geomspace(low, high, FREQUENCIES)
         trapezoid = np.zeros(freq.size)
@@ -307,6 +385,9 @@ class Linearisation:
         trapezoid[:-1] += np.diff(freq) / 2
         road = road_spectrum(road_class, speed, 2 * self.system.params.vehicle.tyre_half_track, freq)
         scale = np.array([metrics.gain(g, freq) if isinstance(g, str) else np.full(freq.size, g) for g in gains])
+        two = self.system.mechanics.two_axles
+        delay = ca.DM([self.system.params.axles.wheelbase / speed if two and c[0] == "r" else 0.0 for c in corners])
+        side = ca.DM([[float(c[-1] == s) for s in "lr"] for c in corners])  # the track under each tyre
         a, b, c, d = (
             ca.SX.sym("A", n, n),
             ca.SX.sym("B", n, B.shape[1]),
@@ -314,9 +395,12 @@ class Linearisation:
             ca.SX.sym("D", m, D.shape[1]),
         )
         w, dw, coherence, gain = ca.SX.sym("w"), ca.SX.sym("dw"), ca.SX.sym("gamma"), ca.SX.sym("gain", m)
-        y = ca.solve(a @ a + w**2 * ca.SX.eye(n), ca.horzcat(b[:, 0:2], w * b[:, 2:4]))
-        real = (c @ (w * y[:, 2:4] - a @ y[:, 0:2]) + d[:, 0:2]) * ca.repmat(gain, 1, 2)
-        imag = (c @ (-a @ y[:, 2:4] - w * y[:, 0:2]) + w * d[:, 2:4]) * ca.repmat(gain, 1, 2)
+        shown, rates = slice(0, tracks), slice(tracks, 2 * tracks)
+        y = ca.solve(a @ a + w**2 * ca.SX.eye(n), ca.horzcat(b[:, shown], w * b[:, rates]))
+        real = (c @ (w * y[:, rates] - a @ y[:, shown]) + d[:, shown]) * ca.repmat(gain, 1, tracks)
+        imag = (c @ (-a @ y[:, rates] - w * y[:, shown]) + w * d[:, rates]) * ca.repmat(gain, 1, tracks)
+        cos, sin = ca.diag(ca.cos(w * delay)) @ side, ca.diag(ca.sin(w * delay)) @ side
+        real, imag = real @ cos + imag @ sin, imag @ cos - real @ sin
         S = ca.vertcat(ca.horzcat(1, coherence), ca.horzcat(coherence, 1))
         one = ca.Function(
             "spectral_frequency", [a, b, c, d, w, dw, coherence, gain], [dw * (real @ S @ real.T + imag @ S @ imag.T)]
@@ -333,21 +417,22 @@ class Linearisation:
         )
 
 
-def ride(system: VehicleSystem, road_class: str = "C", speed: float = 25.0, points: int = POINTS) -> SpectralRide:
+def ride(system: VehicleSystem, road_class: str = "C", speed: float = 25.0, points: int | None = None) -> SpectralRide:
     """The ride metrics of ``system`` on an ISO 8608 road of ``road_class`` driven at ``speed`` [m/s], in the
-    frequency domain (module docstring), at the system's nominal design."""
+    frequency domain (module docstring), at the system's nominal design; ``points`` Gauss-Hermite points per strut
+    velocity (:data:`POINTS` by default)."""
     linear = Linearisation(system, road_class, speed, points)
     R = np.array(linear.nominal)
     rms, A = (np.array(x.full()) for x in linear.response(R, linear.system.free_values))
-    covariance = np.array([[R[0], R[1]], [R[1], R[2]]]) @ np.array([[R[0], R[1]], [R[1], R[2]]])
-    sigma = np.sqrt(np.diag(covariance))
+    root = np.array(ca.DM(root_matrix(R.tolist(), len(system.mechanics.corners))))
+    sigma = np.sqrt(np.diag(root @ root))
     pole = _unstable_pole(A)
     if pole is not None:
         raise hm.ModelError(
             f"{system.config.name}: the statistically linearised vehicle is unstable at RMS strut velocities "
-            f"{sigma[0]:.3g}, {sigma[1]:.3g} m/s (a pole at {pole:.3g} 1/s)"
+            f"{', '.join(f'{x:.3g}' for x in sigma)} m/s (a pole at {pole:.3g} 1/s)"
         )
-    out = ride_metrics(rms.ravel(), system.params)
+    out = linear.metrics(rms)
     # a thermal gas's temperatures are linearised about rest like the vehicle's states: no flows of their own
     carried = [s for s in system.suspension.states if not s.startswith("T_")]
     links = (
@@ -363,8 +448,8 @@ def ride(system: VehicleSystem, road_class: str = "C", speed: float = 25.0, poin
 
 
 def outside(metrics: dict) -> list[str]:
-    """Where the spectral ``metrics`` (:func:`ride_metrics`) say the linear answer is outside its assumptions: 3
-    sigma of the stroke at a stop, 3 sigma of the tyre force at the static load."""
+    """Where the spectral ``metrics`` (:meth:`Linearisation.metrics`) say the linear answer is outside its
+    assumptions: 3 sigma of the stroke at a stop, 3 sigma of the tyre force at the static load."""
     warnings = []
     if metrics["working_space_3sigma_over_clearance"] >= 1:
         warnings.append(
@@ -380,14 +465,18 @@ def outside(metrics: dict) -> list[str]:
 
 #: largest number of designs of one sweep, and the designs per mapped call (one progress step)
 MAX_SWEEP, SWEEP_CHUNK = 100_000, 64
-#: seconds a design of a sweep takes on 2 threads, uncompiled and compiled (benchmarks ``--only spectral-sweep``:
-#: 7 and 46 designs a second, rounded up), and the largest estimated work [s] of one sweep (refused above)
-SECONDS_PER_DESIGN, SWEEP_LIMIT = {False: 0.15, True: 0.025}, 4 * 3600.0
+#: seconds a design of a sweep takes on 2 threads by the number of struts, uncompiled and compiled (benchmarks
+#: ``--only spectral-sweep``: the roll plane 7 and 46 designs a second, rounded up; two axles, 625 nodes a quadrature,
+#: 2.4 s a design uncompiled, 0.18 s compiled after 11 minutes of compilation: measured on 2 shared cores), and the
+#: largest estimated work [s] of one sweep (refused above)
+SECONDS_PER_DESIGN = {(2, False): 0.15, (2, True): 0.025, (4, False): 2.5, (4, True): 0.2}
+SWEEP_LIMIT = 4 * 3600.0
 
 
-def sweep_work(designs: int, jit: bool) -> float:
-    """The estimated seconds of a sweep's screening of ``designs`` designs (:data:`SECONDS_PER_DESIGN`)."""
-    return designs * SECONDS_PER_DESIGN[bool(jit)]
+def sweep_work(designs: int, jit: bool, struts: int = 2) -> float:
+    """The estimated seconds of a sweep's screening of ``designs`` designs of a vehicle of ``struts`` struts (2 or 4;
+    :data:`SECONDS_PER_DESIGN`)."""
+    return designs * SECONDS_PER_DESIGN[struts, bool(jit)]
 
 
 def sweep(
@@ -419,10 +508,12 @@ def sweep(
     inputs.integer(best, "best", SpectralError, low=0, high=min(count, 20))
     inputs.integer(threads, "threads", SpectralError, low=1, high=64)
     inputs.flag(jit, "jit", SpectralError)
-    if sweep_work(count, jit) > SWEEP_LIMIT:
+    struts = len(system.mechanics.corners)
+    if sweep_work(count, jit, struts) > SWEEP_LIMIT:
         raise SpectralError(
-            f"{count:,} designs would take about {sweep_work(count, jit) / 3600:.2g} h to screen "
-            f"({SECONDS_PER_DESIGN[bool(jit)]:g} s each{'' if jit else '; --jit compiles the screening first'}; "
+            f"{count:,} designs would take about {sweep_work(count, jit, struts) / 3600:.2g} h to screen "
+            f"({SECONDS_PER_DESIGN[struts, bool(jit)]:g} s each"
+            f"{'' if jit else '; --jit compiles the screening first'}; "
             f"limit {SWEEP_LIMIT / 3600:g} h): take fewer values"
         )
     linear = Linearisation(system, road_class, speed)
@@ -438,7 +529,7 @@ def sweep(
     compile_seconds = clock.perf_counter() - began
     designs = np.array(list(itertools.product(*values)), float).reshape(count, len(names))
     began = clock.perf_counter()
-    rms, A, residual = (np.empty((count, k)) for k in (len(RAW_OUTPUTS), n * n, 1))
+    rms, A, residual = (np.empty((count, k)) for k in (len(linear.outputs), n * n, 1))
     for start in console.progress(range(0, count, SWEEP_CHUNK), description="spectral sweep"):
         part = slice(start, min(start + SWEEP_CHUNK, count))
         try:
@@ -448,7 +539,7 @@ def sweep(
             for i in range(part.start, part.stop):
                 rms[i], A[i], residual[i] = _screened_alone(screening, designs[i])
     seconds = clock.perf_counter() - began
-    rows = [_screened(dict(zip(names, x.tolist())), *at, n, system.params) for x, *at in zip(designs, rms, A, residual)]
+    rows = [_screened(dict(zip(names, x.tolist())), *at, linear) for x, *at in zip(designs, rms, A, residual)]
     key = "spectral.weighted_rms_vertical_m_per_s2"
     rows.sort(key=lambda r: (key not in r, r.get(key, 0.0)))
     checked = []
@@ -497,31 +588,22 @@ def _screened_alone(screening: ca.Function, design: np.ndarray) -> tuple[np.ndar
         return np.full(screening.numel_out(0), np.nan), np.full(screening.numel_out(1), np.nan), np.array([np.nan])
 
 
-def _screened(row: dict, rms: np.ndarray, A: np.ndarray, residual: np.ndarray, n: int, params: Parameters) -> dict:
+def _screened(row: dict, rms: np.ndarray, A: np.ndarray, residual: np.ndarray, linear: Linearisation) -> dict:
     """One design's row of :func:`sweep` from its screening (the RMS, the state matrix by columns, the fixed
-    point's residual): its spectral metrics, or why it has none."""
-    if not (np.isfinite(residual[0]) and residual[0] < 1e-8 and np.all(np.isfinite(rms)) and np.all(np.isfinite(A))):
-        return {**row, "message": f"no fixed point of the statistical linearisation (residual {residual[0]:.2g} m/s)"}
+    point's residual [m^2/s^2], :data:`RESIDUAL` at most): its spectral metrics, or why it has none."""
+    if not (
+        np.isfinite(residual[0]) and residual[0] <= RESIDUAL and np.all(np.isfinite(rms)) and np.all(np.isfinite(A))
+    ):
+        return {
+            **row,
+            "message": f"no fixed point of the statistical linearisation (residual {residual[0]:.2g} m^2/s^2)",
+        }
+    n = linear.system.expressions["X"].numel()
     pole = _unstable_pole(A.reshape(n, n, order="F"))
     if pole is not None:
         return {**row, "message": f"the statistically linearised vehicle is unstable (a pole at {pole:.3g} 1/s)"}
-    out = ride_metrics(rms, params)
+    out = linear.metrics(rms)
     return {**row, **{f"spectral.{k}": v for k, v in out.items()}, "warnings": outside(out)}
-
-
-def ride_metrics(rms: np.ndarray, params: Parameters) -> dict:
-    """The metrics of :func:`hpmodel.metrics.of_run`'s names from the RMS of :data:`RAW_OUTPUTS` (module
-    docstring)."""
-    load = static_tyre_load(params)
-    clearance = min(params.strut.bump_clearance, params.strut.rebound_clearance)
-    stroke = max(rms[2], rms[3])
-    return {
-        "weighted_rms_vertical_m_per_s2": float(rms[0]),
-        "weighted_rms_roll_rad_per_s2": float(rms[1]),
-        "working_space_rms_m": float(stroke),
-        "working_space_3sigma_over_clearance": float(3 * stroke / clearance),
-        "dynamic_tyre_load_ratio": float(max(rms[4], rms[5]) / load),
-    }
 
 
 def time_domain(system: VehicleSystem, road_class: str, speed: float, seeds: int = 4, duration: float = 20.0) -> dict:

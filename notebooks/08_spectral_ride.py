@@ -104,3 +104,18 @@ for r in swept["rows"]:
     print(r["strut.orifice_area"], r["pipe.diameter"], round(r["spectral.weighted_rms_vertical_m_per_s2"], 3))
 best = swept["best"][0]
 print("best, time domain:", round(best["time.weighted_rms_vertical_m_per_s2"], 3), best["limits"])
+
+# %% [markdown]
+# ## Two axles: the rear on the front's road a wheelbase later
+#
+# On a four-wheel circuit the rear tyres meet the front ones' road `axles.wheelbase / speed` later: their transfers
+# enter multiplied by `e^(-j 2 pi f tau)`, and the body pitches. The statistical linearisation then runs over the
+# four struts' velocities (5 Gauss-Hermite points each, 625 nodes). `full-UC` against the mean of two time-domain roads:
+
+# %%
+s = vehicle.VehicleSystem(configs.get("full-UC"), p, ride_filters=True)
+spec = spectral.ride(s, "C", 25.0)
+time = spectral.time_domain(s, "C", 25.0, seeds=2, duration=20.0)["metrics"]
+print("RMS strut velocities fl, fr, rl, rr [m/s]:", [round(v, 4) for v in spec.strut_velocity_rms_m_per_s])
+for k in ("weighted_rms_vertical_m_per_s2", "weighted_rms_pitch_rad_per_s2", *keys[1:]):
+    print(f"  {k}: {spec.metrics[k]:.4g} vs {time[k]:.4g} ({spec.metrics[k] / time[k] - 1:+.1%})")

@@ -174,7 +174,7 @@ def _grid(texts: list[str] | None) -> dict[str, np.ndarray]:
 def _sweep(args: argparse.Namespace, system: vehicle.VehicleSystem, grid: dict) -> object:
     """``ride --sweep``: every design's spectral metrics, ranked, the best ones checked in the time domain."""
     count = int(np.prod([len(v) for v in grid.values()]))
-    seconds = spectral.sweep_work(count, args.jit)
+    seconds = spectral.sweep_work(count, args.jit, len(system.mechanics.corners))
     if design.WORK_WARNING < seconds <= spectral.SWEEP_LIMIT:
         print(
             f"hpmodel ride: warning: screening {count:,} designs may take about {seconds / 60:.3g} min",

@@ -4,7 +4,9 @@ mean of time-domain runs (the judge)."""
 
 import json
 import math
+import types
 
+import casadi as ca
 import numpy as np
 import pytest
 
@@ -61,19 +63,23 @@ def test_the_statistical_linearisation_of_a_quadratic_damper_is_its_closed_form(
     assert abs(direct / (2 * c * math.sqrt(2 / math.pi) * sigma) - 1) > 0.05
 
 
-def test_the_nodes_of_the_symmetric_root_carry_their_covariance():
+def test_the_nodes_of_a_symmetric_root_carry_their_covariance():
     covariance = np.array([[0.04, 0.01], [0.01, 0.09]])
-    r = spectral.symmetric_root(covariance)
-    root = np.array([[r[0], r[1]], [r[1], r[2]]])
-    assert np.allclose(root @ root, covariance, rtol=1e-12)  # the definition of the symmetric root
+    values, vectors = np.linalg.eigh(covariance)
+    root = vectors @ np.diag(np.sqrt(values)) @ vectors.T  # the symmetric root, R R = Sigma, R = R^T
     xi, weights = spectral.hermite_grid()
     nodes = root @ xi
     assert weights.sum() == pytest.approx(1.0, rel=1e-12)
     assert np.allclose((nodes * weights) @ nodes.T, covariance, rtol=1e-12)
     # a mirror-symmetric covariance keeps a mirror-symmetric node set (left and right swapped: the same nodes)
-    r = spectral.symmetric_root(np.array([[0.04, 0.01], [0.01, 0.04]]))
-    nodes = np.array([[r[0], r[1]], [r[1], r[2]]]) @ xi
+    values, vectors = np.linalg.eigh(np.array([[0.04, 0.01], [0.01, 0.04]]))
+    nodes = vectors @ np.diag(np.sqrt(values)) @ vectors.T @ xi
     assert sorted(map(tuple, np.round(nodes.T, 14))) == sorted(map(tuple, np.round(nodes[::-1].T, 14)))
+    # the root's entries as the fixed point's unknowns: the lower triangle by columns, and back
+    entries = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
+    matrix = spectral.root_matrix(entries, 3)
+    assert np.array(ca.DM(matrix)).tolist() == [[1, 2, 3], [2, 4, 5], [3, 5, 6]]
+    assert np.array(ca.DM(spectral.lower_triangle(ca.DM(matrix)))).ravel().tolist() == entries
 
 
 def test_the_road_spectrum_is_iso_8608_s_on_its_band():
@@ -123,7 +129,7 @@ def test_bad_input_is_refused():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["UC", "IC-I"])
+@pytest.mark.parametrize("name", ["UC", "IC-I", "full-UC"])
 def test_the_spectral_answer_against_the_mean_of_time_domain_runs(name, request):
     # the judge: 4 roads of 20 s (seeds 1-4) with the physical limits on, the fade-in left out; class C at 25 m/s
     # reaches them (the tyres leave the road), so the linear answer is outside its assumptions here and the bands are
@@ -136,8 +142,28 @@ def test_the_spectral_answer_against_the_mean_of_time_domain_runs(name, request)
         ("weighted_rms_vertical_m_per_s2", 0.10),
         ("working_space_rms_m", 0.18),
         ("dynamic_tyre_load_ratio", 0.06),
+        *((("weighted_rms_pitch_rad_per_s2", 0.10),) if name.startswith("full") else ()),
     ):
         assert spec[key] == pytest.approx(time["metrics"][key], rel=band), key
+
+
+@pytest.fixture(scope="module")
+def full_uc():
+    return spectral.ride(vehicle.VehicleSystem(configs.get("full-UC"), P), "C", 25.0)
+
+
+def test_two_axles_mirror_and_ride_on_four_tracks(full_uc):
+    # four struts (fl, fr, rl, rr): each axle's mirror-symmetric, the rear on the front's road a wheelbase later
+    fl, fr, rl, rr = full_uc.strut_velocity_rms_m_per_s
+    assert fl == pytest.approx(fr, rel=1e-9) and rl == pytest.approx(rr, rel=1e-9)
+    assert 0.05 < fl < 0.5 and 0.05 < rl < 0.5  # m/s: the roll plane's order (UC: 0.16 m/s)
+    assert full_uc.iterations < 10
+    # the body pitches on the delayed road: its We-weighted pitch acceleration beside the bounce and roll
+    assert full_uc.metrics["weighted_rms_pitch_rad_per_s2"] > 0
+    roll_plane = spectral.ride(vehicle.VehicleSystem(configs.get("UC-RB"), P), "C", 25.0).metrics
+    # the struts' working space of the same axle on the same road: the roll plane's order (within a factor 1.5)
+    ratio = full_uc.metrics["working_space_rms_m"] / roll_plane["working_space_rms_m"]
+    assert 1 / 1.5 < ratio < 1.5
 
 
 def test_the_ride_command(capsys):
@@ -178,3 +204,40 @@ def test_the_check_keeps_every_case_and_a_failed_one_says_why(monkeypatch):
     for key in spectral.CHECK_KEYS:
         assert ok[f"difference.{key}"] == pytest.approx(ok[f"spectral.{key}"] / ok[f"time.{key}"] - 1, rel=1e-12)
     assert isinstance(ok["outside_assumptions"], bool) and ok["outside_assumptions"] == bool(ok["limits"])
+
+
+def test_the_rear_axle_meets_the_front_s_road_a_wheelbase_later_in_the_spectra():
+    # a low-pass of the difference of the front-left and rear-left tracks, y' = a (z_fl - z_rl - y): its transfer
+    # from the left track is a / (a + j w) (1 - e^(-j w tau)), tau = wheelbase / speed, so its variance is
+    # int a^2 / (a^2 + w^2) 2 (1 - cos w tau) S(f) df (closed form of the delay; S ISO 8608's PSD, the right track
+    # not in it), integrated here on a fine grid of its own
+    a, speed = 2 * math.pi * 2.0, 25.0
+    params = P.replace({"axles.wheelbase": 6.0})
+    mechanics = types.SimpleNamespace(corners=("fl", "fr", "rl", "rr"), two_axles=True)
+    fake = types.SimpleNamespace(system=types.SimpleNamespace(mechanics=mechanics, params=params))
+    B = np.zeros((1, 10))
+    B[0, 0], B[0, 2] = a, -a
+    variance = spectral.Linearisation._covariance(
+        fake, ca.DM([[-a]]), ca.DM(B), ca.DM([[1.0]]), ca.DM.zeros(1, 10), "C", speed, (1.0,)
+    )
+    f = np.geomspace(0.011 * speed, 2.83 * speed, 400000)
+    w, tau = 2 * math.pi * f, 6.0 / speed
+    road = 256e-6 * (f / speed / 0.1) ** -2 / speed  # ISO 8608 class C, G_d(n_0) = 256e-6 m^3
+    closed = np.trapezoid(a**2 / (a**2 + w**2) * 2 * (1 - np.cos(w * tau)) * road, f)
+    assert float(variance) == pytest.approx(closed, rel=2e-3)
+    # the front axle alone (no rear input): the delay drops out, a / (a + j w) on the left track
+    B[0, 2] = 0.0
+    front = spectral.Linearisation._covariance(
+        fake, ca.DM([[-a]]), ca.DM(B), ca.DM([[1.0]]), ca.DM.zeros(1, 10), "C", speed, (1.0,)
+    )
+    alone = np.trapezoid(a**2 / (a**2 + w**2) * road, f)
+    assert float(front) == pytest.approx(alone, rel=2e-3)
+
+
+def test_the_ride_command_answers_a_four_wheel_circuit(capsys):
+    from hpmodel.cli import main
+
+    assert main(["ride", "--config", "full-UC", "--spectral", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert len(out["strut_velocity_rms_m_per_s"]) == 4  # fl, fr, rl, rr
+    assert {"weighted_rms_vertical_m_per_s2", "weighted_rms_pitch_rad_per_s2"} <= set(out["metrics"])

@@ -22,10 +22,10 @@ def linear():
 
 def test_the_function_at_the_nominal_design_is_the_ride_answer(linear):
     # the design function and hpmodel.spectral.ride are one computation: equal at the nominal design, to the
-    # fixed point's Newton tolerance (1e-10 m/s on a root of 0.13 m/s)
+    # fixed point's Newton tolerance (1e-10 m^2/s^2 on a covariance of 0.017 m^2/s^2)
     answer = spectral.ride(vehicle.VehicleSystem(configs.get("IC-I"), P), "C", 25.0)
     rms = np.array(linear.function(linear.system.free_values)[0].full()).ravel()
-    assert spectral.ride_metrics(rms, P) == pytest.approx(answer.metrics, rel=1e-8)
+    assert linear.metrics(rms) == pytest.approx(answer.metrics, rel=1e-8)
 
 
 def test_exact_gradient_and_hessian_equal_central_differences(linear):
@@ -156,7 +156,7 @@ def test_a_sweep_ranks_every_design_and_checks_the_best_in_the_time_domain(swept
     assert best[f"difference.{k}"] == pytest.approx(best[f"spectral.{k}"] / best[f"time.{k}"] - 1, rel=1e-12)
 
 
-def test_a_design_whose_screening_raises_reads_as_no_answer():
+def test_a_design_whose_screening_raises_reads_as_no_answer(linear):
     # a function that raises for its input (a rootfinder without a real root: z^2 + 1 = 0), as an algebraic
     # variable not found at a node would: NaN outputs, which the sweep's row then says has no fixed point
     z, p = ca.SX.sym("z"), ca.SX.sym("p")
@@ -165,15 +165,17 @@ def test_a_design_whose_screening_raises_reads_as_no_answer():
     screening = ca.Function("s", [x], [ca.repmat(never(0.5, x), 8, 1), ca.MX.zeros(4, 1), never(0.5, x)])
     rms, A, residual = spectral._screened_alone(screening, np.array([1.0]))
     assert rms.shape == (8,) and np.isnan(rms).all() and np.isnan(residual).all()
-    assert spectral._screened({}, rms, A, residual, 2, P)["message"].startswith("no fixed point")
+    assert spectral._screened({}, rms, A, residual, linear)["message"].startswith("no fixed point")
 
 
-def test_a_design_without_an_answer_keeps_its_row_saying_why():
+def test_a_design_without_an_answer_keeps_its_row_saying_why(linear):
     # the screening's outputs of a design whose Newton iterations failed (a residual left) and of an unstable one
-    n = 2
-    failed = spectral._screened({"x": 1.0}, np.ones(8), np.zeros(n * n), np.array([0.3]), n, P)
+    n = linear.system.expressions["X"].numel()
+    failed = spectral._screened({"x": 1.0}, np.ones(8), np.zeros(n * n), np.array([0.3]), linear)
     assert failed["message"].startswith("no fixed point") and "spectral.dynamic_tyre_load_ratio" not in failed
-    unstable = spectral._screened({"x": 1.0}, np.ones(8), np.array([1.0, 0.0, 0.0, -1.0]), np.array([0.0]), n, P)
+    A = -np.eye(n)
+    A[0, 0] = 1.0
+    unstable = spectral._screened({"x": 1.0}, np.ones(8), A.ravel(), np.array([0.0]), linear)
     assert "unstable (a pole at 1" in unstable["message"]
 
 
@@ -207,11 +209,14 @@ def test_a_sweep_of_a_variable_the_configuration_lacks_is_refused(capsys):
     assert "pipe.diameter cannot change UC: it has no interconnecting pipes" in capsys.readouterr().err
 
 
-def test_a_sweep_s_rows_say_where_the_linear_answer_is_outside_its_assumptions():
-    # RMS (RAW_OUTPUTS order) with the tyre force at 0.6 of the static load: 3 sigma lifts the tyres off
+def test_a_sweep_s_rows_say_where_the_linear_answer_is_outside_its_assumptions(linear):
+    # RMS (the linearisation's outputs' order) with the tyre force at 0.6 of the static load: 3 sigma lifts the
+    # tyres off
     load = vehicle.static_tyre_load(P)
+    assert linear.outputs == ("xdd_s", "thetadd_s", "x_l", "x_r", "F_tl", "F_tr", "v_l", "v_r")
     rms = np.array([1.0, 0.1, 0.005, 0.005, 0.6 * load, 0.6 * load, 0.2, 0.2])
-    row = spectral._screened({}, rms, np.array([-1.0, 0.0, 0.0, -2.0]), np.array([0.0]), 2, P)
+    n = linear.system.expressions["X"].numel()
+    row = spectral._screened({}, rms, -np.eye(n).ravel(), np.array([0.0]), linear)
     assert any("the tyres leave the road" in w for w in row["warnings"])
 
 

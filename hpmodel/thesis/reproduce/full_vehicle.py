@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hpmodel import analysis, configs, excitation, metrics, modes, simulation, statics, vehicle
+from hpmodel import analysis, configs, excitation, metrics, modes, simulation, spectral, statics, vehicle
 from hpmodel.params import Parameters
 from hpmodel.thesis import values as thesis
 from hpmodel.thesis.reproduce.common import Results, figure, write_csv
@@ -86,8 +86,9 @@ def _road(p: Parameters) -> excitation.Excitation:
 def comparison(p: Parameters, stiffness: list[dict]) -> tuple[list[dict], dict]:
     """One row per four-wheel preset: its modal stiffness (suspension, with the tyres) and equivalent damping ratio
     of each mode (the rows of :func:`hpmodel.modes.compare`, ``stiffness``), peak roll in the lateral step, pitch
-    gradient under braking, the wheel-load spread in the twist ditch, ride on :data:`ROAD`, and the physical limits
-    the runs reached; with the twist ditch's front-right tyre load series for the figure."""
+    gradient under braking, the wheel-load spread in the twist ditch, ride on :data:`ROAD` (and the spectral answer's
+    Wk on its class and speed, :func:`hpmodel.spectral.ride`, with its warnings), and the physical limits the runs
+    reached; with the twist ditch's front-right tyre load series for the figure."""
     road = _road(p)
     rows, twist = [], {}
     for name in dict.fromkeys(r["circuit"] for r in stiffness):
@@ -107,6 +108,10 @@ def comparison(p: Parameters, stiffness: list[dict]) -> tuple[list[dict], dict]:
         for key in ("weighted_rms_vertical_m_per_s2", "weighted_rms_roll_rad_per_s2", "weighted_rms_pitch_rad_per_s2"):
             row[key] = ride[key]
         row["dynamic_tyre_load_ratio"] = ride["dynamic_tyre_load_ratio"]
+        # the frequency-domain answer on the road's class and speed (the rear a wheelbase later), beside the run
+        answer = spectral.ride(system, *ROAD[:2])
+        row["spectral_weighted_rms_vertical_m_per_s2"] = answer.metrics["weighted_rms_vertical_m_per_s2"]
+        row["spectral_warnings"] = list(answer.warnings)
         manoeuvres = (("lateral step", step), ("braking step", braking))
         row["limits"] = [f"{label}: {w}" for label, r in manoeuvres for w in r.validity["warnings"]] + limits
         rows.append(row)

@@ -495,7 +495,9 @@ def _full_vehicle(results: Results) -> list:
             "Each four-wheel preset: stiffness of the suspension [MN/m, MN m/rad], the equivalent damping ratio of "
             "its orifices at 0.1 m/s, peak roll in section 4.2's 3 m/s^2 lateral step, pitch gradient under a 3 "
             "m/s^2 braking step, the largest spread of the four wheel loads over their mean static load in a 5 cm "
-            "twist ditch, and the ISO 2631-1 weighted RMS on a class-C road at 25 m/s (12 s).",
+            "twist ditch, and the ISO 2631-1 weighted RMS on a class-C road at 25 m/s (12 s) beside the spectral "
+            "answer's on that class and speed (hpmodel ride --spectral; its error against 4 roads per preset in "
+            "docs/ride-roll.md; marked where 3 sigma of a stroke or tyre force reaches a limit).",
         ),
         (
             "table",
@@ -510,6 +512,7 @@ def _full_vehicle(results: Results) -> list:
                 "pitch gradient [rad per m/s^2]",
                 "wheel-load spread",
                 "Wk vertical [m/s^2]",
+                "Wk spectral [m/s^2]",
                 "limits",
             ],
             [
@@ -521,6 +524,9 @@ def _full_vehicle(results: Results) -> list:
                     shown(r["pitch_gradient_rad_per_m_per_s2"]),
                     shown(r["wheel_load_spread_ratio"]),
                     shown(r["weighted_rms_vertical_m_per_s2"]),
+                    _Em(f"{shown(r['spectral_weighted_rms_vertical_m_per_s2'])} (outside its assumptions)")
+                    if r["spectral_warnings"]
+                    else shown(r["spectral_weighted_rms_vertical_m_per_s2"]),
                     _Em(f"{len(r['limits'])} reached") if r["limits"] else "none",
                 ]
                 for r in rows
@@ -844,7 +850,13 @@ def write(out: Path, results: Results, sections: tuple) -> dict:
         ("design_fronts", results.design),
         ("circuits", results.circuits),
         ("gas", results.gas),
-        ("full_vehicle", [{**r, "limits": "; ".join(r["limits"])} for r in results.full_vehicle]),
+        (
+            "full_vehicle",
+            [
+                {**r, "limits": "; ".join(r["limits"]), "spectral_warnings": "; ".join(r["spectral_warnings"])}
+                for r in results.full_vehicle
+            ],
+        ),
         ("full_vehicle_checks", results.full_vehicle_checks),
         ("full_vehicle_study", [{**r, "limits": "; ".join(r["limits"])} for r in results.full_vehicle_study]),
         ("spectral_check", results.spectral),
