@@ -51,6 +51,7 @@ import numpy as np
 
 from hpmodel import configs, console, excitation, inputs, metrics, simulation, validity, valves
 from hpmodel import model as hm
+from hpmodel.circuit import FOUR_WHEEL_ORDER
 from hpmodel.params import Parameters
 from hpmodel.vehicle import VehicleError, VehicleSystem
 
@@ -216,6 +217,12 @@ class Linearisation:
         corners = system.mechanics.corners
         points = POINTS[len(corners)] if points is None else points
         inputs.integer(points, "points", SpectralError, low=3, high=41)
+        if system.vehicle == "pitch-plane":
+            raise SpectralError(
+                f"{system.config.name}: the pitch plane moves each axle's left and right struts together, so their "
+                "velocities' covariance is singular and the statistical linearisation has no slope across them: use "
+                "the full vehicle (its pitch among the metrics)"
+            )
         if system.compressible:
             raise SpectralError(
                 f"{system.config.name}: the spectral answer is for incompressible struts: it linearises the vehicle "
@@ -653,20 +660,28 @@ CHECK_KEYS = (
 
 def check(
     params: Parameters,
-    names: tuple[str, ...] = tuple(configs.PRESETS),
+    names: tuple[str, ...] = tuple(configs.PRESETS) + FOUR_WHEEL_ORDER,
     classes: tuple[str, ...] = CHECK_CLASSES,
     speeds: tuple[float, ...] = CHECK_SPEEDS,
     seeds: int = 2,
     duration: float = 20.0,
 ) -> list[dict]:
     """The spectral answer against the time domain's mean (:func:`time_domain`) for each configuration of ``names``
-    without and with damping valves, on each road class and speed: one row per case with each metric of
-    :data:`CHECK_KEYS` both ways (``spectral.*``, ``time.*``), their relative difference (``difference.*``), the
-    time domain's standard errors (``standard_error.*``) and ``outside_assumptions`` where the runs reached a
-    physical limit or the spectral answer says it is outside its assumptions (``limits``). A case that fails keeps
-    its row, with its ``message``; the others go on."""
+    (the thesis' presets and the four-wheel ones) without and with damping valves (the four-wheel circuits without:
+    the thesis' valves solved at run time are the roll plane's), on each road class and speed: one row per case with
+    each metric of :data:`CHECK_KEYS` both ways (``spectral.*``, ``time.*``), their relative difference
+    (``difference.*``), the time domain's standard errors (``standard_error.*``) and ``outside_assumptions`` where the
+    runs reached a physical limit or the spectral answer says it is outside its assumptions (``limits``). A case that
+    fails keeps its row, with its ``message``; the others go on."""
     rows = []
-    cases = list(itertools.product(names, (("none", None), ("damping", valves.DampingValve())), classes, speeds))
+    with_valves = (("none", None), ("damping", valves.DampingValve()))
+    cases = [
+        (name, valve, road_class, speed)
+        for name in names
+        for valve in (with_valves if configs.get(name).plane == "roll" else with_valves[:1])
+        for road_class in classes
+        for speed in speeds
+    ]
     for name, (label, valve), road_class, speed in console.progress(cases, description="spectral check"):
         row = {"config": name, "valve": label, "road_class": road_class, "speed_m_per_s": speed}
         system = VehicleSystem(configs.get(name), params, "derived", valve, ride_filters=True)

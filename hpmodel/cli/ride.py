@@ -43,8 +43,8 @@ USES = {
         **{
             o: uses(
                 "!--check",
-                why="the check runs every preset without and with damping valves, classes B-D at 15 "
-                "and 30 m/s, spectral and in the time domain",
+                why="the check runs every preset (the four-wheel ones too) without and with damping valves, "
+                "classes B-D at 15 and 30 m/s, spectral and in the time domain",
             )
             for o in ("--config", "--valve", "--class", "--speed", "--spectral", "--model", "--compressible", "--gas")
         },

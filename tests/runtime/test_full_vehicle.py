@@ -384,27 +384,26 @@ def test_a_four_wheel_circuit_is_designed_under_a_roll_limit_and_its_resimulatio
 
 
 @pytest.mark.slow  # about 60 s: the spectral function's exact Hessian over 625 nodes, 4 s an iteration
-def test_a_four_wheel_circuit_is_designed_by_the_spectral_method():
-    from hpmodel import design, spectral
+def test_a_four_wheel_circuit_is_designed_by_the_spectral_method(capsys):
+    import json
+
+    from hpmodel import spectral
+    from hpmodel.cli import main
 
     # full-UC's orifices for the least Wk on class C at 25 m/s under a working space of 0.8 (3 RMS strokes over the
     # stop clearance): a smaller orifice damps more and strokes less, so the limit binds at the optimum
-    result = design.optimise(
-        "full-UC",
-        {"strut.orifice_area": (2e-5, 5e-4)},
-        P,
-        road=("C", 25.0, 5.0, 1),
-        method="spectral",
-        limits={"working_space": 0.8},
-    )
-    assert result.success and result.hessian == "exact"
-    assert result.weighted_rms_after < result.weighted_rms_before
-    assert result.constraints["working_space"]["after"] == pytest.approx(0.8, rel=1e-5)
+    argv = ["optimise", "--config", "full-UC", "--vary", "strut.orifice_area=2e-5:5e-4", "--max-working-space", "0.8"]
+    assert main([*argv, "--method", "spectral", "--duration", "5", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["success"] and result["hessian"] == "exact"
+    after = result["weighted_rms_vertical_after_m_per_s2"]
+    assert after < result["weighted_rms_vertical_before_m_per_s2"]
+    assert result["road_limits"]["working_space"]["after"] == pytest.approx(0.8, rel=1e-5)
     # the optimum's spectral answer is the ride answer of the designed vehicle (one computation, two routes)
-    designed = system("full-UC").with_design(result.variables)
+    designed = system("full-UC").with_design(result["variables"])
     answer = spectral.ride(designed, "C", 25.0).metrics
-    assert answer["weighted_rms_vertical_m_per_s2"] == pytest.approx(result.weighted_rms_after, rel=1e-6)
-    assert result.resimulated["weighted_rms_vertical_difference"] is not None  # the judge's 5 s road, reported
+    assert answer["weighted_rms_vertical_m_per_s2"] == pytest.approx(after, rel=1e-6)
+    assert result["resimulated"]["weighted_rms_vertical_difference"] is not None  # the judge's 5 s road, reported
 
 
 def test_a_circuit_s_own_value_is_a_parameter_and_its_closed_form_holds():

@@ -82,6 +82,23 @@ def test_the_nodes_of_a_symmetric_root_carry_their_covariance():
     assert np.array(ca.DM(spectral.lower_triangle(ca.DM(matrix)))).ravel().tolist() == entries
 
 
+def test_the_design_s_root_is_held_positive_definite():
+    # Sylvester's criterion: the leading principal minors of a symmetric matrix are all positive iff it is positive
+    # definite; their floors (START / 100)^j
+    linear = spectral.Linearisation(vehicle.VehicleSystem(configs.get("full-UC"), P), "C", 25.0)
+    R = ca.MX.sym("R", 10)
+    minors, floor = linear.definite(R)
+    f = ca.Function("minors", [R], [minors])
+    entries = [2.0, 0.0, 0.0, 0.0, 3.0, 0.0, 0.0, 4.0, 0.0, 5.0]  # diag(2, 3, 4, 5)
+    assert np.array(f(entries)).ravel().tolist() == [2.0, 6.0, 24.0, 120.0]
+    assert np.array(f([1.0, 2.0, 0, 0, 1.0, 0, 0, 1.0, 0, 1.0])).ravel()[1] == pytest.approx(-3.0)  # [[1, 2], [2, 1]]
+    assert floor.tolist() == pytest.approx([1e-3, 1e-6, 1e-9, 1e-12])
+    # the nominal fixed point is positive definite, well above its floors
+    assert np.all(np.array(f(linear.nominal)).ravel() > 100 * floor)
+    # the metrics read the four corners' strokes and tyre forces (each over its axle's static load)
+    assert linear.outputs[:3] == ("xdd_s", "thetadd_s", "phidd_s") and "v_rr" in linear.outputs
+
+
 def test_the_road_spectrum_is_iso_8608_s_on_its_band():
     # one track's displacement variance: int G_d(n_0) (n / n_0)^-2 dn over 0.011-2.83 cycles/m
     # = G_d(n_0) n_0^2 (1 / 0.011 - 1 / 2.83), whatever the speed; class C: G_d(n_0) = 256e-6 m^3 (ISO 8608)
@@ -126,6 +143,9 @@ def test_bad_input_is_refused():
         spectral.ride(system, "C", -1.0)
     with pytest.raises(spectral.SpectralError, match="points = 2 is out of range"):
         spectral.ride(system, "C", 25.0, points=2)
+    pitch_plane = vehicle.VehicleSystem(configs.get("full-UC"), P, vehicle="pitch-plane")
+    with pytest.raises(spectral.SpectralError, match="velocities' covariance is singular"):
+        spectral.ride(pitch_plane, "C", 25.0)
 
 
 @pytest.mark.slow
@@ -204,6 +224,10 @@ def test_the_check_keeps_every_case_and_a_failed_one_says_why(monkeypatch):
     for key in spectral.CHECK_KEYS:
         assert ok[f"difference.{key}"] == pytest.approx(ok[f"spectral.{key}"] / ok[f"time.{key}"] - 1, rel=1e-12)
     assert isinstance(ok["outside_assumptions"], bool) and ok["outside_assumptions"] == bool(ok["limits"])
+    # a four-wheel circuit is checked without valves (the thesis' valves solved at run time are the roll plane's)
+    rows = spectral.check(P, ("full-UC",), ("C",), (20.0,), seeds=1, duration=5.0)
+    assert [(r["config"], r["valve"]) for r in rows] == [("full-UC", "none")]
+    assert rows[0]["spectral.weighted_rms_vertical_m_per_s2"] > 0 and "message" not in rows[0]
 
 
 def test_the_rear_axle_meets_the_front_s_road_a_wheelbase_later_in_the_spectra():
