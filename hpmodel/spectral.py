@@ -19,7 +19,7 @@ Gauss-Hermite quadrature in the space of the strut velocities (two in the roll p
 :data:`POINTS` per axis, the nodes ``R xi`` with ``R`` a symmetric root of the covariance, ``R R = Sigma``), the
 algebraic variables solved at each point. For a turbulent orifice ``F = c v |v|`` it gives
 ``c_eq = E[2 c |v|] = 2 c sqrt(2 / pi) sigma_v``. The strut velocities' covariance is the response's own: a fixed
-point in ``R`` (``R R = Sigma(R)``), solved by Newton's method from the nominal design's root (that one from
+point in ``R`` (:func:`fixed_point_residual`), solved by Newton's method from the nominal design's root (that one from
 :data:`START` on its diagonal), so that the whole answer is one CasADi function of the design variables with exact
 derivatives (:class:`Linearisation`).
 
@@ -61,6 +61,7 @@ __all__ = [
     "CHECK_KEYS",
     "CHECK_SPEEDS",
     "FREQUENCIES",
+    "fixed_point_residual",
     "hermite_grid",
     "Linearisation",
     "lower_triangle",
@@ -78,6 +79,7 @@ __all__ = [
     "outside",
     "SECONDS_PER_DESIGN",
     "sweep",
+    "symmetric_root",
     "SWEEP_CHUNK",
     "SWEEP_LIMIT",
     "sweep_work",
@@ -98,7 +100,8 @@ POINTS = {2: 13, 4: 5}
 FREQUENCIES = 200
 #: the RMS strut velocity [m/s] the fixed point starts from (uncorrelated struts)
 START = 0.1
-#: the largest residual [m^2/s^2] of a fixed point (Newton's tolerance 1e-10 on covariances of about 1e-2)
+#: the largest residual of a fixed point (:func:`fixed_point_residual`: [m/s] of two struts, [m^2/s^2] of four;
+#: Newton's tolerance 1e-10)
 RESIDUAL = 1e-8
 #: the shortest time [s] a time-domain run measures after its road has faded in
 MEASURED = 4.0
@@ -165,6 +168,29 @@ def hermite_grid(points: int = POINTS[2], k: int = 2) -> tuple[np.ndarray, np.nd
     return grid, weights
 
 
+def symmetric_root(covariance: np.ndarray | ca.MX) -> tuple:
+    """The symmetric square root ``R`` of a 2 x 2 covariance (``R R = Sigma``, ``R = R^T``) in closed form,
+    ``R = (Sigma + s I) / t`` with ``s = sqrt(det Sigma)``, ``t = sqrt(tr Sigma + 2 s)``; numpy or CasADi. The
+    symmetric root keeps the nodes ``R xi`` of a mirror-symmetric covariance mirror-symmetric (a triangular root
+    would not)."""
+    a, b, c = covariance[0, 0], covariance[1, 0], covariance[1, 1]
+    root_det = (a * c - b * b) ** 0.5
+    t = (a + c + 2 * root_det) ** 0.5
+    return (a + root_det) / t, b / t, (c + root_det) / t
+
+
+def fixed_point_residual(root: ca.MX, covariance: ca.MX) -> ca.MX:
+    """The fixed point's residual (its lower triangle by columns, :func:`lower_triangle`) between the symmetric
+    ``root`` the nodes were placed at and the ``covariance`` of the response it gives: of two struts the closed-form
+    root's, ``root(Sigma) - R`` [m/s] (:func:`symmetric_root`: the principal root by construction; Ipopt's
+    simultaneous design converges with it where the quadratic form below took more than 50 iterations on the
+    benchmark's 3-variable design); of more, where no closed form exists, ``R R - Sigma`` [m^2/s^2] (any symmetric
+    root solves it: :meth:`Linearisation.definite` keeps a design's root the principal one)."""
+    if root.shape[0] == 2:
+        return ca.vertcat(*symmetric_root(covariance)) - lower_triangle(root)
+    return lower_triangle(root @ root - covariance)
+
+
 def stein_slope(values: np.ndarray, xi: np.ndarray, weights: np.ndarray, root: np.ndarray) -> np.ndarray:
     """``E[g(v) v^T] Sigma^-1 = E[g(R xi) xi^T] R^-1``: the statistical slope ``E[dg/dv]`` of a function of a
     zero-mean Gaussian ``v = R xi`` (Stein's lemma) from its ``values`` at the nodes of :func:`hermite_grid` (one
@@ -202,7 +228,7 @@ class Linearisation:
 
     The unknown of the fixed point is the symmetric root ``R`` of the struts' velocities' covariance, its lower
     triangle by columns (roll plane ``(R_ll, R_lr, R_rr)``; two axles the ten entries of the four corners'):
-    :attr:`residual` ``(R, P) -> R R - Sigma(R)`` (that lower triangle), with ``Sigma(R)`` the response's covariance
+    :attr:`residual` ``(R, P) ->`` :func:`fixed_point_residual` of ``R`` and ``Sigma(R)``, the response's covariance
     of the vehicle linearised at ``R``; :attr:`solver` its Newton rootfinder (the derivatives of its root in ``P``
     by the implicit function theorem: exact); :attr:`response` ``(R, P) ->`` the RMS of each of :attr:`outputs` and
     the state matrix; :attr:`function` ``P -> (rms, A, R)``, all of it one function of the design variables ``P``
@@ -246,7 +272,7 @@ class Linearisation:
         A, B, C, D = self._linear(root, P, points)
         velocities = [self.outputs.index(f"v_{c}") for c in corners]
         velocity = self._covariance(A, B, C[velocities, :], D[velocities, :], road_class, speed, (1.0,) * k)
-        self.residual = ca.Function("spectral_residual", [R, P], [lower_triangle(root @ root - velocity)])
+        self.residual = ca.Function("spectral_residual", [R, P], [fixed_point_residual(root, velocity)])
         self.solver = ca.rootfinder(
             "spectral_fixed_point", "newton", self.residual, {"error_on_fail": True, "abstol": 1e-10}
         )
@@ -281,8 +307,11 @@ class Linearisation:
         """The leading principal minors of the root of entries ``R`` (Sylvester's criterion) and their floors
         ``(START / 100)^j``: the root positive definite, the principal one, its inverse in the Stein slope finite (a
         constraint of the design's NLP, whose iterates would otherwise reach singular roots where a circuit's lines
-        lock the struts' velocities together)."""
+        lock the struts' velocities together); none for two struts, whose closed-form residual holds the principal
+        root (:func:`fixed_point_residual`)."""
         k = len(self.system.mechanics.corners)
+        if k == 2:
+            return ca.MX(0, 1), np.zeros(0)
         root = root_matrix(R, k)
         minors = ca.vertcat(*[ca.det(root[:j, :j]) for j in range(1, k + 1)])
         return minors, (START / 100) ** np.arange(1, k + 1)
@@ -603,7 +632,7 @@ def _screened(row: dict, rms: np.ndarray, A: np.ndarray, residual: np.ndarray, l
     ):
         return {
             **row,
-            "message": f"no fixed point of the statistical linearisation (residual {residual[0]:.2g} m^2/s^2)",
+            "message": f"no fixed point of the statistical linearisation (residual {residual[0]:.2g})",
         }
     n = linear.system.expressions["X"].numel()
     pole = _unstable_pole(A.reshape(n, n, order="F"))

@@ -63,17 +63,18 @@ def test_the_statistical_linearisation_of_a_quadratic_damper_is_its_closed_form(
     assert abs(direct / (2 * c * math.sqrt(2 / math.pi) * sigma) - 1) > 0.05
 
 
-def test_the_nodes_of_a_symmetric_root_carry_their_covariance():
+def test_the_nodes_of_the_symmetric_root_carry_their_covariance():
     covariance = np.array([[0.04, 0.01], [0.01, 0.09]])
-    values, vectors = np.linalg.eigh(covariance)
-    root = vectors @ np.diag(np.sqrt(values)) @ vectors.T  # the symmetric root, R R = Sigma, R = R^T
+    r = spectral.symmetric_root(covariance)
+    root = np.array([[r[0], r[1]], [r[1], r[2]]])
+    assert np.allclose(root @ root, covariance, rtol=1e-12)  # the definition of the symmetric root
     xi, weights = spectral.hermite_grid()
     nodes = root @ xi
     assert weights.sum() == pytest.approx(1.0, rel=1e-12)
     assert np.allclose((nodes * weights) @ nodes.T, covariance, rtol=1e-12)
     # a mirror-symmetric covariance keeps a mirror-symmetric node set (left and right swapped: the same nodes)
-    values, vectors = np.linalg.eigh(np.array([[0.04, 0.01], [0.01, 0.04]]))
-    nodes = vectors @ np.diag(np.sqrt(values)) @ vectors.T @ xi
+    r = spectral.symmetric_root(np.array([[0.04, 0.01], [0.01, 0.04]]))
+    nodes = np.array([[r[0], r[1]], [r[1], r[2]]]) @ xi
     assert sorted(map(tuple, np.round(nodes.T, 14))) == sorted(map(tuple, np.round(nodes[::-1].T, 14)))
     # the root's entries as the fixed point's unknowns: the lower triangle by columns, and back
     entries = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]

@@ -22,7 +22,7 @@ def linear():
 
 def test_the_function_at_the_nominal_design_is_the_ride_answer(linear):
     # the design function and hpmodel.spectral.ride are one computation: equal at the nominal design, to the
-    # fixed point's Newton tolerance (1e-10 m^2/s^2 on a covariance of 0.017 m^2/s^2)
+    # fixed point's Newton tolerance (1e-10 m/s on a root of 0.13 m/s)
     answer = spectral.ride(vehicle.VehicleSystem(configs.get("IC-I"), P), "C", 25.0)
     rms = np.array(linear.function(linear.system.free_values)[0].full()).ravel()
     assert linear.metrics(rms) == pytest.approx(answer.metrics, rel=1e-8)
@@ -74,6 +74,17 @@ def test_the_spectral_optimum_is_stationary_and_judged_in_the_time_domain(spectr
     judged = r.resimulated["stationary_weighted_rms_vertical_m_per_s2"]
     assert r.resimulated["weighted_rms_vertical_difference"] == pytest.approx(judged / r.weighted_rms_after - 1)
     assert r.hessian == "exact"  # no roll limit: nothing but explicit functions
+
+
+@pytest.mark.slow  # 35 s
+def test_the_benchmark_s_three_variable_design_converges_under_its_roll_limit():
+    # issue 24's target case (benchmarks --only spectral-design): IC-I's orifice area, pipe diameter and length on
+    # class C at 25 m/s under a peak roll of 0.05 rad ends with Solve_Succeeded, well within Ipopt's 50 iterations
+    # (20 in the benchmark's record); the judge's road shortened to 2 s here
+    names = ("strut.orifice_area", "pipe.diameter", "pipe.length")
+    r = design.optimise("IC-I", {n: design.VARIABLES[n] for n in names}, P, 0.05, ROAD, method="spectral")
+    assert r.status == "Solve_Succeeded" and r.iterations <= 30
+    assert r.peak_roll_after_rad <= 0.05 * (1 + 1e-6) and r.weighted_rms_after < r.weighted_rms_before
 
 
 def test_the_hessian_is_exact_unless_the_roll_step_is_a_dae():
