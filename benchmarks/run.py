@@ -656,16 +656,22 @@ def spectral_costs(p: Parameters, repeat: int) -> dict:
     """Issue 24: the spectral ride metrics of IC-I on a class-C road at 25 m/s (``hpmodel.spectral.ride``, the
     statistical linearisation's fixed point) against the time domain's mean of 4 roads of 20 s, and the two
     answers' weighted vertical accelerations."""
+    out, answer = _spectral_against_time("IC-I", p, repeat)
+    return {**out, "iterations": answer.iterations}
+
+
+def _spectral_against_time(config: str, p: Parameters, repeat: int) -> tuple[dict, object]:
+    """The spectral ride of ``config`` on class C at 25 m/s (``repeat`` times, the median) and the time domain's
+    mean of 4 roads of 20 s: their times and weighted vertical accelerations, and the spectral answer."""
     from hpmodel import spectral
 
-    system = vehicle.VehicleSystem(configs.get("IC-I"), p, ride_filters=True)
+    system = vehicle.VehicleSystem(configs.get(config), p, ride_filters=True)
     out = {}
     out["spectral_s"], answer = median_time(lambda: spectral.ride(system, "C", 25.0), repeat)
     out["time_domain_4x20s_s"], judge = median_time(lambda: spectral.time_domain(system, "C", 25.0, 4, 20.0), 1)
-    out["iterations"] = answer.iterations
     out["weighted_rms_vertical_spectral_m_per_s2"] = answer.metrics["weighted_rms_vertical_m_per_s2"]
     out["weighted_rms_vertical_time_m_per_s2"] = judge["metrics"]["weighted_rms_vertical_m_per_s2"]
-    return out
+    return out, answer
 
 
 def spectral_design_costs(p: Parameters, repeat: int) -> dict:
@@ -748,14 +754,7 @@ def spectral_four_wheel_costs(p: Parameters) -> dict:
     of 20 s, and the 6-variable design of ``full-warp-free`` (:data:`FOUR_WHEEL_DESIGN`) by the spectral method
     under full-UC's peak roll of docs/full-vehicle.md (0.0589 rad) and a working space of 0.8, judged on a 5 s road
     (seed 1)."""
-    from hpmodel import spectral
-
-    system = vehicle.VehicleSystem(configs.get("full-UC"), p, ride_filters=True)
-    out = {}
-    out["spectral_s"], answer = median_time(lambda: spectral.ride(system, "C", 25.0), 1)
-    out["time_domain_4x20s_s"], judge = median_time(lambda: spectral.time_domain(system, "C", 25.0, 4, 20.0), 1)
-    out["weighted_rms_vertical_spectral_m_per_s2"] = answer.metrics["weighted_rms_vertical_m_per_s2"]
-    out["weighted_rms_vertical_time_m_per_s2"] = judge["metrics"]["weighted_rms_vertical_m_per_s2"]
+    out, _ = _spectral_against_time("full-UC", p, 1)
     start = time.perf_counter()
     result = design.optimise(
         "full-warp-free",

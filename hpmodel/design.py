@@ -781,10 +781,10 @@ def _solve(
     finally:
         progress.close()
     stats = solver.stats()
-    x = np.array(sol["x"].full()).ravel()[: len(names)] * scale
+    solution = np.array(sol["x"].full()).ravel()
+    x, root = solution[: len(names)] * scale, solution[len(names) :]
     optimum = dict(zip(names, x.tolist()))
     iterations = stats.get("iterations", {})
-    root = np.array(sol["x"].full()).ravel()[len(names) :]
     before, after = problem.measure(x0, objective, road_limits), problem.measure(x, objective, road_limits, root)
     result = DesignResult(
         config=config,

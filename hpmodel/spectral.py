@@ -259,13 +259,13 @@ class Linearisation:
         self.system = dataclasses.replace(system, ride_filters=False)
         #: the RMS outputs, in this order (:func:`raw_outputs`)
         self.outputs = raw_outputs(self.system)
-        #: the Gauss-Hermite points per strut velocity
-        self.points = points
+        #: the struts, the dimension of their velocities' Gaussian
+        self.struts = len(corners)
         e = self.system.expressions
         missing = [k for k in self.outputs if k not in e["outputs"]]
         if missing:
             raise SpectralError(f"the vehicle has no output {', '.join(missing)}")
-        k = len(corners)
+        k = self.struts
         P = ca.MX.sym("P", e["P"].numel())
         R = ca.MX.sym("R", k * (k + 1) // 2)
         root = root_matrix(R, k)
@@ -299,7 +299,7 @@ class Linearisation:
     def root_bounds(self) -> tuple[list[float], list[float]]:
         """Bounds of the root's entries (:attr:`residual`'s ``R``) as unknowns of an NLP: its diagonal (RMS-like
         velocities) not negative, the rest free."""
-        k = len(self.system.mechanics.corners)
+        k = self.struts
         diagonal = [i == j for j in range(k) for i in range(j, k)]
         return [0.0 if d else -np.inf for d in diagonal], [np.inf] * len(diagonal)
 
@@ -309,7 +309,7 @@ class Linearisation:
         constraint of the design's NLP, whose iterates would otherwise reach singular roots where a circuit's lines
         lock the struts' velocities together); none for two struts, whose closed-form residual holds the principal
         root (:func:`fixed_point_residual`)."""
-        k = len(self.system.mechanics.corners)
+        k = self.struts
         if k == 2:
             return ca.MX(0, 1), np.zeros(0)
         root = root_matrix(R, k)
@@ -346,8 +346,7 @@ class Linearisation:
 
     def _nominal(self) -> tuple[float, ...]:
         """The fixed point's root at the system's nominal design, from :data:`START` on the diagonal."""
-        k = len(self.system.mechanics.corners)
-        start = lower_triangle(ca.DM.eye(k) * START)
+        start = lower_triangle(ca.DM.eye(self.struts) * START)
         try:
             with console.captured():
                 root = self.solver(start, self.system.free_values)
@@ -460,7 +459,7 @@ def ride(system: VehicleSystem, road_class: str = "C", speed: float = 25.0, poin
     linear = Linearisation(system, road_class, speed, points)
     R = np.array(linear.nominal)
     rms, A = (np.array(x.full()) for x in linear.response(R, linear.system.free_values))
-    root = np.array(ca.DM(root_matrix(R.tolist(), len(system.mechanics.corners))))
+    root = np.array(ca.DM(root_matrix(R.tolist(), linear.struts)))
     sigma = np.sqrt(np.diag(root @ root))
     pole = _unstable_pole(A)
     if pole is not None:
