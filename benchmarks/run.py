@@ -29,7 +29,8 @@ Cases (IC-I, derived model, out-of-phase bump of eq 4.3, 10 s):
   benchmark's 3-variable design by the spectral method and by spectral+time, beside the time method's record;
   the time method's gradient by adjoint sensitivities (CasADi's choice) against forward ones forced; a 10-point
   front by the spectral method;
-* spectral-sweep (issue 24): ``hpmodel ride --sweep``'s screening of 64 designs, uncompiled and compiled to C;
+* spectral-sweep (issue 24): ``hpmodel ride --sweep``'s screening of 64 designs (the roll plane's and two axles'),
+  uncompiled and compiled to C, and of 10^4 designs (compiled);
 * spectral-four-wheel (issue 24): the spectral answer of a four-wheel circuit against the time domain's mean of 4
   roads, and a 6-variable design of the warp-free circuit by the spectral method;
 * the compressible run's bare integrator: CVODES (steps), CVODES with a compiled right-hand side, and
@@ -718,22 +719,47 @@ def spectral_design_costs(p: Parameters, repeat: int) -> dict:
     return out
 
 
+#: the 10^4-design screening (issue 24's target: under 10 s): IC-I's orifice area, pipe diameter and length,
+#: SWEEP_VALUES log-spaced values each over these ranges
+SWEEP_GRID = {"strut.orifice_area": (2e-5, 3e-4), "pipe.diameter": (0.006, 0.04), "pipe.length": (0.5, 10.0)}
+SWEEP_VALUES = 22
+
+
 def spectral_sweep_costs(p: Parameters) -> dict:
-    """Issue 24: the spectral screening of 64 designs of IC-I's orifice area (``spectral.sweep``, 2 threads),
-    uncompiled and compiled to C (``jit``, its compilation timed apart)."""
+    """Issue 24: the spectral screening (``spectral.sweep``, 2 threads) of 64 designs of IC-I's orifice area and of
+    full-UC's, uncompiled and compiled to C (``jit``, its compilation timed apart); and of 10^4 designs of IC-I
+    (:data:`SWEEP_GRID`, compiled): the screening's seconds and the whole call's (the linearisation built, the
+    screening compiled, the rows ranked)."""
     from hpmodel import spectral
 
-    system = vehicle.VehicleSystem(configs.get(CONFIG), p, free=("strut.orifice_area",))
-    grid = {"strut.orifice_area": np.linspace(2e-5, 3e-4, 64)}
-    out = {"case": f"{CONFIG}, 64 orifice areas, class C at 25 m/s, 2 threads"}
-    for jit in (False, True):
-        result = spectral.sweep(system, grid, "C", 25.0, best=0, jit=jit)
-        out["compiled" if jit else "uncompiled"] = {
-            "jit": result["jit"],
-            "compile_s": result["compile_seconds"],
-            "screening_s": result["seconds"],
-            "designs_per_second": result["designs"] / result["seconds"],
-        }
+    out = {}
+    for config in (CONFIG, "full-UC"):
+        system = vehicle.VehicleSystem(configs.get(config), p, free=("strut.orifice_area",))
+        grid = {"strut.orifice_area": np.linspace(2e-5, 3e-4, 64)}
+        case = out.setdefault(config, {"case": f"{config}, 64 orifice areas, class C at 25 m/s, 2 threads"})
+        for jit in (False, True):
+            result = spectral.sweep(system, grid, "C", 25.0, best=0, jit=jit)
+            case["compiled" if jit else "uncompiled"] = {
+                "jit": result["jit"],
+                "compile_s": result["compile_seconds"],
+                "screening_s": result["seconds"],
+                "designs_per_second": result["designs"] / result["seconds"],
+                "without_an_answer": sum("message" in r for r in result["rows"]),
+            }
+    system = vehicle.VehicleSystem(configs.get(CONFIG), p, free=tuple(SWEEP_GRID))
+    grid = {k: np.geomspace(*bounds, SWEEP_VALUES) for k, bounds in SWEEP_GRID.items()}
+    start = time.perf_counter()
+    result = spectral.sweep(system, grid, "C", 25.0, best=0, jit=True)
+    out["designs_10_4"] = {
+        "case": f"{CONFIG}, {' x '.join([str(SWEEP_VALUES)] * 3)} designs of {', '.join(SWEEP_GRID)}, class C at "
+        "25 m/s, 2 threads, compiled",
+        "designs": result["designs"],
+        "jit": result["jit"],
+        "compile_s": result["compile_seconds"],
+        "screening_s": result["seconds"],
+        "whole_call_s": time.perf_counter() - start,
+        "without_an_answer": sum("message" in r for r in result["rows"]),
+    }
     return out
 
 

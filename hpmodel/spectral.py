@@ -56,11 +56,13 @@ from hpmodel.params import Parameters
 from hpmodel.vehicle import VehicleError, VehicleSystem
 
 __all__ = [
+    "BROYDEN_ITERATIONS",
     "check",
     "CHECK_CLASSES",
     "CHECK_KEYS",
     "CHECK_SPEEDS",
     "FREQUENCIES",
+    "HALVINGS",
     "fixed_point_residual",
     "hermite_grid",
     "Linearisation",
@@ -87,6 +89,7 @@ __all__ = [
     "stationary_metrics",
     "stein_slope",
     "time_domain",
+    "TOLERANCE",
     "transfer",
     "WEIGHTED",
 ]
@@ -100,9 +103,12 @@ POINTS = {2: 13, 4: 5}
 FREQUENCIES = 200
 #: the RMS strut velocity [m/s] the fixed point starts from (uncorrelated struts)
 START = 0.1
-#: the largest residual of a fixed point (:func:`fixed_point_residual`: [m/s] of two struts, [m^2/s^2] of four;
-#: Newton's tolerance 1e-10)
-RESIDUAL = 1e-8
+#: the largest residual of a fixed point (:func:`fixed_point_residual`: [m/s] of two struts, [m^2/s^2] of four):
+#: where a sweep's Broyden iterations stop (1e-7 of a roll-plane root) and what its rows accept; and Newton's
+#: tolerance, of the functions whose derivatives a design takes (by the implicit function theorem, at the root)
+RESIDUAL, TOLERANCE = 1e-8, 1e-10
+#: Broyden's iterations of a sweep's fixed point at most, and the halvings of a step whose residual is not finite
+BROYDEN_ITERATIONS, HALVINGS = 30, 6
 #: the shortest time [s] a time-domain run measures after its road has faded in
 MEASURED = 4.0
 #: the weighted accelerations: output, its ISO 2631-1 weighting and the metric's name (:func:`hpmodel.metrics.of_run`)
@@ -232,10 +238,10 @@ class Linearisation:
     of the vehicle linearised at ``R``; :attr:`solver` its Newton rootfinder (the derivatives of its root in ``P``
     by the implicit function theorem: exact); :attr:`response` ``(R, P) ->`` the RMS of each of :attr:`outputs` and
     the state matrix; :attr:`function` ``P -> (rms, A, R)``, all of it one function of the design variables ``P``
-    (the system's ``free``) with exact first and second derivatives; :meth:`screening` ``P -> (rms, A, residual)``
-    the same without raising where Newton fails (:func:`sweep`). The ride filters are applied to the accelerations'
-    spectra by their gains (:func:`hpmodel.metrics.gain`): the same weighted RMS as the filters' states would give,
-    without them in the state matrix."""
+    (the system's ``free``) with exact first and second derivatives; :meth:`screening` ``(R, P) -> (residual, rms,
+    A)`` a sweep's evaluation at an iterate of its own (Broyden's) fixed-point iterations (:func:`sweep`). The ride
+    filters are applied to the accelerations' spectra by their gains (:func:`hpmodel.metrics.gain`): the same weighted
+    RMS as the filters' states would give, without them in the state matrix."""
 
     def __init__(self, system: VehicleSystem, road_class: str, speed: float, points: int | None = None):
         inputs.choice(road_class, "road class", tuple(excitation.ROAD_CLASSES), SpectralError)
@@ -274,26 +280,21 @@ class Linearisation:
         velocity = self._covariance(A, B, C[velocities, :], D[velocities, :], road_class, speed, (1.0,) * k)
         self.residual = ca.Function("spectral_residual", [R, P], [fixed_point_residual(root, velocity)])
         self.solver = ca.rootfinder(
-            "spectral_fixed_point", "newton", self.residual, {"error_on_fail": True, "abstol": 1e-10}
+            "spectral_fixed_point", "newton", self.residual, {"error_on_fail": True, "abstol": TOLERANCE}
         )
         weightings = {name: weighting for name, weighting, _ in WEIGHTED}
         gains = tuple(weightings.get(name, 1.0) for name in self.outputs)
-        rms = ca.sqrt(ca.diag(self._covariance(A, B, C, D, road_class, speed, gains)))
+        covariance = self._covariance(A, B, C, D, road_class, speed, gains)
+        rms = ca.sqrt(ca.diag(covariance))
         self.response = ca.Function("spectral_response", [R, P], [rms, A], ["R", "P"], ["rms", "A"])
         #: the fixed point at the nominal design, the start of Newton's iterations at any other
         self.nominal = self._nominal()
         solved = self.solver(ca.DM(self.nominal), P)
         self.function = ca.Function("spectral_ride", [P], [*self.response(solved, P), solved], ["P"], ["rms", "A", "R"])
-        # the same without raising where Newton fails, its residual beside it: a sweep keeps the other designs
-        # (CasADi's fast_newton, which C code generation takes, for screening(jit=True))
-        tolerant = ca.rootfinder(
-            "spectral_fixed_point_tolerant",
-            "fast_newton",
-            self.residual,
-            {"error_on_fail": False, "abstol": 1e-10, "max_iter": 30},
-        )
-        solved = tolerant(ca.DM(self.nominal), P)
-        self._screened_outputs = (P, [*self.response(solved, P), ca.norm_inf(self.residual(solved, P))])
+        # the residual, the RMS and the state matrix from one covariance of every output (the struts' velocities
+        # among them, unweighted): a sweep's evaluation at each of its Broyden iterates
+        residual = fixed_point_residual(root, covariance[velocities, velocities])
+        self._screened_outputs = ([R, P], [residual, rms, A])
 
     @property
     def root_bounds(self) -> tuple[list[float], list[float]]:
@@ -336,13 +337,22 @@ class Linearisation:
         }
 
     def screening(self, jit: bool = False) -> ca.Function:
-        """``P -> (rms, A, residual)``: :attr:`function` without raising where Newton fails, the fixed point's
-        residual beside it (:func:`sweep`); with ``jit`` compiled to C and loaded (about 20 s once; each design
-        then 8 times as fast), RuntimeError where the compiler fails."""
-        P, outputs = self._screened_outputs
+        """``(R, P) -> (residual, rms, A)``: the fixed point's residual (:func:`fixed_point_residual`), the RMS of
+        :attr:`outputs` and the state matrix at the root ``R`` of the design ``P``, from one covariance (:func:`sweep`
+        evaluates it at every Broyden iterate); with ``jit`` compiled to C and loaded (a second or two in the roll
+        plane), RuntimeError where the compiler fails."""
+        args, outputs = self._screened_outputs
         options = simulation.jit_options("hpmodel_spectral_screening") if jit else {}
         with console.captured():
-            return ca.Function("spectral_screening", [P], outputs, ["P"], ["rms", "A", "residual"], options)
+            return ca.Function("spectral_screening", args, outputs, ["R", "P"], ["residual", "rms", "A"], options)
+
+    def nominal_jacobian(self) -> np.ndarray:
+        """The Jacobian of :attr:`residual` in the root at the nominal design's fixed point (Broyden's first
+        estimate in :func:`sweep`)."""
+        R, P = ca.MX.sym("R", len(self.nominal)), ca.MX.sym("P", self.system.expressions["P"].numel())
+        jacobian = ca.Function("spectral_residual_jacobian", [R, P], [ca.jacobian(self.residual(R, P), R)])
+        with console.captured():
+            return np.array(jacobian(ca.DM(self.nominal), self.system.free_values).full())
 
     def _nominal(self) -> tuple[float, ...]:
         """The fixed point's root at the system's nominal design, from :data:`START` on the diagonal."""
@@ -423,25 +433,29 @@ class Linearisation:
         two = self.system.mechanics.two_axles
         delay = ca.DM([self.system.params.axles.wheelbase / speed if two and c[0] == "r" else 0.0 for c in corners])
         side = ca.DM([[float(c[-1] == s) for s in "lr"] for c in corners])  # the track under each tyre
-        a, b, c, d = (
+        a, squared, b, c, d = (
             ca.SX.sym("A", n, n),
+            ca.SX.sym("A2", n, n),
             ca.SX.sym("B", n, B.shape[1]),
             ca.SX.sym("C", m, n),
             ca.SX.sym("D", m, D.shape[1]),
         )
         w, dw, coherence, gain = ca.SX.sym("w"), ca.SX.sym("dw"), ca.SX.sym("gamma"), ca.SX.sym("gain", m)
         shown, rates = slice(0, tracks), slice(tracks, 2 * tracks)
-        y = ca.solve(a @ a + w**2 * ca.SX.eye(n), ca.horzcat(b[:, shown], w * b[:, rates]))
+        y = ca.solve(squared + w**2 * ca.SX.eye(n), ca.horzcat(b[:, shown], w * b[:, rates]))
         real = (c @ (w * y[:, rates] - a @ y[:, shown]) + d[:, shown]) * ca.repmat(gain, 1, tracks)
         imag = (c @ (-a @ y[:, rates] - w * y[:, shown]) + w * d[:, rates]) * ca.repmat(gain, 1, tracks)
         cos, sin = ca.diag(ca.cos(w * delay)) @ side, ca.diag(ca.sin(w * delay)) @ side
         real, imag = real @ cos + imag @ sin, imag @ cos - real @ sin
         S = ca.vertcat(ca.horzcat(1, coherence), ca.horzcat(coherence, 1))
         one = ca.Function(
-            "spectral_frequency", [a, b, c, d, w, dw, coherence, gain], [dw * (real @ S @ real.T + imag @ S @ imag.T)]
+            "spectral_frequency",
+            [a, squared, b, c, d, w, dw, coherence, gain],
+            [dw * (real @ S @ real.T + imag @ S @ imag.T)],
         )
-        return one.map("spectral_frequencies", "serial", freq.size, [0, 1, 2, 3], [0])(
+        return one.map("spectral_frequencies", "serial", freq.size, [0, 1, 2, 3, 4], [0])(
             A,
+            A @ A,  # once, not at each frequency
             B,
             C,
             D,
@@ -461,8 +475,8 @@ def ride(system: VehicleSystem, road_class: str = "C", speed: float = 25.0, poin
     rms, A = (np.array(x.full()) for x in linear.response(R, linear.system.free_values))
     root = np.array(ca.DM(root_matrix(R.tolist(), linear.struts)))
     sigma = np.sqrt(np.diag(root @ root))
-    pole = _unstable_pole(A)
-    if pole is not None:
+    pole = complex(_unstable_poles(A))
+    if not np.isnan(pole):
         raise hm.ModelError(
             f"{system.config.name}: the statistically linearised vehicle is unstable at RMS strut velocities "
             f"{', '.join(f'{x:.3g}' for x in sigma)} m/s (a pole at {pole:.3g} 1/s)"
@@ -501,10 +515,10 @@ def outside(metrics: dict) -> list[str]:
 #: largest number of designs of one sweep, and the designs per mapped call (one progress step)
 MAX_SWEEP, SWEEP_CHUNK = 100_000, 64
 #: seconds a design of a sweep takes on 2 threads by the number of struts, uncompiled and compiled (benchmarks
-#: ``--only spectral-sweep``: the roll plane 7 and 46 designs a second, rounded up; two axles, 625 nodes a quadrature,
-#: 2.4 s a design uncompiled, 0.18 s compiled after 11 minutes of compilation: measured on 2 shared cores), and the
-#: largest estimated work [s] of one sweep (refused above)
-SECONDS_PER_DESIGN = {(2, False): 0.15, (2, True): 0.025, (4, False): 2.5, (4, True): 0.2}
+#: ``--only spectral-sweep``, rounded up: the roll plane 58 and 380 designs a second over 64 orifice areas, 10^4
+#: designs of three variables in 6.0 s compiled; two axles, 625 nodes a quadrature, 8.6 and 48 a second: measured on
+#: 2 shared cores), and the largest estimated work [s] of one sweep (refused above)
+SECONDS_PER_DESIGN = {(2, False): 0.02, (2, True): 0.003, (4, False): 0.2, (4, True): 0.03}
 SWEEP_LIMIT = 4 * 3600.0
 
 
@@ -528,9 +542,10 @@ def sweep(
     """The spectral ride metrics of every design of ``grid`` (names of the system's ``free`` -> values; their
     Cartesian product) on the ISO 8608 road of ``road_class`` at ``speed``, ranked by the weighted vertical RMS,
     and the time domain's check (:func:`time_domain`, ``seeds`` roads of ``duration`` s) of the ``best`` of them.
-    One call of the mapped :meth:`Linearisation.screening` per :data:`SWEEP_CHUNK` designs over ``threads``
-    threads (with ``jit`` compiled to C first, where a compiler works); a design whose fixed point fails, or whose
-    linearisation is unstable, keeps its row with its ``message`` and never takes the others with it. Returns
+    The fixed points by Broyden's method, every design at once (:func:`_broyden`: the mapped
+    :meth:`Linearisation.screening` over ``threads`` threads, with ``jit`` compiled to C first where a compiler
+    works); a design whose fixed point fails, or whose linearisation is unstable, keeps its row with its ``message``
+    and never takes the others with it. Returns
     ``designs``, ``seconds`` (the screening's), ``jit`` ("off", "compiled" or "not compiled: ..." and why) with
     ``compile_seconds``, ``rows`` (every design, ranked, the failed ones last) and ``best`` (the checked ones, with
     ``time.*``, ``difference.*`` and ``limits``)."""
@@ -552,7 +567,6 @@ def sweep(
             f"limit {SWEEP_LIMIT / 3600:g} h): take fewer values"
         )
     linear = Linearisation(system, road_class, speed)
-    n = linear.system.expressions["X"].numel()
     began, compiled = clock.perf_counter(), "off"
     if jit:
         try:
@@ -564,17 +578,10 @@ def sweep(
     compile_seconds = clock.perf_counter() - began
     designs = np.array(list(itertools.product(*values)), float).reshape(count, len(names))
     began = clock.perf_counter()
-    rms, A, residual = (np.empty((count, k)) for k in (len(linear.outputs), n * n, 1))
-    for start in console.progress(range(0, count, SWEEP_CHUNK), description="spectral sweep"):
-        part = slice(start, min(start + SWEEP_CHUNK, count))
-        try:
-            with console.captured():
-                rms[part], A[part], residual[part] = simulation.mapped_call(screening, (designs[part],), threads)
-        except RuntimeError:  # an algebraic variable not found at a node raises: then the chunk's designs one by one
-            for i in range(part.start, part.stop):
-                rms[i], A[i], residual[i] = _screened_alone(screening, designs[i])
+    roots, residual, rms, A = _broyden(linear, screening, values, designs, threads)
     seconds = clock.perf_counter() - began
-    rows = [_screened(dict(zip(names, x.tolist())), *at, linear) for x, *at in zip(designs, rms, A, residual)]
+    verdicts = zip(rms, residual, *_verdicts(linear, roots, A))
+    rows = [_screened(dict(zip(names, x.tolist())), *at, linear) for x, at in zip(designs, verdicts)]
     key = "spectral.weighted_rms_vertical_m_per_s2"
     rows.sort(key=lambda r: (key not in r, r.get(key, 0.0)))
     checked = []
@@ -606,36 +613,183 @@ def _against(spectral_metrics: dict, time_metrics: dict) -> dict:
     return out
 
 
-def _unstable_pole(A: np.ndarray) -> complex | None:
-    """The pole of the state matrix ``A`` with the largest real part where that part is positive (a neutral mode,
-    the oil volume kept, is no instability), else None."""
+def _unstable_poles(A: np.ndarray) -> np.ndarray:
+    """The pole of each state matrix of ``A`` (shape ``(..., n, n)``) with the largest real part where that part is
+    positive (a neutral mode, the oil volume kept, is no instability), else NaN."""
     poles = np.linalg.eigvals(A)
-    pole = poles[np.argmax(poles.real)]
-    return pole if pole.real > 1e-9 * np.max(np.abs(poles)) else None
+    pole = np.take_along_axis(poles, np.argmax(poles.real, axis=-1)[..., None], axis=-1)[..., 0]
+    return np.where(pole.real > 1e-9 * np.max(np.abs(poles), axis=-1), pole, np.nan)
 
 
-def _screened_alone(screening: ca.Function, design: np.ndarray) -> tuple[np.ndarray, ...]:
-    """One design's screening outputs, NaN where its evaluation raised (an algebraic variable not found)."""
+def _broyden(
+    linear: Linearisation, screening: ca.Function, values: list[np.ndarray], designs: np.ndarray, threads: int
+) -> tuple[np.ndarray, ...]:
+    """The fixed points of the ``designs``, the Cartesian grid of ``values`` (C order), by Broyden's ("good")
+    method, step by step of a continuation over the grid (:func:`_paths`) from the design nearest the nominal one
+    (its values' logarithms nearest), which starts from the nominal design's root and its exact Jacobian
+    (:meth:`Linearisation.nominal_jacobian`): each step's designs at once, each from the line through its two
+    neighbours' roots one and two values back (an error of the spacing squared; the one neighbour's root next to
+    the start) and its neighbour's Jacobian estimate. A design still unsolved, its neighbour failed or its
+    iterations past :data:`BROYDEN_ITERATIONS`, is tried again from the nominal root and Jacobian, then by Newton's
+    method from the nominal root (:attr:`Linearisation.solver`), and where that fails too keeps its residual (its
+    row then says so). Returns the roots, the residuals' largest entries, the RMS and the state matrices (by
+    columns), one row a design."""
+    shape = tuple(len(v) for v in values)
+    centre = tuple(int(np.argmin(np.abs(np.log(v / x)))) for v, x in zip(values, linear.system.free_values))
+    count, start, jacobian = len(designs), np.asarray(linear.nominal), linear.nominal_jacobian()
+    R, B = np.tile(start, (count, 1)), np.tile(jacobian, (count, 1, 1))
+    norm = np.full(count, np.inf)
+    rms, A = (np.full((count, screening.numel_out(i)), np.nan) for i in (1, 2))
+    progress = console.progress(total=count, description="spectral sweep")
+    for members, parents, grandparents in _paths(shape, centre):
+        ok = (parents >= 0) & (norm[parents] <= RESIDUAL)  # from the neighbours that were solved
+        line = ok & (grandparents >= 0) & (norm[grandparents] <= RESIDUAL)
+        R[members[ok]], B[members[ok]] = R[parents[ok]], B[parents[ok]]
+        R[members[line]] = 2 * R[parents[line]] - R[grandparents[line]]  # the line through the two
+        R[members], B[members], norm[members], rms[members], A[members] = _broyden_level(
+            screening, designs[members], R[members], B[members], threads
+        )
+        progress.update(members.size)
+    again = np.flatnonzero(~(norm <= RESIDUAL))  # once more from the nominal design's root and Jacobian
+    if again.size:
+        R[again], B[again], norm[again], rms[again], A[again] = _broyden_level(
+            screening, designs[again], np.tile(start, (again.size, 1)), np.tile(jacobian, (again.size, 1, 1)), threads
+        )
+    progress.close()
+    for i in np.flatnonzero(~(norm <= RESIDUAL)):  # Newton's method for what Broyden's left unsolved
+        try:
+            with console.captured():
+                root = np.array(linear.solver(ca.DM(linear.nominal), designs[i]).full()).ravel()
+        except RuntimeError:
+            continue
+        r, rms[i], A[i] = (x[0] for x in _screened_at(screening, root[None], designs[i][None]))
+        R[i], norm[i] = root, _largest(r[None])[0]
+    return R, norm, rms, A
+
+
+def _broyden_level(
+    screening: ca.Function, designs: np.ndarray, R: np.ndarray, B: np.ndarray, threads: int
+) -> tuple[np.ndarray, ...]:
+    """Broyden's iterations of the ``designs`` (rows) at once from their roots ``R`` and Jacobian estimates ``B``:
+    each design's estimate updated by its own steps, ``B += (dr - B s) s^T / s^T s``; a step to a residual that is
+    not finite halved (:data:`HALVINGS` times at most); a design stops once its residual is at most
+    :data:`RESIDUAL`. One evaluation of :meth:`Linearisation.screening` a design and iteration, which gives the RMS
+    and the state matrix there too (Newton's method takes the residual's Jacobian besides, 8 evaluations' cost).
+    Returns the roots, the estimates, the residuals' largest entries, the RMS and the state matrices."""
+    R, B = R.copy(), B.copy()
+    r, rms, A = _screened_at(screening, R, designs, threads)
+    norm = _largest(r)
+    for _ in range(BROYDEN_ITERATIONS):
+        live = np.flatnonzero((norm > RESIDUAL) & np.isfinite(norm))
+        if not live.size:
+            break
+        step = -np.linalg.solve(B[live], r[live][..., None])[..., 0]
+        trial = _screened_at(screening, R[live] + step, designs[live], threads)
+        for _ in range(HALVINGS):  # halve the steps whose residual is not finite, those designs only
+            again = np.flatnonzero(~np.isfinite(_largest(trial[0])))
+            if not again.size:
+                break
+            step[again] /= 2
+            retried = _screened_at(screening, R[live][again] + step[again], designs[live][again], threads)
+            for out, value in zip(trial, retried):
+                out[again] = value
+        change = trial[0] - r[live]
+        B[live] += (
+            np.einsum("di,dj->dij", change - np.einsum("dij,dj->di", B[live], step), step)
+            / np.einsum("di,di->d", step, step)[:, None, None]
+        )
+        R[live] += step
+        r[live], rms[live], A[live] = trial
+        norm = _largest(r)
+    return R, B, norm, rms, A
+
+
+def _paths(shape: tuple[int, ...], centre: tuple[int, ...]) -> list[tuple[np.ndarray, ...]]:
+    """The designs of a Cartesian grid of ``shape`` (flat indices, C order) by the steps a sweep solves them in, a
+    continuation from the design at the indices ``centre`` (the nominal design's nearest): one axis after another,
+    every design solved so far moved one value further along the axis (both ways) a step, each from its neighbour
+    one value back (``parent``) and the one two back (``grandparent``; -1 where there is none). Returns
+    ``(designs, parents, grandparents)`` a step (the first step's the centre alone, without either)."""
+    index = np.indices(shape).reshape(len(shape), -1)
+    centre = np.array(centre)[:, None]
+    steps = [(np.array([np.ravel_multi_index(tuple(centre[:, 0]), shape)]), np.array([-1]), np.array([-1]))]
+    for axis, n in enumerate(shape):
+        before = np.all(index[axis + 1 :] == centre[axis + 1 :], axis=0)  # the later axes still at the centre
+        distance = index[axis] - centre[axis, 0]
+        for k in range(1, n):
+            on = np.flatnonzero(before & (np.abs(distance) == k))
+            if not on.size:
+                break
+            back = index[:, on].copy()
+            back[axis] -= np.sign(distance[on])
+            parent = np.ravel_multi_index(tuple(back), shape)
+            back[axis] -= np.sign(distance[on])
+            grandparent = np.ravel_multi_index(tuple(back), shape) if k > 1 else np.full(on.size, -1)
+            steps.append((on, parent, grandparent))
+    return steps
+
+
+def _largest(residual: np.ndarray) -> np.ndarray:
+    """The largest absolute entry of each row of ``residual``, infinite where one is not finite."""
+    finite = np.all(np.isfinite(residual), axis=1)
+    return np.where(finite, np.max(np.abs(np.where(finite[:, None], residual, 0.0)), axis=1), np.inf)
+
+
+def _screened_at(screening: ca.Function, R: np.ndarray, designs: np.ndarray, threads: int = 1) -> list[np.ndarray]:
+    """:meth:`Linearisation.screening` at the roots ``R`` of the ``designs`` (rows), :data:`SWEEP_CHUNK` a mapped call
+    over ``threads`` threads; a chunk whose call raises (an algebraic variable not found at a node) then one design
+    at a time, NaN for each that raises."""
+    out = [np.full((len(R), screening.numel_out(i)), np.nan) for i in range(3)]
+    for start in range(0, len(R), SWEEP_CHUNK):
+        part = slice(start, min(start + SWEEP_CHUNK, len(R)))
+        try:
+            with console.captured():
+                values = simulation.mapped_call(screening, (R[part], designs[part]), threads)
+        except RuntimeError:
+            values = [
+                np.array(x) for x in zip(*(_screened_alone(screening, *at) for at in zip(R[part], designs[part])))
+            ]
+        for o, v in zip(out, values):
+            o[part] = v
+    return out
+
+
+def _screened_alone(screening: ca.Function, R: np.ndarray, design: np.ndarray) -> tuple[np.ndarray, ...]:
+    """One design's screening outputs at the root ``R``, NaN where its evaluation raised (an algebraic variable not
+    found)."""
     try:
         with console.captured():
-            return tuple(np.array(x.full()).ravel(order="F") for x in screening(design))
+            return tuple(np.array(x.full()).ravel(order="F") for x in screening(R, design))
     except RuntimeError:
-        return np.full(screening.numel_out(0), np.nan), np.full(screening.numel_out(1), np.nan), np.array([np.nan])
+        return tuple(np.full(screening.numel_out(i), np.nan) for i in range(3))
 
 
-def _screened(row: dict, rms: np.ndarray, A: np.ndarray, residual: np.ndarray, linear: Linearisation) -> dict:
-    """One design's row of :func:`sweep` from its screening (the RMS, the state matrix by columns, the fixed
-    point's residual [m^2/s^2], :data:`RESIDUAL` at most): its spectral metrics, or why it has none."""
-    if not (
-        np.isfinite(residual[0]) and residual[0] <= RESIDUAL and np.all(np.isfinite(rms)) and np.all(np.isfinite(A))
-    ):
-        return {
-            **row,
-            "message": f"no fixed point of the statistical linearisation (residual {residual[0]:.2g})",
-        }
-    n = linear.system.expressions["X"].numel()
-    pole = _unstable_pole(A.reshape(n, n, order="F"))
-    if pole is not None:
+def _verdicts(linear: Linearisation, roots: np.ndarray, A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Each design's (rows of ``roots`` and of the state matrices ``A`` by columns) smallest eigenvalue of its root
+    and its unstable pole (:func:`_unstable_poles`), NaN where they are not finite."""
+    n, k = linear.system.expressions["X"].numel(), linear.struts
+    finite = np.all(np.isfinite(roots), axis=1) & np.all(np.isfinite(A), axis=1)
+    smallest, poles = np.full(len(roots), np.nan), np.full(len(roots), np.nan, complex)
+    rows, columns = np.tril_indices(k)
+    order = np.lexsort((rows, columns))  # the lower triangle by columns, as the root's entries
+    matrices = np.zeros((int(finite.sum()), k, k))
+    matrices[:, rows[order], columns[order]] = matrices[:, columns[order], rows[order]] = roots[finite]
+    smallest[finite] = np.linalg.eigvalsh(matrices)[:, 0]
+    poles[finite] = _unstable_poles(np.transpose(A[finite].reshape(-1, n, n), (0, 2, 1)))
+    return smallest, poles
+
+
+def _screened(
+    row: dict, rms: np.ndarray, residual: float, smallest: float, pole: complex, linear: Linearisation
+) -> dict:
+    """One design's row of :func:`sweep` from its screening (the RMS, the fixed point's largest residual,
+    :data:`RESIDUAL` at most, the smallest eigenvalue of its root and its unstable pole, :func:`_verdicts`): its
+    spectral metrics, or why it has none."""
+    if not (np.isfinite(residual) and residual <= RESIDUAL and np.all(np.isfinite(rms)) and np.isfinite(smallest)):
+        return {**row, "message": f"no fixed point of the statistical linearisation (residual {residual:.2g})"}
+    if smallest <= 0:
+        return {**row, "message": "the fixed point's root is not positive definite (not the principal root)"}
+    if not np.isnan(pole):
         return {**row, "message": f"the statistically linearised vehicle is unstable (a pole at {pole:.3g} 1/s)"}
     out = linear.metrics(rms)
     return {**row, **{f"spectral.{k}": v for k, v in out.items()}, "warnings": outside(out)}

@@ -274,8 +274,8 @@ def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
     r.add_argument(
         "--jit",
         action="store_true",
-        help="with --sweep: compile the screening to C first (a C compiler; about 20 s once, each design then "
-        "about 8 times as fast)",
+        help="with --sweep: compile the screening to C first (a C compiler; about 1 s once in the roll plane, 5 s on "
+        "two axles; each design then about 6 times as fast)",
     )
     r.add_argument(
         "--check",

@@ -156,11 +156,12 @@ def test_a_sweep_ranks_every_design_and_checks_the_best_in_the_time_domain(swept
     key = "spectral.weighted_rms_vertical_m_per_s2"
     assert [r[key] for r in rows] == sorted(r[key] for r in rows)
     # each row is the spectral answer of the system built with that design (hpmodel.spectral.ride: its own
-    # fixed point, not the mapped screening), to Newton's tolerance
+    # fixed point by Newton's method, not the sweep's Broyden iterations), to the sweep's tolerance (RESIDUAL 1e-8
+    # m/s on a root of about 0.1 m/s)
     for r in rows:
         system = vehicle.VehicleSystem(configs.get("IC-I"), P.replace({"strut.orifice_area": r["strut.orifice_area"]}))
         answer = spectral.ride(system, "C", 25.0).metrics
-        assert {k: r[f"spectral.{k}"] for k in answer} == pytest.approx(answer, rel=1e-8)
+        assert {k: r[f"spectral.{k}"] for k in answer} == pytest.approx(answer, rel=1e-6)
     (best,) = swept["best"]
     assert best["strut.orifice_area"] == rows[0]["strut.orifice_area"]
     k = "weighted_rms_vertical_m_per_s2"
@@ -172,22 +173,64 @@ def test_a_design_whose_screening_raises_reads_as_no_answer(linear):
     # variable not found at a node would: NaN outputs, which the sweep's row then says has no fixed point
     z, p = ca.SX.sym("z"), ca.SX.sym("p")
     never = ca.rootfinder("never", "newton", ca.Function("g", [z, p], [z**2 + p]), {"error_on_fail": True})
-    x = ca.MX.sym("x")
-    screening = ca.Function("s", [x], [ca.repmat(never(0.5, x), 8, 1), ca.MX.zeros(4, 1), never(0.5, x)])
-    rms, A, residual = spectral._screened_alone(screening, np.array([1.0]))
-    assert rms.shape == (8,) and np.isnan(rms).all() and np.isnan(residual).all()
-    assert spectral._screened({}, rms, A, residual, linear)["message"].startswith("no fixed point")
+    R, x = ca.MX.sym("R", 3), ca.MX.sym("x")
+    screening = ca.Function("s", [R, x], [ca.repmat(never(0.5, x), 3, 1), ca.repmat(never(0.5, x), 8, 1), ca.MX(4, 1)])
+    residual, rms, A = spectral._screened_at(screening, np.ones((2, 3)), np.array([[1.0], [1.0]]))
+    assert rms.shape == (2, 8) and np.isnan(rms).all() and np.isnan(residual).all()
+    residual = spectral._largest(residual)
+    smallest, poles = spectral._verdicts(linear, np.ones((2, 3)), A)
+    assert spectral._screened({}, rms[0], residual[0], smallest[0], poles[0], linear)["message"].startswith(
+        "no fixed point"
+    )
 
 
 def test_a_design_without_an_answer_keeps_its_row_saying_why(linear):
-    # the screening's outputs of a design whose Newton iterations failed (a residual left) and of an unstable one
+    # a design whose fixed point was not found (a residual left), one whose root is not positive definite and an
+    # unstable one: their verdicts from the roots and the state matrices (by columns)
     n = linear.system.expressions["X"].numel()
-    failed = spectral._screened({"x": 1.0}, np.ones(8), np.zeros(n * n), np.array([0.3]), linear)
+    failed = spectral._screened({"x": 1.0}, np.ones(8), 0.3, 0.1, np.nan, linear)
     assert failed["message"].startswith("no fixed point") and "spectral.dynamic_tyre_load_ratio" not in failed
     A = -np.eye(n)
-    A[0, 0] = 1.0
-    unstable = spectral._screened({"x": 1.0}, np.ones(8), A.ravel(), np.array([0.0]), linear)
+    A[0, 0] = 1.0  # a pole at +1 1/s
+    roots = np.array([[0.1, 0.0, 0.1], [0.1, 0.2, 0.1]])  # the second's eigenvalues -0.1 and 0.3 (closed form)
+    smallest, poles = spectral._verdicts(linear, roots, np.stack([A.ravel(order="F"), -np.eye(n).ravel()]))
+    assert smallest == pytest.approx([0.1, -0.1]) and poles[0] == 1.0 and np.isnan(poles[1])
+    unstable = spectral._screened({"x": 1.0}, np.ones(8), 0.0, smallest[0], poles[0], linear)
     assert "unstable (a pole at 1" in unstable["message"]
+    indefinite = spectral._screened({"x": 1.0}, np.ones(8), 0.0, smallest[1], poles[1], linear)
+    assert "not positive definite" in indefinite["message"]
+
+
+def test_the_continuation_over_a_grid_solves_each_design_once_after_its_neighbours():
+    # the 3 x 5 grid from its design (1, 3): every design exactly once, each after its parent and grandparent, its
+    # neighbours one and two values back along one axis (none two back next to the centre)
+    steps = spectral._paths((3, 5), (1, 3))
+    assert steps[0][0].tolist() == [np.ravel_multi_index((1, 3), (3, 5))]
+    seen = set(steps[0][0].tolist())
+    for members, parents, grandparents in steps[1:]:
+        for m, p, g in zip(members, parents, grandparents):
+            m, p = np.unravel_index(m, (3, 5)), np.unravel_index(p, (3, 5))
+            assert np.abs(np.subtract(m, p)).sum() == 1 and np.ravel_multi_index(p, (3, 5)) in seen
+            if g >= 0:
+                g = np.unravel_index(g, (3, 5))
+                assert np.array_equal(np.subtract(m, p), np.subtract(p, g)) and np.ravel_multi_index(g, (3, 5)) in seen
+        assert not seen & set(members.tolist())
+        seen |= set(members.tolist())
+    assert seen == set(range(15)) and sum(len(step[0]) for step in steps) == 15
+
+
+def test_broyden_s_fixed_points_equal_newton_s(linear, monkeypatch):
+    # one Broyden iteration at most: every design falls back to Newton's method (the rootfinder of
+    # hpmodel.spectral.Linearisation.solver); the same fixed points as Broyden's own to their tolerances
+    values = [np.array([3e-5, 1e-4]), np.array([0.015, 0.03])]
+    designs = np.array([[3e-5, 0.015], [3e-5, 0.03], [1e-4, 0.015], [1e-4, 0.03]])
+    screening = linear.screening()
+    broyden = spectral._broyden(linear, screening, values, designs, 1)
+    monkeypatch.setattr(spectral, "BROYDEN_ITERATIONS", 1)
+    newton = spectral._broyden(linear, screening, values, designs, 1)
+    assert np.all(broyden[1] <= spectral.RESIDUAL) and np.all(newton[1] <= spectral.TOLERANCE)
+    assert broyden[0] == pytest.approx(newton[0], rel=1e-6)  # RESIDUAL 1e-8 m/s on roots of about 0.1 m/s
+    assert broyden[2] == pytest.approx(newton[2], rel=1e-6)
 
 
 @pytest.mark.parametrize(
@@ -203,7 +246,6 @@ def test_a_design_without_an_answer_keeps_its_row_saying_why(linear):
         (["--sweep", "strut.orifice_area=2e-5:3e-4:1"], "give LOWER < UPPER with N > 1 values"),
         (["--sweep", "strut.orifice_area=2e-5:3e-4:3", "--set", "strut.orifice_area=1e-4"], "which --set also sets"),
         (["--sweep", "valve.area_ratio=1:2:3"], "valve.area_ratio needs the damping valve"),
-        (["--sweep", "strut.orifice_area=2e-5:3e-4:100000"], "would take about 4.2 h to screen"),
     ],
 )
 def test_bad_sweeps_are_refused(argv, message, capsys):
@@ -211,6 +253,14 @@ def test_bad_sweeps_are_refused(argv, message, capsys):
 
     assert main(["ride", "--config", "IC-I", *argv]) == 2
     assert message in capsys.readouterr().err
+
+
+def test_a_sweep_estimated_above_its_limit_is_refused_before_any_work(capsys):
+    from hpmodel.cli import main
+
+    # 10^5 designs of a four-wheel circuit at 0.2 s each (spectral.SECONDS_PER_DESIGN, uncompiled): 5.6 h, above 4 h
+    assert main(["ride", "--config", "full-UC", "--sweep", "strut.orifice_area=2e-5:3e-4:100000"]) == 2
+    assert "100,000 designs would take about 5.6 h to screen" in capsys.readouterr().err
 
 
 def test_a_sweep_of_a_variable_the_configuration_lacks_is_refused(capsys):
@@ -226,19 +276,17 @@ def test_a_sweep_s_rows_say_where_the_linear_answer_is_outside_its_assumptions(l
     load = vehicle.static_tyre_load(P)
     assert linear.outputs == ("xdd_s", "thetadd_s", "x_l", "x_r", "F_tl", "F_tr", "v_l", "v_r")
     rms = np.array([1.0, 0.1, 0.005, 0.005, 0.6 * load, 0.6 * load, 0.2, 0.2])
-    n = linear.system.expressions["X"].numel()
-    row = spectral._screened({}, rms, -np.eye(n).ravel(), np.array([0.0]), linear)
+    row = spectral._screened({}, rms, 0.0, 0.1, np.nan, linear)
     assert any("the tyres leave the road" in w for w in row["warnings"])
 
 
-@pytest.mark.slow  # 25 s: the screening's compilation
 def test_a_compiled_sweep_equals_the_uncompiled_one(swept):
     system = vehicle.VehicleSystem(configs.get("IC-I"), P, free=("strut.orifice_area",))
     compiled = spectral.sweep(system, {"strut.orifice_area": [3e-5, 1e-4, 2.5e-4]}, "C", 25.0, best=0, jit=True)
     assert compiled["jit"] == "compiled"
-    for a, b in zip(compiled["rows"], swept["rows"]):  # the same C of the same expressions: to rounding
-        assert a.pop("warnings") == b["warnings"]
-        assert a == pytest.approx({k: v for k, v in b.items() if k != "warnings"}, rel=1e-12)
+    for a, b in zip(compiled["rows"], swept["rows"]):  # the same C of the same expressions: to the sweep's tolerance
+        assert a.pop("warnings") == b["warnings"]  # (RESIDUAL 1e-8 m/s on a root of 0.1 m/s, one iteration apart)
+        assert a == pytest.approx({k: v for k, v in b.items() if k != "warnings"}, rel=1e-6)
 
 
 def test_a_sweep_without_a_compiler_runs_uncompiled_and_says_why(monkeypatch):
