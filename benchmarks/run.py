@@ -27,8 +27,8 @@ Cases (IC-I, derived model, out-of-phase bump of eq 4.3, 10 s):
 * spectral (issue 24): the spectral ride metrics of one design against the time domain's mean of 4 roads;
 * spectral-design (issue 24): the spectral function of 3 design variables, its exact gradient and Hessian; the
   benchmark's 3-variable design by the spectral method and by spectral+time, beside the time method's record;
-  the time method's gradient by adjoint sensitivities (CasADi's choice) against forward ones forced; a 10-point
-  front by the spectral method;
+  the time method's gradient by adjoint sensitivities (CasADi's choice) against forward ones forced;
+* spectral-front (issue 24): the 10-point front of the design group by the spectral and the time method;
 * spectral-sweep (issue 24): ``hpmodel ride --sweep``'s screening of 64 designs (the roll plane's and two axles'),
   uncompiled and compiled to C, and of 10^4 designs (compiled);
 * spectral-four-wheel (issue 24): the spectral answer of a four-wheel circuit against the time domain's mean of 4
@@ -646,6 +646,7 @@ GROUPS = (
     "circuits",
     "spectral",
     "spectral-design",
+    "spectral-front",
     "spectral-sweep",
     "spectral-four-wheel",
     "gas",
@@ -710,12 +711,28 @@ def spectral_design_costs(p: Parameters, repeat: int) -> dict:
     forced = problem.objective.forward(3)  # forward sensitivities, one direction per variable
     forward = ca.Function("forward", [z], [forced(z, problem.objective(z), ca.DM.eye(3))])
     out["time_gradient_5s_road_forward_s"], _ = median_time(lambda: forward(x), 1)
+    return out
+
+
+def spectral_front_costs(p: Parameters) -> dict:
+    """Issue 24: the 10-point ride-roll front of ``design_costs`` (IC-I's orifice area, class C at 25 m/s, a 2 s
+    road, roll limits 0.045-0.07 rad) by the spectral method and by the time method, side by side: each one NLP for
+    all its limits, warm-started (``design.pareto``); the seconds, the points found, each point's Ipopt iterations
+    and the optima judged (the distinct ones: a limit the previous optimum meets shares its judge)."""
     limits = np.linspace(0.045, 0.07, 10)
-    start = time.perf_counter()
-    _, front = design.pareto(
-        CONFIG, {"strut.orifice_area": (2e-5, 3e-4)}, limits, p, ("C", 25.0, 2.0, 1), method="spectral"
-    )
-    out["front_10_points_spectral"] = {"s": time.perf_counter() - start, "found": sum(r.success for r in front)}
+    out = {"case": f"{CONFIG}, orifice area, class C at 25 m/s for 2 s, roll limits 0.045-0.07 rad, 10 points"}
+    for method in ("spectral", "time"):
+        start = time.perf_counter()
+        _, front = design.pareto(
+            CONFIG, {"strut.orifice_area": (2e-5, 3e-4)}, limits, p, ("C", 25.0, 2.0, 1), method=method
+        )
+        out[method] = {
+            "s": time.perf_counter() - start,
+            "found": sum(r.success for r in front),
+            "iterations": [r.iterations for r in front],
+            "hessian": front[0].hessian,
+            "judged": len({tuple(r.variables.items()) for r in front}),
+        }
     return out
 
 
@@ -907,6 +924,8 @@ def main(argv=None) -> int:
         report["spectral"] = spectral_costs(p, args.repeat)
     if args.only in (None, "spectral-design"):
         report["spectral_design"] = spectral_design_costs(p, args.repeat)
+    if args.only in (None, "spectral-front"):
+        report["spectral_front"] = spectral_front_costs(p)
     if args.only in (None, "spectral-sweep"):
         report["spectral_sweep"] = spectral_sweep_costs(p)
     if args.only in (None, "spectral-four-wheel"):

@@ -22,9 +22,10 @@ re-simulated by :func:`hpmodel.simulation.simulate` to confirm the optimiser's n
 
 ``method="spectral"`` replaces the road run by the spectral ride metrics of the statistically linearised
 vehicle on the road's class and speed (:class:`hpmodel.spectral.Linearisation`): explicit functions of the
-design with exact first and second derivatives, so Ipopt runs with the exact Hessian; ``"spectral+time"``
-starts the time-domain optimisation at the spectral optimum. Either way the re-simulation judges the optimum
-on the road and reports the difference.
+design with exact first and second derivatives, so Ipopt runs with the exact Hessian (from two variables on:
+:meth:`Problem.hessian`); ``"spectral+time"`` starts the time-domain optimisation at the spectral optimum. Either
+way the re-simulation judges the optimum on the road and reports the difference. A front (:func:`pareto`) solves
+one NLP for all its roll limits (:class:`Nlp`), each limit from the previous optimum, warm-started where it holds.
 
 The optimisation runs the thesis' assumption set (no stops, linear tyres: with stops a design could buy
 its ride from them); the re-simulation also runs the optimum with the physical limits on and reports the
@@ -76,8 +77,10 @@ __all__ = [
     "FRONT_VALVES",
     "FRONT_VARIABLES",
     "fronts",
+    "HESSIANS",
     "IPOPT",
     "METHODS",
+    "Nlp",
     "OBJECTIVES",
     "OptimisationError",
     "optimise",
@@ -90,6 +93,7 @@ __all__ = [
     "SECONDS_PER_SAMPLE",
     "VARIABLES",
     "variable_range",
+    "WARM_START",
     "applicable",
     "work",
 ]
@@ -154,11 +158,29 @@ RTOL, ATOL = 1e-7, 1e-8
 #: Ipopt's options: limited-memory Hessian (second-order sensitivities would cost n^2 more), and its
 #: tolerances
 IPOPT = {"ipopt.hessian_approximation": "limited-memory", "ipopt.tol": 1e-6, "ipopt.acceptable_tol": 1e-4}
+#: Ipopt's warm start along a front (each limit from the previous limit's optimum and multipliers): the start kept
+#: (bound pushes of 1e-9) and a small barrier parameter, so that a limit the previous optimum already meets is met at
+#: once (Ipopt's documented recipe; a cold start takes 10-20 iterations to the same point)
+WARM_START = {
+    "ipopt.warm_start_init_point": "yes",
+    "ipopt.warm_start_bound_push": 1e-9,
+    "ipopt.warm_start_bound_frac": 1e-9,
+    "ipopt.warm_start_slack_bound_push": 1e-9,
+    "ipopt.warm_start_slack_bound_frac": 1e-9,
+    "ipopt.warm_start_mult_bound_push": 1e-9,
+    "ipopt.mu_init": 1e-6,
+}
+#: Ipopt's Hessian of a design (:func:`optimise`'s ``hessian``; :meth:`Problem.hessian`)
+HESSIANS = {
+    "auto": "exact for the spectral method with two variables or more, else limited-memory",
+    "exact": "second-order derivatives (the spectral method; not with a DAE roll step: valves or links)",
+    "limited-memory": "Ipopt's quasi-Newton updates",
+}
 #: how a design's road metrics are computed (:func:`optimise`'s ``method``)
 METHODS = {
     "time": "the road run integrated with its sensitivities (adjoint for the objective), limited-memory Hessian",
     "spectral": "the spectral metrics of the statistically linearised vehicle (hpmodel.spectral), exact Hessian "
-    "(limited-memory where the roll step is a DAE)",
+    "(limited-memory for one variable or where the roll step is a DAE)",
     "spectral+time": "the spectral optimum as the start of the time-domain optimisation",
 }
 
@@ -343,9 +365,17 @@ class Problem:
         valve: valves.Valve | None = None,
         spectrum: tuple[str, float] | None = None,
         gas: str = "polytropic",
+        hessian: str = "auto",
     ):
         self.names = names
         self.params = params
+        #: the Hessian asked for (a name of :data:`HESSIANS`; :meth:`hessian`)
+        self.hessian_choice = inputs.choice(hessian, "hessian", tuple(HESSIANS), DesignError)
+        if hessian == "exact" and spectrum is None:
+            raise DesignError(
+                "the exact Hessian goes with the spectral method (the time method's would take the road run's "
+                "second-order sensitivities): use hessian auto or limited-memory"
+            )
         #: the gas law of the struts (:data:`hpmodel.gas.LAWS`)
         self.gas = gas
         base = dict(params=params, model=model, valve=valve, assumptions=vehicle.THESIS, free=names, gas=gas)
@@ -359,6 +389,9 @@ class Problem:
         P = ca.MX.sym("P", len(names))
         self.objective = ca.Function("objective", [P], [self.road(P)[0]], ["P"], ["weighted_rms"])
         self.peak_roll = self._roll()
+        self._nlps: dict[tuple, Nlp] = {}
+        #: the re-simulations (:func:`resimulate`) of the optima solved so far, by their variables
+        self.judged: dict[tuple, dict] = {}
 
     @staticmethod
     def _goal_of(name: str, road):
@@ -370,36 +403,65 @@ class Problem:
         return ca.sqrt(ca.sumsqr(ratios) / ratios.numel())
 
     def hessian(self, roll_limit: float | None) -> str:
-        """Ipopt's Hessian of this problem: "exact" for the spectral method (the objective and the road limits are
-        explicit functions of the design, the roll limit's step run by second-order sensitivities) unless that
-        step run is a DAE, with valves or links (IDAS's second-order sensitivities fail there:
-        Invalid_Number_Detected), else "limited-memory"."""
-        exact = self.method == "spectral" and (roll_limit is None or not self.roll.algebraic)
+        """Ipopt's Hessian of this problem: "exact" for the spectral method with two design variables or more (the
+        objective and the road limits are explicit functions of the design, the roll limit's step run by
+        second-order sensitivities: the benchmark's 3-variable design converges in 20 iterations, and exceeds 50
+        with limited-memory updates along its flat valley) unless that step run is a DAE, with valves or links
+        (IDAS's second-order sensitivities fail there: Invalid_Number_Detected); else "limited-memory": the time
+        method, and the spectral method of one variable, whose Hessian reduced to the fixed point's constraints is a
+        scalar the secant updates capture (a 10-point front: 58 iterations in 15 s, against 47 exact ones at 0.5 s
+        each in 34 s, the same optima to 1e-7). That is ``"auto"``; ``"exact"`` and ``"limited-memory"`` asked for
+        (:data:`HESSIANS`) are taken as they are, the exact one refused (:class:`DesignError`) where the roll step is
+        a DAE."""
+        dae = roll_limit is not None and bool(self.roll.algebraic)
+        if self.hessian_choice == "exact" and dae:
+            raise DesignError(
+                f"{self.roll.config.name}: no exact Hessian under a roll limit with valves or links (IDAS gives no "
+                "second-order sensitivities of the step run): use hessian auto or limited-memory"
+            )
+        if self.hessian_choice != "auto":
+            return self.hessian_choice
+        exact = self.method == "spectral" and len(self.names) > 1 and not dae
         return "exact" if exact else "limited-memory"
 
-    def formulation(self, P: ca.MX, start: np.ndarray) -> tuple:
-        """The road outputs of the NLP at the design ``P`` and the unknowns they add, ``(road, Y, y0, lby, uby,
-        h, lbh, ubh)``: for the time method :attr:`road` at ``P`` and none; for the spectral method the fixed point's
-        root ``R`` (:class:`hpmodel.spectral.Linearisation`) as unknowns ``Y`` of the NLP, its residual ``= 0`` and
-        the root's positive definiteness (:meth:`hpmodel.spectral.Linearisation.definite`) as constraints ``h`` and
-        the outputs explicit in ``(P, R)`` (the simultaneous form: no rootfinder inside the
-        NLP's functions, whose derivatives are then those of explicit expressions), started at the root of the
-        start design ``start`` (the nominal design's where Newton's method finds none there)."""
+    def formulation(self, P: ca.MX) -> tuple:
+        """The road outputs of the NLP at the design ``P`` and the unknowns they add, ``(road, Y, lby, uby, h, lbh,
+        ubh)``: for the time method :attr:`road` at ``P`` and none; for the spectral method the fixed point's root
+        ``R`` (:class:`hpmodel.spectral.Linearisation`) as unknowns ``Y`` of the NLP, its residual ``= 0`` and the
+        root's positive definiteness (:meth:`hpmodel.spectral.Linearisation.definite`) as constraints ``h`` and the
+        outputs explicit in ``(P, R)`` (the simultaneous form: no rootfinder inside the NLP's functions, whose
+        derivatives are then those of explicit expressions); their start :meth:`root_start`."""
         if self.method == "time":
-            return self.road(P), ca.MX(0, 1), [], [], [], ca.MX(0, 1), [], []
+            return self.road(P), ca.MX(0, 1), [], [], ca.MX(0, 1), [], []
         R = ca.MX.sym("R", len(self.linear.nominal))
-        try:
-            with console.captured():
-                y0 = np.array(self.linear.function(start)[2].full()).ravel()
-        except RuntimeError:  # no fixed point from the nominal one's at this start: Ipopt's constraints find it
-            y0 = np.array(self.linear.nominal)
         road = self._spectral_outputs(self.linear.response(R, P)[0])
         residual = self.linear.residual(R, P)
         definite, floor = self.linear.definite(R)
         h = ca.vertcat(residual, definite)
         lbh = np.concatenate([np.zeros(residual.numel()), floor])
         ubh = np.concatenate([np.zeros(residual.numel()), np.full(floor.size, np.inf)])
-        return road, R, y0, *self.linear.root_bounds, h, lbh, ubh
+        return road, R, *self.linear.root_bounds, h, lbh, ubh
+
+    def root_start(self, start: np.ndarray) -> np.ndarray:
+        """The start of :meth:`formulation`'s unknowns at the design ``start``: none for the time method; for the
+        spectral method the fixed point's root there (the nominal design's where Newton's method finds none there:
+        Ipopt's constraints find it)."""
+        if self.method == "time":
+            return np.zeros(0)
+        try:
+            with console.captured():
+                return np.array(self.linear.function(start)[2].full()).ravel()
+        except RuntimeError:
+            return np.array(self.linear.nominal)
+
+    def nlp(self, b: dict, roll: bool, road_limits: dict, objective: str, max_iterations: int, warm: bool) -> Nlp:
+        """The NLP of this problem over the bounds ``b``, with the roll limit or without (``roll``), under the
+        ``road_limits``, minimising ``objective``: built once for each of these and kept (:class:`Nlp`; a front
+        solves one for all its limits), ``warm`` for Ipopt's warm start (:data:`WARM_START`)."""
+        key = (tuple(b.items()), roll, tuple(road_limits.items()), objective, max_iterations, warm)
+        if key not in self._nlps:
+            self._nlps[key] = Nlp(self, b, roll, road_limits, objective, max_iterations, warm)
+        return self._nlps[key]
 
     @staticmethod
     def _options(source: excitation.Excitation) -> dict:
@@ -554,6 +616,55 @@ class Problem:
         }
 
 
+class Nlp:
+    """One NLP of a :class:`Problem` for Ipopt (:meth:`Problem.nlp`), built once and solved from any start under any
+    roll limit: the variables scaled by the nominal design clipped into the bounds (:attr:`scale`), the road outputs'
+    unknowns after them (:meth:`Problem.formulation`), the roll limit's rows first among the constraints (their
+    bounds at each solve, :meth:`bounds`), the others' bounds fixed; Ipopt's Hessian :meth:`Problem.hessian`."""
+
+    def __init__(
+        self,
+        problem: Problem,
+        b: dict,
+        roll: bool,
+        road_limits: dict,
+        objective: str,
+        max_iterations: int,
+        warm: bool,
+    ):
+        names = tuple(b)
+        #: the variables' scale: the nominal design clipped into the bounds
+        self.scale = np.array([min(max(v, b[n][0]), b[n][1]) for n, v in zip(names, problem.ride.free_values)])
+        z = ca.MX.sym("z", len(names))
+        road, Y, lby, uby, h, lbh, ubh = problem.formulation(z * self.scale)
+        g, lbg, ubg = problem.constraints(z * self.scale, 1.0 if roll else None, road_limits, road)
+        #: the roll limit's rows, the first of the constraints
+        self.rolls = problem.peak_roll.numel_out(0) if roll else 0
+        self._lbg, self._ubg = np.concatenate([lbg, lbh]), np.concatenate([ubg, ubh])
+        self.lbx = np.concatenate([[b[n][0] for n in names] / self.scale, lby])
+        self.ubx = np.concatenate([[b[n][1] for n in names] / self.scale, uby])
+        options = {
+            "ipopt.print_level": 5 if console.verbose() else 0,
+            "ipopt.sb": "yes",
+            "print_time": False,
+            **IPOPT,
+            "ipopt.hessian_approximation": problem.hessian(1.0 if roll else None),
+            "ipopt.max_iter": max_iterations,
+            **(WARM_START if warm else {}),
+        }
+        #: the per-iteration callback, its progress bar set at each solve (kept alive with the solver)
+        self.callback = IterationProgress("design_progress", self.lbx.size, None)
+        nlp = {"x": ca.vertcat(z, Y), "f": problem._goal_of(objective, road), "g": ca.vertcat(g, h)}
+        self.solver = ca.nlpsol("design", "ipopt", nlp, {**options, "iteration_callback": self.callback})
+
+    def bounds(self, roll_limit: float | None) -> dict[str, np.ndarray]:
+        """``lbg``, ``ubg`` under the roll limit ``roll_limit`` [rad]."""
+        lbg, ubg = self._lbg.copy(), self._ubg.copy()
+        if self.rolls:
+            lbg[: self.rolls], ubg[: self.rolls] = -roll_limit, roll_limit
+        return {"lbg": lbg, "ubg": ubg}
+
+
 def _road(road: tuple, params: Parameters) -> tuple[excitation.Excitation, float]:
     road_class, speed, duration, seed = _road_tuple(road)
     return excitation.random_road(road_class, speed, duration, seed, 2 * params.vehicle.tyre_half_track), duration
@@ -636,6 +747,7 @@ def optimise(
     objective: str = "weighted_rms",
     method: str = "time",
     gas: str = "polytropic",
+    hessian: str = "auto",
 ) -> DesignResult:
     """Minimise the Wk-weighted RMS sprung vertical acceleration of ``config`` on the ISO 8608 ``road``
     (class, speed, duration, seed) over the design variables ``bounds`` (name -> (lower, upper), names of
@@ -649,6 +761,7 @@ def optimise(
     only), or the spectral optimum as the start of the time-domain optimisation ("spectral+time"). Either way the
     optimum is re-simulated on the road and ``resimulated`` says by how much its weighted RMS differs from the
     optimiser's. ``gas``: the gas law of the struts (:data:`hpmodel.gas.LAWS`), in the design and its re-simulation.
+    ``hessian``: Ipopt's Hessian (:data:`HESSIANS`, :meth:`Problem.hessian`).
 
     An infeasible limit comes back with ``success = False`` and Ipopt's status (for example
     ``Infeasible_Problem_Detected``), never as an optimum."""
@@ -659,8 +772,8 @@ def optimise(
     stages = _stages(method, road_limits)
     if "time" in stages:
         _afford(road, len(inputs.mapping(bounds, "bounds", DesignError)), max_iterations)
-    problems, b = _problems(config, bounds, params, road, valve, stages, gas)
-    return _staged(problems, b, roll_limit, road_limits, _start(start), max_iterations, objective)
+    problems, b = _problems(config, bounds, params, road, valve, stages, gas, hessian)
+    return _staged(problems, b, roll_limit, road_limits, _start(start), max_iterations, objective)[0]
 
 
 def _stages(method: str, road_limits: dict) -> tuple[str, ...]:
@@ -674,26 +787,51 @@ def _stages(method: str, road_limits: dict) -> tuple[str, ...]:
     return tuple(method.split("+"))
 
 
-def _problems(config: str, bounds: dict, p: Parameters | None, road: tuple, valve, stages: tuple[str, ...], gas: str):
-    """``(problems, bounds)``: one :class:`Problem` per stage (:func:`_stages`), built once."""
+def _problems(
+    config: str,
+    bounds: dict,
+    p: Parameters | None,
+    road: tuple,
+    valve,
+    stages: tuple[str, ...],
+    gas: str,
+    hessian: str = "auto",
+):
+    """``(problems, bounds)``: one :class:`Problem` per stage (:func:`_stages`), built once; the ``hessian`` asked
+    for that of the spectral stage where there is one (the time stage after it then limited-memory)."""
     problems = []
     for stage in stages:
-        problem, b = _problem(config, bounds, p, road, valve, stage, gas)
+        asked = hessian if stage == "spectral" or "spectral" not in stages else "auto"
+        problem, b = _problem(config, bounds, p, road, valve, stage, gas, asked)
         problems.append(problem)
     return problems, b
 
 
 def _staged(
-    problems: list[Problem], b: dict, roll_limit, road_limits: dict, start, max_iterations: int, objective: str
-) -> DesignResult:
+    problems: list[Problem],
+    b: dict,
+    roll_limit,
+    road_limits: dict,
+    start,
+    max_iterations: int,
+    objective: str,
+    warm: dict | None = None,
+    multipliers: bool = False,
+) -> tuple[DesignResult, dict]:
     """One design by its stages: each stage's optimum (where it succeeded) the next one's start; the last one
-    re-simulated. A spectral stage holds no ``min_pressure`` limit (the time-domain stage after it does)."""
-    first = None
+    re-simulated. A spectral stage holds no ``min_pressure`` limit (the time-domain stage after it does). ``warm``:
+    the solutions by stage of an earlier design at this start (:func:`_solve`'s, with or without ``multipliers``).
+    Returns the result and this design's solutions by stage, those of the stages that succeeded."""
+    first, solutions = None, {}
     for i, problem in enumerate(problems):
         last = i == len(problems) - 1
         held = {k: v for k, v in road_limits.items() if problem.method == "time" or k != "min_pressure"}
         began = time.perf_counter()
-        result = _solve(problem, b, roll_limit, held, start, max_iterations, objective, judge=last)
+        result, solution = _solve(
+            problem, b, roll_limit, held, start, max_iterations, objective, last, (warm or {}).get(i), multipliers
+        )
+        if result.success:
+            solutions[i] = solution
         if not last:
             first = {
                 "variables": result.variables,
@@ -706,7 +844,7 @@ def _staged(
             start = result.variables if result.success else start
     result.method = "+".join(p.method for p in problems)
     result.spectral_start = first
-    return result
+    return result, solutions
 
 
 def _start(start: dict | None) -> dict | None:
@@ -717,18 +855,25 @@ def _start(start: dict | None) -> dict | None:
 
 
 def _problem(
-    config: str, bounds: dict, p: Parameters | None, road: tuple, valve, method: str = "time", gas: str = "polytropic"
+    config: str,
+    bounds: dict,
+    p: Parameters | None,
+    road: tuple,
+    valve,
+    method: str = "time",
+    gas: str = "polytropic",
+    hessian: str = "auto",
 ):
     """``(problem, bounds)`` of a design request, its configuration (a name or a
     :class:`~hpmodel.circuit.Circuit`), parameters, bounds and valve checked; ``method`` "time" or "spectral"
-    (the road's class and speed)."""
+    (the road's class and speed); ``hessian`` a name of :data:`HESSIANS`."""
     p = inputs.parameters(p, DesignError)
     config = inputs.model_arguments(config, p, "derived", None, DesignError)[0].name
     valve = _valve(valve)
     b = _bounds(bounds, config, valve)
     source, duration = _road(road, p)
     spectrum = tuple(road[:2]) if method == "spectral" else None
-    return Problem(config, p, tuple(b), source, duration, valve=valve, spectrum=spectrum, gas=gas), b
+    return Problem(config, p, tuple(b), source, duration, valve=valve, spectrum=spectrum, gas=gas, hessian=hessian), b
 
 
 def _roll_limit(value: float | None) -> None:
@@ -745,47 +890,48 @@ def _solve(
     max_iterations: int,
     objective: str = "weighted_rms",
     judge: bool = True,
-) -> DesignResult:
-    """One Ipopt solve of ``problem`` (:func:`optimise`), its result re-simulated (with ``judge``)."""
+    warm: dict | None = None,
+    multipliers: bool = False,
+) -> tuple[DesignResult, dict]:
+    """One Ipopt solve of ``problem`` (:func:`optimise`) by its NLP (:meth:`Problem.nlp`) from ``start`` (and, given
+    ``warm``, an earlier solve's solution of the same NLP at that start: its spectral root, and with ``multipliers``
+    its multipliers, Ipopt's warm start), its result re-simulated (with ``judge``). Returns the result and Ipopt's
+    solution (``x``, ``lam_x``, ``lam_g``)."""
     names = tuple(b)
     config, valve = problem.ride.config.name, problem.ride.valve
     x0 = np.array(
         [min(max((start or {}).get(n, v), b[n][0]), b[n][1]) for n, v in zip(names, problem.ride.free_values)]
     )
-    scale = x0.copy()
-    z = ca.MX.sym("z", len(names))
-    road, Y, y0, lby, uby, h, lbh, ubh = problem.formulation(z * scale, x0)
-    g, lbg, ubg = problem.constraints(z * scale, roll_limit, road_limits, road)
-    nlp = {"x": ca.vertcat(z, Y), "f": problem._goal_of(objective, road), "g": ca.vertcat(g, h)}
-    lbg, ubg = np.concatenate([lbg, lbh]), np.concatenate([ubg, ubh])
-    options = {
-        "ipopt.print_level": 5 if console.verbose() else 0,
-        "ipopt.sb": "yes",
-        "print_time": False,
-        **IPOPT,
-        "ipopt.hessian_approximation": problem.hessian(roll_limit),
-        "ipopt.max_iter": max_iterations,
-    }
-    lbx = np.concatenate([[b[n][0] for n in names] / scale, lby])
-    ubx = np.concatenate([[b[n][1] for n in names] / scale, uby])
+    multipliers = multipliers and warm is not None
+    nlp = problem.nlp(b, roll_limit is not None, road_limits, objective, max_iterations, multipliers)
+    y0 = warm["x"][len(names) :] if warm is not None else problem.root_start(x0)
+    duals = {"lam_x0": warm["lam_x"], "lam_g0": warm["lam_g"]} if multipliers else {}
     progress = console.progress(total=max_iterations, description="Ipopt iterations")
-    callback = IterationProgress("design_progress", lbx.size, progress)  # alive until the solve ends
-    solver = ca.nlpsol("design", "ipopt", nlp, {**options, "iteration_callback": callback})
+    nlp.callback.bar = progress
     try:
         with console.captured():
-            sol = solver(x0=np.concatenate([np.ones(len(names)), y0]), lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+            sol = nlp.solver(
+                x0=np.concatenate([x0 / nlp.scale, y0]),
+                lbx=nlp.lbx,
+                ubx=nlp.ubx,
+                **nlp.bounds(roll_limit),
+                **duals,
+            )
     except RuntimeError as err:
         raise OptimisationError(
             f"{config}: a run at one of the designs Ipopt tried could not be integrated ({str(err).splitlines()[-1]})"
         ) from None
     finally:
         progress.close()
+    solver, scale = nlp.solver, nlp.scale
     stats = solver.stats()
-    solution = np.array(sol["x"].full()).ravel()
-    x, root = solution[: len(names)] * scale, solution[len(names) :]
+    solution = {k: np.array(sol[k].full()).ravel() for k in ("x", "lam_x", "lam_g")}
+    x, root = solution["x"][: len(names)] * scale, solution["x"][len(names) :]
     optimum = dict(zip(names, x.tolist()))
     iterations = stats.get("iterations", {})
-    before, after = problem.measure(x0, objective, road_limits), problem.measure(x, objective, road_limits, root)
+    # a warm start's root is the fixed point at its start (the earlier solve's)
+    before = problem.measure(x0, objective, road_limits, y0 if warm is not None else None)
+    after = problem.measure(x, objective, road_limits, root)
     result = DesignResult(
         config=config,
         variables=optimum,
@@ -817,14 +963,17 @@ def _solve(
     )
     result.method, result.hessian, result.gas = problem.method, problem.hessian(roll_limit), problem.gas
     if judge:
-        result.resimulated = resimulate(config, problem.params, optimum, valve, *problem.source, gas=problem.gas)
+        if tuple(optimum.items()) not in problem.judged:  # a front's limits that the same optimum meets: run once
+            judged = resimulate(config, problem.params, optimum, valve, *problem.source, gas=problem.gas)
+            problem.judged[tuple(optimum.items())] = judged
+        result.resimulated = dict(problem.judged[tuple(optimum.items())])
         # the time method's objective integrates the whole run, the spectral one is the stationary response's
         stationary = "stationary_" if problem.method == "spectral" else ""
         judged = result.resimulated[f"{stationary}weighted_rms_vertical_m_per_s2"]
         result.resimulated["weighted_rms_vertical_difference"] = (
             judged / result.weighted_rms_after - 1 if judged is not None else None
         )
-    return result
+    return result, solution
 
 
 def _designed(config: str, params: Parameters, variables: dict, valve, physical: bool = False, **kwargs):
@@ -896,6 +1045,7 @@ def pareto(
     relative: bool = False,
     method: str = "time",
     gas: str = "polytropic",
+    hessian: str = "auto",
 ) -> tuple[dict, list[DesignResult]]:
     """The ride-roll front of ``config`` (with the damping ``valve`` or none) by the epsilon-constraint
     method: :func:`optimise` under each roll limit of ``limits`` [rad] (ascending; with ``relative``,
@@ -903,11 +1053,14 @@ def pareto(
     The problem is not convex: IC-I's peak roll is nearly flat in the orifice area about the nominal
     design (0.04595-0.04598 rad from 55 to 70 mm^2, where the step's overshoot takes over from its
     steady roll), and from there Ipopt stops at a point of local infeasibility for a tighter limit that
-    smaller areas meet. So each limit is tried from the previous optimum, the nominal design and the
-    lower corner of the bounds in turn until one succeeds; a limit none of them meets comes back with
-    ``success = False`` (the last attempt's status). ``method`` and ``gas`` as :func:`optimise` takes them. Returns
-    the nominal design's point (``variables``, ``weighted_rms_vertical_m_per_s2`` by the last stage's method,
-    ``peak_roll_rad``; clipped into the bounds) and one result per limit."""
+    smaller areas meet. So each limit is tried from the previous optimum (its spectral root, and its multipliers
+    where its roll limit was inactive: Ipopt's warm start, :data:`WARM_START`; one NLP for every limit,
+    :meth:`Problem.nlp`), then from the nominal design and the
+    lower corner of the bounds in turn (the corner first under the nominal design's own peak roll) until one
+    succeeds; a limit none of them meets comes back with ``success = False`` (the last attempt's status).
+    ``method``, ``gas`` and ``hessian`` as :func:`optimise` takes them. Returns the nominal design's point
+    (``variables``, ``weighted_rms_vertical_m_per_s2`` by the last stage's method, ``peak_roll_rad``; clipped into the
+    bounds) and one result per limit."""
     road_limits = _road_limits(road_limits)
     limits = inputs.numbers(limits, "roll limits", DesignError)
     inputs.flag(relative, "relative", DesignError)
@@ -915,18 +1068,34 @@ def pareto(
     stages = _stages(method, road_limits)
     if "time" in stages:
         _afford(road, len(inputs.mapping(bounds, "bounds", DesignError)), max_iterations, len(limits))
-    problems, b = _problems(config, bounds, params, road, valve, stages, gas)
+    problems, b = _problems(config, bounds, params, road, valve, stages, gas, hessian)
     point = _nominal(problems[-1], b)
     values = sorted(float(v) * (point["peak_roll_rad"] if relative else 1.0) for v in limits)
     for value in values:
         _roll_limit(value)
     corner = {n: lo for n, (lo, _) in b.items()}
-    results, previous = [], None
+    results, previous, warm, inactive = [], None, None, False
     for limit in values:
-        for start in ([previous] if previous else []) + [None, corner]:
-            result = _staged(problems, b, limit, road_limits, start, max_iterations, "weighted_rms")
+        # under the nominal design's own peak roll the lower corner (the most damped) before the nominal design
+        starts = [None, corner] if limit >= point["peak_roll_rad"] else [corner, None]
+        for start in ([previous] if previous else []) + starts:
+            result, solutions = _staged(
+                problems,
+                b,
+                limit,
+                road_limits,
+                start,
+                max_iterations,
+                "weighted_rms",
+                *((warm, inactive) if start is previous else (None, False)),
+            )
             if result.success:
-                previous = result.variables
+                # the next limit from this optimum (its root), with its multipliers where its roll limit is
+                # inactive: then it is the next one's optimum too, which the warm start confirms at once; where the
+                # limit binds, without (the multiplier holds Ipopt to the old active set: 23 iterations against 11
+                # on IC-I's front)
+                previous, warm = result.variables, solutions
+                inactive = result.peak_roll_after_rad < limit * (1 - 1e-6)
                 break
         results.append(result)
     return point, results

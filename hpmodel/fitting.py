@@ -309,7 +309,8 @@ class IterationProgress(ca.Callback):
 
     def __init__(self, name: str, nx: int, bar):
         ca.Callback.__init__(self)
-        self._nx, self._bar = nx, bar
+        #: the progress bar it advances (None: none; set anew for each solve of a solver kept for many)
+        self._nx, self.bar = nx, bar
         self.construct(name, {})
 
     def get_n_in(self) -> int:
@@ -339,7 +340,8 @@ class IterationProgress(ca.Callback):
 
     def eval(self, arg: list[ca.DM]) -> list[int]:
         """Advance the progress bar by one iteration; 0 (Ipopt goes on)."""
-        self._bar.update(1)
+        if self.bar is not None:
+            self.bar.update(1)
         return [0]
 
 

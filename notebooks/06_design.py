@@ -193,11 +193,12 @@ plt.show()
 # ## Design by the spectral metrics (issue 24): exact Hessian, seconds, the time domain as the judge
 #
 # `method="spectral"` replaces the road run by the spectral ride metrics of the statistically linearised vehicle
-# on the road's class and speed (`hpmodel.spectral`): explicit functions of the design, so Ipopt runs with the
-# exact Hessian (the fixed point's root an unknown of the NLP, its residual a constraint). The same IC-I question
-# as above, spectral and then `spectral+time` (the spectral optimum as the time domain's start), on a 6 s road; each
-# optimum re-simulated on it, its difference from the optimiser's number reported (for the spectral method the run
-# after its 1 s fade-in: the stationary response the spectral answer is of).
+# on the road's class and speed (`hpmodel.spectral`): explicit functions of the design, so Ipopt can run with the
+# exact Hessian (the fixed point's root an unknown of the NLP, its residual a constraint; with one variable, as
+# here, limited-memory updates, which capture its scalar reduced Hessian at a quarter of the cost). The same IC-I
+# question as above, spectral and then `spectral+time` (the spectral optimum as the time domain's start), on a 6 s
+# road; each optimum re-simulated on it, its difference from the optimiser's number reported (for the spectral
+# method the run after its 1 s fade-in: the stationary response the spectral answer is of).
 
 # %%
 import time  # noqa: E402
@@ -220,7 +221,9 @@ for method in ("spectral", "spectral+time"):
 # ## A faster front: IC-I's orifice area under two roll limits by the spectral method
 #
 # The spectral front's optima re-simulated on the road (crosses) beside the time method's front of the same
-# limits (a 1 s road, as above).
+# limits (a 1 s road, as above). Each front is one NLP for all its limits, each limit from the previous optimum
+# (warm-started with its multipliers where its roll limit was inactive); the benchmark's 10-point front takes
+# 12.5 s by the spectral method against 147 s by the time method (`python -m benchmarks.run --only spectral-front`).
 
 # %%
 began = time.perf_counter()

@@ -90,9 +90,10 @@ ax.legend()
 # %% [markdown]
 # ## A screening of designs (`hpmodel ride --sweep`)
 #
-# The spectral metrics of a grid of IC-I's orifice areas and pipe diameters (the mapped spectral function, 2 threads;
-# `jit=True` compiles it to C first, about 20 s, each design then about 8 times as fast), ranked by the weighted
-# vertical RMS; the best one checked in the time domain (one road of 5 s here).
+# The spectral metrics of a grid of IC-I's orifice areas and pipe diameters (their fixed points by Broyden's method
+# over a continuation of the grid, the mapped screening function on 2 threads; `jit=True` compiles it to C first,
+# about 1 s, each design then about 6 times as fast: 10^4 designs in 6 s), ranked by the weighted vertical RMS; the
+# best one checked in the time domain (one road of 5 s here).
 
 # %%
 grid = {"strut.orifice_area": np.linspace(4e-5, 3e-4, 4), "pipe.diameter": np.array([0.015, 0.03])}

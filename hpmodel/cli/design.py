@@ -35,6 +35,7 @@ USES = {
                 "--max-tyre-load",
                 "--min-pressure",
                 "--gas",
+                "--hessian",
                 *ROAD_OPTIONS,
             )
         },
@@ -90,6 +91,7 @@ def cmd_optimise(args: argparse.Namespace) -> object:
             objective=args.objective,
             method=args.method,
             gas=args.gas,
+            hessian=args.hessian,
         ),
     )
     out = result.as_dict()
@@ -249,6 +251,7 @@ def _pareto(args, bounds: dict, road: tuple, road_limits: dict) -> object:
             road_limits=road_limits,
             method=args.method,
             gas=args.gas,
+            hessian=args.hessian,
         ),
     )
     rows = [
@@ -321,6 +324,12 @@ def add_parsers(sub: argparse._SubParsersAction, parents: dict) -> None:
         choices=tuple(design.METHODS),
         default="time",
         help="how the road metrics are computed: " + "; ".join(f"{k}: {v}" for k, v in design.METHODS.items()),
+    )
+    o.add_argument(
+        "--hessian",
+        choices=tuple(design.HESSIANS),
+        default="auto",
+        help="Ipopt's Hessian: " + "; ".join(f"{k}: {v}" for k, v in design.HESSIANS.items()),
     )
     o.add_argument("--roll-limit", type=float, help="largest |sprung roll| [rad] under the 3 m/s^2 step")
     o.add_argument(

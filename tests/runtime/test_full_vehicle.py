@@ -383,7 +383,7 @@ def test_a_four_wheel_circuit_is_designed_under_a_roll_limit_and_its_resimulatio
     assert check["peak_roll_rad"] == pytest.approx(result.peak_roll_after_rad, rel=1e-3)
 
 
-@pytest.mark.slow  # about 60 s: the spectral function's exact Hessian over 625 nodes, 4 s an iteration
+@pytest.mark.slow  # about 25 s: the spectral function over 625 nodes, limited-memory updates (one variable)
 def test_a_four_wheel_circuit_is_designed_by_the_spectral_method(capsys):
     import json
 
@@ -395,7 +395,7 @@ def test_a_four_wheel_circuit_is_designed_by_the_spectral_method(capsys):
     argv = ["optimise", "--config", "full-UC", "--vary", "strut.orifice_area=2e-5:5e-4", "--max-working-space", "0.8"]
     assert main([*argv, "--method", "spectral", "--duration", "5", "--json"]) == 0
     result = json.loads(capsys.readouterr().out)
-    assert result["success"] and result["hessian"] == "exact"
+    assert result["success"] and result["hessian"] == "limited-memory"  # one variable (design.Problem.hessian)
     after = result["weighted_rms_vertical_after_m_per_s2"]
     assert after < result["weighted_rms_vertical_before_m_per_s2"]
     assert result["road_limits"]["working_space"]["after"] == pytest.approx(0.8, rel=1e-5)

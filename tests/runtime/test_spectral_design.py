@@ -73,7 +73,7 @@ def test_the_spectral_optimum_is_stationary_and_judged_in_the_time_domain(spectr
     # the judge: the re-simulated road's stationary part (what the spectral answer is of), its difference reported
     judged = r.resimulated["stationary_weighted_rms_vertical_m_per_s2"]
     assert r.resimulated["weighted_rms_vertical_difference"] == pytest.approx(judged / r.weighted_rms_after - 1)
-    assert r.hessian == "exact"  # no roll limit: nothing but explicit functions
+    assert r.hessian == "limited-memory"  # one variable: its reduced Hessian a scalar (design.Problem.hessian)
 
 
 @pytest.mark.slow  # 35 s
@@ -87,15 +87,63 @@ def test_the_benchmark_s_three_variable_design_converges_under_its_roll_limit():
     assert r.peak_roll_after_rad <= 0.05 * (1 + 1e-6) and r.weighted_rms_after < r.weighted_rms_before
 
 
-def test_the_hessian_is_exact_unless_the_roll_step_is_a_dae():
-    # IDAS gives no second-order sensitivities of the step run with valves (Invalid_Number_Detected otherwise)
-    plain = design.Problem("UC", P, ("strut.orifice_area",), *design._road(ROAD, P), spectrum=("C", 25.0))
-    valved = design.Problem(
-        "UC", P, ("strut.orifice_area",), *design._road(ROAD, P), valve=design._valve("damping"), spectrum=("C", 25.0)
-    )
+def test_the_hessian_is_exact_for_two_variables_or_more_unless_the_roll_step_is_a_dae():
+    # IDAS gives no second-order sensitivities of the step run with valves (Invalid_Number_Detected otherwise); one
+    # variable's reduced Hessian is a scalar the limited-memory updates capture
+    two = ("strut.orifice_area", "strut.static_deflection")
+    road = design._road(ROAD, P)
+    plain = design.Problem("UC", P, two, *road, spectrum=("C", 25.0))
+    valved = design.Problem("UC", P, two, *road, valve=design._valve("damping"), spectrum=("C", 25.0))
     assert (plain.hessian(0.05), valved.hessian(0.05), valved.hessian(None)) == ("exact", "limited-memory", "exact")
-    time_method = design.Problem("UC", P, ("strut.orifice_area",), *design._road(ROAD, P))
+    one = design.Problem("UC", P, two[:1], *road, spectrum=("C", 25.0))
+    assert (one.hessian(0.05), one.hessian(None)) == ("limited-memory", "limited-memory")
+    time_method = design.Problem("UC", P, two, *road)
     assert time_method.hessian(0.05) == "limited-memory"
+
+
+@pytest.fixture(scope="module")
+def spectral_front():
+    # IC-I's orifice area under 0.05, 0.06 and 0.065 rad: the two looser limits above the unconstrained
+    # optimum's peak roll (0.0558 rad, docs/ride-roll.md), inactive there
+    return design.pareto("IC-I", {"strut.orifice_area": (2e-5, 3e-4)}, [0.05, 0.06, 0.065], P, ROAD, method="spectral")[
+        1
+    ]
+
+
+def test_a_front_s_limit_that_the_previous_optimum_meets_inactive_takes_no_iteration(spectral_front):
+    # KKT: an optimum whose roll limit is inactive is the optimum under any looser limit too, so Ipopt's warm start
+    # from it (its multipliers, design.WARM_START) stops at once; the limit that binds converges from a cold start
+    binding, loose, looser = spectral_front
+    assert all(r.success for r in spectral_front)
+    assert binding.peak_roll_after_rad == pytest.approx(0.05, rel=1e-6) and binding.iterations > 0
+    assert loose.peak_roll_after_rad < 0.06 and looser.iterations == 0
+    assert looser.variables == loose.variables
+    # the same optimum judged once (design.Problem.judged): the same re-simulation
+    assert looser.resimulated == loose.resimulated
+
+
+def test_a_front_s_points_equal_single_designs_under_their_limits(spectral_front):
+    # the front's NLP, built once and warm-started, against a design solved alone from the nominal start
+    for r in spectral_front[:2]:
+        alone = design.optimise(
+            "IC-I", {"strut.orifice_area": (2e-5, 3e-4)}, P, r.roll_limit_rad, ROAD, method="spectral"
+        )
+        assert alone.success and alone.variables["strut.orifice_area"] == pytest.approx(
+            r.variables["strut.orifice_area"], rel=1e-5
+        )  # Ipopt's tolerance 1e-6 on a flat objective
+
+
+def test_an_nlp_is_built_once_per_problem_and_sets_the_roll_limit_at_each_solve():
+    problem = design.Problem("IC-I", P, ("strut.orifice_area",), *design._road(ROAD, P), spectrum=("C", 25.0))
+    b = {"strut.orifice_area": (2e-5, 3e-4)}
+    nlp = problem.nlp(b, True, {}, "weighted_rms", 50, False)
+    assert problem.nlp(b, True, {}, "weighted_rms", 50, False) is nlp
+    assert problem.nlp(b, True, {}, "weighted_rms", 50, True) is not nlp  # the warm start's own options
+    bounds = nlp.bounds(0.04)
+    rolls = problem.peak_roll.numel_out(0)
+    assert nlp.rolls == rolls and np.all(bounds["ubg"][:rolls] == 0.04) and np.all(bounds["lbg"][:rolls] == -0.04)
+    assert np.all(bounds["ubg"][rolls:] == 0.0)  # the fixed point's residual: an equality
+    assert nlp.scale.tolist() == [58e-6]  # section 3.3: IC-I's 58 mm^2, the nominal design
 
 
 @pytest.mark.slow  # 40 s: the spectral stage, then the time domain's from its optimum
@@ -296,3 +344,25 @@ def test_a_sweep_without_a_compiler_runs_uncompiled_and_says_why(monkeypatch):
     system = vehicle.VehicleSystem(configs.get("IC-I"), P, free=("strut.orifice_area",))
     out = spectral.sweep(system, {"strut.orifice_area": [1e-4]}, "C", 25.0, best=0, jit=True)
     assert out["jit"].startswith("not compiled") and "spectral.weighted_rms_vertical_m_per_s2" in out["rows"][0]
+
+
+@pytest.mark.slow  # about 15 s: two designs and a valved problem
+def test_the_exact_hessian_is_there_by_name_and_refused_where_it_cannot_be(capsys):
+    from hpmodel.cli import main
+
+    # one variable: "auto" takes the limited-memory updates; "exact" the second-order derivatives, the same optimum
+    # to Ipopt's tolerance (1e-6 on a flat objective)
+    b = {"strut.orifice_area": (2e-5, 3e-4)}
+    auto = design.optimise("IC-I", b, P, 0.05, ROAD, method="spectral")
+    exact = design.optimise("IC-I", b, P, 0.05, ROAD, method="spectral", hessian="exact")
+    assert (auto.hessian, exact.hessian) == ("limited-memory", "exact") and auto.success and exact.success
+    assert exact.variables["strut.orifice_area"] == pytest.approx(auto.variables["strut.orifice_area"], rel=1e-5)
+    with pytest.raises(design.DesignError, match="goes with the spectral method"):
+        design.optimise("IC-I", b, P, 0.05, ROAD, hessian="exact")
+    with pytest.raises(design.DesignError, match="no exact Hessian under a roll limit with valves or links"):
+        design.optimise("UC", b, P, 0.05, ROAD, valve="damping", method="spectral", hessian="exact")
+    with pytest.raises(design.DesignError, match="hessian"):
+        design.optimise("IC-I", b, P, 0.05, ROAD, method="spectral", hessian="newton")
+    argv = ["optimise", "--config", "IC-I", "--vary", "strut.orifice_area=2e-5:3e-4", "--roll-limit", "0.05"]
+    assert main([*argv, "--hessian", "exact"]) == 2
+    assert "goes with the spectral method" in capsys.readouterr().err
