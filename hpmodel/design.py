@@ -409,8 +409,8 @@ class Problem:
         with limited-memory updates along its flat valley) unless that step run is a DAE, with valves or links
         (IDAS's second-order sensitivities fail there: Invalid_Number_Detected); else "limited-memory": the time
         method, and the spectral method of one variable, whose Hessian reduced to the fixed point's constraints is a
-        scalar the secant updates capture (a 10-point front: 58 iterations in 15 s, against 47 exact ones at 0.5 s
-        each in 34 s, the same optima to 1e-7). That is ``"auto"``; ``"exact"`` and ``"limited-memory"`` asked for
+        scalar the secant updates capture (IC-I's 10-point front: about as many iterations at 0.16 s each against
+        0.5 s exact ones, the same optima to 1e-7). That is ``"auto"``; ``"exact"`` and ``"limited-memory"`` asked for
         (:data:`HESSIANS`) are taken as they are, the exact one refused (:class:`DesignError`) where the roll step is
         a DAE."""
         dae = roll_limit is not None and bool(self.roll.algebraic)

@@ -21,7 +21,8 @@ algebraic variables solved at each point. For a turbulent orifice ``F = c v |v|`
 ``c_eq = E[2 c |v|] = 2 c sqrt(2 / pi) sigma_v``. The strut velocities' covariance is the response's own: a fixed
 point in ``R`` (:func:`fixed_point_residual`), solved by Newton's method from the nominal design's root (that one from
 :data:`START` on its diagonal), so that the whole answer is one CasADi function of the design variables with exact
-derivatives (:class:`Linearisation`).
+derivatives (:class:`Linearisation`); a sweep (:func:`sweep`) solves its designs' fixed points by Broyden's method
+instead, the designs of a step at once over a continuation of its grid.
 
 Each output's PSD is ``H S H^*`` with ``H(f) = C (j 2 pi f I - A)^-1 B_u T + D_u T`` (``T`` the road's
 displacement to the inputs: each tyre's road and its rate, ``(x_ol, x_or, x_ol', x_or')`` or the four corners'),
@@ -683,7 +684,7 @@ def _broyden_level(
         live = np.flatnonzero((norm > RESIDUAL) & np.isfinite(norm))
         if not live.size:
             break
-        step = -np.linalg.solve(B[live], r[live][..., None])[..., 0]
+        step = _broyden_steps(B[live], r[live])
         trial = _screened_at(screening, R[live] + step, designs[live], threads)
         for _ in range(HALVINGS):  # halve the steps whose residual is not finite, those designs only
             again = np.flatnonzero(~np.isfinite(_largest(trial[0])))
@@ -702,6 +703,21 @@ def _broyden_level(
         r[live], rms[live], A[live] = trial
         norm = _largest(r)
     return R, B, norm, rms, A
+
+
+def _broyden_steps(B: np.ndarray, r: np.ndarray) -> np.ndarray:
+    """The steps ``-B^-1 r`` of each design (rows of ``r``, matrices of ``B``), NaN for a design whose ``B`` is
+    singular (its trial residual then not finite: the design leaves the iterations, the others go on)."""
+    try:
+        return -np.linalg.solve(B, r[..., None])[..., 0]
+    except np.linalg.LinAlgError:
+        steps = np.full(r.shape, np.nan)
+        for i, (b, x) in enumerate(zip(B, r)):
+            try:
+                steps[i] = -np.linalg.solve(b, x)
+            except np.linalg.LinAlgError:
+                continue
+        return steps
 
 
 def _paths(shape: tuple[int, ...], centre: tuple[int, ...]) -> list[tuple[np.ndarray, ...]]:

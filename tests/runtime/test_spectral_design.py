@@ -366,3 +366,9 @@ def test_the_exact_hessian_is_there_by_name_and_refused_where_it_cannot_be(capsy
     argv = ["optimise", "--config", "IC-I", "--vary", "strut.orifice_area=2e-5:3e-4", "--roll-limit", "0.05"]
     assert main([*argv, "--hessian", "exact"]) == 2
     assert "goes with the spectral method" in capsys.readouterr().err
+
+
+def test_a_singular_jacobian_estimate_leaves_its_design_and_not_the_others():
+    # two designs' Broyden steps -B^-1 r: the second's B singular (closed form: no step), the first's the identity's
+    steps = spectral._broyden_steps(np.stack([np.eye(3), np.zeros((3, 3))]), np.ones((2, 3)))
+    assert steps[0].tolist() == [-1.0, -1.0, -1.0] and np.isnan(steps[1]).all()
