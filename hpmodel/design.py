@@ -172,7 +172,7 @@ WARM_START = {
 }
 #: Ipopt's Hessian of a design (:func:`optimise`'s ``hessian``; :meth:`Problem.hessian`)
 HESSIANS = {
-    "auto": "exact for the spectral method with two variables or more, else limited-memory",
+    "auto": "exact for the spectral method with two variables or more (not with a DAE roll step), else limited-memory",
     "exact": "second-order derivatives (the spectral method; not with a DAE roll step: valves or links)",
     "limited-memory": "Ipopt's quasi-Newton updates",
 }
@@ -820,18 +820,27 @@ def _staged(
 ) -> tuple[DesignResult, dict]:
     """One design by its stages: each stage's optimum (where it succeeded) the next one's start; the last one
     re-simulated. A spectral stage holds no ``min_pressure`` limit (the time-domain stage after it does). ``warm``:
-    the solutions by stage of an earlier design at this start (:func:`_solve`'s, with or without ``multipliers``).
-    Returns the result and this design's solutions by stage, those of the stages that succeeded."""
-    first, solutions = None, {}
+    an earlier design's solution of the first stage, which that stage starts from instead of ``start``
+    (:func:`_solve`'s, with or without ``multipliers``). Returns the result and the first stage's solution (None
+    where it failed)."""
+    first, solved = None, None
     for i, problem in enumerate(problems):
         last = i == len(problems) - 1
         held = {k: v for k, v in road_limits.items() if problem.method == "time" or k != "min_pressure"}
         began = time.perf_counter()
         result, solution = _solve(
-            problem, b, roll_limit, held, start, max_iterations, objective, last, (warm or {}).get(i), multipliers
+            problem,
+            b,
+            roll_limit,
+            held,
+            start,
+            max_iterations,
+            objective,
+            last,
+            *((warm, multipliers) if i == 0 else ()),
         )
-        if result.success:
-            solutions[i] = solution
+        if i == 0 and result.success:
+            solved = solution
         if not last:
             first = {
                 "variables": result.variables,
@@ -839,12 +848,13 @@ def _staged(
                 "success": result.success,
                 "status": result.status,
                 "iterations": result.iterations,
+                "hessian": result.hessian,
                 "seconds": time.perf_counter() - began,
             }
             start = result.variables if result.success else start
     result.method = "+".join(p.method for p in problems)
     result.spectral_start = first
-    return result, solutions
+    return result, solved
 
 
 def _start(start: dict | None) -> dict | None:
@@ -893,18 +903,21 @@ def _solve(
     warm: dict | None = None,
     multipliers: bool = False,
 ) -> tuple[DesignResult, dict]:
-    """One Ipopt solve of ``problem`` (:func:`optimise`) by its NLP (:meth:`Problem.nlp`) from ``start`` (and, given
-    ``warm``, an earlier solve's solution of the same NLP at that start: its spectral root, and with ``multipliers``
-    its multipliers, Ipopt's warm start), its result re-simulated (with ``judge``). Returns the result and Ipopt's
-    solution (``x``, ``lam_x``, ``lam_g``)."""
+    """One Ipopt solve of ``problem`` (:func:`optimise`) by its NLP (:meth:`Problem.nlp`) from ``start``, or given
+    ``warm`` (an earlier solve's solution of the same NLP) from that solution: its design, its spectral root and,
+    with ``multipliers``, its multipliers (Ipopt's warm start); its result re-simulated (with ``judge``). Returns the
+    result and Ipopt's solution (``x``, ``lam_x``, ``lam_g``)."""
     names = tuple(b)
     config, valve = problem.ride.config.name, problem.ride.valve
-    x0 = np.array(
-        [min(max((start or {}).get(n, v), b[n][0]), b[n][1]) for n, v in zip(names, problem.ride.free_values)]
-    )
     multipliers = multipliers and warm is not None
     nlp = problem.nlp(b, roll_limit is not None, road_limits, objective, max_iterations, multipliers)
-    y0 = warm["x"][len(names) :] if warm is not None else problem.root_start(x0)
+    if warm is None:
+        x0 = np.array(
+            [min(max((start or {}).get(n, v), b[n][0]), b[n][1]) for n, v in zip(names, problem.ride.free_values)]
+        )
+        y0 = problem.root_start(x0)
+    else:
+        x0, y0 = warm["x"][: len(names)] * nlp.scale, warm["x"][len(names) :]
     duals = {"lam_x0": warm["lam_x"], "lam_g0": warm["lam_g"]} if multipliers else {}
     progress = console.progress(total=max_iterations, description="Ipopt iterations")
     nlp.callback.bar = progress
@@ -929,7 +942,7 @@ def _solve(
     x, root = solution["x"][: len(names)] * scale, solution["x"][len(names) :]
     optimum = dict(zip(names, x.tolist()))
     iterations = stats.get("iterations", {})
-    # a warm start's root is the fixed point at its start (the earlier solve's)
+    # a warm start's root is the fixed point at its design (the earlier solve's)
     before = problem.measure(x0, objective, road_limits, y0 if warm is not None else None)
     after = problem.measure(x, objective, road_limits, root)
     result = DesignResult(
@@ -1053,9 +1066,9 @@ def pareto(
     The problem is not convex: IC-I's peak roll is nearly flat in the orifice area about the nominal
     design (0.04595-0.04598 rad from 55 to 70 mm^2, where the step's overshoot takes over from its
     steady roll), and from there Ipopt stops at a point of local infeasibility for a tighter limit that
-    smaller areas meet. So each limit is tried from the previous optimum (its spectral root, and its multipliers
-    where its roll limit was inactive: Ipopt's warm start, :data:`WARM_START`; one NLP for every limit,
-    :meth:`Problem.nlp`), then from the nominal design and the
+    smaller areas meet. So each limit is tried from the previous optimum (its first stage's solution: its spectral
+    root, and its multipliers where its roll limit was inactive, Ipopt's warm start, :data:`WARM_START`; one NLP for
+    every limit, :meth:`Problem.nlp`, a cold and a warm-start solver of it), then from the nominal design and the
     lower corner of the bounds in turn (the corner first under the nominal design's own peak roll) until one
     succeeds; a limit none of them meets comes back with ``success = False`` (the last attempt's status).
     ``method``, ``gas`` and ``hessian`` as :func:`optimise` takes them. Returns the nominal design's point
@@ -1076,10 +1089,10 @@ def pareto(
     corner = {n: lo for n, (lo, _) in b.items()}
     results, previous, warm, inactive = [], None, None, False
     for limit in values:
-        # under the nominal design's own peak roll the lower corner (the most damped) before the nominal design
+        # under the nominal design's own peak roll the lower corner (for an orifice area the most damped) first
         starts = [None, corner] if limit >= point["peak_roll_rad"] else [corner, None]
         for start in ([previous] if previous else []) + starts:
-            result, solutions = _staged(
+            result, solution = _staged(
                 problems,
                 b,
                 limit,
@@ -1094,7 +1107,7 @@ def pareto(
                 # inactive: then it is the next one's optimum too, which the warm start confirms at once; where the
                 # limit binds, without (the multiplier holds Ipopt to the old active set: 23 iterations against 11
                 # on IC-I's front)
-                previous, warm = result.variables, solutions
+                previous, warm = result.variables, solution
                 inactive = result.peak_roll_after_rad < limit * (1 - 1e-6)
                 break
         results.append(result)

@@ -104,10 +104,11 @@ POINTS = {2: 13, 4: 5}
 FREQUENCIES = 200
 #: the RMS strut velocity [m/s] the fixed point starts from (uncorrelated struts)
 START = 0.1
-#: the largest residual of a fixed point (:func:`fixed_point_residual`: [m/s] of two struts, [m^2/s^2] of four):
-#: where a sweep's Broyden iterations stop (1e-7 of a roll-plane root) and what its rows accept; and Newton's
-#: tolerance, of the functions whose derivatives a design takes (by the implicit function theorem, at the root)
-RESIDUAL, TOLERANCE = 1e-8, 1e-10
+#: the largest residual of a sweep's fixed point (:func:`fixed_point_residual`) relative to its root's largest entry
+#: (of two struts, [m/s]; to its square of four, [m^2/s^2]): where a sweep's Broyden iterations stop and what its
+#: rows accept (:func:`_relative`); and Newton's absolute tolerance, of the functions whose derivatives a design
+#: takes (by the implicit function theorem, at the root)
+RESIDUAL, TOLERANCE = 1e-7, 1e-10
 #: Broyden's iterations of a sweep's fixed point at most, and the halvings of a step whose residual is not finite
 BROYDEN_ITERATIONS, HALVINGS = 30, 6
 #: the shortest time [s] a time-domain run measures after its road has faded in
@@ -513,7 +514,7 @@ def outside(metrics: dict) -> list[str]:
     return warnings
 
 
-#: largest number of designs of one sweep, and the designs per mapped call (one progress step)
+#: largest number of designs of one sweep, and the designs per mapped call
 MAX_SWEEP, SWEEP_CHUNK = 100_000, 64
 #: seconds a design of a sweep takes on 2 threads by the number of struts, uncompiled and compiled (benchmarks
 #: ``--only spectral-sweep``, rounded up: the roll plane 58 and 380 designs a second over 64 orifice areas, 10^4
@@ -542,7 +543,8 @@ def sweep(
 ) -> dict:
     """The spectral ride metrics of every design of ``grid`` (names of the system's ``free`` -> values; their
     Cartesian product) on the ISO 8608 road of ``road_class`` at ``speed``, ranked by the weighted vertical RMS,
-    and the time domain's check (:func:`time_domain`, ``seeds`` roads of ``duration`` s) of the ``best`` of them.
+    and the time domain's check (:func:`time_domain`, ``seeds`` roads of ``duration`` s) of the ``best`` of them
+    (at most 20; all of them where there are fewer).
     The fixed points by Broyden's method, every design at once (:func:`_broyden`: the mapped
     :meth:`Linearisation.screening` over ``threads`` threads, with ``jit`` compiled to C first where a compiler
     works); a design whose fixed point fails, or whose linearisation is unstable, keeps its row with its ``message``
@@ -556,7 +558,7 @@ def sweep(
     values = [inputs.numbers(grid[n], f"values of {n}", SpectralError, low=0.0, low_open=True) for n in names]
     count = math.prod(len(v) for v in values)
     inputs.integer(count, "designs", SpectralError, low=1, high=MAX_SWEEP)
-    inputs.integer(best, "best", SpectralError, low=0, high=min(count, 20))
+    best = min(inputs.integer(best, "best", SpectralError, low=0, high=20), count)
     inputs.integer(threads, "threads", SpectralError, low=1, high=64)
     inputs.flag(jit, "jit", SpectralError)
     struts = len(system.mechanics.corners)
@@ -575,6 +577,12 @@ def sweep(
         except RuntimeError as err:
             compiled = f"not compiled: {str(err).splitlines()[-1]}"
     if compiled != "compiled":
+        if jit and sweep_work(count, False, struts) > SWEEP_LIMIT:
+            raise SpectralError(
+                f"the screening could not be compiled ({compiled}), and {count:,} designs would take about "
+                f"{sweep_work(count, False, struts) / 3600:.2g} h uncompiled (limit {SWEEP_LIMIT / 3600:g} h): "
+                "take fewer values"
+            )
         screening = linear.screening()
     compile_seconds = clock.perf_counter() - began
     designs = np.array(list(itertools.product(*values)), float).reshape(count, len(names))
@@ -642,16 +650,20 @@ def _broyden(
     norm = np.full(count, np.inf)
     rms, A = (np.full((count, screening.numel_out(i)), np.nan) for i in (1, 2))
     progress = console.progress(total=count, description="spectral sweep")
+    neighbour = np.zeros(count, bool)  # the designs started from a neighbour, not from the nominal root
     for members, parents, grandparents in _paths(shape, centre):
         ok = (parents >= 0) & (norm[parents] <= RESIDUAL)  # from the neighbours that were solved
         line = ok & (grandparents >= 0) & (norm[grandparents] <= RESIDUAL)
+        neighbour[members[ok]] = True
         R[members[ok]], B[members[ok]] = R[parents[ok]], B[parents[ok]]
         R[members[line]] = 2 * R[parents[line]] - R[grandparents[line]]  # the line through the two
         R[members], B[members], norm[members], rms[members], A[members] = _broyden_level(
             screening, designs[members], R[members], B[members], threads
         )
         progress.update(members.size)
-    again = np.flatnonzero(~(norm <= RESIDUAL))  # once more from the nominal design's root and Jacobian
+    # once more from the nominal design's root and Jacobian: those started from a neighbour, unsolved or at a root
+    # that is not the principal one
+    again = np.flatnonzero(neighbour & (~(norm <= RESIDUAL) | ~(_smallest_eigenvalues(R, linear.struts) > 0)))
     if again.size:
         R[again], B[again], norm[again], rms[again], A[again] = _broyden_level(
             screening, designs[again], np.tile(start, (again.size, 1)), np.tile(jacobian, (again.size, 1, 1)), threads
@@ -664,7 +676,7 @@ def _broyden(
         except RuntimeError:
             continue
         r, rms[i], A[i] = (x[0] for x in _screened_at(screening, root[None], designs[i][None]))
-        R[i], norm[i] = root, _largest(r[None])[0]
+        R[i], norm[i] = root, _relative(r[None], root[None])[0]
     return R, norm, rms, A
 
 
@@ -679,7 +691,7 @@ def _broyden_level(
     Returns the roots, the estimates, the residuals' largest entries, the RMS and the state matrices."""
     R, B = R.copy(), B.copy()
     r, rms, A = _screened_at(screening, R, designs, threads)
-    norm = _largest(r)
+    norm = _relative(r, R)
     for _ in range(BROYDEN_ITERATIONS):
         live = np.flatnonzero((norm > RESIDUAL) & np.isfinite(norm))
         if not live.size:
@@ -701,7 +713,7 @@ def _broyden_level(
         )
         R[live] += step
         r[live], rms[live], A[live] = trial
-        norm = _largest(r)
+        norm = _relative(r, R)
     return R, B, norm, rms, A
 
 
@@ -751,6 +763,14 @@ def _largest(residual: np.ndarray) -> np.ndarray:
     return np.where(finite, np.max(np.abs(np.where(finite[:, None], residual, 0.0)), axis=1), np.inf)
 
 
+def _relative(residual: np.ndarray, R: np.ndarray) -> np.ndarray:
+    """Each design's largest residual (:func:`_largest`) relative to its root's largest entry ``|R|`` (rows of
+    ``residual`` and ``R``): over ``|R|`` for two struts (a residual in m/s), over ``|R|^2`` for four (``R R -
+    Sigma``, m^2/s^2), so that :data:`RESIDUAL` means the same at any road's RMS velocities."""
+    power = 1 if R.shape[1] == 3 else 2
+    return _largest(residual) / np.max(np.abs(R), axis=1) ** power
+
+
 def _screened_at(screening: ca.Function, R: np.ndarray, designs: np.ndarray, threads: int = 1) -> list[np.ndarray]:
     """:meth:`Linearisation.screening` at the roots ``R`` of the ``designs`` (rows), :data:`SWEEP_CHUNK` a mapped call
     over ``threads`` threads; a chunk whose call raises (an algebraic variable not found at a node) then one design
@@ -783,16 +803,25 @@ def _screened_alone(screening: ca.Function, R: np.ndarray, design: np.ndarray) -
 def _verdicts(linear: Linearisation, roots: np.ndarray, A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Each design's (rows of ``roots`` and of the state matrices ``A`` by columns) smallest eigenvalue of its root
     and its unstable pole (:func:`_unstable_poles`), NaN where they are not finite."""
-    n, k = linear.system.expressions["X"].numel(), linear.struts
+    n = linear.system.expressions["X"].numel()
     finite = np.all(np.isfinite(roots), axis=1) & np.all(np.isfinite(A), axis=1)
     smallest, poles = np.full(len(roots), np.nan), np.full(len(roots), np.nan, complex)
-    rows, columns = np.tril_indices(k)
-    order = np.lexsort((rows, columns))  # the lower triangle by columns, as the root's entries
-    matrices = np.zeros((int(finite.sum()), k, k))
-    matrices[:, rows[order], columns[order]] = matrices[:, columns[order], rows[order]] = roots[finite]
-    smallest[finite] = np.linalg.eigvalsh(matrices)[:, 0]
+    smallest[finite] = _smallest_eigenvalues(roots[finite], linear.struts)
     poles[finite] = _unstable_poles(np.transpose(A[finite].reshape(-1, n, n), (0, 2, 1)))
     return smallest, poles
+
+
+def _smallest_eigenvalues(roots: np.ndarray, k: int) -> np.ndarray:
+    """The smallest eigenvalue of each symmetric ``k x k`` root (rows of ``roots``: the lower triangles by columns),
+    NaN where an entry is not finite."""
+    rows, columns = np.tril_indices(k)
+    order = np.lexsort((rows, columns))  # the lower triangle by columns, as the root's entries
+    finite = np.all(np.isfinite(roots), axis=1)
+    matrices = np.zeros((int(finite.sum()), k, k))
+    matrices[:, rows[order], columns[order]] = matrices[:, columns[order], rows[order]] = roots[finite]
+    smallest = np.full(len(roots), np.nan)
+    smallest[finite] = np.linalg.eigvalsh(matrices)[:, 0]
+    return smallest
 
 
 def _screened(
@@ -802,7 +831,10 @@ def _screened(
     :data:`RESIDUAL` at most, the smallest eigenvalue of its root and its unstable pole, :func:`_verdicts`): its
     spectral metrics, or why it has none."""
     if not (np.isfinite(residual) and residual <= RESIDUAL and np.all(np.isfinite(rms)) and np.isfinite(smallest)):
-        return {**row, "message": f"no fixed point of the statistical linearisation (residual {residual:.2g})"}
+        return {
+            **row,
+            "message": f"no fixed point of the statistical linearisation (relative residual {residual:.2g})",
+        }
     if smallest <= 0:
         return {**row, "message": "the fixed point's root is not positive definite (not the principal root)"}
     if not np.isnan(pole):

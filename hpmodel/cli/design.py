@@ -75,7 +75,7 @@ def cmd_optimise(args: argparse.Namespace) -> object:
         )
         if v is not None
     }
-    if args.pareto:
+    if args.pareto is not None:
         return _pareto(args, bounds, road, limits)
     _work(args, road, len(bounds), 1)
     result = _designed(

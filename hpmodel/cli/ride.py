@@ -147,15 +147,14 @@ def _grid(texts: list[str] | None) -> dict[str, np.ndarray]:
     grid = {}
     for text in texts or []:
         name, _, spec = text.partition("=")
-        parts = spec.split(":")
+        name, parts = name.strip(), spec.split(":")
         if len(parts) != 3:
             raise UsageError(f"--sweep {text!r}: use NAME=LOWER:UPPER:N")
         if name not in design.VARIABLES:
             raise UsageError(f"--sweep: cannot vary {name!r}; valid: {', '.join(design.VARIABLES)}")
         low, high = (inputs.parse_number(v.strip(), f"--sweep {text!r}", UsageError) for v in parts[:2])
-        if not parts[2].strip().isdigit():
-            raise UsageError(f"--sweep {text!r}: N must be a whole number of values, got {parts[2]!r}")
-        count = inputs.integer(int(parts[2]), f"--sweep {name}'s N", UsageError, low=1, high=spectral.MAX_SWEEP)
+        count = inputs.parse_integer(parts[2].strip(), f"--sweep {text!r}: N", UsageError)
+        count = inputs.integer(count, f"--sweep {name}'s N", UsageError, low=1, high=spectral.MAX_SWEEP)
         lo, hi = design.VARIABLES[name]
         if not (lo <= low <= hi and lo <= high <= hi):
             raise UsageError(f"--sweep {name} = [{low:g}, {high:g}] is out of range: valid range is [{lo:g}, {hi:g}]")

@@ -204,8 +204,8 @@ def test_a_sweep_ranks_every_design_and_checks_the_best_in_the_time_domain(swept
     key = "spectral.weighted_rms_vertical_m_per_s2"
     assert [r[key] for r in rows] == sorted(r[key] for r in rows)
     # each row is the spectral answer of the system built with that design (hpmodel.spectral.ride: its own
-    # fixed point by Newton's method, not the sweep's Broyden iterations), to the sweep's tolerance (RESIDUAL 1e-8
-    # m/s on a root of about 0.1 m/s)
+    # fixed point by Newton's method, not the sweep's Broyden iterations), to the sweep's tolerance (RESIDUAL: 1e-7
+    # of the root)
     for r in rows:
         system = vehicle.VehicleSystem(configs.get("IC-I"), P.replace({"strut.orifice_area": r["strut.orifice_area"]}))
         answer = spectral.ride(system, "C", 25.0).metrics
@@ -276,8 +276,9 @@ def test_broyden_s_fixed_points_equal_newton_s(linear, monkeypatch):
     broyden = spectral._broyden(linear, screening, values, designs, 1)
     monkeypatch.setattr(spectral, "BROYDEN_ITERATIONS", 1)
     newton = spectral._broyden(linear, screening, values, designs, 1)
-    assert np.all(broyden[1] <= spectral.RESIDUAL) and np.all(newton[1] <= spectral.TOLERANCE)
-    assert broyden[0] == pytest.approx(newton[0], rel=1e-6)  # RESIDUAL 1e-8 m/s on roots of about 0.1 m/s
+    # the relative residuals: Broyden's to RESIDUAL (1e-7), Newton's to its absolute 1e-10 m/s on roots of 0.1 m/s
+    assert np.all(broyden[1] <= spectral.RESIDUAL) and np.all(newton[1] <= 1e-8)
+    assert broyden[0] == pytest.approx(newton[0], rel=1e-6)
     assert broyden[2] == pytest.approx(newton[2], rel=1e-6)
 
 
@@ -285,7 +286,8 @@ def test_broyden_s_fixed_points_equal_newton_s(linear, monkeypatch):
     "argv, message",
     [
         (["--sweep", "strut.orifice_area=2e-5:3e-4"], "use NAME=LOWER:UPPER:N"),
-        (["--sweep", "strut.orifice_area=2e-5:3e-4:2.5"], "N must be a whole number of values, got '2.5'"),
+        (["--sweep", "strut.orifice_area=2e-5:3e-4:2.5"], "N: '2.5' is not a whole number (digits only)"),
+        (["--sweep", "strut.orifice_area=2e-5:3e-4:\u0663"], "is not a whole number (digits only)"),  # Arabic-Indic 3
         (["--sweep", "strut.colour=1:2:3"], "cannot vary 'strut.colour'; valid: strut.orifice_area"),
         (["--sweep", "strut.orifice_area=1e-6:3e-4:3"], "is out of range: valid range is [1e-05, 0.0005]"),
         (["--best", "2"], "--best 2 goes with --sweep"),
@@ -333,7 +335,7 @@ def test_a_compiled_sweep_equals_the_uncompiled_one(swept):
     compiled = spectral.sweep(system, {"strut.orifice_area": [3e-5, 1e-4, 2.5e-4]}, "C", 25.0, best=0, jit=True)
     assert compiled["jit"] == "compiled"
     for a, b in zip(compiled["rows"], swept["rows"]):  # the same C of the same expressions: to the sweep's tolerance
-        assert a.pop("warnings") == b["warnings"]  # (RESIDUAL 1e-8 m/s on a root of 0.1 m/s, one iteration apart)
+        assert a.pop("warnings") == b["warnings"]  # (RESIDUAL 1e-7 of the root, one iteration apart)
         assert a == pytest.approx({k: v for k, v in b.items() if k != "warnings"}, rel=1e-6)
 
 
@@ -372,3 +374,22 @@ def test_a_singular_jacobian_estimate_leaves_its_design_and_not_the_others():
     # two designs' Broyden steps -B^-1 r: the second's B singular (closed form: no step), the first's the identity's
     steps = spectral._broyden_steps(np.stack([np.eye(3), np.zeros((3, 3))]), np.ones((2, 3)))
     assert steps[0].tolist() == [-1.0, -1.0, -1.0] and np.isnan(steps[1]).all()
+
+
+def test_the_sweep_s_tolerance_is_relative_to_the_root_at_any_road():
+    # a four-wheel circuit on a smooth slow road (class A at 2 m/s: RMS strut velocities of a few mm/s, where an
+    # absolute 1e-8 m^2/s^2 on R R - Sigma was 3e-4 of Sigma): the row equals the single design's answer
+    # (hpmodel.spectral.ride, Newton's method) to 1e-6
+    system = vehicle.VehicleSystem(configs.get("full-UC"), P, free=("strut.orifice_area",))
+    (row,) = spectral.sweep(system, {"strut.orifice_area": [1e-5]}, "A", 2.0, best=0)["rows"]
+    alone = vehicle.VehicleSystem(configs.get("full-UC"), P.replace({"strut.orifice_area": 1e-5}))
+    answer = spectral.ride(alone, "A", 2.0).metrics
+    assert {k: row[f"spectral.{k}"] for k in answer} == pytest.approx(answer, rel=1e-6)
+
+
+def test_an_empty_list_of_roll_limits_is_refused(capsys):
+    from hpmodel.cli import main
+
+    argv = ["optimise", "--config", "IC-I", "--vary", "strut.orifice_area=2e-5:3e-4", "--pareto", ""]
+    assert main(argv) == 2
+    assert "roll limits" in capsys.readouterr().err
