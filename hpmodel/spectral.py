@@ -517,10 +517,10 @@ def outside(metrics: dict) -> list[str]:
 #: largest number of designs of one sweep, and the designs per mapped call
 MAX_SWEEP, SWEEP_CHUNK = 100_000, 64
 #: seconds a design of a sweep takes on 2 threads by the number of struts, uncompiled and compiled (benchmarks
-#: ``--only spectral-sweep``, rounded up: the roll plane 58 and 380 designs a second over 64 orifice areas, 10^4
-#: designs of three variables in 6.0 s compiled; two axles, 625 nodes a quadrature, 8.6 and 48 a second: measured on
-#: 2 shared cores), and the largest estimated work [s] of one sweep (refused above)
-SECONDS_PER_DESIGN = {(2, False): 0.02, (2, True): 0.003, (4, False): 0.2, (4, True): 0.03}
+#: ``--only spectral-sweep``, rounded up: the roll plane 54-58 and 300-380 designs a second over 64 orifice areas,
+#: 10^4 designs of three variables in 6.0-9.4 s compiled; two axles, 625 nodes a quadrature, 7.3-8.6 and 38-48 a
+#: second: measured on 2 shared cores), and the largest estimated work [s] of one sweep (refused above)
+SECONDS_PER_DESIGN = {(2, False): 0.02, (2, True): 0.004, (4, False): 0.2, (4, True): 0.03}
 SWEEP_LIMIT = 4 * 3600.0
 
 

@@ -92,7 +92,7 @@ ax.legend()
 #
 # The spectral metrics of a grid of IC-I's orifice areas and pipe diameters (their fixed points by Broyden's method
 # over a continuation of the grid, the mapped screening function on 2 threads; `jit=True` compiles it to C first,
-# about 1 s, each design then about 6 times as fast: 10^4 designs in 6 s), ranked by the weighted vertical RMS; the
+# about 1 s, each design then about 6 times as fast: 10^4 designs in 6-9 s), ranked by the weighted vertical RMS; the
 # best one checked in the time domain (one road of 5 s here).
 
 # %%
