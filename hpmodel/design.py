@@ -454,6 +454,12 @@ class Problem:
         except RuntimeError:
             return np.array(self.linear.nominal)
 
+    def clipped(self, b: dict, start: dict | None = None) -> np.ndarray:
+        """The design ``start`` (names -> values; the nominal design's value where it names none) clipped into the
+        bounds ``b``, in the order of ``b``."""
+        nominal = dict(zip(self.names, self.ride.free_values))
+        return np.array([min(max((start or {}).get(n, nominal[n]), lo), hi) for n, (lo, hi) in b.items()])
+
     def nlp(self, b: dict, roll: bool, road_limits: dict, objective: str, max_iterations: int, warm: bool) -> Nlp:
         """The NLP of this problem over the bounds ``b``, with the roll limit or without (``roll``), under the
         ``road_limits``, minimising ``objective``: built once for each of these and kept (:class:`Nlp`; a front
@@ -634,7 +640,7 @@ class Nlp:
     ):
         names = tuple(b)
         #: the variables' scale: the nominal design clipped into the bounds
-        self.scale = np.array([min(max(v, b[n][0]), b[n][1]) for n, v in zip(names, problem.ride.free_values)])
+        self.scale = problem.clipped(b)
         z = ca.MX.sym("z", len(names))
         road, Y, lby, uby, h, lbh, ubh = problem.formulation(z * self.scale)
         g, lbg, ubg = problem.constraints(z * self.scale, 1.0 if roll else None, road_limits, road)
@@ -912,9 +918,7 @@ def _solve(
     multipliers = multipliers and warm is not None
     nlp = problem.nlp(b, roll_limit is not None, road_limits, objective, max_iterations, multipliers)
     if warm is None:
-        x0 = np.array(
-            [min(max((start or {}).get(n, v), b[n][0]), b[n][1]) for n, v in zip(names, problem.ride.free_values)]
-        )
+        x0 = problem.clipped(b, start)
         y0 = problem.root_start(x0)
     else:
         x0, y0 = warm["x"][: len(names)] * nlp.scale, warm["x"][len(names) :]
@@ -1116,7 +1120,7 @@ def pareto(
 
 def _nominal(problem: Problem, b: dict) -> dict:
     """The nominal design's point (clipped into the bounds ``b``): variables, weighted RMS, peak roll."""
-    x = [min(max(v, b[n][0]), b[n][1]) for n, v in zip(b, problem.ride.free_values)]
+    x = problem.clipped(b).tolist()
     return {
         "variables": dict(zip(b, x)),
         "weighted_rms_vertical_m_per_s2": float(problem.objective(x)),

@@ -805,10 +805,9 @@ def _verdicts(linear: Linearisation, roots: np.ndarray, A: np.ndarray) -> tuple[
     and its unstable pole (:func:`_unstable_poles`), NaN where they are not finite."""
     n = linear.system.expressions["X"].numel()
     finite = np.all(np.isfinite(roots), axis=1) & np.all(np.isfinite(A), axis=1)
-    smallest, poles = np.full(len(roots), np.nan), np.full(len(roots), np.nan, complex)
-    smallest[finite] = _smallest_eigenvalues(roots[finite], linear.struts)
+    poles = np.full(len(roots), np.nan, complex)
     poles[finite] = _unstable_poles(np.transpose(A[finite].reshape(-1, n, n), (0, 2, 1)))
-    return smallest, poles
+    return np.where(finite, _smallest_eigenvalues(roots, linear.struts), np.nan), poles
 
 
 def _smallest_eigenvalues(roots: np.ndarray, k: int) -> np.ndarray:
